@@ -1,0 +1,1 @@
+//! Scene loaders for lightpath (in progress).

@@ -1,0 +1,1 @@
+//! Bounding volume hierarchy (placeholder: replaced by the BVH work).

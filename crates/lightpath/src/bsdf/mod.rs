@@ -1,0 +1,1 @@
+//! bsdf (in progress).

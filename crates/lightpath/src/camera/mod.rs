@@ -1,0 +1,1 @@
+//! camera (in progress).

@@ -1,0 +1,1 @@
+//! film (in progress).

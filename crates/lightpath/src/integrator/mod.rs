@@ -1,0 +1,1 @@
+//! integrator (in progress).

@@ -1,0 +1,1 @@
+//! Rendering loop (in progress).

@@ -1,0 +1,1 @@
+//! Sampling math (placeholder: replaced by the sampling work).

@@ -1,0 +1,163 @@
+//! A scene description: plain data that loaders (Mitsuba XML, the embedded Cornell box, …)
+//! produce and [`Scene::new`](super::Scene::new) validates and turns into a renderable scene.
+
+use crate::color::Rgb;
+use crate::geometry::TriangleMesh;
+use glam::Mat4;
+
+/// Everything needed to render one image.
+#[derive(Clone, Debug)]
+pub struct SceneDesc {
+    /// The camera.
+    pub camera: CameraDesc,
+    /// Image size and pixel filter.
+    pub film: FilmDesc,
+    /// Path-tracing parameters.
+    pub integrator: IntegratorDesc,
+    /// Samples per pixel and seed.
+    pub sampler: SamplerDesc,
+    /// Triangle meshes with their materials and optional area emission.
+    pub shapes: Vec<ShapeDesc>,
+    /// Radiance of a constant environment (Mitsuba `constant` emitter), if any.
+    pub environment: Option<Rgb>,
+}
+
+/// Which image axis `fov` spans (Mitsuba's `fov_axis`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FovAxis {
+    /// Horizontal.
+    X,
+    /// Vertical.
+    Y,
+    /// The image diagonal.
+    Diagonal,
+    /// The shorter image side.
+    Smaller,
+    /// The longer image side.
+    Larger,
+}
+
+/// A perspective camera, pinhole when `aperture_radius` is 0, thin lens otherwise.
+#[derive(Clone, Debug)]
+pub struct CameraDesc {
+    /// Camera-to-world transform in Mitsuba's camera space (+Z forward, +Y up, +X image left).
+    pub to_world: Mat4,
+    /// Full field of view in degrees along `fov_axis`.
+    pub fov_degrees: f32,
+    /// The axis `fov_degrees` spans.
+    pub fov_axis: FovAxis,
+    /// Distance of the near clipping plane along the view axis.
+    pub near_clip: f32,
+    /// Distance of the far clipping plane along the view axis.
+    pub far_clip: f32,
+    /// Lens radius in world units (0: pinhole).
+    pub aperture_radius: f32,
+    /// Distance of the plane in focus along the view axis.
+    pub focus_distance: f32,
+}
+
+/// Pixel reconstruction filter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FilterDesc {
+    /// One pixel wide box (radius 0.5).
+    Box,
+    /// Mitsuba's truncated Gaussian: `exp(-x²/2σ²) - exp(-r²/2σ²)` with radius `r = 4σ`.
+    Gaussian {
+        /// Standard deviation in pixels (Mitsuba's default 0.5).
+        stddev: f32,
+    },
+}
+
+/// The image.
+#[derive(Clone, Copy, Debug)]
+pub struct FilmDesc {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Pixel filter.
+    pub filter: FilterDesc,
+}
+
+/// Which estimators the path integrator combines (the last two exist for tests).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    /// Next-event estimation and BSDF sampling combined by the power heuristic.
+    Mis,
+    /// Light sampling only: emission found by BSDF-sampled rays counts only after specular
+    /// bounces and for camera rays.
+    LightOnly,
+    /// BSDF sampling only: no shadow rays, emission counted at full weight on every hit.
+    BsdfOnly,
+}
+
+/// Path-tracer parameters with Mitsuba's depth semantics.
+#[derive(Clone, Copy, Debug)]
+pub struct IntegratorDesc {
+    /// Longest path in segments (1: only directly visible emitters; 2: direct lighting);
+    /// `None` is unbounded (Mitsuba's `max_depth = -1`).
+    pub max_depth: Option<u32>,
+    /// Path depth from which Russian roulette applies (Mitsuba's `rr_depth`, default 5).
+    pub rr_depth: u32,
+    /// Estimator combination.
+    pub strategy: Strategy,
+}
+
+impl Default for IntegratorDesc {
+    fn default() -> Self {
+        IntegratorDesc { max_depth: None, rr_depth: 5, strategy: Strategy::Mis }
+    }
+}
+
+/// Samples per pixel and the seed every random number derives from.
+#[derive(Clone, Copy, Debug)]
+pub struct SamplerDesc {
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// A BSDF model and its parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BsdfDesc {
+    /// Lambertian reflection with the given albedo.
+    Diffuse {
+        /// Albedo in [0, 1] per channel.
+        reflectance: Rgb,
+    },
+}
+
+/// What a surface does on each side. Mitsuba semantics: a reflective BSDF is one-sided (black
+/// from behind) unless wrapped in `twosided`, which gives the back a BSDF of its own.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MaterialDesc {
+    /// BSDF seen from the side the geometric normal points to.
+    pub front: BsdfDesc,
+    /// BSDF seen from behind, with the normal flipped; `None`: black from behind.
+    pub back: Option<BsdfDesc>,
+}
+
+impl MaterialDesc {
+    /// A one-sided material.
+    pub fn one_sided(bsdf: BsdfDesc) -> MaterialDesc {
+        MaterialDesc { front: bsdf, back: None }
+    }
+    /// The same BSDF on both sides (Mitsuba `twosided` with one nested BSDF).
+    pub fn two_sided(bsdf: BsdfDesc) -> MaterialDesc {
+        MaterialDesc { front: bsdf.clone(), back: Some(bsdf) }
+    }
+}
+
+/// A mesh, its material and optional area emission.
+#[derive(Clone, Debug)]
+pub struct ShapeDesc {
+    /// Where the shape came from (e.g. `scene.xml:12`), for error messages.
+    pub name: String,
+    /// World-space geometry.
+    pub mesh: TriangleMesh,
+    /// Surface material.
+    pub material: MaterialDesc,
+    /// Radiance emitted from the front faces (Mitsuba `area` emitter), if any.
+    pub emission: Option<Rgb>,
+}
