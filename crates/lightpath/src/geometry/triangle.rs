@@ -1,1 +1,394 @@
-//! Watertight ray–triangle intersection (placeholder).
+//! Watertight ray–triangle intersection.
+//!
+//! The test is the one of Woop, Benthin and Wald 2013, "Watertight Ray/Triangle
+//! Intersection" (JCGT 2(1)): the triangle is translated to the ray origin and sheared so the
+//! ray becomes the +z axis, then the 2D edge functions of the projected triangle decide
+//! inclusion. Two triangles sharing an edge evaluate that edge's function from the same
+//! transformed vertices with the operands swapped, so the values are exact negations of each
+//! other and a ray can never slip through the crack between them. Points on an edge or
+//! vertex (edge functions of exactly 0) count as inside, so such rays hit at least one of the
+//! triangles sharing it.
+//!
+//! The `t` acceptance additionally uses the conservative error bound on `t` from pbrt-v4
+//! (Pharr, Jakob, Humphreys, "Physically Based Rendering", 4th ed., §6.8.7): a hit whose `t`
+//! is not provably positive is rejected, which prevents re-intersecting the surface a ray was
+//! spawned from.
+
+use crate::math::Ray;
+use glam::Vec3;
+
+/// The `γ(n) = n·ε / (1 − n·ε)` bound of Higham (2002, §3.1) with `ε = f32::EPSILON / 2`, the
+/// unit roundoff: `n` rounded f32 operations perturb a value by a factor within `1 ± γ(n)`.
+pub fn gamma(n: u32) -> f32 {
+    let e = n as f32 * (f32::EPSILON * 0.5);
+    e / (1.0 - e)
+}
+
+/// A ray–triangle hit: parameter `t` along the ray and barycentric coordinates.
+///
+/// The hit point is `(1 − b1 − b2)·p0 + b1·p1 + b2·p2`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleHit {
+    /// Ray parameter of the hit, in `(0, t_max)`.
+    pub t: f32,
+    /// Barycentric weight of `p1`.
+    pub b1: f32,
+    /// Barycentric weight of `p2`.
+    pub b2: f32,
+}
+
+impl TriangleHit {
+    /// Barycentric weight of `p0`, `1 − b1 − b2`.
+    pub fn b0(&self) -> f32 {
+        1.0 - self.b1 - self.b2
+    }
+}
+
+/// The per-ray part of the watertight test (axis permutation and shear), computed once per
+/// ray so that testing many triangles (a BVH leaf loop) does not redo it.
+#[derive(Clone, Copy, Debug)]
+pub struct RayShear {
+    o: Vec3,
+    /// Permuted axes: `kz` is the dominant direction axis; `kx`, `ky` the other two.
+    kx: usize,
+    ky: usize,
+    kz: usize,
+    /// Shear constants: `sx = dx/dz`, `sy = dy/dz`, `sz = 1/dz` (in permuted axes).
+    sx: f32,
+    sy: f32,
+    sz: f32,
+    /// False for a zero (or non-finite) direction, which hits nothing.
+    valid: bool,
+}
+
+impl RayShear {
+    /// Precomputes the permutation and shear for `ray`.
+    pub fn new(ray: &Ray) -> RayShear {
+        let d = ray.d;
+        let a = d.abs();
+        // Dominant axis as z so the shear divides by the largest component (Woop et al. §3).
+        let kz = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        // Swapping x and y for a negative dz keeps the winding of the projected triangle (the
+        // sign of the edge functions) independent of the ray direction's sign.
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        let dz = d[kz];
+        let valid = dz != 0.0 && d.is_finite();
+        let sz = 1.0 / dz;
+        RayShear { o: ray.o, kx, ky, kz, sx: d[kx] * sz, sy: d[ky] * sz, sz, valid }
+    }
+
+    /// The watertight test of the ray against triangle `(p0, p1, p2)`: the hit with `t` in
+    /// `(0, t_max)`, either face (no culling). Zero-area triangles never hit.
+    pub fn intersect(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriangleHit> {
+        if !self.valid {
+            return None;
+        }
+        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        // Vertices relative to the ray origin.
+        let a = p0 - self.o;
+        let b = p1 - self.o;
+        let c = p2 - self.o;
+        // Shear x and y so the ray runs along +z (z is scaled later, only for hits).
+        let ax = a[kx] - self.sx * a[kz];
+        let ay = a[ky] - self.sy * a[kz];
+        let bx = b[kx] - self.sx * b[kz];
+        let by = b[ky] - self.sy * b[kz];
+        let cx = c[kx] - self.sx * c[kz];
+        let cy = c[ky] - self.sy * c[kz];
+
+        // 2D edge functions: twice the signed areas of the sub-triangles (origin, edge), i.e.
+        // unnormalised barycentrics of the vertex opposite each edge.
+        let mut u = cx * by - cy * bx;
+        let mut v = ax * cy - ay * cx;
+        let mut w = bx * ay - by * ax;
+        // An exact 0 may be a rounded tiny value of either sign; products of f32 values are
+        // exact in f64, so recomputing there gives the correct sign (Woop et al. §4.1).
+        if u == 0.0 || v == 0.0 || w == 0.0 {
+            let (ax, ay, bx, by, cx, cy) =
+                (ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64);
+            u = (cx * by - cy * bx) as f32;
+            v = (ax * cy - ay * cx) as f32;
+            w = (bx * ay - by * ax) as f32;
+        }
+        // Inside when all edge functions share a sign (zeros count as either: edges and
+        // vertices are inside). Accepting both signs means both faces are hit.
+        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+            return None;
+        }
+        let det = u + v + w;
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+
+        // Scaled z coordinates, and the scaled hit distance t·det.
+        let az = self.sz * a[kz];
+        let bz = self.sz * b[kz];
+        let cz = self.sz * c[kz];
+        let t_scaled = u * az + v * bz + w * cz;
+        // Range check before dividing (Woop et al. §4): with the sign of det folded in,
+        // require 0 < t·|det| < t_max·|det|.
+        let (t_s, det_abs) = if det < 0.0 { (-t_scaled, -det) } else { (t_scaled, det) };
+        if !(t_s > 0.0) || !(t_s < t_max * det_abs) {
+            return None;
+        }
+        let inv_det = 1.0 / det;
+        let t = t_scaled * inv_det;
+        // The division can round onto the interval's ends.
+        if !(t > 0.0 && t < t_max) {
+            return None;
+        }
+
+        // Conservative positivity of t (pbrt-v4 §6.8.7): bound the rounding error of t and
+        // reject hits not provably in front of the origin. In f64 so that the products of
+        // large coordinates cannot overflow.
+        let max3 = |p: f32, q: f32, r: f32| p.abs().max(q.abs()).max(r.abs()) as f64;
+        let max_zt = max3(az, bz, cz);
+        let max_xt = max3(ax, bx, cx);
+        let max_yt = max3(ay, by, cy);
+        let (g2, g3, g5) = (gamma(2) as f64, gamma(3) as f64, gamma(5) as f64);
+        let delta_z = g3 * max_zt;
+        let delta_x = g5 * (max_xt + max_zt);
+        let delta_y = g5 * (max_yt + max_zt);
+        let delta_e = 2.0 * (g2 * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        let max_e = max3(u, v, w);
+        let delta_t = 3.0
+            * (g3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
+            * (inv_det as f64).abs();
+        if (t as f64) <= delta_t {
+            return None;
+        }
+
+        // A collinear triangle can project to a sliver of rounding-error width; reject it
+        // explicitly. Only reached for hits, so the f64 work is rare.
+        if is_degenerate(p0, p1, p2) {
+            return None;
+        }
+        Some(TriangleHit { t, b1: v * inv_det, b2: w * inv_det })
+    }
+}
+
+/// True when the triangle has zero area: the cross product of its edges, evaluated in f64
+/// (where differences of f32 values of similar magnitude are exact), is exactly zero.
+fn is_degenerate(p0: Vec3, p1: Vec3, p2: Vec3) -> bool {
+    let e1 = p1.as_dvec3() - p0.as_dvec3();
+    let e2 = p2.as_dvec3() - p0.as_dvec3();
+    e1.cross(e2) == glam::DVec3::ZERO
+}
+
+/// The watertight ray–triangle test (Woop, Benthin & Wald 2013): the hit of `ray` with
+/// triangle `(p0, p1, p2)` with `t` strictly in `(0, t_max)`, on either face. `ray.d` need not
+/// be unit length (`t` is in units of `ray.d`). Zero-area triangles never hit.
+///
+/// For many triangles against one ray, build a [`RayShear`] once and call
+/// [`RayShear::intersect`]; the results are identical.
+pub fn intersect_triangle(ray: &Ray, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriangleHit> {
+    RayShear::new(ray).intersect(p0, p1, p2, t_max)
+}
+
+/// A conservative bound on the absolute rounding error of the interpolated point
+/// `b0·p0 + b1·p1 + b2·p2` evaluated in f32, per axis (pbrt-v4 §6.8.7):
+/// `γ(7)·(|b0·p0| + |b1·p1| + |b2·p2|)`. Spawned rays are offset by this to escape the
+/// surface.
+pub fn triangle_position_error(p0: Vec3, p1: Vec3, p2: Vec3, b0: f32, b1: f32, b2: f32) -> Vec3 {
+    gamma(7) * ((b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::Pcg32;
+
+    const P0: Vec3 = Vec3::new(0.0, 0.0, 0.0);
+    const P1: Vec3 = Vec3::new(1.0, 0.0, 0.0);
+    const P2: Vec3 = Vec3::new(0.0, 1.0, 0.0);
+
+    fn down(x: f32, y: f32) -> Ray {
+        Ray::new(Vec3::new(x, y, 1.0), Vec3::new(0.0, 0.0, -1.0))
+    }
+
+    #[test]
+    fn hit_reports_t_and_barycentrics() {
+        let h = intersect_triangle(&down(0.25, 0.5), P0, P1, P2, f32::INFINITY).unwrap();
+        assert_eq!(h.t, 1.0);
+        assert!((h.b1 - 0.25).abs() < 1e-6 && (h.b2 - 0.5).abs() < 1e-6);
+        assert!((h.b0() - 0.25).abs() < 1e-6);
+        let p = h.b0() * P0 + h.b1 * P1 + h.b2 * P2;
+        assert!((p - Vec3::new(0.25, 0.5, 0.0)).length() < 1e-6);
+    }
+
+    #[test]
+    fn barycentrics_reconstruct_hit_point_for_general_rays() {
+        let mut rng = Pcg32::new(11, 0);
+        let mut r = || rng.next_f32() * 2.0 - 1.0;
+        let mut hits = 0;
+        for _ in 0..2000 {
+            let (p0, p1, p2) = (Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()));
+            let o = Vec3::new(r(), r(), r()) * 3.0;
+            // Aim near the triangle (barycentrics in [-0.2, 1.2]) so that most rays hit.
+            let (u, v) = (r() * 0.7 + 0.5, r() * 0.7 + 0.5);
+            let target = p0 + (p1 - p0) * u * 0.5 + (p2 - p0) * v * 0.5;
+            let d = (target - o) * (0.1 + 5.0 * r().abs());
+            let ray = Ray::new(o, d);
+            if let Some(h) = intersect_triangle(&ray, p0, p1, p2, f32::INFINITY) {
+                hits += 1;
+                assert!(h.t > 0.0);
+                assert!(h.b1 >= 0.0 && h.b2 >= 0.0 && h.b0() >= -1e-6);
+                let p = h.b0() * p0 + h.b1 * p1 + h.b2 * p2;
+                let scale = o.abs().max_element() + d.abs().max_element() * h.t + 1.0;
+                assert!((p - ray.at(h.t)).length() < 1e-3 * scale, "{p} vs {}", ray.at(h.t));
+            }
+        }
+        assert!(hits > 500, "{hits}");
+    }
+
+    #[test]
+    fn misses_outside_and_behind() {
+        assert!(intersect_triangle(&down(0.6, 0.6), P0, P1, P2, f32::INFINITY).is_none());
+        assert!(intersect_triangle(&down(-0.1, 0.5), P0, P1, P2, f32::INFINITY).is_none());
+        let up = Ray::new(Vec3::new(0.2, 0.2, 1.0), Vec3::Z);
+        assert!(intersect_triangle(&up, P0, P1, P2, f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn t_range_is_open() {
+        let r = down(0.25, 0.25);
+        assert!(intersect_triangle(&r, P0, P1, P2, 1.0).is_none());
+        assert!(intersect_triangle(&r, P0, P1, P2, 1.0f32.next_up()).is_some());
+        assert!(intersect_triangle(&r, P0, P1, P2, 0.0).is_none());
+        // Origin on the triangle: t = 0 is not a hit.
+        let on = Ray::new(Vec3::new(0.25, 0.25, 0.0), Vec3::new(0.0, 0.0, -1.0));
+        assert!(intersect_triangle(&on, P0, P1, P2, f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn both_faces_hit() {
+        let below = Ray::new(Vec3::new(0.25, 0.25, -2.0), Vec3::Z);
+        assert_eq!(intersect_triangle(&below, P0, P1, P2, f32::INFINITY).unwrap().t, 2.0);
+        // Reversed winding from above.
+        assert_eq!(intersect_triangle(&down(0.25, 0.25), P0, P2, P1, f32::INFINITY).unwrap().t, 1.0);
+    }
+
+    #[test]
+    fn non_unit_direction_scales_t() {
+        let r = Ray::new(Vec3::new(0.25, 0.25, 1.0), Vec3::new(0.0, 0.0, -4.0));
+        assert_eq!(intersect_triangle(&r, P0, P1, P2, f32::INFINITY).unwrap().t, 0.25);
+    }
+
+    #[test]
+    fn edges_and_vertices_are_inside() {
+        for (x, y) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5)] {
+            assert!(intersect_triangle(&down(x, y), P0, P1, P2, f32::INFINITY).is_some(), "({x},{y})");
+        }
+    }
+
+    #[test]
+    fn shared_edge_has_no_crack() {
+        // Two triangles sharing a slanted edge; rays aimed at points on the edge from
+        // awkward directions must hit at least one of them.
+        let mut rng = Pcg32::new(5, 1);
+        let a = Vec3::new(0.1, 0.2, 0.3);
+        let b = Vec3::new(0.9, 0.7, -0.2);
+        let c = Vec3::new(0.2, 0.9, 0.1);
+        let e = Vec3::new(0.8, -0.1, 0.2);
+        for _ in 0..20000 {
+            let s = rng.next_f32();
+            let target = a + (b - a) * s;
+            let o = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 4.0 - 2.0;
+            let ray = Ray::new(o, target - o);
+            let sh = RayShear::new(&ray);
+            let h1 = sh.intersect(a, b, c, f32::INFINITY);
+            let h2 = sh.intersect(b, a, e, f32::INFINITY);
+            // Quads a-c-b-e are not coplanar so a ray close to the edge plane could graze
+            // past; only check rays that cross the shared edge from a clear side.
+            let n1 = (b - a).cross(c - a).normalize();
+            let n2 = (a - b).cross(e - b).normalize();
+            let dn = ray.d.normalize();
+            if n1.dot(dn).abs() > 0.05 && n2.dot(dn).abs() > 0.05 && n1.dot(dn).signum() == n2.dot(dn).signum() {
+                assert!(h1.is_some() || h2.is_some(), "crack at s={s} o={o}");
+            }
+        }
+    }
+
+    #[test]
+    fn degenerate_triangles_never_hit() {
+        let mut rng = Pcg32::new(3, 3);
+        let a = Vec3::new(0.0, 0.0, 0.0);
+        let b = Vec3::new(1.0, 1.0, 1.0);
+        let m = Vec3::new(0.5, 0.5, 0.5);
+        let q = Vec3::new(0.3, 0.7, 0.1);
+        let tris = [(a, b, m), (a, m, b), (a, a, b), (q, q, q), (a, b, b), (q, b, q)];
+        for _ in 0..5000 {
+            let o = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 4.0 - 2.0;
+            for &(p0, p1, p2) in &tris {
+                let target = p0 * 0.3 + p1 * 0.3 + p2 * 0.4;
+                let ray = Ray::new(o, target - o);
+                assert!(intersect_triangle(&ray, p0, p1, p2, f32::INFINITY).is_none());
+            }
+        }
+    }
+
+    #[test]
+    fn zero_direction_never_hits() {
+        let r = Ray::new(Vec3::new(0.25, 0.25, 1.0), Vec3::ZERO);
+        assert!(intersect_triangle(&r, P0, P1, P2, f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn double_precision_fallback_decides_sign() {
+        // Edge B–C passes within ε²/‖·‖ of the ray: in f32 its edge function
+        // (1+ε)² − (1+2ε) rounds to exactly 0 (which alone would count as "on the edge" for
+        // both triangles below); in f64 it is −ε², so the origin lies strictly on one side and
+        // exactly one of the two triangles, with A on opposite sides of the line, is hit.
+        let e = f32::EPSILON;
+        let b = Vec3::new(1.0 + 2.0 * e, 1.0 + e, 0.0);
+        let c = Vec3::new(-(1.0 + e), -1.0, 0.0);
+        let ray = Ray::new(Vec3::new(0.0, 0.0, -1.0), Vec3::Z);
+        let left = intersect_triangle(&ray, Vec3::new(-1.0, 1.0, 0.0), b, c, f32::INFINITY);
+        let right = intersect_triangle(&ray, Vec3::new(1.0, -1.0, 0.0), b, c, f32::INFINITY);
+        assert!(left.is_none());
+        assert_eq!(right.map(|h| h.t), Some(1.0));
+    }
+
+    #[test]
+    fn shear_matches_wrapper() {
+        let mut rng = Pcg32::new(9, 2);
+        let mut r = || rng.next_f32() * 2.0 - 1.0;
+        for _ in 0..1000 {
+            let ray = Ray::new(Vec3::new(r(), r(), r()) * 2.0, Vec3::new(r(), r(), r()));
+            let (p0, p1, p2) = (Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()));
+            assert_eq!(
+                RayShear::new(&ray).intersect(p0, p1, p2, 10.0),
+                intersect_triangle(&ray, p0, p1, p2, 10.0)
+            );
+        }
+    }
+
+    #[test]
+    fn position_error_bounds_interpolation() {
+        let mut rng = Pcg32::new(1, 7);
+        for _ in 0..10000 {
+            let s = 10f32.powi((rng.next_u32() % 13) as i32 - 6);
+            let mut v = || (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0) * s;
+            let (p0, p1, p2) = (v(), v(), v());
+            let b1 = rng.next_f32();
+            let b2 = rng.next_f32() * (1.0 - b1);
+            let b0 = 1.0 - b1 - b2;
+            let p = b0 * p0 + b1 * p1 + b2 * p2;
+            let exact = b0 as f64 * p0.as_dvec3() + b1 as f64 * p1.as_dvec3() + b2 as f64 * p2.as_dvec3();
+            let err = triangle_position_error(p0, p1, p2, b0, b1, b2).as_dvec3();
+            let diff = (p.as_dvec3() - exact).abs();
+            assert!(diff.cmple(err).all(), "{diff} > {err}");
+        }
+        assert!(gamma(3) > 3.0 * f32::EPSILON / 2.0);
+    }
+}
