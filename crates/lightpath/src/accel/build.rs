@@ -143,7 +143,7 @@ fn best_sah_split(prims: &[BuildPrim], bounds: &Aabb, centroids: &Aabb) -> Optio
     for axis in 0..3 {
         let lo = centroids.min[axis] as f64;
         let extent = centroids.max[axis] as f64 - lo;
-        if !(extent > 0.0) {
+        if extent <= 0.0 {
             continue;
         }
         let scale = NUM_BINS as f64 / extent;
@@ -175,7 +175,11 @@ fn best_sah_split(prims: &[BuildPrim], bounds: &Aabb, centroids: &Aabb) -> Optio
             }
             let cost = TRAVERSAL_COST * parent_area + half_area(&acc) * count as f64 + right_area[i + 1] * rc as f64;
             // Strict comparison: ties keep the earlier (axis, bin), deterministically.
-            if best.map_or(true, |b| cost < b.cost) {
+            let better = match best {
+                Some(b) => cost < b.cost,
+                None => true,
+            };
+            if better {
                 best = Some(Split { axis, bin: i, lo, scale, cost });
             }
         }

@@ -106,7 +106,7 @@ impl Bvh {
     /// `leaf(prims)` returns whether to stop and the (possibly reduced) `t_max`.
     #[inline(always)]
     fn traverse(&self, ray: &Ray, t_max: f32, mut leaf: impl FnMut(&[u32]) -> (bool, f32)) {
-        if self.nodes.is_empty() || !(t_max > 0.0) {
+        if self.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0 {
             return;
         }
         let rb = RayBox::new(ray);
@@ -272,7 +272,7 @@ mod tests {
         // Points (zero-extent boxes), some coincident, on a line and in a plane.
         let mut pts: Vec<Aabb> = (0..500).map(|i| Aabb::new(Vec3::new(i as f32, 0.0, 0.0), Vec3::new(i as f32, 0.0, 0.0))).collect();
         pts.extend((0..500).map(|i| Aabb::new(Vec3::new((i % 7) as f32, (i / 7) as f32, 3.0), Vec3::new((i % 7) as f32, (i / 7) as f32, 3.0))));
-        pts.extend(std::iter::repeat(Aabb::new(Vec3::ONE, Vec3::ONE)).take(100));
+        pts.extend([Aabb::new(Vec3::ONE, Vec3::ONE); 100]);
         let bvh = Bvh::build(&pts);
         check_invariants(&bvh, &pts);
         // A ray along the x axis lies exactly in the slab planes y = 0 and z = 0 of the

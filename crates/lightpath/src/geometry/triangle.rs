@@ -12,7 +12,9 @@
 //! The `t` acceptance additionally uses the conservative error bound on `t` from pbrt-v4
 //! (Pharr, Jakob, Humphreys, "Physically Based Rendering", 4th ed., §6.8.7): a hit whose `t`
 //! is not provably positive is rejected, which prevents re-intersecting the surface a ray was
-//! spawned from.
+//! spawned from. The bound grows as the ray approaches the triangle's plane, so hits of rays
+//! grazing a triangle within roughly 1e-4 radians can be rejected, as in pbrt; away from
+//! grazing incidence the test is watertight.
 
 use crate::math::Ray;
 use glam::Vec3;
@@ -89,6 +91,10 @@ impl RayShear {
 
     /// The watertight test of the ray against triangle `(p0, p1, p2)`: the hit with `t` in
     /// `(0, t_max)`, either face (no culling). Zero-area triangles never hit.
+    ///
+    /// Whether a hit is reported depends on `t_max` only through the comparison of the
+    /// computed `t` with it, so calling with a smaller `t_max` never turns a hit with
+    /// `t < t_max` into a miss.
     pub fn intersect(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriangleHit> {
         if !self.valid {
             return None;
@@ -135,15 +141,19 @@ impl RayShear {
         let bz = self.sz * b[kz];
         let cz = self.sz * c[kz];
         let t_scaled = u * az + v * bz + w * cz;
-        // Range check before dividing (Woop et al. §4): with the sign of det folded in,
-        // require 0 < t·|det| < t_max·|det|.
-        let (t_s, det_abs) = if det < 0.0 { (-t_scaled, -det) } else { (t_scaled, det) };
-        if !(t_s > 0.0) || !(t_s < t_max * det_abs) {
+        // Sign check before dividing (Woop et al. §4): with the sign of det folded in, t > 0
+        // requires t·|det| > 0. The comparison with t_max is made on the divided t instead of
+        // against t_max·|det|: the two can round differently, and acceptance must depend on
+        // t_max only through the computed t, or a linear scan and a BVH (which call this with
+        // different t_max sequences) could disagree on which of two nearly equal hits is
+        // closer.
+        let t_s = if det < 0.0 { -t_scaled } else { t_scaled };
+        if t_s.is_nan() || t_s <= 0.0 {
             return None;
         }
         let inv_det = 1.0 / det;
         let t = t_scaled * inv_det;
-        // The division can round onto the interval's ends.
+        // The division can underflow to 0.
         if !(t > 0.0 && t < t_max) {
             return None;
         }
@@ -371,6 +381,27 @@ mod tests {
                 intersect_triangle(&ray, p0, p1, p2, 10.0)
             );
         }
+    }
+
+    #[test]
+    fn acceptance_depends_on_t_max_only_through_t() {
+        // Regression: a range check on t·det before the division rounded differently from
+        // the divided t, so a hit at t just below t_max could be rejected.
+        let mut rng = Pcg32::new(4, 4);
+        let mut r = || rng.next_f32() * 2.0 - 1.0;
+        let mut hits = 0;
+        for _ in 0..20000 {
+            let (p0, p1, p2) = (Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()));
+            let o = Vec3::new(r(), r(), r()) * 3.0;
+            let ray = Ray::new(o, (p0 + p1 + p2) / 3.0 + Vec3::new(r(), r(), r()) * 0.2 - o);
+            let sh = RayShear::new(&ray);
+            if let Some(h) = sh.intersect(p0, p1, p2, f32::INFINITY) {
+                hits += 1;
+                assert_eq!(sh.intersect(p0, p1, p2, h.t.next_up()), Some(h));
+                assert_eq!(sh.intersect(p0, p1, p2, h.t), None);
+            }
+        }
+        assert!(hits > 5000);
     }
 
     #[test]
