@@ -1,0 +1,134 @@
+//! Mitsuba's built-in shapes as triangle meshes, in their object space.
+
+use glam::{Vec2, Vec3};
+use lightpath::geometry::TriangleMesh;
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+/// `rectangle`: the square [−1, 1]² in the z = 0 plane, front face (normal) +Z, uv in [0, 1]².
+pub fn rectangle() -> TriangleMesh {
+    TriangleMesh {
+        positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
+        normals: None,
+        uvs: Some(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]),
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+    }
+}
+
+/// `cube`: [−1, 1]³, 12 triangles (4 vertices per face), outward face normals, flat shading.
+pub fn cube() -> TriangleMesh {
+    let mut m = TriangleMesh { uvs: Some(Vec::new()), ..Default::default() };
+    let e = [Vec3::X, Vec3::Y, Vec3::Z];
+    for a in 0..3 {
+        for s in [1.0f32, -1.0] {
+            let n = e[a] * s;
+            let (mut u, mut v) = (e[(a + 1) % 3], e[(a + 2) % 3]);
+            if s < 0.0 {
+                std::mem::swap(&mut u, &mut v);
+            }
+            let base = m.positions.len() as u32;
+            m.positions.extend([n - u - v, n + u - v, n + u + v, n - u + v]);
+            m.uvs.as_mut().unwrap().extend([Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]);
+            m.indices.push([base, base + 1, base + 2]);
+            m.indices.push([base, base + 2, base + 3]);
+        }
+    }
+    m
+}
+
+/// Number of segments of the tessellated disk.
+pub const DISK_SEGMENTS: usize = 256;
+
+/// `disk`: the unit disk in z = 0, front face +Z, as a fan of [`DISK_SEGMENTS`] triangles.
+/// The rim radius is enlarged slightly (by ≈ 0.005 %) so that the polygon's area is exactly π,
+/// the area of the unit disk: emitted power and light-sampling densities then match Mitsuba's
+/// analytic disk.
+pub fn disk() -> TriangleMesh {
+    let n = DISK_SEGMENTS;
+    let r = (2.0 * PI / (n as f64 * (2.0 * PI / n as f64).sin())).sqrt();
+    let mut positions = vec![Vec3::ZERO];
+    for i in 0..n {
+        let phi = 2.0 * PI * i as f64 / n as f64;
+        positions.push(Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, 0.0));
+    }
+    let indices = (0..n as u32).map(|i| [0, 1 + i, 1 + (i + 1) % n as u32]).collect();
+    TriangleMesh { positions, normals: None, uvs: None, indices }
+}
+
+/// Subdivision level of the sphere's icosphere: 20·4⁶ = 81 920 triangles.
+pub const SPHERE_SUBDIVISIONS: u32 = 6;
+
+/// The icosphere on the unit sphere before area correction (vertices exactly at radius 1).
+pub fn unit_icosphere(levels: u32) -> TriangleMesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut pos: Vec<[f64; 3]> = vec![
+        [-1.0, t, 0.0], [1.0, t, 0.0], [-1.0, -t, 0.0], [1.0, -t, 0.0],
+        [0.0, -1.0, t], [0.0, 1.0, t], [0.0, -1.0, -t], [0.0, 1.0, -t],
+        [t, 0.0, -1.0], [t, 0.0, 1.0], [-t, 0.0, -1.0], [-t, 0.0, 1.0],
+    ];
+    let norm = |p: [f64; 3]| {
+        let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        [p[0] / l, p[1] / l, p[2] / l]
+    };
+    for p in &mut pos {
+        *p = norm(*p);
+    }
+    let mut faces: Vec<[u32; 3]> = vec![
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
+        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
+        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
+        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut cache = std::collections::HashMap::new();
+        let mut mid = |a: u32, b: u32, pos: &mut Vec<[f64; 3]>| -> u32 {
+            let key = (a.min(b), a.max(b));
+            *cache.entry(key).or_insert_with(|| {
+                let (p, q) = (pos[a as usize], pos[b as usize]);
+                pos.push(norm([p[0] + q[0], p[1] + q[1], p[2] + q[2]]));
+                (pos.len() - 1) as u32
+            })
+        };
+        let mut next = Vec::with_capacity(faces.len() * 4);
+        for [a, b, c] in faces {
+            let ab = mid(a, b, &mut pos);
+            let bc = mid(b, c, &mut pos);
+            let ca = mid(c, a, &mut pos);
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        faces = next;
+    }
+    let positions: Vec<Vec3> = pos.iter().map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
+    TriangleMesh { normals: Some(positions.clone()), positions, uvs: None, indices: faces }
+}
+
+/// Surface area of a mesh (sum of triangle areas, in f64).
+pub fn mesh_area(m: &TriangleMesh) -> f64 {
+    (0..m.triangle_count())
+        .map(|i| {
+            let [a, b, c] = m.triangle(i).map(|p| p.as_dvec3());
+            0.5 * (b - a).cross(c - a).length()
+        })
+        .sum()
+}
+
+/// `sphere` of radius 1 at the origin, as a documented approximation: an icosphere with
+/// [`SPHERE_SUBDIVISIONS`] subdivision levels (81 920 triangles). At this resolution the
+/// inscribed polyhedron's area is below the sphere's by less than 0.1 % (≈ 0.01 %), and the
+/// vertices are then pushed out to the radius that makes the tessellated area exactly 4π, so
+/// emitted power and uniform-area sampling match the analytic sphere; the surface deviates
+/// from the true sphere by < 0.05 % of the radius. Shading normals are the exact sphere
+/// normals at the vertices (interpolated across triangles).
+pub fn sphere() -> TriangleMesh {
+    static SPHERE: OnceLock<TriangleMesh> = OnceLock::new();
+    SPHERE
+        .get_or_init(|| {
+            let mut m = unit_icosphere(SPHERE_SUBDIVISIONS);
+            let k = (4.0 * PI / mesh_area(&m)).sqrt() as f32;
+            for p in &mut m.positions {
+                *p *= k;
+            }
+            m
+        })
+        .clone()
+}

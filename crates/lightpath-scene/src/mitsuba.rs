@@ -1,0 +1,848 @@
+//! Turns the element tree of a Mitsuba 3 XML scene into a [`SceneDesc`].
+
+use crate::error::{ErrorKind, LoadError, Location, Result};
+use crate::mesh::{self, primitives};
+use crate::props::{parse_float, parse_floats, parse_xyz, Props, Value};
+use crate::spectrum::{parse_spd, Spectrum};
+use crate::xml::{resolve_path, Elem, Tree};
+use glam::{DMat4, DVec3, Vec3};
+use lightpath::color::Rgb;
+use lightpath::geometry::TriangleMesh;
+use lightpath::scene::{
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc, SceneDesc, ShapeDesc,
+    Strategy,
+};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+const PROPERTY_TAGS: &[&str] = &["integer", "float", "boolean", "string", "rgb", "spectrum", "point", "vector", "transform"];
+const OBJECT_TAGS: &[&str] =
+    &["bsdf", "emitter", "shape", "sensor", "film", "sampler", "rfilter", "integrator", "texture", "medium", "phase", "volume", "ref"];
+
+/// A BSDF as declared: a plain one-sided model, or a `twosided` material.
+#[derive(Clone, Debug)]
+enum Bsdf {
+    One(BsdfDesc),
+    Two(MaterialDesc),
+}
+
+#[derive(Clone, Debug)]
+enum Emitter {
+    Area(Rgb),
+    Constant(Rgb),
+}
+
+#[derive(Clone, Debug)]
+enum Named {
+    Bsdf(Bsdf),
+    Emitter(Emitter),
+}
+
+/// A plugin element split into parameters and nested objects.
+struct Plugin<'a> {
+    elem: &'a Elem,
+    ty: String,
+    props: Props,
+    objects: Vec<&'a Elem>,
+}
+
+impl Plugin<'_> {
+    fn owner(&self) -> String {
+        format!("{} \"{}\"", self.elem.tag, self.ty)
+    }
+}
+
+pub struct Loader {
+    main_dir: PathBuf,
+    paths: Vec<PathBuf>,
+    warnings: Vec<String>,
+    named: HashMap<String, (Named, Location)>,
+}
+
+fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
+    let t = e.attr("type").unwrap();
+    LoadError::unsupported(&t.loc, format!("unsupported {} type \"{ty}\" (supported: {})", e.tag, supported.join(", ")))
+}
+
+fn texture_unsupported(e: &Elem) -> LoadError {
+    let ty = e.attr_value("type").unwrap_or("?");
+    let name = e.attr_value("name").map(|n| format!(" for \"{n}\"")).unwrap_or_default();
+    LoadError::unsupported(
+        &e.loc,
+        format!("unsupported <texture type=\"{ty}\">{name}: textures are not supported (give an rgb, spectrum or float)"),
+    )
+}
+
+fn to_rgb(c: [f64; 3]) -> Rgb {
+    Rgb::new(c[0] as f32, c[1] as f32, c[2] as f32)
+}
+
+/// Parses one `<transform>` element: its operations compose by left multiplication, each new
+/// one applied after the previous ones.
+pub fn parse_transform(e: &Elem) -> Result<DMat4> {
+    let mut m = DMat4::IDENTITY;
+    for op in &e.children {
+        let what = format!("<{}>", op.tag);
+        let t = match op.tag.as_str() {
+            "translate" => {
+                op.check_attrs(&["value", "x", "y", "z"])?;
+                DMat4::from_translation(parse_xyz(op, 0.0, false)?)
+            }
+            "scale" => {
+                op.check_attrs(&["value", "x", "y", "z"])?;
+                DMat4::from_scale(parse_xyz(op, 1.0, true)?)
+            }
+            "rotate" => {
+                // The axis is `value="x, y, z"` (Mitsuba 3), `axis="x, y, z"`, or x/y/z attributes.
+                op.check_attrs(&["value", "axis", "x", "y", "z", "angle"])?;
+                let axis = match op.attr("axis") {
+                    Some(a) if op.attr("value").is_none() && ["x", "y", "z"].iter().all(|n| op.attr(n).is_none()) => {
+                        let v = parse_floats(a, &[3], "<rotate> axis")?;
+                        DVec3::new(v[0], v[1], v[2])
+                    }
+                    Some(a) => return Err(LoadError::invalid(&a.loc, "<rotate>: give the axis once (axis, value or x/y/z)")),
+                    None => parse_xyz(op, 0.0, false)?,
+                };
+                let a = op.require("angle")?;
+                let angle = parse_float(&a.value, &a.loc, "<rotate> angle")?;
+                let Some(axis) = axis.try_normalize() else {
+                    return Err(LoadError::invalid(&op.loc, "<rotate> needs a non-zero axis"));
+                };
+                DMat4::from_axis_angle(axis, angle.to_radians())
+            }
+            "matrix" => {
+                op.check_attrs(&["value"])?;
+                let v = parse_floats(op.require("value")?, &[16, 9], &what)?;
+                if v.len() == 16 {
+                    DMat4::from_cols_slice(&v).transpose()
+                } else {
+                    let r = |i: usize, j: usize| v[i * 3 + j];
+                    DMat4::from_cols_array(&[
+                        r(0, 0), r(1, 0), r(2, 0), 0.0, r(0, 1), r(1, 1), r(2, 1), 0.0, r(0, 2), r(1, 2), r(2, 2), 0.0, 0.0, 0.0, 0.0, 1.0,
+                    ])
+                }
+            }
+            "lookat" => {
+                op.check_attrs(&["origin", "target", "up"])?;
+                let p = |n: &str| -> Result<Vec3> {
+                    let v = parse_floats(op.require(n)?, &[3], &format!("<lookat> {n}"))?;
+                    Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
+                };
+                let (o, t) = (p("origin")?, p("target")?);
+                let up = match op.attr("up") {
+                    Some(_) => p("up")?,
+                    None => (t - o).normalize_or_zero().any_orthonormal_vector(),
+                };
+                let Some(l) = lightpath::math::look_at(o, t, up) else {
+                    return Err(LoadError::invalid(&op.loc, "<lookat>: origin equals target, or up is parallel to the view direction"));
+                };
+                l.as_dmat4()
+            }
+            other => {
+                return Err(LoadError::invalid(
+                    &op.loc,
+                    format!("unknown transform operation <{other}> (supported: translate, rotate, scale, matrix, lookat)"),
+                ))
+            }
+        };
+        if !op.children.is_empty() {
+            return Err(LoadError::invalid(&op.loc, format!("{what} cannot have children")));
+        }
+        m = t * m;
+    }
+    Ok(m)
+}
+
+fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<(String, Value, Location)> {
+    let name = e.require("name")?.value.clone();
+    let value_attr = || e.require("value");
+    let vloc = e.attr("value").map(|a| a.loc.clone()).unwrap_or_else(|| e.loc.clone());
+    let what = format!("<{} name=\"{name}\">", e.tag);
+    if e.tag != "transform" && !e.children.is_empty() {
+        return Err(LoadError::invalid(&e.loc, format!("{what} cannot have children")));
+    }
+    let v = match e.tag.as_str() {
+        "integer" => {
+            e.check_attrs(&["name", "value"])?;
+            let a = value_attr()?;
+            let t = a.value.trim();
+            Value::Integer(t.parse::<i64>().map_err(|_| LoadError::invalid(&a.loc, format!("{what}: invalid integer \"{t}\"")))?)
+        }
+        "float" => {
+            e.check_attrs(&["name", "value"])?;
+            let a = value_attr()?;
+            Value::Float(parse_float(&a.value, &a.loc, &what)?)
+        }
+        "boolean" => {
+            e.check_attrs(&["name", "value"])?;
+            let a = value_attr()?;
+            Value::Boolean(match a.value.trim().to_ascii_lowercase().as_str() {
+                "true" => true,
+                "false" => false,
+                _ => return Err(LoadError::invalid(&a.loc, format!("{what}: invalid boolean \"{}\" (expected true or false)", a.value))),
+            })
+        }
+        "string" => {
+            e.check_attrs(&["name", "value"])?;
+            Value::String(value_attr()?.value.clone())
+        }
+        "rgb" => {
+            e.check_attrs(&["name", "value"])?;
+            let v = parse_floats(value_attr()?, &[1, 3], &what)?;
+            Value::Rgb(if v.len() == 1 { [v[0]; 3] } else { [v[0], v[1], v[2]] })
+        }
+        "spectrum" => {
+            e.check_attrs(&["name", "value", "filename"])?;
+            match (e.attr("value"), e.attr("filename")) {
+                (Some(a), None) => {
+                    let toks = crate::props::split_numbers(&a.value);
+                    if toks.len() == 1 && !toks[0].contains(':') {
+                        Value::Spectrum(Spectrum::Uniform(parse_float(toks[0], &a.loc, &what)?))
+                    } else {
+                        let (mut wl, mut vals) = (Vec::new(), Vec::new());
+                        for t in toks {
+                            let Some((w, v)) = t.split_once(':') else {
+                                return Err(LoadError::invalid(&a.loc, format!("{what}: expected wavelength:value pairs, found \"{t}\"")));
+                            };
+                            wl.push(parse_float(w, &a.loc, &what)?);
+                            vals.push(parse_float(v, &a.loc, &what)?);
+                        }
+                        Value::Spectrum(Spectrum::sampled(wl, vals, &a.loc)?)
+                    }
+                }
+                (None, Some(f)) => {
+                    let path = resolve_path(&f.value, base_dirs, paths).ok_or_else(|| {
+                        LoadError::new(ErrorKind::Io, Some(f.loc.clone()), format!("spectrum file \"{}\" not found", f.value))
+                    })?;
+                    let text = std::fs::read_to_string(&path).map_err(|err| LoadError::io(Some(f.loc.clone()), &path, &err))?;
+                    let (wl, vals) = parse_spd(&text, &path)?;
+                    Value::Spectrum(Spectrum::sampled(wl, vals, &Location::file(&path))?)
+                }
+                _ => return Err(LoadError::invalid(&e.loc, format!("{what} needs exactly one of \"value\" and \"filename\""))),
+            }
+        }
+        "point" | "vector" => {
+            e.check_attrs(&["name", "value", "x", "y", "z"])?;
+            let v = parse_xyz(e, 0.0, false)?;
+            if e.tag == "point" {
+                Value::Point(v)
+            } else {
+                Value::Vector(v)
+            }
+        }
+        "transform" => {
+            e.check_attrs(&["name"])?;
+            Value::Transform(parse_transform(e)?)
+        }
+        _ => unreachable!(),
+    };
+    Ok((name, v, vloc))
+}
+
+impl Loader {
+    pub fn new(main_dir: PathBuf, paths: Vec<PathBuf>) -> Loader {
+        Loader { main_dir, paths, warnings: Vec::new(), named: HashMap::new() }
+    }
+
+    fn dirs(&self, e: &Elem) -> Vec<PathBuf> {
+        let mut d = vec![e.dir.clone()];
+        if e.dir != self.main_dir {
+            d.push(self.main_dir.clone());
+        }
+        d
+    }
+
+    fn plugin<'a>(&self, e: &'a Elem) -> Result<Plugin<'a>> {
+        e.check_attrs(&["type", "id", "name"])?;
+        let ty = e.require("type")?.value.clone();
+        let mut props = Props::new(format!("{} \"{ty}\"", e.tag));
+        let mut objects = Vec::new();
+        let dirs = self.dirs(e);
+        for c in &e.children {
+            if PROPERTY_TAGS.contains(&c.tag.as_str()) {
+                let (name, v, vloc) = parse_property(c, &dirs, &self.paths)?;
+                props.insert(name, v, c.loc.clone(), vloc)?;
+            } else if OBJECT_TAGS.contains(&c.tag.as_str()) {
+                objects.push(c);
+            } else {
+                return Err(LoadError::invalid(&c.loc, format!("unknown element <{}> inside <{} type=\"{ty}\">", c.tag, e.tag)));
+            }
+        }
+        Ok(Plugin { elem: e, ty, props, objects })
+    }
+
+    fn register(&mut self, e: &Elem, v: Named) -> Result<()> {
+        if let Some(id) = e.attr("id") {
+            if let Some((_, first)) = self.named.get(&id.value) {
+                return Err(LoadError::invalid(&id.loc, format!("duplicate id \"{}\" (first defined at {first})", id.value)));
+            }
+            self.named.insert(id.value.clone(), (v, e.loc.clone()));
+        }
+        Ok(())
+    }
+
+    fn resolve_ref(&self, e: &Elem) -> Result<Named> {
+        e.check_attrs(&["id", "name"])?;
+        let id = e.require("id")?;
+        match self.named.get(&id.value) {
+            Some((n, _)) => Ok(n.clone()),
+            None => Err(LoadError::invalid(&id.loc, format!("<ref> to unknown id \"{}\"", id.value))),
+        }
+    }
+
+    /// A colour parameter (reflectance or radiance) with Mitsuba's conversion rules.
+    fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
+        if let Some(t) = p.objects.iter().find(|o| o.tag == "texture" && o.attr_value("name") == Some(name)) {
+            return Err(texture_unsupported(t));
+        }
+        let Some(prop) = p.props.get(name) else { return Ok(Rgb::splat(default as f32)) };
+        let rgb = match &prop.value {
+            Value::Float(v) => [*v; 3],
+            Value::Integer(v) => [*v as f64; 3],
+            Value::Rgb(c) => *c,
+            Value::Spectrum(s) => {
+                let (c, warn) = s.to_rgb(emitter);
+                if let Some(w) = warn {
+                    self.warnings.push(format!("{}: {w}", prop.loc));
+                }
+                c
+            }
+            other => {
+                return Err(LoadError::invalid(
+                    &prop.loc,
+                    format!("parameter \"{name}\" of {} must be an rgb, spectrum or float, found <{}>", p.owner(), kind(other)),
+                ))
+            }
+        };
+        let bad = if emitter { rgb.iter().any(|c| *c < 0.0) } else { rgb.iter().any(|c| !(0.0..=1.0).contains(c)) };
+        if bad {
+            let range = if emitter { "non-negative" } else { "in [0, 1]" };
+            return Err(LoadError::invalid(
+                &prop.value_loc,
+                format!("parameter \"{name}\" of {} must be {range}, found ({}, {}, {})", p.owner(), rgb[0], rgb[1], rgb[2]),
+            ));
+        }
+        Ok(to_rgb(rgb))
+    }
+
+    fn bsdf(&mut self, e: &Elem) -> Result<Bsdf> {
+        if e.tag == "ref" {
+            return match self.resolve_ref(e)? {
+                Named::Bsdf(b) => Ok(b),
+                Named::Emitter(_) => Err(LoadError::invalid(&e.loc, "this <ref> names an emitter where a bsdf is expected")),
+            };
+        }
+        let p = self.plugin(e)?;
+        let b = match p.ty.as_str() {
+            "diffuse" => {
+                for o in &p.objects {
+                    if o.tag == "texture" {
+                        if o.attr_value("name") == Some("reflectance") {
+                            continue;
+                        }
+                        return Err(texture_unsupported(o));
+                    }
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                let reflectance = self.color(&p, "reflectance", false, 0.5)?;
+                p.props.finish(&["reflectance"])?;
+                Bsdf::One(BsdfDesc::Diffuse { reflectance })
+            }
+            "twosided" => {
+                let mut sides = Vec::new();
+                for o in &p.objects {
+                    match o.tag.as_str() {
+                        "bsdf" | "ref" => match self.bsdf(o)? {
+                            Bsdf::One(b) => sides.push(b),
+                            Bsdf::Two(_) => return Err(LoadError::invalid(&o.loc, "a twosided BSDF cannot nest another twosided BSDF")),
+                        },
+                        "texture" => return Err(texture_unsupported(o)),
+                        _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+                    }
+                }
+                p.props.finish(&[])?;
+                match sides.len() {
+                    1 => Bsdf::Two(MaterialDesc::two_sided(sides.pop().unwrap())),
+                    2 => {
+                        let back = sides.pop().unwrap();
+                        Bsdf::Two(MaterialDesc { front: sides.pop().unwrap(), back: Some(back) })
+                    }
+                    n => return Err(LoadError::invalid(&e.loc, format!("twosided needs one or two nested BSDFs, found {n}"))),
+                }
+            }
+            other => return Err(unsupported_type(e, other, &["diffuse", "twosided"])),
+        };
+        self.register(e, Named::Bsdf(b.clone()))?;
+        Ok(b)
+    }
+
+    fn emitter(&mut self, e: &Elem) -> Result<Emitter> {
+        if e.tag == "ref" {
+            return match self.resolve_ref(e)? {
+                Named::Emitter(x) => Ok(x),
+                Named::Bsdf(_) => Err(LoadError::invalid(&e.loc, "this <ref> names a bsdf where an emitter is expected")),
+            };
+        }
+        let p = self.plugin(e)?;
+        let x = match p.ty.as_str() {
+            "area" | "constant" => {
+                for o in &p.objects {
+                    if o.tag == "texture" {
+                        return Err(texture_unsupported(o));
+                    }
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                let radiance = self.color(&p, "radiance", true, 1.0)?;
+                p.props.finish(&["radiance"])?;
+                if p.ty == "area" {
+                    Emitter::Area(radiance)
+                } else {
+                    Emitter::Constant(radiance)
+                }
+            }
+            other => return Err(unsupported_type(e, other, &["area", "constant"])),
+        };
+        self.register(e, Named::Emitter(x.clone()))?;
+        Ok(x)
+    }
+
+    fn load_mesh_file(&self, p: &Plugin, fmt: &str) -> Result<(TriangleMesh, String)> {
+        let Some((name, prop)) = p.props.string("filename")? else {
+            return Err(LoadError::invalid(&p.elem.loc, format!("{} needs a \"filename\" parameter", p.owner())));
+        };
+        let dirs = self.dirs(p.elem);
+        let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
+            let searched: Vec<String> = dirs.iter().chain(&self.paths).map(|d| d.display().to_string()).collect();
+            LoadError::new(
+                ErrorKind::Io,
+                Some(prop.value_loc.clone()),
+                format!("mesh file \"{name}\" not found (searched: {})", searched.join(", ")),
+            )
+        })?;
+        let data = std::fs::read(&path).map_err(|err| LoadError::io(Some(prop.value_loc.clone()), &path, &err))?;
+        let referenced = format!("referenced from {}", prop.loc);
+        let mesh = if fmt == "obj" {
+            let flip_tc = p.props.bool_or("flip_tex_coords", true)?;
+            let text = String::from_utf8(data).map_err(|_| LoadError::parse(Location::file(&path), "OBJ file is not valid UTF-8"))?;
+            mesh::obj::parse_obj(&text, &path, flip_tc)
+        } else {
+            mesh::ply::parse_ply(&data, &path)
+        }
+        .map_err(|err| err.context(&referenced))?;
+        Ok((mesh, name.to_string()))
+    }
+
+    fn shape(&mut self, e: &Elem) -> Result<ShapeDesc> {
+        let p = self.plugin(e)?;
+        let (mut mesh, accepted, label): (TriangleMesh, &[&str], String) = match p.ty.as_str() {
+            "obj" | "ply" => {
+                let (mut m, file) = self.load_mesh_file(&p, &p.ty)?;
+                for n in m.normals.iter_mut().flatten() {
+                    *n = n.normalize_or_zero();
+                }
+                if p.props.bool_or("face_normals", false)? {
+                    m.normals = None;
+                } else if m.normals.is_none() {
+                    mesh::recompute_vertex_normals(&mut m);
+                }
+                let acc: &[&str] = if p.ty == "obj" {
+                    &["filename", "face_normals", "flip_normals", "flip_tex_coords", "to_world"]
+                } else {
+                    &["filename", "face_normals", "flip_normals", "to_world"]
+                };
+                (m, acc, format!(" {file}"))
+            }
+            "rectangle" => (primitives::rectangle(), &["flip_normals", "to_world"], String::new()),
+            "cube" => (primitives::cube(), &["flip_normals", "to_world"], String::new()),
+            "disk" => (primitives::disk(), &["flip_normals", "to_world"], String::new()),
+            "sphere" => (primitives::sphere(), &["center", "radius", "flip_normals", "to_world"], String::new()),
+            other => return Err(unsupported_type(e, other, &["obj", "ply", "rectangle", "cube", "sphere", "disk"])),
+        };
+        let mut to_world = p.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+        if p.ty == "sphere" {
+            let center = p.props.point("center")?.unwrap_or(DVec3::ZERO);
+            let radius = p.props.float_or("radius", 1.0)?;
+            if radius <= 0.0 {
+                let l = &p.props.get("radius").unwrap().value_loc;
+                return Err(LoadError::invalid(l, format!("sphere radius must be positive, found {radius}")));
+            }
+            to_world = to_world * DMat4::from_translation(center) * DMat4::from_scale(DVec3::splat(radius));
+        }
+        let flip = p.props.bool_or("flip_normals", false)?;
+        let det = to_world.determinant();
+        if !det.is_finite() || det.abs() < 1e-300 || !to_world.to_cols_array().iter().all(|x| x.is_finite()) {
+            return Err(LoadError::invalid(&e.loc, format!("{}: to_world is not invertible", p.owner())));
+        }
+        if to_world != DMat4::IDENTITY {
+            mesh.transform(&to_world.as_mat4());
+        }
+        if flip {
+            mesh.flip_normals();
+        }
+        if mesh.positions.iter().any(|v| !v.is_finite()) {
+            return Err(LoadError::invalid(&e.loc, format!("{}: transformed vertices are not finite", p.owner())));
+        }
+
+        let mut material = None;
+        let mut emission = None;
+        for o in &p.objects {
+            let slot_bsdf = match o.tag.as_str() {
+                "bsdf" => true,
+                "emitter" => false,
+                "ref" => matches!(self.resolve_ref(o)?, Named::Bsdf(_)),
+                "texture" => return Err(texture_unsupported(o)),
+                other => {
+                    return Err(LoadError::unsupported(&o.loc, format!("<{other}> inside a shape is not supported (only bsdf and area emitter)")))
+                }
+            };
+            if slot_bsdf {
+                let b = self.bsdf(o)?;
+                if material.is_some() {
+                    return Err(LoadError::invalid(&o.loc, "a shape can have only one BSDF"));
+                }
+                material = Some(match b {
+                    Bsdf::One(b) => MaterialDesc::one_sided(b),
+                    Bsdf::Two(m) => m,
+                });
+            } else {
+                let x = self.emitter(o)?;
+                let Emitter::Area(r) = x else {
+                    return Err(LoadError::invalid(&o.loc, "only an \"area\" emitter can be attached to a shape"));
+                };
+                if emission.is_some() {
+                    return Err(LoadError::invalid(&o.loc, "a shape can have only one emitter"));
+                }
+                emission = Some(r);
+            }
+        }
+        p.props.finish(accepted)?;
+        // Mitsuba's default BSDF: one-sided diffuse with reflectance 0.5.
+        let material = material.unwrap_or_else(|| MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Rgb::splat(0.5) }));
+        let file = e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+        Ok(ShapeDesc { name: format!("{file}:{} {}{label}", e.loc.line, p.ty), mesh, material, emission })
+    }
+
+    fn integrator(&mut self, e: &Elem) -> Result<IntegratorDesc> {
+        let p = self.plugin(e)?;
+        match p.ty.as_str() {
+            "path" => {
+                if let Some(o) = p.objects.first() {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                let max_depth = p.props.int("max_depth")?.unwrap_or(-1);
+                let rr_depth = p.props.int("rr_depth")?.unwrap_or(5);
+                let hide = p.props.bool_or("hide_emitters", false)?;
+                let _ = p.props.int("samples_per_pass")?; // splits work into passes; same estimate
+                p.props.finish(&["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"])?;
+                let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+                if max_depth < -1 || max_depth > u32::MAX as i64 {
+                    return Err(LoadError::invalid(&loc_of("max_depth"), format!("max_depth must be -1 (unbounded) or ≥ 0, found {max_depth}")));
+                }
+                if rr_depth <= 0 || rr_depth > u32::MAX as i64 {
+                    return Err(LoadError::invalid(&loc_of("rr_depth"), format!("rr_depth must be > 0, found {rr_depth}")));
+                }
+                if hide {
+                    return Err(LoadError::unsupported(&loc_of("hide_emitters"), "hide_emitters=true is not supported"));
+                }
+                Ok(IntegratorDesc {
+                    max_depth: if max_depth < 0 { None } else { Some(max_depth as u32) },
+                    rr_depth: rr_depth as u32,
+                    strategy: Strategy::Mis,
+                })
+            }
+            "moment" => {
+                p.props.finish(&[])?;
+                let inner: Vec<&&Elem> = p.objects.iter().filter(|o| o.tag == "integrator").collect();
+                if let Some(o) = p.objects.iter().find(|o| o.tag != "integrator") {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                if inner.len() != 1 {
+                    return Err(LoadError::invalid(&e.loc, format!("moment needs exactly one nested integrator, found {}", inner.len())));
+                }
+                self.integrator(inner[0])
+            }
+            other => Err(unsupported_type(e, other, &["path", "moment"])),
+        }
+    }
+
+    fn rfilter(&mut self, e: &Elem) -> Result<FilterDesc> {
+        let p = self.plugin(e)?;
+        if let Some(o) = p.objects.first() {
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+        }
+        match p.ty.as_str() {
+            "box" => {
+                p.props.finish(&[])?;
+                Ok(FilterDesc::Box)
+            }
+            "gaussian" => {
+                let stddev = p.props.float_or("stddev", 0.5)?;
+                p.props.finish(&["stddev"])?;
+                if stddev <= 0.0 {
+                    return Err(LoadError::invalid(&p.props.get("stddev").unwrap().value_loc, "gaussian stddev must be positive"));
+                }
+                Ok(FilterDesc::Gaussian { stddev: stddev as f32 })
+            }
+            other => Err(unsupported_type(e, other, &["box", "gaussian"])),
+        }
+    }
+
+    fn film(&mut self, e: &Elem) -> Result<FilmDesc> {
+        let p = self.plugin(e)?;
+        if p.ty != "hdrfilm" {
+            return Err(unsupported_type(e, &p.ty, &["hdrfilm"]));
+        }
+        let width = p.props.uint("width", 768)?;
+        let height = p.props.uint("height", 576)?;
+        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+        if width == 0 || height == 0 {
+            return Err(LoadError::invalid(&e.loc, format!("film size must be positive, found {width}×{height}")));
+        }
+        // Crop windows would render a sub-image: only the trivial full-frame window is accepted.
+        let (cx, cy) = (p.props.uint("crop_offset_x", 0)?, p.props.uint("crop_offset_y", 0)?);
+        let (cw, ch) = (p.props.uint("crop_width", width)?, p.props.uint("crop_height", height)?);
+        if cx != 0 || cy != 0 || cw != width || ch != height {
+            return Err(LoadError::unsupported(
+                &loc_of(if cx != 0 { "crop_offset_x" } else if cy != 0 { "crop_offset_y" } else if cw != width { "crop_width" } else { "crop_height" }),
+                "crop windows are not supported (only the full image)",
+            ));
+        }
+        if p.props.bool_or("sample_border", false)? {
+            return Err(LoadError::unsupported(&loc_of("sample_border"), "sample_border=true is not supported"));
+        }
+        // Output encoding only: does not change the estimate.
+        for n in ["file_format", "pixel_format", "component_format"] {
+            p.props.string(n)?;
+        }
+        let mut filter = None;
+        for o in &p.objects {
+            if o.tag != "rfilter" {
+                return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+            }
+            if filter.is_some() {
+                return Err(LoadError::invalid(&o.loc, "a film can have only one rfilter"));
+            }
+            filter = Some(self.rfilter(o)?);
+        }
+        p.props.finish(&[
+            "width", "height", "crop_offset_x", "crop_offset_y", "crop_width", "crop_height", "sample_border", "file_format",
+            "pixel_format", "component_format",
+        ])?;
+        // Mitsuba's default reconstruction filter is a Gaussian with σ = 0.5.
+        Ok(FilmDesc { width, height, filter: filter.unwrap_or(FilterDesc::Gaussian { stddev: 0.5 }) })
+    }
+
+    fn sampler(&mut self, e: &Elem) -> Result<SamplerDesc> {
+        let p = self.plugin(e)?;
+        if p.ty != "independent" {
+            return Err(unsupported_type(e, &p.ty, &["independent"]));
+        }
+        if let Some(o) = p.objects.first() {
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+        }
+        let spp = p.props.uint("sample_count", 4)?;
+        let seed = p.props.int("seed")?.unwrap_or(0);
+        p.props.finish(&["sample_count", "seed"])?;
+        if spp == 0 {
+            return Err(LoadError::invalid(&p.props.get("sample_count").unwrap().value_loc, "sample_count must be positive"));
+        }
+        if seed < 0 {
+            return Err(LoadError::invalid(&p.props.get("seed").unwrap().value_loc, "seed must be non-negative"));
+        }
+        Ok(SamplerDesc { spp, seed: seed as u64 })
+    }
+
+    fn sensor(&mut self, e: &Elem) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {
+        let p = self.plugin(e)?;
+        let thin = match p.ty.as_str() {
+            "perspective" => false,
+            "thinlens" => true,
+            other => return Err(unsupported_type(e, other, &["perspective", "thinlens"])),
+        };
+        let (mut film, mut sampler) = (None, None);
+        for o in &p.objects {
+            match o.tag.as_str() {
+                "film" if film.is_none() => film = Some(self.film(o)?),
+                "sampler" if sampler.is_none() => sampler = Some(self.sampler(o)?),
+                "film" | "sampler" => return Err(LoadError::invalid(&o.loc, format!("a sensor can have only one <{}>", o.tag))),
+                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+            }
+        }
+        let film = match film {
+            Some(f) => f,
+            None => FilmDesc { width: 768, height: 576, filter: FilterDesc::Gaussian { stddev: 0.5 } },
+        };
+        let sampler = sampler.unwrap_or(SamplerDesc { spp: 4, seed: 0 });
+        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+
+        if p.props.has("fov") && p.props.has("focal_length") {
+            return Err(LoadError::invalid(&loc_of("focal_length"), "give either fov or focal_length, not both"));
+        }
+        let (fov, axis) = if let Some(fov) = p.props.float("fov")? {
+            let axis = match p.props.string("fov_axis")? {
+                None => FovAxis::X,
+                Some((s, prop)) => match s.to_ascii_lowercase().as_str() {
+                    "x" => FovAxis::X,
+                    "y" => FovAxis::Y,
+                    "diagonal" => FovAxis::Diagonal,
+                    "smaller" => FovAxis::Smaller,
+                    "larger" => FovAxis::Larger,
+                    _ => {
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            format!("invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"),
+                        ))
+                    }
+                },
+            };
+            (fov, axis)
+        } else {
+            if let Some(pr) = p.props.get("fov_axis") {
+                return Err(LoadError::invalid(&pr.loc, "fov_axis is only meaningful together with fov"));
+            }
+            // Mitsuba's default: a 50 mm lens on 36×24 mm film, as a diagonal field of view.
+            let f = match p.props.string("focal_length")? {
+                None => 50.0,
+                Some((s, prop)) => {
+                    let t = s.trim().strip_suffix("mm").unwrap_or(s.trim());
+                    let v = parse_float(t, &prop.value_loc, "focal_length")?;
+                    if v <= 0.0 {
+                        return Err(LoadError::invalid(&prop.value_loc, "focal_length must be positive"));
+                    }
+                    v
+                }
+            };
+            (2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f)).atan().to_degrees(), FovAxis::Diagonal)
+        };
+        if !(fov > 0.0 && fov < 180.0) {
+            return Err(LoadError::invalid(&loc_of("fov"), format!("fov must be in (0, 180) degrees, found {fov}")));
+        }
+        let near = p.props.float_or("near_clip", 1e-2)?;
+        let far = p.props.float_or("far_clip", 1e4)?;
+        if near <= 0.0 {
+            return Err(LoadError::invalid(&loc_of("near_clip"), "near_clip must be greater than zero"));
+        }
+        if near >= far {
+            return Err(LoadError::invalid(&loc_of("far_clip"), "near_clip must be smaller than far_clip"));
+        }
+        let focus = p.props.float_or("focus_distance", far)?;
+        let aperture = if thin {
+            match p.props.float("aperture_radius")? {
+                Some(a) if a >= 0.0 => a,
+                Some(a) => return Err(LoadError::invalid(&loc_of("aperture_radius"), format!("aperture_radius must be ≥ 0, found {a}"))),
+                None => return Err(LoadError::invalid(&e.loc, "thinlens needs an \"aperture_radius\" parameter")),
+            }
+        } else {
+            0.0
+        };
+        if thin && focus <= 0.0 {
+            return Err(LoadError::invalid(&loc_of("focus_distance"), "focus_distance must be positive"));
+        }
+        for n in ["principal_point_offset_x", "principal_point_offset_y"] {
+            if p.props.float_or(n, 0.0)? != 0.0 {
+                return Err(LoadError::unsupported(&loc_of(n), format!("{n} ≠ 0 is not supported")));
+            }
+        }
+        // Shutter times only matter for motion blur, which lightpath has none of.
+        p.props.float("shutter_open")?;
+        p.props.float("shutter_close")?;
+        let to_world = p.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+        let cols = [to_world.x_axis.truncate(), to_world.y_axis.truncate(), to_world.z_axis.truncate()];
+        if cols.iter().any(|c| (c.length() - 1.0).abs() > 1e-3) || !to_world.w_axis.is_finite() {
+            return Err(LoadError::invalid(&loc_of("to_world"), "the camera's to_world must be a rigid transform (no scale)"));
+        }
+        let mut accepted = vec![
+            "fov", "fov_axis", "focal_length", "near_clip", "far_clip", "focus_distance", "to_world", "principal_point_offset_x",
+            "principal_point_offset_y", "shutter_open", "shutter_close",
+        ];
+        if thin {
+            accepted.push("aperture_radius");
+        }
+        p.props.finish(&accepted)?;
+        let camera = CameraDesc {
+            to_world: to_world.as_mat4(),
+            fov_degrees: fov as f32,
+            fov_axis: axis,
+            near_clip: near as f32,
+            far_clip: far as f32,
+            aperture_radius: aperture as f32,
+            focus_distance: focus as f32,
+        };
+        Ok((camera, film, sampler))
+    }
+
+    pub fn load(mut self, tree: &Tree) -> Result<(SceneDesc, Vec<String>)> {
+        let mut integrator = None;
+        let mut sensor = None;
+        let mut shapes = Vec::new();
+        let mut environment: Option<Rgb> = None;
+        for e in &tree.root.children {
+            match e.tag.as_str() {
+                "integrator" => {
+                    let i = self.integrator(e)?;
+                    if integrator.is_some() {
+                        return Err(LoadError::invalid(&e.loc, "the scene has more than one <integrator>"));
+                    }
+                    integrator = Some(i);
+                }
+                "sensor" => {
+                    let s = self.sensor(e)?;
+                    if sensor.is_some() {
+                        self.warnings.push(format!("{}: extra <sensor> ignored (the first one is used, as in Mitsuba)", e.loc));
+                    } else {
+                        sensor = Some(s);
+                    }
+                }
+                "bsdf" => {
+                    self.bsdf(e)?;
+                }
+                "emitter" => {
+                    let ty = e.attr_value("type").unwrap_or("");
+                    if ty == "area" && e.attr("id").is_none() {
+                        return Err(LoadError::invalid(&e.loc, "an area emitter must be nested in a <shape> (or given an id and referenced from one)"));
+                    }
+                    match self.emitter(e)? {
+                        Emitter::Constant(r) => environment = Some(environment.unwrap_or(Rgb::BLACK) + r),
+                        Emitter::Area(_) => {}
+                    }
+                }
+                "shape" => shapes.push(self.shape(e)?),
+                "texture" => return Err(texture_unsupported(e)),
+                "medium" | "phase" | "volume" => {
+                    return Err(LoadError::unsupported(&e.loc, format!("<{}> (participating media) is not supported", e.tag)))
+                }
+                other if PROPERTY_TAGS.contains(&other) || OBJECT_TAGS.contains(&other) => {
+                    return Err(LoadError::invalid(&e.loc, format!("<{other}> is not allowed at the top level of <scene>")))
+                }
+                other => return Err(LoadError::invalid(&e.loc, format!("unknown element <{other}>"))),
+            }
+        }
+        let Some((camera, film, sampler)) = sensor else {
+            return Err(LoadError::invalid(&tree.root.loc, "the scene has no <sensor> (lightpath needs an explicit camera)"));
+        };
+        let desc = SceneDesc {
+            camera,
+            film,
+            integrator: integrator.unwrap_or_default(),
+            sampler,
+            shapes,
+            environment,
+        };
+        Ok((desc, self.warnings))
+    }
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Integer(_) => "integer",
+        Value::Float(_) => "float",
+        Value::Boolean(_) => "boolean",
+        Value::String(_) => "string",
+        Value::Rgb(_) => "rgb",
+        Value::Spectrum(_) => "spectrum",
+        Value::Point(_) => "point",
+        Value::Vector(_) => "vector",
+        Value::Transform(_) => "transform",
+    }
+}
+

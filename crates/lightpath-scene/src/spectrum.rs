@@ -1,0 +1,226 @@
+//! `<spectrum>` values turned into linear sRGB the way Mitsuba 3's RGB variants do at load time.
+//!
+//! Method (semantics from Mitsuba 3's XML loader and `spectrum_list_to_srgb`, re-implemented):
+//! * The wavelength:value list is scaled by `1 / 106.7502593994140625` (the integral of the CIE
+//!   1931 ȳ curve over the tabulated range, so a unit spectrum has luminance ≈ 1).
+//! * It is integrated by a Riemann sum of 1000 samples at λᵢ = 360 + i·470/999 nm, each weighted
+//!   by 470/1000 nm. Samples outside `[first wavelength, last wavelength]` contribute nothing
+//!   (the list is *not* extended beyond its ends). Between list entries the value is linearly
+//!   interpolated; the CIE curves are linearly interpolated in their 5 nm table.
+//! * Reflectances (anything not inside an emitter) are weighted by the CIE D65 illuminant,
+//!   normalized by 1/98.99741751876255 so that D65 has the same luminance as the equal-energy
+//!   spectrum: a constant reflectance 1 over the whole range comes out ≈ (1, 1, 1) since D65 is
+//!   sRGB's white point. Emitter spectra are integrated without D65.
+//! * XYZ → linear sRGB (Rec. 709 primaries, D65 white) with the matrix
+//!   `[3.240479 −1.537150 −0.498535; −0.969256 1.875991 0.041556; 0.055648 −0.204043 1.057311]`.
+//! * Reflectances are clamped to [0, 1], emitter spectra only to ≥ 0 (a warning is issued).
+//! * A single value (no `:`) is a uniform spectrum: a grey reflectance, but for an emitter
+//!   `value · xyz_to_srgb(1, 1, 1)` ≈ value · (1.2048, 0.9483, 0.9089) — an equal-energy white,
+//!   slightly purple in sRGB — as Mitsuba does so that RGB and spectral variants agree.
+
+use crate::error::{LoadError, Location, Result};
+
+/// First tabulated wavelength (nm).
+pub const CIE_MIN: f64 = 360.0;
+/// Last tabulated wavelength (nm).
+pub const CIE_MAX: f64 = 830.0;
+/// Number of table entries (5 nm spacing).
+pub const CIE_SAMPLES: usize = 95;
+/// 1 / ∫ȳ as used by Mitsuba 3.
+pub const CIE_Y_NORMALIZATION: f64 = 1.0 / 106.7502593994140625;
+/// Normalization of the D65 table (relative power 100 at 560 nm) to the luminance of E.
+pub const D65_NORMALIZATION: f64 = 1.0 / 98.99741751876255;
+
+// CIE 1931 2° standard observer colour matching functions x̄, ȳ, z̄, 360–830 nm in 5 nm steps.
+// Source: CIE 15:2004 / ISO 11664-1 tables (the 1 nm CIE data sampled every 5 nm), as tabulated
+// e.g. at the CVRL database (http://cvrl.ioo.ucl.ac.uk, "CIE 1931 2-deg XYZ CMFs"). This is the
+// same resolution and range Mitsuba 3 uses.
+#[rustfmt::skip]
+const CIE_X: [f64; CIE_SAMPLES] = [
+    0.0001299, 0.0002321, 0.0004149, 0.0007416, 0.001368, 0.002236, 0.004243, 0.00765,
+    0.01431, 0.02319, 0.04351, 0.07763, 0.13438, 0.21477, 0.2839, 0.3285,
+    0.34828, 0.34806, 0.3362, 0.3187, 0.2908, 0.2511, 0.19536, 0.1421,
+    0.09564, 0.05795001, 0.03201, 0.0147, 0.0049, 0.0024, 0.0093, 0.0291,
+    0.06327, 0.1096, 0.1655, 0.2257499, 0.2904, 0.3597, 0.4334499, 0.5120501,
+    0.5945, 0.6784, 0.7621, 0.8425, 0.9163, 0.9786, 1.0263, 1.0567,
+    1.0622, 1.0456, 1.0026, 0.9384, 0.8544499, 0.7514, 0.6424, 0.5419,
+    0.4479, 0.3608, 0.2835, 0.2187, 0.1649, 0.1212, 0.0874, 0.0636,
+    0.04677, 0.0329, 0.0227, 0.01584, 0.01135916, 0.008110916, 0.005790346, 0.004109457,
+    0.002899327, 0.00204919, 0.001439971, 0.0009999493, 0.0006900786, 0.0004760213, 0.0003323011, 0.0002348261,
+    0.0001661505, 0.000117413, 0.00008307527, 0.00005870652, 0.00004150994, 0.00002935326, 0.00002067383, 0.00001455977,
+    0.00001025398, 0.000007221456, 0.000005085868, 0.000003581652, 0.000002522525, 0.000001776509, 0.000001251141,
+];
+#[rustfmt::skip]
+const CIE_Y: [f64; CIE_SAMPLES] = [
+    0.000003917, 0.000006965, 0.00001239, 0.00002202, 0.000039, 0.000064, 0.00012, 0.000217,
+    0.000396, 0.00064, 0.00121, 0.00218, 0.004, 0.0073, 0.0116, 0.01684,
+    0.023, 0.0298, 0.038, 0.048, 0.06, 0.0739, 0.09098, 0.1126,
+    0.13902, 0.1693, 0.20802, 0.2586, 0.323, 0.4073, 0.503, 0.6082,
+    0.71, 0.7932, 0.862, 0.9148501, 0.954, 0.9803, 0.9949501, 1.0,
+    0.995, 0.9786, 0.952, 0.9154, 0.87, 0.8163, 0.757, 0.6949,
+    0.631, 0.5668, 0.503, 0.4412, 0.381, 0.321, 0.265, 0.217,
+    0.175, 0.1382, 0.107, 0.0816, 0.061, 0.04458, 0.032, 0.0232,
+    0.017, 0.01192, 0.00821, 0.005723, 0.004102, 0.002929, 0.002091, 0.001484,
+    0.001047, 0.00074, 0.00052, 0.0003611, 0.0002492, 0.0001719, 0.00012, 0.0000848,
+    0.00006, 0.0000424, 0.00003, 0.0000212, 0.00001499, 0.0000106, 0.0000074657, 0.0000052578,
+    0.0000037029, 0.0000026078, 0.0000018366, 0.0000012934, 0.00000091093, 0.00000064153, 0.00000045181,
+];
+#[rustfmt::skip]
+const CIE_Z: [f64; CIE_SAMPLES] = [
+    0.0006061, 0.001086, 0.001946, 0.003486, 0.006450001, 0.01054999, 0.02005001, 0.03621,
+    0.06785001, 0.1102, 0.2074, 0.3713, 0.6456, 1.0390501, 1.3856, 1.62296,
+    1.74706, 1.7826, 1.77211, 1.7441, 1.6692, 1.5281, 1.28764, 1.0419,
+    0.8129501, 0.6162, 0.46518, 0.3533, 0.272, 0.2123, 0.1582, 0.1117,
+    0.07824999, 0.05725001, 0.04216, 0.02984, 0.0203, 0.0134, 0.008749999, 0.005749999,
+    0.0039, 0.002749999, 0.0021, 0.0018, 0.001650001, 0.0014, 0.0011, 0.001,
+    0.0008, 0.0006, 0.00034, 0.00024, 0.00019, 0.0001, 0.00004999999, 0.00003,
+    0.00002, 0.00001, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+];
+// CIE standard illuminant D65, relative spectral power (100 at 560 nm), 360–830 nm in 5 nm steps.
+// Source: CIE S 014-2 / ISO 11664-2 (CIE 15:2004 Table T.1), 5 nm values.
+#[rustfmt::skip]
+const D65: [f64; CIE_SAMPLES] = [
+    46.6383, 49.3637, 52.0891, 51.0323, 49.9755, 52.3118, 54.6482, 68.7015,
+    82.7549, 87.1204, 91.486, 92.4589, 93.4318, 90.057, 86.6823, 95.7736,
+    104.865, 110.936, 117.008, 117.41, 117.812, 116.336, 114.861, 115.392,
+    115.923, 112.367, 108.811, 109.082, 109.354, 108.578, 107.802, 106.296,
+    104.79, 106.239, 107.689, 106.047, 104.405, 104.225, 104.046, 102.023,
+    100.0, 98.1671, 96.3342, 96.0611, 95.788, 92.2368, 88.6856, 89.3459,
+    90.0062, 89.8026, 89.5991, 88.6489, 87.6987, 85.4936, 83.2886, 83.4939,
+    83.6992, 81.863, 80.0268, 80.1207, 80.2146, 81.2462, 82.2778, 80.281,
+    78.2842, 74.0027, 69.7213, 70.6652, 71.6091, 72.979, 74.349, 67.9765,
+    61.604, 65.7448, 69.8856, 72.4863, 75.087, 69.3398, 63.5927, 55.0054,
+    46.4182, 56.6118, 66.8054, 65.0941, 63.3828, 63.8434, 64.304, 61.8779,
+    59.4519, 55.7054, 51.959, 54.6998, 57.4406, 58.8765, 60.3125,
+];
+
+fn table_lerp(table: &[f64; CIE_SAMPLES], w: f64) -> f64 {
+    if !(CIE_MIN..=CIE_MAX).contains(&w) {
+        return 0.0;
+    }
+    let t = (w - CIE_MIN) * ((CIE_SAMPLES - 1) as f64 / (CIE_MAX - CIE_MIN));
+    let i0 = (t.floor() as usize).min(CIE_SAMPLES - 2);
+    let f = t - i0 as f64;
+    (1.0 - f) * table[i0] + f * table[i0 + 1]
+}
+
+/// The CIE 1931 colour matching functions (x̄, ȳ, z̄) at `w` nm, zero outside 360–830 nm.
+pub fn cie1931_xyz(w: f64) -> [f64; 3] {
+    [table_lerp(&CIE_X, w), table_lerp(&CIE_Y, w), table_lerp(&CIE_Z, w)]
+}
+
+/// D65 relative power at `w` nm scaled to the luminance of the equal-energy spectrum.
+pub fn d65(w: f64) -> f64 {
+    table_lerp(&D65, w) * D65_NORMALIZATION
+}
+
+/// XYZ → linear sRGB (Rec. 709, D65).
+pub fn xyz_to_srgb(c: [f64; 3]) -> [f64; 3] {
+    [
+        3.240479 * c[0] - 1.537150 * c[1] - 0.498535 * c[2],
+        -0.969256 * c[0] + 1.875991 * c[1] + 0.041556 * c[2],
+        0.055648 * c[0] - 0.204043 * c[1] + 1.057311 * c[2],
+    ]
+}
+
+/// Integrates a wavelength:value list to XYZ (values already scaled by the caller's choice of
+/// normalization; see the module docs). `with_d65` weights by the normalized D65 illuminant.
+pub fn spectrum_to_xyz(wavelengths: &[f64], values: &[f64], with_d65: bool) -> [f64; 3] {
+    let steps = 1000;
+    let mut xyz = [0.0f64; 3];
+    let (first, last) = (wavelengths[0], wavelengths[wavelengths.len() - 1]);
+    for i in 0..steps {
+        let w = CIE_MIN + (i as f64 / (steps - 1) as f64) * (CIE_MAX - CIE_MIN);
+        if w < first || w > last {
+            continue;
+        }
+        // Largest index k ≤ n−2 with wavelengths[k] ≤ w.
+        let k = wavelengths[..wavelengths.len() - 1].iter().rposition(|&x| x <= w).unwrap_or(0);
+        let (w0, w1, v0, v1) = (wavelengths[k], wavelengths[k + 1], values[k], values[k + 1]);
+        let v = ((w - w1) * v0 + (w0 - w) * v1) / (w0 - w1);
+        let weight = v * if with_d65 { d65(w) } else { 1.0 };
+        let c = cie1931_xyz(w);
+        for j in 0..3 {
+            xyz[j] += c[j] * weight;
+        }
+    }
+    let dw = (CIE_MAX - CIE_MIN) / steps as f64;
+    xyz.map(|x| x * dw)
+}
+
+/// A parsed `<spectrum>` value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Spectrum {
+    /// One value at all wavelengths.
+    Uniform(f64),
+    /// Sampled values at strictly increasing wavelengths (nm).
+    Sampled {
+        /// Wavelengths in nm.
+        wavelengths: Vec<f64>,
+        /// Values at those wavelengths.
+        values: Vec<f64>,
+    },
+}
+
+impl Spectrum {
+    /// Checks Mitsuba's rules: at least two entries, strictly increasing wavelengths.
+    pub fn sampled(wavelengths: Vec<f64>, values: Vec<f64>, loc: &Location) -> Result<Spectrum> {
+        if wavelengths.len() < 2 {
+            return Err(LoadError::invalid(loc, "a sampled spectrum needs at least two wavelength:value entries"));
+        }
+        if wavelengths.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(LoadError::invalid(loc, "spectrum wavelengths must be strictly increasing"));
+        }
+        Ok(Spectrum::Sampled { wavelengths, values })
+    }
+
+    /// Linear sRGB as Mitsuba's RGB variants compute it; `emitter` selects the emitter rules
+    /// (no D65 weighting, no upper clamp, uniform spectra as equal-energy white). A warning is
+    /// returned when the colour had to be clamped.
+    pub fn to_rgb(&self, emitter: bool) -> ([f64; 3], Option<String>) {
+        match self {
+            Spectrum::Uniform(v) => {
+                if emitter {
+                    (xyz_to_srgb([1.0; 3]).map(|c| c * v), None)
+                } else {
+                    ([*v; 3], None)
+                }
+            }
+            Spectrum::Sampled { wavelengths, values } => {
+                let scaled: Vec<f64> = values.iter().map(|v| v * CIE_Y_NORMALIZATION).collect();
+                let rgb = xyz_to_srgb(spectrum_to_xyz(wavelengths, &scaled, !emitter));
+                let clamped = if emitter { rgb.map(|c| c.max(0.0)) } else { rgb.map(|c| c.clamp(0.0, 1.0)) };
+                let warn = (clamped != rgb).then(|| {
+                    format!("spectrum: clamping out-of-gamut colour ({:.4}, {:.4}, {:.4})", rgb[0], rgb[1], rgb[2])
+                });
+                (clamped, warn)
+            }
+        }
+    }
+}
+
+/// Parses Mitsuba's `.spd` text: one `wavelength value` pair per line, `#` comments.
+pub fn parse_spd(text: &str, file: &std::path::Path) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (mut wl, mut vals) = (Vec::new(), Vec::new());
+    for (i, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let loc = Location::new(file, i as u32 + 1, 1);
+        let toks: Vec<&str> = line.split_whitespace().collect();
+        if toks.len() != 2 {
+            return Err(LoadError::parse(loc, format!("expected \"wavelength value\", found \"{line}\"")));
+        }
+        let parse = |t: &str| -> Result<f64> {
+            t.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| LoadError::parse(loc.clone(), format!("invalid number \"{t}\"")))
+        };
+        wl.push(parse(toks[0])?);
+        vals.push(parse(toks[1])?);
+    }
+    Ok((wl, vals))
+}
