@@ -9,15 +9,38 @@ use glam::{DMat4, DVec3, Vec3};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc, SceneDesc, ShapeDesc,
-    Strategy,
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
+    SceneDesc, ShapeDesc, Strategy,
 };
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-const PROPERTY_TAGS: &[&str] = &["integer", "float", "boolean", "string", "rgb", "spectrum", "point", "vector", "transform"];
-const OBJECT_TAGS: &[&str] =
-    &["bsdf", "emitter", "shape", "sensor", "film", "sampler", "rfilter", "integrator", "texture", "medium", "phase", "volume", "ref"];
+const PROPERTY_TAGS: &[&str] = &[
+    "integer",
+    "float",
+    "boolean",
+    "string",
+    "rgb",
+    "spectrum",
+    "point",
+    "vector",
+    "transform",
+];
+const OBJECT_TAGS: &[&str] = &[
+    "bsdf",
+    "emitter",
+    "shape",
+    "sensor",
+    "film",
+    "sampler",
+    "rfilter",
+    "integrator",
+    "texture",
+    "medium",
+    "phase",
+    "volume",
+    "ref",
+];
 
 /// A BSDF as declared: a plain one-sided model, or a `twosided` material.
 #[derive(Clone, Debug)]
@@ -61,12 +84,22 @@ pub struct Loader {
 
 fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
     let t = e.attr("type").unwrap();
-    LoadError::unsupported(&t.loc, format!("unsupported {} type \"{ty}\" (supported: {})", e.tag, supported.join(", ")))
+    LoadError::unsupported(
+        &t.loc,
+        format!(
+            "unsupported {} type \"{ty}\" (supported: {})",
+            e.tag,
+            supported.join(", ")
+        ),
+    )
 }
 
 fn texture_unsupported(e: &Elem) -> LoadError {
     let ty = e.attr_value("type").unwrap_or("?");
-    let name = e.attr_value("name").map(|n| format!(" for \"{n}\"")).unwrap_or_default();
+    let name = e
+        .attr_value("name")
+        .map(|n| format!(" for \"{n}\""))
+        .unwrap_or_default();
     LoadError::unsupported(
         &e.loc,
         format!("unsupported <texture type=\"{ty}\">{name}: textures are not supported (give an rgb, spectrum or float)"),
@@ -146,27 +179,42 @@ pub fn parse_transform(e: &Elem) -> Result<DMat4> {
             }
         };
         if !op.children.is_empty() {
-            return Err(LoadError::invalid(&op.loc, format!("{what} cannot have children")));
+            return Err(LoadError::invalid(
+                &op.loc,
+                format!("{what} cannot have children"),
+            ));
         }
         m = t * m;
     }
     Ok(m)
 }
 
-fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<(String, Value, Location)> {
+fn parse_property(
+    e: &Elem,
+    base_dirs: &[PathBuf],
+    paths: &[PathBuf],
+) -> Result<(String, Value, Location)> {
     let name = e.require("name")?.value.clone();
     let value_attr = || e.require("value");
-    let vloc = e.attr("value").map(|a| a.loc.clone()).unwrap_or_else(|| e.loc.clone());
+    let vloc = e
+        .attr("value")
+        .map(|a| a.loc.clone())
+        .unwrap_or_else(|| e.loc.clone());
     let what = format!("<{} name=\"{name}\">", e.tag);
     if e.tag != "transform" && !e.children.is_empty() {
-        return Err(LoadError::invalid(&e.loc, format!("{what} cannot have children")));
+        return Err(LoadError::invalid(
+            &e.loc,
+            format!("{what} cannot have children"),
+        ));
     }
     let v = match e.tag.as_str() {
         "integer" => {
             e.check_attrs(&["name", "value"])?;
             let a = value_attr()?;
             let t = a.value.trim();
-            Value::Integer(t.parse::<i64>().map_err(|_| LoadError::invalid(&a.loc, format!("{what}: invalid integer \"{t}\"")))?)
+            Value::Integer(t.parse::<i64>().map_err(|_| {
+                LoadError::invalid(&a.loc, format!("{what}: invalid integer \"{t}\""))
+            })?)
         }
         "float" => {
             e.check_attrs(&["name", "value"])?;
@@ -179,7 +227,15 @@ fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<
             Value::Boolean(match a.value.trim().to_ascii_lowercase().as_str() {
                 "true" => true,
                 "false" => false,
-                _ => return Err(LoadError::invalid(&a.loc, format!("{what}: invalid boolean \"{}\" (expected true or false)", a.value))),
+                _ => {
+                    return Err(LoadError::invalid(
+                        &a.loc,
+                        format!(
+                            "{what}: invalid boolean \"{}\" (expected true or false)",
+                            a.value
+                        ),
+                    ))
+                }
             })
         }
         "string" => {
@@ -189,7 +245,11 @@ fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<
         "rgb" => {
             e.check_attrs(&["name", "value"])?;
             let v = parse_floats(value_attr()?, &[1, 3], &what)?;
-            Value::Rgb(if v.len() == 1 { [v[0]; 3] } else { [v[0], v[1], v[2]] })
+            Value::Rgb(if v.len() == 1 {
+                [v[0]; 3]
+            } else {
+                [v[0], v[1], v[2]]
+            })
         }
         "spectrum" => {
             e.check_attrs(&["name", "value", "filename"])?;
@@ -202,7 +262,12 @@ fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<
                         let (mut wl, mut vals) = (Vec::new(), Vec::new());
                         for t in toks {
                             let Some((w, v)) = t.split_once(':') else {
-                                return Err(LoadError::invalid(&a.loc, format!("{what}: expected wavelength:value pairs, found \"{t}\"")));
+                                return Err(LoadError::invalid(
+                                    &a.loc,
+                                    format!(
+                                        "{what}: expected wavelength:value pairs, found \"{t}\""
+                                    ),
+                                ));
                             };
                             wl.push(parse_float(w, &a.loc, &what)?);
                             vals.push(parse_float(v, &a.loc, &what)?);
@@ -212,13 +277,23 @@ fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<
                 }
                 (None, Some(f)) => {
                     let path = resolve_path(&f.value, base_dirs, paths).ok_or_else(|| {
-                        LoadError::new(ErrorKind::Io, Some(f.loc.clone()), format!("spectrum file \"{}\" not found", f.value))
+                        LoadError::new(
+                            ErrorKind::Io,
+                            Some(f.loc.clone()),
+                            format!("spectrum file \"{}\" not found", f.value),
+                        )
                     })?;
-                    let text = std::fs::read_to_string(&path).map_err(|err| LoadError::io(Some(f.loc.clone()), &path, &err))?;
+                    let text = std::fs::read_to_string(&path)
+                        .map_err(|err| LoadError::io(Some(f.loc.clone()), &path, &err))?;
                     let (wl, vals) = parse_spd(&text, &path)?;
                     Value::Spectrum(Spectrum::sampled(wl, vals, &Location::file(&path))?)
                 }
-                _ => return Err(LoadError::invalid(&e.loc, format!("{what} needs exactly one of \"value\" and \"filename\""))),
+                _ => {
+                    return Err(LoadError::invalid(
+                        &e.loc,
+                        format!("{what} needs exactly one of \"value\" and \"filename\""),
+                    ))
+                }
             }
         }
         "point" | "vector" => {
@@ -241,7 +316,12 @@ fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<
 
 impl Loader {
     pub fn new(main_dir: PathBuf, paths: Vec<PathBuf>) -> Loader {
-        Loader { main_dir, paths, warnings: Vec::new(), named: HashMap::new() }
+        Loader {
+            main_dir,
+            paths,
+            warnings: Vec::new(),
+            named: HashMap::new(),
+        }
     }
 
     fn dirs(&self, e: &Elem) -> Vec<PathBuf> {
@@ -265,16 +345,30 @@ impl Loader {
             } else if OBJECT_TAGS.contains(&c.tag.as_str()) {
                 objects.push(c);
             } else {
-                return Err(LoadError::invalid(&c.loc, format!("unknown element <{}> inside <{} type=\"{ty}\">", c.tag, e.tag)));
+                return Err(LoadError::invalid(
+                    &c.loc,
+                    format!(
+                        "unknown element <{}> inside <{} type=\"{ty}\">",
+                        c.tag, e.tag
+                    ),
+                ));
             }
         }
-        Ok(Plugin { elem: e, ty, props, objects })
+        Ok(Plugin {
+            elem: e,
+            ty,
+            props,
+            objects,
+        })
     }
 
     fn register(&mut self, e: &Elem, v: Named) -> Result<()> {
         if let Some(id) = e.attr("id") {
             if let Some((_, first)) = self.named.get(&id.value) {
-                return Err(LoadError::invalid(&id.loc, format!("duplicate id \"{}\" (first defined at {first})", id.value)));
+                return Err(LoadError::invalid(
+                    &id.loc,
+                    format!("duplicate id \"{}\" (first defined at {first})", id.value),
+                ));
             }
             self.named.insert(id.value.clone(), (v, e.loc.clone()));
         }
@@ -286,40 +380,62 @@ impl Loader {
         let id = e.require("id")?;
         match self.named.get(&id.value) {
             Some((n, _)) => Ok(n.clone()),
-            None => Err(LoadError::invalid(&id.loc, format!("<ref> to unknown id \"{}\"", id.value))),
+            None => Err(LoadError::invalid(
+                &id.loc,
+                format!("<ref> to unknown id \"{}\"", id.value),
+            )),
         }
     }
 
     /// A colour parameter (reflectance or radiance) with Mitsuba's conversion rules.
     fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
-        if let Some(t) = p.objects.iter().find(|o| o.tag == "texture" && o.attr_value("name") == Some(name)) {
+        if let Some(t) = p
+            .objects
+            .iter()
+            .find(|o| o.tag == "texture" && o.attr_value("name") == Some(name))
+        {
             return Err(texture_unsupported(t));
         }
-        let Some(prop) = p.props.get(name) else { return Ok(Rgb::splat(default as f32)) };
-        let rgb = match &prop.value {
-            Value::Float(v) => [*v; 3],
-            Value::Integer(v) => [*v as f64; 3],
-            Value::Rgb(c) => *c,
-            Value::Spectrum(s) => {
-                let (c, warn) = s.to_rgb(emitter);
-                if let Some(w) = warn {
-                    self.warnings.push(format!("{}: {w}", prop.loc));
-                }
-                c
-            }
-            other => {
-                return Err(LoadError::invalid(
-                    &prop.loc,
-                    format!("parameter \"{name}\" of {} must be an rgb, spectrum or float, found <{}>", p.owner(), kind(other)),
-                ))
-            }
+        let Some(prop) = p.props.get(name) else {
+            return Ok(Rgb::splat(default as f32));
         };
-        let bad = if emitter { rgb.iter().any(|c| *c < 0.0) } else { rgb.iter().any(|c| !(0.0..=1.0).contains(c)) };
+        let rgb =
+            match &prop.value {
+                Value::Float(v) => [*v; 3],
+                Value::Integer(v) => [*v as f64; 3],
+                Value::Rgb(c) => *c,
+                Value::Spectrum(s) => {
+                    let (c, warn) = s.to_rgb(emitter);
+                    if let Some(w) = warn {
+                        self.warnings.push(format!("{}: {w}", prop.loc));
+                    }
+                    c
+                }
+                other => return Err(LoadError::invalid(
+                    &prop.loc,
+                    format!(
+                        "parameter \"{name}\" of {} must be an rgb, spectrum or float, found <{}>",
+                        p.owner(),
+                        kind(other)
+                    ),
+                )),
+            };
+        let bad = if emitter {
+            rgb.iter().any(|c| *c < 0.0)
+        } else {
+            rgb.iter().any(|c| !(0.0..=1.0).contains(c))
+        };
         if bad {
             let range = if emitter { "non-negative" } else { "in [0, 1]" };
             return Err(LoadError::invalid(
                 &prop.value_loc,
-                format!("parameter \"{name}\" of {} must be {range}, found ({}, {}, {})", p.owner(), rgb[0], rgb[1], rgb[2]),
+                format!(
+                    "parameter \"{name}\" of {} must be {range}, found ({}, {}, {})",
+                    p.owner(),
+                    rgb[0],
+                    rgb[1],
+                    rgb[2]
+                ),
             ));
         }
         Ok(to_rgb(rgb))
@@ -329,7 +445,10 @@ impl Loader {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
                 Named::Bsdf(b) => Ok(b),
-                Named::Emitter(_) => Err(LoadError::invalid(&e.loc, "this <ref> names an emitter where a bsdf is expected")),
+                Named::Emitter(_) => Err(LoadError::invalid(
+                    &e.loc,
+                    "this <ref> names an emitter where a bsdf is expected",
+                )),
             };
         }
         let p = self.plugin(e)?;
@@ -342,7 +461,10 @@ impl Loader {
                         }
                         return Err(texture_unsupported(o));
                     }
-                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                    ));
                 }
                 let reflectance = self.color(&p, "reflectance", false, 0.5)?;
                 p.props.finish(&["reflectance"])?;
@@ -354,10 +476,20 @@ impl Loader {
                     match o.tag.as_str() {
                         "bsdf" | "ref" => match self.bsdf(o)? {
                             Bsdf::One(b) => sides.push(b),
-                            Bsdf::Two(_) => return Err(LoadError::invalid(&o.loc, "a twosided BSDF cannot nest another twosided BSDF")),
+                            Bsdf::Two(_) => {
+                                return Err(LoadError::invalid(
+                                    &o.loc,
+                                    "a twosided BSDF cannot nest another twosided BSDF",
+                                ))
+                            }
                         },
                         "texture" => return Err(texture_unsupported(o)),
-                        _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+                        _ => {
+                            return Err(LoadError::invalid(
+                                &o.loc,
+                                format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                            ))
+                        }
                     }
                 }
                 p.props.finish(&[])?;
@@ -365,9 +497,17 @@ impl Loader {
                     1 => Bsdf::Two(MaterialDesc::two_sided(sides.pop().unwrap())),
                     2 => {
                         let back = sides.pop().unwrap();
-                        Bsdf::Two(MaterialDesc { front: sides.pop().unwrap(), back: Some(back) })
+                        Bsdf::Two(MaterialDesc {
+                            front: sides.pop().unwrap(),
+                            back: Some(back),
+                        })
                     }
-                    n => return Err(LoadError::invalid(&e.loc, format!("twosided needs one or two nested BSDFs, found {n}"))),
+                    n => {
+                        return Err(LoadError::invalid(
+                            &e.loc,
+                            format!("twosided needs one or two nested BSDFs, found {n}"),
+                        ))
+                    }
                 }
             }
             other => return Err(unsupported_type(e, other, &["diffuse", "twosided"])),
@@ -380,17 +520,23 @@ impl Loader {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
                 Named::Emitter(x) => Ok(x),
-                Named::Bsdf(_) => Err(LoadError::invalid(&e.loc, "this <ref> names a bsdf where an emitter is expected")),
+                Named::Bsdf(_) => Err(LoadError::invalid(
+                    &e.loc,
+                    "this <ref> names a bsdf where an emitter is expected",
+                )),
             };
         }
         let p = self.plugin(e)?;
         let x = match p.ty.as_str() {
             "area" | "constant" => {
-                for o in &p.objects {
+                if let Some(o) = p.objects.first() {
                     if o.tag == "texture" {
                         return Err(texture_unsupported(o));
                     }
-                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                    ));
                 }
                 let radiance = self.color(&p, "radiance", true, 1.0)?;
                 p.props.finish(&["radiance"])?;
@@ -408,22 +554,35 @@ impl Loader {
 
     fn load_mesh_file(&self, p: &Plugin, fmt: &str) -> Result<(TriangleMesh, String)> {
         let Some((name, prop)) = p.props.string("filename")? else {
-            return Err(LoadError::invalid(&p.elem.loc, format!("{} needs a \"filename\" parameter", p.owner())));
+            return Err(LoadError::invalid(
+                &p.elem.loc,
+                format!("{} needs a \"filename\" parameter", p.owner()),
+            ));
         };
         let dirs = self.dirs(p.elem);
         let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
-            let searched: Vec<String> = dirs.iter().chain(&self.paths).map(|d| d.display().to_string()).collect();
+            let searched: Vec<String> = dirs
+                .iter()
+                .chain(&self.paths)
+                .map(|d| d.display().to_string())
+                .collect();
             LoadError::new(
                 ErrorKind::Io,
                 Some(prop.value_loc.clone()),
-                format!("mesh file \"{name}\" not found (searched: {})", searched.join(", ")),
+                format!(
+                    "mesh file \"{name}\" not found (searched: {})",
+                    searched.join(", ")
+                ),
             )
         })?;
-        let data = std::fs::read(&path).map_err(|err| LoadError::io(Some(prop.value_loc.clone()), &path, &err))?;
+        let data = std::fs::read(&path)
+            .map_err(|err| LoadError::io(Some(prop.value_loc.clone()), &path, &err))?;
         let referenced = format!("referenced from {}", prop.loc);
         let mesh = if fmt == "obj" {
             let flip_tc = p.props.bool_or("flip_tex_coords", true)?;
-            let text = String::from_utf8(data).map_err(|_| LoadError::parse(Location::file(&path), "OBJ file is not valid UTF-8"))?;
+            let text = String::from_utf8(data).map_err(|_| {
+                LoadError::parse(Location::file(&path), "OBJ file is not valid UTF-8")
+            })?;
             mesh::obj::parse_obj(&text, &path, flip_tc)
         } else {
             mesh::ply::parse_ply(&data, &path)
@@ -446,17 +605,45 @@ impl Loader {
                     mesh::recompute_vertex_normals(&mut m);
                 }
                 let acc: &[&str] = if p.ty == "obj" {
-                    &["filename", "face_normals", "flip_normals", "flip_tex_coords", "to_world"]
+                    &[
+                        "filename",
+                        "face_normals",
+                        "flip_normals",
+                        "flip_tex_coords",
+                        "to_world",
+                    ]
                 } else {
                     &["filename", "face_normals", "flip_normals", "to_world"]
                 };
                 (m, acc, format!(" {file}"))
             }
-            "rectangle" => (primitives::rectangle(), &["flip_normals", "to_world"], String::new()),
-            "cube" => (primitives::cube(), &["flip_normals", "to_world"], String::new()),
-            "disk" => (primitives::disk(), &["flip_normals", "to_world"], String::new()),
-            "sphere" => (primitives::sphere(), &["center", "radius", "flip_normals", "to_world"], String::new()),
-            other => return Err(unsupported_type(e, other, &["obj", "ply", "rectangle", "cube", "sphere", "disk"])),
+            "rectangle" => (
+                primitives::rectangle(),
+                &["flip_normals", "to_world"],
+                String::new(),
+            ),
+            "cube" => (
+                primitives::cube(),
+                &["flip_normals", "to_world"],
+                String::new(),
+            ),
+            "disk" => (
+                primitives::disk(),
+                &["flip_normals", "to_world"],
+                String::new(),
+            ),
+            "sphere" => (
+                primitives::sphere(),
+                &["center", "radius", "flip_normals", "to_world"],
+                String::new(),
+            ),
+            other => {
+                return Err(unsupported_type(
+                    e,
+                    other,
+                    &["obj", "ply", "rectangle", "cube", "sphere", "disk"],
+                ))
+            }
         };
         let mut to_world = p.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
         if p.ty == "sphere" {
@@ -464,14 +651,25 @@ impl Loader {
             let radius = p.props.float_or("radius", 1.0)?;
             if radius <= 0.0 {
                 let l = &p.props.get("radius").unwrap().value_loc;
-                return Err(LoadError::invalid(l, format!("sphere radius must be positive, found {radius}")));
+                return Err(LoadError::invalid(
+                    l,
+                    format!("sphere radius must be positive, found {radius}"),
+                ));
             }
-            to_world = to_world * DMat4::from_translation(center) * DMat4::from_scale(DVec3::splat(radius));
+            to_world = to_world
+                * DMat4::from_translation(center)
+                * DMat4::from_scale(DVec3::splat(radius));
         }
         let flip = p.props.bool_or("flip_normals", false)?;
         let det = to_world.determinant();
-        if !det.is_finite() || det.abs() < 1e-300 || !to_world.to_cols_array().iter().all(|x| x.is_finite()) {
-            return Err(LoadError::invalid(&e.loc, format!("{}: to_world is not invertible", p.owner())));
+        if !det.is_finite()
+            || det.abs() < 1e-300
+            || !to_world.to_cols_array().iter().all(|x| x.is_finite())
+        {
+            return Err(LoadError::invalid(
+                &e.loc,
+                format!("{}: to_world is not invertible", p.owner()),
+            ));
         }
         if to_world != DMat4::IDENTITY {
             mesh.transform(&to_world.as_mat4());
@@ -480,7 +678,10 @@ impl Loader {
             mesh.flip_normals();
         }
         if mesh.positions.iter().any(|v| !v.is_finite()) {
-            return Err(LoadError::invalid(&e.loc, format!("{}: transformed vertices are not finite", p.owner())));
+            return Err(LoadError::invalid(
+                &e.loc,
+                format!("{}: transformed vertices are not finite", p.owner()),
+            ));
         }
 
         let mut material = None;
@@ -491,9 +692,12 @@ impl Loader {
                 "emitter" => false,
                 "ref" => matches!(self.resolve_ref(o)?, Named::Bsdf(_)),
                 "texture" => return Err(texture_unsupported(o)),
-                other => {
-                    return Err(LoadError::unsupported(&o.loc, format!("<{other}> inside a shape is not supported (only bsdf and area emitter)")))
-                }
+                other => return Err(LoadError::unsupported(
+                    &o.loc,
+                    format!(
+                        "<{other}> inside a shape is not supported (only bsdf and area emitter)"
+                    ),
+                )),
             };
             if slot_bsdf {
                 let b = self.bsdf(o)?;
@@ -507,19 +711,39 @@ impl Loader {
             } else {
                 let x = self.emitter(o)?;
                 let Emitter::Area(r) = x else {
-                    return Err(LoadError::invalid(&o.loc, "only an \"area\" emitter can be attached to a shape"));
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        "only an \"area\" emitter can be attached to a shape",
+                    ));
                 };
                 if emission.is_some() {
-                    return Err(LoadError::invalid(&o.loc, "a shape can have only one emitter"));
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        "a shape can have only one emitter",
+                    ));
                 }
                 emission = Some(r);
             }
         }
         p.props.finish(accepted)?;
         // Mitsuba's default BSDF: one-sided diffuse with reflectance 0.5.
-        let material = material.unwrap_or_else(|| MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Rgb::splat(0.5) }));
-        let file = e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-        Ok(ShapeDesc { name: format!("{file}:{} {}{label}", e.loc.line, p.ty), mesh, material, emission })
+        let material = material.unwrap_or_else(|| {
+            MaterialDesc::one_sided(BsdfDesc::Diffuse {
+                reflectance: Rgb::splat(0.5),
+            })
+        });
+        let file = e
+            .loc
+            .file
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Ok(ShapeDesc {
+            name: format!("{file}:{} {}{label}", e.loc.line, p.ty),
+            mesh,
+            material,
+            emission,
+        })
     }
 
     fn integrator(&mut self, e: &Elem) -> Result<IntegratorDesc> {
@@ -527,37 +751,69 @@ impl Loader {
         match p.ty.as_str() {
             "path" => {
                 if let Some(o) = p.objects.first() {
-                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                    ));
                 }
                 let max_depth = p.props.int("max_depth")?.unwrap_or(-1);
                 let rr_depth = p.props.int("rr_depth")?.unwrap_or(5);
                 let hide = p.props.bool_or("hide_emitters", false)?;
                 let _ = p.props.int("samples_per_pass")?; // splits work into passes; same estimate
-                p.props.finish(&["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"])?;
-                let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+                p.props
+                    .finish(&["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"])?;
+                let loc_of = |n: &str| {
+                    p.props
+                        .get(n)
+                        .map(|x| x.value_loc.clone())
+                        .unwrap_or_else(|| e.loc.clone())
+                };
                 if max_depth < -1 || max_depth > u32::MAX as i64 {
-                    return Err(LoadError::invalid(&loc_of("max_depth"), format!("max_depth must be -1 (unbounded) or ≥ 0, found {max_depth}")));
+                    return Err(LoadError::invalid(
+                        &loc_of("max_depth"),
+                        format!("max_depth must be -1 (unbounded) or ≥ 0, found {max_depth}"),
+                    ));
                 }
                 if rr_depth <= 0 || rr_depth > u32::MAX as i64 {
-                    return Err(LoadError::invalid(&loc_of("rr_depth"), format!("rr_depth must be > 0, found {rr_depth}")));
+                    return Err(LoadError::invalid(
+                        &loc_of("rr_depth"),
+                        format!("rr_depth must be > 0, found {rr_depth}"),
+                    ));
                 }
                 if hide {
-                    return Err(LoadError::unsupported(&loc_of("hide_emitters"), "hide_emitters=true is not supported"));
+                    return Err(LoadError::unsupported(
+                        &loc_of("hide_emitters"),
+                        "hide_emitters=true is not supported",
+                    ));
                 }
                 Ok(IntegratorDesc {
-                    max_depth: if max_depth < 0 { None } else { Some(max_depth as u32) },
+                    max_depth: if max_depth < 0 {
+                        None
+                    } else {
+                        Some(max_depth as u32)
+                    },
                     rr_depth: rr_depth as u32,
                     strategy: Strategy::Mis,
                 })
             }
             "moment" => {
                 p.props.finish(&[])?;
-                let inner: Vec<&&Elem> = p.objects.iter().filter(|o| o.tag == "integrator").collect();
+                let inner: Vec<&&Elem> =
+                    p.objects.iter().filter(|o| o.tag == "integrator").collect();
                 if let Some(o) = p.objects.iter().find(|o| o.tag != "integrator") {
-                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                    ));
                 }
                 if inner.len() != 1 {
-                    return Err(LoadError::invalid(&e.loc, format!("moment needs exactly one nested integrator, found {}", inner.len())));
+                    return Err(LoadError::invalid(
+                        &e.loc,
+                        format!(
+                            "moment needs exactly one nested integrator, found {}",
+                            inner.len()
+                        ),
+                    ));
                 }
                 self.integrator(inner[0])
             }
@@ -568,7 +824,10 @@ impl Loader {
     fn rfilter(&mut self, e: &Elem) -> Result<FilterDesc> {
         let p = self.plugin(e)?;
         if let Some(o) = p.objects.first() {
-            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+            return Err(LoadError::invalid(
+                &o.loc,
+                format!("unexpected <{}> inside {}", o.tag, p.owner()),
+            ));
         }
         match p.ty.as_str() {
             "box" => {
@@ -579,9 +838,14 @@ impl Loader {
                 let stddev = p.props.float_or("stddev", 0.5)?;
                 p.props.finish(&["stddev"])?;
                 if stddev <= 0.0 {
-                    return Err(LoadError::invalid(&p.props.get("stddev").unwrap().value_loc, "gaussian stddev must be positive"));
+                    return Err(LoadError::invalid(
+                        &p.props.get("stddev").unwrap().value_loc,
+                        "gaussian stddev must be positive",
+                    ));
                 }
-                Ok(FilterDesc::Gaussian { stddev: stddev as f32 })
+                Ok(FilterDesc::Gaussian {
+                    stddev: stddev as f32,
+                })
             }
             other => Err(unsupported_type(e, other, &["box", "gaussian"])),
         }
@@ -594,21 +858,46 @@ impl Loader {
         }
         let width = p.props.uint("width", 768)?;
         let height = p.props.uint("height", 576)?;
-        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+        let loc_of = |n: &str| {
+            p.props
+                .get(n)
+                .map(|x| x.value_loc.clone())
+                .unwrap_or_else(|| e.loc.clone())
+        };
         if width == 0 || height == 0 {
-            return Err(LoadError::invalid(&e.loc, format!("film size must be positive, found {width}×{height}")));
+            return Err(LoadError::invalid(
+                &e.loc,
+                format!("film size must be positive, found {width}×{height}"),
+            ));
         }
         // Crop windows would render a sub-image: only the trivial full-frame window is accepted.
-        let (cx, cy) = (p.props.uint("crop_offset_x", 0)?, p.props.uint("crop_offset_y", 0)?);
-        let (cw, ch) = (p.props.uint("crop_width", width)?, p.props.uint("crop_height", height)?);
+        let (cx, cy) = (
+            p.props.uint("crop_offset_x", 0)?,
+            p.props.uint("crop_offset_y", 0)?,
+        );
+        let (cw, ch) = (
+            p.props.uint("crop_width", width)?,
+            p.props.uint("crop_height", height)?,
+        );
         if cx != 0 || cy != 0 || cw != width || ch != height {
             return Err(LoadError::unsupported(
-                &loc_of(if cx != 0 { "crop_offset_x" } else if cy != 0 { "crop_offset_y" } else if cw != width { "crop_width" } else { "crop_height" }),
+                &loc_of(if cx != 0 {
+                    "crop_offset_x"
+                } else if cy != 0 {
+                    "crop_offset_y"
+                } else if cw != width {
+                    "crop_width"
+                } else {
+                    "crop_height"
+                }),
                 "crop windows are not supported (only the full image)",
             ));
         }
         if p.props.bool_or("sample_border", false)? {
-            return Err(LoadError::unsupported(&loc_of("sample_border"), "sample_border=true is not supported"));
+            return Err(LoadError::unsupported(
+                &loc_of("sample_border"),
+                "sample_border=true is not supported",
+            ));
         }
         // Output encoding only: does not change the estimate.
         for n in ["file_format", "pixel_format", "component_format"] {
@@ -617,19 +906,37 @@ impl Loader {
         let mut filter = None;
         for o in &p.objects {
             if o.tag != "rfilter" {
-                return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                ));
             }
             if filter.is_some() {
-                return Err(LoadError::invalid(&o.loc, "a film can have only one rfilter"));
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    "a film can have only one rfilter",
+                ));
             }
             filter = Some(self.rfilter(o)?);
         }
         p.props.finish(&[
-            "width", "height", "crop_offset_x", "crop_offset_y", "crop_width", "crop_height", "sample_border", "file_format",
-            "pixel_format", "component_format",
+            "width",
+            "height",
+            "crop_offset_x",
+            "crop_offset_y",
+            "crop_width",
+            "crop_height",
+            "sample_border",
+            "file_format",
+            "pixel_format",
+            "component_format",
         ])?;
         // Mitsuba's default reconstruction filter is a Gaussian with σ = 0.5.
-        Ok(FilmDesc { width, height, filter: filter.unwrap_or(FilterDesc::Gaussian { stddev: 0.5 }) })
+        Ok(FilmDesc {
+            width,
+            height,
+            filter: filter.unwrap_or(FilterDesc::Gaussian { stddev: 0.5 }),
+        })
     }
 
     fn sampler(&mut self, e: &Elem) -> Result<SamplerDesc> {
@@ -638,18 +945,30 @@ impl Loader {
             return Err(unsupported_type(e, &p.ty, &["independent"]));
         }
         if let Some(o) = p.objects.first() {
-            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+            return Err(LoadError::invalid(
+                &o.loc,
+                format!("unexpected <{}> inside {}", o.tag, p.owner()),
+            ));
         }
         let spp = p.props.uint("sample_count", 4)?;
         let seed = p.props.int("seed")?.unwrap_or(0);
         p.props.finish(&["sample_count", "seed"])?;
         if spp == 0 {
-            return Err(LoadError::invalid(&p.props.get("sample_count").unwrap().value_loc, "sample_count must be positive"));
+            return Err(LoadError::invalid(
+                &p.props.get("sample_count").unwrap().value_loc,
+                "sample_count must be positive",
+            ));
         }
         if seed < 0 {
-            return Err(LoadError::invalid(&p.props.get("seed").unwrap().value_loc, "seed must be non-negative"));
+            return Err(LoadError::invalid(
+                &p.props.get("seed").unwrap().value_loc,
+                "seed must be non-negative",
+            ));
         }
-        Ok(SamplerDesc { spp, seed: seed as u64 })
+        Ok(SamplerDesc {
+            spp,
+            seed: seed as u64,
+        })
     }
 
     fn sensor(&mut self, e: &Elem) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {
@@ -664,19 +983,41 @@ impl Loader {
             match o.tag.as_str() {
                 "film" if film.is_none() => film = Some(self.film(o)?),
                 "sampler" if sampler.is_none() => sampler = Some(self.sampler(o)?),
-                "film" | "sampler" => return Err(LoadError::invalid(&o.loc, format!("a sensor can have only one <{}>", o.tag))),
-                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+                "film" | "sampler" => {
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("a sensor can have only one <{}>", o.tag),
+                    ))
+                }
+                _ => {
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                    ))
+                }
             }
         }
         let film = match film {
             Some(f) => f,
-            None => FilmDesc { width: 768, height: 576, filter: FilterDesc::Gaussian { stddev: 0.5 } },
+            None => FilmDesc {
+                width: 768,
+                height: 576,
+                filter: FilterDesc::Gaussian { stddev: 0.5 },
+            },
         };
         let sampler = sampler.unwrap_or(SamplerDesc { spp: 4, seed: 0 });
-        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+        let loc_of = |n: &str| {
+            p.props
+                .get(n)
+                .map(|x| x.value_loc.clone())
+                .unwrap_or_else(|| e.loc.clone())
+        };
 
         if p.props.has("fov") && p.props.has("focal_length") {
-            return Err(LoadError::invalid(&loc_of("focal_length"), "give either fov or focal_length, not both"));
+            return Err(LoadError::invalid(
+                &loc_of("focal_length"),
+                "give either fov or focal_length, not both",
+            ));
         }
         let (fov, axis) = if let Some(fov) = p.props.float("fov")? {
             let axis = match p.props.string("fov_axis")? {
@@ -687,18 +1028,21 @@ impl Loader {
                     "diagonal" => FovAxis::Diagonal,
                     "smaller" => FovAxis::Smaller,
                     "larger" => FovAxis::Larger,
-                    _ => {
-                        return Err(LoadError::invalid(
-                            &prop.value_loc,
-                            format!("invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"),
-                        ))
-                    }
+                    _ => return Err(LoadError::invalid(
+                        &prop.value_loc,
+                        format!(
+                            "invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"
+                        ),
+                    )),
                 },
             };
             (fov, axis)
         } else {
             if let Some(pr) = p.props.get("fov_axis") {
-                return Err(LoadError::invalid(&pr.loc, "fov_axis is only meaningful together with fov"));
+                return Err(LoadError::invalid(
+                    &pr.loc,
+                    "fov_axis is only meaningful together with fov",
+                ));
             }
             // Mitsuba's default: a 50 mm lens on 36×24 mm film, as a diagonal field of view.
             let f = match p.props.string("focal_length")? {
@@ -707,53 +1051,102 @@ impl Loader {
                     let t = s.trim().strip_suffix("mm").unwrap_or(s.trim());
                     let v = parse_float(t, &prop.value_loc, "focal_length")?;
                     if v <= 0.0 {
-                        return Err(LoadError::invalid(&prop.value_loc, "focal_length must be positive"));
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            "focal_length must be positive",
+                        ));
                     }
                     v
                 }
             };
-            (2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f)).atan().to_degrees(), FovAxis::Diagonal)
+            (
+                2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f))
+                    .atan()
+                    .to_degrees(),
+                FovAxis::Diagonal,
+            )
         };
         if !(fov > 0.0 && fov < 180.0) {
-            return Err(LoadError::invalid(&loc_of("fov"), format!("fov must be in (0, 180) degrees, found {fov}")));
+            return Err(LoadError::invalid(
+                &loc_of("fov"),
+                format!("fov must be in (0, 180) degrees, found {fov}"),
+            ));
         }
         let near = p.props.float_or("near_clip", 1e-2)?;
         let far = p.props.float_or("far_clip", 1e4)?;
         if near <= 0.0 {
-            return Err(LoadError::invalid(&loc_of("near_clip"), "near_clip must be greater than zero"));
+            return Err(LoadError::invalid(
+                &loc_of("near_clip"),
+                "near_clip must be greater than zero",
+            ));
         }
         if near >= far {
-            return Err(LoadError::invalid(&loc_of("far_clip"), "near_clip must be smaller than far_clip"));
+            return Err(LoadError::invalid(
+                &loc_of("far_clip"),
+                "near_clip must be smaller than far_clip",
+            ));
         }
         let focus = p.props.float_or("focus_distance", far)?;
         let aperture = if thin {
             match p.props.float("aperture_radius")? {
                 Some(a) if a >= 0.0 => a,
-                Some(a) => return Err(LoadError::invalid(&loc_of("aperture_radius"), format!("aperture_radius must be ≥ 0, found {a}"))),
-                None => return Err(LoadError::invalid(&e.loc, "thinlens needs an \"aperture_radius\" parameter")),
+                Some(a) => {
+                    return Err(LoadError::invalid(
+                        &loc_of("aperture_radius"),
+                        format!("aperture_radius must be ≥ 0, found {a}"),
+                    ))
+                }
+                None => {
+                    return Err(LoadError::invalid(
+                        &e.loc,
+                        "thinlens needs an \"aperture_radius\" parameter",
+                    ))
+                }
             }
         } else {
             0.0
         };
         if thin && focus <= 0.0 {
-            return Err(LoadError::invalid(&loc_of("focus_distance"), "focus_distance must be positive"));
+            return Err(LoadError::invalid(
+                &loc_of("focus_distance"),
+                "focus_distance must be positive",
+            ));
         }
         for n in ["principal_point_offset_x", "principal_point_offset_y"] {
             if p.props.float_or(n, 0.0)? != 0.0 {
-                return Err(LoadError::unsupported(&loc_of(n), format!("{n} ≠ 0 is not supported")));
+                return Err(LoadError::unsupported(
+                    &loc_of(n),
+                    format!("{n} ≠ 0 is not supported"),
+                ));
             }
         }
         // Shutter times only matter for motion blur, which lightpath has none of.
         p.props.float("shutter_open")?;
         p.props.float("shutter_close")?;
         let to_world = p.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
-        let cols = [to_world.x_axis.truncate(), to_world.y_axis.truncate(), to_world.z_axis.truncate()];
+        let cols = [
+            to_world.x_axis.truncate(),
+            to_world.y_axis.truncate(),
+            to_world.z_axis.truncate(),
+        ];
         if cols.iter().any(|c| (c.length() - 1.0).abs() > 1e-3) || !to_world.w_axis.is_finite() {
-            return Err(LoadError::invalid(&loc_of("to_world"), "the camera's to_world must be a rigid transform (no scale)"));
+            return Err(LoadError::invalid(
+                &loc_of("to_world"),
+                "the camera's to_world must be a rigid transform (no scale)",
+            ));
         }
         let mut accepted = vec![
-            "fov", "fov_axis", "focal_length", "near_clip", "far_clip", "focus_distance", "to_world", "principal_point_offset_x",
-            "principal_point_offset_y", "shutter_open", "shutter_close",
+            "fov",
+            "fov_axis",
+            "focal_length",
+            "near_clip",
+            "far_clip",
+            "focus_distance",
+            "to_world",
+            "principal_point_offset_x",
+            "principal_point_offset_y",
+            "shutter_open",
+            "shutter_close",
         ];
         if thin {
             accepted.push("aperture_radius");
@@ -781,14 +1174,20 @@ impl Loader {
                 "integrator" => {
                     let i = self.integrator(e)?;
                     if integrator.is_some() {
-                        return Err(LoadError::invalid(&e.loc, "the scene has more than one <integrator>"));
+                        return Err(LoadError::invalid(
+                            &e.loc,
+                            "the scene has more than one <integrator>",
+                        ));
                     }
                     integrator = Some(i);
                 }
                 "sensor" => {
                     let s = self.sensor(e)?;
                     if sensor.is_some() {
-                        self.warnings.push(format!("{}: extra <sensor> ignored (the first one is used, as in Mitsuba)", e.loc));
+                        self.warnings.push(format!(
+                            "{}: extra <sensor> ignored (the first one is used, as in Mitsuba)",
+                            e.loc
+                        ));
                     } else {
                         sensor = Some(s);
                     }
@@ -802,23 +1201,39 @@ impl Loader {
                         return Err(LoadError::invalid(&e.loc, "an area emitter must be nested in a <shape> (or given an id and referenced from one)"));
                     }
                     match self.emitter(e)? {
-                        Emitter::Constant(r) => environment = Some(environment.unwrap_or(Rgb::BLACK) + r),
+                        Emitter::Constant(r) => {
+                            environment = Some(environment.unwrap_or(Rgb::BLACK) + r)
+                        }
                         Emitter::Area(_) => {}
                     }
                 }
                 "shape" => shapes.push(self.shape(e)?),
                 "texture" => return Err(texture_unsupported(e)),
                 "medium" | "phase" | "volume" => {
-                    return Err(LoadError::unsupported(&e.loc, format!("<{}> (participating media) is not supported", e.tag)))
+                    return Err(LoadError::unsupported(
+                        &e.loc,
+                        format!("<{}> (participating media) is not supported", e.tag),
+                    ))
                 }
                 other if PROPERTY_TAGS.contains(&other) || OBJECT_TAGS.contains(&other) => {
-                    return Err(LoadError::invalid(&e.loc, format!("<{other}> is not allowed at the top level of <scene>")))
+                    return Err(LoadError::invalid(
+                        &e.loc,
+                        format!("<{other}> is not allowed at the top level of <scene>"),
+                    ))
                 }
-                other => return Err(LoadError::invalid(&e.loc, format!("unknown element <{other}>"))),
+                other => {
+                    return Err(LoadError::invalid(
+                        &e.loc,
+                        format!("unknown element <{other}>"),
+                    ))
+                }
             }
         }
         let Some((camera, film, sampler)) = sensor else {
-            return Err(LoadError::invalid(&tree.root.loc, "the scene has no <sensor> (lightpath needs an explicit camera)"));
+            return Err(LoadError::invalid(
+                &tree.root.loc,
+                "the scene has no <sensor> (lightpath needs an explicit camera)",
+            ));
         };
         let desc = SceneDesc {
             camera,
@@ -845,4 +1260,3 @@ fn kind(v: &Value) -> &'static str {
         Value::Transform(_) => "transform",
     }
 }
-

@@ -31,7 +31,7 @@ fn cornell_box() {
     assert_eq!(d.integrator.max_depth, Some(16));
     assert_eq!(d.integrator.rr_depth, 5);
     assert_eq!(d.camera.fov_axis, FovAxis::Y);
-    assert!((d.camera.fov_degrees - 39.3076481).abs() < 1e-5);
+    assert!((d.camera.fov_degrees - 39.307_648).abs() < 1e-5);
     assert!((d.camera.near_clip - 0.001).abs() < 1e-9);
     assert_eq!(d.camera.far_clip, 100000.0);
     assert_eq!(d.camera.aperture_radius, 0.0);
@@ -39,21 +39,33 @@ fn cornell_box() {
     let m = d.camera.to_world;
     assert!((m.w_axis.truncate() - glam::Vec3::new(278.0, 273.0, -800.0)).length() < 1e-3);
     assert!((m.z_axis.truncate() - glam::Vec3::Z).length() < 1e-6);
-    assert!((m.x_axis.truncate() - glam::Vec3::X).length() < 1e-6, "left = up × dir = +X");
+    assert!(
+        (m.x_axis.truncate() - glam::Vec3::X).length() < 1e-6,
+        "left = up × dir = +X"
+    );
     assert_eq!(d.shapes.len(), 4);
     let tris: Vec<usize> = d.shapes.iter().map(|s| s.mesh.triangle_count()).collect();
     assert_eq!(tris, vec![26, 2, 2, 2]);
-    assert!(d.shapes.iter().all(|s| s.mesh.normals.is_none()), "face_normals=true drops normals");
+    assert!(
+        d.shapes.iter().all(|s| s.mesh.normals.is_none()),
+        "face_normals=true drops normals"
+    );
     let light = &d.shapes[3];
     assert_eq!(light.emission, Some(Rgb::new(18.387, 13.9873, 6.75357)));
-    assert!(light.name.contains("scene.xml:") && light.name.contains("light.obj"), "{}", light.name);
+    assert!(
+        light.name.contains("scene.xml:") && light.name.contains("light.obj"),
+        "{}",
+        light.name
+    );
     assert!(d.shapes[..3].iter().all(|s| s.emission.is_none()));
     // twosided diffuse
     let white = &d.shapes[0].material;
     assert_eq!(white.back.as_ref(), Some(&white.front));
     assert_eq!(
         white.front,
-        lightpath::scene::BsdfDesc::Diffuse { reflectance: Rgb::new(0.885809, 0.698859, 0.666422) }
+        lightpath::scene::BsdfDesc::Diffuse {
+            reflectance: Rgb::new(0.885809, 0.698859, 0.666422)
+        }
     );
     assert_eq!(d.environment, None);
     // light faces down: its geometric normal is -Y.
@@ -65,7 +77,11 @@ fn cornell_box() {
 #[test]
 fn cornell_box_defines_override_defaults() {
     let r = refs_or_skip!();
-    let s = load_scene(&r.join("cornell/scene.xml"), &defs(&[("spp", "8"), ("resx", "32")])).unwrap();
+    let s = load_scene(
+        &r.join("cornell/scene.xml"),
+        &defs(&[("spp", "8"), ("resx", "32")]),
+    )
+    .unwrap();
     assert_eq!(s.desc.sampler.spp, 8);
     assert_eq!((s.desc.film.width, s.desc.film.height), (32, 128));
 }
@@ -80,14 +96,25 @@ fn furnace_inside() {
     assert_eq!(d.integrator.max_depth, None, "max_depth -1 is unbounded");
     assert_eq!(d.camera.fov_axis, FovAxis::Y);
     assert_eq!(d.camera.fov_degrees, 60.0);
-    assert!((d.camera.near_clip - 1e-2).abs() < 1e-9, "Mitsuba default near_clip");
+    assert!(
+        (d.camera.near_clip - 1e-2).abs() < 1e-9,
+        "Mitsuba default near_clip"
+    );
     assert_eq!(d.camera.far_clip, 1e4, "Mitsuba default far_clip");
     assert_eq!(d.shapes.len(), 1);
     let sh = &d.shapes[0];
     assert_eq!(sh.mesh.triangle_count(), 20480);
     assert_eq!(sh.emission, Some(Rgb::splat(0.5)));
-    assert_eq!(sh.material.back, None, "diffuse without twosided is one-sided");
-    assert_eq!(sh.material.front, lightpath::scene::BsdfDesc::Diffuse { reflectance: Rgb::splat(0.5) });
+    assert_eq!(
+        sh.material.back, None,
+        "diffuse without twosided is one-sided"
+    );
+    assert_eq!(
+        sh.material.front,
+        lightpath::scene::BsdfDesc::Diffuse {
+            reflectance: Rgb::splat(0.5)
+        }
+    );
     // inward winding: the geometric normal of every face points to the centre
     for i in (0..sh.mesh.triangle_count()).step_by(97) {
         let [a, b, c] = sh.mesh.triangle(i);
@@ -110,14 +137,21 @@ fn expect_unsupported(case: &str, line: u32, needle: &str) {
     assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
     assert_eq!(e.location.as_ref().unwrap().line, line, "{e}");
     let msg = e.to_string();
-    assert!(msg.starts_with(&format!("{}:{line}:", path.display())), "{msg}");
+    assert!(
+        msg.starts_with(&format!("{}:{line}:", path.display())),
+        "{msg}"
+    );
     assert!(msg.contains(needle), "{msg}");
     assert!(msg.contains("supported:"), "{msg}");
 }
 
 #[test]
 fn veach_mis_is_unsupported() {
-    expect_unsupported("veach_mis", 22, "unsupported bsdf type \"roughconductor\" (supported: diffuse, twosided)");
+    expect_unsupported(
+        "veach_mis",
+        22,
+        "unsupported bsdf type \"roughconductor\" (supported: diffuse, twosided)",
+    );
 }
 
 #[test]
@@ -127,5 +161,9 @@ fn envmap_is_unsupported() {
 
 #[test]
 fn material_spheres_is_unsupported() {
-    expect_unsupported("material_spheres", 18, "unsupported emitter type \"envmap\" (supported: area, constant)");
+    expect_unsupported(
+        "material_spheres",
+        18,
+        "unsupported emitter type \"envmap\" (supported: area, constant)",
+    );
 }

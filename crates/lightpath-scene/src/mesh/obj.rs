@@ -9,15 +9,28 @@ use lightpath::geometry::TriangleMesh;
 use std::collections::HashMap;
 use std::path::Path;
 
-fn floats<const N: usize>(toks: &[&str], min: usize, loc: &Location, what: &str) -> Result<[f32; N]> {
+fn floats<const N: usize>(
+    toks: &[&str],
+    min: usize,
+    loc: &Location,
+    what: &str,
+) -> Result<[f32; N]> {
     if toks.len() < min {
-        return Err(LoadError::parse(loc.clone(), format!("\"{what}\" needs at least {min} numbers")));
+        return Err(LoadError::parse(
+            loc.clone(),
+            format!("\"{what}\" needs at least {min} numbers"),
+        ));
     }
     let mut out = [0.0f32; N];
     for (i, t) in toks.iter().take(N).enumerate() {
-        let v: f32 = t.parse().map_err(|_| LoadError::parse(loc.clone(), format!("invalid number \"{t}\" in \"{what}\"")))?;
+        let v: f32 = t.parse().map_err(|_| {
+            LoadError::parse(loc.clone(), format!("invalid number \"{t}\" in \"{what}\""))
+        })?;
         if !v.is_finite() {
-            return Err(LoadError::invalid(loc, format!("non-finite value \"{t}\" in \"{what}\"")));
+            return Err(LoadError::invalid(
+                loc,
+                format!("non-finite value \"{t}\" in \"{what}\""),
+            ));
         }
         out[i] = v;
     }
@@ -25,10 +38,21 @@ fn floats<const N: usize>(toks: &[&str], min: usize, loc: &Location, what: &str)
 }
 
 fn index(tok: &str, count: usize, loc: &Location, what: &str) -> Result<usize> {
-    let i: i64 = tok.parse().map_err(|_| LoadError::parse(loc.clone(), format!("invalid {what} index \"{tok}\"")))?;
-    let resolved = if i > 0 { i - 1 } else if i < 0 { count as i64 + i } else { -1 };
+    let i: i64 = tok
+        .parse()
+        .map_err(|_| LoadError::parse(loc.clone(), format!("invalid {what} index \"{tok}\"")))?;
+    let resolved = if i > 0 {
+        i - 1
+    } else if i < 0 {
+        count as i64 + i
+    } else {
+        -1
+    };
     if resolved < 0 || resolved as usize >= count {
-        return Err(LoadError::invalid(loc, format!("{what} index {i} out of range ({count} defined so far)")));
+        return Err(LoadError::invalid(
+            loc,
+            format!("{what} index {i} out of range ({count} defined so far)"),
+        ));
     }
     Ok(resolved as usize)
 }
@@ -45,7 +69,9 @@ pub fn parse_obj(text: &str, file: &Path, flip_tex_coords: bool) -> Result<Trian
         let loc = Location::new(file, ln as u32 + 1, 1);
         let line = line.split('#').next().unwrap_or("");
         let toks: Vec<&str> = line.split_whitespace().collect();
-        let Some((&kw, rest)) = toks.split_first() else { continue };
+        let Some((&kw, rest)) = toks.split_first() else {
+            continue;
+        };
         match kw {
             "v" => {
                 let [x, y, z] = floats::<3>(rest, 3, &loc, "v")?;
@@ -61,17 +87,25 @@ pub fn parse_obj(text: &str, file: &Path, flip_tex_coords: bool) -> Result<Trian
             }
             "f" => {
                 if rest.len() < 3 {
-                    return Err(LoadError::parse(loc, format!("a face needs at least 3 vertices, found {}", rest.len())));
+                    return Err(LoadError::parse(
+                        loc,
+                        format!("a face needs at least 3 vertices, found {}", rest.len()),
+                    ));
                 }
                 poly.clear();
                 for corner in rest {
                     let parts: Vec<&str> = corner.split('/').collect();
                     if parts.len() > 3 || parts[0].is_empty() {
-                        return Err(LoadError::parse(loc, format!("invalid face vertex \"{corner}\"")));
+                        return Err(LoadError::parse(
+                            loc,
+                            format!("invalid face vertex \"{corner}\""),
+                        ));
                     }
                     let v = index(parts[0], vs.len(), &loc, "vertex")?;
                     let vt = match parts.get(1) {
-                        Some(s) if !s.is_empty() => Some(index(s, vts.len(), &loc, "texture coordinate")?),
+                        Some(s) if !s.is_empty() => {
+                            Some(index(s, vts.len(), &loc, "texture coordinate")?)
+                        }
                         _ => None,
                     };
                     let vn = match parts.get(2) {
@@ -91,10 +125,24 @@ pub fn parse_obj(text: &str, file: &Path, flip_tex_coords: bool) -> Result<Trian
         }
     }
     if indices.is_empty() {
-        return Err(LoadError::invalid(&Location::file(file), "the OBJ file has no faces"));
+        return Err(LoadError::invalid(
+            &Location::file(file),
+            "the OBJ file has no faces",
+        ));
     }
     let positions = keys.iter().map(|k| vs[k.0]).collect();
-    let normals = keys.iter().all(|k| k.2.is_some()).then(|| keys.iter().map(|k| vns[k.2.unwrap()]).collect());
-    let uvs = keys.iter().all(|k| k.1.is_some()).then(|| keys.iter().map(|k| vts[k.1.unwrap()]).collect());
-    Ok(TriangleMesh { positions, normals, uvs, indices })
+    let normals = keys
+        .iter()
+        .all(|k| k.2.is_some())
+        .then(|| keys.iter().map(|k| vns[k.2.unwrap()]).collect());
+    let uvs = keys
+        .iter()
+        .all(|k| k.1.is_some())
+        .then(|| keys.iter().map(|k| vts[k.1.unwrap()]).collect());
+    Ok(TriangleMesh {
+        positions,
+        normals,
+        uvs,
+        indices,
+    })
 }

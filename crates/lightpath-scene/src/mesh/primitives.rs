@@ -8,16 +8,29 @@ use std::sync::OnceLock;
 /// `rectangle`: the square [−1, 1]² in the z = 0 plane, front face (normal) +Z, uv in [0, 1]².
 pub fn rectangle() -> TriangleMesh {
     TriangleMesh {
-        positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ],
         normals: None,
-        uvs: Some(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]),
+        uvs: Some(vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(0.0, 1.0),
+        ]),
         indices: vec![[0, 1, 2], [0, 2, 3]],
     }
 }
 
 /// `cube`: [−1, 1]³, 12 triangles (4 vertices per face), outward face normals, flat shading.
 pub fn cube() -> TriangleMesh {
-    let mut m = TriangleMesh { uvs: Some(Vec::new()), ..Default::default() };
+    let mut m = TriangleMesh {
+        uvs: Some(Vec::new()),
+        ..Default::default()
+    };
     let e = [Vec3::X, Vec3::Y, Vec3::Z];
     for a in 0..3 {
         for s in [1.0f32, -1.0] {
@@ -27,8 +40,14 @@ pub fn cube() -> TriangleMesh {
                 std::mem::swap(&mut u, &mut v);
             }
             let base = m.positions.len() as u32;
-            m.positions.extend([n - u - v, n + u - v, n + u + v, n - u + v]);
-            m.uvs.as_mut().unwrap().extend([Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]);
+            m.positions
+                .extend([n - u - v, n + u - v, n + u + v, n - u + v]);
+            m.uvs.as_mut().unwrap().extend([
+                Vec2::new(0.0, 0.0),
+                Vec2::new(1.0, 0.0),
+                Vec2::new(1.0, 1.0),
+                Vec2::new(0.0, 1.0),
+            ]);
             m.indices.push([base, base + 1, base + 2]);
             m.indices.push([base, base + 2, base + 3]);
         }
@@ -49,10 +68,21 @@ pub fn disk() -> TriangleMesh {
     let mut positions = vec![Vec3::ZERO];
     for i in 0..n {
         let phi = 2.0 * PI * i as f64 / n as f64;
-        positions.push(Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, 0.0));
+        positions.push(Vec3::new(
+            (r * phi.cos()) as f32,
+            (r * phi.sin()) as f32,
+            0.0,
+        ));
     }
-    let indices = (0..n as u32).map(|i| [0, 1 + i, 1 + (i + 1) % n as u32]).collect();
-    TriangleMesh { positions, normals: None, uvs: None, indices }
+    let indices = (0..n as u32)
+        .map(|i| [0, 1 + i, 1 + (i + 1) % n as u32])
+        .collect();
+    TriangleMesh {
+        positions,
+        normals: None,
+        uvs: None,
+        indices,
+    }
 }
 
 /// Subdivision level of the sphere's icosphere: 20·4⁶ = 81 920 triangles.
@@ -62,9 +92,18 @@ pub const SPHERE_SUBDIVISIONS: u32 = 6;
 pub fn unit_icosphere(levels: u32) -> TriangleMesh {
     let t = (1.0 + 5f64.sqrt()) / 2.0;
     let mut pos: Vec<[f64; 3]> = vec![
-        [-1.0, t, 0.0], [1.0, t, 0.0], [-1.0, -t, 0.0], [1.0, -t, 0.0],
-        [0.0, -1.0, t], [0.0, 1.0, t], [0.0, -1.0, -t], [0.0, 1.0, -t],
-        [t, 0.0, -1.0], [t, 0.0, 1.0], [-t, 0.0, -1.0], [-t, 0.0, 1.0],
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
     ];
     let norm = |p: [f64; 3]| {
         let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
@@ -74,10 +113,26 @@ pub fn unit_icosphere(levels: u32) -> TriangleMesh {
         *p = norm(*p);
     }
     let mut faces: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
-        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
-        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..levels {
         let mut cache = std::collections::HashMap::new();
@@ -98,8 +153,16 @@ pub fn unit_icosphere(levels: u32) -> TriangleMesh {
         }
         faces = next;
     }
-    let positions: Vec<Vec3> = pos.iter().map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
-    TriangleMesh { normals: Some(positions.clone()), positions, uvs: None, indices: faces }
+    let positions: Vec<Vec3> = pos
+        .iter()
+        .map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
+        .collect();
+    TriangleMesh {
+        normals: Some(positions.clone()),
+        positions,
+        uvs: None,
+        indices: faces,
+    }
 }
 
 /// Surface area of a mesh (sum of triangle areas, in f64).
