@@ -177,10 +177,10 @@ pub fn mesh_area(m: &TriangleMesh) -> f64 {
 
 /// `sphere` of radius 1 at the origin, as a documented approximation: an icosphere with
 /// [`SPHERE_SUBDIVISIONS`] subdivision levels (81 920 triangles). At this resolution the
-/// inscribed polyhedron's area is below the sphere's by less than 0.1 % (≈ 0.01 %), and the
+/// inscribed polyhedron's area is below the sphere's by less than 0.1 % (7.5·10⁻⁵ relative), and the
 /// vertices are then pushed out to the radius that makes the tessellated area exactly 4π, so
 /// emitted power and uniform-area sampling match the analytic sphere; the surface deviates
-/// from the true sphere by < 0.05 % of the radius. Shading normals are the exact sphere
+/// from the true sphere by < 0.005 % of the radius. Shading normals are the exact sphere
 /// normals at the vertices (interpolated across triangles).
 pub fn sphere() -> TriangleMesh {
     static SPHERE: OnceLock<TriangleMesh> = OnceLock::new();
