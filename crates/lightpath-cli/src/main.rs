@@ -1,1 +1,161 @@
-fn main() {}
+//! The `lightpath` command line.
+
+mod args;
+mod output;
+
+use anyhow::{bail, Context, Result};
+use args::{Cli, Command, RenderArgs, StrategyArg};
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use lightpath::scene::{Scene, SceneDesc, Strategy};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+static CANCEL: AtomicBool = AtomicBool::new(false);
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render(args),
+    };
+    if let Err(e) = result {
+        // One line: the whole context chain, outermost first.
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+/// The scene to render and the loader's warnings.
+fn load(args: &RenderArgs) -> Result<(SceneDesc, Vec<String>)> {
+    match &args.scene {
+        None => {
+            if !args.define.is_empty() {
+                bail!("-D sets parameters of a scene file, and no scene file was given");
+            }
+            Ok((lightpath::scene::cornell_box(), Vec::new()))
+        }
+        Some(path) => {
+            let loaded = lightpath_scene::load_scene(path, &args.define).with_context(|| format!("loading {}", path.display()))?;
+            Ok((loaded.desc, loaded.warnings))
+        }
+    }
+}
+
+/// Command-line flags override what the scene file says.
+fn apply_overrides(desc: &mut SceneDesc, args: &RenderArgs) -> Result<()> {
+    if let Some(spp) = args.spp {
+        desc.sampler.spp = spp;
+    }
+    if let Some(w) = args.width {
+        desc.film.width = w;
+    }
+    if let Some(h) = args.height {
+        desc.film.height = h;
+    }
+    if let Some(d) = args.max_depth {
+        desc.integrator.max_depth = match d {
+            -1 => None,
+            d if d >= 0 && d <= u32::MAX as i64 => Some(d as u32),
+            d => bail!("--max-depth {d}: use -1 (unbounded) or a depth ≥ 0"),
+        };
+    }
+    if let Some(d) = args.rr_depth {
+        desc.integrator.rr_depth = d;
+    }
+    if let Some(s) = args.seed {
+        desc.sampler.seed = s;
+    }
+    desc.integrator.strategy = match args.strategy {
+        StrategyArg::Mis => Strategy::Mis,
+        StrategyArg::Light => Strategy::LightOnly,
+        StrategyArg::Bsdf => Strategy::BsdfOnly,
+    };
+    Ok(())
+}
+
+fn render(args: RenderArgs) -> Result<()> {
+    let outputs: Vec<PathBuf> = if args.out.is_empty() {
+        let name = default_name(&args);
+        vec![PathBuf::from(format!("{name}.png")), PathBuf::from(format!("{name}.exr"))]
+    } else {
+        args.out.clone()
+    };
+    // Check every output's format before spending time on the render.
+    for o in &outputs {
+        output::Format::from_path(o)?;
+    }
+    let (mut desc, warnings) = load(&args)?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    apply_overrides(&mut desc, &args)?;
+    let scene = Scene::new(desc).context("invalid scene")?;
+
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if threads == 0 {
+        bail!("--threads must be at least 1");
+    }
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("starting worker threads")?;
+    ctrlc::set_handler(|| CANCEL.store(true, Ordering::Relaxed)).context("installing the Ctrl-C handler")?;
+
+    let (w, h, spp) = (scene.film.width, scene.film.height, scene.sampler.spp);
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(h as u64) };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} rows, eta {eta}")
+            .expect("constant progress template"),
+    );
+    let start = Instant::now();
+    let result = pool.install(|| lightpath::render::render(&scene, &|| bar.inc(1), &CANCEL));
+    let seconds = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let Some((film, stats)) = result else {
+        bail!("render interrupted; no output was written");
+    };
+
+    let image = film.develop();
+    let variance = args.variance.then(|| film.variance());
+    for o in &outputs {
+        output::write(o, &image, variance.as_ref(), args.exposure)?;
+    }
+    if stats.nan_samples > 0 {
+        eprintln!("warning: {} samples were NaN or infinite and were dropped", stats.nan_samples);
+    }
+    let samples_per_second = stats.samples as f64 / seconds.max(1e-9);
+    if let Some(path) = &args.stats_json {
+        let json = serde_json::json!({
+            "spp": spp,
+            "width": w,
+            "height": h,
+            "seconds": seconds,
+            "samples_per_second": samples_per_second,
+            "rays_traced": stats.rays_traced,
+            "nan_samples": stats.nan_samples,
+            "threads": threads,
+            "triangles": scene.triangle_count(),
+            "mean_relative_error": film.mean_relative_error(),
+        });
+        let text = serde_json::to_string_pretty(&json)? + "\n";
+        let tmp = path.with_file_name(format!(".{}.tmp", path.file_name().unwrap_or_default().to_string_lossy()));
+        std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, path)).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if !args.quiet {
+        let names: Vec<String> = outputs.iter().map(|o| o.display().to_string()).collect();
+        eprintln!(
+            "rendered {w}×{h} at {spp} spp in {seconds:.2} s on {threads} threads: {:.2} Msamples/s, {:.2} Mrays/s, mean relative error {:.4}; wrote {}",
+            samples_per_second / 1e6,
+            stats.rays_traced as f64 / seconds.max(1e-9) / 1e6,
+            film.mean_relative_error(),
+            names.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// The stem of default output files: the scene file's name, or `cornell`.
+fn default_name(args: &RenderArgs) -> String {
+    match &args.scene {
+        None => "cornell".to_string(),
+        Some(p) => p.file_stem().map_or("render".into(), |s| s.to_string_lossy().into_owned()),
+    }
+}

@@ -1,1 +1,95 @@
-//! Rendering loop (in progress).
+//! The render loop: rayon over image rows, each pixel's samples in index order.
+//!
+//! Every sample's random numbers depend only on (pixel, sample index, dimension, seed) and
+//! each pixel's sums are accumulated by one thread in sample order, so the image is
+//! bit-identical whatever the number of threads.
+
+use crate::camera::CameraSample;
+use crate::film::{Film, Pixel};
+use crate::integrator::{PathIntegrator, PathStats};
+use crate::math::{UVec2, Vec2};
+use crate::sampler::IndependentSampler;
+use crate::scene::Scene;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// What a render did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Camera samples taken (pixels × spp).
+    pub samples: u64,
+    /// Rays traced, all kinds.
+    pub rays_traced: u64,
+    /// Samples dropped because their value was NaN or infinite.
+    pub nan_samples: u64,
+}
+
+impl RenderStats {
+    fn merge(self, o: RenderStats) -> RenderStats {
+        RenderStats {
+            samples: self.samples + o.samples,
+            rays_traced: self.rays_traced + o.rays_traced,
+            nan_samples: self.nan_samples + o.nan_samples,
+        }
+    }
+}
+
+/// Renders `scene.sampler.spp` samples per pixel on the current rayon pool. `on_row` is called
+/// after each finished row (for progress bars); when `cancel` becomes true the render stops
+/// early and returns `None`.
+pub fn render(scene: &Scene, on_row: &(dyn Fn() + Sync), cancel: &AtomicBool) -> Option<(Film, RenderStats)> {
+    let (width, height) = (scene.film.width, scene.film.height);
+    let mut film = Film::new(width, height);
+    let integrator = PathIntegrator::new(&scene.integrator);
+    let sampler = IndependentSampler::new(scene.sampler.seed);
+    let spp = scene.sampler.spp;
+    let stats = film
+        .pixels
+        .par_chunks_mut(width as usize)
+        .enumerate()
+        .map(|(y, row)| {
+            let mut stats = RenderStats::default();
+            if cancel.load(Ordering::Relaxed) {
+                return stats;
+            }
+            for (x, pixel) in row.iter_mut().enumerate() {
+                let p = UVec2::new(x as u32, y as u32);
+                render_pixel(scene, &integrator, &sampler, p, spp, pixel, &mut stats);
+            }
+            on_row();
+            stats
+        })
+        .reduce(RenderStats::default, RenderStats::merge);
+    if cancel.load(Ordering::Relaxed) {
+        return None;
+    }
+    Some((film, stats))
+}
+
+fn render_pixel(
+    scene: &Scene,
+    integrator: &PathIntegrator,
+    sampler: &IndependentSampler,
+    p: UVec2,
+    spp: u32,
+    pixel: &mut Pixel,
+    stats: &mut RenderStats,
+) {
+    let mut path_stats = PathStats::default();
+    for index in 0..spp {
+        let mut stream = sampler.stream(p, index);
+        let (offset, weight) = scene.filter.sample(stream.next_2d());
+        let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
+        let p_lens = stream.next_2d();
+        let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens });
+        let value = integrator.li(scene, ray, t_max, &mut stream, &mut path_stats) * weight;
+        // A non-finite sample never reaches the film: it is dropped and counted.
+        if value.is_finite() {
+            pixel.add(value);
+        } else {
+            stats.nan_samples += 1;
+        }
+    }
+    stats.samples += spp as u64;
+    stats.rays_traced += path_stats.rays;
+}

@@ -1,1 +1,102 @@
-//! camera (in progress).
+//! Cameras: Mitsuba's `perspective` (pinhole) and `thinlens` sensors.
+//!
+//! Camera space is Mitsuba's: +Z looks forward, +Y is up and +X points to the image's left, so
+//! film position (0, 0) (the top-left corner) looks along (+tan x, +tan y, 1).
+
+use crate::math::{Mat4, Ray, Vec2, Vec3};
+use crate::sampling::sample_uniform_disk_concentric;
+use crate::scene::{CameraDesc, FovAxis};
+
+/// Where on the film and the lens a camera ray starts.
+#[derive(Clone, Copy, Debug)]
+pub struct CameraSample {
+    /// Film position in pixels, (0, 0) being the top-left corner of the image.
+    pub p_film: Vec2,
+    /// Lens sample in [0, 1)².
+    pub p_lens: Vec2,
+}
+
+/// A perspective camera with an optional thin lens.
+#[derive(Clone, Debug)]
+pub struct Camera {
+    to_world: Mat4,
+    /// tan of the half field of view along x and y.
+    tan_half: Vec2,
+    resolution: Vec2,
+    near_clip: f32,
+    far_clip: f32,
+    aperture_radius: f32,
+    focus_distance: f32,
+}
+
+impl Camera {
+    /// The camera of `desc` for a `width × height` film. Fails on a field of view outside
+    /// (0°, 180°), non-positive clip distances or a degenerate transform.
+    pub fn new(desc: &CameraDesc, width: u32, height: u32) -> Result<Camera, String> {
+        if !(desc.fov_degrees > 0.0 && desc.fov_degrees < 180.0) {
+            return Err(format!("field of view {}° is outside (0°, 180°)", desc.fov_degrees));
+        }
+        if !(desc.near_clip > 0.0 && desc.far_clip > desc.near_clip) {
+            return Err(format!("clip range [{}, {}] is invalid", desc.near_clip, desc.far_clip));
+        }
+        if !(desc.aperture_radius >= 0.0 && desc.focus_distance > 0.0) {
+            return Err("aperture radius must be ≥ 0 and focus distance > 0".into());
+        }
+        let det = desc.to_world.determinant();
+        if !det.is_finite() || det == 0.0 || !desc.to_world.is_finite() {
+            return Err("camera to_world transform is degenerate".into());
+        }
+        let (w, h) = (width as f32, height as f32);
+        let aspect = w / h;
+        let t = (0.5 * desc.fov_degrees.to_radians()).tan();
+        let axis_x = match desc.fov_axis {
+            FovAxis::X => true,
+            FovAxis::Y => false,
+            FovAxis::Smaller => w <= h,
+            FovAxis::Larger => w > h,
+            FovAxis::Diagonal => {
+                let diag = (w * w + h * h).sqrt();
+                return Ok(Camera::with_tan(desc, Vec2::new(t * w / diag, t * h / diag), w, h));
+            }
+        };
+        let tan_half = if axis_x { Vec2::new(t, t / aspect) } else { Vec2::new(t * aspect, t) };
+        Ok(Camera::with_tan(desc, tan_half, w, h))
+    }
+
+    fn with_tan(desc: &CameraDesc, tan_half: Vec2, w: f32, h: f32) -> Camera {
+        Camera {
+            to_world: desc.to_world,
+            tan_half,
+            resolution: Vec2::new(w, h),
+            near_clip: desc.near_clip,
+            far_clip: desc.far_clip,
+            aperture_radius: desc.aperture_radius,
+            focus_distance: desc.focus_distance,
+        }
+    }
+
+    /// The world-space ray through `s` (unit direction, starting on the near plane) and the
+    /// ray distance to the far plane.
+    pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
+        let ndc = s.p_film / self.resolution;
+        // Direction of the pinhole ray in camera space, on the plane z = 1.
+        let d = Vec3::new((1.0 - 2.0 * ndc.x) * self.tan_half.x, (1.0 - 2.0 * ndc.y) * self.tan_half.y, 1.0);
+        let (o_cam, d_cam) = if self.aperture_radius > 0.0 {
+            // Thin lens: every ray through the lens meets the pinhole ray on the focus plane.
+            let lens = self.aperture_radius * sample_uniform_disk_concentric(s.p_lens);
+            let o = Vec3::new(lens.x, lens.y, 0.0);
+            (o, d * self.focus_distance - o)
+        } else {
+            (Vec3::ZERO, d)
+        };
+        let d_cam = d_cam.normalize();
+        // Clip distances are measured along the view axis, as in Mitsuba.
+        let inv_z = 1.0 / d_cam.z;
+        let o_cam = o_cam + d_cam * (self.near_clip * inv_z);
+        let origin = self.to_world.transform_point3(o_cam);
+        let dir_world = self.to_world.transform_vector3(d_cam);
+        let scale = dir_world.length();
+        let ray = Ray::new(origin, dir_world / scale);
+        (ray, (self.far_clip - self.near_clip) * inv_z * scale)
+    }
+}

@@ -1,6 +1,8 @@
 //! Geometry: triangle meshes, the watertight ray–triangle test and surface interactions.
 
+mod interaction;
 mod mesh;
 pub mod triangle;
 
+pub use interaction::{offset_ray_origin, SurfaceHit, SHADOW_EPSILON};
 pub use mesh::TriangleMesh;

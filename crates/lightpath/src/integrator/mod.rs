@@ -1,1 +1,5 @@
-//! integrator (in progress).
+//! Light transport: the path tracer.
+
+mod path;
+
+pub use path::{PathIntegrator, PathStats};

@@ -1,1 +1,63 @@
-//! light (in progress).
+//! Emitters: area lights on triangle meshes and the constant environment.
+//!
+//! `sample_li` returns a direction `wi` from the shading point toward the light with its
+//! solid-angle pdf, *not* including the probability of having selected this light (the
+//! integrator multiplies that in, for both MIS weights alike). Light selection is in
+//! proportion to emitted power, through an alias table.
+
+mod area;
+mod constant;
+
+pub use area::AreaLight;
+pub use constant::ConstantLight;
+
+use crate::color::Rgb;
+use crate::math::{Vec2, Vec3};
+
+/// Where a shadow ray for a light sample has to reach.
+#[derive(Clone, Copy, Debug)]
+pub enum ShadowTarget {
+    /// A point on a surface, already offset off it toward the shading point.
+    Point(Vec3),
+    /// Infinitely far along `wi` (environment lights).
+    Infinity,
+}
+
+/// A sampled light direction.
+#[derive(Clone, Copy, Debug)]
+pub struct LightSample {
+    /// Radiance arriving along `-wi` if unoccluded.
+    pub radiance: Rgb,
+    /// Unit direction from the shading point toward the light.
+    pub wi: Vec3,
+    /// Solid-angle pdf of `wi`, excluding light selection.
+    pub pdf: f32,
+    /// What the shadow ray must reach.
+    pub target: ShadowTarget,
+}
+
+/// The closed set of emitters.
+#[derive(Clone, Debug)]
+pub enum Light {
+    /// Uniform emission from the front faces of a mesh (Mitsuba `area`).
+    Area(AreaLight),
+    /// Uniform radiance from every direction at infinity (Mitsuba `constant`).
+    Constant(ConstantLight),
+}
+
+impl Light {
+    /// Samples a direction toward the light as seen from `p`.
+    pub fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        match self {
+            Light::Area(l) => l.sample_li(p, u),
+            Light::Constant(l) => Some(l.sample_li(u)),
+        }
+    }
+    /// Emitted power (watts, RGB-averaged), the weight for light selection.
+    pub fn power(&self) -> f32 {
+        match self {
+            Light::Area(l) => l.power(),
+            Light::Constant(l) => l.power(),
+        }
+    }
+}

@@ -1,5 +1,305 @@
-//! Scenes: the description loaders produce, and the validated, renderable scene.
+//! Scenes: the description loaders produce ([`SceneDesc`]), and the validated, renderable
+//! [`Scene`] with its BVH, materials and lights.
 
+mod cornell;
 mod desc;
 
+pub use cornell::cornell_box;
 pub use desc::*;
+
+use crate::accel::Bvh;
+use crate::bsdf::Material;
+use crate::camera::Camera;
+use crate::color::Rgb;
+use crate::film::Filter;
+use crate::geometry::triangle::{triangle_position_error, RayShear, TriangleHit};
+use crate::geometry::{SurfaceHit, TriangleMesh};
+use crate::light::{AreaLight, ConstantLight, Light};
+use crate::math::{Aabb, Ray, Vec3};
+use crate::sampling::AliasTable;
+
+/// Why a scene description cannot be rendered.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// A vertex position or normal is NaN or infinite.
+    #[error("{shape}: vertex {vertex} has a non-finite {what} {value:?}")]
+    NonFiniteVertex {
+        /// The shape's name.
+        shape: String,
+        /// Vertex index.
+        vertex: usize,
+        /// "position" or "normal".
+        what: &'static str,
+        /// The offending value.
+        value: [f32; 3],
+    },
+    /// A triangle refers to a vertex that does not exist, or attribute arrays disagree.
+    #[error("{shape}: {message}")]
+    InvalidMesh {
+        /// The shape's name.
+        shape: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A parameter is out of its valid range.
+    #[error("{what}: {message}")]
+    InvalidParameter {
+        /// Which parameter.
+        what: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// One shape of the scene: its mesh, material and light (if emissive).
+#[derive(Clone, Debug)]
+struct Shape {
+    mesh: TriangleMesh,
+    material: Material,
+    light: Option<u32>,
+}
+
+/// A renderable scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The camera.
+    pub camera: Camera,
+    /// The pixel filter.
+    pub filter: Filter,
+    /// Image size and filter as described.
+    pub film: FilmDesc,
+    /// Path-tracing parameters.
+    pub integrator: IntegratorDesc,
+    /// Samples per pixel and seed.
+    pub sampler: SamplerDesc,
+    shapes: Vec<Shape>,
+    /// Corners of every triangle, in BVH primitive order of the input (global index).
+    triangles: Vec<[Vec3; 3]>,
+    /// (shape, triangle within the shape) of each global triangle.
+    triangle_owner: Vec<(u32, u32)>,
+    bvh: Bvh,
+    lights: Vec<Light>,
+    light_selection: Option<AliasTable>,
+    environment: Option<u32>,
+    bounds: Aabb,
+}
+
+fn check_finite(shape: &str, what: &'static str, vs: &[Vec3]) -> Result<(), SceneError> {
+    match vs.iter().position(|v| !v.is_finite()) {
+        Some(vertex) => Err(SceneError::NonFiniteVertex { shape: shape.into(), vertex, what, value: vs[vertex].to_array() }),
+        None => Ok(()),
+    }
+}
+
+fn check_rgb(what: &str, c: Rgb, upper: Option<f32>) -> Result<(), SceneError> {
+    let ok = c.is_finite() && c.r >= 0.0 && c.g >= 0.0 && c.b >= 0.0 && upper.is_none_or(|u| c.max_component() <= u);
+    if ok {
+        Ok(())
+    } else {
+        let range = upper.map_or("≥ 0 and finite".to_string(), |u| format!("in [0, {u}]"));
+        Err(SceneError::InvalidParameter { what: what.into(), message: format!("{c:?} must be {range}") })
+    }
+}
+
+fn validate_mesh(s: &ShapeDesc) -> Result<(), SceneError> {
+    let m = &s.mesh;
+    check_finite(&s.name, "position", &m.positions)?;
+    let invalid = |message: String| SceneError::InvalidMesh { shape: s.name.clone(), message };
+    if let Some(ns) = &m.normals {
+        if ns.len() != m.positions.len() {
+            return Err(invalid(format!("{} normals for {} vertices", ns.len(), m.positions.len())));
+        }
+        check_finite(&s.name, "normal", ns)?;
+    }
+    if let Some(uvs) = &m.uvs {
+        if uvs.len() != m.positions.len() {
+            return Err(invalid(format!("{} texture coordinates for {} vertices", uvs.len(), m.positions.len())));
+        }
+    }
+    let n = m.positions.len() as u32;
+    if let Some(t) = m.indices.iter().position(|t| t.iter().any(|&i| i >= n)) {
+        return Err(invalid(format!("triangle {t} refers to vertex {:?} of {n}", m.indices[t])));
+    }
+    Ok(())
+}
+
+impl Scene {
+    /// Validates a description and builds the BVH and lights.
+    pub fn new(desc: SceneDesc) -> Result<Scene, SceneError> {
+        let film = desc.film;
+        if film.width == 0 || film.height == 0 || film.width > 1 << 15 || film.height > 1 << 15 {
+            return Err(SceneError::InvalidParameter {
+                what: "film".into(),
+                message: format!("size {}×{} must be between 1 and 32768 per side", film.width, film.height),
+            });
+        }
+        let camera = Camera::new(&desc.camera, film.width, film.height)
+            .map_err(|message| SceneError::InvalidParameter { what: "camera".into(), message })?;
+        let filter = Filter::new(film.filter).ok_or_else(|| SceneError::InvalidParameter {
+            what: "pixel filter".into(),
+            message: format!("{:?} needs a positive, finite standard deviation", film.filter),
+        })?;
+        if desc.sampler.spp == 0 {
+            return Err(SceneError::InvalidParameter { what: "samples per pixel".into(), message: "must be ≥ 1".into() });
+        }
+
+        let mut shapes = Vec::with_capacity(desc.shapes.len());
+        let mut triangles = Vec::new();
+        let mut triangle_owner = Vec::new();
+        let mut lights = Vec::new();
+        for (si, s) in desc.shapes.into_iter().enumerate() {
+            validate_mesh(&s)?;
+            let front = std::iter::once(&s.material.front);
+            for b in front.chain(s.material.back.as_ref()) {
+                match b {
+                    BsdfDesc::Diffuse { reflectance } => check_rgb(&format!("{}: reflectance", s.name), *reflectance, Some(1.0))?,
+                }
+            }
+            let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
+            let mut light = None;
+            if let Some(radiance) = s.emission {
+                check_rgb(&format!("{}: radiance", s.name), radiance, None)?;
+                if !radiance.is_black() {
+                    if let Some(l) = AreaLight::new(tris.clone(), radiance) {
+                        light = Some(lights.len() as u32);
+                        lights.push(Light::Area(l));
+                    }
+                }
+            }
+            triangle_owner.extend((0..tris.len() as u32).map(|t| (si as u32, t)));
+            triangles.extend(tris);
+            shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light });
+        }
+
+        let prim_bounds: Vec<Aabb> = triangles.iter().map(|t| Aabb::from_points(t)).collect();
+        let bvh = Bvh::build(&prim_bounds);
+        let bounds = prim_bounds.iter().fold(Aabb::EMPTY, |b, &p| b.union(p));
+
+        let mut environment = None;
+        if let Some(radiance) = desc.environment {
+            check_rgb("environment radiance", radiance, None)?;
+            if !radiance.is_black() {
+                environment = Some(lights.len() as u32);
+                lights.push(Light::Constant(ConstantLight::new(radiance, bounds.bounding_sphere().1)));
+            }
+        }
+        let powers: Vec<f32> = lights.iter().map(Light::power).collect();
+        let light_selection = AliasTable::new(&powers);
+
+        Ok(Scene {
+            camera,
+            filter,
+            film,
+            integrator: desc.integrator,
+            sampler: desc.sampler,
+            shapes,
+            triangles,
+            triangle_owner,
+            bvh,
+            lights,
+            light_selection,
+            environment,
+            bounds,
+        })
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Bounds of all geometry.
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// All emitters.
+    pub fn lights(&self) -> &[Light] {
+        &self.lights
+    }
+
+    /// The closest surface along `ray` within `(0, t_max)`.
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
+        let shear = RayShear::new(ray);
+        let mut closest: Option<TriangleHit> = None;
+        let (prim, _) = self.bvh.closest_hit(ray, t_max, |i, t_max| {
+            let [p0, p1, p2] = self.triangles[i as usize];
+            let hit = shear.intersect(p0, p1, p2, t_max)?;
+            closest = Some(hit);
+            Some(hit.t)
+        })?;
+        let hit = closest?;
+        Some(self.surface_hit(prim, &hit))
+    }
+
+    /// True when nothing blocks `ray` within `(0, t_max)`.
+    pub fn unoccluded(&self, ray: &Ray, t_max: f32) -> bool {
+        let shear = RayShear::new(ray);
+        !self.bvh.any_hit(ray, t_max, |i, t_max| {
+            let [p0, p1, p2] = self.triangles[i as usize];
+            shear.intersect(p0, p1, p2, t_max).is_some()
+        })
+    }
+
+    fn surface_hit(&self, prim: u32, hit: &TriangleHit) -> SurfaceHit {
+        let [p0, p1, p2] = self.triangles[prim as usize];
+        let (shape, tri) = self.triangle_owner[prim as usize];
+        let (b1, b2) = (hit.b1, hit.b2);
+        let b0 = 1.0 - b1 - b2;
+        let p = b0 * p0 + b1 * p1 + b2 * p2;
+        let n_geometric = (p1 - p0).cross(p2 - p0).normalize();
+        let mesh = &self.shapes[shape as usize].mesh;
+        let n_shading = match &mesh.normals {
+            Some(ns) => {
+                let [i0, i1, i2] = mesh.indices[tri as usize];
+                let n = b0 * ns[i0 as usize] + b1 * ns[i1 as usize] + b2 * ns[i2 as usize];
+                let n = n.normalize_or_zero();
+                if n == Vec3::ZERO { n_geometric } else { n }
+            }
+            None => n_geometric,
+        };
+        SurfaceHit {
+            p,
+            p_error: triangle_position_error(p0, p1, p2, b0, b1, b2),
+            n_geometric,
+            n_shading,
+            t: hit.t,
+            shape,
+            triangle: prim,
+        }
+    }
+
+    /// The material of the shape that was hit.
+    pub fn material(&self, hit: &SurfaceHit) -> &Material {
+        &self.shapes[hit.shape as usize].material
+    }
+
+    /// The area light of the shape that was hit, with its index.
+    pub fn area_light(&self, hit: &SurfaceHit) -> Option<(u32, &AreaLight)> {
+        let id = self.shapes[hit.shape as usize].light?;
+        match &self.lights[id as usize] {
+            Light::Area(l) => Some((id, l)),
+            Light::Constant(_) => None,
+        }
+    }
+
+    /// The constant environment, with its light index.
+    pub fn environment(&self) -> Option<(u32, &ConstantLight)> {
+        let id = self.environment?;
+        match &self.lights[id as usize] {
+            Light::Constant(l) => Some((id, l)),
+            Light::Area(_) => None,
+        }
+    }
+
+    /// Picks a light in proportion to its power: (index, light, probability).
+    pub fn sample_light(&self, u: f32) -> Option<(u32, &Light, f32)> {
+        let (i, pmf, _) = self.light_selection.as_ref()?.sample(u);
+        Some((i as u32, &self.lights[i], pmf))
+    }
+
+    /// Probability that `sample_light` picks light `index`.
+    pub fn light_pmf(&self, index: u32) -> f32 {
+        self.light_selection.as_ref().map_or(0.0, |t| t.pmf(index as usize))
+    }
+}

@@ -1,0 +1,100 @@
+//! Command-line arguments (clap derive).
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// lightpath: a physically based Monte Carlo path tracer.
+#[derive(Parser, Debug)]
+#[command(name = "lightpath", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a scene (without SCENE: the built-in Cornell box) to image files.
+    Render(RenderArgs),
+}
+
+/// Which estimators the path tracer combines.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StrategyArg {
+    /// Light sampling and BSDF sampling combined by the power heuristic (the default).
+    Mis,
+    /// Light sampling only (for testing: emission hit by BSDF rays is ignored after diffuse bounces).
+    Light,
+    /// BSDF sampling only (for testing: no shadow rays).
+    Bsdf,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Scene file (Mitsuba 3 XML). Without it, the built-in Cornell box is rendered.
+    pub scene: Option<PathBuf>,
+
+    /// Samples per pixel (overrides the scene's sampler `sample_count`).
+    #[arg(long, value_name = "N")]
+    pub spp: Option<u32>,
+
+    /// Image width in pixels (overrides the scene's film).
+    #[arg(long, value_name = "W")]
+    pub width: Option<u32>,
+
+    /// Image height in pixels (overrides the scene's film).
+    #[arg(long, value_name = "H")]
+    pub height: Option<u32>,
+
+    /// Longest path in segments, Mitsuba's semantics: 1 = emitters only, 2 = direct light, -1 = unbounded.
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub max_depth: Option<i64>,
+
+    /// Path depth at which Russian roulette starts (Mitsuba's `rr_depth`, default 5).
+    #[arg(long, value_name = "D")]
+    pub rr_depth: Option<u32>,
+
+    /// Seed of every random number; the same seed gives a bit-identical image at any thread count.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+
+    /// Set a scene `<default>` parameter, as Mitsuba's own `-D` does (repeatable).
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
+    pub define: Vec<(String, String)>,
+
+    /// Output file; the extension picks the format: .exr (linear float32 RGB), .png (sRGB 8-bit),
+    /// .hdr (Radiance RGBE). Repeatable. Default: <scene name>.png and <scene name>.exr here.
+    #[arg(long = "out", short = 'o', value_name = "PATH")]
+    pub out: Vec<PathBuf>,
+
+    /// Exposure for .png output, in stops (each stop doubles the brightness).
+    #[arg(long, value_name = "STOPS", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub exposure: f32,
+
+    /// Add per-pixel per-sample variance channels (variance.R/G/B) to .exr outputs; the
+    /// standard error of a pixel is sqrt(variance / spp).
+    #[arg(long)]
+    pub variance: bool,
+
+    /// Estimator combination (light-only and BSDF-only exist for testing).
+    #[arg(long, value_enum, default_value_t = StrategyArg::Mis)]
+    pub strategy: StrategyArg,
+
+    /// Write render statistics as a JSON object to this file.
+    #[arg(long, value_name = "PATH")]
+    pub stats_json: Option<PathBuf>,
+
+    /// No progress bar and no summary line.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+fn parse_define(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.is_empty() => Ok((k.to_string(), v.to_string())),
+        _ => Err(format!("expected NAME=VALUE, got \"{s}\"")),
+    }
+}

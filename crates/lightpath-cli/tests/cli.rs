@@ -1,0 +1,99 @@
+//! The command line end to end: outputs and statistics, and bad input giving a one-line
+//! `error: …` naming the file and line, a non-zero exit, and an existing output untouched.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn lightpath(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lightpath")).current_dir(dir).args(args).output().expect("run lightpath")
+}
+
+#[test]
+fn renders_every_format_and_writes_stats() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lightpath(
+        dir.path(),
+        &["render", "--spp", "2", "--width", "24", "--height", "16", "--threads", "2", "-o", "a.png", "-o", "a.exr", "-o", "a.hdr", "--variance", "--stats-json", "s.json", "--quiet"],
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["a.png", "a.exr", "a.hdr"] {
+        assert!(std::fs::metadata(dir.path().join(f)).unwrap().len() > 0, "{f}");
+    }
+    let png = image::open(dir.path().join("a.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (24, 16));
+    let stats: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap()).unwrap();
+    for key in ["spp", "width", "height", "seconds", "samples_per_second", "rays_traced", "nan_samples", "threads"] {
+        assert!(stats.get(key).is_some(), "stats lack {key}: {stats}");
+    }
+    assert_eq!(stats["spp"], 2);
+    assert_eq!(stats["width"], 24);
+    assert_eq!(stats["threads"], 2);
+    assert_eq!(stats["nan_samples"], 0);
+    assert!(stats["rays_traced"].as_u64().unwrap() >= 24 * 16 * 2);
+    // No temporary files are left behind.
+    let names: Vec<String> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+}
+
+#[test]
+fn default_render_writes_cornell_png_and_exr() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lightpath(dir.path(), &["render", "--spp", "1", "--width", "8", "--height", "8", "--quiet"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.path().join("cornell.png").is_file() && dir.path().join("cornell.exr").is_file());
+}
+
+/// Runs a failing render of `scene` into an existing output, and returns the error line.
+fn failing_render(scene_name: &str, scene: &str, extra: &[(&str, &str)]) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(scene_name), scene).unwrap();
+    for (name, content) in extra {
+        std::fs::write(dir.path().join(name), content).unwrap();
+    }
+    std::fs::write(dir.path().join("keep.png"), b"an earlier render").unwrap();
+    let out = lightpath(dir.path(), &["render", scene_name, "--out", "keep.png", "--quiet"]);
+    assert!(!out.status.success());
+    assert_eq!(std::fs::read(dir.path().join("keep.png")).unwrap(), b"an earlier render", "output was touched");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "expected one line: {stderr}");
+    assert!(lines[0].starts_with("error: "), "{stderr}");
+    lines[0].to_string()
+}
+
+const HEAD: &str = r#"<scene version="3.0.0">
+<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>
+"#;
+
+#[test]
+fn malformed_xml_names_file_and_line() {
+    let e = failing_render("bad.xml", &format!("{HEAD}<shape type=\"obj\">\n<string name=\"filename\" value=\"x.obj\"\n</scene>"), &[]);
+    assert!(e.contains("bad.xml:"), "{e}");
+}
+
+#[test]
+fn unknown_plugin_is_named_with_its_line() {
+    let e = failing_render("u.xml", &format!("{HEAD}<bsdf type=\"velvet\"/>\n</scene>"), &[]);
+    assert!(e.contains("u.xml:3") && e.contains("velvet") && e.contains("diffuse"), "{e}");
+}
+
+#[test]
+fn missing_mesh_file_is_named() {
+    let e = failing_render("m.xml", &format!("{HEAD}<shape type=\"obj\"><string name=\"filename\" value=\"nowhere.obj\"/></shape>\n</scene>"), &[]);
+    assert!(e.contains("nowhere.obj"), "{e}");
+}
+
+#[test]
+fn nan_vertex_is_rejected_with_its_line() {
+    let obj = "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n";
+    let e = failing_render("n.xml", &format!("{HEAD}<shape type=\"obj\"><string name=\"filename\" value=\"tri.obj\"/></shape>\n</scene>"), &[("tri.obj", obj)]);
+    assert!(e.contains("tri.obj") && e.contains('3'), "{e}");
+}
+
+#[test]
+fn unknown_output_format_fails_before_rendering() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lightpath(dir.path(), &["render", "--out", "x.bmp", "--quiet"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("x.bmp"));
+}

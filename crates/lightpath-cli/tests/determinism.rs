@@ -1,0 +1,39 @@
+//! The same seed gives a bit-identical film whatever the thread count.
+
+mod common;
+
+use common::*;
+use lightpath::render::render;
+use lightpath::scene::{cornell_box, Scene};
+use std::sync::atomic::AtomicBool;
+
+fn render_threads(scene: &Scene, threads: usize) -> Vec<([f64; 3], [f64; 3], u32)> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let (film, _) = pool.install(|| render(scene, &|| {}, &AtomicBool::new(false))).unwrap();
+    film.pixels.iter().map(|p| (p.sum, p.sum_sq, p.count)).collect()
+}
+
+#[test]
+fn one_and_two_threads_give_identical_images() {
+    let mut desc = cornell_box();
+    desc.film.width = 40;
+    desc.film.height = 30;
+    desc.sampler.spp = 8;
+    desc.sampler.seed = 99;
+    let scene = Scene::new(desc).unwrap();
+    let one = render_threads(&scene, 1);
+    assert!(one == render_threads(&scene, 2));
+    assert!(one == render_threads(&scene, 3));
+}
+
+#[test]
+fn different_seeds_give_different_images() {
+    let mut desc = cornell_box();
+    desc.film.width = 16;
+    desc.film.height = 16;
+    desc.sampler.spp = 2;
+    let a = render_desc(desc.clone()).0;
+    desc.sampler.seed = 1;
+    let b = render_desc(desc).0;
+    assert!(a.pixels.iter().zip(&b.pixels).any(|(p, q)| p.sum != q.sum));
+}

@@ -1,0 +1,67 @@
+//! White furnace: a convex diffuse sphere inside a constant environment of radiance 1.
+//! With albedo 1 every pixel is 1; with albedo 0.5 the sphere is 0.5 (a convex surface: one
+//! bounce and the path escapes) and the background 1. Roulette is on from the first bounce.
+
+mod common;
+
+use common::*;
+
+fn furnace(albedo: f32) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="-1"/><integer name="rr_depth" value="1"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, 0, -4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="24"/><integer name="height" value="24"/><rfilter type="box"/></film>
+    </sensor>
+    <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+    <shape type="sphere"><float name="radius" value="1"/>
+        <bsdf type="diffuse"><rgb name="reflectance" value="{albedo}"/></bsdf>
+    </shape>
+</scene>"#
+    )
+}
+
+#[test]
+fn white_sphere_renders_one_everywhere() {
+    let (film, stats) = render_desc(load_str(&furnace(1.0)));
+    assert_eq!(stats.nan_samples, 0);
+    assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+}
+
+#[test]
+fn half_albedo_sphere_renders_half_on_the_sphere() {
+    let (film, _) = render_desc(load_str(&furnace(0.5)));
+    // Pixels that see only the environment have zero variance and are exactly 1; the sphere's
+    // pixels are all-or-nothing mixtures at its silhouette, so test only pixels whose every
+    // sample hit the sphere (pure 0.5 in expectation) or none did.
+    let w = film.width as usize;
+    let on_sphere = |i: usize| {
+        let (x, y) = ((i % w) as f64 + 0.5, (i / w) as f64 + 0.5);
+        // The sphere's silhouette: radius tan(asin(1/4))/tan(20°) of the half-width, in pixels.
+        let r_pix = (1.0f64 / 15f64.sqrt()) / 20f64.to_radians().tan() * (w as f64 / 2.0);
+        let d = ((x - w as f64 / 2.0).powi(2) + (y - w as f64 / 2.0).powi(2)).sqrt();
+        (d < r_pix - 1.0, d > r_pix + 1.0)
+    };
+    let mut interior = 0;
+    for (i, p) in film.pixels.iter().enumerate() {
+        let (inside, outside) = on_sphere(i);
+        let m = p.mean();
+        if outside {
+            assert!(m.iter().all(|&v| (v - 1.0).abs() < 1e-6), "background pixel {i} = {m:?}");
+        }
+        if inside {
+            interior += 1;
+        }
+    }
+    assert!(interior > 100);
+    // The interior pixels, each tested against its own standard error.
+    let interior_film = lightpath::film::Film {
+        width: film.width,
+        height: film.height,
+        pixels: film.pixels.iter().enumerate().filter(|(i, _)| on_sphere(*i).0).map(|(_, p)| *p).collect(),
+    };
+    assert_pixels_equal(&interior_film, |_| 0.5, StdError::PerPixel);
+}

@@ -1,0 +1,100 @@
+//! Light-only, BSDF-only and MIS renders of one small emissive scene estimate the same image:
+//! their 8×8 block means agree within 4σ of the difference's standard error (Šidák-free 4σ
+//! over 16 blocks × 3 channels × 2 pairs, so a mismatched pdf between the two MIS weights, or
+//! a missing pmf, shows up as a biased strategy). MIS has the smallest mean variance.
+
+mod common;
+
+use common::*;
+use lightpath::film::Film;
+use lightpath::scene::Strategy;
+
+/// A floor lit by a small, bright light high up (hard for BSDF sampling) and a large, dim one
+/// close to the floor and tilted (hard for light sampling), seen from straight above so that
+/// every pixel sees lit floor and each strategy finds every light often enough for its
+/// variance estimate to be meaningful.
+const SCENE: &str = r#"<scene version="3.0.0">
+    <integrator type="path"><integer name="max_depth" value="3"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="50"/>
+        <transform name="to_world"><lookat origin="0, 4, 0" target="0, 0, 0" up="0, 0, -1"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="256"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="32"/><rfilter type="box"/></film>
+    </sensor>
+    <shape type="rectangle">
+        <transform name="to_world"><rotate x="1" angle="-90"/><scale value="3"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.8, 0.6, 0.4"/></bsdf>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.4"/><rotate x="1" angle="90"/><translate y="2"/></transform>
+        <emitter type="area"><rgb name="radiance" value="20"/></emitter>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><rotate x="1" angle="60"/><scale value="1.5"/><translate x="-1" y="0.3" z="0.5"/></transform>
+        <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf></bsdf>
+        <emitter type="area"><rgb name="radiance" value="0.5, 1, 2"/></emitter>
+    </shape>
+</scene>"#;
+
+fn render_with(strategy: Strategy) -> Film {
+    let mut desc = load_str(SCENE);
+    desc.integrator.strategy = strategy;
+    desc.sampler.seed = 11;
+    render_desc(desc).0
+}
+
+/// Mean over the image of the per-pixel variance of the mean.
+fn mean_variance(f: &Film) -> f64 {
+    f.pixels.iter().map(|p| p.variance().iter().sum::<f64>() / p.count as f64).sum::<f64>() / f.pixels.len() as f64
+}
+
+/// Block-mean z-scores between two films.
+fn block_z(a: &Film, b: &Film) -> Vec<f64> {
+    let (w, block) = (a.width as usize, 8);
+    let mut zs = Vec::new();
+    for by in 0..a.height as usize / block {
+        for bx in 0..w / block {
+            for c in 0..3 {
+                let (mut d, mut v) = (0.0, 0.0);
+                for y in by * block..(by + 1) * block {
+                    for x in bx * block..(bx + 1) * block {
+                        let (pa, pb) = (&a.pixels[y * w + x], &b.pixels[y * w + x]);
+                        d += pa.mean()[c] - pb.mean()[c];
+                        v += pa.variance()[c] / pa.count as f64 + pb.variance()[c] / pb.count as f64;
+                    }
+                }
+                zs.push(d / v.sqrt());
+            }
+        }
+    }
+    zs
+}
+
+#[test]
+fn strategies_agree_and_mis_has_least_variance() {
+    let mis = render_with(Strategy::Mis);
+    let light = render_with(Strategy::LightOnly);
+    let bsdf = render_with(Strategy::BsdfOnly);
+    for (name, other) in [("light-only", &light), ("bsdf-only", &bsdf)] {
+        let zs = block_z(&mis, other);
+        let worst = zs.iter().fold(0f64, |m, z| m.max(z.abs()));
+        assert!(worst < 4.0, "MIS vs {name}: a block differs by {worst}σ");
+    }
+    let (vm, vl, vb) = (mean_variance(&mis), mean_variance(&light), mean_variance(&bsdf));
+    assert!(vm < vl && vm < vb, "variance: MIS {vm}, light-only {vl}, BSDF-only {vb}");
+}
+
+/// The comparison can fail: a 5% bias in one strategy is far outside 4σ.
+#[test]
+fn block_test_detects_a_bias() {
+    let mis = render_with(Strategy::Mis);
+    let mut biased = render_with(Strategy::LightOnly);
+    for p in &mut biased.pixels {
+        for c in 0..3 {
+            p.sum[c] *= 1.05;
+            p.sum_sq[c] *= 1.05 * 1.05;
+        }
+    }
+    let worst = block_z(&mis, &biased).iter().fold(0f64, |m, z| m.max(z.abs()));
+    assert!(worst > 4.0, "a 5% bias went unnoticed (worst block {worst}σ)");
+}

@@ -1,0 +1,87 @@
+//! Agreement with independent references: Mitsuba 3's renders of the same scene files
+//! (`shared/references/`, compared by the z-tests its README defines), and the analytic
+//! answer of the closed furnace. Skipped, with a message, where `shared/` is absent.
+
+mod common;
+
+use common::*;
+
+/// The Cornell box scene file, rendered at its own resolution, agrees with Mitsuba 3's mean
+/// and per-sample variance by Mitsuba's per-pixel criterion and the tile/image-mean tests.
+#[test]
+fn cornell_matches_mitsuba() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping cornell_matches_mitsuba: ../shared/references not found");
+        return;
+    };
+    let dir = shared.join("references/cornell");
+    let spp = 256;
+    let mut desc = load(&dir.join("scene.xml"), &[("spp", "256")]);
+    desc.sampler.seed = 7;
+    let (film, stats) = render_desc(desc);
+    assert_eq!(stats.nan_samples, 0);
+    let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
+    let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
+    assert_eq!((w as u32, h as u32), (film.width, film.height));
+    let z = ztest(&means(&film), w, h, spp, &reference, &ref_var);
+    assert!(z.passed(), "{z:?}");
+}
+
+/// The built-in Cornell box is the same scene as the reference file: it passes the same test.
+#[test]
+fn embedded_cornell_matches_mitsuba() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping embedded_cornell_matches_mitsuba: ../shared/references not found");
+        return;
+    };
+    let dir = shared.join("references/cornell");
+    let spp = 128;
+    let mut desc = lightpath::scene::cornell_box();
+    desc.sampler.spp = spp;
+    desc.sampler.seed = 3;
+    let (film, _) = render_desc(desc);
+    let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
+    let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
+    let z = ztest(&means(&film), w, h, spp, &reference, &ref_var);
+    assert!(z.passed(), "{z:?}");
+}
+
+/// A depth cut the reference did not make must be caught: the test has the power to fail.
+#[test]
+fn cornell_test_detects_truncated_paths() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping cornell_test_detects_truncated_paths: ../shared/references not found");
+        return;
+    };
+    let dir = shared.join("references/cornell");
+    let spp = 128;
+    let mut desc = load(&dir.join("scene.xml"), &[]);
+    desc.sampler.spp = spp;
+    desc.integrator.max_depth = Some(4);
+    let (film, _) = render_desc(desc);
+    let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
+    let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
+    assert!(!ztest(&means(&film), w, h, spp, &reference, &ref_var).passed());
+}
+
+/// Inside a closed sphere with albedo 0.5 emitting 0.5, every pixel is 0.5/(1 − 0.5) = 1.
+/// Every pixel estimates the same integral, so each is tested against the pooled standard
+/// error at a Šidák-corrected level (4.9σ for 32×32×3), and the image mean within 4σ.
+#[test]
+fn furnace_inside_is_one() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping furnace_inside_is_one: ../shared/references not found");
+        return;
+    };
+    let desc = load(&shared.join("references/furnace_inside/scene.xml"), &[("spp", "256"), ("resx", "32"), ("resy", "32")]);
+    let (film, _) = render_desc(desc);
+    assert_pixels_equal(&film, |_| 1.0, StdError::Pooled);
+}
+
+#[test]
+fn erfc_matches_known_values() {
+    // erfc(1) = 0.157299207050285, erfc(3) = 2.20904969985854e-5, erfc(5) = 1.53745979442803e-12
+    for (x, v) in [(0.0, 1.0), (1.0, 0.157299207050285), (3.0, 2.20904969985854e-5), (5.0, 1.53745979442803e-12), (-1.0, 1.842700792949715)] {
+        assert!((erfc(x) - v).abs() <= 2e-7 * v, "erfc({x}) = {} vs {v}", erfc(x));
+    }
+}

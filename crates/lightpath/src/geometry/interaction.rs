@@ -1,0 +1,84 @@
+//! Surface hits and spawning rays from them without self-intersection.
+//!
+//! Rays leave a surface from a point pushed off the triangle's plane by the computed bound on
+//! the hit point's floating-point error (pbrt-v4 §6.8.6, after Wächter & Binder, "A Fast and
+//! Robust Method for Avoiding Self-Intersection", Ray Tracing Gems 2019): the offset scales
+//! with the coordinates' magnitude instead of being a fixed epsilon, and it goes to the side
+//! the new ray travels, so it works for rays leaving on either side.
+
+use crate::math::{Ray, Vec3};
+
+/// Everything the integrator needs to know about a ray's closest hit.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceHit {
+    /// Hit point.
+    pub p: Vec3,
+    /// Conservative absolute error bound of `p`, per axis.
+    pub p_error: Vec3,
+    /// Unit geometric normal (front side by counter-clockwise winding).
+    pub n_geometric: Vec3,
+    /// Unit shading normal (interpolated vertex normal, or `n_geometric`).
+    pub n_shading: Vec3,
+    /// Ray distance to the hit.
+    pub t: f32,
+    /// Index of the shape in the scene.
+    pub shape: u32,
+    /// Index of the triangle in the scene's global triangle list.
+    pub triangle: u32,
+}
+
+/// Fraction of a shadow ray's length left unchecked at its far end, so the light's own
+/// surface (already offset toward the ray) is never reported as an occluder.
+pub const SHADOW_EPSILON: f32 = 1e-4;
+
+/// `p` moved off its surface (normal `n`, error bound `p_error`) to the side of direction `w`,
+/// then rounded away from `p` so the offset survives the final rounding.
+pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
+    let d = n.abs().dot(p_error);
+    let mut offset = d * n;
+    if w.dot(n) < 0.0 {
+        offset = -offset;
+    }
+    let po = p + offset;
+    let round = |v: f32, o: f32| {
+        if o > 0.0 {
+            v.next_up()
+        } else if o < 0.0 {
+            v.next_down()
+        } else {
+            v
+        }
+    };
+    Vec3::new(round(po.x, offset.x), round(po.y, offset.y), round(po.z, offset.z))
+}
+
+impl SurfaceHit {
+    /// The origin for a ray leaving in direction `w`.
+    pub fn spawn_origin(&self, w: Vec3) -> Vec3 {
+        offset_ray_origin(self.p, self.p_error, self.n_geometric, w)
+    }
+    /// A ray leaving the surface in direction `w`.
+    pub fn spawn_ray(&self, w: Vec3) -> Ray {
+        Ray::new(self.spawn_origin(w), w)
+    }
+    /// A shadow ray toward `p_to` (a point already offset off its own surface): it reaches
+    /// the target at `t = 1`; test it over `(0, 1 - SHADOW_EPSILON)`.
+    pub fn spawn_ray_to(&self, p_to: Vec3) -> Ray {
+        let o = self.spawn_origin(p_to - self.p);
+        Ray::new(o, p_to - o)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offset_goes_to_the_side_of_the_ray() {
+        let n = Vec3::Z;
+        let p = Vec3::new(1000.0, -3.0, 0.0);
+        let err = Vec3::splat(1e-4);
+        assert!(offset_ray_origin(p, err, n, Vec3::new(0.3, 0.0, 1.0)).z > 0.0);
+        assert!(offset_ray_origin(p, err, n, Vec3::new(0.3, 0.0, -1.0)).z < 0.0);
+    }
+}

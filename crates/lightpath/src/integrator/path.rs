@@ -1,0 +1,191 @@
+//! The path tracer: an iterative estimator of the rendering equation
+//! `L_o = L_e + ∫ f_r L_i cos θ dω` with next-event estimation and BSDF sampling combined
+//! by the power heuristic (Veach 1997, §9.2), and Russian roulette.
+//!
+//! Depth follows Mitsuba: a path of `depth` segments; `max_depth` 1 sees only emitters,
+//! 2 adds direct lighting. The vertex reached by the camera ray has index 0.
+
+use crate::bsdf::SurfaceBsdf;
+use crate::color::Rgb;
+use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
+use crate::light::ShadowTarget;
+use crate::math::{Ray, Vec2, Vec3};
+use crate::sampler::SampleStream;
+use crate::sampling::power_heuristic;
+use crate::scene::{IntegratorDesc, Scene, Strategy};
+
+/// Survival probability bounds for Russian roulette: q = clamp(max(β), 0.05, 0.95).
+const RR_MIN: f32 = 0.05;
+const RR_MAX: f32 = 0.95;
+
+/// Counters a render sums over its paths.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PathStats {
+    /// Rays traced, camera, continuation and shadow rays alike.
+    pub rays: u64,
+}
+
+/// What the next vertex needs to know about the previous one, for the MIS weight of emission
+/// that a BSDF-sampled ray finds.
+#[derive(Clone, Copy, Debug)]
+struct PrevVertex {
+    /// Where the ray left from.
+    p: Vec3,
+    /// Solid-angle pdf with which the BSDF sampled the ray.
+    bsdf_pdf: f32,
+    /// Camera rays and delta lobes: light sampling could not have found this direction.
+    specular: bool,
+}
+
+/// The random numbers of one bounce, always drawn in this order and number, so every
+/// decision at every depth has its own fixed sample dimensions.
+struct BounceSamples {
+    light_pick: f32,
+    light_uv: Vec2,
+    roulette: f32,
+    bsdf_lobe: f32,
+    bsdf_uv: Vec2,
+}
+
+impl BounceSamples {
+    fn draw(s: &mut SampleStream) -> BounceSamples {
+        BounceSamples {
+            light_pick: s.next_1d(),
+            light_uv: s.next_2d(),
+            roulette: s.next_1d(),
+            bsdf_lobe: s.next_1d(),
+            bsdf_uv: s.next_2d(),
+        }
+    }
+}
+
+/// The path tracer with its parameters.
+#[derive(Clone, Copy, Debug)]
+pub struct PathIntegrator {
+    /// Longest path in segments (`u32::MAX`: unbounded).
+    max_depth: u32,
+    /// First path depth at which Russian roulette applies.
+    rr_depth: u32,
+    strategy: Strategy,
+}
+
+impl PathIntegrator {
+    /// The integrator a description asks for.
+    pub fn new(desc: &IntegratorDesc) -> PathIntegrator {
+        PathIntegrator { max_depth: desc.max_depth.unwrap_or(u32::MAX), rr_depth: desc.rr_depth, strategy: desc.strategy }
+    }
+
+    /// Radiance arriving along the camera ray `ray` (valid within `(0, t_max)`).
+    pub fn li(&self, scene: &Scene, mut ray: Ray, mut t_max: f32, sampler: &mut SampleStream, stats: &mut PathStats) -> Rgb {
+        let mut radiance = Rgb::BLACK;
+        if self.max_depth == 0 {
+            return radiance; // Mitsuba: a depth of 0 renders nothing, not even emitters
+        }
+        // β: the path throughput, Π f·cos/pdf over the vertices so far (divided by roulette).
+        let mut throughput = Rgb::WHITE;
+        let mut prev = PrevVertex { p: ray.o, bsdf_pdf: 0.0, specular: true };
+        let mut depth = 0u32;
+        loop {
+            // ---- 1. Trace the ray to its closest hit ----
+            stats.rays += 1;
+            let Some(hit) = scene.intersect(&ray, t_max) else {
+                // ---- 2. Escaped: environment radiance, MIS-weighted ----
+                if let Some((id, env)) = scene.environment() {
+                    let w = self.emission_weight(&prev, || scene.light_pmf(id) * env.pdf_li());
+                    radiance += throughput * env.le() * w;
+                }
+                break;
+            };
+            let wo = -ray.d;
+
+            // ---- 3. Emission at the hit, MIS-weighted against light sampling ----
+            if let Some((id, light)) = scene.area_light(&hit) {
+                let le = light.l(hit.n_geometric, wo);
+                if !le.is_black() {
+                    let w = self.emission_weight(&prev, || scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric));
+                    radiance += throughput * le * w;
+                }
+            }
+
+            // A path of depth + 1 segments ends here if no further segment is allowed.
+            if depth + 1 >= self.max_depth {
+                break;
+            }
+            let u = BounceSamples::draw(sampler);
+            let Some(bsdf) = scene.material(&hit).at(hit.n_shading, wo) else {
+                break; // the back of a one-sided surface: black
+            };
+
+            // ---- 4. Next-event estimation: sample a light, trace a shadow ray ----
+            if self.strategy != Strategy::BsdfOnly && !bsdf.is_delta() {
+                radiance += throughput * self.sample_direct(scene, &hit, &bsdf, wo, &u, stats);
+            }
+
+            // ---- 5. Russian roulette: survive with q = clamp(max β, 0.05, 0.95), divide by q ----
+            if depth + 1 >= self.rr_depth {
+                let q = throughput.max_component().clamp(RR_MIN, RR_MAX);
+                if u.roulette >= q {
+                    break;
+                }
+                throughput /= q;
+            }
+
+            // ---- 6. Sample the BSDF for the next direction: β *= f·|cos θ|/pdf ----
+            let Some(bs) = bsdf.sample(wo, u.bsdf_lobe, u.bsdf_uv) else {
+                break;
+            };
+            let cos = bs.wi.dot(bsdf.normal()).abs();
+            throughput *= bs.f * (cos / bs.pdf);
+            if throughput.is_black() {
+                break;
+            }
+            prev = PrevVertex { p: hit.p, bsdf_pdf: bs.pdf, specular: bs.specular };
+            ray = hit.spawn_ray(bs.wi);
+            t_max = f32::INFINITY;
+            depth += 1;
+        }
+        radiance
+    }
+
+    /// MIS weight of emission found by BSDF sampling; `light_pdf` is the selection pmf times
+    /// the light's solid-angle pdf, the same product the light-sampling weight uses.
+    fn emission_weight(&self, prev: &PrevVertex, light_pdf: impl FnOnce() -> f32) -> f32 {
+        if prev.specular {
+            return 1.0;
+        }
+        match self.strategy {
+            Strategy::BsdfOnly => 1.0,
+            Strategy::LightOnly => 0.0,
+            Strategy::Mis => power_heuristic(prev.bsdf_pdf, light_pdf()),
+        }
+    }
+
+    /// One light sample at `hit`: pick a light by power, sample a direction toward it, and
+    /// return its unoccluded, MIS-weighted contribution f·L·|cos|·w / (pmf·pdf).
+    fn sample_direct(&self, scene: &Scene, hit: &SurfaceHit, bsdf: &SurfaceBsdf, wo: Vec3, u: &BounceSamples, stats: &mut PathStats) -> Rgb {
+        let Some((_, light, pmf)) = scene.sample_light(u.light_pick) else {
+            return Rgb::BLACK;
+        };
+        let Some(ls) = light.sample_li(hit.p, u.light_uv) else {
+            return Rgb::BLACK;
+        };
+        let f = bsdf.eval(wo, ls.wi) * ls.wi.dot(bsdf.normal()).abs();
+        if f.is_black() || ls.pdf <= 0.0 {
+            return Rgb::BLACK;
+        }
+        stats.rays += 1;
+        let visible = match ls.target {
+            ShadowTarget::Point(q) => scene.unoccluded(&hit.spawn_ray_to(q), 1.0 - SHADOW_EPSILON),
+            ShadowTarget::Infinity => scene.unoccluded(&hit.spawn_ray(ls.wi), f32::INFINITY),
+        };
+        if !visible {
+            return Rgb::BLACK;
+        }
+        let light_pdf = pmf * ls.pdf;
+        let w = match self.strategy {
+            Strategy::Mis => power_heuristic(light_pdf, bsdf.pdf(wo, ls.wi)),
+            _ => 1.0,
+        };
+        f * ls.radiance * (w / light_pdf)
+    }
+}
