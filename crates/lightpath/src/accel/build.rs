@@ -14,7 +14,7 @@ use crate::math::{Aabb, Vec3};
 /// Centroid bins per axis.
 const NUM_BINS: usize = 32;
 /// Nodes with at most this many primitives are always leaves.
-const MIN_LEAF: usize = 4;
+const MIN_LEAF: usize = 2;
 /// Nodes with more primitives than this are always split (also bounds `BvhNode::count`).
 const MAX_LEAF: usize = 16;
 /// Below this depth only median splits are made, which halve the primitive count, so a tree

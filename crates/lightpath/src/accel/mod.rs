@@ -104,6 +104,10 @@ impl Bvh {
 
     /// Visits the leaves whose boxes the ray enters before `t_max`, nearer child first.
     /// `leaf(prims)` returns whether to stop and the (possibly reduced) `t_max`.
+    ///
+    /// Both children of an interior node are tested together; the one the ray enters first is
+    /// visited next and the other is pushed with its entry distance, so that it is skipped
+    /// when popped if a hit found meanwhile lies before it.
     #[inline(always)]
     fn traverse(&self, ray: &Ray, t_max: f32, mut leaf: impl FnMut(&[u32]) -> (bool, f32)) {
         if self.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0 {
@@ -111,38 +115,54 @@ impl Bvh {
         }
         let rb = RayBox::new(ray);
         let mut t_cull = t_max * CULL_SLACK;
-        let mut stack = [0u32; STACK_SIZE];
+        if rb.entry(&self.nodes[0], t_cull).is_none() {
+            return;
+        }
+        let mut stack = [(0u32, 0f32); STACK_SIZE];
         let mut sp = 0;
         let mut index = 0;
         loop {
             let node = &self.nodes[index];
-            if rb.hit(node, t_cull) {
-                if node.is_leaf() {
-                    let first = node.offset as usize;
-                    let (stop, t) = leaf(&self.prim_indices[first..first + node.count as usize]);
-                    if stop {
-                        return;
+            if node.is_leaf() {
+                let first = node.offset as usize;
+                let (stop, t) = leaf(&self.prim_indices[first..first + node.count as usize]);
+                if stop {
+                    return;
+                }
+                t_cull = t * CULL_SLACK;
+            } else {
+                let (a, b) = (index + 1, node.offset as usize);
+                match (rb.entry(&self.nodes[a], t_cull), rb.entry(&self.nodes[b], t_cull)) {
+                    (Some(ta), Some(tb)) => {
+                        let (near, far, t_far) = if ta <= tb { (a, b, tb) } else { (b, a, ta) };
+                        stack[sp] = (far as u32, t_far);
+                        sp += 1;
+                        index = near;
+                        continue;
                     }
-                    t_cull = t * CULL_SLACK;
-                } else {
-                    // Visit first the child on the side the ray comes from along the split
-                    // axis, so closest hits are found early and shrink t_max for the rest.
-                    let (near, far) = if rb.neg[node.axis as usize] {
-                        (node.offset as usize, index + 1)
-                    } else {
-                        (index + 1, node.offset as usize)
-                    };
-                    stack[sp] = far as u32;
-                    sp += 1;
-                    index = near;
-                    continue;
+                    (Some(_), None) => {
+                        index = a;
+                        continue;
+                    }
+                    (None, Some(_)) => {
+                        index = b;
+                        continue;
+                    }
+                    (None, None) => {}
                 }
             }
-            if sp == 0 {
-                return;
+            // Pop the next subtree that the ray enters before the closest hit so far.
+            loop {
+                if sp == 0 {
+                    return;
+                }
+                sp -= 1;
+                let (next, t_entry) = stack[sp];
+                if t_entry <= t_cull {
+                    index = next as usize;
+                    break;
+                }
             }
-            sp -= 1;
-            index = stack[sp] as usize;
         }
     }
 
@@ -345,7 +365,7 @@ mod tests {
     #[test]
     fn slab_test_edge_cases() {
         let n = BvhNode::leaf(Aabb::new(Vec3::ZERO, Vec3::ONE), 0, 1);
-        let hit = |o: Vec3, d: Vec3, t: f32| RayBox::new(&Ray::new(o, d)).hit(&n, t);
+        let hit = |o: Vec3, d: Vec3, t: f32| RayBox::new(&Ray::new(o, d)).entry(&n, t).is_some();
         // Origin on each face plane, ray parallel to it (0·∞ cases), both zero signs.
         for s in [0.0f32, -0.0] {
             assert!(hit(Vec3::new(0.0, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
@@ -363,8 +383,8 @@ mod tests {
         assert!(!hit(Vec3::splat(-2.0), Vec3::ONE, 0.9));
         // A zero-extent box hit head-on.
         let flat = BvhNode::leaf(Aabb::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(1.0, 1.0, 1.0)), 0, 1);
-        assert!(RayBox::new(&Ray::new(Vec3::new(0.3, 0.3, 0.0), Vec3::Z)).hit(&flat, 2.0));
+        assert!(RayBox::new(&Ray::new(Vec3::new(0.3, 0.3, 0.0), Vec3::Z)).entry(&flat, 2.0).is_some());
         let point = BvhNode::leaf(Aabb::new(Vec3::splat(0.1), Vec3::splat(0.1)), 0, 1);
-        assert!(RayBox::new(&Ray::new(Vec3::ZERO, Vec3::ONE)).hit(&point, 1.0));
+        assert!(RayBox::new(&Ray::new(Vec3::ZERO, Vec3::ONE)).entry(&point, 1.0).is_some());
     }
 }

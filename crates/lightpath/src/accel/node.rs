@@ -1,6 +1,7 @@
 //! The flattened BVH node and the robust ray–box slab test.
 
 use crate::math::{Aabb, Ray};
+use glam::{BVec3A, Vec3A};
 
 /// One BVH node, 32 bytes so that two share a 64-byte cache line.
 ///
@@ -45,10 +46,10 @@ impl BvhNode {
 
 /// Per-ray data for the slab test: origin, reciprocal direction and direction signs.
 pub(crate) struct RayBox {
-    o: [f32; 3],
-    inv_d: [f32; 3],
+    o: Vec3A,
+    inv_d: Vec3A,
     /// Per axis: the ray travels towards −∞, so it meets `max` before `min`.
-    pub neg: [bool; 3],
+    neg: BVec3A,
 }
 
 /// Ize 2013, "Robust BVH Ray Traversal" (JCGT 2(2)): with correctly rounded
@@ -59,37 +60,32 @@ pub(crate) const FAR_SCALE: f32 = 1.0 + 2.0 * (3.0 * (f32::EPSILON * 0.5)) / (1.
 impl RayBox {
     /// Precomputes the reciprocal direction of `ray`.
     pub fn new(ray: &Ray) -> RayBox {
-        let d: [f32; 3] = ray.d.into();
         // A zero component gives an infinite reciprocal. Map −0 to +0 first: with +∞, an
         // origin on a slab plane yields NaN (0·∞) only for the `near` bound on the `min` plane
-        // or the `far` bound on the `max` plane, both of which `hit` ignores; with −∞ the far
+        // or the `far` bound on the `max` plane, both of which `entry` ignores; with −∞ the far
         // bound on the `min` plane would become −∞ and wrongly reject the box.
         let inv = |x: f32| if x == 0.0 { f32::INFINITY } else { 1.0 / x };
-        let inv_d = [inv(d[0]), inv(d[1]), inv(d[2])];
-        RayBox { o: ray.o.into(), inv_d, neg: [inv_d[0] < 0.0, inv_d[1] < 0.0, inv_d[2] < 0.0] }
+        let inv_d = Vec3A::new(inv(ray.d.x), inv(ray.d.y), inv(ray.d.z));
+        RayBox { o: ray.o.into(), inv_d, neg: inv_d.cmplt(Vec3A::ZERO) }
     }
 
-    /// True when the ray's interval `[0, t_max]` overlaps the node's box (boundary included).
+    /// The distance at which the ray's interval `[0, t_max]` enters the node's box, or `None`
+    /// when it misses it (boundary included). The three slabs are tested at once in SIMD lanes.
     #[inline(always)]
-    pub fn hit(&self, n: &BvhNode, t_max: f32) -> bool {
-        let mut t0 = 0.0f32;
+    pub fn entry(&self, n: &BvhNode, t_max: f32) -> Option<f32> {
+        let (min, max) = (Vec3A::from_array(n.min), Vec3A::from_array(n.max));
+        let near = (Vec3A::select(self.neg, max, min) - self.o) * self.inv_d;
+        let far = (Vec3A::select(self.neg, min, max) - self.o) * self.inv_d * FAR_SCALE;
+        // A NaN (0·∞: the ray runs inside the plane of a slab it is parallel to) must leave
+        // the interval unchanged: the ray is on the boundary, which counts as inside. max/min
+        // with a NaN first operand return the second, both for f32::max and for SSE's maxps,
+        // so these map NaN lanes to ∓∞ and leave the others as they are.
+        let near = near.max(Vec3A::NEG_INFINITY);
+        let far = far.min(Vec3A::INFINITY);
+        let t0 = near.max_element().max(0.0);
         // Clamp so that a slab entry at +∞ (an origin outside a slab the ray is parallel to)
         // rejects the box even for an unbounded ray.
-        let mut t1 = t_max.min(f32::MAX);
-        for a in 0..3 {
-            let (near, far) = if self.neg[a] { (n.max[a], n.min[a]) } else { (n.min[a], n.max[a]) };
-            let tn = (near - self.o[a]) * self.inv_d[a];
-            let tf = (far - self.o[a]) * self.inv_d[a] * FAR_SCALE;
-            // Written as comparisons rather than min/max so that a NaN (0·∞: the ray runs
-            // inside the plane of a slab it is parallel to) leaves the interval unchanged: the
-            // ray is on the boundary, which counts as inside.
-            if tn > t0 {
-                t0 = tn;
-            }
-            if tf < t1 {
-                t1 = tf;
-            }
-        }
-        t0 <= t1
+        let t1 = far.min_element().min(t_max.min(f32::MAX));
+        (t0 <= t1).then_some(t0)
     }
 }

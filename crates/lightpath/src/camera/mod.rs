@@ -100,3 +100,72 @@ impl Camera {
         (ray, (self.far_clip - self.near_clip) * inv_z * scale)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::look_at;
+
+    fn desc(aperture_radius: f32, fov_axis: FovAxis) -> CameraDesc {
+        CameraDesc {
+            to_world: look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.0, 2.0, 4.0), Vec3::Y).unwrap(),
+            fov_degrees: 90.0,
+            fov_axis,
+            near_clip: 0.01,
+            far_clip: 100.0,
+            aperture_radius,
+            focus_distance: 5.0,
+        }
+    }
+
+    fn sample(x: f32, y: f32) -> CameraSample {
+        CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::splat(0.5) }
+    }
+
+    /// Mitsuba's camera space: the image's left edge looks toward +X, its top toward +Y.
+    #[test]
+    fn pinhole_orientation_and_field_of_view() {
+        let cam = Camera::new(&desc(0.0, FovAxis::X), 200, 100).unwrap();
+        let (centre, _) = cam.generate_ray(&sample(100.0, 50.0));
+        assert!((centre.d - Vec3::Z).length() < 1e-6);
+        let (left, _) = cam.generate_ray(&sample(0.0, 50.0));
+        // fov 90° along x: the left edge is 45° off axis toward +X.
+        assert!((left.d - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-6, "{:?}", left.d);
+        let (top, _) = cam.generate_ray(&sample(100.0, 0.0));
+        assert!(top.d.y > 0.0 && (top.d.y / top.d.z - 0.5).abs() < 1e-6, "aspect 2: tan y = 0.5");
+        // Rays start on the near plane, 0.01 along the view axis.
+        assert!((left.o.z - 3.01).abs() < 1e-5);
+        let cam_y = Camera::new(&desc(0.0, FovAxis::Y), 200, 100).unwrap();
+        let (top, _) = cam_y.generate_ray(&sample(100.0, 0.0));
+        assert!((top.d.y / top.d.z - 1.0).abs() < 1e-6);
+    }
+
+    /// Every lens sample of a film point passes through the same point on the focus plane.
+    #[test]
+    fn thin_lens_focuses_on_the_focus_plane() {
+        let cam = Camera::new(&desc(0.5, FovAxis::X), 64, 64).unwrap();
+        let mut focus_points = Vec::new();
+        for (i, j) in [(0.1, 0.2), (0.9, 0.5), (0.5, 0.99), (0.3, 0.7)] {
+            let (ray, _) = cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(i, j) });
+            // The focus plane is z = 3 + 5 in world space.
+            let t = (8.0 - ray.o.z) / ray.d.z;
+            focus_points.push(ray.at(t));
+        }
+        for p in &focus_points[1..] {
+            assert!((*p - focus_points[0]).length() < 1e-4, "{focus_points:?}");
+        }
+        let (a, _) = cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.1, 0.2) });
+        let (b, _) = cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.9, 0.5) });
+        assert!((a.o - b.o).length() > 0.1, "the lens has an aperture");
+    }
+
+    #[test]
+    fn rejects_bad_parameters() {
+        let mut d = desc(0.0, FovAxis::X);
+        d.fov_degrees = 180.0;
+        assert!(Camera::new(&d, 8, 8).is_err());
+        let mut d = desc(0.0, FovAxis::X);
+        d.to_world = Mat4::ZERO;
+        assert!(Camera::new(&d, 8, 8).is_err());
+    }
+}

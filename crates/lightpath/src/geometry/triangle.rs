@@ -99,7 +99,41 @@ impl RayShear {
         if !self.valid {
             return None;
         }
-        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        // Dispatch once per call on the ray's axis permutation to a copy of the test with the
+        // axes as constants, so that vertex components are read directly rather than through
+        // run-time indices (the branch always goes the same way for a given ray).
+        let hit = self.intersect_nonzero_area(p0, p1, p2, t_max)?;
+        // A collinear triangle can project to a sliver of rounding-error width; reject it
+        // explicitly. Only reached for hits, so the f64 work is rare.
+        (!is_degenerate(p0, p1, p2)).then_some(hit)
+    }
+
+    /// [`RayShear::intersect`] for a triangle known to have non-zero area (a scene drops
+    /// zero-area triangles when it is built), without the degeneracy check.
+    #[inline(always)]
+    pub fn intersect_nonzero_area(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriangleHit> {
+        if !self.valid {
+            return None;
+        }
+        match (self.kx, self.ky, self.kz) {
+            (1, 2, 0) => self.intersect_permuted::<1, 2, 0>(p0, p1, p2, t_max),
+            (2, 1, 0) => self.intersect_permuted::<2, 1, 0>(p0, p1, p2, t_max),
+            (2, 0, 1) => self.intersect_permuted::<2, 0, 1>(p0, p1, p2, t_max),
+            (0, 2, 1) => self.intersect_permuted::<0, 2, 1>(p0, p1, p2, t_max),
+            (0, 1, 2) => self.intersect_permuted::<0, 1, 2>(p0, p1, p2, t_max),
+            _ => self.intersect_permuted::<1, 0, 2>(p0, p1, p2, t_max),
+        }
+    }
+
+    #[inline(always)]
+    fn intersect_permuted<const KX: usize, const KY: usize, const KZ: usize>(
+        &self,
+        p0: Vec3,
+        p1: Vec3,
+        p2: Vec3,
+        t_max: f32,
+    ) -> Option<TriangleHit> {
+        let (kx, ky, kz) = (KX, KY, KZ);
         // Vertices relative to the ray origin.
         let a = p0 - self.o;
         let b = p1 - self.o;
@@ -178,18 +212,13 @@ impl RayShear {
             return None;
         }
 
-        // A collinear triangle can project to a sliver of rounding-error width; reject it
-        // explicitly. Only reached for hits, so the f64 work is rare.
-        if is_degenerate(p0, p1, p2) {
-            return None;
-        }
         Some(TriangleHit { t, b1: v * inv_det, b2: w * inv_det })
     }
 }
 
 /// True when the triangle has zero area: the cross product of its edges, evaluated in f64
 /// (where differences of f32 values of similar magnitude are exact), is exactly zero.
-fn is_degenerate(p0: Vec3, p1: Vec3, p2: Vec3) -> bool {
+pub fn is_degenerate(p0: Vec3, p1: Vec3, p2: Vec3) -> bool {
     let e1 = p1.as_dvec3() - p0.as_dvec3();
     let e2 = p2.as_dvec3() - p0.as_dvec3();
     e1.cross(e2) == glam::DVec3::ZERO

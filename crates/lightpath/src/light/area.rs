@@ -84,3 +84,102 @@ impl AreaLight {
         PI * self.area * self.radiance.average()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::triangle::intersect_triangle;
+    use crate::math::Ray;
+    use crate::testing::Chi2Test;
+
+    /// Chi-square tests in this module (Šidák family size).
+    const FAMILY: usize = 3;
+
+    /// A parallelogram around `c` with half-edges `a` and `b`; its normal is `b × a`.
+    fn quad(c: Vec3, a: Vec3, b: Vec3) -> [[Vec3; 3]; 2] {
+        let (p0, p1, p2, p3) = (c - a - b, c + a - b, c + a + b, c - a + b);
+        [[p0, p1, p2], [p0, p2, p3]]
+    }
+
+    /// The exact density of directions `sample_li` produces from `p`: the solid-angle pdf of
+    /// every front-facing surface point along `w` (points hidden behind others are sampled too,
+    /// since sampling does not test visibility).
+    fn direction_pdf(light: &AreaLight, p: Vec3, w: Vec3) -> f32 {
+        let ray = Ray::new(p, w);
+        light
+            .triangles
+            .iter()
+            .filter_map(|&[a, b, c]| {
+                let hit = intersect_triangle(&ray, a, b, c, f32::INFINITY)?;
+                let n = (b - a).cross(c - a).normalize();
+                Some(light.pdf_li(p, ray.at(hit.t), n))
+            })
+            .sum()
+    }
+
+    fn check(name: &str, light: &AreaLight, p: Vec3) {
+        Chi2Test::spherical(name)
+            .test_count(FAMILY)
+            .run(|u| light.sample_li(p, u).map(|s| s.wi), |w: Vec3| direction_pdf(light, p, w))
+            .assert_passed();
+    }
+
+    /// A single quad above the point, facing it (normal −z).
+    #[test]
+    fn sample_li_chi2_facing_quad() {
+        let tris = quad(Vec3::new(0.2, 0.0, 1.0), Vec3::new(0.0, 0.5, 0.0), Vec3::new(0.7, 0.0, 0.0));
+        let light = AreaLight::new(tris.to_vec(), Rgb::splat(1.0)).unwrap();
+        check("area_light_facing_quad", &light, Vec3::ZERO);
+    }
+
+    /// Two quads of different sizes and distances, one seen almost edge-on: exercises the
+    /// area-proportional triangle choice and the cosine at the light.
+    #[test]
+    fn sample_li_chi2_two_quads_grazing() {
+        let mut tris = quad(Vec3::new(0.0, 0.0, 2.0), Vec3::new(0.0, 1.0, 0.0), Vec3::new(1.0, 0.0, 0.0)).to_vec();
+        tris.extend(quad(Vec3::new(1.0, 0.0, 0.05), Vec3::new(0.0, 0.3, 0.0), Vec3::new(0.0, 0.0, 0.04)));
+        tris.extend(quad(Vec3::new(-0.8, 0.6, 0.4), Vec3::new(0.0, 0.2, 0.0), Vec3::new(0.0, 0.0, 0.3)));
+        // Orient all front faces toward the origin.
+        for t in &mut tris {
+            let n = (t[1] - t[0]).cross(t[2] - t[0]);
+            if n.dot(t[0]) > 0.0 {
+                t.swap(1, 2);
+            }
+        }
+        let light = AreaLight::new(tris, Rgb::splat(1.0)).unwrap();
+        check("area_light_two_quads_grazing", &light, Vec3::ZERO);
+    }
+
+    /// A large light very close to the point: most directions of the hemisphere.
+    #[test]
+    fn sample_li_chi2_large_and_close() {
+        // Normal (3, 0, 0) × (0, 3, 0) ∝ −z: facing down, toward the origin.
+        let tris = quad(Vec3::new(0.0, 0.0, 0.1), Vec3::new(0.0, 3.0, 0.0), Vec3::new(3.0, 0.0, 0.0)).to_vec();
+        let light = AreaLight::new(tris, Rgb::splat(1.0)).unwrap();
+        check("area_light_large_close", &light, Vec3::ZERO);
+    }
+
+    /// Seen from behind, the light emits nothing and sampling never succeeds; `l` is front-only.
+    #[test]
+    fn back_faces_do_not_emit() {
+        let tris = quad(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.0, 0.5, 0.0));
+        let light = AreaLight::new(tris.to_vec(), Rgb::splat(2.0)).unwrap();
+        // The quad's normal is +z: the origin, below it, sees its back.
+        assert!((0..100).all(|i| light.sample_li(Vec3::ZERO, Vec2::new(i as f32 / 100.0, 0.3)).is_none()));
+        assert!(light.sample_li(Vec3::new(0.0, 0.0, 2.0), Vec2::splat(0.4)).is_some());
+        assert!(light.l(Vec3::Z, Vec3::Z) == Rgb::splat(2.0) && light.l(Vec3::Z, -Vec3::Z).is_black());
+    }
+
+    /// sample_li's pdf and radiance agree with pdf_li and l at the sampled point.
+    #[test]
+    fn sample_matches_pdf_li() {
+        let tris = quad(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.5, 0.0), Vec3::new(0.5, 0.0, 0.0));
+        let light = AreaLight::new(tris.to_vec(), Rgb::splat(1.0)).unwrap();
+        for i in 0..64 {
+            let u = Vec2::new((i % 8) as f32 / 8.0 + 0.01, (i / 8) as f32 / 8.0 + 0.02);
+            let s = light.sample_li(Vec3::ZERO, u).unwrap();
+            let pdf = direction_pdf(&light, Vec3::ZERO, s.wi);
+            assert!((pdf - s.pdf).abs() <= 1e-3 * s.pdf, "{pdf} vs {}", s.pdf);
+        }
+    }
+}

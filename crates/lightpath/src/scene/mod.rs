@@ -12,7 +12,7 @@ use crate::bsdf::Material;
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
-use crate::geometry::triangle::{triangle_position_error, RayShear, TriangleHit};
+use crate::geometry::triangle::{is_degenerate, triangle_position_error, RayShear, TriangleHit};
 use crate::geometry::{SurfaceHit, TriangleMesh};
 use crate::light::{AreaLight, ConstantLight, Light};
 use crate::math::{Aabb, Ray, Vec3};
@@ -171,7 +171,12 @@ impl Scene {
             shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light });
         }
 
-        let prim_bounds: Vec<Aabb> = triangles.iter().map(|t| Aabb::from_points(t)).collect();
+        // Zero-area triangles can never be hit: an empty box keeps them out of the BVH, so the
+        // intersection test need not check for them.
+        let prim_bounds: Vec<Aabb> = triangles
+            .iter()
+            .map(|&[a, b, c]| if is_degenerate(a, b, c) { Aabb::EMPTY } else { Aabb::from_points(&[a, b, c]) })
+            .collect();
         let bvh = Bvh::build(&prim_bounds);
         let bounds = prim_bounds.iter().fold(Aabb::EMPTY, |b, &p| b.union(p));
 
@@ -224,7 +229,7 @@ impl Scene {
         let mut closest: Option<TriangleHit> = None;
         let (prim, _) = self.bvh.closest_hit(ray, t_max, |i, t_max| {
             let [p0, p1, p2] = self.triangles[i as usize];
-            let hit = shear.intersect(p0, p1, p2, t_max)?;
+            let hit = shear.intersect_nonzero_area(p0, p1, p2, t_max)?;
             closest = Some(hit);
             Some(hit.t)
         })?;
@@ -237,7 +242,7 @@ impl Scene {
         let shear = RayShear::new(ray);
         !self.bvh.any_hit(ray, t_max, |i, t_max| {
             let [p0, p1, p2] = self.triangles[i as usize];
-            shear.intersect(p0, p1, p2, t_max).is_some()
+            shear.intersect_nonzero_area(p0, p1, p2, t_max).is_some()
         })
     }
 
@@ -301,5 +306,62 @@ impl Scene {
     /// Probability that `sample_light` picks light `index`.
     pub fn light_pmf(&self, index: u32) -> f32 {
         self.light_selection.as_ref().map_or(0.0, |t| t.pmf(index as usize))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::chi2_discrete;
+
+    fn emitter(name: &str, size: f32, radiance: Rgb) -> ShapeDesc {
+        let mut mesh = TriangleMesh {
+            positions: vec![Vec3::ZERO, Vec3::new(size, 0.0, 0.0), Vec3::new(0.0, size, 0.0)],
+            ..Default::default()
+        };
+        mesh.indices.push([0, 1, 2]);
+        ShapeDesc {
+            name: name.into(),
+            mesh,
+            material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Rgb::splat(0.5) }),
+            emission: Some(radiance),
+        }
+    }
+
+    /// Lights are chosen in proportion to power π·A·avg(L), the environment included.
+    #[test]
+    fn light_selection_chi2() {
+        let mut desc = cornell_box();
+        desc.shapes = vec![
+            emitter("a", 1.0, Rgb::splat(1.0)),
+            emitter("b", 2.0, Rgb::new(3.0, 0.0, 0.0)),
+            emitter("c", 0.5, Rgb::splat(10.0)),
+            emitter("black", 1.0, Rgb::BLACK),
+        ];
+        desc.environment = Some(Rgb::splat(0.01));
+        let scene = Scene::new(desc).unwrap();
+        assert_eq!(scene.lights().len(), 4, "a black emitter is not a light");
+        let r = scene.bounds().bounding_sphere().1;
+        let pi = std::f64::consts::PI;
+        let expected = [pi * 0.5, pi * 2.0 * 1.0, pi * 0.125 * 10.0, pi * pi * (r as f64).powi(2) * 0.01];
+        for (l, e) in scene.lights().iter().zip(expected) {
+            assert!((l.power() as f64 - e).abs() < 1e-4 * e, "{} vs {e}", l.power());
+        }
+        chi2_discrete("light_selection", &expected, |u| scene.sample_light(u).unwrap().0 as usize, 1_000_000, 1).assert_passed();
+        for i in 0..4 {
+            let p = scene.light_pmf(i) as f64;
+            assert!((p - expected[i as usize] / expected.iter().sum::<f64>()).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn rejects_non_finite_vertices_and_bad_indices() {
+        let mut desc = cornell_box();
+        desc.shapes[1].mesh.positions[2].y = f32::NAN;
+        let e = Scene::new(desc).unwrap_err().to_string();
+        assert!(e.contains("red wall") && e.contains("vertex 2"), "{e}");
+        let mut desc = cornell_box();
+        desc.shapes[0].mesh.indices[0][1] = 1000;
+        assert!(Scene::new(desc).unwrap_err().to_string().contains("1000"));
     }
 }
