@@ -8,7 +8,8 @@ use crate::xml::{resolve_path, Elem, Tree};
 use glam::{DMat4, DVec3, Vec3};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
-use lightpath::scene::{
+use lightpath::texture::Texture;
+use lightpath::scene::{LightDesc, 
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
     SceneDesc, ShapeDesc, Strategy,
 };
@@ -468,7 +469,7 @@ impl Loader {
                 }
                 let reflectance = self.color(&p, "reflectance", false, 0.5)?;
                 p.props.finish(&["reflectance"])?;
-                Bsdf::One(BsdfDesc::Diffuse { reflectance })
+                Bsdf::One(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) })
             }
             "twosided" => {
                 let mut sides = Vec::new();
@@ -729,7 +730,7 @@ impl Loader {
         // Mitsuba's default BSDF: one-sided diffuse with reflectance 0.5.
         let material = material.unwrap_or_else(|| {
             MaterialDesc::one_sided(BsdfDesc::Diffuse {
-                reflectance: Rgb::splat(0.5),
+                reflectance: Texture::value(0.5),
             })
         });
         let file = e
@@ -780,12 +781,6 @@ impl Loader {
                         format!("rr_depth must be > 0, found {rr_depth}"),
                     ));
                 }
-                if hide {
-                    return Err(LoadError::unsupported(
-                        &loc_of("hide_emitters"),
-                        "hide_emitters=true is not supported",
-                    ));
-                }
                 Ok(IntegratorDesc {
                     max_depth: if max_depth < 0 {
                         None
@@ -794,6 +789,7 @@ impl Loader {
                     },
                     rr_depth: rr_depth as u32,
                     strategy: Strategy::Mis,
+                    hide_emitters: hide,
                 })
             }
             "moment" => {
@@ -1168,7 +1164,7 @@ impl Loader {
         let mut integrator = None;
         let mut sensor = None;
         let mut shapes = Vec::new();
-        let mut environment: Option<Rgb> = None;
+        let mut lights = Vec::new();
         for e in &tree.root.children {
             match e.tag.as_str() {
                 "integrator" => {
@@ -1201,9 +1197,7 @@ impl Loader {
                         return Err(LoadError::invalid(&e.loc, "an area emitter must be nested in a <shape> (or given an id and referenced from one)"));
                     }
                     match self.emitter(e)? {
-                        Emitter::Constant(r) => {
-                            environment = Some(environment.unwrap_or(Rgb::BLACK) + r)
-                        }
+                        Emitter::Constant(radiance) => lights.push(LightDesc::Constant { radiance }),
                         Emitter::Area(_) => {}
                     }
                 }
@@ -1241,7 +1235,7 @@ impl Loader {
             integrator: integrator.unwrap_or_default(),
             sampler,
             shapes,
-            environment,
+            lights,
         };
         Ok((desc, self.warnings))
     }

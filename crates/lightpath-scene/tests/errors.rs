@@ -114,7 +114,7 @@ fn undefined_variable_and_bad_numbers() {
 
 #[test]
 fn semantic_errors() {
-    let e = err("<scene version=\"3.0.0\"><integrator type=\"path\"><boolean name=\"hide_emitters\" value=\"true\"/></integrator><sensor type=\"perspective\"/></scene>");
+    let e = err("<scene version=\"3.0.0\"><integrator type=\"direct_projective\"/><sensor type=\"perspective\"/></scene>");
     assert_eq!(e.kind, ErrorKind::Unsupported);
     let e = err("<scene version=\"3.0.0\"><integrator type=\"path\"><integer name=\"max_depth\" value=\"-2\"/></integrator><sensor type=\"perspective\"/></scene>");
     assert!(e.to_string().contains("max_depth"), "{e}");

@@ -4,7 +4,8 @@ mod common;
 use common::*;
 use glam::{Mat4, Vec3, Vec4};
 use lightpath::color::Rgb;
-use lightpath::scene::{BsdfDesc, FilterDesc, FovAxis, SceneDesc};
+use lightpath::scene::{BsdfDesc, FilterDesc, FovAxis, LightDesc, SceneDesc};
+use lightpath::texture::Texture;
 use lightpath_scene::mesh::primitives;
 use lightpath_scene::{load_mitsuba, load_mitsuba_str, ErrorKind};
 use std::path::Path;
@@ -17,7 +18,7 @@ fn load(xml: &str) -> SceneDesc {
 
 fn refl(d: &SceneDesc, i: usize) -> Rgb {
     let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone();
-    reflectance
+    reflectance.constant().expect("a constant reflectance")
 }
 
 fn close(a: Rgb, b: [f32; 3], tol: f32) -> bool {
@@ -165,13 +166,13 @@ fn refs_and_ids() {
     assert_eq!(
         d.shapes[1].material.front,
         BsdfDesc::Diffuse {
-            reflectance: Rgb::new(0.1, 0.2, 0.3)
+            reflectance: Texture::Constant(Rgb::new(0.1, 0.2, 0.3))
         }
     );
     assert_eq!(
         d.shapes[1].material.back,
         Some(BsdfDesc::Diffuse {
-            reflectance: Rgb::splat(0.9)
+            reflectance: Texture::value(0.9)
         })
     );
     // default BSDF: one-sided diffuse 0.5
@@ -196,11 +197,15 @@ fn environment_and_area_emitters() {
            <emitter type="constant"><float name="radiance" value="1"/></emitter>
            <shape type="disk"><emitter type="area"/></shape>"#,
     ));
+    // Both are kept; the renderable scene rejects a second environment, as Mitsuba does.
     assert_eq!(
-        d.environment,
-        Some(Rgb::new(1.5, 2.0, 3.0)),
-        "constant emitters add up"
+        d.lights,
+        vec![
+            LightDesc::Constant { radiance: Rgb::new(0.5, 1.0, 2.0) },
+            LightDesc::Constant { radiance: Rgb::splat(1.0) }
+        ]
     );
+    assert!(lightpath::scene::Scene::new(d.clone()).is_err());
     assert_eq!(
         d.shapes[0].emission,
         Some(Rgb::WHITE),

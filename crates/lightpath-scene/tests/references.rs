@@ -64,10 +64,10 @@ fn cornell_box() {
     assert_eq!(
         white.front,
         lightpath::scene::BsdfDesc::Diffuse {
-            reflectance: Rgb::new(0.885809, 0.698859, 0.666422)
+            reflectance: lightpath::texture::Texture::Constant(Rgb::new(0.885809, 0.698859, 0.666422))
         }
     );
-    assert_eq!(d.environment, None);
+    assert!(d.lights.is_empty());
     // light faces down: its geometric normal is -Y.
     let [a, b, c] = light.mesh.triangle(0);
     let n = (b - a).cross(c - a).normalize();
@@ -112,7 +112,7 @@ fn furnace_inside() {
     assert_eq!(
         sh.material.front,
         lightpath::scene::BsdfDesc::Diffuse {
-            reflectance: Rgb::splat(0.5)
+            reflectance: lightpath::texture::Texture::value(0.5)
         }
     );
     // inward winding: the geometric normal of every face points to the centre

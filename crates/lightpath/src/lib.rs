@@ -26,5 +26,6 @@ pub mod sampling;
 pub mod scene;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
+pub mod texture;
 
 pub use color::Rgb;

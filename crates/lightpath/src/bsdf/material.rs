@@ -1,35 +1,50 @@
-//! Materials: which BSDF a surface shows on each side, and the world-space wrapper the
-//! integrator uses at a hit.
+//! Materials: the textured BSDF description of each side of a surface, evaluated at a hit
+//! into a [`Bsdf`] placed in world space ([`SurfaceBsdf`]).
 
-use super::{Bsdf, BsdfSample};
+use super::{Bsdf, BsdfFlags, BsdfSample, Diffuse, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Frame, Vec2, Vec3};
-use crate::scene::MaterialDesc;
+use crate::scene::{BsdfDesc, MaterialDesc};
+use crate::texture::TextureContext;
 
-/// A surface's BSDFs. Mitsuba semantics: the side is decided by `wo` against the shading
-/// normal; without a `back` BSDF the surface is black from behind (one-sided), and Mitsuba's
-/// `twosided` gives the back its own BSDF, evaluated with the normal flipped.
+impl BsdfDesc {
+    /// The BSDF with its textured parameters evaluated at `ctx`.
+    pub fn evaluate(&self, ctx: &TextureContext) -> Bsdf {
+        match self {
+            BsdfDesc::Diffuse { reflectance } => Bsdf::Diffuse(Diffuse::new(reflectance.eval(ctx))),
+        }
+    }
+}
+
+/// A surface's BSDFs. Mitsuba semantics: reflection-only models are one-sided (black from
+/// behind, the side being decided by `wo` against the shading normal) unless wrapped in
+/// `twosided`, which gives the back a BSDF of its own, evaluated with the normal flipped.
+/// Models that transmit light tell the sides apart themselves.
 #[derive(Clone, Debug)]
 pub struct Material {
-    front: Bsdf,
-    back: Option<Bsdf>,
+    front: BsdfDesc,
+    back: Option<BsdfDesc>,
 }
 
 impl Material {
     /// The material a description names.
     pub fn new(desc: &MaterialDesc) -> Material {
-        Material { front: Bsdf::new(&desc.front), back: desc.back.as_ref().map(Bsdf::new) }
+        Material { front: desc.front.clone(), back: desc.back.clone() }
     }
 
     /// The BSDF seen from direction `wo` (world space, pointing away from the surface) at a
     /// point with shading normal `n_shading`; `None` when that side does not scatter.
-    pub fn at(&self, n_shading: Vec3, wo: Vec3) -> Option<SurfaceBsdf<'_>> {
+    pub fn at(&self, n_shading: Vec3, wo: Vec3, ctx: &TextureContext) -> Option<SurfaceBsdf> {
         let cos = n_shading.dot(wo);
+        let front = self.front.evaluate(ctx);
+        if front.handles_both_sides() && self.back.is_none() {
+            return Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: front });
+        }
         if cos > 0.0 {
-            Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: &self.front })
+            Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: front })
         } else if cos < 0.0 {
-            let bsdf = self.back.as_ref()?;
-            Some(SurfaceBsdf { frame: Frame::from_z(-n_shading), bsdf })
+            let back = self.back.as_ref()?.evaluate(ctx);
+            Some(SurfaceBsdf { frame: Frame::from_z(-n_shading), bsdf: back })
         } else {
             None
         }
@@ -37,32 +52,32 @@ impl Material {
 }
 
 /// A BSDF placed at a hit: world-space directions in, world-space directions out.
-#[derive(Clone, Copy, Debug)]
-pub struct SurfaceBsdf<'a> {
+#[derive(Clone, Debug)]
+pub struct SurfaceBsdf {
     frame: Frame,
-    bsdf: &'a Bsdf,
+    bsdf: Bsdf,
 }
 
-impl SurfaceBsdf<'_> {
-    /// The shading normal on the side being shaded.
+impl SurfaceBsdf {
+    /// The shading normal of the local frame (+z).
     pub fn normal(&self) -> Vec3 {
         self.frame.n
     }
     /// f(wo, wi) without the cosine.
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
-        self.bsdf.eval(self.frame.to_local(wo), self.frame.to_local(wi))
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+        self.bsdf.eval(self.frame.to_local(wo), self.frame.to_local(wi), mode)
     }
     /// Solid-angle pdf of sampling `wi`.
-    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        self.bsdf.pdf(self.frame.to_local(wo), self.frame.to_local(wi))
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
+        self.bsdf.pdf(self.frame.to_local(wo), self.frame.to_local(wi), mode)
     }
     /// Samples a world-space direction.
-    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2) -> Option<BsdfSample> {
-        let s = self.bsdf.sample(self.frame.to_local(wo), uc, u)?;
+    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
+        let s = self.bsdf.sample(self.frame.to_local(wo), uc, u, mode)?;
         Some(BsdfSample { wi: self.frame.to_world(s.wi), ..s })
     }
-    /// True when only delta lobes remain.
-    pub fn is_delta(&self) -> bool {
-        self.bsdf.is_delta()
+    /// The lobes of the BSDF.
+    pub fn flags(&self) -> BsdfFlags {
+        self.bsdf.flags()
     }
 }

@@ -3,34 +3,102 @@
 //! Conventions (see ARCHITECTURE.md): `wo` points toward the previous path vertex (the camera
 //! side), `wi` is the sampled direction toward the next vertex or the light; both point away
 //! from the surface, are unit length and are given in the local frame where +z is the shading
-//! normal on the side `wo` lies. `eval` returns f(wo, wi) **without** the cosine; pdfs are per
-//! unit solid angle. A delta lobe's `BsdfSample::pdf` is the probability of having chosen it
-//! and its `f` already contains the delta's weight divided by the cosine.
+//! normal. Reflection-only models see `wo.z > 0` (the material flips the frame for the back of
+//! a two-sided surface); models that transmit ([`Bsdf::handles_both_sides`]) also get
+//! `wo.z < 0`, meaning `wo` is on the inside. `eval` returns f(wo, wi) **without** the cosine;
+//! pdfs are per unit solid angle. A delta lobe's `BsdfSample::pdf` is the probability of having
+//! chosen it, and its `f` is the lobe's weight divided by |cos θi|, so that the integrator's
+//! `f·|cos θi|/pdf` is the same expression for every lobe; `eval` and `pdf` are 0 for it.
 
 mod diffuse;
+pub mod fresnel;
 mod material;
+pub mod microfacet;
 
 pub use diffuse::Diffuse;
 pub use material::{Material, SurfaceBsdf};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
-use crate::scene::BsdfDesc;
+use std::ops::BitOr;
+
+/// Which quantity flows along the path: radiance (paths traced from the camera, the only
+/// mode lightpath's integrators use) or importance (from the lights). Refraction scales
+/// radiance by 1/η² but importance not, which keeps the BSDF adjoint consistent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TransportMode {
+    /// Camera paths carrying radiance.
+    Radiance,
+    /// Light paths carrying importance.
+    Importance,
+}
+
+/// A set of lobe kinds: reflection or transmission, each diffuse, glossy or specular (delta).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BsdfFlags(u8);
+
+impl BsdfFlags {
+    /// No lobe.
+    pub const NONE: BsdfFlags = BsdfFlags(0);
+    /// Scatters into the hemisphere of `wo`.
+    pub const REFLECTION: BsdfFlags = BsdfFlags(1);
+    /// Scatters through the surface.
+    pub const TRANSMISSION: BsdfFlags = BsdfFlags(2);
+    /// A smooth, wide lobe.
+    pub const DIFFUSE: BsdfFlags = BsdfFlags(4);
+    /// A non-delta but peaked lobe.
+    pub const GLOSSY: BsdfFlags = BsdfFlags(8);
+    /// A Dirac delta lobe.
+    pub const SPECULAR: BsdfFlags = BsdfFlags(16);
+
+    /// True when every flag of `other` is set.
+    pub fn contains(self, other: BsdfFlags) -> bool {
+        self.0 & other.0 == other.0
+    }
+    /// True for a delta lobe.
+    pub fn is_specular(self) -> bool {
+        self.contains(BsdfFlags::SPECULAR)
+    }
+    /// True for a transmission lobe.
+    pub fn is_transmission(self) -> bool {
+        self.contains(BsdfFlags::TRANSMISSION)
+    }
+    /// True when some lobe is not a delta (light sampling can help).
+    pub fn has_non_specular(self) -> bool {
+        self.0 & (BsdfFlags::DIFFUSE.0 | BsdfFlags::GLOSSY.0) != 0
+    }
+}
+
+impl BitOr for BsdfFlags {
+    type Output = BsdfFlags;
+    fn bitor(self, o: BsdfFlags) -> BsdfFlags {
+        BsdfFlags(self.0 | o.0)
+    }
+}
 
 /// A sampled direction.
 #[derive(Clone, Copy, Debug)]
 pub struct BsdfSample {
     /// Sampled direction (local frame when returned by [`Bsdf`], world by [`SurfaceBsdf`]).
     pub wi: Vec3,
-    /// f(wo, wi) without the cosine.
+    /// f(wo, wi) without the cosine (for a delta lobe: its weight divided by |cos θi|).
     pub f: Rgb,
-    /// Solid-angle pdf of `wi` (a lobe probability for delta lobes).
+    /// Solid-angle pdf of `wi` (for a delta lobe: the probability of having chosen it).
     pub pdf: f32,
-    /// True when a delta lobe was sampled: no MIS, the light sample could not have found `wi`.
-    pub specular: bool,
+    /// The kind of lobe that was sampled.
+    pub flags: BsdfFlags,
+    /// Relative index of refraction η_t/η_i across the surface for transmission, 1 otherwise.
+    pub eta: f32,
 }
 
-/// The closed set of BSDF models.
+impl BsdfSample {
+    /// True when a delta lobe was sampled: no MIS, light sampling could not have found `wi`.
+    pub fn is_specular(&self) -> bool {
+        self.flags.is_specular()
+    }
+}
+
+/// The closed set of BSDF models, with their parameters evaluated at a surface point.
 #[derive(Clone, Debug)]
 pub enum Bsdf {
     /// Lambertian reflection.
@@ -38,34 +106,33 @@ pub enum Bsdf {
 }
 
 impl Bsdf {
-    /// The BSDF a description names.
-    pub fn new(desc: &BsdfDesc) -> Bsdf {
-        match desc {
-            BsdfDesc::Diffuse { reflectance } => Bsdf::Diffuse(Diffuse::new(*reflectance)),
-        }
-    }
     /// f(wo, wi), without the cosine. Zero for delta lobes.
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         match self {
-            Bsdf::Diffuse(b) => b.eval(wo, wi),
+            Bsdf::Diffuse(b) => b.eval(wo, wi, mode),
         }
     }
     /// Samples `wi` given `wo`; `uc` picks a lobe, `u` the direction within it.
-    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
         match self {
-            Bsdf::Diffuse(b) => b.sample(wo, uc, u),
+            Bsdf::Diffuse(b) => b.sample(wo, uc, u, mode),
         }
     }
     /// Solid-angle pdf with which `sample` returns `wi`. Zero for delta lobes.
-    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
         match self {
-            Bsdf::Diffuse(b) => b.pdf(wo, wi),
+            Bsdf::Diffuse(b) => b.pdf(wo, wi, mode),
         }
     }
-    /// True when every lobe is a delta (light sampling cannot help).
-    pub fn is_delta(&self) -> bool {
+    /// The lobes this BSDF has.
+    pub fn flags(&self) -> BsdfFlags {
         match self {
-            Bsdf::Diffuse(_) => false,
+            Bsdf::Diffuse(_) => BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
         }
+    }
+    /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is
+    /// inside), which the material must not flip or blacken from behind.
+    pub fn handles_both_sides(&self) -> bool {
+        self.flags().is_transmission()
     }
 }

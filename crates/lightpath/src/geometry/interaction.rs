@@ -6,13 +6,15 @@
 //! with the coordinates' magnitude instead of being a fixed epsilon, and it goes to the side
 //! the new ray travels, so it works for rays leaving on either side.
 
-use crate::math::{Ray, Vec3};
+use crate::math::{Ray, Vec2, Vec3};
 
 /// Everything the integrator needs to know about a ray's closest hit.
 #[derive(Clone, Copy, Debug)]
 pub struct SurfaceHit {
     /// Hit point.
     pub p: Vec3,
+    /// Texture coordinates.
+    pub uv: Vec2,
     /// Conservative absolute error bound of `p`, per axis.
     pub p_error: Vec3,
     /// Unit geometric normal (front side by counter-clockwise winding).

@@ -5,7 +5,7 @@
 //! Depth follows Mitsuba: a path of `depth` segments; `max_depth` 1 sees only emitters,
 //! 2 adds direct lighting. The vertex reached by the camera ray has index 0.
 
-use crate::bsdf::SurfaceBsdf;
+use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::ShadowTarget;
@@ -14,7 +14,10 @@ use crate::sampler::SampleStream;
 use crate::sampling::power_heuristic;
 use crate::scene::{IntegratorDesc, Scene, Strategy};
 
-/// Survival probability bounds for Russian roulette: q = clamp(max(β), 0.05, 0.95).
+/// Camera paths carry radiance.
+const MODE: TransportMode = TransportMode::Radiance;
+
+/// Survival probability bounds for Russian roulette: q = clamp(max(β·η²), 0.05, 0.95).
 const RR_MIN: f32 = 0.05;
 const RR_MAX: f32 = 0.95;
 
@@ -67,12 +70,18 @@ pub struct PathIntegrator {
     /// First path depth at which Russian roulette applies.
     rr_depth: u32,
     strategy: Strategy,
+    hide_emitters: bool,
 }
 
 impl PathIntegrator {
     /// The integrator a description asks for.
     pub fn new(desc: &IntegratorDesc) -> PathIntegrator {
-        PathIntegrator { max_depth: desc.max_depth.unwrap_or(u32::MAX), rr_depth: desc.rr_depth, strategy: desc.strategy }
+        PathIntegrator {
+            max_depth: desc.max_depth.unwrap_or(u32::MAX),
+            rr_depth: desc.rr_depth,
+            strategy: desc.strategy,
+            hide_emitters: desc.hide_emitters,
+        }
     }
 
     /// Radiance arriving along the camera ray `ray` (valid within `(0, t_max)`).
@@ -83,6 +92,10 @@ impl PathIntegrator {
         }
         // β: the path throughput, Π f·cos/pdf over the vertices so far (divided by roulette).
         let mut throughput = Rgb::WHITE;
+        // The product of η² over the refractions so far: radiance is scaled by 1/η² through
+        // each interface, which must not make roulette kill paths inside glass (pbrt-v4's
+        // etaScale, Mitsuba's eta²).
+        let mut eta_scale = 1.0f32;
         let mut prev = PrevVertex { p: ray.o, bsdf_pdf: 0.0, specular: true };
         let mut depth = 0u32;
         loop {
@@ -91,15 +104,17 @@ impl PathIntegrator {
             let Some(hit) = scene.intersect(&ray, t_max) else {
                 // ---- 2. Escaped: environment radiance, MIS-weighted ----
                 if let Some((id, env)) = scene.environment() {
-                    let w = self.emission_weight(&prev, || scene.light_pmf(id) * env.pdf_li());
-                    radiance += throughput * env.le() * w;
+                    if !(self.hide_emitters && depth == 0) {
+                        let w = self.emission_weight(&prev, || scene.light_pmf(id) * env.pdf_le(ray.d));
+                        radiance += throughput * env.le(ray.d) * w;
+                    }
                 }
                 break;
             };
             let wo = -ray.d;
 
             // ---- 3. Emission at the hit, MIS-weighted against light sampling ----
-            if let Some((id, light)) = scene.area_light(&hit) {
+            if let Some((id, light)) = scene.area_light(&hit).filter(|_| !(self.hide_emitters && depth == 0)) {
                 let le = light.l(hit.n_geometric, wo);
                 if !le.is_black() {
                     let w = self.emission_weight(&prev, || scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric));
@@ -112,18 +127,18 @@ impl PathIntegrator {
                 break;
             }
             let u = BounceSamples::draw(sampler);
-            let Some(bsdf) = scene.material(&hit).at(hit.n_shading, wo) else {
+            let Some(bsdf) = scene.material(&hit).at(hit.n_shading, wo, &scene.texture_context(&hit)) else {
                 break; // the back of a one-sided surface: black
             };
 
             // ---- 4. Next-event estimation: sample a light, trace a shadow ray ----
-            if self.strategy != Strategy::BsdfOnly && !bsdf.is_delta() {
+            if self.strategy != Strategy::BsdfOnly && bsdf.flags().has_non_specular() {
                 radiance += throughput * self.sample_direct(scene, &hit, &bsdf, wo, &u, stats);
             }
 
-            // ---- 5. Russian roulette: survive with q = clamp(max β, 0.05, 0.95), divide by q ----
+            // ---- 5. Russian roulette: survive with q = clamp(max β·η², 0.05, 0.95), divide by q ----
             if depth + 1 >= self.rr_depth {
-                let q = throughput.max_component().clamp(RR_MIN, RR_MAX);
+                let q = (throughput.max_component() * eta_scale).clamp(RR_MIN, RR_MAX);
                 if u.roulette >= q {
                     break;
                 }
@@ -131,7 +146,7 @@ impl PathIntegrator {
             }
 
             // ---- 6. Sample the BSDF for the next direction: β *= f·|cos θ|/pdf ----
-            let Some(bs) = bsdf.sample(wo, u.bsdf_lobe, u.bsdf_uv) else {
+            let Some(bs) = bsdf.sample(wo, u.bsdf_lobe, u.bsdf_uv, MODE) else {
                 break;
             };
             let cos = bs.wi.dot(bsdf.normal()).abs();
@@ -139,7 +154,10 @@ impl PathIntegrator {
             if throughput.is_black() {
                 break;
             }
-            prev = PrevVertex { p: hit.p, bsdf_pdf: bs.pdf, specular: bs.specular };
+            if bs.flags.is_transmission() {
+                eta_scale *= bs.eta * bs.eta;
+            }
+            prev = PrevVertex { p: hit.p, bsdf_pdf: bs.pdf, specular: bs.is_specular() };
             ray = hit.spawn_ray(bs.wi);
             t_max = f32::INFINITY;
             depth += 1;
@@ -169,7 +187,7 @@ impl PathIntegrator {
         let Some(ls) = light.sample_li(hit.p, u.light_uv) else {
             return Rgb::BLACK;
         };
-        let f = bsdf.eval(wo, ls.wi) * ls.wi.dot(bsdf.normal()).abs();
+        let f = bsdf.eval(wo, ls.wi, MODE) * ls.wi.dot(bsdf.normal()).abs();
         if f.is_black() || ls.pdf <= 0.0 {
             return Rgb::BLACK;
         }
@@ -182,8 +200,9 @@ impl PathIntegrator {
             return Rgb::BLACK;
         }
         let light_pdf = pmf * ls.pdf;
+        // Delta lights cannot be hit by BSDF samples: the light sample is the only estimator.
         let w = match self.strategy {
-            Strategy::Mis => power_heuristic(light_pdf, bsdf.pdf(wo, ls.wi)),
+            Strategy::Mis if !ls.delta => power_heuristic(light_pdf, bsdf.pdf(wo, ls.wi, MODE)),
             _ => 1.0,
         };
         f * ls.radiance * (w / light_pdf)

@@ -62,7 +62,7 @@ impl AreaLight {
         let pdf = area_to_solid_angle_pdf(1.0 / self.area, dist_sq, cos_light);
         let err = triangle_position_error(p0, p1, p2, b[0], b[1], b[2]);
         let target = offset_ray_origin(q, err, n, -wi);
-        Some(LightSample { radiance: self.radiance, wi, pdf, target: ShadowTarget::Point(target) })
+        Some(LightSample { radiance: self.radiance, wi, pdf, target: ShadowTarget::Point(target), delta: false })
     }
 
     /// Solid-angle pdf of `sample_li` from `p` producing the point `q` with geometric normal `n`.

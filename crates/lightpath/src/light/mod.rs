@@ -30,10 +30,14 @@ pub struct LightSample {
     pub radiance: Rgb,
     /// Unit direction from the shading point toward the light.
     pub wi: Vec3,
-    /// Solid-angle pdf of `wi`, excluding light selection.
+    /// Solid-angle pdf of `wi`, excluding light selection (for a delta light: 1, the
+    /// probability of its only direction).
     pub pdf: f32,
     /// What the shadow ray must reach.
     pub target: ShadowTarget,
+    /// True for delta lights (points, spots, directional): no BSDF sample can find them, so
+    /// the light sample takes its full weight.
+    pub delta: bool,
 }
 
 /// The closed set of emitters.
@@ -58,6 +62,27 @@ impl Light {
         match self {
             Light::Area(l) => l.power(),
             Light::Constant(l) => l.power(),
+        }
+    }
+    /// True for lights at infinity that escaping rays see (environments).
+    pub fn is_environment(&self) -> bool {
+        match self {
+            Light::Area(_) => false,
+            Light::Constant(_) => true,
+        }
+    }
+    /// Radiance an escaping ray of direction `dir` receives from an environment light.
+    pub fn le(&self, _dir: Vec3) -> Rgb {
+        match self {
+            Light::Area(_) => Rgb::BLACK,
+            Light::Constant(l) => l.le(),
+        }
+    }
+    /// Solid-angle pdf of `sample_li` returning direction `dir` for an environment light.
+    pub fn pdf_le(&self, _dir: Vec3) -> f32 {
+        match self {
+            Light::Area(_) => 0.0,
+            Light::Constant(l) => l.pdf_li(),
         }
     }
 }

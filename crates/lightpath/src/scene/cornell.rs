@@ -7,6 +7,7 @@ use super::desc::*;
 use crate::color::Rgb;
 use crate::geometry::TriangleMesh;
 use crate::math::{look_at, Vec3};
+use crate::texture::Texture;
 
 /// Quads as four corners in counter-clockwise order seen from the front (the lit side).
 type Quad = [[f32; 3]; 4];
@@ -53,7 +54,7 @@ fn shape(name: &str, mesh: TriangleMesh, reflectance: Rgb, emission: Option<Rgb>
     ShapeDesc {
         name: format!("cornell box {name}"),
         mesh,
-        material: MaterialDesc::two_sided(BsdfDesc::Diffuse { reflectance }),
+        material: MaterialDesc::two_sided(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) }),
         emission,
     }
 }
@@ -76,7 +77,7 @@ pub fn cornell_box() -> SceneDesc {
             focus_distance: 1.0,
         },
         film: FilmDesc { width: 128, height: 128, filter: FilterDesc::Box },
-        integrator: IntegratorDesc { max_depth: Some(16), rr_depth: 5, strategy: Strategy::Mis },
+        integrator: IntegratorDesc { max_depth: Some(16), rr_depth: 5, ..Default::default() },
         sampler: SamplerDesc { spp: 64, seed: 0 },
         shapes: vec![
             shape("white surfaces", quads(&white), WHITE, None),
@@ -84,6 +85,6 @@ pub fn cornell_box() -> SceneDesc {
             shape("green wall", quads(&[GREEN_WALL]), GREEN, None),
             shape("light", quads(&[LIGHT]), Rgb::BLACK, Some(LIGHT_RADIANCE)),
         ],
-        environment: None,
+        lights: Vec::new(),
     }
 }

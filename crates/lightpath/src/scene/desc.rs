@@ -3,6 +3,7 @@
 
 use crate::color::Rgb;
 use crate::geometry::TriangleMesh;
+use crate::texture::Texture;
 use glam::Mat4;
 
 /// Everything needed to render one image.
@@ -18,8 +19,18 @@ pub struct SceneDesc {
     pub sampler: SamplerDesc,
     /// Triangle meshes with their materials and optional area emission.
     pub shapes: Vec<ShapeDesc>,
-    /// Radiance of a constant environment (Mitsuba `constant` emitter), if any.
-    pub environment: Option<Rgb>,
+    /// Emitters that are not attached to a shape (environments, point-like lights).
+    pub lights: Vec<LightDesc>,
+}
+
+/// An emitter not attached to a shape.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LightDesc {
+    /// Uniform radiance from every direction at infinity (Mitsuba `constant`).
+    Constant {
+        /// The radiance.
+        radiance: Rgb,
+    },
 }
 
 /// Which image axis `fov` spans (Mitsuba's `fov_axis`).
@@ -101,11 +112,13 @@ pub struct IntegratorDesc {
     pub rr_depth: u32,
     /// Estimator combination.
     pub strategy: Strategy,
+    /// Mitsuba's `hide_emitters`: emitters seen directly by the camera are black.
+    pub hide_emitters: bool,
 }
 
 impl Default for IntegratorDesc {
     fn default() -> Self {
-        IntegratorDesc { max_depth: None, rr_depth: 5, strategy: Strategy::Mis }
+        IntegratorDesc { max_depth: None, rr_depth: 5, strategy: Strategy::Mis, hide_emitters: false }
     }
 }
 
@@ -118,13 +131,13 @@ pub struct SamplerDesc {
     pub seed: u64,
 }
 
-/// A BSDF model and its parameters.
+/// A BSDF model and its (possibly textured) parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BsdfDesc {
     /// Lambertian reflection with the given albedo.
     Diffuse {
         /// Albedo in [0, 1] per channel.
-        reflectance: Rgb,
+        reflectance: Texture,
     },
 }
 

@@ -15,8 +15,9 @@ use crate::film::Filter;
 use crate::geometry::triangle::{is_degenerate, triangle_position_error, RayShear, TriangleHit};
 use crate::geometry::{SurfaceHit, TriangleMesh};
 use crate::light::{AreaLight, ConstantLight, Light};
-use crate::math::{Aabb, Ray, Vec3};
+use crate::math::{Aabb, Ray, Vec2, Vec3};
 use crate::sampling::AliasTable;
+use crate::texture::{Texture, TextureContext};
 
 /// Why a scene description cannot be rendered.
 #[derive(Debug, thiserror::Error)]
@@ -101,6 +102,17 @@ fn check_rgb(what: &str, c: Rgb, upper: Option<f32>) -> Result<(), SceneError> {
     }
 }
 
+fn check_texture(what: &str, t: &Texture, upper: Option<f32>) -> Result<(), SceneError> {
+    match t.constant() {
+        Some(c) => check_rgb(what, c, upper),
+        None if t.min_value() >= 0.0 && upper.is_none_or(|u| t.max_value() <= u) => Ok(()),
+        None => Err(SceneError::InvalidParameter {
+            what: what.into(),
+            message: format!("texture values [{}, {}] out of range", t.min_value(), t.max_value()),
+        }),
+    }
+}
+
 fn validate_mesh(s: &ShapeDesc) -> Result<(), SceneError> {
     let m = &s.mesh;
     check_finite(&s.name, "position", &m.positions)?;
@@ -152,7 +164,7 @@ impl Scene {
             let front = std::iter::once(&s.material.front);
             for b in front.chain(s.material.back.as_ref()) {
                 match b {
-                    BsdfDesc::Diffuse { reflectance } => check_rgb(&format!("{}: reflectance", s.name), *reflectance, Some(1.0))?,
+                    BsdfDesc::Diffuse { reflectance } => check_texture(&format!("{}: reflectance", s.name), reflectance, Some(1.0))?,
                 }
             }
             let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
@@ -180,13 +192,26 @@ impl Scene {
         let bvh = Bvh::build(&prim_bounds);
         let bounds = prim_bounds.iter().fold(Aabb::EMPTY, |b, &p| b.union(p));
 
-        let mut environment = None;
-        if let Some(radiance) = desc.environment {
-            check_rgb("environment radiance", radiance, None)?;
-            if !radiance.is_black() {
-                environment = Some(lights.len() as u32);
-                lights.push(Light::Constant(ConstantLight::new(radiance, bounds.bounding_sphere().1)));
-            }
+        let scene_radius = bounds.bounding_sphere().1;
+        for l in desc.lights {
+            let light = match l {
+                LightDesc::Constant { radiance } => {
+                    check_rgb("constant emitter radiance", radiance, None)?;
+                    if radiance.is_black() {
+                        continue;
+                    }
+                    Light::Constant(ConstantLight::new(radiance, scene_radius))
+                }
+            };
+            lights.push(light);
+        }
+        let mut environments = lights.iter().enumerate().filter(|(_, l)| l.is_environment()).map(|(i, _)| i as u32);
+        let environment = environments.next();
+        if environments.next().is_some() {
+            return Err(SceneError::InvalidParameter {
+                what: "emitters".into(),
+                message: "a scene can have only one environment emitter (constant or envmap)".into(),
+            });
         }
         let powers: Vec<f32> = lights.iter().map(Light::power).collect();
         let light_selection = AliasTable::new(&powers);
@@ -263,8 +288,17 @@ impl Scene {
             }
             None => n_geometric,
         };
+        // Texture coordinates: the mesh's, or Mitsuba's fallback, the barycentrics (b1, b2).
+        let uv = match &mesh.uvs {
+            Some(uvs) => {
+                let [i0, i1, i2] = mesh.indices[tri as usize];
+                b0 * uvs[i0 as usize] + b1 * uvs[i1 as usize] + b2 * uvs[i2 as usize]
+            }
+            None => Vec2::new(b1, b2),
+        };
         SurfaceHit {
             p,
+            uv,
             p_error: triangle_position_error(p0, p1, p2, b0, b1, b2),
             n_geometric,
             n_shading,
@@ -279,6 +313,11 @@ impl Scene {
         &self.shapes[hit.shape as usize].material
     }
 
+    /// Where textures are evaluated for a hit.
+    pub fn texture_context(&self, hit: &SurfaceHit) -> TextureContext {
+        TextureContext { uv: hit.uv }
+    }
+
     /// The area light of the shape that was hit, with its index.
     pub fn area_light(&self, hit: &SurfaceHit) -> Option<(u32, &AreaLight)> {
         let id = self.shapes[hit.shape as usize].light?;
@@ -288,13 +327,10 @@ impl Scene {
         }
     }
 
-    /// The constant environment, with its light index.
-    pub fn environment(&self) -> Option<(u32, &ConstantLight)> {
+    /// The environment light, with its light index.
+    pub fn environment(&self) -> Option<(u32, &Light)> {
         let id = self.environment?;
-        match &self.lights[id as usize] {
-            Light::Constant(l) => Some((id, l)),
-            Light::Area(_) => None,
-        }
+        Some((id, &self.lights[id as usize]))
     }
 
     /// Picks a light in proportion to its power: (index, light, probability).
@@ -323,7 +359,7 @@ mod tests {
         ShapeDesc {
             name: name.into(),
             mesh,
-            material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Rgb::splat(0.5) }),
+            material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
             emission: Some(radiance),
         }
     }
@@ -338,7 +374,7 @@ mod tests {
             emitter("c", 0.5, Rgb::splat(10.0)),
             emitter("black", 1.0, Rgb::BLACK),
         ];
-        desc.environment = Some(Rgb::splat(0.01));
+        desc.lights = vec![LightDesc::Constant { radiance: Rgb::splat(0.01) }];
         let scene = Scene::new(desc).unwrap();
         assert_eq!(scene.lights().len(), 4, "a black emitter is not a light");
         let r = scene.bounds().bounding_sphere().1;

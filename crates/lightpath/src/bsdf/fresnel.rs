@@ -1,0 +1,84 @@
+//! Fresnel reflectance of smooth interfaces.
+
+use crate::color::Rgb;
+
+/// Unpolarised Fresnel reflectance of a dielectric interface and the refracted cosine.
+///
+/// `cos_theta_i` is the cosine of the incident direction with the normal (negative: the
+/// direction is on the inside); `eta` is the relative index η_inside/η_outside. Returns
+/// `(R, cos θt, η_it, η_ti)` where cos θt has the opposite sign of cos θi (0 under total
+/// internal reflection, where R = 1) and η_it/η_ti are the relative indices in the
+/// direction of travel (after Mitsuba 3's `fresnel`, from the exact Fresnel equations).
+pub fn fresnel_dielectric(cos_theta_i: f32, eta: f32) -> (f32, f32, f32, f32) {
+    let outside = cos_theta_i >= 0.0;
+    let (eta_it, eta_ti) = if outside { (eta, 1.0 / eta) } else { (1.0 / eta, eta) };
+    // Snell's law, squared: sin²θt = sin²θi / η².
+    let cos_i = cos_theta_i.abs();
+    let cos_t_sq = 1.0 - eta_ti * eta_ti * (1.0 - cos_i * cos_i);
+    if cos_t_sq <= 0.0 {
+        return (1.0, 0.0, eta_it, eta_ti);
+    }
+    let cos_t = cos_t_sq.sqrt();
+    // Amplitude reflection coefficients for the two polarisations.
+    let r_s = (cos_i - eta_it * cos_t) / (cos_i + eta_it * cos_t);
+    let r_p = (eta_it * cos_i - cos_t) / (eta_it * cos_i + cos_t);
+    let r = 0.5 * (r_s * r_s + r_p * r_p);
+    (r, if outside { -cos_t } else { cos_t }, eta_it, eta_ti)
+}
+
+/// Fresnel reflectance of a conductor with complex index η + ik per channel, for incident
+/// cosine `cos_theta_i` ≥ 0 from the outside (exact unpolarised formula, as in pbrt-v4
+/// §9.3.6 and Mitsuba 3's `fresnel_conductor`).
+pub fn fresnel_conductor(cos_theta_i: f32, eta: Rgb, k: Rgb) -> Rgb {
+    let c = cos_theta_i.clamp(0.0, 1.0);
+    let f = |eta: f32, k: f32| -> f32 {
+        let (c2, s2) = (c * c, 1.0 - c * c);
+        let (eta2, k2) = (eta * eta, k * k);
+        let t0 = eta2 - k2 - s2;
+        let a2_plus_b2 = (t0 * t0 + 4.0 * eta2 * k2).max(0.0).sqrt();
+        let t1 = a2_plus_b2 + c2;
+        let a = (0.5 * (a2_plus_b2 + t0)).max(0.0).sqrt();
+        let t2 = 2.0 * c * a;
+        let rs = (t1 - t2) / (t1 + t2);
+        let t3 = c2 * a2_plus_b2 + s2 * s2;
+        let t4 = t2 * s2;
+        let rp = rs * (t3 - t4) / (t3 + t4);
+        let r = 0.5 * (rp + rs);
+        if r.is_finite() { r.clamp(0.0, 1.0) } else { 1.0 }
+    };
+    Rgb::new(f(eta.r, k.r), f(eta.g, k.g), f(eta.b, k.b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dielectric_limits() {
+        // Normal incidence: ((η − 1)/(η + 1))².
+        let (r, cos_t, _, _) = fresnel_dielectric(1.0, 1.5);
+        assert!((r - 0.04).abs() < 1e-6 && (cos_t + 1.0).abs() < 1e-6);
+        // Grazing incidence reflects everything.
+        assert!((fresnel_dielectric(1e-6, 1.5).0 - 1.0).abs() < 1e-4);
+        // Total internal reflection from inside beyond the critical angle asin(1/1.5).
+        let beyond = (1.0f32 - (0.8f32).powi(2)).sqrt(); // sin θ = 0.8 > 1/1.5
+        assert_eq!(fresnel_dielectric(-beyond, 1.5).0, 1.0);
+        // The same interface seen from either side at refraction-related angles reflects the same.
+        let (r_out, cos_t, _, _) = fresnel_dielectric(0.7, 1.33);
+        let (r_in, _, _, _) = fresnel_dielectric(cos_t, 1.33);
+        assert!((r_out - r_in).abs() < 1e-5, "{r_out} vs {r_in}");
+    }
+
+    #[test]
+    fn conductor_limits() {
+        // k = 0 is a dielectric.
+        let d = fresnel_dielectric(0.6, 1.7).0;
+        let c = fresnel_conductor(0.6, Rgb::splat(1.7), Rgb::BLACK);
+        assert!((c.r - d).abs() < 1e-5, "{} vs {d}", c.r);
+        // Normal incidence: ((η−1)² + k²)/((η+1)² + k²).
+        let c = fresnel_conductor(1.0, Rgb::splat(0.2), Rgb::splat(3.0));
+        let expect = (0.64 + 9.0) / (1.44 + 9.0);
+        assert!((c.g - expect).abs() < 1e-5);
+        assert!((fresnel_conductor(0.0, Rgb::splat(0.2), Rgb::splat(3.0)).b - 1.0).abs() < 1e-5);
+    }
+}
