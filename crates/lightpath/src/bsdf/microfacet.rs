@@ -1,6 +1,7 @@
-//! The GGX / Trowbridge–Reitz microfacet distribution (Trowbridge & Reitz 1975; Walter et al.
-//! 2007), anisotropic, with Smith masking and sampling of the visible normals (Heitz 2018,
-//! "Sampling the GGX Distribution of Visible Normals", JCGT 7(4)).
+//! Microfacet normal distributions (Walter et al. 2007, "Microfacet Models for Refraction
+//! through Rough Surfaces"): GGX / Trowbridge–Reitz and Beckmann, anisotropic, with Smith
+//! masking. GGX samples the normals visible from the outgoing direction (Heitz 2018, "Sampling
+//! the GGX Distribution of Visible Normals", JCGT 7(4)); Beckmann samples D(m)·cos θm.
 //!
 //! Directions are in the local frame of the macro-surface (+z the normal). Masking–shadowing
 //! is the separable Smith form G(wo, wi) = G1(wo)·G1(wi), the form Mitsuba 3 uses, so rough
@@ -9,22 +10,46 @@
 use crate::math::{Vec2, Vec3};
 use std::f32::consts::PI;
 
-/// Roughness below which a lobe is treated as a mirror-like delta by callers that choose to.
+/// Roughness floor: below it the distributions stop being representable in f32.
 pub const MIN_ALPHA: f32 = 1e-4;
 
-/// An anisotropic GGX distribution with roughness α along local x and y.
+/// Which normal distribution (Mitsuba's `distribution` parameter).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MicrofacetKind {
+    /// GGX / Trowbridge–Reitz: long tails.
+    Ggx,
+    /// Beckmann: a Gaussian distribution of slopes.
+    Beckmann,
+}
+
+/// An anisotropic microfacet distribution with roughness α along local x and y.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrowbridgeReitz {
+pub struct Microfacet {
+    /// The distribution.
+    pub kind: MicrofacetKind,
     /// Roughness along x.
     pub alpha_x: f32,
     /// Roughness along y.
     pub alpha_y: f32,
 }
 
-impl TrowbridgeReitz {
+/// The error function, |error| < 1.5·10⁻⁷ (Abramowitz & Stegun 7.1.26).
+fn erf(x: f32) -> f32 {
+    let t = 1.0 / (1.0 + 0.3275911 * x.abs());
+    let poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    let y = 1.0 - poly * (-x * x).exp();
+    y.copysign(x)
+}
+
+impl Microfacet {
     /// A distribution of roughness (αx, αy), clamped to [`MIN_ALPHA`] to stay finite.
-    pub fn new(alpha_x: f32, alpha_y: f32) -> TrowbridgeReitz {
-        TrowbridgeReitz { alpha_x: alpha_x.max(MIN_ALPHA), alpha_y: alpha_y.max(MIN_ALPHA) }
+    pub fn new(kind: MicrofacetKind, alpha_x: f32, alpha_y: f32) -> Microfacet {
+        Microfacet { kind, alpha_x: alpha_x.max(MIN_ALPHA), alpha_y: alpha_y.max(MIN_ALPHA) }
+    }
+
+    /// GGX of roughness (αx, αy).
+    pub fn ggx(alpha_x: f32, alpha_y: f32) -> Microfacet {
+        Microfacet::new(MicrofacetKind::Ggx, alpha_x, alpha_y)
     }
 
     /// The normal distribution D(m) per unit solid angle of m, with ∫ D(m) cos θm dω = 1.
@@ -33,8 +58,17 @@ impl TrowbridgeReitz {
             return 0.0;
         }
         let (ax, ay) = (self.alpha_x, self.alpha_y);
-        let e = (m.x / ax).powi(2) + (m.y / ay).powi(2) + m.z * m.z;
-        1.0 / (PI * ax * ay * e * e)
+        match self.kind {
+            MicrofacetKind::Ggx => {
+                let e = (m.x / ax).powi(2) + (m.y / ay).powi(2) + m.z * m.z;
+                1.0 / (PI * ax * ay * e * e)
+            }
+            MicrofacetKind::Beckmann => {
+                let z2 = m.z * m.z;
+                let tan2_over_alpha2 = ((m.x / ax).powi(2) + (m.y / ay).powi(2)) / z2;
+                (-tan2_over_alpha2).exp() / (PI * ax * ay * z2 * z2)
+            }
+        }
     }
 
     /// Smith's Λ(w): the mean invisible projected area of microfacets toward w.
@@ -43,8 +77,18 @@ impl TrowbridgeReitz {
         if z2 == 0.0 {
             return f32::INFINITY;
         }
+        // α(w)²·tan²θ: the roughness projected onto the plane of w.
         let a2_tan2 = ((w.x * self.alpha_x).powi(2) + (w.y * self.alpha_y).powi(2)) / z2;
-        0.5 * (-1.0 + (1.0 + a2_tan2).sqrt())
+        match self.kind {
+            MicrofacetKind::Ggx => 0.5 * (-1.0 + (1.0 + a2_tan2).sqrt()),
+            MicrofacetKind::Beckmann => {
+                if a2_tan2 == 0.0 {
+                    return 0.0;
+                }
+                let a = 1.0 / a2_tan2.sqrt();
+                0.5 * (erf(a) - 1.0) + (-a * a).exp() / (2.0 * a * PI.sqrt())
+            }
+        }
     }
 
     /// Smith masking of direction w by microfacets of normal m: 1/(1+Λ(w)) where w sees the
@@ -61,8 +105,30 @@ impl TrowbridgeReitz {
         self.g1(wo, m) * self.g1(wi, m)
     }
 
-    /// Samples a microfacet normal visible from `w` (w.z > 0), with pdf [`Self::pdf_visible`].
-    pub fn sample_visible(&self, w: Vec3, u: Vec2) -> Vec3 {
+    /// Samples a microfacet normal for the direction `w` (w.z > 0): the visible normals for
+    /// GGX, D(m)·cos θm for Beckmann. Its density is [`Self::pdf`].
+    pub fn sample(&self, w: Vec3, u: Vec2) -> Vec3 {
+        match self.kind {
+            MicrofacetKind::Ggx => self.sample_visible_ggx(w, u),
+            MicrofacetKind::Beckmann => self.sample_beckmann(u),
+        }
+    }
+
+    /// The density of [`Self::sample`] per unit solid angle of m: G1(w, m)·max(0, w·m)·D(m)/w.z
+    /// for GGX, D(m)·cos θm for Beckmann.
+    pub fn pdf(&self, w: Vec3, m: Vec3) -> f32 {
+        match self.kind {
+            MicrofacetKind::Ggx => {
+                if w.z <= 0.0 {
+                    return 0.0;
+                }
+                self.g1(w, m) * w.dot(m).max(0.0) * self.d(m) / w.z
+            }
+            MicrofacetKind::Beckmann => self.d(m) * m.z.max(0.0),
+        }
+    }
+
+    fn sample_visible_ggx(&self, w: Vec3, u: Vec2) -> Vec3 {
         // Stretch to the unit-roughness configuration, where visible normals are a
         // projected hemisphere.
         let wh = Vec3::new(self.alpha_x * w.x, self.alpha_y * w.y, w.z).normalize();
@@ -80,12 +146,25 @@ impl TrowbridgeReitz {
         Vec3::new(self.alpha_x * nh.x, self.alpha_y * nh.y, nh.z.max(1e-6)).normalize()
     }
 
-    /// The density of visible normals seen from `w`: G1(w, m)·max(0, w·m)·D(m) / w.z.
-    pub fn pdf_visible(&self, w: Vec3, m: Vec3) -> f32 {
-        if w.z <= 0.0 {
-            return 0.0;
-        }
-        self.g1(w, m) * w.dot(m).max(0.0) * self.d(m) / w.z
+    fn sample_beckmann(&self, u: Vec2) -> Vec3 {
+        let (ax, ay) = (self.alpha_x, self.alpha_y);
+        // The azimuth of an anisotropic Gaussian of slopes, then its radial slope² (pbrt-v3
+        // §8.4.3, Walter et al. 2007 eq. 28 for the isotropic case).
+        let phi = if ax == ay {
+            2.0 * PI * u.y
+        } else {
+            let mut phi = (ay / ax * (2.0 * PI * u.y + 0.5 * PI).tan()).atan();
+            if u.y > 0.5 {
+                phi += PI;
+            }
+            phi
+        };
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        let inv_a2 = (cos_phi / ax).powi(2) + (sin_phi / ay).powi(2);
+        let tan2 = -(1.0 - u.x).max(f32::MIN_POSITIVE).ln() / inv_a2;
+        let cos_theta = 1.0 / (1.0 + tan2).sqrt();
+        let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+        Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta)
     }
 }
 
@@ -96,16 +175,23 @@ mod tests {
     use crate::testing::Chi2Test;
 
     /// Number of chi-square tests below (Šidák family).
-    const FAMILY: usize = 4;
+    const FAMILY: usize = 7;
 
-    /// ∫ D(m) cos θm dω = 1 and ∫ D_w(m) dω = 1, by quadrature over (cos θ, φ).
+    /// ∫ D(m) cos θm dω = 1 and ∫ pdf(w, m) dω = 1, by quadrature over (cos θ, φ); and the
+    /// masking of either distribution conserves projected area: ∫ G1(w, m) max(0, w·m) D(m) dω = w.z.
     #[test]
     fn normalized() {
-        for (ax, ay) in [(0.1, 0.1), (0.5, 0.2), (1.0, 1.0)] {
-            let d = TrowbridgeReitz::new(ax, ay);
+        for (kind, ax, ay) in [
+            (MicrofacetKind::Ggx, 0.1, 0.1),
+            (MicrofacetKind::Ggx, 0.5, 0.2),
+            (MicrofacetKind::Ggx, 1.0, 1.0),
+            (MicrofacetKind::Beckmann, 0.2, 0.2),
+            (MicrofacetKind::Beckmann, 0.6, 0.3),
+        ] {
+            let d = Microfacet::new(kind, ax, ay);
             let w = Vec3::new(0.6, -0.3, 0.74).normalize();
             let (n_t, n_p) = (2000, 400);
-            let (mut s1, mut s2) = (0f64, 0f64);
+            let (mut s1, mut s2, mut s3) = (0f64, 0f64, 0f64);
             for i in 0..n_t {
                 let ct = (i as f64 + 0.5) / n_t as f64;
                 let st = (1.0 - ct * ct).sqrt();
@@ -114,11 +200,13 @@ mod tests {
                     let m = Vec3::new((st * phi.cos()) as f32, (st * phi.sin()) as f32, ct as f32);
                     let dw = (1.0 / n_t as f64) * (2.0 * std::f64::consts::PI / n_p as f64);
                     s1 += d.d(m) as f64 * ct * dw;
-                    s2 += d.pdf_visible(w, m) as f64 * dw;
+                    s2 += d.pdf(w, m) as f64 * dw;
+                    s3 += (d.g1(w, m) * w.dot(m).max(0.0) * d.d(m)) as f64 * dw;
                 }
             }
             assert!((s1 - 1.0).abs() < 2e-3, "∫D cos = {s1} for {ax},{ay}");
-            assert!((s2 - 1.0).abs() < 2e-3, "∫D_w = {s2} for {ax},{ay}");
+            assert!((s2 - 1.0).abs() < 2e-3, "∫pdf = {s2} for {ax},{ay}");
+            assert!((s3 - w.z as f64).abs() < 3e-3, "projected area {s3} vs {} for {kind:?} {ax},{ay}", w.z);
         }
     }
 
@@ -133,22 +221,40 @@ mod tests {
         .into_iter()
         .enumerate()
         {
-            let d = TrowbridgeReitz::new(ax, ay);
+            let d = Microfacet::ggx(ax, ay);
             let w = w.normalize();
             Chi2Test::spherical(format!("ggx_visible_normals_{i}"))
                 .test_count(FAMILY)
-                .run(|u| Some(d.sample_visible(w, u)), |m: Vec3| d.pdf_visible(w, m))
+                .run(|u| Some(d.sample(w, u)), |m: Vec3| d.pdf(w, m))
                 .assert_passed();
         }
     }
 
     #[test]
+    fn beckmann_sampling_chi2() {
+        for (i, (ax, ay)) in [(0.3, 0.3), (0.1, 0.5), (0.8, 0.6)].into_iter().enumerate() {
+            let d = Microfacet::new(MicrofacetKind::Beckmann, ax, ay);
+            Chi2Test::spherical(format!("beckmann_normals_{i}"))
+                .test_count(FAMILY)
+                .run(|u| Some(d.sample(Vec3::Z, u)), |m: Vec3| d.pdf(Vec3::Z, m))
+                .assert_passed();
+        }
+    }
+
+    #[test]
+    fn erf_matches_known_values() {
+        for (x, v) in [(0.0, 0.0), (0.5, 0.5204999), (1.0, 0.8427008), (2.0, 0.9953223), (-1.0, -0.8427008)] {
+            assert!((erf(x) - v).abs() < 2e-6, "erf({x}) = {}", erf(x));
+        }
+    }
+
+    #[test]
     fn sampled_normals_are_visible() {
-        let d = TrowbridgeReitz::new(0.4, 0.1);
+        let d = Microfacet::ggx(0.4, 0.1);
         let mut rng = Pcg32::new(3, 0);
         for _ in 0..10_000 {
             let w = Vec3::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5, rng.next_f32() + 0.01).normalize();
-            let m = d.sample_visible(w, Vec2::new(rng.next_f32(), rng.next_f32()));
+            let m = d.sample(w, Vec2::new(rng.next_f32(), rng.next_f32()));
             assert!(m.z > 0.0 && (m.length() - 1.0).abs() < 1e-4 && m.dot(w) >= -1e-4);
         }
     }
