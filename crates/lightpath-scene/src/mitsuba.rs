@@ -9,7 +9,7 @@ use glam::{DMat4, DVec3, Vec3};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::texture::Texture;
-use lightpath::scene::{LightDesc, 
+use lightpath::scene::{LightDesc, Projection, 
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
     SceneDesc, ShapeDesc, Strategy,
 };
@@ -813,7 +813,41 @@ impl Loader {
                 }
                 self.integrator(inner[0])
             }
-            other => Err(unsupported_type(e, other, &["path", "moment"])),
+            "direct" => {
+                // One-bounce lighting with emitter and BSDF samples combined by MIS: the same
+                // expectation as the path tracer cut at two segments. The sample counts only
+                // change the variance; lightpath takes one of each per camera sample.
+                for n in ["emitter_samples", "bsdf_samples", "shading_samples"] {
+                    if let Some(v) = p.props.int(n)? {
+                        if v < 0 {
+                            let loc = p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+                            return Err(LoadError::invalid(&loc, format!("{n} must be ≥ 0, found {v}")));
+                        }
+                    }
+                }
+                let hide = p.props.bool_or("hide_emitters", false)?;
+                p.props.finish(&["emitter_samples", "bsdf_samples", "shading_samples", "hide_emitters"])?;
+                Ok(IntegratorDesc { max_depth: Some(2), rr_depth: u32::MAX, strategy: Strategy::Mis, hide_emitters: hide })
+            }
+            "ptracer" => {
+                // Light tracing estimates the same image as path tracing; render it that way.
+                let max_depth = p.props.int("max_depth")?.unwrap_or(-1);
+                let rr_depth = p.props.int("rr_depth")?.unwrap_or(5).max(1);
+                let hide = p.props.bool_or("hide_emitters", false)?;
+                let _ = p.props.int("samples_per_pass")?;
+                p.props.finish(&["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"])?;
+                self.warnings.push(format!(
+                    "{}: integrator \"ptracer\" is rendered with the path tracer (same expectation)",
+                    e.loc
+                ));
+                Ok(IntegratorDesc {
+                    max_depth: u32::try_from(max_depth).ok(),
+                    rr_depth: rr_depth.min(u32::MAX as i64) as u32,
+                    strategy: Strategy::Mis,
+                    hide_emitters: hide,
+                })
+            }
+            other => Err(unsupported_type(e, other, &["path", "direct", "ptracer", "moment"])),
         }
     }
 
@@ -969,10 +1003,11 @@ impl Loader {
 
     fn sensor(&mut self, e: &Elem) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {
         let p = self.plugin(e)?;
-        let thin = match p.ty.as_str() {
-            "perspective" => false,
-            "thinlens" => true,
-            other => return Err(unsupported_type(e, other, &["perspective", "thinlens"])),
+        let (thin, ortho) = match p.ty.as_str() {
+            "perspective" => (false, false),
+            "thinlens" => (true, false),
+            "orthographic" => (false, true),
+            other => return Err(unsupported_type(e, other, &["perspective", "thinlens", "orthographic"])),
         };
         let (mut film, mut sampler) = (None, None);
         for o in &p.objects {
@@ -1009,6 +1044,13 @@ impl Loader {
                 .unwrap_or_else(|| e.loc.clone())
         };
 
+        if ortho && (p.props.has("fov") || p.props.has("focal_length") || p.props.has("fov_axis")) {
+            let n = ["fov", "focal_length", "fov_axis"].into_iter().find(|n| p.props.has(n)).unwrap_or("fov");
+            return Err(LoadError::invalid(
+                &loc_of(n),
+                format!("an orthographic sensor has no {n}: its to_world scale sets the view's extent"),
+            ));
+        }
         if p.props.has("fov") && p.props.has("focal_length") {
             return Err(LoadError::invalid(
                 &loc_of("focal_length"),
@@ -1125,16 +1167,18 @@ impl Loader {
             to_world.y_axis.truncate(),
             to_world.z_axis.truncate(),
         ];
-        if cols.iter().any(|c| (c.length() - 1.0).abs() > 1e-3) || !to_world.w_axis.is_finite() {
+        // An orthographic sensor's to_world scale is its extent; a perspective one must be rigid
+        // (its clip distances and lens are measured in camera space).
+        if !ortho && cols.iter().any(|c| (c.length() - 1.0).abs() > 1e-3) || !to_world.w_axis.is_finite() {
             return Err(LoadError::invalid(
                 &loc_of("to_world"),
                 "the camera's to_world must be a rigid transform (no scale)",
             ));
         }
+        if ortho && to_world.determinant().abs() < 1e-12 {
+            return Err(LoadError::invalid(&loc_of("to_world"), "the camera's to_world is singular"));
+        }
         let mut accepted = vec![
-            "fov",
-            "fov_axis",
-            "focal_length",
             "near_clip",
             "far_clip",
             "focus_distance",
@@ -1147,8 +1191,12 @@ impl Loader {
         if thin {
             accepted.push("aperture_radius");
         }
+        if !ortho {
+            accepted.extend(["fov", "fov_axis", "focal_length"]);
+        }
         p.props.finish(&accepted)?;
         let camera = CameraDesc {
+            projection: if ortho { Projection::Orthographic } else { Projection::Perspective },
             to_world: to_world.as_mat4(),
             fov_degrees: fov as f32,
             fov_axis: axis,

@@ -43,7 +43,7 @@ fn unknown_plugin_type_lists_supported() {
     let e = err("<scene version=\"3.0.0\"><integrator type=\"volpath\"/></scene>");
     assert!(
         e.to_string()
-            .contains("unsupported integrator type \"volpath\" (supported: path, moment)"),
+            .contains("unsupported integrator type \"volpath\" (supported: path, direct, ptracer, moment)"),
         "{e}"
     );
     let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><rfilter type=\"tent\"/></film></sensor></scene>");

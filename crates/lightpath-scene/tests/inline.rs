@@ -479,3 +479,61 @@ fn shapes_in_scene_transforms_and_flip() {
         d.shapes[0].name
     );
 }
+
+#[test]
+fn orthographic_sensor_and_other_integrators() {
+    let xml = |integrator: &str, sensor: &str| {
+        format!(
+            r#"<scene version="3.0.0">{integrator}
+            <sensor type="{sensor}"><transform name="to_world"><scale value="3"/></transform></sensor></scene>"#
+        )
+    };
+    let d = load(&xml("", "orthographic"));
+    assert_eq!(d.camera.projection, lightpath::scene::Projection::Orthographic);
+    assert!((d.camera.to_world.x_axis.length() - 3.0).abs() < 1e-6, "the scale is the view's extent");
+    // A perspective sensor must stay rigid.
+    assert!(load_mitsuba_str(&xml("", "perspective"), Path::new("."), &[]).is_err());
+    // An orthographic sensor has no field of view.
+    let e = load_mitsuba_str(
+        r#"<scene version="3.0.0"><sensor type="orthographic"><float name="fov" value="30"/></sensor></scene>"#,
+        Path::new("."),
+        &[],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("fov"), "{e}");
+
+    let ortho = "orthographic";
+    let d = load(&xml(r#"<integrator type="direct"><integer name="emitter_samples" value="4"/></integrator>"#, ortho));
+    assert_eq!(d.integrator.max_depth, Some(2), "direct lighting is the path tracer cut at two segments");
+    let r = load_mitsuba_str(&xml(r#"<integrator type="ptracer"><integer name="max_depth" value="6"/></integrator>"#, ortho), Path::new("."), &[]).unwrap();
+    assert_eq!(r.desc.integrator.max_depth, Some(6));
+    assert!(r.warnings.iter().any(|w| w.contains("ptracer")), "{:?}", r.warnings);
+    let d = load(&xml(r#"<integrator type="path"><boolean name="hide_emitters" value="true"/></integrator>"#, ortho));
+    assert!(d.integrator.hide_emitters);
+}
+
+/// The cube's faces carry Mitsuba's texture coordinates: on the +z face, uv (0, 1) sits at
+/// the corner (1, −1, 1) and (0, 0) at (−1, −1, 1).
+#[test]
+fn cube_texture_coordinates_follow_mitsuba() {
+    let m = primitives::cube();
+    let uvs = m.uvs.as_ref().unwrap();
+    let find = |p: Vec3, n_axis: usize, n_sign: f32| {
+        (0..m.positions.len())
+            .find(|&i| {
+                let face = i / 4;
+                let t = m.indices[face * 2];
+                let n = (m.positions[t[1] as usize] - m.positions[t[0] as usize]).cross(m.positions[t[2] as usize] - m.positions[t[0] as usize]);
+                m.positions[i] == p && (n[n_axis] * n_sign) > 0.0
+            })
+            .unwrap()
+    };
+    assert_eq!(uvs[find(Vec3::new(1.0, -1.0, 1.0), 2, 1.0)], glam::Vec2::new(0.0, 1.0));
+    assert_eq!(uvs[find(Vec3::new(-1.0, -1.0, 1.0), 2, 1.0)], glam::Vec2::new(0.0, 0.0));
+    assert_eq!(uvs[find(Vec3::new(1.0, 1.0, 1.0), 2, 1.0)], glam::Vec2::new(1.0, 1.0));
+    // All faces wind outward.
+    for t in &m.indices {
+        let [a, b, c] = t.map(|i| m.positions[i as usize]);
+        assert!((b - a).cross(c - a).dot(a + b + c) > 0.0);
+    }
+}

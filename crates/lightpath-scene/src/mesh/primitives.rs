@@ -26,31 +26,27 @@ pub fn rectangle() -> TriangleMesh {
 }
 
 /// `cube`: [−1, 1]³, 12 triangles (4 vertices per face), outward face normals, flat shading.
+/// Faces, corner order and texture coordinates follow Mitsuba 3's cube mesh, so textures land
+/// on the same places: each face's corners, counter-clockwise seen from outside, carry the
+/// uvs (0, 1), (1, 1), (1, 0), (0, 0).
 pub fn cube() -> TriangleMesh {
-    let mut m = TriangleMesh {
-        uvs: Some(Vec::new()),
-        ..Default::default()
-    };
-    let e = [Vec3::X, Vec3::Y, Vec3::Z];
-    for a in 0..3 {
-        for s in [1.0f32, -1.0] {
-            let n = e[a] * s;
-            let (mut u, mut v) = (e[(a + 1) % 3], e[(a + 2) % 3]);
-            if s < 0.0 {
-                std::mem::swap(&mut u, &mut v);
-            }
-            let base = m.positions.len() as u32;
-            m.positions
-                .extend([n - u - v, n + u - v, n + u + v, n - u + v]);
-            m.uvs.as_mut().unwrap().extend([
-                Vec2::new(0.0, 0.0),
-                Vec2::new(1.0, 0.0),
-                Vec2::new(1.0, 1.0),
-                Vec2::new(0.0, 1.0),
-            ]);
-            m.indices.push([base, base + 1, base + 2]);
-            m.indices.push([base, base + 2, base + 3]);
-        }
+    // Per face: the corners, as signs of (x, y, z).
+    const FACES: [[[f32; 3]; 4]; 6] = [
+        [[1., -1., -1.], [1., -1., 1.], [-1., -1., 1.], [-1., -1., -1.]], // −y
+        [[1., 1., -1.], [-1., 1., -1.], [-1., 1., 1.], [1., 1., 1.]],     // +y
+        [[1., -1., -1.], [1., 1., -1.], [1., 1., 1.], [1., -1., 1.]],     // +x
+        [[1., -1., 1.], [1., 1., 1.], [-1., 1., 1.], [-1., -1., 1.]],     // +z
+        [[-1., -1., 1.], [-1., 1., 1.], [-1., 1., -1.], [-1., -1., -1.]], // −x
+        [[1., 1., -1.], [1., -1., -1.], [-1., -1., -1.], [-1., 1., -1.]], // −z
+    ];
+    let corner_uvs = [Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)];
+    let mut m = TriangleMesh { uvs: Some(Vec::new()), ..Default::default() };
+    for face in FACES {
+        let base = m.positions.len() as u32;
+        m.positions.extend(face.iter().map(|&c| Vec3::from(c)));
+        m.uvs.as_mut().unwrap().extend(corner_uvs);
+        m.indices.push([base, base + 1, base + 2]);
+        m.indices.push([base + 3, base, base + 2]);
     }
     m
 }

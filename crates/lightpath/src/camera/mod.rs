@@ -1,11 +1,11 @@
-//! Cameras: Mitsuba's `perspective` (pinhole) and `thinlens` sensors.
+//! Cameras: Mitsuba's `perspective` (pinhole), `thinlens` and `orthographic` sensors.
 //!
 //! Camera space is Mitsuba's: +Z looks forward, +Y is up and +X points to the image's left, so
 //! film position (0, 0) (the top-left corner) looks along (+tan x, +tan y, 1).
 
 use crate::math::{Mat4, Ray, Vec2, Vec3};
 use crate::sampling::sample_uniform_disk_concentric;
-use crate::scene::{CameraDesc, FovAxis};
+use crate::scene::{CameraDesc, FovAxis, Projection};
 
 /// Where on the film and the lens a camera ray starts.
 #[derive(Clone, Copy, Debug)]
@@ -16,9 +16,10 @@ pub struct CameraSample {
     pub p_lens: Vec2,
 }
 
-/// A perspective camera with an optional thin lens.
+/// A perspective camera with an optional thin lens, or an orthographic one.
 #[derive(Clone, Debug)]
 pub struct Camera {
+    projection: Projection,
     to_world: Mat4,
     /// tan of the half field of view along x and y.
     tan_half: Vec2,
@@ -33,7 +34,7 @@ impl Camera {
     /// The camera of `desc` for a `width × height` film. Fails on a field of view outside
     /// (0°, 180°), non-positive clip distances or a degenerate transform.
     pub fn new(desc: &CameraDesc, width: u32, height: u32) -> Result<Camera, String> {
-        if !(desc.fov_degrees > 0.0 && desc.fov_degrees < 180.0) {
+        if desc.projection == Projection::Perspective && !(desc.fov_degrees > 0.0 && desc.fov_degrees < 180.0) {
             return Err(format!("field of view {}° is outside (0°, 180°)", desc.fov_degrees));
         }
         if !(desc.near_clip > 0.0 && desc.far_clip > desc.near_clip) {
@@ -48,6 +49,9 @@ impl Camera {
         }
         let (w, h) = (width as f32, height as f32);
         let aspect = w / h;
+        if desc.projection == Projection::Orthographic {
+            return Ok(Camera::with_tan(desc, Vec2::new(1.0, 1.0 / aspect), w, h));
+        }
         let t = (0.5 * desc.fov_degrees.to_radians()).tan();
         let axis_x = match desc.fov_axis {
             FovAxis::X => true,
@@ -65,6 +69,7 @@ impl Camera {
 
     fn with_tan(desc: &CameraDesc, tan_half: Vec2, w: f32, h: f32) -> Camera {
         Camera {
+            projection: desc.projection,
             to_world: desc.to_world,
             tan_half,
             resolution: Vec2::new(w, h),
@@ -79,6 +84,14 @@ impl Camera {
     /// ray distance to the far plane.
     pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
         let ndc = s.p_film / self.resolution;
+        if self.projection == Projection::Orthographic {
+            // `tan_half` holds the half extents of the view square in camera space.
+            let o = Vec3::new((1.0 - 2.0 * ndc.x) * self.tan_half.x, (1.0 - 2.0 * ndc.y) * self.tan_half.y, self.near_clip);
+            let d = self.to_world.transform_vector3(Vec3::Z);
+            let scale = d.length();
+            let ray = Ray::new(self.to_world.transform_point3(o), d / scale);
+            return (ray, (self.far_clip - self.near_clip) * scale);
+        }
         // Direction of the pinhole ray in camera space, on the plane z = 1.
         let d = Vec3::new((1.0 - 2.0 * ndc.x) * self.tan_half.x, (1.0 - 2.0 * ndc.y) * self.tan_half.y, 1.0);
         let (o_cam, d_cam) = if self.aperture_radius > 0.0 {
@@ -108,6 +121,7 @@ mod tests {
 
     fn desc(aperture_radius: f32, fov_axis: FovAxis) -> CameraDesc {
         CameraDesc {
+            projection: Projection::Perspective,
             to_world: look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.0, 2.0, 4.0), Vec3::Y).unwrap(),
             fov_degrees: 90.0,
             fov_axis,
@@ -157,6 +171,22 @@ mod tests {
         let (a, _) = cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.1, 0.2) });
         let (b, _) = cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.9, 0.5) });
         assert!((a.o - b.o).length() > 0.1, "the lens has an aperture");
+    }
+
+    /// Mitsuba's orthographic camera: parallel rays from x ∈ [-1, 1] over the width,
+    /// y ∈ [-1/aspect, 1/aspect], +X to the image's left; `to_world` scales the extent.
+    #[test]
+    fn orthographic_rays_are_parallel() {
+        let mut d = desc(0.0, FovAxis::X);
+        d.projection = Projection::Orthographic;
+        d.to_world = d.to_world * Mat4::from_scale(Vec3::splat(2.0));
+        let cam = Camera::new(&d, 200, 100).unwrap();
+        let (left, _) = cam.generate_ray(&sample(0.0, 50.0));
+        let (top, _) = cam.generate_ray(&sample(100.0, 0.0));
+        assert!((left.d - Vec3::Z).length() < 1e-6 && (top.d - Vec3::Z).length() < 1e-6);
+        // Camera origin (1, 2, 3); extent scaled by 2: left edge at x = 1 + 2, top at y = 2 + 1.
+        assert!((left.o.x - 3.0).abs() < 1e-5 && (left.o.y - 2.0).abs() < 1e-5, "{:?}", left.o);
+        assert!((top.o.y - 3.0).abs() < 1e-5 && (top.o.x - 1.0).abs() < 1e-5, "{:?}", top.o);
     }
 
     #[test]

@@ -67,6 +67,7 @@ pub fn cornell_box() -> SceneDesc {
     white.extend_from_slice(&TALL_BLOCK);
     SceneDesc {
         camera: CameraDesc {
+            projection: Projection::Perspective,
             to_world: look_at(Vec3::new(278.0, 273.0, -800.0), Vec3::new(278.0, 273.0, -799.0), Vec3::Y)
                 .expect("constant, non-degenerate camera frame"),
             fov_degrees: 39.3076481,

@@ -48,9 +48,22 @@ pub enum FovAxis {
     Larger,
 }
 
-/// A perspective camera, pinhole when `aperture_radius` is 0, thin lens otherwise.
+/// How camera space maps to the film.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Projection {
+    /// Rays through a centre of projection (Mitsuba `perspective`, `thinlens`).
+    Perspective,
+    /// Parallel rays along +Z from the camera-space square x ∈ [-1, 1] (over the width),
+    /// y ∈ [-1/aspect, 1/aspect] (Mitsuba `orthographic`; `to_world`'s scale sets the extent).
+    Orthographic,
+}
+
+/// A camera: perspective (pinhole when `aperture_radius` is 0, thin lens otherwise) or
+/// orthographic.
 #[derive(Clone, Debug)]
 pub struct CameraDesc {
+    /// Perspective or orthographic.
+    pub projection: Projection,
     /// Camera-to-world transform in Mitsuba's camera space (+Z forward, +Y up, +X image left).
     pub to_world: Mat4,
     /// Full field of view in degrees along `fov_axis`.
