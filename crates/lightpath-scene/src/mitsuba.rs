@@ -60,6 +60,8 @@ enum Emitter {
 enum Named {
     Bsdf(Bsdf),
     Emitter(Emitter),
+    /// A `shapegroup`: shapes that `instance`s place with their own transforms.
+    ShapeGroup(Vec<ShapeDesc>),
 }
 
 /// A plugin element split into parameters and nested objects.
@@ -446,10 +448,7 @@ impl Loader {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
                 Named::Bsdf(b) => Ok(b),
-                Named::Emitter(_) => Err(LoadError::invalid(
-                    &e.loc,
-                    "this <ref> names an emitter where a bsdf is expected",
-                )),
+                _ => Err(LoadError::invalid(&e.loc, "this <ref> does not name a bsdf")),
             };
         }
         let p = self.plugin(e)?;
@@ -521,10 +520,7 @@ impl Loader {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
                 Named::Emitter(x) => Ok(x),
-                Named::Bsdf(_) => Err(LoadError::invalid(
-                    &e.loc,
-                    "this <ref> names a bsdf where an emitter is expected",
-                )),
+                _ => Err(LoadError::invalid(&e.loc, "this <ref> does not name an emitter")),
             };
         }
         let p = self.plugin(e)?;
@@ -638,11 +634,16 @@ impl Loader {
                 &["center", "radius", "flip_normals", "to_world"],
                 String::new(),
             ),
+            "cylinder" => (
+                primitives::cylinder(),
+                &["p0", "p1", "radius", "flip_normals", "to_world"],
+                String::new(),
+            ),
             other => {
                 return Err(unsupported_type(
                     e,
                     other,
-                    &["obj", "ply", "rectangle", "cube", "sphere", "disk"],
+                    &["obj", "ply", "rectangle", "cube", "sphere", "disk", "cylinder", "shapegroup", "instance"],
                 ))
             }
         };
@@ -660,6 +661,23 @@ impl Loader {
             to_world = to_world
                 * DMat4::from_translation(center)
                 * DMat4::from_scale(DVec3::splat(radius));
+        }
+        if p.ty == "cylinder" {
+            // The unit cylinder (radius 1, z from 0 to 1) placed from p0 to p1.
+            let p0 = p.props.point("p0")?.unwrap_or(DVec3::ZERO);
+            let p1 = p.props.point("p1")?.unwrap_or(DVec3::Z);
+            let radius = p.props.float_or("radius", 1.0)?;
+            let axis = p1 - p0;
+            if radius <= 0.0 || axis.length() == 0.0 {
+                return Err(LoadError::invalid(&e.loc, "cylinder: radius must be positive and p0 ≠ p1"));
+            }
+            let (dir, len) = (axis / axis.length(), axis.length());
+            // Any frame around the axis: the tube is rotationally symmetric.
+            let helper = if dir.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+            let u = dir.cross(helper).normalize();
+            let v = dir.cross(u);
+            let frame = DMat4::from_cols(u.extend(0.0), v.extend(0.0), dir.extend(0.0), p0.extend(1.0));
+            to_world = to_world * frame * DMat4::from_scale(DVec3::new(radius, radius, len));
         }
         let flip = p.props.bool_or("flip_normals", false)?;
         let det = to_world.determinant();
@@ -745,6 +763,57 @@ impl Loader {
             material,
             emission,
         })
+    }
+
+    /// Mitsuba's `shapegroup`: shapes that are not rendered themselves but placed by
+    /// `instance`s. lightpath copies the group's meshes into each instance (a two-level BVH
+    /// that stores them once is future work); emitters are not allowed in groups, as in Mitsuba.
+    fn shapegroup(&mut self, e: &Elem) -> Result<()> {
+        let p = self.plugin(e)?;
+        p.props.finish(&[])?;
+        if e.attr("id").is_none() {
+            return Err(LoadError::invalid(&e.loc, "a shapegroup needs an id for instances to refer to"));
+        }
+        let mut members = Vec::new();
+        for o in &p.objects {
+            if o.tag != "shape" || matches!(o.attr_value("type"), Some("shapegroup" | "instance")) {
+                return Err(LoadError::invalid(&o.loc, format!("a shapegroup can only hold plain shapes, not <{}>", o.tag)));
+            }
+            let s = self.shape(o)?;
+            if s.emission.is_some() {
+                return Err(LoadError::unsupported(&o.loc, "emitters inside a shapegroup are not supported (as in Mitsuba)"));
+            }
+            members.push(s);
+        }
+        self.register(e, Named::ShapeGroup(members))
+    }
+
+    /// Mitsuba's `instance`: a referenced shapegroup under the instance's `to_world`.
+    fn instance(&mut self, e: &Elem) -> Result<Vec<ShapeDesc>> {
+        let p = self.plugin(e)?;
+        let to_world = p.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+        p.props.finish(&["to_world"])?;
+        let det = to_world.determinant();
+        if !det.is_finite() || det.abs() < 1e-300 {
+            return Err(LoadError::invalid(&e.loc, "instance: to_world is not invertible"));
+        }
+        let [group] = p.objects.as_slice() else {
+            return Err(LoadError::invalid(&e.loc, "an instance needs exactly one <ref> to a shapegroup"));
+        };
+        let members = match (group.tag.as_str(), self.resolve_ref(group)) {
+            ("ref", Ok(Named::ShapeGroup(m))) => m,
+            ("ref", Err(err)) => return Err(err),
+            _ => return Err(LoadError::invalid(&group.loc, "an instance needs a <ref> to a shapegroup")),
+        };
+        let m = to_world.as_mat4();
+        Ok(members
+            .into_iter()
+            .map(|mut s| {
+                s.mesh.transform(&m);
+                s.name = format!("{}:{} instance of {}", e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(), e.loc.line, s.name);
+                s
+            })
+            .collect())
     }
 
     fn integrator(&mut self, e: &Elem) -> Result<IntegratorDesc> {
@@ -1249,7 +1318,11 @@ impl Loader {
                         Emitter::Area(_) => {}
                     }
                 }
-                "shape" => shapes.push(self.shape(e)?),
+                "shape" => match e.attr_value("type") {
+                    Some("shapegroup") => self.shapegroup(e)?,
+                    Some("instance") => shapes.extend(self.instance(e)?),
+                    _ => shapes.push(self.shape(e)?),
+                },
                 "texture" => return Err(texture_unsupported(e)),
                 "medium" | "phase" | "volume" => {
                     return Err(LoadError::unsupported(

@@ -34,10 +34,10 @@ fn unknown_plugin_type_lists_supported() {
         e.to_string(),
         "<string>:4:11: unsupported bsdf type \"roughplastic\" (supported: diffuse, twosided)"
     );
-    let e = err(&scene("<shape type=\"instance\"/>"));
+    let e = err(&scene("<shape type=\"hair\"/>"));
     assert!(
         e.to_string()
-            .contains("supported: obj, ply, rectangle, cube, sphere, disk"),
+            .contains("supported: obj, ply, rectangle, cube, sphere, disk, cylinder, shapegroup, instance"),
         "{e}"
     );
     let e = err("<scene version=\"3.0.0\"><integrator type=\"volpath\"/></scene>");

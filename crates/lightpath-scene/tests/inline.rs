@@ -537,3 +537,44 @@ fn cube_texture_coordinates_follow_mitsuba() {
         assert!((b - a).cross(c - a).dot(a + b + c) > 0.0);
     }
 }
+
+#[test]
+fn cylinders_and_instances() {
+    let d = load(
+        r#"<scene version="3.0.0"><sensor type="perspective"/>
+        <shape type="cylinder"><point name="p0" x="1" y="0" z="0"/><point name="p1" x="1" y="3" z="0"/><float name="radius" value="0.5"/></shape>
+        <shape type="shapegroup" id="g">
+            <shape type="rectangle"/>
+            <shape type="cube"><transform name="to_world"><scale value="0.1"/></transform></shape>
+        </shape>
+        <shape type="instance"><ref id="g"/><transform name="to_world"><translate x="5"/></transform></shape>
+        <shape type="instance"><ref id="g"/><transform name="to_world"><scale value="2"/></transform></shape>
+        </scene>"#,
+    );
+    // The cylinder, then two copies of the group's two shapes; the group itself renders nothing.
+    assert_eq!(d.shapes.len(), 5);
+    let area = primitives::mesh_area(&d.shapes[0].mesh);
+    assert!((area - 2.0 * std::f64::consts::PI * 0.5 * 3.0).abs() < 1e-3 * area, "{area}");
+    let b = lightpath::math::Aabb::from_points(&d.shapes[0].mesh.positions);
+    assert!((b.min.y - 0.0).abs() < 1e-5 && (b.max.y - 3.0).abs() < 1e-5 && (b.center().x - 1.0).abs() < 1e-3);
+    let r1 = lightpath::math::Aabb::from_points(&d.shapes[1].mesh.positions);
+    assert!((r1.center().x - 5.0).abs() < 1e-6);
+    let c2 = lightpath::math::Aabb::from_points(&d.shapes[4].mesh.positions);
+    assert!((c2.max.x - 0.2).abs() < 1e-6, "the member's own transform, then the instance's");
+
+    let e = load_mitsuba_str(
+        r#"<scene version="3.0.0"><sensor type="perspective"/>
+        <shape type="shapegroup" id="g"><shape type="rectangle"><emitter type="area"/></shape></shape></scene>"#,
+        Path::new("."),
+        &[],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("shapegroup"), "{e}");
+    let e = load_mitsuba_str(
+        r#"<scene version="3.0.0"><sensor type="perspective"/><shape type="instance"><ref id="nothing"/></shape></scene>"#,
+        Path::new("."),
+        &[],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("nothing"), "{e}");
+}

@@ -81,6 +81,37 @@ pub fn disk() -> TriangleMesh {
     }
 }
 
+/// Segments around the tessellated cylinder.
+pub const CYLINDER_SEGMENTS: usize = 256;
+
+/// `cylinder`: the open tube of radius 1 around the z axis from z = 0 to z = 1, normals
+/// outward, no caps (Mitsuba's cylinder). A prism of [`CYLINDER_SEGMENTS`] sides whose radius
+/// is enlarged so that its area equals the tube's, 2π; vertex normals are the exact radial
+/// ones, and uv = (φ/2π, z) as in Mitsuba.
+pub fn cylinder() -> TriangleMesh {
+    let n = CYLINDER_SEGMENTS;
+    // A regular n-gon of circumradius r has perimeter 2n·r·sin(π/n).
+    let r = PI / (n as f64 * (PI / n as f64).sin());
+    let mut m = TriangleMesh { normals: Some(Vec::new()), uvs: Some(Vec::new()), ..Default::default() };
+    // n + 1 columns so that the uv seam has its own vertices.
+    for i in 0..=n {
+        let phi = 2.0 * PI * i as f64 / n as f64;
+        let (s, c) = phi.sin_cos();
+        for z in [0.0f32, 1.0] {
+            m.positions.push(Vec3::new((r * c) as f32, (r * s) as f32, z));
+            m.normals.as_mut().unwrap().push(Vec3::new(c as f32, s as f32, 0.0));
+            m.uvs.as_mut().unwrap().push(Vec2::new(i as f32 / n as f32, z));
+        }
+    }
+    for i in 0..n as u32 {
+        let (a, b, c, d) = (2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3);
+        // Counter-clockwise seen from outside: (bottom i, bottom i+1, top i+1).
+        m.indices.push([a, c, d]);
+        m.indices.push([a, d, b]);
+    }
+    m
+}
+
 /// Subdivision level of the sphere's icosphere: 20·4⁶ = 81 920 triangles.
 pub const SPHERE_SUBDIVISIONS: u32 = 6;
 
