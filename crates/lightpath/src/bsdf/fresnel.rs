@@ -49,6 +49,21 @@ pub fn fresnel_conductor(cos_theta_i: f32, eta: Rgb, k: Rgb) -> Rgb {
     Rgb::new(f(eta.r, k.r), f(eta.g, k.g), f(eta.b, k.b))
 }
 
+/// The diffuse Fresnel reflectance F_dr(η): the hemispherical average ∫ F(cos θ) 2 cos θ dcos θ
+/// of a smooth interface of relative index `eta` lit by a uniform (cosine-weighted) radiance,
+/// by the polynomial fits Mitsuba 3 uses: Egan & Hilgeman (1973) for η < 1, d'Eon & Irving
+/// (2011, "A quantized-diffusion model for rendering translucent materials") for η ≥ 1.
+pub fn fresnel_diffuse_reflectance(eta: f32) -> f32 {
+    let inv = 1.0 / eta;
+    if eta < 1.0 {
+        -1.4399 * eta * eta + 0.7099 * eta + 0.6681 + 0.0636 * inv
+    } else {
+        // Polynomial in 1/η.
+        let c = [0.919317f32, -3.4793, 6.75335, -7.80989, 4.98554, -1.36881];
+        c.iter().rev().fold(0.0, |acc, &k| acc * inv + k)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -67,6 +82,21 @@ mod tests {
         let (r_out, cos_t, _, _) = fresnel_dielectric(0.7, 1.33);
         let (r_in, _, _, _) = fresnel_dielectric(cos_t, 1.33);
         assert!((r_out - r_in).abs() < 1e-5, "{r_out} vs {r_in}");
+    }
+
+    /// The fits agree with direct quadrature of the Fresnel equations.
+    #[test]
+    fn diffuse_reflectance_matches_quadrature() {
+        for eta in [0.5f32, 1.0 / 1.49, 1.33, 1.49, 2.0] {
+            let n = 20_000;
+            let mut sum = 0.0f64;
+            for i in 0..n {
+                let mu = (i as f64 + 0.5) / n as f64;
+                sum += fresnel_dielectric(mu as f32, eta).0 as f64 * 2.0 * mu / n as f64;
+            }
+            let fit = fresnel_diffuse_reflectance(eta) as f64;
+            assert!((fit - sum).abs() < 0.01 * sum.max(0.05), "eta {eta}: fit {fit} vs {sum}");
+        }
     }
 
     #[test]

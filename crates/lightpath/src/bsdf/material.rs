@@ -12,6 +12,9 @@ impl BsdfDesc {
     pub fn evaluate(&self, ctx: &TextureContext) -> Bsdf {
         match self {
             BsdfDesc::Diffuse { reflectance } => Bsdf::Diffuse(Diffuse::new(reflectance.eval(ctx))),
+            BsdfDesc::Plastic(d) => Bsdf::Plastic(d.evaluate(ctx)),
+            BsdfDesc::RoughPlastic(d) => Bsdf::RoughPlastic(d.evaluate(ctx)),
+            BsdfDesc::Principled(d) => Bsdf::Principled(d.evaluate(ctx)),
         }
     }
 }

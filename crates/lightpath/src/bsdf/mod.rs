@@ -14,9 +14,17 @@ mod diffuse;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
+pub mod plastic;
+pub mod principled;
+pub mod rough_plastic;
+#[cfg(test)]
+mod testutil;
 
 pub use diffuse::Diffuse;
 pub use material::{Material, SurfaceBsdf};
+pub use plastic::{Plastic, PlasticDesc};
+pub use principled::{Principled, PrincipledDesc};
+pub use rough_plastic::{RoughPlastic, RoughPlasticDesc};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
@@ -103,6 +111,12 @@ impl BsdfSample {
 pub enum Bsdf {
     /// Lambertian reflection.
     Diffuse(Diffuse),
+    /// Diffuse base under a smooth dielectric coating (Mitsuba `plastic`).
+    Plastic(Plastic),
+    /// Diffuse base under a rough dielectric coating (Mitsuba `roughplastic`).
+    RoughPlastic(RoughPlastic),
+    /// The Disney principled BRDF (Mitsuba `principled`, without transmission).
+    Principled(Principled),
 }
 
 impl Bsdf {
@@ -110,24 +124,36 @@ impl Bsdf {
     pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         match self {
             Bsdf::Diffuse(b) => b.eval(wo, wi, mode),
+            Bsdf::Plastic(b) => b.eval(wo, wi, mode),
+            Bsdf::RoughPlastic(b) => b.eval(wo, wi, mode),
+            Bsdf::Principled(b) => b.eval(wo, wi, mode),
         }
     }
     /// Samples `wi` given `wo`; `uc` picks a lobe, `u` the direction within it.
     pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
         match self {
             Bsdf::Diffuse(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Plastic(b) => b.sample(wo, uc, u, mode),
+            Bsdf::RoughPlastic(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Principled(b) => b.sample(wo, uc, u, mode),
         }
     }
     /// Solid-angle pdf with which `sample` returns `wi`. Zero for delta lobes.
     pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
         match self {
             Bsdf::Diffuse(b) => b.pdf(wo, wi, mode),
+            Bsdf::Plastic(b) => b.pdf(wo, wi, mode),
+            Bsdf::RoughPlastic(b) => b.pdf(wo, wi, mode),
+            Bsdf::Principled(b) => b.pdf(wo, wi, mode),
         }
     }
     /// The lobes this BSDF has.
     pub fn flags(&self) -> BsdfFlags {
         match self {
             Bsdf::Diffuse(_) => BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
+            Bsdf::Plastic(b) => b.flags(),
+            Bsdf::RoughPlastic(b) => b.flags(),
+            Bsdf::Principled(b) => b.flags(),
         }
     }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is

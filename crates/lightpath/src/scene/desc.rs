@@ -139,6 +139,12 @@ pub enum BsdfDesc {
         /// Albedo in [0, 1] per channel.
         reflectance: Texture,
     },
+    /// Mitsuba `plastic`: diffuse base under a smooth dielectric coating.
+    Plastic(crate::bsdf::PlasticDesc),
+    /// Mitsuba `roughplastic`: diffuse base under a rough dielectric coating.
+    RoughPlastic(crate::bsdf::RoughPlasticDesc),
+    /// Mitsuba `principled` (Disney BRDF, no specular transmission).
+    Principled(crate::bsdf::PrincipledDesc),
 }
 
 /// What a surface does on each side. Mitsuba semantics: a reflective BSDF is one-sided (black

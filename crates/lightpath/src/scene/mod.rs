@@ -102,6 +102,14 @@ fn check_rgb(what: &str, c: Rgb, upper: Option<f32>) -> Result<(), SceneError> {
     }
 }
 
+fn check_positive(what: &str, v: f32) -> Result<(), SceneError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::InvalidParameter { what: what.into(), message: format!("{v} must be positive and finite") })
+    }
+}
+
 fn check_texture(what: &str, t: &Texture, upper: Option<f32>) -> Result<(), SceneError> {
     match t.constant() {
         Some(c) => check_rgb(what, c, upper),
@@ -165,6 +173,41 @@ impl Scene {
             for b in front.chain(s.material.back.as_ref()) {
                 match b {
                     BsdfDesc::Diffuse { reflectance } => check_texture(&format!("{}: reflectance", s.name), reflectance, Some(1.0))?,
+                    BsdfDesc::Plastic(d) => {
+                        check_texture(&format!("{}: diffuse_reflectance", s.name), &d.diffuse_reflectance, Some(1.0))?;
+                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
+                        check_positive(&format!("{}: eta", s.name), d.eta)?;
+                    }
+                    BsdfDesc::RoughPlastic(d) => {
+                        check_texture(&format!("{}: diffuse_reflectance", s.name), &d.diffuse_reflectance, Some(1.0))?;
+                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
+                        check_positive(&format!("{}: eta", s.name), d.eta())?;
+                        check_positive(&format!("{}: alpha", s.name), d.distribution().alpha_x)?;
+                    }
+                    BsdfDesc::Principled(d) => {
+                        check_texture(&format!("{}: base_color", s.name), &d.base_color, Some(1.0))?;
+                        for (what, t) in [
+                            ("roughness", &d.roughness),
+                            ("anisotropic", &d.anisotropic),
+                            ("metallic", &d.metallic),
+                            ("spec_tint", &d.spec_tint),
+                            ("sheen", &d.sheen),
+                            ("sheen_tint", &d.sheen_tint),
+                            ("flatness", &d.flatness),
+                            ("clearcoat", &d.clearcoat),
+                            ("clearcoat_gloss", &d.clearcoat_gloss),
+                        ] {
+                            check_texture(&format!("{}: {what}", s.name), t, Some(1.0))?;
+                        }
+                        check_positive(&format!("{}: eta", s.name), d.eta)?;
+                        let rates = [d.diffuse_reflectance_sampling_rate, d.main_specular_sampling_rate, d.clearcoat_sampling_rate];
+                        if rates.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
+                            return Err(SceneError::InvalidParameter {
+                                what: format!("{}: sampling rates", s.name),
+                                message: format!("{rates:?} must be finite and ≥ 0"),
+                            });
+                        }
+                    }
                 }
             }
             let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
