@@ -8,6 +8,9 @@ use crate::xml::{resolve_path, Elem, Tree};
 use glam::{DMat4, DVec3, Vec3};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
+use lightpath::bsdf::microfacet::MicrofacetKind;
+use lightpath::bsdf::principled::eta_from_specular;
+use lightpath::bsdf::{PlasticDesc, PrincipledDesc, RoughPlasticDesc};
 use lightpath::texture::Texture;
 use lightpath::scene::{LightDesc, 
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
@@ -93,6 +96,82 @@ fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
             supported.join(", ")
         ),
     )
+}
+
+/// Errors on any nested element of a BSDF that takes none (textures are reported as
+/// unsupported).
+fn no_nested_objects(p: &Plugin) -> Result<()> {
+    match p.objects.first() {
+        None => Ok(()),
+        Some(o) if o.tag == "texture" => Err(texture_unsupported(o)),
+        Some(o) => Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+    }
+}
+
+/// Mitsuba's table of named indices of refraction (`lookup_ior`: Hecht, Optics, at ~589 nm).
+// NOTE for merging: the dielectric loader needs the same table; keep one copy.
+const NAMED_IOR: &[(&str, f64)] = &[
+    ("vacuum", 1.0),
+    ("helium", 1.000036),
+    ("hydrogen", 1.000132),
+    ("air", 1.000277),
+    ("carbon dioxide", 1.00045),
+    ("water", 1.3330),
+    ("acetone", 1.36),
+    ("ethanol", 1.361),
+    ("carbon tetrachloride", 1.461),
+    ("glycerol", 1.4729),
+    ("benzene", 1.501),
+    ("silicone oil", 1.52045),
+    ("bromine", 1.661),
+    ("water ice", 1.31),
+    ("fused quartz", 1.458),
+    ("pyrex", 1.470),
+    ("acrylic glass", 1.49),
+    ("polypropylene", 1.49),
+    ("bk7", 1.5046),
+    ("sodium chloride", 1.544),
+    ("amber", 1.55),
+    ("pet", 1.5750),
+    ("diamond", 2.419),
+];
+
+/// An index of refraction given as a float or a material name (case-insensitive).
+fn ior_value(p: &Plugin, name: &str, default: &str) -> Result<f64> {
+    let (value, loc) = match p.props.get(name) {
+        None => (default.to_string(), None),
+        Some(prop) => match &prop.value {
+            Value::Float(v) => return Ok(*v),
+            Value::Integer(v) => return Ok(*v as f64),
+            Value::String(s) => (s.to_lowercase(), Some(&prop.value_loc)),
+            _ => {
+                return Err(LoadError::invalid(
+                    &prop.loc,
+                    format!("parameter \"{name}\" of {} must be a float or a material name", p.owner()),
+                ))
+            }
+        },
+    };
+    NAMED_IOR.iter().find(|(n, _)| *n == value).map(|(_, v)| *v).ok_or_else(|| {
+        let names: Vec<&str> = NAMED_IOR.iter().map(|(n, _)| *n).collect();
+        LoadError::invalid(
+            loc.unwrap_or(&p.elem.loc),
+            format!("unknown index of refraction \"{value}\" for {} (known: {})", p.owner(), names.join(", ")),
+        )
+    })
+}
+
+/// int_ior/ext_ior (defaults polypropylene over air); `distinct`: the two must differ.
+fn ior_ratio(p: &Plugin, distinct: bool) -> Result<f32> {
+    let int_ior = ior_value(p, "int_ior", "polypropylene")?;
+    let ext_ior = ior_value(p, "ext_ior", "air")?;
+    if !(int_ior > 0.0 && ext_ior > 0.0 && int_ior.is_finite() && ext_ior.is_finite()) || (distinct && int_ior == ext_ior) {
+        return Err(LoadError::invalid(
+            &p.elem.loc,
+            format!("{}: indices of refraction int_ior {int_ior} and ext_ior {ext_ior} must be positive{}", p.owner(), if distinct { " and differ" } else { "" }),
+        ));
+    }
+    Ok((int_ior / ext_ior) as f32)
 }
 
 fn texture_unsupported(e: &Elem) -> LoadError {
@@ -511,7 +590,147 @@ impl Loader {
                     }
                 }
             }
-            other => return Err(unsupported_type(e, other, &["diffuse", "twosided"])),
+            "plastic" => {
+                no_nested_objects(&p)?;
+                let desc = PlasticDesc {
+                    diffuse_reflectance: Texture::Constant(self.color(&p, "diffuse_reflectance", false, 0.5)?),
+                    specular_reflectance: Texture::Constant(self.color(&p, "specular_reflectance", false, 1.0)?),
+                    eta: ior_ratio(&p, false)?,
+                    nonlinear: p.props.bool_or("nonlinear", false)?,
+                };
+                p.props.finish(&["diffuse_reflectance", "specular_reflectance", "int_ior", "ext_ior", "nonlinear"])?;
+                Bsdf::One(BsdfDesc::Plastic(desc))
+            }
+            "roughplastic" => {
+                no_nested_objects(&p)?;
+                let diffuse = Texture::Constant(self.color(&p, "diffuse_reflectance", false, 0.5)?);
+                let specular = Texture::Constant(self.color(&p, "specular_reflectance", false, 1.0)?);
+                let eta = ior_ratio(&p, true)?;
+                let nonlinear = p.props.bool_or("nonlinear", false)?;
+                let kind = match p.props.string("distribution")? {
+                    None => MicrofacetKind::Beckmann,
+                    Some((d, prop)) => match d.to_lowercase().as_str() {
+                        "beckmann" => MicrofacetKind::Beckmann,
+                        "ggx" => MicrofacetKind::Ggx,
+                        _ => {
+                            return Err(LoadError::invalid(
+                                &prop.value_loc,
+                                format!("distribution \"{d}\" of {} must be \"beckmann\" or \"ggx\"", p.owner()),
+                            ))
+                        }
+                    },
+                };
+                let alpha = match (p.props.float("alpha")?, p.props.float("alpha_u")?, p.props.float("alpha_v")?) {
+                    (Some(a), None, None) => a,
+                    (None, None, None) => 0.1,
+                    (None, Some(u), Some(v)) if u == v => u,
+                    (None, Some(_), Some(_)) => {
+                        return Err(LoadError::unsupported(
+                            &e.loc,
+                            "roughplastic does not support anisotropic roughness (alpha_u ≠ alpha_v), as in Mitsuba",
+                        ))
+                    }
+                    _ => {
+                        return Err(LoadError::invalid(
+                            &e.loc,
+                            format!("{}: give either alpha or both alpha_u and alpha_v", p.owner()),
+                        ))
+                    }
+                };
+                if !(alpha.is_finite() && alpha >= 0.0) {
+                    return Err(LoadError::invalid(&e.loc, format!("{}: alpha {alpha} must be ≥ 0", p.owner())));
+                }
+                // Changes only which normals are sampled, not the image's expectation.
+                p.props.bool_or("sample_visible", true)?;
+                p.props.finish(&[
+                    "diffuse_reflectance",
+                    "specular_reflectance",
+                    "int_ior",
+                    "ext_ior",
+                    "nonlinear",
+                    "distribution",
+                    "alpha",
+                    "alpha_u",
+                    "alpha_v",
+                    "sample_visible",
+                ])?;
+                Bsdf::One(BsdfDesc::RoughPlastic(RoughPlasticDesc::new(diffuse, specular, kind, alpha as f32, eta, nonlinear)))
+            }
+            "principled" => {
+                no_nested_objects(&p)?;
+                let d = PrincipledDesc::mitsuba_default();
+                let f = |name: &str, default: &Texture| -> Result<Texture> {
+                    Ok(match p.props.float(name)? {
+                        None => default.clone(),
+                        Some(v) if (0.0..=1.0).contains(&v) => Texture::value(v as f32),
+                        Some(v) => {
+                            let prop = p.props.get(name).unwrap();
+                            return Err(LoadError::invalid(
+                                &prop.value_loc,
+                                format!("parameter \"{name}\" of {} must be in [0, 1], found {v}", p.owner()),
+                            ));
+                        }
+                    })
+                };
+                if let Some(v) = p.props.float("spec_trans")? {
+                    if v != 0.0 {
+                        return Err(LoadError::unsupported(
+                            &p.props.get("spec_trans").unwrap().loc,
+                            "principled with spec_trans > 0 (specular transmission) is not supported",
+                        ));
+                    }
+                }
+                let eta = match (p.props.float("eta")?, p.props.float("specular")?) {
+                    (Some(_), Some(_)) => {
+                        return Err(LoadError::invalid(&e.loc, format!("{}: give either eta or specular, not both", p.owner())))
+                    }
+                    (Some(eta), None) => eta as f32,
+                    (None, Some(s)) => eta_from_specular(s as f32),
+                    (None, None) => d.eta,
+                };
+                let desc = PrincipledDesc {
+                    base_color: Texture::Constant(self.color(&p, "base_color", false, 0.5)?),
+                    roughness: f("roughness", &d.roughness)?,
+                    anisotropic: f("anisotropic", &d.anisotropic)?,
+                    metallic: f("metallic", &d.metallic)?,
+                    spec_tint: f("spec_tint", &d.spec_tint)?,
+                    sheen: f("sheen", &d.sheen)?,
+                    sheen_tint: f("sheen_tint", &d.sheen_tint)?,
+                    flatness: f("flatness", &d.flatness)?,
+                    clearcoat: f("clearcoat", &d.clearcoat)?,
+                    clearcoat_gloss: f("clearcoat_gloss", &d.clearcoat_gloss)?,
+                    eta,
+                    diffuse_reflectance_sampling_rate: p.props.float_or("diffuse_reflectance_sampling_rate", 1.0)? as f32,
+                    main_specular_sampling_rate: p.props.float_or("main_specular_sampling_rate", 1.0)? as f32,
+                    clearcoat_sampling_rate: p.props.float_or("clearcoat_sampling_rate", 1.0)? as f32,
+                };
+                p.props.finish(&[
+                    "base_color",
+                    "roughness",
+                    "anisotropic",
+                    "metallic",
+                    "spec_trans",
+                    "eta",
+                    "specular",
+                    "spec_tint",
+                    "sheen",
+                    "sheen_tint",
+                    "flatness",
+                    "clearcoat",
+                    "clearcoat_gloss",
+                    "diffuse_reflectance_sampling_rate",
+                    "main_specular_sampling_rate",
+                    "clearcoat_sampling_rate",
+                ])?;
+                Bsdf::One(BsdfDesc::Principled(desc))
+            }
+            other => {
+                return Err(unsupported_type(
+                    e,
+                    other,
+                    &["diffuse", "twosided", "plastic", "roughplastic", "principled"],
+                ))
+            }
         };
         self.register(e, Named::Bsdf(b.clone()))?;
         Ok(b)

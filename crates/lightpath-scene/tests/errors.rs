@@ -27,12 +27,12 @@ fn malformed_xml() {
 #[test]
 fn unknown_plugin_type_lists_supported() {
     let e = err(&scene(
-        "<shape type=\"rectangle\">\n    <bsdf type=\"roughplastic\"/></shape>",
+        "<shape type=\"rectangle\">\n    <bsdf type=\"hair\"/></shape>",
     ));
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(
         e.to_string(),
-        "<string>:4:11: unsupported bsdf type \"roughplastic\" (supported: diffuse, twosided)"
+        "<string>:4:11: unsupported bsdf type \"hair\" (supported: diffuse, twosided, plastic, roughplastic, principled)"
     );
     let e = err(&scene("<shape type=\"instance\"/>"));
     assert!(

@@ -17,7 +17,9 @@ fn load(xml: &str) -> SceneDesc {
 }
 
 fn refl(d: &SceneDesc, i: usize) -> Rgb {
-    let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone();
+    let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone() else {
+        panic!("not a diffuse BSDF")
+    };
     reflectance.constant().expect("a constant reflectance")
 }
 
@@ -478,4 +480,55 @@ fn shapes_in_scene_transforms_and_flip() {
         "{}",
         d.shapes[0].name
     );
+}
+
+#[test]
+fn plastic_family() {
+    use lightpath::bsdf::microfacet::MicrofacetKind;
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="plastic"/></shape>
+           <shape type="rectangle"><bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.7, 0.2, 0.1"/>
+               <string name="int_ior" value="BK7"/><float name="ext_ior" value="1.333"/><boolean name="nonlinear" value="true"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="roughplastic"/></shape>
+           <shape type="rectangle"><bsdf type="roughplastic"><string name="distribution" value="ggx"/>
+               <float name="alpha" value="0.15"/><string name="int_ior" value="water"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principled"/></shape>
+           <shape type="rectangle"><bsdf type="principled"><rgb name="base_color" value="0.8, 0.6, 0.2"/>
+               <float name="metallic" value="0.4"/><float name="specular" value="0.3"/><float name="clearcoat" value="0.6"/>
+               <float name="spec_trans" value="0"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principled"><float name="eta" value="1.33"/></bsdf></shape>"#,
+    ));
+    let bsdf = |i: usize| d.shapes[i].material.front.clone();
+    let BsdfDesc::Plastic(p) = bsdf(0) else { panic!("{:?}", bsdf(0)) };
+    assert_eq!((p.diffuse_reflectance, p.specular_reflectance, p.nonlinear), (Texture::value(0.5), Texture::value(1.0), false));
+    assert!((p.eta - 1.49 / 1.000277).abs() < 1e-6);
+    let BsdfDesc::Plastic(p) = bsdf(1) else { panic!() };
+    assert!((p.eta - 1.5046 / 1.333).abs() < 1e-6 && p.nonlinear);
+    assert_eq!(p.diffuse_reflectance, Texture::Constant(Rgb::new(0.7, 0.2, 0.1)));
+    let BsdfDesc::RoughPlastic(r) = bsdf(2) else { panic!() };
+    assert_eq!(r.distribution().kind, MicrofacetKind::Beckmann);
+    assert!((r.distribution().alpha_x - 0.1).abs() < 1e-7 && !r.nonlinear);
+    let BsdfDesc::RoughPlastic(r) = bsdf(3) else { panic!() };
+    assert_eq!(r.distribution().kind, MicrofacetKind::Ggx);
+    assert!((r.distribution().alpha_x - 0.15).abs() < 1e-7 && (r.eta() - 1.333 / 1.000277).abs() < 1e-6);
+    let BsdfDesc::Principled(q) = bsdf(4) else { panic!() };
+    assert_eq!(q, lightpath::bsdf::PrincipledDesc::mitsuba_default());
+    let BsdfDesc::Principled(q) = bsdf(5) else { panic!() };
+    assert_eq!(q.metallic, Texture::value(0.4));
+    assert!((q.eta - lightpath::bsdf::principled::eta_from_specular(0.3)).abs() < 1e-6);
+    let BsdfDesc::Principled(q) = bsdf(6) else { panic!() };
+    assert_eq!(q.eta, 1.33);
+
+    for (xml, kind, msg) in [
+        (r#"<bsdf type="principled"><float name="spec_trans" value="0.5"/></bsdf>"#, ErrorKind::Unsupported, "spec_trans"),
+        (r#"<bsdf type="principled"><float name="eta" value="1.5"/><float name="specular" value="0.5"/></bsdf>"#, ErrorKind::Invalid, "either eta or specular"),
+        (r#"<bsdf type="plastic"><string name="int_ior" value="unobtainium"/></bsdf>"#, ErrorKind::Invalid, "unknown index of refraction"),
+        (r#"<bsdf type="roughplastic"><float name="int_ior" value="1.3"/><float name="ext_ior" value="1.3"/></bsdf>"#, ErrorKind::Invalid, "differ"),
+        (r#"<bsdf type="roughplastic"><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>"#, ErrorKind::Unsupported, "anisotropic"),
+        (r#"<bsdf type="roughplastic"><string name="distribution" value="phong"/></bsdf>"#, ErrorKind::Invalid, "beckmann"),
+    ] {
+        let e = load_mitsuba_str(&scene(&format!("<shape type=\"rectangle\">{xml}</shape>")), Path::new("."), &[]).unwrap_err();
+        assert_eq!(e.kind, kind, "{e}");
+        assert!(e.to_string().contains(msg), "{e}");
+    }
 }
