@@ -1,7 +1,8 @@
 //! Materials: the textured BSDF description of each side of a surface, evaluated at a hit
 //! into a [`Bsdf`] placed in world space ([`SurfaceBsdf`]).
 
-use super::{Bsdf, BsdfFlags, BsdfSample, Diffuse, TransportMode};
+use super::microfacet::Microfacet;
+use super::{Bsdf, BsdfFlags, BsdfSample, Conductor, ConductorFresnel, Diffuse, RoughConductor, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Frame, Vec2, Vec3};
 use crate::scene::{BsdfDesc, MaterialDesc};
@@ -12,6 +13,15 @@ impl BsdfDesc {
     pub fn evaluate(&self, ctx: &TextureContext) -> Bsdf {
         match self {
             BsdfDesc::Diffuse { reflectance } => Bsdf::Diffuse(Diffuse::new(reflectance.eval(ctx))),
+            BsdfDesc::Conductor(d) => Bsdf::Conductor(Conductor::new(
+                ConductorFresnel::Complex { eta: d.eta, k: d.k },
+                d.specular_reflectance.eval(ctx),
+            )),
+            BsdfDesc::RoughConductor(d) => Bsdf::RoughConductor(RoughConductor::new(
+                Microfacet::new(d.distribution, d.alpha_u.eval_f32(ctx), d.alpha_v.eval_f32(ctx)),
+                ConductorFresnel::Complex { eta: d.eta, k: d.k },
+                d.specular_reflectance.eval(ctx),
+            )),
         }
     }
 }

@@ -10,13 +10,18 @@
 //! chosen it, and its `f` is the lobe's weight divided by |cos θi|, so that the integrator's
 //! `f·|cos θi|/pdf` is the same expression for every lobe; `eval` and `pdf` are 0 for it.
 
+mod conductor;
+pub mod conductor_presets;
 mod diffuse;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
+mod rough_conductor;
 
+pub use conductor::{Conductor, ConductorDesc, ConductorFresnel};
 pub use diffuse::Diffuse;
 pub use material::{Material, SurfaceBsdf};
+pub use rough_conductor::{RoughConductor, RoughConductorDesc};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
@@ -103,6 +108,10 @@ impl BsdfSample {
 pub enum Bsdf {
     /// Lambertian reflection.
     Diffuse(Diffuse),
+    /// A smooth metal: a Fresnel-weighted mirror.
+    Conductor(Conductor),
+    /// A rough metal: Cook–Torrance microfacet reflection.
+    RoughConductor(RoughConductor),
 }
 
 impl Bsdf {
@@ -110,24 +119,32 @@ impl Bsdf {
     pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         match self {
             Bsdf::Diffuse(b) => b.eval(wo, wi, mode),
+            Bsdf::Conductor(b) => b.eval(wo, wi, mode),
+            Bsdf::RoughConductor(b) => b.eval(wo, wi, mode),
         }
     }
     /// Samples `wi` given `wo`; `uc` picks a lobe, `u` the direction within it.
     pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
         match self {
             Bsdf::Diffuse(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Conductor(b) => b.sample(wo, uc, u, mode),
+            Bsdf::RoughConductor(b) => b.sample(wo, uc, u, mode),
         }
     }
     /// Solid-angle pdf with which `sample` returns `wi`. Zero for delta lobes.
     pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
         match self {
             Bsdf::Diffuse(b) => b.pdf(wo, wi, mode),
+            Bsdf::Conductor(b) => b.pdf(wo, wi, mode),
+            Bsdf::RoughConductor(b) => b.pdf(wo, wi, mode),
         }
     }
     /// The lobes this BSDF has.
     pub fn flags(&self) -> BsdfFlags {
         match self {
             Bsdf::Diffuse(_) => BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
+            Bsdf::Conductor(_) => BsdfFlags::REFLECTION | BsdfFlags::SPECULAR,
+            Bsdf::RoughConductor(_) => BsdfFlags::REFLECTION | BsdfFlags::GLOSSY,
         }
     }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is

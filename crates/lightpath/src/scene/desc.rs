@@ -139,6 +139,10 @@ pub enum BsdfDesc {
         /// Albedo in [0, 1] per channel.
         reflectance: Texture,
     },
+    /// Mitsuba's `conductor`: a smooth metal.
+    Conductor(crate::bsdf::ConductorDesc),
+    /// Mitsuba's `roughconductor`: a microfacet metal.
+    RoughConductor(crate::bsdf::RoughConductorDesc),
 }
 
 /// What a surface does on each side. Mitsuba semantics: a reflective BSDF is one-sided (black

@@ -165,6 +165,18 @@ impl Scene {
             for b in front.chain(s.material.back.as_ref()) {
                 match b {
                     BsdfDesc::Diffuse { reflectance } => check_texture(&format!("{}: reflectance", s.name), reflectance, Some(1.0))?,
+                    BsdfDesc::Conductor(d) => {
+                        check_rgb(&format!("{}: eta", s.name), d.eta, None)?;
+                        check_rgb(&format!("{}: k", s.name), d.k, None)?;
+                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
+                    }
+                    BsdfDesc::RoughConductor(d) => {
+                        check_rgb(&format!("{}: eta", s.name), d.eta, None)?;
+                        check_rgb(&format!("{}: k", s.name), d.k, None)?;
+                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
+                        check_texture(&format!("{}: alpha_u", s.name), &d.alpha_u, None)?;
+                        check_texture(&format!("{}: alpha_v", s.name), &d.alpha_v, None)?;
+                    }
                 }
             }
             let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
