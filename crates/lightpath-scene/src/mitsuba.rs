@@ -8,6 +8,9 @@ use crate::xml::{resolve_path, Elem, Tree};
 use glam::{DMat4, DVec3, Vec3};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
+use lightpath::bsdf::conductor_presets::{conductor_preset, conductor_preset_names};
+use lightpath::bsdf::microfacet::MicrofacetKind;
+use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
 use lightpath::texture::Texture;
 use lightpath::scene::{LightDesc, 
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
@@ -105,6 +108,40 @@ fn texture_unsupported(e: &Elem) -> LoadError {
         &e.loc,
         format!("unsupported <texture type=\"{ty}\">{name}: textures are not supported (give an rgb, spectrum or float)"),
     )
+}
+
+/// A microfacet BSDF's roughness (α_u, α_v), Mitsuba's rules: `alpha` (default 0.1) or both
+/// `alpha_u` and `alpha_v`, never a mix.
+fn roughness(p: &Plugin) -> Result<(f32, f32)> {
+    let (a, u, v) = (p.props.float("alpha")?, p.props.float("alpha_u")?, p.props.float("alpha_v")?);
+    let pair = match (a, u, v) {
+        (a, None, None) => {
+            let a = a.unwrap_or(0.1);
+            (a, a)
+        }
+        (None, Some(u), Some(v)) => (u, v),
+        (Some(_), _, _) => {
+            return Err(LoadError::invalid(
+                &p.elem.loc,
+                format!("{} gives \"alpha\" and \"alpha_u\"/\"alpha_v\": give one or the other", p.owner()),
+            ))
+        }
+        _ => {
+            return Err(LoadError::invalid(
+                &p.elem.loc,
+                format!("{} needs both \"alpha_u\" and \"alpha_v\"", p.owner()),
+            ))
+        }
+    };
+    for (name, x) in [("alpha_u", pair.0), ("alpha_v", pair.1)] {
+        if !(x.is_finite() && x >= 0.0) {
+            return Err(LoadError::invalid(
+                &p.elem.loc,
+                format!("{name} of {} must be finite and ≥ 0, found {x}", p.owner()),
+            ));
+        }
+    }
+    Ok((pair.0 as f32, pair.1 as f32))
 }
 
 fn to_rgb(c: [f64; 3]) -> Rgb {
@@ -442,6 +479,81 @@ impl Loader {
         Ok(to_rgb(rgb))
     }
 
+    /// A conductor's complex index (η, k), Mitsuba's rules: `eta`/`k` (defaults 0 and 1, an
+    /// ideal mirror) when `eta` is given or `material` is `none` (the default), else the named
+    /// `material`'s tabulated index; naming both `eta` and a material is an error.
+    fn conductor_ior(&mut self, p: &Plugin) -> Result<(Rgb, Rgb)> {
+        let material = p.props.string("material")?;
+        let name = material.map_or("none", |(m, _)| m);
+        if p.props.has("eta") || name == "none" {
+            if let Some((m, prop)) = material.filter(|(m, _)| *m != "none") {
+                return Err(LoadError::invalid(
+                    &prop.loc,
+                    format!("{} names material \"{m}\" and also gives \"eta\": give one or the other", p.owner()),
+                ));
+            }
+            let eta = self.ior_color(p, "eta", 0.0)?;
+            let k = self.ior_color(p, "k", 1.0)?;
+            return Ok((eta, k));
+        }
+        let (m, prop) = material.unwrap();
+        match conductor_preset(m) {
+            Some((eta, k)) => Ok((Rgb::from(eta), Rgb::from(k))),
+            None => Err(LoadError::invalid(
+                &prop.value_loc,
+                format!(
+                    "unknown conductor material \"{m}\" for {} (valid: {})",
+                    p.owner(),
+                    conductor_preset_names().collect::<Vec<_>>().join(", ")
+                ),
+            )),
+        }
+    }
+
+    /// An unbounded, non-negative colour parameter (`eta`, `k`): a float or uniform spectrum is
+    /// grey, an rgb is taken as is, a sampled spectrum is converted by
+    /// [`Spectrum::to_rgb_unbounded`].
+    fn ior_color(&mut self, p: &Plugin, name: &str, default: f64) -> Result<Rgb> {
+        let Some(prop) = p.props.get(name) else {
+            return Ok(Rgb::splat(default as f32));
+        };
+        let rgb = match &prop.value {
+            Value::Float(v) => [*v; 3],
+            Value::Integer(v) => [*v as f64; 3],
+            Value::Rgb(c) => *c,
+            Value::Spectrum(s) => {
+                let (c, warn) = s.to_rgb_unbounded();
+                if let Some(w) = warn {
+                    self.warnings.push(format!("{}: {w}", prop.loc));
+                }
+                c
+            }
+            other => {
+                return Err(LoadError::invalid(
+                    &prop.loc,
+                    format!(
+                        "parameter \"{name}\" of {} must be an rgb, spectrum or float, found <{}>",
+                        p.owner(),
+                        kind(other)
+                    ),
+                ))
+            }
+        };
+        if rgb.iter().any(|c| !(c.is_finite() && *c >= 0.0)) {
+            return Err(LoadError::invalid(
+                &prop.value_loc,
+                format!(
+                    "parameter \"{name}\" of {} must be non-negative, found ({}, {}, {})",
+                    p.owner(),
+                    rgb[0],
+                    rgb[1],
+                    rgb[2]
+                ),
+            ));
+        }
+        Ok(to_rgb(rgb))
+    }
+
     fn bsdf(&mut self, e: &Elem) -> Result<Bsdf> {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
@@ -470,6 +582,60 @@ impl Loader {
                 let reflectance = self.color(&p, "reflectance", false, 0.5)?;
                 p.props.finish(&["reflectance"])?;
                 Bsdf::One(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) })
+            }
+            "conductor" | "roughconductor" => {
+                let rough = p.ty == "roughconductor";
+                let textured: &[&str] = if rough {
+                    &["eta", "k", "specular_reflectance", "alpha", "alpha_u", "alpha_v"]
+                } else {
+                    &["eta", "k", "specular_reflectance"]
+                };
+                for o in &p.objects {
+                    if o.tag == "texture" && o.attr_value("name").is_some_and(|n| textured.contains(&n)) {
+                        return Err(texture_unsupported(o));
+                    }
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                    ));
+                }
+                let (eta, k) = self.conductor_ior(&p)?;
+                let specular_reflectance =
+                    Texture::Constant(self.color(&p, "specular_reflectance", false, 1.0)?);
+                if rough {
+                    let distribution = match p.props.string("distribution")? {
+                        None | Some(("beckmann", _)) => MicrofacetKind::Beckmann,
+                        Some(("ggx", _)) => MicrofacetKind::Ggx,
+                        Some((other, prop)) => {
+                            return Err(LoadError::invalid(
+                                &prop.value_loc,
+                                format!(
+                                    "unknown distribution \"{other}\" for {} (valid: beckmann, ggx)",
+                                    p.owner()
+                                ),
+                            ))
+                        }
+                    };
+                    // Accepted for compatibility: GGX always samples visible normals and
+                    // Beckmann D(m)·cos θm (see lightpath's rough_conductor module).
+                    p.props.bool_or("sample_visible", true)?;
+                    let (alpha_u, alpha_v) = roughness(&p)?;
+                    p.props.finish(&[
+                        "distribution", "alpha", "alpha_u", "alpha_v", "sample_visible", "material",
+                        "eta", "k", "specular_reflectance",
+                    ])?;
+                    Bsdf::One(BsdfDesc::RoughConductor(RoughConductorDesc {
+                        distribution,
+                        alpha_u: Texture::value(alpha_u),
+                        alpha_v: Texture::value(alpha_v),
+                        eta,
+                        k,
+                        specular_reflectance,
+                    }))
+                } else {
+                    p.props.finish(&["material", "eta", "k", "specular_reflectance"])?;
+                    Bsdf::One(BsdfDesc::Conductor(ConductorDesc { eta, k, specular_reflectance }))
+                }
             }
             "twosided" => {
                 let mut sides = Vec::new();
@@ -511,7 +677,7 @@ impl Loader {
                     }
                 }
             }
-            other => return Err(unsupported_type(e, other, &["diffuse", "twosided"])),
+            other => return Err(unsupported_type(e, other, &["diffuse", "conductor", "roughconductor", "twosided"])),
         };
         self.register(e, Named::Bsdf(b.clone()))?;
         Ok(b)

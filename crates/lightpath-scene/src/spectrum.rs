@@ -230,6 +230,28 @@ impl Spectrum {
     }
 }
 
+impl Spectrum {
+    /// Linear sRGB of an unbounded, non-emitter quantity (a conductor's `eta` and `k` given
+    /// inline), as Mitsuba 3.9's RGB variants load it: a uniform value stays grey; a sampled
+    /// spectrum is weighted by D65 like a reflectance but only clamped to ≥ 0 (verified against
+    /// Mitsuba: `400:1.5, 700:2.5` loads as (2.29716, 1.97609, 1.62841)). A warning is returned
+    /// when a channel had to be clamped.
+    pub fn to_rgb_unbounded(&self) -> ([f64; 3], Option<String>) {
+        match self {
+            Spectrum::Uniform(v) => ([*v; 3], None),
+            Spectrum::Sampled { wavelengths, values } => {
+                let scaled: Vec<f64> = values.iter().map(|v| v * CIE_Y_NORMALIZATION).collect();
+                let rgb = xyz_to_srgb(spectrum_to_xyz(wavelengths, &scaled, true));
+                let clamped = rgb.map(|c| c.max(0.0));
+                let warn = (clamped != rgb).then(|| {
+                    format!("spectrum: clamping out-of-gamut colour ({:.4}, {:.4}, {:.4})", rgb[0], rgb[1], rgb[2])
+                });
+                (clamped, warn)
+            }
+        }
+    }
+}
+
 /// Parses Mitsuba's `.spd` text: one `wavelength value` pair per line, `#` comments.
 pub fn parse_spd(text: &str, file: &std::path::Path) -> Result<(Vec<f64>, Vec<f64>)> {
     let (mut wl, mut vals) = (Vec::new(), Vec::new());

@@ -17,7 +17,9 @@ fn load(xml: &str) -> SceneDesc {
 }
 
 fn refl(d: &SceneDesc, i: usize) -> Rgb {
-    let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone();
+    let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone() else {
+        panic!("shape {i} is not diffuse")
+    };
     reflectance.constant().expect("a constant reflectance")
 }
 
@@ -478,4 +480,72 @@ fn shapes_in_scene_transforms_and_flip() {
         "{}",
         d.shapes[0].name
     );
+}
+
+fn bsdf_of(inner: &str) -> BsdfDesc {
+    let d = load(&format!(
+        r#"<scene version="3.0.0"><sensor type="perspective"/><shape type="rectangle">{inner}</shape></scene>"#
+    ));
+    d.shapes[0].material.front.clone()
+}
+
+fn load_err(inner: &str) -> String {
+    let xml = format!(r#"<scene version="3.0.0"><sensor type="perspective"/><shape type="rectangle">{inner}</shape></scene>"#);
+    load_mitsuba_str(&xml, Path::new("."), &[]).map(|_| ()).unwrap_err().to_string()
+}
+
+#[test]
+fn conductor_parameters_and_defaults() {
+    use lightpath::bsdf::microfacet::MicrofacetKind;
+    // Mitsuba's default material is "none": η = 0, k = 1.
+    let BsdfDesc::Conductor(c) = bsdf_of(r#"<bsdf type="conductor"/>"#) else { panic!() };
+    assert_eq!((c.eta, c.k), (Rgb::splat(0.0), Rgb::splat(1.0)));
+    assert_eq!(c.specular_reflectance, Texture::value(1.0));
+    // A preset, with the values Mitsuba 3.9.1's scalar_rgb conductor ends up with.
+    let BsdfDesc::Conductor(c) = bsdf_of(
+        r#"<bsdf type="conductor"><string name="material" value="Au"/><rgb name="specular_reflectance" value="0.5, 0.6, 0.7"/></bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert!(close(c.eta, [0.143036, 0.375307, 1.44205], 1e-5) && close(c.k, [3.983, 2.38556, 1.60336], 1e-4), "{c:?}");
+    assert_eq!(c.specular_reflectance, Texture::Constant(Rgb::new(0.5, 0.6, 0.7)));
+    // roughconductor: Beckmann, α = 0.1 by default.
+    let BsdfDesc::RoughConductor(r) = bsdf_of(r#"<bsdf type="roughconductor"/>"#) else { panic!() };
+    assert_eq!(r.distribution, MicrofacetKind::Beckmann);
+    assert_eq!((r.alpha_u.clone(), r.alpha_v.clone()), (Texture::value(0.1), Texture::value(0.1)));
+    assert_eq!((r.eta, r.k), (Rgb::splat(0.0), Rgb::splat(1.0)));
+    let BsdfDesc::RoughConductor(r) = bsdf_of(
+        r#"<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.6"/><boolean name="sample_visible" value="false"/><string name="material" value="Cu"/></bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert_eq!(r.distribution, MicrofacetKind::Ggx);
+    assert_eq!((r.alpha_u.clone(), r.alpha_v.clone()), (Texture::value(0.1), Texture::value(0.6)));
+    assert!(close(r.eta, [0.201005, 0.92375, 1.10222], 1e-5), "{r:?}");
+    // Inline eta/k: floats are grey, sampled spectra are weighted by D65 but not clamped to 1
+    // (values from Mitsuba 3.9.1 scalar_rgb for the same XML).
+    let BsdfDesc::Conductor(c) = bsdf_of(
+        r#"<bsdf type="conductor"><spectrum name="eta" value="400:1.5, 700:2.5"/><spectrum name="k" value="2.0"/></bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert!(close(c.eta, [2.29716, 1.97609, 1.62841], 2e-4), "{c:?}");
+    assert_eq!(c.k, Rgb::splat(2.0));
+}
+
+#[test]
+fn conductor_errors() {
+    let e = load_err(r#"<bsdf type="conductor"><string name="material" value="Unobtainium"/></bsdf>"#);
+    assert!(e.starts_with("<string>:1:") && e.contains("unknown conductor material \"Unobtainium\""), "{e}");
+    assert!(e.contains("valid: none, Ag, Al,") && e.contains("Au") && e.contains("W, a-C"), "{e}");
+    let e = load_err(r#"<bsdf type="conductor"><string name="material" value="Au"/><float name="eta" value="1.5"/></bsdf>"#);
+    assert!(e.contains("give one or the other"), "{e}");
+    let e = load_err(r#"<bsdf type="conductor"><string name="material" value="Au"/><float name="k" value="1.5"/></bsdf>"#);
+    assert!(e.contains("unknown parameter \"k\""), "{e}");
+    let e = load_err(r#"<bsdf type="roughconductor"><float name="alpha" value="0.3"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#);
+    assert!(e.contains("give one or the other"), "{e}");
+    let e = load_err(r#"<bsdf type="roughconductor"><float name="alpha_u" value="0.2"/></bsdf>"#);
+    assert!(e.contains("needs both"), "{e}");
+    let e = load_err(r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#);
+    assert!(e.contains("unknown distribution \"phong\"") && e.contains("beckmann, ggx"), "{e}");
 }

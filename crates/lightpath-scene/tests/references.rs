@@ -146,17 +146,38 @@ fn expect_unsupported(case: &str, line: u32, needle: &str) {
 }
 
 #[test]
-fn veach_mis_is_unsupported() {
-    expect_unsupported(
-        "veach_mis",
-        22,
-        "unsupported bsdf type \"roughconductor\" (supported: diffuse, twosided)",
-    );
+fn veach_mis_loads_its_rough_plates() {
+    let Some(r) = references() else {
+        eprintln!("SKIPPED: shared reference scenes not found");
+        return;
+    };
+    let path = r.join("veach_mis").join("scene.xml");
+    if !path.exists() {
+        eprintln!("SKIPPED: {} not found", path.display());
+        return;
+    }
+    let d = load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}")).desc;
+    let mut alphas: Vec<f32> = d
+        .shapes
+        .iter()
+        .filter_map(|s| match &s.material.front {
+            lightpath::scene::BsdfDesc::RoughConductor(c) => {
+                assert_eq!(c.distribution, lightpath::bsdf::microfacet::MicrofacetKind::Ggx);
+                assert_eq!(c.eta, lightpath::color::Rgb::splat(0.2));
+                assert_eq!(c.k, lightpath::color::Rgb::splat(3.9));
+                assert!(s.material.back.is_some(), "twosided");
+                c.alpha_u.constant().map(|a| a.r)
+            }
+            _ => None,
+        })
+        .collect();
+    alphas.sort_by(f32::total_cmp);
+    assert_eq!(alphas, [0.005, 0.02, 0.05, 0.1]);
 }
 
 #[test]
 fn envmap_is_unsupported() {
-    expect_unsupported("envmap", 24, "unsupported bsdf type \"roughconductor\"");
+    expect_unsupported("envmap", 25, "unsupported bsdf type \"dielectric\"");
 }
 
 #[test]
