@@ -27,6 +27,27 @@ fn cornell_matches_mitsuba() {
     assert!(z.passed(), "{z:?}");
 }
 
+/// Veach's MIS scene: four GGX `roughconductor` plates (α 0.005 to 0.1) lit by four sphere
+/// lights of very different sizes, against Mitsuba's reference.
+#[test]
+fn veach_mis_matches_mitsuba() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping veach_mis_matches_mitsuba: ../shared/references not found");
+        return;
+    };
+    let dir = shared.join("references/veach_mis");
+    let spp = 64;
+    let mut desc = load(&dir.join("scene.xml"), &[("spp", "64")]);
+    desc.sampler.seed = 11;
+    let (film, stats) = render_desc(desc);
+    assert_eq!(stats.nan_samples, 0);
+    let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
+    let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
+    assert_eq!((w as u32, h as u32), (film.width, film.height));
+    let z = ztest(&means(&film), w, h, spp, &reference, &ref_var);
+    assert!(z.passed(), "{z:?}");
+}
+
 /// The built-in Cornell box is the same scene as the reference file: it passes the same test.
 #[test]
 fn embedded_cornell_matches_mitsuba() {
