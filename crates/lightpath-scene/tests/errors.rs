@@ -32,7 +32,7 @@ fn unknown_plugin_type_lists_supported() {
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(
         e.to_string(),
-        "<string>:4:11: unsupported bsdf type \"hair\" (supported: diffuse, twosided, plastic, roughplastic, principled)"
+        "<string>:4:11: unsupported bsdf type \"hair\" (supported: diffuse, twosided, conductor, roughconductor, plastic, roughplastic, principled)"
     );
     let e = err(&scene("<shape type=\"hair\"/>"));
     assert!(

@@ -10,6 +10,8 @@
 //! chosen it, and its `f` is the lobe's weight divided by |cos θi|, so that the integrator's
 //! `f·|cos θi|/pdf` is the same expression for every lobe; `eval` and `pdf` are 0 for it.
 
+mod conductor;
+pub mod conductor_presets;
 mod diffuse;
 pub mod fresnel;
 mod material;
@@ -19,12 +21,15 @@ pub mod principled;
 pub mod rough_plastic;
 #[cfg(test)]
 mod testutil;
+mod rough_conductor;
 
+pub use conductor::{Conductor, ConductorDesc, ConductorFresnel};
 pub use diffuse::Diffuse;
 pub use material::{Material, SurfaceBsdf};
 pub use plastic::{Plastic, PlasticDesc};
 pub use principled::{Principled, PrincipledDesc};
 pub use rough_plastic::{RoughPlastic, RoughPlasticDesc};
+pub use rough_conductor::{RoughConductor, RoughConductorDesc};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
@@ -117,6 +122,10 @@ pub enum Bsdf {
     RoughPlastic(RoughPlastic),
     /// The Disney principled BRDF (Mitsuba `principled`, without transmission).
     Principled(Principled),
+    /// A smooth metal: a Fresnel-weighted mirror.
+    Conductor(Conductor),
+    /// A rough metal: Cook–Torrance microfacet reflection.
+    RoughConductor(RoughConductor),
 }
 
 impl Bsdf {
@@ -127,6 +136,8 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.eval(wo, wi, mode),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi, mode),
             Bsdf::Principled(b) => b.eval(wo, wi, mode),
+            Bsdf::Conductor(b) => b.eval(wo, wi, mode),
+            Bsdf::RoughConductor(b) => b.eval(wo, wi, mode),
         }
     }
     /// Samples `wi` given `wo`; `uc` picks a lobe, `u` the direction within it.
@@ -136,6 +147,8 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughPlastic(b) => b.sample(wo, uc, u, mode),
             Bsdf::Principled(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Conductor(b) => b.sample(wo, uc, u, mode),
+            Bsdf::RoughConductor(b) => b.sample(wo, uc, u, mode),
         }
     }
     /// Solid-angle pdf with which `sample` returns `wi`. Zero for delta lobes.
@@ -145,6 +158,8 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi, mode),
             Bsdf::Principled(b) => b.pdf(wo, wi, mode),
+            Bsdf::Conductor(b) => b.pdf(wo, wi, mode),
+            Bsdf::RoughConductor(b) => b.pdf(wo, wi, mode),
         }
     }
     /// The lobes this BSDF has.
@@ -154,6 +169,8 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.flags(),
             Bsdf::RoughPlastic(b) => b.flags(),
             Bsdf::Principled(b) => b.flags(),
+            Bsdf::Conductor(_) => BsdfFlags::REFLECTION | BsdfFlags::SPECULAR,
+            Bsdf::RoughConductor(_) => BsdfFlags::REFLECTION | BsdfFlags::GLOSSY,
         }
     }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is

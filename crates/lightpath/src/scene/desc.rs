@@ -158,6 +158,10 @@ pub enum BsdfDesc {
     RoughPlastic(crate::bsdf::RoughPlasticDesc),
     /// Mitsuba `principled` (Disney BRDF, no specular transmission).
     Principled(crate::bsdf::PrincipledDesc),
+    /// Mitsuba's `conductor`: a smooth metal.
+    Conductor(crate::bsdf::ConductorDesc),
+    /// Mitsuba's `roughconductor`: a microfacet metal.
+    RoughConductor(crate::bsdf::RoughConductorDesc),
 }
 
 /// What a surface does on each side. Mitsuba semantics: a reflective BSDF is one-sided (black
