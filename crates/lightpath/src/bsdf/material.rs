@@ -12,6 +12,9 @@ impl BsdfDesc {
     pub fn evaluate(&self, ctx: &TextureContext) -> Bsdf {
         match self {
             BsdfDesc::Diffuse { reflectance } => Bsdf::Diffuse(Diffuse::new(reflectance.eval(ctx))),
+            BsdfDesc::Dielectric(d) => Bsdf::Dielectric(d.evaluate(ctx)),
+            BsdfDesc::RoughDielectric(d) => Bsdf::RoughDielectric(d.evaluate(ctx)),
+            BsdfDesc::ThinDielectric(d) => Bsdf::ThinDielectric(d.evaluate(ctx)),
         }
     }
 }

@@ -10,12 +10,18 @@
 //! chosen it, and its `f` is the lobe's weight divided by |cos θi|, so that the integrator's
 //! `f·|cos θi|/pdf` is the same expression for every lobe; `eval` and `pdf` are 0 for it.
 
+mod dielectric;
 mod diffuse;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
+mod rough_dielectric;
+mod thin_dielectric;
 
+pub use dielectric::{lookup_ior, Dielectric, DielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
 pub use diffuse::Diffuse;
+pub use rough_dielectric::{RoughDielectric, RoughDielectricDesc};
+pub use thin_dielectric::{ThinDielectric, ThinDielectricDesc};
 pub use material::{Material, SurfaceBsdf};
 
 use crate::color::Rgb;
@@ -103,6 +109,12 @@ impl BsdfSample {
 pub enum Bsdf {
     /// Lambertian reflection.
     Diffuse(Diffuse),
+    /// A smooth dielectric interface.
+    Dielectric(Dielectric),
+    /// A rough dielectric interface.
+    RoughDielectric(RoughDielectric),
+    /// A thin dielectric slab.
+    ThinDielectric(ThinDielectric),
 }
 
 impl Bsdf {
@@ -110,24 +122,37 @@ impl Bsdf {
     pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         match self {
             Bsdf::Diffuse(b) => b.eval(wo, wi, mode),
+            Bsdf::Dielectric(b) => b.eval(wo, wi, mode),
+            Bsdf::RoughDielectric(b) => b.eval(wo, wi, mode),
+            Bsdf::ThinDielectric(b) => b.eval(wo, wi, mode),
         }
     }
     /// Samples `wi` given `wo`; `uc` picks a lobe, `u` the direction within it.
     pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
         match self {
             Bsdf::Diffuse(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Dielectric(b) => b.sample(wo, uc, u, mode),
+            Bsdf::RoughDielectric(b) => b.sample(wo, uc, u, mode),
+            Bsdf::ThinDielectric(b) => b.sample(wo, uc, u, mode),
         }
     }
     /// Solid-angle pdf with which `sample` returns `wi`. Zero for delta lobes.
     pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
         match self {
             Bsdf::Diffuse(b) => b.pdf(wo, wi, mode),
+            Bsdf::Dielectric(b) => b.pdf(wo, wi, mode),
+            Bsdf::RoughDielectric(b) => b.pdf(wo, wi, mode),
+            Bsdf::ThinDielectric(b) => b.pdf(wo, wi, mode),
         }
     }
     /// The lobes this BSDF has.
     pub fn flags(&self) -> BsdfFlags {
         match self {
             Bsdf::Diffuse(_) => BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
+            Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => {
+                BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR
+            }
+            Bsdf::RoughDielectric(_) => BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY,
         }
     }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is

@@ -1,6 +1,7 @@
 //! A scene description: plain data that loaders (Mitsuba XML, the embedded Cornell box, …)
 //! produce and [`Scene::new`](super::Scene::new) validates and turns into a renderable scene.
 
+use crate::bsdf::{DielectricDesc, RoughDielectricDesc, ThinDielectricDesc};
 use crate::color::Rgb;
 use crate::geometry::TriangleMesh;
 use crate::texture::Texture;
@@ -139,6 +140,12 @@ pub enum BsdfDesc {
         /// Albedo in [0, 1] per channel.
         reflectance: Texture,
     },
+    /// A smooth dielectric interface (Mitsuba `dielectric`).
+    Dielectric(DielectricDesc),
+    /// A rough dielectric interface (Mitsuba `roughdielectric`).
+    RoughDielectric(RoughDielectricDesc),
+    /// A thin dielectric slab (Mitsuba `thindielectric`).
+    ThinDielectric(ThinDielectricDesc),
 }
 
 /// What a surface does on each side. Mitsuba semantics: a reflective BSDF is one-sided (black

@@ -113,6 +113,20 @@ fn check_texture(what: &str, t: &Texture, upper: Option<f32>) -> Result<(), Scen
     }
 }
 
+/// Indices of refraction must be positive and finite; a rough interface needs them to differ
+/// (the refraction half vector is undefined otherwise), as Mitsuba's `roughdielectric` does.
+fn check_ior(shape: &str, int_ior: f32, ext_ior: f32, must_differ: bool) -> Result<(), SceneError> {
+    let ok = |v: f32| v.is_finite() && v > 0.0;
+    if !ok(int_ior) || !ok(ext_ior) || (must_differ && int_ior == ext_ior) {
+        let need = if must_differ { "positive, finite and different" } else { "positive and finite" };
+        return Err(SceneError::InvalidParameter {
+            what: format!("{shape}: int_ior/ext_ior"),
+            message: format!("{int_ior}/{ext_ior}: indices of refraction must be {need}"),
+        });
+    }
+    Ok(())
+}
+
 fn validate_mesh(s: &ShapeDesc) -> Result<(), SceneError> {
     let m = &s.mesh;
     check_finite(&s.name, "position", &m.positions)?;
@@ -165,6 +179,23 @@ impl Scene {
             for b in front.chain(s.material.back.as_ref()) {
                 match b {
                     BsdfDesc::Diffuse { reflectance } => check_texture(&format!("{}: reflectance", s.name), reflectance, Some(1.0))?,
+                    BsdfDesc::Dielectric(d) => {
+                        check_ior(&s.name, d.int_ior, d.ext_ior, false)?;
+                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, Some(1.0))?;
+                        check_texture(&format!("{}: specular_transmittance", s.name), &d.specular_transmittance, Some(1.0))?;
+                    }
+                    BsdfDesc::RoughDielectric(d) => {
+                        check_ior(&s.name, d.int_ior, d.ext_ior, true)?;
+                        check_texture(&format!("{}: alpha_u", s.name), &d.alpha_u, None)?;
+                        check_texture(&format!("{}: alpha_v", s.name), &d.alpha_v, None)?;
+                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, Some(1.0))?;
+                        check_texture(&format!("{}: specular_transmittance", s.name), &d.specular_transmittance, Some(1.0))?;
+                    }
+                    BsdfDesc::ThinDielectric(d) => {
+                        check_ior(&s.name, d.int_ior, d.ext_ior, false)?;
+                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, Some(1.0))?;
+                        check_texture(&format!("{}: specular_transmittance", s.name), &d.specular_transmittance, Some(1.0))?;
+                    }
                 }
             }
             let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
