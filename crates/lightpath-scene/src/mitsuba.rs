@@ -9,6 +9,8 @@ use glam::{DMat4, DVec3, Vec3};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::texture::Texture;
+use lightpath::bsdf::microfacet::MicrofacetKind;
+use lightpath::bsdf::{lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
 use lightpath::scene::{LightDesc, 
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
     SceneDesc, ShapeDesc, Strategy,
@@ -442,6 +444,82 @@ impl Loader {
         Ok(to_rgb(rgb))
     }
 
+    /// An index of refraction: a number, or one of Mitsuba's named media (case-insensitive).
+    fn ior(&self, p: &Plugin, name: &str, default: f32) -> Result<f32> {
+        let Some(prop) = p.props.get(name) else {
+            return Ok(default);
+        };
+        match &prop.value {
+            Value::Float(v) => Ok(*v as f32),
+            Value::Integer(v) => Ok(*v as f32),
+            Value::String(s) => lookup_ior(s).ok_or_else(|| {
+                let names: Vec<&str> = NAMED_IORS.iter().map(|(n, _)| *n).collect();
+                LoadError::invalid(
+                    &prop.value_loc,
+                    format!(
+                        "unknown medium \"{s}\" for \"{name}\" of {} (valid: {}; or give a number)",
+                        p.owner(),
+                        names.join(", ")
+                    ),
+                )
+            }),
+            other => Err(LoadError::invalid(
+                &prop.loc,
+                format!(
+                    "parameter \"{name}\" of {} must be a float or a medium name, found <{}>",
+                    p.owner(),
+                    kind(other)
+                ),
+            )),
+        }
+    }
+
+    /// Mitsuba's microfacet parameters: `distribution` (beckmann | ggx, default beckmann) and
+    /// either `alpha` or both `alpha_u` and `alpha_v` (default 0.1).
+    fn microfacet(&self, p: &Plugin) -> Result<(MicrofacetKind, f32, f32)> {
+        let kind = match p.props.string("distribution")? {
+            None => MicrofacetKind::Beckmann,
+            Some((s, prop)) => match s.to_ascii_lowercase().as_str() {
+                "beckmann" => MicrofacetKind::Beckmann,
+                "ggx" => MicrofacetKind::Ggx,
+                _ => {
+                    return Err(LoadError::invalid(
+                        &prop.value_loc,
+                        format!("invalid distribution \"{s}\" (expected beckmann or ggx)"),
+                    ))
+                }
+            },
+        };
+        let (has_u, has_v) = (p.props.has("alpha_u"), p.props.has("alpha_v"));
+        let (au, av) = if has_u || has_v {
+            if !(has_u && has_v) {
+                return Err(LoadError::invalid(
+                    &p.elem.loc,
+                    format!("{}: both alpha_u and alpha_v must be given", p.owner()),
+                ));
+            }
+            if let Some(a) = p.props.get("alpha") {
+                return Err(LoadError::invalid(
+                    &a.loc,
+                    format!("{}: give either alpha or alpha_u/alpha_v", p.owner()),
+                ));
+            }
+            (p.props.float("alpha_u")?.unwrap(), p.props.float("alpha_v")?.unwrap())
+        } else {
+            let a = p.props.float_or("alpha", 0.1)?;
+            (a, a)
+        };
+        for (n, v) in [("alpha_u", au), ("alpha_v", av)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(LoadError::invalid(
+                    &p.elem.loc,
+                    format!("{}: {n} = {v} must be non-negative and finite", p.owner()),
+                ));
+            }
+        }
+        Ok((kind, au as f32, av as f32))
+    }
+
     fn bsdf(&mut self, e: &Elem) -> Result<Bsdf> {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
@@ -470,6 +548,58 @@ impl Loader {
                 let reflectance = self.color(&p, "reflectance", false, 0.5)?;
                 p.props.finish(&["reflectance"])?;
                 Bsdf::One(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) })
+            }
+            "dielectric" | "thindielectric" | "roughdielectric" => {
+                for o in &p.objects {
+                    if o.tag == "texture" {
+                        return Err(texture_unsupported(o));
+                    }
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
+                    ));
+                }
+                let int_ior = self.ior(&p, "int_ior", DEFAULT_INT_IOR)?;
+                let ext_ior = self.ior(&p, "ext_ior", DEFAULT_EXT_IOR)?;
+                let rough = p.ty == "roughdielectric";
+                if !(int_ior > 0.0 && ext_ior > 0.0) || (rough && int_ior == ext_ior) {
+                    let need = if rough { "positive and differ" } else { "positive" };
+                    return Err(LoadError::invalid(
+                        &e.loc,
+                        format!("{}: the interior and exterior indices of refraction ({int_ior}, {ext_ior}) must be {need}", p.owner()),
+                    ));
+                }
+                let specular_reflectance = Texture::Constant(self.color(&p, "specular_reflectance", false, 1.0)?);
+                let specular_transmittance = Texture::Constant(self.color(&p, "specular_transmittance", false, 1.0)?);
+                let common = ["int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"];
+                match p.ty.as_str() {
+                    "dielectric" => {
+                        p.props.finish(&common)?;
+                        Bsdf::One(BsdfDesc::Dielectric(DielectricDesc { int_ior, ext_ior, specular_reflectance, specular_transmittance }))
+                    }
+                    "thindielectric" => {
+                        p.props.finish(&common)?;
+                        Bsdf::One(BsdfDesc::ThinDielectric(ThinDielectricDesc { int_ior, ext_ior, specular_reflectance, specular_transmittance }))
+                    }
+                    _ => {
+                        let (distribution, alpha_u, alpha_v) = self.microfacet(&p)?;
+                        // Mitsuba's `sample_visible` changes only the noise; GGX always samples
+                        // visible normals here and Beckmann D(m)·cos θm (see bsdf::microfacet).
+                        p.props.bool_or("sample_visible", true)?;
+                        let mut accepted = common.to_vec();
+                        accepted.extend(["distribution", "alpha", "alpha_u", "alpha_v", "sample_visible"]);
+                        p.props.finish(&accepted)?;
+                        Bsdf::One(BsdfDesc::RoughDielectric(RoughDielectricDesc {
+                            distribution,
+                            alpha_u: Texture::value(alpha_u),
+                            alpha_v: Texture::value(alpha_v),
+                            int_ior,
+                            ext_ior,
+                            specular_reflectance,
+                            specular_transmittance,
+                        }))
+                    }
+                }
             }
             "twosided" => {
                 let mut sides = Vec::new();
@@ -511,7 +641,13 @@ impl Loader {
                     }
                 }
             }
-            other => return Err(unsupported_type(e, other, &["diffuse", "twosided"])),
+            other => {
+                return Err(unsupported_type(
+                    e,
+                    other,
+                    &["diffuse", "dielectric", "roughdielectric", "thindielectric", "twosided"],
+                ))
+            }
         };
         self.register(e, Named::Bsdf(b.clone()))?;
         Ok(b)

@@ -32,7 +32,7 @@ fn unknown_plugin_type_lists_supported() {
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(
         e.to_string(),
-        "<string>:4:11: unsupported bsdf type \"roughplastic\" (supported: diffuse, twosided)"
+        "<string>:4:11: unsupported bsdf type \"roughplastic\" (supported: diffuse, dielectric, roughdielectric, thindielectric, twosided)"
     );
     let e = err(&scene("<shape type=\"instance\"/>"));
     assert!(

@@ -17,7 +17,9 @@ fn load(xml: &str) -> SceneDesc {
 }
 
 fn refl(d: &SceneDesc, i: usize) -> Rgb {
-    let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone();
+    let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone() else {
+        panic!("shape {i} is not diffuse");
+    };
     reflectance.constant().expect("a constant reflectance")
 }
 
