@@ -25,6 +25,9 @@ impl BsdfDesc {
                 ConductorFresnel::Complex { eta: d.eta, k: d.k },
                 d.specular_reflectance.eval(ctx),
             )),
+            BsdfDesc::Dielectric(d) => Bsdf::Dielectric(d.evaluate(ctx)),
+            BsdfDesc::RoughDielectric(d) => Bsdf::RoughDielectric(d.evaluate(ctx)),
+            BsdfDesc::ThinDielectric(d) => Bsdf::ThinDielectric(d.evaluate(ctx)),
         }
     }
 }

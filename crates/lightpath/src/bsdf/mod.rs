@@ -12,6 +12,7 @@
 
 mod conductor;
 pub mod conductor_presets;
+mod dielectric;
 mod diffuse;
 pub mod fresnel;
 mod material;
@@ -24,7 +25,13 @@ mod testutil;
 mod rough_conductor;
 
 pub use conductor::{Conductor, ConductorDesc, ConductorFresnel};
+mod rough_dielectric;
+mod thin_dielectric;
+
+pub use dielectric::{lookup_ior, Dielectric, DielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
 pub use diffuse::Diffuse;
+pub use rough_dielectric::{RoughDielectric, RoughDielectricDesc};
+pub use thin_dielectric::{ThinDielectric, ThinDielectricDesc};
 pub use material::{Material, SurfaceBsdf};
 pub use plastic::{Plastic, PlasticDesc};
 pub use principled::{Principled, PrincipledDesc};
@@ -126,6 +133,12 @@ pub enum Bsdf {
     Conductor(Conductor),
     /// A rough metal: Cook–Torrance microfacet reflection.
     RoughConductor(RoughConductor),
+    /// A smooth dielectric interface.
+    Dielectric(Dielectric),
+    /// A rough dielectric interface.
+    RoughDielectric(RoughDielectric),
+    /// A thin dielectric slab.
+    ThinDielectric(ThinDielectric),
 }
 
 impl Bsdf {
@@ -138,6 +151,9 @@ impl Bsdf {
             Bsdf::Principled(b) => b.eval(wo, wi, mode),
             Bsdf::Conductor(b) => b.eval(wo, wi, mode),
             Bsdf::RoughConductor(b) => b.eval(wo, wi, mode),
+            Bsdf::Dielectric(b) => b.eval(wo, wi, mode),
+            Bsdf::RoughDielectric(b) => b.eval(wo, wi, mode),
+            Bsdf::ThinDielectric(b) => b.eval(wo, wi, mode),
         }
     }
     /// Samples `wi` given `wo`; `uc` picks a lobe, `u` the direction within it.
@@ -149,6 +165,9 @@ impl Bsdf {
             Bsdf::Principled(b) => b.sample(wo, uc, u, mode),
             Bsdf::Conductor(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughConductor(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Dielectric(b) => b.sample(wo, uc, u, mode),
+            Bsdf::RoughDielectric(b) => b.sample(wo, uc, u, mode),
+            Bsdf::ThinDielectric(b) => b.sample(wo, uc, u, mode),
         }
     }
     /// Solid-angle pdf with which `sample` returns `wi`. Zero for delta lobes.
@@ -160,6 +179,9 @@ impl Bsdf {
             Bsdf::Principled(b) => b.pdf(wo, wi, mode),
             Bsdf::Conductor(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughConductor(b) => b.pdf(wo, wi, mode),
+            Bsdf::Dielectric(b) => b.pdf(wo, wi, mode),
+            Bsdf::RoughDielectric(b) => b.pdf(wo, wi, mode),
+            Bsdf::ThinDielectric(b) => b.pdf(wo, wi, mode),
         }
     }
     /// The lobes this BSDF has.
@@ -171,6 +193,10 @@ impl Bsdf {
             Bsdf::Principled(b) => b.flags(),
             Bsdf::Conductor(_) => BsdfFlags::REFLECTION | BsdfFlags::SPECULAR,
             Bsdf::RoughConductor(_) => BsdfFlags::REFLECTION | BsdfFlags::GLOSSY,
+            Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => {
+                BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR
+            }
+            Bsdf::RoughDielectric(_) => BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY,
         }
     }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is
