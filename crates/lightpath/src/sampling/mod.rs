@@ -9,10 +9,12 @@
 //! path guiding or primary-sample-space mutations need.
 
 pub mod distribution;
+pub mod distribution2d;
 pub mod mis;
 pub mod warp;
 
 pub use distribution::{AliasTable, Distribution1D};
+pub use distribution2d::Distribution2D;
 pub use mis::{balance_heuristic, power_heuristic};
 pub use warp::*;
 
