@@ -1,4 +1,5 @@
-//! Emitters: area lights on triangle meshes and the constant environment.
+//! Emitters: area lights on triangle meshes, the constant and image-based environments, and
+//! point, spot and directional lights.
 //!
 //! `sample_li` returns a direction `wi` from the shading point toward the light with its
 //! solid-angle pdf, *not* including the probability of having selected this light (the
@@ -7,9 +8,17 @@
 
 mod area;
 mod constant;
+mod directional;
+mod envmap;
+mod point;
+mod spot;
 
 pub use area::AreaLight;
 pub use constant::ConstantLight;
+pub use directional::DirectionalLight;
+pub use envmap::{EnvImage, EnvmapLight};
+pub use point::PointLight;
+pub use spot::SpotLight;
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
@@ -47,6 +56,14 @@ pub enum Light {
     Area(AreaLight),
     /// Uniform radiance from every direction at infinity (Mitsuba `constant`).
     Constant(ConstantLight),
+    /// Radiance at infinity from a latitude–longitude image (Mitsuba `envmap`).
+    Envmap(EnvmapLight),
+    /// An isotropic point (Mitsuba `point`).
+    Point(PointLight),
+    /// A point emitting into a cone with a linear falloff (Mitsuba `spot`).
+    Spot(SpotLight),
+    /// Parallel light from one direction at infinity (Mitsuba `directional`).
+    Directional(DirectionalLight),
 }
 
 impl Light {
@@ -55,6 +72,10 @@ impl Light {
         match self {
             Light::Area(l) => l.sample_li(p, u),
             Light::Constant(l) => Some(l.sample_li(u)),
+            Light::Envmap(l) => l.sample_li(u),
+            Light::Point(l) => l.sample_li(p),
+            Light::Spot(l) => l.sample_li(p),
+            Light::Directional(l) => Some(l.sample_li()),
         }
     }
     /// Emitted power (watts, RGB-averaged), the weight for light selection.
@@ -62,27 +83,33 @@ impl Light {
         match self {
             Light::Area(l) => l.power(),
             Light::Constant(l) => l.power(),
+            Light::Envmap(l) => l.power(),
+            Light::Point(l) => l.power(),
+            Light::Spot(l) => l.power(),
+            Light::Directional(l) => l.power(),
         }
     }
     /// True for lights at infinity that escaping rays see (environments).
     pub fn is_environment(&self) -> bool {
         match self {
-            Light::Area(_) => false,
-            Light::Constant(_) => true,
+            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Directional(_) => false,
+            Light::Constant(_) | Light::Envmap(_) => true,
         }
     }
     /// Radiance an escaping ray of direction `dir` receives from an environment light.
-    pub fn le(&self, _dir: Vec3) -> Rgb {
+    pub fn le(&self, dir: Vec3) -> Rgb {
         match self {
-            Light::Area(_) => Rgb::BLACK,
+            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Directional(_) => Rgb::BLACK,
             Light::Constant(l) => l.le(),
+            Light::Envmap(l) => l.le(dir),
         }
     }
     /// Solid-angle pdf of `sample_li` returning direction `dir` for an environment light.
-    pub fn pdf_le(&self, _dir: Vec3) -> f32 {
+    pub fn pdf_le(&self, dir: Vec3) -> f32 {
         match self {
-            Light::Area(_) => 0.0,
+            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Directional(_) => 0.0,
             Light::Constant(l) => l.pdf_li(),
+            Light::Envmap(l) => l.pdf_le(dir),
         }
     }
 }

@@ -3,6 +3,9 @@
 
 use crate::color::Rgb;
 use crate::geometry::TriangleMesh;
+use crate::light::EnvImage;
+use crate::math::Vec3;
+use std::sync::Arc;
 use crate::texture::Texture;
 use glam::Mat4;
 
@@ -30,6 +33,40 @@ pub enum LightDesc {
     Constant {
         /// The radiance.
         radiance: Rgb,
+    },
+    /// Radiance at infinity from a latitude–longitude image (Mitsuba `envmap`).
+    Envmap {
+        /// Linear-RGB radiance, rows from the top (+Y) down.
+        image: Arc<EnvImage>,
+        /// Factor on the image's values.
+        scale: f32,
+        /// Emitter-to-world transform (a rotation; Mitsuba's `to_world`).
+        to_world: Mat4,
+    },
+    /// An isotropic point light (Mitsuba `point`).
+    Point {
+        /// World position.
+        position: Vec3,
+        /// Radiant intensity in W/sr.
+        intensity: Rgb,
+    },
+    /// A spot light pointing along its local +Z axis (Mitsuba `spot`).
+    Spot {
+        /// Emitter-to-world transform: position and orientation.
+        to_world: Mat4,
+        /// Radiant intensity at the centre of the beam, W/sr.
+        intensity: Rgb,
+        /// Angle from the axis beyond which nothing is emitted, degrees (Mitsuba default 20).
+        cutoff_angle: f32,
+        /// Angle of the fully lit central beam, degrees (Mitsuba default ¾ of the cutoff).
+        beam_width: f32,
+    },
+    /// Parallel light from infinity (Mitsuba `directional`).
+    Directional {
+        /// World direction the light travels in.
+        direction: Vec3,
+        /// Irradiance on a surface facing the light, W/m².
+        irradiance: Rgb,
     },
 }
 

@@ -14,7 +14,7 @@ use crate::color::Rgb;
 use crate::film::Filter;
 use crate::geometry::triangle::{is_degenerate, triangle_position_error, RayShear, TriangleHit};
 use crate::geometry::{SurfaceHit, TriangleMesh};
-use crate::light::{AreaLight, ConstantLight, Light};
+use crate::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, SpotLight};
 use crate::math::{Aabb, Ray, Vec2, Vec3};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
@@ -202,6 +202,43 @@ impl Scene {
                     }
                     Light::Constant(ConstantLight::new(radiance, scene_radius))
                 }
+                LightDesc::Envmap { image, scale, to_world } => {
+                    if scale == 0.0 || image.pixels().iter().all(|p| p.iter().all(|&c| c == 0.0)) {
+                        continue;
+                    }
+                    let l = EnvmapLight::new(&image, scale, to_world, scene_radius);
+                    Light::Envmap(l.map_err(|message| SceneError::InvalidParameter { what: "envmap emitter".into(), message })?)
+                }
+                LightDesc::Point { position, intensity } => {
+                    check_rgb("point emitter intensity", intensity, None)?;
+                    check_finite("point emitter", "position", &[position])?;
+                    if intensity.is_black() {
+                        continue;
+                    }
+                    Light::Point(PointLight::new(position, intensity))
+                }
+                LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width } => {
+                    check_rgb("spot emitter intensity", intensity, None)?;
+                    if intensity.is_black() {
+                        continue;
+                    }
+                    let spot = SpotLight::new(to_world, intensity, cutoff_angle.to_radians(), beam_width.to_radians());
+                    Light::Spot(spot.ok_or_else(|| SceneError::InvalidParameter {
+                        what: "spot emitter".into(),
+                        message: format!("needs an invertible to_world and angles > 0 (cutoff {cutoff_angle}°, beam {beam_width}°)"),
+                    })?)
+                }
+                LightDesc::Directional { direction, irradiance } => {
+                    check_rgb("directional emitter irradiance", irradiance, None)?;
+                    if irradiance.is_black() {
+                        continue;
+                    }
+                    let l = DirectionalLight::new(direction, irradiance, scene_radius);
+                    Light::Directional(l.ok_or_else(|| SceneError::InvalidParameter {
+                        what: "directional emitter".into(),
+                        message: format!("direction {direction} must be finite and non-zero"),
+                    })?)
+                }
             };
             lights.push(light);
         }
@@ -323,7 +360,7 @@ impl Scene {
         let id = self.shapes[hit.shape as usize].light?;
         match &self.lights[id as usize] {
             Light::Area(l) => Some((id, l)),
-            Light::Constant(_) => None,
+            _ => None,
         }
     }
 

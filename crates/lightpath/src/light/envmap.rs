@@ -1,0 +1,446 @@
+//! An environment map: radiance at infinity from a latitude–longitude image (Mitsuba 3's
+//! `envmap` emitter), importance-sampled by a piecewise-constant distribution over the image.
+//!
+//! # Mapping (Mitsuba 3's conventions, `src/emitters/envmap.cpp`)
+//!
+//! In the emitter's local frame (+Y up) a unit direction `d` has texture coordinates
+//! `u = atan2(d.x, −d.z) / 2π` (wrapped into `[0, 1)`) and `v = acos(d.y) / π`, so `v = 0` is
+//! straight up (the image's top row) and `u = 0` looks along −Z, `u = ¼` along +X, `u = ½`
+//! along +Z. World directions are taken to the local frame by the inverse of `to_world`.
+//!
+//! Radiance is interpolated bilinearly between *pixel values placed on a vertex grid*: image
+//! column `x` sits at `u = (x + ½) / W` and row `y` at `v = y / (H − 1)`, so the first and last
+//! rows lie on the poles, and the grid wraps around in `u` (an extra column repeats column 0).
+//! A pixel's value is exactly the radiance in the direction of its grid vertex.
+//!
+//! # Sampling
+//!
+//! The `W × (H − 1)` grid cells between vertices get the weight `avg(luminance of the 4
+//! corners) · Δcos θ`: proportional to the cell's solid angle, and positive wherever the
+//! interpolated radiance is. A cell is chosen by a [`Distribution2D`] and a direction inside it
+//! uniformly in `(φ, cos θ)`, so the solid-angle pdf is constant per cell (bounded at the poles)
+//! and the sampling weight `L / pdf` is at most 4× the weight of perfect luminance sampling.
+
+use super::{LightSample, ShadowTarget};
+use crate::color::Rgb;
+use crate::math::{Vec2, Vec3};
+use crate::sampling::Distribution2D;
+use glam::{Mat3, Mat4};
+use std::f32::consts::{PI, TAU};
+
+/// A linear-RGB image, rows top to bottom, each row left to right.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvImage {
+    width: usize,
+    height: usize,
+    pixels: Vec<[f32; 3]>,
+}
+
+impl EnvImage {
+    /// An image of `width × height` pixels given row by row from the top; `None` when the
+    /// pixel count does not match or a side is 0.
+    pub fn new(width: usize, height: usize, pixels: Vec<[f32; 3]>) -> Option<EnvImage> {
+        (width > 0 && height > 0 && width.checked_mul(height) == Some(pixels.len()))
+            .then_some(EnvImage { width, height, pixels })
+    }
+    /// Width in pixels.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    /// Height in pixels.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    /// The pixel in column `x` of row `y` (row 0 at the top).
+    pub fn pixel(&self, x: usize, y: usize) -> [f32; 3] {
+        self.pixels[y * self.width + x]
+    }
+    /// All pixels, row by row from the top.
+    pub fn pixels(&self) -> &[[f32; 3]] {
+        &self.pixels
+    }
+}
+
+/// Radiance at infinity from an equirectangular image (Mitsuba `envmap`).
+#[derive(Clone, Debug)]
+pub struct EnvmapLight {
+    /// Image width `W` (the vertex grid has `W + 1` columns, the last repeating the first).
+    width: usize,
+    /// Image height `H` (vertex rows, poles included).
+    height: usize,
+    /// Scaled radiance at the vertices, `(W + 1) × H`, row-major from the top.
+    data: Vec<Rgb>,
+    /// `cos θ` of each vertex row: `cos(π y / (H − 1))`.
+    cos_theta: Vec<f32>,
+    /// Over the `W × (H − 1)` cells.
+    distribution: Distribution2D,
+    /// Local (emitter) frame to world, for directions; and its inverse.
+    to_world: Mat3,
+    to_local: Mat3,
+    /// Mean radiance over the sphere of directions (RGB average), for the power estimate.
+    mean_radiance: f32,
+    scene_radius: f32,
+}
+
+impl EnvmapLight {
+    /// The environment of `image` times `scale`, oriented by `to_world` (its rotation acts on
+    /// directions; a translation is ignored), around a scene of bounding radius
+    /// `scene_radius`. Fails, like Mitsuba, for images smaller than 2 × 3, and for negative or
+    /// non-finite pixels, a `to_world` that is not a rotation, or a black map.
+    pub fn new(image: &EnvImage, scale: f32, to_world: Mat4, scene_radius: f32) -> Result<EnvmapLight, String> {
+        let (w, h) = (image.width, image.height);
+        if w < 2 || h < 3 {
+            return Err(format!("the environment map resolution must be at least 2×3 pixels, found {w}×{h}"));
+        }
+        if !(scale.is_finite() && scale >= 0.0) {
+            return Err(format!("scale must be finite and ≥ 0, found {scale}"));
+        }
+        if let Some(p) = image.pixels.iter().find(|p| p.iter().any(|c| !c.is_finite() || *c < 0.0)) {
+            return Err(format!("pixel values must be finite and ≥ 0, found {p:?}"));
+        }
+        let linear = Mat3::from_mat4(to_world);
+        // Mitsuba maps directions by the unnormalised linear part, which only makes sense for
+        // rotations (and reflections): anything else is refused rather than silently differing.
+        let gram = linear.transpose() * linear;
+        if !gram.is_finite() || !gram.abs_diff_eq(Mat3::IDENTITY, 1e-3) {
+            return Err("to_world must be a rotation (no scale or shear)".into());
+        }
+        let mut data = Vec::with_capacity((w + 1) * h);
+        for y in 0..h {
+            for x in 0..=w {
+                let [r, g, b] = image.pixel(x % w, y);
+                data.push(Rgb::new(r, g, b) * scale);
+            }
+        }
+        let cos_theta: Vec<f32> = (0..h).map(|y| (PI * y as f32 / (h - 1) as f32).cos()).collect();
+        let mut weights = Vec::with_capacity(w * (h - 1));
+        let mut radiance_sum = 0.0f64;
+        for y in 0..h - 1 {
+            let dz = (cos_theta[y] - cos_theta[y + 1]).max(0.0);
+            for x in 0..w {
+                let corners = [data[y * (w + 1) + x], data[y * (w + 1) + x + 1], data[(y + 1) * (w + 1) + x], data[(y + 1) * (w + 1) + x + 1]];
+                let lum: f32 = corners.iter().map(|c| c.luminance().max(0.0)).sum::<f32>() * 0.25;
+                let avg: f32 = corners.iter().map(|c| c.average()).sum::<f32>() * 0.25;
+                weights.push(lum * dz);
+                radiance_sum += avg as f64 * dz as f64;
+            }
+        }
+        let distribution = Distribution2D::new(&weights, w, h - 1).ok_or("the environment map is black")?;
+        // Σ avg·Δz·(2π/W) approximates ∫L dω; divided by 4π it is the mean radiance.
+        let mean_radiance = (radiance_sum * (std::f64::consts::TAU / w as f64) / (4.0 * std::f64::consts::PI)) as f32;
+        Ok(EnvmapLight {
+            width: w,
+            height: h,
+            data,
+            cos_theta,
+            distribution,
+            to_world: linear,
+            to_local: linear.inverse(),
+            mean_radiance,
+            scene_radius: scene_radius.max(1e-3),
+        })
+    }
+
+    /// Half a texel in `u`: the vertex grid is shifted so that column `x` sits at `(x + ½)/W`.
+    fn half_texel(&self) -> f32 {
+        0.5 / self.width as f32
+    }
+
+    /// Mitsuba's latitude–longitude coordinates of a unit local direction.
+    fn direction_to_uv(d: Vec3) -> Vec2 {
+        Vec2::new(d.x.atan2(-d.z) * (0.5 / PI), d.y.clamp(-1.0, 1.0).acos() * (1.0 / PI))
+    }
+
+    /// `u` shifted onto the vertex grid and wrapped into `[0, 1]`.
+    fn grid_u(&self, u: f32) -> f32 {
+        let s = u - self.half_texel();
+        s - s.floor()
+    }
+
+    /// Bilinearly interpolated radiance at texture coordinates `uv` (Mitsuba's `eval_spectrum`).
+    fn eval_uv(&self, uv: Vec2) -> Rgb {
+        let (w, h) = (self.width, self.height);
+        let x = self.grid_u(uv.x) * w as f32;
+        let y = uv.y.clamp(0.0, 1.0) * (h - 1) as f32;
+        let (px, py) = ((x as usize).min(w - 1), (y as usize).min(h - 2));
+        let (fx, fy) = (x - px as f32, y - py as f32);
+        let row = w + 1;
+        let at = |i: usize, j: usize| self.data[(py + j) * row + px + i];
+        let top = at(0, 0) * (1.0 - fx) + at(1, 0) * fx;
+        let bottom = at(0, 1) * (1.0 - fx) + at(1, 1) * fx;
+        top * (1.0 - fy) + bottom * fy
+    }
+
+    /// A world direction in the local frame, normalised.
+    fn local(&self, dir: Vec3) -> Vec3 {
+        (self.to_local * dir).normalize_or_zero()
+    }
+
+    /// Radiance arriving along an escaping ray of direction `dir`.
+    pub fn le(&self, dir: Vec3) -> Rgb {
+        self.eval_uv(Self::direction_to_uv(self.local(dir)))
+    }
+
+    /// Solid-angle pdf of a local direction under `sample_li`.
+    fn pdf_local(&self, d: Vec3) -> f32 {
+        let uv = Self::direction_to_uv(d);
+        let rows = self.height - 1;
+        let j = ((uv.y * rows as f32) as usize).min(rows - 1);
+        let dz = self.cos_theta[j] - self.cos_theta[j + 1];
+        if dz <= 0.0 {
+            return 0.0;
+        }
+        // The distribution's density is constant per cell: look it up at the cell's centre row.
+        let p = self.distribution.pdf(Vec2::new(self.grid_u(uv.x), (j as f32 + 0.5) / rows as f32));
+        // x = φ/2π (shifted), y = (j + t)/(H − 1) with cos θ linear in t over the row:
+        // dω = dφ d(cos θ) = 2π · (H − 1)·Δz · dx dy.
+        p / (TAU * rows as f32 * dz)
+    }
+
+    /// Solid-angle pdf of `sample_li` returning direction `dir`.
+    pub fn pdf_le(&self, dir: Vec3) -> f32 {
+        self.pdf_local(self.local(dir))
+    }
+
+    /// A direction chosen in proportion to the (cell-averaged) luminance.
+    pub fn sample_li(&self, u: Vec2) -> Option<LightSample> {
+        let (s, _) = self.distribution.sample_continuous(u);
+        let rows = self.height - 1;
+        let y = s.y as f64 * rows as f64;
+        let j = (y as usize).min(rows - 1);
+        let t = (y - j as f64) as f32;
+        let z = self.cos_theta[j] + t * (self.cos_theta[j + 1] - self.cos_theta[j]);
+        let sin_theta = (1.0 - z * z).max(0.0).sqrt();
+        let (sin_phi, cos_phi) = (TAU * (s.x + self.half_texel())).sin_cos();
+        let local = Vec3::new(sin_phi * sin_theta, z, -cos_phi * sin_theta);
+        let wi = (self.to_world * local).normalize_or_zero();
+        if wi == Vec3::ZERO {
+            return None;
+        }
+        // Radiance and pdf from the direction itself, exactly as `le` and `pdf_le` see it, so
+        // the light sample and the BSDF sample that finds the same direction agree.
+        let d = self.local(wi);
+        let pdf = self.pdf_local(d);
+        if pdf <= 0.0 {
+            return None;
+        }
+        let radiance = self.eval_uv(Self::direction_to_uv(d));
+        Some(LightSample { radiance, wi, pdf, target: ShadowTarget::Infinity, delta: false })
+    }
+
+    /// Power through the scene's bounding disk: π · (π r²) · mean radiance, as for the
+    /// constant environment.
+    pub fn power(&self) -> f32 {
+        PI * PI * self.scene_radius * self.scene_radius * self.mean_radiance
+    }
+
+    /// The world direction of the grid vertex of pixel `(x, y)`: the direction in which `le`
+    /// returns exactly that pixel's (scaled) value.
+    pub fn pixel_direction(&self, x: usize, y: usize) -> Vec3 {
+        let theta = PI * y as f32 / (self.height - 1) as f32;
+        let phi = TAU * (x as f32 + 0.5) / self.width as f32;
+        let local = Vec3::new(phi.sin() * theta.sin(), theta.cos(), -phi.cos() * theta.sin());
+        (self.to_world * local).normalize()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::Pcg32;
+    use crate::testing::Chi2Test;
+
+    /// χ² tests in this module (Šidák family size).
+    const FAMILY: usize = 4;
+
+    fn image(w: usize, h: usize, f: impl Fn(usize, usize) -> [f32; 3]) -> EnvImage {
+        EnvImage::new(w, h, (0..w * h).map(|i| f(i % w, i / w)).collect()).unwrap()
+    }
+
+    /// A rotation about a tilted axis, with a translation (which directions ignore).
+    fn tilted() -> Mat4 {
+        Mat4::from_translation(Vec3::new(3.0, -1.0, 2.0)) * Mat4::from_axis_angle(Vec3::new(1.0, 2.0, 0.5).normalize(), 0.7)
+    }
+
+    fn check(name: &str, light: &EnvmapLight) {
+        Chi2Test::spherical(name)
+            .test_count(FAMILY)
+            .run(|u| light.sample_li(u).map(|s| s.wi), |w: Vec3| light.pdf_le(w))
+            .assert_passed();
+    }
+
+    /// Mitsuba's first case: 10 × 100 black image with one pixel on (row 40, column 5).
+    fn hot_pixel() -> EnvImage {
+        image(10, 100, |x, y| if (x, y) == (5, 40) { [1.0; 3] } else { [0.0; 3] })
+    }
+
+    #[test]
+    fn chi2_hot_pixel() {
+        // The lit patch (≈ 0.06 sr) sits at local (−0.29, 0.30, 0.91); this rotation brings it
+        // near the world equator, where the χ² grid's cells are not degenerate (near the
+        // grid's pole a patch this small slips between the pdf integration points).
+        let m = Mat4::from_translation(Vec3::ONE) * Mat4::from_rotation_x(-1.0);
+        check("envmap_hot_pixel", &EnvmapLight::new(&hot_pixel(), 1.0, m, 1.0).unwrap());
+    }
+
+    #[test]
+    fn chi2_constant_64x32() {
+        let img = image(64, 32, |_, _| [1.0; 3]);
+        check("envmap_constant_64x32", &EnvmapLight::new(&img, 2.0, tilted(), 1.0).unwrap());
+    }
+
+    /// Mitsuba's smallest legal image: 2 wide, 3 high.
+    #[test]
+    fn chi2_constant_2x3() {
+        let img = image(2, 3, |_, _| [1.0; 3]);
+        check("envmap_constant_2x3", &EnvmapLight::new(&img, 1.0, Mat4::IDENTITY, 1.0).unwrap());
+    }
+
+    /// A coloured gradient with a dark band and a bright column across the seam.
+    #[test]
+    fn chi2_gradient() {
+        let img = image(24, 13, |x, y| {
+            let base = if y == 6 { 0.0 } else { 0.1 + (x as f32 * 0.3 + y as f32).sin().abs() };
+            let seam = if x == 0 || x == 23 { 5.0 } else { 0.0 };
+            [base + seam, 0.5 * base, 2.0 * base * (y as f32 / 12.0)]
+        });
+        let m = Mat4::from_rotation_x(0.4) * Mat4::from_rotation_y(2.0);
+        check("envmap_gradient", &EnvmapLight::new(&img, 0.7, m, 1.0).unwrap());
+    }
+
+    /// Each pixel's value is the radiance at its grid vertex: column x at φ = 2π(x + ½)/W
+    /// (φ = 0 along −Z, ¼ turn along +X), row y at θ = πy/(H − 1) from +Y. The two checks at
+    /// fixed world directions pin the orientation independently of `pixel_direction`.
+    #[test]
+    fn orientation_matches_mitsuba() {
+        let (w, h) = (4, 3);
+        let img = image(w, h, |x, y| [x as f32 + 1.0, (y as f32 + 1.0) * 10.0, 100.0]);
+        let light = EnvmapLight::new(&img, 1.0, Mat4::IDENTITY, 1.0).unwrap();
+        // Interior rows (the poles are degenerate, every column meets there).
+        for x in 0..w {
+            let l = light.le(light.pixel_direction(x, 1));
+            let want = Rgb::new(x as f32 + 1.0, 20.0, 100.0);
+            assert!((l.r - want.r).abs() < 1e-4 && (l.g - want.g).abs() < 1e-3, "{x}: {l:?}");
+        }
+        // Mitsuba 3.9.1 (scalar_rgb) on this image: −Z gives (2.5, 20, 100) (halfway between
+        // columns 3 and 0 across the seam), +X gives (1.5, 20, 100).
+        let l = light.le(-Vec3::Z);
+        assert!((l.r - 2.5).abs() < 1e-4 && (l.g - 20.0).abs() < 1e-3, "{l:?}");
+        let l = light.le(Vec3::X);
+        assert!((l.r - 1.5).abs() < 1e-4 && (l.g - 20.0).abs() < 1e-3, "{l:?}");
+        // Mitsuba: direction (0, cos 0.3, sin 0.3) gives g = 11.9099 (linear in θ between rows).
+        let l = light.le(Vec3::new(0.0, 0.3f32.cos(), 0.3f32.sin()));
+        assert!((l.r - 2.5).abs() < 1e-4 && (l.g - 11.9099).abs() < 1e-3, "{l:?}");
+        // Near the poles: the top row's values, interpolated along φ.
+        let near_top = Vec3::new(1e-4, 1.0, 0.0).normalize();
+        assert!((light.le(near_top).g - 10.0).abs() < 1e-2);
+        assert!((light.le(-near_top).g - 30.0).abs() < 1e-2);
+        // to_world: Mitsuba with rotate(y, 90°) sees at world +X what the identity sees at +Z.
+        let rot = EnvmapLight::new(&img, 1.0, Mat4::from_rotation_y(PI / 2.0), 1.0).unwrap();
+        let (a, b) = (rot.le(Vec3::X), light.le(Vec3::Z));
+        assert!((a.r - b.r).abs() < 1e-4 && (a.r - 2.5).abs() < 1e-4, "{a:?} {b:?}");
+        // Scale applies to everything.
+        let scaled = EnvmapLight::new(&img, 3.0, Mat4::IDENTITY, 1.0).unwrap();
+        assert!((scaled.le(Vec3::X).r - 4.5).abs() < 1e-4);
+    }
+
+    /// Radiance is continuous across the φ seam (u = 0 ≡ 1) and a pixel at a tilted to_world
+    /// still maps to its vertex.
+    #[test]
+    fn seam_continuity() {
+        let img = image(8, 5, |x, y| [x as f32 * 3.0 + y as f32, 1.0, 0.5]);
+        let light = EnvmapLight::new(&img, 1.0, tilted(), 1.0).unwrap();
+        for y in 1..4 {
+            // φ = 0 in the local frame is between columns 7 and 0.
+            let theta = PI * y as f32 / 4.0 + 0.05;
+            for eps in [1e-3f32, -1e-3] {
+                let local = Vec3::new(eps.sin() * theta.sin(), theta.cos(), -eps.cos() * theta.sin());
+                let a = light.le(light.to_world * local);
+                let local0 = Vec3::new(0.0, theta.cos(), -theta.sin());
+                let b = light.le(light.to_world * local0);
+                assert!((a.r - b.r).abs() < 0.05, "y={y} eps={eps}: {a:?} vs {b:?}");
+            }
+            for x in 0..8 {
+                let l = light.le(light.pixel_direction(x, y));
+                assert!((l.r - img.pixel(x, y)[0]).abs() < 1e-3, "({x},{y}) {l:?}");
+            }
+        }
+    }
+
+    /// The sample's radiance and pdf are what `le` and `pdf_le` give for its direction, the
+    /// pdf is finite and positive everywhere the map is lit (poles included), and the
+    /// luminance weight L/pdf stays within 4× of ∫lum dω (Mitsuba's "sampling weights remain
+    /// bounded" check, for this sampling scheme).
+    #[test]
+    fn sampling_weights_bounded() {
+        for (img, m) in [(hot_pixel(), tilted()), (image(16, 9, |x, y| [(x + y) as f32, 1.0, 0.2]), Mat4::IDENTITY)] {
+            let light = EnvmapLight::new(&img, 1.0, m, 1.0).unwrap();
+            // ∫ lum dω of the cell-averaged luminance: Σ w_cell · 2π / W.
+            let w = img.width();
+            let h = img.height();
+            let mut integral = 0.0f64;
+            for y in 0..h - 1 {
+                let dz = (light.cos_theta[y] - light.cos_theta[y + 1]) as f64;
+                for x in 0..w {
+                    let c = |i: usize, j: usize| light.data[(y + j) * (w + 1) + x + i].luminance() as f64;
+                    integral += 0.25 * (c(0, 0) + c(1, 0) + c(0, 1) + c(1, 1)) * dz * std::f64::consts::TAU / w as f64;
+                }
+            }
+            let mut rng = Pcg32::new(17, 4);
+            let mut mean = 0.0f64;
+            let n = 100_000;
+            for _ in 0..n {
+                let s = light.sample_li(Vec2::new(rng.next_f32(), rng.next_f32())).unwrap();
+                assert!(s.pdf.is_finite() && s.pdf > 0.0 && !s.delta);
+                assert_eq!(s.pdf, light.pdf_le(s.wi));
+                let le = light.le(s.wi);
+                assert!((le.r - s.radiance.r).abs() <= 1e-5 * (1.0 + le.r), "{le:?} vs {:?}", s.radiance);
+                let weight = s.radiance.luminance() as f64 / s.pdf as f64;
+                assert!(weight <= 4.0 * integral * 1.001, "weight {weight} vs ∫ = {integral}");
+                mean += weight / n as f64;
+            }
+            // The estimate of ∫L_lum dω (bilinear radiance) is close to the cell-average one.
+            assert!((mean / integral - 1.0).abs() < 0.05, "{mean} vs {integral}");
+        }
+    }
+
+    /// Every lit direction has positive pdf: the hot pixel's neighbourhood at fine resolution.
+    #[test]
+    fn lit_directions_have_positive_pdf() {
+        let light = EnvmapLight::new(&hot_pixel(), 1.0, Mat4::IDENTITY, 1.0).unwrap();
+        let mut lit = 0;
+        for i in 0..400 {
+            for j in 0..400 {
+                let theta = PI * (0.3 + 0.2 * i as f32 / 400.0);
+                let phi = TAU * j as f32 / 400.0;
+                let d = Vec3::new(phi.sin() * theta.sin(), theta.cos(), -phi.cos() * theta.sin());
+                if !light.le(d).is_black() {
+                    lit += 1;
+                    assert!(light.pdf_le(d) > 0.0, "{d}");
+                }
+            }
+        }
+        assert!(lit > 100);
+        // Poles: finite pdf of a constant map.
+        let c = EnvmapLight::new(&image(8, 4, |_, _| [1.0; 3]), 1.0, Mat4::IDENTITY, 1.0).unwrap();
+        for d in [Vec3::Y, -Vec3::Y, Vec3::new(1e-6, 1.0, 0.0).normalize()] {
+            let p = c.pdf_le(d);
+            assert!(p.is_finite() && (p - 1.0 / (4.0 * PI)).abs() < 1e-3, "{d}: {p}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_input_and_computes_power() {
+        assert!(EnvmapLight::new(&image(1, 3, |_, _| [1.0; 3]), 1.0, Mat4::IDENTITY, 1.0).is_err());
+        assert!(EnvmapLight::new(&image(2, 2, |_, _| [1.0; 3]), 1.0, Mat4::IDENTITY, 1.0).is_err());
+        assert!(EnvmapLight::new(&image(2, 3, |_, _| [0.0; 3]), 1.0, Mat4::IDENTITY, 1.0).is_err());
+        assert!(EnvmapLight::new(&image(2, 3, |_, _| [f32::NAN, 0.0, 0.0]), 1.0, Mat4::IDENTITY, 1.0).is_err());
+        assert!(EnvmapLight::new(&image(2, 3, |_, _| [1.0; 3]), 1.0, Mat4::ZERO, 1.0).is_err());
+        assert!(EnvmapLight::new(&image(2, 3, |_, _| [1.0; 3]), 1.0, Mat4::from_scale(Vec3::splat(2.0)), 1.0).is_err());
+        assert!(EnvmapLight::new(&image(2, 3, |_, _| [1.0; 3]), 1.0, Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)), 1.0).is_ok());
+        // A constant map of radiance L has the constant light's power π·πr²·L.
+        let l = EnvmapLight::new(&image(32, 16, |_, _| [0.5, 1.0, 1.5]), 2.0, Mat4::IDENTITY, 3.0).unwrap();
+        let want = PI * PI * 9.0 * 2.0;
+        assert!((l.power() - want).abs() < 1e-3 * want, "{} vs {want}", l.power());
+    }
+}

@@ -1,0 +1,154 @@
+//! A spot light: a point light restricted to a cone with Mitsuba 3's linear falloff
+//! (`src/emitters/spot.cpp`).
+
+use super::{LightSample, ShadowTarget};
+use crate::color::Rgb;
+use crate::math::Vec3;
+use glam::{Mat3, Mat4};
+
+/// Intensity `intensity` (W/sr) at the centre of a cone around the local +Z axis: full inside
+/// `beam_width`, falling linearly *in angle* to 0 at `cutoff_angle`, and 0 beyond (Mitsuba
+/// `spot`).
+#[derive(Clone, Debug)]
+pub struct SpotLight {
+    position: Vec3,
+    /// World directions to the light's local frame (inverse of `to_world`'s linear part).
+    to_local: Mat3,
+    intensity: Rgb,
+    cutoff: f32,
+    beam: f32,
+    cos_cutoff: f32,
+    cos_beam: f32,
+}
+
+impl SpotLight {
+    /// A spot at `to_world`'s origin pointing along its +Z axis, with angles in radians. A
+    /// `beam_width` larger than `cutoff_angle` acts as `cutoff_angle`, as it does in Mitsuba
+    /// (a hard-edged cone). `None` when `to_world` is not invertible or the angles are not
+    /// finite and positive.
+    pub fn new(to_world: Mat4, intensity: Rgb, cutoff_angle: f32, beam_width: f32) -> Option<SpotLight> {
+        let linear = Mat3::from_mat4(to_world);
+        let det = linear.determinant();
+        if !(det.is_finite() && det != 0.0 && cutoff_angle > 0.0 && cutoff_angle.is_finite() && beam_width >= 0.0) {
+            return None;
+        }
+        let beam = beam_width.min(cutoff_angle);
+        Some(SpotLight {
+            position: to_world.w_axis.truncate(),
+            to_local: linear.inverse(),
+            intensity,
+            cutoff: cutoff_angle,
+            beam,
+            cos_cutoff: cutoff_angle.cos(),
+            cos_beam: beam.cos(),
+        })
+    }
+
+    /// The falloff factor in [0, 1] for a local direction `d` (not necessarily unit):
+    /// 1 within the beam, `(cutoff − θ) / (cutoff − beam)` between, 0 from the cutoff on.
+    fn falloff(&self, d: Vec3) -> f32 {
+        let cos_theta = d.normalize_or_zero().z;
+        if !(cos_theta > self.cos_cutoff) {
+            0.0
+        } else if cos_theta >= self.cos_beam {
+            1.0
+        } else {
+            ((self.cutoff - cos_theta.clamp(-1.0, 1.0).acos()) / (self.cutoff - self.beam)).clamp(0.0, 1.0)
+        }
+    }
+
+    /// The only direction toward the light, with `I · falloff / r²` and pdf 1; `None` at the
+    /// light itself and outside the cone.
+    pub fn sample_li(&self, p: Vec3) -> Option<LightSample> {
+        let d = self.position - p;
+        let dist_sq = d.length_squared();
+        if !(dist_sq > 0.0) {
+            return None;
+        }
+        let wi = d / dist_sq.sqrt();
+        let falloff = self.falloff(self.to_local * -wi);
+        if falloff <= 0.0 {
+            return None;
+        }
+        Some(LightSample {
+            radiance: self.intensity * (falloff / dist_sq),
+            wi,
+            pdf: 1.0,
+            target: ShadowTarget::Point(self.position),
+            delta: true,
+        })
+    }
+
+    /// Emitted power: `I · ∫ falloff dω = 2π I [1 − (sin c − sin b) / (c − b)]` for cutoff `c`
+    /// and beam `b` (the cone 2π(1 − cos b) plus the ramp: ∫_b^c (c − θ)/(c − b) sin θ dθ =
+    /// cos b − (sin c − sin b)/(c − b)); `2π I (1 − cos c)` for a hard edge.
+    pub fn power(&self) -> f32 {
+        let (c, b) = (self.cutoff as f64, self.beam as f64);
+        let solid = if c - b > 1e-4 { 1.0 - (c.sin() - b.sin()) / (c - b) } else { 1.0 - c.cos() };
+        (std::f64::consts::TAU * solid) as f32 * self.intensity.average()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f32::consts::TAU;
+
+    fn spot() -> SpotLight {
+        // At the origin, looking along +Z: cutoff 30°, beam 10°, as probed in Mitsuba.
+        SpotLight::new(Mat4::IDENTITY, Rgb::new(1.0, 2.0, 3.0), 30f32.to_radians(), 10f32.to_radians()).unwrap()
+    }
+
+    /// Mitsuba 3.9.1 (scalar_rgb) at distance 2, angle θ off the axis: (1, 2, 3)/4 · falloff
+    /// with falloff 1 up to 10°, 0.75 at 15°, 0.5 at 20°, 0.25 at 25°, 0.005 at 29.9°, 0 from
+    /// 30° on.
+    #[test]
+    fn falloff_matches_mitsuba() {
+        let s = spot();
+        for (deg, f) in [(0.0f32, 1.0f32), (5.0, 1.0), (10.0, 1.0), (15.0, 0.75), (20.0, 0.5), (25.0, 0.25), (29.9, 0.005), (30.0, 0.0), (35.0, 0.0), (120.0, 0.0)] {
+            let a = deg.to_radians();
+            let p = Vec3::new(2.0 * a.sin(), 0.0, 2.0 * a.cos());
+            let got = s.sample_li(p).map_or(0.0, |ls| {
+                assert!(ls.delta && ls.pdf == 1.0);
+                assert!((ls.wi + p / 2.0).length() < 1e-6);
+                ls.radiance.r
+            });
+            assert!((got - 0.25 * f).abs() < 2e-5, "{deg}°: {got} vs {}", 0.25 * f);
+        }
+    }
+
+    /// to_world orients the cone (lookat from (0, 1, 0) toward +Y) and a scale in it changes
+    /// nothing (Mitsuba normalises the local direction): (0, 3, 0) is on the axis at distance 2.
+    #[test]
+    fn oriented_and_scaled() {
+        let look = crate::math::look_at(Vec3::Y, Vec3::new(0.0, 5.0, 0.0), Vec3::X).unwrap();
+        let s = SpotLight::new(look * Mat4::from_scale(Vec3::splat(3.0)), Rgb::splat(1.0), 0.3, 0.2).unwrap();
+        let ls = s.sample_li(Vec3::new(0.0, 3.0, 0.0)).unwrap();
+        assert!((ls.radiance.g - 0.25).abs() < 1e-6 && (ls.wi + Vec3::Y).length() < 1e-6);
+        assert!(s.sample_li(Vec3::new(0.0, -3.0, 0.0)).is_none());
+        assert!(s.sample_li(Vec3::Y).is_none());
+    }
+
+    /// The power formula against a numerical integral of the falloff over the sphere, and the
+    /// hard-edged limit.
+    #[test]
+    fn power_is_integrated_intensity() {
+        let s = spot();
+        let n = 200_000;
+        let integral: f64 = (0..n)
+            .map(|i| {
+                let z = -1.0 + 2.0 * (i as f64 + 0.5) / n as f64;
+                let d = Vec3::new((1.0 - z * z).sqrt() as f32, 0.0, z as f32);
+                s.falloff(d) as f64
+            })
+            .sum::<f64>()
+            * 2.0
+            / n as f64
+            * std::f64::consts::TAU;
+        let want = integral * 2.0; // RGB average of (1, 2, 3)
+        assert!((s.power() as f64 - want).abs() < 1e-4 * want, "{} vs {want}", s.power());
+        let hard = SpotLight::new(Mat4::IDENTITY, Rgb::splat(1.0), 0.5, 0.7).unwrap();
+        assert!((hard.power() - TAU * (1.0 - 0.5f32.cos())).abs() < 1e-5);
+        assert!(SpotLight::new(Mat4::ZERO, Rgb::splat(1.0), 0.5, 0.3).is_none());
+    }
+}
