@@ -16,6 +16,7 @@
 #![forbid(unsafe_code)]
 
 mod error;
+mod image_file;
 pub mod mesh;
 mod mitsuba;
 mod props;

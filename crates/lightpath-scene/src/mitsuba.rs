@@ -54,6 +54,8 @@ enum Bsdf {
 enum Emitter {
     Area(Rgb),
     Constant(Rgb),
+    /// Any other emitter not attached to a shape (envmap, point, spot, directional).
+    Other(LightDesc),
 }
 
 #[derive(Clone, Debug)]
@@ -547,10 +549,129 @@ impl Loader {
                     Emitter::Constant(radiance)
                 }
             }
-            other => return Err(unsupported_type(e, other, &["area", "constant"])),
+            "envmap" | "point" | "spot" | "directional" => Emitter::Other(self.light(&p)?),
+            other => return Err(unsupported_type(e, other, &["area", "constant", "envmap", "point", "spot", "directional"])),
         };
         self.register(e, Named::Emitter(x.clone()))?;
         Ok(x)
+    }
+
+    /// The emitters that are not attached to shapes and not `constant`, with Mitsuba 3's
+    /// parameter names and defaults.
+    fn light(&mut self, p: &Plugin) -> Result<LightDesc> {
+        for o in &p.objects {
+            if o.tag == "texture" {
+                if p.ty == "spot" && o.attr_value("name") == Some("texture") {
+                    return Err(LoadError::unsupported(&o.loc, "projection textures of spot emitters are not supported"));
+                }
+                return Err(texture_unsupported(o));
+            }
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+        }
+        let loc_of = |n: &str| p.props.get(n).map(|x| x.loc.clone()).unwrap_or_else(|| p.elem.loc.clone());
+        let both = |a: &str, b: &str| -> Result<()> {
+            if p.props.has(a) && p.props.has(b) {
+                return Err(LoadError::invalid(&loc_of(b), format!("{}: give only one of \"{a}\" and \"{b}\"", p.owner())));
+            }
+            Ok(())
+        };
+        let to_world = p.props.transform("to_world")?;
+        let light = match p.ty.as_str() {
+            "envmap" => {
+                let Some((name, prop)) = p.props.string("filename")? else {
+                    return Err(LoadError::invalid(&p.elem.loc, format!("{} needs a \"filename\" parameter", p.owner())));
+                };
+                let dirs = self.dirs(p.elem);
+                let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
+                    LoadError::new(ErrorKind::Io, Some(prop.value_loc.clone()), format!("environment map \"{name}\" not found"))
+                })?;
+                if let Err(err) = std::fs::metadata(&path) {
+                    return Err(LoadError::io(Some(prop.value_loc.clone()), &path, &err));
+                }
+                let img = crate::image_file::read_rgb_image(&path).map_err(|m| {
+                    LoadError::new(ErrorKind::Parse, Some(prop.value_loc.clone()), format!("cannot decode environment map \"{}\": {m}", path.display()))
+                })?;
+                if img.width < 2 || img.height < 3 {
+                    return Err(LoadError::invalid(
+                        &prop.value_loc,
+                        format!("environment map \"{}\": the resolution must be at least 2×3 pixels, found {}×{}", path.display(), img.width, img.height),
+                    ));
+                }
+                if let Some(px) = img.pixels.iter().find(|c| c.iter().any(|v| !v.is_finite() || *v < 0.0)) {
+                    return Err(LoadError::invalid(
+                        &prop.value_loc,
+                        format!("environment map \"{}\" has a negative or non-finite pixel {px:?}", path.display()),
+                    ));
+                }
+                let scale = p.props.float_or("scale", 1.0)?;
+                if scale < 0.0 {
+                    return Err(LoadError::invalid(&loc_of("scale"), format!("scale must be ≥ 0, found {scale}")));
+                }
+                // Only changes how the map is sampled, not what it renders: accepted and ignored.
+                p.props.bool_or("mis_compensation", false)?;
+                let m = to_world.unwrap_or(DMat4::IDENTITY);
+                let cols = [m.x_axis.truncate(), m.y_axis.truncate(), m.z_axis.truncate()];
+                let rigid = cols.iter().all(|c| (c.length() - 1.0).abs() < 1e-3)
+                    && cols[0].dot(cols[1]).abs() < 1e-3 && cols[0].dot(cols[2]).abs() < 1e-3 && cols[1].dot(cols[2]).abs() < 1e-3;
+                if !rigid {
+                    return Err(LoadError::unsupported(&loc_of("to_world"), "an envmap's to_world must be a rotation (no scale or shear)"));
+                }
+                p.props.finish(&["filename", "scale", "to_world", "mis_compensation"])?;
+                let image = lightpath::light::EnvImage::new(img.width, img.height, img.pixels).expect("size checked above");
+                LightDesc::Envmap { image: std::sync::Arc::new(image), scale: scale as f32, to_world: m.as_mat4() }
+            }
+            "point" => {
+                both("position", "to_world")?;
+                let intensity = self.color(p, "intensity", true, 1.0)?;
+                let position = match (p.props.point("position")?, to_world) {
+                    (Some(v), _) => v,
+                    (None, Some(m)) => m.w_axis.truncate(),
+                    (None, None) => DVec3::ZERO,
+                };
+                p.props.finish(&["intensity", "position", "to_world"])?;
+                LightDesc::Point { position: position.as_vec3(), intensity }
+            }
+            "spot" => {
+                let intensity = self.color(p, "intensity", true, 1.0)?;
+                let cutoff = p.props.float_or("cutoff_angle", 20.0)?;
+                let beam = p.props.float_or("beam_width", cutoff * 0.75)?;
+                if !(cutoff > 0.0 && cutoff <= 180.0) {
+                    return Err(LoadError::invalid(&loc_of("cutoff_angle"), format!("cutoff_angle must be in (0, 180] degrees, found {cutoff}")));
+                }
+                if beam < 0.0 {
+                    return Err(LoadError::invalid(&loc_of("beam_width"), format!("beam_width must be ≥ 0, found {beam}")));
+                }
+                if beam > cutoff {
+                    self.warnings.push(format!(
+                        "{}: beam_width {beam}° exceeds cutoff_angle {cutoff}°: the spot has a hard edge at the cutoff (as in Mitsuba)",
+                        loc_of("beam_width")
+                    ));
+                }
+                p.props.finish(&["intensity", "cutoff_angle", "beam_width", "to_world"])?;
+                LightDesc::Spot {
+                    to_world: to_world.unwrap_or(DMat4::IDENTITY).as_mat4(),
+                    intensity,
+                    cutoff_angle: cutoff as f32,
+                    beam_width: beam as f32,
+                }
+            }
+            "directional" => {
+                both("direction", "to_world")?;
+                let irradiance = self.color(p, "irradiance", true, 1.0)?;
+                let direction = match (p.props.point("direction")?, to_world) {
+                    (Some(v), _) => v,
+                    (None, Some(m)) => m.transform_vector3(DVec3::Z),
+                    (None, None) => DVec3::Z,
+                };
+                if !(direction.is_finite() && direction.length() > 0.0) {
+                    return Err(LoadError::invalid(&loc_of("direction"), "the direction must be non-zero"));
+                }
+                p.props.finish(&["irradiance", "direction", "to_world"])?;
+                LightDesc::Directional { direction: direction.normalize().as_vec3(), irradiance }
+            }
+            _ => unreachable!("dispatched by emitter()"),
+        };
+        Ok(light)
     }
 
     fn load_mesh_file(&self, p: &Plugin, fmt: &str) -> Result<(TriangleMesh, String)> {
@@ -1198,6 +1319,7 @@ impl Loader {
                     }
                     match self.emitter(e)? {
                         Emitter::Constant(radiance) => lights.push(LightDesc::Constant { radiance }),
+                        Emitter::Other(light) => lights.push(light),
                         Emitter::Area(_) => {}
                     }
                 }

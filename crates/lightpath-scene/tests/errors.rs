@@ -126,8 +126,8 @@ fn semantic_errors() {
     assert!(e.to_string().contains("aperture_radius"), "{e}");
     let e = err(&scene("<emitter type=\"area\"/>"));
     assert!(e.to_string().contains("nested in a <shape>"), "{e}");
-    let e = err(&scene("<emitter type=\"point\"/>"));
-    assert!(e.to_string().contains("supported: area, constant"), "{e}");
+    let e = err(&scene("<emitter type=\"sunsky\"/>"));
+    assert!(e.to_string().contains("supported: area, constant, envmap"), "{e}");
     let e = err(&scene(
         "<bsdf type=\"diffuse\" id=\"a\"/><bsdf type=\"diffuse\" id=\"a\"/>",
     ));

@@ -159,11 +159,21 @@ fn envmap_is_unsupported() {
     expect_unsupported("envmap", 24, "unsupported bsdf type \"roughconductor\"");
 }
 
+/// The envmap (line 18, a .hdr with a to_world rotation) now loads; what stops the scene is
+/// further down.
 #[test]
 fn material_spheres_is_unsupported() {
-    expect_unsupported(
-        "material_spheres",
-        18,
-        "unsupported emitter type \"envmap\" (supported: area, constant)",
-    );
+    let Some(r) = references() else {
+        eprintln!("SKIPPED: shared reference scenes not found");
+        return;
+    };
+    let path = r.join("material_spheres").join("scene.xml");
+    if !path.exists() {
+        eprintln!("SKIPPED: {} not found", path.display());
+        return;
+    }
+    let e = load_scene(&path, &[]).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+    assert!(e.location.as_ref().unwrap().line > 22, "{e}");
+    assert!(!e.to_string().contains("envmap"), "{e}");
 }

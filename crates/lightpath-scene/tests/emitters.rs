@@ -1,0 +1,175 @@
+//! Emitters not attached to shapes: envmap, point, spot, directional, with Mitsuba 3's
+//! parameter names and defaults.
+
+mod common;
+use common::*;
+use glam::{Mat4, Vec3};
+use lightpath::color::Rgb;
+use lightpath::scene::{LightDesc, Scene, SceneDesc};
+use lightpath_scene::{load_mitsuba_str, ErrorKind, LoadError};
+use std::path::Path;
+
+fn load_in(dir: &Path, body: &str) -> SceneDesc {
+    load_mitsuba_str(&scene(body), dir, &[]).unwrap_or_else(|e| panic!("{e}")).desc
+}
+
+fn err_in(dir: &Path, body: &str) -> LoadError {
+    load_mitsuba_str(&scene(body), dir, &[]).expect_err("the scene should not load")
+}
+
+fn close3(a: Vec3, b: Vec3) -> bool {
+    (a - b).length() < 1e-5
+}
+
+/// A W × H EXR whose pixel (x, y) is (x, y, 1) · 0.5.
+fn write_exr(dir: &Path, name: &str, w: usize, h: usize) -> std::path::PathBuf {
+    let path = dir.join(name);
+    exr::prelude::write_rgb_file(&path, w, h, |x, y| (x as f32 * 0.5, y as f32 * 0.5, 0.5f32)).unwrap();
+    path
+}
+
+#[test]
+fn envmap_from_exr() {
+    let dir = temp_dir("envmap");
+    write_exr(&dir, "sky.exr", 4, 3);
+    let d = load_in(
+        &dir,
+        r#"<emitter type="envmap"><string name="filename" value="sky.exr"/><float name="scale" value="2"/>
+           <transform name="to_world"><rotate y="1" angle="90"/></transform></emitter>"#,
+    );
+    let [LightDesc::Envmap { image, scale, to_world }] = &d.lights[..] else { panic!("{:?}", d.lights) };
+    assert_eq!((image.width(), image.height(), *scale), (4, 3, 2.0));
+    assert_eq!(image.pixel(3, 1), [1.5, 0.5, 0.5]);
+    assert_eq!(image.pixel(0, 2), [0.0, 1.0, 0.5]);
+    assert!(to_world.abs_diff_eq(Mat4::from_rotation_y(std::f32::consts::FRAC_PI_2), 1e-6));
+    // Defaults: scale 1, identity; the scene builds and the light is an environment.
+    let d = load_in(&dir, r#"<emitter type="envmap"><string name="filename" value="sky.exr"/></emitter>"#);
+    let LightDesc::Envmap { scale, to_world, .. } = &d.lights[0] else { panic!() };
+    assert_eq!((*scale, *to_world), (1.0, Mat4::IDENTITY));
+    let s = Scene::new(d).unwrap();
+    assert!(s.environment().is_some());
+}
+
+#[test]
+fn envmap_errors_name_the_file() {
+    let dir = temp_dir("envmap-errors");
+    let e = err_in(&dir, r#"<emitter type="envmap"><string name="filename" value="missing.exr"/></emitter>"#);
+    assert_eq!(e.kind, ErrorKind::Io);
+    assert!(e.to_string().contains("missing.exr"), "{e}");
+    std::fs::write(dir.join("corrupt.exr"), b"this is not an EXR file").unwrap();
+    let e = err_in(&dir, r#"<emitter type="envmap"><string name="filename" value="corrupt.exr"/></emitter>"#);
+    assert_eq!(e.kind, ErrorKind::Parse);
+    assert!(e.to_string().contains("corrupt.exr"), "{e}");
+    std::fs::write(dir.join("corrupt.hdr"), b"#?RADIANCE\ngarbage").unwrap();
+    let e = err_in(&dir, r#"<emitter type="envmap"><string name="filename" value="corrupt.hdr"/></emitter>"#);
+    assert!(e.kind == ErrorKind::Parse && e.to_string().contains("corrupt.hdr"), "{e}");
+    write_exr(&dir, "tiny.exr", 2, 2);
+    let e = err_in(&dir, r#"<emitter type="envmap"><string name="filename" value="tiny.exr"/></emitter>"#);
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("tiny.exr") && e.to_string().contains("2×3"), "{e}");
+    let e = err_in(&dir, r#"<emitter type="envmap"/>"#);
+    assert!(e.to_string().contains("filename"), "{e}");
+    write_exr(&dir, "ok.exr", 4, 3);
+    let e = err_in(
+        &dir,
+        r#"<emitter type="envmap"><string name="filename" value="ok.exr"/><transform name="to_world"><scale value="2"/></transform></emitter>"#,
+    );
+    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+}
+
+/// Radiance HDR files are read as linear values.
+#[test]
+fn envmap_from_hdr() {
+    let dir = temp_dir("envmap-hdr");
+    let img = image::Rgb32FImage::from_fn(6, 3, |x, y| image::Rgb([x as f32, y as f32 * 2.0, 4.0]));
+    image::DynamicImage::ImageRgb32F(img).save_with_format(dir.join("m.hdr"), image::ImageFormat::Hdr).unwrap();
+    let d = load_in(&dir, r#"<emitter type="envmap"><string name="filename" value="m.hdr"/></emitter>"#);
+    let LightDesc::Envmap { image, .. } = &d.lights[0] else { panic!() };
+    assert_eq!((image.width(), image.height()), (6, 3));
+    let p = image.pixel(5, 2);
+    assert!((p[0] - 5.0).abs() < 0.05 && (p[1] - 4.0).abs() < 0.05 && (p[2] - 4.0).abs() < 0.05, "{p:?}");
+}
+
+#[test]
+fn point_light() {
+    let d = load_in(Path::new("."), r#"<emitter type="point"><point name="position" value="1, 2, 3"/><rgb name="intensity" value="4, 5, 6"/></emitter>"#);
+    assert_eq!(d.lights, vec![LightDesc::Point { position: Vec3::new(1.0, 2.0, 3.0), intensity: Rgb::new(4.0, 5.0, 6.0) }]);
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="point"><transform name="to_world"><translate value="0, 1, 0"/></transform><float name="intensity" value="3"/></emitter>"#,
+    );
+    assert_eq!(d.lights, vec![LightDesc::Point { position: Vec3::Y, intensity: Rgb::splat(3.0) }]);
+    let d = load_in(Path::new("."), r#"<emitter type="point"/>"#);
+    assert_eq!(d.lights, vec![LightDesc::Point { position: Vec3::ZERO, intensity: Rgb::splat(1.0) }]);
+    let e = err_in(
+        Path::new("."),
+        r#"<emitter type="point"><point name="position" value="1, 2, 3"/><transform name="to_world"><translate value="0, 1, 0"/></transform></emitter>"#,
+    );
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("only one"), "{e}");
+    let e = err_in(Path::new("."), r#"<emitter type="point"><float name="radiance" value="1"/></emitter>"#);
+    assert!(e.to_string().contains("unknown parameter \"radiance\""), "{e}");
+}
+
+#[test]
+fn spot_light() {
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="spot"><transform name="to_world"><lookat origin="2.5, 4, 2" target="0, 0, 0"/></transform>
+           <rgb name="intensity" value="60, 55, 50"/></emitter>"#,
+    );
+    let [LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width }] = d.lights[..] else { panic!("{:?}", d.lights) };
+    assert_eq!((intensity, cutoff_angle, beam_width), (Rgb::new(60.0, 55.0, 50.0), 20.0, 15.0));
+    // The spot points along the lookat's local +Z, from its origin.
+    assert!(close3(to_world.w_axis.truncate(), Vec3::new(2.5, 4.0, 2.0)));
+    assert!(close3(to_world.transform_vector3(Vec3::Z), -Vec3::new(2.5, 4.0, 2.0).normalize()));
+    let d = load_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="40"/><float name="beam_width" value="10"/></emitter>"#);
+    let [LightDesc::Spot { cutoff_angle, beam_width, .. }] = d.lights[..] else { panic!() };
+    assert_eq!((cutoff_angle, beam_width), (40.0, 10.0));
+    let d = load_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="40"/></emitter>"#);
+    let [LightDesc::Spot { beam_width, .. }] = d.lights[..] else { panic!() };
+    assert_eq!(beam_width, 30.0);
+    let e = err_in(Path::new("."), r#"<emitter type="spot"><texture type="bitmap" name="texture"><string name="filename" value="x.png"/></texture></emitter>"#);
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("projection"), "{e}");
+    let e = err_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="-5"/></emitter>"#);
+    assert_eq!(e.kind, ErrorKind::Invalid);
+}
+
+#[test]
+fn directional_light() {
+    let d = load_in(Path::new("."), r#"<emitter type="directional"><vector name="direction" value="0, -2, 0"/><rgb name="irradiance" value="1, 2, 3"/></emitter>"#);
+    assert_eq!(d.lights, vec![LightDesc::Directional { direction: -Vec3::Y, irradiance: Rgb::new(1.0, 2.0, 3.0) }]);
+    // Default: travelling along +Z (Mitsuba's local +Z); to_world rotates it.
+    let d = load_in(Path::new("."), r#"<emitter type="directional"/>"#);
+    assert_eq!(d.lights, vec![LightDesc::Directional { direction: Vec3::Z, irradiance: Rgb::splat(1.0) }]);
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="directional"><transform name="to_world"><lookat origin="0, 0, 0" target="1, 0, 0" up="0, 1, 0"/></transform></emitter>"#,
+    );
+    let [LightDesc::Directional { direction, .. }] = d.lights[..] else { panic!() };
+    assert!(close3(direction, Vec3::X), "{direction}");
+    let e = err_in(
+        Path::new("."),
+        r#"<emitter type="directional"><vector name="direction" value="0, -1, 0"/><transform name="to_world"><rotate x="1" angle="3"/></transform></emitter>"#,
+    );
+    assert_eq!(e.kind, ErrorKind::Invalid);
+}
+
+#[test]
+fn unsupported_emitter_lists_the_supported_ones() {
+    let e = err_in(Path::new("."), r#"<emitter type="sunsky"/>"#);
+    assert_eq!(e.kind, ErrorKind::Unsupported);
+    assert!(e.to_string().contains("area, constant, envmap, point, spot, directional"), "{e}");
+}
+
+/// Two environments are one too many; delta lights can be mixed with anything.
+#[test]
+fn scene_with_several_emitters() {
+    let dir = temp_dir("envmap-two");
+    write_exr(&dir, "a.exr", 4, 3);
+    let d = load_in(
+        &dir,
+        r#"<emitter type="envmap"><string name="filename" value="a.exr"/></emitter><emitter type="point"/><emitter type="spot"/><emitter type="directional"/>"#,
+    );
+    assert_eq!(Scene::new(d).unwrap().lights().len(), 4);
+    let d = load_in(&dir, r#"<emitter type="envmap"><string name="filename" value="a.exr"/></emitter><emitter type="constant"/>"#);
+    assert!(Scene::new(d).is_err());
+}
