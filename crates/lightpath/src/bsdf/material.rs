@@ -1,6 +1,7 @@
 //! Materials: the textured BSDF description of each side of a surface, evaluated at a hit
 //! into a [`Bsdf`] placed in world space ([`SurfaceBsdf`]).
 
+use super::normalmap::side_at;
 use super::{Bsdf, BsdfFlags, BsdfSample, Diffuse, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Frame, Vec2, Vec3};
@@ -12,6 +13,8 @@ impl BsdfDesc {
     pub fn evaluate(&self, ctx: &TextureContext) -> Bsdf {
         match self {
             BsdfDesc::Diffuse { reflectance } => Bsdf::Diffuse(Diffuse::new(reflectance.eval(ctx))),
+            // The perturbed frame is built by `Material::at`; the model is the nested one.
+            BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => bsdf.evaluate(ctx),
         }
     }
 }
@@ -36,17 +39,32 @@ impl Material {
     /// point with shading normal `n_shading`; `None` when that side does not scatter.
     pub fn at(&self, n_shading: Vec3, wo: Vec3, ctx: &TextureContext) -> Option<SurfaceBsdf> {
         let cos = n_shading.dot(wo);
+        if self.front.is_perturbed() || self.back.as_ref().is_some_and(BsdfDesc::is_perturbed) {
+            return self.perturbed_at(n_shading, wo, ctx, cos);
+        }
         let front = self.front.evaluate(ctx);
         if front.handles_both_sides() && self.back.is_none() {
-            return Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: front });
+            return Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: front, guard: None });
         }
         if cos > 0.0 {
-            Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: front })
+            Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: front, guard: None })
         } else if cos < 0.0 {
             let back = self.back.as_ref()?.evaluate(ctx);
-            Some(SurfaceBsdf { frame: Frame::from_z(-n_shading), bsdf: back })
+            Some(SurfaceBsdf { frame: Frame::from_z(-n_shading), bsdf: back, guard: None })
         } else {
             None
+        }
+    }
+
+    /// [`at`](Self::at) for a material with a normal- or bump-mapped side (Mitsuba semantics,
+    /// see the `normalmap` module): a one-sided mapped BSDF decides the side in its perturbed
+    /// frame; `twosided` decides it by the unperturbed shading normal.
+    fn perturbed_at(&self, n_shading: Vec3, wo: Vec3, ctx: &TextureContext, cos: f32) -> Option<SurfaceBsdf> {
+        match &self.back {
+            None => side_at(&self.front, n_shading, 1.0, wo, ctx),
+            Some(_) if cos > 0.0 => side_at(&self.front, n_shading, 1.0, wo, ctx),
+            Some(back) if cos < 0.0 => side_at(back, n_shading, -1.0, wo, ctx),
+            Some(_) => None,
         }
     }
 }
@@ -56,25 +74,43 @@ impl Material {
 pub struct SurfaceBsdf {
     frame: Frame,
     bsdf: Bsdf,
+    /// For normal- and bump-mapped BSDFs, the unperturbed normal: directions `wi` on opposite
+    /// sides of it and of the perturbed normal do not scatter (Mitsuba's rule).
+    guard: Option<Vec3>,
 }
 
 impl SurfaceBsdf {
+    /// A BSDF in `frame`, restricted by the unperturbed normal `guard` when given.
+    pub(crate) fn with_guard(frame: Frame, bsdf: Bsdf, guard: Option<Vec3>) -> SurfaceBsdf {
+        SurfaceBsdf { frame, bsdf, guard }
+    }
+    /// False when `wi` is on opposite sides of the unperturbed and the perturbed normal.
+    fn guard_allows(&self, wi: Vec3) -> bool {
+        self.guard.is_none_or(|g| g.dot(wi) * self.frame.n.dot(wi) > 0.0)
+    }
     /// The shading normal of the local frame (+z).
     pub fn normal(&self) -> Vec3 {
         self.frame.n
     }
     /// f(wo, wi) without the cosine.
     pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+        if !self.guard_allows(wi) {
+            return Rgb::BLACK;
+        }
         self.bsdf.eval(self.frame.to_local(wo), self.frame.to_local(wi), mode)
     }
     /// Solid-angle pdf of sampling `wi`.
     pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
+        if !self.guard_allows(wi) {
+            return 0.0;
+        }
         self.bsdf.pdf(self.frame.to_local(wo), self.frame.to_local(wi), mode)
     }
     /// Samples a world-space direction.
     pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
         let s = self.bsdf.sample(self.frame.to_local(wo), uc, u, mode)?;
-        Some(BsdfSample { wi: self.frame.to_world(s.wi), ..s })
+        let wi = self.frame.to_world(s.wi);
+        self.guard_allows(wi).then_some(BsdfSample { wi, ..s })
     }
     /// The lobes of the BSDF.
     pub fn flags(&self) -> BsdfFlags {

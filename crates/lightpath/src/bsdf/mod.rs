@@ -14,9 +14,11 @@ mod diffuse;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
+mod normalmap;
 
 pub use diffuse::Diffuse;
 pub use material::{Material, SurfaceBsdf};
+pub use normalmap::tangent_frame;
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};

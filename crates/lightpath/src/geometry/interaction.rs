@@ -15,6 +15,12 @@ pub struct SurfaceHit {
     pub p: Vec3,
     /// Texture coordinates.
     pub uv: Vec2,
+    /// ∂p/∂u from the triangle's uv parameterisation (world space, unnormalised). Without
+    /// texture coordinates, or when they are degenerate, the edge p1 − p0 (as in Mitsuba,
+    /// whose fallback uv are the barycentrics (b1, b2)).
+    pub dpdu: Vec3,
+    /// ∂p/∂v, likewise; the fallback is the edge p2 − p0.
+    pub dpdv: Vec3,
     /// Conservative absolute error bound of `p`, per axis.
     pub p_error: Vec3,
     /// Unit geometric normal (front side by counter-clockwise winding).
@@ -54,6 +60,27 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     Vec3::new(round(po.x, offset.x), round(po.y, offset.y), round(po.z, offset.z))
 }
 
+/// (∂p/∂u, ∂p/∂v) of the triangle (p0, p1, p2) under its vertices' texture coordinates
+/// `uvs`: the solution of `p_i − p0 = (u_i − u0)·∂p/∂u + (v_i − v0)·∂p/∂v` for i = 1, 2. Without
+/// texture coordinates, or when they are degenerate (zero uv area), the edges (p1 − p0,
+/// p2 − p0): the derivatives for Mitsuba's fallback uv, the barycentrics (b1, b2).
+pub fn triangle_tangents(p0: Vec3, p1: Vec3, p2: Vec3, uvs: Option<[Vec2; 3]>) -> (Vec3, Vec3) {
+    let (dp0, dp1) = (p1 - p0, p2 - p0);
+    if let Some([uv0, uv1, uv2]) = uvs {
+        let (duv0, duv1) = (uv1 - uv0, uv2 - uv0);
+        let det = duv0.x * duv1.y - duv0.y * duv1.x;
+        if det != 0.0 {
+            let inv = 1.0 / det;
+            let dpdu = (dp0 * duv1.y - dp1 * duv0.y) * inv;
+            let dpdv = (dp1 * duv0.x - dp0 * duv1.x) * inv;
+            if dpdu.is_finite() && dpdv.is_finite() {
+                return (dpdu, dpdv);
+            }
+        }
+    }
+    (dp0, dp1)
+}
+
 impl SurfaceHit {
     /// The origin for a ray leaving in direction `w`.
     pub fn spawn_origin(&self, w: Vec3) -> Vec3 {
@@ -74,6 +101,24 @@ impl SurfaceHit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tangents_follow_the_uv_parameterisation() {
+        let (p0, p1, p2) = (Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 3.0, 0.0));
+        // uv = (x/2, y/3): ∂p/∂u = (2, 0, 0), ∂p/∂v = (0, 3, 0).
+        let uvs = [Vec2::ZERO, Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)];
+        let (du, dv) = triangle_tangents(p0, p1, p2, Some(uvs));
+        assert!((du - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6 && (dv - Vec3::new(0.0, 3.0, 0.0)).length() < 1e-6);
+        // A v-flipped parameterisation (Mitsuba's OBJ convention) reverses ∂p/∂v.
+        let flipped = [Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 0.0)];
+        let (du, dv) = triangle_tangents(p0, p1, p2, Some(flipped));
+        assert!((du - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6 && (dv + Vec3::new(0.0, 3.0, 0.0)).length() < 1e-6);
+        // Degenerate or missing uvs fall back to the edges.
+        for uvs in [None, Some([Vec2::ZERO; 3])] {
+            let (du, dv) = triangle_tangents(p0, p1, p2, uvs);
+            assert_eq!((du, dv), (p1 - p0, p2 - p0));
+        }
+    }
 
     #[test]
     fn offset_goes_to_the_side_of_the_ray() {

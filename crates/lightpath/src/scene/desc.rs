@@ -139,6 +139,24 @@ pub enum BsdfDesc {
         /// Albedo in [0, 1] per channel.
         reflectance: Texture,
     },
+    /// Mitsuba's `normalmap`: the nested BSDF in a shading frame whose normal is read from an
+    /// RGB texture, `n = normalize(2·rgb − 1)` in the unperturbed (s, t, n) frame.
+    NormalMap {
+        /// The tangent-space normals, encoded in [0, 1] (a `raw` bitmap).
+        normalmap: Texture,
+        /// The perturbed BSDF.
+        bsdf: Box<BsdfDesc>,
+    },
+    /// Mitsuba's `bumpmap`: the nested BSDF with the normal of the surface displaced along
+    /// its normal by `scale · texture` (scalar lookup).
+    BumpMap {
+        /// The height field.
+        texture: Texture,
+        /// Height multiplier.
+        scale: f32,
+        /// The perturbed BSDF.
+        bsdf: Box<BsdfDesc>,
+    },
 }
 
 /// What a surface does on each side. Mitsuba semantics: a reflective BSDF is one-sided (black

@@ -14,6 +14,7 @@ use crate::color::Rgb;
 use crate::film::Filter;
 use crate::geometry::triangle::{is_degenerate, triangle_position_error, RayShear, TriangleHit};
 use crate::geometry::{SurfaceHit, TriangleMesh};
+use crate::geometry::triangle_tangents;
 use crate::light::{AreaLight, ConstantLight, Light};
 use crate::math::{Aabb, Ray, Vec2, Vec3};
 use crate::sampling::AliasTable;
@@ -163,8 +164,11 @@ impl Scene {
             validate_mesh(&s)?;
             let front = std::iter::once(&s.material.front);
             for b in front.chain(s.material.back.as_ref()) {
+                let b = b.unperturbed();
                 match b {
                     BsdfDesc::Diffuse { reflectance } => check_texture(&format!("{}: reflectance", s.name), reflectance, Some(1.0))?,
+                    // `unperturbed` has looked through normal and bump maps.
+                    BsdfDesc::NormalMap { .. } | BsdfDesc::BumpMap { .. } => unreachable!(),
                 }
             }
             let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
@@ -296,9 +300,15 @@ impl Scene {
             }
             None => Vec2::new(b1, b2),
         };
+        let (dpdu, dpdv) = triangle_tangents(p0, p1, p2, mesh.uvs.as_ref().map(|uvs| {
+            let [i0, i1, i2] = mesh.indices[tri as usize];
+            [uvs[i0 as usize], uvs[i1 as usize], uvs[i2 as usize]]
+        }));
         SurfaceHit {
             p,
             uv,
+            dpdu,
+            dpdv,
             p_error: triangle_position_error(p0, p1, p2, b0, b1, b2),
             n_geometric,
             n_shading,
@@ -315,7 +325,7 @@ impl Scene {
 
     /// Where textures are evaluated for a hit.
     pub fn texture_context(&self, hit: &SurfaceHit) -> TextureContext {
-        TextureContext { uv: hit.uv }
+        TextureContext { uv: hit.uv, dpdu: hit.dpdu, dpdv: hit.dpdv, n_geometric: hit.n_geometric }
     }
 
     /// The area light of the shape that was hit, with its index.

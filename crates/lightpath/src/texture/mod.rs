@@ -1,14 +1,72 @@
 //! Textures: spatially varying BSDF and emitter parameters, evaluated at a surface point.
+//!
+//! Mitsuba 3 semantics throughout: a texture is looked up at the surface's `(u, v)` after an
+//! optional affine `to_uv` transform; bitmaps are bilinearly interpolated between texel
+//! centres by default; a colour texture asked for a scalar returns its luminance.
+
+mod bitmap;
+mod checkerboard;
+
+pub use bitmap::{srgb_to_linear, BitmapError, BitmapTexture, FilterType, WrapMode, MAX_TEXELS};
+pub use checkerboard::Checkerboard;
 
 use crate::color::Rgb;
-use crate::math::Vec2;
+use crate::math::{Vec2, Vec3};
+use std::sync::Arc;
 
-/// Where a texture is evaluated.
+/// Where a texture is evaluated, with the local surface geometry that normal and bump maps
+/// need to build their perturbed frames.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TextureContext {
     /// Surface texture coordinates (the mesh's, or the barycentrics (b1, b2) without them, as
     /// in Mitsuba).
     pub uv: Vec2,
+    /// ∂p/∂u, the surface position's derivative along u (world space, not normalised; for a
+    /// mesh without usable texture coordinates, the edge p1 − p0 as in Mitsuba).
+    pub dpdu: Vec3,
+    /// ∂p/∂v (world space, not normalised; without texture coordinates, the edge p2 − p0).
+    pub dpdv: Vec3,
+    /// Unit geometric normal (front side), which orients bump-mapped normals.
+    pub n_geometric: Vec3,
+}
+
+impl TextureContext {
+    /// A context at `uv` with no surface geometry (for textures that only need `uv`).
+    pub fn at_uv(uv: Vec2) -> TextureContext {
+        TextureContext { uv, ..Default::default() }
+    }
+}
+
+/// A 2D affine map of texture coordinates, `uv' = M·uv + t` (Mitsuba's `to_uv`, a 3×3
+/// homogeneous matrix whose last row is (0, 0, 1)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UvTransform {
+    /// Rows of the 2×3 matrix `[M | t]`.
+    pub rows: [[f32; 3]; 2],
+}
+
+impl Default for UvTransform {
+    fn default() -> Self {
+        UvTransform::IDENTITY
+    }
+}
+
+impl UvTransform {
+    /// The identity.
+    pub const IDENTITY: UvTransform = UvTransform { rows: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] };
+    /// Scales u and v by `s` and then offsets them by `t`.
+    pub fn scale_offset(s: Vec2, t: Vec2) -> UvTransform {
+        UvTransform { rows: [[s.x, 0.0, t.x], [0.0, s.y, t.y]] }
+    }
+    /// The transformed coordinates.
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        let [a, b] = self.rows;
+        Vec2::new(a[0] * uv.x + a[1] * uv.y + a[2], b[0] * uv.x + b[1] * uv.y + b[2])
+    }
+    /// True for the identity map.
+    pub fn is_identity(&self) -> bool {
+        *self == UvTransform::IDENTITY
+    }
 }
 
 /// The closed set of texture kinds.
@@ -16,6 +74,10 @@ pub struct TextureContext {
 pub enum Texture {
     /// The same value everywhere.
     Constant(Rgb),
+    /// An image (Mitsuba `bitmap`).
+    Bitmap(Arc<BitmapTexture>),
+    /// Two alternating textures on a grid of squares (Mitsuba `checkerboard`).
+    Checkerboard(Arc<Checkerboard>),
 }
 
 impl Texture {
@@ -24,43 +86,70 @@ impl Texture {
         Texture::Constant(Rgb::splat(v))
     }
     /// The colour at `ctx`.
-    pub fn eval(&self, _ctx: &TextureContext) -> Rgb {
+    pub fn eval(&self, ctx: &TextureContext) -> Rgb {
         match self {
             Texture::Constant(c) => *c,
+            Texture::Bitmap(b) => b.eval(ctx.uv),
+            Texture::Checkerboard(c) => c.eval(ctx),
         }
     }
     /// The scalar value at `ctx`: a grey texture's value, a colour's luminance (Mitsuba's
     /// `eval_1`).
     pub fn eval_f32(&self, ctx: &TextureContext) -> f32 {
-        let c = self.eval(ctx);
-        if c.r == c.g && c.g == c.b {
-            c.r
-        } else {
-            c.luminance()
+        match self {
+            Texture::Constant(c) => {
+                if c.r == c.g && c.g == c.b {
+                    c.r
+                } else {
+                    c.luminance()
+                }
+            }
+            Texture::Bitmap(b) => b.eval_f32(ctx.uv),
+            Texture::Checkerboard(c) => c.eval_f32(ctx),
+        }
+    }
+    /// The gradient (∂/∂u, ∂/∂v) of [`eval_f32`](Self::eval_f32) at `ctx` (Mitsuba's
+    /// `eval_1_grad`, what `bumpmap` differentiates): zero for constants and for the piecewise
+    /// constant checkerboard and nearest-neighbour bitmaps.
+    pub fn eval_f32_grad(&self, ctx: &TextureContext) -> Vec2 {
+        match self {
+            Texture::Constant(_) | Texture::Checkerboard(_) => Vec2::ZERO,
+            Texture::Bitmap(b) => b.eval_f32_grad(ctx.uv),
         }
     }
     /// The value when the texture is constant.
     pub fn constant(&self) -> Option<Rgb> {
         match self {
             Texture::Constant(c) => Some(*c),
+            Texture::Bitmap(_) => None,
+            Texture::Checkerboard(c) => match (c.color0.constant(), c.color1.constant()) {
+                (Some(a), Some(b)) if a == b => Some(a),
+                _ => None,
+            },
         }
     }
     /// The largest channel value the texture can take (for validation and light power).
     pub fn max_value(&self) -> f32 {
         match self {
             Texture::Constant(c) => c.max_component(),
+            Texture::Bitmap(b) => b.max_value(),
+            Texture::Checkerboard(c) => c.color0.max_value().max(c.color1.max_value()),
         }
     }
     /// The smallest channel value the texture can take (for validation).
     pub fn min_value(&self) -> f32 {
         match self {
             Texture::Constant(c) => c.r.min(c.g).min(c.b),
+            Texture::Bitmap(b) => b.min_value(),
+            Texture::Checkerboard(c) => c.color0.min_value().min(c.color1.min_value()),
         }
     }
     /// The mean value over the texture's domain (for light power estimates).
     pub fn average(&self) -> Rgb {
         match self {
             Texture::Constant(c) => *c,
+            Texture::Bitmap(b) => b.average(),
+            Texture::Checkerboard(c) => (c.color0.average() + c.color1.average()) * 0.5,
         }
     }
 }

@@ -1,0 +1,236 @@
+//! Normal and bump mapping (Mitsuba 3's `normalmap` and `bumpmap` BSDF adapters): the nested
+//! BSDF is evaluated in a perturbed shading frame.
+//!
+//! Mitsuba's conventions, followed here:
+//! - the unperturbed frame is the shading normal n with s = ∂p/∂u made orthogonal to n
+//!   (Gram–Schmidt) and t = n × s, so a normal map's red and green channels tilt the normal
+//!   toward +∂p/∂u and toward n × ∂p/∂u;
+//! - `normalmap`: n′ = normalize(2·rgb − 1) in that frame;
+//! - `bumpmap` (Blinn 1978, "Simulation of Wrinkled Surfaces"): the surface displaced by
+//!   h = scale·texture along n has ∂p′/∂u = ∂p/∂u + (∂h/∂u − n·∂p/∂u)·n (and likewise for v,
+//!   Mitsuba's form, which also removes the tangents' normal components), n′ = normalize(∂p′/∂u
+//!   × ∂p′/∂v), flipped to the side of the geometric normal;
+//! - the perturbed frame's tangent is ∂p/∂u made orthogonal to n′;
+//! - a direction toward the light (`wi`) contributes only when it lies on the same side of both
+//!   the unperturbed and the perturbed normal ([`SurfaceBsdf`] keeps the unperturbed one);
+//!   the camera-side `wo` is judged by the nested BSDF in the perturbed frame.
+//!
+//! Behind a `twosided` surface Mitsuba mirrors the local frame (z → −z); the perturbation,
+//! given in the front's local coordinates, is mirrored with it.
+
+use super::{Bsdf, SurfaceBsdf};
+use crate::math::{Frame, Vec3};
+use crate::scene::BsdfDesc;
+use crate::texture::TextureContext;
+
+impl BsdfDesc {
+    /// The BSDF that normal and bump maps wrap (the model itself for other descriptions).
+    pub fn unperturbed(&self) -> &BsdfDesc {
+        match self {
+            BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => bsdf.unperturbed(),
+            other => other,
+        }
+    }
+    /// True for a normal- or bump-mapped description.
+    pub fn is_perturbed(&self) -> bool {
+        matches!(self, BsdfDesc::NormalMap { .. } | BsdfDesc::BumpMap { .. })
+    }
+}
+
+/// `v` made orthogonal to the unit vector `n` and normalised, or `None` when `v` is (nearly)
+/// parallel to `n` or not finite.
+fn orthogonalize(v: Vec3, n: Vec3) -> Option<Vec3> {
+    let w = v - n * n.dot(v);
+    let l2 = w.length_squared();
+    (l2 > 1e-12 * v.length_squared().max(f32::MIN_POSITIVE) && l2.is_finite()).then(|| w / l2.sqrt())
+}
+
+/// Mitsuba's shading frame at a point with unit normal `n` and tangent `dpdu`: s is `dpdu`
+/// made orthogonal to `n`, t = n × s. When `dpdu` is parallel to `n` or zero, any frame
+/// around `n`.
+pub fn tangent_frame(n: Vec3, dpdu: Vec3) -> Frame {
+    match orthogonalize(dpdu, n) {
+        Some(s) => Frame { s, t: n.cross(s), n },
+        None => Frame::from_z(n),
+    }
+}
+
+/// The frame with normal `n` (unit) whose tangent follows `dpdu`, else `fallback_s`.
+fn frame_around(n: Vec3, dpdu: Vec3, fallback_s: Vec3) -> Frame {
+    match orthogonalize(dpdu, n).or_else(|| orthogonalize(fallback_s, n)) {
+        Some(s) => Frame { s, t: n.cross(s), n },
+        None => Frame::from_z(n),
+    }
+}
+
+/// The perturbed normal of `desc` (a normal or bump map) in the local coordinates of the
+/// front's unperturbed frame `front`; `None` for other models or a degenerate map value.
+fn local_normal(desc: &BsdfDesc, front: &Frame, ctx: &TextureContext) -> Option<Vec3> {
+    match desc {
+        BsdfDesc::NormalMap { normalmap, .. } => {
+            let c = normalmap.eval(ctx);
+            let v = Vec3::new(2.0 * c.r - 1.0, 2.0 * c.g - 1.0, 2.0 * c.b - 1.0);
+            let l = v.length();
+            (l > 0.0 && l.is_finite()).then(|| v / l)
+        }
+        BsdfDesc::BumpMap { texture, scale, .. } => {
+            let g = texture.eval_f32_grad(ctx) * *scale;
+            let n = front.n;
+            let dpdu = ctx.dpdu + n * (g.x - n.dot(ctx.dpdu));
+            let dpdv = ctx.dpdv + n * (g.y - n.dot(ctx.dpdv));
+            let mut np = dpdu.cross(dpdv).normalize_or_zero();
+            if np == Vec3::ZERO || !np.is_finite() {
+                return None;
+            }
+            if np.dot(ctx.n_geometric) < 0.0 {
+                np = -np;
+            }
+            Some(front.to_local(np))
+        }
+        _ => None,
+    }
+}
+
+/// The frame of one side of a perturbed material: `front` is the front's unperturbed tangent
+/// frame, `sign` −1 for the back (mirrored) side. Nested maps perturb the result again.
+pub(crate) fn perturbed_frame(desc: &BsdfDesc, front: &Frame, sign: f32, ctx: &TextureContext) -> Frame {
+    let side = Frame { s: front.s, t: front.t, n: front.n * sign };
+    let frame = match local_normal(desc, front, ctx) {
+        Some(l) => {
+            let n = side.to_world(l).normalize();
+            frame_around(n, ctx.dpdu, side.s)
+        }
+        None => side,
+    };
+    match desc {
+        BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } if bsdf.is_perturbed() => {
+            perturbed_frame(bsdf, &frame, 1.0, ctx)
+        }
+        _ => frame,
+    }
+}
+
+/// One side of a material of which some side is normal- or bump-mapped; `sign` is +1 for the
+/// front, −1 for the back. `None` when a reflection-only BSDF sees `wo` from behind.
+pub(crate) fn side_at(desc: &BsdfDesc, n_shading: Vec3, sign: f32, wo: Vec3, ctx: &TextureContext) -> Option<SurfaceBsdf> {
+    let bsdf: Bsdf = desc.evaluate(ctx);
+    let (frame, guard) = if desc.is_perturbed() {
+        let front = tangent_frame(n_shading, ctx.dpdu);
+        (perturbed_frame(desc, &front, sign, ctx), Some(n_shading * sign))
+    } else {
+        (Frame::from_z(n_shading * sign), None)
+    };
+    if !bsdf.handles_both_sides() && frame.n.dot(wo) <= 0.0 {
+        return None;
+    }
+    Some(SurfaceBsdf::with_guard(frame, bsdf, guard))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::{Material, TransportMode};
+    use crate::color::Rgb;
+    use crate::math::Vec2;
+    use crate::scene::MaterialDesc;
+    use crate::texture::{BitmapTexture, FilterType, Texture, UvTransform, WrapMode};
+    use std::sync::Arc;
+
+    fn diffuse() -> Box<BsdfDesc> {
+        Box::new(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) })
+    }
+
+    /// A flat surface z = 0 with uv = (x, y).
+    fn ctx(uv: Vec2) -> TextureContext {
+        TextureContext { uv, dpdu: Vec3::X, dpdv: Vec3::Y, n_geometric: Vec3::Z }
+    }
+
+    fn normal_of(desc: BsdfDesc, c: &TextureContext) -> Vec3 {
+        let m = Material::new(&MaterialDesc::one_sided(desc));
+        m.at(Vec3::Z, Vec3::new(0.0, 0.3, 1.0).normalize(), c).unwrap().normal()
+    }
+
+    #[test]
+    fn shading_frame_follows_dpdu() {
+        let f = tangent_frame(Vec3::Z, Vec3::new(2.0, 0.0, 1.0));
+        assert!((f.s - Vec3::X).length() < 1e-6 && (f.t - Vec3::Y).length() < 1e-6);
+        let f = tangent_frame(Vec3::Z, Vec3::Z * 3.0);
+        assert!(f.s.dot(Vec3::Z).abs() < 1e-6 && (f.s.cross(f.t) - Vec3::Z).length() < 1e-5);
+    }
+
+    #[test]
+    fn flat_normal_map_leaves_the_frame_unchanged() {
+        let nm = BsdfDesc::NormalMap { normalmap: Texture::Constant(Rgb::new(0.5, 0.5, 1.0)), bsdf: diffuse() };
+        let n = normal_of(nm, &ctx(Vec2::ZERO));
+        assert!((n - Vec3::Z).length() < 1e-6, "{n}");
+    }
+
+    #[test]
+    fn tilted_normal_map_rotates_toward_dpdu() {
+        // rgb (1, 0.5, 0.5) encodes (1, 0, 0)·… normalised with z: use (0.5+0.5·sin, 0.5, 0.5+0.5·cos).
+        let a = 0.4f32;
+        let c = Rgb::new(0.5 + 0.5 * a.sin(), 0.5, 0.5 + 0.5 * a.cos());
+        let nm = BsdfDesc::NormalMap { normalmap: Texture::Constant(c), bsdf: diffuse() };
+        // With ∂p/∂u = +Y on this surface, the red channel tilts the normal toward +Y.
+        let cy = TextureContext { dpdu: Vec3::Y, dpdv: -Vec3::X, ..ctx(Vec2::ZERO) };
+        let n = normal_of(nm.clone(), &cy);
+        let want = Vec3::new(0.0, a.sin(), a.cos());
+        assert!((n - want).length() < 1e-5, "{n} vs {want}");
+        // The green channel tilts toward t = n × s.
+        let c = Rgb::new(0.5, 0.5 + 0.5 * a.sin(), 0.5 + 0.5 * a.cos());
+        let nm = BsdfDesc::NormalMap { normalmap: Texture::Constant(c), bsdf: diffuse() };
+        let n = normal_of(nm, &ctx(Vec2::ZERO));
+        let want = Vec3::new(0.0, a.sin(), a.cos());
+        assert!((n - want).length() < 1e-5, "{n} vs {want}");
+    }
+
+    #[test]
+    fn light_below_either_normal_is_black() {
+        let a = 0.6f32;
+        let c = Rgb::new(0.5 + 0.5 * a.sin(), 0.5, 0.5 + 0.5 * a.cos());
+        let nm = BsdfDesc::NormalMap { normalmap: Texture::Constant(c), bsdf: diffuse() };
+        let m = Material::new(&MaterialDesc::one_sided(nm));
+        let wo = Vec3::new(0.2, 0.0, 1.0).normalize();
+        let b = m.at(Vec3::Z, wo, &ctx(Vec2::ZERO)).unwrap();
+        const R: TransportMode = TransportMode::Radiance;
+        // Above the perturbed normal (tilted toward +x) but below the geometric one.
+        let wi = Vec3::new(1.0, 0.0, -0.2).normalize();
+        assert!(b.normal().dot(wi) > 0.0);
+        assert!(b.eval(wo, wi, R).is_black() && b.pdf(wo, wi, R) == 0.0);
+        // Above both.
+        let wi = Vec3::new(0.5, 0.0, 1.0).normalize();
+        assert!(!b.eval(wo, wi, R).is_black() && b.pdf(wo, wi, R) > 0.0);
+        // Sampled directions never go below the unperturbed normal.
+        for i in 0..200 {
+            let u = Vec2::new((i as f32 + 0.5) / 200.0, ((i * 37) % 200) as f32 / 200.0);
+            if let Some(s) = b.sample(wo, 0.5, u, R) {
+                assert!(s.wi.z > 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn bump_ramp_tilts_by_the_analytic_angle() {
+        // h(u, v) = scale · 0.5·u on a 2-texel ramp: ∂h/∂u = scale · 0.5.
+        let tex = BitmapTexture::new(2, 1, 1, vec![0.25, 0.75], FilterType::Bilinear, WrapMode::Clamp, UvTransform::IDENTITY).unwrap();
+        // Between the texel centres (u ∈ [0.25, 0.75]) the bilinear ramp has slope 0.5/0.5 = 1.
+        let scale = 0.7;
+        let bm = BsdfDesc::BumpMap { texture: Texture::Bitmap(Arc::new(tex)), scale, bsdf: diffuse() };
+        let n = normal_of(bm, &ctx(Vec2::new(0.5, 0.5)));
+        // Surface (u, v, scale·h(u)): normal ∝ (−scale·h′, 0, 1), tilted by atan(scale·h′).
+        let angle = n.dot(Vec3::Z).acos();
+        assert!((angle - (scale * 1.0f32).atan()).abs() < 1e-5, "{angle}");
+        assert!(n.x < 0.0 && n.y.abs() < 1e-6, "{n}");
+    }
+
+    #[test]
+    fn back_of_twosided_mirrors_the_perturbation() {
+        let a = 0.4f32;
+        let c = Rgb::new(0.5 + 0.5 * a.sin(), 0.5, 0.5 + 0.5 * a.cos());
+        let nm = BsdfDesc::NormalMap { normalmap: Texture::Constant(c), bsdf: diffuse() };
+        let m = Material::new(&MaterialDesc::two_sided(nm));
+        let n = m.at(Vec3::Z, Vec3::new(0.0, 0.1, -1.0).normalize(), &ctx(Vec2::ZERO)).unwrap().normal();
+        let want = Vec3::new(a.sin(), 0.0, -a.cos());
+        assert!((n - want).length() < 1e-5, "{n} vs {want}");
+    }
+}
