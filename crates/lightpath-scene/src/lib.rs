@@ -15,6 +15,7 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+mod bitmap;
 mod error;
 pub mod mesh;
 mod mitsuba;

@@ -8,13 +8,14 @@ use crate::xml::{resolve_path, Elem, Tree};
 use glam::{DMat4, DVec3, Vec3};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
-use lightpath::texture::Texture;
+use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Texture, UvTransform, WrapMode};
 use lightpath::scene::{LightDesc, 
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
     SceneDesc, ShapeDesc, Strategy,
 };
 use std::collections::HashMap;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 const PROPERTY_TAGS: &[&str] = &[
     "integer",
@@ -60,6 +61,7 @@ enum Emitter {
 enum Named {
     Bsdf(Bsdf),
     Emitter(Emitter),
+    Texture(Texture),
 }
 
 /// A plugin element split into parameters and nested objects.
@@ -103,7 +105,7 @@ fn texture_unsupported(e: &Elem) -> LoadError {
         .unwrap_or_default();
     LoadError::unsupported(
         &e.loc,
-        format!("unsupported <texture type=\"{ty}\">{name}: textures are not supported (give an rgb, spectrum or float)"),
+        format!("unsupported <texture type=\"{ty}\">{name}: this parameter takes no texture (give an rgb, spectrum or float)"),
     )
 }
 
@@ -388,8 +390,35 @@ impl Loader {
         }
     }
 
-    /// A colour parameter (reflectance or radiance) with Mitsuba's conversion rules.
-    fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
+    /// A colour parameter that may be a texture: a nested `<texture name=…>` or a `<ref
+    /// name=… id=…>` to one, else an rgb, spectrum or float (a constant texture) with Mitsuba's
+    /// conversion rules. Reflectances must lie in [0, 1], emitted quantities be non-negative.
+    fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Texture> {
+        if let Some(o) = p
+            .objects
+            .iter()
+            .find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
+        {
+            if p.props.has(name) {
+                return Err(LoadError::invalid(&o.loc, format!("parameter \"{name}\" of {} is given twice", p.owner())));
+            }
+            let t = self.texture(o)?;
+            let (lo, hi) = (t.min_value(), t.max_value());
+            let bad = if emitter { lo < 0.0 } else { lo < 0.0 || hi > 1.0 };
+            if bad {
+                let range = if emitter { "non-negative" } else { "in [0, 1]" };
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    format!("texture \"{name}\" of {} must be {range}, its values span [{lo}, {hi}]", p.owner()),
+                ));
+            }
+            return Ok(t);
+        }
+        self.color_value(p, name, emitter, default).map(Texture::Constant)
+    }
+
+    /// A colour parameter that cannot be textured (emitted radiance).
+    fn color_value(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
         if let Some(t) = p
             .objects
             .iter()
@@ -446,21 +475,26 @@ impl Loader {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
                 Named::Bsdf(b) => Ok(b),
-                Named::Emitter(_) => Err(LoadError::invalid(
+                Named::Emitter(_) | Named::Texture(_) => Err(LoadError::invalid(
                     &e.loc,
-                    "this <ref> names an emitter where a bsdf is expected",
+                    "this <ref> does not name a bsdf",
                 )),
             };
         }
         let p = self.plugin(e)?;
+        if p.ty == "normalmap" || p.ty == "bumpmap" {
+            return self.perturbed_bsdf(e, p);
+        }
         let b = match p.ty.as_str() {
             "diffuse" => {
                 for o in &p.objects {
-                    if o.tag == "texture" {
+                    if o.tag == "texture" || o.tag == "ref" {
                         if o.attr_value("name") == Some("reflectance") {
                             continue;
                         }
-                        return Err(texture_unsupported(o));
+                        if o.tag == "texture" {
+                            return Err(texture_unsupported(o));
+                        }
                     }
                     return Err(LoadError::invalid(
                         &o.loc,
@@ -469,7 +503,7 @@ impl Loader {
                 }
                 let reflectance = self.color(&p, "reflectance", false, 0.5)?;
                 p.props.finish(&["reflectance"])?;
-                Bsdf::One(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) })
+                Bsdf::One(BsdfDesc::Diffuse { reflectance })
             }
             "twosided" => {
                 let mut sides = Vec::new();
@@ -511,7 +545,133 @@ impl Loader {
                     }
                 }
             }
-            other => return Err(unsupported_type(e, other, &["diffuse", "twosided"])),
+            other => return Err(unsupported_type(e, other, &["diffuse", "twosided", "normalmap", "bumpmap"])),
+        };
+        self.register(e, Named::Bsdf(b.clone()))?;
+        Ok(b)
+    }
+
+    /// A `<texture>` element or a `<ref>` to one.
+    fn texture(&mut self, e: &Elem) -> Result<Texture> {
+        if e.tag == "ref" {
+            return match self.resolve_ref(e)? {
+                Named::Texture(t) => Ok(t),
+                _ => Err(LoadError::invalid(&e.loc, "this <ref> does not name a texture")),
+            };
+        }
+        let p = self.plugin(e)?;
+        let t = match p.ty.as_str() {
+            "bitmap" => {
+                if let Some(o) = p.objects.first() {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                let Some((name, prop)) = p.props.string("filename")? else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs a \"filename\" parameter", p.owner())));
+                };
+                let dirs = self.dirs(e);
+                let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
+                    LoadError::new(ErrorKind::Io, Some(prop.value_loc.clone()), format!("image file \"{name}\" not found"))
+                })?;
+                let raw = p.props.bool_or("raw", false)?;
+                let filter = match p.props.string("filter_type")? {
+                    None | Some(("bilinear", _)) => FilterType::Bilinear,
+                    Some(("nearest", _)) => FilterType::Nearest,
+                    Some((other, prop)) => return Err(LoadError::invalid(&prop.value_loc, format!("invalid filter_type \"{other}\" (expected nearest or bilinear)"))),
+                };
+                let wrap = match p.props.string("wrap_mode")? {
+                    None | Some(("repeat", _)) => WrapMode::Repeat,
+                    Some(("mirror", _)) => WrapMode::Mirror,
+                    Some(("clamp", _)) => WrapMode::Clamp,
+                    Some((other, prop)) => return Err(LoadError::invalid(&prop.value_loc, format!("invalid wrap_mode \"{other}\" (expected repeat, mirror or clamp)"))),
+                };
+                // Storage precision and GPU acceleration: no effect on lightpath's lookups.
+                p.props.string("format")?;
+                p.props.bool_or("accel", true)?;
+                let to_uv = self.to_uv(&p)?;
+                let img = crate::bitmap::load(&path, raw, &prop.value_loc)?;
+                let b = BitmapTexture::new(img.width, img.height, img.channels, img.data, filter, wrap, to_uv)
+                    .map_err(|err| LoadError::invalid(&prop.value_loc, format!("image \"{}\": {err}", path.display())))?;
+                p.props.finish(&["filename", "raw", "filter_type", "wrap_mode", "to_uv", "format", "accel"])?;
+                Texture::Bitmap(Arc::new(b))
+            }
+            "checkerboard" => {
+                for o in &p.objects {
+                    let named = o.attr_value("name");
+                    if !((o.tag == "texture" || o.tag == "ref") && (named == Some("color0") || named == Some("color1"))) {
+                        return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                    }
+                }
+                // Mitsuba does not restrict the colours' range; the BSDF using the texture does.
+                let color0 = self.color(&p, "color0", true, 0.4)?;
+                let color1 = self.color(&p, "color1", true, 0.2)?;
+                let to_uv = self.to_uv(&p)?;
+                p.props.finish(&["color0", "color1", "to_uv"])?;
+                Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv }))
+            }
+            other => return Err(unsupported_type(e, other, &["bitmap", "checkerboard"])),
+        };
+        self.register(e, Named::Texture(t.clone()))?;
+        Ok(t)
+    }
+
+    /// A texture's `to_uv`: Mitsuba reads it as a 3×3 matrix, keeping the 2D linear part and
+    /// the x/y translation of a 4×4 `<transform>` (checked against Mitsuba 3.9.1: `<scale x="2"
+    /// y="3"/><translate x="0.25" y="0.5"/>` gives u′ = 2u + 0.25, v′ = 3v + 0.5).
+    fn to_uv(&self, p: &Plugin) -> Result<UvTransform> {
+        Ok(match p.props.transform("to_uv")? {
+            None => UvTransform::IDENTITY,
+            Some(m) => {
+                let e = |r: usize, c: usize| m.col(c)[r] as f32;
+                UvTransform { rows: [[e(0, 0), e(0, 1), e(0, 3)], [e(1, 0), e(1, 1), e(1, 3)]] }
+            }
+        })
+    }
+
+    /// Mitsuba's `normalmap` (a `normalmap` texture) and `bumpmap` (one texture and a `scale`)
+    /// around one nested BSDF.
+    fn perturbed_bsdf(&mut self, e: &Elem, p: Plugin) -> Result<Bsdf> {
+        let mut nested = None;
+        let mut texture = None;
+        for o in &p.objects {
+            let is_bsdf = match o.tag.as_str() {
+                "bsdf" => true,
+                "texture" => false,
+                "ref" => matches!(self.resolve_ref(o)?, Named::Bsdf(_)),
+                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+            };
+            if is_bsdf {
+                if nested.is_some() {
+                    return Err(LoadError::invalid(&o.loc, format!("{} takes exactly one nested bsdf", p.owner())));
+                }
+                nested = Some(self.bsdf(o)?);
+            } else {
+                if p.ty == "normalmap" && o.attr_value("name") != Some("normalmap") {
+                    return Err(LoadError::invalid(&o.loc, "the texture of a normalmap must be named \"normalmap\""));
+                }
+                if texture.is_some() {
+                    return Err(LoadError::invalid(&o.loc, format!("{} takes exactly one texture", p.owner())));
+                }
+                texture = Some(self.texture(o)?);
+            }
+        }
+        let Some(nested) = nested else {
+            return Err(LoadError::invalid(&e.loc, format!("{} needs a nested bsdf", p.owner())));
+        };
+        let Some(texture) = texture else {
+            let what = if p.ty == "normalmap" { "a <texture name=\"normalmap\">" } else { "a <texture>" };
+            return Err(LoadError::invalid(&e.loc, format!("{} needs {what}", p.owner())));
+        };
+        let wrap: Box<dyn Fn(BsdfDesc) -> BsdfDesc> = if p.ty == "normalmap" {
+            p.props.finish(&[])?;
+            Box::new(move |b| BsdfDesc::NormalMap { normalmap: texture.clone(), bsdf: Box::new(b) })
+        } else {
+            let scale = p.props.float_or("scale", 1.0)? as f32;
+            p.props.finish(&["scale"])?;
+            Box::new(move |b| BsdfDesc::BumpMap { texture: texture.clone(), scale, bsdf: Box::new(b) })
+        };
+        let b = match nested {
+            Bsdf::One(b) => Bsdf::One(wrap(b)),
+            Bsdf::Two(m) => Bsdf::Two(MaterialDesc { front: wrap(m.front), back: m.back.map(&wrap) }),
         };
         self.register(e, Named::Bsdf(b.clone()))?;
         Ok(b)
@@ -521,9 +681,9 @@ impl Loader {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
                 Named::Emitter(x) => Ok(x),
-                Named::Bsdf(_) => Err(LoadError::invalid(
+                Named::Bsdf(_) | Named::Texture(_) => Err(LoadError::invalid(
                     &e.loc,
-                    "this <ref> names a bsdf where an emitter is expected",
+                    "this <ref> does not name an emitter",
                 )),
             };
         }
@@ -539,7 +699,7 @@ impl Loader {
                         format!("unexpected <{}> inside {}", o.tag, p.owner()),
                     ));
                 }
-                let radiance = self.color(&p, "radiance", true, 1.0)?;
+                let radiance = self.color_value(&p, "radiance", true, 1.0)?;
                 p.props.finish(&["radiance"])?;
                 if p.ty == "area" {
                     Emitter::Area(radiance)
@@ -1202,7 +1362,12 @@ impl Loader {
                     }
                 }
                 "shape" => shapes.push(self.shape(e)?),
-                "texture" => return Err(texture_unsupported(e)),
+                "texture" => {
+                    if e.attr("id").is_none() {
+                        self.warnings.push(format!("{}: a top-level <texture> without an id is unused", e.loc));
+                    }
+                    self.texture(e)?;
+                }
                 "medium" | "phase" | "volume" => {
                     return Err(LoadError::unsupported(
                         &e.loc,

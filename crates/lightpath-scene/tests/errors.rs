@@ -32,7 +32,7 @@ fn unknown_plugin_type_lists_supported() {
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(
         e.to_string(),
-        "<string>:4:11: unsupported bsdf type \"roughplastic\" (supported: diffuse, twosided)"
+        "<string>:4:11: unsupported bsdf type \"roughplastic\" (supported: diffuse, twosided, normalmap, bumpmap)"
     );
     let e = err(&scene("<shape type=\"instance\"/>"));
     assert!(
@@ -51,13 +51,19 @@ fn unknown_plugin_type_lists_supported() {
 }
 
 #[test]
-fn textures_are_unsupported() {
+fn unsupported_textures() {
     let e = err(&scene(
-        "<shape type=\"rectangle\"><bsdf type=\"diffuse\">\n<texture name=\"reflectance\" type=\"checkerboard\"/></bsdf></shape>",
+        "<shape type=\"rectangle\"><bsdf type=\"diffuse\">\n<texture name=\"reflectance\" type=\"mesh_attribute\"/></bsdf></shape>",
     ));
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(line_col(&e).0, 4);
-    assert!(e.to_string().contains("checkerboard"), "{e}");
+    assert!(e.to_string().contains("unsupported texture type \"mesh_attribute\" (supported: bitmap, checkerboard)"), "{e}");
+    // Emitted radiance takes no texture.
+    let e = err(&scene(
+        "<emitter type=\"constant\"><texture name=\"radiance\" type=\"checkerboard\"/></emitter>",
+    ));
+    assert_eq!(e.kind, ErrorKind::Unsupported);
+    assert!(e.to_string().contains("takes no texture"), "{e}");
 }
 
 #[test]

@@ -17,7 +17,9 @@ fn load(xml: &str) -> SceneDesc {
 }
 
 fn refl(d: &SceneDesc, i: usize) -> Rgb {
-    let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone();
+    let BsdfDesc::Diffuse { reflectance } = d.shapes[i].material.front.clone() else {
+        panic!("not a diffuse BSDF")
+    };
     reflectance.constant().expect("a constant reflectance")
 }
 

@@ -150,7 +150,7 @@ fn veach_mis_is_unsupported() {
     expect_unsupported(
         "veach_mis",
         22,
-        "unsupported bsdf type \"roughconductor\" (supported: diffuse, twosided)",
+        "unsupported bsdf type \"roughconductor\" (supported: diffuse, twosided, normalmap, bumpmap)",
     );
 }
 
