@@ -13,7 +13,7 @@ use lightpath::bsdf::principled::eta_from_specular;
 use lightpath::bsdf::{PlasticDesc, PrincipledDesc, RoughPlasticDesc};
 use lightpath::bsdf::conductor_presets::{conductor_preset, conductor_preset_names};
 use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
-use lightpath::texture::Texture;
+use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Texture, UvTransform, WrapMode};
 use lightpath::bsdf::{lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
 use lightpath::scene::{LightDesc, Projection,
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
@@ -21,6 +21,7 @@ use lightpath::scene::{LightDesc, Projection,
 };
 use std::collections::HashMap;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 const PROPERTY_TAGS: &[&str] = &[
     "integer",
@@ -52,7 +53,7 @@ const OBJECT_TAGS: &[&str] = &[
 /// The BSDF plugins the loader reads, for error messages.
 const BSDF_TYPES: &[&str] = &[
     "diffuse", "twosided", "conductor", "roughconductor", "dielectric", "roughdielectric", "thindielectric", "plastic",
-    "roughplastic", "principled",
+    "roughplastic", "principled", "normalmap", "bumpmap",
 ];
 
 /// A BSDF as declared: a plain one-sided model, or a `twosided` material.
@@ -76,6 +77,7 @@ enum Named {
     Emitter(Emitter),
     /// A `shapegroup`: shapes that `instance`s place with their own transforms.
     ShapeGroup(Vec<ShapeDesc>),
+    Texture(Texture),
 }
 
 /// A plugin element split into parameters and nested objects.
@@ -195,7 +197,7 @@ fn texture_unsupported(e: &Elem) -> LoadError {
         .unwrap_or_default();
     LoadError::unsupported(
         &e.loc,
-        format!("unsupported <texture type=\"{ty}\">{name}: textures are not supported (give an rgb, spectrum or float)"),
+        format!("unsupported <texture type=\"{ty}\">{name}: this parameter takes no texture (give an rgb, spectrum or float)"),
     )
 }
 
@@ -514,8 +516,35 @@ impl Loader {
         }
     }
 
-    /// A colour parameter (reflectance or radiance) with Mitsuba's conversion rules.
-    fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
+    /// A colour parameter that may be a texture: a nested `<texture name=…>` or a `<ref
+    /// name=… id=…>` to one, else an rgb, spectrum or float (a constant texture) with Mitsuba's
+    /// conversion rules. Reflectances must lie in [0, 1], emitted quantities be non-negative.
+    fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Texture> {
+        if let Some(o) = p
+            .objects
+            .iter()
+            .find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
+        {
+            if p.props.has(name) {
+                return Err(LoadError::invalid(&o.loc, format!("parameter \"{name}\" of {} is given twice", p.owner())));
+            }
+            let t = self.texture(o)?;
+            let (lo, hi) = (t.min_value(), t.max_value());
+            let bad = if emitter { lo < 0.0 } else { lo < 0.0 || hi > 1.0 };
+            if bad {
+                let range = if emitter { "non-negative" } else { "in [0, 1]" };
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    format!("texture \"{name}\" of {} must be {range}, its values span [{lo}, {hi}]", p.owner()),
+                ));
+            }
+            return Ok(t);
+        }
+        self.color_value(p, name, emitter, default).map(Texture::Constant)
+    }
+
+    /// A colour parameter that cannot be textured (emitted radiance).
+    fn color_value(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
         if let Some(t) = p
             .objects
             .iter()
@@ -727,14 +756,19 @@ impl Loader {
             };
         }
         let p = self.plugin(e)?;
+        if p.ty == "normalmap" || p.ty == "bumpmap" {
+            return self.perturbed_bsdf(e, p);
+        }
         let b = match p.ty.as_str() {
             "diffuse" => {
                 for o in &p.objects {
-                    if o.tag == "texture" {
+                    if o.tag == "texture" || o.tag == "ref" {
                         if o.attr_value("name") == Some("reflectance") {
                             continue;
                         }
-                        return Err(texture_unsupported(o));
+                        if o.tag == "texture" {
+                            return Err(texture_unsupported(o));
+                        }
                     }
                     return Err(LoadError::invalid(
                         &o.loc,
@@ -743,7 +777,7 @@ impl Loader {
                 }
                 let reflectance = self.color(&p, "reflectance", false, 0.5)?;
                 p.props.finish(&["reflectance"])?;
-                Bsdf::One(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) })
+                Bsdf::One(BsdfDesc::Diffuse { reflectance })
             }
             "conductor" | "roughconductor" => {
                 let rough = p.ty == "roughconductor";
@@ -763,7 +797,7 @@ impl Loader {
                 }
                 let (eta, k) = self.conductor_ior(&p)?;
                 let specular_reflectance =
-                    Texture::Constant(self.color(&p, "specular_reflectance", false, 1.0)?);
+                    self.color(&p, "specular_reflectance", false, 1.0)?;
                 if rough {
                     let distribution = match p.props.string("distribution")? {
                         None | Some(("beckmann", _)) => MicrofacetKind::Beckmann,
@@ -819,8 +853,8 @@ impl Loader {
                         format!("{}: the interior and exterior indices of refraction ({int_ior}, {ext_ior}) must be {need}", p.owner()),
                     ));
                 }
-                let specular_reflectance = Texture::Constant(self.color(&p, "specular_reflectance", false, 1.0)?);
-                let specular_transmittance = Texture::Constant(self.color(&p, "specular_transmittance", false, 1.0)?);
+                let specular_reflectance = self.color(&p, "specular_reflectance", false, 1.0)?;
+                let specular_transmittance = self.color(&p, "specular_transmittance", false, 1.0)?;
                 let common = ["int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"];
                 match p.ty.as_str() {
                     "dielectric" => {
@@ -894,8 +928,8 @@ impl Loader {
             "plastic" => {
                 no_nested_objects(&p)?;
                 let desc = PlasticDesc {
-                    diffuse_reflectance: Texture::Constant(self.color(&p, "diffuse_reflectance", false, 0.5)?),
-                    specular_reflectance: Texture::Constant(self.color(&p, "specular_reflectance", false, 1.0)?),
+                    diffuse_reflectance: (self.color(&p, "diffuse_reflectance", false, 0.5)?),
+                    specular_reflectance: (self.color(&p, "specular_reflectance", false, 1.0)?),
                     eta: ior_ratio(&p, false)?,
                     nonlinear: p.props.bool_or("nonlinear", false)?,
                 };
@@ -904,8 +938,8 @@ impl Loader {
             }
             "roughplastic" => {
                 no_nested_objects(&p)?;
-                let diffuse = Texture::Constant(self.color(&p, "diffuse_reflectance", false, 0.5)?);
-                let specular = Texture::Constant(self.color(&p, "specular_reflectance", false, 1.0)?);
+                let diffuse = self.color(&p, "diffuse_reflectance", false, 0.5)?;
+                let specular = self.color(&p, "specular_reflectance", false, 1.0)?;
                 let eta = ior_ratio(&p, true)?;
                 let nonlinear = p.props.bool_or("nonlinear", false)?;
                 let kind = match p.props.string("distribution")? {
@@ -990,7 +1024,7 @@ impl Loader {
                     (None, None) => d.eta,
                 };
                 let desc = PrincipledDesc {
-                    base_color: Texture::Constant(self.color(&p, "base_color", false, 0.5)?),
+                    base_color: (self.color(&p, "base_color", false, 0.5)?),
                     roughness: f("roughness", &d.roughness)?,
                     anisotropic: f("anisotropic", &d.anisotropic)?,
                     metallic: f("metallic", &d.metallic)?,
@@ -1031,6 +1065,132 @@ impl Loader {
         Ok(b)
     }
 
+    /// A `<texture>` element or a `<ref>` to one.
+    fn texture(&mut self, e: &Elem) -> Result<Texture> {
+        if e.tag == "ref" {
+            return match self.resolve_ref(e)? {
+                Named::Texture(t) => Ok(t),
+                _ => Err(LoadError::invalid(&e.loc, "this <ref> does not name a texture")),
+            };
+        }
+        let p = self.plugin(e)?;
+        let t = match p.ty.as_str() {
+            "bitmap" => {
+                if let Some(o) = p.objects.first() {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                let Some((name, prop)) = p.props.string("filename")? else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs a \"filename\" parameter", p.owner())));
+                };
+                let dirs = self.dirs(e);
+                let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
+                    LoadError::new(ErrorKind::Io, Some(prop.value_loc.clone()), format!("image file \"{name}\" not found"))
+                })?;
+                let raw = p.props.bool_or("raw", false)?;
+                let filter = match p.props.string("filter_type")? {
+                    None | Some(("bilinear", _)) => FilterType::Bilinear,
+                    Some(("nearest", _)) => FilterType::Nearest,
+                    Some((other, prop)) => return Err(LoadError::invalid(&prop.value_loc, format!("invalid filter_type \"{other}\" (expected nearest or bilinear)"))),
+                };
+                let wrap = match p.props.string("wrap_mode")? {
+                    None | Some(("repeat", _)) => WrapMode::Repeat,
+                    Some(("mirror", _)) => WrapMode::Mirror,
+                    Some(("clamp", _)) => WrapMode::Clamp,
+                    Some((other, prop)) => return Err(LoadError::invalid(&prop.value_loc, format!("invalid wrap_mode \"{other}\" (expected repeat, mirror or clamp)"))),
+                };
+                // Storage precision and GPU acceleration: no effect on lightpath's lookups.
+                p.props.string("format")?;
+                p.props.bool_or("accel", true)?;
+                let to_uv = self.to_uv(&p)?;
+                let img = crate::bitmap::load(&path, raw, &prop.value_loc)?;
+                let b = BitmapTexture::new(img.width, img.height, img.channels, img.data, filter, wrap, to_uv)
+                    .map_err(|err| LoadError::invalid(&prop.value_loc, format!("image \"{}\": {err}", path.display())))?;
+                p.props.finish(&["filename", "raw", "filter_type", "wrap_mode", "to_uv", "format", "accel"])?;
+                Texture::Bitmap(Arc::new(b))
+            }
+            "checkerboard" => {
+                for o in &p.objects {
+                    let named = o.attr_value("name");
+                    if !((o.tag == "texture" || o.tag == "ref") && (named == Some("color0") || named == Some("color1"))) {
+                        return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                    }
+                }
+                // Mitsuba does not restrict the colours' range; the BSDF using the texture does.
+                let color0 = self.color(&p, "color0", true, 0.4)?;
+                let color1 = self.color(&p, "color1", true, 0.2)?;
+                let to_uv = self.to_uv(&p)?;
+                p.props.finish(&["color0", "color1", "to_uv"])?;
+                Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv }))
+            }
+            other => return Err(unsupported_type(e, other, &["bitmap", "checkerboard"])),
+        };
+        self.register(e, Named::Texture(t.clone()))?;
+        Ok(t)
+    }
+
+    /// A texture's `to_uv`: Mitsuba reads it as a 3×3 matrix, keeping the 2D linear part and
+    /// the x/y translation of a 4×4 `<transform>` (checked against Mitsuba 3.9.1: `<scale x="2"
+    /// y="3"/><translate x="0.25" y="0.5"/>` gives u′ = 2u + 0.25, v′ = 3v + 0.5).
+    fn to_uv(&self, p: &Plugin) -> Result<UvTransform> {
+        Ok(match p.props.transform("to_uv")? {
+            None => UvTransform::IDENTITY,
+            Some(m) => {
+                let e = |r: usize, c: usize| m.col(c)[r] as f32;
+                UvTransform { rows: [[e(0, 0), e(0, 1), e(0, 3)], [e(1, 0), e(1, 1), e(1, 3)]] }
+            }
+        })
+    }
+
+    /// Mitsuba's `normalmap` (a `normalmap` texture) and `bumpmap` (one texture and a `scale`)
+    /// around one nested BSDF.
+    fn perturbed_bsdf(&mut self, e: &Elem, p: Plugin) -> Result<Bsdf> {
+        let mut nested = None;
+        let mut texture = None;
+        for o in &p.objects {
+            let is_bsdf = match o.tag.as_str() {
+                "bsdf" => true,
+                "texture" => false,
+                "ref" => matches!(self.resolve_ref(o)?, Named::Bsdf(_)),
+                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+            };
+            if is_bsdf {
+                if nested.is_some() {
+                    return Err(LoadError::invalid(&o.loc, format!("{} takes exactly one nested bsdf", p.owner())));
+                }
+                nested = Some(self.bsdf(o)?);
+            } else {
+                if p.ty == "normalmap" && o.attr_value("name") != Some("normalmap") {
+                    return Err(LoadError::invalid(&o.loc, "the texture of a normalmap must be named \"normalmap\""));
+                }
+                if texture.is_some() {
+                    return Err(LoadError::invalid(&o.loc, format!("{} takes exactly one texture", p.owner())));
+                }
+                texture = Some(self.texture(o)?);
+            }
+        }
+        let Some(nested) = nested else {
+            return Err(LoadError::invalid(&e.loc, format!("{} needs a nested bsdf", p.owner())));
+        };
+        let Some(texture) = texture else {
+            let what = if p.ty == "normalmap" { "a <texture name=\"normalmap\">" } else { "a <texture>" };
+            return Err(LoadError::invalid(&e.loc, format!("{} needs {what}", p.owner())));
+        };
+        let wrap: Box<dyn Fn(BsdfDesc) -> BsdfDesc> = if p.ty == "normalmap" {
+            p.props.finish(&[])?;
+            Box::new(move |b| BsdfDesc::NormalMap { normalmap: texture.clone(), bsdf: Box::new(b) })
+        } else {
+            let scale = p.props.float_or("scale", 1.0)? as f32;
+            p.props.finish(&["scale"])?;
+            Box::new(move |b| BsdfDesc::BumpMap { texture: texture.clone(), scale, bsdf: Box::new(b) })
+        };
+        let b = match nested {
+            Bsdf::One(b) => Bsdf::One(wrap(b)),
+            Bsdf::Two(m) => Bsdf::Two(MaterialDesc { front: wrap(m.front), back: m.back.map(&wrap) }),
+        };
+        self.register(e, Named::Bsdf(b.clone()))?;
+        Ok(b)
+    }
+
     fn emitter(&mut self, e: &Elem) -> Result<Emitter> {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
@@ -1050,7 +1210,7 @@ impl Loader {
                         format!("unexpected <{}> inside {}", o.tag, p.owner()),
                     ));
                 }
-                let radiance = self.color(&p, "radiance", true, 1.0)?;
+                let radiance = self.color_value(&p, "radiance", true, 1.0)?;
                 p.props.finish(&["radiance"])?;
                 if p.ty == "area" {
                     Emitter::Area(radiance)
@@ -1131,7 +1291,7 @@ impl Loader {
             }
             "point" => {
                 both("position", "to_world")?;
-                let intensity = self.color(p, "intensity", true, 1.0)?;
+                let intensity = self.color_value(p, "intensity", true, 1.0)?;
                 let position = match (p.props.point("position")?, to_world) {
                     (Some(v), _) => v,
                     (None, Some(m)) => m.w_axis.truncate(),
@@ -1141,7 +1301,7 @@ impl Loader {
                 LightDesc::Point { position: position.as_vec3(), intensity }
             }
             "spot" => {
-                let intensity = self.color(p, "intensity", true, 1.0)?;
+                let intensity = self.color_value(p, "intensity", true, 1.0)?;
                 let cutoff = p.props.float_or("cutoff_angle", 20.0)?;
                 let beam = p.props.float_or("beam_width", cutoff * 0.75)?;
                 if !(cutoff > 0.0 && cutoff <= 180.0) {
@@ -1166,7 +1326,7 @@ impl Loader {
             }
             "directional" => {
                 both("direction", "to_world")?;
-                let irradiance = self.color(p, "irradiance", true, 1.0)?;
+                let irradiance = self.color_value(p, "irradiance", true, 1.0)?;
                 let direction = match (p.props.point("direction")?, to_world) {
                     (Some(v), _) => v,
                     (None, Some(m)) => m.transform_vector3(DVec3::Z),
@@ -1958,7 +2118,12 @@ impl Loader {
                     Some("instance") => shapes.extend(self.instance(e)?),
                     _ => shapes.push(self.shape(e)?),
                 },
-                "texture" => return Err(texture_unsupported(e)),
+                "texture" => {
+                    if e.attr("id").is_none() {
+                        self.warnings.push(format!("{}: a top-level <texture> without an id is unused", e.loc));
+                    }
+                    self.texture(e)?;
+                }
                 "medium" | "phase" | "volume" => {
                     return Err(LoadError::unsupported(
                         &e.loc,

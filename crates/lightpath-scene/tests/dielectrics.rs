@@ -81,5 +81,5 @@ fn errors() {
     let e = err(r#"<bsdf type="dielectric"><float name="alpha" value="0.1"/></bsdf>"#).to_string();
     assert!(e.contains("unknown parameter \"alpha\""), "{e}");
     let e = err(r#"<bsdf type="thindielectric"><texture name="specular_reflectance" type="checkerboard"/></bsdf>"#).to_string();
-    assert!(e.contains("textures are not supported"), "{e}");
+    assert!(e.contains("takes no texture"), "{e}");
 }

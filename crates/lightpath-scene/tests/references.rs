@@ -4,7 +4,7 @@ mod common;
 use common::*;
 use lightpath::color::Rgb;
 use lightpath::scene::{FilterDesc, FovAxis};
-use lightpath_scene::{load_scene, ErrorKind};
+use lightpath_scene::load_scene;
 
 macro_rules! refs_or_skip {
     () => {
@@ -123,26 +123,18 @@ fn furnace_inside() {
     }
 }
 
-fn expect_unsupported(case: &str, line: u32, needle: &str) {
+/// Loads a reference scene, or `None` (with a message) where `shared/` is absent.
+fn load_reference(case: &str) -> Option<lightpath::scene::SceneDesc> {
     let Some(r) = references() else {
         eprintln!("SKIPPED: shared reference scenes not found");
-        return;
+        return None;
     };
     let path = r.join(case).join("scene.xml");
     if !path.exists() {
         eprintln!("SKIPPED: {} not found", path.display());
-        return;
+        return None;
     }
-    let e = load_scene(&path, &[]).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
-    assert_eq!(e.location.as_ref().unwrap().line, line, "{e}");
-    let msg = e.to_string();
-    assert!(
-        msg.starts_with(&format!("{}:{line}:", path.display())),
-        "{msg}"
-    );
-    assert!(msg.contains(needle), "{msg}");
-    assert!(msg.contains("supported:"), "{msg}");
+    Some(load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}")).desc)
 }
 
 #[test]
@@ -176,25 +168,35 @@ fn veach_mis_loads_its_rough_plates() {
 }
 
 #[test]
-fn envmap_is_unsupported() {
-    expect_unsupported("envmap", 25, "unsupported bsdf type \"dielectric\"");
+fn envmap_scene_loads_with_its_sky_and_glass() {
+    let Some(d) = load_reference("envmap") else { return };
+    use lightpath::scene::{BsdfDesc, LightDesc};
+    assert!(matches!(d.lights.as_slice(), [LightDesc::Envmap { .. }]), "{:?}", d.lights.len());
+    let has = |f: &dyn Fn(&BsdfDesc) -> bool| d.shapes.iter().any(|s| f(&s.material.front));
+    assert!(has(&|b| matches!(b, BsdfDesc::Dielectric(_))));
+    assert!(has(&|b| matches!(b, BsdfDesc::RoughConductor(_))));
 }
 
-/// The envmap (line 18, a .hdr with a to_world rotation) now loads; what stops the scene is
-/// further down.
 #[test]
-fn material_spheres_is_unsupported() {
-    let Some(r) = references() else {
-        eprintln!("SKIPPED: shared reference scenes not found");
-        return;
-    };
-    let path = r.join("material_spheres").join("scene.xml");
-    if !path.exists() {
-        eprintln!("SKIPPED: {} not found", path.display());
-        return;
+fn material_spheres_scene_loads_every_material() {
+    let Some(d) = load_reference("material_spheres") else { return };
+    use lightpath::scene::BsdfDesc;
+    let kinds: Vec<&str> = d
+        .shapes
+        .iter()
+        .map(|s| match &s.material.front {
+            BsdfDesc::Diffuse { .. } => "diffuse",
+            BsdfDesc::Conductor(_) => "conductor",
+            BsdfDesc::RoughConductor(_) => "roughconductor",
+            BsdfDesc::Dielectric(_) => "dielectric",
+            BsdfDesc::RoughDielectric(_) => "roughdielectric",
+            BsdfDesc::Plastic(_) => "plastic",
+            BsdfDesc::RoughPlastic(_) => "roughplastic",
+            BsdfDesc::Principled(_) => "principled",
+            _ => "other",
+        })
+        .collect();
+    for k in ["conductor", "roughconductor", "dielectric", "roughdielectric", "plastic", "roughplastic", "principled"] {
+        assert!(kinds.contains(&k), "{k} missing from {kinds:?}");
     }
-    let e = load_scene(&path, &[]).unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
-    assert!(e.location.as_ref().unwrap().line > 22, "{e}");
-    assert!(!e.to_string().contains("envmap"), "{e}");
 }

@@ -23,6 +23,7 @@ pub mod rough_plastic;
 #[cfg(test)]
 mod testutil;
 mod rough_conductor;
+mod normalmap;
 
 pub use conductor::{Conductor, ConductorDesc, ConductorFresnel};
 mod rough_dielectric;
@@ -37,6 +38,7 @@ pub use plastic::{Plastic, PlasticDesc};
 pub use principled::{Principled, PrincipledDesc};
 pub use rough_plastic::{RoughPlastic, RoughPlasticDesc};
 pub use rough_conductor::{RoughConductor, RoughConductorDesc};
+pub use normalmap::tangent_frame;
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
