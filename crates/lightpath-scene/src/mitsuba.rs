@@ -15,7 +15,7 @@ use lightpath::bsdf::conductor_presets::{conductor_preset, conductor_preset_name
 use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Texture, UvTransform, WrapMode};
 use lightpath::bsdf::{lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
-use lightpath::scene::{LightDesc, Projection,
+use lightpath::scene::{LightDesc, Parameterization, Projection,
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
     SceneDesc, ShapeDesc, Strategy,
 };
@@ -1539,11 +1539,11 @@ impl Loader {
             }
         }
         p.props.finish(accepted)?;
-        // Mitsuba's default BSDF: one-sided diffuse with reflectance 0.5.
+        // Mitsuba's default BSDF: one-sided diffuse with reflectance 0.5, except on emitters,
+        // which Mitsuba makes black (diffuse with reflectance 0) so that lights do not reflect.
         let material = material.unwrap_or_else(|| {
-            MaterialDesc::one_sided(BsdfDesc::Diffuse {
-                reflectance: Texture::value(0.5),
-            })
+            let reflectance = if emission.is_some() { 0.0 } else { 0.5 };
+            MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(reflectance) })
         });
         let file = e
             .loc
@@ -1551,7 +1551,14 @@ impl Loader {
             .file_name()
             .map(|f| f.to_string_lossy().into_owned())
             .unwrap_or_default();
+        // Spheres keep Mitsuba's analytic uv, tangents and normals (see `Parameterization`).
+        let parameterization = if p.ty == "sphere" {
+            Parameterization::Sphere { to_world: to_world.as_mat4() }
+        } else {
+            Parameterization::Mesh
+        };
         Ok(ShapeDesc {
+            parameterization,
             name: format!("{file}:{} {}{label}", e.loc.line, p.ty),
             mesh,
             material,
@@ -1604,6 +1611,9 @@ impl Loader {
             .into_iter()
             .map(|mut s| {
                 s.mesh.transform(&m);
+                if let Parameterization::Sphere { to_world } = &mut s.parameterization {
+                    *to_world = m * *to_world;
+                }
                 s.name = format!("{}:{} instance of {}", e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(), e.loc.line, s.name);
                 s
             })

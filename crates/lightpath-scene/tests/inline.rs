@@ -699,3 +699,12 @@ fn conductor_errors() {
     let e = load_err(r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#);
     assert!(e.contains("unknown distribution \"phong\"") && e.contains("beckmann, ggx"), "{e}");
 }
+
+/// Mitsuba gives a shape without a BSDF a diffuse one of reflectance 0.5, but a black one when
+/// the shape emits.
+#[test]
+fn default_bsdf_of_emitters_is_black() {
+    let d = load(&scene(r#"<shape type="rectangle"><emitter type="area"/></shape><shape type="rectangle"/>"#));
+    assert_eq!(refl(&d, 0), Rgb::splat(0.0));
+    assert_eq!(refl(&d, 1), Rgb::splat(0.5));
+}

@@ -2,7 +2,7 @@
 //! into a [`Bsdf`] placed in world space ([`SurfaceBsdf`]).
 
 use super::microfacet::Microfacet;
-use super::normalmap::side_at;
+use super::normalmap::{side_at, tangent_frame};
 use super::{Bsdf, BsdfFlags, BsdfSample, Conductor, ConductorFresnel, Diffuse, RoughConductor, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Frame, Vec2, Vec3};
@@ -60,13 +60,13 @@ impl Material {
         }
         let front = self.front.evaluate(ctx);
         if front.handles_both_sides() && self.back.is_none() {
-            return Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: front, guard: None });
+            return Some(SurfaceBsdf { frame: tangent_frame(n_shading, ctx.dpdu), bsdf: front, guard: None });
         }
         if cos > 0.0 {
-            Some(SurfaceBsdf { frame: Frame::from_z(n_shading), bsdf: front, guard: None })
+            Some(SurfaceBsdf { frame: tangent_frame(n_shading, ctx.dpdu), bsdf: front, guard: None })
         } else if cos < 0.0 {
             let back = self.back.as_ref()?.evaluate(ctx);
-            Some(SurfaceBsdf { frame: Frame::from_z(-n_shading), bsdf: back, guard: None })
+            Some(SurfaceBsdf { frame: tangent_frame(-n_shading, ctx.dpdu), bsdf: back, guard: None })
         } else {
             None
         }

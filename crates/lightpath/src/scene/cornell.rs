@@ -52,6 +52,7 @@ fn quads(qs: &[Quad]) -> TriangleMesh {
 
 fn shape(name: &str, mesh: TriangleMesh, reflectance: Rgb, emission: Option<Rgb>) -> ShapeDesc {
     ShapeDesc {
+        parameterization: Parameterization::Mesh,
         name: format!("cornell box {name}"),
         mesh,
         material: MaterialDesc::two_sided(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) }),

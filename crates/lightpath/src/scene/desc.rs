@@ -247,9 +247,27 @@ impl MaterialDesc {
     }
 }
 
+/// How texture coordinates and tangents are defined on a shape.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Parameterization {
+    /// From the mesh: interpolated vertex uvs (or the barycentrics), per-triangle tangents.
+    #[default]
+    Mesh,
+    /// Mitsuba's `sphere`: the unit sphere placed by `to_world`, with uv = (φ/2π, θ/π) about
+    /// its local z axis, ∂p/∂u and ∂p/∂v of that map, and the exact normal, all evaluated at
+    /// the hit point instead of interpolated over the tessellation (which would break the
+    /// texture seam and tilt tangents).
+    Sphere {
+        /// Object (unit sphere) to world.
+        to_world: Mat4,
+    },
+}
+
 /// A mesh, its material and optional area emission.
 #[derive(Clone, Debug)]
 pub struct ShapeDesc {
+    /// Where texture coordinates, tangents and shading normals come from.
+    pub parameterization: Parameterization,
     /// Where the shape came from (e.g. `scene.xml:12`), for error messages.
     pub name: String,
     /// World-space geometry.

@@ -16,7 +16,7 @@ use crate::geometry::triangle::{is_degenerate, triangle_position_error, RayShear
 use crate::geometry::{SurfaceHit, TriangleMesh};
 use crate::geometry::triangle_tangents;
 use crate::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, SpotLight};
-use crate::math::{Aabb, Ray, Vec2, Vec3};
+use crate::math::{Aabb, Mat4, Ray, Vec2, Vec3};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
 
@@ -59,6 +59,8 @@ struct Shape {
     mesh: TriangleMesh,
     material: Material,
     light: Option<u32>,
+    /// World-to-object and object-to-world of an analytic sphere parameterisation.
+    sphere: Option<(Mat4, Mat4)>,
 }
 
 /// A renderable scene.
@@ -156,6 +158,29 @@ fn validate_mesh(s: &ShapeDesc) -> Result<(), SceneError> {
         return Err(invalid(format!("triangle {t} refers to vertex {:?} of {n}", m.indices[t])));
     }
     Ok(())
+}
+
+/// Mitsuba's sphere parameterisation at world point `p`: uv = (φ/2π, θ/π) of the local point,
+/// ∂p/∂u = 2π(−y, x, 0), ∂p/∂v = π(z cos φ, z sin φ, −r_xy), and the exact normal, turned to
+/// the side of the tessellation's `n_mesh` (which carries `flip_normals`).
+fn sphere_parameterization(p: Vec3, to_object: &Mat4, to_world: &Mat4, n_mesh: Vec3) -> (Vec2, Vec3, Vec3, Vec3) {
+    use std::f32::consts::PI;
+    let local = to_object.transform_point3(p);
+    let r = local.length().max(f32::MIN_POSITIVE);
+    let mut phi = local.y.atan2(local.x);
+    if phi < 0.0 {
+        phi += 2.0 * PI;
+    }
+    let theta = (local.z / r).clamp(-1.0, 1.0).acos();
+    let uv = Vec2::new(phi / (2.0 * PI), theta / PI);
+    let r_xy = (local.x * local.x + local.y * local.y).sqrt();
+    let (cos_phi, sin_phi) = if r_xy > 0.0 { (local.x / r_xy, local.y / r_xy) } else { (1.0, 0.0) };
+    let dpdu = to_world.transform_vector3(Vec3::new(-local.y, local.x, 0.0) * (2.0 * PI));
+    let dpdv = to_world.transform_vector3(Vec3::new(local.z * cos_phi, local.z * sin_phi, -r_xy) * PI);
+    // Normals transform by the inverse transpose.
+    let n = to_object.transpose().transform_vector3(local / r).normalize_or_zero();
+    let n = if n == Vec3::ZERO { n_mesh } else if n.dot(n_mesh) < 0.0 { -n } else { n };
+    (uv, dpdu, dpdv, n)
 }
 
 impl Scene {
@@ -270,7 +295,11 @@ impl Scene {
             }
             triangle_owner.extend((0..tris.len() as u32).map(|t| (si as u32, t)));
             triangles.extend(tris);
-            shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light });
+            let sphere = match s.parameterization {
+                Parameterization::Mesh => None,
+                Parameterization::Sphere { to_world } => Some((to_world.inverse(), to_world)),
+            };
+            shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light, sphere });
         }
 
         // Zero-area triangles can never be hit: an empty box keeps them out of the BVH, so the
@@ -423,10 +452,14 @@ impl Scene {
             }
             None => Vec2::new(b1, b2),
         };
-        let (dpdu, dpdv) = triangle_tangents(p0, p1, p2, mesh.uvs.as_ref().map(|uvs| {
+        let (mut dpdu, mut dpdv) = triangle_tangents(p0, p1, p2, mesh.uvs.as_ref().map(|uvs| {
             let [i0, i1, i2] = mesh.indices[tri as usize];
             [uvs[i0 as usize], uvs[i1 as usize], uvs[i2 as usize]]
         }));
+        let (mut uv, mut n_shading) = (uv, n_shading);
+        if let Some((to_object, to_world)) = self.shapes[shape as usize].sphere {
+            (uv, dpdu, dpdv, n_shading) = sphere_parameterization(p, &to_object, &to_world, n_shading);
+        }
         SurfaceHit {
             p,
             uv,
@@ -490,6 +523,7 @@ mod tests {
         };
         mesh.indices.push([0, 1, 2]);
         ShapeDesc {
+            parameterization: Parameterization::Mesh,
             name: name.into(),
             mesh,
             material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
