@@ -48,6 +48,27 @@ fn veach_mis_matches_mitsuba() {
     assert!(z.passed(), "{z:?}");
 }
 
+/// Environment-map importance sampling, a rough copper sphere, a glass sphere and diffuse
+/// surfaces under a procedural sky with a bright sun agree with Mitsuba 3's reference.
+#[test]
+fn envmap_matches_mitsuba() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping envmap_matches_mitsuba: ../shared/references not found");
+        return;
+    };
+    let dir = shared.join("references/envmap");
+    let spp = 128;
+    let mut desc = load(&dir.join("scene.xml"), &[("spp", "128")]);
+    desc.sampler.seed = 5;
+    let (film, stats) = render_desc(desc);
+    assert_eq!(stats.nan_samples, 0);
+    let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
+    let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
+    assert_eq!((w as u32, h as u32), (film.width, film.height));
+    let z = ztest(&means(&film), w, h, spp, &reference, &ref_var);
+    assert!(z.passed(), "{z:?}");
+}
+
 /// The built-in Cornell box is the same scene as the reference file: it passes the same test.
 #[test]
 fn embedded_cornell_matches_mitsuba() {
