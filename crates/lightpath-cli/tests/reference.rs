@@ -6,67 +6,45 @@ mod common;
 
 use common::*;
 
-/// The Cornell box scene file, rendered at its own resolution, agrees with Mitsuba 3's mean
-/// and per-sample variance by Mitsuba's per-pixel criterion and the tile/image-mean tests.
-#[test]
-fn cornell_matches_mitsuba() {
+/// Renders `shared/references/<case>/scene.xml` at its own resolution with `spp` samples and
+/// `seed`, and asserts agreement with Mitsuba 3's mean and per-sample variance by the
+/// per-pixel criterion and the tile/image-mean tests of the references' README.
+fn assert_matches_reference(case: &str, spp: u32, seed: u64) {
     let Some(shared) = shared_dir() else {
-        eprintln!("skipping cornell_matches_mitsuba: ../shared/references not found");
+        eprintln!("skipping the {case} reference test: ../shared/references not found");
         return;
     };
-    let dir = shared.join("references/cornell");
-    let spp = 256;
-    let mut desc = load(&dir.join("scene.xml"), &[("spp", "256")]);
-    desc.sampler.seed = 7;
+    let dir = shared.join("references").join(case);
+    let mut desc = load(&dir.join("scene.xml"), &[("spp", &spp.to_string())]);
+    desc.sampler.seed = seed;
     let (film, stats) = render_desc(desc);
     assert_eq!(stats.nan_samples, 0);
     let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
     let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
     assert_eq!((w as u32, h as u32), (film.width, film.height));
     let z = ztest(&means(&film), w, h, spp, &reference, &ref_var);
-    assert!(z.passed(), "{z:?}");
+    assert!(z.passed(), "{case}: {z:?}");
+}
+
+/// The Cornell box scene file, rendered at its own resolution, agrees with Mitsuba 3's mean
+/// and per-sample variance by Mitsuba's per-pixel criterion and the tile/image-mean tests.
+#[test]
+fn cornell_matches_mitsuba() {
+    assert_matches_reference("cornell", 256, 7);
 }
 
 /// Veach's MIS scene: four GGX `roughconductor` plates (α 0.005 to 0.1) lit by four sphere
 /// lights of very different sizes, against Mitsuba's reference.
 #[test]
 fn veach_mis_matches_mitsuba() {
-    let Some(shared) = shared_dir() else {
-        eprintln!("skipping veach_mis_matches_mitsuba: ../shared/references not found");
-        return;
-    };
-    let dir = shared.join("references/veach_mis");
-    let spp = 64;
-    let mut desc = load(&dir.join("scene.xml"), &[("spp", "64")]);
-    desc.sampler.seed = 11;
-    let (film, stats) = render_desc(desc);
-    assert_eq!(stats.nan_samples, 0);
-    let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
-    let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
-    assert_eq!((w as u32, h as u32), (film.width, film.height));
-    let z = ztest(&means(&film), w, h, spp, &reference, &ref_var);
-    assert!(z.passed(), "{z:?}");
+    assert_matches_reference("veach_mis", 64, 11);
 }
 
 /// Environment-map importance sampling, a rough copper sphere, a glass sphere and diffuse
 /// surfaces under a procedural sky with a bright sun agree with Mitsuba 3's reference.
 #[test]
 fn envmap_matches_mitsuba() {
-    let Some(shared) = shared_dir() else {
-        eprintln!("skipping envmap_matches_mitsuba: ../shared/references not found");
-        return;
-    };
-    let dir = shared.join("references/envmap");
-    let spp = 128;
-    let mut desc = load(&dir.join("scene.xml"), &[("spp", "128")]);
-    desc.sampler.seed = 5;
-    let (film, stats) = render_desc(desc);
-    assert_eq!(stats.nan_samples, 0);
-    let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
-    let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
-    assert_eq!((w as u32, h as u32), (film.width, film.height));
-    let z = ztest(&means(&film), w, h, spp, &reference, &ref_var);
-    assert!(z.passed(), "{z:?}");
+    assert_matches_reference("envmap", 128, 5);
 }
 
 /// The built-in Cornell box is the same scene as the reference file: it passes the same test.

@@ -123,34 +123,6 @@ fn no_nested_objects(p: &Plugin) -> Result<()> {
     }
 }
 
-/// Mitsuba's table of named indices of refraction (`lookup_ior`: Hecht, Optics, at ~589 nm).
-// NOTE for merging: the dielectric loader needs the same table; keep one copy.
-const NAMED_IOR: &[(&str, f64)] = &[
-    ("vacuum", 1.0),
-    ("helium", 1.000036),
-    ("hydrogen", 1.000132),
-    ("air", 1.000277),
-    ("carbon dioxide", 1.00045),
-    ("water", 1.3330),
-    ("acetone", 1.36),
-    ("ethanol", 1.361),
-    ("carbon tetrachloride", 1.461),
-    ("glycerol", 1.4729),
-    ("benzene", 1.501),
-    ("silicone oil", 1.52045),
-    ("bromine", 1.661),
-    ("water ice", 1.31),
-    ("fused quartz", 1.458),
-    ("pyrex", 1.470),
-    ("acrylic glass", 1.49),
-    ("polypropylene", 1.49),
-    ("bk7", 1.5046),
-    ("sodium chloride", 1.544),
-    ("amber", 1.55),
-    ("pet", 1.5750),
-    ("diamond", 2.419),
-];
-
 /// An index of refraction given as a float or a material name (case-insensitive).
 fn ior_value(p: &Plugin, name: &str, default: &str) -> Result<f64> {
     let (value, loc) = match p.props.get(name) {
@@ -167,8 +139,8 @@ fn ior_value(p: &Plugin, name: &str, default: &str) -> Result<f64> {
             }
         },
     };
-    NAMED_IOR.iter().find(|(n, _)| *n == value).map(|(_, v)| *v).ok_or_else(|| {
-        let names: Vec<&str> = NAMED_IOR.iter().map(|(n, _)| *n).collect();
+    lookup_ior(&value).map(f64::from).ok_or_else(|| {
+        let names: Vec<&str> = NAMED_IORS.iter().map(|(n, _)| *n).collect();
         LoadError::invalid(
             loc.unwrap_or(&p.elem.loc),
             format!("unknown index of refraction \"{value}\" for {} (known: {})", p.owner(), names.join(", ")),
