@@ -1,5 +1,5 @@
-//! Image files for `bitmap` textures: PNG, JPEG and Radiance HDR through the `image` crate,
-//! OpenEXR through `exr`, decoded to linear floats with Mitsuba 3's rules.
+//! Image files for `bitmap` textures and `envmap` emitters: PNG, JPEG and Radiance HDR through
+//! the `image` crate, OpenEXR through `exr`, decoded to linear floats with Mitsuba 3's rules.
 //!
 //! - Integer images (8- and 16-bit PNG, JPEG) are sRGB-encoded and are linearised with the
 //!   sRGB curve unless `raw` is set (normal maps and other non-colour data).
@@ -20,8 +20,40 @@ pub(crate) struct Decoded {
     pub data: Vec<f32>,
 }
 
+/// A decoded image as RGB triples (grey replicated).
+pub(crate) struct RgbImage {
+    pub width: usize,
+    pub height: usize,
+    pub pixels: Vec<[f32; 3]>,
+}
+
+impl Decoded {
+    /// The image as RGB triples, a grey channel replicated to all three.
+    pub fn into_rgb(self) -> RgbImage {
+        let pixels = match self.channels {
+            1 => self.data.iter().map(|&v| [v; 3]).collect(),
+            _ => self.data.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        };
+        RgbImage { width: self.width as usize, height: self.height as usize, pixels }
+    }
+}
+
+/// The file could not be read.
 fn err(loc: &Location, path: &Path, what: impl std::fmt::Display) -> LoadError {
     LoadError::new(ErrorKind::Io, Some(loc.clone()), format!("cannot load image \"{}\": {what}", path.display()))
+}
+
+/// The file was read but is not a valid image.
+fn corrupt(loc: &Location, path: &Path, what: impl std::fmt::Display) -> LoadError {
+    LoadError::new(ErrorKind::Parse, Some(loc.clone()), format!("cannot decode image \"{}\": {what}", path.display()))
+}
+
+/// An OpenEXR error: reading failures are I/O faults, anything else a malformed file.
+fn exr_err(loc: &Location, path: &Path, e: exr::error::Error) -> LoadError {
+    match e {
+        exr::error::Error::Io(io) => err(loc, path, io),
+        other => corrupt(loc, path, other),
+    }
 }
 
 fn check_size(loc: &Location, path: &Path, w: u64, h: u64) -> Result<()> {
@@ -47,8 +79,8 @@ pub(crate) fn load(path: &Path, raw: bool, loc: &Location) -> Result<Decoded> {
 
 fn load_exr(path: &Path, loc: &Location) -> Result<Decoded> {
     use exr::prelude::*;
-    let meta = exr::meta::MetaData::read_from_file(path, false).map_err(|e| err(loc, path, e))?;
-    let header = meta.headers.first().ok_or_else(|| err(loc, path, "no layers"))?;
+    let meta = exr::meta::MetaData::read_from_file(path, false).map_err(|e| exr_err(loc, path, e))?;
+    let header = meta.headers.first().ok_or_else(|| corrupt(loc, path, "no layers"))?;
     let size = header.layer_size;
     check_size(loc, path, size.width() as u64, size.height() as u64)?;
     let image = read_first_rgba_layer_from_file(
@@ -59,7 +91,7 @@ fn load_exr(path: &Path, loc: &Location) -> Result<Decoded> {
             px[i..i + 3].copy_from_slice(&[r, g, b]);
         },
     )
-    .map_err(|e| err(loc, path, e))?;
+    .map_err(|e| exr_err(loc, path, e))?;
     let res = image.layer_data.size;
     let (_, data) = image.layer_data.channel_data.pixels;
     Ok(Decoded { width: res.width() as u32, height: res.height() as u32, channels: 3, data })
@@ -72,11 +104,11 @@ fn load_other(path: &Path, raw: bool, loc: &Location) -> Result<Decoded> {
             .with_guessed_format()
             .map_err(|e| err(loc, path, e))
     };
-    let (w, h) = open()?.into_dimensions().map_err(|e| err(loc, path, e))?;
+    let (w, h) = open()?.into_dimensions().map_err(|e| corrupt(loc, path, e))?;
     check_size(loc, path, w as u64, h as u64)?;
     let mut reader = open()?;
     reader.no_limits();
-    let img = reader.decode().map_err(|e| err(loc, path, e))?;
+    let img = reader.decode().map_err(|e| corrupt(loc, path, e))?;
     let color = img.color();
     let float = matches!(color, image::ColorType::Rgb32F | image::ColorType::Rgba32F);
     let grey = !color.has_color();

@@ -17,7 +17,6 @@
 
 mod bitmap;
 mod error;
-mod image_file;
 pub mod mesh;
 mod mitsuba;
 mod props;

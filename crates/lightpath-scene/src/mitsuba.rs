@@ -1229,9 +1229,8 @@ impl Loader {
                 if let Err(err) = std::fs::metadata(&path) {
                     return Err(LoadError::io(Some(prop.value_loc.clone()), &path, &err));
                 }
-                let img = crate::image_file::read_rgb_image(&path).map_err(|m| {
-                    LoadError::new(ErrorKind::Parse, Some(prop.value_loc.clone()), format!("cannot decode environment map \"{}\": {m}", path.display()))
-                })?;
+                // Mitsuba's bitmap rules: float images are linear, 8/16-bit ones sRGB-encoded.
+                let img = crate::bitmap::load(&path, false, &prop.value_loc)?.into_rgb();
                 if img.width < 2 || img.height < 3 {
                     return Err(LoadError::invalid(
                         &prop.value_loc,

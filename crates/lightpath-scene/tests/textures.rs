@@ -144,7 +144,7 @@ fn image_errors_name_the_file() {
     assert!(e.to_string().contains("missing.png"), "{e}");
     std::fs::write(dir.join("bad.png"), b"\x89PNG\r\n\x1a\nnot really").unwrap();
     let e = load_err(&diffuse_with(r#"<texture name="reflectance" type="bitmap"><string name="filename" value="bad.png"/></texture>"#), &dir);
-    assert_eq!(e.kind, ErrorKind::Io);
+    assert_eq!(e.kind, ErrorKind::Parse, "a corrupt file is malformed input, not an I/O fault");
     assert!(e.to_string().contains("bad.png"), "{e}");
     // A valid header announcing 2^15 × 2^15 texels is refused before decoding.
     let mut png = Vec::new();
