@@ -7,6 +7,11 @@ mod common;
 use common::*;
 
 fn furnace(albedo: f32) -> String {
+    furnace_with(&format!(r#"<bsdf type="diffuse"><rgb name="reflectance" value="{albedo}"/></bsdf>"#))
+}
+
+/// A unit sphere with the given BSDF inside a constant environment of radiance 1.
+fn furnace_with(bsdf: &str) -> String {
     format!(
         r#"<scene version="3.0.0">
     <integrator type="path"><integer name="max_depth" value="-1"/><integer name="rr_depth" value="1"/></integrator>
@@ -18,7 +23,7 @@ fn furnace(albedo: f32) -> String {
     </sensor>
     <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
     <shape type="sphere"><float name="radius" value="1"/>
-        <bsdf type="diffuse"><rgb name="reflectance" value="{albedo}"/></bsdf>
+        {bsdf}
     </shape>
 </scene>"#
     )
@@ -64,4 +69,24 @@ fn half_albedo_sphere_renders_half_on_the_sphere() {
         pixels: film.pixels.iter().enumerate().filter(|(i, _)| on_sphere(*i).0).map(|(_, p)| *p).collect(),
     };
     assert_pixels_equal(&interior_film, |_| 0.5, StdError::PerPixel);
+}
+
+/// Lossless BSDFs in the furnace: every pixel is 1. A smooth glass sphere exercises Fresnel
+/// lobe selection, the 1/η² radiance scaling in and out of the glass and η² in roulette; a
+/// thin dielectric shell and a perfect mirror (conductor preset "none", F = 1) likewise.
+#[test]
+fn lossless_bsdfs_render_one_everywhere() {
+    for bsdf in [
+        r#"<bsdf type="dielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf>"#,
+        r#"<bsdf type="thindielectric"/>"#,
+        r#"<bsdf type="conductor"><string name="material" value="none"/></bsdf>"#,
+    ] {
+        // Long paths inside the glass make single pixels heavy-tailed: enough samples that each
+        // pixel's own variance estimate is trustworthy.
+        let mut desc = load_str(&furnace_with(bsdf));
+        desc.sampler.spp = 1024;
+        let (film, stats) = render_desc(desc);
+        assert_eq!(stats.nan_samples, 0, "{bsdf}");
+        assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+    }
 }
