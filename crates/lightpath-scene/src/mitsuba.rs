@@ -50,6 +50,22 @@ const OBJECT_TAGS: &[&str] = &[
     "ref",
 ];
 
+/// Checks that a plugin's nested objects are only textures (or references to them) for the
+/// parameters in `textured`; a texture for any other parameter is unsupported.
+fn nested_textures_only(p: &Plugin, textured: &[&str]) -> Result<()> {
+    for o in &p.objects {
+        let named = o.attr_value("name");
+        if (o.tag == "texture" || o.tag == "ref") && named.is_some_and(|n| textured.contains(&n)) {
+            continue;
+        }
+        if o.tag == "texture" {
+            return Err(texture_unsupported(o));
+        }
+        return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+    }
+    Ok(())
+}
+
 /// The BSDF plugins the loader reads, for error messages.
 const BSDF_TYPES: &[&str] = &[
     "diffuse", "twosided", "conductor", "roughconductor", "dielectric", "roughdielectric", "thindielectric", "plastic",
@@ -733,40 +749,14 @@ impl Loader {
         }
         let b = match p.ty.as_str() {
             "diffuse" => {
-                for o in &p.objects {
-                    if o.tag == "texture" || o.tag == "ref" {
-                        if o.attr_value("name") == Some("reflectance") {
-                            continue;
-                        }
-                        if o.tag == "texture" {
-                            return Err(texture_unsupported(o));
-                        }
-                    }
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
-                    ));
-                }
+                nested_textures_only(&p, &["reflectance"])?;
                 let reflectance = self.color(&p, "reflectance", false, 0.5)?;
                 p.props.finish(&["reflectance"])?;
                 Bsdf::One(BsdfDesc::Diffuse { reflectance })
             }
             "conductor" | "roughconductor" => {
                 let rough = p.ty == "roughconductor";
-                let textured: &[&str] = if rough {
-                    &["eta", "k", "specular_reflectance", "alpha", "alpha_u", "alpha_v"]
-                } else {
-                    &["eta", "k", "specular_reflectance"]
-                };
-                for o in &p.objects {
-                    if o.tag == "texture" && o.attr_value("name").is_some_and(|n| textured.contains(&n)) {
-                        return Err(texture_unsupported(o));
-                    }
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
-                    ));
-                }
+                nested_textures_only(&p, &["specular_reflectance"])?;
                 let (eta, k) = self.conductor_ior(&p)?;
                 let specular_reflectance =
                     self.color(&p, "specular_reflectance", false, 1.0)?;
@@ -806,15 +796,7 @@ impl Loader {
                 }
             }
             "dielectric" | "thindielectric" | "roughdielectric" => {
-                for o in &p.objects {
-                    if o.tag == "texture" {
-                        return Err(texture_unsupported(o));
-                    }
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
-                    ));
-                }
+                nested_textures_only(&p, &["specular_reflectance", "specular_transmittance"])?;
                 let int_ior = self.ior(&p, "int_ior", DEFAULT_INT_IOR)?;
                 let ext_ior = self.ior(&p, "ext_ior", DEFAULT_EXT_IOR)?;
                 let rough = p.ty == "roughdielectric";

@@ -80,6 +80,17 @@ fn errors() {
     assert!(e.contains("must be positive"), "{e}");
     let e = err(r#"<bsdf type="dielectric"><float name="alpha" value="0.1"/></bsdf>"#).to_string();
     assert!(e.contains("unknown parameter \"alpha\""), "{e}");
-    let e = err(r#"<bsdf type="thindielectric"><texture name="specular_reflectance" type="checkerboard"/></bsdf>"#).to_string();
-    assert!(e.contains("takes no texture"), "{e}");
+    // Tints may be textures; the indices of refraction may not.
+    let e = err(r#"<bsdf type="thindielectric"><texture name="int_ior" type="checkerboard"/></bsdf>"#).to_string();
+    assert!(e.contains("int_ior") && e.contains("texture"), "{e}");
+    let d = lightpath_scene::load_mitsuba_str(
+        r#"<scene version="3.0.0"><sensor type="perspective"/><shape type="rectangle"><bsdf type="dielectric">
+           <texture name="specular_transmittance" type="checkerboard"/></bsdf></shape></scene>"#,
+        std::path::Path::new("."),
+        &[],
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
+    .desc;
+    let lightpath::scene::BsdfDesc::Dielectric(g) = &d.shapes[0].material.front else { panic!() };
+    assert!(matches!(g.specular_transmittance, lightpath::texture::Texture::Checkerboard(_)));
 }
