@@ -129,16 +129,6 @@ fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
     )
 }
 
-/// Errors on any nested element of a BSDF that takes none (textures are reported as
-/// unsupported).
-fn no_nested_objects(p: &Plugin) -> Result<()> {
-    match p.objects.first() {
-        None => Ok(()),
-        Some(o) if o.tag == "texture" => Err(texture_unsupported(o)),
-        Some(o) => Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
-    }
-}
-
 /// An index of refraction given as a float or a material name (case-insensitive).
 fn ior_value(p: &Plugin, name: &str, default: &str) -> Result<f64> {
     let (value, loc) = match p.props.get(name) {
@@ -880,7 +870,7 @@ impl Loader {
                 }
             }
             "plastic" => {
-                no_nested_objects(&p)?;
+                nested_textures_only(&p, &["diffuse_reflectance", "specular_reflectance"])?;
                 let desc = PlasticDesc {
                     diffuse_reflectance: (self.color(&p, "diffuse_reflectance", false, 0.5)?),
                     specular_reflectance: (self.color(&p, "specular_reflectance", false, 1.0)?),
@@ -891,7 +881,7 @@ impl Loader {
                 Bsdf::One(BsdfDesc::Plastic(desc))
             }
             "roughplastic" => {
-                no_nested_objects(&p)?;
+                nested_textures_only(&p, &["diffuse_reflectance", "specular_reflectance"])?;
                 let diffuse = self.color(&p, "diffuse_reflectance", false, 0.5)?;
                 let specular = self.color(&p, "specular_reflectance", false, 1.0)?;
                 let eta = ior_ratio(&p, true)?;
@@ -946,7 +936,7 @@ impl Loader {
                 Bsdf::One(BsdfDesc::RoughPlastic(RoughPlasticDesc::new(diffuse, specular, kind, alpha as f32, eta, nonlinear)))
             }
             "principled" => {
-                no_nested_objects(&p)?;
+                nested_textures_only(&p, &["base_color"])?;
                 let d = PrincipledDesc::mitsuba_default();
                 let f = |name: &str, default: &Texture| -> Result<Texture> {
                     Ok(match p.props.float(name)? {

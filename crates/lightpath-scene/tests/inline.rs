@@ -708,3 +708,23 @@ fn default_bsdf_of_emitters_is_black() {
     assert_eq!(refl(&d, 0), Rgb::splat(0.0));
     assert_eq!(refl(&d, 1), Rgb::splat(0.5));
 }
+
+/// Colour parameters of the layered models take textures too; their scalar ones do not yet.
+#[test]
+fn layered_models_take_colour_textures() {
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="plastic"><texture name="diffuse_reflectance" type="checkerboard"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principled"><texture name="base_color" type="checkerboard"/></bsdf></shape>"#,
+    ));
+    let BsdfDesc::Plastic(p) = &d.shapes[0].material.front else { panic!() };
+    assert!(matches!(p.diffuse_reflectance, Texture::Checkerboard(_)));
+    let BsdfDesc::Principled(q) = &d.shapes[1].material.front else { panic!() };
+    assert!(matches!(q.base_color, Texture::Checkerboard(_)));
+    let e = load_mitsuba_str(
+        &scene(r#"<shape type="rectangle"><bsdf type="principled"><texture name="roughness" type="checkerboard"/></bsdf></shape>"#),
+        Path::new("."),
+        &[],
+    )
+    .unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+}
