@@ -550,7 +550,7 @@ impl Loader {
                     format!(
                         "parameter \"{name}\" of {} must be an rgb, spectrum or float, found <{}>",
                         p.owner(),
-                        kind(other)
+                        other.kind()
                     ),
                 )),
             };
@@ -630,7 +630,7 @@ impl Loader {
                 format!(
                     "parameter \"{name}\" of {} must be a float or a medium name, found <{}>",
                     p.owner(),
-                    kind(other)
+                    other.kind()
                 ),
             )),
         }
@@ -660,7 +660,7 @@ impl Loader {
                     format!(
                         "parameter \"{name}\" of {} must be an rgb, spectrum or float, found <{}>",
                         p.owner(),
-                        kind(other)
+                        other.kind()
                     ),
                 ))
             }
@@ -2115,16 +2115,3 @@ impl Loader {
     }
 }
 
-fn kind(v: &Value) -> &'static str {
-    match v {
-        Value::Integer(_) => "integer",
-        Value::Float(_) => "float",
-        Value::Boolean(_) => "boolean",
-        Value::String(_) => "string",
-        Value::Rgb(_) => "rgb",
-        Value::Spectrum(_) => "spectrum",
-        Value::Point(_) => "point",
-        Value::Vector(_) => "vector",
-        Value::Transform(_) => "transform",
-    }
-}

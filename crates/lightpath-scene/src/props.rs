@@ -22,7 +22,8 @@ pub enum Value {
 }
 
 impl Value {
-    fn kind(&self) -> &'static str {
+    /// The tag name of the value's type, for messages.
+    pub fn kind(&self) -> &'static str {
         match self {
             Value::Integer(_) => "integer",
             Value::Float(_) => "float",

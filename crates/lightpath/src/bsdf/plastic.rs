@@ -165,8 +165,7 @@ impl Plastic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::testutil::{albedo, check_consistency, check_reciprocity, grazing_wos};
-    use crate::testing::Chi2Test;
+    use crate::bsdf::testutil::{albedo, assert_sample_matches_pdf, check_consistency, check_reciprocity, grazing_wos};
 
     const R: TransportMode = TransportMode::Radiance;
     /// χ² tests in this module (Šidák family).
@@ -185,16 +184,7 @@ mod tests {
         for (rho, nl) in [(0.5, false), (0.9, true)] {
             let b = plastic(rho, nl);
             for wo in grazing_wos().into_iter().take(3) {
-                Chi2Test::spherical(format!("plastic_{i}"))
-                    .test_count(FAMILY)
-                    .run_with_rng(
-                        |rng| {
-                            let s = b.sample(wo, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()), R)?;
-                            (!s.is_specular()).then_some(s.wi)
-                        },
-                        |wi: Vec3| b.pdf(wo, wi, R),
-                    )
-                    .assert_passed();
+                assert_sample_matches_pdf(&format!("plastic_{i}"), FAMILY, wo, |wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.pdf(wo, wi, R));
                 i += 1;
             }
         }

@@ -343,8 +343,7 @@ impl Principled {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::testutil::{albedo, check_consistency, check_reciprocity, grazing_wos};
-    use crate::testing::Chi2Test;
+    use crate::bsdf::testutil::{albedo, assert_sample_matches_pdf, check_consistency, check_reciprocity, grazing_wos};
 
     const R: TransportMode = TransportMode::Radiance;
     /// χ² tests in this module (Šidák family).
@@ -368,13 +367,7 @@ mod tests {
             let b = d.evaluate(&TextureContext::default());
             let wos = grazing_wos();
             for wo in [wos[1], wos[3]] {
-                Chi2Test::spherical(format!("principled_{name}_{i}"))
-                    .test_count(FAMILY)
-                    .run_with_rng(
-                        |rng| b.sample(wo, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()), R).map(|s| s.wi),
-                        |wi: Vec3| b.pdf(wo, wi, R),
-                    )
-                    .assert_passed();
+                assert_sample_matches_pdf(&format!("principled_{name}_{i}"), FAMILY, wo, |wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.pdf(wo, wi, R));
                 i += 1;
             }
         }

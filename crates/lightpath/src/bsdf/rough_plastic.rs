@@ -290,8 +290,7 @@ impl RoughPlastic {
 mod tests {
     use super::*;
     use crate::bsdf::fresnel::fresnel_diffuse_reflectance;
-    use crate::bsdf::testutil::{albedo, check_consistency, check_reciprocity, grazing_wos, min_channel};
-    use crate::testing::Chi2Test;
+    use crate::bsdf::testutil::{albedo, assert_sample_matches_pdf, check_consistency, check_reciprocity, grazing_wos, min_channel};
 
     const R: TransportMode = TransportMode::Radiance;
     /// χ² tests in this module (Šidák family).
@@ -346,13 +345,7 @@ mod tests {
             let all = grazing_wos();
             for k in wos {
                 let wo = all[k];
-                Chi2Test::spherical(format!("roughplastic_{i}"))
-                    .test_count(FAMILY)
-                    .run_with_rng(
-                        |rng| b.sample(wo, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()), R).map(|s| s.wi),
-                        |wi: Vec3| b.pdf(wo, wi, R),
-                    )
-                    .assert_passed();
+                assert_sample_matches_pdf(&format!("roughplastic_{i}"), FAMILY, wo, |wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.pdf(wo, wi, R));
                 i += 1;
             }
         }

@@ -92,3 +92,24 @@ pub fn albedo(wo: Vec3, sample: impl Fn(Vec3, f32, Vec2) -> Option<BsdfSample>) 
 pub fn min_channel(c: Rgb) -> f32 {
     c.r.min(c.g).min(c.b)
 }
+
+/// Chi-square test (spherical domain) of the non-delta directions `sample(wo, uc, u)` draws
+/// against `pdf(wo, wi)`, one member of a Šidák family of `family` tests.
+pub fn assert_sample_matches_pdf(
+    name: &str,
+    family: usize,
+    wo: Vec3,
+    sample: impl Fn(Vec3, f32, Vec2) -> Option<BsdfSample>,
+    pdf: impl Fn(Vec3, Vec3) -> f32,
+) {
+    crate::testing::Chi2Test::spherical(name)
+        .test_count(family)
+        .run_with_rng(
+            |rng| {
+                let s = sample(wo, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()))?;
+                (!s.is_specular()).then_some(s.wi)
+            },
+            |wi: Vec3| pdf(wo, wi),
+        )
+        .assert_passed();
+}
