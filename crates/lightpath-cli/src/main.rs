@@ -36,7 +36,8 @@ fn load(args: &RenderArgs) -> Result<(SceneDesc, Vec<String>)> {
             Ok((lightpath::scene::cornell_box(), Vec::new()))
         }
         Some(path) => {
-            let loaded = lightpath_scene::load_scene(path, &args.define).with_context(|| format!("loading {}", path.display()))?;
+            let loaded = lightpath_scene::load_scene(path, &args.define)
+                .with_context(|| format!("loading {}", path.display()))?;
             Ok((loaded.desc, loaded.warnings))
         }
     }
@@ -137,7 +138,9 @@ fn render(args: RenderArgs) -> Result<()> {
         });
         let text = serde_json::to_string_pretty(&json)? + "\n";
         let tmp = path.with_file_name(format!(".{}.tmp", path.file_name().unwrap_or_default().to_string_lossy()));
-        std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, path)).with_context(|| format!("writing {}", path.display()))?;
+        std::fs::write(&tmp, text)
+            .and_then(|_| std::fs::rename(&tmp, path))
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     if !args.quiet {
         let names: Vec<String> = outputs.iter().map(|o| o.display().to_string()).collect();

@@ -65,7 +65,14 @@ fn write_png(tmp: &Path, image: &Image, exposure: f32) -> Result<()> {
         .iter()
         .flat_map(|px| px.map(|v| (srgb_encode((v * scale).clamp(0.0, 1.0)) * 255.0 + 0.5) as u8))
         .collect();
-    image::save_buffer_with_format(tmp, &bytes, image.width, image.height, image::ExtendedColorType::Rgb8, image::ImageFormat::Png)?;
+    image::save_buffer_with_format(
+        tmp,
+        &bytes,
+        image.width,
+        image.height,
+        image::ExtendedColorType::Rgb8,
+        image::ImageFormat::Png,
+    )?;
     Ok(())
 }
 

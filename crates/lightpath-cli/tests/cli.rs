@@ -13,7 +13,27 @@ fn renders_every_format_and_writes_stats() {
     let dir = tempfile::tempdir().unwrap();
     let out = lightpath(
         dir.path(),
-        &["render", "--spp", "2", "--width", "24", "--height", "16", "--threads", "2", "-o", "a.png", "-o", "a.exr", "-o", "a.hdr", "--variance", "--stats-json", "s.json", "--quiet"],
+        &[
+            "render",
+            "--spp",
+            "2",
+            "--width",
+            "24",
+            "--height",
+            "16",
+            "--threads",
+            "2",
+            "-o",
+            "a.png",
+            "-o",
+            "a.exr",
+            "-o",
+            "a.hdr",
+            "--variance",
+            "--stats-json",
+            "s.json",
+            "--quiet",
+        ],
     );
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     for f in ["a.png", "a.exr", "a.hdr"] {
@@ -21,7 +41,8 @@ fn renders_every_format_and_writes_stats() {
     }
     let png = image::open(dir.path().join("a.png")).unwrap();
     assert_eq!((png.width(), png.height()), (24, 16));
-    let stats: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap()).unwrap();
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap()).unwrap();
     for key in ["spp", "width", "height", "seconds", "samples_per_second", "rays_traced", "nan_samples", "threads"] {
         assert!(stats.get(key).is_some(), "stats lack {key}: {stats}");
     }
@@ -31,7 +52,8 @@ fn renders_every_format_and_writes_stats() {
     assert_eq!(stats["nan_samples"], 0);
     assert!(stats["rays_traced"].as_u64().unwrap() >= 24 * 16 * 2);
     // No temporary files are left behind.
-    let names: Vec<String> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
 }
 
@@ -67,7 +89,11 @@ const HEAD: &str = r#"<scene version="3.0.0">
 
 #[test]
 fn malformed_xml_names_file_and_line() {
-    let e = failing_render("bad.xml", &format!("{HEAD}<shape type=\"obj\">\n<string name=\"filename\" value=\"x.obj\"\n</scene>"), &[]);
+    let e = failing_render(
+        "bad.xml",
+        &format!("{HEAD}<shape type=\"obj\">\n<string name=\"filename\" value=\"x.obj\"\n</scene>"),
+        &[],
+    );
     assert!(e.contains("bad.xml:"), "{e}");
 }
 
@@ -79,14 +105,22 @@ fn unknown_plugin_is_named_with_its_line() {
 
 #[test]
 fn missing_mesh_file_is_named() {
-    let e = failing_render("m.xml", &format!("{HEAD}<shape type=\"obj\"><string name=\"filename\" value=\"nowhere.obj\"/></shape>\n</scene>"), &[]);
+    let e = failing_render(
+        "m.xml",
+        &format!("{HEAD}<shape type=\"obj\"><string name=\"filename\" value=\"nowhere.obj\"/></shape>\n</scene>"),
+        &[],
+    );
     assert!(e.contains("nowhere.obj"), "{e}");
 }
 
 #[test]
 fn nan_vertex_is_rejected_with_its_line() {
     let obj = "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n";
-    let e = failing_render("n.xml", &format!("{HEAD}<shape type=\"obj\"><string name=\"filename\" value=\"tri.obj\"/></shape>\n</scene>"), &[("tri.obj", obj)]);
+    let e = failing_render(
+        "n.xml",
+        &format!("{HEAD}<shape type=\"obj\"><string name=\"filename\" value=\"tri.obj\"/></shape>\n</scene>"),
+        &[("tri.obj", obj)],
+    );
     assert!(e.contains("tri.obj") && e.contains('3'), "{e}");
 }
 

@@ -93,7 +93,8 @@ fn furnace_inside_is_one() {
         eprintln!("skipping furnace_inside_is_one: ../shared/references not found");
         return;
     };
-    let desc = load(&shared.join("references/furnace_inside/scene.xml"), &[("spp", "256"), ("resx", "32"), ("resy", "32")]);
+    let desc =
+        load(&shared.join("references/furnace_inside/scene.xml"), &[("spp", "256"), ("resx", "32"), ("resy", "32")]);
     let (film, _) = render_desc(desc);
     assert_pixels_equal(&film, |_| 1.0, StdError::Pooled);
 }
@@ -101,7 +102,13 @@ fn furnace_inside_is_one() {
 #[test]
 fn erfc_matches_known_values() {
     // erfc(1) = 0.157299207050285, erfc(3) = 2.20904969985854e-5, erfc(5) = 1.53745979442803e-12
-    for (x, v) in [(0.0, 1.0), (1.0, 0.157299207050285), (3.0, 2.20904969985854e-5), (5.0, 1.53745979442803e-12), (-1.0, 1.842700792949715)] {
+    for (x, v) in [
+        (0.0, 1.0),
+        (1.0, 0.157299207050285),
+        (3.0, 2.20904969985854e-5),
+        (5.0, 1.53745979442803e-12),
+        (-1.0, 1.842700792949715),
+    ] {
         assert!((erfc(x) - v).abs() <= 2e-7 * v, "erfc({x}) = {} vs {v}", erfc(x));
     }
 }

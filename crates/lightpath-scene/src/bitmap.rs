@@ -112,11 +112,7 @@ fn load_other(path: &Path, raw: bool, loc: &Location) -> Result<Decoded> {
     let color = img.color();
     let float = matches!(color, image::ColorType::Rgb32F | image::ColorType::Rgba32F);
     let grey = !color.has_color();
-    let (channels, mut data) = if grey {
-        (1, img.to_luma32f().into_raw())
-    } else {
-        (3, img.to_rgb32f().into_raw())
-    };
+    let (channels, mut data) = if grey { (1, img.to_luma32f().into_raw()) } else { (3, img.to_rgb32f().into_raw()) };
     if !float && !raw {
         for v in &mut data {
             *v = srgb_to_linear(*v);

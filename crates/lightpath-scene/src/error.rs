@@ -18,19 +18,11 @@ pub struct Location {
 impl Location {
     /// A position in a file.
     pub fn new(file: impl Into<PathBuf>, line: u32, column: u32) -> Location {
-        Location {
-            file: file.into(),
-            line,
-            column,
-        }
+        Location { file: file.into(), line, column }
     }
     /// A whole file, no position.
     pub fn file(file: impl Into<PathBuf>) -> Location {
-        Location {
-            file: file.into(),
-            line: 0,
-            column: 0,
-        }
+        Location { file: file.into(), line: 0, column: 0 }
     }
 }
 
@@ -81,23 +73,11 @@ pub struct LoadError {
 
 impl LoadError {
     /// A new error.
-    pub fn new(
-        kind: ErrorKind,
-        location: Option<Location>,
-        message: impl Into<String>,
-    ) -> LoadError {
-        LoadError {
-            kind,
-            location,
-            message: message.into(),
-        }
+    pub fn new(kind: ErrorKind, location: Option<Location>, message: impl Into<String>) -> LoadError {
+        LoadError { kind, location, message: message.into() }
     }
     pub(crate) fn io(location: Option<Location>, path: &Path, err: &std::io::Error) -> LoadError {
-        LoadError::new(
-            ErrorKind::Io,
-            location,
-            format!("cannot read \"{}\": {err}", path.display()),
-        )
+        LoadError::new(ErrorKind::Io, location, format!("cannot read \"{}\": {err}", path.display()))
     }
     pub(crate) fn parse(location: Location, message: impl Into<String>) -> LoadError {
         LoadError::new(ErrorKind::Parse, Some(location), message)

@@ -40,12 +40,7 @@ pub struct LoadedScene {
 /// Loads a scene file, choosing the loader by extension (`.xml`: Mitsuba 3). `defines` override
 /// the scene's `<default>` parameters, like Mitsuba's `-D name=value`.
 pub fn load_scene(path: &Path, defines: &[(String, String)]) -> Result<LoadedScene> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("xml") => load_mitsuba(path, defines),
         Some(ext) => Err(LoadError::new(
             ErrorKind::Unsupported,
@@ -62,40 +57,23 @@ pub fn load_scene(path: &Path, defines: &[(String, String)]) -> Result<LoadedSce
 
 /// Loads a Mitsuba 3 XML scene file.
 pub fn load_mitsuba(path: &Path, defines: &[(String, String)]) -> Result<LoadedScene> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| LoadError::io(Some(Location::file(path)), path, &e))?;
+    let text = std::fs::read_to_string(path).map_err(|e| LoadError::io(Some(Location::file(path)), path, &e))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let dir = if dir.as_os_str().is_empty() {
-        std::path::PathBuf::from(".")
-    } else {
-        dir
-    };
+    let dir = if dir.as_os_str().is_empty() { std::path::PathBuf::from(".") } else { dir };
     load_impl(&text, path, &dir, defines)
 }
 
 /// Loads a Mitsuba 3 XML scene from a string (messages name it `<string>`); relative file names
 /// resolve against `base_dir`.
-pub fn load_mitsuba_str(
-    xml: &str,
-    base_dir: &Path,
-    defines: &[(String, String)],
-) -> Result<LoadedScene> {
+pub fn load_mitsuba_str(xml: &str, base_dir: &Path, defines: &[(String, String)]) -> Result<LoadedScene> {
     load_impl(xml, Path::new("<string>"), base_dir, defines)
 }
 
-fn load_impl(
-    text: &str,
-    file: &Path,
-    dir: &Path,
-    defines: &[(String, String)],
-) -> Result<LoadedScene> {
+fn load_impl(text: &str, file: &Path, dir: &Path, defines: &[(String, String)]) -> Result<LoadedScene> {
     let tree = xml::parse_tree(text, file, dir, defines)?;
     let loader = mitsuba::Loader::new(dir.to_path_buf(), tree.paths.clone());
     let (desc, mut warnings) = loader.load(&tree)?;
     let mut all = tree.warnings.clone();
     all.append(&mut warnings);
-    Ok(LoadedScene {
-        desc,
-        warnings: all,
-    })
+    Ok(LoadedScene { desc, warnings: all })
 }

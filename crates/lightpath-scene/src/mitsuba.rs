@@ -6,34 +6,27 @@ use crate::props::{parse_float, parse_floats, parse_xyz, Props, Value};
 use crate::spectrum::{parse_spd, Spectrum};
 use crate::xml::{resolve_path, Elem, Tree};
 use glam::{DMat4, DVec3, Vec3};
-use lightpath::color::Rgb;
-use lightpath::geometry::TriangleMesh;
+use lightpath::bsdf::conductor_presets::{conductor_preset, conductor_preset_names};
 use lightpath::bsdf::microfacet::MicrofacetKind;
 use lightpath::bsdf::principled::eta_from_specular;
-use lightpath::bsdf::{PlasticDesc, PrincipledDesc, RoughPlasticDesc};
-use lightpath::bsdf::conductor_presets::{conductor_preset, conductor_preset_names};
-use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
-use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Texture, UvTransform, WrapMode};
-use lightpath::bsdf::{lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
-use lightpath::scene::{LightDesc, Parameterization, Projection,
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, MaterialDesc, SamplerDesc,
-    SceneDesc, ShapeDesc, Strategy,
+use lightpath::bsdf::{
+    lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS,
 };
+use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
+use lightpath::bsdf::{PlasticDesc, PrincipledDesc, RoughPlasticDesc};
+use lightpath::color::Rgb;
+use lightpath::geometry::TriangleMesh;
+use lightpath::scene::{
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, MaterialDesc, Parameterization,
+    Projection, SamplerDesc, SceneDesc, ShapeDesc, Strategy,
+};
+use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-const PROPERTY_TAGS: &[&str] = &[
-    "integer",
-    "float",
-    "boolean",
-    "string",
-    "rgb",
-    "spectrum",
-    "point",
-    "vector",
-    "transform",
-];
+const PROPERTY_TAGS: &[&str] =
+    &["integer", "float", "boolean", "string", "rgb", "spectrum", "point", "vector", "transform"];
 const OBJECT_TAGS: &[&str] = &[
     "bsdf",
     "emitter",
@@ -68,8 +61,18 @@ fn nested_textures_only(p: &Plugin, textured: &[&str]) -> Result<()> {
 
 /// The BSDF plugins the loader reads, for error messages.
 const BSDF_TYPES: &[&str] = &[
-    "diffuse", "twosided", "conductor", "roughconductor", "dielectric", "roughdielectric", "thindielectric", "plastic",
-    "roughplastic", "principled", "normalmap", "bumpmap",
+    "diffuse",
+    "twosided",
+    "conductor",
+    "roughconductor",
+    "dielectric",
+    "roughdielectric",
+    "thindielectric",
+    "plastic",
+    "roughplastic",
+    "principled",
+    "normalmap",
+    "bumpmap",
 ];
 
 /// A BSDF as declared: a plain one-sided model, or a `twosided` material.
@@ -119,14 +122,7 @@ pub struct Loader {
 
 fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
     let t = e.attr("type").unwrap();
-    LoadError::unsupported(
-        &t.loc,
-        format!(
-            "unsupported {} type \"{ty}\" (supported: {})",
-            e.tag,
-            supported.join(", ")
-        ),
-    )
+    LoadError::unsupported(&t.loc, format!("unsupported {} type \"{ty}\" (supported: {})", e.tag, supported.join(", ")))
 }
 
 /// An index of refraction given as a float or a material name (case-insensitive).
@@ -158,10 +154,16 @@ fn ior_value(p: &Plugin, name: &str, default: &str) -> Result<f64> {
 fn ior_ratio(p: &Plugin, distinct: bool) -> Result<f32> {
     let int_ior = ior_value(p, "int_ior", "polypropylene")?;
     let ext_ior = ior_value(p, "ext_ior", "air")?;
-    if !(int_ior > 0.0 && ext_ior > 0.0 && int_ior.is_finite() && ext_ior.is_finite()) || (distinct && int_ior == ext_ior) {
+    if !(int_ior > 0.0 && ext_ior > 0.0 && int_ior.is_finite() && ext_ior.is_finite())
+        || (distinct && int_ior == ext_ior)
+    {
         return Err(LoadError::invalid(
             &p.elem.loc,
-            format!("{}: indices of refraction int_ior {int_ior} and ext_ior {ext_ior} must be positive{}", p.owner(), if distinct { " and differ" } else { "" }),
+            format!(
+                "{}: indices of refraction int_ior {int_ior} and ext_ior {ext_ior} must be positive{}",
+                p.owner(),
+                if distinct { " and differ" } else { "" }
+            ),
         ));
     }
     Ok((int_ior / ext_ior) as f32)
@@ -169,10 +171,7 @@ fn ior_ratio(p: &Plugin, distinct: bool) -> Result<f32> {
 
 fn texture_unsupported(e: &Elem) -> LoadError {
     let ty = e.attr_value("type").unwrap_or("?");
-    let name = e
-        .attr_value("name")
-        .map(|n| format!(" for \"{n}\""))
-        .unwrap_or_default();
+    let name = e.attr_value("name").map(|n| format!(" for \"{n}\"")).unwrap_or_default();
     LoadError::unsupported(
         &e.loc,
         format!("unsupported <texture type=\"{ty}\">{name}: this parameter takes no texture (give an rgb, spectrum or float)"),
@@ -240,7 +239,9 @@ pub fn parse_transform(e: &Elem) -> Result<DMat4> {
                         let v = parse_floats(a, &[3], "<rotate> axis")?;
                         DVec3::new(v[0], v[1], v[2])
                     }
-                    Some(a) => return Err(LoadError::invalid(&a.loc, "<rotate>: give the axis once (axis, value or x/y/z)")),
+                    Some(a) => {
+                        return Err(LoadError::invalid(&a.loc, "<rotate>: give the axis once (axis, value or x/y/z)"))
+                    }
                     None => parse_xyz(op, 0.0, false)?,
                 };
                 let a = op.require("angle")?;
@@ -258,7 +259,22 @@ pub fn parse_transform(e: &Elem) -> Result<DMat4> {
                 } else {
                     let r = |i: usize, j: usize| v[i * 3 + j];
                     DMat4::from_cols_array(&[
-                        r(0, 0), r(1, 0), r(2, 0), 0.0, r(0, 1), r(1, 1), r(2, 1), 0.0, r(0, 2), r(1, 2), r(2, 2), 0.0, 0.0, 0.0, 0.0, 1.0,
+                        r(0, 0),
+                        r(1, 0),
+                        r(2, 0),
+                        0.0,
+                        r(0, 1),
+                        r(1, 1),
+                        r(2, 1),
+                        0.0,
+                        r(0, 2),
+                        r(1, 2),
+                        r(2, 2),
+                        0.0,
+                        0.0,
+                        0.0,
+                        0.0,
+                        1.0,
                     ])
                 }
             }
@@ -274,54 +290,46 @@ pub fn parse_transform(e: &Elem) -> Result<DMat4> {
                     None => (t - o).normalize_or_zero().any_orthonormal_vector(),
                 };
                 let Some(l) = lightpath::math::look_at(o, t, up) else {
-                    return Err(LoadError::invalid(&op.loc, "<lookat>: origin equals target, or up is parallel to the view direction"));
+                    return Err(LoadError::invalid(
+                        &op.loc,
+                        "<lookat>: origin equals target, or up is parallel to the view direction",
+                    ));
                 };
                 l.as_dmat4()
             }
             other => {
                 return Err(LoadError::invalid(
                     &op.loc,
-                    format!("unknown transform operation <{other}> (supported: translate, rotate, scale, matrix, lookat)"),
+                    format!(
+                        "unknown transform operation <{other}> (supported: translate, rotate, scale, matrix, lookat)"
+                    ),
                 ))
             }
         };
         if !op.children.is_empty() {
-            return Err(LoadError::invalid(
-                &op.loc,
-                format!("{what} cannot have children"),
-            ));
+            return Err(LoadError::invalid(&op.loc, format!("{what} cannot have children")));
         }
         m = t * m;
     }
     Ok(m)
 }
 
-fn parse_property(
-    e: &Elem,
-    base_dirs: &[PathBuf],
-    paths: &[PathBuf],
-) -> Result<(String, Value, Location)> {
+fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<(String, Value, Location)> {
     let name = e.require("name")?.value.clone();
     let value_attr = || e.require("value");
-    let vloc = e
-        .attr("value")
-        .map(|a| a.loc.clone())
-        .unwrap_or_else(|| e.loc.clone());
+    let vloc = e.attr("value").map(|a| a.loc.clone()).unwrap_or_else(|| e.loc.clone());
     let what = format!("<{} name=\"{name}\">", e.tag);
     if e.tag != "transform" && !e.children.is_empty() {
-        return Err(LoadError::invalid(
-            &e.loc,
-            format!("{what} cannot have children"),
-        ));
+        return Err(LoadError::invalid(&e.loc, format!("{what} cannot have children")));
     }
     let v = match e.tag.as_str() {
         "integer" => {
             e.check_attrs(&["name", "value"])?;
             let a = value_attr()?;
             let t = a.value.trim();
-            Value::Integer(t.parse::<i64>().map_err(|_| {
-                LoadError::invalid(&a.loc, format!("{what}: invalid integer \"{t}\""))
-            })?)
+            Value::Integer(
+                t.parse::<i64>().map_err(|_| LoadError::invalid(&a.loc, format!("{what}: invalid integer \"{t}\"")))?,
+            )
         }
         "float" => {
             e.check_attrs(&["name", "value"])?;
@@ -337,10 +345,7 @@ fn parse_property(
                 _ => {
                     return Err(LoadError::invalid(
                         &a.loc,
-                        format!(
-                            "{what}: invalid boolean \"{}\" (expected true or false)",
-                            a.value
-                        ),
+                        format!("{what}: invalid boolean \"{}\" (expected true or false)", a.value),
                     ))
                 }
             })
@@ -352,11 +357,7 @@ fn parse_property(
         "rgb" => {
             e.check_attrs(&["name", "value"])?;
             let v = parse_floats(value_attr()?, &[1, 3], &what)?;
-            Value::Rgb(if v.len() == 1 {
-                [v[0]; 3]
-            } else {
-                [v[0], v[1], v[2]]
-            })
+            Value::Rgb(if v.len() == 1 { [v[0]; 3] } else { [v[0], v[1], v[2]] })
         }
         "spectrum" => {
             e.check_attrs(&["name", "value", "filename"])?;
@@ -371,9 +372,7 @@ fn parse_property(
                             let Some((w, v)) = t.split_once(':') else {
                                 return Err(LoadError::invalid(
                                     &a.loc,
-                                    format!(
-                                        "{what}: expected wavelength:value pairs, found \"{t}\""
-                                    ),
+                                    format!("{what}: expected wavelength:value pairs, found \"{t}\""),
                                 ));
                             };
                             wl.push(parse_float(w, &a.loc, &what)?);
@@ -423,12 +422,7 @@ fn parse_property(
 
 impl Loader {
     pub fn new(main_dir: PathBuf, paths: Vec<PathBuf>) -> Loader {
-        Loader {
-            main_dir,
-            paths,
-            warnings: Vec::new(),
-            named: HashMap::new(),
-        }
+        Loader { main_dir, paths, warnings: Vec::new(), named: HashMap::new() }
     }
 
     fn dirs(&self, e: &Elem) -> Vec<PathBuf> {
@@ -454,19 +448,11 @@ impl Loader {
             } else {
                 return Err(LoadError::invalid(
                     &c.loc,
-                    format!(
-                        "unknown element <{}> inside <{} type=\"{ty}\">",
-                        c.tag, e.tag
-                    ),
+                    format!("unknown element <{}> inside <{} type=\"{ty}\">", c.tag, e.tag),
                 ));
             }
         }
-        Ok(Plugin {
-            elem: e,
-            ty,
-            props,
-            objects,
-        })
+        Ok(Plugin { elem: e, ty, props, objects })
     }
 
     fn register(&mut self, e: &Elem, v: Named) -> Result<()> {
@@ -487,10 +473,7 @@ impl Loader {
         let id = e.require("id")?;
         match self.named.get(&id.value) {
             Some((n, _)) => Ok(n.clone()),
-            None => Err(LoadError::invalid(
-                &id.loc,
-                format!("<ref> to unknown id \"{}\"", id.value),
-            )),
+            None => Err(LoadError::invalid(&id.loc, format!("<ref> to unknown id \"{}\"", id.value))),
         }
     }
 
@@ -498,13 +481,14 @@ impl Loader {
     /// name=… id=…>` to one, else an rgb, spectrum or float (a constant texture) with Mitsuba's
     /// conversion rules. Reflectances must lie in [0, 1], emitted quantities be non-negative.
     fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Texture> {
-        if let Some(o) = p
-            .objects
-            .iter()
-            .find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
+        if let Some(o) =
+            p.objects.iter().find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
         {
             if p.props.has(name) {
-                return Err(LoadError::invalid(&o.loc, format!("parameter \"{name}\" of {} is given twice", p.owner())));
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    format!("parameter \"{name}\" of {} is given twice", p.owner()),
+                ));
             }
             let t = self.texture(o)?;
             let (lo, hi) = (t.min_value(), t.max_value());
@@ -523,42 +507,35 @@ impl Loader {
 
     /// A colour parameter that cannot be textured (emitted radiance).
     fn color_value(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
-        if let Some(t) = p
-            .objects
-            .iter()
-            .find(|o| o.tag == "texture" && o.attr_value("name") == Some(name))
-        {
+        if let Some(t) = p.objects.iter().find(|o| o.tag == "texture" && o.attr_value("name") == Some(name)) {
             return Err(texture_unsupported(t));
         }
         let Some(prop) = p.props.get(name) else {
             return Ok(Rgb::splat(default as f32));
         };
-        let rgb =
-            match &prop.value {
-                Value::Float(v) => [*v; 3],
-                Value::Integer(v) => [*v as f64; 3],
-                Value::Rgb(c) => *c,
-                Value::Spectrum(s) => {
-                    let (c, warn) = s.to_rgb(emitter);
-                    if let Some(w) = warn {
-                        self.warnings.push(format!("{}: {w}", prop.loc));
-                    }
-                    c
+        let rgb = match &prop.value {
+            Value::Float(v) => [*v; 3],
+            Value::Integer(v) => [*v as f64; 3],
+            Value::Rgb(c) => *c,
+            Value::Spectrum(s) => {
+                let (c, warn) = s.to_rgb(emitter);
+                if let Some(w) = warn {
+                    self.warnings.push(format!("{}: {w}", prop.loc));
                 }
-                other => return Err(LoadError::invalid(
+                c
+            }
+            other => {
+                return Err(LoadError::invalid(
                     &prop.loc,
                     format!(
                         "parameter \"{name}\" of {} must be an rgb, spectrum or float, found <{}>",
                         p.owner(),
                         other.kind()
                     ),
-                )),
-            };
-        let bad = if emitter {
-            rgb.iter().any(|c| *c < 0.0)
-        } else {
-            rgb.iter().any(|c| !(0.0..=1.0).contains(c))
+                ))
+            }
         };
+        let bad = if emitter { rgb.iter().any(|c| *c < 0.0) } else { rgb.iter().any(|c| !(0.0..=1.0).contains(c)) };
         if bad {
             let range = if emitter { "non-negative" } else { "in [0, 1]" };
             return Err(LoadError::invalid(
@@ -705,10 +682,7 @@ impl Loader {
                 ));
             }
             if let Some(a) = p.props.get("alpha") {
-                return Err(LoadError::invalid(
-                    &a.loc,
-                    format!("{}: give either alpha or alpha_u/alpha_v", p.owner()),
-                ));
+                return Err(LoadError::invalid(&a.loc, format!("{}: give either alpha or alpha_u/alpha_v", p.owner())));
             }
             (p.props.float("alpha_u")?.unwrap(), p.props.float("alpha_v")?.unwrap())
         } else {
@@ -748,8 +722,7 @@ impl Loader {
                 let rough = p.ty == "roughconductor";
                 nested_textures_only(&p, &["specular_reflectance"])?;
                 let (eta, k) = self.conductor_ior(&p)?;
-                let specular_reflectance =
-                    self.color(&p, "specular_reflectance", false, 1.0)?;
+                let specular_reflectance = self.color(&p, "specular_reflectance", false, 1.0)?;
                 if rough {
                     let distribution = match p.props.string("distribution")? {
                         None | Some(("beckmann", _)) => MicrofacetKind::Beckmann,
@@ -757,10 +730,7 @@ impl Loader {
                         Some((other, prop)) => {
                             return Err(LoadError::invalid(
                                 &prop.value_loc,
-                                format!(
-                                    "unknown distribution \"{other}\" for {} (valid: beckmann, ggx)",
-                                    p.owner()
-                                ),
+                                format!("unknown distribution \"{other}\" for {} (valid: beckmann, ggx)", p.owner()),
                             ))
                         }
                     };
@@ -769,8 +739,15 @@ impl Loader {
                     p.props.bool_or("sample_visible", true)?;
                     let (alpha_u, alpha_v) = roughness(&p)?;
                     p.props.finish(&[
-                        "distribution", "alpha", "alpha_u", "alpha_v", "sample_visible", "material",
-                        "eta", "k", "specular_reflectance",
+                        "distribution",
+                        "alpha",
+                        "alpha_u",
+                        "alpha_v",
+                        "sample_visible",
+                        "material",
+                        "eta",
+                        "k",
+                        "specular_reflectance",
                     ])?;
                     Bsdf::One(BsdfDesc::RoughConductor(RoughConductorDesc {
                         distribution,
@@ -794,7 +771,10 @@ impl Loader {
                     let need = if rough { "positive and differ" } else { "positive" };
                     return Err(LoadError::invalid(
                         &e.loc,
-                        format!("{}: the interior and exterior indices of refraction ({int_ior}, {ext_ior}) must be {need}", p.owner()),
+                        format!(
+                            "{}: the interior and exterior indices of refraction ({int_ior}, {ext_ior}) must be {need}",
+                            p.owner()
+                        ),
                     ));
                 }
                 let specular_reflectance = self.color(&p, "specular_reflectance", false, 1.0)?;
@@ -803,11 +783,21 @@ impl Loader {
                 match p.ty.as_str() {
                     "dielectric" => {
                         p.props.finish(&common)?;
-                        Bsdf::One(BsdfDesc::Dielectric(DielectricDesc { int_ior, ext_ior, specular_reflectance, specular_transmittance }))
+                        Bsdf::One(BsdfDesc::Dielectric(DielectricDesc {
+                            int_ior,
+                            ext_ior,
+                            specular_reflectance,
+                            specular_transmittance,
+                        }))
                     }
                     "thindielectric" => {
                         p.props.finish(&common)?;
-                        Bsdf::One(BsdfDesc::ThinDielectric(ThinDielectricDesc { int_ior, ext_ior, specular_reflectance, specular_transmittance }))
+                        Bsdf::One(BsdfDesc::ThinDielectric(ThinDielectricDesc {
+                            int_ior,
+                            ext_ior,
+                            specular_reflectance,
+                            specular_transmittance,
+                        }))
                     }
                     _ => {
                         let (distribution, alpha_u, alpha_v) = self.microfacet(&p)?;
@@ -856,10 +846,7 @@ impl Loader {
                     1 => Bsdf::Two(MaterialDesc::two_sided(sides.pop().unwrap())),
                     2 => {
                         let back = sides.pop().unwrap();
-                        Bsdf::Two(MaterialDesc {
-                            front: sides.pop().unwrap(),
-                            back: Some(back),
-                        })
+                        Bsdf::Two(MaterialDesc { front: sides.pop().unwrap(), back: Some(back) })
                     }
                     n => {
                         return Err(LoadError::invalid(
@@ -899,23 +886,22 @@ impl Loader {
                         }
                     },
                 };
-                let alpha = match (p.props.float("alpha")?, p.props.float("alpha_u")?, p.props.float("alpha_v")?) {
-                    (Some(a), None, None) => a,
-                    (None, None, None) => 0.1,
-                    (None, Some(u), Some(v)) if u == v => u,
-                    (None, Some(_), Some(_)) => {
-                        return Err(LoadError::unsupported(
+                let alpha =
+                    match (p.props.float("alpha")?, p.props.float("alpha_u")?, p.props.float("alpha_v")?) {
+                        (Some(a), None, None) => a,
+                        (None, None, None) => 0.1,
+                        (None, Some(u), Some(v)) if u == v => u,
+                        (None, Some(_), Some(_)) => return Err(LoadError::unsupported(
                             &e.loc,
                             "roughplastic does not support anisotropic roughness (alpha_u ≠ alpha_v), as in Mitsuba",
-                        ))
-                    }
-                    _ => {
-                        return Err(LoadError::invalid(
-                            &e.loc,
-                            format!("{}: give either alpha or both alpha_u and alpha_v", p.owner()),
-                        ))
-                    }
-                };
+                        )),
+                        _ => {
+                            return Err(LoadError::invalid(
+                                &e.loc,
+                                format!("{}: give either alpha or both alpha_u and alpha_v", p.owner()),
+                            ))
+                        }
+                    };
                 if !(alpha.is_finite() && alpha >= 0.0) {
                     return Err(LoadError::invalid(&e.loc, format!("{}: alpha {alpha} must be ≥ 0", p.owner())));
                 }
@@ -933,7 +919,14 @@ impl Loader {
                     "alpha_v",
                     "sample_visible",
                 ])?;
-                Bsdf::One(BsdfDesc::RoughPlastic(RoughPlasticDesc::new(diffuse, specular, kind, alpha as f32, eta, nonlinear)))
+                Bsdf::One(BsdfDesc::RoughPlastic(RoughPlasticDesc::new(
+                    diffuse,
+                    specular,
+                    kind,
+                    alpha as f32,
+                    eta,
+                    nonlinear,
+                )))
             }
             "principled" => {
                 nested_textures_only(&p, &["base_color"])?;
@@ -961,7 +954,10 @@ impl Loader {
                 }
                 let eta = match (p.props.float("eta")?, p.props.float("specular")?) {
                     (Some(_), Some(_)) => {
-                        return Err(LoadError::invalid(&e.loc, format!("{}: give either eta or specular, not both", p.owner())))
+                        return Err(LoadError::invalid(
+                            &e.loc,
+                            format!("{}: give either eta or specular, not both", p.owner()),
+                        ))
                     }
                     (Some(eta), None) => eta as f32,
                     (None, Some(s)) => eta_from_specular(s as f32),
@@ -979,7 +975,8 @@ impl Loader {
                     clearcoat: f("clearcoat", &d.clearcoat)?,
                     clearcoat_gloss: f("clearcoat_gloss", &d.clearcoat_gloss)?,
                     eta,
-                    diffuse_reflectance_sampling_rate: p.props.float_or("diffuse_reflectance_sampling_rate", 1.0)? as f32,
+                    diffuse_reflectance_sampling_rate: p.props.float_or("diffuse_reflectance_sampling_rate", 1.0)?
+                        as f32,
                     main_specular_sampling_rate: p.props.float_or("main_specular_sampling_rate", 1.0)? as f32,
                     clearcoat_sampling_rate: p.props.float_or("clearcoat_sampling_rate", 1.0)? as f32,
                 };
@@ -1028,19 +1025,33 @@ impl Loader {
                 };
                 let dirs = self.dirs(e);
                 let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
-                    LoadError::new(ErrorKind::Io, Some(prop.value_loc.clone()), format!("image file \"{name}\" not found"))
+                    LoadError::new(
+                        ErrorKind::Io,
+                        Some(prop.value_loc.clone()),
+                        format!("image file \"{name}\" not found"),
+                    )
                 })?;
                 let raw = p.props.bool_or("raw", false)?;
                 let filter = match p.props.string("filter_type")? {
                     None | Some(("bilinear", _)) => FilterType::Bilinear,
                     Some(("nearest", _)) => FilterType::Nearest,
-                    Some((other, prop)) => return Err(LoadError::invalid(&prop.value_loc, format!("invalid filter_type \"{other}\" (expected nearest or bilinear)"))),
+                    Some((other, prop)) => {
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            format!("invalid filter_type \"{other}\" (expected nearest or bilinear)"),
+                        ))
+                    }
                 };
                 let wrap = match p.props.string("wrap_mode")? {
                     None | Some(("repeat", _)) => WrapMode::Repeat,
                     Some(("mirror", _)) => WrapMode::Mirror,
                     Some(("clamp", _)) => WrapMode::Clamp,
-                    Some((other, prop)) => return Err(LoadError::invalid(&prop.value_loc, format!("invalid wrap_mode \"{other}\" (expected repeat, mirror or clamp)"))),
+                    Some((other, prop)) => {
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            format!("invalid wrap_mode \"{other}\" (expected repeat, mirror or clamp)"),
+                        ))
+                    }
                 };
                 // Storage precision and GPU acceleration: no effect on lightpath's lookups.
                 p.props.string("format")?;
@@ -1048,14 +1059,17 @@ impl Loader {
                 let to_uv = self.to_uv(&p)?;
                 let img = crate::bitmap::load(&path, raw, &prop.value_loc)?;
                 let b = BitmapTexture::new(img.width, img.height, img.channels, img.data, filter, wrap, to_uv)
-                    .map_err(|err| LoadError::invalid(&prop.value_loc, format!("image \"{}\": {err}", path.display())))?;
+                    .map_err(|err| {
+                        LoadError::invalid(&prop.value_loc, format!("image \"{}\": {err}", path.display()))
+                    })?;
                 p.props.finish(&["filename", "raw", "filter_type", "wrap_mode", "to_uv", "format", "accel"])?;
                 Texture::Bitmap(Arc::new(b))
             }
             "checkerboard" => {
                 for o in &p.objects {
                     let named = o.attr_value("name");
-                    if !((o.tag == "texture" || o.tag == "ref") && (named == Some("color0") || named == Some("color1"))) {
+                    if !((o.tag == "texture" || o.tag == "ref") && (named == Some("color0") || named == Some("color1")))
+                    {
                         return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
                     }
                 }
@@ -1149,10 +1163,7 @@ impl Loader {
                     if o.tag == "texture" {
                         return Err(texture_unsupported(o));
                     }
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
-                    ));
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
                 }
                 let radiance = self.color_value(&p, "radiance", true, 1.0)?;
                 p.props.finish(&["radiance"])?;
@@ -1163,7 +1174,9 @@ impl Loader {
                 }
             }
             "envmap" | "point" | "spot" | "directional" => Emitter::Other(self.light(&p)?),
-            other => return Err(unsupported_type(e, other, &["area", "constant", "envmap", "point", "spot", "directional"])),
+            other => {
+                return Err(unsupported_type(e, other, &["area", "constant", "envmap", "point", "spot", "directional"]))
+            }
         };
         self.register(e, Named::Emitter(x.clone()))?;
         Ok(x)
@@ -1175,7 +1188,10 @@ impl Loader {
         for o in &p.objects {
             if o.tag == "texture" {
                 if p.ty == "spot" && o.attr_value("name") == Some("texture") {
-                    return Err(LoadError::unsupported(&o.loc, "projection textures of spot emitters are not supported"));
+                    return Err(LoadError::unsupported(
+                        &o.loc,
+                        "projection textures of spot emitters are not supported",
+                    ));
                 }
                 return Err(texture_unsupported(o));
             }
@@ -1184,7 +1200,10 @@ impl Loader {
         let loc_of = |n: &str| p.props.get(n).map(|x| x.loc.clone()).unwrap_or_else(|| p.elem.loc.clone());
         let both = |a: &str, b: &str| -> Result<()> {
             if p.props.has(a) && p.props.has(b) {
-                return Err(LoadError::invalid(&loc_of(b), format!("{}: give only one of \"{a}\" and \"{b}\"", p.owner())));
+                return Err(LoadError::invalid(
+                    &loc_of(b),
+                    format!("{}: give only one of \"{a}\" and \"{b}\"", p.owner()),
+                ));
             }
             Ok(())
         };
@@ -1192,11 +1211,18 @@ impl Loader {
         let light = match p.ty.as_str() {
             "envmap" => {
                 let Some((name, prop)) = p.props.string("filename")? else {
-                    return Err(LoadError::invalid(&p.elem.loc, format!("{} needs a \"filename\" parameter", p.owner())));
+                    return Err(LoadError::invalid(
+                        &p.elem.loc,
+                        format!("{} needs a \"filename\" parameter", p.owner()),
+                    ));
                 };
                 let dirs = self.dirs(p.elem);
                 let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
-                    LoadError::new(ErrorKind::Io, Some(prop.value_loc.clone()), format!("environment map \"{name}\" not found"))
+                    LoadError::new(
+                        ErrorKind::Io,
+                        Some(prop.value_loc.clone()),
+                        format!("environment map \"{name}\" not found"),
+                    )
                 })?;
                 if let Err(err) = std::fs::metadata(&path) {
                     return Err(LoadError::io(Some(prop.value_loc.clone()), &path, &err));
@@ -1206,7 +1232,12 @@ impl Loader {
                 if img.width < 2 || img.height < 3 {
                     return Err(LoadError::invalid(
                         &prop.value_loc,
-                        format!("environment map \"{}\": the resolution must be at least 2×3 pixels, found {}×{}", path.display(), img.width, img.height),
+                        format!(
+                            "environment map \"{}\": the resolution must be at least 2×3 pixels, found {}×{}",
+                            path.display(),
+                            img.width,
+                            img.height
+                        ),
                     ));
                 }
                 if let Some(px) = img.pixels.iter().find(|c| c.iter().any(|v| !v.is_finite() || *v < 0.0)) {
@@ -1224,12 +1255,18 @@ impl Loader {
                 let m = to_world.unwrap_or(DMat4::IDENTITY);
                 let cols = [m.x_axis.truncate(), m.y_axis.truncate(), m.z_axis.truncate()];
                 let rigid = cols.iter().all(|c| (c.length() - 1.0).abs() < 1e-3)
-                    && cols[0].dot(cols[1]).abs() < 1e-3 && cols[0].dot(cols[2]).abs() < 1e-3 && cols[1].dot(cols[2]).abs() < 1e-3;
+                    && cols[0].dot(cols[1]).abs() < 1e-3
+                    && cols[0].dot(cols[2]).abs() < 1e-3
+                    && cols[1].dot(cols[2]).abs() < 1e-3;
                 if !rigid {
-                    return Err(LoadError::unsupported(&loc_of("to_world"), "an envmap's to_world must be a rotation (no scale or shear)"));
+                    return Err(LoadError::unsupported(
+                        &loc_of("to_world"),
+                        "an envmap's to_world must be a rotation (no scale or shear)",
+                    ));
                 }
                 p.props.finish(&["filename", "scale", "to_world", "mis_compensation"])?;
-                let image = lightpath::light::EnvImage::new(img.width, img.height, img.pixels).expect("size checked above");
+                let image =
+                    lightpath::light::EnvImage::new(img.width, img.height, img.pixels).expect("size checked above");
                 LightDesc::Envmap { image: std::sync::Arc::new(image), scale: scale as f32, to_world: m.as_mat4() }
             }
             "point" => {
@@ -1248,10 +1285,16 @@ impl Loader {
                 let cutoff = p.props.float_or("cutoff_angle", 20.0)?;
                 let beam = p.props.float_or("beam_width", cutoff * 0.75)?;
                 if !(cutoff > 0.0 && cutoff <= 180.0) {
-                    return Err(LoadError::invalid(&loc_of("cutoff_angle"), format!("cutoff_angle must be in (0, 180] degrees, found {cutoff}")));
+                    return Err(LoadError::invalid(
+                        &loc_of("cutoff_angle"),
+                        format!("cutoff_angle must be in (0, 180] degrees, found {cutoff}"),
+                    ));
                 }
                 if beam < 0.0 {
-                    return Err(LoadError::invalid(&loc_of("beam_width"), format!("beam_width must be ≥ 0, found {beam}")));
+                    return Err(LoadError::invalid(
+                        &loc_of("beam_width"),
+                        format!("beam_width must be ≥ 0, found {beam}"),
+                    ));
                 }
                 if beam > cutoff {
                     self.warnings.push(format!(
@@ -1288,35 +1331,23 @@ impl Loader {
 
     fn load_mesh_file(&self, p: &Plugin, fmt: &str) -> Result<(TriangleMesh, String)> {
         let Some((name, prop)) = p.props.string("filename")? else {
-            return Err(LoadError::invalid(
-                &p.elem.loc,
-                format!("{} needs a \"filename\" parameter", p.owner()),
-            ));
+            return Err(LoadError::invalid(&p.elem.loc, format!("{} needs a \"filename\" parameter", p.owner())));
         };
         let dirs = self.dirs(p.elem);
         let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
-            let searched: Vec<String> = dirs
-                .iter()
-                .chain(&self.paths)
-                .map(|d| d.display().to_string())
-                .collect();
+            let searched: Vec<String> = dirs.iter().chain(&self.paths).map(|d| d.display().to_string()).collect();
             LoadError::new(
                 ErrorKind::Io,
                 Some(prop.value_loc.clone()),
-                format!(
-                    "mesh file \"{name}\" not found (searched: {})",
-                    searched.join(", ")
-                ),
+                format!("mesh file \"{name}\" not found (searched: {})", searched.join(", ")),
             )
         })?;
-        let data = std::fs::read(&path)
-            .map_err(|err| LoadError::io(Some(prop.value_loc.clone()), &path, &err))?;
+        let data = std::fs::read(&path).map_err(|err| LoadError::io(Some(prop.value_loc.clone()), &path, &err))?;
         let referenced = format!("referenced from {}", prop.loc);
         let mesh = if fmt == "obj" {
             let flip_tc = p.props.bool_or("flip_tex_coords", true)?;
-            let text = String::from_utf8(data).map_err(|_| {
-                LoadError::parse(Location::file(&path), "OBJ file is not valid UTF-8")
-            })?;
+            let text = String::from_utf8(data)
+                .map_err(|_| LoadError::parse(Location::file(&path), "OBJ file is not valid UTF-8"))?;
             mesh::obj::parse_obj(&text, &path, flip_tc)
         } else {
             mesh::ply::parse_ply(&data, &path)
@@ -1339,43 +1370,17 @@ impl Loader {
                     mesh::recompute_vertex_normals(&mut m);
                 }
                 let acc: &[&str] = if p.ty == "obj" {
-                    &[
-                        "filename",
-                        "face_normals",
-                        "flip_normals",
-                        "flip_tex_coords",
-                        "to_world",
-                    ]
+                    &["filename", "face_normals", "flip_normals", "flip_tex_coords", "to_world"]
                 } else {
                     &["filename", "face_normals", "flip_normals", "to_world"]
                 };
                 (m, acc, format!(" {file}"))
             }
-            "rectangle" => (
-                primitives::rectangle(),
-                &["flip_normals", "to_world"],
-                String::new(),
-            ),
-            "cube" => (
-                primitives::cube(),
-                &["flip_normals", "to_world"],
-                String::new(),
-            ),
-            "disk" => (
-                primitives::disk(),
-                &["flip_normals", "to_world"],
-                String::new(),
-            ),
-            "sphere" => (
-                primitives::sphere(),
-                &["center", "radius", "flip_normals", "to_world"],
-                String::new(),
-            ),
-            "cylinder" => (
-                primitives::cylinder(),
-                &["p0", "p1", "radius", "flip_normals", "to_world"],
-                String::new(),
-            ),
+            "rectangle" => (primitives::rectangle(), &["flip_normals", "to_world"], String::new()),
+            "cube" => (primitives::cube(), &["flip_normals", "to_world"], String::new()),
+            "disk" => (primitives::disk(), &["flip_normals", "to_world"], String::new()),
+            "sphere" => (primitives::sphere(), &["center", "radius", "flip_normals", "to_world"], String::new()),
+            "cylinder" => (primitives::cylinder(), &["p0", "p1", "radius", "flip_normals", "to_world"], String::new()),
             other => {
                 return Err(unsupported_type(
                     e,
@@ -1390,14 +1395,9 @@ impl Loader {
             let radius = p.props.float_or("radius", 1.0)?;
             if radius <= 0.0 {
                 let l = &p.props.get("radius").unwrap().value_loc;
-                return Err(LoadError::invalid(
-                    l,
-                    format!("sphere radius must be positive, found {radius}"),
-                ));
+                return Err(LoadError::invalid(l, format!("sphere radius must be positive, found {radius}")));
             }
-            to_world = to_world
-                * DMat4::from_translation(center)
-                * DMat4::from_scale(DVec3::splat(radius));
+            to_world = to_world * DMat4::from_translation(center) * DMat4::from_scale(DVec3::splat(radius));
         }
         if p.ty == "cylinder" {
             // The unit cylinder (radius 1, z from 0 to 1) placed from p0 to p1.
@@ -1418,14 +1418,8 @@ impl Loader {
         }
         let flip = p.props.bool_or("flip_normals", false)?;
         let det = to_world.determinant();
-        if !det.is_finite()
-            || det.abs() < 1e-300
-            || !to_world.to_cols_array().iter().all(|x| x.is_finite())
-        {
-            return Err(LoadError::invalid(
-                &e.loc,
-                format!("{}: to_world is not invertible", p.owner()),
-            ));
+        if !det.is_finite() || det.abs() < 1e-300 || !to_world.to_cols_array().iter().all(|x| x.is_finite()) {
+            return Err(LoadError::invalid(&e.loc, format!("{}: to_world is not invertible", p.owner())));
         }
         if to_world != DMat4::IDENTITY {
             mesh.transform(&to_world.as_mat4());
@@ -1434,10 +1428,7 @@ impl Loader {
             mesh.flip_normals();
         }
         if mesh.positions.iter().any(|v| !v.is_finite()) {
-            return Err(LoadError::invalid(
-                &e.loc,
-                format!("{}: transformed vertices are not finite", p.owner()),
-            ));
+            return Err(LoadError::invalid(&e.loc, format!("{}: transformed vertices are not finite", p.owner())));
         }
 
         let mut material = None;
@@ -1448,12 +1439,12 @@ impl Loader {
                 "emitter" => false,
                 "ref" => matches!(self.resolve_ref(o)?, Named::Bsdf(_)),
                 "texture" => return Err(texture_unsupported(o)),
-                other => return Err(LoadError::unsupported(
-                    &o.loc,
-                    format!(
-                        "<{other}> inside a shape is not supported (only bsdf and area emitter)"
-                    ),
-                )),
+                other => {
+                    return Err(LoadError::unsupported(
+                        &o.loc,
+                        format!("<{other}> inside a shape is not supported (only bsdf and area emitter)"),
+                    ))
+                }
             };
             if slot_bsdf {
                 let b = self.bsdf(o)?;
@@ -1467,16 +1458,10 @@ impl Loader {
             } else {
                 let x = self.emitter(o)?;
                 let Emitter::Area(r) = x else {
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        "only an \"area\" emitter can be attached to a shape",
-                    ));
+                    return Err(LoadError::invalid(&o.loc, "only an \"area\" emitter can be attached to a shape"));
                 };
                 if emission.is_some() {
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        "a shape can have only one emitter",
-                    ));
+                    return Err(LoadError::invalid(&o.loc, "a shape can have only one emitter"));
                 }
                 emission = Some(r);
             }
@@ -1488,12 +1473,7 @@ impl Loader {
             let reflectance = if emission.is_some() { 0.0 } else { 0.5 };
             MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(reflectance) })
         });
-        let file = e
-            .loc
-            .file
-            .file_name()
-            .map(|f| f.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let file = e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
         // Spheres keep Mitsuba's analytic uv, tangents and normals (see `Parameterization`).
         let parameterization = if p.ty == "sphere" {
             Parameterization::Sphere { to_world: to_world.as_mat4() }
@@ -1521,11 +1501,17 @@ impl Loader {
         let mut members = Vec::new();
         for o in &p.objects {
             if o.tag != "shape" || matches!(o.attr_value("type"), Some("shapegroup" | "instance")) {
-                return Err(LoadError::invalid(&o.loc, format!("a shapegroup can only hold plain shapes, not <{}>", o.tag)));
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    format!("a shapegroup can only hold plain shapes, not <{}>", o.tag),
+                ));
             }
             let s = self.shape(o)?;
             if s.emission.is_some() {
-                return Err(LoadError::unsupported(&o.loc, "emitters inside a shapegroup are not supported (as in Mitsuba)"));
+                return Err(LoadError::unsupported(
+                    &o.loc,
+                    "emitters inside a shapegroup are not supported (as in Mitsuba)",
+                ));
             }
             members.push(s);
         }
@@ -1557,7 +1543,12 @@ impl Loader {
                 if let Parameterization::Sphere { to_world } = &mut s.parameterization {
                     *to_world = m * *to_world;
                 }
-                s.name = format!("{}:{} instance of {}", e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(), e.loc.line, s.name);
+                s.name = format!(
+                    "{}:{} instance of {}",
+                    e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
+                    e.loc.line,
+                    s.name
+                );
                 s
             })
             .collect())
@@ -1568,23 +1559,14 @@ impl Loader {
         match p.ty.as_str() {
             "path" => {
                 if let Some(o) = p.objects.first() {
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
-                    ));
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
                 }
                 let max_depth = p.props.int("max_depth")?.unwrap_or(-1);
                 let rr_depth = p.props.int("rr_depth")?.unwrap_or(5);
                 let hide = p.props.bool_or("hide_emitters", false)?;
                 let _ = p.props.int("samples_per_pass")?; // splits work into passes; same estimate
-                p.props
-                    .finish(&["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"])?;
-                let loc_of = |n: &str| {
-                    p.props
-                        .get(n)
-                        .map(|x| x.value_loc.clone())
-                        .unwrap_or_else(|| e.loc.clone())
-                };
+                p.props.finish(&["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"])?;
+                let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
                 if max_depth < -1 || max_depth > u32::MAX as i64 {
                     return Err(LoadError::invalid(
                         &loc_of("max_depth"),
@@ -1598,11 +1580,7 @@ impl Loader {
                     ));
                 }
                 Ok(IntegratorDesc {
-                    max_depth: if max_depth < 0 {
-                        None
-                    } else {
-                        Some(max_depth as u32)
-                    },
+                    max_depth: if max_depth < 0 { None } else { Some(max_depth as u32) },
                     rr_depth: rr_depth as u32,
                     strategy: Strategy::Mis,
                     hide_emitters: hide,
@@ -1610,21 +1588,14 @@ impl Loader {
             }
             "moment" => {
                 p.props.finish(&[])?;
-                let inner: Vec<&&Elem> =
-                    p.objects.iter().filter(|o| o.tag == "integrator").collect();
+                let inner: Vec<&&Elem> = p.objects.iter().filter(|o| o.tag == "integrator").collect();
                 if let Some(o) = p.objects.iter().find(|o| o.tag != "integrator") {
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
-                    ));
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
                 }
                 if inner.len() != 1 {
                     return Err(LoadError::invalid(
                         &e.loc,
-                        format!(
-                            "moment needs exactly one nested integrator, found {}",
-                            inner.len()
-                        ),
+                        format!("moment needs exactly one nested integrator, found {}", inner.len()),
                     ));
                 }
                 self.integrator(inner[0])
@@ -1643,7 +1614,12 @@ impl Loader {
                 }
                 let hide = p.props.bool_or("hide_emitters", false)?;
                 p.props.finish(&["emitter_samples", "bsdf_samples", "shading_samples", "hide_emitters"])?;
-                Ok(IntegratorDesc { max_depth: Some(2), rr_depth: u32::MAX, strategy: Strategy::Mis, hide_emitters: hide })
+                Ok(IntegratorDesc {
+                    max_depth: Some(2),
+                    rr_depth: u32::MAX,
+                    strategy: Strategy::Mis,
+                    hide_emitters: hide,
+                })
             }
             "ptracer" => {
                 // Light tracing estimates the same image as path tracing; render it that way.
@@ -1670,10 +1646,7 @@ impl Loader {
     fn rfilter(&mut self, e: &Elem) -> Result<FilterDesc> {
         let p = self.plugin(e)?;
         if let Some(o) = p.objects.first() {
-            return Err(LoadError::invalid(
-                &o.loc,
-                format!("unexpected <{}> inside {}", o.tag, p.owner()),
-            ));
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
         }
         match p.ty.as_str() {
             "box" => {
@@ -1689,9 +1662,7 @@ impl Loader {
                         "gaussian stddev must be positive",
                     ));
                 }
-                Ok(FilterDesc::Gaussian {
-                    stddev: stddev as f32,
-                })
+                Ok(FilterDesc::Gaussian { stddev: stddev as f32 })
             }
             other => Err(unsupported_type(e, other, &["box", "gaussian"])),
         }
@@ -1704,27 +1675,13 @@ impl Loader {
         }
         let width = p.props.uint("width", 768)?;
         let height = p.props.uint("height", 576)?;
-        let loc_of = |n: &str| {
-            p.props
-                .get(n)
-                .map(|x| x.value_loc.clone())
-                .unwrap_or_else(|| e.loc.clone())
-        };
+        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
         if width == 0 || height == 0 {
-            return Err(LoadError::invalid(
-                &e.loc,
-                format!("film size must be positive, found {width}×{height}"),
-            ));
+            return Err(LoadError::invalid(&e.loc, format!("film size must be positive, found {width}×{height}")));
         }
         // Crop windows would render a sub-image: only the trivial full-frame window is accepted.
-        let (cx, cy) = (
-            p.props.uint("crop_offset_x", 0)?,
-            p.props.uint("crop_offset_y", 0)?,
-        );
-        let (cw, ch) = (
-            p.props.uint("crop_width", width)?,
-            p.props.uint("crop_height", height)?,
-        );
+        let (cx, cy) = (p.props.uint("crop_offset_x", 0)?, p.props.uint("crop_offset_y", 0)?);
+        let (cw, ch) = (p.props.uint("crop_width", width)?, p.props.uint("crop_height", height)?);
         if cx != 0 || cy != 0 || cw != width || ch != height {
             return Err(LoadError::unsupported(
                 &loc_of(if cx != 0 {
@@ -1740,10 +1697,7 @@ impl Loader {
             ));
         }
         if p.props.bool_or("sample_border", false)? {
-            return Err(LoadError::unsupported(
-                &loc_of("sample_border"),
-                "sample_border=true is not supported",
-            ));
+            return Err(LoadError::unsupported(&loc_of("sample_border"), "sample_border=true is not supported"));
         }
         // Output encoding only: does not change the estimate.
         for n in ["file_format", "pixel_format", "component_format"] {
@@ -1752,16 +1706,10 @@ impl Loader {
         let mut filter = None;
         for o in &p.objects {
             if o.tag != "rfilter" {
-                return Err(LoadError::invalid(
-                    &o.loc,
-                    format!("unexpected <{}> inside {}", o.tag, p.owner()),
-                ));
+                return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
             }
             if filter.is_some() {
-                return Err(LoadError::invalid(
-                    &o.loc,
-                    "a film can have only one rfilter",
-                ));
+                return Err(LoadError::invalid(&o.loc, "a film can have only one rfilter"));
             }
             filter = Some(self.rfilter(o)?);
         }
@@ -1778,11 +1726,7 @@ impl Loader {
             "component_format",
         ])?;
         // Mitsuba's default reconstruction filter is a Gaussian with σ = 0.5.
-        Ok(FilmDesc {
-            width,
-            height,
-            filter: filter.unwrap_or(FilterDesc::Gaussian { stddev: 0.5 }),
-        })
+        Ok(FilmDesc { width, height, filter: filter.unwrap_or(FilterDesc::Gaussian { stddev: 0.5 }) })
     }
 
     fn sampler(&mut self, e: &Elem) -> Result<SamplerDesc> {
@@ -1791,10 +1735,7 @@ impl Loader {
             return Err(unsupported_type(e, &p.ty, &["independent"]));
         }
         if let Some(o) = p.objects.first() {
-            return Err(LoadError::invalid(
-                &o.loc,
-                format!("unexpected <{}> inside {}", o.tag, p.owner()),
-            ));
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
         }
         let spp = p.props.uint("sample_count", 4)?;
         let seed = p.props.int("seed")?.unwrap_or(0);
@@ -1806,15 +1747,9 @@ impl Loader {
             ));
         }
         if seed < 0 {
-            return Err(LoadError::invalid(
-                &p.props.get("seed").unwrap().value_loc,
-                "seed must be non-negative",
-            ));
+            return Err(LoadError::invalid(&p.props.get("seed").unwrap().value_loc, "seed must be non-negative"));
         }
-        Ok(SamplerDesc {
-            spp,
-            seed: seed as u64,
-        })
+        Ok(SamplerDesc { spp, seed: seed as u64 })
     }
 
     fn sensor(&mut self, e: &Elem) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {
@@ -1831,34 +1766,17 @@ impl Loader {
                 "film" if film.is_none() => film = Some(self.film(o)?),
                 "sampler" if sampler.is_none() => sampler = Some(self.sampler(o)?),
                 "film" | "sampler" => {
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        format!("a sensor can have only one <{}>", o.tag),
-                    ))
+                    return Err(LoadError::invalid(&o.loc, format!("a sensor can have only one <{}>", o.tag)))
                 }
-                _ => {
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        format!("unexpected <{}> inside {}", o.tag, p.owner()),
-                    ))
-                }
+                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
             }
         }
         let film = match film {
             Some(f) => f,
-            None => FilmDesc {
-                width: 768,
-                height: 576,
-                filter: FilterDesc::Gaussian { stddev: 0.5 },
-            },
+            None => FilmDesc { width: 768, height: 576, filter: FilterDesc::Gaussian { stddev: 0.5 } },
         };
         let sampler = sampler.unwrap_or(SamplerDesc { spp: 4, seed: 0 });
-        let loc_of = |n: &str| {
-            p.props
-                .get(n)
-                .map(|x| x.value_loc.clone())
-                .unwrap_or_else(|| e.loc.clone())
-        };
+        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
 
         if ortho && (p.props.has("fov") || p.props.has("focal_length") || p.props.has("fov_axis")) {
             let n = ["fov", "focal_length", "fov_axis"].into_iter().find(|n| p.props.has(n)).unwrap_or("fov");
@@ -1868,10 +1786,7 @@ impl Loader {
             ));
         }
         if p.props.has("fov") && p.props.has("focal_length") {
-            return Err(LoadError::invalid(
-                &loc_of("focal_length"),
-                "give either fov or focal_length, not both",
-            ));
+            return Err(LoadError::invalid(&loc_of("focal_length"), "give either fov or focal_length, not both"));
         }
         let (fov, axis) = if let Some(fov) = p.props.float("fov")? {
             let axis = match p.props.string("fov_axis")? {
@@ -1882,21 +1797,18 @@ impl Loader {
                     "diagonal" => FovAxis::Diagonal,
                     "smaller" => FovAxis::Smaller,
                     "larger" => FovAxis::Larger,
-                    _ => return Err(LoadError::invalid(
-                        &prop.value_loc,
-                        format!(
-                            "invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"
-                        ),
-                    )),
+                    _ => {
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            format!("invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"),
+                        ))
+                    }
                 },
             };
             (fov, axis)
         } else {
             if let Some(pr) = p.props.get("fov_axis") {
-                return Err(LoadError::invalid(
-                    &pr.loc,
-                    "fov_axis is only meaningful together with fov",
-                ));
+                return Err(LoadError::invalid(&pr.loc, "fov_axis is only meaningful together with fov"));
             }
             // Mitsuba's default: a 50 mm lens on 36×24 mm film, as a diagonal field of view.
             let f = match p.props.string("focal_length")? {
@@ -1905,40 +1817,23 @@ impl Loader {
                     let t = s.trim().strip_suffix("mm").unwrap_or(s.trim());
                     let v = parse_float(t, &prop.value_loc, "focal_length")?;
                     if v <= 0.0 {
-                        return Err(LoadError::invalid(
-                            &prop.value_loc,
-                            "focal_length must be positive",
-                        ));
+                        return Err(LoadError::invalid(&prop.value_loc, "focal_length must be positive"));
                     }
                     v
                 }
             };
-            (
-                2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f))
-                    .atan()
-                    .to_degrees(),
-                FovAxis::Diagonal,
-            )
+            (2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f)).atan().to_degrees(), FovAxis::Diagonal)
         };
         if !(fov > 0.0 && fov < 180.0) {
-            return Err(LoadError::invalid(
-                &loc_of("fov"),
-                format!("fov must be in (0, 180) degrees, found {fov}"),
-            ));
+            return Err(LoadError::invalid(&loc_of("fov"), format!("fov must be in (0, 180) degrees, found {fov}")));
         }
         let near = p.props.float_or("near_clip", 1e-2)?;
         let far = p.props.float_or("far_clip", 1e4)?;
         if near <= 0.0 {
-            return Err(LoadError::invalid(
-                &loc_of("near_clip"),
-                "near_clip must be greater than zero",
-            ));
+            return Err(LoadError::invalid(&loc_of("near_clip"), "near_clip must be greater than zero"));
         }
         if near >= far {
-            return Err(LoadError::invalid(
-                &loc_of("far_clip"),
-                "near_clip must be smaller than far_clip",
-            ));
+            return Err(LoadError::invalid(&loc_of("far_clip"), "near_clip must be smaller than far_clip"));
         }
         let focus = p.props.float_or("focus_distance", far)?;
         let aperture = if thin {
@@ -1950,39 +1845,24 @@ impl Loader {
                         format!("aperture_radius must be ≥ 0, found {a}"),
                     ))
                 }
-                None => {
-                    return Err(LoadError::invalid(
-                        &e.loc,
-                        "thinlens needs an \"aperture_radius\" parameter",
-                    ))
-                }
+                None => return Err(LoadError::invalid(&e.loc, "thinlens needs an \"aperture_radius\" parameter")),
             }
         } else {
             0.0
         };
         if thin && focus <= 0.0 {
-            return Err(LoadError::invalid(
-                &loc_of("focus_distance"),
-                "focus_distance must be positive",
-            ));
+            return Err(LoadError::invalid(&loc_of("focus_distance"), "focus_distance must be positive"));
         }
         for n in ["principal_point_offset_x", "principal_point_offset_y"] {
             if p.props.float_or(n, 0.0)? != 0.0 {
-                return Err(LoadError::unsupported(
-                    &loc_of(n),
-                    format!("{n} ≠ 0 is not supported"),
-                ));
+                return Err(LoadError::unsupported(&loc_of(n), format!("{n} ≠ 0 is not supported")));
             }
         }
         // Shutter times only matter for motion blur, which lightpath has none of.
         p.props.float("shutter_open")?;
         p.props.float("shutter_close")?;
         let to_world = p.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
-        let cols = [
-            to_world.x_axis.truncate(),
-            to_world.y_axis.truncate(),
-            to_world.z_axis.truncate(),
-        ];
+        let cols = [to_world.x_axis.truncate(), to_world.y_axis.truncate(), to_world.z_axis.truncate()];
         // An orthographic sensor's to_world scale is its extent; a perspective one must be rigid
         // (its clip distances and lens are measured in camera space).
         if !ortho && cols.iter().any(|c| (c.length() - 1.0).abs() > 1e-3) || !to_world.w_axis.is_finite() {
@@ -2034,20 +1914,15 @@ impl Loader {
                 "integrator" => {
                     let i = self.integrator(e)?;
                     if integrator.is_some() {
-                        return Err(LoadError::invalid(
-                            &e.loc,
-                            "the scene has more than one <integrator>",
-                        ));
+                        return Err(LoadError::invalid(&e.loc, "the scene has more than one <integrator>"));
                     }
                     integrator = Some(i);
                 }
                 "sensor" => {
                     let s = self.sensor(e)?;
                     if sensor.is_some() {
-                        self.warnings.push(format!(
-                            "{}: extra <sensor> ignored (the first one is used, as in Mitsuba)",
-                            e.loc
-                        ));
+                        self.warnings
+                            .push(format!("{}: extra <sensor> ignored (the first one is used, as in Mitsuba)", e.loc));
                     } else {
                         sensor = Some(s);
                     }
@@ -2058,7 +1933,10 @@ impl Loader {
                 "emitter" => {
                     let ty = e.attr_value("type").unwrap_or("");
                     if ty == "area" && e.attr("id").is_none() {
-                        return Err(LoadError::invalid(&e.loc, "an area emitter must be nested in a <shape> (or given an id and referenced from one)"));
+                        return Err(LoadError::invalid(
+                            &e.loc,
+                            "an area emitter must be nested in a <shape> (or given an id and referenced from one)",
+                        ));
                     }
                     match self.emitter(e)? {
                         Emitter::Constant(radiance) => lights.push(LightDesc::Constant { radiance }),
@@ -2089,12 +1967,7 @@ impl Loader {
                         format!("<{other}> is not allowed at the top level of <scene>"),
                     ))
                 }
-                other => {
-                    return Err(LoadError::invalid(
-                        &e.loc,
-                        format!("unknown element <{other}>"),
-                    ))
-                }
+                other => return Err(LoadError::invalid(&e.loc, format!("unknown element <{other}>"))),
             }
         }
         let Some((camera, film, sampler)) = sensor else {
@@ -2103,15 +1976,7 @@ impl Loader {
                 "the scene has no <sensor> (lightpath needs an explicit camera)",
             ));
         };
-        let desc = SceneDesc {
-            camera,
-            film,
-            integrator: integrator.unwrap_or_default(),
-            sampler,
-            shapes,
-            lights,
-        };
+        let desc = SceneDesc { camera, film, integrator: integrator.unwrap_or_default(), sampler, shapes, lights };
         Ok((desc, self.warnings))
     }
 }
-

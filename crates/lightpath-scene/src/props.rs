@@ -59,9 +59,7 @@ pub struct Props {
 
 /// Splits a number list on commas and/or whitespace.
 pub fn split_numbers(s: &str) -> Vec<&str> {
-    s.split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|t| !t.is_empty())
-        .collect()
+    s.split(|c: char| c == ',' || c.is_whitespace()).filter(|t| !t.is_empty()).collect()
 }
 
 /// Parses one finite float.
@@ -69,14 +67,8 @@ pub fn parse_float(s: &str, loc: &Location, what: &str) -> Result<f64> {
     let t = s.trim();
     match t.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(LoadError::invalid(
-            loc,
-            format!("{what}: non-finite number \"{t}\""),
-        )),
-        Err(_) => Err(LoadError::invalid(
-            loc,
-            format!("{what}: invalid number \"{t}\""),
-        )),
+        Ok(_) => Err(LoadError::invalid(loc, format!("{what}: non-finite number \"{t}\""))),
+        Err(_) => Err(LoadError::invalid(loc, format!("{what}: invalid number \"{t}\""))),
     }
 }
 
@@ -87,12 +79,7 @@ pub fn parse_floats(a: &Attr, counts: &[usize], what: &str) -> Result<Vec<f64>> 
         let want: Vec<String> = counts.iter().map(|c| c.to_string()).collect();
         return Err(LoadError::invalid(
             &a.loc,
-            format!(
-                "{what}: expected {} number(s), found {} in \"{}\"",
-                want.join(" or "),
-                toks.len(),
-                a.value
-            ),
+            format!("{what}: expected {} number(s), found {} in \"{}\"", want.join(" or "), toks.len(), a.value),
         ));
     }
     toks.iter().map(|t| parse_float(t, &a.loc, what)).collect()
@@ -103,17 +90,10 @@ pub fn parse_xyz(e: &Elem, default: f64, allow_single: bool) -> Result<DVec3> {
     let what = format!("<{}>", e.tag);
     if let Some(a) = e.attr("value") {
         if e.attr("x").is_some() || e.attr("y").is_some() || e.attr("z").is_some() {
-            return Err(LoadError::invalid(
-                &e.loc,
-                format!("{what}: give either \"value\" or x/y/z, not both"),
-            ));
+            return Err(LoadError::invalid(&e.loc, format!("{what}: give either \"value\" or x/y/z, not both")));
         }
         let v = parse_floats(a, if allow_single { &[1, 3] } else { &[3] }, &what)?;
-        return Ok(if v.len() == 1 {
-            DVec3::splat(v[0])
-        } else {
-            DVec3::new(v[0], v[1], v[2])
-        });
+        return Ok(if v.len() == 1 { DVec3::splat(v[0]) } else { DVec3::new(v[0], v[1], v[2]) });
     }
     let c = |n: &str| -> Result<f64> {
         match e.attr(n) {
@@ -126,35 +106,17 @@ pub fn parse_xyz(e: &Elem, default: f64, allow_single: bool) -> Result<DVec3> {
 
 impl Props {
     pub fn new(owner: String) -> Props {
-        Props {
-            owner,
-            list: Vec::new(),
-        }
+        Props { owner, list: Vec::new() }
     }
 
-    pub fn insert(
-        &mut self,
-        name: String,
-        value: Value,
-        loc: Location,
-        value_loc: Location,
-    ) -> Result<()> {
+    pub fn insert(&mut self, name: String, value: Value, loc: Location, value_loc: Location) -> Result<()> {
         if let Some(p) = self.list.iter().find(|p| p.name == name) {
             return Err(LoadError::invalid(
                 &loc,
-                format!(
-                    "parameter \"{name}\" of {} is given twice (first at line {})",
-                    self.owner, p.loc.line
-                ),
+                format!("parameter \"{name}\" of {} is given twice (first at line {})", self.owner, p.loc.line),
             ));
         }
-        self.list.push(Prop {
-            name,
-            value,
-            loc,
-            value_loc,
-            used: Cell::new(false),
-        });
+        self.list.push(Prop { name, value, loc, value_loc, used: Cell::new(false) });
         Ok(())
     }
 
@@ -198,10 +160,7 @@ impl Props {
                 let p = self.get(name).unwrap();
                 LoadError::invalid(
                     &p.value_loc,
-                    format!(
-                        "parameter \"{name}\" of {} must be a non-negative integer, found {v}",
-                        self.owner
-                    ),
+                    format!("parameter \"{name}\" of {} must be a non-negative integer, found {v}", self.owner),
                 )
             }),
         }
@@ -271,11 +230,7 @@ impl Props {
                     "unknown parameter \"{}\" for {} (accepted: {})",
                     p.name,
                     self.owner,
-                    if accepted.is_empty() {
-                        "none".to_string()
-                    } else {
-                        accepted.join(", ")
-                    }
+                    if accepted.is_empty() { "none".to_string() } else { accepted.join(", ") }
                 ),
             ));
         }

@@ -111,11 +111,7 @@ fn table_lerp(table: &[f64; CIE_SAMPLES], w: f64) -> f64 {
 
 /// The CIE 1931 colour matching functions (x̄, ȳ, z̄) at `w` nm, zero outside 360–830 nm.
 pub fn cie1931_xyz(w: f64) -> [f64; 3] {
-    [
-        table_lerp(&CIE_X, w),
-        table_lerp(&CIE_Y, w),
-        table_lerp(&CIE_Z, w),
-    ]
+    [table_lerp(&CIE_X, w), table_lerp(&CIE_Y, w), table_lerp(&CIE_Z, w)]
 }
 
 /// D65 relative power at `w` nm scaled to the luminance of the equal-energy spectrum.
@@ -144,10 +140,7 @@ pub fn spectrum_to_xyz(wavelengths: &[f64], values: &[f64], with_d65: bool) -> [
             continue;
         }
         // Largest index k ≤ n−2 with wavelengths[k] ≤ w.
-        let k = wavelengths[..wavelengths.len() - 1]
-            .iter()
-            .rposition(|&x| x <= w)
-            .unwrap_or(0);
+        let k = wavelengths[..wavelengths.len() - 1].iter().rposition(|&x| x <= w).unwrap_or(0);
         let (w0, w1, v0, v1) = (wavelengths[k], wavelengths[k + 1], values[k], values[k + 1]);
         let v = ((w - w1) * v0 + (w0 - w) * v1) / (w0 - w1);
         let weight = v * if with_d65 { d65(w) } else { 1.0 };
@@ -178,21 +171,12 @@ impl Spectrum {
     /// Checks Mitsuba's rules: at least two entries, strictly increasing wavelengths.
     pub fn sampled(wavelengths: Vec<f64>, values: Vec<f64>, loc: &Location) -> Result<Spectrum> {
         if wavelengths.len() < 2 {
-            return Err(LoadError::invalid(
-                loc,
-                "a sampled spectrum needs at least two wavelength:value entries",
-            ));
+            return Err(LoadError::invalid(loc, "a sampled spectrum needs at least two wavelength:value entries"));
         }
         if wavelengths.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(LoadError::invalid(
-                loc,
-                "spectrum wavelengths must be strictly increasing",
-            ));
+            return Err(LoadError::invalid(loc, "spectrum wavelengths must be strictly increasing"));
         }
-        Ok(Spectrum::Sampled {
-            wavelengths,
-            values,
-        })
+        Ok(Spectrum::Sampled { wavelengths, values })
     }
 
     /// Linear sRGB as Mitsuba's RGB variants compute it; `emitter` selects the emitter rules
@@ -207,22 +191,12 @@ impl Spectrum {
                     ([*v; 3], None)
                 }
             }
-            Spectrum::Sampled {
-                wavelengths,
-                values,
-            } => {
+            Spectrum::Sampled { wavelengths, values } => {
                 let scaled: Vec<f64> = values.iter().map(|v| v * CIE_Y_NORMALIZATION).collect();
                 let rgb = xyz_to_srgb(spectrum_to_xyz(wavelengths, &scaled, !emitter));
-                let clamped = if emitter {
-                    rgb.map(|c| c.max(0.0))
-                } else {
-                    rgb.map(|c| c.clamp(0.0, 1.0))
-                };
+                let clamped = if emitter { rgb.map(|c| c.max(0.0)) } else { rgb.map(|c| c.clamp(0.0, 1.0)) };
                 let warn = (clamped != rgb).then(|| {
-                    format!(
-                        "spectrum: clamping out-of-gamut colour ({:.4}, {:.4}, {:.4})",
-                        rgb[0], rgb[1], rgb[2]
-                    )
+                    format!("spectrum: clamping out-of-gamut colour ({:.4}, {:.4}, {:.4})", rgb[0], rgb[1], rgb[2])
                 });
                 (clamped, warn)
             }
@@ -263,10 +237,7 @@ pub fn parse_spd(text: &str, file: &std::path::Path) -> Result<(Vec<f64>, Vec<f6
         let loc = Location::new(file, i as u32 + 1, 1);
         let toks: Vec<&str> = line.split_whitespace().collect();
         if toks.len() != 2 {
-            return Err(LoadError::parse(
-                loc,
-                format!("expected \"wavelength value\", found \"{line}\""),
-            ));
+            return Err(LoadError::parse(loc, format!("expected \"wavelength value\", found \"{line}\"")));
         }
         let parse = |t: &str| -> Result<f64> {
             t.parse::<f64>()

@@ -34,12 +34,8 @@ impl Elem {
     }
     /// The attribute, or an error naming the element.
     pub fn require(&self, name: &str) -> Result<&Attr> {
-        self.attr(name).ok_or_else(|| {
-            LoadError::invalid(
-                &self.loc,
-                format!("<{}> is missing the \"{name}\" attribute", self.tag),
-            )
-        })
+        self.attr(name)
+            .ok_or_else(|| LoadError::invalid(&self.loc, format!("<{}> is missing the \"{name}\" attribute", self.tag)))
     }
     /// Errors on any attribute not in `allowed`.
     pub fn check_attrs(&self, allowed: &[&str]) -> Result<()> {
@@ -51,11 +47,7 @@ impl Elem {
                         "unexpected attribute \"{}\" on <{}> (allowed: {})",
                         a.name,
                         self.tag,
-                        if allowed.is_empty() {
-                            "none".to_string()
-                        } else {
-                            allowed.join(", ")
-                        }
+                        if allowed.is_empty() { "none".to_string() } else { allowed.join(", ") }
                     ),
                 ));
             }
@@ -87,12 +79,7 @@ fn pos_loc(doc: &roxmltree::Document, file: &Path, pos: usize) -> Location {
 }
 
 /// Parses XML text; `file` names it in messages, `dir` is where relative names resolve.
-pub fn parse_tree(
-    text: &str,
-    file: &Path,
-    dir: &Path,
-    defines: &[(String, String)],
-) -> Result<Tree> {
+pub fn parse_tree(text: &str, file: &Path, dir: &Path, defines: &[(String, String)]) -> Result<Tree> {
     let mut b = Builder {
         defines: defines.iter().cloned().collect(),
         used_defines: Default::default(),
@@ -107,10 +94,7 @@ pub fn parse_tree(
     if root.tag_name().name() != "scene" {
         return Err(LoadError::invalid(
             &root_loc,
-            format!(
-                "the root element must be <scene>, found <{}>",
-                root.tag_name().name()
-            ),
+            format!("the root element must be <scene>, found <{}>", root.tag_name().name()),
         ));
     }
     let mut scene = b.convert_shallow(&doc, root, file, dir)?;
@@ -123,24 +107,16 @@ pub fn parse_tree(
             ));
         }
     }
-    Ok(Tree {
-        root: scene,
-        paths: b.paths,
-        warnings: b.warnings,
-    })
+    Ok(Tree { root: scene, paths: b.paths, warnings: b.warnings })
 }
 
 fn check_version(scene: &Elem) -> Result<()> {
     let v = scene.require("version")?;
-    let ok =
-        v.value.split('.').count() == 3 && v.value.split('.').all(|p| p.parse::<u32>().is_ok());
+    let ok = v.value.split('.').count() == 3 && v.value.split('.').all(|p| p.parse::<u32>().is_ok());
     if !ok {
         return Err(LoadError::invalid(
             &v.loc,
-            format!(
-                "invalid scene version \"{}\" (expected e.g. \"3.0.0\")",
-                v.value
-            ),
+            format!("invalid scene version \"{}\" (expected e.g. \"3.0.0\")", v.value),
         ));
     }
     Ok(())
@@ -149,10 +125,7 @@ fn check_version(scene: &Elem) -> Result<()> {
 fn parse_doc<'a>(text: &'a str, file: &Path) -> Result<roxmltree::Document<'a>> {
     roxmltree::Document::parse(text).map_err(|e| {
         let p = e.pos();
-        LoadError::parse(
-            Location::new(file, p.row, p.col),
-            format!("malformed XML: {e}"),
-        )
+        LoadError::parse(Location::new(file, p.row, p.col), format!("malformed XML: {e}"))
     })
 }
 
@@ -170,14 +143,9 @@ impl Builder {
         while let Some(i) = rest.find('$') {
             out.push_str(&rest[..i]);
             let after = &rest[i + 1..];
-            let n = after
-                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-                .unwrap_or(after.len());
+            let n = after.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(after.len());
             if n == 0 {
-                return Err(LoadError::invalid(
-                    loc,
-                    format!("stray '$' in \"{value}\" (expected $name)"),
-                ));
+                return Err(LoadError::invalid(loc, format!("stray '$' in \"{value}\" (expected $name)")));
             }
             let name = &after[..n];
             let v = if let Some(v) = self.defines.get(name) {
@@ -210,19 +178,9 @@ impl Builder {
         for a in node.attributes() {
             let aloc = pos_loc(doc, file, a.range().start);
             let value = self.substitute(a.value(), &aloc)?;
-            attrs.push(Attr {
-                name: a.name().to_string(),
-                value,
-                loc: aloc,
-            });
+            attrs.push(Attr { name: a.name().to_string(), value, loc: aloc });
         }
-        Ok(Elem {
-            tag: node.tag_name().name().to_string(),
-            attrs,
-            children: Vec::new(),
-            loc,
-            dir: dir.to_path_buf(),
-        })
+        Ok(Elem { tag: node.tag_name().name().to_string(), attrs, children: Vec::new(), loc, dir: dir.to_path_buf() })
     }
 
     fn convert_children(
@@ -240,11 +198,7 @@ impl Builder {
                     let loc = pos_loc(doc, file, child.range().start);
                     return Err(LoadError::invalid(
                         &loc,
-                        format!(
-                            "unexpected text \"{}\" inside <{}>",
-                            t.trim(),
-                            node.tag_name().name()
-                        ),
+                        format!("unexpected text \"{}\" inside <{}>", t.trim(), node.tag_name().name()),
                     ));
                 }
                 continue;
@@ -267,11 +221,7 @@ impl Builder {
                     e.check_attrs(&["value"])?;
                     let v = e.require("value")?.value.clone();
                     let p = Path::new(&v);
-                    let p = if p.is_absolute() {
-                        p.to_path_buf()
-                    } else {
-                        dir.join(p)
-                    };
+                    let p = if p.is_absolute() { p.to_path_buf() } else { dir.join(p) };
                     self.paths.push(p);
                 }
                 "include" => {
@@ -291,35 +241,20 @@ impl Builder {
 
     fn include(&mut self, fa: &Attr, dir: &Path) -> Result<Vec<Elem>> {
         let path = resolve_path(&fa.value, &[dir.to_path_buf()], &self.paths).ok_or_else(|| {
-            LoadError::new(
-                ErrorKind::Io,
-                Some(fa.loc.clone()),
-                format!("included file \"{}\" not found", fa.value),
-            )
+            LoadError::new(ErrorKind::Io, Some(fa.loc.clone()), format!("included file \"{}\" not found", fa.value))
         })?;
         let canon = path.canonicalize().unwrap_or_else(|_| path.clone());
-        if self
-            .include_stack
-            .iter()
-            .any(|p| p.canonicalize().unwrap_or_else(|_| p.clone()) == canon)
-        {
-            return Err(LoadError::invalid(
-                &fa.loc,
-                format!("recursive <include> of \"{}\"", path.display()),
-            ));
+        if self.include_stack.iter().any(|p| p.canonicalize().unwrap_or_else(|_| p.clone()) == canon) {
+            return Err(LoadError::invalid(&fa.loc, format!("recursive <include> of \"{}\"", path.display())));
         }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| LoadError::io(Some(fa.loc.clone()), &path, &e))?;
+        let text = std::fs::read_to_string(&path).map_err(|e| LoadError::io(Some(fa.loc.clone()), &path, &e))?;
         let doc = parse_doc(&text, &path)?;
         let root = doc.root_element();
         if root.tag_name().name() != "scene" {
             let loc = pos_loc(&doc, &path, root.range().start);
             return Err(LoadError::invalid(
                 &loc,
-                format!(
-                    "an included file's root element must be <scene>, found <{}>",
-                    root.tag_name().name()
-                ),
+                format!("an included file's root element must be <scene>, found <{}>", root.tag_name().name()),
             ));
         }
         let sub_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -337,8 +272,5 @@ pub fn resolve_path(name: &str, dirs: &[PathBuf], paths: &[PathBuf]) -> Option<P
     if p.is_absolute() {
         return p.exists().then(|| p.to_path_buf());
     }
-    dirs.iter()
-        .chain(paths.iter())
-        .map(|d| d.join(p))
-        .find(|c| c.exists())
+    dirs.iter().chain(paths.iter()).map(|d| d.join(p)).find(|c| c.exists())
 }

@@ -67,14 +67,20 @@ fn parameters_and_named_media() {
 #[test]
 fn errors() {
     let e = err(r#"<bsdf type="dielectric"><string name="int_ior" value="glass"/></bsdf>"#).to_string();
-    assert!(e.contains("unknown medium \"glass\"") && e.contains("vacuum, helium") && e.contains("pet, diamond"), "{e}");
+    assert!(
+        e.contains("unknown medium \"glass\"") && e.contains("vacuum, helium") && e.contains("pet, diamond"),
+        "{e}"
+    );
     let e = err(r#"<bsdf type="roughdielectric"><float name="alpha_u" value="0.2"/></bsdf>"#).to_string();
     assert!(e.contains("both alpha_u and alpha_v"), "{e}");
     let e = err(r#"<bsdf type="roughdielectric"><float name="alpha" value="0.2"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#).to_string();
     assert!(e.contains("either alpha or alpha_u/alpha_v"), "{e}");
     let e = err(r#"<bsdf type="roughdielectric"><string name="distribution" value="phong"/></bsdf>"#).to_string();
     assert!(e.contains("expected beckmann or ggx"), "{e}");
-    let e = err(r#"<bsdf type="roughdielectric"><float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/></bsdf>"#).to_string();
+    let e = err(
+        r#"<bsdf type="roughdielectric"><float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/></bsdf>"#,
+    )
+    .to_string();
     assert!(e.contains("must be positive and differ"), "{e}");
     let e = err(r#"<bsdf type="dielectric"><float name="int_ior" value="-1"/></bsdf>"#).to_string();
     assert!(e.contains("must be positive"), "{e}");

@@ -91,8 +91,14 @@ fn envmap_from_hdr() {
 
 #[test]
 fn point_light() {
-    let d = load_in(Path::new("."), r#"<emitter type="point"><point name="position" value="1, 2, 3"/><rgb name="intensity" value="4, 5, 6"/></emitter>"#);
-    assert_eq!(d.lights, vec![LightDesc::Point { position: Vec3::new(1.0, 2.0, 3.0), intensity: Rgb::new(4.0, 5.0, 6.0) }]);
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="point"><point name="position" value="1, 2, 3"/><rgb name="intensity" value="4, 5, 6"/></emitter>"#,
+    );
+    assert_eq!(
+        d.lights,
+        vec![LightDesc::Point { position: Vec3::new(1.0, 2.0, 3.0), intensity: Rgb::new(4.0, 5.0, 6.0) }]
+    );
     let d = load_in(
         Path::new("."),
         r#"<emitter type="point"><transform name="to_world"><translate value="0, 1, 0"/></transform><float name="intensity" value="3"/></emitter>"#,
@@ -116,18 +122,26 @@ fn spot_light() {
         r#"<emitter type="spot"><transform name="to_world"><lookat origin="2.5, 4, 2" target="0, 0, 0"/></transform>
            <rgb name="intensity" value="60, 55, 50"/></emitter>"#,
     );
-    let [LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width }] = d.lights[..] else { panic!("{:?}", d.lights) };
+    let [LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width }] = d.lights[..] else {
+        panic!("{:?}", d.lights)
+    };
     assert_eq!((intensity, cutoff_angle, beam_width), (Rgb::new(60.0, 55.0, 50.0), 20.0, 15.0));
     // The spot points along the lookat's local +Z, from its origin.
     assert!(close3(to_world.w_axis.truncate(), Vec3::new(2.5, 4.0, 2.0)));
     assert!(close3(to_world.transform_vector3(Vec3::Z), -Vec3::new(2.5, 4.0, 2.0).normalize()));
-    let d = load_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="40"/><float name="beam_width" value="10"/></emitter>"#);
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="spot"><float name="cutoff_angle" value="40"/><float name="beam_width" value="10"/></emitter>"#,
+    );
     let [LightDesc::Spot { cutoff_angle, beam_width, .. }] = d.lights[..] else { panic!() };
     assert_eq!((cutoff_angle, beam_width), (40.0, 10.0));
     let d = load_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="40"/></emitter>"#);
     let [LightDesc::Spot { beam_width, .. }] = d.lights[..] else { panic!() };
     assert_eq!(beam_width, 30.0);
-    let e = err_in(Path::new("."), r#"<emitter type="spot"><texture type="bitmap" name="texture"><string name="filename" value="x.png"/></texture></emitter>"#);
+    let e = err_in(
+        Path::new("."),
+        r#"<emitter type="spot"><texture type="bitmap" name="texture"><string name="filename" value="x.png"/></texture></emitter>"#,
+    );
     assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("projection"), "{e}");
     let e = err_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="-5"/></emitter>"#);
     assert_eq!(e.kind, ErrorKind::Invalid);
@@ -135,7 +149,10 @@ fn spot_light() {
 
 #[test]
 fn directional_light() {
-    let d = load_in(Path::new("."), r#"<emitter type="directional"><vector name="direction" value="0, -2, 0"/><rgb name="irradiance" value="1, 2, 3"/></emitter>"#);
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="directional"><vector name="direction" value="0, -2, 0"/><rgb name="irradiance" value="1, 2, 3"/></emitter>"#,
+    );
     assert_eq!(d.lights, vec![LightDesc::Directional { direction: -Vec3::Y, irradiance: Rgb::new(1.0, 2.0, 3.0) }]);
     // Default: travelling along +Z (Mitsuba's local +Z); to_world rotates it.
     let d = load_in(Path::new("."), r#"<emitter type="directional"/>"#);
@@ -170,6 +187,9 @@ fn scene_with_several_emitters() {
         r#"<emitter type="envmap"><string name="filename" value="a.exr"/></emitter><emitter type="point"/><emitter type="spot"/><emitter type="directional"/>"#,
     );
     assert_eq!(Scene::new(d).unwrap().lights().len(), 4);
-    let d = load_in(&dir, r#"<emitter type="envmap"><string name="filename" value="a.exr"/></emitter><emitter type="constant"/>"#);
+    let d = load_in(
+        &dir,
+        r#"<emitter type="envmap"><string name="filename" value="a.exr"/></emitter><emitter type="constant"/>"#,
+    );
     assert!(Scene::new(d).is_err());
 }

@@ -6,9 +6,7 @@ use lightpath_scene::{load_mitsuba_str, load_scene, ErrorKind, LoadError};
 use std::path::Path;
 
 fn err(xml: &str) -> LoadError {
-    load_mitsuba_str(xml, Path::new("."), &[])
-        .map(|_| ())
-        .unwrap_err()
+    load_mitsuba_str(xml, Path::new("."), &[]).map(|_| ()).unwrap_err()
 }
 
 fn line_col(e: &LoadError) -> (u32, u32) {
@@ -26,9 +24,7 @@ fn malformed_xml() {
 
 #[test]
 fn unknown_plugin_type_lists_supported() {
-    let e = err(&scene(
-        "<shape type=\"rectangle\">\n    <bsdf type=\"hair\"/></shape>",
-    ));
+    let e = err(&scene("<shape type=\"rectangle\">\n    <bsdf type=\"hair\"/></shape>"));
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(
         e.to_string(),
@@ -36,14 +32,12 @@ fn unknown_plugin_type_lists_supported() {
     );
     let e = err(&scene("<shape type=\"hair\"/>"));
     assert!(
-        e.to_string()
-            .contains("supported: obj, ply, rectangle, cube, sphere, disk, cylinder, shapegroup, instance"),
+        e.to_string().contains("supported: obj, ply, rectangle, cube, sphere, disk, cylinder, shapegroup, instance"),
         "{e}"
     );
     let e = err("<scene version=\"3.0.0\"><integrator type=\"volpath\"/></scene>");
     assert!(
-        e.to_string()
-            .contains("unsupported integrator type \"volpath\" (supported: path, direct, ptracer, moment)"),
+        e.to_string().contains("unsupported integrator type \"volpath\" (supported: path, direct, ptracer, moment)"),
         "{e}"
     );
     let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><rfilter type=\"tent\"/></film></sensor></scene>");
@@ -57,70 +51,68 @@ fn unsupported_textures() {
     ));
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(line_col(&e).0, 4);
-    assert!(e.to_string().contains("unsupported texture type \"mesh_attribute\" (supported: bitmap, checkerboard)"), "{e}");
+    assert!(
+        e.to_string().contains("unsupported texture type \"mesh_attribute\" (supported: bitmap, checkerboard)"),
+        "{e}"
+    );
     // Emitted radiance takes no texture.
-    let e = err(&scene(
-        "<emitter type=\"constant\"><texture name=\"radiance\" type=\"checkerboard\"/></emitter>",
-    ));
+    let e = err(&scene("<emitter type=\"constant\"><texture name=\"radiance\" type=\"checkerboard\"/></emitter>"));
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert!(e.to_string().contains("takes no texture"), "{e}");
 }
 
 #[test]
 fn unknown_parameter_and_tag() {
-    let e = err(&scene("<shape type=\"rectangle\"><bsdf type=\"diffuse\">\n  <float name=\"roughness\" value=\"0.1\"/></bsdf></shape>"));
-    assert_eq!(e.kind, ErrorKind::Invalid);
-    assert_eq!(e.to_string(), "<string>:4:3: unknown parameter \"roughness\" for bsdf \"diffuse\" (accepted: reflectance)");
     let e = err(&scene(
-        "<shape type=\"rectangle\">\n<colour name=\"x\" value=\"1\"/></shape>",
+        "<shape type=\"rectangle\"><bsdf type=\"diffuse\">\n  <float name=\"roughness\" value=\"0.1\"/></bsdf></shape>",
     ));
-    assert!(
-        e.to_string()
-            .starts_with("<string>:4:1: unknown element <colour>"),
-        "{e}"
+    assert_eq!(e.kind, ErrorKind::Invalid);
+    assert_eq!(
+        e.to_string(),
+        "<string>:4:3: unknown parameter \"roughness\" for bsdf \"diffuse\" (accepted: reflectance)"
     );
+    let e = err(&scene("<shape type=\"rectangle\">\n<colour name=\"x\" value=\"1\"/></shape>"));
+    assert!(e.to_string().starts_with("<string>:4:1: unknown element <colour>"), "{e}");
     let e = err(&scene("<bogus/>"));
     assert!(e.to_string().contains("unknown element <bogus>"), "{e}");
     // wrong type
     let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><float name=\"width\" value=\"3\"/></film></sensor></scene>");
     assert!(e.to_string().contains("expected <integer>"), "{e}");
     // given twice
-    let e = err(&scene("<shape type=\"sphere\"><float name=\"radius\" value=\"1\"/><float name=\"radius\" value=\"2\"/></shape>"));
+    let e = err(&scene(
+        "<shape type=\"sphere\"><float name=\"radius\" value=\"1\"/><float name=\"radius\" value=\"2\"/></shape>",
+    ));
     assert!(e.to_string().contains("given twice"), "{e}");
 }
 
 #[test]
 fn undefined_variable_and_bad_numbers() {
-    let e = err("<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"$fov\"/></sensor></scene>");
+    let e = err(
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"$fov\"/></sensor></scene>",
+    );
     assert_eq!(e.kind, ErrorKind::Invalid);
-    assert!(
-        e.to_string().starts_with("<string>:2:") && e.to_string().contains("\"$fov\""),
-        "{e}"
+    assert!(e.to_string().starts_with("<string>:2:") && e.to_string().contains("\"$fov\""), "{e}");
+    let e = err(
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"4o\"/></sensor></scene>",
     );
-    let e = err("<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"4o\"/></sensor></scene>");
-    assert!(
-        e.to_string().contains("invalid number \"4o\"") && e.to_string().contains("fov"),
-        "{e}"
-    );
+    assert!(e.to_string().contains("invalid number \"4o\"") && e.to_string().contains("fov"), "{e}");
     assert_eq!(line_col(&e).0, 2);
-    let e = err(&scene("<shape type=\"rectangle\"><transform name=\"to_world\"><translate value=\"1, 2\"/></transform></shape>"));
-    assert!(
-        e.to_string().contains("expected 3 number(s), found 2"),
-        "{e}"
-    );
+    let e = err(&scene(
+        "<shape type=\"rectangle\"><transform name=\"to_world\"><translate value=\"1, 2\"/></transform></shape>",
+    ));
+    assert!(e.to_string().contains("expected 3 number(s), found 2"), "{e}");
     let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><sampler type=\"independent\"><integer name=\"sample_count\" value=\"1.5\"/></sampler></sensor></scene>");
     assert!(e.to_string().contains("invalid integer \"1.5\""), "{e}");
     let e = err(&scene("<shape type=\"rectangle\"><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"1.5, 0, 0\"/></bsdf></shape>"));
     assert!(e.to_string().contains("must be in [0, 1]"), "{e}");
-    let e = err(&scene(
-        "<shape type=\"rectangle\"><boolean name=\"flip_normals\" value=\"yes\"/></shape>",
-    ));
+    let e = err(&scene("<shape type=\"rectangle\"><boolean name=\"flip_normals\" value=\"yes\"/></shape>"));
     assert!(e.to_string().contains("invalid boolean \"yes\""), "{e}");
 }
 
 #[test]
 fn semantic_errors() {
-    let e = err("<scene version=\"3.0.0\"><integrator type=\"direct_projective\"/><sensor type=\"perspective\"/></scene>");
+    let e =
+        err("<scene version=\"3.0.0\"><integrator type=\"direct_projective\"/><sensor type=\"perspective\"/></scene>");
     assert_eq!(e.kind, ErrorKind::Unsupported);
     let e = err("<scene version=\"3.0.0\"><integrator type=\"path\"><integer name=\"max_depth\" value=\"-2\"/></integrator><sensor type=\"perspective\"/></scene>");
     assert!(e.to_string().contains("max_depth"), "{e}");
@@ -134,9 +126,7 @@ fn semantic_errors() {
     assert!(e.to_string().contains("nested in a <shape>"), "{e}");
     let e = err(&scene("<emitter type=\"sunsky\"/>"));
     assert!(e.to_string().contains("supported: area, constant, envmap"), "{e}");
-    let e = err(&scene(
-        "<bsdf type=\"diffuse\" id=\"a\"/><bsdf type=\"diffuse\" id=\"a\"/>",
-    ));
+    let e = err(&scene("<bsdf type=\"diffuse\" id=\"a\"/><bsdf type=\"diffuse\" id=\"a\"/>"));
     assert!(e.to_string().contains("duplicate id"), "{e}");
     let e = err("<scene><sensor type=\"perspective\"/></scene>");
     assert!(e.to_string().contains("version"), "{e}");

@@ -11,9 +11,7 @@ use lightpath_scene::{load_mitsuba, load_mitsuba_str, ErrorKind};
 use std::path::Path;
 
 fn load(xml: &str) -> SceneDesc {
-    load_mitsuba_str(xml, Path::new("."), &[])
-        .unwrap_or_else(|e| panic!("{e}"))
-        .desc
+    load_mitsuba_str(xml, Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}")).desc
 }
 
 fn refl(d: &SceneDesc, i: usize) -> Rgb {
@@ -28,10 +26,7 @@ fn close(a: Rgb, b: [f32; 3], tol: f32) -> bool {
 }
 
 fn mat_close(a: Mat4, b: Mat4) -> bool {
-    a.to_cols_array()
-        .iter()
-        .zip(b.to_cols_array())
-        .all(|(x, y)| (x - y).abs() < 1e-5)
+    a.to_cols_array().iter().zip(b.to_cols_array()).all(|(x, y)| (x - y).abs() < 1e-5)
 }
 
 #[test]
@@ -44,15 +39,8 @@ fn defaults_when_absent() {
     assert_eq!(d.integrator.rr_depth, 5);
     // default focal length 50 mm on 35 mm film → diagonal fov 2·atan(43.27/100) = 46.79°
     assert_eq!(d.camera.fov_axis, FovAxis::Diagonal);
-    assert!(
-        (d.camera.fov_degrees - 46.7930).abs() < 1e-3,
-        "{}",
-        d.camera.fov_degrees
-    );
-    assert_eq!(
-        d.camera.focus_distance, 1e4,
-        "focus_distance defaults to far_clip"
-    );
+    assert!((d.camera.fov_degrees - 46.7930).abs() < 1e-3, "{}", d.camera.fov_degrees);
+    assert_eq!(d.camera.focus_distance, 1e4, "focus_distance defaults to far_clip");
     assert!(d.shapes.is_empty());
 }
 
@@ -77,30 +65,17 @@ fn default_substitution_and_defines() {
     assert_eq!(d.film.filter, FilterDesc::Gaussian { stddev: 0.25 });
     assert_eq!(d.camera.fov_axis, FovAxis::Smaller);
     assert_eq!(d.integrator.max_depth, Some(3));
-    let s = load_mitsuba_str(
-        xml,
-        Path::new("."),
-        &defs(&[("spp", "3"), ("w", "5"), ("unused", "1")]),
-    )
-    .unwrap();
+    let s = load_mitsuba_str(xml, Path::new("."), &defs(&[("spp", "3"), ("w", "5"), ("unused", "1")])).unwrap();
     assert_eq!(s.desc.sampler.spp, 3);
     assert_eq!((s.desc.film.width, s.desc.film.height), (5, 25));
-    assert!(
-        s.warnings.iter().any(|w| w.contains("\"unused\"")),
-        "{:?}",
-        s.warnings
-    );
+    assert!(s.warnings.iter().any(|w| w.contains("\"unused\"")), "{:?}", s.warnings);
 }
 
 #[test]
 fn include_and_path() {
     let dir = temp_dir("include");
     std::fs::create_dir_all(dir.join("parts/meshes")).unwrap();
-    std::fs::write(
-        dir.join("parts/meshes/tri.obj"),
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
-    )
-    .unwrap();
+    std::fs::write(dir.join("parts/meshes/tri.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     std::fs::write(
         dir.join("parts/mats.xml"),
         r#"<scene version="3.0.0"><default name="r" value="0.25"/>
@@ -120,17 +95,11 @@ fn include_and_path() {
     let d = load_mitsuba(&dir.join("main.xml"), &[]).unwrap().desc;
     assert_eq!(d.shapes.len(), 1);
     assert_eq!(refl(&d, 0), Rgb::splat(0.25));
-    let d = load_mitsuba(&dir.join("main.xml"), &defs(&[("r", "0.75")]))
-        .unwrap()
-        .desc;
+    let d = load_mitsuba(&dir.join("main.xml"), &defs(&[("r", "0.75")])).unwrap().desc;
     assert_eq!(refl(&d, 0), Rgb::splat(0.75));
 
     // recursion is caught
-    std::fs::write(
-        dir.join("a.xml"),
-        r#"<scene version="3.0.0"><include filename="b.xml"/></scene>"#,
-    )
-    .unwrap();
+    std::fs::write(dir.join("a.xml"), r#"<scene version="3.0.0"><include filename="b.xml"/></scene>"#).unwrap();
     std::fs::write(
         dir.join("b.xml"),
         r#"<scene version="3.0.0">
@@ -141,17 +110,10 @@ fn include_and_path() {
     assert!(e.to_string().contains("recursive <include>"), "{e}");
     assert!(e.to_string().contains("b.xml:2:"), "{e}");
     // missing include
-    let e = load_mitsuba_str(
-        r#"<scene version="3.0.0"><include filename="nope.xml"/></scene>"#,
-        &dir,
-        &[],
-    )
-    .unwrap_err();
+    let e =
+        load_mitsuba_str(r#"<scene version="3.0.0"><include filename="nope.xml"/></scene>"#, &dir, &[]).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Io);
-    assert!(
-        e.to_string().starts_with("<string>:1:") && e.to_string().contains("nope.xml"),
-        "{e}"
-    );
+    assert!(e.to_string().starts_with("<string>:1:") && e.to_string().contains("nope.xml"), "{e}");
 }
 
 #[test]
@@ -167,26 +129,16 @@ fn refs_and_ids() {
     assert_eq!(refl(&d, 0), Rgb::new(0.1, 0.2, 0.3));
     assert_eq!(
         d.shapes[1].material.front,
-        BsdfDesc::Diffuse {
-            reflectance: Texture::Constant(Rgb::new(0.1, 0.2, 0.3))
-        }
+        BsdfDesc::Diffuse { reflectance: Texture::Constant(Rgb::new(0.1, 0.2, 0.3)) }
     );
-    assert_eq!(
-        d.shapes[1].material.back,
-        Some(BsdfDesc::Diffuse {
-            reflectance: Texture::value(0.9)
-        })
-    );
+    assert_eq!(d.shapes[1].material.back, Some(BsdfDesc::Diffuse { reflectance: Texture::value(0.9) }));
     // default BSDF: one-sided diffuse 0.5
     assert_eq!(d.shapes[2].material.back, None);
     assert_eq!(refl(&d, 2), Rgb::splat(0.5));
 
-    let e = load_mitsuba_str(
-        &scene("<shape type=\"rectangle\">\n  <ref id=\"missing\"/></shape>"),
-        Path::new("."),
-        &[],
-    )
-    .unwrap_err();
+    let e =
+        load_mitsuba_str(&scene("<shape type=\"rectangle\">\n  <ref id=\"missing\"/></shape>"), Path::new("."), &[])
+            .unwrap_err();
     assert_eq!(e.kind, ErrorKind::Invalid);
     assert!(e.to_string().starts_with("<string>:4:"), "{e}");
     assert!(e.to_string().contains("unknown id \"missing\""), "{e}");
@@ -208,17 +160,11 @@ fn environment_and_area_emitters() {
         ]
     );
     assert!(lightpath::scene::Scene::new(d.clone()).is_err());
-    assert_eq!(
-        d.shapes[0].emission,
-        Some(Rgb::WHITE),
-        "area radiance defaults to 1"
-    );
+    assert_eq!(d.shapes[0].emission, Some(Rgb::WHITE), "area radiance defaults to 1");
 }
 
 fn to_world_of(ops: &str) -> Mat4 {
-    let d = load(&scene(&format!(
-        r#"<shape type="rectangle"><transform name="to_world">{ops}</transform></shape>"#
-    )));
+    let d = load(&scene(&format!(r#"<shape type="rectangle"><transform name="to_world">{ops}</transform></shape>"#)));
     // The rectangle's corners (-1,-1,0), (1,-1,0), (-1,1,0) and the origin give the affine map.
     let m = &d.shapes[0].mesh;
     let p0 = m.positions[0];
@@ -245,10 +191,7 @@ fn apply(ops: &str, p: Vec3) -> Vec3 {
 fn transform_composition_order() {
     // translate then rotate 90° about z: (1,0,0)+(0,0,0) → rotated → (0, 1, 0) + ...
     // Point (2, 0, 0): translate by (1,0,0) → (3,0,0); rotate 90° about z → (0,3,0); scale 2 → (0,6,0).
-    let q = apply(
-        r#"<translate x="1"/><rotate z="1" angle="90"/><scale value="2"/>"#,
-        Vec3::new(2.0, 0.0, 0.0),
-    );
+    let q = apply(r#"<translate x="1"/><rotate z="1" angle="90"/><scale value="2"/>"#, Vec3::new(2.0, 0.0, 0.0));
     assert!((q - Vec3::new(0.0, 6.0, 0.0)).length() < 1e-4, "{q}");
     // The other order: scale first, then rotate, then translate.
     let q = apply(
@@ -257,32 +200,21 @@ fn transform_composition_order() {
     );
     assert!((q - Vec3::new(1.0, 4.0, 0.0)).length() < 1e-4, "{q}");
     // Non-uniform scale and rotation about x, attribute forms.
-    let q = apply(
-        r#"<scale x="2" y="3"/><rotate axis="1, 0, 0" angle="90"/>"#,
-        Vec3::new(1.0, 1.0, 1.0),
-    );
+    let q = apply(r#"<scale x="2" y="3"/><rotate axis="1, 0, 0" angle="90"/>"#, Vec3::new(1.0, 1.0, 1.0));
     // (1,1,1) → scale (2,3,1) → rot x 90°: (x, y, z) → (x, -z, y) = (2, -1, 3)
     assert!((q - Vec3::new(2.0, -1.0, 3.0)).length() < 1e-4, "{q}");
     // matrix is row-major: a translation by (5, 6, 7) in the last column.
-    let q = apply(
-        r#"<matrix value="1 0 0 5  0 1 0 6  0 0 1 7  0 0 0 1"/>"#,
-        Vec3::ZERO,
-    );
+    let q = apply(r#"<matrix value="1 0 0 5  0 1 0 6  0 0 1 7  0 0 0 1"/>"#, Vec3::ZERO);
     assert!((q - Vec3::new(5.0, 6.0, 7.0)).length() < 1e-5, "{q}");
     // matrix composed after scale: M · S
-    let q = apply(
-        r#"<scale value="2"/><matrix value="0,-1,0,0, 1,0,0,0, 0,0,1,0, 0,0,0,1"/>"#,
-        Vec3::new(1.0, 0.0, 0.0),
-    );
+    let q =
+        apply(r#"<scale value="2"/><matrix value="0,-1,0,0, 1,0,0,0, 0,0,1,0, 0,0,0,1"/>"#, Vec3::new(1.0, 0.0, 0.0));
     assert!((q - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5, "{q}");
     let m = to_world_of(r#"<scale value="3"/>"#);
     assert!((m.x_axis.truncate() - Vec3::new(3.0, 0.0, 0.0)).length() < 1e-5);
     // Right-handed rotation about +Y by 90° maps +X to −Z.
     let m = to_world_of(r#"<rotate y="1" angle="90"/>"#);
-    assert!(
-        (m.x_axis.truncate() - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-5,
-        "{m}"
-    );
+    assert!((m.x_axis.truncate() - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-5, "{m}");
 }
 
 #[test]
@@ -294,13 +226,8 @@ fn lookat_matches_lightpath_convention() {
            </sensor></scene>"#,
     );
     let expected = Mat4::from_translation(Vec3::new(10.0, 0.0, 0.0))
-        * lightpath::math::look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.0, 2.0, 4.0), Vec3::Y)
-            .unwrap();
-    assert!(
-        mat_close(d.camera.to_world, expected),
-        "{}",
-        d.camera.to_world
-    );
+        * lightpath::math::look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.0, 2.0, 4.0), Vec3::Y).unwrap();
+    assert!(mat_close(d.camera.to_world, expected), "{}", d.camera.to_world);
     assert_eq!(d.camera.aperture_radius, 0.1);
     assert_eq!(d.camera.focus_distance, 5.0);
     assert_eq!(d.camera.fov_axis, FovAxis::X);
@@ -316,30 +243,14 @@ fn spectra() {
            <shape type="rectangle"><bsdf type="diffuse"><spectrum name="reflectance" value="500:0.5, 600:0.5"/></bsdf></shape>"#,
     ));
     // A constant reflectance under D65 (sRGB's white point) is grey: 0.5 within ~1 %.
-    assert!(
-        close(refl(&d, 0), [0.5, 0.5, 0.5], 0.01),
-        "{:?}",
-        refl(&d, 0)
-    );
+    assert!(close(refl(&d, 0), [0.5, 0.5, 0.5], 0.01), "{:?}", refl(&d, 0));
     // The equal-energy spectrum E has XYZ ≈ (1, 1, 1) after the ∫ȳ normalization, so its sRGB is
     // the first row sums of the XYZ→sRGB matrix: (1.2048, 0.9483, 0.9089), a touch low because
     // Mitsuba's 1000-sample sum covers 470·999/1000 nm.
-    assert!(
-        close(
-            d.shapes[0].emission.unwrap(),
-            [1.2048, 0.9483, 0.9089],
-            0.01
-        ),
-        "{:?}",
-        d.shapes[0].emission
-    );
+    assert!(close(d.shapes[0].emission.unwrap(), [1.2048, 0.9483, 0.9089], 0.01), "{:?}", d.shapes[0].emission);
     // Uniform spectra: grey for reflectances, E white (value × row sums) for emitters.
     assert_eq!(refl(&d, 1), Rgb::splat(0.3));
-    assert!(close(
-        d.shapes[1].emission.unwrap(),
-        [2.0 * 1.204794, 2.0 * 0.948291, 2.0 * 0.908916],
-        1e-5
-    ));
+    assert!(close(d.shapes[1].emission.unwrap(), [2.0 * 1.204794, 2.0 * 0.948291, 2.0 * 0.908916], 1e-5));
     // Mitsuba integrates only over the listed range: 500–600 nm of a 0.5 reflectance is a dim green,
     // not grey. Luminance ≈ 0.5 · ∫₅₀₀⁶⁰⁰ ȳ / ∫ ȳ ≈ 0.5 · 80.9 / 106.75 ≈ 0.379 (trapezoid over the
     // 5 nm ȳ table; D65 is nearly flat there).
@@ -353,30 +264,20 @@ fn spectra() {
 fn spectrum_xyz_against_cie_table() {
     use lightpath_scene::spectrum::*;
     // Emitter 550–560 nm at 1: X, Y ≈ trapezoid integrals of x̄, ȳ over the 5 nm table / 106.75.
-    let xyz = spectrum_to_xyz(
-        &[550.0, 560.0],
-        &[CIE_Y_NORMALIZATION, CIE_Y_NORMALIZATION],
-        false,
-    );
+    let xyz = spectrum_to_xyz(&[550.0, 560.0], &[CIE_Y_NORMALIZATION, CIE_Y_NORMALIZATION], false);
     let y = 5.0 * (0.995 / 2.0 + 1.0 + 0.995 / 2.0) / 106.7502593994;
     let x = 5.0 * (0.4334499 / 2.0 + 0.5120501 + 0.5945 / 2.0) / 106.7502593994;
     // Mitsuba's fixed 1000-sample grid (0.47 nm) puts 21 or 22 samples in a 10 nm band: ±5 %.
     assert!((xyz[1] / y - 1.0).abs() < 0.06, "{} vs {y}", xyz[1]);
     assert!((xyz[0] / x - 1.0).abs() < 0.06, "{} vs {x}", xyz[0]);
-    assert!(
-        (xyz[0] / xyz[1] - x / y).abs() < 0.01,
-        "chromaticity is not affected by the grid"
-    );
+    assert!((xyz[0] / xyz[1] - x / y).abs() < 0.01, "chromaticity is not affected by the grid");
     // The full-range unit spectrum has luminance ∫ȳ / 106.75 ≈ 1 (Riemann sum: 0.999).
     let xyz = spectrum_to_xyz(&[360.0, 830.0], &[CIE_Y_NORMALIZATION; 2], false);
     assert!((xyz[1] - 0.999).abs() < 0.002, "{xyz:?}");
     // D65 normalized to the luminance of E, with D65's chromaticity (0.3127, 0.3290).
     let xyz = spectrum_to_xyz(&[360.0, 830.0], &[CIE_Y_NORMALIZATION; 2], true);
     let s = xyz[0] + xyz[1] + xyz[2];
-    assert!(
-        (xyz[0] / s - 0.3127).abs() < 0.001 && (xyz[1] / s - 0.3290).abs() < 0.001,
-        "{xyz:?}"
-    );
+    assert!((xyz[0] / s - 0.3127).abs() < 0.001 && (xyz[1] / s - 0.3290).abs() < 0.001, "{xyz:?}");
     assert!((xyz[1] - 1.0).abs() < 0.01, "{xyz:?}");
 }
 
@@ -412,10 +313,7 @@ fn primitive_areas_and_normals() {
         let [a, b, cc] = c.triangle(i);
         let centroid = (a + b + cc) / 3.0;
         let n = face_normal(&c, i);
-        assert!(
-            (n.dot(centroid) - 1.0).abs() < 1e-6,
-            "outward unit normal at distance 1"
-        );
+        assert!((n.dot(centroid) - 1.0).abs() < 1e-6, "outward unit normal at distance 1");
     }
 
     let d = primitives::disk();
@@ -425,10 +323,7 @@ fn primitive_areas_and_normals() {
 
     let raw = primitives::unit_icosphere(primitives::SPHERE_SUBDIVISIONS);
     let four_pi = 4.0 * std::f64::consts::PI;
-    assert!(
-        (1.0 - primitives::mesh_area(&raw) / four_pi) < 1e-3,
-        "inscribed area error < 0.1 %"
-    );
+    assert!((1.0 - primitives::mesh_area(&raw) / four_pi) < 1e-3, "inscribed area error < 0.1 %");
     let s = primitives::sphere();
     assert!(s.triangle_count() >= 32_000);
     assert!((primitives::mesh_area(&s) / four_pi - 1.0).abs() < 1e-5);
@@ -465,21 +360,14 @@ fn shapes_in_scene_transforms_and_flip() {
             assert!((n - sign * (m.positions[v] - c).normalize()).length() < 1e-3);
         }
     }
-    assert!(
-        (0..2).all(|i| face_normal(&d.shapes[2].mesh, i) == -Vec3::Z),
-        "flip_normals reverses the rectangle"
-    );
+    assert!((0..2).all(|i| face_normal(&d.shapes[2].mesh, i) == -Vec3::Z), "flip_normals reverses the rectangle");
     // A mirroring transform keeps the cube's normals outward.
     let m = &d.shapes[3].mesh;
     for i in 0..12 {
         let [a, b, cc] = m.triangle(i);
         assert!(face_normal(m, i).dot(a + b + cc) > 0.0);
     }
-    assert!(
-        d.shapes[0].name.starts_with("<string>:3 sphere"),
-        "{}",
-        d.shapes[0].name
-    );
+    assert!(d.shapes[0].name.starts_with("<string>:3 sphere"), "{}", d.shapes[0].name);
 }
 
 #[test]
@@ -507,7 +395,12 @@ fn orthographic_sensor_and_other_integrators() {
     let ortho = "orthographic";
     let d = load(&xml(r#"<integrator type="direct"><integer name="emitter_samples" value="4"/></integrator>"#, ortho));
     assert_eq!(d.integrator.max_depth, Some(2), "direct lighting is the path tracer cut at two segments");
-    let r = load_mitsuba_str(&xml(r#"<integrator type="ptracer"><integer name="max_depth" value="6"/></integrator>"#, ortho), Path::new("."), &[]).unwrap();
+    let r = load_mitsuba_str(
+        &xml(r#"<integrator type="ptracer"><integer name="max_depth" value="6"/></integrator>"#, ortho),
+        Path::new("."),
+        &[],
+    )
+    .unwrap();
     assert_eq!(r.desc.integrator.max_depth, Some(6));
     assert!(r.warnings.iter().any(|w| w.contains("ptracer")), "{:?}", r.warnings);
     let d = load(&xml(r#"<integrator type="path"><boolean name="hide_emitters" value="true"/></integrator>"#, ortho));
@@ -525,7 +418,8 @@ fn cube_texture_coordinates_follow_mitsuba() {
             .find(|&i| {
                 let face = i / 4;
                 let t = m.indices[face * 2];
-                let n = (m.positions[t[1] as usize] - m.positions[t[0] as usize]).cross(m.positions[t[2] as usize] - m.positions[t[0] as usize]);
+                let n = (m.positions[t[1] as usize] - m.positions[t[0] as usize])
+                    .cross(m.positions[t[2] as usize] - m.positions[t[0] as usize]);
                 m.positions[i] == p && (n[n_axis] * n_sign) > 0.0
             })
             .unwrap()
@@ -599,7 +493,10 @@ fn plastic_family() {
     ));
     let bsdf = |i: usize| d.shapes[i].material.front.clone();
     let BsdfDesc::Plastic(p) = bsdf(0) else { panic!("{:?}", bsdf(0)) };
-    assert_eq!((p.diffuse_reflectance, p.specular_reflectance, p.nonlinear), (Texture::value(0.5), Texture::value(1.0), false));
+    assert_eq!(
+        (p.diffuse_reflectance, p.specular_reflectance, p.nonlinear),
+        (Texture::value(0.5), Texture::value(1.0), false)
+    );
     assert!((p.eta - 1.49 / 1.000277).abs() < 1e-6);
     let BsdfDesc::Plastic(p) = bsdf(1) else { panic!() };
     assert!((p.eta - 1.5046 / 1.333).abs() < 1e-6 && p.nonlinear);
@@ -619,14 +516,39 @@ fn plastic_family() {
     assert_eq!(q.eta, 1.33);
 
     for (xml, kind, msg) in [
-        (r#"<bsdf type="principled"><float name="spec_trans" value="0.5"/></bsdf>"#, ErrorKind::Unsupported, "spec_trans"),
-        (r#"<bsdf type="principled"><float name="eta" value="1.5"/><float name="specular" value="0.5"/></bsdf>"#, ErrorKind::Invalid, "either eta or specular"),
-        (r#"<bsdf type="plastic"><string name="int_ior" value="unobtainium"/></bsdf>"#, ErrorKind::Invalid, "unknown index of refraction"),
-        (r#"<bsdf type="roughplastic"><float name="int_ior" value="1.3"/><float name="ext_ior" value="1.3"/></bsdf>"#, ErrorKind::Invalid, "differ"),
-        (r#"<bsdf type="roughplastic"><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>"#, ErrorKind::Unsupported, "anisotropic"),
-        (r#"<bsdf type="roughplastic"><string name="distribution" value="phong"/></bsdf>"#, ErrorKind::Invalid, "beckmann"),
+        (
+            r#"<bsdf type="principled"><float name="spec_trans" value="0.5"/></bsdf>"#,
+            ErrorKind::Unsupported,
+            "spec_trans",
+        ),
+        (
+            r#"<bsdf type="principled"><float name="eta" value="1.5"/><float name="specular" value="0.5"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "either eta or specular",
+        ),
+        (
+            r#"<bsdf type="plastic"><string name="int_ior" value="unobtainium"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "unknown index of refraction",
+        ),
+        (
+            r#"<bsdf type="roughplastic"><float name="int_ior" value="1.3"/><float name="ext_ior" value="1.3"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "differ",
+        ),
+        (
+            r#"<bsdf type="roughplastic"><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>"#,
+            ErrorKind::Unsupported,
+            "anisotropic",
+        ),
+        (
+            r#"<bsdf type="roughplastic"><string name="distribution" value="phong"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "beckmann",
+        ),
     ] {
-        let e = load_mitsuba_str(&scene(&format!("<shape type=\"rectangle\">{xml}</shape>")), Path::new("."), &[]).unwrap_err();
+        let e = load_mitsuba_str(&scene(&format!("<shape type=\"rectangle\">{xml}</shape>")), Path::new("."), &[])
+            .unwrap_err();
         assert_eq!(e.kind, kind, "{e}");
         assert!(e.to_string().contains(msg), "{e}");
     }
@@ -640,7 +562,9 @@ fn bsdf_of(inner: &str) -> BsdfDesc {
 }
 
 fn load_err(inner: &str) -> String {
-    let xml = format!(r#"<scene version="3.0.0"><sensor type="perspective"/><shape type="rectangle">{inner}</shape></scene>"#);
+    let xml = format!(
+        r#"<scene version="3.0.0"><sensor type="perspective"/><shape type="rectangle">{inner}</shape></scene>"#
+    );
     load_mitsuba_str(&xml, Path::new("."), &[]).map(|_| ()).unwrap_err().to_string()
 }
 
@@ -688,11 +612,16 @@ fn conductor_errors() {
     let e = load_err(r#"<bsdf type="conductor"><string name="material" value="Unobtainium"/></bsdf>"#);
     assert!(e.starts_with("<string>:1:") && e.contains("unknown conductor material \"Unobtainium\""), "{e}");
     assert!(e.contains("valid: none, Ag, Al,") && e.contains("Au") && e.contains("W, a-C"), "{e}");
-    let e = load_err(r#"<bsdf type="conductor"><string name="material" value="Au"/><float name="eta" value="1.5"/></bsdf>"#);
+    let e = load_err(
+        r#"<bsdf type="conductor"><string name="material" value="Au"/><float name="eta" value="1.5"/></bsdf>"#,
+    );
     assert!(e.contains("give one or the other"), "{e}");
-    let e = load_err(r#"<bsdf type="conductor"><string name="material" value="Au"/><float name="k" value="1.5"/></bsdf>"#);
+    let e =
+        load_err(r#"<bsdf type="conductor"><string name="material" value="Au"/><float name="k" value="1.5"/></bsdf>"#);
     assert!(e.contains("unknown parameter \"k\""), "{e}");
-    let e = load_err(r#"<bsdf type="roughconductor"><float name="alpha" value="0.3"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#);
+    let e = load_err(
+        r#"<bsdf type="roughconductor"><float name="alpha" value="0.3"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#,
+    );
     assert!(e.contains("give one or the other"), "{e}");
     let e = load_err(r#"<bsdf type="roughconductor"><float name="alpha_u" value="0.2"/></bsdf>"#);
     assert!(e.contains("needs both"), "{e}");

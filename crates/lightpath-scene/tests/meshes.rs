@@ -22,23 +22,12 @@ g group\nf 1/1/1 2/2/1 3/3/1 -1/-1/-1\n";
 fn obj_polygon_uv_normals_negative_indices() {
     let dir = temp_dir("obj");
     std::fs::write(dir.join("quad.obj"), QUAD_OBJ).unwrap();
-    let m = load_shape(
-        &dir,
-        r#"<shape type="obj"><string name="filename" value="quad.obj"/></shape>"#,
-    )
-    .unwrap();
+    let m = load_shape(&dir, r#"<shape type="obj"><string name="filename" value="quad.obj"/></shape>"#).unwrap();
     assert_eq!(m.triangle_count(), 2, "quad fan-triangulated");
     assert_eq!(m.indices, vec![[0, 1, 2], [0, 2, 3]]);
-    assert_eq!(
-        m.positions[3],
-        Vec3::new(0.0, 1.0, 0.0),
-        "-1 is the last vertex"
-    );
+    assert_eq!(m.positions[3], Vec3::new(0.0, 1.0, 0.0), "-1 is the last vertex");
     let n = m.normals.as_ref().unwrap();
-    assert!(
-        n.iter().all(|n| *n == Vec3::Z),
-        "file normals used and normalized"
-    );
+    assert!(n.iter().all(|n| *n == Vec3::Z), "file normals used and normalized");
     // Mitsuba flips v for OBJ by default.
     assert_eq!(m.uvs.as_ref().unwrap()[2], Vec2::new(1.0, 0.0));
 
@@ -56,11 +45,8 @@ fn obj_polygon_uv_normals_negative_indices() {
 fn obj_without_normals_gets_smooth_normals_and_transform() {
     let dir = temp_dir("obj2");
     // Two triangles folded 90° along the x axis: shared-edge vertices get the average normal.
-    std::fs::write(
-        dir.join("fold.obj"),
-        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 1 0 -1\nv 0 0 -1\nf 1 2 3\nf 5 4 2 1\n",
-    )
-    .unwrap();
+    std::fs::write(dir.join("fold.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 1 0 -1\nv 0 0 -1\nf 1 2 3\nf 5 4 2 1\n")
+        .unwrap();
     let m = load_shape(
         &dir,
         r#"<shape type="obj"><string name="filename" value="fold.obj"/>
@@ -69,10 +55,7 @@ fn obj_without_normals_gets_smooth_normals_and_transform() {
     .unwrap();
     assert_eq!(m.triangle_count(), 3);
     let n = m.normals.as_ref().unwrap();
-    assert!(
-        (n[2] - Vec3::Z).length() < 1e-6,
-        "vertex only on the z-facing triangle"
-    );
+    assert!((n[2] - Vec3::Z).length() < 1e-6, "vertex only on the z-facing triangle");
     // The origin has a 45° corner in the +Z triangle and a 90° corner in the −Y quad:
     // angle-weighted normal ∝ 45°·Z + 90°·(−Y) = (0, −2, 1)/√5.
     let expected = Vec3::new(0.0, -2.0, 1.0).normalize();
@@ -83,65 +66,25 @@ fn obj_without_normals_gets_smooth_normals_and_transform() {
 #[test]
 fn obj_errors() {
     let dir = temp_dir("objerr");
-    std::fs::write(
-        dir.join("nan.obj"),
-        "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n",
-    )
-    .unwrap();
-    let e = load_shape(
-        &dir,
-        r#"<shape type="obj"><string name="filename" value="nan.obj"/></shape>"#,
-    )
-    .unwrap_err();
+    std::fs::write(dir.join("nan.obj"), "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n").unwrap();
+    let e = load_shape(&dir, r#"<shape type="obj"><string name="filename" value="nan.obj"/></shape>"#).unwrap_err();
     let msg = e.to_string();
     assert_eq!(e.kind, ErrorKind::Invalid);
-    assert!(
-        msg.contains(&format!("{}:3:", dir.join("nan.obj").display())),
-        "{msg}"
-    );
-    assert!(
-        msg.contains("non-finite") && msg.contains("referenced from <string>:3"),
-        "{msg}"
-    );
+    assert!(msg.contains(&format!("{}:3:", dir.join("nan.obj").display())), "{msg}");
+    assert!(msg.contains("non-finite") && msg.contains("referenced from <string>:3"), "{msg}");
 
-    std::fs::write(
-        dir.join("range.obj"),
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 4\n",
-    )
-    .unwrap();
-    let e = load_shape(
-        &dir,
-        r#"<shape type="obj"><string name="filename" value="range.obj"/></shape>"#,
-    )
-    .unwrap_err();
-    assert!(
-        e.to_string().contains("range.obj:5:") && e.to_string().contains("out of range"),
-        "{e}"
-    );
+    std::fs::write(dir.join("range.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 4\n").unwrap();
+    let e = load_shape(&dir, r#"<shape type="obj"><string name="filename" value="range.obj"/></shape>"#).unwrap_err();
+    assert!(e.to_string().contains("range.obj:5:") && e.to_string().contains("out of range"), "{e}");
 
     std::fs::write(dir.join("bad.obj"), "v 0 0 zero\n").unwrap();
-    let e = load_shape(
-        &dir,
-        r#"<shape type="obj"><string name="filename" value="bad.obj"/></shape>"#,
-    )
-    .unwrap_err();
+    let e = load_shape(&dir, r#"<shape type="obj"><string name="filename" value="bad.obj"/></shape>"#).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Parse);
-    assert!(
-        e.to_string().contains("bad.obj:1:") && e.to_string().contains("\"zero\""),
-        "{e}"
-    );
+    assert!(e.to_string().contains("bad.obj:1:") && e.to_string().contains("\"zero\""), "{e}");
 
-    let e = load_shape(
-        &dir,
-        r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#,
-    )
-    .unwrap_err();
+    let e = load_shape(&dir, r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Io);
-    assert!(
-        e.to_string().starts_with("<string>:3:")
-            && e.to_string().contains("\"missing.obj\" not found"),
-        "{e}"
-    );
+    assert!(e.to_string().starts_with("<string>:3:") && e.to_string().contains("\"missing.obj\" not found"), "{e}");
 }
 
 /// A PLY with a skipped leading element, extra typed properties, uv as s/t, normals, a quad and
@@ -153,36 +96,17 @@ fn ply_bytes(format: &str) -> Vec<u8> {
          property float nx\nproperty float ny\nproperty float nz\nproperty float s\nproperty float t\nproperty short extra\n\
          element face 2\nproperty uchar flags\nproperty list uchar uint vertex_indices\nend_header\n"
     );
-    let verts: [[f32; 3]; 5] = [
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [1.0, 1.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [2.0, 0.0, 0.0],
-    ];
+    let verts: [[f32; 3]; 5] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [2.0, 0.0, 0.0]];
     let faces: [&[u32]; 2] = [&[0, 1, 2, 3], &[1, 4, 2]];
     let mut out = header.into_bytes();
     if format == "ascii" {
         let mut s = String::new();
         s += "3 1 2 3 0.5\n0 -1.5\n";
         for (i, v) in verts.iter().enumerate() {
-            s += &format!(
-                "{} {} {} 255 0 0 1 {} 0.5 -7\n",
-                v[0],
-                v[1],
-                v[2],
-                i as f32 * 0.25
-            );
+            s += &format!("{} {} {} 255 0 0 1 {} 0.5 -7\n", v[0], v[1], v[2], i as f32 * 0.25);
         }
         for f in faces {
-            s += &format!(
-                "9 {} {}\n",
-                f.len(),
-                f.iter()
-                    .map(|i| i.to_string())
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            );
+            s += &format!("9 {} {}\n", f.len(), f.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" "));
         }
         out.extend(s.into_bytes());
         return out;
@@ -225,18 +149,12 @@ fn ply_all_encodings() {
     let dir = temp_dir("ply");
     for fmt in ["ascii", "binary_little_endian", "binary_big_endian"] {
         std::fs::write(dir.join(format!("{fmt}.ply")), ply_bytes(fmt)).unwrap();
-        let m = load_shape(
-            &dir,
-            &format!(r#"<shape type="ply"><string name="filename" value="{fmt}.ply"/></shape>"#),
-        )
-        .unwrap_or_else(|e| panic!("{fmt}: {e}"));
+        let m = load_shape(&dir, &format!(r#"<shape type="ply"><string name="filename" value="{fmt}.ply"/></shape>"#))
+            .unwrap_or_else(|e| panic!("{fmt}: {e}"));
         assert_eq!(m.positions.len(), 5, "{fmt}");
         assert_eq!(m.positions[4], Vec3::new(2.0, 0.0, 0.0), "{fmt}");
         assert_eq!(m.indices, vec![[0, 1, 2], [0, 2, 3], [1, 4, 2]], "{fmt}");
-        assert!(
-            m.normals.as_ref().unwrap().iter().all(|n| *n == Vec3::Z),
-            "{fmt}"
-        );
+        assert!(m.normals.as_ref().unwrap().iter().all(|n| *n == Vec3::Z), "{fmt}");
         assert_eq!(m.uvs.as_ref().unwrap()[3], Vec2::new(0.75, 0.5), "{fmt}");
         let m = load_shape(
             &dir,
@@ -257,26 +175,12 @@ fn ply_errors() {
     let mut bytes = String::from_utf8(ply_bytes("ascii")).unwrap();
     bytes = bytes.replace("1 1 0 255", "1 nan 0 255");
     std::fs::write(dir.join("nan.ply"), bytes).unwrap();
-    let e = load_shape(
-        &dir,
-        r#"<shape type="ply"><string name="filename" value="nan.ply"/></shape>"#,
-    )
-    .unwrap_err();
-    assert!(
-        e.to_string().contains("nan.ply:") && e.to_string().contains("non-finite"),
-        "{e}"
-    );
+    let e = load_shape(&dir, r#"<shape type="ply"><string name="filename" value="nan.ply"/></shape>"#).unwrap_err();
+    assert!(e.to_string().contains("nan.ply:") && e.to_string().contains("non-finite"), "{e}");
     let mut b = ply_bytes("binary_little_endian");
     b.truncate(b.len() - 3);
     std::fs::write(dir.join("short.ply"), b).unwrap();
-    let e = load_shape(
-        &dir,
-        r#"<shape type="ply"><string name="filename" value="short.ply"/></shape>"#,
-    )
-    .unwrap_err();
+    let e = load_shape(&dir, r#"<shape type="ply"><string name="filename" value="short.ply"/></shape>"#).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Parse);
-    assert!(
-        e.to_string().contains("short.ply") && e.to_string().contains("end of file"),
-        "{e}"
-    );
+    assert!(e.to_string().contains("short.ply") && e.to_string().contains("end of file"), "{e}");
 }

@@ -11,7 +11,9 @@ macro_rules! refs_or_skip {
         match references() {
             Some(r) => r,
             None => {
-                eprintln!("SKIPPED: shared reference scenes not found (../shared/references or /work/shared/references)");
+                eprintln!(
+                    "SKIPPED: shared reference scenes not found (../shared/references or /work/shared/references)"
+                );
                 return;
             }
         }
@@ -39,24 +41,14 @@ fn cornell_box() {
     let m = d.camera.to_world;
     assert!((m.w_axis.truncate() - glam::Vec3::new(278.0, 273.0, -800.0)).length() < 1e-3);
     assert!((m.z_axis.truncate() - glam::Vec3::Z).length() < 1e-6);
-    assert!(
-        (m.x_axis.truncate() - glam::Vec3::X).length() < 1e-6,
-        "left = up × dir = +X"
-    );
+    assert!((m.x_axis.truncate() - glam::Vec3::X).length() < 1e-6, "left = up × dir = +X");
     assert_eq!(d.shapes.len(), 4);
     let tris: Vec<usize> = d.shapes.iter().map(|s| s.mesh.triangle_count()).collect();
     assert_eq!(tris, vec![26, 2, 2, 2]);
-    assert!(
-        d.shapes.iter().all(|s| s.mesh.normals.is_none()),
-        "face_normals=true drops normals"
-    );
+    assert!(d.shapes.iter().all(|s| s.mesh.normals.is_none()), "face_normals=true drops normals");
     let light = &d.shapes[3];
     assert_eq!(light.emission, Some(Rgb::new(18.387, 13.9873, 6.75357)));
-    assert!(
-        light.name.contains("scene.xml:") && light.name.contains("light.obj"),
-        "{}",
-        light.name
-    );
+    assert!(light.name.contains("scene.xml:") && light.name.contains("light.obj"), "{}", light.name);
     assert!(d.shapes[..3].iter().all(|s| s.emission.is_none()));
     // twosided diffuse
     let white = &d.shapes[0].material;
@@ -77,11 +69,7 @@ fn cornell_box() {
 #[test]
 fn cornell_box_defines_override_defaults() {
     let r = refs_or_skip!();
-    let s = load_scene(
-        &r.join("cornell/scene.xml"),
-        &defs(&[("spp", "8"), ("resx", "32")]),
-    )
-    .unwrap();
+    let s = load_scene(&r.join("cornell/scene.xml"), &defs(&[("spp", "8"), ("resx", "32")])).unwrap();
     assert_eq!(s.desc.sampler.spp, 8);
     assert_eq!((s.desc.film.width, s.desc.film.height), (32, 128));
 }
@@ -96,24 +84,16 @@ fn furnace_inside() {
     assert_eq!(d.integrator.max_depth, None, "max_depth -1 is unbounded");
     assert_eq!(d.camera.fov_axis, FovAxis::Y);
     assert_eq!(d.camera.fov_degrees, 60.0);
-    assert!(
-        (d.camera.near_clip - 1e-2).abs() < 1e-9,
-        "Mitsuba default near_clip"
-    );
+    assert!((d.camera.near_clip - 1e-2).abs() < 1e-9, "Mitsuba default near_clip");
     assert_eq!(d.camera.far_clip, 1e4, "Mitsuba default far_clip");
     assert_eq!(d.shapes.len(), 1);
     let sh = &d.shapes[0];
     assert_eq!(sh.mesh.triangle_count(), 20480);
     assert_eq!(sh.emission, Some(Rgb::splat(0.5)));
-    assert_eq!(
-        sh.material.back, None,
-        "diffuse without twosided is one-sided"
-    );
+    assert_eq!(sh.material.back, None, "diffuse without twosided is one-sided");
     assert_eq!(
         sh.material.front,
-        lightpath::scene::BsdfDesc::Diffuse {
-            reflectance: lightpath::texture::Texture::value(0.5)
-        }
+        lightpath::scene::BsdfDesc::Diffuse { reflectance: lightpath::texture::Texture::value(0.5) }
     );
     // inward winding: the geometric normal of every face points to the centre
     for i in (0..sh.mesh.triangle_count()).step_by(97) {

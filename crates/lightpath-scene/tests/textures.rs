@@ -42,8 +42,13 @@ fn diffuse_with(tex: &str) -> String {
 fn png_is_srgb_decoded_unless_raw_and_first_row_is_v_zero() {
     let dir = temp_dir("png");
     write_png(&dir);
-    let d = load(&diffuse_with(r#"<texture name="reflectance" type="bitmap"><string name="filename" value="t.png"/>
-        <string name="filter_type" value="nearest"/></texture>"#), &dir);
+    let d = load(
+        &diffuse_with(
+            r#"<texture name="reflectance" type="bitmap"><string name="filename" value="t.png"/>
+        <string name="filter_type" value="nearest"/></texture>"#,
+        ),
+        &dir,
+    );
     let t = reflectance(&d, 0);
     let Texture::Bitmap(b) = &t else { panic!() };
     assert_eq!((b.width(), b.height(), b.channels()), (2, 2, 3));
@@ -53,8 +58,13 @@ fn png_is_srgb_decoded_unless_raw_and_first_row_is_v_zero() {
     assert!((c.r - 0.215861).abs() < 1e-5 && c.g == 0.0 && c.b == 0.0, "{c:?}");
     assert_eq!(at(&t, 0.75, 0.25), Rgb::new(0.0, 1.0, 0.0));
     assert!((at(&t, 0.25, 0.75).b - 0.0512695).abs() < 1e-5);
-    let d = load(&diffuse_with(r#"<texture name="reflectance" type="bitmap"><string name="filename" value="t.png"/>
-        <boolean name="raw" value="true"/><string name="filter_type" value="nearest"/></texture>"#), &dir);
+    let d = load(
+        &diffuse_with(
+            r#"<texture name="reflectance" type="bitmap"><string name="filename" value="t.png"/>
+        <boolean name="raw" value="true"/><string name="filter_type" value="nearest"/></texture>"#,
+        ),
+        &dir,
+    );
     assert!((at(&reflectance(&d, 0), 0.25, 0.25).r - 128.0 / 255.0).abs() < 1e-6);
 }
 
@@ -68,9 +78,14 @@ fn exr_is_linear_and_options_are_read() {
         (v[0], v[1], v[2])
     })
     .unwrap();
-    let d = load(&diffuse_with(r#"<texture name="reflectance" type="bitmap"><string name="filename" value="t.exr"/>
+    let d = load(
+        &diffuse_with(
+            r#"<texture name="reflectance" type="bitmap"><string name="filename" value="t.exr"/>
         <string name="wrap_mode" value="clamp"/>
-        <transform name="to_uv"><scale x="2" y="2"/><translate x="0.5" y="0"/></transform></texture>"#), &dir);
+        <transform name="to_uv"><scale x="2" y="2"/><translate x="0.5" y="0"/></transform></texture>"#,
+        ),
+        &dir,
+    );
     let t = reflectance(&d, 0);
     let Texture::Bitmap(b) = &t else { panic!() };
     assert_eq!((b.filter(), b.wrap()), (FilterType::Bilinear, WrapMode::Clamp));
@@ -86,7 +101,8 @@ fn exr_is_linear_and_options_are_read() {
 fn checkerboard_and_referenced_textures() {
     let dir = temp_dir("checker");
     write_png(&dir);
-    let xml = scene(r#"
+    let xml = scene(
+        r#"
         <texture type="checkerboard" id="chk">
             <rgb name="color0" value="0.8, 0.1, 0.1"/><rgb name="color1" value="0.9"/>
             <transform name="to_uv"><scale x="4" y="4"/></transform>
@@ -94,7 +110,8 @@ fn checkerboard_and_referenced_textures() {
         <texture type="bitmap" id="img"><string name="filename" value="t.png"/></texture>
         <shape type="rectangle"><bsdf type="diffuse"><ref name="reflectance" id="chk"/></bsdf></shape>
         <shape type="rectangle"><bsdf type="diffuse"><ref name="reflectance" id="img"/></bsdf></shape>
-        <shape type="rectangle"><bsdf type="diffuse"><texture name="reflectance" type="checkerboard"/></bsdf></shape>"#);
+        <shape type="rectangle"><bsdf type="diffuse"><texture name="reflectance" type="checkerboard"/></bsdf></shape>"#,
+    );
     let d = load(&xml, &dir);
     let t = reflectance(&d, 0);
     assert_eq!(at(&t, 0.05, 0.05), Rgb::new(0.8, 0.1, 0.1));
@@ -109,14 +126,16 @@ fn checkerboard_and_referenced_textures() {
 fn normalmap_and_bumpmap_plugins() {
     let dir = temp_dir("nmap");
     write_png(&dir);
-    let xml = scene(r#"
+    let xml = scene(
+        r#"
         <shape type="rectangle"><bsdf type="normalmap">
             <texture name="normalmap" type="bitmap"><boolean name="raw" value="true"/><string name="filename" value="t.png"/></texture>
             <bsdf type="diffuse"/></bsdf></shape>
         <shape type="rectangle"><bsdf type="bumpmap">
             <texture type="bitmap"><boolean name="raw" value="true"/><string name="filename" value="t.png"/></texture>
             <float name="scale" value="0.5"/>
-            <bsdf type="twosided"><bsdf type="diffuse"/></bsdf></bsdf></shape>"#);
+            <bsdf type="twosided"><bsdf type="diffuse"/></bsdf></bsdf></shape>"#,
+    );
     let d = load(&xml, &dir);
     let m = &d.shapes[0].material;
     assert!(m.back.is_none());
@@ -130,20 +149,36 @@ fn normalmap_and_bumpmap_plugins() {
         assert!(matches!(**bsdf, BsdfDesc::Diffuse { .. }));
     }
     // A normalmap needs its texture and a nested BSDF.
-    let e = load_err(&scene(r#"<shape type="rectangle"><bsdf type="normalmap"><bsdf type="diffuse"/></bsdf></shape>"#), &dir);
+    let e = load_err(
+        &scene(r#"<shape type="rectangle"><bsdf type="normalmap"><bsdf type="diffuse"/></bsdf></shape>"#),
+        &dir,
+    );
     assert!(e.to_string().contains("needs a <texture name=\"normalmap\">"), "{e}");
-    let e = load_err(&scene(r#"<shape type="rectangle"><bsdf type="bumpmap"><texture type="checkerboard"/></bsdf></shape>"#), &dir);
+    let e = load_err(
+        &scene(r#"<shape type="rectangle"><bsdf type="bumpmap"><texture type="checkerboard"/></bsdf></shape>"#),
+        &dir,
+    );
     assert!(e.to_string().contains("needs a nested bsdf"), "{e}");
 }
 
 #[test]
 fn image_errors_name_the_file() {
     let dir = temp_dir("imgerr");
-    let e = load_err(&diffuse_with(r#"<texture name="reflectance" type="bitmap"><string name="filename" value="missing.png"/></texture>"#), &dir);
+    let e = load_err(
+        &diffuse_with(
+            r#"<texture name="reflectance" type="bitmap"><string name="filename" value="missing.png"/></texture>"#,
+        ),
+        &dir,
+    );
     assert_eq!(e.kind, ErrorKind::Io);
     assert!(e.to_string().contains("missing.png"), "{e}");
     std::fs::write(dir.join("bad.png"), b"\x89PNG\r\n\x1a\nnot really").unwrap();
-    let e = load_err(&diffuse_with(r#"<texture name="reflectance" type="bitmap"><string name="filename" value="bad.png"/></texture>"#), &dir);
+    let e = load_err(
+        &diffuse_with(
+            r#"<texture name="reflectance" type="bitmap"><string name="filename" value="bad.png"/></texture>"#,
+        ),
+        &dir,
+    );
     assert_eq!(e.kind, ErrorKind::Parse, "a corrupt file is malformed input, not an I/O fault");
     assert!(e.to_string().contains("bad.png"), "{e}");
     // A valid header announcing 2^15 × 2^15 texels is refused before decoding.
@@ -160,14 +195,27 @@ fn image_errors_name_the_file() {
         png.extend_from_slice(&crc32(&chunk).to_be_bytes());
     }
     std::fs::write(dir.join("huge.png"), &png).unwrap();
-    let e = load_err(&diffuse_with(r#"<texture name="reflectance" type="bitmap"><string name="filename" value="huge.png"/></texture>"#), &dir);
+    let e = load_err(
+        &diffuse_with(
+            r#"<texture name="reflectance" type="bitmap"><string name="filename" value="huge.png"/></texture>"#,
+        ),
+        &dir,
+    );
     assert!(e.to_string().contains("huge.png") && e.to_string().contains("more than the supported"), "{e}");
     // Bad options.
     write_png(&dir);
-    let e = load_err(&diffuse_with(r#"<texture name="reflectance" type="bitmap"><string name="filename" value="t.png"/><string name="wrap_mode" value="tile"/></texture>"#), &dir);
+    let e = load_err(
+        &diffuse_with(
+            r#"<texture name="reflectance" type="bitmap"><string name="filename" value="t.png"/><string name="wrap_mode" value="tile"/></texture>"#,
+        ),
+        &dir,
+    );
     assert!(e.to_string().contains("invalid wrap_mode \"tile\""), "{e}");
     // A reflectance texture outside [0, 1].
-    let e = load_err(&diffuse_with(r#"<texture name="reflectance" type="checkerboard"><float name="color0" value="2"/></texture>"#), &dir);
+    let e = load_err(
+        &diffuse_with(r#"<texture name="reflectance" type="checkerboard"><float name="color0" value="2"/></texture>"#),
+        &dir,
+    );
     assert!(e.to_string().contains("must be in [0, 1]"), "{e}");
 }
 

@@ -5,10 +5,9 @@
 use glam::{Vec2, Vec3};
 use lightpath::sampler::Pcg32;
 use lightpath::sampling::{
-    area_to_solid_angle_pdf, cosine_hemisphere_pdf, sample_cosine_hemisphere,
-    sample_uniform_disk_concentric, sample_uniform_hemisphere, sample_uniform_sphere,
-    sample_uniform_triangle, uniform_disk_pdf, uniform_hemisphere_pdf, uniform_sphere_pdf,
-    uniform_triangle_pdf, AliasTable, Distribution1D,
+    area_to_solid_angle_pdf, cosine_hemisphere_pdf, sample_cosine_hemisphere, sample_uniform_disk_concentric,
+    sample_uniform_hemisphere, sample_uniform_sphere, sample_uniform_triangle, uniform_disk_pdf,
+    uniform_hemisphere_pdf, uniform_sphere_pdf, uniform_triangle_pdf, AliasTable, Distribution1D,
 };
 use lightpath::testing::{chi2_discrete, Chi2Test};
 
@@ -28,10 +27,7 @@ fn cosine_hemisphere() {
 fn uniform_hemisphere() {
     Chi2Test::spherical("uniform_hemisphere")
         .test_count(FAMILY)
-        .run(
-            |u| Some(sample_uniform_hemisphere(u)),
-            |w: Vec3| if w.z >= 0.0 { uniform_hemisphere_pdf() } else { 0.0 },
-        )
+        .run(|u| Some(sample_uniform_hemisphere(u)), |w: Vec3| if w.z >= 0.0 { uniform_hemisphere_pdf() } else { 0.0 })
         .assert_passed();
 }
 
@@ -72,8 +68,7 @@ fn uniform_triangle() {
                 Some(b0 * a + b1 * b + b2 * c)
             },
             |p: Vec2| {
-                let inside =
-                    orient(a, b, p) >= 0.0 && orient(b, c, p) >= 0.0 && orient(c, a, p) >= 0.0;
+                let inside = orient(a, b, p) >= 0.0 && orient(b, c, p) >= 0.0 && orient(c, a, p) >= 0.0;
                 if inside {
                     uniform_triangle_pdf(area)
                 } else {
@@ -116,8 +111,7 @@ impl TriangleView {
             return 0.0;
         }
         let q = self.p + t * w;
-        let inside =
-            [(a, b), (b, c), (c, a)].iter().all(|&(e0, e1)| (e1 - e0).cross(q - e0).dot(n) >= 0.0);
+        let inside = [(a, b), (b, c), (c, a)].iter().all(|&(e0, e1)| (e1 - e0).cross(q - e0).dot(n) >= 0.0);
         if !inside {
             return 0.0;
         }
@@ -300,19 +294,10 @@ fn alias_table_remapped_u_is_uniform() {
 fn alias_table_and_distribution_many_weights() {
     // 500 random weights over six orders of magnitude, a third of them zero.
     let mut rng = Pcg32::new(42, 7);
-    let w: Vec<f32> = (0..500)
-        .map(|_| if rng.next_f32() < 0.33 { 0.0 } else { 10f32.powf(6.0 * rng.next_f32() - 3.0) })
-        .collect();
+    let w: Vec<f32> =
+        (0..500).map(|_| if rng.next_f32() < 0.33 { 0.0 } else { 10f32.powf(6.0 * rng.next_f32() - 3.0) }).collect();
     let t = AliasTable::new(&w).unwrap();
-    chi2_discrete("alias_table_many", &as_f64(&w), |u| t.sample(u).0, 1_000_000, FAMILY)
-        .assert_passed();
+    chi2_discrete("alias_table_many", &as_f64(&w), |u| t.sample(u).0, 1_000_000, FAMILY).assert_passed();
     let d = Distribution1D::new(&w).unwrap();
-    chi2_discrete(
-        "distribution1d_many",
-        &as_f64(&w),
-        |u| d.sample_discrete(u).0,
-        1_000_000,
-        FAMILY,
-    )
-    .assert_passed();
+    chi2_discrete("distribution1d_many", &as_f64(&w), |u| d.sample_discrete(u).0, 1_000_000, FAMILY).assert_passed();
 }

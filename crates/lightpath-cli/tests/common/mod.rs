@@ -54,11 +54,34 @@ pub fn erfc(x: f64) -> f64 {
     let t = 2.0 / (2.0 + z);
     let ty = 4.0 * t - 2.0;
     const COF: [f64; 28] = [
-        -1.3026537197817094, 6.4196979235649026e-1, 1.9476473204185836e-2, -9.561514786808631e-3, -9.46595344482036e-4,
-        3.66839497852761e-4, 4.2523324806907e-5, -2.0278578112534e-5, -1.624290004647e-6, 1.303655835580e-6,
-        1.5626441722e-8, -8.5238095915e-8, 6.529054439e-9, 5.059343495e-9, -9.91364156e-10, -2.27365122e-10,
-        9.6467911e-11, 2.394038e-12, -6.886027e-12, 8.94487e-13, 3.13092e-13, -1.12708e-13, 3.81e-16, 7.106e-15,
-        -1.523e-15, -9.4e-17, 1.21e-16, -2.8e-17,
+        -1.3026537197817094,
+        6.4196979235649026e-1,
+        1.9476473204185836e-2,
+        -9.561514786808631e-3,
+        -9.46595344482036e-4,
+        3.66839497852761e-4,
+        4.2523324806907e-5,
+        -2.0278578112534e-5,
+        -1.624290004647e-6,
+        1.303655835580e-6,
+        1.5626441722e-8,
+        -8.5238095915e-8,
+        6.529054439e-9,
+        5.059343495e-9,
+        -9.91364156e-10,
+        -2.27365122e-10,
+        9.6467911e-11,
+        2.394038e-12,
+        -6.886027e-12,
+        8.94487e-13,
+        3.13092e-13,
+        -1.12708e-13,
+        3.81e-16,
+        7.106e-15,
+        -1.523e-15,
+        -9.4e-17,
+        1.21e-16,
+        -2.8e-17,
     ];
     let (mut d, mut dd) = (0.0, 0.0);
     for &c in COF[1..].iter().rev() {
@@ -98,13 +121,22 @@ pub struct ZTest {
 impl ZTest {
     /// Both criteria of the README.
     pub fn passed(&self) -> bool {
-        self.pixel_pass_fraction >= 0.9975 && self.failed_tiles == 0 && self.image_z.iter().all(|&z| p_value(z) > 0.01 / 3.0)
+        self.pixel_pass_fraction >= 0.9975
+            && self.failed_tiles == 0
+            && self.image_z.iter().all(|&z| p_value(z) > 0.01 / 3.0)
     }
 }
 
 /// Mitsuba's render-test criterion plus the tile and image-mean tests, comparing an image of
 /// `spp` samples per pixel against a reference mean and per-sample variance.
-pub fn ztest(img: &[[f64; 3]], width: usize, height: usize, spp: u32, reference: &[[f64; 3]], ref_var: &[[f64; 3]]) -> ZTest {
+pub fn ztest(
+    img: &[[f64; 3]],
+    width: usize,
+    height: usize,
+    spp: u32,
+    reference: &[[f64; 3]],
+    ref_var: &[[f64; 3]],
+) -> ZTest {
     let n = spp as f64;
     let var = |i: usize, c: usize| ref_var[i][c].max(1e-4);
     let alpha = sidak(0.01, width * height);
@@ -168,7 +200,8 @@ pub enum StdError {
 pub fn assert_pixels_equal(film: &Film, expected: impl Fn(usize) -> f64, std_error: StdError) {
     let n_pix = film.pixels.len();
     let alpha = sidak(0.01, 3 * n_pix);
-    let pooled: [f64; 3] = std::array::from_fn(|c| film.pixels.iter().map(|p| p.variance()[c]).sum::<f64>() / n_pix as f64);
+    let pooled: [f64; 3] =
+        std::array::from_fn(|c| film.pixels.iter().map(|p| p.variance()[c]).sum::<f64>() / n_pix as f64);
     let (mut d_sum, mut v_sum) = ([0.0; 3], [0.0; 3]);
     for (i, p) in film.pixels.iter().enumerate() {
         let (m, n) = (p.mean(), p.count as f64);

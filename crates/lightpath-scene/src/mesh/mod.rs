@@ -13,11 +13,7 @@ use lightpath::geometry::TriangleMesh;
 pub fn recompute_vertex_normals(mesh: &mut TriangleMesh) {
     let mut acc = vec![Vec3::ZERO; mesh.positions.len()];
     for t in &mesh.indices {
-        let p = [
-            mesh.positions[t[0] as usize],
-            mesh.positions[t[1] as usize],
-            mesh.positions[t[2] as usize],
-        ];
+        let p = [mesh.positions[t[0] as usize], mesh.positions[t[1] as usize], mesh.positions[t[2] as usize]];
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
         let len = n.length();
         if len.is_nan() || len <= 0.0 || !len.is_finite() {
@@ -27,19 +23,11 @@ pub fn recompute_vertex_normals(mesh: &mut TriangleMesh) {
         for i in 0..3 {
             let a = p[(i + 1) % 3] - p[i];
             let b = p[(i + 2) % 3] - p[i];
-            let angle = a
-                .normalize_or_zero()
-                .dot(b.normalize_or_zero())
-                .clamp(-1.0, 1.0)
-                .acos();
+            let angle = a.normalize_or_zero().dot(b.normalize_or_zero()).clamp(-1.0, 1.0).acos();
             acc[t[i] as usize] += n * angle;
         }
     }
-    mesh.normals = Some(
-        acc.into_iter()
-            .map(|n| n.try_normalize().unwrap_or(Vec3::Z))
-            .collect(),
-    );
+    mesh.normals = Some(acc.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::Z)).collect());
 }
 
 /// Fan-triangulates a polygon given by vertex indices, appending to `out`.

@@ -9,28 +9,16 @@ use lightpath::geometry::TriangleMesh;
 use std::collections::HashMap;
 use std::path::Path;
 
-fn floats<const N: usize>(
-    toks: &[&str],
-    min: usize,
-    loc: &Location,
-    what: &str,
-) -> Result<[f32; N]> {
+fn floats<const N: usize>(toks: &[&str], min: usize, loc: &Location, what: &str) -> Result<[f32; N]> {
     if toks.len() < min {
-        return Err(LoadError::parse(
-            loc.clone(),
-            format!("\"{what}\" needs at least {min} numbers"),
-        ));
+        return Err(LoadError::parse(loc.clone(), format!("\"{what}\" needs at least {min} numbers")));
     }
     let mut out = [0.0f32; N];
     for (i, t) in toks.iter().take(N).enumerate() {
-        let v: f32 = t.parse().map_err(|_| {
-            LoadError::parse(loc.clone(), format!("invalid number \"{t}\" in \"{what}\""))
-        })?;
+        let v: f32 =
+            t.parse().map_err(|_| LoadError::parse(loc.clone(), format!("invalid number \"{t}\" in \"{what}\"")))?;
         if !v.is_finite() {
-            return Err(LoadError::invalid(
-                loc,
-                format!("non-finite value \"{t}\" in \"{what}\""),
-            ));
+            return Err(LoadError::invalid(loc, format!("non-finite value \"{t}\" in \"{what}\"")));
         }
         out[i] = v;
     }
@@ -38,9 +26,7 @@ fn floats<const N: usize>(
 }
 
 fn index(tok: &str, count: usize, loc: &Location, what: &str) -> Result<usize> {
-    let i: i64 = tok
-        .parse()
-        .map_err(|_| LoadError::parse(loc.clone(), format!("invalid {what} index \"{tok}\"")))?;
+    let i: i64 = tok.parse().map_err(|_| LoadError::parse(loc.clone(), format!("invalid {what} index \"{tok}\"")))?;
     let resolved = if i > 0 {
         i - 1
     } else if i < 0 {
@@ -49,10 +35,7 @@ fn index(tok: &str, count: usize, loc: &Location, what: &str) -> Result<usize> {
         -1
     };
     if resolved < 0 || resolved as usize >= count {
-        return Err(LoadError::invalid(
-            loc,
-            format!("{what} index {i} out of range ({count} defined so far)"),
-        ));
+        return Err(LoadError::invalid(loc, format!("{what} index {i} out of range ({count} defined so far)")));
     }
     Ok(resolved as usize)
 }
@@ -96,16 +79,11 @@ pub fn parse_obj(text: &str, file: &Path, flip_tex_coords: bool) -> Result<Trian
                 for corner in rest {
                     let parts: Vec<&str> = corner.split('/').collect();
                     if parts.len() > 3 || parts[0].is_empty() {
-                        return Err(LoadError::parse(
-                            loc,
-                            format!("invalid face vertex \"{corner}\""),
-                        ));
+                        return Err(LoadError::parse(loc, format!("invalid face vertex \"{corner}\"")));
                     }
                     let v = index(parts[0], vs.len(), &loc, "vertex")?;
                     let vt = match parts.get(1) {
-                        Some(s) if !s.is_empty() => {
-                            Some(index(s, vts.len(), &loc, "texture coordinate")?)
-                        }
+                        Some(s) if !s.is_empty() => Some(index(s, vts.len(), &loc, "texture coordinate")?),
                         _ => None,
                     };
                     let vn = match parts.get(2) {
@@ -125,24 +103,10 @@ pub fn parse_obj(text: &str, file: &Path, flip_tex_coords: bool) -> Result<Trian
         }
     }
     if indices.is_empty() {
-        return Err(LoadError::invalid(
-            &Location::file(file),
-            "the OBJ file has no faces",
-        ));
+        return Err(LoadError::invalid(&Location::file(file), "the OBJ file has no faces"));
     }
     let positions = keys.iter().map(|k| vs[k.0]).collect();
-    let normals = keys
-        .iter()
-        .all(|k| k.2.is_some())
-        .then(|| keys.iter().map(|k| vns[k.2.unwrap()]).collect());
-    let uvs = keys
-        .iter()
-        .all(|k| k.1.is_some())
-        .then(|| keys.iter().map(|k| vts[k.1.unwrap()]).collect());
-    Ok(TriangleMesh {
-        positions,
-        normals,
-        uvs,
-        indices,
-    })
+    let normals = keys.iter().all(|k| k.2.is_some()).then(|| keys.iter().map(|k| vns[k.2.unwrap()]).collect());
+    let uvs = keys.iter().all(|k| k.1.is_some()).then(|| keys.iter().map(|k| vts[k.1.unwrap()]).collect());
+    Ok(TriangleMesh { positions, normals, uvs, indices })
 }

@@ -108,20 +108,16 @@ impl Reader<'_> {
         if start == self.pos {
             return Err(self.err("unexpected end of file in PLY data"));
         }
-        std::str::from_utf8(&self.data[start..self.pos])
-            .map_err(|_| self.err("invalid text in ASCII PLY data"))
+        std::str::from_utf8(&self.data[start..self.pos]).map_err(|_| self.err("invalid text in ASCII PLY data"))
     }
 
     fn read(&mut self, t: Scalar) -> Result<f64> {
         if self.format == Format::Ascii {
             let tok = self.token()?.to_string();
             let v: f64 = if t.is_int() {
-                tok.parse::<i64>()
-                    .map(|v| v as f64)
-                    .map_err(|_| self.err(format!("invalid integer \"{tok}\"")))?
+                tok.parse::<i64>().map(|v| v as f64).map_err(|_| self.err(format!("invalid integer \"{tok}\"")))?
             } else {
-                tok.parse::<f64>()
-                    .map_err(|_| self.err(format!("invalid number \"{tok}\"")))?
+                tok.parse::<f64>().map_err(|_| self.err(format!("invalid number \"{tok}\"")))?
             };
             return Ok(v);
         }
@@ -159,10 +155,7 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
         let Some(nl) = data[pos..].iter().position(|&c| c == b'\n') else {
             return Err(LoadError::parse(whole, "PLY header has no \"end_header\""));
         };
-        let line = String::from_utf8_lossy(&data[pos..pos + nl])
-            .trim_end_matches('\r')
-            .trim()
-            .to_string();
+        let line = String::from_utf8_lossy(&data[pos..pos + nl]).trim_end_matches('\r').trim().to_string();
         pos += nl + 1;
         line_no += 1;
         let end = line == "end_header";
@@ -172,10 +165,7 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
         }
     }
     if lines.first().map(|l| l.1.as_str()) != Some("ply") {
-        return Err(LoadError::parse(
-            Location::new(file, 1, 1),
-            "not a PLY file (first line is not \"ply\")",
-        ));
+        return Err(LoadError::parse(Location::new(file, 1, 1), "not a PLY file (first line is not \"ply\")"));
     }
     let mut format = None;
     let mut elements: Vec<Element> = Vec::new();
@@ -189,79 +179,37 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
                     Some("ascii") => Format::Ascii,
                     Some("binary_little_endian") => Format::Le,
                     Some("binary_big_endian") => Format::Be,
-                    _ => {
-                        return Err(LoadError::parse(
-                            loc,
-                            format!("unknown PLY format \"{line}\""),
-                        ))
-                    }
+                    _ => return Err(LoadError::parse(loc, format!("unknown PLY format \"{line}\""))),
                 })
             }
             Some("element") => {
-                let (Some(name), Some(count)) = (
-                    toks.get(1),
-                    toks.get(2).and_then(|c| c.parse::<usize>().ok()),
-                ) else {
-                    return Err(LoadError::parse(
-                        loc,
-                        format!("invalid element declaration \"{line}\""),
-                    ));
+                let (Some(name), Some(count)) = (toks.get(1), toks.get(2).and_then(|c| c.parse::<usize>().ok())) else {
+                    return Err(LoadError::parse(loc, format!("invalid element declaration \"{line}\"")));
                 };
-                elements.push(Element {
-                    name: name.to_string(),
-                    count,
-                    props: Vec::new(),
-                });
+                elements.push(Element { name: name.to_string(), count, props: Vec::new() });
             }
             Some("property") => {
                 let Some(el) = elements.last_mut() else {
-                    return Err(LoadError::parse(
-                        loc,
-                        "property declared before any element",
-                    ));
+                    return Err(LoadError::parse(loc, "property declared before any element"));
                 };
                 let ty = |s: Option<&&str>| s.and_then(|s| Scalar::parse(s));
                 if toks.get(1) == Some(&"list") {
                     match (ty(toks.get(2)), ty(toks.get(3)), toks.get(4)) {
-                        (Some(c), Some(i), Some(n)) if c.is_int() => {
-                            el.props.push(Prop::List(n.to_string(), c, i))
-                        }
-                        _ => {
-                            return Err(LoadError::parse(
-                                loc,
-                                format!("invalid list property \"{line}\""),
-                            ))
-                        }
+                        (Some(c), Some(i), Some(n)) if c.is_int() => el.props.push(Prop::List(n.to_string(), c, i)),
+                        _ => return Err(LoadError::parse(loc, format!("invalid list property \"{line}\""))),
                     }
                 } else {
                     match (ty(toks.get(1)), toks.get(2)) {
                         (Some(t), Some(n)) => el.props.push(Prop::Scalar(n.to_string(), t)),
-                        _ => {
-                            return Err(LoadError::parse(
-                                loc,
-                                format!("invalid property \"{line}\""),
-                            ))
-                        }
+                        _ => return Err(LoadError::parse(loc, format!("invalid property \"{line}\""))),
                     }
                 }
             }
-            Some(_) => {
-                return Err(LoadError::parse(
-                    loc,
-                    format!("unexpected PLY header line \"{line}\""),
-                ))
-            }
+            Some(_) => return Err(LoadError::parse(loc, format!("unexpected PLY header line \"{line}\""))),
         }
     }
-    let format = format
-        .ok_or_else(|| LoadError::parse(whole.clone(), "PLY header has no \"format\" line"))?;
-    let mut r = Reader {
-        data,
-        pos,
-        format,
-        line: line_no + 1,
-        file,
-    };
+    let format = format.ok_or_else(|| LoadError::parse(whole.clone(), "PLY header has no \"format\" line"))?;
+    let mut r = Reader { data, pos, format, line: line_no + 1, file };
 
     let mut positions = Vec::new();
     let mut normals: Option<Vec<Vec3>> = None;
@@ -272,29 +220,17 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
     for el in &elements {
         match el.name.as_str() {
             "vertex" => {
-                let find = |n: &str| {
-                    el.props
-                        .iter()
-                        .position(|p| matches!(p, Prop::Scalar(m, _) if m == n))
-                };
+                let find = |n: &str| el.props.iter().position(|p| matches!(p, Prop::Scalar(m, _) if m == n));
                 let (Some(ix), Some(iy), Some(iz)) = (find("x"), find("y"), find("z")) else {
-                    return Err(LoadError::invalid(
-                        &whole,
-                        "PLY vertex element lacks x, y or z",
-                    ));
+                    return Err(LoadError::invalid(&whole, "PLY vertex element lacks x, y or z"));
                 };
                 let nidx = match (find("nx"), find("ny"), find("nz")) {
                     (Some(a), Some(b), Some(c)) => Some([a, b, c]),
                     _ => None,
                 };
-                let uvidx = [
-                    ("u", "v"),
-                    ("s", "t"),
-                    ("texture_u", "texture_v"),
-                    ("texture_s", "texture_t"),
-                ]
-                .iter()
-                .find_map(|(a, b)| Some([find(a)?, find(b)?]));
+                let uvidx = [("u", "v"), ("s", "t"), ("texture_u", "texture_v"), ("texture_s", "texture_t")]
+                    .iter()
+                    .find_map(|(a, b)| Some([find(a)?, find(b)?]));
                 if nidx.is_some() {
                     normals = Some(Vec::with_capacity(el.count));
                 }
@@ -309,19 +245,13 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
                     }
                     let p = Vec3::new(row[ix] as f32, row[iy] as f32, row[iz] as f32);
                     if !p.is_finite() {
-                        return Err(LoadError::invalid(
-                            &row_loc,
-                            format!("non-finite vertex position {p}"),
-                        ));
+                        return Err(LoadError::invalid(&row_loc, format!("non-finite vertex position {p}")));
                     }
                     positions.push(p);
                     if let (Some(n), Some(ns)) = (nidx, normals.as_mut()) {
                         let v = Vec3::new(row[n[0]] as f32, row[n[1]] as f32, row[n[2]] as f32);
                         if !v.is_finite() {
-                            return Err(LoadError::invalid(
-                                &row_loc,
-                                format!("non-finite vertex normal {v}"),
-                            ));
+                            return Err(LoadError::invalid(&row_loc, format!("non-finite vertex normal {v}")));
                         }
                         ns.push(v);
                     }
@@ -332,27 +262,25 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
                 vertex_count = Some(el.count);
             }
             "face" => {
-                let Some(li) = el.props.iter().position(|p| matches!(p, Prop::List(n, _, _) if n == "vertex_indices" || n == "vertex_index")) else {
+                let Some(li) = el
+                    .props
+                    .iter()
+                    .position(|p| matches!(p, Prop::List(n, _, _) if n == "vertex_indices" || n == "vertex_index"))
+                else {
                     return Err(LoadError::invalid(&whole, "PLY face element lacks a vertex_indices list"));
                 };
-                let nverts = vertex_count.ok_or_else(|| {
-                    LoadError::invalid(&whole, "PLY face element comes before the vertex element")
-                })?;
+                let nverts = vertex_count
+                    .ok_or_else(|| LoadError::invalid(&whole, "PLY face element comes before the vertex element"))?;
                 saw_faces = true;
                 let mut poly = Vec::new();
                 for _ in 0..el.count {
                     let row_loc = r.loc();
                     for (k, p) in el.props.iter().enumerate() {
                         if k == li {
-                            let Prop::List(_, ct, it) = p else {
-                                unreachable!()
-                            };
+                            let Prop::List(_, ct, it) = p else { unreachable!() };
                             let n = r.read(*ct)?;
                             if n < 3.0 {
-                                return Err(LoadError::invalid(
-                                    &row_loc,
-                                    format!("PLY face with {n} vertices"),
-                                ));
+                                return Err(LoadError::invalid(&row_loc, format!("PLY face with {n} vertices")));
                             }
                             poly.clear();
                             for _ in 0..n as usize {
@@ -360,9 +288,7 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
                                 if i < 0.0 || i as usize >= nverts {
                                     return Err(LoadError::invalid(
                                         &row_loc,
-                                        format!(
-                                            "PLY face index {i} out of range ({nverts} vertices)"
-                                        ),
+                                        format!("PLY face index {i} out of range ({nverts} vertices)"),
                                     ));
                                 }
                                 poly.push(i as u32);
@@ -384,17 +310,9 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
         }
     }
     if positions.is_empty() || !saw_faces || indices.is_empty() {
-        return Err(LoadError::invalid(
-            &whole,
-            "the PLY file has no vertices or no faces",
-        ));
+        return Err(LoadError::invalid(&whole, "the PLY file has no vertices or no faces"));
     }
-    Ok(TriangleMesh {
-        positions,
-        normals,
-        uvs,
-        indices,
-    })
+    Ok(TriangleMesh { positions, normals, uvs, indices })
 }
 
 /// Reads one property (a list's items are read and discarded; the scalar value is returned).

@@ -15,12 +15,7 @@ pub fn rectangle() -> TriangleMesh {
             Vec3::new(-1.0, 1.0, 0.0),
         ],
         normals: None,
-        uvs: Some(vec![
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.0),
-            Vec2::new(0.0, 1.0),
-        ]),
+        uvs: Some(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]),
         indices: vec![[0, 1, 2], [0, 2, 3]],
     }
 }
@@ -64,21 +59,10 @@ pub fn disk() -> TriangleMesh {
     let mut positions = vec![Vec3::ZERO];
     for i in 0..n {
         let phi = 2.0 * PI * i as f64 / n as f64;
-        positions.push(Vec3::new(
-            (r * phi.cos()) as f32,
-            (r * phi.sin()) as f32,
-            0.0,
-        ));
+        positions.push(Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, 0.0));
     }
-    let indices = (0..n as u32)
-        .map(|i| [0, 1 + i, 1 + (i + 1) % n as u32])
-        .collect();
-    TriangleMesh {
-        positions,
-        normals: None,
-        uvs: None,
-        indices,
-    }
+    let indices = (0..n as u32).map(|i| [0, 1 + i, 1 + (i + 1) % n as u32]).collect();
+    TriangleMesh { positions, normals: None, uvs: None, indices }
 }
 
 /// Segments around the tessellated cylinder.
@@ -180,16 +164,8 @@ pub fn unit_icosphere(levels: u32) -> TriangleMesh {
         }
         faces = next;
     }
-    let positions: Vec<Vec3> = pos
-        .iter()
-        .map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
-        .collect();
-    TriangleMesh {
-        normals: Some(positions.clone()),
-        positions,
-        uvs: None,
-        indices: faces,
-    }
+    let positions: Vec<Vec3> = pos.iter().map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
+    TriangleMesh { normals: Some(positions.clone()), positions, uvs: None, indices: faces }
 }
 
 /// Surface area of a mesh (sum of triangle areas, in f64).

@@ -26,10 +26,7 @@ pub fn temp_dir(tag: &str) -> PathBuf {
 }
 
 pub fn defs(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-    pairs
-        .iter()
-        .map(|(a, b)| (a.to_string(), b.to_string()))
-        .collect()
+    pairs.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect()
 }
 
 /// A minimal valid scene with `body` inserted after the sensor.

@@ -218,7 +218,8 @@ mod tests {
             assert!(!seen[p as usize], "primitive {p} twice");
             seen[p as usize] = true;
         }
-        let contains = |outer: &Aabb, inner: &Aabb| outer.min.cmple(inner.min).all() && outer.max.cmpge(inner.max).all();
+        let contains =
+            |outer: &Aabb, inner: &Aabb| outer.min.cmple(inner.min).all() && outer.max.cmpge(inner.max).all();
         for (i, n) in bvh.nodes.iter().enumerate() {
             let b = n.bounds();
             if n.is_leaf() {
@@ -286,12 +287,20 @@ mod tests {
         check_invariants(&bvh, &boxes);
         let ray = Ray::new(Vec3::splat(-1.0), Vec3::ONE);
         let mut calls = 0;
-        assert!(bvh.closest_hit(&ray, f32::INFINITY, |_, _| { calls += 1; None }).is_none());
+        assert!(bvh
+            .closest_hit(&ray, f32::INFINITY, |_, _| {
+                calls += 1;
+                None
+            })
+            .is_none());
         assert_eq!(calls, 1000);
 
         // Points (zero-extent boxes), some coincident, on a line and in a plane.
-        let mut pts: Vec<Aabb> = (0..500).map(|i| Aabb::new(Vec3::new(i as f32, 0.0, 0.0), Vec3::new(i as f32, 0.0, 0.0))).collect();
-        pts.extend((0..500).map(|i| Aabb::new(Vec3::new((i % 7) as f32, (i / 7) as f32, 3.0), Vec3::new((i % 7) as f32, (i / 7) as f32, 3.0))));
+        let mut pts: Vec<Aabb> =
+            (0..500).map(|i| Aabb::new(Vec3::new(i as f32, 0.0, 0.0), Vec3::new(i as f32, 0.0, 0.0))).collect();
+        pts.extend((0..500).map(|i| {
+            Aabb::new(Vec3::new((i % 7) as f32, (i / 7) as f32, 3.0), Vec3::new((i % 7) as f32, (i / 7) as f32, 3.0))
+        }));
         pts.extend([Aabb::new(Vec3::ONE, Vec3::ONE); 100]);
         let bvh = Bvh::build(&pts);
         check_invariants(&bvh, &pts);
@@ -299,14 +308,20 @@ mod tests {
         // line's boxes: all 500 points on it must be offered to the closure.
         let ray = Ray::new(Vec3::new(-1.0, 0.0, 0.0), Vec3::X);
         let mut seen = Vec::new();
-        bvh.closest_hit(&ray, f32::INFINITY, |i, _| { seen.push(i); None });
+        bvh.closest_hit(&ray, f32::INFINITY, |i, _| {
+            seen.push(i);
+            None
+        });
         for i in 0..500 {
             assert!(seen.contains(&i), "point {i} culled");
         }
         // Same with a negative direction, and with -0.0 components.
         let ray = Ray::new(Vec3::new(600.0, 0.0, 0.0), Vec3::new(-1.0, -0.0, -0.0));
         let mut seen = Vec::new();
-        bvh.closest_hit(&ray, f32::INFINITY, |i, _| { seen.push(i); None });
+        bvh.closest_hit(&ray, f32::INFINITY, |i, _| {
+            seen.push(i);
+            None
+        });
         for i in 0..500 {
             assert!(seen.contains(&i), "point {i} culled");
         }
@@ -321,7 +336,11 @@ mod tests {
             Aabb::new(Vec3::splat(-m), Vec3::splat(-m * 0.5)),
         ];
         boxes.extend(random_boxes(200, 3).iter().map(|b| Aabb { min: b.min * 1e30, max: b.max * 1e30 }));
-        let invalid = [Aabb::EMPTY, Aabb { min: Vec3::ZERO, max: Vec3::splat(f32::NAN) }, Aabb { min: Vec3::ZERO, max: Vec3::new(1.0, f32::INFINITY, 1.0) }];
+        let invalid = [
+            Aabb::EMPTY,
+            Aabb { min: Vec3::ZERO, max: Vec3::splat(f32::NAN) },
+            Aabb { min: Vec3::ZERO, max: Vec3::new(1.0, f32::INFINITY, 1.0) },
+        ];
         boxes.extend(invalid);
         let bvh = Bvh::build(&boxes);
         assert_eq!(bvh.prim_count(), boxes.len() - invalid.len());
@@ -330,7 +349,10 @@ mod tests {
         }
         let ray = Ray::new(Vec3::ZERO, Vec3::ONE);
         let mut seen = Vec::new();
-        bvh.closest_hit(&ray, f32::INFINITY, |i, _| { seen.push(i); None });
+        bvh.closest_hit(&ray, f32::INFINITY, |i, _| {
+            seen.push(i);
+            None
+        });
         assert!(seen.contains(&0) && seen.contains(&1));
         assert!(seen.iter().all(|&i| (i as usize) < boxes.len() - invalid.len()));
     }

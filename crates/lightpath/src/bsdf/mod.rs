@@ -17,13 +17,13 @@ mod diffuse;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
+mod normalmap;
 pub mod plastic;
 pub mod principled;
+mod rough_conductor;
 pub mod rough_plastic;
 #[cfg(test)]
 mod testutil;
-mod rough_conductor;
-mod normalmap;
 
 pub use conductor::{Conductor, ConductorDesc, ConductorFresnel};
 mod rough_dielectric;
@@ -31,14 +31,14 @@ mod thin_dielectric;
 
 pub use dielectric::{lookup_ior, Dielectric, DielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
 pub use diffuse::Diffuse;
-pub use rough_dielectric::{RoughDielectric, RoughDielectricDesc};
-pub use thin_dielectric::{ThinDielectric, ThinDielectricDesc};
 pub use material::{Material, SurfaceBsdf};
+pub use normalmap::tangent_frame;
 pub use plastic::{Plastic, PlasticDesc};
 pub use principled::{Principled, PrincipledDesc};
-pub use rough_plastic::{RoughPlastic, RoughPlasticDesc};
 pub use rough_conductor::{RoughConductor, RoughConductorDesc};
-pub use normalmap::tangent_frame;
+pub use rough_dielectric::{RoughDielectric, RoughDielectricDesc};
+pub use rough_plastic::{RoughPlastic, RoughPlasticDesc};
+pub use thin_dielectric::{ThinDielectric, ThinDielectricDesc};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};

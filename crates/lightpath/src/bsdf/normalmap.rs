@@ -112,7 +112,13 @@ pub(crate) fn perturbed_frame(desc: &BsdfDesc, front: &Frame, sign: f32, ctx: &T
 
 /// One side of a material of which some side is normal- or bump-mapped; `sign` is +1 for the
 /// front, −1 for the back. `None` when a reflection-only BSDF sees `wo` from behind.
-pub(crate) fn side_at(desc: &BsdfDesc, n_shading: Vec3, sign: f32, wo: Vec3, ctx: &TextureContext) -> Option<SurfaceBsdf> {
+pub(crate) fn side_at(
+    desc: &BsdfDesc,
+    n_shading: Vec3,
+    sign: f32,
+    wo: Vec3,
+    ctx: &TextureContext,
+) -> Option<SurfaceBsdf> {
     let bsdf: Bsdf = desc.evaluate(ctx);
     let (frame, guard) = if desc.is_perturbed() {
         let front = tangent_frame(n_shading, ctx.dpdu);
@@ -212,7 +218,9 @@ mod tests {
     #[test]
     fn bump_ramp_tilts_by_the_analytic_angle() {
         // h(u, v) = scale · 0.5·u on a 2-texel ramp: ∂h/∂u = scale · 0.5.
-        let tex = BitmapTexture::new(2, 1, 1, vec![0.25, 0.75], FilterType::Bilinear, WrapMode::Clamp, UvTransform::IDENTITY).unwrap();
+        let tex =
+            BitmapTexture::new(2, 1, 1, vec![0.25, 0.75], FilterType::Bilinear, WrapMode::Clamp, UvTransform::IDENTITY)
+                .unwrap();
         // Between the texel centres (u ∈ [0.25, 0.75]) the bilinear ramp has slope 0.5/0.5 = 1.
         let scale = 0.7;
         let bm = BsdfDesc::BumpMap { texture: Texture::Bitmap(Arc::new(tex)), scale, bsdf: diffuse() };

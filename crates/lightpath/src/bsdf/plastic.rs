@@ -184,7 +184,13 @@ mod tests {
         for (rho, nl) in [(0.5, false), (0.9, true)] {
             let b = plastic(rho, nl);
             for wo in grazing_wos().into_iter().take(3) {
-                assert_sample_matches_pdf(&format!("plastic_{i}"), FAMILY, wo, |wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.pdf(wo, wi, R));
+                assert_sample_matches_pdf(
+                    &format!("plastic_{i}"),
+                    FAMILY,
+                    wo,
+                    |wo, uc, u| b.sample(wo, uc, u, R),
+                    |wo, wi| b.pdf(wo, wi, R),
+                );
                 i += 1;
             }
         }
@@ -195,7 +201,11 @@ mod tests {
     fn consistency_and_reciprocity() {
         for nl in [false, true] {
             let b = Plastic::new(Rgb::new(0.2, 0.5, 0.9), Rgb::splat(1.0), 1.49, nl, 0.4);
-            check_consistency(|wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.eval(wo, wi, R), |wo, wi| b.pdf(wo, wi, R));
+            check_consistency(
+                |wo, uc, u| b.sample(wo, uc, u, R),
+                |wo, wi| b.eval(wo, wi, R),
+                |wo, wi| b.pdf(wo, wi, R),
+            );
             check_reciprocity(|wo, wi| b.eval(wo, wi, R));
         }
     }
@@ -214,7 +224,10 @@ mod tests {
         }
         let dark = plastic(0.3, true);
         let lin = plastic(0.3, false);
-        let (a, b) = (albedo(Vec3::Z, |wo, uc, u| dark.sample(wo, uc, u, R)), albedo(Vec3::Z, |wo, uc, u| lin.sample(wo, uc, u, R)));
+        let (a, b) = (
+            albedo(Vec3::Z, |wo, uc, u| dark.sample(wo, uc, u, R)),
+            albedo(Vec3::Z, |wo, uc, u| lin.sample(wo, uc, u, R)),
+        );
         assert!(a.r < b.r, "nonlinear must darken: {a:?} vs {b:?}");
     }
 
@@ -222,7 +235,9 @@ mod tests {
     fn one_sided() {
         let b = plastic(0.5, false);
         let (a, c) = (Vec3::new(0.3, 0.1, 0.9).normalize(), Vec3::new(-0.5, 0.2, 0.4).normalize());
-        assert!(b.eval(-a, c, R).is_black() && b.pdf(-a, c, R) == 0.0 && b.sample(-a, 0.5, Vec2::splat(0.5), R).is_none());
+        assert!(
+            b.eval(-a, c, R).is_black() && b.pdf(-a, c, R) == 0.0 && b.sample(-a, 0.5, Vec2::splat(0.5), R).is_none()
+        );
         assert!(b.eval(a, -c, R).is_black() && b.pdf(a, -c, R) == 0.0);
     }
 

@@ -259,10 +259,20 @@ impl Principled {
         if f_diel > 0.0 {
             let r0 = ((self.eta - 1.0) / (self.eta + 1.0)).powi(2);
             let c = self.base_color;
-            let metal = Rgb::new(schlick(c.r, cos_oh, self.eta), schlick(c.g, cos_oh, self.eta), schlick(c.b, cos_oh, self.eta));
+            let metal = Rgb::new(
+                schlick(c.r, cos_oh, self.eta),
+                schlick(c.g, cos_oh, self.eta),
+                schlick(c.b, cos_oh, self.eta),
+            );
             let t = self.tint() * r0;
-            let tinted = Rgb::new(schlick(t.r, cos_oh, self.eta), schlick(t.g, cos_oh, self.eta), schlick(t.b, cos_oh, self.eta));
-            let f = Rgb::splat((1.0 - m) * (1.0 - self.spec_tint) * f_diel) + metal * m + tinted * ((1.0 - m) * self.spec_tint);
+            let tinted = Rgb::new(
+                schlick(t.r, cos_oh, self.eta),
+                schlick(t.g, cos_oh, self.eta),
+                schlick(t.b, cos_oh, self.eta),
+            );
+            let f = Rgb::splat((1.0 - m) * (1.0 - self.spec_tint) * f_diel)
+                + metal * m
+                + tinted * ((1.0 - m) * self.spec_tint);
             value += f * (self.spec.d(h) * self.spec.g(wo, wi, h) / (4.0 * wo.z * wi.z));
         }
         // Clearcoat.
@@ -353,10 +363,44 @@ mod tests {
         let d = PrincipledDesc::mitsuba_default;
         vec![
             ("default", d()),
-            ("metal", PrincipledDesc { metallic: Texture::value(1.0), roughness: Texture::value(0.3), base_color: Texture::Constant(Rgb::new(0.9, 0.6, 0.3)), ..d() }),
-            ("clearcoat", PrincipledDesc { clearcoat: Texture::value(1.0), clearcoat_gloss: Texture::value(0.7), roughness: Texture::value(0.6), ..d() }),
-            ("sheen", PrincipledDesc { sheen: Texture::value(1.0), sheen_tint: Texture::value(0.5), flatness: Texture::value(0.5), spec_tint: Texture::value(0.5), base_color: Texture::Constant(Rgb::new(0.8, 0.2, 0.1)), ..d() }),
-            ("aniso", PrincipledDesc { anisotropic: Texture::value(0.8), roughness: Texture::value(0.4), metallic: Texture::value(0.5), ..d() }),
+            (
+                "metal",
+                PrincipledDesc {
+                    metallic: Texture::value(1.0),
+                    roughness: Texture::value(0.3),
+                    base_color: Texture::Constant(Rgb::new(0.9, 0.6, 0.3)),
+                    ..d()
+                },
+            ),
+            (
+                "clearcoat",
+                PrincipledDesc {
+                    clearcoat: Texture::value(1.0),
+                    clearcoat_gloss: Texture::value(0.7),
+                    roughness: Texture::value(0.6),
+                    ..d()
+                },
+            ),
+            (
+                "sheen",
+                PrincipledDesc {
+                    sheen: Texture::value(1.0),
+                    sheen_tint: Texture::value(0.5),
+                    flatness: Texture::value(0.5),
+                    spec_tint: Texture::value(0.5),
+                    base_color: Texture::Constant(Rgb::new(0.8, 0.2, 0.1)),
+                    ..d()
+                },
+            ),
+            (
+                "aniso",
+                PrincipledDesc {
+                    anisotropic: Texture::value(0.8),
+                    roughness: Texture::value(0.4),
+                    metallic: Texture::value(0.5),
+                    ..d()
+                },
+            ),
         ]
     }
 
@@ -367,7 +411,13 @@ mod tests {
             let b = d.evaluate(&TextureContext::default());
             let wos = grazing_wos();
             for wo in [wos[1], wos[3]] {
-                assert_sample_matches_pdf(&format!("principled_{name}_{i}"), FAMILY, wo, |wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.pdf(wo, wi, R));
+                assert_sample_matches_pdf(
+                    &format!("principled_{name}_{i}"),
+                    FAMILY,
+                    wo,
+                    |wo, uc, u| b.sample(wo, uc, u, R),
+                    |wo, wi| b.pdf(wo, wi, R),
+                );
                 i += 1;
             }
         }
@@ -378,7 +428,11 @@ mod tests {
     fn consistency_and_reciprocity() {
         for (_, d) in configs() {
             let b = d.evaluate(&TextureContext::default());
-            check_consistency(|wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.eval(wo, wi, R), |wo, wi| b.pdf(wo, wi, R));
+            check_consistency(
+                |wo, uc, u| b.sample(wo, uc, u, R),
+                |wo, wi| b.eval(wo, wi, R),
+                |wo, wi| b.pdf(wo, wi, R),
+            );
             check_reciprocity(|wo, wi| b.eval(wo, wi, R));
         }
     }
@@ -389,7 +443,12 @@ mod tests {
     #[test]
     fn metal_energy() {
         for r in [0.1, 0.5, 1.0] {
-            let d = PrincipledDesc { metallic: Texture::value(1.0), roughness: Texture::value(r), base_color: Texture::value(1.0), ..PrincipledDesc::mitsuba_default() };
+            let d = PrincipledDesc {
+                metallic: Texture::value(1.0),
+                roughness: Texture::value(r),
+                base_color: Texture::value(1.0),
+                ..PrincipledDesc::mitsuba_default()
+            };
             let b = d.evaluate(&TextureContext::default());
             for wo in grazing_wos() {
                 let a = albedo(wo, |wo, uc, u| b.sample(wo, uc, u, R));
@@ -414,7 +473,8 @@ mod tests {
             let s: f64 = (0..n)
                 .map(|i| {
                     let c = (i as f64 + 0.5) / n as f64;
-                    g.pdf(Vec3::new((1.0 - c * c).sqrt() as f32, 0.0, c as f32)) as f64 * 2.0 * std::f64::consts::PI / n as f64
+                    g.pdf(Vec3::new((1.0 - c * c).sqrt() as f32, 0.0, c as f32)) as f64 * 2.0 * std::f64::consts::PI
+                        / n as f64
                 })
                 .sum();
             assert!((s - 1.0).abs() < 2e-3, "alpha {alpha}: {s}");

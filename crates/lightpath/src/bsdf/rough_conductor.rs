@@ -185,7 +185,11 @@ mod tests {
                 let pdf = b.pdf(wo, s.wi, R);
                 assert!((pdf - s.pdf).abs() <= 2e-3 * s.pdf, "{kind:?} {ax} {ay}: pdf {pdf} vs {}", s.pdf);
                 for c in 0..3 {
-                    assert!((f[c] - s.f[c]).abs() <= 2e-3 * s.f[c].max(1e-6), "{kind:?} {ax} {ay}: f {f:?} vs {:?}", s.f);
+                    assert!(
+                        (f[c] - s.f[c]).abs() <= 2e-3 * s.f[c].max(1e-6),
+                        "{kind:?} {ax} {ay}: f {f:?} vs {:?}",
+                        s.f
+                    );
                 }
             }
             assert!(accepted > 1_000, "{kind:?} {ax} {ay}: only {accepted} samples");
@@ -252,7 +256,10 @@ mod tests {
                     assert!(albedo.max_component() <= 1.01, "{kind:?} {ax} {ay} wo{i} {fresnel:?}: {albedo:?}");
                     if fresnel == ConductorFresnel::One && i < 2 && ax.min(ay) >= 0.1 {
                         let q = albedo_quadrature(&b, wo);
-                        assert!((albedo.r as f64 - q).abs() < 0.01 * q, "{kind:?} {ax} {ay} wo{i}: {albedo:?} vs quadrature {q}");
+                        assert!(
+                            (albedo.r as f64 - q).abs() < 0.01 * q,
+                            "{kind:?} {ax} {ay} wo{i}: {albedo:?} vs quadrature {q}"
+                        );
                     }
                 }
             }

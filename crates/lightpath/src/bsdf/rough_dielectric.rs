@@ -325,7 +325,13 @@ mod tests {
                     assert!((f.r - s.f.r).abs() <= 1e-4 * f.r.max(1e-6), "{f:?} vs {:?}", s.f);
                     let p = b.pdf(wo, s.wi, mode);
                     assert!((p - s.pdf).abs() <= 1e-4 * p, "{p} vs {}", s.pdf);
-                    let expect_eta = if !transmit { 1.0 } else if wo.z > 0.0 { eta } else { 1.0 / eta };
+                    let expect_eta = if !transmit {
+                        1.0
+                    } else if wo.z > 0.0 {
+                        eta
+                    } else {
+                        1.0 / eta
+                    };
                     assert!((s.eta - expect_eta).abs() < 1e-5);
                     let w = s.f.r * s.wi.z.abs() / s.pdf;
                     if mode == I && kind == Ggx {
@@ -367,7 +373,12 @@ mod tests {
                         continue;
                     }
                     checked[1] += 1;
-                    assert!(close(f.r / (eta_o * eta_o), fr.r / (eta_i * eta_i)), "refraction {} vs {} ({kind:?} {ax} {ay} {eta} wo {wo} wi {wi})", f.r, fr.r);
+                    assert!(
+                        close(f.r / (eta_o * eta_o), fr.r / (eta_i * eta_i)),
+                        "refraction {} vs {} ({kind:?} {ax} {ay} {eta} wo {wo} wi {wi})",
+                        f.r,
+                        fr.r
+                    );
                     let fi = b.eval(wo, wi, I);
                     assert!(close(fi.r, fr.r), "adjoint {} vs {}", fi.r, fr.r);
                 }
@@ -391,7 +402,11 @@ mod tests {
                 let (uc, u) = (rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()));
                 if let Some(s) = b.sample(wo, uc, u, mode) {
                     let w = (s.f.r * s.wi.z.abs() / s.pdf) as f64;
-                    if s.flags.is_transmission() { t += w } else { r += w }
+                    if s.flags.is_transmission() {
+                        t += w
+                    } else {
+                        r += w
+                    }
                 }
             }
             (r / n as f64, t / n as f64)

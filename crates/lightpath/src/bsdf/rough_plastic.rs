@@ -115,7 +115,15 @@ impl CoatingTable {
     /// The table for a coating of distribution `d` and relative index `eta`.
     pub fn new(d: Microfacet, eta: f32) -> CoatingTable {
         let beckmann = d.kind == MicrofacetKind::Beckmann;
-        let res = |e: f32| if beckmann { 64 } else if e > 1.0 { 32 } else { 128 };
+        let res = |e: f32| {
+            if beckmann {
+                64
+            } else if e > 1.0 {
+                32
+            } else {
+                128
+            }
+        };
         let rule_ext = gauss_legendre(res(eta));
         let rule_int = gauss_legendre(if beckmann { 128 } else { res(1.0 / eta) });
         let mut external_transmittance = [0.0; TABLE_RES];
@@ -201,7 +209,8 @@ impl RoughPlasticDesc {
     /// The BSDF at `ctx`.
     pub fn evaluate(&self, ctx: &TextureContext) -> RoughPlastic {
         let w = specular_sampling_weight(&self.diffuse_reflectance, &self.specular_reflectance);
-        let rho = internal_scattering(self.diffuse_reflectance.eval(ctx), self.table.internal_reflectance, self.nonlinear);
+        let rho =
+            internal_scattering(self.diffuse_reflectance.eval(ctx), self.table.internal_reflectance, self.nonlinear);
         RoughPlastic {
             diffuse: rho * (1.0 / (self.eta * self.eta)),
             specular: self.specular_reflectance.eval(ctx),
@@ -290,7 +299,9 @@ impl RoughPlastic {
 mod tests {
     use super::*;
     use crate::bsdf::fresnel::fresnel_diffuse_reflectance;
-    use crate::bsdf::testutil::{albedo, assert_sample_matches_pdf, check_consistency, check_reciprocity, grazing_wos, min_channel};
+    use crate::bsdf::testutil::{
+        albedo, assert_sample_matches_pdf, check_consistency, check_reciprocity, grazing_wos, min_channel,
+    };
 
     const R: TransportMode = TransportMode::Radiance;
     /// χ² tests in this module (Šidák family).
@@ -345,7 +356,13 @@ mod tests {
             let all = grazing_wos();
             for k in wos {
                 let wo = all[k];
-                assert_sample_matches_pdf(&format!("roughplastic_{i}"), FAMILY, wo, |wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.pdf(wo, wi, R));
+                assert_sample_matches_pdf(
+                    &format!("roughplastic_{i}"),
+                    FAMILY,
+                    wo,
+                    |wo, uc, u| b.sample(wo, uc, u, R),
+                    |wo, wi| b.pdf(wo, wi, R),
+                );
                 i += 1;
             }
         }
@@ -364,7 +381,11 @@ mod tests {
                 nl,
             );
             let b = d.evaluate(&TextureContext::default());
-            check_consistency(|wo, uc, u| b.sample(wo, uc, u, R), |wo, wi| b.eval(wo, wi, R), |wo, wi| b.pdf(wo, wi, R));
+            check_consistency(
+                |wo, uc, u| b.sample(wo, uc, u, R),
+                |wo, wi| b.eval(wo, wi, R),
+                |wo, wi| b.pdf(wo, wi, R),
+            );
             check_reciprocity(|wo, wi| b.eval(wo, wi, R));
         }
     }
@@ -374,7 +395,8 @@ mod tests {
     /// it is close to 1 only for a nearly smooth coating away from grazing incidence.
     #[test]
     fn energy() {
-        for (kind, alpha) in [(MicrofacetKind::Ggx, 0.05), (MicrofacetKind::Ggx, 0.5), (MicrofacetKind::Beckmann, 0.3)] {
+        for (kind, alpha) in [(MicrofacetKind::Ggx, 0.05), (MicrofacetKind::Ggx, 0.5), (MicrofacetKind::Beckmann, 0.3)]
+        {
             for nl in [false, true] {
                 let b = desc(kind, alpha, 1.0, nl).evaluate(&TextureContext::default());
                 for wo in grazing_wos() {

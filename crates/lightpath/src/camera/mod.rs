@@ -86,7 +86,8 @@ impl Camera {
         let ndc = s.p_film / self.resolution;
         if self.projection == Projection::Orthographic {
             // `tan_half` holds the half extents of the view square in camera space.
-            let o = Vec3::new((1.0 - 2.0 * ndc.x) * self.tan_half.x, (1.0 - 2.0 * ndc.y) * self.tan_half.y, self.near_clip);
+            let o =
+                Vec3::new((1.0 - 2.0 * ndc.x) * self.tan_half.x, (1.0 - 2.0 * ndc.y) * self.tan_half.y, self.near_clip);
             let d = self.to_world.transform_vector3(Vec3::Z);
             let scale = d.length();
             let ray = Ray::new(self.to_world.transform_point3(o), d / scale);

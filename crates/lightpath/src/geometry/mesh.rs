@@ -62,7 +62,8 @@ impl TriangleMesh {
     /// Appends another mesh's triangles (used by loaders that gather several groups).
     pub fn append(&mut self, other: &TriangleMesh) {
         let base = self.positions.len() as u32;
-        let has_n = self.positions.is_empty() && other.normals.is_some() || self.normals.is_some() && other.normals.is_some();
+        let has_n =
+            self.positions.is_empty() && other.normals.is_some() || self.normals.is_some() && other.normals.is_some();
         let has_uv = self.positions.is_empty() && other.uvs.is_some() || self.uvs.is_some() && other.uvs.is_some();
         self.positions.extend_from_slice(&other.positions);
         self.normals = if has_n {

@@ -154,8 +154,7 @@ impl RayShear {
         // An exact 0 may be a rounded tiny value of either sign; products of f32 values are
         // exact in f64, so recomputing there gives the correct sign (Woop et al. §4.1).
         if u == 0.0 || v == 0.0 || w == 0.0 {
-            let (ax, ay, bx, by, cx, cy) =
-                (ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64);
+            let (ax, ay, bx, by, cx, cy) = (ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64);
             u = (cx * by - cy * bx) as f32;
             v = (ax * cy - ay * cx) as f32;
             w = (bx * ay - by * ax) as f32;
@@ -205,9 +204,7 @@ impl RayShear {
         let delta_y = g5 * (max_yt + max_zt);
         let delta_e = 2.0 * (g2 * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
         let max_e = max3(u, v, w);
-        let delta_t = 3.0
-            * (g3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
-            * (inv_det as f64).abs();
+        let delta_t = 3.0 * (g3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * (inv_det as f64).abs();
         if (t as f64) <= delta_t {
             return None;
         }
@@ -405,10 +402,7 @@ mod tests {
         for _ in 0..1000 {
             let ray = Ray::new(Vec3::new(r(), r(), r()) * 2.0, Vec3::new(r(), r(), r()));
             let (p0, p1, p2) = (Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()), Vec3::new(r(), r(), r()));
-            assert_eq!(
-                RayShear::new(&ray).intersect(p0, p1, p2, 10.0),
-                intersect_triangle(&ray, p0, p1, p2, 10.0)
-            );
+            assert_eq!(RayShear::new(&ray).intersect(p0, p1, p2, 10.0), intersect_triangle(&ray, p0, p1, p2, 10.0));
         }
     }
 

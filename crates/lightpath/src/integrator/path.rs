@@ -85,7 +85,14 @@ impl PathIntegrator {
     }
 
     /// Radiance arriving along the camera ray `ray` (valid within `(0, t_max)`).
-    pub fn li(&self, scene: &Scene, mut ray: Ray, mut t_max: f32, sampler: &mut SampleStream, stats: &mut PathStats) -> Rgb {
+    pub fn li(
+        &self,
+        scene: &Scene,
+        mut ray: Ray,
+        mut t_max: f32,
+        sampler: &mut SampleStream,
+        stats: &mut PathStats,
+    ) -> Rgb {
         let mut radiance = Rgb::BLACK;
         if self.max_depth == 0 {
             return radiance; // Mitsuba: a depth of 0 renders nothing, not even emitters
@@ -117,7 +124,8 @@ impl PathIntegrator {
             if let Some((id, light)) = scene.area_light(&hit).filter(|_| !(self.hide_emitters && depth == 0)) {
                 let le = light.l(hit.n_geometric, wo);
                 if !le.is_black() {
-                    let w = self.emission_weight(&prev, || scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric));
+                    let w = self
+                        .emission_weight(&prev, || scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric));
                     radiance += throughput * le * w;
                 }
             }
@@ -180,7 +188,15 @@ impl PathIntegrator {
 
     /// One light sample at `hit`: pick a light by power, sample a direction toward it, and
     /// return its unoccluded, MIS-weighted contribution f·L·|cos|·w / (pmf·pdf).
-    fn sample_direct(&self, scene: &Scene, hit: &SurfaceHit, bsdf: &SurfaceBsdf, wo: Vec3, u: &BounceSamples, stats: &mut PathStats) -> Rgb {
+    fn sample_direct(
+        &self,
+        scene: &Scene,
+        hit: &SurfaceHit,
+        bsdf: &SurfaceBsdf,
+        wo: Vec3,
+        u: &BounceSamples,
+        stats: &mut PathStats,
+    ) -> Rgb {
         let Some((_, light, pmf)) = scene.sample_light(u.light_pick) else {
             return Rgb::BLACK;
         };

@@ -26,7 +26,13 @@ impl ConstantLight {
     /// A uniformly distributed direction.
     pub fn sample_li(&self, u: Vec2) -> LightSample {
         let wi = sample_uniform_sphere(u);
-        LightSample { radiance: self.radiance, wi, pdf: uniform_sphere_pdf(), target: ShadowTarget::Infinity, delta: false }
+        LightSample {
+            radiance: self.radiance,
+            wi,
+            pdf: uniform_sphere_pdf(),
+            target: ShadowTarget::Infinity,
+            delta: false,
+        }
     }
     /// Solid-angle pdf of any direction.
     pub fn pdf_li(&self) -> f32 {

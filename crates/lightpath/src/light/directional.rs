@@ -25,7 +25,13 @@ impl DirectionalLight {
 
     /// The only direction toward the light, `−direction`, with the irradiance and pdf 1.
     pub fn sample_li(&self) -> LightSample {
-        LightSample { radiance: self.irradiance, wi: -self.direction, pdf: 1.0, target: ShadowTarget::Infinity, delta: true }
+        LightSample {
+            radiance: self.irradiance,
+            wi: -self.direction,
+            pdf: 1.0,
+            target: ShadowTarget::Infinity,
+            delta: true,
+        }
     }
 
     /// Power through the scene's bounding disk: π r² · irradiance (RGB average).

@@ -40,8 +40,11 @@ impl EnvImage {
     /// An image of `width × height` pixels given row by row from the top; `None` when the
     /// pixel count does not match or a side is 0.
     pub fn new(width: usize, height: usize, pixels: Vec<[f32; 3]>) -> Option<EnvImage> {
-        (width > 0 && height > 0 && width.checked_mul(height) == Some(pixels.len()))
-            .then_some(EnvImage { width, height, pixels })
+        (width > 0 && height > 0 && width.checked_mul(height) == Some(pixels.len())).then_some(EnvImage {
+            width,
+            height,
+            pixels,
+        })
     }
     /// Width in pixels.
     pub fn width(&self) -> usize {
@@ -118,7 +121,12 @@ impl EnvmapLight {
         for y in 0..h - 1 {
             let dz = (cos_theta[y] - cos_theta[y + 1]).max(0.0);
             for x in 0..w {
-                let corners = [data[y * (w + 1) + x], data[y * (w + 1) + x + 1], data[(y + 1) * (w + 1) + x], data[(y + 1) * (w + 1) + x + 1]];
+                let corners = [
+                    data[y * (w + 1) + x],
+                    data[y * (w + 1) + x + 1],
+                    data[(y + 1) * (w + 1) + x],
+                    data[(y + 1) * (w + 1) + x + 1],
+                ];
                 let lum: f32 = corners.iter().map(|c| c.luminance().max(0.0)).sum::<f32>() * 0.25;
                 let avg: f32 = corners.iter().map(|c| c.average()).sum::<f32>() * 0.25;
                 weights.push(lum * dz);
@@ -259,7 +267,8 @@ mod tests {
 
     /// A rotation about a tilted axis, with a translation (which directions ignore).
     fn tilted() -> Mat4 {
-        Mat4::from_translation(Vec3::new(3.0, -1.0, 2.0)) * Mat4::from_axis_angle(Vec3::new(1.0, 2.0, 0.5).normalize(), 0.7)
+        Mat4::from_translation(Vec3::new(3.0, -1.0, 2.0))
+            * Mat4::from_axis_angle(Vec3::new(1.0, 2.0, 0.5).normalize(), 0.7)
     }
 
     fn check(name: &str, light: &EnvmapLight) {
@@ -437,7 +446,8 @@ mod tests {
         assert!(EnvmapLight::new(&image(2, 3, |_, _| [f32::NAN, 0.0, 0.0]), 1.0, Mat4::IDENTITY, 1.0).is_err());
         assert!(EnvmapLight::new(&image(2, 3, |_, _| [1.0; 3]), 1.0, Mat4::ZERO, 1.0).is_err());
         assert!(EnvmapLight::new(&image(2, 3, |_, _| [1.0; 3]), 1.0, Mat4::from_scale(Vec3::splat(2.0)), 1.0).is_err());
-        assert!(EnvmapLight::new(&image(2, 3, |_, _| [1.0; 3]), 1.0, Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)), 1.0).is_ok());
+        assert!(EnvmapLight::new(&image(2, 3, |_, _| [1.0; 3]), 1.0, Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)), 1.0)
+            .is_ok());
         // A constant map of radiance L has the constant light's power π·πr²·L.
         let l = EnvmapLight::new(&image(32, 16, |_, _| [0.5, 1.0, 1.5]), 2.0, Mat4::IDENTITY, 3.0).unwrap();
         let want = PI * PI * 9.0 * 2.0;

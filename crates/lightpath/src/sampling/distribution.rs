@@ -19,8 +19,7 @@ fn effective_weights(weights: &[f32]) -> Option<(Vec<f32>, f64)> {
     if sum <= 0.0 {
         return None;
     }
-    let w: Vec<f32> =
-        weights.iter().map(|&w| if (w as f64 / sum) as f32 > 0.0 { w } else { 0.0 }).collect();
+    let w: Vec<f32> = weights.iter().map(|&w| if (w as f64 / sum) as f32 > 0.0 { w } else { 0.0 }).collect();
     // The largest weight has probability ≥ 1/n, so something is left.
     let sum = w.iter().map(|&w| w as f64).sum();
     Some((w, sum))
@@ -237,8 +236,7 @@ impl AliasTable {
         let bin = (x as usize).min(n - 1);
         let frac = x - bin as f64;
         let q = self.q[bin];
-        let (i, remapped) =
-            if frac < q { (bin, frac / q) } else { (self.alias[bin], (frac - q) / (1.0 - q)) };
+        let (i, remapped) = if frac < q { (bin, frac / q) } else { (self.alias[bin], (frac - q) / (1.0 - q)) };
         debug_assert!(self.pmf[i] > 0.0);
         (i, self.pmf[i], to_unit_f32(remapped))
     }
@@ -398,8 +396,7 @@ mod tests {
     #[test]
     fn alias_table_exact_probabilities() {
         let mut rng = Pcg32::new(11, 2);
-        let mut sets: Vec<Vec<f32>> =
-            vec![WEIGHTS.to_vec(), vec![1.0], vec![0.0, 1.0], vec![1.0; 7]];
+        let mut sets: Vec<Vec<f32>> = vec![WEIGHTS.to_vec(), vec![1.0], vec![0.0, 1.0], vec![1.0; 7]];
         for _ in 0..50 {
             let n = 1 + (rng.next_u32() % 200) as usize;
             let w = (0..n)

@@ -33,8 +33,7 @@ impl Distribution2D {
         if weights.iter().any(|w| !w.is_finite() || *w < 0.0) {
             return None;
         }
-        let conditional: Vec<Option<Distribution1D>> =
-            weights.chunks_exact(width).map(Distribution1D::new).collect();
+        let conditional: Vec<Option<Distribution1D>> = weights.chunks_exact(width).map(Distribution1D::new).collect();
         // Row means (not sums), accumulated in f64: they stay finite wherever the weights are.
         let row_means: Vec<f32> = weights
             .chunks_exact(width)

@@ -44,11 +44,8 @@ pub fn sample_uniform_disk_concentric(u: Vec2) -> Vec2 {
     if o.x == 0.0 && o.y == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, theta) = if o.x.abs() > o.y.abs() {
-        (o.x, FRAC_PI_4 * (o.y / o.x))
-    } else {
-        (o.y, FRAC_PI_2 - FRAC_PI_4 * (o.x / o.y))
-    };
+    let (r, theta) =
+        if o.x.abs() > o.y.abs() { (o.x, FRAC_PI_4 * (o.y / o.x)) } else { (o.y, FRAC_PI_2 - FRAC_PI_4 * (o.x / o.y)) };
     let (s, c) = theta.sin_cos();
     r * Vec2::new(c, s)
 }
@@ -239,10 +236,7 @@ mod tests {
         let mut sum = 0.0;
         for i in 0..n {
             for j in 0..n {
-                let p = Vec2::new(
-                    (-1.0 + (i as f64 + 0.5) * h) as f32,
-                    (-1.0 + (j as f64 + 0.5) * h) as f32,
-                );
+                let p = Vec2::new((-1.0 + (i as f64 + 0.5) * h) as f32, (-1.0 + (j as f64 + 0.5) * h) as f32);
                 if p.length_squared() <= 1.0 {
                     sum += uniform_disk_pdf() as f64 * h * h;
                 }

@@ -6,9 +6,9 @@ use crate::color::Rgb;
 use crate::geometry::TriangleMesh;
 use crate::light::EnvImage;
 use crate::math::Vec3;
-use std::sync::Arc;
 use crate::texture::Texture;
 use glam::Mat4;
+use std::sync::Arc;
 
 /// Everything needed to render one image.
 #[derive(Clone, Debug)]

@@ -13,8 +13,8 @@ use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
 use crate::geometry::triangle::{is_degenerate, triangle_position_error, RayShear, TriangleHit};
-use crate::geometry::{SurfaceHit, TriangleMesh};
 use crate::geometry::triangle_tangents;
+use crate::geometry::{SurfaceHit, TriangleMesh};
 use crate::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, SpotLight};
 use crate::math::{Aabb, Mat4, Ray, Vec2, Vec3};
 use crate::sampling::AliasTable;
@@ -90,7 +90,9 @@ pub struct Scene {
 
 fn check_finite(shape: &str, what: &'static str, vs: &[Vec3]) -> Result<(), SceneError> {
     match vs.iter().position(|v| !v.is_finite()) {
-        Some(vertex) => Err(SceneError::NonFiniteVertex { shape: shape.into(), vertex, what, value: vs[vertex].to_array() }),
+        Some(vertex) => {
+            Err(SceneError::NonFiniteVertex { shape: shape.into(), vertex, what, value: vs[vertex].to_array() })
+        }
         None => Ok(()),
     }
 }
@@ -179,7 +181,13 @@ fn sphere_parameterization(p: Vec3, to_object: &Mat4, to_world: &Mat4, n_mesh: V
     let dpdv = to_world.transform_vector3(Vec3::new(local.z * cos_phi, local.z * sin_phi, -r_xy) * PI);
     // Normals transform by the inverse transpose.
     let n = to_object.transpose().transform_vector3(local / r).normalize_or_zero();
-    let n = if n == Vec3::ZERO { n_mesh } else if n.dot(n_mesh) < 0.0 { -n } else { n };
+    let n = if n == Vec3::ZERO {
+        n_mesh
+    } else if n.dot(n_mesh) < 0.0 {
+        -n
+    } else {
+        n
+    };
     (uv, dpdu, dpdv, n)
 }
 
@@ -200,7 +208,10 @@ impl Scene {
             message: format!("{:?} needs a positive, finite standard deviation", film.filter),
         })?;
         if desc.sampler.spp == 0 {
-            return Err(SceneError::InvalidParameter { what: "samples per pixel".into(), message: "must be ≥ 1".into() });
+            return Err(SceneError::InvalidParameter {
+                what: "samples per pixel".into(),
+                message: "must be ≥ 1".into(),
+            });
         }
 
         let mut shapes = Vec::with_capacity(desc.shapes.len());
@@ -213,7 +224,9 @@ impl Scene {
             for b in front.chain(s.material.back.as_ref()) {
                 let b = b.unperturbed();
                 match b {
-                    BsdfDesc::Diffuse { reflectance } => check_texture(&format!("{}: reflectance", s.name), reflectance, Some(1.0))?,
+                    BsdfDesc::Diffuse { reflectance } => {
+                        check_texture(&format!("{}: reflectance", s.name), reflectance, Some(1.0))?
+                    }
                     BsdfDesc::Plastic(d) => {
                         check_texture(&format!("{}: diffuse_reflectance", s.name), &d.diffuse_reflectance, Some(1.0))?;
                         check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
@@ -241,7 +254,11 @@ impl Scene {
                             check_texture(&format!("{}: {what}", s.name), t, Some(1.0))?;
                         }
                         check_positive(&format!("{}: eta", s.name), d.eta)?;
-                        let rates = [d.diffuse_reflectance_sampling_rate, d.main_specular_sampling_rate, d.clearcoat_sampling_rate];
+                        let rates = [
+                            d.diffuse_reflectance_sampling_rate,
+                            d.main_specular_sampling_rate,
+                            d.clearcoat_sampling_rate,
+                        ];
                         if rates.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
                             return Err(SceneError::InvalidParameter {
                                 what: format!("{}: sampling rates", s.name),
@@ -263,20 +280,44 @@ impl Scene {
                     }
                     BsdfDesc::Dielectric(d) => {
                         check_ior(&s.name, d.int_ior, d.ext_ior, false)?;
-                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, Some(1.0))?;
-                        check_texture(&format!("{}: specular_transmittance", s.name), &d.specular_transmittance, Some(1.0))?;
+                        check_texture(
+                            &format!("{}: specular_reflectance", s.name),
+                            &d.specular_reflectance,
+                            Some(1.0),
+                        )?;
+                        check_texture(
+                            &format!("{}: specular_transmittance", s.name),
+                            &d.specular_transmittance,
+                            Some(1.0),
+                        )?;
                     }
                     BsdfDesc::RoughDielectric(d) => {
                         check_ior(&s.name, d.int_ior, d.ext_ior, true)?;
                         check_texture(&format!("{}: alpha_u", s.name), &d.alpha_u, None)?;
                         check_texture(&format!("{}: alpha_v", s.name), &d.alpha_v, None)?;
-                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, Some(1.0))?;
-                        check_texture(&format!("{}: specular_transmittance", s.name), &d.specular_transmittance, Some(1.0))?;
+                        check_texture(
+                            &format!("{}: specular_reflectance", s.name),
+                            &d.specular_reflectance,
+                            Some(1.0),
+                        )?;
+                        check_texture(
+                            &format!("{}: specular_transmittance", s.name),
+                            &d.specular_transmittance,
+                            Some(1.0),
+                        )?;
                     }
                     BsdfDesc::ThinDielectric(d) => {
                         check_ior(&s.name, d.int_ior, d.ext_ior, false)?;
-                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, Some(1.0))?;
-                        check_texture(&format!("{}: specular_transmittance", s.name), &d.specular_transmittance, Some(1.0))?;
+                        check_texture(
+                            &format!("{}: specular_reflectance", s.name),
+                            &d.specular_reflectance,
+                            Some(1.0),
+                        )?;
+                        check_texture(
+                            &format!("{}: specular_transmittance", s.name),
+                            &d.specular_transmittance,
+                            Some(1.0),
+                        )?;
                     }
                     // `unperturbed` has looked through normal and bump maps.
                     BsdfDesc::NormalMap { .. } | BsdfDesc::BumpMap { .. } => unreachable!(),
@@ -326,7 +367,9 @@ impl Scene {
                         continue;
                     }
                     let l = EnvmapLight::new(&image, scale, to_world, scene_radius);
-                    Light::Envmap(l.map_err(|message| SceneError::InvalidParameter { what: "envmap emitter".into(), message })?)
+                    Light::Envmap(
+                        l.map_err(|message| SceneError::InvalidParameter { what: "envmap emitter".into(), message })?,
+                    )
                 }
                 LightDesc::Point { position, intensity } => {
                     check_rgb("point emitter intensity", intensity, None)?;
@@ -344,7 +387,9 @@ impl Scene {
                     let spot = SpotLight::new(to_world, intensity, cutoff_angle.to_radians(), beam_width.to_radians());
                     Light::Spot(spot.ok_or_else(|| SceneError::InvalidParameter {
                         what: "spot emitter".into(),
-                        message: format!("needs an invertible to_world and angles > 0 (cutoff {cutoff_angle}°, beam {beam_width}°)"),
+                        message: format!(
+                            "needs an invertible to_world and angles > 0 (cutoff {cutoff_angle}°, beam {beam_width}°)"
+                        ),
                     })?)
                 }
                 LightDesc::Directional { direction, irradiance } => {
@@ -440,7 +485,11 @@ impl Scene {
                 let [i0, i1, i2] = mesh.indices[tri as usize];
                 let n = b0 * ns[i0 as usize] + b1 * ns[i1 as usize] + b2 * ns[i2 as usize];
                 let n = n.normalize_or_zero();
-                if n == Vec3::ZERO { n_geometric } else { n }
+                if n == Vec3::ZERO {
+                    n_geometric
+                } else {
+                    n
+                }
             }
             None => n_geometric,
         };
@@ -452,10 +501,15 @@ impl Scene {
             }
             None => Vec2::new(b1, b2),
         };
-        let (mut dpdu, mut dpdv) = triangle_tangents(p0, p1, p2, mesh.uvs.as_ref().map(|uvs| {
-            let [i0, i1, i2] = mesh.indices[tri as usize];
-            [uvs[i0 as usize], uvs[i1 as usize], uvs[i2 as usize]]
-        }));
+        let (mut dpdu, mut dpdv) = triangle_tangents(
+            p0,
+            p1,
+            p2,
+            mesh.uvs.as_ref().map(|uvs| {
+                let [i0, i1, i2] = mesh.indices[tri as usize];
+                [uvs[i0 as usize], uvs[i1 as usize], uvs[i2 as usize]]
+            }),
+        );
         let (mut uv, mut n_shading) = (uv, n_shading);
         if let Some((to_object, to_world)) = self.shapes[shape as usize].sphere {
             (uv, dpdu, dpdv, n_shading) = sphere_parameterization(p, &to_object, &to_world, n_shading);
@@ -550,7 +604,8 @@ mod tests {
         for (l, e) in scene.lights().iter().zip(expected) {
             assert!((l.power() as f64 - e).abs() < 1e-4 * e, "{} vs {e}", l.power());
         }
-        chi2_discrete("light_selection", &expected, |u| scene.sample_light(u).unwrap().0 as usize, 1_000_000, 1).assert_passed();
+        chi2_discrete("light_selection", &expected, |u| scene.sample_light(u).unwrap().0 as usize, 1_000_000, 1)
+            .assert_passed();
         for i in 0..4 {
             let p = scene.light_pmf(i) as f64;
             assert!((p - expected[i as usize] / expected.iter().sum::<f64>()).abs() < 1e-6);

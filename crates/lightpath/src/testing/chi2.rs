@@ -38,8 +38,7 @@ const RNG_STREAM: u64 = 0xc412;
 /// The default seed of a test: a hash (FNV-1a) of its name, so that every test of a family
 /// sees its own fixed random sequence.
 pub fn seed_from_name(name: &str) -> u64 {
-    name.bytes()
-        .fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+    name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
 }
 
 /// The per-test significance level that makes a family of `test_count` independent tests
@@ -249,11 +248,7 @@ impl Chi2Test {
     /// a point of the domain ([`Vec3`](glam::Vec3) direction or [`Vec2`] point), or `None` when
     /// sampling fails (then `pdf` must integrate to the success probability). `pdf` is the
     /// claimed density: per solid angle on spherical domains, per unit area on planar ones.
-    pub fn run<P: DomainPoint>(
-        &self,
-        mut sample: impl FnMut(Vec2) -> Option<P>,
-        pdf: impl Fn(P) -> f32,
-    ) -> Chi2Result {
+    pub fn run<P: DomainPoint>(&self, mut sample: impl FnMut(Vec2) -> Option<P>, pdf: impl Fn(P) -> f32) -> Chi2Result {
         self.run_with_rng(|rng| sample(Vec2::new(rng.next_f32(), rng.next_f32())), pdf)
     }
 
@@ -323,8 +318,7 @@ impl Chi2Test {
             let msg = format!("{invalid} invalid samples, e.g. {}", invalid_examples.join("; "));
             return report.finish(&expected, &observed, pdf_integral, Some(msg), 0);
         }
-        let tolerance =
-            self.zero_cell_tolerance.unwrap_or((self.samples as f64 * 1e-5).floor() as u64);
+        let tolerance = self.zero_cell_tolerance.unwrap_or((self.samples as f64 * 1e-5).floor() as u64);
         report.finish(&expected, &observed, pdf_integral, None, tolerance)
     }
 
@@ -332,11 +326,7 @@ impl Chi2Test {
     /// measure (area, or solid angle via `d(cos θ) dφ`). `observed` guides a last refinement:
     /// cells that received samples but whose integral came out 0 are integrated again much
     /// more finely, since the support may have slipped between the integration points.
-    fn integrate<P: DomainPoint>(
-        &self,
-        pdf: &impl Fn(P) -> f32,
-        observed: &[u64],
-    ) -> Result<Vec<f64>, String> {
+    fn integrate<P: DomainPoint>(&self, pdf: &impl Fn(P) -> f32, observed: &[u64]) -> Result<Vec<f64>, String> {
         let (nx, ny) = self.resolution;
         let k = self.integration_resolution;
         let (lo, hi) = self.domain.param_bounds();
@@ -383,8 +373,7 @@ impl Chi2Test {
         for cx in 0..nx {
             for cy in 0..ny {
                 let at = |a: usize, b: usize| lattice[(cx * k + a) * ly + cy * k + b];
-                let (mut s, mut t, mut vmax, mut any_zero, mut jump) =
-                    (0.0, 0.0, 0.0f64, false, 0.0f64);
+                let (mut s, mut t, mut vmax, mut any_zero, mut jump) = (0.0, 0.0, 0.0f64, false, 0.0f64);
                 for a in 0..=k {
                     for b in 0..=k {
                         let v = at(a, b);
@@ -416,8 +405,7 @@ impl Chi2Test {
         }
         // Samples where the pdf seemed to vanish: look again, 32× finer than the lattice, in
         // (at most 64 of) the fullest such cells before calling it a failure.
-        let mut suspicious: Vec<usize> =
-            (0..nx * ny).filter(|&i| out[i] == 0.0 && observed[i] > 0).collect();
+        let mut suspicious: Vec<usize> = (0..nx * ny).filter(|&i| out[i] == 0.0 && observed[i] > 0).collect();
         suspicious.sort_by_key(|&i| std::cmp::Reverse(observed[i]));
         for &i in suspicious.iter().take(64) {
             out[i] = midpoint(i / ny, i % ny, 32 * k)? * cell.x * cell.y;
@@ -507,12 +495,7 @@ fn pooled_chi2(expected: &[f64], observed: &[u64]) -> (f64, usize) {
 }
 
 impl Report<'_> {
-    fn hard_failure(
-        &self,
-        reason: String,
-        observed: &[u64],
-        expected: Option<&[f64]>,
-    ) -> Chi2Result {
+    fn hard_failure(&self, reason: String, observed: &[u64], expected: Option<&[f64]>) -> Chi2Result {
         let zeros;
         let expected = match expected {
             Some(e) => e,
@@ -526,14 +509,7 @@ impl Report<'_> {
         r
     }
 
-    fn result(
-        &self,
-        chi2: f64,
-        dof: usize,
-        p: f64,
-        integral: f64,
-        hard: Option<String>,
-    ) -> Chi2Result {
+    fn result(&self, chi2: f64, dof: usize, p: f64, integral: f64, hard: Option<String>) -> Chi2Result {
         Chi2Result {
             name: self.name.to_string(),
             passed: hard.is_none() && p > self.alpha,
@@ -559,16 +535,12 @@ impl Report<'_> {
         zero_tolerance: u64,
     ) -> Chi2Result {
         if hard.is_none() {
-            let bad: Vec<usize> = (0..expected.len())
-                .filter(|&i| expected[i] == 0.0 && observed[i] > zero_tolerance)
-                .collect();
+            let bad: Vec<usize> =
+                (0..expected.len()).filter(|&i| expected[i] == 0.0 && observed[i] > zero_tolerance).collect();
             if !bad.is_empty() {
                 let total: u64 = bad.iter().map(|&i| observed[i]).sum();
-                let examples: Vec<String> = bad
-                    .iter()
-                    .take(5)
-                    .map(|&i| format!("{} ({} samples)", self.cell_name(i), observed[i]))
-                    .collect();
+                let examples: Vec<String> =
+                    bad.iter().take(5).map(|&i| format!("{} ({} samples)", self.cell_name(i), observed[i])).collect();
                 hard = Some(format!(
                     "{total} samples in {} cells where the pdf integrates to 0 (tolerance {zero_tolerance} \
                      per cell), e.g. {}",
@@ -579,8 +551,7 @@ impl Report<'_> {
         }
         let (chi2, cells) = pooled_chi2(expected, observed);
         if hard.is_none() && cells < 2 {
-            hard =
-                Some(format!("only {cells} cell(s) with non-zero expected count: nothing to test"));
+            hard = Some(format!("only {cells} cell(s) with non-zero expected count: nothing to test"));
         }
         let dof = cells.saturating_sub(1);
         let p = if dof > 0 { chi2_sf(chi2, dof as f64) } else { 0.0 };
@@ -678,9 +649,7 @@ fn output_dir() -> PathBuf {
 fn sanitize(name: &str) -> String {
     let s: String = name
         .chars()
-        .map(
-            |c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' { c } else { '_' },
-        )
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' { c } else { '_' })
         .collect();
     if s.is_empty() {
         "unnamed".into()
@@ -741,8 +710,8 @@ pub fn chi2_discrete(
 mod tests {
     use super::*;
     use crate::sampling::{
-        cosine_hemisphere_pdf, sample_cosine_hemisphere, sample_uniform_hemisphere,
-        sample_uniform_sphere, uniform_hemisphere_pdf, uniform_sphere_pdf,
+        cosine_hemisphere_pdf, sample_cosine_hemisphere, sample_uniform_hemisphere, sample_uniform_sphere,
+        uniform_hemisphere_pdf, uniform_sphere_pdf,
     };
     use glam::Vec3;
 
@@ -813,9 +782,7 @@ mod tests {
     fn rejects_planar_bias() {
         // A 10% tilt against the uniform pdf at the default resolution...
         let sample = tilted_sample(0.1);
-        Chi2Test::planar("selftest_tilt10_vs_uniform", Vec2::ZERO, Vec2::ONE)
-            .run(sample, |_| 1.0)
-            .assert_failed();
+        Chi2Test::planar("selftest_tilt10_vs_uniform", Vec2::ZERO, Vec2::ONE).run(sample, |_| 1.0).assert_failed();
         Chi2Test::planar("selftest_tilt10", Vec2::ZERO, Vec2::ONE)
             .test_count(PASSING)
             .run(sample, |p: Vec2| 1.0 + 0.1 * (2.0 * p.x - 1.0))
@@ -841,19 +808,22 @@ mod tests {
             .samples(10_000)
             .run(|u| Some(1.01 * sample_uniform_sphere(u)), |_| uniform_sphere_pdf());
         assert!(r.hard_failure.as_deref().unwrap().contains("not unit length"), "{r}");
-        let r = Chi2Test::spherical("selftest_nan").samples(10_000).run(
-            |u| Some(if u.x < 0.001 { Vec3::NAN } else { sample_uniform_sphere(u) }),
-            |_| uniform_sphere_pdf(),
-        );
+        let r = Chi2Test::spherical("selftest_nan")
+            .samples(10_000)
+            .run(|u| Some(if u.x < 0.001 { Vec3::NAN } else { sample_uniform_sphere(u) }), |_| uniform_sphere_pdf());
         assert!(r.hard_failure.as_deref().unwrap().contains("non-finite"), "{r}");
         let r = Chi2Test::planar("selftest_outside", Vec2::ZERO, Vec2::ONE)
             .samples(10_000)
             .run(|u| Some(u * 1.001), |_| 1.0);
         assert!(r.hard_failure.as_deref().unwrap().contains("outside"), "{r}");
         // A bad pdf.
-        let r = Chi2Test::planar("selftest_bad_pdf", Vec2::ZERO, Vec2::ONE)
-            .samples(1000)
-            .run(Some, |p: Vec2| if p.x > 0.5 { -1.0 } else { 1.0 });
+        let r = Chi2Test::planar("selftest_bad_pdf", Vec2::ZERO, Vec2::ONE).samples(1000).run(Some, |p: Vec2| {
+            if p.x > 0.5 {
+                -1.0
+            } else {
+                1.0
+            }
+        });
         assert!(r.hard_failure.as_deref().unwrap().contains("pdf returned"), "{r}");
         assert!(r.table_path.is_some());
     }
@@ -882,22 +852,9 @@ mod tests {
         let sample = |u: f32| cdf.iter().position(|&c| u < c).unwrap_or(4);
         chi2_discrete("selftest_discrete", &w, sample, 100_000, PASSING).assert_passed();
         // Slightly wrong probabilities are caught.
-        chi2_discrete(
-            "selftest_discrete_wrong",
-            &[0.11, 0.0, 0.39, 0.2, 0.3],
-            sample,
-            1_000_000,
-            1,
-        )
-        .assert_failed();
+        chi2_discrete("selftest_discrete_wrong", &[0.11, 0.0, 0.39, 0.2, 0.3], sample, 1_000_000, 1).assert_failed();
         // Sampling a zero-probability index is a hard failure even if rare.
-        let r = chi2_discrete(
-            "selftest_discrete_zero",
-            &w,
-            |u| if u < 1e-4 { 1 } else { sample(u) },
-            100_000,
-            1,
-        );
+        let r = chi2_discrete("selftest_discrete_zero", &w, |u| if u < 1e-4 { 1 } else { sample(u) }, 100_000, 1);
         assert!(r.hard_failure.is_some(), "{r}");
         let r = chi2_discrete("selftest_discrete_range", &w, |_| 7, 10, 1);
         assert!(r.hard_failure.as_deref().unwrap().contains("out of range"));

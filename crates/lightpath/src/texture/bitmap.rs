@@ -10,9 +10,9 @@
 //! - Values are stored linear; 8-bit colour images are sRGB-decoded by the loader unless
 //!   `raw` ([`srgb_to_linear`]).
 
+use super::UvTransform;
 use crate::color::Rgb;
 use crate::math::Vec2;
-use super::UvTransform;
 use std::fmt;
 
 /// The largest texel count a bitmap may have (2²⁸): beyond it loading is refused instead of
@@ -309,11 +309,7 @@ mod tests {
     #[test]
     fn wrap_modes_outside_the_unit_square() {
         // u = −0.25 is texel −1 (nearest) and u = 1.25 is texel 5 of a 4-wide image.
-        let cases = [
-            (WrapMode::Repeat, 3.0, 1.0),
-            (WrapMode::Mirror, 0.0, 2.0),
-            (WrapMode::Clamp, 0.0, 3.0),
-        ];
+        let cases = [(WrapMode::Repeat, 3.0, 1.0), (WrapMode::Mirror, 0.0, 2.0), (WrapMode::Clamp, 0.0, 3.0)];
         for (wrap, at_minus, at_plus) in cases {
             let t = ramp(FilterType::Nearest, wrap, UvTransform::IDENTITY);
             assert_eq!(t.eval(Vec2::new(-0.25 + 0.01, 0.25)).r, at_minus, "{wrap:?} at u = -0.25");
@@ -360,12 +356,15 @@ mod tests {
         assert_eq!(t.min_value(), 0.0);
         assert_eq!(t.max_value(), 13.0);
         assert_eq!(t.average(), Rgb::new(1.5, 0.5, 6.5));
-        let bad = |w, h, c, n| BitmapTexture::new(w, h, c, vec![0.5; n], FilterType::Nearest, WrapMode::Repeat, UvTransform::IDENTITY);
+        let bad = |w, h, c, n| {
+            BitmapTexture::new(w, h, c, vec![0.5; n], FilterType::Nearest, WrapMode::Repeat, UvTransform::IDENTITY)
+        };
         assert!(bad(2, 2, 3, 11).is_err());
         assert!(bad(2, 2, 2, 8).is_err());
         assert!(bad(0, 2, 1, 0).is_err());
         assert!(bad(1 << 15, 1 << 14, 1, 0).unwrap_err().0.contains("larger"));
-        let nan = BitmapTexture::new(1, 1, 1, vec![f32::NAN], FilterType::Nearest, WrapMode::Repeat, UvTransform::IDENTITY);
+        let nan =
+            BitmapTexture::new(1, 1, 1, vec![f32::NAN], FilterType::Nearest, WrapMode::Repeat, UvTransform::IDENTITY);
         assert!(nan.is_err());
     }
 
