@@ -41,6 +41,7 @@ pub const SHADOW_EPSILON: f32 = 1e-4;
 
 /// `p` moved off its surface (normal `n`, error bound `p_error`) to the side of direction `w`,
 /// then rounded away from `p` so the offset survives the final rounding.
+#[inline]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     let d = n.abs().dot(p_error);
     let mut offset = d * n;
@@ -48,16 +49,37 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
         offset = -offset;
     }
     let po = p + offset;
-    let round = |v: f32, o: f32| {
-        if o > 0.0 {
-            v.next_up()
-        } else if o < 0.0 {
-            v.next_down()
+    Vec3::new(step_toward(po.x, offset.x), step_toward(po.y, offset.y), step_toward(po.z, offset.z))
+}
+
+/// The float next to `v` in the direction of the sign of `o` (`v.next_up()` for `o > 0`,
+/// `v.next_down()` for `o < 0`), and `v` itself for `o = 0` or a non-finite `v`. Written on
+/// the bits without branches: the offset's signs vary from ray to ray, so branching on them
+/// (as `next_up`/`next_down` and a three-way choice would) mispredicts often.
+#[inline]
+fn step_toward(v: f32, o: f32) -> f32 {
+    let bits = v.to_bits();
+    let up = o > 0.0;
+    // Stepping away from zero (v's sign bit disagrees with "up") adds one to the magnitude
+    // bits, stepping toward zero subtracts one; from ±0 the step lands on the smallest
+    // subnormal of the direction's sign.
+    let away = (bits >> 31 == 1) != up;
+    let stepped = if bits & 0x7fff_ffff == 0 {
+        if up {
+            1
         } else {
-            v
+            0x8000_0001
         }
+    } else if away {
+        bits.wrapping_add(1)
+    } else {
+        bits.wrapping_sub(1)
     };
-    Vec3::new(round(po.x, offset.x), round(po.y, offset.y), round(po.z, offset.z))
+    if o == 0.0 || !v.is_finite() {
+        v
+    } else {
+        f32::from_bits(stepped)
+    }
 }
 
 /// (∂p/∂u, ∂p/∂v) of the triangle (p0, p1, p2) under its vertices' texture coordinates
@@ -101,6 +123,19 @@ impl SurfaceHit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn step_toward_is_next_up_and_next_down() {
+        let mut rng = crate::sampler::Pcg32::new(3, 1);
+        let special =
+            [0.0f32, -0.0, 1.0, -1.0, f32::MIN_POSITIVE, -f32::MIN_POSITIVE, 1e-45, -1e-45, f32::MAX, -f32::MAX];
+        let random = (0..10_000).map(|_| f32::from_bits(rng.next_u32())).filter(|v| v.is_finite());
+        for v in special.into_iter().chain(random) {
+            assert_eq!(step_toward(v, 0.5).to_bits(), v.next_up().to_bits(), "{v:e} up");
+            assert_eq!(step_toward(v, -1e-30).to_bits(), v.next_down().to_bits(), "{v:e} down");
+            assert_eq!(step_toward(v, 0.0).to_bits(), v.to_bits());
+        }
+    }
 
     #[test]
     fn tangents_follow_the_uv_parameterisation() {
