@@ -1,10 +1,12 @@
 //! The BVH with the watertight triangle test against a linear scan, on random and degenerate
-//! triangle soups, and watertightness of closed and planar meshes. All randomness is seeded
+//! triangle soups, and watertightness of closed and planar meshes. Both the generic [`Bvh`]
+//! (with a scalar triangle test in its closure) and the [`TriangleBvh`] (4-wide triangle
+//! groups) are checked, and they must agree bit for bit. All randomness is seeded
 //! (Pcg32), so a failure reproduces exactly.
 
 use std::collections::HashMap;
 
-use lightpath::accel::Bvh;
+use lightpath::accel::{Bvh, TriangleBvh};
 use lightpath::geometry::triangle::{intersect_triangle, RayShear};
 use lightpath::math::{Aabb, Mat3, Ray, Vec3};
 use lightpath::sampler::Pcg32;
@@ -86,6 +88,16 @@ fn brute_closest(tris: &[Tri], ray: &Ray, t_max: f32) -> Option<(u32, f32)> {
     best
 }
 
+/// The same triangles in both acceleration structures.
+struct Accel {
+    bvh: Bvh,
+    tri: TriangleBvh,
+}
+
+fn build(tris: &[Tri]) -> Accel {
+    Accel { bvh: Bvh::build(&boxes(tris)), tri: TriangleBvh::build(tris) }
+}
+
 fn bvh_closest(bvh: &Bvh, tris: &[Tri], ray: &Ray, t_max: f32) -> Option<(u32, f32)> {
     bvh.closest_hit(ray, t_max, |i, t_max| {
         let [p0, p1, p2] = tris[i as usize];
@@ -100,17 +112,21 @@ fn bvh_any(bvh: &Bvh, tris: &[Tri], ray: &Ray, t_max: f32) -> bool {
     })
 }
 
-/// BVH and linear scan agree: same primitive, or (a tie between primitives) the same `t`,
-/// bit for bit. Returns the brute-force result.
-fn check_ray(bvh: &Bvh, tris: &[Tri], ray: &Ray, t_max: f32, what: &str) -> Option<(u32, f32)> {
+/// BVH, triangle BVH and linear scan agree: same primitive, or (a tie between primitives)
+/// the same `t`, bit for bit. Returns the brute-force result.
+fn check_ray(accel: &Accel, tris: &[Tri], ray: &Ray, t_max: f32, what: &str) -> Option<(u32, f32)> {
+    let bvh = &accel.bvh;
     let brute = brute_closest(tris, ray, t_max);
     let fast = bvh_closest(bvh, tris, ray, t_max);
-    let agree = match (brute, fast) {
+    let packed = accel.tri.closest_hit(ray, t_max).map(|(i, h)| (i, h.t));
+    let agree = |other: Option<(u32, f32)>| match (brute, other) {
         (None, None) => true,
         (Some((i, t)), Some((j, u))) => (i == j && t.to_bits() == u.to_bits()) || t.to_bits() == u.to_bits(),
         _ => false,
     };
-    assert!(agree, "{what}: brute {brute:?} != bvh {fast:?} for {ray:?}, t_max {t_max}");
+    assert!(agree(fast), "{what}: brute {brute:?} != bvh {fast:?} for {ray:?}, t_max {t_max}");
+    assert!(agree(packed), "{what}: brute {brute:?} != triangle bvh {packed:?} for {ray:?}, t_max {t_max}");
+    assert_eq!(accel.tri.any_hit(ray, t_max), brute.is_some(), "{what}: triangle BVH any_hit for {ray:?}");
     assert_eq!(bvh_any(bvh, tris, ray, t_max), brute.is_some(), "{what}: any_hit for {ray:?}, t_max {t_max}");
     brute
 }
@@ -162,7 +178,7 @@ fn random_soups_match_linear_scan() {
     for (n, rays) in [(0, 200), (1, 2000), (2, 2000), (10, 2000), (1000, 2000), (10_000, 600)] {
         let mut rng = Rng::new(n as u64 + 1);
         let tris = random_soup(&mut rng, n);
-        let bvh = Bvh::build(&boxes(&tris));
+        let bvh = build(&tris);
         let mut hits = 0;
         for _ in 0..rays {
             let ray = random_ray(&mut rng, &tris);
@@ -177,7 +193,7 @@ fn random_soups_match_linear_scan() {
             let mut calls = 0usize;
             for _ in 0..200 {
                 let ray = Ray::new(rng.in_cube(1.2), rng.unit());
-                bvh.closest_hit(&ray, f32::INFINITY, |i, t_max| {
+                bvh.bvh.closest_hit(&ray, f32::INFINITY, |i, t_max| {
                     calls += 1;
                     let [p0, p1, p2] = tris[i as usize];
                     intersect_triangle(&ray, p0, p1, p2, t_max).map(|h| h.t)
@@ -204,7 +220,7 @@ fn degenerate_triangles_match_and_never_hit() {
             _ => tris.push([a, a, a]), // a point
         }
     }
-    let bvh = Bvh::build(&boxes(&tris));
+    let bvh = build(&tris);
     for _ in 0..4000 {
         // Half of the rays aim at points of the degenerate triangles.
         let ray = if rng.below(2) == 0 {
@@ -225,7 +241,7 @@ fn identical_triangles() {
     let mut rng = Rng::new(5);
     let t = [Vec3::new(-0.5, -0.4, 0.1), Vec3::new(0.6, -0.2, -0.1), Vec3::new(0.0, 0.7, 0.3)];
     let tris = vec![t; 500];
-    let bvh = Bvh::build(&boxes(&tris));
+    let bvh = build(&tris);
     let mut hits = 0;
     for _ in 0..2000 {
         let o = rng.unit() * 3.0;
@@ -244,7 +260,7 @@ fn huge_coordinates() {
         let mut rng = Rng::new(1234);
         let local = random_soup(&mut rng, 2000);
         let tris: Vec<Tri> = local.iter().map(|t| [f(t[0]), f(t[1]), f(t[2])]).collect();
-        let bvh = Bvh::build(&boxes(&tris));
+        let bvh = build(&tris);
         let mut hits = 0;
         for _ in 0..2000 {
             let r = random_ray(&mut rng, &local);
@@ -280,7 +296,7 @@ fn height_field(rng: &mut Rng, n: usize, bumps: f32) -> (Vec<Vec3>, Vec<Tri>) {
 fn rays_along_edges_and_through_shared_vertices() {
     let mut rng = Rng::new(99);
     let (verts, tris) = height_field(&mut rng, 24, 0.2);
-    let bvh = Bvh::build(&boxes(&tris));
+    let bvh = build(&tris);
     for _ in 0..3000 {
         let ray = match rng.below(3) {
             // Along a triangle edge, starting before it, exactly in its direction.
@@ -373,13 +389,15 @@ fn icosphere(levels: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
 }
 
 /// Counts rays (from `make`) that miss the closed mesh; both queries must hit.
-fn count_misses(bvh: &Bvh, tris: &[Tri], rays: impl Iterator<Item = Ray>) -> (usize, usize, Vec<Ray>) {
+fn count_misses(accel: &Accel, tris: &[Tri], rays: impl Iterator<Item = Ray>) -> (usize, usize, Vec<Ray>) {
     let (mut total, mut misses, mut examples) = (0, 0, Vec::new());
     for ray in rays {
         total += 1;
-        let closest = bvh_closest(bvh, tris, &ray, f32::INFINITY);
-        let any = bvh_any(bvh, tris, &ray, f32::INFINITY);
-        if closest.is_none() || !any {
+        let closest = bvh_closest(&accel.bvh, tris, &ray, f32::INFINITY);
+        let any = bvh_any(&accel.bvh, tris, &ray, f32::INFINITY);
+        let packed = accel.tri.closest_hit(&ray, f32::INFINITY);
+        let packed_any = accel.tri.any_hit(&ray, f32::INFINITY);
+        if closest.is_none() || !any || packed.is_none() || !packed_any {
             misses += 1;
             if examples.len() < 5 {
                 examples.push(ray);
@@ -394,7 +412,7 @@ fn icosphere_is_watertight() {
     let (verts, faces) = icosphere(5);
     let tris: Vec<Tri> = faces.iter().map(|f| f.map(|i| verts[i as usize])).collect();
     assert_eq!(tris.len(), 20 * 4usize.pow(5));
-    let bvh = Bvh::build(&boxes(&tris));
+    let bvh = build(&tris);
     let mut rng = Rng::new(2024);
     // The inradius of the subdivided icosahedron is above 0.99; stay well inside.
     let mut inside = Vec::new();
@@ -473,7 +491,7 @@ fn grid_cube(n: i32) -> Vec<Tri> {
 fn grid_cube_is_watertight_for_axis_aligned_and_diagonal_rays() {
     let n = 24;
     let tris = grid_cube(n);
-    let bvh = Bvh::build(&boxes(&tris));
+    let bvh = build(&tris);
     let mut rng = Rng::new(8);
     let grid = |k: i32| k as f32 * (2.0 / n as f32) - 1.0;
     let mut rays = Vec::new();
@@ -520,7 +538,7 @@ fn plane_grid_vertices_and_edge_midpoints_all_hit() {
     // the midpoints of horizontal/vertical edges and of the diagonals.
     let mut rng = Rng::new(31);
     let (_, tris) = height_field(&mut rng, 128, 0.0);
-    let bvh = Bvh::build(&boxes(&tris));
+    let bvh = build(&tris);
     let point = |i: u32, j: u32| Vec3::new(i as f32 / 256.0, j as f32 / 256.0, 0.0);
     let axis_rays = (0..256 * 256).flat_map(|k| {
         let p = point(k % 256, k / 256);
@@ -546,7 +564,7 @@ fn plane_grid_vertices_and_edge_midpoints_all_hit() {
     // representable on the grid, but neighbouring triangles still share them exactly.
     let rot = Mat3::from_axis_angle(Vec3::new(0.3, -0.5, 0.8).normalize(), 0.7);
     let rotated: Vec<Tri> = tris.iter().map(|t| t.map(|v| rot * v)).collect();
-    let bvh = Bvh::build(&boxes(&rotated));
+    let bvh = build(&rotated);
     let normal = rot * Vec3::Z;
     let mut rays = Vec::new();
     for j in 1..256 {

@@ -5,17 +5,17 @@
 //! the surface area heuristic (MacDonald & Booth 1990) at every bin boundary of all three
 //! axes, and takes the cheapest split, or makes a leaf when that is cheaper. The result is a
 //! pure function of the input: subtrees are built in parallel with `rayon::join`, but each
-//! one depends only on its own slice of primitives, and the tree is flattened serially, so the
-//! layout is identical for any thread count.
+//! one depends only on its own slice of primitives, and the binary tree is collapsed into
+//! 4-wide nodes serially, so the layout is identical for any thread count.
 
-use super::node::BvhNode;
+use super::node::{Leaf, Node4, LEAF};
 use crate::math::{Aabb, Vec3};
 
 /// Centroid bins per axis.
 const NUM_BINS: usize = 32;
 /// Nodes with at most this many primitives are always leaves.
 const MIN_LEAF: usize = 2;
-/// Nodes with more primitives than this are always split (also bounds `BvhNode::count`).
+/// Nodes with more primitives than this are always split.
 const MAX_LEAF: usize = 16;
 /// Below this depth only median splits are made, which halve the primitive count, so a tree
 /// over at most 2³² primitives is at most `MAX_SAH_DEPTH + 30` levels deep however skewed
@@ -26,7 +26,8 @@ const TRAVERSAL_COST: f64 = 1.0;
 /// Subtrees with more primitives than this are built on another rayon task.
 const PARALLEL_THRESHOLD: usize = 4096;
 
-/// Upper bound on the depth (number of interior nodes on a root-to-leaf path) of a built tree.
+/// Upper bound on the depth (number of interior nodes on a root-to-leaf path) of the binary
+/// tree, and so of the 4-wide tree collapsed from it.
 pub(crate) const MAX_DEPTH: usize = MAX_SAH_DEPTH + 32;
 
 #[derive(Clone, Copy)]
@@ -38,7 +39,7 @@ struct BuildPrim {
 
 enum BuildNode {
     Leaf { bounds: Aabb, first: u32, count: usize },
-    Interior { bounds: Aabb, axis: usize, children: Box<(BuildNode, BuildNode)> },
+    Interior { bounds: Aabb, children: Box<(BuildNode, BuildNode)> },
 }
 
 /// A chosen SAH split: primitives whose centroid falls in bins `0..=bin` of `axis` go left.
@@ -51,10 +52,10 @@ struct Split {
     cost: f64,
 }
 
-/// Builds the flattened tree: nodes in depth-first order, the reordered primitive indices and
-/// the tree depth. Primitives with empty or non-finite boxes are left out: they cannot be hit,
+/// Builds the tree: 4-wide nodes in depth-first order (the root first), the leaves, the
+/// reordered primitive indices, the depth in 4-wide levels and the bounds of everything. Primitives with empty or non-finite boxes are left out: they cannot be hit,
 /// and their boxes would poison the cost function with NaN or infinities.
-pub(crate) fn build(prim_bounds: &[Aabb]) -> (Vec<BvhNode>, Vec<u32>, usize) {
+pub(crate) fn build(prim_bounds: &[Aabb]) -> Built {
     assert!(prim_bounds.len() <= u32::MAX as usize, "too many primitives for a u32 index");
     let mut prims: Vec<BuildPrim> = prim_bounds
         .iter()
@@ -64,13 +65,30 @@ pub(crate) fn build(prim_bounds: &[Aabb]) -> (Vec<BvhNode>, Vec<u32>, usize) {
         .map(|(i, b)| BuildPrim { bounds: *b, centroid: b.min * 0.5 + b.max * 0.5, index: i as u32 })
         .collect();
     if prims.is_empty() {
-        return (Vec::new(), Vec::new(), 0);
+        return Built {
+            nodes: Vec::new(),
+            leaves: Vec::new(),
+            prim_indices: Vec::new(),
+            depth: 0,
+            bounds: Aabb::EMPTY,
+        };
     }
     let root = build_node(&mut prims, 0, 0);
-    let mut nodes = Vec::with_capacity(2 * prims.len());
-    let depth = flatten(root, &mut nodes, 0);
+    let bounds = root.bounds();
+    let (mut nodes, mut leaves) = (Vec::new(), Vec::new());
+    let depth = collapse(root, &mut nodes, &mut leaves);
     nodes.shrink_to_fit();
-    (nodes, prims.iter().map(|p| p.index).collect(), depth)
+    leaves.shrink_to_fit();
+    Built { nodes, leaves, prim_indices: prims.iter().map(|p| p.index).collect(), depth, bounds }
+}
+
+/// What [`build`] returns.
+pub(crate) struct Built {
+    pub nodes: Vec<Node4>,
+    pub leaves: Vec<Leaf>,
+    pub prim_indices: Vec<u32>,
+    pub depth: usize,
+    pub bounds: Aabb,
 }
 
 /// Half the surface area, in f64 so that boxes with coordinates up to f32::MAX do not
@@ -98,14 +116,14 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
     let centroids = prims.iter().fold(Aabb::EMPTY, |b, p| b.grow(p.centroid));
     let split = if depth < MAX_SAH_DEPTH { best_sah_split(prims, &bounds, &centroids) } else { None };
 
-    let (mid, axis) = match split {
+    let mid = match split {
         Some(s) => {
             // Costs are in units of "half area × primitive intersections"; dividing by the
             // parent's area would only rescale both sides (and fails for zero-area parents).
             if n <= MAX_LEAF && n as f64 * half_area(&bounds) <= s.cost {
                 return BuildNode::Leaf { bounds, first, count: n };
             }
-            (partition(prims, |p| bin_of(p.centroid[s.axis], s.lo, s.scale) <= s.bin), s.axis)
+            partition(prims, |p| bin_of(p.centroid[s.axis], s.lo, s.scale) <= s.bin)
         }
         None => {
             // All centroids coincide (or binning cannot separate them): splitting cannot
@@ -120,7 +138,7 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
             prims.select_nth_unstable_by(mid, |a, b| {
                 a.centroid[axis].total_cmp(&b.centroid[axis]).then(a.index.cmp(&b.index))
             });
-            (mid, axis)
+            mid
         }
     };
     debug_assert!(mid > 0 && mid < n);
@@ -132,7 +150,7 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
     } else {
         (build_node(left, first, depth + 1), build_node(right, right_first, depth + 1))
     };
-    BuildNode::Interior { bounds, axis, children: Box::new(children) }
+    BuildNode::Interior { bounds, children: Box::new(children) }
 }
 
 /// The cheapest SAH split over all bin boundaries of all three axes, or `None` when no
@@ -201,23 +219,56 @@ fn partition(prims: &mut [BuildPrim], left: impl Fn(&BuildPrim) -> bool) -> usiz
     i
 }
 
-/// Appends `node`'s subtree in depth-first order (first child right after its parent) and
-/// returns the subtree's depth.
-fn flatten(node: BuildNode, out: &mut Vec<BvhNode>, depth: usize) -> usize {
-    match node {
-        BuildNode::Leaf { bounds, first, count } => {
-            debug_assert!(count > 0 && count <= MAX_LEAF);
-            out.push(BvhNode::leaf(bounds, first, count as u16));
-            depth
-        }
-        BuildNode::Interior { bounds, axis, children } => {
-            let index = out.len();
-            out.push(BvhNode::interior(bounds, 0, axis as u16));
-            let (left, right) = *children;
-            let d_left = flatten(left, out, depth + 1);
-            out[index].offset = out.len() as u32;
-            let d_right = flatten(right, out, depth + 1);
-            d_left.max(d_right)
+impl BuildNode {
+    fn bounds(&self) -> Aabb {
+        match self {
+            BuildNode::Leaf { bounds, .. } | BuildNode::Interior { bounds, .. } => *bounds,
         }
     }
+}
+
+/// Collapses the binary tree below `node` into 4-wide nodes appended in depth-first order
+/// (a node before its children) and returns the number of 4-wide levels. The node's children
+/// start as the binary node's two; while there are fewer than four, the interior child with
+/// the largest surface area is replaced by its two children: it is the one rays are most
+/// likely to enter (the SAH's probability), so opening it saves the most box tests. This is
+/// the rule of Embree's wide-BVH builders (Wald et al. 2014, "Embree: A Kernel Framework for
+/// Efficient CPU Ray Tracing").
+fn collapse(node: BuildNode, nodes: &mut Vec<Node4>, leaves: &mut Vec<Leaf>) -> usize {
+    let mut kids = match node {
+        BuildNode::Interior { children, .. } => vec![children.0, children.1],
+        leaf => vec![leaf],
+    };
+    while kids.len() < 4 {
+        let widest = kids
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| matches!(k, BuildNode::Interior { .. }))
+            .max_by(|(_, a), (_, b)| half_area(&a.bounds()).total_cmp(&half_area(&b.bounds())))
+            .map(|(i, _)| i);
+        let Some(i) = widest else { break };
+        let BuildNode::Interior { children, .. } = kids.remove(i) else { unreachable!() };
+        kids.insert(i, children.1);
+        kids.insert(i, children.0);
+    }
+    let index = nodes.len();
+    nodes.push(Node4::EMPTY);
+    let mut depth = 1;
+    for (slot, kid) in kids.into_iter().enumerate() {
+        let bounds = kid.bounds();
+        let child = match kid {
+            BuildNode::Leaf { first, count, .. } => {
+                debug_assert!(count > 0 && count <= MAX_LEAF);
+                leaves.push(Leaf { first, count: count as u32 });
+                LEAF | (leaves.len() - 1) as u32
+            }
+            interior => {
+                let child = nodes.len() as u32;
+                depth = depth.max(1 + collapse(interior, nodes, leaves));
+                child
+            }
+        };
+        nodes[index].set(slot, bounds, child);
+    }
+    depth
 }

@@ -1,9 +1,11 @@
 //! Bounding volume hierarchy over primitives given by their bounding boxes.
 //!
-//! [`Bvh::build`] makes a binned-SAH tree (see `build.rs`) stored as 32-byte nodes in
-//! depth-first order. Traversal ([`Bvh::closest_hit`], [`Bvh::any_hit`]) is iterative with a
-//! fixed-size stack, visits the nearer child first, and uses a slab test that is conservative
-//! under rounding (Ize 2013) and well defined for direction components of zero. Primitive
+//! [`Bvh::build`] makes a binned-SAH binary tree and collapses it into 4-wide nodes of 128
+//! bytes in depth-first order (see `build.rs`). Traversal ([`Bvh::closest_hit`],
+//! [`Bvh::any_hit`]) is iterative with a fixed-size stack, tests a node's four child boxes in
+//! SIMD lanes (glam's `Vec4`: SSE2 on x86-64, NEON on aarch64, a scalar fallback elsewhere),
+//! visits them nearest first, and uses a slab test that is conservative under rounding
+//! (Ize 2013) and well defined for direction components of zero. Primitive
 //! tests are delegated to a closure, so the BVH knows nothing about triangles.
 //!
 //! ```
@@ -24,12 +26,22 @@
 
 mod build;
 mod node;
+mod triangles;
+
+pub use triangles::TriangleBvh;
 
 use crate::math::{Aabb, Ray};
-use node::{BvhNode, RayBox};
+use node::{Leaf, Node4, RayBox4, LEAF};
 
-/// Traversal stack capacity; the builder bounds the tree depth below it.
-const STACK_SIZE: usize = build::MAX_DEPTH + 1;
+/// Traversal stack capacity for a tree `depth` levels deep: each level pushes at most three
+/// siblings.
+const fn stack_size(depth: usize) -> usize {
+    3 * depth + 1
+}
+
+/// Trees up to this deep (most scenes') traverse with a small stack: the stack is zeroed on
+/// every traversal, which for the deepest possible tree would cost more than a short one.
+const SHALLOW_DEPTH: usize = 8;
 
 /// Relative slack on the distance up to which boxes are visited. The closure computes its
 /// `t` differently from the slab test, so a primitive whose computed `t` is just below the
@@ -41,15 +53,19 @@ const CULL_SLACK: f32 = 1.0 + 1.0 / 4096.0;
 
 /// A bounding volume hierarchy over primitives identified by their index in the slice of
 /// boxes it was built from.
+///
+/// The tree is 4-wide: a binned-SAH binary tree collapsed so that each node holds up to four
+/// children, whose boxes one SIMD slab test checks together. A leaf is a run of primitives.
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
-    /// Depth-first: an interior node's first child follows it; leaves reference
-    /// `prim_indices[offset..offset + count]`.
-    nodes: Vec<BvhNode>,
+    /// Depth-first, the root first; empty for a BVH over nothing.
+    nodes: Vec<Node4>,
+    leaves: Vec<Leaf>,
     /// Primitive indices reordered so that each leaf's are contiguous.
     prim_indices: Vec<u32>,
-    /// Maximum number of interior nodes on a root-to-leaf path.
+    /// Number of 4-wide levels.
     depth: usize,
+    bounds: Aabb,
 }
 
 impl Bvh {
@@ -58,9 +74,9 @@ impl Bvh {
     /// out (they are never reported). The tree is deterministic: it does not depend on the
     /// number of threads used to build it.
     pub fn build(prim_bounds: &[Aabb]) -> Bvh {
-        let (nodes, prim_indices, depth) = build::build(prim_bounds);
-        assert!(depth < STACK_SIZE, "BVH depth {depth} exceeds the traversal stack");
-        Bvh { nodes, prim_indices, depth }
+        let b = build::build(prim_bounds);
+        assert!(b.depth <= build::MAX_DEPTH, "BVH depth {} exceeds the traversal stack", b.depth);
+        Bvh { nodes: b.nodes, leaves: b.leaves, prim_indices: b.prim_indices, depth: b.depth, bounds: b.bounds }
     }
 
     /// The closest primitive hit along `ray` with `t` in `(0, t_max)`, and its `t`.
@@ -77,8 +93,8 @@ impl Bvh {
     ) -> Option<(u32, f32)> {
         let mut best = None;
         let mut t_max = t_max;
-        self.traverse(ray, t_max, |prims| {
-            for &prim in prims {
+        self.traverse(ray, t_max, |leaf| {
+            for &prim in self.leaf_prims(leaf as usize) {
                 if let Some(t) = hit(prim, t_max) {
                     if t > 0.0 && t < t_max {
                         t_max = t;
@@ -95,60 +111,82 @@ impl Bvh {
     /// true for a primitive that does. Stops at the first such primitive.
     pub fn any_hit(&self, ray: &Ray, t_max: f32, mut hit: impl FnMut(u32, f32) -> bool) -> bool {
         let mut found = false;
-        self.traverse(ray, t_max, |prims| {
-            found = prims.iter().any(|&prim| hit(prim, t_max));
+        self.traverse(ray, t_max, |leaf| {
+            found = self.leaf_prims(leaf as usize).iter().any(|&prim| hit(prim, t_max));
             (found, t_max)
         });
         found
     }
 
-    /// Visits the leaves whose boxes the ray enters before `t_max`, nearer child first.
-    /// `leaf(prims)` returns whether to stop and the (possibly reduced) `t_max`.
+    /// Number of leaves.
+    pub(crate) fn leaf_count(&self) -> usize {
+        self.leaves.len()
+    }
+
+    /// The primitives of leaf `leaf`.
+    pub(crate) fn leaf_prims(&self, leaf: usize) -> &[u32] {
+        let Leaf { first, count } = self.leaves[leaf];
+        &self.prim_indices[first as usize..(first + count) as usize]
+    }
+
+    /// Visits the leaves whose boxes the ray enters before `t_max`, nearer boxes first.
+    /// `leaf(index)` tests leaf `index` and returns whether to stop and the (possibly
+    /// reduced) `t_max`.
     ///
-    /// Both children of an interior node are tested together; the one the ray enters first is
-    /// visited next and the other is pushed with its entry distance, so that it is skipped
-    /// when popped if a hit found meanwhile lies before it.
+    /// At each node the four child boxes are tested together; the nearest child entered is
+    /// visited next and the others are pushed with their entry distances, farthest first, so
+    /// that each is skipped when popped if a hit found meanwhile lies before it.
     #[inline(always)]
-    fn traverse(&self, ray: &Ray, t_max: f32, mut leaf: impl FnMut(&[u32]) -> (bool, f32)) {
+    pub(crate) fn traverse(&self, ray: &Ray, t_max: f32, leaf: impl FnMut(u32) -> (bool, f32)) {
         if self.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0 {
             return;
         }
-        let rb = RayBox::new(ray);
-        let mut t_cull = t_max * CULL_SLACK;
-        if rb.entry(&self.nodes[0], t_cull).is_none() {
-            return;
+        if self.depth <= SHALLOW_DEPTH {
+            self.traverse_with_stack::<{ stack_size(SHALLOW_DEPTH) }>(ray, t_max, leaf)
+        } else {
+            self.traverse_with_stack::<{ stack_size(build::MAX_DEPTH) }>(ray, t_max, leaf)
         }
-        let mut stack = [(0u32, 0f32); STACK_SIZE];
+    }
+
+    /// [`Bvh::traverse`] with a stack of `N ≥ stack_size(self.depth)` entries.
+    #[inline(always)]
+    fn traverse_with_stack<const N: usize>(&self, ray: &Ray, t_max: f32, mut leaf: impl FnMut(u32) -> (bool, f32)) {
+        let rb = RayBox4::new(ray);
+        let mut t_cull = t_max * CULL_SLACK;
+        let mut stack = [(0u32, 0f32); N];
         let mut sp = 0;
-        let mut index = 0;
+        let mut current = 0u32;
         loop {
-            let node = &self.nodes[index];
-            if node.is_leaf() {
-                let first = node.offset as usize;
-                let (stop, t) = leaf(&self.prim_indices[first..first + node.count as usize]);
+            if current & LEAF != 0 {
+                let (stop, t) = leaf(current & !LEAF);
                 if stop {
                     return;
                 }
                 t_cull = t * CULL_SLACK;
             } else {
-                let (a, b) = (index + 1, node.offset as usize);
-                match (rb.entry(&self.nodes[a], t_cull), rb.entry(&self.nodes[b], t_cull)) {
-                    (Some(ta), Some(tb)) => {
-                        let (near, far, t_far) = if ta <= tb { (a, b, tb) } else { (b, a, ta) };
-                        stack[sp] = (far as u32, t_far);
+                let node = &self.nodes[current as usize];
+                let (mut mask, t_entry) = rb.entries(node, t_cull);
+                if mask != 0 {
+                    // The entered children, sorted by entry distance (at most four: insertion sort).
+                    let mut order = [(0u32, 0f32); 4];
+                    let mut n = 0;
+                    while mask != 0 {
+                        let i = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        let mut j = n;
+                        while j > 0 && order[j - 1].1 > t_entry[i] {
+                            order[j] = order[j - 1];
+                            j -= 1;
+                        }
+                        order[j] = (node.children[i], t_entry[i]);
+                        n += 1;
+                    }
+                    for &entry in order[1..n].iter().rev() {
+                        stack[sp] = entry;
                         sp += 1;
-                        index = near;
-                        continue;
                     }
-                    (Some(_), None) => {
-                        index = a;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        index = b;
-                        continue;
-                    }
-                    (None, None) => {}
+                    current = order[0].0;
+                    continue;
                 }
             }
             // Pop the next subtree that the ray enters before the closest hit so far.
@@ -159,7 +197,7 @@ impl Bvh {
                 sp -= 1;
                 let (next, t_entry) = stack[sp];
                 if t_entry <= t_cull {
-                    index = next as usize;
+                    current = next;
                     break;
                 }
             }
@@ -171,18 +209,19 @@ impl Bvh {
         self.nodes.len()
     }
 
-    /// Bytes of heap memory held by the nodes and the primitive index array.
+    /// Bytes of heap memory held by the nodes, the leaves and the primitive index array.
     pub fn memory_bytes(&self) -> usize {
-        self.nodes.capacity() * std::mem::size_of::<BvhNode>()
+        self.nodes.capacity() * std::mem::size_of::<Node4>()
+            + self.leaves.capacity() * std::mem::size_of::<Leaf>()
             + self.prim_indices.capacity() * std::mem::size_of::<u32>()
     }
 
     /// Bounds of all (finite, non-empty) primitives; empty for an empty BVH.
     pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, BvhNode::bounds)
+        self.bounds
     }
 
-    /// Maximum number of interior nodes on a path from the root to a leaf.
+    /// Maximum number of 4-wide nodes on a path from the root to a leaf.
     pub fn depth(&self) -> usize {
         self.depth
     }
@@ -210,8 +249,9 @@ mod tests {
             .collect()
     }
 
-    /// Every primitive appears exactly once, leaves are within bounds, and every node's box
-    /// contains its children's and its primitives' boxes.
+    /// Every primitive appears exactly once, every node and leaf is reached exactly once from
+    /// the root, children come after their parent, leaves are within bounds, and every slot's
+    /// box contains its child node's boxes or its leaf's primitives' boxes.
     fn check_invariants(bvh: &Bvh, boxes: &[Aabb]) {
         let mut seen = vec![false; boxes.len()];
         for &p in &bvh.prim_indices {
@@ -220,27 +260,67 @@ mod tests {
         }
         let contains =
             |outer: &Aabb, inner: &Aabb| outer.min.cmple(inner.min).all() && outer.max.cmpge(inner.max).all();
+        let (mut node_refs, mut leaf_refs) = (vec![0; bvh.nodes.len()], vec![0; bvh.leaves.len()]);
+        node_refs[0] = 1;
+        let mut prims_in_leaves = 0;
         for (i, n) in bvh.nodes.iter().enumerate() {
-            let b = n.bounds();
-            if n.is_leaf() {
-                assert!(n.count as usize <= 16);
-                for &p in &bvh.prim_indices[n.offset as usize..(n.offset + n.count as u32) as usize] {
-                    assert!(contains(&b, &boxes[p as usize]));
+            for slot in 0..4 {
+                let (b, child) = (n.child_bounds(slot), n.children[slot]);
+                if child == node::NO_CHILD {
+                    assert!(b.is_empty());
+                } else if child & LEAF != 0 {
+                    let leaf = bvh.leaves[(child & !LEAF) as usize];
+                    leaf_refs[(child & !LEAF) as usize] += 1;
+                    assert!(leaf.count >= 1 && leaf.count <= 16);
+                    prims_in_leaves += leaf.count as usize;
+                    for &p in &bvh.prim_indices[leaf.first as usize..(leaf.first + leaf.count) as usize] {
+                        assert!(contains(&b, &boxes[p as usize]));
+                    }
+                } else {
+                    assert!(child as usize > i && (child as usize) < bvh.nodes.len());
+                    node_refs[child as usize] += 1;
+                    for s in 0..4 {
+                        assert!(contains(&b, &bvh.nodes[child as usize].child_bounds(s)));
+                    }
                 }
-            } else {
-                assert!(n.offset as usize > i + 1 && (n.offset as usize) < bvh.nodes.len());
-                assert!(contains(&b, &bvh.nodes[i + 1].bounds()));
-                assert!(contains(&b, &bvh.nodes[n.offset as usize].bounds()));
             }
         }
-        assert!(bvh.depth < STACK_SIZE);
+        assert!(node_refs.iter().chain(&leaf_refs).all(|&r| r == 1));
+        assert_eq!(prims_in_leaves, bvh.prim_indices.len());
+        assert!(bvh.depth <= build::MAX_DEPTH);
     }
 
     #[test]
-    fn node_is_32_bytes() {
-        assert_eq!(std::mem::size_of::<BvhNode>(), 32);
-        assert_eq!(std::mem::align_of::<BvhNode>(), 4);
+    fn node_is_two_cache_lines() {
+        assert_eq!(std::mem::size_of::<Node4>(), 128);
+        assert_eq!(std::mem::align_of::<Node4>(), 64);
         assert_eq!(node::FAR_SCALE, 1.0 + 2.0 * crate::geometry::triangle::gamma(3));
+    }
+
+    /// Number of leaves below node `index`; asserts that every node with at least four leaves
+    /// below it has all four slots in use, which the collapse guarantees (it opens interior
+    /// children while it has fewer than four).
+    fn leaves_below_full_nodes(bvh: &Bvh, index: usize) -> usize {
+        let node = &bvh.nodes[index];
+        let used = node.children.iter().filter(|&&c| c != node::NO_CHILD).count();
+        let leaves = node
+            .children
+            .iter()
+            .filter(|&&c| c != node::NO_CHILD)
+            .map(|&c| if c & LEAF != 0 { 1 } else { leaves_below_full_nodes(bvh, c as usize) })
+            .sum();
+        assert!(leaves < 4 || used == 4, "node {index}: {used} children over {leaves} leaves");
+        leaves
+    }
+
+    #[test]
+    fn wide_nodes_are_full() {
+        for n in [5, 100, 5000] {
+            let boxes = random_boxes(n, 9);
+            let bvh = Bvh::build(&boxes);
+            check_invariants(&bvh, &boxes);
+            assert_eq!(leaves_below_full_nodes(&bvh, 0), bvh.leaves.len());
+        }
     }
 
     #[test]
@@ -275,7 +355,7 @@ mod tests {
             let bvh = Bvh::build(&boxes);
             assert_eq!(bvh.prim_count(), n);
             check_invariants(&bvh, &boxes);
-            assert!(bvh.memory_bytes() >= bvh.node_count() * 32 + n * 4);
+            assert!(bvh.memory_bytes() >= bvh.node_count() * 128 + n * 4);
         }
     }
 
@@ -345,7 +425,9 @@ mod tests {
         let bvh = Bvh::build(&boxes);
         assert_eq!(bvh.prim_count(), boxes.len() - invalid.len());
         for n in &bvh.nodes {
-            assert!(n.bounds().min.is_finite() && n.bounds().max.is_finite());
+            for slot in (0..4).filter(|&s| n.children[s] != node::NO_CHILD) {
+                assert!(n.child_bounds(slot).min.is_finite() && n.child_bounds(slot).max.is_finite());
+            }
         }
         let ray = Ray::new(Vec3::ZERO, Vec3::ONE);
         let mut seen = Vec::new();
@@ -366,6 +448,7 @@ mod tests {
         let a = build_with(1);
         let b = build_with(4);
         assert_eq!(a.nodes, b.nodes);
+        assert_eq!(a.leaves, b.leaves);
         assert_eq!(a.prim_indices, b.prim_indices);
         check_invariants(&a, &boxes);
     }
@@ -384,29 +467,54 @@ mod tests {
         assert!(bvh.depth() <= build::MAX_DEPTH);
     }
 
+    /// A node with box `b` in slot `slot` and the other slots unused.
+    fn node_with(b: Aabb, slot: usize) -> Node4 {
+        let mut n = Node4::EMPTY;
+        n.set(slot, b, 0);
+        n
+    }
+
     #[test]
     fn slab_test_edge_cases() {
-        let n = BvhNode::leaf(Aabb::new(Vec3::ZERO, Vec3::ONE), 0, 1);
-        let hit = |o: Vec3, d: Vec3, t: f32| RayBox::new(&Ray::new(o, d)).entry(&n, t).is_some();
-        // Origin on each face plane, ray parallel to it (0·∞ cases), both zero signs.
-        for s in [0.0f32, -0.0] {
-            assert!(hit(Vec3::new(0.0, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
-            assert!(hit(Vec3::new(1.0, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
-            assert!(hit(Vec3::new(0.0, 0.0, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
-            assert!(hit(Vec3::new(1.0, 1.0, 2.0), Vec3::new(s, s, -1.0), f32::INFINITY));
-            // Parallel and outside the slab: miss, even for an unbounded ray.
-            assert!(!hit(Vec3::new(-0.1, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
-            assert!(!hit(Vec3::new(1.1, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
+        let unit = Aabb::new(Vec3::ZERO, Vec3::ONE);
+        for slot in 0..4 {
+            let n = node_with(unit, slot);
+            let hit = |o: Vec3, d: Vec3, t: f32| {
+                let (mask, _) = RayBox4::new(&Ray::new(o, d)).entries(&n, t);
+                // Unused slots are never entered.
+                assert_eq!(mask & !(1 << slot), 0);
+                mask != 0
+            };
+            // Origin on each face plane, ray parallel to it (0·∞ cases), both zero signs.
+            for s in [0.0f32, -0.0] {
+                assert!(hit(Vec3::new(0.0, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
+                assert!(hit(Vec3::new(1.0, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
+                assert!(hit(Vec3::new(0.0, 0.0, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
+                assert!(hit(Vec3::new(1.0, 1.0, 2.0), Vec3::new(s, s, -1.0), f32::INFINITY));
+                // Parallel and outside the slab: miss, even for an unbounded ray.
+                assert!(!hit(Vec3::new(-0.1, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
+                assert!(!hit(Vec3::new(1.1, 0.5, -1.0), Vec3::new(s, s, 1.0), f32::INFINITY));
+                // An unused slot is missed even by a ray with zero direction components.
+                assert!(!hit(Vec3::splat(5.0), Vec3::new(s, s, 1.0), f32::INFINITY));
+            }
+            // Touching a corner, inside, behind, and beyond t_max.
+            assert!(hit(Vec3::new(-1.0, -1.0, -1.0), Vec3::ONE, 1.0));
+            assert!(hit(Vec3::splat(0.5), Vec3::new(0.3, -0.2, 0.1), 1e-3));
+            assert!(!hit(Vec3::splat(2.0), Vec3::ONE, f32::INFINITY));
+            assert!(!hit(Vec3::splat(-2.0), Vec3::ONE, 0.9));
         }
-        // Touching a corner, inside, behind, and beyond t_max.
-        assert!(hit(Vec3::new(-1.0, -1.0, -1.0), Vec3::ONE, 1.0));
-        assert!(hit(Vec3::splat(0.5), Vec3::new(0.3, -0.2, 0.1), 1e-3));
-        assert!(!hit(Vec3::splat(2.0), Vec3::ONE, f32::INFINITY));
-        assert!(!hit(Vec3::splat(-2.0), Vec3::ONE, 0.9));
-        // A zero-extent box hit head-on.
-        let flat = BvhNode::leaf(Aabb::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(1.0, 1.0, 1.0)), 0, 1);
-        assert!(RayBox::new(&Ray::new(Vec3::new(0.3, 0.3, 0.0), Vec3::Z)).entry(&flat, 2.0).is_some());
-        let point = BvhNode::leaf(Aabb::new(Vec3::splat(0.1), Vec3::splat(0.1)), 0, 1);
-        assert!(RayBox::new(&Ray::new(Vec3::ZERO, Vec3::ONE)).entry(&point, 1.0).is_some());
+        // Entry distances per lane, and the mask of several boxes at once.
+        let mut n = Node4::EMPTY;
+        for (i, x) in [3.0f32, 1.0, 2.0].into_iter().enumerate() {
+            n.set(i, Aabb::new(Vec3::new(x, -1.0, -1.0), Vec3::new(x + 0.5, 1.0, 1.0)), i as u32);
+        }
+        let (mask, t) = RayBox4::new(&Ray::new(Vec3::ZERO, Vec3::X)).entries(&n, 2.2);
+        assert_eq!(mask, 0b110);
+        assert_eq!((t[1], t[2]), (1.0, 2.0));
+        // A zero-extent box hit head-on, and a point.
+        let flat = node_with(Aabb::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(1.0, 1.0, 1.0)), 0);
+        assert_eq!(RayBox4::new(&Ray::new(Vec3::new(0.3, 0.3, 0.0), Vec3::Z)).entries(&flat, 2.0).0, 1);
+        let point = node_with(Aabb::new(Vec3::splat(0.1), Vec3::splat(0.1)), 3);
+        assert_eq!(RayBox4::new(&Ray::new(Vec3::ZERO, Vec3::ONE)).entries(&point, 1.0).0, 0b1000);
     }
 }

@@ -1,55 +1,65 @@
-//! The flattened BVH node and the robust ray–box slab test.
+//! The 4-wide BVH node and the robust ray–box slab test, four boxes at a time.
 
 use crate::math::{Aabb, Ray};
-use glam::{BVec3A, Vec3A};
+use glam::Vec4;
 
-/// One BVH node, 32 bytes so that two share a 64-byte cache line.
+/// Marks a child reference as a leaf: the low bits index `Bvh::leaves`. Without it, a child
+/// reference is the index of an interior node in `Bvh::nodes`.
+pub(crate) const LEAF: u32 = 1 << 31;
+
+/// A child reference for an unused slot (its box is empty, so no ray ever reaches it).
+pub(crate) const NO_CHILD: u32 = u32::MAX;
+
+/// One node of the 4-wide BVH: the boxes of up to four children in structure-of-arrays form,
+/// so one SIMD slab test covers all four, and the children's references.
 ///
-/// Nodes are stored in depth-first order: an interior node's first child immediately follows
-/// it, so descending to the first child touches the next bytes in memory, and only the second
-/// child needs an index.
-#[repr(C)]
+/// 128 bytes, aligned to two 64-byte cache lines. Unused slots hold an empty box (min +∞,
+/// max −∞), which every ray misses, so the slab test needs no occupancy mask.
+#[repr(C, align(64))]
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct BvhNode {
-    /// Lower corner of the node's bounds.
-    pub min: [f32; 3],
-    /// Upper corner of the node's bounds.
-    pub max: [f32; 3],
-    /// Leaf: index of the first primitive in `Bvh::prim_indices`. Interior: index of the
-    /// second child (the first child is the next node).
-    pub offset: u32,
-    /// Leaf: number of primitives (at least 1). Interior: 0.
-    pub count: u16,
-    /// Interior: the split axis (0, 1 or 2), used to order traversal.
-    pub axis: u16,
+pub(crate) struct Node4 {
+    /// `bounds[k][i]`: for k = 0, 1, 2 the min x, y, z of child `i`; for k = 3, 4, 5 its max.
+    pub bounds: [[f32; 4]; 6],
+    /// Per child: an interior node index, `LEAF | leaf index`, or `NO_CHILD`.
+    pub children: [u32; 4],
 }
 
-impl BvhNode {
-    /// A leaf over `count` primitives starting at `first`.
-    pub fn leaf(bounds: Aabb, first: u32, count: u16) -> BvhNode {
-        debug_assert!(count > 0);
-        BvhNode { min: bounds.min.into(), max: bounds.max.into(), offset: first, count, axis: 0 }
+impl Node4 {
+    /// A node with no children.
+    pub const EMPTY: Node4 = Node4 {
+        bounds: [
+            [f32::INFINITY; 4],
+            [f32::INFINITY; 4],
+            [f32::INFINITY; 4],
+            [f32::NEG_INFINITY; 4],
+            [f32::NEG_INFINITY; 4],
+            [f32::NEG_INFINITY; 4],
+        ],
+        children: [NO_CHILD; 4],
+    };
+
+    /// Puts child reference `child` with box `b` into slot `i`.
+    pub fn set(&mut self, i: usize, b: Aabb, child: u32) {
+        for axis in 0..3 {
+            self.bounds[axis][i] = b.min[axis];
+            self.bounds[axis + 3][i] = b.max[axis];
+        }
+        self.children[i] = child;
     }
-    /// An interior node whose second child is node `second`.
-    pub fn interior(bounds: Aabb, second: u32, axis: u16) -> BvhNode {
-        BvhNode { min: bounds.min.into(), max: bounds.max.into(), offset: second, count: 0, axis }
-    }
-    /// True for leaves.
-    pub fn is_leaf(&self) -> bool {
-        self.count > 0
-    }
-    /// The node's bounds.
-    pub fn bounds(&self) -> Aabb {
-        Aabb { min: self.min.into(), max: self.max.into() }
+
+    /// The box of slot `i` (empty for an unused slot).
+    #[cfg(test)]
+    pub fn child_bounds(&self, i: usize) -> Aabb {
+        let b = &self.bounds;
+        Aabb { min: [b[0][i], b[1][i], b[2][i]].into(), max: [b[3][i], b[4][i], b[5][i]].into() }
     }
 }
 
-/// Per-ray data for the slab test: origin, reciprocal direction and direction signs.
-pub(crate) struct RayBox {
-    o: Vec3A,
-    inv_d: Vec3A,
-    /// Per axis: the ray travels towards −∞, so it meets `max` before `min`.
-    neg: BVec3A,
+/// A leaf: `count` primitives at `Bvh::prim_indices[first..first + count]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Leaf {
+    pub first: u32,
+    pub count: u32,
 }
 
 /// Ize 2013, "Robust BVH Ray Traversal" (JCGT 2(2)): with correctly rounded
@@ -57,35 +67,56 @@ pub(crate) struct RayBox {
 /// conservative, so a box the exact ray touches is never rejected by rounding.
 pub(crate) const FAR_SCALE: f32 = 1.0 + 2.0 * (3.0 * (f32::EPSILON * 0.5)) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
 
-impl RayBox {
-    /// Precomputes the reciprocal direction of `ray`.
-    pub fn new(ray: &Ray) -> RayBox {
+/// Per-ray data for the slab test: origin and reciprocal direction splatted across the four
+/// lanes, and per axis which row of `Node4::bounds` the ray meets first.
+pub(crate) struct RayBox4 {
+    o: [Vec4; 3],
+    inv_d: [Vec4; 3],
+    /// Row of the near plane per axis: the min row, or the max row for a ray travelling
+    /// towards −∞ on that axis; the far plane is the other one.
+    near: [usize; 3],
+    far: [usize; 3],
+}
+
+impl RayBox4 {
+    /// Precomputes the reciprocal direction of `ray` and the plane order per axis.
+    pub fn new(ray: &Ray) -> RayBox4 {
         // A zero component gives an infinite reciprocal. Map −0 to +0 first: with +∞, an
         // origin on a slab plane yields NaN (0·∞) only for the `near` bound on the `min` plane
-        // or the `far` bound on the `max` plane, both of which `entry` ignores; with −∞ the far
-        // bound on the `min` plane would become −∞ and wrongly reject the box.
+        // or the `far` bound on the `max` plane, both of which `entries` ignores; with −∞ the
+        // far bound on the `min` plane would become −∞ and wrongly reject the box.
         let inv = |x: f32| if x == 0.0 { f32::INFINITY } else { 1.0 / x };
-        let inv_d = Vec3A::new(inv(ray.d.x), inv(ray.d.y), inv(ray.d.z));
-        RayBox { o: ray.o.into(), inv_d, neg: inv_d.cmplt(Vec3A::ZERO) }
+        let inv_d = [inv(ray.d.x), inv(ray.d.y), inv(ray.d.z)];
+        let neg = inv_d.map(|v| v < 0.0);
+        RayBox4 {
+            o: [Vec4::splat(ray.o.x), Vec4::splat(ray.o.y), Vec4::splat(ray.o.z)],
+            inv_d: inv_d.map(Vec4::splat),
+            near: [0, 1, 2].map(|a| if neg[a] { a + 3 } else { a }),
+            far: [0, 1, 2].map(|a| if neg[a] { a } else { a + 3 }),
+        }
     }
 
-    /// The distance at which the ray's interval `[0, t_max]` enters the node's box, or `None`
-    /// when it misses it (boundary included). The three slabs are tested at once in SIMD lanes.
+    /// For the ray's interval `[0, t_max]` against the node's four boxes: a bit mask of the
+    /// boxes it enters (boundary included) and, per lane, the entry distance.
     #[inline(always)]
-    pub fn entry(&self, n: &BvhNode, t_max: f32) -> Option<f32> {
-        let (min, max) = (Vec3A::from_array(n.min), Vec3A::from_array(n.max));
-        let near = (Vec3A::select(self.neg, max, min) - self.o) * self.inv_d;
-        let far = (Vec3A::select(self.neg, min, max) - self.o) * self.inv_d * FAR_SCALE;
-        // A NaN (0·∞: the ray runs inside the plane of a slab it is parallel to) must leave
-        // the interval unchanged: the ray is on the boundary, which counts as inside. max/min
-        // with a NaN first operand return the second, both for f32::max and for SSE's maxps,
-        // so these map NaN lanes to ∓∞ and leave the others as they are.
-        let near = near.max(Vec3A::NEG_INFINITY);
-        let far = far.min(Vec3A::INFINITY);
-        let t0 = near.max_element().max(0.0);
+    pub fn entries(&self, n: &Node4, t_max: f32) -> (u32, Vec4) {
+        let slab = |axis: usize| {
+            let near = (Vec4::from_array(n.bounds[self.near[axis]]) - self.o[axis]) * self.inv_d[axis];
+            let far = (Vec4::from_array(n.bounds[self.far[axis]]) - self.o[axis]) * self.inv_d[axis] * FAR_SCALE;
+            // A NaN (0·∞: the ray runs inside the plane of a slab it is parallel to) must leave
+            // the interval unchanged: the ray is on the boundary, which counts as inside. max
+            // and min with a NaN first operand return the second, both for SSE's maxps/minps
+            // (which glam uses) and for f32::max/min (its scalar fallback), so these map NaN
+            // lanes to ∓∞ and leave the others as they are.
+            (near.max(Vec4::NEG_INFINITY), far.min(Vec4::INFINITY))
+        };
+        let (nx, fx) = slab(0);
+        let (ny, fy) = slab(1);
+        let (nz, fz) = slab(2);
+        let t0 = nx.max(ny).max(nz).max(Vec4::ZERO);
         // Clamp so that a slab entry at +∞ (an origin outside a slab the ray is parallel to)
         // rejects the box even for an unbounded ray.
-        let t1 = far.min_element().min(t_max.min(f32::MAX));
-        (t0 <= t1).then_some(t0)
+        let t1 = fx.min(fy).min(fz).min(Vec4::splat(t_max.min(f32::MAX)));
+        (t0.cmple(t1).bitmask(), t0)
     }
 }

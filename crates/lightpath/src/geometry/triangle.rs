@@ -17,7 +17,7 @@
 //! grazing incidence the test is watertight.
 
 use crate::math::Ray;
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 /// The `γ(n) = n·ε / (1 − n·ε)` bound of Higham (2002, §3.1) with `ε = f32::EPSILON / 2`, the
 /// unit roundoff: `n` rounded f32 operations perturb a value by a factor within `1 ± γ(n)`.
@@ -44,6 +44,14 @@ impl TriangleHit {
     pub fn b0(&self) -> f32 {
         1.0 - self.b1 - self.b2
     }
+}
+
+/// A triangle translated to the ray origin, sheared so the ray runs along +z, with z not yet
+/// scaled: per vertex (p0, p1, p2), the permuted x and y after the shear, and z.
+struct Sheared {
+    x: [f32; 3],
+    y: [f32; 3],
+    z: [f32; 3],
 }
 
 /// The per-ray part of the watertight test (axis permutation and shear), computed once per
@@ -159,6 +167,16 @@ impl RayShear {
             v = (ax * cy - ay * cx) as f32;
             w = (bx * ay - by * ax) as f32;
         }
+        let sheared = Sheared { x: [ax, bx, cx], y: [ay, by, cy], z: [a[kz], b[kz], c[kz]] };
+        self.finish(&sheared, [u, v, w], t_max)
+    }
+
+    /// The rest of the test once the edge functions `uvw` of the sheared triangle are known:
+    /// inclusion, the hit distance and its conservative positivity, the barycentrics.
+    #[inline(always)]
+    fn finish(&self, s: &Sheared, [u, v, w]: [f32; 3], t_max: f32) -> Option<TriangleHit> {
+        let [ax, bx, cx] = s.x;
+        let [ay, by, cy] = s.y;
         // Inside when all edge functions share a sign (zeros count as either: edges and
         // vertices are inside). Accepting both signs means both faces are hit.
         if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
@@ -170,9 +188,9 @@ impl RayShear {
         }
 
         // Scaled z coordinates, and the scaled hit distance t·det.
-        let az = self.sz * a[kz];
-        let bz = self.sz * b[kz];
-        let cz = self.sz * c[kz];
+        let az = self.sz * s.z[0];
+        let bz = self.sz * s.z[1];
+        let cz = self.sz * s.z[2];
         let t_scaled = u * az + v * bz + w * cz;
         // Sign check before dividing (Woop et al. §4): with the sign of det folded in, t > 0
         // requires t·|det| > 0. The comparison with t_max is made on the divided t instead of
@@ -210,6 +228,96 @@ impl RayShear {
         }
 
         Some(TriangleHit { t, b1: v * inv_det, b2: w * inv_det })
+    }
+}
+
+/// Four triangles in structure-of-arrays form, for testing one ray against all four in SIMD
+/// lanes: `v[vertex][axis]` holds that coordinate of `p0`, `p1` or `p2` of each triangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Triangle4 {
+    v: [[Vec4; 3]; 3],
+    /// Bit `i` set: lane `i` holds a triangle (the others are padding).
+    lanes: u32,
+}
+
+impl Triangle4 {
+    /// Packs up to four triangles; unused lanes are never hit.
+    pub fn new(tris: &[[Vec3; 3]]) -> Triangle4 {
+        assert!(!tris.is_empty() && tris.len() <= 4);
+        let mut v = [[[0.0f32; 4]; 3]; 3];
+        for (lane, tri) in tris.iter().enumerate() {
+            for (vertex, p) in tri.iter().enumerate() {
+                for axis in 0..3 {
+                    v[vertex][axis][lane] = p[axis];
+                }
+            }
+        }
+        Triangle4 { v: v.map(|vertex| vertex.map(Vec4::from_array)), lanes: (1 << tris.len()) - 1 }
+    }
+
+    /// The vertices of the triangle in `lane`.
+    pub fn triangle(&self, lane: usize) -> [Vec3; 3] {
+        self.v.map(|[x, y, z]| Vec3::new(x[lane], y[lane], z[lane]))
+    }
+}
+
+impl RayShear {
+    /// The closest hit with `t` in `(0, t_max)` among the triangles of `tris` (which must have
+    /// non-zero area), as (lane, hit); the lower lane wins ties. Exactly the result of calling
+    /// [`RayShear::intersect_nonzero_area`] on each lane in order while shrinking `t_max`.
+    ///
+    /// The shear and the edge functions are computed for all four lanes at once, with the same
+    /// operations in the same order as the scalar test, so the values are bit-identical. Lanes
+    /// outside the triangle, or whose `t` is outside `(0, t_max)`, are dropped there; the
+    /// survivors (in practice the triangles the ray really hits) finish with the scalar code,
+    /// and a lane with an edge function of exactly 0 is handed to the scalar test whole, which
+    /// resolves its sign in f64.
+    #[inline(always)]
+    pub fn intersect4(&self, tris: &Triangle4, mut t_max: f32) -> Option<(usize, TriangleHit)> {
+        if !self.valid {
+            return None;
+        }
+        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        let (sx, sy, sz) = (Vec4::splat(self.sx), Vec4::splat(self.sy), Vec4::splat(self.sz));
+        let o = [Vec4::splat(self.o.x), Vec4::splat(self.o.y), Vec4::splat(self.o.z)];
+        let shear = |vertex: &[Vec4; 3]| {
+            let (x, y, z) = (vertex[kx] - o[kx], vertex[ky] - o[ky], vertex[kz] - o[kz]);
+            (x - sx * z, y - sy * z, z)
+        };
+        let (ax, ay, az) = shear(&tris.v[0]);
+        let (bx, by, bz) = shear(&tris.v[1]);
+        let (cx, cy, cz) = shear(&tris.v[2]);
+        let u = cx * by - cy * bx;
+        let v = ax * cy - ay * cx;
+        let w = bx * ay - by * ax;
+        let zero = Vec4::ZERO;
+        let any_zero = u.cmpeq(zero) | v.cmpeq(zero) | w.cmpeq(zero);
+        let outside = (u.cmplt(zero) | v.cmplt(zero) | w.cmplt(zero)) & (u.cmpgt(zero) | v.cmpgt(zero) | w.cmpgt(zero));
+        let t_scaled = u * (sz * az) + v * (sz * bz) + w * (sz * cz);
+        let t = t_scaled * (Vec4::ONE / (u + v + w));
+        let in_range = t.cmpgt(zero) & t.cmplt(Vec4::splat(t_max));
+        let mut candidates = (any_zero | (!outside & in_range)).bitmask() & tris.lanes;
+        let mut best = None;
+        while candidates != 0 {
+            let lane = candidates.trailing_zeros() as usize;
+            candidates &= candidates - 1;
+            let hit = if any_zero.test(lane) {
+                let [p0, p1, p2] = tris.triangle(lane);
+                self.intersect_nonzero_area(p0, p1, p2, t_max)
+            } else {
+                let sheared = Sheared {
+                    x: [ax[lane], bx[lane], cx[lane]],
+                    y: [ay[lane], by[lane], cy[lane]],
+                    z: [az[lane], bz[lane], cz[lane]],
+                };
+                self.finish(&sheared, [u[lane], v[lane], w[lane]], t_max)
+            };
+            if let Some(h) = hit {
+                t_max = h.t;
+                best = Some((lane, h));
+            }
+        }
+        best
     }
 }
 
@@ -444,5 +552,57 @@ mod tests {
             assert!(diff.cmple(err).all(), "{diff} > {err}");
         }
         assert!(gamma(3) > 3.0 * f32::EPSILON / 2.0);
+    }
+
+    /// The 4-wide test returns exactly what the scalar test does lane by lane, for full and
+    /// partly filled groups and for rays through vertices and along edges, where edge
+    /// functions are exactly 0 and the scalar test resolves them in f64.
+    #[test]
+    fn four_wide_test_matches_scalar_bit_for_bit() {
+        let mut rng = Pcg32::new(11, 5);
+        let mut f = move || rng.next_f32();
+        // Triangles of a small grid (integer vertices, shared edges) and random ones.
+        let grid = |i: u32| {
+            let (x, y) = ((i % 3) as f32, (i / 3 % 3) as f32);
+            let z = (i % 2) as f32 * 0.5;
+            [Vec3::new(x, y, z), Vec3::new(x + 1.0, y, z), Vec3::new(x, y + 1.0, z)]
+        };
+        let (mut zero_cases, mut hits) = (0, 0);
+        for case in 0..20_000u32 {
+            let n = 1 + (case % 4) as usize;
+            let tris: Vec<[Vec3; 3]> = (0..n)
+                .map(|k| {
+                    if case % 3 == 0 {
+                        [0, 1, 2].map(|_| Vec3::new(f(), f(), f()) * 2.0 - 1.0)
+                    } else {
+                        grid(case / 3 + k as u32)
+                    }
+                })
+                .collect();
+            let target = match case % 5 {
+                0 => tris[0][(case / 5 % 3) as usize],                 // a vertex
+                1 => (tris[0][0] + tris[0][1]) * 0.5,                  // an edge midpoint
+                _ => Vec3::new(f() * 3.0 - 0.5, f() * 3.0 - 0.5, f()), // anywhere
+            };
+            let o = Vec3::new(f() * 4.0 - 2.0, f() * 4.0 - 2.0, 2.0 + f());
+            let ray = Ray::new(o, target - o);
+            let shear = RayShear::new(&ray);
+            let t_max = if case % 7 == 0 { 0.5 + f() } else { f32::INFINITY };
+            let mut expected = None;
+            let mut t = t_max;
+            for (lane, &[p0, p1, p2]) in tris.iter().enumerate() {
+                if let Some(h) = shear.intersect_nonzero_area(p0, p1, p2, t) {
+                    t = h.t;
+                    expected = Some((lane, h));
+                }
+            }
+            let got = shear.intersect4(&Triangle4::new(&tris), t_max);
+            let bits =
+                |r: Option<(usize, TriangleHit)>| r.map(|(l, h)| (l, h.t.to_bits(), h.b1.to_bits(), h.b2.to_bits()));
+            assert_eq!(bits(got), bits(expected), "case {case}: {ray:?} against {tris:?}");
+            hits += expected.is_some() as usize;
+            zero_cases += (case % 5 < 2 && case % 3 != 0) as usize;
+        }
+        assert!(hits > 5000 && zero_cases > 5000, "{hits} hits, {zero_cases} vertex/edge rays");
     }
 }

@@ -7,12 +7,12 @@ mod desc;
 pub use cornell::cornell_box;
 pub use desc::*;
 
-use crate::accel::Bvh;
+use crate::accel::TriangleBvh;
 use crate::bsdf::Material;
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
-use crate::geometry::triangle::{is_degenerate, triangle_position_error, RayShear, TriangleHit};
+use crate::geometry::triangle::{triangle_position_error, TriangleHit};
 use crate::geometry::triangle_tangents;
 use crate::geometry::{SurfaceHit, TriangleMesh};
 use crate::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, SpotLight};
@@ -81,7 +81,7 @@ pub struct Scene {
     triangles: Vec<[Vec3; 3]>,
     /// (shape, triangle within the shape) of each global triangle.
     triangle_owner: Vec<(u32, u32)>,
-    bvh: Bvh,
+    bvh: TriangleBvh,
     lights: Vec<Light>,
     light_selection: Option<AliasTable>,
     environment: Option<u32>,
@@ -343,14 +343,8 @@ impl Scene {
             shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light, sphere });
         }
 
-        // Zero-area triangles can never be hit: an empty box keeps them out of the BVH, so the
-        // intersection test need not check for them.
-        let prim_bounds: Vec<Aabb> = triangles
-            .iter()
-            .map(|&[a, b, c]| if is_degenerate(a, b, c) { Aabb::EMPTY } else { Aabb::from_points(&[a, b, c]) })
-            .collect();
-        let bvh = Bvh::build(&prim_bounds);
-        let bounds = prim_bounds.iter().fold(Aabb::EMPTY, |b, &p| b.union(p));
+        let bvh = TriangleBvh::build(&triangles);
+        let bounds = bvh.bounds();
 
         let scene_radius = bounds.bounding_sphere().1;
         for l in desc.lights {
@@ -451,25 +445,13 @@ impl Scene {
 
     /// The closest surface along `ray` within `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
-        let shear = RayShear::new(ray);
-        let mut closest: Option<TriangleHit> = None;
-        let (prim, _) = self.bvh.closest_hit(ray, t_max, |i, t_max| {
-            let [p0, p1, p2] = self.triangles[i as usize];
-            let hit = shear.intersect_nonzero_area(p0, p1, p2, t_max)?;
-            closest = Some(hit);
-            Some(hit.t)
-        })?;
-        let hit = closest?;
+        let (prim, hit) = self.bvh.closest_hit(ray, t_max)?;
         Some(self.surface_hit(prim, &hit))
     }
 
     /// True when nothing blocks `ray` within `(0, t_max)`.
     pub fn unoccluded(&self, ray: &Ray, t_max: f32) -> bool {
-        let shear = RayShear::new(ray);
-        !self.bvh.any_hit(ray, t_max, |i, t_max| {
-            let [p0, p1, p2] = self.triangles[i as usize];
-            shear.intersect_nonzero_area(p0, p1, p2, t_max).is_some()
-        })
+        !self.bvh.any_hit(ray, t_max)
     }
 
     fn surface_hit(&self, prim: u32, hit: &TriangleHit) -> SurfaceHit {

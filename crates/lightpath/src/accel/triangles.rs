@@ -1,0 +1,90 @@
+//! The BVH over a scene's triangles, with each leaf's triangles packed four to a SIMD group.
+
+use super::Bvh;
+use crate::geometry::triangle::{is_degenerate, RayShear, Triangle4, TriangleHit};
+use crate::math::{Aabb, Ray, Vec3};
+
+/// A [`Bvh`] over triangles whose leaves hold their triangles as [`Triangle4`] groups, so a
+/// leaf of up to four triangles costs one 4-wide test rather than four scalar ones. Results
+/// are exactly those of the scalar watertight test run over the leaf's triangles in order.
+#[derive(Clone, Debug, Default)]
+pub struct TriangleBvh {
+    bvh: Bvh,
+    /// The leaves' triangles, each leaf's in consecutive groups, in leaf order.
+    groups: Vec<Triangle4>,
+    /// Per group, the input index of the triangle in each lane.
+    group_prims: Vec<[u32; 4]>,
+    /// Per leaf of `bvh`: its first group and number of groups.
+    leaf_groups: Vec<(u32, u32)>,
+}
+
+impl TriangleBvh {
+    /// Builds the BVH over `triangles`; triangle `i` is reported as primitive `i`. Zero-area
+    /// and non-finite triangles are left out: they can never be hit.
+    pub fn build(triangles: &[[Vec3; 3]]) -> TriangleBvh {
+        let bounds: Vec<Aabb> = triangles
+            .iter()
+            .map(|&[a, b, c]| if is_degenerate(a, b, c) { Aabb::EMPTY } else { Aabb::from_points(&[a, b, c]) })
+            .collect();
+        let bvh = Bvh::build(&bounds);
+        let (mut groups, mut group_prims, mut leaf_groups) = (Vec::new(), Vec::new(), Vec::new());
+        for leaf in 0..bvh.leaf_count() {
+            let prims = bvh.leaf_prims(leaf);
+            leaf_groups.push((groups.len() as u32, prims.len().div_ceil(4) as u32));
+            for chunk in prims.chunks(4) {
+                let tris: Vec<[Vec3; 3]> = chunk.iter().map(|&p| triangles[p as usize]).collect();
+                groups.push(Triangle4::new(&tris));
+                let mut ids = [u32::MAX; 4];
+                ids[..chunk.len()].copy_from_slice(chunk);
+                group_prims.push(ids);
+            }
+        }
+        TriangleBvh { bvh, groups, group_prims, leaf_groups }
+    }
+
+    /// The closest triangle hit along `ray` with `t` in `(0, t_max)`: (triangle index, hit).
+    pub fn closest_hit(&self, ray: &Ray, t_max: f32) -> Option<(u32, TriangleHit)> {
+        let shear = RayShear::new(ray);
+        let mut best = None;
+        let mut t_max = t_max;
+        self.bvh.traverse(ray, t_max, |leaf| {
+            for g in self.groups_of(leaf) {
+                if let Some((lane, hit)) = shear.intersect4(&self.groups[g], t_max) {
+                    t_max = hit.t;
+                    best = Some((self.group_prims[g][lane], hit));
+                }
+            }
+            (false, t_max)
+        });
+        best
+    }
+
+    /// True when some triangle blocks `ray` within `(0, t_max)`.
+    pub fn any_hit(&self, ray: &Ray, t_max: f32) -> bool {
+        let shear = RayShear::new(ray);
+        let mut found = false;
+        self.bvh.traverse(ray, t_max, |leaf| {
+            found = self.groups_of(leaf).any(|g| shear.intersect4(&self.groups[g], t_max).is_some());
+            (found, t_max)
+        });
+        found
+    }
+
+    fn groups_of(&self, leaf: u32) -> std::ops::Range<usize> {
+        let (first, n) = self.leaf_groups[leaf as usize];
+        first as usize..(first + n) as usize
+    }
+
+    /// Bounds of all triangles that can be hit.
+    pub fn bounds(&self) -> Aabb {
+        self.bvh.bounds()
+    }
+
+    /// Bytes of heap memory held by the tree and the packed triangles.
+    pub fn memory_bytes(&self) -> usize {
+        self.bvh.memory_bytes()
+            + self.groups.capacity() * std::mem::size_of::<Triangle4>()
+            + self.group_prims.capacity() * std::mem::size_of::<[u32; 4]>()
+            + self.leaf_groups.capacity() * std::mem::size_of::<(u32, u32)>()
+    }
+}
