@@ -7,6 +7,7 @@
 //! the new ray travels, so it works for rays leaving on either side.
 
 use crate::math::{Ray, Vec2, Vec3};
+use glam::Vec3A;
 
 /// Everything the integrator needs to know about a ray's closest hit.
 #[derive(Clone, Copy, Debug)]
@@ -40,7 +41,7 @@ pub struct SurfaceHit {
 pub const SHADOW_EPSILON: f32 = 1e-4;
 
 /// `p` moved off its surface (normal `n`, error bound `p_error`) to the side of direction `w`,
-/// then rounded away from `p` so the offset survives the final rounding.
+/// then moved one or two ulps further, so the offset survives the final rounding.
 #[inline]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     let d = n.abs().dot(p_error);
@@ -48,38 +49,19 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     if w.dot(n) < 0.0 {
         offset = -offset;
     }
-    let po = p + offset;
-    Vec3::new(step_toward(po.x, offset.x), step_toward(po.y, offset.y), step_toward(po.z, offset.z))
+    step_away(p + offset, offset)
 }
 
-/// The float next to `v` in the direction of the sign of `o` (`v.next_up()` for `o > 0`,
-/// `v.next_down()` for `o < 0`), and `v` itself for `o = 0` or a non-finite `v`. Written on
-/// the bits without branches: the offset's signs vary from ray to ray, so branching on them
-/// (as `next_up`/`next_down` and a three-way choice would) mispredicts often.
-#[inline]
-fn step_toward(v: f32, o: f32) -> f32 {
-    let bits = v.to_bits();
-    let up = o > 0.0;
-    // Stepping away from zero (v's sign bit disagrees with "up") adds one to the magnitude
-    // bits, stepping toward zero subtracts one; from ±0 the step lands on the smallest
-    // subnormal of the direction's sign.
-    let away = (bits >> 31 == 1) != up;
-    let stepped = if bits & 0x7fff_ffff == 0 {
-        if up {
-            1
-        } else {
-            0x8000_0001
-        }
-    } else if away {
-        bits.wrapping_add(1)
-    } else {
-        bits.wrapping_sub(1)
-    };
-    if o == 0.0 || !v.is_finite() {
-        v
-    } else {
-        f32::from_bits(stepped)
-    }
+/// `po` moved by at least one ulp, and at most two, in the direction of the sign of
+/// `offset`, per component (not at all where `offset` is 0). `|po|·2⁻²³` is at least one
+/// ulp of `po` (an ulp is `2⁻²³` of the power of two at or below `|po|`), so rounding the sum
+/// to nearest cannot fall back onto `po`; the smallest subnormal covers `po = 0`. Arithmetic
+/// in SIMD lanes rather than `next_up`/`next_down`, whose branches on each component's sign
+/// mispredict, as those signs vary from ray to ray.
+fn step_away(po: Vec3, offset: Vec3) -> Vec3 {
+    let (po, offset) = (Vec3A::from(po), Vec3A::from(offset));
+    let step = (po.abs() * f32::EPSILON).max(Vec3A::splat(f32::from_bits(1)));
+    Vec3A::select(offset.cmpeq(Vec3A::ZERO), po, po + step.copysign(offset)).into()
 }
 
 /// (∂p/∂u, ∂p/∂v) of the triangle (p0, p1, p2) under its vertices' texture coordinates
@@ -125,15 +107,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn step_toward_is_next_up_and_next_down() {
+    fn step_away_moves_one_or_two_ulps() {
         let mut rng = crate::sampler::Pcg32::new(3, 1);
-        let special =
-            [0.0f32, -0.0, 1.0, -1.0, f32::MIN_POSITIVE, -f32::MIN_POSITIVE, 1e-45, -1e-45, f32::MAX, -f32::MAX];
-        let random = (0..10_000).map(|_| f32::from_bits(rng.next_u32())).filter(|v| v.is_finite());
+        let special = [0.0f32, -0.0, 1.0, -1.0, 2.0, -0.5, f32::MIN_POSITIVE, -f32::MIN_POSITIVE, 1e-45, -1e-45, 1e30];
+        let random = (0..10_000).map(|_| f32::from_bits(rng.next_u32())).filter(|v| v.is_finite() && v.abs() < 1e38);
         for v in special.into_iter().chain(random) {
-            assert_eq!(step_toward(v, 0.5).to_bits(), v.next_up().to_bits(), "{v:e} up");
-            assert_eq!(step_toward(v, -1e-30).to_bits(), v.next_down().to_bits(), "{v:e} down");
-            assert_eq!(step_toward(v, 0.0).to_bits(), v.to_bits());
+            for (o, one, two) in
+                [(0.5, v.next_up(), v.next_up().next_up()), (-1e-30, v.next_down(), v.next_down().next_down())]
+            {
+                let r = step_away(Vec3::splat(v), Vec3::new(o, 0.0, -0.0));
+                assert!(
+                    if o > 0.0 { r.x >= one && r.x <= two } else { r.x <= one && r.x >= two },
+                    "{v:e} by {o}: {}",
+                    r.x
+                );
+                assert_eq!((r.y.to_bits(), r.z.to_bits()), (v.to_bits(), v.to_bits()));
+            }
         }
     }
 
