@@ -2,7 +2,7 @@
 //! into a [`Bsdf`] placed in world space ([`SurfaceBsdf`]).
 
 use super::microfacet::Microfacet;
-use super::normalmap::{side_at, tangent_frame};
+use super::normalmap::{side_at, tangent_frame, Unperturbed};
 use super::{Bsdf, BsdfFlags, BsdfSample, Conductor, ConductorFresnel, Diffuse, RoughConductor, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Frame, Vec2, Vec3};
@@ -91,18 +91,23 @@ pub struct SurfaceBsdf {
     frame: Frame,
     bsdf: Bsdf,
     /// For normal- and bump-mapped BSDFs, the unperturbed normal: directions `wi` on opposite
-    /// sides of it and of the perturbed normal do not scatter (Mitsuba's rule).
-    guard: Option<Vec3>,
+    /// sides of it and of the perturbed normal do not scatter (Mitsuba's rule), and it sets the
+    /// terminator shadowing.
+    guard: Option<Unperturbed>,
 }
 
 impl SurfaceBsdf {
     /// A BSDF in `frame`, restricted by the unperturbed normal `guard` when given.
-    pub(crate) fn with_guard(frame: Frame, bsdf: Bsdf, guard: Option<Vec3>) -> SurfaceBsdf {
+    pub(crate) fn with_guard(frame: Frame, bsdf: Bsdf, guard: Option<Unperturbed>) -> SurfaceBsdf {
         SurfaceBsdf { frame, bsdf, guard }
     }
     /// False when `wi` is on opposite sides of the unperturbed and the perturbed normal.
     fn guard_allows(&self, wi: Vec3) -> bool {
-        self.guard.is_none_or(|g| g.dot(wi) * self.frame.n.dot(wi) > 0.0)
+        self.guard.is_none_or(|g| g.n.dot(wi) * self.frame.n.dot(wi) > 0.0)
+    }
+    /// The terminator shadowing factor of f for light direction `wi` (1 without a map).
+    fn shadowing(&self, wi: Vec3) -> f32 {
+        self.guard.map_or(1.0, |g| g.shadowing(wi))
     }
     /// The shading normal of the local frame (+z).
     pub fn normal(&self) -> Vec3 {
@@ -113,7 +118,7 @@ impl SurfaceBsdf {
         if !self.guard_allows(wi) {
             return Rgb::BLACK;
         }
-        self.bsdf.eval(self.frame.to_local(wo), self.frame.to_local(wi), mode)
+        self.bsdf.eval(self.frame.to_local(wo), self.frame.to_local(wi), mode) * self.shadowing(wi)
     }
     /// Solid-angle pdf of sampling `wi`.
     pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
@@ -126,7 +131,7 @@ impl SurfaceBsdf {
     pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
         let s = self.bsdf.sample(self.frame.to_local(wo), uc, u, mode)?;
         let wi = self.frame.to_world(s.wi);
-        self.guard_allows(wi).then_some(BsdfSample { wi, ..s })
+        self.guard_allows(wi).then(|| BsdfSample { wi, f: s.f * self.shadowing(wi), ..s })
     }
     /// The lobes of the BSDF.
     pub fn flags(&self) -> BsdfFlags {

@@ -1,7 +1,7 @@
 //! Normal and bump mapping (Mitsuba 3's `normalmap` and `bumpmap` BSDF adapters): the nested
 //! BSDF is evaluated in a perturbed shading frame.
 //!
-//! Mitsuba's conventions, followed here:
+//! Mitsuba 3.9.1's conventions (`src/bsdfs/perturbed_bsdf.h`), followed here:
 //! - the unperturbed frame is the shading normal n with s = ∂p/∂u made orthogonal to n
 //!   (Gram–Schmidt) and t = n × s, so a normal map's red and green channels tilt the normal
 //!   toward +∂p/∂u and toward n × ∂p/∂u;
@@ -10,10 +10,22 @@
 //!   h = scale·texture along n has ∂p′/∂u = ∂p/∂u + (∂h/∂u − n·∂p/∂u)·n (and likewise for v,
 //!   Mitsuba's form, which also removes the tangents' normal components), n′ = normalize(∂p′/∂u
 //!   × ∂p′/∂v), flipped to the side of the geometric normal;
-//! - the perturbed frame's tangent is ∂p/∂u made orthogonal to n′;
+//! - `flip_invalid_normals` (on by default since Mitsuba 3.7.1; Schüssler et al. 2017,
+//!   "Microfacet-based Normal Mapping for Robust Monte Carlo Path Tracing"): where `wo` sees
+//!   the perturbed normal from the other side than the unperturbed one, the perturbation is
+//!   mirrored in the tangent plane, (x, y, z) → (−x, −y, z), so near silhouettes the camera
+//!   still sees the front of the perturbed surface instead of black;
+//! - the perturbed frame's tangent is the unperturbed s made orthogonal to n′;
 //! - a direction toward the light (`wi`) contributes only when it lies on the same side of both
 //!   the unperturbed and the perturbed normal ([`SurfaceBsdf`] keeps the unperturbed one);
-//!   the camera-side `wo` is judged by the nested BSDF in the perturbed frame.
+//!   the camera-side `wo` is judged by the nested BSDF in the perturbed frame;
+//! - `use_shadowing_function` (also on by default since 3.7.1; Conty Estevez, Lecocq and
+//!   Stein 2019, "A Microfacet-Based Shadowing Function to Solve the Bump Terminator
+//!   Problem", Ray Tracing Gems ch. 12): f is multiplied by
+//!   G = 2 / (1 + √(1 + α²·tan²θi)), α² = min(tan²θ′ / 8, 1), with θi the angle of `wi` to the
+//!   unperturbed normal and θ′ that of n′; the pdf is unchanged (the factor is part of f).
+//!   Mitsuba's `flip_invalid_normals` and `use_shadowing_function` parameters themselves are
+//!   not read: both are always on.
 //!
 //! Behind a `twosided` surface Mitsuba mirrors the local frame (z → −z); the perturbation,
 //! given in the front's local coordinates, is mirrored with it.
@@ -55,11 +67,51 @@ pub fn tangent_frame(n: Vec3, dpdu: Vec3) -> Frame {
     }
 }
 
-/// The frame with normal `n` (unit) whose tangent follows `dpdu`, else `fallback_s`.
-fn frame_around(n: Vec3, dpdu: Vec3, fallback_s: Vec3) -> Frame {
-    match orthogonalize(dpdu, n).or_else(|| orthogonalize(fallback_s, n)) {
+/// The frame with normal `n` (unit) whose tangent is `base.s` made orthogonal to `n`, else
+/// `base.t` (Mitsuba's Gram–Schmidt of the local x axis, with local y as the fallback).
+fn frame_around(n: Vec3, base: &Frame) -> Frame {
+    match orthogonalize(base.s, n).or_else(|| orthogonalize(base.t, n)) {
         Some(s) => Frame { s, t: n.cross(s), n },
         None => Frame::from_z(n),
+    }
+}
+
+/// Mitsuba's `flip_invalid_normals`: the perturbed normal `l` and the camera-side `wo`, both
+/// in the local coordinates of the unperturbed frame, with the perturbation mirrored in the
+/// tangent plane when `wo` is on different sides of the two normals.
+fn flip_invalid(l: Vec3, wo: Vec3) -> Vec3 {
+    if wo.z * wo.dot(l) <= 0.0 {
+        Vec3::new(-l.x, -l.y, l.z)
+    } else {
+        l
+    }
+}
+
+/// The shadowing term's roughness α² = min(tan²θ′ / 8, 1) for a perturbed normal at cosine
+/// `cos` to the unperturbed one (Conty Estevez et al. 2019, eq. 4).
+fn shadowing_alpha2(cos: f32) -> f32 {
+    (0.125 * tan2(cos)).min(1.0)
+}
+
+/// tan²θ from cos θ.
+fn tan2(cos: f32) -> f32 {
+    (1.0 - cos * cos).max(0.0) / (cos * cos)
+}
+
+/// The unperturbed normal of a normal- or bump-mapped BSDF and what it decides: which light
+/// directions count, and the terminator shadowing.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Unperturbed {
+    /// The unperturbed shading normal of this side.
+    pub n: Vec3,
+    /// α² of the shadowing term.
+    pub alpha2: f32,
+}
+
+impl Unperturbed {
+    /// The shadowing term G = 2 / (1 + √(1 + α²·tan²θi)) for the light direction `wi`.
+    pub fn shadowing(&self, wi: Vec3) -> f32 {
+        2.0 / (1.0 + (1.0 + self.alpha2 * tan2(self.n.dot(wi))).sqrt())
     }
 }
 
@@ -91,20 +143,21 @@ fn local_normal(desc: &BsdfDesc, front: &Frame, ctx: &TextureContext) -> Option<
     }
 }
 
-/// The frame of one side of a perturbed material: `front` is the front's unperturbed tangent
-/// frame, `sign` −1 for the back (mirrored) side. Nested maps perturb the result again.
-pub(crate) fn perturbed_frame(desc: &BsdfDesc, front: &Frame, sign: f32, ctx: &TextureContext) -> Frame {
+/// The frame of one side of a perturbed material seen from `wo`: `front` is the front's
+/// unperturbed tangent frame, `sign` −1 for the back (mirrored) side. Nested maps perturb the
+/// result again.
+pub(crate) fn perturbed_frame(desc: &BsdfDesc, front: &Frame, sign: f32, wo: Vec3, ctx: &TextureContext) -> Frame {
     let side = Frame { s: front.s, t: front.t, n: front.n * sign };
     let frame = match local_normal(desc, front, ctx) {
         Some(l) => {
-            let n = side.to_world(l).normalize();
-            frame_around(n, ctx.dpdu, side.s)
+            let l = flip_invalid(l, side.to_local(wo));
+            frame_around(side.to_world(l).normalize(), &side)
         }
         None => side,
     };
     match desc {
         BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } if bsdf.is_perturbed() => {
-            perturbed_frame(bsdf, &frame, 1.0, ctx)
+            perturbed_frame(bsdf, &frame, 1.0, wo, ctx)
         }
         _ => frame,
     }
@@ -120,9 +173,13 @@ pub(crate) fn side_at(
     ctx: &TextureContext,
 ) -> Option<SurfaceBsdf> {
     let bsdf: Bsdf = desc.evaluate(ctx);
+    // With nested maps the guard and the shadowing term use the outermost unperturbed normal
+    // and the final perturbed one.
     let (frame, guard) = if desc.is_perturbed() {
         let front = tangent_frame(n_shading, ctx.dpdu);
-        (perturbed_frame(desc, &front, sign, ctx), Some(n_shading * sign))
+        let frame = perturbed_frame(desc, &front, sign, wo, ctx);
+        let n = n_shading * sign;
+        (frame, Some(Unperturbed { n, alpha2: shadowing_alpha2(frame.n.dot(n)) }))
     } else {
         (Frame::from_z(n_shading * sign), None)
     };
@@ -211,6 +268,37 @@ mod tests {
             let u = Vec2::new((i as f32 + 0.5) / 200.0, ((i * 37) % 200) as f32 / 200.0);
             if let Some(s) = b.sample(wo, 0.5, u, R) {
                 assert!(s.wi.z > 0.0);
+            }
+        }
+    }
+
+    /// Mitsuba 3.9.1's `normalmap` (defaults: `flip_invalid_normals`, `use_shadowing_function`)
+    /// around `diffuse` of albedo 0.5 with the normal tilted 0.6 rad toward +x, as computed
+    /// there (Mitsuba's `si.wi` is `wo` here): f·cos and pdf where `wo` is below the perturbed
+    /// normal, which the flip turns from black into lit, and where it is above both; the
+    /// shadowing term takes f·cos from 0.0760916 to 0.0757715 and from 0.0547561 to 0.0539779.
+    #[test]
+    fn matches_mitsuba_flip_and_shadowing() {
+        const R: TransportMode = TransportMode::Radiance;
+        let a = 0.6f32;
+        let c = Rgb::new(0.5 + 0.5 * a.sin(), 0.5, 0.5 + 0.5 * a.cos());
+        let nm = BsdfDesc::NormalMap { normalmap: Texture::Constant(c), bsdf: diffuse() };
+        let m = Material::new(&MaterialDesc::one_sided(nm));
+        for (wo, wi, f_cos, pdf) in [
+            (Vec3::new(-1.0, 0.0, 0.3), Vec3::new(0.5, 0.2, 1.0), 0.0757715, 0.15218319),
+            (Vec3::new(0.2, 0.1, 1.0), Vec3::new(-0.3, 0.4, 0.5), 0.0539779, 0.10951227),
+        ] {
+            let (wo, wi) = (wo.normalize(), wi.normalize());
+            let b = m.at(Vec3::Z, wo, &ctx(Vec2::ZERO)).expect("the perturbed normal faces wo");
+            let got = b.eval(wo, wi, R).g * wi.dot(b.normal()).abs();
+            assert!((got - f_cos).abs() < 2e-6, "{wo}: f·cos {got} vs Mitsuba's {f_cos}");
+            assert!((b.pdf(wo, wi, R) - pdf).abs() < 2e-6, "{wo}: pdf {} vs Mitsuba's {pdf}", b.pdf(wo, wi, R));
+            // Sampling returns the same shadowed f and the unshadowed pdf that eval and pdf give.
+            for i in 0..64 {
+                let u = Vec2::new((i as f32 + 0.5) / 64.0, ((i * 23) % 64) as f32 / 64.0 + 0.004);
+                let Some(s) = b.sample(wo, 0.5, u, R) else { continue };
+                let (f, p) = (b.eval(wo, s.wi, R), b.pdf(wo, s.wi, R));
+                assert!((s.f.g - f.g).abs() < 1e-5 * f.g.max(1.0) && (s.pdf - p).abs() < 1e-4 * p.max(1.0));
             }
         }
     }
