@@ -47,6 +47,22 @@ fn envmap_matches_mitsuba() {
     assert_matches_reference("envmap", 128, 5);
 }
 
+/// Eight spheres, one BSDF each (rough and smooth conductors and dielectrics, plastic, rough
+/// plastic, principled), on a checkerboard floor under an HDRI and a small area light.
+#[test]
+fn material_spheres_matches_mitsuba() {
+    assert_matches_reference("material_spheres", 256, 13);
+}
+
+/// Bitmap and checkerboard textures, a normal-mapped rough silver sphere (its silhouette
+/// depends on Mitsuba's flipped normals, its terminator on the shadowing term), a spot and a
+/// point light under an EXR sky. 512 spp: at 256 a single rare bright floor path (one pixel
+/// at z ≈ 4.7) failed a tile in 2 of 9 seeds; at 512, 5 of 5 seeds passed.
+#[test]
+fn textures_matches_mitsuba() {
+    assert_matches_reference("textures", 512, 17);
+}
+
 /// The built-in Cornell box is the same scene as the reference file: it passes the same test.
 #[test]
 fn embedded_cornell_matches_mitsuba() {
