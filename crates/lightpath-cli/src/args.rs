@@ -28,6 +28,15 @@ pub enum StrategyArg {
     Bsdf,
 }
 
+/// How next-event estimation picks a light.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightSamplerArg {
+    /// In proportion to emitted power (the default outside Mitsuba scenes).
+    Power,
+    /// Every light equally likely (Mitsuba's rule, the default for Mitsuba scenes).
+    Uniform,
+}
+
 #[derive(Args, Debug)]
 pub struct RenderArgs {
     /// Scene file (Mitsuba 3 XML). Without it, the built-in Cornell box is rendered.
@@ -82,6 +91,11 @@ pub struct RenderArgs {
     /// Estimator combination (light-only and BSDF-only exist for testing).
     #[arg(long, value_enum, default_value_t = StrategyArg::Mis)]
     pub strategy: StrategyArg,
+
+    /// How lights are picked for next-event estimation (default: the scene format's rule,
+    /// uniform for Mitsuba scenes as Mitsuba does, by power otherwise). Changes only noise.
+    #[arg(long, value_enum, value_name = "RULE")]
+    pub light_sampler: Option<LightSamplerArg>,
 
     /// Write render statistics as a JSON object to this file.
     #[arg(long, value_name = "PATH")]

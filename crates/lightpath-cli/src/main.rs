@@ -4,10 +4,10 @@ mod args;
 mod output;
 
 use anyhow::{bail, Context, Result};
-use args::{Cli, Command, RenderArgs, StrategyArg};
+use args::{Cli, Command, LightSamplerArg, RenderArgs, StrategyArg};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use lightpath::scene::{Scene, SceneDesc, Strategy};
+use lightpath::scene::{LightSampler, Scene, SceneDesc, Strategy};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -72,6 +72,12 @@ fn apply_overrides(desc: &mut SceneDesc, args: &RenderArgs) -> Result<()> {
         StrategyArg::Light => Strategy::LightOnly,
         StrategyArg::Bsdf => Strategy::BsdfOnly,
     };
+    if let Some(rule) = args.light_sampler {
+        desc.integrator.light_sampler = match rule {
+            LightSamplerArg::Power => LightSampler::Power,
+            LightSamplerArg::Uniform => LightSampler::Uniform,
+        };
+    }
     Ok(())
 }
 

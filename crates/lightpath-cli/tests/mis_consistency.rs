@@ -1,13 +1,14 @@
 //! Light-only, BSDF-only and MIS renders of one small emissive scene estimate the same image:
 //! their 8×8 block means agree within 4σ of the difference's standard error (Šidák-free 4σ
 //! over 16 blocks × 3 channels × 2 pairs, so a mismatched pdf between the two MIS weights, or
-//! a missing pmf, shows up as a biased strategy). MIS has the smallest mean variance.
+//! a missing pmf, shows up as a biased strategy). MIS has the smallest mean variance. Power and
+//! uniform light selection agree the same way.
 
 mod common;
 
 use common::*;
 use lightpath::film::Film;
-use lightpath::scene::Strategy;
+use lightpath::scene::{LightSampler, Strategy};
 
 /// A floor lit by a small, bright light high up (hard for BSDF sampling) and a large, dim one
 /// close to the floor and tilted (hard for light sampling), seen from straight above so that
@@ -37,8 +38,14 @@ const SCENE: &str = r#"<scene version="3.0.0">
 </scene>"#;
 
 fn render_with(strategy: Strategy) -> Film {
-    let mut desc = load_str(SCENE);
+    render_with_sampler(SCENE, strategy, LightSampler::Uniform, 256)
+}
+
+fn render_with_sampler(scene: &str, strategy: Strategy, light_sampler: LightSampler, spp: u32) -> Film {
+    let mut desc = load_str(scene);
+    desc.sampler.spp = spp;
     desc.integrator.strategy = strategy;
+    desc.integrator.light_sampler = light_sampler;
     desc.sampler.seed = 11;
     render_desc(desc).0
 }
@@ -82,6 +89,25 @@ fn strategies_agree_and_mis_has_least_variance() {
     }
     let (vm, vl, vb) = (mean_variance(&mis), mean_variance(&light), mean_variance(&bsdf));
     assert!(vm < vl && vm < vb, "variance: MIS {vm}, light-only {vl}, BSDF-only {vb}");
+}
+
+/// Picking lights by power instead of uniformly changes only the noise: the selection pmf
+/// enters both the light-sample estimate and the MIS weight of emission found by BSDF rays,
+/// so a pmf used inconsistently shows up here. The large light is dimmed tenfold, so the
+/// power pmf is about 0.92 / 0.08 against the uniform 0.5 / 0.5. At 4096 spp, a MIS weight
+/// that took the dim light's pmf as 0.5 instead (a pmf inconsistent with the sampling) is
+/// caught.
+#[test]
+fn light_samplers_agree() {
+    const SPP: u32 = 4096;
+    let scene = SCENE.replace(r#"value="0.5, 1, 2""#, r#"value="0.05, 0.1, 0.2""#);
+    assert_ne!(scene, SCENE);
+    for strategy in [Strategy::Mis, Strategy::LightOnly] {
+        let uniform = render_with_sampler(&scene, strategy, LightSampler::Uniform, SPP);
+        let power = render_with_sampler(&scene, strategy, LightSampler::Power, SPP);
+        let worst = block_z(&uniform, &power).iter().fold(0f64, |m, z| m.max(z.abs()));
+        assert!(worst < 4.0, "{strategy:?}: power vs uniform light selection differ by {worst}σ in a block");
+    }
 }
 
 /// The comparison can fail: a 5% bias in one strategy is far outside 4σ.

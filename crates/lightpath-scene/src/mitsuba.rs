@@ -17,8 +17,8 @@ use lightpath::bsdf::{PlasticDesc, PrincipledDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, MaterialDesc, Parameterization,
-    Projection, SamplerDesc, SceneDesc, ShapeDesc, Strategy,
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, LightSampler, MaterialDesc,
+    Parameterization, Projection, SamplerDesc, SceneDesc, ShapeDesc, Strategy,
 };
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
@@ -1584,6 +1584,7 @@ impl Loader {
                     rr_depth: rr_depth as u32,
                     strategy: Strategy::Mis,
                     hide_emitters: hide,
+                    ..Default::default()
                 })
             }
             "moment" => {
@@ -1619,6 +1620,7 @@ impl Loader {
                     rr_depth: u32::MAX,
                     strategy: Strategy::Mis,
                     hide_emitters: hide,
+                    ..Default::default()
                 })
             }
             "ptracer" => {
@@ -1637,6 +1639,7 @@ impl Loader {
                     rr_depth: rr_depth.min(u32::MAX as i64) as u32,
                     strategy: Strategy::Mis,
                     hide_emitters: hide,
+                    ..Default::default()
                 })
             }
             other => Err(unsupported_type(e, other, &["path", "direct", "ptracer", "moment"])),
@@ -1976,7 +1979,9 @@ impl Loader {
                 "the scene has no <sensor> (lightpath needs an explicit camera)",
             ));
         };
-        let desc = SceneDesc { camera, film, integrator: integrator.unwrap_or_default(), sampler, shapes, lights };
+        // Mitsuba picks emitters in proportion to their `sampling_weight`, 1 unless given.
+        let integrator = IntegratorDesc { light_sampler: LightSampler::Uniform, ..integrator.unwrap_or_default() };
+        let desc = SceneDesc { camera, film, integrator, sampler, shapes, lights };
         Ok((desc, self.warnings))
     }
 }

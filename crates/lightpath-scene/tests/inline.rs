@@ -4,7 +4,7 @@ mod common;
 use common::*;
 use glam::{Mat4, Vec3, Vec4};
 use lightpath::color::Rgb;
-use lightpath::scene::{BsdfDesc, FilterDesc, FovAxis, LightDesc, SceneDesc};
+use lightpath::scene::{BsdfDesc, FilterDesc, FovAxis, LightDesc, LightSampler, SceneDesc};
 use lightpath::texture::Texture;
 use lightpath_scene::mesh::primitives;
 use lightpath_scene::{load_mitsuba, load_mitsuba_str, ErrorKind};
@@ -37,6 +37,10 @@ fn defaults_when_absent() {
     assert_eq!((d.sampler.spp, d.sampler.seed), (4, 0));
     assert_eq!(d.integrator.max_depth, None);
     assert_eq!(d.integrator.rr_depth, 5);
+    // Mitsuba picks emitters uniformly (sampling_weight 1), with or without an <integrator>.
+    assert_eq!(d.integrator.light_sampler, LightSampler::Uniform);
+    let with_path = load(r#"<scene version="3.0.0"><integrator type="path"/><sensor type="perspective"/></scene>"#);
+    assert_eq!(with_path.integrator.light_sampler, LightSampler::Uniform);
     // default focal length 50 mm on 35 mm film → diagonal fov 2·atan(43.27/100) = 46.79°
     assert_eq!(d.camera.fov_axis, FovAxis::Diagonal);
     assert!((d.camera.fov_degrees - 46.7930).abs() < 1e-3, "{}", d.camera.fov_degrees);

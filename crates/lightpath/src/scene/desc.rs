@@ -165,12 +165,33 @@ pub struct IntegratorDesc {
     pub strategy: Strategy,
     /// Mitsuba's `hide_emitters`: emitters seen directly by the camera are black.
     pub hide_emitters: bool,
+    /// How next-event estimation picks a light.
+    pub light_sampler: LightSampler,
 }
 
 impl Default for IntegratorDesc {
     fn default() -> Self {
-        IntegratorDesc { max_depth: None, rr_depth: 5, strategy: Strategy::Mis, hide_emitters: false }
+        IntegratorDesc {
+            max_depth: None,
+            rr_depth: 5,
+            strategy: Strategy::Mis,
+            hide_emitters: false,
+            light_sampler: LightSampler::Power,
+        }
     }
+}
+
+/// The distribution from which next-event estimation picks a light (pbrt-v4's
+/// `lightsampler` names). Both are unbiased; they differ in variance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightSampler {
+    /// In proportion to each light's emitted power, the environment included: lightpath's
+    /// default, which spends few samples on dim lights.
+    Power,
+    /// Every light equally likely: Mitsuba 3's rule (its emitters' `sampling_weight` defaults
+    /// to 1), so a Mitsuba scene renders with the per-sample variance of Mitsuba's own
+    /// estimator, which its reference tests assume.
+    Uniform,
 }
 
 /// Samples per pixel and the seed every random number derives from.

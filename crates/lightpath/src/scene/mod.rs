@@ -408,8 +408,11 @@ impl Scene {
                 message: "a scene can have only one environment emitter (constant or envmap)".into(),
             });
         }
-        let powers: Vec<f32> = lights.iter().map(Light::power).collect();
-        let light_selection = AliasTable::new(&powers);
+        let weights: Vec<f32> = match desc.integrator.light_sampler {
+            LightSampler::Power => lights.iter().map(Light::power).collect(),
+            LightSampler::Uniform => vec![1.0; lights.len()],
+        };
+        let light_selection = AliasTable::new(&weights);
 
         Ok(Scene {
             camera,
@@ -535,7 +538,7 @@ impl Scene {
         Some((id, &self.lights[id as usize]))
     }
 
-    /// Picks a light in proportion to its power: (index, light, probability).
+    /// Picks a light by the integrator's light sampler: (index, light, probability).
     pub fn sample_light(&self, u: f32) -> Option<(u32, &Light, f32)> {
         let (i, pmf, _) = self.light_selection.as_ref()?.sample(u);
         Some((i as u32, &self.lights[i], pmf))
@@ -567,7 +570,8 @@ mod tests {
         }
     }
 
-    /// Lights are chosen in proportion to power π·A·avg(L), the environment included.
+    /// Lights are chosen in proportion to power π·A·avg(L), the environment included, or
+    /// uniformly.
     #[test]
     fn light_selection_chi2() {
         let mut desc = cornell_box();
@@ -578,6 +582,7 @@ mod tests {
             emitter("black", 1.0, Rgb::BLACK),
         ];
         desc.lights = vec![LightDesc::Constant { radiance: Rgb::splat(0.01) }];
+        let mut desc_with_sampler = desc.clone();
         let scene = Scene::new(desc).unwrap();
         assert_eq!(scene.lights().len(), 4, "a black emitter is not a light");
         let r = scene.bounds().bounding_sphere().1;
@@ -592,6 +597,19 @@ mod tests {
             let p = scene.light_pmf(i) as f64;
             assert!((p - expected[i as usize] / expected.iter().sum::<f64>()).abs() < 1e-6);
         }
+
+        // The same lights, picked uniformly.
+        desc_with_sampler.integrator.light_sampler = LightSampler::Uniform;
+        let scene = Scene::new(desc_with_sampler).unwrap();
+        chi2_discrete(
+            "uniform_light_selection",
+            &[1.0; 4],
+            |u| scene.sample_light(u).unwrap().0 as usize,
+            1_000_000,
+            1,
+        )
+        .assert_passed();
+        assert!((0..4).all(|i| scene.light_pmf(i) == 0.25));
     }
 
     #[test]
