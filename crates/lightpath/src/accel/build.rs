@@ -13,15 +13,17 @@ use crate::math::{Aabb, Vec3};
 
 /// Centroid bins per axis.
 const NUM_BINS: usize = 32;
-/// Nodes with at most this many primitives are always leaves.
-const MIN_LEAF: usize = 2;
+/// Leaves test their primitives in SIMD blocks of this many (`TriangleBvh`'s `Triangle4`).
+const BLOCK: usize = 4;
+/// Nodes with at most this many primitives (one block) are always leaves.
+const MIN_LEAF: usize = BLOCK;
 /// Nodes with more primitives than this are always split.
 const MAX_LEAF: usize = 16;
 /// Below this depth only median splits are made, which halve the primitive count, so a tree
 /// over at most 2³² primitives is at most `MAX_SAH_DEPTH + 30` levels deep however skewed
 /// the SAH splits above it are. This bounds the traversal stack.
 const MAX_SAH_DEPTH: usize = 48;
-/// Cost of visiting a node relative to intersecting one primitive.
+/// Cost of visiting a node relative to intersecting one block of primitives.
 const TRAVERSAL_COST: f64 = 1.0;
 /// Subtrees with more primitives than this are built on another rayon task.
 const PARALLEL_THRESHOLD: usize = 4096;
@@ -101,6 +103,13 @@ fn half_area(b: &Aabb) -> f64 {
     e.x * e.y + e.y * e.z + e.z * e.x
 }
 
+/// The intersection cost of `n` primitives: they are tested a block at a time, so the SAH
+/// counts blocks, not primitives (Embree's SAH block size; Wald et al. 2014). Splitting five
+/// primitives into 4 + 1 costs as much as keeping them together, two blocks either way.
+fn blocks(n: usize) -> f64 {
+    n.div_ceil(BLOCK) as f64
+}
+
 /// The bin of centroid coordinate `c`. The same function is used for binning and for
 /// partitioning, so the partition matches the counts the split was chosen from.
 fn bin_of(c: f32, lo: f64, scale: f64) -> usize {
@@ -120,7 +129,7 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
         Some(s) => {
             // Costs are in units of "half area × primitive intersections"; dividing by the
             // parent's area would only rescale both sides (and fails for zero-area parents).
-            if n <= MAX_LEAF && n as f64 * half_area(&bounds) <= s.cost {
+            if n <= MAX_LEAF && blocks(n) * half_area(&bounds) <= s.cost {
                 return BuildNode::Leaf { bounds, first, count: n };
             }
             partition(prims, |p| bin_of(p.centroid[s.axis], s.lo, s.scale) <= s.bin)
@@ -191,7 +200,7 @@ fn best_sah_split(prims: &[BuildPrim], bounds: &Aabb, centroids: &Aabb) -> Optio
             if count == 0 || rc == 0 {
                 continue;
             }
-            let cost = TRAVERSAL_COST * parent_area + half_area(&acc) * count as f64 + right_area[i + 1] * rc as f64;
+            let cost = TRAVERSAL_COST * parent_area + half_area(&acc) * blocks(count) + right_area[i + 1] * blocks(rc);
             // Strict comparison: ties keep the earlier (axis, bin), deterministically.
             let better = match best {
                 Some(b) => cost < b.cost,
