@@ -39,9 +39,12 @@ const fn stack_size(depth: usize) -> usize {
     3 * depth + 1
 }
 
-/// Trees up to this deep (most scenes') traverse with a small stack: the stack is zeroed on
-/// every traversal, which for the deepest possible tree would cost more than a short one.
+/// Trees up to these depths traverse with smaller stacks: the stack is zeroed on every
+/// traversal (safe Rust has no uninitialised arrays), and for the deepest possible tree
+/// that costs more than a short traversal. 8 levels cover small scenes, 24 a million
+/// triangles and more.
 const SHALLOW_DEPTH: usize = 8;
+const MEDIUM_DEPTH: usize = 24;
 
 /// Relative slack on the distance up to which boxes are visited. The closure computes its
 /// `t` differently from the slab test, so a primitive whose computed `t` is just below the
@@ -143,6 +146,8 @@ impl Bvh {
         }
         if self.depth <= SHALLOW_DEPTH {
             self.traverse_with_stack::<{ stack_size(SHALLOW_DEPTH) }>(ray, t_max, leaf)
+        } else if self.depth <= MEDIUM_DEPTH {
+            self.traverse_with_stack::<{ stack_size(MEDIUM_DEPTH) }>(ray, t_max, leaf)
         } else {
             self.traverse_with_stack::<{ stack_size(build::MAX_DEPTH) }>(ray, t_max, leaf)
         }
