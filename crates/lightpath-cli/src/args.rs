@@ -15,6 +15,37 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene (without SCENE: the built-in Cornell box) to image files.
     Render(RenderArgs),
+    /// Benchmark the BVH alone: build it over a PLY mesh and trace a ray file (the format of
+    /// ../shared/tools/make_bench.py and embree_bench.c).
+    BenchTrace(BenchTraceArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct BenchTraceArgs {
+    /// Triangle mesh (PLY, ascii or binary; polygons are fan-triangulated).
+    #[arg(long)]
+    pub mesh: PathBuf,
+    /// Rays: little-endian f32 × 8 per ray (origin xyz, direction xyz, tmin, tmax).
+    #[arg(long)]
+    pub rays: PathBuf,
+    /// Worker threads (default: all cores). The BVH is built with the same threads.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Trace the rays this many times; the fastest pass counts.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: u32,
+    /// Write per ray the hit distance (f32, +inf on a miss) and triangle index (u32,
+    /// 0xFFFFFFFF on a miss).
+    #[arg(long, value_name = "OUT.bin")]
+    pub hits: Option<PathBuf>,
+    /// Occlusion (any-hit) queries instead of closest hits; hits are then reported as t = 0,
+    /// triangle 0, as embree_bench does.
+    #[arg(long)]
+    pub occluded: bool,
+    /// Write build_seconds, rays, threads, trace_seconds, mrays_per_s, hits and memory_bytes
+    /// as a JSON object to this file.
+    #[arg(long, value_name = "PATH")]
+    pub stats_json: Option<PathBuf>,
 }
 
 /// Which estimators the path tracer combines.

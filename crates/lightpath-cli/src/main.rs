@@ -1,6 +1,7 @@
 //! The `lightpath` command line.
 
 mod args;
+mod bench_trace;
 mod output;
 
 use anyhow::{bail, Context, Result};
@@ -18,6 +19,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render(args),
+        Command::BenchTrace(args) => bench_trace::bench_trace(args),
     };
     if let Err(e) = result {
         // One line: the whole context chain, outermost first.
@@ -142,11 +144,7 @@ fn render(args: RenderArgs) -> Result<()> {
             "triangles": scene.triangle_count(),
             "mean_relative_error": film.mean_relative_error(),
         });
-        let text = serde_json::to_string_pretty(&json)? + "\n";
-        let tmp = path.with_file_name(format!(".{}.tmp", path.file_name().unwrap_or_default().to_string_lossy()));
-        std::fs::write(&tmp, text)
-            .and_then(|_| std::fs::rename(&tmp, path))
-            .with_context(|| format!("writing {}", path.display()))?;
+        output::write_json(path, &json)?;
     }
     if !args.quiet {
         let names: Vec<String> = outputs.iter().map(|o| o.display().to_string()).collect();

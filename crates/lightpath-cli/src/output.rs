@@ -40,6 +40,23 @@ fn temp_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
+/// Writes `bytes` to `path` through a temporary file and a rename, so an existing file is
+/// either replaced whole or left untouched.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp = temp_path(path);
+    std::fs::write(&tmp, bytes)
+        .and_then(|_| std::fs::rename(&tmp, path))
+        .with_context(|| format!("writing {}", path.display()))
+        .inspect_err(|_| {
+            let _ = std::fs::remove_file(&tmp);
+        })
+}
+
+/// Writes `json` pretty-printed to `path` atomically.
+pub fn write_json(path: &Path, json: &serde_json::Value) -> Result<()> {
+    write_bytes(path, (serde_json::to_string_pretty(json)? + "\n").as_bytes())
+}
+
 /// Writes `image` (and, for EXR, the optional variance channels) to `path` atomically.
 pub fn write(path: &Path, image: &Image, variance: Option<&Image>, exposure: f32) -> Result<()> {
     let format = Format::from_path(path)?;
