@@ -38,6 +38,31 @@ impl Decoded {
     }
 }
 
+/// An equirectangular environment map (`envmap`, `--env`): decoded by Mitsuba's bitmap rules
+/// (float images linear, 8/16-bit ones sRGB-encoded), at least 2×3 pixels, every value finite
+/// and non-negative. `loc` is where the file was named, for messages.
+pub fn load_environment(path: &Path, loc: &Location) -> Result<lightpath::light::EnvImage> {
+    let img = load(path, false, loc)?.into_rgb();
+    if img.width < 2 || img.height < 3 {
+        return Err(LoadError::invalid(
+            loc,
+            format!(
+                "environment map \"{}\": the resolution must be at least 2×3 pixels, found {}×{}",
+                path.display(),
+                img.width,
+                img.height
+            ),
+        ));
+    }
+    if let Some(px) = img.pixels.iter().find(|c| c.iter().any(|v| !v.is_finite() || *v < 0.0)) {
+        return Err(LoadError::invalid(
+            loc,
+            format!("environment map \"{}\" has a negative or non-finite pixel {px:?}", path.display()),
+        ));
+    }
+    Ok(lightpath::light::EnvImage::new(img.width, img.height, img.pixels).expect("size checked above"))
+}
+
 /// The file could not be read.
 fn err(loc: &Location, path: &Path, what: impl std::fmt::Display) -> LoadError {
     LoadError::new(ErrorKind::Io, Some(loc.clone()), format!("cannot load image \"{}\": {what}", path.display()))

@@ -16,7 +16,9 @@
 #![forbid(unsafe_code)]
 
 mod bitmap;
+pub use bitmap::load_environment;
 mod error;
+pub mod gltf;
 pub mod mesh;
 mod mitsuba;
 mod props;
@@ -37,20 +39,45 @@ pub struct LoadedScene {
     pub warnings: Vec<String>,
 }
 
-/// Loads a scene file, choosing the loader by extension (`.xml`: Mitsuba 3). `defines` override
-/// the scene's `<default>` parameters, like Mitsuba's `-D name=value`.
+/// Loads a scene file, choosing the loader by extension (`.xml`: Mitsuba 3; `.gltf`, `.glb`:
+/// glTF 2.0). `defines` override the scene's `<default>` parameters, like Mitsuba's
+/// `-D name=value`.
 pub fn load_scene(path: &Path, defines: &[(String, String)]) -> Result<LoadedScene> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("xml") => load_mitsuba(path, defines),
+    load_scene_with(path, &LoadOptions { defines, camera: None })
+}
+
+/// What a scene file is loaded with besides its own contents.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LoadOptions<'a> {
+    /// `NAME=VALUE` pairs setting a Mitsuba scene's `<default>` parameters.
+    pub defines: &'a [(String, String)],
+    /// The camera to render, by its index in the file (glTF); `None`: the first one.
+    pub camera: Option<usize>,
+}
+
+/// [`load_scene`] with all options.
+pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene> {
+    const SUPPORTED: &str = ".xml (Mitsuba 3), .gltf and .glb (glTF 2.0)";
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let misplaced = |message: &str| Err(LoadError::new(ErrorKind::Invalid, Some(Location::file(path)), message));
+    match ext.as_deref() {
+        Some("xml") if options.camera.is_some() => {
+            misplaced("--camera picks a glTF camera; a Mitsuba scene renders its own sensor")
+        }
+        Some("xml") => load_mitsuba(path, options.defines),
+        Some("gltf" | "glb") if !options.defines.is_empty() => {
+            misplaced("-D NAME=VALUE sets Mitsuba scene parameters; a glTF file has none")
+        }
+        Some("gltf" | "glb") => gltf::load_gltf(path, options.camera),
         Some(ext) => Err(LoadError::new(
             ErrorKind::Unsupported,
             Some(Location::file(path)),
-            format!("unsupported scene file extension \".{ext}\" (supported: .xml)"),
+            format!("unsupported scene file extension \".{ext}\" (supported: {SUPPORTED})"),
         )),
         None => Err(LoadError::new(
             ErrorKind::Unsupported,
             Some(Location::file(path)),
-            "scene file has no extension (supported: .xml)",
+            format!("scene file has no extension (supported: {SUPPORTED})"),
         )),
     }
 }

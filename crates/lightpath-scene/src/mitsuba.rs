@@ -1227,25 +1227,7 @@ impl Loader {
                 if let Err(err) = std::fs::metadata(&path) {
                     return Err(LoadError::io(Some(prop.value_loc.clone()), &path, &err));
                 }
-                // Mitsuba's bitmap rules: float images are linear, 8/16-bit ones sRGB-encoded.
-                let img = crate::bitmap::load(&path, false, &prop.value_loc)?.into_rgb();
-                if img.width < 2 || img.height < 3 {
-                    return Err(LoadError::invalid(
-                        &prop.value_loc,
-                        format!(
-                            "environment map \"{}\": the resolution must be at least 2×3 pixels, found {}×{}",
-                            path.display(),
-                            img.width,
-                            img.height
-                        ),
-                    ));
-                }
-                if let Some(px) = img.pixels.iter().find(|c| c.iter().any(|v| !v.is_finite() || *v < 0.0)) {
-                    return Err(LoadError::invalid(
-                        &prop.value_loc,
-                        format!("environment map \"{}\" has a negative or non-finite pixel {px:?}", path.display()),
-                    ));
-                }
+                let image = crate::bitmap::load_environment(&path, &prop.value_loc)?;
                 let scale = p.props.float_or("scale", 1.0)?;
                 if scale < 0.0 {
                     return Err(LoadError::invalid(&loc_of("scale"), format!("scale must be ≥ 0, found {scale}")));
@@ -1265,8 +1247,6 @@ impl Loader {
                     ));
                 }
                 p.props.finish(&["filename", "scale", "to_world", "mis_compensation"])?;
-                let image =
-                    lightpath::light::EnvImage::new(img.width, img.height, img.pixels).expect("size checked above");
                 LightDesc::Envmap { image: std::sync::Arc::new(image), scale: scale as f32, to_world: m.as_mat4() }
             }
             "point" => {

@@ -1,0 +1,54 @@
+//! Every glTF scene in `../shared/scenes` loads and renders at 64×64, 4 spp, with no NaN and
+//! no error; one that requires an extension lightpath lacks fails with a clear message instead.
+//! Skips with a message when ../shared is absent.
+
+mod common;
+
+use common::*;
+use std::path::PathBuf;
+
+fn gltf_files(scenes: &std::path::Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut dirs = vec![scenes.to_path_buf()];
+    while let Some(d) = dirs.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if matches!(p.extension().and_then(|x| x.to_str()), Some("gltf" | "glb")) {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+#[test]
+fn every_shared_gltf_scene_renders_without_nan() {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping: ../shared is absent");
+        return;
+    };
+    let files = gltf_files(&shared.join("scenes"));
+    assert!(files.len() >= 20, "found only {} glTF files", files.len());
+    let mut rendered = 0;
+    for path in &files {
+        let mut desc = match lightpath_scene::load_scene(path, &[]) {
+            Ok(loaded) => loaded.desc,
+            Err(e) => {
+                // Only a required extension lightpath does not handle may stop a shared scene.
+                assert!(e.to_string().contains("extension"), "{}: {e}", path.display());
+                continue;
+            }
+        };
+        (desc.film.width, desc.film.height, desc.sampler.spp) = (64, 64, 4);
+        let (film, stats) = render_desc(desc);
+        assert_eq!(stats.nan_samples, 0, "{}", path.display());
+        let mean: f64 =
+            film.pixels.iter().map(|p| p.mean().iter().sum::<f64>()).sum::<f64>() / film.pixels.len() as f64;
+        assert!(mean.is_finite() && mean > 0.0, "{}: mean {mean}", path.display());
+        rendered += 1;
+    }
+    assert!(rendered + 2 >= files.len(), "only {rendered} of {} rendered", files.len());
+}
