@@ -15,6 +15,9 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene (without SCENE: the built-in Cornell box) to image files.
     Render(RenderArgs),
+    /// Describe a scene (triangles, materials and lights by type, bounds, warnings) without
+    /// rendering it.
+    Info(InfoArgs),
     /// Benchmark the BVH alone: build it over a PLY mesh and trace a ray file (the format of
     /// ../shared/tools/make_bench.py and embree_bench.c).
     BenchTrace(BenchTraceArgs),
@@ -68,10 +71,41 @@ pub enum LightSamplerArg {
     Uniform,
 }
 
+/// Where the scene comes from, shared by `render` and `info`.
+#[derive(Args, Debug)]
+pub struct SceneArgs {
+    /// Scene file: Mitsuba 3 XML (.xml) or glTF 2.0 (.gltf, .glb). Without it, the built-in
+    /// Cornell box.
+    pub scene: Option<PathBuf>,
+
+    /// Set a scene `<default>` parameter, as Mitsuba's own `-D` does (repeatable).
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
+    pub define: Vec<(String, String)>,
+
+    /// Which of a glTF file's cameras to render, by index (default: the first one used).
+    #[arg(long, value_name = "N")]
+    pub camera: Option<usize>,
+
+    /// Light the scene with this equirectangular environment map (.exr, .hdr, .png, .jpg),
+    /// replacing any environment the scene has.
+    #[arg(long, value_name = "FILE")]
+    pub env: Option<PathBuf>,
+
+    /// Factor on the --env map's radiance.
+    #[arg(long, value_name = "S", default_value_t = 1.0, requires = "env")]
+    pub env_scale: f32,
+}
+
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    pub source: SceneArgs,
+}
+
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Scene file (Mitsuba 3 XML). Without it, the built-in Cornell box is rendered.
-    pub scene: Option<PathBuf>,
+    #[command(flatten)]
+    pub source: SceneArgs,
 
     /// Samples per pixel (overrides the scene's sampler `sample_count`).
     #[arg(long, value_name = "N")]
@@ -100,10 +134,6 @@ pub struct RenderArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
-
-    /// Set a scene `<default>` parameter, as Mitsuba's own `-D` does (repeatable).
-    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
-    pub define: Vec<(String, String)>,
 
     /// Output file; the extension picks the format: .exr (linear float32 RGB), .png (sRGB 8-bit),
     /// .hdr (Radiance RGBE). Repeatable. Default: <scene name>.png and <scene name>.exr here.

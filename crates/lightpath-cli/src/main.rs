@@ -2,13 +2,14 @@
 
 mod args;
 mod bench_trace;
+mod info;
 mod output;
 
 use anyhow::{bail, Context, Result};
-use args::{Cli, Command, LightSamplerArg, RenderArgs, StrategyArg};
+use args::{Cli, Command, InfoArgs, LightSamplerArg, RenderArgs, SceneArgs, StrategyArg};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use lightpath::scene::{LightSampler, Scene, SceneDesc, Strategy};
+use lightpath::scene::{LightDesc, LightSampler, Scene, SceneDesc, Strategy};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -19,6 +20,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render(args),
+        Command::Info(args) => info(args),
         Command::BenchTrace(args) => bench_trace::bench_trace(args),
     };
     if let Err(e) = result {
@@ -28,21 +30,45 @@ fn main() {
     }
 }
 
-/// The scene to render and the loader's warnings.
-fn load(args: &RenderArgs) -> Result<(SceneDesc, Vec<String>)> {
-    match &args.scene {
+/// The scene and the loader's warnings.
+fn load(source: &SceneArgs) -> Result<(SceneDesc, Vec<String>)> {
+    let (mut desc, mut warnings) = match &source.scene {
         None => {
-            if !args.define.is_empty() {
-                bail!("-D sets parameters of a scene file, and no scene file was given");
+            if !source.define.is_empty() || source.camera.is_some() {
+                bail!("-D and --camera apply to a scene file, and no scene file was given");
             }
-            Ok((lightpath::scene::cornell_box(), Vec::new()))
+            (lightpath::scene::cornell_box(), Vec::new())
         }
         Some(path) => {
-            let loaded = lightpath_scene::load_scene(path, &args.define)
+            let options = lightpath_scene::LoadOptions { defines: &source.define, camera: source.camera };
+            let loaded = lightpath_scene::load_scene_with(path, &options)
                 .with_context(|| format!("loading {}", path.display()))?;
-            Ok((loaded.desc, loaded.warnings))
+            (loaded.desc, loaded.warnings)
         }
+    };
+    if let Some(env) = &source.env {
+        if !(source.env_scale >= 0.0 && source.env_scale.is_finite()) {
+            bail!("--env-scale must be a finite number ≥ 0, found {}", source.env_scale);
+        }
+        let image = lightpath_scene::load_environment(env, &lightpath_scene::Location::file(env))
+            .with_context(|| format!("loading --env {}", env.display()))?;
+        let before = desc.lights.len();
+        desc.lights.retain(|l| !matches!(l, LightDesc::Constant { .. } | LightDesc::Envmap { .. }));
+        if desc.lights.len() < before {
+            warnings.push(format!("--env {} replaces the scene's environment", env.display()));
+        }
+        desc.lights.push(LightDesc::Envmap {
+            image: std::sync::Arc::new(image),
+            scale: source.env_scale,
+            to_world: glam::Mat4::IDENTITY,
+        });
     }
+    Ok((desc, warnings))
+}
+
+fn info(args: InfoArgs) -> Result<()> {
+    let (desc, warnings) = load(&args.source)?;
+    info::print(&desc, &warnings)
 }
 
 /// Command-line flags override what the scene file says.
@@ -94,7 +120,7 @@ fn render(args: RenderArgs) -> Result<()> {
     for o in &outputs {
         output::Format::from_path(o)?;
     }
-    let (mut desc, warnings) = load(&args)?;
+    let (mut desc, warnings) = load(&args.source)?;
     for w in &warnings {
         eprintln!("warning: {w}");
     }
@@ -161,7 +187,7 @@ fn render(args: RenderArgs) -> Result<()> {
 
 /// The stem of default output files: the scene file's name, or `cornell`.
 fn default_name(args: &RenderArgs) -> String {
-    match &args.scene {
+    match &args.source.scene {
         None => "cornell".to_string(),
         Some(p) => p.file_stem().map_or("render".into(), |s| s.to_string_lossy().into_owned()),
     }

@@ -131,3 +131,38 @@ fn unknown_output_format_fails_before_rendering() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("x.bmp"));
 }
+
+#[test]
+fn info_describes_the_scene_and_env_adds_an_environment() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = lightpath(dir.path(), &["info"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for line in
+        ["triangles:  32", "lights:     1 area", "materials:  4 two-sided diffuse", "bounds:     [0, 0, 0] to [556"]
+    {
+        assert!(text.contains(line), "missing {line:?} in:\n{text}");
+    }
+    // An environment map made by lightpath itself (any EXR will do), added with --env.
+    let out =
+        lightpath(dir.path(), &["render", "--spp", "1", "--width", "8", "--height", "6", "-o", "env.exr", "--quiet"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = lightpath(dir.path(), &["info", "--env", "env.exr", "--env-scale", "2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("1 envmap"));
+    let out = lightpath(
+        dir.path(),
+        &["render", "--env", "env.exr", "--spp", "1", "--width", "8", "--height", "8", "-o", "a.exr", "--quiet"],
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // Bad uses: a missing map, a negative scale, --camera without a glTF scene.
+    for (args, expect) in [
+        (&["info", "--env", "absent.exr"][..], "absent.exr"),
+        (&["info", "--env", "env.exr", "--env-scale=-1"][..], "--env-scale"),
+        (&["info", "--camera", "1"][..], "--camera"),
+    ] {
+        let out = lightpath(dir.path(), args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(expect), "{args:?}: {err}");
+    }
+}

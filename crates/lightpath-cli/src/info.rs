@@ -1,0 +1,69 @@
+//! `lightpath info`: what a scene holds, without rendering it.
+
+use lightpath::scene::{BsdfDesc, LightDesc, Scene, SceneDesc};
+use std::collections::BTreeMap;
+
+/// The plugin name of a BSDF (the outermost one for wrappers, with the wrapped one after it).
+fn bsdf_name(b: &BsdfDesc) -> String {
+    match b {
+        BsdfDesc::Diffuse { .. } => "diffuse".into(),
+        BsdfDesc::Plastic(_) => "plastic".into(),
+        BsdfDesc::RoughPlastic(_) => "roughplastic".into(),
+        BsdfDesc::Principled(_) => "principled".into(),
+        BsdfDesc::Conductor(_) => "conductor".into(),
+        BsdfDesc::RoughConductor(_) => "roughconductor".into(),
+        BsdfDesc::Dielectric(_) => "dielectric".into(),
+        BsdfDesc::RoughDielectric(_) => "roughdielectric".into(),
+        BsdfDesc::ThinDielectric(_) => "thindielectric".into(),
+        BsdfDesc::NormalMap { bsdf, .. } => format!("normalmap({})", bsdf_name(bsdf)),
+        BsdfDesc::BumpMap { bsdf, .. } => format!("bumpmap({})", bsdf_name(bsdf)),
+    }
+}
+
+fn light_name(l: &LightDesc) -> &'static str {
+    match l {
+        LightDesc::Constant { .. } => "constant",
+        LightDesc::Envmap { .. } => "envmap",
+        LightDesc::Point { .. } => "point",
+        LightDesc::Spot { .. } => "spot",
+        LightDesc::Directional { .. } => "directional",
+    }
+}
+
+/// Prints the description of `desc` (and of the scene built from it) to stdout.
+pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
+    let mut materials: BTreeMap<String, usize> = BTreeMap::new();
+    let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
+    for s in &desc.shapes {
+        let sides = if s.material.back.is_some() { "two-sided " } else { "" };
+        *materials.entry(format!("{sides}{}", bsdf_name(&s.material.front))).or_default() += 1;
+        if s.emission.is_some() {
+            *lights.entry("area").or_default() += 1;
+        }
+    }
+    for l in &desc.lights {
+        *lights.entry(light_name(l)).or_default() += 1;
+    }
+    let (width, height, spp) = (desc.film.width, desc.film.height, desc.sampler.spp);
+    let shapes = desc.shapes.len();
+    let scene = Scene::new(desc.clone())?;
+    let b = scene.bounds();
+    println!("shapes:     {shapes} (instances are flattened into copies)");
+    println!("triangles:  {}", scene.triangle_count());
+    let list = |m: &mut dyn Iterator<Item = (String, usize)>| {
+        m.map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ")
+    };
+    println!("materials:  {}", list(&mut materials.into_iter()));
+    println!("lights:     {}", list(&mut lights.into_iter().map(|(k, n)| (k.to_string(), n))));
+    if b.is_empty() {
+        println!("bounds:     empty");
+    } else {
+        println!("bounds:     [{}, {}, {}] to [{}, {}, {}]", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+    }
+    println!("image:      {width}×{height}, {spp} spp");
+    println!("warnings:   {}", warnings.len());
+    for w in warnings {
+        println!("  {w}");
+    }
+    Ok(())
+}
