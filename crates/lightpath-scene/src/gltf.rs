@@ -8,7 +8,8 @@
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
-//!   `KHR_materials_ior` as η (default 1.5, glTF's F0 = 0.04), `doubleSided` as a two-sided
+//!   `KHR_materials_ior` as η (default 1.5, glTF's F0 = 0.04), normal textures (with their
+//!   scale) through the normal-map BSDF, `doubleSided` as a two-sided
 //!   material (otherwise black from behind, Mitsuba's rule for one-sided surfaces); texture
 //!   samplers' wrap and filter modes and `KHR_texture_transform`;
 //! - emission (`emissiveFactor` × `KHR_materials_emissive_strength`) as an area light on the
@@ -79,6 +80,9 @@ enum Channels {
     SrgbColor,
     /// One linear channel (0 = red, 1 = green, 2 = blue).
     Linear(usize),
+    /// A tangent-space normal map, re-encoded as `(n·(s, s, 1) + 1)/2` for the normal map
+    /// scale `s` (the factor's first value), so the normal-map BSDF decodes the scaled normal.
+    ScaledNormal,
 }
 
 /// A camera found in the node hierarchy, in world space.
@@ -222,6 +226,19 @@ impl Loader<'_> {
             let uv_set = pbr.base_color_texture().map_or(0, |t| t.tex_coord());
             let uvs = reader.read_tex_coords(uv_set).map(|t| t.into_f32().map(Vec2::from).collect::<Vec<_>>());
             let (material_desc, emission) = self.material(&material)?;
+            if let (Some(uvs), true) = (&uvs, material.normal_texture().is_some()) {
+                // glTF's v runs down the image, so a front-facing triangle with unmirrored
+                // texture coordinates is clockwise in uv; a counter-clockwise one is mirrored.
+                let mirrored = tris.iter().any(|t| {
+                    let [a, b, c] = t.map(|i| uvs[i as usize]);
+                    (b - a).perp_dot(c - a) > 0.0
+                });
+                if mirrored {
+                    self.warn(format!(
+                        "{name}: the normal map meets mirrored texture coordinates, where its bitangent should flip (glTF tangents' handedness is not read yet)"
+                    ));
+                }
+            }
             out.push(ShapeDesc {
                 parameterization: Parameterization::Mesh,
                 name,
@@ -248,9 +265,6 @@ impl Loader<'_> {
             ),
             None => (Texture::value(pbr.metallic_factor()), Texture::value(pbr.roughness_factor())),
         };
-        if m.normal_texture().is_some() {
-            self.warn(format!("material {}: normal textures are not applied yet", m.name().unwrap_or("unnamed")));
-        }
         if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
             self.warn(format!(
                 "material {}: alphaMode {:?} is rendered opaque (no opacity yet)",
@@ -259,13 +273,29 @@ impl Loader<'_> {
             ));
         }
         let eta = m.ior().unwrap_or(1.5);
-        let bsdf = BsdfDesc::Principled(PrincipledDesc {
+        let mut bsdf = BsdfDesc::Principled(PrincipledDesc {
             base_color,
             metallic,
             roughness,
             eta,
             ..PrincipledDesc::mitsuba_default()
         });
+        if let Some(n) = m.normal_texture() {
+            // glTF's tangent space has +X along +u and +Y toward the image's top, that is
+            // along −v, as glTF's v runs down the image. Mitsuba's normal-map frame is
+            // (∂p/∂u, n × ∂p/∂u, n), whose second axis is the same −v direction, so the
+            // texture is used as it is. Tangents are taken from the uv parameterisation
+            // (glTF's TANGENT attribute is not read yet).
+            if n.tex_coord() != 0 {
+                self.warn(format!(
+                    "material {}: normal texture on UV set {} uses set 0",
+                    m.name().unwrap_or("unnamed"),
+                    n.tex_coord()
+                ));
+            }
+            let normals = self.texture(&n.texture(), None, Channels::ScaledNormal, [n.scale(); 3])?;
+            bsdf = BsdfDesc::NormalMap { normalmap: normals, bsdf: Box::new(bsdf) };
+        }
         let material = if m.double_sided() { MaterialDesc::two_sided(bsdf) } else { MaterialDesc::one_sided(bsdf) };
 
         let strength = m.emissive_strength().unwrap_or(1.0);
@@ -324,6 +354,16 @@ impl Loader<'_> {
                     .collect(),
             ),
             Channels::Linear(c) => (1, (0..count).map(|i| texel(i, c) * factor[0]).collect()),
+            Channels::ScaledNormal => (
+                3,
+                (0..count)
+                    .flat_map(|i| (0..3).map(move |c| (i, c)))
+                    .map(|(i, c)| {
+                        let scale = if c < 2 { factor[0] } else { 1.0 };
+                        ((2.0 * texel(i, c) - 1.0) * scale + 1.0) * 0.5
+                    })
+                    .collect(),
+            ),
         };
         let sampler = t.sampler();
         let wrap = |w: gltf::texture::WrappingMode| match w {

@@ -245,3 +245,27 @@ fn broken_files_name_the_file() {
     let e = load_scene(&path, &[]).unwrap_err();
     assert!(e.to_string().contains("vertex index 9"), "{e}");
 }
+
+#[test]
+fn normal_textures_wrap_the_material_with_their_scale() {
+    let dir = temp_dir("gltf-normal");
+    // One texel (r, g, b) = (255, 128, 255): a normal tilted along +X.
+    image::RgbImage::from_pixel(1, 1, image::Rgb([255, 128, 255])).save(dir.join("n.png")).unwrap();
+    std::fs::write(dir.join("buf.bin"), buffer()).unwrap();
+    let members = r#""scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "images": [{"uri": "n.png"}], "textures": [{"source": 0}],
+        "materials": [{"normalTexture": {"index": 0, "scale": 0.5}}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}]"#;
+    let path = dir.join("scene.gltf");
+    std::fs::write(&path, format!("{{\"asset\": {{\"version\": \"2.0\"}}, {members}, {ACCESSORS}}}")).unwrap();
+    let d = load_scene(&path, &[]).unwrap().desc;
+    let BsdfDesc::NormalMap { normalmap, bsdf } = &d.shapes[0].material.front else {
+        panic!("{:?}", d.shapes[0].material)
+    };
+    assert!(matches!(**bsdf, BsdfDesc::Principled(_)));
+    // Decoded n = 2c − 1 = (1, 0.0039, 1); scaled in x and y by 0.5 and re-encoded.
+    let c = normalmap.eval(&lightpath::texture::TextureContext::at_uv(glam::Vec2::splat(0.5)));
+    let expect = |v: f32, s: f32| ((2.0 * v - 1.0) * s + 1.0) * 0.5;
+    assert!((c.r - expect(1.0, 0.5)).abs() < 1e-6 && (c.g - expect(128.0 / 255.0, 0.5)).abs() < 1e-6, "{c:?}");
+    assert!((c.b - 1.0).abs() < 1e-6);
+}
