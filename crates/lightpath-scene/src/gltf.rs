@@ -515,7 +515,7 @@ fn remove_scale(m: Mat4) -> (Mat4, f32) {
 
 /// Without a camera: look at the bounds' centre along −Z from +Z, far enough for the bounding
 /// sphere to fill a 40° vertical field of view.
-fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
+pub(crate) fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
     let (center, radius) = if bounds.is_empty() { (Vec3::ZERO, 1.0) } else { bounds.bounding_sphere() };
     let radius = radius.max(1e-6);
     let fov = 40f32;

@@ -21,6 +21,7 @@ mod error;
 pub mod gltf;
 pub mod mesh;
 mod mitsuba;
+pub mod obj_scene;
 mod props;
 pub mod spectrum;
 mod xml;
@@ -40,7 +41,7 @@ pub struct LoadedScene {
 }
 
 /// Loads a scene file, choosing the loader by extension (`.xml`: Mitsuba 3; `.gltf`, `.glb`:
-/// glTF 2.0). `defines` override the scene's `<default>` parameters, like Mitsuba's
+/// glTF 2.0; `.obj`: Wavefront OBJ with its MTL materials). `defines` override the scene's `<default>` parameters, like Mitsuba's
 /// `-D name=value`.
 pub fn load_scene(path: &Path, defines: &[(String, String)]) -> Result<LoadedScene> {
     load_scene_with(path, &LoadOptions { defines, camera: None })
@@ -57,7 +58,7 @@ pub struct LoadOptions<'a> {
 
 /// [`load_scene`] with all options.
 pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene> {
-    const SUPPORTED: &str = ".xml (Mitsuba 3), .gltf and .glb (glTF 2.0)";
+    const SUPPORTED: &str = ".xml (Mitsuba 3), .gltf and .glb (glTF 2.0), .obj (Wavefront, with MTL)";
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let misplaced = |message: &str| Err(LoadError::new(ErrorKind::Invalid, Some(Location::file(path)), message));
     match ext.as_deref() {
@@ -69,6 +70,10 @@ pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene
             misplaced("-D NAME=VALUE sets Mitsuba scene parameters; a glTF file has none")
         }
         Some("gltf" | "glb") => gltf::load_gltf(path, options.camera),
+        Some("obj") if !options.defines.is_empty() || options.camera.is_some() => {
+            misplaced("-D and --camera do not apply to an OBJ file (it has no parameters and no camera)")
+        }
+        Some("obj") => obj_scene::load_obj_scene(path),
         Some(ext) => Err(LoadError::new(
             ErrorKind::Unsupported,
             Some(Location::file(path)),

@@ -1,0 +1,63 @@
+//! OBJ files as scenes: groups per material and the MTL → BSDF mapping of `obj_scene.rs`.
+
+mod common;
+
+use common::temp_dir;
+use lightpath::color::Rgb;
+use lightpath::scene::{BsdfDesc, LightDesc};
+use lightpath::texture::Texture;
+use lightpath_scene::{load_scene, ErrorKind};
+
+const MTL: &str = "newmtl lamp\nKd 0.5 0.5 0.5\nKe 10 8 6\n\
+newmtl glass\nKs 0.04 0.04 0.04\nNs 2000\nNi 1.33\nTf 1 1 1\n\
+newmtl rough_glass\nKd 0.2 0.2 0.2\nd 0.5\nNs 48\n\
+newmtl mirror\nKd 0.01 0.01 0.01\nKs 0.9 0.9 0.9\nNs 1000\nillum 5\n\
+newmtl glossy\nKd 0.6 0.5 0.4\nKs 0.3 0.3 0.3\nNs 48\nTf 1 1 1\n\
+newmtl matte\nKd 0.7 0.2 0.1\n";
+
+fn obj() -> String {
+    let mut s = String::from("mtllib scene.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n");
+    for m in ["lamp", "glass", "rough_glass", "mirror", "glossy", "matte"] {
+        s += &format!("o {m}\nusemtl {m}\nf 1/1 2/2 3/3 4/4\n");
+    }
+    s
+}
+
+#[test]
+fn mtl_materials_map_onto_bsdfs() {
+    let dir = temp_dir("objscene");
+    std::fs::write(dir.join("scene.mtl"), MTL).unwrap();
+    std::fs::write(dir.join("scene.obj"), obj()).unwrap();
+    let loaded = load_scene(&dir.join("scene.obj"), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let shapes = &loaded.desc.shapes;
+    assert_eq!(shapes.len(), 6);
+    // The quad is triangulated; uvs are flipped to Mitsuba's convention.
+    assert_eq!(shapes[5].mesh.indices.len(), 2);
+    assert_eq!(shapes[5].mesh.uvs.as_ref().unwrap()[0], glam::Vec2::new(0.0, 1.0));
+    assert_eq!(shapes[0].emission, Some(Rgb::new(10.0, 8.0, 6.0)));
+    assert!(matches!(&shapes[1].material.front, BsdfDesc::Dielectric(d) if d.int_ior == 1.33));
+    let BsdfDesc::RoughDielectric(r) = &shapes[2].material.front else { panic!("{:?}", shapes[2].material) };
+    assert_eq!(r.alpha_u, Texture::value(0.2), "α = sqrt(2 / (48 + 2))");
+    assert!(
+        matches!(&shapes[3].material.front, BsdfDesc::Conductor(c) if c.specular_reflectance == Texture::Constant(Rgb::splat(0.9)))
+    );
+    assert!(matches!(&shapes[4].material.front, BsdfDesc::RoughPlastic(_)), "Tf on a diffuse surface is not glass");
+    assert_eq!(shapes[5].material.front, BsdfDesc::Diffuse { reflectance: Texture::Constant(Rgb::new(0.7, 0.2, 0.1)) });
+    assert!(shapes.iter().all(|s| s.material.back.is_some()), "OBJ surfaces are two-sided");
+    // An emitter is present: no fallback environment.
+    assert!(loaded.desc.lights.is_empty());
+}
+
+#[test]
+fn missing_files_are_named() {
+    let dir = temp_dir("objscene-missing");
+    let e = load_scene(&dir.join("absent.obj"), &[]).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Io);
+    assert!(e.to_string().contains("absent.obj"), "{e}");
+    // A missing MTL library is a warning; the surfaces are grey and the scene gets a sky.
+    std::fs::write(dir.join("lonely.obj"), "mtllib nowhere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl x\nf 1 2 3\n")
+        .unwrap();
+    let loaded = load_scene(&dir.join("lonely.obj"), &[]).unwrap();
+    assert!(loaded.warnings.iter().any(|w| w.contains("material library")), "{:?}", loaded.warnings);
+    assert_eq!(loaded.desc.lights, vec![LightDesc::Constant { radiance: Rgb::WHITE }]);
+}
