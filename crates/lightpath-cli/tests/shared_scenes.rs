@@ -1,4 +1,4 @@
-//! Every glTF and OBJ scene in `../shared/scenes` loads and renders at 64×64, 4 spp, with no NaN and
+//! Every glTF, OBJ and pbrt-v4 scene in `../shared/scenes` loads and renders at 64×64, 4 spp, with no NaN and
 //! no error; one that requires an extension lightpath lacks fails with a clear message instead.
 //! Skips with a message when ../shared is absent.
 
@@ -15,7 +15,7 @@ fn gltf_files(scenes: &std::path::Path) -> Vec<PathBuf> {
             let p = e.path();
             if p.is_dir() {
                 dirs.push(p);
-            } else if matches!(p.extension().and_then(|x| x.to_str()), Some("gltf" | "glb" | "obj")) {
+            } else if matches!(p.extension().and_then(|x| x.to_str()), Some("gltf" | "glb" | "obj" | "pbrt")) {
                 files.push(p);
             }
         }
@@ -25,13 +25,13 @@ fn gltf_files(scenes: &std::path::Path) -> Vec<PathBuf> {
 }
 
 #[test]
-fn every_shared_gltf_and_obj_scene_renders_without_nan() {
+fn every_shared_scene_file_renders_without_nan() {
     let Some(shared) = shared_dir() else {
         eprintln!("skipping: ../shared is absent");
         return;
     };
     let files = gltf_files(&shared.join("scenes"));
-    assert!(files.len() >= 28, "found only {} glTF and OBJ files", files.len());
+    assert!(files.len() >= 31, "found only {} glTF, OBJ and pbrt files", files.len());
     let mut rendered = 0;
     for path in &files {
         let mut desc = match lightpath_scene::load_scene(path, &[]) {

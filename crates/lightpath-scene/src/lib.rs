@@ -22,6 +22,7 @@ pub mod gltf;
 pub mod mesh;
 mod mitsuba;
 pub mod obj_scene;
+pub mod pbrt;
 mod props;
 pub mod spectrum;
 mod xml;
@@ -58,7 +59,7 @@ pub struct LoadOptions<'a> {
 
 /// [`load_scene`] with all options.
 pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene> {
-    const SUPPORTED: &str = ".xml (Mitsuba 3), .gltf and .glb (glTF 2.0), .obj (Wavefront, with MTL)";
+    const SUPPORTED: &str = ".xml (Mitsuba 3), .gltf and .glb (glTF 2.0), .obj (Wavefront, with MTL), .pbrt (pbrt-v4)";
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let misplaced = |message: &str| Err(LoadError::new(ErrorKind::Invalid, Some(Location::file(path)), message));
     match ext.as_deref() {
@@ -74,6 +75,10 @@ pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene
             misplaced("-D and --camera do not apply to an OBJ file (it has no parameters and no camera)")
         }
         Some("obj") => obj_scene::load_obj_scene(path),
+        Some("pbrt") if !options.defines.is_empty() || options.camera.is_some() => {
+            misplaced("-D and --camera do not apply to a pbrt file")
+        }
+        Some("pbrt") => pbrt::load_pbrt(path),
         Some(ext) => Err(LoadError::new(
             ErrorKind::Unsupported,
             Some(Location::file(path)),

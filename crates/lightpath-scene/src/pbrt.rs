@@ -1,0 +1,788 @@
+//! pbrt-v4 scene files (`.pbrt`), a first subset: what the Bitterli scenes need, with
+//! file:line:column in every error.
+//!
+//! Read: `Include`/`Import`; `Translate`, `Rotate`, `Scale`, `LookAt`, `Transform`,
+//! `ConcatTransform`, `Identity`, `CoordinateSystem`/`CoordSysTransform`, `ReverseOrientation`;
+//! `AttributeBegin`/`AttributeEnd`; `Camera "perspective"` (`fov` along the shorter image
+//! axis, `lensradius`, `focaldistance`); `Film` (`xresolution`, `yresolution`); `Sampler`
+//! (`pixelsamples`); `Integrator` (`maxdepth`; pbrt counts bounces, so Mitsuba's depth is one
+//! more; integrators other than `path`/`volpath` render with the path tracer and a warning);
+//! `PixelFilter` (`box` exactly, others as a box, with a warning); `Shape` `trianglemesh`,
+//! `plymesh`, `sphere` (`radius`); `Material` and `MakeNamedMaterial`/`NamedMaterial` of types
+//! `diffuse` (`reflectance`), `conductor` (`eta`, `k` as RGB, `roughness` or
+//! `uroughness`/`vroughness`, `remaproughness`: α = √roughness when true, pbrt-v4's
+//! `RoughnessToAlpha`), `dielectric` and `thindielectric` (`eta`, roughness as for
+//! conductors); `AreaLightSource "diffuse"` (`L`, `scale`, `twosided` as a warning: lightpath's
+//! area lights emit from the front only); `LightSource` `point` (`I`, `from`), `distant`
+//! (`L`, `from`, `to`) and `infinite` (`L`, constant only). Colours are given as `rgb`.
+//!
+//! Orientation: pbrt's camera space is left-handed (+x to the image's right), Mitsuba's +X is
+//! the image's left, so the camera-to-world matrix gets a mirrored x axis and the image comes
+//! out as pbrt renders it. A triangle's front face (where an area light emits) is, as in pbrt,
+//! the side of its vertex normals when it has them, flipped by `ReverseOrientation` and by
+//! transforms that swap handedness.
+
+use crate::error::{LoadError, Location, Result};
+use glam::{DMat4, DVec3, Mat4, Vec2, Vec3};
+use lightpath::bsdf::microfacet::MicrofacetKind;
+use lightpath::bsdf::{ConductorDesc, DielectricDesc, RoughConductorDesc, RoughDielectricDesc, ThinDielectricDesc};
+use lightpath::color::Rgb;
+use lightpath::geometry::TriangleMesh;
+use lightpath::scene::{
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, MaterialDesc, Parameterization,
+    Projection, SamplerDesc, SceneDesc, ShapeDesc,
+};
+use lightpath::texture::Texture;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// A token and where it starts.
+#[derive(Clone, Debug)]
+struct Token {
+    text: String,
+    /// A quoted string (quotes removed).
+    quoted: bool,
+    loc: Location,
+}
+
+fn tokenize(text: &str, file: &Path) -> Result<Vec<Token>> {
+    let mut tokens = Vec::new();
+    let (mut line, mut col) = (1u32, 1u32);
+    let mut chars = text.chars().peekable();
+    while let Some(&c) = chars.peek() {
+        let loc = Location::new(file, line, col);
+        let bump = |c: char, line: &mut u32, col: &mut u32| {
+            if c == '\n' {
+                *line += 1;
+                *col = 1;
+            } else {
+                *col += 1;
+            }
+        };
+        if c.is_whitespace() {
+            chars.next();
+            bump(c, &mut line, &mut col);
+        } else if c == '#' {
+            while let Some(&c) = chars.peek() {
+                if c == '\n' {
+                    break;
+                }
+                chars.next();
+                bump(c, &mut line, &mut col);
+            }
+        } else if c == '[' || c == ']' {
+            chars.next();
+            bump(c, &mut line, &mut col);
+            tokens.push(Token { text: c.to_string(), quoted: false, loc });
+        } else if c == '"' {
+            chars.next();
+            bump(c, &mut line, &mut col);
+            let mut s = String::new();
+            loop {
+                match chars.next() {
+                    Some('"') => {
+                        bump('"', &mut line, &mut col);
+                        break;
+                    }
+                    Some('\n') | None => return Err(LoadError::parse(loc, "unterminated string")),
+                    Some(c) => {
+                        bump(c, &mut line, &mut col);
+                        s.push(c);
+                    }
+                }
+            }
+            tokens.push(Token { text: s, quoted: true, loc });
+        } else {
+            let mut s = String::new();
+            while let Some(&c) = chars.peek() {
+                if c.is_whitespace() || c == '"' || c == '[' || c == ']' || c == '#' {
+                    break;
+                }
+                chars.next();
+                bump(c, &mut line, &mut col);
+                s.push(c);
+            }
+            tokens.push(Token { text: s, quoted: false, loc });
+        }
+    }
+    Ok(tokens)
+}
+
+/// A parameter value list.
+#[derive(Clone, Debug)]
+enum Values {
+    Numbers(Vec<f64>),
+    Strings(Vec<String>),
+    Bools(Vec<bool>),
+}
+
+#[derive(Clone, Debug)]
+struct Param {
+    ty: String,
+    name: String,
+    values: Values,
+    loc: Location,
+    used: std::cell::Cell<bool>,
+}
+
+/// A directive's parameter list, with lookups that mark what was used.
+struct Params {
+    list: Vec<Param>,
+}
+
+impl Params {
+    fn find(&self, name: &str) -> Option<&Param> {
+        let p = self.list.iter().find(|p| p.name == name)?;
+        p.used.set(true);
+        Some(p)
+    }
+    fn numbers(&self, name: &str) -> Result<Option<(&[f64], &Location)>> {
+        match self.find(name) {
+            None => Ok(None),
+            Some(Param { values: Values::Numbers(v), loc, .. }) => Ok(Some((v, loc))),
+            Some(p) => Err(LoadError::invalid(&p.loc, format!("parameter \"{name}\" must be numeric"))),
+        }
+    }
+    fn float(&self, name: &str, default: f64) -> Result<f64> {
+        Ok(match self.numbers(name)? {
+            None => default,
+            Some((v, _)) if v.len() == 1 => v[0],
+            Some((_, loc)) => return Err(LoadError::invalid(loc, format!("parameter \"{name}\" needs one value"))),
+        })
+    }
+    fn rgb(&self, name: &str, default: Rgb) -> Result<Rgb> {
+        let Some(p) = self.find(name) else { return Ok(default) };
+        match (&p.values, p.ty.as_str()) {
+            (Values::Numbers(v), "rgb" | "color") if v.len() == 3 => {
+                Ok(Rgb::new(v[0] as f32, v[1] as f32, v[2] as f32))
+            }
+            (Values::Numbers(v), "float") if v.len() == 1 => Ok(Rgb::splat(v[0] as f32)),
+            _ => Err(LoadError::unsupported(
+                &p.loc,
+                format!("parameter \"{} {name}\": only rgb values (three numbers) are supported here", p.ty),
+            )),
+        }
+    }
+    fn string(&self, name: &str) -> Result<Option<String>> {
+        match self.find(name) {
+            None => Ok(None),
+            Some(Param { values: Values::Strings(v), .. }) if v.len() == 1 => Ok(Some(v[0].clone())),
+            Some(p) => Err(LoadError::invalid(&p.loc, format!("parameter \"{name}\" must be one string"))),
+        }
+    }
+    fn bool(&self, name: &str, default: bool) -> Result<bool> {
+        match self.find(name) {
+            None => Ok(default),
+            Some(Param { values: Values::Bools(v), .. }) if v.len() == 1 => Ok(v[0]),
+            Some(p) => Err(LoadError::invalid(&p.loc, format!("parameter \"{name}\" must be one bool"))),
+        }
+    }
+    /// Warnings for parameters nothing read.
+    fn unused(&self, directive: &str, warnings: &mut Vec<String>) {
+        for p in self.list.iter().filter(|p| !p.used.get()) {
+            warnings.push(format!(
+                "{}: {directive}: parameter \"{} {}\" is not supported and is ignored",
+                p.loc, p.ty, p.name
+            ));
+        }
+    }
+}
+
+#[derive(Clone)]
+struct GraphicsState {
+    ctm: DMat4,
+    reverse_orientation: bool,
+    material: BsdfDesc,
+    area_light: Option<Rgb>,
+}
+
+struct Parser {
+    tokens: Vec<Token>,
+    pos: usize,
+}
+
+impl Parser {
+    fn peek(&self) -> Option<&Token> {
+        self.tokens.get(self.pos)
+    }
+    fn next(&mut self) -> Option<Token> {
+        let t = self.tokens.get(self.pos).cloned();
+        self.pos += 1;
+        t
+    }
+    fn quoted(&mut self, after: &Token) -> Result<Token> {
+        match self.next() {
+            Some(t) if t.quoted => Ok(t),
+            Some(t) => {
+                Err(LoadError::parse(t.loc, format!("expected a quoted string after {}, found {}", after.text, t.text)))
+            }
+            None => Err(LoadError::parse(after.loc.clone(), format!("{} needs a quoted argument", after.text))),
+        }
+    }
+    /// `n` bare numbers, or a bracketed list of them.
+    fn numbers(&mut self, after: &Token, n: usize) -> Result<Vec<f64>> {
+        let bracketed = self.peek().is_some_and(|t| t.text == "[" && !t.quoted);
+        if bracketed {
+            self.next();
+        }
+        let mut v = Vec::new();
+        while v.len() < n {
+            let t = self
+                .next()
+                .ok_or_else(|| LoadError::parse(after.loc.clone(), format!("{} needs {n} numbers", after.text)))?;
+            v.push(
+                t.text
+                    .parse::<f64>()
+                    .map_err(|_| LoadError::parse(t.loc.clone(), format!("expected a number, found \"{}\"", t.text)))?,
+            );
+        }
+        if bracketed {
+            match self.next() {
+                Some(t) if t.text == "]" => {}
+                Some(t) => return Err(LoadError::parse(t.loc, format!("expected ] after {n} numbers"))),
+                None => return Err(LoadError::parse(after.loc.clone(), "missing ]")),
+            }
+        }
+        Ok(v)
+    }
+    fn params(&mut self) -> Result<Params> {
+        let mut list = Vec::new();
+        while let Some(t) = self.peek().filter(|t| t.quoted).cloned() {
+            self.next();
+            let mut parts = t.text.split_whitespace();
+            let (Some(ty), Some(name), None) = (parts.next(), parts.next(), parts.next()) else {
+                return Err(LoadError::parse(t.loc, format!("expected \"type name\", found \"{}\"", t.text)));
+            };
+            let mut raw = Vec::new();
+            match self.next() {
+                Some(v) if v.text == "[" && !v.quoted => loop {
+                    match self.next() {
+                        Some(v) if v.text == "]" && !v.quoted => break,
+                        Some(v) => raw.push(v),
+                        None => return Err(LoadError::parse(t.loc.clone(), "missing ] in parameter list")),
+                    }
+                },
+                Some(v) => raw.push(v),
+                None => return Err(LoadError::parse(t.loc.clone(), format!("parameter \"{}\" has no value", t.text))),
+            }
+            let values = match ty {
+                "string" | "texture" => Values::Strings(raw.into_iter().map(|v| v.text).collect()),
+                "bool" => Values::Bools(
+                    raw.iter()
+                        .map(|v| match v.text.as_str() {
+                            "true" => Ok(true),
+                            "false" => Ok(false),
+                            other => Err(LoadError::parse(
+                                v.loc.clone(),
+                                format!("expected true or false, found \"{other}\""),
+                            )),
+                        })
+                        .collect::<Result<_>>()?,
+                ),
+                _ => Values::Numbers(
+                    raw.iter()
+                        .map(|v| {
+                            v.text.parse::<f64>().map_err(|_| {
+                                LoadError::parse(v.loc.clone(), format!("expected a number, found \"{}\"", v.text))
+                            })
+                        })
+                        .collect::<Result<_>>()?,
+                ),
+            };
+            list.push(Param { ty: ty.into(), name: name.into(), values, loc: t.loc, used: Default::default() });
+        }
+        Ok(Params { list })
+    }
+}
+
+/// Loads a pbrt-v4 scene file.
+pub fn load_pbrt(path: &Path) -> Result<crate::LoadedScene> {
+    let mut loader = Loader::default();
+    loader.file(path, &Location::file(path))?;
+    loader.finish()
+}
+
+#[derive(Default)]
+struct Loader {
+    warnings: Vec<String>,
+    stack: Vec<GraphicsState>,
+    state: Option<GraphicsState>,
+    named_materials: HashMap<String, BsdfDesc>,
+    coordinate_systems: HashMap<String, DMat4>,
+    camera: Option<(DMat4, f32, f32, f32)>,
+    film: Option<(u32, u32)>,
+    spp: Option<u32>,
+    max_depth: Option<u32>,
+    shapes: Vec<ShapeDesc>,
+    lights: Vec<LightDesc>,
+}
+
+fn default_state() -> GraphicsState {
+    GraphicsState {
+        ctm: DMat4::IDENTITY,
+        reverse_orientation: false,
+        material: BsdfDesc::Diffuse { reflectance: Texture::value(0.5) },
+        area_light: None,
+    }
+}
+
+impl Loader {
+    fn file(&mut self, path: &Path, from: &Location) -> Result<()> {
+        let text = std::fs::read_to_string(path).map_err(|e| LoadError::io(Some(from.clone()), path, &e))?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let mut p = Parser { tokens: tokenize(&text, path)?, pos: 0 };
+        if self.state.is_none() {
+            self.state = Some(default_state());
+        }
+        while let Some(t) = p.next() {
+            if t.quoted {
+                return Err(LoadError::parse(t.loc, format!("expected a directive, found \"{}\"", t.text)));
+            }
+            self.directive(&t, &mut p, &dir)?;
+        }
+        Ok(())
+    }
+
+    fn st(&mut self) -> &mut GraphicsState {
+        self.state.as_mut().expect("set when the first file is read")
+    }
+
+    fn directive(&mut self, t: &Token, p: &mut Parser, dir: &Path) -> Result<()> {
+        let resolve = |name: &str| -> PathBuf { dir.join(name) };
+        match t.text.as_str() {
+            "Include" | "Import" => {
+                let name = p.quoted(t)?;
+                self.file(&resolve(&name.text), &name.loc)?;
+            }
+            "WorldBegin" => {
+                let st = self.st();
+                st.ctm = DMat4::IDENTITY;
+                self.coordinate_systems.insert("world".into(), DMat4::IDENTITY);
+            }
+            "AttributeBegin" => {
+                let s = self.st().clone();
+                self.stack.push(s);
+            }
+            "AttributeEnd" => {
+                let s = self
+                    .stack
+                    .pop()
+                    .ok_or_else(|| LoadError::parse(t.loc.clone(), "AttributeEnd without AttributeBegin"))?;
+                self.state = Some(s);
+            }
+            "Identity" => self.st().ctm = DMat4::IDENTITY,
+            "Translate" => {
+                let v = p.numbers(t, 3)?;
+                self.apply(DMat4::from_translation(DVec3::new(v[0], v[1], v[2])));
+            }
+            "Scale" => {
+                let v = p.numbers(t, 3)?;
+                self.apply(DMat4::from_scale(DVec3::new(v[0], v[1], v[2])));
+            }
+            "Rotate" => {
+                let v = p.numbers(t, 4)?;
+                let axis = DVec3::new(v[1], v[2], v[3]);
+                if axis.length_squared() == 0.0 {
+                    return Err(LoadError::invalid(&t.loc, "Rotate about a zero axis"));
+                }
+                self.apply(DMat4::from_axis_angle(axis.normalize(), v[0].to_radians()));
+            }
+            "LookAt" => {
+                let v = p.numbers(t, 9)?;
+                let (eye, look, up) =
+                    (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]), DVec3::new(v[6], v[7], v[8]));
+                let dir = (look - eye).normalize();
+                let right = up.normalize().cross(dir);
+                if !right.is_finite() || right.length_squared() < 1e-20 {
+                    return Err(LoadError::invalid(&t.loc, "LookAt: the up vector is parallel to the view direction"));
+                }
+                let right = right.normalize();
+                let new_up = dir.cross(right);
+                // pbrt's LookAt: the camera-from-world matrix of a left-handed frame.
+                let world_from_camera =
+                    DMat4::from_cols(right.extend(0.0), new_up.extend(0.0), dir.extend(0.0), eye.extend(1.0));
+                self.apply(world_from_camera.inverse());
+            }
+            "Transform" | "ConcatTransform" => {
+                let v = p.numbers(t, 16)?;
+                let m = DMat4::from_cols_array(&v.try_into().expect("16 numbers"));
+                if t.text == "Transform" {
+                    self.st().ctm = m;
+                } else {
+                    self.apply(m);
+                }
+            }
+            "CoordinateSystem" => {
+                let name = p.quoted(t)?;
+                let ctm = self.st().ctm;
+                self.coordinate_systems.insert(name.text, ctm);
+            }
+            "CoordSysTransform" => {
+                let name = p.quoted(t)?;
+                let m = *self.coordinate_systems.get(&name.text).ok_or_else(|| {
+                    LoadError::invalid(&name.loc, format!("no coordinate system named \"{}\"", name.text))
+                })?;
+                self.st().ctm = m;
+            }
+            "ReverseOrientation" => {
+                let st = self.st();
+                st.reverse_orientation = !st.reverse_orientation;
+            }
+            "Camera" => {
+                let ty = p.quoted(t)?;
+                let params = p.params()?;
+                if ty.text != "perspective" {
+                    return Err(LoadError::unsupported(
+                        &ty.loc,
+                        format!("Camera \"{}\" (supported: perspective)", ty.text),
+                    ));
+                }
+                let fov = params.float("fov", 90.0)? as f32;
+                let lens = params.float("lensradius", 0.0)? as f32;
+                let focus = params.float("focaldistance", 1e6)? as f32;
+                params.unused("Camera", &mut self.warnings);
+                let ctm = self.st().ctm;
+                self.camera = Some((ctm.inverse(), fov, lens, focus));
+                self.coordinate_systems.insert("camera".into(), ctm.inverse());
+            }
+            "Film" => {
+                let _ty = p.quoted(t)?;
+                let params = p.params()?;
+                let x = params.float("xresolution", 1280.0)?;
+                let y = params.float("yresolution", 720.0)?;
+                if !(x >= 1.0 && y >= 1.0 && x <= 65536.0 && y <= 65536.0) {
+                    return Err(LoadError::invalid(&t.loc, format!("Film resolution {x}×{y} is out of range")));
+                }
+                let _ = params.string("filename")?;
+                params.unused("Film", &mut self.warnings);
+                self.film = Some((x as u32, y as u32));
+            }
+            "Sampler" => {
+                let _ty = p.quoted(t)?;
+                let params = p.params()?;
+                let spp = params.float("pixelsamples", 16.0)?;
+                if spp.is_nan() || spp < 1.0 {
+                    return Err(LoadError::invalid(&t.loc, "pixelsamples must be at least 1"));
+                }
+                params.unused("Sampler", &mut self.warnings);
+                self.spp = Some(spp as u32);
+            }
+            "Integrator" => {
+                let ty = p.quoted(t)?;
+                let params = p.params()?;
+                if !matches!(ty.text.as_str(), "path" | "volpath") {
+                    self.warnings
+                        .push(format!("{}: Integrator \"{}\" is rendered with the path tracer", ty.loc, ty.text));
+                }
+                let depth = params.float("maxdepth", 5.0)?;
+                if depth.is_nan() || depth < 0.0 {
+                    return Err(LoadError::invalid(&t.loc, "maxdepth must be ≥ 0"));
+                }
+                self.max_depth = Some(depth as u32 + 1);
+                for ignored in ["radius", "regularize", "lightsampler"] {
+                    let _ = params.find(ignored);
+                }
+                params.unused("Integrator", &mut self.warnings);
+            }
+            "PixelFilter" => {
+                let ty = p.quoted(t)?;
+                let params = p.params()?;
+                if ty.text != "box" {
+                    self.warnings
+                        .push(format!("{}: PixelFilter \"{}\" is rendered with a box filter", ty.loc, ty.text));
+                }
+                for ignored in ["xradius", "yradius", "sigma", "B", "C", "tau"] {
+                    let _ = params.find(ignored);
+                }
+            }
+            "WorldEnd" => {}
+            "Material" => {
+                let ty = p.quoted(t)?;
+                let params = p.params()?;
+                let m = self.material(&ty, &params)?;
+                self.st().material = m;
+            }
+            "MakeNamedMaterial" => {
+                let name = p.quoted(t)?;
+                let params = p.params()?;
+                let ty = params.string("type")?.unwrap_or_else(|| "diffuse".into());
+                let m = self.material(&Token { text: ty, quoted: true, loc: name.loc.clone() }, &params)?;
+                self.named_materials.insert(name.text, m);
+            }
+            "NamedMaterial" => {
+                let name = p.quoted(t)?;
+                let m = self
+                    .named_materials
+                    .get(&name.text)
+                    .cloned()
+                    .ok_or_else(|| LoadError::invalid(&name.loc, format!("no material named \"{}\"", name.text)))?;
+                self.st().material = m;
+            }
+            "AreaLightSource" => {
+                let ty = p.quoted(t)?;
+                let params = p.params()?;
+                if ty.text != "diffuse" {
+                    return Err(LoadError::unsupported(
+                        &ty.loc,
+                        format!("AreaLightSource \"{}\" (supported: diffuse)", ty.text),
+                    ));
+                }
+                let l = params.rgb("L", Rgb::WHITE)? * params.float("scale", 1.0)? as f32;
+                if params.bool("twosided", false)? {
+                    self.warnings.push(format!("{}: two-sided area lights emit from the front only", ty.loc));
+                }
+                params.unused("AreaLightSource", &mut self.warnings);
+                self.st().area_light = Some(l);
+            }
+            "LightSource" => {
+                let ty = p.quoted(t)?;
+                let params = p.params()?;
+                let light = self.light(&ty, &params)?;
+                params.unused("LightSource", &mut self.warnings);
+                self.lights.push(light);
+            }
+            "Shape" => {
+                let ty = p.quoted(t)?;
+                let params = p.params()?;
+                self.shape(&ty, &params, dir)?;
+                params.unused("Shape", &mut self.warnings);
+            }
+            other => {
+                return Err(LoadError::unsupported(&t.loc, format!("directive {other} is not supported")));
+            }
+        }
+        Ok(())
+    }
+
+    fn apply(&mut self, m: DMat4) {
+        let st = self.st();
+        st.ctm *= m;
+    }
+
+    fn alpha(params: &Params) -> Result<(f32, f32)> {
+        let r = params.float("roughness", 0.0)?;
+        let (u, v) = (params.float("uroughness", r)?, params.float("vroughness", r)?);
+        let remap = params.bool("remaproughness", true)?;
+        let a = |x: f64| if remap { x.max(0.0).sqrt() } else { x.max(0.0) } as f32;
+        Ok((a(u), a(v)))
+    }
+
+    fn material(&mut self, ty: &Token, params: &Params) -> Result<BsdfDesc> {
+        // pbrt-v4 treats α < 10⁻³ as a perfectly smooth interface.
+        let smooth = |(u, v): (f32, f32)| u.max(v) < 1e-3;
+        let m = match ty.text.as_str() {
+            "diffuse" => {
+                BsdfDesc::Diffuse { reflectance: Texture::Constant(params.rgb("reflectance", Rgb::splat(0.5))?) }
+            }
+            "conductor" => {
+                let eta = params.rgb("eta", Rgb::new(0.200438, 0.924033, 1.102212))?;
+                let k = params.rgb("k", Rgb::new(3.912949, 2.452848, 2.142188))?;
+                let alpha = Self::alpha(params)?;
+                if smooth(alpha) {
+                    BsdfDesc::Conductor(ConductorDesc { eta, k, specular_reflectance: Texture::value(1.0) })
+                } else {
+                    BsdfDesc::RoughConductor(RoughConductorDesc {
+                        distribution: MicrofacetKind::Ggx,
+                        alpha_u: Texture::value(alpha.0),
+                        alpha_v: Texture::value(alpha.1),
+                        eta,
+                        k,
+                        specular_reflectance: Texture::value(1.0),
+                    })
+                }
+            }
+            "dielectric" | "thindielectric" => {
+                let eta = params.float("eta", 1.5)? as f32;
+                let alpha = Self::alpha(params)?;
+                if ty.text == "thindielectric" {
+                    BsdfDesc::ThinDielectric(ThinDielectricDesc { int_ior: eta, ext_ior: 1.0, ..Default::default() })
+                } else if smooth(alpha) {
+                    BsdfDesc::Dielectric(DielectricDesc { int_ior: eta, ext_ior: 1.0, ..Default::default() })
+                } else {
+                    BsdfDesc::RoughDielectric(RoughDielectricDesc {
+                        distribution: MicrofacetKind::Ggx,
+                        alpha_u: Texture::value(alpha.0),
+                        alpha_v: Texture::value(alpha.1),
+                        int_ior: eta,
+                        ext_ior: 1.0,
+                        specular_reflectance: Texture::value(1.0),
+                        specular_transmittance: Texture::value(1.0),
+                    })
+                }
+            }
+            other => {
+                return Err(LoadError::unsupported(
+                    &ty.loc,
+                    format!("material \"{other}\" (supported: diffuse, conductor, dielectric, thindielectric)"),
+                ))
+            }
+        };
+        let _ = params.find("type");
+        params.unused("material", &mut self.warnings);
+        Ok(m)
+    }
+
+    fn light(&mut self, ty: &Token, params: &Params) -> Result<LightDesc> {
+        let ctm = self.st().ctm;
+        let scale = params.float("scale", 1.0)? as f32;
+        Ok(match ty.text.as_str() {
+            "point" => {
+                let from = params.numbers("from")?.map_or(DVec3::ZERO, |(v, _)| DVec3::new(v[0], v[1], v[2]));
+                LightDesc::Point {
+                    position: ctm.transform_point3(from).as_vec3(),
+                    intensity: params.rgb("I", Rgb::WHITE)? * scale,
+                }
+            }
+            "distant" => {
+                let from = params.numbers("from")?.map_or(DVec3::ZERO, |(v, _)| DVec3::new(v[0], v[1], v[2]));
+                let to = params.numbers("to")?.map_or(DVec3::Z, |(v, _)| DVec3::new(v[0], v[1], v[2]));
+                // Light travels from `from` to `to`.
+                let direction = ctm.transform_vector3(to - from).normalize().as_vec3();
+                LightDesc::Directional { direction, irradiance: params.rgb("L", Rgb::WHITE)? * scale }
+            }
+            "infinite" => {
+                if params.string("filename")?.is_some() {
+                    return Err(LoadError::unsupported(
+                        &ty.loc,
+                        "infinite lights from image files are not supported yet",
+                    ));
+                }
+                LightDesc::Constant { radiance: params.rgb("L", Rgb::WHITE)? * scale }
+            }
+            other => {
+                return Err(LoadError::unsupported(
+                    &ty.loc,
+                    format!("LightSource \"{other}\" (supported: point, distant, infinite)"),
+                ))
+            }
+        })
+    }
+
+    fn shape(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<()> {
+        let st = self.st().clone();
+        let mut mesh = match ty.text.as_str() {
+            "trianglemesh" => {
+                let (p, loc) = params
+                    .numbers("P")?
+                    .ok_or_else(|| LoadError::invalid(&ty.loc, "trianglemesh needs \"point3 P\""))?;
+                let (p, loc) = (p.to_vec(), loc.clone());
+                if !p.len().is_multiple_of(3) {
+                    return Err(LoadError::invalid(&loc, "P must hold 3 numbers per point"));
+                }
+                let positions: Vec<Vec3> = p.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2]).as_vec3()).collect();
+                let n = positions.len();
+                let indices: Vec<u32> = match params.numbers("indices")? {
+                    Some((v, _)) => v.iter().map(|&i| i as u32).collect(),
+                    None if n == 3 => vec![0, 1, 2],
+                    None => {
+                        return Err(LoadError::invalid(&ty.loc, "trianglemesh without indices needs exactly 3 points"))
+                    }
+                };
+                if !indices.len().is_multiple_of(3) || indices.iter().any(|&i| i as usize >= n) {
+                    return Err(LoadError::invalid(&ty.loc, format!("indices must be triples below the {n} points")));
+                }
+                let normals = match params.numbers("N")? {
+                    Some((v, _)) if v.len() == 3 * n => {
+                        Some(v.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2]).as_vec3()).collect())
+                    }
+                    Some((_, loc2)) => return Err(LoadError::invalid(loc2, "N must hold one normal per point")),
+                    None => None,
+                };
+                let uvs = match params.numbers("uv")? {
+                    Some((v, _)) if v.len() == 2 * n => {
+                        Some(v.chunks_exact(2).map(|c| Vec2::new(c[0] as f32, 1.0 - c[1] as f32)).collect())
+                    }
+                    Some((_, loc2)) => return Err(LoadError::invalid(loc2, "uv must hold one pair per point")),
+                    None => None,
+                };
+                TriangleMesh {
+                    positions,
+                    normals,
+                    uvs,
+                    indices: indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+                }
+            }
+            "plymesh" => {
+                let name = params
+                    .string("filename")?
+                    .ok_or_else(|| LoadError::invalid(&ty.loc, "plymesh needs \"string filename\""))?;
+                let path = dir.join(&name);
+                let data = std::fs::read(&path).map_err(|e| LoadError::io(Some(ty.loc.clone()), &path, &e))?;
+                crate::mesh::ply::parse_ply(&data, &path)?
+            }
+            "sphere" => {
+                let r = params.float("radius", 1.0)? as f32;
+                let mut m = crate::mesh::primitives::sphere();
+                m.transform(&Mat4::from_scale(Vec3::splat(r)));
+                m
+            }
+            other => {
+                return Err(LoadError::unsupported(
+                    &ty.loc,
+                    format!("Shape \"{other}\" (supported: trianglemesh, plymesh, sphere)"),
+                ))
+            }
+        };
+        let sphere = ty.text == "sphere";
+        mesh.transform(&st.ctm.as_mat4());
+        match &mesh.normals {
+            // pbrt-v4 turns a triangle's geometric normal toward its shading normals, so the
+            // front face (where an area light emits) is the normals' side.
+            Some(ns) if !sphere => {
+                for t in &mut mesh.indices {
+                    let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+                    let n = ns[t[0] as usize] + ns[t[1] as usize] + ns[t[2] as usize];
+                    if (b - a).cross(c - a).dot(n) < 0.0 {
+                        t.swap(1, 2);
+                    }
+                }
+            }
+            // Otherwise the winding decides (`transform` keeps it for mirroring transforms,
+            // as pbrt's handedness flip does), reversed by ReverseOrientation.
+            _ => {
+                if st.reverse_orientation {
+                    mesh.indices.iter_mut().for_each(|t| t.swap(1, 2));
+                }
+            }
+        }
+        self.shapes.push(ShapeDesc {
+            parameterization: Parameterization::Mesh,
+            name: ty.loc.to_string(),
+            mesh,
+            // pbrt's materials shade both sides.
+            material: MaterialDesc::two_sided(st.material),
+            emission: st.area_light,
+        });
+        Ok(())
+    }
+
+    fn finish(mut self) -> Result<crate::LoadedScene> {
+        let (width, height) = self.film.unwrap_or((1280, 720));
+        let (cam_to_world, fov, lens, focus) = self.camera.unwrap_or((DMat4::IDENTITY, 90.0, 0.0, 1e6));
+        // pbrt's camera space has +x to the image's right; Mitsuba's has it to the left.
+        let to_world = cam_to_world.as_mat4() * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        let camera = CameraDesc {
+            projection: Projection::Perspective,
+            to_world,
+            fov_degrees: fov,
+            fov_axis: FovAxis::Smaller,
+            near_clip: 1e-4,
+            far_clip: 1e7,
+            aperture_radius: lens,
+            focus_distance: focus,
+        };
+        if self.lights.is_empty() && self.shapes.iter().all(|s| s.emission.is_none()) {
+            self.warnings.push("the scene has no lights; it renders black".into());
+        }
+        let integrator = IntegratorDesc { max_depth: Some(self.max_depth.unwrap_or(6)), ..Default::default() };
+        let desc = SceneDesc {
+            camera,
+            film: FilmDesc { width, height, filter: FilterDesc::Box },
+            integrator,
+            sampler: SamplerDesc { spp: self.spp.unwrap_or(16), seed: 0 },
+            shapes: self.shapes,
+            lights: self.lights,
+        };
+        Ok(crate::LoadedScene { desc, warnings: self.warnings })
+    }
+}

@@ -1,0 +1,138 @@
+//! The pbrt-v4 loader on small hand-written files: transforms and attributes, materials,
+//! shapes, lights, the camera's handedness, includes, and errors with file:line:column.
+
+mod common;
+
+use common::temp_dir;
+use glam::Vec3;
+use lightpath::color::Rgb;
+use lightpath::scene::{BsdfDesc, FovAxis, LightDesc, SceneDesc};
+use lightpath::texture::Texture;
+use lightpath_scene::{load_scene, ErrorKind, LoadError};
+
+fn write(tag: &str, text: &str) -> std::path::PathBuf {
+    let dir = temp_dir(tag);
+    let path = dir.join("scene.pbrt");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn load(tag: &str, text: &str) -> (SceneDesc, Vec<String>) {
+    let loaded = load_scene(&write(tag, text), &[]).unwrap_or_else(|e| panic!("{e}"));
+    (loaded.desc, loaded.warnings)
+}
+
+fn fail(tag: &str, text: &str) -> LoadError {
+    load_scene(&write(tag, text), &[]).unwrap_err()
+}
+
+const TRIANGLE: &str = r#"Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]"#;
+
+#[test]
+fn camera_film_sampler_integrator() {
+    let (d, warnings) = load(
+        "camera",
+        &format!(
+            r#"LookAt 0 0 -5  0 0 0  0 1 0
+Camera "perspective" "float fov" [30]
+Film "rgb" "integer xresolution" [200] "integer yresolution" 100 "string filename" "x.exr"
+Sampler "halton" "integer pixelsamples" 8
+Integrator "bdpt" "integer maxdepth" [3]
+WorldBegin
+{TRIANGLE}"#
+        ),
+    );
+    assert_eq!((d.film.width, d.film.height, d.sampler.spp), (200, 100, 8));
+    assert_eq!(d.integrator.max_depth, Some(4), "pbrt's 3 bounces are 4 segments");
+    assert!((d.camera.fov_degrees - 30.0).abs() < 1e-6 && d.camera.fov_axis == FovAxis::Smaller);
+    let c = d.camera.to_world;
+    assert!((c.transform_point3(Vec3::ZERO) - Vec3::new(0.0, 0.0, -5.0)).length() < 1e-5);
+    assert!((c.transform_vector3(Vec3::Z) - Vec3::Z).length() < 1e-5, "looks along +z");
+    // pbrt's image right is world +x here (left-handed camera): Mitsuba's camera +X (image
+    // left) must map to world −x.
+    assert!((c.transform_vector3(Vec3::X) + Vec3::X).length() < 1e-5, "{:?}", c.transform_vector3(Vec3::X));
+    assert!(warnings.iter().any(|w| w.contains("bdpt")), "{warnings:?}");
+}
+
+#[test]
+fn attributes_transforms_materials_and_lights() {
+    let text = format!(
+        r#"WorldBegin
+MakeNamedMaterial "gold" "string type" "conductor" "rgb eta" [0.2 0.4 1.1] "rgb k" [3 2.4 1.8] "float roughness" 0.04
+MakeNamedMaterial "glass" "string type" "dielectric" "float eta" 1.33
+AttributeBegin
+  Translate 10 0 0
+  Scale 2 2 2
+  NamedMaterial "gold"
+  {TRIANGLE}
+AttributeEnd
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [1 2 3] "float scale" 2
+  Rotate 90 0 0 1
+  Material "diffuse" "rgb reflectance" [0.1 0.2 0.3]
+  {TRIANGLE}
+AttributeEnd
+NamedMaterial "glass"
+ReverseOrientation
+{TRIANGLE}
+LightSource "point" "rgb I" [5 5 5] "point3 from" [1 2 3]
+LightSource "distant" "point3 from" [0 0 0] "point3 to" [0 -1 0] "rgb L" [1 1 1]
+LightSource "infinite" "rgb L" [0.5 0.5 0.5]
+"#
+    );
+    let (d, _) = load("attrs", &text);
+    assert_eq!(d.shapes.len(), 3);
+    // Translate then scale: (1, 0, 0) → (12, 0, 0).
+    assert!((d.shapes[0].mesh.positions[1] - Vec3::new(12.0, 0.0, 0.0)).length() < 1e-6);
+    let BsdfDesc::RoughConductor(g) = &d.shapes[0].material.front else { panic!("{:?}", d.shapes[0].material) };
+    assert_eq!(g.alpha_u, Texture::value(0.2), "remaproughness: α = √0.04");
+    assert_eq!(g.eta, Rgb::new(0.2, 0.4, 1.1));
+    // The attribute block's transform and light do not leak.
+    assert!((d.shapes[1].mesh.positions[1] - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-6);
+    assert_eq!(d.shapes[1].emission, Some(Rgb::new(2.0, 4.0, 6.0)));
+    assert_eq!(
+        d.shapes[1].material.front,
+        BsdfDesc::Diffuse { reflectance: Texture::Constant(Rgb::new(0.1, 0.2, 0.3)) }
+    );
+    assert_eq!(d.shapes[2].emission, None);
+    assert!(matches!(&d.shapes[2].material.front, BsdfDesc::Dielectric(x) if x.int_ior == 1.33));
+    // ReverseOrientation flips the winding (the front face) of a mesh without normals.
+    assert_eq!(d.shapes[2].mesh.indices, vec![[0, 2, 1]]);
+    assert!(matches!(d.lights[0], LightDesc::Point { position, .. } if position == Vec3::new(1.0, 2.0, 3.0)));
+    assert!(matches!(d.lights[1], LightDesc::Directional { direction, .. } if (direction + Vec3::Y).length() < 1e-6));
+    assert_eq!(d.lights[2], LightDesc::Constant { radiance: Rgb::splat(0.5) });
+}
+
+#[test]
+fn front_faces_follow_vertex_normals_and_includes_resolve() {
+    let dir = temp_dir("pbrt-include");
+    std::fs::write(
+        dir.join("geometry.pbrt"),
+        r#"Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2] "normal N" [0 0 -1 0 0 -1 0 0 -1]"#,
+    )
+    .unwrap();
+    std::fs::write(dir.join("scene.pbrt"), "WorldBegin\nInclude \"geometry.pbrt\"\n").unwrap();
+    let d = load_scene(&dir.join("scene.pbrt"), &[]).unwrap().desc;
+    // Counter-clockwise winding faces +z, but the normals say −z: the winding is turned.
+    assert_eq!(d.shapes[0].mesh.indices, vec![[0, 2, 1]]);
+}
+
+#[test]
+fn errors_name_file_line_and_column() {
+    let e = fail("unknown", "WorldBegin\n  Frobnicate 1 2 3\n");
+    assert_eq!(e.kind, ErrorKind::Unsupported);
+    assert!(e.to_string().contains("scene.pbrt:2:3") && e.to_string().contains("Frobnicate"), "{e}");
+    let e = fail("string", "WorldBegin\nShape \"trianglemesh\n");
+    assert!(e.to_string().contains("scene.pbrt:2:7") && e.to_string().contains("unterminated"), "{e}");
+    let e = fail("number", "Translate 1 x 3\n");
+    assert!(e.to_string().contains("scene.pbrt:1:13"), "{e}");
+    let e = fail("named", "WorldBegin\nNamedMaterial \"nope\"\n");
+    assert!(e.to_string().contains("scene.pbrt:2:15") && e.to_string().contains("nope"), "{e}");
+    let e = fail("indices", &TRIANGLE.replace("[0 1 2]", "[0 1 7]"));
+    assert!(e.to_string().contains("indices"), "{e}");
+    let e = fail("include", "Include \"absent.pbrt\"\n");
+    assert_eq!(e.kind, ErrorKind::Io);
+    assert!(e.to_string().contains("absent.pbrt"), "{e}");
+    let e = fail("attr", "AttributeEnd\n");
+    assert!(e.to_string().contains("scene.pbrt:1:1"), "{e}");
+}
