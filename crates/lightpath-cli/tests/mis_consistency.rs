@@ -2,13 +2,16 @@
 //! their 8×8 block means agree within 4σ of the difference's standard error (Šidák-free 4σ
 //! over 16 blocks × 3 channels × 2 pairs, so a mismatched pdf between the two MIS weights, or
 //! a missing pmf, shows up as a biased strategy). MIS has the smallest mean variance. Power and
-//! uniform light selection agree the same way.
+//! uniform light selection agree the same way, and both again with checkerboard-textured
+//! lights.
 
 mod common;
 
 use common::*;
 use lightpath::film::Film;
-use lightpath::scene::{LightSampler, Strategy};
+use lightpath::scene::{LightSampler, SceneDesc, Strategy};
+use lightpath::texture::{BitmapTexture, FilterType, Texture, UvTransform, WrapMode};
+use std::sync::Arc;
 
 /// A floor lit by a small, bright light high up (hard for BSDF sampling) and a large, dim one
 /// close to the floor and tilted (hard for light sampling), seen from straight above so that
@@ -42,7 +45,10 @@ fn render_with(strategy: Strategy) -> Film {
 }
 
 fn render_with_sampler(scene: &str, strategy: Strategy, light_sampler: LightSampler, spp: u32) -> Film {
-    let mut desc = load_str(scene);
+    render_desc_with(load_str(scene), strategy, light_sampler, spp)
+}
+
+fn render_desc_with(mut desc: SceneDesc, strategy: Strategy, light_sampler: LightSampler, spp: u32) -> Film {
     desc.sampler.spp = spp;
     desc.integrator.strategy = strategy;
     desc.integrator.light_sampler = light_sampler;
@@ -79,9 +85,62 @@ fn block_z(a: &Film, b: &Film) -> Vec<f64> {
 
 #[test]
 fn strategies_agree_and_mis_has_least_variance() {
-    let mis = render_with(Strategy::Mis);
-    let light = render_with(Strategy::LightOnly);
-    let bsdf = render_with(Strategy::BsdfOnly);
+    assert_strategies_agree(SCENE);
+}
+
+/// The same with both lights' radiance a checkerboard (stretched 3:1 along u, so that a
+/// swapped or mirrored uv changes the pattern): the radiance `sample_li` reads at a sampled
+/// point and the one a BSDF ray reads where it hits the light are the same texel, or the
+/// strategies disagree.
+#[test]
+fn strategies_agree_under_textured_lights() {
+    let checker = |c0: &str, c1: &str| {
+        format!(
+            r#"<texture type="checkerboard" name="radiance"><rgb name="color0" value="{c0}"/><rgb name="color1" value="{c1}"/>
+               <transform name="to_uv"><scale x="3" y="1"/></transform></texture>"#
+        )
+    };
+    let scene = SCENE
+        .replace(r#"<rgb name="radiance" value="20"/>"#, &checker("40", "2"))
+        .replace(r#"<rgb name="radiance" value="0.5, 1, 2"/>"#, &checker("1, 2, 4", "0.05, 0.1, 0"));
+    assert_eq!(scene.matches("checkerboard").count(), 2);
+    assert_strategies_agree(&scene);
+}
+
+/// A light whose radiance is a texture of one colour renders as the untextured light, to
+/// rounding, with the same random numbers: the texture is read at hits and at light samples,
+/// and power-proportional light selection uses its average.
+#[test]
+fn constant_textured_lights_render_as_untextured() {
+    let plain = load_str(SCENE);
+    let mut textured = plain.clone();
+    for s in &mut textured.shapes {
+        if let Some(Texture::Constant(c)) = s.emission {
+            let texels = [c.r, c.g, c.b].repeat(4);
+            let b = BitmapTexture::new(2, 2, 3, texels, FilterType::Bilinear, WrapMode::Repeat, UvTransform::IDENTITY);
+            s.emission = Some(Texture::Bitmap(Arc::new(b.unwrap())));
+        }
+    }
+    assert_eq!(textured.shapes.iter().filter(|s| matches!(s.emission, Some(Texture::Bitmap(_)))).count(), 2);
+    for strategy in [Strategy::Mis, Strategy::LightOnly, Strategy::BsdfOnly] {
+        let a = render_desc_with(plain.clone(), strategy, LightSampler::Power, 16);
+        let b = render_desc_with(textured.clone(), strategy, LightSampler::Power, 16);
+        for (pa, pb) in a.pixels.iter().zip(&b.pixels) {
+            for c in 0..3 {
+                let (x, y) = (pa.mean()[c], pb.mean()[c]);
+                assert!((x - y).abs() <= 1e-5 * x.abs().max(1e-3), "{strategy:?}: {x} vs {y}");
+            }
+        }
+    }
+}
+
+/// Light-only, BSDF-only and MIS renders of `scene` agree block by block within 4σ, and MIS
+/// has the least variance.
+fn assert_strategies_agree(scene: &str) {
+    let render = |strategy| render_with_sampler(scene, strategy, LightSampler::Uniform, 256);
+    let mis = render(Strategy::Mis);
+    let light = render(Strategy::LightOnly);
+    let bsdf = render(Strategy::BsdfOnly);
     for (name, other) in [("light-only", &light), ("bsdf-only", &bsdf)] {
         let zs = block_z(&mis, other);
         let worst = zs.iter().fold(0f64, |m, z| m.max(z.abs()));

@@ -84,7 +84,8 @@ enum Bsdf {
 
 #[derive(Clone, Debug)]
 enum Emitter {
-    Area(Rgb),
+    /// The radiance of an `area` emitter, a colour or a texture.
+    Area(Texture),
     Constant(Rgb),
     /// Any other emitter not attached to a shape (envmap, point, spot, directional).
     Other(LightDesc),
@@ -1159,19 +1160,25 @@ impl Loader {
         let p = self.plugin(e)?;
         let x = match p.ty.as_str() {
             "area" | "constant" => {
-                if let Some(o) = p.objects.first() {
+                // Mitsuba's area radiance may be a texture (read at the surface's uv); a constant
+                // environment's may not.
+                let area = p.ty == "area";
+                let is_radiance_texture = |o: &&Elem| {
+                    area && matches!(o.tag.as_str(), "texture" | "ref") && o.attr_value("name") == Some("radiance")
+                };
+                if let Some(o) = p.objects.iter().find(|o| !is_radiance_texture(o)) {
                     if o.tag == "texture" {
                         return Err(texture_unsupported(o));
                     }
                     return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
                 }
-                let radiance = self.color_value(&p, "radiance", true, 1.0)?;
-                p.props.finish(&["radiance"])?;
-                if p.ty == "area" {
-                    Emitter::Area(radiance)
+                let x = if area {
+                    Emitter::Area(self.color(&p, "radiance", true, 1.0)?)
                 } else {
-                    Emitter::Constant(radiance)
-                }
+                    Emitter::Constant(self.color_value(&p, "radiance", true, 1.0)?)
+                };
+                p.props.finish(&["radiance"])?;
+                x
             }
             "envmap" | "point" | "spot" | "directional" => Emitter::Other(self.light(&p)?),
             other => {

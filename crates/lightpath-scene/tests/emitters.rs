@@ -193,3 +193,52 @@ fn scene_with_several_emitters() {
     );
     assert!(Scene::new(d).is_err());
 }
+
+/// A textured area radiance reads the same texel where a ray hits the light as at the point
+/// `sample_li` picks there, for the three ways shapes get uvs (a rectangle's vertex uvs, the
+/// barycentric fallback of the tessellated disk, the sphere's analytic map), and `pdf_li` at
+/// the hit is the pdf of the sample: the two halves of MIS see one emitter. The checkerboard
+/// is stretched along u so that a swapped or mirrored uv shows. A sample within float
+/// rounding of a square's or a triangle's edge may be hit on the other side of it, hence the
+/// 1% allowance.
+#[test]
+fn textured_area_radiance_agrees_between_hits_and_samples() {
+    use lightpath::light::Light;
+    use lightpath::math::{Ray, Vec2};
+    let checker = r#"<texture type="checkerboard" name="radiance"><rgb name="color0" value="1, 2, 3"/>
+        <rgb name="color1" value="0.5"/><transform name="to_uv"><scale x="3" y="1"/></transform></texture>"#;
+    let d = load_in(
+        Path::new("."),
+        &format!(
+            r#"<shape type="rectangle"><transform name="to_world"><translate z="-2"/></transform>
+                   <emitter type="area">{checker}</emitter></shape>
+               <shape type="disk"><transform name="to_world"><rotate x="1" angle="180"/><translate z="2"/></transform>
+                   <emitter type="area">{checker}</emitter></shape>
+               <shape type="sphere"><point name="center" x="3" y="0" z="0"/><float name="radius" value="0.5"/>
+                   <emitter type="area">{checker}</emitter></shape>"#
+        ),
+    );
+    let scene = Scene::new(d).unwrap();
+    assert_eq!(scene.lights().len(), 3);
+    let n = 4000;
+    for (id, light) in scene.lights().iter().enumerate() {
+        let Light::Area(light) = light else { panic!("{light:?}") };
+        let (mut sampled, mut disagreements) = (0, 0);
+        for i in 0..n {
+            let u = Vec2::new((i as f32 + 0.5) / n as f32, (i as f32 * 0.618_034).fract());
+            // The sphere's far side faces away from the origin and is not sampled.
+            let Some(ls) = light.sample_li(Vec3::ZERO, u) else { continue };
+            sampled += 1;
+            let hit = scene.intersect(&Ray::new(Vec3::ZERO, ls.wi), f32::INFINITY).unwrap();
+            assert_eq!(scene.area_light(&hit).map(|(i, _)| i as usize), Some(id));
+            let le = light.l(&scene.texture_context(&hit), hit.n_geometric, -ls.wi);
+            let pdf = light.pdf_li(Vec3::ZERO, hit.p, hit.n_geometric);
+            disagreements += usize::from(le != ls.radiance || (pdf - ls.pdf).abs() > 1e-3 * ls.pdf);
+        }
+        assert!(sampled >= n / 3, "light {id}: only {sampled} of {n} samples");
+        assert!(
+            disagreements * 100 <= sampled,
+            "light {id}: {disagreements} of {sampled} samples disagree with the hit"
+        );
+    }
+}

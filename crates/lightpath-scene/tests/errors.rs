@@ -55,10 +55,16 @@ fn unsupported_textures() {
         e.to_string().contains("unsupported texture type \"mesh_attribute\" (supported: bitmap, checkerboard)"),
         "{e}"
     );
-    // Emitted radiance takes no texture.
+    // A constant environment's radiance takes no texture, nor does an area light anything but
+    // its radiance.
     let e = err(&scene("<emitter type=\"constant\"><texture name=\"radiance\" type=\"checkerboard\"/></emitter>"));
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert!(e.to_string().contains("takes no texture"), "{e}");
+    let e = err(&scene(
+        "<shape type=\"rectangle\"><emitter type=\"area\">\n<texture name=\"intensity\" type=\"checkerboard\"/></emitter></shape>",
+    ));
+    assert_eq!((e.kind, line_col(&e).0), (ErrorKind::Unsupported, 4));
+    assert!(e.to_string().contains("for \"intensity\": this parameter takes no texture"), "{e}");
 }
 
 #[test]

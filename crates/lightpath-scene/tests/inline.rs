@@ -164,7 +164,11 @@ fn environment_and_area_emitters() {
         ]
     );
     assert!(lightpath::scene::Scene::new(d.clone()).is_err());
-    assert_eq!(d.shapes[0].emission, Some(Rgb::WHITE), "area radiance defaults to 1");
+    assert_eq!(
+        d.shapes[0].emission.as_ref().and_then(Texture::constant),
+        Some(Rgb::WHITE),
+        "area radiance defaults to 1"
+    );
 }
 
 fn to_world_of(ops: &str) -> Mat4 {
@@ -251,10 +255,18 @@ fn spectra() {
     // The equal-energy spectrum E has XYZ ≈ (1, 1, 1) after the ∫ȳ normalization, so its sRGB is
     // the first row sums of the XYZ→sRGB matrix: (1.2048, 0.9483, 0.9089), a touch low because
     // Mitsuba's 1000-sample sum covers 470·999/1000 nm.
-    assert!(close(d.shapes[0].emission.unwrap(), [1.2048, 0.9483, 0.9089], 0.01), "{:?}", d.shapes[0].emission);
+    assert!(
+        close(d.shapes[0].emission.as_ref().and_then(Texture::constant).unwrap(), [1.2048, 0.9483, 0.9089], 0.01),
+        "{:?}",
+        d.shapes[0].emission.as_ref().and_then(Texture::constant)
+    );
     // Uniform spectra: grey for reflectances, E white (value × row sums) for emitters.
     assert_eq!(refl(&d, 1), Rgb::splat(0.3));
-    assert!(close(d.shapes[1].emission.unwrap(), [2.0 * 1.204794, 2.0 * 0.948291, 2.0 * 0.908916], 1e-5));
+    assert!(close(
+        d.shapes[1].emission.as_ref().and_then(Texture::constant).unwrap(),
+        [2.0 * 1.204794, 2.0 * 0.948291, 2.0 * 0.908916],
+        1e-5
+    ));
     // Mitsuba integrates only over the listed range: 500–600 nm of a 0.5 reflectance is a dim green,
     // not grey. Luminance ≈ 0.5 · ∫₅₀₀⁶⁰⁰ ȳ / ∫ ȳ ≈ 0.5 · 80.9 / 106.75 ≈ 0.379 (trapezoid over the
     // 5 nm ȳ table; D65 is nearly flat there).

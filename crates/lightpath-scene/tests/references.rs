@@ -4,6 +4,7 @@ mod common;
 use common::*;
 use lightpath::color::Rgb;
 use lightpath::scene::{FilterDesc, FovAxis};
+use lightpath::texture::Texture;
 use lightpath_scene::load_scene;
 
 macro_rules! refs_or_skip {
@@ -47,7 +48,7 @@ fn cornell_box() {
     assert_eq!(tris, vec![26, 2, 2, 2]);
     assert!(d.shapes.iter().all(|s| s.mesh.normals.is_none()), "face_normals=true drops normals");
     let light = &d.shapes[3];
-    assert_eq!(light.emission, Some(Rgb::new(18.387, 13.9873, 6.75357)));
+    assert_eq!(light.emission.as_ref().and_then(Texture::constant), Some(Rgb::new(18.387, 13.9873, 6.75357)));
     assert!(light.name.contains("scene.xml:") && light.name.contains("light.obj"), "{}", light.name);
     assert!(d.shapes[..3].iter().all(|s| s.emission.is_none()));
     // twosided diffuse
@@ -89,7 +90,7 @@ fn furnace_inside() {
     assert_eq!(d.shapes.len(), 1);
     let sh = &d.shapes[0];
     assert_eq!(sh.mesh.triangle_count(), 20480);
-    assert_eq!(sh.emission, Some(Rgb::splat(0.5)));
+    assert_eq!(sh.emission.as_ref().and_then(Texture::constant), Some(Rgb::splat(0.5)));
     assert_eq!(sh.material.back, None, "diffuse without twosided is one-sided");
     assert_eq!(
         sh.material.front,

@@ -36,6 +36,19 @@ pub struct SurfaceHit {
     pub triangle: u32,
 }
 
+/// Mitsuba's `sphere` texture coordinates of a point in the unit sphere's object space:
+/// (φ/2π, θ/π), φ ∈ [0, 2π) about +z from +x, θ from +z.
+pub fn sphere_uv(local: Vec3) -> Vec2 {
+    use std::f32::consts::PI;
+    let r = local.length().max(f32::MIN_POSITIVE);
+    let mut phi = local.y.atan2(local.x);
+    if phi < 0.0 {
+        phi += 2.0 * PI;
+    }
+    let theta = (local.z / r).clamp(-1.0, 1.0).acos();
+    Vec2::new(phi / (2.0 * PI), theta / PI)
+}
+
 /// Fraction of a shadow ray's length left unchecked at its far end, so the light's own
 /// surface (already offset toward the ray) is never reported as an occluder.
 pub const SHADOW_EPSILON: f32 = 1e-4;

@@ -4,5 +4,5 @@ mod interaction;
 mod mesh;
 pub mod triangle;
 
-pub use interaction::{offset_ray_origin, triangle_tangents, SurfaceHit, SHADOW_EPSILON};
+pub use interaction::{offset_ray_origin, sphere_uv, triangle_tangents, SurfaceHit, SHADOW_EPSILON};
 pub use mesh::TriangleMesh;

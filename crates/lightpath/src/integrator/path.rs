@@ -122,7 +122,7 @@ impl PathIntegrator {
 
             // ---- 3. Emission at the hit, MIS-weighted against light sampling ----
             if let Some((id, light)) = scene.area_light(&hit).filter(|_| !(self.hide_emitters && depth == 0)) {
-                let le = light.l(hit.n_geometric, wo);
+                let le = light.l(&scene.texture_context(&hit), hit.n_geometric, wo);
                 if !le.is_black() {
                     let w = self
                         .emission_weight(&prev, || scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric));

@@ -1,12 +1,35 @@
 //! Diffuse area emission from a triangle mesh, sampled uniformly by area.
+//!
+//! The radiance may be a texture, evaluated at the surface point's uv both where a ray hits
+//! the light and at the points `sample_li` picks. Mitsuba 3 (`src/emitters/area.cpp`) samples
+//! a spatially varying radiance differently: it draws a uv from the texture's own
+//! distribution and maps it onto the shape through the inverse of its uv parameterisation,
+//! which needs a one-to-one uv map (an unmapped or tiled region would never be sampled).
+//! lightpath keeps uniform area sampling for every radiance: the same expectation for any uv
+//! layout, and the pdf stays the one `pdf_li` gives the MIS weight of emission found by BSDF
+//! rays. The price is more variance than Mitsuba's under high-contrast textures.
 
 use super::{LightSample, ShadowTarget};
 use crate::color::Rgb;
-use crate::geometry::offset_ray_origin;
 use crate::geometry::triangle::triangle_position_error;
-use crate::math::{Vec2, Vec3};
+use crate::geometry::{offset_ray_origin, sphere_uv};
+use crate::math::{Mat4, Vec2, Vec3};
 use crate::sampling::{area_to_solid_angle_pdf, sample_uniform_triangle, Distribution1D};
+use crate::texture::{Texture, TextureContext};
 use std::f32::consts::PI;
+
+/// How a point of the light's surface gets its texture coordinates: the rules of
+/// [`Scene::intersect`](crate::scene::Scene::intersect), so a textured radiance reads the
+/// same texel whether a ray hits the point or `sample_li` picks it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SurfaceUv {
+    /// The barycentrics (b1, b2), Mitsuba's fallback for meshes without uvs.
+    Barycentric,
+    /// Interpolated corner uvs, one triple per triangle.
+    Vertex(Vec<[Vec2; 3]>),
+    /// Mitsuba's analytic sphere parameterisation; the matrix is world to object.
+    Sphere(Mat4),
+}
 
 /// A mesh that emits `radiance` from its front faces (Mitsuba: counter-clockwise side).
 #[derive(Clone, Debug)]
@@ -15,16 +38,21 @@ pub struct AreaLight {
     /// Triangle selection in proportion to area.
     by_area: Distribution1D,
     area: f32,
-    radiance: Rgb,
+    radiance: Texture,
+    uv: SurfaceUv,
 }
 
 impl AreaLight {
-    /// The light of a mesh given as triangles; `None` when its total area is zero.
-    pub fn new(triangles: Vec<[Vec3; 3]>, radiance: Rgb) -> Option<AreaLight> {
+    /// The light of a mesh given as triangles, with texture coordinates from `uv` (read only
+    /// where `radiance` varies); `None` when its total area is zero.
+    pub fn new(triangles: Vec<[Vec3; 3]>, radiance: Texture, uv: SurfaceUv) -> Option<AreaLight> {
         let areas: Vec<f32> = triangles.iter().map(|t| 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length()).collect();
         let by_area = Distribution1D::new(&areas)?;
         let area = areas.iter().map(|&a| a as f64).sum::<f64>() as f32;
-        Some(AreaLight { triangles, by_area, area, radiance })
+        if let SurfaceUv::Vertex(uvs) = &uv {
+            assert_eq!(uvs.len(), triangles.len(), "one uv triple per triangle");
+        }
+        Some(AreaLight { triangles, by_area, area, radiance, uv })
     }
 
     /// Total surface area.
@@ -32,13 +60,30 @@ impl AreaLight {
         self.area
     }
 
-    /// Emitted radiance toward `w` from a point with geometric normal `n`: front faces only.
-    pub fn l(&self, n: Vec3, w: Vec3) -> Rgb {
+    /// Emitted radiance toward `w` from the point of `ctx` with geometric normal `n`: front
+    /// faces only.
+    pub fn l(&self, ctx: &TextureContext, n: Vec3, w: Vec3) -> Rgb {
         if n.dot(w) > 0.0 {
-            self.radiance
+            self.radiance.eval(ctx)
         } else {
             Rgb::BLACK
         }
+    }
+
+    /// The radiance at barycentrics `b` of triangle `i` (at the point `q`).
+    fn radiance_at(&self, i: usize, b: [f32; 3], q: Vec3) -> Rgb {
+        if let Texture::Constant(c) = self.radiance {
+            return c;
+        }
+        let uv = match &self.uv {
+            SurfaceUv::Barycentric => Vec2::new(b[1], b[2]),
+            SurfaceUv::Vertex(uvs) => {
+                let [a, c, d] = uvs[i];
+                b[0] * a + b[1] * c + b[2] * d
+            }
+            SurfaceUv::Sphere(to_object) => sphere_uv(to_object.transform_point3(q)),
+        };
+        self.radiance.eval(&TextureContext::at_uv(uv))
     }
 
     /// A point chosen uniformly on the surface (pdf 1/area), converted to a direction from `p`.
@@ -62,7 +107,8 @@ impl AreaLight {
         let pdf = area_to_solid_angle_pdf(1.0 / self.area, dist_sq, cos_light);
         let err = triangle_position_error(p0, p1, p2, b[0], b[1], b[2]);
         let target = offset_ray_origin(q, err, n, -wi);
-        Some(LightSample { radiance: self.radiance, wi, pdf, target: ShadowTarget::Point(target), delta: false })
+        let radiance = self.radiance_at(i, b, q);
+        Some(LightSample { radiance, wi, pdf, target: ShadowTarget::Point(target), delta: false })
     }
 
     /// Solid-angle pdf of `sample_li` from `p` producing the point `q` with geometric normal `n`.
@@ -79,9 +125,10 @@ impl AreaLight {
         area_to_solid_angle_pdf(1.0 / self.area, dist_sq, cos_light)
     }
 
-    /// Power of a Lambertian emitter: π · area · radiance.
+    /// Power of a Lambertian emitter: π · area · radiance, with a textured radiance's mean
+    /// over its uv domain (exact when the uv map covers the unit square evenly).
     pub fn power(&self) -> f32 {
-        PI * self.area * self.radiance.average()
+        PI * self.area * self.radiance.average().average()
     }
 }
 
@@ -94,6 +141,10 @@ mod tests {
 
     /// Chi-square tests in this module (Šidák family size).
     const FAMILY: usize = 3;
+
+    fn white() -> Texture {
+        Texture::value(1.0)
+    }
 
     /// A parallelogram around `c` with half-edges `a` and `b`; its normal is `b × a`.
     fn quad(c: Vec3, a: Vec3, b: Vec3) -> [[Vec3; 3]; 2] {
@@ -128,7 +179,7 @@ mod tests {
     #[test]
     fn sample_li_chi2_facing_quad() {
         let tris = quad(Vec3::new(0.2, 0.0, 1.0), Vec3::new(0.0, 0.5, 0.0), Vec3::new(0.7, 0.0, 0.0));
-        let light = AreaLight::new(tris.to_vec(), Rgb::splat(1.0)).unwrap();
+        let light = AreaLight::new(tris.to_vec(), white(), SurfaceUv::Barycentric).unwrap();
         check("area_light_facing_quad", &light, Vec3::ZERO);
     }
 
@@ -146,7 +197,7 @@ mod tests {
                 t.swap(1, 2);
             }
         }
-        let light = AreaLight::new(tris, Rgb::splat(1.0)).unwrap();
+        let light = AreaLight::new(tris, white(), SurfaceUv::Barycentric).unwrap();
         check("area_light_two_quads_grazing", &light, Vec3::ZERO);
     }
 
@@ -155,7 +206,7 @@ mod tests {
     fn sample_li_chi2_large_and_close() {
         // Normal (3, 0, 0) × (0, 3, 0) ∝ −z: facing down, toward the origin.
         let tris = quad(Vec3::new(0.0, 0.0, 0.1), Vec3::new(0.0, 3.0, 0.0), Vec3::new(3.0, 0.0, 0.0)).to_vec();
-        let light = AreaLight::new(tris, Rgb::splat(1.0)).unwrap();
+        let light = AreaLight::new(tris, white(), SurfaceUv::Barycentric).unwrap();
         check("area_light_large_close", &light, Vec3::ZERO);
     }
 
@@ -163,18 +214,19 @@ mod tests {
     #[test]
     fn back_faces_do_not_emit() {
         let tris = quad(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.5, 0.0, 0.0), Vec3::new(0.0, 0.5, 0.0));
-        let light = AreaLight::new(tris.to_vec(), Rgb::splat(2.0)).unwrap();
+        let light = AreaLight::new(tris.to_vec(), Texture::value(2.0), SurfaceUv::Barycentric).unwrap();
         // The quad's normal is +z: the origin, below it, sees its back.
         assert!((0..100).all(|i| light.sample_li(Vec3::ZERO, Vec2::new(i as f32 / 100.0, 0.3)).is_none()));
         assert!(light.sample_li(Vec3::new(0.0, 0.0, 2.0), Vec2::splat(0.4)).is_some());
-        assert!(light.l(Vec3::Z, Vec3::Z) == Rgb::splat(2.0) && light.l(Vec3::Z, -Vec3::Z).is_black());
+        let ctx = TextureContext::default();
+        assert!(light.l(&ctx, Vec3::Z, Vec3::Z) == Rgb::splat(2.0) && light.l(&ctx, Vec3::Z, -Vec3::Z).is_black());
     }
 
     /// sample_li's pdf and radiance agree with pdf_li and l at the sampled point.
     #[test]
     fn sample_matches_pdf_li() {
         let tris = quad(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.5, 0.0), Vec3::new(0.5, 0.0, 0.0));
-        let light = AreaLight::new(tris.to_vec(), Rgb::splat(1.0)).unwrap();
+        let light = AreaLight::new(tris.to_vec(), white(), SurfaceUv::Barycentric).unwrap();
         for i in 0..64 {
             let u = Vec2::new((i % 8) as f32 / 8.0 + 0.01, (i / 8) as f32 / 8.0 + 0.02);
             let s = light.sample_li(Vec3::ZERO, u).unwrap();

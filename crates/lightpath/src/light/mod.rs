@@ -13,7 +13,7 @@ mod envmap;
 mod point;
 mod spot;
 
-pub use area::AreaLight;
+pub use area::{AreaLight, SurfaceUv};
 pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::{EnvImage, EnvmapLight};

@@ -56,7 +56,7 @@ fn shape(name: &str, mesh: TriangleMesh, reflectance: Rgb, emission: Option<Rgb>
         name: format!("cornell box {name}"),
         mesh,
         material: MaterialDesc::two_sided(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) }),
-        emission,
+        emission: emission.map(Texture::Constant),
     }
 }
 

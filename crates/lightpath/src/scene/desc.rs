@@ -295,6 +295,7 @@ pub struct ShapeDesc {
     pub mesh: TriangleMesh,
     /// Surface material.
     pub material: MaterialDesc,
-    /// Radiance emitted from the front faces (Mitsuba `area` emitter), if any.
-    pub emission: Option<Rgb>,
+    /// Radiance emitted from the front faces (Mitsuba `area` emitter), if any: a colour or a
+    /// texture looked up at the surface's uv.
+    pub emission: Option<Texture>,
 }

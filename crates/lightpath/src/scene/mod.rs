@@ -13,9 +13,9 @@ use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
 use crate::geometry::triangle::{triangle_position_error, TriangleHit};
-use crate::geometry::triangle_tangents;
+use crate::geometry::{sphere_uv, triangle_tangents};
 use crate::geometry::{SurfaceHit, TriangleMesh};
-use crate::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, SpotLight};
+use crate::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, SpotLight, SurfaceUv};
 use crate::math::{Aabb, Mat4, Ray, Vec2, Vec3};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
@@ -169,12 +169,7 @@ fn sphere_parameterization(p: Vec3, to_object: &Mat4, to_world: &Mat4, n_mesh: V
     use std::f32::consts::PI;
     let local = to_object.transform_point3(p);
     let r = local.length().max(f32::MIN_POSITIVE);
-    let mut phi = local.y.atan2(local.x);
-    if phi < 0.0 {
-        phi += 2.0 * PI;
-    }
-    let theta = (local.z / r).clamp(-1.0, 1.0).acos();
-    let uv = Vec2::new(phi / (2.0 * PI), theta / PI);
+    let uv = sphere_uv(local);
     let r_xy = (local.x * local.x + local.y * local.y).sqrt();
     let (cos_phi, sin_phi) = if r_xy > 0.0 { (local.x / r_xy, local.y / r_xy) } else { (1.0, 0.0) };
     let dpdu = to_world.transform_vector3(Vec3::new(-local.y, local.x, 0.0) * (2.0 * PI));
@@ -189,6 +184,19 @@ fn sphere_parameterization(p: Vec3, to_object: &Mat4, to_world: &Mat4, n_mesh: V
         n
     };
     (uv, dpdu, dpdv, n)
+}
+
+/// Where an emitting shape's texture coordinates come from, as `surface_hit` finds them
+/// (irrelevant, and not copied, for a constant radiance).
+fn area_light_uv(s: &ShapeDesc, constant: bool) -> SurfaceUv {
+    match (s.parameterization, &s.mesh.uvs) {
+        _ if constant => SurfaceUv::Barycentric,
+        (Parameterization::Sphere { to_world }, _) => SurfaceUv::Sphere(to_world.inverse()),
+        (Parameterization::Mesh, Some(uvs)) => SurfaceUv::Vertex(
+            s.mesh.indices.iter().map(|&[a, b, c]| [uvs[a as usize], uvs[b as usize], uvs[c as usize]]).collect(),
+        ),
+        (Parameterization::Mesh, None) => SurfaceUv::Barycentric,
+    }
 }
 
 impl Scene {
@@ -325,10 +333,11 @@ impl Scene {
             }
             let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
             let mut light = None;
-            if let Some(radiance) = s.emission {
-                check_rgb(&format!("{}: radiance", s.name), radiance, None)?;
-                if !radiance.is_black() {
-                    if let Some(l) = AreaLight::new(tris.clone(), radiance) {
+            if let Some(radiance) = s.emission.clone() {
+                check_texture(&format!("{}: radiance", s.name), &radiance, None)?;
+                if radiance.max_value() > 0.0 {
+                    let uv = area_light_uv(&s, radiance.constant().is_some());
+                    if let Some(l) = AreaLight::new(tris.clone(), radiance, uv) {
                         light = Some(lights.len() as u32);
                         lights.push(Light::Area(l));
                     }
@@ -566,7 +575,7 @@ mod tests {
             name: name.into(),
             mesh,
             material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
-            emission: Some(radiance),
+            emission: Some(Texture::Constant(radiance)),
         }
     }
 
