@@ -20,7 +20,7 @@ use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, LightSampler, MaterialDesc,
     Parameterization, Projection, SamplerDesc, SceneDesc, ShapeDesc, Strategy,
 };
-use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Texture, UvTransform, WrapMode};
+use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -169,6 +169,9 @@ fn ior_ratio(p: &Plugin, distinct: bool) -> Result<f32> {
     }
     Ok((int_ior / ext_ior) as f32)
 }
+
+/// The texture plugins the loader reads.
+const TEXTURE_TYPES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
 
 fn texture_unsupported(e: &Elem) -> LoadError {
     let ty = e.attr_value("type").unwrap_or("?");
@@ -1081,7 +1084,51 @@ impl Loader {
                 p.props.finish(&["color0", "color1", "to_uv"])?;
                 Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv }))
             }
-            other => return Err(unsupported_type(e, other, &["bitmap", "checkerboard"])),
+            "mesh_attribute" => {
+                if let Some(o) = p.objects.first() {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                let Some((name, prop)) = p.props.string("name")? else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs a \"name\" parameter", p.owner())));
+                };
+                // Mitsuba's rule for the name; of the attributes it reads from PLY files,
+                // lightpath keeps the colours.
+                let attribute = match name {
+                    "vertex_color" => MeshAttribute::VertexColor,
+                    "face_color" => MeshAttribute::FaceColor,
+                    n if n.starts_with("vertex_") || n.starts_with("face_") => {
+                        return Err(LoadError::unsupported(
+                            &prop.value_loc,
+                            format!("mesh attribute \"{n}\" is not supported (supported: vertex_color, face_color)"),
+                        ))
+                    }
+                    n => {
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            format!("mesh attribute name \"{n}\" must start with \"vertex_\" or \"face_\""),
+                        ))
+                    }
+                };
+                let scale = p.props.float_or("scale", 1.0)? as f32;
+                p.props.finish(&["name", "scale"])?;
+                Texture::MeshAttribute { attribute, scale }
+            }
+            "rawconstant" => {
+                if let Some(o) = p.objects.first() {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                // Mitsuba's `value`: a float or a 3D vector, used as given (no colour conversion).
+                let value = match p.props.get("value").map(|v| &v.value) {
+                    None => {
+                        return Err(LoadError::invalid(&e.loc, format!("{} needs a \"value\" parameter", p.owner())))
+                    }
+                    Some(Value::Vector(_) | Value::Point(_)) => p.props.point("value")?.expect("present").as_vec3(),
+                    Some(_) => Vec3::splat(p.props.float("value")?.expect("present") as f32),
+                };
+                p.props.finish(&["value"])?;
+                Texture::Constant(Rgb::new(value.x, value.y, value.z))
+            }
+            other => return Err(unsupported_type(e, other, TEXTURE_TYPES)),
         };
         self.register(e, Named::Texture(t.clone()))?;
         Ok(t)

@@ -242,3 +242,17 @@ fn textured_area_radiance_agrees_between_hits_and_samples() {
         );
     }
 }
+
+/// A light sample has no mesh attributes to read, so a `mesh_attribute` radiance (even nested
+/// in a checkerboard) is refused rather than rendered black from light samples only.
+#[test]
+fn mesh_attribute_radiance_is_refused() {
+    let d = load_in(
+        Path::new("."),
+        r#"<shape type="rectangle"><emitter type="area"><texture type="checkerboard" name="radiance">
+               <texture type="mesh_attribute" name="color0"><string name="name" value="vertex_color"/></texture>
+           </texture></emitter></shape>"#,
+    );
+    let e = Scene::new(d).unwrap_err();
+    assert!(e.to_string().contains("mesh_attribute texture as emitted radiance is not supported"), "{e}");
+}

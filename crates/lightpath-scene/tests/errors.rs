@@ -47,12 +47,14 @@ fn unknown_plugin_type_lists_supported() {
 #[test]
 fn unsupported_textures() {
     let e = err(&scene(
-        "<shape type=\"rectangle\"><bsdf type=\"diffuse\">\n<texture name=\"reflectance\" type=\"mesh_attribute\"/></bsdf></shape>",
+        "<shape type=\"rectangle\"><bsdf type=\"diffuse\">\n<texture name=\"reflectance\" type=\"volume\"/></bsdf></shape>",
     ));
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(line_col(&e).0, 4);
     assert!(
-        e.to_string().contains("unsupported texture type \"mesh_attribute\" (supported: bitmap, checkerboard)"),
+        e.to_string().contains(
+            "unsupported texture type \"volume\" (supported: bitmap, checkerboard, mesh_attribute, rawconstant)"
+        ),
         "{e}"
     );
     // A constant environment's radiance takes no texture, nor does an area light anything but

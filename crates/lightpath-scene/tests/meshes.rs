@@ -184,3 +184,47 @@ fn ply_errors() {
     assert_eq!(e.kind, ErrorKind::Parse);
     assert!(e.to_string().contains("short.ply") && e.to_string().contains("end of file"), "{e}");
 }
+
+/// An ASCII PLY quad and triangle with uchar vertex colours (`red green blue`) and float face
+/// colours (`r g b`).
+const COLORED_PLY: &str = "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n\
+    property uchar red\nproperty uchar green\nproperty uchar blue\n\
+    element face 2\nproperty list uchar int vertex_indices\nproperty float r\nproperty float g\nproperty float b\nend_header\n\
+    0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n0 1 0 10 20 30\n2 0 0 1 2 3\n\
+    4 0 1 2 3 0.25 0.5 0.75\n3 1 4 2 1 0 0.5\n";
+
+/// Vertex and face colours become Mitsuba's `vertex_color` and `face_color`: values as stored
+/// (Mitsuba 3.9.1 does not rescale uchar colours), one face colour per triangle of a fan, and
+/// both survive `flip_normals`.
+#[test]
+fn ply_vertex_and_face_colors() {
+    use lightpath::color::Rgb;
+    let dir = temp_dir("plycolor");
+    std::fs::write(dir.join("c.ply"), COLORED_PLY).unwrap();
+    for flip in [false, true] {
+        let m = load_shape(
+            &dir,
+            &format!(
+                r#"<shape type="ply"><string name="filename" value="c.ply"/><boolean name="flip_normals" value="{flip}"/></shape>"#
+            ),
+        )
+        .unwrap();
+        let vc = m.vertex_colors.as_ref().expect("vertex colours");
+        assert_eq!(
+            vc[..],
+            [
+                Rgb::new(255.0, 0.0, 0.0),
+                Rgb::new(0.0, 255.0, 0.0),
+                Rgb::new(0.0, 0.0, 255.0),
+                Rgb::new(10.0, 20.0, 30.0),
+                Rgb::new(1.0, 2.0, 3.0)
+            ]
+        );
+        let quad = Rgb::new(0.25, 0.5, 0.75);
+        assert_eq!(m.face_colors.as_deref(), Some(&[quad, quad, Rgb::new(1.0, 0.0, 0.5)][..]));
+    }
+    // Without the properties there are no colours.
+    std::fs::write(dir.join("plain.ply"), ply_bytes("ascii")).unwrap();
+    let m = load_shape(&dir, r#"<shape type="ply"><string name="filename" value="plain.ply"/></shape>"#).unwrap();
+    assert!(m.vertex_colors.is_none() && m.face_colors.is_none());
+}

@@ -229,3 +229,97 @@ fn crc32(data: &[u8]) -> u32 {
     }
     !crc
 }
+
+/// A PLY triangle whose vertices are red, green and blue (float colours) and whose face is
+/// (0.1, 0.2, 0.3).
+const RGB_TRIANGLE_PLY: &str = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+    property float red\nproperty float green\nproperty float blue\n\
+    element face 1\nproperty list uchar int vertex_indices\nproperty float red\nproperty float green\nproperty float blue\n\
+    end_header\n0 0 0 1 0 0\n1 0 0 0 1 0\n0 1 0 0 0 1\n3 0 1 2 0.1 0.2 0.3\n";
+
+/// `mesh_attribute` reads the hit's interpolated vertex colour (its barycentrics weigh the
+/// three corners) or its face colour, times `scale`.
+#[test]
+fn mesh_attribute_reads_vertex_and_face_colors_at_hits() {
+    use lightpath::math::{Ray, Vec3};
+    use lightpath::scene::Scene;
+    let dir = temp_dir("meshattr");
+    std::fs::write(dir.join("t.ply"), RGB_TRIANGLE_PLY).unwrap();
+    for (name, scale) in [("vertex_color", 0.5), ("face_color", 0.8)] {
+        let d = load(
+            &scene(&format!(
+                r#"<shape type="ply"><string name="filename" value="t.ply"/><bsdf type="diffuse">
+                   <texture type="mesh_attribute" name="reflectance"><string name="name" value="{name}"/>
+                   <float name="scale" value="{scale}"/></texture></bsdf></shape>"#
+            )),
+            &dir,
+        );
+        let tex = reflectance(&d, 0);
+        let scene = Scene::new(d).unwrap();
+        for (b1, b2) in [(0.2f32, 0.3f32), (0.6, 0.1), (0.05, 0.9)] {
+            let ray = Ray::new(Vec3::new(b1, b2, 1.0), -Vec3::Z);
+            let hit = scene.intersect(&ray, f32::INFINITY).unwrap();
+            let got = tex.eval(&scene.texture_context(&hit));
+            let want = if name == "vertex_color" { Rgb::new(1.0 - b1 - b2, b1, b2) } else { Rgb::new(0.1, 0.2, 0.3) };
+            let want = want * scale;
+            assert!(
+                (got - want).max_component().abs() < 1e-5 && (want - got).max_component() < 1e-5,
+                "{name}: {got:?} vs {want:?}"
+            );
+        }
+    }
+    // A mesh without the attribute reads black, as a constant would not.
+    let d = load(
+        &scene(
+            r#"<shape type="rectangle"><bsdf type="diffuse"><texture type="mesh_attribute" name="reflectance">
+                  <string name="name" value="vertex_color"/></texture></bsdf></shape>"#,
+        ),
+        &dir,
+    );
+    let tex = reflectance(&d, 0);
+    let scene = Scene::new(d).unwrap();
+    let hit = scene.intersect(&Ray::new(Vec3::new(0.1, 0.2, 1.0), -Vec3::Z), f32::INFINITY).unwrap();
+    assert!(tex.eval(&scene.texture_context(&hit)).is_black());
+}
+
+/// Mitsuba's parameter rules for `mesh_attribute` and `rawconstant`.
+#[test]
+fn mesh_attribute_and_rawconstant_parameters() {
+    let dir = Path::new(".");
+    let with = |tex: &str| diffuse_with(tex);
+    let e = load_err(
+        &with(r#"<texture type="mesh_attribute" name="reflectance"><string name="name" value="color"/></texture>"#),
+        dir,
+    );
+    assert_eq!(e.kind, ErrorKind::Invalid);
+    assert!(e.to_string().contains("must start with \"vertex_\" or \"face_\""), "{e}");
+    let e = load_err(
+        &with(
+            r#"<texture type="mesh_attribute" name="reflectance"><string name="name" value="vertex_weight"/></texture>"#,
+        ),
+        dir,
+    );
+    assert_eq!(e.kind, ErrorKind::Unsupported);
+    let e = load_err(&with(r#"<texture type="mesh_attribute" name="reflectance"/>"#), dir);
+    assert!(e.to_string().contains("needs a \"name\""), "{e}");
+    // rawconstant: a float or a 3D vector, nothing else, and required.
+    let d = load(
+        &with(
+            r#"<texture type="rawconstant" name="reflectance"><vector name="value" x="0.1" y="0.2" z="0.3"/></texture>"#,
+        ),
+        dir,
+    );
+    assert_eq!(reflectance(&d, 0), Texture::Constant(Rgb::new(0.1, 0.2, 0.3)));
+    let d = load(
+        &with(r#"<texture type="rawconstant" name="reflectance"><float name="value" value="0.7"/></texture>"#),
+        dir,
+    );
+    assert_eq!(reflectance(&d, 0), Texture::Constant(Rgb::splat(0.7)));
+    let e = load_err(&with(r#"<texture type="rawconstant" name="reflectance"/>"#), dir);
+    assert!(e.to_string().contains("needs a \"value\""), "{e}");
+    let e = load_err(
+        &with(r#"<texture type="rawconstant" name="reflectance"><rgb name="value" value="0.5"/></texture>"#),
+        dir,
+    );
+    assert_eq!(e.kind, ErrorKind::Invalid, "{e}");
+}

@@ -108,5 +108,5 @@ pub fn parse_obj(text: &str, file: &Path, flip_tex_coords: bool) -> Result<Trian
     let positions = keys.iter().map(|k| vs[k.0]).collect();
     let normals = keys.iter().all(|k| k.2.is_some()).then(|| keys.iter().map(|k| vns[k.2.unwrap()]).collect());
     let uvs = keys.iter().all(|k| k.1.is_some()).then(|| keys.iter().map(|k| vts[k.1.unwrap()]).collect());
-    Ok(TriangleMesh { positions, normals, uvs, indices })
+    Ok(TriangleMesh { positions, normals, uvs, indices, ..Default::default() })
 }

@@ -1,11 +1,15 @@
 //! Stanford PLY: `ascii`, `binary_little_endian` and `binary_big_endian`. Reads the `vertex`
 //! element (`x y z`, optional `nx ny nz`, texture coordinates as `u v`, `s t`,
 //! `texture_u texture_v` or `texture_s texture_t`) and the `face` element's `vertex_indices` /
-//! `vertex_index` list (polygons fan-triangulated). Other properties and elements are skipped
-//! according to their declared types.
+//! `vertex_index` list (polygons fan-triangulated), and colours of vertices and faces
+//! (`red green blue` or `r g b`) as Mitsuba 3's `vertex_color` and `face_color` attributes.
+//! Colour values are kept as stored, as Mitsuba 3.9.1 keeps them (it warns that integer
+//! colours, e.g. `uchar` 0–255, are not in [0, 1], and does not rescale them). Other
+//! properties and elements are skipped according to their declared types.
 
 use crate::error::{LoadError, Location, Result};
 use glam::{Vec2, Vec3};
+use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use std::path::Path;
 
@@ -59,6 +63,23 @@ struct Element {
     name: String,
     count: usize,
     props: Vec<Prop>,
+}
+
+impl Element {
+    /// The index of scalar property `n`.
+    fn find(&self, n: &str) -> Option<usize> {
+        self.props.iter().position(|p| matches!(p, Prop::Scalar(m, _) if m == n))
+    }
+    /// The indices of the colour properties, by either of the names Mitsuba reads.
+    fn color(&self) -> Option<[usize; 3]> {
+        [["red", "green", "blue"], ["r", "g", "b"]]
+            .iter()
+            .find_map(|[r, g, b]| Some([self.find(r)?, self.find(g)?, self.find(b)?]))
+    }
+}
+
+fn rgb_of(row: &[f64], c: [usize; 3]) -> Rgb {
+    Rgb::new(row[c[0]] as f32, row[c[1]] as f32, row[c[2]] as f32)
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -215,12 +236,18 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
     let mut normals: Option<Vec<Vec3>> = None;
     let mut uvs: Option<Vec<Vec2>> = None;
     let mut indices = Vec::new();
+    let mut vertex_colors: Option<Vec<Rgb>> = None;
+    let mut face_colors: Option<Vec<Rgb>> = None;
     let mut saw_faces = false;
     let mut vertex_count = None;
     for el in &elements {
         match el.name.as_str() {
             "vertex" => {
-                let find = |n: &str| el.props.iter().position(|p| matches!(p, Prop::Scalar(m, _) if m == n));
+                let find = |n: &str| el.find(n);
+                let cidx = el.color();
+                if cidx.is_some() {
+                    vertex_colors = Some(Vec::with_capacity(el.count));
+                }
                 let (Some(ix), Some(iy), Some(iz)) = (find("x"), find("y"), find("z")) else {
                     return Err(LoadError::invalid(&whole, "PLY vertex element lacks x, y or z"));
                 };
@@ -258,6 +285,9 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
                     if let (Some(t), Some(us)) = (uvidx, uvs.as_mut()) {
                         us.push(Vec2::new(row[t[0]] as f32, row[t[1]] as f32));
                     }
+                    if let (Some(c), Some(cs)) = (cidx, vertex_colors.as_mut()) {
+                        cs.push(rgb_of(&row, c));
+                    }
                 }
                 vertex_count = Some(el.count);
             }
@@ -272,7 +302,12 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
                 let nverts = vertex_count
                     .ok_or_else(|| LoadError::invalid(&whole, "PLY face element comes before the vertex element"))?;
                 saw_faces = true;
+                let cidx = el.color();
+                if cidx.is_some() {
+                    face_colors = Some(Vec::with_capacity(el.count));
+                }
                 let mut poly = Vec::new();
+                let mut row = vec![0.0f64; el.props.len()];
                 for _ in 0..el.count {
                     let row_loc = r.loc();
                     for (k, p) in el.props.iter().enumerate() {
@@ -295,8 +330,11 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
                             }
                             super::fan(&poly, &mut indices);
                         } else {
-                            read_prop(&mut r, p)?;
+                            row[k] = read_prop(&mut r, p)?;
                         }
+                    }
+                    if let (Some(c), Some(cs)) = (cidx, face_colors.as_mut()) {
+                        cs.resize(indices.len(), rgb_of(&row, c));
                     }
                 }
             }
@@ -312,7 +350,7 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
     if positions.is_empty() || !saw_faces || indices.is_empty() {
         return Err(LoadError::invalid(&whole, "the PLY file has no vertices or no faces"));
     }
-    Ok(TriangleMesh { positions, normals, uvs, indices })
+    Ok(TriangleMesh { positions, normals, uvs, indices, vertex_colors, face_colors })
 }
 
 /// Reads one property (a list's items are read and discarded; the scalar value is returned).

@@ -17,6 +17,7 @@ pub fn rectangle() -> TriangleMesh {
         normals: None,
         uvs: Some(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]),
         indices: vec![[0, 1, 2], [0, 2, 3]],
+        ..Default::default()
     }
 }
 
@@ -62,7 +63,7 @@ pub fn disk() -> TriangleMesh {
         positions.push(Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, 0.0));
     }
     let indices = (0..n as u32).map(|i| [0, 1 + i, 1 + (i + 1) % n as u32]).collect();
-    TriangleMesh { positions, normals: None, uvs: None, indices }
+    TriangleMesh { positions, indices, ..Default::default() }
 }
 
 /// Segments around the tessellated cylinder.
@@ -165,7 +166,7 @@ pub fn unit_icosphere(levels: u32) -> TriangleMesh {
         faces = next;
     }
     let positions: Vec<Vec3> = pos.iter().map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
-    TriangleMesh { normals: Some(positions.clone()), positions, uvs: None, indices: faces }
+    TriangleMesh { normals: Some(positions.clone()), positions, indices: faces, ..Default::default() }
 }
 
 /// Surface area of a mesh (sum of triangle areas, in f64).

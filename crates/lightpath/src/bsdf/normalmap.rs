@@ -205,7 +205,7 @@ mod tests {
 
     /// A flat surface z = 0 with uv = (x, y).
     fn ctx(uv: Vec2) -> TextureContext {
-        TextureContext { uv, dpdu: Vec3::X, dpdv: Vec3::Y, n_geometric: Vec3::Z }
+        TextureContext { uv, dpdu: Vec3::X, dpdv: Vec3::Y, n_geometric: Vec3::Z, ..Default::default() }
     }
 
     fn normal_of(desc: BsdfDesc, c: &TextureContext) -> Vec3 {

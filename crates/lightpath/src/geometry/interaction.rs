@@ -34,6 +34,8 @@ pub struct SurfaceHit {
     pub shape: u32,
     /// Index of the triangle in the scene's global triangle list.
     pub triangle: u32,
+    /// Barycentric coordinates (b1, b2) of `p` in the triangle (b0 = 1 − b1 − b2).
+    pub barycentrics: Vec2,
 }
 
 /// Mitsuba's `sphere` texture coordinates of a point in the unit sphere's object space:

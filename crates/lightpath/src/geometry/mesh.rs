@@ -1,3 +1,4 @@
+use crate::color::Rgb;
 use glam::{Mat4, Vec2, Vec3};
 
 /// An indexed triangle mesh in world space.
@@ -15,6 +16,12 @@ pub struct TriangleMesh {
     pub uvs: Option<Vec<Vec2>>,
     /// Vertex indices, three per triangle.
     pub indices: Vec<[u32; 3]>,
+    /// Optional per-vertex colours (Mitsuba's `vertex_color` attribute; same length as
+    /// `positions`), interpolated at hits for `mesh_attribute` textures.
+    pub vertex_colors: Option<Vec<Rgb>>,
+    /// Optional per-triangle colours (Mitsuba's `face_color`; a polygon's colour repeated
+    /// for each triangle of its fan; same length as `indices`).
+    pub face_colors: Option<Vec<Rgb>>,
 }
 
 impl TriangleMesh {
@@ -59,27 +66,29 @@ impl TriangleMesh {
             }
         }
     }
-    /// Appends another mesh's triangles (used by loaders that gather several groups).
+    /// Appends another mesh's triangles (used by loaders that gather several groups). An
+    /// attribute survives only if both meshes have it (or this one is empty).
     pub fn append(&mut self, other: &TriangleMesh) {
         let base = self.positions.len() as u32;
-        let has_n =
-            self.positions.is_empty() && other.normals.is_some() || self.normals.is_some() && other.normals.is_some();
-        let has_uv = self.positions.is_empty() && other.uvs.is_some() || self.uvs.is_some() && other.uvs.is_some();
+        let first = self.positions.is_empty();
+        concat_attribute(&mut self.normals, other.normals.as_deref(), first);
+        concat_attribute(&mut self.uvs, other.uvs.as_deref(), first);
+        concat_attribute(&mut self.vertex_colors, other.vertex_colors.as_deref(), first);
+        concat_attribute(&mut self.face_colors, other.face_colors.as_deref(), first);
         self.positions.extend_from_slice(&other.positions);
-        self.normals = if has_n {
-            let mut n = self.normals.take().unwrap_or_default();
-            n.extend_from_slice(other.normals.as_deref().unwrap_or(&[]));
-            Some(n)
-        } else {
-            None
-        };
-        self.uvs = if has_uv {
-            let mut u = self.uvs.take().unwrap_or_default();
-            u.extend_from_slice(other.uvs.as_deref().unwrap_or(&[]));
-            Some(u)
-        } else {
-            None
-        };
         self.indices.extend(other.indices.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
     }
+}
+
+/// `a` followed by `b` where both exist (or `a` is the attribute of an empty mesh); `None`
+/// otherwise.
+fn concat_attribute<T: Clone>(a: &mut Option<Vec<T>>, b: Option<&[T]>, first: bool) {
+    *a = match (a.take(), b) {
+        (Some(mut a), Some(b)) => {
+            a.extend_from_slice(b);
+            Some(a)
+        }
+        (None, Some(b)) if first => Some(b.to_vec()),
+        _ => None,
+    };
 }

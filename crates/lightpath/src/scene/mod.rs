@@ -155,6 +155,16 @@ fn validate_mesh(s: &ShapeDesc) -> Result<(), SceneError> {
             return Err(invalid(format!("{} texture coordinates for {} vertices", uvs.len(), m.positions.len())));
         }
     }
+    if let Some(cs) = &m.vertex_colors {
+        if cs.len() != m.positions.len() {
+            return Err(invalid(format!("{} vertex colours for {} vertices", cs.len(), m.positions.len())));
+        }
+    }
+    if let Some(cs) = &m.face_colors {
+        if cs.len() != m.indices.len() {
+            return Err(invalid(format!("{} face colours for {} triangles", cs.len(), m.indices.len())));
+        }
+    }
     let n = m.positions.len() as u32;
     if let Some(t) = m.indices.iter().position(|t| t.iter().any(|&i| i >= n)) {
         return Err(invalid(format!("triangle {t} refers to vertex {:?} of {n}", m.indices[t])));
@@ -335,6 +345,13 @@ impl Scene {
             let mut light = None;
             if let Some(radiance) = s.emission.clone() {
                 check_texture(&format!("{}: radiance", s.name), &radiance, None)?;
+                // A light sample has no mesh attributes to read (only hits carry them).
+                if radiance.uses_mesh_attributes() {
+                    return Err(SceneError::InvalidParameter {
+                        what: format!("{}: radiance", s.name),
+                        message: "a mesh_attribute texture as emitted radiance is not supported".into(),
+                    });
+                }
                 if radiance.max_value() > 0.0 {
                     let uv = area_light_uv(&s, radiance.constant().is_some());
                     if let Some(l) = AreaLight::new(tris.clone(), radiance, uv) {
@@ -519,6 +536,7 @@ impl Scene {
             t: hit.t,
             shape,
             triangle: prim,
+            barycentrics: Vec2::new(b1, b2),
         }
     }
 
@@ -529,7 +547,21 @@ impl Scene {
 
     /// Where textures are evaluated for a hit.
     pub fn texture_context(&self, hit: &SurfaceHit) -> TextureContext {
-        TextureContext { uv: hit.uv, dpdu: hit.dpdu, dpdv: hit.dpdv, n_geometric: hit.n_geometric }
+        let mesh = &self.shapes[hit.shape as usize].mesh;
+        let tri = self.triangle_owner[hit.triangle as usize].1 as usize;
+        let vertex_color = mesh.vertex_colors.as_ref().map(|cs| {
+            let [i0, i1, i2] = mesh.indices[tri];
+            let b = hit.barycentrics;
+            cs[i0 as usize] * (1.0 - b.x - b.y) + cs[i1 as usize] * b.x + cs[i2 as usize] * b.y
+        });
+        TextureContext {
+            uv: hit.uv,
+            dpdu: hit.dpdu,
+            dpdv: hit.dpdv,
+            n_geometric: hit.n_geometric,
+            vertex_color,
+            face_color: mesh.face_colors.as_ref().map(|cs| cs[tri]),
+        }
     }
 
     /// The area light of the shape that was hit, with its index.

@@ -28,6 +28,10 @@ pub struct TextureContext {
     pub dpdv: Vec3,
     /// Unit geometric normal (front side), which orients bump-mapped normals.
     pub n_geometric: Vec3,
+    /// The mesh's vertex colour interpolated at the point, if it has vertex colours.
+    pub vertex_color: Option<Rgb>,
+    /// The colour of the mesh face containing the point, if it has face colours.
+    pub face_color: Option<Rgb>,
 }
 
 impl TextureContext {
@@ -69,6 +73,26 @@ impl UvTransform {
     }
 }
 
+/// The mesh attributes a [`Texture::MeshAttribute`] can read (Mitsuba's attribute names).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshAttribute {
+    /// `vertex_color`: per-vertex colours, interpolated with the barycentrics.
+    VertexColor,
+    /// `face_color`: one colour per face.
+    FaceColor,
+}
+
+impl MeshAttribute {
+    /// The attribute's value at `ctx`, black where the mesh lacks it.
+    fn eval(self, ctx: &TextureContext) -> Rgb {
+        let v = match self {
+            MeshAttribute::VertexColor => ctx.vertex_color,
+            MeshAttribute::FaceColor => ctx.face_color,
+        };
+        v.unwrap_or(Rgb::BLACK)
+    }
+}
+
 /// The closed set of texture kinds.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Texture {
@@ -78,6 +102,13 @@ pub enum Texture {
     Bitmap(Arc<BitmapTexture>),
     /// Two alternating textures on a grid of squares (Mitsuba `checkerboard`).
     Checkerboard(Arc<Checkerboard>),
+    /// A mesh attribute at the point, times `scale` (Mitsuba `mesh_attribute`).
+    MeshAttribute {
+        /// Which attribute.
+        attribute: MeshAttribute,
+        /// Factor on its value.
+        scale: f32,
+    },
 }
 
 impl Texture {
@@ -91,6 +122,7 @@ impl Texture {
             Texture::Constant(c) => *c,
             Texture::Bitmap(b) => b.eval(ctx.uv),
             Texture::Checkerboard(c) => c.eval(ctx),
+            Texture::MeshAttribute { attribute, scale } => attribute.eval(ctx) * *scale,
         }
     }
     /// The scalar value at `ctx`: a grey texture's value, a colour's luminance (Mitsuba's
@@ -106,6 +138,7 @@ impl Texture {
             }
             Texture::Bitmap(b) => b.eval_f32(ctx.uv),
             Texture::Checkerboard(c) => c.eval_f32(ctx),
+            Texture::MeshAttribute { .. } => self.eval(ctx).luminance(),
         }
     }
     /// The gradient (∂/∂u, ∂/∂v) of [`eval_f32`](Self::eval_f32) at `ctx` (Mitsuba's
@@ -113,7 +146,8 @@ impl Texture {
     /// constant checkerboard and nearest-neighbour bitmaps.
     pub fn eval_f32_grad(&self, ctx: &TextureContext) -> Vec2 {
         match self {
-            Texture::Constant(_) | Texture::Checkerboard(_) => Vec2::ZERO,
+            // Mesh attributes vary per triangle, not along uv.
+            Texture::Constant(_) | Texture::Checkerboard(_) | Texture::MeshAttribute { .. } => Vec2::ZERO,
             Texture::Bitmap(b) => b.eval_f32_grad(ctx.uv),
         }
     }
@@ -121,17 +155,20 @@ impl Texture {
     pub fn constant(&self) -> Option<Rgb> {
         match self {
             Texture::Constant(c) => Some(*c),
-            Texture::Bitmap(_) => None,
+            Texture::Bitmap(_) | Texture::MeshAttribute { .. } => None,
             Texture::Checkerboard(c) => match (c.color0.constant(), c.color1.constant()) {
                 (Some(a), Some(b)) if a == b => Some(a),
                 _ => None,
             },
         }
     }
-    /// The largest channel value the texture can take (for validation and light power).
+    /// The largest channel value the texture can take (for validation and light power). A
+    /// mesh attribute's values are not known before it meets a mesh: it is taken to span
+    /// `[0, scale]`, colours in [0, 1] as Mitsuba expects them.
     pub fn max_value(&self) -> f32 {
         match self {
             Texture::Constant(c) => c.max_component(),
+            Texture::MeshAttribute { scale, .. } => scale.max(0.0),
             Texture::Bitmap(b) => b.max_value(),
             Texture::Checkerboard(c) => c.color0.max_value().max(c.color1.max_value()),
         }
@@ -140,16 +177,27 @@ impl Texture {
     pub fn min_value(&self) -> f32 {
         match self {
             Texture::Constant(c) => c.r.min(c.g).min(c.b),
+            Texture::MeshAttribute { scale, .. } => scale.min(0.0),
             Texture::Bitmap(b) => b.min_value(),
             Texture::Checkerboard(c) => c.color0.min_value().min(c.color1.min_value()),
         }
     }
-    /// The mean value over the texture's domain (for light power estimates).
+    /// The mean value over the texture's domain (for light power estimates; a mesh
+    /// attribute's is taken to be the middle of its assumed range).
     pub fn average(&self) -> Rgb {
         match self {
             Texture::Constant(c) => *c,
+            Texture::MeshAttribute { scale, .. } => Rgb::splat(0.5 * scale),
             Texture::Bitmap(b) => b.average(),
             Texture::Checkerboard(c) => (c.color0.average() + c.color1.average()) * 0.5,
+        }
+    }
+    /// True when the texture reads mesh attributes, itself or nested.
+    pub fn uses_mesh_attributes(&self) -> bool {
+        match self {
+            Texture::MeshAttribute { .. } => true,
+            Texture::Checkerboard(c) => c.color0.uses_mesh_attributes() || c.color1.uses_mesh_attributes(),
+            Texture::Constant(_) | Texture::Bitmap(_) => false,
         }
     }
 }
