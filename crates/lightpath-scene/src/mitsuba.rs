@@ -1239,14 +1239,12 @@ impl Loader {
     /// The emitters that are not attached to shapes and not `constant`, with Mitsuba 3's
     /// parameter names and defaults.
     fn light(&mut self, p: &Plugin) -> Result<LightDesc> {
-        for o in &p.objects {
+        // A spot's projected `texture` is the only object an emitter here may hold.
+        let spot_texture = |o: &&Elem| {
+            p.ty == "spot" && matches!(o.tag.as_str(), "texture" | "ref") && o.attr_value("name") == Some("texture")
+        };
+        if let Some(o) = p.objects.iter().find(|o| !spot_texture(o)) {
             if o.tag == "texture" {
-                if p.ty == "spot" && o.attr_value("name") == Some("texture") {
-                    return Err(LoadError::unsupported(
-                        &o.loc,
-                        "projection textures of spot emitters are not supported",
-                    ));
-                }
                 return Err(texture_unsupported(o));
             }
             return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
@@ -1356,12 +1354,33 @@ impl Loader {
                         loc_of("beam_width")
                     ));
                 }
+                let texture = match p.objects.first() {
+                    Some(o) => {
+                        let t = self.texture(o)?;
+                        // Mitsuba refuses a texture that does not vary (use the intensity).
+                        if t.constant().is_some() {
+                            return Err(LoadError::invalid(
+                                &o.loc,
+                                format!("the texture of {} must be spatially varying (e.g. a bitmap)", p.owner()),
+                            ));
+                        }
+                        if t.min_value() < 0.0 {
+                            return Err(LoadError::invalid(
+                                &o.loc,
+                                format!("the texture of {} must be non-negative", p.owner()),
+                            ));
+                        }
+                        Some(t)
+                    }
+                    None => None,
+                };
                 p.props.finish(&["intensity", "cutoff_angle", "beam_width", "to_world"])?;
                 LightDesc::Spot {
                     to_world: to_world.unwrap_or(DMat4::IDENTITY).as_mat4(),
                     intensity,
                     cutoff_angle: cutoff as f32,
                     beam_width: beam as f32,
+                    texture,
                 }
             }
             "directional" => {

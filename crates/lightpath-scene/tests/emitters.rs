@@ -6,6 +6,7 @@ use common::*;
 use glam::{Mat4, Vec3};
 use lightpath::color::Rgb;
 use lightpath::scene::{LightDesc, Scene, SceneDesc};
+use lightpath::texture::Texture;
 use lightpath_scene::{load_mitsuba_str, ErrorKind, LoadError};
 use std::path::Path;
 
@@ -122,10 +123,11 @@ fn spot_light() {
         r#"<emitter type="spot"><transform name="to_world"><lookat origin="2.5, 4, 2" target="0, 0, 0"/></transform>
            <rgb name="intensity" value="60, 55, 50"/></emitter>"#,
     );
-    let [LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width }] = d.lights[..] else {
+    let [LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width, ref texture }] = d.lights[..] else {
         panic!("{:?}", d.lights)
     };
     assert_eq!((intensity, cutoff_angle, beam_width), (Rgb::new(60.0, 55.0, 50.0), 20.0, 15.0));
+    assert!(texture.is_none());
     // The spot points along the lookat's local +Z, from its origin.
     assert!(close3(to_world.w_axis.truncate(), Vec3::new(2.5, 4.0, 2.0)));
     assert!(close3(to_world.transform_vector3(Vec3::Z), -Vec3::new(2.5, 4.0, 2.0).normalize()));
@@ -138,11 +140,18 @@ fn spot_light() {
     let d = load_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="40"/></emitter>"#);
     let [LightDesc::Spot { beam_width, .. }] = d.lights[..] else { panic!() };
     assert_eq!(beam_width, 30.0);
+    // A projected texture must vary, as in Mitsuba; no other texture is taken.
+    let d = load_in(Path::new("."), r#"<emitter type="spot"><texture type="checkerboard" name="texture"/></emitter>"#);
+    let [LightDesc::Spot { texture: Some(Texture::Checkerboard(_)), .. }] = &d.lights[..] else {
+        panic!("{:?}", d.lights)
+    };
     let e = err_in(
         Path::new("."),
-        r#"<emitter type="spot"><texture type="bitmap" name="texture"><string name="filename" value="x.png"/></texture></emitter>"#,
+        r#"<emitter type="spot"><texture type="rawconstant" name="texture"><float name="value" value="2"/></texture></emitter>"#,
     );
-    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("projection"), "{e}");
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("must be spatially varying"), "{e}");
+    let e = err_in(Path::new("."), r#"<emitter type="spot"><texture type="checkerboard" name="intensity"/></emitter>"#);
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("takes no texture"), "{e}");
     let e = err_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="-5"/></emitter>"#);
     assert_eq!(e.kind, ErrorKind::Invalid);
 }

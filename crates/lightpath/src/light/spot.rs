@@ -1,9 +1,10 @@
 //! A spot light: a point light restricted to a cone with Mitsuba 3's linear falloff
-//! (`src/emitters/spot.cpp`).
+//! (`src/emitters/spot.cpp`), optionally projecting a texture.
 
 use super::{LightSample, ShadowTarget};
 use crate::color::Rgb;
-use crate::math::Vec3;
+use crate::math::{Vec2, Vec3};
+use crate::texture::{Texture, TextureContext};
 use glam::{Mat3, Mat4};
 
 /// Intensity `intensity` (W/sr) at the centre of a cone around the local +Z axis: full inside
@@ -19,6 +20,9 @@ pub struct SpotLight {
     beam: f32,
     cos_cutoff: f32,
     cos_beam: f32,
+    /// A texture multiplying the intensity, mapped onto the cone as Mitsuba maps it: the
+    /// plane z = 1 of the local frame, with the cutoff's edge at uv 0 and 1 along both axes.
+    texture: Option<Texture>,
 }
 
 impl SpotLight {
@@ -26,7 +30,13 @@ impl SpotLight {
     /// `beam_width` larger than `cutoff_angle` acts as `cutoff_angle`, as it does in Mitsuba
     /// (a hard-edged cone). `None` when `to_world` is not invertible or the angles are not
     /// finite and positive.
-    pub fn new(to_world: Mat4, intensity: Rgb, cutoff_angle: f32, beam_width: f32) -> Option<SpotLight> {
+    pub fn new(
+        to_world: Mat4,
+        intensity: Rgb,
+        cutoff_angle: f32,
+        beam_width: f32,
+        texture: Option<Texture>,
+    ) -> Option<SpotLight> {
         let linear = Mat3::from_mat4(to_world);
         let det = linear.determinant();
         if !(det.is_finite() && det != 0.0 && cutoff_angle > 0.0 && cutoff_angle.is_finite() && beam_width >= 0.0) {
@@ -41,7 +51,16 @@ impl SpotLight {
             beam,
             cos_cutoff: cutoff_angle.cos(),
             cos_beam: beam.cos(),
+            texture,
         })
+    }
+
+    /// The projected texture's value toward local direction `d` (white without a texture):
+    /// Mitsuba's uv = ½ + ½ (x, y) / (z · tan cutoff), from the unnormalised local direction.
+    fn texture_at(&self, d: Vec3) -> Rgb {
+        let Some(t) = &self.texture else { return Rgb::WHITE };
+        let k = 0.5 / (d.z * self.cutoff.tan());
+        t.eval(&TextureContext::at_uv(Vec2::new(0.5 + d.x * k, 0.5 + d.y * k)))
     }
 
     /// The falloff factor in [0, 1] for a local direction `d` (not necessarily unit):
@@ -66,12 +85,13 @@ impl SpotLight {
             return None;
         }
         let wi = d / dist_sq.sqrt();
-        let falloff = self.falloff(self.to_local * -wi);
+        let local = self.to_local * -wi;
+        let falloff = self.falloff(local);
         if falloff <= 0.0 {
             return None;
         }
         Some(LightSample {
-            radiance: self.intensity * (falloff / dist_sq),
+            radiance: self.intensity * self.texture_at(local) * (falloff / dist_sq),
             wi,
             pdf: 1.0,
             target: ShadowTarget::Point(self.position),
@@ -81,11 +101,14 @@ impl SpotLight {
 
     /// Emitted power: `I · ∫ falloff dω = 2π I [1 − (sin c − sin b) / (c − b)]` for cutoff `c`
     /// and beam `b` (the cone 2π(1 − cos b) plus the ramp: ∫_b^c (c − θ)/(c − b) sin θ dθ =
-    /// cos b − (sin c − sin b)/(c − b)); `2π I (1 − cos c)` for a hard edge.
+    /// cos b − (sin c − sin b)/(c − b)); `2π I (1 − cos c)` for a hard edge. A projected
+    /// texture contributes its mean over uv (the cone's share of the uv square is not
+    /// weighed: this is a light-selection weight, not a measured quantity).
     pub fn power(&self) -> f32 {
         let (c, b) = (self.cutoff as f64, self.beam as f64);
         let solid = if c - b > 1e-4 { 1.0 - (c.sin() - b.sin()) / (c - b) } else { 1.0 - c.cos() };
-        (std::f64::consts::TAU * solid) as f32 * self.intensity.average()
+        let texture = self.texture.as_ref().map_or(1.0, |t| t.average().average());
+        (std::f64::consts::TAU * solid) as f32 * self.intensity.average() * texture
     }
 }
 
@@ -96,7 +119,7 @@ mod tests {
 
     fn spot() -> SpotLight {
         // At the origin, looking along +Z: cutoff 30°, beam 10°, as probed in Mitsuba.
-        SpotLight::new(Mat4::IDENTITY, Rgb::new(1.0, 2.0, 3.0), 30f32.to_radians(), 10f32.to_radians()).unwrap()
+        SpotLight::new(Mat4::IDENTITY, Rgb::new(1.0, 2.0, 3.0), 30f32.to_radians(), 10f32.to_radians(), None).unwrap()
     }
 
     /// Mitsuba 3.9.1 (scalar_rgb) at distance 2, angle θ off the axis: (1, 2, 3)/4 · falloff
@@ -133,7 +156,7 @@ mod tests {
     #[test]
     fn oriented_and_scaled() {
         let look = crate::math::look_at(Vec3::Y, Vec3::new(0.0, 5.0, 0.0), Vec3::X).unwrap();
-        let s = SpotLight::new(look * Mat4::from_scale(Vec3::splat(3.0)), Rgb::splat(1.0), 0.3, 0.2).unwrap();
+        let s = SpotLight::new(look * Mat4::from_scale(Vec3::splat(3.0)), Rgb::splat(1.0), 0.3, 0.2, None).unwrap();
         let ls = s.sample_li(Vec3::new(0.0, 3.0, 0.0)).unwrap();
         assert!((ls.radiance.g - 0.25).abs() < 1e-6 && (ls.wi + Vec3::Y).length() < 1e-6);
         assert!(s.sample_li(Vec3::new(0.0, -3.0, 0.0)).is_none());
@@ -158,8 +181,42 @@ mod tests {
             * std::f64::consts::TAU;
         let want = integral * 2.0; // RGB average of (1, 2, 3)
         assert!((s.power() as f64 - want).abs() < 1e-4 * want, "{} vs {want}", s.power());
-        let hard = SpotLight::new(Mat4::IDENTITY, Rgb::splat(1.0), 0.5, 0.7).unwrap();
+        let hard = SpotLight::new(Mat4::IDENTITY, Rgb::splat(1.0), 0.5, 0.7, None).unwrap();
         assert!((hard.power() - TAU * (1.0 - 0.5f32.cos())).abs() < 1e-5);
-        assert!(SpotLight::new(Mat4::ZERO, Rgb::splat(1.0), 0.5, 0.3).is_none());
+        assert!(SpotLight::new(Mat4::ZERO, Rgb::splat(1.0), 0.5, 0.3, None).is_none());
+    }
+
+    /// Mitsuba 3.9.1 (scalar_rgb) with a projected checkerboard (0.9 / 0.1, `to_uv` scaled
+    /// by (4, 2), so that swapping or mirroring u and v changes the values), cutoff 30°, beam 10°, intensity (1, 2, 3), at distance 2 along the direction
+    /// (tan a, tan b, 1): `sample_direction`'s weight, red channel (green and blue are twice
+    /// and three times it).
+    #[test]
+    fn projected_texture_matches_mitsuba() {
+        use crate::texture::{Checkerboard, UvTransform};
+        let board = Checkerboard {
+            color0: Texture::value(0.9),
+            color1: Texture::value(0.1),
+            to_uv: UvTransform::scale_offset(Vec2::new(4.0, 2.0), Vec2::ZERO),
+        };
+        let t = Texture::Checkerboard(std::sync::Arc::new(board));
+        let s =
+            SpotLight::new(Mat4::IDENTITY, Rgb::new(1.0, 2.0, 3.0), 30f32.to_radians(), 10f32.to_radians(), Some(t))
+                .unwrap();
+        for (a, b, want) in [
+            (0.0f32, 0.0f32, 0.225f32),
+            (3.0, 1.0, 0.225),
+            (-5.0, 2.0, 0.025),
+            (8.0, -6.0, 0.025),
+            (12.0, 4.0, 0.021_733_8),
+            (4.0, 12.0, 0.195_604_5),
+            (-15.0, -15.0, 0.011_558),
+            (20.0, 0.0, 0.1125),
+            (0.0, -25.0, 0.05625),
+        ] {
+            let p = Vec3::new(a.to_radians().tan(), b.to_radians().tan(), 1.0).normalize() * 2.0;
+            let ls = s.sample_li(p).unwrap();
+            assert!((ls.radiance.r - want).abs() < 2e-5 * want.max(1.0), "({a}°, {b}°): {} vs {want}", ls.radiance.r);
+            assert!((ls.radiance.b - 3.0 * ls.radiance.r).abs() < 1e-5);
+        }
     }
 }

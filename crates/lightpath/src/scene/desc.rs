@@ -61,6 +61,8 @@ pub enum LightDesc {
         cutoff_angle: f32,
         /// Angle of the fully lit central beam, degrees (Mitsuba default ¾ of the cutoff).
         beam_width: f32,
+        /// A texture projected by the spot (Mitsuba's `texture`), multiplying the intensity.
+        texture: Option<Texture>,
     },
     /// Parallel light from infinity (Mitsuba `directional`).
     Directional {

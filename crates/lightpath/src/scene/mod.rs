@@ -399,12 +399,16 @@ impl Scene {
                     }
                     Light::Point(PointLight::new(position, intensity))
                 }
-                LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width } => {
+                LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width, texture } => {
                     check_rgb("spot emitter intensity", intensity, None)?;
+                    if let Some(t) = &texture {
+                        check_texture("spot emitter texture", t, None)?;
+                    }
                     if intensity.is_black() {
                         continue;
                     }
-                    let spot = SpotLight::new(to_world, intensity, cutoff_angle.to_radians(), beam_width.to_radians());
+                    let (cutoff, beam) = (cutoff_angle.to_radians(), beam_width.to_radians());
+                    let spot = SpotLight::new(to_world, intensity, cutoff, beam, texture);
                     Light::Spot(spot.ok_or_else(|| SceneError::InvalidParameter {
                         what: "spot emitter".into(),
                         message: format!(
