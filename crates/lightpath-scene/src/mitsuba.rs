@@ -170,6 +170,56 @@ fn ior_ratio(p: &Plugin, distinct: bool) -> Result<f32> {
     Ok((int_ior / ext_ior) as f32)
 }
 
+/// Mitsuba's field of view of a perspective sensor or a projector: `fov` along `fov_axis`
+/// (default x), or a `focal_length` in 35 mm film equivalents (default 50 mm) as a diagonal
+/// field of view; degrees, in (0, 180).
+fn field_of_view(p: &Plugin) -> Result<(f64, FovAxis)> {
+    let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| p.elem.loc.clone());
+    if p.props.has("fov") && p.props.has("focal_length") {
+        return Err(LoadError::invalid(&loc_of("focal_length"), "give either fov or focal_length, not both"));
+    }
+    let (fov, axis) = if let Some(fov) = p.props.float("fov")? {
+        let axis = match p.props.string("fov_axis")? {
+            None => FovAxis::X,
+            Some((s, prop)) => match s.to_ascii_lowercase().as_str() {
+                "x" => FovAxis::X,
+                "y" => FovAxis::Y,
+                "diagonal" => FovAxis::Diagonal,
+                "smaller" => FovAxis::Smaller,
+                "larger" => FovAxis::Larger,
+                _ => {
+                    return Err(LoadError::invalid(
+                        &prop.value_loc,
+                        format!("invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"),
+                    ))
+                }
+            },
+        };
+        (fov, axis)
+    } else {
+        if let Some(pr) = p.props.get("fov_axis") {
+            return Err(LoadError::invalid(&pr.loc, "fov_axis is only meaningful together with fov"));
+        }
+        // Mitsuba's default: a 50 mm lens on 36×24 mm film, as a diagonal field of view.
+        let f = match p.props.string("focal_length")? {
+            None => 50.0,
+            Some((s, prop)) => {
+                let t = s.trim().strip_suffix("mm").unwrap_or(s.trim());
+                let v = parse_float(t, &prop.value_loc, "focal_length")?;
+                if v <= 0.0 {
+                    return Err(LoadError::invalid(&prop.value_loc, "focal_length must be positive"));
+                }
+                v
+            }
+        };
+        (2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f)).atan().to_degrees(), FovAxis::Diagonal)
+    };
+    if !(fov > 0.0 && fov < 180.0) {
+        return Err(LoadError::invalid(&loc_of("fov"), format!("fov must be in (0, 180) degrees, found {fov}")));
+    }
+    Ok((fov, axis))
+}
+
 /// The texture plugins the loader reads.
 const TEXTURE_TYPES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
 
@@ -1227,9 +1277,13 @@ impl Loader {
                 p.props.finish(&["radiance"])?;
                 x
             }
-            "envmap" | "point" | "spot" | "directional" => Emitter::Other(self.light(&p)?),
+            "envmap" | "point" | "spot" | "projector" | "directional" => Emitter::Other(self.light(&p)?),
             other => {
-                return Err(unsupported_type(e, other, &["area", "constant", "envmap", "point", "spot", "directional"]))
+                return Err(unsupported_type(
+                    e,
+                    other,
+                    &["area", "constant", "envmap", "point", "spot", "projector", "directional"],
+                ))
             }
         };
         self.register(e, Named::Emitter(x.clone()))?;
@@ -1239,11 +1293,17 @@ impl Loader {
     /// The emitters that are not attached to shapes and not `constant`, with Mitsuba 3's
     /// parameter names and defaults.
     fn light(&mut self, p: &Plugin) -> Result<LightDesc> {
-        // A spot's projected `texture` is the only object an emitter here may hold.
-        let spot_texture = |o: &&Elem| {
-            p.ty == "spot" && matches!(o.tag.as_str(), "texture" | "ref") && o.attr_value("name") == Some("texture")
+        // A spot's projected `texture` and a projector's `irradiance` are the only objects an
+        // emitter here may hold.
+        let textured = match p.ty.as_str() {
+            "spot" => Some("texture"),
+            "projector" => Some("irradiance"),
+            _ => None,
         };
-        if let Some(o) = p.objects.iter().find(|o| !spot_texture(o)) {
+        let allowed = |o: &&Elem| {
+            textured.is_some() && matches!(o.tag.as_str(), "texture" | "ref") && o.attr_value("name") == textured
+        };
+        if let Some(o) = p.objects.iter().find(|o| !allowed(o)) {
             if o.tag == "texture" {
                 return Err(texture_unsupported(o));
             }
@@ -1381,6 +1441,27 @@ impl Loader {
                     cutoff_angle: cutoff as f32,
                     beam_width: beam as f32,
                     texture,
+                }
+            }
+            "projector" => {
+                let irradiance = self.color(p, "irradiance", true, 1.0)?;
+                // Mitsuba takes the image's aspect from the texture's resolution (1 × 1 for
+                // anything but a bitmap).
+                let (w, h) = match &irradiance {
+                    Texture::Bitmap(b) => (b.width() as f32, b.height() as f32),
+                    _ => (1.0, 1.0),
+                };
+                let (fov, axis) = field_of_view(p)?;
+                let scale = p.props.float_or("scale", 1.0)?;
+                if scale < 0.0 || scale.is_nan() {
+                    return Err(LoadError::invalid(&loc_of("scale"), format!("scale must be ≥ 0, found {scale}")));
+                }
+                p.props.finish(&["irradiance", "scale", "to_world", "fov", "fov_axis", "focal_length"])?;
+                LightDesc::Projector {
+                    to_world: to_world.unwrap_or(DMat4::IDENTITY).as_mat4(),
+                    irradiance,
+                    scale: scale as f32,
+                    tan_half_fov: lightpath::camera::tan_half_fov(fov as f32, axis, w, h),
                 }
             }
             "directional" => {
@@ -1861,48 +1942,7 @@ impl Loader {
                 format!("an orthographic sensor has no {n}: its to_world scale sets the view's extent"),
             ));
         }
-        if p.props.has("fov") && p.props.has("focal_length") {
-            return Err(LoadError::invalid(&loc_of("focal_length"), "give either fov or focal_length, not both"));
-        }
-        let (fov, axis) = if let Some(fov) = p.props.float("fov")? {
-            let axis = match p.props.string("fov_axis")? {
-                None => FovAxis::X,
-                Some((s, prop)) => match s.to_ascii_lowercase().as_str() {
-                    "x" => FovAxis::X,
-                    "y" => FovAxis::Y,
-                    "diagonal" => FovAxis::Diagonal,
-                    "smaller" => FovAxis::Smaller,
-                    "larger" => FovAxis::Larger,
-                    _ => {
-                        return Err(LoadError::invalid(
-                            &prop.value_loc,
-                            format!("invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"),
-                        ))
-                    }
-                },
-            };
-            (fov, axis)
-        } else {
-            if let Some(pr) = p.props.get("fov_axis") {
-                return Err(LoadError::invalid(&pr.loc, "fov_axis is only meaningful together with fov"));
-            }
-            // Mitsuba's default: a 50 mm lens on 36×24 mm film, as a diagonal field of view.
-            let f = match p.props.string("focal_length")? {
-                None => 50.0,
-                Some((s, prop)) => {
-                    let t = s.trim().strip_suffix("mm").unwrap_or(s.trim());
-                    let v = parse_float(t, &prop.value_loc, "focal_length")?;
-                    if v <= 0.0 {
-                        return Err(LoadError::invalid(&prop.value_loc, "focal_length must be positive"));
-                    }
-                    v
-                }
-            };
-            (2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f)).atan().to_degrees(), FovAxis::Diagonal)
-        };
-        if !(fov > 0.0 && fov < 180.0) {
-            return Err(LoadError::invalid(&loc_of("fov"), format!("fov must be in (0, 180) degrees, found {fov}")));
-        }
+        let (fov, axis) = field_of_view(&p)?;
         let near = p.props.float_or("near_clip", 1e-2)?;
         let far = p.props.float_or("far_clip", 1e4)?;
         if near <= 0.0 {

@@ -183,7 +183,7 @@ fn directional_light() {
 fn unsupported_emitter_lists_the_supported_ones() {
     let e = err_in(Path::new("."), r#"<emitter type="sunsky"/>"#);
     assert_eq!(e.kind, ErrorKind::Unsupported);
-    assert!(e.to_string().contains("area, constant, envmap, point, spot, directional"), "{e}");
+    assert!(e.to_string().contains("area, constant, envmap, point, spot, projector, directional"), "{e}");
 }
 
 /// Two environments are one too many; delta lights can be mixed with anything.
@@ -253,7 +253,7 @@ fn textured_area_radiance_agrees_between_hits_and_samples() {
 }
 
 /// A light sample has no mesh attributes to read, so a `mesh_attribute` radiance (even nested
-/// in a checkerboard) is refused rather than rendered black from light samples only.
+/// in a checkerboard), or projected texture, is refused rather than rendered black.
 #[test]
 fn mesh_attribute_radiance_is_refused() {
     let d = load_in(
@@ -263,5 +263,33 @@ fn mesh_attribute_radiance_is_refused() {
            </texture></emitter></shape>"#,
     );
     let e = Scene::new(d).unwrap_err();
-    assert!(e.to_string().contains("mesh_attribute texture as emitted radiance is not supported"), "{e}");
+    assert!(e.to_string().contains("mesh_attribute texture in an emitter is not supported"), "{e}");
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="projector"><texture type="mesh_attribute" name="irradiance"><string name="name" value="face_color"/></texture></emitter>"#,
+    );
+    assert!(Scene::new(d).is_err());
+}
+
+/// `projector`: Mitsuba's field-of-view rules on the irradiance image's aspect (1 × 1 for a
+/// texture that is not a bitmap), `scale`, and unknown parameters refused.
+#[test]
+fn projector_light() {
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="projector"><float name="fov" value="60"/><float name="scale" value="3"/>
+           <texture type="checkerboard" name="irradiance"/></emitter>"#,
+    );
+    let [LightDesc::Projector { scale, tan_half_fov, irradiance: Texture::Checkerboard(_), .. }] = &d.lights[..] else {
+        panic!("{:?}", d.lights)
+    };
+    let t = 30f32.to_radians().tan();
+    assert!(*scale == 3.0 && (tan_half_fov.x - t).abs() < 1e-6 && (tan_half_fov.y - t).abs() < 1e-6);
+    // Mitsuba's default: a 50 mm lens as a diagonal fov, so 34.02° along x of a square image.
+    let d = load_in(Path::new("."), r#"<emitter type="projector"/>"#);
+    let [LightDesc::Projector { tan_half_fov, irradiance, .. }] = &d.lights[..] else { panic!() };
+    assert_eq!(irradiance.constant(), Some(Rgb::splat(1.0)));
+    assert!((tan_half_fov.x - (0.5 * 34.0221f32.to_radians()).tan()).abs() < 1e-4, "{tan_half_fov}");
+    let e = err_in(Path::new("."), r#"<emitter type="projector"><float name="cutoff_angle" value="5"/></emitter>"#);
+    assert!(e.to_string().contains("unknown parameter \"cutoff_angle\""), "{e}");
 }

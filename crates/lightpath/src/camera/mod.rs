@@ -30,6 +30,29 @@ pub struct Camera {
     focus_distance: f32,
 }
 
+/// The tangents of the half fields of view along x and y of a `w × h` image whose full field
+/// of view along `axis` is `fov_degrees` (Mitsuba's `fov_axis` rules, shared by the
+/// perspective sensors and the projector emitter).
+pub fn tan_half_fov(fov_degrees: f32, axis: FovAxis, w: f32, h: f32) -> Vec2 {
+    let t = (0.5 * fov_degrees.to_radians()).tan();
+    let aspect = w / h;
+    let axis_x = match axis {
+        FovAxis::X => true,
+        FovAxis::Y => false,
+        FovAxis::Smaller => w <= h,
+        FovAxis::Larger => w > h,
+        FovAxis::Diagonal => {
+            let diag = (w * w + h * h).sqrt();
+            return Vec2::new(t * w / diag, t * h / diag);
+        }
+    };
+    if axis_x {
+        Vec2::new(t, t / aspect)
+    } else {
+        Vec2::new(t * aspect, t)
+    }
+}
+
 impl Camera {
     /// The camera of `desc` for a `width × height` film. Fails on a field of view outside
     /// (0°, 180°), non-positive clip distances or a degenerate transform.
@@ -52,19 +75,7 @@ impl Camera {
         if desc.projection == Projection::Orthographic {
             return Ok(Camera::with_tan(desc, Vec2::new(1.0, 1.0 / aspect), w, h));
         }
-        let t = (0.5 * desc.fov_degrees.to_radians()).tan();
-        let axis_x = match desc.fov_axis {
-            FovAxis::X => true,
-            FovAxis::Y => false,
-            FovAxis::Smaller => w <= h,
-            FovAxis::Larger => w > h,
-            FovAxis::Diagonal => {
-                let diag = (w * w + h * h).sqrt();
-                return Ok(Camera::with_tan(desc, Vec2::new(t * w / diag, t * h / diag), w, h));
-            }
-        };
-        let tan_half = if axis_x { Vec2::new(t, t / aspect) } else { Vec2::new(t * aspect, t) };
-        Ok(Camera::with_tan(desc, tan_half, w, h))
+        Ok(Camera::with_tan(desc, tan_half_fov(desc.fov_degrees, desc.fov_axis, w, h), w, h))
     }
 
     fn with_tan(desc: &CameraDesc, tan_half: Vec2, w: f32, h: f32) -> Camera {

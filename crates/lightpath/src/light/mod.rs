@@ -1,5 +1,5 @@
 //! Emitters: area lights on triangle meshes, the constant and image-based environments, and
-//! point, spot and directional lights.
+//! point, spot, projector and directional lights.
 //!
 //! `sample_li` returns a direction `wi` from the shading point toward the light with its
 //! solid-angle pdf, *not* including the probability of having selected this light (the
@@ -11,6 +11,7 @@ mod constant;
 mod directional;
 mod envmap;
 mod point;
+mod projector;
 mod spot;
 
 pub use area::{AreaLight, SurfaceUv};
@@ -18,6 +19,7 @@ pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::{EnvImage, EnvmapLight};
 pub use point::PointLight;
+pub use projector::ProjectorLight;
 pub use spot::SpotLight;
 
 use crate::color::Rgb;
@@ -62,6 +64,8 @@ pub enum Light {
     Point(PointLight),
     /// A point emitting into a cone with a linear falloff (Mitsuba `spot`).
     Spot(SpotLight),
+    /// A pinhole projecting an irradiance image (Mitsuba `projector`).
+    Projector(ProjectorLight),
     /// Parallel light from one direction at infinity (Mitsuba `directional`).
     Directional(DirectionalLight),
 }
@@ -75,6 +79,7 @@ impl Light {
             Light::Envmap(l) => l.sample_li(u),
             Light::Point(l) => l.sample_li(p),
             Light::Spot(l) => l.sample_li(p),
+            Light::Projector(l) => l.sample_li(p),
             Light::Directional(l) => Some(l.sample_li()),
         }
     }
@@ -86,20 +91,23 @@ impl Light {
             Light::Envmap(l) => l.power(),
             Light::Point(l) => l.power(),
             Light::Spot(l) => l.power(),
+            Light::Projector(l) => l.power(),
             Light::Directional(l) => l.power(),
         }
     }
     /// True for lights at infinity that escaping rays see (environments).
     pub fn is_environment(&self) -> bool {
         match self {
-            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Directional(_) => false,
+            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => false,
             Light::Constant(_) | Light::Envmap(_) => true,
         }
     }
     /// Radiance an escaping ray of direction `dir` receives from an environment light.
     pub fn le(&self, dir: Vec3) -> Rgb {
         match self {
-            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Directional(_) => Rgb::BLACK,
+            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => {
+                Rgb::BLACK
+            }
             Light::Constant(l) => l.le(),
             Light::Envmap(l) => l.le(dir),
         }
@@ -107,7 +115,7 @@ impl Light {
     /// Solid-angle pdf of `sample_li` returning direction `dir` for an environment light.
     pub fn pdf_le(&self, dir: Vec3) -> f32 {
         match self {
-            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Directional(_) => 0.0,
+            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => 0.0,
             Light::Constant(l) => l.pdf_li(),
             Light::Envmap(l) => l.pdf_le(dir),
         }

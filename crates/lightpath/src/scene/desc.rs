@@ -64,6 +64,17 @@ pub enum LightDesc {
         /// A texture projected by the spot (Mitsuba's `texture`), multiplying the intensity.
         texture: Option<Texture>,
     },
+    /// A pinhole projecting an irradiance image along its local +Z (Mitsuba `projector`).
+    Projector {
+        /// Emitter-to-world transform: position and orientation.
+        to_world: Mat4,
+        /// Irradiance on the image plane at local z = 1 (over π), looked up at its uv.
+        irradiance: Texture,
+        /// Factor on the irradiance.
+        scale: f32,
+        /// Tangents of the half fields of view along local x and y.
+        tan_half_fov: glam::Vec2,
+    },
     /// Parallel light from infinity (Mitsuba `directional`).
     Directional {
         /// World direction the light travels in.

@@ -15,7 +15,9 @@ use crate::film::Filter;
 use crate::geometry::triangle::{triangle_position_error, TriangleHit};
 use crate::geometry::{sphere_uv, triangle_tangents};
 use crate::geometry::{SurfaceHit, TriangleMesh};
-use crate::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, SpotLight, SurfaceUv};
+use crate::light::{
+    AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, ProjectorLight, SpotLight, SurfaceUv,
+};
 use crate::math::{Aabb, Mat4, Ray, Vec2, Vec3};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
@@ -124,6 +126,18 @@ fn check_texture(what: &str, t: &Texture, upper: Option<f32>) -> Result<(), Scen
             message: format!("texture values [{}, {}] out of range", t.min_value(), t.max_value()),
         }),
     }
+}
+
+/// Emitters evaluate their textures where no mesh is at hand (light samples, directions), so
+/// a `mesh_attribute` there would read black: refused.
+fn check_no_mesh_attributes(what: &str, t: &Texture) -> Result<(), SceneError> {
+    if t.uses_mesh_attributes() {
+        return Err(SceneError::InvalidParameter {
+            what: what.into(),
+            message: "a mesh_attribute texture in an emitter is not supported".into(),
+        });
+    }
+    Ok(())
 }
 
 /// Indices of refraction must be positive and finite; a rough interface needs them to differ
@@ -345,13 +359,7 @@ impl Scene {
             let mut light = None;
             if let Some(radiance) = s.emission.clone() {
                 check_texture(&format!("{}: radiance", s.name), &radiance, None)?;
-                // A light sample has no mesh attributes to read (only hits carry them).
-                if radiance.uses_mesh_attributes() {
-                    return Err(SceneError::InvalidParameter {
-                        what: format!("{}: radiance", s.name),
-                        message: "a mesh_attribute texture as emitted radiance is not supported".into(),
-                    });
-                }
+                check_no_mesh_attributes(&format!("{}: radiance", s.name), &radiance)?;
                 if radiance.max_value() > 0.0 {
                     let uv = area_light_uv(&s, radiance.constant().is_some());
                     if let Some(l) = AreaLight::new(tris.clone(), radiance, uv) {
@@ -403,6 +411,7 @@ impl Scene {
                     check_rgb("spot emitter intensity", intensity, None)?;
                     if let Some(t) = &texture {
                         check_texture("spot emitter texture", t, None)?;
+                        check_no_mesh_attributes("spot emitter texture", t)?;
                     }
                     if intensity.is_black() {
                         continue;
@@ -413,6 +422,21 @@ impl Scene {
                         what: "spot emitter".into(),
                         message: format!(
                             "needs an invertible to_world and angles > 0 (cutoff {cutoff_angle}°, beam {beam_width}°)"
+                        ),
+                    })?)
+                }
+                LightDesc::Projector { to_world, irradiance, scale, tan_half_fov } => {
+                    check_texture("projector emitter irradiance", &irradiance, None)?;
+                    check_no_mesh_attributes("projector emitter irradiance", &irradiance)?;
+                    check_rgb("projector emitter scale", Rgb::splat(scale), None)?;
+                    if scale == 0.0 || irradiance.max_value() == 0.0 {
+                        continue;
+                    }
+                    let l = ProjectorLight::new(to_world, irradiance, scale, tan_half_fov);
+                    Light::Projector(l.ok_or_else(|| SceneError::InvalidParameter {
+                        what: "projector emitter".into(),
+                        message: format!(
+                            "needs an invertible to_world and a field of view in (0°, 180°), found tan {tan_half_fov}"
                         ),
                     })?)
                 }
