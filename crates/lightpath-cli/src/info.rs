@@ -27,6 +27,7 @@ fn light_name(l: &LightDesc) -> &'static str {
         LightDesc::Point { .. } => "point",
         LightDesc::Spot { .. } => "spot",
         LightDesc::Directional { .. } => "directional",
+        LightDesc::Projector { .. } => "projector",
     }
 }
 

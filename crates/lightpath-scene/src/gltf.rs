@@ -12,8 +12,8 @@
 //!   scale) through the normal-map BSDF, `doubleSided` as a two-sided
 //!   material (otherwise black from behind, Mitsuba's rule for one-sided surfaces); texture
 //!   samplers' wrap and filter modes and `KHR_texture_transform`;
-//! - emission (`emissiveFactor` × `KHR_materials_emissive_strength`) as an area light on the
-//!   front faces (textured emission is left out, with a warning);
+//! - emission (`emissiveFactor` × `KHR_materials_emissive_strength`, times the emissive
+//!   texture where there is one) as an area light on the front faces;
 //! - `KHR_lights_punctual` in the spec's photometric units, converted to radiometric ones with
 //!   683 lm/W (the luminous efficacy at 555 nm, the factor Blender's glTF importer uses):
 //!   point and spot intensity in cd → W/sr, directional illuminance in lux → W/m². Spot cones
@@ -242,7 +242,7 @@ impl Loader<'_> {
             out.push(ShapeDesc {
                 parameterization: Parameterization::Mesh,
                 name,
-                mesh: TriangleMesh { positions, normals, uvs, indices: tris },
+                mesh: TriangleMesh { positions, normals, uvs, indices: tris, ..Default::default() },
                 material: material_desc,
                 emission,
             });
@@ -251,7 +251,7 @@ impl Loader<'_> {
     }
 
     /// The material of a primitive, and its emitted radiance.
-    fn material(&mut self, m: &gltf::Material) -> Result<(MaterialDesc, Option<Rgb>)> {
+    fn material(&mut self, m: &gltf::Material) -> Result<(MaterialDesc, Option<Texture>)> {
         let pbr = m.pbr_metallic_roughness();
         let [r, g, b, _alpha] = pbr.base_color_factor();
         let base_color = match pbr.base_color_texture() {
@@ -300,17 +300,12 @@ impl Loader<'_> {
 
         let strength = m.emissive_strength().unwrap_or(1.0);
         let [er, eg, eb] = m.emissive_factor().map(|v| v * strength);
-        let mut emission = Rgb::new(er, eg, eb);
-        if m.emissive_texture().is_some() && !emission.is_black() {
-            // A uniform emitter would put the texture's light in the wrong places; leave it
-            // out rather than render a wrong image.
-            self.warn(format!(
-                "material {}: textured emission is not supported yet and is left out",
-                m.name().unwrap_or("unnamed")
-            ));
-            emission = Rgb::BLACK;
-        }
-        Ok((material, (!emission.is_black()).then_some(emission)))
+        let emission = match m.emissive_texture() {
+            _ if [er, eg, eb] == [0.0; 3] => None,
+            Some(t) => Some(self.texture(&t.texture(), t.texture_transform(), Channels::SrgbColor, [er, eg, eb])?),
+            None => Some(Texture::Constant(Rgb::new(er, eg, eb))),
+        };
+        Ok((material, emission))
     }
 
     /// A texture's channels times `factor`, decoded once per combination.
@@ -420,6 +415,7 @@ impl Loader<'_> {
                     intensity: power,
                     cutoff_angle: outer_cone_angle.to_degrees(),
                     beam_width: inner_cone_angle.to_degrees().min(outer_cone_angle.to_degrees()),
+                    texture: None,
                 }
             }
         }

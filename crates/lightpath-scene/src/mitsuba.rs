@@ -20,7 +20,7 @@ use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, LightSampler, MaterialDesc,
     Parameterization, Projection, SamplerDesc, SceneDesc, ShapeDesc, Strategy,
 };
-use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Texture, UvTransform, WrapMode};
+use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -84,7 +84,8 @@ enum Bsdf {
 
 #[derive(Clone, Debug)]
 enum Emitter {
-    Area(Rgb),
+    /// The radiance of an `area` emitter, a colour or a texture.
+    Area(Texture),
     Constant(Rgb),
     /// Any other emitter not attached to a shape (envmap, point, spot, directional).
     Other(LightDesc),
@@ -168,6 +169,59 @@ fn ior_ratio(p: &Plugin, distinct: bool) -> Result<f32> {
     }
     Ok((int_ior / ext_ior) as f32)
 }
+
+/// Mitsuba's field of view of a perspective sensor or a projector: `fov` along `fov_axis`
+/// (default x), or a `focal_length` in 35 mm film equivalents (default 50 mm) as a diagonal
+/// field of view; degrees, in (0, 180).
+fn field_of_view(p: &Plugin) -> Result<(f64, FovAxis)> {
+    let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| p.elem.loc.clone());
+    if p.props.has("fov") && p.props.has("focal_length") {
+        return Err(LoadError::invalid(&loc_of("focal_length"), "give either fov or focal_length, not both"));
+    }
+    let (fov, axis) = if let Some(fov) = p.props.float("fov")? {
+        let axis = match p.props.string("fov_axis")? {
+            None => FovAxis::X,
+            Some((s, prop)) => match s.to_ascii_lowercase().as_str() {
+                "x" => FovAxis::X,
+                "y" => FovAxis::Y,
+                "diagonal" => FovAxis::Diagonal,
+                "smaller" => FovAxis::Smaller,
+                "larger" => FovAxis::Larger,
+                _ => {
+                    return Err(LoadError::invalid(
+                        &prop.value_loc,
+                        format!("invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"),
+                    ))
+                }
+            },
+        };
+        (fov, axis)
+    } else {
+        if let Some(pr) = p.props.get("fov_axis") {
+            return Err(LoadError::invalid(&pr.loc, "fov_axis is only meaningful together with fov"));
+        }
+        // Mitsuba's default: a 50 mm lens on 36×24 mm film, as a diagonal field of view.
+        let f = match p.props.string("focal_length")? {
+            None => 50.0,
+            Some((s, prop)) => {
+                let t = s.trim().strip_suffix("mm").unwrap_or(s.trim());
+                let v = parse_float(t, &prop.value_loc, "focal_length")?;
+                if v <= 0.0 {
+                    return Err(LoadError::invalid(&prop.value_loc, "focal_length must be positive"));
+                }
+                v
+            }
+        };
+        (2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f)).atan().to_degrees(), FovAxis::Diagonal)
+    };
+    if !(fov > 0.0 && fov < 180.0) {
+        return Err(LoadError::invalid(&loc_of("fov"), format!("fov must be in (0, 180) degrees, found {fov}")));
+    }
+    Ok((fov, axis))
+}
+
+/// The texture plugins the loader reads.
+const TEXTURE_TYPES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
 
 fn texture_unsupported(e: &Elem) -> LoadError {
     let ty = e.attr_value("type").unwrap_or("?");
@@ -1080,7 +1134,51 @@ impl Loader {
                 p.props.finish(&["color0", "color1", "to_uv"])?;
                 Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv }))
             }
-            other => return Err(unsupported_type(e, other, &["bitmap", "checkerboard"])),
+            "mesh_attribute" => {
+                if let Some(o) = p.objects.first() {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                let Some((name, prop)) = p.props.string("name")? else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs a \"name\" parameter", p.owner())));
+                };
+                // Mitsuba's rule for the name; of the attributes it reads from PLY files,
+                // lightpath keeps the colours.
+                let attribute = match name {
+                    "vertex_color" => MeshAttribute::VertexColor,
+                    "face_color" => MeshAttribute::FaceColor,
+                    n if n.starts_with("vertex_") || n.starts_with("face_") => {
+                        return Err(LoadError::unsupported(
+                            &prop.value_loc,
+                            format!("mesh attribute \"{n}\" is not supported (supported: vertex_color, face_color)"),
+                        ))
+                    }
+                    n => {
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            format!("mesh attribute name \"{n}\" must start with \"vertex_\" or \"face_\""),
+                        ))
+                    }
+                };
+                let scale = p.props.float_or("scale", 1.0)? as f32;
+                p.props.finish(&["name", "scale"])?;
+                Texture::MeshAttribute { attribute, scale }
+            }
+            "rawconstant" => {
+                if let Some(o) = p.objects.first() {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                // Mitsuba's `value`: a float or a 3D vector, used as given (no colour conversion).
+                let value = match p.props.get("value").map(|v| &v.value) {
+                    None => {
+                        return Err(LoadError::invalid(&e.loc, format!("{} needs a \"value\" parameter", p.owner())))
+                    }
+                    Some(Value::Vector(_) | Value::Point(_)) => p.props.point("value")?.expect("present").as_vec3(),
+                    Some(_) => Vec3::splat(p.props.float("value")?.expect("present") as f32),
+                };
+                p.props.finish(&["value"])?;
+                Texture::Constant(Rgb::new(value.x, value.y, value.z))
+            }
+            other => return Err(unsupported_type(e, other, TEXTURE_TYPES)),
         };
         self.register(e, Named::Texture(t.clone()))?;
         Ok(t)
@@ -1159,23 +1257,33 @@ impl Loader {
         let p = self.plugin(e)?;
         let x = match p.ty.as_str() {
             "area" | "constant" => {
-                if let Some(o) = p.objects.first() {
+                // Mitsuba's area radiance may be a texture (read at the surface's uv); a constant
+                // environment's may not.
+                let area = p.ty == "area";
+                let is_radiance_texture = |o: &&Elem| {
+                    area && matches!(o.tag.as_str(), "texture" | "ref") && o.attr_value("name") == Some("radiance")
+                };
+                if let Some(o) = p.objects.iter().find(|o| !is_radiance_texture(o)) {
                     if o.tag == "texture" {
                         return Err(texture_unsupported(o));
                     }
                     return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
                 }
-                let radiance = self.color_value(&p, "radiance", true, 1.0)?;
-                p.props.finish(&["radiance"])?;
-                if p.ty == "area" {
-                    Emitter::Area(radiance)
+                let x = if area {
+                    Emitter::Area(self.color(&p, "radiance", true, 1.0)?)
                 } else {
-                    Emitter::Constant(radiance)
-                }
+                    Emitter::Constant(self.color_value(&p, "radiance", true, 1.0)?)
+                };
+                p.props.finish(&["radiance"])?;
+                x
             }
-            "envmap" | "point" | "spot" | "directional" => Emitter::Other(self.light(&p)?),
+            "envmap" | "point" | "spot" | "projector" | "directional" => Emitter::Other(self.light(&p)?),
             other => {
-                return Err(unsupported_type(e, other, &["area", "constant", "envmap", "point", "spot", "directional"]))
+                return Err(unsupported_type(
+                    e,
+                    other,
+                    &["area", "constant", "envmap", "point", "spot", "projector", "directional"],
+                ))
             }
         };
         self.register(e, Named::Emitter(x.clone()))?;
@@ -1185,14 +1293,18 @@ impl Loader {
     /// The emitters that are not attached to shapes and not `constant`, with Mitsuba 3's
     /// parameter names and defaults.
     fn light(&mut self, p: &Plugin) -> Result<LightDesc> {
-        for o in &p.objects {
+        // A spot's projected `texture` and a projector's `irradiance` are the only objects an
+        // emitter here may hold.
+        let textured = match p.ty.as_str() {
+            "spot" => Some("texture"),
+            "projector" => Some("irradiance"),
+            _ => None,
+        };
+        let allowed = |o: &&Elem| {
+            textured.is_some() && matches!(o.tag.as_str(), "texture" | "ref") && o.attr_value("name") == textured
+        };
+        if let Some(o) = p.objects.iter().find(|o| !allowed(o)) {
             if o.tag == "texture" {
-                if p.ty == "spot" && o.attr_value("name") == Some("texture") {
-                    return Err(LoadError::unsupported(
-                        &o.loc,
-                        "projection textures of spot emitters are not supported",
-                    ));
-                }
                 return Err(texture_unsupported(o));
             }
             return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
@@ -1282,12 +1394,54 @@ impl Loader {
                         loc_of("beam_width")
                     ));
                 }
+                let texture = match p.objects.first() {
+                    Some(o) => {
+                        let t = self.texture(o)?;
+                        // Mitsuba refuses a texture that does not vary (use the intensity).
+                        if t.constant().is_some() {
+                            return Err(LoadError::invalid(
+                                &o.loc,
+                                format!("the texture of {} must be spatially varying (e.g. a bitmap)", p.owner()),
+                            ));
+                        }
+                        if t.min_value() < 0.0 {
+                            return Err(LoadError::invalid(
+                                &o.loc,
+                                format!("the texture of {} must be non-negative", p.owner()),
+                            ));
+                        }
+                        Some(t)
+                    }
+                    None => None,
+                };
                 p.props.finish(&["intensity", "cutoff_angle", "beam_width", "to_world"])?;
                 LightDesc::Spot {
                     to_world: to_world.unwrap_or(DMat4::IDENTITY).as_mat4(),
                     intensity,
                     cutoff_angle: cutoff as f32,
                     beam_width: beam as f32,
+                    texture,
+                }
+            }
+            "projector" => {
+                let irradiance = self.color(p, "irradiance", true, 1.0)?;
+                // Mitsuba takes the image's aspect from the texture's resolution (1 × 1 for
+                // anything but a bitmap).
+                let (w, h) = match &irradiance {
+                    Texture::Bitmap(b) => (b.width() as f32, b.height() as f32),
+                    _ => (1.0, 1.0),
+                };
+                let (fov, axis) = field_of_view(p)?;
+                let scale = p.props.float_or("scale", 1.0)?;
+                if scale < 0.0 || scale.is_nan() {
+                    return Err(LoadError::invalid(&loc_of("scale"), format!("scale must be ≥ 0, found {scale}")));
+                }
+                p.props.finish(&["irradiance", "scale", "to_world", "fov", "fov_axis", "focal_length"])?;
+                LightDesc::Projector {
+                    to_world: to_world.unwrap_or(DMat4::IDENTITY).as_mat4(),
+                    irradiance,
+                    scale: scale as f32,
+                    tan_half_fov: lightpath::camera::tan_half_fov(fov as f32, axis, w, h),
                 }
             }
             "directional" => {
@@ -1768,48 +1922,7 @@ impl Loader {
                 format!("an orthographic sensor has no {n}: its to_world scale sets the view's extent"),
             ));
         }
-        if p.props.has("fov") && p.props.has("focal_length") {
-            return Err(LoadError::invalid(&loc_of("focal_length"), "give either fov or focal_length, not both"));
-        }
-        let (fov, axis) = if let Some(fov) = p.props.float("fov")? {
-            let axis = match p.props.string("fov_axis")? {
-                None => FovAxis::X,
-                Some((s, prop)) => match s.to_ascii_lowercase().as_str() {
-                    "x" => FovAxis::X,
-                    "y" => FovAxis::Y,
-                    "diagonal" => FovAxis::Diagonal,
-                    "smaller" => FovAxis::Smaller,
-                    "larger" => FovAxis::Larger,
-                    _ => {
-                        return Err(LoadError::invalid(
-                            &prop.value_loc,
-                            format!("invalid fov_axis \"{s}\" (expected x, y, diagonal, smaller or larger)"),
-                        ))
-                    }
-                },
-            };
-            (fov, axis)
-        } else {
-            if let Some(pr) = p.props.get("fov_axis") {
-                return Err(LoadError::invalid(&pr.loc, "fov_axis is only meaningful together with fov"));
-            }
-            // Mitsuba's default: a 50 mm lens on 36×24 mm film, as a diagonal field of view.
-            let f = match p.props.string("focal_length")? {
-                None => 50.0,
-                Some((s, prop)) => {
-                    let t = s.trim().strip_suffix("mm").unwrap_or(s.trim());
-                    let v = parse_float(t, &prop.value_loc, "focal_length")?;
-                    if v <= 0.0 {
-                        return Err(LoadError::invalid(&prop.value_loc, "focal_length must be positive"));
-                    }
-                    v
-                }
-            };
-            (2.0 * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f)).atan().to_degrees(), FovAxis::Diagonal)
-        };
-        if !(fov > 0.0 && fov < 180.0) {
-            return Err(LoadError::invalid(&loc_of("fov"), format!("fov must be in (0, 180) degrees, found {fov}")));
-        }
+        let (fov, axis) = field_of_view(&p)?;
         let near = p.props.float_or("near_clip", 1e-2)?;
         let far = p.props.float_or("far_clip", 1e4)?;
         if near <= 0.0 {

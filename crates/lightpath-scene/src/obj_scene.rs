@@ -75,7 +75,7 @@ pub fn load_obj_scene(path: &Path) -> Result<crate::LoadedScene> {
         shapes.push(ShapeDesc {
             parameterization: Parameterization::Mesh,
             name: format!("{}: {}", path.display(), model.name),
-            mesh: TriangleMesh { positions, normals, uvs, indices },
+            mesh: TriangleMesh { positions, normals, uvs, indices, ..Default::default() },
             material,
             emission,
         });
@@ -108,7 +108,7 @@ fn rgb(v: Option<[f32; 3]>) -> Rgb {
 }
 
 /// The BSDF and emission an MTL material maps onto (the rules in the module header).
-fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> Result<(MaterialDesc, Option<Rgb>)> {
+fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> Result<(MaterialDesc, Option<Texture>)> {
     let kd = rgb(m.diffuse);
     let ks = rgb(m.specular);
     let ke = rgb(m.emissive);
@@ -197,5 +197,5 @@ fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> R
     if m.normal_texture.is_some() || m.specular_texture.is_some() || m.dissolve_texture.is_some() {
         warnings.push(format!("material {}: only map_Kd textures are read", m.name));
     }
-    Ok((MaterialDesc::two_sided(bsdf), (!ke.is_black()).then_some(ke)))
+    Ok((MaterialDesc::two_sided(bsdf), (!ke.is_black()).then_some(Texture::Constant(ke))))
 }

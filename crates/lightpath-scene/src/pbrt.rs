@@ -700,6 +700,7 @@ impl Loader {
                     normals,
                     uvs,
                     indices: indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+                    ..Default::default()
                 }
             }
             "plymesh" => {
@@ -751,7 +752,7 @@ impl Loader {
             mesh,
             // pbrt's materials shade both sides.
             material: MaterialDesc::two_sided(st.material),
-            emission: st.area_light,
+            emission: st.area_light.map(Texture::Constant),
         });
         Ok(())
     }

@@ -6,6 +6,7 @@ use common::*;
 use glam::{Mat4, Vec3};
 use lightpath::color::Rgb;
 use lightpath::scene::{LightDesc, Scene, SceneDesc};
+use lightpath::texture::Texture;
 use lightpath_scene::{load_mitsuba_str, ErrorKind, LoadError};
 use std::path::Path;
 
@@ -122,10 +123,11 @@ fn spot_light() {
         r#"<emitter type="spot"><transform name="to_world"><lookat origin="2.5, 4, 2" target="0, 0, 0"/></transform>
            <rgb name="intensity" value="60, 55, 50"/></emitter>"#,
     );
-    let [LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width }] = d.lights[..] else {
+    let [LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width, ref texture }] = d.lights[..] else {
         panic!("{:?}", d.lights)
     };
     assert_eq!((intensity, cutoff_angle, beam_width), (Rgb::new(60.0, 55.0, 50.0), 20.0, 15.0));
+    assert!(texture.is_none());
     // The spot points along the lookat's local +Z, from its origin.
     assert!(close3(to_world.w_axis.truncate(), Vec3::new(2.5, 4.0, 2.0)));
     assert!(close3(to_world.transform_vector3(Vec3::Z), -Vec3::new(2.5, 4.0, 2.0).normalize()));
@@ -138,11 +140,18 @@ fn spot_light() {
     let d = load_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="40"/></emitter>"#);
     let [LightDesc::Spot { beam_width, .. }] = d.lights[..] else { panic!() };
     assert_eq!(beam_width, 30.0);
+    // A projected texture must vary, as in Mitsuba; no other texture is taken.
+    let d = load_in(Path::new("."), r#"<emitter type="spot"><texture type="checkerboard" name="texture"/></emitter>"#);
+    let [LightDesc::Spot { texture: Some(Texture::Checkerboard(_)), .. }] = &d.lights[..] else {
+        panic!("{:?}", d.lights)
+    };
     let e = err_in(
         Path::new("."),
-        r#"<emitter type="spot"><texture type="bitmap" name="texture"><string name="filename" value="x.png"/></texture></emitter>"#,
+        r#"<emitter type="spot"><texture type="rawconstant" name="texture"><float name="value" value="2"/></texture></emitter>"#,
     );
-    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("projection"), "{e}");
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("must be spatially varying"), "{e}");
+    let e = err_in(Path::new("."), r#"<emitter type="spot"><texture type="checkerboard" name="intensity"/></emitter>"#);
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("takes no texture"), "{e}");
     let e = err_in(Path::new("."), r#"<emitter type="spot"><float name="cutoff_angle" value="-5"/></emitter>"#);
     assert_eq!(e.kind, ErrorKind::Invalid);
 }
@@ -174,7 +183,7 @@ fn directional_light() {
 fn unsupported_emitter_lists_the_supported_ones() {
     let e = err_in(Path::new("."), r#"<emitter type="sunsky"/>"#);
     assert_eq!(e.kind, ErrorKind::Unsupported);
-    assert!(e.to_string().contains("area, constant, envmap, point, spot, directional"), "{e}");
+    assert!(e.to_string().contains("area, constant, envmap, point, spot, projector, directional"), "{e}");
 }
 
 /// Two environments are one too many; delta lights can be mixed with anything.
@@ -192,4 +201,95 @@ fn scene_with_several_emitters() {
         r#"<emitter type="envmap"><string name="filename" value="a.exr"/></emitter><emitter type="constant"/>"#,
     );
     assert!(Scene::new(d).is_err());
+}
+
+/// A textured area radiance reads the same texel where a ray hits the light as at the point
+/// `sample_li` picks there, for the three ways shapes get uvs (a rectangle's vertex uvs, the
+/// barycentric fallback of the tessellated disk, the sphere's analytic map), and `pdf_li` at
+/// the hit is the pdf of the sample: the two halves of MIS see one emitter. The checkerboard
+/// is stretched along u so that a swapped or mirrored uv shows. A sample within float
+/// rounding of a square's or a triangle's edge may be hit on the other side of it, hence the
+/// 1% allowance.
+#[test]
+fn textured_area_radiance_agrees_between_hits_and_samples() {
+    use lightpath::light::Light;
+    use lightpath::math::{Ray, Vec2};
+    let checker = r#"<texture type="checkerboard" name="radiance"><rgb name="color0" value="1, 2, 3"/>
+        <rgb name="color1" value="0.5"/><transform name="to_uv"><scale x="3" y="1"/></transform></texture>"#;
+    let d = load_in(
+        Path::new("."),
+        &format!(
+            r#"<shape type="rectangle"><transform name="to_world"><translate z="-2"/></transform>
+                   <emitter type="area">{checker}</emitter></shape>
+               <shape type="disk"><transform name="to_world"><rotate x="1" angle="180"/><translate z="2"/></transform>
+                   <emitter type="area">{checker}</emitter></shape>
+               <shape type="sphere"><point name="center" x="3" y="0" z="0"/><float name="radius" value="0.5"/>
+                   <emitter type="area">{checker}</emitter></shape>"#
+        ),
+    );
+    let scene = Scene::new(d).unwrap();
+    assert_eq!(scene.lights().len(), 3);
+    let n = 4000;
+    for (id, light) in scene.lights().iter().enumerate() {
+        let Light::Area(light) = light else { panic!("{light:?}") };
+        let (mut sampled, mut disagreements) = (0, 0);
+        for i in 0..n {
+            let u = Vec2::new((i as f32 + 0.5) / n as f32, (i as f32 * 0.618_034).fract());
+            // The sphere's far side faces away from the origin and is not sampled.
+            let Some(ls) = light.sample_li(Vec3::ZERO, u) else { continue };
+            sampled += 1;
+            let hit = scene.intersect(&Ray::new(Vec3::ZERO, ls.wi), f32::INFINITY).unwrap();
+            assert_eq!(scene.area_light(&hit).map(|(i, _)| i as usize), Some(id));
+            let le = light.l(&scene.texture_context(&hit), hit.n_geometric, -ls.wi);
+            let pdf = light.pdf_li(Vec3::ZERO, hit.p, hit.n_geometric);
+            disagreements += usize::from(le != ls.radiance || (pdf - ls.pdf).abs() > 1e-3 * ls.pdf);
+        }
+        assert!(sampled >= n / 3, "light {id}: only {sampled} of {n} samples");
+        assert!(
+            disagreements * 100 <= sampled,
+            "light {id}: {disagreements} of {sampled} samples disagree with the hit"
+        );
+    }
+}
+
+/// A light sample has no mesh attributes to read, so a `mesh_attribute` radiance (even nested
+/// in a checkerboard), or projected texture, is refused rather than rendered black.
+#[test]
+fn mesh_attribute_radiance_is_refused() {
+    let d = load_in(
+        Path::new("."),
+        r#"<shape type="rectangle"><emitter type="area"><texture type="checkerboard" name="radiance">
+               <texture type="mesh_attribute" name="color0"><string name="name" value="vertex_color"/></texture>
+           </texture></emitter></shape>"#,
+    );
+    let e = Scene::new(d).unwrap_err();
+    assert!(e.to_string().contains("mesh_attribute texture in an emitter is not supported"), "{e}");
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="projector"><texture type="mesh_attribute" name="irradiance"><string name="name" value="face_color"/></texture></emitter>"#,
+    );
+    assert!(Scene::new(d).is_err());
+}
+
+/// `projector`: Mitsuba's field-of-view rules on the irradiance image's aspect (1 × 1 for a
+/// texture that is not a bitmap), `scale`, and unknown parameters refused.
+#[test]
+fn projector_light() {
+    let d = load_in(
+        Path::new("."),
+        r#"<emitter type="projector"><float name="fov" value="60"/><float name="scale" value="3"/>
+           <texture type="checkerboard" name="irradiance"/></emitter>"#,
+    );
+    let [LightDesc::Projector { scale, tan_half_fov, irradiance: Texture::Checkerboard(_), .. }] = &d.lights[..] else {
+        panic!("{:?}", d.lights)
+    };
+    let t = 30f32.to_radians().tan();
+    assert!(*scale == 3.0 && (tan_half_fov.x - t).abs() < 1e-6 && (tan_half_fov.y - t).abs() < 1e-6);
+    // Mitsuba's default: a 50 mm lens as a diagonal fov, so 34.02° along x of a square image.
+    let d = load_in(Path::new("."), r#"<emitter type="projector"/>"#);
+    let [LightDesc::Projector { tan_half_fov, irradiance, .. }] = &d.lights[..] else { panic!() };
+    assert_eq!(irradiance.constant(), Some(Rgb::splat(1.0)));
+    assert!((tan_half_fov.x - (0.5 * 34.0221f32.to_radians()).tan()).abs() < 1e-4, "{tan_half_fov}");
+    let e = err_in(Path::new("."), r#"<emitter type="projector"><float name="cutoff_angle" value="5"/></emitter>"#);
+    assert!(e.to_string().contains("unknown parameter \"cutoff_angle\""), "{e}");
 }

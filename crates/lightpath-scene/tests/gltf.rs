@@ -116,7 +116,7 @@ fn metallic_roughness_maps_onto_principled() {
     assert_eq!((p.metallic.clone(), p.roughness.clone()), (Texture::value(0.25), Texture::value(0.6)));
     assert_eq!(p.eta, 1.33);
     assert!(d.shapes[0].material.back.is_some(), "doubleSided is two-sided");
-    assert_eq!(d.shapes[0].emission, Some(Rgb::new(4.0, 2.0, 0.0)));
+    assert_eq!(d.shapes[0].emission, Some(Texture::Constant(Rgb::new(4.0, 2.0, 0.0))));
     // glTF's defaults: white, fully metallic and rough, η 1.5, one-sided, no emission.
     let BsdfDesc::Principled(q) = &d.shapes[1].material.front else { panic!() };
     assert_eq!(
@@ -158,7 +158,7 @@ fn punctual_lights_are_converted_from_photometric_units() {
     let LightDesc::Directional { direction, irradiance } = &d.lights[1] else { panic!() };
     assert!((*direction - Vec3::new(0.0, -1.0, 0.0)).length() < 1e-5, "{direction:?}");
     assert!((irradiance.g - 2.0).abs() < 1e-5);
-    let LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width } = &d.lights[2] else { panic!() };
+    let LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width, .. } = &d.lights[2] else { panic!() };
     assert!((to_world.transform_vector3(Vec3::Z) - Vec3::new(0.0, -1.0, 0.0)).length() < 1e-5, "spot along −Y");
     assert!((to_world.w_axis.xyz() - Vec3::new(0.0, 5.0, 0.0)).length() < 1e-6);
     assert!((intensity.r - 0.1).abs() < 1e-6);

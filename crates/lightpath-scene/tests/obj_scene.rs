@@ -34,7 +34,7 @@ fn mtl_materials_map_onto_bsdfs() {
     // The quad is triangulated; uvs are flipped to Mitsuba's convention.
     assert_eq!(shapes[5].mesh.indices.len(), 2);
     assert_eq!(shapes[5].mesh.uvs.as_ref().unwrap()[0], glam::Vec2::new(0.0, 1.0));
-    assert_eq!(shapes[0].emission, Some(Rgb::new(10.0, 8.0, 6.0)));
+    assert_eq!(shapes[0].emission, Some(Texture::Constant(Rgb::new(10.0, 8.0, 6.0))));
     assert!(matches!(&shapes[1].material.front, BsdfDesc::Dielectric(d) if d.int_ior == 1.33));
     let BsdfDesc::RoughDielectric(r) = &shapes[2].material.front else { panic!("{:?}", shapes[2].material) };
     assert_eq!(r.alpha_u, Texture::value(0.2), "α = sqrt(2 / (48 + 2))");

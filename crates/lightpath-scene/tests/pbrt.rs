@@ -89,7 +89,7 @@ LightSource "infinite" "rgb L" [0.5 0.5 0.5]
     assert_eq!(g.eta, Rgb::new(0.2, 0.4, 1.1));
     // The attribute block's transform and light do not leak.
     assert!((d.shapes[1].mesh.positions[1] - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-6);
-    assert_eq!(d.shapes[1].emission, Some(Rgb::new(2.0, 4.0, 6.0)));
+    assert_eq!(d.shapes[1].emission, Some(Texture::Constant(Rgb::new(2.0, 4.0, 6.0))));
     assert_eq!(
         d.shapes[1].material.front,
         BsdfDesc::Diffuse { reflectance: Texture::Constant(Rgb::new(0.1, 0.2, 0.3)) }

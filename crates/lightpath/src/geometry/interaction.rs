@@ -34,6 +34,21 @@ pub struct SurfaceHit {
     pub shape: u32,
     /// Index of the triangle in the scene's global triangle list.
     pub triangle: u32,
+    /// Barycentric coordinates (b1, b2) of `p` in the triangle (b0 = 1 − b1 − b2).
+    pub barycentrics: Vec2,
+}
+
+/// Mitsuba's `sphere` texture coordinates of a point in the unit sphere's object space:
+/// (φ/2π, θ/π), φ ∈ [0, 2π) about +z from +x, θ from +z.
+pub fn sphere_uv(local: Vec3) -> Vec2 {
+    use std::f32::consts::PI;
+    let r = local.length().max(f32::MIN_POSITIVE);
+    let mut phi = local.y.atan2(local.x);
+    if phi < 0.0 {
+        phi += 2.0 * PI;
+    }
+    let theta = (local.z / r).clamp(-1.0, 1.0).acos();
+    Vec2::new(phi / (2.0 * PI), theta / PI)
 }
 
 /// Fraction of a shadow ray's length left unchecked at its far end, so the light's own

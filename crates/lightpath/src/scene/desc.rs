@@ -61,6 +61,19 @@ pub enum LightDesc {
         cutoff_angle: f32,
         /// Angle of the fully lit central beam, degrees (Mitsuba default ¾ of the cutoff).
         beam_width: f32,
+        /// A texture projected by the spot (Mitsuba's `texture`), multiplying the intensity.
+        texture: Option<Texture>,
+    },
+    /// A pinhole projecting an irradiance image along its local +Z (Mitsuba `projector`).
+    Projector {
+        /// Emitter-to-world transform: position and orientation.
+        to_world: Mat4,
+        /// Irradiance on the image plane at local z = 1 (over π), looked up at its uv.
+        irradiance: Texture,
+        /// Factor on the irradiance.
+        scale: f32,
+        /// Tangents of the half fields of view along local x and y.
+        tan_half_fov: glam::Vec2,
     },
     /// Parallel light from infinity (Mitsuba `directional`).
     Directional {
@@ -295,6 +308,7 @@ pub struct ShapeDesc {
     pub mesh: TriangleMesh,
     /// Surface material.
     pub material: MaterialDesc,
-    /// Radiance emitted from the front faces (Mitsuba `area` emitter), if any.
-    pub emission: Option<Rgb>,
+    /// Radiance emitted from the front faces (Mitsuba `area` emitter), if any: a colour or a
+    /// texture looked up at the surface's uv.
+    pub emission: Option<Texture>,
 }

@@ -13,9 +13,11 @@ use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
 use crate::geometry::triangle::{triangle_position_error, TriangleHit};
-use crate::geometry::triangle_tangents;
+use crate::geometry::{sphere_uv, triangle_tangents};
 use crate::geometry::{SurfaceHit, TriangleMesh};
-use crate::light::{AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, SpotLight};
+use crate::light::{
+    AreaLight, ConstantLight, DirectionalLight, EnvmapLight, Light, PointLight, ProjectorLight, SpotLight, SurfaceUv,
+};
 use crate::math::{Aabb, Mat4, Ray, Vec2, Vec3};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
@@ -126,6 +128,18 @@ fn check_texture(what: &str, t: &Texture, upper: Option<f32>) -> Result<(), Scen
     }
 }
 
+/// Emitters evaluate their textures where no mesh is at hand (light samples, directions), so
+/// a `mesh_attribute` there would read black: refused.
+fn check_no_mesh_attributes(what: &str, t: &Texture) -> Result<(), SceneError> {
+    if t.uses_mesh_attributes() {
+        return Err(SceneError::InvalidParameter {
+            what: what.into(),
+            message: "a mesh_attribute texture in an emitter is not supported".into(),
+        });
+    }
+    Ok(())
+}
+
 /// Indices of refraction must be positive and finite; a rough interface needs them to differ
 /// (the refraction half vector is undefined otherwise), as Mitsuba's `roughdielectric` does.
 fn check_ior(shape: &str, int_ior: f32, ext_ior: f32, must_differ: bool) -> Result<(), SceneError> {
@@ -155,6 +169,16 @@ fn validate_mesh(s: &ShapeDesc) -> Result<(), SceneError> {
             return Err(invalid(format!("{} texture coordinates for {} vertices", uvs.len(), m.positions.len())));
         }
     }
+    if let Some(cs) = &m.vertex_colors {
+        if cs.len() != m.positions.len() {
+            return Err(invalid(format!("{} vertex colours for {} vertices", cs.len(), m.positions.len())));
+        }
+    }
+    if let Some(cs) = &m.face_colors {
+        if cs.len() != m.indices.len() {
+            return Err(invalid(format!("{} face colours for {} triangles", cs.len(), m.indices.len())));
+        }
+    }
     let n = m.positions.len() as u32;
     if let Some(t) = m.indices.iter().position(|t| t.iter().any(|&i| i >= n)) {
         return Err(invalid(format!("triangle {t} refers to vertex {:?} of {n}", m.indices[t])));
@@ -169,12 +193,7 @@ fn sphere_parameterization(p: Vec3, to_object: &Mat4, to_world: &Mat4, n_mesh: V
     use std::f32::consts::PI;
     let local = to_object.transform_point3(p);
     let r = local.length().max(f32::MIN_POSITIVE);
-    let mut phi = local.y.atan2(local.x);
-    if phi < 0.0 {
-        phi += 2.0 * PI;
-    }
-    let theta = (local.z / r).clamp(-1.0, 1.0).acos();
-    let uv = Vec2::new(phi / (2.0 * PI), theta / PI);
+    let uv = sphere_uv(local);
     let r_xy = (local.x * local.x + local.y * local.y).sqrt();
     let (cos_phi, sin_phi) = if r_xy > 0.0 { (local.x / r_xy, local.y / r_xy) } else { (1.0, 0.0) };
     let dpdu = to_world.transform_vector3(Vec3::new(-local.y, local.x, 0.0) * (2.0 * PI));
@@ -189,6 +208,19 @@ fn sphere_parameterization(p: Vec3, to_object: &Mat4, to_world: &Mat4, n_mesh: V
         n
     };
     (uv, dpdu, dpdv, n)
+}
+
+/// Where an emitting shape's texture coordinates come from, as `surface_hit` finds them
+/// (irrelevant, and not copied, for a constant radiance).
+fn area_light_uv(s: &ShapeDesc, constant: bool) -> SurfaceUv {
+    match (s.parameterization, &s.mesh.uvs) {
+        _ if constant => SurfaceUv::Barycentric,
+        (Parameterization::Sphere { to_world }, _) => SurfaceUv::Sphere(to_world.inverse()),
+        (Parameterization::Mesh, Some(uvs)) => SurfaceUv::Vertex(
+            s.mesh.indices.iter().map(|&[a, b, c]| [uvs[a as usize], uvs[b as usize], uvs[c as usize]]).collect(),
+        ),
+        (Parameterization::Mesh, None) => SurfaceUv::Barycentric,
+    }
 }
 
 impl Scene {
@@ -325,10 +357,12 @@ impl Scene {
             }
             let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
             let mut light = None;
-            if let Some(radiance) = s.emission {
-                check_rgb(&format!("{}: radiance", s.name), radiance, None)?;
-                if !radiance.is_black() {
-                    if let Some(l) = AreaLight::new(tris.clone(), radiance) {
+            if let Some(radiance) = s.emission.clone() {
+                check_texture(&format!("{}: radiance", s.name), &radiance, None)?;
+                check_no_mesh_attributes(&format!("{}: radiance", s.name), &radiance)?;
+                if radiance.max_value() > 0.0 {
+                    let uv = area_light_uv(&s, radiance.constant().is_some());
+                    if let Some(l) = AreaLight::new(tris.clone(), radiance, uv) {
                         light = Some(lights.len() as u32);
                         lights.push(Light::Area(l));
                     }
@@ -373,16 +407,36 @@ impl Scene {
                     }
                     Light::Point(PointLight::new(position, intensity))
                 }
-                LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width } => {
+                LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width, texture } => {
                     check_rgb("spot emitter intensity", intensity, None)?;
+                    if let Some(t) = &texture {
+                        check_texture("spot emitter texture", t, None)?;
+                        check_no_mesh_attributes("spot emitter texture", t)?;
+                    }
                     if intensity.is_black() {
                         continue;
                     }
-                    let spot = SpotLight::new(to_world, intensity, cutoff_angle.to_radians(), beam_width.to_radians());
+                    let (cutoff, beam) = (cutoff_angle.to_radians(), beam_width.to_radians());
+                    let spot = SpotLight::new(to_world, intensity, cutoff, beam, texture);
                     Light::Spot(spot.ok_or_else(|| SceneError::InvalidParameter {
                         what: "spot emitter".into(),
                         message: format!(
                             "needs an invertible to_world and angles > 0 (cutoff {cutoff_angle}°, beam {beam_width}°)"
+                        ),
+                    })?)
+                }
+                LightDesc::Projector { to_world, irradiance, scale, tan_half_fov } => {
+                    check_texture("projector emitter irradiance", &irradiance, None)?;
+                    check_no_mesh_attributes("projector emitter irradiance", &irradiance)?;
+                    check_rgb("projector emitter scale", Rgb::splat(scale), None)?;
+                    if scale == 0.0 || irradiance.max_value() == 0.0 {
+                        continue;
+                    }
+                    let l = ProjectorLight::new(to_world, irradiance, scale, tan_half_fov);
+                    Light::Projector(l.ok_or_else(|| SceneError::InvalidParameter {
+                        what: "projector emitter".into(),
+                        message: format!(
+                            "needs an invertible to_world and a field of view in (0°, 180°), found tan {tan_half_fov}"
                         ),
                     })?)
                 }
@@ -510,6 +564,7 @@ impl Scene {
             t: hit.t,
             shape,
             triangle: prim,
+            barycentrics: Vec2::new(b1, b2),
         }
     }
 
@@ -520,7 +575,21 @@ impl Scene {
 
     /// Where textures are evaluated for a hit.
     pub fn texture_context(&self, hit: &SurfaceHit) -> TextureContext {
-        TextureContext { uv: hit.uv, dpdu: hit.dpdu, dpdv: hit.dpdv, n_geometric: hit.n_geometric }
+        let mesh = &self.shapes[hit.shape as usize].mesh;
+        let tri = self.triangle_owner[hit.triangle as usize].1 as usize;
+        let vertex_color = mesh.vertex_colors.as_ref().map(|cs| {
+            let [i0, i1, i2] = mesh.indices[tri];
+            let b = hit.barycentrics;
+            cs[i0 as usize] * (1.0 - b.x - b.y) + cs[i1 as usize] * b.x + cs[i2 as usize] * b.y
+        });
+        TextureContext {
+            uv: hit.uv,
+            dpdu: hit.dpdu,
+            dpdv: hit.dpdv,
+            n_geometric: hit.n_geometric,
+            vertex_color,
+            face_color: mesh.face_colors.as_ref().map(|cs| cs[tri]),
+        }
     }
 
     /// The area light of the shape that was hit, with its index.
@@ -566,7 +635,7 @@ mod tests {
             name: name.into(),
             mesh,
             material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
-            emission: Some(radiance),
+            emission: Some(Texture::Constant(radiance)),
         }
     }
 
