@@ -154,6 +154,9 @@ impl Loader<'_> {
         if lights.is_empty() && shapes.iter().all(|s| s.emission.is_none()) {
             self.warn("the scene has no lights; it is lit by a uniform white environment (add one with --env)");
             lights.push(LightDesc::Constant { radiance: Rgb::WHITE });
+        } else if lights.is_empty() {
+            // glTF viewers light models with an environment; the file itself rarely has one.
+            self.warn("the scene's only lights are its emissive surfaces (add an environment with --env)");
         }
         let desc = SceneDesc {
             camera,

@@ -125,8 +125,10 @@ fn metallic_roughness_maps_onto_principled() {
     );
     assert_eq!(q.eta, 1.5);
     assert!(d.shapes[1].material.back.is_none() && d.shapes[1].emission.is_none());
-    // The emissive primitive is the scene's light: no fallback environment.
-    assert!(d.lights.is_empty() && warnings.is_empty(), "{warnings:?}");
+    // The emissive primitive is the scene's light: no fallback environment, but a hint.
+    assert!(d.lights.is_empty(), "{:?}", d.lights);
+    assert_eq!(warnings.len(), 1);
+    assert!(warnings[0].contains("only lights are its emissive surfaces"), "{warnings:?}");
 }
 
 #[test]
