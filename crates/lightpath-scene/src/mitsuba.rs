@@ -944,14 +944,9 @@ impl Loader {
                         }
                     })
                 };
-                if let Some(v) = p.props.float("spec_trans")? {
-                    if v != 0.0 {
-                        return Err(LoadError::unsupported(
-                            &p.props.get("spec_trans").unwrap().loc,
-                            "principled with spec_trans > 0 (specular transmission) is not supported",
-                        ));
-                    }
-                }
+                let spec_trans = f("spec_trans", &d.spec_trans)?;
+                // Mitsuba nudges an index of 1 (specular 0), implausible for transmission.
+                let transmits = spec_trans != d.spec_trans;
                 let eta = match (p.props.float("eta")?, p.props.float("specular")?) {
                     (Some(_), Some(_)) => {
                         return Err(LoadError::invalid(
@@ -959,7 +954,9 @@ impl Loader {
                             format!("{}: give either eta or specular, not both", p.owner()),
                         ))
                     }
+                    (Some(eta), None) if transmits && eta == 1.0 => 1.001,
                     (Some(eta), None) => eta as f32,
+                    (None, Some(s)) if transmits && s == 0.0 => eta_from_specular(1e-3),
                     (None, Some(s)) => eta_from_specular(s as f32),
                     (None, None) => d.eta,
                 };
@@ -968,6 +965,7 @@ impl Loader {
                     roughness: f("roughness", &d.roughness)?,
                     anisotropic: f("anisotropic", &d.anisotropic)?,
                     metallic: f("metallic", &d.metallic)?,
+                    spec_trans,
                     spec_tint: f("spec_tint", &d.spec_tint)?,
                     sheen: f("sheen", &d.sheen)?,
                     sheen_tint: f("sheen_tint", &d.sheen_tint)?,

@@ -493,7 +493,9 @@ fn plastic_family() {
            <shape type="rectangle"><bsdf type="principled"><rgb name="base_color" value="0.8, 0.6, 0.2"/>
                <float name="metallic" value="0.4"/><float name="specular" value="0.3"/><float name="clearcoat" value="0.6"/>
                <float name="spec_trans" value="0"/></bsdf></shape>
-           <shape type="rectangle"><bsdf type="principled"><float name="eta" value="1.33"/></bsdf></shape>"#,
+           <shape type="rectangle"><bsdf type="principled"><float name="eta" value="1.33"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principled"><float name="spec_trans" value="0.7"/><float name="eta" value="1"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principled"><float name="spec_trans" value="0.7"/><float name="specular" value="0"/></bsdf></shape>"#,
     ));
     let bsdf = |i: usize| d.shapes[i].material.front.clone();
     let BsdfDesc::Plastic(p) = bsdf(0) else { panic!("{:?}", bsdf(0)) };
@@ -518,13 +520,14 @@ fn plastic_family() {
     assert!((q.eta - lightpath::bsdf::principled::eta_from_specular(0.3)).abs() < 1e-6);
     let BsdfDesc::Principled(q) = bsdf(6) else { panic!() };
     assert_eq!(q.eta, 1.33);
+    // With transmission, Mitsuba moves η = 1 to 1.001 and specular = 0 to 10⁻³.
+    let BsdfDesc::Principled(q) = bsdf(7) else { panic!() };
+    assert_eq!((q.spec_trans, q.eta), (Texture::value(0.7), 1.001));
+    let BsdfDesc::Principled(q) = bsdf(8) else { panic!() };
+    assert_eq!(q.eta, lightpath::bsdf::principled::eta_from_specular(1e-3));
 
     for (xml, kind, msg) in [
-        (
-            r#"<bsdf type="principled"><float name="spec_trans" value="0.5"/></bsdf>"#,
-            ErrorKind::Unsupported,
-            "spec_trans",
-        ),
+        (r#"<bsdf type="principled"><float name="spec_trans" value="1.5"/></bsdf>"#, ErrorKind::Invalid, "spec_trans"),
         (
             r#"<bsdf type="principled"><float name="eta" value="1.5"/><float name="specular" value="0.5"/></bsdf>"#,
             ErrorKind::Invalid,

@@ -129,7 +129,7 @@ pub enum Bsdf {
     Plastic(Plastic),
     /// Diffuse base under a rough dielectric coating (Mitsuba `roughplastic`).
     RoughPlastic(RoughPlastic),
-    /// The Disney principled BRDF (Mitsuba `principled`, without transmission).
+    /// The Disney principled BSDF (Mitsuba `principled`, with specular transmission).
     Principled(Principled),
     /// A smooth metal: a Fresnel-weighted mirror.
     Conductor(Conductor),

@@ -1,16 +1,19 @@
-//! Mitsuba 3's `principled`: the Disney BRDF (Burley 2012, "Physically Based Shading at
+//! Mitsuba 3's `principled`: the Disney BSDF (Burley 2012, "Physically Based Shading at
 //! Disney"; Burley 2015, "Extending the Disney BRDF to a BSDF with Integrated Subsurface
-//! Scattering") in Mitsuba's parameterisation, without specular transmission (`spec_trans`
-//! must be 0; the loader rejects other values).
+//! Scattering") in Mitsuba's parameterisation, with its specular transmission lobe.
 //!
-//! With `brdf = 1 − metallic`, base colour C, θo/θi the angles of `wo`/`wi`, h the half vector
-//! and θd the angle between h and either direction, f (without the cosine) is the sum of:
+//! With `brdf = (1 − metallic)(1 − spec_trans)`, `bsdf = (1 − metallic)·spec_trans`, base
+//! colour C, θo/θi the angles of `wo`/`wi`, h the (generalised) half vector and θd the angle
+//! between h and `wi`, f (without the cosine) is, for `wo` in front (+z), the sum of:
 //!
 //! - **main specular**: `F_p · D · G / (4 cos θo cos θi)` with anisotropic GGX
 //!   (α = max(0.001, r²/a), max(0.001, r²·a) along local x/y, a = √(1 − 0.9·anisotropic)) and
-//!   separable Smith G; `F_p = (1−metallic)(1−spec_tint)·F_dielectric(wo·h, η)
-//!   + metallic·Schlick(C) + (1−metallic)·spec_tint·Schlick(C/lum(C)·R0(η))` with
+//!   separable Smith G; `F_p = (1−metallic)(1−spec_tint)·F_dielectric(wo·h, η) +
+//!   metallic·Schlick(C) + (1−metallic)·spec_tint·Schlick(C/lum(C)·R0(η))` with
 //!   R0(η) = ((η−1)/(η+1))²;
+//! - **specular transmission** (when bsdf > 0): `√C · bsdf ·` the rough dielectric BTDF of
+//!   Walter et al. 2007 (eq. 21) with the same GGX and F_dielectric, including the 1/η² of
+//!   radiance transport;
 //! - **clearcoat** (when clearcoat > 0): `0.25·clearcoat · Schlick(0.04) · D_GTR1(h) · G`, GTR1
 //!   of α = lerp(0.1, 0.001, clearcoat_gloss) and Smith-GGX G of α = 0.25. Mitsuba's value for
 //!   this lobe carries no 1/(4 cos θo cos θi) factor, unlike Burley's; kept as Mitsuba has it;
@@ -20,14 +23,20 @@
 //!   `f_ss = 1.25 (F_ss (1/(cos θo + cos θi) − 0.5) + 0.5)`, `F_ss = (1 + (R_r/2 − 1) Fo)(1 + (R_r/2 − 1) Fi)`;
 //! - **sheen** (when brdf > 0): `sheen · (1−metallic) · (1 − cos θd)⁵ · lerp(1, C/lum(C), sheen_tint)`.
 //!
+//! From behind (`wo.z < 0`, inside) only the microfacet lobes remain: reflection with
+//! `bsdf · F_dielectric` and the tinted transmission, with η inverted; a surface with
+//! bsdf = 0 is black from behind.
+//!
 //! Schlick(R0) at cosine c is `R0 + (1 − R0)(1 − c)⁵` when η > 1, and uses the refracted cosine
 //! when η < 1 (Mitsuba's `calc_schlick`).
 //!
-//! Sampling: lobe probabilities ∝ `main_specular_sampling_rate`,
-//! `0.25·clearcoat·clearcoat_sampling_rate` and `brdf·diffuse_reflectance_sampling_rate`,
-//! normalised; GGX visible normals, GTR1 normals ∝ D·cos θ, and a cosine-weighted hemisphere;
-//! the pdf is the mixture of the three. Reflection-only and one-sided (without transmission,
-//! Mitsuba's lobes are zero from behind). All lobes are reciprocal. The model is not
+//! Sampling (Mitsuba's): the GGX visible normal m is drawn first, and the lobe is picked with
+//! probabilities ∝ `brdf·diffuse_reflectance_sampling_rate`, `0.25·clearcoat·clearcoat_sampling_rate`,
+//! `main_specular_sampling_rate·bsdf·(1 − F(wo·m))` (transmission) and
+//! `main_specular_sampling_rate·(1 − bsdf·(1 − F(wo·m)))` (reflection), normalised; from
+//! behind, reflection F and transmission 1 − F. Then reflection or refraction about m, GTR1
+//! normals ∝ D·cos θ, or a cosine-weighted hemisphere; the pdf is the mixture. Reflection
+//! lobes are reciprocal; transmission obeys the η²-scaled relation. The model is not
 //! energy-bounded in general: the diffuse, retro-reflection and sheen terms are not coupled to
 //! the specular energy.
 
@@ -51,6 +60,8 @@ pub struct PrincipledDesc {
     pub anisotropic: Texture,
     /// Metallic blend (default 0).
     pub metallic: Texture,
+    /// Blend of the diffuse (BRDF) part towards the specular transmission lobe (default 0).
+    pub spec_trans: Texture,
     /// Tint of the dielectric reflection towards the base colour (default 0).
     pub spec_tint: Texture,
     /// Sheen weight (default 0).
@@ -82,6 +93,7 @@ impl PrincipledDesc {
             roughness: Texture::value(0.5),
             anisotropic: Texture::value(0.0),
             metallic: Texture::value(0.0),
+            spec_trans: Texture::value(0.0),
             spec_tint: Texture::value(0.0),
             sheen: Texture::value(0.0),
             sheen_tint: Texture::value(0.0),
@@ -106,6 +118,8 @@ impl PrincipledDesc {
             base_color: self.base_color.eval(ctx),
             roughness,
             metallic: self.metallic.eval_f32(ctx),
+            spec_trans: self.spec_trans.eval_f32(ctx),
+            transmits: self.spec_trans.constant() != Some(Rgb::BLACK),
             spec_tint: self.spec_tint.eval_f32(ctx),
             sheen: self.sheen.eval_f32(ctx),
             sheen_tint: self.sheen_tint.eval_f32(ctx),
@@ -202,6 +216,10 @@ pub struct Principled {
     base_color: Rgb,
     roughness: f32,
     metallic: f32,
+    spec_trans: f32,
+    /// Whether the description has a transmission lobe at all (Mitsuba's `m_has_spec_trans`):
+    /// it makes the BSDF see both sides.
+    transmits: bool,
     spec_tint: f32,
     sheen: f32,
     sheen_tint: f32,
@@ -214,21 +232,108 @@ pub struct Principled {
     rates: [f32; 3],
 }
 
-fn reflect(w: Vec3, m: Vec3) -> Vec3 {
+/// 2 (w·m) m − w.
+pub(super) fn reflect(w: Vec3, m: Vec3) -> Vec3 {
     2.0 * w.dot(m) * m - w
 }
 
-impl Principled {
-    /// Normalised lobe probabilities (diffuse, specular, clearcoat).
-    fn lobe_probabilities(&self) -> [f32; 3] {
-        let d = (1.0 - self.metallic) * self.rates[0];
-        let s = self.rates[1];
-        let c = 0.25 * self.clearcoat * self.rates[2];
-        let t = d + s + c;
-        if t > 0.0 {
-            [d / t, s / t, c / t]
+/// `w` turned into the upper hemisphere, from where microfacet normals are sampled.
+pub(super) fn upper(w: Vec3) -> Vec3 {
+    if w.z < 0.0 {
+        -w
+    } else {
+        w
+    }
+}
+
+/// The generalised half vector of a pair of directions, turned to the upper hemisphere.
+struct HalfVector {
+    m: Vec3,
+    reflect: bool,
+    /// η on the side of `wi` over η on the side of `wo` (Mitsuba's `eta_path`; 1 for reflection).
+    eta: f32,
+    /// Whether both directions see the microfacet from their own side of the macro-surface
+    /// (Mitsuba's `mac_mic_compatibility`); the microfacet lobes are zero otherwise.
+    compatible: bool,
+}
+
+impl HalfVector {
+    /// `None` for directions in the tangent plane and degenerate pairs.
+    fn new(wo: Vec3, wi: Vec3, eta: f32) -> Option<HalfVector> {
+        if wo.z == 0.0 || wi.z == 0.0 {
+            return None;
+        }
+        let reflect = wo.z * wi.z > 0.0;
+        let eta = match (reflect, wo.z > 0.0) {
+            (true, _) => 1.0,
+            (false, true) => eta,
+            (false, false) => 1.0 / eta,
+        };
+        let h = wo + eta * wi;
+        let len_sq = h.length_squared();
+        if len_sq == 0.0 || !len_sq.is_finite() {
+            return None;
+        }
+        let m = upper(h / len_sq.sqrt());
+        let side = wo.z.signum();
+        let wi_side = if reflect { side } else { -side };
+        let compatible = wo.dot(m) * side > 0.0 && wi.dot(m) * wi_side > 0.0;
+        Some(HalfVector { m, reflect, eta, compatible })
+    }
+
+    /// dωm/dωi: 1/(4 |wi·m|) for reflection, η² |wi·m| / (wo·m + η wi·m)² for refraction.
+    fn jacobian(&self, wo: Vec3, wi: Vec3) -> f32 {
+        let cos_im = wi.dot(self.m);
+        if self.reflect {
+            1.0 / (4.0 * cos_im.abs())
         } else {
-            [0.0; 3]
+            let denom = wo.dot(self.m) + self.eta * cos_im;
+            self.eta * self.eta * cos_im.abs() / (denom * denom)
+        }
+    }
+}
+
+impl Principled {
+    /// Weight of the diffuse, retro-reflection and sheen lobes: (1 − metallic)(1 − spec_trans).
+    fn brdf_weight(&self) -> f32 {
+        (1.0 - self.metallic) * (1.0 - self.spec_trans)
+    }
+
+    /// Weight of the transmission lobe: (1 − metallic)·spec_trans.
+    fn bsdf_weight(&self) -> f32 {
+        (1.0 - self.metallic) * self.spec_trans
+    }
+
+    /// Whether `wo` is on a side that scatters: the front always, the back only through the
+    /// transmission lobe's weight (Mitsuba does not sample from inside when it is 0, and all
+    /// of its lobes evaluate to 0 there).
+    fn scatters_from(&self, wo: Vec3) -> bool {
+        wo.z > 0.0 || (wo.z < 0.0 && self.bsdf_weight() > 0.0)
+    }
+
+    /// Normalised lobe probabilities (diffuse, clearcoat, transmission, main reflection) for
+    /// `wo` on the front or not, F the dielectric Fresnel at the microfacet. Mitsuba's split:
+    /// in front, the main specular's rate divides into reflection 1 − w_t(1 − F) and
+    /// transmission w_t(1 − F), so the total (and the other lobes' shares) do not depend on
+    /// F; from behind only reflection (F) and transmission (1 − F) remain.
+    fn lobe_probabilities(&self, front: bool, f: f32) -> [f32; 4] {
+        let w_t = self.bsdf_weight();
+        let p = if front {
+            let s = self.rates[1];
+            [
+                self.brdf_weight() * self.rates[0],
+                0.25 * self.clearcoat * self.rates[2],
+                s * w_t * (1.0 - f),
+                s * (1.0 - w_t * (1.0 - f)),
+            ]
+        } else {
+            [0.0, 0.0, 1.0 - f, f]
+        };
+        let total: f32 = p.iter().sum();
+        if total > 0.0 {
+            p.map(|x| x / total)
+        } else {
+            [0.0; 4]
         }
     }
 
@@ -242,48 +347,59 @@ impl Principled {
         }
     }
 
-    /// All lobes, without the cosine.
-    pub fn eval(&self, wo: Vec3, wi: Vec3, _mode: TransportMode) -> Rgb {
-        if wo.z <= 0.0 || wi.z <= 0.0 {
-            return Rgb::BLACK;
-        }
-        let h = (wo + wi).normalize();
-        let (cos_oh, cos_ih) = (wo.dot(h), wi.dot(h));
-        if cos_oh <= 0.0 || cos_ih <= 0.0 {
-            return Rgb::BLACK;
-        }
-        let mut value = Rgb::BLACK;
+    /// Mitsuba's `principled_fresnel` in front: the dielectric, metallic and tinted parts of
+    /// the main specular's Fresnel factor, at microfacet cosine `cos_oh` > 0.
+    fn front_fresnel(&self, cos_oh: f32, f_diel: f32) -> Rgb {
         let m = self.metallic;
-        // Main specular reflection.
+        let r0 = ((self.eta - 1.0) / (self.eta + 1.0)).powi(2);
+        let metal = self.base_color.map(|c| schlick(c, cos_oh, self.eta));
+        let tinted = (self.tint() * r0).map(|t| schlick(t, cos_oh, self.eta));
+        Rgb::splat((1.0 - m) * (1.0 - self.spec_tint) * f_diel) + metal * m + tinted * ((1.0 - m) * self.spec_tint)
+    }
+
+    /// All lobes, without the cosine.
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+        if !self.scatters_from(wo) {
+            return Rgb::BLACK;
+        }
+        let Some(h) = HalfVector::new(wo, wi, self.eta) else {
+            return Rgb::BLACK;
+        };
+        let front = wo.z > 0.0;
+        let (cos_oh, cos_ih) = (wo.dot(h.m), wi.dot(h.m));
+        let cos_o_cos_i = (wo.z * wi.z).abs();
         let f_diel = fresnel_dielectric(cos_oh, self.eta).0;
-        if f_diel > 0.0 {
-            let r0 = ((self.eta - 1.0) / (self.eta + 1.0)).powi(2);
-            let c = self.base_color;
-            let metal = Rgb::new(
-                schlick(c.r, cos_oh, self.eta),
-                schlick(c.g, cos_oh, self.eta),
-                schlick(c.b, cos_oh, self.eta),
-            );
-            let t = self.tint() * r0;
-            let tinted = Rgb::new(
-                schlick(t.r, cos_oh, self.eta),
-                schlick(t.g, cos_oh, self.eta),
-                schlick(t.b, cos_oh, self.eta),
-            );
-            let f = Rgb::splat((1.0 - m) * (1.0 - self.spec_tint) * f_diel)
-                + metal * m
-                + tinted * ((1.0 - m) * self.spec_tint);
-            value += f * (self.spec.d(h) * self.spec.g(wo, wi, h) / (4.0 * wo.z * wi.z));
+        let mut value = Rgb::BLACK;
+        // Main specular reflection (behind: dielectric only, weighted by the transmission
+        // lobe's weight) and transmission (Walter et al. 2007 eq. 21, tinted by √C).
+        if h.compatible {
+            let dg = self.spec.d(h.m) * self.spec.g(wo, wi, h.m);
+            let w_t = self.bsdf_weight();
+            if h.reflect && f_diel > 0.0 {
+                let f = if front { self.front_fresnel(cos_oh, f_diel) } else { Rgb::splat(w_t * f_diel) };
+                value += f * (dg / (4.0 * cos_o_cos_i));
+            } else if !h.reflect && w_t > 0.0 && f_diel < 1.0 {
+                let scale = match mode {
+                    TransportMode::Radiance => 1.0 / (h.eta * h.eta),
+                    TransportMode::Importance => 1.0,
+                };
+                let denom = cos_oh + h.eta * cos_ih;
+                let t = (1.0 - f_diel) * dg * h.eta * h.eta * (cos_oh * cos_ih).abs() / (cos_o_cos_i * denom * denom);
+                value += self.base_color.map(f32::sqrt) * (w_t * scale * t);
+            }
+        }
+        if !(front && h.reflect) {
+            return value;
         }
         // Clearcoat.
-        if self.clearcoat > 0.0 {
+        if self.clearcoat > 0.0 && h.compatible {
             let f = schlick(0.04, cos_oh, self.eta);
-            let d = Gtr1 { alpha: self.clearcoat_alpha }.d(h);
-            let g = smith_ggx1(wo, h, 0.25) * smith_ggx1(wi, h, 0.25);
+            let d = Gtr1 { alpha: self.clearcoat_alpha }.d(h.m);
+            let g = smith_ggx1(wo, h.m, 0.25) * smith_ggx1(wi, h.m, 0.25);
             value += Rgb::splat(0.25 * self.clearcoat * f * d * g);
         }
         // Diffuse, retro-reflection, fake subsurface and sheen.
-        let brdf = 1.0 - m;
+        let brdf = self.brdf_weight();
         if brdf > 0.0 {
             let (fo, fi) = (schlick_weight(wo.z), schlick_weight(wi.z));
             let f_diff = (1.0 - 0.5 * fo) * (1.0 - 0.5 * fi);
@@ -294,10 +410,12 @@ impl Principled {
             let f_ss = 1.25 * (fss * (1.0 / (wo.z + wi.z) - 0.5) + 0.5);
             let lobe = lerp(f_diff + f_retro, f_ss, self.flatness);
             value += self.base_color * (brdf * FRAC_1_PI * lobe);
+            // Weighted by 1 − metallic only, not by spec_trans, as in Mitsuba (which adds it
+            // where the diffuse lobe is active).
             if self.sheen > 0.0 {
                 let fd = schlick_weight(cos_ih);
                 let c_sheen = Rgb::splat(1.0 - self.sheen_tint) + self.tint() * self.sheen_tint;
-                value += c_sheen * (self.sheen * brdf * fd);
+                value += c_sheen * (self.sheen * (1.0 - self.metallic) * fd);
             }
         }
         value
@@ -305,59 +423,92 @@ impl Principled {
 
     /// Picks a lobe by `uc` and samples it; f and pdf are those of the whole mixture.
     pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
-        if wo.z <= 0.0 {
+        if !self.scatters_from(wo) {
             return None;
         }
-        let [p_d, _, p_c] = self.lobe_probabilities();
-        let (wi, flags) = if uc < p_d {
-            (sample_cosine_hemisphere(u), BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE)
+        // The main specular microfacet, drawn first: its Fresnel sets the lobe probabilities.
+        let m = self.spec.sample(upper(wo), u);
+        let cos_om = wo.dot(m);
+        let (f_diel, cos_t, eta_it, eta_ti) = fresnel_dielectric(cos_om, self.eta);
+        let [p_d, p_c, p_t, _] = self.lobe_probabilities(wo.z > 0.0, f_diel);
+        let (wi, flags, eta) = if uc < p_d {
+            (sample_cosine_hemisphere(u), BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE, 1.0)
         } else if uc < p_d + p_c {
             let m = Gtr1 { alpha: self.clearcoat_alpha }.sample(u);
-            (reflect(wo, m), BsdfFlags::REFLECTION | BsdfFlags::GLOSSY)
+            (reflect(wo, m), BsdfFlags::REFLECTION | BsdfFlags::GLOSSY, 1.0)
+        } else if uc < p_d + p_c + p_t {
+            // Refraction through m (Walter eq. 40), cos_t carrying the far side's sign.
+            let wi = ((eta_ti * cos_om + cos_t) * m - eta_ti * wo).normalize();
+            (wi, BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY, eta_it)
         } else {
-            let m = self.spec.sample(wo, u);
-            (reflect(wo, m), BsdfFlags::REFLECTION | BsdfFlags::GLOSSY)
+            (reflect(wo, m), BsdfFlags::REFLECTION | BsdfFlags::GLOSSY, 1.0)
         };
-        if wi.z <= 0.0 {
+        if wi.z == 0.0 || (wi.z * wo.z < 0.0) != flags.is_transmission() {
             return None;
         }
         let pdf = self.pdf(wo, wi, mode);
-        (pdf > 0.0).then(|| BsdfSample { wi, f: self.eval(wo, wi, mode), pdf, flags, eta: 1.0 })
+        (pdf > 0.0 && pdf.is_finite()).then(|| BsdfSample { wi, f: self.eval(wo, wi, mode), pdf, flags, eta })
     }
 
-    /// The mixture pdf of the three lobes.
+    /// The mixture pdf of the lobes.
     pub fn pdf(&self, wo: Vec3, wi: Vec3, _mode: TransportMode) -> f32 {
-        if wo.z <= 0.0 || wi.z <= 0.0 {
+        if !self.scatters_from(wo) {
             return 0.0;
         }
-        let [p_d, p_s, p_c] = self.lobe_probabilities();
-        let mut pdf = p_d * cosine_hemisphere_pdf(wi.z);
-        let h = (wo + wi).normalize();
-        let (cos_oh, cos_ih) = (wo.dot(h), wi.dot(h));
-        if cos_oh > 0.0 && cos_ih > 0.0 {
-            let jacobian = 1.0 / (4.0 * cos_ih);
-            pdf += p_s * self.spec.pdf(wo, h) * jacobian;
-            if p_c > 0.0 {
-                pdf += p_c * Gtr1 { alpha: self.clearcoat_alpha }.pdf(h) * jacobian;
-            }
+        let Some(h) = HalfVector::new(wo, wi, self.eta) else {
+            return 0.0;
+        };
+        let f_diel = fresnel_dielectric(wo.dot(h.m), self.eta).0;
+        let [p_d, p_c, p_t, p_r] = self.lobe_probabilities(wo.z > 0.0, f_diel);
+        let mut pdf = 0.0;
+        if h.reflect && p_d > 0.0 {
+            pdf += p_d * cosine_hemisphere_pdf(wi.z);
+        }
+        if h.compatible {
+            let spec = self.spec.pdf(upper(wo), h.m);
+            let p_m = if h.reflect {
+                let clearcoat = if p_c > 0.0 { p_c * Gtr1 { alpha: self.clearcoat_alpha }.pdf(h.m) } else { 0.0 };
+                p_r * spec + clearcoat
+            } else {
+                p_t * spec
+            };
+            pdf += p_m * h.jacobian(wo, wi);
         }
         pdf
     }
 
-    /// Diffuse and glossy reflection lobes.
+    /// Diffuse and glossy reflection lobes, and glossy transmission where the description
+    /// has a transmission lobe.
     pub fn flags(&self) -> BsdfFlags {
-        BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE | BsdfFlags::GLOSSY
+        let reflection = BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE | BsdfFlags::GLOSSY;
+        if self.transmits {
+            reflection | BsdfFlags::TRANSMISSION
+        } else {
+            reflection
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::testutil::{albedo, assert_sample_matches_pdf, check_consistency, check_reciprocity, grazing_wos};
+    use crate::bsdf::microfacet::MicrofacetKind;
+    use crate::bsdf::testutil::{
+        albedo, assert_sample_matches_pdf, check_consistency, check_consistency_both_sides, check_reciprocity,
+        grazing_wos,
+    };
+    use crate::bsdf::RoughDielectric;
+    use crate::sampler::Pcg32;
+    use crate::sampling::sample_uniform_sphere;
 
     const R: TransportMode = TransportMode::Radiance;
-    /// χ² tests in this module (Šidák family).
-    const FAMILY: usize = 10;
+    const I: TransportMode = TransportMode::Importance;
+    /// χ² tests in this module (Šidák family): 10 reflection-only, 12 with transmission.
+    const FAMILY: usize = 22;
+
+    fn dir(x: f32, y: f32, z: f32) -> Vec3 {
+        Vec3::new(x, y, z).normalize()
+    }
 
     fn configs() -> Vec<(&'static str, PrincipledDesc)> {
         let d = PrincipledDesc::mitsuba_default;
@@ -421,7 +572,225 @@ mod tests {
                 i += 1;
             }
         }
+        assert_eq!(i, 10);
+    }
+
+    /// Configurations with a specular transmission lobe: clear glass, a mixture of every lobe,
+    /// and η < 1 (denser outside).
+    fn transmission_configs() -> Vec<(&'static str, PrincipledDesc)> {
+        let d = PrincipledDesc::mitsuba_default;
+        vec![
+            (
+                "glass",
+                PrincipledDesc {
+                    spec_trans: Texture::value(1.0),
+                    roughness: Texture::value(0.4),
+                    base_color: Texture::value(1.0),
+                    eta: 1.5,
+                    ..d()
+                },
+            ),
+            ("mixed", everything()),
+            (
+                "denser_outside",
+                PrincipledDesc {
+                    spec_trans: Texture::value(0.5),
+                    roughness: Texture::value(0.5),
+                    base_color: Texture::Constant(Rgb::new(0.9, 0.7, 0.6)),
+                    eta: 0.8,
+                    ..d()
+                },
+            ),
+        ]
+    }
+
+    /// Every parameter away from its default.
+    fn everything() -> PrincipledDesc {
+        PrincipledDesc {
+            base_color: Texture::Constant(Rgb::new(0.8, 0.5, 0.3)),
+            spec_trans: Texture::value(0.6),
+            roughness: Texture::value(0.4),
+            eta: 1.45,
+            metallic: Texture::value(0.2),
+            clearcoat: Texture::value(0.5),
+            clearcoat_gloss: Texture::value(0.3),
+            sheen: Texture::value(0.4),
+            sheen_tint: Texture::value(0.5),
+            spec_tint: Texture::value(0.3),
+            anisotropic: Texture::value(0.5),
+            flatness: Texture::value(0.3),
+            ..PrincipledDesc::mitsuba_default()
+        }
+    }
+
+    /// Reflection and transmission over the whole sphere, from above (near the normal and
+    /// grazing) and from below (oblique and grazing).
+    #[test]
+    fn transmission_sampling_chi2() {
+        let mut i = 10;
+        let wos = grazing_wos();
+        let flip = |w: Vec3| Vec3::new(w.x, w.y, -w.z);
+        for (name, d) in transmission_configs() {
+            let b = d.evaluate(&TextureContext::default());
+            for wo in [wos[1], wos[3], flip(wos[1]), flip(wos[3])] {
+                assert_sample_matches_pdf(
+                    &format!("principled_{name}_{i}"),
+                    FAMILY,
+                    wo,
+                    |wo, uc, u| b.sample(wo, uc, u, R),
+                    |wo, wi| b.pdf(wo, wi, R),
+                );
+                i += 1;
+            }
+        }
         assert_eq!(i, FAMILY);
+    }
+
+    #[test]
+    fn transmission_consistency() {
+        for (_, d) in transmission_configs() {
+            let b = d.evaluate(&TextureContext::default());
+            assert!(b.flags().is_transmission());
+            for mode in [R, I] {
+                check_consistency_both_sides(
+                    |wo, uc, u| b.sample(wo, uc, u, mode),
+                    |wo, wi| b.eval(wo, wi, mode),
+                    |wo, wi| b.pdf(wo, wi, mode),
+                );
+            }
+        }
+    }
+
+    /// Reflection (either side) is reciprocal; refraction obeys f_rad(wo, wi)/η_o² =
+    /// f_rad(wi, wo)/η_i² (η_o the index on wo's side), and importance is the adjoint of
+    /// radiance: f_imp(wo, wi) = f_rad(wi, wo).
+    #[test]
+    fn transmission_reciprocity() {
+        let mut rng = Pcg32::new(41, 9);
+        let mut checked = [0usize; 2];
+        for (_, d) in transmission_configs() {
+            let b = d.evaluate(&TextureContext::default());
+            for _ in 0..20_000 {
+                let wo = sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                let wi = sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                let (f, fr) = (b.eval(wo, wi, R), b.eval(wi, wo, R));
+                let close = |a: f32, c: f32| (a - c).abs() <= 1e-3 * a.abs().max(c.abs()).max(1e-12);
+                if wo.z * wi.z > 0.0 {
+                    checked[0] += 1;
+                    assert!(close(f.g, fr.g), "reflection {f:?} vs {fr:?} at {wo} {wi}");
+                    continue;
+                }
+                let (eta_o, eta_i) = if wo.z > 0.0 { (1.0, d.eta) } else { (d.eta, 1.0) };
+                // 1 − F is ill-conditioned near the critical angle; compare well-conditioned pairs.
+                let m = (eta_o * wo + eta_i * wi).normalize();
+                if wo.dot(m).abs().min(wi.dot(m).abs()) < 0.05 {
+                    continue;
+                }
+                checked[1] += 1;
+                assert!(close(f.g / (eta_o * eta_o), fr.g / (eta_i * eta_i)), "refraction {f:?} vs {fr:?}");
+                assert!(close(b.eval(wo, wi, I).g, fr.g), "adjoint at {wo} {wi}");
+            }
+        }
+        assert!(checked[0] > 1000 && checked[1] > 1000, "{checked:?}");
+    }
+
+    /// Clear glass (spec_trans = 1, metallic = 0, white) is exactly a GGX rough dielectric of
+    /// α = roughness²: same f and pdf on both sides, which checks the transmission lobe, its
+    /// 1/η² and the lobe probabilities against an independently tested model.
+    #[test]
+    fn clear_glass_is_a_rough_dielectric() {
+        let (_, d) = &transmission_configs()[0];
+        let b = d.evaluate(&TextureContext::default());
+        let glass = RoughDielectric::new(
+            Microfacet::new(MicrofacetKind::Ggx, 0.16, 0.16),
+            1.5,
+            Rgb::splat(1.0),
+            Rgb::splat(1.0),
+        );
+        let mut rng = Pcg32::new(43, 1);
+        for _ in 0..20_000 {
+            let wo = sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let wi = sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            for mode in [R, I] {
+                let (a, c) = (b.eval(wo, wi, mode).r, glass.eval(wo, wi, mode).r);
+                assert!((a - c).abs() <= 1e-4 * a.max(c).max(1e-12), "f {a} vs {c} at {wo} {wi}");
+                let (p, q) = (b.pdf(wo, wi, mode), glass.pdf(wo, wi, mode));
+                assert!((p - q).abs() <= 1e-4 * p.max(q).max(1e-12), "pdf {p} vs {q} at {wo} {wi}");
+            }
+        }
+    }
+
+    /// The albedo of clear glass in importance mode (no 1/η²) is at most 1 from either side.
+    #[test]
+    fn glass_energy() {
+        let (_, d) = &transmission_configs()[0];
+        let b = d.evaluate(&TextureContext::default());
+        for wo in grazing_wos() {
+            for wo in [wo, -wo] {
+                let a = albedo(wo, |wo, uc, u| b.sample(wo, uc, u, I));
+                assert!(a.max_component() <= 1.01, "albedo {a:?} at {wo}");
+            }
+        }
+    }
+
+    /// f (divided by |cos θi|) and pdf of Mitsuba 3.9.1's `principled` (scalar_rgb), from
+    /// `bsdf.eval`/`bsdf.pdf` with `si.wi` = wo and the direction argument = wi in the local
+    /// frame (Mitsuba names the two the other way round), for the configurations of
+    /// `transmission_configs` and wo/wi from above and below.
+    #[test]
+    fn matches_mitsuba() {
+        let pairs = [
+            (dir(0.3, 0.1, 0.8), dir(-0.2, 0.3, 0.9)),
+            (dir(0.3, 0.1, 0.8), dir(-0.2, -0.1, -0.9)),
+            (dir(0.3, 0.1, -0.8), dir(-0.2, 0.1, -0.9)),
+            (dir(0.3, 0.1, -0.8), dir(-0.3, 0.0, 0.9)),
+            (dir(0.95, 0.1, 0.05), dir(-0.6, -0.1, -0.75)),
+            (dir(0.95, 0.1, 0.05), dir(-0.9, -0.1, 0.3)),
+        ];
+        #[rustfmt::skip]
+        let expected: [[([f32; 3], f32); 6]; 3] = [
+            [   // glass
+                ([0.0150233; 3], 0.0139602),
+                ([22.3598; 3], 48.8445),
+                ([0.0482908; 3], 0.0468845),
+                ([0.805417; 3], 0.339835),
+                ([0.00213464; 3], 0.00374594),
+                ([10.9336; 3], 3.62845),
+            ],
+            [   // mixed
+                ([0.111027, 0.0724677, 0.0467612], 0.146265),
+                ([8.3457, 6.59786, 5.11068], 13.184),
+                ([0.0134039; 3], 0.0271175),
+                ([0.283057, 0.223776, 0.173336], 0.297875),
+                ([0.0; 3], 0.0),
+                ([16.7139, 15.2054, 14.1998], 6.12859),
+            ],
+            [   // denser_outside
+                ([0.148746, 0.116915, 0.100999], 0.23659),
+                ([0.363557, 0.320627, 0.296843], 0.158837),
+                ([0.00534739; 3], 0.0103892),
+                ([1.66573, 1.46904, 1.36006], 5.21443),
+                ([0.0; 3], 0.0),
+                ([14.5788, 14.5597, 14.5502], 3.45597),
+            ],
+        ];
+        let close = |a: f32, b: f32| (a - b).abs() <= 2e-4 * b.abs() + 1e-7;
+        for ((name, d), expected) in transmission_configs().into_iter().zip(expected) {
+            let b = d.evaluate(&TextureContext::default());
+            for ((wo, wi), (f, p)) in pairs.into_iter().zip(expected) {
+                let (ours, pdf) = (b.eval(wo, wi, R), b.pdf(wo, wi, R));
+                assert!(
+                    (0..3).all(|c| close(ours[c], f[c])) && close(pdf, p),
+                    "{name} {wo} {wi}: {ours:?} {pdf} vs {f:?} {p}"
+                );
+            }
+        }
+        // Importance transport (no 1/η²), through the mixed configuration's two refractions.
+        let b = everything().evaluate(&TextureContext::default());
+        for ((wo, wi), f) in [(pairs[1], [17.5468, 13.8720, 10.7452]), (pairs[3], [0.134629, 0.106433, 0.0824430])] {
+            let ours = b.eval(wo, wi, I);
+            assert!((0..3).all(|c| close(ours[c], f[c])), "{ours:?} vs {f:?}");
+        }
     }
 
     #[test]

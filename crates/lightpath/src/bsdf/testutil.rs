@@ -30,10 +30,29 @@ pub fn check_consistency(
     eval: impl Fn(Vec3, Vec3) -> Rgb,
     pdf: impl Fn(Vec3, Vec3) -> f32,
 ) {
+    consistency(false, sample, eval, pdf)
+}
+
+/// [`check_consistency`] with half of the `wo` below the surface, for models that transmit.
+pub fn check_consistency_both_sides(
+    sample: impl Fn(Vec3, f32, Vec2) -> Option<BsdfSample>,
+    eval: impl Fn(Vec3, Vec3) -> Rgb,
+    pdf: impl Fn(Vec3, Vec3) -> f32,
+) {
+    consistency(true, sample, eval, pdf)
+}
+
+fn consistency(
+    both_sides: bool,
+    sample: impl Fn(Vec3, f32, Vec2) -> Option<BsdfSample>,
+    eval: impl Fn(Vec3, Vec3) -> Rgb,
+    pdf: impl Fn(Vec3, Vec3) -> f32,
+) {
     let mut rng = Pcg32::new(0x5eed, 7);
     let mut non_delta = 0;
     for i in 0..20_000 {
         let z = if i % 4 == 0 { 0.01 + 0.05 * rng.next_f32() } else { rng.next_f32().max(1e-3) };
+        let z = if both_sides && i % 2 == 1 { -z } else { z };
         let phi = 2.0 * std::f32::consts::PI * rng.next_f32();
         let s = (1.0 - z * z).sqrt();
         let wo = Vec3::new(s * phi.cos(), s * phi.sin(), z);

@@ -215,7 +215,7 @@ pub enum BsdfDesc {
     Plastic(crate::bsdf::PlasticDesc),
     /// Mitsuba `roughplastic`: diffuse base under a rough dielectric coating.
     RoughPlastic(crate::bsdf::RoughPlasticDesc),
-    /// Mitsuba `principled` (Disney BRDF, no specular transmission).
+    /// Mitsuba `principled` (the Disney BSDF with specular transmission).
     Principled(crate::bsdf::PrincipledDesc),
     /// Mitsuba's `conductor`: a smooth metal.
     Conductor(crate::bsdf::ConductorDesc),

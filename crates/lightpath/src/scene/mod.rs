@@ -244,6 +244,7 @@ impl Scene {
                             ("roughness", &d.roughness),
                             ("anisotropic", &d.anisotropic),
                             ("metallic", &d.metallic),
+                            ("spec_trans", &d.spec_trans),
                             ("spec_tint", &d.spec_tint),
                             ("sheen", &d.sheen),
                             ("sheen_tint", &d.sheen_tint),
