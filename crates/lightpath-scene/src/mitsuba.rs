@@ -13,7 +13,7 @@ use lightpath::bsdf::{
     lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS,
 };
 use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
-use lightpath::bsdf::{PlasticDesc, PrincipledDesc, RoughPlasticDesc};
+use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::scene::{
@@ -71,6 +71,7 @@ const BSDF_TYPES: &[&str] = &[
     "plastic",
     "roughplastic",
     "principled",
+    "principledthin",
     "normalmap",
     "bumpmap",
 ];
@@ -505,6 +506,45 @@ impl Loader {
         self.color_value(p, name, emitter, default).map(Texture::Constant)
     }
 
+    /// A scalar parameter given as a float or a texture (looked up as a scalar, Mitsuba's
+    /// `eval_1`), whose values must be `valid` (described as `range` in errors).
+    fn scalar(
+        &mut self,
+        p: &Plugin,
+        name: &str,
+        default: f32,
+        range: &str,
+        valid: impl Fn(f64) -> bool,
+    ) -> Result<Texture> {
+        if let Some(o) =
+            p.objects.iter().find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
+        {
+            if p.props.has(name) {
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    format!("parameter \"{name}\" of {} is given twice", p.owner()),
+                ));
+            }
+            let t = self.texture(o)?;
+            let (min, max) = (t.min_value() as f64, t.max_value() as f64);
+            if !(valid(min) && valid(max)) {
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    format!("texture \"{name}\" of {} must be {range}, its values span [{min}, {max}]", p.owner()),
+                ));
+            }
+            return Ok(t);
+        }
+        match p.props.float(name)? {
+            None => Ok(Texture::value(default)),
+            Some(v) if valid(v) => Ok(Texture::value(v as f32)),
+            Some(v) => Err(LoadError::invalid(
+                &p.props.get(name).unwrap().value_loc,
+                format!("parameter \"{name}\" of {} must be {range}, found {v}", p.owner()),
+            )),
+        }
+    }
+
     /// A colour parameter that cannot be textured (emitted radiance).
     fn color_value(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
         if let Some(t) = p.objects.iter().find(|o| o.tag == "texture" && o.attr_value("name") == Some(name)) {
@@ -929,74 +969,110 @@ impl Loader {
                 )))
             }
             "principled" => {
-                nested_textures_only(&p, &["base_color"])?;
-                let d = PrincipledDesc::mitsuba_default();
-                let f = |name: &str, default: &Texture| -> Result<Texture> {
-                    Ok(match p.props.float(name)? {
-                        None => default.clone(),
-                        Some(v) if (0.0..=1.0).contains(&v) => Texture::value(v as f32),
-                        Some(v) => {
-                            let prop = p.props.get(name).unwrap();
-                            return Err(LoadError::invalid(
-                                &prop.value_loc,
-                                format!("parameter \"{name}\" of {} must be in [0, 1], found {v}", p.owner()),
-                            ));
-                        }
-                    })
-                };
-                let spec_trans = f("spec_trans", &d.spec_trans)?;
-                // Mitsuba nudges an index of 1 (specular 0), implausible for transmission.
-                let transmits = spec_trans != d.spec_trans;
-                let eta = match (p.props.float("eta")?, p.props.float("specular")?) {
-                    (Some(_), Some(_)) => {
-                        return Err(LoadError::invalid(
-                            &e.loc,
-                            format!("{}: give either eta or specular, not both", p.owner()),
-                        ))
-                    }
-                    (Some(eta), None) if transmits && eta == 1.0 => 1.001,
-                    (Some(eta), None) => eta as f32,
-                    (None, Some(s)) if transmits && s == 0.0 => eta_from_specular(1e-3),
-                    (None, Some(s)) => eta_from_specular(s as f32),
-                    (None, None) => d.eta,
-                };
-                let desc = PrincipledDesc {
-                    base_color: (self.color(&p, "base_color", false, 0.5)?),
-                    roughness: f("roughness", &d.roughness)?,
-                    anisotropic: f("anisotropic", &d.anisotropic)?,
-                    metallic: f("metallic", &d.metallic)?,
-                    spec_trans,
-                    spec_tint: f("spec_tint", &d.spec_tint)?,
-                    sheen: f("sheen", &d.sheen)?,
-                    sheen_tint: f("sheen_tint", &d.sheen_tint)?,
-                    flatness: f("flatness", &d.flatness)?,
-                    clearcoat: f("clearcoat", &d.clearcoat)?,
-                    clearcoat_gloss: f("clearcoat_gloss", &d.clearcoat_gloss)?,
-                    eta,
-                    diffuse_reflectance_sampling_rate: p.props.float_or("diffuse_reflectance_sampling_rate", 1.0)?
-                        as f32,
-                    main_specular_sampling_rate: p.props.float_or("main_specular_sampling_rate", 1.0)? as f32,
-                    clearcoat_sampling_rate: p.props.float_or("clearcoat_sampling_rate", 1.0)? as f32,
-                };
-                p.props.finish(&[
+                const TEXTURED: &[&str] = &[
                     "base_color",
                     "roughness",
                     "anisotropic",
                     "metallic",
                     "spec_trans",
-                    "eta",
-                    "specular",
                     "spec_tint",
                     "sheen",
                     "sheen_tint",
                     "flatness",
                     "clearcoat",
                     "clearcoat_gloss",
+                ];
+                nested_textures_only(&p, TEXTURED)?;
+                let d = PrincipledDesc::mitsuba_default();
+                let mut unit = |name: &str, default: f32| {
+                    self.scalar(&p, name, default, "in [0, 1]", |v| (0.0..=1.0).contains(&v))
+                };
+                let spec_trans = unit("spec_trans", 0.0)?;
+                let desc = PrincipledDesc {
+                    roughness: unit("roughness", 0.5)?,
+                    anisotropic: unit("anisotropic", 0.0)?,
+                    metallic: unit("metallic", 0.0)?,
+                    spec_tint: unit("spec_tint", 0.0)?,
+                    sheen: unit("sheen", 0.0)?,
+                    sheen_tint: unit("sheen_tint", 0.0)?,
+                    flatness: unit("flatness", 0.0)?,
+                    clearcoat: unit("clearcoat", 0.0)?,
+                    clearcoat_gloss: unit("clearcoat_gloss", 0.0)?,
+                    base_color: self.color(&p, "base_color", false, 0.5)?,
+                    // Mitsuba nudges an index of 1 (specular 0), implausible for transmission.
+                    eta: match (p.props.float("eta")?, p.props.float("specular")?, spec_trans != d.spec_trans) {
+                        (Some(_), Some(_), _) => {
+                            return Err(LoadError::invalid(
+                                &e.loc,
+                                format!("{}: give either eta or specular, not both", p.owner()),
+                            ))
+                        }
+                        (Some(1.0), None, true) => 1.001,
+                        (Some(eta), None, _) => eta as f32,
+                        (None, Some(0.0), true) => eta_from_specular(1e-3),
+                        (None, Some(s), _) => eta_from_specular(s as f32),
+                        (None, None, _) => d.eta,
+                    },
+                    spec_trans,
+                    diffuse_reflectance_sampling_rate: p.props.float_or("diffuse_reflectance_sampling_rate", 1.0)?
+                        as f32,
+                    main_specular_sampling_rate: p.props.float_or("main_specular_sampling_rate", 1.0)? as f32,
+                    clearcoat_sampling_rate: p.props.float_or("clearcoat_sampling_rate", 1.0)? as f32,
+                };
+                let mut accepted = TEXTURED.to_vec();
+                accepted.extend([
+                    "eta",
+                    "specular",
                     "diffuse_reflectance_sampling_rate",
                     "main_specular_sampling_rate",
                     "clearcoat_sampling_rate",
-                ])?;
+                ]);
+                p.props.finish(&accepted)?;
                 Bsdf::One(BsdfDesc::Principled(desc))
+            }
+            "principledthin" => {
+                const TEXTURED: &[&str] = &[
+                    "base_color",
+                    "roughness",
+                    "anisotropic",
+                    "spec_trans",
+                    "diff_trans",
+                    "spec_tint",
+                    "sheen",
+                    "sheen_tint",
+                    "flatness",
+                    "eta",
+                ];
+                const RATES: [&str; 4] = [
+                    "specular_reflectance_sampling_rate",
+                    "specular_transmittance_sampling_rate",
+                    "diffuse_reflectance_sampling_rate",
+                    "diffuse_transmittance_sampling_rate",
+                ];
+                nested_textures_only(&p, TEXTURED)?;
+                let mut unit = |name: &str, default: f32| {
+                    self.scalar(&p, name, default, "in [0, 1]", |v| (0.0..=1.0).contains(&v))
+                };
+                let mut desc = PrincipledThinDesc {
+                    roughness: unit("roughness", 0.5)?,
+                    anisotropic: unit("anisotropic", 0.0)?,
+                    spec_trans: unit("spec_trans", 0.0)?,
+                    spec_tint: unit("spec_tint", 0.0)?,
+                    sheen: unit("sheen", 0.0)?,
+                    sheen_tint: unit("sheen_tint", 0.0)?,
+                    flatness: unit("flatness", 0.0)?,
+                    diff_trans: self.scalar(&p, "diff_trans", 0.0, "in [0, 2]", |v| (0.0..=2.0).contains(&v))?,
+                    eta: self.scalar(&p, "eta", 1.5, "positive and finite", |v| v > 0.0 && v.is_finite())?,
+                    base_color: self.color(&p, "base_color", false, 0.5)?,
+                    ..PrincipledThinDesc::default()
+                };
+                for (rate, name) in desc.sampling_rates.iter_mut().zip(RATES) {
+                    *rate = p.props.float_or(name, 1.0)? as f32;
+                }
+                let mut accepted = TEXTURED.to_vec();
+                accepted.extend(RATES);
+                p.props.finish(&accepted)?;
+                Bsdf::One(BsdfDesc::PrincipledThin(desc))
             }
             other => return Err(unsupported_type(e, other, BSDF_TYPES)),
         };

@@ -645,22 +645,80 @@ fn default_bsdf_of_emitters_is_black() {
     assert_eq!(refl(&d, 1), Rgb::splat(0.5));
 }
 
-/// Colour parameters of the layered models take textures too; their scalar ones do not yet.
+/// Colour parameters of the layered models take textures, and so do principled's scalar
+/// ones where Mitsuba takes them (not `eta`, a plain float in Mitsuba's `principled`).
 #[test]
-fn layered_models_take_colour_textures() {
+fn layered_models_take_textures() {
     let d = load(&scene(
         r#"<shape type="rectangle"><bsdf type="plastic"><texture name="diffuse_reflectance" type="checkerboard"/></bsdf></shape>
-           <shape type="rectangle"><bsdf type="principled"><texture name="base_color" type="checkerboard"/></bsdf></shape>"#,
+           <shape type="rectangle"><bsdf type="principled"><texture name="base_color" type="checkerboard"/>
+               <texture name="roughness" type="checkerboard"/><texture name="spec_trans" type="checkerboard"/></bsdf></shape>"#,
     ));
     let BsdfDesc::Plastic(p) = &d.shapes[0].material.front else { panic!() };
     assert!(matches!(p.diffuse_reflectance, Texture::Checkerboard(_)));
     let BsdfDesc::Principled(q) = &d.shapes[1].material.front else { panic!() };
     assert!(matches!(q.base_color, Texture::Checkerboard(_)));
-    let e = load_mitsuba_str(
-        &scene(r#"<shape type="rectangle"><bsdf type="principled"><texture name="roughness" type="checkerboard"/></bsdf></shape>"#),
-        Path::new("."),
-        &[],
-    )
-    .unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+    assert!(matches!((&q.roughness, &q.spec_trans), (Texture::Checkerboard(_), Texture::Checkerboard(_))));
+    for (xml, kind) in [
+        (r#"<bsdf type="principled"><texture name="eta" type="checkerboard"/></bsdf>"#, ErrorKind::Unsupported),
+        (
+            r#"<bsdf type="principled"><texture name="roughness" type="checkerboard"><float name="color0" value="2"/></texture></bsdf>"#,
+            ErrorKind::Invalid,
+        ),
+        (
+            r#"<bsdf type="principled"><float name="roughness" value="0.5"/><texture name="roughness" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Invalid,
+        ),
+    ] {
+        let e = load_mitsuba_str(&scene(&format!(r#"<shape type="rectangle">{xml}</shape>"#)), Path::new("."), &[])
+            .unwrap_err();
+        assert_eq!(e.kind, kind, "{e}");
+    }
+}
+
+#[test]
+fn principledthin_parameters() {
+    use lightpath::bsdf::PrincipledThinDesc;
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="principledthin"/></shape>
+           <shape type="rectangle"><bsdf type="principledthin"><rgb name="base_color" value="0.7, 0.1, 0.1"/>
+               <float name="roughness" value="0.15"/><float name="spec_tint" value="0.1"/><float name="anisotropic" value="0.5"/>
+               <float name="spec_trans" value="0.8"/><float name="diff_trans" value="1.3"/><float name="eta" value="1.33"/>
+               <float name="sheen" value="0.2"/><float name="sheen_tint" value="0.3"/><float name="flatness" value="0.4"/>
+               <float name="specular_reflectance_sampling_rate" value="2"/><float name="diffuse_transmittance_sampling_rate" value="3"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principledthin"><texture name="eta" type="checkerboard">
+               <float name="color0" value="1.2"/><float name="color1" value="1.6"/></texture>
+               <texture name="diff_trans" type="checkerboard"/></bsdf></shape>"#,
+    ));
+    let bsdf = |i: usize| d.shapes[i].material.front.clone();
+    assert_eq!(bsdf(0), BsdfDesc::PrincipledThin(PrincipledThinDesc::default()));
+    let BsdfDesc::PrincipledThin(q) = bsdf(1) else { panic!() };
+    assert_eq!(
+        q,
+        PrincipledThinDesc {
+            base_color: Texture::Constant(Rgb::new(0.7, 0.1, 0.1)),
+            roughness: Texture::value(0.15),
+            spec_tint: Texture::value(0.1),
+            anisotropic: Texture::value(0.5),
+            spec_trans: Texture::value(0.8),
+            diff_trans: Texture::value(1.3),
+            eta: Texture::value(1.33),
+            sheen: Texture::value(0.2),
+            sheen_tint: Texture::value(0.3),
+            flatness: Texture::value(0.4),
+            sampling_rates: [2.0, 1.0, 1.0, 3.0],
+        }
+    );
+    let BsdfDesc::PrincipledThin(q) = bsdf(2) else { panic!() };
+    assert!(matches!((&q.eta, &q.diff_trans), (Texture::Checkerboard(_), Texture::Checkerboard(_))));
+    for (xml, kind, msg) in [
+        (r#"<float name="diff_trans" value="2.5"/>"#, ErrorKind::Invalid, "diff_trans"),
+        (r#"<float name="spec_trans" value="-0.1"/>"#, ErrorKind::Invalid, "spec_trans"),
+        (r#"<float name="clearcoat" value="0.5"/>"#, ErrorKind::Invalid, "clearcoat"),
+        (r#"<float name="eta" value="0"/>"#, ErrorKind::Invalid, "eta"),
+    ] {
+        let xml = format!(r#"<shape type="rectangle"><bsdf type="principledthin">{xml}</bsdf></shape>"#);
+        let e = load_mitsuba_str(&scene(&xml), Path::new("."), &[]).unwrap_err();
+        assert!(e.kind == kind && e.to_string().contains(msg), "{e}");
+    }
 }

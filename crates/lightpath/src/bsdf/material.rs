@@ -17,6 +17,7 @@ impl BsdfDesc {
             BsdfDesc::Plastic(d) => Bsdf::Plastic(d.evaluate(ctx)),
             BsdfDesc::RoughPlastic(d) => Bsdf::RoughPlastic(d.evaluate(ctx)),
             BsdfDesc::Principled(d) => Bsdf::Principled(d.evaluate(ctx)),
+            BsdfDesc::PrincipledThin(d) => Bsdf::PrincipledThin(d.evaluate(ctx)),
             BsdfDesc::Conductor(d) => Bsdf::Conductor(Conductor::new(
                 ConductorFresnel::Complex { eta: d.eta, k: d.k },
                 d.specular_reflectance.eval(ctx),

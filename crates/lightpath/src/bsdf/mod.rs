@@ -20,6 +20,7 @@ pub mod microfacet;
 mod normalmap;
 pub mod plastic;
 pub mod principled;
+mod principled_thin;
 mod rough_conductor;
 pub mod rough_plastic;
 #[cfg(test)]
@@ -35,6 +36,7 @@ pub use material::{Material, SurfaceBsdf};
 pub use normalmap::tangent_frame;
 pub use plastic::{Plastic, PlasticDesc};
 pub use principled::{Principled, PrincipledDesc};
+pub use principled_thin::{PrincipledThin, PrincipledThinDesc};
 pub use rough_conductor::{RoughConductor, RoughConductorDesc};
 pub use rough_dielectric::{RoughDielectric, RoughDielectricDesc};
 pub use rough_plastic::{RoughPlastic, RoughPlasticDesc};
@@ -131,6 +133,8 @@ pub enum Bsdf {
     RoughPlastic(RoughPlastic),
     /// The Disney principled BSDF (Mitsuba `principled`, with specular transmission).
     Principled(Principled),
+    /// The thin-sheet Disney BSDF (Mitsuba `principledthin`).
+    PrincipledThin(PrincipledThin),
     /// A smooth metal: a Fresnel-weighted mirror.
     Conductor(Conductor),
     /// A rough metal: Cook–Torrance microfacet reflection.
@@ -151,6 +155,7 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.eval(wo, wi, mode),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi, mode),
             Bsdf::Principled(b) => b.eval(wo, wi, mode),
+            Bsdf::PrincipledThin(b) => b.eval(wo, wi, mode),
             Bsdf::Conductor(b) => b.eval(wo, wi, mode),
             Bsdf::RoughConductor(b) => b.eval(wo, wi, mode),
             Bsdf::Dielectric(b) => b.eval(wo, wi, mode),
@@ -165,6 +170,7 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughPlastic(b) => b.sample(wo, uc, u, mode),
             Bsdf::Principled(b) => b.sample(wo, uc, u, mode),
+            Bsdf::PrincipledThin(b) => b.sample(wo, uc, u, mode),
             Bsdf::Conductor(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughConductor(b) => b.sample(wo, uc, u, mode),
             Bsdf::Dielectric(b) => b.sample(wo, uc, u, mode),
@@ -179,6 +185,7 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi, mode),
             Bsdf::Principled(b) => b.pdf(wo, wi, mode),
+            Bsdf::PrincipledThin(b) => b.pdf(wo, wi, mode),
             Bsdf::Conductor(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughConductor(b) => b.pdf(wo, wi, mode),
             Bsdf::Dielectric(b) => b.pdf(wo, wi, mode),
@@ -193,6 +200,7 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.flags(),
             Bsdf::RoughPlastic(b) => b.flags(),
             Bsdf::Principled(b) => b.flags(),
+            Bsdf::PrincipledThin(b) => b.flags(),
             Bsdf::Conductor(_) => BsdfFlags::REFLECTION | BsdfFlags::SPECULAR,
             Bsdf::RoughConductor(_) => BsdfFlags::REFLECTION | BsdfFlags::GLOSSY,
             Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => {

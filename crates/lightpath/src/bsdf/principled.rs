@@ -111,9 +111,7 @@ impl PrincipledDesc {
     pub fn evaluate(&self, ctx: &TextureContext) -> Principled {
         let roughness = self.roughness.eval_f32(ctx);
         let anisotropic = self.anisotropic.eval_f32(ctx);
-        let r2 = roughness * roughness;
-        let aspect = (1.0 - 0.9 * anisotropic).sqrt();
-        let spec = Microfacet::ggx((r2 / aspect).max(0.001), (r2 * aspect).max(0.001));
+        let spec = disney_ggx(roughness, anisotropic);
         Principled {
             base_color: self.base_color.eval(ctx),
             roughness,
@@ -142,7 +140,43 @@ pub fn eta_from_specular(specular: f32) -> f32 {
     2.0 / (1.0 - (0.08 * specular).sqrt()) - 1.0
 }
 
-fn lerp(a: f32, b: f32, t: f32) -> f32 {
+/// Mitsuba's `calc_dist_params`: GGX of α = max(0.001, r²/a), max(0.001, r²·a) along local
+/// x/y, with aspect a = √(1 − 0.9·anisotropic).
+pub(super) fn disney_ggx(roughness: f32, anisotropic: f32) -> Microfacet {
+    let r2 = roughness * roughness;
+    let aspect = (1.0 - 0.9 * anisotropic).sqrt();
+    Microfacet::ggx((r2 / aspect).max(0.001), (r2 * aspect).max(0.001))
+}
+
+/// Burley's diffuse with retro-reflection, blended towards the Hanrahan–Krueger-like fake
+/// subsurface by `flatness`, times π (cosines of `wo` and `wi`, and cos θd = wi·h, all ≥ 0).
+pub(super) fn disney_diffuse(cos_o: f32, cos_i: f32, cos_d: f32, roughness: f32, flatness: f32) -> f32 {
+    let (fo, fi) = (schlick_weight(cos_o), schlick_weight(cos_i));
+    let f_diff = (1.0 - 0.5 * fo) * (1.0 - 0.5 * fi);
+    let rr = 2.0 * roughness * cos_d * cos_d;
+    let f_retro = rr * (fo + fi + fo * fi * (rr - 1.0));
+    let fss90 = 0.5 * rr;
+    let fss = lerp(1.0, fss90, fo) * lerp(1.0, fss90, fi);
+    let f_ss = 1.25 * (fss * (1.0 / (cos_o + cos_i) - 0.5) + 0.5);
+    lerp(f_diff + f_retro, f_ss, flatness)
+}
+
+/// C/lum(C), or white for a black base (the tint of the sheen and of tinted reflections).
+pub(super) fn tint(base_color: Rgb) -> Rgb {
+    let lum = base_color.luminance();
+    if lum > 0.0 {
+        base_color * (1.0 / lum)
+    } else {
+        Rgb::splat(1.0)
+    }
+}
+
+/// The sheen colour lerp(1, C/lum(C), sheen_tint) times the Schlick weight of cos θd.
+pub(super) fn sheen(base_color: Rgb, sheen_tint: f32, cos_d: f32) -> Rgb {
+    (Rgb::splat(1.0 - sheen_tint) + tint(base_color) * sheen_tint) * schlick_weight(cos_d)
+}
+
+pub(super) fn lerp(a: f32, b: f32, t: f32) -> f32 {
     a + (b - a) * t
 }
 
@@ -154,7 +188,7 @@ fn schlick_weight(c: f32) -> f32 {
 
 /// Schlick's Fresnel for reflectance `r0` at microfacet cosine `cos_i` (≥ 0, outside) of an
 /// interface of index `eta`: the incident cosine when η > 1, the refracted one when η < 1.
-fn schlick(r0: f32, cos_i: f32, eta: f32) -> f32 {
+pub(super) fn schlick(r0: f32, cos_i: f32, eta: f32) -> f32 {
     let w = if eta > 1.0 {
         schlick_weight(cos_i.abs())
     } else {
@@ -337,23 +371,13 @@ impl Principled {
         }
     }
 
-    /// C/lum(C), or white for a black base.
-    fn tint(&self) -> Rgb {
-        let lum = self.base_color.luminance();
-        if lum > 0.0 {
-            self.base_color * (1.0 / lum)
-        } else {
-            Rgb::splat(1.0)
-        }
-    }
-
     /// Mitsuba's `principled_fresnel` in front: the dielectric, metallic and tinted parts of
     /// the main specular's Fresnel factor, at microfacet cosine `cos_oh` > 0.
     fn front_fresnel(&self, cos_oh: f32, f_diel: f32) -> Rgb {
         let m = self.metallic;
         let r0 = ((self.eta - 1.0) / (self.eta + 1.0)).powi(2);
         let metal = self.base_color.map(|c| schlick(c, cos_oh, self.eta));
-        let tinted = (self.tint() * r0).map(|t| schlick(t, cos_oh, self.eta));
+        let tinted = (tint(self.base_color) * r0).map(|t| schlick(t, cos_oh, self.eta));
         Rgb::splat((1.0 - m) * (1.0 - self.spec_tint) * f_diel) + metal * m + tinted * ((1.0 - m) * self.spec_tint)
     }
 
@@ -401,21 +425,12 @@ impl Principled {
         // Diffuse, retro-reflection, fake subsurface and sheen.
         let brdf = self.brdf_weight();
         if brdf > 0.0 {
-            let (fo, fi) = (schlick_weight(wo.z), schlick_weight(wi.z));
-            let f_diff = (1.0 - 0.5 * fo) * (1.0 - 0.5 * fi);
-            let rr = 2.0 * self.roughness * cos_ih * cos_ih;
-            let f_retro = rr * (fo + fi + fo * fi * (rr - 1.0));
-            let fss90 = 0.5 * rr;
-            let fss = lerp(1.0, fss90, fo) * lerp(1.0, fss90, fi);
-            let f_ss = 1.25 * (fss * (1.0 / (wo.z + wi.z) - 0.5) + 0.5);
-            let lobe = lerp(f_diff + f_retro, f_ss, self.flatness);
+            let lobe = disney_diffuse(wo.z, wi.z, cos_ih, self.roughness, self.flatness);
             value += self.base_color * (brdf * FRAC_1_PI * lobe);
             // Weighted by 1 − metallic only, not by spec_trans, as in Mitsuba (which adds it
             // where the diffuse lobe is active).
             if self.sheen > 0.0 {
-                let fd = schlick_weight(cos_ih);
-                let c_sheen = Rgb::splat(1.0 - self.sheen_tint) + self.tint() * self.sheen_tint;
-                value += c_sheen * (self.sheen * (1.0 - self.metallic) * fd);
+                value += sheen(self.base_color, self.sheen_tint, cos_ih) * (self.sheen * (1.0 - self.metallic));
             }
         }
         value

@@ -217,6 +217,8 @@ pub enum BsdfDesc {
     RoughPlastic(crate::bsdf::RoughPlasticDesc),
     /// Mitsuba `principled` (the Disney BSDF with specular transmission).
     Principled(crate::bsdf::PrincipledDesc),
+    /// Mitsuba `principledthin` (the thin-sheet Disney BSDF).
+    PrincipledThin(crate::bsdf::PrincipledThinDesc),
     /// Mitsuba's `conductor`: a smooth metal.
     Conductor(crate::bsdf::ConductorDesc),
     /// Mitsuba's `roughconductor`: a microfacet metal.

@@ -267,6 +267,30 @@ impl Scene {
                             });
                         }
                     }
+                    BsdfDesc::PrincipledThin(d) => {
+                        check_texture(&format!("{}: base_color", s.name), &d.base_color, Some(1.0))?;
+                        for (what, t, upper) in [
+                            ("roughness", &d.roughness, 1.0),
+                            ("anisotropic", &d.anisotropic, 1.0),
+                            ("spec_trans", &d.spec_trans, 1.0),
+                            ("diff_trans", &d.diff_trans, 2.0),
+                            ("spec_tint", &d.spec_tint, 1.0),
+                            ("sheen", &d.sheen, 1.0),
+                            ("sheen_tint", &d.sheen_tint, 1.0),
+                            ("flatness", &d.flatness, 1.0),
+                        ] {
+                            check_texture(&format!("{}: {what}", s.name), t, Some(upper))?;
+                        }
+                        for v in [d.eta.min_value(), d.eta.max_value()] {
+                            check_positive(&format!("{}: eta", s.name), v)?;
+                        }
+                        if d.sampling_rates.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
+                            return Err(SceneError::InvalidParameter {
+                                what: format!("{}: sampling rates", s.name),
+                                message: format!("{:?} must be finite and ≥ 0", d.sampling_rates),
+                            });
+                        }
+                    }
                     BsdfDesc::Conductor(d) => {
                         check_rgb(&format!("{}: eta", s.name), d.eta, None)?;
                         check_rgb(&format!("{}: k", s.name), d.k, None)?;
