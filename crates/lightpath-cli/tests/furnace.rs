@@ -90,3 +90,24 @@ fn lossless_bsdfs_render_one_everywhere() {
         assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
     }
 }
+
+/// Mixtures of lossless BSDFs are lossless: a mask over a white two-sided diffuse (its null
+/// lobe passes light on unchanged, counted as a bounce; shadow rays stop at the surface) and
+/// a blend of a two-sided perfect mirror (a one-sided one would be black from inside the
+/// glass) and smooth glass render 1 everywhere.
+#[test]
+fn lossless_mixtures_render_one_everywhere() {
+    for bsdf in [
+        r#"<bsdf type="mask"><float name="opacity" value="0.4"/>
+               <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="1"/></bsdf></bsdf></bsdf>"#,
+        r#"<bsdf type="blendbsdf"><float name="weight" value="0.3"/>
+               <bsdf type="twosided"><bsdf type="conductor"><string name="material" value="none"/></bsdf></bsdf>
+               <bsdf type="dielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf></bsdf>"#,
+    ] {
+        let mut desc = load_str(&furnace_with(bsdf));
+        desc.sampler.spp = 256;
+        let (film, stats) = render_desc(desc);
+        assert_eq!(stats.nan_samples, 0, "{bsdf}");
+        assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+    }
+}

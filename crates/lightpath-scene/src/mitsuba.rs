@@ -72,6 +72,8 @@ const BSDF_TYPES: &[&str] = &[
     "roughplastic",
     "principled",
     "principledthin",
+    "blendbsdf",
+    "mask",
     "normalmap",
     "bumpmap",
 ];
@@ -859,19 +861,47 @@ impl Loader {
                     }
                 }
             }
+            "blendbsdf" => {
+                let bsdfs = self.nested_materials(&p, "weight")?;
+                let Ok(bsdfs) = <[MaterialDesc; 2]>::try_from(bsdfs) else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs exactly two nested BSDFs", p.owner())));
+                };
+                if !p.props.has("weight") && !p.objects.iter().any(|o| o.attr_value("name") == Some("weight")) {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs a weight", p.owner())));
+                }
+                let weight = self.scalar(&p, "weight", 0.5, "in [0, 1]", |v| (0.0..=1.0).contains(&v))?;
+                p.props.finish(&["weight"])?;
+                Bsdf::One(BsdfDesc::Blend { weight, bsdfs: Box::new(bsdfs) })
+            }
+            "mask" => {
+                let mut nested = self.nested_materials(&p, "opacity")?;
+                if nested.len() != 1 {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs exactly one nested BSDF", p.owner())));
+                }
+                let opacity = self.scalar(&p, "opacity", 0.5, "in [0, 1]", |v| (0.0..=1.0).contains(&v))?;
+                p.props.finish(&["opacity"])?;
+                Bsdf::One(BsdfDesc::Mask { opacity, material: Box::new(nested.remove(0)) })
+            }
             "twosided" => {
                 let mut sides = Vec::new();
                 for o in &p.objects {
                     match o.tag.as_str() {
-                        "bsdf" | "ref" => match self.bsdf(o)? {
-                            Bsdf::One(b) => sides.push(b),
-                            Bsdf::Two(_) => {
-                                return Err(LoadError::invalid(
+                        "bsdf" | "ref" => {
+                            match self.bsdf(o)? {
+                                // Mitsuba's twosided takes no BSDF that transmits; a mask does.
+                                Bsdf::One(BsdfDesc::Mask { .. }) => return Err(LoadError::invalid(
                                     &o.loc,
-                                    "a twosided BSDF cannot nest another twosided BSDF",
-                                ))
+                                    "a twosided BSDF cannot nest a mask (nest the twosided BSDF in the mask instead)",
+                                )),
+                                Bsdf::One(b) => sides.push(b),
+                                Bsdf::Two(_) => {
+                                    return Err(LoadError::invalid(
+                                        &o.loc,
+                                        "a twosided BSDF cannot nest another twosided BSDF",
+                                    ))
+                                }
                             }
-                        },
+                        }
                         "texture" => return Err(texture_unsupported(o)),
                         _ => {
                             return Err(LoadError::invalid(
@@ -1175,6 +1205,34 @@ impl Loader {
 
     /// Mitsuba's `normalmap` (a `normalmap` texture) and `bumpmap` (one texture and a `scale`)
     /// around one nested BSDF.
+    /// The nested BSDFs of a `blendbsdf` or `mask`, each as a material (one-sided or
+    /// `twosided`); other nested objects must be the texture named `texture_name`.
+    fn nested_materials(&mut self, p: &Plugin, texture_name: &str) -> Result<Vec<MaterialDesc>> {
+        let mut materials = Vec::new();
+        for o in &p.objects {
+            let named_texture = o.attr_value("name") == Some(texture_name);
+            match o.tag.as_str() {
+                "texture" if named_texture => continue,
+                "texture" => return Err(texture_unsupported(o)),
+                "ref" if named_texture => continue,
+                "bsdf" | "ref" => {}
+                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+            }
+            let m = match self.bsdf(o)? {
+                Bsdf::One(b) => MaterialDesc::one_sided(b),
+                Bsdf::Two(m) => m,
+            };
+            if m.front.is_perturbed() || m.back.as_ref().is_some_and(BsdfDesc::is_perturbed) {
+                return Err(LoadError::unsupported(
+                    &o.loc,
+                    format!("normal and bump maps inside {} are not supported", p.owner()),
+                ));
+            }
+            materials.push(m);
+        }
+        Ok(materials)
+    }
+
     fn perturbed_bsdf(&mut self, e: &Elem, p: Plugin) -> Result<Bsdf> {
         let mut nested = None;
         let mut texture = None;
@@ -1216,6 +1274,12 @@ impl Loader {
             Box::new(move |b| BsdfDesc::BumpMap { texture: texture.clone(), scale, bsdf: Box::new(b) })
         };
         let b = match nested {
+            Bsdf::One(BsdfDesc::Blend { .. } | BsdfDesc::Mask { .. }) => {
+                return Err(LoadError::unsupported(
+                    &e.loc,
+                    format!("{} of a blendbsdf or mask is not supported", p.owner()),
+                ))
+            }
             Bsdf::One(b) => Bsdf::One(wrap(b)),
             Bsdf::Two(m) => Bsdf::Two(MaterialDesc { front: wrap(m.front), back: m.back.map(&wrap) }),
         };

@@ -722,3 +722,67 @@ fn principledthin_parameters() {
         assert!(e.kind == kind && e.to_string().contains(msg), "{e}");
     }
 }
+
+#[test]
+fn blendbsdf_and_mask() {
+    use lightpath::scene::MaterialDesc;
+    let diffuse = |c: f32| BsdfDesc::Diffuse { reflectance: Texture::value(c) };
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="blendbsdf"><float name="weight" value="0.3"/>
+               <bsdf type="diffuse"><float name="reflectance" value="0.2"/></bsdf>
+               <bsdf type="twosided"><bsdf type="diffuse"><float name="reflectance" value="0.7"/></bsdf></bsdf></bsdf></shape>
+           <shape type="rectangle"><bsdf type="mask"><texture name="opacity" type="checkerboard"/>
+               <bsdf type="twosided"><bsdf type="diffuse"/></bsdf></bsdf></shape>
+           <shape type="rectangle"><bsdf type="mask"><bsdf type="diffuse"/></bsdf></shape>"#,
+    ));
+    assert_eq!(
+        d.shapes[0].material.front,
+        BsdfDesc::Blend {
+            weight: Texture::value(0.3),
+            bsdfs: Box::new([MaterialDesc::one_sided(diffuse(0.2)), MaterialDesc::two_sided(diffuse(0.7))]),
+        }
+    );
+    let BsdfDesc::Mask { opacity, material } = &d.shapes[1].material.front else { panic!() };
+    assert!(matches!(opacity, Texture::Checkerboard(_)));
+    assert_eq!(**material, MaterialDesc::two_sided(diffuse(0.5)));
+    // Mitsuba's default opacity.
+    let BsdfDesc::Mask { opacity, .. } = &d.shapes[2].material.front else { panic!() };
+    assert_eq!(*opacity, Texture::value(0.5));
+
+    let one = r#"<bsdf type="diffuse"/>"#;
+    for (xml, kind, msg) in [
+        (format!(r#"<bsdf type="blendbsdf">{one}{one}</bsdf>"#), ErrorKind::Invalid, "needs a weight"),
+        (
+            format!(r#"<bsdf type="blendbsdf"><float name="weight" value="0.5"/>{one}</bsdf>"#),
+            ErrorKind::Invalid,
+            "two",
+        ),
+        (
+            format!(r#"<bsdf type="blendbsdf"><float name="weight" value="1.5"/>{one}{one}</bsdf>"#),
+            ErrorKind::Invalid,
+            "weight",
+        ),
+        (format!(r#"<bsdf type="mask">{one}{one}</bsdf>"#), ErrorKind::Invalid, "exactly one"),
+        (format!(r#"<bsdf type="mask"><float name="alpha" value="0.5"/>{one}</bsdf>"#), ErrorKind::Invalid, "alpha"),
+        (format!(r#"<bsdf type="twosided"><bsdf type="mask">{one}</bsdf></bsdf>"#), ErrorKind::Invalid, "mask"),
+        (
+            format!(r#"<bsdf type="mask"><bsdf type="bumpmap"><texture type="checkerboard"/>{one}</bsdf></bsdf>"#),
+            ErrorKind::Unsupported,
+            "bump maps inside",
+        ),
+        (
+            format!(r#"<bsdf type="bumpmap"><texture type="checkerboard"/><bsdf type="mask">{one}</bsdf></bsdf>"#),
+            ErrorKind::Unsupported,
+            "mask",
+        ),
+        (
+            format!(r#"<bsdf type="mask"><texture name="weight" type="checkerboard"/>{one}</bsdf>"#),
+            ErrorKind::Unsupported,
+            "weight",
+        ),
+    ] {
+        let xml = format!(r#"<shape type="rectangle">{xml}</shape>"#);
+        let e = load_mitsuba_str(&scene(&xml), Path::new("."), &[]).unwrap_err();
+        assert!(e.kind == kind && e.to_string().contains(msg), "{xml}: {e}");
+    }
+}

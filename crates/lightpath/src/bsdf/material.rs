@@ -3,7 +3,10 @@
 
 use super::microfacet::Microfacet;
 use super::normalmap::{side_at, tangent_frame, Unperturbed};
-use super::{Bsdf, BsdfFlags, BsdfSample, Conductor, ConductorFresnel, Diffuse, RoughConductor, TransportMode};
+use super::{
+    Blend, Bsdf, BsdfFlags, BsdfSample, Conductor, ConductorFresnel, Diffuse, Mask, RoughConductor, Sided,
+    TransportMode,
+};
 use crate::color::Rgb;
 use crate::math::{Frame, Vec2, Vec3};
 use crate::scene::{BsdfDesc, MaterialDesc};
@@ -30,6 +33,12 @@ impl BsdfDesc {
             BsdfDesc::Dielectric(d) => Bsdf::Dielectric(d.evaluate(ctx)),
             BsdfDesc::RoughDielectric(d) => Bsdf::RoughDielectric(d.evaluate(ctx)),
             BsdfDesc::ThinDielectric(d) => Bsdf::ThinDielectric(d.evaluate(ctx)),
+            BsdfDesc::Blend { weight, bsdfs } => {
+                Bsdf::Blend(Blend::new(weight.eval_f32(ctx), [Sided::new(&bsdfs[0], ctx), Sided::new(&bsdfs[1], ctx)]))
+            }
+            BsdfDesc::Mask { opacity, material } => {
+                Bsdf::Mask(Mask::new(opacity.eval_f32(ctx), Sided::new(material, ctx)))
+            }
             // The perturbed frame is built by `Material::at`; the model is the nested one.
             BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => bsdf.evaluate(ctx),
         }

@@ -17,6 +17,7 @@ mod diffuse;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
+mod mix;
 mod normalmap;
 pub mod plastic;
 pub mod principled;
@@ -33,6 +34,7 @@ mod thin_dielectric;
 pub use dielectric::{lookup_ior, Dielectric, DielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
 pub use diffuse::Diffuse;
 pub use material::{Material, SurfaceBsdf};
+pub use mix::{Blend, Mask, Sided};
 pub use normalmap::tangent_frame;
 pub use plastic::{Plastic, PlasticDesc};
 pub use principled::{Principled, PrincipledDesc};
@@ -145,6 +147,10 @@ pub enum Bsdf {
     RoughDielectric(RoughDielectric),
     /// A thin dielectric slab.
     ThinDielectric(ThinDielectric),
+    /// A weighted mixture of two materials (Mitsuba `blendbsdf`).
+    Blend(Blend),
+    /// A material or a pass-through (Mitsuba `mask`).
+    Mask(Mask),
 }
 
 impl Bsdf {
@@ -161,6 +167,8 @@ impl Bsdf {
             Bsdf::Dielectric(b) => b.eval(wo, wi, mode),
             Bsdf::RoughDielectric(b) => b.eval(wo, wi, mode),
             Bsdf::ThinDielectric(b) => b.eval(wo, wi, mode),
+            Bsdf::Blend(b) => b.eval(wo, wi, mode),
+            Bsdf::Mask(b) => b.eval(wo, wi, mode),
         }
     }
     /// Samples `wi` given `wo`; `uc` picks a lobe, `u` the direction within it.
@@ -176,6 +184,8 @@ impl Bsdf {
             Bsdf::Dielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughDielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::ThinDielectric(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Blend(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Mask(b) => b.sample(wo, uc, u, mode),
         }
     }
     /// Solid-angle pdf with which `sample` returns `wi`. Zero for delta lobes.
@@ -191,6 +201,8 @@ impl Bsdf {
             Bsdf::Dielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughDielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::ThinDielectric(b) => b.pdf(wo, wi, mode),
+            Bsdf::Blend(b) => b.pdf(wo, wi, mode),
+            Bsdf::Mask(b) => b.pdf(wo, wi, mode),
         }
     }
     /// The lobes this BSDF has.
@@ -207,11 +219,14 @@ impl Bsdf {
                 BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR
             }
             Bsdf::RoughDielectric(_) => BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY,
+            Bsdf::Blend(b) => b.flags(),
+            Bsdf::Mask(b) => b.flags(),
         }
     }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is
-    /// inside), which the material must not flip or blacken from behind.
+    /// inside; blends and masks, whose nested materials keep their own sidedness), which the
+    /// material must not flip or blacken from behind.
     pub fn handles_both_sides(&self) -> bool {
-        self.flags().is_transmission()
+        matches!(self, Bsdf::Blend(_) | Bsdf::Mask(_)) || self.flags().is_transmission()
     }
 }

@@ -229,6 +229,21 @@ pub enum BsdfDesc {
     RoughDielectric(RoughDielectricDesc),
     /// A thin dielectric slab (Mitsuba `thindielectric`).
     ThinDielectric(ThinDielectricDesc),
+    /// Mitsuba's `blendbsdf`: `(1 − weight)·f₀ + weight·f₁`.
+    Blend {
+        /// The blend weight in [0, 1] (scalar lookup).
+        weight: Texture,
+        /// The two blended materials (each one-sided or `twosided`).
+        bsdfs: Box<[MaterialDesc; 2]>,
+    },
+    /// Mitsuba's `mask`: the nested material with probability `opacity`, else a pass-through
+    /// (null) interaction that continues the path unchanged.
+    Mask {
+        /// The opacity in [0, 1] (scalar lookup).
+        opacity: Texture,
+        /// The masked material (one-sided or `twosided`).
+        material: Box<MaterialDesc>,
+    },
     /// Mitsuba's `normalmap`: the nested BSDF in a shading frame whose normal is read from an
     /// RGB texture, `n = normalize(2·rgb − 1)` in the unperturbed (s, t, n) frame.
     NormalMap {

@@ -97,6 +97,117 @@ fn check_finite(shape: &str, what: &'static str, vs: &[Vec3]) -> Result<(), Scen
     }
 }
 
+/// Checks the parameters of a surface's BSDFs, nested ones included.
+fn validate_material(name: &str, m: &MaterialDesc) -> Result<(), SceneError> {
+    std::iter::once(&m.front).chain(m.back.as_ref()).try_for_each(|b| validate_bsdf(name, b))
+}
+
+fn validate_bsdf(name: &str, b: &BsdfDesc) -> Result<(), SceneError> {
+    match b.unperturbed() {
+        BsdfDesc::Diffuse { reflectance } => check_texture(&format!("{}: reflectance", name), reflectance, Some(1.0))?,
+        BsdfDesc::Plastic(d) => {
+            check_texture(&format!("{}: diffuse_reflectance", name), &d.diffuse_reflectance, Some(1.0))?;
+            check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, None)?;
+            check_positive(&format!("{}: eta", name), d.eta)?;
+        }
+        BsdfDesc::RoughPlastic(d) => {
+            check_texture(&format!("{}: diffuse_reflectance", name), &d.diffuse_reflectance, Some(1.0))?;
+            check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, None)?;
+            check_positive(&format!("{}: eta", name), d.eta())?;
+            check_positive(&format!("{}: alpha", name), d.distribution().alpha_x)?;
+        }
+        BsdfDesc::Principled(d) => {
+            check_texture(&format!("{}: base_color", name), &d.base_color, Some(1.0))?;
+            for (what, t) in [
+                ("roughness", &d.roughness),
+                ("anisotropic", &d.anisotropic),
+                ("metallic", &d.metallic),
+                ("spec_trans", &d.spec_trans),
+                ("spec_tint", &d.spec_tint),
+                ("sheen", &d.sheen),
+                ("sheen_tint", &d.sheen_tint),
+                ("flatness", &d.flatness),
+                ("clearcoat", &d.clearcoat),
+                ("clearcoat_gloss", &d.clearcoat_gloss),
+            ] {
+                check_texture(&format!("{}: {what}", name), t, Some(1.0))?;
+            }
+            check_positive(&format!("{}: eta", name), d.eta)?;
+            let rates = [d.diffuse_reflectance_sampling_rate, d.main_specular_sampling_rate, d.clearcoat_sampling_rate];
+            if rates.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
+                return Err(SceneError::InvalidParameter {
+                    what: format!("{}: sampling rates", name),
+                    message: format!("{rates:?} must be finite and ≥ 0"),
+                });
+            }
+        }
+        BsdfDesc::PrincipledThin(d) => {
+            check_texture(&format!("{}: base_color", name), &d.base_color, Some(1.0))?;
+            for (what, t, upper) in [
+                ("roughness", &d.roughness, 1.0),
+                ("anisotropic", &d.anisotropic, 1.0),
+                ("spec_trans", &d.spec_trans, 1.0),
+                ("diff_trans", &d.diff_trans, 2.0),
+                ("spec_tint", &d.spec_tint, 1.0),
+                ("sheen", &d.sheen, 1.0),
+                ("sheen_tint", &d.sheen_tint, 1.0),
+                ("flatness", &d.flatness, 1.0),
+            ] {
+                check_texture(&format!("{}: {what}", name), t, Some(upper))?;
+            }
+            for v in [d.eta.min_value(), d.eta.max_value()] {
+                check_positive(&format!("{}: eta", name), v)?;
+            }
+            if d.sampling_rates.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
+                return Err(SceneError::InvalidParameter {
+                    what: format!("{}: sampling rates", name),
+                    message: format!("{:?} must be finite and ≥ 0", d.sampling_rates),
+                });
+            }
+        }
+        BsdfDesc::Conductor(d) => {
+            check_rgb(&format!("{}: eta", name), d.eta, None)?;
+            check_rgb(&format!("{}: k", name), d.k, None)?;
+            check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, None)?;
+        }
+        BsdfDesc::RoughConductor(d) => {
+            check_rgb(&format!("{}: eta", name), d.eta, None)?;
+            check_rgb(&format!("{}: k", name), d.k, None)?;
+            check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, None)?;
+            check_texture(&format!("{}: alpha_u", name), &d.alpha_u, None)?;
+            check_texture(&format!("{}: alpha_v", name), &d.alpha_v, None)?;
+        }
+        BsdfDesc::Dielectric(d) => {
+            check_ior(name, d.int_ior, d.ext_ior, false)?;
+            check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, Some(1.0))?;
+            check_texture(&format!("{}: specular_transmittance", name), &d.specular_transmittance, Some(1.0))?;
+        }
+        BsdfDesc::RoughDielectric(d) => {
+            check_ior(name, d.int_ior, d.ext_ior, true)?;
+            check_texture(&format!("{}: alpha_u", name), &d.alpha_u, None)?;
+            check_texture(&format!("{}: alpha_v", name), &d.alpha_v, None)?;
+            check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, Some(1.0))?;
+            check_texture(&format!("{}: specular_transmittance", name), &d.specular_transmittance, Some(1.0))?;
+        }
+        BsdfDesc::ThinDielectric(d) => {
+            check_ior(name, d.int_ior, d.ext_ior, false)?;
+            check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, Some(1.0))?;
+            check_texture(&format!("{}: specular_transmittance", name), &d.specular_transmittance, Some(1.0))?;
+        }
+        BsdfDesc::Blend { weight, bsdfs } => {
+            check_texture(&format!("{name}: weight"), weight, Some(1.0))?;
+            bsdfs.iter().try_for_each(|m| validate_material(name, m))?;
+        }
+        BsdfDesc::Mask { opacity, material } => {
+            check_texture(&format!("{name}: opacity"), opacity, Some(1.0))?;
+            validate_material(name, material)?;
+        }
+        // `unperturbed` has looked through normal and bump maps.
+        BsdfDesc::NormalMap { .. } | BsdfDesc::BumpMap { .. } => unreachable!(),
+    }
+    Ok(())
+}
+
 fn check_rgb(what: &str, c: Rgb, upper: Option<f32>) -> Result<(), SceneError> {
     let ok = c.is_finite() && c.r >= 0.0 && c.g >= 0.0 && c.b >= 0.0 && upper.is_none_or(|u| c.max_component() <= u);
     if ok {
@@ -220,134 +331,7 @@ impl Scene {
         let mut lights = Vec::new();
         for (si, s) in desc.shapes.into_iter().enumerate() {
             validate_mesh(&s)?;
-            let front = std::iter::once(&s.material.front);
-            for b in front.chain(s.material.back.as_ref()) {
-                let b = b.unperturbed();
-                match b {
-                    BsdfDesc::Diffuse { reflectance } => {
-                        check_texture(&format!("{}: reflectance", s.name), reflectance, Some(1.0))?
-                    }
-                    BsdfDesc::Plastic(d) => {
-                        check_texture(&format!("{}: diffuse_reflectance", s.name), &d.diffuse_reflectance, Some(1.0))?;
-                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
-                        check_positive(&format!("{}: eta", s.name), d.eta)?;
-                    }
-                    BsdfDesc::RoughPlastic(d) => {
-                        check_texture(&format!("{}: diffuse_reflectance", s.name), &d.diffuse_reflectance, Some(1.0))?;
-                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
-                        check_positive(&format!("{}: eta", s.name), d.eta())?;
-                        check_positive(&format!("{}: alpha", s.name), d.distribution().alpha_x)?;
-                    }
-                    BsdfDesc::Principled(d) => {
-                        check_texture(&format!("{}: base_color", s.name), &d.base_color, Some(1.0))?;
-                        for (what, t) in [
-                            ("roughness", &d.roughness),
-                            ("anisotropic", &d.anisotropic),
-                            ("metallic", &d.metallic),
-                            ("spec_trans", &d.spec_trans),
-                            ("spec_tint", &d.spec_tint),
-                            ("sheen", &d.sheen),
-                            ("sheen_tint", &d.sheen_tint),
-                            ("flatness", &d.flatness),
-                            ("clearcoat", &d.clearcoat),
-                            ("clearcoat_gloss", &d.clearcoat_gloss),
-                        ] {
-                            check_texture(&format!("{}: {what}", s.name), t, Some(1.0))?;
-                        }
-                        check_positive(&format!("{}: eta", s.name), d.eta)?;
-                        let rates = [
-                            d.diffuse_reflectance_sampling_rate,
-                            d.main_specular_sampling_rate,
-                            d.clearcoat_sampling_rate,
-                        ];
-                        if rates.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
-                            return Err(SceneError::InvalidParameter {
-                                what: format!("{}: sampling rates", s.name),
-                                message: format!("{rates:?} must be finite and ≥ 0"),
-                            });
-                        }
-                    }
-                    BsdfDesc::PrincipledThin(d) => {
-                        check_texture(&format!("{}: base_color", s.name), &d.base_color, Some(1.0))?;
-                        for (what, t, upper) in [
-                            ("roughness", &d.roughness, 1.0),
-                            ("anisotropic", &d.anisotropic, 1.0),
-                            ("spec_trans", &d.spec_trans, 1.0),
-                            ("diff_trans", &d.diff_trans, 2.0),
-                            ("spec_tint", &d.spec_tint, 1.0),
-                            ("sheen", &d.sheen, 1.0),
-                            ("sheen_tint", &d.sheen_tint, 1.0),
-                            ("flatness", &d.flatness, 1.0),
-                        ] {
-                            check_texture(&format!("{}: {what}", s.name), t, Some(upper))?;
-                        }
-                        for v in [d.eta.min_value(), d.eta.max_value()] {
-                            check_positive(&format!("{}: eta", s.name), v)?;
-                        }
-                        if d.sampling_rates.iter().any(|r| !(r.is_finite() && *r >= 0.0)) {
-                            return Err(SceneError::InvalidParameter {
-                                what: format!("{}: sampling rates", s.name),
-                                message: format!("{:?} must be finite and ≥ 0", d.sampling_rates),
-                            });
-                        }
-                    }
-                    BsdfDesc::Conductor(d) => {
-                        check_rgb(&format!("{}: eta", s.name), d.eta, None)?;
-                        check_rgb(&format!("{}: k", s.name), d.k, None)?;
-                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
-                    }
-                    BsdfDesc::RoughConductor(d) => {
-                        check_rgb(&format!("{}: eta", s.name), d.eta, None)?;
-                        check_rgb(&format!("{}: k", s.name), d.k, None)?;
-                        check_texture(&format!("{}: specular_reflectance", s.name), &d.specular_reflectance, None)?;
-                        check_texture(&format!("{}: alpha_u", s.name), &d.alpha_u, None)?;
-                        check_texture(&format!("{}: alpha_v", s.name), &d.alpha_v, None)?;
-                    }
-                    BsdfDesc::Dielectric(d) => {
-                        check_ior(&s.name, d.int_ior, d.ext_ior, false)?;
-                        check_texture(
-                            &format!("{}: specular_reflectance", s.name),
-                            &d.specular_reflectance,
-                            Some(1.0),
-                        )?;
-                        check_texture(
-                            &format!("{}: specular_transmittance", s.name),
-                            &d.specular_transmittance,
-                            Some(1.0),
-                        )?;
-                    }
-                    BsdfDesc::RoughDielectric(d) => {
-                        check_ior(&s.name, d.int_ior, d.ext_ior, true)?;
-                        check_texture(&format!("{}: alpha_u", s.name), &d.alpha_u, None)?;
-                        check_texture(&format!("{}: alpha_v", s.name), &d.alpha_v, None)?;
-                        check_texture(
-                            &format!("{}: specular_reflectance", s.name),
-                            &d.specular_reflectance,
-                            Some(1.0),
-                        )?;
-                        check_texture(
-                            &format!("{}: specular_transmittance", s.name),
-                            &d.specular_transmittance,
-                            Some(1.0),
-                        )?;
-                    }
-                    BsdfDesc::ThinDielectric(d) => {
-                        check_ior(&s.name, d.int_ior, d.ext_ior, false)?;
-                        check_texture(
-                            &format!("{}: specular_reflectance", s.name),
-                            &d.specular_reflectance,
-                            Some(1.0),
-                        )?;
-                        check_texture(
-                            &format!("{}: specular_transmittance", s.name),
-                            &d.specular_transmittance,
-                            Some(1.0),
-                        )?;
-                    }
-                    // `unperturbed` has looked through normal and bump maps.
-                    BsdfDesc::NormalMap { .. } | BsdfDesc::BumpMap { .. } => unreachable!(),
-                }
-            }
+            validate_material(&s.name, &s.material)?;
             let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
             let mut light = None;
             if let Some(radiance) = s.emission {
