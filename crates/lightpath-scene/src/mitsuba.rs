@@ -181,40 +181,6 @@ fn texture_unsupported(e: &Elem) -> LoadError {
     )
 }
 
-/// A microfacet BSDF's roughness (α_u, α_v), Mitsuba's rules: `alpha` (default 0.1) or both
-/// `alpha_u` and `alpha_v`, never a mix.
-fn roughness(p: &Plugin) -> Result<(f32, f32)> {
-    let (a, u, v) = (p.props.float("alpha")?, p.props.float("alpha_u")?, p.props.float("alpha_v")?);
-    let pair = match (a, u, v) {
-        (a, None, None) => {
-            let a = a.unwrap_or(0.1);
-            (a, a)
-        }
-        (None, Some(u), Some(v)) => (u, v),
-        (Some(_), _, _) => {
-            return Err(LoadError::invalid(
-                &p.elem.loc,
-                format!("{} gives \"alpha\" and \"alpha_u\"/\"alpha_v\": give one or the other", p.owner()),
-            ))
-        }
-        _ => {
-            return Err(LoadError::invalid(
-                &p.elem.loc,
-                format!("{} needs both \"alpha_u\" and \"alpha_v\"", p.owner()),
-            ))
-        }
-    };
-    for (name, x) in [("alpha_u", pair.0), ("alpha_v", pair.1)] {
-        if !(x.is_finite() && x >= 0.0) {
-            return Err(LoadError::invalid(
-                &p.elem.loc,
-                format!("{name} of {} must be finite and ≥ 0, found {x}", p.owner()),
-            ));
-        }
-    }
-    Ok((pair.0 as f32, pair.1 as f32))
-}
-
 fn to_rgb(c: [f64; 3]) -> Rgb {
     Rgb::new(c[0] as f32, c[1] as f32, c[2] as f32)
 }
@@ -484,28 +450,40 @@ impl Loader {
     /// name=… id=…>` to one, else an rgb, spectrum or float (a constant texture) with Mitsuba's
     /// conversion rules. Reflectances must lie in [0, 1], emitted quantities be non-negative.
     fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Texture> {
-        if let Some(o) =
-            p.objects.iter().find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
-        {
-            if p.props.has(name) {
-                return Err(LoadError::invalid(
-                    &o.loc,
-                    format!("parameter \"{name}\" of {} is given twice", p.owner()),
-                ));
-            }
-            let t = self.texture(o)?;
-            let (lo, hi) = (t.min_value(), t.max_value());
-            let bad = if emitter { lo < 0.0 } else { lo < 0.0 || hi > 1.0 };
-            if bad {
-                let range = if emitter { "non-negative" } else { "in [0, 1]" };
-                return Err(LoadError::invalid(
-                    &o.loc,
-                    format!("texture \"{name}\" of {} must be {range}, its values span [{lo}, {hi}]", p.owner()),
-                ));
-            }
+        let range = if emitter { "non-negative" } else { "in [0, 1]" };
+        if let Some(t) = self.named_texture(p, name, range, |v| v >= 0.0 && (emitter || v <= 1.0))? {
             return Ok(t);
         }
         self.color_value(p, name, emitter, default).map(Texture::Constant)
+    }
+
+    /// The texture (or `<ref>` to one) nested for parameter `name`, if any, whose values must
+    /// be `valid` (described as `range` in errors); the parameter may not also be given as a
+    /// value.
+    fn named_texture(
+        &mut self,
+        p: &Plugin,
+        name: &str,
+        range: &str,
+        valid: impl Fn(f64) -> bool,
+    ) -> Result<Option<Texture>> {
+        let Some(o) =
+            p.objects.iter().find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
+        else {
+            return Ok(None);
+        };
+        if p.props.has(name) {
+            return Err(LoadError::invalid(&o.loc, format!("parameter \"{name}\" of {} is given twice", p.owner())));
+        }
+        let t = self.texture(o)?;
+        let (min, max) = (t.min_value() as f64, t.max_value() as f64);
+        if !(valid(min) && valid(max)) {
+            return Err(LoadError::invalid(
+                &o.loc,
+                format!("texture \"{name}\" of {} must be {range}, its values span [{min}, {max}]", p.owner()),
+            ));
+        }
+        Ok(Some(t))
     }
 
     /// A scalar parameter given as a float or a texture (looked up as a scalar, Mitsuba's
@@ -518,23 +496,7 @@ impl Loader {
         range: &str,
         valid: impl Fn(f64) -> bool,
     ) -> Result<Texture> {
-        if let Some(o) =
-            p.objects.iter().find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
-        {
-            if p.props.has(name) {
-                return Err(LoadError::invalid(
-                    &o.loc,
-                    format!("parameter \"{name}\" of {} is given twice", p.owner()),
-                ));
-            }
-            let t = self.texture(o)?;
-            let (min, max) = (t.min_value() as f64, t.max_value() as f64);
-            if !(valid(min) && valid(max)) {
-                return Err(LoadError::invalid(
-                    &o.loc,
-                    format!("texture \"{name}\" of {} must be {range}, its values span [{min}, {max}]", p.owner()),
-                ));
-            }
+        if let Some(t) = self.named_texture(p, name, range, &valid)? {
             return Ok(t);
         }
         match p.props.float(name)? {
@@ -597,23 +559,26 @@ impl Loader {
     /// A conductor's complex index (η, k), Mitsuba's rules: `eta`/`k` (defaults 0 and 1, an
     /// ideal mirror) when `eta` is given or `material` is `none` (the default), else the named
     /// `material`'s tabulated index; naming both `eta` and a material is an error.
-    fn conductor_ior(&mut self, p: &Plugin) -> Result<(Rgb, Rgb)> {
+    fn conductor_ior(&mut self, p: &Plugin) -> Result<(Texture, Texture)> {
         let material = p.props.string("material")?;
         let name = material.map_or("none", |(m, _)| m);
-        if p.props.has("eta") || name == "none" {
-            if let Some((m, prop)) = material.filter(|(m, _)| *m != "none") {
+        let nested = |n: &str| p.objects.iter().any(|o| o.attr_value("name") == Some(n));
+        if let Some((m, prop)) = material.filter(|(m, _)| *m != "none") {
+            if p.props.has("eta") || nested("eta") || nested("k") {
                 return Err(LoadError::invalid(
                     &prop.loc,
                     format!("{} names material \"{m}\" and also gives \"eta\": give one or the other", p.owner()),
                 ));
             }
-            let eta = self.ior_color(p, "eta", 0.0)?;
-            let k = self.ior_color(p, "k", 1.0)?;
+        }
+        if p.props.has("eta") || name == "none" {
+            let eta = self.ior_texture(p, "eta", 0.0)?;
+            let k = self.ior_texture(p, "k", 1.0)?;
             return Ok((eta, k));
         }
         let (m, prop) = material.unwrap();
         match conductor_preset(m) {
-            Some((eta, k)) => Ok((Rgb::from(eta), Rgb::from(k))),
+            Some((eta, k)) => Ok((Texture::Constant(Rgb::from(eta)), Texture::Constant(Rgb::from(k)))),
             None => Err(LoadError::invalid(
                 &prop.value_loc,
                 format!(
@@ -623,6 +588,14 @@ impl Loader {
                 ),
             )),
         }
+    }
+
+    /// A conductor's `eta` or `k`: an rgb, spectrum or float, or a colour texture.
+    fn ior_texture(&mut self, p: &Plugin, name: &str, default: f64) -> Result<Texture> {
+        if let Some(t) = self.named_texture(p, name, "non-negative", |v| v >= 0.0)? {
+            return Ok(t);
+        }
+        self.ior_color(p, name, default).map(Texture::Constant)
     }
 
     /// An index of refraction: a number, or one of Mitsuba's named media (case-insensitive).
@@ -700,8 +673,9 @@ impl Loader {
     }
 
     /// Mitsuba's microfacet parameters: `distribution` (beckmann | ggx, default beckmann) and
-    /// either `alpha` or both `alpha_u` and `alpha_v` (default 0.1).
-    fn microfacet(&self, p: &Plugin) -> Result<(MicrofacetKind, f32, f32)> {
+    /// either `alpha` or both `alpha_u` and `alpha_v` (default 0.1), each a float or a texture
+    /// (looked up as a scalar).
+    fn microfacet(&mut self, p: &Plugin) -> Result<(MicrofacetKind, Texture, Texture)> {
         let kind = match p.props.string("distribution")? {
             None => MicrofacetKind::Beckmann,
             Some((s, prop)) => match s.to_ascii_lowercase().as_str() {
@@ -710,36 +684,29 @@ impl Loader {
                 _ => {
                     return Err(LoadError::invalid(
                         &prop.value_loc,
-                        format!("invalid distribution \"{s}\" (expected beckmann or ggx)"),
+                        format!("unknown distribution \"{s}\" for {} (valid: beckmann, ggx)", p.owner()),
                     ))
                 }
             },
         };
-        let (has_u, has_v) = (p.props.has("alpha_u"), p.props.has("alpha_v"));
-        let (au, av) = if has_u || has_v {
-            if !(has_u && has_v) {
-                return Err(LoadError::invalid(
-                    &p.elem.loc,
-                    format!("{}: both alpha_u and alpha_v must be given", p.owner()),
-                ));
-            }
-            if let Some(a) = p.props.get("alpha") {
-                return Err(LoadError::invalid(&a.loc, format!("{}: give either alpha or alpha_u/alpha_v", p.owner())));
-            }
-            (p.props.float("alpha_u")?.unwrap(), p.props.float("alpha_v")?.unwrap())
-        } else {
-            let a = p.props.float_or("alpha", 0.1)?;
-            (a, a)
-        };
-        for (n, v) in [("alpha_u", au), ("alpha_v", av)] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(LoadError::invalid(
-                    &p.elem.loc,
-                    format!("{}: {n} = {v} must be non-negative and finite", p.owner()),
-                ));
-            }
+        let given = |n: &str| p.props.has(n) || p.objects.iter().any(|o| o.attr_value("name") == Some(n));
+        let (has_alpha, has_u, has_v) = (given("alpha"), given("alpha_u"), given("alpha_v"));
+        if has_alpha && (has_u || has_v) {
+            return Err(LoadError::invalid(
+                &p.elem.loc,
+                format!("{}: give either alpha or alpha_u/alpha_v, not both", p.owner()),
+            ));
         }
-        Ok((kind, au as f32, av as f32))
+        if has_u != has_v {
+            return Err(LoadError::invalid(&p.elem.loc, format!("{} needs both alpha_u and alpha_v", p.owner())));
+        }
+        let mut alpha = |n: &str| self.scalar(p, n, 0.1, "finite and ≥ 0", |v| v >= 0.0 && v.is_finite());
+        if has_u {
+            Ok((kind, alpha("alpha_u")?, alpha("alpha_v")?))
+        } else {
+            let a = alpha("alpha")?;
+            Ok((kind, a.clone(), a))
+        }
     }
 
     fn bsdf(&mut self, e: &Elem) -> Result<Bsdf> {
@@ -762,24 +729,18 @@ impl Loader {
             }
             "conductor" | "roughconductor" => {
                 let rough = p.ty == "roughconductor";
-                nested_textures_only(&p, &["specular_reflectance"])?;
+                let mut textured = vec!["specular_reflectance", "eta", "k"];
+                if rough {
+                    textured.extend(["alpha", "alpha_u", "alpha_v"]);
+                }
+                nested_textures_only(&p, &textured)?;
                 let (eta, k) = self.conductor_ior(&p)?;
                 let specular_reflectance = self.color(&p, "specular_reflectance", false, 1.0)?;
                 if rough {
-                    let distribution = match p.props.string("distribution")? {
-                        None | Some(("beckmann", _)) => MicrofacetKind::Beckmann,
-                        Some(("ggx", _)) => MicrofacetKind::Ggx,
-                        Some((other, prop)) => {
-                            return Err(LoadError::invalid(
-                                &prop.value_loc,
-                                format!("unknown distribution \"{other}\" for {} (valid: beckmann, ggx)", p.owner()),
-                            ))
-                        }
-                    };
+                    let (distribution, alpha_u, alpha_v) = self.microfacet(&p)?;
                     // Accepted for compatibility: GGX always samples visible normals and
                     // Beckmann D(m)·cos θm (see lightpath's rough_conductor module).
                     p.props.bool_or("sample_visible", true)?;
-                    let (alpha_u, alpha_v) = roughness(&p)?;
                     p.props.finish(&[
                         "distribution",
                         "alpha",
@@ -793,8 +754,8 @@ impl Loader {
                     ])?;
                     Bsdf::One(BsdfDesc::RoughConductor(RoughConductorDesc {
                         distribution,
-                        alpha_u: Texture::value(alpha_u),
-                        alpha_v: Texture::value(alpha_v),
+                        alpha_u,
+                        alpha_v,
                         eta,
                         k,
                         specular_reflectance,
@@ -805,7 +766,11 @@ impl Loader {
                 }
             }
             "dielectric" | "thindielectric" | "roughdielectric" => {
-                nested_textures_only(&p, &["specular_reflectance", "specular_transmittance"])?;
+                let mut textured = vec!["specular_reflectance", "specular_transmittance"];
+                if p.ty == "roughdielectric" {
+                    textured.extend(["alpha", "alpha_u", "alpha_v"]);
+                }
+                nested_textures_only(&p, &textured)?;
                 let int_ior = self.ior(&p, "int_ior", DEFAULT_INT_IOR)?;
                 let ext_ior = self.ior(&p, "ext_ior", DEFAULT_EXT_IOR)?;
                 let rough = p.ty == "roughdielectric";
@@ -851,8 +816,8 @@ impl Loader {
                         p.props.finish(&accepted)?;
                         Bsdf::One(BsdfDesc::RoughDielectric(RoughDielectricDesc {
                             distribution,
-                            alpha_u: Texture::value(alpha_u),
-                            alpha_v: Texture::value(alpha_v),
+                            alpha_u,
+                            alpha_v,
                             int_ior,
                             ext_ior,
                             specular_reflectance,

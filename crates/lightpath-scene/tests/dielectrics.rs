@@ -76,7 +76,7 @@ fn errors() {
     let e = err(r#"<bsdf type="roughdielectric"><float name="alpha" value="0.2"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#).to_string();
     assert!(e.contains("either alpha or alpha_u/alpha_v"), "{e}");
     let e = err(r#"<bsdf type="roughdielectric"><string name="distribution" value="phong"/></bsdf>"#).to_string();
-    assert!(e.contains("expected beckmann or ggx"), "{e}");
+    assert!(e.contains("unknown distribution \"phong\"") && e.contains("beckmann, ggx"), "{e}");
     let e = err(
         r#"<bsdf type="roughdielectric"><float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/></bsdf>"#,
     )

@@ -580,7 +580,7 @@ fn conductor_parameters_and_defaults() {
     use lightpath::bsdf::microfacet::MicrofacetKind;
     // Mitsuba's default material is "none": η = 0, k = 1.
     let BsdfDesc::Conductor(c) = bsdf_of(r#"<bsdf type="conductor"/>"#) else { panic!() };
-    assert_eq!((c.eta, c.k), (Rgb::splat(0.0), Rgb::splat(1.0)));
+    assert_eq!((c.eta, c.k), (Texture::value(0.0), Texture::value(1.0)));
     assert_eq!(c.specular_reflectance, Texture::value(1.0));
     // A preset, with the values Mitsuba 3.9.1's scalar_rgb conductor ends up with.
     let BsdfDesc::Conductor(c) = bsdf_of(
@@ -588,13 +588,17 @@ fn conductor_parameters_and_defaults() {
     ) else {
         panic!()
     };
-    assert!(close(c.eta, [0.143036, 0.375307, 1.44205], 1e-5) && close(c.k, [3.983, 2.38556, 1.60336], 1e-4), "{c:?}");
+    assert!(
+        close(c.eta.constant().unwrap(), [0.143036, 0.375307, 1.44205], 1e-5)
+            && close(c.k.constant().unwrap(), [3.983, 2.38556, 1.60336], 1e-4),
+        "{c:?}"
+    );
     assert_eq!(c.specular_reflectance, Texture::Constant(Rgb::new(0.5, 0.6, 0.7)));
     // roughconductor: Beckmann, α = 0.1 by default.
     let BsdfDesc::RoughConductor(r) = bsdf_of(r#"<bsdf type="roughconductor"/>"#) else { panic!() };
     assert_eq!(r.distribution, MicrofacetKind::Beckmann);
     assert_eq!((r.alpha_u.clone(), r.alpha_v.clone()), (Texture::value(0.1), Texture::value(0.1)));
-    assert_eq!((r.eta, r.k), (Rgb::splat(0.0), Rgb::splat(1.0)));
+    assert_eq!((r.eta, r.k), (Texture::value(0.0), Texture::value(1.0)));
     let BsdfDesc::RoughConductor(r) = bsdf_of(
         r#"<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.6"/><boolean name="sample_visible" value="false"/><string name="material" value="Cu"/></bsdf>"#,
     ) else {
@@ -602,7 +606,7 @@ fn conductor_parameters_and_defaults() {
     };
     assert_eq!(r.distribution, MicrofacetKind::Ggx);
     assert_eq!((r.alpha_u.clone(), r.alpha_v.clone()), (Texture::value(0.1), Texture::value(0.6)));
-    assert!(close(r.eta, [0.201005, 0.92375, 1.10222], 1e-5), "{r:?}");
+    assert!(close(r.eta.constant().unwrap(), [0.201005, 0.92375, 1.10222], 1e-5), "{r:?}");
     // Inline eta/k: floats are grey, sampled spectra are weighted by D65 but not clamped to 1
     // (values from Mitsuba 3.9.1 scalar_rgb for the same XML).
     let BsdfDesc::Conductor(c) = bsdf_of(
@@ -610,8 +614,8 @@ fn conductor_parameters_and_defaults() {
     ) else {
         panic!()
     };
-    assert!(close(c.eta, [2.29716, 1.97609, 1.62841], 2e-4), "{c:?}");
-    assert_eq!(c.k, Rgb::splat(2.0));
+    assert!(close(c.eta.constant().unwrap(), [2.29716, 1.97609, 1.62841], 2e-4), "{c:?}");
+    assert_eq!(c.k, Texture::value(2.0));
 }
 
 #[test]
@@ -629,7 +633,7 @@ fn conductor_errors() {
     let e = load_err(
         r#"<bsdf type="roughconductor"><float name="alpha" value="0.3"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#,
     );
-    assert!(e.contains("give one or the other"), "{e}");
+    assert!(e.contains("either alpha or alpha_u/alpha_v"), "{e}");
     let e = load_err(r#"<bsdf type="roughconductor"><float name="alpha_u" value="0.2"/></bsdf>"#);
     assert!(e.contains("needs both"), "{e}");
     let e = load_err(r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#);
@@ -783,6 +787,63 @@ fn blendbsdf_and_mask() {
     ] {
         let xml = format!(r#"<shape type="rectangle">{xml}</shape>"#);
         let e = load_mitsuba_str(&scene(&xml), Path::new("."), &[]).unwrap_err();
+        assert!(e.kind == kind && e.to_string().contains(msg), "{xml}: {e}");
+    }
+}
+
+/// Roughness of roughconductor and roughdielectric, and η and k of the conductors, take
+/// textures where Mitsuba does (roughplastic's alpha does not, as in Mitsuba).
+#[test]
+fn textured_roughness_and_conductor_index() {
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="roughconductor"><texture name="alpha" type="checkerboard"/>
+               <texture name="eta" type="checkerboard"/><rgb name="k" value="3, 2, 1"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="roughdielectric"><texture name="alpha_u" type="checkerboard"/>
+               <float name="alpha_v" value="0.3"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="conductor"><texture name="k" type="checkerboard"/></bsdf></shape>"#,
+    ));
+    let chk = |t: &Texture| matches!(t, Texture::Checkerboard(_));
+    let BsdfDesc::RoughConductor(r) = &d.shapes[0].material.front else { panic!() };
+    assert!(chk(&r.alpha_u) && chk(&r.alpha_v) && chk(&r.eta) && r.k == Texture::Constant(Rgb::new(3.0, 2.0, 1.0)));
+    let BsdfDesc::RoughDielectric(r) = &d.shapes[1].material.front else { panic!() };
+    assert!(chk(&r.alpha_u) && r.alpha_v == Texture::value(0.3));
+    let BsdfDesc::Conductor(c) = &d.shapes[2].material.front else { panic!() };
+    assert!(chk(&c.k) && c.eta == Texture::value(0.0));
+    for (xml, kind, msg) in [
+        (
+            r#"<bsdf type="roughplastic"><texture name="alpha" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Unsupported,
+            "alpha",
+        ),
+        (
+            r#"<bsdf type="dielectric"><texture name="alpha" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Unsupported,
+            "alpha",
+        ),
+        (
+            r#"<bsdf type="conductor"><texture name="alpha" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Unsupported,
+            "alpha",
+        ),
+        (
+            r#"<bsdf type="roughconductor"><texture name="alpha_u" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "needs both",
+        ),
+        (
+            r#"<bsdf type="roughconductor"><float name="alpha" value="0.2"/><texture name="alpha_u" type="checkerboard"/><float name="alpha_v" value="0.2"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "either alpha",
+        ),
+        (
+            r#"<bsdf type="conductor"><string name="material" value="Au"/><texture name="k" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "give one or the other",
+        ),
+        (r#"<bsdf type="roughdielectric"><float name="alpha" value="-0.1"/></bsdf>"#, ErrorKind::Invalid, "alpha"),
+    ] {
+        let e = load_mitsuba_str(&scene(&format!(r#"<shape type="rectangle">{xml}</shape>"#)), Path::new("."), &[])
+            .unwrap_err();
         assert!(e.kind == kind && e.to_string().contains(msg), "{xml}: {e}");
     }
 }

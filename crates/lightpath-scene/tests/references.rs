@@ -135,8 +135,8 @@ fn veach_mis_loads_its_rough_plates() {
         .filter_map(|s| match &s.material.front {
             lightpath::scene::BsdfDesc::RoughConductor(c) => {
                 assert_eq!(c.distribution, lightpath::bsdf::microfacet::MicrofacetKind::Ggx);
-                assert_eq!(c.eta, lightpath::color::Rgb::splat(0.2));
-                assert_eq!(c.k, lightpath::color::Rgb::splat(3.9));
+                assert_eq!(c.eta, lightpath::texture::Texture::value(0.2));
+                assert_eq!(c.k, lightpath::texture::Texture::value(3.9));
                 assert!(s.material.back.is_some(), "twosided");
                 c.alpha_u.constant().map(|a| a.r)
             }

@@ -36,10 +36,10 @@ impl ConductorFresnel {
 /// The parameters of a smooth conductor as a scene describes them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConductorDesc {
-    /// Real part of the complex index of refraction (linear sRGB channels).
-    pub eta: Rgb,
-    /// Extinction coefficient.
-    pub k: Rgb,
+    /// Real part of the complex index of refraction (linear sRGB channels; a colour texture).
+    pub eta: Texture,
+    /// Extinction coefficient (a colour texture).
+    pub k: Texture,
     /// A factor on the reflectance (Mitsuba's `specular_reflectance`, default 1).
     pub specular_reflectance: Texture,
 }

@@ -22,12 +22,12 @@ impl BsdfDesc {
             BsdfDesc::Principled(d) => Bsdf::Principled(d.evaluate(ctx)),
             BsdfDesc::PrincipledThin(d) => Bsdf::PrincipledThin(d.evaluate(ctx)),
             BsdfDesc::Conductor(d) => Bsdf::Conductor(Conductor::new(
-                ConductorFresnel::Complex { eta: d.eta, k: d.k },
+                ConductorFresnel::Complex { eta: d.eta.eval(ctx), k: d.k.eval(ctx) },
                 d.specular_reflectance.eval(ctx),
             )),
             BsdfDesc::RoughConductor(d) => Bsdf::RoughConductor(RoughConductor::new(
                 Microfacet::new(d.distribution, d.alpha_u.eval_f32(ctx), d.alpha_v.eval_f32(ctx)),
-                ConductorFresnel::Complex { eta: d.eta, k: d.k },
+                ConductorFresnel::Complex { eta: d.eta.eval(ctx), k: d.k.eval(ctx) },
                 d.specular_reflectance.eval(ctx),
             )),
             BsdfDesc::Dielectric(d) => Bsdf::Dielectric(d.evaluate(ctx)),
@@ -146,5 +146,66 @@ impl SurfaceBsdf {
     /// The lobes of the BSDF.
     pub fn flags(&self) -> BsdfFlags {
         self.bsdf.flags()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::microfacet::MicrofacetKind;
+    use crate::bsdf::{ConductorDesc, RoughConductorDesc};
+    use crate::texture::{Checkerboard, Texture, UvTransform};
+    use std::sync::Arc;
+
+    /// A checkerboard whose colour is `a` at uv (0.25, 0.25) and `b` at (0.75, 0.25).
+    fn checker(a: Rgb, b: Rgb) -> Texture {
+        Texture::Checkerboard(Arc::new(Checkerboard {
+            color0: Texture::Constant(a),
+            color1: Texture::Constant(b),
+            to_uv: UvTransform::default(),
+        }))
+    }
+
+    /// Textured η, k and roughness are looked up per hit: at each square the BSDF equals the
+    /// one built from that square's constants.
+    #[test]
+    fn conductor_parameters_follow_their_textures() {
+        let (eta0, eta1) = (Rgb::new(0.2, 0.9, 1.1), Rgb::new(1.5, 1.0, 0.5));
+        let (k0, k1) = (Rgb::new(3.9, 2.4, 1.6), Rgb::new(2.0, 3.0, 4.0));
+        let (wo, wi) = (Vec3::new(0.3, 0.1, 0.9).normalize(), Vec3::new(-0.2, 0.0, 0.95).normalize());
+        let smooth = BsdfDesc::Conductor(ConductorDesc {
+            eta: checker(eta0, eta1),
+            k: checker(k0, k1),
+            specular_reflectance: Texture::value(1.0),
+        });
+        let rough = BsdfDesc::RoughConductor(RoughConductorDesc {
+            distribution: MicrofacetKind::Ggx,
+            alpha_u: checker(Rgb::splat(0.1), Rgb::splat(0.5)),
+            alpha_v: Texture::value(0.3),
+            eta: checker(eta0, eta1),
+            k: Texture::Constant(k0),
+            specular_reflectance: Texture::value(1.0),
+        });
+        // (A scalar lookup of a checkerboard shows the other square than a colour lookup, as in
+        // Mitsuba; see `Checkerboard::eval_f32`.)
+        for (uv, eta, k, alpha) in [(Vec2::new(0.25, 0.25), eta0, k0, 0.5), (Vec2::new(0.75, 0.25), eta1, k1, 0.1)] {
+            let ctx = TextureContext::at_uv(uv);
+            let fresnel = ConductorFresnel::Complex { eta, k };
+            let s = smooth.evaluate(&ctx).sample(wo, 0.5, Vec2::splat(0.5), TransportMode::Radiance).unwrap();
+            let expect =
+                Conductor::new(fresnel, Rgb::splat(1.0)).sample(wo, 0.5, Vec2::splat(0.5), TransportMode::Radiance);
+            assert_eq!(s.f, expect.unwrap().f);
+            let fresnel = ConductorFresnel::Complex { eta, k: k0 };
+            let expect =
+                RoughConductor::new(Microfacet::new(MicrofacetKind::Ggx, alpha, 0.3), fresnel, Rgb::splat(1.0));
+            assert_eq!(
+                rough.evaluate(&ctx).eval(wo, wi, TransportMode::Radiance),
+                expect.eval(wo, wi, TransportMode::Radiance)
+            );
+        }
+        // The two squares differ.
+        let at =
+            |x: f32| rough.evaluate(&TextureContext::at_uv(Vec2::new(x, 0.25))).eval(wo, wi, TransportMode::Radiance);
+        assert_ne!(at(0.25), at(0.75));
     }
 }

@@ -194,8 +194,8 @@ mod tests {
             distribution: MicrofacetKind::Ggx,
             alpha_u: Texture::value(alpha),
             alpha_v: Texture::value(alpha),
-            eta: Rgb::splat(0.0),
-            k: Rgb::splat(1.0),
+            eta: Texture::value(0.0),
+            k: Texture::value(1.0),
             specular_reflectance: Texture::value(1.0),
         })
     }
@@ -241,8 +241,8 @@ mod tests {
     #[test]
     fn consistency() {
         let mirror = BsdfDesc::Conductor(ConductorDesc {
-            eta: Rgb::splat(0.0),
-            k: Rgb::splat(1.0),
+            eta: Texture::value(0.0),
+            k: Texture::value(1.0),
             specular_reflectance: Texture::value(1.0),
         });
         let glass = BsdfDesc::RoughDielectric(RoughDielectricDesc::default());

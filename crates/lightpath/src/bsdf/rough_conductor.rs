@@ -29,10 +29,10 @@ pub struct RoughConductorDesc {
     pub alpha_u: Texture,
     /// Roughness α along the bitangent (y).
     pub alpha_v: Texture,
-    /// Real part of the complex index of refraction (linear sRGB channels).
-    pub eta: Rgb,
-    /// Extinction coefficient.
-    pub k: Rgb,
+    /// Real part of the complex index of refraction (linear sRGB channels; a colour texture).
+    pub eta: Texture,
+    /// Extinction coefficient (a colour texture).
+    pub k: Texture,
     /// A factor on the reflectance (Mitsuba's `specular_reflectance`, default 1).
     pub specular_reflectance: Texture,
 }

@@ -166,13 +166,13 @@ fn validate_bsdf(name: &str, b: &BsdfDesc) -> Result<(), SceneError> {
             }
         }
         BsdfDesc::Conductor(d) => {
-            check_rgb(&format!("{}: eta", name), d.eta, None)?;
-            check_rgb(&format!("{}: k", name), d.k, None)?;
+            check_texture(&format!("{name}: eta"), &d.eta, None)?;
+            check_texture(&format!("{name}: k"), &d.k, None)?;
             check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, None)?;
         }
         BsdfDesc::RoughConductor(d) => {
-            check_rgb(&format!("{}: eta", name), d.eta, None)?;
-            check_rgb(&format!("{}: k", name), d.k, None)?;
+            check_texture(&format!("{name}: eta"), &d.eta, None)?;
+            check_texture(&format!("{name}: k"), &d.k, None)?;
             check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, None)?;
             check_texture(&format!("{}: alpha_u", name), &d.alpha_u, None)?;
             check_texture(&format!("{}: alpha_v", name), &d.alpha_v, None)?;
