@@ -10,7 +10,9 @@
 //!   `path` integrator treats `BSDFFlags::Null` (part of its `Delta` flags): light found
 //!   through it gets full weight, it counts as a bounce for `max_depth`, and shadow rays are
 //!   blocked by masked surfaces whatever their opacity (Mitsuba's `ray_test` does not look at
-//!   BSDFs), so light behind a cut-out arrives by BSDF sampling only.
+//!   BSDFs), so light behind a cut-out arrives by BSDF sampling only. The null lobe carries
+//!   `BsdfFlags::NULL` so that the path tracer can apply Mitsuba's rule for paths that only
+//!   pass through masks (see `integrator::path`).
 //!
 //! Nested materials keep their own sidedness: a one-sided model is black from behind, a
 //! `twosided` one evaluates its back BSDF with the local frame mirrored (z → −z, Mitsuba's
@@ -156,14 +158,14 @@ impl Mask {
             wi: -wo,
             f: Rgb::splat((1.0 - o) / wo.z.abs()),
             pdf: 1.0 - o,
-            flags: BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR,
+            flags: BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR | BsdfFlags::NULL,
             eta: 1.0,
         })
     }
 
     /// The material's lobes and the null (delta transmission) one.
     pub fn flags(&self) -> BsdfFlags {
-        self.material.flags() | BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR
+        self.material.flags() | BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR | BsdfFlags::NULL
     }
 }
 
@@ -275,7 +277,7 @@ mod tests {
         let one_sided = Mask::new(0.25, sided(MaterialDesc::one_sided(diffuse(Rgb::splat(0.5)))));
         for wo in [dir(0.3, 0.2, 0.9), dir(0.3, 0.2, -0.9)] {
             let s = one_sided.sample(wo, 0.6, Vec2::new(0.3, 0.3), R).unwrap();
-            assert!(s.is_specular() && s.flags.is_transmission() && s.wi == -wo && s.eta == 1.0);
+            assert!(s.is_specular() && s.flags.is_transmission() && s.flags.is_null() && s.wi == -wo && s.eta == 1.0);
             assert!((s.pdf - 0.75).abs() < 1e-6 && (s.f.r * s.wi.z.abs() / s.pdf - 1.0).abs() < 1e-6);
         }
         let behind = dir(0.3, 0.2, -0.9);

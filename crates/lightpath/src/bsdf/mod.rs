@@ -76,6 +76,9 @@ impl BsdfFlags {
     pub const GLOSSY: BsdfFlags = BsdfFlags(8);
     /// A Dirac delta lobe.
     pub const SPECULAR: BsdfFlags = BsdfFlags(16);
+    /// A pass-through that continues the path unchanged (a mask's null lobe; also SPECULAR
+    /// and TRANSMISSION), Mitsuba's `BSDFFlags::Null`.
+    pub const NULL: BsdfFlags = BsdfFlags(32);
 
     /// True when every flag of `other` is set.
     pub fn contains(self, other: BsdfFlags) -> bool {
@@ -84,6 +87,10 @@ impl BsdfFlags {
     /// True for a delta lobe.
     pub fn is_specular(self) -> bool {
         self.contains(BsdfFlags::SPECULAR)
+    }
+    /// True for a null (pass-through) lobe.
+    pub fn is_null(self) -> bool {
+        self.contains(BsdfFlags::NULL)
     }
     /// True for a transmission lobe.
     pub fn is_transmission(self) -> bool {

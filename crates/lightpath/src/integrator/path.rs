@@ -105,6 +105,11 @@ impl PathIntegrator {
         let mut eta_scale = 1.0f32;
         let mut prev = PrevVertex { p: ray.o, bsdf_pdf: 0.0, specular: true };
         let mut depth = 0u32;
+        // Mitsuba's `valid_ray`: its path tracer discards the radiance of a path that has
+        // neither a visible environment, nor hit an emitter, nor scattered at a vertex by a
+        // lobe other than a mask's null pass-through (so a camera path that only passes
+        // through masks and escapes keeps none of the light it gathered on the way).
+        let mut counted = !self.hide_emitters && scene.environment().is_some();
         loop {
             // ---- 1. Trace the ray to its closest hit ----
             stats.rays += 1;
@@ -122,6 +127,7 @@ impl PathIntegrator {
 
             // ---- 3. Emission at the hit, MIS-weighted against light sampling ----
             if let Some((id, light)) = scene.area_light(&hit).filter(|_| !(self.hide_emitters && depth == 0)) {
+                counted = true;
                 let le = light.l(hit.n_geometric, wo);
                 if !le.is_black() {
                     let w = self
@@ -136,6 +142,7 @@ impl PathIntegrator {
             }
             let u = BounceSamples::draw(sampler);
             let Some(bsdf) = scene.material(&hit).at(hit.n_shading, wo, &scene.texture_context(&hit)) else {
+                counted = true; // Mitsuba samples the (black) BSDF there: not a null lobe
                 break; // the back of a one-sided surface: black
             };
 
@@ -143,6 +150,12 @@ impl PathIntegrator {
             if self.strategy != Strategy::BsdfOnly && bsdf.flags().has_non_specular() {
                 radiance += throughput * self.sample_direct(scene, &hit, &bsdf, wo, &u, stats);
             }
+
+            // The BSDF sample of step 6, drawn before roulette (its random numbers are already
+            // drawn) because whether it is a null lobe decides `counted` even for paths that
+            // roulette ends here, as in Mitsuba, which samples before roulette.
+            let sample = bsdf.sample(wo, u.bsdf_lobe, u.bsdf_uv, MODE);
+            counted |= !sample.is_some_and(|bs| bs.flags.is_null());
 
             // ---- 5. Russian roulette: survive with q = clamp(max β·η², 0.05, 0.95), divide by q ----
             if depth + 1 >= self.rr_depth {
@@ -153,8 +166,8 @@ impl PathIntegrator {
                 throughput /= q;
             }
 
-            // ---- 6. Sample the BSDF for the next direction: β *= f·|cos θ|/pdf ----
-            let Some(bs) = bsdf.sample(wo, u.bsdf_lobe, u.bsdf_uv, MODE) else {
+            // ---- 6. Follow the BSDF sample: β *= f·|cos θ|/pdf ----
+            let Some(bs) = sample else {
                 break;
             };
             let cos = bs.wi.dot(bsdf.normal()).abs();
@@ -170,7 +183,11 @@ impl PathIntegrator {
             t_max = f32::INFINITY;
             depth += 1;
         }
-        radiance
+        if counted {
+            radiance
+        } else {
+            Rgb::BLACK
+        }
     }
 
     /// MIS weight of emission found by BSDF sampling; `light_pdf` is the selection pmf times
