@@ -181,6 +181,30 @@ fn texture_unsupported(e: &Elem) -> LoadError {
     )
 }
 
+/// Whether a BSDF has a transmission lobe in Mitsuba's sense (its flags contain
+/// `Transmission`, which `twosided` refuses): dielectrics, `principledthin` (its diffuse
+/// transmission lobe is always declared), `principled` with `spec_trans`, masks (their null
+/// lobe), and blends and maps of such BSDFs.
+fn transmits(b: &BsdfDesc) -> bool {
+    match b {
+        BsdfDesc::Dielectric(_)
+        | BsdfDesc::RoughDielectric(_)
+        | BsdfDesc::ThinDielectric(_)
+        | BsdfDesc::PrincipledThin(_)
+        | BsdfDesc::Mask { .. } => true,
+        BsdfDesc::Principled(d) => d.spec_trans != Texture::value(0.0),
+        BsdfDesc::Blend { bsdfs, .. } => {
+            bsdfs.iter().any(|m| std::iter::once(&m.front).chain(m.back.as_ref()).any(transmits))
+        }
+        BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => transmits(bsdf),
+        BsdfDesc::Diffuse { .. }
+        | BsdfDesc::Plastic(_)
+        | BsdfDesc::RoughPlastic(_)
+        | BsdfDesc::Conductor(_)
+        | BsdfDesc::RoughConductor(_) => false,
+    }
+}
+
 fn to_rgb(c: [f64; 3]) -> Rgb {
     Rgb::new(c[0] as f32, c[1] as f32, c[2] as f32)
 }
@@ -851,22 +875,22 @@ impl Loader {
                 let mut sides = Vec::new();
                 for o in &p.objects {
                     match o.tag.as_str() {
-                        "bsdf" | "ref" => {
-                            match self.bsdf(o)? {
-                                // Mitsuba's twosided takes no BSDF that transmits; a mask does.
-                                Bsdf::One(BsdfDesc::Mask { .. }) => return Err(LoadError::invalid(
+                        "bsdf" | "ref" => match self.bsdf(o)? {
+                            Bsdf::One(b) if transmits(&b) => {
+                                return Err(LoadError::invalid(
                                     &o.loc,
-                                    "a twosided BSDF cannot nest a mask (nest the twosided BSDF in the mask instead)",
-                                )),
-                                Bsdf::One(b) => sides.push(b),
-                                Bsdf::Two(_) => {
-                                    return Err(LoadError::invalid(
-                                        &o.loc,
-                                        "a twosided BSDF cannot nest another twosided BSDF",
-                                    ))
-                                }
+                                    "a twosided BSDF cannot nest a BSDF that transmits light (as in Mitsuba; \
+                                         a mask nests the twosided BSDF instead)",
+                                ))
                             }
-                        }
+                            Bsdf::One(b) => sides.push(b),
+                            Bsdf::Two(_) => {
+                                return Err(LoadError::invalid(
+                                    &o.loc,
+                                    "a twosided BSDF cannot nest another twosided BSDF",
+                                ))
+                            }
+                        },
                         "texture" => return Err(texture_unsupported(o)),
                         _ => {
                             return Err(LoadError::invalid(

@@ -768,7 +768,21 @@ fn blendbsdf_and_mask() {
         ),
         (format!(r#"<bsdf type="mask">{one}{one}</bsdf>"#), ErrorKind::Invalid, "exactly one"),
         (format!(r#"<bsdf type="mask"><float name="alpha" value="0.5"/>{one}</bsdf>"#), ErrorKind::Invalid, "alpha"),
-        (format!(r#"<bsdf type="twosided"><bsdf type="mask">{one}</bsdf></bsdf>"#), ErrorKind::Invalid, "mask"),
+        (format!(r#"<bsdf type="twosided"><bsdf type="mask">{one}</bsdf></bsdf>"#), ErrorKind::Invalid, "transmits"),
+        (r#"<bsdf type="twosided"><bsdf type="dielectric"/></bsdf>"#.into(), ErrorKind::Invalid, "transmits"),
+        (
+            r#"<bsdf type="twosided"><bsdf type="principled"><float name="spec_trans" value="0.2"/></bsdf></bsdf>"#
+                .into(),
+            ErrorKind::Invalid,
+            "transmits",
+        ),
+        (
+            format!(
+                r#"<bsdf type="twosided"><bsdf type="blendbsdf"><float name="weight" value="0.5"/>{one}<bsdf type="principledthin"/></bsdf></bsdf>"#
+            ),
+            ErrorKind::Invalid,
+            "transmits",
+        ),
         (
             format!(r#"<bsdf type="mask"><bsdf type="bumpmap"><texture type="checkerboard"/>{one}</bsdf></bsdf>"#),
             ErrorKind::Unsupported,
