@@ -10,6 +10,11 @@ fn bsdf_name(b: &BsdfDesc) -> String {
         BsdfDesc::Plastic(_) => "plastic".into(),
         BsdfDesc::RoughPlastic(_) => "roughplastic".into(),
         BsdfDesc::Principled(_) => "principled".into(),
+        BsdfDesc::PrincipledThin(_) => "principledthin".into(),
+        BsdfDesc::Blend { bsdfs, .. } => {
+            format!("blendbsdf({}, {})", bsdf_name(&bsdfs[0].front), bsdf_name(&bsdfs[1].front))
+        }
+        BsdfDesc::Mask { material, .. } => format!("mask({})", bsdf_name(&material.front)),
         BsdfDesc::Conductor(_) => "conductor".into(),
         BsdfDesc::RoughConductor(_) => "roughconductor".into(),
         BsdfDesc::Dielectric(_) => "dielectric".into(),

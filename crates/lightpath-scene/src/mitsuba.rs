@@ -13,7 +13,7 @@ use lightpath::bsdf::{
     lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS,
 };
 use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
-use lightpath::bsdf::{PlasticDesc, PrincipledDesc, RoughPlasticDesc};
+use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::scene::{
@@ -71,6 +71,9 @@ const BSDF_TYPES: &[&str] = &[
     "plastic",
     "roughplastic",
     "principled",
+    "principledthin",
+    "blendbsdf",
+    "mask",
     "normalmap",
     "bumpmap",
 ];
@@ -232,38 +235,28 @@ fn texture_unsupported(e: &Elem) -> LoadError {
     )
 }
 
-/// A microfacet BSDF's roughness (α_u, α_v), Mitsuba's rules: `alpha` (default 0.1) or both
-/// `alpha_u` and `alpha_v`, never a mix.
-fn roughness(p: &Plugin) -> Result<(f32, f32)> {
-    let (a, u, v) = (p.props.float("alpha")?, p.props.float("alpha_u")?, p.props.float("alpha_v")?);
-    let pair = match (a, u, v) {
-        (a, None, None) => {
-            let a = a.unwrap_or(0.1);
-            (a, a)
+/// Whether a BSDF has a transmission lobe in Mitsuba's sense (its flags contain
+/// `Transmission`, which `twosided` refuses): dielectrics, `principledthin` (its diffuse
+/// transmission lobe is always declared), `principled` with `spec_trans`, masks (their null
+/// lobe), and blends and maps of such BSDFs.
+fn transmits(b: &BsdfDesc) -> bool {
+    match b {
+        BsdfDesc::Dielectric(_)
+        | BsdfDesc::RoughDielectric(_)
+        | BsdfDesc::ThinDielectric(_)
+        | BsdfDesc::PrincipledThin(_)
+        | BsdfDesc::Mask { .. } => true,
+        BsdfDesc::Principled(d) => d.spec_trans != Texture::value(0.0),
+        BsdfDesc::Blend { bsdfs, .. } => {
+            bsdfs.iter().any(|m| std::iter::once(&m.front).chain(m.back.as_ref()).any(transmits))
         }
-        (None, Some(u), Some(v)) => (u, v),
-        (Some(_), _, _) => {
-            return Err(LoadError::invalid(
-                &p.elem.loc,
-                format!("{} gives \"alpha\" and \"alpha_u\"/\"alpha_v\": give one or the other", p.owner()),
-            ))
-        }
-        _ => {
-            return Err(LoadError::invalid(
-                &p.elem.loc,
-                format!("{} needs both \"alpha_u\" and \"alpha_v\"", p.owner()),
-            ))
-        }
-    };
-    for (name, x) in [("alpha_u", pair.0), ("alpha_v", pair.1)] {
-        if !(x.is_finite() && x >= 0.0) {
-            return Err(LoadError::invalid(
-                &p.elem.loc,
-                format!("{name} of {} must be finite and ≥ 0, found {x}", p.owner()),
-            ));
-        }
+        BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => transmits(bsdf),
+        BsdfDesc::Diffuse { .. }
+        | BsdfDesc::Plastic(_)
+        | BsdfDesc::RoughPlastic(_)
+        | BsdfDesc::Conductor(_)
+        | BsdfDesc::RoughConductor(_) => false,
     }
-    Ok((pair.0 as f32, pair.1 as f32))
 }
 
 fn to_rgb(c: [f64; 3]) -> Rgb {
@@ -535,28 +528,63 @@ impl Loader {
     /// name=… id=…>` to one, else an rgb, spectrum or float (a constant texture) with Mitsuba's
     /// conversion rules. Reflectances must lie in [0, 1], emitted quantities be non-negative.
     fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Texture> {
-        if let Some(o) =
-            p.objects.iter().find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
-        {
-            if p.props.has(name) {
-                return Err(LoadError::invalid(
-                    &o.loc,
-                    format!("parameter \"{name}\" of {} is given twice", p.owner()),
-                ));
-            }
-            let t = self.texture(o)?;
-            let (lo, hi) = (t.min_value(), t.max_value());
-            let bad = if emitter { lo < 0.0 } else { lo < 0.0 || hi > 1.0 };
-            if bad {
-                let range = if emitter { "non-negative" } else { "in [0, 1]" };
-                return Err(LoadError::invalid(
-                    &o.loc,
-                    format!("texture \"{name}\" of {} must be {range}, its values span [{lo}, {hi}]", p.owner()),
-                ));
-            }
+        let range = if emitter { "non-negative" } else { "in [0, 1]" };
+        if let Some(t) = self.named_texture(p, name, range, |v| v >= 0.0 && (emitter || v <= 1.0))? {
             return Ok(t);
         }
         self.color_value(p, name, emitter, default).map(Texture::Constant)
+    }
+
+    /// The texture (or `<ref>` to one) nested for parameter `name`, if any, whose values must
+    /// be `valid` (described as `range` in errors); the parameter may not also be given as a
+    /// value.
+    fn named_texture(
+        &mut self,
+        p: &Plugin,
+        name: &str,
+        range: &str,
+        valid: impl Fn(f64) -> bool,
+    ) -> Result<Option<Texture>> {
+        let Some(o) =
+            p.objects.iter().find(|o| (o.tag == "texture" || o.tag == "ref") && o.attr_value("name") == Some(name))
+        else {
+            return Ok(None);
+        };
+        if p.props.has(name) {
+            return Err(LoadError::invalid(&o.loc, format!("parameter \"{name}\" of {} is given twice", p.owner())));
+        }
+        let t = self.texture(o)?;
+        let (min, max) = (t.min_value() as f64, t.max_value() as f64);
+        if !(valid(min) && valid(max)) {
+            return Err(LoadError::invalid(
+                &o.loc,
+                format!("texture \"{name}\" of {} must be {range}, its values span [{min}, {max}]", p.owner()),
+            ));
+        }
+        Ok(Some(t))
+    }
+
+    /// A scalar parameter given as a float or a texture (looked up as a scalar, Mitsuba's
+    /// `eval_1`), whose values must be `valid` (described as `range` in errors).
+    fn scalar(
+        &mut self,
+        p: &Plugin,
+        name: &str,
+        default: f32,
+        range: &str,
+        valid: impl Fn(f64) -> bool,
+    ) -> Result<Texture> {
+        if let Some(t) = self.named_texture(p, name, range, &valid)? {
+            return Ok(t);
+        }
+        match p.props.float(name)? {
+            None => Ok(Texture::value(default)),
+            Some(v) if valid(v) => Ok(Texture::value(v as f32)),
+            Some(v) => Err(LoadError::invalid(
+                &p.props.get(name).unwrap().value_loc,
+                format!("parameter \"{name}\" of {} must be {range}, found {v}", p.owner()),
+            )),
+        }
     }
 
     /// A colour parameter that cannot be textured (emitted radiance).
@@ -609,23 +637,26 @@ impl Loader {
     /// A conductor's complex index (η, k), Mitsuba's rules: `eta`/`k` (defaults 0 and 1, an
     /// ideal mirror) when `eta` is given or `material` is `none` (the default), else the named
     /// `material`'s tabulated index; naming both `eta` and a material is an error.
-    fn conductor_ior(&mut self, p: &Plugin) -> Result<(Rgb, Rgb)> {
+    fn conductor_ior(&mut self, p: &Plugin) -> Result<(Texture, Texture)> {
         let material = p.props.string("material")?;
         let name = material.map_or("none", |(m, _)| m);
-        if p.props.has("eta") || name == "none" {
-            if let Some((m, prop)) = material.filter(|(m, _)| *m != "none") {
+        let nested = |n: &str| p.objects.iter().any(|o| o.attr_value("name") == Some(n));
+        if let Some((m, prop)) = material.filter(|(m, _)| *m != "none") {
+            if p.props.has("eta") || nested("eta") || nested("k") {
                 return Err(LoadError::invalid(
                     &prop.loc,
                     format!("{} names material \"{m}\" and also gives \"eta\": give one or the other", p.owner()),
                 ));
             }
-            let eta = self.ior_color(p, "eta", 0.0)?;
-            let k = self.ior_color(p, "k", 1.0)?;
+        }
+        if p.props.has("eta") || name == "none" {
+            let eta = self.ior_texture(p, "eta", 0.0)?;
+            let k = self.ior_texture(p, "k", 1.0)?;
             return Ok((eta, k));
         }
         let (m, prop) = material.unwrap();
         match conductor_preset(m) {
-            Some((eta, k)) => Ok((Rgb::from(eta), Rgb::from(k))),
+            Some((eta, k)) => Ok((Texture::Constant(Rgb::from(eta)), Texture::Constant(Rgb::from(k)))),
             None => Err(LoadError::invalid(
                 &prop.value_loc,
                 format!(
@@ -635,6 +666,14 @@ impl Loader {
                 ),
             )),
         }
+    }
+
+    /// A conductor's `eta` or `k`: an rgb, spectrum or float, or a colour texture.
+    fn ior_texture(&mut self, p: &Plugin, name: &str, default: f64) -> Result<Texture> {
+        if let Some(t) = self.named_texture(p, name, "non-negative", |v| v >= 0.0)? {
+            return Ok(t);
+        }
+        self.ior_color(p, name, default).map(Texture::Constant)
     }
 
     /// An index of refraction: a number, or one of Mitsuba's named media (case-insensitive).
@@ -712,8 +751,9 @@ impl Loader {
     }
 
     /// Mitsuba's microfacet parameters: `distribution` (beckmann | ggx, default beckmann) and
-    /// either `alpha` or both `alpha_u` and `alpha_v` (default 0.1).
-    fn microfacet(&self, p: &Plugin) -> Result<(MicrofacetKind, f32, f32)> {
+    /// either `alpha` or both `alpha_u` and `alpha_v` (default 0.1), each a float or a texture
+    /// (looked up as a scalar).
+    fn microfacet(&mut self, p: &Plugin) -> Result<(MicrofacetKind, Texture, Texture)> {
         let kind = match p.props.string("distribution")? {
             None => MicrofacetKind::Beckmann,
             Some((s, prop)) => match s.to_ascii_lowercase().as_str() {
@@ -722,36 +762,29 @@ impl Loader {
                 _ => {
                     return Err(LoadError::invalid(
                         &prop.value_loc,
-                        format!("invalid distribution \"{s}\" (expected beckmann or ggx)"),
+                        format!("unknown distribution \"{s}\" for {} (valid: beckmann, ggx)", p.owner()),
                     ))
                 }
             },
         };
-        let (has_u, has_v) = (p.props.has("alpha_u"), p.props.has("alpha_v"));
-        let (au, av) = if has_u || has_v {
-            if !(has_u && has_v) {
-                return Err(LoadError::invalid(
-                    &p.elem.loc,
-                    format!("{}: both alpha_u and alpha_v must be given", p.owner()),
-                ));
-            }
-            if let Some(a) = p.props.get("alpha") {
-                return Err(LoadError::invalid(&a.loc, format!("{}: give either alpha or alpha_u/alpha_v", p.owner())));
-            }
-            (p.props.float("alpha_u")?.unwrap(), p.props.float("alpha_v")?.unwrap())
-        } else {
-            let a = p.props.float_or("alpha", 0.1)?;
-            (a, a)
-        };
-        for (n, v) in [("alpha_u", au), ("alpha_v", av)] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(LoadError::invalid(
-                    &p.elem.loc,
-                    format!("{}: {n} = {v} must be non-negative and finite", p.owner()),
-                ));
-            }
+        let given = |n: &str| p.props.has(n) || p.objects.iter().any(|o| o.attr_value("name") == Some(n));
+        let (has_alpha, has_u, has_v) = (given("alpha"), given("alpha_u"), given("alpha_v"));
+        if has_alpha && (has_u || has_v) {
+            return Err(LoadError::invalid(
+                &p.elem.loc,
+                format!("{}: give either alpha or alpha_u/alpha_v, not both", p.owner()),
+            ));
         }
-        Ok((kind, au as f32, av as f32))
+        if has_u != has_v {
+            return Err(LoadError::invalid(&p.elem.loc, format!("{} needs both alpha_u and alpha_v", p.owner())));
+        }
+        let mut alpha = |n: &str| self.scalar(p, n, 0.1, "finite and ≥ 0", |v| v >= 0.0 && v.is_finite());
+        if has_u {
+            Ok((kind, alpha("alpha_u")?, alpha("alpha_v")?))
+        } else {
+            let a = alpha("alpha")?;
+            Ok((kind, a.clone(), a))
+        }
     }
 
     fn bsdf(&mut self, e: &Elem) -> Result<Bsdf> {
@@ -774,24 +807,18 @@ impl Loader {
             }
             "conductor" | "roughconductor" => {
                 let rough = p.ty == "roughconductor";
-                nested_textures_only(&p, &["specular_reflectance"])?;
+                let mut textured = vec!["specular_reflectance", "eta", "k"];
+                if rough {
+                    textured.extend(["alpha", "alpha_u", "alpha_v"]);
+                }
+                nested_textures_only(&p, &textured)?;
                 let (eta, k) = self.conductor_ior(&p)?;
                 let specular_reflectance = self.color(&p, "specular_reflectance", false, 1.0)?;
                 if rough {
-                    let distribution = match p.props.string("distribution")? {
-                        None | Some(("beckmann", _)) => MicrofacetKind::Beckmann,
-                        Some(("ggx", _)) => MicrofacetKind::Ggx,
-                        Some((other, prop)) => {
-                            return Err(LoadError::invalid(
-                                &prop.value_loc,
-                                format!("unknown distribution \"{other}\" for {} (valid: beckmann, ggx)", p.owner()),
-                            ))
-                        }
-                    };
+                    let (distribution, alpha_u, alpha_v) = self.microfacet(&p)?;
                     // Accepted for compatibility: GGX always samples visible normals and
                     // Beckmann D(m)·cos θm (see lightpath's rough_conductor module).
                     p.props.bool_or("sample_visible", true)?;
-                    let (alpha_u, alpha_v) = roughness(&p)?;
                     p.props.finish(&[
                         "distribution",
                         "alpha",
@@ -805,8 +832,8 @@ impl Loader {
                     ])?;
                     Bsdf::One(BsdfDesc::RoughConductor(RoughConductorDesc {
                         distribution,
-                        alpha_u: Texture::value(alpha_u),
-                        alpha_v: Texture::value(alpha_v),
+                        alpha_u,
+                        alpha_v,
                         eta,
                         k,
                         specular_reflectance,
@@ -817,7 +844,11 @@ impl Loader {
                 }
             }
             "dielectric" | "thindielectric" | "roughdielectric" => {
-                nested_textures_only(&p, &["specular_reflectance", "specular_transmittance"])?;
+                let mut textured = vec!["specular_reflectance", "specular_transmittance"];
+                if p.ty == "roughdielectric" {
+                    textured.extend(["alpha", "alpha_u", "alpha_v"]);
+                }
+                nested_textures_only(&p, &textured)?;
                 let int_ior = self.ior(&p, "int_ior", DEFAULT_INT_IOR)?;
                 let ext_ior = self.ior(&p, "ext_ior", DEFAULT_EXT_IOR)?;
                 let rough = p.ty == "roughdielectric";
@@ -863,8 +894,8 @@ impl Loader {
                         p.props.finish(&accepted)?;
                         Bsdf::One(BsdfDesc::RoughDielectric(RoughDielectricDesc {
                             distribution,
-                            alpha_u: Texture::value(alpha_u),
-                            alpha_v: Texture::value(alpha_v),
+                            alpha_u,
+                            alpha_v,
                             int_ior,
                             ext_ior,
                             specular_reflectance,
@@ -873,11 +904,39 @@ impl Loader {
                     }
                 }
             }
+            "blendbsdf" => {
+                let bsdfs = self.nested_materials(&p, "weight")?;
+                let Ok(bsdfs) = <[MaterialDesc; 2]>::try_from(bsdfs) else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs exactly two nested BSDFs", p.owner())));
+                };
+                if !p.props.has("weight") && !p.objects.iter().any(|o| o.attr_value("name") == Some("weight")) {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs a weight", p.owner())));
+                }
+                let weight = self.scalar(&p, "weight", 0.5, "in [0, 1]", |v| (0.0..=1.0).contains(&v))?;
+                p.props.finish(&["weight"])?;
+                Bsdf::One(BsdfDesc::Blend { weight, bsdfs: Box::new(bsdfs) })
+            }
+            "mask" => {
+                let mut nested = self.nested_materials(&p, "opacity")?;
+                if nested.len() != 1 {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs exactly one nested BSDF", p.owner())));
+                }
+                let opacity = self.scalar(&p, "opacity", 0.5, "in [0, 1]", |v| (0.0..=1.0).contains(&v))?;
+                p.props.finish(&["opacity"])?;
+                Bsdf::One(BsdfDesc::Mask { opacity, material: Box::new(nested.remove(0)) })
+            }
             "twosided" => {
                 let mut sides = Vec::new();
                 for o in &p.objects {
                     match o.tag.as_str() {
                         "bsdf" | "ref" => match self.bsdf(o)? {
+                            Bsdf::One(b) if transmits(&b) => {
+                                return Err(LoadError::invalid(
+                                    &o.loc,
+                                    "a twosided BSDF cannot nest a BSDF that transmits light (as in Mitsuba; \
+                                         a mask nests the twosided BSDF instead)",
+                                ))
+                            }
                             Bsdf::One(b) => sides.push(b),
                             Bsdf::Two(_) => {
                                 return Err(LoadError::invalid(
@@ -983,76 +1042,110 @@ impl Loader {
                 )))
             }
             "principled" => {
-                nested_textures_only(&p, &["base_color"])?;
-                let d = PrincipledDesc::mitsuba_default();
-                let f = |name: &str, default: &Texture| -> Result<Texture> {
-                    Ok(match p.props.float(name)? {
-                        None => default.clone(),
-                        Some(v) if (0.0..=1.0).contains(&v) => Texture::value(v as f32),
-                        Some(v) => {
-                            let prop = p.props.get(name).unwrap();
-                            return Err(LoadError::invalid(
-                                &prop.value_loc,
-                                format!("parameter \"{name}\" of {} must be in [0, 1], found {v}", p.owner()),
-                            ));
-                        }
-                    })
-                };
-                if let Some(v) = p.props.float("spec_trans")? {
-                    if v != 0.0 {
-                        return Err(LoadError::unsupported(
-                            &p.props.get("spec_trans").unwrap().loc,
-                            "principled with spec_trans > 0 (specular transmission) is not supported",
-                        ));
-                    }
-                }
-                let eta = match (p.props.float("eta")?, p.props.float("specular")?) {
-                    (Some(_), Some(_)) => {
-                        return Err(LoadError::invalid(
-                            &e.loc,
-                            format!("{}: give either eta or specular, not both", p.owner()),
-                        ))
-                    }
-                    (Some(eta), None) => eta as f32,
-                    (None, Some(s)) => eta_from_specular(s as f32),
-                    (None, None) => d.eta,
-                };
-                let desc = PrincipledDesc {
-                    base_color: (self.color(&p, "base_color", false, 0.5)?),
-                    roughness: f("roughness", &d.roughness)?,
-                    anisotropic: f("anisotropic", &d.anisotropic)?,
-                    metallic: f("metallic", &d.metallic)?,
-                    spec_tint: f("spec_tint", &d.spec_tint)?,
-                    sheen: f("sheen", &d.sheen)?,
-                    sheen_tint: f("sheen_tint", &d.sheen_tint)?,
-                    flatness: f("flatness", &d.flatness)?,
-                    clearcoat: f("clearcoat", &d.clearcoat)?,
-                    clearcoat_gloss: f("clearcoat_gloss", &d.clearcoat_gloss)?,
-                    eta,
-                    diffuse_reflectance_sampling_rate: p.props.float_or("diffuse_reflectance_sampling_rate", 1.0)?
-                        as f32,
-                    main_specular_sampling_rate: p.props.float_or("main_specular_sampling_rate", 1.0)? as f32,
-                    clearcoat_sampling_rate: p.props.float_or("clearcoat_sampling_rate", 1.0)? as f32,
-                };
-                p.props.finish(&[
+                const TEXTURED: &[&str] = &[
                     "base_color",
                     "roughness",
                     "anisotropic",
                     "metallic",
                     "spec_trans",
-                    "eta",
-                    "specular",
                     "spec_tint",
                     "sheen",
                     "sheen_tint",
                     "flatness",
                     "clearcoat",
                     "clearcoat_gloss",
+                ];
+                nested_textures_only(&p, TEXTURED)?;
+                let d = PrincipledDesc::mitsuba_default();
+                let mut unit = |name: &str, default: f32| {
+                    self.scalar(&p, name, default, "in [0, 1]", |v| (0.0..=1.0).contains(&v))
+                };
+                let spec_trans = unit("spec_trans", 0.0)?;
+                let desc = PrincipledDesc {
+                    roughness: unit("roughness", 0.5)?,
+                    anisotropic: unit("anisotropic", 0.0)?,
+                    metallic: unit("metallic", 0.0)?,
+                    spec_tint: unit("spec_tint", 0.0)?,
+                    sheen: unit("sheen", 0.0)?,
+                    sheen_tint: unit("sheen_tint", 0.0)?,
+                    flatness: unit("flatness", 0.0)?,
+                    clearcoat: unit("clearcoat", 0.0)?,
+                    clearcoat_gloss: unit("clearcoat_gloss", 0.0)?,
+                    base_color: self.color(&p, "base_color", false, 0.5)?,
+                    // Mitsuba nudges an index of 1 (specular 0), implausible for transmission.
+                    eta: match (p.props.float("eta")?, p.props.float("specular")?, spec_trans != d.spec_trans) {
+                        (Some(_), Some(_), _) => {
+                            return Err(LoadError::invalid(
+                                &e.loc,
+                                format!("{}: give either eta or specular, not both", p.owner()),
+                            ))
+                        }
+                        (Some(1.0), None, true) => 1.001,
+                        (Some(eta), None, _) => eta as f32,
+                        (None, Some(0.0), true) => eta_from_specular(1e-3),
+                        (None, Some(s), _) => eta_from_specular(s as f32),
+                        (None, None, _) => d.eta,
+                    },
+                    spec_trans,
+                    diffuse_reflectance_sampling_rate: p.props.float_or("diffuse_reflectance_sampling_rate", 1.0)?
+                        as f32,
+                    main_specular_sampling_rate: p.props.float_or("main_specular_sampling_rate", 1.0)? as f32,
+                    clearcoat_sampling_rate: p.props.float_or("clearcoat_sampling_rate", 1.0)? as f32,
+                };
+                let mut accepted = TEXTURED.to_vec();
+                accepted.extend([
+                    "eta",
+                    "specular",
                     "diffuse_reflectance_sampling_rate",
                     "main_specular_sampling_rate",
                     "clearcoat_sampling_rate",
-                ])?;
+                ]);
+                p.props.finish(&accepted)?;
                 Bsdf::One(BsdfDesc::Principled(desc))
+            }
+            "principledthin" => {
+                const TEXTURED: &[&str] = &[
+                    "base_color",
+                    "roughness",
+                    "anisotropic",
+                    "spec_trans",
+                    "diff_trans",
+                    "spec_tint",
+                    "sheen",
+                    "sheen_tint",
+                    "flatness",
+                    "eta",
+                ];
+                const RATES: [&str; 4] = [
+                    "specular_reflectance_sampling_rate",
+                    "specular_transmittance_sampling_rate",
+                    "diffuse_reflectance_sampling_rate",
+                    "diffuse_transmittance_sampling_rate",
+                ];
+                nested_textures_only(&p, TEXTURED)?;
+                let mut unit = |name: &str, default: f32| {
+                    self.scalar(&p, name, default, "in [0, 1]", |v| (0.0..=1.0).contains(&v))
+                };
+                let mut desc = PrincipledThinDesc {
+                    roughness: unit("roughness", 0.5)?,
+                    anisotropic: unit("anisotropic", 0.0)?,
+                    spec_trans: unit("spec_trans", 0.0)?,
+                    spec_tint: unit("spec_tint", 0.0)?,
+                    sheen: unit("sheen", 0.0)?,
+                    sheen_tint: unit("sheen_tint", 0.0)?,
+                    flatness: unit("flatness", 0.0)?,
+                    diff_trans: self.scalar(&p, "diff_trans", 0.0, "in [0, 2]", |v| (0.0..=2.0).contains(&v))?,
+                    eta: self.scalar(&p, "eta", 1.5, "positive and finite", |v| v > 0.0 && v.is_finite())?,
+                    base_color: self.color(&p, "base_color", false, 0.5)?,
+                    ..PrincipledThinDesc::default()
+                };
+                for (rate, name) in desc.sampling_rates.iter_mut().zip(RATES) {
+                    *rate = p.props.float_or(name, 1.0)? as f32;
+                }
+                let mut accepted = TEXTURED.to_vec();
+                accepted.extend(RATES);
+                p.props.finish(&accepted)?;
+                Bsdf::One(BsdfDesc::PrincipledThin(desc))
             }
             other => return Err(unsupported_type(e, other, BSDF_TYPES)),
         };
@@ -1199,6 +1292,34 @@ impl Loader {
 
     /// Mitsuba's `normalmap` (a `normalmap` texture) and `bumpmap` (one texture and a `scale`)
     /// around one nested BSDF.
+    /// The nested BSDFs of a `blendbsdf` or `mask`, each as a material (one-sided or
+    /// `twosided`); other nested objects must be the texture named `texture_name`.
+    fn nested_materials(&mut self, p: &Plugin, texture_name: &str) -> Result<Vec<MaterialDesc>> {
+        let mut materials = Vec::new();
+        for o in &p.objects {
+            let named_texture = o.attr_value("name") == Some(texture_name);
+            match o.tag.as_str() {
+                "texture" if named_texture => continue,
+                "texture" => return Err(texture_unsupported(o)),
+                "ref" if named_texture => continue,
+                "bsdf" | "ref" => {}
+                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+            }
+            let m = match self.bsdf(o)? {
+                Bsdf::One(b) => MaterialDesc::one_sided(b),
+                Bsdf::Two(m) => m,
+            };
+            if m.front.is_perturbed() || m.back.as_ref().is_some_and(BsdfDesc::is_perturbed) {
+                return Err(LoadError::unsupported(
+                    &o.loc,
+                    format!("normal and bump maps inside {} are not supported", p.owner()),
+                ));
+            }
+            materials.push(m);
+        }
+        Ok(materials)
+    }
+
     fn perturbed_bsdf(&mut self, e: &Elem, p: Plugin) -> Result<Bsdf> {
         let mut nested = None;
         let mut texture = None;
@@ -1240,6 +1361,12 @@ impl Loader {
             Box::new(move |b| BsdfDesc::BumpMap { texture: texture.clone(), scale, bsdf: Box::new(b) })
         };
         let b = match nested {
+            Bsdf::One(BsdfDesc::Blend { .. } | BsdfDesc::Mask { .. }) => {
+                return Err(LoadError::unsupported(
+                    &e.loc,
+                    format!("{} of a blendbsdf or mask is not supported", p.owner()),
+                ))
+            }
             Bsdf::One(b) => Bsdf::One(wrap(b)),
             Bsdf::Two(m) => Bsdf::Two(MaterialDesc { front: wrap(m.front), back: m.back.map(&wrap) }),
         };

@@ -163,7 +163,7 @@ fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> R
         }
     } else if mirror {
         let ([er, eg, eb], [kr, kg, kb]) = lightpath::bsdf::conductor_presets::CONDUCTOR_NONE;
-        let (eta, k) = (Rgb::new(er, eg, eb), Rgb::new(kr, kg, kb));
+        let (eta, k) = (Texture::Constant(Rgb::new(er, eg, eb)), Texture::Constant(Rgb::new(kr, kg, kb)));
         if smooth {
             BsdfDesc::Conductor(ConductorDesc { eta, k, specular_reflectance: Texture::Constant(ks) })
         } else {

@@ -575,8 +575,8 @@ impl Loader {
                 BsdfDesc::Diffuse { reflectance: Texture::Constant(params.rgb("reflectance", Rgb::splat(0.5))?) }
             }
             "conductor" => {
-                let eta = params.rgb("eta", Rgb::new(0.200438, 0.924033, 1.102212))?;
-                let k = params.rgb("k", Rgb::new(3.912949, 2.452848, 2.142188))?;
+                let eta = Texture::Constant(params.rgb("eta", Rgb::new(0.200438, 0.924033, 1.102212))?);
+                let k = Texture::Constant(params.rgb("k", Rgb::new(3.912949, 2.452848, 2.142188))?);
                 let alpha = Self::alpha(params)?;
                 if smooth(alpha) {
                     BsdfDesc::Conductor(ConductorDesc { eta, k, specular_reflectance: Texture::value(1.0) })

@@ -505,7 +505,9 @@ fn plastic_family() {
            <shape type="rectangle"><bsdf type="principled"><rgb name="base_color" value="0.8, 0.6, 0.2"/>
                <float name="metallic" value="0.4"/><float name="specular" value="0.3"/><float name="clearcoat" value="0.6"/>
                <float name="spec_trans" value="0"/></bsdf></shape>
-           <shape type="rectangle"><bsdf type="principled"><float name="eta" value="1.33"/></bsdf></shape>"#,
+           <shape type="rectangle"><bsdf type="principled"><float name="eta" value="1.33"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principled"><float name="spec_trans" value="0.7"/><float name="eta" value="1"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principled"><float name="spec_trans" value="0.7"/><float name="specular" value="0"/></bsdf></shape>"#,
     ));
     let bsdf = |i: usize| d.shapes[i].material.front.clone();
     let BsdfDesc::Plastic(p) = bsdf(0) else { panic!("{:?}", bsdf(0)) };
@@ -530,13 +532,14 @@ fn plastic_family() {
     assert!((q.eta - lightpath::bsdf::principled::eta_from_specular(0.3)).abs() < 1e-6);
     let BsdfDesc::Principled(q) = bsdf(6) else { panic!() };
     assert_eq!(q.eta, 1.33);
+    // With transmission, Mitsuba moves η = 1 to 1.001 and specular = 0 to 10⁻³.
+    let BsdfDesc::Principled(q) = bsdf(7) else { panic!() };
+    assert_eq!((q.spec_trans, q.eta), (Texture::value(0.7), 1.001));
+    let BsdfDesc::Principled(q) = bsdf(8) else { panic!() };
+    assert_eq!(q.eta, lightpath::bsdf::principled::eta_from_specular(1e-3));
 
     for (xml, kind, msg) in [
-        (
-            r#"<bsdf type="principled"><float name="spec_trans" value="0.5"/></bsdf>"#,
-            ErrorKind::Unsupported,
-            "spec_trans",
-        ),
+        (r#"<bsdf type="principled"><float name="spec_trans" value="1.5"/></bsdf>"#, ErrorKind::Invalid, "spec_trans"),
         (
             r#"<bsdf type="principled"><float name="eta" value="1.5"/><float name="specular" value="0.5"/></bsdf>"#,
             ErrorKind::Invalid,
@@ -589,7 +592,7 @@ fn conductor_parameters_and_defaults() {
     use lightpath::bsdf::microfacet::MicrofacetKind;
     // Mitsuba's default material is "none": η = 0, k = 1.
     let BsdfDesc::Conductor(c) = bsdf_of(r#"<bsdf type="conductor"/>"#) else { panic!() };
-    assert_eq!((c.eta, c.k), (Rgb::splat(0.0), Rgb::splat(1.0)));
+    assert_eq!((c.eta, c.k), (Texture::value(0.0), Texture::value(1.0)));
     assert_eq!(c.specular_reflectance, Texture::value(1.0));
     // A preset, with the values Mitsuba 3.9.1's scalar_rgb conductor ends up with.
     let BsdfDesc::Conductor(c) = bsdf_of(
@@ -597,13 +600,17 @@ fn conductor_parameters_and_defaults() {
     ) else {
         panic!()
     };
-    assert!(close(c.eta, [0.143036, 0.375307, 1.44205], 1e-5) && close(c.k, [3.983, 2.38556, 1.60336], 1e-4), "{c:?}");
+    assert!(
+        close(c.eta.constant().unwrap(), [0.143036, 0.375307, 1.44205], 1e-5)
+            && close(c.k.constant().unwrap(), [3.983, 2.38556, 1.60336], 1e-4),
+        "{c:?}"
+    );
     assert_eq!(c.specular_reflectance, Texture::Constant(Rgb::new(0.5, 0.6, 0.7)));
     // roughconductor: Beckmann, α = 0.1 by default.
     let BsdfDesc::RoughConductor(r) = bsdf_of(r#"<bsdf type="roughconductor"/>"#) else { panic!() };
     assert_eq!(r.distribution, MicrofacetKind::Beckmann);
     assert_eq!((r.alpha_u.clone(), r.alpha_v.clone()), (Texture::value(0.1), Texture::value(0.1)));
-    assert_eq!((r.eta, r.k), (Rgb::splat(0.0), Rgb::splat(1.0)));
+    assert_eq!((r.eta, r.k), (Texture::value(0.0), Texture::value(1.0)));
     let BsdfDesc::RoughConductor(r) = bsdf_of(
         r#"<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.6"/><boolean name="sample_visible" value="false"/><string name="material" value="Cu"/></bsdf>"#,
     ) else {
@@ -611,7 +618,7 @@ fn conductor_parameters_and_defaults() {
     };
     assert_eq!(r.distribution, MicrofacetKind::Ggx);
     assert_eq!((r.alpha_u.clone(), r.alpha_v.clone()), (Texture::value(0.1), Texture::value(0.6)));
-    assert!(close(r.eta, [0.201005, 0.92375, 1.10222], 1e-5), "{r:?}");
+    assert!(close(r.eta.constant().unwrap(), [0.201005, 0.92375, 1.10222], 1e-5), "{r:?}");
     // Inline eta/k: floats are grey, sampled spectra are weighted by D65 but not clamped to 1
     // (values from Mitsuba 3.9.1 scalar_rgb for the same XML).
     let BsdfDesc::Conductor(c) = bsdf_of(
@@ -619,8 +626,8 @@ fn conductor_parameters_and_defaults() {
     ) else {
         panic!()
     };
-    assert!(close(c.eta, [2.29716, 1.97609, 1.62841], 2e-4), "{c:?}");
-    assert_eq!(c.k, Rgb::splat(2.0));
+    assert!(close(c.eta.constant().unwrap(), [2.29716, 1.97609, 1.62841], 2e-4), "{c:?}");
+    assert_eq!(c.k, Texture::value(2.0));
 }
 
 #[test]
@@ -638,7 +645,7 @@ fn conductor_errors() {
     let e = load_err(
         r#"<bsdf type="roughconductor"><float name="alpha" value="0.3"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#,
     );
-    assert!(e.contains("give one or the other"), "{e}");
+    assert!(e.contains("either alpha or alpha_u/alpha_v"), "{e}");
     let e = load_err(r#"<bsdf type="roughconductor"><float name="alpha_u" value="0.2"/></bsdf>"#);
     assert!(e.contains("needs both"), "{e}");
     let e = load_err(r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#);
@@ -654,22 +661,215 @@ fn default_bsdf_of_emitters_is_black() {
     assert_eq!(refl(&d, 1), Rgb::splat(0.5));
 }
 
-/// Colour parameters of the layered models take textures too; their scalar ones do not yet.
+/// Colour parameters of the layered models take textures, and so do principled's scalar
+/// ones where Mitsuba takes them (not `eta`, a plain float in Mitsuba's `principled`).
 #[test]
-fn layered_models_take_colour_textures() {
+fn layered_models_take_textures() {
     let d = load(&scene(
         r#"<shape type="rectangle"><bsdf type="plastic"><texture name="diffuse_reflectance" type="checkerboard"/></bsdf></shape>
-           <shape type="rectangle"><bsdf type="principled"><texture name="base_color" type="checkerboard"/></bsdf></shape>"#,
+           <shape type="rectangle"><bsdf type="principled"><texture name="base_color" type="checkerboard"/>
+               <texture name="roughness" type="checkerboard"/><texture name="spec_trans" type="checkerboard"/></bsdf></shape>"#,
     ));
     let BsdfDesc::Plastic(p) = &d.shapes[0].material.front else { panic!() };
     assert!(matches!(p.diffuse_reflectance, Texture::Checkerboard(_)));
     let BsdfDesc::Principled(q) = &d.shapes[1].material.front else { panic!() };
     assert!(matches!(q.base_color, Texture::Checkerboard(_)));
-    let e = load_mitsuba_str(
-        &scene(r#"<shape type="rectangle"><bsdf type="principled"><texture name="roughness" type="checkerboard"/></bsdf></shape>"#),
-        Path::new("."),
-        &[],
-    )
-    .unwrap_err();
-    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+    assert!(matches!((&q.roughness, &q.spec_trans), (Texture::Checkerboard(_), Texture::Checkerboard(_))));
+    for (xml, kind) in [
+        (r#"<bsdf type="principled"><texture name="eta" type="checkerboard"/></bsdf>"#, ErrorKind::Unsupported),
+        (
+            r#"<bsdf type="principled"><texture name="roughness" type="checkerboard"><float name="color0" value="2"/></texture></bsdf>"#,
+            ErrorKind::Invalid,
+        ),
+        (
+            r#"<bsdf type="principled"><float name="roughness" value="0.5"/><texture name="roughness" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Invalid,
+        ),
+    ] {
+        let e = load_mitsuba_str(&scene(&format!(r#"<shape type="rectangle">{xml}</shape>"#)), Path::new("."), &[])
+            .unwrap_err();
+        assert_eq!(e.kind, kind, "{e}");
+    }
+}
+
+#[test]
+fn principledthin_parameters() {
+    use lightpath::bsdf::PrincipledThinDesc;
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="principledthin"/></shape>
+           <shape type="rectangle"><bsdf type="principledthin"><rgb name="base_color" value="0.7, 0.1, 0.1"/>
+               <float name="roughness" value="0.15"/><float name="spec_tint" value="0.1"/><float name="anisotropic" value="0.5"/>
+               <float name="spec_trans" value="0.8"/><float name="diff_trans" value="1.3"/><float name="eta" value="1.33"/>
+               <float name="sheen" value="0.2"/><float name="sheen_tint" value="0.3"/><float name="flatness" value="0.4"/>
+               <float name="specular_reflectance_sampling_rate" value="2"/><float name="diffuse_transmittance_sampling_rate" value="3"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="principledthin"><texture name="eta" type="checkerboard">
+               <float name="color0" value="1.2"/><float name="color1" value="1.6"/></texture>
+               <texture name="diff_trans" type="checkerboard"/></bsdf></shape>"#,
+    ));
+    let bsdf = |i: usize| d.shapes[i].material.front.clone();
+    assert_eq!(bsdf(0), BsdfDesc::PrincipledThin(PrincipledThinDesc::default()));
+    let BsdfDesc::PrincipledThin(q) = bsdf(1) else { panic!() };
+    assert_eq!(
+        q,
+        PrincipledThinDesc {
+            base_color: Texture::Constant(Rgb::new(0.7, 0.1, 0.1)),
+            roughness: Texture::value(0.15),
+            spec_tint: Texture::value(0.1),
+            anisotropic: Texture::value(0.5),
+            spec_trans: Texture::value(0.8),
+            diff_trans: Texture::value(1.3),
+            eta: Texture::value(1.33),
+            sheen: Texture::value(0.2),
+            sheen_tint: Texture::value(0.3),
+            flatness: Texture::value(0.4),
+            sampling_rates: [2.0, 1.0, 1.0, 3.0],
+        }
+    );
+    let BsdfDesc::PrincipledThin(q) = bsdf(2) else { panic!() };
+    assert!(matches!((&q.eta, &q.diff_trans), (Texture::Checkerboard(_), Texture::Checkerboard(_))));
+    for (xml, kind, msg) in [
+        (r#"<float name="diff_trans" value="2.5"/>"#, ErrorKind::Invalid, "diff_trans"),
+        (r#"<float name="spec_trans" value="-0.1"/>"#, ErrorKind::Invalid, "spec_trans"),
+        (r#"<float name="clearcoat" value="0.5"/>"#, ErrorKind::Invalid, "clearcoat"),
+        (r#"<float name="eta" value="0"/>"#, ErrorKind::Invalid, "eta"),
+    ] {
+        let xml = format!(r#"<shape type="rectangle"><bsdf type="principledthin">{xml}</bsdf></shape>"#);
+        let e = load_mitsuba_str(&scene(&xml), Path::new("."), &[]).unwrap_err();
+        assert!(e.kind == kind && e.to_string().contains(msg), "{e}");
+    }
+}
+
+#[test]
+fn blendbsdf_and_mask() {
+    use lightpath::scene::MaterialDesc;
+    let diffuse = |c: f32| BsdfDesc::Diffuse { reflectance: Texture::value(c) };
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="blendbsdf"><float name="weight" value="0.3"/>
+               <bsdf type="diffuse"><float name="reflectance" value="0.2"/></bsdf>
+               <bsdf type="twosided"><bsdf type="diffuse"><float name="reflectance" value="0.7"/></bsdf></bsdf></bsdf></shape>
+           <shape type="rectangle"><bsdf type="mask"><texture name="opacity" type="checkerboard"/>
+               <bsdf type="twosided"><bsdf type="diffuse"/></bsdf></bsdf></shape>
+           <shape type="rectangle"><bsdf type="mask"><bsdf type="diffuse"/></bsdf></shape>"#,
+    ));
+    assert_eq!(
+        d.shapes[0].material.front,
+        BsdfDesc::Blend {
+            weight: Texture::value(0.3),
+            bsdfs: Box::new([MaterialDesc::one_sided(diffuse(0.2)), MaterialDesc::two_sided(diffuse(0.7))]),
+        }
+    );
+    let BsdfDesc::Mask { opacity, material } = &d.shapes[1].material.front else { panic!() };
+    assert!(matches!(opacity, Texture::Checkerboard(_)));
+    assert_eq!(**material, MaterialDesc::two_sided(diffuse(0.5)));
+    // Mitsuba's default opacity.
+    let BsdfDesc::Mask { opacity, .. } = &d.shapes[2].material.front else { panic!() };
+    assert_eq!(*opacity, Texture::value(0.5));
+
+    let one = r#"<bsdf type="diffuse"/>"#;
+    for (xml, kind, msg) in [
+        (format!(r#"<bsdf type="blendbsdf">{one}{one}</bsdf>"#), ErrorKind::Invalid, "needs a weight"),
+        (
+            format!(r#"<bsdf type="blendbsdf"><float name="weight" value="0.5"/>{one}</bsdf>"#),
+            ErrorKind::Invalid,
+            "two",
+        ),
+        (
+            format!(r#"<bsdf type="blendbsdf"><float name="weight" value="1.5"/>{one}{one}</bsdf>"#),
+            ErrorKind::Invalid,
+            "weight",
+        ),
+        (format!(r#"<bsdf type="mask">{one}{one}</bsdf>"#), ErrorKind::Invalid, "exactly one"),
+        (format!(r#"<bsdf type="mask"><float name="alpha" value="0.5"/>{one}</bsdf>"#), ErrorKind::Invalid, "alpha"),
+        (format!(r#"<bsdf type="twosided"><bsdf type="mask">{one}</bsdf></bsdf>"#), ErrorKind::Invalid, "transmits"),
+        (r#"<bsdf type="twosided"><bsdf type="dielectric"/></bsdf>"#.into(), ErrorKind::Invalid, "transmits"),
+        (
+            r#"<bsdf type="twosided"><bsdf type="principled"><float name="spec_trans" value="0.2"/></bsdf></bsdf>"#
+                .into(),
+            ErrorKind::Invalid,
+            "transmits",
+        ),
+        (
+            format!(
+                r#"<bsdf type="twosided"><bsdf type="blendbsdf"><float name="weight" value="0.5"/>{one}<bsdf type="principledthin"/></bsdf></bsdf>"#
+            ),
+            ErrorKind::Invalid,
+            "transmits",
+        ),
+        (
+            format!(r#"<bsdf type="mask"><bsdf type="bumpmap"><texture type="checkerboard"/>{one}</bsdf></bsdf>"#),
+            ErrorKind::Unsupported,
+            "bump maps inside",
+        ),
+        (
+            format!(r#"<bsdf type="bumpmap"><texture type="checkerboard"/><bsdf type="mask">{one}</bsdf></bsdf>"#),
+            ErrorKind::Unsupported,
+            "mask",
+        ),
+        (
+            format!(r#"<bsdf type="mask"><texture name="weight" type="checkerboard"/>{one}</bsdf>"#),
+            ErrorKind::Unsupported,
+            "weight",
+        ),
+    ] {
+        let xml = format!(r#"<shape type="rectangle">{xml}</shape>"#);
+        let e = load_mitsuba_str(&scene(&xml), Path::new("."), &[]).unwrap_err();
+        assert!(e.kind == kind && e.to_string().contains(msg), "{xml}: {e}");
+    }
+}
+
+/// Roughness of roughconductor and roughdielectric, and η and k of the conductors, take
+/// textures where Mitsuba does (roughplastic's alpha does not, as in Mitsuba).
+#[test]
+fn textured_roughness_and_conductor_index() {
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="roughconductor"><texture name="alpha" type="checkerboard"/>
+               <texture name="eta" type="checkerboard"/><rgb name="k" value="3, 2, 1"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="roughdielectric"><texture name="alpha_u" type="checkerboard"/>
+               <float name="alpha_v" value="0.3"/></bsdf></shape>
+           <shape type="rectangle"><bsdf type="conductor"><texture name="k" type="checkerboard"/></bsdf></shape>"#,
+    ));
+    let chk = |t: &Texture| matches!(t, Texture::Checkerboard(_));
+    let BsdfDesc::RoughConductor(r) = &d.shapes[0].material.front else { panic!() };
+    assert!(chk(&r.alpha_u) && chk(&r.alpha_v) && chk(&r.eta) && r.k == Texture::Constant(Rgb::new(3.0, 2.0, 1.0)));
+    let BsdfDesc::RoughDielectric(r) = &d.shapes[1].material.front else { panic!() };
+    assert!(chk(&r.alpha_u) && r.alpha_v == Texture::value(0.3));
+    let BsdfDesc::Conductor(c) = &d.shapes[2].material.front else { panic!() };
+    assert!(chk(&c.k) && c.eta == Texture::value(0.0));
+    for (xml, kind, msg) in [
+        (
+            r#"<bsdf type="roughplastic"><texture name="alpha" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Unsupported,
+            "alpha",
+        ),
+        (
+            r#"<bsdf type="dielectric"><texture name="alpha" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Unsupported,
+            "alpha",
+        ),
+        (
+            r#"<bsdf type="conductor"><texture name="alpha" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Unsupported,
+            "alpha",
+        ),
+        (
+            r#"<bsdf type="roughconductor"><texture name="alpha_u" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "needs both",
+        ),
+        (
+            r#"<bsdf type="roughconductor"><float name="alpha" value="0.2"/><texture name="alpha_u" type="checkerboard"/><float name="alpha_v" value="0.2"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "either alpha",
+        ),
+        (
+            r#"<bsdf type="conductor"><string name="material" value="Au"/><texture name="k" type="checkerboard"/></bsdf>"#,
+            ErrorKind::Invalid,
+            "give one or the other",
+        ),
+        (r#"<bsdf type="roughdielectric"><float name="alpha" value="-0.1"/></bsdf>"#, ErrorKind::Invalid, "alpha"),
+    ] {
+        let e = load_mitsuba_str(&scene(&format!(r#"<shape type="rectangle">{xml}</shape>"#)), Path::new("."), &[])
+            .unwrap_err();
+        assert!(e.kind == kind && e.to_string().contains(msg), "{xml}: {e}");
+    }
 }

@@ -17,9 +17,11 @@ mod diffuse;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
+mod mix;
 mod normalmap;
 pub mod plastic;
 pub mod principled;
+mod principled_thin;
 mod rough_conductor;
 pub mod rough_plastic;
 #[cfg(test)]
@@ -32,9 +34,11 @@ mod thin_dielectric;
 pub use dielectric::{lookup_ior, Dielectric, DielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS};
 pub use diffuse::Diffuse;
 pub use material::{Material, SurfaceBsdf};
+pub use mix::{Blend, Mask, Sided};
 pub use normalmap::tangent_frame;
 pub use plastic::{Plastic, PlasticDesc};
 pub use principled::{Principled, PrincipledDesc};
+pub use principled_thin::{PrincipledThin, PrincipledThinDesc};
 pub use rough_conductor::{RoughConductor, RoughConductorDesc};
 pub use rough_dielectric::{RoughDielectric, RoughDielectricDesc};
 pub use rough_plastic::{RoughPlastic, RoughPlasticDesc};
@@ -72,6 +76,9 @@ impl BsdfFlags {
     pub const GLOSSY: BsdfFlags = BsdfFlags(8);
     /// A Dirac delta lobe.
     pub const SPECULAR: BsdfFlags = BsdfFlags(16);
+    /// A pass-through that continues the path unchanged (a mask's null lobe; also SPECULAR
+    /// and TRANSMISSION), Mitsuba's `BSDFFlags::Null`.
+    pub const NULL: BsdfFlags = BsdfFlags(32);
 
     /// True when every flag of `other` is set.
     pub fn contains(self, other: BsdfFlags) -> bool {
@@ -80,6 +87,10 @@ impl BsdfFlags {
     /// True for a delta lobe.
     pub fn is_specular(self) -> bool {
         self.contains(BsdfFlags::SPECULAR)
+    }
+    /// True for a null (pass-through) lobe.
+    pub fn is_null(self) -> bool {
+        self.contains(BsdfFlags::NULL)
     }
     /// True for a transmission lobe.
     pub fn is_transmission(self) -> bool {
@@ -129,8 +140,10 @@ pub enum Bsdf {
     Plastic(Plastic),
     /// Diffuse base under a rough dielectric coating (Mitsuba `roughplastic`).
     RoughPlastic(RoughPlastic),
-    /// The Disney principled BRDF (Mitsuba `principled`, without transmission).
+    /// The Disney principled BSDF (Mitsuba `principled`, with specular transmission).
     Principled(Principled),
+    /// The thin-sheet Disney BSDF (Mitsuba `principledthin`).
+    PrincipledThin(PrincipledThin),
     /// A smooth metal: a Fresnel-weighted mirror.
     Conductor(Conductor),
     /// A rough metal: Cook–Torrance microfacet reflection.
@@ -141,6 +154,10 @@ pub enum Bsdf {
     RoughDielectric(RoughDielectric),
     /// A thin dielectric slab.
     ThinDielectric(ThinDielectric),
+    /// A weighted mixture of two materials (Mitsuba `blendbsdf`).
+    Blend(Blend),
+    /// A material or a pass-through (Mitsuba `mask`).
+    Mask(Mask),
 }
 
 impl Bsdf {
@@ -151,11 +168,14 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.eval(wo, wi, mode),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi, mode),
             Bsdf::Principled(b) => b.eval(wo, wi, mode),
+            Bsdf::PrincipledThin(b) => b.eval(wo, wi, mode),
             Bsdf::Conductor(b) => b.eval(wo, wi, mode),
             Bsdf::RoughConductor(b) => b.eval(wo, wi, mode),
             Bsdf::Dielectric(b) => b.eval(wo, wi, mode),
             Bsdf::RoughDielectric(b) => b.eval(wo, wi, mode),
             Bsdf::ThinDielectric(b) => b.eval(wo, wi, mode),
+            Bsdf::Blend(b) => b.eval(wo, wi, mode),
+            Bsdf::Mask(b) => b.eval(wo, wi, mode),
         }
     }
     /// Samples `wi` given `wo`; `uc` picks a lobe, `u` the direction within it.
@@ -165,11 +185,14 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughPlastic(b) => b.sample(wo, uc, u, mode),
             Bsdf::Principled(b) => b.sample(wo, uc, u, mode),
+            Bsdf::PrincipledThin(b) => b.sample(wo, uc, u, mode),
             Bsdf::Conductor(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughConductor(b) => b.sample(wo, uc, u, mode),
             Bsdf::Dielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughDielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::ThinDielectric(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Blend(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Mask(b) => b.sample(wo, uc, u, mode),
         }
     }
     /// Solid-angle pdf with which `sample` returns `wi`. Zero for delta lobes.
@@ -179,11 +202,14 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi, mode),
             Bsdf::Principled(b) => b.pdf(wo, wi, mode),
+            Bsdf::PrincipledThin(b) => b.pdf(wo, wi, mode),
             Bsdf::Conductor(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughConductor(b) => b.pdf(wo, wi, mode),
             Bsdf::Dielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughDielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::ThinDielectric(b) => b.pdf(wo, wi, mode),
+            Bsdf::Blend(b) => b.pdf(wo, wi, mode),
+            Bsdf::Mask(b) => b.pdf(wo, wi, mode),
         }
     }
     /// The lobes this BSDF has.
@@ -193,17 +219,21 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.flags(),
             Bsdf::RoughPlastic(b) => b.flags(),
             Bsdf::Principled(b) => b.flags(),
+            Bsdf::PrincipledThin(b) => b.flags(),
             Bsdf::Conductor(_) => BsdfFlags::REFLECTION | BsdfFlags::SPECULAR,
             Bsdf::RoughConductor(_) => BsdfFlags::REFLECTION | BsdfFlags::GLOSSY,
             Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => {
                 BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR
             }
             Bsdf::RoughDielectric(_) => BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY,
+            Bsdf::Blend(b) => b.flags(),
+            Bsdf::Mask(b) => b.flags(),
         }
     }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is
-    /// inside), which the material must not flip or blacken from behind.
+    /// inside; blends and masks, whose nested materials keep their own sidedness), which the
+    /// material must not flip or blacken from behind.
     pub fn handles_both_sides(&self) -> bool {
-        self.flags().is_transmission()
+        matches!(self, Bsdf::Blend(_) | Bsdf::Mask(_)) || self.flags().is_transmission()
     }
 }

@@ -228,8 +228,10 @@ pub enum BsdfDesc {
     Plastic(crate::bsdf::PlasticDesc),
     /// Mitsuba `roughplastic`: diffuse base under a rough dielectric coating.
     RoughPlastic(crate::bsdf::RoughPlasticDesc),
-    /// Mitsuba `principled` (Disney BRDF, no specular transmission).
+    /// Mitsuba `principled` (the Disney BSDF with specular transmission).
     Principled(crate::bsdf::PrincipledDesc),
+    /// Mitsuba `principledthin` (the thin-sheet Disney BSDF).
+    PrincipledThin(crate::bsdf::PrincipledThinDesc),
     /// Mitsuba's `conductor`: a smooth metal.
     Conductor(crate::bsdf::ConductorDesc),
     /// Mitsuba's `roughconductor`: a microfacet metal.
@@ -240,6 +242,21 @@ pub enum BsdfDesc {
     RoughDielectric(RoughDielectricDesc),
     /// A thin dielectric slab (Mitsuba `thindielectric`).
     ThinDielectric(ThinDielectricDesc),
+    /// Mitsuba's `blendbsdf`: `(1 − weight)·f₀ + weight·f₁`.
+    Blend {
+        /// The blend weight in [0, 1] (scalar lookup).
+        weight: Texture,
+        /// The two blended materials (each one-sided or `twosided`).
+        bsdfs: Box<[MaterialDesc; 2]>,
+    },
+    /// Mitsuba's `mask`: the nested material with probability `opacity`, else a pass-through
+    /// (null) interaction that continues the path unchanged.
+    Mask {
+        /// The opacity in [0, 1] (scalar lookup).
+        opacity: Texture,
+        /// The masked material (one-sided or `twosided`).
+        material: Box<MaterialDesc>,
+    },
     /// Mitsuba's `normalmap`: the nested BSDF in a shading frame whose normal is read from an
     /// RGB texture, `n = normalize(2·rgb − 1)` in the unperturbed (s, t, n) frame.
     NormalMap {
