@@ -23,7 +23,8 @@
 //! - cameras, perspective and orthographic (the first one met in the node hierarchy, or the
 //!   one `camera` picks); without one, a view of the scene's bounds from +Z.
 //!
-//! A scene with no light at all is lit by a uniform white environment, with a warning.
+//! A scene with no punctual light and no surface of constant emission (textured emission is
+//! decoration, such as glowing labels) is lit by a uniform white environment, with a warning.
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
 use glam::{Mat3, Mat4, Vec2, Vec3};
@@ -151,8 +152,12 @@ impl Loader<'_> {
             s.mesh.positions.iter().fold(b, |b, &p| if p.is_finite() { b.grow(p) } else { b })
         });
         let (camera, film) = self.camera(&cameras, camera_pick, &bounds)?;
-        if lights.is_empty() && shapes.iter().all(|s| s.emission.is_none()) {
-            self.warn("the scene has no lights; it is lit by a uniform white environment (add one with --env)");
+        // glTF files rarely carry their lighting (viewers add an environment). Surfaces of
+        // constant emission are meant as lights (a Cornell box's lamp); textured emission is
+        // decoration (glowing labels, dials), so a scene with only that gets the sky too.
+        let lamps = shapes.iter().any(|s| matches!(s.emission, Some(Texture::Constant(_))));
+        if lights.is_empty() && !lamps {
+            self.warn("the scene has no lamps; it is lit by a uniform white environment (add one with --env)");
             lights.push(LightDesc::Constant { radiance: Rgb::WHITE });
         } else if lights.is_empty() {
             // glTF viewers light models with an environment; the file itself rarely has one.

@@ -147,7 +147,7 @@ fn io_errors_and_extensions() {
     let e = load_scene(Path::new("/nonexistent/dir/scene.xml"), &[]).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Io);
     assert!(e.to_string().contains("/nonexistent/dir/scene.xml"), "{e}");
-    let e = load_scene(Path::new("scene.pbrt"), &[]).unwrap_err();
+    let e = load_scene(Path::new("scene.blend"), &[]).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Unsupported);
-    assert!(e.to_string().contains("\".pbrt\""), "{e}");
+    assert!(e.to_string().contains("\".blend\"") && e.to_string().contains(".pbrt"), "{e}");
 }

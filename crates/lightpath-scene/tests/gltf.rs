@@ -204,7 +204,7 @@ fn without_camera_or_lights_the_bounds_are_framed_and_lit_by_a_white_sky() {
     let forward = d.camera.to_world.transform_vector3(Vec3::Z);
     assert!((forward - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-5);
     assert_eq!(d.lights, vec![LightDesc::Constant { radiance: Rgb::WHITE }]);
-    assert!(warnings.iter().any(|w| w.contains("no lights")), "{warnings:?}");
+    assert!(warnings.iter().any(|w| w.contains("no lamps")), "{warnings:?}");
 }
 
 #[test]

@@ -86,7 +86,7 @@ LightSource "infinite" "rgb L" [0.5 0.5 0.5]
     assert!((d.shapes[0].mesh.positions[1] - Vec3::new(12.0, 0.0, 0.0)).length() < 1e-6);
     let BsdfDesc::RoughConductor(g) = &d.shapes[0].material.front else { panic!("{:?}", d.shapes[0].material) };
     assert_eq!(g.alpha_u, Texture::value(0.2), "remaproughness: α = √0.04");
-    assert_eq!(g.eta, Rgb::new(0.2, 0.4, 1.1));
+    assert_eq!(g.eta, Texture::Constant(Rgb::new(0.2, 0.4, 1.1)));
     // The attribute block's transform and light do not leak.
     assert!((d.shapes[1].mesh.positions[1] - Vec3::new(0.0, 1.0, 0.0)).length() < 1e-6);
     assert_eq!(d.shapes[1].emission, Some(Texture::Constant(Rgb::new(2.0, 4.0, 6.0))));
