@@ -8,7 +8,8 @@
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
-//!   `KHR_materials_ior` as η (default 1.5, glTF's F0 = 0.04), normal textures (with their
+//!   `KHR_materials_ior` as η (default 1.5, glTF's F0 = 0.04), `KHR_materials_transmission`
+//!   as the principled BSDF's specular transmission, normal textures (with their
 //!   scale) through the normal-map BSDF, `doubleSided` as a two-sided
 //!   material (otherwise black from behind, Mitsuba's rule for one-sided surfaces); texture
 //!   samplers' wrap and filter modes and `KHR_texture_transform`;
@@ -42,8 +43,13 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// Extensions this loader interprets.
-const SUPPORTED_EXTENSIONS: &[&str] =
-    &["KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_texture_transform"];
+const SUPPORTED_EXTENSIONS: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_ior",
+    "KHR_materials_transmission",
+    "KHR_texture_transform",
+];
 
 /// Lumens per watt at 555 nm: glTF lights are photometric, lightpath's radiometric.
 const LUMENS_PER_WATT: f32 = 683.0;
@@ -281,11 +287,21 @@ impl Loader<'_> {
             ));
         }
         let eta = m.ior().unwrap_or(1.5);
+        // KHR_materials_transmission: the share of the dielectric base that transmits, which
+        // is the principled BSDF's specular transmission (thin-walled volumes are not read).
+        let spec_trans = match m.transmission() {
+            Some(t) => match t.transmission_texture() {
+                Some(tex) => self.texture(&tex.texture(), None, Channels::Linear(0), [t.transmission_factor(); 3])?,
+                None => Texture::value(t.transmission_factor()),
+            },
+            None => Texture::value(0.0),
+        };
         let mut bsdf = BsdfDesc::Principled(PrincipledDesc {
             base_color,
             metallic,
             roughness,
             eta,
+            spec_trans,
             ..PrincipledDesc::mitsuba_default()
         });
         if let Some(n) = m.normal_texture() {

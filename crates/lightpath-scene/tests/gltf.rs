@@ -100,13 +100,14 @@ fn strips_fans_and_unindexed_primitives_become_triangles() {
 #[test]
 fn metallic_roughness_maps_onto_principled() {
     let members = r#""scenes": [{"nodes": [0]}],
-        "extensionsUsed": ["KHR_materials_ior", "KHR_materials_emissive_strength"],
+        "extensionsUsed": ["KHR_materials_ior", "KHR_materials_emissive_strength", "KHR_materials_transmission"],
         "nodes": [{"mesh": 0}],
         "materials": [{
             "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.4, 0.2, 1], "metallicFactor": 0.25, "roughnessFactor": 0.6},
             "doubleSided": true,
             "emissiveFactor": [1, 0.5, 0],
-            "extensions": {"KHR_materials_ior": {"ior": 1.33}, "KHR_materials_emissive_strength": {"emissiveStrength": 4}}
+            "extensions": {"KHR_materials_ior": {"ior": 1.33}, "KHR_materials_emissive_strength": {"emissiveStrength": 4},
+                           "KHR_materials_transmission": {"transmissionFactor": 0.7}}
         }, {}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0},
                                    {"attributes": {"POSITION": 0}, "indices": 1, "material": 1}]}]"#;
@@ -115,6 +116,7 @@ fn metallic_roughness_maps_onto_principled() {
     assert_eq!(p.base_color, Texture::Constant(Rgb::new(0.8, 0.4, 0.2)));
     assert_eq!((p.metallic.clone(), p.roughness.clone()), (Texture::value(0.25), Texture::value(0.6)));
     assert_eq!(p.eta, 1.33);
+    assert_eq!(p.spec_trans, Texture::value(0.7), "KHR_materials_transmission");
     assert!(d.shapes[0].material.back.is_some(), "doubleSided is two-sided");
     assert_eq!(d.shapes[0].emission, Some(Texture::Constant(Rgb::new(4.0, 2.0, 0.0))));
     // glTF's defaults: white, fully metallic and rough, η 1.5, one-sided, no emission.
@@ -123,7 +125,7 @@ fn metallic_roughness_maps_onto_principled() {
         (q.base_color.clone(), q.metallic.clone(), q.roughness.clone()),
         (Texture::value(1.0), Texture::value(1.0), Texture::value(1.0))
     );
-    assert_eq!(q.eta, 1.5);
+    assert_eq!((q.eta, q.spec_trans.clone()), (1.5, Texture::value(0.0)));
     assert!(d.shapes[1].material.back.is_none() && d.shapes[1].emission.is_none());
     // The emissive primitive is the scene's light: no fallback environment, but a hint.
     assert!(d.lights.is_empty(), "{:?}", d.lights);
