@@ -2,7 +2,7 @@
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
 use crate::mesh::{self, primitives};
-use crate::props::{parse_float, parse_floats, parse_xyz, Props, Value};
+use crate::props::{parse_float, parse_floats, parse_xyz, Prop, Props, Value};
 use crate::spectrum::{parse_spd, Spectrum};
 use crate::xml::{resolve_path, Elem, Tree};
 use glam::{DMat4, DVec3, Vec3};
@@ -587,20 +587,21 @@ impl Loader {
         }
     }
 
-    /// A colour parameter that cannot be textured (emitted radiance).
-    fn color_value(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
-        if let Some(t) = p.objects.iter().find(|o| o.tag == "texture" && o.attr_value("name") == Some(name)) {
-            return Err(texture_unsupported(t));
-        }
-        let Some(prop) = p.props.get(name) else {
-            return Ok(Rgb::splat(default as f32));
-        };
-        let rgb = match &prop.value {
+    /// The RGB triple of a colour property: a float or integer is grey, an rgb is taken as is,
+    /// a spectrum is converted by `spectrum` (whose warnings are kept).
+    fn prop_rgb(
+        &mut self,
+        p: &Plugin,
+        name: &str,
+        prop: &Prop,
+        spectrum: impl Fn(&Spectrum) -> ([f64; 3], Option<String>),
+    ) -> Result<[f64; 3]> {
+        Ok(match &prop.value {
             Value::Float(v) => [*v; 3],
             Value::Integer(v) => [*v as f64; 3],
             Value::Rgb(c) => *c,
             Value::Spectrum(s) => {
-                let (c, warn) = s.to_rgb(emitter);
+                let (c, warn) = spectrum(s);
                 if let Some(w) = warn {
                     self.warnings.push(format!("{}: {w}", prop.loc));
                 }
@@ -616,7 +617,18 @@ impl Loader {
                     ),
                 ))
             }
+        })
+    }
+
+    /// A colour parameter that cannot be textured (emitted radiance).
+    fn color_value(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Rgb> {
+        if let Some(t) = p.objects.iter().find(|o| o.tag == "texture" && o.attr_value("name") == Some(name)) {
+            return Err(texture_unsupported(t));
+        }
+        let Some(prop) = p.props.get(name) else {
+            return Ok(Rgb::splat(default as f32));
         };
+        let rgb = self.prop_rgb(p, name, prop, |s| s.to_rgb(emitter))?;
         let bad = if emitter { rgb.iter().any(|c| *c < 0.0) } else { rgb.iter().any(|c| !(0.0..=1.0).contains(c)) };
         if bad {
             let range = if emitter { "non-negative" } else { "in [0, 1]" };
@@ -713,28 +725,7 @@ impl Loader {
         let Some(prop) = p.props.get(name) else {
             return Ok(Rgb::splat(default as f32));
         };
-        let rgb = match &prop.value {
-            Value::Float(v) => [*v; 3],
-            Value::Integer(v) => [*v as f64; 3],
-            Value::Rgb(c) => *c,
-            Value::Spectrum(s) => {
-                let (c, warn) = s.to_rgb_unbounded();
-                if let Some(w) = warn {
-                    self.warnings.push(format!("{}: {w}", prop.loc));
-                }
-                c
-            }
-            other => {
-                return Err(LoadError::invalid(
-                    &prop.loc,
-                    format!(
-                        "parameter \"{name}\" of {} must be an rgb, spectrum or float, found <{}>",
-                        p.owner(),
-                        other.kind()
-                    ),
-                ))
-            }
-        };
+        let rgb = self.prop_rgb(p, name, prop, Spectrum::to_rgb_unbounded)?;
         if rgb.iter().any(|c| !(c.is_finite() && *c >= 0.0)) {
             return Err(LoadError::invalid(
                 &prop.value_loc,
