@@ -178,7 +178,8 @@ impl BitmapTexture {
     /// interpolation). Fails when `f` produces a non-finite value.
     pub fn map_values(&self, f: impl Fn(f32) -> f32) -> Result<BitmapTexture, BitmapError> {
         let data = self.data.iter().map(|&v| f(v)).collect();
-        BitmapTexture::new(self.width, self.height, self.channels, data, self.filter, self.wrap, self.to_uv)
+        Ok(BitmapTexture::new(self.width, self.height, self.channels, data, self.filter, self.wrap, self.to_uv)?
+            .with_uv_set(self.uv_set))
     }
 
     /// The texel index `i` of an axis of `n` texels after wrapping; `None` outside the image
@@ -410,9 +411,10 @@ mod tests {
             BitmapTexture::new(1, 1, 1, vec![f32::NAN], FilterType::Nearest, WrapMode::Repeat, UvTransform::IDENTITY);
         assert!(nan.is_err());
         // Mapping keeps the layout and lookup rules and transforms every texel.
-        let sq = t.map_values(|v| v * v).unwrap();
+        let sq = t.clone().with_uv_set(UvSet::Second).map_values(|v| v * v).unwrap();
         assert_eq!(sq.eval(centre(3.0, 1.0)), Rgb::new(9.0, 1.0, 169.0));
         assert_eq!((sq.width(), sq.height(), sq.channels(), sq.filter()), (4, 2, 3, FilterType::Bilinear));
+        assert_eq!(sq.uv_set(), UvSet::Second);
         assert!(t.map_values(|v| 1.0 / v).is_err(), "1/0 is not finite");
     }
 
