@@ -173,7 +173,7 @@ impl Loader<'_> {
             camera,
             film,
             integrator: IntegratorDesc::default(),
-            sampler: SamplerDesc { spp: 64, seed: 0 },
+            sampler: SamplerDesc { kind: lightpath::scene::SamplerKind::default(), spp: 64, seed: 0 },
             shapes,
             lights,
         };

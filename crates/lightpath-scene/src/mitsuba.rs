@@ -18,7 +18,7 @@ use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, LightSampler, MaterialDesc,
-    Parameterization, Projection, SamplerDesc, SceneDesc, ShapeDesc, Strategy,
+    Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, Strategy,
 };
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
@@ -2004,7 +2004,7 @@ impl Loader {
         if seed < 0 {
             return Err(LoadError::invalid(&p.props.get("seed").unwrap().value_loc, "seed must be non-negative"));
         }
-        Ok(SamplerDesc { spp, seed: seed as u64 })
+        Ok(SamplerDesc { kind: SamplerKind::Independent, spp, seed: seed as u64 })
     }
 
     fn sensor(&mut self, e: &Elem) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {
@@ -2030,7 +2030,7 @@ impl Loader {
             Some(f) => f,
             None => FilmDesc { width: 768, height: 576, filter: FilterDesc::Gaussian { stddev: 0.5 } },
         };
-        let sampler = sampler.unwrap_or(SamplerDesc { spp: 4, seed: 0 });
+        let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });
         let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
 
         if ortho && (p.props.has("fov") || p.props.has("focal_length") || p.props.has("fov_axis")) {

@@ -96,7 +96,7 @@ pub fn load_obj_scene(path: &Path) -> Result<crate::LoadedScene> {
         camera,
         film,
         integrator: IntegratorDesc::default(),
-        sampler: SamplerDesc { spp: 64, seed: 0 },
+        sampler: SamplerDesc { kind: lightpath::scene::SamplerKind::default(), spp: 64, seed: 0 },
         shapes,
         lights,
     };

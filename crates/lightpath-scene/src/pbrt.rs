@@ -30,7 +30,7 @@ use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, MaterialDesc, Parameterization,
-    Projection, SamplerDesc, SceneDesc, ShapeDesc,
+    Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -780,7 +780,7 @@ impl Loader {
             camera,
             film: FilmDesc { width, height, filter: FilterDesc::Box },
             integrator,
-            sampler: SamplerDesc { spp: self.spp.unwrap_or(16), seed: 0 },
+            sampler: SamplerDesc { kind: SamplerKind::Independent, spp: self.spp.unwrap_or(16), seed: 0 },
             shapes: self.shapes,
             lights: self.lights,
         };

@@ -6,9 +6,10 @@
 
 use crate::camera::CameraSample;
 use crate::film::{Film, Pixel};
+use crate::integrator::samples::CameraSamples;
 use crate::integrator::{PathIntegrator, PathStats};
 use crate::math::{UVec2, Vec2};
-use crate::sampler::IndependentSampler;
+use crate::sampler::Sampler;
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -41,7 +42,7 @@ pub fn render(scene: &Scene, on_row: &(dyn Fn() + Sync), cancel: &AtomicBool) ->
     let (width, height) = (scene.film.width, scene.film.height);
     let mut film = Film::new(width, height);
     let integrator = PathIntegrator::new(&scene.integrator);
-    let sampler = IndependentSampler::new(scene.sampler.seed);
+    let sampler = Sampler::new(&scene.sampler, UVec2::new(width, height));
     let spp = scene.sampler.spp;
     let stats = film
         .pixels
@@ -69,7 +70,7 @@ pub fn render(scene: &Scene, on_row: &(dyn Fn() + Sync), cancel: &AtomicBool) ->
 fn render_pixel(
     scene: &Scene,
     integrator: &PathIntegrator,
-    sampler: &IndependentSampler,
+    sampler: &Sampler,
     p: UVec2,
     spp: u32,
     pixel: &mut Pixel,
@@ -78,10 +79,10 @@ fn render_pixel(
     let mut path_stats = PathStats::default();
     for index in 0..spp {
         let mut stream = sampler.stream(p, index);
-        let (offset, weight) = scene.filter.sample(stream.next_2d());
+        let u = CameraSamples::draw(&mut stream);
+        let (offset, weight) = scene.filter.sample(u.film);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
-        let p_lens = stream.next_2d();
-        let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens });
+        let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens });
         let value = integrator.li(scene, ray, t_max, &mut stream, &mut path_stats) * weight;
         // A non-finite sample never reaches the film: it is dropped and counted.
         if value.is_finite() {

@@ -7,9 +7,10 @@
 
 use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
+use super::samples::BounceSamples;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::ShadowTarget;
-use crate::math::{Ray, Vec2, Vec3};
+use crate::math::{Ray, Vec3};
 use crate::sampler::SampleStream;
 use crate::sampling::power_heuristic;
 use crate::scene::{IntegratorDesc, Scene, Strategy};
@@ -38,28 +39,6 @@ struct PrevVertex {
     bsdf_pdf: f32,
     /// Camera rays and delta lobes: light sampling could not have found this direction.
     specular: bool,
-}
-
-/// The random numbers of one bounce, always drawn in this order and number, so every
-/// decision at every depth has its own fixed sample dimensions.
-struct BounceSamples {
-    light_pick: f32,
-    light_uv: Vec2,
-    roulette: f32,
-    bsdf_lobe: f32,
-    bsdf_uv: Vec2,
-}
-
-impl BounceSamples {
-    fn draw(s: &mut SampleStream) -> BounceSamples {
-        BounceSamples {
-            light_pick: s.next_1d(),
-            light_uv: s.next_2d(),
-            roulette: s.next_1d(),
-            bsdf_lobe: s.next_1d(),
-            bsdf_uv: s.next_2d(),
-        }
-    }
 }
 
 /// The path tracer with its parameters.

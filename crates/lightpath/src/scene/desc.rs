@@ -207,13 +207,46 @@ pub enum LightSampler {
     Uniform,
 }
 
-/// Samples per pixel and the seed every random number derives from.
+/// The sampler, samples per pixel and the seed every random number derives from.
 #[derive(Clone, Copy, Debug)]
 pub struct SamplerDesc {
+    /// Where the random numbers come from.
+    pub kind: SamplerKind,
     /// Samples per pixel.
     pub spp: u32,
     /// Seed.
     pub seed: u64,
+}
+
+/// The samplers (see [`crate::sampler`]). All are unbiased; they differ in how evenly a pixel's
+/// samples cover each dimension, hence in variance.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SamplerKind {
+    /// Independent uniform numbers (PCG32): Mitsuba's and pbrt's `independent`.
+    Independent,
+    /// One sample per stratum in every 1D and 2D draw.
+    Stratified {
+        /// Jitter inside the stratum; without it, strata centres (deterministic and biased).
+        jitter: bool,
+    },
+    /// Owen-scrambled Sobol' points per pixel, padded by random permutation.
+    Sobol,
+    /// Owen-scrambled Sobol' points shared across the image in Morton order, with blue-noise
+    /// error: the default of formats that do not name a sampler.
+    #[default]
+    ZSobol,
+}
+
+impl SamplerKind {
+    /// The sampler's name, as `--sampler` and pbrt spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            SamplerKind::Independent => "independent",
+            SamplerKind::Stratified { .. } => "stratified",
+            SamplerKind::Sobol => "sobol",
+            SamplerKind::ZSobol => "zsobol",
+        }
+    }
 }
 
 /// A BSDF model and its (possibly textured) parameters.

@@ -76,7 +76,7 @@ pub struct Scene {
     pub film: FilmDesc,
     /// Path-tracing parameters.
     pub integrator: IntegratorDesc,
-    /// Samples per pixel and seed.
+    /// Sampler, samples per pixel and seed.
     pub sampler: SamplerDesc,
     shapes: Vec<Shape>,
     /// Corners of every triangle, in BVH primitive order of the input (global index).
@@ -350,10 +350,10 @@ impl Scene {
             what: "pixel filter".into(),
             message: format!("{:?} needs a positive, finite standard deviation", film.filter),
         })?;
-        if desc.sampler.spp == 0 {
+        if !(1..=crate::sampler::MAX_SPP).contains(&desc.sampler.spp) {
             return Err(SceneError::InvalidParameter {
                 what: "samples per pixel".into(),
-                message: "must be ≥ 1".into(),
+                message: format!("{} must be between 1 and {}", desc.sampler.spp, crate::sampler::MAX_SPP),
             });
         }
 

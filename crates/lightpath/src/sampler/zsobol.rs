@@ -1,0 +1,173 @@
+//! The ZSobol sampler (A. G. M. Ahmed and P. Wonka 2020, "Screen-Space Blue-Noise Diffusion of
+//! Monte Carlo Sampling Error via Hierarchical Ordering of Pixels", ACM TOG 39(6); pbrt-v4's
+//! `ZSobolSampler`, PBR 4th ed. §8.7.7).
+//!
+//! One Owen-scrambled 2D Sobol' sequence covers the whole image: sample `i` of pixel `p` is
+//! point number `(morton(p) << log2 spp) | i` after a random permutation of that number's
+//! base-4 digits. Each digit is permuted by one of the 24 permutations of {0, 1, 2, 3}, chosen
+//! by a hash of the digits above it and of the draw's dimension: a nested permutation, so the
+//! samples of a pixel, of a 2 × 2 block of pixels, of a 4 × 4 block and so on are still
+//! aligned blocks of the sequence, hence (0, m, 2)-nets, while which block goes where is
+//! random. Neighbouring pixels therefore receive complementary parts of one net, which is what
+//! makes the error blue noise. Each draw has its own digit permutation and scramble, so draws
+//! are decorrelated from one another.
+//!
+//! With a sample count that is not a power of two, each pixel owns a block of the next power of
+//! two and uses its first `spp` points (pbrt-v4 instead renders the power of two below).
+
+use super::rng::mix_bits;
+use super::sobol::{owen_scramble, sobol_sample};
+use super::unit_f32;
+use glam::{UVec2, Vec2};
+
+/// The sampler's constants for one render.
+#[derive(Clone, Copy, Debug)]
+pub struct ZSobol {
+    /// ⌈log2 spp⌉: the index bits of a pixel's own block.
+    log2_spp: u32,
+    /// Base-4 digits of a point number: the Morton code of the (power-of-two) image and the
+    /// pixel's block, rounded up to whole digits.
+    digits: u32,
+    seed: u64,
+}
+
+impl ZSobol {
+    pub fn new(spp: u32, resolution: UVec2, seed: u64) -> ZSobol {
+        let log2_spp = spp.next_power_of_two().trailing_zeros();
+        let log2_res = resolution.max_element().next_power_of_two().trailing_zeros();
+        ZSobol { log2_spp, digits: log2_res + log2_spp.div_ceil(2), seed }
+    }
+
+    pub fn stream(&self, pixel: UVec2, index: u32) -> Stream {
+        Stream { z: *self, morton: (morton2(pixel) << self.log2_spp) | index as u64 }
+    }
+}
+
+/// Interleaves the bits of x (even positions) and y (odd positions).
+fn morton2(p: UVec2) -> u64 {
+    fn spread(v: u32) -> u64 {
+        let mut x = v as u64;
+        x = (x | (x << 16)) & 0x0000_ffff_0000_ffff;
+        x = (x | (x << 8)) & 0x00ff_00ff_00ff_00ff;
+        x = (x | (x << 4)) & 0x0f0f_0f0f_0f0f_0f0f;
+        x = (x | (x << 2)) & 0x3333_3333_3333_3333;
+        (x | (x << 1)) & 0x5555_5555_5555_5555
+    }
+    spread(p.x) | (spread(p.y) << 1)
+}
+
+/// Permutation number `p` (< 24) of {0, 1, 2, 3} applied to `digit`, by decoding `p` in the
+/// factorial number system (its Lehmer code): every permutation exactly once.
+fn permute_digit(p: u32, digit: u32) -> u32 {
+    let mut left = [0u32, 1, 2, 3];
+    let mut out = [0u32; 4];
+    let mut code = p;
+    for (k, o) in out.iter_mut().enumerate() {
+        let radix = 4 - k as u32; // 4, 3, 2, 1 remaining choices
+        let f = (1..radix).product::<u32>(); // (radix − 1)!
+        let pick = (code / f) as usize;
+        code %= f;
+        *o = left[pick];
+        left.copy_within(pick + 1..radix as usize, pick);
+    }
+    out[digit as usize]
+}
+
+/// One sample's state in [`ZSobol`].
+#[derive(Clone, Debug)]
+pub struct Stream {
+    z: ZSobol,
+    /// The unpermuted point number: Morton code of the pixel, then the sample index.
+    morton: u64,
+}
+
+impl Stream {
+    /// The point number of this sample in draw `dim`: its base-4 digits permuted, each by a
+    /// hash of the digits above it. With an odd log2 spp the lowest bit is a digit of its own,
+    /// flipped by a hash likewise, so that a pixel's block stays aligned.
+    fn point(&self, dim: u32) -> u64 {
+        let dim_key = mix_bits(self.z.seed ^ mix_bits(((dim as u64) << 32) | 0x5a5a));
+        let odd = self.z.log2_spp & 1;
+        let mut index = 0u64;
+        for i in odd..self.z.digits {
+            let shift = 2 * i - odd;
+            let digit = ((self.morton >> shift) & 3) as u32;
+            let above = self.morton >> (shift + 2);
+            let p = ((mix_bits(above ^ dim_key) >> 32) % 24) as u32;
+            index |= (permute_digit(p, digit) as u64) << shift;
+        }
+        if odd == 1 {
+            index |= (self.morton & 1) ^ (mix_bits((self.morton >> 1) ^ dim_key) & 1);
+        }
+        index
+    }
+
+    /// The per-draw scramble seeds (two 32-bit halves).
+    fn seeds(&self, dim: u32) -> u64 {
+        mix_bits(self.z.seed ^ mix_bits(dim as u64 + 1))
+    }
+
+    pub fn get_1d(&mut self, dim: u32) -> f32 {
+        let i = self.point(dim);
+        unit_f32(owen_scramble(sobol_sample(i, 0), self.seeds(dim) as u32))
+    }
+
+    pub fn get_2d(&mut self, dim: u32) -> Vec2 {
+        let (i, seeds) = (self.point(dim), self.seeds(dim));
+        Vec2::new(
+            unit_f32(owen_scramble(sobol_sample(i, 0), seeds as u32)),
+            unit_f32(owen_scramble(sobol_sample(i, 1), (seeds >> 32) as u32)),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn digit_permutations_are_the_24_distinct_ones() {
+        let mut all: Vec<[u32; 4]> = (0..24).map(|p| [0, 1, 2, 3].map(|d| permute_digit(p, d))).collect();
+        for p in &all {
+            let mut s = *p;
+            s.sort_unstable();
+            assert_eq!(s, [0, 1, 2, 3], "{p:?} is not a permutation");
+        }
+        all.sort_unstable();
+        all.dedup();
+        assert_eq!(all.len(), 24);
+    }
+
+    #[test]
+    fn morton_interleaves_x_then_y() {
+        assert_eq!(morton2(UVec2::new(1, 0)), 1);
+        assert_eq!(morton2(UVec2::new(0, 1)), 2);
+        assert_eq!(morton2(UVec2::new(3, 5)), 0b10_01_11);
+        assert_eq!(morton2(UVec2::new(u32::MAX, 0)), 0x5555_5555_5555_5555);
+    }
+
+    /// The digit permutation is a bijection of point numbers: distinct (pixel, index) pairs of
+    /// an image get distinct points in every draw, and a pixel's samples an aligned block.
+    #[test]
+    fn pixels_get_distinct_aligned_blocks() {
+        for spp in [1u32, 2, 8, 16, 5] {
+            let z = ZSobol::new(spp, UVec2::new(6, 5), 7);
+            let block = spp.next_power_of_two() as u64;
+            for dim in [0, 3, 10] {
+                let mut points = Vec::new();
+                for y in 0..5 {
+                    for x in 0..6 {
+                        let starts: Vec<u64> =
+                            (0..spp).map(|i| z.stream(UVec2::new(x, y), i).point(dim) / block).collect();
+                        assert!(starts.iter().all(|&s| s == starts[0]), "spp {spp}: pixel ({x}, {y}) not in one block");
+                        points.extend((0..spp).map(|i| z.stream(UVec2::new(x, y), i).point(dim)));
+                    }
+                }
+                let n = points.len();
+                points.sort_unstable();
+                points.dedup();
+                assert_eq!(points.len(), n, "spp {spp}, dim {dim}: two samples share a point");
+            }
+        }
+    }
+}
