@@ -20,6 +20,7 @@ use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, LightSampler, MaterialDesc,
     Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, Strategy,
 };
+use lightpath::sampler::MAX_SPP;
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -1984,27 +1985,77 @@ impl Loader {
         Ok(FilmDesc { width, height, filter: filter.unwrap_or(FilterDesc::Gaussian { stddev: 0.5 }) })
     }
 
+    /// Mitsuba's samplers. `independent`; `stratified`, its sample count rounded up to a
+    /// square as Mitsuba does; `ldsampler` (a per-pixel (0, 2)-sequence padded by permutation)
+    /// as lightpath's `sobol`, the same construction with Owen instead of random-digit
+    /// scrambling, its count rounded up to a square power of two as Mitsuba does; `multijitter`
+    /// and `orthogonal` by the stratified sampler, with a warning. lightpath's own `sobol` and
+    /// `zsobol` are read too.
     fn sampler(&mut self, e: &Elem) -> Result<SamplerDesc> {
+        const TYPES: &[&str] = &["independent", "stratified", "multijitter", "orthogonal", "ldsampler", "sobol", "zsobol"];
         let p = self.plugin(e)?;
-        if p.ty != "independent" {
-            return Err(unsupported_type(e, &p.ty, &["independent"]));
+        if !TYPES.contains(&p.ty.as_str()) {
+            return Err(unsupported_type(e, &p.ty, TYPES));
         }
         if let Some(o) = p.objects.first() {
             return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
         }
         let spp = p.props.uint("sample_count", 4)?;
         let seed = p.props.int("seed")?.unwrap_or(0);
-        p.props.finish(&["sample_count", "seed"])?;
-        if spp == 0 {
-            return Err(LoadError::invalid(
-                &p.props.get("sample_count").unwrap().value_loc,
-                "sample_count must be positive",
-            ));
+        let jittered = matches!(p.ty.as_str(), "stratified" | "multijitter" | "orthogonal");
+        let jitter = if jittered { p.props.bool_or("jitter", true)? } else { true };
+        if p.ty == "orthogonal" {
+            p.props.int("strength")?; // the orthogonal array's: the stratified sampler has none
+        }
+        let accepted: &[&str] = match p.ty.as_str() {
+            "orthogonal" => &["sample_count", "seed", "jitter", "strength"],
+            _ if jittered => &["sample_count", "seed", "jitter"],
+            _ => &["sample_count", "seed"],
+        };
+        p.props.finish(accepted)?;
+        let count_loc = || p.props.get("sample_count").map_or(e.loc.clone(), |c| c.value_loc.clone());
+        if spp == 0 || spp > MAX_SPP {
+            return Err(LoadError::invalid(&count_loc(), format!("sample_count must be between 1 and {MAX_SPP}")));
         }
         if seed < 0 {
             return Err(LoadError::invalid(&p.props.get("seed").unwrap().value_loc, "seed must be non-negative"));
         }
-        Ok(SamplerDesc { kind: SamplerKind::Independent, spp, seed: seed as u64 })
+        let square = |side: u64| side * side;
+        let (kind, rendered_spp) = match p.ty.as_str() {
+            "independent" => (SamplerKind::Independent, spp as u64),
+            "stratified" => {
+                let side = spp.isqrt() as u64;
+                (SamplerKind::Stratified { jitter }, square(if square(side) < spp as u64 { side + 1 } else { side }))
+            }
+            "ldsampler" => {
+                let mut side = 2u64;
+                while square(side) < spp as u64 {
+                    side = (side + 1).next_power_of_two();
+                }
+                (SamplerKind::Sobol, square(side))
+            }
+            "sobol" => (SamplerKind::Sobol, spp as u64),
+            "zsobol" => (SamplerKind::ZSobol, spp as u64),
+            other => {
+                self.warnings.push(format!(
+                    "{}: sampler \"{other}\" is rendered by the stratified sampler (one jittered sample per \
+                     stratum, without {other}'s stratified 1D projections)",
+                    e.loc
+                ));
+                (SamplerKind::Stratified { jitter }, spp as u64)
+            }
+        };
+        if rendered_spp != spp as u64 {
+            if rendered_spp > MAX_SPP as u64 {
+                return Err(LoadError::invalid(&count_loc(), format!("sample_count must be at most {MAX_SPP}")));
+            }
+            self.warnings.push(format!(
+                "{}: {} sample_count {spp} is rounded up to {rendered_spp}, as Mitsuba does",
+                count_loc(),
+                p.ty
+            ));
+        }
+        Ok(SamplerDesc { kind, spp: rendered_spp as u32, seed: seed as u64 })
     }
 
     fn sensor(&mut self, e: &Elem) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {

@@ -5,7 +5,9 @@
 //! `ConcatTransform`, `Identity`, `CoordinateSystem`/`CoordSysTransform`, `ReverseOrientation`;
 //! `AttributeBegin`/`AttributeEnd`; `Camera "perspective"` (`fov` along the shorter image
 //! axis, `lensradius`, `focaldistance`); `Film` (`xresolution`, `yresolution`); `Sampler`
-//! (`pixelsamples`); `Integrator` (`maxdepth`; pbrt counts bounces, so Mitsuba's depth is one
+//! (`independent`, `stratified`, `paddedsobol`, `zsobol` and their parameters; `sobol`,
+//! `halton`, `pmj02bn` by the nearest lightpath sampler with a warning; see `sampler` below;
+//! without one, pbrt's default zsobol at 16 spp); `Integrator` (`maxdepth`; pbrt counts bounces, so Mitsuba's depth is one
 //! more; integrators other than `path`/`volpath` render with the path tracer and a warning);
 //! `PixelFilter` (`box` exactly, others as a box, with a warning); `Shape` `trianglemesh`,
 //! `plymesh`, `sphere` (`radius`); `Material` and `MakeNamedMaterial`/`NamedMaterial` of types
@@ -32,6 +34,7 @@ use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, MaterialDesc, Parameterization,
     Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
 };
+use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::texture::Texture;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -311,10 +314,79 @@ struct Loader {
     coordinate_systems: HashMap<String, DMat4>,
     camera: Option<(DMat4, f32, f32, f32)>,
     film: Option<(u32, u32)>,
-    spp: Option<u32>,
+    sampler: Option<SamplerDesc>,
     max_depth: Option<u32>,
     shapes: Vec<ShapeDesc>,
     lights: Vec<LightDesc>,
+}
+
+/// pbrt-v4's samplers: `independent` (`pixelsamples`, default 4), `stratified` (`xsamples` ×
+/// `ysamples`, default 4 × 4, and `jitter`), `paddedsobol` and `zsobol` (`pixelsamples`, default
+/// 16); `sobol` by the padded per-pixel Sobol' sampler and `halton` and `pmj02bn` by zsobol, with
+/// a warning; `seed` for every one. Only pbrt's default `randomization`, `fastowen`, is
+/// implemented; others are warned about.
+fn sampler(ty: &Token, params: &Params, warnings: &mut Vec<String>) -> Result<SamplerDesc> {
+    let integer = |name: &str, default: f64, min: f64, max: f64| -> Result<f64> {
+        let v = params.float(name, default)?;
+        if v.fract() != 0.0 || !(min..=max).contains(&v) {
+            let loc = params.find(name).map_or(&ty.loc, |p| &p.loc);
+            return Err(LoadError::invalid(loc, format!("\"{name}\" must be an integer between {min} and {max}")));
+        }
+        Ok(v)
+    };
+    let max = MAX_SPP as f64;
+    let count = |name: &str, default: f64| integer(name, default, 1.0, max).map(|v| v as u32);
+    let mut warn = |what: String| warnings.push(format!("{}: Sampler \"{}\": {what}", ty.loc, ty.text));
+    let (kind, spp) = match ty.text.as_str() {
+        "independent" => (SamplerKind::Independent, count("pixelsamples", 4.0)?),
+        "stratified" => {
+            let (x, y) = (count("xsamples", 4.0)?, count("ysamples", 4.0)?);
+            let jitter = params.bool("jitter", true)?;
+            let spp = x as u64 * y as u64;
+            if spp > MAX_SPP as u64 {
+                return Err(LoadError::invalid(&ty.loc, format!("xsamples × ysamples must be at most {MAX_SPP}")));
+            }
+            let (nx, ny) = strata_grid(spp as u32);
+            if (x, y) != (nx, ny) {
+                warn(format!("its {x} × {y} strata are rendered as {nx} × {ny}, the squarest grid of {spp}"));
+            }
+            (SamplerKind::Stratified { jitter }, spp as u32)
+        }
+        name @ ("sobol" | "paddedsobol" | "zsobol" | "halton" | "pmj02bn") => {
+            let spp = count("pixelsamples", 16.0)?;
+            if let Some(r) = params.string("randomization")?.filter(|r| r != "fastowen") {
+                if !["none", "permutedigits", "owen"].contains(&r.as_str()) {
+                    let loc = &params.find("randomization").unwrap().loc;
+                    return Err(LoadError::invalid(loc, format!("unknown randomization \"{r}\"")));
+                }
+                warn(format!("randomization \"{r}\" is not implemented; samples are fast-Owen scrambled"));
+            }
+            let kind = match name {
+                "sobol" => {
+                    warn("pbrt's one image-wide Sobol' sequence is rendered by the per-pixel (padded) Sobol' sampler".into());
+                    SamplerKind::Sobol
+                }
+                "paddedsobol" => SamplerKind::Sobol,
+                "zsobol" => SamplerKind::ZSobol,
+                _ => {
+                    warn("rendered by the zsobol sampler".into());
+                    SamplerKind::ZSobol
+                }
+            };
+            (kind, spp)
+        }
+        other => {
+            return Err(LoadError::unsupported(
+                &ty.loc,
+                format!(
+                    "unsupported Sampler \"{other}\" (supported: independent, stratified, sobol, paddedsobol, \
+                     zsobol, halton, pmj02bn)"
+                ),
+            ))
+        }
+    };
+    let seed = integer("seed", 0.0, i32::MIN as f64, i32::MAX as f64)? as i64;
+    Ok(SamplerDesc { kind, spp, seed: seed as u64 })
 }
 
 fn default_state() -> GraphicsState {
@@ -458,14 +530,10 @@ impl Loader {
                 self.film = Some((x as u32, y as u32));
             }
             "Sampler" => {
-                let _ty = p.quoted(t)?;
+                let ty = p.quoted(t)?;
                 let params = p.params()?;
-                let spp = params.float("pixelsamples", 16.0)?;
-                if spp.is_nan() || spp < 1.0 {
-                    return Err(LoadError::invalid(&t.loc, "pixelsamples must be at least 1"));
-                }
+                self.sampler = Some(sampler(&ty, &params, &mut self.warnings)?);
                 params.unused("Sampler", &mut self.warnings);
-                self.spp = Some(spp as u32);
             }
             "Integrator" => {
                 let ty = p.quoted(t)?;
@@ -780,7 +848,8 @@ impl Loader {
             camera,
             film: FilmDesc { width, height, filter: FilterDesc::Box },
             integrator,
-            sampler: SamplerDesc { kind: SamplerKind::Independent, spp: self.spp.unwrap_or(16), seed: 0 },
+            // pbrt-v4's default sampler.
+            sampler: self.sampler.unwrap_or(SamplerDesc { kind: SamplerKind::ZSobol, spp: 16, seed: 0 }),
             shapes: self.shapes,
             lights: self.lights,
         };
