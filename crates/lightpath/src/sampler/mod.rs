@@ -17,7 +17,7 @@
 //! - **sobol**: each draw takes the pixel's samples from the 2D Sobol' (0, 2)-sequence, Owen
 //!   scrambled, with the sample order permuted per (pixel, dimension) (pbrt-v4's
 //!   `PaddedSobolSampler`; Mitsuba's `ldsampler` is the same construction with a random-digit
-//!   scramble). A pixel's first 2^m samples form a (0, m, 2)-net in every draw.
+//!   scramble). A pixel's samples form a (0, m, 2)-net in every draw when their count is 2^m.
 //! - **zsobol**: one Owen-scrambled Sobol' sequence for the whole image, its points dealt to
 //!   pixels in Morton (Z) order with a random base-4 digit permutation per draw, so that
 //!   neighbouring pixels get complementary points and the error is blue noise (Ahmed & Wonka
@@ -25,9 +25,10 @@
 //!   Ordering of Pixels"; pbrt-v4's `ZSobolSampler`). A pixel's samples still form a
 //!   (0, m, 2)-net in every draw when its sample count is 2^m.
 //!
-//! Each draw of the stratified and Sobol samplers is a fresh, independently randomised point
-//! set of the pixel, so no two decisions share a dimension and correlations between draws
-//! cannot bias the estimate; they only reduce variance within each draw.
+//! Each draw of the stratified and Sobol' samplers is its own point set, randomised
+//! independently of the other draws (padding): no two decisions share a dimension, and every
+//! single sample is uniform over all its dimensions jointly, which keeps the estimate
+//! unbiased, while the stratification within each draw lowers its variance.
 
 mod permutation;
 pub mod rng;

@@ -14,18 +14,23 @@ use super::rng::mix_bits;
 pub fn permutation_element(i: u32, n: u32, key: u64) -> u32 {
     debug_assert!(i < n, "permutation element {i} of {n}");
     let mask = ((n as u64).next_power_of_two() - 1) as u32;
-    let rounds: [u64; ROUNDS] = std::array::from_fn(|r| mix_bits(key ^ GOLDEN.wrapping_mul(r as u64 + 1)));
+    // Round keys: successive states of a 64-bit LCG (Knuth's MMIX constants) started from a
+    // hash of the key; only their high halves and middle bits are used, which are well mixed.
+    let mut state = mix_bits(key);
+    let rounds: [u64; ROUNDS] = std::array::from_fn(|_| {
+        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        state
+    });
     let mut x = i;
     loop {
         x = bijection(x, mask, &rounds);
         if x < n {
-            let offset = mix_bits(key ^ 0xfeed) >> 32;
-            return ((x as u64 + offset) % n as u64) as u32;
+            // The rotation: ⌊u·n⌋ for the last state's low half u, uniform in 0..n.
+            let offset = (((rounds[ROUNDS - 1] & 0xffff_ffff) * n as u64) >> 32) as u32;
+            return if x >= n - offset { x - (n - offset) } else { x + offset };
         }
     }
 }
-
-const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// Rounds of [`bijection`], each with its own key: fewer (or keys repeating between rounds)
 /// leave domains of a few elements measurably non-uniform in the pair test below.
@@ -38,7 +43,7 @@ const ROUNDS: usize = 8;
 fn bijection(mut x: u32, mask: u32, rounds: &[u64; ROUNDS]) -> u32 {
     let shift = mask.count_ones().div_ceil(2).max(1);
     for &k in rounds {
-        let (a, m) = (k as u32, (k >> 32) as u32 | 1);
+        let (a, m) = ((k >> 32) as u32, (k >> 16) as u32 | 1);
         x = ((x ^ a).wrapping_mul(m).wrapping_add(a >> 16)) & mask;
         x ^= x >> shift;
     }

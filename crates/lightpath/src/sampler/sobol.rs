@@ -45,23 +45,35 @@ const fn direction_numbers(s: usize, a: u32, m_init: &[u32]) -> [u32; 32] {
     v
 }
 
+/// [`MATRIX_1`] applied to each byte of an index: `BYTES_1[b][x]` is the xor of the columns
+/// that the set bits of byte value `x` select in byte `b`, so a product takes four lookups.
+const BYTES_1: [[u32; 256]; 4] = {
+    let mut t = [[0u32; 256]; 4];
+    let mut b = 0;
+    while b < 4 {
+        let mut x = 0;
+        while x < 256 {
+            let mut k = 0;
+            while k < 8 {
+                if (x >> k) & 1 == 1 {
+                    t[b][x] ^= MATRIX_1[8 * b + k];
+                }
+                k += 1;
+            }
+            x += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
 /// Dimension `dim` (0 or 1) of Sobol' point `index`, as a 32-bit fraction. Only the low 32
 /// bits of the index matter: higher ones select columns below 2⁻³².
 pub fn sobol_sample(index: u64, dim: usize) -> u32 {
     let i = index as u32;
     match dim {
         0 => i.reverse_bits(),
-        1 => {
-            let (mut v, mut bits, mut k) = (0u32, i, 0);
-            while bits != 0 {
-                if bits & 1 == 1 {
-                    v ^= MATRIX_1[k];
-                }
-                bits >>= 1;
-                k += 1;
-            }
-            v
-        }
+        1 => (0..4).fold(0, |v, b| v ^ BYTES_1[b][((i >> (8 * b)) & 0xff) as usize]),
         _ => unreachable!("only the first two Sobol' dimensions are tabulated"),
     }
 }
@@ -82,9 +94,22 @@ pub fn owen_scramble(v: u32, seed: u32) -> u32 {
     x.reverse_bits()
 }
 
+/// Dimension 0 of Sobol' point `index`, Owen-scrambled by the low half of `seeds`.
+pub fn scrambled_1d(index: u64, seeds: u64) -> f32 {
+    unit_f32(owen_scramble(sobol_sample(index, 0), seeds as u32))
+}
+
+/// Dimensions 0 and 1 of Sobol' point `index`, Owen-scrambled by the two halves of `seeds`.
+pub fn scrambled_2d(index: u64, seeds: u64) -> Vec2 {
+    Vec2::new(scrambled_1d(index, seeds), unit_f32(owen_scramble(sobol_sample(index, 1), (seeds >> 32) as u32)))
+}
+
 /// Owen-scrambled Sobol' points for each pixel alone: every draw takes the pixel's samples from
 /// the sequence's first `spp` points, in an order permuted per (pixel, dimension), and
-/// scrambles them per (pixel, dimension) (pbrt-v4's `PaddedSobolSampler`).
+/// scrambles them per (pixel, dimension) (pbrt-v4's `PaddedSobolSampler`). The permutations
+/// pair the draws' orders uniformly at random. Owen-scrambling the index instead (Burley 2020's
+/// shuffle) would be cheaper, but its nested permutations pair the draws alike: samples 2k and
+/// 2k + 1 would land in opposite halves of every draw at once.
 #[derive(Clone, Copy, Debug)]
 pub struct PaddedSobol {
     spp: u32,
@@ -118,15 +143,12 @@ impl Stream {
 
     pub fn get_1d(&mut self, dim: u32) -> f32 {
         let (i, seeds) = self.point(dim);
-        unit_f32(owen_scramble(sobol_sample(i, 0), seeds as u32))
+        scrambled_1d(i, seeds)
     }
 
     pub fn get_2d(&mut self, dim: u32) -> Vec2 {
         let (i, seeds) = self.point(dim);
-        Vec2::new(
-            unit_f32(owen_scramble(sobol_sample(i, 0), seeds as u32)),
-            unit_f32(owen_scramble(sobol_sample(i, 1), (seeds >> 32) as u32)),
-        )
+        scrambled_2d(i, seeds)
     }
 }
 
@@ -145,6 +167,16 @@ mod tests {
         // m_k for k = 1..=8 from the recurrence m_k = 2 m_{k−1} ⊕ m_{k−1}: 1, 3, 5, 15, 17, 51, 85, 255.
         for (k, m) in [1u32, 3, 5, 15, 17, 51, 85, 255].into_iter().enumerate() {
             assert_eq!(MATRIX_1[k], m << (31 - k), "column {k}");
+        }
+    }
+
+    /// The byte tables give the matrix–vector product bit by bit.
+    #[test]
+    fn byte_tables_match_the_columns() {
+        for i in (0..1000u64).map(mix_bits).chain([0, 1, u32::MAX as u64]) {
+            let i = i as u32;
+            let direct = (0..32).filter(|k| (i >> k) & 1 == 1).fold(0, |v, k| v ^ MATRIX_1[k]);
+            assert_eq!(sobol_sample(i as u64, 1), direct, "index {i:#x}");
         }
     }
 

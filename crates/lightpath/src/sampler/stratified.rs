@@ -85,12 +85,18 @@ impl Stream {
 }
 
 /// The point of stratum `s` of `n` equal strata of [0, 1) that the 24-bit `jitter` selects,
-/// among the multiples of 2⁻²⁴ inside the stratum: uniform over them, and exactly inside (a
-/// float expression like (s + j)/n can round onto the next stratum's edge, or onto 1).
+/// among the multiples of 2⁻²⁴ inside the stratum, and exactly inside it (a float expression
+/// like (s + j)/n alone can round onto the next stratum's edge, or onto 1). The grid point is
+/// found in f64, within one step of exact, and moved into the stratum by integer checks.
 fn in_stratum(s: u32, n: u32, jitter: u32) -> f32 {
-    let first = ((s as u64) << 24).div_ceil(n as u64);
-    let end = ((s as u64 + 1) << 24).div_ceil(n as u64);
-    let g = first + (((end - first) * jitter as u64) >> 24);
+    let scale = (1u64 << 24) as f64;
+    let mut g = ((s as f64 + jitter as f64 / scale) / n as f64 * scale) as u64;
+    let (lo, hi, n) = ((s as u64) << 24, (s as u64 + 1) << 24, n as u64);
+    if g * n < lo {
+        g += 1;
+    } else if g * n >= hi {
+        g -= 1;
+    }
     g as f32 * TO_UNIT
 }
 

@@ -16,8 +16,7 @@
 //! two and uses its first `spp` points (pbrt-v4 instead renders the power of two below).
 
 use super::rng::mix_bits;
-use super::sobol::{owen_scramble, sobol_sample};
-use super::unit_f32;
+use super::sobol::{scrambled_1d, scrambled_2d};
 use glam::{UVec2, Vec2};
 
 /// The sampler's constants for one render.
@@ -56,22 +55,29 @@ fn morton2(p: UVec2) -> u64 {
     spread(p.x) | (spread(p.y) << 1)
 }
 
-/// Permutation number `p` (< 24) of {0, 1, 2, 3} applied to `digit`, by decoding `p` in the
-/// factorial number system (its Lehmer code): every permutation exactly once.
-fn permute_digit(p: u32, digit: u32) -> u32 {
-    let mut left = [0u32, 1, 2, 3];
-    let mut out = [0u32; 4];
-    let mut code = p;
-    for (k, o) in out.iter_mut().enumerate() {
-        let radix = 4 - k as u32; // 4, 3, 2, 1 remaining choices
-        let f = (1..radix).product::<u32>(); // (radix − 1)!
-        let pick = (code / f) as usize;
-        code %= f;
-        *o = left[pick];
-        left.copy_within(pick + 1..radix as usize, pick);
+/// The 24 permutations of {0, 1, 2, 3}: entry `p` decodes `p` in the factorial number system
+/// (its Lehmer code), so every permutation appears exactly once.
+const PERMUTATIONS: [[u8; 4]; 24] = {
+    let mut table = [[0u8; 4]; 24];
+    let mut p = 0;
+    while p < 24 {
+        let (mut left, mut code, mut k) = ([0u8, 1, 2, 3], p, 0);
+        while k < 4 {
+            let f = [6, 2, 1, 1][k]; // (3 − k)!: the choices left after this one
+            let pick = code / f;
+            code %= f;
+            table[p][k] = left[pick];
+            let mut j = pick; // remove the pick from the digits left
+            while j + 1 < 4 - k {
+                left[j] = left[j + 1];
+                j += 1;
+            }
+            k += 1;
+        }
+        p += 1;
     }
-    out[digit as usize]
-}
+    table
+};
 
 /// One sample's state in [`ZSobol`].
 #[derive(Clone, Debug)]
@@ -91,10 +97,10 @@ impl Stream {
         let mut index = 0u64;
         for i in odd..self.z.digits {
             let shift = 2 * i - odd;
-            let digit = ((self.morton >> shift) & 3) as u32;
+            let digit = (self.morton >> shift) & 3;
             let above = self.morton >> (shift + 2);
-            let p = ((mix_bits(above ^ dim_key) >> 32) % 24) as u32;
-            index |= (permute_digit(p, digit) as u64) << shift;
+            let p = ((mix_bits(above ^ dim_key) >> 32) * 24) >> 32; // uniform in 0..24
+            index |= (PERMUTATIONS[p as usize][digit as usize] as u64) << shift;
         }
         if odd == 1 {
             index |= (self.morton & 1) ^ (mix_bits((self.morton >> 1) ^ dim_key) & 1);
@@ -102,22 +108,18 @@ impl Stream {
         index
     }
 
-    /// The per-draw scramble seeds (two 32-bit halves).
+    /// The per-draw scramble seeds (two 32-bit halves), the same for every pixel: the digit
+    /// permutation alone tells pixels apart.
     fn seeds(&self, dim: u32) -> u64 {
         mix_bits(self.z.seed ^ mix_bits(dim as u64 + 1))
     }
 
     pub fn get_1d(&mut self, dim: u32) -> f32 {
-        let i = self.point(dim);
-        unit_f32(owen_scramble(sobol_sample(i, 0), self.seeds(dim) as u32))
+        scrambled_1d(self.point(dim), self.seeds(dim))
     }
 
     pub fn get_2d(&mut self, dim: u32) -> Vec2 {
-        let (i, seeds) = (self.point(dim), self.seeds(dim));
-        Vec2::new(
-            unit_f32(owen_scramble(sobol_sample(i, 0), seeds as u32)),
-            unit_f32(owen_scramble(sobol_sample(i, 1), (seeds >> 32) as u32)),
-        )
+        scrambled_2d(self.point(dim), self.seeds(dim))
     }
 }
 
@@ -127,7 +129,7 @@ mod tests {
 
     #[test]
     fn digit_permutations_are_the_24_distinct_ones() {
-        let mut all: Vec<[u32; 4]> = (0..24).map(|p| [0, 1, 2, 3].map(|d| permute_digit(p, d))).collect();
+        let mut all = PERMUTATIONS.to_vec();
         for p in &all {
             let mut s = *p;
             s.sort_unstable();
