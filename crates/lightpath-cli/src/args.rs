@@ -71,6 +71,19 @@ pub enum LightSamplerArg {
     Uniform,
 }
 
+/// Where a render's random numbers come from (all unbiased; they differ in noise).
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SamplerArg {
+    /// Independent uniform numbers (PCG32).
+    Independent,
+    /// One jittered sample per stratum in every dimension pair.
+    Stratified,
+    /// Owen-scrambled Sobol' points per pixel.
+    Sobol,
+    /// Owen-scrambled Sobol' points in Morton order across pixels: blue-noise error.
+    Zsobol,
+}
+
 /// Where the scene comes from, shared by `render` and `info`.
 #[derive(Args, Debug)]
 pub struct SceneArgs {
@@ -110,6 +123,11 @@ pub struct RenderArgs {
     /// Samples per pixel (overrides the scene's sampler `sample_count`).
     #[arg(long, value_name = "N")]
     pub spp: Option<u32>,
+
+    /// Sampler (overrides the scene's; default: the one a Mitsuba or pbrt file names, zsobol
+    /// otherwise). The Sobol' samplers' nets need a power-of-two --spp.
+    #[arg(long, value_enum, value_name = "NAME")]
+    pub sampler: Option<SamplerArg>,
 
     /// Image width in pixels (overrides the scene's film).
     #[arg(long, value_name = "W")]

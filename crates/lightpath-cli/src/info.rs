@@ -66,7 +66,7 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
     } else {
         println!("bounds:     [{}, {}, {}] to [{}, {}, {}]", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
     }
-    println!("image:      {width}×{height}, {spp} spp");
+    println!("image:      {width}×{height}, {spp} spp, {} sampler", desc.sampler.kind.name());
     println!("warnings:   {}", warnings.len());
     for w in warnings {
         println!("  {w}");

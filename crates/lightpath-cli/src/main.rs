@@ -6,10 +6,10 @@ mod info;
 mod output;
 
 use anyhow::{bail, Context, Result};
-use args::{Cli, Command, InfoArgs, LightSamplerArg, RenderArgs, SceneArgs, StrategyArg};
+use args::{Cli, Command, InfoArgs, LightSamplerArg, RenderArgs, SamplerArg, SceneArgs, StrategyArg};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use lightpath::scene::{LightDesc, LightSampler, Scene, SceneDesc, Strategy};
+use lightpath::scene::{LightDesc, LightSampler, SamplerKind, Scene, SceneDesc, Strategy};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -76,6 +76,14 @@ fn apply_overrides(desc: &mut SceneDesc, args: &RenderArgs) -> Result<()> {
     if let Some(spp) = args.spp {
         desc.sampler.spp = spp;
     }
+    if let Some(s) = args.sampler {
+        desc.sampler.kind = match s {
+            SamplerArg::Independent => SamplerKind::Independent,
+            SamplerArg::Stratified => SamplerKind::Stratified { jitter: true },
+            SamplerArg::Sobol => SamplerKind::Sobol,
+            SamplerArg::Zsobol => SamplerKind::ZSobol,
+        };
+    }
     if let Some(w) = args.width {
         desc.film.width = w;
     }
@@ -125,6 +133,14 @@ fn render(args: RenderArgs) -> Result<()> {
         eprintln!("warning: {w}");
     }
     apply_overrides(&mut desc, &args)?;
+    let (kind, spp) = (desc.sampler.kind, desc.sampler.spp);
+    if matches!(kind, SamplerKind::Sobol | SamplerKind::ZSobol) && !spp.is_power_of_two() {
+        eprintln!(
+            "warning: the {} sampler spreads {spp} samples less evenly than a power of two would (its nets \
+             need 2^m samples); the image is unbiased",
+            kind.name()
+        );
+    }
     let scene = Scene::new(desc).context("invalid scene")?;
 
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -160,6 +176,7 @@ fn render(args: RenderArgs) -> Result<()> {
     if let Some(path) = &args.stats_json {
         let json = serde_json::json!({
             "spp": spp,
+            "sampler": scene.sampler.kind.name(),
             "width": w,
             "height": h,
             "seconds": seconds,
@@ -175,7 +192,8 @@ fn render(args: RenderArgs) -> Result<()> {
     if !args.quiet {
         let names: Vec<String> = outputs.iter().map(|o| o.display().to_string()).collect();
         eprintln!(
-            "rendered {w}×{h} at {spp} spp in {seconds:.2} s on {threads} threads: {:.2} Msamples/s, {:.2} Mrays/s, mean relative error {:.4}; wrote {}",
+            "rendered {w}×{h} at {spp} spp ({}) in {seconds:.2} s on {threads} threads: {:.2} Msamples/s, {:.2} Mrays/s, mean relative error {:.4}; wrote {}",
+            scene.sampler.kind.name(),
             samples_per_second / 1e6,
             stats.rays_traced as f64 / seconds.max(1e-9) / 1e6,
             film.mean_relative_error(),

@@ -65,6 +65,36 @@ fn default_render_writes_cornell_png_and_exr() {
     assert!(dir.path().join("cornell.png").is_file() && dir.path().join("cornell.exr").is_file());
 }
 
+/// `--sampler` picks the sampler, the built-in scene's default is zsobol, and the statistics
+/// name it; a count the Sobol' samplers cannot make a net of is warned about; an unknown
+/// name is refused.
+#[test]
+fn sampler_flag_overrides_the_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let render = |extra: &[&str]| {
+        let mut args = vec!["render", "--width", "8", "--height", "8", "-o", "a.exr", "--stats-json", "s.json", "--quiet"];
+        args.extend_from_slice(extra);
+        let out = lightpath(dir.path(), &args);
+        let stats: Option<serde_json::Value> =
+            std::fs::read_to_string(dir.path().join("s.json")).ok().map(|s| serde_json::from_str(&s).unwrap());
+        let _ = std::fs::remove_file(dir.path().join("s.json"));
+        (out, stats)
+    };
+    let (out, stats) = render(&["--spp", "2"]);
+    assert!(out.status.success() && out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(stats.unwrap()["sampler"], "zsobol");
+    for name in ["independent", "stratified", "sobol", "zsobol"] {
+        let (out, stats) = render(&["--spp", "2", "--sampler", name]);
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        assert_eq!(stats.unwrap()["sampler"], name);
+    }
+    let (out, _) = render(&["--spp", "3", "--sampler", "sobol"]);
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stderr).contains("power of two"));
+    let (out, stats) = render(&["--spp", "2", "--sampler", "halton"]);
+    assert!(!out.status.success() && stats.is_none());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("halton"), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
 /// Runs a failing render of `scene` into an existing output, and returns the error line.
 fn failing_render(scene_name: &str, scene: &str, extra: &[(&str, &str)]) -> String {
     let dir = tempfile::tempdir().unwrap();
