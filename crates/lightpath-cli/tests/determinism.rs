@@ -1,4 +1,4 @@
-//! The same seed gives a bit-identical film whatever the thread count.
+//! The same seed gives a bit-identical film whatever the thread count, with every sampler.
 
 mod common;
 
@@ -15,25 +15,31 @@ fn render_threads(scene: &Scene, threads: usize) -> Vec<([f64; 3], [f64; 3], u32
 
 #[test]
 fn one_and_two_threads_give_identical_images() {
-    let mut desc = cornell_box();
-    desc.film.width = 40;
-    desc.film.height = 30;
-    desc.sampler.spp = 8;
-    desc.sampler.seed = 99;
-    let scene = Scene::new(desc).unwrap();
-    let one = render_threads(&scene, 1);
-    assert!(one == render_threads(&scene, 2));
-    assert!(one == render_threads(&scene, 3));
+    for kind in SAMPLERS {
+        let mut desc = cornell_box();
+        desc.film.width = 40;
+        desc.film.height = 30;
+        desc.sampler.spp = 8;
+        desc.sampler.seed = 99;
+        desc.sampler.kind = kind;
+        let scene = Scene::new(desc).unwrap();
+        let one = render_threads(&scene, 1);
+        assert!(one == render_threads(&scene, 2), "{kind:?}");
+        assert!(one == render_threads(&scene, 3), "{kind:?}");
+    }
 }
 
 #[test]
 fn different_seeds_give_different_images() {
-    let mut desc = cornell_box();
-    desc.film.width = 16;
-    desc.film.height = 16;
-    desc.sampler.spp = 2;
-    let a = render_desc(desc.clone()).0;
-    desc.sampler.seed = 1;
-    let b = render_desc(desc).0;
-    assert!(a.pixels.iter().zip(&b.pixels).any(|(p, q)| p.sum != q.sum));
+    for kind in SAMPLERS {
+        let mut desc = cornell_box();
+        desc.film.width = 16;
+        desc.film.height = 16;
+        desc.sampler.spp = 2;
+        desc.sampler.kind = kind;
+        let a = render_desc(desc.clone()).0;
+        desc.sampler.seed = 1;
+        let b = render_desc(desc).0;
+        assert!(a.pixels.iter().zip(&b.pixels).any(|(p, q)| p.sum != q.sum), "{kind:?}");
+    }
 }

@@ -1,10 +1,25 @@
 //! White furnace: a convex diffuse sphere inside a constant environment of radiance 1.
 //! With albedo 1 every pixel is 1; with albedo 0.5 the sphere is 0.5 (a convex surface: one
 //! bounce and the path escapes) and the background 1. Roulette is on from the first bounce.
+//! The tests run with every sampler (the costly lossless ones with the independent sampler and
+//! the default, zsobol): a sampler whose draws were correlated would bias them.
 
 mod common;
 
 use common::*;
+use lightpath::scene::{SamplerKind, SceneDesc};
+
+/// The scene with each of `samplers` in turn.
+fn with_each<'a>(samplers: &'a [SamplerKind], xml: &'a str, spp: u32) -> impl Iterator<Item = (SamplerKind, SceneDesc)> + 'a {
+    samplers.iter().map(move |&kind| {
+        let mut desc = load_str(xml);
+        (desc.sampler.kind, desc.sampler.spp) = (kind, spp);
+        (kind, desc)
+    })
+}
+
+/// The samplers of the costly tests: Mitsuba's and the default.
+const COSTLY: [SamplerKind; 2] = [SamplerKind::Independent, SamplerKind::ZSobol];
 
 fn furnace(albedo: f32) -> String {
     furnace_with(&format!(r#"<bsdf type="diffuse"><rgb name="reflectance" value="{albedo}"/></bsdf>"#))
@@ -31,14 +46,22 @@ fn furnace_with(bsdf: &str) -> String {
 
 #[test]
 fn white_sphere_renders_one_everywhere() {
-    let (film, stats) = render_desc(load_str(&furnace(1.0)));
-    assert_eq!(stats.nan_samples, 0);
-    assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+    for (kind, desc) in with_each(&SAMPLERS, &furnace(1.0), 64) {
+        let (film, stats) = render_desc(desc);
+        assert_eq!(stats.nan_samples, 0, "{kind:?}");
+        assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+    }
 }
 
 #[test]
 fn half_albedo_sphere_renders_half_on_the_sphere() {
-    let (film, _) = render_desc(load_str(&furnace(0.5)));
+    for (kind, desc) in with_each(&SAMPLERS, &furnace(0.5), 64) {
+        let (film, _) = render_desc(desc);
+        half_albedo_sphere_is_half(&film, kind);
+    }
+}
+
+fn half_albedo_sphere_is_half(film: &lightpath::film::Film, kind: SamplerKind) {
     // Pixels that see only the environment have zero variance and are exactly 1; the sphere's
     // pixels are all-or-nothing mixtures at its silhouette, so test only pixels whose every
     // sample hit the sphere (pure 0.5 in expectation) or none did.
@@ -55,7 +78,7 @@ fn half_albedo_sphere_renders_half_on_the_sphere() {
         let (inside, outside) = on_sphere(i);
         let m = p.mean();
         if outside {
-            assert!(m.iter().all(|&v| (v - 1.0).abs() < 1e-6), "background pixel {i} = {m:?}");
+            assert!(m.iter().all(|&v| (v - 1.0).abs() < 1e-6), "{kind:?}: background pixel {i} = {m:?}");
         }
         if inside {
             interior += 1;
@@ -83,11 +106,11 @@ fn lossless_bsdfs_render_one_everywhere() {
     ] {
         // Long paths inside the glass make single pixels heavy-tailed: enough samples that each
         // pixel's own variance estimate is trustworthy.
-        let mut desc = load_str(&furnace_with(bsdf));
-        desc.sampler.spp = 1024;
-        let (film, stats) = render_desc(desc);
-        assert_eq!(stats.nan_samples, 0, "{bsdf}");
-        assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+        for (kind, desc) in with_each(&COSTLY, &furnace_with(bsdf), 1024) {
+            let (film, stats) = render_desc(desc);
+            assert_eq!(stats.nan_samples, 0, "{kind:?}: {bsdf}");
+            assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+        }
     }
 }
 
@@ -104,10 +127,10 @@ fn lossless_mixtures_render_one_everywhere() {
                <bsdf type="twosided"><bsdf type="conductor"><string name="material" value="none"/></bsdf></bsdf>
                <bsdf type="dielectric"><float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf></bsdf>"#,
     ] {
-        let mut desc = load_str(&furnace_with(bsdf));
-        desc.sampler.spp = 256;
-        let (film, stats) = render_desc(desc);
-        assert_eq!(stats.nan_samples, 0, "{bsdf}");
-        assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+        for (kind, desc) in with_each(&COSTLY, &furnace_with(bsdf), 256) {
+            let (film, stats) = render_desc(desc);
+            assert_eq!(stats.nan_samples, 0, "{kind:?}: {bsdf}");
+            assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+        }
     }
 }

@@ -5,11 +5,20 @@
 mod common;
 
 use common::*;
+use lightpath::scene::SamplerKind;
 
 /// Renders `shared/references/<case>/scene.xml` at its own resolution with `spp` samples and
 /// `seed`, and asserts agreement with Mitsuba 3's mean and per-sample variance by the
 /// per-pixel criterion and the tile/image-mean tests of the references' README.
 fn assert_matches_reference(case: &str, spp: u32, seed: u64) {
+    assert_matches_reference_with(case, None, spp, seed)
+}
+
+/// [`assert_matches_reference`] with `sampler` in place of the file's (the independent one).
+/// The reference's per-sample variance is that of independent samples; the stratified and
+/// Sobol' samplers' errors are smaller, so for them the z-tests are conservative tests of
+/// bias.
+fn assert_matches_reference_with(case: &str, sampler: Option<SamplerKind>, spp: u32, seed: u64) {
     let Some(shared) = shared_dir() else {
         eprintln!("skipping the {case} reference test: ../shared/references not found");
         return;
@@ -17,13 +26,16 @@ fn assert_matches_reference(case: &str, spp: u32, seed: u64) {
     let dir = shared.join("references").join(case);
     let mut desc = load(&dir.join("scene.xml"), &[("spp", &spp.to_string())]);
     desc.sampler.seed = seed;
+    if let Some(kind) = sampler {
+        desc.sampler.kind = kind;
+    }
     let (film, stats) = render_desc(desc);
     assert_eq!(stats.nan_samples, 0);
     let (w, h, reference) = read_exr_rgb(&dir.join("ref.exr"));
     let (_, _, ref_var) = read_exr_rgb(&dir.join("ref_var.exr"));
     assert_eq!((w as u32, h as u32), (film.width, film.height));
     let z = ztest(&means(&film), w, h, spp, &reference, &ref_var);
-    assert!(z.passed(), "{case}: {z:?}");
+    assert!(z.passed(), "{case}, {sampler:?}: {z:?}");
 }
 
 /// The Cornell box scene file, rendered at its own resolution, agrees with Mitsuba 3's mean
@@ -31,6 +43,18 @@ fn assert_matches_reference(case: &str, spp: u32, seed: u64) {
 #[test]
 fn cornell_matches_mitsuba() {
     assert_matches_reference("cornell", 256, 7);
+}
+
+/// The other samplers agree with Mitsuba's references too (none biases the estimate; one
+/// correlating two decisions would): stratified and sobol on the Cornell box at 32 spp, and
+/// the default, zsobol, on Veach's MIS scene (on the Cornell box it renders
+/// `embedded_cornell_matches_mitsuba`).
+#[test]
+fn other_samplers_match_mitsuba() {
+    for kind in [SamplerKind::Stratified { jitter: true }, SamplerKind::Sobol] {
+        assert_matches_reference_with("cornell", Some(kind), 32, 7);
+    }
+    assert_matches_reference_with("veach_mis", Some(SamplerKind::ZSobol), 64, 11);
 }
 
 /// Veach's MIS scene: four GGX `roughconductor` plates (α 0.005 to 0.1) lit by four sphere
@@ -63,7 +87,8 @@ fn textures_matches_mitsuba() {
     assert_matches_reference("textures", 512, 17);
 }
 
-/// The built-in Cornell box is the same scene as the reference file: it passes the same test.
+/// The built-in Cornell box is the same scene as the reference file: it passes the same test
+/// (with its own default sampler, zsobol).
 #[test]
 fn embedded_cornell_matches_mitsuba() {
     let Some(shared) = shared_dir() else {
@@ -102,17 +127,25 @@ fn cornell_test_detects_truncated_paths() {
 
 /// Inside a closed sphere with albedo 0.5 emitting 0.5, every pixel is 0.5/(1 − 0.5) = 1.
 /// Every pixel estimates the same integral, so each is tested against the pooled standard
-/// error at a Šidák-corrected level (4.9σ for 32×32×3), and the image mean within 4σ.
+/// error at a Šidák-corrected level (4.9σ for 32×32×3), and the image mean within 4σ. With
+/// the file's independent sampler at 256 spp, and with each other sampler at 64: roulette and
+/// long paths draw many dimensions, and every one of them must be uniform and independent of
+/// the others.
 #[test]
 fn furnace_inside_is_one() {
     let Some(shared) = shared_dir() else {
         eprintln!("skipping furnace_inside_is_one: ../shared/references not found");
         return;
     };
-    let desc =
-        load(&shared.join("references/furnace_inside/scene.xml"), &[("spp", "256"), ("resx", "32"), ("resy", "32")]);
-    let (film, _) = render_desc(desc);
-    assert_pixels_equal(&film, |_| 1.0, StdError::Pooled);
+    let file = shared.join("references/furnace_inside/scene.xml");
+    for kind in SAMPLERS {
+        let spp = if kind == SamplerKind::Independent { "256" } else { "64" };
+        let mut desc = load(&file, &[("spp", spp), ("resx", "32"), ("resy", "32")]);
+        assert_eq!(desc.sampler.kind, SamplerKind::Independent, "the file's sampler");
+        desc.sampler.kind = kind;
+        let (film, _) = render_desc(desc);
+        assert_pixels_equal(&film, |_| 1.0, StdError::Pooled);
+    }
 }
 
 #[test]

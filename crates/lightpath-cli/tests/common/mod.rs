@@ -4,9 +4,13 @@
 
 use lightpath::film::Film;
 use lightpath::render::{render, RenderStats};
-use lightpath::scene::{Scene, SceneDesc};
+use lightpath::scene::{SamplerKind, Scene, SceneDesc};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
+
+/// Every sampler, for tests that must hold whichever one renders.
+pub const SAMPLERS: [SamplerKind; 4] =
+    [SamplerKind::Independent, SamplerKind::Stratified { jitter: true }, SamplerKind::Sobol, SamplerKind::ZSobol];
 
 /// `shared/` beside the repository, or `None` (the caller skips with a message).
 pub fn shared_dir() -> Option<PathBuf> {
