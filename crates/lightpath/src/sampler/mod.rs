@@ -120,7 +120,7 @@ impl SampleStream {
     /// Next dimension, uniform in [0, 1).
     pub fn next_1d(&mut self) -> f32 {
         let d = self.dim;
-        self.dim += 1;
+        self.dim = d.wrapping_add(1);
         match &mut self.state {
             State::Independent(rng) => rng.next_f32(),
             State::Stratified(s) => s.get_1d(d),
@@ -132,7 +132,7 @@ impl SampleStream {
     /// Next two dimensions, uniform in [0, 1)².
     pub fn next_2d(&mut self) -> Vec2 {
         let d = self.dim;
-        self.dim += 2;
+        self.dim = d.wrapping_add(2);
         match &mut self.state {
             State::Independent(rng) => {
                 let x = rng.next_f32();

@@ -1,6 +1,6 @@
 //! The ZSobol sampler (A. G. M. Ahmed and P. Wonka 2020, "Screen-Space Blue-Noise Diffusion of
 //! Monte Carlo Sampling Error via Hierarchical Ordering of Pixels", ACM TOG 39(6); pbrt-v4's
-//! `ZSobolSampler`, PBR 4th ed. §8.7.7).
+//! `ZSobolSampler`).
 //!
 //! One Owen-scrambled 2D Sobol' sequence covers the whole image: sample `i` of pixel `p` is
 //! point number `(morton(p) << log2 spp) | i` after a random permutation of that number's
