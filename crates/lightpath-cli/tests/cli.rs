@@ -72,7 +72,8 @@ fn default_render_writes_cornell_png_and_exr() {
 fn sampler_flag_overrides_the_default() {
     let dir = tempfile::tempdir().unwrap();
     let render = |extra: &[&str]| {
-        let mut args = vec!["render", "--width", "8", "--height", "8", "-o", "a.exr", "--stats-json", "s.json", "--quiet"];
+        let mut args =
+            vec!["render", "--width", "8", "--height", "8", "-o", "a.exr", "--stats-json", "s.json", "--quiet"];
         args.extend_from_slice(extra);
         let out = lightpath(dir.path(), &args);
         let stats: Option<serde_json::Value> =

@@ -80,7 +80,8 @@ fn independent_converges_as_one_over_spp_and_zsobol_beats_it() {
     let mut slopes = Vec::new();
     let mut independent_at_8 = Vec::new();
     for seed in 0..SEEDS {
-        let rel: Vec<f64> = levels.iter().map(|&n| reference.rel_mse(SamplerKind::Independent, n, 100 + seed)).collect();
+        let rel: Vec<f64> =
+            levels.iter().map(|&n| reference.rel_mse(SamplerKind::Independent, n, 100 + seed)).collect();
         let log_rel: Vec<f64> = rel.iter().map(|r| r.ln()).collect();
         slopes.push(slope(&log_spp, &log_rel));
         independent_at_8.push(rel[3]);

@@ -10,7 +10,11 @@ use common::*;
 use lightpath::scene::{SamplerKind, SceneDesc};
 
 /// The scene with each of `samplers` in turn.
-fn with_each<'a>(samplers: &'a [SamplerKind], xml: &'a str, spp: u32) -> impl Iterator<Item = (SamplerKind, SceneDesc)> + 'a {
+fn with_each<'a>(
+    samplers: &'a [SamplerKind],
+    xml: &'a str,
+    spp: u32,
+) -> impl Iterator<Item = (SamplerKind, SceneDesc)> + 'a {
     samplers.iter().map(move |&kind| {
         let mut desc = load_str(xml);
         (desc.sampler.kind, desc.sampler.spp) = (kind, spp);

@@ -16,11 +16,11 @@ use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
 use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
+use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, LightSampler, MaterialDesc,
     Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, Strategy,
 };
-use lightpath::sampler::MAX_SPP;
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -1992,7 +1992,8 @@ impl Loader {
     /// and `orthogonal` by the stratified sampler, with a warning. lightpath's own `sobol` and
     /// `zsobol` are read too.
     fn sampler(&mut self, e: &Elem) -> Result<SamplerDesc> {
-        const TYPES: &[&str] = &["independent", "stratified", "multijitter", "orthogonal", "ldsampler", "sobol", "zsobol"];
+        const TYPES: &[&str] =
+            &["independent", "stratified", "multijitter", "orthogonal", "ldsampler", "sobol", "zsobol"];
         let p = self.plugin(e)?;
         if !TYPES.contains(&p.ty.as_str()) {
             return Err(unsupported_type(e, &p.ty, TYPES));

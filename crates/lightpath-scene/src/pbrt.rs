@@ -30,11 +30,11 @@ use lightpath::bsdf::microfacet::MicrofacetKind;
 use lightpath::bsdf::{ConductorDesc, DielectricDesc, RoughConductorDesc, RoughDielectricDesc, ThinDielectricDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
+use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, MaterialDesc, Parameterization,
     Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
 };
-use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::texture::Texture;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -363,7 +363,10 @@ fn sampler(ty: &Token, params: &Params, warnings: &mut Vec<String>) -> Result<Sa
             }
             let kind = match name {
                 "sobol" => {
-                    warn("pbrt's one image-wide Sobol' sequence is rendered by the per-pixel (padded) Sobol' sampler".into());
+                    warn(
+                        "pbrt's one image-wide Sobol' sequence is rendered by the per-pixel (padded) Sobol' sampler"
+                            .into(),
+                    );
                     SamplerKind::Sobol
                 }
                 "paddedsobol" => SamplerKind::Sobol,

@@ -113,7 +113,8 @@ fn zsobol_pixel_blocks_share_one_net() {
         (0..side * side).map(|k| origin + UVec2::new(k % side, k / side)).collect()
     };
     let z = sampler(SamplerKind::ZSobol, spp, RESOLUTION, 3);
-    for (origin, side) in [(UVec2::new(0, 0), 2), (UVec2::new(6, 10), 2), (UVec2::new(4, 4), 4), (UVec2::new(16, 0), 8)] {
+    for (origin, side) in [(UVec2::new(0, 0), 2), (UVec2::new(6, 10), 2), (UVec2::new(4, 4), 4), (UVec2::new(16, 0), 8)]
+    {
         let samples = pixel_draws(&z, &block(origin, side), spp);
         check_draws(&samples, spp * side * side, check_net).unwrap_or_else(|e| panic!("block at {origin}: {e}"));
     }
@@ -205,8 +206,14 @@ fn marginals_across_pixels_are_uniform() {
             Draw::One(u) => u,
             Draw::Two(_) => unreachable!("draw 9 is 1D"),
         });
-        chi2_discrete(&format!("sampler_{name}_draw9"), &[1.0; 64], |_| (it.next().unwrap() * 64.0) as usize, samples.len(), FAMILY)
-            .assert_passed();
+        chi2_discrete(
+            &format!("sampler_{name}_draw9"),
+            &[1.0; 64],
+            |_| (it.next().unwrap() * 64.0) as usize,
+            samples.len(),
+            FAMILY,
+        )
+        .assert_passed();
     }
 }
 

@@ -5,9 +5,9 @@
 //! Depth follows Mitsuba: a path of `depth` segments; `max_depth` 1 sees only emitters,
 //! 2 adds direct lighting. The vertex reached by the camera ray has index 0.
 
+use super::samples::BounceSamples;
 use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
-use super::samples::BounceSamples;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::ShadowTarget;
 use crate::math::{Ray, Vec3};
