@@ -9,12 +9,12 @@ mod input;
 mod output;
 
 use anyhow::{bail, Context, Result};
-use args::{Cli, Command, InfoArgs, LightSamplerArg, RenderArgs, SceneArgs, StrategyArg};
+use args::{Cli, Command, InfoArgs, LightSamplerArg, RenderArgs, SamplerArg, SceneArgs, StrategyArg};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use lightpath::film::Film;
 use lightpath::render::{render_samples, RenderStats};
-use lightpath::scene::{LightDesc, LightSampler, Scene, SceneDesc, Strategy};
+use lightpath::scene::{LightDesc, LightSampler, SamplerKind, Scene, SceneDesc, Strategy};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -88,6 +88,14 @@ fn apply_overrides(desc: &mut SceneDesc, args: &RenderArgs) -> Result<()> {
     if let Some(spp) = args.spp {
         desc.sampler.spp = spp;
     }
+    if let Some(s) = args.sampler {
+        desc.sampler.kind = match s {
+            SamplerArg::Independent => SamplerKind::Independent,
+            SamplerArg::Stratified => SamplerKind::Stratified { jitter: true },
+            SamplerArg::Sobol => SamplerKind::Sobol,
+            SamplerArg::Zsobol => SamplerKind::ZSobol,
+        };
+    }
     if let Some(w) = args.width {
         desc.film.width = w;
     }
@@ -139,6 +147,14 @@ fn render(args: RenderArgs) -> Result<()> {
         eprintln!("warning: {w}");
     }
     apply_overrides(&mut desc, &args)?;
+    let (kind, spp) = (desc.sampler.kind, desc.sampler.spp);
+    if matches!(kind, SamplerKind::Sobol | SamplerKind::ZSobol) && !spp.is_power_of_two() {
+        eprintln!(
+            "warning: the {} sampler spreads {spp} samples less evenly than a power of two would (its nets \
+             need 2^m samples); the image is unbiased",
+            kind.name()
+        );
+    }
     let build_start = Instant::now();
     let scene = Scene::new(desc).context("invalid scene")?;
     let build_seconds = build_start.elapsed().as_secs_f64();
@@ -212,6 +228,7 @@ fn render(args: RenderArgs) -> Result<()> {
     if let Some(path) = &args.stats_json {
         let mut json = serde_json::json!({
             "spp": spp,
+            "sampler": scene.sampler.kind.name(),
             "width": w,
             "height": h,
             "seconds": seconds,
@@ -236,7 +253,8 @@ fn render(args: RenderArgs) -> Result<()> {
         let against = errors
             .map_or(String::new(), |(mse, rel)| format!(", against the reference MSE {mse:.4e}, relMSE {rel:.4e}"));
         eprintln!(
-            "loaded in {load_seconds:.2} s, built in {build_seconds:.2} s; rendered {w}×{h} at {spp} spp in {seconds:.2} s on {threads} threads: {:.2} Msamples/s, {:.2} Mrays/s, mean relative standard error {rel_std_error:.4}{against}; wrote {}",
+            "loaded in {load_seconds:.2} s, built in {build_seconds:.2} s; rendered {w}×{h} at {spp} spp ({}) in {seconds:.2} s on {threads} threads: {:.2} Msamples/s, {:.2} Mrays/s, mean relative standard error {rel_std_error:.4}{against}; wrote {}",
+            scene.sampler.kind.name(),
             samples_per_second / 1e6,
             stats.rays_traced as f64 / seconds.max(1e-9) / 1e6,
             names.join(", ")

@@ -247,8 +247,10 @@ fn convergence_is_recorded_and_plotted() {
     assert_eq!(lines.next(), Some("seconds,spp,mse,rel_mse"));
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(rows.iter().map(|r| r[1] as u32).collect::<Vec<_>>(), [1, 2, 4, 8, 16, 32, 64]);
+    // Time only grows; the error need not fall at every pass (one bright sample can raise it),
+    // but over 64× the samples it falls by far more than 16× (1/N predicts 64×).
     for pair in rows.windows(2) {
-        assert!(pair[1][0] >= pair[0][0] && pair[1][3] < pair[0][3], "{csv}");
+        assert!(pair[1][0] >= pair[0][0], "{csv}");
     }
     assert!(rows[6][3] < rows[0][3] / 16.0, "{csv}");
     // The last row is the final image's error, and that image is a plain 64-spp render's.

@@ -6,9 +6,10 @@
 
 use crate::camera::CameraSample;
 use crate::film::{Film, Pixel};
+use crate::integrator::samples::CameraSamples;
 use crate::integrator::{PathIntegrator, PathStats};
 use crate::math::{UVec2, Vec2};
-use crate::sampler::IndependentSampler;
+use crate::sampler::Sampler;
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -58,7 +59,7 @@ pub fn render_samples(
     let width = scene.film.width;
     assert_eq!((film.width, film.height), (width, scene.film.height), "film of another size");
     let integrator = PathIntegrator::new(&scene.integrator);
-    let sampler = IndependentSampler::new(scene.sampler.seed);
+    let sampler = Sampler::new(&scene.sampler, UVec2::new(width, scene.film.height));
     let stats = film
         .pixels
         .par_chunks_mut(width as usize)
@@ -82,7 +83,7 @@ pub fn render_samples(
 fn render_pixel(
     scene: &Scene,
     integrator: &PathIntegrator,
-    sampler: &IndependentSampler,
+    sampler: &Sampler,
     p: UVec2,
     indices: Range<u32>,
     pixel: &mut Pixel,
@@ -92,10 +93,10 @@ fn render_pixel(
     stats.samples += indices.len() as u64;
     for index in indices {
         let mut stream = sampler.stream(p, index);
-        let (offset, weight) = scene.filter.sample(stream.next_2d());
+        let u = CameraSamples::draw(&mut stream);
+        let (offset, weight) = scene.filter.sample(u.film);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
-        let p_lens = stream.next_2d();
-        let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens });
+        let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens });
         let value = integrator.li(scene, ray, t_max, &mut stream, &mut path_stats) * weight;
         // A non-finite sample never reaches the film: it is dropped and counted.
         if value.is_finite() {

@@ -8,8 +8,10 @@ use lightpath::geometry::TriangleMesh;
 use lightpath::integrator::PathIntegrator;
 use lightpath::math::{Ray, Vec3};
 use lightpath::medium::Absorber;
-use lightpath::sampler::IndependentSampler;
-use lightpath::scene::{cornell_box, BsdfDesc, LightDesc, MaterialDesc, Parameterization, Scene, ShapeDesc};
+use lightpath::sampler::Sampler;
+use lightpath::scene::{
+    cornell_box, BsdfDesc, LightDesc, MaterialDesc, Parameterization, SamplerDesc, SamplerKind, Scene, ShapeDesc,
+};
 use lightpath::texture::Texture;
 
 /// The box `[lo, hi]` with outward-facing (counter-clockwise from outside) triangles.
@@ -48,7 +50,8 @@ fn index_matched() -> BsdfDesc {
 /// The radiance the path tracer finds along `ray`.
 fn li(scene: &Scene, ray: Ray) -> Rgb {
     let integrator = PathIntegrator::new(&scene.integrator);
-    let mut stream = IndependentSampler::new(7).stream(glam::UVec2::ZERO, 0);
+    let desc = SamplerDesc { kind: SamplerKind::Independent, spp: 1, seed: 7 };
+    let mut stream = Sampler::new(&desc, glam::UVec2::ONE).stream(glam::UVec2::ZERO, 0);
     integrator.li(scene, ray, f32::INFINITY, &mut stream, &mut Default::default())
 }
 

@@ -10,11 +10,12 @@
 //! interior it is in from the side through which it last left such a shape's surface. The
 //! camera is taken to be outside every interior.
 
+use super::samples::BounceSamples;
 use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::ShadowTarget;
-use crate::math::{Ray, Vec2, Vec3};
+use crate::math::{Ray, Vec3};
 use crate::medium::Absorber;
 use crate::sampler::SampleStream;
 use crate::sampling::power_heuristic;
@@ -44,28 +45,6 @@ struct PrevVertex {
     bsdf_pdf: f32,
     /// Camera rays and delta lobes: light sampling could not have found this direction.
     specular: bool,
-}
-
-/// The random numbers of one bounce, always drawn in this order and number, so every
-/// decision at every depth has its own fixed sample dimensions.
-struct BounceSamples {
-    light_pick: f32,
-    light_uv: Vec2,
-    roulette: f32,
-    bsdf_lobe: f32,
-    bsdf_uv: Vec2,
-}
-
-impl BounceSamples {
-    fn draw(s: &mut SampleStream) -> BounceSamples {
-        BounceSamples {
-            light_pick: s.next_1d(),
-            light_uv: s.next_2d(),
-            roulette: s.next_1d(),
-            bsdf_lobe: s.next_1d(),
-            bsdf_uv: s.next_2d(),
-        }
-    }
 }
 
 /// The path tracer with its parameters.

@@ -1,0 +1,175 @@
+//! The ZSobol sampler (A. G. M. Ahmed and P. Wonka 2020, "Screen-Space Blue-Noise Diffusion of
+//! Monte Carlo Sampling Error via Hierarchical Ordering of Pixels", ACM TOG 39(6); pbrt-v4's
+//! `ZSobolSampler`).
+//!
+//! One Owen-scrambled 2D Sobol' sequence covers the whole image: sample `i` of pixel `p` is
+//! point number `(morton(p) << log2 spp) | i` after a random permutation of that number's
+//! base-4 digits. Each digit is permuted by one of the 24 permutations of {0, 1, 2, 3}, chosen
+//! by a hash of the digits above it and of the draw's dimension: a nested permutation, so the
+//! samples of a pixel, of a 2 × 2 block of pixels, of a 4 × 4 block and so on are still
+//! aligned blocks of the sequence, hence (0, m, 2)-nets, while which block goes where is
+//! random. Neighbouring pixels therefore receive complementary parts of one net, which is what
+//! makes the error blue noise. Each draw has its own digit permutation and scramble, so draws
+//! are decorrelated from one another.
+//!
+//! With a sample count that is not a power of two, each pixel owns a block of the next power of
+//! two and uses its first `spp` points (pbrt-v4 instead renders the power of two below).
+
+use super::rng::mix_bits;
+use super::sobol::{scrambled_1d, scrambled_2d};
+use glam::{UVec2, Vec2};
+
+/// The sampler's constants for one render.
+#[derive(Clone, Copy, Debug)]
+pub struct ZSobol {
+    /// ⌈log2 spp⌉: the index bits of a pixel's own block.
+    log2_spp: u32,
+    /// Base-4 digits of a point number: the Morton code of the (power-of-two) image and the
+    /// pixel's block, rounded up to whole digits.
+    digits: u32,
+    seed: u64,
+}
+
+impl ZSobol {
+    pub fn new(spp: u32, resolution: UVec2, seed: u64) -> ZSobol {
+        let log2_spp = spp.next_power_of_two().trailing_zeros();
+        let log2_res = resolution.max_element().next_power_of_two().trailing_zeros();
+        ZSobol { log2_spp, digits: log2_res + log2_spp.div_ceil(2), seed }
+    }
+
+    pub fn stream(&self, pixel: UVec2, index: u32) -> Stream {
+        Stream { z: *self, morton: (morton2(pixel) << self.log2_spp) | index as u64 }
+    }
+}
+
+/// Interleaves the bits of x (even positions) and y (odd positions).
+fn morton2(p: UVec2) -> u64 {
+    fn spread(v: u32) -> u64 {
+        let mut x = v as u64;
+        x = (x | (x << 16)) & 0x0000_ffff_0000_ffff;
+        x = (x | (x << 8)) & 0x00ff_00ff_00ff_00ff;
+        x = (x | (x << 4)) & 0x0f0f_0f0f_0f0f_0f0f;
+        x = (x | (x << 2)) & 0x3333_3333_3333_3333;
+        (x | (x << 1)) & 0x5555_5555_5555_5555
+    }
+    spread(p.x) | (spread(p.y) << 1)
+}
+
+/// The 24 permutations of {0, 1, 2, 3}: entry `p` decodes `p` in the factorial number system
+/// (its Lehmer code), so every permutation appears exactly once.
+const PERMUTATIONS: [[u8; 4]; 24] = {
+    let mut table = [[0u8; 4]; 24];
+    let mut p = 0;
+    while p < 24 {
+        let (mut left, mut code, mut k) = ([0u8, 1, 2, 3], p, 0);
+        while k < 4 {
+            let f = [6, 2, 1, 1][k]; // (3 − k)!: the choices left after this one
+            let pick = code / f;
+            code %= f;
+            table[p][k] = left[pick];
+            let mut j = pick; // remove the pick from the digits left
+            while j + 1 < 4 - k {
+                left[j] = left[j + 1];
+                j += 1;
+            }
+            k += 1;
+        }
+        p += 1;
+    }
+    table
+};
+
+/// One sample's state in [`ZSobol`].
+#[derive(Clone, Debug)]
+pub struct Stream {
+    z: ZSobol,
+    /// The unpermuted point number: Morton code of the pixel, then the sample index.
+    morton: u64,
+}
+
+impl Stream {
+    /// The point number of this sample in draw `dim`: its base-4 digits permuted, each by a
+    /// hash of the digits above it. With an odd log2 spp the lowest bit is a digit of its own,
+    /// flipped by a hash likewise, so that a pixel's block stays aligned.
+    fn point(&self, dim: u32) -> u64 {
+        let dim_key = mix_bits(self.z.seed ^ mix_bits(((dim as u64) << 32) | 0x5a5a));
+        let odd = self.z.log2_spp & 1;
+        let mut index = 0u64;
+        for i in odd..self.z.digits {
+            let shift = 2 * i - odd;
+            let digit = (self.morton >> shift) & 3;
+            let above = self.morton >> (shift + 2);
+            let p = ((mix_bits(above ^ dim_key) >> 32) * 24) >> 32; // uniform in 0..24
+            index |= (PERMUTATIONS[p as usize][digit as usize] as u64) << shift;
+        }
+        if odd == 1 {
+            index |= (self.morton & 1) ^ (mix_bits((self.morton >> 1) ^ dim_key) & 1);
+        }
+        index
+    }
+
+    /// The per-draw scramble seeds (two 32-bit halves), the same for every pixel: the digit
+    /// permutation alone tells pixels apart.
+    fn seeds(&self, dim: u32) -> u64 {
+        mix_bits(self.z.seed ^ mix_bits(dim as u64 + 1))
+    }
+
+    pub fn get_1d(&mut self, dim: u32) -> f32 {
+        scrambled_1d(self.point(dim), self.seeds(dim))
+    }
+
+    pub fn get_2d(&mut self, dim: u32) -> Vec2 {
+        scrambled_2d(self.point(dim), self.seeds(dim))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn digit_permutations_are_the_24_distinct_ones() {
+        let mut all = PERMUTATIONS.to_vec();
+        for p in &all {
+            let mut s = *p;
+            s.sort_unstable();
+            assert_eq!(s, [0, 1, 2, 3], "{p:?} is not a permutation");
+        }
+        all.sort_unstable();
+        all.dedup();
+        assert_eq!(all.len(), 24);
+    }
+
+    #[test]
+    fn morton_interleaves_x_then_y() {
+        assert_eq!(morton2(UVec2::new(1, 0)), 1);
+        assert_eq!(morton2(UVec2::new(0, 1)), 2);
+        assert_eq!(morton2(UVec2::new(3, 5)), 0b10_01_11);
+        assert_eq!(morton2(UVec2::new(u32::MAX, 0)), 0x5555_5555_5555_5555);
+    }
+
+    /// The digit permutation is a bijection of point numbers: distinct (pixel, index) pairs of
+    /// an image get distinct points in every draw, and a pixel's samples an aligned block.
+    #[test]
+    fn pixels_get_distinct_aligned_blocks() {
+        for spp in [1u32, 2, 8, 16, 5] {
+            let z = ZSobol::new(spp, UVec2::new(6, 5), 7);
+            let block = spp.next_power_of_two() as u64;
+            for dim in [0, 3, 10] {
+                let mut points = Vec::new();
+                for y in 0..5 {
+                    for x in 0..6 {
+                        let starts: Vec<u64> =
+                            (0..spp).map(|i| z.stream(UVec2::new(x, y), i).point(dim) / block).collect();
+                        assert!(starts.iter().all(|&s| s == starts[0]), "spp {spp}: pixel ({x}, {y}) not in one block");
+                        points.extend((0..spp).map(|i| z.stream(UVec2::new(x, y), i).point(dim)));
+                    }
+                }
+                let n = points.len();
+                points.sort_unstable();
+                points.dedup();
+                assert_eq!(points.len(), n, "spp {spp}, dim {dim}: two samples share a point");
+            }
+        }
+    }
+}
