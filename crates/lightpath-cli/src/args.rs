@@ -216,6 +216,36 @@ pub struct RenderArgs {
     #[arg(long, value_name = "PNG", requires = "convergence")]
     pub plot: Option<PathBuf>,
 
+    /// Adaptive sampling: render in passes of doubling spp (from --min-spp up to --spp) and stop
+    /// sampling each 8×8 tile once every pixel's relative standard error, σ/(√n·max(|mean|,
+    /// 10⁻³)) averaged over channels, is below T. --sample-count shows where samples went.
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub noise_threshold: Option<f64>,
+
+    /// Samples every pixel gets before --noise-threshold may stop its tile (the first pass).
+    #[arg(long, value_name = "N", default_value_t = 16, requires = "noise_threshold")]
+    pub min_spp: u32,
+
+    /// Time budget in seconds of rendering (not loading): render in passes and stop at the pass
+    /// boundary the budget allows. --spp stays an upper bound, so give a large one.
+    #[arg(long = "time", value_name = "SECONDS", allow_negative_numbers = true)]
+    pub time_budget: Option<f64>,
+
+    /// Biased: cap each direct-light contribution (emitters seen directly, light at the first
+    /// hit) at X in its largest channel, hue kept. Off by default.
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub clamp_direct: Option<f32>,
+
+    /// Biased: cap each indirect contribution (light that scattered twice or more) at X in its
+    /// largest channel, hue kept. Off by default.
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub clamp_indirect: Option<f32>,
+
+    /// Biased: drop a pixel's brightest sample when it is more than K standard deviations of the
+    /// pixel's other samples above their mean, in some channel (pixels of 4 samples or more).
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub reject_outliers: Option<f64>,
+
     /// Estimator combination (light-only and BSDF-only exist for testing).
     #[arg(long, value_enum, default_value_t = StrategyArg::Mis)]
     pub strategy: StrategyArg,

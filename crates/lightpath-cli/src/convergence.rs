@@ -23,14 +23,6 @@ pub struct Row {
     pub rel_mse: f64,
 }
 
-/// Sample counts after each pass: 1, 2, 4, … doubling, and `spp` last.
-pub fn pass_ends(spp: u32) -> Vec<u32> {
-    let mut ends: Vec<u32> =
-        std::iter::successors(Some(1u32), |&n| n.checked_mul(2)).take_while(|&n| n < spp).collect();
-    ends.push(spp);
-    ends
-}
-
 /// Writes the rows as CSV, atomically.
 pub fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
     let mut csv = String::from("seconds,spp,mse,rel_mse\n");
@@ -126,17 +118,4 @@ fn panel<DB: DrawingBackend>(
         .label_font(("sans-serif", 13))
         .draw()?;
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn passes_double_up_to_the_sample_count() {
-        assert_eq!(pass_ends(1), [1]);
-        assert_eq!(pass_ends(8), [1, 2, 4, 8]);
-        assert_eq!(pass_ends(12), [1, 2, 4, 8, 12]);
-        assert_eq!(pass_ends(0), [0]);
-    }
 }

@@ -12,9 +12,8 @@ use anyhow::{bail, Context, Result};
 use args::{Cli, Command, InfoArgs, LightSamplerArg, RenderArgs, SamplerArg, SceneArgs, StrategyArg};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use lightpath::film::Film;
-use lightpath::render::{render_samples, RenderStats};
-use lightpath::scene::{LightDesc, LightSampler, SamplerKind, Scene, SceneDesc, Strategy};
+use lightpath::render::{render_progressive, Pass, Progressive, Schedule, Stop};
+use lightpath::scene::{LightDesc, LightSampler, SampleClamp, SamplerKind, Scene, SceneDesc, Strategy};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -120,6 +119,21 @@ fn apply_overrides(desc: &mut SceneDesc, args: &RenderArgs) -> Result<()> {
         StrategyArg::Light => Strategy::LightOnly,
         StrategyArg::Bsdf => Strategy::BsdfOnly,
     };
+    for (name, value) in [
+        ("--clamp-direct", args.clamp_direct.map(f64::from)),
+        ("--clamp-indirect", args.clamp_indirect.map(f64::from)),
+        ("--noise-threshold", args.noise_threshold),
+        ("--time", args.time_budget),
+        ("--reject-outliers", args.reject_outliers),
+    ] {
+        if value.is_some_and(|v| !(v > 0.0 && v.is_finite())) {
+            bail!("{name} must be a finite number > 0, found {}", value.unwrap_or_default());
+        }
+    }
+    if args.min_spp == 0 {
+        bail!("--min-spp must be at least 1");
+    }
+    desc.integrator.clamp = SampleClamp { direct: args.clamp_direct, indirect: args.clamp_indirect };
     if let Some(rule) = args.light_sampler {
         desc.integrator.light_sampler = match rule {
             LightSamplerArg::Power => LightSampler::Power,
@@ -169,34 +183,44 @@ fn render(args: RenderArgs) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().context("starting worker threads")?;
     ctrlc::set_handler(|| CANCEL.store(true, Ordering::Relaxed)).context("installing the Ctrl-C handler")?;
 
-    // One pass, or doubling passes measured against the reference, into one film.
-    let pass_ends = if args.convergence.is_some() { convergence::pass_ends(spp) } else { vec![spp] };
-    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(h as u64 * pass_ends.len() as u64) };
+    // One pass, or passes of doubling size into one film: for the convergence curve (from 1
+    // spp), adaptive sampling (from --min-spp) or a time budget.
+    let first_pass = if args.convergence.is_some() || (args.time_budget.is_some() && args.noise_threshold.is_none()) {
+        1
+    } else if args.noise_threshold.is_some() {
+        args.min_spp
+    } else {
+        spp
+    };
+    let schedule = Schedule {
+        spp,
+        first_pass,
+        noise_threshold: args.noise_threshold,
+        min_spp: args.min_spp,
+        time_budget: args.time_budget,
+    };
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(h as u64) };
     bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} rows, eta {eta}")
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} rows {msg}, eta {eta}")
             .expect("constant progress template"),
     );
-    let mut film = Film::new(w, h);
-    let (mut stats, mut seconds, mut rows) = (RenderStats::default(), 0.0, Vec::new());
-    let mut done = 0;
-    for &end in &pass_ends {
-        let start = Instant::now();
-        let pass = pool.install(|| render_samples(&scene, &mut film, done..end, &|| bar.inc(1), &CANCEL));
-        seconds += start.elapsed().as_secs_f64();
-        let Some(pass) = pass else {
-            bar.finish_and_clear();
-            bail!("render interrupted; no output was written");
-        };
-        stats = stats.merge(pass);
-        done = end;
+    let mut rows = Vec::new();
+    let mut on_pass = |pass: &Pass| {
+        bar.set_position(0);
+        bar.set_message(format!("of the pass after {} spp", pass.spp));
         if let (Some(reference), true) = (&reference, args.convergence.is_some()) {
-            let image = film.develop();
+            let image = pass.film.develop();
             let (mse, rel_mse) =
                 (lightpath::metrics::mse(&image, reference), lightpath::metrics::rel_mse(&image, reference));
-            rows.push(convergence::Row { seconds, spp: end, mse, rel_mse });
+            rows.push(convergence::Row { seconds: pass.seconds, spp: pass.spp, mse, rel_mse });
         }
-    }
+    };
+    let rendered = pool.install(|| render_progressive(&scene, &schedule, &|| bar.inc(1), &CANCEL, &mut on_pass));
     bar.finish_and_clear();
+    let Some(Progressive { mut film, stats, seconds, passes, stop, .. }) = rendered else {
+        bail!("render interrupted; no output was written");
+    };
+    let outliers = args.reject_outliers.map(|k| film.reject_outliers(k));
 
     let image = film.develop();
     let variance = args.variance.then(|| film.variance());
@@ -222,12 +246,22 @@ fn render(args: RenderArgs) -> Result<()> {
         eprintln!("warning: {} samples were NaN or infinite and were dropped", stats.nan_samples);
     }
     let samples_per_second = stats.samples as f64 / seconds.max(1e-9);
+    let mean_spp = stats.samples as f64 / (w as f64 * h as f64);
     let rel_std_error = film.mean_relative_std_error();
     let errors =
         reference.as_ref().map(|r| (lightpath::metrics::mse(&image, r), lightpath::metrics::rel_mse(&image, r)));
+    let stop_name = match stop {
+        Stop::SampleLimit => "sample_limit",
+        Stop::Converged => "converged",
+        Stop::TimeBudget => "time_budget",
+    };
     if let Some(path) = &args.stats_json {
         let mut json = serde_json::json!({
             "spp": spp,
+            "mean_spp": mean_spp,
+            "samples": stats.samples,
+            "passes": passes,
+            "stop": stop_name,
             "sampler": scene.sampler.kind.name(),
             "width": w,
             "height": h,
@@ -240,10 +274,14 @@ fn render(args: RenderArgs) -> Result<()> {
             "threads": threads,
             "triangles": scene.triangle_count(),
             "mean_relative_std_error": rel_std_error,
+            "biased": biased,
         });
         if let Some((mse, rel_mse)) = errors {
             json["mse"] = mse.into();
             json["rel_mse"] = rel_mse.into();
+        }
+        if let Some(n) = outliers {
+            json["outliers_rejected"] = n.into();
         }
         output::write_json(path, &json)?;
     }
@@ -252,8 +290,21 @@ fn render(args: RenderArgs) -> Result<()> {
         names.extend([&args.convergence, &args.plot].into_iter().flatten().map(|p| p.display().to_string()));
         let against = errors
             .map_or(String::new(), |(mse, rel)| format!(", against the reference MSE {mse:.4e}, relMSE {rel:.4e}"));
+        let samples = match stop {
+            _ if passes == 1 => format!("{spp} spp"),
+            Stop::SampleLimit if mean_spp == spp as f64 => format!("{spp} spp in {passes} passes"),
+            Stop::SampleLimit => format!("a mean {mean_spp:.1} spp (at most {spp}) in {passes} passes"),
+            Stop::Converged => format!("a mean {mean_spp:.1} spp in {passes} passes, every tile below the threshold"),
+            Stop::TimeBudget => format!("a mean {mean_spp:.1} spp in {passes} passes, stopped by the time budget"),
+        };
+        let biased_note = if biased.is_empty() {
+            String::new()
+        } else {
+            let rejected = outliers.map_or(String::new(), |n| format!(", {n} outlier samples rejected"));
+            format!("; BIASED by {}{rejected}", biased.join(", "))
+        };
         eprintln!(
-            "loaded in {load_seconds:.2} s, built in {build_seconds:.2} s; rendered {w}×{h} at {spp} spp ({}) in {seconds:.2} s on {threads} threads: {:.2} Msamples/s, {:.2} Mrays/s, mean relative standard error {rel_std_error:.4}{against}; wrote {}",
+            "loaded in {load_seconds:.2} s, built in {build_seconds:.2} s; rendered {w}×{h} at {samples} ({}) in {seconds:.2} s on {threads} threads: {:.2} Msamples/s, {:.2} Mrays/s, mean relative standard error {rel_std_error:.4}{against}{biased_note}; wrote {}",
             scene.sampler.kind.name(),
             samples_per_second / 1e6,
             stats.rays_traced as f64 / seconds.max(1e-9) / 1e6,
@@ -263,10 +314,15 @@ fn render(args: RenderArgs) -> Result<()> {
     Ok(())
 }
 
-/// The options of this render that bias its estimate, for the `lightpath:biased` EXR
-/// attribute. None exist yet; sample clamping, when it comes, names itself here.
-fn biased_options(_args: &RenderArgs) -> Vec<String> {
-    Vec::new()
+/// The options of this render that bias its estimate, for the summary, the stats JSON and the
+/// `lightpath:biased` EXR attribute.
+fn biased_options(args: &RenderArgs) -> Vec<String> {
+    let options = [
+        ("clamp-direct", args.clamp_direct.map(f64::from)),
+        ("clamp-indirect", args.clamp_indirect.map(f64::from)),
+        ("reject-outliers", args.reject_outliers),
+    ];
+    options.into_iter().filter_map(|(name, v)| v.map(|v| format!("{name} {v}"))).collect()
 }
 
 /// The stem of default output files: the scene file's name, or `cornell`.

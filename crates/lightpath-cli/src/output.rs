@@ -6,8 +6,8 @@
 //! pixel-channel's unbiased per-sample variance s², so the pixel's standard error is
 //! `√(s²/n)`) and `sample_count` (u32, the samples n that reached the pixel), and the
 //! attributes `software` (`lightpath VERSION`), `lightpath:spp`, `lightpath:seed` and
-//! `lightpath:biased` (the options used that bias the estimate, such as a future sample
-//! clamp, comma-separated; empty text means the image is an unbiased estimate).
+//! `lightpath:biased` (the options used that bias the estimate, such as `clamp-direct 2`,
+//! comma-separated; empty text means the image is an unbiased estimate).
 
 use anyhow::{bail, Context, Result};
 use lightpath::film::Image;

@@ -266,3 +266,62 @@ fn convergence_is_recorded_and_plotted() {
     let out = lightpath(dir.path(), &["render", "--spp", "1", "--convergence", "x.csv"]);
     assert!(!out.status.success() && stderr(&out).contains("--reference"), "{}", stderr(&out));
 }
+
+/// The biased options name themselves in the summary, the stats JSON and the EXR's
+/// `lightpath:biased` attribute; adaptive sampling and time budgets report how they ended;
+/// invalid values are refused.
+#[test]
+fn biased_and_adaptive_options_are_reported() {
+    use exr::prelude::*;
+    let dir = tempfile::tempdir().unwrap();
+    let base = ["render", "--width", "16", "--height", "16", "--spp", "64", "-o", "a.exr", "--stats-json", "s.json"];
+    let run = |args: &[&str]| {
+        let out = lightpath(dir.path(), &[&base[..], args].concat());
+        assert!(out.status.success(), "{args:?}: {}", stderr(&out));
+        (stderr(&out), json(&dir.path().join("s.json")))
+    };
+    let (summary, stats) = run(&["--clamp-direct", "2", "--clamp-indirect", "0.5", "--reject-outliers", "5"]);
+    assert!(summary.contains("BIASED by clamp-direct 2, clamp-indirect 0.5, reject-outliers 5"), "{summary}");
+    assert_eq!(stats["biased"], serde_json::json!(["clamp-direct 2", "clamp-indirect 0.5", "reject-outliers 5"]));
+    assert!(stats["outliers_rejected"].as_u64().is_some());
+    let exr = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(dir.path().join("a.exr"))
+        .unwrap();
+    let biased = exr.layer_data.attributes.other.get(&Text::from("lightpath:biased")).cloned();
+    assert_eq!(biased, Some(AttributeValue::Text(Text::from("clamp-direct 2, clamp-indirect 0.5, reject-outliers 5"))));
+
+    let (summary, stats) = run(&["--noise-threshold", "1000", "--min-spp", "4"]);
+    assert!(!summary.contains("BIASED"), "{summary}");
+    assert_eq!(
+        (stats["stop"].as_str(), stats["passes"].as_u64(), stats["mean_spp"].as_f64()),
+        (Some("converged"), Some(1), Some(4.0))
+    );
+    let (_, stats) = run(&["--noise-threshold", "1e-9"]);
+    assert_eq!(
+        (stats["stop"].as_str(), stats["passes"].as_u64(), stats["samples"].as_u64()),
+        (Some("sample_limit"), Some(3), Some(64 * 256))
+    );
+    let (_, stats) = run(&["--time", "1e-9"]);
+    assert_eq!(
+        (stats["stop"].as_str(), stats["passes"].as_u64(), stats["mean_spp"].as_f64()),
+        (Some("time_budget"), Some(1), Some(1.0))
+    );
+
+    for (args, expect) in [
+        (&["--clamp-direct", "0"][..], "--clamp-direct must be a finite number > 0"),
+        (&["--clamp-indirect", "inf"], "--clamp-indirect must be a finite number > 0"),
+        (&["--noise-threshold", "-1"], "--noise-threshold must be a finite number > 0"),
+        (&["--time", "NaN"], "--time must be a finite number > 0"),
+        (&["--reject-outliers", "0"], "--reject-outliers must be a finite number > 0"),
+        (&["--noise-threshold", "0.1", "--min-spp", "0"], "--min-spp must be at least 1"),
+    ] {
+        let out = lightpath(dir.path(), &[&base[..], args].concat());
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&out).contains(expect), "{args:?}: {}", stderr(&out));
+    }
+}

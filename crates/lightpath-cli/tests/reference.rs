@@ -5,8 +5,8 @@
 mod common;
 
 use common::*;
-use lightpath::stats::z_test;
 use lightpath::scene::SamplerKind;
+use lightpath::stats::z_test;
 
 /// Renders `shared/references/<case>/scene.xml` at its own resolution with `spp` samples and
 /// `seed`, and asserts agreement with Mitsuba 3's mean and per-sample variance by the

@@ -54,11 +54,11 @@
 
 use crate::error::{LoadError, Location, Result};
 use glam::{DMat4, DVec3, Mat4, Vec3};
+use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, Parameterization, Projection,
     SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
 };
-use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::texture::Texture;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

@@ -124,21 +124,29 @@ impl ZTest {
 /// per-sample variance by the per-pixel criterion and the tile and image-mean tests. The
 /// three images must have the same size.
 pub fn z_test(image: &Image, reference: &Image, ref_var: &Image, spp: u32) -> ZTest {
+    z_test_with_counts(image, reference, ref_var, &vec![spp; image.data.len()])
+}
+
+/// [`z_test`] for an image whose pixels are means of different sample counts (adaptive
+/// sampling): pixel `i` is a mean of `counts[i]` samples, so its variance is the reference's
+/// per-sample variance over `counts[i]`.
+pub fn z_test_with_counts(image: &Image, reference: &Image, ref_var: &Image, counts: &[u32]) -> ZTest {
     assert!(
         (image.width, image.height) == (reference.width, reference.height)
-            && (image.width, image.height) == (ref_var.width, ref_var.height),
+            && (image.width, image.height) == (ref_var.width, ref_var.height)
+            && counts.len() == image.data.len(),
         "z-test images differ in size"
     );
     let (width, height) = (image.width as usize, image.height as usize);
-    let n = spp as f64;
     let diff = |i: usize, c: usize| image.data[i][c] as f64 - reference.data[i][c] as f64;
-    let var = |i: usize, c: usize| (ref_var.data[i][c] as f64).max(Z_TEST_VARIANCE_FLOOR);
+    // The variance of pixel i's mean.
+    let var = |i: usize, c: usize| (ref_var.data[i][c] as f64).max(Z_TEST_VARIANCE_FLOOR) / counts[i].max(1) as f64;
 
     // Mitsuba's per-pixel criterion.
     let alpha = sidak_alpha(Z_TEST_SIGNIFICANCE, width * height);
     let pass = (0..width * height)
         .flat_map(|i| (0..3).map(move |c| (i, c)))
-        .filter(|&(i, c)| p_value(diff(i, c).abs() * (n / var(i, c)).sqrt()) > alpha)
+        .filter(|&(i, c)| p_value(diff(i, c).abs() / var(i, c).sqrt()) > alpha)
         .count();
 
     // Tile means: a sum of independent pixel errors has the summed variance.
@@ -157,7 +165,7 @@ pub fn z_test(image: &Image, reference: &Image, ref_var: &Image, spp: u32) -> ZT
                         v += var(y * width + x, c);
                     }
                 }
-                if p_value(d.abs() / (v / n).sqrt()) <= tile_alpha {
+                if p_value(d.abs() / v.sqrt()) <= tile_alpha {
                     failed_tiles += 1;
                 }
             }
@@ -167,7 +175,7 @@ pub fn z_test(image: &Image, reference: &Image, ref_var: &Image, spp: u32) -> ZT
     let image_z = std::array::from_fn(|c| {
         let d: f64 = (0..width * height).map(|i| diff(i, c)).sum();
         let v: f64 = (0..width * height).map(|i| var(i, c)).sum();
-        d.abs() / (v / n).sqrt()
+        d.abs() / v.sqrt()
     });
     ZTest { pixel_pass_fraction: pass as f64 / (3 * width * height) as f64, failed_tiles, tiles, image_z }
 }

@@ -16,6 +16,8 @@ pub struct Pixel {
     pub sum_sq: [f64; 3],
     /// Number of finite samples added.
     pub count: u32,
+    /// The sample of largest luminance, for outlier rejection.
+    pub brightest: Rgb,
 }
 
 impl Pixel {
@@ -26,7 +28,33 @@ impl Pixel {
             self.sum[c] += x;
             self.sum_sq[c] += x * x;
         }
+        if self.count == 0 || v.luminance() > self.brightest.luminance() {
+            self.brightest = v;
+        }
         self.count += 1;
+    }
+
+    /// Outlier rejection: removes the pixel's brightest sample if, in some channel, it lies
+    /// more than `k` standard deviations of the pixel's other samples above their mean (it
+    /// needs at least 4 samples, so that 3 others give a spread). Returns whether it did.
+    /// This is a biased estimator (a rare bright path is real light), opt-in.
+    pub fn reject_outlier(&mut self, k: f64) -> bool {
+        if self.count < 4 {
+            return false;
+        }
+        let b = self.brightest.to_array().map(|x| x as f64);
+        let mut others = *self;
+        for (c, b) in b.iter().enumerate() {
+            others.sum[c] -= b;
+            others.sum_sq[c] -= b * b;
+        }
+        others.count -= 1;
+        let (mean, var) = (others.mean(), others.variance());
+        if (0..3).any(|c| b[c] - mean[c] > k * var[c].sqrt()) {
+            *self = others;
+            return true;
+        }
+        false
     }
     /// The sample mean (0 without samples).
     pub fn mean(&self) -> [f64; 3] {
@@ -40,6 +68,13 @@ impl Pixel {
         }
         let n = self.count as f64;
         std::array::from_fn(|c| ((self.sum_sq[c] - self.sum[c] * self.sum[c] / n) / (n - 1.0)).max(0.0))
+    }
+    /// The standard error of the pixel's mean relative to the mean, averaged over channels:
+    /// σ/(√n·max(|mean|, 10⁻³)), σ the per-sample standard deviation and n the sample count
+    /// (the floor keeps black pixels finite; fewer than 2 samples give 0).
+    pub fn relative_std_error(&self) -> f64 {
+        let (m, v, n) = (self.mean(), self.variance(), self.count.max(1) as f64);
+        (0..3).map(|c| (v[c] / n).sqrt() / m[c].abs().max(1e-3)).sum::<f64>() / 3.0
     }
 }
 
@@ -89,18 +124,15 @@ impl Film {
     pub fn variance(&self) -> Image {
         self.develop_with(Pixel::variance)
     }
-    /// The mean relative standard error of the image: over pixels and channels, the mean of
-    /// the pixel mean's standard error relative to the mean, σ/(√n·max(|mean|, 10⁻³)) (σ the
-    /// per-sample standard deviation, n the sample count; the floor keeps black pixels finite,
-    /// and a pixel of fewer than 2 samples counts 0). It estimates the noise left in the image
-    /// from the render's own samples, without a reference, and falls as 1/√spp.
+    /// [`Pixel::reject_outlier`] on every pixel; returns the number of samples removed.
+    pub fn reject_outliers(&mut self, k: f64) -> u64 {
+        self.pixels.iter_mut().map(|p| p.reject_outlier(k) as u64).sum()
+    }
+    /// The mean relative standard error of the image: the mean over pixels of
+    /// [`Pixel::relative_std_error`]. It estimates the noise left in the image from the
+    /// render's own samples, without a reference, and falls as 1/√spp.
     pub fn mean_relative_std_error(&self) -> f64 {
-        let mut total = 0.0;
-        for p in &self.pixels {
-            let (m, v, n) = (p.mean(), p.variance(), p.count.max(1) as f64);
-            total += (0..3).map(|c| (v[c] / n).sqrt() / m[c].abs().max(1e-3)).sum::<f64>() / 3.0;
-        }
-        total / self.pixels.len().max(1) as f64
+        self.pixels.iter().map(Pixel::relative_std_error).sum::<f64>() / self.pixels.len().max(1) as f64
     }
 }
 
@@ -117,5 +149,28 @@ mod tests {
         film.pixels[0].add(Rgb::splat(3.0));
         film.pixels[1].add(Rgb::splat(5.0));
         assert_eq!(film.mean_relative_std_error(), 0.25);
+    }
+
+    #[test]
+    fn only_an_extreme_brightest_sample_is_rejected() {
+        // Others 1, 2, 3 (mean 2, standard deviation 1): 9 is 7σ above, 4.5 is 2.5σ.
+        let pixel = |last: f32| {
+            let mut p = Pixel::default();
+            for v in [1.0, last, 2.0, 3.0] {
+                p.add(Rgb::splat(v));
+            }
+            p
+        };
+        let mut p = pixel(9.0);
+        assert!(!p.clone().reject_outlier(8.0));
+        assert!(p.reject_outlier(6.0));
+        assert_eq!((p.count, p.mean(), p.variance()), (3, [2.0; 3], [1.0; 3]));
+        assert!(!pixel(4.5).reject_outlier(3.0) && pixel(4.5).reject_outlier(2.0));
+        // Three samples give no spread to judge by.
+        let mut few = Pixel::default();
+        for v in [1.0, 1.0, 100.0] {
+            few.add(Rgb::splat(v));
+        }
+        assert!(!few.reject_outlier(1.0));
     }
 }

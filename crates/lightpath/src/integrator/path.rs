@@ -19,7 +19,7 @@ use crate::math::{Ray, Vec3};
 use crate::medium::Absorber;
 use crate::sampler::SampleStream;
 use crate::sampling::power_heuristic;
-use crate::scene::{IntegratorDesc, Scene, Strategy};
+use crate::scene::{IntegratorDesc, SampleClamp, Scene, Strategy};
 
 /// Camera paths carry radiance.
 const MODE: TransportMode = TransportMode::Radiance;
@@ -56,6 +56,7 @@ pub struct PathIntegrator {
     rr_depth: u32,
     strategy: Strategy,
     hide_emitters: bool,
+    clamp: SampleClamp,
 }
 
 impl PathIntegrator {
@@ -66,6 +67,7 @@ impl PathIntegrator {
             rr_depth: desc.rr_depth,
             strategy: desc.strategy,
             hide_emitters: desc.hide_emitters,
+            clamp: desc.clamp,
         }
     }
 
@@ -110,7 +112,7 @@ impl PathIntegrator {
                 if let Some((id, env)) = scene.environment() {
                     if !(self.hide_emitters && depth == 0) {
                         let w = self.emission_weight(&prev, || scene.light_pmf(id) * env.pdf_le(ray.d));
-                        radiance += throughput * env.le(ray.d) * w;
+                        radiance += self.clamp.apply(throughput * env.le(ray.d) * w, depth);
                     }
                 }
                 break;
@@ -124,7 +126,7 @@ impl PathIntegrator {
                 if !le.is_black() {
                     let w = self
                         .emission_weight(&prev, || scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric));
-                    radiance += throughput * le * w;
+                    radiance += self.clamp.apply(throughput * le * w, depth);
                 }
             }
 
@@ -140,7 +142,8 @@ impl PathIntegrator {
 
             // ---- 4. Next-event estimation: sample a light, trace a shadow ray ----
             if self.strategy != Strategy::BsdfOnly && bsdf.flags().has_non_specular() {
-                radiance += throughput * self.sample_direct(scene, &hit, &bsdf, wo, &u, medium, stats);
+                let direct = throughput * self.sample_direct(scene, &hit, &bsdf, wo, &u, medium, stats);
+                radiance += self.clamp.apply(direct, depth + 1);
             }
 
             // The BSDF sample of step 6, drawn before roulette (its random numbers are already

@@ -192,6 +192,32 @@ pub struct IntegratorDesc {
     pub hide_emitters: bool,
     /// How next-event estimation picks a light.
     pub light_sampler: LightSampler,
+    /// Caps on single contributions: biased, off by default.
+    pub clamp: SampleClamp,
+}
+
+/// Firefly control by clamping (biased, so off unless asked for): each contribution a path
+/// adds, throughput × emitted radiance × MIS weight, is scaled down, hue kept, so that its
+/// largest channel is at most the cap. Direct light is what reaches the camera after at most
+/// one scattering (emitters seen directly, and light at the first hit); indirect is the rest.
+/// Blender Cycles' `clamp_direct` and `clamp_indirect` draw the same line.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SampleClamp {
+    /// Cap on direct contributions.
+    pub direct: Option<f32>,
+    /// Cap on indirect contributions.
+    pub indirect: Option<f32>,
+}
+
+impl SampleClamp {
+    /// `contribution` capped as light that scattered `scatterings` times.
+    pub fn apply(&self, contribution: Rgb, scatterings: u32) -> Rgb {
+        let cap = if scatterings <= 1 { self.direct } else { self.indirect };
+        match cap {
+            Some(cap) if contribution.max_component() > cap => contribution * (cap / contribution.max_component()),
+            _ => contribution,
+        }
+    }
 }
 
 impl Default for IntegratorDesc {
@@ -202,6 +228,7 @@ impl Default for IntegratorDesc {
             strategy: Strategy::Mis,
             hide_emitters: false,
             light_sampler: LightSampler::Power,
+            clamp: SampleClamp::default(),
         }
     }
 }

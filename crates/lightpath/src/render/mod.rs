@@ -15,6 +15,10 @@ use rayon::prelude::*;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+mod progressive;
+
+pub use progressive::{render_progressive, Pass, Progressive, Schedule, Stop, TileMask, TILE};
+
 /// What a render did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RenderStats {
@@ -56,6 +60,19 @@ pub fn render_samples(
     on_row: &(dyn Fn() + Sync),
     cancel: &AtomicBool,
 ) -> Option<RenderStats> {
+    render_pass(scene, film, indices, None, on_row, cancel)
+}
+
+/// [`render_samples`] for the pixels of the tiles `mask` keeps active (all, without a mask):
+/// the others receive no samples.
+pub fn render_pass(
+    scene: &Scene,
+    film: &mut Film,
+    indices: Range<u32>,
+    mask: Option<&TileMask>,
+    on_row: &(dyn Fn() + Sync),
+    cancel: &AtomicBool,
+) -> Option<RenderStats> {
     let width = scene.film.width;
     assert_eq!((film.width, film.height), (width, scene.film.height), "film of another size");
     let integrator = PathIntegrator::new(&scene.integrator);
@@ -71,6 +88,9 @@ pub fn render_samples(
             }
             for (x, pixel) in row.iter_mut().enumerate() {
                 let p = UVec2::new(x as u32, y as u32);
+                if mask.is_some_and(|m| !m.is_active(p)) {
+                    continue;
+                }
                 render_pixel(scene, &integrator, &sampler, p, indices.clone(), pixel, &mut stats);
             }
             on_row();
