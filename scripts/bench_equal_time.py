@@ -1,13 +1,19 @@
 #!/usr/bin/env python3
-"""Samples per second and equal-time error, lightpath against Mitsuba 3 (scalar_rgb, llvm_ad_rgb), on
+"""Equal-time error, lightpath against Mitsuba 3 (llvm_ad_rgb, and scalar_rgb with --scalar), on
 Mitsuba reference scenes at their own resolution, in one run.
 
-    python3 scripts/bench_equal_time.py [--scenes veach_mis envmap] [--seconds 10] [--threads 2]
-        [--peers-python ../peers/venv/bin/python]
+    python3 scripts/bench_equal_time.py [--scenes cornell veach_mis envmap] [--seconds 10]
+        [--threads 2] [--scalar] [--peers-python ../peers/venv/bin/python]
 
-For each scene and renderer: a short render measures samples per second; then each renderer renders
-with the spp that fills --seconds at that rate, and the image's relMSE against the scene's 32k-spp
-Mitsuba reference (`../shared/tools/imgcompare.py relmse`) is printed with the ratios.
+Every renderer gets the same time budget: lightpath `render --time S` (it stops on the pass
+boundary the budget allows), Mitsuba `../shared/tools/mitsuba_render.py --time S` (passes of 16 spp
+until S seconds are spent, after an untimed JIT warm-up; it may overshoot by part of a pass).
+lightpath renders twice: with the sampler the scene file names (what `lightpath render scene.xml`
+does) and with zsobol. Its --spp cap is the power of two above what a 1-second probe predicts
+for 1.5 S, so the budget, not the cap, ends the render. relMSE is against the scene's 32k-spp
+Mitsuba reference (`../shared/tools/imgcompare.py relmse`). Because the times are not exactly
+equal, the table also gives relMSE × seconds (the inverse of efficiency; a 1/N estimator's
+relMSE × time is constant), and the ratios of both to Mitsuba llvm_ad_rgb's.
 """
 import argparse
 import json
@@ -21,18 +27,20 @@ TOOLS = os.path.join(SHARED, "tools")
 ENV = dict(os.environ, DRJIT_LIBLLVM_PATH="/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1")
 
 
-def lightpath(exe, scene, spp, threads, out):
+def lightpath(exe, scene, threads, out, extra):
     stats = out + ".json"
-    subprocess.run([exe, "render", scene, "--spp", str(spp), "--threads", str(threads), "--out", out,
-                    "--stats-json", stats, "--quiet"], check=True)
-    return json.load(open(stats))["samples_per_second"]
+    subprocess.run([exe, "render", scene, "--threads", str(threads), "--out", out, "--stats-json", stats,
+                    "--quiet"] + extra, check=True)
+    s = json.load(open(stats))
+    return s["seconds"], s["mean_spp"]
 
 
-def mitsuba(py, variant, scene, spp, threads, out, res):
+def mitsuba(py, variant, scene, seconds, threads, out, res):
     r = subprocess.run([py, os.path.join(TOOLS, "mitsuba_render.py"), scene, "--out", out, "--variant", variant,
-                        "--spp", str(spp), "--resx", str(res[0]), "--resy", str(res[1]), "--threads", str(threads)],
-                       check=True, capture_output=True, text=True, env=ENV)
-    return json.loads([l for l in r.stdout.splitlines() if l.startswith("{")][-1])["samples_per_second"]
+                        "--spp", "16", "--time", str(seconds), "--resx", str(res[0]), "--resy", str(res[1]),
+                        "--threads", str(threads)], check=True, capture_output=True, text=True, env=ENV)
+    s = json.loads([l for l in r.stdout.splitlines() if l.startswith("{")][-1])
+    return s["seconds"], s["spp"]
 
 
 def relmse(py, img, ref):
@@ -43,9 +51,10 @@ def relmse(py, img, ref):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--scenes", nargs="+", default=["veach_mis", "envmap"])
+    ap.add_argument("--scenes", nargs="+", default=["cornell", "veach_mis", "envmap"])
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--scalar", action="store_true", help="also Mitsuba scalar_rgb")
     ap.add_argument("--peers-python", default=os.path.join(ROOT, "..", "peers", "venv", "bin", "python"))
     a = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "-q"], check=True, cwd=ROOT)
@@ -57,26 +66,29 @@ def main():
             scene, ref = os.path.join(folder, "scene.xml"), os.path.join(folder, "ref.exr")
             meta = json.load(open(os.path.join(folder, "ref.json")))
             res = (meta["width"], meta["height"])
-            pixels = res[0] * res[1]
+            probe = os.path.join(tmp, "probe.exr")
+            secs, spp = lightpath(exe, scene, a.threads, probe, ["--spp", "1048576", "--time", "1"])
+            cap = 1 << max(0, int(spp * 1.5 * a.seconds / secs) - 1).bit_length()
+            budget = ["--spp", str(cap), "--time", str(a.seconds)]
             renderers = {
-                "lightpath": lambda spp, out: lightpath(exe, scene, spp, a.threads, out),
-                "mitsuba scalar_rgb": lambda spp, out: mitsuba(py, "scalar_rgb", scene, spp, a.threads, out, res),
-                "mitsuba llvm_ad_rgb": lambda spp, out: mitsuba(py, "llvm_ad_rgb", scene, spp, a.threads, out, res),
+                "lightpath (file's sampler)": lambda out: lightpath(exe, scene, a.threads, out, budget),
+                "lightpath --sampler zsobol": lambda out: lightpath(exe, scene, a.threads, out,
+                                                                    budget + ["--sampler", "zsobol"]),
+                "mitsuba llvm_ad_rgb": lambda out: mitsuba(py, "llvm_ad_rgb", scene, a.seconds, a.threads, out, res),
             }
+            if a.scalar:
+                renderers["mitsuba scalar_rgb"] = lambda out: mitsuba(py, "scalar_rgb", scene, a.seconds, a.threads,
+                                                                      out, res)
             rows = {}
             for label, render in renderers.items():
-                out = os.path.join(tmp, label.replace(" ", "_") + ".exr")
-                # The rate from a render of about a second (at least 16 spp; the JIT warms up in it).
-                rate = render(16, out)
-                rate = max(rate, render(max(16, int(rate / pixels)), out))
-                spp = max(1, int(rate * a.seconds / pixels))
-                render(spp, out)
-                rows[label] = (rate, spp, relmse(py, out, ref))
-            print(f"scene {name} {res[0]}x{res[1]}, {a.threads} threads, equal time {a.seconds:g} s")
-            lp_rate, _, lp_err = rows["lightpath"]
-            for label, (rate, spp, err) in rows.items():
-                print(f"  {label:22s} {rate / 1e6:7.3f} Msamples/s ({lp_rate / rate:4.2f}x)   {spp:6d} spp   "
-                      f"relMSE {err:.5f} (lightpath / this {lp_err / err:4.2f})")
+                out = os.path.join(tmp, label.replace(" ", "_").replace("'", "") + ".exr")
+                secs, spp = render(out)
+                rows[label] = (secs, spp, relmse(py, out, ref))
+            print(f"scene {name} {res[0]}x{res[1]}, {a.threads} threads, budget {a.seconds:g} s")
+            m_secs, _, m_err = rows["mitsuba llvm_ad_rgb"]
+            for label, (secs, spp, err) in rows.items():
+                print(f"  {label:28s} {secs:6.2f} s {spp:8.1f} spp   relMSE {err:.6f} ({err / m_err:4.2f}x llvm)   "
+                      f"relMSE*s {err * secs:.6f} ({err * secs / (m_err * m_secs):4.2f}x llvm)")
 
 
 if __name__ == "__main__":
