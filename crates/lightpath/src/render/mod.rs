@@ -111,8 +111,9 @@ fn render_pixel(
 ) {
     let mut path_stats = PathStats::default();
     stats.samples += indices.len() as u64;
+    let mut stream = sampler.stream(p, indices.start);
     for index in indices {
-        let mut stream = sampler.stream(p, index);
+        stream.restart(sampler, p, index);
         let u = CameraSamples::draw(&mut stream);
         let (offset, weight) = scene.filter.sample(u.film);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;

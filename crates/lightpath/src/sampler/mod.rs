@@ -97,6 +97,20 @@ impl Sampler {
     }
 }
 
+impl SampleStream {
+    /// Makes this the stream of sample `index` of the same pixel, as [`Sampler::stream`] would
+    /// give it, keeping the work that depends only on the pixel (ZSobol's).
+    pub fn restart(&mut self, sampler: &Sampler, pixel: UVec2, index: u32) {
+        match &mut self.state {
+            State::ZSobol(s) => {
+                s.restart(index);
+                self.dim = 0;
+            }
+            _ => *self = sampler.stream(pixel, index),
+        }
+    }
+}
+
 /// The largest sample count: stratified draws need strata at least one 2⁻²⁴ step wide.
 pub const MAX_SPP: u32 = 1 << 24;
 

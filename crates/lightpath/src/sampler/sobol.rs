@@ -67,25 +67,55 @@ const BYTES_1: [[u32; 256]; 4] = {
     t
 };
 
-/// Dimension `dim` (0 or 1) of Sobol' point `index`, as a 32-bit fraction. Only the low 32
-/// bits of the index matter: higher ones select columns below 2⁻³².
-pub fn sobol_sample(index: u64, dim: usize) -> u32 {
+/// [`BYTES_1`] with every entry's bits reversed: the xor of reversed columns is the reversed
+/// product, and the scramble works on reversed fractions.
+const BYTES_1_REVERSED: [[u32; 256]; 4] = {
+    let mut t = BYTES_1;
+    let mut b = 0;
+    while b < 4 {
+        let mut x = 0;
+        while x < 256 {
+            t[b][x] = t[b][x].reverse_bits();
+            x += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// Dimension `dim` (0 or 1) of Sobol' point `index` as a 32-bit fraction with its bits
+/// reversed (dimension 0's reversed is the index itself). Only the low 32 bits of the index
+/// matter: higher ones select columns below 2⁻³².
+fn sobol_reversed(index: u64, dim: usize) -> u32 {
     let i = index as u32;
     match dim {
-        0 => i.reverse_bits(),
-        1 => (0..4).fold(0, |v, b| v ^ BYTES_1[b][((i >> (8 * b)) & 0xff) as usize]),
+        0 => i,
+        1 => (0..4).fold(0, |v, b| v ^ BYTES_1_REVERSED[b][((i >> (8 * b)) & 0xff) as usize]),
         _ => unreachable!("only the first two Sobol' dimensions are tabulated"),
     }
 }
 
+/// Dimension `dim` (0 or 1) of Sobol' point `index`, as a 32-bit fraction.
+#[cfg(test)]
+pub fn sobol_sample(index: u64, dim: usize) -> u32 {
+    sobol_reversed(index, dim).reverse_bits()
+}
+
 /// An Owen scramble of the 32-bit fraction `v` chosen by `seed`: each bit is flipped by a hash
 /// of the bits above it, so the map is a nested uniform-style permutation of the elementary
-/// intervals and keeps every (0, m, 2)-net a net. The hash is Laine and Karras's in bit-reversed
-/// form (B. Burley 2020, "Practical Hash-based Owen Scrambling", JCGT 9(4)) with N. Vegdahl's
-/// better-mixing constants ("Building a Better LK Hash", 2021): in reversed order a bit may only
-/// depend on lower ones, which multiplication by an even number and addition respect.
+/// intervals and keeps every (0, m, 2)-net a net.
+#[cfg(test)]
 pub fn owen_scramble(v: u32, seed: u32) -> u32 {
-    let mut x = v.reverse_bits();
+    owen_scramble_reversed(v.reverse_bits(), seed)
+}
+
+/// The Owen scramble of the fraction whose reversed bits are `x`, in normal bit order. The hash
+/// is Laine and Karras's in bit-reversed form (B. Burley 2020, "Practical Hash-based Owen
+/// Scrambling", JCGT 9(4)) with N. Vegdahl's better-mixing constants ("Building a Better LK
+/// Hash", 2021): in reversed order a bit may only depend on lower ones, which multiplication by
+/// an even number and addition respect. Taking the input reversed saves the two reversals of
+/// the Sobol' value (dimension 0 is a reversal itself, dimension 1 has reversed tables).
+fn owen_scramble_reversed(mut x: u32, seed: u32) -> u32 {
     x ^= x.wrapping_mul(0x3d20_adea);
     x = x.wrapping_add(seed);
     x = x.wrapping_mul((seed >> 16) | 1);
@@ -96,12 +126,13 @@ pub fn owen_scramble(v: u32, seed: u32) -> u32 {
 
 /// Dimension 0 of Sobol' point `index`, Owen-scrambled by the low half of `seeds`.
 pub fn scrambled_1d(index: u64, seeds: u64) -> f32 {
-    unit_f32(owen_scramble(sobol_sample(index, 0), seeds as u32))
+    unit_f32(owen_scramble_reversed(sobol_reversed(index, 0), seeds as u32))
 }
 
 /// Dimensions 0 and 1 of Sobol' point `index`, Owen-scrambled by the two halves of `seeds`.
 pub fn scrambled_2d(index: u64, seeds: u64) -> Vec2 {
-    Vec2::new(scrambled_1d(index, seeds), unit_f32(owen_scramble(sobol_sample(index, 1), (seeds >> 32) as u32)))
+    let y = owen_scramble_reversed(sobol_reversed(index, 1), (seeds >> 32) as u32);
+    Vec2::new(scrambled_1d(index, seeds), unit_f32(y))
 }
 
 /// Owen-scrambled Sobol' points for each pixel alone: every draw takes the pixel's samples from

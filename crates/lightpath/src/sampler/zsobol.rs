@@ -38,8 +38,28 @@ impl ZSobol {
     }
 
     pub fn stream(&self, pixel: UVec2, index: u32) -> Stream {
-        Stream { z: *self, morton: (morton2(pixel) << self.log2_spp) | index as u64 }
+        Stream {
+            z: *self,
+            morton: (morton2(pixel) << self.log2_spp) | index as u64,
+            cached: 0,
+            per_dim: Box::new([PerDim::default(); CACHED_DIMS]),
+        }
     }
+}
+
+/// Draws whose per-pixel work a stream keeps: enough for 18 bounces of the path tracer's
+/// layout (4 camera numbers, 7 per bounce).
+const CACHED_DIMS: usize = 128;
+
+/// What a draw's point needs that is the same for every sample of a pixel.
+#[derive(Clone, Copy, Debug, Default)]
+struct PerDim {
+    /// The draw's key for the digit permutations.
+    dim_key: u64,
+    /// The draw's Owen scramble seeds.
+    seeds: u64,
+    /// The permuted digits above the sample index: the pixel's block in this draw.
+    block: u64,
 }
 
 /// Interleaves the bits of x (even positions) and y (odd positions).
@@ -79,47 +99,88 @@ const PERMUTATIONS: [[u8; 4]; 24] = {
     table
 };
 
-/// One sample's state in [`ZSobol`].
+/// One sample's state in [`ZSobol`]. It keeps, per draw, the work that depends only on the
+/// pixel (the permutation of the Morton digits, the draw's keys), so that the pixel's further
+/// samples ([`Stream::restart`]) only permute the digits of their index.
 #[derive(Clone, Debug)]
 pub struct Stream {
     z: ZSobol,
     /// The unpermuted point number: Morton code of the pixel, then the sample index.
     morton: u64,
+    /// Bit `d` is set when `per_dim[d]` holds draw `d`'s values.
+    cached: u128,
+    /// Boxed, so that the other samplers' streams stay small.
+    per_dim: Box<[PerDim; CACHED_DIMS]>,
 }
 
 impl Stream {
-    /// The point number of this sample in draw `dim`: its base-4 digits permuted, each by a
-    /// hash of the digits above it. With an odd log2 spp the lowest bit is a digit of its own,
-    /// flipped by a hash likewise, so that a pixel's block stays aligned.
-    fn point(&self, dim: u32) -> u64 {
+    /// The stream of sample `index` of the same pixel, keeping the per-pixel work.
+    pub fn restart(&mut self, index: u32) {
+        self.morton = (self.morton >> self.z.log2_spp << self.z.log2_spp) | index as u64;
+    }
+
+    /// Draw `dim`'s per-pixel values, from the cache when it has them.
+    fn per_dim(&mut self, dim: u32) -> PerDim {
+        let d = dim as usize;
+        if d < CACHED_DIMS && self.cached >> d & 1 == 1 {
+            return self.per_dim[d];
+        }
         let dim_key = mix_bits(self.z.seed ^ mix_bits(((dim as u64) << 32) | 0x5a5a));
+        // The per-draw scramble seeds are the same for every pixel: the digit permutation
+        // alone tells pixels apart.
+        let seeds = mix_bits(self.z.seed ^ mix_bits(dim as u64 + 1));
+        let block = self.permute_digits(dim_key, self.first_block_digit(), self.z.digits);
+        let v = PerDim { dim_key, seeds, block };
+        if d < CACHED_DIMS {
+            self.per_dim[d] = v;
+            self.cached |= 1 << d;
+        }
+        v
+    }
+
+    /// The lowest digit wholly above the sample index bits: with an odd log2 spp the lowest
+    /// bit is a digit of its own, so digit `i` covers bits `2i − odd` and `2i − odd + 1`.
+    fn first_block_digit(&self) -> u32 {
+        let odd = self.z.log2_spp & 1;
+        (self.z.log2_spp + odd) / 2
+    }
+
+    /// Digits `from..to` of the point number permuted, each by one of the 24 permutations of
+    /// {0, 1, 2, 3} chosen by a hash of the digits above it and `dim_key`, in place.
+    fn permute_digits(&self, dim_key: u64, from: u32, to: u32) -> u64 {
         let odd = self.z.log2_spp & 1;
         let mut index = 0u64;
-        for i in odd..self.z.digits {
+        for i in from.max(odd)..to {
             let shift = 2 * i - odd;
             let digit = (self.morton >> shift) & 3;
             let above = self.morton >> (shift + 2);
             let p = ((mix_bits(above ^ dim_key) >> 32) * 24) >> 32; // uniform in 0..24
             index |= (PERMUTATIONS[p as usize][digit as usize] as u64) << shift;
         }
-        if odd == 1 {
-            index |= (self.morton & 1) ^ (mix_bits((self.morton >> 1) ^ dim_key) & 1);
-        }
         index
     }
 
-    /// The per-draw scramble seeds (two 32-bit halves), the same for every pixel: the digit
-    /// permutation alone tells pixels apart.
-    fn seeds(&self, dim: u32) -> u64 {
-        mix_bits(self.z.seed ^ mix_bits(dim as u64 + 1))
+    /// The point number of this sample in draw `dim` and the draw's scramble seeds: its base-4
+    /// digits permuted, each by a hash of the digits above it. With an odd log2 spp the lowest
+    /// bit is a digit of its own, flipped by a hash likewise, so that a pixel's block stays
+    /// aligned.
+    fn point(&mut self, dim: u32) -> (u64, u64) {
+        let d = self.per_dim(dim);
+        let mut index = d.block | self.permute_digits(d.dim_key, 0, self.first_block_digit());
+        if self.z.log2_spp & 1 == 1 {
+            index |= (self.morton & 1) ^ (mix_bits((self.morton >> 1) ^ d.dim_key) & 1);
+        }
+        (index, d.seeds)
     }
 
     pub fn get_1d(&mut self, dim: u32) -> f32 {
-        scrambled_1d(self.point(dim), self.seeds(dim))
+        let (index, seeds) = self.point(dim);
+        scrambled_1d(index, seeds)
     }
 
     pub fn get_2d(&mut self, dim: u32) -> Vec2 {
-        scrambled_2d(self.point(dim), self.seeds(dim))
+        let (index, seeds) = self.point(dim);
+        scrambled_2d(index, seeds)
     }
 }
 
@@ -148,6 +209,24 @@ mod tests {
         assert_eq!(morton2(UVec2::new(u32::MAX, 0)), 0x5555_5555_5555_5555);
     }
 
+    /// A restarted stream draws what a fresh one of the same sample does, whatever the draws
+    /// before it cached.
+    #[test]
+    fn restart_matches_a_fresh_stream() {
+        for spp in [1u32, 8, 32, 5] {
+            let z = ZSobol::new(spp, UVec2::new(37, 20), 3);
+            let pixel = UVec2::new(33, 17);
+            let mut reused = z.stream(pixel, 0);
+            for i in [0, spp - 1, spp / 2, 0] {
+                reused.restart(i);
+                let mut fresh = z.stream(pixel, i);
+                for dim in [0, 2, 5, 7, 200, 127, 2] {
+                    assert_eq!(reused.get_2d(dim), fresh.get_2d(dim), "spp {spp}, sample {i}, dim {dim}");
+                }
+            }
+        }
+    }
+
     /// The digit permutation is a bijection of point numbers: distinct (pixel, index) pairs of
     /// an image get distinct points in every draw, and a pixel's samples an aligned block.
     #[test]
@@ -160,9 +239,9 @@ mod tests {
                 for y in 0..5 {
                     for x in 0..6 {
                         let starts: Vec<u64> =
-                            (0..spp).map(|i| z.stream(UVec2::new(x, y), i).point(dim) / block).collect();
+                            (0..spp).map(|i| z.stream(UVec2::new(x, y), i).point(dim).0 / block).collect();
                         assert!(starts.iter().all(|&s| s == starts[0]), "spp {spp}: pixel ({x}, {y}) not in one block");
-                        points.extend((0..spp).map(|i| z.stream(UVec2::new(x, y), i).point(dim)));
+                        points.extend((0..spp).map(|i| z.stream(UVec2::new(x, y), i).point(dim).0));
                     }
                 }
                 let n = points.len();
