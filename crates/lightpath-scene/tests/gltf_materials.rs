@@ -217,6 +217,43 @@ fn textures_read_the_uv_set_they_name() {
     assert!(missing[0].contains("mesh 3"), "{missing:?}");
 }
 
+/// `COLOR_0` multiplies the base colour (factor times texture) at the hit, interpolated over
+/// the triangle; a primitive of the same material without it keeps the plain base colour, and
+/// a colour alpha below 1 gets a warning.
+#[test]
+fn vertex_colours_multiply_the_base_colour() {
+    let mut b = Buffers::default();
+    let [p, _, _, idx] = square(&mut b, false);
+    // Vertices at (0,0), (1,0), (1,1), (0,1): red, green, blue, white; alpha 0.5 on the last.
+    let colours = b.floats(&[1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.5], "VEC4");
+    let members = format!(
+        r#""scenes": [{{"nodes": [0, 1]}}],
+        "nodes": [{{"mesh": 0}}, {{"mesh": 1, "translation": [2, 0, 0]}}],
+        "materials": [{{"pbrMetallicRoughness": {{"baseColorFactor": [0.5, 0.5, 0.5, 1]}}}}],
+        "meshes": [
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "COLOR_0": {colours}}}, "indices": {idx}, "material": 0}}]}},
+            {{"primitives": [{{"attributes": {{"POSITION": {p}}}, "indices": {idx}, "material": 0}}]}}
+        ]"#
+    );
+    let loaded = load("vertex-colours", &members, &b, &[]);
+    let base = |x: f32, y: f32| {
+        let (_scene, hit, ctx) = hit_at(&loaded.desc, x, y);
+        let BsdfDesc::Principled(p) = &loaded.desc.shapes[hit.shape as usize].material.front else { panic!() };
+        p.base_color.eval(&ctx)
+    };
+    let close = |a: Rgb, e: Rgb| (a.r - e.r).abs() < 1e-5 && (a.g - e.g).abs() < 1e-5 && (a.b - e.b).abs() < 1e-5;
+    // On the diagonal from the red to the blue corner, inside the first triangle (barycentrics
+    // 0.25 red, 0.5 green, 0.25 blue), and on the square without colours.
+    for (x, y, expect) in
+        [(0.5, 0.5, Rgb::new(0.25, 0.0, 0.25)), (0.75, 0.25, Rgb::new(0.125, 0.25, 0.125)), (2.5, 0.5, Rgb::splat(0.5))]
+    {
+        let got = base(x, y);
+        assert!(close(got, expect), "at ({x}, {y}): {got:?}, expected {expect:?}");
+    }
+    assert!(loaded.warnings.iter().any(|w| w.contains("COLOR_0's alpha is not read")), "{:?}", loaded.warnings);
+    assert!(!loaded.warnings.iter().any(|w| w.contains("vertex colours are not read")), "{:?}", loaded.warnings);
+}
+
 /// The opacity of each alpha mode at texel centres of an RGBA texture whose alphas straddle
 /// the cutoff (127/255 < 0.5 ≤ 128/255), and the cases that need no mask.
 #[test]

@@ -9,7 +9,9 @@ use lightpath::bsdf::{PrincipledDesc, PrincipledThinDesc};
 use lightpath::color::Rgb;
 use lightpath::medium::Absorber;
 use lightpath::scene::{BsdfDesc, MaterialDesc};
-use lightpath::texture::{srgb_to_linear, BitmapTexture, FilterType, Texture, UvSet, UvTransform, WrapMode};
+use lightpath::texture::{
+    srgb_to_linear, BitmapTexture, FilterType, MeshAttribute, Product, Texture, UvSet, UvTransform, WrapMode,
+};
 use std::sync::Arc;
 
 /// What a glTF material becomes.
@@ -163,17 +165,18 @@ fn texel(image: &gltf::image::Data, stride: usize, i: usize, c: usize) -> f32 {
 
 impl Loader<'_> {
     /// The material of a primitive (`None`: glTF's default material), decoded once per
-    /// material.
-    pub(super) fn mapped_material(&mut self, m: &gltf::Material) -> Result<MappedMaterial> {
-        if let Some(done) = self.materials.get(&m.index()) {
+    /// material and per presence of the primitive's `COLOR_0`, which multiplies the base
+    /// colour.
+    pub(super) fn mapped_material(&mut self, m: &gltf::Material, vertex_colors: bool) -> Result<MappedMaterial> {
+        if let Some(done) = self.materials.get(&(m.index(), vertex_colors)) {
             return Ok(done.clone());
         }
-        let mapped = self.material(m)?;
-        self.materials.insert(m.index(), mapped.clone());
+        let mapped = self.material(m, vertex_colors)?;
+        self.materials.insert((m.index(), vertex_colors), mapped.clone());
         Ok(mapped)
     }
 
-    fn material(&mut self, m: &gltf::Material) -> Result<MappedMaterial> {
+    fn material(&mut self, m: &gltf::Material, vertex_colors: bool) -> Result<MappedMaterial> {
         self.reads_second_uv_set = false;
         let name = match (m.index(), m.name()) {
             (Some(i), Some(n)) => format!("material {i} ({n})"),
@@ -183,7 +186,11 @@ impl Loader<'_> {
         let pbr = m.pbr_metallic_roughness();
         let [r, g, b, alpha] = pbr.base_color_factor();
         let base_texture = pbr.base_color_texture().map(|t| TexRef::from_info(&t));
-        let base_color = self.texture_or(base_texture.as_ref(), Channels::SrgbColor, [r, g, b])?;
+        let mut base_color = self.texture_or(base_texture.as_ref(), Channels::SrgbColor, [r, g, b])?;
+        if vertex_colors {
+            let color = Texture::MeshAttribute { attribute: MeshAttribute::VertexColor, scale: 1.0 };
+            base_color = Texture::Product(Arc::new(Product { a: base_color, b: color }));
+        }
         let metal_rough = pbr.metallic_roughness_texture().map(|t| TexRef::from_info(&t));
         let metallic = self.texture_or(metal_rough.as_ref(), Channels::Linear(2), [pbr.metallic_factor(); 3])?;
         let roughness = self.texture_or(metal_rough.as_ref(), Channels::Linear(1), [pbr.roughness_factor(); 3])?;

@@ -9,7 +9,7 @@
 //!   the handedness w: the normal-map frame is (t, w·(n × t), n), as the spec defines the
 //!   bitangent). A normal-mapped primitive without tangents gets MikkTSpace tangents from
 //!   its normal texture's uv set (see `tangents`), as the spec asks, so mirrored texture
-//!   coordinates work; `COLOR_0` is not read;
+//!   coordinates work; `COLOR_0` multiplies the base colour (its alpha is not read);
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
@@ -172,7 +172,8 @@ struct Loader<'a> {
     /// Decoded textures.
     textures: HashMap<TextureKey, Texture>,
     /// Mapped materials by index (`None`: the default material).
-    materials: HashMap<Option<usize>, MappedMaterial>,
+    /// Decoded materials by (material index, whether the primitive has `COLOR_0`).
+    materials: HashMap<(Option<usize>, bool), MappedMaterial>,
     /// Whether a texture of the material being mapped reads `TEXCOORD_1`.
     reads_second_uv_set: bool,
 }
@@ -208,6 +209,7 @@ impl Primitive {
             normals: m.normals.as_ref().map(|ns| source.iter().map(|&v| ns[v as usize]).collect()),
             uvs: m.uvs.as_deref().map(copy),
             uvs1: m.uvs1.as_deref().map(copy),
+            vertex_colors: m.vertex_colors.as_ref().map(|cs| source.iter().map(|&v| cs[v as usize]).collect()),
             tangents: Some(tangents),
             ..Default::default()
         };
@@ -226,6 +228,7 @@ impl Primitive {
             normals: m.normals.as_ref().map(|ns| ns.iter().map(|&n| (normal_matrix * n).normalize_or_zero()).collect()),
             uvs: m.uvs.clone(),
             uvs1: m.uvs1.clone(),
+            vertex_colors: m.vertex_colors.clone(),
             tangents: m.tangents.as_ref().map(|ts| {
                 ts.iter()
                     .map(|t| world.transform_vector3(t.xyz()).normalize_or_zero().extend(t.w * handedness))
@@ -322,7 +325,7 @@ impl Loader<'_> {
                 mesh.name().or(node.name()).unwrap_or("unnamed")
             );
             let Some(mut primitive) = self.primitive(&prim, &name)? else { continue };
-            let mapped = self.mapped_material(&prim.material())?;
+            let mapped = self.mapped_material(&prim.material(), primitive.mesh.vertex_colors.is_some())?;
             if let Some(set) = mapped.normal_uv_set.filter(|_| primitive.mesh.tangents.is_none()) {
                 primitive.generate_tangents(set);
             }
@@ -389,6 +392,8 @@ impl Loader<'_> {
                 return Ok(None);
             }
         };
+        // COLOR_0 (linear, RGB or RGBA, float or normalised integers) multiplies the base colour.
+        let colors: Option<Vec<[f32; 4]>> = reader.read_colors(0).map(|c| c.into_rgba_f32().collect());
         let uv_set = |set: u32| reader.read_tex_coords(set).map(|t| t.into_f32().map(Vec2::from).collect::<Vec<_>>());
         let mesh = TriangleMesh {
             positions,
@@ -396,6 +401,7 @@ impl Loader<'_> {
             uvs: uv_set(0),
             uvs1: uv_set(1),
             tangents: reader.read_tangents().map(|ts| ts.map(Vec4::from).collect()),
+            vertex_colors: colors.as_ref().map(|cs| cs.iter().map(|&[r, g, b, _]| Rgb::new(r, g, b)).collect()),
             ..Default::default()
         };
         let lengths = [
@@ -403,15 +409,16 @@ impl Loader<'_> {
             mesh.uvs.as_ref().map(Vec::len),
             mesh.uvs1.as_ref().map(Vec::len),
             mesh.tangents.as_ref().map(Vec::len),
+            mesh.vertex_colors.as_ref().map(Vec::len),
         ];
         if lengths.iter().flatten().any(|&l| l != n as usize) {
             return Err(self.err(
                 ErrorKind::Invalid,
-                format!("{name}: attributes of different lengths (normals, uvs, uvs1, tangents: {lengths:?}; {n} positions)"),
+                format!("{name}: attributes of different lengths (normals, uvs, uvs1, tangents, colours: {lengths:?}; {n} positions)"),
             ));
         }
-        if reader.read_colors(0).is_some() {
-            self.warn(format!("{name}: COLOR_0 vertex colours are not read"));
+        if colors.as_ref().is_some_and(|cs| cs.iter().any(|c| c[3] != 1.0)) {
+            self.warn(format!("{name}: COLOR_0's alpha is not read (opacity comes from the material alone)"));
         }
         Ok(Some(Primitive { mesh, triangles }))
     }

@@ -85,7 +85,11 @@ pub(super) fn map_texture(t: &Texture, f: &dyn Fn(f32) -> f32) -> Option<Texture
             color1: map_texture(&c.color1, f)?,
             to_uv: c.to_uv,
         }))),
-        Texture::MeshAttribute { .. } | Texture::Scaled(_) | Texture::Mixed(_) | Texture::Threshold { .. } => None,
+        Texture::MeshAttribute { .. }
+        | Texture::Scaled(_)
+        | Texture::Mixed(_)
+        | Texture::Product(_)
+        | Texture::Threshold { .. } => None,
     }
 }
 

@@ -1,5 +1,6 @@
-//! Textures made of other textures: pbrt-v4's `scale` (a texture times a scalar texture) and
-//! `mix` (a linear interpolation of two textures by a scalar texture).
+//! Textures made of other textures: pbrt-v4's `scale` (a texture times a scalar texture),
+//! `mix` (a linear interpolation of two textures by a scalar texture), and the channel-wise
+//! product of two colour textures (glTF's base colour times `COLOR_0`).
 //!
 //! Semantics (pbrt-v4 `textures.h`, `ScaledTexture` and `MixTexture`): a colour lookup is
 //! `tex(p) · scale(p)` and `(1 − amount(p)) · tex1(p) + amount(p) · tex2(p)`, where `scale` and
@@ -17,6 +18,15 @@ pub struct Scaled {
     pub tex: Texture,
     /// The factor (scalar lookup).
     pub scale: Texture,
+}
+
+/// `a · b` channel by channel (glTF's base colour factor and texture times the vertex colour).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Product {
+    /// The first factor.
+    pub a: Texture,
+    /// The second factor.
+    pub b: Texture,
 }
 
 /// `(1 − amount) · tex1 + amount · tex2` (pbrt-v4's `mix` texture).
@@ -62,6 +72,32 @@ impl Scaled {
     /// used only for light power).
     pub fn average(&self) -> Rgb {
         self.tex.average() * self.scale.average().luminance()
+    }
+}
+
+impl Product {
+    /// The colour at `ctx`.
+    pub fn eval(&self, ctx: &TextureContext) -> Rgb {
+        self.a.eval(ctx) * self.b.eval(ctx)
+    }
+    /// The scalar value at `ctx`: the product of the scalar lookups (the luminance of the
+    /// colour product when either factor is grey).
+    pub fn eval_f32(&self, ctx: &TextureContext) -> f32 {
+        self.a.eval_f32(ctx) * self.b.eval_f32(ctx)
+    }
+    /// The gradient of [`eval_f32`](Self::eval_f32) along (u, v) (the product rule).
+    pub fn eval_f32_grad(&self, ctx: &TextureContext) -> Vec2 {
+        self.a.eval_f32_grad(ctx) * self.b.eval_f32(ctx) + self.b.eval_f32_grad(ctx) * self.a.eval_f32(ctx)
+    }
+    /// The range of channel values: the product of the two ranges.
+    pub fn range(&self) -> (f32, f32) {
+        let (a, b) = (range(&self.a), range(&self.b));
+        corner_range(a.into_iter().flat_map(|x| b.map(|y| x * y)))
+    }
+    /// The product of the means (exact when either factor is constant; an estimate otherwise,
+    /// used only for light power).
+    pub fn average(&self) -> Rgb {
+        self.a.average() * self.b.average()
     }
 }
 
@@ -125,6 +161,24 @@ mod tests {
         let c = Texture::Scaled(Arc::new(Scaled { tex: Texture::value(0.5), scale: Texture::value(3.0) }));
         assert_eq!(c.constant(), Some(Rgb::splat(1.5)));
         assert_eq!(c.eval_f32(&at(0.1)), 1.5);
+    }
+
+    #[test]
+    fn product_multiplies_channels() {
+        let a = checker(Rgb::new(0.5, 1.0, 2.0), Rgb::new(1.0, 1.0, 1.0));
+        let p = Texture::Product(Arc::new(Product { a, b: Texture::Constant(Rgb::new(1.0, 0.5, 0.25)) }));
+        assert_eq!(p.eval(&at(0.25)), Rgb::new(0.5, 0.5, 0.5));
+        assert_eq!(p.eval(&at(0.75)), Rgb::new(1.0, 0.5, 0.25));
+        // The range is bounded from the factors' ranges, [0.5, 2] × [0.25, 1].
+        assert_eq!((p.min_value(), p.max_value()), (0.125, 2.0));
+        assert_eq!(p.constant(), None);
+        let c = Texture::Product(Arc::new(Product {
+            a: Texture::value(0.5),
+            b: Texture::Constant(Rgb::new(1.0, 2.0, 4.0)),
+        }));
+        assert_eq!(c.constant(), Some(Rgb::new(0.5, 1.0, 2.0)));
+        assert_eq!(c.average(), Rgb::new(0.5, 1.0, 2.0));
+        assert_eq!(c.eval_f32(&at(0.5)), 0.5 * Rgb::new(1.0, 2.0, 4.0).luminance());
     }
 
     #[test]

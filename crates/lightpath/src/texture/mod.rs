@@ -13,7 +13,7 @@ pub use bitmap::{srgb_to_linear, BitmapError, BitmapTexture, FilterType, WrapMod
 #[cfg(test)]
 pub(crate) use checkerboard::two_colours;
 pub use checkerboard::Checkerboard;
-pub use combine::{Mixed, Scaled};
+pub use combine::{Mixed, Product, Scaled};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3, Vec4};
@@ -141,6 +141,8 @@ pub enum Texture {
     Scaled(Arc<Scaled>),
     /// Two textures interpolated by a scalar texture (pbrt-v4 `mix`).
     Mixed(Arc<Mixed>),
+    /// Two colour textures multiplied channel by channel.
+    Product(Arc<Product>),
     /// 1 where the nested texture's scalar value is at least `cutoff`, else 0 (glTF's
     /// `alphaMode` MASK, which compares the interpolated alpha, not each texel, with the
     /// cutoff).
@@ -166,6 +168,7 @@ impl Texture {
             Texture::MeshAttribute { attribute, scale } => attribute.eval(ctx) * *scale,
             Texture::Scaled(s) => s.eval(ctx),
             Texture::Mixed(m) => m.eval(ctx),
+            Texture::Product(p) => p.eval(ctx),
             Texture::Threshold { .. } => Rgb::splat(self.eval_f32(ctx)),
         }
     }
@@ -185,6 +188,7 @@ impl Texture {
             Texture::MeshAttribute { .. } => self.eval(ctx).luminance(),
             Texture::Scaled(s) => s.eval_f32(ctx),
             Texture::Mixed(m) => m.eval_f32(ctx),
+            Texture::Product(p) => p.eval_f32(ctx),
             Texture::Threshold { texture, cutoff } => {
                 if texture.eval_f32(ctx) >= *cutoff {
                     1.0
@@ -207,6 +211,7 @@ impl Texture {
             Texture::Bitmap(b) => b.eval_f32_grad(ctx.uv_of(b.uv_set())),
             Texture::Scaled(s) => s.eval_f32_grad(ctx),
             Texture::Mixed(m) => m.eval_f32_grad(ctx),
+            Texture::Product(p) => p.eval_f32_grad(ctx),
         }
     }
     /// The value when the texture is constant.
@@ -227,6 +232,7 @@ impl Texture {
                 let a = m.amount.constant_f32()?;
                 Some(m.tex1.constant()? * (1.0 - a) + m.tex2.constant()? * a)
             }
+            Texture::Product(p) => Some(p.a.constant()? * p.b.constant()?),
         }
     }
     /// The scalar value when the texture is constant.
@@ -244,6 +250,7 @@ impl Texture {
             Texture::Checkerboard(c) => c.color0.max_value().max(c.color1.max_value()),
             Texture::Scaled(s) => s.range().1,
             Texture::Mixed(m) => m.range().1,
+            Texture::Product(p) => p.range().1,
             Texture::Threshold { .. } => 1.0,
         }
     }
@@ -256,6 +263,7 @@ impl Texture {
             Texture::Checkerboard(c) => c.color0.min_value().min(c.color1.min_value()),
             Texture::Scaled(s) => s.range().0,
             Texture::Mixed(m) => m.range().0,
+            Texture::Product(p) => p.range().0,
             Texture::Threshold { .. } => 0.0,
         }
     }
@@ -269,6 +277,7 @@ impl Texture {
             Texture::Checkerboard(c) => (c.color0.average() + c.color1.average()) * 0.5,
             Texture::Scaled(s) => s.average(),
             Texture::Mixed(m) => m.average(),
+            Texture::Product(p) => p.average(),
             // Only the share of the domain above the cutoff would be exact; half is the
             // estimate a mesh attribute gets too (light power only needs a rough value).
             Texture::Threshold { .. } => Rgb::splat(0.5),
@@ -281,6 +290,7 @@ impl Texture {
             Texture::Checkerboard(c) => c.color0.uses_mesh_attributes() || c.color1.uses_mesh_attributes(),
             Texture::Scaled(s) => s.tex.uses_mesh_attributes() || s.scale.uses_mesh_attributes(),
             Texture::Mixed(m) => [&m.tex1, &m.tex2, &m.amount].iter().any(|t| t.uses_mesh_attributes()),
+            Texture::Product(p) => p.a.uses_mesh_attributes() || p.b.uses_mesh_attributes(),
             Texture::Threshold { texture, .. } => texture.uses_mesh_attributes(),
             Texture::Constant(_) | Texture::Bitmap(_) => false,
         }
