@@ -5,12 +5,13 @@
 //! A shape may bound one ([`ShapeDesc::interior`](crate::scene::ShapeDesc)): a ray that
 //! leaves its surface to the back (against the geometric normal) travels inside it, one that
 //! leaves to the front travels outside; other surfaces do not change the medium a ray is in.
-//! Interiors do not nest: outside every one of them is vacuum.
+//! Interiors nest ([`MediumStack`]): leaving a liquid inside a glass puts the ray back in the
+//! glass. Outside every one of them is vacuum.
 
 use crate::color::Rgb;
 
 /// A homogeneous medium that only absorbs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Absorber {
     /// Absorption coefficient per unit scene length, per channel (finite, ≥ 0).
     pub sigma_a: Rgb,
@@ -45,6 +46,56 @@ impl Absorber {
     }
 }
 
+/// Interiors a path can be nested in and still track; entering a deeper one is ignored (its
+/// absorption is lost, the enclosing one stays in effect).
+pub const MAX_NESTING: usize = 4;
+
+/// The interiors a path is inside, innermost last, each with the shape that bounds it:
+/// crossing a shape's surface to its back enters its interior, crossing to its front leaves
+/// it, whatever other interiors were entered in between.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MediumStack {
+    shapes: [u32; MAX_NESTING],
+    media: [Absorber; MAX_NESTING],
+    len: usize,
+}
+
+/// Stacks are equal when their live entries are (what lies past `len` is stale).
+impl PartialEq for MediumStack {
+    fn eq(&self, other: &MediumStack) -> bool {
+        let n = self.len;
+        n == other.len && self.shapes[..n] == other.shapes[..n] && self.media[..n] == other.media[..n]
+    }
+}
+
+impl MediumStack {
+    /// The medium the path travels through: the innermost interior, or none (vacuum).
+    pub fn current(&self) -> Option<Absorber> {
+        self.len.checked_sub(1).map(|i| self.media[i])
+    }
+
+    /// After entering `shape`'s interior `medium` (again, if the path is inside it already,
+    /// as after a hit the ray's rounding put on the inside twice: it is moved innermost).
+    pub fn enter(self, shape: u32, medium: Absorber) -> MediumStack {
+        let mut s = self.leave(shape);
+        if s.len < MAX_NESTING {
+            (s.shapes[s.len], s.media[s.len]) = (shape, medium);
+            s.len += 1;
+        }
+        s
+    }
+
+    /// After leaving `shape`'s interior (nothing changes if the path was not inside it).
+    pub fn leave(mut self, shape: u32) -> MediumStack {
+        if let Some(i) = self.shapes[..self.len].iter().rposition(|&s| s == shape) {
+            self.shapes.copy_within(i + 1..self.len, i);
+            self.media.copy_within(i + 1..self.len, i);
+            self.len -= 1;
+        }
+        self
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -66,5 +117,27 @@ mod tests {
         let black = Absorber::from_attenuation(Rgb::BLACK, 1.0);
         assert!(black.sigma_a.is_finite() && black.transmittance(1.0).max_component() < 1e-30);
         assert_eq!(black.transmittance(0.0), Rgb::WHITE);
+    }
+
+    /// Entering and leaving in any order keeps the innermost entered interior current.
+    #[test]
+    fn interiors_nest() {
+        let m = |s: f32| Absorber { sigma_a: Rgb::splat(s) };
+        let vacuum = MediumStack::default();
+        assert_eq!(vacuum.current(), None);
+        let glass = vacuum.enter(7, m(1.0));
+        let liquid = glass.enter(3, m(2.0));
+        assert_eq!(liquid.current(), Some(m(2.0)));
+        assert_eq!(liquid.leave(3).current(), Some(m(1.0)));
+        // Overlapping rather than nested: leaving the outer one first keeps the inner.
+        assert_eq!(liquid.leave(7).current(), Some(m(2.0)));
+        assert_eq!(liquid.leave(3).leave(7), vacuum);
+        // Leaving a shape never entered (the camera started inside it) changes nothing.
+        assert_eq!(glass.leave(9), glass);
+        // Entering twice counts once.
+        assert_eq!(glass.enter(7, m(1.0)).leave(7), vacuum);
+        // Beyond the limit the deepest entries are not tracked.
+        let deep = (0..6).fold(vacuum, |s, i| s.enter(i, m(i as f32)));
+        assert_eq!(deep.current(), Some(m(3.0)));
     }
 }

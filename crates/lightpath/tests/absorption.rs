@@ -111,3 +111,24 @@ fn camera_and_shadow_segments_inside_are_attenuated() {
     let expect = t(inside) * t(r) * direct;
     assert_close(li(&Scene::new(desc).unwrap(), Ray::new(origin, (p - origin).normalize())), expect);
 }
+
+/// A liquid cube inside a glass cube (index-matched boundaries): a ray through both centres
+/// crosses 1 of glass, 2 of liquid and 1 of glass again, so the sky behind arrives as
+/// T_glass(2)·T_liquid(2). Without nesting the last glass segment, after the liquid is left,
+/// would be taken as vacuum: T_glass(1)·T_liquid(2).
+#[test]
+fn interiors_nest() {
+    let (glass, liquid) =
+        (Absorber { sigma_a: Rgb::new(0.3, 0.1, 0.0) }, Absorber { sigma_a: Rgb::new(0.0, 0.2, 0.5) });
+    let outer = cuboid(Vec3::splat(-2.0), Vec3::splat(2.0));
+    let inner = cuboid(Vec3::splat(-1.0), Vec3::splat(1.0));
+    let mut desc = cornell_box();
+    desc.lights = vec![LightDesc::Constant { radiance: Rgb::WHITE }];
+    desc.shapes = vec![
+        shape("glass", outer, index_matched(), Some(glass)),
+        shape("liquid", inner, index_matched(), Some(liquid)),
+    ];
+    let ray = Ray::new(Vec3::new(0.2, 0.1, 5.0), Vec3::new(0.0, 0.0, -1.0));
+    let expect = glass.transmittance(2.0) * liquid.transmittance(2.0);
+    assert_close(li(&Scene::new(desc).unwrap(), ray), expect);
+}

@@ -6,9 +6,9 @@
 //! 2 adds direct lighting. The vertex reached by the camera ray has index 0.
 //!
 //! Segments inside a shape's absorbing interior ([`crate::medium`]) are attenuated by
-//! Beer–Lambert transmittance, continuation and shadow rays alike; the path knows which
-//! interior it is in from the side through which it last left such a shape's surface. The
-//! camera is taken to be outside every interior.
+//! Beer–Lambert transmittance, continuation and shadow rays alike; the path keeps the stack of
+//! interiors it entered (through the back of their shapes' surfaces) and has not left, and
+//! travels through the innermost. The camera is taken to be outside every interior.
 
 use super::samples::BounceSamples;
 use crate::bsdf::{SurfaceBsdf, TransportMode};
@@ -16,7 +16,7 @@ use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::ShadowTarget;
 use crate::math::{Ray, Vec3};
-use crate::medium::Absorber;
+use crate::medium::MediumStack;
 use crate::sampler::SampleStream;
 use crate::sampling::power_heuristic;
 use crate::scene::{IntegratorDesc, SampleClamp, Scene, Strategy};
@@ -92,8 +92,8 @@ impl PathIntegrator {
         let mut eta_scale = 1.0f32;
         let mut prev = PrevVertex { p: ray.o, bsdf_pdf: 0.0, specular: true };
         let mut depth = 0u32;
-        // The absorbing interior the current ray travels through.
-        let mut medium: Option<Absorber> = None;
+        // The absorbing interiors the current ray is inside; it travels through the innermost.
+        let mut media = MediumStack::default();
         // Mitsuba's `valid_ray`: its path tracer discards the radiance of a path that has
         // neither a visible environment, nor hit an emitter, nor scattered at a vertex by a
         // lobe other than a mask's null pass-through (so a camera path that only passes
@@ -103,7 +103,7 @@ impl PathIntegrator {
             // ---- 1. Trace the ray to its closest hit, attenuated by the interior it crosses ----
             stats.rays += 1;
             let found = scene.intersect(&ray, t_max);
-            if let Some(m) = medium {
+            if let Some(m) = media.current() {
                 let distance = found.map_or(f32::INFINITY, |hit| hit.t * ray.d.length());
                 throughput *= m.transmittance(distance);
             }
@@ -142,7 +142,7 @@ impl PathIntegrator {
 
             // ---- 4. Next-event estimation: sample a light, trace a shadow ray ----
             if self.strategy != Strategy::BsdfOnly && bsdf.flags().has_non_specular() {
-                let direct = throughput * self.sample_direct(scene, &hit, &bsdf, wo, &u, medium, stats);
+                let direct = throughput * self.sample_direct(scene, &hit, &bsdf, wo, &u, media, stats);
                 radiance += self.clamp.apply(direct, depth + 1);
             }
 
@@ -174,7 +174,7 @@ impl PathIntegrator {
                 eta_scale *= bs.eta * bs.eta;
             }
             prev = PrevVertex { p: hit.p, bsdf_pdf: bs.pdf, specular: bs.is_specular() };
-            medium = scene.medium_after(&hit, bs.wi, medium);
+            media = scene.medium_after(&hit, bs.wi, media);
             ray = hit.spawn_ray(bs.wi);
             t_max = f32::INFINITY;
             depth += 1;
@@ -201,7 +201,7 @@ impl PathIntegrator {
 
     /// One light sample at `hit`: pick a light by power, sample a direction toward it, and
     /// return its unoccluded, MIS-weighted contribution f·L·|cos|·w / (pmf·pdf), attenuated by
-    /// the interior the shadow ray crosses (`medium` being the path's).
+    /// the interior the shadow ray crosses (`media` being the path's).
     #[allow(clippy::too_many_arguments)]
     fn sample_direct(
         &self,
@@ -210,7 +210,7 @@ impl PathIntegrator {
         bsdf: &SurfaceBsdf,
         wo: Vec3,
         u: &BounceSamples,
-        medium: Option<Absorber>,
+        media: MediumStack,
         stats: &mut PathStats,
     ) -> Rgb {
         let Some((_, light, pmf)) = scene.sample_light(u.light_pick) else {
@@ -231,7 +231,7 @@ impl PathIntegrator {
         if !visible {
             return Rgb::BLACK;
         }
-        let transmittance = scene.medium_after(hit, ls.wi, medium).map_or(Rgb::WHITE, |m| {
+        let transmittance = scene.medium_after(hit, ls.wi, media).current().map_or(Rgb::WHITE, |m| {
             m.transmittance(match ls.target {
                 ShadowTarget::Point(q) => (q - hit.p).length(),
                 ShadowTarget::Infinity => f32::INFINITY,

@@ -20,7 +20,7 @@ use crate::light::{
     ProjectorLight, SpotLight, SurfaceUv,
 };
 use crate::math::{Aabb, Mat4, Ray, Vec2, Vec3};
-use crate::medium::Absorber;
+use crate::medium::{Absorber, MediumStack};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
 
@@ -690,13 +690,14 @@ impl Scene {
         }
     }
 
-    /// The medium a ray leaving `hit` in direction `w` travels through, `current` being the
-    /// one the path is in: the hit shape's interior when `w` leaves to its back, none when
-    /// it leaves to its front, and `current` at shapes without an interior (see
+    /// The interiors a ray leaving `hit` in direction `w` is inside, `current` being the
+    /// path's: the hit shape's interior entered when `w` leaves to its back, left when it
+    /// leaves to its front, and `current` at shapes without an interior (see
     /// [`crate::medium`]).
-    pub fn medium_after(&self, hit: &SurfaceHit, w: Vec3, current: Option<Absorber>) -> Option<Absorber> {
+    pub fn medium_after(&self, hit: &SurfaceHit, w: Vec3, current: MediumStack) -> MediumStack {
         match self.shapes[hit.shape as usize].interior {
-            Some(interior) => (w.dot(hit.n_geometric) < 0.0).then_some(interior),
+            Some(interior) if w.dot(hit.n_geometric) < 0.0 => current.enter(hit.shape, interior),
+            Some(_) => current.leave(hit.shape),
             None => current,
         }
     }
