@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use lightpath::film::{Film, Image};
 use lightpath::render::{render_progressive, Schedule, Stop};
-use lightpath::scene::Scene;
+use lightpath::scene::{Scene, SceneDesc};
 use lightpath::stats::{z_test, z_test_with_counts};
 use std::sync::atomic::AtomicBool;
 
@@ -33,6 +33,18 @@ fn max_relative_std_error(counts: &[u32], reference: &Image, ref_var: &Image) ->
     (0..counts.len()).map(pixel).fold(0.0, f64::max)
 }
 
+/// The environment-map reference scene, its mean and its per-sample variance; `None`, with a
+/// message naming `test`, where `shared/` is absent.
+fn envmap_reference(test: &str) -> Option<(SceneDesc, Image, Image)> {
+    let Some(shared) = shared_dir() else {
+        eprintln!("skipping {test}: ../shared/references not found");
+        return None;
+    };
+    let dir = shared.join("references/envmap");
+    let (reference, ref_var) = (read_exr_rgb(&dir.join("ref.exr")), read_exr_rgb(&dir.join("ref_var.exr")));
+    Some((load(&dir.join("scene.xml"), &[]), reference, ref_var))
+}
+
 fn counts(film: &Film) -> Vec<u32> {
     film.pixels.iter().map(|p| p.count).collect()
 }
@@ -43,13 +55,7 @@ fn counts(film: &Film) -> Vec<u32> {
 /// with each pixel's own count: stopping a tile early does not bias what it kept.
 #[test]
 fn adaptive_sampling_lowers_the_worst_error_and_stays_unbiased() {
-    let Some(shared) = shared_dir() else {
-        eprintln!("skipping the adaptive sampling test: ../shared/references not found");
-        return;
-    };
-    let dir = shared.join("references/envmap");
-    let (reference, ref_var) = (read_exr_rgb(&dir.join("ref.exr")), read_exr_rgb(&dir.join("ref_var.exr")));
-    let mut desc = load(&dir.join("scene.xml"), &[]);
+    let Some((mut desc, reference, ref_var)) = envmap_reference("the adaptive sampling test") else { return };
     desc.sampler.spp = 512;
     desc.sampler.seed = 21;
     let scene = Scene::new(desc.clone()).unwrap();
@@ -87,13 +93,7 @@ fn adaptive_sampling_lowers_the_worst_error_and_stays_unbiased() {
 /// happen to agree, under-estimates the rare bright paths it has not yet seen.
 #[test]
 fn a_per_pixel_stopping_rule_without_minimum_is_caught_as_biased() {
-    let Some(shared) = shared_dir() else {
-        eprintln!("skipping the stopping-rule bias test: ../shared/references not found");
-        return;
-    };
-    let dir = shared.join("references/envmap");
-    let (reference, ref_var) = (read_exr_rgb(&dir.join("ref.exr")), read_exr_rgb(&dir.join("ref_var.exr")));
-    let mut desc = load(&dir.join("scene.xml"), &[]);
+    let Some((mut desc, reference, ref_var)) = envmap_reference("the stopping-rule bias test") else { return };
     desc.sampler.spp = 256;
     let scene = Scene::new(desc).unwrap();
     // Per pixel: keep sampling while the relative standard error is at least 0.2, from 2 spp.

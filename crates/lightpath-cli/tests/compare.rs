@@ -17,6 +17,19 @@ fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
+/// Every channel and attribute of an EXR's first layer.
+fn read_layer(path: &Path) -> exr::image::Image<exr::image::Layer<exr::image::AnyChannels<exr::image::FlatSamples>>> {
+    use exr::prelude::*;
+    read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .unwrap()
+}
+
 /// Writes an EXR of R, G, B and, optionally, `sample_variance.R/G/B` and an spp attribute.
 fn write_exr(path: &Path, w: usize, rgb: &[[f32; 3]], variance: Option<&[[f32; 3]]>, spp: Option<i32>) {
     use exr::prelude::*;
@@ -189,14 +202,7 @@ fn render_writes_variance_count_and_attributes() {
         ],
     );
     assert!(out.status.success(), "{}", stderr(&out));
-    let exr = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(dir.path().join("a.exr"))
-        .unwrap();
+    let exr = read_layer(&dir.path().join("a.exr"));
     let layer = &exr.layer_data;
     let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
     assert_eq!(names, ["B", "G", "R", "sample_count", "sample_variance.B", "sample_variance.G", "sample_variance.R"]);
@@ -284,14 +290,7 @@ fn biased_and_adaptive_options_are_reported() {
     assert!(summary.contains("BIASED by clamp-direct 2, clamp-indirect 0.5, reject-outliers 5"), "{summary}");
     assert_eq!(stats["biased"], serde_json::json!(["clamp-direct 2", "clamp-indirect 0.5", "reject-outliers 5"]));
     assert!(stats["outliers_rejected"].as_u64().is_some());
-    let exr = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(dir.path().join("a.exr"))
-        .unwrap();
+    let exr = read_layer(&dir.path().join("a.exr"));
     let biased = exr.layer_data.attributes.other.get(&Text::from("lightpath:biased")).cloned();
     assert_eq!(biased, Some(AttributeValue::Text(Text::from("clamp-direct 2, clamp-indirect 0.5, reject-outliers 5"))));
 
