@@ -3,7 +3,7 @@
 on identical meshes and ray files, in one run, printing Mrays/s, build time, memory and ratios, and
 checking that the hits agree.
 
-    python3 scripts/bench_trace_vs_embree.py [--case NAME=MESH_OR_SCENE]... [--threads 1 2]
+    ../peers/venv/bin/python scripts/bench_trace_vs_embree.py [--case NAME=MESH_OR_SCENE]... [--threads 1 2]
         [--repeat 3] [--work ../bench] [--peers-python ../peers/venv/bin/python]
 
 Needs gcc and Debian's libembree-dev (for embree_bench) and numpy + trimesh in the peers' python
