@@ -327,3 +327,38 @@ Shape "curve" "point3 P" [0 0 0 1 0 0 1 1 0 0 1 0]
     let e = fail("shape", "WorldBegin\nShape \"nurbs\"\n");
     assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("bilinearmesh"), "{e}");
 }
+
+/// A pbrt triangle mesh without uv gets pbrt-v4's per-triangle corner uvs, (0, 0), (1, 0),
+/// (1, 1) (v flipped into lightpath's convention like every pbrt uv): at barycentrics
+/// (b₁, b₂) the hit's uv is (b₁ + b₂, 1 − b₂), and ∂p/∂u, ∂p/∂v are those of that map. With
+/// uvs, the mesh's are used.
+#[test]
+fn meshes_without_uv_get_pbrt_corner_uvs() {
+    let (d, _) = load(
+        "corner-uv",
+        r#"WorldBegin
+Shape "trianglemesh" "point3 P" [0 0 0 2 0 0 2 2 0] "integer indices" [0 1 2]
+Shape "trianglemesh" "point3 P" [4 0 0 6 0 0 6 2 0] "point2 uv" [0 0 1 0 0 1] "integer indices" [0 1 2]
+"#,
+    );
+    assert_eq!(d.shapes[0].parameterization, Parameterization::CornerUv);
+    assert_eq!(d.shapes[1].parameterization, Parameterization::Mesh);
+    let scene = lightpath::scene::Scene::new(d).unwrap();
+    let hit_at = |x: f32, y: f32| {
+        let ray = lightpath::math::Ray::new(Vec3::new(x, y, 1.0), -Vec3::Z);
+        scene.intersect(&ray, f32::INFINITY).expect("a hit")
+    };
+    // p = (1.5, 0.5): b₁ = 0.5 (toward (2, 0)), b₂ = 0.25 (toward (2, 2)).
+    let h = hit_at(1.5, 0.5);
+    assert!((h.uv - Vec2::new(0.75, 0.75)).length() < 1e-5, "uv {:?}", h.uv);
+    // u = b₁ + b₂, v = 1 − b₂: p = p0 + (u + v − 1)(p1 − p0) + (1 − v)(p2 − p0).
+    assert!(
+        close(h.dpdu, Vec3::new(2.0, 0.0, 0.0)) && close(h.dpdv, Vec3::new(0.0, -2.0, 0.0)),
+        "{:?} {:?}",
+        h.dpdu,
+        h.dpdv
+    );
+    // The mesh's own uvs: (0, 1), (1, 1), (0, 0) after the flip.
+    let h = hit_at(5.5, 0.5);
+    assert!((h.uv - Vec2::new(0.5 + 0.0, 1.0 - 0.25)).length() < 1e-5, "uv {:?}", h.uv);
+}

@@ -398,7 +398,12 @@ impl Loader {
             None => MaterialDesc::two_sided(st.material),
         };
         let shape = ShapeDesc {
-            parameterization: sphere.map_or(Parameterization::Mesh, |to_world| Parameterization::Sphere { to_world }),
+            // pbrt's corner uvs where a mesh has none (tessellated shapes carry their own).
+            parameterization: match sphere {
+                Some(to_world) => Parameterization::Sphere { to_world },
+                None if mesh.uvs.is_none() => Parameterization::CornerUv,
+                None => Parameterization::Mesh,
+            },
             name: ty.loc.to_string(),
             mesh,
             material,

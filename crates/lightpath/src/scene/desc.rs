@@ -383,7 +383,8 @@ impl MaterialDesc {
 /// How texture coordinates and tangents are defined on a shape.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Parameterization {
-    /// From the mesh: interpolated vertex uvs (or the barycentrics), per-triangle tangents.
+    /// From the mesh: interpolated vertex uvs (or Mitsuba's fallback, the barycentrics
+    /// (b₁, b₂)), per-triangle tangents.
     #[default]
     Mesh,
     /// Mitsuba's `sphere`: the unit sphere placed by `to_world`, with uv = (φ/2π, θ/π) about
@@ -394,6 +395,11 @@ pub enum Parameterization {
         /// Object (unit sphere) to world.
         to_world: Mat4,
     },
+    /// pbrt-v4's triangle meshes: interpolated vertex uvs, or where the mesh has none, each
+    /// triangle's corners at pbrt's uv (0, 0), (1, 0), (1, 1) (with v flipped into lightpath's
+    /// convention, as the pbrt loader flips mesh uvs: uv = (b₁ + b₂, 1 − b₂); ∂p/∂u and ∂p/∂v
+    /// follow from those), where Mitsuba's fallback is uv = (b₁, b₂).
+    CornerUv,
 }
 
 /// A mesh, its material and optional area emission.

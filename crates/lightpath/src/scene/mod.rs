@@ -67,6 +67,8 @@ struct Shape {
     interior: Option<Absorber>,
     /// World-to-object and object-to-world of an analytic sphere parameterisation.
     sphere: Option<(Mat4, Mat4)>,
+    /// pbrt's corner uvs stand in for missing vertex uvs ([`Parameterization::CornerUv`]).
+    corner_uv: bool,
 }
 
 /// A renderable scene.
@@ -394,16 +396,22 @@ fn sphere_parameterization(p: Vec3, to_object: &Mat4, to_world: &Mat4, n_mesh: V
     (uv, dpdu, dpdv, n)
 }
 
+/// pbrt-v4's uvs of a triangle's corners where its mesh has none, (0, 0), (1, 0), (1, 1), in
+/// lightpath's convention, which flips pbrt's v (pbrt's images read row (1 − v)·height from
+/// the top, lightpath's row v·height; the pbrt loader flips mesh uvs alike).
+const CORNER_UVS: [Vec2; 3] = [Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0)];
+
 /// Where an emitting shape's texture coordinates come from, as `surface_hit` finds them
 /// (irrelevant, and not copied, for a constant radiance).
 fn area_light_uv(s: &ShapeDesc, constant: bool) -> SurfaceUv {
     match (s.parameterization, &s.mesh.uvs) {
         _ if constant => SurfaceUv::Barycentric,
         (Parameterization::Sphere { to_world }, _) => SurfaceUv::Sphere(to_world.inverse()),
-        (Parameterization::Mesh, Some(uvs)) => SurfaceUv::Vertex(
+        (Parameterization::Mesh | Parameterization::CornerUv, Some(uvs)) => SurfaceUv::Vertex(
             s.mesh.indices.iter().map(|&[a, b, c]| [uvs[a as usize], uvs[b as usize], uvs[c as usize]]).collect(),
         ),
         (Parameterization::Mesh, None) => SurfaceUv::Barycentric,
+        (Parameterization::CornerUv, None) => SurfaceUv::Vertex(vec![CORNER_UVS; s.mesh.indices.len()]),
     }
 }
 
@@ -453,14 +461,22 @@ impl Scene {
             triangle_owner.extend((0..tris.len() as u32).map(|t| (si as u32, t)));
             triangles.extend(tris);
             let sphere = match s.parameterization {
-                Parameterization::Mesh => None,
+                Parameterization::Mesh | Parameterization::CornerUv => None,
                 Parameterization::Sphere { to_world } => Some((to_world.inverse(), to_world)),
             };
+            let corner_uv = s.parameterization == Parameterization::CornerUv && s.mesh.uvs.is_none();
             if let Some(a) = &s.interior {
                 check_rgb(&format!("{}: interior absorption", s.name), a.sigma_a, None)?;
             }
             let interior = s.interior.filter(|a| !a.is_clear());
-            shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light, interior, sphere });
+            shapes.push(Shape {
+                material: Material::new(&s.material),
+                mesh: s.mesh,
+                light,
+                interior,
+                sphere,
+                corner_uv,
+            });
         }
 
         let bvh = TriangleBvh::build(&triangles);
@@ -624,23 +640,17 @@ impl Scene {
             }
             None => n_geometric,
         };
-        // Texture coordinates: the mesh's, or Mitsuba's fallback, the barycentrics (b1, b2).
-        let uv = match &mesh.uvs {
+        // Texture coordinates: the mesh's; without them pbrt's corner uvs, or Mitsuba's
+        // fallback, the barycentrics (b1, b2).
+        let tri_uvs = match &mesh.uvs {
             Some(uvs) => {
                 let [i0, i1, i2] = mesh.indices[tri as usize];
-                b0 * uvs[i0 as usize] + b1 * uvs[i1 as usize] + b2 * uvs[i2 as usize]
+                Some([uvs[i0 as usize], uvs[i1 as usize], uvs[i2 as usize]])
             }
-            None => Vec2::new(b1, b2),
+            None => self.shapes[shape as usize].corner_uv.then_some(CORNER_UVS),
         };
-        let (mut dpdu, mut dpdv) = triangle_tangents(
-            p0,
-            p1,
-            p2,
-            mesh.uvs.as_ref().map(|uvs| {
-                let [i0, i1, i2] = mesh.indices[tri as usize];
-                [uvs[i0 as usize], uvs[i1 as usize], uvs[i2 as usize]]
-            }),
-        );
+        let uv = tri_uvs.map_or(Vec2::new(b1, b2), |[uv0, uv1, uv2]| b0 * uv0 + b1 * uv1 + b2 * uv2);
+        let (mut dpdu, mut dpdv) = triangle_tangents(p0, p1, p2, tri_uvs);
         let (mut uv, mut n_shading) = (uv, n_shading);
         if let Some((to_object, to_world)) = self.shapes[shape as usize].sphere {
             (uv, dpdu, dpdv, n_shading) = sphere_parameterization(p, &to_object, &to_world, n_shading);
