@@ -249,3 +249,25 @@ fn equal_area_illuminance_and_errors() {
     assert!(warnings.iter().any(|w| w.contains("portal") && w.contains("scene.pbrt:3:")), "{warnings:?}");
     environment(d);
 }
+
+/// pbrt-v4 makes one light per triangle and normalises `power` by each triangle's own area, so
+/// a mesh with `power` Φ emits Φ from every triangle: a quad of triangles of areas 0.5 and 1.5
+/// becomes two emitting shapes of radiance Φ/(π·A) each, 2Φ in all, with one warning line.
+/// A zero-area triangle is dropped. `L` (no `power`) keeps the mesh whole.
+#[test]
+fn power_on_a_mesh_is_per_triangle() {
+    let quad =
+        r#"Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 2 1 0 0 1 0 3 0 0] "integer indices" [0 1 3 1 2 3 0 1 4]"#;
+    let (d, warnings) =
+        load("area-power-mesh", &format!("WorldBegin\nAreaLightSource \"diffuse\" \"float power\" 10\n{quad}\n"));
+    assert_eq!(d.shapes.len(), 2, "one shape per triangle of positive area");
+    let emitted = |i: usize| d.shapes[i].emission.as_ref().and_then(Texture::constant).unwrap();
+    assert!(near(emitted(0), Rgb::splat(10.0 / (PI * 0.5))), "{:?}", emitted(0));
+    assert!(near(emitted(1), Rgb::splat(10.0 / (PI * 1.0))), "{:?}", emitted(1));
+    assert_eq!(warnings.iter().filter(|w| w.contains("each triangle emits it")).count(), 1, "{warnings:?}");
+    let scene = Scene::new(d).unwrap();
+    let total: f32 = scene.lights().iter().map(|l| l.power()).sum();
+    assert!((total - 20.0).abs() < 1e-3, "{total}");
+    let (d, _) = load("area-l-mesh", &format!("WorldBegin\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\n{quad}\n"));
+    assert_eq!(d.shapes.len(), 1);
+}

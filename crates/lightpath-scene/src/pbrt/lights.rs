@@ -29,9 +29,10 @@ pub(super) struct AreaEmission {
     scale: f64,
     /// `twosided`: both faces emit.
     pub two_sided: bool,
-    /// `power` in watts, normalised per shape by its area.
-    power: Option<f64>,
-    loc: Location,
+    /// `power` in watts, normalised per shape by its area (per triangle of a mesh, as pbrt-v4
+    /// makes one light per triangle).
+    pub power: Option<f64>,
+    pub loc: Location,
 }
 
 #[derive(Clone)]
@@ -46,8 +47,8 @@ impl AreaEmission {
     /// The radiance of a shape of world-space `area` with this emission: `L · scale · alpha`,
     /// and for `power` Φ, times Φ / (sides · π · area · k), k the image's mean luminance (1
     /// for `L`), pbrt's `DiffuseAreaLight::Create`. pbrt-v4 creates one light per triangle and
-    /// normalises each by its own area, so that every triangle of a mesh emits Φ; here the
-    /// whole shape emits Φ (they agree for one triangle, a sphere, a disk).
+    /// normalises each by its own area, so that every triangle of a mesh emits Φ: the shape
+    /// loader splits such meshes, and `area` is one triangle's (or an analytic shape's).
     pub fn radiance(&self, area: f64, alpha: f32) -> Result<Texture> {
         let sides = if self.two_sided { 2.0 } else { 1.0 };
         let k_e = match &self.radiance {

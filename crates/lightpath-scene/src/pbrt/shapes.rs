@@ -18,7 +18,7 @@
 //! stays 2 triangles; any other quadrilateral, planar or not, is refined, so that its
 //! parameterisation (pbrt's uv default to the patch's (u, v)) is followed too.
 
-use super::{Loader, Params, Token, SUPPORTED_SHAPES};
+use super::{GraphicsState, Loader, Params, Token, SUPPORTED_SHAPES};
 use crate::error::{LoadError, Location, Result};
 use glam::{DMat4, DVec2, DVec3, Mat4, Vec2, Vec3};
 use lightpath::geometry::TriangleMesh;
@@ -35,6 +35,30 @@ pub const SPHERE_ROWS: usize = 128;
 pub const BILINEAR_TOLERANCE: f64 = 1e-3;
 /// Most quads along each side of a tessellated bilinear patch.
 const MAX_BILINEAR_LEVEL: usize = 64;
+
+/// Triangle `t` of `mesh` as a mesh of its own: its three vertices with their attributes.
+fn single_triangle(mesh: &TriangleMesh, t: usize) -> TriangleMesh {
+    fn pick<T: Copy>(values: &Option<Vec<T>>, corners: [u32; 3]) -> Option<Vec<T>> {
+        values.as_ref().map(|v| corners.iter().map(|&i| v[i as usize]).collect())
+    }
+    let corners = mesh.indices[t];
+    TriangleMesh {
+        positions: corners.iter().map(|&i| mesh.positions[i as usize]).collect(),
+        normals: pick(&mesh.normals, corners),
+        uvs: pick(&mesh.uvs, corners),
+        uvs1: pick(&mesh.uvs1, corners),
+        tangents: pick(&mesh.tangents, corners),
+        vertex_colors: pick(&mesh.vertex_colors, corners),
+        face_colors: mesh.face_colors.as_ref().map(|f| vec![f[t]]),
+        indices: vec![[0, 1, 2]],
+    }
+}
+
+/// Whether triangle `t` of `mesh` has zero area (it emits nothing and is never hit).
+fn is_degenerate_triangle(mesh: &TriangleMesh, t: usize) -> bool {
+    let [a, b, c] = mesh.triangle(t);
+    lightpath::geometry::triangle::is_degenerate(a, b, c)
+}
 
 /// pbrt's texture coordinates in lightpath's convention: pbrt's image textures read row
 /// `(1 − v)·height` from the top, lightpath's read row `v·height`, so `v` flips.
@@ -366,6 +390,33 @@ impl Loader {
             }
         }
         let alpha = self.opacity(ty, params)?;
+        // pbrt-v4 makes one light per triangle and normalises `power` by each one's own area,
+        // so every triangle of a mesh emits Φ: split such a mesh into its triangles.
+        if let Some(l) = st.area_light.as_ref().filter(|l| l.power.is_some() && self.open_object.is_none()) {
+            if sphere.is_none() && mesh.triangle_count() > 1 {
+                self.warnings.push(format!(
+                    "{}: \"power\" on a mesh of {} triangles: each triangle emits it (pbrt-v4's rule)",
+                    l.loc,
+                    mesh.triangle_count()
+                ));
+                for t in (0..mesh.triangle_count()).filter(|&t| !is_degenerate_triangle(&mesh, t)) {
+                    self.add_shape(ty, &st, single_triangle(&mesh, t), None, alpha)?;
+                }
+                return Ok(());
+            }
+        }
+        self.add_shape(ty, &st, mesh, sphere, alpha)
+    }
+
+    /// Pushes one shape with the state's material and area light.
+    fn add_shape(
+        &mut self,
+        ty: &Token,
+        st: &GraphicsState,
+        mesh: TriangleMesh,
+        sphere: Option<Mat4>,
+        alpha: Option<f32>,
+    ) -> Result<()> {
         let emission = match &st.area_light {
             Some(_) if self.open_object.is_some() => {
                 // pbrt-v4 ignores area lights in object definitions, with this warning.
@@ -393,9 +444,9 @@ impl Loader {
         let material = match alpha {
             Some(a) => MaterialDesc::one_sided(BsdfDesc::Mask {
                 opacity: Texture::value(a),
-                material: Box::new(MaterialDesc::two_sided(st.material)),
+                material: Box::new(MaterialDesc::two_sided(st.material.clone())),
             }),
-            None => MaterialDesc::two_sided(st.material),
+            None => MaterialDesc::two_sided(st.material.clone()),
         };
         let shape = ShapeDesc {
             // pbrt's corner uvs where a mesh has none (tessellated shapes carry their own).
