@@ -218,8 +218,7 @@ fn textures_read_the_uv_set_they_name() {
 }
 
 /// `COLOR_0` multiplies the base colour (factor times texture) at the hit, interpolated over
-/// the triangle; a primitive of the same material without it keeps the plain base colour, and
-/// a colour alpha below 1 gets a warning.
+/// the triangle; a primitive of the same material without it keeps the plain base colour.
 #[test]
 fn vertex_colours_multiply_the_base_colour() {
     let mut b = Buffers::default();
@@ -250,8 +249,38 @@ fn vertex_colours_multiply_the_base_colour() {
         let got = base(x, y);
         assert!(close(got, expect), "at ({x}, {y}): {got:?}, expected {expect:?}");
     }
-    assert!(loaded.warnings.iter().any(|w| w.contains("COLOR_0's alpha is not read")), "{:?}", loaded.warnings);
-    assert!(!loaded.warnings.iter().any(|w| w.contains("vertex colours are not read")), "{:?}", loaded.warnings);
+    assert!(!loaded.warnings.iter().any(|w| w.contains("COLOR_0")), "{:?}", loaded.warnings);
+}
+
+/// `COLOR_0`'s alpha multiplies the material's alpha (BLEND here): the opacity at a hit is
+/// the base colour factor's alpha times the interpolated vertex alpha; an OPAQUE material
+/// ignores it, as it ignores every alpha.
+#[test]
+fn vertex_alphas_multiply_the_opacity() {
+    let mut b = Buffers::default();
+    let [p, _, _, idx] = square(&mut b, false);
+    // Alphas 1, 0.5, 0, 0.5 at (0,0), (1,0), (1,1), (0,1).
+    let colours = b.floats(&[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.5, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 0.5], "VEC4");
+    let members = format!(
+        r#""scenes": [{{"nodes": [0, 1]}}],
+        "nodes": [{{"mesh": 0}}, {{"mesh": 1, "translation": [2, 0, 0]}}],
+        "materials": [
+            {{"alphaMode": "BLEND", "pbrMetallicRoughness": {{"baseColorFactor": [1, 1, 1, 0.8]}}}},
+            {{"pbrMetallicRoughness": {{"baseColorFactor": [1, 1, 1, 0.8]}}}}
+        ],
+        "meshes": [
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "COLOR_0": {colours}}}, "indices": {idx}, "material": 0}}]}},
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "COLOR_0": {colours}}}, "indices": {idx}, "material": 1}}]}}
+        ]"#
+    );
+    let loaded = load("vertex-alphas", &members, &b, &[]);
+    let (_scene, hit, ctx) = hit_at(&loaded.desc, 0.75, 0.25);
+    let BsdfDesc::Mask { opacity, .. } = &loaded.desc.shapes[hit.shape as usize].material.front else {
+        panic!("{:?}", loaded.desc.shapes[0].material)
+    };
+    // Barycentrics 0.25, 0.5, 0.25 of alphas 1, 0.5, 0: 0.5; times the factor's 0.8.
+    assert!((opacity.eval_f32(&ctx) - 0.4).abs() < 1e-5, "{}", opacity.eval_f32(&ctx));
+    assert!(matches!(loaded.desc.shapes[1].material.front, BsdfDesc::Principled(_)), "OPAQUE has no mask");
 }
 
 /// The opacity of each alpha mode at texel centres of an RGBA texture whose alphas straddle

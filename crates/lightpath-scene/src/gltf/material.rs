@@ -167,16 +167,16 @@ impl Loader<'_> {
     /// The material of a primitive (`None`: glTF's default material), decoded once per
     /// material and per presence of the primitive's `COLOR_0`, which multiplies the base
     /// colour.
-    pub(super) fn mapped_material(&mut self, m: &gltf::Material, vertex_colors: bool) -> Result<MappedMaterial> {
-        if let Some(done) = self.materials.get(&(m.index(), vertex_colors)) {
+    pub(super) fn mapped_material(&mut self, m: &gltf::Material, colors: (bool, bool)) -> Result<MappedMaterial> {
+        if let Some(done) = self.materials.get(&(m.index(), colors)) {
             return Ok(done.clone());
         }
-        let mapped = self.material(m, vertex_colors)?;
-        self.materials.insert((m.index(), vertex_colors), mapped.clone());
+        let mapped = self.material(m, colors)?;
+        self.materials.insert((m.index(), colors), mapped.clone());
         Ok(mapped)
     }
 
-    fn material(&mut self, m: &gltf::Material, vertex_colors: bool) -> Result<MappedMaterial> {
+    fn material(&mut self, m: &gltf::Material, (vertex_colors, vertex_alphas): (bool, bool)) -> Result<MappedMaterial> {
         self.reads_second_uv_set = false;
         let name = match (m.index(), m.name()) {
             (Some(i), Some(n)) => format!("material {i} ({n})"),
@@ -224,7 +224,7 @@ impl Loader<'_> {
             self.iridescence(film, &name, &mut principled)?;
         }
         let (bsdf, interior, volume_boundary) = self.transmission(m, principled, &name)?;
-        let bsdf = self.opacity(m, bsdf, base_texture.as_ref(), alpha)?;
+        let bsdf = self.opacity(m, bsdf, base_texture.as_ref(), alpha, vertex_alphas)?;
         let mut normal_uv_set = None;
         let bsdf = match m.normal_texture() {
             // glTF's tangent space has +X along the tangent and +Y along the bitangent
@@ -396,8 +396,16 @@ impl Loader<'_> {
 
     /// `alphaMode`: OPAQUE ignores alpha; MASK is opaque where alpha ≥ `alphaCutoff` (0.5)
     /// and absent elsewhere; BLEND is stochastically opaque with probability alpha. Alpha is
-    /// `baseColorFactor`'s times the base colour texture's. No mask where it is 1 everywhere.
-    fn opacity(&mut self, m: &gltf::Material, bsdf: BsdfDesc, base: Option<&TexRef>, factor: f32) -> Result<BsdfDesc> {
+    /// `baseColorFactor`'s times the base colour texture's, times `COLOR_0`'s where the
+    /// primitive has vertex alphas below 1. No mask where it is 1 everywhere.
+    fn opacity(
+        &mut self,
+        m: &gltf::Material,
+        bsdf: BsdfDesc,
+        base: Option<&TexRef>,
+        factor: f32,
+        vertex_alphas: bool,
+    ) -> Result<BsdfDesc> {
         let mode = m.alpha_mode();
         if mode == AlphaMode::Opaque {
             return Ok(bsdf);
@@ -405,6 +413,12 @@ impl Loader<'_> {
         let alpha = match base {
             Some(t) if self.has_alpha(t.index) => self.texture(t, Channels::Linear(3), [factor; 3])?,
             _ => Texture::value(factor),
+        };
+        let alpha = if vertex_alphas {
+            let vertex = Texture::MeshAttribute { attribute: MeshAttribute::VertexAlpha, scale: 1.0 };
+            Texture::Product(Arc::new(Product { a: alpha, b: vertex }))
+        } else {
+            alpha
         };
         let opacity = match mode {
             AlphaMode::Mask => {

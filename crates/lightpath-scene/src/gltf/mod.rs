@@ -9,7 +9,7 @@
 //!   the handedness w: the normal-map frame is (t, w·(n × t), n), as the spec defines the
 //!   bitangent). A normal-mapped primitive without tangents gets MikkTSpace tangents from
 //!   its normal texture's uv set (see `tangents`), as the spec asks, so mirrored texture
-//!   coordinates work; `COLOR_0` multiplies the base colour (its alpha is not read);
+//!   coordinates work; `COLOR_0` multiplies the base colour and its alpha the material's;
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
@@ -172,8 +172,9 @@ struct Loader<'a> {
     /// Decoded textures.
     textures: HashMap<TextureKey, Texture>,
     /// Mapped materials by index (`None`: the default material).
-    /// Decoded materials by (material index, whether the primitive has `COLOR_0`).
-    materials: HashMap<(Option<usize>, bool), MappedMaterial>,
+    /// Decoded materials by (material index, whether the primitive has `COLOR_0`, and whether
+    /// its alpha is below 1 somewhere).
+    materials: HashMap<(Option<usize>, (bool, bool)), MappedMaterial>,
     /// Whether a texture of the material being mapped reads `TEXCOORD_1`.
     reads_second_uv_set: bool,
 }
@@ -210,6 +211,7 @@ impl Primitive {
             uvs: m.uvs.as_deref().map(copy),
             uvs1: m.uvs1.as_deref().map(copy),
             vertex_colors: m.vertex_colors.as_ref().map(|cs| source.iter().map(|&v| cs[v as usize]).collect()),
+            vertex_alphas: m.vertex_alphas.as_ref().map(|a| source.iter().map(|&v| a[v as usize]).collect()),
             tangents: Some(tangents),
             ..Default::default()
         };
@@ -229,6 +231,7 @@ impl Primitive {
             uvs: m.uvs.clone(),
             uvs1: m.uvs1.clone(),
             vertex_colors: m.vertex_colors.clone(),
+            vertex_alphas: m.vertex_alphas.clone(),
             tangents: m.tangents.as_ref().map(|ts| {
                 ts.iter()
                     .map(|t| world.transform_vector3(t.xyz()).normalize_or_zero().extend(t.w * handedness))
@@ -325,7 +328,8 @@ impl Loader<'_> {
                 mesh.name().or(node.name()).unwrap_or("unnamed")
             );
             let Some(mut primitive) = self.primitive(&prim, &name)? else { continue };
-            let mapped = self.mapped_material(&prim.material(), primitive.mesh.vertex_colors.is_some())?;
+            let colors = (primitive.mesh.vertex_colors.is_some(), primitive.mesh.vertex_alphas.is_some());
+            let mapped = self.mapped_material(&prim.material(), colors)?;
             if let Some(set) = mapped.normal_uv_set.filter(|_| primitive.mesh.tangents.is_none()) {
                 primitive.generate_tangents(set);
             }
@@ -402,6 +406,11 @@ impl Loader<'_> {
             uvs1: uv_set(1),
             tangents: reader.read_tangents().map(|ts| ts.map(Vec4::from).collect()),
             vertex_colors: colors.as_ref().map(|cs| cs.iter().map(|&[r, g, b, _]| Rgb::new(r, g, b)).collect()),
+            // Only where some vertex is not opaque: it multiplies the material's alpha.
+            vertex_alphas: colors
+                .as_ref()
+                .filter(|cs| cs.iter().any(|c| c[3] != 1.0))
+                .map(|cs| cs.iter().map(|c| c[3]).collect()),
             ..Default::default()
         };
         let lengths = [
@@ -416,9 +425,6 @@ impl Loader<'_> {
                 ErrorKind::Invalid,
                 format!("{name}: attributes of different lengths (normals, uvs, uvs1, tangents, colours: {lengths:?}; {n} positions)"),
             ));
-        }
-        if colors.as_ref().is_some_and(|cs| cs.iter().any(|c| c[3] != 1.0)) {
-            self.warn(format!("{name}: COLOR_0's alpha is not read (opacity comes from the material alone)"));
         }
         Ok(Some(Primitive { mesh, triangles }))
     }

@@ -49,6 +49,7 @@ fn single_triangle(mesh: &TriangleMesh, t: usize) -> TriangleMesh {
         uvs1: pick(&mesh.uvs1, corners),
         tangents: pick(&mesh.tangents, corners),
         vertex_colors: pick(&mesh.vertex_colors, corners),
+        vertex_alphas: pick(&mesh.vertex_alphas, corners),
         face_colors: mesh.face_colors.as_ref().map(|f| vec![f[t]]),
         indices: vec![[0, 1, 2]],
     }

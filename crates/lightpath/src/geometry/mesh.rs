@@ -26,6 +26,9 @@ pub struct TriangleMesh {
     /// Optional per-vertex colours (Mitsuba's `vertex_color` attribute; same length as
     /// `positions`), interpolated at hits for `mesh_attribute` textures.
     pub vertex_colors: Option<Vec<Rgb>>,
+    /// Optional per-vertex alphas (glTF's `COLOR_0` alpha; same length as `positions`),
+    /// interpolated at hits for `mesh_attribute` textures.
+    pub vertex_alphas: Option<Vec<f32>>,
     /// Optional per-triangle colours (Mitsuba's `face_color`; a polygon's colour repeated
     /// for each triangle of its fan; same length as `indices`).
     pub face_colors: Option<Vec<Rgb>>,
@@ -97,6 +100,7 @@ impl TriangleMesh {
         concat_attribute(&mut self.uvs1, other.uvs1.as_deref(), first);
         concat_attribute(&mut self.tangents, other.tangents.as_deref(), first);
         concat_attribute(&mut self.vertex_colors, other.vertex_colors.as_deref(), first);
+        concat_attribute(&mut self.vertex_alphas, other.vertex_alphas.as_deref(), first);
         concat_attribute(&mut self.face_colors, other.face_colors.as_deref(), first);
         self.positions.extend_from_slice(&other.positions);
         self.indices.extend(other.indices.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));

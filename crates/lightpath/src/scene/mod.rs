@@ -360,6 +360,11 @@ fn validate_mesh(s: &ShapeDesc) -> Result<(), SceneError> {
             return Err(invalid(format!("{} vertex colours for {} vertices", cs.len(), m.positions.len())));
         }
     }
+    if let Some(alphas) = &m.vertex_alphas {
+        if alphas.len() != m.positions.len() {
+            return Err(invalid(format!("{} vertex alphas for {} vertices", alphas.len(), m.positions.len())));
+        }
+    }
     if let Some(cs) = &m.face_colors {
         if cs.len() != m.indices.len() {
             return Err(invalid(format!("{} face colours for {} triangles", cs.len(), m.indices.len())));
@@ -683,6 +688,7 @@ impl Scene {
         let b = hit.barycentrics;
         let vertex_color =
             mesh.vertex_colors.as_ref().map(|cs| cs[i0] * (1.0 - b.x - b.y) + cs[i1] * b.x + cs[i2] * b.y);
+        let vertex_alpha = mesh.vertex_alphas.as_ref().map(|a| a[i0] * (1.0 - b.x - b.y) + a[i1] * b.x + a[i2] * b.y);
         let uv1 =
             mesh.uvs1.as_ref().map_or(Vec2::ZERO, |uvs| (1.0 - b.x - b.y) * uvs[i0] + b.x * uvs[i1] + b.y * uvs[i2]);
         // The handedness is the interpolated w's sign (MikkTSpace splits vertices where it
@@ -696,6 +702,7 @@ impl Scene {
             dpdv: hit.dpdv,
             n_geometric: hit.n_geometric,
             vertex_color,
+            vertex_alpha,
             face_color: mesh.face_colors.as_ref().map(|cs| cs[tri]),
         }
     }

@@ -51,6 +51,8 @@ pub struct TextureContext {
     pub n_geometric: Vec3,
     /// The mesh's vertex colour interpolated at the point, if it has vertex colours.
     pub vertex_color: Option<Rgb>,
+    /// The mesh's vertex alpha interpolated at the point, if it has vertex alphas.
+    pub vertex_alpha: Option<f32>,
     /// The colour of the mesh face containing the point, if it has face colours.
     pub face_color: Option<Rgb>,
 }
@@ -108,6 +110,8 @@ pub enum MeshAttribute {
     VertexColor,
     /// `face_color`: one colour per face.
     FaceColor,
+    /// glTF's `COLOR_0` alpha, per vertex, interpolated (grey); 1 where the mesh lacks it.
+    VertexAlpha,
 }
 
 impl MeshAttribute {
@@ -116,6 +120,7 @@ impl MeshAttribute {
         let v = match self {
             MeshAttribute::VertexColor => ctx.vertex_color,
             MeshAttribute::FaceColor => ctx.face_color,
+            MeshAttribute::VertexAlpha => return Rgb::splat(ctx.vertex_alpha.unwrap_or(1.0)),
         };
         v.unwrap_or(Rgb::BLACK)
     }
@@ -185,7 +190,15 @@ impl Texture {
             }
             Texture::Bitmap(b) => b.eval_f32(ctx.uv_of(b.uv_set())),
             Texture::Checkerboard(c) => c.eval_f32(ctx),
-            Texture::MeshAttribute { .. } => self.eval(ctx).luminance(),
+            // A grey attribute (a vertex alpha) is its value, exactly, as for constants.
+            Texture::MeshAttribute { .. } => {
+                let c = self.eval(ctx);
+                if c.r == c.g && c.g == c.b {
+                    c.r
+                } else {
+                    c.luminance()
+                }
+            }
             Texture::Scaled(s) => s.eval_f32(ctx),
             Texture::Mixed(m) => m.eval_f32(ctx),
             Texture::Product(p) => p.eval_f32(ctx),
