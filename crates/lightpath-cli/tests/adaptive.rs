@@ -121,9 +121,10 @@ fn a_per_pixel_stopping_rule_without_minimum_is_caught_as_biased() {
 }
 
 /// A time budget ends the render on a pass boundary (passes are shortened to what the time
-/// left affords at the last pass's speed), and the pixels all have the same count. How close
-/// the end is to the budget depends on the speed staying steady, which a loaded test machine
-/// does not promise, so only a gross overrun fails (ignoring the budget would render 2²⁰ spp,
+/// left affords at the last pass's speed; the unit test `the_time_budget_shortens_and_ends_passes`
+/// checks that rule exactly), and the pixels all have the same count. How close the end is to
+/// the budget depends on the speed staying steady, which a loaded test machine does not
+/// promise, so here only a gross overrun fails (ignoring the budget would render 2²⁰ spp,
 /// hours).
 #[test]
 fn a_time_budget_stops_the_render() {

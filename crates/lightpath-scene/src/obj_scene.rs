@@ -99,7 +99,7 @@ pub fn load_obj_scene(path: &Path) -> Result<crate::LoadedScene> {
         camera,
         film,
         integrator: IntegratorDesc::default(),
-        sampler: SamplerDesc { kind: lightpath::scene::SamplerKind::default(), spp: 64, seed: 0 },
+        sampler: SamplerDesc::default(),
         shapes,
         lights,
     };

@@ -204,17 +204,7 @@ impl Primitive {
         else {
             return;
         };
-        let copy = |values: &[Vec2]| source.iter().map(|&v| values[v as usize]).collect::<Vec<_>>();
-        self.mesh = TriangleMesh {
-            positions: source.iter().map(|&v| m.positions[v as usize]).collect(),
-            normals: m.normals.as_ref().map(|ns| source.iter().map(|&v| ns[v as usize]).collect()),
-            uvs: m.uvs.as_deref().map(copy),
-            uvs1: m.uvs1.as_deref().map(copy),
-            vertex_colors: m.vertex_colors.as_ref().map(|cs| source.iter().map(|&v| cs[v as usize]).collect()),
-            vertex_alphas: m.vertex_alphas.as_ref().map(|a| source.iter().map(|&v| a[v as usize]).collect()),
-            tangents: Some(tangents),
-            ..Default::default()
-        };
+        self.mesh = TriangleMesh { tangents: Some(tangents), ..m.with_vertices(&source) };
         self.triangles = triangles;
     }
 
@@ -312,7 +302,7 @@ impl Loader<'_> {
             camera,
             film,
             integrator: IntegratorDesc::default(),
-            sampler: SamplerDesc { kind: lightpath::scene::SamplerKind::default(), spp: 64, seed: 0 },
+            sampler: SamplerDesc::default(),
             shapes,
             lights,
         };

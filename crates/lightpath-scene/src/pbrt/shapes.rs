@@ -38,20 +38,10 @@ const MAX_BILINEAR_LEVEL: usize = 64;
 
 /// Triangle `t` of `mesh` as a mesh of its own: its three vertices with their attributes.
 fn single_triangle(mesh: &TriangleMesh, t: usize) -> TriangleMesh {
-    fn pick<T: Copy>(values: &Option<Vec<T>>, corners: [u32; 3]) -> Option<Vec<T>> {
-        values.as_ref().map(|v| corners.iter().map(|&i| v[i as usize]).collect())
-    }
-    let corners = mesh.indices[t];
     TriangleMesh {
-        positions: corners.iter().map(|&i| mesh.positions[i as usize]).collect(),
-        normals: pick(&mesh.normals, corners),
-        uvs: pick(&mesh.uvs, corners),
-        uvs1: pick(&mesh.uvs1, corners),
-        tangents: pick(&mesh.tangents, corners),
-        vertex_colors: pick(&mesh.vertex_colors, corners),
-        vertex_alphas: pick(&mesh.vertex_alphas, corners),
-        face_colors: mesh.face_colors.as_ref().map(|f| vec![f[t]]),
         indices: vec![[0, 1, 2]],
+        face_colors: mesh.face_colors.as_ref().map(|f| vec![f[t]]),
+        ..mesh.with_vertices(&mesh.indices[t])
     }
 }
 

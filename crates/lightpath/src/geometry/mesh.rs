@@ -90,6 +90,25 @@ impl TriangleMesh {
             }
         }
     }
+    /// A mesh of the vertices `source` names (vertex `i` is this mesh's vertex `source[i]`,
+    /// with every per-vertex attribute), without triangles or face colours: for loaders that
+    /// split or re-index vertices.
+    pub fn with_vertices(&self, source: &[u32]) -> TriangleMesh {
+        fn pick<T: Copy>(values: &[T], source: &[u32]) -> Vec<T> {
+            source.iter().map(|&v| values[v as usize]).collect()
+        }
+        TriangleMesh {
+            positions: pick(&self.positions, source),
+            normals: self.normals.as_deref().map(|v| pick(v, source)),
+            uvs: self.uvs.as_deref().map(|v| pick(v, source)),
+            uvs1: self.uvs1.as_deref().map(|v| pick(v, source)),
+            tangents: self.tangents.as_deref().map(|v| pick(v, source)),
+            vertex_colors: self.vertex_colors.as_deref().map(|v| pick(v, source)),
+            vertex_alphas: self.vertex_alphas.as_deref().map(|v| pick(v, source)),
+            indices: Vec::new(),
+            face_colors: None,
+        }
+    }
     /// Appends another mesh's triangles (used by loaders that gather several groups). An
     /// attribute survives only if both meshes have it (or this one is empty).
     pub fn append(&mut self, other: &TriangleMesh) {
@@ -123,6 +142,28 @@ fn concat_attribute<T: Clone>(a: &mut Option<Vec<T>>, b: Option<&[T]>, first: bo
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every per-vertex attribute follows the selected vertices; triangles and face colours
+    /// are the caller's.
+    #[test]
+    fn with_vertices_picks_every_vertex_attribute() {
+        let mesh = TriangleMesh {
+            positions: vec![Vec3::X, Vec3::Y, Vec3::Z],
+            normals: Some(vec![Vec3::X, Vec3::Y, Vec3::Z]),
+            uvs1: Some(vec![Vec2::ZERO, Vec2::X, Vec2::Y]),
+            vertex_alphas: Some(vec![0.1, 0.2, 0.3]),
+            indices: vec![[0, 1, 2]],
+            face_colors: Some(vec![Rgb::WHITE]),
+            ..Default::default()
+        };
+        let m = mesh.with_vertices(&[2, 0, 2]);
+        assert_eq!(m.positions, [Vec3::Z, Vec3::X, Vec3::Z]);
+        assert_eq!(m.normals.as_deref(), Some(&[Vec3::Z, Vec3::X, Vec3::Z][..]));
+        assert_eq!(m.uvs1.as_deref(), Some(&[Vec2::Y, Vec2::ZERO, Vec2::Y][..]));
+        assert_eq!(m.vertex_alphas.as_deref(), Some(&[0.3, 0.1, 0.3][..]));
+        assert!(m.uvs.is_none() && m.tangents.is_none() && m.vertex_colors.is_none());
+        assert!(m.indices.is_empty() && m.face_colors.is_none());
+    }
 
     /// Tangents turn with the mesh; a mirror and `flip_normals` reverse their handedness, so
     /// the bitangent w·(n × t) keeps following the surface.

@@ -9,7 +9,7 @@ use crate::film::{Film, Pixel};
 use crate::integrator::samples::CameraSamples;
 use crate::integrator::{PathIntegrator, PathStats};
 use crate::math::{UVec2, Vec2};
-use crate::sampler::Sampler;
+use crate::sampler::{SampleStream, Sampler};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -86,12 +86,14 @@ pub fn render_pass(
             if cancel.load(Ordering::Relaxed) {
                 return stats;
             }
+            // One stream for the row, restarted for every sample.
+            let mut stream = sampler.stream(UVec2::new(0, y as u32), indices.start);
             for (x, pixel) in row.iter_mut().enumerate() {
                 let p = UVec2::new(x as u32, y as u32);
                 if mask.is_some_and(|m| !m.is_active(p)) {
                     continue;
                 }
-                render_pixel(scene, &integrator, &sampler, p, indices.clone(), pixel, &mut stats);
+                render_pixel(scene, &integrator, &sampler, &mut stream, p, indices.clone(), pixel, &mut stats);
             }
             on_row();
             stats
@@ -100,10 +102,12 @@ pub fn render_pass(
     (!cancel.load(Ordering::Relaxed)).then_some(stats)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn render_pixel(
     scene: &Scene,
     integrator: &PathIntegrator,
     sampler: &Sampler,
+    stream: &mut SampleStream,
     p: UVec2,
     indices: Range<u32>,
     pixel: &mut Pixel,
@@ -111,14 +115,13 @@ fn render_pixel(
 ) {
     let mut path_stats = PathStats::default();
     stats.samples += indices.len() as u64;
-    let mut stream = sampler.stream(p, indices.start);
     for index in indices {
         stream.restart(sampler, p, index);
-        let u = CameraSamples::draw(&mut stream);
+        let u = CameraSamples::draw(stream);
         let (offset, weight) = scene.filter.sample(u.film);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
         let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens });
-        let value = integrator.li(scene, ray, t_max, &mut stream, &mut path_stats) * weight;
+        let value = integrator.li(scene, ray, t_max, stream, &mut path_stats) * weight;
         // A non-finite sample never reaches the film: it is dropped and counted.
         if value.is_finite() {
             pixel.add(value);

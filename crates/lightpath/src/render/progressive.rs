@@ -182,20 +182,31 @@ pub fn render_progressive(
         if pixels == 0 {
             break Stop::Converged;
         }
-        // Double the samples so far, but not past the limit, nor past the time budget at the
-        // last pass's speed per sample.
-        let mut next = done.saturating_mul(2).min(spp) - done;
-        if let Some(budget) = schedule.time_budget {
-            let per_sample = pass_seconds / pass.samples.max(1) as f64;
-            let affordable = (budget - seconds) / (per_sample * pixels as f64);
-            if affordable < 1.0 {
-                break Stop::TimeBudget;
-            }
-            next = next.min(affordable as u32);
-        }
+        let last = LastPass { seconds: pass_seconds, samples: pass.samples };
+        let Some(next) = next_pass(done, spp, schedule.time_budget.map(|b| b - seconds), last, pixels) else {
+            break Stop::TimeBudget;
+        };
         end = done + next;
     };
     Some(Progressive { film, stats, seconds, passes, stop, mask })
+}
+
+/// The time and samples of the pass just rendered.
+#[derive(Clone, Copy, Debug)]
+struct LastPass {
+    seconds: f64,
+    samples: u64,
+}
+
+/// Samples per pixel of the next pass, after `done` of at most `spp`, for `pixels` active
+/// pixels: as many again as so far, but not past the limit, nor past the `time_left` of a
+/// budget at the last pass's speed per sample; `None` when not one sample per pixel fits.
+fn next_pass(done: u32, spp: u32, time_left: Option<f64>, last: LastPass, pixels: u64) -> Option<u32> {
+    let doubled = done.saturating_mul(2).min(spp) - done;
+    let Some(time_left) = time_left else { return Some(doubled) };
+    let per_sample = last.seconds / last.samples.max(1) as f64;
+    let affordable = time_left / (per_sample * pixels as f64);
+    (affordable >= 1.0).then(|| doubled.min(affordable as u32))
 }
 
 #[cfg(test)]
@@ -219,6 +230,23 @@ mod tests {
         assert_eq!(ends(3), [3, 6, 12]);
         assert_eq!(ends(12), [12]);
         assert_eq!(ends(0), [1, 2, 4, 8, 12]);
+    }
+
+    /// Passes double; a budget shortens them to what the time left affords at the last pass's
+    /// speed, and ends the render when not one sample per pixel fits.
+    #[test]
+    fn the_time_budget_shortens_and_ends_passes() {
+        // The last pass: 1000 samples in 0.1 s, 1e-4 s per sample; 100 pixels active.
+        let last = LastPass { seconds: 0.1, samples: 1000 };
+        assert_eq!(next_pass(8, 64, None, last, 100), Some(8));
+        assert_eq!(next_pass(48, 64, None, last, 100), Some(16));
+        // 8 spp more cost 0.08 s: a budget with 1 s left allows them; 0.05 s allows 5.
+        assert_eq!(next_pass(8, 64, Some(1.0), last, 100), Some(8));
+        assert_eq!(next_pass(8, 64, Some(0.05), last, 100), Some(5));
+        assert_eq!(next_pass(8, 64, Some(0.0101), last, 100), Some(1));
+        // Less than one sample per pixel, or a budget already spent, ends the render.
+        assert_eq!(next_pass(8, 64, Some(0.0099), last, 100), None);
+        assert_eq!(next_pass(8, 64, Some(-0.5), last, 100), None);
     }
 
     #[test]

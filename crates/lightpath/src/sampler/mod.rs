@@ -98,12 +98,13 @@ impl Sampler {
 }
 
 impl SampleStream {
-    /// Makes this the stream of sample `index` of the same pixel, as [`Sampler::stream`] would
-    /// give it, keeping the work that depends only on the pixel (ZSobol's).
+    /// Makes this the stream of sample `index` of `pixel`, as [`Sampler::stream`] would give
+    /// it, keeping ZSobol's per-pixel work when the pixel is the one before, and its cache's
+    /// allocation always (a render reuses one stream per row).
     pub fn restart(&mut self, sampler: &Sampler, pixel: UVec2, index: u32) {
         match &mut self.state {
             State::ZSobol(s) => {
-                s.restart(index);
+                s.restart(pixel, index);
                 self.dim = 0;
             }
             _ => *self = sampler.stream(pixel, index),

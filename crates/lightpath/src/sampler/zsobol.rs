@@ -114,9 +114,14 @@ pub struct Stream {
 }
 
 impl Stream {
-    /// The stream of sample `index` of the same pixel, keeping the per-pixel work.
-    pub fn restart(&mut self, index: u32) {
-        self.morton = (self.morton >> self.z.log2_spp << self.z.log2_spp) | index as u64;
+    /// The stream of sample `index` of `pixel`, keeping the per-pixel work when the pixel is
+    /// the one before (and the allocation either way).
+    pub fn restart(&mut self, pixel: UVec2, index: u32) {
+        let block = morton2(pixel);
+        if block != self.morton >> self.z.log2_spp {
+            self.cached = 0;
+        }
+        self.morton = (block << self.z.log2_spp) | index as u64;
     }
 
     /// Draw `dim`'s per-pixel values, from the cache when it has them.
@@ -210,18 +215,24 @@ mod tests {
     }
 
     /// A restarted stream draws what a fresh one of the same sample does, whatever the draws
-    /// before it cached.
+    /// before it cached, for the same pixel or another.
     #[test]
     fn restart_matches_a_fresh_stream() {
         for spp in [1u32, 8, 32, 5] {
             let z = ZSobol::new(spp, UVec2::new(37, 20), 3);
-            let pixel = UVec2::new(33, 17);
-            let mut reused = z.stream(pixel, 0);
-            for i in [0, spp - 1, spp / 2, 0] {
-                reused.restart(i);
+            let mut reused = z.stream(UVec2::new(33, 17), 0);
+            for (x, y, i) in
+                [(33, 17, 0), (33, 17, spp - 1), (33, 17, spp / 2), (34, 17, 0), (34, 17, spp - 1), (0, 0, 0)]
+            {
+                let pixel = UVec2::new(x, y);
+                reused.restart(pixel, i);
                 let mut fresh = z.stream(pixel, i);
                 for dim in [0, 2, 5, 7, 200, 127, 2] {
-                    assert_eq!(reused.get_2d(dim), fresh.get_2d(dim), "spp {spp}, sample {i}, dim {dim}");
+                    assert_eq!(
+                        reused.get_2d(dim),
+                        fresh.get_2d(dim),
+                        "spp {spp}, pixel {pixel}, sample {i}, dim {dim}"
+                    );
                 }
             }
         }

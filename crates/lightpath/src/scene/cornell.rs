@@ -83,7 +83,7 @@ pub fn cornell_box() -> SceneDesc {
         },
         film: FilmDesc { width: 128, height: 128, filter: FilterDesc::Box },
         integrator: IntegratorDesc { max_depth: Some(16), rr_depth: 5, ..Default::default() },
-        sampler: SamplerDesc { kind: SamplerKind::default(), spp: 64, seed: 0 },
+        sampler: SamplerDesc::default(),
         shapes: vec![
             shape("white surfaces", quads(&white), WHITE, None),
             shape("red wall", quads(&[RED_WALL]), RED, None),

@@ -257,6 +257,13 @@ pub struct SamplerDesc {
     pub seed: u64,
 }
 
+/// lightpath's own choice where a format names none: its default sampler, 64 spp, seed 0.
+impl Default for SamplerDesc {
+    fn default() -> Self {
+        SamplerDesc { kind: SamplerKind::default(), spp: 64, seed: 0 }
+    }
+}
+
 /// The samplers (see [`crate::sampler`]). All are unbiased; they differ in how evenly a pixel's
 /// samples cover each dimension, hence in variance.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
