@@ -45,7 +45,7 @@ fn single_triangle(mesh: &TriangleMesh, t: usize) -> TriangleMesh {
     }
 }
 
-/// Whether triangle `t` of `mesh` has zero area (it emits nothing and is never hit).
+/// Whether triangle `t` of `mesh` is degenerate (it emits nothing and is never hit).
 fn is_degenerate_triangle(mesh: &TriangleMesh, t: usize) -> bool {
     let [a, b, c] = mesh.triangle(t);
     lightpath::geometry::triangle::is_degenerate(a, b, c)

@@ -19,8 +19,8 @@ pub struct TriangleBvh {
 }
 
 impl TriangleBvh {
-    /// Builds the BVH over `triangles`; triangle `i` is reported as primitive `i`. Zero-area
-    /// and non-finite triangles are left out: they can never be hit.
+    /// Builds the BVH over `triangles`; triangle `i` is reported as primitive `i`. Degenerate
+    /// ([`is_degenerate`]) and non-finite triangles are left out: they can never be hit.
     pub fn build(triangles: &[[Vec3; 3]]) -> TriangleBvh {
         let bounds: Vec<Aabb> = triangles
             .iter()

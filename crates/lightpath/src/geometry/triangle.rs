@@ -22,9 +22,12 @@ use glam::{Vec3, Vec4};
 /// The `γ(n) = n·ε / (1 − n·ε)` bound of Higham (2002, §3.1) with `ε = f32::EPSILON / 2`, the
 /// unit roundoff: `n` rounded f32 operations perturb a value by a factor within `1 ± γ(n)`.
 pub fn gamma(n: u32) -> f32 {
-    let e = n as f32 * (f32::EPSILON * 0.5);
+    let e = n as f32 * F32_ROUNDOFF as f32;
     e / (1.0 - e)
 }
+
+/// The unit roundoff of f32, `f32::EPSILON / 2`.
+const F32_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
 
 /// A ray–triangle hit: parameter `t` along the ray and barycentric coordinates.
 ///
@@ -110,16 +113,16 @@ impl RayShear {
         // Dispatch once per call on the ray's axis permutation to a copy of the test with the
         // axes as constants, so that vertex components are read directly rather than through
         // run-time indices (the branch always goes the same way for a given ray).
-        let hit = self.intersect_nonzero_area(p0, p1, p2, t_max)?;
+        let hit = self.intersect_non_degenerate(p0, p1, p2, t_max)?;
         // A collinear triangle can project to a sliver of rounding-error width; reject it
         // explicitly. Only reached for hits, so the f64 work is rare.
         (!is_degenerate(p0, p1, p2)).then_some(hit)
     }
 
-    /// [`RayShear::intersect`] for a triangle known to have non-zero area (a scene drops
-    /// zero-area triangles when it is built), without the degeneracy check.
+    /// [`RayShear::intersect`] for a triangle known to have non-zero area (a BVH leaves
+    /// zero-area triangles out when it is built), without the degeneracy check.
     #[inline(always)]
-    pub fn intersect_nonzero_area(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriangleHit> {
+    pub fn intersect_non_degenerate(&self, p0: Vec3, p1: Vec3, p2: Vec3, t_max: f32) -> Option<TriangleHit> {
         if !self.valid {
             return None;
         }
@@ -168,13 +171,13 @@ impl RayShear {
             w = (bx * ay - by * ax) as f32;
         }
         let sheared = Sheared { x: [ax, bx, cx], y: [ay, by, cy], z: [a[kz], b[kz], c[kz]] };
-        self.finish(&sheared, [u, v, w], t_max)
+        self.finish(&sheared, [u, v, w], t_max, [p0, p1, p2])
     }
 
-    /// The rest of the test once the edge functions `uvw` of the sheared triangle are known:
-    /// inclusion, the hit distance and its conservative positivity, the barycentrics.
+    /// The rest of the test once the edge functions `uvw` of the sheared triangle `p` are
+    /// known: inclusion, the hit distance and its conservative positivity, the barycentrics.
     #[inline(always)]
-    fn finish(&self, s: &Sheared, [u, v, w]: [f32; 3], t_max: f32) -> Option<TriangleHit> {
+    fn finish(&self, s: &Sheared, [u, v, w]: [f32; 3], t_max: f32, p: [Vec3; 3]) -> Option<TriangleHit> {
         let [ax, bx, cx] = s.x;
         let [ay, by, cy] = s.y;
         // Inside when all edge functions share a sign (zeros count as either: edges and
@@ -210,24 +213,70 @@ impl RayShear {
         }
 
         // Conservative positivity of t (pbrt-v4 §6.8.7): bound the rounding error of t and
-        // reject hits not provably in front of the origin. In f64 so that the products of
-        // large coordinates cannot overflow.
-        let max3 = |p: f32, q: f32, r: f32| p.abs().max(q.abs()).max(r.abs()) as f64;
-        let max_zt = max3(az, bz, cz);
-        let max_xt = max3(ax, bx, cx);
-        let max_yt = max3(ay, by, cy);
-        let (g2, g3, g5) = (gamma(2) as f64, gamma(3) as f64, gamma(5) as f64);
-        let delta_z = g3 * max_zt;
-        let delta_x = g5 * (max_xt + max_zt);
-        let delta_y = g5 * (max_yt + max_zt);
-        let delta_e = 2.0 * (g2 * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-        let max_e = max3(u, v, w);
-        let delta_t = 3.0 * (g3 * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * (inv_det as f64).abs();
-        if (t as f64) <= delta_t {
+        // accept only hits provably in front of the origin. The bound is loose where the ray
+        // is nearly parallel to a small triangle (it lets the errors of the edge functions move
+        // t by up to max|z|), and there it rejects real hits, such as one of a 16 µm triangle
+        // at 18 mm (a test below) that Embree reports; such rare hits are proved again in f64.
+        if (t as f64) <= Self::t_error_bound([ax, bx, cx], [ay, by, cy], [az, bz, cz], [u, v, w], inv_det, F32_ROUNDOFF)
+            && !self.hit_in_front_f64(p)
+        {
             return None;
         }
 
         Some(TriangleHit { t, b1: v * inv_det, b2: w * inv_det })
+    }
+
+    /// pbrt-v4's bound (§6.8.7) on the rounding error of the `t` computed from sheared
+    /// coordinates `x`, `y`, scaled `z`, edge functions `e` and `1/det`, for arithmetic with unit
+    /// roundoff `roundoff`. In f64 so that products of large coordinates cannot overflow.
+    fn t_error_bound<T: Into<f64> + Copy>(
+        x: [T; 3],
+        y: [T; 3],
+        z: [T; 3],
+        e: [T; 3],
+        inv_det: T,
+        roundoff: f64,
+    ) -> f64 {
+        let max_abs = |v: [T; 3]| v.map(|c| c.into().abs()).into_iter().fold(0.0, f64::max);
+        let gamma = |n: f64| n * roundoff / (1.0 - n * roundoff);
+        let (max_x, max_y, max_z, max_e) = (max_abs(x), max_abs(y), max_abs(z), max_abs(e));
+        let delta_z = gamma(3.0) * max_z;
+        let delta_x = gamma(5.0) * (max_x + max_z);
+        let delta_y = gamma(5.0) * (max_y + max_z);
+        let delta_e = 2.0 * (gamma(2.0) * max_x * max_y + delta_y * max_x + delta_x * max_y);
+        3.0 * (gamma(3.0) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv_det.into().abs()
+    }
+
+    /// The watertight test of the same sheared ray redone in f64, for a hit whose f32 `t` is
+    /// not provably positive: true when the ray passes through the triangle in f64 too and
+    /// its `t` there exceeds the same bound for f64 arithmetic. Differences of f32 values are
+    /// exact or nearly so in f64, which is what the small triangles seen from afar need.
+    ///
+    /// Only well-shaped triangles are proved again: one whose f32 normal (the cross product
+    /// of its edges, used for shading) is off by more than 2⁻¹⁰ radians, about γ(4)/sin θ for
+    /// the angle θ between its edges, is a sliver that rounding alone may have made, and it
+    /// keeps pbrt-v4's verdict.
+    fn hit_in_front_f64(&self, p: [Vec3; 3]) -> bool {
+        let [p0, p1, p2] = p.map(|v| v.as_dvec3());
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        if e1.cross(e2).length() < 1024.0 * gamma(4) as f64 * e1.length() * e2.length() {
+            return false;
+        }
+        let o = self.o.as_dvec3();
+        let (sx, sy, sz) = (self.sx as f64, self.sy as f64, self.sz as f64);
+        let shear = |p: Vec3| {
+            let a = p.as_dvec3() - o;
+            (a[self.kx] - sx * a[self.kz], a[self.ky] - sy * a[self.kz], sz * a[self.kz])
+        };
+        let [(ax, ay, az), (bx, by, bz), (cx, cy, cz)] = p.map(shear);
+        let e = [cx * by - cy * bx, ax * cy - ay * cx, bx * ay - by * ax];
+        if e.iter().any(|&c| c < 0.0) && e.iter().any(|&c| c > 0.0) {
+            return false;
+        }
+        let det = e[0] + e[1] + e[2];
+        let t = (e[0] * az + e[1] * bz + e[2] * cz) / det;
+        let bound = Self::t_error_bound([ax, bx, cx], [ay, by, cy], [az, bz, cz], e, 1.0 / det, f64::EPSILON / 2.0);
+        det != 0.0 && t > bound
     }
 }
 
@@ -264,7 +313,7 @@ impl Triangle4 {
 impl RayShear {
     /// The closest hit with `t` in `(0, t_max)` among the triangles of `tris` (which must have
     /// non-zero area), as (lane, hit); the lower lane wins ties. Exactly the result of calling
-    /// [`RayShear::intersect_nonzero_area`] on each lane in order while shrinking `t_max`.
+    /// [`RayShear::intersect_non_degenerate`] on each lane in order while shrinking `t_max`.
     ///
     /// The shear and the edge functions are computed for all four lanes at once, with the same
     /// operations in the same order as the scalar test, so the values are bit-identical. Lanes
@@ -303,14 +352,14 @@ impl RayShear {
             candidates &= candidates - 1;
             let hit = if any_zero.test(lane) {
                 let [p0, p1, p2] = tris.triangle(lane);
-                self.intersect_nonzero_area(p0, p1, p2, t_max)
+                self.intersect_non_degenerate(p0, p1, p2, t_max)
             } else {
                 let sheared = Sheared {
                     x: [ax[lane], bx[lane], cx[lane]],
                     y: [ay[lane], by[lane], cy[lane]],
                     z: [az[lane], bz[lane], cz[lane]],
                 };
-                self.finish(&sheared, [u[lane], v[lane], w[lane]], t_max)
+                self.finish(&sheared, [u[lane], v[lane], w[lane]], t_max, tris.triangle(lane))
             };
             if let Some(h) = hit {
                 t_max = h.t;
@@ -535,6 +584,22 @@ mod tests {
         assert!(hits > 5000);
     }
 
+    /// Regression: a 16 µm triangle hit head-on from 18 mm (MetalRoughSpheresNoTextures,
+    /// a camera ray of the Embree comparison). pbrt-v4's bound on the error of t came out at
+    /// 0.0186 for t = 0.0178 and rejected the hit; every vertex lies in front of the origin,
+    /// so the hit is provably in front. Embree reports t = 0.0178045.
+    #[test]
+    fn small_triangle_far_away_is_hit() {
+        let v = |x: u32, y: u32, z: u32| Vec3::new(f32::from_bits(x), f32::from_bits(y), f32::from_bits(z));
+        let p0 = v(0xb97bd272, 0x3981c131, 0x387ac858);
+        let p1 = v(0xb97f2d03, 0x3981c131, 0x383ce868);
+        let p2 = v(0xb9863bcd, 0x39735df9, 0x3868d38b);
+        let o = v(0x3c2e4c6a, 0x3c13f93d, 0x3c3586f5);
+        let d = v(0xbf1c6d07, 0xbefc9cd4, 0xbf1e7910);
+        let h = intersect_triangle(&Ray::new(o, d), p0, p1, p2, f32::INFINITY).expect("hit");
+        assert!((h.t - 0.017_804_48).abs() < 1e-4 * 0.0178, "{}", h.t);
+    }
+
     #[test]
     fn position_error_bounds_interpolation() {
         let mut rng = Pcg32::new(1, 7);
@@ -591,7 +656,7 @@ mod tests {
             let mut expected = None;
             let mut t = t_max;
             for (lane, &[p0, p1, p2]) in tris.iter().enumerate() {
-                if let Some(h) = shear.intersect_nonzero_area(p0, p1, p2, t) {
+                if let Some(h) = shear.intersect_non_degenerate(p0, p1, p2, t) {
                     t = h.t;
                     expected = Some((lane, h));
                 }
