@@ -210,14 +210,15 @@ fn equal_area_infinite_lights_look_up_the_octahedral_map() {
 fn equal_area_illuminance_and_errors() {
     let dir = temp_dir("pbrt-infinite-errors");
     write_exr(&dir, "white.exr", 64, 64, |_, _| (1.0, 1.0, 1.0));
-    // A constant map of radiance 1 gives an upward patch the illuminance π: E = 3 scales it
-    // by 3/π (the pixel-centre sum converges to π: 1 − 4/N² of it, 0.1 % short at 64²).
+    // A constant map of radiance 1 gives an upward patch the illuminance π, which pbrt-v4's
+    // sum (2π/N² per pixel, half a pixel's solid angle) measures as π/2: E = 3 scales it by
+    // 6/π, as in pbrt (the sum converges from below: 1 − 4/N² of it, 0.1 % short at 64²).
     let (d, _) = load_in(
         &dir,
         "WorldBegin\nLightSource \"infinite\" \"string filename\" \"white.exr\" \"float illuminance\" 3\n",
     );
     let LightDesc::EqualAreaEnvmap { scale, .. } = &d.lights[0] else { panic!() };
-    assert!((scale - 3.0 / PI).abs() < 2e-3 * 3.0 / PI, "{scale}");
+    assert!((scale - 6.0 / PI).abs() < 2e-3 * 6.0 / PI, "{scale}");
     // Only the lower hemisphere (the corner triangles) lit: no illuminance to scale.
     write_exr(&dir, "below.exr", 8, 8, |x, y| {
         let (u, v) = ((x as f32 + 0.5) / 4.0 - 1.0, (y as f32 + 0.5) / 4.0 - 1.0);

@@ -256,11 +256,11 @@ impl Loader {
 
     /// pbrt-v4's `infinite`: a constant `L` (or the illuminant's white when neither `L` nor
     /// `filename` is given) or an equal-area octahedral image `filename` (square, as pbrt
-    /// requires); `illuminance` E scales so that the light's upper hemisphere (the map's +z)
-    /// gives an upward patch the illuminance E: by E/π for a constant (which is pbrt's), and
-    /// for an image by E over `∫_{z>0} Y(L) cos θ dω`, summed over the pixel centres with each
-    /// pixel's solid angle 4π/N². (pbrt-v4 weighs each pixel 2π/N², half its solid angle, so
-    /// its maps come out twice as bright as the illuminance asks; this follows the definition.)
+    /// requires); `illuminance` E scales the light as pbrt-v4 does, so that scenes written for
+    /// pbrt render as bright as pbrt renders them: by E/π for a constant, and for an image by E
+    /// over pbrt's measure of the map, `Σ_{z>0} Y(L) cos θ · 2π/N²` over the pixel centres.
+    /// (Each pixel's solid angle is 4π/N², so an upward patch under such a map receives 2E,
+    /// not the E that pbrt's documentation describes; the image follows pbrt's code.)
     /// `portal` is ignored with a warning: the map then lights from every direction, as it does
     /// in pbrt only through the portal.
     fn infinite(&mut self, ty: &Token, params: &Params, ctm: DMat4, scale: f64, dir: &Path) -> Result<LightDesc> {
@@ -306,7 +306,7 @@ impl Loader {
                         sum += Rgb::new(r, g, b).luminance() as f64 * w.z as f64;
                     }
                 }
-                let upper = sum * 4.0 * PI / (n * n) as f64;
+                let upper = sum * 2.0 * PI / (n * n) as f64;
                 if upper <= 0.0 {
                     return Err(LoadError::invalid(&loc, "\"illuminance\": the map's upper hemisphere (+z) is black"));
                 }
