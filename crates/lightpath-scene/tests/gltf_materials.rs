@@ -336,8 +336,9 @@ fn alpha_modes_become_mask_opacities() {
     assert!(matches!(shapes[5].material.front, BsdfDesc::Principled(_)));
 }
 
-/// KHR_materials_specular, _clearcoat and _sheen on the principled parameters, with one
-/// warning for each approximated extension and one for the unsupported coat normal map.
+/// KHR_materials_specular on the principled parameters, _clearcoat and _sheen on glTF's
+/// layers over it (factors times textures: clearcoat roughness in G, sheen roughness in A),
+/// with one warning for the unsupported coat normal map and none for the layers.
 #[test]
 fn specular_clearcoat_and_sheen_map_onto_principled() {
     let mut b = Buffers::default();
@@ -348,30 +349,36 @@ fn specular_clearcoat_and_sheen_map_onto_principled() {
         "images": [{{"uri": "n.png"}}], "textures": [{{"source": 0}}],
         "materials": [{{"extensions": {{
             "KHR_materials_specular": {{"specularFactor": 0.5, "specularColorFactor": [1, 0.5, 0.25]}},
-            "KHR_materials_clearcoat": {{"clearcoatFactor": 0.8, "clearcoatRoughnessFactor": 0.2, "clearcoatNormalTexture": {{"index": 0}}}},
-            "KHR_materials_sheen": {{"sheenColorFactor": [0.5, 0.25, 0.1], "sheenRoughnessFactor": 0.3}}
+            "KHR_materials_clearcoat": {{"clearcoatFactor": 0.8, "clearcoatRoughnessFactor": 0.5,
+                "clearcoatRoughnessTexture": {{"index": 0}}, "clearcoatNormalTexture": {{"index": 0}}}},
+            "KHR_materials_sheen": {{"sheenColorFactor": [0.5, 0.25, 0.1], "sheenRoughnessFactor": 0.3,
+                "sheenRoughnessTexture": {{"index": 0}}}}
         }}}}],
         "meshes": [{{"primitives": [{{"attributes": {{"POSITION": {p}}}, "indices": {idx}, "material": 0}}, {{"attributes": {{"POSITION": {p}}}, "indices": {idx}, "material": 0}}]}}]"#
     );
-    let loaded = load("layers", &members, &b, &[("n.png", row(&[[128, 128, 255, 255]]))]);
+    let loaded = load("layers", &members, &b, &[("n.png", row(&[[128, 64, 255, 200]]))]);
     let BsdfDesc::Principled(d) = &loaded.desc.shapes[0].material.front else { panic!() };
     assert_eq!(
         (d.spec_weight.clone(), d.spec_color.clone()),
         (Texture::value(0.5), Texture::Constant(Rgb::new(1.0, 0.5, 0.25)))
     );
-    assert_eq!(d.clearcoat, Texture::value(0.8));
-    // GTR1 α = 0.1 − 0.099·g = 0.2².
-    let g = d.clearcoat_gloss.constant().unwrap().r;
-    assert!((0.1 - 0.099 * g - 0.04).abs() < 1e-6, "{g}");
-    assert_eq!(d.sheen, Texture::Constant(Rgb::new(0.5, 0.25, 0.1)));
-    let sheen_weight = d.sheen.eval_f32(&TextureContext::default());
-    assert!((sheen_weight - Rgb::new(0.5, 0.25, 0.1).luminance()).abs() < 1e-6);
-    // One warning each, although two primitives use the material.
-    for needle in
-        ["KHR_materials_clearcoat is approximated", "clearcoatNormalTexture", "KHR_materials_sheen is approximated"]
-    {
-        assert_eq!(loaded.warnings.iter().filter(|w| w.contains(needle)).count(), 1, "{needle}: {:?}", loaded.warnings);
-    }
+    let ctx = TextureContext::default();
+    assert_eq!(d.gltf_coat, Texture::value(0.8));
+    let coat_roughness = d.gltf_coat_roughness.eval_f32(&ctx);
+    assert!((coat_roughness - 0.5 * 64.0 / 255.0).abs() < 1e-6, "{coat_roughness}");
+    assert_eq!(d.gltf_sheen_color, Texture::Constant(Rgb::new(0.5, 0.25, 0.1)));
+    let sheen_roughness = d.gltf_sheen_roughness.eval_f32(&ctx);
+    assert!((sheen_roughness - 0.3 * 200.0 / 255.0).abs() < 1e-6, "{sheen_roughness}");
+    // Mitsuba's own clearcoat and sheen lobes stay off.
+    assert_eq!((d.clearcoat.clone(), d.sheen.clone()), (Texture::value(0.0), Texture::value(0.0)));
+    // One warning, although two primitives use the material; the layers are not approximations.
+    assert_eq!(
+        loaded.warnings.iter().filter(|w| w.contains("clearcoatNormalTexture")).count(),
+        1,
+        "{:?}",
+        loaded.warnings
+    );
+    assert!(!loaded.warnings.iter().any(|w| w.contains("approximated")), "{:?}", loaded.warnings);
 }
 
 /// KHR_materials_iridescence on the principled thin film, the extension listed as required

@@ -135,19 +135,9 @@ pub(super) enum Channels {
     /// A tangent-space normal map, re-encoded as `(n·(s, s, 1) + 1)/2` for the normal map
     /// scale `s` (the factor's first value), so the normal-map BSDF decodes the scaled normal.
     ScaledNormal,
-    /// The principled clearcoat gloss of a clearcoat roughness in the green channel (times
-    /// the factor): see [`clearcoat_gloss`].
-    ClearcoatGloss,
     /// The green channel mapped linearly from [0, 1] onto [factor[0], factor[1]] (the
     /// iridescence thickness range).
     GreenRange,
-}
-
-/// The principled clearcoat's gloss g whose GTR1 α = 0.1 − 0.099·g equals GGX's α = r² of
-/// the glTF clearcoat roughness r, clamped to [0, 1] (r above √0.1 ≈ 0.32 is as rough as the
-/// principled coat gets, r below √0.001 as smooth).
-pub(super) fn clearcoat_gloss(roughness: f32) -> f32 {
-    ((0.1 - roughness * roughness) / 0.099).clamp(0.0, 1.0)
 }
 
 /// The channel `c` (as [`Channels::Linear`] numbers them) of texel `i`, in [0, 1].
@@ -274,42 +264,33 @@ impl Loader<'_> {
         })
     }
 
-    /// `KHR_materials_clearcoat` on the principled clearcoat: weight = clearcoat factor ×
-    /// texture (R), gloss from the coat roughness (G) by [`clearcoat_gloss`].
+    /// `KHR_materials_clearcoat` as glTF's coat layer over the principled base (see
+    /// `lightpath::bsdf` `gltf_layers`): weight = clearcoat factor × texture (R), roughness =
+    /// clearcoat roughness factor × texture (G).
     fn clearcoat(&mut self, coat: &Value, name: &str, p: &mut PrincipledDesc) -> Result<()> {
         let bad = |e: String| format!("{name}: KHR_materials_clearcoat {e}");
         let factor = number(coat, "clearcoatFactor", 0.0).map_err(|e| self.err(ErrorKind::Invalid, bad(e)))?;
         let rough = number(coat, "clearcoatRoughnessFactor", 0.0).map_err(|e| self.err(ErrorKind::Invalid, bad(e)))?;
         let weight = self.json_texture(coat, "clearcoatTexture", name)?;
         let roughness = self.json_texture(coat, "clearcoatRoughnessTexture", name)?;
-        p.clearcoat = self.texture_or(weight.as_ref(), Channels::Linear(0), [factor; 3])?;
-        p.clearcoat_gloss = match &roughness {
-            Some(t) => self.texture(t, Channels::ClearcoatGloss, [rough; 3])?,
-            None => Texture::value(clearcoat_gloss(rough)),
-        };
-        if factor > 0.0 {
-            self.warn(format!(
-                "{name}: KHR_materials_clearcoat is approximated by the principled clearcoat (a GTR1 lobe at a quarter of the weight, roughness above 0.32 clamped, no darkening of the base under it)"
-            ));
-        }
-        if coat.get("clearcoatNormalTexture").is_some() {
+        p.gltf_coat = self.texture_or(weight.as_ref(), Channels::Linear(0), [factor; 3])?;
+        p.gltf_coat_roughness = self.texture_or(roughness.as_ref(), Channels::Linear(1), [rough; 3])?;
+        if coat.get("clearcoatNormalTexture").is_some() && factor > 0.0 {
             self.warn(format!("{name}: clearcoatNormalTexture is not supported (the coat follows the base's normals)"));
         }
         Ok(())
     }
 
-    /// `KHR_materials_sheen` on the principled sheen: its weight is the luminance of the
-    /// sheen colour (factor × texture); the principled sheen is white and has no roughness.
+    /// `KHR_materials_sheen` as glTF's Charlie sheen layer over the principled base: colour =
+    /// sheen colour factor × texture (sRGB), roughness = sheen roughness factor × texture (A).
     fn sheen(&mut self, sheen: &Value, name: &str, p: &mut PrincipledDesc) -> Result<()> {
-        let color = numbers(sheen, "sheenColorFactor", [0.0; 3])
-            .map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: KHR_materials_sheen {e}")))?;
-        let texture = self.json_texture(sheen, "sheenColorTexture", name)?;
-        p.sheen = self.texture_or(texture.as_ref(), Channels::SrgbColor, color)?;
-        if p.sheen != Texture::value(0.0) {
-            self.warn(format!(
-                "{name}: KHR_materials_sheen is approximated by the principled sheen (white, of the sheen colour's luminance; sheen roughness ignored)"
-            ));
-        }
+        let bad = |e: String| format!("{name}: KHR_materials_sheen {e}");
+        let color = numbers(sheen, "sheenColorFactor", [0.0; 3]).map_err(|e| self.err(ErrorKind::Invalid, bad(e)))?;
+        let rough = number(sheen, "sheenRoughnessFactor", 0.0).map_err(|e| self.err(ErrorKind::Invalid, bad(e)))?;
+        let color_texture = self.json_texture(sheen, "sheenColorTexture", name)?;
+        let rough_texture = self.json_texture(sheen, "sheenRoughnessTexture", name)?;
+        p.gltf_sheen_color = self.texture_or(color_texture.as_ref(), Channels::SrgbColor, color)?;
+        p.gltf_sheen_roughness = self.texture_or(rough_texture.as_ref(), Channels::Linear(3), [rough; 3])?;
         Ok(())
     }
 
@@ -344,9 +325,9 @@ impl Loader<'_> {
             Some(t) => self.texture(t, Channels::GreenRange, [min, max, 0.0])?,
             None => Texture::value(max),
         };
-        if p.clearcoat != Texture::value(0.0) {
+        if p.gltf_coat != Texture::value(0.0) {
             self.warn(format!(
-                "{name}: KHR_materials_iridescence under KHR_materials_clearcoat is seen from air (the principled clearcoat is added, not layered over the film)"
+                "{name}: KHR_materials_iridescence under KHR_materials_clearcoat: the film's colours are those seen from air, not from inside the coat"
             ));
         }
         Ok(())
@@ -524,7 +505,6 @@ impl Loader<'_> {
                     })
                     .collect(),
             ),
-            Channels::ClearcoatGloss => (1, (0..count).map(|i| clearcoat_gloss(texel(i, 1) * factor[0])).collect()),
             Channels::GreenRange => {
                 (1, (0..count).map(|i| factor[0] + (factor[1] - factor[0]) * texel(i, 1)).collect())
             }

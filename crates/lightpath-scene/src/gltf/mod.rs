@@ -39,16 +39,13 @@
 //!   colour's change of Schlick's curve (the spec's F is k·Schlick(min(R0·c, 1))); the
 //!   transmitted share stays 1 − F(η), and the principled diffuse is not darkened by the
 //!   specular (it never is);
-//! - `KHR_materials_clearcoat` as the principled clearcoat, with a warning: clearcoat =
-//!   factor × texture R, clearcoat_gloss g from the coat roughness r (factor × texture G)
-//!   by GTR1 α = 0.1 − 0.099·g = r², clamped to [0, 1] (r > 0.32 is as rough as the
-//!   principled coat gets). The principled coat is a GTR1 lobe of F0 0.04 at a quarter
-//!   weight without the base attenuation glTF's layering has, and follows the base normal
-//!   map; `clearcoatNormalTexture` is not supported (a warning);
-//! - `KHR_materials_sheen` as the principled sheen, with a warning: sheen = luminance of the
-//!   sheen colour (factor × sRGB texture), sheen_tint 0; the principled sheen is white
-//!   Schlick-shaped retro-reflection, so the sheen colour's hue and
-//!   `sheenRoughnessFactor`/`Texture` (Charlie distribution) are lost;
+//! - `KHR_materials_clearcoat` and `KHR_materials_sheen` as glTF's own layers over the
+//!   principled BSDF (lightpath's `bsdf::gltf_layers`, combined as the two specifications
+//!   define it): the coat of weight factor × texture R and GGX roughness factor × texture G,
+//!   with Schlick's F0 = 0.04 at the view darkening what lies under it; the Charlie sheen of
+//!   colour factor × sRGB texture and roughness factor × texture A, over the base scaled by
+//!   the sheen's albedo. `clearcoatNormalTexture` is not supported (a warning): the coat
+//!   follows the base's normals;
 //! - `KHR_materials_iridescence` as the principled BSDF's thin film: weight = iridescence
 //!   factor × texture R, film index `iridescenceIor` (default 1.3), thickness
 //!   lerp(`iridescenceThicknessMinimum`, `…Maximum`, texture G) nm (defaults 100 and 400),

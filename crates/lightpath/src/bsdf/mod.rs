@@ -17,6 +17,7 @@ mod dielectric;
 mod diffuse;
 mod diffuse_transmission;
 pub mod fresnel;
+mod gltf_layers;
 mod layer_interface;
 mod material;
 pub mod microfacet;

@@ -55,6 +55,7 @@
 //! the specular energy.
 
 use super::fresnel::fresnel_dielectric;
+use super::gltf_layers::{Coat, GltfLayers, Sheen};
 use super::microfacet::Microfacet;
 use super::thin_film::ThinFilm;
 use super::{BsdfFlags, BsdfSample, TransportMode};
@@ -105,6 +106,16 @@ pub struct PrincipledDesc {
     /// Relative index of refraction of the dielectric specular lobe (default from
     /// specular = 0.5: η = 2/(1 − √(0.08·specular)) − 1 ≈ 1.5).
     pub eta: f32,
+    /// Colour of glTF's Charlie sheen layer (default black: no layer; not a Mitsuba parameter:
+    /// `KHR_materials_sheen`, see `gltf_layers`).
+    pub gltf_sheen_color: Texture,
+    /// glTF's sheen roughness (default 0).
+    pub gltf_sheen_roughness: Texture,
+    /// Weight of glTF's clearcoat layer (default 0: no layer; not a Mitsuba parameter:
+    /// `KHR_materials_clearcoat`, see `gltf_layers`).
+    pub gltf_coat: Texture,
+    /// glTF's clearcoat roughness (default 0).
+    pub gltf_coat_roughness: Texture,
     /// Weight of the diffuse lobe in sampling (default 1).
     pub diffuse_reflectance_sampling_rate: f32,
     /// Weight of the main specular lobe in sampling (default 1).
@@ -134,6 +145,10 @@ impl PrincipledDesc {
             iridescence_eta: 1.3,
             iridescence_thickness: Texture::value(400.0),
             eta: eta_from_specular(0.5),
+            gltf_sheen_color: Texture::value(0.0),
+            gltf_sheen_roughness: Texture::value(0.0),
+            gltf_coat: Texture::value(0.0),
+            gltf_coat_roughness: Texture::value(0.0),
             diffuse_reflectance_sampling_rate: 1.0,
             main_specular_sampling_rate: 1.0,
             clearcoat_sampling_rate: 1.0,
@@ -160,6 +175,7 @@ impl PrincipledDesc {
             clearcoat: self.clearcoat.eval_f32(ctx),
             clearcoat_alpha: lerp(0.1, 0.001, self.clearcoat_gloss.eval_f32(ctx)),
             iridescence: self.iridescence(ctx),
+            layers: self.layers(ctx),
             eta: self.eta,
             spec,
             rates: [
@@ -168,6 +184,17 @@ impl PrincipledDesc {
                 self.clearcoat_sampling_rate,
             ],
         }
+    }
+
+    /// glTF's sheen and clearcoat layers at `ctx`, `None` without either (textures that are
+    /// the constant 0 are not evaluated).
+    fn layers(&self, ctx: &TextureContext) -> Option<GltfLayers> {
+        let off = |t: &Texture| t.constant() == Some(Rgb::BLACK);
+        let sheen = (!off(&self.gltf_sheen_color))
+            .then(|| Sheen::new(self.gltf_sheen_color.eval(ctx), self.gltf_sheen_roughness.eval_f32(ctx)));
+        let coat = (!off(&self.gltf_coat))
+            .then(|| Coat::new(self.gltf_coat.eval_f32(ctx), self.gltf_coat_roughness.eval_f32(ctx)));
+        (sheen.is_some() || coat.is_some()).then_some(GltfLayers { sheen, coat })
     }
 
     /// The film at `ctx`, `None` where its weight or thickness is 0 (without evaluating the
@@ -325,6 +352,8 @@ pub struct Principled {
     clearcoat: f32,
     clearcoat_alpha: f32,
     iridescence: Option<Iridescence>,
+    /// glTF's sheen and clearcoat over all of the above.
+    layers: Option<GltfLayers>,
     eta: f32,
     spec: Microfacet,
     /// Sampling rates: diffuse, main specular, clearcoat.
@@ -466,8 +495,39 @@ impl Principled {
         value
     }
 
-    /// All lobes, without the cosine.
+    /// All lobes, without the cosine, under glTF's layers where there are any.
     pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+        let base = self.eval_base(wo, wi, mode);
+        self.layers.map_or(base, |l| l.eval(wo, wi, base))
+    }
+
+    /// Picks a lobe by `uc` and samples it; f and pdf are those of the whole mixture.
+    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
+        let Some(layers) = self.layers else {
+            return self.sample_base(wo, uc, u, mode);
+        };
+        let (wi, flags, eta) = layers.sample(wo, uc, u, |uc, u| self.sample_base(wo, uc, u, mode))?;
+        self.finish_sample(wo, wi, flags, eta, mode)
+    }
+
+    /// The mixture pdf of the lobes.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
+        let base = self.pdf_base(wo, wi, mode);
+        self.layers.map_or(base, |l| l.pdf(wo, wi, base))
+    }
+
+    /// The sample of direction `wi` from a lobe of kind `flags`: f and pdf of the mixture, or
+    /// `None` when `wi` is not on the lobe's side or has no density.
+    fn finish_sample(&self, wo: Vec3, wi: Vec3, flags: BsdfFlags, eta: f32, mode: TransportMode) -> Option<BsdfSample> {
+        if wi.z == 0.0 || (wi.z * wo.z < 0.0) != flags.is_transmission() {
+            return None;
+        }
+        let pdf = self.pdf(wo, wi, mode);
+        (pdf > 0.0 && pdf.is_finite()).then(|| BsdfSample { wi, f: self.eval(wo, wi, mode), pdf, flags, eta })
+    }
+
+    /// The principled lobes alone, without the cosine.
+    fn eval_base(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         if !self.scatters_from(wo) {
             return Rgb::BLACK;
         }
@@ -521,8 +581,9 @@ impl Principled {
         value
     }
 
-    /// Picks a lobe by `uc` and samples it; f and pdf are those of the whole mixture.
-    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
+    /// Picks a principled lobe by `uc` and samples it; f and pdf are those of the principled
+    /// mixture (without glTF's layers).
+    fn sample_base(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
         if !self.scatters_from(wo) {
             return None;
         }
@@ -546,12 +607,12 @@ impl Principled {
         if wi.z == 0.0 || (wi.z * wo.z < 0.0) != flags.is_transmission() {
             return None;
         }
-        let pdf = self.pdf(wo, wi, mode);
-        (pdf > 0.0 && pdf.is_finite()).then(|| BsdfSample { wi, f: self.eval(wo, wi, mode), pdf, flags, eta })
+        let pdf = self.pdf_base(wo, wi, mode);
+        (pdf > 0.0 && pdf.is_finite()).then(|| BsdfSample { wi, f: self.eval_base(wo, wi, mode), pdf, flags, eta })
     }
 
-    /// The mixture pdf of the lobes.
-    pub fn pdf(&self, wo: Vec3, wi: Vec3, _mode: TransportMode) -> f32 {
+    /// The mixture pdf of the principled lobes.
+    fn pdf_base(&self, wo: Vec3, wi: Vec3, _mode: TransportMode) -> f32 {
         if !self.scatters_from(wo) {
             return 0.0;
         }
@@ -603,8 +664,9 @@ mod tests {
 
     const R: TransportMode = TransportMode::Radiance;
     const I: TransportMode = TransportMode::Importance;
-    /// χ² tests in this module (Šidák family): 10 reflection-only, 12 with transmission.
-    const FAMILY: usize = 22;
+    /// χ² tests in this module (Šidák family): 10 reflection-only, 12 with transmission, 6
+    /// with glTF's layers.
+    const FAMILY: usize = 28;
 
     fn dir(x: f32, y: f32, z: f32) -> Vec3 {
         Vec3::new(x, y, z).normalize()
@@ -743,7 +805,111 @@ mod tests {
                 i += 1;
             }
         }
+        assert_eq!(i, 22);
+    }
+
+    /// glTF's sheen and clearcoat layers over the principled base: white sheen over a
+    /// coloured base, a rough coat over a metal, and both over a transmitting base.
+    fn layered_configs() -> Vec<(&'static str, PrincipledDesc)> {
+        let d = PrincipledDesc::mitsuba_default;
+        vec![
+            (
+                "sheen",
+                PrincipledDesc {
+                    gltf_sheen_color: Texture::Constant(Rgb::new(0.9, 0.6, 0.3)),
+                    gltf_sheen_roughness: Texture::value(0.4),
+                    base_color: Texture::Constant(Rgb::new(0.2, 0.3, 0.7)),
+                    ..d()
+                },
+            ),
+            (
+                "coat",
+                PrincipledDesc {
+                    gltf_coat: Texture::value(1.0),
+                    gltf_coat_roughness: Texture::value(0.7),
+                    metallic: Texture::value(1.0),
+                    roughness: Texture::value(0.2),
+                    base_color: Texture::Constant(Rgb::new(0.9, 0.6, 0.3)),
+                    ..d()
+                },
+            ),
+            (
+                "both",
+                PrincipledDesc {
+                    gltf_sheen_color: Texture::value(1.0),
+                    gltf_sheen_roughness: Texture::value(0.8),
+                    gltf_coat: Texture::value(0.6),
+                    // α = 0.09: a smoother coat seen at grazing puts its mirror lobe in one
+                    // or two cells of the χ² grid, where the grid's pdf quadrature fails.
+                    gltf_coat_roughness: Texture::value(0.3),
+                    spec_trans: Texture::value(0.5),
+                    eta: 1.5,
+                    ..d()
+                },
+            ),
+        ]
+    }
+
+    #[test]
+    fn gltf_layers_sampling_chi2() {
+        let mut i = 22;
+        let wos = grazing_wos();
+        for (name, d) in layered_configs() {
+            let b = d.evaluate(&TextureContext::default());
+            for wo in [wos[1], wos[3]] {
+                assert_sample_matches_pdf(
+                    &format!("principled_{name}_{i}"),
+                    FAMILY,
+                    wo,
+                    |wo, uc, u| b.sample(wo, uc, u, R),
+                    |wo, wi| b.pdf(wo, wi, R),
+                );
+                i += 1;
+            }
+        }
         assert_eq!(i, FAMILY);
+    }
+
+    /// Sampling agrees with eval and pdf on both sides; the sheen layer alone keeps
+    /// reflection reciprocal (its albedo scaling is symmetric; the coat's Fresnel, a function
+    /// of the view as glTF defines it, is not).
+    #[test]
+    fn gltf_layers_consistency_and_reciprocity() {
+        for (name, d) in layered_configs() {
+            let b = d.evaluate(&TextureContext::default());
+            check_consistency_both_sides(
+                |wo, uc, u| b.sample(wo, uc, u, R),
+                |wo, wi| b.eval(wo, wi, R),
+                |wo, wi| b.pdf(wo, wi, R),
+            );
+            if name == "sheen" {
+                check_reciprocity(|wo, wi| b.eval(wo, wi, R));
+            }
+        }
+    }
+
+    /// Over an energy-bounded base (a white metal), white sheen and a full coat keep the
+    /// albedo at most 1 (+1% for the estimate): the sheen's albedo scaling and the coat's
+    /// 1 − c·F take from the base what the layers reflect.
+    #[test]
+    fn gltf_layers_energy() {
+        for (sheen_r, coat_r) in [(0.3, 0.2), (1.0, 0.8)] {
+            let d = PrincipledDesc {
+                metallic: Texture::value(1.0),
+                roughness: Texture::value(0.3),
+                base_color: Texture::value(1.0),
+                gltf_sheen_color: Texture::value(1.0),
+                gltf_sheen_roughness: Texture::value(sheen_r),
+                gltf_coat: Texture::value(1.0),
+                gltf_coat_roughness: Texture::value(coat_r),
+                ..PrincipledDesc::mitsuba_default()
+            };
+            let b = d.evaluate(&TextureContext::default());
+            for wo in grazing_wos() {
+                let a = albedo(wo, |wo, uc, u| b.sample(wo, uc, u, R));
+                assert!(a.max_component() <= 1.01, "sheen {sheen_r} coat {coat_r}: albedo {a:?} at {wo}");
+            }
+        }
     }
 
     #[test]
