@@ -337,8 +337,8 @@ fn alpha_modes_become_mask_opacities() {
 }
 
 /// KHR_materials_specular on the principled parameters, _clearcoat and _sheen on glTF's
-/// layers over it (factors times textures: clearcoat roughness in G, sheen roughness in A),
-/// with one warning for the unsupported coat normal map and none for the layers.
+/// layers over it (factors times textures: clearcoat roughness in G, sheen roughness in A,
+/// the coat's normal map with its scale), without warnings.
 #[test]
 fn specular_clearcoat_and_sheen_map_onto_principled() {
     let mut b = Buffers::default();
@@ -350,7 +350,7 @@ fn specular_clearcoat_and_sheen_map_onto_principled() {
         "materials": [{{"extensions": {{
             "KHR_materials_specular": {{"specularFactor": 0.5, "specularColorFactor": [1, 0.5, 0.25]}},
             "KHR_materials_clearcoat": {{"clearcoatFactor": 0.8, "clearcoatRoughnessFactor": 0.5,
-                "clearcoatRoughnessTexture": {{"index": 0}}, "clearcoatNormalTexture": {{"index": 0}}}},
+                "clearcoatRoughnessTexture": {{"index": 0}}, "clearcoatNormalTexture": {{"index": 0, "scale": 0.5}}}},
             "KHR_materials_sheen": {{"sheenColorFactor": [0.5, 0.25, 0.1], "sheenRoughnessFactor": 0.3,
                 "sheenRoughnessTexture": {{"index": 0}}}}
         }}}}],
@@ -371,14 +371,18 @@ fn specular_clearcoat_and_sheen_map_onto_principled() {
     assert!((sheen_roughness - 0.3 * 200.0 / 255.0).abs() < 1e-6, "{sheen_roughness}");
     // Mitsuba's own clearcoat and sheen lobes stay off.
     assert_eq!((d.clearcoat.clone(), d.sheen.clone()), (Texture::value(0.0), Texture::value(0.0)));
-    // One warning, although two primitives use the material; the layers are not approximations.
-    assert_eq!(
-        loaded.warnings.iter().filter(|w| w.contains("clearcoatNormalTexture")).count(),
-        1,
+    // The coat's normal map, re-encoded with its scale: (n·(s, s, 1) + 1)/2 for the texel's
+    // n = 2c − 1.
+    let n = d.gltf_coat_normal.as_ref().expect("a coat normal map").eval(&ctx);
+    let decode = |c: u8| 2.0 * c as f32 / 255.0 - 1.0;
+    let expect = Rgb::new(decode(128) * 0.5, decode(64) * 0.5, decode(255)).map(|v| (v + 1.0) * 0.5);
+    assert!((0..3).all(|c| (n[c] - expect[c]).abs() < 1e-6), "{n:?} vs {expect:?}");
+    // No word about the materials (only that the scene has no lamps).
+    assert!(
+        !loaded.warnings.iter().any(|w| w.contains("material") || w.contains("clearcoat") || w.contains("sheen")),
         "{:?}",
         loaded.warnings
     );
-    assert!(!loaded.warnings.iter().any(|w| w.contains("approximated")), "{:?}", loaded.warnings);
 }
 
 /// KHR_materials_iridescence on the principled thin film, the extension listed as required

@@ -204,9 +204,10 @@ impl Loader<'_> {
             spec_color,
             ..PrincipledDesc::mitsuba_default()
         };
-        if let Some(coat) = m.extension_value("KHR_materials_clearcoat") {
-            self.clearcoat(coat, &name, &mut principled)?;
-        }
+        let coat_normal_uv_set = match m.extension_value("KHR_materials_clearcoat") {
+            Some(coat) => self.clearcoat(coat, &name, &mut principled)?,
+            None => None,
+        };
         if let Some(sheen) = m.extension_value("KHR_materials_sheen") {
             self.sheen(sheen, &name, &mut principled)?;
         }
@@ -215,7 +216,8 @@ impl Loader<'_> {
         }
         let (bsdf, interior, volume_boundary) = self.transmission(m, principled, &name)?;
         let bsdf = self.opacity(m, bsdf, base_texture.as_ref(), alpha, vertex_alphas)?;
-        let mut normal_uv_set = None;
+        // Tangents follow the base's normal map, else the coat's.
+        let mut normal_uv_set = coat_normal_uv_set;
         let bsdf = match m.normal_texture() {
             // glTF's tangent space has +X along the tangent and +Y along the bitangent
             // w·(n × t), which `shading_frame` uses as the normal-map frame's second axis.
@@ -266,19 +268,23 @@ impl Loader<'_> {
 
     /// `KHR_materials_clearcoat` as glTF's coat layer over the principled base (see
     /// `lightpath::bsdf` `gltf_layers`): weight = clearcoat factor × texture (R), roughness =
-    /// clearcoat roughness factor × texture (G).
-    fn clearcoat(&mut self, coat: &Value, name: &str, p: &mut PrincipledDesc) -> Result<()> {
+    /// clearcoat roughness factor × texture (G), and the coat's own normal map with its scale
+    /// (without one the coat keeps the unperturbed normal, even over a normal-mapped base, as
+    /// the extension specifies). Returns the uv set of the coat's normal map.
+    fn clearcoat(&mut self, coat: &Value, name: &str, p: &mut PrincipledDesc) -> Result<Option<UvSet>> {
         let bad = |e: String| format!("{name}: KHR_materials_clearcoat {e}");
         let factor = number(coat, "clearcoatFactor", 0.0).map_err(|e| self.err(ErrorKind::Invalid, bad(e)))?;
         let rough = number(coat, "clearcoatRoughnessFactor", 0.0).map_err(|e| self.err(ErrorKind::Invalid, bad(e)))?;
         let weight = self.json_texture(coat, "clearcoatTexture", name)?;
         let roughness = self.json_texture(coat, "clearcoatRoughnessTexture", name)?;
+        let normal = self.json_texture(coat, "clearcoatNormalTexture", name)?;
         p.gltf_coat = self.texture_or(weight.as_ref(), Channels::Linear(0), [factor; 3])?;
         p.gltf_coat_roughness = self.texture_or(roughness.as_ref(), Channels::Linear(1), [rough; 3])?;
-        if coat.get("clearcoatNormalTexture").is_some() && factor > 0.0 {
-            self.warn(format!("{name}: clearcoatNormalTexture is not supported (the coat follows the base's normals)"));
-        }
-        Ok(())
+        let Some(normal) = normal else { return Ok(None) };
+        let info = &coat["clearcoatNormalTexture"];
+        let scale = number(info, "scale", 1.0).map_err(|e| self.err(ErrorKind::Invalid, bad(e)))?;
+        p.gltf_coat_normal = Some(self.texture(&normal, Channels::ScaledNormal, [scale; 3])?);
+        Ok(Some(self.uv_set(&normal)))
     }
 
     /// `KHR_materials_sheen` as glTF's Charlie sheen layer over the principled base: colour =

@@ -44,8 +44,9 @@
 //!   define it): the coat of weight factor × texture R and GGX roughness factor × texture G,
 //!   with Schlick's F0 = 0.04 at the view darkening what lies under it; the Charlie sheen of
 //!   colour factor × sRGB texture and roughness factor × texture A, over the base scaled by
-//!   the sheen's albedo. `clearcoatNormalTexture` is not supported (a warning): the coat
-//!   follows the base's normals;
+//!   the sheen's albedo. The coat has its own normal map (`clearcoatNormalTexture`, with its
+//!   scale, in the same tangent frame as the base's) and, without one, the unperturbed
+//!   normal even where the base is normal-mapped, as the extension specifies;
 //! - `KHR_materials_iridescence` as the principled BSDF's thin film: weight = iridescence
 //!   factor × texture R, film index `iridescenceIor` (default 1.3), thickness
 //!   lerp(`iridescenceThicknessMinimum`, `…Maximum`, texture G) nm (defaults 100 and 400),

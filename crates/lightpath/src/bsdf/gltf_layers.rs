@@ -12,7 +12,8 @@
 //!   `1 / ((1 + Λ(cos θo) + Λ(cos θi)) · 4 cos θo cos θi)` with the paper's fitted Λ.
 //! - **clearcoat**: `(f_s + a·f_b)(1 − c·F(cos θo)) + c·F(cos θo) · D·G / (4 cos θo cos θi)`, the
 //!   specification's `fresnel_coat`: weight c, Schlick's F with F0 = 0.04 (η = 1.5) at the
-//!   viewing angle, and isotropic GGX of α = clearcoatRoughness² with Smith G. The coat's
+//!   viewing angle, and isotropic GGX of α = clearcoatRoughness² with Smith G, all about the
+//!   coat's own normal (`clearcoatNormalTexture`; the base's normal without one). The coat's
 //!   Fresnel depends on `wo` only, as the specification writes it, so the coat is not
 //!   reciprocal; lightpath traces radiance from the camera, where `wo` is that view.
 //!
@@ -28,7 +29,7 @@ use super::microfacet::Microfacet;
 use super::principled::reflect;
 use super::{BsdfFlags, BsdfSample};
 use crate::color::Rgb;
-use crate::math::{Vec2, Vec3};
+use crate::math::{Frame, Vec2, Vec3};
 use crate::sampling::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
 use std::f32::consts::PI;
 use std::sync::OnceLock;
@@ -152,42 +153,75 @@ fn sheen_albedo_table() -> &'static AlbedoTable {
     TABLE.get_or_init(AlbedoTable::compute)
 }
 
-/// The clearcoat of one point: weight and GGX.
+/// The clearcoat of one point: weight, GGX, and its own normal where it has one.
 #[derive(Clone, Copy, Debug)]
 pub struct Coat {
     weight: f32,
     ggx: Microfacet,
+    /// The frame about the coat's normal, in the base's local coordinates; `None` where the
+    /// coat follows the base's normal (+z).
+    frame: Option<Frame>,
 }
 
 impl Coat {
-    /// The coat of weight `weight` and clearcoat roughness `roughness` (α = roughness²).
-    pub fn new(weight: f32, roughness: f32) -> Coat {
+    /// The coat of weight `weight` and clearcoat roughness `roughness` (α = roughness²), with
+    /// the unit normal `normal` in the local coordinates of the unperturbed shading frame.
+    pub fn new(weight: f32, roughness: f32, normal: Option<Vec3>) -> Coat {
         let alpha = (roughness * roughness).clamp(MIN_COAT_ALPHA, 1.0);
-        Coat { weight: weight.clamp(0.0, 1.0), ggx: Microfacet::ggx(alpha, alpha) }
+        Coat { weight: weight.clamp(0.0, 1.0), ggx: Microfacet::ggx(alpha, alpha), frame: normal.map(Frame::from_z) }
     }
 
-    /// c·F(cos θo): the share of the view the coat reflects, with Schlick's F for η = 1.5.
+    /// Re-expresses the coat's normal after the base's frame changed: `to_base` maps vectors
+    /// from the unperturbed frame's local coordinates to the base's (perturbed) ones. A coat
+    /// without a normal of its own follows the unperturbed normal, +z before the change.
+    pub(super) fn reorient(&mut self, to_base: &dyn Fn(Vec3) -> Vec3) {
+        let n = self.frame.map_or(Vec3::Z, |f| f.n);
+        self.frame = Some(Frame::from_z(to_base(n).normalize()));
+    }
+
+    /// `w` in the coat's frame.
+    fn local(&self, w: Vec3) -> Vec3 {
+        self.frame.map_or(w, |f| f.to_local(w))
+    }
+
+    /// c·F(|cos θo|) about the coat's normal: the share of the view the coat reflects, with
+    /// Schlick's F for η = 1.5.
     fn share(&self, wo: Vec3) -> f32 {
-        let m = (1.0 - wo.z.clamp(0.0, 1.0)).powi(5);
+        let m = (1.0 - self.local(wo).z.abs().min(1.0)).powi(5);
         self.weight * (0.04 + 0.96 * m)
     }
 
-    /// D·G/(4 cos θo cos θi) for a pair in front, 0 otherwise.
+    /// D·G/(4 cos θo cos θi) about the coat's normal for a pair in front of the coat and of
+    /// the base, 0 otherwise.
     fn lobe(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z <= 0.0 || wi.z <= 0.0 {
+        let (o, i) = (self.local(wo), self.local(wi));
+        if o.z <= 0.0 || i.z <= 0.0 || wi.z <= 0.0 {
             return 0.0;
         }
-        let m = (wo + wi).normalize();
-        self.ggx.d(m) * self.ggx.g(wo, wi, m) / (4.0 * wo.z * wi.z)
+        let m = (o + i).normalize();
+        self.ggx.d(m) * self.ggx.g(o, i, m) / (4.0 * o.z * i.z)
     }
 
-    /// Density of `wi` under the coat's sampling (visible normals, reflected).
+    /// Density of `wi` under the coat's sampling (visible normals, reflected), counting only
+    /// directions in front of the base too (the others are rejected).
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z <= 0.0 || wi.z <= 0.0 {
+        let (o, i) = (self.local(wo), self.local(wi));
+        if o.z <= 0.0 || i.z <= 0.0 || wi.z <= 0.0 {
             return 0.0;
         }
-        let m = (wo + wi).normalize();
-        self.ggx.pdf(wo, m) / (4.0 * wi.dot(m).abs())
+        let m = (o + i).normalize();
+        self.ggx.pdf(o, m) / (4.0 * i.dot(m).abs())
+    }
+
+    /// A direction from the coat's visible normals, or `None` when `wo` is behind the coat or
+    /// the reflection goes below it (the caller rejects directions below the base).
+    fn sample(&self, wo: Vec3, u: Vec2) -> Option<Vec3> {
+        let o = self.local(wo);
+        if o.z <= 0.0 {
+            return None;
+        }
+        let i = reflect(o, self.ggx.sample(o, u));
+        (i.z > 0.0).then(|| self.frame.map_or(i, |f| f.to_world(i)))
     }
 }
 
@@ -248,8 +282,7 @@ impl GltfLayers {
     ) -> Option<(Vec3, BsdfFlags, f32)> {
         let (p_coat, p_sheen) = self.probabilities(wo);
         if uc < p_coat {
-            let c = self.coat.expect("p_coat > 0 only with a coat");
-            let wi = reflect(wo, c.ggx.sample(wo, u));
+            let wi = self.coat.expect("p_coat > 0 only with a coat").sample(wo, u)?;
             return Some((wi, BsdfFlags::REFLECTION | BsdfFlags::GLOSSY, 1.0));
         }
         let uc = ((uc - p_coat) / (1.0 - p_coat)).min(1.0 - f32::EPSILON / 2.0);
@@ -327,7 +360,7 @@ mod tests {
 
     #[test]
     fn layers_reduce_to_base_when_off() {
-        let layers = GltfLayers { sheen: Some(Sheen::new(Rgb::BLACK, 0.5)), coat: Some(Coat::new(0.0, 0.3)) };
+        let layers = GltfLayers { sheen: Some(Sheen::new(Rgb::BLACK, 0.5)), coat: Some(Coat::new(0.0, 0.3, None)) };
         let (wo, wi) = (Vec3::new(0.3, 0.1, 0.95).normalize(), Vec3::new(-0.5, 0.2, 0.8).normalize());
         let base = Rgb::new(0.2, 0.4, 0.6);
         assert_eq!(layers.eval(wo, wi, base), base);

@@ -52,6 +52,14 @@ impl Sided {
         Sided { front: m.front.evaluate(ctx), back: m.back.as_ref().map(|b| b.evaluate(ctx)) }
     }
 
+    /// See [`Bsdf::reorient_layers`]; the back's frame is the front's mirrored.
+    pub(super) fn reorient_layers(&mut self, to_base: &dyn Fn(Vec3) -> Vec3) {
+        self.front.reorient_layers(to_base);
+        if let Some(back) = &mut self.back {
+            back.reorient_layers(&|v| mirror(to_base(mirror(v, true)), true));
+        }
+    }
+
     /// The BSDF seen from `wo` and whether its frame is mirrored, as `Material` chooses it.
     fn side(&self, wo: Vec3) -> Option<(&Bsdf, bool)> {
         if wo.z > 0.0 || (self.back.is_none() && self.front.handles_both_sides()) {
@@ -94,6 +102,11 @@ pub struct Blend {
 }
 
 impl Blend {
+    /// See [`Bsdf::reorient_layers`].
+    pub(super) fn reorient_layers(&mut self, to_base: &dyn Fn(Vec3) -> Vec3) {
+        self.bsdfs.iter_mut().for_each(|b| b.reorient_layers(to_base));
+    }
+
     /// `(1 − weight)·bsdfs[0] + weight·bsdfs[1]`, the weight clamped to [0, 1] as in Mitsuba.
     pub fn new(weight: f32, bsdfs: [Sided; 2]) -> Blend {
         Blend { weight: weight.clamp(0.0, 1.0), bsdfs: Box::new(bsdfs) }
@@ -149,6 +162,11 @@ pub struct Mask {
 }
 
 impl Mask {
+    /// See [`Bsdf::reorient_layers`].
+    pub(super) fn reorient_layers(&mut self, to_base: &dyn Fn(Vec3) -> Vec3) {
+        self.material.reorient_layers(to_base);
+    }
+
     /// The material with probability `opacity` (clamped to [0, 1], as in Mitsuba), else a
     /// pass-through.
     pub fn new(opacity: f32, material: Sided) -> Mask {

@@ -173,6 +173,18 @@ pub enum Bsdf {
 }
 
 impl Bsdf {
+    /// Re-expresses vectors a model holds in the local coordinates of the unperturbed shading
+    /// frame (glTF's coat normal) after a normal or bump map moved the frame: `to_base` maps
+    /// those coordinates to the perturbed frame's.
+    pub(crate) fn reorient_layers(&mut self, to_base: &dyn Fn(Vec3) -> Vec3) {
+        match self {
+            Bsdf::Principled(b) => b.reorient_layers(to_base),
+            Bsdf::Blend(b) => b.reorient_layers(to_base),
+            Bsdf::Mask(b) => b.reorient_layers(to_base),
+            _ => {}
+        }
+    }
+
     /// f(wo, wi), without the cosine. Zero for delta lobes.
     pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         match self {

@@ -187,12 +187,14 @@ pub(crate) fn side_at(
     wo: Vec3,
     ctx: &TextureContext,
 ) -> Option<SurfaceBsdf> {
-    let bsdf: Bsdf = desc.evaluate(ctx);
+    let mut bsdf: Bsdf = desc.evaluate(ctx);
     // With nested maps the guard and the shadowing term use the outermost unperturbed normal
     // and the final perturbed one.
     let (frame, guard) = if desc.is_perturbed() {
         let front = shading_frame(n_shading, ctx);
         let frame = perturbed_frame(desc, &front, sign, wo, ctx);
+        let side = Frame { s: front.s, t: front.t, n: front.n * sign };
+        bsdf.reorient_layers(&|v| frame.to_local(side.to_world(v)));
         let n = n_shading * sign;
         (frame, Some(Unperturbed { n, alpha2: shadowing_alpha2(frame.n.dot(n)) }))
     } else {

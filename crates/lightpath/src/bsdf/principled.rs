@@ -116,6 +116,9 @@ pub struct PrincipledDesc {
     pub gltf_coat: Texture,
     /// glTF's clearcoat roughness (default 0).
     pub gltf_coat_roughness: Texture,
+    /// The coat's own tangent-space normal map, encoded as Mitsuba's `normalmap` (RGB =
+    /// (n + 1)/2); without one the coat follows the base's normal.
+    pub gltf_coat_normal: Option<Texture>,
     /// Weight of the diffuse lobe in sampling (default 1).
     pub diffuse_reflectance_sampling_rate: f32,
     /// Weight of the main specular lobe in sampling (default 1).
@@ -149,6 +152,7 @@ impl PrincipledDesc {
             gltf_sheen_roughness: Texture::value(0.0),
             gltf_coat: Texture::value(0.0),
             gltf_coat_roughness: Texture::value(0.0),
+            gltf_coat_normal: None,
             diffuse_reflectance_sampling_rate: 1.0,
             main_specular_sampling_rate: 1.0,
             clearcoat_sampling_rate: 1.0,
@@ -192,8 +196,16 @@ impl PrincipledDesc {
         let off = |t: &Texture| t.constant() == Some(Rgb::BLACK);
         let sheen = (!off(&self.gltf_sheen_color))
             .then(|| Sheen::new(self.gltf_sheen_color.eval(ctx), self.gltf_sheen_roughness.eval_f32(ctx)));
-        let coat = (!off(&self.gltf_coat))
-            .then(|| Coat::new(self.gltf_coat.eval_f32(ctx), self.gltf_coat_roughness.eval_f32(ctx)));
+        let coat = (!off(&self.gltf_coat)).then(|| {
+            // In tangent space, which is the unperturbed frame's local space on either side.
+            let normal = self.gltf_coat_normal.as_ref().and_then(|t| {
+                let c = t.eval(ctx);
+                let v = Vec3::new(2.0 * c.r - 1.0, 2.0 * c.g - 1.0, 2.0 * c.b - 1.0);
+                let l = v.length();
+                (l > 0.0 && l.is_finite()).then(|| v / l)
+            });
+            Coat::new(self.gltf_coat.eval_f32(ctx), self.gltf_coat_roughness.eval_f32(ctx), normal)
+        });
         (sheen.is_some() || coat.is_some()).then_some(GltfLayers { sheen, coat })
     }
 
@@ -495,6 +507,14 @@ impl Principled {
         value
     }
 
+    /// Re-expresses glTF's coat normal after a normal or bump map moved the base's frame;
+    /// `to_base` maps the unperturbed frame's local coordinates to the base's.
+    pub(super) fn reorient_layers(&mut self, to_base: &dyn Fn(Vec3) -> Vec3) {
+        if let Some(coat) = self.layers.as_mut().and_then(|l| l.coat.as_mut()) {
+            coat.reorient(to_base);
+        }
+    }
+
     /// All lobes, without the cosine, under glTF's layers where there are any.
     pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         let base = self.eval_base(wo, wi, mode);
@@ -664,9 +684,9 @@ mod tests {
 
     const R: TransportMode = TransportMode::Radiance;
     const I: TransportMode = TransportMode::Importance;
-    /// χ² tests in this module (Šidák family): 10 reflection-only, 12 with transmission, 6
+    /// χ² tests in this module (Šidák family): 10 reflection-only, 12 with transmission, 8
     /// with glTF's layers.
-    const FAMILY: usize = 28;
+    const FAMILY: usize = 30;
 
     fn dir(x: f32, y: f32, z: f32) -> Vec3 {
         Vec3::new(x, y, z).normalize()
@@ -847,7 +867,90 @@ mod tests {
                     ..d()
                 },
             ),
+            (
+                "tilted_coat",
+                PrincipledDesc {
+                    gltf_coat: Texture::value(1.0),
+                    gltf_coat_roughness: Texture::value(0.4),
+                    gltf_coat_normal: Some(encoded(tilted_normal())),
+                    ..d()
+                },
+            ),
         ]
+    }
+
+    /// A coat normal 25° off the base's.
+    fn tilted_normal() -> Vec3 {
+        dir(0.35, -0.25, 0.9)
+    }
+
+    /// A unit normal as a normal map's constant texel, (n + 1)/2.
+    fn encoded(n: Vec3) -> Texture {
+        Texture::Constant(Rgb::new((n.x + 1.0) * 0.5, (n.y + 1.0) * 0.5, (n.z + 1.0) * 0.5))
+    }
+
+    /// Over a black base (no specular weight: every principled lobe is 0), f is the coat
+    /// alone: c·F(wo·n_c)·D·G/(4 (wo·n_c)(wi·n_c)) about the coat's normal n_c; at the mirror
+    /// direction about n_c the half vector is n_c and D = 1/(π α²).
+    #[test]
+    fn gltf_coat_follows_its_normal() {
+        let n = tilted_normal();
+        let d = PrincipledDesc {
+            base_color: Texture::value(0.0),
+            spec_weight: Texture::value(0.0),
+            gltf_coat: Texture::value(0.7),
+            gltf_coat_roughness: Texture::value(0.4),
+            gltf_coat_normal: Some(encoded(n)),
+            ..PrincipledDesc::mitsuba_default()
+        };
+        let b = d.evaluate(&TextureContext::default());
+        let wo = dir(-0.2, 0.4, 0.8);
+        let wi = reflect(wo, n);
+        let alpha = 0.16f32;
+        let ggx = Microfacet::ggx(alpha, alpha);
+        let frame = crate::math::Frame::from_z(n);
+        let (o, i) = (frame.to_local(wo), frame.to_local(wi));
+        let fresnel = 0.04 + 0.96 * (1.0 - o.z).powi(5);
+        let expect = 0.7 * fresnel / (PI * alpha * alpha) * ggx.g(o, i, Vec3::Z) / (4.0 * o.z * i.z);
+        let f = b.eval(wo, wi, R);
+        assert!((f.g - expect).abs() < 1e-4 * expect, "{f:?} vs {expect}");
+        // About the base's normal the coat is far from its peak.
+        assert!(b.eval(wo, reflect(wo, Vec3::Z), R).g < 0.05 * expect);
+    }
+
+    /// Without a normal map of its own the coat keeps the unperturbed normal under a
+    /// normal-mapped base (the extension's rule): through `Material::at`, the coat's peak over
+    /// a black base stays at the mirror direction about the surface normal, not about the
+    /// base's perturbed one; with its own map it is about that map's normal in the tangent
+    /// frame.
+    #[test]
+    fn gltf_coat_ignores_the_base_normal_map() {
+        use crate::bsdf::Material;
+        use crate::scene::{BsdfDesc, MaterialDesc};
+        let ctx = TextureContext { dpdu: Vec3::X, dpdv: Vec3::Y, n_geometric: Vec3::Z, ..TextureContext::default() };
+        let coat = |normal: Option<Vec3>| PrincipledDesc {
+            base_color: Texture::value(0.0),
+            spec_weight: Texture::value(0.0),
+            gltf_coat: Texture::value(1.0),
+            gltf_coat_roughness: Texture::value(0.2),
+            gltf_coat_normal: normal.map(encoded),
+            ..PrincipledDesc::mitsuba_default()
+        };
+        let perturbed = dir(0.3, 0.0, 0.95);
+        let mapped = |p: PrincipledDesc| {
+            Material::new(&MaterialDesc::one_sided(BsdfDesc::NormalMap {
+                normalmap: encoded(perturbed),
+                bsdf: Box::new(BsdfDesc::Principled(p)),
+            }))
+        };
+        let wo = dir(-0.3, 0.2, 0.9);
+        for (normal, peak) in [(None, Vec3::Z), (Some(tilted_normal()), tilted_normal())] {
+            let surface = mapped(coat(normal)).at(Vec3::Z, wo, &ctx).expect("front side");
+            assert!((surface.normal() - perturbed).length() < 1e-4, "the base is mapped");
+            let at_peak = surface.eval(wo, reflect(wo, peak), R).g;
+            let at_base = surface.eval(wo, reflect(wo, perturbed), R).g;
+            assert!(at_peak > 20.0 * at_base && at_peak > 1.0, "{normal:?}: {at_peak} vs {at_base}");
+        }
     }
 
     #[test]
