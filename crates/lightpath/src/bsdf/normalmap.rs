@@ -54,7 +54,7 @@ impl BsdfDesc {
 fn orthogonalize(v: Vec3, n: Vec3) -> Option<Vec3> {
     let w = v - n * n.dot(v);
     let l2 = w.length_squared();
-    (l2 > 1e-12 * v.length_squared().max(f32::MIN_POSITIVE) && l2.is_finite()).then(|| w / l2.sqrt())
+    (l2 > 1e-12 * v.length_squared().max(f32::MIN_POSITIVE) && l2.is_finite()).then(|| w * (1.0 / l2.sqrt()))
 }
 
 /// Mitsuba's shading frame at a point with unit normal `n` and tangent `dpdu`: s is `dpdu`

@@ -5,7 +5,7 @@
 //! (`cos θ = w.z`); spherical coordinates use `φ = atan2(y, x)` measured in `[0, 2π)`. Densities of
 //! direction warps are per unit solid angle (sr⁻¹), densities of planar warps per unit area.
 
-use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, FRAC_PI_4, TAU};
+use std::f32::consts::{FRAC_1_PI, FRAC_PI_4, TAU};
 
 use glam::{Vec2, Vec3};
 
@@ -44,10 +44,26 @@ pub fn sample_uniform_disk_concentric(u: Vec2) -> Vec2 {
     if o.x == 0.0 && o.y == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, theta) =
-        if o.x.abs() > o.y.abs() { (o.x, FRAC_PI_4 * (o.y / o.x)) } else { (o.y, FRAC_PI_2 - FRAC_PI_4 * (o.x / o.y)) };
-    let (s, c) = theta.sin_cos();
-    r * Vec2::new(c, s)
+    // θ = φ on the left/right wedges and π/2 − φ on the others, φ = π/4·(ratio) ∈ [−π/4, π/4];
+    // cos θ and sin θ swap on the latter.
+    if o.x.abs() > o.y.abs() {
+        let (s, c) = sin_cos_quarter(FRAC_PI_4 * (o.y / o.x));
+        o.x * Vec2::new(c, s)
+    } else {
+        let (s, c) = sin_cos_quarter(FRAC_PI_4 * (o.x / o.y));
+        o.y * Vec2::new(s, c)
+    }
+}
+
+/// (sin x, cos x) for |x| ≤ π/4, by their Taylor series to x⁹ and x¹⁰: the first omitted
+/// terms are below 2·10⁻⁹ there, far under f32's resolution, and the polynomials cost a
+/// fraction of a general sin/cos (this map runs at every diffuse bounce).
+fn sin_cos_quarter(x: f32) -> (f32, f32) {
+    let x2 = x * x;
+    let sin = x * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))));
+    let cos =
+        1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))));
+    (sin, cos)
 }
 
 /// Density of [`sample_uniform_disk_concentric`] with respect to area: `1 / π` on the unit disk.
@@ -190,6 +206,20 @@ pub fn area_to_solid_angle_pdf(pdf_area: f32, dist_sq: f32, cos_at_light: f32) -
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quarter_sin_cos_matches_f64() {
+        let n = 100_000;
+        let mut worst = 0.0f64;
+        for i in 0..=n {
+            let x = (i as f32 / n as f32 * 2.0 - 1.0) * FRAC_PI_4;
+            let (s, c) = sin_cos_quarter(x);
+            let (es, ec) = (x as f64).sin_cos();
+            worst = worst.max((s as f64 - es).abs()).max((c as f64 - ec).abs());
+        }
+        // A few f32 ulps of values up to 1.
+        assert!(worst < 3e-7, "{worst}");
+    }
     use crate::sampler::Pcg32;
 
     /// u values on a `n × n` grid covering `[0, 1)²` including the edges `0` and `1 - 2^-24`.
