@@ -657,8 +657,8 @@ impl Scene {
         let uv = tri_uvs.map_or(Vec2::new(b1, b2), |[uv0, uv1, uv2]| b0 * uv0 + b1 * uv1 + b2 * uv2);
         let (mut dpdu, mut dpdv) = triangle_tangents(p0, p1, p2, tri_uvs);
         let (mut uv, mut n_shading) = (uv, n_shading);
-        if let Some((to_object, to_world)) = self.shapes[shape as usize].sphere {
-            (uv, dpdu, dpdv, n_shading) = sphere_parameterization(p, &to_object, &to_world, n_shading);
+        if let Some((to_object, to_world)) = &self.shapes[shape as usize].sphere {
+            (uv, dpdu, dpdv, n_shading) = sphere_parameterization(p, to_object, to_world, n_shading);
         }
         SurfaceHit {
             p,
