@@ -739,11 +739,17 @@ mod tests {
 
     #[test]
     fn sampling_chi2() {
-        let mut i = 0;
-        for (name, d) in configs() {
+        let wos = grazing_wos();
+        assert_eq!(chi2_all(configs(), &[wos[1], wos[3]], 0), 10);
+    }
+
+    /// χ² tests of every configuration at each of `wos`, numbered from `first` in the module's
+    /// family; returns the next number.
+    fn chi2_all(configs: Vec<(&str, PrincipledDesc)>, wos: &[Vec3], first: usize) -> usize {
+        let mut i = first;
+        for (name, d) in configs {
             let b = d.evaluate(&TextureContext::default());
-            let wos = grazing_wos();
-            for wo in [wos[1], wos[3]] {
+            for &wo in wos {
                 assert_sample_matches_pdf(
                     &format!("principled_{name}_{i}"),
                     FAMILY,
@@ -754,7 +760,7 @@ mod tests {
                 i += 1;
             }
         }
-        assert_eq!(i, 10);
+        i
     }
 
     /// Configurations with a specular transmission lobe: clear glass, a mixture of every lobe,
@@ -809,27 +815,14 @@ mod tests {
     /// grazing) and from below (oblique and grazing).
     #[test]
     fn transmission_sampling_chi2() {
-        let mut i = 10;
         let wos = grazing_wos();
         let flip = |w: Vec3| Vec3::new(w.x, w.y, -w.z);
-        for (name, d) in transmission_configs() {
-            let b = d.evaluate(&TextureContext::default());
-            for wo in [wos[1], wos[3], flip(wos[1]), flip(wos[3])] {
-                assert_sample_matches_pdf(
-                    &format!("principled_{name}_{i}"),
-                    FAMILY,
-                    wo,
-                    |wo, uc, u| b.sample(wo, uc, u, R),
-                    |wo, wi| b.pdf(wo, wi, R),
-                );
-                i += 1;
-            }
-        }
-        assert_eq!(i, 22);
+        assert_eq!(chi2_all(transmission_configs(), &[wos[1], wos[3], flip(wos[1]), flip(wos[3])], 10), 22);
     }
 
-    /// glTF's sheen and clearcoat layers over the principled base: white sheen over a
-    /// coloured base, a rough coat over a metal, and both over a transmitting base.
+    /// glTF's sheen and clearcoat layers over the principled base: coloured sheen over a
+    /// coloured base, a rough coat over a metal, both over a transmitting base, and a coat
+    /// with a normal of its own.
     fn layered_configs() -> Vec<(&'static str, PrincipledDesc)> {
         let d = PrincipledDesc::mitsuba_default;
         vec![
@@ -955,22 +948,8 @@ mod tests {
 
     #[test]
     fn gltf_layers_sampling_chi2() {
-        let mut i = 22;
         let wos = grazing_wos();
-        for (name, d) in layered_configs() {
-            let b = d.evaluate(&TextureContext::default());
-            for wo in [wos[1], wos[3]] {
-                assert_sample_matches_pdf(
-                    &format!("principled_{name}_{i}"),
-                    FAMILY,
-                    wo,
-                    |wo, uc, u| b.sample(wo, uc, u, R),
-                    |wo, wi| b.pdf(wo, wi, R),
-                );
-                i += 1;
-            }
-        }
-        assert_eq!(i, FAMILY);
+        assert_eq!(chi2_all(layered_configs(), &[wos[1], wos[3]], 22), FAMILY);
     }
 
     /// Sampling agrees with eval and pdf on both sides; the sheen layer alone keeps
