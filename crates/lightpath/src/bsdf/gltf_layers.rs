@@ -40,12 +40,12 @@ const MIN_SHEEN_ALPHA: f32 = 1e-3;
 /// would be a delta lobe).
 const MIN_COAT_ALPHA: f32 = 1e-3;
 
-/// The Charlie sheen lobe of one point: colour and α.
+/// The Charlie sheen lobe of one point: colour and sheen roughness. Kept small (as the coat
+/// is): the layers sit in every principled BSDF, which is copied at every hit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sheen {
     color: Rgb,
-    alpha: f32,
-    /// sheenRoughness, which indexes the albedo table.
+    /// sheenRoughness, which indexes the albedo table; α = roughness².
     roughness: f32,
 }
 
@@ -53,12 +53,16 @@ impl Sheen {
     /// The lobe of sheen colour `color` and sheen roughness `roughness` (α = roughness²).
     pub fn new(color: Rgb, roughness: f32) -> Sheen {
         let roughness = roughness.clamp(0.0, 1.0);
-        Sheen { color: color.map(|c| c.max(0.0)), alpha: (roughness * roughness).max(MIN_SHEEN_ALPHA), roughness }
+        Sheen { color: color.map(|c| c.max(0.0)), roughness }
+    }
+
+    fn alpha(&self) -> f32 {
+        (self.roughness * self.roughness).max(MIN_SHEEN_ALPHA)
     }
 
     /// The Charlie distribution D(h) for the half vector's cos θh.
     fn d(&self, cos_h: f32) -> f32 {
-        let inv_alpha = 1.0 / self.alpha;
+        let inv_alpha = 1.0 / self.alpha();
         let sin2 = (1.0 - cos_h * cos_h).max(0.0);
         (2.0 + inv_alpha) * sin2.powf(0.5 * inv_alpha) / (2.0 * PI)
     }
@@ -66,7 +70,7 @@ impl Sheen {
     /// Estevez & Kulla's fitted Λ at cos θ (their eq. 3 and Table 1: the curve L interpolated
     /// between α = 0 and α = 1 by (1 − α)², mirrored about cos θ = 1/2).
     fn lambda(&self, cos: f32) -> f32 {
-        let t = (1.0 - self.alpha) * (1.0 - self.alpha);
+        let t = (1.0 - self.alpha()) * (1.0 - self.alpha());
         let mix = |at_1: f32, at_0: f32| at_1 + (at_0 - at_1) * t;
         let (a, b, c) = (mix(21.5473, 25.3245), mix(3.82987, 3.32435), mix(0.19823, 0.16801));
         let (d, e) = (mix(-1.97760, -1.27393), mix(-4.32054, -4.85967));
@@ -153,14 +157,13 @@ fn sheen_albedo_table() -> &'static AlbedoTable {
     TABLE.get_or_init(AlbedoTable::compute)
 }
 
-/// The clearcoat of one point: weight, GGX, and its own normal where it has one.
+/// The clearcoat of one point: weight, GGX α and its normal.
 #[derive(Clone, Copy, Debug)]
 pub struct Coat {
     weight: f32,
-    ggx: Microfacet,
-    /// The frame about the coat's normal, in the base's local coordinates; `None` where the
-    /// coat follows the base's normal (+z).
-    frame: Option<Frame>,
+    alpha: f32,
+    /// The coat's unit normal in the base's local coordinates (+z where it follows the base).
+    normal: Vec3,
 }
 
 impl Coat {
@@ -168,20 +171,28 @@ impl Coat {
     /// the unit normal `normal` in the local coordinates of the unperturbed shading frame.
     pub fn new(weight: f32, roughness: f32, normal: Option<Vec3>) -> Coat {
         let alpha = (roughness * roughness).clamp(MIN_COAT_ALPHA, 1.0);
-        Coat { weight: weight.clamp(0.0, 1.0), ggx: Microfacet::ggx(alpha, alpha), frame: normal.map(Frame::from_z) }
+        Coat { weight: weight.clamp(0.0, 1.0), alpha, normal: normal.unwrap_or(Vec3::Z) }
     }
 
     /// Re-expresses the coat's normal after the base's frame changed: `to_base` maps vectors
     /// from the unperturbed frame's local coordinates to the base's (perturbed) ones. A coat
     /// without a normal of its own follows the unperturbed normal, +z before the change.
     pub(super) fn reorient(&mut self, to_base: &dyn Fn(Vec3) -> Vec3) {
-        let n = self.frame.map_or(Vec3::Z, |f| f.n);
-        self.frame = Some(Frame::from_z(to_base(n).normalize()));
+        self.normal = to_base(self.normal).normalize();
+    }
+
+    fn ggx(&self) -> Microfacet {
+        Microfacet::ggx(self.alpha, self.alpha)
+    }
+
+    /// The frame about the coat's normal, `None` where it is the base's.
+    fn frame(&self) -> Option<Frame> {
+        (self.normal != Vec3::Z).then(|| Frame::from_z(self.normal))
     }
 
     /// `w` in the coat's frame.
     fn local(&self, w: Vec3) -> Vec3 {
-        self.frame.map_or(w, |f| f.to_local(w))
+        self.frame().map_or(w, |f| f.to_local(w))
     }
 
     /// c·F(|cos θo|) about the coat's normal: the share of the view the coat reflects, with
@@ -199,7 +210,8 @@ impl Coat {
             return 0.0;
         }
         let m = (o + i).normalize();
-        self.ggx.d(m) * self.ggx.g(o, i, m) / (4.0 * o.z * i.z)
+        let ggx = self.ggx();
+        ggx.d(m) * ggx.g(o, i, m) / (4.0 * o.z * i.z)
     }
 
     /// Density of `wi` under the coat's sampling (visible normals, reflected), counting only
@@ -210,7 +222,7 @@ impl Coat {
             return 0.0;
         }
         let m = (o + i).normalize();
-        self.ggx.pdf(o, m) / (4.0 * i.dot(m).abs())
+        self.ggx().pdf(o, m) / (4.0 * i.dot(m).abs())
     }
 
     /// A direction from the coat's visible normals, or `None` when `wo` is behind the coat or
@@ -220,8 +232,8 @@ impl Coat {
         if o.z <= 0.0 {
             return None;
         }
-        let i = reflect(o, self.ggx.sample(o, u));
-        (i.z > 0.0).then(|| self.frame.map_or(i, |f| f.to_world(i)))
+        let i = reflect(o, self.ggx().sample(o, u));
+        (i.z > 0.0).then(|| self.frame().map_or(i, |f| f.to_world(i)))
     }
 }
 
