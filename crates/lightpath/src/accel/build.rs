@@ -9,7 +9,8 @@
 //! 4-wide nodes serially, so the layout is identical for any thread count.
 
 use super::node::{Leaf, Node4, LEAF};
-use crate::math::{Aabb, Vec3};
+use crate::math::Aabb;
+use glam::Vec3A;
 
 /// Centroid bins per axis.
 const NUM_BINS: usize = 32;
@@ -32,10 +33,37 @@ const PARALLEL_THRESHOLD: usize = 4096;
 /// tree, and so of the 4-wide tree collapsed from it.
 pub(crate) const MAX_DEPTH: usize = MAX_SAH_DEPTH + 32;
 
+/// A box in SIMD lanes (glam's `Vec3A`), for the build's inner loops: a union is one min and
+/// one max instruction. The primitives are finite (the build drops the others), so no NaN
+/// handling is needed.
+#[derive(Clone, Copy)]
+struct Box3A {
+    lo: Vec3A,
+    hi: Vec3A,
+}
+
+impl Box3A {
+    const EMPTY: Box3A = Box3A { lo: Vec3A::splat(f32::INFINITY), hi: Vec3A::splat(f32::NEG_INFINITY) };
+
+    fn union(self, o: Box3A) -> Box3A {
+        Box3A { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
+    }
+
+    fn grow(self, p: Vec3A) -> Box3A {
+        Box3A { lo: self.lo.min(p), hi: self.hi.max(p) }
+    }
+
+    fn aabb(&self) -> Aabb {
+        Aabb { min: self.lo.into(), max: self.hi.into() }
+    }
+}
+
+/// A primitive during the build: its box, the centre of the box scaled by ½, and its input
+/// index. The halved centre keeps centroid differences finite for boxes near ±f32::MAX.
 #[derive(Clone, Copy)]
 struct BuildPrim {
-    bounds: Aabb,
-    centroid: Vec3,
+    bounds: Box3A,
+    half_centroid: Vec3A,
     index: u32,
 }
 
@@ -44,28 +72,123 @@ enum BuildNode {
     Interior { bounds: Aabb, children: Box<(BuildNode, BuildNode)> },
 }
 
+/// The map from a primitive's halved centroid to its bin on each axis: `count` equal bins over
+/// the node's centroid bounds. An axis along which the centroids do not spread (or spread
+/// too little for an f32 scale) maps everything to bin 0 and is never split.
+struct BinMapping {
+    origin: Vec3A,
+    scale: Vec3A,
+    count: usize,
+}
+
+impl BinMapping {
+    /// Bins for `n` primitives with halved centroids in `centroids`. Small nodes get fewer
+    /// bins (4 + n/20, at most `NUM_BINS`: the rule of Embree's binned builder), since the
+    /// sweep over the bins, not the binning, dominates their cost.
+    fn new(centroids: &Box3A, n: usize) -> BinMapping {
+        let count = NUM_BINS.min(4 + n / 20);
+        let extent = centroids.hi - centroids.lo;
+        let scale = Vec3A::splat(count as f32) / extent;
+        let splittable = extent.cmpgt(Vec3A::ZERO) & scale.is_finite_mask();
+        BinMapping { origin: centroids.lo, scale: Vec3A::select(splittable, scale, Vec3A::ZERO), count }
+    }
+
+    fn splittable(&self, axis: usize) -> bool {
+        self.scale[axis] > 0.0
+    }
+
+    /// The bin of `half_centroid` on each axis, as floats in `[0, count)` to be truncated.
+    /// Binning and partitioning both go through it, so the partition matches the counts the
+    /// split was chosen from.
+    #[inline(always)]
+    fn scaled(&self, half_centroid: Vec3A) -> Vec3A {
+        ((half_centroid - self.origin) * self.scale).min(Vec3A::splat((self.count - 1) as f32))
+    }
+
+    /// The bin of `half_centroid` on each axis (`i32` casts: x86 has no direct f32-to-u64 one).
+    #[inline(always)]
+    fn bins(&self, half_centroid: Vec3A) -> [usize; 3] {
+        let f = self.scaled(half_centroid);
+        [f.x as i32 as usize, f.y as i32 as usize, f.z as i32 as usize]
+    }
+
+    /// The bin of `half_centroid` on `axis`.
+    #[inline(always)]
+    fn bin(&self, half_centroid: Vec3A, axis: usize) -> usize {
+        self.scaled(half_centroid)[axis] as i32 as usize
+    }
+}
+
+/// Per axis and bin (up to `N` bins): the union of the boxes and the number of primitives whose
+/// centroids fall in it. `N` is a capacity: small nodes use few bins, and filling a table sized
+/// for the most would cost them more than the binning.
+#[derive(Clone, Copy)]
+struct Bins<const N: usize> {
+    boxes: [[Box3A; N]; 3],
+    counts: [[u32; N]; 3],
+}
+
+impl<const N: usize> Bins<N> {
+    const EMPTY: Self = Bins { boxes: [[Box3A::EMPTY; N]; 3], counts: [[0; N]; 3] };
+
+    fn add(&mut self, p: &BuildPrim, bins: [usize; 3]) {
+        for (axis, b) in bins.into_iter().enumerate() {
+            self.boxes[axis][b] = self.boxes[axis][b].union(p.bounds);
+            self.counts[axis][b] += 1;
+        }
+    }
+
+    /// Bins all of `prims` (`map.count <= N`), on all three axes in one pass. Consecutive
+    /// primitives of a mesh tend to fall in the same bin, which chains each update to the last
+    /// through memory; alternating between two sets of bins halves the length of those chains.
+    fn of(prims: &[BuildPrim], map: &BinMapping) -> Self {
+        let (mut a, mut b) = (Self::EMPTY, Self::EMPTY);
+        let mut pairs = prims.chunks_exact(2);
+        for pair in &mut pairs {
+            a.add(&pair[0], map.bins(pair[0].half_centroid));
+            b.add(&pair[1], map.bins(pair[1].half_centroid));
+        }
+        for p in pairs.remainder() {
+            a.add(p, map.bins(p.half_centroid));
+        }
+        for axis in 0..3 {
+            for i in 0..map.count {
+                a.boxes[axis][i] = a.boxes[axis][i].union(b.boxes[axis][i]);
+                a.counts[axis][i] += b.counts[axis][i];
+            }
+        }
+        a
+    }
+}
+
 /// A chosen SAH split: primitives whose centroid falls in bins `0..=bin` of `axis` go left.
 #[derive(Clone, Copy)]
 struct Split {
     axis: usize,
     bin: usize,
-    lo: f64,
-    scale: f64,
     cost: f64,
 }
 
 /// Builds the tree: 4-wide nodes in depth-first order (the root first), the leaves, the
-/// reordered primitive indices, the depth in 4-wide levels and the bounds of everything. Primitives with empty or non-finite boxes are left out: they cannot be hit,
-/// and their boxes would poison the cost function with NaN or infinities.
+/// reordered primitive indices, the depth in 4-wide levels and the bounds of everything.
+/// Primitives with empty or non-finite boxes are left out: they cannot be hit, and their
+/// boxes would poison the cost function with NaN or infinities.
 pub(crate) fn build(prim_bounds: &[Aabb]) -> Built {
     assert!(prim_bounds.len() <= u32::MAX as usize, "too many primitives for a u32 index");
-    let mut prims: Vec<BuildPrim> = prim_bounds
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all())
-        // Halve before adding so that the centroid of a box near ±f32::MAX cannot overflow.
-        .map(|(i, b)| BuildPrim { bounds: *b, centroid: b.min * 0.5 + b.max * 0.5, index: i as u32 })
-        .collect();
+    // Sized up front: growing a vector this large by doubling costs more than filling it.
+    let mut prims = Vec::with_capacity(prim_bounds.len());
+    prims.extend(
+        prim_bounds
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all())
+            .map(|(i, b)| {
+                let bounds = Box3A { lo: b.min.into(), hi: b.max.into() };
+                // Quartered before adding, so that neither the sum nor a difference of two
+                // such centres can overflow.
+                BuildPrim { bounds, half_centroid: bounds.lo * 0.25 + bounds.hi * 0.25, index: i as u32 }
+            }),
+    );
     if prims.is_empty() {
         return Built {
             nodes: Vec::new(),
@@ -103,6 +226,11 @@ fn half_area(b: &Aabb) -> f64 {
     e.x * e.y + e.y * e.z + e.z * e.x
 }
 
+/// [`half_area`] of a build box.
+fn half_area3a(b: &Box3A) -> f64 {
+    half_area(&b.aabb())
+}
+
 /// The intersection cost of `n` primitives: they are tested a block at a time, so the SAH
 /// counts blocks, not primitives (Embree's SAH block size; Wald et al. 2014). Splitting five
 /// primitives into 4 + 1 costs as much as keeping them together, two blocks either way.
@@ -110,42 +238,37 @@ fn blocks(n: usize) -> f64 {
     n.div_ceil(BLOCK) as f64
 }
 
-/// The bin of centroid coordinate `c`. The same function is used for binning and for
-/// partitioning, so the partition matches the counts the split was chosen from.
-fn bin_of(c: f32, lo: f64, scale: f64) -> usize {
-    (((c as f64 - lo) * scale) as usize).min(NUM_BINS - 1)
-}
-
 fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
-    let bounds = prims.iter().fold(Aabb::EMPTY, |b, p| b.union(p.bounds));
+    let (bounds, centroids) =
+        prims.iter().fold((Box3A::EMPTY, Box3A::EMPTY), |(b, c), p| (b.union(p.bounds), c.grow(p.half_centroid)));
     let n = prims.len();
     if n <= MIN_LEAF {
-        return BuildNode::Leaf { bounds, first, count: n };
+        return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
     }
-    let centroids = prims.iter().fold(Aabb::EMPTY, |b, p| b.grow(p.centroid));
-    let split = if depth < MAX_SAH_DEPTH { best_sah_split(prims, &bounds, &centroids) } else { None };
+    let map = BinMapping::new(&centroids, n);
+    let split = if depth < MAX_SAH_DEPTH { best_sah_split(prims, &bounds, &map) } else { None };
 
     let mid = match split {
         Some(s) => {
             // Costs are in units of "half area × primitive intersections"; dividing by the
             // parent's area would only rescale both sides (and fails for zero-area parents).
-            if n <= MAX_LEAF && blocks(n) * half_area(&bounds) <= s.cost {
-                return BuildNode::Leaf { bounds, first, count: n };
+            if n <= MAX_LEAF && blocks(n) * half_area3a(&bounds) <= s.cost {
+                return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
             }
-            partition(prims, |p| bin_of(p.centroid[s.axis], s.lo, s.scale) <= s.bin)
+            partition(prims, |p| map.bin(p.half_centroid, s.axis) <= s.bin)
         }
         None => {
             // All centroids coincide (or binning cannot separate them): splitting cannot
             // reduce the work per ray, so make a leaf if it is small enough.
             if n <= MAX_LEAF && depth < MAX_SAH_DEPTH {
-                return BuildNode::Leaf { bounds, first, count: n };
+                return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
             }
             // Otherwise split at the median, which bounds leaf size and depth. The total order
             // (centroid, then input index) makes the halves independent of the sort algorithm.
-            let axis = centroids.largest_axis();
+            let axis = centroids.aabb().largest_axis();
             let mid = n / 2;
             prims.select_nth_unstable_by(mid, |a, b| {
-                a.centroid[axis].total_cmp(&b.centroid[axis]).then(a.index.cmp(&b.index))
+                a.half_centroid[axis].total_cmp(&b.half_centroid[axis]).then(a.index.cmp(&b.index))
             });
             mid
         }
@@ -159,55 +282,54 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
     } else {
         (build_node(left, first, depth + 1), build_node(right, right_first, depth + 1))
     };
-    BuildNode::Interior { bounds, children: Box::new(children) }
+    BuildNode::Interior { bounds: bounds.aabb(), children: Box::new(children) }
 }
 
 /// The cheapest SAH split over all bin boundaries of all three axes, or `None` when no
 /// boundary has primitives on both sides (all centroids in one bin on every axis).
-fn best_sah_split(prims: &[BuildPrim], bounds: &Aabb, centroids: &Aabb) -> Option<Split> {
-    let parent_area = half_area(bounds);
+fn best_sah_split(prims: &[BuildPrim], bounds: &Box3A, map: &BinMapping) -> Option<Split> {
+    match map.count {
+        0..=8 => sah_split_with::<8>(prims, bounds, map),
+        9..=16 => sah_split_with::<16>(prims, bounds, map),
+        _ => sah_split_with::<NUM_BINS>(prims, bounds, map),
+    }
+}
+
+/// [`best_sah_split`] with room for `N >= map.count` bins.
+fn sah_split_with<const N: usize>(prims: &[BuildPrim], bounds: &Box3A, map: &BinMapping) -> Option<Split> {
+    let parent_area = half_area3a(bounds);
+    let bins = Bins::<N>::of(prims, map);
+    let nb = map.count;
     let mut best: Option<Split> = None;
-    for axis in 0..3 {
-        let lo = centroids.min[axis] as f64;
-        let extent = centroids.max[axis] as f64 - lo;
-        if extent <= 0.0 {
-            continue;
-        }
-        let scale = NUM_BINS as f64 / extent;
-        let mut counts = [0usize; NUM_BINS];
-        let mut boxes = [Aabb::EMPTY; NUM_BINS];
-        for p in prims {
-            let b = bin_of(p.centroid[axis], lo, scale);
-            counts[b] += 1;
-            boxes[b] = boxes[b].union(p.bounds);
-        }
+    for axis in (0..3).filter(|&a| map.splittable(a)) {
+        let (boxes, counts) = (&bins.boxes[axis], &bins.counts[axis]);
         // Sweep from the right to get, for each boundary, the area and count of what lies
         // right of it; then sweep from the left evaluating the cost at each boundary.
-        let mut right_area = [0.0f64; NUM_BINS];
-        let mut right_count = [0usize; NUM_BINS];
-        let (mut acc, mut count) = (Aabb::EMPTY, 0);
-        for i in (1..NUM_BINS).rev() {
+        let mut right_area = [0.0f64; N];
+        let mut right_count = [0usize; N];
+        let (mut acc, mut count) = (Box3A::EMPTY, 0);
+        for i in (1..nb).rev() {
             acc = acc.union(boxes[i]);
-            count += counts[i];
-            right_area[i] = half_area(&acc);
+            count += counts[i] as usize;
+            right_area[i] = half_area3a(&acc);
             right_count[i] = count;
         }
-        let (mut acc, mut count) = (Aabb::EMPTY, 0);
-        for i in 0..NUM_BINS - 1 {
+        let (mut acc, mut count) = (Box3A::EMPTY, 0);
+        for i in 0..nb - 1 {
             acc = acc.union(boxes[i]);
-            count += counts[i];
+            count += counts[i] as usize;
             let rc = right_count[i + 1];
             if count == 0 || rc == 0 {
                 continue;
             }
-            let cost = TRAVERSAL_COST * parent_area + half_area(&acc) * blocks(count) + right_area[i + 1] * blocks(rc);
+            let cost = TRAVERSAL_COST * parent_area + half_area3a(&acc) * blocks(count) + right_area[i + 1] * blocks(rc);
             // Strict comparison: ties keep the earlier (axis, bin), deterministically.
             let better = match best {
                 Some(b) => cost < b.cost,
                 None => true,
             };
             if better {
-                best = Some(Split { axis, bin: i, lo, scale, cost });
+                best = Some(Split { axis, bin: i, cost });
             }
         }
     }

@@ -3,6 +3,7 @@
 use super::Bvh;
 use crate::geometry::triangle::{is_degenerate, RayShear, Triangle4, TriangleHit};
 use crate::math::{Aabb, Ray, Vec3};
+use rayon::prelude::*;
 
 /// A [`Bvh`] over triangles whose leaves hold their triangles as [`Triangle4`] groups, so a
 /// leaf of up to four triangles costs one 4-wide test rather than four scalar ones. Results
@@ -23,22 +24,30 @@ impl TriangleBvh {
     /// ([`is_degenerate`]) and non-finite triangles are left out: they can never be hit.
     pub fn build(triangles: &[[Vec3; 3]]) -> TriangleBvh {
         let bounds: Vec<Aabb> = triangles
-            .iter()
+            .par_iter()
             .map(|&[a, b, c]| if is_degenerate(a, b, c) { Aabb::EMPTY } else { Aabb::from_points(&[a, b, c]) })
             .collect();
         let bvh = Bvh::build(&bounds);
-        let (mut groups, mut group_prims, mut leaf_groups) = (Vec::new(), Vec::new(), Vec::new());
-        for leaf in 0..bvh.leaf_count() {
-            let prims = bvh.leaf_prims(leaf);
-            leaf_groups.push((groups.len() as u32, prims.len().div_ceil(4) as u32));
-            for chunk in prims.chunks(4) {
-                let tris: Vec<[Vec3; 3]> = chunk.iter().map(|&p| triangles[p as usize]).collect();
-                groups.push(Triangle4::new(&tris));
+        let leaf_groups: Vec<(u32, u32)> = (0..bvh.leaf_count())
+            .scan(0, |first, leaf| {
+                let n = bvh.leaf_prims(leaf).len().div_ceil(4) as u32;
+                *first += n;
+                Some((*first - n, n))
+            })
+            .collect();
+        let (groups, group_prims) = (0..bvh.leaf_count())
+            .into_par_iter()
+            .flat_map_iter(|leaf| bvh.leaf_prims(leaf).chunks(4))
+            .map(|chunk| {
+                let mut tris = [[Vec3::ZERO; 3]; 4];
                 let mut ids = [u32::MAX; 4];
-                ids[..chunk.len()].copy_from_slice(chunk);
-                group_prims.push(ids);
-            }
-        }
+                for (lane, &p) in chunk.iter().enumerate() {
+                    tris[lane] = triangles[p as usize];
+                    ids[lane] = p;
+                }
+                (Triangle4::new(&tris[..chunk.len()]), ids)
+            })
+            .unzip();
         TriangleBvh { bvh, groups, group_prims, leaf_groups }
     }
 
