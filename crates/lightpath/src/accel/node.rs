@@ -72,6 +72,9 @@ pub(crate) const FAR_SCALE: f32 = 1.0 + 2.0 * (3.0 * (f32::EPSILON * 0.5)) / (1.
 pub(crate) struct RayBox4 {
     o: [Vec4; 3],
     inv_d: [Vec4; 3],
+    /// `inv_d · FAR_SCALE`: scaling the reciprocal once per ray rounds once more than scaling
+    /// each far distance, which the factor 2 in `FAR_SCALE` covers (four roundings either way).
+    inv_d_far: [Vec4; 3],
     /// Row of the near plane per axis: the min row, or the max row for a ray travelling
     /// towards −∞ on that axis; the far plane is the other one.
     near: [usize; 3],
@@ -91,6 +94,7 @@ impl RayBox4 {
         RayBox4 {
             o: [Vec4::splat(ray.o.x), Vec4::splat(ray.o.y), Vec4::splat(ray.o.z)],
             inv_d: inv_d.map(Vec4::splat),
+            inv_d_far: inv_d.map(|v| Vec4::splat(v * FAR_SCALE)),
             near: [0, 1, 2].map(|a| if neg[a] { a + 3 } else { a }),
             far: [0, 1, 2].map(|a| if neg[a] { a } else { a + 3 }),
         }
@@ -100,23 +104,17 @@ impl RayBox4 {
     /// boxes it enters (boundary included) and, per lane, the entry distance.
     #[inline(always)]
     pub fn entries(&self, n: &Node4, t_max: f32) -> (u32, Vec4) {
-        let slab = |axis: usize| {
-            let near = (Vec4::from_array(n.bounds[self.near[axis]]) - self.o[axis]) * self.inv_d[axis];
-            let far = (Vec4::from_array(n.bounds[self.far[axis]]) - self.o[axis]) * self.inv_d[axis] * FAR_SCALE;
-            // A NaN (0·∞: the ray runs inside the plane of a slab it is parallel to) must leave
-            // the interval unchanged: the ray is on the boundary, which counts as inside. max
-            // and min with a NaN first operand return the second, both for SSE's maxps/minps
-            // (which glam uses) and for f32::max/min (its scalar fallback), so these map NaN
-            // lanes to ∓∞ and leave the others as they are.
-            (near.max(Vec4::NEG_INFINITY), far.min(Vec4::INFINITY))
-        };
-        let (nx, fx) = slab(0);
-        let (ny, fy) = slab(1);
-        let (nz, fz) = slab(2);
-        let t0 = nx.max(ny).max(nz).max(Vec4::ZERO);
+        let near = |axis: usize| (Vec4::from_array(n.bounds[self.near[axis]]) - self.o[axis]) * self.inv_d[axis];
+        let far = |axis: usize| (Vec4::from_array(n.bounds[self.far[axis]]) - self.o[axis]) * self.inv_d_far[axis];
+        // A NaN (0·∞: the ray runs inside the plane of a slab it is parallel to) must leave
+        // the interval unchanged: the ray is on the boundary, which counts as inside. max and
+        // min with a NaN first operand return the second, both for SSE's maxps/minps (which
+        // glam uses) and for f32::max/min (its scalar fallback), so folding each axis into an
+        // accumulator that starts from a number skips the NaN lanes at no extra cost.
+        let t0 = near(0).max(near(1).max(near(2).max(Vec4::ZERO)));
         // Clamp so that a slab entry at +∞ (an origin outside a slab the ray is parallel to)
         // rejects the box even for an unbounded ray.
-        let t1 = fx.min(fy).min(fz).min(Vec4::splat(t_max.min(f32::MAX)));
+        let t1 = far(0).min(far(1).min(far(2).min(Vec4::splat(t_max.min(f32::MAX)))));
         (t0.cmple(t1).bitmask(), t0)
     }
 }
