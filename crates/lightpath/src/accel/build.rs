@@ -1,14 +1,14 @@
 //! Binned SAH construction (Wald 2007, "On fast Construction of SAH-based Bounding Volume
 //! Hierarchies", IEEE Symposium on Interactive Ray Tracing).
 //!
-//! Each node bins its primitives' centroids into `NUM_BINS` equal slots per axis, evaluates
+//! Each node bins its primitives' centroids into equal slots per axis (up to `NUM_BINS`), evaluates
 //! the surface area heuristic (MacDonald & Booth 1990) at every bin boundary of all three
 //! axes, and takes the cheapest split, or makes a leaf when that is cheaper. The result is a
 //! pure function of the input: subtrees are built in parallel with `rayon::join`, but each
 //! one depends only on its own slice of primitives, and the binary tree is collapsed into
-//! 4-wide nodes serially, so the layout is identical for any thread count.
+//! wide nodes serially, so the layout is identical for any thread count.
 
-use super::node::{Leaf, Node4, LEAF};
+use super::node::{Leaf, Node, LEAF, WIDTH};
 use crate::math::Aabb;
 use glam::Vec3A;
 
@@ -30,7 +30,7 @@ const TRAVERSAL_COST: f64 = 1.0;
 const PARALLEL_THRESHOLD: usize = 4096;
 
 /// Upper bound on the depth (number of interior nodes on a root-to-leaf path) of the binary
-/// tree, and so of the 4-wide tree collapsed from it.
+/// tree, and so of the wide tree collapsed from it.
 pub(crate) const MAX_DEPTH: usize = MAX_SAH_DEPTH + 32;
 
 /// A box in SIMD lanes (glam's `Vec3A`), for the build's inner loops: a union is one min and
@@ -169,8 +169,8 @@ struct Split {
     cost: f64,
 }
 
-/// Builds the tree: 4-wide nodes in depth-first order (the root first), the leaves, the
-/// reordered primitive indices, the depth in 4-wide levels and the bounds of everything.
+/// Builds the tree: wide nodes in depth-first order (the root first), the leaves, the
+/// reordered primitive indices, the depth in wide levels and the bounds of everything.
 /// Primitives with empty or non-finite boxes are left out: they cannot be hit, and their
 /// boxes would poison the cost function with NaN or infinities.
 pub(crate) fn build(prim_bounds: &[Aabb]) -> Built {
@@ -209,7 +209,7 @@ pub(crate) fn build(prim_bounds: &[Aabb]) -> Built {
 
 /// What [`build`] returns.
 pub(crate) struct Built {
-    pub nodes: Vec<Node4>,
+    pub nodes: Vec<Node>,
     pub leaves: Vec<Leaf>,
     pub prim_indices: Vec<u32>,
     pub depth: usize,
@@ -358,19 +358,19 @@ impl BuildNode {
     }
 }
 
-/// Collapses the binary tree below `node` into 4-wide nodes appended in depth-first order
-/// (a node before its children) and returns the number of 4-wide levels. The node's children
-/// start as the binary node's two; while there are fewer than four, the interior child with
-/// the largest surface area is replaced by its two children: it is the one rays are most
-/// likely to enter (the SAH's probability), so opening it saves the most box tests. This is
-/// the rule of Embree's wide-BVH builders (Wald et al. 2014, "Embree: A Kernel Framework for
-/// Efficient CPU Ray Tracing").
-fn collapse(node: BuildNode, nodes: &mut Vec<Node4>, leaves: &mut Vec<Leaf>) -> usize {
+/// Collapses the binary tree below `node` into wide nodes appended in depth-first order (a
+/// node before its children) and returns the number of wide levels. The node's children
+/// start as the binary node's two; while there are fewer than `WIDTH`, the interior child
+/// with the largest surface area is replaced by its two children: it is the one rays are
+/// most likely to enter (the SAH's probability), so opening it saves the most box tests.
+/// This is the rule of Embree's wide-BVH builders (Wald et al. 2014, "Embree: A Kernel
+/// Framework for Efficient CPU Ray Tracing").
+fn collapse(node: BuildNode, nodes: &mut Vec<Node>, leaves: &mut Vec<Leaf>) -> usize {
     let mut kids = match node {
         BuildNode::Interior { children, .. } => vec![children.0, children.1],
         leaf => vec![leaf],
     };
-    while kids.len() < 4 {
+    while kids.len() < WIDTH {
         let widest = kids
             .iter()
             .enumerate()
@@ -383,7 +383,7 @@ fn collapse(node: BuildNode, nodes: &mut Vec<Node4>, leaves: &mut Vec<Leaf>) -> 
         kids.insert(i, children.0);
     }
     let index = nodes.len();
-    nodes.push(Node4::EMPTY);
+    nodes.push(Node::EMPTY);
     let mut depth = 1;
     for (slot, kid) in kids.into_iter().enumerate() {
         let bounds = kid.bounds();

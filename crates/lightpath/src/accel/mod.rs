@@ -1,8 +1,8 @@
 //! Bounding volume hierarchy over primitives given by their bounding boxes.
 //!
-//! [`Bvh::build`] makes a binned-SAH binary tree and collapses it into 4-wide nodes of 128
+//! [`Bvh::build`] makes a binned-SAH binary tree and collapses it into 8-wide nodes of 256
 //! bytes in depth-first order (see `build.rs`). Traversal ([`Bvh::closest_hit`],
-//! [`Bvh::any_hit`]) is iterative with a fixed-size stack, tests a node's four child boxes in
+//! [`Bvh::any_hit`]) is iterative with a fixed-size stack, tests a node's child boxes four at a time in
 //! SIMD lanes (glam's `Vec4`: SSE2 on x86-64, NEON on aarch64, a scalar fallback elsewhere),
 //! visits them nearest first, and uses a slab test that is conservative under rounding
 //! (Ize 2013) and well defined for direction components of zero. Primitive
@@ -31,20 +31,20 @@ mod triangles;
 pub use triangles::TriangleBvh;
 
 use crate::math::{Aabb, Ray};
-use node::{Leaf, Node4, RayBox4, LEAF};
+use node::{Leaf, Node, RayBox, LEAF, WIDTH};
 
-/// Traversal stack capacity for a tree `depth` levels deep: each level pushes at most three
-/// siblings.
+/// Traversal stack capacity for a tree `depth` levels deep: each level pushes at most
+/// `WIDTH - 1` siblings.
 const fn stack_size(depth: usize) -> usize {
-    3 * depth + 1
+    (WIDTH - 1) * depth + 1
 }
 
 /// Trees up to these depths traverse with smaller stacks: the stack is zeroed on every
 /// traversal (safe Rust has no uninitialised arrays), and for the deepest possible tree
-/// that costs more than a short traversal. 8 levels cover small scenes, 24 a million
-/// triangles and more.
-const SHALLOW_DEPTH: usize = 8;
-const MEDIUM_DEPTH: usize = 24;
+/// that costs more than a short traversal. 3 levels cover a Cornell box (one node), 12 a
+/// million triangles (8 levels) and more.
+const SHALLOW_DEPTH: usize = 3;
+const MEDIUM_DEPTH: usize = 12;
 
 /// Relative slack on the distance up to which boxes are visited. The closure computes its
 /// `t` differently from the slab test, so a primitive whose computed `t` is just below the
@@ -57,16 +57,16 @@ const CULL_SLACK: f32 = 1.0 + 1.0 / 4096.0;
 /// A bounding volume hierarchy over primitives identified by their index in the slice of
 /// boxes it was built from.
 ///
-/// The tree is 4-wide: a binned-SAH binary tree collapsed so that each node holds up to four
-/// children, whose boxes one SIMD slab test checks together. A leaf is a run of primitives.
+/// The tree is wide: a binned-SAH binary tree collapsed so that each node holds up to
+/// `WIDTH` children, whose boxes SIMD slab tests check four at a time. A leaf is a run of primitives.
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
     /// Depth-first, the root first; empty for a BVH over nothing.
-    nodes: Vec<Node4>,
+    nodes: Vec<Node>,
     leaves: Vec<Leaf>,
     /// Primitive indices reordered so that each leaf's are contiguous.
     prim_indices: Vec<u32>,
-    /// Number of 4-wide levels.
+    /// Number of wide levels.
     depth: usize,
     bounds: Aabb,
 }
@@ -136,7 +136,7 @@ impl Bvh {
     /// `leaf(index)` tests leaf `index` and returns whether to stop and the (possibly
     /// reduced) `t_max`.
     ///
-    /// At each node the four child boxes are tested together; the nearest child entered is
+    /// At each node the child boxes are tested together; the nearest child entered is
     /// visited next and the others are pushed with their entry distances, farthest first, so
     /// that each is skipped when popped if a hit found meanwhile lies before it.
     #[inline(always)]
@@ -156,7 +156,7 @@ impl Bvh {
     /// [`Bvh::traverse`] with a stack of `N ≥ stack_size(self.depth)` entries.
     #[inline(always)]
     fn traverse_with_stack<const N: usize>(&self, ray: &Ray, t_max: f32, mut leaf: impl FnMut(u32) -> (bool, f32)) {
-        let rb = RayBox4::new(ray);
+        let rb = RayBox::new(ray);
         let mut t_cull = t_max * CULL_SLACK;
         let mut stack = [(0u32, 0f32); N];
         let mut sp = 0;
@@ -172,8 +172,8 @@ impl Bvh {
                 let node = &self.nodes[current as usize];
                 let (mut mask, t_entry) = rb.entries(node, t_cull);
                 if mask != 0 {
-                    // The entered children, sorted by entry distance (at most four: insertion sort).
-                    let mut order = [(0u32, 0f32); 4];
+                    // The entered children, sorted by entry distance (few: insertion sort).
+                    let mut order = [(0u32, 0f32); WIDTH];
                     let mut n = 0;
                     while mask != 0 {
                         let i = mask.trailing_zeros() as usize;
@@ -216,7 +216,7 @@ impl Bvh {
 
     /// Bytes of heap memory held by the nodes, the leaves and the primitive index array.
     pub fn memory_bytes(&self) -> usize {
-        self.nodes.capacity() * std::mem::size_of::<Node4>()
+        self.nodes.capacity() * std::mem::size_of::<Node>()
             + self.leaves.capacity() * std::mem::size_of::<Leaf>()
             + self.prim_indices.capacity() * std::mem::size_of::<u32>()
     }
@@ -226,7 +226,7 @@ impl Bvh {
         self.bounds
     }
 
-    /// Maximum number of 4-wide nodes on a path from the root to a leaf.
+    /// Maximum number of wide nodes on a path from the root to a leaf.
     pub fn depth(&self) -> usize {
         self.depth
     }
@@ -269,7 +269,7 @@ mod tests {
         node_refs[0] = 1;
         let mut prims_in_leaves = 0;
         for (i, n) in bvh.nodes.iter().enumerate() {
-            for slot in 0..4 {
+            for slot in 0..WIDTH {
                 let (b, child) = (n.child_bounds(slot), n.children[slot]);
                 if child == node::NO_CHILD {
                     assert!(b.is_empty());
@@ -284,7 +284,7 @@ mod tests {
                 } else {
                     assert!(child as usize > i && (child as usize) < bvh.nodes.len());
                     node_refs[child as usize] += 1;
-                    for s in 0..4 {
+                    for s in 0..WIDTH {
                         assert!(contains(&b, &bvh.nodes[child as usize].child_bounds(s)));
                     }
                 }
@@ -297,14 +297,14 @@ mod tests {
 
     #[test]
     fn node_is_two_cache_lines() {
-        assert_eq!(std::mem::size_of::<Node4>(), 128);
-        assert_eq!(std::mem::align_of::<Node4>(), 64);
+        assert_eq!(std::mem::size_of::<Node>(), 32 * WIDTH);
+        assert_eq!(std::mem::align_of::<Node>(), 64);
         assert_eq!(node::FAR_SCALE, 1.0 + 2.0 * crate::geometry::triangle::gamma(3));
     }
 
-    /// Number of leaves below node `index`; asserts that every node with at least four leaves
-    /// below it has all four slots in use, which the collapse guarantees (it opens interior
-    /// children while it has fewer than four).
+    /// Number of leaves below node `index`; asserts that every node with at least `WIDTH`
+    /// leaves below it has all its slots in use, which the collapse guarantees (it opens
+    /// interior children while it has fewer than `WIDTH`).
     fn leaves_below_full_nodes(bvh: &Bvh, index: usize) -> usize {
         let node = &bvh.nodes[index];
         let used = node.children.iter().filter(|&&c| c != node::NO_CHILD).count();
@@ -314,7 +314,7 @@ mod tests {
             .filter(|&&c| c != node::NO_CHILD)
             .map(|&c| if c & LEAF != 0 { 1 } else { leaves_below_full_nodes(bvh, c as usize) })
             .sum();
-        assert!(leaves < 4 || used == 4, "node {index}: {used} children over {leaves} leaves");
+        assert!(leaves < WIDTH || used == WIDTH, "node {index}: {used} children over {leaves} leaves");
         leaves
     }
 
@@ -430,7 +430,7 @@ mod tests {
         let bvh = Bvh::build(&boxes);
         assert_eq!(bvh.prim_count(), boxes.len() - invalid.len());
         for n in &bvh.nodes {
-            for slot in (0..4).filter(|&s| n.children[s] != node::NO_CHILD) {
+            for slot in (0..WIDTH).filter(|&s| n.children[s] != node::NO_CHILD) {
                 assert!(n.child_bounds(slot).min.is_finite() && n.child_bounds(slot).max.is_finite());
             }
         }
@@ -473,8 +473,8 @@ mod tests {
     }
 
     /// A node with box `b` in slot `slot` and the other slots unused.
-    fn node_with(b: Aabb, slot: usize) -> Node4 {
-        let mut n = Node4::EMPTY;
+    fn node_with(b: Aabb, slot: usize) -> Node {
+        let mut n = Node::EMPTY;
         n.set(slot, b, 0);
         n
     }
@@ -482,10 +482,10 @@ mod tests {
     #[test]
     fn slab_test_edge_cases() {
         let unit = Aabb::new(Vec3::ZERO, Vec3::ONE);
-        for slot in 0..4 {
+        for slot in 0..WIDTH {
             let n = node_with(unit, slot);
             let hit = |o: Vec3, d: Vec3, t: f32| {
-                let (mask, _) = RayBox4::new(&Ray::new(o, d)).entries(&n, t);
+                let (mask, _) = RayBox::new(&Ray::new(o, d)).entries(&n, t);
                 // Unused slots are never entered.
                 assert_eq!(mask & !(1 << slot), 0);
                 mask != 0
@@ -508,18 +508,18 @@ mod tests {
             assert!(!hit(Vec3::splat(2.0), Vec3::ONE, f32::INFINITY));
             assert!(!hit(Vec3::splat(-2.0), Vec3::ONE, 0.9));
         }
-        // Entry distances per lane, and the mask of several boxes at once.
-        let mut n = Node4::EMPTY;
-        for (i, x) in [3.0f32, 1.0, 2.0].into_iter().enumerate() {
-            n.set(i, Aabb::new(Vec3::new(x, -1.0, -1.0), Vec3::new(x + 0.5, 1.0, 1.0)), i as u32);
+        // Entry distances per lane, and the mask of several boxes at once, in both groups.
+        let mut n = Node::EMPTY;
+        for (i, x) in [3.0f32, 1.0, 2.0, 9.0, 0.5, 1.5].into_iter().enumerate() {
+            n.set(i + 2 * (i / 3), Aabb::new(Vec3::new(x, -1.0, -1.0), Vec3::new(x + 0.5, 1.0, 1.0)), i as u32);
         }
-        let (mask, t) = RayBox4::new(&Ray::new(Vec3::ZERO, Vec3::X)).entries(&n, 2.2);
-        assert_eq!(mask, 0b110);
-        assert_eq!((t[1], t[2]), (1.0, 2.0));
+        let (mask, t) = RayBox::new(&Ray::new(Vec3::ZERO, Vec3::X)).entries(&n, 2.2);
+        assert_eq!(mask, 0b1100_0110);
+        assert_eq!((t[1], t[2], t[6], t[7]), (1.0, 2.0, 0.5, 1.5));
         // A zero-extent box hit head-on, and a point.
         let flat = node_with(Aabb::new(Vec3::new(0.0, 0.0, 1.0), Vec3::new(1.0, 1.0, 1.0)), 0);
-        assert_eq!(RayBox4::new(&Ray::new(Vec3::new(0.3, 0.3, 0.0), Vec3::Z)).entries(&flat, 2.0).0, 1);
-        let point = node_with(Aabb::new(Vec3::splat(0.1), Vec3::splat(0.1)), 3);
-        assert_eq!(RayBox4::new(&Ray::new(Vec3::ZERO, Vec3::ONE)).entries(&point, 1.0).0, 0b1000);
+        assert_eq!(RayBox::new(&Ray::new(Vec3::new(0.3, 0.3, 0.0), Vec3::Z)).entries(&flat, 2.0).0, 1);
+        let point = node_with(Aabb::new(Vec3::splat(0.1), Vec3::splat(0.1)), WIDTH - 1);
+        assert_eq!(RayBox::new(&Ray::new(Vec3::ZERO, Vec3::ONE)).entries(&point, 1.0).0, 1 << (WIDTH - 1));
     }
 }

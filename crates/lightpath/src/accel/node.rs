@@ -1,7 +1,15 @@
-//! The 4-wide BVH node and the robust ray–box slab test, four boxes at a time.
+//! The wide BVH node and the robust ray–box slab test, four boxes per SIMD operation.
 
 use crate::math::{Aabb, Ray};
 use glam::Vec4;
+
+/// Children per node. Two groups of four: each group is one 4-lane slab test (SSE2). Eight
+/// children make the tree about half as deep as four do, so a ray waits on fewer dependent
+/// node loads: measured against the 4-wide tree, +33% random rays on the bunny, +17% on a
+/// million triangles, +9% samples/s on the environment-map scene (BENCHMARKS.md).
+pub(crate) const WIDTH: usize = 8;
+/// Groups of four children per node.
+const GROUPS: usize = WIDTH / 4;
 
 /// Marks a child reference as a leaf: the low bits index `Bvh::leaves`. Without it, a child
 /// reference is the index of an interior node in `Bvh::nodes`.
@@ -10,39 +18,43 @@ pub(crate) const LEAF: u32 = 1 << 31;
 /// A child reference for an unused slot (its box is empty, so no ray ever reaches it).
 pub(crate) const NO_CHILD: u32 = u32::MAX;
 
-/// One node of the 4-wide BVH: the boxes of up to four children in structure-of-arrays form,
-/// so one SIMD slab test covers all four, and the children's references.
+/// One node of the wide BVH: the boxes of up to `WIDTH` children in structure-of-arrays
+/// form, four to a group so that one SIMD slab test covers a group, and the children's
+/// references.
 ///
-/// 128 bytes, aligned to two 64-byte cache lines. Unused slots hold an empty box (min +∞,
-/// max −∞), which every ray misses, so the slab test needs no occupancy mask.
+/// 256 bytes, aligned to 64-byte cache lines; each group's boxes are 96 contiguous bytes.
+/// Unused slots hold an empty box (min +∞, max −∞), which every ray misses, so the slab
+/// test needs no occupancy mask.
 #[repr(C, align(64))]
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Node4 {
-    /// `bounds[k][i]`: for k = 0, 1, 2 the min x, y, z of child `i`; for k = 3, 4, 5 its max.
-    pub bounds: [[f32; 4]; 6],
+pub(crate) struct Node {
+    /// `bounds[g][k][i]`: for k = 0, 1, 2 the min x, y, z of child `4g + i`; for k = 3, 4, 5
+    /// its max.
+    pub bounds: [[[f32; 4]; 6]; GROUPS],
     /// Per child: an interior node index, `LEAF | leaf index`, or `NO_CHILD`.
-    pub children: [u32; 4],
+    pub children: [u32; WIDTH],
 }
 
-impl Node4 {
+impl Node {
     /// A node with no children.
-    pub const EMPTY: Node4 = Node4 {
-        bounds: [
+    pub const EMPTY: Node = Node {
+        bounds: [[
             [f32::INFINITY; 4],
             [f32::INFINITY; 4],
             [f32::INFINITY; 4],
             [f32::NEG_INFINITY; 4],
             [f32::NEG_INFINITY; 4],
             [f32::NEG_INFINITY; 4],
-        ],
-        children: [NO_CHILD; 4],
+        ]; GROUPS],
+        children: [NO_CHILD; WIDTH],
     };
 
     /// Puts child reference `child` with box `b` into slot `i`.
     pub fn set(&mut self, i: usize, b: Aabb, child: u32) {
+        let group = &mut self.bounds[i / 4];
         for axis in 0..3 {
-            self.bounds[axis][i] = b.min[axis];
-            self.bounds[axis + 3][i] = b.max[axis];
+            group[axis][i % 4] = b.min[axis];
+            group[axis + 3][i % 4] = b.max[axis];
         }
         self.children[i] = child;
     }
@@ -50,8 +62,8 @@ impl Node4 {
     /// The box of slot `i` (empty for an unused slot).
     #[cfg(test)]
     pub fn child_bounds(&self, i: usize) -> Aabb {
-        let b = &self.bounds;
-        Aabb { min: [b[0][i], b[1][i], b[2][i]].into(), max: [b[3][i], b[4][i], b[5][i]].into() }
+        let (b, l) = (&self.bounds[i / 4], i % 4);
+        Aabb { min: [b[0][l], b[1][l], b[2][l]].into(), max: [b[3][l], b[4][l], b[5][l]].into() }
     }
 }
 
@@ -67,23 +79,23 @@ pub(crate) struct Leaf {
 /// conservative, so a box the exact ray touches is never rejected by rounding.
 pub(crate) const FAR_SCALE: f32 = 1.0 + 2.0 * (3.0 * (f32::EPSILON * 0.5)) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
 
-/// Per-ray data for the slab test: origin and reciprocal direction splatted across the four
-/// lanes, and per axis which row of `Node4::bounds` the ray meets first.
-pub(crate) struct RayBox4 {
+/// Per-ray data for the slab test: origin and reciprocal direction splatted across four
+/// lanes, and per axis which row of `Node::bounds` the ray meets first.
+pub(crate) struct RayBox {
     o: [Vec4; 3],
     inv_d: [Vec4; 3],
     /// `inv_d · FAR_SCALE`: scaling the reciprocal once per ray rounds once more than scaling
     /// each far distance, which the factor 2 in `FAR_SCALE` covers (four roundings either way).
     inv_d_far: [Vec4; 3],
-    /// Row of the near plane per axis: the min row, or the max row for a ray travelling
+    /// Row of the near plane per axis (in each group of `Node::bounds`): the min row, or the max row for a ray travelling
     /// towards −∞ on that axis; the far plane is the other one.
     near: [usize; 3],
     far: [usize; 3],
 }
 
-impl RayBox4 {
+impl RayBox {
     /// Precomputes the reciprocal direction of `ray` and the plane order per axis.
-    pub fn new(ray: &Ray) -> RayBox4 {
+    pub fn new(ray: &Ray) -> RayBox {
         // A zero component gives an infinite reciprocal. Map −0 to +0 first: with +∞, an
         // origin on a slab plane yields NaN (0·∞) only for the `near` bound on the `min` plane
         // or the `far` bound on the `max` plane, both of which `entries` ignores; with −∞ the
@@ -91,7 +103,7 @@ impl RayBox4 {
         let inv = |x: f32| if x == 0.0 { f32::INFINITY } else { 1.0 / x };
         let inv_d = [inv(ray.d.x), inv(ray.d.y), inv(ray.d.z)];
         let neg = inv_d.map(|v| v < 0.0);
-        RayBox4 {
+        RayBox {
             o: [Vec4::splat(ray.o.x), Vec4::splat(ray.o.y), Vec4::splat(ray.o.z)],
             inv_d: inv_d.map(Vec4::splat),
             inv_d_far: inv_d.map(|v| Vec4::splat(v * FAR_SCALE)),
@@ -100,12 +112,25 @@ impl RayBox4 {
         }
     }
 
-    /// For the ray's interval `[0, t_max]` against the node's four boxes: a bit mask of the
-    /// boxes it enters (boundary included) and, per lane, the entry distance.
+    /// For the ray's interval `[0, t_max]` against the node's boxes: a bit mask of the boxes
+    /// it enters (boundary included, bit `i` for child `i`) and, per child, the entry distance.
     #[inline(always)]
-    pub fn entries(&self, n: &Node4, t_max: f32) -> (u32, Vec4) {
-        let near = |axis: usize| (Vec4::from_array(n.bounds[self.near[axis]]) - self.o[axis]) * self.inv_d[axis];
-        let far = |axis: usize| (Vec4::from_array(n.bounds[self.far[axis]]) - self.o[axis]) * self.inv_d_far[axis];
+    pub fn entries(&self, n: &Node, t_max: f32) -> (u32, [f32; WIDTH]) {
+        let mut mask = 0;
+        let mut t_entry = [0.0; WIDTH];
+        for (g, rows) in n.bounds.iter().enumerate() {
+            let (m, t) = self.entries4(rows, t_max);
+            mask |= m << (4 * g);
+            t_entry[4 * g..4 * g + 4].copy_from_slice(&t.to_array());
+        }
+        (mask, t_entry)
+    }
+
+    /// [`RayBox::entries`] for one group of four boxes: the mask of the four lanes.
+    #[inline(always)]
+    fn entries4(&self, rows: &[[f32; 4]; 6], t_max: f32) -> (u32, Vec4) {
+        let near = |axis: usize| (Vec4::from_array(rows[self.near[axis]]) - self.o[axis]) * self.inv_d[axis];
+        let far = |axis: usize| (Vec4::from_array(rows[self.far[axis]]) - self.o[axis]) * self.inv_d_far[axis];
         // A NaN (0·∞: the ray runs inside the plane of a slab it is parallel to) must leave
         // the interval unchanged: the ray is on the boundary, which counts as inside. max and
         // min with a NaN first operand return the second, both for SSE's maxps/minps (which
