@@ -322,7 +322,8 @@ fn sah_split_with<const N: usize>(prims: &[BuildPrim], bounds: &Box3A, map: &Bin
             if count == 0 || rc == 0 {
                 continue;
             }
-            let cost = TRAVERSAL_COST * parent_area + half_area3a(&acc) * blocks(count) + right_area[i + 1] * blocks(rc);
+            let cost =
+                TRAVERSAL_COST * parent_area + half_area3a(&acc) * blocks(count) + right_area[i + 1] * blocks(rc);
             // Strict comparison: ties keep the earlier (axis, bin), deterministically.
             let better = match best {
                 Some(b) => cost < b.cost,

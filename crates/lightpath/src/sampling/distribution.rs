@@ -43,6 +43,13 @@ fn to_unit_f32(x: f64) -> f32 {
     }
 }
 
+/// The last index `i` in `lo..end` with `cdf[i] ≤ u`, given `cdf[lo] ≤ u`. With `lo = 0` and
+/// `end = n` this is the segment of `u`: `cdf[0] = 0 ≤ u`, and a zero-weight segment `i` has
+/// `cdf[i + 1] = cdf[i] ≤ u`, so it is never the last such index (`cdf[n] = 1 > u`).
+fn search(cdf: &[f64], lo: usize, end: usize, u: f64) -> usize {
+    lo + cdf[lo..end].partition_point(|&c| c <= u) - 1
+}
+
 /// A piecewise-constant density on `[0, 1)` with `n` equal segments, segment `i` having height
 /// proportional to `weights[i]`; sampled by inverting its CDF.
 ///
@@ -57,6 +64,12 @@ pub struct Distribution1D {
     func_int: f64,
     /// `Σ func`.
     sum: f64,
+    /// Guide table (the "cutpoint" method of Chen & Asau 1974; Devroye 1986, §III.2.4):
+    /// `guide[k]` is the segment of `u = k / n`, for `k` in `0..=n`. The segment of any `u` in
+    /// `[k/n, (k+1)/n)` lies between `guide[k]` and `guide[k + 1]`, which a short search finds
+    /// instead of a binary search over the whole CDF, whose dependent loads dominated sampling
+    /// an environment map.
+    guide: Vec<u32>,
 }
 
 impl Distribution1D {
@@ -75,7 +88,9 @@ impl Distribution1D {
         }
         // The last partial sum is `sum` itself, but make the end point exact regardless.
         cdf[n] = 1.0;
-        Some(Distribution1D { func, cdf, func_int: sum / n as f64, sum })
+        assert!(n < u32::MAX as usize, "too many segments for the guide table");
+        let guide = (0..=n).map(|k| search(&cdf, 0, n, k as f64 / n as f64) as u32).collect();
+        Some(Distribution1D { func, cdf, func_int: sum / n as f64, sum, guide })
     }
 
     /// Number of segments `n`.
@@ -103,9 +118,15 @@ impl Distribution1D {
     /// The segment `i` with `cdf[i] ≤ u < cdf[i + 1]`; its weight is positive for `u < 1`.
     fn find_segment(&self, u: f64) -> usize {
         let n = self.func.len();
-        // cdf[0] = 0 ≤ u, so the partition point is at least 1; a zero-weight segment i has
-        // cdf[i + 1] = cdf[i] ≤ u and so is never the last such index (cdf[n] = 1 > u).
-        let i = self.cdf[..n].partition_point(|&c| c <= u) - 1;
+        let k = ((u * n as f64) as usize).min(n - 1);
+        let (lo, hi) = (self.guide[k] as usize, self.guide[k + 1] as usize);
+        // The guide's bracket holds the answer when u really lies in [k/n, (k+1)/n], which
+        // the rounding of u·n could spoil at a boundary: checked, the full search otherwise.
+        let i = if self.cdf[lo] <= u && u < self.cdf[hi + 1] {
+            search(&self.cdf, lo, hi + 1, u)
+        } else {
+            search(&self.cdf, 0, n, u)
+        };
         debug_assert!(self.func[i] > 0.0, "segment {i} of zero weight chosen for u = {u}");
         i
     }
@@ -281,6 +302,29 @@ mod tests {
         }
         us.extend((0..10_000).map(|i| i as f32 / 10_000.0));
         us
+    }
+
+    /// The guide table's bracketed search returns exactly the segment of a binary search over
+    /// the whole CDF, at and around every CDF break and every guide point `k / n`, for
+    /// distributions with runs of zero weights, one dominant weight and equal weights.
+    #[test]
+    fn guided_search_matches_full_search() {
+        let mut rng = crate::sampler::Pcg32::new(5, 0);
+        let skewed: Vec<f32> = (0..1000).map(|i| if i % 7 < 3 { 0.0 } else { rng.next_f32().powi(8) }).collect();
+        let mut spike = vec![1e-6f32; 257];
+        spike[100] = 1e6;
+        for weights in [skewed, spike, vec![1.0; 64], vec![0.0, 0.0, 3.0, 0.0]] {
+            let d = Distribution1D::new(&weights).unwrap();
+            let n = d.len();
+            let guide_points: Vec<f64> = (0..=n).map(|k| k as f64 / n as f64).collect();
+            let mut us: Vec<f64> = probe_us(&d.cdf).into_iter().chain(probe_us(&guide_points)).map(clamp_u).collect();
+            us.extend(
+                guide_points.iter().flat_map(|&x| [x, x.next_down(), x.next_up()]).filter(|x| (0.0..1.0).contains(x)),
+            );
+            for u in us {
+                assert_eq!(d.find_segment(u), search(&d.cdf, 0, n, u), "u = {u}");
+            }
+        }
     }
 
     #[test]
