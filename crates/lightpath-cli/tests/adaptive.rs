@@ -98,13 +98,18 @@ fn adaptive_sampling_lowers_the_worst_error_and_stays_unbiased() {
 
 /// The z-test with per-pixel counts has the power to see the bias of a per-pixel stopping rule
 /// with no tile pooling and no minimum: a pixel stopped after its first samples, when they
-/// happen to agree, under-estimates the rare bright paths it has not yet seen.
+/// happen to agree, mis-estimates the rare paths it has not yet seen, and a relative-error rule
+/// stops most readily where the early estimate is high. The threshold is 0.1: the pixels that
+/// keep going then reach many samples, against which the early stoppers' bias stands out (the
+/// image means move by 4–5σ). At 0.2 they moved by 2–3σ, too close to the test's limit to be
+/// a reliable demonstration; lowering the environment's light-sample variance (MIS
+/// compensation) took that rule's bias below it.
 #[test]
 fn a_per_pixel_stopping_rule_without_minimum_is_caught_as_biased() {
     let Some((mut desc, reference, ref_var)) = envmap_reference("the stopping-rule bias test") else { return };
     desc.sampler.spp = 256;
     let scene = Scene::new(desc).unwrap();
-    // Per pixel: keep sampling while the relative standard error is at least 0.2, from 2 spp.
+    // Per pixel: keep sampling while the relative standard error is at least 0.1, from 2 spp.
     let mut film = Film::new(scene.film.width, scene.film.height);
     let (w, h) = (scene.film.width, scene.film.height);
     let mut done = 0;
@@ -119,7 +124,7 @@ fn a_per_pixel_stopping_rule_without_minimum_is_caught_as_biased() {
                     p.sum_sq[c] += q.sum_sq[c];
                 }
                 p.count += q.count;
-                active[i] = p.relative_std_error() >= 0.2;
+                active[i] = p.relative_std_error() >= 0.1;
             }
         }
         done = end;

@@ -7,7 +7,7 @@ mod common;
 use common::{fail_pbrt as fail, load_pbrt as load, temp_dir};
 use glam::{Vec2, Vec3};
 use lightpath::color::Rgb;
-use lightpath::light::SpotFalloff;
+use lightpath::light::{Coverage, SpotFalloff};
 use lightpath::scene::{LightDesc, Scene, SceneDesc};
 use lightpath::texture::{Texture, TextureContext};
 use lightpath_scene::{load_scene, ErrorKind};
@@ -201,9 +201,11 @@ fn equal_area_infinite_lights_look_up_the_octahedral_map() {
     assert_eq!(pixel(Vec3::new(-1e-3, 1e-3, -1.0)), (7, 7));
     // Each pixel's centre direction reads the pixel itself, through the sampling routine too.
     let (_, light) = scene.environment().unwrap();
-    let s = light.sample_li(Vec3::ZERO, Vec2::new(0.3, 0.7)).unwrap();
-    assert_eq!(s.radiance, light.le(s.wi));
-    assert!((s.pdf - light.pdf_le(s.wi)).abs() <= 1e-6 * s.pdf);
+    for coverage in [Coverage::Complete, Coverage::MisCompensated] {
+        let s = light.sample_li(Vec3::ZERO, Vec2::new(0.3, 0.7), coverage).unwrap();
+        assert_eq!(s.radiance, light.le(s.wi));
+        assert!((s.pdf - light.pdf_le(s.wi, coverage)).abs() <= 1e-6 * s.pdf);
+    }
 }
 
 #[test]

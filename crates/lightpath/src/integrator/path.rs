@@ -14,7 +14,7 @@ use super::samples::BounceSamples;
 use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
-use crate::light::ShadowTarget;
+use crate::light::{Coverage, ShadowTarget};
 use crate::math::{Ray, Vec3};
 use crate::medium::MediumStack;
 use crate::sampler::SampleStream;
@@ -111,7 +111,8 @@ impl PathIntegrator {
                 // ---- 2. Escaped: environment radiance, MIS-weighted ----
                 if let Some((id, env)) = scene.environment() {
                     if !(self.hide_emitters && depth == 0) {
-                        let w = self.emission_weight(&prev, || scene.light_pmf(id) * env.pdf_le(ray.d));
+                        let w =
+                            self.emission_weight(&prev, || scene.light_pmf(id) * env.pdf_le(ray.d, self.coverage()));
                         radiance += self.clamp.apply(throughput * env.le(ray.d) * w, depth);
                     }
                 }
@@ -188,6 +189,16 @@ impl PathIntegrator {
         }
     }
 
+    /// What light sampling must cover: with MIS, a vertex's light sample is always paired
+    /// with its BSDF sample (traced even at the last depth, whose emission counts), so the
+    /// environment's compensated distribution serves both weights; alone, it must cover all.
+    fn coverage(&self) -> Coverage {
+        match self.strategy {
+            Strategy::Mis => Coverage::MisCompensated,
+            Strategy::LightOnly | Strategy::BsdfOnly => Coverage::Complete,
+        }
+    }
+
     /// MIS weight of emission found by BSDF sampling; `light_pdf` is the selection pmf times
     /// the light's solid-angle pdf, the same product the light-sampling weight uses.
     fn emission_weight(&self, prev: &PrevVertex, light_pdf: impl FnOnce() -> f32) -> f32 {
@@ -218,7 +229,7 @@ impl PathIntegrator {
         let Some((_, light, pmf)) = scene.sample_light(u.light_pick) else {
             return Rgb::BLACK;
         };
-        let Some(ls) = light.sample_li(hit.p, u.light_uv) else {
+        let Some(ls) = light.sample_li(hit.p, u.light_uv, self.coverage()) else {
             return Rgb::BLACK;
         };
         let f = bsdf.eval(wo, ls.wi, MODE) * ls.wi.dot(bsdf.normal()).abs();

@@ -21,7 +21,7 @@
 //! uniformly in `(φ, cos θ)`, so the solid-angle pdf is constant per cell (bounded at the poles)
 //! and the sampling weight `L / pdf` is at most 4× the weight of perfect luminance sampling.
 
-use super::{LightSample, ShadowTarget};
+use super::{Coverage, LightSample, ShadowTarget};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
 use crate::sampling::Distribution2D;
@@ -100,6 +100,9 @@ pub struct EnvmapLight {
     cos_theta: Vec<f32>,
     /// Over the `W × (H − 1)` cells.
     distribution: Distribution2D,
+    /// The same with each cell's luminance less the mean, for [`Coverage::MisCompensated`];
+    /// `None` when no cell is above the mean (a constant map).
+    compensated: Option<Distribution2D>,
     /// Local (emitter) frame to world, for directions; and its inverse.
     to_world: Mat3,
     to_local: Mat3,
@@ -148,6 +151,16 @@ impl EnvmapLight {
             }
         }
         let distribution = Distribution2D::new(&weights, w, h - 1).ok_or("the environment map is black")?;
+        // Cell luminances are weights / Δz; their solid-angle mean is Σ weights / Σ Δz.
+        let dz = |y: usize| (cos_theta[y] - cos_theta[y + 1]).max(0.0);
+        let dz_sum: f64 = (0..h - 1).map(|y| dz(y) as f64 * w as f64).sum();
+        let mean = (weights.iter().map(|&x| x as f64).sum::<f64>() / dz_sum) as f32;
+        let compensated: Vec<f32> = weights
+            .chunks_exact(w)
+            .enumerate()
+            .flat_map(|(y, row)| row.iter().map(move |&x| (x - mean * dz(y)).max(0.0)))
+            .collect();
+        let compensated = Distribution2D::new(&compensated, w, h - 1);
         // Σ avg·Δz·(2π/W) approximates ∫L dω; divided by 4π it is the mean radiance.
         let mean_radiance = (radiance_sum * (std::f64::consts::TAU / w as f64) / (4.0 * std::f64::consts::PI)) as f32;
         Ok(EnvmapLight {
@@ -156,6 +169,7 @@ impl EnvmapLight {
             data,
             cos_theta,
             distribution,
+            compensated,
             to_world: linear,
             to_local: linear.inverse(),
             mean_radiance,
@@ -203,8 +217,16 @@ impl EnvmapLight {
         self.eval_uv(Self::direction_to_uv(self.local(dir)))
     }
 
-    /// Solid-angle pdf of a local direction under `sample_li`.
-    fn pdf_local(&self, d: Vec3) -> f32 {
+    /// The cell distribution `coverage` samples from.
+    fn distribution(&self, coverage: Coverage) -> &Distribution2D {
+        match (coverage, &self.compensated) {
+            (Coverage::MisCompensated, Some(c)) => c,
+            _ => &self.distribution,
+        }
+    }
+
+    /// Solid-angle pdf of a local direction under `sample_li` with `coverage`.
+    fn pdf_local(&self, d: Vec3, coverage: Coverage) -> f32 {
         let uv = Self::direction_to_uv(d);
         let rows = self.height - 1;
         let j = ((uv.y * rows as f32) as usize).min(rows - 1);
@@ -213,20 +235,21 @@ impl EnvmapLight {
             return 0.0;
         }
         // The distribution's density is constant per cell: look it up at the cell's centre row.
-        let p = self.distribution.pdf(Vec2::new(self.grid_u(uv.x), (j as f32 + 0.5) / rows as f32));
+        let p = self.distribution(coverage).pdf(Vec2::new(self.grid_u(uv.x), (j as f32 + 0.5) / rows as f32));
         // x = φ/2π (shifted), y = (j + t)/(H − 1) with cos θ linear in t over the row:
         // dω = dφ d(cos θ) = 2π · (H − 1)·Δz · dx dy.
         p / (TAU * rows as f32 * dz)
     }
 
-    /// Solid-angle pdf of `sample_li` returning direction `dir`.
-    pub fn pdf_le(&self, dir: Vec3) -> f32 {
-        self.pdf_local(self.local(dir))
+    /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir`.
+    pub fn pdf_le(&self, dir: Vec3, coverage: Coverage) -> f32 {
+        self.pdf_local(self.local(dir), coverage)
     }
 
-    /// A direction chosen in proportion to the (cell-averaged) luminance.
-    pub fn sample_li(&self, u: Vec2) -> Option<LightSample> {
-        let (s, _) = self.distribution.sample_continuous(u);
+    /// A direction chosen in proportion to the (cell-averaged) luminance, or to its excess
+    /// over the mean for [`Coverage::MisCompensated`].
+    pub fn sample_li(&self, u: Vec2, coverage: Coverage) -> Option<LightSample> {
+        let (s, _) = self.distribution(coverage).sample_continuous(u);
         let rows = self.height - 1;
         let y = s.y as f64 * rows as f64;
         let j = (y as usize).min(rows - 1);
@@ -242,7 +265,7 @@ impl EnvmapLight {
         // Radiance and pdf from the direction itself, exactly as `le` and `pdf_le` see it, so
         // the light sample and the BSDF sample that finds the same direction agree.
         let d = self.local(wi);
-        let pdf = self.pdf_local(d);
+        let pdf = self.pdf_local(d, coverage);
         if pdf <= 0.0 {
             return None;
         }
@@ -273,7 +296,7 @@ mod tests {
     use crate::testing::Chi2Test;
 
     /// χ² tests in this module (Šidák family size).
-    const FAMILY: usize = 4;
+    const FAMILY: usize = 8; // four maps, each with both coverages
 
     fn image(w: usize, h: usize, f: impl Fn(usize, usize) -> [f32; 3]) -> EnvImage {
         EnvImage::new(w, h, (0..w * h).map(|i| f(i % w, i / w)).collect()).unwrap()
@@ -285,11 +308,14 @@ mod tests {
             * Mat4::from_axis_angle(Vec3::new(1.0, 2.0, 0.5).normalize(), 0.7)
     }
 
+    /// χ² of the sampled directions against the pdf, for complete and compensated sampling.
     fn check(name: &str, light: &EnvmapLight) {
-        Chi2Test::spherical(name)
-            .test_count(FAMILY)
-            .run(|u| light.sample_li(u).map(|s| s.wi), |w: Vec3| light.pdf_le(w))
-            .assert_passed();
+        for (coverage, suffix) in [(Coverage::Complete, ""), (Coverage::MisCompensated, "_compensated")] {
+            Chi2Test::spherical(&format!("{name}{suffix}"))
+                .test_count(FAMILY)
+                .run(|u| light.sample_li(u, coverage).map(|s| s.wi), |w: Vec3| light.pdf_le(w, coverage))
+                .assert_passed();
+        }
     }
 
     /// Mitsuba's first case: 10 × 100 black image with one pixel on (row 40, column 5).
@@ -329,6 +355,101 @@ mod tests {
         });
         let m = Mat4::from_rotation_x(0.4) * Mat4::from_rotation_y(2.0);
         check("envmap_gradient", &EnvmapLight::new(&img, 0.7, m, 1.0).unwrap());
+    }
+
+    /// The compensated distribution leaves out exactly the cells at or below the mean
+    /// luminance, and falls back to the complete one for a constant map.
+    #[test]
+    fn compensated_pdf_is_zero_below_the_mean() {
+        let img = image(16, 9, |x, _| if x < 4 { [8.0; 3] } else { [1.0; 3] });
+        let light = EnvmapLight::new(&img, 1.0, Mat4::IDENTITY, 1.0).unwrap();
+        for y in 1..8 {
+            for x in 0..16 {
+                // Pixel directions are cell corners: step into the cell right of and below it.
+                let d = light.pixel_direction(x, y) + 0.02 * light.pixel_direction((x + 1) % 16, y + 1);
+                let (complete, compensated) =
+                    (light.pdf_le(d, Coverage::Complete), light.pdf_le(d, Coverage::MisCompensated));
+                assert!(complete > 0.0);
+                // Cells between columns 0..3 have all four corners bright; cell 15 and 3 straddle.
+                match x {
+                    0..=2 => assert!(compensated > complete, "{x},{y}: {compensated} vs {complete}"),
+                    4..=14 => assert_eq!(compensated, 0.0, "{x},{y}"),
+                    _ => {}
+                }
+            }
+        }
+        let constant = EnvmapLight::new(&image(8, 5, |_, _| [3.0; 3]), 1.0, tilted(), 1.0).unwrap();
+        for d in [Vec3::X, Vec3::new(0.2, -0.9, 0.3).normalize()] {
+            assert_eq!(constant.pdf_le(d, Coverage::MisCompensated), constant.pdf_le(d, Coverage::Complete));
+        }
+    }
+
+    /// The estimate of ∫ L_lum cos θ dω over the hemisphere around `normal` by the pair the
+    /// path tracer forms: a cosine-weighted "BSDF" sample and, unless `coverage` is `None`, a
+    /// light sample, combined by the power heuristic. Returns the mean and its variance.
+    fn pair_estimate(light: &EnvmapLight, normal: Vec3, coverage: Option<Coverage>, seed: u64) -> (f64, f64) {
+        use crate::sampling::{cosine_hemisphere_pdf, power_heuristic, sample_cosine_hemisphere};
+        let frame = crate::math::Frame::from_z(normal);
+        let mut rng = Pcg32::new(seed, 3);
+        let n = 400_000;
+        let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let mut f = 0.0f64;
+            let u_bsdf = Vec2::new(rng.next_f32(), rng.next_f32());
+            let u_light = Vec2::new(rng.next_f32(), rng.next_f32());
+            let wi = frame.to_world(sample_cosine_hemisphere(u_bsdf));
+            let cos = wi.dot(normal);
+            if cos > 0.0 {
+                let p_bsdf = cosine_hemisphere_pdf(cos);
+                let w = coverage.map_or(1.0, |c| power_heuristic(p_bsdf, light.pdf_le(wi, c)));
+                f += (light.le(wi).luminance() * cos * w / p_bsdf) as f64;
+            }
+            if let Some(ls) = coverage.and_then(|c| light.sample_li(u_light, c)) {
+                let cos = ls.wi.dot(normal);
+                if cos > 0.0 {
+                    let w = power_heuristic(ls.pdf, cosine_hemisphere_pdf(cos));
+                    f += (ls.radiance.luminance() * cos * w / ls.pdf) as f64;
+                }
+            }
+            sum += f;
+            sum_sq += f * f;
+        }
+        let mean = sum / n as f64;
+        (mean, (sum_sq / n as f64 - mean * mean) / n as f64)
+    }
+
+    /// With the compensated light pdf the pair estimates the same integral as with the
+    /// complete one and as the cosine sampler alone: the means agree within 4σ of their own
+    /// sample variances (fixed seeds). On a map of two levels both techniques carry weight
+    /// everywhere, so a pdf mismatch (say, weighting BSDF samples with the complete pdf) moves
+    /// the mean by many σ; under a small sun the compensated pair has the lower variance,
+    /// which is the point of it.
+    #[test]
+    fn compensated_mis_pair_is_unbiased() {
+        let two_level = image(24, 13, |x, y| if x < 8 { [4.0, 3.0, 5.0] } else { [1.0, 0.5 + 0.1 * y as f32, 1.0] });
+        let sun = image(24, 13, |x, y| {
+            let sun = if (x, y) == (7, 4) { 200.0 } else { 0.0 };
+            [0.2 + 0.05 * y as f32 + sun, 0.3 + sun, 0.1 * x as f32 + sun]
+        });
+        let normal = Vec3::new(0.3, 0.8, -0.2).normalize();
+        for (name, img) in [("two levels", two_level), ("sun", sun)] {
+            let light = EnvmapLight::new(&img, 1.0, Mat4::from_rotation_y(0.3), 1.0).unwrap();
+            let compensated = pair_estimate(&light, normal, Some(Coverage::MisCompensated), 2);
+            let complete = pair_estimate(&light, normal, Some(Coverage::Complete), 1);
+            let cosine = pair_estimate(&light, normal, None, 3);
+            for (other_name, other) in [("complete", complete), ("cosine only", cosine)] {
+                let sigma = (compensated.1 + other.1).sqrt();
+                assert!(
+                    (compensated.0 - other.0).abs() < 4.0 * sigma,
+                    "{name}: compensated {} vs {other_name} {} (σ {sigma})",
+                    compensated.0,
+                    other.0
+                );
+            }
+            if name == "sun" {
+                assert!(compensated.1 < complete.1, "variance {} vs {}", compensated.1, complete.1);
+            }
+        }
     }
 
     /// Each pixel's value is the radiance at its grid vertex: column x at φ = 2π(x + ½)/W
@@ -413,9 +534,9 @@ mod tests {
             let mut mean = 0.0f64;
             let n = 100_000;
             for _ in 0..n {
-                let s = light.sample_li(Vec2::new(rng.next_f32(), rng.next_f32())).unwrap();
+                let s = light.sample_li(Vec2::new(rng.next_f32(), rng.next_f32()), Coverage::Complete).unwrap();
                 assert!(s.pdf.is_finite() && s.pdf > 0.0 && !s.delta);
-                assert_eq!(s.pdf, light.pdf_le(s.wi));
+                assert_eq!(s.pdf, light.pdf_le(s.wi, Coverage::Complete));
                 let le = light.le(s.wi);
                 assert!((le.r - s.radiance.r).abs() <= 1e-5 * (1.0 + le.r), "{le:?} vs {:?}", s.radiance);
                 let weight = s.radiance.luminance() as f64 / s.pdf as f64;
@@ -439,7 +560,7 @@ mod tests {
                 let d = Vec3::new(phi.sin() * theta.sin(), theta.cos(), -phi.cos() * theta.sin());
                 if !light.le(d).is_black() {
                     lit += 1;
-                    assert!(light.pdf_le(d) > 0.0, "{d}");
+                    assert!(light.pdf_le(d, Coverage::Complete) > 0.0, "{d}");
                 }
             }
         }
@@ -447,7 +568,7 @@ mod tests {
         // Poles: finite pdf of a constant map.
         let c = EnvmapLight::new(&image(8, 4, |_, _| [1.0; 3]), 1.0, Mat4::IDENTITY, 1.0).unwrap();
         for d in [Vec3::Y, -Vec3::Y, Vec3::new(1e-6, 1.0, 0.0).normalize()] {
-            let p = c.pdf_le(d);
+            let p = c.pdf_le(d, Coverage::Complete);
             assert!(p.is_finite() && (p - 1.0 / (4.0 * PI)).abs() < 1e-3, "{d}: {p}");
         }
     }

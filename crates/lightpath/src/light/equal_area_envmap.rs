@@ -18,12 +18,12 @@
 //! A pixel is chosen by a [`Distribution2D`] over the pixels with weight the mean of its three
 //! channels (pbrt's `Image::GetSamplingDistribution`), and a point uniformly inside it. Since
 //! the mapping preserves area up to the factor 4π, the solid-angle pdf is the square's density
-//! over 4π: constant per pixel, and positive exactly where the radiance is. (pbrt's
-//! MIS-compensated variant, which subtracts the mean, is not used: lightpath's path tracer
-//! uses one light pdf for both MIS weights.)
+//! over 4π: constant per pixel, and positive exactly where the radiance is. For light samples
+//! paired with BSDF samples by MIS ([`Coverage::MisCompensated`]) the weights are the pixel
+//! means less their mean, clamped at 0, as in pbrt.
 
 use super::envmap::{check_scale_and_pixels, rotation_part};
-use super::{EnvImage, LightSample, ShadowTarget};
+use super::{Coverage, EnvImage, LightSample, ShadowTarget};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
 use crate::sampling::{equal_area_sphere_to_square, equal_area_square_to_sphere, Distribution2D};
@@ -39,6 +39,9 @@ pub struct EqualAreaEnvmapLight {
     /// Scaled radiance, row-major from the top.
     data: Vec<Rgb>,
     distribution: Distribution2D,
+    /// The same less the mean weight, for [`Coverage::MisCompensated`]; `None` when no pixel
+    /// is above the mean.
+    compensated: Option<Distribution2D>,
     /// Local (light) frame to world, for directions; and its inverse.
     to_world: Mat3,
     to_local: Mat3,
@@ -74,10 +77,13 @@ impl EqualAreaEnvmapLight {
         let weights: Vec<f32> = data.iter().map(|c| c.average()).collect();
         let distribution = Distribution2D::new(&weights, size, size).ok_or("the environment map is black")?;
         let mean_radiance = (weights.iter().map(|&w| w as f64).sum::<f64>() / weights.len() as f64) as f32;
+        let compensated: Vec<f32> = weights.iter().map(|&w| (w - mean_radiance).max(0.0)).collect();
+        let compensated = Distribution2D::new(&compensated, size, size);
         Ok(EqualAreaEnvmapLight {
             size,
             data,
             distribution,
+            compensated,
             to_world: linear,
             to_local: linear.inverse(),
             mean_radiance,
@@ -114,14 +120,24 @@ impl EqualAreaEnvmapLight {
         self.pixel(self.uv(dir))
     }
 
-    /// Solid-angle pdf of `sample_li` returning direction `dir`: the square's density / 4π.
-    pub fn pdf_le(&self, dir: Vec3) -> f32 {
-        self.distribution.pdf(self.uv(dir)) / (4.0 * PI)
+    /// The pixel distribution `coverage` samples from.
+    fn distribution(&self, coverage: Coverage) -> &Distribution2D {
+        match (coverage, &self.compensated) {
+            (Coverage::MisCompensated, Some(c)) => c,
+            _ => &self.distribution,
+        }
     }
 
-    /// A direction chosen in proportion to the pixels' mean value.
-    pub fn sample_li(&self, u: Vec2) -> Option<LightSample> {
-        let (uv, _) = self.distribution.sample_continuous(u);
+    /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir`: the square's
+    /// density / 4π.
+    pub fn pdf_le(&self, dir: Vec3, coverage: Coverage) -> f32 {
+        self.distribution(coverage).pdf(self.uv(dir)) / (4.0 * PI)
+    }
+
+    /// A direction chosen in proportion to the pixels' mean value, or to its excess over the
+    /// mean for [`Coverage::MisCompensated`].
+    pub fn sample_li(&self, u: Vec2, coverage: Coverage) -> Option<LightSample> {
+        let (uv, _) = self.distribution(coverage).sample_continuous(u);
         let wi = (self.to_world * equal_area_square_to_sphere(uv)).normalize_or_zero();
         if wi == Vec3::ZERO {
             return None;
@@ -130,7 +146,7 @@ impl EqualAreaEnvmapLight {
         // light sample and a BSDF sample of the same direction agree (a sample on a pixel
         // boundary may round into the neighbour).
         let uv = self.uv(wi);
-        let pdf = self.distribution.pdf(uv) / (4.0 * PI);
+        let pdf = self.distribution(coverage).pdf(uv) / (4.0 * PI);
         if pdf <= 0.0 {
             return None;
         }
@@ -151,17 +167,20 @@ mod tests {
     use crate::testing::Chi2Test;
 
     /// χ² tests in this module (Šidák family size).
-    const FAMILY: usize = 3;
+    const FAMILY: usize = 6; // three maps, each with both coverages
 
     fn image(n: usize, f: impl Fn(usize, usize) -> [f32; 3]) -> EnvImage {
         EnvImage::new(n, n, (0..n * n).map(|i| f(i % n, i / n)).collect()).unwrap()
     }
 
+    /// χ² of the sampled directions against the pdf, for complete and compensated sampling.
     fn check(name: &str, light: &EqualAreaEnvmapLight) {
-        Chi2Test::spherical(name)
-            .test_count(FAMILY)
-            .run(|u| light.sample_li(u).map(|s| s.wi), |w: Vec3| light.pdf_le(w))
-            .assert_passed();
+        for (coverage, suffix) in [(Coverage::Complete, ""), (Coverage::MisCompensated, "_compensated")] {
+            Chi2Test::spherical(&format!("{name}{suffix}"))
+                .test_count(FAMILY)
+                .run(|u| light.sample_li(u, coverage).map(|s| s.wi), |w: Vec3| light.pdf_le(w, coverage))
+                .assert_passed();
+        }
     }
 
     /// One lit pixel of a 16² black map (≈ 0.05 sr), rotated off the grid's poles.
@@ -177,7 +196,7 @@ mod tests {
     fn chi2_constant() {
         let light = EqualAreaEnvmapLight::new(&image(8, |_, _| [2.0; 3]), 1.0, Mat4::IDENTITY, 1.0).unwrap();
         for d in [Vec3::Z, -Vec3::Z, Vec3::X, Vec3::new(0.3, -0.5, 0.2).normalize()] {
-            assert!((light.pdf_le(d) - 1.0 / (4.0 * PI)).abs() < 1e-6);
+            assert!((light.pdf_le(d, Coverage::Complete) - 1.0 / (4.0 * PI)).abs() < 1e-6);
         }
         check("equal_area_envmap_constant", &light);
     }
@@ -250,8 +269,8 @@ mod tests {
         let n = 200_000;
         let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
         for _ in 0..n {
-            let s = light.sample_li(Vec2::new(rng.next_f32(), rng.next_f32())).unwrap();
-            assert_eq!(s.pdf, light.pdf_le(s.wi));
+            let s = light.sample_li(Vec2::new(rng.next_f32(), rng.next_f32()), Coverage::Complete).unwrap();
+            assert_eq!(s.pdf, light.pdf_le(s.wi, Coverage::Complete));
             assert_eq!(s.radiance, light.le(s.wi));
             let weight = s.radiance.average() / mean_weight;
             assert!((s.pdf * 4.0 * PI - weight).abs() < 1e-4 * weight, "{} vs {weight}", s.pdf * 4.0 * PI);

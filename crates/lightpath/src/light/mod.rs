@@ -28,6 +28,26 @@ pub use spot::{SpotFalloff, SpotLight};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
 
+/// Which directions a light's sampling must cover.
+///
+/// With MIS, light sampling need not reach directions that BSDF sampling covers well: an
+/// environment map sampled in proportion to its radiance minus the mean (zero wherever it is
+/// below the mean) spends its samples on the bright regions, and the BSDF samples that find
+/// the rest get their full weight. This is the MIS compensation of Karlík, Šik, Vévoda,
+/// Skřivan and Křivánek 2019 ("MIS Compensation: Optimizing Sampling Techniques in Multiple
+/// Importance Sampling", SIGGRAPH Asia), as pbrt-v4's image infinite light uses it. It stays
+/// unbiased only if the BSDF sample of the same vertex can reach every direction and its
+/// emission is weighted with the same compensated pdf; a light sample that is the only
+/// estimator must cover everything.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coverage {
+    /// Every direction the light emits in.
+    Complete,
+    /// Only where the light outshines its mean, for light samples paired by MIS with BSDF
+    /// samples (lights without a compensated distribution sample completely).
+    MisCompensated,
+}
+
 /// Where a shadow ray for a light sample has to reach.
 #[derive(Clone, Copy, Debug)]
 pub enum ShadowTarget {
@@ -77,13 +97,14 @@ pub enum Light {
 }
 
 impl Light {
-    /// Samples a direction toward the light as seen from `p`.
-    pub fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+    /// Samples a direction toward the light as seen from `p`, over the directions `coverage`
+    /// asks for.
+    pub fn sample_li(&self, p: Vec3, u: Vec2, coverage: Coverage) -> Option<LightSample> {
         match self {
             Light::Area(l) => l.sample_li(p, u),
             Light::Constant(l) => Some(l.sample_li(u)),
-            Light::Envmap(l) => l.sample_li(u),
-            Light::EqualAreaEnvmap(l) => l.sample_li(u),
+            Light::Envmap(l) => l.sample_li(u, coverage),
+            Light::EqualAreaEnvmap(l) => l.sample_li(u, coverage),
             Light::Point(l) => l.sample_li(p),
             Light::Spot(l) => l.sample_li(p),
             Light::Projector(l) => l.sample_li(p),
@@ -121,13 +142,14 @@ impl Light {
             Light::EqualAreaEnvmap(l) => l.le(dir),
         }
     }
-    /// Solid-angle pdf of `sample_li` returning direction `dir` for an environment light.
-    pub fn pdf_le(&self, dir: Vec3) -> f32 {
+    /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir` for an
+    /// environment light.
+    pub fn pdf_le(&self, dir: Vec3, coverage: Coverage) -> f32 {
         match self {
             Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => 0.0,
             Light::Constant(l) => l.pdf_li(),
-            Light::Envmap(l) => l.pdf_le(dir),
-            Light::EqualAreaEnvmap(l) => l.pdf_le(dir),
+            Light::Envmap(l) => l.pdf_le(dir, coverage),
+            Light::EqualAreaEnvmap(l) => l.pdf_le(dir, coverage),
         }
     }
 }
