@@ -227,7 +227,11 @@ impl EnvmapLight {
 
     /// Solid-angle pdf of a local direction under `sample_li` with `coverage`.
     fn pdf_local(&self, d: Vec3, coverage: Coverage) -> f32 {
-        let uv = Self::direction_to_uv(d);
+        self.pdf_uv(Self::direction_to_uv(d), coverage)
+    }
+
+    /// [`EnvmapLight::pdf_local`] of the direction with texture coordinates `uv`.
+    fn pdf_uv(&self, uv: Vec2, coverage: Coverage) -> f32 {
         let rows = self.height - 1;
         let j = ((uv.y * rows as f32) as usize).min(rows - 1);
         let dz = self.cos_theta[j] - self.cos_theta[j + 1];
@@ -264,12 +268,12 @@ impl EnvmapLight {
         }
         // Radiance and pdf from the direction itself, exactly as `le` and `pdf_le` see it, so
         // the light sample and the BSDF sample that finds the same direction agree.
-        let d = self.local(wi);
-        let pdf = self.pdf_local(d, coverage);
+        let uv = Self::direction_to_uv(self.local(wi));
+        let pdf = self.pdf_uv(uv, coverage);
         if pdf <= 0.0 {
             return None;
         }
-        let radiance = self.eval_uv(Self::direction_to_uv(d));
+        let radiance = self.eval_uv(uv);
         Some(LightSample { radiance, wi, pdf, target: ShadowTarget::Infinity, delta: false })
     }
 
