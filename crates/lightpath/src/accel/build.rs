@@ -1,11 +1,11 @@
 //! Binned SAH construction (Wald 2007, "On fast Construction of SAH-based Bounding Volume
 //! Hierarchies", IEEE Symposium on Interactive Ray Tracing).
 //!
-//! Each node bins its primitives' centroids into equal slots per axis (up to `NUM_BINS`), evaluates
-//! the surface area heuristic (MacDonald & Booth 1990) at every bin boundary of all three
-//! axes, and takes the cheapest split, or makes a leaf when that is cheaper. The result is a
-//! pure function of the input: subtrees are built in parallel with `rayon::join`, but each
-//! one depends only on its own slice of primitives, and the binary tree is collapsed into
+//! Each node bins its primitives' centroids into equal slots per axis (up to `NUM_BINS`),
+//! evaluates the surface area heuristic (MacDonald & Booth 1990) at every bin boundary of all
+//! three axes, and takes the cheapest split, or makes a leaf when that is cheaper. The result
+//! is a pure function of the input: subtrees are built in parallel with `rayon::join`, but
+//! each one depends only on its own slice of primitives, and the binary tree is collapsed into
 //! wide nodes serially, so the layout is identical for any thread count.
 
 use super::node::{Leaf, Node, LEAF, WIDTH};
@@ -175,7 +175,7 @@ struct Split {
 /// boxes would poison the cost function with NaN or infinities.
 pub(crate) fn build(prim_bounds: &[Aabb]) -> Built {
     assert!(prim_bounds.len() <= u32::MAX as usize, "too many primitives for a u32 index");
-    // Sized up front: growing a vector this large by doubling costs more than filling it.
+    // Sized up front: one allocation, not a series of doublings and copies.
     let mut prims = Vec::with_capacity(prim_bounds.len());
     prims.extend(
         prim_bounds

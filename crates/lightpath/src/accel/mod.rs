@@ -2,11 +2,11 @@
 //!
 //! [`Bvh::build`] makes a binned-SAH binary tree and collapses it into 8-wide nodes of 256
 //! bytes in depth-first order (see `build.rs`). Traversal ([`Bvh::closest_hit`],
-//! [`Bvh::any_hit`]) is iterative with a fixed-size stack, tests a node's child boxes four at a time in
-//! SIMD lanes (glam's `Vec4`: SSE2 on x86-64, NEON on aarch64, a scalar fallback elsewhere),
-//! visits them nearest first, and uses a slab test that is conservative under rounding
-//! (Ize 2013) and well defined for direction components of zero. Primitive
-//! tests are delegated to a closure, so the BVH knows nothing about triangles.
+//! [`Bvh::any_hit`]) is iterative with a fixed-size stack, tests a node's child boxes four at a
+//! time in SIMD lanes (glam's `Vec4`: SSE2 on x86-64, NEON on aarch64, a scalar fallback
+//! elsewhere), visits them nearest first, and uses a slab test that is conservative under
+//! rounding (Ize 2013) and well defined for direction components of zero. Primitive tests are
+//! delegated to a closure, so the BVH knows nothing about triangles.
 //!
 //! ```
 //! use lightpath::accel::Bvh;
@@ -58,7 +58,8 @@ const CULL_SLACK: f32 = 1.0 + 1.0 / 4096.0;
 /// boxes it was built from.
 ///
 /// The tree is wide: a binned-SAH binary tree collapsed so that each node holds up to
-/// `WIDTH` children, whose boxes SIMD slab tests check four at a time. A leaf is a run of primitives.
+/// `WIDTH` children, whose boxes SIMD slab tests check four at a time. A leaf is a run of
+/// primitives.
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
     /// Depth-first, the root first; empty for a BVH over nothing.
@@ -296,7 +297,7 @@ mod tests {
     }
 
     #[test]
-    fn node_is_two_cache_lines() {
+    fn node_is_32_bytes_per_child_cache_aligned() {
         assert_eq!(std::mem::size_of::<Node>(), 32 * WIDTH);
         assert_eq!(std::mem::align_of::<Node>(), 64);
         assert_eq!(node::FAR_SCALE, 1.0 + 2.0 * crate::geometry::triangle::gamma(3));

@@ -84,11 +84,12 @@ pub(crate) const FAR_SCALE: f32 = 1.0 + 2.0 * (3.0 * (f32::EPSILON * 0.5)) / (1.
 pub(crate) struct RayBox {
     o: [Vec4; 3],
     inv_d: [Vec4; 3],
-    /// `inv_d · FAR_SCALE`: scaling the reciprocal once per ray rounds once more than scaling
-    /// each far distance, which the factor 2 in `FAR_SCALE` covers (four roundings either way).
+    /// `inv_d · FAR_SCALE`: scaling the reciprocal once per ray instead of each far distance
+    /// rounds as often (four roundings from the exact distance either way), so `FAR_SCALE`
+    /// keeps the test conservative.
     inv_d_far: [Vec4; 3],
-    /// Row of the near plane per axis (in each group of `Node::bounds`): the min row, or the max row for a ray travelling
-    /// towards −∞ on that axis; the far plane is the other one.
+    /// Row of the near plane per axis (in each group of `Node::bounds`): the min row, or the
+    /// max row for a ray travelling towards −∞ on that axis; the far plane is the other one.
     near: [usize; 3],
     far: [usize; 3],
 }

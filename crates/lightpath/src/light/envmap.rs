@@ -20,11 +20,15 @@
 //! interpolated radiance is. A cell is chosen by a [`Distribution2D`] and a direction inside it
 //! uniformly in `(φ, cos θ)`, so the solid-angle pdf is constant per cell (bounded at the poles)
 //! and the sampling weight `L / pdf` is at most 4× the weight of perfect luminance sampling.
+//! For light samples paired with BSDF samples by MIS ([`Coverage::MisCompensated`]) the cells'
+//! luminance is first reduced by its solid-angle mean, clamped at 0.
+//!
+//! [`Distribution2D`]: crate::sampling::Distribution2D
 
+use super::env_distribution::EnvDistribution;
 use super::{Coverage, LightSample, ShadowTarget};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
-use crate::sampling::Distribution2D;
 use glam::{Mat3, Mat4};
 use std::f32::consts::{PI, TAU};
 
@@ -98,11 +102,8 @@ pub struct EnvmapLight {
     data: Vec<Rgb>,
     /// `cos θ` of each vertex row: `cos(π y / (H − 1))`.
     cos_theta: Vec<f32>,
-    /// Over the `W × (H − 1)` cells.
-    distribution: Distribution2D,
-    /// The same with each cell's luminance less the mean, for [`Coverage::MisCompensated`];
-    /// `None` when no cell is above the mean (a constant map).
-    compensated: Option<Distribution2D>,
+    /// Over the `W × (H − 1)` cells, complete and compensated.
+    distribution: EnvDistribution,
     /// Local (emitter) frame to world, for directions; and its inverse.
     to_world: Mat3,
     to_local: Mat3,
@@ -133,10 +134,12 @@ impl EnvmapLight {
             }
         }
         let cos_theta: Vec<f32> = (0..h).map(|y| (PI * y as f32 / (h - 1) as f32).cos()).collect();
+        // Solid angle of a cell of row y, over 2π/W.
+        let row_dz = |y: usize| (cos_theta[y] - cos_theta[y + 1]).max(0.0);
         let mut weights = Vec::with_capacity(w * (h - 1));
         let mut radiance_sum = 0.0f64;
         for y in 0..h - 1 {
-            let dz = (cos_theta[y] - cos_theta[y + 1]).max(0.0);
+            let dz = row_dz(y);
             for x in 0..w {
                 let corners = [
                     data[y * (w + 1) + x],
@@ -150,17 +153,7 @@ impl EnvmapLight {
                 radiance_sum += avg as f64 * dz as f64;
             }
         }
-        let distribution = Distribution2D::new(&weights, w, h - 1).ok_or("the environment map is black")?;
-        // Cell luminances are weights / Δz; their solid-angle mean is Σ weights / Σ Δz.
-        let dz = |y: usize| (cos_theta[y] - cos_theta[y + 1]).max(0.0);
-        let dz_sum: f64 = (0..h - 1).map(|y| dz(y) as f64 * w as f64).sum();
-        let mean = (weights.iter().map(|&x| x as f64).sum::<f64>() / dz_sum) as f32;
-        let compensated: Vec<f32> = weights
-            .chunks_exact(w)
-            .enumerate()
-            .flat_map(|(y, row)| row.iter().map(move |&x| (x - mean * dz(y)).max(0.0)))
-            .collect();
-        let compensated = Distribution2D::new(&compensated, w, h - 1);
+        let distribution = EnvDistribution::new(&weights, w, h - 1, row_dz).ok_or("the environment map is black")?;
         // Σ avg·Δz·(2π/W) approximates ∫L dω; divided by 4π it is the mean radiance.
         let mean_radiance = (radiance_sum * (std::f64::consts::TAU / w as f64) / (4.0 * std::f64::consts::PI)) as f32;
         Ok(EnvmapLight {
@@ -169,7 +162,6 @@ impl EnvmapLight {
             data,
             cos_theta,
             distribution,
-            compensated,
             to_world: linear,
             to_local: linear.inverse(),
             mean_radiance,
@@ -217,14 +209,6 @@ impl EnvmapLight {
         self.eval_uv(Self::direction_to_uv(self.local(dir)))
     }
 
-    /// The cell distribution `coverage` samples from.
-    fn distribution(&self, coverage: Coverage) -> &Distribution2D {
-        match (coverage, &self.compensated) {
-            (Coverage::MisCompensated, Some(c)) => c,
-            _ => &self.distribution,
-        }
-    }
-
     /// Solid-angle pdf of a local direction under `sample_li` with `coverage`.
     fn pdf_local(&self, d: Vec3, coverage: Coverage) -> f32 {
         self.pdf_uv(Self::direction_to_uv(d), coverage)
@@ -239,7 +223,7 @@ impl EnvmapLight {
             return 0.0;
         }
         // The distribution's density is constant per cell: look it up at the cell's centre row.
-        let p = self.distribution(coverage).pdf(Vec2::new(self.grid_u(uv.x), (j as f32 + 0.5) / rows as f32));
+        let p = self.distribution.get(coverage).pdf(Vec2::new(self.grid_u(uv.x), (j as f32 + 0.5) / rows as f32));
         // x = φ/2π (shifted), y = (j + t)/(H − 1) with cos θ linear in t over the row:
         // dω = dφ d(cos θ) = 2π · (H − 1)·Δz · dx dy.
         p / (TAU * rows as f32 * dz)
@@ -253,7 +237,7 @@ impl EnvmapLight {
     /// A direction chosen in proportion to the (cell-averaged) luminance, or to its excess
     /// over the mean for [`Coverage::MisCompensated`].
     pub fn sample_li(&self, u: Vec2, coverage: Coverage) -> Option<LightSample> {
-        let (s, _) = self.distribution(coverage).sample_continuous(u);
+        let (s, _) = self.distribution.get(coverage).sample_continuous(u);
         let rows = self.height - 1;
         let y = s.y as f64 * rows as f64;
         let j = (y as usize).min(rows - 1);
@@ -315,7 +299,7 @@ mod tests {
     /// χ² of the sampled directions against the pdf, for complete and compensated sampling.
     fn check(name: &str, light: &EnvmapLight) {
         for (coverage, suffix) in [(Coverage::Complete, ""), (Coverage::MisCompensated, "_compensated")] {
-            Chi2Test::spherical(&format!("{name}{suffix}"))
+            Chi2Test::spherical(format!("{name}{suffix}"))
                 .test_count(FAMILY)
                 .run(|u| light.sample_li(u, coverage).map(|s| s.wi), |w: Vec3| light.pdf_le(w, coverage))
                 .assert_passed();

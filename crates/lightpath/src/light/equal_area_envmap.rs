@@ -15,18 +15,20 @@
 //!
 //! # Sampling
 //!
-//! A pixel is chosen by a [`Distribution2D`] over the pixels with weight the mean of its three
-//! channels (pbrt's `Image::GetSamplingDistribution`), and a point uniformly inside it. Since
+//! A pixel is chosen by a [`Distribution2D`](crate::sampling::Distribution2D) over the pixels
+//! with weight the mean of its three channels (pbrt's `Image::GetSamplingDistribution`), and a
+//! point uniformly inside it. Since
 //! the mapping preserves area up to the factor 4π, the solid-angle pdf is the square's density
 //! over 4π: constant per pixel, and positive exactly where the radiance is. For light samples
 //! paired with BSDF samples by MIS ([`Coverage::MisCompensated`]) the weights are the pixel
 //! means less their mean, clamped at 0, as in pbrt.
 
+use super::env_distribution::EnvDistribution;
 use super::envmap::{check_scale_and_pixels, rotation_part};
 use super::{Coverage, EnvImage, LightSample, ShadowTarget};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
-use crate::sampling::{equal_area_sphere_to_square, equal_area_square_to_sphere, Distribution2D};
+use crate::sampling::{equal_area_sphere_to_square, equal_area_square_to_sphere};
 use glam::{Mat3, Mat4};
 use std::f32::consts::PI;
 
@@ -38,10 +40,8 @@ pub struct EqualAreaEnvmapLight {
     size: usize,
     /// Scaled radiance, row-major from the top.
     data: Vec<Rgb>,
-    distribution: Distribution2D,
-    /// The same less the mean weight, for [`Coverage::MisCompensated`]; `None` when no pixel
-    /// is above the mean.
-    compensated: Option<Distribution2D>,
+    /// Over the pixels, complete and compensated.
+    distribution: EnvDistribution,
     /// Local (light) frame to world, for directions; and its inverse.
     to_world: Mat3,
     to_local: Mat3,
@@ -75,15 +75,13 @@ impl EqualAreaEnvmapLight {
         let linear = rotation_part(to_world)?;
         let data: Vec<Rgb> = image.pixels().iter().map(|&[r, g, b]| Rgb::new(r, g, b) * scale).collect();
         let weights: Vec<f32> = data.iter().map(|c| c.average()).collect();
-        let distribution = Distribution2D::new(&weights, size, size).ok_or("the environment map is black")?;
+        // Every pixel covers the same solid angle: a measure of 1 per pixel.
+        let distribution = EnvDistribution::new(&weights, size, size, |_| 1.0).ok_or("the environment map is black")?;
         let mean_radiance = (weights.iter().map(|&w| w as f64).sum::<f64>() / weights.len() as f64) as f32;
-        let compensated: Vec<f32> = weights.iter().map(|&w| (w - mean_radiance).max(0.0)).collect();
-        let compensated = Distribution2D::new(&compensated, size, size);
         Ok(EqualAreaEnvmapLight {
             size,
             data,
             distribution,
-            compensated,
             to_world: linear,
             to_local: linear.inverse(),
             mean_radiance,
@@ -120,24 +118,16 @@ impl EqualAreaEnvmapLight {
         self.pixel(self.uv(dir))
     }
 
-    /// The pixel distribution `coverage` samples from.
-    fn distribution(&self, coverage: Coverage) -> &Distribution2D {
-        match (coverage, &self.compensated) {
-            (Coverage::MisCompensated, Some(c)) => c,
-            _ => &self.distribution,
-        }
-    }
-
     /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir`: the square's
     /// density / 4π.
     pub fn pdf_le(&self, dir: Vec3, coverage: Coverage) -> f32 {
-        self.distribution(coverage).pdf(self.uv(dir)) / (4.0 * PI)
+        self.distribution.get(coverage).pdf(self.uv(dir)) / (4.0 * PI)
     }
 
     /// A direction chosen in proportion to the pixels' mean value, or to its excess over the
     /// mean for [`Coverage::MisCompensated`].
     pub fn sample_li(&self, u: Vec2, coverage: Coverage) -> Option<LightSample> {
-        let (uv, _) = self.distribution(coverage).sample_continuous(u);
+        let (uv, _) = self.distribution.get(coverage).sample_continuous(u);
         let wi = (self.to_world * equal_area_square_to_sphere(uv)).normalize_or_zero();
         if wi == Vec3::ZERO {
             return None;
@@ -146,7 +136,7 @@ impl EqualAreaEnvmapLight {
         // light sample and a BSDF sample of the same direction agree (a sample on a pixel
         // boundary may round into the neighbour).
         let uv = self.uv(wi);
-        let pdf = self.distribution(coverage).pdf(uv) / (4.0 * PI);
+        let pdf = self.distribution.get(coverage).pdf(uv) / (4.0 * PI);
         if pdf <= 0.0 {
             return None;
         }
@@ -176,7 +166,7 @@ mod tests {
     /// χ² of the sampled directions against the pdf, for complete and compensated sampling.
     fn check(name: &str, light: &EqualAreaEnvmapLight) {
         for (coverage, suffix) in [(Coverage::Complete, ""), (Coverage::MisCompensated, "_compensated")] {
-            Chi2Test::spherical(&format!("{name}{suffix}"))
+            Chi2Test::spherical(format!("{name}{suffix}"))
                 .test_count(FAMILY)
                 .run(|u| light.sample_li(u, coverage).map(|s| s.wi), |w: Vec3| light.pdf_le(w, coverage))
                 .assert_passed();

@@ -10,6 +10,7 @@
 mod area;
 mod constant;
 mod directional;
+mod env_distribution;
 mod envmap;
 mod equal_area_envmap;
 mod point;
