@@ -174,6 +174,33 @@ fn streams_are_pure_functions_of_pixel_index_and_seed() {
     }
 }
 
+/// Skipping draws leaves every later draw as it was: the same dimension, the same bits, for
+/// every sampler (the stratified one with and without jitter, whose skip must step its jitter
+/// generator exactly as the draws would).
+#[test]
+fn skipped_draws_leave_later_draws_unchanged() {
+    let kinds = ALL.into_iter().chain([SamplerKind::Stratified { jitter: false }]);
+    for kind in kinds {
+        let s = sampler(kind, 16, RESOLUTION, 5);
+        for (pixel, index) in [(PIXELS[1], 3), (PIXELS[2], 15)] {
+            let all = draws(&mut s.stream(pixel, index));
+            // Skip every other draw of the layout, and separately all but the last.
+            for keep in [|d: usize| d % 2 == 0, |d: usize| d == LAYOUT.len() - 1] {
+                let mut stream = s.stream(pixel, index);
+                for (d, &n) in LAYOUT.iter().enumerate() {
+                    if keep(d) {
+                        let got = if n == 1 { Draw::One(stream.next_1d()) } else { Draw::Two(stream.next_2d()) };
+                        assert_eq!(got, all[d], "{kind:?}: draw {d} after skips");
+                    } else {
+                        stream.skip(n as u32);
+                    }
+                }
+                assert_eq!(stream.dimension(), LAYOUT.iter().map(|&n| n as u32).sum::<u32>());
+            }
+        }
+    }
+}
+
 const ALL: [SamplerKind; 4] =
     [SamplerKind::Independent, SamplerKind::Stratified { jitter: true }, SamplerKind::Sobol, SamplerKind::ZSobol];
 

@@ -162,6 +162,10 @@ impl SurfaceBsdf {
     pub fn flags(&self) -> BsdfFlags {
         self.bsdf.flags()
     }
+    /// Whether `sample` reads its lobe number ([`Bsdf::uses_lobe_number`]).
+    pub fn uses_lobe_number(&self) -> bool {
+        self.bsdf.uses_lobe_number()
+    }
 }
 
 #[cfg(test)]

@@ -263,6 +263,11 @@ impl Bsdf {
             Bsdf::Mask(b) => b.flags(),
         }
     }
+    /// False for the single-lobe models, whose `sample` ignores its lobe number `uc`, so that
+    /// the path tracer need not draw it (a test holds them to it); true for the rest.
+    pub fn uses_lobe_number(&self) -> bool {
+        !matches!(self, Bsdf::Diffuse(_) | Bsdf::Conductor(_) | Bsdf::RoughConductor(_))
+    }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is
     /// inside; blends and masks, whose nested materials keep their own sidedness), which the
     /// material must not flip or blacken from behind.
@@ -278,6 +283,42 @@ impl Bsdf {
             Bsdf::Blend(b) => b.is_stochastic(),
             Bsdf::Mask(b) => b.is_stochastic(),
             _ => false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::microfacet::{Microfacet, MicrofacetKind};
+    use super::*;
+    use crate::sampler::Pcg32;
+
+    /// The models that say they ignore their lobe number sample bit-identically whatever it
+    /// is, so that the path tracer may skip drawing it.
+    #[test]
+    fn models_without_a_lobe_number_ignore_it() {
+        let copper = ConductorFresnel::Complex { eta: Rgb::new(0.2, 0.92, 1.1), k: Rgb::new(3.9, 2.45, 2.14) };
+        let models = [
+            Bsdf::Diffuse(Diffuse::new(Rgb::new(0.8, 0.5, 0.2))),
+            Bsdf::Conductor(Conductor::new(copper, Rgb::splat(1.0))),
+            Bsdf::RoughConductor(RoughConductor::new(
+                Microfacet::new(MicrofacetKind::Ggx, 0.3, 0.1),
+                copper,
+                Rgb::splat(1.0),
+            )),
+        ];
+        let mut rng = Pcg32::new(4, 2);
+        for bsdf in &models {
+            assert!(!bsdf.uses_lobe_number(), "{bsdf:?}");
+            for _ in 0..2000 {
+                let wo = Vec3::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5, rng.next_f32()).normalize();
+                let u = Vec2::new(rng.next_f32(), rng.next_f32());
+                let reference = format!("{:?}", bsdf.sample(wo, 0.5, u, TransportMode::Radiance));
+                for uc in [0.0, rng.next_f32(), 1.0 - f32::EPSILON] {
+                    let s = format!("{:?}", bsdf.sample(wo, uc, u, TransportMode::Radiance));
+                    assert_eq!(s, reference, "{bsdf:?}: lobe number {uc} changed the sample");
+                }
+            }
         }
     }
 }

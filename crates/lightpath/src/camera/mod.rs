@@ -91,6 +91,11 @@ impl Camera {
         }
     }
 
+    /// True when `generate_ray` reads the lens position (a thin lens of non-zero aperture).
+    pub fn has_lens(&self) -> bool {
+        self.projection == Projection::Perspective && self.aperture_radius > 0.0
+    }
+
     /// The world-space ray through `s` (unit direction, starting on the near plane) and the
     /// ray distance to the far plane.
     pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {

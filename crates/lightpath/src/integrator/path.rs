@@ -10,7 +10,7 @@
 //! interiors it entered (through the back of their shapes' surfaces) and has not left, and
 //! travels through the innermost. The camera is taken to be outside every interior.
 
-use super::samples::BounceSamples;
+use super::samples::{BounceDecisions, BounceSamples};
 use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
@@ -135,16 +135,25 @@ impl PathIntegrator {
             if depth + 1 >= self.max_depth {
                 break;
             }
-            let u = BounceSamples::draw(sampler);
             // Borrowed, not moved out of the Option: the BSDF stays where `at` built it.
             let surface = scene.material(&hit).at(hit.n_shading, wo, &scene.texture_context(&hit));
             let Some(bsdf) = &surface else {
                 counted = true; // Mitsuba samples the (black) BSDF there: not a null lobe
                 break; // the back of a one-sided surface: black
             };
+            let next_event = self.strategy != Strategy::BsdfOnly && bsdf.flags().has_non_specular();
+            let u = BounceSamples::draw(
+                sampler,
+                BounceDecisions {
+                    light_pick: next_event && scene.lights().len() > 1,
+                    light_uv: next_event,
+                    roulette: depth + 1 >= self.rr_depth,
+                    bsdf_lobe: bsdf.uses_lobe_number(),
+                },
+            );
 
             // ---- 4. Next-event estimation: sample a light, trace a shadow ray ----
-            if self.strategy != Strategy::BsdfOnly && bsdf.flags().has_non_specular() {
+            if next_event {
                 let direct = throughput * self.sample_direct(scene, &hit, bsdf, wo, &u, media, stats);
                 radiance += self.clamp.apply(direct, depth + 1);
             }

@@ -15,6 +15,11 @@
 //!
 //! BSDFs made of several lobes (blend, mask, principled) choose with the one lobe number and
 //! rescale it for the nested choice, as pbrt-v4 does, so a bounce never needs more numbers.
+//!
+//! A decision the path does not make (no lens, a single light, no roulette yet, a BSDF with a
+//! single lobe) has its dimensions skipped rather than drawn: the numbers after it are the
+//! same either way ([`SampleStream::skip`]), and the work of computing unused numbers (a
+//! fifth of a ZSobol render) is saved.
 
 use crate::math::Vec2;
 use crate::sampler::SampleStream;
@@ -34,14 +39,28 @@ pub struct CameraSamples {
 }
 
 impl CameraSamples {
-    /// Draws the camera's dimensions, the first of a stream.
-    pub fn draw(s: &mut SampleStream) -> CameraSamples {
+    /// Draws the camera's dimensions, the first of a stream; the lens position only for a
+    /// camera that has a lens (`lens`), (0.5, 0.5) otherwise.
+    pub fn draw(s: &mut SampleStream, lens: bool) -> CameraSamples {
         let film = s.next_2d();
-        CameraSamples { film, lens: s.next_2d() }
+        CameraSamples { film, lens: draw_2d(s, lens) }
     }
 }
 
-/// The random numbers of one bounce, in the order of the table above.
+/// Which of a bounce's decisions the path makes; the others' numbers are skipped.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BounceDecisions {
+    /// Next-event estimation picks one of several lights.
+    pub light_pick: bool,
+    /// Next-event estimation samples a point or direction on the light.
+    pub light_uv: bool,
+    pub roulette: bool,
+    /// The BSDF chooses among lobes.
+    pub bsdf_lobe: bool,
+}
+
+/// The random numbers of one bounce, in the order of the table above. A number whose decision
+/// is not made is 0.5 (0.5, 0.5 for 2D): a valid number, never read.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BounceSamples {
     pub light_pick: f32,
@@ -52,14 +71,36 @@ pub(crate) struct BounceSamples {
 }
 
 impl BounceSamples {
-    pub fn draw(s: &mut SampleStream) -> BounceSamples {
+    /// Draws the numbers of the decisions `d` makes and skips the others; the BSDF direction
+    /// is always drawn.
+    pub fn draw(s: &mut SampleStream, d: BounceDecisions) -> BounceSamples {
         BounceSamples {
-            light_pick: s.next_1d(),
-            light_uv: s.next_2d(),
-            roulette: s.next_1d(),
-            bsdf_lobe: s.next_1d(),
+            light_pick: draw_1d(s, d.light_pick),
+            light_uv: draw_2d(s, d.light_uv),
+            roulette: draw_1d(s, d.roulette),
+            bsdf_lobe: draw_1d(s, d.bsdf_lobe),
             bsdf_uv: s.next_2d(),
         }
+    }
+}
+
+/// The next 1D number if `used`, else skipped.
+fn draw_1d(s: &mut SampleStream, used: bool) -> f32 {
+    if used {
+        s.next_1d()
+    } else {
+        s.skip(1);
+        0.5
+    }
+}
+
+/// The next 2D number if `used`, else skipped.
+fn draw_2d(s: &mut SampleStream, used: bool) -> Vec2 {
+    if used {
+        s.next_2d()
+    } else {
+        s.skip(2);
+        Vec2::splat(0.5)
     }
 }
 
@@ -74,12 +115,15 @@ mod tests {
     #[test]
     fn draws_take_the_documented_dimensions() {
         let desc = SamplerDesc { kind: SamplerKind::Independent, spp: 1, seed: 0 };
-        let mut s = Sampler::new(&desc, UVec2::ONE).stream(UVec2::ZERO, 0);
-        CameraSamples::draw(&mut s);
-        assert_eq!(s.dimension(), CAMERA_DIMENSIONS);
-        for b in 1..4 {
-            BounceSamples::draw(&mut s);
-            assert_eq!(s.dimension(), CAMERA_DIMENSIONS + b * BOUNCE_DIMENSIONS);
+        for used in [true, false] {
+            let mut s = Sampler::new(&desc, UVec2::ONE).stream(UVec2::ZERO, 0);
+            CameraSamples::draw(&mut s, used);
+            assert_eq!(s.dimension(), CAMERA_DIMENSIONS);
+            for b in 1..4 {
+                let d = BounceDecisions { light_pick: used, light_uv: !used, roulette: used, bsdf_lobe: !used };
+                BounceSamples::draw(&mut s, d);
+                assert_eq!(s.dimension(), CAMERA_DIMENSIONS + b * BOUNCE_DIMENSIONS);
+            }
         }
     }
 }

@@ -127,7 +127,7 @@ fn render_pixel(
     stats.samples += indices.len() as u64;
     for index in indices {
         stream.restart(sampler, p, index);
-        let u = CameraSamples::draw(stream);
+        let u = CameraSamples::draw(stream, scene.camera.has_lens());
         let (offset, weight) = scene.filter.sample(u.film);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
         let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens });

@@ -159,6 +159,22 @@ impl SampleStream {
         }
     }
 
+    /// Passes over the next `n` dimensions without computing their numbers, for decisions a
+    /// path does not make: the draws after it get the dimensions, and the values, they would
+    /// have had if the numbers had been drawn.
+    pub fn skip(&mut self, n: u32) {
+        self.dim = self.dim.wrapping_add(n);
+        match &mut self.state {
+            // One PCG output per dimension: step the state (the unused outputs cost nothing).
+            State::Independent(rng) => (0..n).for_each(|_| {
+                rng.next_u32();
+            }),
+            State::Stratified(s) => s.skip(n),
+            // Random access by dimension: nothing to step.
+            State::Sobol(_) | State::ZSobol(_) => {}
+        }
+    }
+
     /// The dimension of the next draw (the count of numbers drawn so far).
     pub fn dimension(&self) -> u32 {
         self.dim

@@ -70,6 +70,15 @@ impl Stream {
         }
     }
 
+    /// Passes over `n` dimensions: each takes one jitter number.
+    pub fn skip(&mut self, n: u32) {
+        if self.strata.jitter {
+            (0..n).for_each(|_| {
+                self.rng.next_u32();
+            });
+        }
+    }
+
     pub fn get_1d(&mut self, dim: u32) -> f32 {
         let Stratified { nx, ny, .. } = self.strata;
         let s = self.stratum(dim);
