@@ -111,9 +111,9 @@ impl PathIntegrator {
                 // ---- 2. Escaped: environment radiance, MIS-weighted ----
                 if let Some((id, env)) = scene.environment() {
                     if !(self.hide_emitters && depth == 0) {
-                        let w =
-                            self.emission_weight(&prev, || scene.light_pmf(id) * env.pdf_le(ray.d, self.coverage()));
-                        radiance += self.clamp.apply(throughput * env.le(ray.d) * w, depth);
+                        let (le, pdf) = env.le_and_pdf(ray.d, self.coverage());
+                        let w = self.emission_weight(&prev, || scene.light_pmf(id) * pdf);
+                        radiance += self.clamp.apply(throughput * le * w, depth);
                     }
                 }
                 break;

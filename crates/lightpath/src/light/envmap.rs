@@ -209,6 +209,13 @@ impl EnvmapLight {
         self.eval_uv(Self::direction_to_uv(self.local(dir)))
     }
 
+    /// [`le`](Self::le) and [`pdf_le`](Self::pdf_le) of one direction, for an escaping ray's
+    /// emission and MIS weight: one conversion to texture coordinates serves both.
+    pub fn le_and_pdf(&self, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
+        let uv = Self::direction_to_uv(self.local(dir));
+        (self.eval_uv(uv), self.pdf_uv(uv, coverage))
+    }
+
     /// Solid-angle pdf of a local direction under `sample_li` with `coverage`.
     fn pdf_local(&self, d: Vec3, coverage: Coverage) -> f32 {
         self.pdf_uv(Self::direction_to_uv(d), coverage)
@@ -252,12 +259,10 @@ impl EnvmapLight {
         }
         // Radiance and pdf from the direction itself, exactly as `le` and `pdf_le` see it, so
         // the light sample and the BSDF sample that finds the same direction agree.
-        let uv = Self::direction_to_uv(self.local(wi));
-        let pdf = self.pdf_uv(uv, coverage);
+        let (radiance, pdf) = self.le_and_pdf(wi, coverage);
         if pdf <= 0.0 {
             return None;
         }
-        let radiance = self.eval_uv(uv);
         Some(LightSample { radiance, wi, pdf, target: ShadowTarget::Infinity, delta: false })
     }
 

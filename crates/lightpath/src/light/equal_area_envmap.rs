@@ -121,7 +121,19 @@ impl EqualAreaEnvmapLight {
     /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir`: the square's
     /// density / 4π.
     pub fn pdf_le(&self, dir: Vec3, coverage: Coverage) -> f32 {
-        self.distribution.get(coverage).pdf(self.uv(dir)) / (4.0 * PI)
+        self.pdf_uv(self.uv(dir), coverage)
+    }
+
+    /// [`pdf_le`](Self::pdf_le) of the direction at `uv` on the square.
+    fn pdf_uv(&self, uv: Vec2, coverage: Coverage) -> f32 {
+        self.distribution.get(coverage).pdf(uv) / (4.0 * PI)
+    }
+
+    /// [`le`](Self::le) and [`pdf_le`](Self::pdf_le) of one direction, mapped to the square
+    /// once.
+    pub fn le_and_pdf(&self, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
+        let uv = self.uv(dir);
+        (self.pixel(uv), self.pdf_uv(uv, coverage))
     }
 
     /// A direction chosen in proportion to the pixels' mean value, or to its excess over the
@@ -135,12 +147,11 @@ impl EqualAreaEnvmapLight {
         // Radiance and pdf from the direction itself, as `le` and `pdf_le` see it, so the
         // light sample and a BSDF sample of the same direction agree (a sample on a pixel
         // boundary may round into the neighbour).
-        let uv = self.uv(wi);
-        let pdf = self.distribution.get(coverage).pdf(uv) / (4.0 * PI);
+        let (radiance, pdf) = self.le_and_pdf(wi, coverage);
         if pdf <= 0.0 {
             return None;
         }
-        Some(LightSample { radiance: self.pixel(uv), wi, pdf, target: ShadowTarget::Infinity, delta: false })
+        Some(LightSample { radiance, wi, pdf, target: ShadowTarget::Infinity, delta: false })
     }
 
     /// Power through the scene's bounding disk, π · (π r²) · mean radiance, as for the other

@@ -143,6 +143,18 @@ impl Light {
             Light::EqualAreaEnvmap(l) => l.le(dir),
         }
     }
+    /// [`le`](Self::le) and [`pdf_le`](Self::pdf_le) together, for an escaping ray: the image
+    /// environments find the direction's texel once for both.
+    pub fn le_and_pdf(&self, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
+        match self {
+            Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => {
+                (Rgb::BLACK, 0.0)
+            }
+            Light::Constant(l) => (l.le(), l.pdf_li()),
+            Light::Envmap(l) => l.le_and_pdf(dir, coverage),
+            Light::EqualAreaEnvmap(l) => l.le_and_pdf(dir, coverage),
+        }
+    }
     /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir` for an
     /// environment light.
     pub fn pdf_le(&self, dir: Vec3, coverage: Coverage) -> f32 {
