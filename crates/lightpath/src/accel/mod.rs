@@ -32,6 +32,7 @@ pub use triangles::TriangleBvh;
 
 use crate::math::{Aabb, Ray};
 use node::{Leaf, Node, RayBox, LEAF, WIDTH};
+use std::cell::Cell;
 
 /// Traversal stack capacity for a tree `depth` levels deep: each level pushes at most
 /// `WIDTH - 1` siblings.
@@ -39,12 +40,20 @@ const fn stack_size(depth: usize) -> usize {
     (WIDTH - 1) * depth + 1
 }
 
-/// Trees up to these depths traverse with smaller stacks: the stack is zeroed on every
-/// traversal (safe Rust has no uninitialised arrays), and for the deepest possible tree
-/// that costs more than a short traversal. 3 levels cover a Cornell box (one node), 12 a
-/// million triangles (8 levels) and more.
+/// Trees up to this depth traverse with a stack on the call stack, zeroed on every traversal
+/// (safe Rust has no uninitialised arrays), which for 22 entries costs less than fetching the
+/// thread's stack; 3 levels cover a Cornell box (one node).
 const SHALLOW_DEPTH: usize = 3;
-const MEDIUM_DEPTH: usize = 12;
+
+/// A traversal stack for the deepest possible tree.
+type DeepStack = [(u32, f32); stack_size(build::MAX_DEPTH)];
+
+thread_local! {
+    /// Each thread's stack for deeper trees, zeroed once when the thread first needs it
+    /// rather than on every traversal (zeroing even a 12-level stack took 2–4% of tracing a
+    /// large mesh).
+    static DEEP_STACK: Cell<Option<Box<DeepStack>>> = const { Cell::new(None) };
+}
 
 /// Relative slack on the distance up to which boxes are visited. The closure computes its
 /// `t` differently from the slab test, so a primitive whose computed `t` is just below the
@@ -146,20 +155,28 @@ impl Bvh {
             return;
         }
         if self.depth <= SHALLOW_DEPTH {
-            self.traverse_with_stack::<{ stack_size(SHALLOW_DEPTH) }>(ray, t_max, leaf)
-        } else if self.depth <= MEDIUM_DEPTH {
-            self.traverse_with_stack::<{ stack_size(MEDIUM_DEPTH) }>(ray, t_max, leaf)
+            self.traverse_with_stack(ray, t_max, &mut [(0, 0.0); stack_size(SHALLOW_DEPTH)], leaf)
         } else {
-            self.traverse_with_stack::<{ stack_size(build::MAX_DEPTH) }>(ray, t_max, leaf)
+            // Taken out while in use, so a traversal started from inside `leaf` finds none and
+            // makes its own.
+            let mut stack = DEEP_STACK.take().unwrap_or_else(|| Box::new([(0, 0.0); stack_size(build::MAX_DEPTH)]));
+            self.traverse_with_stack(ray, t_max, &mut stack, leaf);
+            DEEP_STACK.set(Some(stack));
         }
     }
 
-    /// [`Bvh::traverse`] with a stack of `N ≥ stack_size(self.depth)` entries.
+    /// [`Bvh::traverse`] with a stack of `N ≥ stack_size(self.depth)` entries; its
+    /// contents on entry do not matter.
     #[inline(always)]
-    fn traverse_with_stack<const N: usize>(&self, ray: &Ray, t_max: f32, mut leaf: impl FnMut(u32) -> (bool, f32)) {
+    fn traverse_with_stack<const N: usize>(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [(u32, f32); N],
+        mut leaf: impl FnMut(u32) -> (bool, f32),
+    ) {
         let rb = RayBox::new(ray);
         let mut t_cull = t_max * CULL_SLACK;
-        let mut stack = [(0u32, 0f32); N];
         let mut sp = 0;
         let mut current = 0u32;
         loop {
@@ -457,6 +474,34 @@ mod tests {
         assert_eq!(a.leaves, b.leaves);
         assert_eq!(a.prim_indices, b.prim_indices);
         check_invariants(&a, &boxes);
+    }
+
+    /// A traversal started from a leaf test of another (which holds the thread's stack) gets
+    /// a stack of its own: both find what each finds alone, on a tree deeper than
+    /// `SHALLOW_DEPTH`.
+    #[test]
+    fn nested_traversals_keep_their_own_stacks() {
+        let boxes = random_boxes(20_000, 4);
+        let bvh = Bvh::build(&boxes);
+        assert!(bvh.depth() > SHALLOW_DEPTH);
+        // Each box the ray enters is hit at the distance to its centre.
+        let hit = |ray: &Ray, i: u32| {
+            let c = boxes[i as usize].center();
+            let t = (c - ray.o).dot(ray.d);
+            (t > 0.0 && (ray.o + t * ray.d - c).length() < 2.0).then_some(t)
+        };
+        let outer = Ray::new(Vec3::new(-5.0, 50.0, 50.0), Vec3::new(1.0, 0.1, -0.05).normalize());
+        let inner = Ray::new(Vec3::new(50.0, -5.0, 40.0), Vec3::new(0.05, 1.0, 0.2).normalize());
+        let alone = |ray: &Ray| bvh.closest_hit(ray, f32::INFINITY, |i, _| hit(ray, i));
+        let (outer_alone, inner_alone) = (alone(&outer), alone(&inner));
+        assert!(outer_alone.is_some() && inner_alone.is_some());
+        let mut nested = Vec::new();
+        let outer_nested = bvh.closest_hit(&outer, f32::INFINITY, |i, _| {
+            nested.push(alone(&inner));
+            hit(&outer, i)
+        });
+        assert_eq!(outer_nested, outer_alone);
+        assert!(nested.len() > 1 && nested.iter().all(|&r| r == inner_alone));
     }
 
     #[test]
