@@ -61,9 +61,11 @@ struct PerDim {
     /// The permuted digits above the sample index: the pixel's block in this draw.
     block: u64,
     /// The permuted index digits above the lowest one, `upper`, for the point-number bits
-    /// `upper_key` they depend on: the same for four consecutive samples.
+    /// `upper_key` they depend on: the same for four consecutive samples. The lowest digit's
+    /// permutation (a row of `PERMUTATIONS`) depends on the same bits, so it is kept too.
     upper_key: u64,
     upper: u64,
+    lowest: u8,
 }
 
 /// Interleaves the bits of x (even positions) and y (odd positions).
@@ -77,6 +79,12 @@ fn morton2(p: UVec2) -> u64 {
         (x | (x << 1)) & 0x5555_5555_5555_5555
     }
     spread(p.x) | (spread(p.y) << 1)
+}
+
+/// Which of the 24 permutations permutes a digit, from the point-number bits `above` it and
+/// the draw's key: a hash, uniform in 0..24.
+fn digit_permutation(above: u64, dim_key: u64) -> usize {
+    (((mix_bits(above ^ dim_key) >> 32) * 24) >> 32) as usize
 }
 
 /// The 24 permutations of {0, 1, 2, 3}: entry `p` decodes `p` in the factorial number system
@@ -139,7 +147,7 @@ impl Stream {
         // alone tells pixels apart.
         let seeds = mix_bits(self.z.seed ^ mix_bits(dim as u64 + 1));
         let block = self.permute_digits(dim_key, self.first_block_digit(), self.z.digits);
-        let v = PerDim { dim_key, seeds, block, upper_key: u64::MAX, upper: 0 };
+        let v = PerDim { dim_key, seeds, block, upper_key: u64::MAX, upper: 0, lowest: 0 };
         if d < CACHED_DIMS {
             self.per_dim[d] = v;
             self.cached |= 1 << d;
@@ -162,9 +170,8 @@ impl Stream {
         for i in from.max(odd)..to {
             let shift = 2 * i - odd;
             let digit = (self.morton >> shift) & 3;
-            let above = self.morton >> (shift + 2);
-            let p = ((mix_bits(above ^ dim_key) >> 32) * 24) >> 32; // uniform in 0..24
-            index |= (PERMUTATIONS[p as usize][digit as usize] as u64) << shift;
+            let p = digit_permutation(self.morton >> (shift + 2), dim_key);
+            index |= (PERMUTATIONS[p][digit as usize] as u64) << shift;
         }
         index
     }
@@ -180,16 +187,23 @@ impl Stream {
         // so the pixel's next samples reuse them (kept with the draw's other values).
         let split = (odd + 1).min(first);
         let key = self.morton >> (2 * split - odd);
-        let upper = if d.upper_key == key {
-            d.upper
+        let (upper, lowest) = if d.upper_key == key {
+            (d.upper, d.lowest)
         } else {
-            let upper = self.permute_digits(d.dim_key, split, first);
+            // The lowest permuted digit, if any (`odd..split` is one digit or none), is the
+            // one just below `key`'s bits: its permutation is chosen by `key` itself.
+            let (upper, lowest) =
+                (self.permute_digits(d.dim_key, split, first), digit_permutation(key, d.dim_key) as u8);
             if let Some(cached) = self.per_dim.get_mut(dim as usize) {
-                (cached.upper_key, cached.upper) = (key, upper);
+                (cached.upper_key, cached.upper, cached.lowest) = (key, upper, lowest);
             }
-            upper
+            (upper, lowest)
         };
-        let mut index = d.block | upper | self.permute_digits(d.dim_key, 0, split);
+        let mut index = d.block | upper;
+        if odd < split {
+            let digit = (self.morton >> odd) & 3;
+            index |= (PERMUTATIONS[lowest as usize][digit as usize] as u64) << odd;
+        }
         if odd == 1 {
             index |= (self.morton & 1) ^ (mix_bits((self.morton >> 1) ^ d.dim_key) & 1);
         }
