@@ -99,11 +99,15 @@ pub fn render_pass(
         on_row();
         stats
     };
-    let rows = film.pixels.par_chunks_mut(width).enumerate();
+    // One task per row: rows of a pass can differ in work many times over (error-driven
+    // allocation gives some blocks 4× the mean), and rayon's adaptive splitting left whole
+    // runs of rows on one thread at a pass's end while the other idled (14% of a 2-thread
+    // render's CPU time).
+    let rows = film.pixels.par_chunks_mut(width).enumerate().with_max_len(1);
     let stats = match nanos {
         Some(nanos) => {
             assert_eq!(nanos.len(), width * scene.film.height as usize, "one time per pixel");
-            rows.zip(nanos.par_chunks_mut(width))
+            rows.zip(nanos.par_chunks_mut(width).with_max_len(1))
                 .map(|((y, row), n)| render_row(y, row, Some(n)))
                 .reduce(RenderStats::default, RenderStats::merge)
         }
