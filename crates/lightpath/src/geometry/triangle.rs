@@ -77,25 +77,18 @@ pub struct RayShear {
 impl RayShear {
     /// Precomputes the permutation and shear for `ray`.
     pub fn new(ray: &Ray) -> RayShear {
-        let d = ray.d;
-        let a = d.abs();
-        // Dominant axis as z so the shear divides by the largest component (Woop et al. §3).
-        let kz = if a.x >= a.y && a.x >= a.z {
-            0
-        } else if a.y >= a.z {
-            1
-        } else {
-            2
-        };
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
+        let (d, a) = (ray.d.to_array(), ray.d.abs());
+        // Dominant axis as z so the shear divides by the largest component (Woop et al. §3):
+        // x if it is at least the others, else y if at least z, else z. Computed without
+        // branches, which random directions mispredict.
+        let not_x = !(a.x >= a.y && a.x >= a.z) as usize;
+        let kz = not_x * (1 + !(a.y >= a.z) as usize);
         // Swapping x and y for a negative dz keeps the winding of the projected triangle (the
         // sign of the edge functions) independent of the ray direction's sign.
-        if d[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
+        let neg = (d[kz] < 0.0) as usize;
+        let (kx, ky) = ((kz + 1 + neg) % 3, (kz + 2 - neg) % 3);
         let dz = d[kz];
-        let valid = dz != 0.0 && d.is_finite();
+        let valid = dz != 0.0 && ray.d.is_finite();
         let sz = 1.0 / dz;
         RayShear { o: ray.o, kx, ky, kz, sx: d[kx] * sz, sy: d[ky] * sz, sz, valid }
     }
