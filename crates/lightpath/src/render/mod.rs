@@ -107,7 +107,7 @@ pub fn render_pass(
     let stats = match nanos {
         Some(nanos) => {
             assert_eq!(nanos.len(), width * scene.film.height as usize, "one time per pixel");
-            rows.zip(nanos.par_chunks_mut(width).with_max_len(1))
+            rows.zip(nanos.par_chunks_mut(width))
                 .map(|((y, row), n)| render_row(y, row, Some(n)))
                 .reduce(RenderStats::default, RenderStats::merge)
         }

@@ -165,10 +165,8 @@ impl SampleStream {
     pub fn skip(&mut self, n: u32) {
         self.dim = self.dim.wrapping_add(n);
         match &mut self.state {
-            // One PCG output per dimension: step the state (the unused outputs cost nothing).
-            State::Independent(rng) => (0..n).for_each(|_| {
-                rng.next_u32();
-            }),
+            // One PCG output per dimension.
+            State::Independent(rng) => rng.advance(n as u64),
             State::Stratified(s) => s.skip(n),
             // Random access by dimension: nothing to step.
             State::Sobol(_) | State::ZSobol(_) => {}

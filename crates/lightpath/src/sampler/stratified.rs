@@ -73,9 +73,7 @@ impl Stream {
     /// Passes over `n` dimensions: each takes one jitter number.
     pub fn skip(&mut self, n: u32) {
         if self.strata.jitter {
-            (0..n).for_each(|_| {
-                self.rng.next_u32();
-            });
+            self.rng.advance(n as u64);
         }
     }
 
