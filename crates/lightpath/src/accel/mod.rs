@@ -48,11 +48,20 @@ const SHALLOW_DEPTH: usize = 3;
 /// A traversal stack for the deepest possible tree.
 type DeepStack = [(u32, f32); stack_size(build::MAX_DEPTH)];
 
+/// A thread's stacks for deeper trees, one per level of a two-level BVH (the top level's and
+/// an instance's).
+struct DeepStacks {
+    /// How many deep traversals the thread is inside.
+    nesting: Cell<usize>,
+    slots: [Cell<Option<Box<DeepStack>>>; 2],
+}
+
 thread_local! {
-    /// Each thread's stack for deeper trees, zeroed once when the thread first needs it
+    /// Each thread's stacks for deeper trees, zeroed once when the thread first needs them
     /// rather than on every traversal (zeroing even a 12-level stack took 2–4% of tracing a
     /// large mesh).
-    static DEEP_STACK: Cell<Option<Box<DeepStack>>> = const { Cell::new(None) };
+    static DEEP_STACKS: DeepStacks =
+        const { DeepStacks { nesting: Cell::new(0), slots: [Cell::new(None), Cell::new(None)] } };
 }
 
 /// Relative slack on the distance up to which boxes are visited. The closure computes its
@@ -157,11 +166,19 @@ impl Bvh {
         if self.depth <= SHALLOW_DEPTH {
             self.traverse_with_stack(ray, t_max, &mut [(0, 0.0); stack_size(SHALLOW_DEPTH)], leaf)
         } else {
-            // Taken out while in use, so a traversal started from inside `leaf` finds none and
-            // makes its own.
-            let mut stack = DEEP_STACK.take().unwrap_or_else(|| Box::new([(0, 0.0); stack_size(build::MAX_DEPTH)]));
-            self.traverse_with_stack(ray, t_max, &mut stack, leaf);
-            DEEP_STACK.set(Some(stack));
+            // Each nesting level (a traversal started from inside `leaf`) has its own; deeper
+            // levels than the two make theirs.
+            DEEP_STACKS.with(|stacks| {
+                let level = stacks.nesting.replace(stacks.nesting.get() + 1);
+                let slot = stacks.slots.get(level);
+                let mut stack =
+                    slot.and_then(Cell::take).unwrap_or_else(|| Box::new([(0, 0.0); stack_size(build::MAX_DEPTH)]));
+                self.traverse_with_stack(ray, t_max, &mut stack, leaf);
+                if let Some(slot) = slot {
+                    slot.set(Some(stack));
+                }
+                stacks.nesting.set(level);
+            });
         }
     }
 
@@ -477,8 +494,8 @@ mod tests {
     }
 
     /// A traversal started from a leaf test of another (which holds the thread's stack) gets
-    /// a stack of its own: both find what each finds alone, on a tree deeper than
-    /// `SHALLOW_DEPTH`.
+    /// a stack of its own, and so does one started from within that: each finds what it finds
+    /// alone, on a tree deeper than `SHALLOW_DEPTH`.
     #[test]
     fn nested_traversals_keep_their_own_stacks() {
         let boxes = random_boxes(20_000, 4);
@@ -495,13 +512,18 @@ mod tests {
         let alone = |ray: &Ray| bvh.closest_hit(ray, f32::INFINITY, |i, _| hit(ray, i));
         let (outer_alone, inner_alone) = (alone(&outer), alone(&inner));
         assert!(outer_alone.is_some() && inner_alone.is_some());
-        let mut nested = Vec::new();
+        let (mut nested, mut third) = (Vec::new(), Vec::new());
         let outer_nested = bvh.closest_hit(&outer, f32::INFINITY, |i, _| {
-            nested.push(alone(&inner));
+            // Two levels have stacks kept per thread; a third makes its own.
+            nested.push(bvh.closest_hit(&inner, f32::INFINITY, |j, _| {
+                third.push(alone(&outer));
+                hit(&inner, j)
+            }));
             hit(&outer, i)
         });
         assert_eq!(outer_nested, outer_alone);
         assert!(nested.len() > 1 && nested.iter().all(|&r| r == inner_alone));
+        assert!(third.len() > 1 && third.iter().all(|&r| r == outer_alone));
     }
 
     #[test]
