@@ -135,6 +135,12 @@ pub struct SceneArgs {
     /// Factor on the --env map's radiance.
     #[arg(long, value_name = "S", default_value_t = 1.0, requires = "env")]
     pub env_scale: f32,
+
+    /// Copy each instance's shapes into world space under one BVH, instead of storing each
+    /// instanced group once under a two-level BVH: traces somewhat faster, costs memory per
+    /// copy.
+    #[arg(long)]
+    pub flatten_instances: bool,
 }
 
 #[derive(Args, Debug)]

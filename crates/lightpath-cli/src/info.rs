@@ -43,7 +43,7 @@ fn light_name(l: &LightDesc) -> &'static str {
 pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
     let mut materials: BTreeMap<String, usize> = BTreeMap::new();
     let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
-    for s in &desc.shapes {
+    for s in desc.shapes.iter().chain(desc.groups.iter().flat_map(|g| &g.shapes)) {
         let sides = if s.material.back.is_some() { "two-sided " } else { "" };
         *materials.entry(format!("{sides}{}", bsdf_name(&s.material.front))).or_default() += 1;
         match (&s.emission, s.two_sided_emission) {
@@ -57,15 +57,20 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
     }
     let (width, height, spp) = (desc.film.width, desc.film.height, desc.sampler.spp);
     let shapes = desc.shapes.len();
-    let instanced = desc.shapes.iter().filter(|s| s.instance.is_some()).count();
-    let instances = desc.shapes.iter().filter_map(|s| s.instance).collect::<std::collections::BTreeSet<_>>().len();
+    let members: usize = desc.groups.iter().map(|g| g.shapes.len()).sum();
     let scene = Scene::new(desc.clone())?;
     let b = scene.bounds();
     println!("shapes:     {shapes}");
-    if instances > 0 {
-        println!("instances:  {instances}, placing {instanced} of the shapes (flattened into world-space copies)");
+    if !desc.instances.is_empty() {
+        let groups = desc.groups.len();
+        println!(
+            "instances:  {} of {groups} shape group{} ({members} shapes, each stored once)",
+            desc.instances.len(),
+            if groups == 1 { "" } else { "s" }
+        );
     }
     println!("triangles:  {}", scene.triangle_count());
+    println!("BVH memory: {:.1} MiB, triangles included", scene.accel_memory_bytes() as f64 / (1 << 20) as f64);
     let list = |m: &mut dyn Iterator<Item = (String, usize)>| {
         m.map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ")
     };

@@ -74,6 +74,9 @@ fn load(source: &SceneArgs) -> Result<(SceneDesc, Vec<String>)> {
             to_world: glam::Mat4::IDENTITY,
         });
     }
+    if source.flatten_instances {
+        desc = desc.flattened();
+    }
     Ok((desc, warnings))
 }
 
@@ -284,6 +287,8 @@ fn render(args: RenderArgs) -> Result<()> {
             "nan_samples": stats.nan_samples,
             "threads": threads,
             "triangles": scene.triangle_count(),
+            "instances": scene.instance_count(),
+            "accel_memory_bytes": scene.accel_memory_bytes(),
             "mean_relative_std_error": rel_std_error,
             "biased": biased,
         });

@@ -155,7 +155,7 @@ fn nan_vertex_is_rejected_with_its_line() {
     assert!(e.contains("tri.obj") && e.contains('3'), "{e}");
 }
 
-/// `info` counts instances apart from the shapes they place, and names two-sided area lights.
+/// `info` counts instances apart from the shapes, and names two-sided area lights.
 #[test]
 fn info_counts_instances() {
     let dir = tempfile::tempdir().unwrap();
@@ -178,9 +178,20 @@ ObjectInstance "pair"
     let out = lightpath(dir.path(), &["info", "s.pbrt"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
-    for line in ["shapes:     5\n", "instances:  2, placing 4 of the shapes", "lights:     1 two-sided area"] {
+    for line in [
+        "shapes:     1\n",
+        "instances:  2 of 1 shape group (2 shapes, each stored once)",
+        "lights:     1 two-sided area",
+    ] {
         assert!(text.contains(line), "missing {line:?} in:\n{text}");
     }
+    let triangles = text.lines().find(|l| l.starts_with("triangles:")).unwrap().to_string();
+    // Flattened: the same triangles, as world-space copies.
+    let out = lightpath(dir.path(), &["info", "s.pbrt", "--flatten-instances"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("shapes:     5\n") && !text.contains("instances:"), "{text}");
+    assert!(text.contains(&triangles), "{text}");
 }
 
 #[test]

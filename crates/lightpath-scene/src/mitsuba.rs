@@ -19,8 +19,9 @@ use lightpath::geometry::TriangleMesh;
 use lightpath::light::SpotFalloff;
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, LightSampler, MaterialDesc,
-    Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, Strategy,
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, InstanceDesc, IntegratorDesc, LightDesc, LightSampler,
+    MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
+    Strategy,
 };
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
@@ -100,9 +101,16 @@ enum Emitter {
 enum Named {
     Bsdf(Bsdf),
     Emitter(Emitter),
-    /// A `shapegroup`: shapes that `instance`s place with their own transforms.
-    ShapeGroup(Vec<ShapeDesc>),
+    /// A `shapegroup`: shapes that `instance`s place with their own transforms (index in
+    /// `Loader::groups`).
+    ShapeGroup(u32),
     Texture(Texture),
+}
+
+/// `file.xml:line` of a location, for naming instances and groups.
+fn short_location(loc: &Location) -> String {
+    let file = loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+    format!("{file}:{}", loc.line)
 }
 
 /// A plugin element split into parameters and nested objects.
@@ -124,8 +132,10 @@ pub struct Loader {
     paths: Vec<PathBuf>,
     warnings: Vec<String>,
     named: HashMap<String, (Named, Location)>,
-    /// Instances placed so far (numbers the copies' `ShapeDesc::instance`).
-    instances: u32,
+    /// The `shapegroup`s, in their object space.
+    groups: Vec<ShapeGroupDesc>,
+    /// The `instance`s.
+    instances: Vec<InstanceDesc>,
 }
 
 fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
@@ -475,7 +485,14 @@ fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<
 
 impl Loader {
     pub fn new(main_dir: PathBuf, paths: Vec<PathBuf>) -> Loader {
-        Loader { main_dir, paths, warnings: Vec::new(), named: HashMap::new(), instances: 0 }
+        Loader {
+            main_dir,
+            paths,
+            warnings: Vec::new(),
+            named: HashMap::new(),
+            groups: Vec::new(),
+            instances: Vec::new(),
+        }
     }
 
     fn dirs(&self, e: &Elem) -> Vec<PathBuf> {
@@ -1747,14 +1764,13 @@ impl Loader {
             material,
             emission,
             two_sided_emission: false,
-            instance: None,
             interior: None,
         })
     }
 
     /// Mitsuba's `shapegroup`: shapes that are not rendered themselves but placed by
-    /// `instance`s. lightpath copies the group's meshes into each instance (a two-level BVH
-    /// that stores them once is future work); emitters are not allowed in groups, as in Mitsuba.
+    /// `instance`s. The group's meshes are stored once, in its object space, however many
+    /// instances place it (a two-level BVH); emitters are not allowed in groups, as in Mitsuba.
     fn shapegroup(&mut self, e: &Elem) -> Result<()> {
         let p = self.plugin(e)?;
         p.props.finish(&[])?;
@@ -1778,11 +1794,12 @@ impl Loader {
             }
             members.push(s);
         }
-        self.register(e, Named::ShapeGroup(members))
+        self.groups.push(ShapeGroupDesc { name: format!("{} shapegroup", short_location(&e.loc)), shapes: members });
+        self.register(e, Named::ShapeGroup(self.groups.len() as u32 - 1))
     }
 
     /// Mitsuba's `instance`: a referenced shapegroup under the instance's `to_world`.
-    fn instance(&mut self, e: &Elem) -> Result<Vec<ShapeDesc>> {
+    fn instance(&mut self, e: &Elem) -> Result<()> {
         let p = self.plugin(e)?;
         let to_world = p.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
         p.props.finish(&["to_world"])?;
@@ -1793,31 +1810,14 @@ impl Loader {
         let [group] = p.objects.as_slice() else {
             return Err(LoadError::invalid(&e.loc, "an instance needs exactly one <ref> to a shapegroup"));
         };
-        let members = match (group.tag.as_str(), self.resolve_ref(group)) {
-            ("ref", Ok(Named::ShapeGroup(m))) => m,
+        let group = match (group.tag.as_str(), self.resolve_ref(group)) {
+            ("ref", Ok(Named::ShapeGroup(g))) => g,
             ("ref", Err(err)) => return Err(err),
             _ => return Err(LoadError::invalid(&group.loc, "an instance needs a <ref> to a shapegroup")),
         };
-        let m = to_world.as_mat4();
-        let instance = self.instances;
-        self.instances += 1;
-        Ok(members
-            .into_iter()
-            .map(|mut s| {
-                s.instance = Some(instance);
-                s.mesh.transform(&m);
-                if let Parameterization::Sphere { to_world } = &mut s.parameterization {
-                    *to_world = m * *to_world;
-                }
-                s.name = format!(
-                    "{}:{} instance of {}",
-                    e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
-                    e.loc.line,
-                    s.name
-                );
-                s
-            })
-            .collect())
+        let name = short_location(&e.loc);
+        self.instances.push(InstanceDesc { name, group, to_world: to_world.as_mat4() });
+        Ok(())
     }
 
     fn integrator(&mut self, e: &Elem) -> Result<IntegratorDesc> {
@@ -2225,7 +2225,7 @@ impl Loader {
                 }
                 "shape" => match e.attr_value("type") {
                     Some("shapegroup") => self.shapegroup(e)?,
-                    Some("instance") => shapes.extend(self.instance(e)?),
+                    Some("instance") => self.instance(e)?,
                     _ => shapes.push(self.shape(e)?),
                 },
                 "texture" => {
@@ -2257,7 +2257,8 @@ impl Loader {
         };
         // Mitsuba picks emitters in proportion to their `sampling_weight`, 1 unless given.
         let integrator = IntegratorDesc { light_sampler: LightSampler::Uniform, ..integrator.unwrap_or_default() };
-        let desc = SceneDesc { camera, film, integrator, sampler, shapes, lights };
+        let (groups, instances) = (std::mem::take(&mut self.groups), std::mem::take(&mut self.instances));
+        let desc = SceneDesc { camera, film, integrator, sampler, shapes, groups, instances, lights };
         Ok((desc, self.warnings))
     }
 }

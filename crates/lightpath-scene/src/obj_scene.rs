@@ -79,7 +79,6 @@ pub fn load_obj_scene(path: &Path) -> Result<crate::LoadedScene> {
             material,
             emission,
             two_sided_emission: false,
-            instance: None,
             interior: None,
         });
     }
@@ -101,6 +100,8 @@ pub fn load_obj_scene(path: &Path) -> Result<crate::LoadedScene> {
         integrator: IntegratorDesc::default(),
         sampler: SamplerDesc::default(),
         shapes,
+        groups: Vec::new(),
+        instances: Vec::new(),
         lights,
     };
     Ok(crate::LoadedScene { desc, warnings })

@@ -38,9 +38,10 @@
 //! `portal` is ignored with a warning), all with `scale`. `goniometric` and `projection`
 //! lights are refused by name.
 //!
-//! Instancing: shapes between `ObjectBegin` and `ObjectEnd` are stored with the transform
-//! current at each; an `ObjectInstance` places a copy of each, its own transform applied on
-//! top (pbrt's `renderFromInstance`), numbered in `ShapeDesc::instance`. Instances are resolved
+//! Instancing: shapes between `ObjectBegin` and `ObjectEnd` are stored, with the transform
+//! current at each, as a shape group; an `ObjectInstance` places the group, its own transform
+//! applied on top (pbrt's `renderFromInstance`), so the object's geometry is stored once
+//! however many instances place it (a two-level BVH). Instances are resolved
 //! at the end of the file, so an object may be used before its definition. Area lights in an
 //! object definition are ignored with a warning, as pbrt-v4 does.
 //!
@@ -56,8 +57,8 @@ use crate::error::{LoadError, Location, Result};
 use glam::{DMat4, DVec3, Mat4, Vec3};
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, Parameterization, Projection,
-    SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, InstanceDesc, IntegratorDesc, LightDesc, Projection,
+    SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -724,27 +725,29 @@ impl Loader {
         st.ctm *= m;
     }
 
-    /// Flattens every `ObjectInstance` into world-space copies of its object's shapes: the
-    /// instance's transform applied on top of each shape's definition-time transform (pbrt's
-    /// `renderFromInstance`). Copies are numbered by instance in `ShapeDesc::instance`.
-    fn place_instances(&mut self) -> Result<()> {
-        for (k, use_) in std::mem::take(&mut self.instances).into_iter().enumerate() {
-            let def = self.objects.get(&use_.name).ok_or_else(|| {
-                LoadError::invalid(&use_.loc, format!("object \"{}\" is not defined (ObjectBegin)", use_.name))
-            })?;
-            let m = use_.to_world.as_mat4();
-            for s in &def.shapes {
-                let mut s = s.clone();
-                s.mesh.transform(&m);
-                if let Parameterization::Sphere { to_world } = &mut s.parameterization {
-                    *to_world = m * *to_world;
+    /// Turns each defined object that some `ObjectInstance` uses into a shape group (numbered in
+    /// order of first use) and each `ObjectInstance` into an instance of it: the instance's
+    /// transform is applied on top of each shape's definition-time transform (pbrt's
+    /// `renderFromInstance`).
+    fn place_instances(&mut self) -> Result<(Vec<ShapeGroupDesc>, Vec<InstanceDesc>)> {
+        let mut group_of: HashMap<String, u32> = HashMap::new();
+        let mut groups = Vec::new();
+        let mut instances = Vec::new();
+        for use_ in std::mem::take(&mut self.instances) {
+            let group = match group_of.get(&use_.name) {
+                Some(&g) => g,
+                None => {
+                    let def = self.objects.remove(&use_.name).ok_or_else(|| {
+                        LoadError::invalid(&use_.loc, format!("object \"{}\" is not defined (ObjectBegin)", use_.name))
+                    })?;
+                    groups.push(ShapeGroupDesc { name: format!("object \"{}\"", use_.name), shapes: def.shapes });
+                    group_of.insert(use_.name, groups.len() as u32 - 1);
+                    groups.len() as u32 - 1
                 }
-                s.name = format!("{} instance of {}", use_.loc, s.name);
-                s.instance = Some(k as u32);
-                self.shapes.push(s);
-            }
+            };
+            instances.push(InstanceDesc { name: use_.loc.to_string(), group, to_world: use_.to_world.as_mat4() });
         }
-        Ok(())
+        Ok((groups, instances))
     }
 
     fn finish(mut self) -> Result<crate::LoadedScene> {
@@ -752,7 +755,7 @@ impl Loader {
             let what = if *block == Block::Attribute { "AttributeBegin" } else { "ObjectBegin" };
             return Err(LoadError::parse(loc.clone(), format!("{what} is never closed")));
         }
-        self.place_instances()?;
+        let (groups, instances) = self.place_instances()?;
         let (width, height) = self.film.unwrap_or((1280, 720));
         let (cam_to_world, fov, lens, focus) = self.camera.unwrap_or((DMat4::IDENTITY, 90.0, 0.0, 1e6));
         // pbrt's camera space has +x to the image's right; Mitsuba's has it to the left.
@@ -778,6 +781,8 @@ impl Loader {
             // pbrt-v4's default sampler.
             sampler: self.sampler.unwrap_or(SamplerDesc { kind: SamplerKind::ZSobol, spp: 16, seed: 0 }),
             shapes: self.shapes,
+            groups,
+            instances,
             lights: self.lights,
         };
         Ok(crate::LoadedScene { desc, warnings: self.warnings })

@@ -69,6 +69,38 @@ fn node_transforms_compose_parent_first() {
     assert_eq!(d.shapes[0].mesh.indices, vec![[0, 1, 2], [0, 2, 3]]);
 }
 
+/// A mesh that several nodes place is one shape group instanced per node, its emitting
+/// primitive copied per node; a node scaled to zero (not invertible) gets a copy; a mesh
+/// placed once stays a plain shape. Flattened, the instances are the copies the nodes place.
+#[test]
+fn meshes_placed_by_several_nodes_are_instanced() {
+    let members = r#""scenes": [{"nodes": [0, 1, 2, 3]}],
+        "nodes": [{"mesh": 0}, {"mesh": 0, "translation": [5, 0, 0], "scale": [-1, 1, 1]}, {"mesh": 0, "scale": [0, 0, 0]}, {"mesh": 1}],
+        "materials": [{"emissiveFactor": [1, 1, 1]}],
+        "meshes": [
+            {"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}, {"attributes": {"POSITION": 0}, "indices": 3, "mode": 6, "material": 0}]},
+            {"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}
+        ]"#;
+    let (d, _) = load("instanced", members);
+    assert_eq!(d.groups.len(), 1);
+    assert_eq!(d.groups[0].shapes.len(), 1, "the emitting primitive is not in the group");
+    assert_eq!(d.instances.iter().map(|i| i.group).collect::<Vec<_>>(), [0, 0]);
+    assert!(d.instances[1].name.contains("node 1"), "{}", d.instances[1].name);
+    // Copies: the emitter per placing node (three), the zero-scaled node's plain primitive,
+    // and mesh 1.
+    assert_eq!(d.shapes.len(), 5);
+    assert_eq!(d.shapes.iter().filter(|s| s.emission.is_some()).count(), 3);
+    let flat = d.flattened();
+    assert_eq!(flat.shapes.len(), 7);
+    // The mirrored node's copy: (1, 0, 0) → (4, 0, 0), winding restored to face +z.
+    let copy = &flat.shapes[6].mesh;
+    assert!((copy.positions[1] - Vec3::new(4.0, 0.0, 0.0)).length() < 1e-6, "{:?}", copy.positions[1]);
+    for t in &copy.indices {
+        let [a, b, c] = t.map(|i| copy.positions[i as usize]);
+        assert!((b - a).cross(c - a).z > 0.0, "{t:?}");
+    }
+}
+
 #[test]
 fn strips_fans_and_unindexed_primitives_become_triangles() {
     let members = r#""scenes": [{"nodes": [0]}],

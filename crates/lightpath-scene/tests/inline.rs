@@ -463,9 +463,15 @@ fn cylinders_and_instances() {
         <shape type="instance"><ref id="g"/><transform name="to_world"><scale value="2"/></transform></shape>
         </scene>"#,
     );
-    // The cylinder, then two copies of the group's two shapes; the group itself renders nothing.
+    // The cylinder, and the group's two shapes stored once for the two instances that place it.
+    assert_eq!(d.shapes.len(), 1);
+    assert_eq!(d.groups.len(), 1);
+    assert_eq!(d.groups[0].shapes.len(), 2);
+    assert_eq!(d.instances.iter().map(|i| i.group).collect::<Vec<_>>(), [0, 0]);
+    assert!(d.instances[0].name.ends_with(":7"), "{}", d.instances[0].name);
+    // Flattened: the cylinder, then a copy of both shapes per instance.
+    let d = d.flattened();
     assert_eq!(d.shapes.len(), 5);
-    assert_eq!(d.shapes.iter().map(|s| s.instance).collect::<Vec<_>>(), [None, Some(0), Some(0), Some(1), Some(1)]);
     let area = primitives::mesh_area(&d.shapes[0].mesh);
     assert!((area - 2.0 * std::f64::consts::PI * 0.5 * 3.0).abs() < 1e-3 * area, "{area}");
     let b = lightpath::math::Aabb::from_points(&d.shapes[0].mesh.positions);

@@ -60,9 +60,13 @@ LightSource "point"
     );
     let (d, warnings) = load("instances", &text);
     assert!(warnings.is_empty(), "{warnings:?}");
-    // The plain triangle, then one copy per instance, in order.
+    // The plain triangle; the objects are groups, in order of first use, stored once.
+    assert_eq!(d.shapes.len(), 1);
+    assert_eq!(d.groups.iter().map(|g| g.shapes.len()).collect::<Vec<_>>(), [1, 1]);
+    assert_eq!(d.instances.iter().map(|i| i.group).collect::<Vec<_>>(), [0, 0, 1]);
+    // Flattened: the plain triangle, then one copy per instance, in order.
+    let d = d.flattened();
     assert_eq!(d.shapes.len(), 4);
-    assert_eq!(d.shapes.iter().map(|s| s.instance).collect::<Vec<_>>(), [None, Some(0), Some(1), Some(2)]);
     // The definition's transforms neither leak out of ObjectBegin … ObjectEnd nor apply to the
     // plain triangle: (1, 0, 0) stays put.
     assert!(close(d.shapes[0].mesh.positions[1], Vec3::X));
@@ -86,6 +90,7 @@ fn instancing_errors_and_area_lights_in_objects() {
         "WorldBegin\nObjectBegin \"lamp\"\n  AreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\n  {TRIANGLE}\nObjectEnd\nObjectInstance \"lamp\"\n"
     );
     let (d, warnings) = load("instance-light", &text);
+    let d = d.flattened();
     assert_eq!(d.shapes.len(), 1);
     assert!(d.shapes[0].emission.is_none(), "pbrt-v4 ignores area lights in object definitions");
     assert!(warnings.iter().any(|w| w.contains("scene.pbrt:4:9") && w.contains("instancing")), "{warnings:?}");

@@ -50,12 +50,16 @@ impl Absorber {
 /// absorption is lost, the enclosing one stays in effect).
 pub const MAX_NESTING: usize = 4;
 
+/// Identifies the surface bounding an interior: a shape, and for an instanced shape also its
+/// instance (each instance's copy bounds its own interior).
+pub type Boundary = u64;
+
 /// The interiors a path is inside, innermost last, each with the shape that bounds it:
 /// crossing a shape's surface to its back enters its interior, crossing to its front leaves
 /// it, whatever other interiors were entered in between.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct MediumStack {
-    shapes: [u32; MAX_NESTING],
+    shapes: [Boundary; MAX_NESTING],
     media: [Absorber; MAX_NESTING],
     len: usize,
 }
@@ -76,7 +80,7 @@ impl MediumStack {
 
     /// After entering `shape`'s interior `medium` (again, if the path is inside it already,
     /// as after a hit the ray's rounding put on the inside twice: it is moved innermost).
-    pub fn enter(self, shape: u32, medium: Absorber) -> MediumStack {
+    pub fn enter(self, shape: Boundary, medium: Absorber) -> MediumStack {
         let mut s = self.leave(shape);
         if s.len < MAX_NESTING {
             (s.shapes[s.len], s.media[s.len]) = (shape, medium);
@@ -86,7 +90,7 @@ impl MediumStack {
     }
 
     /// After leaving `shape`'s interior (nothing changes if the path was not inside it).
-    pub fn leave(mut self, shape: u32) -> MediumStack {
+    pub fn leave(mut self, shape: Boundary) -> MediumStack {
         if let Some(i) = self.shapes[..self.len].iter().rposition(|&s| s == shape) {
             self.shapes.copy_within(i + 1..self.len, i);
             self.media.copy_within(i + 1..self.len, i);

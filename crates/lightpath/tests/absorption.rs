@@ -38,7 +38,6 @@ fn shape(name: &str, mesh: TriangleMesh, bsdf: BsdfDesc, interior: Option<Absorb
         material: MaterialDesc::one_sided(bsdf),
         emission: None,
         two_sided_emission: false,
-        instance: None,
         interior,
     }
 }

@@ -2,7 +2,9 @@
 //! crate.
 //!
 //! What is read, and how it maps onto lightpath (the rest gives one warning line each):
-//! - the default scene's node hierarchy (TRS or matrix transforms, composed parent first);
+//! - the default scene's node hierarchy (TRS or matrix transforms, composed parent first); a
+//!   mesh that several nodes place is stored once, as a shape group that each node
+//!   instances (its emitting primitives, and placements that are not invertible, are copied);
 //! - mesh primitives in triangle, strip and fan modes, indexed or not (points and lines are
 //!   skipped); positions, normals, `TEXCOORD_0` and `TEXCOORD_1` (each texture reads the set
 //!   its `texCoord`, or its `KHR_texture_transform` override, names), and `TANGENT` (xyz and
@@ -81,14 +83,14 @@ mod material;
 mod tangents;
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
-use glam::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::light::SpotFalloff;
 use lightpath::math::{look_at, Aabb};
 use lightpath::scene::{
-    CameraDesc, FilmDesc, FilterDesc, FovAxis, IntegratorDesc, LightDesc, Parameterization, Projection, SamplerDesc,
-    SceneDesc, ShapeDesc,
+    CameraDesc, FilmDesc, FilterDesc, FovAxis, InstanceDesc, IntegratorDesc, LightDesc, Parameterization, Projection,
+    SamplerDesc, SceneDesc, ShapeDesc, ShapeGroupDesc,
 };
 use lightpath::texture::{Texture, UvSet};
 use material::{Channels, MappedMaterial};
@@ -205,29 +207,17 @@ impl Primitive {
         self.mesh = TriangleMesh { tangents: Some(tangents), ..m.with_vertices(&source) };
         self.triangles = triangles;
     }
+}
 
-    /// The vertex attributes placed by `world`: normals by its inverse transpose, tangents
-    /// as directions with their handedness reversed by a mirroring transform (n × t turns
-    /// against the mirrored bitangent).
-    fn to_world(&self, world: &Mat4) -> TriangleMesh {
-        let normal_matrix = Mat3::from_mat4(*world).inverse().transpose();
-        let handedness = world.determinant().signum();
-        let m = &self.mesh;
-        TriangleMesh {
-            positions: m.positions.iter().map(|&p| world.transform_point3(p)).collect(),
-            normals: m.normals.as_ref().map(|ns| ns.iter().map(|&n| (normal_matrix * n).normalize_or_zero()).collect()),
-            uvs: m.uvs.clone(),
-            uvs1: m.uvs1.clone(),
-            vertex_colors: m.vertex_colors.clone(),
-            vertex_alphas: m.vertex_alphas.clone(),
-            tangents: m.tangents.as_ref().map(|ts| {
-                ts.iter()
-                    .map(|t| world.transform_vector3(t.xyz()).normalize_or_zero().extend(t.w * handedness))
-                    .collect()
-            }),
-            ..Default::default()
-        }
-    }
+/// The scene's geometry as the node hierarchy places it.
+#[derive(Default)]
+struct Geometry {
+    shapes: Vec<ShapeDesc>,
+    groups: Vec<ShapeGroupDesc>,
+    instances: Vec<InstanceDesc>,
+    /// Per mesh that several nodes place: its group (none when every primitive emits), and
+    /// its emitting primitives in object space, copied for each placement.
+    shared: HashMap<usize, (Option<u32>, Vec<ShapeDesc>)>,
 }
 
 /// A camera found in the node hierarchy, in world space.
@@ -264,13 +254,14 @@ impl Loader<'_> {
             .default_scene()
             .or_else(|| self.doc.scenes().next())
             .ok_or_else(|| self.err(ErrorKind::Invalid, "the glTF file has no scene"))?;
-        let (mut shapes, mut lights, mut cameras) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut lights, mut cameras) = (Vec::new(), Vec::new());
         let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
         stack.reverse();
+        let mut placed = Vec::new();
         while let Some((node, parent)) = stack.pop() {
             let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
             if let Some(mesh) = node.mesh() {
-                self.mesh(&mesh, &world, &node, &mut shapes)?;
+                placed.push((mesh, node.clone(), world));
             }
             if let Some(cam) = node.camera() {
                 cameras.push(FoundCamera { index: cam.index(), world });
@@ -281,8 +272,27 @@ impl Loader<'_> {
             let children: Vec<_> = node.children().map(|c| (c, world)).collect();
             stack.extend(children.into_iter().rev());
         }
-        let bounds = shapes.iter().fold(Aabb::EMPTY, |b, s: &ShapeDesc| {
-            s.mesh.positions.iter().fold(b, |b, &p| if p.is_finite() { b.grow(p) } else { b })
+        let mut uses: HashMap<usize, usize> = HashMap::new();
+        for (mesh, _, _) in &placed {
+            *uses.entry(mesh.index()).or_default() += 1;
+        }
+        let mut geometry = Geometry::default();
+        for (mesh, node, world) in &placed {
+            self.place_mesh(mesh, node, world, uses[&mesh.index()] > 1, &mut geometry)?;
+        }
+        let Geometry { shapes, groups, instances, .. } = geometry;
+        let grow = |b: Aabb, m: &TriangleMesh, to_world: Option<&Mat4>| {
+            m.positions.iter().map(|&p| to_world.map_or(p, |w| w.transform_point3(p))).fold(b, |b, p| {
+                if p.is_finite() {
+                    b.grow(p)
+                } else {
+                    b
+                }
+            })
+        };
+        let bounds = shapes.iter().fold(Aabb::EMPTY, |b, s| grow(b, &s.mesh, None));
+        let bounds = instances.iter().fold(bounds, |b, i: &InstanceDesc| {
+            groups[i.group as usize].shapes.iter().fold(b, |b, s| grow(b, &s.mesh, Some(&i.to_world)))
         });
         let (camera, film) = self.camera(&cameras, camera_pick, &bounds)?;
         // glTF files rarely carry their lighting (viewers add an environment). Surfaces of
@@ -302,12 +312,56 @@ impl Loader<'_> {
             integrator: IntegratorDesc::default(),
             sampler: SamplerDesc::default(),
             shapes,
+            groups,
+            instances,
             lights,
         };
         Ok(crate::LoadedScene { desc, warnings: self.warnings })
     }
 
-    fn mesh(&mut self, mesh: &gltf::Mesh, world: &Mat4, node: &gltf::Node, out: &mut Vec<ShapeDesc>) -> Result<()> {
+    /// Places `mesh` by `world` (node `node`'s transform): as world-space copies of its
+    /// primitives, or, for a mesh that several nodes place (`shared`), as an instance of a
+    /// shape group holding its primitives once, in object space. Emitting primitives are always
+    /// copied (lights are sampled in world space), and so are the primitives of a placement
+    /// that is not invertible (a node scaled to zero, as animations hide nodes).
+    fn place_mesh(
+        &mut self,
+        mesh: &gltf::Mesh,
+        node: &gltf::Node,
+        world: &Mat4,
+        shared: bool,
+        out: &mut Geometry,
+    ) -> Result<()> {
+        let invertible = world.determinant().is_normal() && world.inverse().is_finite();
+        if !(shared && invertible) {
+            for s in self.object_shapes(mesh, node)? {
+                out.shapes.push(s.transformed(world));
+            }
+            return Ok(());
+        }
+        if !out.shared.contains_key(&mesh.index()) {
+            let (emitters, members): (Vec<ShapeDesc>, Vec<ShapeDesc>) =
+                self.object_shapes(mesh, node)?.into_iter().partition(|s| s.emission.is_some());
+            let group = (!members.is_empty()).then(|| {
+                let name = format!("{}: mesh {}", self.path.display(), mesh.index());
+                out.groups.push(ShapeGroupDesc { name, shapes: members });
+                out.groups.len() as u32 - 1
+            });
+            out.shared.insert(mesh.index(), (group, emitters));
+        }
+        let (group, emitters) = &out.shared[&mesh.index()];
+        out.shapes.extend(emitters.iter().map(|s| s.clone().transformed(world)));
+        if let Some(group) = *group {
+            let name = format!("{}: node {} ({})", self.path.display(), node.index(), node.name().unwrap_or("unnamed"));
+            out.instances.push(InstanceDesc { name, group, to_world: *world });
+        }
+        Ok(())
+    }
+
+    /// The shapes of `mesh`'s primitives, in object space (`node` names them when the mesh
+    /// has no name).
+    fn object_shapes(&mut self, mesh: &gltf::Mesh, node: &gltf::Node) -> Result<Vec<ShapeDesc>> {
+        let mut out = Vec::new();
         for (pi, prim) in mesh.primitives().enumerate() {
             let name = format!(
                 "{}: mesh {} ({}) primitive {pi}",
@@ -325,13 +379,11 @@ impl Loader<'_> {
                 self.warn(format!("{name}: its material reads TEXCOORD_1, which it lacks; TEXCOORD_0 is read instead"));
                 primitive.mesh.uvs1 = primitive.mesh.uvs.clone();
             }
-            let mut mesh = primitive.to_world(world);
-            mesh.indices = primitive.triangles;
-            if world.determinant() < 0.0 {
-                // A mirroring transform turns counter-clockwise winding clockwise: restore it,
-                // so the geometric normal (and with it emission) faces the way glTF says.
-                mesh.flip_winding();
-            }
+            // Placing the mesh (`ShapeDesc::transformed`) moves normals by the inverse
+            // transpose and tangents as directions, and restores counter-clockwise winding
+            // under a mirroring transform, so the geometric normal (and with it emission)
+            // faces the way glTF says.
+            let mesh = TriangleMesh { indices: primitive.triangles, ..primitive.mesh };
             out.push(ShapeDesc {
                 parameterization: Parameterization::Mesh,
                 name,
@@ -340,10 +392,9 @@ impl Loader<'_> {
                 emission: mapped.emission,
                 interior: mapped.interior,
                 two_sided_emission: mapped.two_sided_emission,
-                instance: None,
             });
         }
-        Ok(())
+        Ok(out)
     }
 
     /// A primitive's triangles and vertex attributes in object space; `None` for primitives

@@ -451,7 +451,6 @@ impl Loader {
             material,
             two_sided_emission: emission.is_some() && st.area_light.as_ref().is_some_and(|l| l.two_sided),
             emission,
-            instance: None,
             interior: None,
         };
         match &mut self.open_object {

@@ -32,11 +32,17 @@ pub struct SurfaceHit {
     pub t: f32,
     /// Index of the shape in the scene.
     pub shape: u32,
-    /// Index of the triangle in the scene's global triangle list.
+    /// Index of the triangle in the shape's mesh.
     pub triangle: u32,
-    /// Barycentric coordinates (b1, b2) of `p` in the triangle (b0 = 1 − b1 − b2).
+    /// Index of the instance that placed the shape, or [`NOT_INSTANCED`].
+    pub instance: u32,
+    /// Barycentric coordinates (b1, b2) of `p` in the triangle as placed in world space
+    /// (b0 = 1 − b1 − b2): a mirroring instance reverses its winding, as flattening does.
     pub barycentrics: Vec2,
 }
+
+/// [`SurfaceHit::instance`] of a shape that is not placed by an instance.
+pub const NOT_INSTANCED: u32 = u32::MAX;
 
 /// Mitsuba's `sphere` texture coordinates of a point in the unit sphere's object space:
 /// (φ/2π, θ/π), φ ∈ [0, 2π) about +z from +x, θ from +z.

@@ -48,24 +48,21 @@ impl TriangleMesh {
     /// transform that mirrors (negative determinant) would turn front faces into back faces,
     /// so the winding is reversed to keep the geometric normal on the transformed side.
     pub fn transform(&mut self, m: &Mat4) {
+        let m = Placement::new(*m);
         for p in &mut self.positions {
-            *p = m.transform_point3(*p);
+            *p = m.point(*p);
         }
-        let normal_matrix = m.inverse().transpose();
         if let Some(ns) = &mut self.normals {
             for n in ns.iter_mut() {
-                *n = normal_matrix.transform_vector3(*n).normalize_or_zero();
+                *n = m.normal(*n);
             }
         }
-        // Tangents are directions on the surface; a mirror reverses the frame's handedness
-        // (n × t turns the other way against the mirrored bitangent).
-        let handedness = m.determinant().signum();
         if let Some(ts) = &mut self.tangents {
             for t in ts.iter_mut() {
-                *t = m.transform_vector3(t.xyz()).normalize_or_zero().extend(t.w * handedness);
+                *t = m.tangent(*t);
             }
         }
-        if m.determinant() < 0.0 {
+        if m.mirrors() {
             self.flip_winding();
         }
     }
@@ -123,6 +120,53 @@ impl TriangleMesh {
         concat_attribute(&mut self.face_colors, other.face_colors.as_deref(), first);
         self.positions.extend_from_slice(&other.positions);
         self.indices.extend(other.indices.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+    }
+}
+
+/// An affine transform as it moves a mesh's vertices: positions by the matrix, normals by its
+/// inverse transpose, tangents as surface directions. [`TriangleMesh::transform`] and the
+/// hits on instances (which transform one triangle's vertices) share it, so an instance is
+/// shaded exactly as its flattened copy.
+#[derive(Clone, Copy, Debug)]
+pub struct Placement {
+    to_world: Mat4,
+    /// The inverse transpose of `to_world` (so its transpose is the inverse).
+    normal_matrix: Mat4,
+    /// The determinant is negative.
+    mirrors: bool,
+}
+
+impl Placement {
+    /// The placement by `to_world` (which must be invertible for normals to be defined).
+    pub fn new(to_world: Mat4) -> Placement {
+        Placement { to_world, normal_matrix: to_world.inverse().transpose(), mirrors: to_world.determinant() < 0.0 }
+    }
+    /// The matrix.
+    pub fn to_world(&self) -> &Mat4 {
+        &self.to_world
+    }
+    /// Its inverse.
+    pub fn to_object(&self) -> Mat4 {
+        self.normal_matrix.transpose()
+    }
+    /// A position moved.
+    pub fn point(&self, p: Vec3) -> Vec3 {
+        self.to_world.transform_point3(p)
+    }
+    /// A unit normal moved (zero if it was zero).
+    pub fn normal(&self, n: Vec3) -> Vec3 {
+        self.normal_matrix.transform_vector3(n).normalize_or_zero()
+    }
+    /// A tangent moved: a mirror reverses the frame's handedness (n × t turns the other way
+    /// against the mirrored bitangent).
+    pub fn tangent(&self, t: Vec4) -> Vec4 {
+        let handedness = if self.mirrors { -1.0 } else { 1.0 };
+        self.to_world.transform_vector3(t.xyz()).normalize_or_zero().extend(t.w * handedness)
+    }
+    /// True when the transform mirrors (negative determinant): the winding must be reversed
+    /// for front faces to stay on the normals' side.
+    pub fn mirrors(&self) -> bool {
+        self.mirrors
     }
 }
 

@@ -58,7 +58,6 @@ fn shape(name: &str, mesh: TriangleMesh, reflectance: Rgb, emission: Option<Rgb>
         material: MaterialDesc::two_sided(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) }),
         emission: emission.map(Texture::Constant),
         two_sided_emission: false,
-        instance: None,
         interior: None,
     }
 }
@@ -90,6 +89,8 @@ pub fn cornell_box() -> SceneDesc {
             shape("green wall", quads(&[GREEN_WALL]), GREEN, None),
             shape("light", quads(&[LIGHT]), Rgb::BLACK, Some(LIGHT_RADIANCE)),
         ],
+        groups: Vec::new(),
+        instances: Vec::new(),
         lights: Vec::new(),
     }
 }

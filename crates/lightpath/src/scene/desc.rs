@@ -21,8 +21,14 @@ pub struct SceneDesc {
     pub integrator: IntegratorDesc,
     /// Samples per pixel and seed.
     pub sampler: SamplerDesc,
-    /// Triangle meshes with their materials and optional area emission.
+    /// Triangle meshes with their materials and optional area emission, in world space.
     pub shapes: Vec<ShapeDesc>,
+    /// Groups of shapes in their own object space, placed by `instances` (Mitsuba
+    /// `shapegroup`, pbrt `ObjectBegin`); a group no instance names is not rendered.
+    pub groups: Vec<ShapeGroupDesc>,
+    /// Placements of groups (Mitsuba `instance`, pbrt `ObjectInstance`). Each group's
+    /// geometry is stored once, however many instances place it.
+    pub instances: Vec<InstanceDesc>,
     /// Emitters that are not attached to a shape (environments, point-like lights).
     pub lights: Vec<LightDesc>,
 }
@@ -416,7 +422,7 @@ pub struct ShapeDesc {
     pub parameterization: Parameterization,
     /// Where the shape came from (e.g. `scene.xml:12`), for error messages.
     pub name: String,
-    /// World-space geometry.
+    /// The geometry, in world space (or in its group's object space for a group's member).
     pub mesh: TriangleMesh,
     /// Surface material.
     pub material: MaterialDesc,
@@ -426,11 +432,58 @@ pub struct ShapeDesc {
     /// The emission leaves the back faces too (pbrt-v4's `twosided` diffuse area light; Mitsuba's
     /// area emitters are front-only).
     pub two_sided_emission: bool,
-    /// For the copies an instance places (Mitsuba `instance`, pbrt `ObjectInstance`), which
-    /// instance of the scene (numbered from 0) it belongs to. Instances are flattened: the mesh
-    /// is already a world-space copy.
-    pub instance: Option<u32>,
     /// The absorbing medium the mesh bounds, behind its front faces (see [`crate::medium`]),
     /// if any.
     pub interior: Option<crate::medium::Absorber>,
+}
+
+/// Shapes that instances place, in the group's object space. Members must not emit: lights
+/// are sampled in world space, so loaders place emitters as world-space shapes.
+#[derive(Clone, Debug, Default)]
+pub struct ShapeGroupDesc {
+    /// Where the group came from (e.g. `scene.xml:12`), for messages.
+    pub name: String,
+    /// The members.
+    pub shapes: Vec<ShapeDesc>,
+}
+
+/// One placement of a shape group.
+#[derive(Clone, Debug)]
+pub struct InstanceDesc {
+    /// Where the instance came from, for messages.
+    pub name: String,
+    /// Index of the group in [`SceneDesc::groups`].
+    pub group: u32,
+    /// Group object space to world; must be invertible.
+    pub to_world: Mat4,
+}
+
+impl ShapeDesc {
+    /// The shape moved by `m`: its mesh transformed (see [`TriangleMesh::transform`]) and an
+    /// analytic sphere's parameterisation with it.
+    pub fn transformed(mut self, m: &Mat4) -> ShapeDesc {
+        self.mesh.transform(m);
+        if let Parameterization::Sphere { to_world } = &mut self.parameterization {
+            *to_world = *m * *to_world;
+        }
+        self
+    }
+}
+
+impl SceneDesc {
+    /// The same scene with every instance replaced by world-space copies of its group's
+    /// shapes (named "`instance` instance of `shape`"), and no groups: what a one-level BVH
+    /// renders, and the reference the two-level BVH is tested against.
+    pub fn flattened(mut self) -> SceneDesc {
+        let groups = std::mem::take(&mut self.groups);
+        for inst in std::mem::take(&mut self.instances) {
+            let Some(group) = groups.get(inst.group as usize) else { continue };
+            for s in &group.shapes {
+                let mut s = s.clone().transformed(&inst.to_world);
+                s.name = format!("{} instance of {}", inst.name, s.name);
+                self.shapes.push(s);
+            }
+        }
+        self
+    }
 }

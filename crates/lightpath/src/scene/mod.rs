@@ -7,22 +7,23 @@ mod desc;
 pub use cornell::cornell_box;
 pub use desc::*;
 
-use crate::accel::TriangleBvh;
+use crate::accel::{Bvh, TriangleBvh};
 use crate::bsdf::Material;
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
-use crate::geometry::triangle::{triangle_position_error, TriangleHit};
+use crate::geometry::triangle::{gamma, triangle_position_error, TriangleHit};
 use crate::geometry::{sphere_uv, triangle_tangents};
-use crate::geometry::{SurfaceHit, TriangleMesh};
+use crate::geometry::{Placement, SurfaceHit, TriangleMesh, NOT_INSTANCED};
 use crate::light::{
     AreaLight, ConstantLight, DirectionalLight, EnvImage, EnvmapLight, EqualAreaEnvmapLight, Light, PointLight,
     ProjectorLight, SpotLight, SurfaceUv,
 };
 use crate::math::{Aabb, Mat4, Ray, Vec2, Vec3};
-use crate::medium::{Absorber, MediumStack};
+use crate::medium::{Absorber, Boundary, MediumStack};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
+use rayon::prelude::*;
 
 /// Why a scene description cannot be rendered.
 #[derive(Debug, thiserror::Error)]
@@ -84,16 +85,74 @@ pub struct Scene {
     pub integrator: IntegratorDesc,
     /// Sampler, samples per pixel and seed.
     pub sampler: SamplerDesc,
+    /// The world-space shapes, then the instanced groups' members.
     shapes: Vec<Shape>,
-    /// Corners of every triangle, in BVH primitive order of the input (global index).
-    triangles: Vec<[Vec3; 3]>,
-    /// (shape, triangle within the shape) of each global triangle.
-    triangle_owner: Vec<(u32, u32)>,
-    bvh: TriangleBvh,
+    /// The world-space shapes' triangles.
+    world: Geometry,
+    /// Each group's triangles in its object space (empty for a group no instance places).
+    groups: Vec<Geometry>,
+    instances: Vec<Instance>,
+    /// The top level of the two-level BVH: over the instances' world bounds.
+    top: Bvh,
     lights: Vec<Light>,
     light_selection: Option<AliasTable>,
     environment: Option<u32>,
     bounds: Aabb,
+}
+
+/// Triangles under one BVH: the world-space shapes', or one group's in its object space.
+#[derive(Clone, Debug, Default)]
+struct Geometry {
+    /// Corners of each triangle, indexed as the BVH's primitives.
+    triangles: Vec<[Vec3; 3]>,
+    /// (shape, triangle within the shape) of each primitive.
+    owner: Vec<(u32, u32)>,
+    bvh: TriangleBvh,
+}
+
+impl Geometry {
+    fn new(triangles: Vec<[Vec3; 3]>, owner: Vec<(u32, u32)>) -> Geometry {
+        Geometry { bvh: TriangleBvh::build(&triangles), triangles, owner }
+    }
+
+    fn memory_bytes(&self) -> usize {
+        self.bvh.memory_bytes()
+            + self.triangles.capacity() * std::mem::size_of::<[Vec3; 3]>()
+            + self.owner.capacity() * std::mem::size_of::<(u32, u32)>()
+    }
+}
+
+/// A group placed in the world. Rays are moved into the group's object space to traverse its
+/// BVH (`t` is unchanged, the direction being transformed without normalising); the hit
+/// triangle is then placed in world space and shaded as its flattened copy would be.
+#[derive(Clone, Debug)]
+struct Instance {
+    group: u32,
+    placement: Placement,
+}
+
+impl Instance {
+    fn object_ray(&self, ray: &Ray) -> Ray {
+        let to_object = self.placement.to_object();
+        Ray::new(to_object.transform_point3(ray.o), to_object.transform_vector3(ray.d))
+    }
+
+    /// Added to the error bound of a hit point `p` (bound `p_error`) on the instance's
+    /// triangle with object-space corners `corners`: the corners' placement is rounded
+    /// (pbrt's transformed-point bound, γ₃(|M|·|p| + |t|), PBR 4th ed. §6.8.6), and so is a
+    /// ray origin spawned near `p` when it is moved back into object space (the same bound
+    /// for M⁻¹, carried into world space by |M|). Offsetting spawned rays by both keeps them
+    /// off the surface the object-space test sees.
+    fn placement_error(&self, corners: &[Vec3; 3], p: Vec3, p_error: Vec3) -> Vec3 {
+        fn abs_linear(m: &Mat4, v: Vec3) -> Vec3 {
+            m.x_axis.truncate().abs() * v.x + m.y_axis.truncate().abs() * v.y + m.z_axis.truncate().abs() * v.z
+        }
+        let (to_world, to_object) = (self.placement.to_world(), self.placement.to_object());
+        let extent = corners[0].abs().max(corners[1].abs()).max(corners[2].abs());
+        let placing = abs_linear(to_world, extent) + to_world.w_axis.truncate().abs();
+        let returning = abs_linear(&to_object, p.abs() + p_error) + to_object.w_axis.truncate().abs();
+        gamma(3) * (placing + abs_linear(to_world, returning))
+    }
 }
 
 fn check_finite(shape: &str, what: &'static str, vs: &[Vec3]) -> Result<(), SceneError> {
@@ -430,6 +489,104 @@ fn area_light_uv(s: &ShapeDesc, constant: bool) -> SurfaceUv {
     }
 }
 
+/// Validates a shape and appends it to `shapes`, its area light (if it emits) to `lights`
+/// (`None` for a group's member, which must not emit); returns its triangles.
+fn add_shape(
+    s: ShapeDesc,
+    shapes: &mut Vec<Shape>,
+    lights: Option<&mut Vec<Light>>,
+) -> Result<Vec<[Vec3; 3]>, SceneError> {
+    validate_mesh(&s)?;
+    validate_material(&s.name, &s.material)?;
+    let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
+    let mut light = None;
+    if let Some(radiance) = s.emission.clone() {
+        let Some(lights) = lights else {
+            return Err(SceneError::InvalidParameter {
+                what: s.name,
+                message: "a shape group's member cannot emit (lights are sampled in world space)".into(),
+            });
+        };
+        check_texture(&format!("{}: radiance", s.name), &radiance, None)?;
+        check_no_mesh_attributes(&format!("{}: radiance", s.name), &radiance)?;
+        if radiance.max_value() > 0.0 {
+            let uv = area_light_uv(&s, radiance.constant().is_some());
+            if let Some(l) = AreaLight::new(tris.clone(), radiance, uv, s.two_sided_emission) {
+                light = Some(lights.len() as u32);
+                lights.push(Light::Area(l));
+            }
+        }
+    }
+    let sphere = match s.parameterization {
+        Parameterization::Mesh | Parameterization::CornerUv => None,
+        Parameterization::Sphere { to_world } => Some((to_world.inverse(), to_world)),
+    };
+    let corner_uv = s.parameterization == Parameterization::CornerUv && s.mesh.uvs.is_none();
+    if let Some(a) = &s.interior {
+        check_rgb(&format!("{}: interior absorption", s.name), a.sigma_a, None)?;
+    }
+    let interior = s.interior.filter(|a| !a.is_clear());
+    shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light, interior, sphere, corner_uv });
+    Ok(tris)
+}
+
+/// The two-level part of the scene: each group that some instance places gets its members
+/// appended to `shapes` and a BVH over their object-space triangles; the top-level BVH is
+/// over the instances' world bounds.
+fn place_instances(
+    groups: Vec<ShapeGroupDesc>,
+    instances: Vec<InstanceDesc>,
+    shapes: &mut Vec<Shape>,
+) -> Result<(Vec<Geometry>, Vec<Instance>, Bvh), SceneError> {
+    let mut placed = vec![false; groups.len()];
+    let instances = instances
+        .into_iter()
+        .map(|inst| {
+            let invalid = |message: String| SceneError::InvalidParameter { what: inst.name.clone(), message };
+            let Some(used) = placed.get_mut(inst.group as usize) else {
+                return Err(invalid(format!("instance of group {} of {}", inst.group, groups.len())));
+            };
+            *used = true;
+            let det = inst.to_world.determinant();
+            if !inst.to_world.is_finite() || !det.is_normal() || !inst.to_world.inverse().is_finite() {
+                return Err(invalid(format!("the instance's to_world is not invertible: {:?}", inst.to_world)));
+            }
+            Ok(Instance { group: inst.group, placement: Placement::new(inst.to_world) })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut members = Vec::with_capacity(groups.len());
+    for (group, used) in groups.into_iter().zip(&placed) {
+        let mut triangles = Vec::new();
+        let mut owner = Vec::new();
+        for s in group.shapes.into_iter().filter(|_| *used) {
+            let tris = add_shape(s, shapes, None)?;
+            owner.extend((0..tris.len() as u32).map(|t| (shapes.len() as u32 - 1, t)));
+            triangles.extend(tris);
+        }
+        members.push((triangles, owner));
+    }
+    let geometry: Vec<Geometry> = members.into_par_iter().map(|(tris, owner)| Geometry::new(tris, owner)).collect();
+    let bounds: Vec<Aabb> = instances
+        .iter()
+        .map(|inst| {
+            let b = geometry[inst.group as usize].bvh.bounds();
+            if b.is_empty() {
+                return Aabb::EMPTY;
+            }
+            let corners: [Vec3; 8] = std::array::from_fn(|i| {
+                let pick = |bit: usize, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
+                inst.placement.point(Vec3::new(
+                    pick(1, b.min.x, b.max.x),
+                    pick(2, b.min.y, b.max.y),
+                    pick(4, b.min.z, b.max.z),
+                ))
+            });
+            Aabb::from_points(&corners)
+        })
+        .collect();
+    Ok((geometry, instances, Bvh::build(&bounds)))
+}
+
 impl Scene {
     /// Validates a description and builds the BVH and lights.
     pub fn new(desc: SceneDesc) -> Result<Scene, SceneError> {
@@ -457,48 +614,18 @@ impl Scene {
             crate::bsdf::prepare_sheen_table();
         }
         let mut shapes = Vec::with_capacity(desc.shapes.len());
-        let mut triangles = Vec::new();
-        let mut triangle_owner = Vec::new();
         let mut lights = Vec::new();
-        for (si, s) in desc.shapes.into_iter().enumerate() {
-            validate_mesh(&s)?;
-            validate_material(&s.name, &s.material)?;
-            let tris: Vec<[Vec3; 3]> = (0..s.mesh.triangle_count()).map(|t| s.mesh.triangle(t)).collect();
-            let mut light = None;
-            if let Some(radiance) = s.emission.clone() {
-                check_texture(&format!("{}: radiance", s.name), &radiance, None)?;
-                check_no_mesh_attributes(&format!("{}: radiance", s.name), &radiance)?;
-                if radiance.max_value() > 0.0 {
-                    let uv = area_light_uv(&s, radiance.constant().is_some());
-                    if let Some(l) = AreaLight::new(tris.clone(), radiance, uv, s.two_sided_emission) {
-                        light = Some(lights.len() as u32);
-                        lights.push(Light::Area(l));
-                    }
-                }
-            }
-            triangle_owner.extend((0..tris.len() as u32).map(|t| (si as u32, t)));
+        let mut triangles = Vec::new();
+        let mut owner = Vec::new();
+        for s in desc.shapes {
+            let tris = add_shape(s, &mut shapes, Some(&mut lights))?;
+            owner.extend((0..tris.len() as u32).map(|t| (shapes.len() as u32 - 1, t)));
             triangles.extend(tris);
-            let sphere = match s.parameterization {
-                Parameterization::Mesh | Parameterization::CornerUv => None,
-                Parameterization::Sphere { to_world } => Some((to_world.inverse(), to_world)),
-            };
-            let corner_uv = s.parameterization == Parameterization::CornerUv && s.mesh.uvs.is_none();
-            if let Some(a) = &s.interior {
-                check_rgb(&format!("{}: interior absorption", s.name), a.sigma_a, None)?;
-            }
-            let interior = s.interior.filter(|a| !a.is_clear());
-            shapes.push(Shape {
-                material: Material::new(&s.material),
-                mesh: s.mesh,
-                light,
-                interior,
-                sphere,
-                corner_uv,
-            });
         }
+        let world = Geometry::new(triangles, owner);
 
-        let bvh = TriangleBvh::build(&triangles);
-        let bounds = bvh.bounds();
+        let (groups, instances, top) = place_instances(desc.groups, desc.instances, &mut shapes)?;
+        let bounds = world.bvh.bounds().union(top.bounds());
 
         let scene_radius = bounds.bounding_sphere().1;
         for l in desc.lights {
@@ -601,9 +728,10 @@ impl Scene {
             integrator: desc.integrator,
             sampler: desc.sampler,
             shapes,
-            triangles,
-            triangle_owner,
-            bvh,
+            world,
+            groups,
+            instances,
+            top,
             lights,
             light_selection,
             environment,
@@ -611,9 +739,24 @@ impl Scene {
         })
     }
 
-    /// Number of triangles.
+    /// Number of triangles placed in the scene, each instance's counted.
     pub fn triangle_count(&self) -> usize {
-        self.triangles.len()
+        let instanced: usize = self.instances.iter().map(|i| self.groups[i.group as usize].triangles.len()).sum();
+        self.world.triangles.len() + instanced
+    }
+
+    /// Number of instances of shape groups.
+    pub fn instance_count(&self) -> usize {
+        self.instances.len()
+    }
+
+    /// Bytes of heap memory held by the acceleration structures and their triangle data (both
+    /// levels, the instances included).
+    pub fn accel_memory_bytes(&self) -> usize {
+        self.world.memory_bytes()
+            + self.groups.iter().map(Geometry::memory_bytes).sum::<usize>()
+            + self.instances.capacity() * std::mem::size_of::<Instance>()
+            + self.top.memory_bytes()
     }
 
     /// Bounds of all geometry.
@@ -628,28 +771,78 @@ impl Scene {
 
     /// The closest surface along `ray` within `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
-        let (prim, hit) = self.bvh.closest_hit(ray, t_max)?;
-        Some(self.surface_hit(prim, &hit))
+        let mut best = self.world.bvh.closest_hit(ray, t_max).map(|(prim, hit)| (NOT_INSTANCED, prim, hit));
+        if !self.instances.is_empty() {
+            let t_max = best.map_or(t_max, |(_, _, hit)| hit.t);
+            // The top level accepts every hit the closure reports (each is nearer than the
+            // last), so the last one reported is the nearest.
+            self.top.closest_hit(ray, t_max, |i, t_max| {
+                let inst = &self.instances[i as usize];
+                let (prim, hit) = self.groups[inst.group as usize].bvh.closest_hit(&inst.object_ray(ray), t_max)?;
+                best = Some((i, prim, hit));
+                Some(hit.t)
+            });
+        }
+        let (instance, prim, hit) = best?;
+        Some(self.surface_hit(instance, prim, &hit))
     }
 
     /// True when nothing blocks `ray` within `(0, t_max)`.
     pub fn unoccluded(&self, ray: &Ray, t_max: f32) -> bool {
-        !self.bvh.any_hit(ray, t_max)
+        !self.world.bvh.any_hit(ray, t_max)
+            && !self.top.any_hit(ray, t_max, |i, t_max| {
+                let inst = &self.instances[i as usize];
+                self.groups[inst.group as usize].bvh.any_hit(&inst.object_ray(ray), t_max)
+            })
     }
 
-    fn surface_hit(&self, prim: u32, hit: &TriangleHit) -> SurfaceHit {
-        let [p0, p1, p2] = self.triangles[prim as usize];
-        let (shape, tri) = self.triangle_owner[prim as usize];
-        let (b1, b2) = (hit.b1, hit.b2);
+    /// The instance `instance` (or none), and the vertex indices of `shape`'s triangle `tri`
+    /// in the order it is placed in world space: a mirroring instance reverses the winding,
+    /// as [`TriangleMesh::transform`] does for a flattened copy.
+    fn placed_triangle(&self, instance: u32, shape: u32, tri: u32) -> (Option<&Instance>, [u32; 3]) {
+        let mut indices = self.shapes[shape as usize].mesh.indices[tri as usize];
+        let instance = self.instances.get(instance as usize);
+        if instance.is_some_and(|i| i.placement.mirrors()) {
+            indices.swap(1, 2);
+        }
+        (instance, indices)
+    }
+
+    /// The surface at a hit of primitive `prim` of the world's geometry or, for an instance,
+    /// of its group's (`hit` then in object space).
+    fn surface_hit(&self, instance: u32, prim: u32, hit: &TriangleHit) -> SurfaceHit {
+        let geometry = self.instances.get(instance as usize).map_or(&self.world, |i| &self.groups[i.group as usize]);
+        let (shape, tri) = geometry.owner[prim as usize];
+        let (placement, [i0, i1, i2]) = self.placed_triangle(instance, shape, tri);
+        let s = &self.shapes[shape as usize];
+        let mesh = &s.mesh;
+        let mut corners = geometry.triangles[prim as usize];
+        let (mut b1, mut b2) = (hit.b1, hit.b2);
+        let mut normals = mesh.normals.as_ref().map(|ns| [ns[i0 as usize], ns[i1 as usize], ns[i2 as usize]]);
+        let placed_sphere;
+        let mut sphere = s.sphere.as_ref();
+        let object_corners = corners;
+        if let Some(inst) = placement {
+            let m = &inst.placement;
+            if m.mirrors() {
+                corners.swap(1, 2);
+                (b1, b2) = (b2, b1);
+            }
+            corners = corners.map(|p| m.point(p));
+            normals = normals.map(|ns| ns.map(|n| m.normal(n)));
+            if let Some((_, to_world)) = sphere {
+                let to_world = *m.to_world() * *to_world;
+                placed_sphere = (to_world.inverse(), to_world);
+                sphere = Some(&placed_sphere);
+            }
+        }
+        let [p0, p1, p2] = corners;
         let b0 = 1.0 - b1 - b2;
         let p = b0 * p0 + b1 * p1 + b2 * p2;
         let n_geometric = (p1 - p0).cross(p2 - p0).normalize();
-        let mesh = &self.shapes[shape as usize].mesh;
-        let n_shading = match &mesh.normals {
-            Some(ns) => {
-                let [i0, i1, i2] = mesh.indices[tri as usize];
-                let n = b0 * ns[i0 as usize] + b1 * ns[i1 as usize] + b2 * ns[i2 as usize];
-                let n = n.normalize_or_zero();
+        let n_shading = match normals {
+            Some([n0, n1, n2]) => {
+                let n = (b0 * n0 + b1 * n1 + b2 * n2).normalize_or_zero();
                 if n == Vec3::ZERO {
                     n_geometric
                 } else {
@@ -661,29 +854,31 @@ impl Scene {
         // Texture coordinates: the mesh's; without them pbrt's corner uvs, or Mitsuba's
         // fallback, the barycentrics (b1, b2).
         let tri_uvs = match &mesh.uvs {
-            Some(uvs) => {
-                let [i0, i1, i2] = mesh.indices[tri as usize];
-                Some([uvs[i0 as usize], uvs[i1 as usize], uvs[i2 as usize]])
-            }
-            None => self.shapes[shape as usize].corner_uv.then_some(CORNER_UVS),
+            Some(uvs) => Some([uvs[i0 as usize], uvs[i1 as usize], uvs[i2 as usize]]),
+            None => s.corner_uv.then_some(CORNER_UVS),
         };
         let uv = tri_uvs.map_or(Vec2::new(b1, b2), |[uv0, uv1, uv2]| b0 * uv0 + b1 * uv1 + b2 * uv2);
         let (mut dpdu, mut dpdv) = triangle_tangents(p0, p1, p2, tri_uvs);
         let (mut uv, mut n_shading) = (uv, n_shading);
-        if let Some((to_object, to_world)) = &self.shapes[shape as usize].sphere {
+        if let Some((to_object, to_world)) = sphere {
             (uv, dpdu, dpdv, n_shading) = sphere_parameterization(p, to_object, to_world, n_shading);
+        }
+        let mut p_error = triangle_position_error(p0, p1, p2, b0, b1, b2);
+        if let Some(inst) = placement {
+            p_error += inst.placement_error(&object_corners, p, p_error);
         }
         SurfaceHit {
             p,
             uv,
             dpdu,
             dpdv,
-            p_error: triangle_position_error(p0, p1, p2, b0, b1, b2),
+            p_error,
             n_geometric,
             n_shading,
             t: hit.t,
             shape,
-            triangle: prim,
+            triangle: tri,
+            instance,
             barycentrics: Vec2::new(b1, b2),
         }
     }
@@ -696,8 +891,9 @@ impl Scene {
     /// Where textures are evaluated for a hit.
     pub fn texture_context(&self, hit: &SurfaceHit) -> TextureContext {
         let mesh = &self.shapes[hit.shape as usize].mesh;
-        let tri = self.triangle_owner[hit.triangle as usize].1 as usize;
-        let [i0, i1, i2] = mesh.indices[tri].map(|i| i as usize);
+        let tri = hit.triangle as usize;
+        let (placement, indices) = self.placed_triangle(hit.instance, hit.shape, hit.triangle);
+        let [i0, i1, i2] = indices.map(|i| i as usize);
         let b = hit.barycentrics;
         let vertex_color =
             mesh.vertex_colors.as_ref().map(|cs| cs[i0] * (1.0 - b.x - b.y) + cs[i1] * b.x + cs[i2] * b.y);
@@ -706,7 +902,10 @@ impl Scene {
             mesh.uvs1.as_ref().map_or(Vec2::ZERO, |uvs| (1.0 - b.x - b.y) * uvs[i0] + b.x * uvs[i1] + b.y * uvs[i2]);
         // The handedness is the interpolated w's sign (MikkTSpace splits vertices where it
         // changes, so it is constant over a triangle in practice).
-        let tangent = mesh.tangents.as_ref().map(|ts| (1.0 - b.x - b.y) * ts[i0] + b.x * ts[i1] + b.y * ts[i2]);
+        let tangent = mesh.tangents.as_ref().map(|ts| {
+            let [t0, t1, t2] = [ts[i0], ts[i1], ts[i2]].map(|t| placement.map_or(t, |inst| inst.placement.tangent(t)));
+            (1.0 - b.x - b.y) * t0 + b.x * t1 + b.y * t2
+        });
         TextureContext {
             uv: hit.uv,
             uv1,
@@ -725,9 +924,10 @@ impl Scene {
     /// leaves to its front, and `current` at shapes without an interior (see
     /// [`crate::medium`]).
     pub fn medium_after(&self, hit: &SurfaceHit, w: Vec3, current: MediumStack) -> MediumStack {
+        let boundary = Boundary::from(hit.instance) << 32 | Boundary::from(hit.shape);
         match self.shapes[hit.shape as usize].interior {
-            Some(interior) if w.dot(hit.n_geometric) < 0.0 => current.enter(hit.shape, interior),
-            Some(_) => current.leave(hit.shape),
+            Some(interior) if w.dot(hit.n_geometric) < 0.0 => current.enter(boundary, interior),
+            Some(_) => current.leave(boundary),
             None => current,
         }
     }
@@ -777,7 +977,6 @@ mod tests {
             material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
             emission: Some(Texture::Constant(radiance)),
             two_sided_emission: false,
-            instance: None,
             interior: None,
         }
     }
