@@ -4,12 +4,14 @@ same Mitsuba XML scene, in one run, printing samples per second and ratios.
 
     python3 scripts/bench_vs_mitsuba.py [--scene ../shared/references/cornell/scene.xml]
         [--spp 64] [--res 512] [--max-depth 16] [--threads 2] [--repeat 3]
-        [--peers-python ../peers/venv/bin/python]
+        [--peers-python ../peers/venv/bin/python] [--flattened]
 
 Mitsuba comes from `../shared/tools/setup_peers.sh VENV` (the peers' venv python is passed with
 --peers-python). Each renderer runs --repeat times, alternating, and the best run counts.
 The scene's max_depth is set through a temporary copy with the <default> values substituted,
-so both renderers read the identical file.
+so both renderers read the identical file. With --flattened, lightpath also runs with
+--flatten-instances (each instance copied into world space under one BVH), and the summary
+gives both lightpath runs' BVH build time and acceleration memory.
 """
 import argparse
 import json
@@ -37,6 +39,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--peers-python", default=os.path.join(ROOT, "..", "peers", "venv", "bin", "python"))
+    ap.add_argument("--flattened", action="store_true", help="also run lightpath with --flatten-instances")
     a = ap.parse_args()
 
     subprocess.run(["cargo", "build", "--release", "-q"], check=True, cwd=ROOT)
@@ -49,15 +52,24 @@ def main():
     os.write(fd, text.encode())
     os.close(fd)
     env = dict(os.environ, DRJIT_LIBLLVM_PATH="/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1")
-    results = {"lightpath": [], "mitsuba scalar_rgb": [], "mitsuba llvm_ad_rgb": []}
+    lightpath_runs = {"lightpath": []}
+    if a.flattened:
+        lightpath_runs["lightpath flattened"] = ["--flatten-instances"]
+    results = {k: [] for k in lightpath_runs}
+    results.update({"mitsuba scalar_rgb": [], "mitsuba llvm_ad_rgb": []})
+    accel = {}
     try:
         with tempfile.TemporaryDirectory() as tmp:
             for _ in range(a.repeat):
                 stats = os.path.join(tmp, "stats.json")
-                subprocess.run([exe, "render", scene, "--spp", str(a.spp), "--width", str(a.res), "--height", str(a.res),
-                                "--threads", str(a.threads), "--out", os.path.join(tmp, "lp.exr"), "--stats-json", stats,
-                                "--quiet"], check=True)
-                results["lightpath"].append(json.load(open(stats))["samples_per_second"])
+                for name, extra in lightpath_runs.items():
+                    subprocess.run([exe, "render", scene, "--spp", str(a.spp), "--width", str(a.res), "--height",
+                                    str(a.res), "--threads", str(a.threads), "--out", os.path.join(tmp, "lp.exr"),
+                                    "--stats-json", stats, "--quiet"] + extra, check=True)
+                    st = json.load(open(stats))
+                    results[name].append(st["samples_per_second"])
+                    build = min(st["build_seconds"], accel.get(name, (1e30, 0))[0])
+                    accel[name] = (build, st["accel_memory_bytes"])
                 for variant in ["scalar_rgb", "llvm_ad_rgb"]:
                     out = run_json([a.peers_python, os.path.join(TOOLS, "mitsuba_render.py"), scene, "--out",
                                     os.path.join(tmp, "m.exr"), "--variant", variant, "--spp", str(a.spp), "--resx",
@@ -71,7 +83,9 @@ def main():
           f"max_depth {a.max_depth}, {a.threads} threads, best of {a.repeat}")
     for k, v in best.items():
         print(f"  {k:22s} {v / 1e6:8.3f} Msamples/s   lightpath / this = {best['lightpath'] / v:6.2f}x")
-    json.dump({"best_samples_per_second": best, "runs": results}, sys.stdout)
+    for k, (build, memory) in accel.items():
+        print(f"  {k:22s} BVH build {build:7.3f} s, {memory / 2**20:9.1f} MiB")
+    json.dump({"best_samples_per_second": best, "runs": results, "accel": accel}, sys.stdout)
     print()
 
 
