@@ -74,7 +74,8 @@ def main():
                     out = run_json([a.peers_python, os.path.join(TOOLS, "mitsuba_render.py"), scene, "--out",
                                     os.path.join(tmp, "m.exr"), "--variant", variant, "--spp", str(a.spp), "--resx",
                                     str(a.res), "--resy", str(a.res), "--threads", str(a.threads)], env=env)
-                    line = [l for l in out.stdout.splitlines() if l.startswith("{")][-1]
+                    # The JSON line can follow a warning's colour codes on the same line.
+                    line = [l[l.index('{"'):] for l in out.stdout.splitlines() if '{"' in l][-1]
                     results["mitsuba " + variant].append(json.loads(line)["samples_per_second"])
     finally:
         os.remove(scene)

@@ -41,12 +41,15 @@ def main():
     eye = (0.0, 0.55 * extent, -0.85 * extent)
     xml = f"""<scene version="3.0.0">
     <!-- {a.count} instances of {os.path.basename(a.mesh)}; written by scripts/make_instanced_scene.py -->
+    <default name="spp" value="16"/>
+    <default name="resx" value="256"/>
+    <default name="resy" value="256"/>
     <integrator type="path"><integer name="max_depth" value="8"/></integrator>
     <sensor type="perspective">
         <float name="fov" value="45"/>
         <transform name="to_world"><lookat origin="{eye[0]}, {eye[1]:.3f}, {eye[2]:.3f}" target="0, 0, 0" up="0, 1, 0"/></transform>
-        <sampler type="independent"><integer name="sample_count" value="16"/></sampler>
-        <film type="hdrfilm"><integer name="width" value="256"/><integer name="height" value="256"/>
+        <sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="$resx"/><integer name="height" value="$resy"/>
             <rfilter type="box"/></film>
     </sensor>
     <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
