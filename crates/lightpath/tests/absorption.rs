@@ -131,3 +131,30 @@ fn interiors_nest() {
     let expect = glass.transmittance(2.0) * liquid.transmittance(2.0);
     assert_close(li(&Scene::new(desc).unwrap(), ray), expect);
 }
+
+/// Two instances of one absorbing cube that overlap along the ray: each instance's copy
+/// bounds its own interior, so leaving the first cube while inside the second keeps the path
+/// in the second's medium. The sky arrives through 1.5 of the first cube alone, 0.5 of both
+/// (one medium counts: the innermost) and 1.5 of the second alone, T(3.5), as through the
+/// flattened copies. Were the instances one boundary, leaving the first would leave both and
+/// the last 1.5 would be taken as vacuum: T(2).
+#[test]
+fn each_instance_bounds_its_own_interior() {
+    use lightpath::scene::{InstanceDesc, ShapeGroupDesc};
+    let medium = Absorber { sigma_a: Rgb::new(0.3, 0.1, 0.6) };
+    let mut desc = cornell_box();
+    desc.lights = vec![LightDesc::Constant { radiance: Rgb::WHITE }];
+    desc.shapes = Vec::new();
+    let cube = cuboid(Vec3::splat(-1.0), Vec3::splat(1.0));
+    desc.groups =
+        vec![ShapeGroupDesc { name: "cube".into(), shapes: vec![shape("cube", cube, index_matched(), Some(medium))] }];
+    let at = |z: f32| glam::Mat4::from_translation(Vec3::new(0.0, 0.0, z));
+    desc.instances = vec![
+        InstanceDesc { name: "first".into(), group: 0, to_world: at(0.0) },
+        InstanceDesc { name: "second".into(), group: 0, to_world: at(-1.5) },
+    ];
+    let ray = Ray::new(Vec3::new(0.2, 0.1, 5.0), Vec3::new(0.0, 0.0, -1.0));
+    let expect = medium.transmittance(3.5);
+    assert_close(li(&Scene::new(desc.clone()).unwrap(), ray), expect);
+    assert_close(li(&Scene::new(desc.flattened()).unwrap(), ray), expect);
+}
