@@ -41,7 +41,8 @@
 //! Instancing: shapes between `ObjectBegin` and `ObjectEnd` are stored, with the transform
 //! current at each, as a shape group; an `ObjectInstance` places the group, its own transform
 //! applied on top (pbrt's `renderFromInstance`), so the object's geometry is stored once
-//! however many instances place it (a two-level BVH). Instances are resolved
+//! however many instances place it (a two-level BVH); an instance whose transform is not
+//! invertible is skipped with a warning. Instances are resolved
 //! at the end of the file, so an object may be used before its definition. Area lights in an
 //! object definition are ignored with a warning, as pbrt-v4 does.
 //!
@@ -745,7 +746,13 @@ impl Loader {
                     groups.len() as u32 - 1
                 }
             };
-            instances.push(InstanceDesc { name: use_.loc.to_string(), group, to_world: use_.to_world.as_mat4() });
+            let to_world = use_.to_world.as_mat4();
+            if !(to_world.determinant().is_normal() && to_world.inverse().is_finite()) {
+                // A flattened copy would be degenerate, and so invisible.
+                self.warnings.push(format!("{}: the instance's transform is not invertible; it is skipped", use_.loc));
+                continue;
+            }
+            instances.push(InstanceDesc { name: use_.loc.to_string(), group, to_world });
         }
         Ok((groups, instances))
     }

@@ -95,6 +95,12 @@ fn instancing_errors_and_area_lights_in_objects() {
     assert!(d.shapes[0].emission.is_none(), "pbrt-v4 ignores area lights in object definitions");
     assert!(warnings.iter().any(|w| w.contains("scene.pbrt:4:9") && w.contains("instancing")), "{warnings:?}");
 
+    let text =
+        format!("WorldBegin\nObjectBegin \"tri\"\n  {TRIANGLE}\nObjectEnd\nScale 0 1 1\nObjectInstance \"tri\"\n");
+    let (d, warnings) = load("singular-instance", &text);
+    assert!(d.instances.is_empty(), "{:?}", d.instances);
+    assert!(warnings.iter().any(|w| w.contains("scene.pbrt:6") && w.contains("not invertible")), "{warnings:?}");
+
     let e = fail("undefined", "WorldBegin\nObjectInstance \"nothing\"\n");
     assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("scene.pbrt:2:16"), "{e}");
     assert!(e.to_string().contains("nothing"), "{e}");
