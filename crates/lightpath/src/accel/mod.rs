@@ -140,6 +140,25 @@ impl Bvh {
         found
     }
 
+    /// The tree with each leaf's child reference carrying `label(leaf)` (which must be below
+    /// `2³¹ − 1`) instead of its index, and without its leaf and primitive-index arrays:
+    /// [`Bvh::traverse`] then reports the labels, so a caller that keeps its own per-leaf data
+    /// can encode where it lies in the reference and skip the indirection through `leaves`
+    /// (a dependent load per leaf visit, a cache miss for incoherent rays on a large tree).
+    /// [`Bvh::closest_hit`], [`Bvh::any_hit`] and [`Bvh::leaf_prims`] no longer apply.
+    pub(crate) fn relabel_leaves(mut self, label: impl Fn(u32) -> u32) -> Bvh {
+        for node in &mut self.nodes {
+            for child in node.children.iter_mut().filter(|c| **c & LEAF != 0 && **c != node::NO_CHILD) {
+                let l = label(*child & !LEAF);
+                assert!(l < !LEAF, "leaf label {l} out of range");
+                *child = LEAF | l;
+            }
+        }
+        self.leaves = Vec::new();
+        self.prim_indices = Vec::new();
+        self
+    }
+
     /// Number of leaves.
     pub(crate) fn leaf_count(&self) -> usize {
         self.leaves.len()
@@ -491,6 +510,36 @@ mod tests {
         assert_eq!(a.leaves, b.leaves);
         assert_eq!(a.prim_indices, b.prim_indices);
         check_invariants(&a, &boxes);
+    }
+
+    /// A relabelled tree reports each leaf's label where the original reports its index, in
+    /// the same order, and drops the leaf arrays.
+    #[test]
+    fn relabelled_leaves_are_reported_by_label() {
+        let boxes = random_boxes(5_000, 6);
+        let bvh = Bvh::build(&boxes);
+        let label = |leaf: u32| 3 * leaf + 1;
+        let relabelled = bvh.clone().relabel_leaves(label);
+        assert!(relabelled.leaves.is_empty() && relabelled.prim_indices.is_empty());
+        let mut rng = crate::sampler::Pcg32::new(8, 2);
+        let mut visited = 0;
+        for _ in 0..200 {
+            let o = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 120.0 - 10.0;
+            let d = Vec3::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5, rng.next_f32() - 0.5).normalize();
+            let ray = Ray::new(o, d);
+            let visits = |tree: &Bvh| {
+                let mut seen = Vec::new();
+                tree.traverse(&ray, f32::INFINITY, |leaf| {
+                    seen.push(leaf);
+                    (false, f32::INFINITY)
+                });
+                seen
+            };
+            let (original, labels) = (visits(&bvh), visits(&relabelled));
+            assert_eq!(labels, original.iter().map(|&l| label(l)).collect::<Vec<_>>());
+            visited += original.len();
+        }
+        assert!(visited > 200, "{visited} leaf visits");
     }
 
     /// A traversal started from a leaf test of another (which holds the thread's stack) gets

@@ -15,9 +15,11 @@ pub struct TriangleBvh {
     groups: Vec<Triangle4>,
     /// Per group, the input index of the triangle in each lane.
     group_prims: Vec<[u32; 4]>,
-    /// Per leaf of `bvh`: its first group and number of groups.
-    leaf_groups: Vec<(u32, u32)>,
 }
+
+/// Groups per leaf are at most 4 (16 triangles), so a leaf's reference in the tree holds its
+/// first group shifted by this and its group count less one in the bits below.
+const GROUP_COUNT_BITS: u32 = 2;
 
 impl TriangleBvh {
     /// Builds the BVH over `triangles`; triangle `i` is reported as primitive `i`. Degenerate
@@ -28,11 +30,13 @@ impl TriangleBvh {
             .map(|&[a, b, c]| if is_degenerate(a, b, c) { Aabb::EMPTY } else { Aabb::from_points(&[a, b, c]) })
             .collect();
         let bvh = Bvh::build(&bounds);
-        let leaf_groups: Vec<(u32, u32)> = (0..bvh.leaf_count())
+        let leaf_groups: Vec<u32> = (0..bvh.leaf_count())
             .scan(0, |first, leaf| {
                 let n = bvh.leaf_prims(leaf).len().div_ceil(4) as u32;
+                assert!((1..=1 << GROUP_COUNT_BITS).contains(&n), "a leaf of {n} groups");
+                assert!(*first < 1 << (31 - GROUP_COUNT_BITS), "more than 2³¹ triangles");
                 *first += n;
-                Some((*first - n, n))
+                Some((*first - n) << GROUP_COUNT_BITS | (n - 1))
             })
             .collect();
         let (groups, group_prims) = (0..bvh.leaf_count())
@@ -48,7 +52,9 @@ impl TriangleBvh {
                 (Triangle4::new(&tris[..chunk.len()]), ids)
             })
             .unzip();
-        TriangleBvh { bvh, groups, group_prims, leaf_groups }
+        // Each leaf's reference in the tree names its groups directly.
+        let bvh = bvh.relabel_leaves(|leaf| leaf_groups[leaf as usize]);
+        TriangleBvh { bvh, groups, group_prims }
     }
 
     /// The closest triangle hit along `ray` with `t` in `(0, t_max)`: (triangle index, hit).
@@ -79,9 +85,10 @@ impl TriangleBvh {
         found
     }
 
-    fn groups_of(&self, leaf: u32) -> std::ops::Range<usize> {
-        let (first, n) = self.leaf_groups[leaf as usize];
-        first as usize..(first + n) as usize
+    /// The groups of a leaf, from its label in the tree.
+    fn groups_of(&self, label: u32) -> std::ops::Range<usize> {
+        let first = (label >> GROUP_COUNT_BITS) as usize;
+        first..first + (label & ((1 << GROUP_COUNT_BITS) - 1)) as usize + 1
     }
 
     /// Bounds of all triangles that can be hit.
@@ -94,6 +101,5 @@ impl TriangleBvh {
         self.bvh.memory_bytes()
             + self.groups.capacity() * std::mem::size_of::<Triangle4>()
             + self.group_prims.capacity() * std::mem::size_of::<[u32; 4]>()
-            + self.leaf_groups.capacity() * std::mem::size_of::<(u32, u32)>()
     }
 }
