@@ -14,11 +14,26 @@ use glam::Vec3A;
 
 /// Centroid bins per axis.
 const NUM_BINS: usize = 32;
-/// Leaves test their primitives in SIMD blocks of this many (`TriangleBvh`'s `Triangle4`).
-const BLOCK: usize = 4;
-/// Nodes with at most this many primitives (one block) are always leaves.
-const MIN_LEAF: usize = BLOCK;
-/// Nodes with more primitives than this are always split.
+/// How primitives are grouped into leaves.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LeafPolicy {
+    /// Leaves test their primitives in blocks of this many, and nodes with at most one block
+    /// are always leaves.
+    block: usize,
+    /// Nodes with more primitives than this are always split.
+    max: usize,
+}
+
+impl LeafPolicy {
+    /// Triangles: tested in SIMD blocks of four (`TriangleBvh`'s `Triangle4`), up to 16 to
+    /// a leaf where the SAH finds that cheaper than splitting.
+    pub const TRIANGLES: LeafPolicy = LeafPolicy { block: 4, max: MAX_LEAF };
+    /// One primitive per leaf, for primitives far costlier to test than a box (instances,
+    /// each a traversal of its own BVH): the nodes' box tests cull and order every one.
+    pub const SINGLE: LeafPolicy = LeafPolicy { block: 1, max: 1 };
+}
+
+/// The largest leaf any policy makes.
 const MAX_LEAF: usize = 16;
 /// Below this depth only median splits are made, which halve the primitive count, so a tree
 /// over at most 2³² primitives is at most `MAX_SAH_DEPTH + 30` levels deep however skewed
@@ -173,7 +188,7 @@ struct Split {
 /// reordered primitive indices, the depth in wide levels and the bounds of everything.
 /// Primitives with empty or non-finite boxes are left out: they cannot be hit, and their
 /// boxes would poison the cost function with NaN or infinities.
-pub(crate) fn build(prim_bounds: &[Aabb]) -> Built {
+pub(crate) fn build(prim_bounds: &[Aabb], policy: LeafPolicy) -> Built {
     assert!(prim_bounds.len() <= u32::MAX as usize, "too many primitives for a u32 index");
     // Sized up front: one allocation, not a series of doublings and copies.
     let mut prims = Vec::with_capacity(prim_bounds.len());
@@ -198,7 +213,7 @@ pub(crate) fn build(prim_bounds: &[Aabb]) -> Built {
             bounds: Aabb::EMPTY,
         };
     }
-    let root = build_node(&mut prims, 0, 0);
+    let root = build_node(&mut prims, 0, 0, policy);
     let bounds = root.bounds();
     let (mut nodes, mut leaves) = (Vec::new(), Vec::new());
     let depth = collapse(root, &mut nodes, &mut leaves);
@@ -231,28 +246,28 @@ fn half_area3a(b: &Box3A) -> f64 {
     half_area(&b.aabb())
 }
 
-/// The intersection cost of `n` primitives: they are tested a block at a time, so the SAH
-/// counts blocks, not primitives (Embree's SAH block size; Wald et al. 2014). Splitting five
-/// primitives into 4 + 1 costs as much as keeping them together, two blocks either way.
-fn blocks(n: usize) -> f64 {
-    n.div_ceil(BLOCK) as f64
+/// The intersection cost of `n` primitives tested `block` at a time: the SAH counts blocks,
+/// not primitives (Embree's SAH block size; Wald et al. 2014). Splitting five primitives
+/// into 4 + 1 costs as much as keeping them together, two blocks of four either way.
+fn blocks(n: usize, block: usize) -> f64 {
+    n.div_ceil(block) as f64
 }
 
-fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
+fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPolicy) -> BuildNode {
     let (bounds, centroids) =
         prims.iter().fold((Box3A::EMPTY, Box3A::EMPTY), |(b, c), p| (b.union(p.bounds), c.grow(p.half_centroid)));
     let n = prims.len();
-    if n <= MIN_LEAF {
+    if n <= policy.block {
         return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
     }
     let map = BinMapping::new(&centroids, n);
-    let split = if depth < MAX_SAH_DEPTH { best_sah_split(prims, &bounds, &map) } else { None };
+    let split = if depth < MAX_SAH_DEPTH { best_sah_split(prims, &bounds, &map, policy.block) } else { None };
 
     let mid = match split {
         Some(s) => {
             // Costs are in units of "half area × primitive intersections"; dividing by the
             // parent's area would only rescale both sides (and fails for zero-area parents).
-            if n <= MAX_LEAF && blocks(n) * half_area3a(&bounds) <= s.cost {
+            if n <= policy.max && blocks(n, policy.block) * half_area3a(&bounds) <= s.cost {
                 return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
             }
             partition(prims, |p| map.bin(p.half_centroid, s.axis) <= s.bin)
@@ -260,7 +275,7 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
         None => {
             // All centroids coincide (or binning cannot separate them): splitting cannot
             // reduce the work per ray, so make a leaf if it is small enough.
-            if n <= MAX_LEAF && depth < MAX_SAH_DEPTH {
+            if n <= policy.max && depth < MAX_SAH_DEPTH {
                 return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
             }
             // Otherwise split at the median, which bounds leaf size and depth. The total order
@@ -278,25 +293,30 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize) -> BuildNode {
     let (left, right) = prims.split_at_mut(mid);
     let right_first = first + mid as u32;
     let children = if n > PARALLEL_THRESHOLD {
-        rayon::join(|| build_node(left, first, depth + 1), || build_node(right, right_first, depth + 1))
+        rayon::join(|| build_node(left, first, depth + 1, policy), || build_node(right, right_first, depth + 1, policy))
     } else {
-        (build_node(left, first, depth + 1), build_node(right, right_first, depth + 1))
+        (build_node(left, first, depth + 1, policy), build_node(right, right_first, depth + 1, policy))
     };
     BuildNode::Interior { bounds: bounds.aabb(), children: Box::new(children) }
 }
 
 /// The cheapest SAH split over all bin boundaries of all three axes, or `None` when no
 /// boundary has primitives on both sides (all centroids in one bin on every axis).
-fn best_sah_split(prims: &[BuildPrim], bounds: &Box3A, map: &BinMapping) -> Option<Split> {
+fn best_sah_split(prims: &[BuildPrim], bounds: &Box3A, map: &BinMapping, block: usize) -> Option<Split> {
     match map.count {
-        0..=8 => sah_split_with::<8>(prims, bounds, map),
-        9..=16 => sah_split_with::<16>(prims, bounds, map),
-        _ => sah_split_with::<NUM_BINS>(prims, bounds, map),
+        0..=8 => sah_split_with::<8>(prims, bounds, map, block),
+        9..=16 => sah_split_with::<16>(prims, bounds, map, block),
+        _ => sah_split_with::<NUM_BINS>(prims, bounds, map, block),
     }
 }
 
 /// [`best_sah_split`] with room for `N >= map.count` bins.
-fn sah_split_with<const N: usize>(prims: &[BuildPrim], bounds: &Box3A, map: &BinMapping) -> Option<Split> {
+fn sah_split_with<const N: usize>(
+    prims: &[BuildPrim],
+    bounds: &Box3A,
+    map: &BinMapping,
+    block: usize,
+) -> Option<Split> {
     let parent_area = half_area3a(bounds);
     let bins = Bins::<N>::of(prims, map);
     let nb = map.count;
@@ -322,8 +342,9 @@ fn sah_split_with<const N: usize>(prims: &[BuildPrim], bounds: &Box3A, map: &Bin
             if count == 0 || rc == 0 {
                 continue;
             }
-            let cost =
-                TRAVERSAL_COST * parent_area + half_area3a(&acc) * blocks(count) + right_area[i + 1] * blocks(rc);
+            let cost = TRAVERSAL_COST * parent_area
+                + half_area3a(&acc) * blocks(count, block)
+                + right_area[i + 1] * blocks(rc, block);
             // Strict comparison: ties keep the earlier (axis, bin), deterministically.
             let better = match best {
                 Some(b) => cost < b.cost,

@@ -96,7 +96,18 @@ impl Bvh {
     /// out (they are never reported). The tree is deterministic: it does not depend on the
     /// number of threads used to build it.
     pub fn build(prim_bounds: &[Aabb]) -> Bvh {
-        let b = build::build(prim_bounds);
+        Bvh::build_with(prim_bounds, build::LeafPolicy::TRIANGLES)
+    }
+
+    /// [`Bvh::build`] with one primitive per leaf, for primitives whose test costs far more
+    /// than a box test (the instances of a two-level BVH, each a traversal of its own): the
+    /// nodes' SIMD box tests then cull each one, nearest first.
+    pub fn build_one_per_leaf(prim_bounds: &[Aabb]) -> Bvh {
+        Bvh::build_with(prim_bounds, build::LeafPolicy::SINGLE)
+    }
+
+    fn build_with(prim_bounds: &[Aabb], policy: build::LeafPolicy) -> Bvh {
+        let b = build::build(prim_bounds, policy);
         assert!(b.depth <= build::MAX_DEPTH, "BVH depth {} exceeds the traversal stack", b.depth);
         Bvh { nodes: b.nodes, leaves: b.leaves, prim_indices: b.prim_indices, depth: b.depth, bounds: b.bounds }
     }
@@ -415,6 +426,18 @@ mod tests {
             assert_eq!(bvh.prim_count(), n);
             check_invariants(&bvh, &boxes);
             assert!(bvh.memory_bytes() >= bvh.node_count() * 128 + n * 4);
+        }
+    }
+
+    /// One primitive per leaf, however the boxes lie (random, or all identical, where only
+    /// median splits separate them), with the tree's invariants.
+    #[test]
+    fn one_primitive_per_leaf() {
+        for boxes in [random_boxes(3000, 12), vec![Aabb::new(Vec3::ZERO, Vec3::ONE); 500]] {
+            let bvh = Bvh::build_one_per_leaf(&boxes);
+            check_invariants(&bvh, &boxes);
+            assert_eq!(bvh.leaf_count(), boxes.len());
+            assert!((0..bvh.leaf_count()).all(|l| bvh.leaf_prims(l).len() == 1));
         }
     }
 

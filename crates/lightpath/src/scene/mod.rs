@@ -584,7 +584,7 @@ fn place_instances(
             Aabb::from_points(&corners)
         })
         .collect();
-    Ok((geometry, instances, Bvh::build(&bounds)))
+    Ok((geometry, instances, Bvh::build_one_per_leaf(&bounds)))
 }
 
 impl Scene {
