@@ -137,8 +137,8 @@ pub struct SceneArgs {
     pub env_scale: f32,
 
     /// Copy each instance's shapes into world space under one BVH, instead of storing each
-    /// instanced group once under a two-level BVH: traces somewhat faster, costs memory per
-    /// copy.
+    /// instanced group once under a two-level BVH: memory per copy, and faster only while the
+    /// copies fit in the caches.
     #[arg(long)]
     pub flatten_instances: bool,
 }
