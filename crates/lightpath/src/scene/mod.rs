@@ -122,6 +122,11 @@ impl Geometry {
     }
 }
 
+/// |M|·v: the linear part of `m`, its entries' magnitudes, applied to `v`.
+fn abs_linear(m: &Mat4, v: Vec3) -> Vec3 {
+    m.x_axis.truncate().abs() * v.x + m.y_axis.truncate().abs() * v.y + m.z_axis.truncate().abs() * v.z
+}
+
 /// A group placed in the world. Rays are moved into the group's object space to traverse its
 /// BVH (`t` is unchanged, the direction being transformed without normalising); the hit
 /// triangle is then placed in world space and shaded as its flattened copy would be.
@@ -144,14 +149,17 @@ impl Instance {
     /// for M⁻¹, carried into world space by |M|). Offsetting spawned rays by both keeps them
     /// off the surface the object-space test sees.
     fn placement_error(&self, corners: &[Vec3; 3], p: Vec3, p_error: Vec3) -> Vec3 {
-        fn abs_linear(m: &Mat4, v: Vec3) -> Vec3 {
-            m.x_axis.truncate().abs() * v.x + m.y_axis.truncate().abs() * v.y + m.z_axis.truncate().abs() * v.z
-        }
-        let (to_world, to_object) = (self.placement.to_world(), self.placement.to_object());
+        let to_object = self.placement.to_object();
         let extent = corners[0].abs().max(corners[1].abs()).max(corners[2].abs());
-        let placing = abs_linear(to_world, extent) + to_world.w_axis.truncate().abs();
-        let returning = abs_linear(&to_object, p.abs() + p_error) + to_object.w_axis.truncate().abs();
-        gamma(3) * (placing + abs_linear(to_world, returning))
+        let returning = gamma(3) * (abs_linear(&to_object, p.abs() + p_error) + to_object.w_axis.truncate().abs());
+        self.placing_error(extent) + abs_linear(self.placement.to_world(), returning)
+    }
+
+    /// The rounding bound of placing an object-space point of magnitude at most `extent` (per
+    /// axis) in world space: γ₃(|M|·extent + |t|).
+    fn placing_error(&self, extent: Vec3) -> Vec3 {
+        let to_world = self.placement.to_world();
+        gamma(3) * (abs_linear(to_world, extent) + to_world.w_axis.truncate().abs())
     }
 }
 
@@ -544,7 +552,7 @@ fn place_instances(
         .map(|inst| {
             let invalid = |message: String| SceneError::InvalidParameter { what: inst.name.clone(), message };
             let Some(used) = placed.get_mut(inst.group as usize) else {
-                return Err(invalid(format!("instance of group {} of {}", inst.group, groups.len())));
+                return Err(invalid(format!("names group {}, but the scene has {}", inst.group, groups.len())));
             };
             *used = true;
             let det = inst.to_world.determinant();
@@ -573,15 +581,15 @@ fn place_instances(
             if b.is_empty() {
                 return Aabb::EMPTY;
             }
-            let corners: [Vec3; 8] = std::array::from_fn(|i| {
+            let object_corners: [Vec3; 8] = std::array::from_fn(|i| {
                 let pick = |bit: usize, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
-                inst.placement.point(Vec3::new(
-                    pick(1, b.min.x, b.max.x),
-                    pick(2, b.min.y, b.max.y),
-                    pick(4, b.min.z, b.max.z),
-                ))
+                Vec3::new(pick(1, b.min.x, b.max.x), pick(2, b.min.y, b.max.y), pick(4, b.min.z, b.max.z))
             });
-            Aabb::from_points(&corners)
+            let world = Aabb::from_points(&object_corners.map(|p| inst.placement.point(p)));
+            // Widened by the rounding of placing the corners, so the box holds every point the
+            // object-space test can hit.
+            let pad = inst.placing_error(b.min.abs().max(b.max.abs()));
+            Aabb::new(world.min - pad, world.max + pad)
         })
         .collect();
     Ok((geometry, instances, Bvh::build_one_per_leaf(&bounds)))
