@@ -56,6 +56,7 @@
 
 use crate::error::{LoadError, Location, Result};
 use glam::{DMat4, DVec3, Mat4, Vec3};
+use lightpath::geometry::Placement;
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, InstanceDesc, IntegratorDesc, LightDesc, Projection,
@@ -747,7 +748,7 @@ impl Loader {
                 }
             };
             let to_world = use_.to_world.as_mat4();
-            if !(to_world.determinant().is_normal() && to_world.inverse().is_finite()) {
+            if !Placement::is_invertible(&to_world) {
                 // A flattened copy would be degenerate, and so invisible.
                 self.warnings.push(format!("{}: the instance's transform is not invertible; it is skipped", use_.loc));
                 continue;

@@ -85,7 +85,7 @@ mod tangents;
 use crate::error::{ErrorKind, LoadError, Location, Result};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use lightpath::color::Rgb;
-use lightpath::geometry::TriangleMesh;
+use lightpath::geometry::{Placement, TriangleMesh};
 use lightpath::light::SpotFalloff;
 use lightpath::math::{look_at, Aabb};
 use lightpath::scene::{
@@ -332,8 +332,7 @@ impl Loader<'_> {
         shared: bool,
         out: &mut Geometry,
     ) -> Result<()> {
-        let invertible = world.determinant().is_normal() && world.inverse().is_finite();
-        if !(shared && invertible) {
+        if !(shared && Placement::is_invertible(world)) {
             for s in self.object_shapes(mesh, node)? {
                 out.shapes.push(s.transformed(world));
             }

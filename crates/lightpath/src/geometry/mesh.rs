@@ -137,6 +137,11 @@ pub struct Placement {
 }
 
 impl Placement {
+    /// True when `m` is finite and invertible in f32 (a normal, non-zero determinant and a
+    /// finite inverse): what an instance's transform must be, as rays are moved by the inverse.
+    pub fn is_invertible(m: &Mat4) -> bool {
+        m.is_finite() && m.determinant().is_normal() && m.inverse().is_finite()
+    }
     /// The placement by `to_world` (which must be invertible for normals to be defined).
     pub fn new(to_world: Mat4) -> Placement {
         Placement { to_world, normal_matrix: to_world.inverse().transpose(), mirrors: to_world.determinant() < 0.0 }

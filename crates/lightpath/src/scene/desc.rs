@@ -473,7 +473,8 @@ impl ShapeDesc {
 impl SceneDesc {
     /// The same scene with every instance replaced by world-space copies of its group's
     /// shapes (named "`instance` instance of `shape`"), and no groups: what a one-level BVH
-    /// renders, and the reference the two-level BVH is tested against.
+    /// renders, and the reference the two-level BVH is tested against. An instance naming no
+    /// group places nothing here; [`Scene::new`](super::Scene::new) refuses it.
     pub fn flattened(mut self) -> SceneDesc {
         let groups = std::mem::take(&mut self.groups);
         for inst in std::mem::take(&mut self.instances) {

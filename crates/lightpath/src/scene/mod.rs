@@ -538,6 +538,22 @@ fn add_shape(
     Ok(tris)
 }
 
+/// [`add_shape`] for each of `descs`: their triangles, and the (shape, triangle within the
+/// shape) each came from.
+fn add_shapes(
+    descs: Vec<ShapeDesc>,
+    shapes: &mut Vec<Shape>,
+    mut lights: Option<&mut Vec<Light>>,
+) -> Result<(Vec<[Vec3; 3]>, Vec<(u32, u32)>), SceneError> {
+    let (mut triangles, mut owner) = (Vec::new(), Vec::new());
+    for s in descs {
+        let tris = add_shape(s, shapes, lights.as_deref_mut())?;
+        owner.extend((0..tris.len() as u32).map(|t| (shapes.len() as u32 - 1, t)));
+        triangles.extend(tris);
+    }
+    Ok((triangles, owner))
+}
+
 /// The two-level part of the scene: each group that some instance places gets its members
 /// appended to `shapes` and a BVH over their object-space triangles; the top-level BVH is
 /// over the instances' world bounds.
@@ -555,24 +571,17 @@ fn place_instances(
                 return Err(invalid(format!("names group {}, but the scene has {}", inst.group, groups.len())));
             };
             *used = true;
-            let det = inst.to_world.determinant();
-            if !inst.to_world.is_finite() || !det.is_normal() || !inst.to_world.inverse().is_finite() {
+            if !Placement::is_invertible(&inst.to_world) {
                 return Err(invalid(format!("the instance's to_world is not invertible: {:?}", inst.to_world)));
             }
             Ok(Instance { group: inst.group, placement: Placement::new(inst.to_world) })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let mut members = Vec::with_capacity(groups.len());
-    for (group, used) in groups.into_iter().zip(&placed) {
-        let mut triangles = Vec::new();
-        let mut owner = Vec::new();
-        for s in group.shapes.into_iter().filter(|_| *used) {
-            let tris = add_shape(s, shapes, None)?;
-            owner.extend((0..tris.len() as u32).map(|t| (shapes.len() as u32 - 1, t)));
-            triangles.extend(tris);
-        }
-        members.push((triangles, owner));
-    }
+    let members = groups
+        .into_iter()
+        .zip(&placed)
+        .map(|(group, &used)| add_shapes(if used { group.shapes } else { Vec::new() }, shapes, None))
+        .collect::<Result<Vec<_>, _>>()?;
     let geometry: Vec<Geometry> = members.into_par_iter().map(|(tris, owner)| Geometry::new(tris, owner)).collect();
     let bounds: Vec<Aabb> = instances
         .iter()
@@ -623,13 +632,7 @@ impl Scene {
         }
         let mut shapes = Vec::with_capacity(desc.shapes.len());
         let mut lights = Vec::new();
-        let mut triangles = Vec::new();
-        let mut owner = Vec::new();
-        for s in desc.shapes {
-            let tris = add_shape(s, &mut shapes, Some(&mut lights))?;
-            owner.extend((0..tris.len() as u32).map(|t| (shapes.len() as u32 - 1, t)));
-            triangles.extend(tris);
-        }
+        let (triangles, owner) = add_shapes(desc.shapes, &mut shapes, Some(&mut lights))?;
         let world = Geometry::new(triangles, owner);
 
         let (groups, instances, top) = place_instances(desc.groups, desc.instances, &mut shapes)?;
