@@ -17,8 +17,7 @@ const NUM_BINS: usize = 32;
 /// How primitives are grouped into leaves.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LeafPolicy {
-    /// Leaves test their primitives in blocks of this many, and nodes with at most one block
-    /// are always leaves.
+    /// Leaves test their primitives in blocks of this many.
     block: usize,
     /// Nodes with more primitives than this are always split.
     max: usize,
@@ -39,8 +38,18 @@ const MAX_LEAF: usize = 16;
 /// over at most 2³² primitives is at most `MAX_SAH_DEPTH + 30` levels deep however skewed
 /// the SAH splits above it are. This bounds the traversal stack.
 const MAX_SAH_DEPTH: usize = 48;
-/// Cost of visiting a node relative to intersecting one block of primitives.
-const TRAVERSAL_COST: f64 = 1.0;
+/// Cost of a binary split relative to intersecting one block of primitives. The binary tree is
+/// collapsed into 8-wide nodes, so a ray pays one wide-node visit (about one block test) for
+/// three binary levels: a split costs about a third of a block. The SAH's area ratio models
+/// rays from outside a node, but rays that start inside a room enter every box that spans it,
+/// and a wall's flat box far less often than the third of the room's area the ratio gives it.
+/// Just below a third, two walls that share a block split apart; in the Cornell box the leaf of
+/// 16 triangles that spanned the room becomes leaves of one or two walls. (A greedy SAH still
+/// keeps an empty box-shaped room in one leaf: no single split lowers its cost.) Measured
+/// against 1.0 (BENCHMARKS.md): random rays in the Cornell box +29%, its render 12% fewer
+/// instructions; bunny and a million triangles within ±3%, their BVH 8–17% larger and built
+/// about 20% slower.
+const TRAVERSAL_COST: f64 = 0.25;
 /// Subtrees with more primitives than this are built on another rayon task.
 const PARALLEL_THRESHOLD: usize = 4096;
 
@@ -257,8 +266,14 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
     let (bounds, centroids) =
         prims.iter().fold((Box3A::EMPTY, Box3A::EMPTY), |(b, c), p| (b.union(p.bounds), c.grow(p.half_centroid)));
     let n = prims.len();
+    let leaf = BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
     if n <= policy.block {
-        return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
+        // One block's SIMD test costs the same for its primitives together, but apart they
+        // may sit in boxes that rays enter far less often (the walls of a room).
+        return match small_split(prims, &bounds) {
+            Some(mid) if depth < MAX_SAH_DEPTH => split_node(prims, mid, first, depth, policy, bounds),
+            _ => leaf,
+        };
     }
     let map = BinMapping::new(&centroids, n);
     let split = if depth < MAX_SAH_DEPTH { best_sah_split(prims, &bounds, &map, policy.block) } else { None };
@@ -268,7 +283,7 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
             // Costs are in units of "half area × primitive intersections"; dividing by the
             // parent's area would only rescale both sides (and fails for zero-area parents).
             if n <= policy.max && blocks(n, policy.block) * half_area3a(&bounds) <= s.cost {
-                return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
+                return leaf;
             }
             partition(prims, |p| map.bin(p.half_centroid, s.axis) <= s.bin)
         }
@@ -276,7 +291,7 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
             // All centroids coincide (or binning cannot separate them): splitting cannot
             // reduce the work per ray, so make a leaf if it is small enough.
             if n <= policy.max && depth < MAX_SAH_DEPTH {
-                return BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
+                return leaf;
             }
             // Otherwise split at the median, which bounds leaf size and depth. The total order
             // (centroid, then input index) makes the halves independent of the sort algorithm.
@@ -288,8 +303,20 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
             mid
         }
     };
-    debug_assert!(mid > 0 && mid < n);
+    split_node(prims, mid, first, depth, policy, bounds)
+}
 
+/// The interior node over `prims` split at `mid`, building both halves.
+fn split_node(
+    prims: &mut [BuildPrim],
+    mid: usize,
+    first: u32,
+    depth: usize,
+    policy: LeafPolicy,
+    bounds: Box3A,
+) -> BuildNode {
+    debug_assert!(mid > 0 && mid < prims.len());
+    let n = prims.len();
     let (left, right) = prims.split_at_mut(mid);
     let right_first = first + mid as u32;
     let children = if n > PARALLEL_THRESHOLD {
@@ -298,6 +325,36 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
         (build_node(left, first, depth + 1, policy), build_node(right, right_first, depth + 1, policy))
     };
     BuildNode::Interior { bounds: bounds.aabb(), children: Box::new(children) }
+}
+
+/// For a node of at most one block (too few primitives to bin): the SAH split, over every
+/// boundary between consecutive centroids on each axis, that is cheaper than the leaf, as the
+/// number of primitives before it once `prims` is reordered for it; `None` when none is.
+/// Both halves and the leaf cost one block test each, so only their areas decide.
+fn small_split(prims: &mut [BuildPrim], bounds: &Box3A) -> Option<usize> {
+    let n = prims.len();
+    let mut best: Option<(f64, usize, usize)> = None;
+    // The leaf's cost, in the units of `sah_split_with`.
+    let leaf_cost = half_area3a(bounds);
+    let sort = |prims: &mut [BuildPrim], axis: usize| {
+        prims.sort_unstable_by(|a, b| {
+            a.half_centroid[axis].total_cmp(&b.half_centroid[axis]).then(a.index.cmp(&b.index))
+        })
+    };
+    for axis in 0..3 {
+        sort(prims, axis);
+        for mid in 1..n {
+            let area = |part: &[BuildPrim]| half_area3a(&part.iter().fold(Box3A::EMPTY, |b, p| b.union(p.bounds)));
+            let cost = TRAVERSAL_COST * leaf_cost + area(&prims[..mid]) + area(&prims[mid..]);
+            // Strict comparisons: the leaf wins ties, and earlier (axis, mid) win among splits.
+            if cost < best.map_or(leaf_cost, |b| b.0) {
+                best = Some((cost, axis, mid));
+            }
+        }
+    }
+    let (_, axis, mid) = best?;
+    sort(prims, axis);
+    Some(mid)
 }
 
 /// The cheapest SAH split over all bin boundaries of all three axes, or `None` when no

@@ -535,6 +535,31 @@ mod tests {
         check_invariants(&a, &boxes);
     }
 
+    /// Two triangles of a floor and two of a ceiling fit one block, but a leaf of all four
+    /// would span the room: they get a leaf per wall. Four triangles of a compact patch stay
+    /// one leaf.
+    #[test]
+    fn one_block_splits_only_where_boxes_shrink() {
+        let s = 10.0;
+        let floor = Aabb::new(Vec3::ZERO, Vec3::new(s, 0.0, s));
+        let ceiling = Aabb::new(Vec3::new(0.0, s, 0.0), Vec3::splat(s));
+        let room = [floor, ceiling, floor, ceiling];
+        let bvh = Bvh::build(&room);
+        check_invariants(&bvh, &room);
+        assert_eq!(bvh.leaf_count(), 2);
+        for leaf in 0..2 {
+            let prims = bvh.leaf_prims(leaf);
+            assert!(prims.iter().all(|&p| room[p as usize] == room[prims[0] as usize]), "leaf {leaf} spans the room");
+        }
+        let patch: Vec<Aabb> = (0..4)
+            .map(|i| {
+                let lo = Vec3::new((i % 2) as f32, 0.0, (i / 2) as f32);
+                Aabb::new(lo, lo + Vec3::new(1.0, 0.1, 1.0))
+            })
+            .collect();
+        assert_eq!(Bvh::build(&patch).leaf_count(), 1);
+    }
+
     /// A relabelled tree reports each leaf's label where the original reports its index, in
     /// the same order, and drops the leaf arrays.
     #[test]
@@ -546,7 +571,7 @@ mod tests {
         assert!(relabelled.leaves.is_empty() && relabelled.prim_indices.is_empty());
         let mut rng = crate::sampler::Pcg32::new(8, 2);
         let mut visited = 0;
-        for _ in 0..200 {
+        for _ in 0..1000 {
             let o = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 120.0 - 10.0;
             let d = Vec3::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5, rng.next_f32() - 0.5).normalize();
             let ray = Ray::new(o, d);
@@ -570,7 +595,7 @@ mod tests {
     /// alone, on a tree deeper than `SHALLOW_DEPTH`.
     #[test]
     fn nested_traversals_keep_their_own_stacks() {
-        let boxes = random_boxes(20_000, 4);
+        let boxes = random_boxes(60_000, 4);
         let bvh = Bvh::build(&boxes);
         assert!(bvh.depth() > SHALLOW_DEPTH);
         // Each box the ray enters is hit at the distance to its centre.
