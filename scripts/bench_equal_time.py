@@ -3,7 +3,7 @@
 Mitsuba reference scenes at their own resolution, in one run.
 
     python3 scripts/bench_equal_time.py [--scenes cornell veach_mis envmap] [--seconds 10]
-        [--threads 2] [--scalar] [--repeat N] [--peers-python ../peers/venv/bin/python]
+        [--threads 2] [--scalar] [--repeat N] [--peers-python ../peers/venv/bin/python] [--lightpath BINARY]
 
 Every renderer gets the same time budget: lightpath `render --time S` (it stops on the pass
 boundary the budget allows), Mitsuba `../shared/tools/mitsuba_render.py --time S` (passes of 16 spp
@@ -60,9 +60,13 @@ def main():
     ap.add_argument("--repeat", type=int, default=1,
                     help="rounds of all renderers, alternating; the median ratio over rounds is printed too")
     ap.add_argument("--peers-python", default=os.path.join(ROOT, "..", "peers", "venv", "bin", "python"))
+    ap.add_argument("--lightpath", help="a lightpath binary to run instead of building this checkout's "
+                    "(to measure an earlier revision against the same peers)")
     a = ap.parse_args()
-    subprocess.run(["cargo", "build", "--release", "-q"], check=True, cwd=ROOT)
-    exe = os.path.join(ROOT, "target", "release", "lightpath")
+    exe = a.lightpath
+    if exe is None:
+        subprocess.run(["cargo", "build", "--release", "-q"], check=True, cwd=ROOT)
+        exe = os.path.join(ROOT, "target", "release", "lightpath")
     py = a.peers_python
     with tempfile.TemporaryDirectory() as tmp:
         for name in a.scenes:

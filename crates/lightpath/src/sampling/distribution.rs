@@ -43,6 +43,10 @@ fn to_unit_f32(x: f64) -> f32 {
     }
 }
 
+/// Distributions of at most this many segments (a light's few triangles, a scene's few lights)
+/// find a segment by scanning their CDF rather than through the guide table.
+const SHORT: usize = 8;
+
 /// The last index `i` in `lo..end` with `cdf[i] ≤ u`, given `cdf[lo] ≤ u`. With `lo = 0` and
 /// `end = n` this is the segment of `u`: `cdf[0] = 0 ≤ u`, and a zero-weight segment `i` has
 /// `cdf[i + 1] = cdf[i] ≤ u`, so it is never the last such index (`cdf[n] = 1 > u`).
@@ -118,6 +122,10 @@ impl Distribution1D {
     /// The segment `i` with `cdf[i] ≤ u < cdf[i + 1]`; its weight is positive for `u < 1`.
     fn find_segment(&self, u: f64) -> usize {
         let n = self.func.len();
+        if n <= SHORT {
+            // A few comparisons with no dependent loads: the same segment as `search` finds.
+            return self.cdf[1..n].iter().filter(|&&c| c <= u).count();
+        }
         let k = ((u * n as f64) as usize).min(n - 1);
         let (lo, hi) = (self.guide[k] as usize, self.guide[k + 1] as usize);
         // The guide's bracket holds the answer when u really lies in [k/n, (k+1)/n], which
@@ -304,16 +312,19 @@ mod tests {
         us
     }
 
-    /// The guide table's bracketed search returns exactly the segment of a binary search over
-    /// the whole CDF, at and around every CDF break and every guide point `k / n`, for
-    /// distributions with runs of zero weights, one dominant weight and equal weights.
+    /// The guide table's bracketed search, and the scan of short distributions, return exactly
+    /// the segment of a binary search over the whole CDF, at and around every CDF break and
+    /// every guide point `k / n`, for distributions with runs of zero weights, one dominant
+    /// weight and equal weights.
     #[test]
     fn guided_search_matches_full_search() {
         let mut rng = crate::sampler::Pcg32::new(5, 0);
         let skewed: Vec<f32> = (0..1000).map(|i| if i % 7 < 3 { 0.0 } else { rng.next_f32().powi(8) }).collect();
         let mut spike = vec![1e-6f32; 257];
         spike[100] = 1e6;
-        for weights in [skewed, spike, vec![1.0; 64], vec![0.0, 0.0, 3.0, 0.0]] {
+        let short = [vec![2.0, 2.0], vec![0.0, 0.0, 3.0, 0.0], vec![1.0, 0.0, 2.0, 0.0, 0.0, 5.0, 1e-6, 0.0]];
+        let guided = [skewed, spike, vec![1.0; 64], vec![0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 0.0, 4.0, 3.0]];
+        for weights in short.into_iter().chain(guided) {
             let d = Distribution1D::new(&weights).unwrap();
             let n = d.len();
             let guide_points: Vec<f64> = (0..=n).map(|k| k as f64 / n as f64).collect();
