@@ -327,33 +327,43 @@ fn split_node(
     BuildNode::Interior { bounds: bounds.aabb(), children: Box::new(children) }
 }
 
-/// For a node of at most one block (too few primitives to bin): the SAH split, over every
-/// boundary between consecutive centroids on each axis, that is cheaper than the leaf, as the
-/// number of primitives before it once `prims` is reordered for it; `None` when none is.
-/// Both halves and the leaf cost one block test each, so only their areas decide.
+/// For a node of at most one block (too few primitives to bin, at most eight): the
+/// cheapest split into two parts, over every partition, if it is cheaper than the leaf; as the
+/// number of primitives in the first part once `prims` is reordered to put it first. Both
+/// parts and the leaf cost one block test each, so only their areas decide.
 fn small_split(prims: &mut [BuildPrim], bounds: &Box3A) -> Option<usize> {
     let n = prims.len();
-    let mut best: Option<(f64, usize, usize)> = None;
+    debug_assert!((1..=8).contains(&n));
     // The leaf's cost, in the units of `sah_split_with`.
     let leaf_cost = half_area3a(bounds);
-    let sort = |prims: &mut [BuildPrim], axis: usize| {
-        prims.sort_unstable_by(|a, b| {
-            a.half_centroid[axis].total_cmp(&b.half_centroid[axis]).then(a.index.cmp(&b.index))
-        })
-    };
-    for axis in 0..3 {
-        sort(prims, axis);
-        for mid in 1..n {
-            let area = |part: &[BuildPrim]| half_area3a(&part.iter().fold(Box3A::EMPTY, |b, p| b.union(p.bounds)));
-            let cost = TRAVERSAL_COST * leaf_cost + area(&prims[..mid]) + area(&prims[mid..]);
-            // Strict comparisons: the leaf wins ties, and earlier (axis, mid) win among splits.
-            if cost < best.map_or(leaf_cost, |b| b.0) {
-                best = Some((cost, axis, mid));
+    let mut best: Option<(f64, u32)> = None;
+    // Bit i of `second` puts primitive i in the second part; the first primitive is always
+    // in the first, so each partition is tried once.
+    for second in (1..1u32 << (n - 1)).map(|m| m << 1) {
+        let (a, b) = prims.iter().enumerate().fold((Box3A::EMPTY, Box3A::EMPTY), |(a, b), (i, p)| {
+            if second >> i & 1 == 1 {
+                (a, b.union(p.bounds))
+            } else {
+                (a.union(p.bounds), b)
             }
+        });
+        let cost = TRAVERSAL_COST * leaf_cost + half_area3a(&a) + half_area3a(&b);
+        // Strict comparisons: the leaf wins ties, and the earlier partition among splits.
+        if cost < best.map_or(leaf_cost, |b| b.0) {
+            best = Some((cost, second));
         }
     }
-    let (_, axis, mid) = best?;
-    sort(prims, axis);
+    let (_, second) = best?;
+    // Move the first part to the front, keeping each part's order.
+    let mut in_second: [bool; 8] = std::array::from_fn(|i| second >> i & 1 == 1);
+    let mut mid = 0;
+    for i in 0..n {
+        if !in_second[i] {
+            prims[mid..=i].rotate_right(1);
+            in_second[mid..=i].rotate_right(1);
+            mid += 1;
+        }
+    }
     Some(mid)
 }
 
