@@ -166,6 +166,14 @@ impl<const N: usize> Bins<N> {
     /// primitives of a mesh tend to fall in the same bin, which chains each update to the last
     /// through memory; alternating between two sets of bins halves the length of those chains.
     fn of(prims: &[BuildPrim], map: &BinMapping) -> Self {
+        if prims.len() < 32 {
+            // Chains this short cost less than filling and merging a second set of bins.
+            let mut a = Self::EMPTY;
+            for p in prims {
+                a.add(p, map.bins(p.half_centroid));
+            }
+            return a;
+        }
         let (mut a, mut b) = (Self::EMPTY, Self::EMPTY);
         let mut pairs = prims.chunks_exact(2);
         for pair in &mut pairs {
