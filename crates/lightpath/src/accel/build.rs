@@ -46,9 +46,9 @@ const MAX_SAH_DEPTH: usize = 48;
 /// Just below a third, two walls that share a block split apart; in the Cornell box the leaf of
 /// 16 triangles that spanned the room becomes leaves of one or two walls. (A greedy SAH still
 /// keeps an empty box-shaped room in one leaf: no single split lowers its cost.) Measured
-/// against 1.0 (BENCHMARKS.md): random rays in the Cornell box +29%, its render 12% fewer
-/// instructions; bunny and a million triangles within ±3%, their BVH 8–17% larger and built
-/// about 20% slower.
+/// against 1.0 (BENCHMARKS.md): random rays in the Cornell box +28%, its render 12% fewer
+/// instructions; rays on the bunny and on a million triangles 0 to 4% slower, their BVH 8–17%
+/// larger and built 5–15% slower.
 const TRAVERSAL_COST: f64 = 0.25;
 /// Subtrees with more primitives than this are built on another rayon task.
 const PARALLEL_THRESHOLD: usize = 4096;
@@ -278,9 +278,9 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
     if n <= policy.block {
         // One block's SIMD test costs the same for its primitives together, but apart they
         // may sit in boxes that rays enter far less often (the walls of a room).
-        return match small_split(prims, &bounds) {
-            Some(mid) if depth < MAX_SAH_DEPTH => split_node(prims, mid, first, depth, policy, bounds),
-            _ => leaf,
+        return match if depth < MAX_SAH_DEPTH { small_split(prims, &bounds) } else { None } {
+            Some(mid) => split_node(prims, mid, first, depth, policy, bounds),
+            None => leaf,
         };
     }
     let map = BinMapping::new(&centroids, n);
