@@ -278,7 +278,8 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
     if n <= policy.block {
         // One block's SIMD test costs the same for its primitives together, but apart they
         // may sit in boxes that rays enter far less often (the walls of a room).
-        return match if depth < MAX_SAH_DEPTH { small_split(prims, &bounds) } else { None } {
+        let split = if depth < MAX_SAH_DEPTH { small_split(prims, &bounds) } else { None };
+        return match split {
             Some(mid) => split_node(prims, mid, first, depth, policy, bounds),
             None => leaf,
         };
@@ -362,17 +363,12 @@ fn small_split(prims: &mut [BuildPrim], bounds: &Box3A) -> Option<usize> {
         }
     }
     let (_, second) = best?;
-    // Move the first part to the front, keeping each part's order.
-    let mut in_second: [bool; 8] = std::array::from_fn(|i| second >> i & 1 == 1);
-    let mut mid = 0;
-    for i in 0..n {
-        if !in_second[i] {
-            prims[mid..=i].rotate_right(1);
-            in_second[mid..=i].rotate_right(1);
-            mid += 1;
-        }
+    // The input indices of the second part, which `partition` moves behind the first.
+    let mut moved = [u32::MAX; 8];
+    for (i, p) in prims.iter().enumerate().filter(|&(i, _)| second >> i & 1 == 1) {
+        moved[i] = p.index;
     }
-    Some(mid)
+    Some(partition(prims, |p| !moved[..n].contains(&p.index)))
 }
 
 /// The cheapest SAH split over all bin boundaries of all three axes, or `None` when no
