@@ -6,11 +6,13 @@
 //! three axes, and takes the cheapest split, or makes a leaf when that is cheaper. The result
 //! is a pure function of the input: subtrees are built in parallel with `rayon::join`, but
 //! each one depends only on its own slice of primitives, and the binary tree is collapsed into
-//! wide nodes serially, so the layout is identical for any thread count.
+//! wide nodes whose large subtrees are collapsed apart and then joined in order, so the layout
+//! is identical for any thread count.
 
-use super::node::{Leaf, Node, LEAF, WIDTH};
+use super::node::{Leaf, Node, LEAF, NO_CHILD, WIDTH};
 use crate::math::Aabb;
 use glam::Vec3A;
+use rayon::prelude::*;
 
 /// Centroid bins per axis.
 const NUM_BINS: usize = 32;
@@ -91,9 +93,41 @@ struct BuildPrim {
     index: u32,
 }
 
+/// The box around a set of primitives and the box around their halved centroids: what a node
+/// needs before it can bin them.
+#[derive(Clone, Copy)]
+struct Extent {
+    bounds: Box3A,
+    centroids: Box3A,
+}
+
+impl Extent {
+    const EMPTY: Extent = Extent { bounds: Box3A::EMPTY, centroids: Box3A::EMPTY };
+
+    fn add(&mut self, p: &BuildPrim) {
+        self.bounds = self.bounds.union(p.bounds);
+        self.centroids = self.centroids.grow(p.half_centroid);
+    }
+
+    fn of(prims: &[BuildPrim]) -> Extent {
+        let mut e = Extent::EMPTY;
+        prims.iter().for_each(|p| e.add(p));
+        e
+    }
+}
+
 enum BuildNode {
-    Leaf { bounds: Aabb, first: u32, count: usize },
-    Interior { bounds: Aabb, children: Box<(BuildNode, BuildNode)> },
+    Leaf {
+        bounds: Aabb,
+        first: u32,
+        count: usize,
+    },
+    /// `count`: the number of primitives below.
+    Interior {
+        bounds: Aabb,
+        count: usize,
+        children: Box<(BuildNode, BuildNode)>,
+    },
 }
 
 /// The map from a primitive's halved centroid to its bin on each axis: `count` equal bins over
@@ -207,20 +241,22 @@ struct Split {
 /// boxes would poison the cost function with NaN or infinities.
 pub(crate) fn build(prim_bounds: &[Aabb], policy: LeafPolicy) -> Built {
     assert!(prim_bounds.len() <= u32::MAX as usize, "too many primitives for a u32 index");
-    // Sized up front: one allocation, not a series of doublings and copies.
-    let mut prims = Vec::with_capacity(prim_bounds.len());
-    prims.extend(
-        prim_bounds
-            .iter()
-            .enumerate()
-            .filter(|(_, b)| b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all())
-            .map(|(i, b)| {
-                let bounds = Box3A { lo: b.min.into(), hi: b.max.into() };
-                // Quartered before adding, so that neither the sum nor a difference of two
-                // such centres can overflow.
-                BuildPrim { bounds, half_centroid: bounds.lo * 0.25 + bounds.hi * 0.25, index: i as u32 }
-            }),
-    );
+    let usable = |b: &Aabb| b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all();
+    // In parallel and indexed, so each record is written in place (its page faults alone took
+    // a tenth of a two-thread build); the unusable ones, if any, are dropped after.
+    let mut prims: Vec<BuildPrim> = prim_bounds
+        .par_iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let bounds = Box3A { lo: b.min.into(), hi: b.max.into() };
+            // Quartered before adding, so that neither the sum nor a difference of two
+            // such centres can overflow.
+            BuildPrim { bounds, half_centroid: bounds.lo * 0.25 + bounds.hi * 0.25, index: i as u32 }
+        })
+        .collect();
+    if !prim_bounds.par_iter().all(usable) {
+        prims.retain(|p| usable(&prim_bounds[p.index as usize]));
+    }
     if prims.is_empty() {
         return Built {
             nodes: Vec::new(),
@@ -230,13 +266,15 @@ pub(crate) fn build(prim_bounds: &[Aabb], policy: LeafPolicy) -> Built {
             bounds: Aabb::EMPTY,
         };
     }
-    let root = build_node(&mut prims, 0, 0, policy);
+    let extent = Extent::of(&prims);
+    let root = build_node(&mut prims, extent, 0, 0, policy);
     let bounds = root.bounds();
-    let (mut nodes, mut leaves) = (Vec::new(), Vec::new());
-    let depth = collapse(root, &mut nodes, &mut leaves);
+    let mut wide = Wide::default();
+    let depth = collapse(root, &mut wide);
+    let Wide { mut nodes, mut leaves } = wide;
     nodes.shrink_to_fit();
     leaves.shrink_to_fit();
-    Built { nodes, leaves, prim_indices: prims.iter().map(|p| p.index).collect(), depth, bounds }
+    Built { nodes, leaves, prim_indices: prims.par_iter().map(|p| p.index).collect(), depth, bounds }
 }
 
 /// What [`build`] returns.
@@ -270,9 +308,10 @@ fn blocks(n: usize, block: usize) -> f64 {
     n.div_ceil(block) as f64
 }
 
-fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPolicy) -> BuildNode {
-    let (bounds, centroids) =
-        prims.iter().fold((Box3A::EMPTY, Box3A::EMPTY), |(b, c), p| (b.union(p.bounds), c.grow(p.half_centroid)));
+/// The subtree over `prims`, whose extent is `extent` (computed by the parent's partition, which
+/// saves each node a pass over its primitives).
+fn build_node(prims: &mut [BuildPrim], extent: Extent, first: u32, depth: usize, policy: LeafPolicy) -> BuildNode {
+    let Extent { bounds, centroids } = extent;
     let n = prims.len();
     let leaf = BuildNode::Leaf { bounds: bounds.aabb(), first, count: n };
     if n <= policy.block {
@@ -280,14 +319,14 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
         // may sit in boxes that rays enter far less often (the walls of a room).
         let split = if depth < MAX_SAH_DEPTH { small_split(prims, &bounds) } else { None };
         return match split {
-            Some(mid) => split_node(prims, mid, first, depth, policy, bounds),
+            Some(halves) => split_node(prims, halves, first, depth, policy, bounds),
             None => leaf,
         };
     }
     let map = BinMapping::new(&centroids, n);
     let split = if depth < MAX_SAH_DEPTH { best_sah_split(prims, &bounds, &map, policy.block) } else { None };
 
-    let mid = match split {
+    let halves = match split {
         Some(s) => {
             // Costs are in units of "half area × primitive intersections"; dividing by the
             // parent's area would only rescale both sides (and fails for zero-area parents).
@@ -309,38 +348,42 @@ fn build_node(prims: &mut [BuildPrim], first: u32, depth: usize, policy: LeafPol
             prims.select_nth_unstable_by(mid, |a, b| {
                 a.half_centroid[axis].total_cmp(&b.half_centroid[axis]).then(a.index.cmp(&b.index))
             });
-            mid
+            Halves { mid, extents: [Extent::of(&prims[..mid]), Extent::of(&prims[mid..])] }
         }
     };
-    split_node(prims, mid, first, depth, policy, bounds)
+    split_node(prims, halves, first, depth, policy, bounds)
 }
 
-/// The interior node over `prims` split at `mid`, building both halves.
+/// The interior node over `prims` split into `halves`, building both.
 fn split_node(
     prims: &mut [BuildPrim],
-    mid: usize,
+    halves: Halves,
     first: u32,
     depth: usize,
     policy: LeafPolicy,
     bounds: Box3A,
 ) -> BuildNode {
+    let Halves { mid, extents: [le, re] } = halves;
     debug_assert!(mid > 0 && mid < prims.len());
     let n = prims.len();
     let (left, right) = prims.split_at_mut(mid);
     let right_first = first + mid as u32;
     let children = if n > PARALLEL_THRESHOLD {
-        rayon::join(|| build_node(left, first, depth + 1, policy), || build_node(right, right_first, depth + 1, policy))
+        rayon::join(
+            || build_node(left, le, first, depth + 1, policy),
+            || build_node(right, re, right_first, depth + 1, policy),
+        )
     } else {
-        (build_node(left, first, depth + 1, policy), build_node(right, right_first, depth + 1, policy))
+        (build_node(left, le, first, depth + 1, policy), build_node(right, re, right_first, depth + 1, policy))
     };
-    BuildNode::Interior { bounds: bounds.aabb(), children: Box::new(children) }
+    BuildNode::Interior { bounds: bounds.aabb(), count: n, children: Box::new(children) }
 }
 
 /// For a node of at most one block (too few primitives to bin, at most eight): the
-/// cheapest split into two parts, over every partition, if it is cheaper than the leaf; as the
-/// number of primitives in the first part once `prims` is reordered to put it first. Both
+/// cheapest split into two parts, over every partition, if it is cheaper than the leaf: the
+/// halves of `prims` once it is reordered to put the first part first. Both
 /// parts and the leaf cost one block test each, so only their areas decide.
-fn small_split(prims: &mut [BuildPrim], bounds: &Box3A) -> Option<usize> {
+fn small_split(prims: &mut [BuildPrim], bounds: &Box3A) -> Option<Halves> {
     let n = prims.len();
     debug_assert!((1..=8).contains(&n));
     // The leaf's cost, in the units of `sah_split_with`.
@@ -429,18 +472,29 @@ fn sah_split_with<const N: usize>(
     best
 }
 
-/// Reorders `prims` so that those satisfying `left` come first; returns how many do.
-fn partition(prims: &mut [BuildPrim], left: impl Fn(&BuildPrim) -> bool) -> usize {
+/// A node's primitives split in two: the first `mid` form one half, the rest the other, with
+/// the halves' extents.
+struct Halves {
+    mid: usize,
+    extents: [Extent; 2],
+}
+
+/// Reorders `prims` so that those satisfying `left` come first, and measures both halves on
+/// the way: each primitive is classified once, where it lands.
+fn partition(prims: &mut [BuildPrim], left: impl Fn(&BuildPrim) -> bool) -> Halves {
     let (mut i, mut j) = (0, prims.len());
+    let (mut le, mut re) = (Extent::EMPTY, Extent::EMPTY);
     while i < j {
         if left(&prims[i]) {
+            le.add(&prims[i]);
             i += 1;
         } else {
             j -= 1;
             prims.swap(i, j);
+            re.add(&prims[j]);
         }
     }
-    i
+    Halves { mid: i, extents: [le, re] }
 }
 
 impl BuildNode {
@@ -451,14 +505,25 @@ impl BuildNode {
     }
 }
 
-/// Collapses the binary tree below `node` into wide nodes appended in depth-first order (a
-/// node before its children) and returns the number of wide levels. The node's children
-/// start as the binary node's two; while there are fewer than `WIDTH`, the interior child
-/// with the largest surface area is replaced by its two children: it is the one rays are
+/// Wide nodes in depth-first order (a node before its children) and the leaves they reference.
+#[derive(Default)]
+struct Wide {
+    nodes: Vec<Node>,
+    leaves: Vec<Leaf>,
+}
+
+/// Collapses the binary tree below `node` into wide nodes appended to `out` in depth-first
+/// order (a node before its children) and returns the number of wide levels. The node's
+/// children start as the binary node's two; while there are fewer than `WIDTH`, the interior
+/// child with the largest surface area is replaced by its two children: it is the one rays are
 /// most likely to enter (the SAH's probability), so opening it saves the most box tests.
 /// This is the rule of Embree's wide-BVH builders (Wald et al. 2014, "Embree: A Kernel
 /// Framework for Efficient CPU Ray Tracing").
-fn collapse(node: BuildNode, nodes: &mut Vec<Node>, leaves: &mut Vec<Leaf>) -> usize {
+///
+/// Children with more than `PARALLEL_THRESHOLD` primitives below are collapsed on other
+/// rayon tasks into trees of their own, which are then appended with their references
+/// shifted: the result is the one a serial collapse gives, for any thread count.
+fn collapse(node: BuildNode, out: &mut Wide) -> usize {
     let mut kids = match node {
         BuildNode::Interior { children, .. } => vec![children.0, children.1],
         leaf => vec![leaf],
@@ -475,24 +540,65 @@ fn collapse(node: BuildNode, nodes: &mut Vec<Node>, leaves: &mut Vec<Leaf>) -> u
         kids.insert(i, children.1);
         kids.insert(i, children.0);
     }
-    let index = nodes.len();
-    nodes.push(Node::EMPTY);
+    let large = |k: &BuildNode| matches!(k, BuildNode::Interior { count, .. } if *count > PARALLEL_THRESHOLD);
+    let kids: Vec<Kid> = if kids.iter().filter(|k| large(k)).count() > 1 {
+        kids.into_par_iter()
+            .map(|k| {
+                if !large(&k) {
+                    return Kid::Binary(k);
+                }
+                let (bounds, mut wide) = (k.bounds(), Wide::default());
+                let depth = collapse(k, &mut wide);
+                Kid::Collapsed { bounds, wide, depth }
+            })
+            .collect()
+    } else {
+        kids.into_iter().map(Kid::Binary).collect()
+    };
+    let index = out.nodes.len();
+    out.nodes.push(Node::EMPTY);
     let mut depth = 1;
     for (slot, kid) in kids.into_iter().enumerate() {
-        let bounds = kid.bounds();
-        let child = match kid {
-            BuildNode::Leaf { first, count, .. } => {
+        let (bounds, child) = match kid {
+            Kid::Binary(BuildNode::Leaf { bounds, first, count }) => {
                 debug_assert!(count > 0 && count <= MAX_LEAF);
-                leaves.push(Leaf { first, count: count as u32 });
-                LEAF | (leaves.len() - 1) as u32
+                out.leaves.push(Leaf { first, count: count as u32 });
+                (bounds, LEAF | (out.leaves.len() - 1) as u32)
             }
-            interior => {
-                let child = nodes.len() as u32;
-                depth = depth.max(1 + collapse(interior, nodes, leaves));
-                child
+            Kid::Binary(interior) => {
+                let (bounds, child) = (interior.bounds(), out.nodes.len() as u32);
+                depth = depth.max(1 + collapse(interior, out));
+                (bounds, child)
+            }
+            Kid::Collapsed { bounds, wide, depth: d } => {
+                let child = out.nodes.len() as u32;
+                out.append(wide);
+                depth = depth.max(1 + d);
+                (bounds, child)
             }
         };
-        nodes[index].set(slot, bounds, child);
+        out.nodes[index].set(slot, bounds, child);
     }
     depth
+}
+
+/// A child slot of a wide node during [`collapse`]: still a binary subtree, or one already
+/// collapsed into a tree of its own (with its bounds and wide depth).
+enum Kid {
+    Binary(BuildNode),
+    Collapsed { bounds: Aabb, wide: Wide, depth: usize },
+}
+
+impl Wide {
+    /// Appends a tree collapsed on its own, shifting its references past what is here.
+    fn append(&mut self, sub: Wide) {
+        let (node_base, leaf_base) = (self.nodes.len() as u32, self.leaves.len() as u32);
+        self.nodes.extend(sub.nodes.into_iter().map(|mut n| {
+            for c in n.children.iter_mut().filter(|c| **c != NO_CHILD) {
+                *c += if *c & LEAF != 0 { leaf_base } else { node_base };
+            }
+            n
+        }));
+        self.leaves.extend(sub.leaves);
+    }
 }

@@ -39,9 +39,13 @@ impl TriangleBvh {
                 Some((*first - n) << GROUP_COUNT_BITS | (n - 1))
             })
             .collect();
-        let (groups, group_prims) = (0..bvh.leaf_count())
-            .into_par_iter()
-            .flat_map_iter(|leaf| bvh.leaf_prims(leaf).chunks(4))
+        // The groups' triangles, listed first so that they are packed by an indexed parallel
+        // iterator, which writes straight into the two arrays (a flattening one collects them
+        // in pieces and copies those, touching twice the memory).
+        let chunks: Vec<&[u32]> = (0..bvh.leaf_count()).flat_map(|leaf| bvh.leaf_prims(leaf).chunks(4)).collect();
+        let (mut groups, mut group_prims) = (Vec::new(), Vec::new());
+        chunks
+            .par_iter()
             .map(|chunk| {
                 let mut tris = [[Vec3::ZERO; 3]; 4];
                 let mut ids = [u32::MAX; 4];
@@ -51,7 +55,7 @@ impl TriangleBvh {
                 }
                 (Triangle4::new(&tris[..chunk.len()]), ids)
             })
-            .unzip();
+            .unzip_into_vecs(&mut groups, &mut group_prims);
         // Each leaf's reference in the tree names its groups directly.
         let bvh = bvh.relabel_leaves(|leaf| leaf_groups[leaf as usize]);
         TriangleBvh { bvh, groups, group_prims }
