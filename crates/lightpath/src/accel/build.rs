@@ -9,10 +9,11 @@
 //! wide nodes whose large subtrees are collapsed apart and then joined in order, so the layout
 //! is identical for any thread count.
 
-use super::node::{Leaf, Node, LEAF, NO_CHILD, WIDTH};
+use super::node::{Leaf, Node, LEAF, WIDTH};
 use crate::math::Aabb;
 use glam::Vec3A;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Centroid bins per axis.
 const NUM_BINS: usize = 32;
@@ -122,10 +123,13 @@ enum BuildNode {
         first: u32,
         count: usize,
     },
-    /// `count`: the number of primitives below.
+    /// `count` primitives in `leaves` leaves below. `wide_nodes` is set by [`count_wide`] on
+    /// the nodes that become a wide node: the number of wide nodes their subtree collapses into.
     Interior {
         bounds: Aabb,
         count: usize,
+        leaves: usize,
+        wide_nodes: AtomicUsize,
         children: Box<(BuildNode, BuildNode)>,
     },
 }
@@ -269,11 +273,13 @@ pub(crate) fn build(prim_bounds: &[Aabb], policy: LeafPolicy) -> Built {
     let extent = Extent::of(&prims);
     let root = build_node(&mut prims, extent, 0, 0, policy);
     let bounds = root.bounds();
-    let mut wide = Wide::default();
-    let depth = collapse(root, &mut wide);
-    let Wide { mut nodes, mut leaves } = wide;
-    nodes.shrink_to_fit();
-    leaves.shrink_to_fit();
+    // Sized exactly, so that no array is grown: `Node` is cache-line aligned, and the system
+    // allocator reallocates such blocks by copying them.
+    let node_count = count_wide(&root);
+    let mut nodes = Vec::with_capacity(node_count);
+    (0..node_count).into_par_iter().map(|_| Node::EMPTY).collect_into_vec(&mut nodes);
+    let mut leaves = vec![Leaf { first: 0, count: 0 }; root.leaves()];
+    let depth = collapse(&root, &mut nodes, 0, &mut leaves, 0);
     Built { nodes, leaves, prim_indices: prims.par_iter().map(|p| p.index).collect(), depth, bounds }
 }
 
@@ -376,7 +382,14 @@ fn split_node(
     } else {
         (build_node(left, le, first, depth + 1, policy), build_node(right, re, right_first, depth + 1, policy))
     };
-    BuildNode::Interior { bounds: bounds.aabb(), count: n, children: Box::new(children) }
+    let leaves = children.0.leaves() + children.1.leaves();
+    BuildNode::Interior {
+        bounds: bounds.aabb(),
+        count: n,
+        leaves,
+        wide_nodes: AtomicUsize::new(0),
+        children: Box::new(children),
+    }
 }
 
 /// For a node of at most one block (too few primitives to bin, at most eight): the
@@ -503,29 +516,30 @@ impl BuildNode {
             BuildNode::Leaf { bounds, .. } | BuildNode::Interior { bounds, .. } => *bounds,
         }
     }
+
+    fn leaves(&self) -> usize {
+        match self {
+            BuildNode::Leaf { .. } => 1,
+            BuildNode::Interior { leaves, .. } => *leaves,
+        }
+    }
+
+    /// An interior node with more than `PARALLEL_THRESHOLD` primitives below: worth a task of
+    /// its own when collapsing.
+    fn is_large(&self) -> bool {
+        matches!(self, BuildNode::Interior { count, .. } if *count > PARALLEL_THRESHOLD)
+    }
 }
 
-/// Wide nodes in depth-first order (a node before its children) and the leaves they reference.
-#[derive(Default)]
-struct Wide {
-    nodes: Vec<Node>,
-    leaves: Vec<Leaf>,
-}
-
-/// Collapses the binary tree below `node` into wide nodes appended to `out` in depth-first
-/// order (a node before its children) and returns the number of wide levels. The node's
-/// children start as the binary node's two; while there are fewer than `WIDTH`, the interior
-/// child with the largest surface area is replaced by its two children: it is the one rays are
-/// most likely to enter (the SAH's probability), so opening it saves the most box tests.
-/// This is the rule of Embree's wide-BVH builders (Wald et al. 2014, "Embree: A Kernel
-/// Framework for Efficient CPU Ray Tracing").
-///
-/// Children with more than `PARALLEL_THRESHOLD` primitives below are collapsed on other
-/// rayon tasks into trees of their own, which are then appended with their references
-/// shifted: the result is the one a serial collapse gives, for any thread count.
-fn collapse(node: BuildNode, out: &mut Wide) -> usize {
+/// The children of the wide node made from binary node `node`. They start as the binary node's
+/// two; while there are fewer than `WIDTH`, the interior child with the largest surface area
+/// is replaced by its two children: it is the one rays are most likely to enter (the SAH's
+/// probability), so opening it saves the most box tests. This is the rule of Embree's
+/// wide-BVH builders (Wald et al. 2014, "Embree: A Kernel Framework for Efficient CPU Ray
+/// Tracing").
+fn widen(node: &BuildNode) -> Vec<&BuildNode> {
     let mut kids = match node {
-        BuildNode::Interior { children, .. } => vec![children.0, children.1],
+        BuildNode::Interior { children, .. } => vec![&children.0, &children.1],
         leaf => vec![leaf],
     };
     while kids.len() < WIDTH {
@@ -537,68 +551,74 @@ fn collapse(node: BuildNode, out: &mut Wide) -> usize {
             .map(|(i, _)| i);
         let Some(i) = widest else { break };
         let BuildNode::Interior { children, .. } = kids.remove(i) else { unreachable!() };
-        kids.insert(i, children.1);
-        kids.insert(i, children.0);
+        kids.insert(i, &children.1);
+        kids.insert(i, &children.0);
     }
-    let large = |k: &BuildNode| matches!(k, BuildNode::Interior { count, .. } if *count > PARALLEL_THRESHOLD);
-    let kids: Vec<Kid> = if kids.iter().filter(|k| large(k)).count() > 1 {
-        kids.into_par_iter()
-            .map(|k| {
-                if !large(&k) {
-                    return Kid::Binary(k);
-                }
-                let (bounds, mut wide) = (k.bounds(), Wide::default());
-                let depth = collapse(k, &mut wide);
-                Kid::Collapsed { bounds, wide, depth }
-            })
-            .collect()
-    } else {
-        kids.into_iter().map(Kid::Binary).collect()
-    };
-    let index = out.nodes.len();
-    out.nodes.push(Node::EMPTY);
-    let mut depth = 1;
-    for (slot, kid) in kids.into_iter().enumerate() {
-        let (bounds, child) = match kid {
-            Kid::Binary(BuildNode::Leaf { bounds, first, count }) => {
-                debug_assert!(count > 0 && count <= MAX_LEAF);
-                out.leaves.push(Leaf { first, count: count as u32 });
-                (bounds, LEAF | (out.leaves.len() - 1) as u32)
-            }
-            Kid::Binary(interior) => {
-                let (bounds, child) = (interior.bounds(), out.nodes.len() as u32);
-                depth = depth.max(1 + collapse(interior, out));
-                (bounds, child)
-            }
-            Kid::Collapsed { bounds, wide, depth: d } => {
-                let child = out.nodes.len() as u32;
-                out.append(wide);
-                depth = depth.max(1 + d);
-                (bounds, child)
-            }
-        };
-        out.nodes[index].set(slot, bounds, child);
-    }
-    depth
+    kids
 }
 
-/// A child slot of a wide node during [`collapse`]: still a binary subtree, or one already
-/// collapsed into a tree of its own (with its bounds and wide depth).
-enum Kid {
-    Binary(BuildNode),
-    Collapsed { bounds: Aabb, wide: Wide, depth: usize },
-}
-
-impl Wide {
-    /// Appends a tree collapsed on its own, shifting its references past what is here.
-    fn append(&mut self, sub: Wide) {
-        let (node_base, leaf_base) = (self.nodes.len() as u32, self.leaves.len() as u32);
-        self.nodes.extend(sub.nodes.into_iter().map(|mut n| {
-            for c in n.children.iter_mut().filter(|c| **c != NO_CHILD) {
-                *c += if *c & LEAF != 0 { leaf_base } else { node_base };
-            }
+/// The number of wide nodes the binary tree below `node` collapses into. Records each interior
+/// child's own count in its `wide_nodes` on the way, so that [`collapse`] can give every
+/// subtree its share of the node array before building any of them.
+fn count_wide(node: &BuildNode) -> usize {
+    let kids = widen(node);
+    let count = |k: &&BuildNode| match k {
+        BuildNode::Interior { wide_nodes, .. } => {
+            let n = count_wide(k);
+            wide_nodes.store(n, Ordering::Relaxed);
             n
-        }));
-        self.leaves.extend(sub.leaves);
+        }
+        BuildNode::Leaf { .. } => 0,
+    };
+    1 + if kids.iter().filter(|k| k.is_large()).count() > 1 {
+        kids.par_iter().map(count).sum::<usize>()
+    } else {
+        kids.iter().map(count).sum()
     }
+}
+
+/// Writes the wide tree of binary node `node` into `nodes`, exactly its [`count_wide`] nodes in
+/// depth-first order (a node before its children), and its leaves into `leaves`, in the order
+/// the nodes reference them; `base` and `leaf_base` are the indices of `nodes[0]` and
+/// `leaves[0]` in the whole tree. Returns the number of wide levels.
+///
+/// Each interior child's subtree gets the slices its counts call for, so children with more
+/// than `PARALLEL_THRESHOLD` primitives below are collapsed on rayon tasks of their own, and
+/// the arrays are the same for any thread count.
+fn collapse(node: &BuildNode, nodes: &mut [Node], base: u32, leaves: &mut [Leaf], leaf_base: u32) -> usize {
+    let (this, mut rest) = nodes.split_first_mut().expect("room for the node");
+    let mut rest_leaves = leaves;
+    let (mut next, mut next_leaf) = (base + 1, leaf_base);
+    // The interior children's subtrees, with their shares of the arrays.
+    let mut subtrees = Vec::new();
+    for (slot, kid) in widen(node).into_iter().enumerate() {
+        match kid {
+            BuildNode::Leaf { bounds, first, count } => {
+                debug_assert!(*count > 0 && *count <= MAX_LEAF);
+                let (leaf, r) = std::mem::take(&mut rest_leaves).split_first_mut().expect("room for the leaf");
+                *leaf = Leaf { first: *first, count: *count as u32 };
+                this.set(slot, *bounds, LEAF | next_leaf);
+                (rest_leaves, next_leaf) = (r, next_leaf + 1);
+            }
+            BuildNode::Interior { bounds, leaves: n_leaves, wide_nodes, .. } => {
+                let n = wide_nodes.load(Ordering::Relaxed);
+                let (sub, r) = std::mem::take(&mut rest).split_at_mut(n);
+                let (sub_leaves, rl) = std::mem::take(&mut rest_leaves).split_at_mut(*n_leaves);
+                this.set(slot, *bounds, next);
+                subtrees.push((kid, sub, next, sub_leaves, next_leaf));
+                (rest, next) = (r, next + n as u32);
+                (rest_leaves, next_leaf) = (rl, next_leaf + *n_leaves as u32);
+            }
+        }
+    }
+    debug_assert!(rest.is_empty() && rest_leaves.is_empty());
+    let build = |(kid, sub, base, sub_leaves, leaf_base): (&BuildNode, &mut [Node], u32, &mut [Leaf], u32)| {
+        collapse(kid, sub, base, sub_leaves, leaf_base)
+    };
+    let depth = if subtrees.iter().filter(|s| s.0.is_large()).count() > 1 {
+        subtrees.into_par_iter().map(build).max()
+    } else {
+        subtrees.into_iter().map(build).max()
+    };
+    1 + depth.unwrap_or(0)
 }
