@@ -13,7 +13,7 @@ use super::node::{Leaf, Node, LEAF, WIDTH};
 use crate::math::Aabb;
 use glam::Vec3A;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Centroid bins per axis.
 const NUM_BINS: usize = 32;
@@ -243,23 +243,28 @@ struct Split {
 /// reordered primitive indices, the depth in wide levels and the bounds of everything.
 /// Primitives with empty or non-finite boxes are left out: they cannot be hit, and their
 /// boxes would poison the cost function with NaN or infinities.
-pub(crate) fn build(prim_bounds: &[Aabb], policy: LeafPolicy) -> Built {
-    assert!(prim_bounds.len() <= u32::MAX as usize, "too many primitives for a u32 index");
-    let usable = |b: &Aabb| b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all();
+pub(crate) fn build(count: usize, prim_bounds: impl Fn(usize) -> Aabb + Sync, policy: LeafPolicy) -> Built {
+    assert!(count <= u32::MAX as usize, "too many primitives for a u32 index");
+    let usable = |b: &Box3A| b.lo.is_finite() && b.hi.is_finite() && b.lo.cmple(b.hi).all();
+    let some_unusable = AtomicBool::new(false);
     // In parallel and indexed, so each record is written in place (its page faults alone took
-    // a tenth of a two-thread build); the unusable ones, if any, are dropped after.
-    let mut prims: Vec<BuildPrim> = prim_bounds
-        .par_iter()
-        .enumerate()
-        .map(|(i, b)| {
+    // a tenth of a two-thread build), straight from the boxes (an array of them first would
+    // be as many pages again); the unusable ones, if any, are dropped after.
+    let mut prims: Vec<BuildPrim> = (0..count)
+        .into_par_iter()
+        .map(|i| {
+            let b = prim_bounds(i);
             let bounds = Box3A { lo: b.min.into(), hi: b.max.into() };
+            if !usable(&bounds) {
+                some_unusable.store(true, Ordering::Relaxed);
+            }
             // Quartered before adding, so that neither the sum nor a difference of two
             // such centres can overflow.
             BuildPrim { bounds, half_centroid: bounds.lo * 0.25 + bounds.hi * 0.25, index: i as u32 }
         })
         .collect();
-    if !prim_bounds.par_iter().all(usable) {
-        prims.retain(|p| usable(&prim_bounds[p.index as usize]));
+    if some_unusable.into_inner() {
+        prims.retain(|p| usable(&p.bounds));
     }
     if prims.is_empty() {
         return Built {

@@ -96,18 +96,24 @@ impl Bvh {
     /// out (they are never reported). The tree is deterministic: it does not depend on the
     /// number of threads used to build it.
     pub fn build(prim_bounds: &[Aabb]) -> Bvh {
-        Bvh::build_with(prim_bounds, build::LeafPolicy::TRIANGLES)
+        Bvh::build_from(prim_bounds.len(), |i| prim_bounds[i])
+    }
+
+    /// [`Bvh::build`] over `count` primitives whose boxes `prim_bounds(i)` gives, for callers
+    /// that would otherwise fill an array of boxes only to build from it.
+    pub(crate) fn build_from(count: usize, prim_bounds: impl Fn(usize) -> Aabb + Sync) -> Bvh {
+        Bvh::build_with(count, prim_bounds, build::LeafPolicy::TRIANGLES)
     }
 
     /// [`Bvh::build`] with one primitive per leaf, for primitives whose test costs far more
     /// than a box test (the instances of a two-level BVH, each a traversal of its own): the
     /// nodes' SIMD box tests then cull each one, nearest first.
     pub fn build_one_per_leaf(prim_bounds: &[Aabb]) -> Bvh {
-        Bvh::build_with(prim_bounds, build::LeafPolicy::SINGLE)
+        Bvh::build_with(prim_bounds.len(), |i| prim_bounds[i], build::LeafPolicy::SINGLE)
     }
 
-    fn build_with(prim_bounds: &[Aabb], policy: build::LeafPolicy) -> Bvh {
-        let b = build::build(prim_bounds, policy);
+    fn build_with(count: usize, prim_bounds: impl Fn(usize) -> Aabb + Sync, policy: build::LeafPolicy) -> Bvh {
+        let b = build::build(count, prim_bounds, policy);
         assert!(b.depth <= build::MAX_DEPTH, "BVH depth {} exceeds the traversal stack", b.depth);
         Bvh { nodes: b.nodes, leaves: b.leaves, prim_indices: b.prim_indices, depth: b.depth, bounds: b.bounds }
     }

@@ -25,11 +25,14 @@ impl TriangleBvh {
     /// Builds the BVH over `triangles`; triangle `i` is reported as primitive `i`. Degenerate
     /// ([`is_degenerate`]) and non-finite triangles are left out: they can never be hit.
     pub fn build(triangles: &[[Vec3; 3]]) -> TriangleBvh {
-        let bounds: Vec<Aabb> = triangles
-            .par_iter()
-            .map(|&[a, b, c]| if is_degenerate(a, b, c) { Aabb::EMPTY } else { Aabb::from_points(&[a, b, c]) })
-            .collect();
-        let bvh = Bvh::build(&bounds);
+        let bvh = Bvh::build_from(triangles.len(), |i| {
+            let [a, b, c] = triangles[i];
+            if is_degenerate(a, b, c) {
+                Aabb::EMPTY
+            } else {
+                Aabb::from_points(&[a, b, c])
+            }
+        });
         let leaf_groups: Vec<u32> = (0..bvh.leaf_count())
             .scan(0, |first, leaf| {
                 let n = bvh.leaf_prims(leaf).len().div_ceil(4) as u32;
