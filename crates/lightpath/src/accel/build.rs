@@ -11,7 +11,7 @@
 
 use super::node::{Leaf, Node, LEAF, WIDTH};
 use crate::math::Aabb;
-use glam::Vec3A;
+use glam::{Vec3A, Vec4};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -85,13 +85,41 @@ impl Box3A {
     }
 }
 
-/// A primitive during the build: its box, the centre of the box scaled by ½, and its input
-/// index. The halved centre keeps centroid differences finite for boxes near ±f32::MAX.
+/// A primitive during the build: its box and its input index, in 32 bytes. The passes over a
+/// node's primitives are bound by memory traffic at the top of the tree, where a million
+/// primitives fill the caches many times over, so the centre is computed where it is needed
+/// rather than stored, and the index rides in the fourth lanes of the corners, 16 bits in
+/// each as a small whole float (not as raw bits, which would be subnormal floats and slow
+/// every SIMD operation on the corners).
 #[derive(Clone, Copy)]
 struct BuildPrim {
-    bounds: Box3A,
-    half_centroid: Vec3A,
-    index: u32,
+    /// Min corner in x, y, z; the index's upper 16 bits in w.
+    lo: Vec4,
+    /// Max corner in x, y, z; the index's lower 16 bits in w.
+    hi: Vec4,
+}
+
+impl BuildPrim {
+    fn new(b: Aabb, index: u32) -> BuildPrim {
+        BuildPrim { lo: b.min.extend((index >> 16) as f32), hi: b.max.extend((index & 0xFFFF) as f32) }
+    }
+
+    fn bounds(&self) -> Box3A {
+        Box3A { lo: Vec3A::from_vec4(self.lo), hi: Vec3A::from_vec4(self.hi) }
+    }
+
+    /// The centre of the box scaled by ½, which keeps centroid differences finite for boxes
+    /// near ±f32::MAX: quartered before adding, so that neither the sum nor a difference of
+    /// two such centres can overflow.
+    #[inline(always)]
+    fn half_centroid(&self) -> Vec3A {
+        let b = self.bounds();
+        b.lo * 0.25 + b.hi * 0.25
+    }
+
+    fn index(&self) -> u32 {
+        (self.lo.w as u32) << 16 | self.hi.w as u32
+    }
 }
 
 /// The box around a set of primitives and the box around their halved centroids: what a node
@@ -106,8 +134,8 @@ impl Extent {
     const EMPTY: Extent = Extent { bounds: Box3A::EMPTY, centroids: Box3A::EMPTY };
 
     fn add(&mut self, p: &BuildPrim) {
-        self.bounds = self.bounds.union(p.bounds);
-        self.centroids = self.centroids.grow(p.half_centroid);
+        self.bounds = self.bounds.union(p.bounds());
+        self.centroids = self.centroids.grow(p.half_centroid());
     }
 
     fn of(prims: &[BuildPrim]) -> Extent {
@@ -195,7 +223,7 @@ impl<const N: usize> Bins<N> {
 
     fn add(&mut self, p: &BuildPrim, bins: [usize; 3]) {
         for (axis, b) in bins.into_iter().enumerate() {
-            self.boxes[axis][b] = self.boxes[axis][b].union(p.bounds);
+            self.boxes[axis][b] = self.boxes[axis][b].union(p.bounds());
             self.counts[axis][b] += 1;
         }
     }
@@ -208,18 +236,18 @@ impl<const N: usize> Bins<N> {
             // Chains this short cost less than filling and merging a second set of bins.
             let mut a = Self::EMPTY;
             for p in prims {
-                a.add(p, map.bins(p.half_centroid));
+                a.add(p, map.bins(p.half_centroid()));
             }
             return a;
         }
         let (mut a, mut b) = (Self::EMPTY, Self::EMPTY);
         let mut pairs = prims.chunks_exact(2);
         for pair in &mut pairs {
-            a.add(&pair[0], map.bins(pair[0].half_centroid));
-            b.add(&pair[1], map.bins(pair[1].half_centroid));
+            a.add(&pair[0], map.bins(pair[0].half_centroid()));
+            b.add(&pair[1], map.bins(pair[1].half_centroid()));
         }
         for p in pairs.remainder() {
-            a.add(p, map.bins(p.half_centroid));
+            a.add(p, map.bins(p.half_centroid()));
         }
         for axis in 0..3 {
             for i in 0..map.count {
@@ -253,18 +281,15 @@ pub(crate) fn build(count: usize, prim_bounds: impl Fn(usize) -> Aabb + Sync, po
     let mut prims: Vec<BuildPrim> = (0..count)
         .into_par_iter()
         .map(|i| {
-            let b = prim_bounds(i);
-            let bounds = Box3A { lo: b.min.into(), hi: b.max.into() };
-            if !usable(&bounds) {
+            let p = BuildPrim::new(prim_bounds(i), i as u32);
+            if !usable(&p.bounds()) {
                 some_unusable.store(true, Ordering::Relaxed);
             }
-            // Quartered before adding, so that neither the sum nor a difference of two
-            // such centres can overflow.
-            BuildPrim { bounds, half_centroid: bounds.lo * 0.25 + bounds.hi * 0.25, index: i as u32 }
+            p
         })
         .collect();
     if some_unusable.into_inner() {
-        prims.retain(|p| usable(&p.bounds));
+        prims.retain(|p| usable(&p.bounds()));
     }
     if prims.is_empty() {
         return Built {
@@ -285,7 +310,7 @@ pub(crate) fn build(count: usize, prim_bounds: impl Fn(usize) -> Aabb + Sync, po
     (0..node_count).into_par_iter().map(|_| Node::EMPTY).collect_into_vec(&mut nodes);
     let mut leaves = vec![Leaf { first: 0, count: 0 }; root.leaves()];
     let depth = collapse(&root, &mut nodes, 0, &mut leaves, 0);
-    Built { nodes, leaves, prim_indices: prims.par_iter().map(|p| p.index).collect(), depth, bounds }
+    Built { nodes, leaves, prim_indices: prims.par_iter().map(BuildPrim::index).collect(), depth, bounds }
 }
 
 /// What [`build`] returns.
@@ -344,7 +369,7 @@ fn build_node(prims: &mut [BuildPrim], extent: Extent, first: u32, depth: usize,
             if n <= policy.max && blocks(n, policy.block) * half_area3a(&bounds) <= s.cost {
                 return leaf;
             }
-            partition(prims, |p| map.bin(p.half_centroid, s.axis) <= s.bin)
+            partition(prims, |p| map.bin(p.half_centroid(), s.axis) <= s.bin)
         }
         None => {
             // All centroids coincide (or binning cannot separate them): splitting cannot
@@ -357,7 +382,7 @@ fn build_node(prims: &mut [BuildPrim], extent: Extent, first: u32, depth: usize,
             let axis = centroids.aabb().largest_axis();
             let mid = n / 2;
             prims.select_nth_unstable_by(mid, |a, b| {
-                a.half_centroid[axis].total_cmp(&b.half_centroid[axis]).then(a.index.cmp(&b.index))
+                a.half_centroid()[axis].total_cmp(&b.half_centroid()[axis]).then(a.index().cmp(&b.index()))
             });
             Halves { mid, extents: [Extent::of(&prims[..mid]), Extent::of(&prims[mid..])] }
         }
@@ -412,9 +437,9 @@ fn small_split(prims: &mut [BuildPrim], bounds: &Box3A) -> Option<Halves> {
     for second in (1..1u32 << (n - 1)).map(|m| m << 1) {
         let (a, b) = prims.iter().enumerate().fold((Box3A::EMPTY, Box3A::EMPTY), |(a, b), (i, p)| {
             if second >> i & 1 == 1 {
-                (a, b.union(p.bounds))
+                (a, b.union(p.bounds()))
             } else {
-                (a.union(p.bounds), b)
+                (a.union(p.bounds()), b)
             }
         });
         let cost = TRAVERSAL_COST * leaf_cost + half_area3a(&a) + half_area3a(&b);
@@ -427,9 +452,9 @@ fn small_split(prims: &mut [BuildPrim], bounds: &Box3A) -> Option<Halves> {
     // The input indices of the second part, which `partition` moves behind the first.
     let mut moved = [u32::MAX; 8];
     for (i, p) in prims.iter().enumerate().filter(|&(i, _)| second >> i & 1 == 1) {
-        moved[i] = p.index;
+        moved[i] = p.index();
     }
-    Some(partition(prims, |p| !moved[..n].contains(&p.index)))
+    Some(partition(prims, |p| !moved[..n].contains(&p.index())))
 }
 
 /// The cheapest SAH split over all bin boundaries of all three axes, or `None` when no
@@ -626,4 +651,24 @@ fn collapse(node: &BuildNode, nodes: &mut [Node], base: u32, leaves: &mut [Leaf]
         subtrees.into_iter().map(build).max()
     };
     1 + depth.unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    /// The index survives its split into the corners' fourth lanes, over the whole u32 range,
+    /// and the corners and centre are those of the box.
+    #[test]
+    fn build_prim_keeps_box_and_index() {
+        let b = Aabb::new(Vec3::new(-1.0, 2.0, -3.5), Vec3::new(4.0, 2.5, 8.0));
+        for index in [0, 1, 0xFFFF, 0x1_0000, 0x1234_5678, u32::MAX - 1, u32::MAX] {
+            let p = BuildPrim::new(b, index);
+            assert_eq!(p.index(), index);
+            assert_eq!(p.bounds().aabb(), b);
+            assert_eq!(Vec3::from(p.half_centroid()), b.min * 0.25 + b.max * 0.25);
+        }
+        assert_eq!(std::mem::size_of::<BuildPrim>(), 32);
+    }
 }
