@@ -568,21 +568,30 @@ impl BuildNode {
 /// wide-BVH builders (Wald et al. 2014, "Embree: A Kernel Framework for Efficient CPU Ray
 /// Tracing").
 fn widen(node: &BuildNode) -> Vec<&BuildNode> {
-    let mut kids = match node {
-        BuildNode::Interior { children, .. } => vec![&children.0, &children.1],
-        leaf => vec![leaf],
+    // Each child's half area, computed once, or −1 for a leaf, which cannot be opened.
+    let area = |k: &BuildNode| match k {
+        BuildNode::Interior { bounds, .. } => half_area(bounds),
+        BuildNode::Leaf { .. } => -1.0,
     };
+    let mut kids = Vec::with_capacity(WIDTH);
+    match node {
+        BuildNode::Interior { children, .. } => kids.extend([&children.0, &children.1]),
+        leaf => kids.push(leaf),
+    }
+    let mut areas = [0.0; WIDTH];
+    for (a, k) in areas.iter_mut().zip(&kids) {
+        *a = area(k);
+    }
     while kids.len() < WIDTH {
-        let widest = kids
-            .iter()
-            .enumerate()
-            .filter(|(_, k)| matches!(k, BuildNode::Interior { .. }))
-            .max_by(|(_, a), (_, b)| half_area(&a.bounds()).total_cmp(&half_area(&b.bounds())))
-            .map(|(i, _)| i);
+        // The last of the largest interior children: ties go to the later slot.
+        let widest =
+            (0..kids.len()).filter(|&i| areas[i] >= 0.0).reduce(|w, i| if areas[i] >= areas[w] { i } else { w });
         let Some(i) = widest else { break };
-        let BuildNode::Interior { children, .. } = kids.remove(i) else { unreachable!() };
-        kids.insert(i, &children.1);
-        kids.insert(i, &children.0);
+        let BuildNode::Interior { children, .. } = kids[i] else { unreachable!() };
+        kids[i] = &children.0;
+        kids.insert(i + 1, &children.1);
+        areas.copy_within(i + 1..kids.len() - 1, i + 2);
+        (areas[i], areas[i + 1]) = (area(&children.0), area(&children.1));
     }
     kids
 }
