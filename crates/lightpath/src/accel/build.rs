@@ -6,8 +6,8 @@
 //! three axes, and takes the cheapest split, or makes a leaf when that is cheaper. The result
 //! is a pure function of the input: subtrees are built in parallel with `rayon::join`, but
 //! each one depends only on its own slice of primitives, and the binary tree is collapsed into
-//! wide nodes whose large subtrees are collapsed apart and then joined in order, so the layout
-//! is identical for any thread count.
+//! wide nodes with every subtree written, in parallel, into its own share of exactly sized
+//! arrays, so the layout is identical for any thread count.
 
 use super::node::{Leaf, Node, LEAF, WIDTH};
 use crate::math::Aabb;
