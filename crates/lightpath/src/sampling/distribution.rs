@@ -59,20 +59,31 @@ fn search(cdf: &[f64], lo: usize, end: usize, u: f64) -> usize {
 ///
 /// The density of `x` in segment `i` is `weights[i] / integral()`; as a discrete distribution the
 /// probability of segment `i` is `weights[i] / Σ weights`.
+///
+/// Only the support is stored: the segments from the first of positive weight to the last. The
+/// zero runs at either end have no CDF steps to search and no density to look up, and they can
+/// be most of a distribution (an environment map's MIS-compensated rows keep only the sun), so
+/// a sample then reads a few cache lines instead of a row of the whole map.
 #[derive(Clone, Debug)]
 pub struct Distribution1D {
+    /// Segments in all, `n`.
+    len: usize,
+    /// The first segment of positive weight: `func[s]` is the weight of segment `first + s`.
+    first: usize,
+    /// The weights of the support, from `first` to the last positive one.
     func: Vec<f32>,
-    /// `cdf[0] = 0 ≤ … ≤ cdf[n] = 1` (exactly).
+    /// The CDF over the support, `m + 1` values for `m` segments: `cdf[0] = 0 ≤ … ≤ cdf[m] = 1`
+    /// (exactly). The whole distribution's CDF is 0 before the support and 1 after it.
     cdf: Vec<f64>,
     /// `Σ func / n`.
     func_int: f64,
     /// `Σ func`.
     sum: f64,
     /// Guide table (the "cutpoint" method of Chen & Asau 1974; Devroye 1986, §III.2.4):
-    /// `guide[k]` is the segment of `u = k / n`, for `k` in `0..=n`. The segment of any `u` in
-    /// `[k/n, (k+1)/n)` lies between `guide[k]` and `guide[k + 1]`, which a short search finds
-    /// instead of a binary search over the whole CDF, whose dependent loads dominated sampling
-    /// an environment map.
+    /// `guide[k]` is the support segment of `u = k / m`, for `k` in `0..=m`. The segment of any
+    /// `u` in `[k/m, (k+1)/m)` lies between `guide[k]` and `guide[k + 1]`, which a short search
+    /// finds instead of a binary search over the whole CDF, whose dependent loads dominated
+    /// sampling an environment map.
     guide: Vec<u32>,
 }
 
@@ -82,8 +93,13 @@ impl Distribution1D {
     /// `f32` is treated as 0.
     pub fn new(weights: &[f32]) -> Option<Distribution1D> {
         let (func, sum) = effective_weights(weights)?;
-        let n = func.len();
-        let mut cdf = Vec::with_capacity(n + 1);
+        let len = func.len();
+        // Something is left (see `effective_weights`), so the support is not empty.
+        let first = func.iter().position(|&w| w > 0.0)?;
+        let last = func.iter().rposition(|&w| w > 0.0)?;
+        let func = func[first..=last].to_vec();
+        let m = func.len();
+        let mut cdf = Vec::with_capacity(m + 1);
         let mut acc = 0.0f64;
         cdf.push(0.0);
         for &w in &func {
@@ -91,20 +107,20 @@ impl Distribution1D {
             cdf.push(acc / sum);
         }
         // The last partial sum is `sum` itself, but make the end point exact regardless.
-        cdf[n] = 1.0;
-        assert!(n < u32::MAX as usize, "too many segments for the guide table");
-        let guide = (0..=n).map(|k| search(&cdf, 0, n, k as f64 / n as f64) as u32).collect();
-        Some(Distribution1D { func, cdf, func_int: sum / n as f64, sum, guide })
+        cdf[m] = 1.0;
+        assert!(m < u32::MAX as usize, "too many segments for the guide table");
+        let guide = (0..=m).map(|k| search(&cdf, 0, m, k as f64 / m as f64) as u32).collect();
+        Some(Distribution1D { len, first, func, cdf, func_int: sum / len as f64, sum, guide })
     }
 
     /// Number of segments `n`.
     pub fn len(&self) -> usize {
-        self.func.len()
+        self.len
     }
 
     /// Always false: a distribution has at least one segment (kept for API symmetry with `len`).
     pub fn is_empty(&self) -> bool {
-        self.func.is_empty()
+        self.len == 0
     }
 
     /// The integral of the (unnormalised) step function over `[0, 1)`: `Σ weights / n`, as
@@ -115,28 +131,28 @@ impl Distribution1D {
 
     /// The segment containing `x ∈ [0, 1]` (`x = 1` belongs to the last one).
     fn segment_of(&self, x: f32) -> usize {
-        let n = self.func.len();
-        ((x as f64 * n as f64) as usize).min(n - 1)
+        ((x as f64 * self.len as f64) as usize).min(self.len - 1)
     }
 
-    /// The segment `i` with `cdf[i] ≤ u < cdf[i + 1]`; its weight is positive for `u < 1`.
+    /// The support segment `s` with `cdf[s] ≤ u < cdf[s + 1]`: segment `first + s`, whose weight
+    /// is positive for `u < 1`.
     fn find_segment(&self, u: f64) -> usize {
-        let n = self.func.len();
-        if n <= SHORT {
+        let m = self.func.len();
+        if m <= SHORT {
             // A few comparisons with no dependent loads: the same segment as `search` finds.
-            return self.cdf[1..n].iter().filter(|&&c| c <= u).count();
+            return self.cdf[1..m].iter().filter(|&&c| c <= u).count();
         }
-        let k = ((u * n as f64) as usize).min(n - 1);
+        let k = ((u * m as f64) as usize).min(m - 1);
         let (lo, hi) = (self.guide[k] as usize, self.guide[k + 1] as usize);
-        // The guide's bracket holds the answer when u really lies in [k/n, (k+1)/n], which
-        // the rounding of u·n could spoil at a boundary: checked, the full search otherwise.
-        let i = if self.cdf[lo] <= u && u < self.cdf[hi + 1] {
+        // The guide's bracket holds the answer when u really lies in [k/m, (k+1)/m], which
+        // the rounding of u·m could spoil at a boundary: checked, the full search otherwise.
+        let s = if self.cdf[lo] <= u && u < self.cdf[hi + 1] {
             search(&self.cdf, lo, hi + 1, u)
         } else {
-            search(&self.cdf, 0, n, u)
+            search(&self.cdf, 0, m, u)
         };
-        debug_assert!(self.func[i] > 0.0, "segment {i} of zero weight chosen for u = {u}");
-        i
+        debug_assert!(self.func[s] > 0.0, "segment {} of zero weight chosen for u = {u}", self.first + s);
+        s
     }
 
     /// Samples a point `x ∈ [0, 1)` with density proportional to the weights: returns `x`, its
@@ -144,10 +160,10 @@ impl Distribution1D {
     /// zero weight). `u` is clamped into `[0, 1)`.
     pub fn sample_continuous(&self, u: f32) -> (f32, f32, usize) {
         let u = clamp_u(u);
-        let i = self.find_segment(u);
-        let du = (u - self.cdf[i]) / (self.cdf[i + 1] - self.cdf[i]);
-        let n = self.func.len() as f64;
-        let mut x = to_unit_f32((i as f64 + du) / n);
+        let s = self.find_segment(u);
+        let du = (u - self.cdf[s]) / (self.cdf[s + 1] - self.cdf[s]);
+        let i = self.first + s;
+        let mut x = to_unit_f32((i as f64 + du) / self.len as f64);
         // Rounding to f32 may push x across a segment boundary: bring it back so that
         // `pdf(x)` and the returned segment agree.
         while self.segment_of(x) > i {
@@ -156,11 +172,12 @@ impl Distribution1D {
         while self.segment_of(x) < i {
             x = f32::from_bits(x.to_bits() + 1);
         }
-        (x, self.pdf_segment(i), i)
+        (x, (self.func[s] as f64 / self.func_int) as f32, i)
     }
 
-    fn pdf_segment(&self, i: usize) -> f32 {
-        (self.func[i] as f64 / self.func_int) as f32
+    /// The weight of segment `i`, 0 outside the support.
+    fn weight(&self, i: usize) -> f32 {
+        i.checked_sub(self.first).and_then(|s| self.func.get(s)).map_or(0.0, |&w| w)
     }
 
     /// Density of [`sample_continuous`](Self::sample_continuous) at `x`: `weights[i] /
@@ -169,7 +186,7 @@ impl Distribution1D {
         if !(0.0..=1.0).contains(&x) {
             return 0.0;
         }
-        self.pdf_segment(self.segment_of(x))
+        (self.weight(self.segment_of(x)) as f64 / self.func_int) as f32
     }
 
     /// Samples a segment index `i` with probability `weights[i] / Σ weights`: returns `i` (never
@@ -178,15 +195,16 @@ impl Distribution1D {
     /// reused as a fresh random number.
     pub fn sample_discrete(&self, u: f32) -> (usize, f32, f32) {
         let u = clamp_u(u);
-        let i = self.find_segment(u);
-        let du = (u - self.cdf[i]) / (self.cdf[i + 1] - self.cdf[i]);
+        let s = self.find_segment(u);
+        let du = (u - self.cdf[s]) / (self.cdf[s + 1] - self.cdf[s]);
+        let i = self.first + s;
         (i, self.pmf(i), to_unit_f32(du))
     }
 
     /// Probability of index `i` under [`sample_discrete`](Self::sample_discrete): `weights[i] /
     /// Σ weights` (0 for `i ≥ len()`).
     pub fn pmf(&self, i: usize) -> f32 {
-        self.func.get(i).map_or(0.0, |&w| (w as f64 / self.sum) as f32)
+        (self.weight(i) as f64 / self.sum) as f32
     }
 }
 
@@ -296,6 +314,16 @@ mod tests {
 
     const WEIGHTS: [f32; 9] = [0.0, 3.0, 0.5, 0.0, 0.0, 7.25, 1e-3, 2.0, 0.0];
 
+    impl Distribution1D {
+        /// The CDF over all `n` segments, zero runs at the ends included.
+        fn full_cdf(&self) -> Vec<f64> {
+            let mut cdf = vec![0.0; self.first];
+            cdf.extend(&self.cdf);
+            cdf.resize(self.len + 1, 1.0);
+            cdf
+        }
+    }
+
     /// u values that probe edges: 0, the largest value below 1, the CDF breakpoints and their
     /// neighbours, and a fine grid.
     fn probe_us(breaks: &[f64]) -> Vec<f32> {
@@ -312,10 +340,10 @@ mod tests {
         us
     }
 
-    /// The guide table's bracketed search, and the scan of short distributions, return exactly
-    /// the segment of a binary search over the whole CDF, at and around every CDF break and
-    /// every guide point `k / n`, for distributions with runs of zero weights, one dominant
-    /// weight and equal weights.
+    /// The guide table's bracketed search over the support, and the scan of short supports,
+    /// return exactly the segment of a binary search over the whole CDF, at and around every CDF
+    /// break and every guide point `k / m`, for distributions with runs of zero weights (inside
+    /// and at both ends, long and short), one dominant weight and equal weights.
     #[test]
     fn guided_search_matches_full_search() {
         let mut rng = crate::sampler::Pcg32::new(5, 0);
@@ -323,17 +351,25 @@ mod tests {
         let mut spike = vec![1e-6f32; 257];
         spike[100] = 1e6;
         let short = [vec![2.0, 2.0], vec![0.0, 0.0, 3.0, 0.0], vec![1.0, 0.0, 2.0, 0.0, 0.0, 5.0, 1e-6, 0.0]];
-        let guided = [skewed, spike, vec![1.0; 64], vec![0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 0.0, 4.0, 3.0]];
+        // A sun in a compensated map row: a short support far from both ends.
+        let mut sun = vec![0.0f32; 1024];
+        sun[600..670].iter_mut().enumerate().for_each(|(i, w)| *w = 1.0 + (i % 5) as f32);
+        let mut short_support = vec![0.0f32; 500];
+        short_support[497] = 1.0;
+        short_support[499] = 2.0;
+        let guided =
+            [skewed, spike, vec![1.0; 64], vec![0.0, 1.0, 0.0, 1.0, 2.0, 0.0, 0.0, 4.0, 3.0], sun, short_support];
         for weights in short.into_iter().chain(guided) {
             let d = Distribution1D::new(&weights).unwrap();
-            let n = d.len();
-            let guide_points: Vec<f64> = (0..=n).map(|k| k as f64 / n as f64).collect();
-            let mut us: Vec<f64> = probe_us(&d.cdf).into_iter().chain(probe_us(&guide_points)).map(clamp_u).collect();
+            let (n, m, full) = (d.len(), d.func.len(), d.full_cdf());
+            assert_eq!(n, weights.len());
+            let guide_points: Vec<f64> = (0..=m).map(|k| k as f64 / m as f64).collect();
+            let mut us: Vec<f64> = probe_us(&full).into_iter().chain(probe_us(&guide_points)).map(clamp_u).collect();
             us.extend(
                 guide_points.iter().flat_map(|&x| [x, x.next_down(), x.next_up()]).filter(|x| (0.0..1.0).contains(x)),
             );
             for u in us {
-                assert_eq!(d.find_segment(u), search(&d.cdf, 0, n, u), "u = {u}");
+                assert_eq!(d.first + d.find_segment(u), search(&full, 0, n, u), "u = {u}");
             }
         }
     }
@@ -378,7 +414,7 @@ mod tests {
     #[test]
     fn distribution_never_returns_zero_weight_and_stays_in_range() {
         let d = Distribution1D::new(&WEIGHTS).unwrap();
-        for u in probe_us(&d.cdf) {
+        for u in probe_us(&d.full_cdf()) {
             let (x, pdf, i) = d.sample_continuous(u);
             assert!((0.0..1.0).contains(&x), "u={u} x={x}");
             assert!(WEIGHTS[i] > 0.0, "u={u} gave zero-weight segment {i}");
@@ -427,7 +463,7 @@ mod tests {
         // Weights spanning many orders of magnitude (f32 sum would lose the small ones).
         let w = [1e-30f32, 1e30, 0.0, 1e-30];
         let d = Distribution1D::new(&w).unwrap();
-        for u in probe_us(&d.cdf) {
+        for u in probe_us(&d.full_cdf()) {
             let (i, pmf, ur) = d.sample_discrete(u);
             assert!(w[i] > 0.0 && pmf > 0.0 && ur < 1.0);
             let (_, pdf, _) = d.sample_continuous(u);
