@@ -12,10 +12,20 @@ use rayon::prelude::*;
 pub struct TriangleBvh {
     bvh: Bvh,
     /// The leaves' triangles, each leaf's in consecutive groups, in leaf order.
-    groups: Vec<Triangle4>,
-    /// Per group, the input index of the triangle in each lane.
-    group_prims: Vec<[u32; 4]>,
+    groups: Vec<Group>,
 }
+
+/// Four triangles and their input indices, on three whole cache lines: a group test reads
+/// three lines, where a group of 160 bytes at 16-byte alignment straddled four one time in
+/// four and its indices, kept apart, cost a line (and for incoherent rays a miss) per hit.
+#[repr(C, align(64))]
+#[derive(Clone, Copy, Debug)]
+struct Group {
+    tris: Triangle4,
+    /// The input index of the triangle in each lane (`u32::MAX` for padding).
+    prims: [u32; 4],
+}
+const _: () = assert!(std::mem::size_of::<Group>() == 192);
 
 /// Groups per leaf are at most 4 (16 triangles), so a leaf's reference in the tree holds its
 /// first group shifted by this and its group count less one in the bits below.
@@ -43,25 +53,24 @@ impl TriangleBvh {
             })
             .collect();
         // The groups' triangles, listed first so that they are packed by an indexed parallel
-        // iterator, which writes straight into the two arrays (a flattening one collects them
+        // iterator, which writes straight into the array (a flattening one collects them
         // in pieces and copies those, touching twice the memory).
         let chunks: Vec<&[u32]> = (0..bvh.leaf_count()).flat_map(|leaf| bvh.leaf_prims(leaf).chunks(4)).collect();
-        let (mut groups, mut group_prims) = (Vec::new(), Vec::new());
-        chunks
+        let groups = chunks
             .par_iter()
             .map(|chunk| {
                 let mut tris = [[Vec3::ZERO; 3]; 4];
-                let mut ids = [u32::MAX; 4];
+                let mut prims = [u32::MAX; 4];
                 for (lane, &p) in chunk.iter().enumerate() {
                     tris[lane] = triangles[p as usize];
-                    ids[lane] = p;
+                    prims[lane] = p;
                 }
-                (Triangle4::new(&tris[..chunk.len()]), ids)
+                Group { tris: Triangle4::new(&tris[..chunk.len()]), prims }
             })
-            .unzip_into_vecs(&mut groups, &mut group_prims);
+            .collect();
         // Each leaf's reference in the tree names its groups directly.
         let bvh = bvh.relabel_leaves(|leaf| leaf_groups[leaf as usize]);
-        TriangleBvh { bvh, groups, group_prims }
+        TriangleBvh { bvh, groups }
     }
 
     /// The closest triangle hit along `ray` with `t` in `(0, t_max)`: (triangle index, hit).
@@ -71,9 +80,10 @@ impl TriangleBvh {
         let mut t_max = t_max;
         self.bvh.traverse(ray, t_max, |leaf| {
             for g in self.groups_of(leaf) {
-                if let Some((lane, hit)) = shear.intersect4(&self.groups[g], t_max) {
+                let group = &self.groups[g];
+                if let Some((lane, hit)) = shear.intersect4(&group.tris, t_max) {
                     t_max = hit.t;
-                    best = Some((self.group_prims[g][lane], hit));
+                    best = Some((group.prims[lane], hit));
                 }
             }
             (false, t_max)
@@ -86,7 +96,7 @@ impl TriangleBvh {
         let shear = RayShear::new(ray);
         let mut found = false;
         self.bvh.traverse(ray, t_max, |leaf| {
-            found = self.groups_of(leaf).any(|g| shear.intersect4(&self.groups[g], t_max).is_some());
+            found = self.groups_of(leaf).any(|g| shear.intersect4(&self.groups[g].tris, t_max).is_some());
             (found, t_max)
         });
         found
@@ -105,8 +115,6 @@ impl TriangleBvh {
 
     /// Bytes of heap memory held by the tree and the packed triangles.
     pub fn memory_bytes(&self) -> usize {
-        self.bvh.memory_bytes()
-            + self.groups.capacity() * std::mem::size_of::<Triangle4>()
-            + self.group_prims.capacity() * std::mem::size_of::<[u32; 4]>()
+        self.bvh.memory_bytes() + self.groups.capacity() * std::mem::size_of::<Group>()
     }
 }
