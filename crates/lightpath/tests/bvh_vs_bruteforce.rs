@@ -118,7 +118,11 @@ fn check_ray(accel: &Accel, tris: &[Tri], ray: &Ray, t_max: f32, what: &str) -> 
     let bvh = &accel.bvh;
     let brute = brute_closest(tris, ray, t_max);
     let fast = bvh_closest(bvh, tris, ray, t_max);
-    let packed = accel.tri.closest_hit(ray, t_max).map(|(i, h)| (i, h.t));
+    let packed_hit = accel.tri.closest_hit(ray, t_max);
+    if let Some(h) = packed_hit {
+        assert_eq!(h.corners, tris[h.prim as usize], "{what}: triangle BVH reports other corners for {}", h.prim);
+    }
+    let packed = packed_hit.map(|h| (h.prim, h.hit.t));
     let agree = |other: Option<(u32, f32)>| match (brute, other) {
         (None, None) => true,
         (Some((i, t)), Some((j, u))) => (i == j && t.to_bits() == u.to_bits()) || t.to_bits() == u.to_bits(),

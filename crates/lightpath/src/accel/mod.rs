@@ -28,7 +28,7 @@ mod build;
 mod node;
 mod triangles;
 
-pub use triangles::TriangleBvh;
+pub use triangles::{BvhHit, TriangleBvh};
 
 use crate::math::{Aabb, Ray};
 use node::{Leaf, Node, RayBox, LEAF, WIDTH};

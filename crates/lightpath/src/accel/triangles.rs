@@ -27,6 +27,17 @@ struct Group {
 }
 const _: () = assert!(std::mem::size_of::<Group>() == 192);
 
+/// A hit found by [`TriangleBvh::closest_hit`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BvhHit {
+    /// The input index of the triangle.
+    pub prim: u32,
+    /// Its corners, exactly as given to [`TriangleBvh::build`].
+    pub corners: [Vec3; 3],
+    /// Where along the ray it is met, and the barycentrics there.
+    pub hit: TriangleHit,
+}
+
 /// Groups per leaf are at most 4 (16 triangles), so a leaf's reference in the tree holds its
 /// first group shifted by this and its group count less one in the bits below.
 const GROUP_COUNT_BITS: u32 = 2;
@@ -73,22 +84,26 @@ impl TriangleBvh {
         TriangleBvh { bvh, groups }
     }
 
-    /// The closest triangle hit along `ray` with `t` in `(0, t_max)`: (triangle index, hit).
-    pub fn closest_hit(&self, ray: &Ray, t_max: f32) -> Option<(u32, TriangleHit)> {
+    /// The closest triangle hit along `ray` with `t` in `(0, t_max)`.
+    pub fn closest_hit(&self, ray: &Ray, t_max: f32) -> Option<BvhHit> {
         let shear = RayShear::new(ray);
         let mut best = None;
         let mut t_max = t_max;
         self.bvh.traverse(ray, t_max, |leaf| {
             for g in self.groups_of(leaf) {
-                let group = &self.groups[g];
-                if let Some((lane, hit)) = shear.intersect4(&group.tris, t_max) {
+                if let Some((lane, hit)) = shear.intersect4(&self.groups[g].tris, t_max) {
                     t_max = hit.t;
-                    best = Some((group.prims[lane], hit));
+                    best = Some((g, lane, hit));
                 }
             }
             (false, t_max)
         });
-        best
+        // The triangle's index and corners are read once, from the group's lines the test
+        // loaded, rather than from arrays of their own (a miss each on a large mesh).
+        best.map(|(g, lane, hit)| {
+            let group = &self.groups[g];
+            BvhHit { prim: group.prims[lane], corners: group.tris.triangle(lane), hit }
+        })
     }
 
     /// True when some triangle blocks `ray` within `(0, t_max)`.

@@ -7,12 +7,12 @@ mod desc;
 pub use cornell::cornell_box;
 pub use desc::*;
 
-use crate::accel::{Bvh, TriangleBvh};
+use crate::accel::{Bvh, BvhHit, TriangleBvh};
 use crate::bsdf::Material;
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
-use crate::geometry::triangle::{gamma, triangle_position_error, TriangleHit};
+use crate::geometry::triangle::{gamma, triangle_position_error};
 use crate::geometry::{sphere_uv, triangle_tangents};
 use crate::geometry::{Placement, SurfaceHit, TriangleMesh, NOT_INSTANCED};
 use crate::light::{
@@ -103,22 +103,19 @@ pub struct Scene {
 /// Triangles under one BVH: the world-space shapes', or one group's in its object space.
 #[derive(Clone, Debug, Default)]
 struct Geometry {
-    /// Corners of each triangle, indexed as the BVH's primitives.
-    triangles: Vec<[Vec3; 3]>,
-    /// (shape, triangle within the shape) of each primitive.
+    /// (shape, triangle within the shape) of each primitive. The corners are the BVH's own
+    /// copies, which a hit returns.
     owner: Vec<(u32, u32)>,
     bvh: TriangleBvh,
 }
 
 impl Geometry {
     fn new(triangles: Vec<[Vec3; 3]>, owner: Vec<(u32, u32)>) -> Geometry {
-        Geometry { bvh: TriangleBvh::build(&triangles), triangles, owner }
+        Geometry { bvh: TriangleBvh::build(&triangles), owner }
     }
 
     fn memory_bytes(&self) -> usize {
-        self.bvh.memory_bytes()
-            + self.triangles.capacity() * std::mem::size_of::<[Vec3; 3]>()
-            + self.owner.capacity() * std::mem::size_of::<(u32, u32)>()
+        self.bvh.memory_bytes() + self.owner.capacity() * std::mem::size_of::<(u32, u32)>()
     }
 }
 
@@ -752,8 +749,8 @@ impl Scene {
 
     /// Number of triangles placed in the scene, each instance's counted.
     pub fn triangle_count(&self) -> usize {
-        let instanced: usize = self.instances.iter().map(|i| self.groups[i.group as usize].triangles.len()).sum();
-        self.world.triangles.len() + instanced
+        let instanced: usize = self.instances.iter().map(|i| self.groups[i.group as usize].owner.len()).sum();
+        self.world.owner.len() + instanced
     }
 
     /// Number of instances of shape groups.
@@ -782,20 +779,20 @@ impl Scene {
 
     /// The closest surface along `ray` within `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
-        let mut best = self.world.bvh.closest_hit(ray, t_max).map(|(prim, hit)| (NOT_INSTANCED, prim, hit));
+        let mut best = self.world.bvh.closest_hit(ray, t_max).map(|hit| (NOT_INSTANCED, hit));
         if !self.instances.is_empty() {
-            let t_max = best.map_or(t_max, |(_, _, hit)| hit.t);
+            let t_max = best.map_or(t_max, |(_, h)| h.hit.t);
             // The top level accepts every hit the closure reports (each is nearer than the
             // last), so the last one reported is the nearest.
             self.top.closest_hit(ray, t_max, |i, t_max| {
                 let inst = &self.instances[i as usize];
-                let (prim, hit) = self.groups[inst.group as usize].bvh.closest_hit(&inst.object_ray(ray), t_max)?;
-                best = Some((i, prim, hit));
-                Some(hit.t)
+                let h = self.groups[inst.group as usize].bvh.closest_hit(&inst.object_ray(ray), t_max)?;
+                best = Some((i, h));
+                Some(h.hit.t)
             });
         }
-        let (instance, prim, hit) = best?;
-        Some(self.surface_hit(instance, prim, &hit))
+        let (instance, hit) = best?;
+        Some(self.surface_hit(instance, &hit))
     }
 
     /// True when nothing blocks `ray` within `(0, t_max)`.
@@ -819,15 +816,16 @@ impl Scene {
         (instance, indices)
     }
 
-    /// The surface at a hit of primitive `prim` of the world's geometry or, for an instance,
-    /// of its group's (`hit` then in object space).
-    fn surface_hit(&self, instance: u32, prim: u32, hit: &TriangleHit) -> SurfaceHit {
+    /// The surface at a hit of the world's geometry or, for an instance, of its group's
+    /// (`found` then in object space).
+    fn surface_hit(&self, instance: u32, found: &BvhHit) -> SurfaceHit {
         let geometry = self.instances.get(instance as usize).map_or(&self.world, |i| &self.groups[i.group as usize]);
-        let (shape, tri) = geometry.owner[prim as usize];
+        let (shape, tri) = geometry.owner[found.prim as usize];
+        let hit = &found.hit;
         let (placement, [i0, i1, i2]) = self.placed_triangle(instance, shape, tri);
         let s = &self.shapes[shape as usize];
         let mesh = &s.mesh;
-        let mut corners = geometry.triangles[prim as usize];
+        let mut corners = found.corners;
         let (mut b1, mut b2) = (hit.b1, hit.b2);
         let mut normals = mesh.normals.as_ref().map(|ns| [ns[i0 as usize], ns[i1 as usize], ns[i2 as usize]]);
         let placed_sphere;
