@@ -49,7 +49,7 @@ fn read_rays(path: &std::path::Path) -> Result<Vec<FileRay>> {
 fn closest(bvh: &TriangleBvh, r: &FileRay) -> (f32, u32) {
     let (ray, t_max) = shifted(r);
     match bvh.closest_hit(&ray, t_max) {
-        Some(h) => (h.hit.t + r.t_min, h.prim),
+        Some(h) => (h.hit.t + r.t_min, h.id as u32),
         None => (f32::INFINITY, u32::MAX),
     }
 }

@@ -120,9 +120,9 @@ fn check_ray(accel: &Accel, tris: &[Tri], ray: &Ray, t_max: f32, what: &str) -> 
     let fast = bvh_closest(bvh, tris, ray, t_max);
     let packed_hit = accel.tri.closest_hit(ray, t_max);
     if let Some(h) = packed_hit {
-        assert_eq!(h.corners, tris[h.prim as usize], "{what}: triangle BVH reports other corners for {}", h.prim);
+        assert_eq!(h.corners, tris[h.id as usize], "{what}: triangle BVH reports other corners for {}", h.id);
     }
-    let packed = packed_hit.map(|h| (h.prim, h.hit.t));
+    let packed = packed_hit.map(|h| (h.id as u32, h.hit.t));
     let agree = |other: Option<(u32, f32)>| match (brute, other) {
         (None, None) => true,
         (Some((i, t)), Some((j, u))) => (i == j && t.to_bits() == u.to_bits()) || t.to_bits() == u.to_bits(),

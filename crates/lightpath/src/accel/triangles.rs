@@ -15,24 +15,24 @@ pub struct TriangleBvh {
     groups: Vec<Group>,
 }
 
-/// Four triangles and their input indices, on three whole cache lines: a group test reads
-/// three lines, where a group of 160 bytes at 16-byte alignment straddled four one time in
-/// four and its indices, kept apart, cost a line (and for incoherent rays a miss) per hit.
+/// Four triangles and their ids, on three whole cache lines: a group test reads three lines,
+/// where a group of 160 bytes at 16-byte alignment straddled four one time in four and its
+/// ids, kept apart, cost a line (and for incoherent rays a miss) per hit.
 #[repr(C, align(64))]
 #[derive(Clone, Copy, Debug)]
 struct Group {
     tris: Triangle4,
-    /// The input index of the triangle in each lane (`u32::MAX` for padding).
-    prims: [u32; 4],
+    /// The id of the triangle in each lane (`u64::MAX` for padding).
+    ids: [u64; 4],
 }
 const _: () = assert!(std::mem::size_of::<Group>() == 192);
 
 /// A hit found by [`TriangleBvh::closest_hit`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BvhHit {
-    /// The input index of the triangle.
-    pub prim: u32,
-    /// Its corners, exactly as given to [`TriangleBvh::build`].
+    /// The triangle's id: its input index, or what [`TriangleBvh::build_with_ids`] gave it.
+    pub id: u64,
+    /// Its corners, exactly as given to the build.
     pub corners: [Vec3; 3],
     /// Where along the ray it is met, and the barycentrics there.
     pub hit: TriangleHit,
@@ -43,9 +43,16 @@ pub struct BvhHit {
 const GROUP_COUNT_BITS: u32 = 2;
 
 impl TriangleBvh {
-    /// Builds the BVH over `triangles`; triangle `i` is reported as primitive `i`. Degenerate
+    /// Builds the BVH over `triangles`; a hit of triangle `i` has id `i`. Degenerate
     /// ([`is_degenerate`]) and non-finite triangles are left out: they can never be hit.
     pub fn build(triangles: &[[Vec3; 3]]) -> TriangleBvh {
+        TriangleBvh::build_with_ids(triangles, |i| i as u64)
+    }
+
+    /// [`TriangleBvh::build`] with triangle `i` reported as `id(i)`: a caller that maps hits
+    /// to its own records (a scene's shape and triangle) stores the key in the group's lines,
+    /// which the test has loaded, instead of looking it up in an array of its own.
+    pub fn build_with_ids(triangles: &[[Vec3; 3]], id: impl Fn(usize) -> u64 + Sync) -> TriangleBvh {
         let bvh = Bvh::build_from(triangles.len(), |i| {
             let [a, b, c] = triangles[i];
             if is_degenerate(a, b, c) {
@@ -71,12 +78,12 @@ impl TriangleBvh {
             .par_iter()
             .map(|chunk| {
                 let mut tris = [[Vec3::ZERO; 3]; 4];
-                let mut prims = [u32::MAX; 4];
+                let mut ids = [u64::MAX; 4];
                 for (lane, &p) in chunk.iter().enumerate() {
                     tris[lane] = triangles[p as usize];
-                    prims[lane] = p;
+                    ids[lane] = id(p as usize);
                 }
-                Group { tris: Triangle4::new(&tris[..chunk.len()]), prims }
+                Group { tris: Triangle4::new(&tris[..chunk.len()]), ids }
             })
             .collect();
         // Each leaf's reference in the tree names its groups directly.
@@ -98,11 +105,11 @@ impl TriangleBvh {
             }
             (false, t_max)
         });
-        // The triangle's index and corners are read once, from the group's lines the test
+        // The triangle's id and corners are read once, from the group's lines the test
         // loaded, rather than from arrays of their own (a miss each on a large mesh).
         best.map(|(g, lane, hit)| {
             let group = &self.groups[g];
-            BvhHit { prim: group.prims[lane], corners: group.tris.triangle(lane), hit }
+            BvhHit { id: group.ids[lane], corners: group.tris.triangle(lane), hit }
         })
     }
 
@@ -131,5 +138,33 @@ impl TriangleBvh {
     /// Bytes of heap memory held by the tree and the packed triangles.
     pub fn memory_bytes(&self) -> usize {
         self.bvh.memory_bytes() + self.groups.capacity() * std::mem::size_of::<Group>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::Pcg32;
+
+    /// A hit reports the id the build gave its triangle and the triangle's own corners.
+    #[test]
+    fn hits_carry_ids_and_corners() {
+        let mut rng = Pcg32::new(9, 1);
+        let mut point = || Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 10.0;
+        let tris: Vec<[Vec3; 3]> = (0..300).map(|_| [point(), point(), point()]).collect();
+        let id = |i: usize| (i as u64) << 40 | (7 * i as u64 + 3);
+        let (plain, labelled) = (TriangleBvh::build(&tris), TriangleBvh::build_with_ids(&tris, id));
+        let mut hits = 0;
+        for _ in 0..2000 {
+            let (o, target) = (point() - Vec3::splat(5.0), point());
+            let ray = Ray::new(o, target - o);
+            let (a, b) = (plain.closest_hit(&ray, f32::INFINITY), labelled.closest_hit(&ray, f32::INFINITY));
+            assert_eq!(a.is_some(), b.is_some());
+            if let (Some(a), Some(b)) = (a, b) {
+                hits += 1;
+                assert_eq!((b.id, b.corners, b.hit), (id(a.id as usize), tris[a.id as usize], a.hit));
+            }
+        }
+        assert!(hits > 500, "only {hits} hits");
     }
 }

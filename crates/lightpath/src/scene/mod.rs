@@ -103,19 +103,22 @@ pub struct Scene {
 /// Triangles under one BVH: the world-space shapes', or one group's in its object space.
 #[derive(Clone, Debug, Default)]
 struct Geometry {
-    /// (shape, triangle within the shape) of each primitive. The corners are the BVH's own
-    /// copies, which a hit returns.
-    owner: Vec<(u32, u32)>,
+    /// The triangles, each with the id `shape << 32 | triangle within the shape`; a hit
+    /// returns that and the corners from the BVH's own copies.
     bvh: TriangleBvh,
+    /// How many triangles, degenerate ones (which the BVH leaves out) included.
+    triangles: usize,
 }
 
 impl Geometry {
+    /// The geometry of `triangles`, triangle `i` being triangle `owner[i].1` of shape `owner[i].0`.
     fn new(triangles: Vec<[Vec3; 3]>, owner: Vec<(u32, u32)>) -> Geometry {
-        Geometry { bvh: TriangleBvh::build(&triangles), owner }
+        let id = |i: usize| u64::from(owner[i].0) << 32 | u64::from(owner[i].1);
+        Geometry { bvh: TriangleBvh::build_with_ids(&triangles, id), triangles: triangles.len() }
     }
 
     fn memory_bytes(&self) -> usize {
-        self.bvh.memory_bytes() + self.owner.capacity() * std::mem::size_of::<(u32, u32)>()
+        self.bvh.memory_bytes()
     }
 }
 
@@ -749,8 +752,8 @@ impl Scene {
 
     /// Number of triangles placed in the scene, each instance's counted.
     pub fn triangle_count(&self) -> usize {
-        let instanced: usize = self.instances.iter().map(|i| self.groups[i.group as usize].owner.len()).sum();
-        self.world.owner.len() + instanced
+        let instanced: usize = self.instances.iter().map(|i| self.groups[i.group as usize].triangles).sum();
+        self.world.triangles + instanced
     }
 
     /// Number of instances of shape groups.
@@ -819,8 +822,7 @@ impl Scene {
     /// The surface at a hit of the world's geometry or, for an instance, of its group's
     /// (`found` then in object space).
     fn surface_hit(&self, instance: u32, found: &BvhHit) -> SurfaceHit {
-        let geometry = self.instances.get(instance as usize).map_or(&self.world, |i| &self.groups[i.group as usize]);
-        let (shape, tri) = geometry.owner[found.prim as usize];
+        let (shape, tri) = ((found.id >> 32) as u32, found.id as u32);
         let hit = &found.hit;
         let (placement, [i0, i1, i2]) = self.placed_triangle(instance, shape, tri);
         let s = &self.shapes[shape as usize];
