@@ -132,17 +132,22 @@ impl Bvh {
     ) -> Option<(u32, f32)> {
         let mut best = None;
         let mut t_max = t_max;
-        self.traverse(ray, t_max, |leaf| {
-            for &prim in self.leaf_prims(leaf as usize) {
-                if let Some(t) = hit(prim, t_max) {
-                    if t > 0.0 && t < t_max {
-                        t_max = t;
-                        best = Some((prim, t));
+        self.traverse(
+            ray,
+            t_max,
+            |_| {},
+            |leaf| {
+                for &prim in self.leaf_prims(leaf as usize) {
+                    if let Some(t) = hit(prim, t_max) {
+                        if t > 0.0 && t < t_max {
+                            t_max = t;
+                            best = Some((prim, t));
+                        }
                     }
                 }
-            }
-            (false, t_max)
-        });
+                (false, t_max)
+            },
+        );
         best
     }
 
@@ -150,10 +155,15 @@ impl Bvh {
     /// true for a primitive that does. Stops at the first such primitive.
     pub fn any_hit(&self, ray: &Ray, t_max: f32, mut hit: impl FnMut(u32, f32) -> bool) -> bool {
         let mut found = false;
-        self.traverse(ray, t_max, |leaf| {
-            found = self.leaf_prims(leaf as usize).iter().any(|&prim| hit(prim, t_max));
-            (found, t_max)
-        });
+        self.traverse(
+            ray,
+            t_max,
+            |_| {},
+            |leaf| {
+                found = self.leaf_prims(leaf as usize).iter().any(|&prim| hit(prim, t_max));
+                (found, t_max)
+            },
+        );
         found
     }
 
@@ -189,18 +199,25 @@ impl Bvh {
 
     /// Visits the leaves whose boxes the ray enters before `t_max`, nearer boxes first.
     /// `leaf(index)` tests leaf `index` and returns whether to stop and the (possibly
-    /// reduced) `t_max`.
+    /// reduced) `t_max`; `prefetch_leaf(index)` is told of each leaf entered as soon as its
+    /// parent is tested, to ask the cache for its data.
     ///
     /// At each node the child boxes are tested together; the nearest child entered is
     /// visited next and the others are pushed with their entry distances, farthest first, so
     /// that each is skipped when popped if a hit found meanwhile lies before it.
     #[inline(always)]
-    pub(crate) fn traverse(&self, ray: &Ray, t_max: f32, leaf: impl FnMut(u32) -> (bool, f32)) {
+    pub(crate) fn traverse(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        prefetch_leaf: impl Fn(u32),
+        leaf: impl FnMut(u32) -> (bool, f32),
+    ) {
         if self.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0 {
             return;
         }
         if self.depth <= SHALLOW_DEPTH {
-            self.traverse_with_stack(ray, t_max, &mut [(0, 0.0); stack_size(SHALLOW_DEPTH)], leaf)
+            self.traverse_with_stack(ray, t_max, &mut [(0, 0.0); stack_size(SHALLOW_DEPTH)], prefetch_leaf, leaf)
         } else {
             // Each nesting level (a traversal started from inside `leaf`) has its own; deeper
             // levels than the two make theirs.
@@ -209,7 +226,7 @@ impl Bvh {
                 let slot = stacks.slots.get(level);
                 let mut stack =
                     slot.and_then(Cell::take).unwrap_or_else(|| Box::new([(0, 0.0); stack_size(build::MAX_DEPTH)]));
-                self.traverse_with_stack(ray, t_max, &mut stack, leaf);
+                self.traverse_with_stack(ray, t_max, &mut stack, prefetch_leaf, leaf);
                 if let Some(slot) = slot {
                     slot.set(Some(stack));
                 }
@@ -226,6 +243,7 @@ impl Bvh {
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); N],
+        prefetch_leaf: impl Fn(u32),
         mut leaf: impl FnMut(u32) -> (bool, f32),
     ) {
         let rb = RayBox::new(ray);
@@ -254,7 +272,13 @@ impl Bvh {
                             order[j] = order[j - 1];
                             j -= 1;
                         }
-                        order[j] = (node.children[i], t_entry[i]);
+                        let child = node.children[i];
+                        if child & LEAF == 0 {
+                            node::prefetch(&self.nodes[child as usize]);
+                        } else {
+                            prefetch_leaf(child & !LEAF);
+                        }
+                        order[j] = (child, t_entry[i]);
                         n += 1;
                     }
                     for &entry in order[1..n].iter().rev() {
@@ -583,10 +607,15 @@ mod tests {
             let ray = Ray::new(o, d);
             let visits = |tree: &Bvh| {
                 let mut seen = Vec::new();
-                tree.traverse(&ray, f32::INFINITY, |leaf| {
-                    seen.push(leaf);
-                    (false, f32::INFINITY)
-                });
+                tree.traverse(
+                    &ray,
+                    f32::INFINITY,
+                    |_| {},
+                    |leaf| {
+                        seen.push(leaf);
+                        (false, f32::INFINITY)
+                    },
+                );
                 seen
             };
             let (original, labels) = (visits(&bvh), visits(&relabelled));

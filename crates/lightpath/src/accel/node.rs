@@ -67,6 +67,28 @@ impl Node {
     }
 }
 
+/// Asks the cache for the line holding `r`, ahead of its use: a ray's children are known a
+/// whole subtree before they are visited, and on a large mesh each node and triangle group
+/// is a miss (Embree's single-ray traversal prefetches likewise). A hint only: no effect on
+/// results, and none at all off x86.
+#[inline(always)]
+pub(crate) fn prefetch_line<T>(r: &T) {
+    #[cfg(all(any(target_arch = "x86", target_arch = "x86_64"), target_feature = "sse"))]
+    safe_arch::prefetch_t0(r);
+    #[cfg(not(all(any(target_arch = "x86", target_arch = "x86_64"), target_feature = "sse")))]
+    let _ = r;
+}
+
+/// [`prefetch_line`] for the four lines of `node`: bytes 0, 64, 128 and 192 of the 64-byte
+/// aligned node.
+#[inline(always)]
+pub(crate) fn prefetch(node: &Node) {
+    prefetch_line(&node.bounds[0][0]);
+    prefetch_line(&node.bounds[0][4]);
+    prefetch_line(&node.bounds[1][2]);
+    prefetch_line(&node.children);
+}
+
 /// A leaf: `count` primitives at `Bvh::prim_indices[first..first + count]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Leaf {

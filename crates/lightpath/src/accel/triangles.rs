@@ -25,7 +25,7 @@ struct Group {
     /// The id of the triangle in each lane (`u64::MAX` for padding).
     ids: [u64; 4],
 }
-const _: () = assert!(std::mem::size_of::<Group>() == 192);
+const _: () = assert!(std::mem::size_of::<Group>() == 192 && std::mem::offset_of!(Group, tris) == 0);
 
 /// A hit found by [`TriangleBvh::closest_hit`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,15 +96,20 @@ impl TriangleBvh {
         let shear = RayShear::new(ray);
         let mut best = None;
         let mut t_max = t_max;
-        self.bvh.traverse(ray, t_max, |leaf| {
-            for g in self.groups_of(leaf) {
-                if let Some((lane, hit)) = shear.intersect4(&self.groups[g].tris, t_max) {
-                    t_max = hit.t;
-                    best = Some((g, lane, hit));
+        self.bvh.traverse(
+            ray,
+            t_max,
+            |leaf| self.prefetch_groups(leaf),
+            |leaf| {
+                for g in self.groups_of(leaf) {
+                    if let Some((lane, hit)) = shear.intersect4(&self.groups[g].tris, t_max) {
+                        t_max = hit.t;
+                        best = Some((g, lane, hit));
+                    }
                 }
-            }
-            (false, t_max)
-        });
+                (false, t_max)
+            },
+        );
         // The triangle's id and corners are read once, from the group's lines the test
         // loaded, rather than from arrays of their own (a miss each on a large mesh).
         best.map(|(g, lane, hit)| {
@@ -117,11 +122,25 @@ impl TriangleBvh {
     pub fn any_hit(&self, ray: &Ray, t_max: f32) -> bool {
         let shear = RayShear::new(ray);
         let mut found = false;
-        self.bvh.traverse(ray, t_max, |leaf| {
-            found = self.groups_of(leaf).any(|g| shear.intersect4(&self.groups[g].tris, t_max).is_some());
-            (found, t_max)
-        });
+        self.bvh.traverse(
+            ray,
+            t_max,
+            |leaf| self.prefetch_groups(leaf),
+            |leaf| {
+                found = self.groups_of(leaf).any(|g| shear.intersect4(&self.groups[g].tris, t_max).is_some());
+                (found, t_max)
+            },
+        );
         found
+    }
+
+    /// Asks the cache for a leaf's first group, all three lines of it (the ids share the
+    /// third); further groups of the leaf are rarer and follow in memory.
+    #[inline(always)]
+    fn prefetch_groups(&self, label: u32) {
+        if let Some(group) = self.groups.get(self.groups_of(label).start) {
+            group.tris.line_starts().into_iter().for_each(super::node::prefetch_line);
+        }
     }
 
     /// The groups of a leaf, from its label in the tree.
