@@ -99,7 +99,7 @@ impl TriangleBvh {
         self.bvh.traverse(
             ray,
             t_max,
-            |leaf| self.prefetch_groups(leaf),
+            |leaf| self.prefetch_first_group(leaf),
             |leaf| {
                 for g in self.groups_of(leaf) {
                     if let Some((lane, hit)) = shear.intersect4(&self.groups[g].tris, t_max) {
@@ -125,7 +125,7 @@ impl TriangleBvh {
         self.bvh.traverse(
             ray,
             t_max,
-            |leaf| self.prefetch_groups(leaf),
+            |leaf| self.prefetch_first_group(leaf),
             |leaf| {
                 found = self.groups_of(leaf).any(|g| shear.intersect4(&self.groups[g].tris, t_max).is_some());
                 (found, t_max)
@@ -135,9 +135,9 @@ impl TriangleBvh {
     }
 
     /// Asks the cache for a leaf's first group, all three lines of it (the ids share the
-    /// third); further groups of the leaf are rarer and follow in memory.
+    /// third). Most leaves hold one group; hinting every group of a leaf measured no faster.
     #[inline(always)]
-    fn prefetch_groups(&self, label: u32) {
+    fn prefetch_first_group(&self, label: u32) {
         if let Some(group) = self.groups.get(self.groups_of(label).start) {
             group.tris.line_starts().into_iter().for_each(super::node::prefetch_line);
         }
