@@ -135,7 +135,8 @@ impl TriangleBvh {
     }
 
     /// Asks the cache for a leaf's first group, all three lines of it (the ids share the
-    /// third). Most leaves hold one group; hinting every group of a leaf measured no faster.
+    /// third). Nearly every leaf holds just one (all but 0.4% on a million triangles), and
+    /// hinting every group of a leaf measured no faster.
     #[inline(always)]
     fn prefetch_first_group(&self, label: u32) {
         if let Some(group) = self.groups.get(self.groups_of(label).start) {
