@@ -285,7 +285,7 @@ pub struct Triangle4 {
 impl Triangle4 {
     /// One value in each of the three 64-byte lines the corners span when the packet is
     /// line-aligned (bytes 0, 64 and 128), for a prefetch.
-    pub fn line_starts(&self) -> [&Vec4; 3] {
+    pub(crate) fn line_starts(&self) -> [&Vec4; 3] {
         [&self.v[0][0], &self.v[1][1], &self.v[2][2]]
     }
 

@@ -103,8 +103,8 @@ pub struct Scene {
 /// Triangles under one BVH: the world-space shapes', or one group's in its object space.
 #[derive(Clone, Debug, Default)]
 struct Geometry {
-    /// The triangles, each with the id `shape << 32 | triangle within the shape`; a hit
-    /// returns that and the corners from the BVH's own copies.
+    /// The triangles, each with the id [`Geometry::id`] gives its shape and triangle within
+    /// the shape; a hit returns that and the corners from the BVH's own copies.
     bvh: TriangleBvh,
     /// How many triangles, degenerate ones (which the BVH leaves out) included.
     triangles: usize,
@@ -113,8 +113,19 @@ struct Geometry {
 impl Geometry {
     /// The geometry of `triangles`, triangle `i` being triangle `owner[i].1` of shape `owner[i].0`.
     fn new(triangles: Vec<[Vec3; 3]>, owner: Vec<(u32, u32)>) -> Geometry {
-        let id = |i: usize| u64::from(owner[i].0) << 32 | u64::from(owner[i].1);
-        Geometry { bvh: TriangleBvh::build_with_ids(&triangles, id), triangles: triangles.len() }
+        let bvh = TriangleBvh::build_with_ids(&triangles, |i| Geometry::id(owner[i]));
+        Geometry { bvh, triangles: triangles.len() }
+    }
+
+    /// The BVH id of triangle `tri` of shape `shape`: both in one key, which
+    /// [`Geometry::owner`] splits again.
+    fn id((shape, tri): (u32, u32)) -> u64 {
+        u64::from(shape) << 32 | u64::from(tri)
+    }
+
+    /// The (shape, triangle) that [`Geometry::id`] made `id` from.
+    fn owner(id: u64) -> (u32, u32) {
+        ((id >> 32) as u32, id as u32)
     }
 
     fn memory_bytes(&self) -> usize {
@@ -822,7 +833,7 @@ impl Scene {
     /// The surface at a hit of the world's geometry or, for an instance, of its group's
     /// (`found` then in object space).
     fn surface_hit(&self, instance: u32, found: &BvhHit) -> SurfaceHit {
-        let (shape, tri) = ((found.id >> 32) as u32, found.id as u32);
+        let (shape, tri) = Geometry::owner(found.id);
         let hit = &found.hit;
         let (placement, [i0, i1, i2]) = self.placed_triangle(instance, shape, tri);
         let s = &self.shapes[shape as usize];
