@@ -187,9 +187,14 @@ impl EnvmapLight {
 
     /// Bilinearly interpolated radiance at texture coordinates `uv` (Mitsuba's `eval_spectrum`).
     fn eval_uv(&self, uv: Vec2) -> Rgb {
+        self.eval_grid(self.grid_u(uv.x), uv.y)
+    }
+
+    /// [`eval_uv`](Self::eval_uv) with `u` already on the vertex grid (in `[0, 1]`).
+    fn eval_grid(&self, grid_u: f32, v: f32) -> Rgb {
         let (w, h) = (self.width, self.height);
-        let x = self.grid_u(uv.x) * w as f32;
-        let y = uv.y.clamp(0.0, 1.0) * (h - 1) as f32;
+        let x = grid_u * w as f32;
+        let y = v.clamp(0.0, 1.0) * (h - 1) as f32;
         let (px, py) = ((x as usize).min(w - 1), (y as usize).min(h - 2));
         let (fx, fy) = (x - px as f32, y - py as f32);
         let row = w + 1;
@@ -243,12 +248,22 @@ impl EnvmapLight {
 
     /// A direction chosen in proportion to the (cell-averaged) luminance, or to its excess
     /// over the mean for [`Coverage::MisCompensated`].
+    ///
+    /// Radiance and pdf come from the sampled grid point itself, as in pbrt-v4's
+    /// `ImageInfiniteLight::SampleLi` and Mitsuba's `sample_direction`: no round trip through
+    /// `atan2`/`acos` of the direction. `pdf_le` of the returned direction gives the same
+    /// density but on the cells' boundaries, a set of measure zero.
     pub fn sample_li(&self, u: Vec2, coverage: Coverage) -> Option<LightSample> {
-        let (s, _) = self.distribution.get(coverage).sample_continuous(u);
+        let (s, p) = self.distribution.get(coverage).sample_continuous(u);
         let rows = self.height - 1;
         let y = s.y as f64 * rows as f64;
         let j = (y as usize).min(rows - 1);
         let t = (y - j as f64) as f32;
+        let dz = self.cos_theta[j] - self.cos_theta[j + 1];
+        // A sampled cell has positive weight, hence positive Δz; the guard keeps that explicit.
+        if dz <= 0.0 {
+            return None;
+        }
         let z = self.cos_theta[j] + t * (self.cos_theta[j + 1] - self.cos_theta[j]);
         let sin_theta = (1.0 - z * z).max(0.0).sqrt();
         let (sin_phi, cos_phi) = (TAU * (s.x + self.half_texel())).sin_cos();
@@ -257,12 +272,9 @@ impl EnvmapLight {
         if wi == Vec3::ZERO {
             return None;
         }
-        // Radiance and pdf from the direction itself, exactly as `le` and `pdf_le` see it, so
-        // the light sample and the BSDF sample that finds the same direction agree.
-        let (radiance, pdf) = self.le_and_pdf(wi, coverage);
-        if pdf <= 0.0 {
-            return None;
-        }
+        let radiance = self.eval_grid(s.x, z.clamp(-1.0, 1.0).acos() * (1.0 / PI));
+        // The change of variables of `pdf_uv`: dω = 2π · (H − 1)·Δz · dx dy.
+        let pdf = p / (TAU * rows as f32 * dz);
         Some(LightSample { radiance, wi, pdf, target: ShadowTarget::Infinity, delta: false })
     }
 
@@ -524,18 +536,27 @@ mod tests {
                 }
             }
             let mut rng = Pcg32::new(17, 4);
-            let mut mean = 0.0f64;
+            let (mut mean, mut boundary) = (0.0f64, 0);
             let n = 100_000;
             for _ in 0..n {
                 let s = light.sample_li(Vec2::new(rng.next_f32(), rng.next_f32()), Coverage::Complete).unwrap();
                 assert!(s.pdf.is_finite() && s.pdf > 0.0 && !s.delta);
-                assert_eq!(s.pdf, light.pdf_le(s.wi, Coverage::Complete));
+                // The sample's own density and radiance are those `pdf_le` and `le` give its
+                // direction, but where rounding moves the direction across a cell boundary
+                // (the two reach the grid point by different float operations; near the poles
+                // of these maps their radiance differs by up to 1.7e-5, and a half-texel error
+                // in the sample's coordinates would differ by 1e-2 or more).
+                let pdf_le = light.pdf_le(s.wi, Coverage::Complete);
+                if (pdf_le - s.pdf).abs() > 1e-5 * s.pdf {
+                    boundary += 1;
+                }
                 let le = light.le(s.wi);
-                assert!((le.r - s.radiance.r).abs() <= 1e-5 * (1.0 + le.r), "{le:?} vs {:?}", s.radiance);
+                assert!((le.r - s.radiance.r).abs() <= 1e-4 * (1.0 + le.r), "{le:?} vs {:?}", s.radiance);
                 let weight = s.radiance.luminance() as f64 / s.pdf as f64;
                 assert!(weight <= 4.0 * integral * 1.001, "weight {weight} vs ∫ = {integral}");
                 mean += weight / n as f64;
             }
+            assert!(boundary <= n / 1000, "{boundary} of {n} samples' pdf differs from pdf_le");
             // The estimate of ∫L_lum dω (bilinear radiance) is close to the cell-average one.
             assert!((mean / integral - 1.0).abs() < 0.05, "{mean} vs {integral}");
         }
