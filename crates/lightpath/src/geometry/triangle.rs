@@ -171,8 +171,6 @@ impl RayShear {
     /// known: inclusion, the hit distance and its conservative positivity, the barycentrics.
     #[inline(always)]
     fn finish(&self, s: &Sheared, [u, v, w]: [f32; 3], t_max: f32, p: [Vec3; 3]) -> Option<TriangleHit> {
-        let [ax, bx, cx] = s.x;
-        let [ay, by, cy] = s.y;
         // Inside when all edge functions share a sign (zeros count as either: edges and
         // vertices are inside). Accepting both signs means both faces are hit.
         if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
@@ -205,18 +203,22 @@ impl RayShear {
             return None;
         }
 
-        // Conservative positivity of t (pbrt-v4 §6.8.7): bound the rounding error of t and
-        // accept only hits provably in front of the origin. The bound is loose where the ray
-        // is nearly parallel to a small triangle (it lets the errors of the edge functions move
-        // t by up to max|z|), and there it rejects real hits, such as one of a 16 µm triangle
-        // at 18 mm (a test below) that Embree reports; such rare hits are proved again in f64.
-        if (t as f64) <= Self::t_error_bound([ax, bx, cx], [ay, by, cy], [az, bz, cz], [u, v, w], inv_det, F32_ROUNDOFF)
-            && !self.hit_in_front_f64(p)
-        {
+        if !self.in_front(s.x, s.y, [az, bz, cz], [u, v, w], inv_det, t, p) {
             return None;
         }
-
         Some(TriangleHit { t, b1: v * inv_det, b2: w * inv_det })
+    }
+
+    /// Conservative positivity of a hit's `t` (pbrt-v4 §6.8.7), from the sheared triangle's
+    /// `x`, `y` and scaled `z`, its edge functions `e` and `1/det`: true when the rounding error
+    /// of `t` cannot have made it positive. The bound is loose where the ray is nearly
+    /// parallel to a small triangle (it lets the errors of the edge functions move t by up to
+    /// max|z|), and there it rejects real hits, such as one of a 16 µm triangle at 18 mm (a
+    /// test below) that Embree reports; such rare hits are proved again in f64.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn in_front(&self, x: [f32; 3], y: [f32; 3], z: [f32; 3], e: [f32; 3], inv_det: f32, t: f32, p: [Vec3; 3]) -> bool {
+        (t as f64) > Self::t_error_bound(x, y, z, e, inv_det, F32_ROUNDOFF) || self.hit_in_front_f64(p)
     }
 
     /// pbrt-v4's bound (§6.8.7) on the rounding error of the `t` computed from sheared
@@ -312,16 +314,17 @@ impl Triangle4 {
 impl RayShear {
     /// The closest hit with `t` in `(0, t_max)` among the triangles of `tris` (which must have
     /// non-zero area), as (lane, hit); the lower lane wins ties. Exactly the result of calling
-    /// [`RayShear::intersect_non_degenerate`] on each lane in order while shrinking `t_max`.
+    /// [`RayShear::intersect_non_degenerate`] on each lane in order while shrinking `t_max`:
+    /// whether a lane hits depends on `t_max` only through `t < t_max`, so that result is the
+    /// lane of least `(t, lane)` among those that hit with the `t_max` given.
     ///
-    /// The shear and the edge functions are computed for all four lanes at once, with the same
-    /// operations in the same order as the scalar test, so the values are bit-identical. Lanes
-    /// outside the triangle, or whose `t` is outside `(0, t_max)`, are dropped there; the
-    /// survivors (in practice the triangles the ray really hits) finish with the scalar code,
-    /// and a lane with an edge function of exactly 0 is handed to the scalar test whole, which
-    /// resolves its sign in f64.
+    /// The scalar test's steps, up to the conservative positivity of `t`, are computed for all
+    /// four lanes at once, with the same operations in the same order, so the values are
+    /// bit-identical. Only the nearest surviving lane takes the last, scalar step (the error
+    /// bound on `t`), and the next one only if that fails; a lane with an edge function of
+    /// exactly 0 is handed to the scalar test whole, which resolves its sign in f64.
     #[inline(always)]
-    pub fn intersect4(&self, tris: &Triangle4, mut t_max: f32) -> Option<(usize, TriangleHit)> {
+    pub fn intersect4(&self, tris: &Triangle4, t_max: f32) -> Option<(usize, TriangleHit)> {
         if !self.valid {
             return None;
         }
@@ -339,30 +342,66 @@ impl RayShear {
         let v = ax * cy - ay * cx;
         let w = bx * ay - by * ax;
         let zero = Vec4::ZERO;
-        let any_zero = u.cmpeq(zero) | v.cmpeq(zero) | w.cmpeq(zero);
+        let zero_lanes = (u.cmpeq(zero) | v.cmpeq(zero) | w.cmpeq(zero)).bitmask() & tris.lanes;
+        // `finish`, lane-wise: inside (most tests end here, with no lane inside), a finite
+        // non-zero determinant, t·sign(det) > 0 and the divided t in (0, t_max).
         let outside = (u.cmplt(zero) | v.cmplt(zero) | w.cmplt(zero)) & (u.cmpgt(zero) | v.cmpgt(zero) | w.cmpgt(zero));
-        let t_scaled = u * (sz * az) + v * (sz * bz) + w * (sz * cz);
-        let t = t_scaled * (Vec4::ONE / (u + v + w));
-        let in_range = t.cmpgt(zero) & t.cmplt(Vec4::splat(t_max));
-        let mut candidates = (any_zero | (!outside & in_range)).bitmask() & tris.lanes;
+        let inside = !outside;
+        if inside.bitmask() & tris.lanes == 0 && zero_lanes == 0 {
+            return None;
+        }
+        let det = u + v + w;
+        let (az, bz, cz) = (sz * az, sz * bz, sz * cz);
+        let t_scaled = u * az + v * bz + w * cz;
+        let t_signed = Vec4::select(det.cmplt(zero), -t_scaled, t_scaled);
+        let inv_det = Vec4::ONE / det;
+        let t = t_scaled * inv_det;
+        let passed = inside
+            & det.cmpne(zero)
+            & det.is_finite_mask()
+            & t_signed.cmpgt(zero)
+            & t.cmpgt(zero)
+            & t.cmplt(Vec4::splat(t_max));
+        let mut candidates = passed.bitmask() & tris.lanes & !zero_lanes;
+
+        let before = |t: f32, lane: usize, best: &Option<(usize, TriangleHit)>| {
+            best.is_none_or(|(l, h)| t < h.t || (t == h.t && lane < l))
+        };
         let mut best = None;
+        let mut zeros = zero_lanes;
+        while zeros != 0 {
+            let lane = zeros.trailing_zeros() as usize;
+            zeros &= zeros - 1;
+            let [p0, p1, p2] = tris.triangle(lane);
+            if let Some(h) = self.intersect_non_degenerate(p0, p1, p2, t_max) {
+                if before(h.t, lane, &best) {
+                    best = Some((lane, h));
+                }
+            }
+        }
+        // Lanes are read through arrays: indexing a vector by a run-time lane extracts all four.
+        let t_lanes = t.to_array();
         while candidates != 0 {
-            let lane = candidates.trailing_zeros() as usize;
-            candidates &= candidates - 1;
-            let hit = if any_zero.test(lane) {
-                let [p0, p1, p2] = tris.triangle(lane);
-                self.intersect_non_degenerate(p0, p1, p2, t_max)
-            } else {
-                let sheared = Sheared {
-                    x: [ax[lane], bx[lane], cx[lane]],
-                    y: [ay[lane], by[lane], cy[lane]],
-                    z: [az[lane], bz[lane], cz[lane]],
-                };
-                self.finish(&sheared, [u[lane], v[lane], w[lane]], t_max, tris.triangle(lane))
-            };
-            if let Some(h) = hit {
-                t_max = h.t;
-                best = Some((lane, h));
+            // The nearest remaining lane, the lowest of equal ones.
+            let mut lane = candidates.trailing_zeros() as usize;
+            let mut rest = candidates & (candidates - 1);
+            while rest != 0 {
+                let l = rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                if t_lanes[l] < t_lanes[lane] {
+                    lane = l;
+                }
+            }
+            candidates &= !(1 << lane);
+            if !before(t_lanes[lane], lane, &best) {
+                break; // the rest are no nearer
+            }
+            let at = |v: Vec4| v.to_array()[lane];
+            let (x, y, z) = ([at(ax), at(bx), at(cx)], [at(ay), at(by), at(cy)], [at(az), at(bz), at(cz)]);
+            let (e, inv_det) = ([at(u), at(v), at(w)], at(inv_det));
+            if self.in_front(x, y, z, e, inv_det, t_lanes[lane], tris.triangle(lane)) {
+                best = Some((lane, TriangleHit { t: t_lanes[lane], b1: e[1] * inv_det, b2: e[2] * inv_det }));
+                break;
             }
         }
         best
@@ -631,7 +670,7 @@ mod tests {
             let z = (i % 2) as f32 * 0.5;
             [Vec3::new(x, y, z), Vec3::new(x + 1.0, y, z), Vec3::new(x, y + 1.0, z)]
         };
-        let (mut zero_cases, mut hits) = (0, 0);
+        let (mut zero_cases, mut hits, mut past_origin_triangle) = (0, 0, 0);
         for case in 0..20_000u32 {
             let n = 1 + (case % 4) as usize;
             let tris: Vec<[Vec3; 3]> = (0..n)
@@ -648,7 +687,15 @@ mod tests {
                 1 => (tris[0][0] + tris[0][1]) * 0.5,                  // an edge midpoint
                 _ => Vec3::new(f() * 3.0 - 0.5, f() * 3.0 - 0.5, f()), // anywhere
             };
-            let o = Vec3::new(f() * 4.0 - 2.0, f() * 4.0 - 2.0, 2.0 + f());
+            // Some rays leave from a point on the first triangle, as spawned rays do: its t is
+            // about 0 and the error bound decides, and the next nearest lane must win instead.
+            let from_surface = case % 11 == 0;
+            let o = if from_surface {
+                let [a, b, c] = tris[0];
+                a * 0.4 + b * 0.3 + c * 0.3
+            } else {
+                Vec3::new(f() * 4.0 - 2.0, f() * 4.0 - 2.0, 2.0 + f())
+            };
             let ray = Ray::new(o, target - o);
             let shear = RayShear::new(&ray);
             let t_max = if case % 7 == 0 { 0.5 + f() } else { f32::INFINITY };
@@ -666,7 +713,9 @@ mod tests {
             assert_eq!(bits(got), bits(expected), "case {case}: {ray:?} against {tris:?}");
             hits += expected.is_some() as usize;
             zero_cases += (case % 5 < 2 && case % 3 != 0) as usize;
+            past_origin_triangle += (from_surface && expected.is_some_and(|(lane, _)| lane > 0)) as usize;
         }
         assert!(hits > 5000 && zero_cases > 5000, "{hits} hits, {zero_cases} vertex/edge rays");
+        assert!(past_origin_triangle > 50, "{past_origin_triangle} rays from a triangle hit another lane");
     }
 }
