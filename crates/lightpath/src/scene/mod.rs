@@ -793,18 +793,22 @@ impl Scene {
 
     /// The closest surface along `ray` within `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
-        let mut best = self.world.bvh.closest_hit(ray, t_max).map(|hit| (NOT_INSTANCED, hit));
-        if !self.instances.is_empty() {
-            let t_max = best.map_or(t_max, |(_, h)| h.hit.t);
-            // The top level accepts every hit the closure reports (each is nearer than the
-            // last), so the last one reported is the nearest.
-            self.top.closest_hit(ray, t_max, |i, t_max| {
-                let inst = &self.instances[i as usize];
-                let h = self.groups[inst.group as usize].bvh.closest_hit(&inst.object_ray(ray), t_max)?;
-                best = Some((i, h));
-                Some(h.hit.t)
-            });
+        let world = self.world.bvh.closest_hit(ray, t_max);
+        if self.instances.is_empty() {
+            // Read where the traversal wrote it: moving the hit into a tuple first copied it
+            // in 16-byte pieces straddling its field-by-field stores, a stall per ray.
+            return world.as_ref().map(|hit| self.surface_hit(NOT_INSTANCED, hit));
         }
+        let mut best = world.map(|hit| (NOT_INSTANCED, hit));
+        let t_max = best.map_or(t_max, |(_, h)| h.hit.t);
+        // The top level accepts every hit the closure reports (each is nearer than the last),
+        // so the last one reported is the nearest.
+        self.top.closest_hit(ray, t_max, |i, t_max| {
+            let inst = &self.instances[i as usize];
+            let h = self.groups[inst.group as usize].bvh.closest_hit(&inst.object_ray(ray), t_max)?;
+            best = Some((i, h));
+            Some(h.hit.t)
+        });
         let (instance, hit) = best?;
         Some(self.surface_hit(instance, &hit))
     }
