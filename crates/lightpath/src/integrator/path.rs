@@ -107,7 +107,7 @@ impl PathIntegrator {
                 let distance = found.map_or(f32::INFINITY, |hit| hit.t * ray.d.length());
                 throughput *= m.transmittance(distance);
             }
-            let Some(hit) = found else {
+            let Some(hit) = &found else {
                 // ---- 2. Escaped: environment radiance, MIS-weighted ----
                 if let Some((id, env)) = scene.environment() {
                     if !(self.hide_emitters && depth == 0) {
