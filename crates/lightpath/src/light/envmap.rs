@@ -264,7 +264,7 @@ impl EnvmapLight {
         if dz <= 0.0 {
             return None;
         }
-        let z = self.cos_theta[j] + t * (self.cos_theta[j + 1] - self.cos_theta[j]);
+        let z = self.cos_theta[j] - t * dz;
         let sin_theta = (1.0 - z * z).max(0.0).sqrt();
         let (sin_phi, cos_phi) = (TAU * (s.x + self.half_texel())).sin_cos();
         let local = Vec3::new(sin_phi * sin_theta, z, -cos_phi * sin_theta);
@@ -535,6 +535,17 @@ mod tests {
                     integral += 0.25 * (c(0, 0) + c(1, 0) + c(0, 1) + c(1, 1)) * dz * std::f64::consts::TAU / w as f64;
                 }
             }
+            // The largest change of red between neighbouring vertices, and four ulps of 1 in
+            // vertex units, the rounding allowed to a lookup's grid coordinates.
+            let red = |x: usize, y: usize| light.data[y * (w + 1) + x].r;
+            let max_jump = (0..h)
+                .flat_map(|y| (0..w).map(move |x| (x, y)))
+                .map(|(x, y)| {
+                    let below = if y + 1 < h { (red(x, y + 1) - red(x, y)).abs() } else { 0.0 };
+                    (red(x + 1, y) - red(x, y)).abs().max(below)
+                })
+                .fold(0.0f32, f32::max);
+            let coordinate_error = 4.0 * f32::EPSILON * w.max(h) as f32;
             let mut rng = Pcg32::new(17, 4);
             let (mut mean, mut boundary) = (0.0f64, 0);
             let n = 100_000;
@@ -542,16 +553,18 @@ mod tests {
                 let s = light.sample_li(Vec2::new(rng.next_f32(), rng.next_f32()), Coverage::Complete).unwrap();
                 assert!(s.pdf.is_finite() && s.pdf > 0.0 && !s.delta);
                 // The sample's own density and radiance are those `pdf_le` and `le` give its
-                // direction, but where rounding moves the direction across a cell boundary
-                // (the two reach the grid point by different float operations; near the poles
-                // of these maps their radiance differs by up to 1.7e-5, and a half-texel error
-                // in the sample's coordinates would differ by 1e-2 or more).
+                // direction, but where rounding moves the direction across a cell boundary.
                 let pdf_le = light.pdf_le(s.wi, Coverage::Complete);
                 if (pdf_le - s.pdf).abs() > 1e-5 * s.pdf {
                     boundary += 1;
                 }
+                // `le` finds its grid point from the rounded direction (atan2, acos), the
+                // sample from its own coordinates: they differ by a few ulps (1.4e-7 in u seen),
+                // which the interpolation turns into up to `coordinate_error · jump` (the
+                // gradient map's seam jumps by 15 per texel). A half-texel error is ~1e-2.
                 let le = light.le(s.wi);
-                assert!((le.r - s.radiance.r).abs() <= 1e-4 * (1.0 + le.r), "{le:?} vs {:?}", s.radiance);
+                let tolerance = 1e-5 * (1.0 + le.r) + coordinate_error * max_jump;
+                assert!((le.r - s.radiance.r).abs() <= tolerance, "{le:?} vs {:?}", s.radiance);
                 let weight = s.radiance.luminance() as f64 / s.pdf as f64;
                 assert!(weight <= 4.0 * integral * 1.001, "weight {weight} vs ∫ = {integral}");
                 mean += weight / n as f64;
