@@ -121,9 +121,9 @@ impl PathIntegrator {
             let wo = -ray.d;
 
             // ---- 3. Emission at the hit, MIS-weighted against light sampling ----
-            if let Some((id, light)) = scene.area_light(&hit).filter(|_| !(self.hide_emitters && depth == 0)) {
+            if let Some((id, light)) = scene.area_light(hit).filter(|_| !(self.hide_emitters && depth == 0)) {
                 counted = true;
-                let le = light.l(&scene.texture_context(&hit), hit.n_geometric, wo);
+                let le = light.l(&scene.texture_context(hit), hit.n_geometric, wo);
                 if !le.is_black() {
                     let w = self
                         .emission_weight(&prev, || scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric));
@@ -136,7 +136,7 @@ impl PathIntegrator {
                 break;
             }
             // Borrowed, not moved out of the Option: the BSDF stays where `at` built it.
-            let surface = scene.material(&hit).at(hit.n_shading, wo, &scene.texture_context(&hit));
+            let surface = scene.material(hit).at(hit.n_shading, wo, &scene.texture_context(hit));
             let Some(bsdf) = &surface else {
                 counted = true; // Mitsuba samples the (black) BSDF there: not a null lobe
                 break; // the back of a one-sided surface: black
@@ -154,7 +154,7 @@ impl PathIntegrator {
 
             // ---- 4. Next-event estimation: sample a light, trace a shadow ray ----
             if next_event {
-                let direct = throughput * self.sample_direct(scene, &hit, bsdf, wo, &u, media, stats);
+                let direct = throughput * self.sample_direct(scene, hit, bsdf, wo, &u, media, stats);
                 radiance += self.clamp.apply(direct, depth + 1);
             }
 
@@ -186,7 +186,7 @@ impl PathIntegrator {
                 eta_scale *= bs.eta * bs.eta;
             }
             prev = PrevVertex { p: hit.p, bsdf_pdf: bs.pdf, specular: bs.is_specular() };
-            media = scene.medium_after(&hit, bs.wi, media);
+            media = scene.medium_after(hit, bs.wi, media);
             ray = hit.spawn_ray(bs.wi);
             t_max = f32::INFINITY;
             depth += 1;
