@@ -19,7 +19,8 @@ use lightpath::geometry::TriangleMesh;
 use lightpath::light::SpotFalloff;
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, InstanceDesc, IntegratorDesc, LightDesc, LightSampler,
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc, LightDesc,
+    LightSampler,
     MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
     Strategy,
 };
@@ -1917,24 +1918,64 @@ impl Loader {
         if let Some(o) = p.objects.first() {
             return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
         }
-        match p.ty.as_str() {
+        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+        // Mitsuba's film places samples inside the image only and normalises by the weights
+        // that landed there: the filter is clipped at the border.
+        let separable = |f: FilterProfile| FilterDesc::Separable { x: f, y: f, clip_to_image: true };
+        let profile = match p.ty.as_str() {
             "box" => {
                 p.props.finish(&[])?;
-                Ok(FilterDesc::Box)
+                return Ok(FilterDesc::Box);
+            }
+            "tent" => {
+                let radius = p.props.float_or("radius", 1.0)?;
+                p.props.finish(&["radius"])?;
+                FilterProfile::Tent { radius: radius as f32 }
             }
             "gaussian" => {
                 let stddev = p.props.float_or("stddev", 0.5)?;
                 p.props.finish(&["stddev"])?;
-                if stddev <= 0.0 {
+                if stddev.is_nan() || stddev <= 0.0 {
+                    return Err(LoadError::invalid(&loc_of("stddev"), "gaussian stddev must be positive"));
+                }
+                FilterProfile::Gaussian { stddev: stddev as f32, radius: 4.0 * stddev as f32 }
+            }
+            "mitchell" => {
+                let (b, c) = (p.props.float_or("B", 1.0 / 3.0)?, p.props.float_or("C", 1.0 / 3.0)?);
+                p.props.finish(&["B", "C"])?;
+                FilterProfile::Mitchell { b: b as f32, c: c as f32, radius: 2.0 }
+            }
+            "catmullrom" => {
+                p.props.finish(&[])?;
+                FilterProfile::Mitchell { b: 0.0, c: 0.5, radius: 2.0 }
+            }
+            "lanczos" => {
+                let lobes = p.props.int("lobes")?.unwrap_or(3);
+                p.props.finish(&["lobes"])?;
+                if !(1..=16).contains(&lobes) {
                     return Err(LoadError::invalid(
-                        &p.props.get("stddev").unwrap().value_loc,
-                        "gaussian stddev must be positive",
+                        &loc_of("lobes"),
+                        format!("lanczos lobes must be 1 to 16, found {lobes}"),
                     ));
                 }
-                Ok(FilterDesc::Gaussian { stddev: stddev as f32 })
+                FilterProfile::Lanczos { radius: lobes as f32, tau: lobes as f32 }
             }
-            other => Err(unsupported_type(e, other, &["box", "gaussian"])),
+            other => {
+                return Err(unsupported_type(
+                    e,
+                    other,
+                    &["box", "tent", "gaussian", "mitchell", "catmullrom", "lanczos"],
+                ))
+            }
+        };
+        let max = lightpath::film::MAX_RADIUS;
+        if !(profile.radius() > 0.0 && profile.radius() <= max) {
+            return Err(LoadError::invalid(
+                &e.loc,
+                format!("{} radius {} must be positive and at most {max} pixels", p.owner(), profile.radius()),
+            ));
         }
+        Ok(separable(profile))
     }
 
     fn film(&mut self, e: &Elem) -> Result<FilmDesc> {
@@ -1965,9 +2006,9 @@ impl Loader {
                 "crop windows are not supported (only the full image)",
             ));
         }
-        if p.props.bool_or("sample_border", false)? {
-            return Err(LoadError::unsupported(&loc_of("sample_border"), "sample_border=true is not supported"));
-        }
+        // Mitsuba then also samples the band of one filter radius around the image, so border
+        // pixels get the whole filter, as in pbrt.
+        let sample_border = p.props.bool_or("sample_border", false)?;
         // Output encoding only: does not change the estimate.
         for n in ["file_format", "pixel_format", "component_format"] {
             p.props.string(n)?;
@@ -1995,7 +2036,11 @@ impl Loader {
             "component_format",
         ])?;
         // Mitsuba's default reconstruction filter is a Gaussian with σ = 0.5.
-        Ok(FilmDesc { width, height, filter: filter.unwrap_or(FilterDesc::Gaussian { stddev: 0.5 }) })
+        let filter = match filter.unwrap_or(FilterDesc::MITSUBA_DEFAULT) {
+            FilterDesc::Separable { x, y, .. } => FilterDesc::Separable { x, y, clip_to_image: !sample_border },
+            FilterDesc::Box => FilterDesc::Box,
+        };
+        Ok(FilmDesc { width, height, filter })
     }
 
     /// Mitsuba's samplers. `independent`; `stratified`, its sample count rounded up to a
@@ -2093,7 +2138,7 @@ impl Loader {
         }
         let film = match film {
             Some(f) => f,
-            None => FilmDesc { width: 768, height: 576, filter: FilterDesc::Gaussian { stddev: 0.5 } },
+            None => FilmDesc { width: 768, height: 576, filter: FilterDesc::MITSUBA_DEFAULT },
         };
         let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });
         let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());

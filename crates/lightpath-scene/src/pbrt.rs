@@ -9,7 +9,8 @@
 //! `halton`, `pmj02bn` by the nearest lightpath sampler with a warning; see `sampler` below;
 //! without one, pbrt's default zsobol at 16 spp); `Integrator` (`maxdepth`; pbrt counts bounces, so Mitsuba's depth is one
 //! more; integrators other than `path`/`volpath` render with the path tracer and a warning);
-//! `PixelFilter` (`box` exactly, others as a box, with a warning); `Material` and
+//! `PixelFilter` (`box`, `gaussian`, `mitchell`, `sinc`, `triangle` with pbrt-v4's parameters and
+//! defaults, unclipped at the image border as in pbrt; pbrt-v4's Gaussian when none is given); `Material` and
 //! `MakeNamedMaterial`/`NamedMaterial` of types `diffuse`, `conductor`, `dielectric`,
 //! `thindielectric`, `coateddiffuse`, `diffusetransmission`, `mix` and `interface`, with
 //! `normalmap` (the `materials` module lists their parameters and mappings); `Texture` of
@@ -59,8 +60,8 @@ use glam::{DMat4, DVec3, Mat4, Vec3};
 use lightpath::geometry::Placement;
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FovAxis, InstanceDesc, IntegratorDesc, LightDesc, Projection,
-    SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
+    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc, LightDesc,
+    Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -362,6 +363,8 @@ struct Loader {
     coordinate_systems: HashMap<String, DMat4>,
     camera: Option<(DMat4, f32, f32, f32)>,
     film: Option<(u32, u32)>,
+    /// The `PixelFilter`, pbrt-v4's Gaussian when none is given.
+    filter: Option<FilterDesc>,
     sampler: Option<SamplerDesc>,
     max_depth: Option<u32>,
     shapes: Vec<ShapeDesc>,
@@ -379,6 +382,70 @@ struct Loader {
 /// 16); `sobol` by the padded per-pixel Sobol' sampler and `halton` and `pmj02bn` by zsobol, with
 /// a warning; `seed` for every one. Only pbrt's default `randomization`, `fastowen`, is
 /// implemented; others are warned about.
+/// pbrt-v4's default `PixelFilter`: `gaussian` with its default radius and σ.
+const PBRT_DEFAULT_FILTER: FilterDesc = FilterDesc::Separable {
+    x: FilterProfile::Gaussian { stddev: 0.5, radius: 1.5 },
+    y: FilterProfile::Gaussian { stddev: 0.5, radius: 1.5 },
+    clip_to_image: false,
+};
+
+/// A `PixelFilter` with pbrt-v4's parameters and defaults (`filters.cpp`): pbrt keeps each
+/// sample in its pixel and traces camera rays beyond the border, so the filter is not clipped.
+fn pixel_filter(ty: &Token, params: &Params) -> Result<FilterDesc> {
+    let default_radius = match ty.text.as_str() {
+        "box" => 0.5,
+        "gaussian" => 1.5,
+        "mitchell" | "triangle" => 2.0,
+        "sinc" => 4.0,
+        other => {
+            return Err(LoadError::unsupported(
+                &ty.loc,
+                format!("unsupported PixelFilter \"{other}\" (supported: box, gaussian, mitchell, sinc, triangle)"),
+            ))
+        }
+    };
+    let radius = |axis: &str| -> Result<f32> {
+        let name = format!("{axis}radius");
+        let r = params.float(&name, default_radius)?;
+        let max = lightpath::film::MAX_RADIUS as f64;
+        if !(r > 0.0 && r <= max) {
+            let loc = params.find(&name).map_or(&ty.loc, |p| &p.loc);
+            return Err(LoadError::invalid(loc, format!("{name} must be positive and at most {max}, found {r}")));
+        }
+        Ok(r as f32)
+    };
+    let (rx, ry) = (radius("x")?, radius("y")?);
+    let profile = |radius: f32| -> Result<FilterProfile> {
+        Ok(match ty.text.as_str() {
+            "box" => FilterProfile::Box { radius },
+            "triangle" => FilterProfile::Tent { radius },
+            "gaussian" => {
+                let sigma = params.float("sigma", 0.5)?;
+                if !(sigma > 0.0 && sigma.is_finite()) {
+                    return Err(LoadError::invalid(&ty.loc, format!("gaussian sigma must be positive, found {sigma}")));
+                }
+                FilterProfile::Gaussian { stddev: sigma as f32, radius }
+            }
+            "mitchell" => FilterProfile::Mitchell {
+                b: params.float("B", 1.0 / 3.0)? as f32,
+                c: params.float("C", 1.0 / 3.0)? as f32,
+                radius,
+            },
+            _ => {
+                let tau = params.float("tau", 3.0)?;
+                if !(tau > 0.0 && tau.is_finite()) {
+                    return Err(LoadError::invalid(&ty.loc, format!("sinc tau must be positive, found {tau}")));
+                }
+                FilterProfile::Lanczos { radius, tau: tau as f32 }
+            }
+        })
+    };
+    if ty.text == "box" && rx == 0.5 && ry == 0.5 {
+        return Ok(FilterDesc::Box);
+    }
+    Ok(FilterDesc::Separable { x: profile(rx)?, y: profile(ry)?, clip_to_image: false })
+}
+
 fn sampler(ty: &Token, params: &Params, warnings: &mut Vec<String>) -> Result<SamplerDesc> {
     let integer = |name: &str, default: f64, min: f64, max: f64| -> Result<f64> {
         let v = params.float(name, default)?;
@@ -624,13 +691,8 @@ impl Loader {
             "PixelFilter" => {
                 let ty = p.quoted(t)?;
                 let params = p.params()?;
-                if ty.text != "box" {
-                    self.warnings
-                        .push(format!("{}: PixelFilter \"{}\" is rendered with a box filter", ty.loc, ty.text));
-                }
-                for ignored in ["xradius", "yradius", "sigma", "B", "C", "tau"] {
-                    let _ = params.find(ignored);
-                }
+                self.filter = Some(pixel_filter(&ty, &params)?);
+                params.unused("PixelFilter", &mut self.warnings);
             }
             "WorldEnd" => {}
             "Material" => {
@@ -784,7 +846,7 @@ impl Loader {
         let integrator = IntegratorDesc { max_depth: Some(self.max_depth.unwrap_or(6)), ..Default::default() };
         let desc = SceneDesc {
             camera,
-            film: FilmDesc { width, height, filter: FilterDesc::Box },
+            film: FilmDesc { width, height, filter: self.filter.unwrap_or(PBRT_DEFAULT_FILTER) },
             integrator,
             // pbrt-v4's default sampler.
             sampler: self.sampler.unwrap_or(SamplerDesc { kind: SamplerKind::ZSobol, spp: 16, seed: 0 }),

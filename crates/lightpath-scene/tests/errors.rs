@@ -40,8 +40,8 @@ fn unknown_plugin_type_lists_supported() {
         e.to_string().contains("unsupported integrator type \"volpath\" (supported: path, direct, ptracer, moment)"),
         "{e}"
     );
-    let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><rfilter type=\"tent\"/></film></sensor></scene>");
-    assert!(e.to_string().contains("supported: box, gaussian"), "{e}");
+    let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><rfilter type=\"bspline\"/></film></sensor></scene>");
+    assert!(e.to_string().contains("supported: box, tent, gaussian, mitchell, catmullrom, lanczos"), "{e}");
 }
 
 #[test]

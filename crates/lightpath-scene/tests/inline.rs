@@ -4,7 +4,7 @@ mod common;
 use common::*;
 use glam::{Mat4, Vec3, Vec4};
 use lightpath::color::Rgb;
-use lightpath::scene::{BsdfDesc, FilterDesc, FovAxis, LightDesc, LightSampler, SceneDesc};
+use lightpath::scene::{BsdfDesc, FilterDesc, FilterProfile, FovAxis, LightDesc, LightSampler, SceneDesc};
 use lightpath::texture::Texture;
 use lightpath_scene::mesh::primitives;
 use lightpath_scene::{load_mitsuba, load_mitsuba_str, ErrorKind};
@@ -33,7 +33,7 @@ fn mat_close(a: Mat4, b: Mat4) -> bool {
 fn defaults_when_absent() {
     let d = load(r#"<scene version="3.0.0"><sensor type="perspective"/></scene>"#);
     assert_eq!((d.film.width, d.film.height), (768, 576));
-    assert_eq!(d.film.filter, FilterDesc::Gaussian { stddev: 0.5 });
+    assert_eq!(d.film.filter, FilterDesc::MITSUBA_DEFAULT);
     assert_eq!((d.sampler.spp, d.sampler.seed), (4, 0));
     assert_eq!(d.integrator.max_depth, None);
     assert_eq!(d.integrator.rr_depth, 5);
@@ -66,7 +66,8 @@ fn default_substitution_and_defines() {
     assert_eq!(d.sampler.spp, 12);
     assert_eq!(d.sampler.seed, 7);
     assert_eq!((d.film.width, d.film.height), (40, 240));
-    assert_eq!(d.film.filter, FilterDesc::Gaussian { stddev: 0.25 });
+    let g = FilterProfile::Gaussian { stddev: 0.25, radius: 1.0 };
+    assert_eq!(d.film.filter, FilterDesc::Separable { x: g, y: g, clip_to_image: true });
     assert_eq!(d.camera.fov_axis, FovAxis::Smaller);
     assert_eq!(d.integrator.max_depth, Some(3));
     let s = load_mitsuba_str(xml, Path::new("."), &defs(&[("spp", "3"), ("w", "5"), ("unused", "1")])).unwrap();
@@ -878,5 +879,64 @@ fn textured_roughness_and_conductor_index() {
         let e = load_mitsuba_str(&scene(&format!(r#"<shape type="rectangle">{xml}</shape>"#)), Path::new("."), &[])
             .unwrap_err();
         assert!(e.kind == kind && e.to_string().contains(msg), "{xml}: {e}");
+    }
+}
+
+/// Every Mitsuba 3 reconstruction filter with its parameters and defaults
+/// (`src/rfilters/*.cpp`); unknown parameters and bad values are errors with a location.
+#[test]
+fn reconstruction_filters() {
+    let load = |rfilter: &str| {
+        let xml = format!(
+            r#"<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm">{rfilter}</film></sensor></scene>"#
+        );
+        load_mitsuba_str(&xml, Path::new("."), &[]).map(|s| s.desc.film.filter)
+    };
+    let sep = |f: FilterProfile| FilterDesc::Separable { x: f, y: f, clip_to_image: true };
+    let third = 1.0f32 / 3.0;
+    let cases = [
+        (r#"<rfilter type="box"/>"#, FilterDesc::Box),
+        (r#"<rfilter type="tent"/>"#, sep(FilterProfile::Tent { radius: 1.0 })),
+        (
+            r#"<rfilter type="tent"><float name="radius" value="2.5"/></rfilter>"#,
+            sep(FilterProfile::Tent { radius: 2.5 }),
+        ),
+        (r#"<rfilter type="gaussian"/>"#, FilterDesc::MITSUBA_DEFAULT),
+        (r#"<rfilter type="mitchell"/>"#, sep(FilterProfile::Mitchell { b: third, c: third, radius: 2.0 })),
+        (
+            r#"<rfilter type="mitchell"><float name="B" value="0.5"/><float name="C" value="0.25"/></rfilter>"#,
+            sep(FilterProfile::Mitchell { b: 0.5, c: 0.25, radius: 2.0 }),
+        ),
+        (r#"<rfilter type="catmullrom"/>"#, sep(FilterProfile::Mitchell { b: 0.0, c: 0.5, radius: 2.0 })),
+        (r#"<rfilter type="lanczos"/>"#, sep(FilterProfile::Lanczos { radius: 3.0, tau: 3.0 })),
+        (
+            r#"<rfilter type="lanczos"><integer name="lobes" value="2"/></rfilter>"#,
+            sep(FilterProfile::Lanczos { radius: 2.0, tau: 2.0 }),
+        ),
+        ("", FilterDesc::MITSUBA_DEFAULT),
+        // `sample_border` samples beyond the image too: the whole filter at the border.
+        (
+            r#"<boolean name="sample_border" value="true"/>"#,
+            FilterDesc::Separable {
+                x: FilterProfile::Gaussian { stddev: 0.5, radius: 2.0 },
+                y: FilterProfile::Gaussian { stddev: 0.5, radius: 2.0 },
+                clip_to_image: false,
+            },
+        ),
+        (r#"<boolean name="sample_border" value="true"/><rfilter type="box"/>"#, FilterDesc::Box),
+    ];
+    for (rfilter, want) in cases {
+        assert_eq!(load(rfilter).unwrap(), want, "{rfilter}");
+    }
+    for bad in [
+        r#"<rfilter type="box"><float name="radius" value="1"/></rfilter>"#,
+        r#"<rfilter type="gaussian"><float name="radius" value="1"/></rfilter>"#,
+        r#"<rfilter type="gaussian"><float name="stddev" value="-1"/></rfilter>"#,
+        r#"<rfilter type="tent"><float name="radius" value="0"/></rfilter>"#,
+        r#"<rfilter type="lanczos"><integer name="lobes" value="0"/></rfilter>"#,
+        r#"<rfilter type="sinc"/>"#,
+    ] {
+        let e = load(bad).unwrap_err().to_string();
+        assert!(e.contains(":1:"), "{bad}: {e}");
     }
 }

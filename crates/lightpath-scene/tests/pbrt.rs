@@ -6,7 +6,7 @@ mod common;
 use common::{fail_pbrt as fail, load_pbrt as load, temp_dir};
 use glam::Vec3;
 use lightpath::color::Rgb;
-use lightpath::scene::{BsdfDesc, FovAxis, LightDesc};
+use lightpath::scene::{BsdfDesc, FilterDesc, FilterProfile, FovAxis, LightDesc};
 use lightpath::texture::Texture;
 use lightpath_scene::{load_scene, ErrorKind};
 
@@ -119,4 +119,48 @@ fn errors_name_file_line_and_column() {
     assert!(e.to_string().contains("absent.pbrt"), "{e}");
     let e = fail("attr", "AttributeEnd\n");
     assert!(e.to_string().contains("scene.pbrt:1:1"), "{e}");
+}
+
+/// `PixelFilter` with pbrt-v4's parameters and defaults (`filters.cpp`), unclipped (pbrt keeps
+/// the whole filter at the border); without one, pbrt-v4's Gaussian.
+#[test]
+fn pixel_filters() {
+    let filter = |line: &str| load("filter", &format!("{line}\nWorldBegin\n{TRIANGLE}")).0.film.filter;
+    let sep = |x: FilterProfile, y: FilterProfile| FilterDesc::Separable { x, y, clip_to_image: false };
+    let same = |f: FilterProfile| sep(f, f);
+    let third = 1.0f32 / 3.0;
+    let gauss = FilterProfile::Gaussian { stddev: 0.5, radius: 1.5 };
+    assert_eq!(filter(""), same(gauss));
+    assert_eq!(filter(r#"PixelFilter "gaussian""#), same(gauss));
+    assert_eq!(filter(r#"PixelFilter "box""#), FilterDesc::Box);
+    assert_eq!(
+        filter(r#"PixelFilter "box" "float xradius" 1 "float yradius" [0.5]"#),
+        sep(FilterProfile::Box { radius: 1.0 }, FilterProfile::Box { radius: 0.5 })
+    );
+    assert_eq!(
+        filter(r#"PixelFilter "triangle" "float xradius" [1] "float yradius" [1]"#),
+        same(FilterProfile::Tent { radius: 1.0 })
+    );
+    assert_eq!(filter(r#"PixelFilter "triangle""#), same(FilterProfile::Tent { radius: 2.0 }));
+    assert_eq!(
+        filter(r#"PixelFilter "gaussian" "float sigma" 0.25 "float xradius" 1"#),
+        sep(
+            FilterProfile::Gaussian { stddev: 0.25, radius: 1.0 },
+            FilterProfile::Gaussian { stddev: 0.25, radius: 1.5 }
+        )
+    );
+    assert_eq!(filter(r#"PixelFilter "mitchell""#), same(FilterProfile::Mitchell { b: third, c: third, radius: 2.0 }));
+    assert_eq!(
+        filter(r#"PixelFilter "mitchell" "float B" 0 "float C" 0.5"#),
+        same(FilterProfile::Mitchell { b: 0.0, c: 0.5, radius: 2.0 })
+    );
+    assert_eq!(filter(r#"PixelFilter "sinc""#), same(FilterProfile::Lanczos { radius: 4.0, tau: 3.0 }));
+    for (bad, what) in [
+        (r#"PixelFilter "lanczos""#, "unsupported PixelFilter"),
+        (r#"PixelFilter "box" "float xradius" -1"#, "xradius"),
+        (r#"PixelFilter "gaussian" "float sigma" 0"#, "sigma"),
+    ] {
+        let e = fail("filter", &format!("{bad}\nWorldBegin\n{TRIANGLE}")).to_string();
+        assert!(e.contains("scene.pbrt:1:") && e.contains(what), "{bad}: {e}");
+    }
 }

@@ -3,7 +3,7 @@
 
 mod filter;
 
-pub use filter::{Filter, GaussianFilter};
+pub use filter::{AxisFilter, Filter, MAX_RADIUS};
 
 use crate::color::Rgb;
 

@@ -132,7 +132,7 @@ fn render_pixel(
     for index in indices {
         stream.restart(sampler, p, index);
         let u = CameraSamples::draw(stream, scene.camera.has_lens());
-        let (offset, weight) = scene.filter.sample(u.film);
+        let (offset, weight) = scene.filter.sample(u.film, p);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
         let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens });
         let value = integrator.li(scene, ray, t_max, stream, &mut path_stats) * weight;

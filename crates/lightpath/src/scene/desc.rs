@@ -154,11 +154,65 @@ pub struct CameraDesc {
 pub enum FilterDesc {
     /// One pixel wide box (radius 0.5).
     Box,
-    /// Mitsuba's truncated Gaussian: `exp(-x²/2σ²) - exp(-r²/2σ²)` with radius `r = 4σ`.
-    Gaussian {
-        /// Standard deviation in pixels (Mitsuba's default 0.5).
-        stddev: f32,
+    /// A separable filter `f(x)·f(y)`, one profile per axis.
+    Separable {
+        /// Profile along x.
+        x: FilterProfile,
+        /// Profile along y.
+        y: FilterProfile,
+        /// Mitsuba's film: samples only inside the image, so a pixel near the border is
+        /// filtered by the part of the filter inside it, renormalised. pbrt's (false): camera
+        /// rays also leave from beyond the border, and every pixel has the whole filter.
+        clip_to_image: bool,
     },
+}
+
+/// One axis of a separable pixel filter, offsets in pixels; zero beyond `radius`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FilterProfile {
+    /// 1 (pbrt `box` with a radius other than ½).
+    Box {
+        /// Half-width.
+        radius: f32,
+    },
+    /// `1 − |x|/r` (Mitsuba `tent`, pbrt `triangle`).
+    Tent {
+        /// Half-width `r`.
+        radius: f32,
+    },
+    /// `exp(−x²/2σ²) − exp(−r²/2σ²)`, clamped at 0 (Mitsuba: `r = 4σ`; pbrt: `r = 1.5`).
+    Gaussian {
+        /// σ.
+        stddev: f32,
+        /// Half-width `r`.
+        radius: f32,
+    },
+    /// The Mitchell–Netravali cubic (1988) of `2|x|/r` (Mitsuba `mitchell`, `catmullrom`
+    /// with B = 0, C = ½; pbrt `mitchell`).
+    Mitchell {
+        /// B.
+        b: f32,
+        /// C.
+        c: f32,
+        /// Half-width `r`.
+        radius: f32,
+    },
+    /// The windowed sinc `sinc(x)·sinc(x/τ)` (Mitsuba `lanczos`: r = τ = lobes; pbrt `sinc`).
+    Lanczos {
+        /// Half-width `r`.
+        radius: f32,
+        /// τ.
+        tau: f32,
+    },
+}
+
+impl FilterDesc {
+    /// Mitsuba's default reconstruction filter: a Gaussian of σ = 0.5 to 4σ.
+    pub const MITSUBA_DEFAULT: FilterDesc = FilterDesc::Separable {
+        x: FilterProfile::Gaussian { stddev: 0.5, radius: 2.0 },
+        y: FilterProfile::Gaussian { stddev: 0.5, radius: 2.0 },
+        clip_to_image: true,
+    };
 }
 
 /// The image.

@@ -19,7 +19,7 @@ use crate::light::{
     AreaLight, ConstantLight, DirectionalLight, EnvImage, EnvmapLight, EqualAreaEnvmapLight, Light, PointLight,
     ProjectorLight, SpotLight, SurfaceUv,
 };
-use crate::math::{Aabb, Mat4, Ray, Vec2, Vec3};
+use crate::math::{Aabb, Mat4, Ray, UVec2, Vec2, Vec3};
 use crate::medium::{Absorber, Boundary, MediumStack};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
@@ -627,10 +627,8 @@ impl Scene {
         }
         let camera = Camera::new(&desc.camera, film.width, film.height)
             .map_err(|message| SceneError::InvalidParameter { what: "camera".into(), message })?;
-        let filter = Filter::new(film.filter).ok_or_else(|| SceneError::InvalidParameter {
-            what: "pixel filter".into(),
-            message: format!("{:?} needs a positive, finite standard deviation", film.filter),
-        })?;
+        let filter = Filter::new(film.filter, UVec2::new(film.width, film.height))
+            .map_err(|message| SceneError::InvalidParameter { what: "pixel filter".into(), message })?;
         if !(1..=crate::sampler::MAX_SPP).contains(&desc.sampler.spp) {
             return Err(SceneError::InvalidParameter {
                 what: "samples per pixel".into(),
