@@ -20,9 +20,8 @@ use lightpath::light::SpotFalloff;
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc, LightDesc,
-    LightSampler,
-    MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
-    Strategy,
+    LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
+    ShapeGroupDesc, Strategy,
 };
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
@@ -1824,7 +1823,9 @@ impl Loader {
     fn integrator(&mut self, e: &Elem) -> Result<IntegratorDesc> {
         let p = self.plugin(e)?;
         match p.ty.as_str() {
-            "path" => {
+            // Volumetric path tracing without media (lightpath refuses scenes with any) is path
+            // tracing: the same estimator, parameters and defaults.
+            "path" | "volpath" | "volpathmis" => {
                 if let Some(o) = p.objects.first() {
                     return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
                 }
@@ -1854,19 +1855,18 @@ impl Loader {
                     ..Default::default()
                 })
             }
+            "aov" => {
+                // The image channels are the nested integrator's; the AOV layers it adds are not
+                // rendered.
+                let aovs = p.props.string("aovs")?.map_or("", |(s, _)| s).to_string();
+                p.props.finish(&["aovs"])?;
+                self.warnings
+                    .push(format!("{}: integrator \"aov\" renders its image without the AOVs \"{aovs}\"", e.loc));
+                self.nested_integrator(&p, e)
+            }
             "moment" => {
                 p.props.finish(&[])?;
-                let inner: Vec<&&Elem> = p.objects.iter().filter(|o| o.tag == "integrator").collect();
-                if let Some(o) = p.objects.iter().find(|o| o.tag != "integrator") {
-                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
-                }
-                if inner.len() != 1 {
-                    return Err(LoadError::invalid(
-                        &e.loc,
-                        format!("moment needs exactly one nested integrator, found {}", inner.len()),
-                    ));
-                }
-                self.integrator(inner[0])
+                self.nested_integrator(&p, e)
             }
             "direct" => {
                 // One-bounce lighting with emitter and BSDF samples combined by MIS: the same
@@ -1909,8 +1909,27 @@ impl Loader {
                     ..Default::default()
                 })
             }
-            other => Err(unsupported_type(e, other, &["path", "direct", "ptracer", "moment"])),
+            other => Err(unsupported_type(
+                e,
+                other,
+                &["path", "volpath", "volpathmis", "direct", "ptracer", "moment", "aov"],
+            )),
         }
+    }
+
+    /// The one integrator nested in `moment` or `aov`, which renders the image.
+    fn nested_integrator(&mut self, p: &Plugin<'_>, e: &Elem) -> Result<IntegratorDesc> {
+        let inner: Vec<&&Elem> = p.objects.iter().filter(|o| o.tag == "integrator").collect();
+        if let Some(o) = p.objects.iter().find(|o| o.tag != "integrator") {
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+        }
+        if inner.len() != 1 {
+            return Err(LoadError::invalid(
+                &e.loc,
+                format!("{} needs exactly one nested integrator, found {}", p.ty, inner.len()),
+            ));
+        }
+        self.integrator(inner[0])
     }
 
     fn rfilter(&mut self, e: &Elem) -> Result<FilterDesc> {

@@ -32,12 +32,15 @@ fn unknown_plugin_type_lists_supported() {
     );
     let e = err(&scene("<shape type=\"hair\"/>"));
     assert!(
-        e.to_string().contains("supported: obj, ply, rectangle, cube, sphere, disk, cylinder, shapegroup, instance"),
+        e.to_string()
+            .contains("supported: obj, ply, rectangle, cube, sphere, disk, cylinder, shapegroup, instance"),
         "{e}"
     );
-    let e = err("<scene version=\"3.0.0\"><integrator type=\"volpath\"/></scene>");
+    let e = err("<scene version=\"3.0.0\"><integrator type=\"stokes\"/></scene>");
     assert!(
-        e.to_string().contains("unsupported integrator type \"volpath\" (supported: path, direct, ptracer, moment)"),
+        e.to_string().contains(
+            "unsupported integrator type \"stokes\" (supported: path, volpath, volpathmis, direct, ptracer, moment, aov)"
+        ),
         "{e}"
     );
     let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><rfilter type=\"bspline\"/></film></sensor></scene>");

@@ -940,3 +940,25 @@ fn reconstruction_filters() {
         assert!(e.contains(":1:"), "{bad}: {e}");
     }
 }
+
+/// `volpath` and `volpathmis` without media are the path tracer with the same parameters;
+/// `aov` renders its nested integrator's image (its AOV layers are not rendered, with a
+/// warning saying so).
+#[test]
+fn volumetric_and_aov_integrators() {
+    let load = |integrator: &str| {
+        let xml = format!(r#"<scene version="3.0.0"><sensor type="perspective"/>{integrator}</scene>"#);
+        load_mitsuba_str(&xml, Path::new("."), &[])
+    };
+    let path = load(r#"<integrator type="path"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator>"#).unwrap();
+    for ty in ["volpath", "volpathmis"] {
+        let s = load(&format!(r#"<integrator type="{ty}"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator>"#)).unwrap();
+        assert_eq!(format!("{:?}", s.desc.integrator), format!("{:?}", path.desc.integrator), "{ty}");
+        assert!(s.warnings.is_empty(), "{ty}: {:?}", s.warnings);
+    }
+    let aov = load(r#"<integrator type="aov"><string name="aovs" value="nn:sh_normal"/><integrator type="path"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator></integrator>"#).unwrap();
+    assert_eq!(format!("{:?}", aov.desc.integrator), format!("{:?}", path.desc.integrator));
+    assert!(aov.warnings.iter().any(|w| w.contains("nn:sh_normal")), "{:?}", aov.warnings);
+    let e = load(r#"<integrator type="aov"><string name="aovs" value="dd:depth"/></integrator>"#).unwrap_err();
+    assert!(e.to_string().contains("exactly one nested integrator"), "{e}");
+}
