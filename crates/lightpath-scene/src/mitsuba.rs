@@ -1626,6 +1626,9 @@ impl Loader {
             let text = String::from_utf8(data)
                 .map_err(|_| LoadError::parse(Location::file(&path), "OBJ file is not valid UTF-8"))?;
             mesh::obj::parse_obj(&text, &path, flip_tc)
+        } else if fmt == "serialized" {
+            let index = p.props.uint("shape_index", 0)?;
+            mesh::serialized::parse_serialized(&data, index, &path)
         } else {
             mesh::ply::parse_ply(&data, &path)
         }
@@ -1636,7 +1639,7 @@ impl Loader {
     fn shape(&mut self, e: &Elem) -> Result<ShapeDesc> {
         let p = self.plugin(e)?;
         let (mut mesh, accepted, label): (TriangleMesh, &[&str], String) = match p.ty.as_str() {
-            "obj" | "ply" => {
+            "obj" | "ply" | "serialized" => {
                 let (mut m, file) = self.load_mesh_file(&p, &p.ty)?;
                 for n in m.normals.iter_mut().flatten() {
                     *n = n.normalize_or_zero();
@@ -1646,10 +1649,10 @@ impl Loader {
                 } else if m.normals.is_none() {
                     mesh::recompute_vertex_normals(&mut m);
                 }
-                let acc: &[&str] = if p.ty == "obj" {
-                    &["filename", "face_normals", "flip_normals", "flip_tex_coords", "to_world"]
-                } else {
-                    &["filename", "face_normals", "flip_normals", "to_world"]
+                let acc: &[&str] = match p.ty.as_str() {
+                    "obj" => &["filename", "face_normals", "flip_normals", "flip_tex_coords", "to_world"],
+                    "serialized" => &["filename", "shape_index", "face_normals", "flip_normals", "to_world"],
+                    _ => &["filename", "face_normals", "flip_normals", "to_world"],
                 };
                 (m, acc, format!(" {file}"))
             }
@@ -1662,7 +1665,18 @@ impl Loader {
                 return Err(unsupported_type(
                     e,
                     other,
-                    &["obj", "ply", "rectangle", "cube", "sphere", "disk", "cylinder", "shapegroup", "instance"],
+                    &[
+                        "obj",
+                        "ply",
+                        "serialized",
+                        "rectangle",
+                        "cube",
+                        "sphere",
+                        "disk",
+                        "cylinder",
+                        "shapegroup",
+                        "instance",
+                    ],
                 ))
             }
         };

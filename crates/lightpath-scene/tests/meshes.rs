@@ -1,4 +1,4 @@
-//! OBJ and PLY files written by the tests.
+//! OBJ, PLY and Mitsuba serialized files written by the tests.
 
 mod common;
 use common::*;
@@ -227,4 +227,46 @@ fn ply_vertex_and_face_colors() {
     std::fs::write(dir.join("plain.ply"), ply_bytes("ascii")).unwrap();
     let m = load_shape(&dir, r#"<shape type="ply"><string name="filename" value="plain.ply"/></shape>"#).unwrap();
     assert!(m.vertex_colors.is_none() && m.face_colors.is_none());
+}
+
+/// A serialized file written by an implementation of the format independent of lightpath's
+/// (Python's `struct` and `zlib`, following Mitsuba's documentation of `serialized`), which
+/// Mitsuba 3.9.1 loads as: shape 0 a single-precision triangle (0,0,0), (2,0,0), (0,2,0);
+/// shape 1 a double-precision quad [-1, 1]² with normals +z and uvs (version 4, both named).
+const TWO_SHAPES: &[u8] = &[
+    0x1c, 0x04, 0x04, 0x00, 0x78, 0x9c, 0x63, 0x10, 0x60, 0x60, 0x28, 0x29, 0xca, 0x64, 0x60, 0x66, 0x80, 0x00, 0x46,
+    0x06, 0xac, 0xc0, 0x01, 0x17, 0x1f, 0xa4, 0x9e, 0x09, 0x88, 0x01, 0x69, 0xf8, 0x01, 0xe7, 0x1c, 0x04, 0x04, 0x00,
+    0x78, 0x9c, 0x63, 0x56, 0x60, 0x60, 0x28, 0x2c, 0x4d, 0x4c, 0x61, 0x60, 0x61, 0x80, 0x00, 0x26, 0x06, 0x64, 0xf0,
+    0x61, 0x3f, 0x2a, 0x0d, 0x17, 0xb7, 0x27, 0x20, 0x6e, 0x8f, 0x26, 0xbe, 0x1f, 0xbb, 0x38, 0x3a, 0xc0, 0x25, 0x4f,
+    0x2b, 0x71, 0x9c, 0xee, 0x05, 0xf3, 0x19, 0x19, 0x10, 0xe1, 0x01, 0xa2, 0x99, 0x81, 0x18, 0x00, 0xe2, 0x91, 0x16,
+    0xcd, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x22, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x02, 0x00,
+    0x00, 0x00,
+];
+
+#[test]
+fn serialized_shapes() {
+    let dir = temp_dir("serialized");
+    std::fs::write(dir.join("two.serialized"), TWO_SHAPES).unwrap();
+    let shape = |index: u32, extra: &str| {
+        load_shape(
+            &dir,
+            &format!(
+                r#"<shape type="serialized"><string name="filename" value="two.serialized"/><integer name="shape_index" value="{index}"/>{extra}</shape>"#
+            ),
+        )
+    };
+    let tri = shape(0, "").unwrap();
+    assert_eq!(tri.positions, vec![Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(0.0, 2.0, 0.0)]);
+    assert_eq!(tri.indices, vec![[0, 1, 2]]);
+    assert!(tri.normals.as_ref().unwrap().iter().all(|n| *n == Vec3::Z), "smooth normals computed, as Mitsuba does");
+    let quad = shape(1, "").unwrap();
+    assert_eq!(quad.indices, vec![[0, 1, 2], [0, 2, 3]]);
+    assert_eq!(quad.positions[2], Vec3::new(1.0, 1.0, 0.0));
+    assert_eq!(quad.uvs.as_ref().unwrap()[3], Vec2::new(0.0, 1.0));
+    assert!(shape(1, r#"<boolean name="face_normals" value="true"/>"#).unwrap().normals.is_none());
+    let e = shape(2, "").unwrap_err();
+    assert!(e.to_string().contains("two.serialized") && e.to_string().contains("holds 2 shapes"), "{e}");
+    let e = load_shape(&dir, r#"<shape type="serialized"><string name="filename" value="none.serialized"/></shape>"#)
+        .unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Io, "{e}");
 }

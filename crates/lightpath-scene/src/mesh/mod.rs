@@ -1,8 +1,9 @@
-//! Mesh files (OBJ, PLY) and the tessellated built-in shapes.
+//! Mesh files (OBJ, PLY, Mitsuba's serialized) and the tessellated built-in shapes.
 
 pub mod obj;
 pub mod ply;
 pub mod primitives;
+pub mod serialized;
 
 use glam::Vec3;
 use lightpath::geometry::TriangleMesh;
