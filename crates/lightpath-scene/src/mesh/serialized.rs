@@ -71,7 +71,7 @@ pub fn parse_serialized(data: &[u8], index: u32, file: &Path) -> Result<Triangle
         return Err(err(format!("shape {index}: {vertices} vertices and {faces} faces (each must be 1 to 2³²−1)")));
     }
     let (nv, nf) = (vertices as usize, faces as usize);
-    let mut read_vec3 = |r: &mut Stream| -> Result<Vec<Vec3>> {
+    let read_vec3 = |r: &mut Stream| -> Result<Vec<Vec3>> {
         // Counts come from the file: grow as data arrives rather than trusting them up front.
         let mut v = Vec::with_capacity(nv.min(1 << 20));
         for _ in 0..nv {
@@ -153,7 +153,7 @@ mod tests {
         }
         body.extend((positions.len() as u64).to_le_bytes());
         body.extend((faces.len() as u64).to_le_bytes());
-        let mut real = |x: f64, out: &mut Vec<u8>| {
+        let real = |x: f64, out: &mut Vec<u8>| {
             if double {
                 out.extend(x.to_le_bytes())
             } else {
