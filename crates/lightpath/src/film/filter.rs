@@ -141,6 +141,9 @@ pub struct AxisFilter {
     prefix: Vec<f64>,
     /// Film size along this axis, for clipping; `None` when the filter is not clipped.
     clip: Option<u32>,
+    /// The Gaussian's value at its radius, subtracted at every evaluation (0 for the others):
+    /// computed once, not with every sample.
+    floor: f64,
 }
 
 impl AxisFilter {
@@ -157,7 +160,13 @@ impl AxisFilter {
             abs_prefix.push(abs_prefix[k] + integral(&profile, &breaks, x0, x1, true));
             prefix.push(prefix[k] + integral(&profile, &breaks, x0, x1, false));
         }
-        let axis = AxisFilter { profile, half_cells, abs_prefix, prefix, clip };
+        let floor = match profile {
+            FilterProfile::Gaussian { stddev, radius } => {
+                (-(radius as f64).powi(2) / (2.0 * (stddev as f64).powi(2))).exp()
+            }
+            _ => 0.0,
+        };
+        let axis = AxisFilter { profile, half_cells, abs_prefix, prefix, clip, floor };
         // Every domain a pixel can be given must integrate to more than zero: the whole
         // table, and under clipping each pair of half-pixel bounds around the centre.
         let half = CELLS_PER_PIXEL / 2;
@@ -174,6 +183,17 @@ impl AxisFilter {
             }
         }
         Ok(axis)
+    }
+
+    /// [`FilterProfile::eval`] with the Gaussian's floor precomputed.
+    fn value(&self, x: f64) -> f64 {
+        match self.profile {
+            FilterProfile::Gaussian { stddev, radius } if x.abs() <= radius as f64 => {
+                ((-x * x / (2.0 * (stddev as f64).powi(2))).exp() - self.floor).max(0.0)
+            }
+            FilterProfile::Gaussian { .. } => 0.0,
+            _ => self.profile.eval(x),
+        }
     }
 
     /// The cell range pixel `i` samples from: the whole table, or under clipping the part
@@ -211,7 +231,7 @@ impl AxisFilter {
         let x = x0 + t * (x1 - x0);
         let pdf = mass / (x1 - x0) / (a1 - a0);
         let integral = self.prefix[hi] - self.prefix[lo];
-        let w = if pdf > 0.0 { self.profile.eval(x) / (pdf * integral) } else { 0.0 };
+        let w = if pdf > 0.0 { self.value(x) / (pdf * integral) } else { 0.0 };
         (x as f32, w as f32)
     }
 }
@@ -362,6 +382,18 @@ mod tests {
         assert_eq!(FilterProfile::Tent { radius: 2.0 }.eval(0.5), 0.75);
         let g = FilterProfile::Gaussian { stddev: 0.5, radius: 2.0 };
         assert!((g.eval(1.0) - ((-2.0f64).exp() - (-8.0f64).exp())).abs() < 1e-12);
+    }
+
+    /// The sampler's evaluation is the profile's, to the last bit.
+    #[test]
+    fn sampling_evaluates_the_profile() {
+        for f in profiles() {
+            let axis = AxisFilter::new(f, None).unwrap();
+            for k in -400..=400 {
+                let x = k as f64 * 0.01;
+                assert_eq!(axis.value(x), f.eval(x), "{f:?} at {x}");
+            }
+        }
     }
 
     #[test]
