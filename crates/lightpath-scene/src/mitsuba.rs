@@ -1951,10 +1951,6 @@ impl Loader {
         if let Some(o) = p.objects.first() {
             return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
         }
-        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
-        // Mitsuba's film places samples inside the image only and normalises by the weights
-        // that landed there: the filter is clipped at the border.
-        let separable = |f: FilterProfile| FilterDesc::Separable { x: f, y: f, clip_to_image: true };
         let profile = match p.ty.as_str() {
             "box" => {
                 p.props.finish(&[])?;
@@ -1968,9 +1964,6 @@ impl Loader {
             "gaussian" => {
                 let stddev = p.props.float_or("stddev", 0.5)?;
                 p.props.finish(&["stddev"])?;
-                if stddev.is_nan() || stddev <= 0.0 {
-                    return Err(LoadError::invalid(&loc_of("stddev"), "gaussian stddev must be positive"));
-                }
                 FilterProfile::Gaussian { stddev: stddev as f32, radius: 4.0 * stddev as f32 }
             }
             "mitchell" => {
@@ -1985,12 +1978,6 @@ impl Loader {
             "lanczos" => {
                 let lobes = p.props.int("lobes")?.unwrap_or(3);
                 p.props.finish(&["lobes"])?;
-                if !(1..=16).contains(&lobes) {
-                    return Err(LoadError::invalid(
-                        &loc_of("lobes"),
-                        format!("lanczos lobes must be 1 to 16, found {lobes}"),
-                    ));
-                }
                 FilterProfile::Lanczos { radius: lobes as f32, tau: lobes as f32 }
             }
             other => {
@@ -2001,14 +1988,11 @@ impl Loader {
                 ))
             }
         };
-        let max = lightpath::film::MAX_RADIUS;
-        if !(profile.radius() > 0.0 && profile.radius() <= max) {
-            return Err(LoadError::invalid(
-                &e.loc,
-                format!("{} radius {} must be positive and at most {max} pixels", p.owner(), profile.radius()),
-            ));
-        }
-        Ok(separable(profile))
+        // The profile's own rules (positive radius and σ, at most `film::MAX_RADIUS`), located.
+        profile.check().map_err(|m| LoadError::invalid(&e.loc, format!("{}: {m}", p.owner())))?;
+        // Mitsuba's film places samples inside the image only and normalises by the weights
+        // that landed there: the filter is clipped at the border.
+        Ok(FilterDesc::Separable { x: profile, y: profile, clip_to_image: true })
     }
 
     fn film(&mut self, e: &Elem) -> Result<FilmDesc> {

@@ -377,11 +377,6 @@ struct Loader {
     instances: Vec<InstanceUse>,
 }
 
-/// pbrt-v4's samplers: `independent` (`pixelsamples`, default 4), `stratified` (`xsamples` ×
-/// `ysamples`, default 4 × 4, and `jitter`), `paddedsobol` and `zsobol` (`pixelsamples`, default
-/// 16); `sobol` by the padded per-pixel Sobol' sampler and `halton` and `pmj02bn` by zsobol, with
-/// a warning; `seed` for every one. Only pbrt's default `randomization`, `fastowen`, is
-/// implemented; others are warned about.
 /// pbrt-v4's default `PixelFilter`: `gaussian` with its default radius and σ.
 const PBRT_DEFAULT_FILTER: FilterDesc = FilterDesc::Separable {
     x: FilterProfile::Gaussian { stddev: 0.5, radius: 1.5 },
@@ -446,6 +441,11 @@ fn pixel_filter(ty: &Token, params: &Params) -> Result<FilterDesc> {
     Ok(FilterDesc::Separable { x: profile(rx)?, y: profile(ry)?, clip_to_image: false })
 }
 
+/// pbrt-v4's samplers: `independent` (`pixelsamples`, default 4), `stratified` (`xsamples` ×
+/// `ysamples`, default 4 × 4, and `jitter`), `paddedsobol` and `zsobol` (`pixelsamples`, default
+/// 16); `sobol` by the padded per-pixel Sobol' sampler and `halton` and `pmj02bn` by zsobol, with
+/// a warning; `seed` for every one. Only pbrt's default `randomization`, `fastowen`, is
+/// implemented; others are warned about.
 fn sampler(ty: &Token, params: &Params, warnings: &mut Vec<String>) -> Result<SamplerDesc> {
     let integer = |name: &str, default: f64, min: f64, max: f64| -> Result<f64> {
         let v = params.float(name, default)?;

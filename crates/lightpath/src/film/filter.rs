@@ -13,6 +13,7 @@
 //! sampler draws from exactly that part.
 
 use crate::math::{UVec2, Vec2};
+use crate::sampling::ONE_MINUS_EPSILON;
 use crate::scene::{FilterDesc, FilterProfile};
 
 /// Table cells per pixel of offset. Cell edges fall on every half pixel, where clipping cuts.
@@ -34,8 +35,7 @@ impl FilterProfile {
             FilterProfile::Box { .. } => 1.0,
             FilterProfile::Tent { radius } => 1.0 - a / radius as f64,
             FilterProfile::Gaussian { stddev, radius } => {
-                let g = |x: f64| (-x * x / (2.0 * stddev as f64 * stddev as f64)).exp();
-                (g(a) - g(radius as f64)).max(0.0)
+                (gaussian(a, stddev) - gaussian(radius as f64, stddev)).max(0.0)
             }
             FilterProfile::Mitchell { b, c, radius } => {
                 // Mitchell & Netravali 1988, eq. 8, on 2|x|/r ∈ [0, 2].
@@ -75,25 +75,32 @@ impl FilterProfile {
         points
     }
 
-    /// Why the profile cannot be used, if it cannot.
-    fn check(&self) -> Result<(), String> {
+    /// Why the profile cannot be used, if it cannot (loaders call it to report the scene
+    /// file's location; [`Filter::new`] calls it again).
+    pub fn check(&self) -> Result<(), String> {
+        match *self {
+            FilterProfile::Gaussian { stddev, .. } if !(stddev.is_finite() && stddev > 0.0) => {
+                return Err(format!("Gaussian standard deviation {stddev} must be positive"));
+            }
+            FilterProfile::Mitchell { b, c, .. } if !(b.is_finite() && c.is_finite()) => {
+                return Err(format!("Mitchell parameters B = {b}, C = {c} must be finite"));
+            }
+            FilterProfile::Lanczos { tau, .. } if !(tau.is_finite() && tau > 0.0) => {
+                return Err(format!("Lanczos τ {tau} must be positive"));
+            }
+            _ => {}
+        }
         let r = self.radius();
         if !(r > 0.0 && r <= MAX_RADIUS) {
             return Err(format!("filter radius {r} must be positive and at most {MAX_RADIUS} pixels"));
         }
-        match *self {
-            FilterProfile::Gaussian { stddev, .. } if !(stddev.is_finite() && stddev > 0.0) => {
-                Err(format!("Gaussian standard deviation {stddev} must be positive"))
-            }
-            FilterProfile::Mitchell { b, c, .. } if !(b.is_finite() && c.is_finite()) => {
-                Err(format!("Mitchell parameters B = {b}, C = {c} must be finite"))
-            }
-            FilterProfile::Lanczos { tau, .. } if !(tau.is_finite() && tau > 0.0) => {
-                Err(format!("Lanczos τ {tau} must be positive"))
-            }
-            _ => Ok(()),
-        }
+        Ok(())
     }
+}
+
+/// exp(−x²/2σ²), the Gaussian profile before its value at the radius is subtracted.
+fn gaussian(x: f64, stddev: f32) -> f64 {
+    (-x * x / (2.0 * stddev as f64 * stddev as f64)).exp()
 }
 
 /// sin(πx)/(πx).
@@ -127,6 +134,11 @@ fn integral(f: &FilterProfile, breaks: &[f64], x0: f64, x1: f64, abs: bool) -> f
         .sum()
 }
 
+/// Offset in pixels of edge `k` of a table of `2·half_cells` cells centred on 0.
+fn cell_edge(half_cells: usize, k: usize) -> f64 {
+    (k as f64 - half_cells as f64) / CELLS_PER_PIXEL as f64
+}
+
 /// One axis of a separable filter: |f| tabulated per cell for sampling, and the exact
 /// integrals of |f| and f from the table's left end to each cell edge.
 #[derive(Clone, Debug)]
@@ -152,35 +164,24 @@ impl AxisFilter {
         let half_pixels = (profile.radius() as f64 - 0.5).max(0.0).ceil() as usize;
         let half_cells = half_pixels * CELLS_PER_PIXEL + CELLS_PER_PIXEL / 2;
         let breaks = profile.breakpoints();
-        let cell = 1.0 / CELLS_PER_PIXEL as f64;
-        let edge = |k: usize| (k as f64 - half_cells as f64) * cell;
         let (mut abs_prefix, mut prefix) = (vec![0.0], vec![0.0]);
         for k in 0..2 * half_cells {
-            let (x0, x1) = (edge(k), edge(k + 1));
+            let (x0, x1) = (cell_edge(half_cells, k), cell_edge(half_cells, k + 1));
             abs_prefix.push(abs_prefix[k] + integral(&profile, &breaks, x0, x1, true));
             prefix.push(prefix[k] + integral(&profile, &breaks, x0, x1, false));
         }
         let floor = match profile {
-            FilterProfile::Gaussian { stddev, radius } => {
-                (-(radius as f64).powi(2) / (2.0 * (stddev as f64).powi(2))).exp()
-            }
+            FilterProfile::Gaussian { stddev, radius } => gaussian(radius as f64, stddev),
             _ => 0.0,
         };
         let axis = AxisFilter { profile, half_cells, abs_prefix, prefix, clip, floor };
-        // Every domain a pixel can be given must integrate to more than zero: the whole
-        // table, and under clipping each pair of half-pixel bounds around the centre.
-        let half = CELLS_PER_PIXEL / 2;
-        let lows: Vec<usize> =
-            if clip.is_some() { (0..=half_cells - half).step_by(CELLS_PER_PIXEL).collect() } else { vec![0] };
-        let n = 2 * half_cells;
-        for &lo in &lows {
-            let his: Vec<usize> =
-                if clip.is_some() { (half_cells + half..=n).step_by(CELLS_PER_PIXEL).collect() } else { vec![n] };
-            for &hi in &his {
-                if axis.prefix[hi] - axis.prefix[lo] <= 0.0 {
-                    return Err(format!("{profile:?} does not integrate to a positive value"));
-                }
-            }
+        // Every domain a pixel can be given must integrate to more than zero.
+        let integrates = |i: u32| {
+            let (lo, hi) = axis.domain(i);
+            axis.prefix[hi] - axis.prefix[lo] > 0.0
+        };
+        if let Some(i) = (0..clip.unwrap_or(1)).find(|&i| !integrates(i)) {
+            return Err(format!("{profile:?} does not integrate to a positive value over pixel {i}'s part of it"));
         }
         Ok(axis)
     }
@@ -189,7 +190,7 @@ impl AxisFilter {
     fn value(&self, x: f64) -> f64 {
         match self.profile {
             FilterProfile::Gaussian { stddev, radius } if x.abs() <= radius as f64 => {
-                ((-x * x / (2.0 * (stddev as f64).powi(2))).exp() - self.floor).max(0.0)
+                (gaussian(x, stddev) - self.floor).max(0.0)
             }
             FilterProfile::Gaussian { .. } => 0.0,
             _ => self.profile.eval(x),
@@ -217,22 +218,21 @@ impl AxisFilter {
     fn sample(&self, u: f32, i: u32) -> (f32, f32) {
         let (lo, hi) = self.domain(i);
         let (a0, a1) = (self.abs_prefix[lo], self.abs_prefix[hi]);
-        let target = a0 + (u as f64).clamp(0.0, 1.0) * (a1 - a0);
-        // The last cell whose prefix is at most the target: it has positive mass, since the
-        // next prefix exceeds the target (or is the domain's end, for u = 1).
-        let k = (lo + self.abs_prefix[lo + 1..hi].partition_point(|&p| p <= target)).min(hi - 1);
+        // u < 1 keeps the target below the domain's total, so the last cell whose prefix is at
+        // most the target has a larger next prefix: positive mass.
+        let target = a0 + (u as f64).clamp(0.0, ONE_MINUS_EPSILON as f64) * (a1 - a0);
+        let k = lo + self.abs_prefix[lo + 1..hi].partition_point(|&p| p <= target);
         let mass = self.abs_prefix[k + 1] - self.abs_prefix[k];
-        let t = if mass > 0.0 { ((target - self.abs_prefix[k]) / mass).clamp(0.0, 1.0) } else { 0.5 };
+        debug_assert!(mass > 0.0, "cell {k} of zero mass sampled");
+        let t = ((target - self.abs_prefix[k]) / mass).clamp(0.0, 1.0);
         // Uniform over the part of the cell inside the support (the cells at ±r reach past
         // it), so that no sample lands where the filter is zero.
-        let (edge, r) =
-            (|k: usize| (k as f64 - self.half_cells as f64) / CELLS_PER_PIXEL as f64, self.profile.radius() as f64);
-        let (x0, x1) = (edge(k).max(-r), edge(k + 1).min(r));
+        let r = self.profile.radius() as f64;
+        let (x0, x1) = (cell_edge(self.half_cells, k).max(-r), cell_edge(self.half_cells, k + 1).min(r));
         let x = x0 + t * (x1 - x0);
         let pdf = mass / (x1 - x0) / (a1 - a0);
         let integral = self.prefix[hi] - self.prefix[lo];
-        let w = if pdf > 0.0 { self.value(x) / (pdf * integral) } else { 0.0 };
-        (x as f32, w as f32)
+        (x as f32, (self.value(x) / (pdf * integral)) as f32)
     }
 }
 
@@ -349,6 +349,66 @@ mod tests {
         }
     }
 
+    /// The density `sample` draws from along one axis for pixel `i`: the table's, uniform over
+    /// each cell's part inside the support (written here from the table, apart from `sample`).
+    fn table_pdf(axis: &AxisFilter, x: f64, i: u32) -> f64 {
+        let (lo, hi) = axis.domain(i);
+        let r = axis.profile.radius() as f64;
+        let k = ((x * CELLS_PER_PIXEL as f64).floor() as i64 + axis.half_cells as i64) as usize;
+        if x.abs() >= r || k < lo || k >= hi {
+            return 0.0;
+        }
+        let width = cell_edge(axis.half_cells, k + 1).min(r) - cell_edge(axis.half_cells, k).max(-r);
+        (axis.abs_prefix[k + 1] - axis.abs_prefix[k]) / width / (axis.abs_prefix[hi] - axis.abs_prefix[lo])
+    }
+
+    /// Chi-square tests of the sampled 2D offsets, for every profile at pixel (0, 8) of a
+    /// clipped 16×16 film (x cut at the left border, y whole). First against the exact density
+    /// |f(x)|·|f(y)| normalised over the pixel's domain, in quarter-pixel bins: unions of whole
+    /// table cells, whose probabilities the table gets exactly. Then x alone against the
+    /// table's own density in bins of half a cell, where the placement inside a cell shows.
+    #[test]
+    fn offsets_follow_the_filter_chi2() {
+        use crate::testing::Chi2Test;
+        let family = 2 * profiles().len();
+        for (i, f) in profiles().into_iter().enumerate() {
+            let filter =
+                Filter::new(FilterDesc::Separable { x: f, y: f, clip_to_image: true }, UVec2::new(16, 16)).unwrap();
+            let Filter::Separable { x: axis, .. } = &filter else { unreachable!() };
+            let big_r = axis.half_cells as f64 / CELLS_PER_PIXEL as f64;
+            let (r, x_min) = (f.radius() as f64, -0.5);
+            let norm = |a: f64, b: f64| {
+                let n = 400_000;
+                let h = (b - a) / n as f64;
+                (0..n).map(|k| f.eval(a + (k as f64 + 0.5) * h).abs()).sum::<f64>() * h
+            };
+            let (nx, ny) = (norm(x_min, r), norm(-r, r));
+            let bins = |a: f64, b: f64| ((b - a) * 4.0).round() as usize;
+            Chi2Test::planar(
+                format!("filter_offsets_{i}"),
+                Vec2::new(x_min as f32, -big_r as f32),
+                Vec2::splat(big_r as f32),
+            )
+            .resolution(bins(x_min, big_r), bins(-big_r, big_r))
+            .test_count(family)
+            .run(
+                |u| Some(filter.sample(u, UVec2::new(0, 8)).0),
+                |p: Vec2| (f.eval(p.x as f64).abs() * f.eval(p.y as f64).abs() / (nx * ny)) as f32,
+            )
+            .assert_passed();
+            // y by a one-pixel box profile (uniform), so that only x's steps need resolving.
+            let flat = FilterProfile::Box { radius: 0.5 };
+            let desc = FilterDesc::Separable { x: f, y: flat, clip_to_image: true };
+            let filter = Filter::new(desc, UVec2::new(16, 16)).unwrap();
+            let Filter::Separable { x: ax, .. } = &filter else { unreachable!() };
+            Chi2Test::planar(format!("filter_cells_{i}"), Vec2::new(x_min as f32, -0.5), Vec2::new(big_r as f32, 0.5))
+                .resolution(bins(x_min, big_r) * 16, 3)
+                .test_count(family)
+                .run(|u| Some(filter.sample(u, UVec2::new(0, 8)).0), |p: Vec2| table_pdf(ax, p.x as f64, 0) as f32)
+                .assert_passed();
+        }
+    }
+
     /// The tabulated integrals are those of the profile: a gross table error (a cell's mass
     /// taken for its signed integral) would break E[w] = 1 for the negative lobes.
     #[test]
@@ -398,19 +458,22 @@ mod tests {
 
     #[test]
     fn bad_profiles_are_refused() {
-        let size = UVec2::new(8, 8);
-        let bad = [
+        let sep = |f: FilterProfile, clip_to_image: bool| FilterDesc::Separable { x: f, y: f, clip_to_image };
+        for f in [
             FilterProfile::Gaussian { stddev: 0.0, radius: 2.0 },
             FilterProfile::Box { radius: 0.0 },
             FilterProfile::Tent { radius: f32::NAN },
             FilterProfile::Tent { radius: 100.0 },
-            // B = 4: negative at the centre, so the central pixel of a clipped domain
-            // integrates to less than zero (the whole cubic always integrates to 1).
-            FilterProfile::Mitchell { b: 4.0, c: 0.0, radius: 2.0 },
-        ];
-        for f in bad {
-            assert!(Filter::new(FilterDesc::Separable { x: f, y: f, clip_to_image: true }, size).is_err(), "{f:?}");
+        ] {
+            assert!(Filter::new(sep(f, true), UVec2::new(8, 8)).is_err(), "{f:?}");
         }
+        // B = 4 is negative at the centre: the whole cubic integrates to 1, and so does every
+        // clipped domain of an 8-pixel film, but a one-pixel film clips it to [-½, ½], where it
+        // integrates to less than zero.
+        let m = FilterProfile::Mitchell { b: 4.0, c: 0.0, radius: 2.0 };
+        assert!(Filter::new(sep(m, false), UVec2::new(1, 1)).is_ok());
+        assert!(Filter::new(sep(m, true), UVec2::new(8, 8)).is_ok());
+        assert!(Filter::new(sep(m, true), UVec2::new(1, 1)).is_err());
     }
 
     #[test]
