@@ -1,6 +1,6 @@
 //! The glTF loader's surface description on small hand-written files: tangent frames and
 //! their handedness (given and generated), the second uv set, alpha modes, the specular,
-//! clearcoat, sheen and iridescence extensions on the principled BSDF, thin and volumetric
+//! clearcoat, sheen, iridescence and anisotropy extensions on the principled BSDF, thin and volumetric
 //! transmission, and malformed extension data.
 
 mod common;
@@ -436,6 +436,82 @@ fn iridescence_maps_onto_the_principled_thin_film() {
     let e = load_err("iridescence-and-unknown", &members, &b);
     assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
     assert!(e.to_string().contains("required glTF extension EXT_unknown"), "{e}");
+}
+
+/// KHR_materials_anisotropy, listed as required: strength = factor × texture B, direction =
+/// the texture's RG decoded to [−1, 1]² and turned by anisotropyRotation (counter-clockwise),
+/// (cos, sin) of the rotation without a texture; strength 0 is no anisotropy; a primitive
+/// without TANGENT gets generated tangents. Through `Material::at` on a square whose tangent
+/// is +x, the highlight of a quarter-turned anisotropic metal spreads along +y (the
+/// bitangent), that of an unturned one along +x.
+#[test]
+fn anisotropy_turns_the_specular_lobe() {
+    let mut b = Buffers::default();
+    let [p, n, uv, idx] = square(&mut b, false);
+    let tangent = b.floats(&[1.0, 0.0, 0.0, 1.0].repeat(4), "VEC4");
+    let members = format!(
+        r#""scenes": [{{"nodes": [0, 1, 2, 3]}}],
+        "extensionsUsed": ["KHR_materials_anisotropy"], "extensionsRequired": ["KHR_materials_anisotropy"],
+        "nodes": [{{"mesh": 0}}, {{"mesh": 1, "translation": [2, 0, 0]}}, {{"mesh": 2, "translation": [4, 0, 0]}}, {{"mesh": 3, "translation": [6, 0, 0]}}],
+        "images": [{{"uri": "aniso.png"}}], "samplers": [{{"magFilter": 9728}}], "textures": [{{"source": 0, "sampler": 0}}],
+        "materials": [
+            {{"pbrMetallicRoughness": {{"roughnessFactor": 0.3}}, "extensions": {{"KHR_materials_anisotropy": {{"anisotropyStrength": 0.9, "anisotropyRotation": 1.5707963}}}}}},
+            {{"pbrMetallicRoughness": {{"roughnessFactor": 0.3}}, "extensions": {{"KHR_materials_anisotropy": {{"anisotropyStrength": 0.9}}}}}},
+            {{"extensions": {{"KHR_materials_anisotropy": {{"anisotropyStrength": 0.5, "anisotropyRotation": 0.4, "anisotropyTexture": {{"index": 0}}}}}}}},
+            {{"extensions": {{"KHR_materials_anisotropy": {{"anisotropyRotation": 0.4}}}}}}
+        ],
+        "meshes": [
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "NORMAL": {n}, "TEXCOORD_0": {uv}, "TANGENT": {tangent}}}, "indices": {idx}, "material": 0}}]}},
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "NORMAL": {n}, "TEXCOORD_0": {uv}, "TANGENT": {tangent}}}, "indices": {idx}, "material": 1}}]}},
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "NORMAL": {n}, "TEXCOORD_0": {uv}}}, "indices": {idx}, "material": 2}}]}},
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "TEXCOORD_0": {uv}}}, "indices": {idx}, "material": 3}}]}}
+        ]"#
+    );
+    // One texel: direction (0.6, 0.8) encoded (204, 230), strength 128/255.
+    let loaded = load("anisotropy", &members, &b, &[("aniso.png", row(&[[204, 230, 128, 255]]))]);
+    assert!(!loaded.warnings.iter().any(|w| w.contains("KHR_materials_anisotropy")), "{:?}", loaded.warnings);
+    let desc = |s: usize| {
+        let BsdfDesc::Principled(d) = &loaded.desc.shapes[s].material.front else { panic!() };
+        d.clone()
+    };
+    // Strength and direction, with and without the texture.
+    let (_scene, _hit, ctx) = hit_at(&loaded.desc, 4.5, 0.5);
+    let a = desc(2).gltf_anisotropy.expect("anisotropy");
+    assert!((a.strength.eval_f32(&ctx) - 0.5 * 128.0 / 255.0).abs() < 1e-6);
+    let (x, y) = (2.0 * 204.0 / 255.0 - 1.0, 2.0 * 230.0 / 255.0 - 1.0);
+    let (s, c) = 0.4f32.sin_cos();
+    let t = a.direction.eval(&ctx);
+    assert!((t.r - (c * x - s * y)).abs() < 1e-5 && (t.g - (s * x + c * y)).abs() < 1e-5, "{t:?}");
+    let a = desc(0).gltf_anisotropy.expect("anisotropy");
+    assert_eq!(a.strength, Texture::value(0.9));
+    let t = a.direction.eval(&ctx);
+    assert!(t.r.abs() < 1e-6 && (t.g - 1.0).abs() < 1e-6, "{t:?}");
+    assert!(desc(3).gltf_anisotropy.is_none(), "strength 0 (the default) is isotropic");
+    assert!(loaded.desc.shapes[2].mesh.tangents.is_some(), "tangents generated for the anisotropy");
+    // The lobe's orientation in the world, seen from straight above.
+    let spread = |x: f32, dir: Vec3| {
+        let (scene, hit, ctx) = hit_at(&loaded.desc, x, 0.5);
+        let bsdf = scene.material(&hit).at(hit.n_shading, Vec3::Z, &ctx).unwrap();
+        let wi = (Vec3::Z * 0.9 + dir * 0.44).normalize();
+        bsdf.eval(Vec3::Z, wi, lightpath::bsdf::TransportMode::Radiance).g
+    };
+    assert!(spread(0.5, Vec3::Y) > 3.0 * spread(0.5, Vec3::X), "turned a quarter: along +y");
+    assert!(spread(2.5, Vec3::X) > 3.0 * spread(2.5, Vec3::Y), "unturned: along the tangent +x");
+    // Out of range strengths are clamped, with a warning; a rotation that is not a number is an error.
+    let clamped = members.replace(r#""anisotropyStrength": 0.9}"#, r#""anisotropyStrength": 1.5}"#);
+    let loaded = load("anisotropy-clamped", &clamped, &b, &[("aniso.png", row(&[[204, 230, 128, 255]]))]);
+    assert!(
+        loaded.warnings.iter().any(|w| w.contains("anisotropyStrength 1.5 is outside [0, 1]")),
+        "{:?}",
+        loaded.warnings
+    );
+    let BsdfDesc::Principled(d) = &loaded.desc.shapes[1].material.front else { panic!() };
+    assert_eq!(d.gltf_anisotropy.as_ref().unwrap().strength, Texture::value(1.0));
+    let broken = members.replace(r#""anisotropyRotation": 0.4}"#, r#""anisotropyRotation": "left"}"#);
+    let path = write("anisotropy-broken", &broken, &b, &[("aniso.png", row(&[[204, 230, 128, 255]]))]);
+    let e = load_scene(&path, &[]).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Invalid, "{e}");
+    assert!(e.to_string().contains("KHR_materials_anisotropy anisotropyRotation is not a number"), "{e}");
 }
 
 /// Transmission without KHR_materials_volume, or with thickness 0, is thin-walled (a blend

@@ -5,7 +5,7 @@ use super::Loader;
 use crate::error::{ErrorKind, Result};
 use gltf::json::Value;
 use gltf::material::AlphaMode;
-use lightpath::bsdf::{PrincipledDesc, PrincipledThinDesc};
+use lightpath::bsdf::{GltfAnisotropy, PrincipledDesc, PrincipledThinDesc};
 use lightpath::color::Rgb;
 use lightpath::medium::Absorber;
 use lightpath::scene::{BsdfDesc, MaterialDesc};
@@ -26,9 +26,10 @@ pub(super) struct MappedMaterial {
     pub two_sided_emission: bool,
     /// The absorbing interior of a volume boundary (`KHR_materials_volume`).
     pub interior: Option<Absorber>,
-    /// The texture-coordinate set the normal texture reads, where there is one (the set
-    /// tangents are generated from).
-    pub normal_uv_set: Option<UvSet>,
+    /// The texture-coordinate set tangents are generated from where the primitive has none:
+    /// the normal texture's, else the coat's normal texture's, else, for anisotropy, its
+    /// texture's or the first; `None` where no tangent frame is read.
+    pub tangent_uv_set: Option<UvSet>,
     /// Whether some texture reads the second set (`TEXCOORD_1`).
     pub reads_second_uv_set: bool,
 }
@@ -138,6 +139,10 @@ pub(super) enum Channels {
     /// The green channel mapped linearly from [0, 1] onto [factor[0], factor[1]] (the
     /// iridescence thickness range).
     GreenRange,
+    /// A tangent-space direction in red and green, decoded from [0, 1]² to [−1, 1]² and
+    /// turned counter-clockwise by the angle whose cosine and sine are the factor's first two
+    /// values (the anisotropy direction); blue 0.
+    TurnedDirection,
 }
 
 /// The channel `c` (as [`Channels::Linear`] numbers them) of texel `i`, in [0, 1].
@@ -214,10 +219,14 @@ impl Loader<'_> {
         if let Some(film) = m.extension_value("KHR_materials_iridescence") {
             self.iridescence(film, &name, &mut principled)?;
         }
+        let anisotropy_uv_set = match m.extension_value("KHR_materials_anisotropy") {
+            Some(a) => self.anisotropy(a, &name, &mut principled)?,
+            None => None,
+        };
         let (bsdf, interior, volume_boundary) = self.transmission(m, principled, &name)?;
         let bsdf = self.opacity(m, bsdf, base_texture.as_ref(), alpha, vertex_alphas)?;
-        // Tangents follow the base's normal map, else the coat's.
-        let mut normal_uv_set = coat_normal_uv_set;
+        // Tangents follow the base's normal map, else the coat's, else the anisotropy's.
+        let mut tangent_uv_set = coat_normal_uv_set.or(anisotropy_uv_set);
         let bsdf = match m.normal_texture() {
             // glTF's tangent space has +X along the tangent and +Y along the bitangent
             // w·(n × t), which `shading_frame` uses as the normal-map frame's second axis.
@@ -225,7 +234,7 @@ impl Loader<'_> {
                 let tex = TexRef::from_normal(&n)
                     .map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: normalTexture {e}")))?;
                 let normals = self.texture(&tex, Channels::ScaledNormal, [n.scale(); 3])?;
-                normal_uv_set = Some(self.uv_set(&tex));
+                tangent_uv_set = Some(self.uv_set(&tex));
                 BsdfDesc::NormalMap { normalmap: normals, bsdf: Box::new(bsdf) }
             }
             None => bsdf,
@@ -261,7 +270,7 @@ impl Loader<'_> {
             two_sided_emission: emission.is_some() && m.double_sided() && !volume_boundary,
             emission,
             interior,
-            normal_uv_set,
+            tangent_uv_set,
             reads_second_uv_set: self.reads_second_uv_set,
         })
     }
@@ -339,6 +348,40 @@ impl Loader<'_> {
         Ok(())
     }
 
+    /// `KHR_materials_anisotropy` on the principled BSDF's main specular lobe: strength =
+    /// `anisotropyStrength` × texture B (clamped to [0, 1]), direction = the texture's RG
+    /// decoded to [−1, 1]² ((1, 0) without a texture) turned counter-clockwise by
+    /// `anisotropyRotation` radians, in the tangent frame. Returns the uv set that tangents are
+    /// to be generated from where the primitive has none: the texture's, else the first.
+    fn anisotropy(&mut self, ext: &Value, name: &str, p: &mut PrincipledDesc) -> Result<Option<UvSet>> {
+        let bad = |e: String| self.err(ErrorKind::Invalid, format!("{name}: KHR_materials_anisotropy {e}"));
+        let strength = number(ext, "anisotropyStrength", 0.0).map_err(bad)?;
+        let rotation = number(ext, "anisotropyRotation", 0.0).map_err(bad)?;
+        if !strength.is_finite() || !rotation.is_finite() {
+            return Err(bad(format!("strength {strength} or rotation {rotation} is not finite")));
+        }
+        if !(0.0..=1.0).contains(&strength) {
+            self.warn(format!("{name}: anisotropyStrength {strength} is outside [0, 1]; clamped"));
+        }
+        let texture = self.json_texture(ext, "anisotropyTexture", name)?;
+        if strength <= 0.0 {
+            // Strength 0 is the isotropic lobe.
+            return Ok(None);
+        }
+        let strength = strength.min(1.0);
+        let (sin, cos) = rotation.sin_cos();
+        let direction = match &texture {
+            Some(t) => self.texture(t, Channels::TurnedDirection, [cos, sin, 0.0])?,
+            None => Texture::Constant(Rgb::new(cos, sin, 0.0)),
+        };
+        let strength = self.texture_or(texture.as_ref(), Channels::Linear(2), [strength; 3])?;
+        p.gltf_anisotropy = Some(GltfAnisotropy { strength, direction });
+        Ok(Some(match &texture {
+            Some(t) => self.uv_set(t),
+            None => UvSet::First,
+        }))
+    }
+
     /// `KHR_materials_transmission`, with `KHR_materials_volume`: the BSDF, the interior and
     /// whether the surface bounds a volume. A volume (thickness > 0) is the principled BSDF's
     /// refracting specular transmission around an absorbing interior; without one the
@@ -368,6 +411,11 @@ impl Loader<'_> {
         if principled.metallic != Texture::value(0.0) {
             self.warn(format!(
                 "{name}: a thin-walled transmissive material with a metallic part is approximated (the metal is weighted by 1 − transmission)"
+            ));
+        }
+        if principled.gltf_anisotropy.is_some() {
+            self.warn(format!(
+                "{name}: KHR_materials_anisotropy on a thin-walled transmissive material: the transmitted part stays isotropic"
             ));
         }
         let sheet = PrincipledThinDesc {
@@ -513,6 +561,18 @@ impl Loader<'_> {
             ),
             Channels::GreenRange => {
                 (1, (0..count).map(|i| factor[0] + (factor[1] - factor[0]) * texel(i, 1)).collect())
+            }
+            Channels::TurnedDirection => {
+                let [cos, sin, _] = factor;
+                (
+                    3,
+                    (0..count)
+                        .flat_map(|i| {
+                            let (x, y) = (2.0 * texel(i, 0) - 1.0, 2.0 * texel(i, 1) - 1.0);
+                            [cos * x - sin * y, sin * x + cos * y, 0.0]
+                        })
+                        .collect(),
+                )
             }
         };
         let sampler = texture.sampler();

@@ -60,6 +60,15 @@
 //!   clearcoat is added, not layered, so the spec's clearcoat-index outside medium does not
 //!   apply), and the transmitted share keeps the plain 1 − F. The film's reflectance is
 //!   clamped to [0, 1] (the extension only clamps at 0);
+//! - `KHR_materials_anisotropy` on the principled BSDF's main specular lobe (reflection and
+//!   refraction alike): with α = roughness² and strength s = `anisotropyStrength` × texture
+//!   B (clamped to [0, 1]), GGX of α_t = lerp(α, 1, s²) along the direction t and α_b = α
+//!   along n × t, the extension's formulas; t is the texture's RG decoded to [−1, 1]²
+//!   ((1, 0) without one) turned counter-clockwise by `anisotropyRotation`, in the tangent
+//!   frame (x along `TANGENT`, y along the bitangent; MikkTSpace tangents are generated where
+//!   the primitive has none). Masking is the principled BSDF's separable Smith term, not
+//!   the height-correlated one of the extension's sample code. The thin-walled
+//!   transmission sheet stays isotropic (a warning);
 //! - emission (`emissiveFactor` × `KHR_materials_emissive_strength`, times the emissive
 //!   texture where there is one, read at `TEXCOORD_0`) as an area light on the front faces,
 //!   and on the back faces too where the material is `doubleSided`;
@@ -100,6 +109,7 @@ use std::path::Path;
 /// Extensions this loader interprets.
 const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
+    "KHR_materials_anisotropy",
     "KHR_materials_clearcoat",
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
@@ -371,7 +381,7 @@ impl Loader<'_> {
             let Some(mut primitive) = self.primitive(&prim, &name)? else { continue };
             let colors = (primitive.mesh.vertex_colors.is_some(), primitive.mesh.vertex_alphas.is_some());
             let mapped = self.mapped_material(&prim.material(), colors)?;
-            if let Some(set) = mapped.normal_uv_set.filter(|_| primitive.mesh.tangents.is_none()) {
+            if let Some(set) = mapped.tangent_uv_set.filter(|_| primitive.mesh.tangents.is_none()) {
                 primitive.generate_tangents(set);
             }
             if mapped.reads_second_uv_set && primitive.mesh.uvs1.is_none() {

@@ -168,6 +168,63 @@ impl Microfacet {
     }
 }
 
+/// A distribution whose x axis is turned about the normal: [`Microfacet`]'s αx lies along the
+/// unit tangent-plane direction `axis` = (cos φ, sin φ) of the local frame, αy along
+/// (−sin φ, cos φ). glTF's `KHR_materials_anisotropy` orients its roughness this way, by a
+/// direction in tangent space rather than by the frame's own tangent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TurnedMicrofacet {
+    /// The distribution in the turned frame.
+    pub dist: Microfacet,
+    axis: Vec2,
+}
+
+impl TurnedMicrofacet {
+    /// `dist` along the frame's own axes (φ = 0).
+    pub fn aligned(dist: Microfacet) -> TurnedMicrofacet {
+        TurnedMicrofacet { dist, axis: Vec2::X }
+    }
+
+    /// `dist` with its x axis along `axis` (normalised; a zero or non-finite `axis` leaves the
+    /// frame's axes).
+    pub fn turned(dist: Microfacet, axis: Vec2) -> TurnedMicrofacet {
+        let axis = axis.try_normalize().unwrap_or(Vec2::X);
+        TurnedMicrofacet { dist, axis }
+    }
+
+    /// Local coordinates to the turned frame's (a rotation by −φ); exact for φ = 0.
+    fn to_lobe(&self, v: Vec3) -> Vec3 {
+        let Vec2 { x: c, y: s } = self.axis;
+        Vec3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z)
+    }
+
+    /// The turned frame's coordinates to local ones (a rotation by φ).
+    fn from_lobe(&self, v: Vec3) -> Vec3 {
+        let Vec2 { x: c, y: s } = self.axis;
+        Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+    }
+
+    /// [`Microfacet::d`].
+    pub fn d(&self, m: Vec3) -> f32 {
+        self.dist.d(self.to_lobe(m))
+    }
+
+    /// [`Microfacet::g`].
+    pub fn g(&self, wo: Vec3, wi: Vec3, m: Vec3) -> f32 {
+        self.dist.g(self.to_lobe(wo), self.to_lobe(wi), self.to_lobe(m))
+    }
+
+    /// [`Microfacet::sample`], in local coordinates.
+    pub fn sample(&self, w: Vec3, u: Vec2) -> Vec3 {
+        self.from_lobe(self.dist.sample(self.to_lobe(w), u))
+    }
+
+    /// [`Microfacet::pdf`].
+    pub fn pdf(&self, w: Vec3, m: Vec3) -> f32 {
+        self.dist.pdf(self.to_lobe(w), self.to_lobe(m))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,7 +232,7 @@ mod tests {
     use crate::testing::Chi2Test;
 
     /// Number of chi-square tests below (Šidák family).
-    const FAMILY: usize = 7;
+    const FAMILY: usize = 8;
 
     /// ∫ D(m) cos θm dω = 1 and ∫ pdf(w, m) dω = 1, by quadrature over (cos θ, φ); and the
     /// masking of either distribution conserves projected area: ∫ G1(w, m) max(0, w·m) D(m) dω = w.z.
@@ -239,6 +296,41 @@ mod tests {
                 .run(|u| Some(d.sample(Vec3::Z, u)), |m: Vec3| d.pdf(Vec3::Z, m))
                 .assert_passed();
         }
+    }
+
+    /// A distribution turned by a quarter turn is the one with αx and αy swapped, and one
+    /// turned by φ gives at m the value the aligned one gives at m turned by −φ.
+    #[test]
+    fn turned_distribution_rotates_its_axes() {
+        let dist = Microfacet::ggx(0.6, 0.1);
+        let quarter = TurnedMicrofacet::turned(dist, Vec2::new(0.0, 2.0));
+        let swapped = Microfacet::ggx(0.1, 0.6);
+        let (w, wi) = (Vec3::new(0.5, -0.2, 0.8).normalize(), Vec3::new(-0.3, 0.4, 0.7).normalize());
+        let m = (w + wi).normalize();
+        let close = |a: f32, b: f32| (a - b).abs() <= 1e-5 * b.abs().max(1.0);
+        assert!(close(quarter.d(m), swapped.d(m)), "{} vs {}", quarter.d(m), swapped.d(m));
+        assert!(close(quarter.g(w, wi, m), swapped.g(w, wi, m)));
+        assert!(close(quarter.pdf(w, m), swapped.pdf(w, m)));
+        let s = quarter.sample(w, Vec2::new(0.3, 0.8));
+        assert!((s - swapped.sample(w, Vec2::new(0.3, 0.8))).length() < 1e-5, "{s}");
+        let phi = 0.7f32;
+        let turned = TurnedMicrofacet::turned(dist, Vec2::new(phi.cos(), phi.sin()));
+        let back = |v: Vec3| Vec3::new(phi.cos() * v.x + phi.sin() * v.y, phi.cos() * v.y - phi.sin() * v.x, v.z);
+        assert!(close(turned.d(m), dist.d(back(m))));
+        // φ = 0 is the distribution itself, bit for bit.
+        let aligned = TurnedMicrofacet::aligned(dist);
+        assert_eq!(aligned.d(m), dist.d(m));
+        assert_eq!(aligned.sample(w, Vec2::new(0.3, 0.8)), dist.sample(w, Vec2::new(0.3, 0.8)));
+    }
+
+    #[test]
+    fn turned_visible_normal_sampling_chi2() {
+        let d = TurnedMicrofacet::turned(Microfacet::ggx(0.5, 0.08), Vec2::new(0.8, 0.6));
+        let w = Vec3::new(0.4, -0.5, 0.6).normalize();
+        Chi2Test::spherical("ggx_turned_visible_normals")
+            .test_count(FAMILY)
+            .run(|u| Some(d.sample(w, u)), |m: Vec3| d.pdf(w, m))
+            .assert_passed();
     }
 
     #[test]

@@ -45,7 +45,7 @@ pub use material::{Material, SurfaceBsdf};
 pub use mix::{Blend, Mask, Sided};
 pub use normalmap::{shading_frame, tangent_frame};
 pub use plastic::{Plastic, PlasticDesc};
-pub use principled::{Principled, PrincipledDesc};
+pub use principled::{GltfAnisotropy, Principled, PrincipledDesc};
 pub use principled_thin::{PrincipledThin, PrincipledThinDesc};
 pub use rough_conductor::{RoughConductor, RoughConductorDesc};
 pub use rough_dielectric::{RoughDielectric, RoughDielectricDesc};

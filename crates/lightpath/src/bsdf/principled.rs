@@ -56,7 +56,7 @@
 
 use super::fresnel::fresnel_dielectric;
 use super::gltf_layers::{Coat, GltfLayers, Sheen};
-use super::microfacet::Microfacet;
+use super::microfacet::{Microfacet, TurnedMicrofacet};
 use super::thin_film::ThinFilm;
 use super::{BsdfFlags, BsdfSample, TransportMode};
 use crate::color::Rgb;
@@ -119,6 +119,9 @@ pub struct PrincipledDesc {
     /// The coat's own tangent-space normal map, encoded as Mitsuba's `normalmap` (RGB =
     /// (n + 1)/2); without one the coat follows the base's normal.
     pub gltf_coat_normal: Option<Texture>,
+    /// glTF's anisotropic roughness (default none; not a Mitsuba parameter:
+    /// `KHR_materials_anisotropy`), which replaces `anisotropic`'s.
+    pub gltf_anisotropy: Option<GltfAnisotropy>,
     /// Weight of the diffuse lobe in sampling (default 1).
     pub diffuse_reflectance_sampling_rate: f32,
     /// Weight of the main specular lobe in sampling (default 1).
@@ -153,6 +156,7 @@ impl PrincipledDesc {
             gltf_coat: Texture::value(0.0),
             gltf_coat_roughness: Texture::value(0.0),
             gltf_coat_normal: None,
+            gltf_anisotropy: None,
             diffuse_reflectance_sampling_rate: 1.0,
             main_specular_sampling_rate: 1.0,
             clearcoat_sampling_rate: 1.0,
@@ -162,8 +166,10 @@ impl PrincipledDesc {
     /// The BSDF at `ctx`.
     pub fn evaluate(&self, ctx: &TextureContext) -> Principled {
         let roughness = self.roughness.eval_f32(ctx);
-        let anisotropic = self.anisotropic.eval_f32(ctx);
-        let spec = disney_ggx(roughness, anisotropic);
+        let spec = match &self.gltf_anisotropy {
+            Some(a) => a.lobe(roughness, ctx),
+            None => TurnedMicrofacet::aligned(disney_ggx(roughness, self.anisotropic.eval_f32(ctx))),
+        };
         Principled {
             base_color: self.base_color.eval(ctx),
             roughness,
@@ -225,6 +231,31 @@ impl PrincipledDesc {
         let thickness = self.iridescence_thickness.eval_f32(ctx);
         (weight > 0.0 && thickness > 0.0)
             .then_some(Iridescence { weight, film: ThinFilm { thickness, eta: self.iridescence_eta } })
+    }
+}
+
+/// glTF's `KHR_materials_anisotropy`: with α = roughness² and strength s, GGX of
+/// α_t = lerp(α, 1, s²) along the anisotropy direction t and α_b = α along n × t (both at
+/// least 0.001, the principled floor), the extension's formulas. It turns the main specular
+/// lobe, reflection and transmission alike.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GltfAnisotropy {
+    /// Strength s, clamped to [0, 1] (`anisotropyStrength` × the texture's blue channel).
+    pub strength: Texture,
+    /// The direction t in tangent space (red and green: x along the tangent, y along the
+    /// bitangent; any length), `anisotropyRotation` already applied.
+    pub direction: Texture,
+}
+
+impl GltfAnisotropy {
+    /// The main specular distribution at `ctx` for principled roughness `roughness`.
+    fn lobe(&self, roughness: f32, ctx: &TextureContext) -> TurnedMicrofacet {
+        let s = self.strength.eval_f32(ctx).clamp(0.0, 1.0);
+        let alpha = roughness * roughness;
+        let along = lerp(alpha, 1.0, s * s).clamp(0.001, 1.0);
+        let across = alpha.clamp(0.001, 1.0);
+        let t = self.direction.eval(ctx);
+        TurnedMicrofacet::turned(Microfacet::ggx(along, across), Vec2::new(t.r, t.g))
     }
 }
 
@@ -373,7 +404,7 @@ pub struct Principled {
     /// glTF's sheen and clearcoat over all of the above.
     layers: Option<GltfLayers>,
     eta: f32,
-    spec: Microfacet,
+    spec: TurnedMicrofacet,
     /// Sampling rates: diffuse, main specular, clearcoat.
     rates: [f32; 3],
 }
@@ -690,9 +721,9 @@ mod tests {
 
     const R: TransportMode = TransportMode::Radiance;
     const I: TransportMode = TransportMode::Importance;
-    /// χ² tests in this module (Šidák family): 10 reflection-only, 12 with transmission, 8
+    /// χ² tests in this module (Šidák family): 12 reflection-only, 16 with transmission, 8
     /// with glTF's layers.
-    const FAMILY: usize = 30;
+    const FAMILY: usize = 36;
 
     fn dir(x: f32, y: f32, z: f32) -> Vec3 {
         Vec3::new(x, y, z).normalize()
@@ -740,13 +771,31 @@ mod tests {
                     ..d()
                 },
             ),
+            (
+                "gltf_aniso",
+                PrincipledDesc {
+                    gltf_anisotropy: Some(gltf_anisotropy(0.7, 35f32.to_radians())),
+                    roughness: Texture::value(0.3),
+                    metallic: Texture::value(1.0),
+                    base_color: Texture::Constant(Rgb::new(0.9, 0.6, 0.3)),
+                    ..d()
+                },
+            ),
         ]
+    }
+
+    /// glTF's anisotropy of strength `s` along the tangent-space direction at angle `phi`.
+    fn gltf_anisotropy(s: f32, phi: f32) -> GltfAnisotropy {
+        GltfAnisotropy {
+            strength: Texture::value(s),
+            direction: Texture::Constant(Rgb::new(phi.cos(), phi.sin(), 0.0)),
+        }
     }
 
     #[test]
     fn sampling_chi2() {
         let wos = grazing_wos();
-        assert_eq!(chi2_all(configs(), &[wos[1], wos[3]], 0), 10);
+        assert_eq!(chi2_all(configs(), &[wos[1], wos[3]], 0), 12);
     }
 
     /// χ² tests of every configuration at each of `wos`, numbered from `first` in the module's
@@ -795,6 +844,16 @@ mod tests {
                     ..d()
                 },
             ),
+            (
+                "gltf_aniso_glass",
+                PrincipledDesc {
+                    spec_trans: Texture::value(1.0),
+                    roughness: Texture::value(0.5),
+                    base_color: Texture::value(1.0),
+                    gltf_anisotropy: Some(gltf_anisotropy(0.6, 110f32.to_radians())),
+                    ..d()
+                },
+            ),
         ]
     }
 
@@ -823,7 +882,7 @@ mod tests {
     fn transmission_sampling_chi2() {
         let wos = grazing_wos();
         let flip = |w: Vec3| Vec3::new(w.x, w.y, -w.z);
-        assert_eq!(chi2_all(transmission_configs(), &[wos[1], wos[3], flip(wos[1]), flip(wos[3])], 10), 22);
+        assert_eq!(chi2_all(transmission_configs(), &[wos[1], wos[3], flip(wos[1]), flip(wos[3])], 12), 28);
     }
 
     /// glTF's sheen and clearcoat layers over the principled base: coloured sheen over a
@@ -955,7 +1014,7 @@ mod tests {
     #[test]
     fn gltf_layers_sampling_chi2() {
         let wos = grazing_wos();
-        assert_eq!(chi2_all(layered_configs(), &[wos[1], wos[3]], 22), FAMILY);
+        assert_eq!(chi2_all(layered_configs(), &[wos[1], wos[3]], 28), FAMILY);
     }
 
     /// Sampling agrees with eval and pdf on both sides; the sheen layer alone keeps
@@ -1145,6 +1204,54 @@ mod tests {
             let ours = b.eval(wo, wi, I);
             assert!((0..3).all(|c| close(ours[c], f[c])), "{ours:?} vs {f:?}");
         }
+    }
+
+    /// glTF's anisotropy on a white metal (F = 1): f = D·G/(4 cos θo cos θi) of GGX with
+    /// α_t = lerp(r², 1, s²) along the direction t = (cos φ, sin φ) and α_b = r² along n × t,
+    /// written out here in coordinates along t and n × t; strength 0 is the isotropic lobe.
+    #[test]
+    fn gltf_anisotropy_follows_the_extension() {
+        let (r, s, phi) = (0.4f32, 0.8f32, 0.6f32);
+        let metal = |a: Option<GltfAnisotropy>| PrincipledDesc {
+            metallic: Texture::value(1.0),
+            base_color: Texture::value(1.0),
+            roughness: Texture::value(r),
+            gltf_anisotropy: a,
+            ..PrincipledDesc::mitsuba_default()
+        };
+        let b = metal(Some(gltf_anisotropy(s, phi))).evaluate(&TextureContext::default());
+        let (at, ab) = (r * r + (1.0 - r * r) * s * s, r * r);
+        let (t, bt) = (Vec3::new(phi.cos(), phi.sin(), 0.0), Vec3::new(-phi.sin(), phi.cos(), 0.0));
+        let lobe = |v: Vec3| Vec3::new(v.dot(t), v.dot(bt), v.z);
+        let d = |m: Vec3| {
+            let m = lobe(m);
+            let e = (m.x / at).powi(2) + (m.y / ab).powi(2) + m.z * m.z;
+            1.0 / (PI * at * ab * e * e)
+        };
+        let g1 = |w: Vec3| {
+            let w = lobe(w);
+            let a2_tan2 = ((w.x * at).powi(2) + (w.y * ab).powi(2)) / (w.z * w.z);
+            2.0 / (1.0 + (1.0 + a2_tan2).sqrt())
+        };
+        let mut rng = Pcg32::new(47, 2);
+        for _ in 0..2000 {
+            let wo = sample_cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let wi = sample_cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let m = (wo + wi).normalize();
+            let expect = d(m) * g1(wo) * g1(wi) / (4.0 * wo.z * wi.z);
+            let f = b.eval(wo, wi, R);
+            assert!((f.g - expect).abs() <= 2e-4 * expect.max(1e-3), "{f:?} vs {expect} at {wo} {wi}");
+        }
+        // The peak runs along t: reflections spread further along t than across it.
+        let wo = dir(0.0, 0.0, 1.0);
+        let tilt = |v: Vec3| (Vec3::Z * 0.9 + v * 0.44).normalize();
+        assert!(b.eval(wo, tilt(t), R).g > 2.0 * b.eval(wo, tilt(bt), R).g);
+        // Strength 0: the isotropic lobe of α = r², the principled one without the extension.
+        let iso = metal(Some(gltf_anisotropy(0.0, phi))).evaluate(&TextureContext::default());
+        let plain = metal(None).evaluate(&TextureContext::default());
+        let (wo, wi) = (dir(0.3, -0.2, 0.9), dir(-0.5, 0.1, 0.7));
+        let (a, c) = (iso.eval(wo, wi, R).g, plain.eval(wo, wi, R).g);
+        assert!((a - c).abs() <= 1e-5 * c, "{a} vs {c}");
     }
 
     #[test]
