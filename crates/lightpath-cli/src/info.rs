@@ -1,5 +1,6 @@
 //! `lightpath info`: what a scene holds, without rendering it.
 
+use lightpath::bsdf::CoatedBase;
 use lightpath::scene::{BsdfDesc, LightDesc, Scene, SceneDesc};
 use std::collections::BTreeMap;
 
@@ -21,7 +22,10 @@ fn bsdf_name(b: &BsdfDesc) -> String {
         BsdfDesc::RoughDielectric(_) => "roughdielectric".into(),
         BsdfDesc::ThinDielectric(_) => "thindielectric".into(),
         BsdfDesc::DiffuseTransmission { .. } => "diffusetransmission".into(),
-        BsdfDesc::CoatedDiffuse(_) => "coateddiffuse".into(),
+        BsdfDesc::Coated(d) => match d.base {
+            CoatedBase::Diffuse { .. } => "coateddiffuse".into(),
+            CoatedBase::Conductor { .. } => "coatedconductor".into(),
+        },
         BsdfDesc::NormalMap { bsdf, .. } => format!("normalmap({})", bsdf_name(bsdf)),
         BsdfDesc::BumpMap { bsdf, .. } => format!("bumpmap({})", bsdf_name(bsdf)),
     }

@@ -142,17 +142,18 @@ fn lossless_mixtures_render_one_everywhere() {
 /// pbrt-v4's lossless layered and diffuse-transmitting BSDFs in the furnace, through the path
 /// tracer: a white base under a smooth coat with nothing between them (its stochastic `eval`
 /// and `pdf` feed next-event estimation and MIS; the walks are cut after 100 events, which
-/// loses far less than the noise), the same coat over a white scattering medium, a blend of
-/// the coat with white diffuse (the one-sample estimator), and Lambertian reflection plus
-/// transmission with R + T = 1. Every pixel is 1.
+/// loses far less than the noise), the same coat over a white scattering medium, the coat
+/// over a lossless metal (η = 0: total reflection) with a white scattering medium between,
+/// a blend of the coat with white diffuse (the one-sample estimator), and Lambertian
+/// reflection plus transmission with R + T = 1. Every pixel is 1.
 #[test]
 fn pbrt_layered_and_diffuse_transmission_render_one_everywhere() {
-    use lightpath::bsdf::CoatedDiffuseDesc;
+    use lightpath::bsdf::{CoatedBase, CoatedDesc};
     use lightpath::scene::{BsdfDesc, MaterialDesc};
     use lightpath::texture::Texture;
-    let coat = |thickness: f32, albedo: f32| {
-        BsdfDesc::CoatedDiffuse(CoatedDiffuseDesc {
-            reflectance: Texture::value(1.0),
+    let coat_on = |base: CoatedBase, thickness: f32, albedo: f32| {
+        BsdfDesc::Coated(CoatedDesc {
+            base,
             alpha_u: Texture::value(0.0),
             alpha_v: Texture::value(0.0),
             thickness: Texture::value(thickness),
@@ -163,10 +164,20 @@ fn pbrt_layered_and_diffuse_transmission_render_one_everywhere() {
             samples: 1,
         })
     };
+    let coat = |thickness: f32, albedo: f32| {
+        coat_on(CoatedBase::Diffuse { reflectance: Texture::value(1.0) }, thickness, albedo)
+    };
+    let mirror = CoatedBase::Conductor {
+        eta: Texture::value(0.0),
+        k: Texture::value(1.0),
+        alpha_u: Texture::value(0.0),
+        alpha_v: Texture::value(0.0),
+    };
     let white = BsdfDesc::Diffuse { reflectance: Texture::value(1.0) };
     for bsdf in [
         coat(0.0, 0.0),
         coat(0.5, 1.0),
+        coat_on(mirror, 0.5, 1.0),
         BsdfDesc::Blend {
             weight: Texture::value(0.4),
             bsdfs: Box::new([MaterialDesc::one_sided(coat(0.0, 0.0)), MaterialDesc::one_sided(white)]),

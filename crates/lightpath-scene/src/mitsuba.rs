@@ -7,7 +7,7 @@ use crate::spectrum::{parse_spd, Spectrum};
 use crate::xml::{resolve_path, Elem, Tree};
 use glam::{DMat4, DVec3, Vec3};
 use lightpath::bsdf::conductor_presets::{conductor_preset, conductor_preset_names};
-use lightpath::bsdf::microfacet::MicrofacetKind;
+use lightpath::bsdf::microfacet::{Masking, MicrofacetKind};
 use lightpath::bsdf::principled::eta_from_specular;
 use lightpath::bsdf::{
     lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS,
@@ -271,7 +271,7 @@ fn transmits(b: &BsdfDesc) -> bool {
         | BsdfDesc::RoughPlastic(_)
         | BsdfDesc::Conductor(_)
         | BsdfDesc::RoughConductor(_)
-        | BsdfDesc::CoatedDiffuse(_) => false,
+        | BsdfDesc::Coated(_) => false,
     }
 }
 
@@ -851,6 +851,7 @@ impl Loader {
                         eta,
                         k,
                         specular_reflectance,
+                        masking: Masking::Separable,
                     }))
                 } else {
                     p.props.finish(&["material", "eta", "k", "specular_reflectance"])?;

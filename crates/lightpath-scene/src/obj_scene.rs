@@ -22,7 +22,7 @@
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
 use glam::{Vec2, Vec3};
-use lightpath::bsdf::microfacet::MicrofacetKind;
+use lightpath::bsdf::microfacet::{Masking, MicrofacetKind};
 use lightpath::bsdf::{ConductorDesc, DielectricDesc, RoughConductorDesc, RoughDielectricDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
@@ -179,6 +179,7 @@ fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> R
                 eta,
                 k,
                 specular_reflectance: Texture::Constant(ks),
+                masking: Masking::Separable,
             })
         }
     } else if !ks.is_black() {

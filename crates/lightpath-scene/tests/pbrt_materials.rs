@@ -9,7 +9,8 @@ mod common;
 use common::temp_dir;
 use lightpath::bsdf::conductor_presets::conductor_preset;
 use lightpath::bsdf::fresnel::fresnel_conductor;
-use lightpath::bsdf::CoatedDiffuseDesc;
+use lightpath::bsdf::microfacet::Masking;
+use lightpath::bsdf::{CoatedBase, CoatedDesc};
 use lightpath::color::Rgb;
 use lightpath::math::Vec2;
 use lightpath::scene::{BsdfDesc, LightDesc, MaterialDesc, SceneDesc};
@@ -216,8 +217,8 @@ fn coateddiffuse_and_diffusetransmission_parameters() {
     assert!(w.is_empty(), "{w:?}");
     assert_eq!(
         b,
-        BsdfDesc::CoatedDiffuse(CoatedDiffuseDesc {
-            reflectance: Texture::Constant(Rgb::new(0.2, 0.3, 0.4)),
+        BsdfDesc::Coated(CoatedDesc {
+            base: CoatedBase::Diffuse { reflectance: Texture::Constant(Rgb::new(0.2, 0.3, 0.4)) },
             alpha_u: Texture::value(0.2),
             alpha_v: Texture::value(0.3),
             thickness: Texture::value(0.2),
@@ -232,8 +233,8 @@ fn coateddiffuse_and_diffusetransmission_parameters() {
     let (b, _) = material("coated-defaults", r#"Material "coateddiffuse""#);
     assert_eq!(
         b,
-        BsdfDesc::CoatedDiffuse(CoatedDiffuseDesc {
-            reflectance: Texture::value(0.5),
+        BsdfDesc::Coated(CoatedDesc {
+            base: CoatedBase::Diffuse { reflectance: Texture::value(0.5) },
             alpha_u: Texture::value(0.0),
             alpha_v: Texture::value(0.0),
             thickness: Texture::value(0.01),
@@ -257,10 +258,85 @@ fn coateddiffuse_and_diffusetransmission_parameters() {
     );
 }
 
+/// pbrt-v4's `coatedconductor`: the coat's parameters named `interface.*`, the metal's
+/// `conductor.*` (or `reflectance`), the medium's as for `coateddiffuse`; pbrt's defaults
+/// (a smooth coat of index 1.5 over smooth copper); the reflectance form; both forms at once
+/// is an error naming the line.
+#[test]
+fn coatedconductor_parameters() {
+    let (b, w) = material(
+        "coated-metal",
+        r#"Material "coatedconductor" "float interface.uroughness" 0.04 "float interface.vroughness" 0.09
+           "float interface.eta" 1.4 "rgb conductor.eta" [0.2 0.9 1.1] "rgb conductor.k" [3.9 2.4 2.1]
+           "float conductor.roughness" 0.16 "float thickness" 0.2 "rgb albedo" [0.5 0.6 0.7] "float g" 0.3
+           "integer maxdepth" 20 "integer nsamples" 4"#,
+    );
+    assert!(w.is_empty(), "{w:?}");
+    assert_eq!(
+        b,
+        BsdfDesc::Coated(CoatedDesc {
+            base: CoatedBase::Conductor {
+                eta: Texture::Constant(Rgb::new(0.2, 0.9, 1.1)),
+                k: Texture::Constant(Rgb::new(3.9, 2.4, 2.1)),
+                alpha_u: Texture::value(0.4),
+                alpha_v: Texture::value(0.4),
+            },
+            alpha_u: Texture::value(0.2),
+            alpha_v: Texture::value(0.3),
+            thickness: Texture::value(0.2),
+            eta: 1.4,
+            albedo: Texture::Constant(Rgb::new(0.5, 0.6, 0.7)),
+            g: Texture::value(0.3),
+            max_depth: 20,
+            samples: 4,
+        })
+    );
+    let (b, w) = material("coated-metal-defaults", r#"Material "coatedconductor""#);
+    assert!(w.is_empty(), "{w:?}");
+    let (cu_eta, cu_k) = conductor_preset("Cu").unwrap();
+    assert_eq!(
+        b,
+        BsdfDesc::Coated(CoatedDesc {
+            base: CoatedBase::Conductor {
+                eta: Texture::Constant(Rgb::from(cu_eta)),
+                k: Texture::Constant(Rgb::from(cu_k)),
+                alpha_u: Texture::value(0.0),
+                alpha_v: Texture::value(0.0),
+            },
+            alpha_u: Texture::value(0.0),
+            alpha_v: Texture::value(0.0),
+            thickness: Texture::value(0.01),
+            eta: 1.5,
+            albedo: Texture::value(0.0),
+            g: Texture::value(0.0),
+            max_depth: 10,
+            samples: 1,
+        })
+    );
+    // The un-prefixed names are the coateddiffuse ones: unused here, and reported.
+    let (_, w) = material("coated-metal-plain", r#"Material "coatedconductor" "float roughness" 0.3"#);
+    assert!(w.iter().any(|w| w.contains("float roughness")), "{w:?}");
+    let (b, _) = material("coated-metal-refl", r#"Material "coatedconductor" "rgb reflectance" [0.9 0.5 0.1]"#);
+    let BsdfDesc::Coated(CoatedDesc {
+        base: CoatedBase::Conductor { eta: Texture::Constant(eta), k: Texture::Constant(k), .. },
+        ..
+    }) = b
+    else {
+        panic!("{b:?}")
+    };
+    assert!(close(fresnel_conductor(1.0, eta, k), Rgb::new(0.9, 0.5, 0.1), 1e-4), "{eta:?} {k:?}");
+    let e = fail(
+        "coated-metal-both",
+        r#"Material "coatedconductor" "rgb reflectance" [0.9 0.5 0.1] "rgb conductor.k" [1 1 1]"#,
+    );
+    assert!(e.to_string().contains("scene.pbrt:2:10") && e.to_string().contains("conductor.k"), "{e}");
+}
+
 #[test]
 fn conductor_reflectance_is_the_normal_incidence_fresnel() {
     let (b, _) = material("cond-refl", r#"Material "conductor" "rgb reflectance" [0.9 0.5 0.1] "float roughness" 0.3"#);
     let BsdfDesc::RoughConductor(c) = b else { panic!("{b:?}") };
+    assert_eq!(c.masking, Masking::HeightCorrelated, "pbrt's masking");
     let (Texture::Constant(eta), Texture::Constant(k)) = (&c.eta, &c.k) else { panic!("{c:?}") };
     let f = fresnel_conductor(1.0, *eta, *k);
     assert!(close(f, Rgb::new(0.9, 0.5, 0.1), 1e-4), "F(0°) = {f:?}");
@@ -459,10 +535,10 @@ MakeNamedMaterial "d" "string type" "coateddiffuse" "texture reflectance" "const
     assert!(w.is_empty(), "{w:?}");
     let refl = |i: usize| match &d.shapes[i].material.front {
         BsdfDesc::Diffuse { reflectance } => reflectance.clone(),
-        BsdfDesc::CoatedDiffuse(c) => c.reflectance.clone(),
+        BsdfDesc::Coated(CoatedDesc { base: CoatedBase::Diffuse { reflectance }, .. }) => reflectance.clone(),
         other => panic!("{other:?}"),
     };
-    let BsdfDesc::CoatedDiffuse(coat) = &d.shapes[3].material.front else { panic!() };
+    let BsdfDesc::Coated(coat) = &d.shapes[3].material.front else { panic!() };
     // Constants fold.
     assert_eq!(refl(3), Texture::Constant(Rgb::new(0.1, 0.2, 0.3)));
     for i in 0..19 {

@@ -6,14 +6,20 @@
 //! - `conductor`: `eta`, `k` (default pbrt's `metal-Cu-eta`/`metal-Cu-k`, Mitsuba's `Cu`), or
 //!   instead `reflectance` (pbrt's artist-friendly form: η = 1 and k = 2√r / √(1 − r), r clamped to
 //!   [0, 0.9999], which makes the normal-incidence Fresnel reflectance r); roughness as below →
-//!   `conductor`, or `roughconductor` (GGX).
+//!   `conductor`, or `roughconductor` (GGX with pbrt's height-correlated masking).
 //! - `dielectric`: `eta` (a float, or a spectrum at 550 nm with a warning that dispersion is
 //!   ignored; 1.5), roughness as below → `dielectric` or `roughdielectric` (GGX); η = 1 is an
 //!   index-matched, smooth interface whatever the roughness, as in pbrt.
 //! - `thindielectric`: `eta` as for `dielectric` → `thindielectric`.
 //! - `coateddiffuse` (`reflectance` 0.5, roughness as below, `thickness` 0.01, `eta` 1.5,
 //!   `albedo` 0, `g` 0, `maxdepth` 10, `nsamples` 1) → lightpath's port of pbrt's stochastic
-//!   layered BSDF (`coated_diffuse`, which documents its one deviation from pbrt).
+//!   layered BSDF (`coated`, which documents its one deviation from pbrt).
+//! - `coatedconductor`: the same layers over a metal, with pbrt's parameter names: the coat's
+//!   `interface.eta` (1.5) and `interface.roughness` (or `interface.uroughness`/`…vroughness`,
+//!   0), the metal's `conductor.eta` and `conductor.k` (copper) or `reflectance` (as for
+//!   `conductor`), and `conductor.roughness` (or `conductor.uroughness`/`…vroughness`, 0);
+//!   `thickness`, `albedo`, `g`, `maxdepth`, `nsamples` and `remaproughness` as for
+//!   `coateddiffuse`. The metal's index is divided by the coat's, as in pbrt.
 //! - `diffusetransmission` (`reflectance` 0.25, `transmittance` 0.25, `scale` 1 multiplying both).
 //! - `mix` (`materials`: two named materials, defined earlier in the file; `amount` 0.5, a float
 //!   or float texture) → `blendbsdf` with weight `amount`. pbrt picks one of the two per shading
@@ -34,7 +40,7 @@
 //! frame of ∂p/∂u and the shading normal, as pbrt builds it) → lightpath's `normalmap` wrapper,
 //! which applies Mitsuba's side rules and terminator shadowing besides (not in `mix` or on
 //! `interface`). `displacement` (bump mapping) is ignored with a warning. Other types
-//! (`coatedconductor`, `hair`, `measured`, `subsurface`) are refused.
+//! (`hair`, `measured`, `subsurface`) are refused.
 
 use super::spectra::SpectrumType;
 use super::textures::map_texture;
@@ -42,9 +48,9 @@ use super::{Loader, Params, Token, Values};
 use crate::bitmap::Encoding;
 use crate::error::{LoadError, Result};
 use lightpath::bsdf::conductor_presets::conductor_preset;
-use lightpath::bsdf::microfacet::MicrofacetKind;
+use lightpath::bsdf::microfacet::{Masking, MicrofacetKind};
 use lightpath::bsdf::{
-    CoatedDiffuseDesc, ConductorDesc, DielectricDesc, RoughConductorDesc, RoughDielectricDesc, ThinDielectricDesc,
+    CoatedBase, CoatedDesc, ConductorDesc, DielectricDesc, RoughConductorDesc, RoughDielectricDesc, ThinDielectricDesc,
 };
 use lightpath::color::Rgb;
 use lightpath::scene::{BsdfDesc, MaterialDesc};
@@ -56,8 +62,8 @@ use std::sync::Arc;
 const SMOOTH_ALPHA: f32 = 1e-3;
 
 /// The material types read here.
-const SUPPORTED: &str =
-    "diffuse, conductor, dielectric, thindielectric, coateddiffuse, diffusetransmission, mix, interface";
+const SUPPORTED: &str = "diffuse, conductor, dielectric, thindielectric, coateddiffuse, coatedconductor, \
+     diffusetransmission, mix, interface";
 
 /// True for a constant texture whose largest value is below pbrt's smoothness threshold.
 fn smooth(u: &Texture, v: &Texture) -> bool {
@@ -83,7 +89,7 @@ impl Loader {
             "conductor" => self.conductor(ty, params, dir)?,
             "dielectric" => {
                 let eta = params.real_index("eta", dir, &mut self.warnings)?.unwrap_or(1.5);
-                let (alpha_u, alpha_v) = self.alpha(params)?;
+                let (alpha_u, alpha_v) = self.alpha(params, "")?;
                 if eta == 1.0 || smooth(&alpha_u, &alpha_v) {
                     BsdfDesc::Dielectric(DielectricDesc { int_ior: eta, ext_ior: 1.0, ..Default::default() })
                 } else {
@@ -103,30 +109,13 @@ impl Loader {
                 BsdfDesc::ThinDielectric(ThinDielectricDesc { int_ior: eta, ext_ior: 1.0, ..Default::default() })
             }
             "coateddiffuse" => {
-                let reflectance = self.reflectance(params, "reflectance", 0.5, dir)?;
-                let (alpha_u, alpha_v) = self.alpha(params)?;
-                let count = |name: &str, default: f64| -> Result<u32> {
-                    let v = params.float(name, default)?;
-                    if !(1.0..=1e6).contains(&v) || v.fract() != 0.0 {
-                        let loc = params.find(name).map_or(ty.loc.clone(), |p| p.loc.clone());
-                        return Err(LoadError::invalid(
-                            &loc,
-                            format!("\"{name}\" must be a whole number ≥ 1, found {v}"),
-                        ));
-                    }
-                    Ok(v as u32)
-                };
-                BsdfDesc::CoatedDiffuse(CoatedDiffuseDesc {
-                    reflectance,
-                    alpha_u,
-                    alpha_v,
-                    thickness: self.float_texture(params, "thickness", 0.01)?,
-                    eta: params.real_index("eta", dir, &mut self.warnings)?.unwrap_or(1.5),
-                    albedo: self.reflectance(params, "albedo", 0.0, dir)?,
-                    g: self.float_texture(params, "g", 0.0)?,
-                    max_depth: count("maxdepth", 10.0)?,
-                    samples: count("nsamples", 1.0)?,
-                })
+                let base = CoatedBase::Diffuse { reflectance: self.reflectance(params, "reflectance", 0.5, dir)? };
+                self.coated(ty, params, dir, base, "")?
+            }
+            "coatedconductor" => {
+                let (eta, k) = self.metal_index(ty, params, dir, "conductor.")?;
+                let (alpha_u, alpha_v) = self.alpha(params, "conductor.")?;
+                self.coated(ty, params, dir, CoatedBase::Conductor { eta, k, alpha_u, alpha_v }, "interface.")?
             }
             "diffusetransmission" => {
                 let scale = params.float("scale", 1.0)? as f32;
@@ -167,14 +156,43 @@ impl Loader {
         Ok(self.spectrum_texture(params, name, SpectrumType::Albedo, dir)?.unwrap_or(Texture::value(default)))
     }
 
-    /// GGX (αu, αv) from pbrt's roughness parameters (see the module docs).
-    fn alpha(&mut self, params: &Params) -> Result<(Texture, Texture)> {
-        let (u, v) =
-            (self.float_texture_or_none(params, "uroughness")?, self.float_texture_or_none(params, "vroughness")?);
+    /// A coat over `base` (pbrt's layered materials), with the coat's roughness and index
+    /// named with `prefix` (`interface.` for `coatedconductor`) and the medium's parameters.
+    fn coated(&mut self, ty: &Token, params: &Params, dir: &Path, base: CoatedBase, prefix: &str) -> Result<BsdfDesc> {
+        let count = |name: &str, default: f64| -> Result<u32> {
+            let v = params.float(name, default)?;
+            if !(1.0..=1e6).contains(&v) || v.fract() != 0.0 {
+                let loc = params.find(name).map_or(ty.loc.clone(), |p| p.loc.clone());
+                return Err(LoadError::invalid(&loc, format!("\"{name}\" must be a whole number ≥ 1, found {v}")));
+            }
+            Ok(v as u32)
+        };
+        let (alpha_u, alpha_v) = self.alpha(params, prefix)?;
+        Ok(BsdfDesc::Coated(CoatedDesc {
+            base,
+            alpha_u,
+            alpha_v,
+            thickness: self.float_texture(params, "thickness", 0.01)?,
+            eta: params.real_index(&format!("{prefix}eta"), dir, &mut self.warnings)?.unwrap_or(1.5),
+            albedo: self.reflectance(params, "albedo", 0.0, dir)?,
+            g: self.float_texture(params, "g", 0.0)?,
+            max_depth: count("maxdepth", 10.0)?,
+            samples: count("nsamples", 1.0)?,
+        }))
+    }
+
+    /// GGX (αu, αv) from pbrt's roughness parameters, their names prefixed by `prefix` (see
+    /// the module docs).
+    fn alpha(&mut self, params: &Params, prefix: &str) -> Result<(Texture, Texture)> {
+        let name = |n: &str| format!("{prefix}{n}");
+        let (u, v) = (
+            self.float_texture_or_none(params, &name("uroughness"))?,
+            self.float_texture_or_none(params, &name("vroughness"))?,
+        );
         let (u, v) = match (u, v) {
             (Some(u), Some(v)) => (u, v),
             (u, v) => {
-                let r = self.float_texture(params, "roughness", 0.0)?;
+                let r = self.float_texture(params, &name("roughness"), 0.0)?;
                 (u.unwrap_or_else(|| r.clone()), v.unwrap_or(r))
             }
         };
@@ -185,7 +203,7 @@ impl Loader {
             map_texture(&t, &|r| r.max(0.0).sqrt()).ok_or_else(|| {
                 let loc = ["uroughness", "vroughness", "roughness"]
                     .iter()
-                    .find_map(|n| params.list.iter().find(|p| p.name == *n && p.ty == "texture"))
+                    .find_map(|n| params.list.iter().find(|p| p.name == name(n) && p.ty == "texture"))
                     .map(|p| p.loc.clone())
                     .expect("only textures can fail");
                 LoadError::unsupported(
@@ -198,35 +216,8 @@ impl Loader {
     }
 
     fn conductor(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<BsdfDesc> {
-        let eta = self.spectrum_texture(params, "eta", SpectrumType::Unbounded, dir)?;
-        let k = self.spectrum_texture(params, "k", SpectrumType::Unbounded, dir)?;
-        let reflectance = self.spectrum_texture(params, "reflectance", SpectrumType::Albedo, dir)?;
-        let (eta, k) = match reflectance {
-            Some(_) if eta.is_some() || k.is_some() => {
-                return Err(LoadError::invalid(
-                    &ty.loc,
-                    "conductor: give either \"reflectance\" or \"eta\" and \"k\", not both",
-                ))
-            }
-            Some(r) => {
-                let k = map_texture(&r, &|r| {
-                    let r = r.clamp(0.0, 0.9999);
-                    2.0 * r.sqrt() / (1.0 - r).sqrt()
-                })
-                .ok_or_else(|| {
-                    LoadError::unsupported(
-                        &ty.loc,
-                        "conductor \"reflectance\" must be an image, a checkerboard or a constant",
-                    )
-                })?;
-                (Texture::value(1.0), k)
-            }
-            None => {
-                let (cu_eta, cu_k) = conductor_preset("Cu").expect("Mitsuba's table has copper");
-                (eta.unwrap_or(Texture::Constant(Rgb::from(cu_eta))), k.unwrap_or(Texture::Constant(Rgb::from(cu_k))))
-            }
-        };
-        let (alpha_u, alpha_v) = self.alpha(params)?;
+        let (eta, k) = self.metal_index(ty, params, dir, "")?;
+        let (alpha_u, alpha_v) = self.alpha(params, "")?;
         Ok(if smooth(&alpha_u, &alpha_v) {
             BsdfDesc::Conductor(ConductorDesc { eta, k, specular_reflectance: Texture::value(1.0) })
         } else {
@@ -237,7 +228,42 @@ impl Loader {
                 eta,
                 k,
                 specular_reflectance: Texture::value(1.0),
+                masking: Masking::HeightCorrelated,
             })
+        })
+    }
+
+    /// A metal's complex index (η, k): `{prefix}eta` and `{prefix}k` (default copper), or
+    /// instead `reflectance` (see the module docs).
+    fn metal_index(&mut self, ty: &Token, params: &Params, dir: &Path, prefix: &str) -> Result<(Texture, Texture)> {
+        let (eta_name, k_name) = (format!("{prefix}eta"), format!("{prefix}k"));
+        let eta = self.spectrum_texture(params, &eta_name, SpectrumType::Unbounded, dir)?;
+        let k = self.spectrum_texture(params, &k_name, SpectrumType::Unbounded, dir)?;
+        let reflectance = self.spectrum_texture(params, "reflectance", SpectrumType::Albedo, dir)?;
+        Ok(match reflectance {
+            Some(_) if eta.is_some() || k.is_some() => {
+                return Err(LoadError::invalid(
+                    &ty.loc,
+                    format!("{}: give either \"reflectance\" or \"{eta_name}\" and \"{k_name}\", not both", ty.text),
+                ))
+            }
+            Some(r) => {
+                let k = map_texture(&r, &|r| {
+                    let r = r.clamp(0.0, 0.9999);
+                    2.0 * r.sqrt() / (1.0 - r).sqrt()
+                })
+                .ok_or_else(|| {
+                    LoadError::unsupported(
+                        &ty.loc,
+                        format!("{} \"reflectance\" must be an image, a checkerboard or a constant", ty.text),
+                    )
+                })?;
+                (Texture::value(1.0), k)
+            }
+            None => {
+                let (cu_eta, cu_k) = conductor_preset("Cu").expect("Mitsuba's table has copper");
+                (eta.unwrap_or(Texture::Constant(Rgb::from(cu_eta))), k.unwrap_or(Texture::Constant(Rgb::from(cu_k))))
+            }
         })
     }
 

@@ -1,5 +1,5 @@
 //! A dielectric interface with pbrt-v4's `DielectricBxDF` semantics: the coat of
-//! [`CoatedDiffuse`](super::CoatedDiffuse), where the layered random walk needs two things
+//! [`Coated`](super::Coated), where the layered random walk needs two things
 //! lightpath's Mitsuba-style dielectrics do not offer.
 //!
 //! - **Lobe-restricted sampling** ([`Lobes`], pbrt's `BxDFReflTransFlags`): asked for

@@ -25,11 +25,14 @@ impl BsdfDesc {
                 ConductorFresnel::Complex { eta: d.eta.eval(ctx), k: d.k.eval(ctx) },
                 d.specular_reflectance.eval(ctx),
             )),
-            BsdfDesc::RoughConductor(d) => Bsdf::RoughConductor(RoughConductor::new(
-                Microfacet::new(d.distribution, d.alpha_u.eval_f32(ctx), d.alpha_v.eval_f32(ctx)),
-                ConductorFresnel::Complex { eta: d.eta.eval(ctx), k: d.k.eval(ctx) },
-                d.specular_reflectance.eval(ctx),
-            )),
+            BsdfDesc::RoughConductor(d) => Bsdf::RoughConductor(
+                RoughConductor::new(
+                    Microfacet::new(d.distribution, d.alpha_u.eval_f32(ctx), d.alpha_v.eval_f32(ctx)),
+                    ConductorFresnel::Complex { eta: d.eta.eval(ctx), k: d.k.eval(ctx) },
+                    d.specular_reflectance.eval(ctx),
+                )
+                .with_masking(d.masking),
+            ),
             BsdfDesc::Dielectric(d) => Bsdf::Dielectric(d.evaluate(ctx)),
             BsdfDesc::RoughDielectric(d) => Bsdf::RoughDielectric(d.evaluate(ctx)),
             BsdfDesc::ThinDielectric(d) => Bsdf::ThinDielectric(d.evaluate(ctx)),
@@ -41,7 +44,7 @@ impl BsdfDesc {
                     clamp01(transmittance.eval(ctx)),
                 ))
             }
-            BsdfDesc::CoatedDiffuse(d) => Bsdf::CoatedDiffuse(d.evaluate(ctx)),
+            BsdfDesc::Coated(d) => Bsdf::Coated(d.evaluate(ctx)),
             BsdfDesc::Blend { weight, bsdfs } => {
                 Bsdf::Blend(Blend::new(weight.eval_f32(ctx), [Sided::new(&bsdfs[0], ctx), Sided::new(&bsdfs[1], ctx)]))
             }
@@ -171,7 +174,7 @@ impl SurfaceBsdf {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::microfacet::MicrofacetKind;
+    use crate::bsdf::microfacet::{Masking, MicrofacetKind};
     use crate::bsdf::{ConductorDesc, RoughConductorDesc};
     use crate::texture::{two_colours as checker, Texture};
 
@@ -194,6 +197,7 @@ mod tests {
             eta: checker(eta0, eta1),
             k: Texture::Constant(k0),
             specular_reflectance: Texture::value(1.0),
+            masking: Masking::Separable,
         });
         // (A scalar lookup of a checkerboard shows the other square than a colour lookup, as in
         // Mitsuba; see `Checkerboard::eval_f32`.)

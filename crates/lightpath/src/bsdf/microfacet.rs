@@ -22,6 +22,17 @@ pub enum MicrofacetKind {
     Beckmann,
 }
 
+/// Which Smith masking–shadowing term a model uses with its distribution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Masking {
+    /// G1(wo)·G1(wi), Mitsuba 3's form.
+    #[default]
+    Separable,
+    /// 1 / (1 + Λ(wo) + Λ(wi)), the height-correlated form of pbrt-v4 (§9.6.3; Heitz 2014,
+    /// "Understanding the Masking-Shadowing Function in Microfacet-Based BRDFs", eq. 99).
+    HeightCorrelated,
+}
+
 /// An anisotropic microfacet distribution with roughness α along local x and y.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Microfacet {
@@ -103,6 +114,20 @@ impl Microfacet {
     /// Separable masking–shadowing G1(wo, m)·G1(wi, m).
     pub fn g(&self, wo: Vec3, wi: Vec3, m: Vec3) -> f32 {
         self.g1(wo, m) * self.g1(wi, m)
+    }
+
+    /// Masking–shadowing of the given form; both forms are 0 where either direction sees the
+    /// back of m.
+    pub fn masking(&self, form: Masking, wo: Vec3, wi: Vec3, m: Vec3) -> f32 {
+        match form {
+            Masking::Separable => self.g(wo, wi, m),
+            Masking::HeightCorrelated => {
+                if wo.dot(m) * wo.z <= 0.0 || wi.dot(m) * wi.z <= 0.0 {
+                    return 0.0;
+                }
+                1.0 / (1.0 + self.lambda(wo) + self.lambda(wi))
+            }
+        }
     }
 
     /// Samples a microfacet normal for the direction `w` (w.z > 0): the visible normals for
@@ -193,35 +218,35 @@ impl TurnedMicrofacet {
     }
 
     /// Local coordinates to the turned frame's (a rotation by −φ); exact for φ = 0.
-    fn to_lobe(&self, v: Vec3) -> Vec3 {
+    fn lobe_coords(&self, v: Vec3) -> Vec3 {
         let Vec2 { x: c, y: s } = self.axis;
         Vec3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z)
     }
 
     /// The turned frame's coordinates to local ones (a rotation by φ).
-    fn from_lobe(&self, v: Vec3) -> Vec3 {
+    fn local_coords(&self, v: Vec3) -> Vec3 {
         let Vec2 { x: c, y: s } = self.axis;
         Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
     }
 
     /// [`Microfacet::d`].
     pub fn d(&self, m: Vec3) -> f32 {
-        self.dist.d(self.to_lobe(m))
+        self.dist.d(self.lobe_coords(m))
     }
 
     /// [`Microfacet::g`].
     pub fn g(&self, wo: Vec3, wi: Vec3, m: Vec3) -> f32 {
-        self.dist.g(self.to_lobe(wo), self.to_lobe(wi), self.to_lobe(m))
+        self.dist.g(self.lobe_coords(wo), self.lobe_coords(wi), self.lobe_coords(m))
     }
 
     /// [`Microfacet::sample`], in local coordinates.
     pub fn sample(&self, w: Vec3, u: Vec2) -> Vec3 {
-        self.from_lobe(self.dist.sample(self.to_lobe(w), u))
+        self.local_coords(self.dist.sample(self.lobe_coords(w), u))
     }
 
     /// [`Microfacet::pdf`].
     pub fn pdf(&self, w: Vec3, m: Vec3) -> f32 {
-        self.dist.pdf(self.to_lobe(w), self.to_lobe(m))
+        self.dist.pdf(self.lobe_coords(w), self.lobe_coords(m))
     }
 }
 

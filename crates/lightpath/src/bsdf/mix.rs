@@ -213,7 +213,7 @@ impl Mask {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::microfacet::MicrofacetKind;
+    use crate::bsdf::microfacet::{Masking, MicrofacetKind};
     use crate::bsdf::testutil::{assert_sample_matches_pdf, check_consistency_both_sides, grazing_wos};
     use crate::bsdf::{ConductorDesc, RoughConductorDesc, RoughDielectricDesc};
     use crate::scene::BsdfDesc;
@@ -240,6 +240,7 @@ mod tests {
             eta: Texture::value(0.0),
             k: Texture::value(1.0),
             specular_reflectance: Texture::value(1.0),
+            masking: Masking::Separable,
         })
     }
 

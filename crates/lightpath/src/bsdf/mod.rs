@@ -10,7 +10,7 @@
 //! chosen it, and its `f` is the lobe's weight divided by |cos θi|, so that the integrator's
 //! `f·|cos θi|/pdf` is the same expression for every lobe; `eval` and `pdf` are 0 for it.
 
-mod coated_diffuse;
+mod coated;
 mod conductor;
 pub mod conductor_presets;
 mod dielectric;
@@ -32,7 +32,7 @@ pub mod rough_plastic;
 mod testutil;
 mod thin_film;
 
-pub use coated_diffuse::{CoatedDiffuse, CoatedDiffuseDesc};
+pub use coated::{Coated, CoatedBase, CoatedDesc};
 pub use conductor::{Conductor, ConductorDesc, ConductorFresnel};
 mod rough_dielectric;
 mod thin_dielectric;
@@ -164,9 +164,9 @@ pub enum Bsdf {
     ThinDielectric(ThinDielectric),
     /// Lambertian reflection and transmission (pbrt-v4 `diffusetransmission`).
     DiffuseTransmission(DiffuseTransmission),
-    /// A diffuse base under a dielectric coat, evaluated by random walks (pbrt-v4
-    /// `coateddiffuse`).
-    CoatedDiffuse(CoatedDiffuse),
+    /// A diffuse or metal base under a dielectric coat, evaluated by random walks (pbrt-v4
+    /// `coateddiffuse`, `coatedconductor`).
+    Coated(Coated),
     /// A weighted mixture of two materials (Mitsuba `blendbsdf`).
     Blend(Blend),
     /// A material or a pass-through (Mitsuba `mask`).
@@ -200,7 +200,7 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.eval(wo, wi, mode),
             Bsdf::ThinDielectric(b) => b.eval(wo, wi, mode),
             Bsdf::DiffuseTransmission(b) => b.eval(wo, wi, mode),
-            Bsdf::CoatedDiffuse(b) => b.eval(wo, wi, mode),
+            Bsdf::Coated(b) => b.eval(wo, wi, mode),
             Bsdf::Blend(b) => b.eval(wo, wi, mode),
             Bsdf::Mask(b) => b.eval(wo, wi, mode),
         }
@@ -219,7 +219,7 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::ThinDielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::DiffuseTransmission(b) => b.sample(wo, uc, u, mode),
-            Bsdf::CoatedDiffuse(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Coated(b) => b.sample(wo, uc, u, mode),
             Bsdf::Blend(b) => b.sample(wo, uc, u, mode),
             Bsdf::Mask(b) => b.sample(wo, uc, u, mode),
         }
@@ -238,7 +238,7 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::ThinDielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::DiffuseTransmission(b) => b.pdf(wo, wi, mode),
-            Bsdf::CoatedDiffuse(b) => b.pdf(wo, wi, mode),
+            Bsdf::Coated(b) => b.pdf(wo, wi, mode),
             Bsdf::Blend(b) => b.pdf(wo, wi, mode),
             Bsdf::Mask(b) => b.pdf(wo, wi, mode),
         }
@@ -258,7 +258,7 @@ impl Bsdf {
             }
             Bsdf::RoughDielectric(_) => BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY,
             Bsdf::DiffuseTransmission(b) => b.flags(),
-            Bsdf::CoatedDiffuse(b) => b.flags(),
+            Bsdf::Coated(b) => b.flags(),
             Bsdf::Blend(b) => b.flags(),
             Bsdf::Mask(b) => b.flags(),
         }
@@ -275,11 +275,11 @@ impl Bsdf {
         matches!(self, Bsdf::Blend(_) | Bsdf::Mask(_)) || self.flags().is_transmission()
     }
     /// True when `eval` and `pdf` are Monte Carlo estimates and a sample's `f` is not
-    /// `eval(wo, wi)` but the sample's weight times its pdf (see `coated_diffuse`); mixtures
+    /// `eval(wo, wi)` but the sample's weight times its pdf (see `coated`); mixtures
     /// that would combine `eval` and `pdf` of a sampled direction must not for these.
     pub fn is_stochastic(&self) -> bool {
         match self {
-            Bsdf::CoatedDiffuse(_) => true,
+            Bsdf::Coated(_) => true,
             Bsdf::Blend(b) => b.is_stochastic(),
             Bsdf::Mask(b) => b.is_stochastic(),
             _ => false,

@@ -3,8 +3,10 @@
 //!
 //! f(wo, wi) = F(wo·m) D(m) G(wo, wi, m) / (4 cos θo cos θi),  m = normalize(wo + wi),
 //!
-//! with a GGX or Beckmann distribution ([`Microfacet`]), separable Smith masking, and the
-//! conductor Fresnel term of [`ConductorFresnel`], scaled by `specular_reflectance`.
+//! with a GGX or Beckmann distribution ([`Microfacet`]), Smith masking (Mitsuba's separable
+//! form, or pbrt-v4's height-correlated one for pbrt's `conductor` and the base of its
+//! `coatedconductor`), and the conductor Fresnel term of [`ConductorFresnel`], scaled by
+//! `specular_reflectance`.
 //!
 //! Sampling draws a microfacet normal with [`Microfacet::sample`] and reflects `wo` about it;
 //! the Jacobian of the reflection, dωm/dωi = 1/(4 |wo·m|), turns the normal's density into
@@ -14,7 +16,7 @@
 //! images agree in expectation and differ only in noise.
 
 use super::conductor::ConductorFresnel;
-use super::microfacet::{Microfacet, MicrofacetKind};
+use super::microfacet::{Masking, Microfacet, MicrofacetKind};
 use super::{BsdfFlags, BsdfSample, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
@@ -35,6 +37,9 @@ pub struct RoughConductorDesc {
     pub k: Texture,
     /// A factor on the reflectance (Mitsuba's `specular_reflectance`, default 1).
     pub specular_reflectance: Texture,
+    /// The masking–shadowing term: Mitsuba's separable one, or pbrt-v4's height-correlated one
+    /// for pbrt scenes.
+    pub masking: Masking,
 }
 
 /// A rough conductor evaluated at a surface point. One-sided: black when `wo` or `wi` is
@@ -44,13 +49,19 @@ pub struct RoughConductor {
     distribution: Microfacet,
     fresnel: ConductorFresnel,
     specular_reflectance: Rgb,
+    masking: Masking,
 }
 
 impl RoughConductor {
     /// A rough conductor with normal distribution `distribution`, Fresnel term `fresnel` and a
-    /// `specular_reflectance` factor.
+    /// `specular_reflectance` factor, with separable masking.
     pub fn new(distribution: Microfacet, fresnel: ConductorFresnel, specular_reflectance: Rgb) -> RoughConductor {
-        RoughConductor { distribution, fresnel, specular_reflectance }
+        RoughConductor { distribution, fresnel, specular_reflectance, masking: Masking::Separable }
+    }
+
+    /// The same conductor with the masking term `masking`.
+    pub fn with_masking(self, masking: Masking) -> RoughConductor {
+        RoughConductor { masking, ..self }
     }
 
     /// Cook–Torrance f(wo, wi) without the cosine; 0 unless both directions are above the
@@ -65,7 +76,7 @@ impl RoughConductor {
 
     fn f(&self, wo: Vec3, wi: Vec3, m: Vec3) -> Rgb {
         let d = &self.distribution;
-        let dg = d.d(m) * d.g(wo, wi, m);
+        let dg = d.d(m) * d.masking(self.masking, wo, wi, m);
         if dg <= 0.0 {
             return Rgb::BLACK;
         }
@@ -212,6 +223,35 @@ mod tests {
                 assert!(b.eval(a, below, R).is_black() && b.pdf(a, below, R) == 0.0);
                 assert!(b.eval(below, a, R).is_black() && b.pdf(below, a, R) == 0.0);
                 assert!(b.sample(below, 0.5, Vec2::new(rng.next_f32(), rng.next_f32()), R).is_none());
+            }
+        }
+    }
+
+    /// pbrt's height-correlated masking: with visible-normal sampling each sample weighs
+    /// f·cos θi/pdf = F·(1 + Λ(wo))/(1 + Λ(wo) + Λ(wi)) (Heitz 2018, eq. 19, with the
+    /// correlated G): between the separable form's F·G1(wi) (which also counts the
+    /// correlation of the two directions' shadowing as independent) and F; eval agrees with
+    /// the sample's f.
+    #[test]
+    fn height_correlated_masking_weights() {
+        let mut rng = Pcg32::new(29, 4);
+        for (ax, ay) in [(0.3, 0.3), (0.1, 0.6), (0.8, 0.8)] {
+            let d = Microfacet::ggx(ax, ay);
+            let b = RoughConductor::new(d, copper(), Rgb::splat(1.0)).with_masking(Masking::HeightCorrelated);
+            let separable = RoughConductor::new(d, copper(), Rgb::splat(1.0));
+            for _ in 0..2000 {
+                let wo = crate::sampling::sample_cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                let Some(s) = b.sample(wo, 0.5, Vec2::new(rng.next_f32(), rng.next_f32()), R) else { continue };
+                let m = (wo + s.wi).normalize();
+                let f = copper().eval(wo.dot(m));
+                let g = (1.0 + d.lambda(wo)) / (1.0 + d.lambda(wo) + d.lambda(s.wi));
+                let weight = s.f * (s.wi.z / s.pdf);
+                for c in 0..3 {
+                    assert!((weight[c] - f[c] * g).abs() <= 1e-3 * f[c], "{ax} {ay}: {weight:?} vs {}", f[c] * g);
+                }
+                let sep = separable.eval(wo, s.wi, R) * (s.wi.z / s.pdf);
+                assert!(weight.g >= sep.g * (1.0 - 1e-4) && weight.g <= f.g * (1.0 + 1e-4), "{weight:?} vs {sep:?}");
+                assert!((b.eval(wo, s.wi, R).g - s.f.g).abs() <= 1e-4 * s.f.g);
             }
         }
     }

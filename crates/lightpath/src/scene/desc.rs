@@ -389,8 +389,9 @@ pub enum BsdfDesc {
         /// Transmittance T (f = T/π across).
         transmittance: Texture,
     },
-    /// pbrt-v4's `coateddiffuse`: a Lambertian base under a dielectric coat (stochastic).
-    CoatedDiffuse(crate::bsdf::CoatedDiffuseDesc),
+    /// pbrt-v4's `coateddiffuse` and `coatedconductor`: a Lambertian or metal base under a
+    /// dielectric coat (stochastic).
+    Coated(crate::bsdf::CoatedDesc),
     /// Mitsuba's `blendbsdf`: `(1 − weight)·f₀ + weight·f₁`.
     Blend {
         /// The blend weight in [0, 1] (scalar lookup).

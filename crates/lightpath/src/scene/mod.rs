@@ -8,7 +8,7 @@ pub use cornell::cornell_box;
 pub use desc::*;
 
 use crate::accel::{Bvh, BvhHit, TriangleBvh};
-use crate::bsdf::Material;
+use crate::bsdf::{CoatedBase, Material};
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
@@ -296,9 +296,23 @@ fn validate_bsdf(name: &str, b: &BsdfDesc) -> Result<(), SceneError> {
             check_texture(&format!("{name}: reflectance"), reflectance, None)?;
             check_texture(&format!("{name}: transmittance"), transmittance, None)?;
         }
-        BsdfDesc::CoatedDiffuse(d) => {
+        BsdfDesc::Coated(d) => {
+            match &d.base {
+                CoatedBase::Diffuse { reflectance } => {
+                    check_texture(&format!("{name}: reflectance"), reflectance, None)?
+                }
+                CoatedBase::Conductor { eta, k, alpha_u, alpha_v } => {
+                    for (what, t) in [
+                        ("conductor.eta", eta),
+                        ("conductor.k", k),
+                        ("conductor roughness", alpha_u),
+                        ("conductor roughness", alpha_v),
+                    ] {
+                        check_texture(&format!("{name}: {what}"), t, None)?;
+                    }
+                }
+            }
             for (what, t) in [
-                ("reflectance", &d.reflectance),
                 ("albedo", &d.albedo),
                 ("roughness", &d.alpha_u),
                 ("roughness", &d.alpha_v),

@@ -1,14 +1,18 @@
-//! pbrt-v4's `coateddiffuse`: a Lambertian base under a smooth or rough dielectric coat, with
-//! an optional homogeneous scattering medium of thickness `thickness` between them, evaluated by
-//! pbrt-v4's stochastic layered BSDF (`LayeredBxDF<DielectricBxDF, DiffuseBxDF, true>`, pbrt-v4
-//! §14.3, after Guo et al. 2018, "Position-Free Monte Carlo Simulation for Arbitrary Layered
-//! BSDFs").
+//! pbrt-v4's `coateddiffuse` and `coatedconductor`: a Lambertian or a metal base under a
+//! smooth or rough dielectric coat, with an optional homogeneous scattering medium of thickness
+//! `thickness` between them, evaluated by pbrt-v4's stochastic layered BSDF
+//! (`LayeredBxDF<DielectricBxDF, DiffuseBxDF | ConductorBxDF, true>`, pbrt-v4 §14.3, after Guo
+//! et al. 2018, "Position-Free Monte Carlo Simulation for Arbitrary Layered BSDFs").
 //!
-//! Nothing is precomputed: [`eval`](CoatedDiffuse::eval) estimates f(wo, wi) with `samples`
+//! The metal base is pbrt-v4's `ConductorBxDF`: the complex Fresnel term of η + ik divided by
+//! the coat's index (the metal sits in the coat's medium, as pbrt's `CoatedConductorMaterial`
+//! has it), GGX with pbrt's height-correlated masking, or a mirror where max(αx, αy) < 10⁻³.
+//!
+//! Nothing is precomputed: [`eval`](Coated::eval) estimates f(wo, wi) with `samples`
 //! random walks between the interfaces, connecting each walk vertex to `wi` through the coat
-//! (next-event estimation, MIS-weighted against continuing the walk); [`pdf`](CoatedDiffuse::pdf)
+//! (next-event estimation, MIS-weighted against continuing the walk); [`pdf`](Coated::pdf)
 //! estimates the density of the single- and triple-scattering events and mixes it with a
-//! uniform density (10 %, so it is positive wherever f may be); [`sample`](CoatedDiffuse::sample)
+//! uniform density (10 %, so it is positive wherever f may be); [`sample`](Coated::sample)
 //! follows one random walk and returns its throughput. The walks are driven by a PCG32 seeded
 //! from a hash of the directions (of `wo` and `wi` for `eval` and `pdf`, of `wo` and the sample's
 //! random numbers for `sample`), exactly where pbrt seeds its `RNG`, so `eval` and `pdf` are
@@ -17,11 +21,12 @@
 //! function of asymmetry `g`, and walks end after `max_depth` events or by Russian roulette once
 //! the throughput falls below 0.25 after the fourth event.
 //!
-//! This is pbrt's algorithm specialised to its coated-diffuse instance: the BSDF is two-sided
+//! This is pbrt's algorithm specialised to its two coated instances: the BSDF is two-sided
 //! (a `wo` below the surface is mirrored, with `wi`, to above), so light always enters and
 //! leaves through the coat, and the branches of the general layered BSDF that transmit through
-//! the base are left out since a Lambertian base transmits nothing (pbrt's walks there end at
-//! their first step, giving f = 0, and its pdf keeps only the uniform part).
+//! the base are left out since neither base transmits (pbrt's walks there end at their first
+//! step, giving f = 0, and its pdf keeps only the uniform part). Connections to a mirror base,
+//! and MIS weights against one, are skipped as pbrt skips them for specular interfaces.
 //!
 //! **One deviation from pbrt-v4.** Where a walk vertex connects to `wi` through a rough coat,
 //! two strategies find the same inner direction v: sampling the coat's transmission from `wi`
@@ -32,9 +37,18 @@
 //! case, where `eval` and `sample` then disagree by 7σ). lightpath uses `pdf_coat(wi → −v)`
 //! in both weights, which makes `eval` unbiased and consistent with `sample`.
 //!
+//! **A path pbrt's estimate leaves out.** Between a smooth coat and a mirror base, light
+//! scattered by the medium toward the base, reflected by the mirror and leaving through the
+//! coat is found by no strategy of pbrt's `f`: the walk only reflects at the coat, and the
+//! connections to `wi` from the base and after it are skipped as specular. pbrt's `f`, and the
+//! next-event estimation that uses it, then misses that light (a furnace of such a coat over a
+//! lossless metal renders 0.7 instead of 1). lightpath adds that connection at each scattering
+//! event, the mirrored path to the coat's presampled transmission, with weight 1 since no
+//! other strategy finds it; its walks (`sample`) were already complete.
+//!
 //! **Sample records.** pbrt marks a layered sample's pdf as only *proportional* to the true
 //! density, and its path tracer then takes the MIS density from `PDF(wo, wi)`. lightpath's
-//! integrator always uses `BsdfSample::pdf`, so [`sample`](CoatedDiffuse::sample) returns the
+//! integrator always uses `BsdfSample::pdf`, so [`sample`](Coated::sample) returns the
 //! walk's weight folded into `f`: `f = (walk f / walk pdf) · pdf(wo, wi)` and `pdf = pdf(wo,
 //! wi)`, which gives the integrator the same throughput `f·|cos θ|/pdf` and the same MIS
 //! density pbrt uses. `f` of a sample is therefore not `eval(wo, wi)` (which is another
@@ -43,7 +57,8 @@
 //! returned as the coat produces them.
 
 use super::layer_interface::{LayerInterface, Lobes};
-use super::{BsdfFlags, BsdfSample, TransportMode};
+use super::microfacet::{Masking, Microfacet};
+use super::{BsdfFlags, BsdfSample, Conductor, ConductorFresnel, RoughConductor, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
 use crate::sampler::{mix_bits, Pcg32};
@@ -54,11 +69,38 @@ use crate::sampling::{
 use crate::texture::{Texture, TextureContext};
 use std::f32::consts::FRAC_1_PI;
 
-/// Parameters of pbrt-v4's `coateddiffuse` material, roughness already mapped to GGX α.
+/// Roughness below which pbrt-v4 treats a microfacet interface as perfectly smooth.
+const SMOOTH_ALPHA: f32 = 1e-3;
+
+/// The base under the coat, as a scene describes it.
 #[derive(Clone, Debug, PartialEq)]
-pub struct CoatedDiffuseDesc {
-    /// Albedo of the Lambertian base (clamped to [0, 1] per channel, pbrt's `reflectance`).
-    pub reflectance: Texture,
+pub enum CoatedBase {
+    /// pbrt's `coateddiffuse`: a Lambertian of albedo `reflectance` (clamped to [0, 1] per
+    /// channel).
+    Diffuse {
+        /// The albedo.
+        reflectance: Texture,
+    },
+    /// pbrt's `coatedconductor`: a metal of complex index η + ik relative to the outside (the
+    /// coat's index divides it when evaluated), GGX α along the tangent and the bitangent.
+    Conductor {
+        /// Real part of the index (a colour texture).
+        eta: Texture,
+        /// Extinction coefficient (a colour texture).
+        k: Texture,
+        /// GGX α along the tangent (scalar lookup).
+        alpha_u: Texture,
+        /// GGX α along the bitangent (scalar lookup).
+        alpha_v: Texture,
+    },
+}
+
+/// Parameters of pbrt-v4's `coateddiffuse` and `coatedconductor` materials, roughness already
+/// mapped to GGX α.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoatedDesc {
+    /// What lies under the coat.
+    pub base: CoatedBase,
     /// GGX α of the coat along the tangent (scalar lookup).
     pub alpha_u: Texture,
     /// GGX α of the coat along the bitangent (scalar lookup).
@@ -78,14 +120,29 @@ pub struct CoatedDiffuseDesc {
     pub samples: u32,
 }
 
-impl CoatedDiffuseDesc {
+impl CoatedDesc {
     /// The BSDF with its textures evaluated at `ctx`.
-    pub fn evaluate(&self, ctx: &TextureContext) -> CoatedDiffuse {
+    pub fn evaluate(&self, ctx: &TextureContext) -> Coated {
         let clamp01 = |c: Rgb| c.map(|v| v.clamp(0.0, 1.0));
         let eta = if self.eta == 0.0 { 1.0 } else { self.eta };
-        CoatedDiffuse {
+        let base = match &self.base {
+            CoatedBase::Diffuse { reflectance } => Base::Diffuse(clamp01(reflectance.eval(ctx))),
+            CoatedBase::Conductor { eta: metal_eta, k, alpha_u, alpha_v } => {
+                let fresnel = ConductorFresnel::Complex { eta: metal_eta.eval(ctx) / eta, k: k.eval(ctx) / eta };
+                let (ax, ay) = (alpha_u.eval_f32(ctx), alpha_v.eval_f32(ctx));
+                if ax.max(ay) < SMOOTH_ALPHA {
+                    Base::Mirror(Conductor::new(fresnel, Rgb::WHITE))
+                } else {
+                    Base::Metal(
+                        RoughConductor::new(Microfacet::ggx(ax, ay), fresnel, Rgb::WHITE)
+                            .with_masking(Masking::HeightCorrelated),
+                    )
+                }
+            }
+        };
+        Coated {
             coat: LayerInterface::new(eta, self.alpha_u.eval_f32(ctx), self.alpha_v.eval_f32(ctx)),
-            reflectance: clamp01(self.reflectance.eval(ctx)),
+            base,
             thickness: self.thickness.eval_f32(ctx).max(f32::MIN_POSITIVE),
             albedo: clamp01(self.albedo.eval(ctx)),
             g: self.g.eval_f32(ctx).clamp(-1.0, 1.0),
@@ -95,11 +152,65 @@ impl CoatedDiffuseDesc {
     }
 }
 
-/// A coated diffuse BSDF at one point (see the module docs).
+/// The base of a coated BSDF at one point. Directions are in the layer's frame, pointing up
+/// from the base (the walk reaches it travelling down).
 #[derive(Clone, Debug)]
-pub struct CoatedDiffuse {
+enum Base {
+    /// Lambertian of this albedo.
+    Diffuse(Rgb),
+    /// A smooth metal.
+    Mirror(Conductor),
+    /// A rough metal.
+    Metal(RoughConductor),
+}
+
+impl Base {
+    fn is_specular(&self) -> bool {
+        matches!(self, Base::Mirror(_))
+    }
+
+    fn f(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+        match self {
+            Base::Diffuse(rho) if wo.z * wi.z > 0.0 => *rho * FRAC_1_PI,
+            Base::Diffuse(_) | Base::Mirror(_) => Rgb::BLACK,
+            Base::Metal(m) => m.eval(wo, wi, mode),
+        }
+    }
+
+    fn pdf(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> f32 {
+        match self {
+            Base::Diffuse(_) if wo.z * wi.z > 0.0 => cosine_hemisphere_pdf(wi.z.abs()),
+            Base::Diffuse(_) | Base::Mirror(_) => 0.0,
+            Base::Metal(m) => m.pdf(wo, wi, mode),
+        }
+    }
+
+    /// A reflection off the base (the Lambertian's cosine-weighted, on `wo`'s side).
+    fn sample(&self, wo: Vec3, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
+        match self {
+            Base::Diffuse(rho) => {
+                let w = sample_cosine_hemisphere(u);
+                let wi = if wo.z < 0.0 { Vec3::new(w.x, w.y, -w.z) } else { w };
+                Some(BsdfSample {
+                    wi,
+                    f: *rho * FRAC_1_PI,
+                    pdf: cosine_hemisphere_pdf(w.z),
+                    flags: BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
+                    eta: 1.0,
+                })
+            }
+            // Neither metal reads a lobe number.
+            Base::Mirror(m) => m.sample(wo, 0.0, u, mode),
+            Base::Metal(m) => m.sample(wo, 0.0, u, mode),
+        }
+    }
+}
+
+/// A coated BSDF at one point (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Coated {
     coat: LayerInterface,
-    reflectance: Rgb,
+    base: Base,
     thickness: f32,
     albedo: Rgb,
     g: f32,
@@ -141,7 +252,7 @@ fn usable(s: &Option<BsdfSample>) -> bool {
     s.as_ref().is_some_and(|s| !s.f.is_black() && s.pdf > 0.0 && s.wi.z != 0.0)
 }
 
-impl CoatedDiffuse {
+impl Coated {
     /// Transmittance of the medium over a vertical distance `dz` along `w` (σt = 1).
     fn tr(dz: f32, w: Vec3) -> f32 {
         if dz.abs() <= f32::MIN_POSITIVE {
@@ -155,36 +266,6 @@ impl CoatedDiffuse {
         !self.albedo.is_black()
     }
 
-    /// The Lambertian base seen from `wo` (the base's local frame is the layer's).
-    fn base_f(&self, wo: Vec3, wi: Vec3) -> Rgb {
-        if wo.z * wi.z > 0.0 {
-            self.reflectance * FRAC_1_PI
-        } else {
-            Rgb::BLACK
-        }
-    }
-
-    fn base_pdf(wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z * wi.z > 0.0 {
-            cosine_hemisphere_pdf(wi.z.abs())
-        } else {
-            0.0
-        }
-    }
-
-    /// A cosine-weighted reflection off the base, on `wo`'s side.
-    fn base_sample(&self, wo: Vec3, u: Vec2) -> Option<BsdfSample> {
-        let w = sample_cosine_hemisphere(u);
-        let wi = if wo.z < 0.0 { Vec3::new(w.x, w.y, -w.z) } else { w };
-        Some(BsdfSample {
-            wi,
-            f: self.reflectance * FRAC_1_PI,
-            pdf: cosine_hemisphere_pdf(w.z),
-            flags: BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
-            eta: 1.0,
-        })
-    }
-
     /// pbrt's two-sidedness: a `wo` below the surface is mirrored above, with `wi`.
     fn upper(wo: Vec3, wi: Vec3) -> (Vec3, Vec3) {
         if wo.z < 0.0 {
@@ -194,10 +275,19 @@ impl CoatedDiffuse {
         }
     }
 
-    /// The lobes: reflection, a delta lobe when the coat is smooth, and the base's diffuse one.
+    /// pbrt's flags of a layered BSDF: reflection; a delta lobe when the coat is smooth; a
+    /// diffuse one for a Lambertian base or a scattering medium, else a glossy one unless both
+    /// interfaces are smooth.
     pub fn flags(&self) -> BsdfFlags {
         let specular = if self.coat.is_specular() { BsdfFlags::SPECULAR } else { BsdfFlags::NONE };
-        BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE | specular
+        let spread = if matches!(self.base, Base::Diffuse(_)) || self.scatters() {
+            BsdfFlags::DIFFUSE
+        } else if !(self.coat.is_specular() && self.base.is_specular()) {
+            BsdfFlags::GLOSSY
+        } else {
+            BsdfFlags::NONE
+        };
+        BsdfFlags::REFLECTION | specular | spread
     }
 
     /// A stochastic estimate of f(wo, wi) without the cosine (pbrt-v4's `LayeredBxDF::f`).
@@ -256,6 +346,13 @@ impl CoatedDiffuse {
                         let phase = henyey_greenstein((-w).dot(-wis.wi), self.g);
                         let wt = if top.is_specular() { 1.0 } else { power_heuristic(wis.pdf, phase) };
                         f += beta * self.albedo * (phase * wt * Self::tr(zp - exit_z, wis.wi) / wis.pdf) * wis.f;
+                        // ...and, between two smooth interfaces, by way of the mirror base too
+                        // (see the module docs)...
+                        if top.is_specular() {
+                            if let Some(via_base) = self.mirror_connection(w, zp, &wis, mode) {
+                                f += beta * self.albedo * via_base;
+                            }
+                        }
                         // ...and continue in a direction drawn from the phase function.
                         let wp = sample_henyey_greenstein(-w, self.g, rng.next_2d());
                         let pdf_p = henyey_greenstein((-w).dot(wp), self.g);
@@ -289,14 +386,17 @@ impl CoatedDiffuse {
                     w = bs.wi;
                 } else {
                     // At the base: connect to wi along the presampled path through the coat...
-                    let wt =
-                        if top.is_specular() { 1.0 } else { power_heuristic(wis.pdf, Self::base_pdf(-w, -wis.wi)) };
-                    f += beta
-                        * self.base_f(-w, -wis.wi)
-                        * (wis.wi.z.abs() * wt * Self::tr(self.thickness, wis.wi) / wis.pdf)
-                        * wis.f;
-                    // ...then reflect diffusely...
-                    let bs = self.base_sample(-w, rng.next_2d());
+                    let base = &self.base;
+                    if !base.is_specular() {
+                        let wt =
+                            if top.is_specular() { 1.0 } else { power_heuristic(wis.pdf, base.pdf(-w, -wis.wi, mode)) };
+                        f += beta
+                            * base.f(-w, -wis.wi, mode)
+                            * (wis.wi.z.abs() * wt * Self::tr(self.thickness, wis.wi) / wis.pdf)
+                            * wis.f;
+                    }
+                    // ...then reflect off it...
+                    let bs = base.sample(-w, rng.next_2d(), mode);
                     if !usable(&bs) {
                         break;
                     }
@@ -307,8 +407,13 @@ impl CoatedDiffuse {
                     if !top.is_specular() {
                         let f_exit = top.eval(-w, wi, mode);
                         if f_exit > 0.0 {
-                            // As above: the density of the wis strategy, not of the reverse.
-                            let wt = power_heuristic(bs.pdf, top.pdf(wi, -w, Lobes::Transmission));
+                            // As above: the density of the wis strategy, not of the reverse; a
+                            // mirror's direction is found by no other strategy.
+                            let wt = if base.is_specular() {
+                                1.0
+                            } else {
+                                power_heuristic(bs.pdf, top.pdf(wi, -w, Lobes::Transmission))
+                            };
                             f += beta * (Self::tr(self.thickness, bs.wi) * f_exit * wt);
                         }
                     }
@@ -316,6 +421,21 @@ impl CoatedDiffuse {
             }
         }
         f / n
+    }
+
+    /// The connection from a scattering event at height `z` (reached along `w`) to the coat's
+    /// presampled transmission `wis` by way of a mirror base: down along `−wis.wi` mirrored,
+    /// reflected by the metal, up through the whole medium; `None` for other bases.
+    fn mirror_connection(&self, w: Vec3, z: f32, wis: &BsdfSample, mode: TransportMode) -> Option<Rgb> {
+        if !matches!(self.base, Base::Mirror(_)) {
+            return None;
+        }
+        let down = Vec3::new(-wis.wi.x, -wis.wi.y, wis.wi.z);
+        let reflected = self.base.sample(-down, Vec2::ZERO, mode)?;
+        let reflectance = reflected.f * (reflected.wi.z.abs() / reflected.pdf);
+        let phase = henyey_greenstein((-w).dot(down), self.g);
+        let tr = Self::tr(z, down) * Self::tr(self.thickness, wis.wi);
+        Some(reflectance * wis.f * (phase * tr / wis.pdf))
     }
 
     /// A stochastic estimate of the sampling density, mixed 9:1 with the uniform density
@@ -336,19 +456,24 @@ impl CoatedDiffuse {
                     continue;
                 }
                 let (wos, wis) = (wos.unwrap(), wis.unwrap());
+                let base = &self.base;
                 if top.is_specular() {
-                    sum += Self::base_pdf(-wos.wi, -wis.wi);
+                    sum += base.pdf(-wos.wi, -wis.wi, mode);
                     continue;
                 }
-                // Both interfaces are non-specular: MIS between the two ways of closing the path.
-                let rs = self.base_sample(-wos.wi, rng.next_2d());
+                let rs = base.sample(-wos.wi, rng.next_2d(), mode);
                 if !ok(&rs) {
                     continue;
                 }
                 let rs = rs.unwrap();
-                let r_pdf = Self::base_pdf(-wos.wi, -wis.wi);
-                sum += power_heuristic(wis.pdf, r_pdf) * r_pdf;
                 let t_pdf = top.pdf(-rs.wi, wi, Lobes::All);
+                if base.is_specular() {
+                    sum += t_pdf;
+                    continue;
+                }
+                // Both interfaces are non-specular: MIS between the two ways of closing the path.
+                let r_pdf = base.pdf(-wos.wi, -wis.wi, mode);
+                sum += power_heuristic(wis.pdf, r_pdf) * r_pdf;
                 sum += power_heuristic(rs.pdf, t_pdf) * t_pdf;
             }
         }
@@ -428,7 +553,8 @@ impl CoatedDiffuse {
             }
             // Scatter at the interface reached: the base, or the coat from inside.
             let (uc, u) = (rng.next(), rng.next_2d());
-            let bs = if z == 0.0 { self.base_sample(-w, u) } else { self.coat.sample(-w, uc, u, mode, Lobes::All) };
+            let bs =
+                if z == 0.0 { self.base.sample(-w, u, mode) } else { self.coat.sample(-w, uc, u, mode, Lobes::All) };
             if !usable(&bs) {
                 return None;
             }
@@ -459,10 +585,27 @@ mod tests {
 
     const R: TransportMode = TransportMode::Radiance;
 
-    /// A coated diffuse BSDF with constant parameters.
+    /// A Lambertian base of albedo `rho`.
+    fn lambert(rho: Rgb) -> CoatedBase {
+        CoatedBase::Diffuse { reflectance: Texture::Constant(rho) }
+    }
+
+    /// A metal of index η + ik (relative to the outside) and GGX roughness `alpha`.
+    fn metal(eta: Rgb, k: Rgb, alpha: f32) -> CoatedBase {
+        let (eta, k, alpha) = (Texture::Constant(eta), Texture::Constant(k), Texture::value(alpha));
+        CoatedBase::Conductor { eta, k, alpha_u: alpha.clone(), alpha_v: alpha }
+    }
+
+    /// Copper's index in linear sRGB (Mitsuba's `Cu` preset).
+    fn copper(alpha: f32) -> CoatedBase {
+        let (eta, k) = crate::bsdf::conductor_presets::conductor_preset("Cu").unwrap();
+        metal(Rgb::from(eta), Rgb::from(k), alpha)
+    }
+
+    /// A coated BSDF over `base` with constant parameters.
     #[allow(clippy::too_many_arguments)]
-    fn coated(
-        rho: Rgb,
+    fn coated_on(
+        base: CoatedBase,
         alpha: f32,
         eta: f32,
         thickness: f32,
@@ -470,9 +613,9 @@ mod tests {
         g: f32,
         max_depth: u32,
         samples: u32,
-    ) -> CoatedDiffuse {
-        CoatedDiffuseDesc {
-            reflectance: Texture::Constant(rho),
+    ) -> Coated {
+        CoatedDesc {
+            base,
             alpha_u: Texture::value(alpha),
             alpha_v: Texture::value(alpha),
             thickness: Texture::value(thickness),
@@ -499,7 +642,7 @@ mod tests {
 
     /// `k` independent single-walk estimates of channel `c` of f(wo, wi): the walks are seeded by
     /// the directions, so each estimate perturbs `wo` by ~10⁻⁶ rad (far below any variation of f).
-    fn estimates(b: &CoatedDiffuse, wo: Vec3, wi: Vec3, k: usize, c: usize) -> Vec<f64> {
+    fn estimates(b: &Coated, wo: Vec3, wi: Vec3, k: usize, c: usize) -> Vec<f64> {
         let mut rng = Pcg32::new(0xfeed, 3);
         (0..k)
             .map(|_| {
@@ -537,7 +680,7 @@ mod tests {
     #[test]
     fn smooth_coat_matches_the_closed_form() {
         for (rho, eta) in [(0.8f32, 1.5f32), (0.3, 1.33), (1.0, 1.8)] {
-            let b = coated(Rgb::splat(rho), 0.0, eta, 0.0, Rgb::BLACK, 0.0, 200, 1);
+            let b = coated_on(lambert(Rgb::splat(rho)), 0.0, eta, 0.0, Rgb::BLACK, 0.0, 200, 1);
             for (wo, wi) in [(dir(0.0, 0.0, 1.0), dir(0.5, 0.1, 0.7)), (dir(0.8, 0.0, 0.3), dir(-0.2, 0.4, 0.6))] {
                 let (mean, err) = mean_and_error(&estimates(&b, wo, wi, 4000, 0));
                 let expect = smooth_closed_form(rho, eta, internal_fresnel_average(eta), wo, wi) as f64;
@@ -555,7 +698,7 @@ mod tests {
     /// the mirror reflection taking the rest).
     #[test]
     fn smooth_coat_walk_samples_the_closed_form() {
-        let b = coated(Rgb::WHITE, 0.0, 1.5, 0.0, Rgb::BLACK, 0.0, 200, 1);
+        let b = coated_on(lambert(Rgb::WHITE), 0.0, 1.5, 0.0, Rgb::BLACK, 0.0, 200, 1);
         let f_bar = internal_fresnel_average(1.5);
         for (k, wo) in [dir(0.1, 0.2, 0.95), dir(0.8, -0.1, 0.35)].into_iter().enumerate() {
             Chi2Test::spherical(format!("coated_diffuse_smooth_{k}"))
@@ -578,17 +721,23 @@ mod tests {
     /// bases and absorbing media absorb).
     #[test]
     fn furnace_albedo_at_most_one_and_lossless_keeps_it() {
+        // A metal of index 0 + i reflects totally at every angle.
+        let lossless_metal = || metal(Rgb::splat(0.0), Rgb::splat(1.0), 0.0);
         let lossless = [
-            coated(Rgb::WHITE, 0.0, 1.5, 0.0, Rgb::BLACK, 0.0, 100, 1),
-            coated(Rgb::WHITE, 0.0, 1.33, 1.0, Rgb::WHITE, 0.4, 400, 1),
+            coated_on(lambert(Rgb::WHITE), 0.0, 1.5, 0.0, Rgb::BLACK, 0.0, 100, 1),
+            coated_on(lambert(Rgb::WHITE), 0.0, 1.33, 1.0, Rgb::WHITE, 0.4, 400, 1),
+            coated_on(lossless_metal(), 0.0, 1.5, 0.0, Rgb::BLACK, 0.0, 100, 1),
+            coated_on(lossless_metal(), 0.0, 1.33, 1.0, Rgb::WHITE, 0.4, 400, 1),
         ];
         let lossy = [
-            coated(Rgb::WHITE, 0.3, 1.5, 0.0, Rgb::BLACK, 0.0, 100, 1),
-            coated(Rgb::new(0.8, 0.5, 0.2), 0.2, 1.5, 0.01, Rgb::BLACK, 0.0, 10, 1),
-            coated(Rgb::new(0.9, 0.7, 0.4), 0.5, 1.5, 0.5, Rgb::new(0.8, 0.6, 0.9), -0.3, 10, 1),
+            coated_on(lambert(Rgb::WHITE), 0.3, 1.5, 0.0, Rgb::BLACK, 0.0, 100, 1),
+            coated_on(lambert(Rgb::new(0.8, 0.5, 0.2)), 0.2, 1.5, 0.01, Rgb::BLACK, 0.0, 10, 1),
+            coated_on(lambert(Rgb::new(0.9, 0.7, 0.4)), 0.5, 1.5, 0.5, Rgb::new(0.8, 0.6, 0.9), -0.3, 10, 1),
+            coated_on(metal(Rgb::splat(0.0), Rgb::splat(1.0), 0.3), 0.2, 1.5, 0.0, Rgb::BLACK, 0.0, 100, 1),
+            coated_on(copper(0.2), 0.4, 1.5, 0.3, Rgb::splat(0.7), 0.2, 10, 1),
         ];
         let n = 100_000;
-        let albedo = |b: &CoatedDiffuse, wo: Vec3| -> [(f64, f64); 3] {
+        let albedo = |b: &Coated, wo: Vec3| -> [(f64, f64); 3] {
             let mut rng = Pcg32::new(0xa1be, 11);
             let mut w = [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)];
             for _ in 0..n {
@@ -622,9 +771,17 @@ mod tests {
     #[test]
     fn sample_weights_agree_with_eval() {
         let cases = [
-            coated(Rgb::new(0.7, 0.4, 0.2), 0.3, 1.5, 0.0, Rgb::BLACK, 0.0, 10, 1),
-            coated(Rgb::new(0.6, 0.6, 0.3), 0.15, 1.33, 0.4, Rgb::new(0.9, 0.5, 0.7), 0.5, 10, 1),
-            coated(Rgb::splat(0.5), 0.0, 1.5, 0.3, Rgb::splat(0.8), -0.4, 10, 1),
+            coated_on(lambert(Rgb::new(0.7, 0.4, 0.2)), 0.3, 1.5, 0.0, Rgb::BLACK, 0.0, 10, 1),
+            coated_on(lambert(Rgb::new(0.6, 0.6, 0.3)), 0.15, 1.33, 0.4, Rgb::new(0.9, 0.5, 0.7), 0.5, 10, 1),
+            coated_on(lambert(Rgb::splat(0.5)), 0.0, 1.5, 0.3, Rgb::splat(0.8), -0.4, 10, 1),
+            // Metal bases: rough under rough, rough under smooth, a mirror under a rough coat,
+            // and rough under rough with a scattering medium.
+            coated_on(copper(0.3), 0.2, 1.5, 0.01, Rgb::BLACK, 0.0, 10, 1),
+            coated_on(copper(0.25), 0.0, 1.5, 0.01, Rgb::BLACK, 0.0, 10, 1),
+            coated_on(copper(0.0), 0.3, 1.5, 0.01, Rgb::BLACK, 0.0, 10, 1),
+            coated_on(copper(0.4), 0.15, 1.33, 0.4, Rgb::splat(0.8), 0.3, 10, 1),
+            // Both interfaces smooth around a scattering medium (the path pbrt's f misses).
+            coated_on(copper(0.0), 0.0, 1.5, 0.5, Rgb::splat(0.9), 0.3, 10, 1),
         ];
         let cone = |w: Vec3| -> Option<usize> { (w.z > 0.0).then(|| ((1.0 - w.z) * 4.0).min(3.0) as usize) };
         let n = 60_000;
@@ -656,11 +813,56 @@ mod tests {
         }
     }
 
+    /// Smooth coat over a smooth metal: every sample is the mirror direction, and its mean
+    /// weight is the sum over internal bounces in closed form,
+    /// `R + (1 − R)² F_m T² / (1 − R F_m T²)`, with R the coat's Fresnel reflectance at θo
+    /// (the same seen from inside at the refracted θt), F_m the metal's at θt for its index
+    /// divided by the coat's, and T = exp(−thickness / cos θt) the medium's transmittance per
+    /// crossing. Tolerance 4 standard errors of 20000 weights.
+    #[test]
+    fn smooth_layers_over_a_mirror_match_the_closed_form() {
+        use crate::bsdf::fresnel::fresnel_conductor;
+        let (cu_eta, cu_k) = crate::bsdf::conductor_presets::conductor_preset("Cu").unwrap();
+        let (cu_eta, cu_k) = (Rgb::from(cu_eta), Rgb::from(cu_k));
+        for (eta, thickness) in [(1.5f32, 0.0f32), (1.33, 0.2), (1.8, 0.05)] {
+            let b = coated_on(copper(0.0), 0.0, eta, thickness, Rgb::BLACK, 0.0, 100, 1);
+            assert!(b.flags().is_specular() && !b.flags().contains(BsdfFlags::GLOSSY));
+            for wo in [dir(0.0, 0.0, 1.0), dir(0.5, 0.2, 0.6), dir(0.9, 0.0, 0.15)] {
+                let r = fresnel_dielectric(wo.z, eta).0;
+                let cos_t = (1.0 - (1.0 - wo.z * wo.z) / (eta * eta)).sqrt();
+                let f_m = fresnel_conductor(cos_t, cu_eta * (1.0 / eta), cu_k * (1.0 / eta));
+                let t2 = (-2.0 * thickness / cos_t).exp();
+                let mut rng = Pcg32::new(0x3a11, 2);
+                let n = 20_000;
+                let mut w = [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)];
+                for _ in 0..n {
+                    let s = b.sample(wo, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()), R);
+                    let weight = s.map_or(Rgb::BLACK, |s| {
+                        assert!(s.is_specular() && (s.wi - Vec3::new(-wo.x, -wo.y, wo.z)).length() < 1e-5, "{s:?}");
+                        s.f * (s.wi.z / s.pdf)
+                    });
+                    for c in 0..3 {
+                        w[c].push(weight[c] as f64);
+                    }
+                }
+                for c in 0..3 {
+                    let (mean, err) = mean_and_error(&w[c]);
+                    let fm = f_m[c] * t2;
+                    let expect = (r + (1.0 - r) * (1.0 - r) * fm / (1.0 - r * fm)) as f64;
+                    assert!(
+                        (mean - expect).abs() < 4.0 * err + 1e-5,
+                        "η {eta} τ {thickness} {wo} channel {c}: {mean} ± {err} vs {expect}"
+                    );
+                }
+            }
+        }
+    }
+
     /// f is reciprocal in expectation: the means of independent estimates of f(a, b) and f(b, a)
     /// agree within 4 combined standard errors.
     #[test]
     fn reciprocal_in_expectation() {
-        let b = coated(Rgb::new(0.7, 0.5, 0.3), 0.25, 1.5, 0.3, Rgb::splat(0.7), 0.3, 10, 1);
+        let b = coated_on(lambert(Rgb::new(0.7, 0.5, 0.3)), 0.25, 1.5, 0.3, Rgb::splat(0.7), 0.3, 10, 1);
         for (x, y) in [(dir(0.1, 0.0, 0.9), dir(-0.6, 0.3, 0.4)), (dir(0.8, 0.1, 0.2), dir(0.2, 0.5, 0.7))] {
             let (fa, ea) = mean_and_error(&estimates(&b, x, y, 4000, 1));
             let (fb, eb) = mean_and_error(&estimates(&b, y, x, 4000, 1));
@@ -672,14 +874,14 @@ mod tests {
     /// below the surface; delta samples exist only for a smooth coat.
     #[test]
     fn deterministic_two_sided_and_reflection_only() {
-        let rough = coated(Rgb::splat(0.6), 0.3, 1.5, 0.1, Rgb::splat(0.5), 0.0, 10, 2);
+        let rough = coated_on(lambert(Rgb::splat(0.6)), 0.3, 1.5, 0.1, Rgb::splat(0.5), 0.0, 10, 2);
         let (wo, wi) = (dir(0.3, 0.2, 0.8), dir(-0.4, 0.1, 0.6));
         assert_eq!(rough.eval(wo, wi, R), rough.eval(wo, wi, R));
         assert_eq!(rough.eval(wo, wi, R), rough.eval(-wo, -wi, R));
         assert_eq!(rough.pdf(wo, wi, R), rough.pdf(-wo, -wi, R));
         assert!(rough.eval(wo, -wi, R).is_black());
         assert!(rough.pdf(wo, wi, R) > 0.1 * uniform_sphere_pdf());
-        let smooth = coated(Rgb::splat(0.6), 0.0, 1.5, 0.1, Rgb::BLACK, 0.0, 10, 1);
+        let smooth = coated_on(lambert(Rgb::splat(0.6)), 0.0, 1.5, 0.1, Rgb::BLACK, 0.0, 10, 1);
         assert!(smooth.flags().is_specular() && !rough.flags().is_specular());
         let mut rng = Pcg32::new(5, 5);
         let (mut delta, mut total) = (0, 0);
@@ -707,8 +909,8 @@ mod tests {
     /// Tolerance 4σ of the 10⁵-sample mean (weights in [0, 1]).
     #[test]
     fn blend_with_a_coat_is_unbiased() {
-        let coat = BsdfDesc::CoatedDiffuse(CoatedDiffuseDesc {
-            reflectance: Texture::value(1.0),
+        let coat = BsdfDesc::Coated(CoatedDesc {
+            base: CoatedBase::Diffuse { reflectance: Texture::value(1.0) },
             alpha_u: Texture::value(0.0),
             alpha_v: Texture::value(0.0),
             thickness: Texture::value(0.0),
