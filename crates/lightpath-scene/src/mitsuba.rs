@@ -2058,7 +2058,7 @@ impl Loader {
             FilterDesc::Separable { x, y, .. } => FilterDesc::Separable { x, y, clip_to_image: !sample_border },
             FilterDesc::Box => FilterDesc::Box,
         };
-        Ok(FilmDesc { width, height, filter })
+        Ok(FilmDesc { width, height, filter, imaging_ratio: 1.0 })
     }
 
     /// Mitsuba's samplers. `independent`; `stratified`, its sample count rounded up to a
@@ -2156,7 +2156,7 @@ impl Loader {
         }
         let film = match film {
             Some(f) => f,
-            None => FilmDesc { width: 768, height: 576, filter: FilterDesc::MITSUBA_DEFAULT },
+            None => FilmDesc { width: 768, height: 576, filter: FilterDesc::MITSUBA_DEFAULT, imaging_ratio: 1.0 },
         };
         let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });
         let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());

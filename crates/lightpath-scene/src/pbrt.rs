@@ -4,7 +4,10 @@
 //! `ConcatTransform`, `Identity`, `CoordinateSystem`/`CoordSysTransform`, `ReverseOrientation`;
 //! `AttributeBegin`/`AttributeEnd`; `ObjectBegin`/`ObjectEnd`/`ObjectInstance` (flattened into
 //! world-space copies, see below); `Camera "perspective"` (`fov` along the shorter image
-//! axis, `lensradius`, `focaldistance`); `Film` (`xresolution`, `yresolution`); `Sampler`
+//! axis, `lensradius`, `focaldistance`, and `shutteropen`/`shutterclose` for the exposure
+//! time); `Film` (`xresolution`, `yresolution`, `iso`: the image is scaled by pbrt-v4's
+//! imaging ratio, exposure time × ISO / 100; another `sensor` than `cie1931` or a
+//! `whitebalance` is not modelled, with a warning); `Sampler`
 //! (`independent`, `stratified`, `paddedsobol`, `zsobol` and their parameters; `sobol`,
 //! `halton`, `pmj02bn` by the nearest lightpath sampler with a warning; see `sampler` below;
 //! without one, pbrt's default zsobol at 16 spp); `Integrator` (`maxdepth`; pbrt counts bounces, so Mitsuba's depth is one
@@ -12,7 +15,7 @@
 //! `PixelFilter` (`box`, `gaussian`, `mitchell`, `sinc`, `triangle` with pbrt-v4's parameters and
 //! defaults, unclipped at the image border as in pbrt; pbrt-v4's Gaussian when none is given); `Material` and
 //! `MakeNamedMaterial`/`NamedMaterial` of types `diffuse`, `conductor`, `dielectric`,
-//! `thindielectric`, `coateddiffuse`, `diffusetransmission`, `mix` and `interface`, with
+//! `thindielectric`, `coateddiffuse`, `coatedconductor`, `diffusetransmission`, `mix` and `interface`, with
 //! `normalmap` (the `materials` module lists their parameters and mappings); `Texture` of
 //! classes `constant`, `scale`, `mix`, `checkerboard` and `imagemap` (the `textures` module).
 //! Spectral parameters (`rgb`, `blackbody`, inline, named and file `spectrum`s) are converted
@@ -362,7 +365,11 @@ struct Loader {
     spectrum_textures: HashMap<String, Texture>,
     coordinate_systems: HashMap<String, DMat4>,
     camera: Option<(DMat4, f32, f32, f32)>,
+    /// The camera's exposure time, shutterclose − shutteropen (pbrt's default 1).
+    exposure_time: Option<f32>,
     film: Option<(u32, u32)>,
+    /// The film's `iso` (pbrt's default 100).
+    iso: Option<f32>,
     /// The `PixelFilter`, pbrt-v4's Gaussian when none is given.
     filter: Option<FilterDesc>,
     sampler: Option<SamplerDesc>,
@@ -648,6 +655,14 @@ impl Loader {
                 let fov = params.float("fov", 90.0)? as f32;
                 let lens = params.float("lensradius", 0.0)? as f32;
                 let focus = params.float("focaldistance", 1e6)? as f32;
+                let exposure = params.float("shutterclose", 1.0)? - params.float("shutteropen", 0.0)?;
+                if !(exposure > 0.0 && exposure.is_finite()) {
+                    return Err(LoadError::invalid(
+                        &ty.loc,
+                        format!("the shutter is open for {exposure} (shutterclose − shutteropen): nothing is recorded"),
+                    ));
+                }
+                self.exposure_time = Some(exposure as f32);
                 params.unused("Camera", &mut self.warnings);
                 let ctm = self.st().ctm;
                 self.camera = Some((ctm.inverse(), fov, lens, focus));
@@ -662,6 +677,21 @@ impl Loader {
                     return Err(LoadError::invalid(&t.loc, format!("Film resolution {x}×{y} is out of range")));
                 }
                 let _ = params.string("filename")?;
+                let iso = params.float("iso", 100.0)?;
+                if !(iso > 0.0 && iso.is_finite()) {
+                    return Err(LoadError::invalid(&t.loc, format!("Film \"iso\" {iso} must be positive")));
+                }
+                self.iso = Some(iso as f32);
+                // pbrt-v4's default sensor, the CIE 1931 observer, without white balancing, is
+                // what an RGB renderer records; the others are camera responses.
+                let sensor = params.string("sensor")?.unwrap_or_else(|| "cie1931".into());
+                let white_balance = params.float("whitebalance", 0.0)?;
+                if sensor != "cie1931" || white_balance != 0.0 {
+                    self.warnings.push(format!(
+                        "{}: Film \"sensor\" \"{sensor}\" with \"whitebalance\" {white_balance}: lightpath records linear sRGB under the CIE 1931 observer, without a sensor response or white balance",
+                        t.loc
+                    ));
+                }
                 params.unused("Film", &mut self.warnings);
                 self.film = Some((x as u32, y as u32));
             }
@@ -846,7 +876,13 @@ impl Loader {
         let integrator = IntegratorDesc { max_depth: Some(self.max_depth.unwrap_or(6)), ..Default::default() };
         let desc = SceneDesc {
             camera,
-            film: FilmDesc { width, height, filter: self.filter.unwrap_or(PBRT_DEFAULT_FILTER) },
+            film: FilmDesc {
+                width,
+                height,
+                filter: self.filter.unwrap_or(PBRT_DEFAULT_FILTER),
+                // pbrt-v4's imaging ratio (`PixelSensor::Create`).
+                imaging_ratio: self.exposure_time.unwrap_or(1.0) * self.iso.unwrap_or(100.0) / 100.0,
+            },
             integrator,
             // pbrt-v4's default sampler.
             sampler: self.sampler.unwrap_or(SamplerDesc { kind: SamplerKind::ZSobol, spp: 16, seed: 0 }),

@@ -38,6 +38,47 @@ WorldBegin
     assert!(warnings.iter().any(|w| w.contains("bdpt")), "{warnings:?}");
 }
 
+/// pbrt-v4's imaging ratio, exposure time × ISO / 100: 1 by default, 2 for half a second at
+/// ISO 400; a sensor or white balance lightpath does not model gets a warning; a shutter
+/// that never opens and a non-positive ISO are errors naming the line. A rendered image
+/// scales by the ratio exactly (same seed, a power-of-two ratio).
+#[test]
+fn imaging_ratio_scales_the_image() {
+    let scene = |camera: &str, film: &str| {
+        format!(
+            r#"Camera "perspective" {camera}
+Film "rgb" "integer xresolution" 8 "integer yresolution" 8 {film}
+Sampler "independent" "integer pixelsamples" 4
+WorldBegin
+LightSource "infinite" "rgb L" [0.5 0.5 0.5]
+Translate 0 0 3
+{TRIANGLE}"#
+        )
+    };
+    let (plain, warnings) = load("imaging-plain", &scene("", ""));
+    assert_eq!(plain.film.imaging_ratio, 1.0);
+    assert!(!warnings.iter().any(|w| w.contains("sensor")), "{warnings:?}");
+    let (bright, warnings) =
+        load("imaging-bright", &scene(r#""float shutteropen" 0.25 "float shutterclose" 0.75"#, r#""float iso" 400"#));
+    assert_eq!(bright.film.imaging_ratio, 2.0);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let render = |d: lightpath::scene::SceneDesc| {
+        let scene = lightpath::scene::Scene::new(d).unwrap();
+        let cancel = std::sync::atomic::AtomicBool::new(false);
+        lightpath::render::render(&scene, &|| {}, &cancel).unwrap().0.develop()
+    };
+    let (a, b) = (render(plain), render(bright));
+    assert!(a.data.iter().any(|p| p[0] > 0.0));
+    assert!(a.data.iter().zip(&b.data).all(|(a, b)| a.map(|v| 2.0 * v) == *b), "the image doubles");
+    let (_, warnings) =
+        load("imaging-sensor", &scene("", r#""string sensor" "canon_eos_100d" "float whitebalance" 5000"#));
+    assert!(warnings.iter().any(|w| w.contains("sensor") && w.contains("canon_eos_100d")), "{warnings:?}");
+    let e = fail("imaging-shut", &scene(r#""float shutteropen" 1"#, ""));
+    assert!(e.to_string().contains("scene.pbrt:1:8") && e.to_string().contains("shutter"), "{e}");
+    let e = fail("imaging-iso", &scene("", r#""float iso" 0"#));
+    assert!(e.to_string().contains("scene.pbrt:2:1") && e.to_string().contains("iso"), "{e}");
+}
+
 #[test]
 fn attributes_transforms_materials_and_lights() {
     let text = format!(

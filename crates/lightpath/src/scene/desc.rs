@@ -224,6 +224,9 @@ pub struct FilmDesc {
     pub height: u32,
     /// Pixel filter.
     pub filter: FilterDesc,
+    /// The factor the sensor applies to the radiance it records: pbrt-v4's imaging ratio,
+    /// exposure time × ISO / 100 (1 in pbrt's defaults and for every other format).
+    pub imaging_ratio: f32,
 }
 
 /// Which estimators the path integrator combines (the last two exist for tests).

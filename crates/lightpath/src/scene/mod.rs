@@ -639,6 +639,12 @@ impl Scene {
                 message: format!("size {}×{} must be between 1 and 32768 per side", film.width, film.height),
             });
         }
+        if !(film.imaging_ratio > 0.0 && film.imaging_ratio.is_finite()) {
+            return Err(SceneError::InvalidParameter {
+                what: "film".into(),
+                message: format!("imaging ratio {} must be positive and finite", film.imaging_ratio),
+            });
+        }
         let camera = Camera::new(&desc.camera, film.width, film.height)
             .map_err(|message| SceneError::InvalidParameter { what: "camera".into(), message })?;
         let filter = Filter::new(film.filter, UVec2::new(film.width, film.height))
