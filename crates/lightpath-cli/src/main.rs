@@ -98,6 +98,13 @@ fn apply_overrides(desc: &mut SceneDesc, args: &RenderArgs) -> Result<()> {
             SamplerArg::Zsobol => SamplerKind::ZSobol,
         };
     }
+    if args.width.is_some() || args.height.is_some() {
+        if let Some(c) = desc.film.crop.take() {
+            // The new size is the whole film's.
+            eprintln!("warning: --width/--height set the whole image; the scene's crop window is not rendered");
+            (desc.film.width, desc.film.height) = (c.full_width, c.full_height);
+        }
+    }
     if let Some(w) = args.width {
         desc.film.width = w;
     }

@@ -12,9 +12,20 @@ use lightpath::scene::{FilterDesc, FilterProfile};
 
 const WIDTH: u32 = 24;
 
+/// A crop window of the film's columns: its first column and its width.
+type Crop = Option<(u32, u32)>;
+
 /// The scene: a 24×4 image, fov 45° along x at an emitter plane 5 units away whose radiance
 /// is 1 left of film coordinate `edge` (pixels) and 0 right of it (nothing behind).
 fn scene(edge: f64, filter: FilterDesc) -> lightpath::scene::SceneDesc {
+    scene_in(edge, filter, None)
+}
+
+/// [`scene`] with the film's crop window `crop`.
+fn scene_in(edge: f64, filter: FilterDesc, crop: Crop) -> lightpath::scene::SceneDesc {
+    let crop = crop.map_or(String::new(), |(x, w)| {
+        format!(r#"<integer name="crop_offset_x" value="{x}"/><integer name="crop_width" value="{w}"/>"#)
+    });
     let half = 5.0 * 22.5f64.to_radians().tan();
     let x_edge = -half + edge * 2.0 * half / WIDTH as f64;
     // The rectangle spans x ∈ [x_edge − 40, x_edge], all of the image's height.
@@ -24,7 +35,7 @@ fn scene(edge: f64, filter: FilterDesc) -> lightpath::scene::SceneDesc {
         <sensor type="perspective"><float name="fov" value="45"/><string name="fov_axis" value="x"/>
             <transform name="to_world"><lookat origin="0, 0, 0" target="0, 0, -1" up="0, 1, 0"/></transform>
             <sampler type="independent"><integer name="sample_count" value="2048"/></sampler>
-            <film type="hdrfilm"><integer name="width" value="{WIDTH}"/><integer name="height" value="4"/></film>
+            <film type="hdrfilm"><integer name="width" value="{WIDTH}"/><integer name="height" value="4"/>{crop}</film>
         </sensor>
         <shape type="rectangle">
             <transform name="to_world"><scale x="20" y="20"/><translate x="{}" z="-5"/></transform>
@@ -42,11 +53,19 @@ fn scene(edge: f64, filter: FilterDesc) -> lightpath::scene::SceneDesc {
 /// profile (whose values `film::filter` tests against the definitions), and the share of |f|
 /// there, the chance that one sample sees the emitter.
 fn expected(f: FilterProfile, clip: bool, edge: f64) -> Vec<(f64, f64)> {
+    expected_in(f, clip, edge, None)
+}
+
+/// [`expected`] for the image's columns in the crop window `crop`, at whose edges a clipped
+/// filter is clipped.
+fn expected_in(f: FilterProfile, clip: bool, edge: f64, crop: Crop) -> Vec<(f64, f64)> {
     let r = f.radius() as f64;
-    (0..WIDTH)
+    let (first, width) = crop.unwrap_or((0, WIDTH));
+    let (lo, hi) = (first as f64, (first + width) as f64);
+    (first..first + width)
         .map(|i| {
             let c = i as f64 + 0.5;
-            let (a, b) = if clip { ((c - r).max(0.0), (c + r).min(WIDTH as f64)) } else { (c - r, c + r) };
+            let (a, b) = if clip { ((c - r).max(lo), (c + r).min(hi)) } else { (c - r, c + r) };
             let n = 200_000;
             let h = (b - a) / n as f64;
             let (mut lit, mut all, mut lit_abs, mut all_abs) = (0.0, 0.0, 0.0, 0.0);
@@ -70,11 +89,17 @@ fn expected(f: FilterProfile, clip: bool, edge: f64) -> Vec<(f64, f64)> {
 /// with: it passes only if its value is the expected one, or if missing the emitter with
 /// every sample was not unlikely (probability over 10⁻⁴: a lit share in the filter's tail).
 fn check(f: FilterProfile, clip: bool, edge: f64) {
-    let (film, _) = render_desc(scene(edge, FilterDesc::Separable { x: f, y: f, clip_to_image: clip }));
-    let want = expected(f, clip, edge);
+    check_in(f, clip, edge, None)
+}
+
+/// [`check`] of the image of the crop window `crop`.
+fn check_in(f: FilterProfile, clip: bool, edge: f64, crop: Crop) {
+    let (film, _) = render_desc(scene_in(edge, FilterDesc::Separable { x: f, y: f, clip_to_image: clip }, crop));
+    let want = expected_in(f, clip, edge, crop);
+    assert_eq!(film.width as usize, want.len(), "the image is the window's width");
     let alpha = sidak(0.01, 3 * film.pixels.len());
     for (i, p) in film.pixels.iter().enumerate() {
-        let (e, share) = want[i % WIDTH as usize];
+        let (e, share) = want[i % want.len()];
         let (m, v, n) = (p.mean(), p.variance(), p.count as f64);
         for c in 0..3 {
             if v[c] == 0.0 {
@@ -119,6 +144,23 @@ fn the_border_clips_mitsuba_filters_only() {
         check(f, false, -0.3);
         assert!(expected(f, false, -0.3)[0].0.abs() > 1e-3 && expected(f, true, -0.3)[0].0 == 0.0, "{f:?}");
     }
+}
+
+/// A crop window is the film's pixels in it, the filter clipped at the window's edges: an
+/// edge inside it lands where it lies on the whole film, and one just left of it never
+/// reaches its first column (Mitsuba 3.9.1, rendering this scene with a tent filter and the
+/// window from column 7, 10 wide: 0, 0, … for the edge at 6.8, where the whole film has 0.049
+/// in column 7; 1, 1, 1, 0.978, 0.321, 0, … for the edge at 11.3).
+#[test]
+fn crop_windows_are_the_film_clipped_at_their_edges() {
+    let f = FilterProfile::Tent { radius: 1.0 };
+    for edge in [11.3, 6.8] {
+        check_in(f, true, edge, Some((7, 10)));
+    }
+    assert!(expected_in(f, true, 6.8, Some((7, 10)))[0].0 == 0.0 && expected(f, true, 6.8)[7].0 > 0.04);
+    // Column 10's tent (centre 10.5) is dark beyond 11.3: a corner of area (1 − 0.8)²/2.
+    let dark = (1.0f64 - 0.8).powi(2) / 2.0;
+    assert!((expected_in(f, true, 11.3, Some((7, 10)))[3].0 - (1.0 - dark)).abs() < 1e-4);
 }
 
 /// Mitsuba's default filter is the clipped Gaussian: a scene that names none renders with it.

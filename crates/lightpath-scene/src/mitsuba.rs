@@ -19,9 +19,9 @@ use lightpath::geometry::TriangleMesh;
 use lightpath::light::SpotFalloff;
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc, LightDesc,
-    LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
-    ShapeGroupDesc, Strategy,
+    BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc,
+    LightDesc, LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc,
+    ShapeDesc, ShapeGroupDesc, Strategy,
 };
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
@@ -2007,23 +2007,25 @@ impl Loader {
         if width == 0 || height == 0 {
             return Err(LoadError::invalid(&e.loc, format!("film size must be positive, found {width}×{height}")));
         }
-        // Crop windows would render a sub-image: only the trivial full-frame window is accepted.
+        // A crop window renders the part of the film it covers, as Mitsuba does.
         let (cx, cy) = (p.props.uint("crop_offset_x", 0)?, p.props.uint("crop_offset_y", 0)?);
         let (cw, ch) = (p.props.uint("crop_width", width)?, p.props.uint("crop_height", height)?);
-        if cx != 0 || cy != 0 || cw != width || ch != height {
-            return Err(LoadError::unsupported(
-                &loc_of(if cx != 0 {
-                    "crop_offset_x"
-                } else if cy != 0 {
-                    "crop_offset_y"
-                } else if cw != width {
-                    "crop_width"
-                } else {
-                    "crop_height"
-                }),
-                "crop windows are not supported (only the full image)",
-            ));
+        for (name, offset, size, full) in [("crop_width", cx, cw, width), ("crop_height", cy, ch, height)] {
+            if size == 0 || offset as u64 + size as u64 > full as u64 {
+                return Err(LoadError::invalid(
+                    &loc_of(name),
+                    format!(
+                        "crop window of {cw}×{ch} pixels from ({cx}, {cy}) does not fit in the {width}×{height} film"
+                    ),
+                ));
+            }
         }
+        let crop = (cx != 0 || cy != 0 || cw != width || ch != height).then_some(CropWindow {
+            full_width: width,
+            full_height: height,
+            x: cx,
+            y: cy,
+        });
         // Mitsuba then also samples the band of one filter radius around the image, so border
         // pixels get the whole filter, as in pbrt.
         let sample_border = p.props.bool_or("sample_border", false)?;
@@ -2058,7 +2060,7 @@ impl Loader {
             FilterDesc::Separable { x, y, .. } => FilterDesc::Separable { x, y, clip_to_image: !sample_border },
             FilterDesc::Box => FilterDesc::Box,
         };
-        Ok(FilmDesc { width, height, filter, imaging_ratio: 1.0 })
+        Ok(FilmDesc { width: cw, height: ch, filter, imaging_ratio: 1.0, crop })
     }
 
     /// Mitsuba's samplers. `independent`; `stratified`, its sample count rounded up to a
@@ -2156,7 +2158,13 @@ impl Loader {
         }
         let film = match film {
             Some(f) => f,
-            None => FilmDesc { width: 768, height: 576, filter: FilterDesc::MITSUBA_DEFAULT, imaging_ratio: 1.0 },
+            None => FilmDesc {
+                width: 768,
+                height: 576,
+                filter: FilterDesc::MITSUBA_DEFAULT,
+                imaging_ratio: 1.0,
+                crop: None,
+            },
         };
         let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });
         let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());

@@ -882,6 +882,7 @@ impl Loader {
                 filter: self.filter.unwrap_or(PBRT_DEFAULT_FILTER),
                 // pbrt-v4's imaging ratio (`PixelSensor::Create`).
                 imaging_ratio: self.exposure_time.unwrap_or(1.0) * self.iso.unwrap_or(100.0) / 100.0,
+                crop: None,
             },
             integrator,
             // pbrt-v4's default sampler.

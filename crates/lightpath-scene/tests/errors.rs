@@ -127,8 +127,8 @@ fn semantic_errors() {
     assert_eq!(e.kind, ErrorKind::Unsupported);
     let e = err("<scene version=\"3.0.0\"><integrator type=\"path\"><integer name=\"max_depth\" value=\"-2\"/></integrator><sensor type=\"perspective\"/></scene>");
     assert!(e.to_string().contains("max_depth"), "{e}");
-    let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"crop_width\" value=\"10\"/></film></sensor></scene>");
-    assert_eq!(e.kind, ErrorKind::Unsupported);
+    let e = err("<scene version=\"3.0.0\"><sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"crop_width\" value=\"1000\"/></film></sensor></scene>");
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("does not fit"), "{e}");
     let e = err("<scene version=\"3.0.0\"><shape type=\"rectangle\"/></scene>");
     assert!(e.to_string().contains("no <sensor>"), "{e}");
     let e = err("<scene version=\"3.0.0\"><sensor type=\"thinlens\"/></scene>");

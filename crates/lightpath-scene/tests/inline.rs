@@ -4,7 +4,7 @@ mod common;
 use common::*;
 use glam::{Mat4, Vec3, Vec4};
 use lightpath::color::Rgb;
-use lightpath::scene::{BsdfDesc, FilterDesc, FilterProfile, FovAxis, LightDesc, LightSampler, SceneDesc};
+use lightpath::scene::{BsdfDesc, CropWindow, FilterDesc, FilterProfile, FovAxis, LightDesc, LightSampler, SceneDesc};
 use lightpath::texture::Texture;
 use lightpath_scene::mesh::primitives;
 use lightpath_scene::{load_mitsuba, load_mitsuba_str, ErrorKind};
@@ -938,6 +938,31 @@ fn reconstruction_filters() {
     ] {
         let e = load(bad).unwrap_err().to_string();
         assert!(e.contains(":1:"), "{bad}: {e}");
+    }
+}
+
+/// A crop window is the image's size and where it lies on the film; the whole film is no
+/// window; one that does not fit is an error naming its line.
+#[test]
+fn crop_windows() {
+    let load = |film: &str| {
+        let xml = format!(
+            r#"<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="32"/>
+{film}</film></sensor></scene>"#
+        );
+        load_mitsuba_str(&xml, Path::new("."), &[]).map(|s| s.desc.film)
+    };
+    let f = load(r#"<integer name="crop_offset_x" value="10"/><integer name="crop_offset_y" value="4"/><integer name="crop_width" value="20"/><integer name="crop_height" value="8"/>"#).unwrap();
+    assert_eq!((f.width, f.height), (20, 8));
+    assert_eq!(f.crop, Some(CropWindow { full_width: 64, full_height: 32, x: 10, y: 4 }));
+    let f = load(r#"<integer name="crop_width" value="64"/>"#).unwrap();
+    assert_eq!((f.width, f.height, f.crop), (64, 32, None));
+    for bad in [
+        r#"<integer name="crop_offset_x" value="50"/><integer name="crop_width" value="20"/>"#,
+        r#"<integer name="crop_height" value="0"/>"#,
+    ] {
+        let e = load(bad).unwrap_err().to_string();
+        assert!(e.contains(":2:") && e.contains("does not fit"), "{bad}: {e}");
     }
 }
 

@@ -552,7 +552,7 @@ impl Loader<'_> {
                     aperture_radius: 0.0,
                     focus_distance: 1.0,
                 };
-                (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0 })
+                (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
             }
             gltf::camera::Projection::Orthographic(o) => {
                 let (xmag, ymag) = (o.xmag().abs(), o.ymag().abs());
@@ -568,7 +568,7 @@ impl Loader<'_> {
                     aperture_radius: 0.0,
                     focus_distance: 1.0,
                 };
-                (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0 })
+                (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
             }
         })
     }
@@ -609,5 +609,5 @@ pub(crate) fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
         aperture_radius: 0.0,
         focus_distance: distance,
     };
-    (camera, FilmDesc { width: 768, height: 576, filter: FilterDesc::Box, imaging_ratio: 1.0 })
+    (camera, FilmDesc { width: 768, height: 576, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
 }

@@ -23,7 +23,10 @@ pub struct Camera {
     to_world: Mat4,
     /// tan of the half field of view along x and y.
     tan_half: Vec2,
+    /// The whole film's size in pixels.
     resolution: Vec2,
+    /// Where the image starts on the film (a crop window), in pixels.
+    offset: Vec2,
     near_clip: f32,
     far_clip: f32,
     aperture_radius: f32,
@@ -84,11 +87,18 @@ impl Camera {
             to_world: desc.to_world,
             tan_half,
             resolution: Vec2::new(w, h),
+            offset: Vec2::ZERO,
             near_clip: desc.near_clip,
             far_clip: desc.far_clip,
             aperture_radius: desc.aperture_radius,
             focus_distance: desc.focus_distance,
         }
+    }
+
+    /// The camera for an image that starts at pixel `offset` of its film (a crop window):
+    /// `generate_ray` takes the image's film coordinates.
+    pub fn with_offset(self, offset: Vec2) -> Camera {
+        Camera { offset, ..self }
     }
 
     /// True when `generate_ray` reads the lens position (a thin lens of non-zero aperture).
@@ -99,7 +109,7 @@ impl Camera {
     /// The world-space ray through `s` (unit direction, starting on the near plane) and the
     /// ray distance to the far plane.
     pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
-        let ndc = s.p_film / self.resolution;
+        let ndc = (s.p_film + self.offset) / self.resolution;
         if self.projection == Projection::Orthographic {
             // `tan_half` holds the half extents of the view square in camera space.
             let o =

@@ -80,7 +80,7 @@ pub fn cornell_box() -> SceneDesc {
             aperture_radius: 0.0,
             focus_distance: 1.0,
         },
-        film: FilmDesc { width: 128, height: 128, filter: FilterDesc::Box, imaging_ratio: 1.0 },
+        film: FilmDesc { width: 128, height: 128, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None },
         integrator: IntegratorDesc { max_depth: Some(16), rr_depth: 5, ..Default::default() },
         sampler: SamplerDesc::default(),
         shapes: vec![

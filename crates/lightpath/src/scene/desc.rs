@@ -227,6 +227,25 @@ pub struct FilmDesc {
     /// The factor the sensor applies to the radiance it records: pbrt-v4's imaging ratio,
     /// exposure time × ISO / 100 (1 in pbrt's defaults and for every other format).
     pub imaging_ratio: f32,
+    /// Where the image lies in a larger film (Mitsuba's crop window); `None`: the image is
+    /// the whole film.
+    pub crop: Option<CropWindow>,
+}
+
+/// A window of a larger film (Mitsuba's `crop_offset_x`/`_y`, `crop_width`/`_height`): the
+/// camera projects onto the whole film of `full_width × full_height` pixels, and the image is
+/// the film's `width × height` pixels from (`x`, `y`). Pixel filters are clipped at the
+/// window's edges, as Mitsuba's film clips them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CropWindow {
+    /// Width of the whole film in pixels.
+    pub full_width: u32,
+    /// Height of the whole film in pixels.
+    pub full_height: u32,
+    /// Column of the window's first pixel.
+    pub x: u32,
+    /// Row of the window's first pixel.
+    pub y: u32,
 }
 
 /// Which estimators the path integrator combines (the last two exist for tests).

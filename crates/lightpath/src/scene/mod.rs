@@ -645,8 +645,26 @@ impl Scene {
                 message: format!("imaging ratio {} must be positive and finite", film.imaging_ratio),
             });
         }
-        let camera = Camera::new(&desc.camera, film.width, film.height)
-            .map_err(|message| SceneError::InvalidParameter { what: "camera".into(), message })?;
+        let (full, offset) = match film.crop {
+            None => (UVec2::new(film.width, film.height), UVec2::ZERO),
+            Some(c) => {
+                let (full, offset) = (UVec2::new(c.full_width, c.full_height), UVec2::new(c.x, c.y));
+                let end = offset.as_u64vec2() + UVec2::new(film.width, film.height).as_u64vec2();
+                if end.x > full.x as u64 || end.y > full.y as u64 {
+                    return Err(SceneError::InvalidParameter {
+                        what: "film crop window".into(),
+                        message: format!(
+                            "{}×{} pixels from ({}, {}) do not fit in the {}×{} film",
+                            film.width, film.height, c.x, c.y, full.x, full.y
+                        ),
+                    });
+                }
+                (full, offset)
+            }
+        };
+        let camera = Camera::new(&desc.camera, full.x, full.y)
+            .map_err(|message| SceneError::InvalidParameter { what: "camera".into(), message })?
+            .with_offset(offset.as_vec2());
         let filter = Filter::new(film.filter, UVec2::new(film.width, film.height))
             .map_err(|message| SceneError::InvalidParameter { what: "pixel filter".into(), message })?;
         if !(1..=crate::sampler::MAX_SPP).contains(&desc.sampler.spp) {
