@@ -915,6 +915,7 @@ impl Loader {
                             ext_ior,
                             specular_reflectance,
                             specular_transmittance,
+                            masking: Masking::Separable,
                         }))
                     }
                 }

@@ -173,6 +173,7 @@ fn reflectance_and_index_spectra() {
     let BsdfDesc::RoughDielectric(g) = b else { panic!("{b:?}") };
     assert!((g.int_ior - 1.33).abs() < 1e-6 && w.is_empty(), "{w:?}");
     assert_eq!(g.alpha_u, Texture::value(0.1), "remaproughness: α = √0.01");
+    assert_eq!(g.masking, Masking::HeightCorrelated, "pbrt's masking");
 }
 
 #[test]

@@ -9,7 +9,8 @@
 //!   `conductor`, or `roughconductor` (GGX with pbrt's height-correlated masking).
 //! - `dielectric`: `eta` (a float, or a spectrum at 550 nm with a warning that dispersion is
 //!   ignored; 1.5), roughness as below → `dielectric` or `roughdielectric` (GGX); η = 1 is an
-//!   index-matched, smooth interface whatever the roughness, as in pbrt.
+//!   index-matched, smooth interface whatever the roughness, as in pbrt; the rough one has
+//!   pbrt's height-correlated masking.
 //! - `thindielectric`: `eta` as for `dielectric` → `thindielectric`.
 //! - `coateddiffuse` (`reflectance` 0.5, roughness as below, `thickness` 0.01, `eta` 1.5,
 //!   `albedo` 0, `g` 0, `maxdepth` 10, `nsamples` 1) → lightpath's port of pbrt's stochastic
@@ -101,6 +102,7 @@ impl Loader {
                         ext_ior: 1.0,
                         specular_reflectance: Texture::value(1.0),
                         specular_transmittance: Texture::value(1.0),
+                        masking: Masking::HeightCorrelated,
                     })
                 }
             }

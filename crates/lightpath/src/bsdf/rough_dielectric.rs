@@ -1,6 +1,7 @@
 //! A rough dielectric interface (Mitsuba's `roughdielectric`): the microfacet model of
 //! Walter, Marschner, Li and Torrance 2007, "Microfacet Models for Refraction through Rough
-//! Surfaces" (EGSR), with GGX or Beckmann normals and separable Smith masking.
+//! Surfaces" (EGSR), with GGX or Beckmann normals and Smith masking (Mitsuba's separable form, or
+//! pbrt-v4's height-correlated one for pbrt's `dielectric`).
 //!
 //! With η_o the index on the side of `wo`, η_i the index on the side of `wi`, and the
 //! generalised half vector `m ∝ ±(η_o wo + η_i wi)` turned into the upper hemisphere
@@ -25,7 +26,7 @@
 
 use super::dielectric::{DEFAULT_EXT_IOR, DEFAULT_INT_IOR};
 use super::fresnel::fresnel_dielectric;
-use super::microfacet::{Microfacet, MicrofacetKind};
+use super::microfacet::{Masking, Microfacet, MicrofacetKind};
 use super::{BsdfFlags, BsdfSample, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
@@ -48,6 +49,9 @@ pub struct RoughDielectricDesc {
     pub specular_reflectance: Texture,
     /// Tint of the refracted light (physically 1).
     pub specular_transmittance: Texture,
+    /// The masking–shadowing term: Mitsuba's separable one, or pbrt-v4's height-correlated one
+    /// for pbrt scenes.
+    pub masking: Masking,
 }
 
 impl Default for RoughDielectricDesc {
@@ -61,6 +65,7 @@ impl Default for RoughDielectricDesc {
             ext_ior: DEFAULT_EXT_IOR,
             specular_reflectance: Texture::value(1.0),
             specular_transmittance: Texture::value(1.0),
+            masking: Masking::Separable,
         }
     }
 }
@@ -74,6 +79,7 @@ impl RoughDielectricDesc {
             self.specular_reflectance.eval(ctx),
             self.specular_transmittance.eval(ctx),
         )
+        .with_masking(self.masking)
     }
 }
 
@@ -84,6 +90,7 @@ pub struct RoughDielectric {
     eta: f32,
     reflectance: Rgb,
     transmittance: Rgb,
+    masking: Masking,
 }
 
 /// The configuration of a pair of directions: which lobe, the (upper-hemisphere) microfacet
@@ -99,7 +106,12 @@ impl RoughDielectric {
     /// An interface with microfacet distribution `distr`, relative index `eta` =
     /// η_inside/η_outside and reflection and transmission tints.
     pub fn new(distr: Microfacet, eta: f32, reflectance: Rgb, transmittance: Rgb) -> RoughDielectric {
-        RoughDielectric { distr, eta, reflectance, transmittance }
+        RoughDielectric { distr, eta, reflectance, transmittance, masking: Masking::Separable }
+    }
+
+    /// The same interface with the masking term `masking`.
+    pub fn with_masking(self, masking: Masking) -> RoughDielectric {
+        RoughDielectric { masking, ..self }
     }
 
     /// The generalised half vector of (wo, wi), or `None` where no microfacet can connect
@@ -152,7 +164,7 @@ impl RoughDielectric {
         }
         let (cos_om, cos_im) = (wo.dot(m), wi.dot(m));
         let f = fresnel_dielectric(cos_om, self.eta).0;
-        let g = self.distr.g(wo, wi, m);
+        let g = self.distr.masking(self.masking, wo, wi, m);
         let cos_o_cos_i = (wo.z * wi.z).abs();
         if reflect {
             self.reflectance * (f * d * g / (4.0 * cos_o_cos_i))
@@ -431,6 +443,49 @@ mod tests {
             let expect = (1.0 - fr) as f64 * (eta_ti * eta_ti) as f64;
             assert!((r2 - fr as f64).abs() < 0.01 * fr as f64 + 2e-3, "R {r2} vs {fr}");
             assert!((t2 - expect).abs() < 0.01 * expect, "T(radiance) {t2} vs {expect}");
+        }
+    }
+
+    /// pbrt's height-correlated masking changes f by exactly G_corr/G_sep =
+    /// (1 + Λ(wo))(1 + Λ(wi)) / (1 + Λ(wo) + Λ(wi)) in both lobes (sampling and pdf are the
+    /// same; the factor is symmetric, so `reciprocity` covers this form too), and keeps the
+    /// albedo at most 1 in importance mode.
+    #[test]
+    fn height_correlated_masking() {
+        let mut rng = Pcg32::new(37, 3);
+        let mut checked = [0; 2];
+        for (kind, ax, ay, eta, _) in chi2_cases() {
+            let sep = glass(kind, ax, ay, eta);
+            let corr = glass(kind, ax, ay, eta).with_masking(Masking::HeightCorrelated);
+            let d = Microfacet::new(kind, ax, ay);
+            for _ in 0..2000 {
+                let wo = crate::sampling::sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                let wi = crate::sampling::sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                let (a, c) = (sep.eval(wo, wi, R).r, corr.eval(wo, wi, R).r);
+                assert_eq!(sep.pdf(wo, wi, R), corr.pdf(wo, wi, R));
+                if a < 1e-20 {
+                    // Zero, or too small for f32 to hold the ratio (subnormal).
+                    assert!(c < 1e-18, "{c} where separable gives {a}");
+                    continue;
+                }
+                let (lo, li) = (d.lambda(wo), d.lambda(wi));
+                let ratio = (1.0 + lo) * (1.0 + li) / (1.0 + lo + li);
+                assert!((c / a - ratio).abs() <= 1e-4 * ratio, "{kind:?} {ax} {ay} {eta}: {} vs {ratio}", c / a);
+                checked[(wo.z * wi.z < 0.0) as usize] += 1;
+            }
+        }
+        assert!(checked[0] > 1000 && checked[1] > 1000, "{checked:?}");
+        let n = 50_000;
+        for (kind, ax, ay, eta, wo) in chi2_cases() {
+            let b = glass(kind, ax, ay, eta).with_masking(Masking::HeightCorrelated);
+            let mut sum = 0f64;
+            for _ in 0..n {
+                let (uc, u) = (rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()));
+                if let Some(s) = b.sample(wo, uc, u, I) {
+                    sum += (s.f.r * s.wi.z.abs() / s.pdf) as f64;
+                }
+            }
+            assert!(sum / (n as f64) <= 1.01, "albedo {} for {kind:?} {ax} {ay} {eta} {wo}", sum / n as f64);
         }
     }
 
