@@ -46,6 +46,32 @@ impl Buffers {
         ));
         self.accessors.len() - 1
     }
+    /// An accessor of `count` integer `ty` elements of glTF component type `component`
+    /// (5120 byte, 5121 unsigned byte, 5122 short, 5123 unsigned short), each element padded
+    /// to `stride` bytes in `bytes` (little-endian), as KHR_mesh_quantization writes them.
+    #[allow(clippy::too_many_arguments)]
+    fn quantized(
+        &mut self,
+        bytes: &[u8],
+        component: u32,
+        normalized: bool,
+        ty: &str,
+        count: usize,
+        stride: usize,
+    ) -> usize {
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(bytes);
+        self.bin.resize(self.bin.len().next_multiple_of(4), 0);
+        self.views.push(format!(
+            r#"{{"buffer": 0, "byteOffset": {offset}, "byteLength": {}, "byteStride": {stride}}}"#,
+            bytes.len()
+        ));
+        let view = self.views.len() - 1;
+        self.accessors.push(format!(
+            r#"{{"bufferView": {view}, "componentType": {component}, "normalized": {normalized}, "count": {count}, "type": "{ty}"}}"#
+        ));
+        self.accessors.len() - 1
+    }
     /// An accessor of 16-bit indices; its index.
     fn indices(&mut self, values: &[u16]) -> usize {
         let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
@@ -512,6 +538,71 @@ fn anisotropy_turns_the_specular_lobe() {
     let e = load_scene(&path, &[]).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Invalid, "{e}");
     assert!(e.to_string().contains("KHR_materials_anisotropy anisotropyRotation is not a number"), "{e}");
+}
+
+/// KHR_mesh_quantization: the unit square with positions as unsigned shorts (0 or 1000, the
+/// node scaling them by 10⁻³), normals and tangents as normalised bytes, uvs as normalised
+/// unsigned shorts, loads as its float twin does; 32-bit integer positions or uvs (which
+/// the `gltf` crate's checks let through) are errors naming the primitive.
+#[test]
+fn quantized_attributes_load_as_their_float_twins() {
+    let mut b = Buffers::default();
+    let [p, n, uv, idx] = square(&mut b, false);
+    let tangent = b.floats(&[1.0, 0.0, 0.0, -1.0].repeat(4), "VEC4");
+    let le16 = |v: &[u16], pad: usize| -> Vec<u8> {
+        v.chunks(pad)
+            .flat_map(|c| {
+                let mut e: Vec<u8> = c.iter().flat_map(|x| x.to_le_bytes()).collect();
+                e.resize(8, 0);
+                e
+            })
+            .collect()
+    };
+    let qp = b.quantized(&le16(&[0, 0, 0, 1000, 0, 0, 1000, 1000, 0, 0, 1000, 0], 3), 5123, false, "VEC3", 4, 8);
+    // Positions carry their bounds (the spec requires them).
+    let with_bounds = |a: &str, max: f32| a.replace('}', &format!(r#", "min": [0, 0, 0], "max": [{max}, {max}, 0]}}"#));
+    b.accessors[qp] = with_bounds(&b.accessors[qp], 1000.0);
+    let qn = b.quantized(&[0u8, 0, 127, 0].repeat(4), 5120, true, "VEC3", 4, 4);
+    let qt = b.quantized(&[127u8, 0, 0, 129].repeat(4), 5120, true, "VEC4", 4, 4);
+    let quv: Vec<u8> = [0u16, 65535, 65535, 65535, 65535, 0, 0, 0].iter().flat_map(|x| x.to_le_bytes()).collect();
+    let quv = b.quantized(&quv, 5123, true, "VEC2", 4, 4);
+    let members = |q: [usize; 4], scale: f32| {
+        format!(
+            r#""scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0, "scale": [{scale}, {scale}, {scale}]}}],
+            "extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"],
+            "meshes": [{{"primitives": [{{"attributes": {{"POSITION": {}, "NORMAL": {}, "TEXCOORD_0": {}, "TANGENT": {}}}, "indices": {idx}}}]}}]"#,
+            q[0], q[1], q[2], q[3]
+        )
+    };
+    let float = load("unquantized", &members([p, n, uv, tangent], 1.0), &b, &[]);
+    let quantized = load("quantized", &members([qp, qn, quv, qt], 0.001), &b, &[]);
+    assert!(!quantized.warnings.iter().any(|w| w.contains("quantization")), "{:?}", quantized.warnings);
+    let (a, q) = (&float.desc.shapes[0].mesh, &quantized.desc.shapes[0].mesh);
+    let close = |x: &[f32], y: &[f32]| x.iter().zip(y).all(|(x, y)| (x - y).abs() < 1e-5);
+    for (x, y) in a.positions.iter().zip(&q.positions) {
+        assert!(close(&x.to_array(), &y.to_array()), "{x} vs {y}");
+    }
+    for (x, y) in a.normals.as_ref().unwrap().iter().zip(q.normals.as_ref().unwrap()) {
+        assert!(close(&x.to_array(), &y.to_array()), "{x} vs {y}");
+    }
+    for (x, y) in a.uvs.as_ref().unwrap().iter().zip(q.uvs.as_ref().unwrap()) {
+        assert!(close(&x.to_array(), &y.to_array()), "{x} vs {y}");
+    }
+    for (x, y) in a.tangents.as_ref().unwrap().iter().zip(q.tangents.as_ref().unwrap()) {
+        assert!(close(&x.to_array(), &y.to_array()), "byte −127 is −1: {x} vs {y}");
+    }
+    let u32s = b.quantized(&[0u8; 48], 5125, false, "VEC3", 4, 12);
+    b.accessors[u32s] = with_bounds(&b.accessors[u32s], 0.0);
+    let uvs_u32 = b.quantized(&[0u8; 32], 5125, false, "VEC2", 4, 8);
+    for (tag, q, needle) in [
+        ("quantized-u32", [u32s, qn, quv, qt], "Positions: accessor"),
+        ("quantized-uv-u32", [qp, qn, uvs_u32, qt], "TexCoords(0): accessor"),
+    ] {
+        let e = load_err(tag, &members(q, 1.0), &b);
+        let text = e.to_string();
+        assert!(e.kind == ErrorKind::Invalid && text.contains(needle) && text.contains("unsigned 32-bit"), "{e}");
+        assert!(text.contains("primitive 0") && text.contains("scene.gltf"), "{e}");
+    }
 }
 
 /// Transmission without KHR_materials_volume, or with thickness 0, is thin-walled (a blend

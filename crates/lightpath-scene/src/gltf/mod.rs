@@ -12,6 +12,8 @@
 //!   bitangent). A normal-mapped primitive without tangents gets MikkTSpace tangents from
 //!   its normal texture's uv set (see `tangents`), as the spec asks, so mirrored texture
 //!   coordinates work; `COLOR_0` multiplies the base colour and its alpha the material's;
+//!   attributes may be stored as `KHR_mesh_quantization`'s 8- and 16-bit integers,
+//!   normalised or not (see `accessors`);
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
@@ -88,6 +90,7 @@
 //! A scene with no punctual light and no surface of constant emission (textured emission is
 //! decoration, such as glowing labels) is lit by a uniform white environment, with a warning.
 
+mod accessors;
 mod material;
 mod tangents;
 
@@ -118,6 +121,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_specular",
     "KHR_materials_transmission",
     "KHR_materials_volume",
+    "KHR_mesh_quantization",
     "KHR_texture_transform",
 ];
 
@@ -406,15 +410,29 @@ impl Loader<'_> {
         Ok(out)
     }
 
+    /// Vertex attribute `semantic` of `prim` as `N`-vectors of floats, dequantized
+    /// (`accessors`); `None` where the primitive has none.
+    fn attribute<const N: usize>(
+        &self,
+        prim: &gltf::Primitive,
+        semantic: gltf::Semantic,
+        name: &str,
+    ) -> Result<Option<Vec<[f32; N]>>> {
+        let Some(accessor) = prim.get(&semantic) else { return Ok(None) };
+        accessors::read::<N>(&accessor, self.buffers)
+            .map(Some)
+            .map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: {semantic:?}: {e}")))
+    }
+
     /// A primitive's triangles and vertex attributes in object space; `None` for primitives
     /// that are skipped (with a warning).
     fn primitive(&mut self, prim: &gltf::Primitive, name: &str) -> Result<Option<Primitive>> {
         let reader = prim.reader(|b| self.buffers.get(b.index()).map(|d| &d.0[..]));
-        let Some(positions) = reader.read_positions() else {
+        let Some(positions) = self.attribute::<3>(prim, gltf::Semantic::Positions, name)? else {
             self.warn(format!("{name} has no positions and is skipped"));
             return Ok(None);
         };
-        let positions: Vec<Vec3> = positions.map(Vec3::from).collect();
+        let positions: Vec<Vec3> = positions.into_iter().map(Vec3::from).collect();
         let n = positions.len() as u32;
         let indices: Vec<u32> = match reader.read_indices() {
             Some(i) => i.into_u32().collect(),
@@ -446,13 +464,18 @@ impl Loader<'_> {
         };
         // COLOR_0 (linear, RGB or RGBA, float or normalised integers) multiplies the base colour.
         let colors: Option<Vec<[f32; 4]>> = reader.read_colors(0).map(|c| c.into_rgba_f32().collect());
-        let uv_set = |set: u32| reader.read_tex_coords(set).map(|t| t.into_f32().map(Vec2::from).collect::<Vec<_>>());
+        let uv_set = |set: u32| -> Result<Option<Vec<Vec2>>> {
+            let uvs = self.attribute::<2>(prim, gltf::Semantic::TexCoords(set), name)?;
+            Ok(uvs.map(|t| t.into_iter().map(Vec2::from).collect()))
+        };
+        let normals = self.attribute::<3>(prim, gltf::Semantic::Normals, name)?;
+        let tangents = self.attribute::<4>(prim, gltf::Semantic::Tangents, name)?;
         let mesh = TriangleMesh {
             positions,
-            normals: reader.read_normals().map(|ns| ns.map(Vec3::from).collect()),
-            uvs: uv_set(0),
-            uvs1: uv_set(1),
-            tangents: reader.read_tangents().map(|ts| ts.map(Vec4::from).collect()),
+            normals: normals.map(|ns| ns.into_iter().map(Vec3::from).collect()),
+            uvs: uv_set(0)?,
+            uvs1: uv_set(1)?,
+            tangents: tangents.map(|ts| ts.into_iter().map(Vec4::from).collect()),
             vertex_colors: colors.as_ref().map(|cs| cs.iter().map(|&[r, g, b, _]| Rgb::new(r, g, b)).collect()),
             // Only where some vertex is not opaque: it multiplies the material's alpha.
             vertex_alphas: colors

@@ -1,0 +1,71 @@
+//! Vertex attributes as float vectors, whatever their component type: 32-bit floats, or the
+//! 8- and 16-bit integers that `KHR_mesh_quantization` allows (positions, normals, tangents
+//! and texture coordinates stored in fewer bytes, with the node transform or
+//! `KHR_texture_transform` undoing the scale). Normalised integers are decoded by the glTF
+//! specification's rules (§3.11): c/255 and c/65535 unsigned, max(c/127, −1) and
+//! max(c/32767, −1) signed; the others keep their integer values.
+
+use gltf::accessor::{DataType, Dimensions, Item, Iter};
+
+/// The elements of `accessor` (sparse ones included) as `N` floats each, or why they cannot
+/// be read: a dimension other than `N` components, an unsigned 32-bit type, or data beyond
+/// its buffer.
+pub(super) fn read<const N: usize>(
+    accessor: &gltf::Accessor,
+    buffers: &[gltf::buffer::Data],
+) -> Result<Vec<[f32; N]>, String> {
+    let dims = accessor.dimensions();
+    if dims.multiplicity() != N || !matches!(dims, Dimensions::Vec2 | Dimensions::Vec3 | Dimensions::Vec4) {
+        return Err(format!("accessor {} holds {dims:?} elements, not {N}-vectors", accessor.index()));
+    }
+    let normalized = accessor.normalized();
+    let mut out = Vec::with_capacity(accessor.count() * N);
+    match accessor.data_type() {
+        DataType::F32 => by_dims::<f32>(accessor, buffers, |v| v, &mut out),
+        DataType::I8 if normalized => by_dims::<i8>(accessor, buffers, |v| (v as f32 / 127.0).max(-1.0), &mut out),
+        DataType::U8 if normalized => by_dims::<u8>(accessor, buffers, |v| v as f32 / 255.0, &mut out),
+        DataType::I16 if normalized => by_dims::<i16>(accessor, buffers, |v| (v as f32 / 32767.0).max(-1.0), &mut out),
+        DataType::U16 if normalized => by_dims::<u16>(accessor, buffers, |v| v as f32 / 65535.0, &mut out),
+        DataType::I8 => by_dims::<i8>(accessor, buffers, |v| v as f32, &mut out),
+        DataType::U8 => by_dims::<u8>(accessor, buffers, |v| v as f32, &mut out),
+        DataType::I16 => by_dims::<i16>(accessor, buffers, |v| v as f32, &mut out),
+        DataType::U16 => by_dims::<u16>(accessor, buffers, |v| v as f32, &mut out),
+        DataType::U32 => {
+            return Err(format!(
+                "accessor {} has unsigned 32-bit components, which vertex attributes may not",
+                accessor.index()
+            ))
+        }
+    }
+    .ok_or_else(|| format!("accessor {}: its data lies beyond its buffer", accessor.index()))?;
+    Ok(out.chunks_exact(N).map(|c| c.try_into().expect("N components")).collect())
+}
+
+/// The components of every element, of type `T`, mapped to floats and appended to `out`.
+fn by_dims<T: Item + Copy>(
+    accessor: &gltf::Accessor,
+    buffers: &[gltf::buffer::Data],
+    to_f32: impl Fn(T) -> f32,
+    out: &mut Vec<f32>,
+) -> Option<()> {
+    match accessor.dimensions() {
+        Dimensions::Vec2 => decode::<[T; 2], T>(accessor, buffers, to_f32, out),
+        Dimensions::Vec3 => decode::<[T; 3], T>(accessor, buffers, to_f32, out),
+        _ => decode::<[T; 4], T>(accessor, buffers, to_f32, out),
+    }
+}
+
+/// The elements read as `A` (an array of `T`), component by component.
+fn decode<A, T>(
+    accessor: &gltf::Accessor,
+    buffers: &[gltf::buffer::Data],
+    to_f32: impl Fn(T) -> f32,
+    out: &mut Vec<f32>,
+) -> Option<()>
+where
+    A: Item + IntoIterator<Item = T>,
+{
+    let iter = Iter::<A>::new(accessor.clone(), |b: gltf::Buffer| buffers.get(b.index()).map(|d| &d.0[..]))?;
+    out.extend(iter.flat_map(|v| v.into_iter().map(&to_f32)));
+    Some(())
+}
