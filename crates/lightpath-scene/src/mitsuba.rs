@@ -377,11 +377,110 @@ pub fn parse_transform(e: &Elem) -> Result<DMat4> {
     Ok(m)
 }
 
+/// A `<spectrum type="…">` plugin, as Mitsuba 3's RGB variants read it: `uniform` (`value`)
+/// and `d65` (`scale`) are grey, `srgb` (`color`) is its colour; `regular` (`values` evenly
+/// from `wavelength_min` to `wavelength_max`), `irregular` (`wavelengths`, `values`) and
+/// `blackbody` (`temperature` in kelvin: Planck's law in W·m⁻²·sr⁻¹·nm⁻¹, as Mitsuba's
+/// plugin evaluates it) are sampled spectra, converted as inline lists are. Mitsuba's RGB
+/// variants refuse the last three; its spectral variants give what their conversion gives.
+fn spectrum_plugin(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf], what: &str) -> Result<Spectrum> {
+    e.check_attrs(&["type", "name"])?;
+    let ty = e.require("type")?.value.clone();
+    let mut props = std::collections::HashMap::new();
+    for c in &e.children {
+        let (name, value, loc) = parse_property(c, base_dirs, paths)?;
+        props.insert(name, (value, loc));
+    }
+    let mut take = |n: &str| props.remove(n);
+    let number = |v: Option<(Value, Location)>, n: &str, default: Option<f64>| -> Result<f64> {
+        match v {
+            Some((Value::Float(x), _)) => Ok(x),
+            Some((Value::Integer(x), _)) => Ok(x as f64),
+            Some((_, loc)) => Err(LoadError::invalid(&loc, format!("{what}: \"{n}\" must be a number"))),
+            None => default.ok_or_else(|| LoadError::invalid(&e.loc, format!("{what}: {ty} needs \"{n}\""))),
+        }
+    };
+    let list = |v: Option<(Value, Location)>, n: &str| -> Result<(Vec<f64>, Location)> {
+        match v {
+            Some((Value::String(text), loc)) => {
+                let values = crate::props::split_numbers(&text)
+                    .into_iter()
+                    .map(|t| parse_float(t, &loc, what))
+                    .collect::<Result<Vec<f64>>>()?;
+                Ok((values, loc))
+            }
+            Some((_, loc)) => Err(LoadError::invalid(&loc, format!("{what}: \"{n}\" must be a string of numbers"))),
+            None => Err(LoadError::invalid(&e.loc, format!("{what}: {ty} needs \"{n}\""))),
+        }
+    };
+    let spectrum = match ty.as_str() {
+        "uniform" => Spectrum::Rgb([number(take("value"), "value", Some(1.0))?; 3]),
+        "d65" => Spectrum::Rgb([number(take("scale"), "scale", Some(1.0))?; 3]),
+        "srgb" => match take("color") {
+            Some((Value::Rgb(c), _)) => Spectrum::Rgb(c),
+            Some((_, loc)) => return Err(LoadError::invalid(&loc, format!("{what}: \"color\" must be an <rgb>"))),
+            None => return Err(LoadError::invalid(&e.loc, format!("{what}: srgb needs \"color\""))),
+        },
+        "blackbody" => {
+            let t = number(take("temperature"), "temperature", None)?;
+            if !(t > 0.0 && t.is_finite()) {
+                return Err(LoadError::invalid(&e.loc, format!("{what}: temperature {t} K must be positive")));
+            }
+            // Mitsuba's plugin covers the visible range, 360–830 nm; per nm, not per metre.
+            let wavelengths: Vec<f64> = (360..=830).map(f64::from).collect();
+            let values = wavelengths.iter().map(|&w| crate::spectrum::blackbody(w, t) * 1e-9).collect();
+            Spectrum::sampled(wavelengths, values, &e.loc)?
+        }
+        "regular" => {
+            let (lo, hi) = (
+                number(take("wavelength_min"), "wavelength_min", None)?,
+                number(take("wavelength_max"), "wavelength_max", None)?,
+            );
+            let (values, loc) = list(take("values"), "values")?;
+            let n = values.len();
+            if n < 2 || !(lo < hi) {
+                return Err(LoadError::invalid(
+                    &loc,
+                    format!("{what}: regular needs two or more values over an increasing range"),
+                ));
+            }
+            let wavelengths = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
+            Spectrum::sampled(wavelengths, values, &loc)?
+        }
+        "irregular" => {
+            let (wavelengths, loc) = list(take("wavelengths"), "wavelengths")?;
+            let (values, _) = list(take("values"), "values")?;
+            if wavelengths.len() != values.len() {
+                return Err(LoadError::invalid(
+                    &loc,
+                    format!("{what}: {} wavelengths for {} values", wavelengths.len(), values.len()),
+                ));
+            }
+            Spectrum::sampled(wavelengths, values, &loc)?
+        }
+        other => {
+            return Err(LoadError::unsupported(
+                &e.loc,
+                format!(
+                    "{what}: spectrum type \"{other}\" (supported: uniform, d65, srgb, blackbody, regular, irregular)"
+                ),
+            ))
+        }
+    };
+    if let Some((n, (_, loc))) = props.into_iter().next() {
+        return Err(LoadError::invalid(&loc, format!("{what}: {ty} has no parameter \"{n}\"")));
+    }
+    Ok(spectrum)
+}
+
 fn parse_property(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf]) -> Result<(String, Value, Location)> {
     let name = e.require("name")?.value.clone();
     let value_attr = || e.require("value");
     let vloc = e.attr("value").map(|a| a.loc.clone()).unwrap_or_else(|| e.loc.clone());
     let what = format!("<{} name=\"{name}\">", e.tag);
+    if e.tag == "spectrum" && e.attr("type").is_some() {
+        return Ok((name, Value::Spectrum(spectrum_plugin(e, base_dirs, paths, &what)?), vloc));
+    }
     if e.tag != "transform" && !e.children.is_empty() {
         return Err(LoadError::invalid(&e.loc, format!("{what} cannot have children")));
     }

@@ -197,6 +197,9 @@ pub enum Spectrum {
         /// Values at those wavelengths.
         values: Vec<f64>,
     },
+    /// Linear sRGB already (the `uniform`, `d65` and `srgb` plugins in Mitsuba's RGB
+    /// variants), the same for emitters and reflectances.
+    Rgb([f64; 3]),
 }
 
 impl Spectrum {
@@ -216,6 +219,7 @@ impl Spectrum {
     /// returned when the colour had to be clamped.
     pub fn to_rgb(&self, emitter: bool) -> ([f64; 3], Option<String>) {
         match self {
+            Spectrum::Rgb(c) => (*c, None),
             Spectrum::Uniform(v) => {
                 if emitter {
                     (xyz_to_srgb([1.0; 3]).map(|c| c * v), None)
@@ -244,6 +248,7 @@ impl Spectrum {
     /// when a channel had to be clamped.
     pub fn to_rgb_unbounded(&self) -> ([f64; 3], Option<String>) {
         match self {
+            Spectrum::Rgb(c) => (*c, None),
             Spectrum::Uniform(v) => ([*v; 3], None),
             Spectrum::Sampled { wavelengths, values } => {
                 let rgb = reflectance_to_srgb(|w| piecewise_linear(wavelengths, values, w));

@@ -294,3 +294,63 @@ fn projector_light() {
     let e = err_in(Path::new("."), r#"<emitter type="projector"><float name="cutoff_angle" value="5"/></emitter>"#);
     assert!(e.to_string().contains("unknown parameter \"cutoff_angle\""), "{e}");
 }
+
+/// `<spectrum type="…">` plugins as Mitsuba 3.9.1's RGB variants load them (rendering a
+/// constant emitter of each with `scalar_rgb`): `uniform` and `d65` grey, `srgb` its colour.
+/// `regular`, `irregular` and `blackbody`, which those variants refuse, are converted as inline
+/// lists are: `irregular` exactly as the same list inline, `regular` as its evenly spaced one,
+/// and a black body within 0.5% of what `scalar_rgb` makes of Planck's law listed every 5 nm
+/// (733.096, 349.574, 112.734 at 3000 K; 43918.7, 41406.5, 43580.5 at 6500 K; Mitsuba's
+/// `scalar_spectral` renders its `blackbody` plugin at 733.9, 349.9, 112.0 and 43920, 41459,
+/// 43412, the same within its noise). Unknown types and parameters are errors.
+#[test]
+fn spectrum_plugins() {
+    let dir = temp_dir("spectrum-plugins");
+    let radiance = |spectrum: &str| {
+        let d = load_in(&dir, &format!(r#"<emitter type="constant">{spectrum}</emitter>"#));
+        let [LightDesc::Constant { radiance }] = d.lights.as_slice() else { panic!("{:?}", d.lights) };
+        *radiance
+    };
+    assert_eq!(
+        radiance(r#"<spectrum type="uniform" name="radiance"><float name="value" value="2"/></spectrum>"#),
+        Rgb::splat(2.0)
+    );
+    assert_eq!(radiance(r#"<spectrum type="d65" name="radiance"/>"#), Rgb::splat(1.0));
+    assert_eq!(
+        radiance(r#"<spectrum type="d65" name="radiance"><float name="scale" value="3"/></spectrum>"#),
+        Rgb::splat(3.0)
+    );
+    assert_eq!(
+        radiance(r#"<spectrum type="srgb" name="radiance"><rgb name="color" value="0.5, 0.2, 0.1"/></spectrum>"#),
+        Rgb::new(0.5, 0.2, 0.1)
+    );
+    let inline = radiance(r#"<spectrum name="radiance" value="400:1, 550:2, 700:3"/>"#);
+    assert_eq!(
+        radiance(
+            r#"<spectrum type="irregular" name="radiance"><string name="wavelengths" value="400, 550, 700"/><string name="values" value="1, 2, 3"/></spectrum>"#
+        ),
+        inline
+    );
+    assert_eq!(
+        radiance(
+            r#"<spectrum type="regular" name="radiance"><float name="wavelength_min" value="400"/><float name="wavelength_max" value="700"/><string name="values" value="1, 2, 3"/></spectrum>"#
+        ),
+        inline
+    );
+    for (t, want) in [(3000, [733.096, 349.574, 112.734]), (6500, [43918.7, 41406.5, 43580.5])] {
+        let c = radiance(&format!(
+            r#"<spectrum type="blackbody" name="radiance"><float name="temperature" value="{t}"/></spectrum>"#
+        ));
+        for (i, w) in want.into_iter().enumerate() {
+            assert!((c[i] as f64 - w).abs() < 5e-3 * w, "{t} K channel {i}: {c:?} vs {want:?}");
+        }
+    }
+    for (spectrum, needle) in [
+        (r#"<spectrum type="cie1931" name="radiance"/>"#, "spectrum type \"cie1931\""),
+        (r#"<spectrum type="blackbody" name="radiance"/>"#, "needs \"temperature\""),
+        (r#"<spectrum type="d65" name="radiance"><float name="gain" value="2"/></spectrum>"#, "no parameter \"gain\""),
+    ] {
+        let e = err_in(&dir, &format!(r#"<emitter type="constant">{spectrum}</emitter>"#)).to_string();
+        assert!(e.contains(needle) && e.contains("<string>:3:"), "{spectrum}: {e}");
+    }
+}
