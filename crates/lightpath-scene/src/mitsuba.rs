@@ -77,6 +77,7 @@ const BSDF_TYPES: &[&str] = &[
     "principledthin",
     "blendbsdf",
     "mask",
+    "null",
     "normalmap",
     "bumpmap",
 ];
@@ -1030,6 +1031,16 @@ impl Loader {
                 let weight = self.scalar(&p, "weight", 0.5, "in [0, 1]", |v| (0.0..=1.0).contains(&v))?;
                 p.props.finish(&["weight"])?;
                 Bsdf::One(BsdfDesc::Blend { weight, bsdfs: Box::new(bsdfs) })
+            }
+            // Mitsuba's null BSDF passes light on unchanged (an index-matched boundary); its
+            // path integrator treats it as a mask of opacity 0 treats its null lobe.
+            "null" => {
+                p.props.finish(&[])?;
+                let nothing = BsdfDesc::Diffuse { reflectance: Texture::value(0.0) };
+                Bsdf::One(BsdfDesc::Mask {
+                    opacity: Texture::value(0.0),
+                    material: Box::new(MaterialDesc::one_sided(nothing)),
+                })
             }
             "mask" => {
                 let mut nested = self.nested_materials(&p, "opacity")?;

@@ -966,6 +966,24 @@ fn crop_windows() {
     }
 }
 
+/// Mitsuba's `null` BSDF is a mask of opacity 0: light passes on unchanged (Mitsuba 3.9.1's
+/// `path` renders a null and an opacity-0 mask occluder the same: 0.916 and 0.916 image means
+/// at 1024 spp); it takes no parameters.
+#[test]
+fn null_bsdf_is_a_pass_through() {
+    let load = |bsdf: &str| {
+        let xml = format!(
+            r#"<scene version="3.0.0"><sensor type="perspective"/><shape type="sphere">{bsdf}</shape></scene>"#
+        );
+        load_mitsuba_str(&xml, Path::new("."), &[])
+    };
+    let d = load(r#"<bsdf type="null"/>"#).unwrap().desc;
+    let BsdfDesc::Mask { opacity, .. } = &d.shapes[0].material.front else { panic!("{:?}", d.shapes[0].material) };
+    assert_eq!(*opacity, lightpath::texture::Texture::value(0.0));
+    let e = load(r#"<bsdf type="null"><float name="opacity" value="1"/></bsdf>"#).unwrap_err().to_string();
+    assert!(e.contains("opacity") && e.contains(":1:"), "{e}");
+}
+
 /// `volpath` and `volpathmis` without media are the path tracer with the same parameters;
 /// `aov` renders its nested integrator's image (its AOV layers are not rendered, with a
 /// warning saying so).
