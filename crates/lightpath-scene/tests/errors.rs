@@ -28,7 +28,7 @@ fn unknown_plugin_type_lists_supported() {
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(
         e.to_string(),
-        "<string>:4:11: unsupported bsdf type \"hair\" (supported: diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, thindielectric, plastic, roughplastic, principled, principledthin, blendbsdf, mask, normalmap, bumpmap)"
+        "<string>:4:11: unsupported bsdf type \"hair\" (supported: diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, thindielectric, plastic, roughplastic, principled, principledthin, blendbsdf, mask, null, normalmap, bumpmap)"
     );
     let e = err(&scene("<shape type=\"hair\"/>"));
     assert!(
