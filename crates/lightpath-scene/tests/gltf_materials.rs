@@ -605,6 +605,56 @@ fn quantized_attributes_load_as_their_float_twins() {
     }
 }
 
+/// KHR_materials_diffuse_transmission on the principled diffuse lobe: the share is the factor
+/// × texture A, the colour the colour factor × texture (sRGB), read at a texel; the thin
+/// surface is two-sided although not doubleSided; on a volume boundary it is dropped with a
+/// warning; factors outside [0, 1] are errors.
+#[test]
+fn diffuse_transmission_maps_onto_the_diffuse_lobe() {
+    let mut b = Buffers::default();
+    let [p, _, uv, idx] = square(&mut b, false);
+    let members = |extra: &str| {
+        format!(
+            r#""scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+            "extensionsUsed": ["KHR_materials_diffuse_transmission"],
+            "images": [{{"uri": "dt.png"}}], "samplers": [{{"magFilter": 9728}}], "textures": [{{"source": 0, "sampler": 0}}],
+            "materials": [{{"extensions": {{"KHR_materials_diffuse_transmission": {{"diffuseTransmissionFactor": 0.5,
+                "diffuseTransmissionTexture": {{"index": 0}}, "diffuseTransmissionColorFactor": [1, 0.5, 0.25],
+                "diffuseTransmissionColorTexture": {{"index": 0}}}}{extra}}}}}],
+            "meshes": [{{"primitives": [{{"attributes": {{"POSITION": {p}, "TEXCOORD_0": {uv}}}, "indices": {idx}, "material": 0}}]}}]"#
+        )
+    };
+    let texel = row(&[[255, 128, 0, 204]]);
+    let loaded = load("diffuse-through", &members(""), &b, &[("dt.png", texel.clone())]);
+    assert!(!loaded.warnings.iter().any(|w| w.contains("diffuse_transmission")), "{:?}", loaded.warnings);
+    let material = &loaded.desc.shapes[0].material;
+    assert!(material.back.is_some(), "thin diffuse transmission is two-sided");
+    let BsdfDesc::Principled(d) = &material.front else { panic!("{material:?}") };
+    let (_scene, _hit, ctx) = hit_at(&loaded.desc, 0.5, 0.5);
+    assert!((d.gltf_diffuse_transmission.eval_f32(&ctx) - 0.5 * 204.0 / 255.0).abs() < 1e-6);
+    let c = d.gltf_diffuse_transmission_color.eval(&ctx);
+    let want = Rgb::new(1.0, 0.5 * lightpath::texture::srgb_to_linear(128.0 / 255.0), 0.0);
+    assert!((c.r - want.r).abs() < 1e-5 && (c.g - want.g).abs() < 1e-5 && c.b == 0.0, "{c:?} vs {want:?}");
+    let volume =
+        r#", "KHR_materials_transmission": {"transmissionFactor": 1}, "KHR_materials_volume": {"thicknessFactor": 1}"#;
+    let loaded = load("diffuse-through-volume", &members(volume), &b, &[("dt.png", texel.clone())]);
+    assert!(
+        loaded.warnings.iter().any(|w| w.contains("diffuse_transmission") && w.contains("volume")),
+        "{:?}",
+        loaded.warnings
+    );
+    let BsdfDesc::Principled(d) = &loaded.desc.shapes[0].material.front else { panic!() };
+    assert!(!d.has_diffuse_transmission());
+    let path = write(
+        "diffuse-through-bad",
+        &members("").replace(r#""diffuseTransmissionFactor": 0.5"#, r#""diffuseTransmissionFactor": 1.5"#),
+        &b,
+        &[("dt.png", texel)],
+    );
+    let e = load_scene(&path, &[]).unwrap_err();
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("must lie in [0, 1]"), "{e}");
+}
+
 /// Transmission without KHR_materials_volume, or with thickness 0, is thin-walled (a blend
 /// with a principled sheet); with a thickness the surface is a one-sided refracting
 /// boundary whose interior absorbs σ_a = −ln(attenuationColor)/attenuationDistance.

@@ -223,7 +223,15 @@ impl Loader<'_> {
             Some(a) => self.anisotropy(a, &name, &mut principled)?,
             None => None,
         };
+        if let Some(dt) = m.extension_value("KHR_materials_diffuse_transmission") {
+            self.diffuse_transmission(dt, &name, &mut principled)?;
+        }
         let (bsdf, interior, volume_boundary) = self.transmission(m, principled, &name)?;
+        // A thin surface that transmits diffusely sends light to its back, and light from the
+        // back through it: both sides scatter, doubleSided or not.
+        let through = !volume_boundary
+            && m.extension_value("KHR_materials_diffuse_transmission")
+                .is_some_and(|dt| number(dt, "diffuseTransmissionFactor", 0.0).is_ok_and(|f| f > 0.0));
         let bsdf = self.opacity(m, bsdf, base_texture.as_ref(), alpha, vertex_alphas)?;
         // Tangents follow the base's normal map, else the coat's, else the anisotropy's.
         let mut tangent_uv_set = coat_normal_uv_set.or(anisotropy_uv_set);
@@ -244,7 +252,7 @@ impl Loader<'_> {
             self.warn(format!("{name}: occlusionTexture is ignored (the renderer traces occlusion)"));
         }
         // The spec: doubleSided has no effect on volume boundaries (their back is the inside).
-        let material = if m.double_sided() && !volume_boundary {
+        let material = if (m.double_sided() || through) && !volume_boundary {
             MaterialDesc::two_sided(bsdf)
         } else {
             MaterialDesc::one_sided(bsdf)
@@ -382,6 +390,26 @@ impl Loader<'_> {
         }))
     }
 
+    /// `KHR_materials_diffuse_transmission` on the principled BSDF's diffuse lobe: share =
+    /// `diffuseTransmissionFactor` × texture A, colour = `diffuseTransmissionColorFactor` ×
+    /// texture (sRGB), both linear in [0, 1].
+    fn diffuse_transmission(&mut self, ext: &Value, name: &str, p: &mut PrincipledDesc) -> Result<()> {
+        let bad = |e: String| self.err(ErrorKind::Invalid, format!("{name}: KHR_materials_diffuse_transmission {e}"));
+        let factor = number(ext, "diffuseTransmissionFactor", 0.0).map_err(bad)?;
+        let color = numbers(ext, "diffuseTransmissionColorFactor", [1.0; 3]).map_err(bad)?;
+        if !(0.0..=1.0).contains(&factor) || !color.iter().all(|c| (0.0..=1.0).contains(c)) {
+            return Err(bad(format!("factors {factor} and {color:?} must lie in [0, 1]")));
+        }
+        let share = self.json_texture(ext, "diffuseTransmissionTexture", name)?;
+        let tint = self.json_texture(ext, "diffuseTransmissionColorTexture", name)?;
+        if factor == 0.0 {
+            return Ok(());
+        }
+        p.gltf_diffuse_transmission = self.texture_or(share.as_ref(), Channels::Linear(3), [factor; 3])?;
+        p.gltf_diffuse_transmission_color = self.texture_or(tint.as_ref(), Channels::SrgbColor, color)?;
+        Ok(())
+    }
+
     /// `KHR_materials_transmission`, with `KHR_materials_volume`: the BSDF, the interior and
     /// whether the surface bounds a volume. A volume (thickness > 0) is the principled BSDF's
     /// refracting specular transmission around an absorbing interior; without one the
@@ -404,6 +432,14 @@ impl Loader<'_> {
             return Ok((BsdfDesc::Principled(principled), None, false));
         }
         if let Some(v) = m.volume().filter(|v| v.thickness_factor() > 0.0) {
+            let mut principled = principled;
+            if principled.has_diffuse_transmission() {
+                // Into a volume it would need subsurface scattering, which lightpath does not do.
+                self.warn(format!(
+                    "{name}: KHR_materials_diffuse_transmission on a volume boundary is not rendered (no subsurface scattering)"
+                ));
+                principled.gltf_diffuse_transmission = Texture::value(0.0);
+            }
             let interior = Absorber::from_attenuation(Rgb::from(v.attenuation_color()), v.attenuation_distance());
             let bsdf = BsdfDesc::Principled(PrincipledDesc { spec_trans: weight, ..principled });
             return Ok((bsdf, (!interior.is_clear()).then_some(interior), true));

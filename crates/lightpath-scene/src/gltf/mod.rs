@@ -71,6 +71,12 @@
 //!   the primitive has none). Masking is the principled BSDF's separable Smith term, not
 //!   the height-correlated one of the extension's sample code. The thin-walled
 //!   transmission sheet stays isotropic (a warning);
+//! - `KHR_materials_diffuse_transmission` on the principled BSDF's diffuse lobe: the share
+//!   `diffuseTransmissionFactor` × texture A of it is Lambertian transmission of colour
+//!   `diffuseTransmissionColorFactor` × texture (sRGB) to the other side, the extension's
+//!   mix of the diffuse BRDF and BTDF; such a thin surface scatters on both sides, so it is
+//!   two-sided whatever `doubleSided` says. On a volume boundary (which would need
+//!   subsurface scattering) it is not rendered, with a warning;
 //! - emission (`emissiveFactor` × `KHR_materials_emissive_strength`, times the emissive
 //!   texture where there is one, read at `TEXCOORD_0`) as an area light on the front faces,
 //!   and on the back faces too where the material is `doubleSided`;
@@ -114,6 +120,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_anisotropy",
     "KHR_materials_clearcoat",
+    "KHR_materials_diffuse_transmission",
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
     "KHR_materials_iridescence",

@@ -28,6 +28,14 @@
 //!   `f_ss = 1.25 (F_ss (1/(cos θo + cos θi) − 0.5) + 0.5)`, `F_ss = (1 + (R_r/2 − 1) Fo)(1 + (R_r/2 − 1) Fi)`;
 //! - **sheen** (when brdf > 0): `sheen · (1−metallic) · (1 − cos θd)⁵ · lerp(1, C/lum(C), sheen_tint)`.
 //!
+//! **Diffuse transmission** (lightpath's extension for glTF's
+//! `KHR_materials_diffuse_transmission`; off by default and then free): a share t of the
+//! diffuse lobe is sent through the surface instead, `brdf · t · C_t / π` for `wi` behind a
+//! `wo` in front (Lambertian, of colour C_t), the diffuse reflection keeping 1 − t of its
+//! weight; sampled as the diffuse lobe's cosine-weighted hemisphere, mirrored below for the
+//! share t of its probability. It does not scatter from behind (thin surfaces get it from
+//! their back side's own BSDF).
+//!
 //! **Iridescence** (lightpath's extension for glTF's `KHR_materials_iridescence`; off by
 //! default and then free): a thin film of thickness d (nm) and index η_f on the surface
 //! replaces each Fresnel factor of the main specular reflection in front, F with
@@ -122,6 +130,11 @@ pub struct PrincipledDesc {
     /// glTF's anisotropic roughness (default none; not a Mitsuba parameter:
     /// `KHR_materials_anisotropy`), which replaces `anisotropic`'s.
     pub gltf_anisotropy: Option<GltfAnisotropy>,
+    /// The share of the diffuse lobe that glTF's `KHR_materials_diffuse_transmission`
+    /// transmits, Lambertian, to the other side (default 0; not a Mitsuba parameter).
+    pub gltf_diffuse_transmission: Texture,
+    /// The colour of that transmission (default white).
+    pub gltf_diffuse_transmission_color: Texture,
     /// Weight of the diffuse lobe in sampling (default 1).
     pub diffuse_reflectance_sampling_rate: f32,
     /// Weight of the main specular lobe in sampling (default 1).
@@ -157,6 +170,8 @@ impl PrincipledDesc {
             gltf_coat_roughness: Texture::value(0.0),
             gltf_coat_normal: None,
             gltf_anisotropy: None,
+            gltf_diffuse_transmission: Texture::value(0.0),
+            gltf_diffuse_transmission_color: Texture::value(1.0),
             diffuse_reflectance_sampling_rate: 1.0,
             main_specular_sampling_rate: 1.0,
             clearcoat_sampling_rate: 1.0,
@@ -175,7 +190,8 @@ impl PrincipledDesc {
             roughness,
             metallic: self.metallic.eval_f32(ctx),
             spec_trans: self.spec_trans.eval_f32(ctx),
-            transmits: self.spec_trans.constant() != Some(Rgb::BLACK),
+            transmits: self.spec_trans.constant() != Some(Rgb::BLACK) || self.has_diffuse_transmission(),
+            diffuse_transmission: self.diffuse_transmission(ctx),
             spec_tint: self.spec_tint.eval_f32(ctx),
             spec_weight: self.spec_weight.eval_f32(ctx),
             spec_color: self.spec_color.eval(ctx),
@@ -194,6 +210,19 @@ impl PrincipledDesc {
                 self.clearcoat_sampling_rate,
             ],
         }
+    }
+
+    /// Whether glTF's diffuse transmission is on (its share is not the constant 0).
+    pub fn has_diffuse_transmission(&self) -> bool {
+        self.gltf_diffuse_transmission.constant() != Some(Rgb::BLACK)
+    }
+
+    /// glTF's diffuse transmission at `ctx`: its share (clamped to [0, 1]) and colour.
+    fn diffuse_transmission(&self, ctx: &TextureContext) -> Option<(f32, Rgb)> {
+        self.has_diffuse_transmission().then(|| {
+            let share = self.gltf_diffuse_transmission.eval_f32(ctx).clamp(0.0, 1.0);
+            (share, self.gltf_diffuse_transmission_color.eval(ctx).map(|c| c.max(0.0)))
+        })
     }
 
     /// Whether glTF's sheen layer is on (its colour is not the constant 0).
@@ -389,9 +418,12 @@ pub struct Principled {
     roughness: f32,
     metallic: f32,
     spec_trans: f32,
-    /// Whether the description has a transmission lobe at all (Mitsuba's `m_has_spec_trans`):
-    /// it makes the BSDF see both sides.
+    /// Whether the description has a transmission lobe at all (Mitsuba's `m_has_spec_trans`,
+    /// or glTF's diffuse transmission): it makes the BSDF see both sides.
     transmits: bool,
+    /// glTF's diffuse transmission: the share of the diffuse lobe sent through, and its
+    /// colour.
+    diffuse_transmission: Option<(f32, Rgb)>,
     spec_tint: f32,
     spec_weight: f32,
     spec_color: Rgb,
@@ -583,19 +615,34 @@ impl Principled {
         (pdf > 0.0 && pdf.is_finite()).then(|| BsdfSample { wi, f: self.eval(wo, wi, mode), pdf, flags, eta })
     }
 
+    /// The share of the diffuse lobe that glTF's diffuse transmission sends through.
+    fn through_share(&self) -> f32 {
+        self.diffuse_transmission.map_or(0.0, |(share, _)| share)
+    }
+
+    /// glTF's Lambertian diffuse transmission (`wo` in front, `wi` behind; 0 otherwise):
+    /// its colour times the diffuse weight and share, over π.
+    fn diffuse_through(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        match self.diffuse_transmission {
+            Some((share, color)) if wo.z > 0.0 && wi.z < 0.0 => color * (self.brdf_weight() * share * FRAC_1_PI),
+            _ => Rgb::BLACK,
+        }
+    }
+
     /// The principled lobes alone, without the cosine.
     fn eval_base(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         if !self.scatters_from(wo) {
             return Rgb::BLACK;
         }
+        let through = self.diffuse_through(wo, wi);
         let Some(h) = HalfVector::new(wo, wi, self.eta) else {
-            return Rgb::BLACK;
+            return through;
         };
         let front = wo.z > 0.0;
         let (cos_oh, cos_ih) = (wo.dot(h.m), wi.dot(h.m));
         let cos_o_cos_i = (wo.z * wi.z).abs();
         let f_diel = fresnel_dielectric(cos_oh, self.eta).0;
-        let mut value = Rgb::BLACK;
+        let mut value = through;
         // Main specular reflection (behind: dielectric only, weighted by the transmission
         // lobe's weight) and transmission (Walter et al. 2007 eq. 21, tinted by √C).
         if h.compatible {
@@ -628,7 +675,7 @@ impl Principled {
         let brdf = self.brdf_weight();
         if brdf > 0.0 {
             let lobe = disney_diffuse(wo.z, wi.z, cos_ih, self.roughness, self.flatness);
-            value += self.base_color * (brdf * FRAC_1_PI * lobe);
+            value += self.base_color * (brdf * (1.0 - self.through_share()) * FRAC_1_PI * lobe);
             // Weighted by 1 − metallic only, not by spec_trans, as in Mitsuba (which adds it
             // where the diffuse lobe is active).
             if self.sheen > 0.0 {
@@ -650,7 +697,13 @@ impl Principled {
         let (f_diel, cos_t, eta_it, eta_ti) = fresnel_dielectric(cos_om, self.eta);
         let [p_d, p_c, p_t, _] = self.lobe_probabilities(wo.z > 0.0, f_diel);
         let (wi, flags, eta) = if uc < p_d {
-            (sample_cosine_hemisphere(u), BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE, 1.0)
+            // The diffuse lobe's reflection, or its share sent through (glTF's).
+            let w = sample_cosine_hemisphere(u);
+            if uc < p_d * (1.0 - self.through_share()) {
+                (w, BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE, 1.0)
+            } else {
+                (Vec3::new(w.x, w.y, -w.z), BsdfFlags::TRANSMISSION | BsdfFlags::DIFFUSE, 1.0)
+            }
         } else if uc < p_d + p_c {
             let m = Gtr1 { alpha: self.clearcoat_alpha }.sample(u);
             (reflect(wo, m), BsdfFlags::REFLECTION | BsdfFlags::GLOSSY, 1.0)
@@ -673,14 +726,23 @@ impl Principled {
         if !self.scatters_from(wo) {
             return 0.0;
         }
+        let share = self.through_share();
+        let through = |p_d: f32| {
+            if share > 0.0 && wo.z > 0.0 && wi.z < 0.0 {
+                p_d * share * cosine_hemisphere_pdf(-wi.z)
+            } else {
+                0.0
+            }
+        };
         let Some(h) = HalfVector::new(wo, wi, self.eta) else {
-            return 0.0;
+            // In front the diffuse lobe's probability does not depend on the Fresnel term.
+            return through(self.lobe_probabilities(true, 0.0)[0]);
         };
         let f_diel = fresnel_dielectric(wo.dot(h.m), self.eta).0;
         let [p_d, p_c, p_t, p_r] = self.lobe_probabilities(wo.z > 0.0, f_diel);
-        let mut pdf = 0.0;
+        let mut pdf = through(p_d);
         if h.reflect && p_d > 0.0 {
-            pdf += p_d * cosine_hemisphere_pdf(wi.z);
+            pdf += p_d * (1.0 - share) * cosine_hemisphere_pdf(wi.z);
         }
         if h.compatible {
             let spec = self.spec.pdf(upper(wo), h.m);
@@ -721,9 +783,9 @@ mod tests {
 
     const R: TransportMode = TransportMode::Radiance;
     const I: TransportMode = TransportMode::Importance;
-    /// χ² tests in this module (Šidák family): 12 reflection-only, 16 with transmission, 8
-    /// with glTF's layers.
-    const FAMILY: usize = 36;
+    /// χ² tests in this module (Šidák family): 14 of front-side models, 16 with two-sided
+    /// transmission, 8 with glTF's layers.
+    const FAMILY: usize = 38;
 
     fn dir(x: f32, y: f32, z: f32) -> Vec3 {
         Vec3::new(x, y, z).normalize()
@@ -781,7 +843,21 @@ mod tests {
                     ..d()
                 },
             ),
+            ("gltf_diffuse_through", diffuse_through()),
         ]
+    }
+
+    /// glTF's diffuse transmission of share 0.6 and its own colour over a rough plastic-like
+    /// base (it transmits from the front only, so it is here, not among the two-sided
+    /// transmitting models).
+    fn diffuse_through() -> PrincipledDesc {
+        PrincipledDesc {
+            gltf_diffuse_transmission: Texture::value(0.6),
+            gltf_diffuse_transmission_color: Texture::Constant(Rgb::new(0.3, 0.8, 0.5)),
+            base_color: Texture::Constant(Rgb::new(0.8, 0.5, 0.3)),
+            roughness: Texture::value(0.5),
+            ..PrincipledDesc::mitsuba_default()
+        }
     }
 
     /// glTF's anisotropy of strength `s` along the tangent-space direction at angle `phi`.
@@ -795,7 +871,7 @@ mod tests {
     #[test]
     fn sampling_chi2() {
         let wos = grazing_wos();
-        assert_eq!(chi2_all(configs(), &[wos[1], wos[3]], 0), 12);
+        assert_eq!(chi2_all(configs(), &[wos[1], wos[3]], 0), 14);
     }
 
     /// χ² tests of every configuration at each of `wos`, numbered from `first` in the module's
@@ -882,7 +958,7 @@ mod tests {
     fn transmission_sampling_chi2() {
         let wos = grazing_wos();
         let flip = |w: Vec3| Vec3::new(w.x, w.y, -w.z);
-        assert_eq!(chi2_all(transmission_configs(), &[wos[1], wos[3], flip(wos[1]), flip(wos[3])], 12), 28);
+        assert_eq!(chi2_all(transmission_configs(), &[wos[1], wos[3], flip(wos[1]), flip(wos[3])], 14), 30);
     }
 
     /// glTF's sheen and clearcoat layers over the principled base: coloured sheen over a
@@ -1014,7 +1090,7 @@ mod tests {
     #[test]
     fn gltf_layers_sampling_chi2() {
         let wos = grazing_wos();
-        assert_eq!(chi2_all(layered_configs(), &[wos[1], wos[3]], 28), FAMILY);
+        assert_eq!(chi2_all(layered_configs(), &[wos[1], wos[3]], 30), FAMILY);
     }
 
     /// Sampling agrees with eval and pdf on both sides; the sheen layer alone keeps
@@ -1252,6 +1328,56 @@ mod tests {
         let (wo, wi) = (dir(0.3, -0.2, 0.9), dir(-0.5, 0.1, 0.7));
         let (a, c) = (iso.eval(wo, wi, R).g, plain.eval(wo, wi, R).g);
         assert!((a - c).abs() <= 1e-5 * c, "{a} vs {c}");
+    }
+
+    /// Diffuse transmission alone (no specular weight, white transmission colour C): f is
+    /// C/π behind and 0 in front, so the albedo is C exactly; estimated from 10⁵ samples
+    /// within 4σ. With a share 0.6 the reflected diffuse part keeps 0.4 of its weight.
+    #[test]
+    fn gltf_diffuse_transmission_sends_its_share_through() {
+        let color = Rgb::new(0.8, 0.5, 0.2);
+        let d = PrincipledDesc {
+            spec_weight: Texture::value(0.0),
+            base_color: Texture::value(1.0),
+            gltf_diffuse_transmission: Texture::value(1.0),
+            gltf_diffuse_transmission_color: Texture::Constant(color),
+            ..PrincipledDesc::mitsuba_default()
+        };
+        let b = d.evaluate(&TextureContext::default());
+        assert!(b.flags().is_transmission());
+        let wo = dir(0.3, -0.2, 0.8);
+        let (wi_back, wi_front) = (dir(-0.4, 0.1, -0.7), dir(-0.4, 0.1, 0.7));
+        let f = b.eval(wo, wi_back, R);
+        assert!((0..3).all(|c| (f[c] - color[c] * FRAC_1_PI).abs() < 1e-6), "{f:?}");
+        assert!(b.eval(wo, wi_front, R).is_black() && b.eval(-wo, -wi_back, R).is_black());
+        let mut rng = Pcg32::new(53, 7);
+        let n = 100_000;
+        let mut w = [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)];
+        for _ in 0..n {
+            let s = b.sample(wo, rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()), R);
+            let weight = s.map_or(Rgb::BLACK, |s| s.f * (s.wi.z.abs() / s.pdf));
+            for c in 0..3 {
+                w[c].push(weight[c] as f64);
+            }
+        }
+        for c in 0..3 {
+            let mean = w[c].iter().sum::<f64>() / n as f64;
+            let var = w[c].iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+            let err = (var / n as f64).sqrt();
+            assert!((mean - color[c] as f64).abs() < 4.0 * err, "channel {c}: {mean} ± {err} vs {}", color[c]);
+        }
+        // Reflection keeps 1 − share of the diffuse lobe.
+        let plain = PrincipledDesc { gltf_diffuse_transmission: Texture::value(0.0), ..diffuse_through() };
+        let (a, c) = (
+            diffuse_through().evaluate(&TextureContext::default()).eval(wo, wi_front, R),
+            plain.evaluate(&TextureContext::default()).eval(wo, wi_front, R),
+        );
+        let spec_only = PrincipledDesc { base_color: Texture::value(0.0), ..plain.clone() };
+        let s = spec_only.evaluate(&TextureContext::default()).eval(wo, wi_front, R);
+        for ch in 0..3 {
+            let expect = s[ch] + 0.4 * (c[ch] - s[ch]);
+            assert!((a[ch] - expect).abs() < 1e-5 * expect.max(1.0), "{a:?} vs {expect}");
+        }
     }
 
     #[test]
