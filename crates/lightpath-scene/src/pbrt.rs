@@ -31,8 +31,9 @@
 //! `phimax`) and `cylinder` (`radius`, `zmin`, `zmax`, `phimax`), tessellated with pbrt's uv.
 //! Every shape takes `float alpha` (below 1: Mitsuba's `mask` around the material, which is
 //! pbrt's stochastic alpha test; an area light's emission is scaled by α, what that test lets
-//! through on average); a `texture alpha` is ignored with a warning. `loopsubdiv` and
-//! `curve` are skipped with a warning naming them.
+//! through on average); a `texture alpha` is ignored with a warning. `loopsubdiv` (`P`,
+//! `indices`, `levels`) is subdivided onto Loop's limit surface with its normals, as pbrt-v4
+//! does (`loop_subdiv` module). `curve` is skipped with a warning naming it.
 //!
 //! Lights (`lights` module): `AreaLightSource "diffuse"` (`L` or an image `filename` read at
 //! the surface's uv, `scale`, `twosided`: both faces emit, `power`); `LightSource` `point`
@@ -71,13 +72,14 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 mod lights;
+mod loop_subdiv;
 mod materials;
 mod shapes;
 mod spectra;
 mod textures;
 
 /// The shapes the loader reads.
-const SUPPORTED_SHAPES: &str = "trianglemesh, plymesh, bilinearmesh, sphere, disk, cylinder";
+const SUPPORTED_SHAPES: &str = "trianglemesh, plymesh, bilinearmesh, loopsubdiv, sphere, disk, cylinder";
 
 /// A token and where it starts.
 #[derive(Clone, Debug)]

@@ -298,7 +298,10 @@ Shape "loopsubdiv" "integer levels" 3 "point3 P" [0 0 0 1 0 0 0 1 0] "integer in
 Shape "curve" "point3 P" [0 0 0 1 0 0 1 1 0 0 1 0]
 "#,
     );
-    assert_eq!(d.shapes.len(), 3, "loopsubdiv and curve are skipped");
+    assert_eq!(d.shapes.len(), 4, "curve is skipped");
+    let sub = &d.shapes[3].mesh;
+    assert_eq!(sub.indices.len(), 64, "3 levels of one triangle");
+    assert!(sub.normals.as_ref().is_some_and(|n| n.len() == sub.positions.len()), "the limit surface's normals");
     // pbrt's (u, v) with v flipped.
     assert_eq!(
         d.shapes[0].mesh.uvs.as_deref(),
@@ -316,10 +319,33 @@ Shape "curve" "point3 P" [0 0 0 1 0 0 1 1 0 0 1 0]
     {
         assert!(warnings.iter().any(|w| w.contains(what) && w.contains(at)), "{what}: {warnings:?}");
     }
-    for (shape, at) in [("loopsubdiv", "scene.pbrt:6:7"), ("curve", "scene.pbrt:7:7")] {
-        assert!(warnings.iter().any(|w| w.contains(shape) && w.contains(at) && w.contains("skipped")), "{warnings:?}");
+    assert!(
+        warnings.iter().any(|w| w.contains("curve") && w.contains("scene.pbrt:7:7") && w.contains("skipped")),
+        "{warnings:?}"
+    );
+    assert!(!warnings.iter().any(|w| w.contains("scene.pbrt:6:")), "loopsubdiv reads all it is given: {warnings:?}");
+    // A closed loopsubdiv octahedron: 8·4² triangles at 2 levels, the normals on the side its
+    // faces wind clockwise from, and the faces turned to them (pbrt-v4 makes the geometric
+    // normal follow the shading one); a bad level count and a non-manifold mesh are errors.
+    let octahedron = r#""point3 P" [1 0 0 -1 0 0 0 1 0 0 -1 0 0 0 1 0 0 -1] "integer indices" [0 2 4 2 1 4 1 3 4 3 0 4 2 0 5 1 2 5 3 1 5 0 3 5]"#;
+    let (d, _) = load("loop", &format!("WorldBegin\nShape \"loopsubdiv\" \"integer levels\" 2 {octahedron}\n"));
+    let m = only(&d);
+    assert_eq!(m.indices.len(), 8 * 16);
+    let normals = m.normals.as_ref().unwrap();
+    for (i, t) in m.indices.iter().enumerate() {
+        let [a, b, c] = m.triangle(i);
+        let n = normals[t[0] as usize] + normals[t[1] as usize] + normals[t[2] as usize];
+        assert!(n.dot(a) < 0.0 && (b - a).cross(c - a).dot(n) > 0.0, "triangle {i}");
     }
-    assert!(!warnings.iter().any(|w| w.contains("levels")), "a skipped shape's parameters are not reported");
+    let manifold_broken =
+        r#"Shape "loopsubdiv" "point3 P" [0 0 0 1 0 0 0 1 0 1 1 1] "integer indices" [0 1 2 0 1 3 1 0 2]"#;
+    for (body, needle) in [
+        (format!(r#"Shape "loopsubdiv" "integer levels" 11 {octahedron}"#), r#""levels" must be a whole number"#),
+        (manifold_broken.to_string(), "more than two"),
+    ] {
+        let e = fail("loop-bad", &format!("WorldBegin\n{body}\n"));
+        assert!(e.to_string().contains(needle) && e.to_string().contains("scene.pbrt:2:"), "{e}");
+    }
     // A PLY mesh's displacement is not applied, with a warning.
     let path = common::write_pbrt(
         "plymesh",

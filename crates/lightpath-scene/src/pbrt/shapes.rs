@@ -295,6 +295,41 @@ pub fn bilinear_mesh(params: &Params, at: &Location) -> Result<ObjectMesh> {
     Ok(ObjectMesh { mesh, analytic: false })
 }
 
+/// `loopsubdiv`: `P` and `indices` subdivided `levels` times (default 3) onto Loop's limit
+/// surface, with its normals (`loop_subdiv`).
+fn loop_subdivision(ty: &Token, params: &Params) -> Result<TriangleMesh> {
+    let (p, _) =
+        params.vectors::<3>("P", None)?.ok_or_else(|| LoadError::invalid(&ty.loc, "loopsubdiv needs \"point3 P\""))?;
+    let indices = params
+        .indices(3, p.len())?
+        .ok_or_else(|| LoadError::invalid(&ty.loc, "loopsubdiv needs \"integer indices\""))?;
+    let levels = params.float("levels", 3.0)?;
+    // Each level quadruples the triangles: 10 levels of one triangle are a million.
+    if !(0.0..=10.0).contains(&levels) || levels.fract() != 0.0 {
+        let loc = params.find("levels").map_or(ty.loc.clone(), |p| p.loc.clone());
+        return Err(LoadError::invalid(
+            &loc,
+            format!("loopsubdiv \"levels\" must be a whole number in [0, 10], found {levels}"),
+        ));
+    }
+    let triangles: Vec<[usize; 3]> = indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+    if triangles.len() << (2 * levels as u32) > 1 << 26 {
+        return Err(LoadError::invalid(
+            &ty.loc,
+            format!("loopsubdiv: {} triangles at {levels} levels are too many", triangles.len()),
+        ));
+    }
+    let positions: Vec<DVec3> = p.into_iter().map(DVec3::from).collect();
+    let (positions, normals, indices) = super::loop_subdiv::loop_subdivide(&positions, &triangles, levels as u32)
+        .map_err(|e| LoadError::invalid(&ty.loc, format!("loopsubdiv: {e}")))?;
+    Ok(TriangleMesh {
+        positions: positions.iter().map(|p| p.as_vec3()).collect(),
+        normals: Some(normals.iter().map(|n| n.normalize_or_zero().as_vec3()).collect()),
+        indices,
+        ..Default::default()
+    })
+}
+
 impl Loader {
     /// `Shape`: the mesh in world space with pbrt's front faces, its material (two-sided, in a
     /// mask for `alpha`) and the current area light, added to the scene or to the object being
@@ -337,7 +372,8 @@ impl Loader {
             "disk" => disk(params, &ty.loc)?,
             "cylinder" => cylinder(params, &ty.loc)?,
             "bilinearmesh" => bilinear_mesh(params, &ty.loc)?,
-            "loopsubdiv" | "curve" => {
+            "loopsubdiv" => ObjectMesh { mesh: loop_subdivision(ty, params)?, analytic: false },
+            "curve" => {
                 self.warnings.push(format!(
                     "{}: Shape \"{}\" is not supported and is skipped (supported: {SUPPORTED_SHAPES})",
                     ty.loc, ty.text
