@@ -594,6 +594,11 @@ fn quantized_attributes_load_as_their_float_twins() {
     let u32s = b.quantized(&[0u8; 48], 5125, false, "VEC3", 4, 12);
     b.accessors[u32s] = with_bounds(&b.accessors[u32s], 0.0);
     let uvs_u32 = b.quantized(&[0u8; 32], 5125, false, "VEC2", 4, 8);
+    // 6-byte positions in a 4-byte stride overrun each other: an error, not a panic.
+    let short = b.quantized(&[0u8; 24], 5123, false, "VEC3", 4, 4);
+    b.accessors[short] = with_bounds(&b.accessors[short], 0.0);
+    let e = load_err("quantized-stride", &members([short, qn, quv, qt], 1.0), &b);
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("do not fit its view's 4-byte stride"), "{e}");
     for (tag, q, needle) in [
         ("quantized-u32", [u32s, qn, quv, qt], "Positions: accessor"),
         ("quantized-uv-u32", [qp, qn, uvs_u32, qt], "TexCoords(0): accessor"),

@@ -7,6 +7,19 @@
 
 use gltf::accessor::{DataType, Dimensions, Item, Iter};
 
+/// An error unless `accessor`'s elements fit in its buffer view's stride (the `gltf` crate
+/// would panic reading a stride shorter than an element).
+pub(super) fn check_stride(accessor: &gltf::Accessor) -> Result<(), String> {
+    match accessor.view().and_then(|v| v.stride()) {
+        Some(stride) if stride < accessor.size() => Err(format!(
+            "accessor {}: its {}-byte elements do not fit its view's {stride}-byte stride",
+            accessor.index(),
+            accessor.size()
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// The elements of `accessor` (sparse ones included) as `N` floats each, or why they cannot
 /// be read: a dimension other than `N` components, an unsigned 32-bit type, or data beyond
 /// its buffer.
@@ -18,6 +31,7 @@ pub(super) fn read<const N: usize>(
     if dims.multiplicity() != N || !matches!(dims, Dimensions::Vec2 | Dimensions::Vec3 | Dimensions::Vec4) {
         return Err(format!("accessor {} holds {dims:?} elements, not {N}-vectors", accessor.index()));
     }
+    check_stride(accessor)?;
     let normalized = accessor.normalized();
     let mut out = Vec::with_capacity(accessor.count() * N);
     match accessor.data_type() {

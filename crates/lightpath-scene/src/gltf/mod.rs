@@ -434,6 +434,10 @@ impl Loader<'_> {
     /// A primitive's triangles and vertex attributes in object space; `None` for primitives
     /// that are skipped (with a warning).
     fn primitive(&mut self, prim: &gltf::Primitive, name: &str) -> Result<Option<Primitive>> {
+        // Every accessor the primitive reads: elements that overrun their stride are an error.
+        for accessor in prim.attributes().map(|(_, a)| a).chain(prim.indices()) {
+            accessors::check_stride(&accessor).map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: {e}")))?;
+        }
         let reader = prim.reader(|b| self.buffers.get(b.index()).map(|d| &d.0[..]));
         let Some(positions) = self.attribute::<3>(prim, gltf::Semantic::Positions, name)? else {
             self.warn(format!("{name} has no positions and is skipped"));
