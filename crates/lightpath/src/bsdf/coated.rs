@@ -40,11 +40,13 @@
 //! **A path pbrt's estimate leaves out.** Between a smooth coat and a mirror base, light
 //! scattered by the medium toward the base, reflected by the mirror and leaving through the
 //! coat is found by no strategy of pbrt's `f`: the walk only reflects at the coat, and the
-//! connections to `wi` from the base and after it are skipped as specular. pbrt's `f`, and the
+//! connections to `wi` from the base and after it are skipped as specular; nor is light that
+//! reflects inside the coat on its way out and returns by the mirror. pbrt's `f`, and the
 //! next-event estimation that uses it, then misses that light (a furnace of such a coat over a
-//! lossless metal renders 0.7 instead of 1). lightpath adds that connection at each scattering
-//! event, the mirrored path to the coat's presampled transmission, with weight 1 since no
-//! other strategy finds it; its walks (`sample`) were already complete.
+//! lossless metal renders 0.7 instead of 1). lightpath connects each scattering event to the
+//! coat's presampled transmission by all these specular chains at once, their geometric
+//! series in closed form, with weight 1 since no other strategy finds them; its walks
+//! (`sample`) were already complete.
 //!
 //! **Sample records.** pbrt marks a layered sample's pdf as only *proportional* to the true
 //! density, and its path tracer then takes the MIS density from `PDF(wo, wi)`. lightpath's
@@ -342,16 +344,15 @@ impl Coated {
                         continue;
                     }
                     if 0.0 < zp && zp < self.thickness {
-                        // A scattering event in the medium: connect to wi through the coat...
-                        let phase = henyey_greenstein((-w).dot(-wis.wi), self.g);
-                        let wt = if top.is_specular() { 1.0 } else { power_heuristic(wis.pdf, phase) };
-                        f += beta * self.albedo * (phase * wt * Self::tr(zp - exit_z, wis.wi) / wis.pdf) * wis.f;
-                        // ...and, between two smooth interfaces, by way of the mirror base too
-                        // (see the module docs)...
-                        if top.is_specular() {
-                            if let Some(via_base) = self.mirror_connection(w, zp, &wis, mode) {
-                                f += beta * self.albedo * via_base;
-                            }
+                        // A scattering event in the medium: connect to wi through the coat
+                        // (between a smooth coat and a mirror, by every specular chain; see
+                        // the module docs)...
+                        if let Some(chains) = self.specular_chains(w, zp, &wis, mode) {
+                            f += beta * self.albedo * chains;
+                        } else {
+                            let phase = henyey_greenstein((-w).dot(-wis.wi), self.g);
+                            let wt = if top.is_specular() { 1.0 } else { power_heuristic(wis.pdf, phase) };
+                            f += beta * self.albedo * (phase * wt * Self::tr(zp - exit_z, wis.wi) / wis.pdf) * wis.f;
                         }
                         // ...and continue in a direction drawn from the phase function.
                         let wp = sample_henyey_greenstein(-w, self.g, rng.next_2d());
@@ -423,19 +424,28 @@ impl Coated {
         f / n
     }
 
-    /// The connection from a scattering event at height `z` (reached along `w`) to the coat's
-    /// presampled transmission `wis` by way of a mirror base: down along `−wis.wi` mirrored,
-    /// reflected by the metal, up through the whole medium; `None` for other bases.
-    fn mirror_connection(&self, w: Vec3, z: f32, wis: &BsdfSample, mode: TransportMode) -> Option<Rgb> {
-        if !matches!(self.base, Base::Mirror(_)) {
+    /// Between a smooth coat and a mirror base, what a scattering event at height `z`
+    /// (reached along `w`) sends out through the coat's presampled transmission `wis`: the
+    /// light leaves along u = −`wis.wi` after any number of specular round trips (mirror
+    /// reflectance F, internal coat reflectance R, transmittance T of the whole medium each
+    /// way), starting up along u or down along u mirrored, so
+    /// `(p(u)·T_up + p(u′)·T_down·F·T) / (1 − R·F·T²)` times the transmission; `None` for
+    /// other layers, where no specular chain is missed.
+    fn specular_chains(&self, w: Vec3, z: f32, wis: &BsdfSample, mode: TransportMode) -> Option<Rgb> {
+        if !(self.coat.is_specular() && self.base.is_specular()) {
             return None;
         }
-        let down = Vec3::new(-wis.wi.x, -wis.wi.y, wis.wi.z);
-        let reflected = self.base.sample(-down, Vec2::ZERO, mode)?;
-        let reflectance = reflected.f * (reflected.wi.z.abs() / reflected.pdf);
-        let phase = henyey_greenstein((-w).dot(down), self.g);
-        let tr = Self::tr(z, down) * Self::tr(self.thickness, wis.wi);
-        Some(reflectance * wis.f * (phase * tr / wis.pdf))
+        let weight = |s: BsdfSample| s.f * (s.wi.z.abs() / s.pdf);
+        let up = -wis.wi;
+        let down = Vec3::new(up.x, up.y, -up.z);
+        // The mirror seen from above (directions leave the base), and the coat from below.
+        let mirror = weight(self.base.sample(-down, Vec2::ZERO, mode)?);
+        let coat = self.coat.sample(wis.wi, 0.0, Vec2::ZERO, mode, Lobes::Reflection).map_or(Rgb::BLACK, weight);
+        let t = Self::tr(self.thickness, wis.wi);
+        let start_up = henyey_greenstein((-w).dot(up), self.g) * Self::tr(z - self.thickness, wis.wi);
+        let start_down = henyey_greenstein((-w).dot(down), self.g) * Self::tr(z, down) * t;
+        let round_trips = (coat * mirror * (t * t)).map(|x| 1.0 / (1.0 - x));
+        Some((Rgb::splat(start_up) + mirror * start_down) * round_trips * wis.f * (1.0 / wis.pdf))
     }
 
     /// A stochastic estimate of the sampling density, mixed 9:1 with the uniform density
@@ -780,8 +790,11 @@ mod tests {
             coated_on(copper(0.25), 0.0, 1.5, 0.01, Rgb::BLACK, 0.0, 10, 1),
             coated_on(copper(0.0), 0.3, 1.5, 0.01, Rgb::BLACK, 0.0, 10, 1),
             coated_on(copper(0.4), 0.15, 1.33, 0.4, Rgb::splat(0.8), 0.3, 10, 1),
-            // Both interfaces smooth around a scattering medium (the path pbrt's f misses).
-            coated_on(copper(0.0), 0.0, 1.5, 0.5, Rgb::splat(0.9), 0.3, 10, 1),
+            // Both interfaces smooth around a scattering medium (the paths pbrt's f misses).
+            // Walks long enough that neither estimator's cut matters: `eval` sums the specular
+            // chains after a scattering event in closed form, where `sample` spends events on
+            // them, so at 10 events the two would estimate differently truncated BSDFs.
+            coated_on(copper(0.0), 0.0, 1.5, 0.5, Rgb::splat(0.9), 0.3, 200, 1),
         ];
         let cone = |w: Vec3| -> Option<usize> { (w.z > 0.0).then(|| ((1.0 - w.z) * 4.0).min(3.0) as usize) };
         let n = 60_000;
@@ -855,6 +868,34 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// Energy between a smooth coat and a lossless mirror (index 0 + i) around a white
+    /// scattering medium, where all that enters leaves: the coat's mirror reflection R(θo), the
+    /// unscattered round trips `(1 − R)² T² / (1 − R T²)` (T = e^(−τ/cos θt) per crossing) and
+    /// the scattered light, ∫ f cos θi dωi by `eval`, sum to 1. Estimated with 200000
+    /// cosine-distributed wi; tolerance 4 standard errors plus the walks cut at 1000 events.
+    /// It fails without the specular chains of `specular_chains`, or with their first term alone.
+    #[test]
+    fn eval_conserves_energy_between_a_smooth_coat_and_a_mirror() {
+        let (eta, tau) = (1.5f32, 0.5f32);
+        let b = coated_on(metal(Rgb::splat(0.0), Rgb::splat(1.0), 0.0), 0.0, eta, tau, Rgb::WHITE, 0.3, 1000, 1);
+        let mut rng = Pcg32::new(0xe4e, 9);
+        for wo in [dir(0.0, 0.0, 1.0), dir(0.8, 0.1, 0.35)] {
+            let r = fresnel_dielectric(wo.z, eta).0 as f64;
+            let cos_t = (1.0 - (1.0 - wo.z * wo.z) / (eta * eta)).sqrt();
+            let t2 = (-2.0 * tau / cos_t).exp() as f64;
+            let unscattered = (1.0 - r) * (1.0 - r) * t2 / (1.0 - r * t2);
+            let scattered: Vec<f64> = (0..200_000)
+                .map(|_| {
+                    let wi = sample_cosine_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                    (b.eval(wo, wi, R)[0] * std::f32::consts::PI) as f64
+                })
+                .collect();
+            let (mean, err) = mean_and_error(&scattered);
+            let total = r + unscattered + mean;
+            assert!((total - 1.0).abs() < 4.0 * err + 1e-3, "{wo}: {r} + {unscattered} + {mean} ± {err} = {total}");
         }
     }
 
