@@ -226,12 +226,11 @@ impl Loader<'_> {
         if let Some(dt) = m.extension_value("KHR_materials_diffuse_transmission") {
             self.diffuse_transmission(dt, &name, &mut principled)?;
         }
+        let diffuse_through = principled.has_diffuse_transmission();
         let (bsdf, interior, volume_boundary) = self.transmission(m, principled, &name)?;
         // A thin surface that transmits diffusely sends light to its back, and light from the
         // back through it: both sides scatter, doubleSided or not.
-        let through = !volume_boundary
-            && m.extension_value("KHR_materials_diffuse_transmission")
-                .is_some_and(|dt| number(dt, "diffuseTransmissionFactor", 0.0).is_ok_and(|f| f > 0.0));
+        let through = diffuse_through && !volume_boundary;
         let bsdf = self.opacity(m, bsdf, base_texture.as_ref(), alpha, vertex_alphas)?;
         // Tangents follow the base's normal map, else the coat's, else the anisotropy's.
         let mut tangent_uv_set = coat_normal_uv_set.or(anisotropy_uv_set);

@@ -30,11 +30,11 @@ fn prev(i: usize) -> usize {
     (i + 2) % 3
 }
 
+/// A vertex; after a refinement, vertex i of the old mesh is (moved) vertex i of the new one.
 #[derive(Clone, Copy)]
 struct Vertex {
     p: DVec3,
     start_face: usize,
-    child: usize,
     regular: bool,
     boundary: bool,
 }
@@ -167,7 +167,6 @@ impl Mesh {
     /// One level of subdivision: every face into four.
     fn refine(&self) -> Mesh {
         let mut vertices: Vec<Vertex> = Vec::with_capacity(self.vertices.len() * 4);
-        let mut old = self.vertices.clone();
         for (i, v) in self.vertices.iter().enumerate() {
             // Even vertices keep their place (index i) in the new mesh.
             let p = if !v.boundary {
@@ -175,8 +174,7 @@ impl Mesh {
             } else {
                 self.weight_boundary(i, 1.0 / 8.0)
             };
-            old[i].child = i;
-            vertices.push(Vertex { p, start_face: NONE, child: NONE, regular: v.regular, boundary: v.boundary });
+            vertices.push(Vertex { p, start_face: NONE, regular: v.regular, boundary: v.boundary });
         }
         let mut faces: Vec<Face> = Vec::with_capacity(self.faces.len() * 4);
         let mut split: Vec<Face> = self.faces.clone();
@@ -200,7 +198,7 @@ impl Mesh {
                         let d = self.vertices[self.other_vert(face.f[k], a, b)].p;
                         (pa + pb) * (3.0 / 8.0) + (c + d) * (1.0 / 8.0)
                     };
-                    vertices.push(Vertex { p, start_face: face.children[3], child: NONE, regular: true, boundary });
+                    vertices.push(Vertex { p, start_face: face.children[3], regular: true, boundary });
                     vertices.len() - 1
                 });
             }
@@ -208,7 +206,7 @@ impl Mesh {
         // Even vertices start at the child face at their corner of their start face.
         for (i, v) in self.vertices.iter().enumerate() {
             let corner = self.vnum(v.start_face, i);
-            vertices[old[i].child].start_face = split[v.start_face].children[corner];
+            vertices[i].start_face = split[v.start_face].children[corner];
         }
         // The children's neighbours and corners.
         for face in &split {
@@ -220,7 +218,7 @@ impl Mesh {
                 faces[face.children[j]].f[prev(j)] = across(face.f[prev(j)]);
             }
             for j in 0..3 {
-                faces[face.children[j]].v[j] = old[face.v[j]].child;
+                faces[face.children[j]].v[j] = face.v[j];
                 let odd = edge_verts[&edge(face.v[j], face.v[next(j)])];
                 faces[face.children[j]].v[next(j)] = odd;
                 faces[face.children[next(j)]].v[j] = odd;
@@ -274,10 +272,7 @@ pub(super) fn loop_subdivide(
     levels: u32,
 ) -> Result<(Vec<DVec3>, Vec<DVec3>, Vec<[u32; 3]>), String> {
     let mut mesh = Mesh {
-        vertices: positions
-            .iter()
-            .map(|&p| Vertex { p, start_face: NONE, child: NONE, regular: false, boundary: false })
-            .collect(),
+        vertices: positions.iter().map(|&p| Vertex { p, start_face: NONE, regular: false, boundary: false }).collect(),
         faces: triangles.iter().map(|&v| Face { v, f: [NONE; 3], children: [NONE; 4] }).collect(),
     };
     for (fi, t) in triangles.iter().enumerate() {
