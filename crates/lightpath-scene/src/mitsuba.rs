@@ -439,7 +439,7 @@ fn spectrum_plugin(e: &Elem, base_dirs: &[PathBuf], paths: &[PathBuf], what: &st
             );
             let (values, loc) = list(take("values"), "values")?;
             let n = values.len();
-            if n < 2 || !(lo < hi) {
+            if n < 2 || lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
                 return Err(LoadError::invalid(
                     &loc,
                     format!("{what}: regular needs two or more values over an increasing range"),

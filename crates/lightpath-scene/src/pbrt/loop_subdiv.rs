@@ -263,14 +263,19 @@ impl Mesh {
     }
 }
 
-/// The subdivided mesh of `positions` and `triangles` after `levels` steps: limit positions,
-/// limit normals and triangles; an error for a non-manifold input (an edge of more than two
-/// triangles) or a vertex no triangle uses.
-pub(super) fn loop_subdivide(
-    positions: &[DVec3],
-    triangles: &[[usize; 3]],
-    levels: u32,
-) -> Result<(Vec<DVec3>, Vec<DVec3>, Vec<[u32; 3]>), String> {
+/// A subdivided mesh on its limit surface.
+pub(super) struct Subdivided {
+    /// Limit positions.
+    pub positions: Vec<DVec3>,
+    /// Limit normals (unnormalised).
+    pub normals: Vec<DVec3>,
+    /// Triangles, as indices into both.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// The subdivided mesh of `positions` and `triangles` after `levels` steps; an error for a
+/// non-manifold input (an edge of more than two triangles) or a vertex no triangle uses.
+pub(super) fn loop_subdivide(positions: &[DVec3], triangles: &[[usize; 3]], levels: u32) -> Result<Subdivided, String> {
     let mut mesh = Mesh {
         vertices: positions.iter().map(|&p| Vertex { p, start_face: NONE, regular: false, boundary: false }).collect(),
         faces: triangles.iter().map(|&v| Face { v, f: [NONE; 3], children: [NONE; 4] }).collect(),
@@ -342,8 +347,8 @@ pub(super) fn loop_subdivide(
         v.p = *p;
     }
     let normals = (0..mesh.vertices.len()).map(|i| mesh.limit_normal(i)).collect();
-    let faces = mesh.faces.iter().map(|f| f.v.map(|v| v as u32)).collect();
-    Ok((limit, normals, faces))
+    let triangles = mesh.faces.iter().map(|f| f.v.map(|v| v as u32)).collect();
+    Ok(Subdivided { positions: limit, normals, triangles })
 }
 
 #[cfg(test)]
@@ -366,7 +371,7 @@ mod tests {
     fn octahedron_subdivides_into_a_closed_smooth_surface() {
         let (p, f) = octahedron();
         for levels in 0..4 {
-            let (pos, nrm, tris) = loop_subdivide(&p, &f, levels).unwrap();
+            let Subdivided { positions: pos, normals: nrm, triangles: tris } = loop_subdivide(&p, &f, levels).unwrap();
             assert_eq!(tris.len(), 8 * 4usize.pow(levels));
             let edges = tris.len() * 3 / 2;
             assert_eq!(pos.len() + tris.len() - edges, 2, "Euler characteristic at level {levels}");
@@ -389,7 +394,7 @@ mod tests {
         let gamma = 1.0 / (4.0 + 3.0 / (8.0 * 3.0 / 32.0));
         let want = 1.0 - 4.0 * gamma; // the ring's four points sum to zero
         for levels in 0..4 {
-            let (pos, _, _) = loop_subdivide(&p, &f, levels).unwrap();
+            let pos = loop_subdivide(&p, &f, levels).unwrap().positions;
             assert!((pos[0] - DVec3::X * want).length() < 1e-12, "level {levels}: {} vs {want}", pos[0]);
         }
     }
@@ -405,7 +410,8 @@ mod tests {
             DVec3::new(1.0, 1.0, 0.0),
             DVec3::new(0.0, 1.0, 0.0),
         ];
-        let (pos, nrm, tris) = loop_subdivide(&p, &[[0, 1, 2], [0, 2, 3]], 3).unwrap();
+        let Subdivided { positions: pos, normals: nrm, triangles: tris } =
+            loop_subdivide(&p, &[[0, 1, 2], [0, 2, 3]], 3).unwrap();
         assert_eq!(tris.len(), 2 * 64);
         for (q, n) in pos.iter().zip(&nrm) {
             assert!(q.z.abs() < 1e-12 && n.x.abs() < 1e-9 * n.length() && n.y.abs() < 1e-9 * n.length(), "{q} {n}");

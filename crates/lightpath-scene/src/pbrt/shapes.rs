@@ -320,12 +320,12 @@ fn loop_subdivision(ty: &Token, params: &Params) -> Result<TriangleMesh> {
         ));
     }
     let positions: Vec<DVec3> = p.into_iter().map(DVec3::from).collect();
-    let (positions, normals, indices) = super::loop_subdiv::loop_subdivide(&positions, &triangles, levels as u32)
+    let sub = super::loop_subdiv::loop_subdivide(&positions, &triangles, levels as u32)
         .map_err(|e| LoadError::invalid(&ty.loc, format!("loopsubdiv: {e}")))?;
     Ok(TriangleMesh {
-        positions: positions.iter().map(|p| p.as_vec3()).collect(),
-        normals: Some(normals.iter().map(|n| n.normalize_or_zero().as_vec3()).collect()),
-        indices,
+        positions: sub.positions.iter().map(|p| p.as_vec3()).collect(),
+        normals: Some(sub.normals.iter().map(|n| n.normalize_or_zero().as_vec3()).collect()),
+        indices: sub.triangles,
         ..Default::default()
     })
 }
