@@ -264,6 +264,7 @@ impl Mesh {
 }
 
 /// A subdivided mesh on its limit surface.
+#[derive(Debug)]
 pub(super) struct Subdivided {
     /// Limit positions.
     pub positions: Vec<DVec3>,
