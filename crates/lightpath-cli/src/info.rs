@@ -1,6 +1,7 @@
 //! `lightpath info`: what a scene holds, without rendering it.
 
 use lightpath::bsdf::CoatedBase;
+use lightpath::medium::{Medium, MediumBoundary};
 use lightpath::scene::{BsdfDesc, LightDesc, Scene, SceneDesc};
 use std::collections::BTreeMap;
 
@@ -59,6 +60,18 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
     for l in &desc.lights {
         *lights.entry(light_name(l)).or_default() += 1;
     }
+    // Media: the distinct ones, the shapes bounding them, and the camera's.
+    let (mut media, mut bounding): (Vec<Medium>, usize) = (Vec::new(), 0);
+    let mut add = |m: &Medium| {
+        if !media.contains(m) {
+            media.push(*m);
+        }
+    };
+    for s in desc.shapes.iter().chain(desc.groups.iter().flat_map(|g| &g.shapes)) {
+        bounding += usize::from(s.media != MediumBoundary::None);
+        s.media.media().for_each(&mut add);
+    }
+    desc.camera.medium.iter().for_each(add);
     let (width, height, spp) = (desc.film.width, desc.film.height, desc.sampler.spp);
     let shapes = desc.shapes.len();
     let members: usize = desc.groups.iter().map(|g| g.shapes.len()).sum();
@@ -84,6 +97,14 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
         println!("bounds:     empty");
     } else {
         println!("bounds:     [{}, {}, {}] to [{}, {}, {}]", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+    }
+    if !media.is_empty() {
+        let scattering = media.iter().filter(|m| m.scatters()).count();
+        let camera = if desc.camera.medium.is_some() { ", the camera in one" } else { "" };
+        println!(
+            "media:      {} homogeneous ({scattering} scattering), bounded by {bounding} shapes{camera}",
+            media.len()
+        );
     }
     println!("image:      {width}×{height}, {spp} spp, {} sampler", desc.sampler.kind.name());
     println!("warnings:   {}", warnings.len());

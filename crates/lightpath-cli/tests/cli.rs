@@ -194,6 +194,30 @@ ObjectInstance "pair"
     assert!(text.contains(&triangles), "{text}");
 }
 
+/// `info` counts a scene's distinct media, the shapes bounding them and the camera's.
+#[test]
+fn info_counts_media() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = r#"MakeNamedMedium "fog" "string type" "homogeneous"
+MakeNamedMedium "ink" "string type" "homogeneous" "rgb sigma_s" [0 0 0]
+MediumInterface "" "fog"
+Camera "perspective"
+WorldBegin
+LightSource "point"
+MediumInterface "ink" "fog"
+Shape "sphere"
+Translate 3 0 0
+Shape "sphere"
+"#;
+    std::fs::write(dir.path().join("s.pbrt"), scene).unwrap();
+    let out = lightpath(dir.path(), &["info", "s.pbrt"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = "media:      2 homogeneous (1 scattering), bounded by 2 shapes, the camera in one";
+    assert!(text.contains(line), "missing {line:?} in:
+{text}");
+}
+
 #[test]
 fn unknown_output_format_fails_before_rendering() {
     let dir = tempfile::tempdir().unwrap();

@@ -17,6 +17,7 @@ use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlas
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::light::SpotFalloff;
+use lightpath::medium::{Medium, MediumBoundary};
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
     BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc,
@@ -106,6 +107,7 @@ enum Named {
     /// `Loader::groups`).
     ShapeGroup(u32),
     Texture(Texture),
+    Medium(Medium),
 }
 
 /// `file.xml:line` of a location, for naming instances and groups.
@@ -1836,20 +1838,44 @@ impl Loader {
 
         let mut material = None;
         let mut emission = None;
+        let (mut interior, mut exterior) = (None, None);
         for o in &p.objects {
-            let slot_bsdf = match o.tag.as_str() {
-                "bsdf" => true,
-                "emitter" => false,
-                "ref" => matches!(self.resolve_ref(o)?, Named::Bsdf(_)),
+            let slot = match o.tag.as_str() {
+                "bsdf" => "bsdf",
+                "emitter" => "emitter",
+                "medium" => "medium",
+                "ref" => match self.resolve_ref(o)? {
+                    Named::Bsdf(_) => "bsdf",
+                    Named::Medium(_) => "medium",
+                    _ => "emitter",
+                },
                 "texture" => return Err(texture_unsupported(o)),
                 other => {
                     return Err(LoadError::unsupported(
                         &o.loc,
-                        format!("<{other}> inside a shape is not supported (only bsdf and area emitter)"),
+                        format!("<{other}> inside a shape is not supported (only bsdf, area emitter and medium)"),
                     ))
                 }
             };
-            if slot_bsdf {
+            if slot == "medium" {
+                let m = self.medium(o)?;
+                let side = match o.attr_value("name") {
+                    Some("interior") => &mut interior,
+                    Some("exterior") => &mut exterior,
+                    _ => {
+                        return Err(LoadError::invalid(
+                            &o.loc,
+                            "a shape's medium must be named \"interior\" or \"exterior\"",
+                        ))
+                    }
+                };
+                if side.replace(m).is_some() {
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        "a shape can have only one interior and one exterior medium",
+                    ));
+                }
+            } else if slot == "bsdf" {
                 let b = self.bsdf(o)?;
                 if material.is_some() {
                     return Err(LoadError::invalid(&o.loc, "a shape can have only one BSDF"));
@@ -1890,8 +1916,104 @@ impl Loader {
             material,
             emission,
             two_sided_emission: false,
-            interior: None,
+            media: if interior.is_some() || exterior.is_some() {
+                MediumBoundary::Interface { inside: interior, outside: exterior }
+            } else {
+                MediumBoundary::None
+            },
         })
+    }
+
+    /// A medium (Mitsuba's `homogeneous`) or a `<ref>` to one. σ_t = `sigma_t`·`scale`,
+    /// σ_s = `albedo`·σ_t, σ_a = σ_t − σ_s; the phase function is `isotropic` or `hg`.
+    fn medium(&mut self, e: &Elem) -> Result<Medium> {
+        if e.tag == "ref" {
+            return match self.resolve_ref(e)? {
+                Named::Medium(m) => Ok(m),
+                _ => Err(LoadError::invalid(&e.loc, "this <ref> does not name a medium")),
+            };
+        }
+        let p = self.plugin(e)?;
+        match p.ty.as_str() {
+            "homogeneous" => {}
+            "heterogeneous" => {
+                return Err(LoadError::unsupported(
+                    &e.loc,
+                    "medium \"heterogeneous\" (grid volumes) is not supported; lightpath renders homogeneous media",
+                ))
+            }
+            other => return Err(unsupported_type(e, other, &["homogeneous"])),
+        }
+        let mut g = 0.0;
+        let mut albedo = None;
+        for o in &p.objects {
+            match (o.tag.as_str(), o.attr_value("name")) {
+                ("phase", _) => g = self.phase(o)?,
+                ("volume", Some("albedo")) => albedo = Some(self.constant_volume(o)?),
+                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+            }
+        }
+        let albedo = match albedo {
+            Some(a) => a,
+            None => self.color_value(&p, "albedo", false, 0.75)?,
+        };
+        let sigma_t = self.ior_color(&p, "sigma_t", 1.0)?;
+        let scale = p.props.float_or("scale", 1.0)?;
+        if !(scale.is_finite() && scale >= 0.0) {
+            let loc = &p.props.get("scale").expect("given").value_loc;
+            return Err(LoadError::invalid(loc, format!("scale must be non-negative and finite, found {scale}")));
+        }
+        if !p.props.bool_or("sample_emitters", true)? {
+            self.warnings.push(format!(
+                "{}: sample_emitters = false is ignored: lightpath samples emitters from every medium (same expectation)",
+                e.loc
+            ));
+        }
+        p.props.finish(&["albedo", "sigma_t", "scale", "sample_emitters"])?;
+        let sigma_t = sigma_t * scale as f32;
+        let sigma_s = sigma_t * albedo;
+        let m = Medium { sigma_s, sigma_a: (sigma_t - sigma_s).map(|c| c.max(0.0)), g };
+        self.register(e, Named::Medium(m))?;
+        Ok(m)
+    }
+
+    /// A phase function's asymmetry g: `isotropic` (0) or `hg` (`g`, default 0.8).
+    fn phase(&mut self, e: &Elem) -> Result<f32> {
+        let p = self.plugin(e)?;
+        if let Some(o) = p.objects.first() {
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+        }
+        let g = match p.ty.as_str() {
+            "isotropic" => 0.0,
+            "hg" => {
+                let g = p.props.float_or("g", 0.8)?;
+                if !(g > -1.0 && g < 1.0) {
+                    let loc = &p.props.get("g").expect("given").value_loc;
+                    return Err(LoadError::invalid(loc, format!("g must lie in (−1, 1), found {g}")));
+                }
+                g as f32
+            }
+            other => return Err(unsupported_type(e, other, &["isotropic", "hg"])),
+        };
+        p.props.finish(&["g"])?;
+        Ok(g)
+    }
+
+    /// Mitsuba's `constvolume`: one colour everywhere (`value`, default 0.75 as an albedo).
+    fn constant_volume(&mut self, e: &Elem) -> Result<Rgb> {
+        let p = self.plugin(e)?;
+        if p.ty != "constvolume" {
+            return Err(LoadError::unsupported(
+                &e.loc,
+                format!("volume \"{}\" is not supported (only constvolume: lightpath renders homogeneous media)", p.ty),
+            ));
+        }
+        if let Some(o) = p.objects.first() {
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+        }
+        let v = self.color_value(&p, "value", false, 0.75)?;
+        p.props.finish(&["value"])?;
+        Ok(v)
     }
 
     /// Mitsuba's `shapegroup`: shapes that are not rendered themselves but placed by
@@ -1949,8 +2071,9 @@ impl Loader {
     fn integrator(&mut self, e: &Elem) -> Result<IntegratorDesc> {
         let p = self.plugin(e)?;
         match p.ty.as_str() {
-            // Volumetric path tracing without media (lightpath refuses scenes with any) is path
-            // tracing: the same estimator, parameters and defaults.
+            // Volumetric path tracing is path tracing with media, and with masks as index-
+            // matched boundaries; the same parameters and defaults. `volpathmis`'s spectral MIS
+            // is what lightpath's free flights do anyway.
             "path" | "volpath" | "volpathmis" => {
                 if let Some(o) = p.objects.first() {
                     return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
@@ -1978,6 +2101,7 @@ impl Loader {
                     rr_depth: rr_depth as u32,
                     strategy: Strategy::Mis,
                     hide_emitters: hide,
+                    volumetric: p.ty != "path",
                     ..Default::default()
                 })
             }
@@ -2256,7 +2380,7 @@ impl Loader {
             "orthographic" => (false, true),
             other => return Err(unsupported_type(e, other, &["perspective", "thinlens", "orthographic"])),
         };
-        let (mut film, mut sampler) = (None, None);
+        let (mut film, mut sampler, mut medium) = (None, None, None);
         for o in &p.objects {
             match o.tag.as_str() {
                 "film" if film.is_none() => film = Some(self.film(o)?),
@@ -2264,6 +2388,8 @@ impl Loader {
                 "film" | "sampler" => {
                     return Err(LoadError::invalid(&o.loc, format!("a sensor can have only one <{}>", o.tag)))
                 }
+                "medium" | "ref" if medium.is_none() => medium = Some(self.medium(o)?),
+                "medium" | "ref" => return Err(LoadError::invalid(&o.loc, "a sensor can be in only one medium")),
                 _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
             }
         }
@@ -2361,6 +2487,7 @@ impl Loader {
             far_clip: far as f32,
             aperture_radius: aperture as f32,
             focus_distance: focus as f32,
+            medium,
         };
         Ok((camera, film, sampler))
     }
@@ -2416,10 +2543,16 @@ impl Loader {
                     }
                     self.texture(e)?;
                 }
-                "medium" | "phase" | "volume" => {
+                "medium" => {
+                    if e.attr("id").is_none() {
+                        self.warnings.push(format!("{}: a top-level <medium> without an id is unused", e.loc));
+                    }
+                    self.medium(e)?;
+                }
+                "phase" | "volume" => {
                     return Err(LoadError::unsupported(
                         &e.loc,
-                        format!("<{}> (participating media) is not supported", e.tag),
+                        format!("a top-level <{}> is not supported (nest it in its <medium>)", e.tag),
                     ))
                 }
                 other if PROPERTY_TAGS.contains(&other) || OBJECT_TAGS.contains(&other) => {
@@ -2440,7 +2573,14 @@ impl Loader {
         // Mitsuba picks emitters in proportion to their `sampling_weight`, 1 unless given.
         let integrator = IntegratorDesc { light_sampler: LightSampler::Uniform, ..integrator.unwrap_or_default() };
         let (groups, instances) = (std::mem::take(&mut self.groups), std::mem::take(&mut self.instances));
-        let desc = SceneDesc { camera, film, integrator, sampler, shapes, groups, instances, lights };
+        let mut desc = SceneDesc { camera, film, integrator, sampler, shapes, groups, instances, lights };
+        // Mitsuba's other integrators ignore media altogether.
+        if !desc.integrator.volumetric && desc.remove_media() {
+            self.warnings.push(format!(
+                "{}: the scene's media are ignored, as Mitsuba's integrator does; use \"volpath\" to render them",
+                tree.root.loc
+            ));
+        }
         Ok((desc, self.warnings))
     }
 }

@@ -79,7 +79,7 @@ pub fn load_obj_scene(path: &Path) -> Result<crate::LoadedScene> {
             material,
             emission,
             two_sided_emission: false,
-            interior: None,
+            media: lightpath::medium::MediumBoundary::None,
         });
     }
     let bounds = shapes.iter().fold(Aabb::EMPTY, |b, s: &ShapeDesc| {

@@ -11,13 +11,18 @@
 //! (`independent`, `stratified`, `paddedsobol`, `zsobol` and their parameters; `sobol`,
 //! `halton`, `pmj02bn` by the nearest lightpath sampler with a warning; see `sampler` below;
 //! without one, pbrt's default zsobol at 16 spp); `Integrator` (`maxdepth`; pbrt counts bounces, so Mitsuba's depth is one
-//! more; integrators other than `path`/`volpath` render with the path tracer and a warning);
+//! more; integrators other than `path`/`volpath` render with the volumetric path tracer and a
+//! warning);
 //! `PixelFilter` (`box`, `gaussian`, `mitchell`, `sinc`, `triangle` with pbrt-v4's parameters and
 //! defaults, unclipped at the image border as in pbrt; pbrt-v4's Gaussian when none is given); `Material` and
 //! `MakeNamedMaterial`/`NamedMaterial` of types `diffuse`, `conductor`, `dielectric`,
 //! `thindielectric`, `coateddiffuse`, `coatedconductor`, `diffusetransmission`, `mix` and `interface`, with
 //! `normalmap` (the `materials` module lists their parameters and mappings); `Texture` of
 //! classes `constant`, `scale`, `mix`, `checkerboard` and `imagemap` (the `textures` module).
+//! Participating media (`media` module): `MakeNamedMedium` of type `homogeneous`, placed by
+//! `MediumInterface` (on shapes, and around the camera by the outside medium current at
+//! `Camera`); the default `volpath` renders them, `Integrator "path"` ignores them as pbrt's
+//! does.
 //! Spectral parameters (`rgb`, `blackbody`, inline, named and file `spectrum`s) are converted
 //! to linear sRGB at load time by their use: reflectance, unbounded (indices of refraction) or
 //! light (the `spectra` module). Parameters nothing reads are reported as warnings with their
@@ -62,6 +67,7 @@
 use crate::error::{LoadError, Location, Result};
 use glam::{DMat4, DVec3, Mat4, Vec3};
 use lightpath::geometry::Placement;
+use lightpath::medium::Medium;
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
     BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc, LightDesc,
@@ -74,6 +80,7 @@ use std::path::{Path, PathBuf};
 mod lights;
 mod loop_subdiv;
 mod materials;
+mod media;
 mod shapes;
 mod spectra;
 mod textures;
@@ -226,6 +233,10 @@ struct GraphicsState {
     reverse_orientation: bool,
     material: BsdfDesc,
     area_light: Option<lights::AreaEmission>,
+    /// `MediumInterface`: the named media inside and outside the shapes that follow
+    /// (`None`: vacuum).
+    inside: Option<String>,
+    outside: Option<String>,
 }
 
 /// What an `AttributeBegin` or `ObjectBegin` opened (pbrt pairs each with its own end).
@@ -376,6 +387,12 @@ struct Loader {
     filter: Option<FilterDesc>,
     sampler: Option<SamplerDesc>,
     max_depth: Option<u32>,
+    /// The `Integrator` named, with where (pbrt's default is `volpath`).
+    integrator: Option<Token>,
+    /// `MakeNamedMedium`s.
+    named_media: HashMap<String, Medium>,
+    /// The outside medium current at `Camera`: the camera's, resolved at the end.
+    camera_medium: Option<(String, Location)>,
     shapes: Vec<ShapeDesc>,
     lights: Vec<LightDesc>,
     objects: HashMap<String, ObjectDefinition>,
@@ -528,6 +545,8 @@ fn default_state() -> GraphicsState {
         reverse_orientation: false,
         material: BsdfDesc::Diffuse { reflectance: Texture::value(0.5) },
         area_light: None,
+        inside: None,
+        outside: None,
     }
 }
 
@@ -666,6 +685,7 @@ impl Loader {
                 }
                 self.exposure_time = Some(exposure as f32);
                 params.unused("Camera", &mut self.warnings);
+                self.camera_medium = self.st().outside.clone().map(|m| (m, t.loc.clone()));
                 let ctm = self.st().ctm;
                 self.camera = Some((ctm.inverse(), fov, lens, focus));
                 self.coordinate_systems.insert("camera".into(), ctm.inverse());
@@ -707,9 +727,12 @@ impl Loader {
                 let ty = p.quoted(t)?;
                 let params = p.params()?;
                 if !matches!(ty.text.as_str(), "path" | "volpath") {
-                    self.warnings
-                        .push(format!("{}: Integrator \"{}\" is rendered with the path tracer", ty.loc, ty.text));
+                    self.warnings.push(format!(
+                        "{}: Integrator \"{}\" is rendered with the volumetric path tracer",
+                        ty.loc, ty.text
+                    ));
                 }
+                self.integrator = Some(ty);
                 let depth = params.float("maxdepth", 5.0)?;
                 if depth.is_nan() || depth < 0.0 {
                     return Err(LoadError::invalid(&t.loc, "maxdepth must be ≥ 0"));
@@ -770,6 +793,24 @@ impl Loader {
                 let light = self.light(&ty, &params, dir)?;
                 params.unused("LightSource", &mut self.warnings);
                 self.lights.push(light);
+            }
+            "MakeNamedMedium" => {
+                let name = p.quoted(t)?;
+                let params = p.params()?;
+                let m = self.medium(&name, &params, dir)?;
+                params.unused("MakeNamedMedium", &mut self.warnings);
+                self.named_media.insert(name.text, m);
+            }
+            "MediumInterface" => {
+                // One name for both sides, or inside then outside; "" is vacuum.
+                let inside = p.quoted(t)?;
+                let outside = match p.peek() {
+                    Some(n) if n.quoted => p.quoted(t)?,
+                    _ => inside.clone(),
+                };
+                let named = |n: Token| (!n.text.is_empty()).then_some(n.text);
+                let st = self.st();
+                (st.inside, st.outside) = (named(inside), named(outside));
             }
             "Shape" => {
                 let ty = p.quoted(t)?;
@@ -871,12 +912,19 @@ impl Loader {
             far_clip: 1e7,
             aperture_radius: lens,
             focus_distance: focus,
+            medium: match self.camera_medium.take() {
+                Some((name, loc)) => Some(self.named_medium(&name, &loc)?),
+                None => None,
+            },
         };
         if self.lights.is_empty() && self.shapes.iter().all(|s| s.emission.is_none()) {
             self.warnings.push("the scene has no lights; it renders black".into());
         }
-        let integrator = IntegratorDesc { max_depth: Some(self.max_depth.unwrap_or(6)), ..Default::default() };
-        let desc = SceneDesc {
+        // pbrt's integrators pass interfaces and alpha-cut surfaces without a bounce, and its
+        // `volpath`, the default, traces shadow rays through them.
+        let integrator =
+            IntegratorDesc { max_depth: Some(self.max_depth.unwrap_or(6)), volumetric: true, ..Default::default() };
+        let mut desc = SceneDesc {
             camera,
             film: FilmDesc {
                 width,
@@ -894,6 +942,15 @@ impl Loader {
             instances,
             lights: self.lights,
         };
+        // pbrt's path integrator ignores media.
+        if let Some(ty) = self.integrator.as_ref().filter(|t| t.text == "path") {
+            if desc.remove_media() {
+                self.warnings.push(format!(
+                    "{}: Integrator \"path\" ignores the scene's media, as pbrt's does; use \"volpath\" to render them",
+                    ty.loc
+                ));
+            }
+        }
         Ok(crate::LoadedScene { desc, warnings: self.warnings })
     }
 }

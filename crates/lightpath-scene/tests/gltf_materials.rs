@@ -10,7 +10,7 @@ use glam::{Vec2, Vec3};
 use lightpath::bsdf::shading_frame;
 use lightpath::color::Rgb;
 use lightpath::math::Ray;
-use lightpath::medium::Absorber;
+use lightpath::medium::MediumBoundary;
 use lightpath::scene::{BsdfDesc, Scene, SceneDesc};
 use lightpath::texture::{Texture, TextureContext};
 use lightpath_scene::{load_scene, ErrorKind, LoadError, LoadedScene};
@@ -693,16 +693,18 @@ fn transmission_is_thin_or_bounds_an_absorbing_volume() {
         assert!(matches!((&bsdfs[0].front, &bsdfs[1].front), (BsdfDesc::Principled(_), BsdfDesc::PrincipledThin(_))));
         let BsdfDesc::Principled(opaque) = &bsdfs[0].front else { unreachable!() };
         assert_eq!(opaque.spec_trans, Texture::value(0.0));
-        assert!(shapes[s].interior.is_none());
+        assert_eq!(shapes[s].media, MediumBoundary::None);
     }
     let BsdfDesc::Principled(glass) = &shapes[2].material.front else { panic!("{:?}", shapes[2].material) };
     assert_eq!(glass.spec_trans, Texture::value(1.0));
     assert!(shapes[2].material.back.is_none(), "doubleSided does not apply to volume boundaries");
-    let sigma = shapes[2].interior.expect("an absorbing interior").sigma_a;
+    let MediumBoundary::Interior(interior) = shapes[2].media else { panic!("{:?}", shapes[2].media) };
+    assert!(interior.sigma_s.is_black());
+    let sigma = interior.sigma_a;
     let expect = Rgb::new(2f32.ln() / 2.0, 4f32.ln() / 2.0, 0.0);
     assert!((sigma.r - expect.r).abs() < 1e-6 && (sigma.g - expect.g).abs() < 1e-6 && sigma.b == 0.0, "{sigma:?}");
     // The default attenuation distance is infinite: a clear interior is none at all.
-    assert_eq!(shapes[3].interior, None::<Absorber>);
+    assert_eq!(shapes[3].media, MediumBoundary::None);
     assert!(matches!(shapes[3].material.front, BsdfDesc::Principled(_)));
 }
 

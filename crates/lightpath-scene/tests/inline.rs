@@ -4,7 +4,9 @@ mod common;
 use common::*;
 use glam::{Mat4, Vec3, Vec4};
 use lightpath::color::Rgb;
-use lightpath::scene::{BsdfDesc, CropWindow, FilterDesc, FilterProfile, FovAxis, LightDesc, LightSampler, SceneDesc};
+use lightpath::scene::{
+    BsdfDesc, CropWindow, FilterDesc, FilterProfile, FovAxis, IntegratorDesc, LightDesc, LightSampler, SceneDesc,
+};
 use lightpath::texture::Texture;
 use lightpath_scene::mesh::primitives;
 use lightpath_scene::{load_mitsuba, load_mitsuba_str, ErrorKind};
@@ -996,7 +998,11 @@ fn volumetric_and_aov_integrators() {
     let path = load(r#"<integrator type="path"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator>"#).unwrap();
     for ty in ["volpath", "volpathmis"] {
         let s = load(&format!(r#"<integrator type="{ty}"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator>"#)).unwrap();
-        assert_eq!(format!("{:?}", s.desc.integrator), format!("{:?}", path.desc.integrator), "{ty}");
+        // The same parameters; volumetric path tracing renders media and passes masks as
+        // index-matched boundaries.
+        assert!(s.desc.integrator.volumetric && !path.desc.integrator.volumetric, "{ty}");
+        let as_path = IntegratorDesc { volumetric: false, ..s.desc.integrator };
+        assert_eq!(format!("{as_path:?}"), format!("{:?}", path.desc.integrator), "{ty}");
         assert!(s.warnings.is_empty(), "{ty}: {:?}", s.warnings);
     }
     let aov = load(r#"<integrator type="aov"><string name="aovs" value="nn:sh_normal"/><integrator type="path"><integer name="max_depth" value="7"/><integer name="rr_depth" value="3"/><boolean name="hide_emitters" value="true"/></integrator></integrator>"#).unwrap();

@@ -365,7 +365,8 @@ Material "mix" "string materials" ["red" "metal"] "float amount" 0.3"#,
     assert!(e.to_string().contains("scene.pbrt:2:16") && e.to_string().contains("\"a\""), "{e}");
     let (b, w) = material("interface", r#"Material "interface""#);
     assert!(matches!(&b, BsdfDesc::Mask { opacity, .. } if *opacity == Texture::value(0.0)), "{b:?}");
-    assert!(w.iter().any(|w| w.contains("scene.pbrt:2:10") && w.contains("medium")), "{w:?}");
+    // A boundary between media, which lightpath renders: nothing to warn about.
+    assert!(w.is_empty(), "{w:?}");
     let e = fail("hair", r#"Material "hair""#);
     assert!(
         e.kind == ErrorKind::Unsupported

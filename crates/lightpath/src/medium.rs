@@ -1,28 +1,104 @@
-//! Homogeneous, purely absorbing interiors: the Beer–Lambert law T(d) = exp(−σ_a·d) per
-//! channel, with no scattering or emission inside (glTF's `KHR_materials_volume`, whose
-//! attenuation coefficient is σ_a = −ln(attenuationColor)/attenuationDistance).
+//! Homogeneous participating media: absorption σ_a and scattering σ_s per channel, with the
+//! Henyey–Greenstein phase function, and the Beer–Lambert transmittance T(d) = exp(−σ_t·d),
+//! σ_t = σ_a + σ_s, along a straight segment. Purely absorbing media are glTF's
+//! `KHR_materials_volume` (σ_a = −ln(attenuationColor)/attenuationDistance); scattering ones
+//! Mitsuba's `homogeneous` and pbrt's `homogeneous` media.
 //!
-//! A shape may bound one ([`ShapeDesc::interior`](crate::scene::ShapeDesc)): a ray that
-//! leaves its surface to the back (against the geometric normal) travels inside it, one that
-//! leaves to the front travels outside; other surfaces do not change the medium a ray is in.
-//! Interiors nest ([`MediumStack`]): leaving a liquid inside a glass puts the ray back in the
-//! glass. Outside every one of them is vacuum.
+//! Shapes bound media in one of two ways ([`MediumBoundary`]). glTF's interiors nest
+//! ([`MediumStack`]): a ray that leaves a surface to its back (against the geometric normal)
+//! enters the shape's interior, one that leaves to the front leaves it, and leaving a liquid
+//! inside a glass puts the ray back in the glass. Mitsuba's and pbrt's shapes name the medium
+//! on each side instead (an *interface*): crossing one puts the ray in the medium on the side it
+//! leaves to, vacuum where none is named, whatever it was in before. Other surfaces do not
+//! change the medium a ray is in.
 
 use crate::color::Rgb;
+use crate::math::{Vec2, Vec3};
+use crate::sampling::{henyey_greenstein, sample_henyey_greenstein};
 
-/// A homogeneous medium that only absorbs.
+/// A homogeneous medium.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Absorber {
+pub struct Medium {
     /// Absorption coefficient per unit scene length, per channel (finite, ≥ 0).
     pub sigma_a: Rgb,
+    /// Scattering coefficient per unit scene length, per channel (finite, ≥ 0).
+    pub sigma_s: Rgb,
+    /// Henyey–Greenstein asymmetry in (−1, 1): 0 scatters isotropically, g > 0 forward.
+    pub g: f32,
 }
 
-impl Absorber {
+/// Where a free flight through a medium ends ([`Medium::free_flight`]), with the event's
+/// contribution `f` and, per channel, its density were it sampled by that channel's
+/// extinction (σ_t·T(d) for a scattering at d, T(end) for reaching the end); `f` and `pdf`
+/// go to [`SpectralMis::weight`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FreeFlight {
+    /// How far along the segment it scattered, or `None` if it reached the end.
+    pub scattered_at: Option<f32>,
+    /// σ_s·T(d) for a scattering, T(end) for reaching the end.
+    pub f: Rgb,
+    /// The event's density per channel.
+    pub pdf: Rgb,
+}
+
+/// Spectral MIS along a path (Miller, Georgiev and Jarosz 2019; pbrt-v4's `r_u`): every free
+/// flight of the path samples its distance by the extinction of one channel, picked once per
+/// path, and the path is weighted by the balance heuristic over the three choices, f/avg_c
+/// p_c over the whole path. Its weight in a channel is then at most 3× what sampling by that
+/// channel alone would give, where dividing by the picked channel's density alone (Mitsuba's
+/// `volpath`) gives weights that grow without bound with the number of scatterings in
+/// chromatic media. It keeps the three channels' path densities relative to their mean.
+#[derive(Clone, Copy, Debug)]
+pub struct SpectralMis {
+    ratios: Rgb,
+    channel: Option<usize>,
+}
+
+impl Default for SpectralMis {
+    fn default() -> SpectralMis {
+        SpectralMis { ratios: Rgb::WHITE, channel: None }
+    }
+}
+
+impl SpectralMis {
+    /// The channel the path's free flights sample by, picked uniformly from `u` the first
+    /// time, and `u` with that choice taken out (a fresh uniform number).
+    pub fn channel(&mut self, u: f32) -> (usize, f32) {
+        match self.channel {
+            Some(c) => (c, u),
+            None => {
+                let c = ((u * 3.0) as usize).min(2);
+                self.channel = Some(c);
+                (c, (u * 3.0 - c as f32).clamp(0.0, 1.0 - f32::EPSILON))
+            }
+        }
+    }
+
+    /// The factor on the path throughput for a free flight with contribution `f` and
+    /// per-channel densities `pdf`: f / avg_c(r_c·pdf_c), r being the path's relative
+    /// densities so far, which it then updates.
+    pub fn weight(&mut self, f: Rgb, pdf: Rgb) -> Rgb {
+        let p = self.ratios * pdf;
+        let mean = p.average();
+        if mean.is_nan() || mean <= 0.0 {
+            return Rgb::BLACK; // an event the picked channel cannot sample
+        }
+        self.ratios = p / mean;
+        f / mean
+    }
+}
+
+impl Medium {
+    /// A medium that only absorbs.
+    pub fn absorbing(sigma_a: Rgb) -> Medium {
+        Medium { sigma_a, ..Medium::default() }
+    }
+
     /// The medium of glTF's `KHR_materials_volume`: white light turns `color` after
     /// `distance` (σ_a = −ln(color)/distance; an infinite distance absorbs nothing). A black
     /// channel is taken as the smallest positive colour, so that σ_a stays finite (white
     /// turns 10⁻³⁸ after the distance).
-    pub fn from_attenuation(color: Rgb, distance: f32) -> Absorber {
+    pub fn from_attenuation(color: Rgb, distance: f32) -> Medium {
         let sigma = |c: f32| {
             if distance.is_infinite() || c >= 1.0 {
                 0.0
@@ -30,21 +106,110 @@ impl Absorber {
                 -c.max(f32::MIN_POSITIVE).ln() / distance
             }
         };
-        Absorber { sigma_a: Rgb::new(sigma(color.r), sigma(color.g), sigma(color.b)) }
+        Medium::absorbing(Rgb::new(sigma(color.r), sigma(color.g), sigma(color.b)))
     }
 
-    /// The fraction exp(−σ_a·d) of radiance that survives `distance` (which may be +∞)
-    /// inside, per channel: 1 where σ_a is 0, whatever the distance.
+    /// The extinction coefficient σ_t = σ_a + σ_s.
+    pub fn sigma_t(&self) -> Rgb {
+        self.sigma_a + self.sigma_s
+    }
+
+    /// The fraction exp(−σ_t·d) of radiance that survives `distance` (which may be +∞)
+    /// inside, per channel: 1 where σ_t is 0, whatever the distance.
     pub fn transmittance(&self, distance: f32) -> Rgb {
         let t = |s: f32| if s == 0.0 { 1.0 } else { (-s * distance).exp() };
-        Rgb::new(t(self.sigma_a.r), t(self.sigma_a.g), t(self.sigma_a.b))
+        let st = self.sigma_t();
+        Rgb::new(t(st.r), t(st.g), t(st.b))
     }
 
-    /// True when it absorbs nothing.
+    /// True when it neither absorbs nor scatters.
     pub fn is_clear(&self) -> bool {
-        self.sigma_a.is_black()
+        self.sigma_t().is_black()
+    }
+
+    /// True when it scatters in some channel: paths then sample where they scatter in it;
+    /// through a purely absorbing one they are attenuated by its transmittance.
+    pub fn scatters(&self) -> bool {
+        !self.sigma_s.is_black()
+    }
+
+    /// Samples where a flight of length `end` (may be +∞) scatters, by the extinction of
+    /// `channel` (a distance from its exponential density; none for a channel that does
+    /// not attenuate), from the uniform number `u`.
+    pub fn free_flight(&self, channel: usize, u: f32, end: f32) -> FreeFlight {
+        let st = self.sigma_t();
+        let sigma = st.to_array()[channel];
+        let distance = if sigma > 0.0 { -(1.0 - u).ln() / sigma } else { f32::INFINITY };
+        if distance < end {
+            let tr = self.transmittance(distance);
+            FreeFlight { scattered_at: Some(distance), f: self.sigma_s * tr, pdf: st * tr }
+        } else {
+            let tr = self.transmittance(end);
+            FreeFlight { scattered_at: None, f: tr, pdf: tr }
+        }
+    }
+
+    /// The phase function p(wo, wi) (per steradian) for light arriving from `wi` and leaving
+    /// toward `wo`, both pointing away from the scattering point; it is also the density with
+    /// which [`Medium::sample_phase`] returns `wi`.
+    pub fn phase(&self, wo: Vec3, wi: Vec3) -> f32 {
+        henyey_greenstein(wo.dot(wi), self.g)
+    }
+
+    /// Samples `wi` with density [`Medium::phase`]`(wo, ·)`: its weight p/pdf is 1.
+    pub fn sample_phase(&self, wo: Vec3, u: Vec2) -> Vec3 {
+        sample_henyey_greenstein(wo, self.g, u)
     }
 }
+
+/// How a shape bounds media (see the module's description): descriptions name the media
+/// themselves (`M` = [`Medium`]), a built scene its table's indices ([`MediumId`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum MediumBoundary<M = Medium> {
+    /// It changes no ray's medium.
+    #[default]
+    None,
+    /// glTF: it encloses this medium behind its front faces; interiors nest.
+    Interior(M),
+    /// Mitsuba and pbrt: the medium behind its front faces and the one in front of them
+    /// (`None`: vacuum).
+    Interface {
+        /// Behind the front faces (Mitsuba's `interior`, pbrt's `inside`).
+        inside: Option<M>,
+        /// In front of them (Mitsuba's `exterior`, pbrt's `outside`).
+        outside: Option<M>,
+    },
+}
+
+impl<M> MediumBoundary<M> {
+    /// The media it names.
+    pub fn media(&self) -> impl Iterator<Item = &M> {
+        let (a, b) = match self {
+            MediumBoundary::None => (None, None),
+            MediumBoundary::Interior(m) => (Some(m), None),
+            MediumBoundary::Interface { inside, outside } => (inside.as_ref(), outside.as_ref()),
+        };
+        a.into_iter().chain(b)
+    }
+
+    /// The same boundary with each medium replaced by `f` of it.
+    pub fn map<N>(self, mut f: impl FnMut(M) -> N) -> MediumBoundary<N> {
+        match self {
+            MediumBoundary::None => MediumBoundary::None,
+            MediumBoundary::Interior(m) => MediumBoundary::Interior(f(m)),
+            MediumBoundary::Interface { inside, outside } => {
+                MediumBoundary::Interface { inside: inside.map(&mut f), outside: outside.map(f) }
+            }
+        }
+    }
+}
+
+/// A medium's index in the scene's table of media: the stack a path carries stays small
+/// enough to copy in registers.
+pub type MediumId = u32;
+
+/// The boundary id of the medium a camera sits in: no shape's.
+pub const CAMERA_BOUNDARY: Boundary = u64::MAX;
 
 /// Interiors a path can be nested in and still track; entering a deeper one is ignored (its
 /// absorption is lost, the enclosing one stays in effect).
@@ -60,7 +225,7 @@ pub type Boundary = u64;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct MediumStack {
     shapes: [Boundary; MAX_NESTING],
-    media: [Absorber; MAX_NESTING],
+    media: [MediumId; MAX_NESTING],
     len: usize,
 }
 
@@ -74,19 +239,27 @@ impl PartialEq for MediumStack {
 
 impl MediumStack {
     /// The medium the path travels through: the innermost interior, or none (vacuum).
-    pub fn current(&self) -> Option<Absorber> {
+    pub fn current(&self) -> Option<MediumId> {
         self.len.checked_sub(1).map(|i| self.media[i])
     }
 
     /// After entering `shape`'s interior `medium` (again, if the path is inside it already,
     /// as after a hit the ray's rounding put on the inside twice: it is moved innermost).
-    pub fn enter(self, shape: Boundary, medium: Absorber) -> MediumStack {
+    pub fn enter(self, shape: Boundary, medium: MediumId) -> MediumStack {
         let mut s = self.leave(shape);
         if s.len < MAX_NESTING {
             (s.shapes[s.len], s.media[s.len]) = (shape, medium);
             s.len += 1;
         }
         s
+    }
+
+    /// In `medium` only (vacuum for `None`), as after crossing the interface `shape`.
+    pub fn only(shape: Boundary, medium: Option<MediumId>) -> MediumStack {
+        match medium {
+            Some(m) => MediumStack::default().enter(shape, m),
+            None => MediumStack::default(),
+        }
     }
 
     /// After leaving `shape`'s interior (nothing changes if the path was not inside it).
@@ -110,15 +283,15 @@ mod tests {
     #[test]
     fn beer_lambert_reaches_the_attenuation_colour() {
         let color = Rgb::new(0.5, 1.0, 0.1);
-        let a = Absorber::from_attenuation(color, 2.0);
+        let a = Medium::from_attenuation(color, 2.0);
         let close = |x: Rgb, y: Rgb| (x.r - y.r).abs() < 1e-6 && (x.g - y.g).abs() < 1e-6 && (x.b - y.b).abs() < 1e-6;
         assert!(close(a.transmittance(2.0), color), "{:?}", a.transmittance(2.0));
         assert!(close(a.transmittance(4.0), Rgb::new(0.25, 1.0, 0.01)));
         assert!(close(a.transmittance(0.0), Rgb::WHITE));
         assert_eq!(a.transmittance(f32::INFINITY), Rgb::new(0.0, 1.0, 0.0));
-        assert!((a.sigma_a.r - 2f32.ln() / 2.0).abs() < 1e-7);
-        assert!(Absorber::from_attenuation(color, f32::INFINITY).is_clear());
-        let black = Absorber::from_attenuation(Rgb::BLACK, 1.0);
+        assert!((a.sigma_a.r - 2f32.ln() / 2.0).abs() < 1e-7 && a.sigma_s.is_black());
+        assert!(Medium::from_attenuation(color, f32::INFINITY).is_clear());
+        let black = Medium::from_attenuation(Rgb::BLACK, 1.0);
         assert!(black.sigma_a.is_finite() && black.transmittance(1.0).max_component() < 1e-30);
         assert_eq!(black.transmittance(0.0), Rgb::WHITE);
     }
@@ -126,22 +299,155 @@ mod tests {
     /// Entering and leaving in any order keeps the innermost entered interior current.
     #[test]
     fn interiors_nest() {
-        let m = |s: f32| Absorber { sigma_a: Rgb::splat(s) };
+        // Media by their ids in the scene's table.
         let vacuum = MediumStack::default();
         assert_eq!(vacuum.current(), None);
-        let glass = vacuum.enter(7, m(1.0));
-        let liquid = glass.enter(3, m(2.0));
-        assert_eq!(liquid.current(), Some(m(2.0)));
-        assert_eq!(liquid.leave(3).current(), Some(m(1.0)));
+        let glass = vacuum.enter(7, 1);
+        let liquid = glass.enter(3, 2);
+        assert_eq!(liquid.current(), Some(2));
+        assert_eq!(liquid.leave(3).current(), Some(1));
         // Overlapping rather than nested: leaving the outer one first keeps the inner.
-        assert_eq!(liquid.leave(7).current(), Some(m(2.0)));
+        assert_eq!(liquid.leave(7).current(), Some(2));
         assert_eq!(liquid.leave(3).leave(7), vacuum);
         // Leaving a shape never entered (the camera started inside it) changes nothing.
         assert_eq!(glass.leave(9), glass);
         // Entering twice counts once.
-        assert_eq!(glass.enter(7, m(1.0)).leave(7), vacuum);
+        assert_eq!(glass.enter(7, 1).leave(7), vacuum);
         // Beyond the limit the deepest entries are not tracked.
-        let deep = (0..6).fold(vacuum, |s, i| s.enter(i, m(i as f32)));
-        assert_eq!(deep.current(), Some(m(3.0)));
+        let deep = (0..6).fold(vacuum, |s, i| s.enter(i, i as MediumId));
+        assert_eq!(deep.current(), Some(3));
+        // Crossing an interface replaces the whole stack.
+        assert_eq!(MediumStack::only(5, Some(4)).current(), Some(4));
+        assert_eq!(MediumStack::only(5, None), vacuum);
+    }
+
+    /// One free flight with spectral MIS: where it scattered and its throughput factor.
+    fn flight(m: &Medium, mis: &mut SpectralMis, u: f32, end: f32) -> (Option<f32>, Rgb) {
+        let (channel, u) = mis.channel(u);
+        let f = m.free_flight(channel, u, end);
+        (f.scattered_at, mis.weight(f.f, f.pdf))
+    }
+
+    const MEDIA: [Medium; 3] = [
+        Medium { sigma_a: Rgb::new(0.2, 0.5, 0.0), sigma_s: Rgb::new(1.0, 0.1, 2.0), g: 0.3 },
+        Medium { sigma_a: Rgb::splat(0.4), sigma_s: Rgb::splat(0.6), g: 0.0 },
+        // A channel that neither absorbs nor scatters, and one that only absorbs.
+        Medium { sigma_a: Rgb::new(0.0, 0.7, 0.0), sigma_s: Rgb::new(0.0, 0.0, 1.5), g: -0.5 },
+    ];
+
+    /// T(d) in closed form (1 where σ_t is 0, even for d = ∞).
+    fn tr(sigma_t: f64, d: f64) -> f64 {
+        if sigma_t == 0.0 {
+            1.0
+        } else {
+            (-sigma_t * d).exp()
+        }
+    }
+
+    /// A free flight's weights are unbiased per channel, chromatic medium or not: over u
+    /// spread evenly on [0, 1), the pass weights average T(end) and the scatter weights times
+    /// a test function h(t) = e^(−t/2) average ∫₀^end σ_s T(t) h(t) dt, both in closed form.
+    #[test]
+    fn free_flight_weights_are_unbiased_per_channel() {
+        let n = 600_000;
+        for m in MEDIA {
+            for end in [0.3f32, 2.0, f32::INFINITY] {
+                let (mut pass, mut scatter) = ([0f64; 3], [0f64; 3]);
+                for i in 0..n {
+                    let (at, w) = flight(&m, &mut SpectralMis::default(), (i as f32 + 0.5) / n as f32, end);
+                    let (acc, h) = match at {
+                        None => (&mut pass, 1.0),
+                        Some(d) => {
+                            assert!(d >= 0.0 && d < end);
+                            (&mut scatter, (-0.5 * d as f64).exp())
+                        }
+                    };
+                    for (a, w) in acc.iter_mut().zip(w.to_array()) {
+                        *a += w as f64 * h / n as f64;
+                    }
+                }
+                let (st, ss) = (m.sigma_t().to_array(), m.sigma_s.to_array());
+                for c in 0..3 {
+                    let (st, ss) = (st[c] as f64, ss[c] as f64);
+                    let k = st + 0.5;
+                    let want_scatter = ss / k * (1.0 - (-k * end as f64).exp());
+                    let want_pass = tr(st, end as f64);
+                    let msg = format!("{m:?} end {end} channel {c}");
+                    assert!((pass[c] - want_pass).abs() < 1e-3, "{msg}: pass {} vs {want_pass}", pass[c]);
+                    assert!(
+                        (scatter[c] - want_scatter).abs() < 1e-3,
+                        "{msg}: scatter {} vs {want_scatter}",
+                        scatter[c]
+                    );
+                }
+            }
+        }
+    }
+
+    /// Along a path of two segments (lengths 0.7 and 1.5) the weights stay unbiased with the
+    /// channel kept from the first flight: passing both averages T(2.2), passing the first
+    /// and scattering in the second averages T(0.7)·∫₀^1.5 σ_s T(t) dt. And passing both has
+    /// weight at most 3 in every channel (the path-level balance heuristic's bound), where
+    /// the picked channel's density alone would give T_c(2.2)/T_k(2.2), up to e^(2.2·1.5).
+    #[test]
+    fn spectral_mis_is_unbiased_and_bounded_along_a_path() {
+        let n = 2000;
+        for m in MEDIA {
+            let (mut pass, mut scatter) = ([0f64; 3], [0f64; 3]);
+            for i in 0..n {
+                for j in 0..n {
+                    let mut mis = SpectralMis::default();
+                    let (u0, u1) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
+                    let (first, w0) = flight(&m, &mut mis, u0, 0.7);
+                    if first.is_some() {
+                        continue;
+                    }
+                    let (second, w1) = flight(&m, &mut mis, u1, 1.5);
+                    let w = w0 * w1;
+                    if second.is_none() {
+                        assert!(w.max_component() <= 3.0 * (1.0 + 1e-5), "{m:?}: {w:?}");
+                    }
+                    let acc = if second.is_some() { &mut scatter } else { &mut pass };
+                    for (a, w) in acc.iter_mut().zip(w.to_array()) {
+                        *a += w as f64 / (n * n) as f64;
+                    }
+                }
+            }
+            let (st, ss) = (m.sigma_t().to_array(), m.sigma_s.to_array());
+            for c in 0..3 {
+                let (st, ss) = (st[c] as f64, ss[c] as f64);
+                let want_pass = tr(st, 2.2);
+                let want_scatter = tr(st, 0.7) * if st == 0.0 { 0.0 } else { ss / st * (1.0 - tr(st, 1.5)) };
+                assert!((pass[c] - want_pass).abs() < 2e-3, "{m:?} channel {c}: pass {} vs {want_pass}", pass[c]);
+                assert!(
+                    (scatter[c] - want_scatter).abs() < 2e-3,
+                    "{m:?} channel {c}: scatter {} vs {want_scatter}",
+                    scatter[c]
+                );
+            }
+        }
+    }
+
+    /// Only media with scattering scatter; through the others the path tracer attenuates by
+    /// the transmittance instead of sampling flights.
+    #[test]
+    fn only_media_with_scattering_scatter() {
+        assert!(!Medium::absorbing(Rgb::new(0.1, 0.0, 2.0)).scatters());
+        assert!(Medium { sigma_s: Rgb::new(0.0, 0.0, 0.1), ..Medium::default() }.scatters());
+        assert!(Medium::default().is_clear());
+    }
+
+    /// The phase sample's directions are distributed as its density says (χ², several g).
+    #[test]
+    fn phase_sampling_matches_the_phase_function() {
+        use crate::testing::chi2::Chi2Test;
+        let wo = Vec3::new(0.2, -0.6, 0.5).normalize();
+        for g in [-0.6f32, 0.0, 0.35, 0.9] {
+            let m = Medium { sigma_s: Rgb::WHITE, g, ..Medium::default() };
+            let result = Chi2Test::spherical(format!("HG phase g = {g}"))
+                .test_count(4)
+                .run(|u| Some(m.sample_phase(wo, u)), |wi: Vec3| m.phase(wo, wi));
+            result.assert_passed();
+        }
     }
 }

@@ -7,7 +7,7 @@ use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::integrator::PathIntegrator;
 use lightpath::math::{Ray, Vec3};
-use lightpath::medium::Absorber;
+use lightpath::medium::{Medium, MediumBoundary};
 use lightpath::sampler::Sampler;
 use lightpath::scene::{
     cornell_box, BsdfDesc, LightDesc, MaterialDesc, Parameterization, SamplerDesc, SamplerKind, Scene, ShapeDesc,
@@ -30,7 +30,7 @@ fn cuboid(lo: Vec3, hi: Vec3) -> TriangleMesh {
     mesh
 }
 
-fn shape(name: &str, mesh: TriangleMesh, bsdf: BsdfDesc, interior: Option<Absorber>) -> ShapeDesc {
+fn shape(name: &str, mesh: TriangleMesh, bsdf: BsdfDesc, interior: Option<Medium>) -> ShapeDesc {
     ShapeDesc {
         parameterization: Parameterization::Mesh,
         name: name.into(),
@@ -38,7 +38,7 @@ fn shape(name: &str, mesh: TriangleMesh, bsdf: BsdfDesc, interior: Option<Absorb
         material: MaterialDesc::one_sided(bsdf),
         emission: None,
         two_sided_emission: false,
-        interior,
+        media: interior.map_or(MediumBoundary::None, MediumBoundary::Interior),
     }
 }
 
@@ -70,10 +70,10 @@ fn a_slab_attenuates_the_sky_behind_it() {
     let ray = Ray::new(Vec3::new(0.3, -0.2, 5.0), Vec3::new(0.0, 0.0, -1.0));
     let mut desc = cornell_box();
     desc.lights = vec![LightDesc::Constant { radiance: Rgb::WHITE }];
-    desc.shapes = vec![shape("slab", slab, index_matched(), Some(Absorber::from_attenuation(color, 2.0)))];
+    desc.shapes = vec![shape("slab", slab, index_matched(), Some(Medium::from_attenuation(color, 2.0)))];
     let expect = Rgb::new(color.r.sqrt(), color.g.sqrt(), color.b.sqrt());
     assert_close(li(&Scene::new(desc.clone()).unwrap(), ray), expect);
-    desc.shapes[0].interior = None;
+    desc.shapes[0].media = MediumBoundary::None;
     assert_close(li(&Scene::new(desc).unwrap(), ray), Rgb::WHITE);
 }
 
@@ -97,7 +97,7 @@ fn camera_and_shadow_segments_inside_are_attenuated() {
     let mut desc = cornell_box();
     desc.lights = vec![LightDesc::Point { position: light, intensity: Rgb::splat(intensity) }];
     desc.shapes = vec![
-        shape("walls", walls, index_matched(), Some(Absorber { sigma_a: sigma })),
+        shape("walls", walls, index_matched(), Some(Medium::absorbing(sigma))),
         shape("floor", floor, BsdfDesc::Diffuse { reflectance: Texture::value(rho) }, None),
     ];
     let (origin, p) = (Vec3::new(0.0, 1.5, 10.0), Vec3::new(0.5, -1.0, 0.0));
@@ -106,7 +106,7 @@ fn camera_and_shadow_segments_inside_are_attenuated() {
     let to_light = light - p;
     let r = to_light.length();
     let direct = rho / std::f32::consts::PI * intensity * (to_light.y / r) / (r * r);
-    let t = |d: f32| Absorber { sigma_a: sigma }.transmittance(d);
+    let t = |d: f32| Medium::absorbing(sigma).transmittance(d);
     let expect = t(inside) * t(r) * direct;
     assert_close(li(&Scene::new(desc).unwrap(), Ray::new(origin, (p - origin).normalize())), expect);
 }
@@ -117,8 +117,7 @@ fn camera_and_shadow_segments_inside_are_attenuated() {
 /// would be taken as vacuum: T_glass(1)·T_liquid(2).
 #[test]
 fn interiors_nest() {
-    let (glass, liquid) =
-        (Absorber { sigma_a: Rgb::new(0.3, 0.1, 0.0) }, Absorber { sigma_a: Rgb::new(0.0, 0.2, 0.5) });
+    let (glass, liquid) = (Medium::absorbing(Rgb::new(0.3, 0.1, 0.0)), Medium::absorbing(Rgb::new(0.0, 0.2, 0.5)));
     let outer = cuboid(Vec3::splat(-2.0), Vec3::splat(2.0));
     let inner = cuboid(Vec3::splat(-1.0), Vec3::splat(1.0));
     let mut desc = cornell_box();
@@ -141,7 +140,7 @@ fn interiors_nest() {
 #[test]
 fn each_instance_bounds_its_own_interior() {
     use lightpath::scene::{InstanceDesc, ShapeGroupDesc};
-    let medium = Absorber { sigma_a: Rgb::new(0.3, 0.1, 0.6) };
+    let medium = Medium::absorbing(Rgb::new(0.3, 0.1, 0.6));
     let mut desc = cornell_box();
     desc.lights = vec![LightDesc::Constant { radiance: Rgb::WHITE }];
     desc.shapes = Vec::new();

@@ -55,7 +55,7 @@ fn shape(name: &str, mesh: TriangleMesh, parameterization: Parameterization, ref
         material: MaterialDesc::two_sided(BsdfDesc::Diffuse { reflectance: Texture::value(reflectance) }),
         emission: None,
         two_sided_emission: false,
-        interior: None,
+        media: lightpath::medium::MediumBoundary::None,
     }
 }
 

@@ -7,7 +7,7 @@ use gltf::json::Value;
 use gltf::material::AlphaMode;
 use lightpath::bsdf::{GltfAnisotropy, PrincipledDesc, PrincipledThinDesc};
 use lightpath::color::Rgb;
-use lightpath::medium::Absorber;
+use lightpath::medium::Medium;
 use lightpath::scene::{BsdfDesc, MaterialDesc};
 use lightpath::texture::{
     srgb_to_linear, BitmapTexture, FilterType, MeshAttribute, Product, Texture, UvSet, UvTransform, WrapMode,
@@ -25,7 +25,7 @@ pub(super) struct MappedMaterial {
     /// evaluated"), its emission included.
     pub two_sided_emission: bool,
     /// The absorbing interior of a volume boundary (`KHR_materials_volume`).
-    pub interior: Option<Absorber>,
+    pub interior: Option<Medium>,
     /// The texture-coordinate set tangents are generated from where the primitive has none:
     /// the normal texture's, else the coat's normal texture's, else, for anisotropy, its
     /// texture's or the first; `None` where no tangent frame is read.
@@ -419,7 +419,7 @@ impl Loader<'_> {
         m: &gltf::Material,
         principled: PrincipledDesc,
         name: &str,
-    ) -> Result<(BsdfDesc, Option<Absorber>, bool)> {
+    ) -> Result<(BsdfDesc, Option<Medium>, bool)> {
         let weight = match m.transmission() {
             Some(t) => {
                 let tex = t.transmission_texture().map(|t| TexRef::from_info(&t));
@@ -439,7 +439,7 @@ impl Loader<'_> {
                 ));
                 principled.gltf_diffuse_transmission = Texture::value(0.0);
             }
-            let interior = Absorber::from_attenuation(Rgb::from(v.attenuation_color()), v.attenuation_distance());
+            let interior = Medium::from_attenuation(Rgb::from(v.attenuation_color()), v.attenuation_distance());
             let bsdf = BsdfDesc::Principled(PrincipledDesc { spec_trans: weight, ..principled });
             return Ok((bsdf, (!interior.is_clear()).then_some(interior), true));
         }

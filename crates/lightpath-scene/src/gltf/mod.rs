@@ -106,6 +106,7 @@ use lightpath::color::Rgb;
 use lightpath::geometry::{Placement, TriangleMesh};
 use lightpath::light::SpotFalloff;
 use lightpath::math::{look_at, Aabb};
+use lightpath::medium::MediumBoundary;
 use lightpath::scene::{
     CameraDesc, FilmDesc, FilterDesc, FovAxis, InstanceDesc, IntegratorDesc, LightDesc, Parameterization, Projection,
     SamplerDesc, SceneDesc, ShapeDesc, ShapeGroupDesc,
@@ -410,7 +411,7 @@ impl Loader<'_> {
                 mesh,
                 material: mapped.material,
                 emission: mapped.emission,
-                interior: mapped.interior,
+                media: mapped.interior.map_or(MediumBoundary::None, MediumBoundary::Interior),
                 two_sided_emission: mapped.two_sided_emission,
             });
         }
@@ -585,6 +586,7 @@ impl Loader<'_> {
                     far_clip: p.zfar().unwrap_or(1e7),
                     aperture_radius: 0.0,
                     focus_distance: 1.0,
+                    medium: None,
                 };
                 (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
             }
@@ -601,6 +603,7 @@ impl Loader<'_> {
                     far_clip: o.zfar(),
                     aperture_radius: 0.0,
                     focus_distance: 1.0,
+                    medium: None,
                 };
                 (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
             }
@@ -642,6 +645,7 @@ pub(crate) fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
         far_clip: distance * 10.0,
         aperture_radius: 0.0,
         focus_distance: distance,
+        medium: None,
     };
     (camera, FilmDesc { width: 768, height: 576, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
 }

@@ -131,13 +131,8 @@ impl Loader {
                 }
             }
             "mix" => self.mix(ty, params)?,
-            "interface" | "none" | "" => {
-                self.warnings.push(format!(
-                    "{}: material \"interface\" bounds a participating medium, which lightpath does not render; the surface is a pass-through",
-                    ty.loc
-                ));
-                pass_through()
-            }
+            // A boundary between media that does not scatter light itself.
+            "interface" | "none" | "" => pass_through(),
             other => {
                 return Err(LoadError::unsupported(&ty.loc, format!("material \"{other}\" (supported: {SUPPORTED})")))
             }

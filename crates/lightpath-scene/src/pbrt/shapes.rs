@@ -475,6 +475,7 @@ impl Loader {
             }),
             None => MaterialDesc::two_sided(st.material.clone()),
         };
+        let media = self.shape_media(&ty.loc)?;
         let shape = ShapeDesc {
             // pbrt's corner uvs where a mesh has none (tessellated shapes carry their own).
             parameterization: match sphere {
@@ -487,7 +488,7 @@ impl Loader {
             material,
             two_sided_emission: emission.is_some() && st.area_light.as_ref().is_some_and(|l| l.two_sided),
             emission,
-            interior: None,
+            media,
         };
         match &mut self.open_object {
             Some((_, def)) => def.shapes.push(shape),

@@ -13,6 +13,15 @@ use crate::scene::{BsdfDesc, MaterialDesc};
 use crate::texture::TextureContext;
 
 impl BsdfDesc {
+    /// True for a mask, under normal or bump maps or not.
+    pub fn is_mask(&self) -> bool {
+        match self {
+            BsdfDesc::Mask { .. } => true,
+            BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => bsdf.is_mask(),
+            _ => false,
+        }
+    }
+
     /// The BSDF with its textured parameters evaluated at `ctx`.
     pub fn evaluate(&self, ctx: &TextureContext) -> Bsdf {
         match self {
@@ -73,8 +82,14 @@ impl Material {
         Material { front: desc.front.clone(), back: desc.back.clone() }
     }
 
+    /// True when a side is a mask ([`Bsdf::null_transmission`] may be positive).
+    pub fn has_mask(&self) -> bool {
+        self.front.is_mask() || self.back.as_ref().is_some_and(BsdfDesc::is_mask)
+    }
+
     /// The BSDF seen from direction `wo` (world space, pointing away from the surface) at a
     /// point with shading normal `n_shading`; `None` when that side does not scatter.
+    #[inline(always)]
     pub fn at(&self, n_shading: Vec3, wo: Vec3, ctx: &TextureContext) -> Option<SurfaceBsdf> {
         let cos = n_shading.dot(wo);
         if self.front.is_perturbed() || self.back.as_ref().is_some_and(BsdfDesc::is_perturbed) {
@@ -164,6 +179,10 @@ impl SurfaceBsdf {
     /// The lobes of the BSDF.
     pub fn flags(&self) -> BsdfFlags {
         self.bsdf.flags()
+    }
+    /// The fraction a mask lets through unchanged ([`Bsdf::null_transmission`]).
+    pub fn null_transmission(&self) -> f32 {
+        self.bsdf.null_transmission()
     }
     /// Whether `sample` reads its lobe number ([`Bsdf::uses_lobe_number`]).
     pub fn uses_lobe_number(&self) -> bool {

@@ -199,6 +199,11 @@ impl Mask {
         })
     }
 
+    /// The probability of the pass-through, 1 − opacity.
+    pub fn null_transmission(&self) -> f32 {
+        1.0 - self.opacity
+    }
+
     /// The material's lobes and the null (delta transmission) one.
     pub fn flags(&self) -> BsdfFlags {
         self.material.flags() | BsdfFlags::TRANSMISSION | BsdfFlags::SPECULAR | BsdfFlags::NULL

@@ -263,6 +263,15 @@ impl Bsdf {
             Bsdf::Mask(b) => b.flags(),
         }
     }
+    /// The fraction of light a mask lets through unchanged (Mitsuba's null transmission):
+    /// 1 − opacity; 0 for every other model, whose null lobes (a mask inside a blend) the
+    /// path tracer follows as specular vertices.
+    pub fn null_transmission(&self) -> f32 {
+        match self {
+            Bsdf::Mask(b) => b.null_transmission(),
+            _ => 0.0,
+        }
+    }
     /// False for the single-lobe models, whose `sample` ignores its lobe number `uc`, so that
     /// the path tracer need not draw it (a test holds them to it); true for the rest.
     pub fn uses_lobe_number(&self) -> bool {

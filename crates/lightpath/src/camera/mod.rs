@@ -156,6 +156,7 @@ mod tests {
             far_clip: 100.0,
             aperture_radius,
             focus_distance: 5.0,
+            medium: None,
         }
     }
 

@@ -5,18 +5,25 @@
 //! Depth follows Mitsuba: a path of `depth` segments; `max_depth` 1 sees only emitters,
 //! 2 adds direct lighting. The vertex reached by the camera ray has index 0.
 //!
-//! Segments inside a shape's absorbing interior ([`crate::medium`]) are attenuated by
-//! Beer–Lambert transmittance, continuation and shadow rays alike; the path keeps the stack of
-//! interiors it entered (through the back of their shapes' surfaces) and has not left, and
-//! travels through the innermost. The camera is taken to be outside every interior.
+//! Inside participating media ([`crate::medium`]) it solves the radiative transfer equation
+//! as Mitsuba's `volpath` does: along each segment through a scattering medium a free-flight
+//! distance is sampled; the path either scatters there (a vertex like a surface's, the phase
+//! function in place of f·cos θ, next-event estimation and phase sampling combined by the
+//! same heuristic) or reaches the surface, weighted by transmittance over probability.
+//! Purely absorbing media attenuate by their Beer–Lambert transmittance. The path keeps the
+//! media it is in ([`MediumStack`]); the camera's own medium is where it starts.
+//!
+//! The volumetric integrator (Mitsuba `volpath`, pbrt `volpath`) also treats masks as index-
+//! matched boundaries: passing through one adds no depth and no vertex, and shadow rays pass
+//! through masks, weighted by their transmission, and through the media behind them.
 
-use super::samples::{BounceDecisions, BounceSamples};
+use super::samples::{draw_1d, BounceDecisions, BounceSamples};
 use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::{Coverage, ShadowTarget};
 use crate::math::{Ray, Vec3};
-use crate::medium::MediumStack;
+use crate::medium::{Medium, MediumStack, SpectralMis};
 use crate::sampler::SampleStream;
 use crate::sampling::power_heuristic;
 use crate::scene::{IntegratorDesc, SampleClamp, Scene, Strategy};
@@ -27,6 +34,10 @@ const MODE: TransportMode = TransportMode::Radiance;
 /// Survival probability bounds for Russian roulette: q = clamp(max(β·η²), 0.05, 0.95).
 const RR_MIN: f32 = 0.05;
 const RR_MAX: f32 = 0.95;
+
+/// Index-matched boundaries a path or shadow ray passes in a row before it is given up as
+/// caught by rounding (it would otherwise never end).
+const MAX_PASSES: u32 = 256;
 
 /// Counters a render sums over its paths.
 #[derive(Clone, Copy, Debug, Default)]
@@ -41,10 +52,107 @@ pub struct PathStats {
 struct PrevVertex {
     /// Where the ray left from.
     p: Vec3,
-    /// Solid-angle pdf with which the BSDF sampled the ray.
+    /// Solid-angle pdf with which the BSDF (or phase function) sampled the ray.
     bsdf_pdf: f32,
     /// Camera rays and delta lobes: light sampling could not have found this direction.
     specular: bool,
+}
+
+/// Where a path scatters: at a surface, by its BSDF, or inside a medium, by its phase function.
+#[derive(Clone, Copy, Debug)]
+enum Vertex<'a> {
+    Surface { hit: &'a SurfaceHit, bsdf: &'a SurfaceBsdf },
+    Medium { p: Vec3, medium: Medium },
+}
+
+/// A direction a vertex sampled.
+#[derive(Clone, Copy, Debug)]
+struct Scattered {
+    wi: Vec3,
+    /// f·|cos θ|/pdf (1 for phase functions sampled exactly).
+    weight: Rgb,
+    pdf: f32,
+    specular: bool,
+    /// η², for refractions (1 otherwise).
+    eta2: f32,
+    /// A mask's pass-through lobe.
+    null: bool,
+}
+
+impl Vertex<'_> {
+    fn p(&self) -> Vec3 {
+        match self {
+            Vertex::Surface { hit, .. } => hit.p,
+            Vertex::Medium { p, .. } => *p,
+        }
+    }
+
+    /// The factor on light arriving from `wi` and leaving toward `wo` — f·|cos θ| at a
+    /// surface, the phase function in a medium — and the pdf with which `sample` finds `wi`.
+    fn eval(&self, wo: Vec3, wi: Vec3) -> (Rgb, f32) {
+        match self {
+            Vertex::Surface { bsdf, .. } => {
+                (bsdf.eval(wo, wi, MODE) * wi.dot(bsdf.normal()).abs(), bsdf.pdf(wo, wi, MODE))
+            }
+            Vertex::Medium { medium, .. } => {
+                let p = medium.phase(wo, wi);
+                (Rgb::splat(p), p)
+            }
+        }
+    }
+
+    fn sample(&self, wo: Vec3, u: &BounceSamples) -> Option<Scattered> {
+        match self {
+            Vertex::Surface { bsdf, .. } => {
+                let bs = bsdf.sample(wo, u.bsdf_lobe, u.bsdf_uv, MODE)?;
+                Some(Scattered {
+                    wi: bs.wi,
+                    weight: bs.f * (bs.wi.dot(bsdf.normal()).abs() / bs.pdf),
+                    pdf: bs.pdf,
+                    specular: bs.is_specular(),
+                    eta2: if bs.flags.is_transmission() { bs.eta * bs.eta } else { 1.0 },
+                    null: bs.flags.is_null(),
+                })
+            }
+            Vertex::Medium { medium, .. } => {
+                let wi = medium.sample_phase(wo, u.bsdf_uv);
+                let pdf = medium.phase(wo, wi);
+                (pdf > 0.0).then_some(Scattered {
+                    wi,
+                    weight: Rgb::WHITE,
+                    pdf,
+                    specular: false,
+                    eta2: 1.0,
+                    null: false,
+                })
+            }
+        }
+    }
+
+    /// A ray leaving the vertex in direction `w` (off the surface, for a surface).
+    fn ray(&self, w: Vec3) -> Ray {
+        match self {
+            Vertex::Surface { hit, .. } => hit.spawn_ray(w),
+            Vertex::Medium { p, .. } => Ray::new(*p, w),
+        }
+    }
+
+    /// A shadow ray to `target` in direction `w`, with its parameter range.
+    fn shadow_ray(&self, target: ShadowTarget, w: Vec3) -> (Ray, f32) {
+        match (self, target) {
+            (Vertex::Surface { hit, .. }, ShadowTarget::Point(q)) => (hit.spawn_ray_to(q), 1.0 - SHADOW_EPSILON),
+            (Vertex::Medium { p, .. }, ShadowTarget::Point(q)) => (Ray::new(*p, q - *p), 1.0 - SHADOW_EPSILON),
+            (_, ShadowTarget::Infinity) => (self.ray(w), f32::INFINITY),
+        }
+    }
+
+    /// The media a ray leaving in direction `w` is in, `media` being the path's.
+    fn media_toward(&self, scene: &Scene, w: Vec3, media: MediumStack) -> MediumStack {
+        match self {
+            Vertex::Surface { hit, .. } => scene.medium_after(hit, w, media),
+            Vertex::Medium { .. } => media,
+        }
+    }
 }
 
 /// The path tracer with its parameters.
@@ -57,6 +165,8 @@ pub struct PathIntegrator {
     strategy: Strategy,
     hide_emitters: bool,
     clamp: SampleClamp,
+    /// Masks are index-matched boundaries (see the module's description).
+    volumetric: bool,
 }
 
 impl PathIntegrator {
@@ -68,6 +178,7 @@ impl PathIntegrator {
             strategy: desc.strategy,
             hide_emitters: desc.hide_emitters,
             clamp: desc.clamp,
+            volumetric: desc.volumetric,
         }
     }
 
@@ -92,23 +203,46 @@ impl PathIntegrator {
         let mut eta_scale = 1.0f32;
         let mut prev = PrevVertex { p: ray.o, bsdf_pdf: 0.0, specular: true };
         let mut depth = 0u32;
-        // The absorbing interiors the current ray is inside; it travels through the innermost.
-        let mut media = MediumStack::default();
+        // The media the current ray is in; it travels through the innermost.
+        let mut media = scene.camera_media();
         // Mitsuba's `valid_ray`: its path tracer discards the radiance of a path that has
         // neither a visible environment, nor hit an emitter, nor scattered at a vertex by a
         // lobe other than a mask's null pass-through (so a camera path that only passes
         // through masks and escapes keeps none of the light it gathered on the way).
         let mut counted = !self.hide_emitters && scene.environment().is_some();
+        // Which channel free flights sample by, and the path's density under each choice.
+        let mut spectral_mis = SpectralMis::default();
+        // Index-matched boundaries passed since the last vertex.
+        let mut passes = 0u32;
+        // Whether the volumetric integrator must look at the BSDF of the last vertex allowed,
+        // in case it is a mask that lets the path through.
+        let masks = self.volumetric && scene.has_masks();
         loop {
-            // ---- 1. Trace the ray to its closest hit, attenuated by the interior it crosses ----
+            // ---- 1. Trace the ray to its closest hit ----
             stats.rays += 1;
             let found = scene.intersect(&ray, t_max);
-            if let Some(m) = media.current() {
-                let distance = found.map_or(f32::INFINITY, |hit| hit.t * ray.d.length());
-                throughput *= m.transmittance(distance);
+
+            // ---- 2. Cross the medium the ray is in: scatter inside it, or reach the hit ----
+            let medium = media.current().map(|id| *scene.medium(id));
+            let flight_u = draw_1d(sampler, medium.is_some_and(|m| m.scatters()));
+            let mut scattered_at = None;
+            if let Some(m) = medium {
+                let length = ray.d.length();
+                let end = found.map_or(f32::INFINITY, |hit| hit.t * length);
+                if !m.scatters() {
+                    throughput *= m.transmittance(end);
+                } else {
+                    let (channel, u) = spectral_mis.channel(flight_u);
+                    let flight = m.free_flight(channel, u, end);
+                    throughput *= spectral_mis.weight(flight.f, flight.pdf);
+                    scattered_at = flight.scattered_at.map(|d| ray.o + ray.d * (d / length));
+                }
             }
-            let Some(hit) = &found else {
-                // ---- 2. Escaped: environment radiance, MIS-weighted ----
+
+            // The surface the ray reached, if it did not scatter in a medium first.
+            let reached = if scattered_at.is_none() { found.as_ref() } else { None };
+            if scattered_at.is_none() && found.is_none() {
+                // ---- 3. Escaped: environment radiance, MIS-weighted ----
                 if let Some((id, env)) = scene.environment() {
                     if !(self.hide_emitters && depth == 0) {
                         let (le, pdf) = env.le_and_pdf(ray.d, self.coverage());
@@ -117,54 +251,91 @@ impl PathIntegrator {
                     }
                 }
                 break;
-            };
-            let wo = -ray.d;
-
-            // ---- 3. Emission at the hit, MIS-weighted against light sampling ----
-            if let Some((id, light)) = scene.area_light(hit).filter(|_| !(self.hide_emitters && depth == 0)) {
-                counted = true;
-                let le = light.l(&scene.texture_context(hit), hit.n_geometric, wo);
-                if !le.is_black() {
-                    let w = self
-                        .emission_weight(&prev, || scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric));
-                    radiance += self.clamp.apply(throughput * le * w, depth);
+            }
+            let wo = if scattered_at.is_some() { -ray.d.normalize() } else { -ray.d };
+            if let Some(hit) = reached {
+                // ---- 4. Emission at the hit, MIS-weighted against light sampling ----
+                if let Some((id, light)) = scene.area_light(hit).filter(|_| !(self.hide_emitters && depth == 0)) {
+                    counted = true;
+                    let le = light.l(&scene.texture_context(hit), hit.n_geometric, wo);
+                    if !le.is_black() {
+                        let w = self.emission_weight(&prev, || {
+                            scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric)
+                        });
+                        radiance += self.clamp.apply(throughput * le * w, depth);
+                    }
+                }
+                // A path of depth + 1 segments ends here if no further segment is allowed
+                // (unless a mask lets it through).
+                if depth + 1 >= self.max_depth && !masks {
+                    break;
                 }
             }
-
-            // A path of depth + 1 segments ends here if no further segment is allowed.
-            if depth + 1 >= self.max_depth {
-                break;
-            }
             // Borrowed, not moved out of the Option: the BSDF stays where `at` built it.
-            let surface = scene.material(hit).at(hit.n_shading, wo, &scene.texture_context(hit));
-            let Some(bsdf) = &surface else {
-                counted = true; // Mitsuba samples the (black) BSDF there: not a null lobe
-                break; // the back of a one-sided surface: black
+            let surface =
+                reached.and_then(|hit| scene.material(hit).at(hit.n_shading, wo, &scene.texture_context(hit)));
+            let vertex = match (scattered_at, reached, &surface) {
+                (Some(p), ..) => {
+                    counted = true; // Mitsuba's medium interactions make a path valid
+                    Vertex::Medium { p, medium: medium.expect("scattered in a medium") }
+                }
+                (None, Some(hit), Some(bsdf)) => Vertex::Surface { hit, bsdf },
+                _ => {
+                    counted = true; // Mitsuba samples the (black) BSDF there: not a null lobe
+                    break; // the back of a one-sided surface: black
+                }
             };
-            let next_event = self.strategy != Strategy::BsdfOnly && bsdf.flags().has_non_specular();
+            let last = depth + 1 >= self.max_depth;
+            let (next_event, lobe_number) = match vertex {
+                Vertex::Surface { bsdf, .. } => {
+                    if last && !(masks && bsdf.null_transmission() > 0.0) {
+                        break;
+                    }
+                    (bsdf.flags().has_non_specular(), bsdf.uses_lobe_number())
+                }
+                Vertex::Medium { .. } if last => break,
+                Vertex::Medium { .. } => (true, false),
+            };
+            let next_event = next_event && !last && self.strategy != Strategy::BsdfOnly;
             let u = BounceSamples::draw(
                 sampler,
                 BounceDecisions {
                     light_pick: next_event && scene.lights().len() > 1,
                     light_uv: next_event,
                     roulette: depth + 1 >= self.rr_depth,
-                    bsdf_lobe: bsdf.uses_lobe_number(),
+                    bsdf_lobe: lobe_number,
                 },
             );
 
-            // ---- 4. Next-event estimation: sample a light, trace a shadow ray ----
+            // ---- 5. Next-event estimation: sample a light, trace a shadow ray ----
             if next_event {
-                let direct = throughput * self.sample_direct(scene, hit, bsdf, wo, &u, media, stats);
+                let direct = throughput * self.sample_direct(scene, &vertex, wo, &u, media, stats);
                 radiance += self.clamp.apply(direct, depth + 1);
             }
 
-            // The BSDF sample of step 6, drawn before roulette (its random numbers are already
+            // The sample of step 7, drawn before roulette (its random numbers are already
             // drawn) because whether it is a null lobe decides `counted` even for paths that
             // roulette ends here, as in Mitsuba, which samples before roulette.
-            let sample = bsdf.sample(wo, u.bsdf_lobe, u.bsdf_uv, MODE);
-            counted |= !sample.is_some_and(|bs| bs.flags.is_null());
+            let sample = vertex.sample(wo, &u);
+            counted |= !sample.is_some_and(|s| s.null);
 
-            // ---- 5. Russian roulette: survive with q = clamp(max β·η², 0.05, 0.95), divide by q ----
+            // ---- 6. Index-matched boundary: pass a mask's null lobe without a vertex ----
+            if let (Some(s), Vertex::Surface { hit, .. }) = (&sample, &vertex) {
+                if s.null && masks && passes < MAX_PASSES {
+                    passes += 1;
+                    throughput *= s.weight;
+                    media = scene.medium_after(hit, s.wi, media);
+                    ray = hit.spawn_ray(s.wi);
+                    t_max = f32::INFINITY;
+                    continue;
+                }
+            }
+            if last {
+                break;
+            }
+            passes = 0;
+
+            // ---- 7. Russian roulette: survive with q = clamp(max β·η², 0.05, 0.95), divide by q ----
             if depth + 1 >= self.rr_depth {
                 let q = (throughput.max_component() * eta_scale).clamp(RR_MIN, RR_MAX);
                 if u.roulette >= q {
@@ -173,21 +344,18 @@ impl PathIntegrator {
                 throughput /= q;
             }
 
-            // ---- 6. Follow the BSDF sample: β *= f·|cos θ|/pdf ----
-            let Some(bs) = sample else {
+            // ---- 8. Follow the sample: β *= f·|cos θ|/pdf (or p/pdf in a medium) ----
+            let Some(s) = sample else {
                 break;
             };
-            let cos = bs.wi.dot(bsdf.normal()).abs();
-            throughput *= bs.f * (cos / bs.pdf);
+            throughput *= s.weight;
             if throughput.is_black() {
                 break;
             }
-            if bs.flags.is_transmission() {
-                eta_scale *= bs.eta * bs.eta;
-            }
-            prev = PrevVertex { p: hit.p, bsdf_pdf: bs.pdf, specular: bs.is_specular() };
-            media = scene.medium_after(hit, bs.wi, media);
-            ray = hit.spawn_ray(bs.wi);
+            eta_scale *= s.eta2;
+            prev = PrevVertex { p: vertex.p(), bsdf_pdf: s.pdf, specular: s.specular };
+            media = vertex.media_toward(scene, s.wi, media);
+            ray = vertex.ray(s.wi);
             t_max = f32::INFINITY;
             depth += 1;
         }
@@ -221,15 +389,13 @@ impl PathIntegrator {
         }
     }
 
-    /// One light sample at `hit`: pick a light by power, sample a direction toward it, and
+    /// One light sample at `vertex`: pick a light by power, sample a direction toward it, and
     /// return its unoccluded, MIS-weighted contribution f·L·|cos|·w / (pmf·pdf), attenuated by
-    /// the interior the shadow ray crosses (`media` being the path's).
-    #[allow(clippy::too_many_arguments)]
+    /// the media the shadow ray crosses (`media` being the path's).
     fn sample_direct(
         &self,
         scene: &Scene,
-        hit: &SurfaceHit,
-        bsdf: &SurfaceBsdf,
+        vertex: &Vertex,
         wo: Vec3,
         u: &BounceSamples,
         media: MediumStack,
@@ -238,33 +404,66 @@ impl PathIntegrator {
         let Some((_, light, pmf)) = scene.sample_light(u.light_pick) else {
             return Rgb::BLACK;
         };
-        let Some(ls) = light.sample_li(hit.p, u.light_uv, self.coverage()) else {
+        let Some(ls) = light.sample_li(vertex.p(), u.light_uv, self.coverage()) else {
             return Rgb::BLACK;
         };
-        let f = bsdf.eval(wo, ls.wi, MODE) * ls.wi.dot(bsdf.normal()).abs();
+        let (f, scatter_pdf) = vertex.eval(wo, ls.wi);
         if f.is_black() || ls.pdf <= 0.0 {
             return Rgb::BLACK;
         }
-        stats.rays += 1;
-        let visible = match ls.target {
-            ShadowTarget::Point(q) => scene.unoccluded(&hit.spawn_ray_to(q), 1.0 - SHADOW_EPSILON),
-            ShadowTarget::Infinity => scene.unoccluded(&hit.spawn_ray(ls.wi), f32::INFINITY),
-        };
-        if !visible {
+        let (ray, t_max) = vertex.shadow_ray(ls.target, ls.wi);
+        let transmittance = self.transmittance(scene, ray, t_max, || vertex.media_toward(scene, ls.wi, media), stats);
+        if transmittance.is_black() {
             return Rgb::BLACK;
         }
-        let transmittance = scene.medium_after(hit, ls.wi, media).current().map_or(Rgb::WHITE, |m| {
-            m.transmittance(match ls.target {
-                ShadowTarget::Point(q) => (q - hit.p).length(),
-                ShadowTarget::Infinity => f32::INFINITY,
-            })
-        });
         let light_pdf = pmf * ls.pdf;
         // Delta lights cannot be hit by BSDF samples: the light sample is the only estimator.
         let w = match self.strategy {
-            Strategy::Mis if !ls.delta => power_heuristic(light_pdf, bsdf.pdf(wo, ls.wi, MODE)),
+            Strategy::Mis if !ls.delta => power_heuristic(light_pdf, scatter_pdf),
             _ => 1.0,
         };
         f * ls.radiance * transmittance * (w / light_pdf)
+    }
+
+    /// The fraction of light that gets through along the shadow ray `ray` over `(0, t_max)`,
+    /// starting in the media `start` gives (asked only if needed): the Beer–Lambert transmittance of the media it crosses (exact, for
+    /// homogeneous media, where Mitsuba estimates it by tracking), times, for the volumetric
+    /// integrator, the transmission of each mask on the way; 0 if anything else blocks it.
+    fn transmittance(
+        &self,
+        scene: &Scene,
+        mut ray: Ray,
+        t_max: f32,
+        start: impl FnOnce() -> MediumStack,
+        stats: &mut PathStats,
+    ) -> Rgb {
+        let attenuation = |media: &MediumStack, ray: &Ray, t: f32| {
+            media.current().map_or(Rgb::WHITE, |id| scene.medium(id).transmittance(t * ray.d.length()))
+        };
+        if !(self.volumetric && scene.has_masks()) {
+            stats.rays += 1;
+            return if scene.unoccluded(&ray, t_max) { attenuation(&start(), &ray, t_max) } else { Rgb::BLACK };
+        }
+        let mut media = start();
+        let target = ray.o + ray.d; // the end point, for rays to points (t_max just below 1)
+        let mut tr = Rgb::WHITE;
+        for _ in 0..MAX_PASSES {
+            stats.rays += 1;
+            let Some(hit) = scene.intersect(&ray, t_max) else {
+                return tr * attenuation(&media, &ray, t_max);
+            };
+            tr *= attenuation(&media, &ray, hit.t);
+            let pass = scene
+                .material(&hit)
+                .at(hit.n_shading, -ray.d.normalize(), &scene.texture_context(&hit))
+                .map_or(0.0, |bsdf| bsdf.null_transmission());
+            tr *= pass;
+            if tr.is_black() {
+                return Rgb::BLACK;
+            }
+            media = scene.medium_after(&hit, ray.d, media);
+            ray = if t_max.is_finite() { hit.spawn_ray_to(target) } else { hit.spawn_ray(ray.d) };
+        }
+        Rgb::BLACK
     }
 }

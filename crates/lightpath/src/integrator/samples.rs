@@ -7,17 +7,21 @@
 //! |-----------------|------|----------|
 //! | 0–1             | 2D   | film position (the pixel filter's importance sample) |
 //! | 2–3             | 2D   | lens position (thin-lens cameras) |
-//! | 4 + 7b          | 1D   | bounce b: which light next-event estimation samples |
-//! | 4 + 7b + 1–2    | 2D   | bounce b: the point or direction on that light |
-//! | 4 + 7b + 3      | 1D   | bounce b: Russian roulette |
-//! | 4 + 7b + 4      | 1D   | bounce b: the BSDF lobe (mixtures, Fresnel choice, masks) |
-//! | 4 + 7b + 5–6    | 2D   | bounce b: the BSDF direction |
+//! | 4 + 8b          | 1D   | bounce b: where the segment to it scatters in a medium |
+//! | 4 + 8b + 1      | 1D   | bounce b: which light next-event estimation samples |
+//! | 4 + 8b + 2–3    | 2D   | bounce b: the point or direction on that light |
+//! | 4 + 8b + 4      | 1D   | bounce b: Russian roulette |
+//! | 4 + 8b + 5      | 1D   | bounce b: the BSDF lobe (mixtures, Fresnel choice, masks) |
+//! | 4 + 8b + 6–7    | 2D   | bounce b: the BSDF (or phase function) direction |
+//!
+//! A bounce is one trip round the path loop: a vertex at a surface or in a medium, or a
+//! mask passed as an index-matched boundary.
 //!
 //! BSDFs made of several lobes (blend, mask, principled) choose with the one lobe number and
 //! rescale it for the nested choice, as pbrt-v4 does, so a bounce never needs more numbers.
 //!
 //! A decision the path does not make (no lens, a single light, no roulette yet, a BSDF with a
-//! single lobe) has its dimensions skipped rather than drawn: the numbers after it are the
+//! single lobe, no scattering medium) has its dimensions skipped rather than drawn: the numbers after it are the
 //! same either way ([`SampleStream::skip`]), and the work of computing unused numbers (a
 //! fifth of a ZSobol render) is saved.
 
@@ -27,7 +31,7 @@ use crate::sampler::SampleStream;
 /// Dimensions the camera takes before the first bounce.
 pub const CAMERA_DIMENSIONS: u32 = 4;
 /// Dimensions each bounce takes.
-pub const BOUNCE_DIMENSIONS: u32 = 7;
+pub const BOUNCE_DIMENSIONS: u32 = 8;
 
 /// The camera's numbers: film then lens.
 #[derive(Clone, Copy, Debug)]
@@ -85,7 +89,7 @@ impl BounceSamples {
 }
 
 /// The next 1D number if `used`, else skipped.
-fn draw_1d(s: &mut SampleStream, used: bool) -> f32 {
+pub(crate) fn draw_1d(s: &mut SampleStream, used: bool) -> f32 {
     if used {
         s.next_1d()
     } else {
@@ -121,6 +125,7 @@ mod tests {
             assert_eq!(s.dimension(), CAMERA_DIMENSIONS);
             for b in 1..4 {
                 let d = BounceDecisions { light_pick: used, light_uv: !used, roulette: used, bsdf_lobe: !used };
+                draw_1d(&mut s, used);
                 BounceSamples::draw(&mut s, d);
                 assert_eq!(s.dimension(), CAMERA_DIMENSIONS + b * BOUNCE_DIMENSIONS);
             }

@@ -58,7 +58,7 @@ fn shape(name: &str, mesh: TriangleMesh, reflectance: Rgb, emission: Option<Rgb>
         material: MaterialDesc::two_sided(BsdfDesc::Diffuse { reflectance: Texture::Constant(reflectance) }),
         emission: emission.map(Texture::Constant),
         two_sided_emission: false,
-        interior: None,
+        media: crate::medium::MediumBoundary::None,
     }
 }
 
@@ -79,6 +79,7 @@ pub fn cornell_box() -> SceneDesc {
             far_clip: 100000.0,
             aperture_radius: 0.0,
             focus_distance: 1.0,
+            medium: None,
         },
         film: FilmDesc { width: 128, height: 128, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None },
         integrator: IntegratorDesc { max_depth: Some(16), rr_depth: 5, ..Default::default() },

@@ -147,6 +147,8 @@ pub struct CameraDesc {
     pub aperture_radius: f32,
     /// Distance of the plane in focus along the view axis.
     pub focus_distance: f32,
+    /// The medium the camera is in (`None`: vacuum).
+    pub medium: Option<crate::medium::Medium>,
 }
 
 /// Pixel reconstruction filter.
@@ -276,6 +278,10 @@ pub struct IntegratorDesc {
     pub light_sampler: LightSampler,
     /// Caps on single contributions: biased, off by default.
     pub clamp: SampleClamp,
+    /// Mitsuba's and pbrt's `volpath`: masks are index-matched boundaries that add no path
+    /// depth and let shadow rays through (see [`crate::integrator`]). Media are rendered
+    /// either way; loaders drop them for integrators that ignore them.
+    pub volumetric: bool,
 }
 
 /// Firefly control by clamping (biased, so off unless asked for): each contribution a path
@@ -311,6 +317,7 @@ impl Default for IntegratorDesc {
             hide_emitters: false,
             light_sampler: LightSampler::Power,
             clamp: SampleClamp::default(),
+            volumetric: false,
         }
     }
 }
@@ -509,9 +516,8 @@ pub struct ShapeDesc {
     /// The emission leaves the back faces too (pbrt-v4's `twosided` diffuse area light; Mitsuba's
     /// area emitters are front-only).
     pub two_sided_emission: bool,
-    /// The absorbing medium the mesh bounds, behind its front faces (see [`crate::medium`]),
-    /// if any.
-    pub interior: Option<crate::medium::Absorber>,
+    /// The media the mesh bounds (see [`crate::medium`]).
+    pub media: crate::medium::MediumBoundary,
 }
 
 /// Shapes that instances place, in the group's object space. Members must not emit: lights
@@ -548,6 +554,16 @@ impl ShapeDesc {
 }
 
 impl SceneDesc {
+    /// Removes every medium, around the camera and bounded by shapes (for integrators that
+    /// ignore media); true if there were any.
+    pub fn remove_media(&mut self) -> bool {
+        let mut removed = self.camera.medium.take().is_some();
+        for s in self.shapes.iter_mut().chain(self.groups.iter_mut().flat_map(|g| g.shapes.iter_mut())) {
+            removed |= std::mem::take(&mut s.media) != crate::medium::MediumBoundary::None;
+        }
+        removed
+    }
+
     /// The same scene with every instance replaced by world-space copies of its group's
     /// shapes (named "`instance` instance of `shape`"), and no groups: what a one-level BVH
     /// renders, and the reference the two-level BVH is tested against. An instance naming no

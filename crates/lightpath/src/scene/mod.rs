@@ -20,7 +20,7 @@ use crate::light::{
     ProjectorLight, SpotLight, SurfaceUv,
 };
 use crate::math::{Aabb, Mat4, Ray, UVec2, Vec2, Vec3};
-use crate::medium::{Absorber, Boundary, MediumStack};
+use crate::medium::{Boundary, Medium, MediumBoundary, MediumId, MediumStack};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
 use rayon::prelude::*;
@@ -64,8 +64,8 @@ struct Shape {
     mesh: TriangleMesh,
     material: Material,
     light: Option<u32>,
-    /// The absorbing medium behind the front faces.
-    interior: Option<Absorber>,
+    /// The media it bounds (clear interiors dropped), as indices into `Scene::media`.
+    media: MediumBoundary<MediumId>,
     /// World-to-object and object-to-world of an analytic sphere parameterisation.
     sphere: Option<(Mat4, Mat4)>,
     /// pbrt's corner uvs stand in for missing vertex uvs ([`Parameterization::CornerUv`]).
@@ -98,6 +98,13 @@ pub struct Scene {
     light_selection: Option<AliasTable>,
     environment: Option<u32>,
     bounds: Aabb,
+    /// The medium the camera is in.
+    camera_medium: Option<MediumId>,
+    /// The media shapes bound and the camera is in.
+    media: Vec<Medium>,
+    /// Some shape is a mask (Mitsuba `mask`, `null`; pbrt alpha, `interface`), which the
+    /// volumetric path tracer's shadow rays pass through.
+    masks: bool,
 }
 
 /// Triangles under one BVH: the world-space shapes', or one group's in its object space.
@@ -358,6 +365,28 @@ fn check_rgb(what: &str, c: Rgb, upper: Option<f32>) -> Result<(), SceneError> {
     }
 }
 
+/// The index of `m` in the scene's table of media, added if new.
+fn medium_id(media: &mut Vec<Medium>, m: Medium) -> MediumId {
+    let i = media.iter().position(|&x| x == m).unwrap_or_else(|| {
+        media.push(m);
+        media.len() - 1
+    });
+    i as MediumId
+}
+
+/// Coefficients finite and ≥ 0, the phase function's asymmetry in (−1, 1).
+fn check_medium(owner: &str, m: &Medium) -> Result<(), SceneError> {
+    check_rgb(&format!("{owner}: medium absorption σ_a"), m.sigma_a, None)?;
+    check_rgb(&format!("{owner}: medium scattering σ_s"), m.sigma_s, None)?;
+    if !(m.g > -1.0 && m.g < 1.0) {
+        return Err(SceneError::InvalidParameter {
+            what: format!("{owner}: phase function asymmetry g"),
+            message: format!("{} must lie in (−1, 1)", m.g),
+        });
+    }
+    Ok(())
+}
+
 fn check_positive(what: &str, v: f32) -> Result<(), SceneError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -528,6 +557,7 @@ fn add_shape(
     s: ShapeDesc,
     shapes: &mut Vec<Shape>,
     lights: Option<&mut Vec<Light>>,
+    media: &mut Vec<Medium>,
 ) -> Result<Vec<[Vec3; 3]>, SceneError> {
     validate_mesh(&s)?;
     validate_material(&s.name, &s.material)?;
@@ -555,11 +585,14 @@ fn add_shape(
         Parameterization::Sphere { to_world } => Some((to_world.inverse(), to_world)),
     };
     let corner_uv = s.parameterization == Parameterization::CornerUv && s.mesh.uvs.is_none();
-    if let Some(a) = &s.interior {
-        check_rgb(&format!("{}: interior absorption", s.name), a.sigma_a, None)?;
+    for m in s.media.media() {
+        check_medium(&s.name, m)?;
     }
-    let interior = s.interior.filter(|a| !a.is_clear());
-    shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light, interior, sphere, corner_uv });
+    let media = match s.media {
+        MediumBoundary::Interior(m) if m.is_clear() => MediumBoundary::None,
+        bounded => bounded.map(|m| medium_id(media, m)),
+    };
+    shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light, media, sphere, corner_uv });
     Ok(tris)
 }
 
@@ -569,10 +602,11 @@ fn add_shapes(
     descs: Vec<ShapeDesc>,
     shapes: &mut Vec<Shape>,
     mut lights: Option<&mut Vec<Light>>,
+    media: &mut Vec<Medium>,
 ) -> Result<(Vec<[Vec3; 3]>, Vec<(u32, u32)>), SceneError> {
     let (mut triangles, mut owner) = (Vec::new(), Vec::new());
     for s in descs {
-        let tris = add_shape(s, shapes, lights.as_deref_mut())?;
+        let tris = add_shape(s, shapes, lights.as_deref_mut(), media)?;
         owner.extend((0..tris.len() as u32).map(|t| (shapes.len() as u32 - 1, t)));
         triangles.extend(tris);
     }
@@ -586,6 +620,7 @@ fn place_instances(
     groups: Vec<ShapeGroupDesc>,
     instances: Vec<InstanceDesc>,
     shapes: &mut Vec<Shape>,
+    media: &mut Vec<Medium>,
 ) -> Result<(Vec<Geometry>, Vec<Instance>, Bvh), SceneError> {
     let mut placed = vec![false; groups.len()];
     let instances = instances
@@ -605,7 +640,7 @@ fn place_instances(
     let members = groups
         .into_iter()
         .zip(&placed)
-        .map(|(group, &used)| add_shapes(if used { group.shapes } else { Vec::new() }, shapes, None))
+        .map(|(group, &used)| add_shapes(if used { group.shapes } else { Vec::new() }, shapes, None, media))
         .collect::<Result<Vec<_>, _>>()?;
     let geometry: Vec<Geometry> = members.into_par_iter().map(|(tris, owner)| Geometry::new(tris, owner)).collect();
     let bounds: Vec<Aabb> = instances
@@ -679,10 +714,11 @@ impl Scene {
         }
         let mut shapes = Vec::with_capacity(desc.shapes.len());
         let mut lights = Vec::new();
-        let (triangles, owner) = add_shapes(desc.shapes, &mut shapes, Some(&mut lights))?;
+        let mut media = Vec::new();
+        let (triangles, owner) = add_shapes(desc.shapes, &mut shapes, Some(&mut lights), &mut media)?;
         let world = Geometry::new(triangles, owner);
 
-        let (groups, instances, top) = place_instances(desc.groups, desc.instances, &mut shapes)?;
+        let (groups, instances, top) = place_instances(desc.groups, desc.instances, &mut shapes, &mut media)?;
         let bounds = world.bvh.bounds().union(top.bounds());
 
         let scene_radius = bounds.bounding_sphere().1;
@@ -778,6 +814,11 @@ impl Scene {
             LightSampler::Uniform => vec![1.0; lights.len()],
         };
         let light_selection = AliasTable::new(&weights);
+        if let Some(m) = &desc.camera.medium {
+            check_medium("camera", m)?;
+        }
+        let camera_medium = desc.camera.medium.map(|m| medium_id(&mut media, m));
+        let masks = shapes.iter().any(|s| s.material.has_mask());
 
         Ok(Scene {
             camera,
@@ -794,6 +835,9 @@ impl Scene {
             light_selection,
             environment,
             bounds,
+            camera_medium,
+            media,
+            masks,
         })
     }
 
@@ -822,12 +866,28 @@ impl Scene {
         self.bounds
     }
 
+    /// The media a camera ray starts in.
+    pub fn camera_media(&self) -> MediumStack {
+        MediumStack::only(crate::medium::CAMERA_BOUNDARY, self.camera_medium)
+    }
+
+    /// The medium with index `id` (from a [`MediumStack`]).
+    pub fn medium(&self, id: MediumId) -> &Medium {
+        &self.media[id as usize]
+    }
+
+    /// True when some shape is a mask, partly or wholly letting light through unchanged.
+    pub fn has_masks(&self) -> bool {
+        self.masks
+    }
+
     /// All emitters.
     pub fn lights(&self) -> &[Light] {
         &self.lights
     }
 
     /// The closest surface along `ray` within `(0, t_max)`.
+    #[inline(always)]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
         let world = self.world.bvh.closest_hit(ray, t_max);
         if self.instances.is_empty() {
@@ -981,16 +1041,24 @@ impl Scene {
         }
     }
 
-    /// The interiors a ray leaving `hit` in direction `w` is inside, `current` being the
-    /// path's: the hit shape's interior entered when `w` leaves to its back, left when it
-    /// leaves to its front, and `current` at shapes without an interior (see
-    /// [`crate::medium`]).
+    /// The media a ray leaving `hit` in direction `w` is inside, `current` being the path's
+    /// (see [`crate::medium`]): a nesting interior entered when `w` leaves to the shape's back,
+    /// left when it leaves to its front; an interface's medium on the side `w` leaves to;
+    /// `current` at shapes that bound no medium.
+    #[inline]
     pub fn medium_after(&self, hit: &SurfaceHit, w: Vec3, current: MediumStack) -> MediumStack {
+        if self.media.is_empty() {
+            return current; // no shape bounds a medium
+        }
         let boundary = Boundary::from(hit.instance) << 32 | Boundary::from(hit.shape);
-        match self.shapes[hit.shape as usize].interior {
-            Some(interior) if w.dot(hit.n_geometric) < 0.0 => current.enter(boundary, interior),
-            Some(_) => current.leave(boundary),
-            None => current,
+        let back = w.dot(hit.n_geometric) < 0.0;
+        match self.shapes[hit.shape as usize].media {
+            MediumBoundary::None => current,
+            MediumBoundary::Interior(interior) if back => current.enter(boundary, interior),
+            MediumBoundary::Interior(_) => current.leave(boundary),
+            MediumBoundary::Interface { inside, outside } => {
+                MediumStack::only(boundary, if back { inside } else { outside })
+            }
         }
     }
 
@@ -1039,7 +1107,7 @@ mod tests {
             material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
             emission: Some(Texture::Constant(radiance)),
             two_sided_emission: false,
-            interior: None,
+            media: MediumBoundary::None,
         }
     }
 

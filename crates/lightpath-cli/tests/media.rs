@@ -1,0 +1,249 @@
+//! Participating media in renders, against closed forms and against each other: a lossless
+//! medium in a white furnace renders 1, Beer–Lambert around the camera, the three estimator
+//! strategies agree inside a medium, and the volumetric integrator passes masks as
+//! index-matched boundaries (where the path tracer does not). Their agreement with Mitsuba
+//! 3's `volpath` is checked by `scripts/media_vs_mitsuba.py`.
+
+mod common;
+
+use common::*;
+use lightpath::film::Film;
+use lightpath::scene::{SamplerKind, SceneDesc, Strategy};
+
+/// A 16×16 view of a unit sphere in a constant environment of radiance 1, volumetric path
+/// tracing with roulette from the first bounce; `shape` is the sphere's BSDF and medium.
+fn furnace(shape: &str) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+    <integrator type="volpath"><integer name="max_depth" value="-1"/><integer name="rr_depth" value="1"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, 0, -4" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/><rfilter type="box"/></film>
+    </sensor>
+    <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+    <shape type="sphere"><float name="radius" value="1"/>{shape}</shape>
+</scene>"#
+    )
+}
+
+/// A medium that scatters all it stops (albedo 1), with chromatic extinction.
+const LOSSLESS: &str = r#"<medium name="interior" type="homogeneous">
+    <rgb name="sigma_t" value="1, 0.4, 0.1"/><float name="scale" value="3"/><float name="albedo" value="1"/>
+    <phase type="hg"><float name="g" value="0.5"/></phase>
+</medium>"#;
+
+/// Light is neither made nor lost inside a lossless medium, behind an index-matched boundary, a
+/// glass one, or a half-opaque white (two-sided) mask that shadow rays pass: every pixel is 1, with
+/// the independent and the default sampler. (Free flights that divided by the picked
+/// channel's density alone, or shadow rays that skipped a boundary's transmittance, would
+/// not be 1.)
+#[test]
+fn lossless_media_in_a_white_furnace_render_one() {
+    let boundaries = [
+        r#"<bsdf type="null"/>"#,
+        r#"<bsdf type="dielectric"><float name="int_ior" value="1.5"/></bsdf>"#,
+        r#"<bsdf type="mask"><float name="opacity" value="0.5"/>
+            <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="1"/></bsdf></bsdf>
+        </bsdf>"#,
+    ];
+    for boundary in boundaries {
+        for kind in [SamplerKind::Independent, SamplerKind::ZSobol] {
+            let mut desc = load_str(&furnace(&format!("{boundary}{LOSSLESS}")));
+            (desc.sampler.kind, desc.sampler.spp) = (kind, 256);
+            let (film, stats) = render_desc(desc);
+            assert_eq!(stats.nan_samples, 0, "{boundary} {kind:?}");
+            assert_blocks_are_one(&film);
+        }
+    }
+}
+
+/// Each 4×4 block's mean within the Šidák-corrected two-sided bound (α = 0.01 over all
+/// block-channels) of 1, by the standard error its pixels' own variances give. Blocks, not
+/// pixels: a pixel's 256 samples of a skewed estimator (rare large weights of the most
+/// extinct channel) leave its sample variance too unreliable for a per-pixel z-test, and a
+/// variance pooled over the image would take the background's exact pixels for the sphere's.
+fn assert_blocks_are_one(film: &Film) {
+    let (w, b) = (film.width as usize, 4);
+    let blocks = (w / b) * (film.height as usize / b);
+    let alpha = sidak(0.01, 3 * blocks);
+    for by in 0..film.height as usize / b {
+        for bx in 0..w / b {
+            for c in 0..3 {
+                let (mut sum, mut var) = (0.0, 0.0);
+                for y in by * b..(by + 1) * b {
+                    for x in bx * b..(bx + 1) * b {
+                        let p = &film.pixels[y * w + x];
+                        sum += p.mean()[c];
+                        var += p.variance()[c] / p.count as f64;
+                    }
+                }
+                let n = (b * b) as f64;
+                let (mean, se) = (sum / n, var.sqrt() / n);
+                if se == 0.0 {
+                    assert!((mean - 1.0).abs() < 1e-5, "block ({bx}, {by}) channel {c}: {mean} exactly");
+                } else {
+                    let z = (mean - 1.0) / se;
+                    assert!(p_value(z) > alpha, "block ({bx}, {by}) channel {c}: {mean} ± {se} (z = {z})");
+                }
+            }
+        }
+    }
+}
+
+/// The furnace test can fail: a medium that absorbs a tenth of what it stops is darker,
+/// most in red, the channel that scatters most often (optical depth 3 per unit).
+#[test]
+fn a_lossy_medium_fails_the_furnace() {
+    let lossy = LOSSLESS.replace(r#"name="albedo" value="1""#, r#"name="albedo" value="0.9""#);
+    let (film, _) = render_desc(load_str(&furnace(&format!(r#"<bsdf type="null"/>{lossy}"#))));
+    let result = std::panic::catch_unwind(|| assert_blocks_are_one(&film));
+    assert!(result.is_err(), "a lossy medium passed the furnace test");
+}
+
+/// An orthographic camera inside a medium looks along z at an emitter of radiance 2 whose
+/// plane is 2.99 from its near plane, where its rays start. With albedo 0 the image is exactly
+/// L·exp(−σ_t·2.99) per channel; with albedo 0.6 and paths of one segment (emitters only) the
+/// scattered light is cut, and the free-flight estimator must average to the same value.
+#[test]
+fn beer_lambert_around_the_camera() {
+    let scene = |albedo: f32| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="volpath"><integer name="max_depth" value="1"/></integrator>
+    <medium type="homogeneous" id="fog">
+        <rgb name="sigma_t" value="0.2, 0.5, 1"/><float name="albedo" value="{albedo}"/>
+    </medium>
+    <sensor type="orthographic">
+        <float name="near_clip" value="0.01"/>
+        <transform name="to_world"><lookat origin="0, 0, 3" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="256"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="box"/></film>
+        <ref id="fog"/>
+    </sensor>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="10"/></transform>
+        <emitter type="area"><rgb name="radiance" value="2"/></emitter>
+    </shape>
+</scene>"#
+        )
+    };
+    let expected = |c: usize| 2.0 * (-[0.2f64, 0.5, 1.0][c] * 2.99).exp();
+    let (film, _) = render_desc(load_str(&scene(0.0)));
+    for p in &film.pixels {
+        for c in 0..3 {
+            assert!((p.mean()[c] - expected(c)).abs() < 1e-4 * expected(c), "{:?}", p.mean());
+        }
+    }
+    let (film, _) = render_desc(load_str(&scene(0.6)));
+    assert!(film.pixels.iter().any(|p| p.variance()[0] > 0.0), "free flights were sampled");
+    let film = Film { pixels: film.pixels, ..film };
+    for c in 0..3 {
+        let mean = film.pixels.iter().map(|p| p.mean()[c]).sum::<f64>() / film.pixels.len() as f64;
+        let var = film.pixels.iter().map(|p| p.variance()[c] / p.count as f64).sum::<f64>()
+            / (film.pixels.len() as f64).powi(2);
+        let z = (mean - expected(c)) / var.sqrt();
+        assert!(z.abs() < 4.0, "channel {c}: {mean} against {} (z = {z})", expected(c));
+    }
+}
+
+/// A lit floor under a fog ball, with a camera looking through the fog: light sampling
+/// only, phase and BSDF sampling only, and their MIS combination estimate the same image.
+const FOG: &str = r#"<scene version="3.0.0">
+    <integrator type="volpath"><integer name="max_depth" value="6"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="35"/>
+        <transform name="to_world"><lookat origin="0, 1.2, 5" target="0, 0.7, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="32"/><rfilter type="box"/></film>
+    </sensor>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/></transform>
+        <bsdf type="diffuse"><rgb name="reflectance" value="0.6, 0.6, 0.5"/></bsdf>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="1.5"/><rotate x="1" angle="90"/><translate y="3"/></transform>
+        <emitter type="area"><rgb name="radiance" value="3"/></emitter>
+    </shape>
+    <shape type="sphere">
+        <point name="center" x="0" y="0.9" z="0"/><float name="radius" value="0.8"/>
+        <bsdf type="null"/>
+        <medium name="interior" type="homogeneous">
+            <rgb name="sigma_t" value="1, 0.5, 0.25"/><float name="scale" value="2"/>
+            <rgb name="albedo" value="0.9, 0.7, 0.5"/>
+            <phase type="hg"><float name="g" value="0.4"/></phase>
+        </medium>
+    </shape>
+</scene>"#;
+
+fn render_with(desc: &SceneDesc, strategy: Strategy, spp: u32) -> Film {
+    let mut desc = desc.clone();
+    desc.integrator.strategy = strategy;
+    desc.sampler.spp = spp;
+    render_desc(desc).0
+}
+
+/// The largest |z| over the 8×8 blocks of two renders' difference.
+fn worst_block(a: &Film, b: &Film) -> f64 {
+    block_z(a, b).iter().fold(0f64, |m, z| m.max(z.abs()))
+}
+
+/// Next-event estimation from medium vertices (shadow rays through the boundary and the
+/// medium) and phase sampling are each unbiased, and MIS weights that sum to one over them.
+#[test]
+fn strategies_agree_inside_a_medium() {
+    let desc = load_str(FOG);
+    let mis = render_with(&desc, Strategy::Mis, 256);
+    for strategy in [Strategy::LightOnly, Strategy::BsdfOnly] {
+        let other = render_with(&desc, strategy, 256);
+        let worst = worst_block(&mis, &other);
+        assert!(worst < 4.0, "MIS vs {strategy:?}: a block differs by {worst}σ");
+    }
+}
+
+/// A null plane between the floor and the light: the volumetric integrator passes it as an
+/// index-matched boundary (no depth, shadow rays through), so with direct light only
+/// (`max_depth` 2) the image is the one without the plane; Mitsuba's `path`, which counts it
+/// as a bounce and whose shadow rays it blocks, leaves the floor under it unlit.
+#[test]
+fn volumetric_integrator_passes_masks_as_boundaries() {
+    let scene = |integrator: &str, plane: bool| {
+        let plane = if plane {
+            r#"<shape type="rectangle">
+                <transform name="to_world"><scale value="4"/><rotate x="1" angle="90"/><translate y="1.5"/></transform>
+                <bsdf type="null"/>
+            </shape>"#
+        } else {
+            ""
+        };
+        load_str(&format!(
+            r#"<scene version="3.0.0">
+    <integrator type="{integrator}"><integer name="max_depth" value="2"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="60"/>
+        <transform name="to_world"><lookat origin="0, 4, 3" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/><rfilter type="box"/></film>
+    </sensor>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="3"/><rotate x="1" angle="-90"/></transform>
+        <bsdf type="diffuse"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.5"/><rotate x="1" angle="90"/><translate y="3"/></transform>
+        <emitter type="area"><rgb name="radiance" value="10"/></emitter>
+    </shape>
+    {plane}
+</scene>"#
+        ))
+    };
+    let render = |d: SceneDesc| render_with(&d, Strategy::Mis, 256);
+    let bare = render(scene("volpath", false));
+    let through = render(scene("volpath", true));
+    let worst = worst_block(&bare, &through);
+    assert!(worst < 4.0, "volpath: the null plane changed a block by {worst}σ");
+    let blocked = render(scene("path", true));
+    let floor = |f: &Film| f.pixels.iter().map(|p| p.mean()[1]).sum::<f64>();
+    assert!(floor(&blocked) < 0.5 * floor(&bare), "path: {} against {}", floor(&blocked), floor(&bare));
+}
