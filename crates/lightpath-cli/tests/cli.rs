@@ -214,8 +214,11 @@ Shape "sphere"
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
     let line = "media:      2 homogeneous (1 scattering), bounded by 2 shapes, the camera in one";
-    assert!(text.contains(line), "missing {line:?} in:
-{text}");
+    assert!(
+        text.contains(line),
+        "missing {line:?} in:
+{text}"
+    );
 }
 
 #[test]

@@ -307,6 +307,8 @@ fn vertex_alphas_multiply_the_opacity() {
     // Barycentrics 0.25, 0.5, 0.25 of alphas 1, 0.5, 0: 0.5; times the factor's 0.8.
     assert!((opacity.eval_f32(&ctx) - 0.4).abs() < 1e-5, "{}", opacity.eval_f32(&ctx));
     assert!(matches!(loaded.desc.shapes[1].material.front, BsdfDesc::Principled(_)), "OPAQUE has no mask");
+    // Cut-outs are holes: paths and shadow rays pass them without a bounce.
+    assert!(loaded.desc.integrator.volumetric);
 }
 
 /// The opacity of each alpha mode at texel centres of an RGBA texture whose alphas straddle

@@ -331,7 +331,9 @@ impl Loader<'_> {
         let desc = SceneDesc {
             camera,
             film,
-            integrator: IntegratorDesc::default(),
+            // Alpha-masked and blended surfaces are partly holes: paths and shadow rays pass them
+            // without a bounce (the volumetric integrator's index-matched masks).
+            integrator: IntegratorDesc { volumetric: true, ..Default::default() },
             sampler: SamplerDesc::default(),
             shapes,
             groups,
