@@ -17,7 +17,7 @@ use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlas
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::light::SpotFalloff;
-use lightpath::medium::{Medium, MediumBoundary};
+use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
     BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc,
@@ -1925,7 +1925,8 @@ impl Loader {
     }
 
     /// A medium (Mitsuba's `homogeneous`) or a `<ref>` to one. σ_t = `sigma_t`·`scale`,
-    /// σ_s = `albedo`·σ_t, σ_a = σ_t − σ_s; the phase function is `isotropic` or `hg`.
+    /// σ_s = `albedo`·σ_t, σ_a = σ_t − σ_s; the phase function is `isotropic` (the default),
+    /// `hg` or `rayleigh`.
     fn medium(&mut self, e: &Elem) -> Result<Medium> {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
@@ -1944,11 +1945,11 @@ impl Loader {
             }
             other => return Err(unsupported_type(e, other, &["homogeneous"])),
         }
-        let mut g = 0.0;
+        let mut phase = Phase::default();
         let mut albedo = None;
         for o in &p.objects {
             match (o.tag.as_str(), o.attr_value("name")) {
-                ("phase", _) => g = self.phase(o)?,
+                ("phase", _) => phase = self.phase(o)?,
                 ("volume", Some("albedo")) => albedo = Some(self.constant_volume(o)?),
                 _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
             }
@@ -1972,31 +1973,32 @@ impl Loader {
         p.props.finish(&["albedo", "sigma_t", "scale", "sample_emitters"])?;
         let sigma_t = sigma_t * scale as f32;
         let sigma_s = sigma_t * albedo;
-        let m = Medium { sigma_s, sigma_a: (sigma_t - sigma_s).map(|c| c.max(0.0)), g };
+        let m = Medium { sigma_s, sigma_a: (sigma_t - sigma_s).map(|c| c.max(0.0)), phase };
         self.register(e, Named::Medium(m))?;
         Ok(m)
     }
 
-    /// A phase function's asymmetry g: `isotropic` (0) or `hg` (`g`, default 0.8).
-    fn phase(&mut self, e: &Elem) -> Result<f32> {
+    /// A phase function: `isotropic`, `hg` (`g`, default 0.8) or `rayleigh`.
+    fn phase(&mut self, e: &Elem) -> Result<Phase> {
         let p = self.plugin(e)?;
         if let Some(o) = p.objects.first() {
             return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
         }
-        let g = match p.ty.as_str() {
-            "isotropic" => 0.0,
+        let phase = match p.ty.as_str() {
+            "isotropic" => Phase::HenyeyGreenstein { g: 0.0 },
+            "rayleigh" => Phase::Rayleigh,
             "hg" => {
                 let g = p.props.float_or("g", 0.8)?;
                 if !(g > -1.0 && g < 1.0) {
                     let loc = &p.props.get("g").expect("given").value_loc;
                     return Err(LoadError::invalid(loc, format!("g must lie in (−1, 1), found {g}")));
                 }
-                g as f32
+                Phase::HenyeyGreenstein { g: g as f32 }
             }
-            other => return Err(unsupported_type(e, other, &["isotropic", "hg"])),
+            other => return Err(unsupported_type(e, other, &["isotropic", "hg", "rayleigh"])),
         };
         p.props.finish(&["g"])?;
-        Ok(g)
+        Ok(phase)
     }
 
     /// Mitsuba's `constvolume`: one colour everywhere (`value`, default 0.75 as an albedo).

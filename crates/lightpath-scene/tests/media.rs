@@ -5,7 +5,7 @@ mod common;
 
 use common::{fail_pbrt, load_pbrt, scene};
 use lightpath::color::Rgb;
-use lightpath::medium::{Medium, MediumBoundary};
+use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath_scene::{load_mitsuba_str, ErrorKind};
 use std::path::Path;
 
@@ -44,9 +44,9 @@ fn mitsuba_homogeneous_media() {
         panic!("{:?}", d.shapes[0].media)
     };
     assert!(close(inside.sigma_s, Rgb::new(2.0, 2.0, 0.0)) && close(inside.sigma_a, Rgb::new(2.0, 0.0, 1.0)));
-    assert_eq!(inside.g, 0.3);
+    assert_eq!(inside.phase, Phase::HenyeyGreenstein { g: 0.3 });
     // Mitsuba's defaults: albedo 0.75, isotropic.
-    assert_eq!(outside, Medium { sigma_s: Rgb::splat(0.375), sigma_a: Rgb::splat(0.125), g: 0.0 });
+    assert_eq!(outside, Medium { sigma_s: Rgb::splat(0.375), sigma_a: Rgb::splat(0.125), phase: Phase::default() });
     assert_eq!(d.camera.medium, None);
 
     let (d, warnings) = mitsuba(&body("path"));
@@ -55,11 +55,13 @@ fn mitsuba_homogeneous_media() {
 
     let xml = r#"<scene version="3.0.0">
     <integrator type="volpathmis"/>
-    <medium type="homogeneous" id="fog"><float name="sigma_t" value="0.5"/><float name="albedo" value="1"/></medium>
+    <medium type="homogeneous" id="fog">
+        <float name="sigma_t" value="0.5"/><float name="albedo" value="1"/><phase type="rayleigh"/>
+    </medium>
     <sensor type="perspective"><ref id="fog"/></sensor>
 </scene>"#;
     let d = load_mitsuba_str(xml, Path::new("."), &[]).unwrap().desc;
-    assert_eq!(d.camera.medium, Some(Medium { sigma_s: Rgb::splat(0.5), ..Medium::default() }));
+    assert_eq!(d.camera.medium, Some(Medium { sigma_s: Rgb::splat(0.5), phase: Phase::Rayleigh, ..Medium::default() }));
 }
 
 /// Media Mitsuba refuses or lightpath does not render are errors naming the line.
@@ -90,9 +92,9 @@ fn mitsuba_media_errors() {
     );
     fails(
         r#"<shape type="sphere"><medium name="interior" type="homogeneous">
-<phase type="rayleigh"/></medium></shape>"#,
+<phase type="sggx"/></medium></shape>"#,
         ErrorKind::Unsupported,
-        "rayleigh",
+        "sggx",
     );
 }
 
@@ -123,14 +125,14 @@ MediumInterface "air"
         )
     };
     let (d, warnings) = load_pbrt("media", &text(""));
-    let air = Medium { sigma_a: Rgb::splat(0.5), sigma_s: Rgb::splat(0.5), g: 0.0 };
+    let air = Medium { sigma_a: Rgb::splat(0.5), sigma_s: Rgb::splat(0.5), phase: Phase::default() };
     assert!(d.integrator.volumetric && warnings.is_empty(), "{warnings:?}");
     assert_eq!(d.camera.medium, Some(air));
     let MediumBoundary::Interface { inside: Some(smoke), outside: Some(outside) } = d.shapes[0].media else {
         panic!("{:?}", d.shapes[0].media)
     };
     assert!(close(smoke.sigma_a, Rgb::new(0.2, 0.4, 0.6)) && close(smoke.sigma_s, Rgb::new(2.0, 4.0, 6.0)));
-    assert_eq!((smoke.g, outside), (-0.4, air));
+    assert_eq!((smoke.phase, outside), (Phase::HenyeyGreenstein { g: -0.4 }, air));
     assert_eq!(d.shapes[1].media, MediumBoundary::None, "the same medium on both sides is no boundary");
 
     let (d, warnings) = load_pbrt("media-path", &text(r#"Integrator "path""#));

@@ -8,7 +8,7 @@ use super::spectra::SpectrumType;
 use super::{Loader, Params, Token};
 use crate::error::{LoadError, Location, Result};
 use lightpath::color::Rgb;
-use lightpath::medium::{Medium, MediumBoundary};
+use lightpath::medium::{Medium, MediumBoundary, Phase};
 use std::path::Path;
 
 impl Loader {
@@ -57,7 +57,11 @@ impl Loader {
             ));
         }
         let scale = scale as f32;
-        Ok(Medium { sigma_a: sigma_a * scale, sigma_s: sigma_s * scale, g: g as f32 })
+        Ok(Medium {
+            sigma_a: sigma_a * scale,
+            sigma_s: sigma_s * scale,
+            phase: Phase::HenyeyGreenstein { g: g as f32 },
+        })
     }
 
     /// The medium `MakeNamedMedium` gave `name`.

@@ -95,7 +95,7 @@ impl Vertex<'_> {
                 (bsdf.eval(wo, wi, MODE) * wi.dot(bsdf.normal()).abs(), bsdf.pdf(wo, wi, MODE))
             }
             Vertex::Medium { medium, .. } => {
-                let p = medium.phase(wo, wi);
+                let p = medium.phase.eval(wo, wi);
                 (Rgb::splat(p), p)
             }
         }
@@ -115,8 +115,8 @@ impl Vertex<'_> {
                 })
             }
             Vertex::Medium { medium, .. } => {
-                let wi = medium.sample_phase(wo, u.bsdf_uv);
-                let pdf = medium.phase(wo, wi);
+                let wi = medium.phase.sample(wo, u.bsdf_uv);
+                let pdf = medium.phase.eval(wo, wi);
                 (pdf > 0.0).then_some(Scattered {
                     wi,
                     weight: Rgb::WHITE,

@@ -20,7 +20,7 @@ use crate::light::{
     ProjectorLight, SpotLight, SurfaceUv,
 };
 use crate::math::{Aabb, Mat4, Ray, UVec2, Vec2, Vec3};
-use crate::medium::{Boundary, Medium, MediumBoundary, MediumId, MediumStack};
+use crate::medium::{Boundary, Medium, MediumBoundary, MediumId, MediumStack, Phase};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
 use rayon::prelude::*;
@@ -378,11 +378,13 @@ fn medium_id(media: &mut Vec<Medium>, m: Medium) -> MediumId {
 fn check_medium(owner: &str, m: &Medium) -> Result<(), SceneError> {
     check_rgb(&format!("{owner}: medium absorption σ_a"), m.sigma_a, None)?;
     check_rgb(&format!("{owner}: medium scattering σ_s"), m.sigma_s, None)?;
-    if !(m.g > -1.0 && m.g < 1.0) {
-        return Err(SceneError::InvalidParameter {
-            what: format!("{owner}: phase function asymmetry g"),
-            message: format!("{} must lie in (−1, 1)", m.g),
-        });
+    if let Phase::HenyeyGreenstein { g } = m.phase {
+        if !(g > -1.0 && g < 1.0) {
+            return Err(SceneError::InvalidParameter {
+                what: format!("{owner}: phase function asymmetry g"),
+                message: format!("{g} must lie in (−1, 1)"),
+            });
+        }
     }
     Ok(())
 }
