@@ -247,3 +247,36 @@ fn volumetric_integrator_passes_masks_as_boundaries() {
     let floor = |f: &Film| f.pixels.iter().map(|p| p.mean()[1]).sum::<f64>();
     assert!(floor(&blocked) < 0.5 * floor(&bare), "path: {} against {}", floor(&blocked), floor(&bare));
 }
+
+/// A half-opaque diffuse mask (reflectance 0.8) in front of nothing, lit along its normal by a
+/// directional light of irradiance 2: each camera sample's light sample at the mask adds
+/// 0.5·0.8/π·2 = 0.25465 whatever lobe the path samples next. Mitsuba's `volpath` keeps that
+/// light (Mitsuba 3.9.1 renders 0.25465); its `path` discards it for the paths that pass the
+/// mask and escape (`valid_ray`), half of them (Mitsuba: 0.12670).
+#[test]
+fn volumetric_integrator_keeps_the_light_of_paths_through_masks() {
+    let scene = |integrator: &str| {
+        load_str(&format!(
+            r#"<scene version="3.0.0">
+    <integrator type="{integrator}"/>
+    <sensor type="orthographic">
+        <transform name="to_world"><lookat origin="0, 0, 3" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/><rfilter type="box"/></film>
+        <sampler type="independent"><integer name="sample_count" value="256"/></sampler>
+    </sensor>
+    <emitter type="directional"><vector name="direction" value="0, 0, -1"/><rgb name="irradiance" value="2"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="5"/></transform>
+        <bsdf type="mask"><float name="opacity" value="0.5"/><bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf></bsdf>
+    </shape>
+</scene>"#
+        ))
+    };
+    let lit = 0.4 / std::f64::consts::PI * 2.0;
+    let (film, _) = render_desc(scene("volpath"));
+    for p in &film.pixels {
+        assert!((p.mean()[0] - lit).abs() < 1e-5 * lit, "volpath: {:?}", p.mean());
+    }
+    let (film, _) = render_desc(scene("path"));
+    assert_pixels_equal(&film, |_| lit / 2.0, StdError::Pooled);
+}

@@ -208,8 +208,9 @@ impl PathIntegrator {
         // Mitsuba's `valid_ray`: its path tracer discards the radiance of a path that has
         // neither a visible environment, nor hit an emitter, nor scattered at a vertex by a
         // lobe other than a mask's null pass-through (so a camera path that only passes
-        // through masks and escapes keeps none of the light it gathered on the way).
-        let mut counted = !self.hide_emitters && scene.environment().is_some();
+        // through masks and escapes keeps none of the light it gathered on the way). Its
+        // volumetric path tracer keeps that light, as physics does.
+        let mut counted = self.volumetric || (!self.hide_emitters && scene.environment().is_some());
         // Which channel free flights sample by, and the path's density under each choice.
         let mut spectral_mis = SpectralMis::default();
         // Index-matched boundaries passed since the last vertex.
