@@ -28,9 +28,8 @@
 //!   samples the same way (see `bsdf::mix`). Amounts outside [0, 1] pick one material in pbrt
 //!   and are clamped here.
 //! - `interface` (and the empty or `none` material): pbrt's boundary between media, which rays
-//!   pass through. lightpath has no media; the surface becomes a pass-through (a `mask` of
-//!   opacity 0: shadow rays are blocked by it, as pbrt's path integrator's are, and passing it
-//!   counts as a bounce, which pbrt's does not), with a warning.
+//!   pass through: a `mask` of opacity 0, which the volumetric path tracer every pbrt file
+//!   renders with passes without a bounce, shadow rays included (as pbrt's `volpath` does).
 //!
 //! Roughness: `uroughness` and `vroughness`, each defaulting to `roughness` (0), floats or float
 //! textures; with `remaproughness` (true) GGX α = √roughness (pbrt-v4's `RoughnessToAlpha`),
