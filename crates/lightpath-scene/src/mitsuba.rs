@@ -1839,15 +1839,21 @@ impl Loader {
         let mut material = None;
         let mut emission = None;
         let (mut interior, mut exterior) = (None, None);
+        /// What a nested object of a shape fills.
+        enum Slot {
+            Bsdf,
+            Emitter,
+            Medium,
+        }
         for o in &p.objects {
             let slot = match o.tag.as_str() {
-                "bsdf" => "bsdf",
-                "emitter" => "emitter",
-                "medium" => "medium",
+                "bsdf" => Slot::Bsdf,
+                "emitter" => Slot::Emitter,
+                "medium" => Slot::Medium,
                 "ref" => match self.resolve_ref(o)? {
-                    Named::Bsdf(_) => "bsdf",
-                    Named::Medium(_) => "medium",
-                    _ => "emitter",
+                    Named::Bsdf(_) => Slot::Bsdf,
+                    Named::Medium(_) => Slot::Medium,
+                    _ => Slot::Emitter,
                 },
                 "texture" => return Err(texture_unsupported(o)),
                 other => {
@@ -1857,42 +1863,46 @@ impl Loader {
                     ))
                 }
             };
-            if slot == "medium" {
-                let m = self.medium(o)?;
-                let side = match o.attr_value("name") {
-                    Some("interior") => &mut interior,
-                    Some("exterior") => &mut exterior,
-                    _ => {
+            match slot {
+                Slot::Medium => {
+                    let m = self.medium(o)?;
+                    let side = match o.attr_value("name") {
+                        Some("interior") => &mut interior,
+                        Some("exterior") => &mut exterior,
+                        _ => {
+                            return Err(LoadError::invalid(
+                                &o.loc,
+                                "a shape's medium must be named \"interior\" or \"exterior\"",
+                            ))
+                        }
+                    };
+                    if side.replace(m).is_some() {
                         return Err(LoadError::invalid(
                             &o.loc,
-                            "a shape's medium must be named \"interior\" or \"exterior\"",
-                        ))
+                            "a shape can have only one interior and one exterior medium",
+                        ));
                     }
-                };
-                if side.replace(m).is_some() {
-                    return Err(LoadError::invalid(
-                        &o.loc,
-                        "a shape can have only one interior and one exterior medium",
-                    ));
                 }
-            } else if slot == "bsdf" {
-                let b = self.bsdf(o)?;
-                if material.is_some() {
-                    return Err(LoadError::invalid(&o.loc, "a shape can have only one BSDF"));
+                Slot::Bsdf => {
+                    let b = self.bsdf(o)?;
+                    if material.is_some() {
+                        return Err(LoadError::invalid(&o.loc, "a shape can have only one BSDF"));
+                    }
+                    material = Some(match b {
+                        Bsdf::One(b) => MaterialDesc::one_sided(b),
+                        Bsdf::Two(m) => m,
+                    });
                 }
-                material = Some(match b {
-                    Bsdf::One(b) => MaterialDesc::one_sided(b),
-                    Bsdf::Two(m) => m,
-                });
-            } else {
-                let x = self.emitter(o)?;
-                let Emitter::Area(r) = x else {
-                    return Err(LoadError::invalid(&o.loc, "only an \"area\" emitter can be attached to a shape"));
-                };
-                if emission.is_some() {
-                    return Err(LoadError::invalid(&o.loc, "a shape can have only one emitter"));
+                Slot::Emitter => {
+                    let x = self.emitter(o)?;
+                    let Emitter::Area(r) = x else {
+                        return Err(LoadError::invalid(&o.loc, "only an \"area\" emitter can be attached to a shape"));
+                    };
+                    if emission.is_some() {
+                        return Err(LoadError::invalid(&o.loc, "a shape can have only one emitter"));
+                    }
+                    emission = Some(r);
                 }
-                emission = Some(r);
             }
         }
         p.props.finish(accepted)?;

@@ -1,5 +1,5 @@
-//! Homogeneous participating media: absorption σ_a and scattering σ_s per channel, with the
-//! Henyey–Greenstein phase function, and the Beer–Lambert transmittance T(d) = exp(−σ_t·d),
+//! Homogeneous participating media: absorption σ_a and scattering σ_s per channel, a phase
+//! function (Henyey–Greenstein or Rayleigh), and the Beer–Lambert transmittance T(d) = exp(−σ_t·d),
 //! σ_t = σ_a + σ_s, along a straight segment. Purely absorbing media are glTF's
 //! `KHR_materials_volume` (σ_a = −ln(attenuationColor)/attenuationDistance); scattering ones
 //! Mitsuba's `homogeneous` and pbrt's `homogeneous` media.
@@ -429,6 +429,33 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The free flight's distances (channel picked from u, then that channel's exponential)
+    /// follow the density its weights divide by, avg_c σ_c·e^(−σ_c·d), with the mass
+    /// avg_c e^(−σ_c·end) on reaching the end: χ² over 32 distance bins and the end.
+    #[test]
+    fn free_flight_distances_follow_their_density() {
+        use crate::testing::chi2::chi2_discrete;
+        const BINS: usize = 32;
+        for (i, m) in MEDIA.into_iter().enumerate() {
+            let end = 2.5f32;
+            let st = m.sigma_t().to_array().map(f64::from);
+            let survive = |d: f64| st.iter().map(|&s| tr(s, d)).sum::<f64>() / 3.0;
+            let width = end as f64 / BINS as f64;
+            let mut expected: Vec<f64> =
+                (0..BINS).map(|b| survive(b as f64 * width) - survive((b + 1) as f64 * width)).collect();
+            expected.push(survive(end as f64));
+            let sample = |u: f32| {
+                let mut mis = SpectralMis::default();
+                let (c, u) = mis.channel(u);
+                match m.free_flight(c, u, end).scattered_at {
+                    Some(d) => ((d as f64 / width) as usize).min(BINS - 1),
+                    None => BINS,
+                }
+            };
+            chi2_discrete(&format!("free flight {i}"), &expected, sample, 1_000_000, MEDIA.len()).assert_passed();
         }
     }
 

@@ -5,7 +5,7 @@
 //! `rgbgrid`, `cloud`, `nanovdb`), measured `preset`s and emission `Le` are not rendered.
 
 use super::spectra::SpectrumType;
-use super::{Loader, Params, Token};
+use super::{GraphicsState, Loader, Params, Token};
 use crate::error::{LoadError, Location, Result};
 use lightpath::color::Rgb;
 use lightpath::medium::{Medium, MediumBoundary, Phase};
@@ -71,11 +71,10 @@ impl Loader {
         })
     }
 
-    /// The media the current `MediumInterface` puts around a shape given at `loc`: a boundary
+    /// The media the `MediumInterface` of `st` puts around a shape given at `loc`: a boundary
     /// only where the two sides differ (pbrt's `IsMediumTransition`); elsewhere rays keep
     /// the medium they are in.
-    pub(super) fn shape_media(&mut self, loc: &Location) -> Result<MediumBoundary> {
-        let st = self.st().clone();
+    pub(super) fn shape_media(&self, st: &GraphicsState, loc: &Location) -> Result<MediumBoundary> {
         if st.inside == st.outside {
             return Ok(MediumBoundary::None);
         }

@@ -89,6 +89,8 @@ impl Material {
 
     /// The BSDF seen from direction `wo` (world space, pointing away from the surface) at a
     /// point with shading normal `n_shading`; `None` when that side does not scatter.
+    // Always inlined: with a second caller (shadow rays through masks) the inliner outlined
+    // it, and the path loop then copied the BSDF it returns (BENCHMARKS.md).
     #[inline(always)]
     pub fn at(&self, n_shading: Vec3, wo: Vec3, ctx: &TextureContext) -> Option<SurfaceBsdf> {
         let cos = n_shading.dot(wo);

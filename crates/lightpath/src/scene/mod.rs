@@ -102,8 +102,8 @@ pub struct Scene {
     camera_medium: Option<MediumId>,
     /// The media shapes bound and the camera is in.
     media: Vec<Medium>,
-    /// Some shape is a mask (Mitsuba `mask`, `null`; pbrt alpha, `interface`), which the
-    /// volumetric path tracer's shadow rays pass through.
+    /// Some shape is a mask (Mitsuba `mask`, `null`; pbrt and glTF alpha; pbrt `interface`),
+    /// which the volumetric path tracer's shadow rays pass through.
     masks: bool,
 }
 
@@ -889,6 +889,7 @@ impl Scene {
     }
 
     /// The closest surface along `ray` within `(0, t_max)`.
+    // Always inlined into the path loop, as `Material::at` (BENCHMARKS.md).
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
         let world = self.world.bvh.closest_hit(ray, t_max);
