@@ -475,7 +475,7 @@ impl Loader {
             }),
             None => MaterialDesc::two_sided(st.material.clone()),
         };
-        let media = self.shape_media(&st, &ty.loc)?;
+        let media = self.shape_media(st, &ty.loc)?;
         let shape = ShapeDesc {
             // pbrt's corner uvs where a mesh has none (tessellated shapes carry their own).
             parameterization: match sphere {
