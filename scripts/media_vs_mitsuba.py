@@ -4,7 +4,10 @@ by Mitsuba (scalar_rgb, independent sampler, PASSES passes of SPP samples with d
 seeds, whose spread gives each pixel's per-sample variance) and by lightpath (independent
 sampler, --variance), and every pixel-channel is z-tested against both standard errors.
 
-    ../peers/venv/bin/python scripts/media_vs_mitsuba.py [--passes 256] [--spp 64] [--lp-spp 8192]
+    ../peers/venv/bin/python scripts/media_vs_mitsuba.py [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...]
+
+The heterogeneous scenes' grids (`.vol` files) are written by this script, next to copies of
+the scenes in a temporary directory (`write_grids`).
 
 Needs the peers' venv (Mitsuba 3, numpy, OpenEXR; ../shared/tools/setup_peers.sh) and a
 release build of lightpath. A z above 4 in more than a few pixel-channels of the 3840 of each
@@ -13,6 +16,8 @@ scene, or an image-mean z above 4, is a disagreement to look into.
 import argparse
 import glob
 import os
+import shutil
+import struct
 import subprocess
 import tempfile
 
@@ -34,15 +39,47 @@ def read_exr(path):
     return mean, var
 
 
+def write_vol(path, values, bbox=(0, 0, 0, 1, 1, 1)):
+    """Mitsuba's .vol format: "VOL", version 3, float32 encoding, x/y/z resolution, channels,
+    the box, then values x fastest; `values` is indexed [z, y, x, channel]."""
+    z, y, x, c = values.shape
+    with open(path, "wb") as f:
+        f.write(b"VOL" + bytes([3]) + struct.pack("<5i", 1, x, y, z, c) + struct.pack("<6f", *bbox))
+        f.write(values.astype("<f4").tobytes())
+
+
+def write_grids(directory):
+    """The grids the heterogeneous scenes read, sampled at cell centres."""
+    def centres(n):
+        t = (np.arange(n) + 0.5) / n
+        return np.meshgrid(t, t, t, indexing="ij")  # [z, y, x]
+    z, y, x = centres(24)
+    r = np.sqrt((x - 0.5) ** 2 + (y - 0.45) ** 2 + (z - 0.5) ** 2)
+    density = np.clip(1 - r / 0.5, 0, 1) * (0.6 + 0.4 * np.sin(9 * x) * np.sin(7 * y) * np.sin(5 * z))
+    write_vol(os.path.join(directory, "density.vol"), density[..., None])
+    z, y, x = centres(12)
+    sigma = np.stack([0.3 + x, 0.2 + 0.8 * y * y, 0.1 + 1.2 * (1 - z)], -1) * (0.5 + 0.5 * np.cos(6 * x * y))[..., None]
+    write_vol(os.path.join(directory, "sigma_rgb.vol"), sigma)
+    z, y, x = centres(10)
+    albedo = np.stack([0.95 - 0.5 * x, 0.5 + 0.4 * y, 0.2 + 0.7 * z * x], -1)
+    write_vol(os.path.join(directory, "albedo.vol"), albedo, bbox=(-1, -0.6, -0.6, 1, 0.6, 0.6))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--passes", type=int, default=256)
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--lp-spp", type=int, default=8192)
+    ap.add_argument("--scenes", nargs="*", help="scene names (without .xml) to run; default all")
     ap.add_argument("--lightpath", default=os.path.join(ROOT, "target", "release", "lightpath"))
     args = ap.parse_args()
     mi.set_variant("scalar_rgb")
-    for path in sorted(glob.glob(os.path.join(ROOT, "scripts", "media", "*.xml"))):
+    scenes = tempfile.mkdtemp()
+    write_grids(scenes)
+    for source in sorted(glob.glob(os.path.join(ROOT, "scripts", "media", "*.xml"))):
+        if args.scenes and os.path.basename(source)[:-4] not in args.scenes:
+            continue
+        path = shutil.copy(source, scenes)
         scene = mi.load_file(path)
         passes = np.stack([np.array(mi.render(scene, spp=args.spp, seed=i))[..., :3] for i in range(args.passes)])
         m_mean, m_var = passes.mean(0), passes.var(0, ddof=1) * args.spp
@@ -59,6 +96,7 @@ def main():
         se_mean = np.sqrt((se ** 2).sum((0, 1))) / (se.shape[0] * se.shape[1])
         print(f"{os.path.basename(path)}: image mean lightpath {l_mean.mean((0, 1))}, Mitsuba {m_mean.mean((0, 1))}, "
               f"z {diff / se_mean}; pixel-channels with |z| > 4: {(z > 4).sum()} of {z.size}, max |z| {z.max():.2f}")
+    shutil.rmtree(scenes)
 
 
 if __name__ == "__main__":

@@ -64,7 +64,7 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
     let (mut media, mut bounding): (Vec<Medium>, usize) = (Vec::new(), 0);
     let mut add = |m: &Medium| {
         if !media.contains(m) {
-            media.push(*m);
+            media.push(m.clone());
         }
     };
     for s in desc.shapes.iter().chain(desc.groups.iter().flat_map(|g| &g.shapes)) {
@@ -101,10 +101,13 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
     if !media.is_empty() {
         let scattering = media.iter().filter(|m| m.scatters()).count();
         let camera = if desc.camera.medium.is_some() { ", the camera in one" } else { "" };
-        println!(
-            "media:      {} homogeneous ({scattering} scattering), bounded by {bounding} shapes{camera}",
-            media.len()
-        );
+        let grids: Vec<String> = media.iter().filter_map(|m| m.density.as_ref().map(|d| d.describe())).collect();
+        let kinds = match (media.len() - grids.len(), grids.len()) {
+            (h, 0) => format!("{h} homogeneous"),
+            (0, g) => format!("{g} heterogeneous [{}]", grids.join(", ")),
+            (h, g) => format!("{h} homogeneous and {g} heterogeneous [{}]", grids.join(", ")),
+        };
+        println!("media:      {kinds} ({scattering} scattering), bounded by {bounding} shapes{camera}");
     }
     println!("image:      {width}×{height}, {spp} spp, {} sampler", desc.sampler.kind.name());
     println!("warnings:   {}", warnings.len());

@@ -194,12 +194,14 @@ ObjectInstance "pair"
     assert!(text.contains(&triangles), "{text}");
 }
 
-/// `info` counts a scene's distinct media, the shapes bounding them and the camera's.
+/// `info` counts a scene's distinct media, the shapes bounding them and the camera's, and
+/// names the grids of heterogeneous ones.
 #[test]
 fn info_counts_media() {
     let dir = tempfile::tempdir().unwrap();
     let scene = r#"MakeNamedMedium "fog" "string type" "homogeneous"
 MakeNamedMedium "ink" "string type" "homogeneous" "rgb sigma_s" [0 0 0]
+MakeNamedMedium "smoke" "string type" "uniformgrid" "integer nx" 2 "float density" [0 1] "rgb sigma_s" [0 0 0]
 MediumInterface "" "fog"
 Camera "perspective"
 WorldBegin
@@ -208,12 +210,14 @@ MediumInterface "ink" "fog"
 Shape "sphere"
 Translate 3 0 0
 Shape "sphere"
+MediumInterface "smoke" ""
+Shape "sphere"
 "#;
     std::fs::write(dir.path().join("s.pbrt"), scene).unwrap();
     let out = lightpath(dir.path(), &["info", "s.pbrt"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
-    let line = "media:      2 homogeneous (1 scattering), bounded by 2 shapes, the camera in one";
+    let line = "media:      2 homogeneous and 1 heterogeneous [density grid 2×1×1] (1 scattering), bounded by 3 shapes, the camera in one";
     assert!(
         text.contains(line),
         "missing {line:?} in:

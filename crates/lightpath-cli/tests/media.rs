@@ -1,14 +1,20 @@
 //! Participating media in renders, against closed forms and against each other: a lossless
 //! medium in a white furnace renders 1, Beer–Lambert around the camera, the three estimator
 //! strategies agree inside a medium, and the volumetric integrator passes masks as
-//! index-matched boundaries (where the path tracer does not). Their agreement with Mitsuba
+//! index-matched boundaries (where the path tracer does not); the same for heterogeneous
+//! (grid) media, which also render identically at any thread count. Their agreement with Mitsuba
 //! 3's `volpath` is checked by `scripts/media_vs_mitsuba.py`.
 
 mod common;
 
 use common::*;
+use lightpath::color::Rgb;
 use lightpath::film::Film;
+use lightpath::math::{Mat4, Vec3};
+use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, VolumeGrid};
+use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath::scene::{SamplerKind, SceneDesc, Strategy};
+use std::sync::Arc;
 
 /// A 16×16 view of a unit sphere in a constant environment of radiance 1, volumetric path
 /// tracing with roulette from the first bounce; `shape` is the sphere's BSDF and medium.
@@ -279,4 +285,111 @@ fn volumetric_integrator_keeps_the_light_of_paths_through_masks() {
     }
     let (film, _) = render_desc(scene("path"));
     assert_pixels_equal(&film, |_| lit / 2.0, StdError::Pooled);
+}
+
+/// A grid of `n`³ samples over the box `lo`–`lo + size`, `channels` per sample, varying
+/// smoothly over [0, 1.5] and fading to 0 at the faces, or `value` everywhere in the box
+/// (its samples clamped to the faces) if given.
+fn grid(n: usize, channels: usize, lo: Vec3, size: f32, value: Option<f32>) -> VolumeGrid {
+    let data = (0..n * n * n * channels)
+        .map(|i| {
+            let (c, v) = ((i % channels) as f32, i / channels);
+            let (x, y, z) = ((v % n) as f32, (v / n % n) as f32, (v / (n * n)) as f32);
+            value.unwrap_or((0.75 + 0.75 * (1.3 * x + c).sin() * (0.7 * y).cos() * (0.9 * (z + c)).sin()).max(0.0))
+        })
+        .collect();
+    let to_world = Mat4::from_translation(lo) * Mat4::from_scale(Vec3::splat(size));
+    let border = if value.is_some() { GridBorder::Clamp } else { GridBorder::Zero };
+    VolumeGrid::new([n; 3], channels, data, to_world, GridFilter::Trilinear, border).unwrap()
+}
+
+/// The scene with the medium of its (first) medium-bounding shape replaced by `medium`.
+fn with_interior(mut desc: SceneDesc, medium: Medium) -> SceneDesc {
+    let shape = desc.shapes.iter_mut().find(|s| s.media != MediumBoundary::None).expect("a shape bounds a medium");
+    shape.media = MediumBoundary::Interface { inside: Some(medium), outside: None };
+    desc
+}
+
+fn heterogeneous(sigma_a: Rgb, sigma_s: Rgb, density: Density) -> Medium {
+    Medium {
+        density: Some(Arc::new(GridDensity::new(density).unwrap())),
+        ..Medium::homogeneous(sigma_a, sigma_s, Phase::HenyeyGreenstein { g: 0.5 })
+    }
+}
+
+/// Lossless heterogeneous media (chromatic density grids, an albedo grid of 1, coefficient
+/// grids without absorption) in the white furnace: every block is 1, with both samplers;
+/// delta tracking's null collisions and ratio tracking's shadow rays lose nothing. A grid
+/// medium that absorbs a tenth of what it stops fails.
+#[test]
+fn lossless_grid_media_in_a_white_furnace_render_one() {
+    let (lo, sigma_s) = (Vec3::splat(-1.0), Rgb::new(3.0, 1.2, 0.3));
+    let media = [
+        heterogeneous(Rgb::BLACK, sigma_s, Density::Scaled(grid(6, 3, lo, 2.0, None))),
+        heterogeneous(
+            Rgb::splat(3.0),
+            Rgb::splat(3.0),
+            Density::Albedo { extinction: grid(5, 1, lo, 2.0, None), albedo: grid(2, 1, lo, 2.0, Some(1.0)) },
+        ),
+        heterogeneous(
+            Rgb::splat(2.0),
+            Rgb::splat(2.0),
+            Density::Coefficients { absorption: grid(2, 1, lo, 2.0, Some(0.0)), scattering: grid(4, 3, lo, 2.0, None) },
+        ),
+    ];
+    let boundary = load_str(&furnace(&format!(r#"<bsdf type="null"/>{LOSSLESS}"#)));
+    for (i, medium) in media.into_iter().enumerate() {
+        for kind in [SamplerKind::Independent, SamplerKind::ZSobol] {
+            let mut desc = with_interior(boundary.clone(), medium.clone());
+            (desc.sampler.kind, desc.sampler.spp) = (kind, 256);
+            let (film, stats) = render_desc(desc);
+            assert_eq!(stats.nan_samples, 0, "medium {i} {kind:?}");
+            assert_blocks_are_one(&film);
+        }
+    }
+    let lossy = heterogeneous(sigma_s * 0.1, sigma_s, Density::Scaled(grid(6, 3, lo, 2.0, None)));
+    let (film, _) = render_desc(with_interior(boundary, lossy));
+    assert!(std::panic::catch_unwind(|| assert_blocks_are_one(&film)).is_err(), "a lossy grid medium passed");
+}
+
+/// The fog ball of `strategies_agree_inside_a_medium` made heterogeneous (a chromatic
+/// density grid over the ball's cube).
+fn grid_fog() -> SceneDesc {
+    let fog = heterogeneous(
+        Rgb::new(0.2, 0.3, 0.25),
+        Rgb::new(1.8, 0.7, 0.25),
+        Density::Scaled(grid(8, 3, Vec3::new(-0.8, 0.1, -0.8), 1.6, None)),
+    );
+    with_interior(load_str(FOG), fog)
+}
+
+/// Next-event estimation with ratio-tracked shadow rays and phase sampling from delta-
+/// tracked scattering points are each unbiased in a heterogeneous medium, and MIS combines
+/// them: the three strategies' images agree by 8×8 blocks.
+#[test]
+fn strategies_agree_inside_a_grid_medium() {
+    let desc = grid_fog();
+    let mis = render_with(&desc, Strategy::Mis, 256);
+    for strategy in [Strategy::LightOnly, Strategy::BsdfOnly] {
+        let worst = worst_block(&mis, &render_with(&desc, strategy, 256));
+        assert!(worst < 4.0, "MIS vs {strategy:?}: a block differs by {worst}σ");
+    }
+}
+
+/// Tracking draws from each pixel sample's own generator: the image is bit-identical with
+/// one, two and three threads.
+#[test]
+fn grid_media_render_identically_at_any_thread_count() {
+    let mut desc = grid_fog();
+    (desc.film.width, desc.film.height, desc.sampler.spp) = (20, 16, 8);
+    let scene = lightpath::scene::Scene::new(desc).unwrap();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let (film, _) = pool
+            .install(|| lightpath::render::render(&scene, &|| {}, &std::sync::atomic::AtomicBool::new(false)))
+            .unwrap();
+        film.pixels.iter().map(|p| (p.sum, p.sum_sq, p.count)).collect::<Vec<_>>()
+    };
+    let one = run(1);
+    assert!(one == run(2) && one == run(3));
 }

@@ -17,6 +17,7 @@ use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlas
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
 use lightpath::light::SpotFalloff;
+use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, VolumeGrid};
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
@@ -108,6 +109,14 @@ enum Named {
     ShapeGroup(u32),
     Texture(Texture),
     Medium(Medium),
+}
+
+/// A Mitsuba volume's value.
+enum Volume {
+    /// `constvolume`.
+    Constant(Rgb),
+    /// `gridvolume`.
+    Grid(VolumeGrid),
 }
 
 /// `file.xml:line` of a location, for naming instances and groups.
@@ -1934,9 +1943,10 @@ impl Loader {
         })
     }
 
-    /// A medium (Mitsuba's `homogeneous`) or a `<ref>` to one. σ_t = `sigma_t`·`scale`,
-    /// σ_s = `albedo`·σ_t, σ_a = σ_t − σ_s; the phase function is `isotropic` (the default),
-    /// `hg` or `rayleigh`.
+    /// A medium (Mitsuba's `homogeneous` or `heterogeneous`) or a `<ref>` to one. σ_t =
+    /// `sigma_t`·`scale`, σ_s = `albedo`·σ_t, σ_a = σ_t − σ_s, where a heterogeneous medium's
+    /// `sigma_t` and `albedo` may be `gridvolume`s and its extent is its `sigma_t` grid's; the
+    /// phase function is `isotropic` (the default), `hg` or `rayleigh`.
     fn medium(&mut self, e: &Elem) -> Result<Medium> {
         if e.tag == "ref" {
             return match self.resolve_ref(e)? {
@@ -1945,30 +1955,37 @@ impl Loader {
             };
         }
         let p = self.plugin(e)?;
-        match p.ty.as_str() {
-            "homogeneous" => {}
-            "heterogeneous" => {
-                return Err(LoadError::unsupported(
-                    &e.loc,
-                    "medium \"heterogeneous\" (grid volumes) is not supported; lightpath renders homogeneous media",
-                ))
-            }
-            other => return Err(unsupported_type(e, other, &["homogeneous"])),
-        }
+        let heterogeneous = match p.ty.as_str() {
+            "homogeneous" => false,
+            "heterogeneous" => true,
+            other => return Err(unsupported_type(e, other, &["homogeneous", "heterogeneous"])),
+        };
         let mut phase = Phase::default();
-        let mut albedo = None;
+        let (mut albedo, mut sigma_t) = (None, None);
         for o in &p.objects {
             match (o.tag.as_str(), o.attr_value("name")) {
                 ("phase", _) => phase = self.phase(o)?,
-                ("volume", Some("albedo")) => albedo = Some(self.constant_volume(o)?),
+                ("volume", Some("albedo")) => albedo = Some((self.volume(o)?, &o.loc)),
+                ("volume", Some("sigma_t")) => sigma_t = Some((self.volume(o)?, &o.loc)),
                 _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
             }
         }
+        if !heterogeneous {
+            if let Some((Volume::Grid(_), loc)) = albedo.as_ref().or(sigma_t.as_ref()) {
+                return Err(LoadError::invalid(
+                    loc,
+                    "a homogeneous medium takes constant values: a gridvolume needs a heterogeneous medium",
+                ));
+            }
+        }
         let albedo = match albedo {
-            Some(a) => a,
-            None => self.color_value(&p, "albedo", false, 0.75)?,
+            Some((v, _)) => v,
+            None => Volume::Constant(self.color_value(&p, "albedo", false, 0.75)?),
         };
-        let sigma_t = self.ior_color(&p, "sigma_t", 1.0)?;
+        let sigma_t = match sigma_t {
+            Some((v, _)) => v,
+            None => Volume::Constant(self.ior_color(&p, "sigma_t", 1.0)?),
+        };
         let scale = p.props.float_or("scale", 1.0)?;
         if !(scale.is_finite() && scale >= 0.0) {
             let loc = &p.props.get("scale").expect("given").value_loc;
@@ -1980,12 +1997,42 @@ impl Loader {
                 e.loc
             ));
         }
-        p.props.finish(&["albedo", "sigma_t", "scale", "sample_emitters"])?;
-        let sigma_t = sigma_t * scale as f32;
-        let sigma_s = sigma_t * albedo;
-        let m = Medium { sigma_s, sigma_a: (sigma_t - sigma_s).map(|c| c.max(0.0)), phase };
-        self.register(e, Named::Medium(m))?;
-        Ok(m)
+        let mut accepted = vec!["albedo", "sigma_t", "scale", "sample_emitters"];
+        if heterogeneous {
+            // Spectral extinction is always on in RGB; the majorant's resolution only changes
+            // how tracking is sampled, not what it estimates (lightpath's majorant is global).
+            p.props.bool_or("has_spectral_extinction", true)?;
+            p.props.float_or("majorant_resolution_factor", 0.0)?;
+            p.props.float_or("majorant_factor", 1.0)?;
+            accepted.extend(["has_spectral_extinction", "majorant_resolution_factor", "majorant_factor"]);
+        }
+        p.props.finish(&accepted)?;
+        let scale = scale as f32;
+        let density = match (sigma_t, albedo) {
+            (Volume::Constant(sigma_t), Volume::Constant(albedo)) => {
+                let (sigma_t, sigma_s) = (sigma_t * scale, sigma_t * scale * albedo);
+                Medium::homogeneous((sigma_t - sigma_s).map(|c| c.max(0.0)), sigma_s, phase)
+            }
+            (Volume::Grid(extinction), Volume::Constant(albedo)) => Medium {
+                density: Some(Arc::new(self.density(e, Density::Scaled(extinction))?)),
+                ..Medium::homogeneous((Rgb::WHITE - albedo).map(|c| c.max(0.0)) * scale, albedo * scale, phase)
+            },
+            (Volume::Grid(extinction), Volume::Grid(albedo)) => Medium {
+                density: Some(Arc::new(self.density(e, Density::Albedo { extinction, albedo })?)),
+                ..Medium::homogeneous(Rgb::splat(scale), Rgb::splat(scale), phase)
+            },
+            (Volume::Constant(_), Volume::Grid(_)) => return Err(LoadError::unsupported(
+                &e.loc,
+                "a heterogeneous medium with a constant sigma_t and an albedo grid (its extent is its sigma_t grid's)",
+            )),
+        };
+        self.register(e, Named::Medium(density.clone()))?;
+        Ok(density)
+    }
+
+    /// The density of the medium `e`, its grids checked.
+    fn density(&self, e: &Elem, density: Density) -> Result<GridDensity> {
+        GridDensity::new(density).map_err(|m| LoadError::invalid(&e.loc, format!("heterogeneous medium: {m}")))
     }
 
     /// A phase function: `isotropic`, `hg` (`g`, default 0.8) or `rayleigh`.
@@ -2011,21 +2058,91 @@ impl Loader {
         Ok(phase)
     }
 
-    /// Mitsuba's `constvolume`: one colour everywhere (`value`, default 0.75 as an albedo).
-    fn constant_volume(&mut self, e: &Elem) -> Result<Rgb> {
+    /// A volume: Mitsuba's `constvolume` (one colour everywhere: `value`, default 0.75) or
+    /// `gridvolume` (a `.vol` file's grid over the unit cube that `to_world` places, or over
+    /// the file's own box in that space with `use_grid_bbox`; `filter_type` `trilinear` or
+    /// `nearest`; the `clamp` wrap mode; three-channel values used as stored, as in Mitsuba's
+    /// RGB variants). A grid's `max_value` (a bound for Mitsuba's majorant) is accepted and the
+    /// true maximum used.
+    fn volume(&mut self, e: &Elem) -> Result<Volume> {
         let p = self.plugin(e)?;
-        if p.ty != "constvolume" {
-            return Err(LoadError::unsupported(
-                &e.loc,
-                format!("volume \"{}\" is not supported (only constvolume: lightpath renders homogeneous media)", p.ty),
-            ));
-        }
         if let Some(o) = p.objects.first() {
             return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
         }
-        let v = self.color_value(&p, "value", false, 0.75)?;
-        p.props.finish(&["value"])?;
-        Ok(v)
+        match p.ty.as_str() {
+            "constvolume" => {
+                let v = self.color_value(&p, "value", false, 0.75)?;
+                p.props.finish(&["value"])?;
+                Ok(Volume::Constant(v))
+            }
+            "gridvolume" => {
+                let Some((name, prop)) = p.props.string("filename")? else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs a \"filename\" parameter", p.owner())));
+                };
+                let filter = match p.props.string("filter_type")? {
+                    None | Some(("trilinear", _)) => GridFilter::Trilinear,
+                    Some(("nearest", _)) => GridFilter::Nearest,
+                    Some((other, prop)) => {
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            format!("invalid filter_type \"{other}\" (expected trilinear or nearest)"),
+                        ))
+                    }
+                };
+                match p.props.string("wrap_mode")? {
+                    None | Some(("clamp", _)) => {}
+                    Some((other @ ("repeat" | "mirror"), prop)) => {
+                        return Err(LoadError::unsupported(
+                            &prop.value_loc,
+                            format!("wrap_mode \"{other}\" of a gridvolume (clamp only)"),
+                        ))
+                    }
+                    Some((other, prop)) => {
+                        return Err(LoadError::invalid(
+                            &prop.value_loc,
+                            format!("invalid wrap_mode \"{other}\" (expected clamp, repeat or mirror)"),
+                        ))
+                    }
+                }
+                // RGB values are used as stored either way; acceleration and the majorant's
+                // bound change nothing lightpath computes.
+                p.props.bool_or("raw", false)?;
+                p.props.bool_or("accel", true)?;
+                p.props.float_or("max_value", 0.0)?;
+                let use_grid_bbox = p.props.bool_or("use_grid_bbox", false)?;
+                let mut to_world = p.props.transform("to_world")?.unwrap_or(DMat4::IDENTITY);
+                p.props.finish(&[
+                    "filename",
+                    "filter_type",
+                    "wrap_mode",
+                    "raw",
+                    "accel",
+                    "max_value",
+                    "use_grid_bbox",
+                    "to_world",
+                ])?;
+                let dirs = self.dirs(e);
+                let path = resolve_path(name, &dirs, &self.paths).ok_or_else(|| {
+                    LoadError::new(
+                        ErrorKind::Io,
+                        Some(prop.value_loc.clone()),
+                        format!("volume file \"{name}\" not found"),
+                    )
+                })?;
+                let file = crate::volume::read_vol(&path, &prop.value_loc)?;
+                if use_grid_bbox {
+                    let (lo, hi) = (file.bbox.0.as_dvec3(), file.bbox.1.as_dvec3());
+                    to_world = to_world * DMat4::from_translation(lo) * DMat4::from_scale(hi - lo);
+                }
+                let grid =
+                    VolumeGrid::new(file.res, file.channels, file.data, to_world.as_mat4(), filter, GridBorder::Clamp)
+                        .map_err(|m| {
+                            LoadError::invalid(&prop.value_loc, format!("grid volume \"{}\": {m}", path.display()))
+                        })?;
+                Ok(Volume::Grid(grid))
+            }
+            other => Err(unsupported_type(e, other, &["constvolume", "gridvolume"])),
+        }
     }
 
     /// Mitsuba's `shapegroup`: shapes that are not rendered themselves but placed by

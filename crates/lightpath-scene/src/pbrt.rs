@@ -19,7 +19,7 @@
 //! `thindielectric`, `coateddiffuse`, `coatedconductor`, `diffusetransmission`, `mix` and `interface`, with
 //! `normalmap` (the `materials` module lists their parameters and mappings); `Texture` of
 //! classes `constant`, `scale`, `mix`, `checkerboard` and `imagemap` (the `textures` module).
-//! Participating media (`media` module): `MakeNamedMedium` of type `homogeneous`, placed by
+//! Participating media (`media` module): `MakeNamedMedium` of type `homogeneous`, `uniformgrid` or `rgbgrid`, placed by
 //! `MediumInterface` (on shapes, and around the camera by the outside medium current at
 //! `Camera`); the default `volpath` renders them, `Integrator "path"` ignores them as pbrt's
 //! does.
@@ -569,6 +569,11 @@ impl Loader {
 
     fn st(&mut self) -> &mut GraphicsState {
         self.state.as_mut().expect("set when the first file is read")
+    }
+
+    /// The current transformation matrix.
+    fn ctm(&self) -> DMat4 {
+        self.state.as_ref().expect("set when the first file is read").ctm
     }
 
     fn directive(&mut self, t: &Token, p: &mut Parser, dir: &Path) -> Result<()> {

@@ -700,7 +700,7 @@ fn transmission_is_thin_or_bounds_an_absorbing_volume() {
     let BsdfDesc::Principled(glass) = &shapes[2].material.front else { panic!("{:?}", shapes[2].material) };
     assert_eq!(glass.spec_trans, Texture::value(1.0));
     assert!(shapes[2].material.back.is_none(), "doubleSided does not apply to volume boundaries");
-    let MediumBoundary::Interior(interior) = shapes[2].media else { panic!("{:?}", shapes[2].media) };
+    let MediumBoundary::Interior(ref interior) = shapes[2].media else { panic!("{:?}", shapes[2].media) };
     assert!(interior.sigma_s.is_black());
     let sigma = interior.sigma_a;
     let expect = Rgb::new(2f32.ln() / 2.0, 4f32.ln() / 2.0, 0.0);

@@ -123,8 +123,8 @@ fn interiors_nest() {
     let mut desc = cornell_box();
     desc.lights = vec![LightDesc::Constant { radiance: Rgb::WHITE }];
     desc.shapes = vec![
-        shape("glass", outer, index_matched(), Some(glass)),
-        shape("liquid", inner, index_matched(), Some(liquid)),
+        shape("glass", outer, index_matched(), Some(glass.clone())),
+        shape("liquid", inner, index_matched(), Some(liquid.clone())),
     ];
     let ray = Ray::new(Vec3::new(0.2, 0.1, 5.0), Vec3::new(0.0, 0.0, -1.0));
     let expect = glass.transmittance(2.0) * liquid.transmittance(2.0);
@@ -145,8 +145,10 @@ fn each_instance_bounds_its_own_interior() {
     desc.lights = vec![LightDesc::Constant { radiance: Rgb::WHITE }];
     desc.shapes = Vec::new();
     let cube = cuboid(Vec3::splat(-1.0), Vec3::splat(1.0));
-    desc.groups =
-        vec![ShapeGroupDesc { name: "cube".into(), shapes: vec![shape("cube", cube, index_matched(), Some(medium))] }];
+    desc.groups = vec![ShapeGroupDesc {
+        name: "cube".into(),
+        shapes: vec![shape("cube", cube, index_matched(), Some(medium.clone()))],
+    }];
     let at = |z: f32| glam::Mat4::from_translation(Vec3::new(0.0, 0.0, z));
     desc.instances = vec![
         InstanceDesc { name: "first".into(), group: 0, to_world: at(0.0) },

@@ -1,32 +1,45 @@
 //! pbrt-v4's participating media: `MakeNamedMedium` of type `homogeneous` (`sigma_a`,
 //! `sigma_s`, unbounded spectra with pbrt's default of 1; `scale`; `g`, the Henyey–Greenstein
-//! asymmetry), placed by `MediumInterface` on the shapes that follow it and, through the
-//! outside medium current at `Camera`, around the camera. Grid media (`uniformgrid`,
-//! `rgbgrid`, `cloud`, `nanovdb`), measured `preset`s and emission `Le` are not rendered.
+//! asymmetry), `uniformgrid` (the same coefficients scaled by a `density` grid of `nx`×`ny`×`nz`
+//! values over the box `p0`–`p1`) and `rgbgrid` (RGB grids of `sigma_a` and `sigma_s`, a
+//! missing one being 1 everywhere, times `scale`), placed by `MediumInterface` on the shapes
+//! that follow it and, through the outside medium current at `Camera`, around the camera.
+//! Grids live in the coordinate system current at `MakeNamedMedium`, their samples at cell
+//! centres, fading to zero over the outer half cells (pbrt's `SampledGrid`). `cloud`,
+//! `nanovdb`, measured `preset`s and emission (`Le`, `temperature`) are not rendered.
 
 use super::spectra::SpectrumType;
 use super::{GraphicsState, Loader, Params, Token};
 use crate::error::{LoadError, Location, Result};
+use glam::{DMat4, DVec3};
 use lightpath::color::Rgb;
+use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, VolumeGrid};
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use std::path::Path;
+use std::sync::Arc;
 
 impl Loader {
     /// A `MakeNamedMedium` named `name`.
     pub(super) fn medium(&mut self, name: &Token, params: &Params, dir: &Path) -> Result<Medium> {
         let ty = params.string("type")?.unwrap_or_default();
         match ty.as_str() {
-            "homogeneous" => {}
-            "uniformgrid" | "rgbgrid" | "cloud" | "nanovdb" => {
+            "homogeneous" | "uniformgrid" | "rgbgrid" => {}
+            "cloud" | "nanovdb" => {
                 return Err(LoadError::unsupported(
                     &name.loc,
-                    format!("medium \"{}\" of type \"{ty}\": lightpath renders homogeneous media only", name.text),
+                    format!(
+                        "medium \"{}\" of type \"{ty}\": lightpath renders homogeneous, uniformgrid and rgbgrid media",
+                        name.text
+                    ),
                 ))
             }
             other => {
                 return Err(LoadError::invalid(
                     &name.loc,
-                    format!("medium \"{}\": unknown type \"{other}\" (supported: homogeneous)", name.text),
+                    format!(
+                        "medium \"{}\": unknown type \"{other}\" (supported: homogeneous, uniformgrid, rgbgrid)",
+                        name.text
+                    ),
                 ))
             }
         }
@@ -36,10 +49,6 @@ impl Loader {
                 format!("medium preset \"{preset}\" (measured media): give sigma_a and sigma_s instead"),
             ));
         }
-        let sigma = |l: &mut Loader, n: &str| -> Result<Rgb> {
-            Ok(params.spectrum(n, SpectrumType::Unbounded, dir, &mut l.warnings)?.unwrap_or(Rgb::WHITE))
-        };
-        let (sigma_a, sigma_s) = (sigma(self, "sigma_a")?, sigma(self, "sigma_s")?);
         let scale = params.float("scale", 1.0)?;
         let g = params.float("g", 0.0)?;
         if !(scale.is_finite() && scale >= 0.0) {
@@ -48,25 +57,122 @@ impl Loader {
         if !(g > -1.0 && g < 1.0) {
             return Err(LoadError::invalid(&name.loc, format!("medium \"{}\": g {g} must lie in (−1, 1)", name.text)));
         }
-        let le = params.spectrum("Le", SpectrumType::Illuminant, dir, &mut self.warnings)?;
-        let _ = params.float("Lescale", 1.0)?;
-        if le.is_some_and(|l| !l.is_black()) {
+        if params.find("temperature").is_some() {
+            return Err(LoadError::unsupported(
+                &name.loc,
+                format!("medium \"{}\": \"temperature\" (blackbody emission) is not rendered", name.text),
+            ));
+        }
+        let emits = if ty == "rgbgrid" {
+            params.numbers("Le")?.is_some_and(|(v, _)| v.iter().any(|&x| x != 0.0))
+        } else {
+            params.spectrum("Le", SpectrumType::Illuminant, dir, &mut self.warnings)?.is_some_and(|l| !l.is_black())
+        };
+        let _ = params.numbers("Lescale")?;
+        if emits {
             self.warnings.push(format!(
                 "{}: medium \"{}\": emission \"Le\" is not rendered (lightpath's media do not emit)",
                 name.loc, name.text
             ));
         }
-        let scale = scale as f32;
-        Ok(Medium {
-            sigma_a: sigma_a * scale,
-            sigma_s: sigma_s * scale,
-            phase: Phase::HenyeyGreenstein { g: g as f32 },
-        })
+        let (scale, phase) = (scale as f32, Phase::HenyeyGreenstein { g: g as f32 });
+        if ty == "rgbgrid" {
+            let density = self.rgb_grids(name, params)?;
+            return Ok(Medium {
+                density: Some(Arc::new(density)),
+                ..Medium::homogeneous(Rgb::splat(scale), Rgb::splat(scale), phase)
+            });
+        }
+        let sigma = |l: &mut Loader, n: &str| -> Result<Rgb> {
+            Ok(params.spectrum(n, SpectrumType::Unbounded, dir, &mut l.warnings)?.unwrap_or(Rgb::WHITE))
+        };
+        let (sigma_a, sigma_s) = (sigma(self, "sigma_a")?, sigma(self, "sigma_s")?);
+        let mut medium = Medium::homogeneous(sigma_a * scale, sigma_s * scale, phase);
+        if ty == "uniformgrid" {
+            let (values, loc) = params.numbers("density")?.ok_or_else(|| {
+                LoadError::invalid(&name.loc, format!("medium \"{}\": uniformgrid needs \"density\"", name.text))
+            })?;
+            let grid = self.grid(name, params, values.iter().map(|&v| v as f32).collect(), 1, loc)?;
+            medium.density =
+                Some(Arc::new(GridDensity::new(Density::Scaled(grid)).map_err(|m| LoadError::invalid(loc, m))?));
+        }
+        Ok(medium)
+    }
+
+    /// An `rgbgrid`'s grids: `sigma_a` and `sigma_s`, RGB triples per sample; a missing one
+    /// is 1 everywhere (pbrt's rule).
+    fn rgb_grids(&self, name: &Token, params: &Params) -> Result<GridDensity> {
+        let given = |n: &str| {
+            params.numbers(n).map(|v| v.map(|(v, loc)| (v.iter().map(|&x| x as f32).collect::<Vec<_>>(), loc.clone())))
+        };
+        let (a, s) = (given("sigma_a")?, given("sigma_s")?);
+        let Some(loc) = a.as_ref().or(s.as_ref()).map(|(_, loc)| loc.clone()) else {
+            return Err(LoadError::invalid(
+                &name.loc,
+                format!("medium \"{}\": rgbgrid needs \"sigma_a\" or \"sigma_s\"", name.text),
+            ));
+        };
+        let grid = |v: Option<(Vec<f32>, Location)>| -> Result<VolumeGrid> {
+            match v {
+                Some((values, loc)) => self.grid(name, params, values, 3, &loc),
+                // One sample, held to the cube's edges: 1 everywhere inside.
+                None => VolumeGrid::new(
+                    [1; 3],
+                    1,
+                    vec![1.0],
+                    self.grid_to_world(params)?,
+                    GridFilter::Nearest,
+                    GridBorder::Clamp,
+                )
+                .map_err(|m| LoadError::invalid(&loc, m)),
+            }
+        };
+        let (absorption, scattering) = (grid(a)?, grid(s)?);
+        GridDensity::new(Density::Coefficients { absorption, scattering }).map_err(|m| LoadError::invalid(&loc, m))
+    }
+
+    /// A grid of `nx`×`ny`×`nz` samples of `channels` values each from `values` (given at
+    /// `loc`), over the medium's box.
+    fn grid(
+        &self,
+        name: &Token,
+        params: &Params,
+        values: Vec<f32>,
+        channels: usize,
+        loc: &Location,
+    ) -> Result<VolumeGrid> {
+        let mut res = [0usize; 3];
+        for (r, n) in res.iter_mut().zip(["nx", "ny", "nz"]) {
+            let v = params.float(n, 1.0)?;
+            if !(v >= 1.0 && v.fract() == 0.0 && v <= 1e9) {
+                return Err(LoadError::invalid(
+                    loc,
+                    format!("medium \"{}\": \"{n}\" must be a positive integer, found {v}", name.text),
+                ));
+            }
+            *r = v as usize;
+        }
+        VolumeGrid::new(res, channels, values, self.grid_to_world(params)?, GridFilter::Trilinear, GridBorder::Zero)
+            .map_err(|m| LoadError::invalid(loc, format!("medium \"{}\": {m}", name.text)))
+    }
+
+    /// The world placement of a grid medium's unit cube: the box `p0`–`p1` (default the unit
+    /// cube) in the coordinate system current at `MakeNamedMedium`.
+    fn grid_to_world(&self, params: &Params) -> Result<glam::Mat4> {
+        let point = |n: &str, default: DVec3| -> Result<DVec3> {
+            match params.numbers(n)? {
+                None => Ok(default),
+                Some((v, _)) if v.len() == 3 => Ok(DVec3::new(v[0], v[1], v[2])),
+                Some((_, loc)) => Err(LoadError::invalid(loc, format!("parameter \"{n}\" needs 3 values"))),
+            }
+        };
+        let (p0, p1) = (point("p0", DVec3::ZERO)?, point("p1", DVec3::ONE)?);
+        Ok((self.ctm() * DMat4::from_translation(p0) * DMat4::from_scale(p1 - p0)).as_mat4())
     }
 
     /// The medium `MakeNamedMedium` gave `name`.
     pub(super) fn named_medium(&self, name: &str, loc: &Location) -> Result<Medium> {
-        self.named_media.get(name).copied().ok_or_else(|| {
+        self.named_media.get(name).cloned().ok_or_else(|| {
             LoadError::invalid(loc, format!("no medium named \"{name}\" (MakeNamedMedium must come before its use)"))
         })
     }

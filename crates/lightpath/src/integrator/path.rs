@@ -23,8 +23,10 @@ use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::{Coverage, ShadowTarget};
 use crate::math::{Ray, Vec3};
-use crate::medium::{Medium, MediumStack, SpectralMis};
+use crate::medium::grid::TrackedEvent;
+use crate::medium::{MediumStack, Phase, SpectralMis};
 use crate::sampler::SampleStream;
+use crate::sampler::TrackingRng;
 use crate::sampling::power_heuristic;
 use crate::scene::{IntegratorDesc, SampleClamp, Scene, Strategy};
 
@@ -62,7 +64,7 @@ struct PrevVertex {
 #[derive(Clone, Copy, Debug)]
 enum Vertex<'a> {
     Surface { hit: &'a SurfaceHit, bsdf: &'a SurfaceBsdf },
-    Medium { p: Vec3, medium: Medium },
+    Medium { p: Vec3, phase: Phase },
 }
 
 /// A direction a vertex sampled.
@@ -94,8 +96,8 @@ impl Vertex<'_> {
             Vertex::Surface { bsdf, .. } => {
                 (bsdf.eval(wo, wi, MODE) * wi.dot(bsdf.normal()).abs(), bsdf.pdf(wo, wi, MODE))
             }
-            Vertex::Medium { medium, .. } => {
-                let p = medium.phase.eval(wo, wi);
+            Vertex::Medium { phase, .. } => {
+                let p = phase.eval(wo, wi);
                 (Rgb::splat(p), p)
             }
         }
@@ -114,9 +116,9 @@ impl Vertex<'_> {
                     null: bs.flags.is_null(),
                 })
             }
-            Vertex::Medium { medium, .. } => {
-                let wi = medium.phase.sample(wo, u.bsdf_uv);
-                let pdf = medium.phase.eval(wo, wi);
+            Vertex::Medium { phase, .. } => {
+                let wi = phase.sample(wo, u.bsdf_uv);
+                let pdf = phase.eval(wo, wi);
                 (pdf > 0.0).then_some(Scattered {
                     wi,
                     weight: Rgb::WHITE,
@@ -213,6 +215,8 @@ impl PathIntegrator {
         let mut counted = self.volumetric || (!self.hide_emitters && scene.environment().is_some());
         // Which channel free flights sample by, and the path's density under each choice.
         let mut spectral_mis = SpectralMis::default();
+        // The path's own numbers for tracking through heterogeneous media.
+        let mut rng = sampler.tracking_rng();
         // Index-matched boundaries passed since the last vertex.
         let mut passes = 0u32;
         // Whether the volumetric integrator must look at the BSDF of the last vertex allowed,
@@ -224,19 +228,31 @@ impl PathIntegrator {
             let found = scene.intersect(&ray, t_max);
 
             // ---- 2. Cross the medium the ray is in: scatter inside it, or reach the hit ----
-            let medium = media.current().map(|id| *scene.medium(id));
-            let flight_u = draw_1d(sampler, medium.is_some_and(|m| m.scatters()));
+            let medium = media.current().map(|id| scene.medium(id));
+            let flight_u = draw_1d(sampler, medium.is_some_and(|m| m.scatters() || m.density.is_some()));
             let mut scattered_at = None;
             if let Some(m) = medium {
-                let length = ray.d.length();
-                let end = found.map_or(f32::INFINITY, |hit| hit.t * length);
-                if !m.scatters() {
-                    throughput *= m.transmittance(end);
-                } else {
-                    let (channel, u) = spectral_mis.channel(flight_u);
-                    let flight = m.free_flight(channel, u, end);
-                    throughput *= spectral_mis.weight(flight.f, flight.pdf);
-                    scattered_at = flight.scattered_at.map(|d| ray.o + ray.d * (d / length));
+                let t_end = found.map_or(f32::INFINITY, |hit| hit.t);
+                match &m.density {
+                    None if !m.scatters() => throughput *= m.transmittance(t_end * ray.d.length()),
+                    None => {
+                        let length = ray.d.length();
+                        let (channel, u) = spectral_mis.channel(flight_u);
+                        let flight = m.free_flight(channel, u, t_end * length);
+                        throughput *= spectral_mis.weight(flight.f, flight.pdf);
+                        scattered_at = flight.scattered_at.map(|d| ray.o + ray.d * (d / length));
+                    }
+                    // Heterogeneous: tracking's weights are the same whichever channel the
+                    // path's homogeneous flights sample by, so they leave spectral MIS as it is.
+                    Some(grid) => {
+                        let (event, w) = grid.track(m.sigma_a, m.sigma_s, &ray, t_end, throughput, flight_u, rng.get());
+                        throughput *= w;
+                        match event {
+                            TrackedEvent::Scattered(t) => scattered_at = Some(ray.at(t)),
+                            TrackedEvent::Absorbed => break,
+                            TrackedEvent::Passed => {}
+                        }
+                    }
                 }
             }
 
@@ -278,7 +294,7 @@ impl PathIntegrator {
             let vertex = match (scattered_at, reached, &surface) {
                 (Some(p), ..) => {
                     counted = true; // Mitsuba's medium interactions make a path valid
-                    Vertex::Medium { p, medium: medium.expect("scattered in a medium") }
+                    Vertex::Medium { p, phase: medium.expect("scattered in a medium").phase }
                 }
                 (None, Some(hit), Some(bsdf)) => Vertex::Surface { hit, bsdf },
                 _ => {
@@ -310,7 +326,7 @@ impl PathIntegrator {
 
             // ---- 5. Next-event estimation: sample a light, trace a shadow ray ----
             if next_event {
-                let direct = throughput * self.sample_direct(scene, &vertex, wo, &u, media, stats);
+                let direct = throughput * self.sample_direct(scene, &vertex, wo, &u, media, &mut rng, stats);
                 radiance += self.clamp.apply(direct, depth + 1);
             }
 
@@ -392,7 +408,9 @@ impl PathIntegrator {
 
     /// One light sample at `vertex`: pick a light by power, sample a direction toward it, and
     /// return its unoccluded, MIS-weighted contribution f·L·|cos|·w / (pmf·pdf), attenuated by
-    /// the media the shadow ray crosses (`media` being the path's).
+    /// the media the shadow ray crosses (`media` being the path's; heterogeneous ones tracked
+    /// with `rng`).
+    #[allow(clippy::too_many_arguments)]
     fn sample_direct(
         &self,
         scene: &Scene,
@@ -400,6 +418,7 @@ impl PathIntegrator {
         wo: Vec3,
         u: &BounceSamples,
         media: MediumStack,
+        rng: &mut TrackingRng,
         stats: &mut PathStats,
     ) -> Rgb {
         let Some((_, light, pmf)) = scene.sample_light(u.light_pick) else {
@@ -413,7 +432,8 @@ impl PathIntegrator {
             return Rgb::BLACK;
         }
         let (ray, t_max) = vertex.shadow_ray(ls.target, ls.wi);
-        let transmittance = self.transmittance(scene, ray, t_max, || vertex.media_toward(scene, ls.wi, media), stats);
+        let transmittance =
+            self.transmittance(scene, ray, t_max, || vertex.media_toward(scene, ls.wi, media), rng, stats);
         if transmittance.is_black() {
             return Rgb::BLACK;
         }
@@ -427,19 +447,22 @@ impl PathIntegrator {
     }
 
     /// The fraction of light that gets through along the shadow ray `ray` over `(0, t_max)`,
-    /// starting in the media `start` gives (asked only if needed): the Beer–Lambert transmittance of the media it crosses (exact, for
-    /// homogeneous media, where Mitsuba estimates it by tracking), times, for the volumetric
-    /// integrator, the transmission of each mask on the way; 0 if anything else blocks it.
+    /// starting in the media `start` gives (asked only if needed): the transmittance of the
+    /// media it crosses (Beer–Lambert's, exact, for homogeneous media, where Mitsuba estimates
+    /// it by tracking; ratio tracking with `rng` in heterogeneous ones), times, for the
+    /// volumetric integrator, the transmission of each mask on the way; 0 if anything else
+    /// blocks it.
     fn transmittance(
         &self,
         scene: &Scene,
         mut ray: Ray,
         t_max: f32,
         start: impl FnOnce() -> MediumStack,
+        rng: &mut TrackingRng,
         stats: &mut PathStats,
     ) -> Rgb {
-        let attenuation = |media: &MediumStack, ray: &Ray, t: f32| {
-            media.current().map_or(Rgb::WHITE, |id| scene.medium(id).transmittance(t * ray.d.length()))
+        let mut attenuation = |media: &MediumStack, ray: &Ray, t: f32| {
+            media.current().map_or(Rgb::WHITE, |id| scene.medium(id).transmittance_along(ray, t, rng))
         };
         if !(self.volumetric && scene.has_masks()) {
             stats.rays += 1;

@@ -85,7 +85,7 @@ impl Sampler {
     /// The random stream of sample `index` of `pixel`.
     pub fn stream(&self, pixel: UVec2, index: u32) -> SampleStream {
         // The independent numbers of this sample (also the stratified sampler's jitter).
-        let key = mix_bits(self.seed ^ mix_bits(((pixel.y as u64) << 32) | pixel.x as u64));
+        let key = self.pixel_key(pixel);
         let rng = || Pcg32::new(mix_bits(key ^ mix_bits(index as u64 + 1)), key >> 1);
         let state = match &self.kind {
             Kind::Independent => State::Independent(rng()),
@@ -93,7 +93,39 @@ impl Sampler {
             Kind::Sobol(s) => State::Sobol(s.stream(key, index)),
             Kind::ZSobol(s) => State::ZSobol(s.stream(pixel, index)),
         };
-        SampleStream { dim: 0, state }
+        SampleStream { dim: 0, state, sample: (self.seed, pixel, index) }
+    }
+
+    /// The seed and pixel in one key.
+    fn pixel_key(&self, pixel: UVec2) -> u64 {
+        pixel_key(self.seed, pixel)
+    }
+}
+
+/// The seed and pixel in one key.
+fn pixel_key(seed: u64, pixel: UVec2) -> u64 {
+    mix_bits(seed ^ mix_bits(((pixel.y as u64) << 32) | pixel.x as u64))
+}
+
+/// A pixel sample's own generator for decisions that take an unbounded count of numbers
+/// (tracking through heterogeneous media), which no sample dimension can hold: seeded by
+/// (seed, pixel, sample index) only, so images do not depend on the thread count, and made
+/// at its first use, so paths that never need it pay nothing.
+#[derive(Clone, Debug)]
+pub struct TrackingRng {
+    sample: (u64, UVec2, u32),
+    rng: Option<Pcg32>,
+}
+
+impl TrackingRng {
+    /// The generator, made on the first call.
+    pub fn get(&mut self) -> &mut Pcg32 {
+        let (seed, pixel, index) = self.sample;
+        self.rng.get_or_insert_with(|| {
+            // Keyed apart from the independent sampler's own generator for this sample.
+            let key = mix_bits(pixel_key(seed, pixel) ^ mix_bits(u64::from(index) ^ 0x6c8e_9cf5_7032_79b5));
+            Pcg32::new(key, key >> 1)
+        })
     }
 }
 
@@ -106,6 +138,7 @@ impl SampleStream {
             State::ZSobol(s) => {
                 s.restart(pixel, index);
                 self.dim = 0;
+                self.sample = (sampler.seed, pixel, index);
             }
             _ => *self = sampler.stream(pixel, index),
         }
@@ -121,6 +154,8 @@ pub struct SampleStream {
     /// Numbers drawn so far: the dimension of the next draw.
     dim: u32,
     state: State,
+    /// Seed, pixel and sample index, for [`SampleStream::tracking_rng`].
+    sample: (u64, UVec2, u32),
 }
 
 #[derive(Clone, Debug)]
@@ -171,6 +206,11 @@ impl SampleStream {
             // Random access by dimension: nothing to step.
             State::Sobol(_) | State::ZSobol(_) => {}
         }
+    }
+
+    /// This pixel sample's own generator for tracking ([`TrackingRng`]).
+    pub fn tracking_rng(&self) -> TrackingRng {
+        TrackingRng { sample: self.sample, rng: None }
     }
 
     /// The dimension of the next draw (the count of numbers drawn so far).

@@ -367,7 +367,7 @@ fn check_rgb(what: &str, c: Rgb, upper: Option<f32>) -> Result<(), SceneError> {
 
 /// The index of `m` in the scene's table of media, added if new.
 fn medium_id(media: &mut Vec<Medium>, m: Medium) -> MediumId {
-    let i = media.iter().position(|&x| x == m).unwrap_or_else(|| {
+    let i = media.iter().position(|x| *x == m).unwrap_or_else(|| {
         media.push(m);
         media.len() - 1
     });

@@ -1,8 +1,9 @@
-//! Homogeneous participating media: absorption σ_a and scattering σ_s per channel, a phase
-//! function (Henyey–Greenstein or Rayleigh), and the Beer–Lambert transmittance T(d) = exp(−σ_t·d),
-//! σ_t = σ_a + σ_s, along a straight segment. Purely absorbing media are glTF's
-//! `KHR_materials_volume` (σ_a = −ln(attenuationColor)/attenuationDistance); scattering ones
-//! Mitsuba's `homogeneous` and pbrt's `homogeneous` media.
+//! Participating media: absorption σ_a and scattering σ_s per channel, a phase function
+//! (Henyey–Greenstein or Rayleigh), and the Beer–Lambert transmittance T(d) = exp(−σ_t·d),
+//! σ_t = σ_a + σ_s, along a straight segment through a homogeneous medium. Purely absorbing
+//! media are glTF's `KHR_materials_volume` (σ_a = −ln(attenuationColor)/attenuationDistance);
+//! scattering ones Mitsuba's `homogeneous` and pbrt's `homogeneous` media. Heterogeneous
+//! media scale the coefficients by voxel grids ([`grid`]) and are crossed by tracking.
 //!
 //! Shapes bound media in one of two ways ([`MediumBoundary`]). glTF's interiors nest
 //! ([`MediumStack`]): a ray that leaves a surface to its back (against the geometric normal)
@@ -12,19 +13,29 @@
 //! leaves to, vacuum where none is named, whatever it was in before. Other surfaces do not
 //! change the medium a ray is in.
 
-use crate::color::Rgb;
-use crate::math::{Frame, Vec2, Vec3};
-use crate::sampling::{henyey_greenstein, sample_henyey_greenstein};
+pub mod grid;
 
-/// A homogeneous medium.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+use std::sync::Arc;
+
+use crate::color::Rgb;
+use crate::math::{Frame, Ray, Vec2, Vec3};
+use crate::sampler::TrackingRng;
+use crate::sampling::{henyey_greenstein, sample_henyey_greenstein};
+use grid::GridDensity;
+
+/// A medium: homogeneous, or with its coefficients scaled by grids.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Medium {
-    /// Absorption coefficient per unit scene length, per channel (finite, ≥ 0).
+    /// Absorption coefficient per unit scene length, per channel (finite, ≥ 0); at unit
+    /// density in a heterogeneous medium.
     pub sigma_a: Rgb,
-    /// Scattering coefficient per unit scene length, per channel (finite, ≥ 0).
+    /// Scattering coefficient per unit scene length, per channel (finite, ≥ 0); at unit
+    /// density in a heterogeneous medium.
     pub sigma_s: Rgb,
     /// How it scatters by angle.
     pub phase: Phase,
+    /// The grids of a heterogeneous medium (`None`: homogeneous).
+    pub density: Option<Arc<GridDensity>>,
 }
 
 /// A phase function: the density of scattering by angle, per steradian.
@@ -141,6 +152,11 @@ impl SpectralMis {
 }
 
 impl Medium {
+    /// A homogeneous medium.
+    pub const fn homogeneous(sigma_a: Rgb, sigma_s: Rgb, phase: Phase) -> Medium {
+        Medium { sigma_a, sigma_s, phase, density: None }
+    }
+
     /// A medium that only absorbs.
     pub fn absorbing(sigma_a: Rgb) -> Medium {
         Medium { sigma_a, ..Medium::default() }
@@ -161,13 +177,13 @@ impl Medium {
         Medium::absorbing(Rgb::new(sigma(color.r), sigma(color.g), sigma(color.b)))
     }
 
-    /// The extinction coefficient σ_t = σ_a + σ_s.
+    /// The extinction coefficient σ_t = σ_a + σ_s (at unit density in a heterogeneous medium).
     pub fn sigma_t(&self) -> Rgb {
         self.sigma_a + self.sigma_s
     }
 
     /// The fraction exp(−σ_t·d) of radiance that survives `distance` (which may be +∞)
-    /// inside, per channel: 1 where σ_t is 0, whatever the distance.
+    /// inside a homogeneous medium, per channel: 1 where σ_t is 0, whatever the distance.
     pub fn transmittance(&self, distance: f32) -> Rgb {
         let t = |s: f32| if s == 0.0 { 1.0 } else { (-s * distance).exp() };
         let st = self.sigma_t();
@@ -177,10 +193,21 @@ impl Medium {
     /// True when it neither absorbs nor scatters.
     pub fn is_clear(&self) -> bool {
         self.sigma_t().is_black()
+            || self.density.as_ref().is_some_and(|d| d.majorant(self.sigma_a, self.sigma_s) == 0.0)
+    }
+
+    /// The fraction of radiance that survives along `ray` over (0, `t_end`) inside: exact in
+    /// a homogeneous medium, estimated without bias by ratio tracking (from `rng`) in a
+    /// heterogeneous one.
+    pub fn transmittance_along(&self, ray: &Ray, t_end: f32, rng: &mut TrackingRng) -> Rgb {
+        match &self.density {
+            None => self.transmittance(t_end * ray.d.length()),
+            Some(d) => d.transmittance(self.sigma_a, self.sigma_s, ray, t_end, rng.get()),
+        }
     }
 
     /// True when it scatters in some channel: paths then sample where they scatter in it;
-    /// through a purely absorbing one they are attenuated by its transmittance.
+    /// through a purely absorbing homogeneous one they are attenuated by its transmittance.
     pub fn scatters(&self) -> bool {
         !self.sigma_s.is_black()
     }
@@ -369,18 +396,10 @@ mod tests {
     }
 
     const MEDIA: [Medium; 3] = [
-        Medium {
-            sigma_a: Rgb::new(0.2, 0.5, 0.0),
-            sigma_s: Rgb::new(1.0, 0.1, 2.0),
-            phase: Phase::HenyeyGreenstein { g: 0.3 },
-        },
-        Medium { sigma_a: Rgb::splat(0.4), sigma_s: Rgb::splat(0.6), phase: Phase::Rayleigh },
+        Medium::homogeneous(Rgb::new(0.2, 0.5, 0.0), Rgb::new(1.0, 0.1, 2.0), Phase::HenyeyGreenstein { g: 0.3 }),
+        Medium::homogeneous(Rgb::splat(0.4), Rgb::splat(0.6), Phase::Rayleigh),
         // A channel that neither absorbs nor scatters, and one that only absorbs.
-        Medium {
-            sigma_a: Rgb::new(0.0, 0.7, 0.0),
-            sigma_s: Rgb::new(0.0, 0.0, 1.5),
-            phase: Phase::HenyeyGreenstein { g: -0.5 },
-        },
+        Medium::homogeneous(Rgb::new(0.0, 0.7, 0.0), Rgb::new(0.0, 0.0, 1.5), Phase::HenyeyGreenstein { g: -0.5 }),
     ];
 
     /// T(d) in closed form (1 where σ_t is 0, even for d = ∞).
@@ -398,11 +417,11 @@ mod tests {
     #[test]
     fn free_flight_weights_are_unbiased_per_channel() {
         let n = 600_000;
-        for m in MEDIA {
+        for m in &MEDIA {
             for end in [0.3f32, 2.0, f32::INFINITY] {
                 let (mut pass, mut scatter) = ([0f64; 3], [0f64; 3]);
                 for i in 0..n {
-                    let (at, w) = flight(&m, &mut SpectralMis::default(), (i as f32 + 0.5) / n as f32, end);
+                    let (at, w) = flight(m, &mut SpectralMis::default(), (i as f32 + 0.5) / n as f32, end);
                     let (acc, h) = match at {
                         None => (&mut pass, 1.0),
                         Some(d) => {
@@ -439,7 +458,7 @@ mod tests {
     fn free_flight_distances_follow_their_density() {
         use crate::testing::chi2::chi2_discrete;
         const BINS: usize = 32;
-        for (i, m) in MEDIA.into_iter().enumerate() {
+        for (i, m) in MEDIA.iter().enumerate() {
             let end = 2.5f32;
             let st = m.sigma_t().to_array().map(f64::from);
             let survive = |d: f64| st.iter().map(|&s| tr(s, d)).sum::<f64>() / 3.0;
@@ -467,17 +486,17 @@ mod tests {
     #[test]
     fn spectral_mis_is_unbiased_and_bounded_along_a_path() {
         let n = 2000;
-        for m in MEDIA {
+        for m in &MEDIA {
             let (mut pass, mut scatter) = ([0f64; 3], [0f64; 3]);
             for i in 0..n {
                 for j in 0..n {
                     let mut mis = SpectralMis::default();
                     let (u0, u1) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
-                    let (first, w0) = flight(&m, &mut mis, u0, 0.7);
+                    let (first, w0) = flight(m, &mut mis, u0, 0.7);
                     if first.is_some() {
                         continue;
                     }
-                    let (second, w1) = flight(&m, &mut mis, u1, 1.5);
+                    let (second, w1) = flight(m, &mut mis, u1, 1.5);
                     let w = w0 * w1;
                     if second.is_none() {
                         assert!(w.max_component() <= 3.0 * (1.0 + 1e-5), "{m:?}: {w:?}");
