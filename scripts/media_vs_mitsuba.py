@@ -57,6 +57,11 @@ def write_grids(directory):
     r = np.sqrt((x - 0.5) ** 2 + (y - 0.45) ** 2 + (z - 0.5) ** 2)
     density = np.clip(1 - r / 0.5, 0, 1) * (0.6 + 0.4 * np.sin(9 * x) * np.sin(7 * y) * np.sin(5 * z))
     write_vol(os.path.join(directory, "density.vol"), density[..., None])
+    z, y, x = centres(64)
+    puffs = np.random.default_rng(1).uniform(0.2, 0.8, (6, 3))
+    sparse = sum(np.exp(-((x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2) / (2 * 0.04 ** 2)) for c in puffs)
+    sparse += 0.02 * (0.5 + 0.5 * np.sin(20 * x) * np.sin(17 * y))
+    write_vol(os.path.join(directory, "sparse.vol"), sparse[..., None])
     z, y, x = centres(12)
     sigma = np.stack([0.3 + x, 0.2 + 0.8 * y * y, 0.1 + 1.2 * (1 - z)], -1) * (0.5 + 0.5 * np.cos(6 * x * y))[..., None]
     write_vol(os.path.join(directory, "sigma_rgb.vol"), sigma)

@@ -2061,7 +2061,7 @@ impl Loader {
     /// A volume: Mitsuba's `constvolume` (one colour everywhere: `value`, default 0.75) or
     /// `gridvolume` (a `.vol` file's grid over the unit cube that `to_world` places, or over
     /// the file's own box in that space with `use_grid_bbox`; `filter_type` `trilinear` or
-    /// `nearest`; the `clamp` wrap mode; three-channel values used as stored, as in Mitsuba's
+    /// `nearest`; `wrap_mode` `clamp`, `repeat` or `mirror`; three-channel values used as stored, as in Mitsuba's
     /// RGB variants). A grid's `max_value` (a bound for Mitsuba's majorant) is accepted and the
     /// true maximum used.
     fn volume(&mut self, e: &Elem) -> Result<Volume> {
@@ -2089,21 +2089,17 @@ impl Loader {
                         ))
                     }
                 };
-                match p.props.string("wrap_mode")? {
-                    None | Some(("clamp", _)) => {}
-                    Some((other @ ("repeat" | "mirror"), prop)) => {
-                        return Err(LoadError::unsupported(
-                            &prop.value_loc,
-                            format!("wrap_mode \"{other}\" of a gridvolume (clamp only)"),
-                        ))
-                    }
+                // Mirroring reflects an edge sample onto itself within the cube: clamping.
+                let border = match p.props.string("wrap_mode")? {
+                    None | Some(("clamp" | "mirror", _)) => GridBorder::Clamp,
+                    Some(("repeat", _)) => GridBorder::Repeat,
                     Some((other, prop)) => {
                         return Err(LoadError::invalid(
                             &prop.value_loc,
                             format!("invalid wrap_mode \"{other}\" (expected clamp, repeat or mirror)"),
                         ))
                     }
-                }
+                };
                 // RGB values are used as stored either way; acceleration and the majorant's
                 // bound change nothing lightpath computes.
                 p.props.bool_or("raw", false)?;
@@ -2134,11 +2130,10 @@ impl Loader {
                     let (lo, hi) = (file.bbox.0.as_dvec3(), file.bbox.1.as_dvec3());
                     to_world = to_world * DMat4::from_translation(lo) * DMat4::from_scale(hi - lo);
                 }
-                let grid =
-                    VolumeGrid::new(file.res, file.channels, file.data, to_world.as_mat4(), filter, GridBorder::Clamp)
-                        .map_err(|m| {
-                            LoadError::invalid(&prop.value_loc, format!("grid volume \"{}\": {m}", path.display()))
-                        })?;
+                let grid = VolumeGrid::new(file.res, file.channels, file.data, to_world.as_mat4(), filter, border)
+                    .map_err(|m| {
+                        LoadError::invalid(&prop.value_loc, format!("grid volume \"{}\": {m}", path.display()))
+                    })?;
                 Ok(Volume::Grid(grid))
             }
             other => Err(unsupported_type(e, other, &["constvolume", "gridvolume"])),

@@ -75,9 +75,9 @@ fn mitsuba_media_errors() {
     };
     fails(
         r#"<shape type="sphere"><medium name="interior" type="heterogeneous"><volume name="sigma_t" type="gridvolume">
-<string name="filename" value="x.vol"/><string name="wrap_mode" value="repeat"/></volume></medium></shape>"#,
-        ErrorKind::Unsupported,
-        "wrap_mode \"repeat\"",
+<string name="filename" value="x.vol"/><string name="wrap_mode" value="wrap"/></volume></medium></shape>"#,
+        ErrorKind::Invalid,
+        "invalid wrap_mode \"wrap\"",
     );
     fails(
         r#"<shape type="sphere">
@@ -194,7 +194,8 @@ fn at(m: &Medium, p: Vec3) -> (Rgb, Rgb) {
 
 /// Mitsuba's `heterogeneous`: σ_t = `scale`·(the `sigma_t` grid), σ_s = albedo·σ_t, the
 /// albedo constant or a grid; each grid fills the unit cube its `to_world` places (or, with
-/// `use_grid_bbox`, the file's box), samples at cell centres, clamped at the borders.
+/// `use_grid_bbox`, the file's box), samples at cell centres, clamped at the borders or, with
+/// `repeat`, blended with the opposite face's.
 #[test]
 fn mitsuba_grid_media() {
     let density = vol([2, 1, 1], 1, [0.0, 0.0, 0.0, 1.0, 1.0, 1.0], &[1.0, 3.0]);
@@ -212,6 +213,11 @@ fn mitsuba_grid_media() {
         <string name="filter_type" value="nearest"/></volume>
     <volume name="albedo" type="gridvolume"><string name="filename" value="albedo.vol"/>
         <boolean name="use_grid_bbox" value="true"/></volume>
+</medium></shape>
+<shape type="sphere"><bsdf type="null"/>
+<medium name="interior" type="heterogeneous">
+    <volume name="sigma_t" type="gridvolume"><string name="filename" value="density.vol"/>
+        <string name="wrap_mode" value="repeat"/></volume>
 </medium></shape>"#;
     let l = mitsuba_with_files("mi-grid", body, &[("density.vol", density), ("albedo.vol", albedo)]).unwrap();
     assert!(l.warnings.is_empty(), "{:?}", l.warnings);
@@ -237,6 +243,14 @@ fn mitsuba_grid_media() {
     let (a, s) = at(&m, Vec3::new(0.7, 0.5, 1.0));
     let albedo = Rgb::new(0.6, 0.2, 0.55); // halfway between the two albedo samples
     assert!(close(s, albedo * 3.0) && close(a, (Rgb::WHITE - albedo) * 3.0), "{a:?} {s:?}");
+    // `repeat`: a tenth of a cell from the face at x = 0, 0.4 of the far sample (3) and 0.6
+    // of the near one (1); clamped, it would be 1.
+    let m = match &l.desc.shapes[2].media {
+        MediumBoundary::Interface { inside: Some(m), .. } => m.clone(),
+        other => panic!("{other:?}"),
+    };
+    let (a, s) = at(&m, Vec3::new(0.05, 0.5, 0.5));
+    assert!(close(a + s, Rgb::splat(1.8)), "{a:?} {s:?}");
 }
 
 /// Grid media Mitsuba refuses, lightpath does not render, or whose files are bad: errors

@@ -1,8 +1,10 @@
 //! Heterogeneous media: coefficients that vary in space, given by voxel grids (Mitsuba's
 //! `heterogeneous` medium with `gridvolume`s, pbrt-v4's `uniformgrid` and `rgbgrid`).
 //!
-//! A path crosses one by delta tracking against a constant majorant σ̄ ≥ max σ_t (Woodcock
-//! et al. 1965): tentative collisions are sampled from σ̄·e^(−σ̄t), and at each the path
+//! A path crosses one by delta tracking against a majorant σ̄ ≥ σ_t (Woodcock et al. 1965),
+//! constant over each cell of a coarse grid over the medium (up to 16³ cells, walked by a 3D
+//! DDA, as pbrt-v4's `MajorantGrid`), so that empty and thin regions cost few tentative
+//! collisions: these are sampled from σ̄·e^(−σ̄t), and at each the path
 //! absorbs, scatters or passes on (a null collision, σ_n = σ̄ − σ_t). The event is picked with
 //! probabilities proportional to the path throughput times σ_a, σ_s and σ_n, each by its
 //! largest channel, and the throughput multiplied by σ_event/(σ̄·P_event): Kutz et al. 2017,
@@ -29,8 +31,11 @@ pub enum GridFilter {
 /// What a grid holds beyond its outermost samples' centres (still within its unit cube).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GridBorder {
-    /// The edge samples' values (Mitsuba's `clamp` wrap mode).
+    /// The edge samples' values (Mitsuba's `clamp` wrap mode; also its `mirror` one, which
+    /// within the cube reflects an edge sample onto itself).
     Clamp,
+    /// The samples of the opposite face, as if the grid tiled space (Mitsuba's `repeat`).
+    Repeat,
     /// Zero: values fade to it over the last half cell (pbrt-v4's `SampledGrid`).
     Zero,
 }
@@ -150,6 +155,41 @@ impl VolumeGrid {
         }
     }
 
+    /// A bound, per channel, on the values [`VolumeGrid::eval`] returns at local points in the
+    /// box `lo`–`hi` of the unit cube: the largest sample whose filter reaches into the box,
+    /// with a sample's margin for rounding.
+    fn max_over(&self, lo: Vec3, hi: Vec3) -> Rgb {
+        let range = |a: usize| {
+            let n = self.res[a] as f32;
+            let (l, h) = match self.filter {
+                GridFilter::Trilinear => {
+                    ((lo[a] * n - 0.5).floor() as isize - 1, (hi[a] * n - 0.5).floor() as isize + 2)
+                }
+                GridFilter::Nearest => ((lo[a] * n).floor() as isize - 1, (hi[a] * n).floor() as isize + 1),
+            };
+            let last = self.res[a] as isize - 1;
+            if self.border == GridBorder::Repeat && (l < 0 || h > last) {
+                return (0, last as usize); // the samples across the cube come in too
+            }
+            (l.clamp(0, last) as usize, h.clamp(0, last) as usize)
+        };
+        let ([x0, x1], [y0, y1], [z0, z1]) = (range(0).into(), range(1).into(), range(2).into());
+        let mut m = [0f32; 3];
+        for z in z0..=z1 {
+            for y in y0..=y1 {
+                let row = (z * self.res[1] + y) * self.res[0];
+                for v in
+                    self.data[(row + x0) * self.channels..(row + x1 + 1) * self.channels].chunks_exact(self.channels)
+                {
+                    for (m, v) in m.iter_mut().zip(v.iter().cycle()) {
+                        *m = m.max(*v);
+                    }
+                }
+            }
+        }
+        Rgb::from(m)
+    }
+
     /// Sample `i`, by the border rule where it lies outside the grid.
     fn sample(&self, i: [isize; 3]) -> Rgb {
         let mut index = 0;
@@ -157,6 +197,7 @@ impl VolumeGrid {
             let r = self.res[a] as isize;
             let k = match self.border {
                 GridBorder::Clamp => i[a].clamp(0, r - 1),
+                GridBorder::Repeat => i[a].rem_euclid(r),
                 GridBorder::Zero if (0..r).contains(&i[a]) => i[a],
                 GridBorder::Zero => return Rgb::BLACK,
             };
@@ -200,6 +241,107 @@ pub enum Density {
 #[derive(Debug)]
 pub struct GridDensity {
     density: Density,
+    majorants: Majorants,
+}
+
+/// Cells of largest grid values over the bounding grid's unit cube, from which each cell's
+/// majorant follows for the medium's coefficients ([`GridDensity::cell_majorant`]).
+#[derive(Clone, Debug)]
+struct Majorants {
+    res: [usize; 3],
+    /// Per cell, the bound of the bounding grid (the density, extinction or absorption grid).
+    first: Vec<Rgb>,
+    /// Per cell, the bound of the scattering grid (pbrt's `rgbgrid` only).
+    second: Vec<Rgb>,
+}
+
+/// Majorant cells along each axis at most (pbrt-v4's resolution).
+const MAJORANT_CELLS: usize = 16;
+
+impl Majorants {
+    fn new(density: &Density) -> Majorants {
+        let (first, second) = match density {
+            Density::Scaled(g) | Density::Albedo { extinction: g, .. } => (g, None),
+            Density::Coefficients { absorption, scattering } => (absorption, Some(scattering)),
+        };
+        let res = first.res.map(|n| n.min(MAJORANT_CELLS));
+        let cells = |g: &VolumeGrid| -> Vec<Rgb> {
+            if g.to_local != first.to_local {
+                return vec![g.max; res.iter().product()]; // not on the same cube: its maximum
+            }
+            let mut v = Vec::with_capacity(res.iter().product());
+            for z in 0..res[2] {
+                for y in 0..res[1] {
+                    for x in 0..res[0] {
+                        let corner = |i: [usize; 3]| Vec3::from([0, 1, 2].map(|a| i[a] as f32 / res[a] as f32));
+                        v.push(g.max_over(corner([x, y, z]), corner([x + 1, y + 1, z + 1])));
+                    }
+                }
+            }
+            v
+        };
+        Majorants { res, first: cells(first), second: second.map(cells).unwrap_or_default() }
+    }
+}
+
+/// The majorant cells a ray crosses, in order (Amanatides and Woo 1987): each as the ray
+/// parameters it spans and its index.
+struct CellWalk {
+    res: [i32; 3],
+    cell: [i32; 3],
+    step: [i32; 3],
+    /// The parameter at which the ray crosses into the next cell along each axis.
+    next: [f32; 3],
+    /// The parameter span of one cell along each axis.
+    delta: [f32; 3],
+    t: f32,
+    end: f32,
+}
+
+impl CellWalk {
+    /// The walk along `ray` (local origin `o`, direction `d`) over (`t0`, `t1`), inside the cube.
+    fn new(res: [usize; 3], o: Vec3, d: Vec3, t0: f32, t1: f32) -> CellWalk {
+        let p = o + d * t0;
+        let res = res.map(|r| r as i32);
+        let cell = [0, 1, 2].map(|a| ((p[a] * res[a] as f32).floor() as i32).clamp(0, res[a] - 1));
+        let mut walk = CellWalk { res, cell, step: [0; 3], next: [f32::INFINITY; 3], delta: [0.0; 3], t: t0, end: t1 };
+        for a in 0..3 {
+            if d[a] != 0.0 {
+                let n = res[a] as f32;
+                walk.step[a] = if d[a] > 0.0 { 1 } else { -1 };
+                let boundary = (cell[a] + i32::from(d[a] > 0.0)) as f32 / n;
+                walk.next[a] = t0 + (boundary - p[a]) / d[a];
+                walk.delta[a] = 1.0 / (n * d[a].abs());
+            }
+        }
+        walk
+    }
+}
+
+impl Iterator for CellWalk {
+    /// (from, to, cell index).
+    type Item = (f32, f32, usize);
+
+    fn next(&mut self) -> Option<(f32, f32, usize)> {
+        if self.t >= self.end || (0..3).any(|a| !(0..self.res[a]).contains(&self.cell[a])) {
+            return None;
+        }
+        let a = if self.next[0] <= self.next[1] && self.next[0] <= self.next[2] {
+            0
+        } else if self.next[1] <= self.next[2] {
+            1
+        } else {
+            2
+        };
+        let to = self.next[a].min(self.end).max(self.t);
+        let [x, y, z] = self.cell.map(|c| c as usize);
+        let (nx, ny) = (self.res[0] as usize, self.res[1] as usize);
+        let item = (self.t, to, (z * ny + y) * nx + x);
+        self.t = to;
+        self.cell[a] += self.step[a];
+        self.next[a] += self.delta[a];
+        Some(item)
+    }
 }
 
 impl PartialEq for GridDensity {
@@ -227,7 +369,8 @@ impl GridDensity {
                 return Err(format!("albedo values must lie in [0, 1]; the grid has {}", albedo.max.max_component()));
             }
         }
-        Ok(GridDensity { density })
+        let majorants = Majorants::new(&density);
+        Ok(GridDensity { density, majorants })
     }
 
     /// The grids' kind and the bounding grid's resolution, for reports.
@@ -284,6 +427,61 @@ impl GridDensity {
         bound.max_component()
     }
 
+    /// The majorant of cell `i` of the majorant grid, the same for every channel.
+    fn cell_majorant(&self, i: usize, sigma_a: Rgb, sigma_s: Rgb) -> f32 {
+        let m = &self.majorants;
+        let bound = match &self.density {
+            Density::Scaled(_) => (sigma_a + sigma_s) * m.first[i],
+            Density::Albedo { .. } => {
+                Rgb::new(sigma_a.r.max(sigma_s.r), sigma_a.g.max(sigma_s.g), sigma_a.b.max(sigma_s.b)) * m.first[i]
+            }
+            Density::Coefficients { .. } => sigma_a * m.first[i] + sigma_s * m.second[i],
+        };
+        bound.max_component()
+    }
+
+    /// Walks the tentative collisions along `ray` over (0, `t_end`), sampled cell by cell
+    /// against each cell's majorant, and calls `at(rng, t, σ̄, σ_a, σ_s)` at each until it
+    /// returns false; true if the walk reached the end. The first distance (an optical depth
+    /// against the majorants) comes from `u`, the others from `rng`.
+    #[allow(clippy::too_many_arguments)]
+    fn walk(
+        &self,
+        sigma_a: Rgb,
+        sigma_s: Rgb,
+        ray: &Ray,
+        t_end: f32,
+        u: f32,
+        rng: &mut Pcg32,
+        mut at: impl FnMut(&mut Pcg32, f32, f32, Rgb, Rgb) -> bool,
+    ) -> bool {
+        let grid = self.bounds();
+        let Some((t0, t1)) = grid.clip(ray, t_end) else {
+            return true;
+        };
+        let (o, d) = (grid.to_local.transform_point3(ray.o), grid.to_local.transform_vector3(ray.d));
+        let length = ray.d.length();
+        let mut depth = -(1.0 - u).ln();
+        for (mut t, to, cell) in CellWalk::new(self.majorants.res, o, d, t0, t1) {
+            let majorant = self.cell_majorant(cell, sigma_a, sigma_s);
+            // Collisions per unit ray parameter.
+            let rate = majorant * length;
+            loop {
+                if rate.is_nan() || rate <= 0.0 || depth >= rate * (to - t) {
+                    depth = (depth - rate * (to - t)).max(0.0); // on into the next cell
+                    break;
+                }
+                t += depth / rate;
+                let (sa, ss) = self.coefficients(sigma_a, sigma_s, ray.at(t));
+                if !at(rng, t, majorant, sa, ss) {
+                    return false;
+                }
+                depth = -(1.0 - rng.next_f32()).ln();
+            }
+        }
+        true
+    }
+
     /// Delta tracking along `ray` over (0, `t_end`) (see the module's description), for a path
     /// of throughput `beta`: where it ends and the factor on its throughput. The first
     /// distance comes from `u`, everything after it from `rng`.
@@ -295,69 +493,57 @@ impl GridDensity {
         ray: &Ray,
         t_end: f32,
         beta: Rgb,
-        mut u: f32,
+        u: f32,
         rng: &mut Pcg32,
     ) -> (TrackedEvent, Rgb) {
-        let majorant = self.majorant(sigma_a, sigma_s);
         let mut weight = Rgb::WHITE;
-        let Some((mut t, t1)) = self.bounds().clip(ray, t_end).filter(|_| majorant > 0.0) else {
-            return (TrackedEvent::Passed, weight);
-        };
-        // Distances in ray parameters: σ̄ per unit length times the ray's length per parameter.
-        let rate = majorant * ray.d.length();
-        loop {
-            t -= (1.0 - u).ln() / rate;
-            if t >= t1 {
-                return (TrackedEvent::Passed, weight);
-            }
-            let (sa, ss) = self.coefficients(sigma_a, sigma_s, ray.at(t));
+        let mut event = TrackedEvent::Passed;
+        self.walk(sigma_a, sigma_s, ray, t_end, u, rng, |rng, t, majorant, sa, ss| {
             let sn = (Rgb::splat(majorant) - sa - ss).map(|x| x.max(0.0));
             let history = beta * weight;
             let (pa, ps, pn) =
                 ((history * sa).max_component(), (history * ss).max_component(), (history * sn).max_component());
             let total = pa + ps + pn;
             if total.is_nan() || total <= 0.0 {
-                return (TrackedEvent::Absorbed, Rgb::BLACK); // the throughput is black already
+                event = TrackedEvent::Absorbed; // the throughput is black already
+                return false;
             }
             let x = rng.next_f32() * total;
             if pn > 0.0 && (x < pn || ps + pa == 0.0) {
                 weight *= sn * (total / (pn * majorant));
-                u = rng.next_f32();
+                true
             } else if ps > 0.0 && (x < pn + ps || pa == 0.0) {
                 weight *= ss * (total / (ps * majorant));
-                return (TrackedEvent::Scattered(t), weight);
+                event = TrackedEvent::Scattered(t);
+                false
             } else {
-                return (TrackedEvent::Absorbed, Rgb::BLACK);
+                event = TrackedEvent::Absorbed;
+                false
             }
+        });
+        match event {
+            TrackedEvent::Absorbed => (event, Rgb::BLACK),
+            _ => (event, weight),
         }
     }
 
     /// The transmittance along `ray` over (0, `t_end`) by ratio tracking: unbiased, with
     /// Russian roulette (pbrt-v4's) once it has fallen below 0.05 in every channel.
     pub fn transmittance(&self, sigma_a: Rgb, sigma_s: Rgb, ray: &Ray, t_end: f32, rng: &mut Pcg32) -> Rgb {
-        let majorant = self.majorant(sigma_a, sigma_s);
         let mut tr = Rgb::WHITE;
-        let Some((mut t, t1)) = self.bounds().clip(ray, t_end).filter(|_| majorant > 0.0) else {
-            return tr;
-        };
-        let rate = majorant * ray.d.length();
-        loop {
-            t -= (1.0 - rng.next_f32()).ln() / rate;
-            if t >= t1 {
-                return tr;
-            }
-            let (sa, ss) = self.coefficients(sigma_a, sigma_s, ray.at(t));
+        let u = rng.next_f32();
+        self.walk(sigma_a, sigma_s, ray, t_end, u, rng, |rng, _, majorant, sa, ss| {
             tr *= (Rgb::splat(majorant) - sa - ss).map(|x| x.max(0.0)) * (1.0 / majorant);
-            if tr.is_black() {
-                return tr;
-            }
             if tr.max_component() < 0.05 {
-                if rng.next_f32() < 0.75 {
-                    return Rgb::BLACK;
+                if tr.is_black() || rng.next_f32() < 0.75 {
+                    tr = Rgb::BLACK;
+                    return false;
                 }
                 tr /= 0.25;
             }
-        }
+            true
+        });
+        tr
     }
 }
 
@@ -394,6 +580,10 @@ mod tests {
         // Off the y centre the zero border fades too: a quarter of the way from the face.
         assert!((zero.eval(Vec3::new(2.25, 0.25, 0.5)).r - 0.75).abs() < 1e-6);
         assert!((clamp.eval(Vec3::new(2.25, 0.25, 0.5)).r - 1.0).abs() < 1e-6);
+        // Repeat blends the outer half cells with the opposite face's sample.
+        let repeat = row(v, GridBorder::Repeat, GridFilter::Trilinear);
+        assert!((at(&repeat, 2.0) - 1.5).abs() < 1e-6 && (at(&repeat, 4.0) - 1.5).abs() < 1e-6);
+        assert!((at(&repeat, 3.0) - at(&clamp, 3.0)).abs() < 1e-6);
         let nearest = row(v, GridBorder::Clamp, GridFilter::Nearest);
         assert_eq!([2.1, 2.6, 3.4, 3.6, 4.0].map(|x| at(&nearest, x)), [1.0, 3.0, 0.0, 2.0, 2.0]);
         for p in [Vec3::new(1.9, 0.5, 0.5), Vec3::new(3.0, 1.1, 0.5), Vec3::new(3.0, 0.5, -0.1)] {
@@ -440,71 +630,202 @@ mod tests {
         assert_eq!(g.clip(&Ray::new(Vec3::new(0.0, 2.0, 0.5), Vec3::X), f32::INFINITY), None);
     }
 
-    /// A chromatic medium over the grid of `row` along a ray of length 2 per parameter that
-    /// enters at t = 1 and leaves at t = 2.
-    fn setup() -> (GridDensity, Rgb, Rgb, Ray) {
-        let density =
-            GridDensity::new(Density::Scaled(row([0.2, 1.5, 0.0, 0.8], GridBorder::Zero, GridFilter::Trilinear)))
-                .unwrap();
-        let ray = Ray::new(Vec3::new(0.0, 0.5, 0.5), Vec3::new(2.0, 0.0, 0.0));
-        (density, Rgb::new(0.3, 0.1, 0.0), Rgb::new(0.5, 1.2, 2.0), ray)
+    /// A medium, its unit coefficients, a ray, and where the ray enters and leaves it.
+    struct Case {
+        name: &'static str,
+        density: GridDensity,
+        sigma_a: Rgb,
+        sigma_s: Rgb,
+        ray: Ray,
+        t_in: f32,
+        t_out: f32,
     }
 
-    /// (σ_t, σ_s) per unit parameter at parameter `t`, and the optical depth from 0 to `t`
-    /// by the midpoint rule in f64 (the density is piecewise linear: exact to ~1e-9).
-    fn exact<'a>(
-        d: &'a GridDensity,
-        sa: Rgb,
-        ss: Rgb,
-        ray: &'a Ray,
-    ) -> impl Fn(f64) -> ([f64; 3], [f64; 3], [f64; 3]) + 'a {
-        move |t: f64| {
-            let coeff = |s: f64| {
-                let (a, b) = d.coefficients(sa, ss, ray.at(s as f32));
-                let len = ray.d.length() as f64;
-                ((a + b).to_array().map(|x| x as f64 * len), b.to_array().map(|x| x as f64 * len))
-            };
-            let n = 4000;
-            let mut depth = [0f64; 3];
+    /// A grid of `n`³ samples over the unit cube, rotated, scaled by 1.5 and moved: a blob of
+    /// density up to 3 (zero over most of the cube), per channel shifted by `c`.
+    fn blob(n: usize, channels: usize, filter: GridFilter, border: GridBorder) -> VolumeGrid {
+        let data = (0..n * n * n * channels)
+            .map(|i| {
+                let (c, v) = ((i % channels) as f32, i / channels);
+                let q = Vec3::new((v % n) as f32, (v / n % n) as f32, (v / (n * n)) as f32) / n as f32;
+                let r = (q - Vec3::new(0.55 - 0.05 * c, 0.5, 0.45)).length();
+                3.0 * (1.0 - r / 0.35).max(0.0).powi(2)
+            })
+            .collect();
+        let to_world = Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0))
+            * Mat4::from_rotation_y(0.5)
+            * Mat4::from_scale(Vec3::splat(1.5));
+        VolumeGrid::new([n; 3], channels, data, to_world, filter, border).unwrap()
+    }
+
+    /// The media the tracking tests use: the 4×1×1 row along a ray of length 2 per parameter
+    /// (entering at t = 1, leaving at 2: four majorant cells along it), and grids crossed
+    /// obliquely through their majorant cells: two blobs, as pbrt's separate coefficient grids
+    /// (chromatic scattering) and as Mitsuba's extinction (nearest, clamped) with an albedo
+    /// grid, and a grid with Mitsuba's `repeat` wrap mode, its faces' values blended.
+    fn cases() -> Vec<Case> {
+        let case = |name, density: Density, sigma_a, sigma_s, ray: Ray| {
+            let density = GridDensity::new(density).unwrap();
+            let (t_in, t_out) = density.bounds().clip(&ray, f32::INFINITY).unwrap();
+            Case { name, density, sigma_a, sigma_s, ray, t_in, t_out }
+        };
+        let oblique = Ray::new(Vec3::new(-0.5, 0.4, -0.3), Vec3::new(2.0, 0.32, 0.56));
+        let albedo = VolumeGrid::new(
+            [2, 2, 2],
+            3,
+            (0..24).map(|i| 0.2 + 0.1 * (i % 7) as f32).collect(),
+            Mat4::from_translation(Vec3::new(0.5, 0.0, 0.0)) * Mat4::from_scale(Vec3::splat(2.0)),
+            GridFilter::Trilinear,
+            GridBorder::Clamp,
+        )
+        .unwrap();
+        vec![
+            case(
+                "row",
+                Density::Scaled(row([0.2, 1.5, 0.0, 0.8], GridBorder::Zero, GridFilter::Trilinear)),
+                Rgb::new(0.3, 0.1, 0.0),
+                Rgb::new(0.5, 1.2, 2.0),
+                Ray::new(Vec3::new(0.0, 0.5, 0.5), Vec3::new(2.0, 0.0, 0.0)),
+            ),
+            case(
+                "coefficient blobs",
+                Density::Coefficients {
+                    absorption: blob(20, 1, GridFilter::Trilinear, GridBorder::Zero),
+                    scattering: blob(20, 3, GridFilter::Trilinear, GridBorder::Zero),
+                },
+                Rgb::new(0.2, 0.1, 0.3),
+                Rgb::new(0.9, 0.5, 1.4),
+                oblique,
+            ),
+            case(
+                "extinction blob, albedo grid",
+                Density::Albedo { extinction: blob(20, 1, GridFilter::Nearest, GridBorder::Clamp), albedo },
+                Rgb::splat(1.5),
+                Rgb::splat(1.5),
+                oblique,
+            ),
+            case(
+                "repeating grid",
+                Density::Scaled(
+                    VolumeGrid::new(
+                        [6, 5, 4],
+                        3,
+                        // Dense at the last x samples: the cells at x = 0 must bound them too.
+                        (0..360).map(|i| if (i / 3) % 6 == 5 { 3.0 } else { 0.3 + 0.1 * (i % 5) as f32 }).collect(),
+                        blob(1, 1, GridFilter::Nearest, GridBorder::Zero).to_local.inverse(),
+                        GridFilter::Trilinear,
+                        GridBorder::Repeat,
+                    )
+                    .unwrap(),
+                ),
+                Rgb::new(0.1, 0.4, 0.2),
+                Rgb::new(0.5, 0.3, 0.7),
+                oblique,
+            ),
+        ]
+    }
+
+    impl Case {
+        /// Optical depth per channel along the ray from 0 to `t` by the midpoint rule over
+        /// 10⁶ steps to the exit, in f64 (piecewise-linear and piecewise-constant densities:
+        /// errors below 10⁻⁴), and σ_s per unit parameter at `t`.
+        fn depth(&self) -> impl Fn(f64) -> ([f64; 3], [f64; 3]) + '_ {
+            let n = 1_000_000;
+            let (len, h) = (self.ray.d.length() as f64, self.t_out as f64 / n as f64);
+            let mut cumulative = vec![[0f64; 3]; n + 1];
             for i in 0..n {
-                let s = t * (i as f64 + 0.5) / n as f64;
-                let (st, _) = coeff(s);
-                for c in 0..3 {
-                    depth[c] += st[c] * t / n as f64;
-                }
+                let (a, b) =
+                    self.density.coefficients(self.sigma_a, self.sigma_s, self.ray.at(((i as f64 + 0.5) * h) as f32));
+                let st = (a + b).to_array();
+                cumulative[i + 1] = [0, 1, 2].map(|c| cumulative[i][c] + st[c] as f64 * len * h);
             }
-            let (st, ssv) = coeff(t);
-            (st, ssv, depth)
+            move |t: f64| {
+                let i = ((t / h) as usize).min(n);
+                let (a, b) = self.density.coefficients(self.sigma_a, self.sigma_s, self.ray.at(t as f32));
+                let frac = t / h - i as f64;
+                let st = (a + b).to_array();
+                let depth = [0, 1, 2].map(|c| cumulative[i][c] + st[c] as f64 * len * h * frac);
+                (depth, b.to_array().map(|x| x as f64 * len))
+            }
+        }
+    }
+
+    /// Mean and standard error of sums and sums of squares over n runs.
+    fn mean_se(sum: f64, sq: f64, n: usize) -> (f64, f64) {
+        let mean = sum / n as f64;
+        (mean, ((sq / n as f64 - mean * mean).max(0.0) / n as f64).sqrt())
+    }
+
+    /// The majorant cells bound σ_t: at 100 000 random points of each case's cube, σ_t in
+    /// every channel is at most the majorant of the cell the point lies in.
+    #[test]
+    fn majorant_cells_bound_the_extinction() {
+        let mut rng = Pcg32::new(3, 1);
+        for c in cases() {
+            let grid = c.density.bounds();
+            let to_world = grid.to_local.inverse();
+            let res = c.density.majorants.res;
+            for _ in 0..100_000 {
+                let q = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+                let (a, s) = c.density.coefficients(c.sigma_a, c.sigma_s, to_world.transform_point3(q));
+                let [x, y, z] = [0, 1, 2].map(|i| ((q[i] * res[i] as f32) as usize).min(res[i] - 1));
+                let majorant = c.density.cell_majorant((z * res[1] + y) * res[0] + x, c.sigma_a, c.sigma_s);
+                assert!((a + s).max_component() <= majorant * (1.0 + 1e-5), "{}: {q} {:?} > {majorant}", c.name, a + s);
+            }
+        }
+    }
+
+    /// The cells a ray walks tile its span in order, each holding the midpoint of its piece.
+    #[test]
+    fn cell_walks_tile_the_ray() {
+        for c in cases() {
+            let grid = c.density.bounds();
+            let (o, d) = (grid.to_local.transform_point3(c.ray.o), grid.to_local.transform_vector3(c.ray.d));
+            let res = c.density.majorants.res;
+            let mut t = c.t_in;
+            for (from, to, cell) in CellWalk::new(res, o, d, c.t_in, c.t_out) {
+                assert!((from - t).abs() < 1e-6 && to >= from, "{}: {from}..{to} after {t}", c.name);
+                let q = o + d * (0.5 * (from + to));
+                let [x, y, z] = [0, 1, 2].map(|i| ((q[i] * res[i] as f32) as usize).min(res[i] - 1));
+                assert!(
+                    to - from < 1e-6 || cell == (z * res[1] + y) * res[0] + x,
+                    "{}: {q} not in cell {cell}",
+                    c.name
+                );
+                t = to;
+            }
+            assert!((t - c.t_out).abs() < 1e-5, "{}: the walk ended at {t}, not {}", c.name, c.t_out);
         }
     }
 
     /// Ratio tracking is unbiased in every channel: its mean over 200 000 runs lies within
-    /// 4 standard errors of exp(−τ), τ by quadrature, for a segment ending inside the grid
+    /// 4 standard errors of exp(−τ), τ by quadrature, for a segment ending inside the medium
     /// and one passing through it.
     #[test]
     fn ratio_tracking_estimates_the_transmittance() {
-        let (d, sa, ss, ray) = setup();
-        let f = exact(&d, sa, ss, &ray);
         let mut rng = Pcg32::new(7, 3);
-        for t_end in [1.6f32, f32::INFINITY] {
-            let want = f(t_end.min(3.0) as f64).2.map(|x| (-x).exp());
-            let n = 200_000;
-            let (mut sum, mut sq) = ([0f64; 3], [0f64; 3]);
-            for _ in 0..n {
-                let tr = d.transmittance(sa, ss, &ray, t_end, &mut rng).to_array();
-                for c in 0..3 {
-                    sum[c] += tr[c] as f64;
-                    sq[c] += (tr[c] as f64).powi(2);
+        for c in cases() {
+            let depth = c.depth();
+            for t_end in [c.t_in + 0.6 * (c.t_out - c.t_in), f32::INFINITY] {
+                let want = depth(t_end.min(c.t_out) as f64).0.map(|x| (-x).exp());
+                let n = 200_000;
+                let (mut sum, mut sq) = ([0f64; 3], [0f64; 3]);
+                for _ in 0..n {
+                    let tr = c.density.transmittance(c.sigma_a, c.sigma_s, &c.ray, t_end, &mut rng).to_array();
+                    for k in 0..3 {
+                        sum[k] += tr[k] as f64;
+                        sq[k] += (tr[k] as f64).powi(2);
+                    }
                 }
-            }
-            for c in 0..3 {
-                let mean = sum[c] / n as f64;
-                let se = ((sq[c] / n as f64 - mean * mean).max(0.0) / n as f64).sqrt();
-                assert!(
-                    (mean - want[c]).abs() < 4.0 * se + 1e-5,
-                    "t_end {t_end} channel {c}: {mean} ± {se} vs {}",
-                    want[c]
-                );
+                for k in 0..3 {
+                    let (mean, se) = mean_se(sum[k], sq[k], n);
+                    assert!(
+                        (mean - want[k]).abs() < 4.0 * se + 1e-4,
+                        "{} t_end {t_end} channel {k}: {mean} ± {se} vs {}",
+                        c.name,
+                        want[k]
+                    );
+                }
             }
         }
     }
@@ -515,49 +836,52 @@ mod tests {
     /// errors; absorptions carry no weight.
     #[test]
     fn spectral_tracking_is_unbiased_per_channel() {
-        let (d, sa, ss, ray) = setup();
-        let f = exact(&d, sa, ss, &ray);
-        let t_end = 1.8f32;
-        let (want_pass, want_scatter) = {
-            let pass = f(t_end as f64).2.map(|x| (-x).exp());
-            let (n, (a, b)) = (2000, (1.0f64, t_end as f64));
-            let mut scatter = [0f64; 3];
-            for i in 0..n {
-                let t = a + (b - a) * (i as f64 + 0.5) / n as f64;
-                let (_, s, depth) = f(t);
-                for c in 0..3 {
-                    scatter[c] += (-depth[c]).exp() * s[c] * (-t).exp() * (b - a) / n as f64;
-                }
-            }
-            (pass, scatter)
-        };
         let mut rng = Pcg32::new(11, 5);
-        let n = 400_000;
-        let (mut pass, mut scatter) = ([[0f64; 2]; 3], [[0f64; 2]; 3]);
-        for _ in 0..n {
-            let u = rng.next_f32();
-            let (event, w) = d.track(sa, ss, &ray, t_end, Rgb::new(1.0, 0.5, 0.1), u, &mut rng);
-            let (acc, h) = match event {
-                TrackedEvent::Passed => (&mut pass, 1.0),
-                TrackedEvent::Scattered(t) => {
-                    assert!((1.0..t_end).contains(&t), "{t}");
-                    (&mut scatter, (-t as f64).exp())
+        for c in cases() {
+            let depth = c.depth();
+            let t_end = c.t_in + 0.8 * (c.t_out - c.t_in);
+            let want_pass = depth(t_end as f64).0.map(|x| (-x).exp());
+            let mut want_scatter = [0f64; 3];
+            let (steps, a, b) = (20_000, c.t_in as f64, t_end as f64);
+            for i in 0..steps {
+                let t = a + (b - a) * (i as f64 + 0.5) / steps as f64;
+                let (tau, s) = depth(t);
+                for k in 0..3 {
+                    want_scatter[k] += (-tau[k]).exp() * s[k] * (-t).exp() * (b - a) / steps as f64;
                 }
-                TrackedEvent::Absorbed => {
-                    assert_eq!(w, Rgb::BLACK);
-                    continue;
-                }
-            };
-            for (c, w) in w.to_array().into_iter().enumerate() {
-                acc[c][0] += w as f64 * h;
-                acc[c][1] += (w as f64 * h).powi(2);
             }
-        }
-        for (name, acc, want) in [("pass", pass, want_pass), ("scatter", scatter, want_scatter)] {
-            for c in 0..3 {
-                let mean = acc[c][0] / n as f64;
-                let se = ((acc[c][1] / n as f64 - mean * mean).max(0.0) / n as f64).sqrt();
-                assert!((mean - want[c]).abs() < 4.0 * se + 1e-5, "{name} channel {c}: {mean} ± {se} vs {}", want[c]);
+            let n = 400_000;
+            let (mut pass, mut scatter) = ([[0f64; 2]; 3], [[0f64; 2]; 3]);
+            for _ in 0..n {
+                let u = rng.next_f32();
+                let (event, w) =
+                    c.density.track(c.sigma_a, c.sigma_s, &c.ray, t_end, Rgb::new(1.0, 0.5, 0.1), u, &mut rng);
+                let (acc, h) = match event {
+                    TrackedEvent::Passed => (&mut pass, 1.0),
+                    TrackedEvent::Scattered(t) => {
+                        assert!((c.t_in..t_end).contains(&t), "{}: {t}", c.name);
+                        (&mut scatter, (-t as f64).exp())
+                    }
+                    TrackedEvent::Absorbed => {
+                        assert_eq!(w, Rgb::BLACK);
+                        continue;
+                    }
+                };
+                for (k, w) in w.to_array().into_iter().enumerate() {
+                    acc[k][0] += w as f64 * h;
+                    acc[k][1] += (w as f64 * h).powi(2);
+                }
+            }
+            for (what, acc, want) in [("pass", pass, want_pass), ("scatter", scatter, want_scatter)] {
+                for k in 0..3 {
+                    let (mean, se) = mean_se(acc[k][0], acc[k][1], n);
+                    assert!(
+                        (mean - want[k]).abs() < 4.0 * se + 1e-4,
+                        "{} {what} channel {k}: {mean} ± {se} vs {}",
+                        c.name,
+                        want[k]
+                    );
+                }
             }
         }
     }
