@@ -393,3 +393,28 @@ fn grid_media_render_identically_at_any_thread_count() {
     let one = run(1);
     assert!(one == run(2) && one == run(3));
 }
+
+/// Kirchhoff's law in the white furnace: a medium that absorbs (albedo < 1) but emits
+/// Le = 1, the environment's radiance, per unit absorption leaves every pixel at 1
+/// (σ_a·Le replaces what absorption takes), homogeneous (its emission integrated exactly)
+/// or heterogeneous (gathered at tracking's tentative collisions). Without the emission the
+/// image is darker.
+#[test]
+fn emitting_media_in_equilibrium_render_one() {
+    let (sigma_a, sigma_s) = (Rgb::new(1.2, 0.3, 0.6), Rgb::new(1.5, 0.9, 0.1));
+    let boundary = load_str(&furnace(&format!(r#"<bsdf type="null"/>{LOSSLESS}"#)));
+    let media = [
+        Medium::homogeneous(sigma_a, sigma_s, Phase::HenyeyGreenstein { g: 0.3 }),
+        heterogeneous(sigma_a, sigma_s, Density::Scaled(grid(6, 3, Vec3::splat(-1.0), 2.0, None))),
+    ];
+    for medium in media {
+        let glowing = Medium { emission: Rgb::WHITE, ..medium.clone() };
+        for kind in [SamplerKind::Independent, SamplerKind::ZSobol] {
+            let mut desc = with_interior(boundary.clone(), glowing.clone());
+            (desc.sampler.kind, desc.sampler.spp) = (kind, 256);
+            assert_blocks_are_one(&render_desc(desc).0);
+        }
+        let (film, _) = render_desc(with_interior(boundary.clone(), medium));
+        assert!(std::panic::catch_unwind(|| assert_blocks_are_one(&film)).is_err(), "no emission, yet 1");
+    }
+}

@@ -324,6 +324,31 @@ Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]"#;
     assert!(close(a, Rgb::WHITE) && close(s, Rgb::new(2.5, 3.0, 3.5)), "{a:?} {s:?}");
 }
 
+/// pbrt-v4's emission: σ_a·`Le`·`Lescale`, an `rgb` Le being that colour (pbrt divides a
+/// light spectrum by its luminance, which for rgb is the colour space's white's).
+#[test]
+fn pbrt_media_emission() {
+    let (d, warnings) = load_pbrt(
+        "media-le",
+        r#"MakeNamedMedium "glow" "string type" "homogeneous" "rgb Le" [2 1 0.5] "float Lescale" 3
+MakeNamedMedium "dark" "string type" "uniformgrid" "float density" [1]
+MediumInterface "" "glow"
+Camera "perspective"
+WorldBegin
+LightSource "point"
+MediumInterface "dark" "glow"
+Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]"#,
+    );
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert!(close(d.camera.medium.as_ref().unwrap().emission, Rgb::new(6.0, 3.0, 1.5)));
+    assert_eq!(interior(&d).emission, Rgb::BLACK);
+    let e = fail_pbrt(
+        "media-lescale",
+        r#"MakeNamedMedium "g" "string type" "uniformgrid" "float density" [1 1] "integer nx" 2 "rgb Le" [1 1 1] "float Lescale" [1 2]"#,
+    );
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("Lescale"), "{e}");
+}
+
 #[test]
 fn pbrt_grid_media_errors() {
     let e = fail_pbrt(

@@ -5,8 +5,9 @@
 //! missing one being 1 everywhere, times `scale`), placed by `MediumInterface` on the shapes
 //! that follow it and, through the outside medium current at `Camera`, around the camera.
 //! Grids live in the coordinate system current at `MakeNamedMedium`, their samples at cell
-//! centres, fading to zero over the outer half cells (pbrt's `SampledGrid`). `cloud`,
-//! `nanovdb`, measured `preset`s and emission (`Le`, `temperature`) are not rendered.
+//! centres, fading to zero over the outer half cells (pbrt's `SampledGrid`). Homogeneous and
+//! `uniformgrid` media emit σ_a·`Le`·`Lescale` (a scalar `Lescale`). `cloud`, `nanovdb`,
+//! measured `preset`s, `rgbgrid` emission and `temperature` are not rendered.
 
 use super::spectra::SpectrumType;
 use super::{GraphicsState, Loader, Params, Token};
@@ -63,16 +64,34 @@ impl Loader {
                 format!("medium \"{}\": \"temperature\" (blackbody emission) is not rendered", name.text),
             ));
         }
-        let emits = if ty == "rgbgrid" {
-            params.numbers("Le")?.is_some_and(|(v, _)| v.iter().any(|&x| x != 0.0))
-        } else {
-            params.spectrum("Le", SpectrumType::Illuminant, dir, &mut self.warnings)?.is_some_and(|l| !l.is_black())
+        // Emission: σ_a·Le per unit length, Le an illuminant at luminance 1 times `Lescale`
+        // (pbrt-v4 divides by the spectrum's luminance), as in pbrt's homogeneous and
+        // uniformgrid media; an rgbgrid's grid of Le is not rendered.
+        let lescale = match params.numbers("Lescale")? {
+            None => 1.0,
+            Some((v, _)) if v.len() == 1 => v[0] as f32,
+            Some((_, loc)) => {
+                return Err(LoadError::unsupported(
+                    loc,
+                    format!("medium \"{}\": a grid of \"Lescale\" values", name.text),
+                ))
+            }
         };
-        let _ = params.numbers("Lescale")?;
-        if emits {
-            self.warnings.push(format!(
-                "{}: medium \"{}\": emission \"Le\" is not rendered (lightpath's media do not emit)",
-                name.loc, name.text
+        let emission = if ty == "rgbgrid" {
+            if params.numbers("Le")?.is_some_and(|(v, _)| v.iter().any(|&x| x != 0.0)) {
+                self.warnings.push(format!(
+                    "{}: medium \"{}\": an rgbgrid's emission grid \"Le\" is not rendered",
+                    name.loc, name.text
+                ));
+            }
+            Rgb::BLACK
+        } else {
+            params.spectrum("Le", SpectrumType::Illuminant, dir, &mut self.warnings)?.unwrap_or(Rgb::BLACK) * lescale
+        };
+        if !(emission.is_finite() && emission.r >= 0.0 && emission.g >= 0.0 && emission.b >= 0.0) {
+            return Err(LoadError::invalid(
+                &name.loc,
+                format!("medium \"{}\": emission {emission:?} must be finite and ≥ 0", name.text),
             ));
         }
         let (scale, phase) = (scale as f32, Phase::HenyeyGreenstein { g: g as f32 });
@@ -87,7 +106,7 @@ impl Loader {
             Ok(params.spectrum(n, SpectrumType::Unbounded, dir, &mut l.warnings)?.unwrap_or(Rgb::WHITE))
         };
         let (sigma_a, sigma_s) = (sigma(self, "sigma_a")?, sigma(self, "sigma_s")?);
-        let mut medium = Medium::homogeneous(sigma_a * scale, sigma_s * scale, phase);
+        let mut medium = Medium { emission, ..Medium::homogeneous(sigma_a * scale, sigma_s * scale, phase) };
         if ty == "uniformgrid" {
             let (values, loc) = params.numbers("density")?.ok_or_else(|| {
                 LoadError::invalid(&name.loc, format!("medium \"{}\": uniformgrid needs \"density\"", name.text))

@@ -10,7 +10,10 @@
 //! distance is sampled; the path either scatters there (a vertex like a surface's, the phase
 //! function in place of f·cos θ, next-event estimation and phase sampling combined by the
 //! same heuristic) or reaches the surface, weighted by transmittance over probability.
-//! Purely absorbing media attenuate by their Beer–Lambert transmittance. The path keeps the
+//! Purely absorbing homogeneous media attenuate by their Beer–Lambert transmittance;
+//! heterogeneous ones are crossed by delta tracking and their transmittance on shadow rays
+//! estimated by ratio tracking ([`crate::medium::grid`]), with the pixel sample's own
+//! generator ([`TrackingRng`]). The path keeps the
 //! media it is in ([`MediumStack`]); the camera's own medium is where it starts.
 //!
 //! The volumetric integrator (Mitsuba `volpath`, pbrt `volpath`) also treats masks as index-
@@ -23,7 +26,7 @@ use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::{Coverage, ShadowTarget};
 use crate::math::{Ray, Vec3};
-use crate::medium::grid::TrackedEvent;
+use crate::medium::grid::{Tracked, TrackedEvent};
 use crate::medium::{MediumStack, Phase, SpectralMis};
 use crate::sampler::SampleStream;
 use crate::sampler::TrackingRng;
@@ -233,6 +236,11 @@ impl PathIntegrator {
             let mut scattered_at = None;
             if let Some(m) = medium {
                 let t_end = found.map_or(f32::INFINITY, |hit| hit.t);
+                // Emission along the segment, before the flight's weight (exact in a
+                // homogeneous medium, gathered by tracking in a heterogeneous one).
+                if m.density.is_none() && !m.emission.is_black() {
+                    radiance += self.clamp.apply(throughput * m.emitted(t_end * ray.d.length()), depth);
+                }
                 match &m.density {
                     None if !m.scatters() => throughput *= m.transmittance(t_end * ray.d.length()),
                     None => {
@@ -245,8 +253,12 @@ impl PathIntegrator {
                     // Heterogeneous: tracking's weights are the same whichever channel the
                     // path's homogeneous flights sample by, so they leave spectral MIS as it is.
                     Some(grid) => {
-                        let (event, w) = grid.track(m.sigma_a, m.sigma_s, &ray, t_end, throughput, flight_u, rng.get());
-                        throughput *= w;
+                        let Tracked { event, weight, emitted } =
+                            grid.track(m.sigma_a, m.sigma_s, m.emission, &ray, t_end, throughput, flight_u, rng.get());
+                        if !emitted.is_black() {
+                            radiance += self.clamp.apply(throughput * emitted, depth);
+                        }
+                        throughput *= weight;
                         match event {
                             TrackedEvent::Scattered(t) => scattered_at = Some(ray.at(t)),
                             TrackedEvent::Absorbed => break,

@@ -350,6 +350,17 @@ impl PartialEq for GridDensity {
     }
 }
 
+/// A tracked flight ([`GridDensity::track`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tracked {
+    /// Where it ended.
+    pub event: TrackedEvent,
+    /// The factor on the path throughput (black if absorbed).
+    pub weight: Rgb,
+    /// Emitted radiance gathered on the way, to be multiplied by the throughput before it.
+    pub emitted: Rgb,
+}
+
 /// Where a tracked flight ends ([`GridDensity::track`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TrackedEvent {
@@ -483,22 +494,30 @@ impl GridDensity {
     }
 
     /// Delta tracking along `ray` over (0, `t_end`) (see the module's description), for a path
-    /// of throughput `beta`: where it ends and the factor on its throughput. The first
-    /// distance comes from `u`, everything after it from `rng`.
+    /// of throughput `beta` in a medium emitting `emission` per unit absorption: where it
+    /// ends, the factor on its throughput, and the emitted radiance it gathered on the way
+    /// (before the throughput: at each tentative collision the weight so far times σ_a·Le/σ̄,
+    /// as pbrt-v4 adds it). The first distance comes from `u`, everything after it from `rng`.
     #[allow(clippy::too_many_arguments)]
     pub fn track(
         &self,
         sigma_a: Rgb,
         sigma_s: Rgb,
+        emission: Rgb,
         ray: &Ray,
         t_end: f32,
         beta: Rgb,
         u: f32,
         rng: &mut Pcg32,
-    ) -> (TrackedEvent, Rgb) {
+    ) -> Tracked {
         let mut weight = Rgb::WHITE;
         let mut event = TrackedEvent::Passed;
+        let mut emitted = Rgb::BLACK;
+        let emits = !emission.is_black();
         self.walk(sigma_a, sigma_s, ray, t_end, u, rng, |rng, t, majorant, sa, ss| {
+            if emits {
+                emitted += weight * sa * emission * (1.0 / majorant);
+            }
             let sn = (Rgb::splat(majorant) - sa - ss).map(|x| x.max(0.0));
             let history = beta * weight;
             let (pa, ps, pn) =
@@ -521,10 +540,10 @@ impl GridDensity {
                 false
             }
         });
-        match event {
-            TrackedEvent::Absorbed => (event, Rgb::BLACK),
-            _ => (event, weight),
+        if event == TrackedEvent::Absorbed {
+            weight = Rgb::BLACK;
         }
+        Tracked { event, weight, emitted }
     }
 
     /// The transmittance along `ray` over (0, `t_end`) by ratio tracking: unbiased, with
@@ -854,8 +873,16 @@ mod tests {
             let (mut pass, mut scatter) = ([[0f64; 2]; 3], [[0f64; 2]; 3]);
             for _ in 0..n {
                 let u = rng.next_f32();
-                let (event, w) =
-                    c.density.track(c.sigma_a, c.sigma_s, &c.ray, t_end, Rgb::new(1.0, 0.5, 0.1), u, &mut rng);
+                let Tracked { event, weight: w, .. } = c.density.track(
+                    c.sigma_a,
+                    c.sigma_s,
+                    Rgb::BLACK,
+                    &c.ray,
+                    t_end,
+                    Rgb::new(1.0, 0.5, 0.1),
+                    u,
+                    &mut rng,
+                );
                 let (acc, h) = match event {
                     TrackedEvent::Passed => (&mut pass, 1.0),
                     TrackedEvent::Scattered(t) => {

@@ -36,6 +36,9 @@ pub struct Medium {
     pub phase: Phase,
     /// The grids of a heterogeneous medium (`None`: homogeneous).
     pub density: Option<Arc<GridDensity>>,
+    /// Emitted radiance per unit absorption, per channel: the medium adds σ_a·Le per unit
+    /// length (pbrt-v4's `Le`; black for media that do not emit).
+    pub emission: Rgb,
 }
 
 /// A phase function: the density of scattering by angle, per steradian.
@@ -154,7 +157,7 @@ impl SpectralMis {
 impl Medium {
     /// A homogeneous medium.
     pub const fn homogeneous(sigma_a: Rgb, sigma_s: Rgb, phase: Phase) -> Medium {
-        Medium { sigma_a, sigma_s, phase, density: None }
+        Medium { sigma_a, sigma_s, phase, density: None, emission: Rgb::BLACK }
     }
 
     /// A medium that only absorbs.
@@ -194,6 +197,19 @@ impl Medium {
     pub fn is_clear(&self) -> bool {
         self.sigma_t().is_black()
             || self.density.as_ref().is_some_and(|d| d.majorant(self.sigma_a, self.sigma_s) == 0.0)
+    }
+
+    /// The radiance a homogeneous medium emits toward the start of a segment of length
+    /// `distance` (may be +∞) through it: ∫₀^d σ_a·Le·e^(−σ_t·t) dt = σ_a·Le·(1 − T(d))/σ_t
+    /// per channel, exactly.
+    pub fn emitted(&self, distance: f32) -> Rgb {
+        let (st, tr) = (self.sigma_t(), self.transmittance(distance));
+        let e = |a: f32, le: f32, st: f32, tr: f32| if a == 0.0 || le == 0.0 { 0.0 } else { a * le * (1.0 - tr) / st };
+        Rgb::new(
+            e(self.sigma_a.r, self.emission.r, st.r, tr.r),
+            e(self.sigma_a.g, self.emission.g, st.g, tr.g),
+            e(self.sigma_a.b, self.emission.b, st.b, tr.b),
+        )
     }
 
     /// The fraction of radiance that survives along `ray` over (0, `t_end`) inside: exact in

@@ -378,6 +378,7 @@ fn medium_id(media: &mut Vec<Medium>, m: Medium) -> MediumId {
 fn check_medium(owner: &str, m: &Medium) -> Result<(), SceneError> {
     check_rgb(&format!("{owner}: medium absorption σ_a"), m.sigma_a, None)?;
     check_rgb(&format!("{owner}: medium scattering σ_s"), m.sigma_s, None)?;
+    check_rgb(&format!("{owner}: medium emission Le"), m.emission, None)?;
     if let Phase::HenyeyGreenstein { g } = m.phase {
         if !(g > -1.0 && g < 1.0) {
             return Err(SceneError::InvalidParameter {
