@@ -264,7 +264,13 @@ impl Majorants {
             Density::Scaled(g) | Density::Albedo { extinction: g, .. } => (g, None),
             Density::Coefficients { absorption, scattering } => (absorption, Some(scattering)),
         };
-        let res = first.res.map(|n| n.min(MAJORANT_CELLS));
+        // As fine as the finer grid on the cube (an rgbgrid's missing coefficient is a single
+        // sample of 1), up to the cap.
+        let finest = match second {
+            Some(g) if g.to_local == first.to_local => [0, 1, 2].map(|a| first.res[a].max(g.res[a])),
+            _ => first.res,
+        };
+        let res = finest.map(|n| n.min(MAJORANT_CELLS));
         let cells = |g: &VolumeGrid| -> Vec<Rgb> {
             if g.to_local != first.to_local {
                 return vec![g.max; res.iter().product()]; // not on the same cube: its maximum
@@ -671,10 +677,14 @@ mod tests {
                 3.0 * (1.0 - r / 0.35).max(0.0).powi(2)
             })
             .collect();
-        let to_world = Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0))
+        VolumeGrid::new([n; 3], channels, data, blob_to_world(), filter, border).unwrap()
+    }
+
+    /// The blobs' placement: rotated, scaled by 1.5 and moved.
+    fn blob_to_world() -> Mat4 {
+        Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0))
             * Mat4::from_rotation_y(0.5)
-            * Mat4::from_scale(Vec3::splat(1.5));
-        VolumeGrid::new([n; 3], channels, data, to_world, filter, border).unwrap()
+            * Mat4::from_scale(Vec3::splat(1.5))
     }
 
     /// The media the tracking tests use: the 4×1×1 row along a ray of length 2 per parameter
@@ -731,7 +741,7 @@ mod tests {
                         3,
                         // Dense at the last x samples: the cells at x = 0 must bound them too.
                         (0..360).map(|i| if (i / 3) % 6 == 5 { 3.0 } else { 0.3 + 0.1 * (i % 5) as f32 }).collect(),
-                        blob(1, 1, GridFilter::Nearest, GridBorder::Zero).to_local.inverse(),
+                        blob_to_world(),
                         GridFilter::Trilinear,
                         GridBorder::Repeat,
                     )
@@ -776,9 +786,18 @@ mod tests {
     }
 
     /// The majorant cells bound σ_t: at 100 000 random points of each case's cube, σ_t in
-    /// every channel is at most the majorant of the cell the point lies in.
+    /// every channel is at most the majorant of the cell the point lies in. Cells follow the
+    /// finer grid of a pair on one cube (a missing rgbgrid coefficient is one sample).
     #[test]
     fn majorant_cells_bound_the_extinction() {
+        let ones =
+            VolumeGrid::new([1; 3], 1, vec![1.0], blob_to_world(), GridFilter::Nearest, GridBorder::Clamp).unwrap();
+        let pair = GridDensity::new(Density::Coefficients {
+            absorption: ones,
+            scattering: blob(20, 3, GridFilter::Trilinear, GridBorder::Zero),
+        })
+        .unwrap();
+        assert_eq!(pair.majorants.res, [16; 3]);
         let mut rng = Pcg32::new(3, 1);
         for c in cases() {
             let grid = c.density.bounds();
