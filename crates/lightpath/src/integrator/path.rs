@@ -236,19 +236,22 @@ impl PathIntegrator {
             let mut scattered_at = None;
             if let Some(m) = medium {
                 let t_end = found.map_or(f32::INFINITY, |hit| hit.t);
-                // Emission along the segment, before the flight's weight (exact in a
-                // homogeneous medium, gathered by tracking in a heterogeneous one).
-                if m.density.is_none() && !m.emission.is_black() {
-                    radiance += self.clamp.apply(throughput * m.emitted(t_end * ray.d.length()), depth);
-                }
+                // What the medium emits along the segment is added before the flight's weight:
+                // exactly in a homogeneous medium, gathered by tracking in a heterogeneous one.
                 match &m.density {
-                    None if !m.scatters() => throughput *= m.transmittance(t_end * ray.d.length()),
                     None => {
-                        let length = ray.d.length();
-                        let (channel, u) = spectral_mis.channel(flight_u);
-                        let flight = m.free_flight(channel, u, t_end * length);
-                        throughput *= spectral_mis.weight(flight.f, flight.pdf);
-                        scattered_at = flight.scattered_at.map(|d| ray.o + ray.d * (d / length));
+                        let (length, end) = (ray.d.length(), t_end * ray.d.length());
+                        if !m.emission.is_black() {
+                            radiance += self.clamp.apply(throughput * m.emitted(end), depth);
+                        }
+                        if !m.scatters() {
+                            throughput *= m.transmittance(end);
+                        } else {
+                            let (channel, u) = spectral_mis.channel(flight_u);
+                            let flight = m.free_flight(channel, u, end);
+                            throughput *= spectral_mis.weight(flight.f, flight.pdf);
+                            scattered_at = flight.scattered_at.map(|d| ray.o + ray.d * (d / length));
+                        }
                     }
                     // Heterogeneous: tracking's weights are the same whichever channel the
                     // path's homogeneous flights sample by, so they leave spectral MIS as it is.

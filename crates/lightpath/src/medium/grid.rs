@@ -98,16 +98,6 @@ impl VolumeGrid {
         Ok(VolumeGrid { to_local, res, channels, data, filter, border, max })
     }
 
-    /// The largest value per channel.
-    pub fn max(&self) -> Rgb {
-        self.max
-    }
-
-    /// Samples along each axis.
-    pub fn resolution(&self) -> [usize; 3] {
-        self.res
-    }
-
     /// The parameters (t0, t1), t0 < t1, over which `ray` is inside the grid's unit cube and
     /// within (0, `t_end`); `None` if it never is.
     pub fn clip(&self, ray: &Ray, t_end: f32) -> Option<(f32, f32)> {
@@ -244,6 +234,12 @@ pub struct GridDensity {
     majorants: Majorants,
 }
 
+impl PartialEq for GridDensity {
+    fn eq(&self, other: &GridDensity) -> bool {
+        std::ptr::eq(self, other)
+    }
+}
+
 /// Cells of largest grid values over the bounding grid's unit cube, from which each cell's
 /// majorant follows for the medium's coefficients ([`GridDensity::cell_majorant`]).
 #[derive(Clone, Debug)]
@@ -350,12 +346,6 @@ impl Iterator for CellWalk {
     }
 }
 
-impl PartialEq for GridDensity {
-    fn eq(&self, other: &GridDensity) -> bool {
-        std::ptr::eq(self, other)
-    }
-}
-
 /// A tracked flight ([`GridDensity::track`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tracked {
@@ -392,12 +382,12 @@ impl GridDensity {
 
     /// The grids' kind and the bounding grid's resolution, for reports.
     pub fn describe(&self) -> String {
-        let (kind, grid) = match &self.density {
-            Density::Scaled(g) => ("density", g),
-            Density::Albedo { extinction, .. } => ("extinction and albedo", extinction),
-            Density::Coefficients { absorption, .. } => ("absorption and scattering", absorption),
+        let kind = match &self.density {
+            Density::Scaled(_) => "density",
+            Density::Albedo { .. } => "extinction and albedo",
+            Density::Coefficients { .. } => "absorption and scattering",
         };
-        let [x, y, z] = grid.res;
+        let [x, y, z] = self.bounds().res;
         format!("{kind} grid {x}×{y}×{z}")
     }
 
@@ -431,17 +421,9 @@ impl GridDensity {
         }
     }
 
-    /// A bound σ̄ on σ_t over the medium, the same for every channel.
+    /// A bound σ̄ on σ_t over the medium, the same for every channel: the largest cell's.
     pub fn majorant(&self, sigma_a: Rgb, sigma_s: Rgb) -> f32 {
-        let bound = match &self.density {
-            Density::Scaled(g) => (sigma_a + sigma_s) * g.max,
-            Density::Albedo { extinction, .. } => {
-                let m = Rgb::new(sigma_a.r.max(sigma_s.r), sigma_a.g.max(sigma_s.g), sigma_a.b.max(sigma_s.b));
-                m * extinction.max
-            }
-            Density::Coefficients { absorption, scattering } => sigma_a * absorption.max + sigma_s * scattering.max,
-        };
-        bound.max_component()
+        (0..self.majorants.first.len()).map(|i| self.cell_majorant(i, sigma_a, sigma_s)).fold(0.0, f32::max)
     }
 
     /// The majorant of cell `i` of the majorant grid, the same for every channel.
@@ -614,7 +596,7 @@ mod tests {
         for p in [Vec3::new(1.9, 0.5, 0.5), Vec3::new(3.0, 1.1, 0.5), Vec3::new(3.0, 0.5, -0.1)] {
             assert_eq!(clamp.eval(p), Rgb::BLACK, "{p}");
         }
-        assert_eq!(clamp.max(), Rgb::splat(3.0));
+        assert_eq!(clamp.max, Rgb::splat(3.0));
         // Three channels, interleaved.
         let rgb = VolumeGrid::new(
             [1, 1, 2],
@@ -626,7 +608,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(rgb.eval(Vec3::new(0.5, 0.5, 0.5)), Rgb::new(3.0, 4.0, 5.0));
-        assert_eq!(rgb.max(), Rgb::new(5.0, 6.0, 7.0));
+        assert_eq!(rgb.max, Rgb::new(5.0, 6.0, 7.0));
     }
 
     #[test]

@@ -85,7 +85,7 @@ impl Sampler {
     /// The random stream of sample `index` of `pixel`.
     pub fn stream(&self, pixel: UVec2, index: u32) -> SampleStream {
         // The independent numbers of this sample (also the stratified sampler's jitter).
-        let key = self.pixel_key(pixel);
+        let key = pixel_key(self.seed, pixel);
         let rng = || Pcg32::new(mix_bits(key ^ mix_bits(index as u64 + 1)), key >> 1);
         let state = match &self.kind {
             Kind::Independent => State::Independent(rng()),
@@ -94,11 +94,6 @@ impl Sampler {
             Kind::ZSobol(s) => State::ZSobol(s.stream(pixel, index)),
         };
         SampleStream { dim: 0, state, sample: (self.seed, pixel, index) }
-    }
-
-    /// The seed and pixel in one key.
-    fn pixel_key(&self, pixel: UVec2) -> u64 {
-        pixel_key(self.seed, pixel)
     }
 }
 
