@@ -3,7 +3,7 @@
 //! strategies agree inside a medium, and the volumetric integrator passes masks as
 //! index-matched boundaries (where the path tracer does not); the same for heterogeneous
 //! (grid) media, which also render identically at any thread count. Their agreement with Mitsuba
-//! 3's `volpath` is checked by `scripts/media_vs_mitsuba.py`.
+//! 3's `volpath` is checked by `scripts/scenes_vs_mitsuba.py`.
 
 mod common;
 

@@ -250,6 +250,9 @@ fn field_of_view(p: &Plugin) -> Result<(f64, FovAxis)> {
 }
 
 /// The texture plugins the loader reads.
+/// Parameters of Mitsuba's differentiable integrators that only steer their gradients.
+const AD_PARAMETERS: &[&str] = &["sppc", "sppp", "sppi", "guiding", "guiding_proj", "guiding_rounds", "project_seed"];
+
 const TEXTURE_TYPES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
 
 fn texture_unsupported(e: &Elem) -> LoadError {
@@ -2198,36 +2201,16 @@ impl Loader {
             // Volumetric path tracing is path tracing with media, and with masks as index-
             // matched boundaries; the same parameters and defaults. `volpathmis`'s spectral MIS
             // is what lightpath's free flights do anyway.
-            "path" | "volpath" | "volpathmis" => {
-                if let Some(o) = p.objects.first() {
-                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
-                }
-                let max_depth = p.props.int("max_depth")?.unwrap_or(-1);
-                let rr_depth = p.props.int("rr_depth")?.unwrap_or(5);
-                let hide = p.props.bool_or("hide_emitters", false)?;
-                let _ = p.props.int("samples_per_pass")?; // splits work into passes; same estimate
-                p.props.finish(&["max_depth", "rr_depth", "hide_emitters", "samples_per_pass"])?;
-                let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
-                if max_depth < -1 || max_depth > u32::MAX as i64 {
-                    return Err(LoadError::invalid(
-                        &loc_of("max_depth"),
-                        format!("max_depth must be -1 (unbounded) or ≥ 0, found {max_depth}"),
-                    ));
-                }
-                if rr_depth <= 0 || rr_depth > u32::MAX as i64 {
-                    return Err(LoadError::invalid(
-                        &loc_of("rr_depth"),
-                        format!("rr_depth must be > 0, found {rr_depth}"),
-                    ));
-                }
-                Ok(IntegratorDesc {
-                    max_depth: if max_depth < 0 { None } else { Some(max_depth as u32) },
-                    rr_depth: rr_depth as u32,
-                    strategy: Strategy::Mis,
-                    hide_emitters: hide,
-                    volumetric: p.ty != "path",
-                    ..Default::default()
-                })
+            "path" | "volpath" | "volpathmis" => self.path_family(&p, e, -1, Strategy::Mis, &[]),
+            // The differentiable integrators of `mitsuba.ad` render their primal image with the
+            // estimator of the path tracer they differentiate, and default to 6 segments. Their
+            // other parameters only steer gradients. `prb_basic` has no emitter sampling.
+            "prb" | "prb_projective" | "prbvolpath" => self.path_family(&p, e, 6, Strategy::Mis, AD_PARAMETERS),
+            "prb_basic" => self.path_family(&p, e, 6, Strategy::BsdfOnly, AD_PARAMETERS),
+            "direct_projective" => {
+                // Fixed at direct lighting whatever max_depth and rr_depth say.
+                let d = self.path_family(&p, e, 6, Strategy::Mis, AD_PARAMETERS)?;
+                Ok(IntegratorDesc { max_depth: Some(2), rr_depth: u32::MAX, ..d })
             }
             "aov" => {
                 // The image channels are the nested integrator's; the AOV layers it adds are not
@@ -2286,9 +2269,74 @@ impl Loader {
             other => Err(unsupported_type(
                 e,
                 other,
-                &["path", "volpath", "volpathmis", "direct", "ptracer", "moment", "aov"],
+                &[
+                    "path",
+                    "volpath",
+                    "volpathmis",
+                    "direct",
+                    "ptracer",
+                    "moment",
+                    "aov",
+                    "prb",
+                    "prb_basic",
+                    "prb_projective",
+                    "prbvolpath",
+                    "direct_projective",
+                ],
             )),
         }
+    }
+
+    /// A path tracer with Mitsuba's parameters: `max_depth` (default `default_depth`, -1
+    /// unbounded), `rr_depth` (default 5) and `hide_emitters`; `samples_per_pass`,
+    /// `block_size` and `timeout` (every sampling integrator's) change how the work is split
+    /// or cut short, not the estimate. The volumetric ones keep the scene's media.
+    fn path_family(
+        &mut self,
+        p: &Plugin<'_>,
+        e: &Elem,
+        default_depth: i64,
+        strategy: Strategy,
+        ignored: &[&str],
+    ) -> Result<IntegratorDesc> {
+        if let Some(o) = p.objects.first() {
+            return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+        }
+        let max_depth = p.props.int("max_depth")?.unwrap_or(default_depth);
+        let rr_depth = p.props.int("rr_depth")?.unwrap_or(5);
+        let hide = p.props.bool_or("hide_emitters", false)?;
+        let _ = p.props.int("samples_per_pass")?;
+        let _ = p.props.int("block_size")?;
+        if let Some(t) = p.props.float("timeout")? {
+            self.warnings.push(format!(
+                "{}: integrator timeout of {t} s is not applied (lightpath's --time sets a budget)",
+                e.loc
+            ));
+        }
+        for n in ignored {
+            let _ = p.props.get(n);
+        }
+        let mut known = vec!["max_depth", "rr_depth", "hide_emitters", "samples_per_pass", "block_size", "timeout"];
+        known.extend_from_slice(ignored);
+        p.props.finish(&known)?;
+        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+        if max_depth < -1 || max_depth > u32::MAX as i64 {
+            return Err(LoadError::invalid(
+                &loc_of("max_depth"),
+                format!("max_depth must be -1 (unbounded) or ≥ 0, found {max_depth}"),
+            ));
+        }
+        if rr_depth <= 0 || rr_depth > u32::MAX as i64 {
+            return Err(LoadError::invalid(&loc_of("rr_depth"), format!("rr_depth must be > 0, found {rr_depth}")));
+        }
+        Ok(IntegratorDesc {
+            max_depth: u32::try_from(max_depth).ok(),
+            rr_depth: rr_depth as u32,
+            strategy,
+            hide_emitters: hide,
+            volumetric: p.ty.starts_with("vol") || p.ty == "prbvolpath",
+            ..Default::default()
+        })
     }
 
     /// The one integrator nested in `moment` or `aov`, which renders the image.

@@ -39,7 +39,7 @@ fn unknown_plugin_type_lists_supported() {
     let e = err("<scene version=\"3.0.0\"><integrator type=\"stokes\"/></scene>");
     assert!(
         e.to_string().contains(
-            "unsupported integrator type \"stokes\" (supported: path, volpath, volpathmis, direct, ptracer, moment, aov)"
+            "unsupported integrator type \"stokes\" (supported: path, volpath, volpathmis, direct, ptracer, moment, aov, prb, prb_basic, prb_projective, prbvolpath, direct_projective)"
         ),
         "{e}"
     );
@@ -122,8 +122,7 @@ fn undefined_variable_and_bad_numbers() {
 
 #[test]
 fn semantic_errors() {
-    let e =
-        err("<scene version=\"3.0.0\"><integrator type=\"direct_projective\"/><sensor type=\"perspective\"/></scene>");
+    let e = err("<scene version=\"3.0.0\"><integrator type=\"stokes\"/><sensor type=\"perspective\"/></scene>");
     assert_eq!(e.kind, ErrorKind::Unsupported);
     let e = err("<scene version=\"3.0.0\"><integrator type=\"path\"><integer name=\"max_depth\" value=\"-2\"/></integrator><sensor type=\"perspective\"/></scene>");
     assert!(e.to_string().contains("max_depth"), "{e}");

@@ -6,6 +6,7 @@ use glam::{Mat4, Vec3, Vec4};
 use lightpath::color::Rgb;
 use lightpath::scene::{
     BsdfDesc, CropWindow, FilterDesc, FilterProfile, FovAxis, IntegratorDesc, LightDesc, LightSampler, SceneDesc,
+    Strategy,
 };
 use lightpath::texture::Texture;
 use lightpath_scene::mesh::primitives;
@@ -424,6 +425,81 @@ fn orthographic_sensor_and_other_integrators() {
     assert!(r.warnings.iter().any(|w| w.contains("ptracer")), "{:?}", r.warnings);
     let d = load(&xml(r#"<integrator type="path"><boolean name="hide_emitters" value="true"/></integrator>"#, ortho));
     assert!(d.integrator.hide_emitters);
+}
+
+/// Mitsuba's differentiable integrators (`mitsuba.ad`) load as the path tracers whose primal
+/// image they render, with their default of 6 segments, and accept their gradient-only
+/// parameters; every sampling integrator's `block_size` and `timeout` are accepted too.
+#[test]
+fn differentiable_integrators_render_as_their_path_tracers() {
+    let xml = |integrator: &str| {
+        format!(
+            r#"<scene version="3.0.0">{integrator}<sensor type="perspective"/>
+            <medium type="homogeneous" id="fog"><rgb name="sigma_t" value="0.5"/></medium>
+            <shape type="sphere"><ref name="interior" id="fog"/><bsdf type="null"/></shape></scene>"#
+        )
+    };
+    let cases = [
+        (r#"<integrator type="prb"/>"#, Some(6), 5, Strategy::Mis, false),
+        (
+            r#"<integrator type="prb_projective"><integer name="sppi" value="64"/><string name="guiding" value="grid"/></integrator>"#,
+            Some(6),
+            5,
+            Strategy::Mis,
+            false,
+        ),
+        (
+            r#"<integrator type="prb_basic"><integer name="max_depth" value="-1"/><integer name="rr_depth" value="3"/></integrator>"#,
+            None,
+            3,
+            Strategy::BsdfOnly,
+            false,
+        ),
+        (
+            r#"<integrator type="prbvolpath"><integer name="max_depth" value="12"/></integrator>"#,
+            Some(12),
+            5,
+            Strategy::Mis,
+            true,
+        ),
+        (
+            r#"<integrator type="direct_projective"><integer name="max_depth" value="9"/><string name="project_seed" value="bsdf"/></integrator>"#,
+            Some(2),
+            u32::MAX,
+            Strategy::Mis,
+            false,
+        ),
+        (
+            r#"<integrator type="path"><integer name="block_size" value="16"/></integrator>"#,
+            None,
+            5,
+            Strategy::Mis,
+            false,
+        ),
+    ];
+    for (integrator, max_depth, rr_depth, strategy, media) in cases {
+        let d = load(&xml(integrator));
+        assert_eq!(d.integrator.max_depth, max_depth, "{integrator}");
+        assert_eq!(d.integrator.rr_depth, rr_depth, "{integrator}");
+        assert_eq!(d.integrator.strategy, strategy, "{integrator}");
+        assert_eq!(d.integrator.volumetric, media, "{integrator}");
+        let has_media = d.shapes.iter().any(|s| s.media != lightpath::medium::MediumBoundary::None);
+        assert_eq!(has_media, media, "{integrator}: media kept only by volumetric integrators");
+    }
+    let r = load_mitsuba_str(
+        &xml(r#"<integrator type="path"><float name="timeout" value="30"/></integrator>"#),
+        Path::new("."),
+        &[],
+    )
+    .unwrap();
+    assert!(r.warnings.iter().any(|w| w.contains("timeout")), "{:?}", r.warnings);
+    // Unknown parameters are still errors, and the depth is checked as for `path`.
+    for bad in [
+        r#"<integrator type="prb"><integer name="spp" value="4"/></integrator>"#,
+        r#"<integrator type="prb_basic"><integer name="max_depth" value="-2"/></integrator>"#,
+    ] {
+        assert!(load_mitsuba_str(&xml(bad), Path::new("."), &[]).is_err(), "{bad}");
+    }
 }
 
 /// The cube's faces carry Mitsuba's texture coordinates: on the +z face, uv (0, 1) sits at

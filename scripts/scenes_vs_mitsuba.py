@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
-"""Participating media against Mitsuba 3's `volpath`: each scene in scripts/media/ is rendered
-by Mitsuba (scalar_rgb, independent sampler, PASSES passes of SPP samples with different
-seeds, whose spread gives each pixel's per-sample variance) and by lightpath (independent
-sampler, --variance), and every pixel-channel is z-tested against both standard errors.
+"""Small scenes against Mitsuba 3: each scene of a set is rendered by Mitsuba (independent
+sampler, PASSES passes of SPP samples with different seeds, whose spread gives each pixel's
+per-sample variance) and by lightpath (independent sampler, --variance), and every
+pixel-channel is z-tested against both standard errors.
 
-    ../peers/venv/bin/python scripts/media_vs_mitsuba.py [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...]
+    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|plugins] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...]
+
+Sets: `media` (scripts/media/, participating media against `volpath`, in `scalar_rgb`) and
+`plugins` (scripts/plugins/, plugins such as the differentiable integrators of `mitsuba.ad`,
+which need `llvm_ad_rgb`; set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM).
 
 The heterogeneous scenes' grids (`.vol` files) are written by this script, next to copies of
 the scenes in a temporary directory (`write_grids`).
@@ -72,16 +76,17 @@ def write_grids(directory):
 
 def main():
     ap = argparse.ArgumentParser()
+    ap.add_argument("--set", choices=["media", "plugins"], default="media")
     ap.add_argument("--passes", type=int, default=256)
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--lp-spp", type=int, default=8192)
     ap.add_argument("--scenes", nargs="*", help="scene names (without .xml) to run; default all")
     ap.add_argument("--lightpath", default=os.path.join(ROOT, "target", "release", "lightpath"))
     args = ap.parse_args()
-    mi.set_variant("scalar_rgb")
+    mi.set_variant("scalar_rgb" if args.set == "media" else "llvm_ad_rgb")
     scenes = tempfile.mkdtemp()
     write_grids(scenes)
-    for source in sorted(glob.glob(os.path.join(ROOT, "scripts", "media", "*.xml"))):
+    for source in sorted(glob.glob(os.path.join(ROOT, "scripts", args.set, "*.xml"))):
         if args.scenes and os.path.basename(source)[:-4] not in args.scenes:
             continue
         path = shutil.copy(source, scenes)
