@@ -73,9 +73,29 @@ struct Builder {
     warnings: Vec<String>,
 }
 
-fn pos_loc(doc: &roxmltree::Document, file: &Path, pos: usize) -> Location {
-    let p = doc.text_pos_at(pos);
-    Location::new(file, p.row, p.col)
+/// Line and column of byte offsets in a document's text, from its line starts found once
+/// (roxmltree's own `text_pos_at` scans the text from its start on every call, which made
+/// loading quadratic in the file's size: 2 s for 3000 shapes).
+struct Lines<'a> {
+    text: &'a str,
+    starts: Vec<usize>,
+}
+
+impl<'a> Lines<'a> {
+    fn new(text: &'a str) -> Lines<'a> {
+        let starts = std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
+        Lines { text, starts }
+    }
+
+    /// The location of byte `pos`: 1-based line, and 1-based column in characters (as
+    /// roxmltree counts them).
+    fn loc(&self, file: &Path, pos: usize) -> Location {
+        let pos = pos.min(self.text.len());
+        let line = self.starts.partition_point(|&s| s <= pos);
+        let start = self.starts[line - 1];
+        let col = self.text.get(start..pos).map_or(pos - start, |t| t.chars().count());
+        Location::new(file, line as u32, col as u32 + 1)
+    }
 }
 
 /// Parses XML text; `file` names it in messages, `dir` is where relative names resolve.
@@ -89,17 +109,18 @@ pub fn parse_tree(text: &str, file: &Path, dir: &Path, defines: &[(String, Strin
         warnings: Vec::new(),
     };
     let doc = parse_doc(text, file)?;
+    let lines = Lines::new(text);
     let root = doc.root_element();
-    let root_loc = pos_loc(&doc, file, root.range().start);
+    let root_loc = lines.loc(file, root.range().start);
     if root.tag_name().name() != "scene" {
         return Err(LoadError::invalid(
             &root_loc,
             format!("the root element must be <scene>, found <{}>", root.tag_name().name()),
         ));
     }
-    let mut scene = b.convert_shallow(&doc, root, file, dir)?;
+    let mut scene = b.convert_shallow(&lines, root, file, dir)?;
     check_version(&scene)?;
-    scene.children = b.convert_children(&doc, root, file, dir)?;
+    scene.children = b.convert_children(&lines, root, file, dir)?;
     for (k, _) in defines {
         if !b.used_defines.contains(k) && !b.params_declared(k) {
             b.warnings.push(format!(
@@ -166,36 +187,24 @@ impl Builder {
         Ok(out)
     }
 
-    fn convert_shallow(
-        &mut self,
-        doc: &roxmltree::Document,
-        node: roxmltree::Node,
-        file: &Path,
-        dir: &Path,
-    ) -> Result<Elem> {
-        let loc = pos_loc(doc, file, node.range().start);
+    fn convert_shallow(&mut self, lines: &Lines, node: roxmltree::Node, file: &Path, dir: &Path) -> Result<Elem> {
+        let loc = lines.loc(file, node.range().start);
         let mut attrs = Vec::new();
         for a in node.attributes() {
-            let aloc = pos_loc(doc, file, a.range().start);
+            let aloc = lines.loc(file, a.range().start);
             let value = self.substitute(a.value(), &aloc)?;
             attrs.push(Attr { name: a.name().to_string(), value, loc: aloc });
         }
         Ok(Elem { tag: node.tag_name().name().to_string(), attrs, children: Vec::new(), loc, dir: dir.to_path_buf() })
     }
 
-    fn convert_children(
-        &mut self,
-        doc: &roxmltree::Document,
-        node: roxmltree::Node,
-        file: &Path,
-        dir: &Path,
-    ) -> Result<Vec<Elem>> {
+    fn convert_children(&mut self, lines: &Lines, node: roxmltree::Node, file: &Path, dir: &Path) -> Result<Vec<Elem>> {
         let mut out = Vec::new();
         for child in node.children() {
             if child.is_text() {
                 let t = child.text().unwrap_or("");
                 if !t.trim().is_empty() {
-                    let loc = pos_loc(doc, file, child.range().start);
+                    let loc = lines.loc(file, child.range().start);
                     return Err(LoadError::invalid(
                         &loc,
                         format!("unexpected text \"{}\" inside <{}>", t.trim(), node.tag_name().name()),
@@ -206,7 +215,7 @@ impl Builder {
             if !child.is_element() {
                 continue;
             }
-            let mut e = self.convert_shallow(doc, child, file, dir)?;
+            let mut e = self.convert_shallow(lines, child, file, dir)?;
             match e.tag.as_str() {
                 "default" => {
                     e.check_attrs(&["name", "value"])?;
@@ -231,7 +240,7 @@ impl Builder {
                     out.extend(included);
                 }
                 _ => {
-                    e.children = self.convert_children(doc, child, file, dir)?;
+                    e.children = self.convert_children(lines, child, file, dir)?;
                     out.push(e);
                 }
             }
@@ -249,9 +258,10 @@ impl Builder {
         }
         let text = std::fs::read_to_string(&path).map_err(|e| LoadError::io(Some(fa.loc.clone()), &path, &e))?;
         let doc = parse_doc(&text, &path)?;
+        let lines = Lines::new(&text);
         let root = doc.root_element();
         if root.tag_name().name() != "scene" {
-            let loc = pos_loc(&doc, &path, root.range().start);
+            let loc = lines.loc(&path, root.range().start);
             return Err(LoadError::invalid(
                 &loc,
                 format!("an included file's root element must be <scene>, found <{}>", root.tag_name().name()),
@@ -259,7 +269,7 @@ impl Builder {
         }
         let sub_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         self.include_stack.push(path.clone());
-        let r = self.convert_children(&doc, root, &path, &sub_dir);
+        let r = self.convert_children(&lines, root, &path, &sub_dir);
         self.include_stack.pop();
         r
     }
@@ -273,4 +283,22 @@ pub fn resolve_path(name: &str, dirs: &[PathBuf], paths: &[PathBuf]) -> Option<P
         return p.exists().then(|| p.to_path_buf());
     }
     dirs.iter().chain(paths.iter()).map(|d| d.join(p)).find(|c| c.exists())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every character's line and column are roxmltree's own.
+    #[test]
+    fn line_index_matches_roxmltree() {
+        let text = "<scene version=\"3.0.0\">\r\n  <!-- é ü 中 -->\n\n\t<shape type=\"sphere\"/>é\n</scene>";
+        let doc = roxmltree::Document::parse(text).unwrap();
+        let lines = Lines::new(text);
+        for (pos, _) in text.char_indices().chain([(text.len(), ' ')]) {
+            let want = doc.text_pos_at(pos);
+            let got = lines.loc(Path::new("f"), pos);
+            assert_eq!((got.line, got.column), (want.row, want.col), "at byte {pos}");
+        }
+    }
 }
