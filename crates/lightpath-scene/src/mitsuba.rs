@@ -21,9 +21,9 @@ use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, Volu
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc,
-    LightDesc, LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind, SceneDesc,
-    ShapeDesc, ShapeGroupDesc, Strategy,
+    BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, InstanceSurface,
+    IntegratorDesc, LightDesc, LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind,
+    SceneDesc, ShapeDesc, ShapeGroupDesc, Strategy,
 };
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
@@ -83,6 +83,41 @@ const BSDF_TYPES: &[&str] = &[
     "normalmap",
     "bumpmap",
 ];
+
+/// A shape as declared: its mesh in object space, placed by `to_world` (then flipped if
+/// `flip`), with its surface.
+struct ShapeParts {
+    mesh: TriangleMesh,
+    to_world: DMat4,
+    flip: bool,
+    /// Mitsuba's `sphere`, with its analytic parameterisation.
+    sphere: bool,
+    name: String,
+    material: MaterialDesc,
+    emission: Option<Texture>,
+    media: MediumBoundary,
+}
+
+/// A shape's parts made a world-space mesh.
+fn finish_mesh(parts: ShapeParts, e: &Elem) -> Result<ShapeDesc> {
+    let ShapeParts { mut mesh, to_world, flip, sphere, name, material, emission, media } = parts;
+    if sphere {
+        mesh = primitives::sphere();
+    }
+    if to_world != DMat4::IDENTITY {
+        mesh.transform(&to_world.as_mat4());
+    }
+    if flip {
+        mesh.flip_normals();
+    }
+    if mesh.positions.iter().any(|v| !v.is_finite()) {
+        return Err(LoadError::invalid(&e.loc, format!("{name}: transformed vertices are not finite")));
+    }
+    // Spheres keep Mitsuba's analytic uv, tangents and normals (see `Parameterization`).
+    let parameterization =
+        if sphere { Parameterization::Sphere { to_world: to_world.as_mat4() } } else { Parameterization::Mesh };
+    Ok(ShapeDesc { parameterization, name, mesh, material, emission, two_sided_emission: false, media })
+}
 
 /// A BSDF as declared: a plain one-sided model, or a `twosided` material.
 #[derive(Clone, Debug)]
@@ -148,6 +183,8 @@ pub struct Loader {
     groups: Vec<ShapeGroupDesc>,
     /// The `instance`s.
     instances: Vec<InstanceDesc>,
+    /// The groups of the unit sphere that spheres are instances of, unflipped and flipped.
+    sphere_groups: [Option<u32>; 2],
 }
 
 fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
@@ -250,6 +287,10 @@ fn field_of_view(p: &Plugin) -> Result<(f64, FovAxis)> {
 }
 
 /// The texture plugins the loader reads.
+/// Up to this many spheres that do not emit are world-space meshes; more are instances of one
+/// shared sphere (`Loader::unit_sphere_group`).
+const MESH_SPHERES_UP_TO: usize = 16;
+
 /// Parameters of Mitsuba's differentiable integrators that only steer their gradients.
 const AD_PARAMETERS: &[&str] = &["sppc", "sppp", "sppi", "guiding", "guiding_proj", "guiding_rounds", "project_seed"];
 
@@ -606,6 +647,7 @@ impl Loader {
             named: HashMap::new(),
             groups: Vec::new(),
             instances: Vec::new(),
+            sphere_groups: [None; 2],
         }
     }
 
@@ -1762,9 +1804,10 @@ impl Loader {
         Ok((mesh, name.to_string()))
     }
 
-    fn shape(&mut self, e: &Elem) -> Result<ShapeDesc> {
+    /// A shape's parts as declared: its mesh in object space and what places and covers it.
+    fn shape(&mut self, e: &Elem) -> Result<ShapeParts> {
         let p = self.plugin(e)?;
-        let (mut mesh, accepted, label): (TriangleMesh, &[&str], String) = match p.ty.as_str() {
+        let (mesh, accepted, label): (TriangleMesh, &[&str], String) = match p.ty.as_str() {
             "obj" | "ply" | "serialized" => {
                 let (mut m, file) = self.load_mesh_file(&p, &p.ty)?;
                 for n in m.normals.iter_mut().flatten() {
@@ -1785,7 +1828,8 @@ impl Loader {
             "rectangle" => (primitives::rectangle(), &["flip_normals", "to_world"], String::new()),
             "cube" => (primitives::cube(), &["flip_normals", "to_world"], String::new()),
             "disk" => (primitives::disk(), &["flip_normals", "to_world"], String::new()),
-            "sphere" => (primitives::sphere(), &["center", "radius", "flip_normals", "to_world"], String::new()),
+            // The unit sphere's mesh is made where it is needed (`finish_mesh`).
+            "sphere" => (TriangleMesh::default(), &["center", "radius", "flip_normals", "to_world"], String::new()),
             "cylinder" => (primitives::cylinder(), &["p0", "p1", "radius", "flip_normals", "to_world"], String::new()),
             other => {
                 return Err(unsupported_type(
@@ -1837,15 +1881,6 @@ impl Loader {
         let det = to_world.determinant();
         if !det.is_finite() || det.abs() < 1e-300 || !to_world.to_cols_array().iter().all(|x| x.is_finite()) {
             return Err(LoadError::invalid(&e.loc, format!("{}: to_world is not invertible", p.owner())));
-        }
-        if to_world != DMat4::IDENTITY {
-            mesh.transform(&to_world.as_mat4());
-        }
-        if flip {
-            mesh.flip_normals();
-        }
-        if mesh.positions.iter().any(|v| !v.is_finite()) {
-            return Err(LoadError::invalid(&e.loc, format!("{}: transformed vertices are not finite", p.owner())));
         }
 
         let mut material = None;
@@ -1925,25 +1960,61 @@ impl Loader {
             MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(reflectance) })
         });
         let file = e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-        // Spheres keep Mitsuba's analytic uv, tangents and normals (see `Parameterization`).
-        let parameterization = if p.ty == "sphere" {
-            Parameterization::Sphere { to_world: to_world.as_mat4() }
+        let name = format!("{file}:{} {}{label}", e.loc.line, p.ty);
+        let media = if interior.is_some() || exterior.is_some() {
+            MediumBoundary::Interface { inside: interior, outside: exterior }
         } else {
-            Parameterization::Mesh
+            MediumBoundary::None
         };
-        Ok(ShapeDesc {
-            parameterization,
-            name: format!("{file}:{} {}{label}", e.loc.line, p.ty),
+        Ok(ShapeParts { mesh, to_world, flip, sphere: p.ty == "sphere", name, material, emission, media })
+    }
+
+    /// A shape as a world-space mesh.
+    fn mesh_shape(&mut self, e: &Elem) -> Result<ShapeDesc> {
+        let parts = self.shape(e)?;
+        finish_mesh(parts, e)
+    }
+
+    /// A sphere at the top level: one that emits is a world-space mesh; any other is an
+    /// instance of the shared unit sphere with its own material and media.
+    fn world_sphere(&mut self, e: &Elem, shapes: &mut Vec<ShapeDesc>) -> Result<()> {
+        let parts = self.shape(e)?;
+        if parts.emission.is_some() {
+            shapes.push(finish_mesh(parts, e)?);
+            return Ok(());
+        }
+        let ShapeParts { to_world, flip, name, material, media, .. } = parts;
+        let group = self.unit_sphere_group(flip);
+        let surface = Some(InstanceSurface { material, media });
+        self.instances.push(InstanceDesc { name, group, to_world: to_world.as_mat4(), surface });
+        Ok(())
+    }
+
+    /// The group holding the unit sphere (with its normals flipped or not) that spheres which
+    /// do not emit place by instances, each with its own material and media: a scene of many
+    /// spheres stores the 81 920 triangles and their BVH once (an emitting sphere is a
+    /// world-space mesh, since lights are sampled in world space).
+    fn unit_sphere_group(&mut self, flip: bool) -> u32 {
+        if let Some(g) = self.sphere_groups[flip as usize] {
+            return g;
+        }
+        let mut mesh = primitives::sphere();
+        if flip {
+            mesh.flip_normals();
+        }
+        let unit = ShapeDesc {
+            parameterization: Parameterization::Sphere { to_world: glam::Mat4::IDENTITY },
+            name: "unit sphere".into(),
             mesh,
-            material,
-            emission,
+            material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
+            emission: None,
             two_sided_emission: false,
-            media: if interior.is_some() || exterior.is_some() {
-                MediumBoundary::Interface { inside: interior, outside: exterior }
-            } else {
-                MediumBoundary::None
-            },
-        })
+            media: MediumBoundary::None,
+        };
+        self.groups.push(ShapeGroupDesc { name: "spheres".into(), shapes: vec![unit] });
+        let g = self.groups.len() as u32 - 1;
+        self.sphere_groups[flip as usize] = Some(g);
+        g
     }
 
     /// A medium (Mitsuba's `homogeneous` or `heterogeneous`) or a `<ref>` to one. σ_t =
@@ -2160,7 +2231,7 @@ impl Loader {
                     format!("a shapegroup can only hold plain shapes, not <{}>", o.tag),
                 ));
             }
-            let s = self.shape(o)?;
+            let s = self.mesh_shape(o)?;
             if s.emission.is_some() {
                 return Err(LoadError::unsupported(
                     &o.loc,
@@ -2191,7 +2262,7 @@ impl Loader {
             _ => return Err(LoadError::invalid(&group.loc, "an instance needs a <ref> to a shapegroup")),
         };
         let name = short_location(&e.loc);
-        self.instances.push(InstanceDesc { name, group, to_world: to_world.as_mat4() });
+        self.instances.push(InstanceDesc { name, group, to_world: to_world.as_mat4(), surface: None });
         Ok(())
     }
 
@@ -2707,7 +2778,8 @@ impl Loader {
                 "shape" => match e.attr_value("type") {
                     Some("shapegroup") => self.shapegroup(e)?,
                     Some("instance") => self.instance(e)?,
-                    _ => shapes.push(self.shape(e)?),
+                    Some("sphere") => self.world_sphere(e, &mut shapes)?,
+                    _ => shapes.push(self.mesh_shape(e)?),
                 },
                 "texture" => {
                     if e.attr("id").is_none() {
@@ -2744,7 +2816,23 @@ impl Loader {
         };
         // Mitsuba picks emitters in proportion to their `sampling_weight`, 1 unless given.
         let integrator = IntegratorDesc { light_sampler: LightSampler::Uniform, ..integrator.unwrap_or_default() };
-        let (groups, instances) = (std::mem::take(&mut self.groups), std::mem::take(&mut self.instances));
+        let (groups, mut instances) = (std::mem::take(&mut self.groups), std::mem::take(&mut self.instances));
+        // A few spheres trace faster as world-space meshes (a sixth fewer instructions per
+        // sample on the material-spheres reference than as instances); many are instances.
+        if instances.iter().filter(|i| i.surface.is_some()).count() <= MESH_SPHERES_UP_TO {
+            let mut placed = Vec::new();
+            for inst in instances {
+                match inst {
+                    InstanceDesc { name, group, to_world, surface: Some(surface) } => {
+                        let mut s = groups[group as usize].shapes[0].clone().transformed(&to_world);
+                        (s.name, s.material, s.media) = (name, surface.material, surface.media);
+                        shapes.push(s);
+                    }
+                    other => placed.push(other),
+                }
+            }
+            instances = placed;
+        }
         let mut desc = SceneDesc { camera, film, integrator, sampler, shapes, groups, instances, lights };
         // Mitsuba's other integrators ignore media altogether.
         if !desc.integrator.volumetric && desc.remove_media() {

@@ -893,7 +893,7 @@ impl Loader {
                 self.warnings.push(format!("{}: the instance's transform is not invertible; it is skipped", use_.loc));
                 continue;
             }
-            instances.push(InstanceDesc { name: use_.loc.to_string(), group, to_world });
+            instances.push(InstanceDesc { name: use_.loc.to_string(), group, to_world, surface: None });
         }
         Ok((groups, instances))
     }

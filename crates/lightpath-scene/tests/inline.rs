@@ -364,12 +364,14 @@ fn shapes_in_scene_transforms_and_flip() {
              <boolean name="flip_normals" value="true"/></shape>
            <shape type="rectangle"><boolean name="flip_normals" value="true"/></shape>
            <shape type="cube"><transform name="to_world"><scale x="-1"/></transform></shape>"#,
-    ));
+    ))
+    .flattened();
+    // Spheres are instances of one unit sphere; flattened, they follow the world's shapes.
     let area = |i: usize| primitives::mesh_area(&d.shapes[i].mesh);
-    assert!((area(0) / (16.0 * std::f64::consts::PI) - 1.0).abs() < 1e-4);
-    assert!((area(1) / (16.0 * std::f64::consts::PI) - 1.0).abs() < 1e-4);
+    assert!((area(2) / (16.0 * std::f64::consts::PI) - 1.0).abs() < 1e-4);
+    assert!((area(3) / (16.0 * std::f64::consts::PI) - 1.0).abs() < 1e-4);
     let c = Vec3::new(1.0, 2.0, 3.0);
-    for (shape, sign) in [(0usize, 1.0f32), (1, -1.0)] {
+    for (shape, sign) in [(2usize, 1.0f32), (3, -1.0)] {
         let m = &d.shapes[shape].mesh;
         for i in (0..m.triangle_count()).step_by(211) {
             let [a, b, cc] = m.triangle(i);
@@ -380,14 +382,50 @@ fn shapes_in_scene_transforms_and_flip() {
             assert!((n - sign * (m.positions[v] - c).normalize()).length() < 1e-3);
         }
     }
-    assert!((0..2).all(|i| face_normal(&d.shapes[2].mesh, i) == -Vec3::Z), "flip_normals reverses the rectangle");
+    assert!((0..2).all(|i| face_normal(&d.shapes[0].mesh, i) == -Vec3::Z), "flip_normals reverses the rectangle");
     // A mirroring transform keeps the cube's normals outward.
-    let m = &d.shapes[3].mesh;
+    let m = &d.shapes[1].mesh;
     for i in 0..12 {
         let [a, b, cc] = m.triangle(i);
         assert!(face_normal(m, i).dot(a + b + cc) > 0.0);
     }
-    assert!(d.shapes[0].name.starts_with("<string>:3 sphere"), "{}", d.shapes[0].name);
+    assert!(d.shapes[2].name.starts_with("<string>:3 sphere"), "{}", d.shapes[2].name);
+}
+
+/// Many spheres are instances of one shared unit sphere, each with its own material and
+/// media, so that their triangles and BVH are stored once; a few (up to 16), and any that
+/// emit, are world-space meshes. Flattened, the instances are the meshes the few would be.
+#[test]
+fn many_spheres_share_one_mesh() {
+    let spheres = |n: usize| {
+        let mut body = String::from(r#"<shape type="sphere"><emitter type="area"/></shape>"#);
+        for k in 0..n {
+            body += &format!(
+                r#"<shape type="sphere"><point name="center" x="{k}" y="1" z="0"/><float name="radius" value="0.25"/>
+                   <bsdf type="diffuse"><rgb name="reflectance" value="0.{k:02}"/></bsdf>{}</shape>"#,
+                if k == 3 { r#"<boolean name="flip_normals" value="true"/>"# } else { "" }
+            );
+        }
+        load(&scene(&body))
+    };
+    let few = spheres(16);
+    assert_eq!((few.shapes.len(), few.instances.len()), (17, 0), "16 spheres stay meshes");
+    let many = spheres(17);
+    assert_eq!(many.shapes.len(), 1, "only the emitting sphere is a mesh");
+    assert_eq!(many.instances.len(), 17);
+    let groups: std::collections::BTreeSet<u32> = many.instances.iter().map(|i| i.group).collect();
+    assert_eq!(groups.len(), 2, "one shared sphere, and its flipped twin");
+    assert!(groups.iter().all(|&g| many.groups[g as usize].shapes.len() == 1));
+    let flat = many.flattened();
+    for (k, (a, b)) in flat.shapes[1..].iter().zip(&few.shapes[1..]).enumerate() {
+        assert_eq!(a.mesh.positions, b.mesh.positions, "sphere {k}");
+        assert_eq!(a.mesh.indices, b.mesh.indices, "sphere {k}: winding (flip_normals)");
+        assert_eq!(a.mesh.normals, b.mesh.normals, "sphere {k}");
+        assert_eq!(a.material, b.material, "sphere {k}");
+        assert_eq!(a.parameterization, b.parameterization, "sphere {k}");
+        let BsdfDesc::Diffuse { reflectance } = &a.material.front else { panic!("{:?}", a.material) };
+        assert_eq!(reflectance.constant(), Some(Rgb::splat(k as f32 / 100.0)));
+    }
 }
 
 #[test]
@@ -478,7 +516,7 @@ fn differentiable_integrators_render_as_their_path_tracers() {
         ),
     ];
     for (integrator, max_depth, rr_depth, strategy, media) in cases {
-        let d = load(&xml(integrator));
+        let d = load(&xml(integrator)).flattened();
         assert_eq!(d.integrator.max_depth, max_depth, "{integrator}");
         assert_eq!(d.integrator.rr_depth, rr_depth, "{integrator}");
         assert_eq!(d.integrator.strategy, strategy, "{integrator}");
@@ -1055,7 +1093,7 @@ fn null_bsdf_is_a_pass_through() {
         );
         load_mitsuba_str(&xml, Path::new("."), &[])
     };
-    let d = load(r#"<bsdf type="null"/>"#).unwrap().desc;
+    let d = load(r#"<bsdf type="null"/>"#).unwrap().desc.flattened();
     let BsdfDesc::Mask { opacity, .. } = &d.shapes[0].material.front else { panic!("{:?}", d.shapes[0].material) };
     assert_eq!(*opacity, lightpath::texture::Texture::value(0.0));
     let e = load(r#"<bsdf type="null"><float name="opacity" value="1"/></bsdf>"#).unwrap_err().to_string();

@@ -16,7 +16,8 @@ fn close(a: Rgb, b: Rgb) -> bool {
 
 fn mitsuba(body: &str) -> (lightpath::scene::SceneDesc, Vec<String>) {
     let l = load_mitsuba_str(&scene(body), Path::new("."), &[]).unwrap_or_else(|e| panic!("{e}"));
-    (l.desc, l.warnings)
+    // Spheres are instances of one shared sphere: flattened, each is a shape of its own.
+    (l.desc.flattened(), l.warnings)
 }
 
 /// Mitsuba's `homogeneous`: σ_t = `sigma_t`·`scale`, σ_s = `albedo`·σ_t; `hg`'s g, isotropic
@@ -221,7 +222,8 @@ fn mitsuba_grid_media() {
 </medium></shape>"#;
     let l = mitsuba_with_files("mi-grid", body, &[("density.vol", density), ("albedo.vol", albedo)]).unwrap();
     assert!(l.warnings.is_empty(), "{:?}", l.warnings);
-    let m = interior(&l.desc);
+    let desc = l.desc.flattened(); // each sphere a shape
+    let m = interior(&desc);
     assert_eq!(m.phase, Phase::HenyeyGreenstein { g: 0.5 });
     // Samples at x = 11 and 13 (cell centres of [10, 14]); clamped beyond; zero outside.
     let (y, z) = (0.5, 0.5);
@@ -234,7 +236,7 @@ fn mitsuba_grid_media() {
     assert_eq!(at(&m, Vec3::new(9.9, y, z)), (Rgb::BLACK, Rgb::BLACK));
     // The albedo grid over the file's box x ∈ [−1, 1], z ∈ [0, 2] (two samples along z);
     // the extinction grid nearest-filtered over the unit cube, σ_t = 1 (scale 1) at x < ½.
-    let m = match &l.desc.shapes[1].media {
+    let m = match &desc.shapes[1].media {
         MediumBoundary::Interface { inside: Some(m), .. } => m.clone(),
         other => panic!("{other:?}"),
     };
@@ -245,7 +247,7 @@ fn mitsuba_grid_media() {
     assert!(close(s, albedo * 3.0) && close(a, (Rgb::WHITE - albedo) * 3.0), "{a:?} {s:?}");
     // `repeat`: a tenth of a cell from the face at x = 0, 0.4 of the far sample (3) and 0.6
     // of the near one (1); clamped, it would be 1.
-    let m = match &l.desc.shapes[2].media {
+    let m = match &desc.shapes[2].media {
         MediumBoundary::Interface { inside: Some(m), .. } => m.clone(),
         other => panic!("{other:?}"),
     };

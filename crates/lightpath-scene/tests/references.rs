@@ -161,6 +161,7 @@ fn envmap_scene_loads_with_its_sky_and_glass() {
 #[test]
 fn material_spheres_scene_loads_every_material() {
     let Some(d) = load_reference("material_spheres") else { return };
+    let d = d.flattened(); // the spheres are instances of one shared sphere
     use lightpath::scene::BsdfDesc;
     let kinds: Vec<&str> = d
         .shapes

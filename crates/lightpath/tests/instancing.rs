@@ -10,8 +10,8 @@ use lightpath::geometry::{SurfaceHit, TriangleMesh};
 use lightpath::math::{Ray, Vec2, Vec3};
 use lightpath::sampler::Pcg32;
 use lightpath::scene::{
-    cornell_box, BsdfDesc, InstanceDesc, MaterialDesc, Parameterization, SamplerKind, Scene, SceneDesc, ShapeDesc,
-    ShapeGroupDesc,
+    cornell_box, BsdfDesc, InstanceDesc, InstanceSurface, MaterialDesc, Parameterization, SamplerKind, Scene,
+    SceneDesc, ShapeDesc, ShapeGroupDesc,
 };
 use lightpath::texture::Texture;
 use std::sync::atomic::AtomicBool;
@@ -92,7 +92,7 @@ fn instances(count: usize, lo: Vec3, hi: Vec3, size: f32, seed: u64) -> Vec<Inst
             let translation = lo + (hi - lo) * Vec3::new(u(), u(), u());
             let to_world = Mat4::from_scale_rotation_translation(scale, rotation, translation)
                 * Mat4::from_rotation_x(0.3 * k as f32);
-            InstanceDesc { name: format!("instance {k}"), group: 0, to_world }
+            InstanceDesc { name: format!("instance {k}"), group: 0, to_world, surface: None }
         })
         .collect()
 }
@@ -212,13 +212,52 @@ fn instanced_geometry_is_stored_once() {
 /// transformed normal or point would exceed many times over).
 #[test]
 fn instanced_cornell_box_renders_as_flattened() {
+    let mut desc = small_cornell_box();
+    desc.groups = vec![group()];
+    desc.instances = instances(14, Vec3::new(80.0, 60.0, 80.0), Vec3::new(470.0, 480.0, 470.0), 45.0, 4);
+    assert_renders_as_flattened(desc);
+}
+
+/// Instances with surfaces of their own (how loaders share one sphere among spheres of
+/// different materials) render as flattened copies in those materials: a copy shaded in the
+/// group member's material instead would darken or brighten the image far beyond 4σ.
+#[test]
+fn instances_with_their_own_surfaces_render_as_flattened() {
+    let mut desc = small_cornell_box();
+    let ball = group().shapes.swap_remove(1);
+    desc.groups = vec![ShapeGroupDesc { name: "ball".into(), shapes: vec![ball] }];
+    desc.instances = instances(14, Vec3::new(80.0, 60.0, 80.0), Vec3::new(470.0, 480.0, 470.0), 110.0, 4);
+    for (k, inst) in desc.instances.iter_mut().enumerate() {
+        let reflectance = Texture::Constant(Rgb::new(0.9, 0.1 + 0.05 * k as f32, 0.2));
+        let material = if k % 4 == 0 {
+            MaterialDesc::one_sided(BsdfDesc::Conductor(lightpath::bsdf::ConductorDesc {
+                eta: Texture::Constant(Rgb::new(0.2, 0.9, 1.1)),
+                k: Texture::Constant(Rgb::new(3.9, 2.4, 2.2)),
+                specular_reflectance: Texture::value(1.0),
+            }))
+        } else {
+            MaterialDesc::two_sided(BsdfDesc::Diffuse { reflectance })
+        };
+        inst.surface = Some(InstanceSurface { material, media: lightpath::medium::MediumBoundary::None });
+    }
+    assert_renders_as_flattened(desc.clone());
+    // One surface for a group of two shapes is refused.
+    desc.groups[0].shapes.push(group().shapes.swap_remove(0));
+    let e = Scene::new(desc).unwrap_err().to_string();
+    assert!(e.contains("instance 0") && e.contains("one shape"), "{e}");
+}
+
+fn small_cornell_box() -> SceneDesc {
     let mut desc = cornell_box();
     desc.film.width = 48;
     desc.film.height = 48;
     desc.sampler.kind = SamplerKind::Independent;
     desc.sampler.spp = 16;
-    desc.groups = vec![group()];
-    desc.instances = instances(14, Vec3::new(80.0, 60.0, 80.0), Vec3::new(470.0, 480.0, 470.0), 45.0, 4);
+    desc
+}
+
+fn assert_renders_as_flattened(desc: SceneDesc) {
+    let spp = desc.sampler.spp as f64;
     let render = |d: SceneDesc| {
         let scene = Scene::new(d).unwrap();
         let (film, _) = lightpath::render::render(&scene, &|| {}, &AtomicBool::new(false)).unwrap();
@@ -240,7 +279,7 @@ fn instanced_cornell_box_renders_as_flattened() {
     }
     assert!(same * 100 >= n * 98, "{same} of {n} pixels agree");
     // Independent renders' mean difference has variance 2·Σσ²/(spp·n²).
-    let sigma = (2.0 * var_sum / (16.0 * (n * n) as f64)).sqrt();
+    let sigma = (2.0 * var_sum / (spp * (n * n) as f64)).sqrt();
     assert!((diff_sum / n as f64).abs() <= 4.0 * sigma, "mean difference {} vs σ {sigma}", diff_sum / n as f64);
 }
 

@@ -376,7 +376,7 @@ impl Loader<'_> {
         out.shapes.extend(emitters.iter().map(|s| s.clone().transformed(world)));
         if let Some(group) = *group {
             let name = format!("{}: node {} ({})", self.path.display(), node.index(), node.name().unwrap_or("unnamed"));
-            out.instances.push(InstanceDesc { name, group, to_world: *world });
+            out.instances.push(InstanceDesc { name, group, to_world: *world, surface: None });
         }
         Ok(())
     }

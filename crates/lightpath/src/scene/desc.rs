@@ -539,6 +539,19 @@ pub struct InstanceDesc {
     pub group: u32,
     /// Group object space to world; must be invertible.
     pub to_world: Mat4,
+    /// The material and media that replace the member's, for a group of one shape: how a
+    /// loader places one shared mesh many times in different materials (Mitsuba's spheres),
+    /// so that its triangles and BVH are stored once.
+    pub surface: Option<InstanceSurface>,
+}
+
+/// What an instance's one shape is made of, in place of its group member's.
+#[derive(Clone, Debug)]
+pub struct InstanceSurface {
+    /// The material.
+    pub material: MaterialDesc,
+    /// The media the shape bounds.
+    pub media: crate::medium::MediumBoundary,
 }
 
 impl ShapeDesc {
@@ -561,6 +574,9 @@ impl SceneDesc {
         for s in self.shapes.iter_mut().chain(self.groups.iter_mut().flat_map(|g| g.shapes.iter_mut())) {
             removed |= std::mem::take(&mut s.media) != crate::medium::MediumBoundary::None;
         }
+        for s in self.instances.iter_mut().filter_map(|i| i.surface.as_mut()) {
+            removed |= std::mem::take(&mut s.media) != crate::medium::MediumBoundary::None;
+        }
         removed
     }
 
@@ -575,6 +591,9 @@ impl SceneDesc {
             for s in &group.shapes {
                 let mut s = s.clone().transformed(&inst.to_world);
                 s.name = format!("{} instance of {}", inst.name, s.name);
+                if let Some(surface) = &inst.surface {
+                    (s.material, s.media) = (surface.material.clone(), surface.media.clone());
+                }
                 self.shapes.push(s);
             }
         }

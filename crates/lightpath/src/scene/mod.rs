@@ -24,6 +24,7 @@ use crate::medium::{Boundary, Medium, MediumBoundary, MediumId, MediumStack, Pha
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Why a scene description cannot be rendered.
 #[derive(Debug, thiserror::Error)]
@@ -61,7 +62,8 @@ pub enum SceneError {
 /// One shape of the scene: its mesh, material and light (if emissive).
 #[derive(Clone, Debug)]
 struct Shape {
-    mesh: TriangleMesh,
+    /// Shared by the shapes that instances with their own surfaces make of one group member.
+    mesh: Arc<TriangleMesh>,
     material: Material,
     light: Option<u32>,
     /// The media it bounds (clear interiors dropped), as indices into `Scene::media`.
@@ -152,6 +154,9 @@ fn abs_linear(m: &Mat4, v: Vec3) -> Vec3 {
 struct Instance {
     group: u32,
     placement: Placement,
+    /// The shape that stands for the group's one member where the instance has its own
+    /// surface (its material and media, the member's mesh).
+    shape: Option<u32>,
 }
 
 impl Instance {
@@ -588,19 +593,35 @@ fn add_shape(
         Parameterization::Sphere { to_world } => Some((to_world.inverse(), to_world)),
     };
     let corner_uv = s.parameterization == Parameterization::CornerUv && s.mesh.uvs.is_none();
-    for m in s.media.media() {
-        check_medium(&s.name, m)?;
-    }
-    let media = match s.media {
-        MediumBoundary::Interior(m) if m.is_clear() => MediumBoundary::None,
-        bounded => bounded.map(|m| medium_id(media, m)),
-    };
-    shapes.push(Shape { material: Material::new(&s.material), mesh: s.mesh, light, media, sphere, corner_uv });
+    let media = bounded_media(&s.name, s.media, media)?;
+    shapes.push(Shape {
+        material: Material::new(&s.material),
+        mesh: Arc::new(s.mesh),
+        light,
+        media,
+        sphere,
+        corner_uv,
+    });
     Ok(tris)
 }
 
 /// [`add_shape`] for each of `descs`: their triangles, and the (shape, triangle within the
 /// shape) each came from.
+/// A shape's media, checked and entered in the scene's table `media` (clear interiors dropped).
+fn bounded_media(
+    name: &str,
+    boundary: MediumBoundary,
+    media: &mut Vec<Medium>,
+) -> Result<MediumBoundary<MediumId>, SceneError> {
+    for m in boundary.media() {
+        check_medium(name, m)?;
+    }
+    Ok(match boundary {
+        MediumBoundary::Interior(m) if m.is_clear() => MediumBoundary::None,
+        bounded => bounded.map(|m| medium_id(media, m)),
+    })
+}
+
 fn add_shapes(
     descs: Vec<ShapeDesc>,
     shapes: &mut Vec<Shape>,
@@ -637,14 +658,41 @@ fn place_instances(
             if !Placement::is_invertible(&inst.to_world) {
                 return Err(invalid(format!("the instance's to_world is not invertible: {:?}", inst.to_world)));
             }
-            Ok(Instance { group: inst.group, placement: Placement::new(inst.to_world) })
+            if inst.surface.is_some() && groups[inst.group as usize].shapes.len() != 1 {
+                return Err(invalid("an instance with its own surface must place a group of one shape".into()));
+            }
+            Ok((Instance { group: inst.group, placement: Placement::new(inst.to_world), shape: None }, inst))
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let first_member: Vec<usize> = groups
+        .iter()
+        .zip(&placed)
+        .scan(shapes.len(), |next, (g, &used)| {
+            let first = *next;
+            *next += if used { g.shapes.len() } else { 0 };
+            Some(first)
+        })
+        .collect();
     let members = groups
         .into_iter()
         .zip(&placed)
         .map(|(group, &used)| add_shapes(if used { group.shapes } else { Vec::new() }, shapes, None, media))
         .collect::<Result<Vec<_>, _>>()?;
+    // Instances with their own surfaces get a shape each, sharing the member's mesh.
+    let instances = instances
+        .into_iter()
+        .map(|(mut instance, desc)| {
+            if let Some(surface) = desc.surface {
+                let member = &shapes[first_member[instance.group as usize]];
+                validate_material(&desc.name, &surface.material)?;
+                let bounded = bounded_media(&desc.name, surface.media, media)?;
+                let shape = Shape { material: Material::new(&surface.material), media: bounded, ..member.clone() };
+                instance.shape = Some(shapes.len() as u32);
+                shapes.push(shape);
+            }
+            Ok(instance)
+        })
+        .collect::<Result<Vec<_>, SceneError>>()?;
     let geometry: Vec<Geometry> = members.into_par_iter().map(|(tris, owner)| Geometry::new(tris, owner)).collect();
     let bounds: Vec<Aabb> = instances
         .iter()
@@ -712,7 +760,9 @@ impl Scene {
             });
         }
 
-        if desc.shapes.iter().any(|s| uses_gltf_sheen(&s.material)) {
+        let members = desc.groups.iter().flat_map(|g| &g.shapes);
+        let own_surfaces = desc.instances.iter().filter_map(|i| i.surface.as_ref().map(|s| &s.material));
+        if desc.shapes.iter().chain(members).map(|s| &s.material).chain(own_surfaces).any(uses_gltf_sheen) {
             crate::bsdf::prepare_sheen_table();
         }
         let mut shapes = Vec::with_capacity(desc.shapes.len());
@@ -937,9 +987,10 @@ impl Scene {
     /// The surface at a hit of the world's geometry or, for an instance, of its group's
     /// (`found` then in object space).
     fn surface_hit(&self, instance: u32, found: &BvhHit) -> SurfaceHit {
-        let (shape, tri) = Geometry::owner(found.id);
+        let (member, tri) = Geometry::owner(found.id);
         let hit = &found.hit;
-        let (placement, [i0, i1, i2]) = self.placed_triangle(instance, shape, tri);
+        let (placement, [i0, i1, i2]) = self.placed_triangle(instance, member, tri);
+        let shape = placement.and_then(|i| i.shape).unwrap_or(member);
         let s = &self.shapes[shape as usize];
         let mesh = &s.mesh;
         let mut corners = found.corners;
