@@ -25,6 +25,7 @@ pub mod obj_scene;
 pub mod pbrt;
 mod props;
 pub mod spectrum;
+mod spheres;
 mod volume;
 mod xml;
 

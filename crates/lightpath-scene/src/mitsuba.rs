@@ -4,6 +4,7 @@ use crate::error::{ErrorKind, LoadError, Location, Result};
 use crate::mesh::{self, primitives};
 use crate::props::{parse_float, parse_floats, parse_xyz, Prop, Props, Value};
 use crate::spectrum::{parse_spd, Spectrum};
+use crate::spheres;
 use crate::xml::{resolve_path, Elem, Tree};
 use glam::{DMat4, DVec3, Vec3};
 use lightpath::bsdf::conductor_presets::{conductor_preset, conductor_preset_names};
@@ -183,8 +184,8 @@ pub struct Loader {
     groups: Vec<ShapeGroupDesc>,
     /// The `instance`s.
     instances: Vec<InstanceDesc>,
-    /// The groups of the unit sphere that spheres are instances of, unflipped and flipped.
-    sphere_groups: [Option<u32>; 2],
+    /// The top-level spheres that do not emit.
+    spheres: Vec<spheres::Sphere>,
 }
 
 fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
@@ -287,10 +288,6 @@ fn field_of_view(p: &Plugin) -> Result<(f64, FovAxis)> {
 }
 
 /// The texture plugins the loader reads.
-/// Up to this many spheres that do not emit are world-space meshes; more are instances of one
-/// shared sphere (`Loader::unit_sphere_group`).
-const MESH_SPHERES_UP_TO: usize = 16;
-
 /// Parameters of Mitsuba's differentiable integrators that only steer their gradients.
 const AD_PARAMETERS: &[&str] = &["sppc", "sppp", "sppi", "guiding", "guiding_proj", "guiding_rounds", "project_seed"];
 
@@ -647,7 +644,7 @@ impl Loader {
             named: HashMap::new(),
             groups: Vec::new(),
             instances: Vec::new(),
-            sphere_groups: [None; 2],
+            spheres: Vec::new(),
         }
     }
 
@@ -1975,8 +1972,8 @@ impl Loader {
         finish_mesh(parts, e)
     }
 
-    /// A sphere at the top level: one that emits is a world-space mesh; any other is an
-    /// instance of the shared unit sphere with its own material and media.
+    /// A sphere at the top level: one that emits is a world-space mesh; the others are placed
+    /// together at the end (`spheres::place`).
     fn world_sphere(&mut self, e: &Elem, shapes: &mut Vec<ShapeDesc>) -> Result<()> {
         let parts = self.shape(e)?;
         if parts.emission.is_some() {
@@ -1984,37 +1981,8 @@ impl Loader {
             return Ok(());
         }
         let ShapeParts { to_world, flip, name, material, media, .. } = parts;
-        let group = self.unit_sphere_group(flip);
-        let surface = Some(InstanceSurface { material, media });
-        self.instances.push(InstanceDesc { name, group, to_world: to_world.as_mat4(), surface });
+        self.spheres.push(spheres::Sphere { name, to_world, flip, surface: InstanceSurface { material, media } });
         Ok(())
-    }
-
-    /// The group holding the unit sphere (with its normals flipped or not) that spheres which
-    /// do not emit place by instances, each with its own material and media: a scene of many
-    /// spheres stores the 81 920 triangles and their BVH once (an emitting sphere is a
-    /// world-space mesh, since lights are sampled in world space).
-    fn unit_sphere_group(&mut self, flip: bool) -> u32 {
-        if let Some(g) = self.sphere_groups[flip as usize] {
-            return g;
-        }
-        let mut mesh = primitives::sphere();
-        if flip {
-            mesh.flip_normals();
-        }
-        let unit = ShapeDesc {
-            parameterization: Parameterization::Sphere { to_world: glam::Mat4::IDENTITY },
-            name: "unit sphere".into(),
-            mesh,
-            material: MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
-            emission: None,
-            two_sided_emission: false,
-            media: MediumBoundary::None,
-        };
-        self.groups.push(ShapeGroupDesc { name: "spheres".into(), shapes: vec![unit] });
-        let g = self.groups.len() as u32 - 1;
-        self.sphere_groups[flip as usize] = Some(g);
-        g
     }
 
     /// A medium (Mitsuba's `homogeneous` or `heterogeneous`) or a `<ref>` to one. σ_t =
@@ -2816,23 +2784,8 @@ impl Loader {
         };
         // Mitsuba picks emitters in proportion to their `sampling_weight`, 1 unless given.
         let integrator = IntegratorDesc { light_sampler: LightSampler::Uniform, ..integrator.unwrap_or_default() };
-        let (groups, mut instances) = (std::mem::take(&mut self.groups), std::mem::take(&mut self.instances));
-        // A few spheres trace faster as world-space meshes (a sixth fewer instructions per
-        // sample on the material-spheres reference than as instances); many are instances.
-        if instances.iter().filter(|i| i.surface.is_some()).count() <= MESH_SPHERES_UP_TO {
-            let mut placed = Vec::new();
-            for inst in instances {
-                match inst {
-                    InstanceDesc { name, group, to_world, surface: Some(surface) } => {
-                        let mut s = groups[group as usize].shapes[0].clone().transformed(&to_world);
-                        (s.name, s.material, s.media) = (name, surface.material, surface.media);
-                        shapes.push(s);
-                    }
-                    other => placed.push(other),
-                }
-            }
-            instances = placed;
-        }
+        let (mut groups, mut instances) = (std::mem::take(&mut self.groups), std::mem::take(&mut self.instances));
+        spheres::place(std::mem::take(&mut self.spheres), &mut shapes, &mut groups, &mut instances);
         let mut desc = SceneDesc { camera, film, integrator, sampler, shapes, groups, instances, lights };
         // Mitsuba's other integrators ignore media altogether.
         if !desc.integrator.volumetric && desc.remove_media() {

@@ -401,6 +401,8 @@ struct Loader {
     /// Instances are resolved at the end, as pbrt does: an object may be used before it is
     /// defined.
     instances: Vec<InstanceUse>,
+    /// Whole spheres that do not emit, placed at the end (`spheres::place`).
+    spheres: Vec<crate::spheres::Sphere>,
 }
 
 /// pbrt-v4's default `PixelFilter`: `gaussian` with its default radius and σ.
@@ -903,7 +905,8 @@ impl Loader {
             let what = if *block == Block::Attribute { "AttributeBegin" } else { "ObjectBegin" };
             return Err(LoadError::parse(loc.clone(), format!("{what} is never closed")));
         }
-        let (groups, instances) = self.place_instances()?;
+        let (mut groups, mut instances) = self.place_instances()?;
+        crate::spheres::place(std::mem::take(&mut self.spheres), &mut self.shapes, &mut groups, &mut instances);
         let (width, height) = self.film.unwrap_or((1280, 720));
         let (cam_to_world, fov, lens, focus) = self.camera.unwrap_or((DMat4::IDENTITY, 90.0, 0.0, 1e6));
         // pbrt's camera space has +x to the image's right; Mitsuba's has it to the left.

@@ -399,3 +399,41 @@ Shape "trianglemesh" "point3 P" [4 0 0 6 0 0 6 2 0] "point2 uv" [0 0 1 0 0 1] "i
     let h = hit_at(5.5, 0.5);
     assert!((h.uv - Vec2::new(0.5 + 0.0, 1.0 - 0.25)).length() < 1e-5, "uv {:?}", h.uv);
 }
+
+/// Many whole spheres that do not emit are instances of one shared unit sphere (its flipped
+/// twin under ReverseOrientation), each keeping its material, alpha and media; a few (up to
+/// 16), and emitting ones, are meshes. Flattened, the instances are the meshes the few are.
+#[test]
+fn many_spheres_share_one_mesh() {
+    let spheres = |n: usize| {
+        let mut text =
+            String::from("WorldBegin\nAttributeBegin\nAreaLightSource \"diffuse\"\nShape \"sphere\"\nAttributeEnd\n");
+        for k in 0..n {
+            let flip = if k == 3 { "ReverseOrientation\n" } else { "" };
+            let alpha = if k == 5 { " \"float alpha\" 0.5" } else { "" };
+            text += &format!(
+                "AttributeBegin\nTranslate {k} 1 0\n{flip}Material \"diffuse\" \"rgb reflectance\" [0.{k:02} 0.5 0.5]\n\
+                 Shape \"sphere\" \"float radius\" 0.25{alpha}\nAttributeEnd\n"
+            );
+        }
+        load(&format!("spheres-{n}"), &text).0
+    };
+    let few = spheres(16);
+    assert_eq!((few.shapes.len(), few.instances.len()), (17, 0), "16 spheres stay meshes");
+    let many = spheres(17);
+    assert_eq!((many.shapes.len(), many.instances.len()), (1, 17), "only the emitting sphere is a mesh");
+    let groups: std::collections::BTreeSet<u32> = many.instances.iter().map(|i| i.group).collect();
+    assert_eq!(groups.len(), 2, "one shared sphere, and its flipped twin");
+    let flat = many.flattened();
+    for (k, (a, b)) in flat.shapes[1..].iter().zip(&few.shapes[1..]).enumerate() {
+        assert_eq!(a.mesh.positions, b.mesh.positions, "sphere {k}");
+        assert_eq!(a.mesh.indices, b.mesh.indices, "sphere {k}: winding (ReverseOrientation)");
+        assert_eq!((&a.material, &a.parameterization), (&b.material, &b.parameterization), "sphere {k}");
+        let p = a.mesh.positions[0];
+        assert!((p - Vec3::new(k as f32, 1.0, 0.0)).length() < 0.2501, "sphere {k} placed: {p}");
+    }
+    let flipped = &flat.shapes[4].mesh;
+    let [a, b, c] = flipped.triangle(0);
+    assert!((b - a).cross(c - a).dot(a - Vec3::new(3.0, 1.0, 0.0)) < 0.0, "ReverseOrientation points it in");
+    assert!(matches!(flat.shapes[6].material.front, BsdfDesc::Mask { .. }), "alpha 0.5 is a mask");
+}

@@ -20,9 +20,10 @@
 
 use super::{GraphicsState, Loader, Params, Token, SUPPORTED_SHAPES};
 use crate::error::{LoadError, Location, Result};
+use crate::spheres;
 use glam::{DMat4, DVec2, DVec3, Mat4, Vec2, Vec3};
 use lightpath::geometry::TriangleMesh;
-use lightpath::scene::{BsdfDesc, MaterialDesc, Parameterization, ShapeDesc};
+use lightpath::scene::{BsdfDesc, InstanceSurface, MaterialDesc, Parameterization, ShapeDesc};
 use lightpath::texture::Texture;
 use std::f64::consts::{PI, TAU};
 use std::path::Path;
@@ -330,6 +331,17 @@ fn loop_subdivision(ty: &Token, params: &Params) -> Result<TriangleMesh> {
     })
 }
 
+/// pbrt's materials shade both sides; alpha < 1 is Mitsuba's mask around them.
+fn surface_material(st: &GraphicsState, alpha: Option<f32>) -> MaterialDesc {
+    match alpha {
+        Some(a) => MaterialDesc::one_sided(BsdfDesc::Mask {
+            opacity: Texture::value(a),
+            material: Box::new(MaterialDesc::two_sided(st.material.clone())),
+        }),
+        None => MaterialDesc::two_sided(st.material.clone()),
+    }
+}
+
 impl Loader {
     /// `Shape`: the mesh in world space with pbrt's front faces, its material (two-sided, in a
     /// mask for `alpha`) and the current area light, added to the scene or to the object being
@@ -361,6 +373,18 @@ impl Loader {
                 ObjectMesh { mesh, analytic: false }
             }
             "sphere" => match sphere_cut(params, &ty.loc)? {
+                // A whole sphere that does not emit joins the others (`spheres::place`).
+                (r, None) if st.area_light.is_none() && self.open_object.is_none() => {
+                    let alpha = self.opacity(ty, params)?;
+                    let surface = InstanceSurface {
+                        material: surface_material(&st, alpha),
+                        media: self.shape_media(&st, &ty.loc)?,
+                    };
+                    let to_world = st.ctm * DMat4::from_scale(DVec3::splat(r));
+                    let flip = st.reverse_orientation;
+                    self.spheres.push(spheres::Sphere { name: ty.loc.to_string(), to_world, flip, surface });
+                    return Ok(());
+                }
                 (r, None) => {
                     let mut m = crate::mesh::primitives::sphere();
                     m.transform(&Mat4::from_scale(Vec3::splat(r as f32)));
@@ -467,14 +491,7 @@ impl Loader {
             }
             None => None,
         };
-        // pbrt's materials shade both sides; alpha < 1 is Mitsuba's mask around them.
-        let material = match alpha {
-            Some(a) => MaterialDesc::one_sided(BsdfDesc::Mask {
-                opacity: Texture::value(a),
-                material: Box::new(MaterialDesc::two_sided(st.material.clone())),
-            }),
-            None => MaterialDesc::two_sided(st.material.clone()),
-        };
+        let material = surface_material(st, alpha);
         let media = self.shape_media(st, &ty.loc)?;
         let shape = ShapeDesc {
             // pbrt's corner uvs where a mesh has none (tessellated shapes carry their own).
