@@ -290,6 +290,7 @@ fn triangle_mesh_attributes_alpha_and_skipped_shapes() {
     let (d, warnings) = load(
         "attributes",
         r#"WorldBegin
+Texture "cutout" "float" "checkerboard" "float tex1" 0 "float tex2" 1
 Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "point2 uv" [0 0 1 0 0 1]
   "vector3 S" [1 0 0 1 0 0 1 0 0] "integer faceIndices" [7] "float alpha" 0.25
 Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "float alpha" 1
@@ -314,13 +315,14 @@ Shape "curve" "point3 P" [0 0 0 1 0 0 1 1 0 0 1 0]
     assert_eq!(*opacity, Texture::value(0.25));
     assert!(material.back.is_some() && d.shapes[0].material.back.is_none());
     assert!(matches!(d.shapes[1].material.front, BsdfDesc::Diffuse { .. }));
-    for (what, at) in
-        [("\"S\"", "scene.pbrt:3:3"), ("faceIndices", "scene.pbrt:3:35"), ("texture alpha", "scene.pbrt:5:53")]
-    {
+    // A texture alpha is the mask's opacity, pbrt's stochastic alpha test.
+    let BsdfDesc::Mask { opacity, .. } = &d.shapes[2].material.front else { panic!("{:?}", d.shapes[2].material) };
+    assert!(matches!(opacity, Texture::Checkerboard(_)), "{opacity:?}");
+    for (what, at) in [("\"S\"", "scene.pbrt:4:3"), ("faceIndices", "scene.pbrt:4:35")] {
         assert!(warnings.iter().any(|w| w.contains(what) && w.contains(at)), "{what}: {warnings:?}");
     }
     assert!(
-        warnings.iter().any(|w| w.contains("curve") && w.contains("scene.pbrt:7:7") && w.contains("skipped")),
+        warnings.iter().any(|w| w.contains("curve") && w.contains("scene.pbrt:8:7") && w.contains("skipped")),
         "{warnings:?}"
     );
     assert!(!warnings.iter().any(|w| w.contains("scene.pbrt:6:")), "loopsubdiv reads all it is given: {warnings:?}");
@@ -436,4 +438,25 @@ fn many_spheres_share_one_mesh() {
     let [a, b, c] = flipped.triangle(0);
     assert!((b - a).cross(c - a).dot(a - Vec3::new(3.0, 1.0, 0.0)) < 0.0, "ReverseOrientation points it in");
     assert!(matches!(flat.shapes[6].material.front, BsdfDesc::Mask { .. }), "alpha 0.5 is a mask");
+}
+
+/// An emitter with a texture alpha emits α·L where the texture says (pbrt's alpha test
+/// masks rays and light samples alike, so α·L on average), and lets rays through as the mask.
+#[test]
+fn texture_alpha_on_an_area_light() {
+    let (d, warnings) = load(
+        "alpha-light",
+        r#"WorldBegin
+Texture "cutout" "float" "checkerboard" "float tex1" 0.25 "float tex2" 1
+AreaLightSource "diffuse" "rgb L" [2 4 6]
+Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "point2 uv" [0 0 1 0 0 1] "texture alpha" "cutout"
+"#,
+    );
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let Some(Texture::Product(p)) = &d.shapes[0].emission else { panic!("{:?}", d.shapes[0].emission) };
+    assert_eq!(p.a, Texture::Constant(lightpath::color::Rgb::new(2.0, 4.0, 6.0)));
+    assert!(matches!(p.b, Texture::Checkerboard(_)));
+    assert!(matches!(d.shapes[0].material.front, BsdfDesc::Mask { .. }));
+    let e = fail("alpha-missing", "WorldBegin\nShape \"sphere\" \"texture alpha\" \"nothing\"\n");
+    assert!(e.to_string().contains("no float texture named \"nothing\""), "{e}");
 }

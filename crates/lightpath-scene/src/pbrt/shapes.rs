@@ -24,9 +24,10 @@ use crate::spheres;
 use glam::{DMat4, DVec2, DVec3, Mat4, Vec2, Vec3};
 use lightpath::geometry::TriangleMesh;
 use lightpath::scene::{BsdfDesc, InstanceSurface, MaterialDesc, Parameterization, ShapeDesc};
-use lightpath::texture::Texture;
+use lightpath::texture::{Product, Texture};
 use std::f64::consts::{PI, TAU};
 use std::path::Path;
+use std::sync::Arc;
 
 /// Segments of a full turn of φ.
 pub const SEGMENTS_PER_TURN: usize = 256;
@@ -331,11 +332,11 @@ fn loop_subdivision(ty: &Token, params: &Params) -> Result<TriangleMesh> {
     })
 }
 
-/// pbrt's materials shade both sides; alpha < 1 is Mitsuba's mask around them.
-fn surface_material(st: &GraphicsState, alpha: Option<f32>) -> MaterialDesc {
+/// pbrt's materials shade both sides; an alpha is Mitsuba's mask around them.
+fn surface_material(st: &GraphicsState, alpha: Option<Texture>) -> MaterialDesc {
     match alpha {
-        Some(a) => MaterialDesc::one_sided(BsdfDesc::Mask {
-            opacity: Texture::value(a),
+        Some(opacity) => MaterialDesc::one_sided(BsdfDesc::Mask {
+            opacity,
             material: Box::new(MaterialDesc::two_sided(st.material.clone())),
         }),
         None => MaterialDesc::two_sided(st.material.clone()),
@@ -375,7 +376,7 @@ impl Loader {
             "sphere" => match sphere_cut(params, &ty.loc)? {
                 // A whole sphere that does not emit joins the others (`spheres::place`).
                 (r, None) if st.area_light.is_none() && self.open_object.is_none() => {
-                    let alpha = self.opacity(ty, params)?;
+                    let alpha = self.opacity(params)?;
                     let surface = InstanceSurface {
                         material: surface_material(&st, alpha),
                         media: self.shape_media(&st, &ty.loc)?,
@@ -440,7 +441,7 @@ impl Loader {
                 }
             }
         }
-        let alpha = self.opacity(ty, params)?;
+        let alpha = self.opacity(params)?;
         // pbrt-v4 makes one light per triangle and normalises `power` by each one's own area,
         // so every triangle of a mesh emits Φ: split such a mesh into its triangles.
         if let Some(l) = st.area_light.as_ref().filter(|l| l.power.is_some() && self.open_object.is_none()) {
@@ -451,7 +452,7 @@ impl Loader {
                     mesh.triangle_count()
                 ));
                 for t in (0..mesh.triangle_count()).filter(|&t| !is_degenerate_triangle(&mesh, t)) {
-                    self.add_shape(ty, &st, single_triangle(&mesh, t), None, alpha)?;
+                    self.add_shape(ty, &st, single_triangle(&mesh, t), None, alpha.clone())?;
                 }
                 return Ok(());
             }
@@ -466,7 +467,7 @@ impl Loader {
         st: &GraphicsState,
         mesh: TriangleMesh,
         sphere: Option<Mat4>,
-        alpha: Option<f32>,
+        alpha: Option<Texture>,
     ) -> Result<()> {
         let emission = match &st.area_light {
             Some(_) if self.open_object.is_some() => {
@@ -478,7 +479,8 @@ impl Loader {
                 None
             }
             Some(l) => {
-                if alpha == Some(0.0) {
+                let constant_alpha = alpha.as_ref().map_or(Some(1.0), |a| a.constant().map(|c| c.r));
+                if constant_alpha == Some(0.0) {
                     self.warnings.push(format!(
                         "{}: an area light with alpha 0 is invisible in pbrt-v4 but still lights the scene; here \
                          it emits nothing",
@@ -487,7 +489,11 @@ impl Loader {
                 }
                 // pbrt's alpha test lets a ray through with probability 1 − α, so the emission
                 // seen (by rays and by light samples alike) is α·L on average.
-                Some(l.radiance(crate::mesh::primitives::mesh_area(&mesh), alpha.unwrap_or(1.0))?)
+                let radiance = l.radiance(crate::mesh::primitives::mesh_area(&mesh), constant_alpha.unwrap_or(1.0))?;
+                Some(match (&alpha, constant_alpha) {
+                    (Some(a), None) => Texture::Product(Arc::new(Product { a: radiance, b: a.clone() })),
+                    _ => radiance,
+                })
             }
             None => None,
         };
@@ -514,22 +520,20 @@ impl Loader {
         Ok(())
     }
 
-    /// A shape's `alpha`: a constant below 1 (1 and above: opaque, `None`). A `texture alpha`
-    /// is not supported yet (the shape stays opaque, with a warning).
-    fn opacity(&mut self, ty: &Token, params: &Params) -> Result<Option<f32>> {
+    /// A shape's `alpha`, the opacity of pbrt's stochastic alpha test (a hit is kept with
+    /// probability α): a constant below 1, or a float texture; `None` when opaque (1 and
+    /// above).
+    fn opacity(&mut self, params: &Params) -> Result<Option<Texture>> {
         let Some(p) = params.find("alpha") else { return Ok(None) };
         if p.ty == "texture" {
-            self.warnings.push(format!(
-                "{}: Shape \"{}\": a \"texture alpha\" is not supported yet; the shape is opaque",
-                p.loc, ty.text
-            ));
-            return Ok(None);
+            let t = self.float_texture(params, "alpha", 1.0)?;
+            return Ok(t.constant().filter(|c| c.max_component() >= 1.0).is_none().then_some(t));
         }
         let a = params.float("alpha", 1.0)?;
         if !a.is_finite() {
             return Err(LoadError::invalid(&p.loc, format!("\"alpha\" must be finite, found {a}")));
         }
-        Ok((a < 1.0).then_some(a.max(0.0) as f32))
+        Ok((a < 1.0).then(|| Texture::value(a.max(0.0) as f32)))
     }
 
     /// `trianglemesh`: `P`, `indices` (optional for a single triangle), per-vertex `N` and
