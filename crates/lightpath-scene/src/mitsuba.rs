@@ -2651,10 +2651,17 @@ impl Loader {
         if thin && focus <= 0.0 {
             return Err(LoadError::invalid(&loc_of("focus_distance"), "focus_distance must be positive"));
         }
-        for n in ["principal_point_offset_x", "principal_point_offset_y"] {
-            if p.props.float_or(n, 0.0)? != 0.0 {
-                return Err(LoadError::unsupported(&loc_of(n), format!("{n} ≠ 0 is not supported")));
+        // Only Mitsuba's perspective sensor has a principal point.
+        let mut principal = [0.0f32; 2];
+        for (k, n) in ["principal_point_offset_x", "principal_point_offset_y"].into_iter().enumerate() {
+            let v = p.props.float_or(n, 0.0)?;
+            if v != 0.0 && p.ty != "perspective" {
+                return Err(LoadError::invalid(&loc_of(n), format!("{n}: a {} sensor has no principal point", p.ty)));
             }
+            if !v.is_finite() {
+                return Err(LoadError::invalid(&loc_of(n), format!("{n} must be finite, found {v}")));
+            }
+            principal[k] = v as f32;
         }
         // Shutter times only matter for motion blur, which lightpath has none of.
         p.props.float("shutter_open")?;
@@ -2698,6 +2705,7 @@ impl Loader {
             far_clip: far as f32,
             aperture_radius: aperture as f32,
             focus_distance: focus as f32,
+            principal_point_offset: glam::Vec2::from(principal),
             medium,
         };
         Ok((camera, film, sampler))

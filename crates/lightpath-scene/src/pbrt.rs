@@ -920,6 +920,7 @@ impl Loader {
             far_clip: 1e7,
             aperture_radius: lens,
             focus_distance: focus,
+            principal_point_offset: glam::Vec2::ZERO,
             medium: match self.camera_medium.take() {
                 Some((name, loc)) => Some(self.named_medium(&name, &loc)?),
                 None => None,

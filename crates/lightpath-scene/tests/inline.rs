@@ -1125,3 +1125,22 @@ fn volumetric_and_aov_integrators() {
     let e = load(r#"<integrator type="aov"><string name="aovs" value="dd:depth"/></integrator>"#).unwrap_err();
     assert!(e.to_string().contains("exactly one nested integrator"), "{e}");
 }
+
+/// The perspective sensor's principal point offset is read; the other sensors have none, as
+/// in Mitsuba (which refuses the parameter there).
+#[test]
+fn principal_point_offset() {
+    let sensor = |ty: &str| {
+        let lens = if ty == "thinlens" { r#"<float name="aperture_radius" value="0.1"/>"# } else { "" };
+        format!(
+            r#"<scene version="3.0.0"><sensor type="{ty}">{lens}<float name="principal_point_offset_x" value="0.25"/>
+            <float name="principal_point_offset_y" value="-0.5"/></sensor></scene>"#
+        )
+    };
+    let d = load(&sensor("perspective"));
+    assert_eq!(d.camera.principal_point_offset, glam::Vec2::new(0.25, -0.5));
+    for ty in ["thinlens", "orthographic"] {
+        let e = load_mitsuba_str(&sensor(ty), Path::new("."), &[]).unwrap_err().to_string();
+        assert!(e.contains("principal_point_offset_x") && e.contains("no principal point"), "{ty}: {e}");
+    }
+}

@@ -588,6 +588,7 @@ impl Loader<'_> {
                     far_clip: p.zfar().unwrap_or(1e7),
                     aperture_radius: 0.0,
                     focus_distance: 1.0,
+                    principal_point_offset: glam::Vec2::ZERO,
                     medium: None,
                 };
                 (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
@@ -605,6 +606,7 @@ impl Loader<'_> {
                     far_clip: o.zfar(),
                     aperture_radius: 0.0,
                     focus_distance: 1.0,
+                    principal_point_offset: glam::Vec2::ZERO,
                     medium: None,
                 };
                 (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
@@ -647,6 +649,7 @@ pub(crate) fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
         far_clip: distance * 10.0,
         aperture_radius: 0.0,
         focus_distance: distance,
+        principal_point_offset: glam::Vec2::ZERO,
         medium: None,
     };
     (camera, FilmDesc { width: 768, height: 576, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })

@@ -31,6 +31,8 @@ pub struct Camera {
     far_clip: f32,
     aperture_radius: f32,
     focus_distance: f32,
+    /// Added to the position on the film in [0, 1]² (Mitsuba's principal point offset).
+    principal_point: Vec2,
 }
 
 /// The tangents of the half fields of view along x and y of a `w × h` image whose full field
@@ -92,6 +94,7 @@ impl Camera {
             far_clip: desc.far_clip,
             aperture_radius: desc.aperture_radius,
             focus_distance: desc.focus_distance,
+            principal_point: desc.principal_point_offset,
         }
     }
 
@@ -109,7 +112,7 @@ impl Camera {
     /// The world-space ray through `s` (unit direction, starting on the near plane) and the
     /// ray distance to the far plane.
     pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
-        let ndc = (s.p_film + self.offset) / self.resolution;
+        let ndc = (s.p_film + self.offset) / self.resolution + self.principal_point;
         if self.projection == Projection::Orthographic {
             // `tan_half` holds the half extents of the view square in camera space.
             let o =
@@ -156,12 +159,29 @@ mod tests {
             far_clip: 100.0,
             aperture_radius,
             focus_distance: 5.0,
+            principal_point_offset: glam::Vec2::ZERO,
             medium: None,
         }
     }
 
     fn sample(x: f32, y: f32) -> CameraSample {
         CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::splat(0.5) }
+    }
+
+    /// A principal point offset (dx, dy) shifts the image: the shifted camera's ray through a
+    /// pixel is the plain camera's through the pixel (dx·w, dy·h) further right and down, so
+    /// the content moves left and up (as Mitsuba 3.9.1 renders it: +0.1 moves a light 6.4
+    /// pixels left on a 64-pixel-wide film).
+    #[test]
+    fn principal_point_offset_shifts_the_image() {
+        let plain = Camera::new(&desc(0.0, FovAxis::X), 64, 48).unwrap();
+        let shifted_desc = CameraDesc { principal_point_offset: Vec2::new(0.1, -0.25), ..desc(0.0, FovAxis::X) };
+        let shifted = Camera::new(&shifted_desc, 64, 48).unwrap();
+        for (x, y) in [(0.5, 0.5), (32.0, 24.0), (60.25, 3.5)] {
+            let (a, _) = shifted.generate_ray(&sample(x, y));
+            let (b, _) = plain.generate_ray(&sample(x + 6.4, y - 12.0));
+            assert!((a.d - b.d).length() < 1e-6 && (a.o - b.o).length() < 1e-5, "{a:?} vs {b:?}");
+        }
     }
 
     /// Mitsuba's camera space: the image's left edge looks toward +X, its top toward +Y.

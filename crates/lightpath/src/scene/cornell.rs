@@ -79,6 +79,7 @@ pub fn cornell_box() -> SceneDesc {
             far_clip: 100000.0,
             aperture_radius: 0.0,
             focus_distance: 1.0,
+            principal_point_offset: glam::Vec2::ZERO,
             medium: None,
         },
         film: FilmDesc { width: 128, height: 128, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None },

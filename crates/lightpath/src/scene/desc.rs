@@ -147,6 +147,10 @@ pub struct CameraDesc {
     pub aperture_radius: f32,
     /// Distance of the plane in focus along the view axis.
     pub focus_distance: f32,
+    /// Mitsuba's `principal_point_offset_x`/`_y` (perspective only): the principal point's
+    /// offset from the image centre, as a fraction of the film's width and height (a lens
+    /// shift: positive x moves the content left, positive y up).
+    pub principal_point_offset: glam::Vec2,
     /// The medium the camera is in (`None`: vacuum).
     pub medium: Option<crate::medium::Medium>,
 }
