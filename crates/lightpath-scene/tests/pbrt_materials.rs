@@ -12,7 +12,7 @@ use lightpath::bsdf::fresnel::fresnel_conductor;
 use lightpath::bsdf::microfacet::Masking;
 use lightpath::bsdf::{CoatedBase, CoatedDesc};
 use lightpath::color::Rgb;
-use lightpath::math::Vec2;
+use lightpath::math::{Vec2, Vec3};
 use lightpath::scene::{BsdfDesc, LightDesc, MaterialDesc, SceneDesc};
 use lightpath::texture::{FilterType, Texture, TextureContext, WrapMode};
 use lightpath_scene::{load_scene, ErrorKind, LoadError};
@@ -558,6 +558,55 @@ MakeNamedMaterial "d" "string type" "coateddiffuse" "texture reflectance" "const
             assert!(close(refl(2).eval(&ctx), mix, 1e-6), "mix at ({u}, {v})");
         }
     }
+}
+
+/// `bilerp` (its corner values over pbrt's (s, t), through the uv mapping) and `directionmix`
+/// (its direction in the coordinate system of the `Texture` directive, against the normal).
+#[test]
+fn bilerp_and_directionmix_textures() {
+    let (d, w) = load(
+        "bilerp",
+        &format!(
+            r#"Texture "b" "spectrum" "bilerp" "rgb v00" [1 0 0] "rgb v10" [0 1 0] "rgb v01" [0 0 1] "rgb v11" [1 1 1] "float uscale" 2
+Texture "fb" "float" "bilerp"
+AttributeBegin
+Rotate 90 0 0 1
+Texture "dm" "spectrum" "directionmix" "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+AttributeEnd
+MakeNamedMaterial "a" "string type" "diffuse" "texture reflectance" "b"
+MakeNamedMaterial "b" "string type" "coateddiffuse" "texture g" "fb"
+MakeNamedMaterial "c" "string type" "diffuse" "texture reflectance" "dm"
+{}"#,
+            one_shape_each(&["a", "b", "c"])
+        ),
+    );
+    assert!(w.is_empty(), "{w:?}");
+    let BsdfDesc::Diffuse { reflectance: b } = &d.shapes[0].material.front else { panic!() };
+    let BsdfDesc::Coated(coat) = &d.shapes[1].material.front else { panic!() };
+    let BsdfDesc::Diffuse { reflectance: dm } = &d.shapes[2].material.front else { panic!() };
+    for (u, v) in [(0.0, 0.0), (0.5, 0.0), (0.0, 1.0), (0.25, 0.5), (0.1, 0.7)] {
+        // pbrt's (s, t) = (2u, v); lightpath stores v flipped.
+        let (s, t) = (2.0 * u, v);
+        let ctx = TextureContext::at_uv(Vec2::new(u, 1.0 - v));
+        let want = Rgb::new(1.0, 0.0, 0.0) * ((1.0 - s) * (1.0 - t))
+            + Rgb::new(0.0, 1.0, 0.0) * (s * (1.0 - t))
+            + Rgb::new(0.0, 0.0, 1.0) * ((1.0 - s) * t)
+            + Rgb::splat(1.0) * (s * t);
+        assert!(close(b.eval(&ctx), want, 1e-6), "bilerp at ({u}, {v}): {:?} vs {want:?}", b.eval(&ctx));
+        // The float one's defaults: v00 = v10 = 0, v01 = v11 = 1, so t itself (s = u).
+        assert!((coat.g.eval_f32(&ctx) - v).abs() < 1e-6, "float bilerp at ({u}, {v})");
+    }
+    // +y rotated 90° about z is −x: tex1 where the normal is ±x, tex2 where it is ±y.
+    let along = |n: Vec3| dm.eval(&TextureContext { n_geometric: n, ..TextureContext::default() });
+    assert!(
+        close(along(Vec3::X), Rgb::new(1.0, 0.0, 0.0), 1e-6) && close(along(-Vec3::X), Rgb::new(1.0, 0.0, 0.0), 1e-6)
+    );
+    assert!(close(along(Vec3::Y), Rgb::new(0.0, 0.0, 1.0), 1e-6), "{:?}", along(Vec3::Y));
+    let e = fail(
+        "bilerp-tex",
+        "Texture \"c\" \"float\" \"checkerboard\"\nTexture \"t\" \"float\" \"bilerp\" \"texture v00\" \"c\"",
+    );
+    assert!(e.to_string().contains("v00") && e.to_string().contains("value"), "{e}");
 }
 
 #[test]

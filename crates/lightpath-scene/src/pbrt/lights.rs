@@ -93,8 +93,8 @@ impl Params {
         self.list.iter().any(|p| p.name == name)
     }
 
-    /// A point parameter, or `default`.
-    fn point(&self, name: &str, default: DVec3) -> Result<DVec3> {
+    /// A point (or vector) parameter, or `default`.
+    pub(super) fn point(&self, name: &str, default: DVec3) -> Result<DVec3> {
         match self.numbers(name)? {
             None => Ok(default),
             Some((v, _)) if v.len() == 3 => Ok(DVec3::new(v[0], v[1], v[2])),

@@ -8,6 +8,10 @@
 //! - `constant` (`value`);
 //! - `scale` (`tex` × the float texture `scale`) and `mix` (`(1 − amount)·tex1 + amount·tex2`,
 //!   `amount` a float texture), folded to a constant when their inputs are;
+//! - `directionmix` (`a·tex1 + (1 − a)·tex2`, a = |n·dir| with n the geometric normal and
+//!   `dir` (default +y) in the coordinate system of the `Texture` directive);
+//! - `bilerp` (the values `v00`, `v10`, `v01`, `v11` at the corners of the (s, t) square,
+//!   interpolated bilinearly; defaults 0, 0, 1, 1);
 //! - `checkerboard`, 2D only (`tex1` where ⌊s⌋ + ⌊t⌋ is even, else `tex2`), on Mitsuba's
 //!   checkerboard with the coordinates halved (its 2×2 squares per unit cell become pbrt's unit
 //!   squares; its scalar lookups show the other square, so float checkerboards swap the two);
@@ -24,8 +28,8 @@
 //! `(s, t) = (su·u + du, sv·v + dv)`); pbrt looks images up at `(s, 1 − t)`. lightpath stores
 //! pbrt meshes' texture coordinates as `(u, 1 − v)` (Mitsuba's image orientation), and the
 //! mappings below are written in those coordinates. Other mappings (`spherical`,
-//! `cylindrical`, `planar`) and classes (`bilerp`, `dots`, `fbm`, `wrinkled`, `windy`,
-//! `marble`, `ptex`, `directionmix`) are refused with their location.
+//! `cylindrical`, `planar`) and classes (`dots`, `fbm`, `wrinkled`, `windy`, `marble`, `ptex`)
+//! are refused with their location.
 //!
 //! Spectrum values inside textures are converted as unbounded spectra; a material that uses a
 //! texture as a reflectance clamps it to [0, 1] (pbrt clamps albedo textures when evaluating
@@ -35,7 +39,11 @@ use super::spectra::SpectrumType;
 use super::{Loader, Params, Token, Values};
 use crate::bitmap::Encoding;
 use crate::error::{LoadError, Location, Result};
-use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, Mixed, Scaled, Texture, UvTransform, WrapMode};
+use glam::DVec3;
+use lightpath::color::Rgb;
+use lightpath::texture::{
+    Bilerp, BitmapTexture, Checkerboard, DirectionMix, FilterType, Mixed, Scaled, Texture, UvTransform, WrapMode,
+};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -68,6 +76,10 @@ impl UvMapping {
     fn image(&self) -> UvTransform {
         UvTransform { rows: [[self.su, 0.0, self.du], [0.0, self.sv, 1.0 - self.sv - self.dv]] }
     }
+    /// pbrt's `(s, t)` itself, with `v = 1 − v_stored`.
+    fn st(&self) -> UvTransform {
+        UvTransform { rows: [[self.su, 0.0, self.du], [0.0, -self.sv, self.sv + self.dv]] }
+    }
     /// `(s, t) / 2` with `v = 1 − v_stored`, where Mitsuba's checkerboard has pbrt's squares.
     fn checkerboard(&self) -> UvTransform {
         UvTransform { rows: [[0.5 * self.su, 0.0, 0.5 * self.du], [0.0, -0.5 * self.sv, 0.5 * (self.sv + self.dv)]] }
@@ -85,10 +97,14 @@ pub(super) fn map_texture(t: &Texture, f: &dyn Fn(f32) -> f32) -> Option<Texture
             color1: map_texture(&c.color1, f)?,
             to_uv: c.to_uv,
         }))),
+        Texture::Bilerp(b) => {
+            Some(Texture::Bilerp(Arc::new(Bilerp { corners: b.corners.map(|c| c.map(f)), to_st: b.to_st })))
+        }
         Texture::MeshAttribute { .. }
         | Texture::Scaled(_)
         | Texture::Mixed(_)
         | Texture::Product(_)
+        | Texture::DirectionMix(_)
         | Texture::Threshold { .. } => None,
     }
 }
@@ -158,10 +174,34 @@ impl Loader {
                 Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv }))
             }
             "imagemap" => self.imagemap(params, class, tex_type, dir)?,
+            "directionmix" => {
+                let tex1 = self.texture_param(params, "tex1", tex_type, 0.0, dir)?;
+                let tex2 = self.texture_param(params, "tex2", tex_type, 1.0, dir)?;
+                // In the coordinate system the texture is defined in (pbrt's renderFromTexture).
+                let d = self.st().ctm.transform_vector3(params.point("dir", DVec3::Y)?);
+                if !(d.length() > 0.0 && d.is_finite()) {
+                    return Err(LoadError::invalid(&class.loc, "directionmix: \"dir\" must be a non-zero direction"));
+                }
+                let dir = d.normalize().as_vec3();
+                fold(Texture::DirectionMix(Arc::new(DirectionMix { tex1, tex2, dir })))
+            }
+            "bilerp" => {
+                let mut corners = [Rgb::BLACK; 4];
+                for (c, (name, default)) in corners.iter_mut().zip([("v00", 0.0), ("v10", 0.0), ("v01", 1.0), ("v11", 1.0)]) {
+                    let v = self.texture_param(params, name, tex_type, default, dir)?;
+                    *c = v.constant().ok_or_else(|| {
+                        LoadError::invalid(&class.loc, format!("bilerp: \"{name}\" must be a value, not a texture"))
+                    })?;
+                }
+                let to_st = UvMapping::read(params, class)?.st();
+                Texture::Bilerp(Arc::new(Bilerp { corners, to_st }))
+            }
             other => {
                 return Err(LoadError::unsupported(
                     &class.loc,
-                    format!("texture \"{other}\" (supported: constant, scale, mix, checkerboard, imagemap)"),
+                    format!(
+                        "texture \"{other}\" (supported: constant, scale, mix, directionmix, checkerboard, bilerp, imagemap)"
+                    ),
                 ))
             }
         };

@@ -1,15 +1,17 @@
-//! Textures made of other textures: pbrt-v4's `scale` (a texture times a scalar texture),
-//! `mix` (a linear interpolation of two textures by a scalar texture), and the channel-wise
-//! product of two colour textures (glTF's base colour times `COLOR_0`).
+//! Textures made of other textures or values: pbrt-v4's `scale` (a texture times a scalar
+//! texture), `mix` (a linear interpolation of two textures by a scalar texture),
+//! `directionmix` (the same by the surface's alignment with a direction) and `bilerp` (four
+//! values interpolated over the texture square), and the channel-wise product of two colour
+//! textures (glTF's base colour times `COLOR_0`).
 //!
 //! Semantics (pbrt-v4 `textures.h`, `ScaledTexture` and `MixTexture`): a colour lookup is
 //! `tex(p) · scale(p)` and `(1 − amount(p)) · tex1(p) + amount(p) · tex2(p)`, where `scale` and
 //! `amount` are scalar lookups; a scalar lookup applies the same formula to the scalar lookups
 //! of `tex`, `tex1` and `tex2`. `amount` is not clamped, as in pbrt.
 
-use super::{Texture, TextureContext};
+use super::{Texture, TextureContext, UvTransform};
 use crate::color::Rgb;
-use crate::math::Vec2;
+use crate::math::{Vec2, Vec3};
 
 /// `tex · scale` (pbrt-v4's `scale` texture).
 #[derive(Clone, Debug, PartialEq)]
@@ -38,6 +40,28 @@ pub struct Mixed {
     pub tex2: Texture,
     /// The interpolation weight (scalar lookup).
     pub amount: Texture,
+}
+
+/// `a · tex1 + (1 − a) · tex2` with `a = |n · dir|`, `n` the geometric normal (pbrt-v4's
+/// `directionmix`: `tex1` where the surface faces along `dir`, `tex2` where it is edge-on).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DirectionMix {
+    /// The texture facing `dir`.
+    pub tex1: Texture,
+    /// The texture at right angles to it.
+    pub tex2: Texture,
+    /// The unit direction, in world space.
+    pub dir: Vec3,
+}
+
+/// pbrt-v4's `bilerp`: four values at the corners of the (s, t) unit square, interpolated
+/// bilinearly, `(s, t) = to_st(uv)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bilerp {
+    /// The values at (s, t) = (0, 0), (1, 0), (0, 1), (1, 1) (pbrt's `v00`, `v10`, `v01`, `v11`).
+    pub corners: [Rgb; 4],
+    /// Texture coordinates to (s, t).
+    pub to_st: UvTransform,
 }
 
 /// The smallest and largest of `f` over the corners of a box of arguments: the range of a
@@ -137,6 +161,69 @@ impl Mixed {
     }
 }
 
+impl DirectionMix {
+    fn weight(&self, ctx: &TextureContext) -> f32 {
+        ctx.n_geometric.dot(self.dir).abs()
+    }
+    /// The colour at `ctx`; a texture whose weight is 0 is not evaluated, as in pbrt.
+    pub fn eval(&self, ctx: &TextureContext) -> Rgb {
+        let a = self.weight(ctx);
+        let t1 = if a != 0.0 { self.tex1.eval(ctx) * a } else { Rgb::BLACK };
+        let t2 = if a != 1.0 { self.tex2.eval(ctx) * (1.0 - a) } else { Rgb::BLACK };
+        t1 + t2
+    }
+    /// The scalar value at `ctx`.
+    pub fn eval_f32(&self, ctx: &TextureContext) -> f32 {
+        let a = self.weight(ctx);
+        let t1 = if a != 0.0 { self.tex1.eval_f32(ctx) * a } else { 0.0 };
+        let t2 = if a != 1.0 { self.tex2.eval_f32(ctx) * (1.0 - a) } else { 0.0 };
+        t1 + t2
+    }
+    /// The gradient along (u, v), the weight held fixed (it follows the normal, not uv).
+    pub fn eval_f32_grad(&self, ctx: &TextureContext) -> Vec2 {
+        let a = self.weight(ctx);
+        self.tex1.eval_f32_grad(ctx) * a + self.tex2.eval_f32_grad(ctx) * (1.0 - a)
+    }
+    /// Between the two textures' ranges.
+    pub fn range(&self) -> (f32, f32) {
+        corner_range(range(&self.tex1).into_iter().chain(range(&self.tex2)))
+    }
+    /// The mean of the two means (an estimate, used only for light power).
+    pub fn average(&self) -> Rgb {
+        (self.tex1.average() + self.tex2.average()) * 0.5
+    }
+}
+
+impl Bilerp {
+    /// The colour at `ctx`.
+    pub fn eval(&self, ctx: &TextureContext) -> Rgb {
+        let st = self.to_st.apply(ctx.uv);
+        let [v00, v10, v01, v11] = self.corners;
+        (v00 * (1.0 - st.x) + v10 * st.x) * (1.0 - st.y) + (v01 * (1.0 - st.x) + v11 * st.x) * st.y
+    }
+    /// The scalar value at `ctx` (grey corners' value, or the colour's luminance).
+    pub fn eval_f32(&self, ctx: &TextureContext) -> f32 {
+        Texture::Constant(self.eval(ctx)).eval_f32(ctx)
+    }
+    /// The gradient along (u, v): the (s, t) derivatives carried through `to_st`.
+    pub fn eval_f32_grad(&self, ctx: &TextureContext) -> Vec2 {
+        let st = self.to_st.apply(ctx.uv);
+        let [v00, v10, v01, v11] = self.corners.map(|c| Texture::Constant(c).eval_f32(ctx));
+        let d_s = (v10 - v00) * (1.0 - st.y) + (v11 - v01) * st.y;
+        let d_t = (v01 - v00) * (1.0 - st.x) + (v11 - v10) * st.x;
+        let [a, b] = self.to_st.rows;
+        Vec2::new(d_s * a[0] + d_t * b[0], d_s * a[1] + d_t * b[1])
+    }
+    /// The corners' range (inside the square; beyond it the interpolation extrapolates).
+    pub fn range(&self) -> (f32, f32) {
+        corner_range(self.corners.iter().flat_map(|c| [c.r, c.g, c.b]))
+    }
+    /// The mean over the square.
+    pub fn average(&self) -> Rgb {
+        self.corners.iter().fold(Rgb::BLACK, |a, &c| a + c) * 0.25
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -145,6 +232,45 @@ mod tests {
 
     fn at(u: f32) -> TextureContext {
         TextureContext::at_uv(Vec2::new(u, 0.25))
+    }
+
+    /// pbrt-v4's bilerp: the corner values at the corners of the (s, t) square and their
+    /// bilinear blend inside, through the uv map; the gradient is the finite difference's.
+    #[test]
+    fn bilerp_interpolates_the_corners() {
+        let corners = [Rgb::splat(0.0), Rgb::splat(1.0), Rgb::splat(2.0), Rgb::new(4.0, 5.0, 6.0)];
+        // (s, t) = (2u, 1 − v): a map like the pbrt loader's flip of v.
+        let to_st = UvTransform { rows: [[2.0, 0.0, 0.0], [0.0, -1.0, 1.0]] };
+        let b = Texture::Bilerp(Arc::new(Bilerp { corners, to_st }));
+        let at = |u: f32, v: f32| TextureContext::at_uv(Vec2::new(u, v));
+        assert_eq!(b.eval(&at(0.0, 1.0)), corners[0]);
+        assert_eq!(b.eval(&at(0.5, 1.0)), corners[1]);
+        assert_eq!(b.eval(&at(0.0, 0.0)), corners[2]);
+        assert_eq!(b.eval(&at(0.5, 0.0)), corners[3]);
+        assert_eq!(b.eval(&at(0.25, 0.5)), (corners[0] + corners[1] + corners[2] + corners[3]) * 0.25);
+        assert_eq!((b.min_value(), b.max_value()), (0.0, 6.0));
+        let (u, v, h) = (0.15, 0.35, 1e-3);
+        let g = b.eval_f32_grad(&at(u, v));
+        let fd = Vec2::new(
+            (b.eval_f32(&at(u + h, v)) - b.eval_f32(&at(u - h, v))) / (2.0 * h),
+            (b.eval_f32(&at(u, v + h)) - b.eval_f32(&at(u, v - h))) / (2.0 * h),
+        );
+        assert!((g - fd).abs().max_element() < 1e-2, "{g} vs {fd}");
+    }
+
+    /// pbrt-v4's directionmix: tex1 where the normal is along `dir` (either way), tex2 where
+    /// it is at right angles, |cos| between.
+    #[test]
+    fn directionmix_follows_the_normal() {
+        let (t1, t2) = (Texture::Constant(Rgb::new(1.0, 0.0, 0.0)), Texture::Constant(Rgb::new(0.0, 0.0, 1.0)));
+        let m = Texture::DirectionMix(Arc::new(DirectionMix { tex1: t1, tex2: t2, dir: Vec3::Y }));
+        let facing = |n: Vec3| TextureContext { n_geometric: n.normalize(), ..TextureContext::default() };
+        assert_eq!(m.eval(&facing(Vec3::Y)), Rgb::new(1.0, 0.0, 0.0));
+        assert_eq!(m.eval(&facing(-Vec3::Y)), Rgb::new(1.0, 0.0, 0.0));
+        assert_eq!(m.eval(&facing(Vec3::X)), Rgb::new(0.0, 0.0, 1.0));
+        let c = m.eval(&facing(Vec3::new(1.0, 3f32.sqrt(), 0.0))); // 60° from the x axis: cos 30°
+        assert!((c.r - 0.75f32.sqrt()).abs() < 1e-6 && (c.b - (1.0 - 0.75f32.sqrt())).abs() < 1e-6, "{c:?}");
+        assert_eq!(m.constant(), None);
     }
 
     #[test]

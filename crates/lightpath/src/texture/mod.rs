@@ -13,7 +13,7 @@ pub use bitmap::{srgb_to_linear, BitmapError, BitmapTexture, FilterType, WrapMod
 #[cfg(test)]
 pub(crate) use checkerboard::two_colours;
 pub use checkerboard::Checkerboard;
-pub use combine::{Mixed, Product, Scaled};
+pub use combine::{Bilerp, DirectionMix, Mixed, Product, Scaled};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3, Vec4};
@@ -148,6 +148,11 @@ pub enum Texture {
     Mixed(Arc<Mixed>),
     /// Two colour textures multiplied channel by channel.
     Product(Arc<Product>),
+    /// Two textures interpolated by the surface's alignment with a direction (pbrt-v4
+    /// `directionmix`).
+    DirectionMix(Arc<DirectionMix>),
+    /// Four values interpolated bilinearly over the texture square (pbrt-v4 `bilerp`).
+    Bilerp(Arc<Bilerp>),
     /// 1 where the nested texture's scalar value is at least `cutoff`, else 0 (glTF's
     /// `alphaMode` MASK, which compares the interpolated alpha, not each texel, with the
     /// cutoff).
@@ -174,6 +179,8 @@ impl Texture {
             Texture::Scaled(s) => s.eval(ctx),
             Texture::Mixed(m) => m.eval(ctx),
             Texture::Product(p) => p.eval(ctx),
+            Texture::DirectionMix(m) => m.eval(ctx),
+            Texture::Bilerp(b) => b.eval(ctx),
             Texture::Threshold { .. } => Rgb::splat(self.eval_f32(ctx)),
         }
     }
@@ -202,6 +209,8 @@ impl Texture {
             Texture::Scaled(s) => s.eval_f32(ctx),
             Texture::Mixed(m) => m.eval_f32(ctx),
             Texture::Product(p) => p.eval_f32(ctx),
+            Texture::DirectionMix(m) => m.eval_f32(ctx),
+            Texture::Bilerp(b) => b.eval_f32(ctx),
             Texture::Threshold { texture, cutoff } => {
                 if texture.eval_f32(ctx) >= *cutoff {
                     1.0
@@ -225,6 +234,8 @@ impl Texture {
             Texture::Scaled(s) => s.eval_f32_grad(ctx),
             Texture::Mixed(m) => m.eval_f32_grad(ctx),
             Texture::Product(p) => p.eval_f32_grad(ctx),
+            Texture::DirectionMix(m) => m.eval_f32_grad(ctx),
+            Texture::Bilerp(b) => b.eval_f32_grad(ctx),
         }
     }
     /// The value when the texture is constant.
@@ -246,6 +257,11 @@ impl Texture {
                 Some(m.tex1.constant()? * (1.0 - a) + m.tex2.constant()? * a)
             }
             Texture::Product(p) => Some(p.a.constant()? * p.b.constant()?),
+            Texture::DirectionMix(m) => match (m.tex1.constant(), m.tex2.constant()) {
+                (Some(a), Some(b)) if a == b => Some(a),
+                _ => None,
+            },
+            Texture::Bilerp(b) => b.corners.iter().all(|&c| c == b.corners[0]).then_some(b.corners[0]),
         }
     }
     /// The scalar value when the texture is constant.
@@ -264,6 +280,8 @@ impl Texture {
             Texture::Scaled(s) => s.range().1,
             Texture::Mixed(m) => m.range().1,
             Texture::Product(p) => p.range().1,
+            Texture::DirectionMix(m) => m.range().1,
+            Texture::Bilerp(b) => b.range().1,
             Texture::Threshold { .. } => 1.0,
         }
     }
@@ -277,6 +295,8 @@ impl Texture {
             Texture::Scaled(s) => s.range().0,
             Texture::Mixed(m) => m.range().0,
             Texture::Product(p) => p.range().0,
+            Texture::DirectionMix(m) => m.range().0,
+            Texture::Bilerp(b) => b.range().0,
             Texture::Threshold { .. } => 0.0,
         }
     }
@@ -291,6 +311,8 @@ impl Texture {
             Texture::Scaled(s) => s.average(),
             Texture::Mixed(m) => m.average(),
             Texture::Product(p) => p.average(),
+            Texture::DirectionMix(m) => m.average(),
+            Texture::Bilerp(b) => b.average(),
             // Only the share of the domain above the cutoff would be exact; half is the
             // estimate a mesh attribute gets too (light power only needs a rough value).
             Texture::Threshold { .. } => Rgb::splat(0.5),
@@ -304,8 +326,9 @@ impl Texture {
             Texture::Scaled(s) => s.tex.uses_mesh_attributes() || s.scale.uses_mesh_attributes(),
             Texture::Mixed(m) => [&m.tex1, &m.tex2, &m.amount].iter().any(|t| t.uses_mesh_attributes()),
             Texture::Product(p) => p.a.uses_mesh_attributes() || p.b.uses_mesh_attributes(),
+            Texture::DirectionMix(m) => m.tex1.uses_mesh_attributes() || m.tex2.uses_mesh_attributes(),
             Texture::Threshold { texture, .. } => texture.uses_mesh_attributes(),
-            Texture::Constant(_) | Texture::Bitmap(_) => false,
+            Texture::Constant(_) | Texture::Bitmap(_) | Texture::Bilerp(_) => false,
         }
     }
 }
