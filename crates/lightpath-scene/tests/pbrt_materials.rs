@@ -609,6 +609,47 @@ MakeNamedMaterial "c" "string type" "diffuse" "texture reflectance" "dm"
     assert!(e.to_string().contains("v00") && e.to_string().contains("value"), "{e}");
 }
 
+/// The spherical, cylindrical and planar mappings look textures up at (s, t) of the surface
+/// point taken into the coordinate system of the `Texture` directive.
+#[test]
+fn point_mappings_of_textures() {
+    let (d, w) = load(
+        "mappings",
+        &format!(
+            r#"AttributeBegin
+Translate 0 0 5
+Texture "sph" "spectrum" "bilerp" "string mapping" "spherical" "rgb v00" [0 0 0] "rgb v10" [1 0 0] "rgb v01" [0 1 0] "rgb v11" [1 1 0]
+Texture "cyl" "float" "bilerp" "string mapping" "cylindrical" "float v00" 0 "float v10" 1 "float v01" 0 "float v11" 1
+Texture "pla" "spectrum" "checkerboard" "string mapping" "planar" "vector3 v1" [2 0 0] "vector3 v2" [0 0 1] "float udelta" 0.5 "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+AttributeEnd
+MakeNamedMaterial "a" "string type" "diffuse" "texture reflectance" "sph"
+MakeNamedMaterial "b" "string type" "coateddiffuse" "texture g" "cyl"
+MakeNamedMaterial "c" "string type" "diffuse" "texture reflectance" "pla"
+{}"#,
+            one_shape_each(&["a", "b", "c"])
+        ),
+    );
+    assert!(w.is_empty(), "{w:?}");
+    let BsdfDesc::Diffuse { reflectance: sph } = &d.shapes[0].material.front else { panic!() };
+    let BsdfDesc::Coated(coat) = &d.shapes[1].material.front else { panic!() };
+    let BsdfDesc::Diffuse { reflectance: pla } = &d.shapes[2].material.front else { panic!() };
+    let at = |p: Vec3| TextureContext { p, ..TextureContext::default() };
+    // Spherical about (0, 0, 5): +y from there is θ = π/2, φ = π/2: (s, t) = (0.5, 0.25).
+    assert!(close(sph.eval(&at(Vec3::new(0.0, 3.0, 5.0))), Rgb::new(0.5, 0.25, 0.0), 1e-6));
+    // Cylindrical: s = (π + atan2(y, x))/2π, so −y is s = 1/4 (the float bilerp is s here).
+    assert!((coat.g.eval_f32(&at(Vec3::new(0.0, -1.0, 7.0))) - 0.25).abs() < 1e-6);
+    // Planar: s = 0.5 + 2x, t = z − 5, and pbrt's checkerboard shows tex1 where ⌊s⌋ + ⌊t⌋ is
+    // even: (s, t) = (1.2, 0.3) and (0.3, 1.3) are odd squares, (0.7, 0.5) an even one.
+    for (p, even) in
+        [(Vec3::new(0.35, 9.0, 5.3), false), (Vec3::new(-0.1, 0.0, 6.3), false), (Vec3::new(0.1, 0.0, 5.5), true)]
+    {
+        let (s, t) = (0.5 + 2.0 * p.x, p.z - 5.0);
+        assert_eq!((s.floor() as i32 + t.floor() as i32).rem_euclid(2) == 0, even, "the case's own arithmetic");
+        let want = if even { Rgb::new(1.0, 0.0, 0.0) } else { Rgb::new(0.0, 0.0, 1.0) };
+        assert_eq!(pla.eval(&at(p)), want, "planar at {p}");
+    }
+}
+
 #[test]
 fn texture_errors_name_their_location() {
     let e = fail("tex-missing", r#"Material "diffuse" "texture reflectance" "nope""#);
@@ -626,8 +667,8 @@ fn texture_errors_name_their_location() {
     assert!(e.to_string().contains("scene.pbrt:2:21") && e.to_string().contains("filename"), "{e}");
     let e = fail("tex-twice", "Texture \"t\" \"float\" \"constant\"\nTexture \"t\" \"float\" \"constant\"");
     assert!(e.to_string().contains("scene.pbrt:3:9") && e.to_string().contains("twice"), "{e}");
-    let e = fail("tex-mapping", r#"Texture "t" "float" "checkerboard" "string mapping" "spherical""#);
-    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("spherical"), "{e}");
+    let e = fail("tex-mapping", r#"Texture "t" "float" "checkerboard" "string mapping" "conical""#);
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("conical"), "{e}");
     let e = fail("tex-3d", r#"Texture "t" "float" "checkerboard" "integer dimension" 3"#);
     assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("3-dimensional"), "{e}");
     let e = fail("tex-encoding", r#"Texture "t" "float" "imagemap" "string filename" "t.png" "string encoding" "log""#);

@@ -27,9 +27,11 @@
 //! Every 2D class takes pbrt's `uv` mapping (`uscale`, `vscale`, `udelta`, `vdelta`:
 //! `(s, t) = (su·u + du, sv·v + dv)`); pbrt looks images up at `(s, 1 − t)`. lightpath stores
 //! pbrt meshes' texture coordinates as `(u, 1 − v)` (Mitsuba's image orientation), and the
-//! mappings below are written in those coordinates. Other mappings (`spherical`,
-//! `cylindrical`, `planar`) and classes (`dots`, `fbm`, `wrinkled`, `windy`, `marble`, `ptex`)
-//! are refused with their location.
+//! mappings below are written in those coordinates. The `spherical`, `cylindrical` and
+//! `planar` mappings (`v1`, `v2`, `udelta`, `vdelta`) map the surface point, in the coordinate
+//! system of the `Texture` directive, to (s, t) instead (`texture::Mapped`). 3D checkerboards
+//! and the classes `dots`, `fbm`, `wrinkled`, `windy`, `marble` and `ptex` are refused with
+//! their location.
 //!
 //! Spectrum values inside textures are converted as unbounded spectra; a material that uses a
 //! texture as a reflectance clamps it to [0, 1] (pbrt clamps albedo textures when evaluating
@@ -42,7 +44,8 @@ use crate::error::{LoadError, Location, Result};
 use glam::DVec3;
 use lightpath::color::Rgb;
 use lightpath::texture::{
-    Bilerp, BitmapTexture, Checkerboard, DirectionMix, FilterType, Mixed, Scaled, Texture, UvTransform, WrapMode,
+    Bilerp, BitmapTexture, Checkerboard, DirectionMix, FilterType, Mapped, Mixed, PointMapping, Scaled, Texture,
+    UvTransform, WrapMode,
 };
 use std::path::Path;
 use std::sync::Arc;
@@ -65,9 +68,20 @@ struct UvMapping {
 }
 
 impl UvMapping {
+    /// The `uv` mapping's parameters; the identity for the other mappings, whose textures
+    /// [`Loader::point_mapping`] wraps.
     fn read(params: &Params, class: &Token) -> Result<UvMapping> {
-        if let Some(m) = params.string("mapping")?.filter(|m| m != "uv") {
-            return Err(LoadError::unsupported(&class.loc, format!("texture mapping \"{m}\" (supported: uv)")));
+        match params.string("mapping")?.as_deref() {
+            None | Some("uv") => {}
+            Some("spherical" | "cylindrical" | "planar") => {
+                return Ok(UvMapping { su: 1.0, sv: 1.0, du: 0.0, dv: 0.0 })
+            }
+            Some(m) => {
+                return Err(LoadError::unsupported(
+                    &class.loc,
+                    format!("texture mapping \"{m}\" (supported: uv, spherical, cylindrical, planar)"),
+                ))
+            }
         }
         let f = |name: &str, default: f64| params.float(name, default).map(|v| v as f32);
         Ok(UvMapping { su: f("uscale", 1.0)?, sv: f("vscale", 1.0)?, du: f("udelta", 0.0)?, dv: f("vdelta", 0.0)? })
@@ -100,6 +114,11 @@ pub(super) fn map_texture(t: &Texture, f: &dyn Fn(f32) -> f32) -> Option<Texture
         Texture::Bilerp(b) => {
             Some(Texture::Bilerp(Arc::new(Bilerp { corners: b.corners.map(|c| c.map(f)), to_st: b.to_st })))
         }
+        Texture::Mapped(m) => Some(Texture::Mapped(Arc::new(Mapped {
+            to_texture: m.to_texture,
+            mapping: m.mapping,
+            texture: map_texture(&m.texture, f)?,
+        }))),
         Texture::MeshAttribute { .. }
         | Texture::Scaled(_)
         | Texture::Mixed(_)
@@ -171,14 +190,17 @@ impl Loader {
                     TexType::Spectrum => (tex1, tex2),
                     TexType::Float => (tex2, tex1),
                 };
-                Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv }))
+                self.point_mapping(params, Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv })))?
             }
-            "imagemap" => self.imagemap(params, class, tex_type, dir)?,
+            "imagemap" => {
+                let image = self.imagemap(params, class, tex_type, dir)?;
+                self.point_mapping(params, image)?
+            }
             "directionmix" => {
                 let tex1 = self.texture_param(params, "tex1", tex_type, 0.0, dir)?;
                 let tex2 = self.texture_param(params, "tex2", tex_type, 1.0, dir)?;
                 // In the coordinate system the texture is defined in (pbrt's renderFromTexture).
-                let d = self.st().ctm.transform_vector3(params.point("dir", DVec3::Y)?);
+                let d = self.ctm().transform_vector3(params.point("dir", DVec3::Y)?);
                 if !(d.length() > 0.0 && d.is_finite()) {
                     return Err(LoadError::invalid(&class.loc, "directionmix: \"dir\" must be a non-zero direction"));
                 }
@@ -194,7 +216,7 @@ impl Loader {
                     })?;
                 }
                 let to_st = UvMapping::read(params, class)?.st();
-                Texture::Bilerp(Arc::new(Bilerp { corners, to_st }))
+                self.point_mapping(params, Texture::Bilerp(Arc::new(Bilerp { corners, to_st })))?
             }
             other => {
                 return Err(LoadError::unsupported(
@@ -285,6 +307,30 @@ impl Loader {
         let bitmap = BitmapTexture::new(img.width, img.height, channels, data, filter, wrap, to_uv)
             .map_err(|e| LoadError::invalid(&loc, format!("image \"{}\": {e}", path.display())))?;
         Ok(Texture::Bitmap(Arc::new(bitmap)))
+    }
+
+    /// `texture` looked up through the `spherical`, `cylindrical` or `planar` mapping that
+    /// `params` name, in the coordinate system of the `Texture` directive (pbrt's
+    /// `textureFromRender`, the inverse of the CTM); `texture` itself for the `uv` mapping.
+    fn point_mapping(&self, params: &Params, texture: Texture) -> Result<Texture> {
+        let mapping = match params.string("mapping")?.as_deref() {
+            Some("spherical") => PointMapping::Spherical,
+            Some("cylindrical") => PointMapping::Cylindrical,
+            Some("planar") => {
+                let vs = params.point("v1", DVec3::X)?.as_vec3();
+                let vt = params.point("v2", DVec3::Y)?.as_vec3();
+                let (ds, dt) = (params.float("udelta", 0.0)? as f32, params.float("vdelta", 0.0)? as f32);
+                PointMapping::Planar { vs, vt, ds, dt }
+            }
+            _ => return Ok(texture),
+        };
+        let ctm = self.ctm();
+        let det = ctm.determinant();
+        if !(det.is_finite() && det != 0.0) {
+            let loc = params.find("mapping").map(|p| p.loc.clone()).unwrap_or_else(|| Location::file(""));
+            return Err(LoadError::invalid(&loc, "the texture's transform cannot be inverted for its mapping"));
+        }
+        Ok(Texture::Mapped(Arc::new(Mapped { to_texture: ctm.inverse().as_mat4(), mapping, texture })))
     }
 
     /// A texture-valued parameter of a texture: a reference into `tex_type`'s namespace, or a

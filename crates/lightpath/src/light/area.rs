@@ -110,7 +110,11 @@ impl AreaLight {
             }
             SurfaceUv::Sphere(to_object) => sphere_uv(to_object.transform_point3(q)),
         };
-        self.radiance.eval(&TextureContext::at_uv(uv))
+        // The point and normal too, for textures that read them (mapped or direction-mixed
+        // ones), as `l` sees them at a hit.
+        let [p0, p1, p2] = self.triangles[i];
+        let n_geometric = (p1 - p0).cross(p2 - p0).normalize_or_zero();
+        self.radiance.eval(&TextureContext { p: q, uv, n_geometric, ..TextureContext::default() })
     }
 
     /// A point chosen uniformly on the surface (pdf 1/area), converted to a direction from `p`.

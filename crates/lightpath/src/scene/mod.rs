@@ -1084,6 +1084,7 @@ impl Scene {
             (1.0 - b.x - b.y) * t0 + b.x * t1 + b.y * t2
         });
         TextureContext {
+            p: hit.p,
             uv: hit.uv,
             uv1,
             tangent,

@@ -3,17 +3,20 @@
 //! Mitsuba 3 semantics throughout: a texture is looked up at the surface's `(u, v)` after an
 //! optional affine `to_uv` transform; bitmaps are bilinearly interpolated between texel
 //! centres by default; a colour texture asked for a scalar returns its luminance. pbrt-v4's
-//! `scale` and `mix` textures combine others ([`Scaled`], [`Mixed`]).
+//! `scale` and `mix` textures combine others ([`Scaled`], [`Mixed`]), and its spherical,
+//! cylindrical and planar mappings look textures up at coordinates of the point ([`Mapped`]).
 
 mod bitmap;
 mod checkerboard;
 mod combine;
+mod mapping;
 
 pub use bitmap::{srgb_to_linear, BitmapError, BitmapTexture, FilterType, WrapMode, MAX_TEXELS};
 #[cfg(test)]
 pub(crate) use checkerboard::two_colours;
 pub use checkerboard::Checkerboard;
 pub use combine::{Bilerp, DirectionMix, Mixed, Product, Scaled};
+pub use mapping::{Mapped, PointMapping};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3, Vec4};
@@ -34,6 +37,8 @@ pub enum UvSet {
 /// need to build their perturbed frames.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TextureContext {
+    /// The surface point, in world space (for textures mapped from it, [`Mapped`]).
+    pub p: Vec3,
     /// Surface texture coordinates (the mesh's, or the barycentrics (b1, b2) without them, as
     /// in Mitsuba).
     pub uv: Vec2,
@@ -153,6 +158,9 @@ pub enum Texture {
     DirectionMix(Arc<DirectionMix>),
     /// Four values interpolated bilinearly over the texture square (pbrt-v4 `bilerp`).
     Bilerp(Arc<Bilerp>),
+    /// A texture looked up at coordinates mapped from the surface point (pbrt-v4's
+    /// `spherical`, `cylindrical` and `planar` mappings).
+    Mapped(Arc<Mapped>),
     /// 1 where the nested texture's scalar value is at least `cutoff`, else 0 (glTF's
     /// `alphaMode` MASK, which compares the interpolated alpha, not each texel, with the
     /// cutoff).
@@ -181,6 +189,7 @@ impl Texture {
             Texture::Product(p) => p.eval(ctx),
             Texture::DirectionMix(m) => m.eval(ctx),
             Texture::Bilerp(b) => b.eval(ctx),
+            Texture::Mapped(m) => m.eval(ctx),
             Texture::Threshold { .. } => Rgb::splat(self.eval_f32(ctx)),
         }
     }
@@ -211,6 +220,7 @@ impl Texture {
             Texture::Product(p) => p.eval_f32(ctx),
             Texture::DirectionMix(m) => m.eval_f32(ctx),
             Texture::Bilerp(b) => b.eval_f32(ctx),
+            Texture::Mapped(m) => m.eval_f32(ctx),
             Texture::Threshold { texture, cutoff } => {
                 if texture.eval_f32(ctx) >= *cutoff {
                     1.0
@@ -236,6 +246,7 @@ impl Texture {
             Texture::Product(p) => p.eval_f32_grad(ctx),
             Texture::DirectionMix(m) => m.eval_f32_grad(ctx),
             Texture::Bilerp(b) => b.eval_f32_grad(ctx),
+            Texture::Mapped(m) => m.eval_f32_grad(ctx),
         }
     }
     /// The value when the texture is constant.
@@ -262,6 +273,7 @@ impl Texture {
                 _ => None,
             },
             Texture::Bilerp(b) => b.corners.iter().all(|&c| c == b.corners[0]).then_some(b.corners[0]),
+            Texture::Mapped(m) => m.texture.constant(),
         }
     }
     /// The scalar value when the texture is constant.
@@ -282,6 +294,7 @@ impl Texture {
             Texture::Product(p) => p.range().1,
             Texture::DirectionMix(m) => m.range().1,
             Texture::Bilerp(b) => b.range().1,
+            Texture::Mapped(m) => m.texture.max_value(),
             Texture::Threshold { .. } => 1.0,
         }
     }
@@ -297,6 +310,7 @@ impl Texture {
             Texture::Product(p) => p.range().0,
             Texture::DirectionMix(m) => m.range().0,
             Texture::Bilerp(b) => b.range().0,
+            Texture::Mapped(m) => m.texture.min_value(),
             Texture::Threshold { .. } => 0.0,
         }
     }
@@ -313,6 +327,8 @@ impl Texture {
             Texture::Product(p) => p.average(),
             Texture::DirectionMix(m) => m.average(),
             Texture::Bilerp(b) => b.average(),
+            // Over the mapped coordinates' square, as a uv lookup's.
+            Texture::Mapped(m) => m.texture.average(),
             // Only the share of the domain above the cutoff would be exact; half is the
             // estimate a mesh attribute gets too (light power only needs a rough value).
             Texture::Threshold { .. } => Rgb::splat(0.5),
@@ -327,6 +343,7 @@ impl Texture {
             Texture::Mixed(m) => [&m.tex1, &m.tex2, &m.amount].iter().any(|t| t.uses_mesh_attributes()),
             Texture::Product(p) => p.a.uses_mesh_attributes() || p.b.uses_mesh_attributes(),
             Texture::DirectionMix(m) => m.tex1.uses_mesh_attributes() || m.tex2.uses_mesh_attributes(),
+            Texture::Mapped(m) => m.texture.uses_mesh_attributes(),
             Texture::Threshold { texture, .. } => texture.uses_mesh_attributes(),
             Texture::Constant(_) | Texture::Bitmap(_) | Texture::Bilerp(_) => false,
         }
