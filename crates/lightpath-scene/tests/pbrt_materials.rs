@@ -560,30 +560,43 @@ MakeNamedMaterial "d" "string type" "coateddiffuse" "texture reflectance" "const
     }
 }
 
-/// `bilerp` (its corner values over pbrt's (s, t), through the uv mapping) and `directionmix`
-/// (its direction in the coordinate system of the `Texture` directive, against the normal).
-#[test]
-fn bilerp_and_directionmix_textures() {
+/// Three textures defined by `textures`, as materials see them: a spectrum texture as a
+/// diffuse reflectance, a float one as a coated diffuse's `g`, a spectrum one again.
+fn three_textures(tag: &str, textures: &str, [a, b, c]: [&str; 3]) -> (Texture, Texture, Texture) {
     let (d, w) = load(
-        "bilerp",
+        tag,
         &format!(
-            r#"Texture "b" "spectrum" "bilerp" "rgb v00" [1 0 0] "rgb v10" [0 1 0] "rgb v01" [0 0 1] "rgb v11" [1 1 1] "float uscale" 2
-Texture "fb" "float" "bilerp"
-AttributeBegin
-Rotate 90 0 0 1
-Texture "dm" "spectrum" "directionmix" "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
-AttributeEnd
-MakeNamedMaterial "a" "string type" "diffuse" "texture reflectance" "b"
-MakeNamedMaterial "b" "string type" "coateddiffuse" "texture g" "fb"
-MakeNamedMaterial "c" "string type" "diffuse" "texture reflectance" "dm"
+            r#"{textures}
+MakeNamedMaterial "a" "string type" "diffuse" "texture reflectance" "{a}"
+MakeNamedMaterial "b" "string type" "coateddiffuse" "texture g" "{b}"
+MakeNamedMaterial "c" "string type" "diffuse" "texture reflectance" "{c}"
 {}"#,
             one_shape_each(&["a", "b", "c"])
         ),
     );
     assert!(w.is_empty(), "{w:?}");
-    let BsdfDesc::Diffuse { reflectance: b } = &d.shapes[0].material.front else { panic!() };
-    let BsdfDesc::Coated(coat) = &d.shapes[1].material.front else { panic!() };
-    let BsdfDesc::Diffuse { reflectance: dm } = &d.shapes[2].material.front else { panic!() };
+    let reflectance = |i: usize| match &d.shapes[i].material.front {
+        BsdfDesc::Diffuse { reflectance } => reflectance.clone(),
+        other => panic!("{other:?}"),
+    };
+    let BsdfDesc::Coated(coat) = &d.shapes[1].material.front else { panic!("{:?}", d.shapes[1].material) };
+    (reflectance(0), coat.g.clone(), reflectance(2))
+}
+
+/// `bilerp` (its corner values over pbrt's (s, t), through the uv mapping) and `directionmix`
+/// (its direction in the coordinate system of the `Texture` directive, against the normal).
+#[test]
+fn bilerp_and_directionmix_textures() {
+    let (b, fb, dm) = three_textures(
+        "bilerp",
+        r#"Texture "b" "spectrum" "bilerp" "rgb v00" [1 0 0] "rgb v10" [0 1 0] "rgb v01" [0 0 1] "rgb v11" [1 1 1] "float uscale" 2
+Texture "fb" "float" "bilerp"
+AttributeBegin
+Rotate 90 0 0 1
+Texture "dm" "spectrum" "directionmix" "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+AttributeEnd"#,
+        ["b", "fb", "dm"],
+    );
     for (u, v) in [(0.0, 0.0), (0.5, 0.0), (0.0, 1.0), (0.25, 0.5), (0.1, 0.7)] {
         // pbrt's (s, t) = (2u, v); lightpath stores v flipped.
         let (s, t) = (2.0 * u, v);
@@ -594,7 +607,7 @@ MakeNamedMaterial "c" "string type" "diffuse" "texture reflectance" "dm"
             + Rgb::splat(1.0) * (s * t);
         assert!(close(b.eval(&ctx), want, 1e-6), "bilerp at ({u}, {v}): {:?} vs {want:?}", b.eval(&ctx));
         // The float one's defaults: v00 = v10 = 0, v01 = v11 = 1, so t itself (s = u).
-        assert!((coat.g.eval_f32(&ctx) - v).abs() < 1e-6, "float bilerp at ({u}, {v})");
+        assert!((fb.eval_f32(&ctx) - v).abs() < 1e-6, "float bilerp at ({u}, {v})");
     }
     // +y rotated 90° about z is −x: tex1 where the normal is ±x, tex2 where it is ±y.
     let along = |n: Vec3| dm.eval(&TextureContext { n_geometric: n, ..TextureContext::default() });
@@ -613,31 +626,21 @@ MakeNamedMaterial "c" "string type" "diffuse" "texture reflectance" "dm"
 /// point taken into the coordinate system of the `Texture` directive.
 #[test]
 fn point_mappings_of_textures() {
-    let (d, w) = load(
+    let (sph, cyl, pla) = three_textures(
         "mappings",
-        &format!(
-            r#"AttributeBegin
+        r#"AttributeBegin
 Translate 0 0 5
 Texture "sph" "spectrum" "bilerp" "string mapping" "spherical" "rgb v00" [0 0 0] "rgb v10" [1 0 0] "rgb v01" [0 1 0] "rgb v11" [1 1 0]
 Texture "cyl" "float" "bilerp" "string mapping" "cylindrical" "float v00" 0 "float v10" 1 "float v01" 0 "float v11" 1
 Texture "pla" "spectrum" "checkerboard" "string mapping" "planar" "vector3 v1" [2 0 0] "vector3 v2" [0 0 1] "float udelta" 0.5 "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
-AttributeEnd
-MakeNamedMaterial "a" "string type" "diffuse" "texture reflectance" "sph"
-MakeNamedMaterial "b" "string type" "coateddiffuse" "texture g" "cyl"
-MakeNamedMaterial "c" "string type" "diffuse" "texture reflectance" "pla"
-{}"#,
-            one_shape_each(&["a", "b", "c"])
-        ),
+AttributeEnd"#,
+        ["sph", "cyl", "pla"],
     );
-    assert!(w.is_empty(), "{w:?}");
-    let BsdfDesc::Diffuse { reflectance: sph } = &d.shapes[0].material.front else { panic!() };
-    let BsdfDesc::Coated(coat) = &d.shapes[1].material.front else { panic!() };
-    let BsdfDesc::Diffuse { reflectance: pla } = &d.shapes[2].material.front else { panic!() };
     let at = |p: Vec3| TextureContext { p, ..TextureContext::default() };
     // Spherical about (0, 0, 5): +y from there is θ = π/2, φ = π/2: (s, t) = (0.5, 0.25).
     assert!(close(sph.eval(&at(Vec3::new(0.0, 3.0, 5.0))), Rgb::new(0.5, 0.25, 0.0), 1e-6));
     // Cylindrical: s = (π + atan2(y, x))/2π, so −y is s = 1/4 (the float bilerp is s here).
-    assert!((coat.g.eval_f32(&at(Vec3::new(0.0, -1.0, 7.0))) - 0.25).abs() < 1e-6);
+    assert!((cyl.eval_f32(&at(Vec3::new(0.0, -1.0, 7.0))) - 0.25).abs() < 1e-6);
     // Planar: s = 0.5 + 2x, t = z − 5, and pbrt's checkerboard shows tex1 where ⌊s⌋ + ⌊t⌋ is
     // even: (s, t) = (1.2, 0.3) and (0.3, 1.3) are odd squares, (0.7, 0.5) an even one.
     for (p, even) in
