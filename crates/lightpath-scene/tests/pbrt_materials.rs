@@ -653,6 +653,26 @@ AttributeEnd"#,
     }
 }
 
+/// A 3D checkerboard alternates over the unit cubes of the texture's coordinate system.
+#[test]
+fn checkerboard_in_3d() {
+    let (bsdf, w) = material(
+        "check3d",
+        r#"AttributeBegin
+Scale 0.5 0.5 0.5
+Texture "c" "spectrum" "checkerboard" "integer dimension" 3 "rgb tex1" [1 0 0] "rgb tex2" [0 0 1]
+AttributeEnd
+Material "diffuse" "texture reflectance" "c""#,
+    );
+    assert!(w.is_empty(), "{w:?}");
+    let BsdfDesc::Diffuse { reflectance } = bsdf else { panic!("{bsdf:?}") };
+    // Cubes of half a unit: (0.2, 0.2, 0.2) is in cube (0, 0, 0), (0.7, 0.2, 0.2) in (1, 0, 0).
+    let at = |x: f32, y: f32, z: f32| reflectance.eval(&TextureContext { p: Vec3::new(x, y, z), ..Default::default() });
+    assert_eq!(at(0.2, 0.2, 0.2), Rgb::new(1.0, 0.0, 0.0));
+    assert_eq!(at(0.7, 0.2, 0.2), Rgb::new(0.0, 0.0, 1.0));
+    assert_eq!(at(0.7, -0.2, 0.2), Rgb::new(1.0, 0.0, 0.0));
+}
+
 #[test]
 fn texture_errors_name_their_location() {
     let e = fail("tex-missing", r#"Material "diffuse" "texture reflectance" "nope""#);
@@ -672,8 +692,8 @@ fn texture_errors_name_their_location() {
     assert!(e.to_string().contains("scene.pbrt:3:9") && e.to_string().contains("twice"), "{e}");
     let e = fail("tex-mapping", r#"Texture "t" "float" "checkerboard" "string mapping" "conical""#);
     assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("conical"), "{e}");
-    let e = fail("tex-3d", r#"Texture "t" "float" "checkerboard" "integer dimension" 3"#);
-    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("3-dimensional"), "{e}");
+    let e = fail("tex-4d", r#"Texture "t" "float" "checkerboard" "integer dimension" 4"#);
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("4-dimensional"), "{e}");
     let e = fail("tex-encoding", r#"Texture "t" "float" "imagemap" "string filename" "t.png" "string encoding" "log""#);
     assert!(e.to_string().contains("scene.pbrt:2:58") && e.to_string().contains("encoding"), "{e}");
     let e = fail("tex-image", r#"Texture "t" "float" "imagemap" "string filename" "absent.png""#);

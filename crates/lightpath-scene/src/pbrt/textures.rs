@@ -12,7 +12,7 @@
 //!   `dir` (default +y) in the coordinate system of the `Texture` directive);
 //! - `bilerp` (the values `v00`, `v10`, `v01`, `v11` at the corners of the (s, t) square,
 //!   interpolated bilinearly; defaults 0, 0, 1, 1);
-//! - `checkerboard`, 2D only (`tex1` where ⌊s⌋ + ⌊t⌋ is even, else `tex2`), on Mitsuba's
+//! - `checkerboard`, 2D (`tex1` where ⌊s⌋ + ⌊t⌋ is even, else `tex2`), on Mitsuba's
 //!   checkerboard with the coordinates halved (its 2×2 squares per unit cell become pbrt's unit
 //!   squares; its scalar lookups show the other square, so float checkerboards swap the two);
 //! - `imagemap` (`filename`: PNG, JPEG, TGA, HDR, EXR, PFM; `encoding` `sRGB`, `linear` or
@@ -29,9 +29,10 @@
 //! pbrt meshes' texture coordinates as `(u, 1 − v)` (Mitsuba's image orientation), and the
 //! mappings below are written in those coordinates. The `spherical`, `cylindrical` and
 //! `planar` mappings (`v1`, `v2`, `udelta`, `vdelta`) map the surface point, in the coordinate
-//! system of the `Texture` directive, to (s, t) instead (`texture::Mapped`). 3D checkerboards
-//! and the classes `dots`, `fbm`, `wrinkled`, `windy`, `marble` and `ptex` are refused with
-//! their location.
+//! system of the `Texture` directive, to (s, t) instead (`texture::Mapped`). A 3D
+//! checkerboard (`dimension` 3) alternates over the unit cubes of that coordinate system. The
+//! classes `dots`, `fbm`, `wrinkled`, `windy`, `marble` and `ptex` are refused with their
+//! location.
 //!
 //! Spectrum values inside textures are converted as unbounded spectra; a material that uses a
 //! texture as a reflectance clamps it to [0, 1] (pbrt clamps albedo textures when evaluating
@@ -44,8 +45,8 @@ use crate::error::{LoadError, Location, Result};
 use glam::DVec3;
 use lightpath::color::Rgb;
 use lightpath::texture::{
-    Bilerp, BitmapTexture, Checkerboard, DirectionMix, FilterType, Mapped, Mixed, PointMapping, Scaled, Texture,
-    UvTransform, WrapMode,
+    Bilerp, BitmapTexture, Checkerboard, Checkerboard3D, DirectionMix, FilterType, Mapped, Mixed, PointMapping, Scaled,
+    Texture, UvTransform, WrapMode,
 };
 use std::path::Path;
 use std::sync::Arc;
@@ -119,6 +120,11 @@ pub(super) fn map_texture(t: &Texture, f: &dyn Fn(f32) -> f32) -> Option<Texture
             mapping: m.mapping,
             texture: map_texture(&m.texture, f)?,
         }))),
+        Texture::Checkerboard3D(c) => Some(Texture::Checkerboard3D(Arc::new(Checkerboard3D {
+            to_texture: c.to_texture,
+            tex1: map_texture(&c.tex1, f)?,
+            tex2: map_texture(&c.tex2, f)?,
+        }))),
         Texture::MeshAttribute { .. }
         | Texture::Scaled(_)
         | Texture::Mixed(_)
@@ -177,24 +183,30 @@ impl Loader {
             }
             "checkerboard" => {
                 let dim = params.float("dimension", 2.0)?;
-                if dim != 2.0 {
-                    return Err(LoadError::unsupported(
+                if dim != 2.0 && dim != 3.0 {
+                    return Err(LoadError::invalid(
                         &class.loc,
-                        format!("{dim}-dimensional checkerboard textures (supported: 2)"),
+                        format!("{dim}-dimensional checkerboard textures (the dimension is 2 or 3)"),
                     ));
                 }
                 let tex1 = self.texture_param(params, "tex1", tex_type, 1.0, dir)?;
                 let tex2 = self.texture_param(params, "tex2", tex_type, 0.0, dir)?;
-                let to_uv = UvMapping::read(params, class)?.checkerboard();
-                let (color0, color1) = match tex_type {
-                    TexType::Spectrum => (tex1, tex2),
-                    TexType::Float => (tex2, tex1),
-                };
-                self.point_mapping(params, Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv })))?
+                if dim == 3.0 {
+                    // In the coordinate system of the directive (pbrt's PointTransformMapping).
+                    let to_texture = self.texture_from_world(&class.loc)?;
+                    Texture::Checkerboard3D(Arc::new(Checkerboard3D { to_texture, tex1, tex2 }))
+                } else {
+                    let to_uv = UvMapping::read(params, class)?.checkerboard();
+                    let (color0, color1) = match tex_type {
+                        TexType::Spectrum => (tex1, tex2),
+                        TexType::Float => (tex2, tex1),
+                    };
+                    self.point_mapping(params, class, Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv })))?
+                }
             }
             "imagemap" => {
                 let image = self.imagemap(params, class, tex_type, dir)?;
-                self.point_mapping(params, image)?
+                self.point_mapping(params, class, image)?
             }
             "directionmix" => {
                 let tex1 = self.texture_param(params, "tex1", tex_type, 0.0, dir)?;
@@ -216,7 +228,7 @@ impl Loader {
                     })?;
                 }
                 let to_st = UvMapping::read(params, class)?.st();
-                self.point_mapping(params, Texture::Bilerp(Arc::new(Bilerp { corners, to_st })))?
+                self.point_mapping(params, class, Texture::Bilerp(Arc::new(Bilerp { corners, to_st })))?
             }
             other => {
                 return Err(LoadError::unsupported(
@@ -312,7 +324,7 @@ impl Loader {
     /// `texture` looked up through the `spherical`, `cylindrical` or `planar` mapping that
     /// `params` name, in the coordinate system of the `Texture` directive (pbrt's
     /// `textureFromRender`, the inverse of the CTM); `texture` itself for the `uv` mapping.
-    fn point_mapping(&self, params: &Params, texture: Texture) -> Result<Texture> {
+    fn point_mapping(&self, params: &Params, class: &Token, texture: Texture) -> Result<Texture> {
         let mapping = match params.string("mapping")?.as_deref() {
             Some("spherical") => PointMapping::Spherical,
             Some("cylindrical") => PointMapping::Cylindrical,
@@ -324,13 +336,18 @@ impl Loader {
             }
             _ => return Ok(texture),
         };
+        let to_texture = self.texture_from_world(&class.loc)?;
+        Ok(Texture::Mapped(Arc::new(Mapped { to_texture, mapping, texture })))
+    }
+
+    /// World to the coordinate system of the `Texture` directive (pbrt's `textureFromRender`).
+    fn texture_from_world(&self, at: &Location) -> Result<glam::Mat4> {
         let ctm = self.ctm();
         let det = ctm.determinant();
         if !(det.is_finite() && det != 0.0) {
-            let loc = params.find("mapping").map(|p| p.loc.clone()).unwrap_or_else(|| Location::file(""));
-            return Err(LoadError::invalid(&loc, "the texture's transform cannot be inverted for its mapping"));
+            return Err(LoadError::invalid(at, "the texture's transform cannot be inverted to map points"));
         }
-        Ok(Texture::Mapped(Arc::new(Mapped { to_texture: ctm.inverse().as_mat4(), mapping, texture })))
+        Ok(ctm.inverse().as_mat4())
     }
 
     /// A texture-valued parameter of a texture: a reference into `tex_type`'s namespace, or a

@@ -1,5 +1,5 @@
-//! Textures looked up at coordinates computed from the surface point instead of its uv:
-//! pbrt-v4's `spherical`, `cylindrical` and `planar` texture mappings (`textures.h`).
+//! Textures of the surface point instead of its uv: lookups through pbrt-v4's `spherical`,
+//! `cylindrical` and `planar` texture mappings (`textures.h`), and its 3D checkerboard.
 //!
 //! The point is taken to the texture's space by `to_texture` (pbrt's `textureFromRender`, the
 //! inverse of the transform at the `Texture` directive), mapped to pbrt's (s, t), and the
@@ -111,6 +111,30 @@ impl Mapped {
     }
 }
 
+/// pbrt-v4's 3D checkerboard: `tex1` in the unit cubes of texture space where
+/// ⌊x⌋ + ⌊y⌋ + ⌊z⌋ is even, `tex2` in the others.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkerboard3D {
+    /// World to texture space.
+    pub to_texture: Mat4,
+    /// The texture of the even cubes.
+    pub tex1: Texture,
+    /// The texture of the odd cubes.
+    pub tex2: Texture,
+}
+
+impl Checkerboard3D {
+    /// The texture of the cube the point of `ctx` is in.
+    pub fn at(&self, ctx: &TextureContext) -> &Texture {
+        let q = self.to_texture.transform_point3(ctx.p).floor();
+        if (q.x as i64 + q.y as i64 + q.z as i64).rem_euclid(2) == 0 {
+            &self.tex1
+        } else {
+            &self.tex2
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -118,6 +142,19 @@ mod tests {
 
     fn close(a: Vec2, b: Vec2) -> bool {
         (a - b).abs().max_element() < 1e-6
+    }
+
+    #[test]
+    fn checkerboard_3d_alternates_by_cube() {
+        let (a, b) = (Texture::value(0.25), Texture::value(0.75));
+        let to_texture = Mat4::from_scale(Vec3::splat(2.0)); // cubes of half a unit in world space
+        let c = Checkerboard3D { to_texture, tex1: a.clone(), tex2: b.clone() };
+        let at = |x: f32, y: f32, z: f32| c.at(&TextureContext { p: Vec3::new(x, y, z), ..Default::default() }).clone();
+        assert_eq!(at(0.1, 0.1, 0.1), a);
+        assert_eq!(at(0.6, 0.1, 0.1), b);
+        assert_eq!(at(0.6, 0.6, 0.1), a);
+        assert_eq!(at(-0.1, 0.1, 0.1), b, "⌊−0.2⌋ = −1: odd");
+        assert_eq!(at(-0.1, -0.1, 0.1), a);
     }
 
     /// pbrt-v4's formulas at points whose angles are known.
