@@ -45,8 +45,8 @@ use crate::error::{LoadError, Location, Result};
 use glam::DVec3;
 use lightpath::color::Rgb;
 use lightpath::texture::{
-    Bilerp, BitmapTexture, Checkerboard, Checkerboard3D, DirectionMix, FilterType, Mapped, Mixed, PointMapping, Scaled,
-    Texture, UvTransform, WrapMode,
+    Bilerp, BitmapTexture, Checkerboard, DirectionMix, FilterType, Mapped, Mixed, PointMapping, Scaled, Texture,
+    UvTransform, WrapMode,
 };
 use std::path::Path;
 use std::sync::Arc;
@@ -120,11 +120,6 @@ pub(super) fn map_texture(t: &Texture, f: &dyn Fn(f32) -> f32) -> Option<Texture
             mapping: m.mapping,
             texture: map_texture(&m.texture, f)?,
         }))),
-        Texture::Checkerboard3D(c) => Some(Texture::Checkerboard3D(Arc::new(Checkerboard3D {
-            to_texture: c.to_texture,
-            tex1: map_texture(&c.tex1, f)?,
-            tex2: map_texture(&c.tex2, f)?,
-        }))),
         Texture::MeshAttribute { .. }
         | Texture::Scaled(_)
         | Texture::Mixed(_)
@@ -191,17 +186,21 @@ impl Loader {
                 }
                 let tex1 = self.texture_param(params, "tex1", tex_type, 1.0, dir)?;
                 let tex2 = self.texture_param(params, "tex2", tex_type, 0.0, dir)?;
+                let (color0, color1) = match tex_type {
+                    TexType::Spectrum => (tex1, tex2),
+                    TexType::Float => (tex2, tex1),
+                };
                 if dim == 3.0 {
-                    // In the coordinate system of the directive (pbrt's PointTransformMapping).
+                    // The 2D board over the numbered unit cubes of the directive's coordinate
+                    // system (pbrt's PointTransformMapping).
+                    let to_uv = UvMapping { su: 1.0, sv: 1.0, du: 0.0, dv: 0.0 }.checkerboard();
+                    let board = Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv }));
                     let to_texture = self.texture_from_world(&class.loc)?;
-                    Texture::Checkerboard3D(Arc::new(Checkerboard3D { to_texture, tex1, tex2 }))
+                    Texture::Mapped(Arc::new(Mapped { to_texture, mapping: PointMapping::Cubes, texture: board }))
                 } else {
                     let to_uv = UvMapping::read(params, class)?.checkerboard();
-                    let (color0, color1) = match tex_type {
-                        TexType::Spectrum => (tex1, tex2),
-                        TexType::Float => (tex2, tex1),
-                    };
-                    self.point_mapping(params, class, Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv })))?
+                    let board = Texture::Checkerboard(Arc::new(Checkerboard { color0, color1, to_uv }));
+                    self.point_mapping(params, class, board)?
                 }
             }
             "imagemap" => {

@@ -1,5 +1,6 @@
-//! Textures of the surface point instead of its uv: lookups through pbrt-v4's `spherical`,
-//! `cylindrical` and `planar` texture mappings (`textures.h`), and its 3D checkerboard.
+//! Textures looked up at coordinates computed from the surface point instead of its uv:
+//! pbrt-v4's `spherical`, `cylindrical` and `planar` texture mappings (`textures.h`), and the
+//! unit cubes its 3D checkerboard alternates over.
 //!
 //! The point is taken to the texture's space by `to_texture` (pbrt's `textureFromRender`, the
 //! inverse of the transform at the `Texture` directive), mapped to pbrt's (s, t), and the
@@ -19,6 +20,9 @@ pub enum PointMapping {
     Spherical,
     /// s = (π + atan2(y, x))/2π, t = z.
     Cylindrical,
+    /// s = ⌊x⌋ + ⌊y⌋ + ⌊z⌋ + ½, t = ½: a 2D checkerboard over (s, t) alternates between
+    /// neighbouring unit cubes, as pbrt-v4's 3D checkerboard does.
+    Cubes,
     /// s = ds + p·vs, t = dt + p·vt.
     Planar {
         /// The direction s grows along.
@@ -44,6 +48,10 @@ impl PointMapping {
                 Vec2::new(theta * FRAC_1_PI, phi * (0.5 * FRAC_1_PI))
             }
             PointMapping::Cylindrical => Vec2::new((PI + p.y.atan2(p.x)) * (0.5 * FRAC_1_PI), p.z),
+            PointMapping::Cubes => {
+                let q = p.floor();
+                Vec2::new(q.x + q.y + q.z + 0.5, 0.5)
+            }
             PointMapping::Planar { vs, vt, ds, dt } => Vec2::new(ds + p.dot(vs), dt + p.dot(vt)),
         }
     }
@@ -53,7 +61,7 @@ impl PointMapping {
         match self {
             PointMapping::Spherical => [false, true],
             PointMapping::Cylindrical => [true, false],
-            PointMapping::Planar { .. } => [false, false],
+            PointMapping::Cubes | PointMapping::Planar { .. } => [false, false],
         }
     }
 }
@@ -111,30 +119,6 @@ impl Mapped {
     }
 }
 
-/// pbrt-v4's 3D checkerboard: `tex1` in the unit cubes of texture space where
-/// ⌊x⌋ + ⌊y⌋ + ⌊z⌋ is even, `tex2` in the others.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Checkerboard3D {
-    /// World to texture space.
-    pub to_texture: Mat4,
-    /// The texture of the even cubes.
-    pub tex1: Texture,
-    /// The texture of the odd cubes.
-    pub tex2: Texture,
-}
-
-impl Checkerboard3D {
-    /// The texture of the cube the point of `ctx` is in.
-    pub fn at(&self, ctx: &TextureContext) -> &Texture {
-        let q = self.to_texture.transform_point3(ctx.p).floor();
-        if (q.x as i64 + q.y as i64 + q.z as i64).rem_euclid(2) == 0 {
-            &self.tex1
-        } else {
-            &self.tex2
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,17 +128,19 @@ mod tests {
         (a - b).abs().max_element() < 1e-6
     }
 
+    /// `Cubes` numbers the unit cubes so that a 2D checkerboard over (s, t) alternates
+    /// between neighbouring cubes.
     #[test]
-    fn checkerboard_3d_alternates_by_cube() {
-        let (a, b) = (Texture::value(0.25), Texture::value(0.75));
-        let to_texture = Mat4::from_scale(Vec3::splat(2.0)); // cubes of half a unit in world space
-        let c = Checkerboard3D { to_texture, tex1: a.clone(), tex2: b.clone() };
-        let at = |x: f32, y: f32, z: f32| c.at(&TextureContext { p: Vec3::new(x, y, z), ..Default::default() }).clone();
-        assert_eq!(at(0.1, 0.1, 0.1), a);
-        assert_eq!(at(0.6, 0.1, 0.1), b);
-        assert_eq!(at(0.6, 0.6, 0.1), a);
-        assert_eq!(at(-0.1, 0.1, 0.1), b, "⌊−0.2⌋ = −1: odd");
-        assert_eq!(at(-0.1, -0.1, 0.1), a);
+    fn cubes_alternate_in_parity() {
+        let parity = |x: f32, y: f32, z: f32| {
+            let st = PointMapping::Cubes.st(Vec3::new(x, y, z));
+            (st.x.floor() as i64 + st.y.floor() as i64).rem_euclid(2)
+        };
+        assert_eq!(parity(0.2, 0.2, 0.2), 0);
+        assert_eq!(parity(1.2, 0.2, 0.2), 1);
+        assert_eq!(parity(1.2, 1.2, 0.2), 0);
+        assert_eq!(parity(-0.2, 0.2, 0.2), 1, "⌊−0.2⌋ = −1: odd");
+        assert_eq!(parity(-0.2, -0.2, 5.7), 1);
     }
 
     /// pbrt-v4's formulas at points whose angles are known.

@@ -16,7 +16,7 @@ pub use bitmap::{srgb_to_linear, BitmapError, BitmapTexture, FilterType, WrapMod
 pub(crate) use checkerboard::two_colours;
 pub use checkerboard::Checkerboard;
 pub use combine::{Bilerp, DirectionMix, Mixed, Product, Scaled};
-pub use mapping::{Checkerboard3D, Mapped, PointMapping};
+pub use mapping::{Mapped, PointMapping};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3, Vec4};
@@ -161,9 +161,6 @@ pub enum Texture {
     /// A texture looked up at coordinates mapped from the surface point (pbrt-v4's
     /// `spherical`, `cylindrical` and `planar` mappings).
     Mapped(Arc<Mapped>),
-    /// Two textures alternating over the unit cubes of a texture space (pbrt-v4's 3D
-    /// `checkerboard`).
-    Checkerboard3D(Arc<Checkerboard3D>),
     /// 1 where the nested texture's scalar value is at least `cutoff`, else 0 (glTF's
     /// `alphaMode` MASK, which compares the interpolated alpha, not each texel, with the
     /// cutoff).
@@ -193,7 +190,6 @@ impl Texture {
             Texture::DirectionMix(m) => m.eval(ctx),
             Texture::Bilerp(b) => b.eval(ctx),
             Texture::Mapped(m) => m.eval(ctx),
-            Texture::Checkerboard3D(c) => c.at(ctx).eval(ctx),
             Texture::Threshold { .. } => Rgb::splat(self.eval_f32(ctx)),
         }
     }
@@ -225,7 +221,6 @@ impl Texture {
             Texture::DirectionMix(m) => m.eval_f32(ctx),
             Texture::Bilerp(b) => b.eval_f32(ctx),
             Texture::Mapped(m) => m.eval_f32(ctx),
-            Texture::Checkerboard3D(c) => c.at(ctx).eval_f32(ctx),
             Texture::Threshold { texture, cutoff } => {
                 if texture.eval_f32(ctx) >= *cutoff {
                     1.0
@@ -252,8 +247,6 @@ impl Texture {
             Texture::DirectionMix(m) => m.eval_f32_grad(ctx),
             Texture::Bilerp(b) => b.eval_f32_grad(ctx),
             Texture::Mapped(m) => m.eval_f32_grad(ctx),
-            // Within a cube, the cube's texture's (steps between cubes, as the 2D board's).
-            Texture::Checkerboard3D(c) => c.at(ctx).eval_f32_grad(ctx),
         }
     }
     /// The value when the texture is constant.
@@ -281,10 +274,6 @@ impl Texture {
             },
             Texture::Bilerp(b) => b.corners.iter().all(|&c| c == b.corners[0]).then_some(b.corners[0]),
             Texture::Mapped(m) => m.texture.constant(),
-            Texture::Checkerboard3D(c) => match (c.tex1.constant(), c.tex2.constant()) {
-                (Some(a), Some(b)) if a == b => Some(a),
-                _ => None,
-            },
         }
     }
     /// The scalar value when the texture is constant.
@@ -306,7 +295,6 @@ impl Texture {
             Texture::DirectionMix(m) => m.range().1,
             Texture::Bilerp(b) => b.range().1,
             Texture::Mapped(m) => m.texture.max_value(),
-            Texture::Checkerboard3D(c) => c.tex1.max_value().max(c.tex2.max_value()),
             Texture::Threshold { .. } => 1.0,
         }
     }
@@ -323,7 +311,6 @@ impl Texture {
             Texture::DirectionMix(m) => m.range().0,
             Texture::Bilerp(b) => b.range().0,
             Texture::Mapped(m) => m.texture.min_value(),
-            Texture::Checkerboard3D(c) => c.tex1.min_value().min(c.tex2.min_value()),
             Texture::Threshold { .. } => 0.0,
         }
     }
@@ -342,7 +329,6 @@ impl Texture {
             Texture::Bilerp(b) => b.average(),
             // Over the mapped coordinates' square, as a uv lookup's.
             Texture::Mapped(m) => m.texture.average(),
-            Texture::Checkerboard3D(c) => (c.tex1.average() + c.tex2.average()) * 0.5,
             // Only the share of the domain above the cutoff would be exact; half is the
             // estimate a mesh attribute gets too (light power only needs a rough value).
             Texture::Threshold { .. } => Rgb::splat(0.5),
@@ -358,7 +344,6 @@ impl Texture {
             Texture::Product(p) => p.a.uses_mesh_attributes() || p.b.uses_mesh_attributes(),
             Texture::DirectionMix(m) => m.tex1.uses_mesh_attributes() || m.tex2.uses_mesh_attributes(),
             Texture::Mapped(m) => m.texture.uses_mesh_attributes(),
-            Texture::Checkerboard3D(c) => c.tex1.uses_mesh_attributes() || c.tex2.uses_mesh_attributes(),
             Texture::Threshold { texture, .. } => texture.uses_mesh_attributes(),
             Texture::Constant(_) | Texture::Bitmap(_) | Texture::Bilerp(_) => false,
         }
