@@ -22,9 +22,9 @@ use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, Volu
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, InstanceSurface,
-    IntegratorDesc, LightDesc, LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc, SamplerKind,
-    SceneDesc, ShapeDesc, ShapeGroupDesc, Strategy,
+    BsdfDesc, CameraDesc, CropWindow, Estimate, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc,
+    InstanceSurface, IntegratorDesc, LightDesc, LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc,
+    SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc, Strategy,
 };
 use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
 use std::collections::HashMap;
@@ -2246,6 +2246,11 @@ impl Loader {
             // other parameters only steer gradients. `prb_basic` has no emitter sampling.
             "prb" | "prb_projective" | "prbvolpath" => self.path_family(&p, e, 6, Strategy::Mis, AD_PARAMETERS),
             "prb_basic" => self.path_family(&p, e, 6, Strategy::BsdfOnly, AD_PARAMETERS),
+            // The distance to the first surface; the path tracer's parameters do not apply.
+            "depth" => {
+                let d = self.path_family(&p, e, -1, Strategy::Mis, &[])?;
+                Ok(IntegratorDesc { estimate: Estimate::Depth, ..d })
+            }
             "direct_projective" => {
                 // Fixed at direct lighting whatever max_depth and rr_depth say.
                 let d = self.path_family(&p, e, 6, Strategy::Mis, AD_PARAMETERS)?;
@@ -2321,6 +2326,7 @@ impl Loader {
                     "prb_projective",
                     "prbvolpath",
                     "direct_projective",
+                    "depth",
                 ],
             )),
         }

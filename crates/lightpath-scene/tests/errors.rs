@@ -39,7 +39,7 @@ fn unknown_plugin_type_lists_supported() {
     let e = err("<scene version=\"3.0.0\"><integrator type=\"stokes\"/></scene>");
     assert!(
         e.to_string().contains(
-            "unsupported integrator type \"stokes\" (supported: path, volpath, volpathmis, direct, ptracer, moment, aov, prb, prb_basic, prb_projective, prbvolpath, direct_projective)"
+            "unsupported integrator type \"stokes\" (supported: path, volpath, volpathmis, direct, ptracer, moment, aov, prb, prb_basic, prb_projective, prbvolpath, direct_projective, depth)"
         ),
         "{e}"
     );

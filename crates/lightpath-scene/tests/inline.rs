@@ -463,6 +463,8 @@ fn orthographic_sensor_and_other_integrators() {
     assert!(r.warnings.iter().any(|w| w.contains("ptracer")), "{:?}", r.warnings);
     let d = load(&xml(r#"<integrator type="path"><boolean name="hide_emitters" value="true"/></integrator>"#, ortho));
     assert!(d.integrator.hide_emitters);
+    let d = load(&xml(r#"<integrator type="depth"/>"#, ortho));
+    assert_eq!(d.integrator.estimate, lightpath::scene::Estimate::Depth);
 }
 
 /// Mitsuba's differentiable integrators (`mitsuba.ad`) load as the path tracers whose primal

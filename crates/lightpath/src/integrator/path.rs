@@ -31,7 +31,7 @@ use crate::medium::{MediumStack, Phase, SpectralMis};
 use crate::sampler::SampleStream;
 use crate::sampler::TrackingRng;
 use crate::sampling::power_heuristic;
-use crate::scene::{IntegratorDesc, SampleClamp, Scene, Strategy};
+use crate::scene::{Estimate, IntegratorDesc, SampleClamp, Scene, Strategy};
 
 /// Camera paths carry radiance.
 const MODE: TransportMode = TransportMode::Radiance;
@@ -160,6 +160,13 @@ impl Vertex<'_> {
     }
 }
 
+/// The distance to the first surface along a camera ray (unit direction), 0 where there is
+/// none. Kept out of line, away from the path loop.
+#[inline(never)]
+fn first_hit_distance(scene: &Scene, ray: &Ray, t_max: f32) -> Rgb {
+    scene.intersect(ray, t_max).map_or(Rgb::BLACK, |hit| Rgb::splat(hit.t))
+}
+
 /// The path tracer with its parameters.
 #[derive(Clone, Copy, Debug)]
 pub struct PathIntegrator {
@@ -172,6 +179,8 @@ pub struct PathIntegrator {
     clamp: SampleClamp,
     /// Masks are index-matched boundaries (see the module's description).
     volumetric: bool,
+    /// Radiance, or only the distance to the first hit.
+    estimate: Estimate,
 }
 
 impl PathIntegrator {
@@ -184,6 +193,27 @@ impl PathIntegrator {
             hide_emitters: desc.hide_emitters,
             clamp: desc.clamp,
             volumetric: desc.volumetric,
+            estimate: desc.estimate,
+        }
+    }
+
+    /// What the integrator measures along the camera ray `ray`: the radiance ([`Self::li`]), or
+    /// for [`Estimate::Depth`] the distance to its first surface.
+    #[inline(always)]
+    pub fn camera_sample(
+        &self,
+        scene: &Scene,
+        ray: Ray,
+        t_max: f32,
+        sampler: &mut SampleStream,
+        stats: &mut PathStats,
+    ) -> Rgb {
+        match self.estimate {
+            Estimate::Radiance => self.li(scene, ray, t_max, sampler, stats),
+            Estimate::Depth => {
+                stats.rays += 1;
+                first_hit_distance(scene, &ray, t_max)
+            }
         }
     }
 

@@ -135,7 +135,8 @@ fn render_pixel(
         let (offset, weight) = scene.filter.sample(u.film, p);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
         let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens });
-        let value = integrator.li(scene, ray, t_max, stream, &mut path_stats) * (weight * scene.film.imaging_ratio);
+        let value =
+            integrator.camera_sample(scene, ray, t_max, stream, &mut path_stats) * (weight * scene.film.imaging_ratio);
         // A non-finite sample never reaches the film: it is dropped and counted.
         if value.is_finite() {
             pixel.add(value);

@@ -286,6 +286,19 @@ pub struct IntegratorDesc {
     /// depth and let shadow rays through (see [`crate::integrator`]). Media are rendered
     /// either way; loaders drop them for integrators that ignore them.
     pub volumetric: bool,
+    /// What each camera sample measures.
+    pub estimate: Estimate,
+}
+
+/// What an integrator measures along each camera ray.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Estimate {
+    /// The radiance arriving along it (the rendering equation).
+    #[default]
+    Radiance,
+    /// Mitsuba's `depth` integrator: the distance to the first surface, from the ray's start on
+    /// the near plane (0 where it meets none), in every channel.
+    Depth,
 }
 
 /// Firefly control by clamping (biased, so off unless asked for): each contribution a path
@@ -322,6 +335,7 @@ impl Default for IntegratorDesc {
             light_sampler: LightSampler::Power,
             clamp: SampleClamp::default(),
             volumetric: false,
+            estimate: Estimate::Radiance,
         }
     }
 }
