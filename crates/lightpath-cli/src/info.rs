@@ -2,7 +2,7 @@
 
 use lightpath::bsdf::CoatedBase;
 use lightpath::medium::{Medium, MediumBoundary};
-use lightpath::scene::{BsdfDesc, LightDesc, Scene, SceneDesc};
+use lightpath::scene::{BsdfDesc, LightDesc, MaterialDesc, Scene, SceneDesc};
 use std::collections::BTreeMap;
 
 /// The plugin name of a BSDF (the outermost one for wrappers, with the wrapped one after it).
@@ -48,9 +48,24 @@ fn light_name(l: &LightDesc) -> &'static str {
 pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
     let mut materials: BTreeMap<String, usize> = BTreeMap::new();
     let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
-    for s in desc.shapes.iter().chain(desc.groups.iter().flat_map(|g| &g.shapes)) {
-        let sides = if s.material.back.is_some() { "two-sided " } else { "" };
-        *materials.entry(format!("{sides}{}", bsdf_name(&s.material.front))).or_default() += 1;
+    // The surfaces: world shapes, the members of groups that some instance places as they
+    // are, and the surfaces of instances that bring their own (shared spheres).
+    let plainly_placed: Vec<bool> = (0..desc.groups.len() as u32)
+        .map(|g| desc.instances.iter().any(|i| i.group == g && i.surface.is_none()))
+        .collect();
+    let members = desc.groups.iter().zip(&plainly_placed).filter(|(_, &p)| p).flat_map(|(g, _)| &g.shapes);
+    let surfaces: Vec<(&MaterialDesc, &MediumBoundary)> = desc
+        .shapes
+        .iter()
+        .chain(members)
+        .map(|s| (&s.material, &s.media))
+        .chain(desc.instances.iter().filter_map(|i| i.surface.as_ref()).map(|s| (&s.material, &s.media)))
+        .collect();
+    for (material, _) in &surfaces {
+        let sides = if material.back.is_some() { "two-sided " } else { "" };
+        *materials.entry(format!("{sides}{}", bsdf_name(&material.front))).or_default() += 1;
+    }
+    for s in &desc.shapes {
         match (&s.emission, s.two_sided_emission) {
             (Some(_), false) => *lights.entry("area").or_default() += 1,
             (Some(_), true) => *lights.entry("two-sided area").or_default() += 1,
@@ -67,9 +82,9 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
             media.push(m.clone());
         }
     };
-    for s in desc.shapes.iter().chain(desc.groups.iter().flat_map(|g| &g.shapes)) {
-        bounding += usize::from(s.media != MediumBoundary::None);
-        s.media.media().for_each(&mut add);
+    for (_, boundary) in &surfaces {
+        bounding += usize::from(**boundary != MediumBoundary::None);
+        boundary.media().for_each(&mut add);
     }
     desc.camera.medium.iter().for_each(add);
     let (width, height, spp) = (desc.film.width, desc.film.height, desc.sampler.spp);

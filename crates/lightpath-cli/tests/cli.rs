@@ -225,6 +225,33 @@ Shape "sphere"
     );
 }
 
+/// Spheres that share one mesh as instances keep their own materials and media in `info`.
+#[test]
+fn info_counts_the_surfaces_of_shared_spheres() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut scene =
+        String::from("MakeNamedMedium \"ink\" \"string type\" \"homogeneous\"\nWorldBegin\nLightSource \"point\"\n");
+    for k in 0..17 {
+        let (material, medium) = match k {
+            0 => ("Material \"conductor\"", ""),
+            1 => ("Material \"diffuse\"", "MediumInterface \"ink\" \"\"\n"),
+            _ => ("Material \"diffuse\"", ""),
+        };
+        scene += &format!("AttributeBegin\nTranslate {k} 0 0\n{material}\n{medium}Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n");
+    }
+    std::fs::write(dir.path().join("s.pbrt"), scene).unwrap();
+    let out = lightpath(dir.path(), &["info", "s.pbrt"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    for line in [
+        "instances:  17 of 1 shape group",
+        "materials:  1 two-sided conductor, 16 two-sided diffuse",
+        "bounded by 1 shape",
+    ] {
+        assert!(text.contains(line), "missing {line:?} in:\n{text}");
+    }
+}
+
 #[test]
 fn unknown_output_format_fails_before_rendering() {
     let dir = tempfile::tempdir().unwrap();
