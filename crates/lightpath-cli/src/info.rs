@@ -50,9 +50,12 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
     let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
     // The surfaces: world shapes, the members of groups that some instance places as they
     // are, and the surfaces of instances that bring their own (shared spheres).
-    let plainly_placed: Vec<bool> = (0..desc.groups.len() as u32)
-        .map(|g| desc.instances.iter().any(|i| i.group == g && i.surface.is_none()))
-        .collect();
+    let mut plainly_placed = vec![false; desc.groups.len()];
+    for i in desc.instances.iter().filter(|i| i.surface.is_none()) {
+        if let Some(p) = plainly_placed.get_mut(i.group as usize) {
+            *p = true;
+        }
+    }
     let members = desc.groups.iter().zip(&plainly_placed).filter(|(_, &p)| p).flat_map(|(g, _)| &g.shapes);
     let surfaces: Vec<(&MaterialDesc, &MediumBoundary)> = desc
         .shapes

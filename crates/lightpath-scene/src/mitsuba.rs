@@ -2246,7 +2246,8 @@ impl Loader {
             // other parameters only steer gradients. `prb_basic` has no emitter sampling.
             "prb" | "prb_projective" | "prbvolpath" => self.path_family(&p, e, 6, Strategy::Mis, AD_PARAMETERS),
             "prb_basic" => self.path_family(&p, e, 6, Strategy::BsdfOnly, AD_PARAMETERS),
-            // The distance to the first surface; the path tracer's parameters do not apply.
+            // The distance to the first surface; the path tracer's parameters are accepted and
+            // play no part.
             "depth" => {
                 let d = self.path_family(&p, e, -1, Strategy::Mis, &[])?;
                 Ok(IntegratorDesc { estimate: Estimate::Depth, ..d })

@@ -605,8 +605,6 @@ fn add_shape(
     Ok(tris)
 }
 
-/// [`add_shape`] for each of `descs`: their triangles, and the (shape, triangle within the
-/// shape) each came from.
 /// A shape's media, checked and entered in the scene's table `media` (clear interiors dropped).
 fn bounded_media(
     name: &str,
@@ -622,6 +620,8 @@ fn bounded_media(
     })
 }
 
+/// [`add_shape`] for each of `descs`: their triangles, and the (shape, triangle within the
+/// shape) each came from.
 fn add_shapes(
     descs: Vec<ShapeDesc>,
     shapes: &mut Vec<Shape>,
@@ -664,20 +664,17 @@ fn place_instances(
             Ok((Instance { group: inst.group, placement: Placement::new(inst.to_world), shape: None }, inst))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let first_member: Vec<usize> = groups
-        .iter()
-        .zip(&placed)
-        .scan(shapes.len(), |next, (g, &used)| {
-            let first = *next;
-            *next += if used { g.shapes.len() } else { 0 };
-            Some(first)
-        })
-        .collect();
-    let members = groups
+    // Each group's members, and the index of its first member's shape.
+    let (first_member, members): (Vec<usize>, Vec<_>) = groups
         .into_iter()
         .zip(&placed)
-        .map(|(group, &used)| add_shapes(if used { group.shapes } else { Vec::new() }, shapes, None, media))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|(group, &used)| {
+            let first = shapes.len();
+            add_shapes(if used { group.shapes } else { Vec::new() }, shapes, None, media).map(|m| (first, m))
+        })
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .unzip();
     // Instances with their own surfaces get a shape each, sharing the member's mesh.
     let instances = instances
         .into_iter()
