@@ -1,4 +1,4 @@
-//! Image files for textures, environment maps and image comparisons: PNG, JPEG, TGA and
+//! Image files for textures, environment maps and image comparisons: PNG, JPEG, WebP, TGA and
 //! Radiance HDR through the `image` crate, OpenEXR through `exr`, PFM (portable float map)
 //! read here, decoded to linear floats.
 //!
@@ -123,10 +123,28 @@ fn check_size(loc: &Location, path: &Path, w: u64, h: u64) -> Result<()> {
         return Err(LoadError::new(
             ErrorKind::Unsupported,
             Some(loc.clone()),
-            format!("image \"{}\" has {w}×{h} texels, more than the supported {MAX_TEXELS}", path.display()),
+            format!("image \"{}\" {}", path.display(), too_many_texels(w, h)),
         ));
     }
     Ok(())
+}
+
+fn too_many_texels(w: u64, h: u64) -> String {
+    format!("has {w}×{h} texels, more than the supported {MAX_TEXELS}")
+}
+
+/// Decodes an encoded image held in memory (a glTF buffer view or data URI), its format
+/// guessed from its bytes (PNG, JPEG, WebP, TGA), refusing one of more than [`MAX_TEXELS`]
+/// texels before decoding it.
+pub(crate) fn decode_memory(bytes: &[u8]) -> std::result::Result<image::DynamicImage, String> {
+    let open = || image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format().map_err(|e| e.to_string());
+    let (w, h) = open()?.into_dimensions().map_err(|e| e.to_string())?;
+    if w as u64 * h as u64 > MAX_TEXELS {
+        return Err(too_many_texels(w as u64, h as u64));
+    }
+    let mut reader = open()?;
+    reader.no_limits();
+    reader.decode().map_err(|e| e.to_string())
 }
 
 /// Loads `path` by Mitsuba's rules (integer images sRGB unless `raw`); `loc` is the `filename`

@@ -760,3 +760,149 @@ fn malformed_extension_data_is_an_error() {
         assert!(needle.starts_with("texture") || text.contains("material 0 (broken)"), "{tag}: {text}");
     }
 }
+
+/// KHR_materials_pbrSpecularGlossiness, listed as required, in place of metallic–roughness:
+/// the diffuse colour times 1 − max(F0), roughness 1 − glossiness, no metal; constant
+/// factors, and textures (specular in sRGB RGB, glossiness in linear A) read at a texel. The
+/// resulting BSDF reflects F0 at normal incidence, as Schlick's Fresnel of the extension does:
+/// with a black diffuse, f(n, n) = F0·D(n)·G/4 with GGX's D(n) = 1/(π α²), α = (1 − g)² and
+/// G(n, n) = 1.
+#[test]
+fn specular_glossiness_maps_onto_principled() {
+    let mut b = Buffers::default();
+    let [p, _, uv, idx] = square(&mut b, false);
+    let members = format!(
+        r#""scenes": [{{"nodes": [0, 1, 2]}}],
+        "extensionsUsed": ["KHR_materials_pbrSpecularGlossiness"],
+        "extensionsRequired": ["KHR_materials_pbrSpecularGlossiness"],
+        "nodes": [{{"mesh": 0}}, {{"mesh": 1, "translation": [2, 0, 0]}}, {{"mesh": 2, "translation": [4, 0, 0]}}],
+        "images": [{{"uri": "sg.png"}}, {{"uri": "d.png"}}],
+        "samplers": [{{"magFilter": 9728}}],
+        "textures": [{{"source": 0, "sampler": 0}}, {{"source": 1, "sampler": 0}}],
+        "materials": [
+            {{"pbrMetallicRoughness": {{"metallicFactor": 1}},
+              "extensions": {{"KHR_materials_pbrSpecularGlossiness": {{"diffuseFactor": [0.8, 0.6, 0.4, 1],
+                "specularFactor": [0.5, 0.2, 0.1], "glossinessFactor": 0.6}}}}}},
+            {{"extensions": {{"KHR_materials_pbrSpecularGlossiness": {{"diffuseTexture": {{"index": 1}},
+                "specularFactor": [1, 0.5, 1], "glossinessFactor": 0.5, "specularGlossinessTexture": {{"index": 0}}}}}}}},
+            {{"extensions": {{"KHR_materials_pbrSpecularGlossiness": {{"diffuseFactor": [0, 0, 0, 1],
+                "specularFactor": [0.5, 0.2, 0.1], "glossinessFactor": 0.6}}}}}}
+        ],
+        "meshes": [
+            {{"primitives": [{{"attributes": {{"POSITION": {p}}}, "indices": {idx}, "material": 0}}]}},
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "TEXCOORD_0": {uv}}}, "indices": {idx}, "material": 1}}]}},
+            {{"primitives": [{{"attributes": {{"POSITION": {p}}}, "indices": {idx}, "material": 2}}]}}
+        ]"#
+    );
+    let (sg, diffuse) = ([186, 124, 89, 153], [200, 150, 100, 255]);
+    let images = [("sg.png", row(&[sg])), ("d.png", row(&[diffuse]))];
+    let loaded = load("specgloss", &members, &b, &images);
+    assert!(!loaded.warnings.iter().any(|w| w.contains("Glossiness")), "{:?}", loaded.warnings);
+    let close = |a: Rgb, e: Rgb, what: &str| {
+        assert!((0..3).all(|c| (a[c] - e[c]).abs() < 1e-5), "{what}: {a:?} against {e:?}");
+    };
+    let lin = |c: u8| lightpath::texture::srgb_to_linear(c as f32 / 255.0);
+    for (x, diffuse, specular, roughness) in [
+        (0.5, Rgb::new(0.8, 0.6, 0.4), Rgb::new(0.5, 0.2, 0.1), 0.4),
+        (
+            2.5,
+            Rgb::new(lin(diffuse[0]), lin(diffuse[1]), lin(diffuse[2])),
+            Rgb::new(lin(sg[0]), 0.5 * lin(sg[1]), lin(sg[2])),
+            1.0 - 0.5 * sg[3] as f32 / 255.0,
+        ),
+    ] {
+        let (_scene, hit, ctx) = hit_at(&loaded.desc, x, 0.5);
+        let BsdfDesc::Principled(d) = &loaded.desc.shapes[hit.shape as usize].material.front else { panic!() };
+        let kept = 1.0 - specular.r.max(specular.g).max(specular.b);
+        close(d.base_color.eval(&ctx), diffuse.map(|c| c * kept), "diffuse × (1 − max F0)");
+        close(d.spec_color.eval(&ctx), specular.map(|c| c / 0.04), "F0 over R0 of η = 1.5");
+        assert!((d.roughness.eval_f32(&ctx) - roughness).abs() < 1e-5, "roughness at x = {x}");
+        assert_eq!((d.metallic.eval_f32(&ctx), d.eta), (0.0, 1.5));
+    }
+    let (scene, hit, ctx) = hit_at(&loaded.desc, 4.5, 0.5);
+    let bsdf = scene.material(&hit).at(hit.n_shading, Vec3::Z, &ctx).unwrap();
+    let f = bsdf.eval(Vec3::Z, Vec3::Z, lightpath::bsdf::TransportMode::Radiance);
+    let alpha = 0.4f32 * 0.4;
+    close(f.map(|v| v * 4.0 * std::f32::consts::PI * alpha * alpha), Rgb::new(0.5, 0.2, 0.1), "F0 at normal incidence");
+    // Out-of-range factors are errors naming the material.
+    let broken = members.replacen(r#""glossinessFactor": 0.6"#, r#""glossinessFactor": 1.6"#, 1);
+    let e = load_err("specgloss-broken", &broken, &b);
+    assert!(
+        e.to_string().contains("material 0: KHR_materials_pbrSpecularGlossiness factor 1.6 is outside [0, 1]"),
+        "{e}"
+    );
+}
+
+/// Images beyond 8-bit PNG: `EXT_texture_webp`'s WebP image is read in place of the
+/// texture's PNG fallback, also as the only source (the extension required); a 16-bit PNG
+/// keeps its precision; an image that cannot be decoded is an error only where a texture
+/// shows it, naming the texture and the image.
+#[test]
+fn webp_and_16_bit_images_load() {
+    let mut b = Buffers::default();
+    let [p, _, uv, idx] = square(&mut b, false);
+    // Three squares, each with a material whose base colour shows the texture of its index.
+    let materials =
+        [0, 1, 2].map(|t| format!(r#"{{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": {t}}}}}}}"#));
+    let meshes = [0, 1, 2].map(|m| {
+        format!(
+            r#"{{"primitives": [{{"attributes": {{"POSITION": {p}, "TEXCOORD_0": {uv}}}, "indices": {idx}, "material": {m}}}]}}"#
+        )
+    });
+    let members = |textures: &str, extra_image: &str| {
+        format!(
+            r#""scenes": [{{"nodes": [0, 1, 2]}}],
+            "extensionsUsed": ["EXT_texture_webp"], "extensionsRequired": ["EXT_texture_webp"],
+            "nodes": [{{"mesh": 0}}, {{"mesh": 1, "translation": [2, 0, 0]}}, {{"mesh": 2, "translation": [4, 0, 0]}}],
+            "images": [{{"uri": "fallback.png"}}, {{"uri": "c.webp", "mimeType": "image/webp"}}, {{"uri": "deep%20grey.png"}}{extra_image}],
+            "samplers": [{{"magFilter": 9728}}],
+            "textures": [{textures}],
+            "materials": [{}],
+            "meshes": [{}]"#,
+            materials.join(", "),
+            meshes.join(", ")
+        )
+    };
+    let textures = r#"{"source": 0, "sampler": 0, "extensions": {"EXT_texture_webp": {"source": 1}}},
+        {"sampler": 0, "extensions": {"EXT_texture_webp": {"source": 1}}},
+        {"source": 2, "sampler": 0}"#;
+    let dir = temp_dir("webp");
+    let webp = row(&[[10, 100, 200, 255]]);
+    webp.save(dir.join("c.webp")).unwrap();
+    row(&[[255, 0, 0, 255]]).save(dir.join("fallback.png")).unwrap();
+    // 16-bit grey whose value an 8-bit image cannot hold.
+    image::ImageBuffer::<image::Luma<u16>, _>::from_pixel(1, 1, image::Luma([0x1234u16]))
+        .save(dir.join("deep grey.png"))
+        .unwrap();
+    std::fs::write(dir.join("broken.png"), b"not an image").unwrap();
+    let write_in = |members: &str| {
+        std::fs::write(dir.join("buf.bin"), &b.bin).unwrap();
+        let path = dir.join("scene.gltf");
+        std::fs::write(&path, format!(r#"{{"asset": {{"version": "2.0"}}, {members}, {}}}"#, b.json())).unwrap();
+        path
+    };
+    // An unused image that does not decode (the fourth) is no obstacle.
+    let path = write_in(&members(textures, r#", {"uri": "broken.png"}"#));
+    let loaded = load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let lin = |c: u8| lightpath::texture::srgb_to_linear(c as f32 / 255.0);
+    for x in [0.5, 2.5] {
+        let (_scene, hit, ctx) = hit_at(&loaded.desc, x, 0.5);
+        let BsdfDesc::Principled(d) = &loaded.desc.shapes[hit.shape as usize].material.front else { panic!() };
+        let c = d.base_color.eval(&ctx);
+        assert!(
+            (c.r - lin(10)).abs() < 1e-6 && (c.g - lin(100)).abs() < 1e-6 && (c.b - lin(200)).abs() < 1e-6,
+            "{c:?}"
+        );
+    }
+    let (_scene, hit, ctx) = hit_at(&loaded.desc, 4.5, 0.5);
+    let BsdfDesc::Principled(d) = &loaded.desc.shapes[hit.shape as usize].material.front else { panic!() };
+    let grey = lightpath::texture::srgb_to_linear(0x1234 as f32 / 65535.0);
+    assert!((d.base_color.eval(&ctx).g - grey).abs() < 1e-6, "16 bits kept");
+    // A texture showing the broken image is an error that names both.
+    let path = write_in(&members(
+        &textures.replace(r#"{"source": 2, "sampler": 0}"#, r#"{"source": 3}"#),
+        r#", {"uri": "broken.png"}"#,
+    ));
+    let e = load_scene(&path, &[]).unwrap_err();
+    assert!(e.to_string().contains("texture 2 shows image 3, which failed: cannot decode"), "{e}");
+}

@@ -1,6 +1,7 @@
 //! glTF materials on lightpath's BSDFs, and the textures their parameters read. The mapping
 //! itself is listed in the parent module's docs.
 
+use super::images::Image;
 use super::Loader;
 use crate::error::{ErrorKind, Result};
 use gltf::json::Value;
@@ -125,6 +126,13 @@ fn numbers<const N: usize>(v: &Value, key: &str, default: [f32; N]) -> std::resu
     values.and_then(|v| <[f32; N]>::try_from(v).ok()).ok_or(format!("{key} is not an array of {N} numbers"))
 }
 
+/// The image a texture shows: `EXT_texture_webp`'s where it names one (a client that reads
+/// WebP takes it over the fallback), else the texture's `source`.
+fn image_index(texture: &gltf::Texture) -> Option<usize> {
+    let webp = texture.extensions().and_then(|e| e.get("EXT_texture_webp")).and_then(|w| w.get("source"));
+    webp.and_then(Value::as_u64).map(|i| i as usize).or_else(|| texture.source().map(|s| s.index()))
+}
+
 /// Which part of a texture a parameter reads, and how it is decoded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(super) enum Channels {
@@ -136,26 +144,32 @@ pub(super) enum Channels {
     /// A tangent-space normal map, re-encoded as `(n·(s, s, 1) + 1)/2` for the normal map
     /// scale `s` (the factor's first value), so the normal-map BSDF decodes the scaled normal.
     ScaledNormal,
-    /// The green channel mapped linearly from [0, 1] onto [factor[0], factor[1]] (the
-    /// iridescence thickness range).
-    GreenRange,
+    /// One linear channel (numbered as for `Linear`) mapped from [0, 1] onto
+    /// [factor[0], factor[1]] (the iridescence thickness range, roughness from glossiness).
+    Range(usize),
+    /// 1 − the largest of the RGB channels in sRGB encoding times the factor's (the diffuse
+    /// share that specular–glossiness leaves).
+    OneMinusMaxSrgb,
     /// A tangent-space direction in red and green, decoded from [0, 1]² to [−1, 1]² and
     /// turned counter-clockwise by the angle whose cosine and sine are the factor's first two
     /// values (the anisotropy direction); blue 0.
     TurnedDirection,
 }
 
-/// The channel `c` (as [`Channels::Linear`] numbers them) of texel `i`, in [0, 1].
-fn texel(image: &gltf::image::Data, stride: usize, i: usize, c: usize) -> f32 {
-    let at = match (stride, c) {
-        // No alpha channel: opaque.
-        (1 | 3, 3) => return 1.0,
-        // Grey, or grey and alpha.
-        (1 | 2, 0..=2) => 0,
-        (2, _) => 1,
-        _ => c,
-    };
-    image.pixels[i * stride + at] as f32 / 255.0
+impl<'a> Loader<'a> {
+    /// Texture `index` and its decoded image.
+    fn texture_image(&self, index: usize) -> Result<(gltf::Texture<'a>, &'a Image)> {
+        let bad = |e: String| self.err(ErrorKind::Invalid, format!("texture {index} {e}"));
+        let doc: &'a gltf::Document = self.doc;
+        let count = doc.textures().count();
+        let texture = doc.textures().nth(index).ok_or_else(|| bad(format!("does not exist ({count} defined)")))?;
+        let i = image_index(&texture).ok_or_else(|| bad("has no image".into()))?;
+        match self.images.get(i) {
+            Some(Ok(image)) => Ok((texture, image)),
+            Some(Err(e)) => Err(bad(format!("shows image {i}, which failed: {e}"))),
+            None => Err(bad(format!("shows image {i}, which does not exist"))),
+        }
+    }
 }
 
 impl Loader<'_> {
@@ -178,37 +192,14 @@ impl Loader<'_> {
             (Some(i), None) => format!("material {i}"),
             (None, _) => "the default material".to_string(),
         };
-        let pbr = m.pbr_metallic_roughness();
-        let [r, g, b, alpha] = pbr.base_color_factor();
-        let base_texture = pbr.base_color_texture().map(|t| TexRef::from_info(&t));
-        let mut base_color = self.texture_or(base_texture.as_ref(), Channels::SrgbColor, [r, g, b])?;
+        let (mut principled, base_texture, alpha) = match m.extension_value("KHR_materials_pbrSpecularGlossiness") {
+            Some(sg) => self.specular_glossiness(sg, &name)?,
+            None => self.metallic_roughness(m)?,
+        };
         if vertex_colors {
             let color = Texture::MeshAttribute { attribute: MeshAttribute::VertexColor, scale: 1.0 };
-            base_color = Texture::Product(Arc::new(Product { a: base_color, b: color }));
+            principled.base_color = Texture::Product(Arc::new(Product { a: principled.base_color, b: color }));
         }
-        let metal_rough = pbr.metallic_roughness_texture().map(|t| TexRef::from_info(&t));
-        let metallic = self.texture_or(metal_rough.as_ref(), Channels::Linear(2), [pbr.metallic_factor(); 3])?;
-        let roughness = self.texture_or(metal_rough.as_ref(), Channels::Linear(1), [pbr.roughness_factor(); 3])?;
-        let (spec_weight, spec_color) = match m.specular() {
-            Some(s) => {
-                let weight = s.specular_texture().map(|t| TexRef::from_info(&t));
-                let color = s.specular_color_texture().map(|t| TexRef::from_info(&t));
-                (
-                    self.texture_or(weight.as_ref(), Channels::Linear(3), [s.specular_factor(); 3])?,
-                    self.texture_or(color.as_ref(), Channels::SrgbColor, s.specular_color_factor())?,
-                )
-            }
-            None => (Texture::value(1.0), Texture::value(1.0)),
-        };
-        let mut principled = PrincipledDesc {
-            base_color,
-            metallic,
-            roughness,
-            eta: m.ior().unwrap_or(1.5),
-            spec_weight,
-            spec_color,
-            ..PrincipledDesc::mitsuba_default()
-        };
         let coat_normal_uv_set = match m.extension_value("KHR_materials_clearcoat") {
             Some(coat) => self.clearcoat(coat, &name, &mut principled)?,
             None => None,
@@ -282,6 +273,92 @@ impl Loader<'_> {
         })
     }
 
+    /// The core metallic–roughness model, with `KHR_materials_ior` and
+    /// `KHR_materials_specular`: the principled parameters, the base colour's texture and the
+    /// alpha factor.
+    fn metallic_roughness(&mut self, m: &gltf::Material) -> Result<(PrincipledDesc, Option<TexRef>, f32)> {
+        let pbr = m.pbr_metallic_roughness();
+        let [r, g, b, alpha] = pbr.base_color_factor();
+        let base_texture = pbr.base_color_texture().map(|t| TexRef::from_info(&t));
+        let base_color = self.texture_or(base_texture.as_ref(), Channels::SrgbColor, [r, g, b])?;
+        let metal_rough = pbr.metallic_roughness_texture().map(|t| TexRef::from_info(&t));
+        let metallic = self.texture_or(metal_rough.as_ref(), Channels::Linear(2), [pbr.metallic_factor(); 3])?;
+        let roughness = self.texture_or(metal_rough.as_ref(), Channels::Linear(1), [pbr.roughness_factor(); 3])?;
+        let (spec_weight, spec_color) = match m.specular() {
+            Some(s) => {
+                let weight = s.specular_texture().map(|t| TexRef::from_info(&t));
+                let color = s.specular_color_texture().map(|t| TexRef::from_info(&t));
+                (
+                    self.texture_or(weight.as_ref(), Channels::Linear(3), [s.specular_factor(); 3])?,
+                    self.texture_or(color.as_ref(), Channels::SrgbColor, s.specular_color_factor())?,
+                )
+            }
+            None => (Texture::value(1.0), Texture::value(1.0)),
+        };
+        let principled = PrincipledDesc {
+            base_color,
+            metallic,
+            roughness,
+            eta: m.ior().unwrap_or(1.5),
+            spec_weight,
+            spec_color,
+            ..PrincipledDesc::mitsuba_default()
+        };
+        Ok((principled, base_texture, alpha))
+    }
+
+    /// `KHR_materials_pbrSpecularGlossiness` (archived, still common in older assets), which
+    /// replaces the metallic–roughness model: diffuse colour c = diffuse factor × texture
+    /// (sRGB, alpha the material's), specular colour F0 = specular factor × texture RGB
+    /// (sRGB), glossiness g = glossiness factor × texture A. The extension's BRDF is a
+    /// Lambertian lobe of c·(1 − max(F0)) under a GGX lobe of α = (1 − g)² whose Fresnel is
+    /// Schlick's from F0. On the principled BSDF: no metal, base colour c·(1 − max(F0)),
+    /// roughness 1 − g (α = roughness²), and the dielectric reflection of η = 1.5 given F0 at
+    /// normal incidence through `spec_color` = F0/R0 (see `KHR_materials_specular` above: its
+    /// F is F(η) moved by Schlick's change from R0 to F0, so it is F0 at normal incidence and 1
+    /// at grazing, as Schlick's). As for metallic–roughness, the diffuse lobe is the
+    /// principled one, which the specular does not darken.
+    fn specular_glossiness(&mut self, sg: &Value, name: &str) -> Result<(PrincipledDesc, Option<TexRef>, f32)> {
+        let bad = |e: String| self.err(ErrorKind::Invalid, format!("{name}: KHR_materials_pbrSpecularGlossiness {e}"));
+        let diffuse = numbers(sg, "diffuseFactor", [1.0; 4]).map_err(bad)?;
+        let specular = numbers(sg, "specularFactor", [1.0; 3]).map_err(bad)?;
+        let glossiness = number(sg, "glossinessFactor", 1.0).map_err(bad)?;
+        if let Some(v) = diffuse.iter().chain(&specular).chain([&glossiness]).find(|v| !(0.0..=1.0).contains(*v)) {
+            return Err(bad(format!("factor {v} is outside [0, 1]")));
+        }
+        let diffuse_texture = self.json_texture(sg, "diffuseTexture", name)?;
+        let sg_texture = self.json_texture(sg, "specularGlossinessTexture", name)?;
+        // R0 of η = 1.5, which `spec_color` scales.
+        const R0: f32 = 0.04;
+        let [r, g, b, alpha] = diffuse;
+        let base_color = match &sg_texture {
+            Some(t) => {
+                let diffuse = self.texture_or(diffuse_texture.as_ref(), Channels::SrgbColor, [r, g, b])?;
+                let kept = self.texture(t, Channels::OneMinusMaxSrgb, specular)?;
+                Texture::Product(Arc::new(Product { a: diffuse, b: kept }))
+            }
+            None => {
+                let kept = 1.0 - specular.iter().fold(0.0f32, |a, &b| a.max(b));
+                self.texture_or(diffuse_texture.as_ref(), Channels::SrgbColor, [r * kept, g * kept, b * kept])?
+            }
+        };
+        let roughness = match &sg_texture {
+            Some(t) => self.texture(t, Channels::Range(3), [1.0, 1.0 - glossiness, 0.0])?,
+            None => Texture::value(1.0 - glossiness),
+        };
+        let spec_color = self.texture_or(sg_texture.as_ref(), Channels::SrgbColor, specular.map(|f| f / R0))?;
+        let principled = PrincipledDesc {
+            base_color,
+            metallic: Texture::value(0.0),
+            roughness,
+            eta: 1.5,
+            spec_weight: Texture::value(1.0),
+            spec_color,
+            ..PrincipledDesc::mitsuba_default()
+        };
+        Ok((principled, diffuse_texture, alpha))
+    }
+
     /// `KHR_materials_clearcoat` as glTF's coat layer over the principled base (see
     /// `lightpath::bsdf` `gltf_layers`): weight = clearcoat factor × texture (R), roughness =
     /// clearcoat roughness factor × texture (G), and the coat's own normal map with its scale
@@ -344,7 +421,7 @@ impl Loader<'_> {
         p.iridescence = self.texture_or(weight.as_ref(), Channels::Linear(0), [factor; 3])?;
         p.iridescence_eta = eta;
         p.iridescence_thickness = match &thickness {
-            Some(t) => self.texture(t, Channels::GreenRange, [min, max, 0.0])?,
+            Some(t) => self.texture(t, Channels::Range(1), [min, max, 0.0])?,
             None => Texture::value(max),
         };
         if p.gltf_coat != Texture::value(0.0) {
@@ -511,8 +588,9 @@ impl Loader<'_> {
 
     /// Whether texture `index`'s image has an alpha channel.
     fn has_alpha(&self, index: usize) -> bool {
-        let image = self.doc.textures().nth(index).and_then(|t| self.images.get(t.source().index()));
-        image.is_some_and(|i| matches!(i.format, gltf::image::Format::R8G8 | gltf::image::Format::R8G8B8A8))
+        let texture = self.doc.textures().nth(index);
+        let image = texture.and_then(|t| image_index(&t)).and_then(|i| self.images.get(i));
+        image.is_some_and(|i| i.as_ref().is_ok_and(Image::has_alpha))
     }
 
     /// The optional `textureInfo` member `key` of an extension object.
@@ -551,30 +629,9 @@ impl Loader<'_> {
         if let Some(tex) = self.textures.get(&key) {
             return Ok(tex.clone());
         }
-        let texture = self.doc.textures().nth(t.index).ok_or_else(|| {
-            self.err(
-                ErrorKind::Invalid,
-                format!("texture {} does not exist ({} defined)", t.index, self.doc.textures().count()),
-            )
-        })?;
-        let image = self
-            .images
-            .get(texture.source().index())
-            .ok_or_else(|| self.err(ErrorKind::Invalid, format!("texture {} has no image", t.index)))?;
-        let stride = match image.format {
-            gltf::image::Format::R8 => 1,
-            gltf::image::Format::R8G8 => 2,
-            gltf::image::Format::R8G8B8 => 3,
-            gltf::image::Format::R8G8B8A8 => 4,
-            other => {
-                return Err(self.err(
-                    ErrorKind::Unsupported,
-                    format!("texture {}: image format {other:?} is not supported (8-bit images only)", t.index),
-                ))
-            }
-        };
+        let (texture, image) = self.texture_image(t.index)?;
         let count = image.width as usize * image.height as usize;
-        let texel = |i: usize, c: usize| texel(image, stride, i, c);
+        let texel = |i: usize, c: usize| image.texel(i, c);
         let (n_channels, data): (usize, Vec<f32>) = match channels {
             Channels::SrgbColor => (
                 3,
@@ -594,9 +651,13 @@ impl Loader<'_> {
                     })
                     .collect(),
             ),
-            Channels::GreenRange => {
-                (1, (0..count).map(|i| factor[0] + (factor[1] - factor[0]) * texel(i, 1)).collect())
-            }
+            Channels::Range(c) => (1, (0..count).map(|i| factor[0] + (factor[1] - factor[0]) * texel(i, c)).collect()),
+            Channels::OneMinusMaxSrgb => (
+                1,
+                (0..count)
+                    .map(|i| 1.0 - (0..3).map(|c| srgb_to_linear(texel(i, c)) * factor[c]).fold(0.0, f32::max))
+                    .collect(),
+            ),
             Channels::TurnedDirection => {
                 let [cos, sin, _] = factor;
                 (

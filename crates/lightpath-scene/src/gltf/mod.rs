@@ -22,6 +22,10 @@
 //!   black from behind, Mitsuba's rule for one-sided surfaces; volume boundaries are
 //!   one-sided, their back being the inside); texture samplers' wrap and filter modes and
 //!   `KHR_texture_transform`; `occlusionTexture` is ignored (the renderer traces occlusion);
+//! - `KHR_materials_pbrSpecularGlossiness` in place of metallic–roughness (see
+//!   `material`'s `specular_glossiness` for how its model maps onto the principled BSDF);
+//! - images in buffer views, data URIs and files, PNG (8- and 16-bit), JPEG and
+//!   `EXT_texture_webp`'s WebP, read over the texture's fallback (see `images`);
 //! - `alphaMode` on the mask BSDF, alpha being `baseColorFactor`'s times the base colour
 //!   texture's: MASK is opacity 1 where alpha ≥ `alphaCutoff` (default 0.5, compared after
 //!   texture filtering) and 0 elsewhere, BLEND the stochastic opacity alpha, OPAQUE no mask;
@@ -97,6 +101,7 @@
 //! decoration, such as glowing labels) is lit by a uniform white environment, with a warning.
 
 mod accessors;
+mod images;
 mod material;
 mod tangents;
 
@@ -118,6 +123,7 @@ use std::path::Path;
 
 /// Extensions this loader interprets.
 const SUPPORTED_EXTENSIONS: &[&str] = &[
+    "EXT_texture_webp",
     "KHR_lights_punctual",
     "KHR_materials_anisotropy",
     "KHR_materials_clearcoat",
@@ -125,6 +131,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
     "KHR_materials_iridescence",
+    "KHR_materials_pbrSpecularGlossiness",
     "KHR_materials_sheen",
     "KHR_materials_specular",
     "KHR_materials_transmission",
@@ -157,7 +164,7 @@ pub fn load_gltf(path: &Path, camera: Option<usize>) -> Result<crate::LoadedScen
     let doc = gltf::Document::from_json(json).map_err(gltf_err)?;
     let base = path.parent().unwrap_or_else(|| Path::new("./"));
     let buffers = gltf::import_buffers(&doc, Some(base), blob).map_err(gltf_err)?;
-    let images = gltf::import_images(&doc, Some(base), &buffers).map_err(gltf_err)?;
+    let images = images::decode_all(&doc, base, &buffers);
     let mut loader = Loader {
         path,
         doc: &doc,
@@ -189,7 +196,7 @@ struct Loader<'a> {
     path: &'a Path,
     doc: &'a gltf::Document,
     buffers: &'a [gltf::buffer::Data],
-    images: &'a [gltf::image::Data],
+    images: &'a [std::result::Result<images::Image, String>],
     warnings: Vec<String>,
     /// Decoded textures.
     textures: HashMap<TextureKey, Texture>,
