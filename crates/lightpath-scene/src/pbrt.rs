@@ -17,8 +17,10 @@
 //! defaults, unclipped at the image border as in pbrt; pbrt-v4's Gaussian when none is given); `Material` and
 //! `MakeNamedMaterial`/`NamedMaterial` of types `diffuse`, `conductor`, `dielectric`,
 //! `thindielectric`, `coateddiffuse`, `coatedconductor`, `diffusetransmission`, `mix` and `interface`, with
-//! `normalmap` (the `materials` module lists their parameters and mappings); `Texture` of
-//! classes `constant`, `scale`, `mix`, `checkerboard` and `imagemap` (the `textures` module).
+//! `normalmap` and `displacement` (bump mapping; the `materials` module lists their parameters
+//! and mappings); `Texture` of classes `constant`, `scale`, `mix`, `directionmix`, `bilerp`,
+//! `checkerboard`, `imagemap`, `dots` and the noise classes `fbm`, `wrinkled`, `windy` and
+//! `marble` (the `textures` module).
 //! Participating media (`media` module): `MakeNamedMedium` of type `homogeneous`, `uniformgrid` or `rgbgrid`, placed by
 //! `MediumInterface` (on shapes, and around the camera by the outside medium current at
 //! `Camera`); the default `volpath` renders them, `Integrator "path"` ignores them as pbrt's
@@ -36,7 +38,7 @@
 //! `phimax`) and `cylinder` (`radius`, `zmin`, `zmax`, `phimax`), tessellated with pbrt's uv.
 //! Every shape takes `float alpha` (below 1: Mitsuba's `mask` around the material, which is
 //! pbrt's stochastic alpha test; an area light's emission is scaled by α, what that test lets
-//! through on average); a `texture alpha` is ignored with a warning. `loopsubdiv` (`P`,
+//! through on average), and `texture alpha` a float texture as the mask's opacity. `loopsubdiv` (`P`,
 //! `indices`, `levels`) is subdivided onto Loop's limit surface with its normals, as pbrt-v4
 //! does (`loop_subdiv` module). `curve` is skipped with a warning naming it.
 //!

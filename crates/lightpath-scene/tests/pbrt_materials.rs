@@ -387,8 +387,6 @@ fn unused_parameters_are_reported_where_they_are() {
         r#"Material "conductor" "float uroughness" 0.1 "float vroughness" 0.2 "float roughness" 0.3"#,
     );
     assert!(w.iter().any(|w| w.contains("float roughness")), "{w:?}");
-    let (_, w) = material("displacement", r#"Material "diffuse" "float displacement" 0.1"#);
-    assert!(w.iter().any(|w| w.contains("displacement") && w.contains("ignored")), "{w:?}");
 }
 
 /// A 2×3 PFM (little-endian) whose texel (x, y), y from the top, holds (x + 10y, 100 + x, 7),
@@ -673,13 +671,120 @@ Material "diffuse" "texture reflectance" "c""#,
     assert_eq!(at(0.7, -0.2, 0.2), Rgb::new(1.0, 0.0, 0.0));
 }
 
+/// pbrt-v4's marble control points (`textures.cpp`).
+const MARBLE: [[f32; 3]; 9] = [
+    [0.58, 0.58, 0.6],
+    [0.58, 0.58, 0.6],
+    [0.58, 0.58, 0.6],
+    [0.5, 0.5, 0.5],
+    [0.6, 0.59, 0.58],
+    [0.58, 0.58, 0.6],
+    [0.58, 0.58, 0.6],
+    [0.2, 0.2, 0.33],
+    [0.58, 0.58, 0.6],
+];
+
+/// The noise textures: values at points of the `Texture` directive's coordinate system (here
+/// scaled by 2) are pbrt's sums of its noise there, with their parameters and pbrt's defaults
+/// (8 octaves, roughness 0.5; marble's scale 1 and variation 0.2); `dots` shows `inside` in
+/// pbrt's dots over (s, t) and `outside` elsewhere; the namespaces and octave counts are
+/// checked.
+#[test]
+fn noise_textures_and_dots() {
+    use lightpath::texture::inside_polka_dot;
+    use lightpath::texture::noise::{fbm, turbulence};
+    // `three_textures` reads spectrum, float, spectrum textures.
+    let (d, f, _) = three_textures(
+        "noise",
+        r#"AttributeBegin
+Scale 2 2 2
+Texture "f" "float" "fbm" "integer octaves" 5 "float roughness" 0.3
+AttributeEnd
+Texture "d" "spectrum" "dots" "float uscale" 10 "float vscale" 10 "rgb inside" [1 0 0] "rgb outside" [0 0 1]"#,
+        ["d", "f", "d"],
+    );
+    let (m, w, _) = three_textures(
+        "noise2",
+        r#"AttributeBegin
+Scale 2 2 2
+Texture "w" "float" "wrinkled"
+AttributeEnd
+Texture "m" "spectrum" "marble" "float scale" 3 "float variation" 0.5"#,
+        ["m", "w", "m"],
+    );
+    let (_, windy, _) = three_textures(
+        "noise3",
+        r#"Texture "wi" "float" "windy"
+Texture "m" "spectrum" "marble""#,
+        ["m", "wi", "m"],
+    );
+    let at = |p: Vec3| TextureContext { p, ..TextureContext::default() };
+    for p in [Vec3::new(0.3, -1.7, 2.9), Vec3::new(5.1, 0.2, -0.6), Vec3::new(-3.3, 4.4, 0.01)] {
+        let q = p * 0.5;
+        assert_eq!(f.eval_f32(&at(p)), fbm(q, 0.3, 5), "fbm at {p}");
+        assert_eq!(w.eval_f32(&at(p)), turbulence(q, 0.5, 8), "wrinkled at {p}");
+        assert_eq!(windy.eval_f32(&at(p)), fbm(0.1 * p, 0.5, 3).abs() * fbm(p, 0.5, 6), "windy at {p}");
+        // Marble: 1.5 × pbrt's cubic Bézier spline of six segments, in Bernstein form here, at
+        // t = ½ + ½·sin(q.y + 0.5·fbm(q)), q = 3p.
+        let q = 3.0 * p;
+        let t = 0.5 + 0.5 * (q.y + 0.5 * fbm(q, 0.5, 8)).sin();
+        let first = ((t * 6.0).floor() as usize).min(5);
+        let x = t * 6.0 - first as f32;
+        let bernstein = [(1.0 - x).powi(3), 3.0 * (1.0 - x).powi(2) * x, 3.0 * (1.0 - x) * x * x, x.powi(3)];
+        let want = (0..4).fold(Rgb::BLACK, |acc, i| acc + Rgb::from(MARBLE[first + i]) * (1.5 * bernstein[i]));
+        assert!(close(m.eval(&at(p)), want, 1e-5), "marble at {p}: {:?} vs {want:?}", m.eval(&at(p)));
+    }
+    assert_ne!(f.eval_f32(&at(Vec3::new(0.3, 0.4, 0.5))), 0.0);
+    // Dots over (s, t) = (10u, 10v), lightpath's v flipped.
+    let (mut inside, mut outside) = (0, 0);
+    for i in 0..200 {
+        let (u, v) = (i as f32 * 0.0137 % 1.0, i as f32 * 0.0291 % 1.0);
+        let want = if inside_polka_dot(Vec2::new(10.0 * u, 10.0 * v)) {
+            inside += 1;
+            Rgb::new(1.0, 0.0, 0.0)
+        } else {
+            outside += 1;
+            Rgb::new(0.0, 0.0, 1.0)
+        };
+        assert_eq!(d.eval(&TextureContext::at_uv(Vec2::new(u, 1.0 - v))), want, "dots at ({u}, {v})");
+    }
+    assert!(inside > 5 && outside > 5, "{inside} {outside}");
+    let e = fail("marble-float", r#"Texture "t" "float" "marble""#);
+    assert!(e.to_string().contains("scene.pbrt:2:21") && e.to_string().contains("spectrum texture"), "{e}");
+    let e = fail("fbm-spectrum", r#"Texture "t" "spectrum" "fbm""#);
+    assert!(e.to_string().contains("\"fbm\" is a float texture"), "{e}");
+    let e = fail("fbm-octaves", r#"Texture "t" "float" "fbm" "float octaves" 2.5"#);
+    assert!(e.to_string().contains("octaves") && e.to_string().contains("2.5"), "{e}");
+}
+
+/// `displacement` bump-maps the material with the float texture at scale 1 (pbrt's BumpMap),
+/// not where it is constant; under a normal map it is ignored with a warning, as pbrt does.
+#[test]
+fn displacement_is_a_bump_map() {
+    let (bsdf, w) =
+        material("bump", "Texture \"w\" \"float\" \"wrinkled\"\nMaterial \"diffuse\" \"texture displacement\" \"w\"");
+    assert!(w.is_empty(), "{w:?}");
+    let BsdfDesc::BumpMap { texture, scale, bsdf } = bsdf else { panic!("{bsdf:?}") };
+    assert_eq!(scale, 1.0);
+    assert!(matches!(texture, Texture::Procedural(_)) && matches!(*bsdf, BsdfDesc::Diffuse { .. }));
+    let (bsdf, _) = material("bump-const", "Material \"diffuse\" \"float displacement\" 0.5");
+    assert!(matches!(bsdf, BsdfDesc::Diffuse { .. }), "{bsdf:?}");
+    let (bsdf, w) = load_in(
+        "bump-normal",
+        "Texture \"w\" \"float\" \"fbm\"\nMaterial \"diffuse\" \"texture displacement\" \"w\" \"string normalmap\" \"n.png\"",
+        |dir| image::RgbImage::from_pixel(1, 1, image::Rgb([128, 128, 255])).save(dir.join("n.png")).unwrap(),
+    );
+    assert!(matches!(bsdf.shapes[0].material.front, BsdfDesc::NormalMap { .. }));
+    assert!(w.iter().any(|w| w.contains("\"displacement\" is ignored under its \"normalmap\"")), "{w:?}");
+}
+
 #[test]
 fn texture_errors_name_their_location() {
     let e = fail("tex-missing", r#"Material "diffuse" "texture reflectance" "nope""#);
     assert!(e.to_string().contains("scene.pbrt:2:20") && e.to_string().contains("nope"), "{e}");
     let e = fail("tex-type", r#"Texture "t" "color" "imagemap" "string filename" "x.png""#);
     assert!(e.to_string().contains("scene.pbrt:2:13") && e.to_string().contains("float"), "{e}");
-    let e = fail("tex-class", r#"Texture "t" "float" "fbm""#);
+    let e = fail("tex-class", r#"Texture "t" "float" "ptex""#);
     assert!(
         e.kind == ErrorKind::Unsupported
             && e.to_string().contains("scene.pbrt:2:21")

@@ -11,7 +11,8 @@ use lightpath::color::Rgb;
 use lightpath::medium::Medium;
 use lightpath::scene::{BsdfDesc, MaterialDesc};
 use lightpath::texture::{
-    srgb_to_linear, BitmapTexture, FilterType, MeshAttribute, Product, Texture, UvSet, UvTransform, WrapMode,
+    srgb_to_linear, BitmapTexture, FilterType, MeshAttribute, Procedural, Product, Texture, UvSet, UvTransform,
+    WrapMode,
 };
 use std::sync::Arc;
 
@@ -575,7 +576,7 @@ impl Loader<'_> {
                 } else if alpha.max_value() < cutoff {
                     Texture::value(0.0)
                 } else {
-                    Texture::Threshold { texture: Arc::new(alpha), cutoff }
+                    Texture::Procedural(Arc::new(Procedural::Threshold { texture: alpha, cutoff }))
                 }
             }
             _ => alpha,

@@ -39,7 +39,9 @@
 //! Any material: `normalmap` (an image file, read linearly, `n = normalize(2·rgb − 1)` in the
 //! frame of ∂p/∂u and the shading normal, as pbrt builds it) → lightpath's `normalmap` wrapper,
 //! which applies Mitsuba's side rules and terminator shadowing besides (not in `mix` or on
-//! `interface`). `displacement` (bump mapping) is ignored with a warning. Other types
+//! `interface`). `displacement` is pbrt's bump mapping, on the `bumpmap` BSDF (with its
+//! Mitsuba-style softening of the shadow terminator, which pbrt does not apply: they differ
+//! where bumps are steep); under a `normalmap` it is ignored, as pbrt does. Other types
 //! (`hair`, `measured`, `subsurface`) are refused.
 
 use super::spectra::SpectrumType;
@@ -136,12 +138,29 @@ impl Loader {
                 return Err(LoadError::unsupported(&ty.loc, format!("material \"{other}\" (supported: {SUPPORTED})")))
             }
         };
-        if params.find("displacement").is_some() {
-            self.warnings.push(format!(
-                "{}: material \"{}\": \"displacement\" (bump mapping) is not supported and is ignored",
-                ty.loc, ty.text
-            ));
-        }
+        let bsdf = match self.float_texture_or_none(params, "displacement")? {
+            // pbrt-v4 applies the normal map where a material has both.
+            Some(_) if params.find("normalmap").is_some() => {
+                self.warnings.push(format!(
+                    "{}: material \"{}\": \"displacement\" is ignored under its \"normalmap\", as in pbrt",
+                    ty.loc, ty.text
+                ));
+                bsdf
+            }
+            // pbrt's BumpMap: the shading normal of the surface displaced along its normal by
+            // the texture, ∂p′/∂u = ∂p/∂u + (∂d/∂u)·n and likewise for v (the term d·∂n/∂u,
+            // which only curved shading normals have, is left out, as in Mitsuba's bumpmap).
+            Some(d) if d.constant().is_none() && bsdf != pass_through() => match bsdf {
+                BsdfDesc::Blend { .. } | BsdfDesc::Mask { .. } => {
+                    return Err(LoadError::unsupported(
+                        &ty.loc,
+                        format!("\"displacement\" on material \"{}\"", ty.text),
+                    ))
+                }
+                bsdf => BsdfDesc::BumpMap { texture: d, scale: 1.0, bsdf: Box::new(bsdf) },
+            },
+            _ => bsdf,
+        };
         let bsdf = self.normal_map(ty, params, bsdf, dir)?;
         params.unused("material", &mut self.warnings);
         Ok(bsdf)

@@ -30,9 +30,13 @@
 //! mappings below are written in those coordinates. The `spherical`, `cylindrical` and
 //! `planar` mappings (`v1`, `v2`, `udelta`, `vdelta`) map the surface point, in the coordinate
 //! system of the `Texture` directive, to (s, t) instead (`texture::Mapped`). A 3D
-//! checkerboard (`dimension` 3) alternates over the unit cubes of that coordinate system. The
-//! classes `dots`, `fbm`, `wrinkled`, `windy`, `marble` and `ptex` are refused with their
-//! location.
+//! checkerboard (`dimension` 3) alternates over the unit cubes of that coordinate system.
+//! `dots` (a 2D class, `inside` and `outside`) and the solid noise classes `fbm`, `wrinkled`,
+//! `windy` (float textures; `octaves`, `roughness`) and `marble` (a spectrum texture; also
+//! `scale`, `variation`) are pbrt's (`texture::Procedural`, with pbrt's Perlin noise), the
+//! solids evaluated at the point in the directive's coordinate system with every octave
+//! (pbrt drops the octaves finer than the ray differentials' footprint). `ptex` is refused
+//! with its location.
 //!
 //! Spectrum values inside textures are converted as unbounded spectra; a material that uses a
 //! texture as a reflectance clamps it to [0, 1] (pbrt clamps albedo textures when evaluating
@@ -45,8 +49,8 @@ use crate::error::{LoadError, Location, Result};
 use glam::DVec3;
 use lightpath::color::Rgb;
 use lightpath::texture::{
-    Bilerp, BitmapTexture, Checkerboard, DirectionMix, FilterType, Mapped, Mixed, PointMapping, Scaled, Texture,
-    UvTransform, WrapMode,
+    Bilerp, BitmapTexture, Checkerboard, DirectionMix, FilterType, Mapped, Mixed, Octaves, PointMapping, Procedural,
+    Scaled, Solid, Texture, UvTransform, WrapMode,
 };
 use std::path::Path;
 use std::sync::Arc;
@@ -121,12 +125,22 @@ pub(super) fn map_texture(t: &Texture, f: &dyn Fn(f32) -> f32) -> Option<Texture
             texture: map_texture(&m.texture, f)?,
         }))),
         Texture::MeshAttribute { .. }
+        | Texture::Procedural(_)
         | Texture::Scaled(_)
         | Texture::Mixed(_)
         | Texture::Product(_)
-        | Texture::DirectionMix(_)
-        | Texture::Threshold { .. } => None,
+        | Texture::DirectionMix(_) => None,
     }
+}
+
+/// The octaves of a noise texture: `octaves` (a whole number, default 8) and `roughness` ω
+/// (default 0.5).
+fn octaves(params: &Params, class: &Token) -> Result<Octaves> {
+    let count = params.float("octaves", 8.0)?;
+    if !(1.0..=64.0).contains(&count) || count.fract() != 0.0 {
+        return Err(LoadError::invalid(&class.loc, format!("\"octaves\" {count} (a whole number from 1 to 64)")));
+    }
+    Ok(Octaves { omega: params.float("roughness", 0.5)? as f32, count: count as u32 })
 }
 
 fn encoding(name: &str, loc: &Location) -> Result<Encoding> {
@@ -229,11 +243,38 @@ impl Loader {
                 let to_st = UvMapping::read(params, class)?.st();
                 self.point_mapping(params, class, Texture::Bilerp(Arc::new(Bilerp { corners, to_st })))?
             }
+            "fbm" | "wrinkled" | "windy" | "marble" => {
+                // pbrt-v4 has these in one namespace each.
+                let (float, name) = (class.text != "marble", class.text.as_str());
+                if float != (tex_type == TexType::Float) {
+                    let kind = if float { "float" } else { "spectrum" };
+                    return Err(LoadError::invalid(&class.loc, format!("\"{name}\" is a {kind} texture in pbrt-v4")));
+                }
+                let pattern = match name {
+                    "fbm" => Solid::Fbm(octaves(params, class)?),
+                    "wrinkled" => Solid::Wrinkled(octaves(params, class)?),
+                    "windy" => Solid::Windy,
+                    _ => Solid::Marble {
+                        octaves: octaves(params, class)?,
+                        scale: params.float("scale", 1.0)? as f32,
+                        variation: params.float("variation", 0.2)? as f32,
+                    },
+                };
+                let to_texture = self.texture_from_world(&class.loc)?;
+                Texture::Procedural(Arc::new(Procedural::Solid { to_texture, pattern }))
+            }
+            "dots" => {
+                let inside = self.texture_param(params, "inside", tex_type, 1.0, dir)?;
+                let outside = self.texture_param(params, "outside", tex_type, 0.0, dir)?;
+                let to_st = UvMapping::read(params, class)?.st();
+                let dots = Texture::Procedural(Arc::new(Procedural::Dots { to_st, inside, outside }));
+                self.point_mapping(params, class, dots)?
+            }
             other => {
                 return Err(LoadError::unsupported(
                     &class.loc,
                     format!(
-                        "texture \"{other}\" (supported: constant, scale, mix, directionmix, checkerboard, bilerp, imagemap)"
+                        "texture \"{other}\" (supported: constant, scale, mix, directionmix, checkerboard, bilerp, imagemap, dots, fbm, wrinkled, windy, marble)"
                     ),
                 ))
             }

@@ -10,6 +10,8 @@ mod bitmap;
 mod checkerboard;
 mod combine;
 mod mapping;
+pub mod noise;
+mod procedural;
 
 pub use bitmap::{srgb_to_linear, BitmapError, BitmapTexture, FilterType, WrapMode, MAX_TEXELS};
 #[cfg(test)]
@@ -17,6 +19,7 @@ pub(crate) use checkerboard::two_colours;
 pub use checkerboard::Checkerboard;
 pub use combine::{Bilerp, DirectionMix, Mixed, Product, Scaled};
 pub use mapping::{Mapped, PointMapping};
+pub use procedural::{inside_polka_dot, Octaves, Procedural, Solid};
 
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3, Vec4};
@@ -161,15 +164,9 @@ pub enum Texture {
     /// A texture looked up at coordinates mapped from the surface point (pbrt-v4's
     /// `spherical`, `cylindrical` and `planar` mappings).
     Mapped(Arc<Mapped>),
-    /// 1 where the nested texture's scalar value is at least `cutoff`, else 0 (glTF's
-    /// `alphaMode` MASK, which compares the interpolated alpha, not each texel, with the
-    /// cutoff).
-    Threshold {
-        /// The thresholded texture (scalar lookup).
-        texture: Arc<Texture>,
-        /// Values at or above it give 1.
-        cutoff: f32,
-    },
+    /// Textures computed at each point: pbrt-v4's noise patterns and polka dots, and the
+    /// step of a texture at a cutoff (glTF's alpha MASK).
+    Procedural(Arc<Procedural>),
 }
 
 impl Texture {
@@ -190,7 +187,7 @@ impl Texture {
             Texture::DirectionMix(m) => m.eval(ctx),
             Texture::Bilerp(b) => b.eval(ctx),
             Texture::Mapped(m) => m.eval(ctx),
-            Texture::Threshold { .. } => Rgb::splat(self.eval_f32(ctx)),
+            Texture::Procedural(p) => p.eval(ctx),
         }
     }
     /// The scalar value at `ctx`: a grey texture's value, a colour's luminance (Mitsuba's
@@ -221,13 +218,7 @@ impl Texture {
             Texture::DirectionMix(m) => m.eval_f32(ctx),
             Texture::Bilerp(b) => b.eval_f32(ctx),
             Texture::Mapped(m) => m.eval_f32(ctx),
-            Texture::Threshold { texture, cutoff } => {
-                if texture.eval_f32(ctx) >= *cutoff {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
+            Texture::Procedural(p) => p.eval_f32(ctx),
         }
     }
     /// The gradient (∂/∂u, ∂/∂v) of [`eval_f32`](Self::eval_f32) at `ctx` (Mitsuba's
@@ -235,11 +226,8 @@ impl Texture {
     /// constant checkerboard and nearest-neighbour bitmaps.
     pub fn eval_f32_grad(&self, ctx: &TextureContext) -> Vec2 {
         match self {
-            // Mesh attributes vary per triangle, not along uv; a threshold is a step.
-            Texture::Constant(_)
-            | Texture::Checkerboard(_)
-            | Texture::MeshAttribute { .. }
-            | Texture::Threshold { .. } => Vec2::ZERO,
+            // Mesh attributes vary per triangle, not along uv.
+            Texture::Constant(_) | Texture::Checkerboard(_) | Texture::MeshAttribute { .. } => Vec2::ZERO,
             Texture::Bitmap(b) => b.eval_f32_grad(ctx.uv_of(b.uv_set())),
             Texture::Scaled(s) => s.eval_f32_grad(ctx),
             Texture::Mixed(m) => m.eval_f32_grad(ctx),
@@ -247,6 +235,7 @@ impl Texture {
             Texture::DirectionMix(m) => m.eval_f32_grad(ctx),
             Texture::Bilerp(b) => b.eval_f32_grad(ctx),
             Texture::Mapped(m) => m.eval_f32_grad(ctx),
+            Texture::Procedural(p) => p.eval_f32_grad(ctx),
         }
     }
     /// The value when the texture is constant.
@@ -254,10 +243,6 @@ impl Texture {
         match self {
             Texture::Constant(c) => Some(*c),
             Texture::Bitmap(_) | Texture::MeshAttribute { .. } => None,
-            // A constant thresholded is the same step everywhere.
-            Texture::Threshold { texture, .. } => {
-                texture.constant().map(|_| Rgb::splat(self.eval_f32(&TextureContext::default())))
-            }
             Texture::Checkerboard(c) => match (c.color0.constant(), c.color1.constant()) {
                 (Some(a), Some(b)) if a == b => Some(a),
                 _ => None,
@@ -274,6 +259,7 @@ impl Texture {
             },
             Texture::Bilerp(b) => b.corners.iter().all(|&c| c == b.corners[0]).then_some(b.corners[0]),
             Texture::Mapped(m) => m.texture.constant(),
+            Texture::Procedural(p) => p.constant(),
         }
     }
     /// The scalar value when the texture is constant.
@@ -295,7 +281,7 @@ impl Texture {
             Texture::DirectionMix(m) => m.range().1,
             Texture::Bilerp(b) => b.range().1,
             Texture::Mapped(m) => m.texture.max_value(),
-            Texture::Threshold { .. } => 1.0,
+            Texture::Procedural(p) => p.range().1,
         }
     }
     /// The smallest channel value the texture can take (for validation).
@@ -311,7 +297,7 @@ impl Texture {
             Texture::DirectionMix(m) => m.range().0,
             Texture::Bilerp(b) => b.range().0,
             Texture::Mapped(m) => m.texture.min_value(),
-            Texture::Threshold { .. } => 0.0,
+            Texture::Procedural(p) => p.range().0,
         }
     }
     /// The mean value over the texture's domain (for light power estimates; a mesh
@@ -329,9 +315,7 @@ impl Texture {
             Texture::Bilerp(b) => b.average(),
             // Over the mapped coordinates' square, as a uv lookup's.
             Texture::Mapped(m) => m.texture.average(),
-            // Only the share of the domain above the cutoff would be exact; half is the
-            // estimate a mesh attribute gets too (light power only needs a rough value).
-            Texture::Threshold { .. } => Rgb::splat(0.5),
+            Texture::Procedural(p) => p.average(),
         }
     }
     /// True when the texture reads mesh attributes, itself or nested.
@@ -344,7 +328,7 @@ impl Texture {
             Texture::Product(p) => p.a.uses_mesh_attributes() || p.b.uses_mesh_attributes(),
             Texture::DirectionMix(m) => m.tex1.uses_mesh_attributes() || m.tex2.uses_mesh_attributes(),
             Texture::Mapped(m) => m.texture.uses_mesh_attributes(),
-            Texture::Threshold { texture, .. } => texture.uses_mesh_attributes(),
+            Texture::Procedural(p) => p.uses_mesh_attributes(),
             Texture::Constant(_) | Texture::Bitmap(_) | Texture::Bilerp(_) => false,
         }
     }
