@@ -1843,6 +1843,7 @@ impl Loader {
                         "cylinder",
                         "shapegroup",
                         "instance",
+                        "merge",
                     ],
                 ))
             }
@@ -2210,6 +2211,28 @@ impl Loader {
         }
         self.groups.push(ShapeGroupDesc { name: format!("{} shapegroup", short_location(&e.loc)), shapes: members });
         self.register(e, Named::ShapeGroup(self.groups.len() as u32 - 1))
+    }
+
+    /// Mitsuba's `merge` (3.6): its child shapes, which Mitsuba merges into fewer meshes for
+    /// speed without changing the image, so each is loaded as a shape of its own.
+    fn merge(&mut self, e: &Elem, shapes: &mut Vec<ShapeDesc>) -> Result<()> {
+        let p = self.plugin(e)?;
+        p.props.finish(&[])?;
+        for o in &p.objects {
+            match (o.tag.as_str(), o.attr_value("type")) {
+                ("shape", Some("sphere")) => self.world_sphere(o, shapes)?,
+                ("shape", Some(t)) if !matches!(t, "shapegroup" | "instance" | "merge") => {
+                    shapes.push(self.mesh_shape(o)?)
+                }
+                _ => {
+                    return Err(LoadError::invalid(
+                        &o.loc,
+                        format!("a merge can only hold plain shapes, not <{}>", o.tag),
+                    ))
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Mitsuba's `instance`: a referenced shapegroup under the instance's `to_world`.
@@ -2762,6 +2785,7 @@ impl Loader {
                     Some("shapegroup") => self.shapegroup(e)?,
                     Some("instance") => self.instance(e)?,
                     Some("sphere") => self.world_sphere(e, &mut shapes)?,
+                    Some("merge") => self.merge(e, &mut shapes)?,
                     _ => shapes.push(self.mesh_shape(e)?),
                 },
                 "texture" => {

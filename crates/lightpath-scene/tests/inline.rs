@@ -1146,3 +1146,30 @@ fn principal_point_offset() {
         assert!(e.contains("principal_point_offset_x") && e.contains("no principal point"), "{ty}: {e}");
     }
 }
+
+/// Mitsuba's `merge` renders its children: they load as the same shapes, materials and
+/// emitters as when listed outside it; a merge holding an instance is an error.
+#[test]
+fn merge_holds_its_children() {
+    let children = r#"<shape type="rectangle"><bsdf type="diffuse"><rgb name="reflectance" value="0.1, 0.2, 0.3"/></bsdf></shape>
+        <shape type="cube"><transform name="to_world"><scale value="0.1"/></transform><emitter type="area"/></shape>
+        <shape type="sphere"><point name="center" x="3" y="0" z="0"/></shape>"#;
+    let scene = |body: &str| format!(r#"<scene version="3.0.0"><sensor type="perspective"/>{body}</scene>"#);
+    let merged = load(&scene(&format!(r#"<shape type="merge">{children}</shape>"#)));
+    let plain = load(&scene(children));
+    assert_eq!(merged.shapes.len(), 3);
+    for (m, p) in merged.shapes.iter().zip(&plain.shapes) {
+        assert_eq!((&m.mesh.positions, &m.material, &m.emission), (&p.mesh.positions, &p.material, &p.emission));
+    }
+    assert!(close(refl(&merged, 0), [0.1, 0.2, 0.3], 0.0));
+    let e = load_mitsuba_str(
+        &scene(
+            r#"<shape type="shapegroup" id="g"><shape type="cube"/></shape>
+        <shape type="merge"><shape type="instance"><ref id="g"/></shape></shape>"#,
+        ),
+        Path::new("."),
+        &[],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("a merge can only hold plain shapes"), "{e}");
+}
