@@ -906,3 +906,42 @@ fn webp_and_16_bit_images_load() {
     let e = load_scene(&path, &[]).unwrap_err();
     assert!(e.to_string().contains("texture 2 shows image 3, which failed: cannot decode"), "{e}");
 }
+
+/// KHR_materials_unlit: the base colour (factor × texture) is emitted, on both sides where
+/// `doubleSided`, by a surface that reflects nothing; vertex colours are not emitted (a
+/// warning).
+#[test]
+fn unlit_materials_emit_their_base_colour() {
+    let mut b = Buffers::default();
+    let [p, _, uv, idx] = square(&mut b, false);
+    let colors = b.floats(&[0.5; 16], "VEC4");
+    let members = format!(
+        r#""scenes": [{{"nodes": [0, 1]}}], "nodes": [{{"mesh": 0}}, {{"mesh": 1, "translation": [2, 0, 0]}}],
+        "extensionsUsed": ["KHR_materials_unlit"], "extensionsRequired": ["KHR_materials_unlit"],
+        "images": [{{"uri": "c.png"}}], "textures": [{{"source": 0}}],
+        "materials": [
+            {{"pbrMetallicRoughness": {{"baseColorFactor": [0.2, 0.4, 0.6, 1]}}, "doubleSided": true,
+              "extensions": {{"KHR_materials_unlit": {{}}}}}},
+            {{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0}}, "baseColorFactor": [1, 0.5, 1, 1]}},
+              "extensions": {{"KHR_materials_unlit": {{}}}}}}
+        ],
+        "meshes": [
+            {{"primitives": [{{"attributes": {{"POSITION": {p}}}, "indices": {idx}, "material": 0}}]}},
+            {{"primitives": [{{"attributes": {{"POSITION": {p}, "TEXCOORD_0": {uv}, "COLOR_0": {colors}}}, "indices": {idx}, "material": 1}}]}}
+        ]"#
+    );
+    let loaded = load("unlit", &members, &b, &[("c.png", row(&[[255, 128, 64, 255]]))]);
+    let s = &loaded.desc.shapes;
+    let black = BsdfDesc::Diffuse { reflectance: Texture::value(0.0) };
+    assert_eq!((&s[0].material.front, s[0].material.back.as_ref()), (&black, Some(&black)));
+    assert_eq!(s[0].emission, Some(Texture::Constant(Rgb::new(0.2, 0.4, 0.6))));
+    assert!(s[0].two_sided_emission);
+    let (_scene, hit, ctx) = hit_at(&loaded.desc, 2.5, 0.5);
+    let shape = &loaded.desc.shapes[hit.shape as usize];
+    assert_eq!((&shape.material.front, shape.material.back.as_ref(), shape.two_sided_emission), (&black, None, false));
+    let lin = |c: u8| lightpath::texture::srgb_to_linear(c as f32 / 255.0);
+    let e = shape.emission.as_ref().expect("emission").eval(&ctx);
+    let want = Rgb::new(lin(255), 0.5 * lin(128), lin(64));
+    assert!((0..3).all(|c| (e[c] - want[c]).abs() < 1e-6), "{e:?} vs {want:?}");
+    assert!(loaded.warnings.iter().any(|w| w.contains("vertex colours are not emitted")), "{:?}", loaded.warnings);
+}

@@ -193,6 +193,9 @@ impl Loader<'_> {
             (Some(i), None) => format!("material {i}"),
             (None, _) => "the default material".to_string(),
         };
+        if m.extension_value("KHR_materials_unlit").is_some() {
+            return self.unlit(m, &name, vertex_colors, vertex_alphas);
+        }
         let (mut principled, base_texture, alpha) = match m.extension_value("KHR_materials_pbrSpecularGlossiness") {
             Some(sg) => self.specular_glossiness(sg, &name)?,
             None => self.metallic_roughness(m)?,
@@ -271,6 +274,44 @@ impl Loader<'_> {
             interior,
             tangent_uv_set,
             reads_second_uv_set: self.reads_second_uv_set,
+        })
+    }
+
+    /// `KHR_materials_unlit`: the base colour (factor × texture) is what the camera sees, as
+    /// for scanned or baked-lighting assets. It becomes the radiance of a surface that
+    /// reflects nothing (on both sides where `doubleSided`), with the alpha mode's mask; such
+    /// a surface also lights its neighbours, which a rasteriser's unlit material does not.
+    /// Vertex colours are not emitted (area lights do not read mesh attributes), with a
+    /// warning.
+    fn unlit(
+        &mut self,
+        m: &gltf::Material,
+        name: &str,
+        vertex_colors: bool,
+        vertex_alphas: bool,
+    ) -> Result<MappedMaterial> {
+        let pbr = m.pbr_metallic_roughness();
+        let [r, g, b, alpha] = pbr.base_color_factor();
+        let base_texture = pbr.base_color_texture().map(|t| TexRef::from_info(&t));
+        if vertex_colors {
+            self.warn(format!("{name}: KHR_materials_unlit: vertex colours are not emitted"));
+        }
+        let mut emitted = base_texture.clone();
+        if let Some(t) = emitted.as_mut().filter(|t| t.tex_coord != 0) {
+            self.warn(format!("{name}: unlit baseColorTexture on UV set {} uses set 0", t.tex_coord));
+            t.tex_coord = 0;
+        }
+        let emission = self.texture_or(emitted.as_ref(), Channels::SrgbColor, [r, g, b])?;
+        let black = BsdfDesc::Diffuse { reflectance: Texture::value(0.0) };
+        let bsdf = self.opacity(m, black, base_texture.as_ref(), alpha, vertex_alphas)?;
+        let material = if m.double_sided() { MaterialDesc::two_sided(bsdf) } else { MaterialDesc::one_sided(bsdf) };
+        Ok(MappedMaterial {
+            material,
+            emission: Some(emission),
+            two_sided_emission: m.double_sided(),
+            interior: None,
+            tangent_uv_set: None,
+            reads_second_uv_set: false,
         })
     }
 

@@ -22,6 +22,8 @@
 //!   black from behind, Mitsuba's rule for one-sided surfaces; volume boundaries are
 //!   one-sided, their back being the inside); texture samplers' wrap and filter modes and
 //!   `KHR_texture_transform`; `occlusionTexture` is ignored (the renderer traces occlusion);
+//! - `KHR_materials_unlit` as a surface that emits its base colour and reflects nothing (see
+//!   `material`'s `unlit`);
 //! - `KHR_materials_pbrSpecularGlossiness` in place of metallic–roughness (see
 //!   `material`'s `specular_glossiness` for how its model maps onto the principled BSDF);
 //! - images in buffer views, data URIs and files, PNG (8- and 16-bit), JPEG and
@@ -135,6 +137,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_sheen",
     "KHR_materials_specular",
     "KHR_materials_transmission",
+    "KHR_materials_unlit",
     "KHR_materials_volume",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
