@@ -17,7 +17,7 @@ use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
 use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::TriangleMesh;
-use lightpath::light::SpotFalloff;
+use lightpath::light::{ProjectedImage, SpotFalloff};
 use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, VolumeGrid};
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath::sampler::MAX_SPP;
@@ -1747,7 +1747,8 @@ impl Loader {
                 p.props.finish(&["irradiance", "scale", "to_world", "fov", "fov_axis", "focal_length"])?;
                 LightDesc::Projector {
                     to_world: to_world.unwrap_or(DMat4::IDENTITY).as_mat4(),
-                    irradiance,
+                    image: irradiance,
+                    holds: ProjectedImage::Irradiance,
                     scale: scale as f32,
                     tan_half_fov: lightpath::camera::tan_half_fov(fov as f32, axis, w, h),
                 }

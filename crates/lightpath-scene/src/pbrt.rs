@@ -47,8 +47,9 @@
 //! (`I`, `from`, `power`), `spot` (`I`, `from`, `to`, `coneangle`, `conedeltaangle` with
 //! pbrt's smoothstep falloff, `power`), `distant` (`L`, `from`, `to`, `illuminance`) and
 //! `infinite` (`L`, or `filename` holding pbrt's square equal-area octahedral map, `illuminance`;
-//! `portal` is ignored with a warning), all with `scale`. `goniometric` and `projection`
-//! lights are refused by name.
+//! `portal` is ignored with a warning) and `projection` (`filename`, `fov`, `power`: the
+//! image as intensity, on lightpath's projector), all with `scale`. `goniometric` lights are
+//! refused by name.
 //!
 //! Instancing: shapes between `ObjectBegin` and `ObjectEnd` are stored, with the transform
 //! current at each, as a shape group; an `ObjectInstance` places the group, its own transform

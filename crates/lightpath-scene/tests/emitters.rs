@@ -281,14 +281,14 @@ fn projector_light() {
         r#"<emitter type="projector"><float name="fov" value="60"/><float name="scale" value="3"/>
            <texture type="checkerboard" name="irradiance"/></emitter>"#,
     );
-    let [LightDesc::Projector { scale, tan_half_fov, irradiance: Texture::Checkerboard(_), .. }] = &d.lights[..] else {
+    let [LightDesc::Projector { scale, tan_half_fov, image: Texture::Checkerboard(_), .. }] = &d.lights[..] else {
         panic!("{:?}", d.lights)
     };
     let t = 30f32.to_radians().tan();
     assert!(*scale == 3.0 && (tan_half_fov.x - t).abs() < 1e-6 && (tan_half_fov.y - t).abs() < 1e-6);
     // Mitsuba's default: a 50 mm lens as a diagonal fov, so 34.02° along x of a square image.
     let d = load_in(Path::new("."), r#"<emitter type="projector"/>"#);
-    let [LightDesc::Projector { tan_half_fov, irradiance, .. }] = &d.lights[..] else { panic!() };
+    let [LightDesc::Projector { tan_half_fov, image: irradiance, .. }] = &d.lights[..] else { panic!() };
     assert_eq!(irradiance.constant(), Some(Rgb::splat(1.0)));
     assert!((tan_half_fov.x - (0.5 * 34.0221f32.to_radians()).tan()).abs() < 1e-4, "{tan_half_fov}");
     let e = err_in(Path::new("."), r#"<emitter type="projector"><float name="cutoff_angle" value="5"/></emitter>"#);

@@ -274,3 +274,43 @@ fn power_on_a_mesh_is_per_triangle() {
     let (d, _) = load("area-l-mesh", &format!("WorldBegin\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\n{quad}\n"));
     assert_eq!(d.shapes.len(), 1);
 }
+
+/// pbrt-v4's `projection`: intensity scale × the image, which a direction reads by its
+/// place on the image plane (pbrt's frame: the image's right toward +x, its top toward +y;
+/// `fov` over the shorter side), falling off as 1/d² only; `power` normalises ∫ Y dω.
+#[test]
+fn projection_lights_project_their_image() {
+    let dir = temp_dir("pbrt-projection");
+    // 2 × 1: left pixel red, right pixel blue.
+    write_exr(&dir, "slide.exr", 2, 1, |x, _| if x == 0 { (1.0, 0.0, 0.0) } else { (0.0, 0.0, 1.0) });
+    let (d, warnings) = load_in(
+        &dir,
+        "WorldBegin\nTranslate 0 0 1\nLightSource \"projection\" \"string filename\" \"slide.exr\" \"float fov\" 60 \"float scale\" 3\n",
+    );
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let t = 30f32.to_radians().tan();
+    let LightDesc::Projector { tan_half_fov, scale, .. } = &d.lights[0] else { panic!("{:?}", d.lights[0]) };
+    assert!((tan_half_fov.x - 2.0 * t).abs() < 1e-6 && (tan_half_fov.y - t).abs() < 1e-6 && *scale == 3.0);
+    let scene = Scene::new(d).unwrap();
+    let light = &scene.lights()[0];
+    let at = |p: Vec3| light.sample_li(p, Vec2::ZERO, Coverage::Complete).map(|s| (s.radiance, s.wi));
+    // Straight ahead at distance 2, slightly right (+x) and left: blue and red, 3/d².
+    let (l, wi) = at(Vec3::new(0.1, 0.0, 3.0)).expect("lit");
+    let d2 = 0.01 + 4.0;
+    assert!(near(l, Rgb::new(0.0, 0.0, 3.0 / d2)), "{l:?}");
+    assert!((wi - Vec3::new(-0.1, 0.0, -2.0).normalize()).length() < 1e-5);
+    let (l, _) = at(Vec3::new(-1.5, 0.5, 3.0)).expect("lit");
+    assert!(near(l, Rgb::new(3.0 / (2.25 + 0.25 + 4.0), 0.0, 0.0)), "{l:?}");
+    // Outside the image (beyond tan 30° vertically) and behind the light: dark.
+    assert!(at(Vec3::new(0.0, 1.3, 3.0)).is_none() && at(Vec3::new(0.0, 0.0, -1.0)).is_none());
+    // power: a constant white image of fov 90 on a square emits Φ: 4·atan(1/√3) sr of it.
+    write_exr(&dir, "white.exr", 4, 4, |_, _| (1.0, 1.0, 1.0));
+    let (d, _) =
+        load_in(&dir, "WorldBegin\nLightSource \"projection\" \"string filename\" \"white.exr\" \"float power\" 10\n");
+    let LightDesc::Projector { scale, .. } = &d.lights[0] else { panic!() };
+    let solid_angle = 4.0 * (1.0f32 / 3f32.sqrt()).atan();
+    // pbrt's sum over the 4 × 4 pixel centres, not the integral: within a few per cent.
+    assert!((scale * solid_angle - 10.0).abs() < 0.05 * 10.0, "{scale}");
+    let e = fail_in(&dir, "WorldBegin\nLightSource \"projection\" \"float fov\" 30\n");
+    assert!(e.to_string().contains("filename"), "{e}");
+}

@@ -13,7 +13,7 @@ use crate::bitmap::RgbImage;
 use crate::error::{LoadError, Location, Result};
 use glam::{DMat3, DMat4, DVec3, Mat4, Vec2};
 use lightpath::color::Rgb;
-use lightpath::light::{EnvImage, SpotFalloff};
+use lightpath::light::{EnvImage, ProjectedImage, SpotFalloff};
 use lightpath::sampling::equal_area_square_to_sphere;
 use lightpath::scene::LightDesc;
 use lightpath::texture::{BitmapTexture, FilterType, Texture, UvTransform, WrapMode};
@@ -177,8 +177,8 @@ impl Loader {
         })
     }
 
-    /// `LightSource`: `point`, `spot`, `distant` and `infinite`, with the current transform as
-    /// the light's frame.
+    /// `LightSource`: `point`, `spot`, `distant`, `infinite` and `projection`, with the current
+    /// transform as the light's frame.
     pub(super) fn light(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<LightDesc> {
         let ctm = self.st().ctm;
         let scale = params.float("scale", 1.0)?;
@@ -203,18 +203,80 @@ impl Loader {
                 LightDesc::Directional { direction, irradiance: self.emission(params, "L", dir)? * (scale * k) as f32 }
             }
             "infinite" => self.infinite(ty, params, ctm, scale, dir)?,
-            "goniometric" | "projection" => {
-                return Err(LoadError::unsupported(
-                    &ty.loc,
-                    format!("LightSource \"{}\" is not supported (supported: point, spot, distant, infinite)", ty.text),
-                ))
-            }
+            "projection" => self.projection(ty, params, ctm, scale, dir)?,
+            "goniometric" => return Err(LoadError::unsupported(
+                &ty.loc,
+                "LightSource \"goniometric\" is not supported (supported: point, spot, distant, infinite, projection)",
+            )),
             other => {
                 return Err(LoadError::unsupported(
                     &ty.loc,
-                    format!("LightSource \"{other}\" (supported: point, spot, distant, infinite)"),
+                    format!("LightSource \"{other}\" (supported: point, spot, distant, infinite, projection)"),
                 ))
             }
+        })
+    }
+
+    /// pbrt-v4's `projection`: a pinhole at the light frame's origin looking along +z whose
+    /// intensity is `scale` × the image (`filename`, RGB, nearest lookup), over `fov` degrees
+    /// (default 90) of the image's shorter side; `power` Φ divides by ∫ luminance·dω, pbrt's
+    /// A · mean(Y·cos³θ) over the pixels. pbrt's frame is left-handed, with the image's top
+    /// toward +y and its right toward +x; the projector's local +x is the image's left, so
+    /// the frame is mirrored in x.
+    fn projection(&mut self, ty: &Token, params: &Params, ctm: DMat4, scale: f64, dir: &Path) -> Result<LightDesc> {
+        let fov = params.float("fov", 90.0)?;
+        if !(fov > 0.0 && fov < 180.0) {
+            return Err(LoadError::invalid(&ty.loc, format!("projection: \"fov\" {fov} must lie in (0, 180)")));
+        }
+        let Some(name) = params.string("filename")? else {
+            return Err(LoadError::invalid(&ty.loc, "projection: needs \"string filename\""));
+        };
+        let loc = params.find("filename").expect("read above").loc.clone();
+        let img = emission_image(&dir.join(&name), &loc)?;
+        let (w, h) = (img.width, img.height);
+        let aspect = w as f64 / h as f64;
+        let t = (fov.to_radians() / 2.0).tan();
+        let tan_half = if aspect > 1.0 {
+            Vec2::new((aspect * t) as f32, t as f32)
+        } else {
+            Vec2::new(t as f32, (t / aspect) as f32)
+        };
+        let mut k = scale;
+        if let Some(phi) = params.positive_or_none("power")? {
+            // Y = the sRGB luminance; pixel centres on the plane z = 1, x toward the right.
+            let mut sum = 0.0;
+            for (i, p) in img.pixels.iter().enumerate() {
+                let (x, y) = (i % w, i / w);
+                let sx = (2.0 * (x as f64 + 0.5) / w as f64 - 1.0) * tan_half.x as f64;
+                let sy = (2.0 * (y as f64 + 0.5) / h as f64 - 1.0) * tan_half.y as f64;
+                let cos3 = (1.0 + sx * sx + sy * sy).powf(-1.5);
+                sum += Rgb::new(p[0], p[1], p[2]).luminance() as f64 * cos3;
+            }
+            let area = 4.0 * tan_half.x as f64 * tan_half.y as f64;
+            let integral = area * sum / (w * h) as f64;
+            if !(integral > 0.0) {
+                return Err(LoadError::invalid(&ty.loc, "projection: \"power\" needs an image that is not black"));
+            }
+            k *= phi / integral;
+        }
+        let texels = img.pixels.iter().flatten().copied().collect();
+        let image = BitmapTexture::new(
+            w as u32,
+            h as u32,
+            3,
+            texels,
+            FilterType::Nearest,
+            WrapMode::Clamp,
+            UvTransform::IDENTITY,
+        )
+        .map_err(|e| LoadError::invalid(&loc, format!("\"{name}\": {e}")))?;
+        let to_world = (ctm * DMat4::from_scale(DVec3::new(-1.0, 1.0, 1.0))).as_mat4();
+        Ok(LightDesc::Projector {
+            to_world,
+            image: Texture::Bitmap(Arc::new(image)),
+            holds: ProjectedImage::Intensity,
+            scale: k as f32,
+            tan_half_fov: tan_half,
         })
     }
 

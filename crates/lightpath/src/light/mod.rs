@@ -23,7 +23,7 @@ pub use directional::DirectionalLight;
 pub use envmap::{EnvImage, EnvmapLight};
 pub use equal_area_envmap::EqualAreaEnvmapLight;
 pub use point::PointLight;
-pub use projector::ProjectorLight;
+pub use projector::{ProjectedImage, ProjectorLight};
 pub use spot::{SpotFalloff, SpotLight};
 
 use crate::color::Rgb;

@@ -82,12 +82,15 @@ pub enum LightDesc {
         /// A texture projected by the spot (Mitsuba's `texture`), multiplying the intensity.
         texture: Option<Texture>,
     },
-    /// A pinhole projecting an irradiance image along its local +Z (Mitsuba `projector`).
+    /// A pinhole projecting an image along its local +Z (Mitsuba `projector`, pbrt-v4
+    /// `projection`).
     Projector {
         /// Emitter-to-world transform: position and orientation.
         to_world: Mat4,
-        /// Irradiance on the image plane at local z = 1 (over π), looked up at its uv.
-        irradiance: Texture,
+        /// The image, looked up at its uv on the image plane at local z = 1.
+        image: Texture,
+        /// Whether it holds irradiance on that plane (Mitsuba) or intensity (pbrt).
+        holds: crate::light::ProjectedImage,
         /// Factor on the irradiance.
         scale: f32,
         /// Tangents of the half fields of view along local x and y.

@@ -822,14 +822,14 @@ impl Scene {
                         ),
                     })?)
                 }
-                LightDesc::Projector { to_world, irradiance, scale, tan_half_fov } => {
-                    check_texture("projector emitter irradiance", &irradiance, None)?;
-                    check_no_mesh_attributes("projector emitter irradiance", &irradiance)?;
+                LightDesc::Projector { to_world, image, holds, scale, tan_half_fov } => {
+                    check_texture("projector emitter image", &image, None)?;
+                    check_no_mesh_attributes("projector emitter image", &image)?;
                     check_rgb("projector emitter scale", Rgb::splat(scale), None)?;
-                    if scale == 0.0 || irradiance.max_value() == 0.0 {
+                    if scale == 0.0 || image.max_value() == 0.0 {
                         continue;
                     }
-                    let l = ProjectorLight::new(to_world, irradiance, scale, tan_half_fov);
+                    let l = ProjectorLight::new(to_world, image, holds, scale, tan_half_fov);
                     Light::Projector(l.ok_or_else(|| SceneError::InvalidParameter {
                         what: "projector emitter".into(),
                         message: format!(
