@@ -254,7 +254,7 @@ impl Loader {
             }
             let area = 4.0 * tan_half.x as f64 * tan_half.y as f64;
             let integral = area * sum / (w * h) as f64;
-            if !(integral > 0.0) {
+            if integral.is_nan() || integral <= 0.0 {
                 return Err(LoadError::invalid(&ty.loc, "projection: \"power\" needs an image that is not black"));
             }
             k *= phi / integral;
