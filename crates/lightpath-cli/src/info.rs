@@ -41,6 +41,7 @@ fn light_name(l: &LightDesc) -> &'static str {
         LightDesc::Spot { .. } => "spot",
         LightDesc::Directional { .. } => "directional",
         LightDesc::Projector { .. } => "projector",
+        LightDesc::Goniometric { .. } => "goniometric",
     }
 }
 

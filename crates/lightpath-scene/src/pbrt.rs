@@ -48,8 +48,8 @@
 //! pbrt's smoothstep falloff, `power`), `distant` (`L`, `from`, `to`, `illuminance`) and
 //! `infinite` (`L`, or `filename` holding pbrt's square equal-area octahedral map, `illuminance`;
 //! `portal` is ignored with a warning) and `projection` (`filename`, `fov`, `power`: the
-//! image as intensity, on lightpath's projector), all with `scale`. `goniometric` lights are
-//! refused by name.
+//! image as intensity, on lightpath's projector) and `goniometric` (`I`, `filename`: a square
+//! equal-area diagram, `power`), all with `scale`.
 //!
 //! Instancing: shapes between `ObjectBegin` and `ObjectEnd` are stored, with the transform
 //! current at each, as a shape group; an `ObjectInstance` places the group, its own transform

@@ -314,3 +314,51 @@ fn projection_lights_project_their_image() {
     let e = fail_in(&dir, "WorldBegin\nLightSource \"projection\" \"float fov\" 30\n");
     assert!(e.to_string().contains("filename"), "{e}");
 }
+
+/// pbrt-v4's `goniometric`: the intensity I × scale × the diagram's pixel (RGB averaged)
+/// toward the direction of emission, the diagram's frame the light's with y and z swapped;
+/// `power` divides by 4π × the diagram's mean; a diagram must be square.
+#[test]
+fn goniometric_lights_shape_their_intensity() {
+    use lightpath::sampling::equal_area_sphere_to_square;
+    let dir = temp_dir("pbrt-goniometric");
+    // Pixel (x, y) of the 2 × 2 map: grey 1 + x + 2y (RGB (g, g, g) except one tinted pixel
+    // whose average is its grey).
+    write_exr(&dir, "diagram.exr", 2, 2, |x, y| {
+        let g = 1.0 + x as f32 + 2.0 * y as f32;
+        if (x, y) == (1, 1) {
+            (g - 1.0, g, g + 1.0)
+        } else {
+            (g, g, g)
+        }
+    });
+    let (d, warnings) = load_in(
+        &dir,
+        "WorldBegin\nTranslate 0 0 5\nLightSource \"goniometric\" \"string filename\" \"diagram.exr\" \"rgb I\" [1 0.5 0.25] \"float scale\" 2\n",
+    );
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let scene = Scene::new(d).unwrap();
+    let light = &scene.lights()[0];
+    for world in
+        [Vec3::new(1.0, 0.5, 1.0), Vec3::new(-1.0, -0.2, 0.3), Vec3::new(0.4, -1.0, -0.7), Vec3::new(-0.3, 0.9, -0.8)]
+    {
+        let p = Vec3::new(0.0, 0.0, 5.0) + world.normalize() * 2.0;
+        let s = light.sample_li(p, Vec2::ZERO, Coverage::Complete).expect("lit");
+        // The direction of emission in the diagram's frame: (x, z, y).
+        let uv = equal_area_sphere_to_square(Vec3::new(world.x, world.z, world.y).normalize());
+        let (x, y) = ((uv.x * 2.0) as usize, (uv.y * 2.0) as usize);
+        let g = 1.0 + x as f32 + 2.0 * y as f32;
+        assert!(near(s.radiance, Rgb::new(1.0, 0.5, 0.25) * (2.0 * g / 4.0)), "{world}: {:?} vs grey {g}", s.radiance);
+    }
+    // power Φ: 4π · I · scale · mean = Φ.
+    let (d, _) = load_in(
+        &dir,
+        "WorldBegin\nLightSource \"goniometric\" \"string filename\" \"diagram.exr\" \"float power\" 30\n",
+    );
+    let LightDesc::Goniometric { intensity, diagram, .. } = &d.lights[0] else { panic!("{:?}", d.lights[0]) };
+    let mean = diagram.values.iter().sum::<f32>() / 4.0;
+    assert!((4.0 * PI * intensity.g * mean - 30.0).abs() < 1e-3, "{intensity:?}");
+    write_exr(&dir, "wide.exr", 4, 2, |_, _| (1.0, 1.0, 1.0));
+    let e = fail_in(&dir, "WorldBegin\nLightSource \"goniometric\" \"string filename\" \"wide.exr\"\n");
+    assert!(e.to_string().contains("square equal-area map"), "{e}");
+}

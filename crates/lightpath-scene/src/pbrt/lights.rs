@@ -143,7 +143,7 @@ fn light_rotation(ctm: DMat4, loc: &Location) -> Result<Mat4> {
     if !(det != 0.0 && gram.is_finite() && gram.abs_diff_eq(DMat3::IDENTITY, 1e-6)) {
         return Err(LoadError::invalid(
             loc,
-            "an infinite light's transform must be a rotation (with at most a uniform scale)",
+            "the light's transform must be a rotation (with at most a uniform scale) to map its directions",
         ));
     }
     Ok(Mat4::from_mat3(m.as_mat3()))
@@ -177,7 +177,7 @@ impl Loader {
         })
     }
 
-    /// `LightSource`: `point`, `spot`, `distant`, `infinite` and `projection`, with the current
+    /// `LightSource`: `point`, `spot`, `distant`, `infinite`, `projection` and `goniometric`, with the current
     /// transform as the light's frame.
     pub(super) fn light(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<LightDesc> {
         let ctm = self.st().ctm;
@@ -204,16 +204,52 @@ impl Loader {
             }
             "infinite" => self.infinite(ty, params, ctm, scale, dir)?,
             "projection" => self.projection(ty, params, ctm, scale, dir)?,
-            "goniometric" => return Err(LoadError::unsupported(
-                &ty.loc,
-                "LightSource \"goniometric\" is not supported (supported: point, spot, distant, infinite, projection)",
-            )),
+            "goniometric" => self.goniometric(ty, params, ctm, scale, dir)?,
             other => {
                 return Err(LoadError::unsupported(
                     &ty.loc,
-                    format!("LightSource \"{other}\" (supported: point, spot, distant, infinite, projection)"),
+                    format!(
+                        "LightSource \"{other}\" (supported: point, spot, distant, infinite, projection, goniometric)"
+                    ),
                 ))
             }
+        })
+    }
+
+    /// pbrt-v4's `goniometric`: a point light at the frame's origin of intensity `I` ×
+    /// `scale` × the diagram `filename` (a square equal-area octahedral map, its RGB averaged
+    /// as pbrt does) in the direction of emission, the map's +z along the frame's +y (pbrt
+    /// swaps y and z); `power` Φ divides by 4π × the map's mean.
+    fn goniometric(&mut self, ty: &Token, params: &Params, ctm: DMat4, scale: f64, dir: &Path) -> Result<LightDesc> {
+        let Some(name) = params.string("filename")? else {
+            return Err(LoadError::invalid(&ty.loc, "goniometric: needs \"string filename\""));
+        };
+        let loc = params.find("filename").expect("read above").loc.clone();
+        let img = emission_image(&dir.join(&name), &loc)?;
+        if img.width != img.height {
+            return Err(LoadError::invalid(
+                &loc,
+                format!("\"{name}\" is {}×{}: a goniometric diagram is a square equal-area map", img.width, img.height),
+            ));
+        }
+        let values: Vec<f32> = img.pixels.iter().map(|p| (p[0] + p[1] + p[2]) / 3.0).collect();
+        let mut k = scale;
+        if let Some(phi) = params.positive_or_none("power")? {
+            let mean = values.iter().map(|&v| v as f64).sum::<f64>() / values.len() as f64;
+            if mean.is_nan() || mean <= 0.0 {
+                return Err(LoadError::invalid(&ty.loc, "goniometric: \"power\" needs a diagram that is not black"));
+            }
+            k *= phi / (4.0 * PI * mean);
+        }
+        let rotation = light_rotation(ctm, &ty.loc)?;
+        // The map's frame: pbrt's light frame with y and z swapped.
+        let swap = glam::Mat3::from_cols(glam::Vec3::X, glam::Vec3::Z, glam::Vec3::Y);
+        let to_local = swap * glam::Mat3::from_mat4(rotation).inverse();
+        let diagram = lightpath::light::Goniometric { to_local, size: img.width, values };
+        Ok(LightDesc::Goniometric {
+            position: ctm.transform_point3(DVec3::ZERO).as_vec3(),
+            intensity: self.emission(params, "I", dir)? * k as f32,
+            diagram: Arc::new(diagram),
         })
     }
 

@@ -22,7 +22,7 @@ pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::{EnvImage, EnvmapLight};
 pub use equal_area_envmap::EqualAreaEnvmapLight;
-pub use point::PointLight;
+pub use point::{Goniometric, PointLight};
 pub use projector::{ProjectedImage, ProjectorLight};
 pub use spot::{SpotFalloff, SpotLight};
 

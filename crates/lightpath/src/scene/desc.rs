@@ -60,6 +60,15 @@ pub enum LightDesc {
         /// Light-to-world transform (a rotation): the map's +z is its image centre.
         to_world: Mat4,
     },
+    /// A point light whose intensity a goniometric diagram shapes (pbrt-v4 `goniometric`).
+    Goniometric {
+        /// World position.
+        position: Vec3,
+        /// Radiant intensity in W/sr, times the diagram's value in each direction.
+        intensity: Rgb,
+        /// The diagram, in the light's frame.
+        diagram: std::sync::Arc<crate::light::Goniometric>,
+    },
     /// An isotropic point light (Mitsuba `point`).
     Point {
         /// World position.

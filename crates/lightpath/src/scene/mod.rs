@@ -804,6 +804,18 @@ impl Scene {
                     }
                     Light::Point(PointLight::new(position, intensity))
                 }
+                LightDesc::Goniometric { position, intensity, diagram } => {
+                    check_rgb("goniometric light intensity", intensity, None)?;
+                    check_finite("goniometric light", "position", &[position])?;
+                    if intensity.is_black() {
+                        continue;
+                    }
+                    let l = PointLight::goniometric(position, intensity, diagram);
+                    Light::Point(l.ok_or_else(|| SceneError::InvalidParameter {
+                        what: "goniometric light".into(),
+                        message: "its diagram needs finite values ≥ 0, as many as its side squared".into(),
+                    })?)
+                }
                 LightDesc::Spot { to_world, intensity, cutoff_angle, beam_width, falloff, texture } => {
                     check_rgb("spot emitter intensity", intensity, None)?;
                     if let Some(t) = &texture {
