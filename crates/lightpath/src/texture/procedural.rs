@@ -186,6 +186,15 @@ pub fn inside_polka_dot(st: Vec2) -> bool {
     (st - center).length_squared() < RADIUS * RADIUS
 }
 
+/// The texture that dots over (s, t) = `to_st`(uv) show at `ctx`.
+fn dots_side<'a>(to_st: &UvTransform, inside: &'a Texture, outside: &'a Texture, ctx: &TextureContext) -> &'a Texture {
+    if inside_polka_dot(to_st.apply(ctx.uv)) {
+        inside
+    } else {
+        outside
+    }
+}
+
 // Out of line: inlined, these patterns lengthened `Texture::eval`'s prologue for every texture
 // (+17% of its instructions on the Cornell box, whose textures are constants).
 impl Procedural {
@@ -194,7 +203,7 @@ impl Procedural {
     pub fn eval(&self, ctx: &TextureContext) -> Rgb {
         match self {
             Procedural::Solid { to_texture, pattern } => pattern.eval(to_texture.transform_point3(ctx.p)),
-            Procedural::Dots { .. } => self.dots_side(ctx).eval(ctx),
+            Procedural::Dots { to_st, inside, outside } => dots_side(to_st, inside, outside, ctx).eval(ctx),
             Procedural::Threshold { .. } => Rgb::splat(self.eval_f32(ctx)),
         }
     }
@@ -204,7 +213,7 @@ impl Procedural {
     pub fn eval_f32(&self, ctx: &TextureContext) -> f32 {
         match self {
             Procedural::Solid { to_texture, pattern } => pattern.eval_f32(to_texture.transform_point3(ctx.p)),
-            Procedural::Dots { .. } => self.dots_side(ctx).eval_f32(ctx),
+            Procedural::Dots { to_st, inside, outside } => dots_side(to_st, inside, outside, ctx).eval_f32(ctx),
             Procedural::Threshold { texture, cutoff } => {
                 if texture.eval_f32(ctx) >= *cutoff {
                     1.0
@@ -225,22 +234,8 @@ impl Procedural {
                 let along = |dp: Vec3| g.dot(to_texture.transform_vector3(dp));
                 Vec2::new(along(ctx.dpdu), along(ctx.dpdv))
             }
-            Procedural::Dots { .. } => self.dots_side(ctx).eval_f32_grad(ctx),
+            Procedural::Dots { to_st, inside, outside } => dots_side(to_st, inside, outside, ctx).eval_f32_grad(ctx),
             Procedural::Threshold { .. } => Vec2::ZERO,
-        }
-    }
-
-    /// The texture the dots show at `ctx` (dots only).
-    fn dots_side(&self, ctx: &TextureContext) -> &Texture {
-        match self {
-            Procedural::Dots { to_st, inside, outside } => {
-                if inside_polka_dot(to_st.apply(ctx.uv)) {
-                    inside
-                } else {
-                    outside
-                }
-            }
-            Procedural::Solid { .. } | Procedural::Threshold { .. } => unreachable!("only dots have sides"),
         }
     }
 
