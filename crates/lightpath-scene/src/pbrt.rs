@@ -7,7 +7,8 @@
 //! axis, `lensradius`, `focaldistance`, and `shutteropen`/`shutterclose` for the exposure
 //! time); `Film` (`xresolution`, `yresolution`, `iso`: the image is scaled by pbrt-v4's
 //! imaging ratio, exposure time × ISO / 100; another `sensor` than `cie1931` or a
-//! `whitebalance` is not modelled, with a warning); `Sampler`
+//! `whitebalance` is not modelled, with a warning; `cropwindow` or `pixelbounds`: the image is
+//! that window of the film); `Sampler`
 //! (`independent`, `stratified`, `paddedsobol`, `zsobol` and their parameters; `sobol`,
 //! `halton`, `pmj02bn` by the nearest lightpath sampler with a warning; see `sampler` below;
 //! without one, pbrt's default zsobol at 16 spp); `Integrator` (`maxdepth`; pbrt counts bounces, so Mitsuba's depth is one
@@ -73,8 +74,8 @@ use lightpath::geometry::Placement;
 use lightpath::medium::Medium;
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc, LightDesc,
-    Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
+    BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc,
+    LightDesc, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -383,7 +384,8 @@ struct Loader {
     camera: Option<(DMat4, f32, f32, f32)>,
     /// The camera's exposure time, shutterclose − shutteropen (pbrt's default 1).
     exposure_time: Option<f32>,
-    film: Option<(u32, u32)>,
+    /// The film's resolution, and its window's first pixel and size where it has one.
+    film: Option<(u32, u32, Option<([u32; 2], [u32; 2])>)>,
     /// The film's `iso` (pbrt's default 100).
     iso: Option<f32>,
     /// The `PixelFilter`, pbrt-v4's Gaussian when none is given.
@@ -470,6 +472,43 @@ fn pixel_filter(ty: &Token, params: &Params) -> Result<FilterDesc> {
         return Ok(FilterDesc::Box);
     }
     Ok(FilterDesc::Separable { x: profile(rx)?, y: profile(ry)?, clip_to_image: false })
+}
+
+/// pbrt-v4's film window: `pixelbounds` [x0 x1 y0 y1] (pixels), or `cropwindow` [x0 x1 y0 y1]
+/// (fractions of the film, whose pixels are ⌈res·x0⌉ to ⌈res·x1⌉, as pbrt rounds them); the
+/// window's first pixel and size, `None` for the whole film.
+fn film_window(params: &Params, width: u32, height: u32, at: &Location) -> Result<Option<([u32; 2], [u32; 2])>> {
+    let read = |name: &str| -> Result<Option<[f64; 4]>> {
+        match params.numbers(name)? {
+            None => Ok(None),
+            Some((v, _)) if v.len() == 4 => Ok(Some([v[0], v[1], v[2], v[3]])),
+            Some((_, loc)) => Err(LoadError::invalid(loc, format!("Film \"{name}\" needs four values"))),
+        }
+    };
+    let (bounds, which) = match (read("pixelbounds")?, read("cropwindow")?) {
+        (Some(_), Some(_)) => {
+            return Err(LoadError::invalid(at, "Film: both \"pixelbounds\" and \"cropwindow\" are given"))
+        }
+        (Some(b), None) => (b, "pixelbounds"),
+        (None, Some(c)) => {
+            if c.iter().any(|v| !(0.0..=1.0).contains(v)) {
+                return Err(LoadError::invalid(at, format!("Film \"cropwindow\" {c:?} must lie in [0, 1]")));
+            }
+            let (w, h) = (width as f64, height as f64);
+            ([(w * c[0]).ceil(), (w * c[1]).ceil(), (h * c[2]).ceil(), (h * c[3]).ceil()], "cropwindow")
+        }
+        (None, None) => return Ok(None),
+    };
+    let [x0, x1, y0, y1] = bounds;
+    let inside = bounds.iter().all(|v| v.fract() == 0.0) && 0.0 <= x0 && x0 < x1 && x1 <= width as f64;
+    if !(inside && 0.0 <= y0 && y0 < y1 && y1 <= height as f64) {
+        return Err(LoadError::invalid(
+            at,
+            format!("Film \"{which}\" gives the pixels [{x0}, {x1}) × [{y0}, {y1}), not a window of the {width}×{height} film"),
+        ));
+    }
+    let window = ([x0 as u32, y0 as u32], [(x1 - x0) as u32, (y1 - y0) as u32]);
+    Ok((window != ([0, 0], [width, height])).then_some(window))
 }
 
 /// pbrt-v4's samplers: `independent` (`pixelsamples`, default 4), `stratified` (`xsamples` ×
@@ -724,8 +763,9 @@ impl Loader {
                         t.loc
                     ));
                 }
+                let crop = film_window(&params, x as u32, y as u32, &t.loc)?;
                 params.unused("Film", &mut self.warnings);
-                self.film = Some((x as u32, y as u32));
+                self.film = Some((x as u32, y as u32, crop));
             }
             "Sampler" => {
                 let ty = p.quoted(t)?;
@@ -910,7 +950,7 @@ impl Loader {
         }
         let (mut groups, mut instances) = self.place_instances()?;
         crate::spheres::place(std::mem::take(&mut self.spheres), &mut self.shapes, &mut groups, &mut instances);
-        let (width, height) = self.film.unwrap_or((1280, 720));
+        let (full_width, full_height, crop) = self.film.unwrap_or((1280, 720, None));
         let (cam_to_world, fov, lens, focus) = self.camera.unwrap_or((DMat4::IDENTITY, 90.0, 0.0, 1e6));
         // pbrt's camera space has +x to the image's right; Mitsuba's has it to the left.
         let to_world = cam_to_world.as_mat4() * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
@@ -939,12 +979,12 @@ impl Loader {
         let mut desc = SceneDesc {
             camera,
             film: FilmDesc {
-                width,
-                height,
+                width: crop.map_or(full_width, |c| c.1[0]),
+                height: crop.map_or(full_height, |c| c.1[1]),
                 filter: self.filter.unwrap_or(PBRT_DEFAULT_FILTER),
                 // pbrt-v4's imaging ratio (`PixelSensor::Create`).
                 imaging_ratio: self.exposure_time.unwrap_or(1.0) * self.iso.unwrap_or(100.0) / 100.0,
-                crop: None,
+                crop: crop.map(|([x, y], _)| CropWindow { full_width, full_height, x, y }),
             },
             integrator,
             // pbrt-v4's default sampler.

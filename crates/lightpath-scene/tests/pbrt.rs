@@ -205,3 +205,28 @@ fn pixel_filters() {
         assert!(e.contains("scene.pbrt:1:") && e.contains(what), "{bad}: {e}");
     }
 }
+
+/// The film's window: `cropwindow` in fractions of the film, rounded up to pixels as pbrt
+/// does, or `pixelbounds` in pixels; the image is the window, the camera still spans the
+/// whole film; both at once, or a window outside the film, are errors.
+#[test]
+fn crop_windows_and_pixel_bounds() {
+    let scene = |film: &str| format!("Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 50 {film}\nWorldBegin\n{TRIANGLE}");
+    let (d, w) = load("crop", &scene(r#""float cropwindow" [0.25 0.755 0.1 0.5]"#));
+    assert!(w.iter().all(|w| !w.contains("cropwindow")), "{w:?}");
+    // x: ⌈25⌉ = 25 to ⌈75.5⌉ = 76; y: ⌈5⌉ = 5 to ⌈25⌉ = 25.
+    assert_eq!((d.film.width, d.film.height), (51, 20));
+    let c = d.film.crop.expect("a window");
+    assert_eq!((c.full_width, c.full_height, c.x, c.y), (100, 50, 25, 5));
+    let (d, _) = load("bounds", &scene(r#""integer pixelbounds" [10 30 0 50]"#));
+    let c = d.film.crop.expect("a window");
+    assert_eq!((d.film.width, d.film.height, c.x, c.y), (20, 50, 10, 0));
+    let (d, _) = load("whole", &scene(r#""float cropwindow" [0 1 0 1]"#));
+    assert!(d.film.crop.is_none() && d.film.width == 100);
+    let e = fail("both", &scene(r#""float cropwindow" [0 1 0 1] "integer pixelbounds" [0 10 0 10]"#));
+    assert!(e.to_string().contains("both"), "{e}");
+    let e = fail("outside", &scene(r#""integer pixelbounds" [90 110 0 10]"#));
+    assert!(e.to_string().contains("not a window of the 100×50 film"), "{e}");
+    let e = fail("fraction", &scene(r#""float cropwindow" [0.5 1.5 0 1]"#));
+    assert!(e.to_string().contains("[0, 1]"), "{e}");
+}
