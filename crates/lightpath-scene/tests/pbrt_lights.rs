@@ -152,9 +152,12 @@ LightSource "distant" "rgb L" [1 1 2] "float illuminance" 3 "point3 from" [0 0 0
 
     let e = fail("spot-bad", "WorldBegin\nLightSource \"spot\" \"float coneangle\" 10 \"float conedeltaangle\" 20\n");
     assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("scene.pbrt:2:13"), "{e}");
+    let e = fail("unsupported-light", "WorldBegin\nLightSource \"sky\"\n");
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("sky"), "{e}");
+    // The image lights need their image.
     for ty in ["goniometric", "projection"] {
-        let e = fail("unsupported-light", &format!("WorldBegin\nLightSource \"{ty}\"\n"));
-        assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains(ty), "{e}");
+        let e = fail("imageless-light", &format!("WorldBegin\nLightSource \"{ty}\"\n"));
+        assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("filename"), "{e}");
     }
 }
 
