@@ -5,7 +5,8 @@
 //! `AttributeBegin`/`AttributeEnd`; `ObjectBegin`/`ObjectEnd`/`ObjectInstance` (flattened into
 //! world-space copies, see below); `Camera "perspective"` (`fov` along the shorter image
 //! axis, `lensradius`, `focaldistance`, and `shutteropen`/`shutterclose` for the exposure
-//! time); `Film` (`xresolution`, `yresolution`, `iso`: the image is scaled by pbrt-v4's
+//! time) and `"orthographic"` (its `screenwindow`, by default the shorter side 2 units; a
+//! window centred on the axis only, no lens); `Film` (`xresolution`, `yresolution`, `iso`: the image is scaled by pbrt-v4's
 //! imaging ratio, exposure time × ISO / 100; another `sensor` than `cie1931` or a
 //! `whitebalance` is not modelled, with a warning; `cropwindow` or `pixelbounds`: the image is
 //! that window of the film); `Sampler`
@@ -381,7 +382,7 @@ struct Loader {
     float_textures: HashMap<String, Texture>,
     spectrum_textures: HashMap<String, Texture>,
     coordinate_systems: HashMap<String, DMat4>,
-    camera: Option<(DMat4, f32, f32, f32)>,
+    camera: Option<PbrtCamera>,
     /// The camera's exposure time, shutterclose − shutteropen (pbrt's default 1).
     exposure_time: Option<f32>,
     /// The film's resolution, and its window's first pixel and size where it has one.
@@ -472,6 +473,18 @@ fn pixel_filter(ty: &Token, params: &Params) -> Result<FilterDesc> {
         return Ok(FilterDesc::Box);
     }
     Ok(FilterDesc::Separable { x: profile(rx)?, y: profile(ry)?, clip_to_image: false })
+}
+
+/// The `Camera` directive: camera to world (pbrt's camera space), projection, field of view
+/// (perspective), lens radius and focus distance, and an orthographic screen window's half
+/// extents where one is given.
+struct PbrtCamera {
+    to_world: DMat4,
+    projection: Projection,
+    fov: f32,
+    lens: f32,
+    focus: f32,
+    screen: Option<[f64; 2]>,
 }
 
 /// pbrt-v4's film window: `pixelbounds` [x0 x1 y0 y1] (pixels), or `cropwindow` [x0 x1 y0 y1]
@@ -716,15 +729,43 @@ impl Loader {
             "Camera" => {
                 let ty = p.quoted(t)?;
                 let params = p.params()?;
-                if ty.text != "perspective" {
-                    return Err(LoadError::unsupported(
-                        &ty.loc,
-                        format!("Camera \"{}\" (supported: perspective)", ty.text),
-                    ));
-                }
-                let fov = params.float("fov", 90.0)? as f32;
+                let projection = match ty.text.as_str() {
+                    "perspective" => Projection::Perspective,
+                    "orthographic" => Projection::Orthographic,
+                    other => {
+                        return Err(LoadError::unsupported(
+                            &ty.loc,
+                            format!("Camera \"{other}\" (supported: perspective, orthographic)"),
+                        ))
+                    }
+                };
+                let fov = match projection {
+                    Projection::Perspective => params.float("fov", 90.0)? as f32,
+                    Projection::Orthographic => 90.0,
+                };
                 let lens = params.float("lensradius", 0.0)? as f32;
                 let focus = params.float("focaldistance", 1e6)? as f32;
+                if projection == Projection::Orthographic && lens > 0.0 {
+                    return Err(LoadError::unsupported(
+                        &ty.loc,
+                        "an orthographic Camera with a lens (\"lensradius\" > 0)",
+                    ));
+                }
+                let screen = match (projection, params.numbers("screenwindow")?) {
+                    (Projection::Orthographic, Some((w, loc))) => {
+                        let symmetric = w.len() == 4 && w[0] == -w[1] && w[2] == -w[3] && w[1] > 0.0 && w[3] > 0.0;
+                        if !symmetric {
+                            return Err(LoadError::unsupported(
+                                loc,
+                                format!(
+                                    "Camera \"screenwindow\" {w:?}: only windows centred on the view axis, [−x x −y y]"
+                                ),
+                            ));
+                        }
+                        Some([w[1], w[3]])
+                    }
+                    _ => None,
+                };
                 let exposure = params.float("shutterclose", 1.0)? - params.float("shutteropen", 0.0)?;
                 if !(exposure > 0.0 && exposure.is_finite()) {
                     return Err(LoadError::invalid(
@@ -736,7 +777,7 @@ impl Loader {
                 params.unused("Camera", &mut self.warnings);
                 self.camera_medium = self.st().outside.clone().map(|m| (m, t.loc.clone()));
                 let ctm = self.st().ctm;
-                self.camera = Some((ctm.inverse(), fov, lens, focus));
+                self.camera = Some(PbrtCamera { to_world: ctm.inverse(), projection, fov, lens, focus, screen });
                 self.coordinate_systems.insert("camera".into(), ctm.inverse());
             }
             "Film" => {
@@ -951,11 +992,27 @@ impl Loader {
         let (mut groups, mut instances) = self.place_instances()?;
         crate::spheres::place(std::mem::take(&mut self.spheres), &mut self.shapes, &mut groups, &mut instances);
         let (full_width, full_height, crop) = self.film.unwrap_or((1280, 720, None));
-        let (cam_to_world, fov, lens, focus) = self.camera.unwrap_or((DMat4::IDENTITY, 90.0, 0.0, 1e6));
+        let PbrtCamera { to_world: cam_to_world, projection, fov, lens, focus, screen } =
+            self.camera.take().unwrap_or(PbrtCamera {
+                to_world: DMat4::IDENTITY,
+                projection: Projection::Perspective,
+                fov: 90.0,
+                lens: 0.0,
+                focus: 1e6,
+                screen: None,
+            });
         // pbrt's camera space has +x to the image's right; Mitsuba's has it to the left.
-        let to_world = cam_to_world.as_mat4() * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        let mut to_world = cam_to_world.as_mat4() * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        if projection == Projection::Orthographic {
+            // pbrt's screen window spans [−aspect, aspect] × [−1, 1] (the shorter side 2 units)
+            // unless given; lightpath's orthographic view [−1, 1] × [−1/aspect, 1/aspect]
+            // scaled by the camera's transform.
+            let aspect = full_width as f64 / full_height as f64;
+            let [hx, hy] = screen.unwrap_or([aspect.max(1.0), (1.0 / aspect).max(1.0)]);
+            to_world *= Mat4::from_scale(Vec3::new(hx as f32, (hy * aspect) as f32, 1.0));
+        }
         let camera = CameraDesc {
-            projection: Projection::Perspective,
+            projection,
             to_world,
             fov_degrees: fov,
             fov_axis: FovAxis::Smaller,

@@ -211,7 +211,9 @@ fn pixel_filters() {
 /// whole film; both at once, or a window outside the film, are errors.
 #[test]
 fn crop_windows_and_pixel_bounds() {
-    let scene = |film: &str| format!("Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 50 {film}\nWorldBegin\n{TRIANGLE}");
+    let scene = |film: &str| {
+        format!("Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 50 {film}\nWorldBegin\n{TRIANGLE}")
+    };
     let (d, w) = load("crop", &scene(r#""float cropwindow" [0.25 0.755 0.1 0.5]"#));
     assert!(w.iter().all(|w| !w.contains("cropwindow")), "{w:?}");
     // x: ⌈25⌉ = 25 to ⌈75.5⌉ = 76; y: ⌈5⌉ = 5 to ⌈25⌉ = 25.
@@ -229,4 +231,42 @@ fn crop_windows_and_pixel_bounds() {
     assert!(e.to_string().contains("not a window of the 100×50 film"), "{e}");
     let e = fail("fraction", &scene(r#""float cropwindow" [0.5 1.5 0 1]"#));
     assert!(e.to_string().contains("[0, 1]"), "{e}");
+}
+
+/// An orthographic camera: parallel rays along the view axis from pbrt's screen window,
+/// by default [−aspect, aspect] × [−1, 1] for a wide film, the image's right toward pbrt's
+/// camera +x (pbrt's LookAt makes it cross(up, view direction)); a given symmetric
+/// `screenwindow`; a lens or an off-centre window is refused.
+#[test]
+fn orthographic_cameras() {
+    use glam::Vec2;
+    use lightpath::camera::{Camera, CameraSample};
+    use lightpath::scene::Projection;
+    let scene = |camera: &str| {
+        format!(
+            "LookAt 0 0 -5  0 0 0  0 1 0\n{camera}\nFilm \"rgb\" \"integer xresolution\" 200 \"integer yresolution\" 100\nWorldBegin\n{TRIANGLE}"
+        )
+    };
+    let corners = |d: &lightpath::scene::SceneDesc| {
+        assert_eq!(d.camera.projection, Projection::Orthographic);
+        let cam = Camera::new(&d.camera, 200, 100).unwrap();
+        let ray = |x: f32, y: f32| cam.generate_ray(&CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::ZERO }).0;
+        let (tl, br) = (ray(0.0, 0.0), ray(200.0, 100.0));
+        assert!((tl.d - Vec3::Z).length() < 1e-6 && (br.d - Vec3::Z).length() < 1e-6, "parallel, along the view axis");
+        (tl.o, br.o)
+    };
+    let (d, w) = load("ortho", &scene("Camera \"orthographic\""));
+    assert!(w.iter().all(|w| !w.contains("Camera")), "{w:?}");
+    let (tl, br) = corners(&d);
+    // Camera +x = cross(+y, +z) = world +x: the image's left edge is at world x = −2, its top
+    // at y = +1.
+    assert!((tl.x + 2.0).abs() < 1e-4 && (tl.y - 1.0).abs() < 1e-4, "{tl}");
+    assert!((br.x - 2.0).abs() < 1e-4 && (br.y + 1.0).abs() < 1e-4, "{br}");
+    let (d, _) = load("ortho-window", &scene("Camera \"orthographic\" \"float screenwindow\" [-3 3 -0.5 0.5]"));
+    let (tl, _) = corners(&d);
+    assert!((tl.x + 3.0).abs() < 1e-4 && (tl.y - 0.5).abs() < 1e-4, "{tl}");
+    let e = fail("ortho-lens", &scene("Camera \"orthographic\" \"float lensradius\" 0.1"));
+    assert!(e.to_string().contains("lens"), "{e}");
+    let e = fail("ortho-offcentre", &scene("Camera \"orthographic\" \"float screenwindow\" [0 1 0 1]"));
+    assert!(e.to_string().contains("centred"), "{e}");
 }
