@@ -14,6 +14,9 @@
 //!    η = `Ni` (default 1.5);
 //! 5. otherwise diffuse `Kd` (or `map_Kd`), default 0.5.
 //!
+//! `map_d` makes the surface a cut-out: the mask BSDF with the texture's opacity. Texture
+//! statements take MTL's `-s`, `-o` and `-clamp` options (see `map_texture`).
+//!
 //! Rough lobes use GGX with α = √(2 / (`Ns` + 2)), the Beckmann roughness whose distribution
 //! matches a Phong lobe of exponent `Ns` (Walter et al. 2007, §5.2). Surfaces are two-sided:
 //! OBJ has no notion of a back face. Texture coordinates are flipped (v → 1 − v) as Mitsuba
@@ -125,21 +128,7 @@ fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> R
     let alpha = (2.0 / (ns + 2.0)).sqrt();
     let smooth = ns >= SMOOTH_NS;
     let diffuse = match &m.diffuse_texture {
-        Some(name) => {
-            let path = dir.join(name.replace('\\', "/"));
-            let img = crate::bitmap::load(&path, false, &Location::file(&path))?;
-            let b = BitmapTexture::new(
-                img.width,
-                img.height,
-                img.channels,
-                img.data,
-                FilterType::Bilinear,
-                WrapMode::Repeat,
-                UvTransform::IDENTITY,
-            )
-            .map_err(|e| LoadError::new(ErrorKind::Invalid, Some(Location::file(&path)), e.0))?;
-            Texture::Bitmap(Arc::new(b))
-        }
+        Some(statement) => map_texture(statement, dir, false, &m.name, warnings)?,
         None if m.diffuse.is_some() => Texture::Constant(kd),
         None => Texture::value(if ks.is_black() { 0.5 } else { 0.0 }),
     };
@@ -195,13 +184,92 @@ fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> R
     } else {
         BsdfDesc::Diffuse { reflectance: diffuse }
     };
-    for unused in ["bump", "map_bump", "norm", "map_Ks", "map_d"] {
+    // `map_d`: the opacity of a cut-out (leaves, fences), the mask's stochastic opacity.
+    let bsdf = match &m.dissolve_texture {
+        Some(statement) => {
+            let opacity = map_texture(statement, dir, true, &m.name, warnings)?;
+            BsdfDesc::Mask { opacity, material: Box::new(MaterialDesc::one_sided(bsdf)) }
+        }
+        None => bsdf,
+    };
+    for unused in ["bump", "map_bump", "norm", "map_Ks"] {
         if m.unknown_param.contains_key(unused) {
             warnings.push(format!("material {}: {unused} is not supported and is ignored", m.name));
         }
     }
-    if m.normal_texture.is_some() || m.specular_texture.is_some() || m.dissolve_texture.is_some() {
-        warnings.push(format!("material {}: only map_Kd textures are read", m.name));
+    if m.normal_texture.is_some() || m.specular_texture.is_some() {
+        warnings.push(format!("material {}: only map_Kd and map_d textures are read", m.name));
     }
     Ok((MaterialDesc::two_sided(bsdf), (!ke.is_black()).then_some(Texture::Constant(ke))))
+}
+
+/// A texture statement of an MTL file: options, then the file name (which may hold spaces,
+/// and `\` as a separator). `-s` and `-o` (scale and offset of u and v) and `-clamp on` are
+/// applied; the others are skipped with a warning. A scalar texture (`map_d`) is read
+/// linearly, as its alpha channel where the image has one, else its grey (RGB averaged);
+/// colour textures are sRGB-decoded.
+fn map_texture(
+    statement: &str,
+    dir: &Path,
+    scalar: bool,
+    material: &str,
+    warnings: &mut Vec<String>,
+) -> Result<Texture> {
+    let mut words = statement.split_whitespace().peekable();
+    let (mut scale, mut offset, mut wrap) = ([1.0f32; 2], [0.0f32; 2], WrapMode::Repeat);
+    let numbers = |words: &mut std::iter::Peekable<std::str::SplitWhitespace>, most: usize| {
+        let mut v = Vec::new();
+        while v.len() < most {
+            match words.peek().and_then(|w| w.parse::<f32>().ok()) {
+                Some(x) => {
+                    v.push(x);
+                    words.next();
+                }
+                None => break,
+            }
+        }
+        v
+    };
+    while let Some(option) = words.peek().filter(|w| w.starts_with('-')).map(|w| w.to_string()) {
+        words.next();
+        match option.as_str() {
+            "-s" | "-o" => {
+                let v = numbers(&mut words, 3);
+                let target = if option == "-s" { &mut scale } else { &mut offset };
+                for (t, x) in target.iter_mut().zip(&v) {
+                    *t = *x;
+                }
+            }
+            "-clamp" => {
+                if words.next() == Some("on") {
+                    wrap = WrapMode::Clamp;
+                }
+            }
+            "-t" | "-mm" => {
+                numbers(&mut words, 3);
+                warnings.push(format!("material {material}: texture option {option} is ignored"));
+            }
+            _ => {
+                // -blendu, -blendv, -bm, -boost, -cc, -imfchan, -texres, -type: one argument.
+                words.next();
+                warnings.push(format!("material {material}: texture option {option} is ignored"));
+            }
+        }
+    }
+    let name = words.collect::<Vec<_>>().join(" ");
+    let path = dir.join(name.replace('\\', "/"));
+    let loc = Location::file(&path);
+    let img = crate::bitmap::load(&path, scalar, &loc)?;
+    let (channels, data) = match (scalar, img.alpha) {
+        (true, Some(alpha)) => (1, alpha),
+        (true, None) if img.channels == 3 => {
+            (1, img.data.chunks_exact(3).map(|c| (c[0] + c[1] + c[2]) / 3.0).collect())
+        }
+        _ => (img.channels, img.data),
+    };
+    // MTL's u' = s·u + o and v' likewise, in OBJ's v, which lightpath stores as 1 − v.
+    let to_uv = UvTransform { rows: [[scale[0], 0.0, offset[0]], [0.0, scale[1], 1.0 - scale[1] - offset[1]]] };
+    let b = BitmapTexture::new(img.width, img.height, channels, data, FilterType::Bilinear, wrap, to_uv)
+        .map_err(|e| LoadError::new(ErrorKind::Invalid, Some(loc), e.0))?;
+    Ok(Texture::Bitmap(Arc::new(b)))
 }

@@ -61,3 +61,53 @@ fn missing_files_are_named() {
     assert!(loaded.warnings.iter().any(|w| w.contains("material library")), "{:?}", loaded.warnings);
     assert_eq!(loaded.desc.lights, vec![LightDesc::Constant { radiance: Rgb::WHITE }]);
 }
+
+/// MTL texture statements: `map_Kd` with `-s` and `-o` (u' = s·u + o in OBJ's uv, v up) and
+/// a file name holding a space; `map_d` as the cut-out's opacity, read linearly from a grey
+/// image (its alpha where it has one).
+#[test]
+fn mtl_texture_options_and_cut_outs() {
+    use lightpath::texture::TextureContext;
+    let dir = temp_dir("objscene-maps");
+    // 2 × 2 colour texture: top row red, green; bottom row blue, white (image rows from the top).
+    let tex = image::RgbImage::from_fn(2, 2, |x, y| {
+        image::Rgb(match (x, y) {
+            (0, 0) => [255, 0, 0],
+            (1, 0) => [0, 255, 0],
+            (0, 1) => [0, 0, 255],
+            _ => [255, 255, 255],
+        })
+    });
+    tex.save(dir.join("my tex.png")).unwrap();
+    // Mask: left column 0.2 (51/255), right column 1, linear.
+    image::GrayImage::from_fn(2, 1, |x, _| image::Luma([if x == 0 { 51 } else { 255 }]))
+        .save(dir.join("mask.png"))
+        .unwrap();
+    std::fs::write(
+        dir.join("scene.mtl"),
+        "newmtl leaf\nKd 1 1 1\nmap_Kd -s 0.5 0.5 1 -o 0.5 0 0 my tex.png\nmap_d -imfchan m mask.png\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("scene.obj"),
+        "mtllib scene.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\no leaf\nusemtl leaf\nf 1/1 2/2 3/3 4/4\n",
+    )
+    .unwrap();
+    let loaded = load_scene(&dir.join("scene.obj"), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let BsdfDesc::Mask { opacity, material } = &loaded.desc.shapes[0].material.front else {
+        panic!("{:?}", loaded.desc.shapes[0].material)
+    };
+    let BsdfDesc::Diffuse { reflectance } = &material.front else { panic!("{material:?}") };
+    // At OBJ uv (u, v), stored as (u, 1 − v).
+    let at = |t: &Texture, u: f32, v: f32| t.eval(&TextureContext::at_uv(glam::Vec2::new(u, 1.0 - v)));
+    // u' = 0.5u + 0.5, v' = 0.5v (v up): OBJ (0.5, 0.5) is (0.75, 0.25), the centre of the
+    // bottom-right texel (white); (0.5, 1.5) is (0.75, 0.75), the top-right one (green).
+    // Bilinear lookups at texel centres give the texels themselves.
+    let close = |c: Rgb, e: Rgb| (0..3).all(|i| (c[i] - e[i]).abs() < 1e-5);
+    assert!(close(at(reflectance, 0.5, 0.5), Rgb::WHITE), "{:?}", at(reflectance, 0.5, 0.5));
+    assert!(close(at(reflectance, 0.5, 1.5), Rgb::new(0.0, 1.0, 0.0)), "{:?}", at(reflectance, 0.5, 1.5));
+    // The mask at its texel centres: 0.2 on the left, 1 on the right.
+    assert!((opacity.eval_f32(&TextureContext::at_uv(glam::Vec2::new(0.25, 0.5))) - 0.2).abs() < 1e-6);
+    assert!((opacity.eval_f32(&TextureContext::at_uv(glam::Vec2::new(0.75, 0.5))) - 1.0).abs() < 1e-6);
+    assert!(loaded.warnings.iter().any(|w| w.contains("-imfchan is ignored")), "{:?}", loaded.warnings);
+}
