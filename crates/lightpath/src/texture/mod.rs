@@ -3,8 +3,10 @@
 //! Mitsuba 3 semantics throughout: a texture is looked up at the surface's `(u, v)` after an
 //! optional affine `to_uv` transform; bitmaps are bilinearly interpolated between texel
 //! centres by default; a colour texture asked for a scalar returns its luminance. pbrt-v4's
-//! `scale` and `mix` textures combine others ([`Scaled`], [`Mixed`]), and its spherical,
-//! cylindrical and planar mappings look textures up at coordinates of the point ([`Mapped`]).
+//! `scale` and `mix` textures combine others ([`Scaled`], [`Mixed`]), its spherical,
+//! cylindrical and planar mappings look textures up at coordinates of the point ([`Mapped`]),
+//! and its noise and dots textures are computed at each point ([`Procedural`], on
+//! [`noise`]).
 
 mod bitmap;
 mod checkerboard;
