@@ -256,16 +256,7 @@ impl Loader<'_> {
         let factor = m.emissive_factor().map(|v| v * strength);
         let emission = match m.emissive_texture() {
             _ if factor == [0.0; 3] => None,
-            Some(t) => {
-                let mut tex = TexRef::from_info(&t);
-                if tex.tex_coord != 0 {
-                    // Area lights look their radiance up at the first set only.
-                    self.warn(format!("{name}: emissiveTexture on UV set {} uses set 0", tex.tex_coord));
-                    tex.tex_coord = 0;
-                }
-                Some(self.texture(&tex, Channels::SrgbColor, factor)?)
-            }
-            None => Some(Texture::Constant(Rgb::from(factor))),
+            t => Some(self.radiance(t.map(|t| TexRef::from_info(&t)), factor, "emissiveTexture", &name)?),
         };
         Ok(MappedMaterial {
             material,
@@ -296,12 +287,7 @@ impl Loader<'_> {
         if vertex_colors {
             self.warn(format!("{name}: KHR_materials_unlit: vertex colours are not emitted"));
         }
-        let mut emitted = base_texture.clone();
-        if let Some(t) = emitted.as_mut().filter(|t| t.tex_coord != 0) {
-            self.warn(format!("{name}: unlit baseColorTexture on UV set {} uses set 0", t.tex_coord));
-            t.tex_coord = 0;
-        }
-        let emission = self.texture_or(emitted.as_ref(), Channels::SrgbColor, [r, g, b])?;
+        let emission = self.radiance(base_texture.clone(), [r, g, b], "unlit baseColorTexture", name)?;
         let black = BsdfDesc::Diffuse { reflectance: Texture::value(0.0) };
         let bsdf = self.opacity(m, black, base_texture.as_ref(), alpha, vertex_alphas)?;
         let material = if m.double_sided() { MaterialDesc::two_sided(bsdf) } else { MaterialDesc::one_sided(bsdf) };
@@ -313,6 +299,20 @@ impl Loader<'_> {
             tangent_uv_set: None,
             reads_second_uv_set: false,
         })
+    }
+
+    /// An emitted radiance: the sRGB texture `t` (called `what` in warnings) times `factor`, or
+    /// the constant `factor`. Area lights look their radiance up at the first uv set only, so
+    /// a texture on another set reads the first, with a warning.
+    fn radiance(&mut self, t: Option<TexRef>, factor: [f32; 3], what: &str, name: &str) -> Result<Texture> {
+        let t = t.map(|mut t| {
+            if t.tex_coord != 0 {
+                self.warn(format!("{name}: {what} on UV set {} uses set 0", t.tex_coord));
+                t.tex_coord = 0;
+            }
+            t
+        });
+        self.texture_or(t.as_ref(), Channels::SrgbColor, factor)
     }
 
     /// The core metallic–roughness model, with `KHR_materials_ior` and
