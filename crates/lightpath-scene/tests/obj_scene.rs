@@ -109,5 +109,79 @@ fn mtl_texture_options_and_cut_outs() {
     // The mask at its texel centres: 0.2 on the left, 1 on the right.
     assert!((opacity.eval_f32(&TextureContext::at_uv(glam::Vec2::new(0.25, 0.5))) - 0.2).abs() < 1e-6);
     assert!((opacity.eval_f32(&TextureContext::at_uv(glam::Vec2::new(0.75, 0.5))) - 1.0).abs() < 1e-6);
-    assert!(loaded.warnings.iter().any(|w| w.contains("-imfchan is ignored")), "{:?}", loaded.warnings);
+    assert!(!loaded.warnings.iter().any(|w| w.contains("material")), "{:?}", loaded.warnings);
+}
+
+/// A one-quad OBJ scene in `dir` with material `m` of `mtl`, loaded.
+fn load_quad(dir: &std::path::Path, mtl: &str) -> lightpath_scene::LoadedScene {
+    std::fs::write(dir.join("scene.mtl"), mtl).unwrap();
+    std::fs::write(
+        dir.join("scene.obj"),
+        "mtllib scene.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\no q\nusemtl m\nf 1/1 2/2 3/3 4/4\n",
+    )
+    .unwrap();
+    load_scene(&dir.join("scene.obj"), &[]).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `bump` / `map_bump`: a height field scaled by `-bm`, read linearly from the grey value (or
+/// the `-imfchan` channel); `norm`, and a `map_Bump` image of unit vectors (what Blender
+/// exports), are tangent-space normal maps; `map_Ks` textures the specular layer.
+#[test]
+fn mtl_bump_normal_and_specular_maps() {
+    use lightpath::texture::TextureContext;
+    let dir = temp_dir("objscene-relief");
+    // Height: a horizontal ramp of grey values 0, 0.4, 0.8 (linear) in red, 0 in green and blue
+    // (RGB average 0, 0.4/3, 0.8/3).
+    image::RgbImage::from_fn(3, 1, |x, _| image::Rgb([(x * 102) as u8, 0, 0])).save(dir.join("h.png")).unwrap();
+    // Normals: a flat map with one tilted texel, all unit length once decoded.
+    image::RgbImage::from_fn(2, 2, |x, y| image::Rgb(if (x, y) == (1, 1) { [218, 128, 218] } else { [128, 128, 255] }))
+        .save(dir.join("n.png"))
+        .unwrap();
+    image::RgbImage::from_fn(1, 1, |_, _| image::Rgb([255, 128, 0])).save(dir.join("ks.png")).unwrap();
+    let at = |t: &Texture, u: f32| t.eval_f32(&TextureContext::at_uv(glam::Vec2::new(u, 0.5)));
+
+    let bump = |statement: &str| {
+        let loaded = load_quad(&dir, &format!("newmtl m\nKd 0.5 0.5 0.5\n{statement}\n"));
+        match loaded.desc.shapes[0].material.front.clone() {
+            BsdfDesc::BumpMap { texture, scale, bsdf } => {
+                assert!(matches!(*bsdf, BsdfDesc::Diffuse { .. }), "{bsdf:?}");
+                assert!(!loaded.warnings.iter().any(|w| w.contains("material")), "{:?}", loaded.warnings);
+                (texture, scale)
+            }
+            other => panic!("{statement}: {other:?}"),
+        }
+    };
+    let (texture, scale) = bump("bump h.png");
+    assert_eq!(scale, 1.0, "MTL's default bump multiplier");
+    // Texel centres u = 1/6, 1/2, 5/6; values are linear (not sRGB-decoded).
+    for (u, v) in [(1.0 / 6.0, 0.0), (0.5, 0.4 / 3.0), (5.0 / 6.0, 0.8 / 3.0)] {
+        assert!((at(&texture, u) - v).abs() < 1e-6, "grey at u = {u}: {}", at(&texture, u));
+    }
+    let (texture, scale) = bump("map_bump -bm 0.25 -imfchan r h.png");
+    assert_eq!(scale, 0.25);
+    assert!((at(&texture, 0.5) - 0.4).abs() < 1e-6, "the red channel: {}", at(&texture, 0.5));
+
+    for statement in ["map_Bump n.png", "norm n.png"] {
+        let loaded = load_quad(&dir, &format!("newmtl m\nKd 0.5 0.5 0.5\n{statement}\n"));
+        let BsdfDesc::NormalMap { normalmap, .. } = &loaded.desc.shapes[0].material.front else {
+            panic!("{statement}: {:?}", loaded.desc.shapes[0].material)
+        };
+        // Raw values at the tilted texel (OBJ v = 0.25 is stored as 0.75): not sRGB-decoded.
+        let c = normalmap.eval(&TextureContext::at_uv(glam::Vec2::new(0.75, 0.75)));
+        assert!((c.r - 218.0 / 255.0).abs() < 1e-6 && (c.b - 218.0 / 255.0).abs() < 1e-6, "{statement}: {c:?}");
+        let warned = loaded.warnings.iter().any(|w| w.contains("read as a tangent-space normal map"));
+        assert_eq!(warned, statement.starts_with("map_Bump"), "{:?}", loaded.warnings);
+    }
+    // A grey image whose texels decode to unit length (2·202/255 − 1 = 0.584 per channel, ×√3 =
+    // 1.01) is still a height field: `bump` panics unless it gives a bump map.
+    image::RgbImage::from_fn(2, 2, |_, _| image::Rgb([202, 202, 202])).save(dir.join("g.png")).unwrap();
+    bump("bump g.png");
+
+    let loaded = load_quad(&dir, "newmtl m\nKd 0.5 0.5 0.5\nKs 0 0 0\nNs 100\nmap_Ks ks.png\n");
+    let BsdfDesc::RoughPlastic(p) = &loaded.desc.shapes[0].material.front else {
+        panic!("{:?}", loaded.desc.shapes[0].material)
+    };
+    let c = p.specular_reflectance.eval(&TextureContext::at_uv(glam::Vec2::new(0.5, 0.5)));
+    let srgb = lightpath::texture::srgb_to_linear(128.0 / 255.0);
+    assert!((c.r - 1.0).abs() < 1e-6 && (c.g - srgb).abs() < 1e-6 && c.b == 0.0, "sRGB-decoded: {c:?}");
 }
