@@ -1,7 +1,7 @@
 //! The glTF loader's surface description on small hand-written files: tangent frames and
 //! their handedness (given and generated), the second uv set, alpha modes, the specular,
 //! clearcoat, sheen, iridescence and anisotropy extensions on the principled BSDF, thin and volumetric
-//! transmission, and malformed extension data.
+//! transmission, malformed extension data, and GPU instancing.
 
 mod common;
 
@@ -944,4 +944,50 @@ fn unlit_materials_emit_their_base_colour() {
     let want = Rgb::new(lin(255), 0.5 * lin(128), lin(64));
     assert!((0..3).all(|c| (e[c] - want[c]).abs() < 1e-6), "{e:?} vs {want:?}");
     assert!(loaded.warnings.iter().any(|w| w.contains("vertex colours are not emitted")), "{:?}", loaded.warnings);
+}
+
+/// EXT_mesh_gpu_instancing: the node's mesh placed once per instance by the node's world
+/// transform times the instance's T·R·S (rotations as normalised shorts here), as instances of
+/// one shape group, and not by the node alone; attributes of different counts and a zero
+/// quaternion are errors.
+#[test]
+fn gpu_instancing_places_the_mesh_per_instance() {
+    let mut b = Buffers::default();
+    let [p, n, uv, idx] = square(&mut b, false);
+    let t = b.floats(&[1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0], "VEC3");
+    // 90° about z, then the identity twice: (0, 0, sin 45°, cos 45°) · 32767 = 23170.
+    let q: Vec<u8> =
+        [0i16, 0, 23170, 23170, 0, 0, 0, 32767, 0, 0, 0, 32767].iter().flat_map(|v| v.to_le_bytes()).collect();
+    let r = b.quantized(&q, 5122, true, "VEC4", 3, 8);
+    let s = b.floats(&[1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 1.0, 1.0, 1.0], "VEC3");
+    let s2 = b.floats(&[1.0; 6], "VEC3");
+    let r0 = b.quantized(&[0u8; 24], 5122, true, "VEC4", 3, 8);
+    let members = |r: usize, scale: usize| {
+        format!(
+            r#""scenes": [{{"nodes": [0]}}], "extensionsUsed": ["EXT_mesh_gpu_instancing"], "extensionsRequired": ["EXT_mesh_gpu_instancing"],
+            "nodes": [{{"mesh": 0, "translation": [0, 0, 10], "extensions": {{"EXT_mesh_gpu_instancing": {{"attributes": {{"TRANSLATION": {t}, "ROTATION": {r}, "SCALE": {scale}}}}}}}}}],
+            "meshes": [{{"primitives": [{{"attributes": {{"POSITION": {p}, "NORMAL": {n}, "TEXCOORD_0": {uv}}}, "indices": {idx}}}]}}]"#
+        )
+    };
+    let loaded = load("gpu-instancing", &members(r, s), &b, &[]);
+    let d = &loaded.desc;
+    assert!(
+        d.shapes.is_empty(),
+        "the node alone places nothing: {:?}",
+        d.shapes.iter().map(|s| &s.name).collect::<Vec<_>>()
+    );
+    assert_eq!(d.groups.len(), 1);
+    assert_eq!(d.instances.len(), 3);
+    // The square's corner (1, 0, 0) per instance: rotated to (0, 1, 0) and moved by (1, 0, 0);
+    // scaled by 2 and moved by (0, 2, 0); moved by (0, 0, 3); then by the node's (0, 0, 10).
+    let expect = [Vec3::new(1.0, 1.0, 10.0), Vec3::new(2.0, 2.0, 10.0), Vec3::new(1.0, 0.0, 13.0)];
+    for (i, e) in d.instances.iter().zip(expect) {
+        let c = i.to_world.transform_point3(Vec3::X);
+        assert!((c - e).length() < 1e-4, "{}: {c} against {e}", i.name);
+    }
+    assert!(!loaded.warnings.iter().any(|w| w.contains("EXT_mesh_gpu_instancing")), "{:?}", loaded.warnings);
+    let e = load_err("gpu-instancing-counts", &members(r, s2), &b);
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("different counts [3, 3, 2]"), "{e}");
+    let e = load_err("gpu-instancing-zero", &members(r0, s), &b);
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("instance 0 has no finite transform"), "{e}");
 }

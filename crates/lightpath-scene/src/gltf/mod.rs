@@ -5,6 +5,8 @@
 //! - the default scene's node hierarchy (TRS or matrix transforms, composed parent first); a
 //!   mesh that several nodes place is stored once, as a shape group that each node
 //!   instances (its emitting primitives, and placements that are not invertible, are copied);
+//!   `EXT_mesh_gpu_instancing` places a node's mesh once per instance, by the node's world
+//!   transform times the instance's T·R·S (the extension's order), and not by the node alone;
 //! - mesh primitives in triangle, strip and fan modes, indexed or not (points and lines are
 //!   skipped); positions, normals, `TEXCOORD_0` and `TEXCOORD_1` (each texture reads the set
 //!   its `texCoord`, or its `KHR_texture_transform` override, names), and `TANGENT` (xyz and
@@ -125,6 +127,7 @@ use std::path::Path;
 
 /// Extensions this loader interprets.
 const SUPPORTED_EXTENSIONS: &[&str] = &[
+    "EXT_mesh_gpu_instancing",
     "EXT_texture_webp",
     "KHR_lights_punctual",
     "KHR_materials_anisotropy",
@@ -293,7 +296,12 @@ impl Loader<'_> {
         while let Some((node, parent)) = stack.pop() {
             let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
             if let Some(mesh) = node.mesh() {
-                placed.push((mesh, node.clone(), world));
+                match self.gpu_instances(&node)? {
+                    Some(instances) => {
+                        placed.extend(instances.iter().map(|i| (mesh.clone(), node.clone(), world * *i)))
+                    }
+                    None => placed.push((mesh, node.clone(), world)),
+                }
             }
             if let Some(cam) = node.camera() {
                 cameras.push(FoundCamera { index: cam.index(), world });
@@ -351,6 +359,55 @@ impl Loader<'_> {
             lights,
         };
         Ok(crate::LoadedScene { desc, warnings: self.warnings })
+    }
+
+    /// The instance transforms of `EXT_mesh_gpu_instancing` on `node`: T·R·S from its
+    /// `TRANSLATION`, `ROTATION` (normalised integers allowed) and `SCALE` accessors, each
+    /// optional, all of one count; the mesh is placed once per instance, by the node's world
+    /// transform times the instance's, and not by the node alone. `None` without the extension.
+    fn gpu_instances(&self, node: &gltf::Node) -> Result<Option<Vec<Mat4>>> {
+        let Some(ext) = node.extension_value("EXT_mesh_gpu_instancing") else { return Ok(None) };
+        let name = format!("node {} ({}): EXT_mesh_gpu_instancing", node.index(), node.name().unwrap_or("unnamed"));
+        let attributes = ext.get("attributes").and_then(|a| a.as_object());
+        let attribute = |key: &str| -> Result<Option<gltf::Accessor>> {
+            let Some(index) = attributes.and_then(|a| a.get(key)) else { return Ok(None) };
+            index
+                .as_u64()
+                .and_then(|i| self.doc.accessors().nth(i as usize))
+                .map(Some)
+                .ok_or_else(|| self.err(ErrorKind::Invalid, format!("{name}: {key} names no accessor ({index})")))
+        };
+        let read = |key: &str| -> Result<Option<Vec<[f32; 4]>>> {
+            let Some(accessor) = attribute(key)? else { return Ok(None) };
+            let values = if key == "ROTATION" {
+                accessors::read::<4>(&accessor, self.buffers)
+            } else {
+                accessors::read::<3>(&accessor, self.buffers)
+                    .map(|v| v.into_iter().map(|[x, y, z]| [x, y, z, 0.0]).collect())
+            };
+            values.map(Some).map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: {key}: {e}")))
+        };
+        let (t, r, s) = (read("TRANSLATION")?, read("ROTATION")?, read("SCALE")?);
+        let counts: Vec<usize> = [&t, &r, &s].iter().filter_map(|a| a.as_ref().map(Vec::len)).collect();
+        let Some(&count) = counts.first() else {
+            return Err(self.err(ErrorKind::Invalid, format!("{name}: no TRANSLATION, ROTATION or SCALE attribute")));
+        };
+        if counts.iter().any(|&c| c != count) {
+            return Err(self.err(ErrorKind::Invalid, format!("{name}: attributes of different counts {counts:?}")));
+        }
+        let at = |a: &Option<Vec<[f32; 4]>>, i: usize, default: [f32; 4]| a.as_ref().map_or(default, |v| v[i]);
+        let instance = |i: usize| {
+            let [tx, ty, tz, _] = at(&t, i, [0.0; 4]);
+            let q = glam::Quat::from_array(at(&r, i, [0.0, 0.0, 0.0, 1.0]));
+            let [sx, sy, sz, _] = at(&s, i, [1.0; 4]);
+            let m = Mat4::from_scale_rotation_translation(Vec3::new(sx, sy, sz), q.normalize(), Vec3::new(tx, ty, tz));
+            if m.is_finite() && q.length_squared() > 0.0 {
+                Ok(m)
+            } else {
+                Err(self.err(ErrorKind::Invalid, format!("{name}: instance {i} has no finite transform")))
+            }
+        };
+        (0..count).map(instance).collect::<Result<Vec<_>>>().map(Some)
     }
 
     /// Places `mesh` by `world` (node `node`'s transform): as world-space copies of its
