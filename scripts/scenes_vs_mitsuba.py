@@ -4,14 +4,17 @@ sampler, PASSES passes of SPP samples with different seeds, whose spread gives e
 per-sample variance) and by lightpath (independent sampler, --variance), and every
 pixel-channel is z-tested against both standard errors.
 
-    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|plugins] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...]
+    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|surfaces|plugins] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...]
 
-Sets: `media` (scripts/media/, participating media against `volpath`, in `scalar_rgb`) and
-`plugins` (scripts/plugins/, plugins such as the differentiable integrators of `mitsuba.ad`,
-which need `llvm_ad_rgb`; set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM).
+Sets: `media` (scripts/media/, participating media against `volpath`, in `scalar_rgb`),
+`surfaces` (scripts/surfaces/, BSDFs, emitters, shapes and textures that the shared
+references do not exercise, in `scalar_rgb`) and `plugins` (scripts/plugins/, plugins such as
+the differentiable integrators of `mitsuba.ad`, which need `llvm_ad_rgb`; set
+DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM).
 
-The heterogeneous scenes' grids (`.vol` files) are written by this script, next to copies of
-the scenes in a temporary directory (`write_grids`).
+The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`) are written by
+this script, next to copies of the scenes in a temporary directory (`write_grids`,
+`write_images`).
 
 Needs the peers' venv (Mitsuba 3, numpy, OpenEXR; ../shared/tools/setup_peers.sh) and a
 release build of lightpath. A z above 4 in more than a few pixel-channels of the 3840 of each
@@ -24,6 +27,7 @@ import shutil
 import struct
 import subprocess
 import tempfile
+import zlib
 
 import Imath
 import mitsuba as mi
@@ -74,18 +78,45 @@ def write_grids(directory):
     write_vol(os.path.join(directory, "albedo.vol"), albedo, bbox=(-1, -0.6, -0.6, 1, 0.6, 0.6))
 
 
+def write_png(path, rgb):
+    """An 8-bit RGB PNG of `rgb` (values in [0, 1], indexed [y, x, channel])."""
+    h, w, _ = rgb.shape
+    raw = b"".join(b"\x00" + row.tobytes() for row in np.round(np.clip(rgb, 0, 1) * 255).astype(np.uint8))
+    chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xFFFFFFFF)
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def write_images(directory):
+    """The surfaces' textures: a height field of round bumps, the normal map of another, and a
+    colour image."""
+    t = (np.arange(64) + 0.5) / 64
+    y, x = np.meshgrid(t, t, indexing="ij")
+    height = 0.5 + 0.5 * np.sin(12 * np.pi * x) * np.sin(8 * np.pi * y)
+    write_png(os.path.join(directory, "height.png"), np.repeat(height[..., None], 3, -1))
+    h = np.sin(6 * np.pi * x) * np.cos(4 * np.pi * y)
+    gx, gy = np.gradient(h, 1 / 64)
+    n = np.stack([-0.05 * gx, -0.05 * gy, np.ones_like(h)], -1)
+    write_png(os.path.join(directory, "normals.png"), 0.5 + 0.5 * n / np.linalg.norm(n, axis=-1, keepdims=True))
+    t = (np.arange(16) + 0.5) / 16
+    y, x = np.meshgrid(t, t, indexing="ij")
+    write_png(os.path.join(directory, "colours.png"), np.stack([x, y, 0.5 + 0.5 * np.sin(9 * x * y)], -1) * 0.9)
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--set", choices=["media", "plugins"], default="media")
+    ap.add_argument("--set", choices=["media", "surfaces", "plugins"], default="media")
     ap.add_argument("--passes", type=int, default=256)
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--lp-spp", type=int, default=8192)
     ap.add_argument("--scenes", nargs="*", help="scene names (without .xml) to run; default all")
     ap.add_argument("--lightpath", default=os.path.join(ROOT, "target", "release", "lightpath"))
     args = ap.parse_args()
-    mi.set_variant("scalar_rgb" if args.set == "media" else "llvm_ad_rgb")
+    mi.set_variant("llvm_ad_rgb" if args.set == "plugins" else "scalar_rgb")
     scenes = tempfile.mkdtemp()
     write_grids(scenes)
+    write_images(scenes)
     for source in sorted(glob.glob(os.path.join(ROOT, "scripts", args.set, "*.xml"))):
         if args.scenes and os.path.basename(source)[:-4] not in args.scenes:
             continue
