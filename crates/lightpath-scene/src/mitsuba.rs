@@ -6,7 +6,7 @@ use crate::props::{parse_float, parse_floats, parse_xyz, Prop, Props, Value};
 use crate::spectrum::{parse_spd, Spectrum};
 use crate::spheres;
 use crate::xml::{resolve_path, Elem, Tree};
-use glam::{DMat4, DVec3, Vec3};
+use glam::{DMat4, DVec3, DVec4, Vec3};
 use lightpath::bsdf::conductor_presets::{conductor_preset, conductor_preset_names};
 use lightpath::bsdf::microfacet::{Masking, MicrofacetKind};
 use lightpath::bsdf::principled::eta_from_specular;
@@ -332,6 +332,30 @@ fn to_rgb(c: [f64; 3]) -> Rgb {
     Rgb::new(c[0] as f32, c[1] as f32, c[2] as f32)
 }
 
+/// Mitsuba's `coordinate_system(n)`: the tangents (s, t) of the frame `Frame3f(n)` around the
+/// unit vector `n` (Duff et al. 2017, "Building an Orthonormal Basis, Revisited"), with Dr.Jit's
+/// sign (+1 at z = ±0).
+fn coordinate_system(n: DVec3) -> (DVec3, DVec3) {
+    let sign = if n.z >= 0.0 { 1.0 } else { -1.0 };
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    (DVec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), DVec3::new(b, sign + n.y * n.y * a, -n.y))
+}
+
+/// Rodrigues' matrix c·I + s·[a]ₓ + (1 − c)·a·aᵀ for the axis `a` as given: a rotation by
+/// `angle` when `a` has unit length. Mitsuba 3 does not normalise `<rotate>`'s axis (Dr.Jit's
+/// `rotate`), so a file's `x="1" y="1"` also stretches and shears there, and does so here.
+fn rodrigues(a: DVec3, angle: f64) -> DMat4 {
+    let (s, c) = angle.sin_cos();
+    let k = 1.0 - c;
+    DMat4::from_cols(
+        DVec4::new(a.x * a.x * k + c, a.x * a.y * k + a.z * s, a.x * a.z * k - a.y * s, 0.0),
+        DVec4::new(a.x * a.y * k - a.z * s, a.y * a.y * k + c, a.y * a.z * k + a.x * s, 0.0),
+        DVec4::new(a.x * a.z * k + a.y * s, a.y * a.z * k - a.x * s, a.z * a.z * k + c, 0.0),
+        DVec4::W,
+    )
+}
+
 /// Parses one `<transform>` element: its operations compose by left multiplication, each new
 /// one applied after the previous ones.
 pub fn parse_transform(e: &Elem) -> Result<DMat4> {
@@ -362,10 +386,10 @@ pub fn parse_transform(e: &Elem) -> Result<DMat4> {
                 };
                 let a = op.require("angle")?;
                 let angle = parse_float(&a.value, &a.loc, "<rotate> angle")?;
-                let Some(axis) = axis.try_normalize() else {
+                if axis == DVec3::ZERO || !axis.is_finite() {
                     return Err(LoadError::invalid(&op.loc, "<rotate> needs a non-zero axis"));
-                };
-                DMat4::from_axis_angle(axis, angle.to_radians())
+                }
+                rodrigues(axis, angle.to_radians())
             }
             "matrix" => {
                 op.check_attrs(&["value"])?;
@@ -1869,10 +1893,9 @@ impl Loader {
                 return Err(LoadError::invalid(&e.loc, "cylinder: radius must be positive and p0 ≠ p1"));
             }
             let (dir, len) = (axis / axis.length(), axis.length());
-            // Any frame around the axis: the tube is rotationally symmetric.
-            let helper = if dir.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
-            let u = dir.cross(helper).normalize();
-            let v = dir.cross(u);
+            // Mitsuba's frame around the axis (`Frame3f(d)`, Duff et al. 2017), which decides
+            // where φ = 0, the texture's u = 0, lies.
+            let (u, v) = coordinate_system(dir);
             let frame = DMat4::from_cols(u.extend(0.0), v.extend(0.0), dir.extend(0.0), p0.extend(1.0));
             to_world = to_world * frame * DMat4::from_scale(DVec3::new(radius, radius, len));
         }

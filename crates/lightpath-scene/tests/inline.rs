@@ -227,6 +227,16 @@ fn transform_composition_order() {
     // Right-handed rotation about +Y by 90° maps +X to −Z.
     let m = to_world_of(r#"<rotate y="1" angle="90"/>"#);
     assert!((m.x_axis.truncate() - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-5, "{m}");
+    // Mitsuba 3 does not normalise the axis: `rotate([1, 1, 0], 35)` there (printed by
+    // `mi.ScalarTransform4f().rotate([1, 1, 0], 35).matrix`, rows) is not a rotation. (The
+    // rectangle shows the first two columns.)
+    let m = to_world_of(r#"<rotate x="1" y="1" angle="35"/>"#);
+    let mitsuba = [[1.0, 0.180848, 0.573576], [0.180848, 1.0, -0.573576], [-0.573576, 0.573576, 0.819152]];
+    for (i, row) in mitsuba.iter().enumerate() {
+        for (j, &v) in row.iter().enumerate().take(2) {
+            assert!((m.col(j)[i] - v).abs() < 1e-5, "({i}, {j}): {m}");
+        }
+    }
 }
 
 #[test]
@@ -340,6 +350,12 @@ fn primitive_areas_and_normals() {
     assert!(d.triangle_count() >= 256);
     assert!((primitives::mesh_area(&d) - std::f64::consts::PI).abs() < 1e-5);
     assert!((0..d.triangle_count()).all(|i| (face_normal(&d, i) - Vec3::Z).length() < 1e-5));
+    // Mitsuba's disk uv = (r, φ/2π): 1 on the rim, 0 at the centre, φ from +x counter-clockwise.
+    for (p, uv) in d.positions.iter().zip(d.uvs.as_ref().unwrap()) {
+        let phi = p.y.atan2(p.x).rem_euclid(std::f32::consts::TAU) / std::f32::consts::TAU;
+        let on_seam = uv.y == 1.0 && phi < 1e-6;
+        assert!(*p == Vec3::ZERO && uv.x == 0.0 || uv.x == 1.0 && ((uv.y - phi).abs() < 1e-5 || on_seam), "{p} {uv}");
+    }
 
     let raw = primitives::unit_icosphere(primitives::SPHERE_SUBDIVISIONS);
     let four_pi = 4.0 * std::f64::consts::PI;
@@ -595,6 +611,15 @@ fn cylinders_and_instances() {
     assert!((area - 2.0 * std::f64::consts::PI * 0.5 * 3.0).abs() < 1e-3 * area, "{area}");
     let b = lightpath::math::Aabb::from_points(&d.shapes[0].mesh.positions);
     assert!((b.min.y - 0.0).abs() < 1e-5 && (b.max.y - 3.0).abs() < 1e-5 && (b.center().x - 1.0).abs() < 1e-3);
+    // Texture coordinates (φ/2π, z) about Mitsuba's frame around the axis d = +y (Duff et al.:
+    // s = +x, t = −z), so u = 0 faces +x and u = 1/4 faces −z.
+    let c = &d.shapes[0].mesh;
+    for (uv, expect) in
+        [(glam::Vec2::new(0.0, 0.0), Vec3::new(1.5, 0.0, 0.0)), (glam::Vec2::new(0.25, 1.0), Vec3::new(1.0, 3.0, -0.5))]
+    {
+        let i = c.uvs.as_ref().unwrap().iter().position(|&t| (t - uv).length() < 1e-6).expect("a vertex at that uv");
+        assert!((c.positions[i] - expect).length() < 1e-3, "uv {uv}: {} against {expect}", c.positions[i]);
+    }
     let r1 = lightpath::math::Aabb::from_points(&d.shapes[1].mesh.positions);
     assert!((r1.center().x - 5.0).abs() < 1e-6);
     let c2 = lightpath::math::Aabb::from_points(&d.shapes[4].mesh.positions);

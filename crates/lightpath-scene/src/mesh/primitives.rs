@@ -53,17 +53,23 @@ pub const DISK_SEGMENTS: usize = 256;
 /// `disk`: the unit disk in z = 0, front face +Z, as a fan of [`DISK_SEGMENTS`] triangles.
 /// The rim radius is enlarged slightly (by ≈ 0.005 %) so that the polygon's area is exactly π,
 /// the area of the unit disk: emitted power and light-sampling densities then match Mitsuba's
-/// analytic disk.
+/// analytic disk. Texture coordinates are Mitsuba's uv = (r, φ/2π) (r 1 on the rim): the rim
+/// has its own seam column, and each triangle its own centre vertex at the φ of its middle.
 pub fn disk() -> TriangleMesh {
     let n = DISK_SEGMENTS;
     let r = (2.0 * PI / (n as f64 * (2.0 * PI / n as f64).sin())).sqrt();
-    let mut positions = vec![Vec3::ZERO];
-    for i in 0..n {
+    let mut m = TriangleMesh { uvs: Some(Vec::new()), ..Default::default() };
+    for i in 0..=n {
         let phi = 2.0 * PI * i as f64 / n as f64;
-        positions.push(Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, 0.0));
+        m.positions.push(Vec3::new((r * phi.cos()) as f32, (r * phi.sin()) as f32, 0.0));
+        m.uvs.as_mut().unwrap().push(Vec2::new(1.0, i as f32 / n as f32));
     }
-    let indices = (0..n as u32).map(|i| [0, 1 + i, 1 + (i + 1) % n as u32]).collect();
-    TriangleMesh { positions, indices, ..Default::default() }
+    for i in 0..n as u32 {
+        m.positions.push(Vec3::ZERO);
+        m.uvs.as_mut().unwrap().push(Vec2::new(0.0, (i as f32 + 0.5) / n as f32));
+        m.indices.push([n as u32 + 1 + i, i, i + 1]);
+    }
+    m
 }
 
 /// Segments around the tessellated cylinder.
