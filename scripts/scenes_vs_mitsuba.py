@@ -8,9 +8,11 @@ pixel-channel is z-tested against both standard errors.
 
 Sets: `media` (scripts/media/, participating media against `volpath`, in `scalar_rgb`),
 `surfaces` (scripts/surfaces/, BSDFs, emitters, shapes and textures that the shared
-references do not exercise, in `scalar_rgb`) and `plugins` (scripts/plugins/, plugins such as
-the differentiable integrators of `mitsuba.ad`, which need `llvm_ad_rgb`; set
-DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM).
+references do not exercise, in `llvm_ad_rgb` like the references: Mitsuba's scalar variants
+splat through a 31-step staircase of the reconstruction filter, sampled at each step's inner
+end, so their non-box filters are wider than the filter's formula) and `plugins`
+(scripts/plugins/, plugins such as the differentiable integrators of `mitsuba.ad`, which need
+`llvm_ad_rgb`). Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
 
 The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`) are written by
 this script, next to copies of the scenes in a temporary directory (`write_grids`,
@@ -113,7 +115,7 @@ def main():
     ap.add_argument("--scenes", nargs="*", help="scene names (without .xml) to run; default all")
     ap.add_argument("--lightpath", default=os.path.join(ROOT, "target", "release", "lightpath"))
     args = ap.parse_args()
-    mi.set_variant("llvm_ad_rgb" if args.set == "plugins" else "scalar_rgb")
+    mi.set_variant("scalar_rgb" if args.set == "media" else "llvm_ad_rgb")
     scenes = tempfile.mkdtemp()
     write_grids(scenes)
     write_images(scenes)
