@@ -14,9 +14,9 @@ end, so their non-box filters are wider than the filter's formula) and `plugins`
 (scripts/plugins/, plugins such as the differentiable integrators of `mitsuba.ad`, which need
 `llvm_ad_rgb`). Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
 
-The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`) are written by
-this script, next to copies of the scenes in a temporary directory (`write_grids`,
-`write_images`).
+The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`) and meshes
+(`.obj`, `.ply`) are written by this script, next to copies of the scenes in a temporary
+directory (`write_grids`, `write_images`, `write_meshes`).
 
 Needs the peers' venv (Mitsuba 3, numpy, OpenEXR; ../shared/tools/setup_peers.sh) and a
 release build of lightpath. A z above 4 in more than a few pixel-channels of the 3840 of each
@@ -106,6 +106,40 @@ def write_images(directory):
     write_png(os.path.join(directory, "colours.png"), np.stack([x, y, 0.5 + 0.5 * np.sin(9 * x * y)], -1) * 0.9)
 
 
+def write_meshes(directory):
+    """A wavy sheet (24 × 16 quads) with smooth normals, texture coordinates and vertex
+    colours, as an OBJ file (v/vt/vn) and a binary little-endian PLY file (normals, u/v and
+    float colours: Mitsuba reads 8-bit ones as 0–255, unnormalised)."""
+    nu, nv = 24, 16
+    u, v = np.meshgrid(np.linspace(0, 1, nu + 1), np.linspace(0, 1, nv + 1), indexing="ij")
+    p = np.stack([u - 0.5, v - 0.5, 0.08 * np.sin(2 * np.pi * 2 * u) * np.cos(2 * np.pi * 1.5 * v)], -1)
+    du = np.gradient(p, axis=0)
+    dv = np.gradient(p, axis=1)
+    n = np.cross(du, dv)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    colour = np.stack([u, 0.3 + 0.5 * v, 1 - u * v], -1)
+    idx = lambda i, j: i * (nv + 1) + j
+    faces = [(idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)) for i in range(nu) for j in range(nv)]
+    P, N, U, C = p.reshape(-1, 3), n.reshape(-1, 3), np.stack([u, v], -1).reshape(-1, 2), colour.reshape(-1, 3)
+    with open(os.path.join(directory, "sheet.obj"), "w") as f:
+        f.writelines(f"v {x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in P)
+        f.writelines(f"vt {a:.6f} {b:.6f}\n" for a, b in U)
+        f.writelines(f"vn {x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in N)
+        f.writelines("f " + " ".join(f"{k + 1}/{k + 1}/{k + 1}" for k in q) + "\n" for q in faces)
+    header = (f"ply\nformat binary_little_endian 1.0\nelement vertex {len(P)}\n"
+              "property float x\nproperty float y\nproperty float z\n"
+              "property float nx\nproperty float ny\nproperty float nz\n"
+              "property float u\nproperty float v\n"
+              "property float red\nproperty float green\nproperty float blue\n"
+              f"element face {2 * len(faces)}\nproperty list uchar int vertex_indices\nend_header\n")
+    with open(os.path.join(directory, "sheet.ply"), "wb") as f:
+        f.write(header.encode())
+        for k in range(len(P)):
+            f.write(struct.pack("<11f", *P[k], *N[k], *U[k], *C[k]))
+        for a, b, c, d in faces:
+            f.write(struct.pack("<B3i", 3, a, b, c) + struct.pack("<B3i", 3, a, c, d))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--set", choices=["media", "surfaces", "plugins"], default="media")
@@ -119,6 +153,7 @@ def main():
     scenes = tempfile.mkdtemp()
     write_grids(scenes)
     write_images(scenes)
+    write_meshes(scenes)
     for source in sorted(glob.glob(os.path.join(ROOT, "scripts", args.set, "*.xml"))):
         if args.scenes and os.path.basename(source)[:-4] not in args.scenes:
             continue
