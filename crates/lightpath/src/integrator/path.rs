@@ -316,8 +316,17 @@ impl PathIntegrator {
             }
             let wo = if scattered_at.is_some() { -ray.d.normalize() } else { -ray.d };
             if let Some(hit) = reached {
+                // Mitsuba 3's `hide_emitters`: camera rays do not see emitting shapes at all
+                // (neither their emission nor their surface); they pass through them.
+                if self.hide_emitters && depth == 0 && scene.area_light(hit).is_some() && passes < MAX_PASSES {
+                    passes += 1;
+                    media = scene.medium_after(hit, ray.d, media);
+                    t_max -= hit.t;
+                    ray = hit.spawn_ray(ray.d);
+                    continue;
+                }
                 // ---- 4. Emission at the hit, MIS-weighted against light sampling ----
-                if let Some((id, light)) = scene.area_light(hit).filter(|_| !(self.hide_emitters && depth == 0)) {
+                if let Some((id, light)) = scene.area_light(hit) {
                     counted = true;
                     let le = light.l(&scene.texture_context(hit), hit.n_geometric, wo);
                     if !le.is_black() {

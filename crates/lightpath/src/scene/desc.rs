@@ -288,7 +288,8 @@ pub struct IntegratorDesc {
     pub rr_depth: u32,
     /// Estimator combination.
     pub strategy: Strategy,
-    /// Mitsuba's `hide_emitters`: emitters seen directly by the camera are black.
+    /// Mitsuba's `hide_emitters`: camera rays pass through emitting shapes and see no
+    /// environment; emitters seen after a bounce stay visible.
     pub hide_emitters: bool,
     /// How next-event estimation picks a light.
     pub light_sampler: LightSampler,
