@@ -81,12 +81,12 @@ def write_grids(directory):
 
 
 def write_png(path, rgb):
-    """An 8-bit RGB PNG of `rgb` (values in [0, 1], indexed [y, x, channel])."""
-    h, w, _ = rgb.shape
+    """An 8-bit grey, RGB or RGBA PNG of `rgb` (values in [0, 1], indexed [y, x, channel])."""
+    h, w, c = rgb.shape
     raw = b"".join(b"\x00" + row.tobytes() for row in np.round(np.clip(rgb, 0, 1) * 255).astype(np.uint8))
     chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xFFFFFFFF)
     with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, {1: 0, 3: 2, 4: 6}[c], 0, 0, 0))
                 + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
@@ -104,6 +104,16 @@ def write_images(directory):
     t = (np.arange(16) + 0.5) / 16
     y, x = np.meshgrid(t, t, indexing="ij")
     write_png(os.path.join(directory, "colours.png"), np.stack([x, y, 0.5 + 0.5 * np.sin(9 * x * y)], -1) * 0.9)
+    # One channel (a grey PNG) and an RGBA PNG whose alpha is a disc.
+    write_png(os.path.join(directory, "grey.png"), (0.2 + 0.7 * x * (1 - y))[..., None])
+    disc = (np.hypot(x - 0.5, y - 0.5) < 0.4).astype(float) * 0.8 + 0.1
+    write_png(os.path.join(directory, "cutout.png"), np.stack([0.9 * y, 0.5 + 0.0 * x, 0.9 * x, disc], -1))
+    # A float image: an EXR with values above 1.
+    header = OpenEXR.Header(16, 16)
+    header["channels"] = {c: Imath.Channel(Imath.PixelType(Imath.PixelType.FLOAT)) for c in "RGB"}
+    out = OpenEXR.OutputFile(os.path.join(directory, "bright.exr"), header)
+    out.writePixels({c: (v * 1.6).astype(np.float32).tobytes() for c, v in zip("RGB", (x, 1 - x, y))})
+    out.close()
 
 
 def write_meshes(directory):

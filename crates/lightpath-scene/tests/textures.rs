@@ -211,12 +211,23 @@ fn image_errors_name_the_file() {
         &dir,
     );
     assert!(e.to_string().contains("invalid wrap_mode \"tile\""), "{e}");
-    // A reflectance texture outside [0, 1].
+    // A reflectance texture above 1 is used as given, with a warning (Mitsuba 3.9.1 renders a
+    // float colour of 2 as an albedo of 2, and a bitmap's HDR values unclamped); below 0 it is
+    // an error.
+    let xml =
+        diffuse_with(r#"<texture name="reflectance" type="checkerboard"><float name="color0" value="2"/></texture>"#);
+    let loaded = load_mitsuba_str(&xml, &dir, &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        loaded.warnings.iter().any(|w| w.contains("reaches 2") && w.contains("used as given")),
+        "{:?}",
+        loaded.warnings
+    );
+    assert!(lightpath::scene::Scene::new(loaded.desc).is_ok(), "the scene accepts the diffuse albedo above 1");
     let e = load_err(
-        &diffuse_with(r#"<texture name="reflectance" type="checkerboard"><float name="color0" value="2"/></texture>"#),
+        &diffuse_with(r#"<texture name="reflectance" type="checkerboard"><float name="color0" value="-1"/></texture>"#),
         &dir,
     );
-    assert!(e.to_string().contains("must be in [0, 1]"), "{e}");
+    assert!(e.to_string().contains("must be non-negative"), "{e}");
 }
 
 fn crc32(data: &[u8]) -> u32 {

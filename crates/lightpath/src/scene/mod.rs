@@ -212,7 +212,12 @@ fn validate_material(name: &str, m: &MaterialDesc) -> Result<(), SceneError> {
 
 fn validate_bsdf(name: &str, b: &BsdfDesc) -> Result<(), SceneError> {
     match b.unperturbed() {
-        BsdfDesc::Diffuse { reflectance } => check_texture(&format!("{}: reflectance", name), reflectance, Some(1.0))?,
+        // A constant albedo lies in [0, 1]; an image may exceed 1 (an HDR photograph), which
+        // Lambert's model takes as given, as Mitsuba does: the surface then gains energy.
+        BsdfDesc::Diffuse { reflectance } => {
+            let upper = reflectance.constant().map(|_| 1.0);
+            check_texture(&format!("{}: reflectance", name), reflectance, upper)?
+        }
         BsdfDesc::Plastic(d) => {
             check_texture(&format!("{}: diffuse_reflectance", name), &d.diffuse_reflectance, Some(1.0))?;
             check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, None)?;
