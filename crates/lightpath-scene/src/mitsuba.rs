@@ -727,13 +727,14 @@ impl Loader {
     /// A colour parameter that may be a texture: a nested `<texture name=…>` or a `<ref
     /// name=… id=…>` to one, else an rgb, spectrum or float (a constant texture) with Mitsuba's
     /// conversion rules. Values must be non-negative; a reflectance texture above 1 (an HDR
-    /// image) is used as given, with a warning, as Mitsuba does (its constant reflectances
-    /// must lie in [0, 1]).
+    /// image, which Mitsuba renders as given) gets a warning here, and the scene's checks
+    /// decide whether the model takes it (the diffuse one does); constant reflectances must lie
+    /// in [0, 1], as in Mitsuba.
     fn color(&mut self, p: &Plugin, name: &str, emitter: bool, default: f64) -> Result<Texture> {
         if let Some(t) = self.named_texture(p, name, "non-negative", |v| v >= 0.0)? {
             if !emitter && t.max_value() > 1.0 {
                 self.warnings.push(format!(
-                    "{}: texture \"{name}\" of {} reaches {} (above 1, the surface reflects more than it receives); used as given, as Mitsuba does",
+                    "{}: texture \"{name}\" of {} reaches {} , above 1: the surface reflects more light than it receives",
                     p.elem.loc,
                     p.owner(),
                     t.max_value()

@@ -217,11 +217,7 @@ fn image_errors_name_the_file() {
     let xml =
         diffuse_with(r#"<texture name="reflectance" type="checkerboard"><float name="color0" value="2"/></texture>"#);
     let loaded = load_mitsuba_str(&xml, &dir, &[]).unwrap_or_else(|e| panic!("{e}"));
-    assert!(
-        loaded.warnings.iter().any(|w| w.contains("reaches 2") && w.contains("used as given")),
-        "{:?}",
-        loaded.warnings
-    );
+    assert!(loaded.warnings.iter().any(|w| w.contains("reaches 2, above 1")), "{:?}", loaded.warnings);
     assert!(lightpath::scene::Scene::new(loaded.desc).is_ok(), "the scene accepts the diffuse albedo above 1");
     let e = load_err(
         &diffuse_with(r#"<texture name="reflectance" type="checkerboard"><float name="color0" value="-1"/></texture>"#),
