@@ -734,7 +734,7 @@ impl Loader {
         if let Some(t) = self.named_texture(p, name, "non-negative", |v| v >= 0.0)? {
             if !emitter && t.max_value() > 1.0 {
                 self.warnings.push(format!(
-                    "{}: texture \"{name}\" of {} reaches {} , above 1: the surface reflects more light than it receives",
+                    "{}: texture \"{name}\" of {} reaches {}, above 1: the surface reflects more light than it receives",
                     p.elem.loc,
                     p.owner(),
                     t.max_value()
