@@ -87,7 +87,9 @@ fn assert_blocks_are_one(film: &Film) {
                 }
                 let n = (b * b) as f64;
                 let (mean, se) = (sum / n, var.sqrt() / n);
-                if se == 0.0 {
+                // A zero-variance estimator (a smooth dielectric's paths each carry exactly 1)
+                // differs from its value only by rounding.
+                if se < 1e-6 {
                     assert!((mean - 1.0).abs() < 1e-5, "block ({bx}, {by}) channel {c}: {mean} exactly");
                 } else {
                     let z = (mean - 1.0) / se;
@@ -417,4 +419,50 @@ fn emitting_media_in_equilibrium_render_one() {
         let (film, _) = render_desc(with_interior(boundary.clone(), medium));
         assert!(std::panic::catch_unwind(|| assert_blocks_are_one(&film)).is_err(), "no emission, yet 1");
     }
+}
+
+/// pbrt's dielectrics and its `subsurface` material (the volumetric path tracer walking
+/// through the medium behind a dielectric boundary) in a white furnace: smooth glass, and a
+/// lossless (σ_a = 0) subsurface medium behind it, render 1 (rough interfaces lose the light
+/// that single-scattering microfacets do); an absorbing medium does not. (Glass mirrored onto the back, as pbrt's reflection models are, rendered 0.23: light
+/// leaving refracted as if entering again.)
+#[test]
+fn pbrt_glass_and_subsurface_in_a_white_furnace() {
+    let dir = std::env::temp_dir().join(format!("lightpath-sss-furnace-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = |material: &str| {
+        let path = dir.join("furnace.pbrt");
+        std::fs::write(
+            &path,
+            format!(
+                r#"LookAt 0 0 -4  0 0 0  0 1 0
+Camera "perspective" "float fov" 40
+Sampler "independent" "integer pixelsamples" 256
+Film "rgb" "integer xresolution" 16 "integer yresolution" 16
+PixelFilter "box"
+Integrator "volpath" "integer maxdepth" 100000
+WorldBegin
+LightSource "infinite" "rgb L" [1 1 1]
+Material {material}
+Shape "sphere" "float radius" 1
+"#
+            ),
+        )
+        .unwrap();
+        load(&path, &[])
+    };
+    let lossless = r#""subsurface" "rgb sigma_a" [0 0 0] "rgb sigma_s" [1 0.4 0.1] "float scale" 3 "float g" 0.5"#;
+    for material in [
+        r#""dielectric""#.to_string(),
+        r#""dielectric" "float eta" 1.2"#.to_string(),
+        lossless.to_string(),
+        format!(r#"{lossless} "float eta" 1.5"#),
+    ] {
+        let (film, stats) = render_desc(scene(&material));
+        assert_eq!(stats.nan_samples, 0, "{material}");
+        assert_blocks_are_one(&film);
+    }
+    let (film, _) =
+        render_desc(scene(r#""subsurface" "rgb sigma_a" [0.1 0.1 0.1] "rgb sigma_s" [1 0.4 0.1] "float scale" 3"#));
+    assert!(std::panic::catch_unwind(|| assert_blocks_are_one(&film)).is_err(), "an absorbing medium rendered 1");
 }

@@ -22,8 +22,8 @@
 //! `parse_statement`). `map_Ns` and `map_Ka` are ignored with a warning.
 //!
 //! Rough lobes use GGX with α = √(2 / (`Ns` + 2)), the Beckmann roughness whose distribution
-//! matches a Phong lobe of exponent `Ns` (Walter et al. 2007, §5.2). Surfaces are two-sided:
-//! OBJ has no notion of a back face. Texture coordinates are flipped (v → 1 − v) as Mitsuba
+//! matches a Phong lobe of exponent `Ns` (Walter et al. 2007, §5.2). Surfaces act on both sides
+//! (`MaterialDesc::either_side`): OBJ has no notion of a back face. Texture coordinates are flipped (v → 1 − v) as Mitsuba
 //! does. There is no camera: the bounds are framed from +Z. Without emitters the scene is lit
 //! by a uniform white environment, with a warning.
 
@@ -211,7 +211,7 @@ fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> R
     if m.shininess_texture.is_some() || m.ambient_texture.is_some() {
         warnings.push(format!("material {}: map_Ns and map_Ka are not supported and are ignored", m.name));
     }
-    Ok((MaterialDesc::two_sided(bsdf), (!ke.is_black()).then_some(Texture::Constant(ke))))
+    Ok((MaterialDesc::either_side(bsdf), (!ke.is_black()).then_some(Texture::Constant(ke))))
 }
 
 /// An MTL `bump` / `map_bump` statement over `bsdf`: a height field (bump mapping, heights =

@@ -90,6 +90,8 @@ mod shapes;
 mod spectra;
 mod textures;
 
+use materials::PbrtMaterial;
+
 /// The shapes the loader reads.
 const SUPPORTED_SHAPES: &str = "trianglemesh, plymesh, bilinearmesh, loopsubdiv, sphere, disk, cylinder";
 
@@ -236,7 +238,7 @@ impl Params {
 struct GraphicsState {
     ctm: DMat4,
     reverse_orientation: bool,
-    material: BsdfDesc,
+    material: PbrtMaterial,
     area_light: Option<lights::AreaEmission>,
     /// `MediumInterface`: the named media inside and outside the shapes that follow
     /// (`None`: vacuum).
@@ -378,7 +380,7 @@ struct Loader {
     warnings: Vec<String>,
     stack: Vec<(Block, Location, GraphicsState)>,
     state: Option<GraphicsState>,
-    named_materials: HashMap<String, BsdfDesc>,
+    named_materials: HashMap<String, PbrtMaterial>,
     float_textures: HashMap<String, Texture>,
     spectrum_textures: HashMap<String, Texture>,
     coordinate_systems: HashMap<String, DMat4>,
@@ -600,7 +602,7 @@ fn default_state() -> GraphicsState {
     GraphicsState {
         ctm: DMat4::IDENTITY,
         reverse_orientation: false,
-        material: BsdfDesc::Diffuse { reflectance: Texture::value(0.5) },
+        material: PbrtMaterial::surface(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
         area_light: None,
         inside: None,
         outside: None,

@@ -43,7 +43,11 @@ fn mtl_materials_map_onto_bsdfs() {
     );
     assert!(matches!(&shapes[4].material.front, BsdfDesc::RoughPlastic(_)), "Tf on a diffuse surface is not glass");
     assert_eq!(shapes[5].material.front, BsdfDesc::Diffuse { reflectance: Texture::Constant(Rgb::new(0.7, 0.2, 0.1)) });
-    assert!(shapes.iter().all(|s| s.material.back.is_some()), "OBJ surfaces are two-sided");
+    // OBJ surfaces act on both sides: reflection models mirrored onto the back, glass by
+    // itself, as it refracts by the side light arrives on.
+    for (i, s) in shapes.iter().enumerate() {
+        assert_eq!(s.material.back.is_some(), ![1, 2].contains(&i), "{}", s.name);
+    }
     // An emitter is present: no fallback environment.
     assert!(loaded.desc.lights.is_empty());
 }

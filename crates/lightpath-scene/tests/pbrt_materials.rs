@@ -13,6 +13,7 @@ use lightpath::bsdf::microfacet::Masking;
 use lightpath::bsdf::{CoatedBase, CoatedDesc};
 use lightpath::color::Rgb;
 use lightpath::math::{Vec2, Vec3};
+use lightpath::medium::{MediumBoundary, Phase};
 use lightpath::scene::{BsdfDesc, LightDesc, MaterialDesc, SceneDesc};
 use lightpath::texture::{FilterType, Texture, TextureContext, WrapMode};
 use lightpath_scene::{load_scene, ErrorKind, LoadError};
@@ -840,4 +841,90 @@ Material "dielectric" "texture roughness" "r" "string normalmap" "n.pfm""#,
     assert_eq!(g.alpha_u.eval_f32(&TextureContext::default()), 0.5);
     let e = fail("normalmap-missing", r#"Material "diffuse" "string normalmap" "absent.png""#);
     assert!(e.kind == ErrorKind::Io && e.to_string().contains("scene.pbrt:2:20"), "{e}");
+}
+
+/// The medium a shape encloses, and the one around it, when it bounds media.
+fn media(d: &SceneDesc) -> &MediumBoundary {
+    &d.shapes.last().unwrap().media
+}
+
+/// `subsurface` is a dielectric boundary around a homogeneous medium: `sigma_a` and `sigma_s`
+/// times `scale`, Henyey–Greenstein `g`, `eta` and roughness on the boundary; pbrt's defaults
+/// without coefficients; inside a `MediumInterface`'s outside medium where there is one.
+#[test]
+fn subsurface_is_a_dielectric_around_a_medium() {
+    let (d, w) = load(
+        "sss",
+        r#"Material "subsurface" "rgb sigma_a" [0.1 0.2 0.3] "rgb sigma_s" [1 2 3] "float scale" 2
+    "float eta" 1.4 "float g" 0.25 "float roughness" 0.09"#,
+    );
+    assert!(w.is_empty(), "{w:?}");
+    let MediumBoundary::Interior(m) = media(&d) else { panic!("{:?}", media(&d)) };
+    assert!(close(m.sigma_a, Rgb::new(0.2, 0.4, 0.6), 1e-6) && close(m.sigma_s, Rgb::new(2.0, 4.0, 6.0), 1e-6));
+    assert_eq!(m.phase, Phase::HenyeyGreenstein { g: 0.25 });
+    assert!(m.density.is_none() && m.emission == Rgb::BLACK);
+    let front = &d.shapes.last().unwrap().material.front;
+    // remaproughness: α = √0.09.
+    let BsdfDesc::RoughDielectric(r) = front else { panic!("{front:?}") };
+    assert!(r.int_ior == 1.4 && r.ext_ior == 1.0 && r.alpha_u == Texture::value(0.3), "{r:?}");
+
+    let (d, _) = load("sss-default", r#"Material "subsurface""#);
+    let MediumBoundary::Interior(m) = media(&d) else { panic!("{:?}", media(&d)) };
+    assert!(
+        close(m.sigma_a, Rgb::new(0.0011, 0.0024, 0.014), 1e-7) && close(m.sigma_s, Rgb::new(2.55, 3.21, 3.77), 1e-6)
+    );
+    let front = &d.shapes.last().unwrap().material.front;
+    assert!(matches!(front, BsdfDesc::Dielectric(x) if x.int_ior == 1.33), "{front:?}");
+
+    let (d, _) = load(
+        "sss-interface",
+        r#"MakeNamedMedium "fog" "string type" "homogeneous" "rgb sigma_a" [0.5 0.5 0.5]
+MakeNamedMaterial "wax" "string type" "subsurface" "rgb sigma_a" [1 1 1] "rgb sigma_s" [3 3 3]
+NamedMaterial "wax"
+MediumInterface "" "fog""#,
+    );
+    let MediumBoundary::Interface { inside: Some(inside), outside: Some(outside) } = media(&d) else {
+        panic!("{:?}", media(&d))
+    };
+    assert!(inside.sigma_s == Rgb::splat(3.0) && outside.sigma_a == Rgb::splat(0.5) && outside.sigma_s == Rgb::WHITE);
+}
+
+/// The `reflectance` form gives the medium a mean free path of `mfp` × `scale` in every
+/// channel and an albedo that rises with the reflectance asked for, reaching 1 (no
+/// absorption) at reflectance 1 and 0 at 0.
+#[test]
+fn subsurface_from_reflectance_and_mean_free_path() {
+    let (d, _) =
+        load("sss-refl", r#"Material "subsurface" "rgb reflectance" [0 0.5 1] "rgb mfp" [0.5 1 2] "float scale" 2"#);
+    let MediumBoundary::Interior(m) = media(&d) else { panic!("{:?}", media(&d)) };
+    let sigma_t = m.sigma_a + m.sigma_s;
+    assert!(close(sigma_t, Rgb::new(1.0, 0.5, 0.25), 1e-5), "{sigma_t:?}");
+    let albedo = [m.sigma_s.r / sigma_t.r, m.sigma_s.g / sigma_t.g, m.sigma_s.b / sigma_t.b];
+    assert!(albedo[0] < 1e-6 && albedo[1] > 0.5 && albedo[1] < 1.0 && albedo[2] > 1.0 - 1e-6, "{albedo:?}");
+    let (lighter, _) = load("sss-refl2", r#"Material "subsurface" "rgb reflectance" [0.6 0.6 0.6]"#);
+    let MediumBoundary::Interior(l) = media(&lighter) else { panic!() };
+    assert!(l.sigma_s.g / (l.sigma_a.g + l.sigma_s.g) > albedo[1]);
+}
+
+/// What `subsurface` cannot render is refused where it is written: one coefficient without
+/// the other, textured coefficients, measured media by name, a subsurface material in `mix`.
+#[test]
+fn subsurface_errors() {
+    let e = fail("sss-half", r#"Material "subsurface" "rgb sigma_a" [1 1 1]"#);
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("scene.pbrt:2:10"), "{e}");
+    let e = fail(
+        "sss-tex",
+        r#"Texture "t" "spectrum" "constant" "rgb value" [1 1 1]
+Material "subsurface" "texture sigma_a" "t" "rgb sigma_s" [1 1 1]"#,
+    );
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("scene.pbrt:3:23"), "{e}");
+    let e = fail("sss-name", r#"Material "subsurface" "string name" "Skin1""#);
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("Skin1"), "{e}");
+    let e = fail(
+        "sss-mix",
+        r#"MakeNamedMaterial "wax" "string type" "subsurface"
+MakeNamedMaterial "red" "string type" "diffuse"
+Material "mix" "string materials" ["wax" "red"]"#,
+    );
+    assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("\"wax\""), "{e}");
 }

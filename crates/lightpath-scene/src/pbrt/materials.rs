@@ -1,6 +1,7 @@
 //! pbrt-v4 materials (`Material`, `MakeNamedMaterial`) as lightpath BSDF descriptions, with
-//! pbrt-v4's parameter names and defaults (`materials.cpp`). Every material is two-sided, as in
-//! pbrt; spectra and textures are read by the `spectra` and `textures` modules.
+//! pbrt-v4's parameter names and defaults (`materials.cpp`). Every material acts on both sides, as
+//! in pbrt (`MaterialDesc::either_side`: reflection models mirrored onto the back, dielectrics
+//! telling the sides apart themselves); spectra and textures are read by the `spectra` and `textures` modules.
 //!
 //! - `diffuse` (`reflectance` 0.5) → `diffuse`.
 //! - `conductor`: `eta`, `k` (default pbrt's `metal-Cu-eta`/`metal-Cu-k`, Mitsuba's `Cu`), or
@@ -27,6 +28,18 @@
 //!   point at random with probability `amount`; the blend is that choice's expectation, and it
 //!   samples the same way (see `bsdf::mix`). Amounts outside [0, 1] pick one material in pbrt
 //!   and are clamped here.
+//! - `subsurface`: a dielectric boundary (`eta` 1.33, a float; roughness as below) around a
+//!   homogeneous medium of Henyey–Greenstein asymmetry `g` (0), through which the volumetric
+//!   path tracer walks: light transport inside the object exact, where pbrt-v4 approximates
+//!   it with a photon-beam-diffusion BSSRDF over a locally flat surface (the two agree on
+//!   thick, flat regions and differ at thin parts and edges). The medium's coefficients are
+//!   `sigma_a` and `sigma_s` times `scale` (1); or, with `reflectance` instead, those that give
+//!   a semi-infinite slab that diffuse reflectance with mean free path `mfp` (1) × `scale`
+//!   (see `coefficients_from_reflectance`); or pbrt's skin-like default (σ_a = (0.0011,
+//!   0.0024, 0.014), σ_s = (2.55, 3.21, 3.77) per unit). Textured coefficients and measured
+//!   media by `name` are refused. The medium nests in the one around the shape, or sits inside
+//!   a `MediumInterface`'s outside medium; `Integrator "path"` drops it with the other media,
+//!   with the warning that says so, leaving a clear dielectric.
 //! - `interface` (and the empty or `none` material): pbrt's boundary between media, which rays
 //!   pass through: a `mask` of opacity 0, which the volumetric path tracer every pbrt file
 //!   renders with passes without a bounce, shadow rays included (as pbrt's `volpath` does).
@@ -42,7 +55,7 @@
 //! `interface`). `displacement` is pbrt's bump mapping, on the `bumpmap` BSDF (with its
 //! Mitsuba-style softening of the shadow terminator, which pbrt does not apply: they differ
 //! where bumps are steep); under a `normalmap` it is ignored, as pbrt does. Other types
-//! (`hair`, `measured`, `subsurface`) are refused.
+//! (`hair`, `measured`) are refused.
 
 use super::spectra::SpectrumType;
 use super::textures::map_texture;
@@ -55,6 +68,7 @@ use lightpath::bsdf::{
     CoatedBase, CoatedDesc, ConductorDesc, DielectricDesc, RoughConductorDesc, RoughDielectricDesc, ThinDielectricDesc,
 };
 use lightpath::color::Rgb;
+use lightpath::medium::{Medium, Phase};
 use lightpath::scene::{BsdfDesc, MaterialDesc};
 use lightpath::texture::{BitmapTexture, FilterType, Scaled, Texture, UvTransform, WrapMode};
 use std::path::Path;
@@ -65,7 +79,64 @@ const SMOOTH_ALPHA: f32 = 1e-3;
 
 /// The material types read here.
 const SUPPORTED: &str = "diffuse, conductor, dielectric, thindielectric, coateddiffuse, coatedconductor, \
-     diffusetransmission, mix, interface";
+     diffusetransmission, subsurface, mix, interface";
+
+/// A pbrt material: the BSDF of its surface and, for `subsurface`, the medium it encloses.
+#[derive(Clone, Debug)]
+pub(super) struct PbrtMaterial {
+    pub bsdf: BsdfDesc,
+    pub interior: Option<Medium>,
+}
+
+impl PbrtMaterial {
+    /// A material that is a surface only.
+    pub fn surface(bsdf: BsdfDesc) -> PbrtMaterial {
+        PbrtMaterial { bsdf, interior: None }
+    }
+}
+
+/// Total diffuse reflectance of a semi-infinite medium of reduced albedo `albedo` under a
+/// boundary whose diffuse Fresnel reflectance is `f_dr`: the classical dipole's closed form
+/// (Jensen et al. 2001, "A Practical Model for Subsurface Light Transport", eq. in §4;
+/// A = (1 + F_dr)/(1 − F_dr)).
+fn dipole_reflectance(albedo: f64, f_dr: f64) -> f64 {
+    let a = (1.0 + f_dr) / (1.0 - f_dr);
+    let s = (3.0 * (1.0 - albedo)).sqrt();
+    0.5 * albedo * (1.0 + (-4.0 / 3.0 * a * s).exp()) * (-s).exp()
+}
+
+/// Absorption and scattering coefficients that give a semi-infinite medium under a boundary
+/// of index `eta` the diffuse reflectance `r` with mean free path `mfp` (1/σ_t), per channel,
+/// for pbrt's `reflectance` form of `subsurface`. pbrt inverts its photon-beam-diffusion
+/// table; this inverts the dipole's closed form instead ([`dipole_reflectance`], increasing
+/// in the albedo from 0 at 0 to 1 at 1, so bisection finds it), with the diffuse Fresnel
+/// reflectance of Egan and Hilgeman's fit (F_dr = −1.440/η² + 0.710/η + 0.668 + 0.0636η), and
+/// takes the reduced albedo α′ = σ_s(1 − g)/(σ_s(1 − g) + σ_a) back to the single-scattering
+/// one, α = α′/(1 − g + gα′). The two inversions are approximations that differ by a few
+/// percent of the albedo; the walk through the medium is then exact.
+fn coefficients_from_reflectance(r: Rgb, mfp: Rgb, eta: f32, g: f32) -> (Rgb, Rgb) {
+    let eta = f64::from(eta);
+    let f_dr = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
+    let g = f64::from(g);
+    let channel = |r: f32, mfp: f32| -> (f32, f32) {
+        let r = f64::from(r).clamp(0.0, 1.0);
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if dipole_reflectance(mid, f_dr) < r {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let reduced = 0.5 * (lo + hi);
+        let albedo = reduced / (1.0 - g + g * reduced);
+        let sigma_t = 1.0 / f64::from(mfp);
+        (((1.0 - albedo) * sigma_t) as f32, (albedo * sigma_t) as f32)
+    };
+    let [(ar, sr), (ag, sg), (ab, sb)] = [channel(r.r, mfp.r), channel(r.g, mfp.g), channel(r.b, mfp.b)];
+    (Rgb::new(ar, ag, ab), Rgb::new(sr, sg, sb))
+}
 
 /// True for a constant texture whose largest value is below pbrt's smoothness threshold.
 fn smooth(u: &Texture, v: &Texture) -> bool {
@@ -84,28 +155,15 @@ fn pass_through() -> BsdfDesc {
 impl Loader {
     /// The BSDF of a material of type `ty` (the `Material` argument or `MakeNamedMaterial`'s
     /// `"string type"`); relative file names resolve in `dir`.
-    pub(super) fn material(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<BsdfDesc> {
+    pub(super) fn material(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<PbrtMaterial> {
         let _ = params.find("type");
+        let mut interior = None;
         let bsdf = match ty.text.as_str() {
             "diffuse" => BsdfDesc::Diffuse { reflectance: self.reflectance(params, "reflectance", 0.5, dir)? },
             "conductor" => self.conductor(ty, params, dir)?,
             "dielectric" => {
                 let eta = params.real_index("eta", dir, &mut self.warnings)?.unwrap_or(1.5);
-                let (alpha_u, alpha_v) = self.alpha(params, "")?;
-                if eta == 1.0 || smooth(&alpha_u, &alpha_v) {
-                    BsdfDesc::Dielectric(DielectricDesc { int_ior: eta, ext_ior: 1.0, ..Default::default() })
-                } else {
-                    BsdfDesc::RoughDielectric(RoughDielectricDesc {
-                        distribution: MicrofacetKind::Ggx,
-                        alpha_u,
-                        alpha_v,
-                        int_ior: eta,
-                        ext_ior: 1.0,
-                        specular_reflectance: Texture::value(1.0),
-                        specular_transmittance: Texture::value(1.0),
-                        masking: Masking::HeightCorrelated,
-                    })
-                }
+                self.dielectric(params, eta)?
             }
             "thindielectric" => {
                 let eta = params.real_index("eta", dir, &mut self.warnings)?.unwrap_or(1.5);
@@ -132,6 +190,11 @@ impl Loader {
                 }
             }
             "mix" => self.mix(ty, params)?,
+            "subsurface" => {
+                let (boundary, medium) = self.subsurface(ty, params, dir)?;
+                interior = Some(medium);
+                boundary
+            }
             // A boundary between media that does not scatter light itself.
             "interface" | "none" | "" => pass_through(),
             other => {
@@ -163,7 +226,91 @@ impl Loader {
         };
         let bsdf = self.normal_map(ty, params, bsdf, dir)?;
         params.unused("material", &mut self.warnings);
-        Ok(bsdf)
+        Ok(PbrtMaterial { bsdf, interior })
+    }
+
+    /// A dielectric interface of index `eta` with the roughness parameters of `params`: smooth
+    /// where the roughness is below pbrt's threshold or `eta` is 1 (index-matched).
+    fn dielectric(&mut self, params: &Params, eta: f32) -> Result<BsdfDesc> {
+        let (alpha_u, alpha_v) = self.alpha(params, "")?;
+        Ok(if eta == 1.0 || smooth(&alpha_u, &alpha_v) {
+            BsdfDesc::Dielectric(DielectricDesc { int_ior: eta, ext_ior: 1.0, ..Default::default() })
+        } else {
+            BsdfDesc::RoughDielectric(RoughDielectricDesc {
+                distribution: MicrofacetKind::Ggx,
+                alpha_u,
+                alpha_v,
+                int_ior: eta,
+                ext_ior: 1.0,
+                specular_reflectance: Texture::value(1.0),
+                specular_transmittance: Texture::value(1.0),
+                masking: Masking::HeightCorrelated,
+            })
+        })
+    }
+
+    /// `subsurface`: its dielectric boundary (`eta` 1.33, roughness as for `dielectric`) and
+    /// the homogeneous medium it encloses, which the volumetric path tracer walks through
+    /// (see the module docs for how the medium's coefficients are found).
+    fn subsurface(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<(BsdfDesc, Medium)> {
+        let g = params.float("g", 0.0)?;
+        let scale = params.float("scale", 1.0)?;
+        let eta = params.float("eta", 1.33)?;
+        if !(scale.is_finite() && scale >= 0.0) {
+            return Err(LoadError::invalid(&ty.loc, format!("subsurface: \"scale\" {scale} must be ≥ 0")));
+        }
+        if !(eta.is_finite() && eta > 0.0) {
+            return Err(LoadError::invalid(&ty.loc, format!("subsurface: \"eta\" {eta} must be positive")));
+        }
+        if !(g > -1.0 && g < 1.0) {
+            return Err(LoadError::invalid(&ty.loc, format!("subsurface: \"g\" {g} must lie in (−1, 1)")));
+        }
+        // The coefficients are the medium's, the same at every point inside: a texture, which
+        // pbrt evaluates where the path enters, has no value there.
+        let constant = |l: &mut Loader, name: &str, st: SpectrumType| -> Result<Option<Rgb>> {
+            if let Some(p) = params.find(name).filter(|p| p.ty == "texture") {
+                return Err(LoadError::unsupported(
+                    &p.loc,
+                    format!("subsurface \"{name}\" as a texture: the medium inside has one value everywhere"),
+                ));
+            }
+            params.spectrum(name, st, dir, &mut l.warnings)
+        };
+        let (sigma_a, sigma_s) = if let Some(name) = params.string("name")? {
+            return Err(LoadError::unsupported(
+                &params.find("name").expect("given").loc,
+                format!("subsurface \"name\" \"{name}\" (measured media): give sigma_a and sigma_s instead"),
+            ));
+        } else {
+            let sigma_a = constant(self, "sigma_a", SpectrumType::Unbounded)?;
+            let sigma_s = constant(self, "sigma_s", SpectrumType::Unbounded)?;
+            match (sigma_a, sigma_s) {
+                (Some(a), Some(s)) => (a * scale as f32, s * scale as f32),
+                (Some(_), None) | (None, Some(_)) => {
+                    return Err(LoadError::invalid(
+                        &ty.loc,
+                        "subsurface: give both \"sigma_a\" and \"sigma_s\", or neither",
+                    ))
+                }
+                (None, None) => match constant(self, "reflectance", SpectrumType::Albedo)? {
+                    Some(r) => {
+                        let mfp = constant(self, "mfp", SpectrumType::Unbounded)?.unwrap_or(Rgb::WHITE) * scale as f32;
+                        coefficients_from_reflectance(r, mfp, eta as f32, g as f32)
+                    }
+                    // pbrt's default, in its units (per mm): skin-like, after Jensen et al. 2001.
+                    None => (Rgb::new(0.0011, 0.0024, 0.014) * scale as f32, Rgb::new(2.55, 3.21, 3.77) * scale as f32),
+                },
+            }
+        };
+        let valid = |c: Rgb| c.is_finite() && c.r >= 0.0 && c.g >= 0.0 && c.b >= 0.0;
+        if !(valid(sigma_a) && valid(sigma_s)) {
+            return Err(LoadError::invalid(
+                &ty.loc,
+                format!("subsurface: sigma_a {sigma_a:?} and sigma_s {sigma_s:?} must be finite and ≥ 0"),
+            ));
+        }
+        let medium = Medium::homogeneous(sigma_a, sigma_s, Phase::HenyeyGreenstein { g: g as f32 });
+        Ok((self.dielectric(params, eta as f32)?, medium))
     }
 
     /// A reflectance parameter (a spectrum texture used as an albedo), or the grey `default`.
@@ -295,13 +442,21 @@ impl Loader {
             let m = self.named_materials.get(n).cloned().ok_or_else(|| {
                 LoadError::invalid(&p.loc, format!("no material named \"{n}\" (mix takes materials defined before it)"))
             })?;
+            // A shading point's choice cannot pick what medium the surface encloses.
+            if m.interior.is_some() {
+                return Err(LoadError::unsupported(
+                    &p.loc,
+                    format!("material \"{n}\" is a subsurface material, which mix does not support"),
+                ));
+            }
+            let m = m.bsdf;
             if m.is_perturbed() {
                 return Err(LoadError::unsupported(
                     &p.loc,
                     format!("material \"{n}\" has a normal map, which mix does not support"),
                 ));
             }
-            bsdfs.push(MaterialDesc::two_sided(m));
+            bsdfs.push(MaterialDesc::either_side(m));
         }
         let amount = self.float_texture(params, "amount", 0.5)?;
         let weight = if amount.min_value() >= 0.0 && amount.max_value() <= 1.0 {
@@ -343,5 +498,33 @@ impl Loader {
         )
         .map_err(|e| LoadError::invalid(&p.loc, format!("normal map \"{}\": {e}", path.display())))?;
         Ok(BsdfDesc::NormalMap { normalmap: Texture::Bitmap(Arc::new(map)), bsdf: Box::new(bsdf) })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The coefficients found for a reflectance give it back through the dipole's closed form
+    /// (the reduced albedo recomputed from them), keep σ_t = 1/mfp, and the closed form runs
+    /// from 0 to 1 over the albedo, so every reflectance in [0, 1] is reached.
+    #[test]
+    fn reflectance_inversion_round_trips() {
+        assert_eq!(dipole_reflectance(0.0, 0.4), 0.0);
+        assert!((dipole_reflectance(1.0, 0.4) - 1.0).abs() < 1e-12);
+        for (eta, g) in [(1.0f32, 0.0f32), (1.33, 0.0), (1.5, 0.6), (1.33, -0.3)] {
+            let f_dr = -1.440 / f64::from(eta * eta) + 0.710 / f64::from(eta) + 0.668 + 0.0636 * f64::from(eta);
+            let r = Rgb::new(0.05, 0.4, 0.9);
+            let mfp = Rgb::new(0.5, 1.0, 3.0);
+            let (sa, ss) = coefficients_from_reflectance(r, mfp, eta, g);
+            for (c, (a, s)) in [(sa.r, ss.r), (sa.g, ss.g), (sa.b, ss.b)].into_iter().enumerate() {
+                let (a, s) = (f64::from(a), f64::from(s));
+                let want = [r.r, r.g, r.b][c] as f64;
+                assert!(((a + s) * f64::from([mfp.r, mfp.g, mfp.b][c]) - 1.0).abs() < 1e-6);
+                let reduced = s * (1.0 - f64::from(g)) / (s * (1.0 - f64::from(g)) + a);
+                let got = dipole_reflectance(reduced, f_dr);
+                assert!((got - want).abs() < 1e-5, "η {eta} g {g} channel {c}: {got} for {want}");
+            }
+        }
     }
 }

@@ -198,12 +198,17 @@ impl Loader {
 
     /// The media the `MediumInterface` of `st` puts around a shape given at `loc`: a boundary
     /// only where the two sides differ (pbrt's `IsMediumTransition`); elsewhere rays keep
-    /// the medium they are in.
+    /// the medium they are in. A `subsurface` material's medium is the inside: nested in
+    /// whatever medium surrounds the shape, or within the interface's outside one.
     pub(super) fn shape_media(&self, st: &GraphicsState, loc: &Location) -> Result<MediumBoundary> {
-        if st.inside == st.outside {
-            return Ok(MediumBoundary::None);
-        }
         let resolve = |n: &Option<String>| n.as_deref().map(|n| self.named_medium(n, loc)).transpose();
-        Ok(MediumBoundary::Interface { inside: resolve(&st.inside)?, outside: resolve(&st.outside)? })
+        Ok(match (&st.material.interior, st.inside == st.outside) {
+            (None, true) => MediumBoundary::None,
+            (Some(interior), true) => MediumBoundary::Interior(interior.clone()),
+            (interior, false) => MediumBoundary::Interface {
+                inside: interior.clone().map_or_else(|| resolve(&st.inside), |m| Ok(Some(m)))?,
+                outside: resolve(&st.outside)?,
+            },
+        })
     }
 }

@@ -337,14 +337,14 @@ fn surface_material(st: &GraphicsState, alpha: Option<Texture>) -> MaterialDesc 
     match alpha {
         Some(opacity) => MaterialDesc::one_sided(BsdfDesc::Mask {
             opacity,
-            material: Box::new(MaterialDesc::two_sided(st.material.clone())),
+            material: Box::new(MaterialDesc::either_side(st.material.bsdf.clone())),
         }),
-        None => MaterialDesc::two_sided(st.material.clone()),
+        None => MaterialDesc::either_side(st.material.bsdf.clone()),
     }
 }
 
 impl Loader {
-    /// `Shape`: the mesh in world space with pbrt's front faces, its material (two-sided, in a
+    /// `Shape`: the mesh in world space with pbrt's front faces, its material (on both sides, in a
     /// mask for `alpha`) and the current area light, added to the scene or to the object being
     /// defined.
     pub(super) fn shape(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<()> {

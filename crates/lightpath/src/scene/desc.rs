@@ -506,6 +506,16 @@ impl MaterialDesc {
     pub fn two_sided(bsdf: BsdfDesc) -> MaterialDesc {
         MaterialDesc { front: bsdf.clone(), back: Some(bsdf) }
     }
+    /// A BSDF that acts on either side of the surface, as pbrt's materials and OBJ's do:
+    /// reflection models mirrored onto the back ([`two_sided`](Self::two_sided)); refracting
+    /// dielectrics as they are, since they tell light that enters from light that leaves by
+    /// the side it arrives on (mirrored, leaving light would refract as if entering again).
+    pub fn either_side(bsdf: BsdfDesc) -> MaterialDesc {
+        match bsdf.unperturbed() {
+            BsdfDesc::Dielectric(_) | BsdfDesc::RoughDielectric(_) => MaterialDesc::one_sided(bsdf),
+            _ => MaterialDesc::two_sided(bsdf),
+        }
+    }
 }
 
 /// How texture coordinates and tangents are defined on a shape.
