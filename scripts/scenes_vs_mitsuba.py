@@ -4,7 +4,7 @@ sampler, PASSES passes of SPP samples with different seeds, whose spread gives e
 per-sample variance) and by lightpath (independent sampler, --variance), and every
 pixel-channel is z-tested against both standard errors.
 
-    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|surfaces|plugins] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...]
+    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|surfaces|plugins|pbrt] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...]
 
 Sets: `media` (scripts/media/, participating media against `volpath`, in `scalar_rgb`),
 `surfaces` (scripts/surfaces/, BSDFs, emitters, shapes and textures that the shared
@@ -12,7 +12,8 @@ references do not exercise, in `llvm_ad_rgb` like the references: Mitsuba's scal
 splat through a 31-step staircase of the reconstruction filter, sampled at each step's inner
 end, so their non-box filters are wider than the filter's formula) and `plugins`
 (scripts/plugins/, plugins such as the differentiable integrators of `mitsuba.ad`, which need
-`llvm_ad_rgb`). Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
+`llvm_ad_rgb`) and `pbrt` (scripts/pbrt/, pbrt-v4 files, which lightpath renders, each beside
+the Mitsuba file that writes the same scene, which Mitsuba renders, in `llvm_ad_rgb`). Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
 
 The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`) and meshes
 (`.obj`, `.ply`) are written by this script, next to copies of the scenes in a temporary
@@ -152,7 +153,7 @@ def write_meshes(directory):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--set", choices=["media", "surfaces", "plugins"], default="media")
+    ap.add_argument("--set", choices=["media", "surfaces", "plugins", "pbrt"], default="media")
     ap.add_argument("--passes", type=int, default=256)
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--lp-spp", type=int, default=8192)
@@ -169,12 +170,15 @@ def main():
             continue
         path = shutil.copy(source, scenes)
         scene = mi.load_file(path)
+        # A pbrt-v4 form beside the Mitsuba file is what lightpath renders.
+        pbrt = source[:-4] + ".pbrt"
+        lp_path = shutil.copy(pbrt, scenes) if os.path.exists(pbrt) else path
         passes = np.stack([np.array(mi.render(scene, spp=args.spp, seed=i))[..., :3] for i in range(args.passes)])
         m_mean, m_var = passes.mean(0), passes.var(0, ddof=1) * args.spp
         m_n = args.passes * args.spp
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "lp.exr")
-            subprocess.run([args.lightpath, "render", path, "--spp", str(args.lp_spp), "--sampler", "independent",
+            subprocess.run([args.lightpath, "render", lp_path, "--spp", str(args.lp_spp), "--sampler", "independent",
                             "--variance", "-o", out], check=True, capture_output=True)
             l_mean, l_var = read_exr(out)
         se = np.sqrt(m_var / m_n + l_var / args.lp_spp)
@@ -182,7 +186,7 @@ def main():
         z = np.abs(l_mean - m_mean) / np.maximum(se, 1e-5 + 1e-4 * np.abs(m_mean))
         diff = (l_mean - m_mean).mean((0, 1))
         se_mean = np.sqrt((se ** 2).sum((0, 1))) / (se.shape[0] * se.shape[1])
-        print(f"{os.path.basename(path)}: image mean lightpath {l_mean.mean((0, 1))}, Mitsuba {m_mean.mean((0, 1))}, "
+        print(f"{os.path.basename(lp_path)}: image mean lightpath {l_mean.mean((0, 1))}, Mitsuba {m_mean.mean((0, 1))}, "
               f"z {diff / se_mean}; pixel-channels with |z| > 4: {(z > 4).sum()} of {z.size}, max |z| {z.max():.2f}")
     shutil.rmtree(scenes)
 

@@ -1,0 +1,37 @@
+<!-- A point light, a distant light, an emitting sphere and a two-sided area light.
+     Written beside NAME.pbrt, its pbrt-v4 form, which lightpath renders: the camera mirrored
+     (pbrt's camera space is left-handed), max_depth one more than pbrt's maxdepth (bounces). -->
+<scene version="3.0.0">
+    <integrator type="volpath"><integer name="max_depth" value="9"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="38"/><string name="fov_axis" value="smaller"/>
+        <transform name="to_world"><scale x="-1"/><lookat origin="0, 1, 4.2" target="0, 0.8, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="48"/><integer name="height" value="32"/><rfilter type="box"/></film>
+    </sensor>
+    <emitter type="constant"><rgb name="radiance" value="0.05"/></emitter>
+    <shape type="rectangle">
+        <transform name="to_world"><rotate x="1" angle="-90"/><scale value="2"/></transform>
+        <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.6"/></bsdf></bsdf>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale x="2" y="1.5"/><translate y="1.5" z="-1.5"/></transform>
+        <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.7, 0.3, 0.2"/></bsdf></bsdf>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><rotate x="1" angle="90"/><scale value="0.5"/><translate y="2.2"/></transform>
+        <bsdf type="twosided"><bsdf type="diffuse"/></bsdf>
+        <emitter type="area"><rgb name="radiance" value="6"/></emitter>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><rotate x="1" angle="-90"/><scale value="0.5"/><translate y="2.2001"/></transform>
+        <bsdf type="twosided"><bsdf type="diffuse"/></bsdf>
+        <emitter type="area"><rgb name="radiance" value="6"/></emitter>
+    </shape>
+    <emitter type="point"><rgb name="intensity" value="1.5, 1.2, 1"/><point name="position" x="0.8" y="1.5" z="0.8"/></emitter>
+    <emitter type="directional"><rgb name="irradiance" value="0.6, 0.6, 0.7"/><vector name="direction" x="1" y="-2" z="-1"/></emitter>
+    <shape type="sphere"><point name="center" x="-0.7" y="0.3" z="0.3"/><float name="radius" value="0.15"/>
+        <bsdf type="diffuse"/><emitter type="area"><rgb name="radiance" value="3, 2, 1"/></emitter></shape>
+    <shape type="sphere"><point name="center" x="0.3" y="0.4" z="-0.3"/><float name="radius" value="0.4"/>
+        <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.3, 0.5, 0.8"/></bsdf></bsdf></shape>
+</scene>
