@@ -13,11 +13,13 @@ splat through a 31-step staircase of the reconstruction filter, sampled at each 
 end, so their non-box filters are wider than the filter's formula) and `plugins`
 (scripts/plugins/, plugins such as the differentiable integrators of `mitsuba.ad`, which need
 `llvm_ad_rgb`) and `pbrt` (scripts/pbrt/, pbrt-v4 files, which lightpath renders, each beside
-the Mitsuba file that writes the same scene, which Mitsuba renders, in `llvm_ad_rgb`). Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
+the Mitsuba file that writes the same scene, which Mitsuba renders, in `llvm_ad_rgb`).
+Mitsuba 3.9.1's `llvm_ad_rgb` can crash (a segmentation fault) on curve scenes once its kernel
+cache holds kernels of an earlier crashed run: remove ~/.drjit and run again. Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
 
-The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`) and meshes
-(`.obj`, `.ply`) are written by this script, next to copies of the scenes in a temporary
-directory (`write_grids`, `write_images`, `write_meshes`).
+The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`), meshes
+(`.obj`, `.ply`) and curves (`.txt`) are written by this script, next to copies of the scenes in a temporary
+directory (`write_grids`, `write_images`, `write_meshes`, `write_curves`).
 
 Needs the peers' venv (Mitsuba 3, numpy, OpenEXR; ../shared/tools/setup_peers.sh) and a
 release build of lightpath. A z above 4 in more than a few pixel-channels of the 3840 of each
@@ -151,6 +153,53 @@ def write_meshes(directory):
             f.write(struct.pack("<B3i", 3, a, b, c) + struct.pack("<B3i", 3, a, c, d))
 
 
+def write_curves(directory):
+    """Mitsuba curve files (`x y z radius` per line, an empty line between curves): bent
+    B-spline strands of varying radius, and a polyline of straight pieces."""
+    rng = np.random.default_rng(3)
+    with open(os.path.join(directory, "strands.txt"), "w") as f:
+        for k in range(7):
+            x0 = -0.9 + 0.3 * k
+            for i in range(7):
+                t = i / 6
+                x = x0 + 0.25 * np.sin(3 * t + k) + 0.05 * rng.standard_normal()
+                y = -0.8 + 1.6 * t
+                z = 0.3 * np.cos(4 * t + 0.5 * k)
+                f.write(f"{x:.6f} {y:.6f} {z:.6f} {0.035 + 0.025 * np.sin(5 * t + k) ** 2:.6f}\n")
+            f.write("\n")
+    with open(os.path.join(directory, "wire.txt"), "w") as f:
+        for i in range(9):
+            t = i / 8
+            f.write(f"{-1 + 2 * t:.6f} {0.55 * np.sin(7 * t):.6f} {0.4 - 0.3 * t:.6f} {0.05 + 0.03 * t:.6f}\n")
+    write_pbrt_curves(directory)
+
+
+def write_pbrt_curves(directory):
+    """The curves of scripts/pbrt/curves.pbrt as Mitsuba B-spline files: its cubic B-splines of
+    constant width as they are (radius width/2), its quadratic Bézier (width0 to width1)
+    elevated to a cubic and written as the uniform B-spline of the same curve and radius."""
+    import re
+    text = open(os.path.join(ROOT, "scripts", "pbrt", "curves.pbrt")).read()
+    shapes = re.findall(r'Shape "curve"(.*?)"point3 P" \[([^\]]*)\]', text, re.S)
+    # A cubic Bézier's control points (rows) as a uniform B-spline's.
+    to_bspline = np.array([[6, -7, 2, 0], [0, 2, -1, 0], [0, -1, 2, 0], [0, 2, -7, 6]], float)
+    with open(os.path.join(directory, "pbrt_strands.txt"), "w") as strands, \
+            open(os.path.join(directory, "pbrt_bezier.txt"), "w") as bezier:
+        for params, points in shapes:
+            p = np.array(points.split(), float).reshape(-1, 3)
+            if '"bspline"' in params:
+                w = float(re.search(r'"float width" ([0-9.]+)', params).group(1))
+                strands.writelines(f"{x} {y} {z} {w / 2}\n" for x, y, z in p)
+                strands.write("\n")
+            else:
+                w0, w1 = (float(re.search(rf'"float {n}" ([0-9.]+)', params).group(1)) for n in ("width0", "width1"))
+                q0, q1, q2 = p
+                cubic = np.array([q0, q0 + 2 / 3 * (q1 - q0), q2 + 2 / 3 * (q1 - q2), q2])
+                radii = np.array([w0 + (w1 - w0) * k / 3 for k in range(4)]) / 2
+                for c, r in zip(to_bspline @ cubic, to_bspline @ radii):
+                    bezier.write(f"{c[0]} {c[1]} {c[2]} {r}\n")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--set", choices=["media", "surfaces", "plugins", "pbrt"], default="media")
@@ -159,12 +208,14 @@ def main():
     ap.add_argument("--lp-spp", type=int, default=8192)
     ap.add_argument("--scenes", nargs="*", help="scene names (without .xml) to run; default all")
     ap.add_argument("--lightpath", default=os.path.join(ROOT, "target", "release", "lightpath"))
+    ap.add_argument("--save", metavar="DIR", help="write each scene's means and z-values there (NAME.npz)")
     args = ap.parse_args()
     mi.set_variant("scalar_rgb" if args.set == "media" else "llvm_ad_rgb")
     scenes = tempfile.mkdtemp()
     write_grids(scenes)
     write_images(scenes)
     write_meshes(scenes)
+    write_curves(scenes)
     for source in sorted(glob.glob(os.path.join(ROOT, "scripts", args.set, "*.xml"))):
         if args.scenes and os.path.basename(source)[:-4] not in args.scenes:
             continue
@@ -184,6 +235,10 @@ def main():
         se = np.sqrt(m_var / m_n + l_var / args.lp_spp)
         # Pixels both see as constant (the environment) have no variance: allow rounding.
         z = np.abs(l_mean - m_mean) / np.maximum(se, 1e-5 + 1e-4 * np.abs(m_mean))
+        if args.save:
+            os.makedirs(args.save, exist_ok=True)
+            np.savez(os.path.join(args.save, os.path.basename(source)[:-4]), lightpath=l_mean, mitsuba=m_mean,
+                     z=(l_mean - m_mean) / np.maximum(se, 1e-5 + 1e-4 * np.abs(m_mean)))
         diff = (l_mean - m_mean).mean((0, 1))
         se_mean = np.sqrt((se ** 2).sum((0, 1))) / (se.shape[0] * se.shape[1])
         print(f"{os.path.basename(lp_path)}: image mean lightpath {l_mean.mean((0, 1))}, Mitsuba {m_mean.mean((0, 1))}, "

@@ -106,7 +106,13 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
         );
     }
     println!("triangles:  {}", scene.triangle_count());
-    println!("BVH memory: {:.1} MiB, triangles included", scene.accel_memory_bytes() as f64 / (1 << 20) as f64);
+    if !desc.curves.is_empty() {
+        println!("curves:     {} round curve segments in {} shapes", scene.curve_segment_count(), desc.curves.len());
+    }
+    println!(
+        "BVH memory: {:.1} MiB, triangles and curves included",
+        scene.accel_memory_bytes() as f64 / (1 << 20) as f64
+    );
     let list = |m: &mut dyn Iterator<Item = (String, usize)>| {
         m.map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ")
     };

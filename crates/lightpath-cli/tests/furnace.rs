@@ -192,3 +192,54 @@ fn pbrt_layered_and_diffuse_transmission_render_one_everywhere() {
         assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
     }
 }
+
+/// Round curves of a white diffuse BSDF in the furnace, seen side-on and along their bends:
+/// every pixel is 1 (a shadow ray stopped by the tube it leaves, or one passed through
+/// another tube, would make them darker or brighter); grey ones (albedo 0.8) are darker.
+#[test]
+fn white_curves_render_one_everywhere() {
+    let dir = std::env::temp_dir().join(format!("lightpath-curve-furnace-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let strands: String = (0..6)
+        .map(|k| {
+            let points: String = (0..6)
+                .map(|i| {
+                    let t = i as f32 / 5.0;
+                    let (x, y, z) = (
+                        -1.0 + 0.4 * k as f32 + 0.3 * (4.0 * t).sin(),
+                        -1.0 + 2.0 * t,
+                        0.4 * (3.0 * t + k as f32).cos(),
+                    );
+                    format!("{x} {y} {z} {}\n", 0.08 + 0.05 * (5.0 * t).sin().abs())
+                })
+                .collect();
+            points + "\n"
+        })
+        .collect();
+    std::fs::write(dir.join("strands.txt"), strands).unwrap();
+    std::fs::write(dir.join("wire.txt"), "-1 -0.8 0.5 0.1\n0 0.6 0.6 0.15\n1 -0.7 0.4 0.1\n").unwrap();
+    let scene = |albedo: f32| {
+        let xml = furnace_with("").replace(
+            r#"<shape type="sphere"><float name="radius" value="1"/>"#,
+            &format!(
+                r#"<shape type="bsplinecurve"><string name="filename" value="strands.txt"/>
+                     <bsdf type="diffuse"><rgb name="reflectance" value="{albedo}"/></bsdf></shape>
+                   <shape type="linearcurve"><string name="filename" value="wire.txt"/>
+                     <bsdf type="diffuse"><rgb name="reflectance" value="{albedo}"/></bsdf>"#
+            ),
+        );
+        let mut desc = lightpath_scene::load_mitsuba_str(&xml, &dir, &[]).unwrap_or_else(|e| panic!("{e}")).desc;
+        desc.sampler.spp = 256;
+        desc
+    };
+    for kind in COSTLY {
+        let mut desc = scene(1.0);
+        desc.sampler.kind = kind;
+        let (film, stats) = render_desc(desc);
+        assert_eq!(stats.nan_samples, 0, "{kind:?}");
+        assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+    }
+    let (film, _) = render_desc(scene(0.8));
+    let grey = std::panic::catch_unwind(|| assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel));
+    assert!(grey.is_err(), "grey curves rendered 1");
+}

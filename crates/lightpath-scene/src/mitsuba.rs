@@ -1,6 +1,7 @@
 //! Turns the element tree of a Mitsuba 3 XML scene into a [`SceneDesc`].
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
+use crate::mesh::curves::ControlPoints;
 use crate::mesh::{self, primitives};
 use crate::props::{parse_float, parse_floats, parse_xyz, Prop, Props, Value};
 use crate::spectrum::{parse_spd, Spectrum};
@@ -16,13 +17,14 @@ use lightpath::bsdf::{
 use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
 use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
+use lightpath::geometry::curve::CurveSegment;
 use lightpath::geometry::TriangleMesh;
 use lightpath::light::{ProjectedImage, SpotFalloff};
 use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, VolumeGrid};
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, CropWindow, Estimate, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc,
+    BsdfDesc, CameraDesc, CropWindow, CurvesDesc, Estimate, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc,
     InstanceSurface, IntegratorDesc, LightDesc, LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc,
     SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc, Strategy,
 };
@@ -97,11 +99,22 @@ struct ShapeParts {
     material: MaterialDesc,
     emission: Option<Texture>,
     media: MediumBoundary,
+    /// A curve shape's curves (control points in object space, radii), its mesh empty.
+    curves: Option<(Vec<ControlPoints>, CurveBasis)>,
+}
+
+/// How a Mitsuba curve file's control points make segments.
+#[derive(Clone, Copy, PartialEq)]
+enum CurveBasis {
+    /// `bsplinecurve`: uniform cubic B-spline spans of four points.
+    BSpline,
+    /// `linearcurve`: straight pieces between consecutive points.
+    Linear,
 }
 
 /// A shape's parts made a world-space mesh.
 fn finish_mesh(parts: ShapeParts, e: &Elem) -> Result<ShapeDesc> {
-    let ShapeParts { mut mesh, to_world, flip, sphere, name, material, emission, media } = parts;
+    let ShapeParts { mut mesh, to_world, flip, sphere, name, material, emission, media, .. } = parts;
     if sphere {
         mesh = primitives::sphere();
     }
@@ -186,6 +199,8 @@ pub struct Loader {
     instances: Vec<InstanceDesc>,
     /// The top-level spheres that do not emit.
     spheres: Vec<spheres::Sphere>,
+    /// Round curves, in world space.
+    curves: Vec<CurvesDesc>,
 }
 
 fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
@@ -669,6 +684,7 @@ impl Loader {
             groups: Vec::new(),
             instances: Vec::new(),
             spheres: Vec::new(),
+            curves: Vec::new(),
         }
     }
 
@@ -1806,7 +1822,8 @@ impl Loader {
         Ok(light)
     }
 
-    fn load_mesh_file(&self, p: &Plugin, fmt: &str) -> Result<(TriangleMesh, String)> {
+    /// The contents of a shape's `filename`, its path and the parameter's location.
+    fn read_shape_file(&self, p: &Plugin) -> Result<(Vec<u8>, PathBuf, String, Location)> {
         let Some((name, prop)) = p.props.string("filename")? else {
             return Err(LoadError::invalid(&p.elem.loc, format!("{} needs a \"filename\" parameter", p.owner())));
         };
@@ -1816,11 +1833,27 @@ impl Loader {
             LoadError::new(
                 ErrorKind::Io,
                 Some(prop.value_loc.clone()),
-                format!("mesh file \"{name}\" not found (searched: {})", searched.join(", ")),
+                format!("{} file \"{name}\" not found (searched: {})", p.ty, searched.join(", ")),
             )
         })?;
         let data = std::fs::read(&path).map_err(|err| LoadError::io(Some(prop.value_loc.clone()), &path, &err))?;
-        let referenced = format!("referenced from {}", prop.loc);
+        Ok((data, path, name.to_string(), prop.loc.clone()))
+    }
+
+    /// A `bsplinecurve`'s or `linearcurve`'s curves and the file's name.
+    fn load_curve_file(&self, p: &Plugin, basis: CurveBasis) -> Result<(Vec<ControlPoints>, String)> {
+        let (data, path, name, loc) = self.read_shape_file(p)?;
+        let text = String::from_utf8(data)
+            .map_err(|_| LoadError::parse(Location::file(&path), "the curve file is not valid UTF-8"))?;
+        let min_points = if basis == CurveBasis::BSpline { 4 } else { 2 };
+        let curves = mesh::curves::parse_curves(&text, &path, min_points)
+            .map_err(|err| err.context(format!("referenced from {loc}")))?;
+        Ok((curves, name))
+    }
+
+    fn load_mesh_file(&self, p: &Plugin, fmt: &str) -> Result<(TriangleMesh, String)> {
+        let (data, path, name, loc) = self.read_shape_file(p)?;
+        let referenced = format!("referenced from {loc}");
         let mesh = if fmt == "obj" {
             let flip_tc = p.props.bool_or("flip_tex_coords", true)?;
             let text = String::from_utf8(data)
@@ -1833,13 +1866,20 @@ impl Loader {
             mesh::ply::parse_ply(&data, &path)
         }
         .map_err(|err| err.context(&referenced))?;
-        Ok((mesh, name.to_string()))
+        Ok((mesh, name))
     }
 
     /// A shape's parts as declared: its mesh in object space and what places and covers it.
     fn shape(&mut self, e: &Elem) -> Result<ShapeParts> {
         let p = self.plugin(e)?;
+        let mut curves = None;
         let (mesh, accepted, label): (TriangleMesh, &[&str], String) = match p.ty.as_str() {
+            "bsplinecurve" | "linearcurve" => {
+                let basis = if p.ty == "bsplinecurve" { CurveBasis::BSpline } else { CurveBasis::Linear };
+                let (c, file) = self.load_curve_file(&p, basis)?;
+                curves = Some((c, basis));
+                (TriangleMesh::default(), &["filename", "to_world"], format!(" {file}"))
+            }
             "obj" | "ply" | "serialized" => {
                 let (mut m, file) = self.load_mesh_file(&p, &p.ty)?;
                 for n in m.normals.iter_mut().flatten() {
@@ -1876,6 +1916,8 @@ impl Loader {
                         "sphere",
                         "disk",
                         "cylinder",
+                        "bsplinecurve",
+                        "linearcurve",
                         "shapegroup",
                         "instance",
                         "merge",
@@ -1998,13 +2040,52 @@ impl Loader {
         } else {
             MediumBoundary::None
         };
-        Ok(ShapeParts { mesh, to_world, flip, sphere: p.ty == "sphere", name, material, emission, media })
+        Ok(ShapeParts { mesh, to_world, flip, sphere: p.ty == "sphere", name, material, emission, media, curves })
     }
 
     /// A shape as a world-space mesh.
     fn mesh_shape(&mut self, e: &Elem) -> Result<ShapeDesc> {
         let parts = self.shape(e)?;
         finish_mesh(parts, e)
+    }
+
+    /// A `bsplinecurve` or `linearcurve` (Mitsuba 3's round curves, Embree's): its control
+    /// points placed by `to_world`, its radii as given (Mitsuba does not transform them); u
+    /// runs from 0 to 1 along each curve. Curves neither emit nor bound media here.
+    fn curve_shape(&mut self, e: &Elem) -> Result<()> {
+        let parts = self.shape(e)?;
+        if parts.emission.is_some() || parts.media != MediumBoundary::None {
+            return Err(LoadError::unsupported(&e.loc, "curves that emit or bound media are not supported"));
+        }
+        let (curves, basis) = parts.curves.expect("a curve shape");
+        let (mut segments, mut joined) = (Vec::new(), Vec::new());
+        for c in curves {
+            let placed: Vec<(Vec3, f32)> =
+                c.iter().map(|&(p, r)| (parts.to_world.transform_point3(p).as_vec3(), r)).collect();
+            let spans = if basis == CurveBasis::BSpline { placed.len() - 3 } else { placed.len() - 1 };
+            for j in 0..spans {
+                let u = [j as f32 / spans as f32, (j + 1) as f32 / spans as f32];
+                segments.push(match basis {
+                    // Embree's B-splines end open (Mitsuba 3.9.1: no hit beyond a curve's last
+                    // point, and none along its axis from there).
+                    CurveBasis::BSpline => {
+                        let w: [(Vec3, f32); 4] = std::array::from_fn(|k| placed[j + k]);
+                        CurveSegment {
+                            caps: [j > 0, j + 1 < spans],
+                            ..CurveSegment::bspline(w.map(|q| q.0), w.map(|q| q.1), u)
+                        }
+                    }
+                    // Its linear curves end in the spheres of their last points.
+                    CurveBasis::Linear => {
+                        let ((a, ra), (b, rb)) = (placed[j], placed[j + 1]);
+                        CurveSegment::linear(a, b, ra, rb, u)
+                    }
+                });
+                joined.push(j > 0);
+            }
+        }
+        self.curves.push(CurvesDesc { name: parts.name, segments, joined, material: parts.material });
+        Ok(())
     }
 
     /// A sphere at the top level: one that emits is a world-space mesh; the others are placed
@@ -2228,7 +2309,9 @@ impl Loader {
         }
         let mut members = Vec::new();
         for o in &p.objects {
-            if o.tag != "shape" || matches!(o.attr_value("type"), Some("shapegroup" | "instance")) {
+            if o.tag != "shape"
+                || matches!(o.attr_value("type"), Some("shapegroup" | "instance" | "bsplinecurve" | "linearcurve"))
+            {
                 return Err(LoadError::invalid(
                     &o.loc,
                     format!("a shapegroup can only hold plain shapes, not <{}>", o.tag),
@@ -2255,6 +2338,7 @@ impl Loader {
         for o in &p.objects {
             match (o.tag.as_str(), o.attr_value("type")) {
                 ("shape", Some("sphere")) => self.world_sphere(o, shapes)?,
+                ("shape", Some("bsplinecurve" | "linearcurve")) => self.curve_shape(o)?,
                 ("shape", Some(t)) if !matches!(t, "shapegroup" | "instance" | "merge") => {
                     shapes.push(self.mesh_shape(o)?)
                 }
@@ -2820,6 +2904,7 @@ impl Loader {
                     Some("instance") => self.instance(e)?,
                     Some("sphere") => self.world_sphere(e, &mut shapes)?,
                     Some("merge") => self.merge(e, &mut shapes)?,
+                    Some("bsplinecurve" | "linearcurve") => self.curve_shape(e)?,
                     _ => shapes.push(self.mesh_shape(e)?),
                 },
                 "texture" => {
@@ -2859,7 +2944,8 @@ impl Loader {
         let integrator = IntegratorDesc { light_sampler: LightSampler::Uniform, ..integrator.unwrap_or_default() };
         let (mut groups, mut instances) = (std::mem::take(&mut self.groups), std::mem::take(&mut self.instances));
         spheres::place(std::mem::take(&mut self.spheres), &mut shapes, &mut groups, &mut instances);
-        let mut desc = SceneDesc { camera, film, integrator, sampler, shapes, groups, instances, lights };
+        let curves = std::mem::take(&mut self.curves);
+        let mut desc = SceneDesc { camera, film, integrator, sampler, shapes, groups, instances, lights, curves };
         // Mitsuba's other integrators ignore media altogether.
         if !desc.integrator.volumetric && desc.remove_media() {
             self.warnings.push(format!(

@@ -110,6 +110,7 @@ pub fn load_obj_scene(path: &Path) -> Result<crate::LoadedScene> {
         groups: Vec::new(),
         instances: Vec::new(),
         lights,
+        curves: Vec::new(),
     };
     Ok(crate::LoadedScene { desc, warnings })
 }

@@ -42,7 +42,8 @@
 //! pbrt's stochastic alpha test; an area light's emission is scaled by α, what that test lets
 //! through on average), and `texture alpha` a float texture as the mask's opacity. `loopsubdiv` (`P`,
 //! `indices`, `levels`) is subdivided onto Loop's limit surface with its normals, as pbrt-v4
-//! does (`loop_subdiv` module). `curve` is skipped with a warning naming it.
+//! does (`loop_subdiv` module). `curve` makes round curves (see `shapes`' `curve`); `alpha`
+//! does not apply to them.
 //!
 //! Lights (`lights` module): `AreaLightSource "diffuse"` (`L` or an image `filename` read at
 //! the surface's uv, `scale`, `twosided`: both faces emit, `power`); `LightSource` `point`
@@ -93,7 +94,7 @@ mod textures;
 use materials::PbrtMaterial;
 
 /// The shapes the loader reads.
-const SUPPORTED_SHAPES: &str = "trianglemesh, plymesh, bilinearmesh, loopsubdiv, sphere, disk, cylinder";
+const SUPPORTED_SHAPES: &str = "trianglemesh, plymesh, bilinearmesh, loopsubdiv, sphere, disk, cylinder, curve";
 
 /// A token and where it starts.
 #[derive(Clone, Debug)]
@@ -403,6 +404,10 @@ struct Loader {
     camera_medium: Option<(String, Location)>,
     shapes: Vec<ShapeDesc>,
     lights: Vec<LightDesc>,
+    /// Round curves (`Shape "curve"`), in world space.
+    curves: Vec<lightpath::scene::CurvesDesc>,
+    /// The warning that flat and ribbon curves render as tubes was given.
+    warned_flat_curves: bool,
     objects: HashMap<String, ObjectDefinition>,
     /// The object being defined, between `ObjectBegin` and `ObjectEnd`.
     open_object: Option<(String, ObjectDefinition)>,
@@ -1052,6 +1057,7 @@ impl Loader {
             groups,
             instances,
             lights: self.lights,
+            curves: self.curves,
         };
         // pbrt's path integrator ignores media.
         if let Some(ty) = self.integrator.as_ref().filter(|t| t.text == "path") {

@@ -33,7 +33,7 @@ fn unknown_plugin_type_lists_supported() {
     let e = err(&scene("<shape type=\"hair\"/>"));
     assert!(
         e.to_string()
-            .contains("supported: obj, ply, serialized, rectangle, cube, sphere, disk, cylinder, shapegroup, instance"),
+            .contains("supported: obj, ply, serialized, rectangle, cube, sphere, disk, cylinder, bsplinecurve, linearcurve, shapegroup, instance"),
         "{e}"
     );
     let e = err("<scene version=\"3.0.0\"><integrator type=\"stokes\"/></scene>");

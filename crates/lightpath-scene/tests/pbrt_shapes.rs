@@ -286,7 +286,7 @@ Shape "bilinearmesh" "point3 P" [0 0 0  1 0 0  0 1 0  1 1 1]
 }
 
 #[test]
-fn triangle_mesh_attributes_alpha_and_skipped_shapes() {
+fn triangle_mesh_attributes_alpha_and_curves() {
     let (d, warnings) = load(
         "attributes",
         r#"WorldBegin
@@ -299,7 +299,8 @@ Shape "loopsubdiv" "integer levels" 3 "point3 P" [0 0 0 1 0 0 0 1 0] "integer in
 Shape "curve" "point3 P" [0 0 0 1 0 0 1 1 0 0 1 0]
 "#,
     );
-    assert_eq!(d.shapes.len(), 4, "curve is skipped");
+    assert_eq!(d.shapes.len(), 4, "the curve is not a mesh");
+    assert_eq!(d.curves.len(), 1);
     let sub = &d.shapes[3].mesh;
     assert_eq!(sub.indices.len(), 64, "3 levels of one triangle");
     assert!(sub.normals.as_ref().is_some_and(|n| n.len() == sub.positions.len()), "the limit surface's normals");
@@ -321,8 +322,9 @@ Shape "curve" "point3 P" [0 0 0 1 0 0 1 1 0 0 1 0]
     for (what, at) in [("\"S\"", "scene.pbrt:4:3"), ("faceIndices", "scene.pbrt:4:35")] {
         assert!(warnings.iter().any(|w| w.contains(what) && w.contains(at)), "{what}: {warnings:?}");
     }
+    // A flat curve (the default type) renders as a round tube, which a warning says.
     assert!(
-        warnings.iter().any(|w| w.contains("curve") && w.contains("scene.pbrt:8:7") && w.contains("skipped")),
+        warnings.iter().any(|w| w.contains("flat") && w.contains("scene.pbrt:8:7") && w.contains("round")),
         "{warnings:?}"
     );
     assert!(!warnings.iter().any(|w| w.contains("scene.pbrt:6:")), "loopsubdiv reads all it is given: {warnings:?}");

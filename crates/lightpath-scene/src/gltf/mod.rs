@@ -357,6 +357,7 @@ impl Loader<'_> {
             groups,
             instances,
             lights,
+            curves: Vec::new(),
         };
         Ok(crate::LoadedScene { desc, warnings: self.warnings })
     }

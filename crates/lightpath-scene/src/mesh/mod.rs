@@ -1,5 +1,6 @@
 //! Mesh files (OBJ, PLY, Mitsuba's serialized) and the tessellated built-in shapes.
 
+pub mod curves;
 pub mod obj;
 pub mod ply;
 pub mod primitives;

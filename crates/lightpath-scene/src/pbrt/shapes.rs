@@ -22,8 +22,9 @@ use super::{GraphicsState, Loader, Params, Token, SUPPORTED_SHAPES};
 use crate::error::{LoadError, Location, Result};
 use crate::spheres;
 use glam::{DMat4, DVec2, DVec3, Mat4, Vec2, Vec3};
+use lightpath::geometry::curve::CurveSegment;
 use lightpath::geometry::TriangleMesh;
-use lightpath::scene::{BsdfDesc, InstanceSurface, MaterialDesc, Parameterization, ShapeDesc};
+use lightpath::scene::{BsdfDesc, CurvesDesc, InstanceSurface, MaterialDesc, Parameterization, ShapeDesc};
 use lightpath::texture::{Product, Texture};
 use std::f64::consts::{PI, TAU};
 use std::path::Path;
@@ -333,6 +334,11 @@ fn loop_subdivision(ty: &Token, params: &Params) -> Result<TriangleMesh> {
 }
 
 /// pbrt's materials shade both sides; an alpha is Mitsuba's mask around them.
+/// A quadratic Bézier's control points as the cubic's that traces it (degree elevation).
+fn elevate([q0, q1, q2]: [Vec3; 3]) -> [Vec3; 4] {
+    [q0, q0 + (q1 - q0) * (2.0 / 3.0), q2 + (q1 - q2) * (2.0 / 3.0), q2]
+}
+
 fn surface_material(st: &GraphicsState, alpha: Option<Texture>) -> MaterialDesc {
     match alpha {
         Some(opacity) => MaterialDesc::one_sided(BsdfDesc::Mask {
@@ -398,14 +404,7 @@ impl Loader {
             "cylinder" => cylinder(params, &ty.loc)?,
             "bilinearmesh" => bilinear_mesh(params, &ty.loc)?,
             "loopsubdiv" => ObjectMesh { mesh: loop_subdivision(ty, params)?, analytic: false },
-            "curve" => {
-                self.warnings.push(format!(
-                    "{}: Shape \"{}\" is not supported and is skipped (supported: {SUPPORTED_SHAPES})",
-                    ty.loc, ty.text
-                ));
-                params.list.iter().for_each(|p| p.used.set(true));
-                return Ok(());
-            }
+            "curve" => return self.curve(ty, params, &st),
             other => {
                 return Err(LoadError::unsupported(
                     &ty.loc,
@@ -517,6 +516,92 @@ impl Loader {
             Some((_, def)) => def.shapes.push(shape),
             None => self.shapes.push(shape),
         }
+        Ok(())
+    }
+
+    /// `curve`: pbrt-v4's curves (`P`; `basis` "bezier" or "bspline"; `degree` 3 or 2; `width`,
+    /// or `width0` to `width1` along the curve) as round tubes of that diameter (see
+    /// `lightpath::geometry::curve`), scaled with the transform (by the cube root of its
+    /// determinant). pbrt's `cylinder` type is such a tube, shaded as round; its default
+    /// `flat` and its `ribbon` type are ribbons that pbrt turns to face each ray, whose
+    /// silhouettes the tube has, but not their shading (a warning says so, once). u runs along
+    /// the whole curve, as in pbrt.
+    fn curve(&mut self, ty: &Token, params: &Params, st: &GraphicsState) -> Result<()> {
+        let (points, loc) =
+            params.vectors::<3>("P", None)?.ok_or_else(|| LoadError::invalid(&ty.loc, "curve needs \"point3 P\""))?;
+        let degree = params.float("degree", 3.0)?;
+        let basis = params.string("basis")?.unwrap_or_else(|| "bezier".into());
+        let kind = params.string("type")?.unwrap_or_else(|| "flat".into());
+        let width = params.float("width", 1.0)?;
+        let (w0, w1) = (params.float("width0", width)?, params.float("width1", width)?);
+        let _ = (params.find("splitdepth"), params.find("N"));
+        let bad = |m: String| Err(LoadError::invalid(&ty.loc, format!("curve: {m}")));
+        if degree != 2.0 && degree != 3.0 {
+            return bad(format!("\"degree\" must be 2 or 3, found {degree}"));
+        }
+        if !(w0.is_finite() && w1.is_finite() && w0 >= 0.0 && w1 >= 0.0 && w0.max(w1) > 0.0) {
+            return bad(format!("widths {w0} and {w1} must be finite, ≥ 0 and not both 0"));
+        }
+        let d = degree as usize;
+        let n = points.len();
+        let segments = match basis.as_str() {
+            "bezier" if n > d && (n - 1) % d == 0 => (n - 1) / d,
+            "bspline" if n > d => n - d,
+            "bezier" | "bspline" => {
+                return Err(LoadError::invalid(
+                    &loc,
+                    format!("{n} control points do not make {basis} segments of degree {d}"),
+                ))
+            }
+            other => return bad(format!("unknown basis \"{other}\" (bezier or bspline)")),
+        };
+        match kind.as_str() {
+            "cylinder" => {}
+            "flat" | "ribbon" => {
+                if !self.warned_flat_curves {
+                    self.warned_flat_curves = true;
+                    self.warnings.push(format!(
+                        "{}: curves of type \"{kind}\" (ribbons pbrt turns to face each ray) are rendered as round \
+                         tubes of the same width, shaded as round",
+                        ty.loc
+                    ));
+                }
+            }
+            other => return bad(format!("unknown type \"{other}\" (flat, cylinder or ribbon)")),
+        }
+        if st.area_light.is_some() || st.material.interior.is_some() {
+            return Err(LoadError::unsupported(&ty.loc, "curves that emit or have a subsurface material"));
+        }
+        if self.open_object.is_some() {
+            return Err(LoadError::unsupported(&ty.loc, "curves inside ObjectBegin (instanced curves)"));
+        }
+        let scale = st.ctm.determinant().abs().cbrt() as f32;
+        let p: Vec<Vec3> = points.iter().map(|&c| st.ctm.transform_point3(DVec3::from(c)).as_vec3()).collect();
+        let mut out = Vec::with_capacity(segments);
+        for i in 0..segments {
+            // The segment's cubic Bézier control points.
+            let bezier: [Vec3; 4] = match (basis.as_str(), d) {
+                ("bezier", 3) => [p[3 * i], p[3 * i + 1], p[3 * i + 2], p[3 * i + 3]],
+                ("bezier", _) => elevate([p[2 * i], p[2 * i + 1], p[2 * i + 2]]),
+                (_, 3) => CurveSegment::bspline([p[i], p[i + 1], p[i + 2], p[i + 3]], [0.0; 4], [0.0, 1.0]).p,
+                // A uniform quadratic B-spline span as a quadratic Bézier: its ends at the
+                // midpoints of the control polygon's legs.
+                _ => elevate([(p[i] + p[i + 1]) / 2.0, p[i + 1], (p[i + 1] + p[i + 2]) / 2.0]),
+            };
+            let u = [i as f32 / segments as f32, (i + 1) as f32 / segments as f32];
+            let radius = |u: f32| 0.5 * scale * (w0 as f32 + (w1 - w0) as f32 * u);
+            let mut seg = CurveSegment::linear(bezier[0], bezier[3], radius(u[0]), radius(u[1]), u);
+            // pbrt's curves end where their parameter does.
+            (seg.p, seg.caps) = (bezier, [i > 0, i + 1 < segments]);
+            out.push(seg);
+        }
+        let joined = (0..segments).map(|i| i > 0).collect();
+        self.curves.push(CurvesDesc {
+            name: ty.loc.to_string(),
+            segments: out,
+            joined,
+            material: MaterialDesc::either_side(st.material.bsdf.clone()),
+        });
         Ok(())
     }
 

@@ -1,5 +1,7 @@
-//! Geometry: triangle meshes, the watertight ray–triangle test and surface interactions.
+//! Geometry: triangle meshes, the watertight ray–triangle test, round curves and surface
+//! interactions.
 
+pub mod curve;
 mod interaction;
 mod mesh;
 pub mod triangle;

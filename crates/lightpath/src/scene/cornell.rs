@@ -94,5 +94,6 @@ pub fn cornell_box() -> SceneDesc {
         groups: Vec::new(),
         instances: Vec::new(),
         lights: Vec::new(),
+        curves: Vec::new(),
     }
 }

@@ -31,6 +31,22 @@ pub struct SceneDesc {
     pub instances: Vec<InstanceDesc>,
     /// Emitters that are not attached to a shape (environments, point-like lights).
     pub lights: Vec<LightDesc>,
+    /// Round curves (hair, fur, wires), in world space.
+    pub curves: Vec<CurvesDesc>,
+}
+
+/// Round curves with one material: tubes swept by a sphere along cubic centre lines (see
+/// [`crate::geometry::curve`]). They do not emit or bound media.
+#[derive(Clone, Debug)]
+pub struct CurvesDesc {
+    /// Where they came from (e.g. `scene.xml:12`), for messages.
+    pub name: String,
+    /// The segments, in world space.
+    pub segments: Vec<crate::geometry::curve::CurveSegment>,
+    /// Per segment: whether it continues the one before it (both of one curve).
+    pub joined: Vec<bool>,
+    /// Surface material.
+    pub material: MaterialDesc,
 }
 
 /// An emitter not attached to a shape.

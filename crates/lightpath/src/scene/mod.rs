@@ -2,6 +2,7 @@
 //! [`Scene`] with its BVH, materials and lights.
 
 mod cornell;
+mod curves;
 mod desc;
 
 pub use cornell::cornell_box;
@@ -23,6 +24,7 @@ use crate::math::{Aabb, Mat4, Ray, UVec2, Vec2, Vec3};
 use crate::medium::{Boundary, Medium, MediumBoundary, MediumId, MediumStack, Phase};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
+use curves::Curves;
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -96,6 +98,10 @@ pub struct Scene {
     instances: Vec<Instance>,
     /// The top level of the two-level BVH: over the instances' world bounds.
     top: Bvh,
+    /// The round curves, under a BVH of their own.
+    curves: Option<Curves>,
+    /// No instances and no curves: rays meet the world's triangles only.
+    one_level: bool,
     lights: Vec<Light>,
     light_selection: Option<AliasTable>,
     environment: Option<u32>,
@@ -610,6 +616,34 @@ fn add_shape(
     Ok(tris)
 }
 
+/// Validates the scene's curves, appends a shape for each set to `shapes` and puts their
+/// segments under one BVH.
+fn add_curves(descs: Vec<CurvesDesc>, shapes: &mut Vec<Shape>) -> Result<Option<Curves>, SceneError> {
+    let (mut segments, mut owner, mut joined) = (Vec::new(), Vec::new(), Vec::new());
+    for c in descs {
+        validate_material(&c.name, &c.material)?;
+        Curves::validate(&c.name, &c.segments)?;
+        if c.joined.len() != c.segments.len() || c.joined.first() == Some(&true) {
+            return Err(SceneError::InvalidParameter {
+                what: c.name,
+                message: "needs one join flag per segment, the first not joined".into(),
+            });
+        }
+        owner.extend(std::iter::repeat_n(shapes.len() as u32, c.segments.len()));
+        segments.extend(c.segments);
+        joined.extend(c.joined);
+        shapes.push(Shape {
+            mesh: Arc::new(TriangleMesh::default()),
+            material: Material::new(&c.material),
+            light: None,
+            media: MediumBoundary::None,
+            sphere: None,
+            corner_uv: false,
+        });
+    }
+    Ok(Curves::new(segments, owner, joined))
+}
+
 /// A shape's media, checked and entered in the scene's table `media` (clear interiors dropped).
 fn bounded_media(
     name: &str,
@@ -774,7 +808,8 @@ impl Scene {
         let world = Geometry::new(triangles, owner);
 
         let (groups, instances, top) = place_instances(desc.groups, desc.instances, &mut shapes, &mut media)?;
-        let bounds = world.bvh.bounds().union(top.bounds());
+        let curves = add_curves(desc.curves, &mut shapes)?;
+        let bounds = world.bvh.bounds().union(top.bounds()).union(curves.as_ref().map_or(Aabb::EMPTY, Curves::bounds));
 
         let scene_radius = bounds.bounding_sphere().1;
         for l in desc.lights {
@@ -886,6 +921,7 @@ impl Scene {
         }
         let camera_medium = desc.camera.medium.map(|m| medium_id(&mut media, m));
         let masks = shapes.iter().any(|s| s.material.has_mask());
+        let one_level = instances.is_empty() && curves.is_none();
 
         Ok(Scene {
             camera,
@@ -898,6 +934,8 @@ impl Scene {
             groups,
             instances,
             top,
+            one_level,
+            curves,
             lights,
             light_selection,
             environment,
@@ -914,6 +952,11 @@ impl Scene {
         self.world.triangles + instanced
     }
 
+    /// Number of round curve segments.
+    pub fn curve_segment_count(&self) -> usize {
+        self.curves.as_ref().map_or(0, Curves::len)
+    }
+
     /// Number of instances of shape groups.
     pub fn instance_count(&self) -> usize {
         self.instances.len()
@@ -926,6 +969,7 @@ impl Scene {
             + self.groups.iter().map(Geometry::memory_bytes).sum::<usize>()
             + self.instances.capacity() * std::mem::size_of::<Instance>()
             + self.top.memory_bytes()
+            + self.curves.as_ref().map_or(0, Curves::memory_bytes)
     }
 
     /// Bounds of all geometry.
@@ -958,11 +1002,18 @@ impl Scene {
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
         let world = self.world.bvh.closest_hit(ray, t_max);
-        if self.instances.is_empty() {
+        if self.one_level {
             // Read where the traversal wrote it: moving the hit into a tuple first copied it
             // in 16-byte pieces straddling its field-by-field stores, a stall per ray.
             return world.as_ref().map(|hit| self.surface_hit(NOT_INSTANCED, hit));
         }
+        self.intersect_beyond_world(ray, t_max, world)
+    }
+
+    /// [`intersect`](Self::intersect) for scenes with instances or curves, given the world
+    /// triangles' hit (kept out of line: the one-level path is the hot one).
+    #[inline(never)]
+    fn intersect_beyond_world(&self, ray: &Ray, t_max: f32, world: Option<BvhHit>) -> Option<SurfaceHit> {
         let mut best = world.map(|hit| (NOT_INSTANCED, hit));
         let t_max = best.map_or(t_max, |(_, h)| h.hit.t);
         // The top level accepts every hit the closure reports (each is nearer than the last),
@@ -973,24 +1024,32 @@ impl Scene {
             best = Some((i, h));
             Some(h.hit.t)
         });
+        let t_max = best.map_or(t_max, |(_, h)| h.hit.t);
+        if let Some((i, h)) = self.curves.as_ref().and_then(|c| c.closest_hit(ray, t_max)) {
+            return self.curves.as_ref().map(|c| c.surface_hit(ray, i, &h));
+        }
         let (instance, hit) = best?;
         Some(self.surface_hit(instance, &hit))
     }
 
     /// True when nothing blocks `ray` within `(0, t_max)`.
     pub fn unoccluded(&self, ray: &Ray, t_max: f32) -> bool {
-        !self.world.bvh.any_hit(ray, t_max)
-            && !self.top.any_hit(ray, t_max, |i, t_max| {
-                let inst = &self.instances[i as usize];
-                self.groups[inst.group as usize].bvh.any_hit(&inst.object_ray(ray), t_max)
-            })
+        let blocked = self.world.bvh.any_hit(ray, t_max);
+        if self.one_level || blocked {
+            return !blocked;
+        }
+        !self.top.any_hit(ray, t_max, |i, t_max| {
+            let inst = &self.instances[i as usize];
+            self.groups[inst.group as usize].bvh.any_hit(&inst.object_ray(ray), t_max)
+        }) && !self.curves.as_ref().is_some_and(|c| c.any_hit(ray, t_max))
     }
 
     /// The instance `instance` (or none), and the vertex indices of `shape`'s triangle `tri`
     /// in the order it is placed in world space: a mirroring instance reverses the winding,
     /// as [`TriangleMesh::transform`] does for a flattened copy.
     fn placed_triangle(&self, instance: u32, shape: u32, tri: u32) -> (Option<&Instance>, [u32; 3]) {
-        let mut indices = self.shapes[shape as usize].mesh.indices[tri as usize];
+        // A curve's shape has no triangles (and no vertex attributes to look up).
+        let mut indices = self.shapes[shape as usize].mesh.indices.get(tri as usize).copied().unwrap_or_default();
         let instance = self.instances.get(instance as usize);
         if instance.is_some_and(|i| i.placement.mirrors()) {
             indices.swap(1, 2);
