@@ -116,12 +116,16 @@ impl CurveSegment {
 
     /// How many straight pieces the segment is traced as: a cubic's distance from its chord
     /// over a parameter span h is at most h²/8 · max|c″|, and |c″| ≤ 6 · the largest second
-    /// difference of the control points (the hull of the derivative's Bézier form).
+    /// difference of the control points (the hull of the derivative's Bézier form). The
+    /// radius it is measured against is the smallest, but not below a quarter of the largest:
+    /// a hair tapering to a point would otherwise always take the most pieces.
     fn pieces(&self) -> u32 {
         let [p0, p1, p2, p3] = self.p;
         let second = (p0 - 2.0 * p1 + p2).length().max((p1 - 2.0 * p2 + p3).length());
-        let r_min = self.r.iter().fold(f32::INFINITY, |a, &b| a.min(b)).max(1e-30);
-        let n = (0.75 * second / (STRAIGHTNESS * r_min)).sqrt().ceil();
+        let r_min = self.r.iter().fold(f32::INFINITY, |a, &b| a.min(b));
+        let r_max = self.r.iter().fold(0.0f32, |a, &b| a.max(b));
+        let r_ref = r_min.max(0.25 * r_max).max(1e-30);
+        let n = (0.75 * second / (STRAIGHTNESS * r_ref)).sqrt().ceil();
         if n.is_finite() {
             (n as u32).clamp(1, MAX_PIECES)
         } else {
@@ -428,6 +432,18 @@ mod tests {
         assert!((side.t - 4.8).abs() < 1e-5);
         let start = seg.intersect(&Ray::new(Vec3::new(0.0, -0.1, 5.0), -Vec3::Z), f32::INFINITY);
         assert!(start.is_some(), "the start is still capped");
+    }
+
+    /// A straight segment is one piece whatever its radii; a bent one takes more the thinner it
+    /// is, but a tip tapering to radius 0 no more than a quarter of its base radius asks for.
+    #[test]
+    fn pieces_follow_bending_and_radius() {
+        let straight = CurveSegment::linear(Vec3::ZERO, Vec3::X, 0.01, 0.0, [0.0, 1.0]);
+        assert_eq!(straight.pieces(), 1);
+        let bent = |r: [f32; 4]| CurveSegment { r, ..bent() };
+        let (thick, thin) = (bent([0.1; 4]).pieces(), bent([0.025; 4]).pieces());
+        assert!(thick > 1 && thin > thick && thin < MAX_PIECES, "{thick} {thin}");
+        assert_eq!(bent([0.1, 0.07, 0.03, 0.0]).pieces(), thin);
     }
 
     /// The swept sphere's normal is radial on a straight tube of constant radius, and tilts
