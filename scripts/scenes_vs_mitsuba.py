@@ -18,8 +18,8 @@ Mitsuba 3.9.1's `llvm_ad_rgb` can crash (a segmentation fault) on curve scenes o
 cache holds kernels of an earlier crashed run: remove ~/.drjit and run again. Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
 
 The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`), meshes
-(`.obj`, `.ply`) and curves (`.txt`) are written by this script, next to copies of the scenes in a temporary
-directory (`write_grids`, `write_images`, `write_meshes`, `write_curves`).
+(`.obj`, `.ply`), curves (`.txt`) and environment maps (`.exr`) are written by this script, next to copies of the scenes in a temporary
+directory (`write_grids`, `write_images`, `write_meshes`, `write_curves`, `write_skies`).
 
 Needs the peers' venv (Mitsuba 3, numpy, OpenEXR; ../shared/tools/setup_peers.sh) and a
 release build of lightpath. A z above 4 in more than a few pixel-channels of the 3840 of each
@@ -153,6 +153,48 @@ def write_meshes(directory):
             f.write(struct.pack("<B3i", 3, a, b, c) + struct.pack("<B3i", 3, a, c, d))
 
 
+def write_exr(path, rgb):
+    """A float RGB EXR of `rgb` (indexed [y, x, channel])."""
+    h, w, _ = rgb.shape
+    header = OpenEXR.Header(w, h)
+    header["channels"] = {c: Imath.Channel(Imath.PixelType(Imath.PixelType.FLOAT)) for c in "RGB"}
+    f = OpenEXR.OutputFile(path, header)
+    f.writePixels({c: rgb[..., i].astype(np.float32).tobytes() for i, c in enumerate("RGB")})
+    f.close()
+
+
+def sky(d):
+    """An environment's radiance by direction (world space, y up): a lobe toward +x, up and
+    front, over gradients along all three axes, so that a turned or mirrored map shows."""
+    s = np.array([1.0, 0.6, 0.4]) / np.linalg.norm([1.0, 0.6, 0.4])
+    lobe = np.clip(d @ s, 0, None) ** 8
+    return np.stack([0.3 + 2.5 * lobe + 0.2 * d[..., 2], 0.4 + 0.3 * d[..., 1] + lobe, 0.5 + 0.4 * d[..., 0]], -1)
+
+
+def write_skies(directory):
+    """The same environment twice: Mitsuba's latitude-longitude map (u = atan2(x, −z)/2π mod 1,
+    v = acos(y)/π, y up, as Mitsuba 3's `envmap` looks it up) and pbrt-v4's equal-area octahedral
+    map (Clarberg's square-to-sphere map, z up; scripts/pbrt/envmap.pbrt turns it by
+    Rotate −90 about x), each sampled at its pixel centres."""
+    h = 1024
+    v, u = np.meshgrid((np.arange(h) + 0.5) / h, (np.arange(2 * h) + 0.5) / (2 * h), indexing="ij")
+    theta, phi = np.pi * v, 2 * np.pi * u
+    d = np.stack([np.sin(theta) * np.sin(phi), np.cos(theta), -np.sin(theta) * np.cos(phi)], -1)
+    write_exr(os.path.join(directory, "sky_latlong.exr"), sky(d))
+    n = 1024
+    y, x = np.meshgrid((np.arange(n) + 0.5) / n, (np.arange(n) + 0.5) / n, indexing="ij")
+    a, b = 2 * x - 1, 2 * y - 1
+    dist = 1 - (np.abs(a) + np.abs(b))
+    r = 1 - np.abs(dist)
+    phi = np.where(r == 0, 1, (np.abs(b) - np.abs(a)) / np.where(r == 0, 1, r) + 1) * np.pi / 4
+    z = np.copysign(1 - r * r, dist)
+    k = r * np.sqrt(np.clip(2 - r * r, 0, None))
+    light = np.stack([np.copysign(np.cos(phi), a) * k, np.copysign(np.sin(phi), b) * k, z], -1)
+    # Rotate −90° about x: (x, y, z) → (x, z, −y) carries the map's z to +y.
+    world = np.stack([light[..., 0], light[..., 2], -light[..., 1]], -1)
+    write_exr(os.path.join(directory, "sky_equalarea.exr"), sky(world))
+
+
 def write_curves(directory):
     """Mitsuba curve files (`x y z radius` per line, an empty line between curves): bent
     B-spline strands of varying radius, and a polyline of straight pieces."""
@@ -216,6 +258,7 @@ def main():
     write_images(scenes)
     write_meshes(scenes)
     write_curves(scenes)
+    write_skies(scenes)
     for source in sorted(glob.glob(os.path.join(ROOT, "scripts", args.set, "*.xml"))):
         if args.scenes and os.path.basename(source)[:-4] not in args.scenes:
             continue
