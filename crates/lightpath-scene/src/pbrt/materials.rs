@@ -112,8 +112,8 @@ fn dipole_reflectance(albedo: f64, f_dr: f64) -> f64 {
 /// in the albedo from 0 at 0 to 1 at 1, so bisection finds it), with the diffuse Fresnel
 /// reflectance of Egan and Hilgeman's fit (F_dr = −1.440/η² + 0.710/η + 0.668 + 0.0636η), and
 /// takes the reduced albedo α′ = σ_s(1 − g)/(σ_s(1 − g) + σ_a) back to the single-scattering
-/// one, α = α′/(1 − g + gα′). The two inversions are approximations that differ by a few
-/// percent of the albedo; the walk through the medium is then exact.
+/// one, α = α′/(1 − g + gα′). Both inversions approximate the slab's reflectance (how far
+/// apart they are is not measured here); the walk through the medium is then exact.
 fn coefficients_from_reflectance(r: Rgb, mfp: Rgb, eta: f32, g: f32) -> (Rgb, Rgb) {
     let eta = f64::from(eta);
     let f_dr = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
