@@ -105,18 +105,23 @@ fn dipole_reflectance(albedo: f64, f_dr: f64) -> f64 {
     0.5 * albedo * (1.0 + (-4.0 / 3.0 * a * s).exp()) * (-s).exp()
 }
 
+/// Diffuse Fresnel reflectance of a boundary of relative index `eta`: Egan and Hilgeman's fit,
+/// F_dr = −1.440/η² + 0.710/η + 0.668 + 0.0636η.
+fn diffuse_fresnel(eta: f64) -> f64 {
+    -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta
+}
+
 /// Absorption and scattering coefficients that give a semi-infinite medium under a boundary
 /// of index `eta` the diffuse reflectance `r` with mean free path `mfp` (1/σ_t), per channel,
 /// for pbrt's `reflectance` form of `subsurface`. pbrt inverts its photon-beam-diffusion
 /// table; this inverts the dipole's closed form instead ([`dipole_reflectance`], increasing
 /// in the albedo from 0 at 0 to 1 at 1, so bisection finds it), with the diffuse Fresnel
-/// reflectance of Egan and Hilgeman's fit (F_dr = −1.440/η² + 0.710/η + 0.668 + 0.0636η), and
+/// reflectance of [`diffuse_fresnel`], and
 /// takes the reduced albedo α′ = σ_s(1 − g)/(σ_s(1 − g) + σ_a) back to the single-scattering
 /// one, α = α′/(1 − g + gα′). Both inversions approximate the slab's reflectance (how far
 /// apart they are is not measured here); the walk through the medium is then exact.
 fn coefficients_from_reflectance(r: Rgb, mfp: Rgb, eta: f32, g: f32) -> (Rgb, Rgb) {
-    let eta = f64::from(eta);
-    let f_dr = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
+    let f_dr = diffuse_fresnel(f64::from(eta));
     let g = f64::from(g);
     let channel = |r: f32, mfp: f32| -> (f32, f32) {
         let r = f64::from(r).clamp(0.0, 1.0);
@@ -513,7 +518,7 @@ mod tests {
         assert_eq!(dipole_reflectance(0.0, 0.4), 0.0);
         assert!((dipole_reflectance(1.0, 0.4) - 1.0).abs() < 1e-12);
         for (eta, g) in [(1.0f32, 0.0f32), (1.33, 0.0), (1.5, 0.6), (1.33, -0.3)] {
-            let f_dr = -1.440 / f64::from(eta * eta) + 0.710 / f64::from(eta) + 0.668 + 0.0636 * f64::from(eta);
+            let f_dr = diffuse_fresnel(f64::from(eta));
             let r = Rgb::new(0.05, 0.4, 0.9);
             let mfp = Rgb::new(0.5, 1.0, 3.0);
             let (sa, ss) = coefficients_from_reflectance(r, mfp, eta, g);

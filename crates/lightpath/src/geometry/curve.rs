@@ -136,13 +136,7 @@ impl CurveSegment {
     /// The first point where `ray` enters the tube within `(0, t_max)`.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<CurveHit> {
         let n = self.pieces();
-        let ends = |i: u32| {
-            let s = i as f32 / n as f32;
-            let (b, _, _) = bernstein(s);
-            let c = self.p.iter().zip(b).fold(DVec3::ZERO, |acc, (p, w)| acc + p.as_dvec3() * f64::from(w));
-            let r = self.r.iter().zip(b).map(|(r, w)| f64::from(r * w)).sum::<f64>();
-            (c, r.max(0.0))
-        };
+        let ends = |i: u32| self.piece_end(i, n);
         let (o, d) = (ray.o.as_dvec3(), ray.d.as_dvec3());
         let mut best: Option<(f64, u32, f64, DVec3)> = None;
         let mut piece = [ends(0), ends(1)];
@@ -171,15 +165,26 @@ impl CurveSegment {
         Some(CurveHit { t: t as f32, s: ((f64::from(i) + s) / f64::from(n)) as f32, n: normal.as_vec3() })
     }
 
+    /// The sphere (centre, radius) at parameter i/n, where piece `i` of `n` starts, in double
+    /// precision.
+    fn piece_end(&self, i: u32, n: u32) -> (DVec3, f64) {
+        let (b, _, _) = bernstein(i as f32 / n as f32);
+        let c = self.p.iter().zip(b).fold(DVec3::ZERO, |acc, (p, w)| acc + p.as_dvec3() * f64::from(w));
+        let r = self.r.iter().zip(b).map(|(r, w)| f64::from(r * w)).sum::<f64>();
+        (c, r.max(0.0))
+    }
+
     /// Whether `p` lies inside the piece at the segment's start (`end` 0) or end (1) by more
     /// than `margin`: where a curve continues into this segment, a hit on its neighbour there
     /// is inside the tube. (Points on the sphere the two share are on both.)
     pub fn end_contains(&self, end: usize, p: Vec3, margin: f32) -> bool {
-        let n = self.pieces() as f32;
-        let (s0, s1) = if end == 0 { (0.0, 1.0 / n) } else { (1.0 - 1.0 / n, 1.0) };
-        let (g0, g1) = (self.at(s0), self.at(s1));
-        let cone = RoundCone::new(g0.c.as_dvec3(), g1.c.as_dvec3(), f64::from(g0.r), f64::from(g1.r));
-        cone.contains(p.as_dvec3(), f64::from(margin))
+        let n = self.pieces();
+        let ((a, ra), (b, rb)) = if end == 0 {
+            (self.piece_end(0, n), self.piece_end(1, n))
+        } else {
+            (self.piece_end(n - 1, n), self.piece_end(n, n))
+        };
+        RoundCone::new(a, b, ra, rb).contains(p.as_dvec3(), f64::from(margin))
     }
 
     /// The swept sphere's unit normal at a hit point `p` on the sphere of parameter `s`: its

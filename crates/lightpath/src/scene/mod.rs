@@ -1025,8 +1025,10 @@ impl Scene {
             Some(h.hit.t)
         });
         let t_max = best.map_or(t_max, |(_, h)| h.hit.t);
-        if let Some((i, h)) = self.curves.as_ref().and_then(|c| c.closest_hit(ray, t_max)) {
-            return self.curves.as_ref().map(|c| c.surface_hit(ray, i, &h));
+        if let Some(curves) = &self.curves {
+            if let Some((i, h)) = curves.closest_hit(ray, t_max) {
+                return Some(curves.surface_hit(ray, i, &h));
+            }
         }
         let (instance, hit) = best?;
         Some(self.surface_hit(instance, &hit))
