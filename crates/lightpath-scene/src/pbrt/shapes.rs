@@ -22,7 +22,7 @@ use super::{GraphicsState, Loader, Params, Token, SUPPORTED_SHAPES};
 use crate::error::{LoadError, Location, Result};
 use crate::spheres;
 use glam::{DMat4, DVec2, DVec3, Mat4, Vec2, Vec3};
-use lightpath::geometry::curve::CurveSegment;
+use lightpath::geometry::curve::{CurveProfile, CurveSegment};
 use lightpath::geometry::TriangleMesh;
 use lightpath::scene::{BsdfDesc, CurvesDesc, InstanceSurface, MaterialDesc, Parameterization, ShapeDesc};
 use lightpath::texture::{Product, Texture};
@@ -592,7 +592,7 @@ impl Loader {
             let radius = |u: f32| 0.5 * scale * (w0 as f32 + (w1 - w0) as f32 * u);
             let mut seg = CurveSegment::linear(bezier[0], bezier[3], radius(u[0]), radius(u[1]), u);
             // pbrt's curves end where their parameter does.
-            (seg.p, seg.caps) = (bezier, [i > 0, i + 1 < segments]);
+            (seg.p, seg.caps, seg.profile) = (bezier, [i > 0, i + 1 < segments], CurveProfile::Circles);
             out.push(seg);
         }
         let joined = (0..segments).map(|i| i > 0).collect();

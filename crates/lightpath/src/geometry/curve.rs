@@ -3,14 +3,20 @@
 //! standing in for its camera-facing ribbons, pbrt-v4 (`curve`).
 //!
 //! Each segment is a cubic Bézier centre line c(u) with a Bézier radius r(u), u ∈ [0, 1]
-//! (B-splines and polylines are converted on load). A ray is intersected with the segment
-//! split into pieces short enough to be straight to 1% of the radius: each piece is the
-//! convex hull of the spheres at its ends, a cone tangent to both between two spherical caps
-//! (a "round cone"), met in closed form. Only hits that enter the tube count, as with
+//! (B-splines and polylines are converted on load). Two profiles, as Mitsuba renders them
+//! (probed ray by ray): polylines are swept by a sphere (a cone tangent to the spheres at
+//! the joints, the envelope's radius r/cos α across the axis where the radius slopes by
+//! tan α), B-splines by a circle across the curve (radius r(u) exactly, so that they are cut
+//! flat where they end). A ray is intersected with the segment split into pieces short enough
+//! to be straight to 1% of the radius: each piece is the convex hull of two spheres, a cone
+//! tangent to both between two spherical caps (a "round cone"), met in closed form; for the
+//! circle profile the sphere at each joint is shrunk by the cos α of the radius' slope there,
+//! so that the cones pass through the circles of radius r(u) across the curve (exactly where
+//! the radius is linear), and the spheres, shared by neighbouring pieces, only round joints. Only hits that enter the tube count, as with
 //! Embree's back-face culled curves in Mitsuba: a ray that starts inside a fibre (a hair's
-//! transmitted light) leaves it without a hit. The shading normal is the swept sphere's own
-//! at the hit's parameter (Mitsuba's, with the curvature correction), continuous across
-//! pieces; the geometric normal is the piece's.
+//! transmitted light) leaves it without a hit. The shading normal is the swept surface's own
+//! at the hit's parameter ([`CurveSegment::normal_at`]), continuous across pieces; the
+//! geometric normal is the piece's.
 
 use crate::math::{Aabb, Ray, Vec3};
 use glam::DVec3;
@@ -19,6 +25,16 @@ use glam::DVec3;
 const STRAIGHTNESS: f32 = 0.01;
 /// At most this many pieces per segment.
 const MAX_PIECES: u32 = 64;
+
+/// The cross-section a curve is swept with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CurveProfile {
+    /// A sphere of radius r(u) (Mitsuba's `linearcurve`): round cones.
+    Spheres,
+    /// A circle of radius r(u) across the centre line (Mitsuba's `bsplinecurve`, and pbrt's
+    /// curves, whose width is measured across the curve).
+    Circles,
+}
 
 /// One cubic segment of a round curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,6 +49,8 @@ pub struct CurveSegment {
     /// linear curves are capped so and its B-splines (and pbrt's curves) are open: cut where
     /// the swept surface ends, and seen through from that end.
     pub caps: [bool; 2],
+    /// The cross-section swept along the centre line.
+    pub profile: CurveProfile,
 }
 
 /// Where a ray enters a segment.
@@ -88,14 +106,14 @@ impl CurveSegment {
             (r[1] + 2.0 * r[2]) / 3.0,
             (r[1] + 4.0 * r[2] + r[3]) / 6.0,
         ];
-        CurveSegment { p: points, r: radii, u, caps: [true; 2] }
+        CurveSegment { p: points, r: radii, u, caps: [true; 2], profile: CurveProfile::Circles }
     }
 
     /// A straight piece from `a` (radius `ra`) to `b` (radius `rb`), the radius linear between.
     pub fn linear(a: Vec3, b: Vec3, ra: f32, rb: f32, u: [f32; 2]) -> CurveSegment {
         let lerp = |x: f32| (a + (b - a) * x, ra + (rb - ra) * x);
         let ([p1, p2], [r1, r2]) = ([lerp(1.0 / 3.0).0, lerp(2.0 / 3.0).0], [lerp(1.0 / 3.0).1, lerp(2.0 / 3.0).1]);
-        CurveSegment { p: [a, p1, p2, b], r: [ra, r1, r2, rb], u, caps: [true; 2] }
+        CurveSegment { p: [a, p1, p2, b], r: [ra, r1, r2, rb], u, caps: [true; 2], profile: CurveProfile::Spheres }
     }
 
     /// The segment's geometry at parameter `s`.
@@ -144,13 +162,12 @@ impl CurveSegment {
         for i in 0..n {
             let after = (i + 1 < n).then(|| ends(i + 2));
             let limit = best.map_or(f64::from(t_max), |b| b.0);
-            let mut cone = RoundCone::new(piece[0].0, piece[1].0, piece[0].1, piece[1].1);
-            cone.caps = [i > 0 || self.caps[0], i + 1 < n || self.caps[1]];
+            let cone = self.end_piece(self.cone(piece[0], piece[1]), i, n);
             if let Some((t, s, normal)) = cone.entry(o, d, limit) {
                 // A piece's surface inside its neighbour is inside the tube, not on it.
                 let p = o + d * t;
                 let inside = |nb: Option<(DVec3, f64)>, own: (DVec3, f64)| {
-                    nb.is_some_and(|(c, r)| RoundCone::new(own.0, c, own.1, r).contains(p, 1e-9 * (own.1 + r)))
+                    nb.is_some_and(|other| self.cone(own, other).contains(p, 1e-9 * (own.1 + other.1)))
                 };
                 if !inside(before, piece[0]) && !inside(after, piece[1]) {
                     best = Some((t, i, s, normal));
@@ -165,13 +182,45 @@ impl CurveSegment {
         Some(CurveHit { t: t as f32, s: ((f64::from(i) + s) / f64::from(n)) as f32, n: normal.as_vec3() })
     }
 
-    /// The sphere (centre, radius) at parameter i/n, where piece `i` of `n` starts, in double
-    /// precision.
+    /// Piece `i` of `n` with the segment's ends: capped by their spheres, or open, cut across
+    /// the curve's tangent there (where the flat cut of a circle sweep lies).
+    fn end_piece(&self, mut cone: RoundCone, i: u32, n: u32) -> RoundCone {
+        cone.caps = [i > 0 || self.caps[0], i + 1 < n || self.caps[1]];
+        for (end, s) in [(0, 0.0), (1, 1.0)] {
+            if !cone.caps[end] {
+                let t = self.at(s).dc.as_dvec3();
+                cone.cut[end] = if t.length_squared() > 0.0 { t.normalize() } else { cone.w };
+            }
+        }
+        cone
+    }
+
+    /// The piece between two joint spheres (centre, radius), for the segment's profile.
+    fn cone(&self, a: (DVec3, f64), b: (DVec3, f64)) -> RoundCone {
+        RoundCone { planar: self.profile == CurveProfile::Circles, ..RoundCone::new(a.0, b.0, a.1, b.1) }
+    }
+
+    /// The joint sphere (centre, radius) at parameter i/n, where piece `i` of `n` starts, in
+    /// double precision: the swept sphere, or for swept circles the sphere of radius r·cos α
+    /// (tan α = (dr/ds)/|dc/ds|), to which a cone of the radius' slope through the circle of
+    /// radius r is tangent.
     fn piece_end(&self, i: u32, n: u32) -> (DVec3, f64) {
-        let (b, _, _) = bernstein(i as f32 / n as f32);
-        let c = self.p.iter().zip(b).fold(DVec3::ZERO, |acc, (p, w)| acc + p.as_dvec3() * f64::from(w));
-        let r = self.r.iter().zip(b).map(|(r, w)| f64::from(r * w)).sum::<f64>();
-        (c, r.max(0.0))
+        let (b, db, _) = bernstein(i as f32 / n as f32);
+        let sum = |w: [f32; 4]| self.p.iter().zip(w).fold(DVec3::ZERO, |acc, (p, w)| acc + p.as_dvec3() * f64::from(w));
+        let sum_r = |w: [f32; 4]| self.r.iter().zip(w).map(|(r, w)| f64::from(r * w)).sum::<f64>();
+        let (c, r) = (sum(b), sum_r(b).max(0.0));
+        let r = match self.profile {
+            CurveProfile::Spheres => r,
+            CurveProfile::Circles => {
+                let (speed, dr) = (sum(db).length(), sum_r(db));
+                if speed > 0.0 {
+                    r / (1.0 + (dr / speed).powi(2)).sqrt()
+                } else {
+                    r
+                }
+            }
+        };
+        (c, r)
     }
 
     /// Whether `p` lies inside the piece at the segment's start (`end` 0) or end (1) by more
@@ -179,19 +228,30 @@ impl CurveSegment {
     /// is inside the tube. (Points on the sphere the two share are on both.)
     pub fn end_contains(&self, end: usize, p: Vec3, margin: f32) -> bool {
         let n = self.pieces();
-        let ((a, ra), (b, rb)) = if end == 0 {
-            (self.piece_end(0, n), self.piece_end(1, n))
-        } else {
-            (self.piece_end(n - 1, n), self.piece_end(n, n))
-        };
-        RoundCone::new(a, b, ra, rb).contains(p.as_dvec3(), f64::from(margin))
+        let i = if end == 0 { 0 } else { n - 1 };
+        let cone = self.end_piece(self.cone(self.piece_end(i, n), self.piece_end(i + 1, n)), i, n);
+        cone.contains(p.as_dvec3(), f64::from(margin))
     }
 
-    /// The swept sphere's unit normal at a hit point `p` on the sphere of parameter `s`: its
-    /// radial direction, continuous across pieces (the envelope of a family of spheres touches
-    /// each along the circle where it is normal to the sphere).
+    /// The surface's unit normal at a hit point `p` of parameter `s`, continuous across
+    /// pieces. Swept spheres: the radial direction of the sphere at `s` (the envelope of a
+    /// family of spheres touches each along the circle where it is normal to the sphere).
+    /// Swept circles: the direction e from the centre line across it, tilted against the
+    /// tangent t by the radius' slope, e − (dr/ds)/|dc/ds|·t, the normal of c + r·e.
     pub fn normal_at(&self, s: f32, p: Vec3) -> Vec3 {
-        (p - self.at(s).c).normalize_or_zero()
+        let g = self.at(s);
+        match self.profile {
+            CurveProfile::Spheres => (p - g.c).normalize_or_zero(),
+            CurveProfile::Circles => {
+                let speed = g.dc.length();
+                if speed == 0.0 {
+                    return (p - g.c).normalize_or_zero();
+                }
+                let t = g.dc / speed;
+                let e = (p - g.c - t * t.dot(p - g.c)).normalize_or_zero();
+                (e - t * (g.dr / speed)).normalize_or_zero()
+            }
+        }
     }
 }
 
@@ -206,15 +266,44 @@ struct RoundCone {
     len: f64,
     /// sin α of the cone's half-angle, (ra − rb)/len (positive when it narrows toward b).
     sin: f64,
-    /// Whether the spheres at a and b close it (see [`CurveSegment::caps`]).
+    /// Whether the spheres at a and b close it (see [`CurveSegment::caps`]); an open end is
+    /// cut flat by the plane through its centre across `cut`.
     caps: [bool; 2],
+    /// The normals (along the curve) of the planes that cut open ends.
+    cut: [DVec3; 2],
+    /// Whether hits report the parameter of the plane across the axis they lie in (swept
+    /// circles) rather than that of the sphere they touch.
+    planar: bool,
 }
 
 impl RoundCone {
     fn new(a: DVec3, b: DVec3, ra: f64, rb: f64) -> RoundCone {
         let len = (b - a).length();
         let w = if len > 0.0 { (b - a) / len } else { DVec3::Z };
-        RoundCone { a, ra, b, rb, w, len, sin: if len > 0.0 { (ra - rb) / len } else { 0.0 }, caps: [true; 2] }
+        RoundCone {
+            a,
+            ra,
+            b,
+            rb,
+            w,
+            len,
+            sin: if len > 0.0 { (ra - rb) / len } else { 0.0 },
+            caps: [true; 2],
+            cut: [w; 2],
+            planar: false,
+        }
+    }
+
+    /// Whether a point of the side, at `q` from `a` and axial `x`, lies on the hull: between
+    /// the caps' tangent circles, or on the inner side of an open end's cut.
+    fn in_band(&self, q: DVec3, x: f64) -> bool {
+        let start = if self.caps[0] { x >= self.ra * self.sin } else { q.dot(self.cut[0]) >= 0.0 };
+        let end = if self.caps[1] {
+            x <= self.len + self.rb * self.sin
+        } else {
+            (q - self.w * self.len).dot(self.cut[1]) <= 0.0
+        };
+        start && end
     }
 
     /// One sphere holds the other: the hull is the larger sphere.
@@ -236,8 +325,7 @@ impl RoundCone {
         let x = (p - self.a).dot(self.w);
         let rho = (p - self.a - x * self.w).length();
         let cos = (1.0 - self.sin * self.sin).sqrt();
-        let (lo, hi) = (self.ra * self.sin, self.len + self.rb * self.sin);
-        x > lo && x < hi && rho * cos + x * self.sin < self.ra - margin
+        self.in_band(p - self.a, x) && rho * cos + x * self.sin < self.ra - margin
     }
 
     /// The entry into the hull along o + t·d within (0, t_max): its distance, the parameter
@@ -292,7 +380,6 @@ impl RoundCone {
                 let q = -(qb + root.copysign(qb));
                 let mut ts = [q / qa, if q != 0.0 { qc / q } else { q / qa }];
                 ts.sort_by(f64::total_cmp);
-                let (lo, hi) = (self.ra * sin, self.len + self.rb * sin);
                 for t in ts {
                     let p = oa + d * t;
                     let x = p.dot(self.w);
@@ -300,12 +387,13 @@ impl RoundCone {
                     let rho = radial.length();
                     // The nappe the tube lies on, within the band between the caps' tangent
                     // circles, entered rather than left.
-                    if x < lo || x > hi || self.ra - sin * x < 0.0 || rho == 0.0 {
+                    if !self.in_band(p, x) || self.ra - sin * x < 0.0 || rho == 0.0 {
                         continue;
                     }
                     let n = sin * self.w + cos2.sqrt() * radial / rho;
                     if n.dot(d) < 0.0 {
-                        keep(t, (x - lo) / (self.len * cos2), n);
+                        let s = if self.planar { x / self.len } else { (x - self.ra * sin) / (self.len * cos2) };
+                        keep(t, s.clamp(0.0, 1.0), n);
                         break;
                     }
                 }
@@ -361,7 +449,7 @@ mod tests {
     /// none, the intersection finds none, but for rays grazing the tube within that tolerance.
     #[test]
     fn hits_match_sphere_tracing_of_the_swept_spheres() {
-        let seg = bent();
+        let seg = CurveSegment { profile: CurveProfile::Spheres, ..bent() };
         let mut rng = Pcg32::new(7, 1);
         let (mut hits, mut misses) = (0, 0);
         let tolerance = 2.0 * STRAIGHTNESS * 0.06;
@@ -387,6 +475,73 @@ mod tests {
             }
         }
         assert!(hits > 100 && misses > 30, "{hits} hits, {misses} misses");
+    }
+
+    /// Rays aimed at the centre line of a bent B-spline of varying radius hit where its
+    /// cross-section through the hit (the plane across the curve at the hit's parameter) has
+    /// radius r there, to the pieces' straightness; the shading normal is that of c + r·e.
+    #[test]
+    fn circle_sweep_hits_lie_on_their_cross_sections() {
+        let seg = bent();
+        let mut rng = Pcg32::new(5, 2);
+        for _ in 0..300 {
+            let g = seg.at(0.05 + 0.9 * rng.next_f32());
+            let o = g.c + Vec3::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5, 1.0).normalize() * 3.0;
+            let ray = Ray::new(o, (g.c - o).normalize());
+            let h = seg.intersect(&ray, f32::INFINITY).expect("aimed at the centre line");
+            let p = ray.at(h.t);
+            // The parameter whose plane across the curve holds p, by bisection near the hit's.
+            let across = |s: f32| (p - seg.at(s).c).dot(seg.at(s).dc);
+            let (mut lo, mut hi) = ((h.s - 0.05).max(0.0), (h.s + 0.05).min(1.0));
+            assert!(across(lo) * across(hi) <= 0.0, "no cross-section near s = {}", h.s);
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                if across(lo) * across(mid) <= 0.0 {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
+            }
+            let c = seg.at(lo);
+            assert!(
+                ((p - c.c).length() - c.r).abs() < 2.0 * STRAIGHTNESS * c.r,
+                "|p − c| {} vs r {}",
+                (p - c.c).length(),
+                c.r
+            );
+            assert!((h.s - lo).abs() < 0.02, "hit parameter {} vs its plane's {lo}", h.s);
+            let n = seg.normal_at(h.s, p);
+            assert!(n.dot(h.n) > 0.99, "shading {n} geometric {} at s {}", h.n, h.s);
+        }
+    }
+
+    /// A straight B-spline whose radius falls linearly, where Mitsuba 3.9.1's `bsplinecurve`
+    /// (probed ray by ray) has its side at distance r(u) from the axis, a cone's normal, and
+    /// flat ends at the planes through the end points: control points z = −3, −1, 1, 3 with
+    /// radii 1.6, 1.2, 0.8, 0.4 (the curve runs from z = −1 to 1, r = 1.2 − 0.2(z + 1)).
+    #[test]
+    fn bspline_cone_as_mitsuba_renders_it() {
+        let seg = CurveSegment {
+            caps: [false; 2],
+            ..CurveSegment::bspline(
+                [-3.0, -1.0, 1.0, 3.0].map(|z| Vec3::new(0.0, 0.0, z)),
+                [1.6, 1.2, 0.8, 0.4],
+                [0.0, 1.0],
+            )
+        };
+        let probe = |z: f32| seg.intersect(&Ray::new(Vec3::new(5.0, 0.0, z), -Vec3::X), f32::INFINITY);
+        for (z, x) in [(-0.99, 1.198), (-0.9, 1.18), (-0.6, 1.12), (0.0, 1.0), (0.95, 0.81), (1.0, 0.8)] {
+            let h = probe(z).unwrap_or_else(|| panic!("no hit at z = {z}"));
+            assert!((5.0 - h.t - x).abs() < 1e-4, "z {z}: side at {} instead of {x}", 5.0 - h.t);
+            let n = Vec3::new(1.0, 0.0, 0.2).normalize();
+            assert!(
+                (h.n - n).length() < 1e-4 && (seg.normal_at(h.s, Vec3::new(5.0 - h.t, 0.0, z)) - n).length() < 1e-4
+            );
+            assert!((h.s - (z + 1.0) / 2.0).abs() < 1e-4, "z {z}: parameter {}", h.s);
+        }
+        for z in [-1.01, -1.1, 1.01, 1.03] {
+            assert_eq!(probe(z), None, "beyond the end at z = {z}");
+        }
     }
 
     /// A ray that starts inside the tube leaves it without a hit, whichever way it points; one
