@@ -197,7 +197,7 @@ def write_skies(directory):
 
 def write_curves(directory):
     """Mitsuba curve files (`x y z radius` per line, an empty line between curves): bent
-    B-spline strands of varying radius, and a polyline of straight pieces."""
+    B-spline strands of varying radius, thick fibres, and a polyline of straight pieces."""
     rng = np.random.default_rng(3)
     with open(os.path.join(directory, "strands.txt"), "w") as f:
         for k in range(7):
@@ -208,6 +208,14 @@ def write_curves(directory):
                 y = -0.8 + 1.6 * t
                 z = 0.3 * np.cos(4 * t + 0.5 * k)
                 f.write(f"{x:.6f} {y:.6f} {z:.6f} {0.035 + 0.025 * np.sin(5 * t + k) ** 2:.6f}\n")
+            f.write("\n")
+    # Thick fibres for the hair BSDF, several pixels across: its azimuthal lobes in view.
+    with open(os.path.join(directory, "fibres.txt"), "w") as f:
+        for k in range(4):
+            for i in range(6):
+                t = i / 5
+                f.write(f"{-0.75 + 0.5 * k + 0.2 * np.sin(2.5 * t + k):.6f} {-0.9 + 1.8 * t:.6f} "
+                        f"{0.25 * np.sin(3 * t + 2 * k):.6f} {0.1 + 0.03 * np.cos(4 * t + k):.6f}\n")
             f.write("\n")
     with open(os.path.join(directory, "wire.txt"), "w") as f:
         for i in range(9):

@@ -23,6 +23,7 @@ fn bsdf_name(b: &BsdfDesc) -> String {
         BsdfDesc::RoughDielectric(_) => "roughdielectric".into(),
         BsdfDesc::ThinDielectric(_) => "thindielectric".into(),
         BsdfDesc::DiffuseTransmission { .. } => "diffusetransmission".into(),
+        BsdfDesc::Hair(_) => "hair".into(),
         BsdfDesc::Coated(d) => match d.base {
             CoatedBase::Diffuse { .. } => "coateddiffuse".into(),
             CoatedBase::Conductor { .. } => "coatedconductor".into(),

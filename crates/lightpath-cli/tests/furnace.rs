@@ -195,7 +195,9 @@ fn pbrt_layered_and_diffuse_transmission_render_one_everywhere() {
 
 /// Round curves of a white diffuse BSDF in the furnace, seen side-on and along their bends:
 /// every pixel is 1 (a shadow ray stopped by the tube it leaves, or one passed through
-/// another tube, would make them darker or brighter); grey ones (albedo 0.8) are darker.
+/// another tube, would make them darker or brighter); grey ones (albedo 0.8) are darker. So
+/// are B-splines of clear hair (σ_a = 0), whose light goes through the fibres: a ray leaving a
+/// fibre from inside must pass out of it.
 #[test]
 fn white_curves_render_one_everywhere() {
     let dir = std::env::temp_dir().join(format!("lightpath-curve-furnace-{}", std::process::id()));
@@ -218,12 +220,11 @@ fn white_curves_render_one_everywhere() {
         .collect();
     std::fs::write(dir.join("strands.txt"), strands).unwrap();
     std::fs::write(dir.join("wire.txt"), "-1 -0.8 0.5 0.1\n0 0.6 0.6 0.15\n1 -0.7 0.4 0.1\n").unwrap();
-    let scene = |albedo: f32| {
+    let scene = |albedo: f32, strands: &str| {
         let xml = furnace_with("").replace(
             r#"<shape type="sphere"><float name="radius" value="1"/>"#,
             &format!(
-                r#"<shape type="bsplinecurve"><string name="filename" value="strands.txt"/>
-                     <bsdf type="diffuse"><rgb name="reflectance" value="{albedo}"/></bsdf></shape>
+                r#"<shape type="bsplinecurve"><string name="filename" value="strands.txt"/>{strands}</shape>
                    <shape type="linearcurve"><string name="filename" value="wire.txt"/>
                      <bsdf type="diffuse"><rgb name="reflectance" value="{albedo}"/></bsdf>"#
             ),
@@ -232,14 +233,20 @@ fn white_curves_render_one_everywhere() {
         desc.sampler.spp = 256;
         desc
     };
+    let white = r#"<bsdf type="diffuse"><rgb name="reflectance" value="1"/></bsdf>"#;
     for kind in COSTLY {
-        let mut desc = scene(1.0);
+        let mut desc = scene(1.0, white);
         desc.sampler.kind = kind;
         let (film, stats) = render_desc(desc);
         assert_eq!(stats.nan_samples, 0, "{kind:?}");
         assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
     }
-    let (film, _) = render_desc(scene(0.8));
+    let clear_hair =
+        r#"<bsdf type="hair"><rgb name="sigma_a" value="0"/><float name="longitudinal_roughness" value="0.2"/></bsdf>"#;
+    let (film, stats) = render_desc(scene(1.0, clear_hair));
+    assert_eq!(stats.nan_samples, 0);
+    assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel);
+    let (film, _) = render_desc(scene(0.8, &white.replace("value=\"1\"", "value=\"0.8\"")));
     let grey = std::panic::catch_unwind(|| assert_pixels_equal(&film, |_| 1.0, StdError::PerPixel));
     assert!(grey.is_err(), "grey curves rendered 1");
 }

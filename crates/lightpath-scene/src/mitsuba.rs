@@ -14,7 +14,7 @@ use lightpath::bsdf::principled::eta_from_specular;
 use lightpath::bsdf::{
     lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS,
 };
-use lightpath::bsdf::{ConductorDesc, RoughConductorDesc};
+use lightpath::bsdf::{ConductorDesc, HairAbsorption, HairDesc, RoughConductorDesc};
 use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::curve::CurveSegment;
@@ -28,7 +28,9 @@ use lightpath::scene::{
     InstanceSurface, IntegratorDesc, LightDesc, LightSampler, MaterialDesc, Parameterization, Projection, SamplerDesc,
     SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc, Strategy,
 };
-use lightpath::texture::{BitmapTexture, Checkerboard, FilterType, MeshAttribute, Texture, UvTransform, WrapMode};
+use lightpath::texture::{
+    BitmapTexture, Checkerboard, FilterType, MeshAttribute, Scaled, Texture, UvTransform, WrapMode,
+};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -80,6 +82,7 @@ const BSDF_TYPES: &[&str] = &[
     "roughplastic",
     "principled",
     "principledthin",
+    "hair",
     "blendbsdf",
     "mask",
     "null",
@@ -339,6 +342,7 @@ fn transmits(b: &BsdfDesc) -> bool {
         | BsdfDesc::RoughPlastic(_)
         | BsdfDesc::Conductor(_)
         | BsdfDesc::RoughConductor(_)
+        | BsdfDesc::Hair(_)
         | BsdfDesc::Coated(_) => false,
     }
 }
@@ -944,6 +948,84 @@ impl Loader {
         }
     }
 
+    /// Mitsuba's `hair` (Chiang et al. 2016, lightpath's `bsdf::hair`): `sigma_a` (a colour
+    /// or texture, per unit fibre radius) × `scale` (1), or else the pigment concentrations
+    /// `eumelanin` (1.3) and `pheomelanin` (0.2), not both; `longitudinal_roughness` and
+    /// `azimuthal_roughness` in [0, 1] (0.3 each; below 0.01, where Mitsuba's model divides by
+    /// zero, 0.01 with a warning), `scale_tilt` in degrees (2), `int_ior` (amber, 1.55) over
+    /// `ext_ior` (air).
+    fn hair(&mut self, p: &Plugin) -> Result<BsdfDesc> {
+        nested_textures_only(p, &["sigma_a"])?;
+        let roughness = |l: &mut Self, name: &str| -> Result<Texture> {
+            let Some(v) = p.props.float(name)? else { return Ok(Texture::value(0.3)) };
+            let loc = &p.props.get(name).expect("given").value_loc;
+            if !(0.0..=1.0).contains(&v) {
+                return Err(LoadError::invalid(
+                    loc,
+                    format!("\"{name}\" of {} must be in [0, 1], found {v}", p.owner()),
+                ));
+            }
+            if v < 0.01 {
+                l.warnings.push(format!("{loc}: \"{name}\" {v} of {} is taken as 0.01 (the model's floor)", p.owner()));
+            }
+            Ok(Texture::value(v as f32))
+        };
+        let beta_m = roughness(self, "longitudinal_roughness")?;
+        let beta_n = roughness(self, "azimuthal_roughness")?;
+        let alpha = p.props.float_or("scale_tilt", 2.0)?;
+        let int_ior = self.ior(p, "int_ior", lookup_ior("amber").expect("a named index"))?;
+        let ext_ior = self.ior(p, "ext_ior", DEFAULT_EXT_IOR)?;
+        if !(int_ior > 0.0 && ext_ior > 0.0 && int_ior.is_finite() && ext_ior.is_finite()) || int_ior == ext_ior {
+            return Err(LoadError::invalid(
+                &p.elem.loc,
+                format!("{}: the indices of refraction ({int_ior}, {ext_ior}) must be positive and differ", p.owner()),
+            ));
+        }
+        let given_sigma_a = p.props.has("sigma_a") || p.objects.iter().any(|o| o.attr_value("name") == Some("sigma_a"));
+        let scale = p.props.float_or("scale", 1.0)?;
+        let absorption = if given_sigma_a {
+            if p.props.has("eumelanin") || p.props.has("pheomelanin") {
+                return Err(LoadError::invalid(
+                    &p.elem.loc,
+                    format!("{}: give \"sigma_a\" or the pigment concentrations, not both", p.owner()),
+                ));
+            }
+            let sigma_a = self.ior_texture(p, "sigma_a", 0.0)?;
+            let scaled = Texture::Scaled(Arc::new(Scaled { tex: sigma_a, scale: Texture::value(scale as f32) }));
+            HairAbsorption::Coefficient(scaled.constant().map_or(scaled, Texture::Constant))
+        } else {
+            if p.props.has("scale") {
+                self.warnings.push(format!(
+                    "{}: \"scale\" of {} scales only \"sigma_a\", as in Mitsuba",
+                    p.elem.loc,
+                    p.owner()
+                ));
+            }
+            HairAbsorption::Melanin {
+                eumelanin: Texture::value(p.props.float_or("eumelanin", 1.3)? as f32),
+                pheomelanin: Texture::value(p.props.float_or("pheomelanin", 0.2)? as f32),
+            }
+        };
+        p.props.finish(&[
+            "longitudinal_roughness",
+            "azimuthal_roughness",
+            "scale_tilt",
+            "int_ior",
+            "ext_ior",
+            "sigma_a",
+            "scale",
+            "eumelanin",
+            "pheomelanin",
+        ])?;
+        Ok(BsdfDesc::Hair(HairDesc {
+            absorption,
+            eta: Texture::value(int_ior / ext_ior),
+            beta_m,
+            beta_n,
+            alpha: Texture::value(alpha as f32),
+        }))
+    }
+
     /// An unbounded, non-negative colour parameter (`eta`, `k`): a float or uniform spectrum is
     /// grey, an rgb is taken as is, a sampled spectrum is converted by
     /// [`Spectrum::to_rgb_unbounded`].
@@ -1123,6 +1205,7 @@ impl Loader {
                     }
                 }
             }
+            "hair" => Bsdf::One(self.hair(&p)?),
             "blendbsdf" => {
                 let bsdfs = self.nested_materials(&p, "weight")?;
                 let Ok(bsdfs) = <[MaterialDesc; 2]>::try_from(bsdfs) else {

@@ -149,3 +149,52 @@ fn pbrt_curve_errors() {
     );
     assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
 }
+
+/// Mitsuba's `hair` BSDF: its defaults (eumelanin 1.3, pheomelanin 0.2, roughness 0.3 each,
+/// scale tilt 2°, amber in air), sigma_a scaled by `scale`, and its errors: sigma_a together
+/// with a pigment, roughness outside [0, 1], equal indices.
+#[test]
+fn mitsuba_hair_bsdf() {
+    use lightpath::bsdf::{HairAbsorption, HairDesc};
+    use lightpath::color::Rgb;
+    use lightpath::texture::Texture;
+    let dir = temp_dir("mitsuba-hair");
+    std::fs::write(dir.join("h.txt"), "0 0 0 0.1\n0 1 0 0.1\n0 2 0 0.1\n0 3 0 0.1\n").unwrap();
+    let hair = |bsdf: &str| -> Result<HairDesc, LoadError> {
+        let c = load_curves(
+            &dir,
+            &format!(r#"<shape type="bsplinecurve"><string name="filename" value="h.txt"/>{bsdf}</shape>"#),
+        )?;
+        match &c[0].material.front {
+            BsdfDesc::Hair(h) => Ok(h.clone()),
+            other => panic!("{other:?}"),
+        }
+    };
+    let h = hair(r#"<bsdf type="hair"/>"#).unwrap();
+    assert_eq!(
+        h,
+        HairDesc {
+            absorption: HairAbsorption::Melanin { eumelanin: Texture::value(1.3), pheomelanin: Texture::value(0.2) },
+            eta: Texture::value(1.55 / 1.000277),
+            beta_m: Texture::value(0.3),
+            beta_n: Texture::value(0.3),
+            alpha: Texture::value(2.0),
+        }
+    );
+    let h = hair(
+        r#"<bsdf type="hair"><rgb name="sigma_a" value="0.2, 0.25, 0.7"/><float name="scale" value="2"/>
+           <float name="longitudinal_roughness" value="0.1"/><float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf>"#,
+    )
+    .unwrap();
+    assert_eq!(h.absorption, HairAbsorption::Coefficient(Texture::Constant(Rgb::new(0.4, 0.5, 1.4))));
+    assert_eq!((h.beta_m, h.eta), (Texture::value(0.1), Texture::value(1.5)));
+    for (bad, says) in [
+        (r#"<rgb name="sigma_a" value="1"/><float name="eumelanin" value="1"/>"#, "not both"),
+        (r#"<float name="azimuthal_roughness" value="1.5"/>"#, "[0, 1]"),
+        (r#"<float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/>"#, "differ"),
+        (r#"<float name="eta" value="1.2"/>"#, "eta"),
+    ] {
+        let e = hair(&format!(r#"<bsdf type="hair">{bad}</bsdf>"#)).unwrap_err();
+        assert!(e.to_string().contains(says), "{bad}: {e}");
+    }
+}

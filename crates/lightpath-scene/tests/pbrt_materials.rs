@@ -368,7 +368,7 @@ Material "mix" "string materials" ["red" "metal"] "float amount" 0.3"#,
     assert!(matches!(&b, BsdfDesc::Mask { opacity, .. } if *opacity == Texture::value(0.0)), "{b:?}");
     // A boundary between media, which lightpath renders: nothing to warn about.
     assert!(w.is_empty(), "{w:?}");
-    let e = fail("hair", r#"Material "hair""#);
+    let e = fail("measured", r#"Material "measured""#);
     assert!(
         e.kind == ErrorKind::Unsupported
             && e.to_string().contains("scene.pbrt:2:10")
@@ -927,4 +927,45 @@ MakeNamedMaterial "red" "string type" "diffuse"
 Material "mix" "string materials" ["wax" "red"]"#,
     );
     assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("\"wax\""), "{e}");
+}
+
+/// pbrt-v4's `hair`: the first absorption parameter given wins (sigma_a, then reflectance or
+/// pbrt-v3's color, then the melanin concentrations, the missing one 0), the rest are ignored
+/// with a warning; without any, eumelanin 1.3; eta 1.55, beta_m and beta_n 0.3, alpha 2.
+#[test]
+fn hair_parameters_and_defaults() {
+    use lightpath::bsdf::{HairAbsorption, HairDesc};
+    let hair = |tag: &str, body: &str| match material(tag, body) {
+        (BsdfDesc::Hair(h), w) => (h, w),
+        other => panic!("{other:?}"),
+    };
+    let (h, w) = hair("hair-default", r#"Material "hair""#);
+    let melanin =
+        |e: f32, p: f32| HairAbsorption::Melanin { eumelanin: Texture::value(e), pheomelanin: Texture::value(p) };
+    assert_eq!(
+        h,
+        HairDesc {
+            absorption: melanin(1.3, 0.0),
+            eta: Texture::value(1.55),
+            beta_m: Texture::value(0.3),
+            beta_n: Texture::value(0.3),
+            alpha: Texture::value(2.0),
+        }
+    );
+    assert!(w.is_empty(), "{w:?}");
+    let (h, _) = hair("hair-pheo", r#"Material "hair" "float pheomelanin" 0.7 "float beta_m" 0.25 "float alpha" 3"#);
+    assert_eq!((h.absorption, h.beta_m, h.alpha), (melanin(0.0, 0.7), Texture::value(0.25), Texture::value(3.0)));
+    let (h, w) = hair(
+        "hair-sigma",
+        r#"Material "hair" "rgb sigma_a" [0.2 0.3 0.4] "float eumelanin" 2 "rgb reflectance" [0.5 0.5 0.5]"#,
+    );
+    assert_eq!(h.absorption, HairAbsorption::Coefficient(Texture::Constant(Rgb::new(0.2, 0.3, 0.4))));
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(w.iter().all(|w| w.contains("scene.pbrt:2:10") && w.contains("since \"sigma_a\"")), "{w:?}");
+    let (h, w) = hair("hair-color", r#"Material "hair" "rgb color" [0.6 0.4 0.2] "float pheomelanin" 1"#);
+    assert_eq!(h.absorption, HairAbsorption::Reflectance(Texture::Constant(Rgb::new(0.6, 0.4, 0.2))));
+    assert!(w.len() == 1 && w[0].contains("\"pheomelanin\""), "{w:?}");
+    // Hair is met only from outside: one-sided, as dielectrics are.
+    let (d, _) = load("hair-sides", r#"Material "hair""#);
+    assert!(d.shapes.last().unwrap().material.back.is_none());
 }

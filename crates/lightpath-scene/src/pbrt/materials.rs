@@ -40,6 +40,12 @@
 //!   media by `name` are refused. The medium nests in the one around the shape, or sits inside
 //!   a `MediumInterface`'s outside medium; `Integrator "path"` drops it with the other media,
 //!   with the warning that says so, leaving a clear dielectric.
+//! - `hair` (Chiang et al. 2016, lightpath's `bsdf::hair`, for curves): the absorption from
+//!   `sigma_a` (per unit fibre radius), else `reflectance` (or pbrt-v3's `color`) inverted for
+//!   `beta_n`, else the concentrations `eumelanin` and `pheomelanin` (0 where one of them is
+//!   given), else eumelanin 1.3; what the first of those given overrides is ignored with
+//!   pbrt's warning. `eta` 1.55, `beta_m` and `beta_n` 0.3 (at least 0.01, as pbrt clamps),
+//!   `alpha` 2 (degrees), all float textures.
 //! - `interface` (and the empty or `none` material): pbrt's boundary between media, which rays
 //!   pass through: a `mask` of opacity 0, which the volumetric path tracer every pbrt file
 //!   renders with passes without a bounce, shadow rays included (as pbrt's `volpath` does).
@@ -55,7 +61,7 @@
 //! `interface`). `displacement` is pbrt's bump mapping, on the `bumpmap` BSDF (with its
 //! Mitsuba-style softening of the shadow terminator, which pbrt does not apply: they differ
 //! where bumps are steep); under a `normalmap` it is ignored, as pbrt does. Other types
-//! (`hair`, `measured`) are refused.
+//! (`measured`) are refused.
 
 use super::spectra::SpectrumType;
 use super::textures::map_texture;
@@ -65,7 +71,8 @@ use crate::error::{LoadError, Result};
 use lightpath::bsdf::conductor_presets::conductor_preset;
 use lightpath::bsdf::microfacet::{Masking, MicrofacetKind};
 use lightpath::bsdf::{
-    CoatedBase, CoatedDesc, ConductorDesc, DielectricDesc, RoughConductorDesc, RoughDielectricDesc, ThinDielectricDesc,
+    CoatedBase, CoatedDesc, ConductorDesc, DielectricDesc, HairAbsorption, HairDesc, RoughConductorDesc,
+    RoughDielectricDesc, ThinDielectricDesc,
 };
 use lightpath::color::Rgb;
 use lightpath::medium::{Medium, Phase};
@@ -79,7 +86,7 @@ const SMOOTH_ALPHA: f32 = 1e-3;
 
 /// The material types read here.
 const SUPPORTED: &str = "diffuse, conductor, dielectric, thindielectric, coateddiffuse, coatedconductor, \
-     diffusetransmission, subsurface, mix, interface";
+     diffusetransmission, subsurface, hair, mix, interface";
 
 /// A pbrt material: the BSDF of its surface and, for `subsurface`, the medium it encloses.
 #[derive(Clone, Debug)]
@@ -195,6 +202,7 @@ impl Loader {
                 }
             }
             "mix" => self.mix(ty, params)?,
+            "hair" => self.hair(ty, params, dir)?,
             "subsurface" => {
                 let (boundary, medium) = self.subsurface(ty, params, dir)?;
                 interior = Some(medium);
@@ -316,6 +324,50 @@ impl Loader {
         }
         let medium = Medium::homogeneous(sigma_a, sigma_s, Phase::HenyeyGreenstein { g: g as f32 });
         Ok((self.dielectric(params, eta as f32)?, medium))
+    }
+
+    /// `hair`: see the module docs for which absorption parameter wins.
+    fn hair(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<BsdfDesc> {
+        let sigma_a = self.spectrum_texture(params, "sigma_a", SpectrumType::Unbounded, dir)?;
+        let reflectance = match self.spectrum_texture(params, "reflectance", SpectrumType::Albedo, dir)? {
+            Some(r) => Some(r),
+            None => self.spectrum_texture(params, "color", SpectrumType::Albedo, dir)?,
+        };
+        let eumelanin = self.float_texture_or_none(params, "eumelanin")?;
+        let pheomelanin = self.float_texture_or_none(params, "pheomelanin")?;
+        let ignore = |l: &mut Loader, given: bool, what: &str, since: &str| {
+            if given {
+                l.warnings.push(format!(
+                    "{}: hair: ignoring \"{what}\" since \"{since}\" was provided, as pbrt does",
+                    ty.loc
+                ));
+            }
+        };
+        let absorption = if let Some(sigma_a) = sigma_a {
+            ignore(self, reflectance.is_some(), "reflectance", "sigma_a");
+            ignore(self, eumelanin.is_some(), "eumelanin", "sigma_a");
+            ignore(self, pheomelanin.is_some(), "pheomelanin", "sigma_a");
+            HairAbsorption::Coefficient(sigma_a)
+        } else if let Some(r) = reflectance {
+            ignore(self, eumelanin.is_some(), "eumelanin", "reflectance");
+            ignore(self, pheomelanin.is_some(), "pheomelanin", "reflectance");
+            HairAbsorption::Reflectance(r)
+        } else if eumelanin.is_some() || pheomelanin.is_some() {
+            HairAbsorption::Melanin {
+                eumelanin: eumelanin.unwrap_or(Texture::value(0.0)),
+                pheomelanin: pheomelanin.unwrap_or(Texture::value(0.0)),
+            }
+        } else {
+            // pbrt's default: brown hair.
+            HairAbsorption::Melanin { eumelanin: Texture::value(1.3), pheomelanin: Texture::value(0.0) }
+        };
+        Ok(BsdfDesc::Hair(HairDesc {
+            absorption,
+            eta: self.float_texture(params, "eta", 1.55)?,
+            beta_m: self.float_texture(params, "beta_m", 0.3)?,
+            beta_n: self.float_texture(params, "beta_n", 0.3)?,
+            alpha: self.float_texture(params, "alpha", 2.0)?,
+        }))
     }
 
     /// A reflectance parameter (a spectrum texture used as an albedo), or the grey `default`.

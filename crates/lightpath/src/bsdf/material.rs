@@ -53,6 +53,7 @@ impl BsdfDesc {
                     clamp01(transmittance.eval(ctx)),
                 ))
             }
+            BsdfDesc::Hair(d) => Bsdf::Hair(d.evaluate(ctx)),
             BsdfDesc::Coated(d) => Bsdf::Coated(d.evaluate(ctx)),
             BsdfDesc::Blend { weight, bsdfs } => {
                 Bsdf::Blend(Blend::new(weight.eval_f32(ctx), [Sided::new(&bsdfs[0], ctx), Sided::new(&bsdfs[1], ctx)]))

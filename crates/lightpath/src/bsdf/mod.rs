@@ -18,6 +18,7 @@ mod diffuse;
 mod diffuse_transmission;
 pub mod fresnel;
 mod gltf_layers;
+mod hair;
 mod layer_interface;
 mod material;
 pub mod microfacet;
@@ -41,6 +42,7 @@ pub use dielectric::{lookup_ior, Dielectric, DielectricDesc, DEFAULT_EXT_IOR, DE
 pub use diffuse::Diffuse;
 pub use diffuse_transmission::DiffuseTransmission;
 pub use gltf_layers::prepare_sheen_table;
+pub use hair::{Hair, HairAbsorption, HairDesc};
 pub use material::{Material, SurfaceBsdf};
 pub use mix::{Blend, Mask, Sided};
 pub use normalmap::{shading_frame, tangent_frame};
@@ -164,6 +166,8 @@ pub enum Bsdf {
     ThinDielectric(ThinDielectric),
     /// Lambertian reflection and transmission (pbrt-v4 `diffusetransmission`).
     DiffuseTransmission(DiffuseTransmission),
+    /// A hair fibre (Chiang et al. 2016: pbrt-v4 `hair`, Mitsuba `hair`).
+    Hair(Hair),
     /// A diffuse or metal base under a dielectric coat, evaluated by random walks (pbrt-v4
     /// `coateddiffuse`, `coatedconductor`).
     Coated(Coated),
@@ -200,6 +204,7 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.eval(wo, wi, mode),
             Bsdf::ThinDielectric(b) => b.eval(wo, wi, mode),
             Bsdf::DiffuseTransmission(b) => b.eval(wo, wi, mode),
+            Bsdf::Hair(b) => b.eval(wo, wi, mode),
             Bsdf::Coated(b) => b.eval(wo, wi, mode),
             Bsdf::Blend(b) => b.eval(wo, wi, mode),
             Bsdf::Mask(b) => b.eval(wo, wi, mode),
@@ -219,6 +224,7 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::ThinDielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::DiffuseTransmission(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Hair(b) => b.sample(wo, uc, u, mode),
             Bsdf::Coated(b) => b.sample(wo, uc, u, mode),
             Bsdf::Blend(b) => b.sample(wo, uc, u, mode),
             Bsdf::Mask(b) => b.sample(wo, uc, u, mode),
@@ -238,6 +244,7 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::ThinDielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::DiffuseTransmission(b) => b.pdf(wo, wi, mode),
+            Bsdf::Hair(b) => b.pdf(wo, wi, mode),
             Bsdf::Coated(b) => b.pdf(wo, wi, mode),
             Bsdf::Blend(b) => b.pdf(wo, wi, mode),
             Bsdf::Mask(b) => b.pdf(wo, wi, mode),
@@ -258,6 +265,7 @@ impl Bsdf {
             }
             Bsdf::RoughDielectric(_) => BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY,
             Bsdf::DiffuseTransmission(b) => b.flags(),
+            Bsdf::Hair(b) => b.flags(),
             Bsdf::Coated(b) => b.flags(),
             Bsdf::Blend(b) => b.flags(),
             Bsdf::Mask(b) => b.flags(),

@@ -465,6 +465,8 @@ pub enum BsdfDesc {
         /// Transmittance T (f = T/π across).
         transmittance: Texture,
     },
+    /// A hair fibre (pbrt-v4 `hair`, Mitsuba `hair`), for curves: the fibre runs along ∂p/∂u.
+    Hair(crate::bsdf::HairDesc),
     /// pbrt-v4's `coateddiffuse` and `coatedconductor`: a Lambertian or metal base under a
     /// dielectric coat (stochastic).
     Coated(crate::bsdf::CoatedDesc),
@@ -525,10 +527,11 @@ impl MaterialDesc {
     /// A BSDF that acts on either side of the surface, as pbrt's materials and OBJ's do:
     /// reflection models mirrored onto the back ([`two_sided`](Self::two_sided)); refracting
     /// dielectrics as they are, since they tell light that enters from light that leaves by
-    /// the side it arrives on (mirrored, leaving light would refract as if entering again).
+    /// the side it arrives on (mirrored, leaving light would refract as if entering again),
+    /// and hair, which is only met from outside.
     pub fn either_side(bsdf: BsdfDesc) -> MaterialDesc {
         match bsdf.unperturbed() {
-            BsdfDesc::Dielectric(_) | BsdfDesc::RoughDielectric(_) => MaterialDesc::one_sided(bsdf),
+            BsdfDesc::Dielectric(_) | BsdfDesc::RoughDielectric(_) | BsdfDesc::Hair(_) => MaterialDesc::one_sided(bsdf),
             _ => MaterialDesc::two_sided(bsdf),
         }
     }

@@ -9,7 +9,7 @@ pub use cornell::cornell_box;
 pub use desc::*;
 
 use crate::accel::{Bvh, BvhHit, TriangleBvh};
-use crate::bsdf::{CoatedBase, Material};
+use crate::bsdf::{CoatedBase, HairAbsorption, Material};
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::film::Filter;
@@ -318,6 +318,22 @@ fn validate_bsdf(name: &str, b: &BsdfDesc) -> Result<(), SceneError> {
         BsdfDesc::DiffuseTransmission { reflectance, transmittance } => {
             check_texture(&format!("{name}: reflectance"), reflectance, None)?;
             check_texture(&format!("{name}: transmittance"), transmittance, None)?;
+        }
+        BsdfDesc::Hair(d) => {
+            match &d.absorption {
+                HairAbsorption::Coefficient(t) => check_finite_texture(&format!("{name}: sigma_a"), t)?,
+                HairAbsorption::Reflectance(t) => check_texture(&format!("{name}: reflectance"), t, None)?,
+                HairAbsorption::Melanin { eumelanin, pheomelanin } => {
+                    check_finite_texture(&format!("{name}: eumelanin"), eumelanin)?;
+                    check_finite_texture(&format!("{name}: pheomelanin"), pheomelanin)?;
+                }
+            }
+            for v in [d.eta.min_value(), d.eta.max_value()] {
+                check_positive(&format!("{name}: eta"), v)?;
+            }
+            check_texture(&format!("{name}: longitudinal roughness"), &d.beta_m, None)?;
+            check_texture(&format!("{name}: azimuthal roughness"), &d.beta_n, None)?;
+            check_finite_texture(&format!("{name}: scale tilt"), &d.alpha)?;
         }
         BsdfDesc::Coated(d) => {
             match &d.base {
