@@ -4,7 +4,7 @@ sampler, PASSES passes of SPP samples with different seeds, whose spread gives e
 per-sample variance) and by lightpath (independent sampler, --variance), and every
 pixel-channel is z-tested against both standard errors.
 
-    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|surfaces|plugins|pbrt] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...]
+    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|surfaces|plugins|pbrt] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...] [--variant V]
 
 Sets: `media` (scripts/media/, participating media against `volpath`, in `scalar_rgb`),
 `surfaces` (scripts/surfaces/, BSDFs, emitters, shapes and textures that the shared
@@ -15,7 +15,8 @@ end, so their non-box filters are wider than the filter's formula) and `plugins`
 `llvm_ad_rgb`) and `pbrt` (scripts/pbrt/, pbrt-v4 files, which lightpath renders, each beside
 the Mitsuba file that writes the same scene, which Mitsuba renders, in `llvm_ad_rgb`).
 Mitsuba 3.9.1's `llvm_ad_rgb` can crash (a segmentation fault) on curve scenes once its kernel
-cache holds kernels of an earlier crashed run: remove ~/.drjit and run again. Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
+cache holds kernels of an earlier crashed run: remove ~/.drjit and run again, or render the
+box-filtered scenes with `--variant scalar_rgb`. Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
 
 The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`), meshes
 (`.obj`, `.ply`), curves (`.txt`) and environment maps (`.exr`) are written by this script, next to copies of the scenes in a temporary
@@ -225,9 +226,10 @@ def write_curves(directory):
 
 
 def write_pbrt_curves(directory):
-    """The curves of scripts/pbrt/curves.pbrt as Mitsuba B-spline files: its cubic B-splines of
-    constant width as they are (radius width/2), its quadratic Bézier (width0 to width1)
-    elevated to a cubic and written as the uniform B-spline of the same curve and radius."""
+    """The curves of scripts/pbrt/curves.pbrt and hair.pbrt as Mitsuba B-spline files: cubic
+    B-splines of constant width as they are (radius width/2), the quadratic Bézier (width0 to
+    width1) elevated to a cubic and written as the uniform B-spline of the same curve and
+    radius."""
     import re
     text = open(os.path.join(ROOT, "scripts", "pbrt", "curves.pbrt")).read()
     shapes = re.findall(r'Shape "curve"(.*?)"point3 P" \[([^\]]*)\]', text, re.S)
@@ -248,6 +250,12 @@ def write_pbrt_curves(directory):
                 radii = np.array([w0 + (w1 - w0) * k / 3 for k in range(4)]) / 2
                 for c, r in zip(to_bspline @ cubic, to_bspline @ radii):
                     bezier.write(f"{c[0]} {c[1]} {c[2]} {r}\n")
+    # scripts/pbrt/hair.pbrt: one B-spline of constant width per material, a file each.
+    text = open(os.path.join(ROOT, "scripts", "pbrt", "hair.pbrt")).read()
+    for k, (params, points) in enumerate(re.findall(r'Shape "curve"(.*?)"point3 P" \[([^\]]*)\]', text, re.S)):
+        w = float(re.search(r'"float width" ([0-9.]+)', params).group(1))
+        with open(os.path.join(directory, f"pbrt_hair_{k}.txt"), "w") as f:
+            f.writelines(f"{x} {y} {z} {w / 2}\n" for x, y, z in np.array(points.split(), float).reshape(-1, 3))
 
 
 def main():
@@ -259,8 +267,10 @@ def main():
     ap.add_argument("--scenes", nargs="*", help="scene names (without .xml) to run; default all")
     ap.add_argument("--lightpath", default=os.path.join(ROOT, "target", "release", "lightpath"))
     ap.add_argument("--save", metavar="DIR", help="write each scene's means and z-values there (NAME.npz)")
+    ap.add_argument("--variant", help="Mitsuba variant (default scalar_rgb for media, else llvm_ad_rgb; "
+                    "scalar_rgb is right for box-filtered scenes, where llvm_ad_rgb crashes)")
     args = ap.parse_args()
-    mi.set_variant("scalar_rgb" if args.set == "media" else "llvm_ad_rgb")
+    mi.set_variant(args.variant or ("scalar_rgb" if args.set == "media" else "llvm_ad_rgb"))
     scenes = tempfile.mkdtemp()
     write_grids(scenes)
     write_images(scenes)
