@@ -14,7 +14,7 @@ use lightpath::bsdf::principled::eta_from_specular;
 use lightpath::bsdf::{
     lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS,
 };
-use lightpath::bsdf::{ConductorDesc, HairAbsorption, HairDesc, RoughConductorDesc};
+use lightpath::bsdf::{ConductorDesc, HairAbsorption, HairDesc, HairFibre, RoughConductorDesc};
 use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::curve::CurveSegment;
@@ -318,6 +318,15 @@ fn texture_unsupported(e: &Elem) -> LoadError {
         &e.loc,
         format!("unsupported <texture type=\"{ty}\">{name}: this parameter takes no texture (give an rgb, spectrum or float)"),
     )
+}
+
+/// The material with its sides' hair BSDFs ([`HairFibre::Bitangent`]) running across ∂p/∂u.
+fn hair_across_u(m: MaterialDesc) -> MaterialDesc {
+    let across = |b: BsdfDesc| match b {
+        BsdfDesc::Hair(h) => BsdfDesc::Hair(HairDesc { fibre: HairFibre::Bitangent, ..h }),
+        other => other,
+    };
+    MaterialDesc { front: across(m.front), back: m.back.map(across) }
 }
 
 /// Whether a BSDF has a transmission lobe in Mitsuba's sense (its flags contain
@@ -1018,6 +1027,7 @@ impl Loader {
             "pheomelanin",
         ])?;
         Ok(BsdfDesc::Hair(HairDesc {
+            fibre: HairFibre::Tangent,
             absorption,
             eta: Texture::value(int_ior / ext_ior),
             beta_m,
@@ -2123,6 +2133,9 @@ impl Loader {
         } else {
             MediumBoundary::None
         };
+        // Mitsuba's hair runs along its frame's second axis: along its B-splines, across ∂p/∂u
+        // elsewhere.
+        let material = if curves.is_none() { hair_across_u(material) } else { material };
         Ok(ShapeParts { mesh, to_world, flip, sphere: p.ty == "sphere", name, material, emission, media, curves })
     }
 

@@ -155,7 +155,7 @@ fn pbrt_curve_errors() {
 /// with a pigment, roughness outside [0, 1], equal indices.
 #[test]
 fn mitsuba_hair_bsdf() {
-    use lightpath::bsdf::{HairAbsorption, HairDesc};
+    use lightpath::bsdf::{HairAbsorption, HairDesc, HairFibre};
     use lightpath::color::Rgb;
     use lightpath::texture::Texture;
     let dir = temp_dir("mitsuba-hair");
@@ -174,6 +174,7 @@ fn mitsuba_hair_bsdf() {
     assert_eq!(
         h,
         HairDesc {
+            fibre: HairFibre::Tangent,
             absorption: HairAbsorption::Melanin { eumelanin: Texture::value(1.3), pheomelanin: Texture::value(0.2) },
             eta: Texture::value(1.55 / 1.000277),
             beta_m: Texture::value(0.3),
@@ -188,6 +189,10 @@ fn mitsuba_hair_bsdf() {
     .unwrap();
     assert_eq!(h.absorption, HairAbsorption::Coefficient(Texture::Constant(Rgb::new(0.4, 0.5, 1.4))));
     assert_eq!((h.beta_m, h.eta), (Texture::value(0.1), Texture::value(1.5)));
+    // Off its B-splines, Mitsuba's fibre runs along its frame's second axis, across ∂p/∂u.
+    let on_sphere = load_mitsuba_str(&scene(r#"<shape type="sphere"><bsdf type="hair"/></shape>"#), &dir, &[]).unwrap();
+    let material = &on_sphere.desc.shapes[0].material;
+    assert!(matches!(&material.front, BsdfDesc::Hair(h) if h.fibre == HairFibre::Bitangent), "{material:?}");
     for (bad, says) in [
         (r#"<rgb name="sigma_a" value="1"/><float name="eumelanin" value="1"/>"#, "not both"),
         (r#"<float name="azimuthal_roughness" value="1.5"/>"#, "[0, 1]"),

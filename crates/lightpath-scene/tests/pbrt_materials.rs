@@ -934,7 +934,7 @@ Material "mix" "string materials" ["wax" "red"]"#,
 /// with a warning; without any, eumelanin 1.3; eta 1.55, beta_m and beta_n 0.3, alpha 2.
 #[test]
 fn hair_parameters_and_defaults() {
-    use lightpath::bsdf::{HairAbsorption, HairDesc};
+    use lightpath::bsdf::{HairAbsorption, HairDesc, HairFibre};
     let hair = |tag: &str, body: &str| match material(tag, body) {
         (BsdfDesc::Hair(h), w) => (h, w),
         other => panic!("{other:?}"),
@@ -945,6 +945,7 @@ fn hair_parameters_and_defaults() {
     assert_eq!(
         h,
         HairDesc {
+            fibre: HairFibre::Tangent,
             absorption: melanin(1.3, 0.0),
             eta: Texture::value(1.55),
             beta_m: Texture::value(0.3),

@@ -71,7 +71,7 @@ use crate::error::{LoadError, Result};
 use lightpath::bsdf::conductor_presets::conductor_preset;
 use lightpath::bsdf::microfacet::{Masking, MicrofacetKind};
 use lightpath::bsdf::{
-    CoatedBase, CoatedDesc, ConductorDesc, DielectricDesc, HairAbsorption, HairDesc, RoughConductorDesc,
+    CoatedBase, CoatedDesc, ConductorDesc, DielectricDesc, HairAbsorption, HairDesc, HairFibre, RoughConductorDesc,
     RoughDielectricDesc, ThinDielectricDesc,
 };
 use lightpath::color::Rgb;
@@ -362,6 +362,7 @@ impl Loader {
             HairAbsorption::Melanin { eumelanin: Texture::value(1.3), pheomelanin: Texture::value(0.0) }
         };
         Ok(BsdfDesc::Hair(HairDesc {
+            fibre: HairFibre::Tangent,
             absorption,
             eta: self.float_texture(params, "eta", 1.55)?,
             beta_m: self.float_texture(params, "beta_m", 0.3)?,

@@ -17,7 +17,9 @@
 //! Φ(p) = 2pγt − 2γo + pπ, its scale s from the azimuthal roughness β_n (Chiang et al.'s fits).
 //!
 //! Frame: x along the fibre (∂p/∂u, which curves give along their length), z the normal at the
-//! hit, y = z × x. The longitudinal angle θ has sin θ = w.x; the azimuth φ = atan2(w.z, w.y).
+//! hit, y = z × x. Mitsuba takes the fibre along its shading frame's second axis instead,
+//! which on its B-splines is the same direction (their ∂p/∂u runs around the fibre) but on
+//! other shapes the one across ∂p/∂u: [`HairFibre::Bitangent`]. The longitudinal angle θ has sin θ = w.x; the azimuth φ = atan2(w.z, w.y).
 //! The offset across the fibre, h = sin γo (pbrt reads it off a camera-facing ribbon, Mitsuba
 //! from the direction), is here the sine of the angle between the normal and wo's part in the
 //! normal plane, which for a round tube is exactly where the ray met it. Only φ differences
@@ -66,10 +68,21 @@ pub enum HairAbsorption {
     },
 }
 
+/// Which axis of the shading frame the fibre runs along.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HairFibre {
+    /// s, along ∂p/∂u (pbrt; lightpath's curves, whose u runs along them).
+    Tangent,
+    /// t = n × s (Mitsuba's hair on shapes other than its B-splines).
+    Bitangent,
+}
+
 /// Parameters of the hair BSDF, each a texture (pbrt's are; Mitsuba's are constants but
 /// `sigma_a`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HairDesc {
+    /// The frame axis along the fibre.
+    pub fibre: HairFibre,
     /// The fibre's absorption.
     pub absorption: HairAbsorption,
     /// Relative index of refraction of the fibre (scalar).
@@ -95,7 +108,9 @@ impl HairDesc {
                 Hair::sigma_a_from_concentration(eumelanin.eval_f32(ctx).max(0.0), pheomelanin.eval_f32(ctx).max(0.0))
             }
         };
-        Hair::new(sigma_a, self.eta.eval_f32(ctx), self.beta_m.eval_f32(ctx), beta_n, self.alpha.eval_f32(ctx))
+        let hair =
+            Hair::new(sigma_a, self.eta.eval_f32(ctx), self.beta_m.eval_f32(ctx), beta_n, self.alpha.eval_f32(ctx));
+        Hair { bitangent: self.fibre == HairFibre::Bitangent, ..hair }
     }
 }
 
@@ -111,6 +126,8 @@ pub struct Hair {
     /// sin and cos of 2^k α for k = 0, 1, 2 (the scale tilts of TT, R and TRT).
     sin_2k_alpha: [f32; 3],
     cos_2k_alpha: [f32; 3],
+    /// Whether the fibre runs along the frame's y axis ([`HairFibre::Bitangent`]).
+    bitangent: bool,
 }
 
 /// What every query computes from `wo` alone.
@@ -139,7 +156,7 @@ impl Hair {
             sin_2k_alpha[k] = 2.0 * cos_2k_alpha[k - 1] * sin_2k_alpha[k - 1];
             cos_2k_alpha[k] = cos_2k_alpha[k - 1].powi(2) - sin_2k_alpha[k - 1].powi(2);
         }
-        Hair { sigma_a, eta, v: [v0, 0.25 * v0, 4.0 * v0, 4.0 * v0], s, sin_2k_alpha, cos_2k_alpha }
+        Hair { sigma_a, eta, v: [v0, 0.25 * v0, 4.0 * v0, 4.0 * v0], s, sin_2k_alpha, cos_2k_alpha, bitangent: false }
     }
 
     /// σ_a of the pigment concentrations.
@@ -155,14 +172,39 @@ impl Hair {
         c.map(|c| (c.ln() / d).powi(2))
     }
 
+    /// The fibre's direction and the one across it (normal × fibre) in the shading frame.
+    fn fibre_axes(&self) -> (Vec3, Vec3) {
+        if self.bitangent {
+            (Vec3::Y, -Vec3::X)
+        } else {
+            (Vec3::X, Vec3::Y)
+        }
+    }
+
+    /// A direction in the fibre's coordinates (x along it), from the shading frame's.
+    // By dot products with the axes: the same permutation written as a branch between two
+    // shuffled vectors returned different results for identical calls in the fat-LTO release
+    // build (rustc 1.95), apparently a miscompilation, which the consistency test caught.
+    fn to_fibre(&self, w: Vec3) -> Vec3 {
+        let (along, across) = self.fibre_axes();
+        Vec3::new(w.dot(along), w.dot(across), w.z)
+    }
+
+    /// A direction in the shading frame's coordinates, from the fibre's.
+    fn from_fibre(&self, w: Vec3) -> Vec3 {
+        let (along, across) = self.fibre_axes();
+        along * w.x + across * w.y + Vec3::new(0.0, 0.0, w.z)
+    }
+
     fn outgoing(&self, wo: Vec3) -> Outgoing {
         let sin_theta = wo.x.clamp(-1.0, 1.0);
         let cos_theta = safe_sqrt(1.0 - sin_theta * sin_theta);
         let phi = wo.z.atan2(wo.y);
-        // h = sin γo with γo = φo − φ(normal) = φo − π/2.
+        // γo = φo − φ(normal) = φo − π/2, and h = sin γo. Seen from inside (wo.z < 0, which a
+        // fibre never is but a closed surface of hair is) γo is obtuse, as Mitsuba takes it.
         let proj = (wo.y * wo.y + wo.z * wo.z).sqrt();
         let h = if proj > 0.0 { (-wo.y / proj).clamp(-1.0, 1.0) } else { 0.0 };
-        let gamma_o = h.asin();
+        let gamma_o = if proj > 0.0 { (-wo.y).atan2(wo.z) } else { 0.0 };
         // Refraction into the fibre: longitudinally by Snell's law, azimuthally with Bravais'
         // index η′ for the projection into the normal plane.
         let sin_theta_t = sin_theta / self.eta;
@@ -261,14 +303,14 @@ impl Hair {
 
     /// f(wo, wi) without the cosine (the terms' sum divided by |cos θi| to the normal).
     pub fn eval(&self, wo: Vec3, wi: Vec3, _mode: TransportMode) -> Rgb {
-        self.eval_given(&self.outgoing(wo), wi)
+        self.eval_given(&self.outgoing(self.to_fibre(wo)), self.to_fibre(wi))
     }
 
     /// Picks a term by `uc`, then θi from its M_p by `u.x`, `u.y`, and φi from its N_p by
     /// what is left of `uc`.
     pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
         let _ = mode;
-        let o = self.outgoing(wo);
+        let o = self.outgoing(self.to_fibre(wo));
         let weights = Self::term_pdf(&o);
         let (mut p, mut below) = (P_MAX, 0.0);
         for (k, &w) in weights.iter().enumerate().take(P_MAX) {
@@ -299,7 +341,7 @@ impl Hair {
         let pdf = self.pdf_given(&o, wi);
         let side = if wi.z * wo.z > 0.0 { BsdfFlags::REFLECTION } else { BsdfFlags::TRANSMISSION };
         (pdf > 0.0).then(|| BsdfSample {
-            wi,
+            wi: self.from_fibre(wi),
             f: self.eval_given(&o, wi),
             pdf,
             flags: side | BsdfFlags::GLOSSY,
@@ -309,7 +351,7 @@ impl Hair {
 
     /// Solid-angle pdf of `sample`.
     pub fn pdf(&self, wo: Vec3, wi: Vec3, _mode: TransportMode) -> f32 {
-        self.pdf_given(&self.outgoing(wo), wi)
+        self.pdf_given(&self.outgoing(self.to_fibre(wo)), self.to_fibre(wi))
     }
 
     /// Glossy reflection and transmission (through the fibre).
@@ -436,13 +478,40 @@ mod tests {
     #[test]
     fn samples_agree_with_eval_and_pdf() {
         for c in configs() {
-            let b = fibre(c);
-            check_consistency_both_sides(
-                |wo, uc, u| b.sample(wo, uc, u, R),
-                |wo, wi| b.eval(wo, wi, R),
-                |wo, wi| b.pdf(wo, wi, R),
-            );
+            for bitangent in [false, true] {
+                let b = Hair { bitangent, ..fibre(c) };
+                check_consistency_both_sides(
+                    |wo, uc, u| b.sample(wo, uc, u, R),
+                    |wo, wi| b.eval(wo, wi, R),
+                    |wo, wi| b.pdf(wo, wi, R),
+                );
+            }
         }
+    }
+
+    /// A fibre along the frame's y axis is the fibre along x turned a quarter about the normal:
+    /// the same values for directions turned with it, and samples turned likewise.
+    #[test]
+    fn fibre_along_the_bitangent() {
+        let along_x = fibre(configs()[1]);
+        let along_y = Hair { bitangent: true, ..along_x.clone() };
+        // y → x, x → −y: what the fibre along y sees as along x.
+        let turn = |w: Vec3| Vec3::new(w.y, -w.x, w.z);
+        let mut rng = Pcg32::new(8, 8);
+        for _ in 0..2000 {
+            let wo = sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let wi = sample_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            assert_eq!(along_y.eval(wo, wi, R), along_x.eval(turn(wo), turn(wi), R));
+            let (uc, u) = (rng.next_f32(), Vec2::new(rng.next_f32(), rng.next_f32()));
+            if let (Some(a), Some(b)) = (along_y.sample(wo, uc, u, R), along_x.sample(turn(wo), uc, u, R)) {
+                assert!((turn(a.wi) - b.wi).length() < 1e-6 && a.pdf == b.pdf);
+            }
+        }
+        // Light along the fibre's axis y reflects into the cone about the axis: a direction
+        // mirrored across the fibre's normal plane (y → −y) is a peak, one along x is not.
+        let wo = Vec3::new(0.0, 0.6, 0.8);
+        let peak = along_y.eval(wo, Vec3::new(0.0, -0.6, 0.8), R).g;
+        assert!(peak > 10.0 * along_y.eval(wo, Vec3::new(0.6, 0.0, 0.8), R).g, "{peak}");
     }
 
     /// Without absorption a fibre scatters all the light it meets, whatever its roughness and

@@ -42,7 +42,7 @@ pub use dielectric::{lookup_ior, Dielectric, DielectricDesc, DEFAULT_EXT_IOR, DE
 pub use diffuse::Diffuse;
 pub use diffuse_transmission::DiffuseTransmission;
 pub use gltf_layers::prepare_sheen_table;
-pub use hair::{Hair, HairAbsorption, HairDesc};
+pub use hair::{Hair, HairAbsorption, HairDesc, HairFibre};
 pub use material::{Material, SurfaceBsdf};
 pub use mix::{Blend, Mask, Sided};
 pub use normalmap::{shading_frame, tangent_frame};
