@@ -202,9 +202,8 @@ impl Hair {
         let phi = wo.z.atan2(wo.y);
         // γo = φo − φ(normal) = φo − π/2, and h = sin γo. Seen from inside (wo.z < 0, which a
         // fibre never is but a closed surface of hair is) γo is obtuse, as Mitsuba takes it.
-        let proj = (wo.y * wo.y + wo.z * wo.z).sqrt();
-        let h = if proj > 0.0 { (-wo.y / proj).clamp(-1.0, 1.0) } else { 0.0 };
-        let gamma_o = if proj > 0.0 { (-wo.y).atan2(wo.z) } else { 0.0 };
+        let gamma_o = (-wo.y).atan2(wo.z);
+        let h = gamma_o.sin();
         // Refraction into the fibre: longitudinally by Snell's law, azimuthally with Bravais'
         // index η′ for the projection into the normal plane.
         let sin_theta_t = sin_theta / self.eta;
@@ -227,25 +226,17 @@ impl Hair {
         Outgoing { sin_theta, cos_theta, phi, gamma_o, gamma_t: sin_gamma_t.asin(), a }
     }
 
-    /// sin and |cos| of θo turned by term p's scale tilt.
+    /// sin and |cos| of θo turned by term p's scale tilt: by −2α (R), α (TT), 4α (TRT).
     fn tilted(&self, o: &Outgoing, p: usize) -> (f32, f32) {
         let (s, c) = (o.sin_theta, o.cos_theta);
-        let (sin, cos) = match p {
-            0 => (
-                s * self.cos_2k_alpha[1] - c * self.sin_2k_alpha[1],
-                c * self.cos_2k_alpha[1] + s * self.sin_2k_alpha[1],
-            ),
-            1 => (
-                s * self.cos_2k_alpha[0] + c * self.sin_2k_alpha[0],
-                c * self.cos_2k_alpha[0] - s * self.sin_2k_alpha[0],
-            ),
-            2 => (
-                s * self.cos_2k_alpha[2] + c * self.sin_2k_alpha[2],
-                c * self.cos_2k_alpha[2] - s * self.sin_2k_alpha[2],
-            ),
-            _ => (s, c),
+        let (k, sign) = match p {
+            0 => (1, -1.0),
+            1 => (0, 1.0),
+            2 => (2, 1.0),
+            _ => return (s, c),
         };
-        (sin, cos.abs())
+        let (sin_a, cos_a) = (sign * self.sin_2k_alpha[k], self.cos_2k_alpha[k]);
+        (s * cos_a + c * sin_a, (c * cos_a - s * sin_a).abs())
     }
 
     /// The probability of sampling each term: its attenuation's channel mean, normalised.
@@ -308,8 +299,7 @@ impl Hair {
 
     /// Picks a term by `uc`, then θi from its M_p by `u.x`, `u.y`, and φi from its N_p by
     /// what is left of `uc`.
-    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, mode: TransportMode) -> Option<BsdfSample> {
-        let _ = mode;
+    pub fn sample(&self, wo: Vec3, uc: f32, u: Vec2, _mode: TransportMode) -> Option<BsdfSample> {
         let o = self.outgoing(self.to_fibre(wo));
         let weights = Self::term_pdf(&o);
         let (mut p, mut below) = (P_MAX, 0.0);
