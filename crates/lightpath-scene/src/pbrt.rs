@@ -2,7 +2,14 @@
 //!
 //! Read: `Include`/`Import`; `Translate`, `Rotate`, `Scale`, `LookAt`, `Transform`,
 //! `ConcatTransform`, `Identity`, `CoordinateSystem`/`CoordSysTransform`, `ReverseOrientation`;
-//! `AttributeBegin`/`AttributeEnd`; `ObjectBegin`/`ObjectEnd`/`ObjectInstance` (flattened into
+//! `ActiveTransform` and `TransformTimes` (the start and end transforms are kept apart, but
+//! nothing moving is rendered: a shape, instance or camera whose two transforms differ is an
+//! error, a light or medium takes its start transform with a warning, as in pbrt);
+//! `AttributeBegin`/`AttributeEnd` (and pbrt-v3's `TransformBegin`/`TransformEnd`, read as
+//! attribute blocks with a warning, as pbrt-v4 reads them); `Attribute` (defaults for the
+//! parameters of shapes, lights, materials, media or textures); `Option` (`seed`; the others
+//! are checked, and warned about where they would change the image); `ColorSpace "srgb"` (other
+//! colour spaces are refused); `ObjectBegin`/`ObjectEnd`/`ObjectInstance` (flattened into
 //! world-space copies, see below); `Camera "perspective"` (`fov` along the shorter image
 //! axis, `lensradius`, `focaldistance`, and `shutteropen`/`shutterclose` for the exposure
 //! time) and `"orthographic"` (its `screenwindow`, by default the shorter side 2 units; a
@@ -237,7 +244,16 @@ impl Params {
 
 #[derive(Clone)]
 struct GraphicsState {
+    /// The current transformation matrix at the shutter's opening (pbrt's start transform).
     ctm: DMat4,
+    /// The current transformation matrix at its closing (pbrt's end transform): it differs
+    /// from `ctm` only after transforms given under `ActiveTransform StartTime` or `EndTime`,
+    /// which make what follows move (motion blur).
+    ctm_end: DMat4,
+    /// Which of the two transforms the transform directives change (`ActiveTransform`).
+    active: ActiveTransform,
+    /// `Attribute` defaults for the parameters of the directives of each target.
+    attributes: Attributes,
     reverse_orientation: bool,
     material: PbrtMaterial,
     area_light: Option<lights::AreaEmission>,
@@ -245,6 +261,41 @@ struct GraphicsState {
     /// (`None`: vacuum).
     inside: Option<String>,
     outside: Option<String>,
+}
+
+/// The transforms that transform directives change: pbrt's `ActiveTransform All`,
+/// `StartTime` or `EndTime`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum ActiveTransform {
+    All,
+    Start,
+    End,
+}
+
+/// Parameters given by `Attribute "target" …`: defaults for the directives of that target,
+/// which their own parameters override; later `Attribute`s override earlier ones.
+#[derive(Clone, Default)]
+struct Attributes {
+    shape: Vec<Param>,
+    light: Vec<Param>,
+    material: Vec<Param>,
+    medium: Vec<Param>,
+    texture: Vec<Param>,
+}
+
+/// The directives an `Attribute` target gives defaults to.
+#[derive(Clone, Copy)]
+enum AttributeTarget {
+    /// `Shape`.
+    Shape,
+    /// `LightSource` and `AreaLightSource`.
+    Light,
+    /// `Material` and `MakeNamedMaterial`.
+    Material,
+    /// `MakeNamedMedium`.
+    Medium,
+    /// `Texture`.
+    Texture,
 }
 
 /// What an `AttributeBegin` or `ObjectBegin` opened (pbrt pairs each with its own end).
@@ -384,7 +435,16 @@ struct Loader {
     named_materials: HashMap<String, PbrtMaterial>,
     float_textures: HashMap<String, Texture>,
     spectrum_textures: HashMap<String, Texture>,
-    coordinate_systems: HashMap<String, DMat4>,
+    /// `CoordinateSystem`s: the start and end transforms.
+    coordinate_systems: HashMap<String, (DMat4, DMat4)>,
+    /// `WorldBegin` was read.
+    world_begun: bool,
+    /// The deprecation warning for `TransformBegin` was given.
+    warned_transform_begin: bool,
+    /// `Option "seed"`: the seed of a sampler that names none (pbrt-v4's `Options->seed`).
+    option_seed: Option<i64>,
+    /// The `Sampler` directive gave a `seed`.
+    sampler_seed_given: bool,
     camera: Option<PbrtCamera>,
     /// The camera's exposure time, shutterclose − shutteropen (pbrt's default 1).
     exposure_time: Option<f32>,
@@ -606,6 +666,9 @@ fn sampler(ty: &Token, params: &Params, warnings: &mut Vec<String>) -> Result<Sa
 fn default_state() -> GraphicsState {
     GraphicsState {
         ctm: DMat4::IDENTITY,
+        ctm_end: DMat4::IDENTITY,
+        active: ActiveTransform::All,
+        attributes: Attributes::default(),
         reverse_orientation: false,
         material: PbrtMaterial::surface(BsdfDesc::Diffuse { reflectance: Texture::value(0.5) }),
         area_light: None,
@@ -635,9 +698,54 @@ impl Loader {
         self.state.as_mut().expect("set when the first file is read")
     }
 
-    /// The current transformation matrix.
+    /// The current transformation matrix (at the shutter's opening, where it moves: pbrt
+    /// too places textures by that one).
     fn ctm(&self) -> DMat4 {
         self.state.as_ref().expect("set when the first file is read").ctm
+    }
+
+    /// True when the start and end transforms differ: what is given now moves.
+    fn ctm_moves(&self) -> bool {
+        let st = self.state.as_ref().expect("set when the first file is read");
+        st.ctm != st.ctm_end
+    }
+
+    /// The transform of a shape, instance or camera `what` given at `loc`, which must not
+    /// move: lightpath renders no motion blur.
+    fn still_ctm(&self, what: &str, loc: &Location) -> Result<DMat4> {
+        if self.ctm_moves() {
+            return Err(LoadError::unsupported(
+                loc,
+                format!(
+                    "{what} with an animated transform (its start and end transforms differ after \
+                     ActiveTransform): motion blur is not rendered"
+                ),
+            ));
+        }
+        Ok(self.ctm())
+    }
+
+    /// The transform of a light or medium given at `loc`: pbrt renders these at their start
+    /// transform when they move, with a warning, and so does lightpath.
+    fn start_ctm(&mut self, what: &str, loc: &Location) -> DMat4 {
+        if self.ctm_moves() {
+            self.warnings.push(format!(
+                "{loc}: {what} has an animated transform, which is not supported for it (as in pbrt); \
+                 its start transform is used"
+            ));
+        }
+        self.ctm()
+    }
+
+    /// Sets the active transforms (`ActiveTransform`) to `f` of themselves.
+    fn transform(&mut self, f: impl Fn(DMat4) -> DMat4) {
+        let st = self.st();
+        if st.active != ActiveTransform::End {
+            st.ctm = f(st.ctm);
+        }
+        if st.active != ActiveTransform::Start {
+            st.ctm_end = f(st.ctm_end);
+        }
     }
 
     fn directive(&mut self, t: &Token, p: &mut Parser, dir: &Path) -> Result<()> {
@@ -648,12 +756,53 @@ impl Loader {
                 self.file(&resolve(&name.text), &name.loc)?;
             }
             "WorldBegin" => {
+                self.world_begun = true;
                 let st = self.st();
-                st.ctm = DMat4::IDENTITY;
-                self.coordinate_systems.insert("world".into(), DMat4::IDENTITY);
+                (st.ctm, st.ctm_end, st.active) = (DMat4::IDENTITY, DMat4::IDENTITY, ActiveTransform::All);
+                self.coordinate_systems.insert("world".into(), (DMat4::IDENTITY, DMat4::IDENTITY));
             }
             "AttributeBegin" => self.begin(Block::Attribute, t),
             "AttributeEnd" => self.end(Block::Attribute, t)?,
+            // pbrt-v4 reads pbrt-v3's transform blocks as attribute blocks, which save the
+            // whole graphics state, with a deprecation warning.
+            "TransformBegin" => {
+                if !self.warned_transform_begin {
+                    self.warned_transform_begin = true;
+                    self.warnings.push(format!(
+                        "{}: TransformBegin/End are deprecated and read as AttributeBegin/End (as in pbrt-v4)",
+                        t.loc
+                    ));
+                }
+                self.begin(Block::Attribute, t);
+            }
+            "TransformEnd" => self.end(Block::Attribute, t)?,
+            "ActiveTransform" => {
+                let which = p.next().filter(|w| !w.quoted);
+                let active = match which.as_ref().map(|w| w.text.as_str()) {
+                    Some("All") => ActiveTransform::All,
+                    Some("StartTime") => ActiveTransform::Start,
+                    Some("EndTime") => ActiveTransform::End,
+                    _ => {
+                        let loc = which.map_or(t.loc.clone(), |w| w.loc);
+                        return Err(LoadError::parse(loc, "ActiveTransform needs All, StartTime or EndTime"));
+                    }
+                };
+                self.st().active = active;
+            }
+            "TransformTimes" => {
+                // The times the two transforms hold at; with nothing rendered moving, they
+                // play no part beyond being checked.
+                let v = p.numbers(t, 2)?;
+                if self.world_begun {
+                    return Err(LoadError::invalid(&t.loc, "TransformTimes must come before WorldBegin"));
+                }
+                if !(v[0].is_finite() && v[1].is_finite() && v[0] <= v[1]) {
+                    return Err(LoadError::invalid(
+                        &t.loc,
+                        format!("TransformTimes {} {}: the start must not follow the end", v[0], v[1]),
+                    ));
+                }
+            }
             "ObjectBegin" => {
                 let name = p.quoted(t)?;
                 self.outside_objects(t)?;
@@ -672,10 +821,10 @@ impl Loader {
             "ObjectInstance" => {
                 let name = p.quoted(t)?;
                 self.outside_objects(t)?;
-                let to_world = self.st().ctm;
+                let to_world = self.still_ctm("an ObjectInstance", &name.loc)?;
                 self.instances.push(InstanceUse { name: name.text, to_world, loc: name.loc });
             }
-            "Identity" => self.st().ctm = DMat4::IDENTITY,
+            "Identity" => self.transform(|_| DMat4::IDENTITY),
             "Translate" => {
                 let v = p.numbers(t, 3)?;
                 self.apply(DMat4::from_translation(DVec3::new(v[0], v[1], v[2])));
@@ -712,22 +861,60 @@ impl Loader {
                 let v = p.numbers(t, 16)?;
                 let m = DMat4::from_cols_array(&v.try_into().expect("16 numbers"));
                 if t.text == "Transform" {
-                    self.st().ctm = m;
+                    self.transform(|_| m);
                 } else {
                     self.apply(m);
                 }
             }
             "CoordinateSystem" => {
                 let name = p.quoted(t)?;
-                let ctm = self.st().ctm;
-                self.coordinate_systems.insert(name.text, ctm);
+                let st = self.st();
+                let both = (st.ctm, st.ctm_end);
+                self.coordinate_systems.insert(name.text, both);
             }
             "CoordSysTransform" => {
+                // Both transforms, whichever are active (as pbrt does).
                 let name = p.quoted(t)?;
-                let m = *self.coordinate_systems.get(&name.text).ok_or_else(|| {
+                let (start, end) = *self.coordinate_systems.get(&name.text).ok_or_else(|| {
                     LoadError::invalid(&name.loc, format!("no coordinate system named \"{}\"", name.text))
                 })?;
-                self.st().ctm = m;
+                let st = self.st();
+                (st.ctm, st.ctm_end) = (start, end);
+            }
+            "Attribute" => {
+                let target = p.quoted(t)?;
+                let params = p.params()?;
+                let attributes = &mut self.st().attributes;
+                let list = match target.text.as_str() {
+                    "shape" => &mut attributes.shape,
+                    "light" => &mut attributes.light,
+                    "material" => &mut attributes.material,
+                    "medium" => &mut attributes.medium,
+                    "texture" => &mut attributes.texture,
+                    other => {
+                        return Err(LoadError::invalid(
+                            &target.loc,
+                            format!("unknown Attribute target \"{other}\" (shape, light, material, medium or texture)"),
+                        ))
+                    }
+                };
+                list.extend(params.list);
+            }
+            "Option" => {
+                let name = p.quoted(t)?;
+                let value = p.next().ok_or_else(|| LoadError::parse(name.loc.clone(), "Option needs a value"))?;
+                self.option(&name, &value)?;
+            }
+            "ColorSpace" => {
+                // lightpath renders in linear sRGB (Rec. 709 primaries, D65), pbrt's default
+                // colour space; RGB values given in another would need converting.
+                let name = p.quoted(t)?;
+                if name.text != "srgb" {
+                    return Err(LoadError::unsupported(
+                        &name.loc,
+                        format!("ColorSpace \"{}\" (lightpath renders RGB values in \"srgb\" only)", name.text),
+                    ));
+                }
             }
             "ReverseOrientation" => {
                 let st = self.st();
@@ -783,9 +970,9 @@ impl Loader {
                 self.exposure_time = Some(exposure as f32);
                 params.unused("Camera", &mut self.warnings);
                 self.camera_medium = self.st().outside.clone().map(|m| (m, t.loc.clone()));
-                let ctm = self.st().ctm;
+                let ctm = self.still_ctm("a Camera", &t.loc)?;
                 self.camera = Some(PbrtCamera { to_world: ctm.inverse(), projection, fov, lens, focus, screen });
-                self.coordinate_systems.insert("camera".into(), ctm.inverse());
+                self.coordinate_systems.insert("camera".into(), (ctm.inverse(), ctm.inverse()));
             }
             "Film" => {
                 let _ty = p.quoted(t)?;
@@ -819,6 +1006,7 @@ impl Loader {
                 let ty = p.quoted(t)?;
                 let params = p.params()?;
                 self.sampler = Some(sampler(&ty, &params, &mut self.warnings)?);
+                self.sampler_seed_given = params.find("seed").is_some();
                 params.unused("Sampler", &mut self.warnings);
             }
             "Integrator" => {
@@ -850,13 +1038,13 @@ impl Loader {
             "WorldEnd" => {}
             "Material" => {
                 let ty = p.quoted(t)?;
-                let params = p.params()?;
+                let params = self.with_attributes(p.params()?, AttributeTarget::Material);
                 let m = self.material(&ty, &params, dir)?;
                 self.st().material = m;
             }
             "MakeNamedMaterial" => {
                 let name = p.quoted(t)?;
-                let params = p.params()?;
+                let params = self.with_attributes(p.params()?, AttributeTarget::Material);
                 let ty = params.string("type")?.unwrap_or_else(|| "diffuse".into());
                 let m = self.material(&Token { text: ty, quoted: true, loc: name.loc.clone() }, &params, dir)?;
                 self.named_materials.insert(name.text, m);
@@ -874,27 +1062,27 @@ impl Loader {
                 let name = p.quoted(t)?;
                 let ty = p.quoted(&name)?;
                 let class = p.quoted(&ty)?;
-                let params = p.params()?;
+                let params = self.with_attributes(p.params()?, AttributeTarget::Texture);
                 self.texture(&name, &ty, &class, &params, dir)?;
                 params.unused("Texture", &mut self.warnings);
             }
             "AreaLightSource" => {
                 let ty = p.quoted(t)?;
-                let params = p.params()?;
+                let params = self.with_attributes(p.params()?, AttributeTarget::Light);
                 let l = self.area_light_source(&ty, &params, dir)?;
                 params.unused("AreaLightSource", &mut self.warnings);
                 self.st().area_light = Some(l);
             }
             "LightSource" => {
                 let ty = p.quoted(t)?;
-                let params = p.params()?;
+                let params = self.with_attributes(p.params()?, AttributeTarget::Light);
                 let light = self.light(&ty, &params, dir)?;
                 params.unused("LightSource", &mut self.warnings);
                 self.lights.push(light);
             }
             "MakeNamedMedium" => {
                 let name = p.quoted(t)?;
-                let params = p.params()?;
+                let params = self.with_attributes(p.params()?, AttributeTarget::Medium);
                 let m = self.medium(&name, &params, dir)?;
                 params.unused("MakeNamedMedium", &mut self.warnings);
                 self.named_media.insert(name.text, m);
@@ -912,7 +1100,7 @@ impl Loader {
             }
             "Shape" => {
                 let ty = p.quoted(t)?;
-                let params = p.params()?;
+                let params = self.with_attributes(p.params()?, AttributeTarget::Shape);
                 self.shape(&ty, &params, dir)?;
                 params.unused("Shape", &mut self.warnings);
             }
@@ -955,9 +1143,68 @@ impl Loader {
         }
     }
 
+    /// `params` of a directive of `target`, with the current `Attribute` defaults after its
+    /// own (a lookup takes the first match), the latest first. Defaults a directive does not
+    /// read draw no warning (pbrt's `mayBeUnused`).
+    fn with_attributes(&self, mut params: Params, target: AttributeTarget) -> Params {
+        let a = &self.state.as_ref().expect("set when the first file is read").attributes;
+        let defaults = match target {
+            AttributeTarget::Shape => &a.shape,
+            AttributeTarget::Light => &a.light,
+            AttributeTarget::Material => &a.material,
+            AttributeTarget::Medium => &a.medium,
+            AttributeTarget::Texture => &a.texture,
+        };
+        params.list.extend(defaults.iter().rev().map(|d| Param { used: std::cell::Cell::new(true), ..d.clone() }));
+        params
+    }
+
+    /// `Option "name" value`: pbrt-v4's rendering options. `seed` seeds a sampler that names
+    /// none; the others change nothing lightpath renders or are not implemented, and say so.
+    fn option(&mut self, name: &Token, value: &Token) -> Result<()> {
+        // pbrt compares names without case, '_' or '-'; a "type name" form is also read.
+        let bare = name.text.split_whitespace().last().unwrap_or_default();
+        let key: String = bare.chars().filter(|c| !matches!(c, '_' | '-')).collect::<String>().to_lowercase();
+        let boolean = || match value.text.as_str() {
+            "true" if !value.quoted => Ok(true),
+            "false" if !value.quoted => Ok(false),
+            other => Err(LoadError::invalid(
+                &value.loc,
+                format!("Option \"{}\": expected true or false, found \"{other}\"", name.text),
+            )),
+        };
+        match key.as_str() {
+            "seed" => {
+                let seed = value.text.parse::<f64>().ok().filter(|s| s.fract() == 0.0 && s.abs() <= i32::MAX as f64);
+                let seed = seed.ok_or_else(|| {
+                    LoadError::invalid(
+                        &value.loc,
+                        format!("Option \"seed\": expected an integer, found \"{}\"", value.text),
+                    )
+                })?;
+                self.option_seed = Some(seed as i64);
+            }
+            "disablepixeljitter" | "disablewavelengthjitter" | "forcediffuse" => {
+                if boolean()? {
+                    self.warnings
+                        .push(format!("{}: Option \"{}\" is not implemented and is ignored", name.loc, name.text));
+                }
+            }
+            // lightpath looks textures up at full resolution (no ray differentials), which is
+            // what the first asks of pbrt; the other two change how pbrt runs, not the image.
+            "disabletexturefiltering" | "pixelstats" | "wavefront" => {
+                boolean()?;
+            }
+            "displacementedgescale" | "msereferenceimage" | "msereferenceout" => {
+                self.warnings.push(format!("{}: Option \"{}\" is not implemented and is ignored", name.loc, name.text))
+            }
+            _ => return Err(LoadError::invalid(&name.loc, format!("unknown Option \"{}\"", name.text))),
+        }
+        Ok(())
+    }
+
     fn apply(&mut self, m: DMat4) {
-        let st = self.st();
-        st.ctm *= m;
+        self.transform(|ctm| ctm * m);
     }
 
     /// Turns each defined object that some `ObjectInstance` uses into a shape group (numbered in
@@ -1052,7 +1299,13 @@ impl Loader {
             },
             integrator,
             // pbrt-v4's default sampler.
-            sampler: self.sampler.unwrap_or(SamplerDesc { kind: SamplerKind::ZSobol, spp: 16, seed: 0 }),
+            sampler: {
+                let mut s = self.sampler.unwrap_or(SamplerDesc { kind: SamplerKind::ZSobol, spp: 16, seed: 0 });
+                if let (Some(seed), false) = (self.option_seed, self.sampler_seed_given) {
+                    s.seed = seed as u64;
+                }
+                s
+            },
             shapes: self.shapes,
             groups,
             instances,

@@ -270,3 +270,123 @@ fn orthographic_cameras() {
     let e = fail("ortho-offcentre", &scene("Camera \"orthographic\" \"float screenwindow\" [0 1 0 1]"));
     assert!(e.to_string().contains("centred"), "{e}");
 }
+
+/// `Attribute "target" …` gives defaults to the directives of its target: their own
+/// parameters win, a later `Attribute` overrides an earlier one, attribute blocks scope them,
+/// and a default a directive does not read draws no warning (pbrt-v4's `mayBeUnused`).
+#[test]
+fn attribute_defaults() {
+    let (d, warnings) = load(
+        "attribute",
+        &format!(
+            r#"WorldBegin
+Attribute "material" "rgb reflectance" [0.1 0.2 0.3] "float roughness" 0.5
+AttributeBegin
+  Attribute "material" "rgb reflectance" [0.4 0.5 0.6]
+  Material "diffuse"
+  {TRIANGLE}
+  Material "diffuse" "rgb reflectance" [0.7 0.8 0.9]
+  {TRIANGLE}
+AttributeEnd
+Material "diffuse"
+{TRIANGLE}
+Attribute "light" "float scale" 2
+LightSource "infinite" "rgb L" [0.5 0.5 0.5]
+"#
+        ),
+    );
+    let reflectance = |i: usize| match &d.shapes[i].material.front {
+        BsdfDesc::Diffuse { reflectance: Texture::Constant(c) } => *c,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(reflectance(0), Rgb::new(0.4, 0.5, 0.6), "the later Attribute");
+    assert_eq!(reflectance(1), Rgb::new(0.7, 0.8, 0.9), "the directive's own parameter");
+    assert_eq!(reflectance(2), Rgb::new(0.1, 0.2, 0.3), "the block's Attribute does not leak");
+    assert_eq!(d.lights[0], LightDesc::Constant { radiance: Rgb::splat(1.0) });
+    assert!(!warnings.iter().any(|w| w.contains("roughness")), "{warnings:?}");
+    let e = fail("attribute-target", "WorldBegin\nAttribute \"camera\" \"float fov\" 30\n");
+    assert!(e.to_string().contains("scene.pbrt:2:11") && e.to_string().contains("camera"), "{e}");
+}
+
+/// pbrt-v3's `TransformBegin`/`End` are read as pbrt-v4 reads them, as attribute blocks (the
+/// material set inside does not leak), with a warning. Transforms given under `ActiveTransform
+/// StartTime` or `EndTime` change only that one: a shape, instance or camera whose two
+/// transforms then differ would move, which lightpath does not render (an error naming the
+/// line); a moving light is placed at its start transform with a warning, as in pbrt.
+#[test]
+fn transform_blocks_and_active_transforms() {
+    let (d, warnings) = load(
+        "transform-blocks",
+        &format!(
+            r#"WorldBegin
+TransformBegin
+  Translate 10 0 0
+  Material "conductor"
+TransformEnd
+{TRIANGLE}
+ActiveTransform StartTime
+Translate 0 5 0
+ActiveTransform EndTime
+Translate 0 5 0
+ActiveTransform All
+{TRIANGLE}
+ActiveTransform EndTime
+Translate 1 0 0
+ActiveTransform All
+LightSource "point" "rgb I" [1 1 1]
+"#
+        ),
+    );
+    assert!(warnings.iter().any(|w| w.contains("TransformBegin")), "{warnings:?}");
+    assert!(matches!(d.shapes[0].material.front, BsdfDesc::Diffuse { .. }), "{:?}", d.shapes[0].material);
+    assert!((d.shapes[0].mesh.positions[1] - Vec3::X).length() < 1e-6, "the block's translation does not leak");
+    assert!((d.shapes[1].mesh.positions[1] - Vec3::new(1.0, 5.0, 0.0)).length() < 1e-6, "both transforms moved");
+    assert!(matches!(d.lights[0], LightDesc::Point { position, .. } if position == Vec3::new(0.0, 5.0, 0.0)));
+    assert!(warnings.iter().any(|w| w.contains("scene.pbrt:16:13") && w.contains("start transform")), "{warnings:?}");
+    for (tag, text) in [
+        ("moving-shape", format!("WorldBegin\nActiveTransform EndTime\nTranslate 1 0 0\n{TRIANGLE}\n")),
+        ("moving-camera", "ActiveTransform StartTime\nRotate 10 0 1 0\nCamera \"perspective\"\nWorldBegin\n".into()),
+        (
+            "moving-instance",
+            format!("WorldBegin\nObjectBegin \"o\"\n{TRIANGLE}\nObjectEnd\nActiveTransform EndTime\nScale 2 2 2\nObjectInstance \"o\"\n"),
+        ),
+    ] {
+        let e = fail(tag, &text);
+        assert_eq!(e.kind, ErrorKind::Unsupported, "{tag}: {e}");
+        assert!(e.to_string().contains("motion blur") && e.to_string().contains("scene.pbrt:"), "{tag}: {e}");
+    }
+    // WorldBegin resets both transforms and makes both active again.
+    let (d, _) = load("world-resets", &format!("ActiveTransform EndTime\nTranslate 1 0 0\nWorldBegin\n{TRIANGLE}\n"));
+    assert_eq!(d.shapes.len(), 1);
+    let e = fail("active-transform", "ActiveTransform Sometimes\n");
+    assert!(e.to_string().contains("scene.pbrt:1:17") && e.to_string().contains("StartTime"), "{e}");
+    let e = fail("transform-times", "WorldBegin\nTransformTimes 0 1\n");
+    assert!(e.to_string().contains("scene.pbrt:2:1") && e.to_string().contains("WorldBegin"), "{e}");
+}
+
+/// pbrt-v4's `Option` directive: `seed` seeds a sampler that names no seed of its own, options
+/// lightpath does not implement are warned about, an unknown option or a malformed value is an
+/// error naming the line. `ColorSpace "srgb"` is lightpath's own; another is refused.
+#[test]
+fn options_and_color_spaces() {
+    let scene = |head: &str| format!("{head}\nWorldBegin\n{TRIANGLE}\n");
+    let (d, _) = load("option-seed", &scene("Option \"seed\" 7\nColorSpace \"srgb\""));
+    assert_eq!(d.sampler.seed, 7);
+    let (d, _) = load("option-seed-sampler", &scene("Option \"seed\" 7\nSampler \"zsobol\" \"integer seed\" 3"));
+    assert_eq!(d.sampler.seed, 3, "the sampler's own seed wins");
+    let (_, warnings) = load("option-jitter", &scene("Option \"disablepixeljitter\" true"));
+    assert!(warnings.iter().any(|w| w.contains("disablepixeljitter") && w.contains("ignored")), "{warnings:?}");
+    let (_, warnings) = load("option-filtering", &scene("Option \"disable_texture_filtering\" true"));
+    assert!(!warnings.iter().any(|w| w.contains("filtering")), "{warnings:?}");
+    for (tag, head, needle) in [
+        ("option-unknown", "Option \"frobnicate\" true", "scene.pbrt:1:8"),
+        ("option-bool", "Option \"forcediffuse\" maybe", "scene.pbrt:1:23"),
+        ("option-seed-bad", "Option \"seed\" 1.5", "scene.pbrt:1:15"),
+    ] {
+        let e = fail(tag, &scene(head));
+        assert!(e.to_string().contains(needle), "{tag}: {e}");
+    }
+    let e = fail("colorspace", &scene("ColorSpace \"rec2020\""));
+    assert_eq!(e.kind, ErrorKind::Unsupported);
+    assert!(e.to_string().contains("scene.pbrt:1:12") && e.to_string().contains("rec2020"), "{e}");
+}

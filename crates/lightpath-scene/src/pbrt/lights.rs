@@ -180,7 +180,7 @@ impl Loader {
     /// `LightSource`: `point`, `spot`, `distant`, `infinite`, `projection` and `goniometric`, with the current
     /// transform as the light's frame.
     pub(super) fn light(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<LightDesc> {
-        let ctm = self.st().ctm;
+        let ctm = self.start_ctm(&format!("LightSource \"{}\"", ty.text), &ty.loc);
         let scale = params.float("scale", 1.0)?;
         let origin = DVec3::ZERO;
         Ok(match ty.text.as_str() {

@@ -22,6 +22,7 @@ use std::sync::Arc;
 impl Loader {
     /// A `MakeNamedMedium` named `name`.
     pub(super) fn medium(&mut self, name: &Token, params: &Params, dir: &Path) -> Result<Medium> {
+        self.start_ctm(&format!("medium \"{}\"", name.text), &name.loc);
         let ty = params.string("type")?.unwrap_or_default();
         match ty.as_str() {
             "homogeneous" | "uniformgrid" | "rgbgrid" => {}

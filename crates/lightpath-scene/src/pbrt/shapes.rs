@@ -354,6 +354,7 @@ impl Loader {
     /// mask for `alpha`) and the current area light, added to the scene or to the object being
     /// defined.
     pub(super) fn shape(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<()> {
+        self.still_ctm(&format!("Shape \"{}\"", ty.text), &ty.loc)?;
         let st = self.st().clone();
         // The object-space mesh, and for a whole sphere the object-to-world of the analytic
         // parameterisation (`Parameterization::Sphere`, whose uv is pbrt's sphere uv).
