@@ -4,8 +4,9 @@
 mod common;
 
 use common::{fail_pbrt, load_pbrt, scene, temp_dir};
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use lightpath::color::Rgb;
+use lightpath::medium::cloud::Cloud;
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use lightpath_scene::{load_mitsuba_str, ErrorKind};
 use std::path::Path;
@@ -362,11 +363,43 @@ fn pbrt_grid_media_errors() {
     assert!(e.to_string().contains("needs \"density\""), "{e}");
     let e = fail_pbrt("grid-neg", r#"MakeNamedMedium "g" "string type" "uniformgrid" "float density" [-1]"#);
     assert!(e.to_string().contains("not finite and ≥ 0"), "{e}");
-    let e = fail_pbrt("grid-cloud", r#"MakeNamedMedium "c" "string type" "cloud""#);
-    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+    let e = fail_pbrt("grid-cloud", r#"MakeNamedMedium "c" "string type" "cloud" "float g" 1.5"#);
+    assert!(e.to_string().contains("g 1.5"), "{e}");
     let e = fail_pbrt(
         "grid-temp",
         r#"MakeNamedMedium "g" "string type" "uniformgrid" "float density" [1] "float temperature" [900]"#,
     );
     assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("temperature"), "{e}");
+}
+
+/// pbrt-v4's `cloud`: σ_a and σ_s (1 by default) times the procedural density over the box
+/// `p0`–`p1`, both in the coordinate system at `MakeNamedMedium`: wholly dense at and below
+/// its y = 0, zero outside the box, and the field's value between (`Cloud::density` with the
+/// file's parameters); pbrt reads no `scale` for it, so one draws a warning.
+#[test]
+fn pbrt_cloud_media() {
+    let text = r#"Translate 0 2 0
+MakeNamedMedium "c" "string type" "cloud" "rgb sigma_a" [0.1 0.2 0.3] "rgb sigma_s" [4 5 6] "float density" 3
+    "float wispiness" 0.5 "float frequency" 4 "float g" 0.6 "point3 p0" [0 -1 0] "point3 p1" [1 1 1] "float scale" 2
+WorldBegin
+LightSource "point"
+MediumInterface "c" ""
+Material "interface"
+Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]"#;
+    let (d, warnings) = load_pbrt("pbrt-cloud", text);
+    assert!(warnings.len() == 1 && warnings[0].contains("scale"), "{warnings:?}");
+    let m = interior(&d);
+    assert_eq!(m.phase, Phase::HenyeyGreenstein { g: 0.6 });
+    let (sa, ss) = (Rgb::new(0.1, 0.2, 0.3), Rgb::new(4.0, 5.0, 6.0));
+    let (a, s) = at(&m, Vec3::new(0.5, 1.5, 0.5));
+    assert!(close(a, sa) && close(s, ss), "below the cloud's y = 0: {a:?} {s:?}");
+    let (a, s) = at(&m, Vec3::new(0.5, 3.5, 0.5));
+    assert!(a.is_black() && s.is_black(), "above the box: {a:?} {s:?}");
+    let field = Cloud::new(Mat4::from_translation(Vec3::new(0.0, 2.0, 0.0)), 3.0, 0.5, 4.0).unwrap();
+    for i in 0..20 {
+        let p = Vec3::new(0.05 * i as f32, 2.3 + 0.03 * i as f32, 0.4);
+        let (a, s) = at(&m, p);
+        let want = field.density(p);
+        assert!(close(a, sa * want) && close(s, ss * want), "{p}: {a:?} {s:?}, density {want}");
+    }
 }

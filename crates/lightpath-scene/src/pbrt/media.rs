@@ -6,14 +6,16 @@
 //! that follow it and, through the outside medium current at `Camera`, around the camera.
 //! Grids live in the coordinate system current at `MakeNamedMedium`, their samples at cell
 //! centres, fading to zero over the outer half cells (pbrt's `SampledGrid`). Homogeneous and
-//! `uniformgrid` media emit σ_a·`Le`·`Lescale` (a scalar `Lescale`). `cloud`, `nanovdb`,
-//! measured `preset`s, `rgbgrid` emission and `temperature` are not rendered.
+//! `uniformgrid` media emit σ_a·`Le`·`Lescale` (a scalar `Lescale`). `cloud` is pbrt-v4's
+//! procedural cloud (`lightpath::medium::cloud`) over the box `p0`–`p1`. `nanovdb`, measured
+//! `preset`s, `rgbgrid` emission and `temperature` are not rendered.
 
 use super::spectra::SpectrumType;
 use super::{GraphicsState, Loader, Params, Token};
 use crate::error::{LoadError, Location, Result};
 use glam::{DMat4, DVec3};
 use lightpath::color::Rgb;
+use lightpath::medium::cloud::Cloud;
 use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, VolumeGrid};
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use std::path::Path;
@@ -26,11 +28,13 @@ impl Loader {
         let ty = params.string("type")?.unwrap_or_default();
         match ty.as_str() {
             "homogeneous" | "uniformgrid" | "rgbgrid" => {}
-            "cloud" | "nanovdb" => {
+            "cloud" => return self.cloud(name, params, dir),
+            "nanovdb" => {
                 return Err(LoadError::unsupported(
                     &name.loc,
                     format!(
-                        "medium \"{}\" of type \"{ty}\": lightpath renders homogeneous, uniformgrid and rgbgrid media",
+                        "medium \"{}\" of type \"nanovdb\": lightpath renders homogeneous, uniformgrid, rgbgrid \
+                         and cloud media",
                         name.text
                     ),
                 ))
@@ -39,7 +43,7 @@ impl Loader {
                 return Err(LoadError::invalid(
                     &name.loc,
                     format!(
-                        "medium \"{}\": unknown type \"{other}\" (supported: homogeneous, uniformgrid, rgbgrid)",
+                        "medium \"{}\": unknown type \"{other}\" (supported: homogeneous, uniformgrid, rgbgrid, cloud)",
                         name.text
                     ),
                 ))
@@ -117,6 +121,35 @@ impl Loader {
                 Some(Arc::new(GridDensity::new(Density::Scaled(grid)).map_err(|m| LoadError::invalid(loc, m))?));
         }
         Ok(medium)
+    }
+
+    /// pbrt-v4's `cloud` medium (`CloudMedium::Create`): `density` (1), `wispiness` (1),
+    /// `frequency` (5), `g`, `sigma_a` and `sigma_s` (1), over the box `p0`–`p1`, all in the
+    /// coordinate system at `MakeNamedMedium`; pbrt reads no `scale` for it.
+    fn cloud(&mut self, name: &Token, params: &Params, dir: &Path) -> Result<Medium> {
+        let number = |n: &str, default: f64| -> Result<f32> {
+            let v = params.float(n, default)?;
+            if !v.is_finite() {
+                return Err(LoadError::invalid(&name.loc, format!("medium \"{}\": {n} {v} must be finite", name.text)));
+            }
+            Ok(v as f32)
+        };
+        let (density, wispiness, frequency, g) =
+            (number("density", 1.0)?, number("wispiness", 1.0)?, number("frequency", 5.0)?, number("g", 0.0)?);
+        if !(g > -1.0 && g < 1.0) {
+            return Err(LoadError::invalid(&name.loc, format!("medium \"{}\": g {g} must lie in (−1, 1)", name.text)));
+        }
+        let sigma = |l: &mut Loader, n: &str| -> Result<Rgb> {
+            Ok(params.spectrum(n, SpectrumType::Unbounded, dir, &mut l.warnings)?.unwrap_or(Rgb::WHITE))
+        };
+        let (sigma_a, sigma_s) = (sigma(self, "sigma_a")?, sigma(self, "sigma_s")?);
+        let invalid = |m: String| LoadError::invalid(&name.loc, format!("medium \"{}\": {m}", name.text));
+        let cloud = Cloud::new(self.ctm().as_mat4(), density, wispiness, frequency).map_err(invalid)?;
+        let density = Density::cloud(cloud, self.grid_to_world(params)?).map_err(invalid)?;
+        Ok(Medium {
+            density: Some(Arc::new(GridDensity::new(density).map_err(invalid)?)),
+            ..Medium::homogeneous(sigma_a, sigma_s, Phase::HenyeyGreenstein { g })
+        })
     }
 
     /// An `rgbgrid`'s grids: `sigma_a` and `sigma_s`, RGB triples per sample; a missing one

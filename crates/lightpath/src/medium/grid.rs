@@ -1,5 +1,6 @@
 //! Heterogeneous media: coefficients that vary in space, given by voxel grids (Mitsuba's
-//! `heterogeneous` medium with `gridvolume`s, pbrt-v4's `uniformgrid` and `rgbgrid`).
+//! `heterogeneous` medium with `gridvolume`s, pbrt-v4's `uniformgrid` and `rgbgrid`) or by
+//! pbrt-v4's procedural `cloud` field over a box ([`super::cloud`]).
 //!
 //! A path crosses one by delta tracking against a majorant σ̄ ≥ σ_t (Woodcock et al. 1965),
 //! constant over each cell of a coarse grid over the medium (up to 16³ cells, walked by a 3D
@@ -15,6 +16,7 @@
 //! segment; they come from the path's own generator, seeded by its pixel and sample, so that
 //! images do not depend on the thread count.
 
+use super::cloud::Cloud;
 use crate::color::Rgb;
 use crate::math::{Mat4, Ray, Vec3};
 use crate::sampler::Pcg32;
@@ -224,6 +226,23 @@ pub enum Density {
         /// The scattering grid.
         scattering: VolumeGrid,
     },
+    /// pbrt's `cloud`: σ_a(x) = σ_a·d(x), σ_s(x) = σ_s·d(x) with d the procedural field, inside
+    /// a box.
+    Cloud {
+        /// 1 over the medium's box (a single sample), which it bounds.
+        bounds: VolumeGrid,
+        /// The density field, at most 1.
+        cloud: Cloud,
+    },
+}
+
+impl Density {
+    /// pbrt's `cloud` medium: `cloud` inside the box that `box_to_world` places the unit cube
+    /// as.
+    pub fn cloud(cloud: Cloud, box_to_world: Mat4) -> Result<Density, String> {
+        let bounds = VolumeGrid::new([1; 3], 1, vec![1.0], box_to_world, GridFilter::Nearest, GridBorder::Clamp)?;
+        Ok(Density::Cloud { bounds, cloud })
+    }
 }
 
 /// A heterogeneous medium's grids. Two media are the same only if they share these (compared
@@ -257,7 +276,7 @@ const MAJORANT_CELLS: usize = 16;
 impl Majorants {
     fn new(density: &Density) -> Majorants {
         let (first, second) = match density {
-            Density::Scaled(g) | Density::Albedo { extinction: g, .. } => (g, None),
+            Density::Scaled(g) | Density::Albedo { extinction: g, .. } | Density::Cloud { bounds: g, .. } => (g, None),
             Density::Coefficients { absorption, scattering } => (absorption, Some(scattering)),
         };
         // As fine as the finer grid on the cube (an rgbgrid's missing coefficient is a single
@@ -386,6 +405,7 @@ impl GridDensity {
             Density::Scaled(_) => "density",
             Density::Albedo { .. } => "extinction and albedo",
             Density::Coefficients { .. } => "absorption and scattering",
+            Density::Cloud { .. } => return "procedural cloud (pbrt's)".into(),
         };
         let [x, y, z] = self.bounds().res;
         format!("{kind} grid {x}×{y}×{z}")
@@ -397,6 +417,7 @@ impl GridDensity {
             Density::Scaled(g) => g,
             Density::Albedo { extinction, .. } => extinction,
             Density::Coefficients { absorption, .. } => absorption,
+            Density::Cloud { bounds, .. } => bounds,
         }
     }
 
@@ -418,6 +439,10 @@ impl GridDensity {
             Density::Coefficients { absorption, scattering } => {
                 (sigma_a * absorption.eval(p), sigma_s * scattering.eval(p))
             }
+            Density::Cloud { bounds, cloud } => {
+                let d = bounds.eval(p).r * cloud.density(p);
+                (sigma_a * d, sigma_s * d)
+            }
         }
     }
 
@@ -430,7 +455,7 @@ impl GridDensity {
     fn cell_majorant(&self, i: usize, sigma_a: Rgb, sigma_s: Rgb) -> f32 {
         let m = &self.majorants;
         let bound = match &self.density {
-            Density::Scaled(_) => (sigma_a + sigma_s) * m.first[i],
+            Density::Scaled(_) | Density::Cloud { .. } => (sigma_a + sigma_s) * m.first[i],
             Density::Albedo { .. } => {
                 Rgb::new(sigma_a.r.max(sigma_s.r), sigma_a.g.max(sigma_s.g), sigma_a.b.max(sigma_s.b)) * m.first[i]
             }
@@ -673,7 +698,8 @@ mod tests {
     /// (entering at t = 1, leaving at 2: four majorant cells along it), and grids crossed
     /// obliquely through their majorant cells: two blobs, as pbrt's separate coefficient grids
     /// (chromatic scattering) and as Mitsuba's extinction (nearest, clamped) with an albedo
-    /// grid, and a grid with Mitsuba's `repeat` wrap mode, its faces' values blended.
+    /// grid, a grid with Mitsuba's `repeat` wrap mode, its faces' values blended, and pbrt's
+    /// procedural cloud (majorant σ_t: its density is at most 1).
     fn cases() -> Vec<Case> {
         let case = |name, density: Density, sigma_a, sigma_s, ray: Ray| {
             let density = GridDensity::new(density).unwrap();
@@ -731,6 +757,13 @@ mod tests {
                 ),
                 Rgb::new(0.1, 0.4, 0.2),
                 Rgb::new(0.5, 0.3, 0.7),
+                oblique,
+            ),
+            case(
+                "pbrt cloud",
+                Density::cloud(Cloud::new(blob_to_world(), 2.0, 1.0, 5.0).unwrap(), blob_to_world()).unwrap(),
+                Rgb::new(0.2, 0.1, 0.05),
+                Rgb::new(1.0, 1.5, 2.5),
                 oblique,
             ),
         ]

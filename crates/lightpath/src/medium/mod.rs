@@ -3,7 +3,8 @@
 //! σ_t = σ_a + σ_s, along a straight segment through a homogeneous medium. Purely absorbing
 //! media are glTF's `KHR_materials_volume` (σ_a = −ln(attenuationColor)/attenuationDistance);
 //! scattering ones Mitsuba's `homogeneous` and pbrt's `homogeneous` media. Heterogeneous
-//! media scale the coefficients by voxel grids ([`grid`]) and are crossed by tracking.
+//! media scale the coefficients by voxel grids ([`grid`]) or pbrt's procedural cloud
+//! ([`cloud`]) and are crossed by tracking.
 //!
 //! Shapes bound media in one of two ways ([`MediumBoundary`]). glTF's interiors nest
 //! ([`MediumStack`]): a ray that leaves a surface to its back (against the geometric normal)
@@ -13,6 +14,7 @@
 //! leaves to, vacuum where none is named, whatever it was in before. Other surfaces do not
 //! change the medium a ray is in.
 
+pub mod cloud;
 pub mod grid;
 
 use std::sync::Arc;

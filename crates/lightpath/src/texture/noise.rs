@@ -68,6 +68,15 @@ pub fn noise(p: Vec3) -> f32 {
     lerp(wz, lerp(wy, x00, x10), lerp(wy, x01, x11))
 }
 
+/// pbrt's `DNoise(p)`: the gradient of [`noise`] by forward differences of 0.01 (not the
+/// analytic one), as pbrt-v4's cloud medium perturbs its lookups with it.
+pub fn dnoise(p: Vec3) -> Vec3 {
+    const DELTA: f32 = 0.01;
+    let n = noise(p);
+    let ahead = Vec3::new(noise(p + Vec3::X * DELTA), noise(p + Vec3::Y * DELTA), noise(p + Vec3::Z * DELTA));
+    (ahead - Vec3::splat(n)) / DELTA
+}
+
 /// pbrt's frequency step between octaves (not 2, so that the octaves' lattices do not line up).
 const LACUNARITY: f32 = 1.99;
 
