@@ -21,7 +21,7 @@ use lightpath::geometry::curve::CurveSegment;
 use lightpath::geometry::TriangleMesh;
 use lightpath::light::{ProjectedImage, SpotFalloff};
 use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, VolumeGrid};
-use lightpath::medium::{Medium, MediumBoundary, Phase};
+use lightpath::medium::{BlendPhase, Medium, MediumBoundary, Phase, TabulatedPhase};
 use lightpath::sampler::MAX_SPP;
 use lightpath::scene::{
     BsdfDesc, CameraDesc, CropWindow, CurvesDesc, Estimate, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc,
@@ -2289,13 +2289,63 @@ impl Loader {
         GridDensity::new(density).map_err(|m| LoadError::invalid(&e.loc, format!("heterogeneous medium: {m}")))
     }
 
-    /// A phase function: `isotropic`, `hg` (`g`, default 0.8) or `rayleigh`.
+    /// A phase function: `isotropic`, `hg` (`g`, default 0.8), `rayleigh`, `tabphase` (`values`,
+    /// a string of numbers over the scattering cosine from −1 to 1) or `blendphase` (two nested
+    /// phase functions in document order, as Mitsuba 3.9 takes them, and a constant `weight`,
+    /// default 0.5, clamped to [0, 1] as Mitsuba does).
     fn phase(&mut self, e: &Elem) -> Result<Phase> {
         let p = self.plugin(e)?;
+        if p.ty == "blendphase" {
+            let mut nested = Vec::new();
+            for o in &p.objects {
+                match o.tag.as_str() {
+                    "phase" => nested.push(self.phase(o)?),
+                    "volume" | "texture" if o.attr_value("name") == Some("weight") => {
+                        return Err(LoadError::unsupported(
+                            &o.loc,
+                            format!("a spatially varying weight in {} (give a float)", p.owner()),
+                        ))
+                    }
+                    _ => {
+                        return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())))
+                    }
+                }
+            }
+            let Ok([first, second]) = <[Phase; 2]>::try_from(nested) else {
+                return Err(LoadError::invalid(
+                    &e.loc,
+                    format!("{} needs exactly two nested phase functions", p.owner()),
+                ));
+            };
+            let weight = p.props.float_or("weight", 0.5)?;
+            if !weight.is_finite() {
+                let loc = &p.props.get("weight").expect("given").value_loc;
+                return Err(LoadError::invalid(loc, format!("weight must be finite, found {weight}")));
+            }
+            p.props.finish(&["weight"])?;
+            let weight = weight.clamp(0.0, 1.0) as f32;
+            return Ok(Phase::Blend(Arc::new(BlendPhase { weight, first, second })));
+        }
         if let Some(o) = p.objects.first() {
             return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
         }
         let phase = match p.ty.as_str() {
+            "tabphase" => {
+                let Some((text, prop)) = p.props.string("values")? else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs \"values\"", p.owner())));
+                };
+                let values = text
+                    .split([' ', ','])
+                    .filter(|v| !v.is_empty())
+                    .map(|v| {
+                        v.parse::<f32>().map_err(|_| {
+                            LoadError::invalid(&prop.value_loc, format!("could not parse \"{v}\" as a number"))
+                        })
+                    })
+                    .collect::<Result<Vec<f32>>>()?;
+                let table = TabulatedPhase::new(&values).map_err(|m| LoadError::invalid(&prop.value_loc, m))?;
+                Phase::Tabulated(Arc::new(table))
+            }
             "isotropic" => Phase::HenyeyGreenstein { g: 0.0 },
             "rayleigh" => Phase::Rayleigh,
             "hg" => {
@@ -2306,9 +2356,11 @@ impl Loader {
                 }
                 Phase::HenyeyGreenstein { g: g as f32 }
             }
-            other => return Err(unsupported_type(e, other, &["isotropic", "hg", "rayleigh"])),
+            other => {
+                return Err(unsupported_type(e, other, &["isotropic", "hg", "rayleigh", "tabphase", "blendphase"]))
+            }
         };
-        p.props.finish(&["g"])?;
+        p.props.finish(&["g", "values"])?;
         Ok(phase)
     }
 

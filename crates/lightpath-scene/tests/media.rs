@@ -7,9 +7,10 @@ use common::{fail_pbrt, load_pbrt, scene, temp_dir};
 use glam::{Mat4, Vec3};
 use lightpath::color::Rgb;
 use lightpath::medium::cloud::Cloud;
-use lightpath::medium::{Medium, MediumBoundary, Phase};
+use lightpath::medium::{BlendPhase, Medium, MediumBoundary, Phase, TabulatedPhase};
 use lightpath_scene::{load_mitsuba_str, ErrorKind};
 use std::path::Path;
+use std::sync::Arc;
 
 fn close(a: Rgb, b: Rgb) -> bool {
     (a.r - b.r).abs() < 1e-5 && (a.g - b.g).abs() < 1e-5 && (a.b - b.b).abs() < 1e-5
@@ -135,7 +136,7 @@ MediumInterface "air"
         panic!("{:?}", d.shapes[0].media)
     };
     assert!(close(smoke.sigma_a, Rgb::new(0.2, 0.4, 0.6)) && close(smoke.sigma_s, Rgb::new(2.0, 4.0, 6.0)));
-    assert_eq!((smoke.phase, outside), (Phase::HenyeyGreenstein { g: -0.4 }, &air));
+    assert_eq!((&smoke.phase, outside), (&Phase::HenyeyGreenstein { g: -0.4 }, &air));
     assert_eq!(d.shapes[1].media, MediumBoundary::None, "the same medium on both sides is no boundary");
 
     let (d, warnings) = load_pbrt("media-path", &text(r#"Integrator "path""#));
@@ -401,5 +402,55 @@ Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]"#;
         let (a, s) = at(&m, p);
         let want = field.density(p);
         assert!(close(a, sa * want) && close(s, ss * want), "{p}: {a:?} {s:?}, density {want}");
+    }
+}
+
+/// The phase function of the first shape's interior in a volumetric Mitsuba scene whose
+/// medium holds `phase`.
+fn mitsuba_phase(phase: &str) -> Result<Phase, lightpath_scene::LoadError> {
+    let body = format!(
+        r#"<integrator type="volpath"/>
+<shape type="sphere"><bsdf type="null"/>
+    <medium name="interior" type="homogeneous"><float name="sigma_t" value="1"/>{phase}</medium>
+</shape>"#
+    );
+    let l = load_mitsuba_str(&scene(&body), Path::new("."), &[])?;
+    Ok(interior(&l.desc.flattened()).phase)
+}
+
+/// Mitsuba's `tabphase` (`values` over the scattering cosine from −1 to 1, separated by
+/// commas or spaces) and `blendphase` (two nested phase functions in document order, as
+/// Mitsuba 3.9.1 takes them whatever their names; `weight` 0.5 by default, clamped to [0, 1]);
+/// malformed ones are errors naming the line.
+#[test]
+fn mitsuba_tabulated_and_blended_phases() {
+    let table = mitsuba_phase(r#"<phase type="tabphase"><string name="values" value="1, 2 5"/></phase>"#).unwrap();
+    assert_eq!(table, Phase::Tabulated(Arc::new(TabulatedPhase::new(&[1.0, 2.0, 5.0]).unwrap())));
+    let blend = mitsuba_phase(
+        r#"<phase type="blendphase"><float name="weight" value="1.5"/>
+            <phase type="hg" name="b"><float name="g" value="0.4"/></phase><phase type="rayleigh" name="a"/>
+        </phase>"#,
+    )
+    .unwrap();
+    let want = BlendPhase { weight: 1.0, first: Phase::HenyeyGreenstein { g: 0.4 }, second: Phase::Rayleigh };
+    assert_eq!(blend, Phase::Blend(Arc::new(want)));
+    let Phase::Blend(b) =
+        mitsuba_phase(r#"<phase type="blendphase"><phase type="isotropic"/><phase type="rayleigh"/></phase>"#).unwrap()
+    else {
+        panic!()
+    };
+    assert_eq!(b.weight, 0.5);
+    for (phase, needle) in [
+        (r#"<phase type="tabphase"><string name="values" value="1, x"/></phase>"#, "\"x\""),
+        (r#"<phase type="tabphase"><string name="values" value="1"/></phase>"#, "at least 2"),
+        (r#"<phase type="tabphase"/>"#, "values"),
+        (r#"<phase type="blendphase"><phase type="isotropic"/></phase>"#, "two nested"),
+        (
+            r#"<phase type="blendphase"><volume type="constvolume" name="weight"/><phase type="isotropic"/><phase type="isotropic"/></phase>"#,
+            "spatially varying",
+        ),
+    ] {
+        let e = mitsuba_phase(phase).unwrap_err();
+        assert!(e.to_string().contains(needle) && e.to_string().contains("<string>:5:"), "{phase}: {e}");
     }
 }

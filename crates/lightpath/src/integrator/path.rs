@@ -67,7 +67,7 @@ struct PrevVertex {
 #[derive(Clone, Copy, Debug)]
 enum Vertex<'a> {
     Surface { hit: &'a SurfaceHit, bsdf: &'a SurfaceBsdf },
-    Medium { p: Vec3, phase: Phase },
+    Medium { p: Vec3, phase: &'a Phase },
 }
 
 /// A direction a vertex sampled.
@@ -120,7 +120,7 @@ impl Vertex<'_> {
                 })
             }
             Vertex::Medium { phase, .. } => {
-                let wi = phase.sample(wo, u.bsdf_uv);
+                let wi = phase.sample(wo, u.bsdf_lobe, u.bsdf_uv);
                 let pdf = phase.eval(wo, wi);
                 (pdf > 0.0).then_some(Scattered {
                     wi,
@@ -348,7 +348,7 @@ impl PathIntegrator {
             let vertex = match (scattered_at, reached, &surface) {
                 (Some(p), ..) => {
                     counted = true; // Mitsuba's medium interactions make a path valid
-                    Vertex::Medium { p, phase: medium.expect("scattered in a medium").phase }
+                    Vertex::Medium { p, phase: &medium.expect("scattered in a medium").phase }
                 }
                 (None, Some(hit), Some(bsdf)) => Vertex::Surface { hit, bsdf },
                 _ => {
@@ -365,7 +365,7 @@ impl PathIntegrator {
                     (bsdf.flags().has_non_specular(), bsdf.uses_lobe_number())
                 }
                 Vertex::Medium { .. } if last => break,
-                Vertex::Medium { .. } => (true, false),
+                Vertex::Medium { phase, .. } => (true, phase.uses_lobe_number()),
             };
             let next_event = next_event && !last && self.strategy != Strategy::BsdfOnly;
             let u = BounceSamples::draw(

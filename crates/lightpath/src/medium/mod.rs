@@ -16,13 +16,15 @@
 
 pub mod cloud;
 pub mod grid;
+mod phase;
+
+pub use phase::{BlendPhase, Phase, TabulatedPhase};
 
 use std::sync::Arc;
 
 use crate::color::Rgb;
-use crate::math::{Frame, Ray, Vec2, Vec3};
+use crate::math::Ray;
 use crate::sampler::TrackingRng;
-use crate::sampling::{henyey_greenstein, sample_henyey_greenstein};
 use grid::GridDensity;
 
 /// A medium: homogeneous, or with its coefficients scaled by grids.
@@ -41,58 +43,6 @@ pub struct Medium {
     /// Emitted radiance per unit absorption, per channel: the medium adds σ_a·Le per unit
     /// length (pbrt-v4's `Le`; black for media that do not emit).
     pub emission: Rgb,
-}
-
-/// A phase function: the density of scattering by angle, per steradian.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Phase {
-    /// Henyey–Greenstein (1941) with asymmetry `g` in (−1, 1): 0 scatters isotropically,
-    /// g > 0 forward.
-    HenyeyGreenstein {
-        /// The mean cosine of the scattering angle.
-        g: f32,
-    },
-    /// Rayleigh scattering, by particles much smaller than the wavelength (air): 3/(16π) ·
-    /// (1 + cos²θ).
-    Rayleigh,
-}
-
-/// Isotropic.
-impl Default for Phase {
-    fn default() -> Phase {
-        Phase::HenyeyGreenstein { g: 0.0 }
-    }
-}
-
-impl Phase {
-    /// The density for light arriving from `wi` and leaving toward `wo`, both pointing away
-    /// from the scattering point; also the density with which [`Phase::sample`] returns `wi`.
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> f32 {
-        match *self {
-            Phase::HenyeyGreenstein { g } => henyey_greenstein(wo.dot(wi), g),
-            Phase::Rayleigh => {
-                let c = wo.dot(wi);
-                3.0 / (16.0 * std::f32::consts::PI) * (1.0 + c * c)
-            }
-        }
-    }
-
-    /// Samples `wi` with density [`Phase::eval`]`(wo, ·)`: its weight p/pdf is 1.
-    pub fn sample(&self, wo: Vec3, u: Vec2) -> Vec3 {
-        match *self {
-            Phase::HenyeyGreenstein { g } => sample_henyey_greenstein(wo, g, u),
-            Phase::Rayleigh => {
-                // cos θ from the CDF (c³ + 3c + 4)/8 = u: the one real root of the
-                // depressed cubic c³ + 3c + (4 − 8u) = 0 by Cardano's formula.
-                let h = 4.0 * u.x - 2.0; // −q/2
-                let r = (h * h + 1.0).sqrt();
-                let cos = ((h + r).cbrt() + (h - r).cbrt()).clamp(-1.0, 1.0);
-                let sin = (1.0 - cos * cos).max(0.0).sqrt();
-                let phi = std::f32::consts::TAU * u.y;
-                Frame::from_z(wo).to_world(Vec3::new(sin * phi.cos(), sin * phi.sin(), cos))
-            }
-        }
-    }
 }
 
 /// Where a free flight through a medium ends ([`Medium::free_flight`]), with the event's
@@ -547,24 +497,5 @@ mod tests {
         assert!(!Medium::absorbing(Rgb::new(0.1, 0.0, 2.0)).scatters());
         assert!(Medium { sigma_s: Rgb::new(0.0, 0.0, 0.1), ..Medium::default() }.scatters());
         assert!(Medium::default().is_clear());
-    }
-
-    /// The phase samples' directions are distributed as their densities say (χ², several g
-    /// and Rayleigh's).
-    #[test]
-    fn phase_sampling_matches_the_phase_function() {
-        use crate::testing::chi2::Chi2Test;
-        let wo = Vec3::new(0.2, -0.6, 0.5).normalize();
-        let phases = [-0.6f32, 0.0, 0.35, 0.9].map(|g| Phase::HenyeyGreenstein { g });
-        for phase in phases.into_iter().chain([Phase::Rayleigh]) {
-            let result = Chi2Test::spherical(format!("{phase:?}"))
-                .test_count(5)
-                .run(|u| Some(phase.sample(wo, u)), |wi: Vec3| phase.eval(wo, wi));
-            result.assert_passed();
-        }
-        // Rayleigh's is symmetric, twice as dense forward and back as sideways.
-        let (fwd, side) =
-            (Phase::Rayleigh.eval(wo, -wo), Phase::Rayleigh.eval(wo, Vec3::new(0.0, 0.0, 1.0).cross(wo).normalize()));
-        assert!((fwd / side - 2.0).abs() < 1e-5 && (Phase::Rayleigh.eval(wo, wo) - fwd).abs() < 1e-7);
     }
 }
