@@ -193,6 +193,7 @@ impl Distribution1D {
     /// one of zero weight), its probability [`pmf(i)`](Self::pmf) and `u` remapped to `[0, 1)`
     /// within the segment's CDF interval, which is uniform and independent of `i` and so can be
     /// reused as a fresh random number.
+    #[inline] // in the path loop's light sampling: a second caller (tabulated phase functions) outlined it
     pub fn sample_discrete(&self, u: f32) -> (usize, f32, f32) {
         let u = clamp_u(u);
         let s = self.find_segment(u);
