@@ -1,6 +1,7 @@
 //! pbrt-v4 scene files (`.pbrt`), a subset, with file:line:column in every error.
 //!
-//! Read: `Include`/`Import`; `Translate`, `Rotate`, `Scale`, `LookAt`, `Transform`,
+//! Read: `Include`/`Import` (files whose names end in `.gz` decompressed, as pbrt-v4 reads
+//! them; `plymesh` files too); `Translate`, `Rotate`, `Scale`, `LookAt`, `Transform`,
 //! `ConcatTransform`, `Identity`, `CoordinateSystem`/`CoordSysTransform`, `ReverseOrientation`;
 //! `ActiveTransform` and `TransformTimes` (the start and end transforms are kept apart, but
 //! nothing moving is rendered: a shape, instance or camera whose two transforms differ is an
@@ -77,7 +78,7 @@
 //! (+z for disks), `ReverseOrientation` turning them inward. Texture coordinates are pbrt's
 //! with v flipped (`shapes::pbrt_uv`), the convention of lightpath's image lookups.
 
-use crate::error::{LoadError, Location, Result};
+use crate::error::{ErrorKind, LoadError, Location, Result};
 use glam::{DMat4, DVec3, Mat4, Vec3};
 use lightpath::geometry::Placement;
 use lightpath::medium::Medium;
@@ -663,6 +664,35 @@ fn sampler(ty: &Token, params: &Params, warnings: &mut Vec<String>) -> Result<Sa
     Ok(SamplerDesc { kind, spp, seed: seed as u64 })
 }
 
+/// The contents of the file at `path` (named at `from`), decompressed when its name ends in
+/// `.gz`, as pbrt-v4 reads scene files and PLY meshes. The decompressed size is capped at
+/// 2³² bytes, so a corrupt or hostile archive is an error rather than exhausted memory.
+pub(crate) fn read_file(path: &Path, from: &Location) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let io = |e: std::io::Error| LoadError::io(Some(from.clone()), path, &e);
+    let bytes = std::fs::read(path).map_err(io)?;
+    if path.extension().is_none_or(|e| !e.eq_ignore_ascii_case("gz")) {
+        return Ok(bytes);
+    }
+    const LIMIT: u64 = 1 << 32;
+    let mut out = Vec::new();
+    flate2::read::MultiGzDecoder::new(bytes.as_slice()).take(LIMIT + 1).read_to_end(&mut out).map_err(|e| {
+        LoadError::new(
+            ErrorKind::Parse,
+            Some(from.clone()),
+            format!("cannot decompress \"{}\" (gzip): {e}", path.display()),
+        )
+    })?;
+    if out.len() as u64 > LIMIT {
+        return Err(LoadError::new(
+            ErrorKind::Invalid,
+            Some(from.clone()),
+            format!("\"{}\" decompresses to more than {LIMIT} bytes", path.display()),
+        ));
+    }
+    Ok(out)
+}
+
 fn default_state() -> GraphicsState {
     GraphicsState {
         ctm: DMat4::IDENTITY,
@@ -679,7 +709,10 @@ fn default_state() -> GraphicsState {
 
 impl Loader {
     fn file(&mut self, path: &Path, from: &Location) -> Result<()> {
-        let text = std::fs::read_to_string(path).map_err(|e| LoadError::io(Some(from.clone()), path, &e))?;
+        let bytes = read_file(path, from)?;
+        let text = String::from_utf8(bytes).map_err(|_| {
+            LoadError::new(ErrorKind::Parse, Some(from.clone()), format!("\"{}\" is not UTF-8 text", path.display()))
+        })?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let mut p = Parser { tokens: tokenize(&text, path)?, pos: 0 };
         if self.state.is_none() {

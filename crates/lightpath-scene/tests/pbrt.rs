@@ -390,3 +390,34 @@ fn options_and_color_spaces() {
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert!(e.to_string().contains("scene.pbrt:1:12") && e.to_string().contains("rec2020"), "{e}");
 }
+
+/// pbrt-v4 reads gzip-compressed scene files and PLY meshes (names ending in `.gz`), as
+/// pbrt-v4-scenes' fur curves are shipped; a corrupt archive is an error naming the file and
+/// the line that included it.
+#[test]
+fn gzip_compressed_includes_and_meshes() {
+    use std::io::Write;
+    let dir = temp_dir("pbrt-gzip");
+    let gzip = |name: &str, bytes: &[u8]| {
+        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+        e.write_all(bytes).unwrap();
+        std::fs::write(dir.join(name), e.finish().unwrap()).unwrap();
+    };
+    gzip("geometry.pbrt.gz", format!("Material \"conductor\"\n{TRIANGLE}\n").as_bytes());
+    let ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+               element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n2 0 0\n0 2 0\n3 0 1 2\n";
+    gzip("tri.ply.gz", ply.as_bytes());
+    std::fs::write(dir.join("broken.pbrt.gz"), b"not gzip at all").unwrap();
+    std::fs::write(
+        dir.join("scene.pbrt"),
+        "WorldBegin\nInclude \"geometry.pbrt.gz\"\nShape \"plymesh\" \"string filename\" \"tri.ply.gz\"\n",
+    )
+    .unwrap();
+    let d = load_scene(&dir.join("scene.pbrt"), &[]).unwrap().desc;
+    assert_eq!(d.shapes.len(), 2);
+    assert!(matches!(d.shapes[0].material.front, BsdfDesc::RoughConductor(_) | BsdfDesc::Conductor(_)));
+    assert!((d.shapes[1].mesh.positions[1] - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6);
+    std::fs::write(dir.join("broken.pbrt"), "WorldBegin\n  Include \"broken.pbrt.gz\"\n").unwrap();
+    let e = load_scene(&dir.join("broken.pbrt"), &[]).unwrap_err();
+    assert!(e.to_string().contains("broken.pbrt:2:11") && e.to_string().contains("gzip"), "{e}");
+}

@@ -366,7 +366,7 @@ impl Loader {
                     .string("filename")?
                     .ok_or_else(|| LoadError::invalid(&ty.loc, "plymesh needs \"string filename\""))?;
                 let path = dir.join(&name);
-                let data = std::fs::read(&path).map_err(|e| LoadError::io(Some(ty.loc.clone()), &path, &e))?;
+                let data = super::read_file(&path, &ty.loc)?;
                 for unsupported in ["displacement", "edgelength"] {
                     if let Some(p) = params.find(unsupported) {
                         self.warnings.push(format!(
