@@ -2519,7 +2519,7 @@ impl Loader {
             _ => return Err(LoadError::invalid(&group.loc, "an instance needs a <ref> to a shapegroup")),
         };
         let name = short_location(&e.loc);
-        self.instances.push(InstanceDesc { name, group, to_world: to_world.as_mat4(), surface: None });
+        self.instances.push(InstanceDesc { name, group, to_world: to_world.as_mat4(), surface: None, motion: None });
         Ok(())
     }
 
@@ -3003,6 +3003,7 @@ impl Loader {
             focus_distance: focus as f32,
             principal_point_offset: glam::Vec2::from(principal),
             medium,
+            shutter: [0.0, 0.0],
         };
         Ok((camera, film, sampler))
     }

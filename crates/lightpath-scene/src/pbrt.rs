@@ -3,9 +3,11 @@
 //! Read: `Include`/`Import` (files whose names end in `.gz` decompressed, as pbrt-v4 reads
 //! them; `plymesh` files too); `Translate`, `Rotate`, `Scale`, `LookAt`, `Transform`,
 //! `ConcatTransform`, `Identity`, `CoordinateSystem`/`CoordSysTransform`, `ReverseOrientation`;
-//! `ActiveTransform` and `TransformTimes` (the start and end transforms are kept apart, but
-//! nothing moving is rendered: a shape, instance or camera whose two transforms differ is an
-//! error, a light or medium takes its start transform with a warning, as in pbrt);
+//! `ActiveTransform` and `TransformTimes` (start and end transforms: a shape or object
+//! instance whose two differ moves from the one to the other, a moving shape made an object
+//! of its own, `InstanceMotion`; a moving camera, area light, curve or shape inside an object
+//! definition is refused; a light or medium takes its start transform with a warning, as in
+//! pbrt); the camera's `shutteropen`/`shutterclose`;
 //! `AttributeBegin`/`AttributeEnd` (and pbrt-v3's `TransformBegin`/`TransformEnd`, read as
 //! attribute blocks with a warning, as pbrt-v4 reads them); `Attribute` (defaults for the
 //! parameters of shapes, lights, materials, media or textures); `Option` (`seed`; the others
@@ -84,8 +86,8 @@ use lightpath::geometry::Placement;
 use lightpath::medium::Medium;
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, IntegratorDesc,
-    LightDesc, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
+    BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, InstanceMotion,
+    IntegratorDesc, LightDesc, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -316,6 +318,8 @@ struct ObjectDefinition {
 struct InstanceUse {
     name: String,
     to_world: DMat4,
+    /// The end transform of an instance that moves.
+    end: Option<DMat4>,
     loc: Location,
 }
 
@@ -423,7 +427,7 @@ impl Parser {
 
 /// Loads a pbrt-v4 scene file.
 pub fn load_pbrt(path: &Path) -> Result<crate::LoadedScene> {
-    let mut loader = Loader::default();
+    let mut loader = Loader { transform_times: [0.0, 1.0], shutter: [0.0, 1.0], ..Loader::default() };
     loader.file(path, &Location::file(path))?;
     loader.finish()
 }
@@ -442,6 +446,12 @@ struct Loader {
     world_begun: bool,
     /// The deprecation warning for `TransformBegin` was given.
     warned_transform_begin: bool,
+    /// `TransformTimes`: when the start and end transforms hold (pbrt's default 0 and 1).
+    transform_times: [f32; 2],
+    /// The camera's `shutteropen` and `shutterclose` (pbrt's default 0 and 1).
+    shutter: [f32; 2],
+    /// Shapes that move, each made an object of its own (numbered).
+    moving_shapes: u32,
     /// `Option "seed"`: the seed of a sampler that names none (pbrt-v4's `Options->seed`).
     option_seed: Option<i64>,
     /// The `Sampler` directive gave a `seed`.
@@ -743,15 +753,15 @@ impl Loader {
         st.ctm != st.ctm_end
     }
 
-    /// The transform of a shape, instance or camera `what` given at `loc`, which must not
-    /// move: lightpath renders no motion blur.
+    /// The transform of a camera `what` given at `loc`, which must not move: lightpath
+    /// renders moving shapes and instances, not a moving camera.
     fn still_ctm(&self, what: &str, loc: &Location) -> Result<DMat4> {
         if self.ctm_moves() {
             return Err(LoadError::unsupported(
                 loc,
                 format!(
                     "{what} with an animated transform (its start and end transforms differ after \
-                     ActiveTransform): motion blur is not rendered"
+                     ActiveTransform): a moving camera is not rendered (moving shapes and instances are)"
                 ),
             ));
         }
@@ -823,8 +833,7 @@ impl Loader {
                 self.st().active = active;
             }
             "TransformTimes" => {
-                // The times the two transforms hold at; with nothing rendered moving, they
-                // play no part beyond being checked.
+                // The times the start and end transforms hold at.
                 let v = p.numbers(t, 2)?;
                 if self.world_begun {
                     return Err(LoadError::invalid(&t.loc, "TransformTimes must come before WorldBegin"));
@@ -835,6 +844,7 @@ impl Loader {
                         format!("TransformTimes {} {}: the start must not follow the end", v[0], v[1]),
                     ));
                 }
+                self.transform_times = [v[0] as f32, v[1] as f32];
             }
             "ObjectBegin" => {
                 let name = p.quoted(t)?;
@@ -854,8 +864,9 @@ impl Loader {
             "ObjectInstance" => {
                 let name = p.quoted(t)?;
                 self.outside_objects(t)?;
-                let to_world = self.still_ctm("an ObjectInstance", &name.loc)?;
-                self.instances.push(InstanceUse { name: name.text, to_world, loc: name.loc });
+                let st = self.st();
+                let (to_world, end) = (st.ctm, (st.ctm != st.ctm_end).then_some(st.ctm_end));
+                self.instances.push(InstanceUse { name: name.text, to_world, end, loc: name.loc });
             }
             "Identity" => self.transform(|_| DMat4::IDENTITY),
             "Translate" => {
@@ -993,7 +1004,8 @@ impl Loader {
                     }
                     _ => None,
                 };
-                let exposure = params.float("shutterclose", 1.0)? - params.float("shutteropen", 0.0)?;
+                let (open, close) = (params.float("shutteropen", 0.0)?, params.float("shutterclose", 1.0)?);
+                let exposure = close - open;
                 if !(exposure > 0.0 && exposure.is_finite()) {
                     return Err(LoadError::invalid(
                         &ty.loc,
@@ -1001,6 +1013,7 @@ impl Loader {
                     ));
                 }
                 self.exposure_time = Some(exposure as f32);
+                self.shutter = [open as f32, close as f32];
                 params.unused("Camera", &mut self.warnings);
                 self.camera_medium = self.st().outside.clone().map(|m| (m, t.loc.clone()));
                 let ctm = self.still_ctm("a Camera", &t.loc)?;
@@ -1266,7 +1279,28 @@ impl Loader {
                 self.warnings.push(format!("{}: the instance's transform is not invertible; it is skipped", use_.loc));
                 continue;
             }
-            instances.push(InstanceDesc { name: use_.loc.to_string(), group, to_world, surface: None });
+            let motion = match use_.end {
+                None => None,
+                Some(end) => {
+                    let end = end.as_mat4();
+                    let [t0, t1] = self.transform_times;
+                    if !Placement::is_invertible(&end) {
+                        self.warnings.push(format!(
+                            "{}: the instance's end transform is not invertible; it is skipped",
+                            use_.loc
+                        ));
+                        continue;
+                    }
+                    if !(t0 < t1) {
+                        return Err(LoadError::invalid(
+                            &use_.loc,
+                            format!("it moves, but TransformTimes {t0} {t1} give its motion no duration"),
+                        ));
+                    }
+                    Some(InstanceMotion { end, times: [t0, t1] })
+                }
+            };
+            instances.push(InstanceDesc { name: use_.loc.to_string(), group, to_world, surface: None, motion });
         }
         Ok((groups, instances))
     }
@@ -1308,6 +1342,7 @@ impl Loader {
             aperture_radius: lens,
             focus_distance: focus,
             principal_point_offset: glam::Vec2::ZERO,
+            shutter: self.shutter,
             medium: match self.camera_medium.take() {
                 Some((name, loc)) => Some(self.named_medium(&name, &loc)?),
                 None => None,

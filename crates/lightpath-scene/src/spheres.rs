@@ -74,6 +74,6 @@ pub fn place(
             groups.push(ShapeGroupDesc { name: "spheres".into(), shapes: vec![unit_sphere(s.flip)] });
             groups.len() as u32 - 1
         });
-        instances.push(InstanceDesc { name: s.name, group, to_world, surface: Some(s.surface) });
+        instances.push(InstanceDesc { name: s.name, group, to_world, surface: Some(s.surface), motion: None });
     }
 }

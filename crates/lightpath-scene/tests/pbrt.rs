@@ -4,7 +4,7 @@
 mod common;
 
 use common::{fail_pbrt as fail, load_pbrt as load, temp_dir};
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use lightpath::color::Rgb;
 use lightpath::scene::{BsdfDesc, FilterDesc, FilterProfile, FovAxis, LightDesc};
 use lightpath::texture::Texture;
@@ -250,7 +250,9 @@ fn orthographic_cameras() {
     let corners = |d: &lightpath::scene::SceneDesc| {
         assert_eq!(d.camera.projection, Projection::Orthographic);
         let cam = Camera::new(&d.camera, 200, 100).unwrap();
-        let ray = |x: f32, y: f32| cam.generate_ray(&CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::ZERO }).0;
+        let ray = |x: f32, y: f32| {
+            cam.generate_ray(&CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::ZERO, time: 0.0 }).0
+        };
         let (tl, br) = (ray(0.0, 0.0), ray(200.0, 100.0));
         assert!((tl.d - Vec3::Z).length() < 1e-6 && (br.d - Vec3::Z).length() < 1e-6, "parallel, along the view axis");
         (tl.o, br.o)
@@ -310,9 +312,10 @@ LightSource "infinite" "rgb L" [0.5 0.5 0.5]
 
 /// pbrt-v3's `TransformBegin`/`End` are read as pbrt-v4 reads them, as attribute blocks (the
 /// material set inside does not leak), with a warning. Transforms given under `ActiveTransform
-/// StartTime` or `EndTime` change only that one: a shape, instance or camera whose two
-/// transforms then differ would move, which lightpath does not render (an error naming the
-/// line); a moving light is placed at its start transform with a warning, as in pbrt.
+/// StartTime` or `EndTime` change only that one; a camera whose two transforms then differ
+/// would move, which lightpath does not render, nor a moving area light or a moving shape in
+/// an object definition (errors naming the line); a moving light is placed at its start
+/// transform with a warning, as in pbrt.
 #[test]
 fn transform_blocks_and_active_transforms() {
     let (d, warnings) = load(
@@ -343,17 +346,26 @@ LightSource "point" "rgb I" [1 1 1]
     assert!((d.shapes[1].mesh.positions[1] - Vec3::new(1.0, 5.0, 0.0)).length() < 1e-6, "both transforms moved");
     assert!(matches!(d.lights[0], LightDesc::Point { position, .. } if position == Vec3::new(0.0, 5.0, 0.0)));
     assert!(warnings.iter().any(|w| w.contains("scene.pbrt:16:13") && w.contains("start transform")), "{warnings:?}");
-    for (tag, text) in [
-        ("moving-shape", format!("WorldBegin\nActiveTransform EndTime\nTranslate 1 0 0\n{TRIANGLE}\n")),
-        ("moving-camera", "ActiveTransform StartTime\nRotate 10 0 1 0\nCamera \"perspective\"\nWorldBegin\n".into()),
+    for (tag, text, needle) in [
         (
-            "moving-instance",
-            format!("WorldBegin\nObjectBegin \"o\"\n{TRIANGLE}\nObjectEnd\nActiveTransform EndTime\nScale 2 2 2\nObjectInstance \"o\"\n"),
+            "moving-camera",
+            "ActiveTransform StartTime\nRotate 10 0 1 0\nCamera \"perspective\"\nWorldBegin\n".into(),
+            "camera",
+        ),
+        (
+            "moving-light",
+            format!("WorldBegin\nActiveTransform EndTime\nTranslate 1 0 0\nAreaLightSource \"diffuse\"\n{TRIANGLE}\n"),
+            "area light",
+        ),
+        (
+            "moving-in-object",
+            format!("WorldBegin\nObjectBegin \"o\"\nActiveTransform EndTime\nTranslate 1 0 0\n{TRIANGLE}\nObjectEnd\n"),
+            "ObjectBegin",
         ),
     ] {
         let e = fail(tag, &text);
         assert_eq!(e.kind, ErrorKind::Unsupported, "{tag}: {e}");
-        assert!(e.to_string().contains("motion blur") && e.to_string().contains("scene.pbrt:"), "{tag}: {e}");
+        assert!(e.to_string().contains(needle) && e.to_string().contains("scene.pbrt:"), "{tag}: {e}");
     }
     // WorldBegin resets both transforms and makes both active again.
     let (d, _) = load("world-resets", &format!("ActiveTransform EndTime\nTranslate 1 0 0\nWorldBegin\n{TRIANGLE}\n"));
@@ -420,4 +432,54 @@ fn gzip_compressed_includes_and_meshes() {
     std::fs::write(dir.join("broken.pbrt"), "WorldBegin\n  Include \"broken.pbrt.gz\"\n").unwrap();
     let e = load_scene(&dir.join("broken.pbrt"), &[]).unwrap_err();
     assert!(e.to_string().contains("broken.pbrt:2:11") && e.to_string().contains("gzip"), "{e}");
+}
+
+/// Shapes and object instances whose start and end transforms differ move: a shape becomes an
+/// object of its own in its object space, placed by an instance moving from the start to the
+/// end transform over `TransformTimes` (pbrt's default 0 to 1), and the camera's shutter
+/// spans `shutteropen` to `shutterclose`.
+#[test]
+fn moving_shapes_and_instances() {
+    let text = format!(
+        r#"TransformTimes 0.25 0.75
+Camera "perspective" "float shutteropen" 0.2 "float shutterclose" 0.8
+WorldBegin
+AttributeBegin
+  Translate 1 0 0
+  ActiveTransform EndTime
+  Translate 0 2 0
+  ActiveTransform All
+  {TRIANGLE}
+AttributeEnd
+ObjectBegin "o"
+  {TRIANGLE}
+ObjectEnd
+AttributeBegin
+  ActiveTransform StartTime
+  Scale 2 2 2
+  ActiveTransform All
+  ObjectInstance "o"
+AttributeEnd
+{TRIANGLE}
+LightSource "infinite"
+"#
+    );
+    let (d, warnings) = load("moving", &text);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(d.camera.shutter, [0.2, 0.8]);
+    assert_eq!(d.shapes.len(), 1, "the still triangle");
+    assert_eq!((d.groups.len(), d.instances.len()), (2, 2));
+    let m = d.instances.iter().map(|i| i.motion.clone().expect("both move")).collect::<Vec<_>>();
+    let moved = |m: Mat4| m.transform_point3(Vec3::X);
+    // The moving shape: its group holds the triangle in object space.
+    let shape = &d.instances[0];
+    assert!((d.groups[shape.group as usize].shapes[0].mesh.positions[1] - Vec3::X).length() < 1e-6);
+    assert!((moved(shape.to_world) - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6);
+    assert!((moved(m[0].end) - Vec3::new(2.0, 2.0, 0.0)).length() < 1e-6);
+    assert_eq!(m[0].times, [0.25, 0.75]);
+    // The instance: scaled at the start only.
+    assert!((moved(d.instances[1].to_world) - Vec3::new(2.0, 0.0, 0.0)).length() < 1e-6);
+    assert!((moved(m[1].end) - Vec3::X).length() < 1e-6);
+    let scene = lightpath::scene::Scene::new(d).unwrap();
+    assert!(scene.moves());
 }

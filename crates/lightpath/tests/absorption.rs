@@ -151,8 +151,8 @@ fn each_instance_bounds_its_own_interior() {
     }];
     let at = |z: f32| glam::Mat4::from_translation(Vec3::new(0.0, 0.0, z));
     desc.instances = vec![
-        InstanceDesc { name: "first".into(), group: 0, to_world: at(0.0), surface: None },
-        InstanceDesc { name: "second".into(), group: 0, to_world: at(-1.5), surface: None },
+        InstanceDesc { name: "first".into(), group: 0, to_world: at(0.0), surface: None, motion: None },
+        InstanceDesc { name: "second".into(), group: 0, to_world: at(-1.5), surface: None, motion: None },
     ];
     let ray = Ray::new(Vec3::new(0.2, 0.1, 5.0), Vec3::new(0.0, 0.0, -1.0));
     let expect = medium.transmittance(3.5);

@@ -92,7 +92,7 @@ fn instances(count: usize, lo: Vec3, hi: Vec3, size: f32, seed: u64) -> Vec<Inst
             let translation = lo + (hi - lo) * Vec3::new(u(), u(), u());
             let to_world = Mat4::from_scale_rotation_translation(scale, rotation, translation)
                 * Mat4::from_rotation_x(0.3 * k as f32);
-            InstanceDesc { name: format!("instance {k}"), group: 0, to_world, surface: None }
+            InstanceDesc { name: format!("instance {k}"), group: 0, to_world, surface: None, motion: None }
         })
         .collect()
 }

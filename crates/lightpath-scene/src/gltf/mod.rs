@@ -444,7 +444,7 @@ impl Loader<'_> {
         out.shapes.extend(emitters.iter().map(|s| s.clone().transformed(world)));
         if let Some(group) = *group {
             let name = format!("{}: node {} ({})", self.path.display(), node.index(), node.name().unwrap_or("unnamed"));
-            out.instances.push(InstanceDesc { name, group, to_world: *world, surface: None });
+            out.instances.push(InstanceDesc { name, group, to_world: *world, surface: None, motion: None });
         }
         Ok(())
     }
@@ -658,6 +658,7 @@ impl Loader<'_> {
                     focus_distance: 1.0,
                     principal_point_offset: glam::Vec2::ZERO,
                     medium: None,
+                    shutter: [0.0, 0.0],
                 };
                 (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
             }
@@ -676,6 +677,7 @@ impl Loader<'_> {
                     focus_distance: 1.0,
                     principal_point_offset: glam::Vec2::ZERO,
                     medium: None,
+                    shutter: [0.0, 0.0],
                 };
                 (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
             }
@@ -719,6 +721,7 @@ pub(crate) fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
         focus_distance: distance,
         principal_point_offset: glam::Vec2::ZERO,
         medium: None,
+        shutter: [0.0, 0.0],
     };
     (camera, FilmDesc { width: 768, height: 576, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
 }

@@ -18,7 +18,7 @@
 //! stays 2 triangles; any other quadrilateral, planar or not, is refined, so that its
 //! parameterisation (pbrt's uv default to the patch's (u, v)) is followed too.
 
-use super::{GraphicsState, Loader, Params, Token, SUPPORTED_SHAPES};
+use super::{GraphicsState, InstanceUse, Loader, ObjectDefinition, Params, Token, SUPPORTED_SHAPES};
 use crate::error::{LoadError, Location, Result};
 use crate::spheres;
 use glam::{DMat4, DVec2, DVec3, Mat4, Vec2, Vec3};
@@ -353,8 +353,40 @@ impl Loader {
     /// `Shape`: the mesh in world space with pbrt's front faces, its material (on both sides, in a
     /// mask for `alpha`) and the current area light, added to the scene or to the object being
     /// defined.
+    /// A shape whose start and end transforms differ: made in its object space as an object
+    /// of its own, placed by an instance that moves from the one transform to the other
+    /// (pbrt-v4's `AnimatedPrimitive`). A moving area light, curve, or shape inside an object
+    /// definition is refused.
+    fn moving_shape(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<()> {
+        let refuse = |what: &str| Err(LoadError::unsupported(&ty.loc, format!("{what} with an animated transform")));
+        if self.open_object.is_some() {
+            return refuse("a shape inside ObjectBegin");
+        }
+        if ty.text == "curve" {
+            return refuse("a curve");
+        }
+        if self.st().area_light.is_some() {
+            return refuse("an area light (as in pbrt-v4)");
+        }
+        let name = format!("moving shape {}", self.moving_shapes);
+        self.moving_shapes += 1;
+        let saved = self.st().clone();
+        let st = self.st();
+        (st.ctm, st.ctm_end) = (DMat4::IDENTITY, DMat4::IDENTITY);
+        self.open_object = Some((name.clone(), ObjectDefinition { shapes: Vec::new() }));
+        let made = self.shape(ty, params, dir);
+        let (_, definition) = self.open_object.take().expect("set above");
+        *self.st() = saved.clone();
+        made?;
+        self.objects.insert(name.clone(), definition);
+        self.instances.push(InstanceUse { name, to_world: saved.ctm, end: Some(saved.ctm_end), loc: ty.loc.clone() });
+        Ok(())
+    }
+
     pub(super) fn shape(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<()> {
-        self.still_ctm(&format!("Shape \"{}\"", ty.text), &ty.loc)?;
+        if self.ctm_moves() {
+            return self.moving_shape(ty, params, dir);
+        }
         let st = self.st().clone();
         // The object-space mesh, and for a whole sphere the object-to-world of the analytic
         // parameterisation (`Parameterization::Sphere`, whose uv is pbrt's sphere uv).

@@ -14,6 +14,8 @@ pub struct CameraSample {
     pub p_film: Vec2,
     /// Lens sample in [0, 1)².
     pub p_lens: Vec2,
+    /// Where in the shutter interval, in [0, 1).
+    pub time: f32,
 }
 
 /// A perspective camera with an optional thin lens, or an orthographic one.
@@ -33,6 +35,8 @@ pub struct Camera {
     focus_distance: f32,
     /// Added to the position on the film in [0, 1]² (Mitsuba's principal point offset).
     principal_point: Vec2,
+    /// The shutter's opening and closing times.
+    shutter: [f32; 2],
 }
 
 /// The tangents of the half fields of view along x and y of a `w × h` image whose full field
@@ -95,6 +99,7 @@ impl Camera {
             aperture_radius: desc.aperture_radius,
             focus_distance: desc.focus_distance,
             principal_point: desc.principal_point_offset,
+            shutter: desc.shutter,
         }
     }
 
@@ -112,6 +117,13 @@ impl Camera {
     /// The world-space ray through `s` (unit direction, starting on the near plane) and the
     /// ray distance to the far plane.
     pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
+        let (ray, t_max) = self.generate_still_ray(s);
+        let [open, close] = self.shutter;
+        (ray.at_time(open + (close - open) * s.time), t_max)
+    }
+
+    /// [`generate_ray`](Self::generate_ray) at time 0.
+    fn generate_still_ray(&self, s: &CameraSample) -> (Ray, f32) {
         let ndc = (s.p_film + self.offset) / self.resolution + self.principal_point;
         if self.projection == Projection::Orthographic {
             // `tan_half` holds the half extents of the view square in camera space.
@@ -161,11 +173,12 @@ mod tests {
             focus_distance: 5.0,
             principal_point_offset: glam::Vec2::ZERO,
             medium: None,
+            shutter: [0.0, 0.0],
         }
     }
 
     fn sample(x: f32, y: f32) -> CameraSample {
-        CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::splat(0.5) }
+        CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::splat(0.5), time: 0.0 }
     }
 
     /// A principal point offset (dx, dy) shifts the image: the shifted camera's ray through a
@@ -208,7 +221,8 @@ mod tests {
         let cam = Camera::new(&desc(0.5, FovAxis::X), 64, 64).unwrap();
         let mut focus_points = Vec::new();
         for (i, j) in [(0.1, 0.2), (0.9, 0.5), (0.5, 0.99), (0.3, 0.7)] {
-            let (ray, _) = cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(i, j) });
+            let (ray, _) =
+                cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(i, j), time: 0.0 });
             // The focus plane is z = 3 + 5 in world space.
             let t = (8.0 - ray.o.z) / ray.d.z;
             focus_points.push(ray.at(t));
@@ -216,8 +230,10 @@ mod tests {
         for p in &focus_points[1..] {
             assert!((*p - focus_points[0]).length() < 1e-4, "{focus_points:?}");
         }
-        let (a, _) = cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.1, 0.2) });
-        let (b, _) = cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.9, 0.5) });
+        let (a, _) =
+            cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.1, 0.2), time: 0.0 });
+        let (b, _) =
+            cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.9, 0.5), time: 0.0 });
         assert!((a.o - b.o).length() > 0.1, "the lens has an aperture");
     }
 

@@ -39,6 +39,8 @@ pub struct SurfaceHit {
     /// Barycentric coordinates (b1, b2) of `p` in the triangle as placed in world space
     /// (b0 = 1 − b1 − b2): a mirroring instance reverses its winding, as flattening does.
     pub barycentrics: Vec2,
+    /// The time of the ray that found it, which the rays leaving it keep.
+    pub time: f32,
 }
 
 /// [`SurfaceHit::instance`] of a shape that is not placed by an instance.
@@ -113,13 +115,13 @@ impl SurfaceHit {
     }
     /// A ray leaving the surface in direction `w`.
     pub fn spawn_ray(&self, w: Vec3) -> Ray {
-        Ray::new(self.spawn_origin(w), w)
+        Ray::new(self.spawn_origin(w), w).at_time(self.time)
     }
     /// A shadow ray toward `p_to` (a point already offset off its own surface): it reaches
     /// the target at `t = 1`; test it over `(0, 1 - SHADOW_EPSILON)`.
     pub fn spawn_ray_to(&self, p_to: Vec3) -> Ray {
         let o = self.spawn_origin(p_to - self.p);
-        Ray::new(o, p_to - o)
+        Ray::new(o, p_to - o).at_time(self.time)
     }
 }
 

@@ -66,8 +66,16 @@ struct PrevVertex {
 /// Where a path scatters: at a surface, by its BSDF, or inside a medium, by its phase function.
 #[derive(Clone, Copy, Debug)]
 enum Vertex<'a> {
-    Surface { hit: &'a SurfaceHit, bsdf: &'a SurfaceBsdf },
-    Medium { p: Vec3, phase: &'a Phase },
+    Surface {
+        hit: &'a SurfaceHit,
+        bsdf: &'a SurfaceBsdf,
+    },
+    /// A scattering in a medium at `p`, at the path's `time`.
+    Medium {
+        p: Vec3,
+        phase: &'a Phase,
+        time: f32,
+    },
 }
 
 /// A direction a vertex sampled.
@@ -138,7 +146,7 @@ impl Vertex<'_> {
     fn ray(&self, w: Vec3) -> Ray {
         match self {
             Vertex::Surface { hit, .. } => hit.spawn_ray(w),
-            Vertex::Medium { p, .. } => Ray::new(*p, w),
+            Vertex::Medium { p, time, .. } => Ray::new(*p, w).at_time(*time),
         }
     }
 
@@ -146,7 +154,9 @@ impl Vertex<'_> {
     fn shadow_ray(&self, target: ShadowTarget, w: Vec3) -> (Ray, f32) {
         match (self, target) {
             (Vertex::Surface { hit, .. }, ShadowTarget::Point(q)) => (hit.spawn_ray_to(q), 1.0 - SHADOW_EPSILON),
-            (Vertex::Medium { p, .. }, ShadowTarget::Point(q)) => (Ray::new(*p, q - *p), 1.0 - SHADOW_EPSILON),
+            (Vertex::Medium { p, time, .. }, ShadowTarget::Point(q)) => {
+                (Ray::new(*p, q - *p).at_time(*time), 1.0 - SHADOW_EPSILON)
+            }
             (_, ShadowTarget::Infinity) => (self.ray(w), f32::INFINITY),
         }
     }
@@ -348,7 +358,7 @@ impl PathIntegrator {
             let vertex = match (scattered_at, reached, &surface) {
                 (Some(p), ..) => {
                     counted = true; // Mitsuba's medium interactions make a path valid
-                    Vertex::Medium { p, phase: &medium.expect("scattered in a medium").phase }
+                    Vertex::Medium { p, phase: &medium.expect("scattered in a medium").phase, time: ray.time }
                 }
                 (None, Some(hit), Some(bsdf)) => Vertex::Surface { hit, bsdf },
                 _ => {

@@ -7,6 +7,7 @@
 //! |-----------------|------|----------|
 //! | 0–1             | 2D   | film position (the pixel filter's importance sample) |
 //! | 2–3             | 2D   | lens position (thin-lens cameras) |
+//! | (4)             | 1D   | time in the shutter interval, in scenes where something moves (the bounces' dimensions then start one later) |
 //! | 4 + 8b          | 1D   | bounce b: where the segment to it scatters in a medium |
 //! | 4 + 8b + 1      | 1D   | bounce b: which light next-event estimation samples |
 //! | 4 + 8b + 2–3    | 2D   | bounce b: the point or direction on that light |
@@ -33,21 +34,26 @@ pub const CAMERA_DIMENSIONS: u32 = 4;
 /// Dimensions each bounce takes.
 pub const BOUNCE_DIMENSIONS: u32 = 8;
 
-/// The camera's numbers: film then lens.
+/// The camera's numbers: film, lens, then time.
 #[derive(Clone, Copy, Debug)]
 pub struct CameraSamples {
     /// Offset of the sample inside the pixel, warped by the pixel filter.
     pub film: Vec2,
     /// Position on the lens.
     pub lens: Vec2,
+    /// Where in the shutter interval, in [0, 1).
+    pub time: f32,
 }
 
 impl CameraSamples {
     /// Draws the camera's dimensions, the first of a stream; the lens position only for a
-    /// camera that has a lens (`lens`), (0.5, 0.5) otherwise.
-    pub fn draw(s: &mut SampleStream, lens: bool) -> CameraSamples {
+    /// camera that has a lens (`lens`), (0.5, 0.5) otherwise; a time only in a scene where
+    /// something moves (`time`: its dimension exists only there, so still scenes keep their
+    /// layout), 0 otherwise.
+    pub fn draw(s: &mut SampleStream, lens: bool, time: bool) -> CameraSamples {
         let film = s.next_2d();
-        CameraSamples { film, lens: draw_2d(s, lens) }
+        let lens = draw_2d(s, lens);
+        CameraSamples { film, lens, time: if time { s.next_1d() } else { 0.0 } }
     }
 }
 
@@ -121,7 +127,7 @@ mod tests {
         let desc = SamplerDesc { kind: SamplerKind::Independent, spp: 1, seed: 0 };
         for used in [true, false] {
             let mut s = Sampler::new(&desc, UVec2::ONE).stream(UVec2::ZERO, 0);
-            CameraSamples::draw(&mut s, used);
+            CameraSamples::draw(&mut s, used, false);
             assert_eq!(s.dimension(), CAMERA_DIMENSIONS);
             for b in 1..4 {
                 let d = BounceDecisions { light_pick: used, light_uv: !used, roulette: used, bsdf_lobe: !used };
@@ -130,5 +136,9 @@ mod tests {
                 assert_eq!(s.dimension(), CAMERA_DIMENSIONS + b * BOUNCE_DIMENSIONS);
             }
         }
+        // Where something moves, the time takes one more camera dimension.
+        let mut s = Sampler::new(&desc, UVec2::ONE).stream(UVec2::ZERO, 0);
+        CameraSamples::draw(&mut s, false, true);
+        assert_eq!(s.dimension(), CAMERA_DIMENSIONS + 1);
     }
 }

@@ -1,10 +1,12 @@
 //! Vector math: a thin layer over `glam` (rays, boxes, orthonormal frames, transforms).
 
 mod aabb;
+mod animated;
 mod frame;
 mod ray;
 
 pub use aabb::Aabb;
+pub use animated::AnimatedTransform;
 pub use frame::Frame;
 pub use glam::{Mat3, Mat4, UVec2, Vec2, Vec3, Vec4};
 pub use ray::Ray;

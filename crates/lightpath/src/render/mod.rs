@@ -131,10 +131,10 @@ fn render_pixel(
     stats.samples += indices.len() as u64;
     for index in indices {
         stream.restart(sampler, p, index);
-        let u = CameraSamples::draw(stream, scene.camera.has_lens());
+        let u = CameraSamples::draw(stream, scene.camera.has_lens(), scene.moves());
         let (offset, weight) = scene.filter.sample(u.film, p);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
-        let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens });
+        let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens, time: u.time });
         let value =
             integrator.camera_sample(scene, ray, t_max, stream, &mut path_stats) * (weight * scene.film.imaging_ratio);
         // A non-finite sample never reaches the film: it is dropped and counted.

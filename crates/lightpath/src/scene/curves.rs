@@ -129,6 +129,7 @@ impl Curves {
             triangle: i,
             instance: NOT_INSTANCED,
             barycentrics: uv,
+            time: ray.time,
         }
     }
 }

@@ -181,6 +181,9 @@ pub struct CameraDesc {
     pub principal_point_offset: glam::Vec2,
     /// The medium the camera is in (`None`: vacuum).
     pub medium: Option<crate::medium::Medium>,
+    /// The times the shutter opens and closes (pbrt's `shutteropen`, `shutterclose`): camera
+    /// rays are spread over them where something in the scene moves.
+    pub shutter: [f32; 2],
 }
 
 /// Pixel reconstruction filter.
@@ -603,6 +606,19 @@ pub struct InstanceDesc {
     /// loader places one shared mesh many times in different materials (Mitsuba's spheres),
     /// so that its triangles and BVH are stored once.
     pub surface: Option<InstanceSurface>,
+    /// How it moves during the shutter interval, if it does (`to_world` is then where it is
+    /// at the motion's start).
+    pub motion: Option<InstanceMotion>,
+}
+
+/// An instance's motion: from its `to_world` at `times[0]` to `end` at `times[1]`,
+/// interpolated as [`crate::math::AnimatedTransform`] does (pbrt-v4's animated transforms).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InstanceMotion {
+    /// Group object space to world at the end time; must be invertible.
+    pub end: Mat4,
+    /// The start and end times (finite, increasing).
+    pub times: [f32; 2],
 }
 
 /// What an instance's one shape is made of, in place of its group member's.
@@ -640,13 +656,19 @@ impl SceneDesc {
         removed
     }
 
-    /// The same scene with every instance replaced by world-space copies of its group's
-    /// shapes (named "`instance` instance of `shape`"), and no groups: what a one-level BVH
-    /// renders, and the reference the two-level BVH is tested against. An instance naming no
-    /// group places nothing here; [`Scene::new`](super::Scene::new) refuses it.
+    /// The same scene with every instance that does not move replaced by world-space copies
+    /// of its group's shapes (named "`instance` instance of `shape`"), and no groups where
+    /// nothing moves: what a one-level BVH renders, and the reference the two-level BVH is
+    /// tested against. An instance naming no group places nothing here;
+    /// [`Scene::new`](super::Scene::new) refuses it.
     pub fn flattened(mut self) -> SceneDesc {
-        let groups = std::mem::take(&mut self.groups);
-        for inst in std::mem::take(&mut self.instances) {
+        // Instances that move stay instances (a world-space copy would stand still), and
+        // their groups with them.
+        let (moving, still): (Vec<_>, Vec<_>) =
+            std::mem::take(&mut self.instances).into_iter().partition(|i| i.motion.is_some());
+        let groups = if moving.is_empty() { std::mem::take(&mut self.groups) } else { self.groups.clone() };
+        self.instances = moving;
+        for inst in still {
             let Some(group) = groups.get(inst.group as usize) else { continue };
             for s in &group.shapes {
                 let mut s = s.clone().transformed(&inst.to_world);

@@ -20,7 +20,7 @@ use crate::light::{
     AreaLight, ConstantLight, DirectionalLight, EnvImage, EnvmapLight, EqualAreaEnvmapLight, Light, PointLight,
     ProjectorLight, SpotLight, SurfaceUv,
 };
-use crate::math::{Aabb, Mat4, Ray, UVec2, Vec2, Vec3};
+use crate::math::{Aabb, AnimatedTransform, Mat4, Ray, UVec2, Vec2, Vec3};
 use crate::medium::{Boundary, Medium, MediumBoundary, MediumId, MediumStack, Phase};
 use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
@@ -102,6 +102,8 @@ pub struct Scene {
     curves: Option<Curves>,
     /// No instances and no curves: rays meet the world's triangles only.
     one_level: bool,
+    /// Some instance moves.
+    moving: bool,
     lights: Vec<Light>,
     light_selection: Option<AliasTable>,
     environment: Option<u32>,
@@ -159,38 +161,63 @@ fn abs_linear(m: &Mat4, v: Vec3) -> Vec3 {
 #[derive(Clone, Debug)]
 struct Instance {
     group: u32,
+    /// Where it is (at the shutter's opening, for one that moves).
     placement: Placement,
     /// The shape that stands for the group's one member where the instance has its own
     /// surface (its material and media, the member's mesh).
     shape: Option<u32>,
+    /// How it moves, if it does: rays are met with its placement at their time.
+    motion: Option<Arc<AnimatedTransform>>,
 }
 
 impl Instance {
     fn object_ray(&self, ray: &Ray) -> Ray {
-        let to_object = self.placement.to_object();
-        Ray::new(to_object.transform_point3(ray.o), to_object.transform_vector3(ray.d))
+        let to_object = match &self.motion {
+            None => self.placement.to_object(),
+            Some(m) => m.at(ray.time).inverse(),
+        };
+        Ray::new(to_object.transform_point3(ray.o), to_object.transform_vector3(ray.d)).at_time(ray.time)
     }
 
-    /// Added to the error bound of a hit point `p` (bound `p_error`) on the instance's
-    /// triangle with object-space corners `corners`: the corners' placement is rounded
-    /// (pbrt's transformed-point bound, γ₃(|M|·|p| + |t|), PBR 4th ed. §6.8.6), and so is a
-    /// ray origin spawned near `p` when it is moved back into object space (the same bound
-    /// for M⁻¹, carried into world space by |M|). Offsetting spawned rays by both keeps them
-    /// off the surface the object-space test sees.
-    fn placement_error(&self, corners: &[Vec3; 3], p: Vec3, p_error: Vec3) -> Vec3 {
-        let to_object = self.placement.to_object();
-        let extent = corners[0].abs().max(corners[1].abs()).max(corners[2].abs());
-        let returning = gamma(3) * (abs_linear(&to_object, p.abs() + p_error) + to_object.w_axis.truncate().abs());
-        self.placing_error(extent) + abs_linear(self.placement.to_world(), returning)
+    /// Where it stands at `time`: its placement, or for one that moves the placement then,
+    /// made in `slot`.
+    fn placement_at<'a>(&'a self, time: f32, slot: &'a mut Option<Placement>) -> &'a Placement {
+        match &self.motion {
+            None => &self.placement,
+            Some(m) => slot.insert(Placement::new(m.at(time))),
+        }
     }
 
-    /// The rounding bound of placing an object-space point of magnitude at most `extent` (per
-    /// axis) in world space: γ₃(|M|·extent + |t|).
-    fn placing_error(&self, extent: Vec3) -> Vec3 {
-        let to_world = self.placement.to_world();
-        gamma(3) * (abs_linear(to_world, extent) + to_world.w_axis.truncate().abs())
+    /// True when it mirrors at `time` (its winding is then reversed).
+    fn mirrors_at(&self, time: f32) -> bool {
+        match &self.motion {
+            None => self.placement.mirrors(),
+            Some(m) => m.at(time).determinant() < 0.0,
+        }
     }
 }
+
+/// Added to the error bound of a hit point `p` (bound `p_error`) on a triangle with
+/// object-space corners `corners` that `placement` puts in world space: the corners'
+/// placement is rounded (pbrt's transformed-point bound, γ₃(|M|·|p| + |t|), PBR 4th ed.
+/// §6.8.6), and so is a ray origin spawned near `p` when it is moved back into object space
+/// (the same bound for M⁻¹, carried into world space by |M|). Offsetting spawned rays by both
+/// keeps them off the surface the object-space test sees.
+fn placement_error(placement: &Placement, corners: &[Vec3; 3], p: Vec3, p_error: Vec3) -> Vec3 {
+    let to_object = placement.to_object();
+    let extent = corners[0].abs().max(corners[1].abs()).max(corners[2].abs());
+    let returning = gamma(3) * (abs_linear(&to_object, p.abs() + p_error) + to_object.w_axis.truncate().abs());
+    placing_error(placement, extent) + abs_linear(placement.to_world(), returning)
+}
+
+/// The rounding bound of placing an object-space point of magnitude at most `extent` (per
+/// axis) in world space by `placement`: γ₃(|M|·extent + |t|).
+fn placing_error(placement: &Placement, extent: Vec3) -> Vec3 {
+    let to_world = placement.to_world();
+    gamma(3) * (abs_linear(to_world, extent) + to_world.w_axis.truncate().abs())
+}
+
+impl Instance {}
 
 fn check_finite(shape: &str, what: &'static str, vs: &[Vec3]) -> Result<(), SceneError> {
     match vs.iter().position(|v| !v.is_finite()) {
@@ -716,7 +743,21 @@ fn place_instances(
             if inst.surface.is_some() && groups[inst.group as usize].shapes.len() != 1 {
                 return Err(invalid("an instance with its own surface must place a group of one shape".into()));
             }
-            Ok((Instance { group: inst.group, placement: Placement::new(inst.to_world), shape: None }, inst))
+            let motion = match &inst.motion {
+                None => None,
+                Some(m) => {
+                    if !Placement::is_invertible(&m.end) {
+                        return Err(invalid(format!("the instance's end transform is not invertible: {:?}", m.end)));
+                    }
+                    let [t0, t1] = m.times;
+                    if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
+                        return Err(invalid(format!("the motion's times {t0} and {t1} must be finite and increasing")));
+                    }
+                    Some(Arc::new(AnimatedTransform::new(inst.to_world, m.end, m.times)))
+                }
+            };
+            let placement = Placement::new(inst.to_world);
+            Ok((Instance { group: inst.group, placement, shape: None, motion }, inst))
         })
         .collect::<Result<Vec<_>, _>>()?;
     // Each group's members, and the index of its first member's shape.
@@ -753,6 +794,10 @@ fn place_instances(
             if b.is_empty() {
                 return Aabb::EMPTY;
             }
+            if let Some(m) = &inst.motion {
+                // Over the whole motion; the bound's own margin covers the placing error.
+                return m.bounds(b);
+            }
             let object_corners: [Vec3; 8] = std::array::from_fn(|i| {
                 let pick = |bit: usize, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
                 Vec3::new(pick(1, b.min.x, b.max.x), pick(2, b.min.y, b.max.y), pick(4, b.min.z, b.max.z))
@@ -760,7 +805,7 @@ fn place_instances(
             let world = Aabb::from_points(&object_corners.map(|p| inst.placement.point(p)));
             // Widened by the rounding of placing the corners, so the box holds every point the
             // object-space test can hit.
-            let pad = inst.placing_error(b.min.abs().max(b.max.abs()));
+            let pad = placing_error(&inst.placement, b.min.abs().max(b.max.abs()));
             Aabb::new(world.min - pad, world.max + pad)
         })
         .collect();
@@ -938,6 +983,7 @@ impl Scene {
         let camera_medium = desc.camera.medium.map(|m| medium_id(&mut media, m));
         let masks = shapes.iter().any(|s| s.material.has_mask());
         let one_level = instances.is_empty() && curves.is_none();
+        let moving = instances.iter().any(|i| i.motion.is_some());
 
         Ok(Scene {
             camera,
@@ -951,6 +997,7 @@ impl Scene {
             instances,
             top,
             one_level,
+            moving,
             curves,
             lights,
             light_selection,
@@ -1003,6 +1050,12 @@ impl Scene {
         &self.media[id as usize]
     }
 
+    /// True when some instance moves during the shutter interval: camera rays then take a
+    /// time in it.
+    pub fn moves(&self) -> bool {
+        self.moving
+    }
+
     /// True when some shape is a mask, partly or wholly letting light through unchanged.
     pub fn has_masks(&self) -> bool {
         self.masks
@@ -1021,7 +1074,7 @@ impl Scene {
         if self.one_level {
             // Read where the traversal wrote it: moving the hit into a tuple first copied it
             // in 16-byte pieces straddling its field-by-field stores, a stall per ray.
-            return world.as_ref().map(|hit| self.surface_hit(NOT_INSTANCED, hit));
+            return world.as_ref().map(|hit| self.surface_hit(NOT_INSTANCED, hit, ray.time));
         }
         self.intersect_beyond_world(ray, t_max, world)
     }
@@ -1047,7 +1100,7 @@ impl Scene {
             }
         }
         let (instance, hit) = best?;
-        Some(self.surface_hit(instance, &hit))
+        Some(self.surface_hit(instance, &hit, ray.time))
     }
 
     /// True when nothing blocks `ray` within `(0, t_max)`.
@@ -1062,14 +1115,14 @@ impl Scene {
         }) && !self.curves.as_ref().is_some_and(|c| c.any_hit(ray, t_max))
     }
 
-    /// The instance `instance` (or none), and the vertex indices of `shape`'s triangle `tri`
-    /// in the order it is placed in world space: a mirroring instance reverses the winding,
-    /// as [`TriangleMesh::transform`] does for a flattened copy.
-    fn placed_triangle(&self, instance: u32, shape: u32, tri: u32) -> (Option<&Instance>, [u32; 3]) {
+    /// The instance `instance` (or none) as it stands at `time`, and the vertex indices of
+    /// `shape`'s triangle `tri` in the order it is placed in world space: a mirroring instance
+    /// reverses the winding, as [`TriangleMesh::transform`] does for a flattened copy.
+    fn placed_triangle(&self, instance: u32, shape: u32, tri: u32, time: f32) -> (Option<&Instance>, [u32; 3]) {
         // A curve's shape has no triangles (and no vertex attributes to look up).
         let mut indices = self.shapes[shape as usize].mesh.indices.get(tri as usize).copied().unwrap_or_default();
         let instance = self.instances.get(instance as usize);
-        if instance.is_some_and(|i| i.placement.mirrors()) {
+        if instance.is_some_and(|i| i.mirrors_at(time)) {
             indices.swap(1, 2);
         }
         (instance, indices)
@@ -1077,11 +1130,13 @@ impl Scene {
 
     /// The surface at a hit of the world's geometry or, for an instance, of its group's
     /// (`found` then in object space).
-    fn surface_hit(&self, instance: u32, found: &BvhHit) -> SurfaceHit {
+    fn surface_hit(&self, instance: u32, found: &BvhHit, time: f32) -> SurfaceHit {
         let (member, tri) = Geometry::owner(found.id);
         let hit = &found.hit;
-        let (placement, [i0, i1, i2]) = self.placed_triangle(instance, member, tri);
-        let shape = placement.and_then(|i| i.shape).unwrap_or(member);
+        let (placed, [i0, i1, i2]) = self.placed_triangle(instance, member, tri, time);
+        let mut moved = None;
+        let placement = placed.map(|i| i.placement_at(time, &mut moved));
+        let shape = placed.and_then(|i| i.shape).unwrap_or(member);
         let s = &self.shapes[shape as usize];
         let mesh = &s.mesh;
         let mut corners = found.corners;
@@ -1090,8 +1145,7 @@ impl Scene {
         let placed_sphere;
         let mut sphere = s.sphere.as_ref();
         let object_corners = corners;
-        if let Some(inst) = placement {
-            let m = &inst.placement;
+        if let Some(m) = placement {
             if m.mirrors() {
                 corners.swap(1, 2);
                 (b1, b2) = (b2, b1);
@@ -1132,8 +1186,8 @@ impl Scene {
             (uv, dpdu, dpdv, n_shading) = sphere_parameterization(p, to_object, to_world, n_shading);
         }
         let mut p_error = triangle_position_error(p0, p1, p2, b0, b1, b2);
-        if let Some(inst) = placement {
-            p_error += inst.placement_error(&object_corners, p, p_error);
+        if let Some(m) = placement {
+            p_error += placement_error(m, &object_corners, p, p_error);
         }
         SurfaceHit {
             p,
@@ -1148,6 +1202,7 @@ impl Scene {
             triangle: tri,
             instance,
             barycentrics: Vec2::new(b1, b2),
+            time,
         }
     }
 
@@ -1160,7 +1215,9 @@ impl Scene {
     pub fn texture_context(&self, hit: &SurfaceHit) -> TextureContext {
         let mesh = &self.shapes[hit.shape as usize].mesh;
         let tri = hit.triangle as usize;
-        let (placement, indices) = self.placed_triangle(hit.instance, hit.shape, hit.triangle);
+        let (instance, indices) = self.placed_triangle(hit.instance, hit.shape, hit.triangle, hit.time);
+        let mut moved = None;
+        let placement = instance.map(|i| i.placement_at(hit.time, &mut moved));
         let [i0, i1, i2] = indices.map(|i| i as usize);
         let b = hit.barycentrics;
         let vertex_color =
@@ -1171,7 +1228,7 @@ impl Scene {
         // The handedness is the interpolated w's sign (MikkTSpace splits vertices where it
         // changes, so it is constant over a triangle in practice).
         let tangent = mesh.tangents.as_ref().map(|ts| {
-            let [t0, t1, t2] = [ts[i0], ts[i1], ts[i2]].map(|t| placement.map_or(t, |inst| inst.placement.tangent(t)));
+            let [t0, t1, t2] = [ts[i0], ts[i1], ts[i2]].map(|t| placement.map_or(t, |m| m.tangent(t)));
             (1.0 - b.x - b.y) * t0 + b.x * t1 + b.y * t2
         });
         TextureContext {
