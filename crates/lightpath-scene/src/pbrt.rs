@@ -317,6 +317,9 @@ struct ObjectDefinition {
 /// An `ObjectInstance`: the object's name, the instance's transform, where it was given.
 struct InstanceUse {
     name: String,
+    /// The shapes of a moving shape's own group, which no name refers to (`name` is then
+    /// only for messages).
+    own: Option<Vec<ShapeDesc>>,
     to_world: DMat4,
     /// The end transform of an instance that moves.
     end: Option<DMat4>,
@@ -450,8 +453,6 @@ struct Loader {
     transform_times: [f32; 2],
     /// The camera's `shutteropen` and `shutterclose` (pbrt's default 0 and 1).
     shutter: [f32; 2],
-    /// Shapes that move, each made an object of its own (numbered).
-    moving_shapes: u32,
     /// `Option "seed"`: the seed of a sampler that names none (pbrt-v4's `Options->seed`).
     option_seed: Option<i64>,
     /// The `Sampler` directive gave a `seed`.
@@ -866,7 +867,7 @@ impl Loader {
                 self.outside_objects(t)?;
                 let st = self.st();
                 let (to_world, end) = (st.ctm, (st.ctm != st.ctm_end).then_some(st.ctm_end));
-                self.instances.push(InstanceUse { name: name.text, to_world, end, loc: name.loc });
+                self.instances.push(InstanceUse { name: name.text, own: None, to_world, end, loc: name.loc });
             }
             "Identity" => self.transform(|_| DMat4::IDENTITY),
             "Translate" => {
@@ -1261,10 +1262,14 @@ impl Loader {
         let mut group_of: HashMap<String, u32> = HashMap::new();
         let mut groups = Vec::new();
         let mut instances = Vec::new();
-        for use_ in std::mem::take(&mut self.instances) {
-            let group = match group_of.get(&use_.name) {
-                Some(&g) => g,
-                None => {
+        for mut use_ in std::mem::take(&mut self.instances) {
+            let group = match (use_.own.take(), group_of.get(&use_.name)) {
+                (Some(shapes), _) => {
+                    groups.push(ShapeGroupDesc { name: use_.name.clone(), shapes });
+                    groups.len() as u32 - 1
+                }
+                (None, Some(&g)) => g,
+                (None, None) => {
                     let def = self.objects.remove(&use_.name).ok_or_else(|| {
                         LoadError::invalid(&use_.loc, format!("object \"{}\" is not defined (ObjectBegin)", use_.name))
                     })?;

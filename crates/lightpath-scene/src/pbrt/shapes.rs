@@ -353,8 +353,8 @@ impl Loader {
     /// `Shape`: the mesh in world space with pbrt's front faces, its material (on both sides, in a
     /// mask for `alpha`) and the current area light, added to the scene or to the object being
     /// defined.
-    /// A shape whose start and end transforms differ: made in its object space as an object
-    /// of its own, placed by an instance that moves from the one transform to the other
+    /// A shape whose start and end transforms differ: made in its object space as a group of
+    /// its own (which no object name can reach), placed by an instance that moves from the one transform to the other
     /// (pbrt-v4's `AnimatedPrimitive`). A moving area light, curve, or shape inside an object
     /// definition is refused.
     fn moving_shape(&mut self, ty: &Token, params: &Params, dir: &Path) -> Result<()> {
@@ -368,8 +368,7 @@ impl Loader {
         if self.st().area_light.is_some() {
             return refuse("an area light (as in pbrt-v4)");
         }
-        let name = format!("moving shape {}", self.moving_shapes);
-        self.moving_shapes += 1;
+        let name = format!("moving shape at {}", ty.loc);
         let saved = self.st().clone();
         let st = self.st();
         (st.ctm, st.ctm_end) = (DMat4::IDENTITY, DMat4::IDENTITY);
@@ -378,8 +377,8 @@ impl Loader {
         let (_, definition) = self.open_object.take().expect("set above");
         *self.st() = saved.clone();
         made?;
-        self.objects.insert(name.clone(), definition);
-        self.instances.push(InstanceUse { name, to_world: saved.ctm, end: Some(saved.ctm_end), loc: ty.loc.clone() });
+        let (to_world, end, loc) = (saved.ctm, Some(saved.ctm_end), ty.loc.clone());
+        self.instances.push(InstanceUse { name, own: Some(definition.shapes), to_world, end, loc });
         Ok(())
     }
 

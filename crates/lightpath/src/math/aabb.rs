@@ -39,6 +39,11 @@ impl Aabb {
     pub fn is_empty(&self) -> bool {
         self.min.cmpgt(self.max).any()
     }
+    /// The eight corners, corner `i` taking `max` along axis `a` where bit `a` of `i` is set.
+    pub fn corners(&self) -> [Vec3; 8] {
+        let pick = |i: usize, a: usize| if i >> a & 1 == 0 { self.min[a] } else { self.max[a] };
+        std::array::from_fn(|i| Vec3::new(pick(i, 0), pick(i, 1), pick(i, 2)))
+    }
     /// `max - min` (negative for the empty box).
     pub fn extent(&self) -> Vec3 {
         self.max - self.min

@@ -103,14 +103,7 @@ impl AnimatedTransform {
         if object.is_empty() {
             return Aabb::EMPTY;
         }
-        let corners: [Vec3; 8] = std::array::from_fn(|i| {
-            let pick = |bit: usize, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
-            Vec3::new(
-                pick(1, object.min.x, object.max.x),
-                pick(2, object.min.y, object.max.y),
-                pick(4, object.min.z, object.max.z),
-            )
-        });
+        let corners = object.corners();
         let [a, b] = &self.parts;
         let angle = 2.0 * a.rotation.dot(b.rotation).abs().min(1.0).acos();
         let stretch_change = (0..3).map(|c| (b.stretch.col(c) - a.stretch.col(c)).length_squared()).sum::<f64>().sqrt();
@@ -134,11 +127,6 @@ impl AnimatedTransform {
         // Half a step of travel, and a relative margin for the f32 rounding of the samples.
         let pad = (0.5 * speed / STEPS as f64) as f32 + 1e-5 * bounds.min.abs().max(bounds.max.abs()).max_element();
         Aabb::new(bounds.min - Vec3::splat(pad), bounds.max + Vec3::splat(pad))
-    }
-
-    /// The keyframes' times.
-    pub fn times(&self) -> [f32; 2] {
-        self.times
     }
 }
 
@@ -199,11 +187,7 @@ mod tests {
         // And they are not needlessly loose: within the sampled boxes' extent plus a margin.
         let sampled = (0..=1000).fold(Aabb::EMPTY, |acc, k| {
             let t = m.at(k as f32 / 1000.0);
-            (0..8).fold(acc, |acc, i| {
-                let pick = |bit: usize, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
-                let c = Vec3::new(pick(1, -1.0, 2.0), pick(2, 0.0, 1.0), pick(4, -0.5, 0.5));
-                acc.grow(t.transform_point3(c))
-            })
+            object.corners().into_iter().fold(acc, |acc, c| acc.grow(t.transform_point3(c)))
         });
         assert!((b.extent() - sampled.extent()).max_element() < 0.6, "{b:?} against {sampled:?}");
     }

@@ -115,8 +115,9 @@ impl TabulatedPhase {
             return Err(format!("a tabulated phase function's values must be finite and ≥ 0, found {v}"));
         }
         let step = 2.0 / (values.len() - 1) as f64;
-        let areas: Vec<f32> = values.windows(2).map(|w| (0.5 * (w[0] + w[1]) as f64 * step) as f32).collect();
-        let total: f64 = values.windows(2).map(|w| 0.5 * (w[0] + w[1]) as f64 * step).sum();
+        let areas: Vec<f64> = values.windows(2).map(|w| 0.5 * (w[0] + w[1]) as f64 * step).collect();
+        let total: f64 = areas.iter().sum();
+        let areas: Vec<f32> = areas.iter().map(|&a| a as f32).collect();
         let intervals = Distribution1D::new(&areas)
             .filter(|_| total > 0.0 && total.is_finite())
             .ok_or("a tabulated phase function's values must not all be 0")?;

@@ -102,7 +102,7 @@ pub struct Scene {
     curves: Option<Curves>,
     /// No instances and no curves: rays meet the world's triangles only.
     one_level: bool,
-    /// Some instance moves.
+    /// Some instance moves (kept, as every camera sample asks).
     moving: bool,
     lights: Vec<Light>,
     light_selection: Option<AliasTable>,
@@ -187,14 +187,6 @@ impl Instance {
             Some(m) => slot.insert(Placement::new(m.at(time))),
         }
     }
-
-    /// True when it mirrors at `time` (its winding is then reversed).
-    fn mirrors_at(&self, time: f32) -> bool {
-        match &self.motion {
-            None => self.placement.mirrors(),
-            Some(m) => m.at(time).determinant() < 0.0,
-        }
-    }
 }
 
 /// Added to the error bound of a hit point `p` (bound `p_error`) on a triangle with
@@ -216,8 +208,6 @@ fn placing_error(placement: &Placement, extent: Vec3) -> Vec3 {
     let to_world = placement.to_world();
     gamma(3) * (abs_linear(to_world, extent) + to_world.w_axis.truncate().abs())
 }
-
-impl Instance {}
 
 fn check_finite(shape: &str, what: &'static str, vs: &[Vec3]) -> Result<(), SceneError> {
     match vs.iter().position(|v| !v.is_finite()) {
@@ -798,11 +788,7 @@ fn place_instances(
                 // Over the whole motion; the bound's own margin covers the placing error.
                 return m.bounds(b);
             }
-            let object_corners: [Vec3; 8] = std::array::from_fn(|i| {
-                let pick = |bit: usize, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
-                Vec3::new(pick(1, b.min.x, b.max.x), pick(2, b.min.y, b.max.y), pick(4, b.min.z, b.max.z))
-            });
-            let world = Aabb::from_points(&object_corners.map(|p| inst.placement.point(p)));
+            let world = Aabb::from_points(&b.corners().map(|p| inst.placement.point(p)));
             // Widened by the rounding of placing the corners, so the box holds every point the
             // object-space test can hit.
             let pad = placing_error(&inst.placement, b.min.abs().max(b.max.abs()));
@@ -1109,23 +1095,38 @@ impl Scene {
         if self.one_level || blocked {
             return !blocked;
         }
+        self.unoccluded_beyond_world(ray, t_max)
+    }
+
+    /// [`unoccluded`](Self::unoccluded) for scenes with instances or curves, once the world's
+    /// triangles let the ray through (kept out of line, as `intersect_beyond_world` is).
+    #[inline(never)]
+    fn unoccluded_beyond_world(&self, ray: &Ray, t_max: f32) -> bool {
         !self.top.any_hit(ray, t_max, |i, t_max| {
             let inst = &self.instances[i as usize];
             self.groups[inst.group as usize].bvh.any_hit(&inst.object_ray(ray), t_max)
         }) && !self.curves.as_ref().is_some_and(|c| c.any_hit(ray, t_max))
     }
 
-    /// The instance `instance` (or none) as it stands at `time`, and the vertex indices of
-    /// `shape`'s triangle `tri` in the order it is placed in world space: a mirroring instance
-    /// reverses the winding, as [`TriangleMesh::transform`] does for a flattened copy.
-    fn placed_triangle(&self, instance: u32, shape: u32, tri: u32, time: f32) -> (Option<&Instance>, [u32; 3]) {
+    /// The instance `instance` (or none) with its placement at `time` (a moving one's made in
+    /// `slot`), and the vertex indices of `shape`'s triangle `tri` in the order it is placed in
+    /// world space: a mirroring placement reverses the winding, as [`TriangleMesh::transform`]
+    /// does for a flattened copy.
+    fn placed_triangle<'a>(
+        &'a self,
+        instance: u32,
+        shape: u32,
+        tri: u32,
+        time: f32,
+        slot: &'a mut Option<Placement>,
+    ) -> (Option<(&'a Instance, &'a Placement)>, [u32; 3]) {
         // A curve's shape has no triangles (and no vertex attributes to look up).
         let mut indices = self.shapes[shape as usize].mesh.indices.get(tri as usize).copied().unwrap_or_default();
-        let instance = self.instances.get(instance as usize);
-        if instance.is_some_and(|i| i.mirrors_at(time)) {
+        let placed = self.instances.get(instance as usize).map(|i| (i, i.placement_at(time, slot)));
+        if placed.is_some_and(|(_, p)| p.mirrors()) {
             indices.swap(1, 2);
         }
-        (instance, indices)
+        (placed, indices)
     }
 
     /// The surface at a hit of the world's geometry or, for an instance, of its group's
@@ -1133,10 +1134,10 @@ impl Scene {
     fn surface_hit(&self, instance: u32, found: &BvhHit, time: f32) -> SurfaceHit {
         let (member, tri) = Geometry::owner(found.id);
         let hit = &found.hit;
-        let (placed, [i0, i1, i2]) = self.placed_triangle(instance, member, tri, time);
         let mut moved = None;
-        let placement = placed.map(|i| i.placement_at(time, &mut moved));
-        let shape = placed.and_then(|i| i.shape).unwrap_or(member);
+        let (placed, [i0, i1, i2]) = self.placed_triangle(instance, member, tri, time, &mut moved);
+        let placement = placed.map(|(_, p)| p);
+        let shape = placed.and_then(|(i, _)| i.shape).unwrap_or(member);
         let s = &self.shapes[shape as usize];
         let mesh = &s.mesh;
         let mut corners = found.corners;
@@ -1215,9 +1216,9 @@ impl Scene {
     pub fn texture_context(&self, hit: &SurfaceHit) -> TextureContext {
         let mesh = &self.shapes[hit.shape as usize].mesh;
         let tri = hit.triangle as usize;
-        let (instance, indices) = self.placed_triangle(hit.instance, hit.shape, hit.triangle, hit.time);
         let mut moved = None;
-        let placement = instance.map(|i| i.placement_at(hit.time, &mut moved));
+        let (placed, indices) = self.placed_triangle(hit.instance, hit.shape, hit.triangle, hit.time, &mut moved);
+        let placement = placed.map(|(_, p)| p);
         let [i0, i1, i2] = indices.map(|i| i as usize);
         let b = hit.barycentrics;
         let vertex_color =
