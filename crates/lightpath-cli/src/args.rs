@@ -97,6 +97,9 @@ pub enum LightSamplerArg {
     Power,
     /// Every light equally likely (Mitsuba's rule, the default for Mitsuba scenes).
     Uniform,
+    /// Per shading point, from a BVH over the lights and area lights' triangles, by a bound on
+    /// the light each sends there (pbrt-v4's rule, the default for pbrt scenes).
+    Bvh,
 }
 
 /// Where a render's random numbers come from (all unbiased; they differ in noise).

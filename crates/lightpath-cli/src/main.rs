@@ -148,6 +148,7 @@ fn apply_overrides(desc: &mut SceneDesc, args: &RenderArgs) -> Result<()> {
         desc.integrator.light_sampler = match rule {
             LightSamplerArg::Power => LightSampler::Power,
             LightSamplerArg::Uniform => LightSampler::Uniform,
+            LightSamplerArg::Bvh => LightSampler::Bvh,
         };
     }
     Ok(())

@@ -3,7 +3,8 @@
 //! over 16 blocks × 3 channels × 2 pairs, so a mismatched pdf between the two MIS weights, or
 //! a missing pmf, shows up as a biased strategy). MIS has the smallest mean variance. Power and
 //! uniform light selection agree the same way, and both again with checkerboard-textured
-//! lights, and with two-sided lights under an equal-area octahedral sky.
+//! lights, and with two-sided lights under an equal-area octahedral sky; so does the light
+//! BVH, whose probabilities depend on the shading point and pick single triangles.
 
 mod common;
 
@@ -130,18 +131,33 @@ fn strategies_agree_with_two_sided_lights_and_an_equal_area_sky() {
         scale: 1.0,
         to_world: Mat4::from_rotation_x(-std::f32::consts::FRAC_PI_2),
     });
-    assert_desc_strategies_agree(desc);
+    assert_desc_strategies_agree(desc, LightSampler::Uniform);
+}
+
+/// The light BVH's probabilities enter both MIS weights alike: the light it samples is a
+/// triangle, picked by a bound that depends on the shading point and its normal, and the
+/// weight of emission a BSDF ray finds must recompute that probability for the ray's origin.
+/// Under the sky too (a light at infinity, picked beside the tree), with two-sided lights.
+#[test]
+fn strategies_agree_under_the_light_bvh() {
+    assert_desc_strategies_agree(load_str(SCENE), LightSampler::Bvh);
+    let mut desc = load_str(SCENE);
+    for s in desc.shapes.iter_mut().filter(|s| s.emission.is_some()) {
+        s.two_sided_emission = true;
+    }
+    desc.lights.push(LightDesc::Constant { radiance: lightpath::color::Rgb::new(0.05, 0.1, 0.2) });
+    assert_desc_strategies_agree(desc, LightSampler::Bvh);
 }
 
 /// Light-only, BSDF-only and MIS renders of `scene` agree block by block within 4σ, and MIS
 /// has the least variance.
 fn assert_strategies_agree(scene: &str) {
-    assert_desc_strategies_agree(load_str(scene));
+    assert_desc_strategies_agree(load_str(scene), LightSampler::Uniform);
 }
 
-/// [`assert_strategies_agree`] for a scene description.
-fn assert_desc_strategies_agree(desc: SceneDesc) {
-    let render = |strategy| render_desc_with(desc.clone(), strategy, LightSampler::Uniform, 256);
+/// [`assert_strategies_agree`] for a scene description, lights picked by `light_sampler`.
+fn assert_desc_strategies_agree(desc: SceneDesc, light_sampler: LightSampler) {
+    let render = |strategy| render_desc_with(desc.clone(), strategy, light_sampler, 256);
     let mis = render(Strategy::Mis);
     let light = render(Strategy::LightOnly);
     let bsdf = render(Strategy::BsdfOnly);
@@ -170,6 +186,34 @@ fn light_samplers_agree() {
         let power = render_with_sampler(&scene, strategy, LightSampler::Power, SPP);
         let worst = block_z(&uniform, &power).iter().fold(0f64, |m, z| m.max(z.abs()));
         assert!(worst < 4.0, "{strategy:?}: power vs uniform light selection differ by {worst}σ in a block");
+    }
+}
+
+/// The light BVH estimates the image the uniform rule does, with a point light and a spot
+/// (delta lights, which only light sampling finds: a probability of zero where they do shine
+/// would show as a dark block) beside the area lights, at 1024 spp, and with less variance,
+/// which is what it is for; and with the tilted area light alone, one light whose two
+/// triangles the tree still chooses between (so the choice needs its random number).
+#[test]
+fn light_bvh_agrees_with_uniform_selection() {
+    let lights = r#"<emitter type="point"><point name="position" x="1" y="1.5" z="-1"/><rgb name="intensity" value="3, 2, 1"/></emitter>
+        <emitter type="spot"><transform name="to_world"><lookat origin="-1, 2, -1" target="0, 0, 0" up="0, 0, 1"/></transform>
+            <float name="cutoff_angle" value="25"/><rgb name="intensity" value="8"/></emitter>
+    </scene>"#;
+    let with_deltas = SCENE.replace("</scene>", lights);
+    let one_light = SCENE.replace(r#"<emitter type="area"><rgb name="radiance" value="20"/></emitter>"#, "");
+    assert!(with_deltas != SCENE && one_light != SCENE);
+    for (name, scene, spp) in [("with point and spot lights", &with_deltas, 1024), ("one light", &one_light, 256)] {
+        for strategy in [Strategy::Mis, Strategy::LightOnly] {
+            let uniform = render_with_sampler(scene, strategy, LightSampler::Uniform, spp);
+            let bvh = render_with_sampler(scene, strategy, LightSampler::Bvh, spp);
+            let worst = block_z(&uniform, &bvh).iter().fold(0f64, |m, z| m.max(z.abs()));
+            assert!(worst < 4.0, "{name}, {strategy:?}: BVH vs uniform light selection differ by {worst}σ in a block");
+            if name != "one light" {
+                let (vu, vb) = (mean_variance(&uniform), mean_variance(&bvh));
+                assert!(vb < vu, "{strategy:?}: variance with the BVH {vb}, uniform {vu}");
+            }
+        }
     }
 }
 

@@ -87,7 +87,7 @@ use lightpath::medium::Medium;
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
     BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, InstanceMotion,
-    IntegratorDesc, LightDesc, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
+    IntegratorDesc, LightDesc, LightSampler, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -468,6 +468,8 @@ struct Loader {
     filter: Option<FilterDesc>,
     sampler: Option<SamplerDesc>,
     max_depth: Option<u32>,
+    /// The integrator's `lightsampler` (pbrt-v4's default `bvh` when absent).
+    light_sampler: Option<LightSampler>,
     /// The `Integrator` named, with where (pbrt's default is `volpath`).
     integrator: Option<Token>,
     /// `MakeNamedMedium`s.
@@ -1071,7 +1073,26 @@ impl Loader {
                     return Err(LoadError::invalid(&t.loc, "maxdepth must be ≥ 0"));
                 }
                 self.max_depth = Some(depth as u32 + 1);
-                for ignored in ["radius", "regularize", "lightsampler"] {
+                if let Some(rule) = params.string("lightsampler")? {
+                    self.light_sampler = Some(match rule.as_str() {
+                        "bvh" => LightSampler::Bvh,
+                        "power" => LightSampler::Power,
+                        "uniform" => LightSampler::Uniform,
+                        // pbrt-v4's exhaustive sampler weighs every light by the same bound
+                        // the BVH's leaves use; the tree approximates that distribution.
+                        "exhaustive" => {
+                            self.warnings.push(format!(
+                                "{}: lightsampler \"exhaustive\" is rendered with \"bvh\"",
+                                t.loc
+                            ));
+                            LightSampler::Bvh
+                        }
+                        other => {
+                            return Err(LoadError::invalid(&t.loc, format!("unknown light sampler \"{other}\"")))
+                        }
+                    });
+                }
+                for ignored in ["radius", "regularize"] {
                     let _ = params.find(ignored);
                 }
                 params.unused("Integrator", &mut self.warnings);
@@ -1359,7 +1380,12 @@ impl Loader {
         // pbrt's integrators pass interfaces and alpha-cut surfaces without a bounce, and its
         // `volpath`, the default, traces shadow rays through them.
         let integrator =
-            IntegratorDesc { max_depth: Some(self.max_depth.unwrap_or(6)), volumetric: true, ..Default::default() };
+            IntegratorDesc {
+                max_depth: Some(self.max_depth.unwrap_or(6)),
+                volumetric: true,
+                light_sampler: self.light_sampler.unwrap_or(LightSampler::Bvh),
+                ..Default::default()
+            };
         let mut desc = SceneDesc {
             camera,
             film: FilmDesc {

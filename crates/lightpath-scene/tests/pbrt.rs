@@ -483,3 +483,23 @@ LightSource "infinite"
     let scene = lightpath::scene::Scene::new(d).unwrap();
     assert!(scene.moves());
 }
+
+/// The integrator's `lightsampler`: pbrt-v4's `bvh` when absent, `power` and `uniform` as
+/// named, `exhaustive` rendered with the BVH (with a warning), anything else an error at its
+/// line.
+#[test]
+fn light_samplers() {
+    use lightpath::scene::LightSampler;
+    let with = |rule: &str| format!("Integrator \"volpath\" {rule}\nWorldBegin\nLightSource \"point\"\n{TRIANGLE}\n");
+    assert_eq!(load("ls_default", &with("")).0.integrator.light_sampler, LightSampler::Bvh);
+    for (name, rule) in [("bvh", LightSampler::Bvh), ("power", LightSampler::Power), ("uniform", LightSampler::Uniform)] {
+        let (d, warnings) = load(name, &with(&format!("\"string lightsampler\" \"{name}\"")));
+        assert_eq!(d.integrator.light_sampler, rule);
+        assert!(warnings.is_empty(), "{warnings:?}");
+    }
+    let (d, warnings) = load("ls_exhaustive", &with("\"string lightsampler\" \"exhaustive\""));
+    assert_eq!(d.integrator.light_sampler, LightSampler::Bvh);
+    assert!(warnings.iter().any(|w| w.contains("exhaustive")), "{warnings:?}");
+    let e = fail("ls_unknown", &with("\"string lightsampler\" \"nearest\""));
+    assert!(e.to_string().contains("scene.pbrt:1:1") && e.to_string().contains("nearest"), "{e}");
+}

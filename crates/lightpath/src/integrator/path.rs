@@ -24,7 +24,7 @@ use super::samples::{draw_1d, BounceDecisions, BounceSamples};
 use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
-use crate::light::{Coverage, ShadowTarget};
+use crate::light::{Coverage, LightQuery, ShadowTarget};
 use crate::math::{Ray, Vec3};
 use crate::medium::grid::{Tracked, TrackedEvent};
 use crate::medium::{MediumStack, Phase, SpectralMis};
@@ -55,8 +55,8 @@ pub struct PathStats {
 /// that a BSDF-sampled ray finds.
 #[derive(Clone, Copy, Debug)]
 struct PrevVertex {
-    /// Where the ray left from.
-    p: Vec3,
+    /// Where the ray left from, and the normal there, as light selection saw them.
+    at: LightQuery,
     /// Solid-angle pdf with which the BSDF (or phase function) sampled the ray.
     bsdf_pdf: f32,
     /// Camera rays and delta lobes: light sampling could not have found this direction.
@@ -97,6 +97,15 @@ impl Vertex<'_> {
         match self {
             Vertex::Surface { hit, .. } => hit.p,
             Vertex::Medium { p, .. } => *p,
+        }
+    }
+
+    /// The point and normal light selection weighs lights for: the shading normal at a
+    /// surface, none in a medium.
+    fn light_query(&self) -> LightQuery {
+        match self {
+            Vertex::Surface { hit, bsdf } => LightQuery { p: hit.p, n: bsdf.normal() },
+            Vertex::Medium { p, .. } => LightQuery { p: *p, n: Vec3::ZERO },
         }
     }
 
@@ -246,7 +255,7 @@ impl PathIntegrator {
         // each interface, which must not make roulette kill paths inside glass (pbrt-v4's
         // etaScale, Mitsuba's eta²).
         let mut eta_scale = 1.0f32;
-        let mut prev = PrevVertex { p: ray.o, bsdf_pdf: 0.0, specular: true };
+        let mut prev = PrevVertex { at: LightQuery { p: ray.o, n: Vec3::ZERO }, bsdf_pdf: 0.0, specular: true };
         let mut depth = 0u32;
         // The media the current ray is in; it travels through the innermost.
         let mut media = scene.camera_media();
@@ -318,7 +327,7 @@ impl PathIntegrator {
                 if let Some((id, env)) = scene.environment() {
                     if !(self.hide_emitters && depth == 0) {
                         let (le, pdf) = env.le_and_pdf(ray.d, self.coverage());
-                        let w = self.emission_weight(&prev, || scene.light_pmf(id) * pdf);
+                        let w = self.emission_weight(&prev, || scene.light_pmf(&prev.at, id) * pdf);
                         radiance += self.clamp.apply(throughput * le * w, depth);
                     }
                 }
@@ -340,9 +349,7 @@ impl PathIntegrator {
                     counted = true;
                     let le = light.l(&scene.texture_context(hit), hit.n_geometric, wo);
                     if !le.is_black() {
-                        let w = self.emission_weight(&prev, || {
-                            scene.light_pmf(id) * light.pdf_li(prev.p, hit.p, hit.n_geometric)
-                        });
+                        let w = self.emission_weight(&prev, || scene.area_light_pdf(&prev.at, id, light, hit));
                         radiance += self.clamp.apply(throughput * le * w, depth);
                     }
                 }
@@ -381,7 +388,7 @@ impl PathIntegrator {
             let u = BounceSamples::draw(
                 sampler,
                 BounceDecisions {
-                    light_pick: next_event && scene.lights().len() > 1,
+                    light_pick: next_event && scene.light_choice_varies(),
                     light_uv: next_event,
                     roulette: depth + 1 >= self.rr_depth,
                     bsdf_lobe: lobe_number,
@@ -434,7 +441,7 @@ impl PathIntegrator {
                 break;
             }
             eta_scale *= s.eta2;
-            prev = PrevVertex { p: vertex.p(), bsdf_pdf: s.pdf, specular: s.specular };
+            prev = PrevVertex { at: vertex.light_query(), bsdf_pdf: s.pdf, specular: s.specular };
             media = vertex.media_toward(scene, s.wi, media);
             ray = vertex.ray(s.wi);
             t_max = f32::INFINITY;
@@ -485,10 +492,10 @@ impl PathIntegrator {
         rng: &mut TrackingRng,
         stats: &mut PathStats,
     ) -> Rgb {
-        let Some((_, light, pmf)) = scene.sample_light(u.light_pick) else {
+        let Some(choice) = scene.sample_light(&vertex.light_query(), u.light_pick) else {
             return Rgb::BLACK;
         };
-        let Some(ls) = light.sample_li(vertex.p(), u.light_uv, self.coverage()) else {
+        let Some(ls) = choice.sample_li(vertex.p(), u.light_uv, self.coverage()) else {
             return Rgb::BLACK;
         };
         let (f, scatter_pdf) = vertex.eval(wo, ls.wi);
@@ -501,7 +508,7 @@ impl PathIntegrator {
         if transmittance.is_black() {
             return Rgb::BLACK;
         }
-        let light_pdf = pmf * ls.pdf;
+        let light_pdf = choice.pmf * ls.pdf;
         // Delta lights cannot be hit by BSDF samples: the light sample is the only estimator.
         let w = match self.strategy {
             Strategy::Mis if !ls.delta => power_heuristic(light_pdf, scatter_pdf),

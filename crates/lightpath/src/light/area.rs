@@ -15,7 +15,7 @@
 //! layout, and the pdf stays the one `pdf_li` gives the MIS weight of emission found by BSDF
 //! rays. The price is more variance than Mitsuba's under high-contrast textures.
 
-use super::{LightSample, ShadowTarget};
+use super::{LightBounds, LightSample, ShadowTarget};
 use crate::color::Rgb;
 use crate::geometry::triangle::triangle_position_error;
 use crate::geometry::{offset_ray_origin, sphere_uv};
@@ -120,8 +120,20 @@ impl AreaLight {
     /// A point chosen uniformly on the surface (pdf 1/area), converted to a direction from `p`.
     pub fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         let (i, _, ux) = self.by_area.sample_discrete(u.x);
+        self.sample_point(i, Vec2::new(ux, u.y), p, 1.0 / self.area)
+    }
+
+    /// A point chosen uniformly on triangle `i` alone (pdf 1/its area), for light samplers
+    /// that pick triangles themselves ([`super::LightBvh`]).
+    pub fn sample_li_on(&self, i: u32, p: Vec3, u: Vec2) -> Option<LightSample> {
+        self.sample_point(i as usize, u, p, 1.0 / self.triangle_area(i as usize))
+    }
+
+    /// A uniform point of triangle `i` from `u`, whose density over the surface is `area_pdf`,
+    /// as a direction from `p` with its solid-angle pdf.
+    fn sample_point(&self, i: usize, u: Vec2, p: Vec3, area_pdf: f32) -> Option<LightSample> {
         let [p0, p1, p2] = self.triangles[i];
-        let b = sample_uniform_triangle(Vec2::new(ux, u.y));
+        let b = sample_uniform_triangle(u);
         let q = b[0] * p0 + b[1] * p1 + b[2] * p2;
         let n = (p1 - p0).cross(p2 - p0).normalize();
         let to_light = q - p;
@@ -135,7 +147,7 @@ impl AreaLight {
             // The shading point sees a back face that does not emit (or the light edge-on).
             return None;
         }
-        let pdf = area_to_solid_angle_pdf(1.0 / self.area, dist_sq, cos_light);
+        let pdf = area_to_solid_angle_pdf(area_pdf, dist_sq, cos_light);
         let err = triangle_position_error(p0, p1, p2, b[0], b[1], b[2]);
         let target = offset_ray_origin(q, err, n, -wi);
         let radiance = self.radiance_at(i, b, q);
@@ -144,6 +156,17 @@ impl AreaLight {
 
     /// Solid-angle pdf of `sample_li` from `p` producing the point `q` with geometric normal `n`.
     pub fn pdf_li(&self, p: Vec3, q: Vec3, n: Vec3) -> f32 {
+        self.pdf_point(1.0 / self.area, p, q, n)
+    }
+
+    /// Solid-angle pdf of `sample_li_on(i, …)` from `p` producing the point `q` (on triangle
+    /// `i`) with geometric normal `n`.
+    pub fn pdf_li_on(&self, i: u32, p: Vec3, q: Vec3, n: Vec3) -> f32 {
+        self.pdf_point(1.0 / self.triangle_area(i as usize), p, q, n)
+    }
+
+    /// The solid-angle density at `p` of points `q` drawn with density `area_pdf` by area.
+    fn pdf_point(&self, area_pdf: f32, p: Vec3, q: Vec3, n: Vec3) -> f32 {
         let to_light = q - p;
         let dist_sq = to_light.length_squared();
         if dist_sq == 0.0 {
@@ -153,7 +176,26 @@ impl AreaLight {
         if cos_light <= 0.0 {
             return 0.0;
         }
-        area_to_solid_angle_pdf(1.0 / self.area, dist_sq, cos_light)
+        area_to_solid_angle_pdf(area_pdf, dist_sq, cos_light)
+    }
+
+    fn triangle_area(&self, i: usize) -> f32 {
+        let [p0, p1, p2] = self.triangles[i];
+        0.5 * (p1 - p0).cross(p2 - p0).length()
+    }
+
+    /// The bounds of each triangle for [`super::LightBvh`], with its share of the power by
+    /// area; `None` for a triangle of zero area, which never emits.
+    pub fn triangle_bounds(&self) -> Vec<Option<LightBounds>> {
+        let power = self.power();
+        (0..self.triangles.len())
+            .map(|i| {
+                let [p0, p1, p2] = self.triangles[i];
+                let n = (p1 - p0).cross(p2 - p0).try_normalize()?;
+                let phi = power * (self.triangle_area(i) / self.area);
+                (phi > 0.0).then(|| LightBounds::triangle(self.triangles[i], n, phi, self.two_sided))
+            })
+            .collect()
     }
 
     /// Power of a Lambertian emitter: π · area · radiance per emitting side, with a textured

@@ -8,6 +8,7 @@
 //! proportion to emitted power, through an alias table.
 
 mod area;
+mod bvh;
 mod constant;
 mod directional;
 mod env_distribution;
@@ -15,9 +16,12 @@ mod envmap;
 mod equal_area_envmap;
 mod point;
 mod projector;
+mod selection;
 mod spot;
 
 pub use area::{AreaLight, SurfaceUv};
+pub use bvh::{LightBounds, LightBvh, LightQuery, Unit};
+pub use selection::{LightChoice, LightSelection};
 pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::{EnvImage, EnvmapLight};

@@ -93,6 +93,11 @@ impl ProjectorLight {
         Some(LightSample { radiance, wi, pdf: 1.0, target: ShadowTarget::Point(self.position), delta: true })
     }
 
+    /// Where the pinhole is.
+    pub fn position(&self) -> Vec3 {
+        self.position
+    }
+
     /// Emitted power: the intensity integrated over the image's solid angle, dω = cos³θ dA on
     /// the plane z = 1 of area 4 tan_x tan_y. For an irradiance image, `π · scale · mean(E) ·
     /// area`; for an intensity image, `scale · mean(I cos³θ) · area`, the mean taken over a

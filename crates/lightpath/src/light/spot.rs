@@ -2,7 +2,7 @@
 //! (`src/emitters/spot.cpp`) or pbrt-v4's smoothstep (`SpotLight::I` in `lights.cpp`),
 //! optionally projecting a texture.
 
-use super::{LightSample, ShadowTarget};
+use super::{LightBounds, LightSample, ShadowTarget};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
 use crate::texture::{Texture, TextureContext};
@@ -121,6 +121,22 @@ impl SpotLight {
             target: ShadowTarget::Point(self.position),
             delta: true,
         })
+    }
+
+    /// Bounds for [`super::LightBvh`]: a point emitting within the cutoff of its axis, or in
+    /// every direction when its transform shears or scales unevenly (its beam in world space
+    /// is then no circular cone). The cone is a milliradian wider than the cutoff, so that
+    /// rounding never puts a lit point outside it.
+    pub fn light_bounds(&self) -> LightBounds {
+        let m = self.to_local;
+        let (a, b, c) = (m.x_axis, m.y_axis, m.z_axis);
+        let s = a.length_squared();
+        let similar = [a.dot(b), b.dot(c), c.dot(a)].iter().all(|d| d.abs() <= 1e-5 * s)
+            && [b.length_squared(), c.length_squared()].iter().all(|l| (l - s).abs() <= 1e-5 * s);
+        match m.inverse().z_axis.try_normalize() {
+            Some(axis) if similar => LightBounds::point(self.position, self.power(), axis, self.cutoff + 1e-3),
+            _ => LightBounds::point(self.position, self.power(), Vec3::Z, std::f32::consts::PI),
+        }
     }
 
     /// Emitted power `I · ∫ falloff dω`: for cutoff `c` and beam `b`, linear:

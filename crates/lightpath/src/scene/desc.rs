@@ -373,7 +373,7 @@ impl Default for IntegratorDesc {
 }
 
 /// The distribution from which next-event estimation picks a light (pbrt-v4's
-/// `lightsampler` names). Both are unbiased; they differ in variance.
+/// `lightsampler` names). All are unbiased; they differ in variance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LightSampler {
     /// In proportion to each light's emitted power, the environment included: lightpath's
@@ -383,6 +383,10 @@ pub enum LightSampler {
     /// to 1), so a Mitsuba scene renders with the per-sample variance of Mitsuba's own
     /// estimator, which its reference tests assume.
     Uniform,
+    /// For each shading point from a BVH over the lights, area lights triangle by triangle,
+    /// in proportion to a bound on the light each could send there (pbrt-v4's default,
+    /// [`crate::light::LightBvh`]): near, bright, facing lights first.
+    Bvh,
 }
 
 /// The sampler, samples per pixel and the seed every random number derives from.

@@ -17,12 +17,11 @@ use crate::geometry::triangle::{gamma, triangle_position_error};
 use crate::geometry::{sphere_uv, triangle_tangents};
 use crate::geometry::{Placement, SurfaceHit, TriangleMesh, NOT_INSTANCED};
 use crate::light::{
-    AreaLight, ConstantLight, DirectionalLight, EnvImage, EnvmapLight, EqualAreaEnvmapLight, Light, PointLight,
-    ProjectorLight, SpotLight, SurfaceUv,
+    AreaLight, ConstantLight, DirectionalLight, EnvImage, EnvmapLight, EqualAreaEnvmapLight, Light, LightChoice,
+    LightQuery, LightSelection, PointLight, ProjectorLight, SpotLight, SurfaceUv,
 };
 use crate::math::{Aabb, AnimatedTransform, Mat4, Ray, UVec2, Vec2, Vec3};
 use crate::medium::{Boundary, Medium, MediumBoundary, MediumId, MediumStack, Phase};
-use crate::sampling::AliasTable;
 use crate::texture::{Texture, TextureContext};
 use curves::Curves;
 use rayon::prelude::*;
@@ -105,7 +104,7 @@ pub struct Scene {
     /// Some instance moves (kept, as every camera sample asks).
     moving: bool,
     lights: Vec<Light>,
-    light_selection: Option<AliasTable>,
+    light_selection: Option<LightSelection>,
     environment: Option<u32>,
     bounds: Aabb,
     /// The medium the camera is in.
@@ -958,11 +957,7 @@ impl Scene {
                 message: "a scene can have only one environment emitter (constant or environment map)".into(),
             });
         }
-        let weights: Vec<f32> = match desc.integrator.light_sampler {
-            LightSampler::Power => lights.iter().map(Light::power).collect(),
-            LightSampler::Uniform => vec![1.0; lights.len()],
-        };
-        let light_selection = AliasTable::new(&weights);
+        let light_selection = LightSelection::new(&lights, desc.integrator.light_sampler);
         if let Some(m) = &desc.camera.medium {
             check_medium("camera", m)?;
         }
@@ -1282,15 +1277,29 @@ impl Scene {
         Some((id, &self.lights[id as usize]))
     }
 
-    /// Picks a light by the integrator's light sampler: (index, light, probability).
-    pub fn sample_light(&self, u: f32) -> Option<(u32, &Light, f32)> {
-        let (i, pmf, _) = self.light_selection.as_ref()?.sample(u);
-        Some((i as u32, &self.lights[i], pmf))
+    /// Picks a light for the shading point of `q` by the integrator's light sampler.
+    #[inline]
+    pub fn sample_light(&self, q: &LightQuery, u: f32) -> Option<LightChoice<'_>> {
+        self.light_selection.as_ref()?.sample(&self.lights, q, u)
     }
 
-    /// Probability that `sample_light` picks light `index`.
-    pub fn light_pmf(&self, index: u32) -> f32 {
-        self.light_selection.as_ref().map_or(0.0, |t| t.pmf(index as usize))
+    /// True when `sample_light` chooses among several lights or triangles, and so needs its
+    /// random number.
+    pub fn light_choice_varies(&self) -> bool {
+        self.light_selection.as_ref().is_some_and(|s| s.choices() > 1)
+    }
+
+    /// Probability that `sample_light` picks light `index`, not an area light, for `q`.
+    pub fn light_pmf(&self, q: &LightQuery, index: u32) -> f32 {
+        self.light_selection.as_ref().map_or(0.0, |s| s.pmf(q, index))
+    }
+
+    /// The density with which light sampling for `q` (selection and the light's own
+    /// solid-angle pdf) finds the point `hit` of area light `id`.
+    pub fn area_light_pdf(&self, q: &LightQuery, id: u32, light: &AreaLight, hit: &SurfaceHit) -> f32 {
+        self.light_selection
+            .as_ref()
+            .map_or(0.0, |s| s.area_pdf(q, id, light, hit.triangle, hit.p, hit.n_geometric))
     }
 }
 
@@ -1337,10 +1346,11 @@ mod tests {
         for (l, e) in scene.lights().iter().zip(expected) {
             assert!((l.power() as f64 - e).abs() < 1e-4 * e, "{} vs {e}", l.power());
         }
-        chi2_discrete("light_selection", &expected, |u| scene.sample_light(u).unwrap().0 as usize, 1_000_000, 1)
+        let q = LightQuery { p: Vec3::ONE, n: Vec3::Z };
+        chi2_discrete("light_selection", &expected, |u| scene.sample_light(&q, u).unwrap().id as usize, 1_000_000, 1)
             .assert_passed();
         for i in 0..4 {
-            let p = scene.light_pmf(i) as f64;
+            let p = scene.light_pmf(&q, i) as f64;
             assert!((p - expected[i as usize] / expected.iter().sum::<f64>()).abs() < 1e-6);
         }
 
@@ -1350,12 +1360,12 @@ mod tests {
         chi2_discrete(
             "uniform_light_selection",
             &[1.0; 4],
-            |u| scene.sample_light(u).unwrap().0 as usize,
+            |u| scene.sample_light(&q, u).unwrap().id as usize,
             1_000_000,
             1,
         )
         .assert_passed();
-        assert!((0..4).all(|i| scene.light_pmf(i) == 0.25));
+        assert!((0..4).all(|i| scene.light_pmf(&q, i) == 0.25));
     }
 
     #[test]
