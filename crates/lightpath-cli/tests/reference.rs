@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use lightpath::scene::SamplerKind;
+use lightpath::scene::{LightSampler, SamplerKind};
 use lightpath::stats::z_test;
 
 /// Renders `shared/references/<case>/scene.xml` at its own resolution with `spp` samples and
@@ -20,6 +20,19 @@ fn assert_matches_reference(case: &str, spp: u32, seed: u64) {
 /// Sobol' samplers' errors are smaller, so for them the z-tests are conservative tests of
 /// bias.
 fn assert_matches_reference_with(case: &str, sampler: Option<SamplerKind>, spp: u32, seed: u64) {
+    assert_matches_reference_by(case, sampler, None, spp, seed)
+}
+
+/// [`assert_matches_reference_with`] with lights picked by `light_sampler` in place of
+/// Mitsuba's uniform rule. The BVH's variance is no larger than uniform selection's on these
+/// scenes, so the reference's variance keeps the z-tests conservative.
+fn assert_matches_reference_by(
+    case: &str,
+    sampler: Option<SamplerKind>,
+    light_sampler: Option<LightSampler>,
+    spp: u32,
+    seed: u64,
+) {
     let Some(shared) = shared_dir() else {
         eprintln!("skipping the {case} reference test: ../shared/references not found");
         return;
@@ -30,12 +43,15 @@ fn assert_matches_reference_with(case: &str, sampler: Option<SamplerKind>, spp: 
     if let Some(kind) = sampler {
         desc.sampler.kind = kind;
     }
+    if let Some(rule) = light_sampler {
+        desc.integrator.light_sampler = rule;
+    }
     let (film, stats) = render_desc(desc);
     assert_eq!(stats.nan_samples, 0);
     let (reference, ref_var) = (read_exr_rgb(&dir.join("ref.exr")), read_exr_rgb(&dir.join("ref_var.exr")));
     assert_eq!((reference.width, reference.height), (film.width, film.height));
     let z = z_test(&film.develop(), &reference, &ref_var, spp);
-    assert!(z.passed(), "{case}, {sampler:?}: {z:?}");
+    assert!(z.passed(), "{case}, {sampler:?}, {light_sampler:?}: {z:?}");
 }
 
 /// The Cornell box scene file, rendered at its own resolution, agrees with Mitsuba 3's mean
@@ -62,6 +78,15 @@ fn other_samplers_match_mitsuba() {
 #[test]
 fn veach_mis_matches_mitsuba() {
     assert_matches_reference("veach_mis", 64, 11);
+}
+
+/// The light BVH agrees with Mitsuba's references where it has lights to choose among: the
+/// four sphere lights (their triangles) of Veach's scene, and the environment-map scene,
+/// whose sky is its one light: a light at infinity, which the BVH holds beside its tree.
+#[test]
+fn light_bvh_matches_mitsuba() {
+    assert_matches_reference_by("veach_mis", None, Some(LightSampler::Bvh), 64, 12);
+    assert_matches_reference_by("envmap", None, Some(LightSampler::Bvh), 128, 6);
 }
 
 /// Environment-map importance sampling, a rough copper sphere, a glass sphere and diffuse
