@@ -87,7 +87,8 @@ use lightpath::medium::Medium;
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
     BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, InstanceMotion,
-    IntegratorDesc, LightDesc, LightSampler, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc, ShapeGroupDesc,
+    IntegratorDesc, LightDesc, LightSampler, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
+    ShapeGroupDesc,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -1081,15 +1082,11 @@ impl Loader {
                         // pbrt-v4's exhaustive sampler weighs every light by the same bound
                         // the BVH's leaves use; the tree approximates that distribution.
                         "exhaustive" => {
-                            self.warnings.push(format!(
-                                "{}: lightsampler \"exhaustive\" is rendered with \"bvh\"",
-                                t.loc
-                            ));
+                            self.warnings
+                                .push(format!("{}: lightsampler \"exhaustive\" is rendered with \"bvh\"", t.loc));
                             LightSampler::Bvh
                         }
-                        other => {
-                            return Err(LoadError::invalid(&t.loc, format!("unknown light sampler \"{other}\"")))
-                        }
+                        other => return Err(LoadError::invalid(&t.loc, format!("unknown light sampler \"{other}\""))),
                     });
                 }
                 for ignored in ["radius", "regularize"] {
@@ -1379,13 +1376,12 @@ impl Loader {
         }
         // pbrt's integrators pass interfaces and alpha-cut surfaces without a bounce, and its
         // `volpath`, the default, traces shadow rays through them.
-        let integrator =
-            IntegratorDesc {
-                max_depth: Some(self.max_depth.unwrap_or(6)),
-                volumetric: true,
-                light_sampler: self.light_sampler.unwrap_or(LightSampler::Bvh),
-                ..Default::default()
-            };
+        let integrator = IntegratorDesc {
+            max_depth: Some(self.max_depth.unwrap_or(6)),
+            volumetric: true,
+            light_sampler: self.light_sampler.unwrap_or(LightSampler::Bvh),
+            ..Default::default()
+        };
         let mut desc = SceneDesc {
             camera,
             film: FilmDesc {

@@ -492,7 +492,8 @@ fn light_samplers() {
     use lightpath::scene::LightSampler;
     let with = |rule: &str| format!("Integrator \"volpath\" {rule}\nWorldBegin\nLightSource \"point\"\n{TRIANGLE}\n");
     assert_eq!(load("ls_default", &with("")).0.integrator.light_sampler, LightSampler::Bvh);
-    for (name, rule) in [("bvh", LightSampler::Bvh), ("power", LightSampler::Power), ("uniform", LightSampler::Uniform)] {
+    for (name, rule) in [("bvh", LightSampler::Bvh), ("power", LightSampler::Power), ("uniform", LightSampler::Uniform)]
+    {
         let (d, warnings) = load(name, &with(&format!("\"string lightsampler\" \"{name}\"")));
         assert_eq!(d.integrator.light_sampler, rule);
         assert!(warnings.is_empty(), "{warnings:?}");

@@ -21,8 +21,8 @@
 //! (tested below).
 
 use crate::math::{Aabb, Vec3};
-use glam::Vec4;
 use crate::sampling::ONE_MINUS_EPSILON;
+use glam::Vec4;
 use std::f32::consts::{FRAC_PI_2, PI};
 
 /// Where a light is chosen for: the shading point, and its shading normal (zero in a medium,
@@ -66,14 +66,7 @@ impl LightBounds {
     /// The bounds of one emitting triangle with unit normal `n` (front side only unless
     /// `two_sided`) and power `phi`.
     pub fn triangle(corners: [Vec3; 3], n: Vec3, phi: f32, two_sided: bool) -> LightBounds {
-        LightBounds {
-            bounds: Aabb::from_points(&corners),
-            phi,
-            w: n,
-            theta_o: 0.0,
-            theta_e: FRAC_PI_2,
-            two_sided,
-        }
+        LightBounds { bounds: Aabb::from_points(&corners), phi, w: n, theta_o: 0.0, theta_e: FRAC_PI_2, two_sided }
     }
 
     /// A point emitting power `phi` within the angle `theta` of the direction `w` (π:
@@ -360,7 +353,11 @@ impl Wide {
     #[inline]
     fn importance(&self, q: &LightQuery) -> Vec4 {
         let sqrt = |v: Vec4| v.max(Vec4::ZERO).map(f32::sqrt);
-        let v = [Vec4::splat(q.p.x) - self.centre[0], Vec4::splat(q.p.y) - self.centre[1], Vec4::splat(q.p.z) - self.centre[2]];
+        let v = [
+            Vec4::splat(q.p.x) - self.centre[0],
+            Vec4::splat(q.p.y) - self.centre[1],
+            Vec4::splat(q.p.z) - self.centre[2],
+        ];
         let dist2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
         let r2 = self.radius * self.radius;
         let inside = dist2.cmple(r2);
@@ -371,13 +368,15 @@ impl Wide {
         let at_centre = dist.cmpeq(Vec4::ZERO);
         let dir = [0, 1, 2].map(|i| Vec4::select(at_centre, self.w[i], v[i] * inv));
         let cos_w = self.w[0] * dir[0] + self.w[1] * dir[1] + self.w[2] * dir[2];
-        let cos_w = Vec4::select(self.two_sided.cmpgt(Vec4::ZERO), cos_w.abs(), cos_w).clamp(Vec4::splat(-1.0), Vec4::ONE);
+        let cos_w =
+            Vec4::select(self.two_sided.cmpgt(Vec4::ZERO), cos_w.abs(), cos_w).clamp(Vec4::splat(-1.0), Vec4::ONE);
         let sin_w = sqrt(Vec4::ONE - cos_w * cos_w);
         let sin_b_outside = self.radius * inv;
         let cos_b = Vec4::select(inside, Vec4::splat(-1.0), sqrt(Vec4::ONE - sin_b_outside * sin_b_outside));
         let sin_b = Vec4::select(inside, Vec4::ZERO, sin_b_outside);
         let sub_cos = |sa: Vec4, ca: Vec4, sb: Vec4, cb: Vec4| Vec4::select(ca.cmpgt(cb), Vec4::ONE, ca * cb + sa * sb);
-        let sub_sin = |sa: Vec4, ca: Vec4, sb: Vec4, cb: Vec4| Vec4::select(ca.cmpgt(cb), Vec4::ZERO, sa * cb - ca * sb);
+        let sub_sin =
+            |sa: Vec4, ca: Vec4, sb: Vec4, cb: Vec4| Vec4::select(ca.cmpgt(cb), Vec4::ZERO, sa * cb - ca * sb);
         let cos_x = sub_cos(sin_w, cos_w, self.sin_o, self.cos_o);
         let sin_x = sub_sin(sin_w, cos_w, self.sin_o, self.cos_o);
         let cos_p = sub_cos(sin_x, cos_x, sin_b, cos_b);
@@ -482,9 +481,7 @@ fn split(units: &mut [(u32, LightBounds)], depth: u32) -> usize {
     }
     let axis = centroids.largest_axis();
     let mid = units.len() / 2;
-    units.select_nth_unstable_by(mid, |(_, a), (_, b)| {
-        a.bounds.center()[axis].total_cmp(&b.bounds.center()[axis])
-    });
+    units.select_nth_unstable_by(mid, |(_, a), (_, b)| a.bounds.center()[axis].total_cmp(&b.bounds.center()[axis]));
     mid
 }
 
@@ -529,7 +526,7 @@ mod tests {
             let c = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 10.0;
             let phi = 0.1 + 10.0 * rng.next_f32();
             units.push(match i % 5 {
-                0 | 1 | 2 => {
+                0..=2 => {
                     let corners = [c, c + random_unit_vector(&mut rng), c + random_unit_vector(&mut rng)];
                     let nrm = (corners[1] - corners[0]).cross(corners[2] - corners[0]).normalize();
                     Unit::Finite(LightBounds::triangle(corners, nrm, phi, i % 5 == 2))
@@ -563,8 +560,14 @@ mod tests {
             // The last bin: no unit picked.
             weights.push((1.0 - total).max(0.0));
             let none = weights.len() - 1;
-            chi2_discrete(&format!("light_bvh_{k}"), &weights, |u| bvh.sample(&q, u).map_or(none, |(i, _)| i as usize), 1_000_000, 6)
-                .assert_passed();
+            chi2_discrete(
+                &format!("light_bvh_{k}"),
+                &weights,
+                |u| bvh.sample(&q, u).map_or(none, |(i, _)| i as usize),
+                1_000_000,
+                6,
+            )
+            .assert_passed();
             // The probability returned with a sample is the unit's pmf.
             for j in 0..200 {
                 if let Some((i, pmf)) = bvh.sample(&q, (j as f32 + 0.5) / 200.0) {
@@ -598,17 +601,14 @@ mod tests {
                     (corners, n)
                 })
                 .collect();
-            let bounds = tris
-                .iter()
-                .map(|(t, n)| LightBounds::triangle(*t, *n, 1.0, false))
-                .reduce(|a, b| a.union(&b))
-                .unwrap();
+            let bounds =
+                tris.iter().map(|(t, n)| LightBounds::triangle(*t, *n, 1.0, false)).reduce(|a, b| a.union(&b)).unwrap();
             for _ in 0..20 {
                 let p = c + random_unit_vector(&mut rng) * (0.5 + 6.0 * rng.next_f32());
                 let n = random_unit_vector(&mut rng);
-                let lit = tris.iter().any(|(t, tn)| {
-                    t.iter().any(|&corner| tn.dot(p - corner) > 1e-3 && n.dot(corner - p).abs() > 1e-3)
-                });
+                let lit = tris
+                    .iter()
+                    .any(|(t, tn)| t.iter().any(|&corner| tn.dot(p - corner) > 1e-3 && n.dot(corner - p).abs() > 1e-3));
                 if lit {
                     checked += 1;
                     assert!(importance(&bounds, &LightQuery { p, n }) > 0.0, "a lit point at {p} got no importance");
@@ -650,8 +650,9 @@ mod tests {
     /// Near lights get more of the samples than far ones of equal power: the point of the tree.
     #[test]
     fn nearby_lights_are_preferred() {
-        let units: Vec<Unit> =
-            (0..64).map(|i| Unit::Finite(LightBounds::point(Vec3::new(i as f32, 0.0, 0.0), 1.0, Vec3::Z, PI))).collect();
+        let units: Vec<Unit> = (0..64)
+            .map(|i| Unit::Finite(LightBounds::point(Vec3::new(i as f32, 0.0, 0.0), 1.0, Vec3::Z, PI)))
+            .collect();
         let bvh = LightBvh::new(&units);
         let q = LightQuery { p: Vec3::new(0.0, 0.5, 0.0), n: Vec3::ZERO };
         assert!(bvh.pmf(&q, 0) > 20.0 * bvh.pmf(&q, 63), "{} vs {}", bvh.pmf(&q, 0), bvh.pmf(&q, 63));
@@ -660,7 +661,8 @@ mod tests {
     /// Many units with the same centroid still build (halved by count), every one reachable.
     #[test]
     fn coincident_units_build_a_tree() {
-        let units: Vec<Unit> = (0..1000).map(|_| Unit::Finite(LightBounds::point(Vec3::ONE, 1.0, Vec3::Z, PI))).collect();
+        let units: Vec<Unit> =
+            (0..1000).map(|_| Unit::Finite(LightBounds::point(Vec3::ONE, 1.0, Vec3::Z, PI))).collect();
         let bvh = LightBvh::new(&units);
         let q = LightQuery { p: Vec3::ZERO, n: Vec3::ZERO };
         let total: f32 = (0..1000).map(|u| bvh.pmf(&q, u)).sum();

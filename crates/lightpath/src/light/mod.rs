@@ -21,13 +21,13 @@ mod spot;
 
 pub use area::{AreaLight, SurfaceUv};
 pub use bvh::{LightBounds, LightBvh, LightQuery, Unit};
-pub use selection::{LightChoice, LightSelection};
 pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::{EnvImage, EnvmapLight};
 pub use equal_area_envmap::EqualAreaEnvmapLight;
 pub use point::{Goniometric, PointLight};
 pub use projector::{ProjectedImage, ProjectorLight};
+pub use selection::{LightChoice, LightSelection};
 pub use spot::{SpotFalloff, SpotLight};
 
 use crate::color::Rgb;

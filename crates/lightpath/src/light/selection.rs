@@ -148,11 +148,18 @@ mod tests {
     /// the table and the BVH.
     #[test]
     fn irradiance_estimates_agree() {
-        let (a, b, c, d) = (Vec3::new(-1.0, 2.0, -0.5), Vec3::new(1.0, 2.0, -0.5), Vec3::new(1.0, 2.0, 0.5), Vec3::new(-1.0, 2.0, 0.5));
+        let (a, b, c, d) = (
+            Vec3::new(-1.0, 2.0, -0.5),
+            Vec3::new(1.0, 2.0, -0.5),
+            Vec3::new(1.0, 2.0, 0.5),
+            Vec3::new(-1.0, 2.0, 0.5),
+        );
         let tris = vec![[a, b, c], [a, c, d]];
         let light = AreaLight::new(tris, Texture::value(1.0), SurfaceUv::Barycentric, false).unwrap();
         let lights = vec![Light::Area(light)];
-        for (p, n) in [(Vec3::new(0.3, 0.0, 0.1), Vec3::Y), (Vec3::new(2.0, 0.5, 1.0), Vec3::new(-0.5, 1.0, 0.0).normalize())] {
+        for (p, n) in
+            [(Vec3::new(0.3, 0.0, 0.1), Vec3::Y), (Vec3::new(2.0, 0.5, 1.0), Vec3::new(-0.5, 1.0, 0.0).normalize())]
+        {
             let q = LightQuery { p, n };
             let mut est = Vec::new();
             for rule in [LightSampler::Power, LightSampler::Bvh] {

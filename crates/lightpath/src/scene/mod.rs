@@ -1297,9 +1297,7 @@ impl Scene {
     /// The density with which light sampling for `q` (selection and the light's own
     /// solid-angle pdf) finds the point `hit` of area light `id`.
     pub fn area_light_pdf(&self, q: &LightQuery, id: u32, light: &AreaLight, hit: &SurfaceHit) -> f32 {
-        self.light_selection
-            .as_ref()
-            .map_or(0.0, |s| s.area_pdf(q, id, light, hit.triangle, hit.p, hit.n_geometric))
+        self.light_selection.as_ref().map_or(0.0, |s| s.area_pdf(q, id, light, hit.triangle, hit.p, hit.n_geometric))
     }
 }
 
