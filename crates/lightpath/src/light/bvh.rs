@@ -460,11 +460,25 @@ fn split(units: &mut [(u32, LightBounds)], depth: u32) -> usize {
                 let slot = &mut buckets[bucket_of(l, axis)];
                 *slot = Some(slot.map_or(*l, |b| b.union(l)));
             }
-            let merge = |range: &[Option<LightBounds>]| {
-                range.iter().flatten().fold(None, |acc: Option<LightBounds>, b| Some(acc.map_or(*b, |a| a.union(b))))
+            // The bounds of buckets 0..=i and of i..: one sweep each way.
+            let join = |acc: Option<LightBounds>, b: &Option<LightBounds>| match (acc, b) {
+                (Some(a), Some(b)) => Some(a.union(b)),
+                (a, b) => a.or(*b),
             };
+            let mut below = [None; BUCKETS];
+            let mut above = [None; BUCKETS];
+            let mut acc = None;
+            for i in 0..BUCKETS {
+                acc = join(acc, &buckets[i]);
+                below[i] = acc;
+            }
+            acc = None;
+            for i in (0..BUCKETS).rev() {
+                acc = join(acc, &buckets[i]);
+                above[i] = acc;
+            }
             for last in 0..BUCKETS - 1 {
-                if let (Some(a), Some(b)) = (merge(&buckets[..=last]), merge(&buckets[last + 1..])) {
+                if let (Some(a), Some(b)) = (below[last], above[last + 1]) {
                     let cost = a.cost(&parent, axis) + b.cost(&parent, axis);
                     if best.is_none_or(|(c, ..)| cost < c) {
                         best = Some((cost, axis, last));
