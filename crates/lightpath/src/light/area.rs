@@ -188,12 +188,12 @@ impl AreaLight {
     /// area; `None` for a triangle of zero area, which never emits.
     pub fn triangle_bounds(&self) -> Vec<Option<LightBounds>> {
         let power = self.power();
-        (0..self.triangles.len())
-            .map(|i| {
-                let [p0, p1, p2] = self.triangles[i];
-                let n = (p1 - p0).cross(p2 - p0).try_normalize()?;
-                let phi = power * (self.triangle_area(i) / self.area);
-                (phi > 0.0).then(|| LightBounds::triangle(self.triangles[i], n, phi, self.two_sided))
+        self.triangles
+            .iter()
+            .map(|&[p0, p1, p2]| {
+                let cross = (p1 - p0).cross(p2 - p0);
+                let phi = power * (0.5 * cross.length() / self.area);
+                (phi > 0.0).then(|| LightBounds::triangle([p0, p1, p2], cross.normalize(), phi, self.two_sided))
             })
             .collect()
     }

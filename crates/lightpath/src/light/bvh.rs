@@ -223,13 +223,7 @@ impl LightBvh {
             }
         }
         let mut nodes = Vec::new();
-        if let [(unit, bounds)] = finite[..] {
-            // A root of one lane.
-            let leaf = Binary { bounds, children: None, unit };
-            nodes.push(Wide::new(&[&leaf]));
-            nodes[0].children[0] = LEAF | unit;
-            places[unit as usize] = Place::Tree(0);
-        } else if !finite.is_empty() {
+        if !finite.is_empty() {
             let tree = build(&mut finite, 0);
             nodes.reserve(finite.len() / 2);
             collapse(&tree, &mut nodes, &mut places, 0, 0);
@@ -306,11 +300,6 @@ impl LightBvh {
             }
             at = child as usize;
         }
-    }
-
-    /// Nodes in the tree.
-    pub fn node_count(&self) -> usize {
-        self.nodes.len()
     }
 }
 
@@ -393,14 +382,14 @@ impl Wide {
     }
 }
 
-/// Builds the binary tree over `units` (two or more) at binary depth `depth`.
+/// Builds the binary tree over `units` (one or more) at binary depth `depth`.
 fn build(units: &mut [(u32, LightBounds)], depth: u32) -> Binary {
     if let [(unit, b)] = units {
         return Binary { bounds: *b, children: None, unit: *unit };
     }
     let mid = split(units, depth);
     let (left, right) = units.split_at_mut(mid);
-    let (a, b) = if units_len_large(left.len() + right.len()) {
+    let (a, b) = if left.len() + right.len() >= PARALLEL_UNITS {
         rayon::join(|| build(left, depth + 1), || build(right, depth + 1))
     } else {
         (build(left, depth + 1), build(right, depth + 1))
@@ -408,22 +397,24 @@ fn build(units: &mut [(u32, LightBounds)], depth: u32) -> Binary {
     Binary { bounds: a.bounds.union(&b.bounds), children: Some(Box::new([a, b])), unit: 0 }
 }
 
-/// Subtrees worth building on another thread.
-fn units_len_large(n: usize) -> bool {
-    n >= 4096
-}
+/// Units from which a subtree's two halves are built in parallel.
+const PARALLEL_UNITS: usize = 4096;
 
-/// Appends the wide node for the binary subtree `tree` (not a leaf) and those below it,
-/// depth first, recording each unit's lanes from the root (`trail`, `level` levels so far).
-/// A node's children are the binary subtree's descendants at most two levels down: its
-/// children, each opened once more unless it is a leaf.
+/// Appends the wide node for the binary subtree `tree` and those below it, depth first,
+/// recording each unit's lanes from the root (`trail`, `level` levels so far). A node's
+/// children are the binary subtree's descendants at most two levels down: its children, each
+/// opened once more unless it is a leaf; a tree of one leaf is a root of one lane.
 fn collapse(tree: &Binary, nodes: &mut Vec<Wide>, places: &mut [Place], trail: u64, level: u32) -> usize {
-    let pair = tree.children.as_deref().expect("collapse starts at an interior node");
     let mut kids: Vec<&Binary> = Vec::with_capacity(WIDTH);
-    for c in pair {
-        match c.children.as_deref() {
-            Some(grand) => kids.extend(grand.iter()),
-            None => kids.push(c),
+    match tree.children.as_deref() {
+        None => kids.push(tree),
+        Some(pair) => {
+            for c in pair {
+                match c.children.as_deref() {
+                    Some(grand) => kids.extend(grand.iter()),
+                    None => kids.push(c),
+                }
+            }
         }
     }
     let at = nodes.len();

@@ -4,8 +4,9 @@
 //!
 //! `sample_li` returns a direction `wi` from the shading point toward the light with its
 //! solid-angle pdf, *not* including the probability of having selected this light (the
-//! integrator multiplies that in, for both MIS weights alike). Light selection is in
-//! proportion to emitted power, through an alias table.
+//! integrator multiplies that in, for both MIS weights alike). Light selection
+//! ([`LightSelection`]) is uniform, in proportion to emitted power (alias tables), or for each
+//! shading point from the light BVH ([`LightBvh`]), down to single triangles of area lights.
 
 mod area;
 mod bvh;

@@ -61,7 +61,8 @@ impl LightSelection {
         let (mut bounds, mut first_unit, mut units) = (Vec::new(), Vec::new(), Vec::new());
         for (id, light) in lights.iter().enumerate() {
             first_unit.push(units.len() as u32);
-            let omni = |p: Vec3| Unit::Finite(LightBounds::point(p, light.power(), Vec3::Z, std::f32::consts::PI));
+            let power = light.power();
+            let omni = |p: Vec3| Unit::Finite(LightBounds::point(p, power, Vec3::Z, std::f32::consts::PI));
             let whole = match light {
                 Light::Area(l) => {
                     for (t, b) in l.triangle_bounds().into_iter().enumerate() {
@@ -78,7 +79,7 @@ impl LightSelection {
                     Unit::Infinite
                 }
             };
-            bounds.push(if light.power() > 0.0 { whole } else { Unit::Dark });
+            bounds.push(if power > 0.0 { whole } else { Unit::Dark });
             units.push((id as u32, u32::MAX));
         }
         if !bounds.iter().any(|u| matches!(u, Unit::Finite(_) | Unit::Infinite)) {
@@ -145,7 +146,8 @@ mod tests {
     use crate::texture::Texture;
 
     /// Next-event estimates of the irradiance from a quad light (two triangles) agree between
-    /// the table and the BVH.
+    /// the table and the BVH, within 4 standard errors of their difference (independent
+    /// streams, the errors from the samples' own spread).
     #[test]
     fn irradiance_estimates_agree() {
         let (a, b, c, d) = (
@@ -162,21 +164,27 @@ mod tests {
         {
             let q = LightQuery { p, n };
             let mut est = Vec::new();
-            for rule in [LightSampler::Power, LightSampler::Bvh] {
+            for (stream, rule) in [LightSampler::Power, LightSampler::Bvh].into_iter().enumerate() {
                 let sel = LightSelection::new(&lights, rule).unwrap();
-                let mut rng = Pcg32::new(1, 2);
-                let mut sum = 0.0f64;
+                let mut rng = Pcg32::new(1, 2 + stream as u64);
+                let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
                 let n_samples = 400_000;
                 for _ in 0..n_samples {
                     let choice = sel.sample(&lights, &q, rng.next_f32());
                     let u = Vec2::new(rng.next_f32(), rng.next_f32());
                     if let Some((choice, ls)) = choice.and_then(|c| Some((c, c.sample_li(p, u, Coverage::Complete)?))) {
-                        sum += (ls.radiance.r * ls.wi.dot(n).max(0.0) / (choice.pmf * ls.pdf)) as f64;
+                        let x = (ls.radiance.r * ls.wi.dot(n).max(0.0) / (choice.pmf * ls.pdf)) as f64;
+                        sum += x;
+                        sum_sq += x * x;
                     }
                 }
-                est.push(sum / n_samples as f64);
+                // The mean and the variance of the mean.
+                let (count, mean) = (n_samples as f64, sum / n_samples as f64);
+                est.push((mean, (sum_sq / count - mean * mean) / (count - 1.0)));
             }
-            assert!((est[0] - est[1]).abs() < 0.01 * est[0], "{p}: {est:?}");
+            let ((a, va), (b, vb)) = (est[0], est[1]);
+            assert!(a > 0.0, "{p}: no light reached");
+            assert!((a - b).abs() < 4.0 * (va + vb).sqrt(), "{p}: {est:?}");
         }
     }
 }
