@@ -466,3 +466,80 @@ Shape "sphere" "float radius" 1
         render_desc(scene(r#""subsurface" "rgb sigma_a" [0.1 0.1 0.1] "rgb sigma_s" [1 0.4 0.1] "float scale" 3"#));
     assert!(std::panic::catch_unwind(|| assert_blocks_are_one(&film)).is_err(), "an absorbing medium rendered 1");
 }
+
+fn nanovdb_data(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../lightpath-scene/tests/data/nanovdb").join(name)
+}
+
+/// A lossless sparse (NanoVDB) medium in the white furnace renders 1: the density grid of the
+/// reader's fixture (leaves, a dense tile of density 2, a large tile of 0.25, under a rotated
+/// map) shrunk into the sphere, with chromatic scattering, so that tracking runs against the
+/// majorant cells built from its bricks and tiles. Half absorbed instead fails.
+#[test]
+fn lossless_sparse_media_in_a_white_furnace_render_one() {
+    let path = nanovdb_data("sparse_zip.nvdb");
+    let place = glam::DMat4::from_scale(glam::DVec3::splat(0.12))
+        * glam::DMat4::from_translation(glam::DVec3::new(-7.0, 0.5, -0.2));
+    let loc = lightpath_scene::Location::file(&path);
+    let nano = lightpath_scene::nanovdb::read_grids(&path, &["density"], place, &loc).unwrap().pop().flatten().unwrap();
+    let (lo, hi) = nano.world_box;
+    let box_to_world = (place * glam::DMat4::from_translation(lo) * glam::DMat4::from_scale(hi - lo)).as_mat4();
+    let density = || Density::sparse(nano.grid.clone(), box_to_world).unwrap();
+    let sigma_s = Rgb::new(12.0, 4.8, 1.2);
+    let boundary = load_str(&furnace(&format!(r#"<bsdf type="null"/>{LOSSLESS}"#)));
+    for kind in [SamplerKind::Independent, SamplerKind::ZSobol] {
+        let mut desc = with_interior(boundary.clone(), heterogeneous(Rgb::BLACK, sigma_s, density()));
+        (desc.sampler.kind, desc.sampler.spp) = (kind, 256);
+        let (film, stats) = render_desc(desc);
+        assert_eq!(stats.nan_samples, 0, "{kind:?}");
+        assert_blocks_are_one(&film);
+    }
+    let lossy = heterogeneous(sigma_s, sigma_s, density());
+    let (film, _) = render_desc(with_interior(boundary, lossy));
+    assert!(std::panic::catch_unwind(|| assert_blocks_are_one(&film)).is_err(), "a lossy sparse medium passed");
+}
+
+/// pbrt's `nanovdb` medium and its `uniformgrid` with the same samples (the fixture's 6 × 5 × 4
+/// voxels, zero on the outside, at the uniformgrid's cell centres; the generator wrote both)
+/// render alike, 8×8 block by block within 4σ: the two grids' lookups, boxes and majorants
+/// are independent code.
+#[test]
+fn nanovdb_and_uniformgrid_media_render_alike() {
+    let uniform = std::fs::read_to_string(nanovdb_data("small_uniformgrid.txt")).unwrap();
+    let dir = std::env::temp_dir().join(format!("lightpath-nvdb-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = |medium: &str| {
+        format!(
+            r#"Integrator "volpath" "integer maxdepth" 8
+LookAt 0.95 0.75 -1.2  0.95 0.75 0.25  0 1 0
+Camera "perspective" "float fov" 22
+Sampler "independent" "integer pixelsamples" 256
+Film "rgb" "integer xresolution" 32 "integer yresolution" 32 "string filename" "x.exr"
+Identity
+MakeNamedMedium "smoke" "rgb sigma_a" [0.5 1 2] "rgb sigma_s" [4 3 2] "float g" 0.3 {medium}
+WorldBegin
+LightSource "infinite" "rgb L" [1 1 1]
+LightSource "distant" "point3 from" [1 2 -1] "point3 to" [0 0 0] "rgb L" [3 3 3]
+AttributeBegin
+MediumInterface "smoke" ""
+Material "interface"
+Translate 0.95 0.75 0.3
+Shape "sphere" "float radius" 1
+AttributeEnd"#
+        )
+    };
+    let nano = format!(r#""string type" "nanovdb" "string filename" "{}""#, nanovdb_data("small.nvdb").display());
+    let grid = format!(r#""string type" "uniformgrid" {uniform}"#);
+    let render = |name: &str, medium: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, scene(medium)).unwrap();
+        render_desc(load(&path, &[])).0
+    };
+    let (a, b) = (render("nano.pbrt", &nano), render("grid.pbrt", &grid));
+    let zs = block_z(&a, &b);
+    let worst = zs.iter().fold(0f64, |m, z| m.max(z.abs()));
+    assert!(worst < 4.0, "a block differs by {worst}σ");
+    // The medium is there: darker than the sky behind it at the image's centre.
+    let centre = &a.pixels[16 * 32 + 16];
+    assert!(centre.mean()[0] < 0.9, "{:?}", centre.mean());
+}

@@ -21,6 +21,7 @@ mod error;
 pub mod gltf;
 pub mod mesh;
 mod mitsuba;
+pub mod nanovdb;
 pub mod obj_scene;
 pub mod pbrt;
 mod props;

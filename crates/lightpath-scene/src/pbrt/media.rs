@@ -7,16 +7,21 @@
 //! Grids live in the coordinate system current at `MakeNamedMedium`, their samples at cell
 //! centres, fading to zero over the outer half cells (pbrt's `SampledGrid`). Homogeneous and
 //! `uniformgrid` media emit σ_a·`Le`·`Lescale` (a scalar `Lescale`). `cloud` is pbrt-v4's
-//! procedural cloud (`lightpath::medium::cloud`) over the box `p0`–`p1`. `nanovdb`, measured
-//! `preset`s, `rgbgrid` emission and `temperature` are not rendered.
+//! procedural cloud (`lightpath::medium::cloud`) over the box `p0`–`p1`. `nanovdb` reads the
+//! float grids `density` and `temperature` (or those `gridname` and `temperaturename` name)
+//! of a NanoVDB file (`crate::nanovdb`), the density scaling σ_a and σ_s inside the world box of
+//! the grids' active voxels, the temperature making the medium emit blackbody light. Measured
+//! `preset`s, `rgbgrid` emission and grid media's `temperature` parameter are not rendered.
 
-use super::spectra::SpectrumType;
+use super::spectra::{normalized_blackbody, SpectrumType};
 use super::{GraphicsState, Loader, Params, Token};
 use crate::error::{LoadError, Location, Result};
+use crate::nanovdb::read_grids;
+use crate::spectrum::{integrate_xyz, xyz_to_srgb};
 use glam::{DMat4, DVec3};
 use lightpath::color::Rgb;
 use lightpath::medium::cloud::Cloud;
-use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, VolumeGrid};
+use lightpath::medium::grid::{Density, GridBorder, GridDensity, GridFilter, Temperature, VolumeGrid};
 use lightpath::medium::{Medium, MediumBoundary, Phase};
 use std::path::Path;
 use std::sync::Arc;
@@ -29,21 +34,12 @@ impl Loader {
         match ty.as_str() {
             "homogeneous" | "uniformgrid" | "rgbgrid" => {}
             "cloud" => return self.cloud(name, params, dir),
-            "nanovdb" => {
-                return Err(LoadError::unsupported(
-                    &name.loc,
-                    format!(
-                        "medium \"{}\" of type \"nanovdb\": lightpath renders homogeneous, uniformgrid, rgbgrid \
-                         and cloud media",
-                        name.text
-                    ),
-                ))
-            }
+            "nanovdb" => return self.nanovdb(name, params, dir),
             other => {
                 return Err(LoadError::invalid(
                     &name.loc,
                     format!(
-                        "medium \"{}\": unknown type \"{other}\" (supported: homogeneous, uniformgrid, rgbgrid, cloud)",
+                        "medium \"{}\": unknown type \"{other}\" (supported: homogeneous, uniformgrid, rgbgrid, cloud, nanovdb)",
                         name.text
                     ),
                 ))
@@ -152,6 +148,66 @@ impl Loader {
         })
     }
 
+    /// pbrt-v4's `nanovdb` medium (`NanoVDBMedium::Create`): `filename`, the grids `gridname`
+    /// (`density`) and `temperaturename` (`temperature`, optional), `sigma_a` and `sigma_s`
+    /// (1) times `scale`, `g`, and for the temperature `Lescale` (1), `temperatureoffset`
+    /// (or the older `temperaturecutoff`; 0) and `temperaturescale` (1). The grids' world
+    /// space is the coordinate system at `MakeNamedMedium`; the medium fills the union of
+    /// their world boxes, as in pbrt.
+    fn nanovdb(&mut self, name: &Token, params: &Params, dir: &Path) -> Result<Medium> {
+        let invalid = |loc: &Location, m: String| LoadError::invalid(loc, format!("medium \"{}\": {m}", name.text));
+        let Some(file) = params.string("filename")? else {
+            return Err(invalid(&name.loc, "a nanovdb medium needs \"string filename\"".into()));
+        };
+        let loc = params.find("filename").expect("read above").loc.clone();
+        let number = |n: &str, default: f64| -> Result<f32> {
+            let v = params.float(n, default)?;
+            if !v.is_finite() {
+                return Err(invalid(&name.loc, format!("{n} {v} must be finite")));
+            }
+            Ok(v as f32)
+        };
+        let (scale, g, lescale) = (number("scale", 1.0)?, number("g", 0.0)?, number("Lescale", 1.0)?);
+        let offset = number("temperatureoffset", params.float("temperaturecutoff", 0.0)?)?;
+        let temperature_scale = number("temperaturescale", 1.0)?;
+        if !(g > -1.0 && g < 1.0) {
+            return Err(invalid(&name.loc, format!("g {g} must lie in (−1, 1)")));
+        }
+        if scale < 0.0 || lescale < 0.0 {
+            return Err(invalid(&name.loc, format!("scale {scale} and Lescale {lescale} must be ≥ 0")));
+        }
+        let density_name = params.string("gridname")?.unwrap_or_else(|| "density".into());
+        let temperature_name = params.string("temperaturename")?.unwrap_or_else(|| "temperature".into());
+        let path = dir.join(&file);
+        let mut grids = read_grids(&path, &[&density_name, &temperature_name], self.ctm(), &loc)?;
+        let (temperature, density) = (grids.pop().flatten(), grids.pop().flatten());
+        let Some(density) = density else {
+            return Err(invalid(&loc, format!("\"{}\" has no float grid named \"{density_name}\"", path.display())));
+        };
+        let (mut lo, mut hi) = density.world_box;
+        if let Some(t) = &temperature {
+            (lo, hi) = (lo.min(t.world_box.0), hi.max(t.world_box.1));
+        }
+        let box_to_world = (self.ctm() * DMat4::from_translation(lo) * DMat4::from_scale(hi - lo)).as_mat4();
+        let in_file = |m: String| invalid(&loc, format!("\"{}\": {m}", path.display()));
+        let mut grid =
+            GridDensity::new(Density::sparse(density.grid, box_to_world).map_err(in_file)?).map_err(in_file)?;
+        if let Some(t) = temperature {
+            let hottest = (t.grid.max() - offset) * temperature_scale;
+            if lescale > 0.0 && hottest > 100.0 {
+                grid = grid.with_temperature(blackbody_table(t.grid, offset, temperature_scale, lescale, hottest));
+            }
+        }
+        let sigma = |l: &mut Loader, n: &str| -> Result<Rgb> {
+            Ok(params.spectrum(n, SpectrumType::Unbounded, dir, &mut l.warnings)?.unwrap_or(Rgb::WHITE))
+        };
+        let (sigma_a, sigma_s) = (sigma(self, "sigma_a")?, sigma(self, "sigma_s")?);
+        Ok(Medium {
+            density: Some(Arc::new(grid)),
+            ..Medium::homogeneous(sigma_a * scale, sigma_s * scale, Phase::HenyeyGreenstein { g })
+        })
+    }
+
     /// An `rgbgrid`'s grids: `sigma_a` and `sigma_s`, RGB triples per sample; a missing one
     /// is 1 everywhere (pbrt's rule).
     fn rgb_grids(&self, name: &Token, params: &Params) -> Result<GridDensity> {
@@ -245,4 +301,30 @@ impl Loader {
             },
         })
     }
+}
+
+/// Entries of the temperature table: from pbrt's cut-off of 100 K to the hottest voxel.
+const TEMPERATURE_STEPS: usize = 1024;
+
+/// The blackbody emission of `grid` (pbrt's `BlackbodySpectrum`, peak 1, times `lescale`) as
+/// linear sRGB, tabulated from 100 K to `hottest`: the XYZ a pbrt `cie1931` sensor records
+/// (the colour matching functions' integral over that of ȳ), then sRGB.
+fn blackbody_table(
+    grid: lightpath::medium::sparse::SparseGrid,
+    offset: f32,
+    scale: f32,
+    lescale: f32,
+    hottest: f32,
+) -> Temperature {
+    let y_integral = integrate_xyz(|_| 1.0, false)[1];
+    let step = (hottest - 100.0) / (TEMPERATURE_STEPS - 1) as f32;
+    let table = (0..TEMPERATURE_STEPS)
+        .map(|i| {
+            let t = 100.0 + step as f64 * i as f64;
+            let xyz = integrate_xyz(normalized_blackbody(t), false).map(|c| c / y_integral);
+            let [r, g, b] = xyz_to_srgb(xyz).map(|c| (c.max(0.0) * lescale as f64) as f32);
+            Rgb::new(r, g, b)
+        })
+        .collect();
+    Temperature { grid, offset, scale, table, first: 100.0, step }
 }

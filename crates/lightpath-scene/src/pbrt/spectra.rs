@@ -116,7 +116,7 @@ enum Given {
 }
 
 /// pbrt normalises `blackbody` spectra to a peak of 1; the peak is at Wien's λ = b/T.
-fn normalized_blackbody(t: f64) -> impl Fn(f64) -> f64 {
+pub(super) fn normalized_blackbody(t: f64) -> impl Fn(f64) -> f64 {
     let peak = blackbody(2.897_771_955e6 / t, t);
     move |w| blackbody(w, t) / peak
 }

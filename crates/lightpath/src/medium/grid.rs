@@ -1,6 +1,8 @@
 //! Heterogeneous media: coefficients that vary in space, given by voxel grids (Mitsuba's
-//! `heterogeneous` medium with `gridvolume`s, pbrt-v4's `uniformgrid` and `rgbgrid`) or by
-//! pbrt-v4's procedural `cloud` field over a box ([`super::cloud`]).
+//! `heterogeneous` medium with `gridvolume`s, pbrt-v4's `uniformgrid` and `rgbgrid`), by
+//! sparse grids (pbrt-v4's `nanovdb`, [`super::sparse`]), or by pbrt-v4's procedural `cloud`
+//! field over a box ([`super::cloud`]). A sparse temperature grid may make the medium emit
+//! blackbody light ([`Temperature`]).
 //!
 //! A path crosses one by delta tracking against a majorant σ̄ ≥ σ_t (Woodcock et al. 1965),
 //! constant over each cell of a coarse grid over the medium (up to 16³ cells, walked by a 3D
@@ -17,6 +19,7 @@
 //! images do not depend on the thread count.
 
 use super::cloud::Cloud;
+use super::sparse::SparseGrid;
 use crate::color::Rgb;
 use crate::math::{Mat4, Ray, Vec3};
 use crate::sampler::Pcg32;
@@ -234,15 +237,69 @@ pub enum Density {
         /// The density field, at most 1.
         cloud: Cloud,
     },
+    /// pbrt's `nanovdb`: σ_a(x) = σ_a·d(x), σ_s(x) = σ_s·d(x) with d a sparse grid, inside a
+    /// box (pbrt's: that of the grid's active voxels).
+    Sparse {
+        /// 1 over the medium's box (a single sample), which it bounds.
+        bounds: VolumeGrid,
+        /// The density.
+        grid: SparseGrid,
+    },
+}
+
+/// Blackbody emission by a temperature grid (pbrt-v4's `nanovdb` medium): where the grid's
+/// value T gives a temperature (T − offset)·scale above 100 K, the medium emits
+/// σ_a·`Lescale`·B, B the blackbody spectrum at that temperature normalised to a peak of 1
+/// (pbrt's `BlackbodySpectrum`), as RGB from a table over temperatures.
+#[derive(Clone, Debug)]
+pub struct Temperature {
+    /// The temperature grid.
+    pub grid: SparseGrid,
+    /// pbrt's `temperatureoffset`.
+    pub offset: f32,
+    /// pbrt's `temperaturescale`.
+    pub scale: f32,
+    /// The radiance (times `Lescale`) at temperatures `first + i·step` kelvin, linearly
+    /// interpolated between and held beyond the last.
+    pub table: Vec<Rgb>,
+    /// The table's first temperature, in kelvin.
+    pub first: f32,
+    /// The temperature step between its entries, in kelvin.
+    pub step: f32,
+}
+
+impl Temperature {
+    /// The emitted radiance per unit absorption at world point `p`.
+    fn radiance(&self, p: Vec3) -> Rgb {
+        let t = (self.grid.eval(p) - self.offset) * self.scale;
+        if !(t > 100.0) || self.table.is_empty() {
+            return Rgb::BLACK;
+        }
+        let x = ((t - self.first) / self.step).max(0.0);
+        let i = (x as usize).min(self.table.len() - 1);
+        let j = (i + 1).min(self.table.len() - 1);
+        let f = (x - i as f32).min(1.0);
+        self.table[i] * (1.0 - f) + self.table[j] * f
+    }
 }
 
 impl Density {
     /// pbrt's `cloud` medium: `cloud` inside the box that `box_to_world` places the unit cube
     /// as.
     pub fn cloud(cloud: Cloud, box_to_world: Mat4) -> Result<Density, String> {
-        let bounds = VolumeGrid::new([1; 3], 1, vec![1.0], box_to_world, GridFilter::Nearest, GridBorder::Clamp)?;
-        Ok(Density::Cloud { bounds, cloud })
+        Ok(Density::Cloud { bounds: unit_box(box_to_world)?, cloud })
     }
+
+    /// pbrt's `nanovdb` medium: `grid` inside the box that `box_to_world` places the unit
+    /// cube as.
+    pub fn sparse(grid: SparseGrid, box_to_world: Mat4) -> Result<Density, String> {
+        Ok(Density::Sparse { bounds: unit_box(box_to_world)?, grid })
+    }
+}
+
+/// 1 over the box that `to_world` places the unit cube as, 0 outside it.
+fn unit_box(to_world: Mat4) -> Result<VolumeGrid, String> {
+    VolumeGrid::new([1; 3], 1, vec![1.0], to_world, GridFilter::Nearest, GridBorder::Clamp)
 }
 
 /// A heterogeneous medium's grids. Two media are the same only if they share these (compared
@@ -251,6 +308,7 @@ impl Density {
 pub struct GridDensity {
     density: Density,
     majorants: Majorants,
+    temperature: Option<Temperature>,
 }
 
 impl PartialEq for GridDensity {
@@ -270,14 +328,17 @@ struct Majorants {
     second: Vec<Rgb>,
 }
 
-/// Majorant cells along each axis at most (pbrt-v4's resolution).
+/// Majorant cells along each axis at most (pbrt-v4's resolution; 64 for its sparse grids,
+/// which are typically larger and emptier).
 const MAJORANT_CELLS: usize = 16;
+const SPARSE_MAJORANT_CELLS: usize = 64;
 
 impl Majorants {
     fn new(density: &Density) -> Majorants {
         let (first, second) = match density {
             Density::Scaled(g) | Density::Albedo { extinction: g, .. } | Density::Cloud { bounds: g, .. } => (g, None),
             Density::Coefficients { absorption, scattering } => (absorption, Some(scattering)),
+            Density::Sparse { bounds, grid } => return Majorants::sparse(bounds, grid),
         };
         // As fine as the finer grid on the cube (an rgbgrid's missing coefficient is a single
         // sample of 1), up to the cap.
@@ -302,6 +363,35 @@ impl Majorants {
             v
         };
         Majorants { res, first: cells(first), second: second.map(cells).unwrap_or_default() }
+    }
+
+    /// Cells over the box of a sparse grid: as many along each axis as the box spans voxels,
+    /// up to the cap, each bounding the values the voxels it reaches (by its corners mapped
+    /// to index space, and the filter's one voxel beyond) hold.
+    fn sparse(bounds: &VolumeGrid, grid: &SparseGrid) -> Majorants {
+        let box_to_index = grid.world_to_index() * bounds.to_local.inverse();
+        let res = [0, 1, 2].map(|a| {
+            let edge = box_to_index.transform_vector3(Vec3::from([0, 1, 2].map(|b| f32::from(a == b))));
+            (edge.length().ceil() as usize).clamp(1, SPARSE_MAJORANT_CELLS)
+        });
+        let mut first = Vec::with_capacity(res.iter().product());
+        for z in 0..res[2] {
+            for y in 0..res[1] {
+                for x in 0..res[0] {
+                    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+                    for c in 0..8 {
+                        let i = [x, y, z];
+                        let corner = Vec3::from([0, 1, 2].map(|a| (i[a] + (c >> a & 1)) as f32 / res[a] as f32));
+                        let q = box_to_index.transform_point3(corner);
+                        (lo, hi) = (lo.min(q), hi.max(q));
+                    }
+                    // A little slack for the rounding of the maps.
+                    let slack = Vec3::splat(1e-3) + (hi - lo) * 1e-5;
+                    first.push(Rgb::splat(grid.max_over_index_box(lo - slack, hi + slack)));
+                }
+            }
+        }
+        Majorants { res, first, second: Vec::new() }
     }
 }
 
@@ -396,7 +486,18 @@ impl GridDensity {
             }
         }
         let majorants = Majorants::new(&density);
-        Ok(GridDensity { density, majorants })
+        Ok(GridDensity { density, majorants, temperature: None })
+    }
+
+    /// The medium also emitting by `temperature`.
+    pub fn with_temperature(self, temperature: Temperature) -> GridDensity {
+        GridDensity { temperature: Some(temperature), ..self }
+    }
+
+    /// The radiance per unit absorption its temperature grid emits at world point `p` (black
+    /// without one).
+    pub fn temperature_radiance(&self, p: Vec3) -> Rgb {
+        self.temperature.as_ref().map_or(Rgb::BLACK, |heat| heat.radiance(p))
     }
 
     /// The grids' kind and the bounding grid's resolution, for reports.
@@ -406,6 +507,10 @@ impl GridDensity {
             Density::Albedo { .. } => "extinction and albedo",
             Density::Coefficients { .. } => "absorption and scattering",
             Density::Cloud { .. } => return "procedural cloud (pbrt's)".into(),
+            Density::Sparse { grid, .. } => {
+                let heat = if self.temperature.is_some() { " with a temperature grid" } else { "" };
+                return format!("sparse density grid of {} leaves{heat}", grid.leaf_count());
+            }
         };
         let [x, y, z] = self.bounds().res;
         format!("{kind} grid {x}×{y}×{z}")
@@ -417,7 +522,7 @@ impl GridDensity {
             Density::Scaled(g) => g,
             Density::Albedo { extinction, .. } => extinction,
             Density::Coefficients { absorption, .. } => absorption,
-            Density::Cloud { bounds, .. } => bounds,
+            Density::Cloud { bounds, .. } | Density::Sparse { bounds, .. } => bounds,
         }
     }
 
@@ -443,6 +548,10 @@ impl GridDensity {
                 let d = bounds.eval(p).r * cloud.density(p);
                 (sigma_a * d, sigma_s * d)
             }
+            Density::Sparse { bounds, grid } => {
+                let d = bounds.eval(p).r * grid.eval(p);
+                (sigma_a * d, sigma_s * d)
+            }
         }
     }
 
@@ -455,7 +564,7 @@ impl GridDensity {
     fn cell_majorant(&self, i: usize, sigma_a: Rgb, sigma_s: Rgb) -> f32 {
         let m = &self.majorants;
         let bound = match &self.density {
-            Density::Scaled(_) | Density::Cloud { .. } => (sigma_a + sigma_s) * m.first[i],
+            Density::Scaled(_) | Density::Cloud { .. } | Density::Sparse { .. } => (sigma_a + sigma_s) * m.first[i],
             Density::Albedo { .. } => {
                 Rgb::new(sigma_a.r.max(sigma_s.r), sigma_a.g.max(sigma_s.g), sigma_a.b.max(sigma_s.b)) * m.first[i]
             }
@@ -526,10 +635,11 @@ impl GridDensity {
         let mut weight = Rgb::WHITE;
         let mut event = TrackedEvent::Passed;
         let mut emitted = Rgb::BLACK;
-        let emits = !emission.is_black();
+        let emits = !emission.is_black() || self.temperature.is_some();
         self.walk(sigma_a, sigma_s, ray, t_end, u, rng, |rng, t, majorant, sa, ss| {
             if emits {
-                emitted += weight * sa * emission * (1.0 / majorant);
+                let le = emission + self.temperature_radiance(ray.at(t));
+                emitted += weight * sa * le * (1.0 / majorant);
             }
             let sn = (Rgb::splat(majorant) - sa - ss).map(|x| x.max(0.0));
             let history = beta * weight;

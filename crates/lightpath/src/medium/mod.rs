@@ -17,6 +17,7 @@
 pub mod cloud;
 pub mod grid;
 mod phase;
+pub mod sparse;
 
 pub use phase::{BlendPhase, Phase, TabulatedPhase};
 
