@@ -543,3 +543,45 @@ AttributeEnd"#
     let centre = &a.pixels[16 * 32 + 16];
     assert!(centre.mean()[0] < 0.9, "{:?}", centre.mean());
 }
+
+/// Kirchhoff's law for emission by temperature: an absorbing sparse medium whose temperature
+/// grid makes it emit Le = 1 per unit absorption (a table of white, the grid hot everywhere
+/// it is dense) in the white furnace renders 1; with the grid cold (below pbrt's 100 K
+/// cut-off) it is darker.
+#[test]
+fn emission_by_temperature_in_equilibrium_renders_one() {
+    use lightpath::medium::sparse::{SparseGrid, Tile};
+    // Density 1.5 over the cube [−0.5, 0.5]³ (a tile of 128³ voxels of 1/128) inside the
+    // unit sphere; the temperature's tile is twice as wide, so that it is hot wherever the
+    // density, fading over its last voxel, is not zero.
+    let to_world = Mat4::from_translation(Vec3::splat(-0.5)) * Mat4::from_scale(Vec3::splat(1.0 / 128.0));
+    let sparse = |value: f32, log2_size: u32| {
+        SparseGrid::new(to_world, 0.0, vec![], &[Tile { origin: [0; 3], log2_size, value }]).unwrap()
+    };
+    let (sigma_a, sigma_s) = (Rgb::new(1.2, 0.6, 2.0), Rgb::new(0.5, 0.9, 0.1));
+    let boundary = load_str(&furnace(&format!(r#"<bsdf type="null"/>{LOSSLESS}"#)));
+    let medium = |kelvin: f32| {
+        let box_to_world = to_world * Mat4::from_scale(Vec3::splat(128.0));
+        let density = GridDensity::new(Density::sparse(sparse(1.5, 7), box_to_world).unwrap())
+            .unwrap()
+            .with_temperature(lightpath::medium::grid::Temperature {
+                grid: sparse(kelvin, 8),
+                offset: 0.0,
+                scale: 1.0,
+                table: vec![Rgb::WHITE; 4],
+                first: 100.0,
+                step: 1000.0,
+            });
+        Medium {
+            density: Some(Arc::new(density)),
+            ..Medium::homogeneous(sigma_a, sigma_s, Phase::HenyeyGreenstein { g: 0.3 })
+        }
+    };
+    for kind in [SamplerKind::Independent, SamplerKind::ZSobol] {
+        let mut desc = with_interior(boundary.clone(), medium(2000.0));
+        (desc.sampler.kind, desc.sampler.spp) = (kind, 256);
+        assert_blocks_are_one(&render_desc(desc).0);
+    }
+    let (film, _) = render_desc(with_interior(boundary, medium(90.0)));
+    assert!(std::panic::catch_unwind(|| assert_blocks_are_one(&film)).is_err(), "no emission, yet 1");
+}

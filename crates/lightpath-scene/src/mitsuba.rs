@@ -3004,6 +3004,7 @@ impl Loader {
             principal_point_offset: glam::Vec2::from(principal),
             medium,
             shutter: [0.0, 0.0],
+            motion: None,
         };
         Ok((camera, film, sampler))
     }

@@ -5,9 +5,9 @@
 //! `ConcatTransform`, `Identity`, `CoordinateSystem`/`CoordSysTransform`, `ReverseOrientation`;
 //! `ActiveTransform` and `TransformTimes` (start and end transforms: a shape or object
 //! instance whose two differ moves from the one to the other, a moving shape made an object
-//! of its own, `InstanceMotion`; a moving camera, area light, curve or shape inside an object
-//! definition is refused; a light or medium takes its start transform with a warning, as in
-//! pbrt); the camera's `shutteropen`/`shutterclose`;
+//! of its own, `InstanceMotion`; a camera whose two differ moves, `CameraMotion`; a moving
+//! area light, curve or shape inside an object definition is refused; a light or medium takes
+//! its start transform with a warning, as in pbrt); the camera's `shutteropen`/`shutterclose`;
 //! `AttributeBegin`/`AttributeEnd` (and pbrt-v3's `TransformBegin`/`TransformEnd`, read as
 //! attribute blocks with a warning, as pbrt-v4 reads them); `Attribute` (defaults for the
 //! parameters of shapes, lights, materials, media or textures); `Option` (`seed`; the others
@@ -86,9 +86,9 @@ use lightpath::geometry::Placement;
 use lightpath::medium::Medium;
 use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
-    BsdfDesc, CameraDesc, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc, InstanceMotion,
-    IntegratorDesc, LightDesc, LightSampler, Projection, SamplerDesc, SamplerKind, SceneDesc, ShapeDesc,
-    ShapeGroupDesc,
+    BsdfDesc, CameraDesc, CameraMotion, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc,
+    InstanceMotion, IntegratorDesc, LightDesc, LightSampler, Projection, SamplerDesc, SamplerKind, SceneDesc,
+    ShapeDesc, ShapeGroupDesc,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -562,6 +562,8 @@ fn pixel_filter(ty: &Token, params: &Params) -> Result<FilterDesc> {
 /// extents where one is given.
 struct PbrtCamera {
     to_world: DMat4,
+    /// Camera to world at the end time and the transform times, for a moving camera.
+    motion: Option<(DMat4, [f32; 2])>,
     projection: Projection,
     fov: f32,
     lens: f32,
@@ -755,21 +757,6 @@ impl Loader {
     fn ctm_moves(&self) -> bool {
         let st = self.state.as_ref().expect("set when the first file is read");
         st.ctm != st.ctm_end
-    }
-
-    /// The transform of a camera `what` given at `loc`, which must not move: lightpath
-    /// renders moving shapes and instances, not a moving camera.
-    fn still_ctm(&self, what: &str, loc: &Location) -> Result<DMat4> {
-        if self.ctm_moves() {
-            return Err(LoadError::unsupported(
-                loc,
-                format!(
-                    "{what} with an animated transform (its start and end transforms differ after \
-                     ActiveTransform): a moving camera is not rendered (moving shapes and instances are)"
-                ),
-            ));
-        }
-        Ok(self.ctm())
     }
 
     /// The transform of a light or medium given at `loc`: pbrt renders these at their start
@@ -1020,9 +1007,12 @@ impl Loader {
                 self.shutter = [open as f32, close as f32];
                 params.unused("Camera", &mut self.warnings);
                 self.camera_medium = self.st().outside.clone().map(|m| (m, t.loc.clone()));
-                let ctm = self.still_ctm("a Camera", &t.loc)?;
-                self.camera = Some(PbrtCamera { to_world: ctm.inverse(), projection, fov, lens, focus, screen });
-                self.coordinate_systems.insert("camera".into(), (ctm.inverse(), ctm.inverse()));
+                // A camera whose start and end transforms differ moves (pbrt's animated
+                // world-from-camera transform, over the transform times current here).
+                let (start, end) = (self.ctm().inverse(), self.st().ctm_end.inverse());
+                let motion = self.ctm_moves().then_some((end, self.transform_times));
+                self.camera = Some(PbrtCamera { to_world: start, motion, projection, fov, lens, focus, screen });
+                self.coordinate_systems.insert("camera".into(), (start, end));
             }
             "Film" => {
                 let _ty = p.quoted(t)?;
@@ -1336,9 +1326,10 @@ impl Loader {
         let (mut groups, mut instances) = self.place_instances()?;
         crate::spheres::place(std::mem::take(&mut self.spheres), &mut self.shapes, &mut groups, &mut instances);
         let (full_width, full_height, crop) = self.film.unwrap_or((1280, 720, None));
-        let PbrtCamera { to_world: cam_to_world, projection, fov, lens, focus, screen } =
+        let PbrtCamera { to_world: cam_to_world, motion, projection, fov, lens, focus, screen } =
             self.camera.take().unwrap_or(PbrtCamera {
                 to_world: DMat4::IDENTITY,
+                motion: None,
                 projection: Projection::Perspective,
                 fov: 90.0,
                 lens: 0.0,
@@ -1346,15 +1337,19 @@ impl Loader {
                 screen: None,
             });
         // pbrt's camera space has +x to the image's right; Mitsuba's has it to the left.
-        let mut to_world = cam_to_world.as_mat4() * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        let mut local = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
         if projection == Projection::Orthographic {
             // pbrt's screen window spans [−aspect, aspect] × [−1, 1] (the shorter side 2 units)
             // unless given; lightpath's orthographic view [−1, 1] × [−1/aspect, 1/aspect]
             // scaled by the camera's transform.
             let aspect = full_width as f64 / full_height as f64;
             let [hx, hy] = screen.unwrap_or([aspect.max(1.0), (1.0 / aspect).max(1.0)]);
-            to_world *= Mat4::from_scale(Vec3::new(hx as f32, (hy * aspect) as f32, 1.0));
+            local *= Mat4::from_scale(Vec3::new(hx as f32, (hy * aspect) as f32, 1.0));
         }
+        let to_world = cam_to_world.as_mat4() * local;
+        // The motion interpolates pbrt's own transforms; the change of camera space follows.
+        let motion =
+            motion.map(|(end, times)| CameraMotion { start: cam_to_world.as_mat4(), end: end.as_mat4(), times, local });
         let camera = CameraDesc {
             projection,
             to_world,
@@ -1366,6 +1361,7 @@ impl Loader {
             focus_distance: focus,
             principal_point_offset: glam::Vec2::ZERO,
             shutter: self.shutter,
+            motion,
             medium: match self.camera_medium.take() {
                 Some((name, loc)) => Some(self.named_medium(&name, &loc)?),
                 None => None,

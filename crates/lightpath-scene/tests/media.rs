@@ -149,7 +149,7 @@ fn pbrt_media_errors() {
     let e = fail_pbrt("media-unknown", &format!("WorldBegin\nMediumInterface \"fog\" \"\"\n{TRIANGLE}"));
     assert!(e.to_string().contains("no medium named \"fog\"") && e.to_string().contains(":3"), "{e}");
     let e = fail_pbrt("media-grid", r#"MakeNamedMedium "c" "string type" "nanovdb""#);
-    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("needs \"string filename\""), "{e}");
     let e = fail_pbrt("media-preset", r#"MakeNamedMedium "m" "string type" "homogeneous" "string preset" "Wholemilk""#);
     assert!(e.kind == ErrorKind::Unsupported && e.to_string().contains("Wholemilk"), "{e}");
     let e = fail_pbrt("media-g", r#"MakeNamedMedium "m" "string type" "homogeneous" "float g" 1"#);

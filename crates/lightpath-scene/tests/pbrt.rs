@@ -348,11 +348,6 @@ LightSource "point" "rgb I" [1 1 1]
     assert!(warnings.iter().any(|w| w.contains("scene.pbrt:16:13") && w.contains("start transform")), "{warnings:?}");
     for (tag, text, needle) in [
         (
-            "moving-camera",
-            "ActiveTransform StartTime\nRotate 10 0 1 0\nCamera \"perspective\"\nWorldBegin\n".into(),
-            "camera",
-        ),
-        (
             "moving-light",
             format!("WorldBegin\nActiveTransform EndTime\nTranslate 1 0 0\nAreaLightSource \"diffuse\"\n{TRIANGLE}\n"),
             "area light",
@@ -367,6 +362,20 @@ LightSource "point" "rgb I" [1 1 1]
         assert_eq!(e.kind, ErrorKind::Unsupported, "{tag}: {e}");
         assert!(e.to_string().contains(needle) && e.to_string().contains("scene.pbrt:"), "{tag}: {e}");
     }
+    // A camera whose transforms differ moves: pbrt's world-from-camera at both times (the
+    // inverses of the transforms at `Camera`), over the transform times, mirrored after.
+    let (d, _) = load(
+        "moving-camera",
+        &format!("TransformTimes 0.5 2\nActiveTransform EndTime\nTranslate 1 0 0\nActiveTransform All\nCamera \"perspective\"\nWorldBegin\n{TRIANGLE}\n"),
+    );
+    let m = d.camera.motion.as_ref().expect("a moving camera");
+    assert_eq!(m.times, [0.5, 2.0]);
+    assert!(m.start.abs_diff_eq(glam::Mat4::IDENTITY, 1e-6), "{:?}", m.start);
+    assert!(m.end.abs_diff_eq(glam::Mat4::from_translation(Vec3::new(-1.0, 0.0, 0.0)), 1e-6), "{:?}", m.end);
+    assert!(m.local.abs_diff_eq(glam::Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)), 1e-6), "{:?}", m.local);
+    assert!(d.camera.to_world.abs_diff_eq(m.start * m.local, 1e-6));
+    let (d, _) = load("still-camera", &format!("Camera \"perspective\"\nWorldBegin\n{TRIANGLE}\n"));
+    assert!(d.camera.motion.is_none());
     // WorldBegin resets both transforms and makes both active again.
     let (d, _) = load("world-resets", &format!("ActiveTransform EndTime\nTranslate 1 0 0\nWorldBegin\n{TRIANGLE}\n"));
     assert_eq!(d.shapes.len(), 1);

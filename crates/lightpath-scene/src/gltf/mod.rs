@@ -659,6 +659,7 @@ impl Loader<'_> {
                     principal_point_offset: glam::Vec2::ZERO,
                     medium: None,
                     shutter: [0.0, 0.0],
+                    motion: None,
                 };
                 (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
             }
@@ -678,6 +679,7 @@ impl Loader<'_> {
                     principal_point_offset: glam::Vec2::ZERO,
                     medium: None,
                     shutter: [0.0, 0.0],
+                    motion: None,
                 };
                 (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
             }
@@ -722,6 +724,7 @@ pub(crate) fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
         principal_point_offset: glam::Vec2::ZERO,
         medium: None,
         shutter: [0.0, 0.0],
+        motion: None,
     };
     (camera, FilmDesc { width: 768, height: 576, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
 }

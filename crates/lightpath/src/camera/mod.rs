@@ -3,8 +3,10 @@
 //! Camera space is Mitsuba's: +Z looks forward, +Y is up and +X points to the image's left, so
 //! film position (0, 0) (the top-left corner) looks along (+tan x, +tan y, 1).
 
-use crate::math::{Mat4, Ray, Vec2, Vec3};
+use crate::math::{AnimatedTransform, Mat4, Ray, Vec2, Vec3};
 use crate::sampling::sample_uniform_disk_concentric;
+#[cfg(test)]
+use crate::scene::CameraMotion;
 use crate::scene::{CameraDesc, FovAxis, Projection};
 
 /// Where on the film and the lens a camera ray starts.
@@ -37,6 +39,8 @@ pub struct Camera {
     principal_point: Vec2,
     /// The shutter's opening and closing times.
     shutter: [f32; 2],
+    /// A moving camera's motion and the camera-space change applied before it.
+    motion: Option<(AnimatedTransform, Mat4)>,
 }
 
 /// The tangents of the half fields of view along x and y of a `w × h` image whose full field
@@ -75,9 +79,18 @@ impl Camera {
         if !(desc.aperture_radius >= 0.0 && desc.focus_distance > 0.0) {
             return Err("aperture radius must be ≥ 0 and focus distance > 0".into());
         }
-        let det = desc.to_world.determinant();
-        if !det.is_finite() || det == 0.0 || !desc.to_world.is_finite() {
+        let degenerate = |m: &Mat4| !m.determinant().is_finite() || m.determinant() == 0.0 || !m.is_finite();
+        if degenerate(&desc.to_world) {
             return Err("camera to_world transform is degenerate".into());
+        }
+        if let Some(m) = &desc.motion {
+            if [m.start, m.end, m.local].iter().any(degenerate) {
+                return Err("a transform of the camera's motion is degenerate".into());
+            }
+            let [t0, t1] = m.times;
+            if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
+                return Err(format!("the camera motion's times {t0} and {t1} must be finite and increasing"));
+            }
         }
         let (w, h) = (width as f32, height as f32);
         let aspect = w / h;
@@ -100,6 +113,7 @@ impl Camera {
             focus_distance: desc.focus_distance,
             principal_point: desc.principal_point_offset,
             shutter: desc.shutter,
+            motion: desc.motion.as_ref().map(|m| (AnimatedTransform::new(m.start, m.end, m.times), m.local)),
         }
     }
 
@@ -114,24 +128,34 @@ impl Camera {
         self.projection == Projection::Perspective && self.aperture_radius > 0.0
     }
 
-    /// The world-space ray through `s` (unit direction, starting on the near plane) and the
-    /// ray distance to the far plane.
-    pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
-        let (ray, t_max) = self.generate_still_ray(s);
-        let [open, close] = self.shutter;
-        (ray.at_time(open + (close - open) * s.time), t_max)
+    /// True when the camera moves during the shutter interval: its rays then need a time.
+    pub fn moves(&self) -> bool {
+        self.motion.is_some()
     }
 
-    /// [`generate_ray`](Self::generate_ray) at time 0.
-    fn generate_still_ray(&self, s: &CameraSample) -> (Ray, f32) {
+    /// The world-space ray through `s` (unit direction, starting on the near plane) and the
+    /// ray distance to the far plane, at its time in the shutter interval, from where the
+    /// camera is then.
+    pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
+        let [open, close] = self.shutter;
+        let time = open + (close - open) * s.time;
+        let (ray, t_max) = match &self.motion {
+            None => self.generate_still_ray(s, &self.to_world),
+            Some((motion, local)) => self.generate_still_ray(s, &(motion.at(time) * *local)),
+        };
+        (ray.at_time(time), t_max)
+    }
+
+    /// [`generate_ray`](Self::generate_ray) from camera space placed by `to_world`.
+    fn generate_still_ray(&self, s: &CameraSample, to_world: &Mat4) -> (Ray, f32) {
         let ndc = (s.p_film + self.offset) / self.resolution + self.principal_point;
         if self.projection == Projection::Orthographic {
             // `tan_half` holds the half extents of the view square in camera space.
             let o =
                 Vec3::new((1.0 - 2.0 * ndc.x) * self.tan_half.x, (1.0 - 2.0 * ndc.y) * self.tan_half.y, self.near_clip);
-            let d = self.to_world.transform_vector3(Vec3::Z);
+            let d = to_world.transform_vector3(Vec3::Z);
             let scale = d.length();
-            let ray = Ray::new(self.to_world.transform_point3(o), d / scale);
+            let ray = Ray::new(to_world.transform_point3(o), d / scale);
             return (ray, (self.far_clip - self.near_clip) * scale);
         }
         // Direction of the pinhole ray in camera space, on the plane z = 1.
@@ -148,8 +172,8 @@ impl Camera {
         // Clip distances are measured along the view axis, as in Mitsuba.
         let inv_z = 1.0 / d_cam.z;
         let o_cam = o_cam + d_cam * (self.near_clip * inv_z);
-        let origin = self.to_world.transform_point3(o_cam);
-        let dir_world = self.to_world.transform_vector3(d_cam);
+        let origin = to_world.transform_point3(o_cam);
+        let dir_world = to_world.transform_vector3(d_cam);
         let scale = dir_world.length();
         let ray = Ray::new(origin, dir_world / scale);
         (ray, (self.far_clip - self.near_clip) * inv_z * scale)
@@ -174,6 +198,7 @@ mod tests {
             principal_point_offset: glam::Vec2::ZERO,
             medium: None,
             shutter: [0.0, 0.0],
+            motion: None,
         }
     }
 
@@ -251,6 +276,42 @@ mod tests {
         // Camera origin (1, 2, 3); extent scaled by 2: left edge at x = 1 + 2, top at y = 2 + 1.
         assert!((left.o.x - 3.0).abs() < 1e-5 && (left.o.y - 2.0).abs() < 1e-5, "{:?}", left.o);
         assert!((top.o.y - 3.0).abs() < 1e-5 && (top.o.x - 1.0).abs() < 1e-5, "{:?}", top.o);
+    }
+
+    /// A moving camera: rays at the shutter's opening come from the start transform, at its
+    /// closing from the end one, between from the interpolation (halfway along a translation,
+    /// a rotation's angle halved), with the camera-space change applied before the motion; the
+    /// ray's time is the shutter time.
+    #[test]
+    fn moving_camera_rays_follow_the_motion() {
+        let start = look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.0, 2.0, 4.0), Vec3::Y).unwrap();
+        let end = Mat4::from_translation(Vec3::new(4.0, 0.0, 0.0)) * Mat4::from_rotation_y(0.8) * start;
+        let local = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        let d = CameraDesc {
+            to_world: start * local,
+            shutter: [2.0, 4.0],
+            motion: Some(CameraMotion { start, end, times: [2.0, 4.0], local }),
+            ..desc(0.0, FovAxis::X)
+        };
+        let cam = Camera::new(&d, 64, 64).unwrap();
+        assert!(cam.moves());
+        let still =
+            |m: Mat4| Camera::new(&CameraDesc { to_world: m * local, ..desc(0.0, FovAxis::X) }, 64, 64).unwrap();
+        let at = |c: &Camera, time: f32| c.generate_ray(&CameraSample { time, ..sample(5.0, 40.0) }).0;
+        for (time, pose) in [(0.0, start), (1.0, end)] {
+            let (a, b) = (at(&cam, time), at(&still(pose), 0.0));
+            assert!((a.o - b.o).length() < 1e-4 && (a.d - b.d).length() < 1e-5, "{a:?} vs {b:?}");
+        }
+        let half = Mat4::from_translation(Vec3::new(2.0, 0.0, 0.0)) * Mat4::from_rotation_y(0.4) * start;
+        let (a, b) = (at(&cam, 0.5), at(&still(half), 0.0));
+        // The rotation is halved, the camera's position (its transform's translation) moves
+        // in a straight line: the ray starts near the midpoint (0.01 along it, the near plane).
+        assert!((a.d - b.d).length() < 1e-5, "{:?} vs {:?}", a.d, b.d);
+        let midpoint = 0.5 * (start.w_axis.truncate() + end.w_axis.truncate());
+        assert!((a.o - midpoint).length() < 0.02, "{:?} vs {midpoint:?}", a.o);
+        assert_eq!(at(&cam, 0.25).time, 2.5);
+        let bad = CameraDesc { motion: Some(CameraMotion { start, end, times: [1.0, 1.0], local }), ..d.clone() };
+        assert!(Camera::new(&bad, 8, 8).unwrap_err().contains("increasing"));
     }
 
     #[test]

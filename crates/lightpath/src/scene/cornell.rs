@@ -82,6 +82,7 @@ pub fn cornell_box() -> SceneDesc {
             principal_point_offset: glam::Vec2::ZERO,
             medium: None,
             shutter: [0.0, 0.0],
+            motion: None,
         },
         film: FilmDesc { width: 128, height: 128, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None },
         integrator: IntegratorDesc { max_depth: Some(16), rr_depth: 5, ..Default::default() },

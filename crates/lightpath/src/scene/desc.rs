@@ -184,6 +184,25 @@ pub struct CameraDesc {
     /// The times the shutter opens and closes (pbrt's `shutteropen`, `shutterclose`): camera
     /// rays are spread over them where something in the scene moves.
     pub shutter: [f32; 2],
+    /// How the camera moves during the shutter interval, if it does (pbrt's animated camera
+    /// transform); `to_world` is then where it is at the motion's start.
+    pub motion: Option<CameraMotion>,
+}
+
+/// A camera's motion: camera space to world is `start` at `times[0]` and `end` at
+/// `times[1]`, interpolated as [`crate::math::AnimatedTransform`] does, after `local`, a fixed
+/// change of camera space (the loader's mirroring of pbrt's camera space into Mitsuba's,
+/// which must not be interpolated with the motion).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CameraMotion {
+    /// The motion's transform at its start time; must be invertible.
+    pub start: Mat4,
+    /// The motion's transform at its end time; must be invertible.
+    pub end: Mat4,
+    /// The start and end times (finite, increasing).
+    pub times: [f32; 2],
+    /// Applied first, at every time.
+    pub local: Mat4,
 }
 
 /// Pixel reconstruction filter.

@@ -964,7 +964,7 @@ impl Scene {
         let camera_medium = desc.camera.medium.map(|m| medium_id(&mut media, m));
         let masks = shapes.iter().any(|s| s.material.has_mask());
         let one_level = instances.is_empty() && curves.is_none();
-        let moving = instances.iter().any(|i| i.motion.is_some());
+        let moving = instances.iter().any(|i| i.motion.is_some()) || desc.camera.motion.is_some();
 
         Ok(Scene {
             camera,
@@ -1031,8 +1031,8 @@ impl Scene {
         &self.media[id as usize]
     }
 
-    /// True when some instance moves during the shutter interval: camera rays then take a
-    /// time in it.
+    /// True when the camera or some instance moves during the shutter interval: camera rays
+    /// then take a time in it.
     pub fn moves(&self) -> bool {
         self.moving
     }
