@@ -673,4 +673,26 @@ mod tests {
         let total: f32 = (0..1000).map(|u| bvh.pmf(&q, u)).sum();
         assert!((total - 1.0).abs() < 1e-4, "{total}");
     }
+
+    /// A tree of one unit (a single emitting triangle, one point light, a light at infinity
+    /// alone): it is picked with probability 1 wherever it can send light, never where it
+    /// cannot (behind a one-sided triangle), and its pmf says the same.
+    #[test]
+    fn one_unit_trees() {
+        let corners = [Vec3::ZERO, Vec3::X, Vec3::Y];
+        let one_sided = Unit::Finite(LightBounds::triangle(corners, Vec3::Z, 2.0, false));
+        let bvh = LightBvh::new(&[one_sided]);
+        let front = LightQuery { p: Vec3::new(0.2, 0.2, 1.0), n: Vec3::ZERO };
+        let behind = LightQuery { p: Vec3::new(0.2, 0.2, -1.0), n: Vec3::ZERO };
+        for u in [0.0, 0.3, 0.999] {
+            assert_eq!(bvh.sample(&front, u), Some((0, 1.0)), "u = {u}");
+            assert_eq!(bvh.sample(&behind, u), None, "u = {u}");
+        }
+        assert_eq!((bvh.pmf(&front, 0), bvh.pmf(&behind, 0)), (1.0, 0.0));
+        for unit in [Unit::Finite(LightBounds::point(Vec3::ONE, 1.0, Vec3::Z, PI)), Unit::Infinite] {
+            let bvh = LightBvh::new(&[unit]);
+            assert_eq!(bvh.sample(&front, 0.5), Some((0, 1.0)));
+            assert_eq!(bvh.pmf(&behind, 0), 1.0);
+        }
+    }
 }
