@@ -15,8 +15,9 @@
 //! colour spaces are refused); `ObjectBegin`/`ObjectEnd`/`ObjectInstance` (flattened into
 //! world-space copies, see below); `Camera "perspective"` (`fov` along the shorter image
 //! axis, `lensradius`, `focaldistance`, and `shutteropen`/`shutterclose` for the exposure
-//! time) and `"orthographic"` (its `screenwindow`, by default the shorter side 2 units; a
-//! window centred on the axis only, no lens); `Film` (`xresolution`, `yresolution`, `iso`: the image is scaled by pbrt-v4's
+//! time), `"orthographic"` (its `screenwindow`, by default the shorter side 2 units; a
+//! window centred on the axis only, no lens) and `"spherical"` (`mapping` `equalarea` or
+//! `equirectangular`); `Film` (`xresolution`, `yresolution`, `iso`: the image is scaled by pbrt-v4's
 //! imaging ratio, exposure time × ISO / 100; another `sensor` than `cie1931` or a
 //! `whitebalance` is not modelled, with a warning; `cropwindow` or `pixelbounds`: the image is
 //! that window of the film); `Sampler`
@@ -88,7 +89,7 @@ use lightpath::sampler::{strata_grid, MAX_SPP};
 use lightpath::scene::{
     BsdfDesc, CameraDesc, CameraMotion, CropWindow, FilmDesc, FilterDesc, FilterProfile, FovAxis, InstanceDesc,
     InstanceMotion, IntegratorDesc, LightDesc, LightSampler, Projection, SamplerDesc, SamplerKind, SceneDesc,
-    ShapeDesc, ShapeGroupDesc,
+    ShapeDesc, ShapeGroupDesc, SphereMapping,
 };
 use lightpath::texture::Texture;
 use std::collections::HashMap;
@@ -961,16 +962,26 @@ impl Loader {
                 let projection = match ty.text.as_str() {
                     "perspective" => Projection::Perspective,
                     "orthographic" => Projection::Orthographic,
+                    "spherical" => Projection::Spherical(match params.string("mapping")?.as_deref() {
+                        None | Some("equalarea") => SphereMapping::EqualArea,
+                        Some("equirectangular") => SphereMapping::Equirectangular,
+                        Some(other) => return Err(LoadError::invalid(
+                            &params.find("mapping").expect("read above").loc,
+                            format!(
+                                "spherical Camera \"mapping\" \"{other}\" (pbrt's are equalarea and equirectangular)"
+                            ),
+                        )),
+                    }),
                     other => {
                         return Err(LoadError::unsupported(
                             &ty.loc,
-                            format!("Camera \"{other}\" (supported: perspective, orthographic)"),
+                            format!("Camera \"{other}\" (supported: perspective, orthographic, spherical)"),
                         ))
                     }
                 };
                 let fov = match projection {
                     Projection::Perspective => params.float("fov", 90.0)? as f32,
-                    Projection::Orthographic => 90.0,
+                    Projection::Orthographic | Projection::Spherical(_) => 90.0,
                 };
                 let lens = params.float("lensradius", 0.0)? as f32;
                 let focus = params.float("focaldistance", 1e6)? as f32;
@@ -1345,6 +1356,12 @@ impl Loader {
             let aspect = full_width as f64 / full_height as f64;
             let [hx, hy] = screen.unwrap_or([aspect.max(1.0), (1.0 / aspect).max(1.0)]);
             local *= Mat4::from_scale(Vec3::new(hx as f32, (hy * aspect) as f32, 1.0));
+        }
+        if projection == Projection::Spherical(SphereMapping::EqualArea) && full_width != full_height {
+            self.warnings.push(format!(
+                "a spherical Camera with the equal-area mapping on a {full_width}×{full_height} film: the square \
+                 map is stretched to it (as in pbrt)"
+            ));
         }
         let to_world = cam_to_world.as_mat4() * local;
         // The motion interpolates pbrt's own transforms; the change of camera space follows.

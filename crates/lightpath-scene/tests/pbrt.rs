@@ -273,6 +273,113 @@ fn orthographic_cameras() {
     assert!(e.to_string().contains("centred"), "{e}");
 }
 
+/// pbrt-v4's `spherical` camera: film point (u, v) looks along pbrt's direction for it, y
+/// and z swapped (equirectangular: θ = πv from up, φ = 2πu from +x toward +z; equal-area:
+/// the square's centre up, its corners down, the middle of its right edge +x, of its bottom
+/// edge forward), placed by the camera transform (here `LookAt` down +z: pbrt camera space is
+/// world space). A mapping pbrt does not have is an error.
+#[test]
+fn spherical_cameras() {
+    use glam::Vec2;
+    use lightpath::camera::{Camera, CameraSample};
+    use lightpath::scene::{Projection, SphereMapping};
+    let scene = |camera: &str| {
+        format!("LookAt 0 0 0  0 0 1  0 1 0\n{camera}\nFilm \"rgb\" \"integer xresolution\" 64 \"integer yresolution\" 64\nWorldBegin\n{TRIANGLE}")
+    };
+    let cases = [
+        (
+            "\"string mapping\" \"equirectangular\"",
+            SphereMapping::Equirectangular,
+            vec![
+                ([0.25, 0.5], Vec3::Z),
+                ([0.0, 0.5], Vec3::X),
+                ([0.5, 0.5], -Vec3::X),
+                ([0.75, 0.5], -Vec3::Z),
+                ([0.6, 0.0], Vec3::Y),
+                ([0.1, 1.0], -Vec3::Y),
+            ],
+        ),
+        (
+            "",
+            SphereMapping::EqualArea,
+            vec![
+                ([0.5, 0.5], Vec3::Y),
+                ([0.0, 0.0], -Vec3::Y),
+                ([1.0, 0.5], Vec3::X),
+                ([0.0, 0.5], -Vec3::X),
+                ([0.5, 1.0], Vec3::Z),
+                ([0.5, 0.0], -Vec3::Z),
+            ],
+        ),
+    ];
+    for (params, mapping, points) in cases {
+        let (d, w) = load("spherical", &scene(&format!("Camera \"spherical\" {params}")));
+        assert!(w.iter().all(|w| !w.contains("Camera")), "{w:?}");
+        assert_eq!(d.camera.projection, Projection::Spherical(mapping));
+        let cam = Camera::new(&d.camera, 64, 64).unwrap();
+        for ([u, v], want) in points {
+            let s = CameraSample { p_film: Vec2::new(u * 64.0, v * 64.0), p_lens: Vec2::ZERO, time: 0.0 };
+            let (ray, _) = cam.generate_ray(&s);
+            assert!(
+                (ray.d - want).length() < 1e-5 && ray.o.length() < 1e-6,
+                "{mapping:?} ({u}, {v}): {:?}, not {want}",
+                ray.d
+            );
+        }
+    }
+    let e = fail("spherical-mapping", &scene("Camera \"spherical\" \"string mapping\" \"cubemap\""));
+    assert!(e.to_string().contains("cubemap") && e.to_string().contains("scene.pbrt:2:"), "{e}");
+    let (_, w) =
+        load("spherical-wide", &scene("Camera \"spherical\"").replace("xresolution\" 64", "xresolution\" 128"));
+    assert!(w.iter().any(|w| w.contains("equal-area")), "{w:?}");
+}
+
+/// An equal-area spherical camera at the centre of pbrt's equal-area environment map, the
+/// light's transform swapping y and z as the camera does, renders the map itself: every
+/// pixel of a 16 × 16 film sees its own texel (a map of 4 × 4 blocks of one colour each,
+/// pixels inside a block exactly the block's colour, whatever the lookup's filter).
+#[test]
+fn a_spherical_camera_sees_the_environment_map_as_stored() {
+    let dir = temp_dir("pbrt-spherical-env");
+    let colour =
+        |bx: usize, by: usize| [(bx + 1) as f32 * 0.2, (by + 1) as f32 * 0.15, ((bx * 3 + by) % 5) as f32 * 0.1 + 0.05];
+    // PFM: a header, then rows bottom to top, little-endian (a negative scale).
+    let mut pfm = b"PF\n16 16\n-1.0\n".to_vec();
+    for y in (0..16).rev() {
+        for x in 0..16 {
+            for c in colour(x / 4, y / 4) {
+                pfm.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+    }
+    std::fs::write(dir.join("env.pfm"), pfm).unwrap();
+    let text = r#"Camera "spherical"
+Film "rgb" "integer xresolution" 16 "integer yresolution" 16
+PixelFilter "box"
+Sampler "independent" "integer pixelsamples" 16
+WorldBegin
+Transform [1 0 0 0  0 0 1 0  0 1 0 0  0 0 0 1]
+LightSource "infinite" "string filename" "env.pfm"
+"#;
+    let path = dir.join("scene.pbrt");
+    std::fs::write(&path, text).unwrap();
+    let desc = load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}")).desc;
+    let scene = lightpath::scene::Scene::new(desc).unwrap();
+    let (film, _) = lightpath::render::render(&scene, &|| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    for y in 0..16 {
+        for x in 0..16 {
+            if [x % 4, y % 4].iter().any(|&i| i == 0 || i == 3) {
+                continue; // a block's border pixels see the neighbouring block through a filter
+            }
+            let m = film.pixels[y * 16 + x].mean();
+            let want = colour(x / 4, y / 4);
+            for c in 0..3 {
+                assert!((m[c] - want[c] as f64).abs() < 1e-4, "pixel ({x}, {y}): {m:?}, not {want:?}");
+            }
+        }
+    }
+}
+
 /// `Attribute "target" …` gives defaults to the directives of its target: their own
 /// parameters win, a later `Attribute` overrides an earlier one, attribute blocks scope them,
 /// and a default a directive does not read draws no warning (pbrt-v4's `mayBeUnused`).

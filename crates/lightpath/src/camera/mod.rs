@@ -1,13 +1,14 @@
-//! Cameras: Mitsuba's `perspective` (pinhole), `thinlens` and `orthographic` sensors.
+//! Cameras: Mitsuba's `perspective` (pinhole), `thinlens` and `orthographic` sensors, and
+//! pbrt's `spherical` camera.
 //!
 //! Camera space is Mitsuba's: +Z looks forward, +Y is up and +X points to the image's left, so
 //! film position (0, 0) (the top-left corner) looks along (+tan x, +tan y, 1).
 
 use crate::math::{AnimatedTransform, Mat4, Ray, Vec2, Vec3};
-use crate::sampling::sample_uniform_disk_concentric;
+use crate::sampling::{equal_area_square_to_sphere, sample_uniform_disk_concentric};
 #[cfg(test)]
 use crate::scene::CameraMotion;
-use crate::scene::{CameraDesc, FovAxis, Projection};
+use crate::scene::{CameraDesc, FovAxis, Projection, SphereMapping};
 
 /// Where on the film and the lens a camera ray starts.
 #[derive(Clone, Copy, Debug)]
@@ -148,6 +149,12 @@ impl Camera {
 
     /// [`generate_ray`](Self::generate_ray) from camera space placed by `to_world`.
     fn generate_still_ray(&self, s: &CameraSample, to_world: &Mat4) -> (Ray, f32) {
+        if let Projection::Spherical(mapping) = self.projection {
+            let d = sphere_direction(mapping, (s.p_film + self.offset) / self.resolution);
+            let dir_world = to_world.transform_vector3(Vec3::new(-d.x, d.y, d.z));
+            let scale = dir_world.length();
+            return (Ray::new(to_world.transform_point3(Vec3::ZERO), dir_world / scale), self.far_clip * scale);
+        }
         let ndc = (s.p_film + self.offset) / self.resolution + self.principal_point;
         if self.projection == Projection::Orthographic {
             // `tan_half` holds the half extents of the view square in camera space.
@@ -178,6 +185,39 @@ impl Camera {
         let ray = Ray::new(origin, dir_world / scale);
         (ray, (self.far_clip - self.near_clip) * inv_z * scale)
     }
+}
+
+/// The direction in pbrt's camera space of film point `uv` of a spherical camera (pbrt-v4's
+/// `SphericalCamera::GenerateRay`): the mapping's direction with its y and z swapped, so that
+/// the image's top looks up. Points beyond the square (a filter's tails) fold back onto it as
+/// the sphere does: an equal-area square's across the nearer edge's midpoint, latitude and
+/// longitude by their periods.
+fn sphere_direction(mapping: SphereMapping, uv: Vec2) -> Vec3 {
+    let d = match mapping {
+        SphereMapping::Equirectangular => {
+            let (theta, phi) = (std::f32::consts::PI * uv.y, std::f32::consts::TAU * uv.x);
+            let (sin_theta, cos_theta) = theta.sin_cos();
+            Vec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta)
+        }
+        SphereMapping::EqualArea => equal_area_square_to_sphere(wrap_equal_area_square(uv)),
+    };
+    Vec3::new(d.x, d.z, d.y)
+}
+
+/// pbrt's `WrapEqualAreaSquare`: a point just outside the unit square mirrored back in, about
+/// the midpoint of the edge it crossed (the same direction under the equal-area mapping).
+fn wrap_equal_area_square(mut uv: Vec2) -> Vec2 {
+    if uv.x < 0.0 {
+        (uv.x, uv.y) = (-uv.x, 1.0 - uv.y);
+    } else if uv.x > 1.0 {
+        (uv.x, uv.y) = (2.0 - uv.x, 1.0 - uv.y);
+    }
+    if uv.y < 0.0 {
+        (uv.x, uv.y) = (1.0 - uv.x, -uv.y);
+    } else if uv.y > 1.0 {
+        (uv.x, uv.y) = (1.0 - uv.x, 2.0 - uv.y);
+    }
+    uv
 }
 
 #[cfg(test)]
@@ -312,6 +352,26 @@ mod tests {
         assert_eq!(at(&cam, 0.25).time, 2.5);
         let bad = CameraDesc { motion: Some(CameraMotion { start, end, times: [1.0, 1.0], local }), ..d.clone() };
         assert!(Camera::new(&bad, 8, 8).unwrap_err().contains("increasing"));
+    }
+
+    /// A spherical camera's film points just beyond the square (a wide filter's) look in
+    /// nearly the directions of their neighbours just inside: the equal-area square folds
+    /// back across each edge, latitude and longitude wrap.
+    #[test]
+    fn spherical_film_points_beyond_the_square_wrap() {
+        let e = 1e-3;
+        for mapping in [SphereMapping::EqualArea, SphereMapping::Equirectangular] {
+            for (inside, outside) in [
+                (Vec2::new(e, 0.3), Vec2::new(-e, 0.3)),
+                (Vec2::new(1.0 - e, 0.8), Vec2::new(1.0 + e, 0.8)),
+                (Vec2::new(0.3, e), Vec2::new(0.3, -e)),
+                (Vec2::new(0.6, 1.0 - e), Vec2::new(0.6, 1.0 + e)),
+            ] {
+                let (a, b) = (sphere_direction(mapping, inside), sphere_direction(mapping, outside));
+                assert!((a - b).length() < 0.02, "{mapping:?}: {inside} → {a}, {outside} → {b}");
+                assert!((b.length() - 1.0).abs() < 1e-5);
+            }
+        }
     }
 
     #[test]

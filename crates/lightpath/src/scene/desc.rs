@@ -153,6 +153,20 @@ pub enum Projection {
     /// Parallel rays along +Z from the camera-space square x ∈ [-1, 1] (over the width),
     /// y ∈ [-1/aspect, 1/aspect] (Mitsuba `orthographic`; `to_world`'s scale sets the extent).
     Orthographic,
+    /// Rays in every direction from the camera's origin, the film a map of the sphere (pbrt's
+    /// `spherical` camera): film point (u, v) ∈ [0, 1]² looks along the direction pbrt gives
+    /// it in its camera space (+y up, the image's top; +z at the centre of an equirectangular
+    /// image), mirrored into lightpath's, whose +x is pbrt's −x.
+    Spherical(SphereMapping),
+}
+
+/// How a spherical camera's film maps the sphere of directions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SphereMapping {
+    /// Clarberg's equal-area square (pbrt's default, the layout of its environment maps).
+    EqualArea,
+    /// Latitude and longitude: θ = π·v from +y, φ = 2π·u.
+    Equirectangular,
 }
 
 /// A camera: perspective (pinhole when `aperture_radius` is 0, thin lens otherwise) or
