@@ -965,12 +965,14 @@ impl Loader {
                     "spherical" => Projection::Spherical(match params.string("mapping")?.as_deref() {
                         None | Some("equalarea") => SphereMapping::EqualArea,
                         Some("equirectangular") => SphereMapping::Equirectangular,
-                        Some(other) => return Err(LoadError::invalid(
-                            &params.find("mapping").expect("read above").loc,
-                            format!(
+                        Some(other) => {
+                            return Err(LoadError::invalid(
+                                &params.find("mapping").expect("read above").loc,
+                                format!(
                                 "spherical Camera \"mapping\" \"{other}\" (pbrt's are equalarea and equirectangular)"
                             ),
-                        )),
+                            ))
+                        }
                     }),
                     other => {
                         return Err(LoadError::unsupported(

@@ -41,7 +41,7 @@ pub struct Camera {
     /// The shutter's opening and closing times.
     shutter: [f32; 2],
     /// A moving camera's motion and the camera-space change applied before it.
-    motion: Option<(AnimatedTransform, Mat4)>,
+    motion: Option<Box<(AnimatedTransform, Mat4)>>,
 }
 
 /// The tangents of the half fields of view along x and y of a `w × h` image whose full field
@@ -114,7 +114,7 @@ impl Camera {
             focus_distance: desc.focus_distance,
             principal_point: desc.principal_point_offset,
             shutter: desc.shutter,
-            motion: desc.motion.as_ref().map(|m| (AnimatedTransform::new(m.start, m.end, m.times), m.local)),
+            motion: desc.motion.as_ref().map(|m| Box::new((AnimatedTransform::new(m.start, m.end, m.times), m.local))),
         }
     }
 
@@ -126,7 +126,7 @@ impl Camera {
 
     /// True when `generate_ray` reads the lens position (a thin lens of non-zero aperture).
     pub fn has_lens(&self) -> bool {
-        self.projection == Projection::Perspective && self.aperture_radius > 0.0
+        matches!(self.projection, Projection::Perspective) && self.aperture_radius > 0.0
     }
 
     /// True when the camera moves during the shutter interval: its rays then need a time.
@@ -140,7 +140,7 @@ impl Camera {
     pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
         let [open, close] = self.shutter;
         let time = open + (close - open) * s.time;
-        let (ray, t_max) = match &self.motion {
+        let (ray, t_max) = match self.motion.as_deref() {
             None => self.generate_still_ray(s, &self.to_world),
             Some((motion, local)) => self.generate_still_ray(s, &(motion.at(time) * *local)),
         };
@@ -148,15 +148,13 @@ impl Camera {
     }
 
     /// [`generate_ray`](Self::generate_ray) from camera space placed by `to_world`.
+    #[inline(always)]
     fn generate_still_ray(&self, s: &CameraSample, to_world: &Mat4) -> (Ray, f32) {
         if let Projection::Spherical(mapping) = self.projection {
-            let d = sphere_direction(mapping, (s.p_film + self.offset) / self.resolution);
-            let dir_world = to_world.transform_vector3(Vec3::new(-d.x, d.y, d.z));
-            let scale = dir_world.length();
-            return (Ray::new(to_world.transform_point3(Vec3::ZERO), dir_world / scale), self.far_clip * scale);
+            return self.spherical_ray(mapping, s, to_world);
         }
         let ndc = (s.p_film + self.offset) / self.resolution + self.principal_point;
-        if self.projection == Projection::Orthographic {
+        if matches!(self.projection, Projection::Orthographic) {
             // `tan_half` holds the half extents of the view square in camera space.
             let o =
                 Vec3::new((1.0 - 2.0 * ndc.x) * self.tan_half.x, (1.0 - 2.0 * ndc.y) * self.tan_half.y, self.near_clip);
@@ -184,6 +182,18 @@ impl Camera {
         let scale = dir_world.length();
         let ray = Ray::new(origin, dir_world / scale);
         (ray, (self.far_clip - self.near_clip) * inv_z * scale)
+    }
+}
+
+impl Camera {
+    /// A spherical camera's ray (kept out of line: the other projections' path is the hot one).
+    #[cold]
+    #[inline(never)]
+    fn spherical_ray(&self, mapping: SphereMapping, s: &CameraSample, to_world: &Mat4) -> (Ray, f32) {
+        let d = sphere_direction(mapping, (s.p_film + self.offset) / self.resolution);
+        let dir_world = to_world.transform_vector3(Vec3::new(-d.x, d.y, d.z));
+        let scale = dir_world.length();
+        (Ray::new(to_world.transform_point3(Vec3::ZERO), dir_world / scale), self.far_clip * scale)
     }
 }
 

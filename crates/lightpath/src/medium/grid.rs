@@ -270,6 +270,7 @@ pub struct Temperature {
 
 impl Temperature {
     /// The emitted radiance per unit absorption at world point `p`.
+    #[inline(never)]
     fn radiance(&self, p: Vec3) -> Rgb {
         let t = (self.grid.eval(p) - self.offset) * self.scale;
         if !(t > 100.0) || self.table.is_empty() {
