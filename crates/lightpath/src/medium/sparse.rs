@@ -184,22 +184,30 @@ impl SparseGrid {
         self.regions[r] as usize * BRICKS_PER_REGION + brick_in_region(ijk)
     }
 
-    /// The value at integer point `ijk`.
+    /// The brick holding integer point `ijk`: its leaf's values, or the constant it holds.
     #[inline]
-    pub fn value(&self, ijk: [i32; 3]) -> f32 {
+    fn brick(&self, ijk: [i32; 3]) -> Result<&[f32; 512], f32> {
         let Some(r) = self.region_index(ijk) else {
-            return self.background;
+            return Err(self.background);
         };
         let entry = self.regions[r];
         if entry & CONSTANT != 0 {
-            return self.constants[(entry & !CONSTANT) as usize];
+            return Err(self.constants[(entry & !CONSTANT) as usize]);
         }
         let brick = self.tables[entry as usize * BRICKS_PER_REGION + brick_in_region(ijk)];
         if brick & CONSTANT != 0 {
-            return self.constants[(brick & !CONSTANT) as usize];
+            return Err(self.constants[(brick & !CONSTANT) as usize]);
         }
-        let [x, y, z] = ijk.map(|c| (c & 7) as usize);
-        self.leaves[brick as usize][(x << 6) | (y << 3) | z]
+        Ok(&self.leaves[brick as usize])
+    }
+
+    /// The value at integer point `ijk`.
+    #[inline]
+    pub fn value(&self, ijk: [i32; 3]) -> f32 {
+        match self.brick(ijk) {
+            Ok(leaf) => leaf[leaf_index(ijk)],
+            Err(constant) => constant,
+        }
     }
 
     /// The trilinearly interpolated value at world point `p`.
@@ -211,11 +219,24 @@ impl SparseGrid {
             return self.background;
         }
         let [x, y, z] = i.to_array().map(|c| c as i32);
-        let v = |dx: i32, dy: i32, dz: i32| self.value([x + dx, y + dy, z + dz]);
         let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
-        let x0 = lerp(lerp(v(0, 0, 0), v(0, 0, 1), f.z), lerp(v(0, 1, 0), v(0, 1, 1), f.z), f.y);
-        let x1 = lerp(lerp(v(1, 0, 0), v(1, 0, 1), f.z), lerp(v(1, 1, 0), v(1, 1, 1), f.z), f.y);
-        lerp(x0, x1, f.x)
+        let blend = |v: &dyn Fn(i32, i32, i32) -> f32| {
+            let x0 = lerp(lerp(v(0, 0, 0), v(0, 0, 1), f.z), lerp(v(0, 1, 0), v(0, 1, 1), f.z), f.y);
+            let x1 = lerp(lerp(v(1, 0, 0), v(1, 0, 1), f.z), lerp(v(1, 1, 0), v(1, 1, 1), f.z), f.y);
+            lerp(x0, x1, f.x)
+        };
+        // Most points have all eight neighbours in one brick (unless on its far faces): one
+        // lookup of the brick, then reads within it.
+        if (x & 7) != 7 && (y & 7) != 7 && (z & 7) != 7 {
+            return match self.brick([x, y, z]) {
+                Err(constant) => constant,
+                Ok(leaf) => {
+                    let base = leaf_index([x, y, z]);
+                    blend(&|dx, dy, dz| leaf[base + ((dx << 6) | (dy << 3) | dz) as usize])
+                }
+            };
+        }
+        blend(&|dx, dy, dz| self.value([x + dx, y + dy, z + dz]))
     }
 
     /// The largest value the interpolation can return at world points whose index-space
@@ -284,6 +305,13 @@ impl SparseGrid {
     pub fn leaf_count(&self) -> usize {
         self.leaves.len()
     }
+}
+
+/// Voxel `ijk`'s place in its brick, x slowest (NanoVDB's order).
+#[inline]
+fn leaf_index(ijk: [i32; 3]) -> usize {
+    let [x, y, z] = ijk.map(|c| (c & 7) as usize);
+    (x << 6) | (y << 3) | z
 }
 
 /// Brick `ijk`'s place among its region's 16³, x slowest (NanoVDB's order).
