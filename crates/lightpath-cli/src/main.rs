@@ -21,6 +21,7 @@ use std::time::Instant;
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
 fn main() {
+    restore_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render(args),
@@ -36,6 +37,18 @@ fn main() {
         // One line: the whole context chain, outermost first.
         eprintln!("error: {e:#}");
         std::process::exit(1);
+    }
+}
+
+/// Rust ignores SIGPIPE, so that printing to a closed pipe (`lightpath info … | head -1`)
+/// fails, and `println!` then panics. The default action ends the program quietly instead, as
+/// for any Unix tool; output files are written by rename, so none is left half-written.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in `main`, before any thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 

@@ -294,3 +294,24 @@ fn info_describes_the_scene_and_env_adds_an_environment() {
         assert!(!out.status.success() && err.contains(expect), "{args:?}: {err}");
     }
 }
+
+/// Output to a pipe whose reader has gone (`lightpath info … | head -1`) ends the program
+/// quietly, as for any Unix tool, not with a panic about failing to print.
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_is_no_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lightpath"))
+        .args(["info"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run lightpath");
+    drop(child.stdout.take()); // the reader goes before the built-in scene is even built
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // Killed by SIGPIPE (13 on Linux and the BSDs), or done before the reader went.
+    assert!(out.status.success() || out.status.signal() == Some(13), "{:?}", out.status);
+}
