@@ -310,6 +310,17 @@ pub struct GridDensity {
     density: Density,
     majorants: Majorants,
     temperature: Option<Temperature>,
+    /// Every cell's grey majorant for the coefficients it was first walked with (a medium's
+    /// own), so that a walk reads one number per cell crossed instead of recomputing it.
+    grey: std::sync::OnceLock<GreyMajorants>,
+}
+
+/// [`GridDensity::cell_majorant`] of every cell for one pair of unit-density coefficients.
+#[derive(Debug)]
+struct GreyMajorants {
+    sigma_a: Rgb,
+    sigma_s: Rgb,
+    cells: Box<[f32]>,
 }
 
 impl PartialEq for GridDensity {
@@ -487,7 +498,7 @@ impl GridDensity {
             }
         }
         let majorants = Majorants::new(&density);
-        Ok(GridDensity { density, majorants, temperature: None })
+        Ok(GridDensity { density, majorants, temperature: None, grey: std::sync::OnceLock::new() })
     }
 
     /// The medium also emitting by `temperature`.
@@ -595,9 +606,20 @@ impl GridDensity {
         };
         let (o, d) = (grid.to_local.transform_point3(ray.o), grid.to_local.transform_vector3(ray.d));
         let length = ray.d.length();
+        // The cells' majorants for these coefficients, tabulated on the first walk (the same
+        // numbers `cell_majorant` gives; other coefficients than the first compute them).
+        let grey = self.grey.get_or_init(|| GreyMajorants {
+            sigma_a,
+            sigma_s,
+            cells: (0..self.majorants.first.len()).map(|i| self.cell_majorant(i, sigma_a, sigma_s)).collect(),
+        });
+        let grey = (grey.sigma_a == sigma_a && grey.sigma_s == sigma_s).then_some(grey);
         let mut depth = -(1.0 - u).ln();
         for (mut t, to, cell) in CellWalk::new(self.majorants.res, o, d, t0, t1) {
-            let majorant = self.cell_majorant(cell, sigma_a, sigma_s);
+            let majorant = match grey {
+                Some(g) => g.cells[cell],
+                None => self.cell_majorant(cell, sigma_a, sigma_s),
+            };
             // Collisions per unit ray parameter.
             let rate = majorant * length;
             loop {
