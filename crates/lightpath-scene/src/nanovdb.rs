@@ -259,12 +259,12 @@ impl Walk<'_> {
 
     fn leaf(&mut self, node: usize, origin: [i32; 3]) -> std::result::Result<(), String> {
         self.meet(0)?;
-        let raw = self.b.slice(node + 96, 512 * 4)?;
+        // The values follow the leaf's bounds, flags, mask and statistics (96 bytes).
+        let raw = self.b.slice(node, LEAF)?.slice(96, 512 * 4)?;
         let mut values = Box::new([0f32; 512]);
         for (i, v) in values.iter_mut().enumerate() {
             *v = raw.f32(4 * i)?;
         }
-        self.b.slice(node, LEAF)?;
         self.leaves.push(Leaf { origin, values });
         Ok(())
     }

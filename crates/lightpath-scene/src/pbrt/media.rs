@@ -123,13 +123,7 @@ impl Loader {
     /// `frequency` (5), `g`, `sigma_a` and `sigma_s` (1), over the box `p0`–`p1`, all in the
     /// coordinate system at `MakeNamedMedium`; pbrt reads no `scale` for it.
     fn cloud(&mut self, name: &Token, params: &Params, dir: &Path) -> Result<Medium> {
-        let number = |n: &str, default: f64| -> Result<f32> {
-            let v = params.float(n, default)?;
-            if !v.is_finite() {
-                return Err(LoadError::invalid(&name.loc, format!("medium \"{}\": {n} {v} must be finite", name.text)));
-            }
-            Ok(v as f32)
-        };
+        let number = |n: &str, default: f64| finite(name, params, n, default);
         let (density, wispiness, frequency, g) =
             (number("density", 1.0)?, number("wispiness", 1.0)?, number("frequency", 5.0)?, number("g", 0.0)?);
         if !(g > -1.0 && g < 1.0) {
@@ -160,13 +154,7 @@ impl Loader {
             return Err(invalid(&name.loc, "a nanovdb medium needs \"string filename\"".into()));
         };
         let loc = params.find("filename").expect("read above").loc.clone();
-        let number = |n: &str, default: f64| -> Result<f32> {
-            let v = params.float(n, default)?;
-            if !v.is_finite() {
-                return Err(invalid(&name.loc, format!("{n} {v} must be finite")));
-            }
-            Ok(v as f32)
-        };
+        let number = |n: &str, default: f64| finite(name, params, n, default);
         let (scale, g, lescale) = (number("scale", 1.0)?, number("g", 0.0)?, number("Lescale", 1.0)?);
         let offset = number("temperatureoffset", params.float("temperaturecutoff", 0.0)?)?;
         let temperature_scale = number("temperaturescale", 1.0)?;
@@ -301,6 +289,15 @@ impl Loader {
             },
         })
     }
+}
+
+/// Medium `name`'s float parameter `n` (`default` if not given), which must be finite.
+fn finite(name: &Token, params: &Params, n: &str, default: f64) -> Result<f32> {
+    let v = params.float(n, default)?;
+    if !v.is_finite() {
+        return Err(LoadError::invalid(&name.loc, format!("medium \"{}\": {n} {v} must be finite", name.text)));
+    }
+    Ok(v as f32)
 }
 
 /// Entries of the temperature table: from pbrt's cut-off of 100 K to the hottest voxel.

@@ -125,28 +125,16 @@ impl SparseGrid {
         for t in tiles {
             let k = CONSTANT | grid.constants.len() as u32;
             grid.constants.push(t.value);
-            let side = 1i64 << t.log2_size;
-            if t.log2_size as i32 >= REGION_LOG2 {
-                let step = 1i64 << REGION_LOG2;
-                for z in (0..side).step_by(step as usize) {
-                    for y in (0..side).step_by(step as usize) {
-                        for x in (0..side).step_by(step as usize) {
-                            let o = [x, y, z].map(|d| d as i32);
-                            let r = grid.region_index([0, 1, 2].map(|a| t.origin[a] + o[a])).expect("covered");
-                            grid.regions[r] = k;
-                        }
-                    }
-                }
-            } else {
-                let step = 1i64 << BRICK_LOG2;
-                for z in (0..side).step_by(step as usize) {
-                    for y in (0..side).step_by(step as usize) {
-                        for x in (0..side).step_by(step as usize) {
-                            let o = [x, y, z].map(|d| d as i32);
-                            let slot = grid.brick_slot([0, 1, 2].map(|a| t.origin[a] + o[a]));
-                            grid.tables[slot] = k;
-                        }
-                    }
+            // A tile of a region or more sets whole regions; a smaller one, bricks.
+            let whole_regions = t.log2_size as i32 >= REGION_LOG2;
+            let step = if whole_regions { REGION_LOG2 } else { BRICK_LOG2 };
+            for corner in sub_cubes(t.origin, t.log2_size as i32, step) {
+                if whole_regions {
+                    let r = grid.region_index(corner).expect("covered");
+                    grid.regions[r] = k;
+                } else {
+                    let slot = grid.brick_slot(corner);
+                    grid.tables[slot] = k;
                 }
             }
         }
@@ -305,6 +293,16 @@ impl SparseGrid {
     pub fn leaf_count(&self) -> usize {
         self.leaves.len()
     }
+}
+
+/// The lowest corners of the cubes of side 2^`step_log2` that tile the cube of side
+/// 2^`log2_size` from `origin`.
+fn sub_cubes(origin: [i32; 3], log2_size: i32, step_log2: i32) -> impl Iterator<Item = [i32; 3]> {
+    let n = 1i32 << (log2_size - step_log2);
+    (0..n * n * n).map(move |i| {
+        let local = [i % n, i / n % n, i / (n * n)];
+        [0, 1, 2].map(|a| origin[a] + (local[a] << step_log2))
+    })
 }
 
 /// Voxel `ijk`'s place in its brick, x slowest (NanoVDB's order).
