@@ -28,22 +28,57 @@ pub struct ZSobol {
     /// pixel's block, rounded up to whole digits.
     digits: u32,
     seed: u64,
+    /// 1 when log2 spp is odd: the lowest bit is then a digit of its own, so digit `i` covers
+    /// bits `2i − odd` and `2i − odd + 1`.
+    odd: u32,
+    /// The lowest digit wholly above the sample index bits.
+    first: u32,
+    /// Digits from this one on depend only on the point-number bits above the lowest digit,
+    /// `morton >> key_shift`, so a pixel's next samples reuse them.
+    split: u32,
+    key_shift: u32,
 }
 
 impl ZSobol {
     pub fn new(spp: u32, resolution: UVec2, seed: u64) -> ZSobol {
         let log2_spp = spp.next_power_of_two().trailing_zeros();
         let log2_res = resolution.max_element().next_power_of_two().trailing_zeros();
-        ZSobol { log2_spp, digits: log2_res + log2_spp.div_ceil(2), seed }
+        let odd = log2_spp & 1;
+        let first = (log2_spp + odd) / 2;
+        let split = (odd + 1).min(first);
+        ZSobol { log2_spp, digits: log2_res + log2_spp.div_ceil(2), seed, odd, first, split, key_shift: 2 * split - odd }
     }
 
     pub fn stream(&self, pixel: UVec2, index: u32) -> Stream {
         Stream {
             z: *self,
             morton: (morton2(pixel) << self.log2_spp) | index as u64,
-            cached: 0,
-            per_dim: Box::new([PerDim::default(); CACHED_DIMS]),
+            per_dim: Box::new([PerDim::STALE; CACHED_DIMS]),
         }
+    }
+
+    /// Draw `dim`'s per-pixel values for the pixel of point number `morton`.
+    fn per_dim(&self, morton: u64, dim: u32) -> PerDim {
+        let dim_key = mix_bits(self.seed ^ mix_bits(((dim as u64) << 32) | 0x5a5a));
+        // The per-draw scramble seeds are the same for every pixel: the digit permutation
+        // alone tells pixels apart.
+        let seeds = mix_bits(self.seed ^ mix_bits(dim as u64 + 1));
+        let block = self.permute_digits(morton, dim_key, self.first, self.digits);
+        PerDim { pixel: morton >> self.log2_spp, dim_key, seeds, block, upper_key: u64::MAX, upper: 0, lowest: 0 }
+    }
+
+    /// Digits `from..to` of the point number `morton` permuted, each by one of the 24
+    /// permutations of {0, 1, 2, 3} chosen by a hash of the digits above it and `dim_key`, in
+    /// place.
+    fn permute_digits(&self, morton: u64, dim_key: u64, from: u32, to: u32) -> u64 {
+        let mut index = 0u64;
+        for i in from.max(self.odd)..to {
+            let shift = 2 * i - self.odd;
+            let digit = (morton >> shift) & 3;
+            let p = digit_permutation(morton >> (shift + 2), dim_key);
+            index |= (PERMUTATIONS[p][digit as usize] as u64) << shift;
+        }
+        index
     }
 }
 
@@ -52,8 +87,10 @@ impl ZSobol {
 const CACHED_DIMS: usize = 128;
 
 /// What a draw's point needs that is the same for every sample of a pixel.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 struct PerDim {
+    /// The pixel's Morton code these values are for (`u64::MAX`: none yet).
+    pixel: u64,
     /// The draw's key for the digit permutations.
     dim_key: u64,
     /// The draw's Owen scramble seeds.
@@ -66,6 +103,11 @@ struct PerDim {
     upper_key: u64,
     upper: u64,
     lowest: u8,
+}
+
+impl PerDim {
+    /// Values for no pixel.
+    const STALE: PerDim = PerDim { pixel: u64::MAX, dim_key: 0, seeds: 0, block: 0, upper_key: u64::MAX, upper: 0, lowest: 0 };
 }
 
 /// Interleaves the bits of x (even positions) and y (odd positions).
@@ -119,9 +161,8 @@ pub struct Stream {
     z: ZSobol,
     /// The unpermuted point number: Morton code of the pixel, then the sample index.
     morton: u64,
-    /// Bit `d` is set when `per_dim[d]` holds draw `d`'s values.
-    cached: u128,
-    /// Boxed, so that the other samplers' streams stay small.
+    /// Per draw, its values for the pixel they name. Boxed, so that the other samplers'
+    /// streams stay small.
     per_dim: Box<[PerDim; CACHED_DIMS]>,
 }
 
@@ -129,51 +170,7 @@ impl Stream {
     /// The stream of sample `index` of `pixel`, keeping the per-pixel work when the pixel is
     /// the one before (and the allocation either way).
     pub fn restart(&mut self, pixel: UVec2, index: u32) {
-        let block = morton2(pixel);
-        if block != self.morton >> self.z.log2_spp {
-            self.cached = 0;
-        }
-        self.morton = (block << self.z.log2_spp) | index as u64;
-    }
-
-    /// Draw `dim`'s per-pixel values, from the cache when it has them.
-    fn per_dim(&mut self, dim: u32) -> PerDim {
-        let d = dim as usize;
-        if d < CACHED_DIMS && self.cached >> d & 1 == 1 {
-            return self.per_dim[d];
-        }
-        let dim_key = mix_bits(self.z.seed ^ mix_bits(((dim as u64) << 32) | 0x5a5a));
-        // The per-draw scramble seeds are the same for every pixel: the digit permutation
-        // alone tells pixels apart.
-        let seeds = mix_bits(self.z.seed ^ mix_bits(dim as u64 + 1));
-        let block = self.permute_digits(dim_key, self.first_block_digit(), self.z.digits);
-        let v = PerDim { dim_key, seeds, block, upper_key: u64::MAX, upper: 0, lowest: 0 };
-        if d < CACHED_DIMS {
-            self.per_dim[d] = v;
-            self.cached |= 1 << d;
-        }
-        v
-    }
-
-    /// The lowest digit wholly above the sample index bits: with an odd log2 spp the lowest
-    /// bit is a digit of its own, so digit `i` covers bits `2i − odd` and `2i − odd + 1`.
-    fn first_block_digit(&self) -> u32 {
-        let odd = self.z.log2_spp & 1;
-        (self.z.log2_spp + odd) / 2
-    }
-
-    /// Digits `from..to` of the point number permuted, each by one of the 24 permutations of
-    /// {0, 1, 2, 3} chosen by a hash of the digits above it and `dim_key`, in place.
-    fn permute_digits(&self, dim_key: u64, from: u32, to: u32) -> u64 {
-        let odd = self.z.log2_spp & 1;
-        let mut index = 0u64;
-        for i in from.max(odd)..to {
-            let shift = 2 * i - odd;
-            let digit = (self.morton >> shift) & 3;
-            let p = digit_permutation(self.morton >> (shift + 2), dim_key);
-            index |= (PERMUTATIONS[p][digit as usize] as u64) << shift;
-        }
-        index
+        self.morton = (morton2(pixel) << self.z.log2_spp) | index as u64;
     }
 
     /// The point number of this sample in draw `dim` and the draw's scramble seeds: its base-4
@@ -181,31 +178,27 @@ impl Stream {
     /// bit is a digit of its own, flipped by a hash likewise, so that a pixel's block stays
     /// aligned.
     fn point(&mut self, dim: u32) -> (u64, u64) {
-        let d = self.per_dim(dim);
-        let (odd, first) = (self.z.log2_spp & 1, self.first_block_digit());
-        // Digits from `split` on depend only on the point-number bits above the lowest digit,
-        // so the pixel's next samples reuse them (kept with the draw's other values).
-        let split = (odd + 1).min(first);
-        let key = self.morton >> (2 * split - odd);
-        let (upper, lowest) = if d.upper_key == key {
-            (d.upper, d.lowest)
-        } else {
+        let (z, morton) = (self.z, self.morton);
+        let mut uncached = PerDim::STALE;
+        let d = self.per_dim.get_mut(dim as usize).unwrap_or(&mut uncached);
+        if d.pixel != morton >> z.log2_spp {
+            *d = z.per_dim(morton, dim);
+        }
+        let key = morton >> z.key_shift;
+        if d.upper_key != key {
             // The lowest permuted digit, if any (`odd..split` is one digit or none), is the
             // one just below `key`'s bits: its permutation is chosen by `key` itself.
-            let (upper, lowest) =
-                (self.permute_digits(d.dim_key, split, first), digit_permutation(key, d.dim_key) as u8);
-            if let Some(cached) = self.per_dim.get_mut(dim as usize) {
-                (cached.upper_key, cached.upper, cached.lowest) = (key, upper, lowest);
-            }
-            (upper, lowest)
-        };
-        let mut index = d.block | upper;
-        if odd < split {
-            let digit = (self.morton >> odd) & 3;
-            index |= (PERMUTATIONS[lowest as usize][digit as usize] as u64) << odd;
+            d.upper = z.permute_digits(morton, d.dim_key, z.split, z.first);
+            d.lowest = digit_permutation(key, d.dim_key) as u8;
+            d.upper_key = key;
         }
-        if odd == 1 {
-            index |= (self.morton & 1) ^ (mix_bits((self.morton >> 1) ^ d.dim_key) & 1);
+        let mut index = d.block | d.upper;
+        if z.odd < z.split {
+            let digit = (morton >> z.odd) & 3;
+            index |= (PERMUTATIONS[d.lowest as usize][digit as usize] as u64) << z.odd;
+        }
+        if z.odd == 1 {
+            index |= (morton & 1) ^ (mix_bits((morton >> 1) ^ d.dim_key) & 1);
         }
         (index, d.seeds)
     }
