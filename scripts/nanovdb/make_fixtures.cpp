@@ -109,6 +109,24 @@ int main(int argc, char **argv) {
         std::fclose(f);
     }
 
+    // Negative values: the temperature grid less 1000 K (its background too), which pbrt reads
+    // through its offset, beside a positive density and a density with a negative lump.
+    {
+        nanovdb::GridBuilder<float> cold(-1000.0f, nanovdb::GridClass::Unknown);
+        cold([](const Coord &c) { return temperature(c) - 1000.0f; }, nanovdb::CoordBBox(Coord(-13), Coord(13)));
+        auto lump = [](float peak, double radius) {
+            return [=](const Coord &c) {
+                const double r = std::sqrt(double(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+                return r >= radius ? 0.0f : float(peak * (1.0 - r / radius));
+            };
+        };
+        std::vector<nanovdb::GridHandle<>> three;
+        three.push_back(build(lump(1.0f, 12.0), nanovdb::CoordBBox(Coord(-13), Coord(13)), "density"));
+        three.push_back(cold.getHandle(map(), "temperature"));
+        three.push_back(build(lump(-0.25f, 4.0), nanovdb::CoordBBox(Coord(-5), Coord(5)), "negative"));
+        nanovdb::io::writeGrids(dir + "/negative.nvdb", three, nanovdb::io::Codec::ZIP);
+    }
+
     // A grid of doubles, which pbrt (and lightpath) do not read.
     nanovdb::GridBuilder<double> dbl(0.0, nanovdb::GridClass::FogVolume);
     dbl([](const Coord &) { return 1.0; }, nanovdb::CoordBBox(Coord(0), Coord(3)));

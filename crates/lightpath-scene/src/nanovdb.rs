@@ -48,6 +48,11 @@ pub struct NanoGrid {
     /// The world box of the active voxels, as the file records it (NanoVDB's: the map of
     /// the index box from its lowest voxel to one past its highest).
     pub world_box: (DVec3, DVec3),
+    /// The file's values are `grid`'s plus this: 0, or the lowest value (background
+    /// included) where the file has negative ones, which the sparse grid cannot hold.
+    /// Trilinear lookups commute with the shift, so a caller that reads the values through
+    /// an offset (pbrt's temperature) takes it into that offset.
+    pub lowest: f32,
 }
 
 /// The float grids of `names` in the NanoVDB file at `path` (named from `loc`), each placed in
@@ -198,8 +203,17 @@ fn grid(buffer: &[u8], place: DMat4) -> std::result::Result<NanoGrid, String> {
             child => walk.internal(child_at(root, child)?, origin, 2)?,
         }
     }
+    // Non-finite values are left for the sparse grid to refuse.
+    let values = walk.leaves.iter().flat_map(|l| l.values.iter()).chain(walk.tiles.iter().map(|t| &t.value));
+    let lowest = values.fold(background.min(0.0), |m, &v| m.min(v));
+    let mut background = background;
+    if lowest < 0.0 {
+        walk.leaves.iter_mut().flat_map(|l| l.values.iter_mut()).for_each(|v| *v -= lowest);
+        walk.tiles.iter_mut().for_each(|t| t.value -= lowest);
+        background -= lowest;
+    }
     let grid = SparseGrid::new((place * index_to_world).as_mat4(), background, walk.leaves, &walk.tiles)?;
-    Ok(NanoGrid { grid, index_to_world, world_box })
+    Ok(NanoGrid { grid, index_to_world, world_box, lowest })
 }
 
 /// The leaves and tiles under the root, gathered node by node.

@@ -220,3 +220,60 @@ Shape "sphere" "float radius" 50"#,
     let MediumBoundary::Interface { inside: Some(m), .. } = &d.shapes[0].media else { panic!() };
     assert!(m.density.as_ref().unwrap().temperature_radiance(Vec3::new(5.0, 0.0, 0.0)).is_black());
 }
+
+/// Negative values (written by the library: the fixture's temperature grid less 1000 K, its
+/// background too): the grid holds them less the lowest, which `lowest` reports, so that the
+/// file's values are read back exactly as the library's sampler reads the unshifted grid, less
+/// 1000.
+#[test]
+fn negative_values_are_read_through_a_shift() {
+    let path = data("negative.nvdb");
+    let loc = Location::file(&path);
+    let grids = read_grids(&path, &["temperature", "negative", "density"], DMat4::IDENTITY, &loc).unwrap();
+    let [Some(cold), Some(negative), Some(density)] = &grids[..] else { panic!("a grid missing") };
+    assert_eq!((cold.lowest, negative.lowest, density.lowest), (-1000.0, -0.25, 0.0));
+    let (_, want) = expected().into_iter().find(|(name, _)| name == "temperature").unwrap();
+    let worst = want.values.iter().map(|(p, v)| (cold.grid.eval(Vec3::from(*p)) + cold.lowest - (v - 1000.0)).abs());
+    let worst = worst.fold(0f32, f32::max);
+    assert!(worst <= 0.5, "off by {worst} K of 4500");
+}
+
+/// pbrt reads a temperature grid through its offset, negative values and all: a grid less
+/// 1000 K with `temperatureoffset` −1000 emits what the unshifted grid does with none. A
+/// density grid with negative values is an error naming the file and the grid.
+#[test]
+fn pbrt_reads_negative_temperatures_through_the_offset() {
+    let scene = |file: &str, params: &str| {
+        format!(
+            r#"MakeNamedMedium "fire" "string type" "nanovdb" "string filename" "{}" "float temperaturescale" 1.2 {params}
+WorldBegin
+LightSource "point"
+MediumInterface "fire" ""
+Material "interface"
+Shape "sphere" "float radius" 50"#,
+            data(file).display()
+        )
+    };
+    let emission = |text: &str| {
+        let (d, warnings) = load_pbrt("nvdb-temperature", text);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let MediumBoundary::Interface { inside: Some(m), .. } = &d.shapes[0].media else { panic!() };
+        let grid = m.density.clone().expect("heterogeneous");
+        // The fixture's map: the centre voxel at (0.3, −0.2, 0.5), 0.05 a voxel; the last
+        // point is 14 voxels out, beyond the grid's 12.
+        [(0.0, 0.0, 0.0), (0.1, 0.05, -0.1), (0.3, 0.2, 0.1), (0.5, 0.4, 0.3)]
+            .map(|(x, y, z)| grid.temperature_radiance(Vec3::new(0.3 + x, -0.2 + y, 0.5 + z)))
+    };
+    let (warm, cold) = (
+        emission(&scene("sparse_zip.nvdb", "")),
+        emission(&scene("negative.nvdb", r#""float temperatureoffset" -1000"#)),
+    );
+    for (w, c) in warm.iter().zip(&cold) {
+        assert!(!w.is_black() || c.is_black(), "{w:?} against {c:?}");
+        let close = |a: f32, b: f32| (a - b).abs() <= 1e-3 * a.abs().max(b.abs()).max(1e-6);
+        assert!(close(w.r, c.r) && close(w.g, c.g) && close(w.b, c.b), "{w:?} against {c:?}");
+    }
+    assert!(!warm[0].is_black() && warm[3].is_black(), "{warm:?}");
+    let e = fail_pbrt("nvdb-negative", &scene("negative.nvdb", r#""string gridname" "negative""#)).to_string();
+    assert!(e.contains("negative.nvdb") && e.contains("\"negative\" holds negative densities"), "{e}");
+}

@@ -172,6 +172,16 @@ impl Loader {
         let Some(density) = density else {
             return Err(invalid(&loc, format!("\"{}\" has no float grid named \"{density_name}\"", path.display())));
         };
+        if density.lowest < 0.0 {
+            return Err(invalid(
+                &loc,
+                format!(
+                    "\"{}\": grid \"{density_name}\" holds negative densities (down to {}), which no medium can have",
+                    path.display(),
+                    density.lowest
+                ),
+            ));
+        }
         let (mut lo, mut hi) = density.world_box;
         if let Some(t) = &temperature {
             (lo, hi) = (lo.min(t.world_box.0), hi.max(t.world_box.1));
@@ -181,6 +191,8 @@ impl Loader {
         let mut grid =
             GridDensity::new(Density::sparse(density.grid, box_to_world).map_err(in_file)?).map_err(in_file)?;
         if let Some(t) = temperature {
+            // The grid holds the file's values less their lowest (where some are negative).
+            let offset = offset - t.lowest;
             let hottest = (t.grid.max() - offset) * temperature_scale;
             if lescale > 0.0 && hottest > 100.0 {
                 grid = grid.with_temperature(blackbody_table(t.grid, offset, temperature_scale, lescale, hottest));
