@@ -183,9 +183,7 @@ impl Camera {
         let ray = Ray::new(origin, dir_world / scale);
         (ray, (self.far_clip - self.near_clip) * inv_z * scale)
     }
-}
 
-impl Camera {
     /// A spherical camera's ray (kept out of line: the other projections' path is the hot one).
     #[cold]
     #[inline(never)]

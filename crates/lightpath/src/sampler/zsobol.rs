@@ -46,7 +46,15 @@ impl ZSobol {
         let odd = log2_spp & 1;
         let first = (log2_spp + odd) / 2;
         let split = (odd + 1).min(first);
-        ZSobol { log2_spp, digits: log2_res + log2_spp.div_ceil(2), seed, odd, first, split, key_shift: 2 * split - odd }
+        ZSobol {
+            log2_spp,
+            digits: log2_res + log2_spp.div_ceil(2),
+            seed,
+            odd,
+            first,
+            split,
+            key_shift: 2 * split - odd,
+        }
     }
 
     pub fn stream(&self, pixel: UVec2, index: u32) -> Stream {
@@ -107,7 +115,8 @@ struct PerDim {
 
 impl PerDim {
     /// Values for no pixel.
-    const STALE: PerDim = PerDim { pixel: u64::MAX, dim_key: 0, seeds: 0, block: 0, upper_key: u64::MAX, upper: 0, lowest: 0 };
+    const STALE: PerDim =
+        PerDim { pixel: u64::MAX, dim_key: 0, seeds: 0, block: 0, upper_key: u64::MAX, upper: 0, lowest: 0 };
 }
 
 /// Interleaves the bits of x (even positions) and y (odd positions).
