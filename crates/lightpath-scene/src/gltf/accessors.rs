@@ -32,18 +32,17 @@ pub(super) fn read<const N: usize>(
         return Err(format!("accessor {} holds {dims:?} elements, not {N}-vectors", accessor.index()));
     }
     check_stride(accessor)?;
-    let normalized = accessor.normalized();
+    if accessor.view().is_none() && accessor.sparse().is_none() {
+        return Ok(vec![[0.0; N]; zeros(accessor)?]);
+    }
+    let to_f32 = normalisation(accessor.data_type(), accessor.normalized());
     let mut out = Vec::with_capacity(accessor.count() * N);
     match accessor.data_type() {
         DataType::F32 => by_dims::<f32>(accessor, buffers, |v| v, &mut out),
-        DataType::I8 if normalized => by_dims::<i8>(accessor, buffers, |v| (v as f32 / 127.0).max(-1.0), &mut out),
-        DataType::U8 if normalized => by_dims::<u8>(accessor, buffers, |v| v as f32 / 255.0, &mut out),
-        DataType::I16 if normalized => by_dims::<i16>(accessor, buffers, |v| (v as f32 / 32767.0).max(-1.0), &mut out),
-        DataType::U16 if normalized => by_dims::<u16>(accessor, buffers, |v| v as f32 / 65535.0, &mut out),
-        DataType::I8 => by_dims::<i8>(accessor, buffers, |v| v as f32, &mut out),
-        DataType::U8 => by_dims::<u8>(accessor, buffers, |v| v as f32, &mut out),
-        DataType::I16 => by_dims::<i16>(accessor, buffers, |v| v as f32, &mut out),
-        DataType::U16 => by_dims::<u16>(accessor, buffers, |v| v as f32, &mut out),
+        DataType::I8 => by_dims::<i8>(accessor, buffers, |v| to_f32(v as f32), &mut out),
+        DataType::U8 => by_dims::<u8>(accessor, buffers, |v| to_f32(v as f32), &mut out),
+        DataType::I16 => by_dims::<i16>(accessor, buffers, |v| to_f32(v as f32), &mut out),
+        DataType::U16 => by_dims::<u16>(accessor, buffers, |v| to_f32(v as f32), &mut out),
         DataType::U32 => {
             return Err(format!(
                 "accessor {} has unsigned 32-bit components, which vertex attributes may not",
@@ -53,6 +52,31 @@ pub(super) fn read<const N: usize>(
     }
     .ok_or_else(|| format!("accessor {}: its data lies beyond its buffer", accessor.index()))?;
     Ok(out.chunks_exact(N).map(|c| c.try_into().expect("N components")).collect())
+}
+
+/// The element count of an accessor without data, whose elements are zeros (glTF 2.0
+/// §5.1.1), or an error where that count is beyond any real mesh (it would only fill memory).
+pub(super) fn zeros(accessor: &gltf::Accessor) -> Result<usize, String> {
+    const MOST: usize = 1 << 28;
+    match accessor.count() {
+        n if n <= MOST => Ok(n),
+        n => Err(format!(
+            "accessor {} has no data and {n} elements (at most {MOST} are read as zeros)",
+            accessor.index()
+        )),
+    }
+}
+
+/// How a component of type `data_type` maps to a float: by glTF's rules for normalised
+/// integers (§3.11), or unchanged.
+pub(super) fn normalisation(data_type: DataType, normalized: bool) -> fn(f32) -> f32 {
+    match (data_type, normalized) {
+        (DataType::I8, true) => |v| (v / 127.0).max(-1.0),
+        (DataType::U8, true) => |v| v / 255.0,
+        (DataType::I16, true) => |v| (v / 32767.0).max(-1.0),
+        (DataType::U16, true) => |v| v / 65535.0,
+        _ => |v| v,
+    }
 }
 
 /// The components of every element, of type `T`, mapped to floats and appended to `out`.

@@ -15,7 +15,8 @@
 //!   its normal texture's uv set (see `tangents`), as the spec asks, so mirrored texture
 //!   coordinates work; `COLOR_0` multiplies the base colour and its alpha the material's;
 //!   attributes may be stored as `KHR_mesh_quantization`'s 8- and 16-bit integers,
-//!   normalised or not (see `accessors`);
+//!   normalised or not (see `accessors`), or compressed by `KHR_draco_mesh_compression`
+//!   (see `draco`); an accessor without a buffer view holds zeros, as the spec defines it;
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
@@ -105,11 +106,13 @@
 //! decoration, such as glowing labels) is lit by a uniform white environment, with a warning.
 
 mod accessors;
+mod draco;
 mod images;
 mod material;
 mod tangents;
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
+use draco::DracoPrimitive;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use lightpath::color::Rgb;
 use lightpath::geometry::{Placement, TriangleMesh};
@@ -129,6 +132,7 @@ use std::path::Path;
 const SUPPORTED_EXTENSIONS: &[&str] = &[
     "EXT_mesh_gpu_instancing",
     "EXT_texture_webp",
+    "KHR_draco_mesh_compression",
     "KHR_lights_punctual",
     "KHR_materials_anisotropy",
     "KHR_materials_clearcoat",
@@ -167,7 +171,7 @@ pub fn load_gltf(path: &Path, camera: Option<usize>) -> Result<crate::LoadedScen
     // (such as KHR_materials_iridescence, read here from the raw JSON); every remaining one
     // is handled by this loader, so validate the rest without them.
     json.extensions_required.clear();
-    let doc = gltf::Document::from_json(json).map_err(gltf_err)?;
+    let doc = validated(json).map_err(gltf_err)?;
     let base = path.parent().unwrap_or_else(|| Path::new("./"));
     let buffers = gltf::import_buffers(&doc, Some(base), blob).map_err(gltf_err)?;
     let images = images::decode_all(&doc, base, &buffers);
@@ -183,6 +187,26 @@ pub fn load_gltf(path: &Path, camera: Option<usize>) -> Result<crate::LoadedScen
     };
     loader.warn_unsupported_extensions();
     loader.load(camera)
+}
+
+/// The document, checked by the `gltf` crate's rules but one: an accessor may lack a buffer
+/// view (glTF 2.0 §5.1.1: its elements are then zeros, unless sparse values or an extension
+/// such as `KHR_draco_mesh_compression` give them), which the crate reports as missing.
+fn validated(json: gltf::json::Root) -> std::result::Result<gltf::Document, gltf::Error> {
+    use gltf::json::validation::{Error, Validate};
+    let mut errors = Vec::new();
+    json.validate(&json, gltf::json::Path::new, &mut |path, error| {
+        let path = path();
+        let p = path.as_str();
+        let view_less = matches!(error, Error::Missing) && p.starts_with("accessors[") && p.ends_with("].bufferView");
+        if !view_less {
+            errors.push((path, error));
+        }
+    });
+    match errors.is_empty() {
+        true => Ok(gltf::Document::from_json_without_validation(json)),
+        false => Err(gltf::Error::Validation(errors)),
+    }
 }
 
 /// A required extension this loader does not handle is an error, as the glTF spec asks of a
@@ -489,15 +513,19 @@ impl Loader<'_> {
     }
 
     /// Vertex attribute `semantic` of `prim` as `N`-vectors of floats, dequantized
-    /// (`accessors`); `None` where the primitive has none.
+    /// (`accessors`), or decoded from the primitive's Draco data where that holds it;
+    /// `None` where the primitive has none.
     fn attribute<const N: usize>(
         &self,
         prim: &gltf::Primitive,
+        draco: Option<&DracoPrimitive>,
         semantic: gltf::Semantic,
         name: &str,
     ) -> Result<Option<Vec<[f32; N]>>> {
         let Some(accessor) = prim.get(&semantic) else { return Ok(None) };
-        accessors::read::<N>(&accessor, self.buffers)
+        draco
+            .and_then(|d| d.attribute::<N>(&semantic, &accessor))
+            .unwrap_or_else(|| accessors::read::<N>(&accessor, self.buffers))
             .map(Some)
             .map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: {semantic:?}: {e}")))
     }
@@ -510,15 +538,35 @@ impl Loader<'_> {
             accessors::check_stride(&accessor).map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: {e}")))?;
         }
         let reader = prim.reader(|b| self.buffers.get(b.index()).map(|d| &d.0[..]));
-        let Some(positions) = self.attribute::<3>(prim, gltf::Semantic::Positions, name)? else {
+        let draco = DracoPrimitive::of(prim, self.doc, self.buffers)
+            .map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: {e}")))?;
+        let draco = draco.as_ref();
+        let Some(positions) = self.attribute::<3>(prim, draco, gltf::Semantic::Positions, name)? else {
             self.warn(format!("{name} has no positions and is skipped"));
             return Ok(None);
         };
         let positions: Vec<Vec3> = positions.into_iter().map(Vec3::from).collect();
         let n = positions.len() as u32;
-        let indices: Vec<u32> = match reader.read_indices() {
-            Some(i) => i.into_u32().collect(),
-            None => (0..n).collect(),
+        let indices: Vec<u32> = match draco {
+            // Draco compresses triangle lists only (its faces are triangles).
+            Some(d) if prim.mode() == gltf::mesh::Mode::Triangles => d.triangles().concat(),
+            Some(_) => {
+                return Err(self.err(
+                    ErrorKind::Invalid,
+                    format!(
+                        "{name}: KHR_draco_mesh_compression on a {:?} primitive (Draco holds triangle lists)",
+                        prim.mode()
+                    ),
+                ))
+            }
+            None => match (prim.indices(), reader.read_indices()) {
+                (_, Some(i)) => i.into_u32().collect(),
+                // An indices accessor without data holds zeros (`accessors::zeros`).
+                (Some(a), None) => {
+                    vec![0; accessors::zeros(&a).map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: {e}")))?]
+                }
+                (None, None) => (0..n).collect(),
+            },
         };
         if let Some(&bad) = indices.iter().find(|&&i| i >= n) {
             return Err(self.err(ErrorKind::Invalid, format!("{name}: vertex index {bad} out of range ({n} vertices)")));
@@ -545,13 +593,17 @@ impl Loader<'_> {
             }
         };
         // COLOR_0 (linear, RGB or RGBA, float or normalised integers) multiplies the base colour.
-        let colors: Option<Vec<[f32; 4]>> = reader.read_colors(0).map(|c| c.into_rgba_f32().collect());
+        let draco_colors = draco.zip(prim.get(&gltf::Semantic::Colors(0))).and_then(|(d, a)| d.colors(&a));
+        let colors: Option<Vec<[f32; 4]>> = match draco_colors {
+            Some(c) => Some(c.map_err(|e| self.err(ErrorKind::Invalid, format!("{name}: {e}")))?),
+            None => reader.read_colors(0).map(|c| c.into_rgba_f32().collect()),
+        };
         let uv_set = |set: u32| -> Result<Option<Vec<Vec2>>> {
-            let uvs = self.attribute::<2>(prim, gltf::Semantic::TexCoords(set), name)?;
+            let uvs = self.attribute::<2>(prim, draco, gltf::Semantic::TexCoords(set), name)?;
             Ok(uvs.map(|t| t.into_iter().map(Vec2::from).collect()))
         };
-        let normals = self.attribute::<3>(prim, gltf::Semantic::Normals, name)?;
-        let tangents = self.attribute::<4>(prim, gltf::Semantic::Tangents, name)?;
+        let normals = self.attribute::<3>(prim, draco, gltf::Semantic::Normals, name)?;
+        let tangents = self.attribute::<4>(prim, draco, gltf::Semantic::Tangents, name)?;
         let mesh = TriangleMesh {
             positions,
             normals: normals.map(|ns| ns.into_iter().map(Vec3::from).collect()),

@@ -1,0 +1,163 @@
+//! glTF `KHR_draco_mesh_compression`, against a file compressed by Google's own Draco encoder:
+//! `tests/data/draco/sphere_draco.glb` is `sphere.gltf` passed through gltf-pipeline (the
+//! `draco3d` package) at its default quantization, as `scripts/draco/make_fixture.py` tells.
+//! The decoded primitive must be the uncompressed one up to that quantization.
+
+mod common;
+
+use common::temp_dir;
+use glam::{Vec2, Vec3};
+use lightpath::geometry::TriangleMesh;
+use lightpath_scene::{load_scene, ErrorKind};
+use std::path::{Path, PathBuf};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/draco").join(name)
+}
+
+fn mesh(path: &Path) -> TriangleMesh {
+    let loaded = load_scene(path, &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(loaded.desc.shapes.len(), 1);
+    loaded.desc.shapes.into_iter().next().unwrap().mesh
+}
+
+/// Half a quantization step: the most a value rounded to a grid of `2^bits − 1` steps over
+/// `range` moves (Draco's attribute quantization), with a little room for f32 rounding.
+fn half_step(range: f32, bits: u32) -> f32 {
+    0.5 * range / ((1u32 << bits) - 1) as f32 * 1.001 + 1e-6
+}
+
+#[test]
+fn draco_primitives_decode_to_the_uncompressed_mesh() {
+    let plain = mesh(&data("sphere.gltf"));
+    let draco = mesh(&data("sphere_draco.glb"));
+    // gltf-pipeline's defaults: positions 11 bits over the bounds' largest extent (2), texture
+    // coordinates 10 bits over theirs (1), generic attributes (the colour) 8 bits over 1,
+    // normals 8 bits in octahedral coordinates.
+    let position_tol = half_step(2.0, 11);
+    let uv_tol = half_step(1.0, 10);
+    let color_tol = half_step(1.0, 8);
+    // Octahedral normals: each of the two coordinates in [−1, 1] rounded to a grid of
+    // 2/(2^8 − 1), so off by at most √2 half-steps; the map to the sphere, n = p/|p| with
+    // |∂p| ≤ √2 and |p| ≥ 1/√3 on the octahedron, stretches that by at most √6.
+    let normal_tol = 2f32.sqrt() * half_step(2.0, 8) * 6f32.sqrt();
+    assert_eq!(draco.indices.len(), plain.indices.len());
+    let (pn, dn) = (plain.normals.as_ref().unwrap(), draco.normals.as_ref().unwrap());
+    let (pt, dt) = (plain.uvs.as_ref().unwrap(), draco.uvs.as_ref().unwrap());
+    let (pc, dc) = (plain.vertex_colors.as_ref().unwrap(), draco.vertex_colors.as_ref().unwrap());
+    let close3 = |a: Vec3, b: Vec3, tol: f32| (a - b).abs().max_element() <= tol;
+    let mut matched = vec![false; plain.indices.len()];
+    for t in &draco.indices {
+        let corners = t.map(|i| draco.positions[i as usize]);
+        // Draco renumbers vertices and faces but keeps each face's orientation: find the source
+        // triangle with the same corners in the same cyclic order.
+        let found = plain.indices.iter().enumerate().find_map(|(k, s)| {
+            (0..3).find_map(|r| {
+                let s = [s[r], s[(r + 1) % 3], s[(r + 2) % 3]];
+                (!matched[k] && (0..3).all(|c| close3(corners[c], plain.positions[s[c] as usize], position_tol)))
+                    .then_some((k, s))
+            })
+        });
+        let Some((k, s)) = found else { panic!("decoded triangle {corners:?} is not in the source mesh") };
+        matched[k] = true;
+        for c in 0..3 {
+            let (d, p) = (t[c] as usize, s[c] as usize);
+            assert!((dn[d] - pn[p]).length() <= normal_tol, "normal {} against {}", dn[d], pn[p]);
+            assert!((dt[d] - pt[p]).abs().max_element() <= uv_tol, "uv {} against {}", dt[d], pt[p]);
+            let (a, b) = (dc[d], pc[p]);
+            assert!(
+                close3(Vec3::new(a.r, a.g, a.b), Vec3::new(b.r, b.g, b.b), color_tol),
+                "colour {a:?} against {b:?}"
+            );
+        }
+    }
+    assert!(matched.iter().all(|&m| m));
+    // The uv seam survives compression: vertices at the same place with different uvs.
+    let seam = draco
+        .positions
+        .iter()
+        .zip(dt)
+        .filter(|(p, _)| (**p - Vec3::new(1.0, 0.0, 0.0)).length() < 1e-3)
+        .map(|(_, &uv)| uv)
+        .collect::<Vec<Vec2>>();
+    assert!(seam.len() == 2 && (seam[0].x - seam[1].x).abs() > 0.99, "{seam:?}");
+}
+
+/// The glb's JSON chunk and binary chunk.
+fn glb_chunks(bytes: &[u8]) -> (serde_json::Value, Vec<u8>) {
+    let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let json = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    let bin = bytes[20 + json_len + 8..].to_vec();
+    (json, bin)
+}
+
+/// Writes a .gltf of `json` with `bin` as its buffer file.
+fn write_gltf(tag: &str, mut json: serde_json::Value, bin: &[u8]) -> PathBuf {
+    let dir = temp_dir(tag);
+    std::fs::write(dir.join("sphere.bin"), bin).unwrap();
+    json["buffers"][0]["uri"] = "sphere.bin".into();
+    let path = dir.join("sphere.gltf");
+    std::fs::write(&path, serde_json::to_string(&json).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn corrupt_draco_data_is_an_error_naming_the_file() {
+    let (json, bin) = glb_chunks(&std::fs::read(data("sphere_draco.glb")).unwrap());
+    let index = json["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"]
+        .as_u64()
+        .unwrap() as usize;
+    let view = &json["bufferViews"][index];
+    let (offset, length) =
+        (view["byteOffset"].as_u64().unwrap_or(0) as usize, view["byteLength"].as_u64().unwrap() as usize);
+    // The untouched copy loads: the tests below change only what they say.
+    assert_eq!(mesh(&write_gltf("draco-intact", json.clone(), &bin)).indices.len(), 224);
+    // Its header overwritten: not a Draco stream.
+    let mut bad = bin.clone();
+    bad[offset..offset + 8].copy_from_slice(b"NOTDRACO");
+    let e = load_scene(&write_gltf("draco-header", json.clone(), &bad), &[]).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Invalid, "{e}");
+    assert!(e.to_string().contains("sphere.gltf") && e.to_string().contains("does not decode"), "{e}");
+    // Cut short: the view ends a third of the way in.
+    let mut short = json.clone();
+    short["bufferViews"][index]["byteLength"] = (length / 3).into();
+    let e = load_scene(&write_gltf("draco-short", short, &bin), &[]).unwrap_err();
+    assert!(e.to_string().contains("sphere.gltf") && e.to_string().contains("KHR_draco_mesh_compression"), "{e}");
+    // Bytes flipped through the stream: an error or a mesh, never a panic or an index past the
+    // vertices (the loader checks every index).
+    for k in (offset + 8..offset + length).step_by(7) {
+        let mut flipped = bin.clone();
+        flipped[k] ^= 0x5a;
+        if let Ok(loaded) = load_scene(&write_gltf("draco-flip", json.clone(), &flipped), &[]) {
+            for s in &loaded.desc.shapes {
+                assert!(s.mesh.indices.iter().flatten().all(|&i| (i as usize) < s.mesh.positions.len()));
+            }
+        }
+    }
+    // An attribute id the stream does not have.
+    let mut wrong_id = json.clone();
+    wrong_id["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["NORMAL"] =
+        9.into();
+    let e = load_scene(&write_gltf("draco-id", wrong_id, &bin), &[]).unwrap_err();
+    assert!(e.to_string().contains("no attribute 9"), "{e}");
+    // Draco holds triangle lists; a strip that claims it is an error.
+    let mut strip = json;
+    strip["meshes"][0]["primitives"][0]["mode"] = 5.into();
+    let e = load_scene(&write_gltf("draco-strip", strip, &bin), &[]).unwrap_err();
+    assert!(e.to_string().contains("TriangleStrip"), "{e}");
+}
+
+/// An accessor without a buffer view holds zeros (glTF 2.0 §5.1.1); the `gltf` crate's own
+/// validation refuses it, the loader does not.
+#[test]
+fn accessors_without_data_are_zeros() {
+    let mut doc: serde_json::Value = serde_json::from_slice(&std::fs::read(data("sphere.gltf")).unwrap()).unwrap();
+    let uv = doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"].as_u64().unwrap() as usize;
+    doc["accessors"][uv].as_object_mut().unwrap().remove("bufferView");
+    let dir = temp_dir("gltf-viewless");
+    let path = dir.join("sphere.gltf");
+    std::fs::write(&path, serde_json::to_string(&doc).unwrap()).unwrap();
+    let m = mesh(&path);
+    assert!(m.uvs.unwrap().iter().all(|&uv| uv == Vec2::ZERO));
+    assert_eq!(m.positions.len(), 153);
+}
