@@ -11,6 +11,7 @@ fn bsdf_name(b: &BsdfDesc) -> String {
         BsdfDesc::Diffuse { .. } => "diffuse".into(),
         BsdfDesc::Plastic(_) => "plastic".into(),
         BsdfDesc::RoughPlastic(_) => "roughplastic".into(),
+        BsdfDesc::PolarizedPlastic(_) => "pplastic".into(),
         BsdfDesc::Principled(_) => "principled".into(),
         BsdfDesc::PrincipledThin(_) => "principledthin".into(),
         BsdfDesc::Blend { bsdfs, .. } => {

@@ -15,7 +15,7 @@ use lightpath::bsdf::{
     lookup_ior, DielectricDesc, RoughDielectricDesc, ThinDielectricDesc, DEFAULT_EXT_IOR, DEFAULT_INT_IOR, NAMED_IORS,
 };
 use lightpath::bsdf::{ConductorDesc, HairAbsorption, HairDesc, HairFibre, RoughConductorDesc};
-use lightpath::bsdf::{PlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
+use lightpath::bsdf::{PlasticDesc, PolarizedPlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
 use lightpath::color::Rgb;
 use lightpath::geometry::curve::CurveSegment;
 use lightpath::geometry::TriangleMesh;
@@ -80,6 +80,7 @@ const BSDF_TYPES: &[&str] = &[
     "thindielectric",
     "plastic",
     "roughplastic",
+    "pplastic",
     "principled",
     "principledthin",
     "hair",
@@ -349,6 +350,7 @@ fn transmits(b: &BsdfDesc) -> bool {
         BsdfDesc::Diffuse { .. }
         | BsdfDesc::Plastic(_)
         | BsdfDesc::RoughPlastic(_)
+        | BsdfDesc::PolarizedPlastic(_)
         | BsdfDesc::Conductor(_)
         | BsdfDesc::RoughConductor(_)
         | BsdfDesc::Hair(_)
@@ -1362,6 +1364,34 @@ impl Loader {
                     eta,
                     nonlinear,
                 )))
+            }
+            "pplastic" => {
+                nested_textures_only(&p, &["diffuse_reflectance", "specular_reflectance"])?;
+                let diffuse_reflectance = self.color(&p, "diffuse_reflectance", false, 0.5)?;
+                let specular_reflectance = self.color(&p, "specular_reflectance", false, 1.0)?;
+                let eta = ior_ratio(&p, true)?;
+                let (distribution, alpha_u, alpha_v) = self.microfacet(&p)?;
+                // Changes only which normals are sampled, not the image's expectation.
+                p.props.bool_or("sample_visible", true)?;
+                p.props.finish(&[
+                    "diffuse_reflectance",
+                    "specular_reflectance",
+                    "int_ior",
+                    "ext_ior",
+                    "distribution",
+                    "alpha",
+                    "alpha_u",
+                    "alpha_v",
+                    "sample_visible",
+                ])?;
+                Bsdf::One(BsdfDesc::PolarizedPlastic(PolarizedPlasticDesc {
+                    diffuse_reflectance,
+                    specular_reflectance,
+                    distribution,
+                    alpha_u,
+                    alpha_v,
+                    eta,
+                }))
             }
             "principled" => {
                 const TEXTURED: &[&str] = &[

@@ -642,6 +642,43 @@ fn cylinders_and_instances() {
     assert!(e.to_string().contains("nothing"), "{e}");
 }
 
+/// Mitsuba's `pplastic`: its defaults (diffuse 0.5, Beckmann α 0.1, polypropylene in air) and
+/// its parameters, anisotropic roughness included; equal indices are refused as by Mitsuba.
+#[test]
+fn polarized_plastic() {
+    use lightpath::bsdf::microfacet::MicrofacetKind;
+    let d = load(&scene(
+        r#"<shape type="rectangle"><bsdf type="pplastic"/></shape>
+           <shape type="rectangle"><bsdf type="pplastic"><rgb name="diffuse_reflectance" value="0.05, 0.03, 0.1"/>
+               <rgb name="specular_reflectance" value="0.5, 0.8, 1"/><string name="distribution" value="ggx"/>
+               <float name="alpha_u" value="0.05"/><float name="alpha_v" value="0.3"/><float name="int_ior" value="1.7"/></bsdf></shape>"#,
+    ));
+    let BsdfDesc::PolarizedPlastic(p) = d.shapes[0].material.front.clone() else {
+        panic!("{:?}", d.shapes[0].material)
+    };
+    assert_eq!((p.diffuse_reflectance, p.specular_reflectance), (Texture::value(0.5), Texture::value(1.0)));
+    assert_eq!(
+        (p.distribution, p.alpha_u, p.alpha_v),
+        (MicrofacetKind::Beckmann, Texture::value(0.1), Texture::value(0.1))
+    );
+    assert!((p.eta - 1.49 / 1.000277).abs() < 1e-6);
+    let BsdfDesc::PolarizedPlastic(p) = d.shapes[1].material.front.clone() else { panic!() };
+    assert_eq!(p.diffuse_reflectance, Texture::Constant(Rgb::new(0.05, 0.03, 0.1)));
+    assert_eq!(p.specular_reflectance, Texture::Constant(Rgb::new(0.5, 0.8, 1.0)));
+    assert_eq!(
+        (p.distribution, p.alpha_u, p.alpha_v),
+        (MicrofacetKind::Ggx, Texture::value(0.05), Texture::value(0.3))
+    );
+    assert!((p.eta - 1.7 / 1.000277).abs() < 1e-6);
+    let e = load_mitsuba_str(
+        &scene(r#"<shape type="rectangle"><bsdf type="pplastic"><float name="int_ior" value="1"/><float name="ext_ior" value="1"/></bsdf></shape>"#),
+        Path::new("."),
+        &[],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("differ"), "{e}");
+}
+
 #[test]
 fn plastic_family() {
     use lightpath::bsdf::microfacet::MicrofacetKind;

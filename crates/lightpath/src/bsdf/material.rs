@@ -28,6 +28,7 @@ impl BsdfDesc {
             BsdfDesc::Diffuse { reflectance } => Bsdf::Diffuse(Diffuse::new(reflectance.eval(ctx))),
             BsdfDesc::Plastic(d) => Bsdf::Plastic(d.evaluate(ctx)),
             BsdfDesc::RoughPlastic(d) => Bsdf::RoughPlastic(d.evaluate(ctx)),
+            BsdfDesc::PolarizedPlastic(d) => Bsdf::PolarizedPlastic(d.evaluate(ctx)),
             BsdfDesc::Principled(d) => Bsdf::Principled(d.evaluate(ctx)),
             BsdfDesc::PrincipledThin(d) => Bsdf::PrincipledThin(d.evaluate(ctx)),
             BsdfDesc::Conductor(d) => Bsdf::Conductor(Conductor::new(

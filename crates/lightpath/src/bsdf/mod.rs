@@ -25,6 +25,7 @@ pub mod microfacet;
 mod mix;
 mod normalmap;
 pub mod plastic;
+mod polarized_plastic;
 pub mod principled;
 mod principled_thin;
 mod rough_conductor;
@@ -47,6 +48,7 @@ pub use material::{Material, SurfaceBsdf};
 pub use mix::{Blend, Mask, Sided};
 pub use normalmap::{shading_frame, tangent_frame};
 pub use plastic::{Plastic, PlasticDesc};
+pub use polarized_plastic::{PolarizedPlastic, PolarizedPlasticDesc};
 pub use principled::{GltfAnisotropy, Principled, PrincipledDesc};
 pub use principled_thin::{PrincipledThin, PrincipledThinDesc};
 pub use rough_conductor::{RoughConductor, RoughConductorDesc};
@@ -150,6 +152,9 @@ pub enum Bsdf {
     Plastic(Plastic),
     /// Diffuse base under a rough dielectric coating (Mitsuba `roughplastic`).
     RoughPlastic(RoughPlastic),
+    /// A rough specular reflection beside a Fresnel-weighted diffuse term (Mitsuba
+    /// `pplastic`).
+    PolarizedPlastic(PolarizedPlastic),
     /// The Disney principled BSDF (Mitsuba `principled`, with specular transmission).
     Principled(Principled),
     /// The thin-sheet Disney BSDF (Mitsuba `principledthin`).
@@ -196,6 +201,7 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.eval(wo, wi, mode),
             Bsdf::Plastic(b) => b.eval(wo, wi, mode),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi, mode),
+            Bsdf::PolarizedPlastic(b) => b.eval(wo, wi),
             Bsdf::Principled(b) => b.eval(wo, wi, mode),
             Bsdf::PrincipledThin(b) => b.eval(wo, wi, mode),
             Bsdf::Conductor(b) => b.eval(wo, wi, mode),
@@ -216,6 +222,7 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.sample(wo, uc, u, mode),
             Bsdf::Plastic(b) => b.sample(wo, uc, u, mode),
             Bsdf::RoughPlastic(b) => b.sample(wo, uc, u, mode),
+            Bsdf::PolarizedPlastic(b) => b.sample(wo, uc, u),
             Bsdf::Principled(b) => b.sample(wo, uc, u, mode),
             Bsdf::PrincipledThin(b) => b.sample(wo, uc, u, mode),
             Bsdf::Conductor(b) => b.sample(wo, uc, u, mode),
@@ -236,6 +243,7 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.pdf(wo, wi, mode),
             Bsdf::Plastic(b) => b.pdf(wo, wi, mode),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi, mode),
+            Bsdf::PolarizedPlastic(b) => b.pdf(wo, wi),
             Bsdf::Principled(b) => b.pdf(wo, wi, mode),
             Bsdf::PrincipledThin(b) => b.pdf(wo, wi, mode),
             Bsdf::Conductor(b) => b.pdf(wo, wi, mode),
@@ -256,6 +264,7 @@ impl Bsdf {
             Bsdf::Diffuse(_) => BsdfFlags::REFLECTION | BsdfFlags::DIFFUSE,
             Bsdf::Plastic(b) => b.flags(),
             Bsdf::RoughPlastic(b) => b.flags(),
+            Bsdf::PolarizedPlastic(b) => b.flags(),
             Bsdf::Principled(b) => b.flags(),
             Bsdf::PrincipledThin(b) => b.flags(),
             Bsdf::Conductor(_) => BsdfFlags::REFLECTION | BsdfFlags::SPECULAR,

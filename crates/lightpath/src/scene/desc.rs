@@ -483,6 +483,8 @@ pub enum BsdfDesc {
     Plastic(crate::bsdf::PlasticDesc),
     /// Mitsuba `roughplastic`: diffuse base under a rough dielectric coating.
     RoughPlastic(crate::bsdf::RoughPlasticDesc),
+    /// Mitsuba `pplastic` (without polarisation): rough reflection beside a diffuse term.
+    PolarizedPlastic(crate::bsdf::PolarizedPlasticDesc),
     /// Mitsuba `principled` (the Disney BSDF with specular transmission).
     Principled(crate::bsdf::PrincipledDesc),
     /// Mitsuba `principledthin` (the thin-sheet Disney BSDF).

@@ -251,6 +251,13 @@ fn validate_bsdf(name: &str, b: &BsdfDesc) -> Result<(), SceneError> {
             check_positive(&format!("{}: eta", name), d.eta())?;
             check_positive(&format!("{}: alpha", name), d.distribution().alpha_x)?;
         }
+        BsdfDesc::PolarizedPlastic(d) => {
+            check_texture(&format!("{}: diffuse_reflectance", name), &d.diffuse_reflectance, Some(1.0))?;
+            check_texture(&format!("{}: specular_reflectance", name), &d.specular_reflectance, None)?;
+            check_positive(&format!("{}: eta", name), d.eta)?;
+            check_texture(&format!("{}: alpha_u", name), &d.alpha_u, None)?;
+            check_texture(&format!("{}: alpha_v", name), &d.alpha_v, None)?;
+        }
         BsdfDesc::Principled(d) => {
             check_texture(&format!("{}: base_color", name), &d.base_color, Some(1.0))?;
             for (what, t) in [
