@@ -16,8 +16,11 @@
 //! world-space copies, see below); `Camera "perspective"` (`fov` along the shorter image
 //! axis, `lensradius`, `focaldistance`, and `shutteropen`/`shutterclose` for the exposure
 //! time), `"orthographic"` (its `screenwindow`, by default the shorter side 2 units; a
-//! window centred on the axis only, no lens) and `"spherical"` (`mapping` `equalarea` or
-//! `equirectangular`); `Film` (`xresolution`, `yresolution`, `iso`: the image is scaled by pbrt-v4's
+//! window centred on the axis only, no lens), `"spherical"` (`mapping` `equalarea` or
+//! `equirectangular`) and `"realistic"` (`lensfile`, `aperturediameter`, `focusdistance`:
+//! the lens system traced as pbrt-v4 traces it, see lightpath's `camera::realistic`; an
+//! `aperture` shape draws a warning and the stop stays round); `Film` (`xresolution`,
+//! `yresolution`, `diagonal` for a realistic camera, `iso`: the image is scaled by pbrt-v4's
 //! imaging ratio, exposure time × ISO / 100; another `sensor` than `cie1931` or a
 //! `whitebalance` is not modelled, with a warning; `cropwindow` or `pixelbounds`: the image is
 //! that window of the film); `Sampler`
@@ -83,6 +86,7 @@
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
 use glam::{DMat4, DVec3, Mat4, Vec3};
+use lightpath::camera::realistic::{parse_lens_file, LensSystem};
 use lightpath::geometry::Placement;
 use lightpath::medium::Medium;
 use lightpath::sampler::{strata_grid, MAX_SPP};
@@ -94,6 +98,7 @@ use lightpath::scene::{
 use lightpath::texture::Texture;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 mod lights;
 mod loop_subdiv;
@@ -464,6 +469,8 @@ struct Loader {
     exposure_time: Option<f32>,
     /// The film's resolution, and its window's first pixel and size where it has one.
     film: Option<(u32, u32, Option<([u32; 2], [u32; 2])>)>,
+    /// The film's diagonal in mm (pbrt's `diagonal`, for a `realistic` camera).
+    film_diagonal: Option<f32>,
     /// The film's `iso` (pbrt's default 100).
     iso: Option<f32>,
     /// The `PixelFilter`, pbrt-v4's Gaussian when none is given.
@@ -570,6 +577,18 @@ struct PbrtCamera {
     lens: f32,
     focus: f32,
     screen: Option<[f64; 2]>,
+    /// A `realistic` camera's lens, focused once the film's diagonal is known.
+    realistic: Option<RealisticLens>,
+}
+
+/// A `realistic` camera's parameters: its lens file's interfaces (mm), the aperture diameter
+/// (mm) and the focus distance, with where they come from.
+struct RealisticLens {
+    rows: Vec<[f32; 4]>,
+    aperture_diameter: f32,
+    focus_distance: f32,
+    file: PathBuf,
+    loc: Location,
 }
 
 /// pbrt-v4's film window: `pixelbounds` [x0 x1 y0 y1] (pixels), or `cropwindow` [x0 x1 y0 y1]
@@ -742,6 +761,32 @@ impl Loader {
             self.directive(&t, &mut p, &dir)?;
         }
         Ok(())
+    }
+
+    /// A `realistic` camera's parameters (pbrt-v4's defaults: a 1 mm aperture, focused at 10
+    /// m) and its lens file (relative to the scene's folder), read now so that a missing or
+    /// malformed file is named with the line that gives it. Aperture shapes other than the
+    /// stop's circle are not modelled (a warning; pbrt scales them to the circle's
+    /// brightness).
+    fn realistic_lens(&mut self, params: &Params, dir: &Path, at: &Location) -> Result<RealisticLens> {
+        let Some(name) = params.string("lensfile")? else {
+            return Err(LoadError::invalid(at, "a realistic Camera needs a \"lensfile\""));
+        };
+        let loc = params.find("lensfile").expect("read above").loc.clone();
+        let file = dir.join(&name);
+        let text = std::fs::read_to_string(&file).map_err(|e| {
+            LoadError::new(ErrorKind::Io, Some(loc.clone()), format!("lens file {}: {e}", file.display()))
+        })?;
+        let rows = parse_lens_file(&text)
+            .map_err(|e| LoadError::invalid(&loc, format!("lens file {}: {e}", file.display())))?;
+        if let Some(shape) = params.string("aperture")? {
+            self.warnings.push(format!(
+                "{at}: realistic Camera \"aperture\" \"{shape}\" is not modelled; the stop is a circle of the same brightness"
+            ));
+        }
+        let aperture_diameter = params.float("aperturediameter", 1.0)? as f32;
+        let focus_distance = params.float("focusdistance", 10.0)? as f32;
+        Ok(RealisticLens { rows, aperture_diameter, focus_distance, file, loc })
     }
 
     fn st(&mut self) -> &mut GraphicsState {
@@ -959,8 +1004,13 @@ impl Loader {
             "Camera" => {
                 let ty = p.quoted(t)?;
                 let params = p.params()?;
+                let realistic = match ty.text.as_str() {
+                    "realistic" => Some(self.realistic_lens(&params, dir, &ty.loc)?),
+                    _ => None,
+                };
                 let projection = match ty.text.as_str() {
-                    "perspective" => Projection::Perspective,
+                    // A lens system's projection is made once the film's size is known.
+                    "perspective" | "realistic" => Projection::Perspective,
                     "orthographic" => Projection::Orthographic,
                     "spherical" => Projection::Spherical(match params.string("mapping")?.as_deref() {
                         None | Some("equalarea") => SphereMapping::EqualArea,
@@ -977,13 +1027,13 @@ impl Loader {
                     other => {
                         return Err(LoadError::unsupported(
                             &ty.loc,
-                            format!("Camera \"{other}\" (supported: perspective, orthographic, spherical)"),
+                            format!("Camera \"{other}\" (supported: perspective, orthographic, spherical, realistic)"),
                         ))
                     }
                 };
-                let fov = match projection {
-                    Projection::Perspective => params.float("fov", 90.0)? as f32,
-                    Projection::Orthographic | Projection::Spherical(_) => 90.0,
+                let fov = match (&projection, &realistic) {
+                    (Projection::Perspective, None) => params.float("fov", 90.0)? as f32,
+                    _ => 90.0,
                 };
                 let lens = params.float("lensradius", 0.0)? as f32;
                 let focus = params.float("focaldistance", 1e6)? as f32;
@@ -993,7 +1043,7 @@ impl Loader {
                         "an orthographic Camera with a lens (\"lensradius\" > 0)",
                     ));
                 }
-                let screen = match (projection, params.numbers("screenwindow")?) {
+                let screen = match (&projection, params.numbers("screenwindow")?) {
                     (Projection::Orthographic, Some((w, loc))) => {
                         let symmetric = w.len() == 4 && w[0] == -w[1] && w[2] == -w[3] && w[1] > 0.0 && w[3] > 0.0;
                         if !symmetric {
@@ -1024,7 +1074,8 @@ impl Loader {
                 // world-from-camera transform, over the transform times current here).
                 let (start, end) = (self.ctm().inverse(), self.st().ctm_end.inverse());
                 let motion = self.ctm_moves().then_some((end, self.transform_times));
-                self.camera = Some(PbrtCamera { to_world: start, motion, projection, fov, lens, focus, screen });
+                self.camera =
+                    Some(PbrtCamera { to_world: start, motion, projection, fov, lens, focus, screen, realistic });
                 self.coordinate_systems.insert("camera".into(), (start, end));
             }
             "Film" => {
@@ -1051,6 +1102,14 @@ impl Loader {
                         t.loc
                     ));
                 }
+                let diagonal = params.float("diagonal", 35.0)?;
+                if !(diagonal > 0.0 && diagonal.is_finite()) {
+                    return Err(LoadError::invalid(
+                        &t.loc,
+                        format!("Film \"diagonal\" {diagonal} mm must be positive"),
+                    ));
+                }
+                self.film_diagonal = Some(diagonal as f32);
                 let crop = film_window(&params, x as u32, y as u32, &t.loc)?;
                 params.unused("Film", &mut self.warnings);
                 self.film = Some((x as u32, y as u32, crop));
@@ -1339,7 +1398,7 @@ impl Loader {
         let (mut groups, mut instances) = self.place_instances()?;
         crate::spheres::place(std::mem::take(&mut self.spheres), &mut self.shapes, &mut groups, &mut instances);
         let (full_width, full_height, crop) = self.film.unwrap_or((1280, 720, None));
-        let PbrtCamera { to_world: cam_to_world, motion, projection, fov, lens, focus, screen } =
+        let PbrtCamera { to_world: cam_to_world, motion, mut projection, fov, lens, focus, screen, realistic } =
             self.camera.take().unwrap_or(PbrtCamera {
                 to_world: DMat4::IDENTITY,
                 motion: None,
@@ -1348,6 +1407,7 @@ impl Loader {
                 lens: 0.0,
                 focus: 1e6,
                 screen: None,
+                realistic: None,
             });
         // pbrt's camera space has +x to the image's right; Mitsuba's has it to the left.
         let mut local = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
@@ -1364,6 +1424,15 @@ impl Loader {
                 "a spherical Camera with the equal-area mapping on a {full_width}×{full_height} film: the square \
                  map is stretched to it (as in pbrt)"
             ));
+        }
+        if let Some(r) = realistic {
+            let diagonal = self.film_diagonal.unwrap_or(35.0) / 1000.0;
+            let (lens, warnings) =
+                LensSystem::new(&r.rows, r.aperture_diameter, r.focus_distance, diagonal).map_err(|e| {
+                    LoadError::invalid(&r.loc, format!("realistic Camera, lens file {}: {e}", r.file.display()))
+                })?;
+            self.warnings.extend(warnings.into_iter().map(|w| format!("{}: {w}", r.loc)));
+            projection = Projection::Realistic(Arc::new(lens));
         }
         let to_world = cam_to_world.as_mat4() * local;
         // The motion interpolates pbrt's own transforms; the change of camera space follows.

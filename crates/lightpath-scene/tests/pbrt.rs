@@ -237,6 +237,73 @@ fn crop_windows_and_pixel_bounds() {
 /// by default [−aspect, aspect] × [−1, 1] for a wide film, the image's right toward pbrt's
 /// camera +x (pbrt's LookAt makes it cross(up, view direction)); a given symmetric
 /// `screenwindow`; a lens or an off-centre window is refused.
+/// pbrt's `realistic` camera: the lens file (mm, with comments) read and focused, errors for a
+/// missing or malformed file naming it, the irradiance a uniform sky of radiance 1 gives the
+/// film's centre (π R²/(z² + R²) through a stop of radius R at z from the film, 4 standard
+/// errors), and the image the right way round (a light up and to the right of the view is up
+/// and to the right in the image, as the perspective camera shows it).
+#[test]
+fn realistic_cameras() {
+    use lightpath::scene::Projection;
+    let dir = temp_dir("pbrt-realistic");
+    // A biconvex singlet, f ≈ 51 mm, with a 16 mm stop behind it.
+    std::fs::write(dir.join("singlet.dat"), "# radius sep n aperture\n50 6 1.5 20\n-50 2 1 20\n0 40 0 16 # the stop\n")
+        .unwrap();
+    let scene = |camera: &str, world: &str| {
+        format!(
+            "LookAt 0 0 0  0 0 1  0 1 0\n{camera}\nFilm \"rgb\" \"integer xresolution\" 9 \"integer yresolution\" 9 \"float diagonal\" 35\n\
+             PixelFilter \"box\"\nSampler \"independent\" \"integer pixelsamples\" 4096\nWorldBegin\n{world}"
+        )
+    };
+    let lens = "Camera \"realistic\" \"string lensfile\" \"singlet.dat\" \"float aperturediameter\" 16 \"float focusdistance\" 10";
+    let render = |text: &str| {
+        let path = dir.join("scene.pbrt");
+        std::fs::write(&path, text).unwrap();
+        let desc = load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}")).desc;
+        let scene = lightpath::scene::Scene::new(desc.clone()).unwrap();
+        let (film, _) = lightpath::render::render(&scene, &|| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+        (desc, film)
+    };
+    let (desc, film) = render(&scene(lens, "LightSource \"infinite\" \"rgb L\" [1 1 1]\n"));
+    let Projection::Realistic(system) = &desc.camera.projection else { panic!("{:?}", desc.camera.projection) };
+    let elements = system.elements();
+    assert_eq!((elements[0].curvature_radius, elements[2].aperture_radius), (0.05, 0.008));
+    let z = elements[2].thickness as f64;
+    assert!(z > 0.04 && z < 0.06, "focused 10 m away, the film sits {z} m behind the stop");
+    let want = std::f64::consts::PI * 0.008f64.powi(2) / (z * z + 0.008f64.powi(2));
+    let centre = &film.pixels[4 * 9 + 4];
+    let (mean, se) = (centre.mean()[1], (centre.variance()[1] / 4096.0).sqrt());
+    assert!((mean - want).abs() < 4.0 * se, "centre {mean} ± {se}, want {want}");
+    // A light up and to the right: the brightest pixel is in the image's top right quarter.
+    let light = "AttributeBegin\nAreaLightSource \"diffuse\" \"rgb L\" [50 50 50]\n\
+                 Shape \"trianglemesh\" \"point3 P\" [0.5 0.5 10  1.5 0.5 10  1.5 1.5 10  0.5 1.5 10] \"integer indices\" [0 1 2 0 2 3]\n\
+                 AttributeEnd\n";
+    let brightest = |film: &lightpath::film::Film| {
+        (0..81).max_by(|&a, &b| film.pixels[a].mean()[1].total_cmp(&film.pixels[b].mean()[1])).unwrap()
+    };
+    for camera in [lens, "Camera \"perspective\" \"float fov\" 30"] {
+        let (_, film) = render(&scene(camera, light));
+        let b = brightest(&film);
+        assert!(b % 9 > 4 && b / 9 < 4, "{camera}: brightest pixel ({}, {})", b % 9, b / 9);
+    }
+    // Errors name the lens file.
+    let e = fail("realistic-missing", &scene(lens, ""));
+    assert!(e.to_string().contains("singlet.dat"), "{e}");
+    std::fs::write(dir.join("bad.dat"), "50 6 1.5\n").unwrap();
+    let e = load_scene(
+        &{
+            let path = dir.join("bad.pbrt");
+            std::fs::write(&path, scene(&lens.replace("singlet.dat", "bad.dat"), "")).unwrap();
+            path
+        },
+        &[],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("bad.dat") && e.to_string().contains("3 values"), "{e}");
+    let e = fail("realistic-nofile", &scene("Camera \"realistic\"", ""));
+    assert!(e.to_string().contains("lensfile"), "{e}");
+}
+
 #[test]
 fn orthographic_cameras() {
     use glam::Vec2;
@@ -251,7 +318,7 @@ fn orthographic_cameras() {
         assert_eq!(d.camera.projection, Projection::Orthographic);
         let cam = Camera::new(&d.camera, 200, 100).unwrap();
         let ray = |x: f32, y: f32| {
-            cam.generate_ray(&CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::ZERO, time: 0.0 }).0
+            cam.generate_ray(&CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::ZERO, time: 0.0 }).ray
         };
         let (tl, br) = (ray(0.0, 0.0), ray(200.0, 100.0));
         assert!((tl.d - Vec3::Z).length() < 1e-6 && (br.d - Vec3::Z).length() < 1e-6, "parallel, along the view axis");
@@ -319,7 +386,7 @@ fn spherical_cameras() {
         let cam = Camera::new(&d.camera, 64, 64).unwrap();
         for ([u, v], want) in points {
             let s = CameraSample { p_film: Vec2::new(u * 64.0, v * 64.0), p_lens: Vec2::ZERO, time: 0.0 };
-            let (ray, _) = cam.generate_ray(&s);
+            let ray = cam.generate_ray(&s).ray;
             assert!(
                 (ray.d - want).length() < 1e-5 && ray.o.length() < 1e-6,
                 "{mapping:?} ({u}, {v}): {:?}, not {want}",

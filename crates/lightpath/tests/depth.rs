@@ -44,7 +44,7 @@ fn depth_is_the_distance_from_the_near_plane() {
     let mut stream = sampler.stream(glam::UVec2::ZERO, 0);
     let (mut hits, mut misses) = (0, 0);
     for (x, y) in [(64.0, 64.0), (10.5, 70.25), (100.0, 30.0), (0.5, 0.5), (127.5, 127.0)] {
-        let (ray, t_max) =
+        let lightpath::camera::CameraRay { ray, t_max, .. } =
             scene.camera.generate_ray(&CameraSample { p_film: Vec2::new(x, y), p_lens: Vec2::splat(0.5), time: 0.0 });
         assert!((ray.o.z - 2.0).abs() < 1e-5, "camera rays start on the near plane: {:?}", ray.o);
         let at_plane = ray.o + ray.d * ((10.0 - ray.o.z) / ray.d.z);

@@ -1,8 +1,10 @@
 //! Cameras: Mitsuba's `perspective` (pinhole), `thinlens` and `orthographic` sensors, and
-//! pbrt's `spherical` camera.
+//! pbrt's `spherical` and `realistic` cameras.
 //!
 //! Camera space is Mitsuba's: +Z looks forward, +Y is up and +X points to the image's left, so
 //! film position (0, 0) (the top-left corner) looks along (+tan x, +tan y, 1).
+
+pub mod realistic;
 
 use crate::math::{AnimatedTransform, Mat4, Ray, Vec2, Vec3};
 use crate::sampling::{equal_area_square_to_sphere, sample_uniform_disk_concentric};
@@ -19,6 +21,18 @@ pub struct CameraSample {
     pub p_lens: Vec2,
     /// Where in the shutter interval, in [0, 1).
     pub time: f32,
+}
+
+/// A camera ray: where it starts and goes in world space, how far it may go, and its weight
+/// (1 but for a lens system's rays, whose weight may be 0 where the lenses block them).
+#[derive(Clone, Copy, Debug)]
+pub struct CameraRay {
+    /// Unit direction, from the near plane (or the front lens).
+    pub ray: Ray,
+    /// The ray distance to the far plane.
+    pub t_max: f32,
+    /// The factor on the radiance the ray brings back.
+    pub weight: f32,
 }
 
 /// A perspective camera with an optional thin lens, or an orthographic one.
@@ -40,6 +54,8 @@ pub struct Camera {
     principal_point: Vec2,
     /// The shutter's opening and closing times.
     shutter: [f32; 2],
+    /// A lens system's film size in metres (pbrt's physical extent), else zero.
+    film_extent: Vec2,
     /// A moving camera's motion and the camera-space change applied before it.
     motion: Option<Box<(AnimatedTransform, Mat4)>>,
 }
@@ -98,12 +114,18 @@ impl Camera {
         if desc.projection == Projection::Orthographic {
             return Ok(Camera::with_tan(desc, Vec2::new(1.0, 1.0 / aspect), w, h));
         }
+        if let Projection::Realistic(lens) = &desc.projection {
+            // pbrt's physical extent: the film's diagonal split by the image's aspect.
+            let x = lens.film_diagonal() / (1.0 + 1.0 / (aspect * aspect)).sqrt();
+            let film_extent = Vec2::new(x, x / aspect);
+            return Ok(Camera { film_extent, ..Camera::with_tan(desc, Vec2::ONE, w, h) });
+        }
         Ok(Camera::with_tan(desc, tan_half_fov(desc.fov_degrees, desc.fov_axis, w, h), w, h))
     }
 
     fn with_tan(desc: &CameraDesc, tan_half: Vec2, w: f32, h: f32) -> Camera {
         Camera {
-            projection: desc.projection,
+            projection: desc.projection.clone(),
             to_world: desc.to_world,
             tan_half,
             resolution: Vec2::new(w, h),
@@ -114,6 +136,7 @@ impl Camera {
             focus_distance: desc.focus_distance,
             principal_point: desc.principal_point_offset,
             shutter: desc.shutter,
+            film_extent: Vec2::ZERO,
             motion: desc.motion.as_ref().map(|m| Box::new((AnimatedTransform::new(m.start, m.end, m.times), m.local))),
         }
     }
@@ -124,9 +147,14 @@ impl Camera {
         Camera { offset, ..self }
     }
 
-    /// True when `generate_ray` reads the lens position (a thin lens of non-zero aperture).
+    /// True when `generate_ray` reads the lens position (a thin lens of non-zero aperture,
+    /// or a lens system).
     pub fn has_lens(&self) -> bool {
-        matches!(self.projection, Projection::Perspective) && self.aperture_radius > 0.0
+        match self.projection {
+            Projection::Perspective => self.aperture_radius > 0.0,
+            Projection::Realistic(_) => true,
+            Projection::Orthographic | Projection::Spherical(_) => false,
+        }
     }
 
     /// True when the camera moves during the shutter interval: its rays then need a time.
@@ -137,17 +165,25 @@ impl Camera {
     /// The world-space ray through `s` (unit direction, starting on the near plane) and the
     /// ray distance to the far plane, at its time in the shutter interval, from where the
     /// camera is then.
-    pub fn generate_ray(&self, s: &CameraSample) -> (Ray, f32) {
+    pub fn generate_ray(&self, s: &CameraSample) -> CameraRay {
         let [open, close] = self.shutter;
         let time = open + (close - open) * s.time;
-        let (ray, t_max) = match self.motion.as_deref() {
-            None => self.generate_still_ray(s, &self.to_world),
-            Some((motion, local)) => self.generate_still_ray(s, &(motion.at(time) * *local)),
+        let to_world = match self.motion.as_deref() {
+            None => self.to_world,
+            Some((motion, local)) => motion.at(time) * *local,
         };
-        (ray.at_time(time), t_max)
+        let (ray, t_max, weight) = match &self.projection {
+            Projection::Realistic(lens) => self.lens_system_ray(lens, s, &to_world),
+            _ => {
+                let (ray, t_max) = self.generate_still_ray(s, &to_world);
+                (ray, t_max, 1.0)
+            }
+        };
+        CameraRay { ray: ray.at_time(time), t_max, weight }
     }
 
-    /// [`generate_ray`](Self::generate_ray) from camera space placed by `to_world`.
+    /// [`generate_ray`](Self::generate_ray) from camera space placed by `to_world`, for the
+    /// cameras whose rays all have weight 1.
     #[inline(always)]
     fn generate_still_ray(&self, s: &CameraSample, to_world: &Mat4) -> (Ray, f32) {
         if let Projection::Spherical(mapping) = self.projection {
@@ -192,6 +228,24 @@ impl Camera {
         let dir_world = to_world.transform_vector3(Vec3::new(-d.x, d.y, d.z));
         let scale = dir_world.length();
         (Ray::new(to_world.transform_point3(Vec3::ZERO), dir_world / scale), self.far_clip * scale)
+    }
+}
+
+impl Camera {
+    /// A lens system's ray (pbrt-v4's `RealisticCamera::GenerateRay`) and its weight; a ray
+    /// the lenses block has weight 0. The film point of pixel position `uv` ∈ [0, 1]² is
+    /// (−(u − ½)·width, (v − ½)·height) in pbrt's camera space (the lens inverts the image),
+    /// whose x is lightpath's −x.
+    #[cold]
+    #[inline(never)]
+    fn lens_system_ray(&self, lens: &realistic::LensSystem, s: &CameraSample, to_world: &Mat4) -> (Ray, f32, f32) {
+        let uv = (s.p_film + self.offset) / self.resolution;
+        let film = Vec2::new(-(uv.x - 0.5) * self.film_extent.x, (uv.y - 0.5) * self.film_extent.y);
+        let mirror = |v: Vec3| Vec3::new(-v.x, v.y, v.z);
+        let (o, d, weight) = lens.sample_ray(film, s.p_lens).unwrap_or((Vec3::ZERO, Vec3::Z, 0.0));
+        let dir_world = to_world.transform_vector3(mirror(d));
+        let scale = dir_world.length();
+        (Ray::new(to_world.transform_point3(mirror(o)), dir_world / scale), self.far_clip * scale, weight)
     }
 }
 
@@ -264,8 +318,8 @@ mod tests {
         let shifted_desc = CameraDesc { principal_point_offset: Vec2::new(0.1, -0.25), ..desc(0.0, FovAxis::X) };
         let shifted = Camera::new(&shifted_desc, 64, 48).unwrap();
         for (x, y) in [(0.5, 0.5), (32.0, 24.0), (60.25, 3.5)] {
-            let (a, _) = shifted.generate_ray(&sample(x, y));
-            let (b, _) = plain.generate_ray(&sample(x + 6.4, y - 12.0));
+            let a = shifted.generate_ray(&sample(x, y)).ray;
+            let b = plain.generate_ray(&sample(x + 6.4, y - 12.0)).ray;
             assert!((a.d - b.d).length() < 1e-6 && (a.o - b.o).length() < 1e-5, "{a:?} vs {b:?}");
         }
     }
@@ -274,17 +328,17 @@ mod tests {
     #[test]
     fn pinhole_orientation_and_field_of_view() {
         let cam = Camera::new(&desc(0.0, FovAxis::X), 200, 100).unwrap();
-        let (centre, _) = cam.generate_ray(&sample(100.0, 50.0));
+        let centre = cam.generate_ray(&sample(100.0, 50.0)).ray;
         assert!((centre.d - Vec3::Z).length() < 1e-6);
-        let (left, _) = cam.generate_ray(&sample(0.0, 50.0));
+        let left = cam.generate_ray(&sample(0.0, 50.0)).ray;
         // fov 90° along x: the left edge is 45° off axis toward +X.
         assert!((left.d - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-6, "{:?}", left.d);
-        let (top, _) = cam.generate_ray(&sample(100.0, 0.0));
+        let top = cam.generate_ray(&sample(100.0, 0.0)).ray;
         assert!(top.d.y > 0.0 && (top.d.y / top.d.z - 0.5).abs() < 1e-6, "aspect 2: tan y = 0.5");
         // Rays start on the near plane, 0.01 along the view axis.
         assert!((left.o.z - 3.01).abs() < 1e-5);
         let cam_y = Camera::new(&desc(0.0, FovAxis::Y), 200, 100).unwrap();
-        let (top, _) = cam_y.generate_ray(&sample(100.0, 0.0));
+        let top = cam_y.generate_ray(&sample(100.0, 0.0)).ray;
         assert!((top.d.y / top.d.z - 1.0).abs() < 1e-6);
     }
 
@@ -294,8 +348,9 @@ mod tests {
         let cam = Camera::new(&desc(0.5, FovAxis::X), 64, 64).unwrap();
         let mut focus_points = Vec::new();
         for (i, j) in [(0.1, 0.2), (0.9, 0.5), (0.5, 0.99), (0.3, 0.7)] {
-            let (ray, _) =
-                cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(i, j), time: 0.0 });
+            let ray = cam
+                .generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(i, j), time: 0.0 })
+                .ray;
             // The focus plane is z = 3 + 5 in world space.
             let t = (8.0 - ray.o.z) / ray.d.z;
             focus_points.push(ray.at(t));
@@ -303,10 +358,12 @@ mod tests {
         for p in &focus_points[1..] {
             assert!((*p - focus_points[0]).length() < 1e-4, "{focus_points:?}");
         }
-        let (a, _) =
-            cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.1, 0.2), time: 0.0 });
-        let (b, _) =
-            cam.generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.9, 0.5), time: 0.0 });
+        let a = cam
+            .generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.1, 0.2), time: 0.0 })
+            .ray;
+        let b = cam
+            .generate_ray(&CameraSample { p_film: Vec2::new(10.0, 20.0), p_lens: Vec2::new(0.9, 0.5), time: 0.0 })
+            .ray;
         assert!((a.o - b.o).length() > 0.1, "the lens has an aperture");
     }
 
@@ -318,8 +375,8 @@ mod tests {
         d.projection = Projection::Orthographic;
         d.to_world = d.to_world * Mat4::from_scale(Vec3::splat(2.0));
         let cam = Camera::new(&d, 200, 100).unwrap();
-        let (left, _) = cam.generate_ray(&sample(0.0, 50.0));
-        let (top, _) = cam.generate_ray(&sample(100.0, 0.0));
+        let left = cam.generate_ray(&sample(0.0, 50.0)).ray;
+        let top = cam.generate_ray(&sample(100.0, 0.0)).ray;
         assert!((left.d - Vec3::Z).length() < 1e-6 && (top.d - Vec3::Z).length() < 1e-6);
         // Camera origin (1, 2, 3); extent scaled by 2: left edge at x = 1 + 2, top at y = 2 + 1.
         assert!((left.o.x - 3.0).abs() < 1e-5 && (left.o.y - 2.0).abs() < 1e-5, "{:?}", left.o);
@@ -345,7 +402,7 @@ mod tests {
         assert!(cam.moves());
         let still =
             |m: Mat4| Camera::new(&CameraDesc { to_world: m * local, ..desc(0.0, FovAxis::X) }, 64, 64).unwrap();
-        let at = |c: &Camera, time: f32| c.generate_ray(&CameraSample { time, ..sample(5.0, 40.0) }).0;
+        let at = |c: &Camera, time: f32| c.generate_ray(&CameraSample { time, ..sample(5.0, 40.0) }).ray;
         for (time, pose) in [(0.0, start), (1.0, end)] {
             let (a, b) = (at(&cam, time), at(&still(pose), 0.0));
             assert!((a.o - b.o).length() < 1e-4 && (a.d - b.d).length() < 1e-5, "{a:?} vs {b:?}");

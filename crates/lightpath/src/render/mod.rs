@@ -4,7 +4,8 @@
 //! each pixel's sums are accumulated by one thread in sample order, so the image is
 //! bit-identical whatever the number of threads.
 
-use crate::camera::CameraSample;
+use crate::camera::{CameraRay, CameraSample};
+use crate::color::Rgb;
 use crate::film::{Film, Pixel};
 use crate::integrator::samples::CameraSamples;
 use crate::integrator::{PathIntegrator, PathStats};
@@ -134,9 +135,15 @@ fn render_pixel(
         let u = CameraSamples::draw(stream, scene.camera.has_lens(), scene.moves());
         let (offset, weight) = scene.filter.sample(u.film, p);
         let p_film = p.as_vec2() + Vec2::splat(0.5) + offset;
-        let (ray, t_max) = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens, time: u.time });
-        let value =
-            integrator.camera_sample(scene, ray, t_max, stream, &mut path_stats) * (weight * scene.film.imaging_ratio);
+        let camera_ray = scene.camera.generate_ray(&CameraSample { p_film, p_lens: u.lens, time: u.time });
+        // A ray that a lens system blocks brings nothing back, and is not traced.
+        let value = if camera_ray.weight == 0.0 {
+            Rgb::BLACK
+        } else {
+            let CameraRay { ray, t_max, weight: lens_weight } = camera_ray;
+            integrator.camera_sample(scene, ray, t_max, stream, &mut path_stats)
+                * (lens_weight * weight * scene.film.imaging_ratio)
+        };
         // A non-finite sample never reaches the film: it is dropped and counted.
         if value.is_finite() {
             pixel.add(value);

@@ -146,7 +146,7 @@ pub enum FovAxis {
 }
 
 /// How camera space maps to the film.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Projection {
     /// Rays through a centre of projection (Mitsuba `perspective`, `thinlens`).
     Perspective,
@@ -158,6 +158,9 @@ pub enum Projection {
     /// it in its camera space (+y up, the image's top; +z at the centre of an equirectangular
     /// image), mirrored into lightpath's, whose +x is pbrt's −x.
     Spherical(SphereMapping),
+    /// Rays from the film traced through a lens system (pbrt's `realistic` camera; see
+    /// [`crate::camera::realistic`]), each weighted by the irradiance it carries to the film.
+    Realistic(std::sync::Arc<crate::camera::realistic::LensSystem>),
 }
 
 /// How a spherical camera's film maps the sphere of directions.

@@ -1,0 +1,462 @@
+//! pbrt-v4's `realistic` camera: rays traced from the film through a system of spherical lens
+//! elements and an aperture stop (Kolb, Mitchell & Hanrahan 1995; pbrt-v4 §5.3).
+//!
+//! Coordinates are pbrt's camera space in metres: the film at z = 0 with +x to the image's
+//! right as seen from behind, +y up, the lens in front of it along +z. The elements, read
+//! from the scene side to the film side, each give the curvature radius of an interface (0
+//! for the stop), its distance to the next one (the last: to the film, set by focusing), the
+//! index of the medium behind it and its aperture diameter, all from the lens file in mm.
+//!
+//! A camera ray starts at a film point, aims at a point of the exit pupil's bounding box for
+//! that film radius (precomputed on 64 rings, as pbrt does), and is traced through every
+//! interface; rays the elements or the stop block carry nothing. The ray's weight,
+//! cos⁴θ · A / z_rear² (A the box's area, θ the angle of the film-side ray to the axis), makes
+//! the pixel the irradiance on the film, as in pbrt; since every point of the box is
+//! sampled with the same density, the expected weight does not depend on the box as long as
+//! it holds the whole pupil.
+
+use crate::math::{Vec2, Vec3};
+
+/// One interface of a lens system, in metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LensElement {
+    /// Signed radius of the spherical interface; 0 for the aperture stop.
+    pub curvature_radius: f32,
+    /// Distance along the axis to the next interface (the film after the last one).
+    pub thickness: f32,
+    /// Index of refraction behind the interface (toward the film); 0 or 1 for air.
+    pub eta: f32,
+    /// Radius of the interface's clear aperture.
+    pub aperture_radius: f32,
+}
+
+/// A lens system focused for a film of a given diagonal.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LensSystem {
+    elements: Vec<LensElement>,
+    film_diagonal: f32,
+    /// Bounds of the exit pupil on the rear element's plane for film points at radii
+    /// [i, i + 1) · diagonal / 128, as seen from a point on the +x axis: (min, max).
+    exit_pupils: Vec<(Vec2, Vec2)>,
+}
+
+/// Film rings with their own exit pupil bounds (pbrt's 64).
+const PUPIL_RINGS: usize = 64;
+/// Samples per ring that search for its exit pupil (pbrt takes 2^20; the bounds grow by two
+/// sample spacings, so fewer only widen them).
+const PUPIL_SAMPLES: u64 = 1 << 16;
+
+impl LensSystem {
+    /// The system of `rows` (curvature radius, thickness, η, aperture diameter per interface,
+    /// in mm, as pbrt's lens files give them) with the stop opened to `aperture_diameter` mm
+    /// (at most the stop's own diameter: a larger one is clamped, with a warning), focused at
+    /// `focus_distance` metres for a film of diagonal `film_diagonal` metres. Fails on a
+    /// system that no ray crosses or that cannot focus that near.
+    pub fn new(
+        rows: &[[f32; 4]],
+        aperture_diameter: f32,
+        focus_distance: f32,
+        film_diagonal: f32,
+    ) -> Result<(LensSystem, Vec<String>), String> {
+        if rows.is_empty() {
+            return Err("the lens system has no elements".into());
+        }
+        if rows.iter().flatten().any(|v| !v.is_finite()) {
+            return Err("the lens system has a value that is not a finite number".into());
+        }
+        if !(film_diagonal > 0.0 && film_diagonal.is_finite()) {
+            return Err(format!("the film diagonal {film_diagonal} m must be positive"));
+        }
+        if !(focus_distance > 0.0 && focus_distance.is_finite()) {
+            return Err(format!("the focus distance {focus_distance} must be positive"));
+        }
+        let mut warnings = Vec::new();
+        let mut elements = Vec::with_capacity(rows.len());
+        for &[radius, thickness, eta, diameter] in rows {
+            let mut diameter = diameter / 1000.0;
+            if radius == 0.0 {
+                let wanted = aperture_diameter / 1000.0;
+                if wanted > diameter {
+                    warnings.push(format!(
+                        "aperture diameter {aperture_diameter} mm is larger than the stop's {} mm; clamped to it",
+                        diameter * 1000.0
+                    ));
+                } else {
+                    diameter = wanted;
+                }
+            }
+            if !(diameter > 0.0) || thickness < 0.0 || eta < 0.0 {
+                return Err(format!(
+                    "lens element ({radius} {thickness} {eta} {}) needs a positive aperture and non-negative thickness and index",
+                    diameter * 1000.0
+                ));
+            }
+            elements.push(LensElement {
+                curvature_radius: radius / 1000.0,
+                thickness: thickness / 1000.0,
+                eta,
+                aperture_radius: diameter / 2.0,
+            });
+        }
+        let mut lens = LensSystem { elements, film_diagonal, exit_pupils: Vec::new() };
+        let film_distance = lens.focus_thick_lens(focus_distance)?;
+        lens.elements.last_mut().expect("not empty").thickness = film_distance;
+        use rayon::prelude::*;
+        let half = film_diagonal / 2.0;
+        lens.exit_pupils = (0..PUPIL_RINGS)
+            .into_par_iter()
+            .map(|i| {
+                let ring = |k: usize| k as f32 / PUPIL_RINGS as f32 * half;
+                lens.bound_exit_pupil(ring(i), ring(i + 1))
+            })
+            .collect();
+        Ok((lens, warnings))
+    }
+
+    /// The film's diagonal in metres.
+    pub fn film_diagonal(&self) -> f32 {
+        self.film_diagonal
+    }
+
+    /// The elements, front to rear, with the rear one's distance to the film as focused.
+    pub fn elements(&self) -> &[LensElement] {
+        &self.elements
+    }
+
+    /// Distance from the film to the rear interface.
+    fn rear_z(&self) -> f32 {
+        self.elements.last().expect("not empty").thickness
+    }
+
+    /// Distance from the film to the front interface.
+    fn front_z(&self) -> f32 {
+        self.elements.iter().map(|e| e.thickness).sum()
+    }
+
+    fn rear_radius(&self) -> f32 {
+        self.elements.last().expect("not empty").aperture_radius
+    }
+
+    /// The ray leaving the front element (origin, unnormalised direction, in camera space)
+    /// of the ray from `o` along `d` on the film side, or `None` where an element's rim or
+    /// the stop blocks it or it reflects totally.
+    pub fn trace_from_film(&self, o: Vec3, d: Vec3) -> Option<(Vec3, Vec3)> {
+        // Lens space: camera space mirrored in z, the elements at negative z.
+        let (mut o, mut d) = (Vec3::new(o.x, o.y, -o.z), Vec3::new(d.x, d.y, -d.z));
+        let mut z = 0.0;
+        for (i, e) in self.elements.iter().enumerate().rev() {
+            z -= e.thickness;
+            let (p, n) = interface_hit(e, z, o, d)?;
+            o = p;
+            if let Some(n) = n {
+                let eta_i = air_if_zero(e.eta);
+                let eta_t = if i > 0 { air_if_zero(self.elements[i - 1].eta) } else { 1.0 };
+                d = refract(-d.normalize(), n, eta_t / eta_i)?;
+            }
+        }
+        Some((Vec3::new(o.x, o.y, -o.z), Vec3::new(d.x, d.y, -d.z)))
+    }
+
+    /// The ray reaching the film side of the rear element of the ray from `o` along `d` in
+    /// front of the lens (camera space), or `None` where it is blocked.
+    fn trace_from_scene(&self, o: Vec3, d: Vec3) -> Option<(Vec3, Vec3)> {
+        let (mut o, mut d) = (Vec3::new(o.x, o.y, -o.z), Vec3::new(d.x, d.y, -d.z));
+        let mut z = -self.front_z();
+        for (i, e) in self.elements.iter().enumerate() {
+            let (p, n) = interface_hit(e, z, o, d)?;
+            o = p;
+            if let Some(n) = n {
+                let eta_i = if i > 0 { air_if_zero(self.elements[i - 1].eta) } else { 1.0 };
+                d = refract(-d.normalize(), n, air_if_zero(e.eta) / eta_i)?;
+            }
+            z += e.thickness;
+        }
+        Some((Vec3::new(o.x, o.y, -o.z), Vec3::new(d.x, d.y, -d.z)))
+    }
+
+    /// The principal plane and focal point (as pbrt's `ComputeCardinalPoints` gives them) on
+    /// the film side, [0], and the scene side, [1], from rays parallel to the axis at a small
+    /// height (pbrt's thick-lens approximation).
+    fn thick_lens(&self) -> Result<([f32; 2], [f32; 2]), String> {
+        let x = 0.001 * self.film_diagonal;
+        let cardinal = |o_in: Vec3, (o, d): (Vec3, Vec3)| {
+            let tf = -o.x / d.x;
+            let tp = (o_in.x - o.x) / d.x;
+            (-(o + d * tp).z, -(o + d * tf).z)
+        };
+        let blocked = || "no ray parallel to the axis crosses the lens system (is the stop closed?)".to_string();
+        let from_scene = Vec3::new(x, 0.0, self.front_z() + 1.0);
+        let film_side = self.trace_from_scene(from_scene, Vec3::new(0.0, 0.0, -1.0)).ok_or_else(blocked)?;
+        let (p0, f0) = cardinal(from_scene, film_side);
+        let from_film = Vec3::new(x, 0.0, self.rear_z() - 1.0);
+        let scene_side = self.trace_from_film(from_film, Vec3::Z).ok_or_else(blocked)?;
+        let (p1, f1) = cardinal(from_film, scene_side);
+        Ok(([p0, p1], [f0, f1]))
+    }
+
+    /// The rear element's distance to the film that focuses the plane `focus_distance` in
+    /// front of the film (pbrt's `FocusThickLens`: the thick-lens equation solved for the
+    /// lens's shift).
+    fn focus_thick_lens(&self, focus_distance: f32) -> Result<f32, String> {
+        let (pz, fz) = self.thick_lens()?;
+        let f = fz[0] - pz[0];
+        let z = -focus_distance;
+        let c = (pz[1] - z - pz[0]) * (pz[1] - z - 4.0 * f - pz[0]);
+        if !(c > 0.0) {
+            return Err(format!("the lens system cannot focus as near as {focus_distance}"));
+        }
+        let delta = (pz[1] - z + pz[0] - c.sqrt()) / 2.0;
+        Ok(self.rear_z() + delta)
+    }
+
+    /// Bounds of the points of the rear element's plane through which rays from the film
+    /// segment x ∈ [x0, x1] (y = 0) cross the whole system, grown by two sample spacings.
+    fn bound_exit_pupil(&self, x0: f32, x1: f32) -> (Vec2, Vec2) {
+        let r = 1.5 * self.rear_radius();
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        let rear = self.rear_z();
+        for i in 0..PUPIL_SAMPLES {
+            let film = Vec3::new(x0 + (x1 - x0) * ((i as f32 + 0.5) / PUPIL_SAMPLES as f32), 0.0, 0.0);
+            let p = Vec2::new(-r + 2.0 * r * radical_inverse(2, i), -r + 2.0 * r * radical_inverse(3, i));
+            let inside = p.cmpge(lo).all() && p.cmple(hi).all();
+            if !inside && self.trace_from_film(film, p.extend(rear) - film).is_some() {
+                (lo, hi) = (lo.min(p), hi.max(p));
+            }
+        }
+        if !(lo.x <= hi.x) {
+            return (Vec2::ZERO, Vec2::ZERO);
+        }
+        let grow = 2.0 * (2.0 * r * std::f32::consts::SQRT_2) / (PUPIL_SAMPLES as f32).sqrt();
+        (lo - Vec2::splat(grow), hi + Vec2::splat(grow))
+    }
+
+    /// The ray from film point `film` (camera space, z = 0) through the exit pupil sample `u`:
+    /// origin and unit direction leaving the front element, and its weight; `None` where the
+    /// system blocks it.
+    pub fn sample_ray(&self, film: Vec2, u: Vec2) -> Option<(Vec3, Vec3, f32)> {
+        let r = film.length();
+        let ring = ((r / (self.film_diagonal / 2.0)) * PUPIL_RINGS as f32) as usize;
+        let (lo, hi) = self.exit_pupils[ring.min(PUPIL_RINGS - 1)];
+        let area = (hi.x - lo.x) * (hi.y - lo.y);
+        if !(area > 0.0) {
+            return None;
+        }
+        let p = lo + (hi - lo) * u;
+        // The bounds were found along +x: turn the sample to the film point's angle.
+        let (sin, cos) = if r > 0.0 { (film.y / r, film.x / r) } else { (0.0, 1.0) };
+        let pupil = Vec3::new(cos * p.x - sin * p.y, sin * p.x + cos * p.y, self.rear_z());
+        let o = film.extend(0.0);
+        let d = pupil - o;
+        let (o_out, d_out) = self.trace_from_film(o, d)?;
+        let cos_theta = d.normalize().z;
+        let weight = cos_theta.powi(4) * area / (self.rear_z() * self.rear_z());
+        Some((o_out, d_out.normalize(), weight))
+    }
+}
+
+fn air_if_zero(eta: f32) -> f32 {
+    if eta == 0.0 {
+        1.0
+    } else {
+        eta
+    }
+}
+
+/// Where the ray (lens space) meets interface `e` whose vertex is at `z`, and the interface's
+/// normal facing the ray's origin (`None` for the stop); `None` when it misses or passes
+/// beyond the rim.
+fn interface_hit(e: &LensElement, z: f32, o: Vec3, d: Vec3) -> Option<(Vec3, Option<Vec3>)> {
+    let (t, n) = if e.curvature_radius == 0.0 {
+        let t = (z - o.z) / d.z;
+        if !(t >= 0.0) {
+            return None;
+        }
+        (t, None)
+    } else {
+        let (t, n) = sphere_hit(e.curvature_radius, z + e.curvature_radius, o, d)?;
+        (t, Some(n))
+    };
+    let p = o + d * t;
+    (p.x * p.x + p.y * p.y <= e.aperture_radius * e.aperture_radius).then_some((p, n))
+}
+
+/// The ray's hit (lens space) with the sphere of signed `radius` centred at `z_center` on the
+/// axis: the nearer root for a ray toward +z on a convex-forward surface, the farther
+/// otherwise (pbrt's `IntersectSphericalElement`), in f64; with the normal facing −d.
+fn sphere_hit(radius: f32, z_center: f32, o: Vec3, d: Vec3) -> Option<(f32, Vec3)> {
+    let oc = (o - Vec3::new(0.0, 0.0, z_center)).as_dvec3();
+    let dd = d.as_dvec3();
+    let a = dd.length_squared();
+    let b = 2.0 * dd.dot(oc);
+    let c = oc.length_squared() - (radius as f64) * (radius as f64);
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let q = if b < 0.0 { -0.5 * (b - disc.sqrt()) } else { -0.5 * (b + disc.sqrt()) };
+    let (t0, t1) = (q / a, c / q);
+    let (near, far) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+    let t = if (d.z > 0.0) ^ (radius < 0.0) { near } else { far };
+    if !(t >= 0.0) {
+        return None;
+    }
+    let n = (oc + dd * t).as_vec3().normalize();
+    Some((t as f32, if n.dot(d) > 0.0 { -n } else { n }))
+}
+
+/// The refraction of `wi` (pointing away from the interface, on the side `n` faces) into a
+/// medium of relative index `eta` = η_t/η_i; `None` on total internal reflection.
+fn refract(wi: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
+    let (mut n, mut eta, mut cos_i) = (n, eta, n.dot(wi));
+    if cos_i < 0.0 {
+        (eta, cos_i, n) = (1.0 / eta, -cos_i, -n);
+    }
+    let sin2_t = (1.0 - cos_i * cos_i).max(0.0) / (eta * eta);
+    if sin2_t >= 1.0 {
+        return None;
+    }
+    let cos_t = (1.0 - sin2_t).max(0.0).sqrt();
+    Some(-wi / eta + (cos_i / eta - cos_t) * n)
+}
+
+/// The radical inverse of `i` in `base` (van der Corput), the Halton points pbrt searches
+/// exit pupils with.
+fn radical_inverse(base: u64, mut i: u64) -> f32 {
+    let inv = 1.0 / base as f64;
+    let (mut r, mut f) = (0.0, inv);
+    while i > 0 {
+        r += (i % base) as f64 * f;
+        i /= base;
+        f *= inv;
+    }
+    r as f32
+}
+
+/// Reads a pbrt lens file's text: numbers separated by white space, `#` to the end of a
+/// line a comment, four per interface. The error names the first thing that is not a number
+/// (with its line) or a count that is not a multiple of four.
+pub fn parse_lens_file(text: &str) -> Result<Vec<[f32; 4]>, String> {
+    let mut values = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        for word in line.split_whitespace() {
+            let v: f32 = word.parse().map_err(|_| format!("line {}: \"{word}\" is not a number", n + 1))?;
+            values.push(v);
+        }
+    }
+    if values.is_empty() || values.len() % 4 != 0 {
+        return Err(format!("{} values; a lens file gives four for each interface", values.len()));
+    }
+    Ok(values.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A biconvex singlet (R = ±50 mm, 6 mm thick, η 1.5, 20 mm across) with a 16 mm stop
+    /// 2 mm behind it, focal length about 51 mm.
+    fn singlet() -> Vec<[f32; 4]> {
+        vec![[50.0, 6.0, 1.5, 20.0], [-50.0, 2.0, 1.0, 20.0], [0.0, 40.0, 0.0, 16.0]]
+    }
+
+    fn lens(focus: f32) -> LensSystem {
+        LensSystem::new(&singlet(), 16.0, focus, 0.035).unwrap().0
+    }
+
+    #[test]
+    fn lens_files_parse_with_comments_and_fail_clearly() {
+        let rows = parse_lens_file("# r sep n ap\n35.9 1.2\t1.54 23.7 # front\n0 2.2 0 8.7\n").unwrap();
+        assert_eq!(rows, vec![[35.9, 1.2, 1.54, 23.7], [0.0, 2.2, 0.0, 8.7]]);
+        assert!(parse_lens_file("1 2 3\n").unwrap_err().contains("3 values"));
+        assert!(parse_lens_file("1 2 x 4\n").unwrap_err().contains("line 1"));
+        assert!(parse_lens_file("# nothing\n").is_err());
+    }
+
+    /// Refraction by Snell's law: sin θt = sin θi / η, on the plane of incidence, and total
+    /// internal reflection beyond the critical angle.
+    #[test]
+    fn refraction_obeys_snell() {
+        let n = Vec3::Z;
+        let wi = Vec3::new(0.6, 0.0, 0.8);
+        let wt = refract(wi, n, 1.5).unwrap();
+        assert!((wt.length() - 1.0).abs() < 1e-6 && wt.z < 0.0 && wt.y == 0.0);
+        assert!((-wt.x - 0.6 / 1.5).abs() < 1e-6, "{wt}");
+        // Into a medium 1.5 times less dense: sin θt = 1.5 sin θi, total reflection past 1/1.5.
+        let wt = refract(wi, n, 1.0 / 1.5).unwrap();
+        assert!((-wt.x - 0.9).abs() < 1e-6, "{wt}");
+        assert!(refract(Vec3::new(0.8, 0.0, 0.6), n, 1.0 / 1.5).is_none(), "1.5 · 0.8 > 1 reflects totally");
+    }
+
+    /// A paraxial ray from the film's centre, where the thick-lens model is exact, leaves the
+    /// lens aimed at the axis point `focus` metres in front of the film: the system is in
+    /// focus there. Rays nearer the rim cross nearby (the singlet's spherical aberration).
+    #[test]
+    fn focusing_images_the_focus_plane_on_the_film() {
+        for focus in [0.5, 2.0, 10.0] {
+            let l = lens(focus);
+            let rear = l.rear_z();
+            let (o, d) = l.trace_from_film(Vec3::ZERO, Vec3::new(1e-4, 0.0, rear)).unwrap();
+            let z = o.z - o.x * d.z / d.x;
+            assert!((z - focus).abs() < 2e-3 * focus, "focus {focus}: the ray meets the axis at {z}");
+        }
+    }
+
+    /// Tracing is reversible: the ray that leaves the front element, sent back, reaches the
+    /// rear element's film side along the reversed film-side ray.
+    #[test]
+    fn tracing_from_the_scene_reverses_tracing_from_the_film() {
+        let l = lens(3.0);
+        let film = Vec3::new(0.004, -0.003, 0.0);
+        let d_film = Vec3::new(0.001, 0.002, l.rear_z()) - film;
+        let (o, d) = l.trace_from_film(film, d_film).unwrap();
+        let (o_back, d_back) = l.trace_from_scene(o + d * 0.1, -d).unwrap();
+        let expect = film + d_film; // where the film-side ray meets the rear element's plane, near its vertex
+        assert!((d_back.normalize() + d_film.normalize()).length() < 1e-4, "{d_back} {d_film}");
+        assert!((o_back - expect).truncate().length() < 1e-3, "{o_back} {expect}");
+    }
+
+    /// The estimator is unbiased: the mean weight of rays from a film point is the integral
+    /// of cos⁴θ / z² over the points of the rear element's plane (here the stop's) through
+    /// which rays cross the system. On the axis the whole stop of radius R passes and the
+    /// integral is π R² / (z² + R²); off the axis it is taken by a polar midpoint rule over
+    /// the stop (the test checks that every node gets through, so that the stop is the whole
+    /// pupil). The Monte Carlo mean of 2^16 samples is held to 4 of its standard errors.
+    #[test]
+    fn pupil_sampling_is_unbiased() {
+        let l = lens(2.0);
+        let (z, stop) = (l.rear_z() as f64, l.rear_radius() as f64);
+        for film in [Vec2::ZERO, Vec2::new(0.007, 0.004)] {
+            let o = film.extend(0.0);
+            let integral = if film == Vec2::ZERO {
+                std::f64::consts::PI * stop * stop / (z * z + stop * stop)
+            } else {
+                let (nr, nphi) = (400, 800);
+                let mut sum = 0.0;
+                for i in 0..nr {
+                    let rho = (i as f64 + 0.5) / nr as f64 * stop;
+                    for j in 0..nphi {
+                        let phi = (j as f64 + 0.5) / nphi as f64 * std::f64::consts::TAU;
+                        let p = Vec3::new((rho * phi.cos()) as f32, (rho * phi.sin()) as f32, z as f32);
+                        assert!(l.trace_from_film(o, p - o).is_some(), "the lens rims vignette {p}");
+                        let cos = (p - o).as_dvec3().normalize().z;
+                        sum += cos.powi(4) / (z * z) * rho;
+                    }
+                }
+                sum * (stop / nr as f64) * (std::f64::consts::TAU / nphi as f64)
+            };
+            let mut rng = crate::sampler::Pcg32::new(3, 7);
+            let n = 1 << 16;
+            let (mut sum, mut sum2) = (0.0f64, 0.0f64);
+            for _ in 0..n {
+                let u = Vec2::new(rng.next_f32(), rng.next_f32());
+                let w = l.sample_ray(film, u).map_or(0.0, |s| s.2) as f64;
+                sum += w;
+                sum2 += w * w;
+            }
+            let mean = sum / n as f64;
+            let se = ((sum2 / n as f64 - mean * mean) / n as f64).sqrt();
+            assert!((mean - integral).abs() < 4.0 * se, "film {film}: mean {mean} ± {se}, integral {integral}");
+        }
+    }
+}
