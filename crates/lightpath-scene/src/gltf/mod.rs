@@ -16,7 +16,8 @@
 //!   coordinates work; `COLOR_0` multiplies the base colour and its alpha the material's;
 //!   attributes may be stored as `KHR_mesh_quantization`'s 8- and 16-bit integers,
 //!   normalised or not (see `accessors`), or compressed by `KHR_draco_mesh_compression`
-//!   (see `draco`); an accessor without a buffer view holds zeros, as the spec defines it;
+//!   (see `draco`), or held in buffer views that `EXT_meshopt_compression` compresses (see
+//!   `meshopt`); an accessor without a buffer view holds zeros, as the spec defines it;
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
@@ -109,6 +110,7 @@ mod accessors;
 mod draco;
 mod images;
 mod material;
+mod meshopt;
 mod tangents;
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
@@ -131,6 +133,7 @@ use std::path::Path;
 /// Extensions this loader interprets.
 const SUPPORTED_EXTENSIONS: &[&str] = &[
     "EXT_mesh_gpu_instancing",
+    "EXT_meshopt_compression",
     "EXT_texture_webp",
     "KHR_draco_mesh_compression",
     "KHR_lights_punctual",
@@ -173,7 +176,9 @@ pub fn load_gltf(path: &Path, camera: Option<usize>) -> Result<crate::LoadedScen
     json.extensions_required.clear();
     let doc = validated(json).map_err(gltf_err)?;
     let base = path.parent().unwrap_or_else(|| Path::new("./"));
-    let buffers = gltf::import_buffers(&doc, Some(base), blob).map_err(gltf_err)?;
+    let invalid = |e: String| LoadError::new(ErrorKind::Invalid, Some(file.clone()), format!("glTF: {e}"));
+    let mut buffers = meshopt::import_buffers(&doc, base, blob).map_err(invalid)?;
+    meshopt::decode_views(&doc, &mut buffers).map_err(invalid)?;
     let images = images::decode_all(&doc, base, &buffers);
     let mut loader = Loader {
         path,

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""Writes the glTF Draco test fixtures of crates/lightpath-scene/tests/data/draco/.
+"""Writes the glTF mesh-compression test fixtures of crates/lightpath-scene/tests/data/compressed/.
 
-    python3 scripts/draco/make_fixture.py crates/lightpath-scene/tests/data/draco
-    (cd /tmp && npm install gltf-pipeline@4)
-    /tmp/node_modules/.bin/gltf-pipeline -i crates/lightpath-scene/tests/data/draco/sphere.gltf \
-        -o crates/lightpath-scene/tests/data/draco/sphere_draco.glb -d
+    D=crates/lightpath-scene/tests/data/compressed
+    python3 scripts/gltf_compressed/make_fixture.py $D
+    (cd /tmp && npm install gltf-pipeline@4 gltfpack)
+    /tmp/node_modules/.bin/gltf-pipeline -i $D/sphere.gltf -o $D/sphere_draco.glb -d
+    /tmp/node_modules/.bin/gltfpack -i $D/sphere.gltf -o $D/sphere_meshopt.glb -c
+    /tmp/node_modules/.bin/gltfpack -i $D/sphere.gltf -o $D/sphere_meshopt_filters.glb -cc -vpf
 
 `sphere.gltf` is a UV sphere of radius 1 (16 slices, 8 stacks; the seam at u = 0 and the poles
 split, as a texture needs) with normals, texture coordinates, a vertex colour and 16-bit
@@ -12,6 +14,10 @@ indices, in an embedded buffer. `sphere_draco.glb` is the same file compressed b
 gltf-pipeline with Google's own Draco encoder (the `draco3d` package) at its default
 quantization (positions 11 bits, normals 8, texture coordinates 10, colours 8), so that
 the loader's Draco path is checked against an encoder it shares nothing with.
+`sphere_meshopt.glb` and `sphere_meshopt_filters.glb` are the same mesh through gltfpack 1.3
+(meshoptimizer's own tool: EXT_meshopt_compression over KHR_mesh_quantization; the second
+with the octahedral and exponential filters); gltfpack drops the texture coordinates, which
+the material does not read.
 """
 import base64
 import json
