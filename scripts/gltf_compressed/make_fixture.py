@@ -7,6 +7,7 @@
     /tmp/node_modules/.bin/gltf-pipeline -i $D/sphere.gltf -o $D/sphere_draco.glb -d
     /tmp/node_modules/.bin/gltfpack -i $D/sphere.gltf -o $D/sphere_meshopt.glb -c
     /tmp/node_modules/.bin/gltfpack -i $D/sphere.gltf -o $D/sphere_meshopt_filters.glb -cc -vpf
+    /tmp/node_modules/.bin/gltfpack -i $D/sphere.gltf -o $D/sphere_meshopt_khr.glb -cc -ce khr
 
 `sphere.gltf` is a UV sphere of radius 1 (16 slices, 8 stacks; the seam at u = 0 and the poles
 split, as a texture needs) with normals, texture coordinates, a vertex colour and 16-bit
@@ -16,7 +17,8 @@ quantization (positions 11 bits, normals 8, texture coordinates 10, colours 8), 
 the loader's Draco path is checked against an encoder it shares nothing with.
 `sphere_meshopt.glb` and `sphere_meshopt_filters.glb` are the same mesh through gltfpack 1.3
 (meshoptimizer's own tool: EXT_meshopt_compression over KHR_mesh_quantization; the second
-with the octahedral and exponential filters); gltfpack drops the texture coordinates, which
+with the octahedral and exponential filters, the third in KHR_meshopt_compression's form,
+with version 1 of the vertex codec and the colour filter); gltfpack drops the texture coordinates, which
 the material does not read.
 """
 import base64

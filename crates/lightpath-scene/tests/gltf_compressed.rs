@@ -111,15 +111,25 @@ fn draco_primitives_decode_to_the_uncompressed_mesh() {
 /// rest quantized (`KHR_mesh_quantization`): positions as 14-bit integers over the bounds'
 /// largest extent (2), or with `-vpf` as floats of a 14-bit mantissa under the exponential
 /// filter (the same step for the unit sphere), normals as 8-bit signed integers (with `-cc`
-/// through the octahedral filter at 8 bits first), colours as 8-bit unsigned ones.
+/// through the octahedral filter at 8 bits first), colours as 8-bit unsigned ones (with
+/// `-ce khr`, `KHR_meshopt_compression`'s form, the vertex codec's version 1 and colours
+/// through the YCoCg `COLOR` filter).
 #[test]
 fn meshopt_views_decode_to_the_uncompressed_mesh() {
     let plain = mesh(&data("sphere.gltf"));
     let snorm8 = 3f32.sqrt() * 0.5 / 127.0 + 1e-6;
-    for (file, normal) in [("sphere_meshopt.glb", snorm8), ("sphere_meshopt_filters.glb", snorm8 + octahedral(8))] {
+    // The colour filter stores Co = ⌊(R − B)/2⌋ and Cg = ⌊(G − T)/2⌋ (T = B + Co) and decodes
+    // R = Y + Co − Cg, G = Y + Cg: a truncation costs R and G up to one step of 8 bits, on top
+    // of the half step of their quantization.
+    let ycocg = 3.0 * half_step(1.0, 8);
+    for (file, normal, color) in [
+        ("sphere_meshopt.glb", snorm8, half_step(1.0, 8)),
+        ("sphere_meshopt_filters.glb", snorm8 + octahedral(8), half_step(1.0, 8)),
+        ("sphere_meshopt_khr.glb", snorm8 + octahedral(8), ycocg),
+    ] {
         let decoded = mesh(&data(file));
         assert!(decoded.uvs.is_none(), "{file}");
-        let tol = Tolerance { position: half_step(2.0, 14), normal, uv: None, color: half_step(1.0, 8) };
+        let tol = Tolerance { position: half_step(2.0, 14), normal, uv: None, color };
         assert_same_mesh(&plain, &decoded, &tol);
     }
 }
@@ -209,6 +219,12 @@ fn corrupt_meshopt_data_is_an_error_naming_the_file() {
     huge["buffers"][1]["byteLength"] = (1u64 << 40).into();
     let e = load_scene(&write_gltf("meshopt-huge", huge, &bin), &[]).unwrap_err();
     assert!(e.to_string().contains("fallback buffer 1"), "{e}");
+    // The vertex codec's version 1 is the KHR form's: under the EXT name it is refused.
+    let (khr, khr_bin) = glb_chunks(&std::fs::read(data("sphere_meshopt_khr.glb")).unwrap());
+    let as_ext: serde_json::Value =
+        serde_json::from_str(&khr.to_string().replace("KHR_meshopt_compression", "EXT_meshopt_compression")).unwrap();
+    let e = load_scene(&write_gltf("meshopt-v1-as-ext", as_ext, &khr_bin), &[]).unwrap_err();
+    assert!(e.to_string().contains("EXT_meshopt_compression") && e.to_string().contains("does not decode"), "{e}");
     // Bytes flipped through the streams: an error or a mesh, never a panic or an index past
     // the vertices.
     for k in (0..bin.len()).step_by(5) {

@@ -16,8 +16,8 @@
 //!   coordinates work; `COLOR_0` multiplies the base colour and its alpha the material's;
 //!   attributes may be stored as `KHR_mesh_quantization`'s 8- and 16-bit integers,
 //!   normalised or not (see `accessors`), or compressed by `KHR_draco_mesh_compression`
-//!   (see `draco`), or held in buffer views that `EXT_meshopt_compression` compresses (see
-//!   `meshopt`); an accessor without a buffer view holds zeros, as the spec defines it;
+//!   (see `draco`), or held in buffer views that `EXT_meshopt_compression` or
+//!   `KHR_meshopt_compression` compresses (see `meshopt`); an accessor without a buffer view holds zeros, as the spec defines it;
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
@@ -150,6 +150,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_unlit",
     "KHR_materials_volume",
     "KHR_mesh_quantization",
+    "KHR_meshopt_compression",
     "KHR_texture_transform",
 ];
 
