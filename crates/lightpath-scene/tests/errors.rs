@@ -28,7 +28,7 @@ fn unknown_plugin_type_lists_supported() {
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(
         e.to_string(),
-        "<string>:4:11: unsupported bsdf type \"measured\" (supported: diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, thindielectric, plastic, roughplastic, principled, principledthin, hair, blendbsdf, mask, null, normalmap, bumpmap)"
+        "<string>:4:11: unsupported bsdf type \"measured\" (supported: diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, thindielectric, plastic, roughplastic, pplastic, principled, principledthin, hair, blendbsdf, mask, null, normalmap, bumpmap)"
     );
     let e = err(&scene("<shape type=\"hair\"/>"));
     assert!(

@@ -127,11 +127,15 @@ fn numbers<const N: usize>(v: &Value, key: &str, default: [f32; N]) -> std::resu
     values.and_then(|v| <[f32; N]>::try_from(v).ok()).ok_or(format!("{key} is not an array of {N} numbers"))
 }
 
-/// The image a texture shows: `EXT_texture_webp`'s where it names one (a client that reads
-/// WebP takes it over the fallback), else the texture's `source`.
+/// The image a texture shows: `EXT_texture_webp`'s or `KHR_texture_basisu`'s where it names
+/// one (a client that reads the format takes it over the fallback), else the texture's
+/// `source`.
 fn image_index(texture: &gltf::Texture) -> Option<usize> {
-    let webp = texture.extensions().and_then(|e| e.get("EXT_texture_webp")).and_then(|w| w.get("source"));
-    webp.and_then(Value::as_u64).map(|i| i as usize).or_else(|| texture.source().map(|s| s.index()))
+    let extension = |name: &str| {
+        texture.extensions().and_then(|e| e.get(name)).and_then(|w| w.get("source")).and_then(Value::as_u64)
+    };
+    let preferred = extension("EXT_texture_webp").or_else(|| extension("KHR_texture_basisu"));
+    preferred.map(|i| i as usize).or_else(|| texture.source().map(|s| s.index()))
 }
 
 /// Which part of a texture a parameter reads, and how it is decoded.

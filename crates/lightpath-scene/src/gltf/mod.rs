@@ -30,8 +30,9 @@
 //!   `material`'s `unlit`);
 //! - `KHR_materials_pbrSpecularGlossiness` in place of metallic–roughness (see
 //!   `material`'s `specular_glossiness` for how its model maps onto the principled BSDF);
-//! - images in buffer views, data URIs and files, PNG (8- and 16-bit), JPEG and
-//!   `EXT_texture_webp`'s WebP, read over the texture's fallback (see `images`);
+//! - images in buffer views, data URIs and files, PNG (8- and 16-bit), JPEG,
+//!   `EXT_texture_webp`'s WebP and `KHR_texture_basisu`'s KTX2, each extension's image read
+//!   over the texture's fallback (see `images`);
 //! - `alphaMode` on the mask BSDF, alpha being `baseColorFactor`'s times the base colour
 //!   texture's: MASK is opacity 1 where alpha ≥ `alphaCutoff` (default 0.5, compared after
 //!   texture filtering) and 0 elsewhere, BLEND the stochastic opacity alpha, OPAQUE no mask;
@@ -151,6 +152,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_volume",
     "KHR_mesh_quantization",
     "KHR_meshopt_compression",
+    "KHR_texture_basisu",
     "KHR_texture_transform",
 ];
 
