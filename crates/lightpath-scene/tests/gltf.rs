@@ -303,3 +303,41 @@ fn normal_textures_wrap_the_material_with_their_scale() {
     assert!((c.r - expect(1.0, 0.5)).abs() < 1e-6 && (c.g - expect(128.0 / 255.0, 0.5)).abs() < 1e-6, "{c:?}");
     assert!((c.b - 1.0).abs() < 1e-6);
 }
+
+/// A texture whose only image is `KHR_texture_basisu`'s KTX2 (the extension required, no
+/// fallback) shows that image's texels: at each texel's centre, the base colour is the sRGB
+/// decoding of what Basis Universal's own tool decodes the file to
+/// (`tests/data/ktx2/grad_etc1s_decoded.png`).
+#[test]
+fn basis_universal_textures_show_their_texels() {
+    let dir = temp_dir("gltf-ktx2");
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ktx2");
+    std::fs::copy(data.join("grad_etc1s.ktx2"), dir.join("grad.ktx2")).unwrap();
+    std::fs::write(dir.join("buf.bin"), buffer()).unwrap();
+    let members = r#""scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "extensionsUsed": ["KHR_texture_basisu"], "extensionsRequired": ["KHR_texture_basisu"],
+        "images": [{"uri": "grad.ktx2", "mimeType": "image/ktx2"}],
+        "textures": [{"extensions": {"KHR_texture_basisu": {"source": 0}}}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}]"#;
+    let path = dir.join("scene.gltf");
+    std::fs::write(&path, format!("{{\"asset\": {{\"version\": \"2.0\"}}, {members}, {ACCESSORS}}}")).unwrap();
+    let d = load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}")).desc;
+    let BsdfDesc::Principled(p) = &d.shapes[0].material.front else { panic!("{:?}", d.shapes[0].material) };
+    let reference = image::open(data.join("grad_etc1s_decoded.png")).unwrap().to_rgb8();
+    let linear = |c: u8| {
+        let v = c as f32 / 255.0;
+        if v <= 0.04045 {
+            v / 12.92
+        } else {
+            ((v + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    for (x, y, texel) in reference.enumerate_pixels() {
+        let uv = glam::Vec2::new((x as f32 + 0.5) / 16.0, (y as f32 + 0.5) / 16.0);
+        let c = p.base_color.eval(&lightpath::texture::TextureContext::at_uv(uv));
+        for (got, want) in [c.r, c.g, c.b].into_iter().zip(texel.0.map(linear)) {
+            assert!((got - want).abs() < 1e-4, "texel ({x}, {y}): {c:?}, not {:?}", texel.0.map(linear));
+        }
+    }
+}
