@@ -30,35 +30,32 @@ fn is_fallback(buffer: &gltf::Buffer) -> bool {
     })
 }
 
-/// The file's buffers, as `gltf::import_buffers` reads them but for fallback buffers, which
-/// start as zeros of their byte length (their `uri`, where there is one, is not read).
+/// The file's buffers, as `gltf::import_buffers` reads them (with its errors, such as a
+/// missing file) but for fallback buffers, which start as zeros of their byte length (their
+/// `uri`, where there is one, is not read); `Ok(Err(why))` for a fallback buffer too large
+/// to allocate.
 pub(super) fn import_buffers(
     doc: &gltf::Document,
     base: &std::path::Path,
     mut blob: Option<Vec<u8>>,
-) -> Result<Vec<gltf::buffer::Data>, String> {
-    doc.buffers()
-        .map(|b| {
-            if is_fallback(&b) {
-                if b.length() > MOST_FALLBACK_BYTES {
-                    return Err(format!("meshopt fallback buffer {} claims {} bytes", b.index(), b.length()));
-                }
-                // A fallback buffer without a uri in a .glb is not the binary chunk.
-                return Ok(gltf::buffer::Data(vec![0; b.length()]));
+) -> gltf::Result<Result<Vec<gltf::buffer::Data>, String>> {
+    let mut buffers = Vec::new();
+    for b in doc.buffers() {
+        if is_fallback(&b) {
+            if b.length() > MOST_FALLBACK_BYTES {
+                return Ok(Err(format!("meshopt fallback buffer {} claims {} bytes", b.index(), b.length())));
             }
-            let data = gltf::buffer::Data::from_source_and_blob(b.source(), Some(base), &mut blob)
-                .map_err(|e| format!("buffer {}: {e}", b.index()))?;
-            if data.len() < b.length() {
-                return Err(format!(
-                    "buffer {} holds {} bytes, not the {} it declares",
-                    b.index(),
-                    data.len(),
-                    b.length()
-                ));
-            }
-            Ok(data)
-        })
-        .collect()
+            // A fallback buffer without a uri in a .glb is not the binary chunk.
+            buffers.push(gltf::buffer::Data(vec![0; b.length()]));
+            continue;
+        }
+        let data = gltf::buffer::Data::from_source_and_blob(b.source(), Some(base), &mut blob)?;
+        if data.len() < b.length() {
+            return Err(gltf::Error::BufferLength { buffer: b.index(), expected: b.length(), actual: data.len() });
+        }
+        buffers.push(data);
+    }
+    Ok(Ok(buffers))
 }
 
 /// Decodes every compressed view into its place in `buffers`; the error names the view.

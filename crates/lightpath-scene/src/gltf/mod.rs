@@ -180,7 +180,7 @@ pub fn load_gltf(path: &Path, camera: Option<usize>) -> Result<crate::LoadedScen
     let doc = validated(json).map_err(gltf_err)?;
     let base = path.parent().unwrap_or_else(|| Path::new("./"));
     let invalid = |e: String| LoadError::new(ErrorKind::Invalid, Some(file.clone()), format!("glTF: {e}"));
-    let mut buffers = meshopt::import_buffers(&doc, base, blob).map_err(invalid)?;
+    let mut buffers = meshopt::import_buffers(&doc, base, blob).map_err(gltf_err)?.map_err(invalid)?;
     meshopt::decode_views(&doc, &mut buffers).map_err(invalid)?;
     let images = images::decode_all(&doc, base, &buffers);
     let mut loader = Loader {
