@@ -162,9 +162,9 @@ impl Camera {
         self.motion.is_some()
     }
 
-    /// The world-space ray through `s` (unit direction, starting on the near plane) and the
-    /// ray distance to the far plane, at its time in the shutter interval, from where the
-    /// camera is then.
+    /// The world-space ray through `s` (unit direction, starting on the near plane), the ray
+    /// distance to the far plane and the ray's weight, at its time in the shutter interval,
+    /// from where the camera is then.
     pub fn generate_ray(&self, s: &CameraSample) -> CameraRay {
         let [open, close] = self.shutter;
         let time = open + (close - open) * s.time;
@@ -220,18 +220,6 @@ impl Camera {
         (ray, (self.far_clip - self.near_clip) * inv_z * scale)
     }
 
-    /// A spherical camera's ray (kept out of line: the other projections' path is the hot one).
-    #[cold]
-    #[inline(never)]
-    fn spherical_ray(&self, mapping: SphereMapping, s: &CameraSample, to_world: &Mat4) -> (Ray, f32) {
-        let d = sphere_direction(mapping, (s.p_film + self.offset) / self.resolution);
-        let dir_world = to_world.transform_vector3(Vec3::new(-d.x, d.y, d.z));
-        let scale = dir_world.length();
-        (Ray::new(to_world.transform_point3(Vec3::ZERO), dir_world / scale), self.far_clip * scale)
-    }
-}
-
-impl Camera {
     /// A lens system's ray (pbrt-v4's `RealisticCamera::GenerateRay`) and its weight; a ray
     /// the lenses block has weight 0. The film point of pixel position `uv` ∈ [0, 1]² is
     /// (−(u − ½)·width, (v − ½)·height) in pbrt's camera space (the lens inverts the image),
@@ -246,6 +234,16 @@ impl Camera {
         let dir_world = to_world.transform_vector3(mirror(d));
         let scale = dir_world.length();
         (Ray::new(to_world.transform_point3(mirror(o)), dir_world / scale), self.far_clip * scale, weight)
+    }
+
+    /// A spherical camera's ray (kept out of line: the other projections' path is the hot one).
+    #[cold]
+    #[inline(never)]
+    fn spherical_ray(&self, mapping: SphereMapping, s: &CameraSample, to_world: &Mat4) -> (Ray, f32) {
+        let d = sphere_direction(mapping, (s.p_film + self.offset) / self.resolution);
+        let dir_world = to_world.transform_vector3(Vec3::new(-d.x, d.y, d.z));
+        let scale = dir_world.length();
+        (Ray::new(to_world.transform_point3(Vec3::ZERO), dir_world / scale), self.far_clip * scale)
     }
 }
 
