@@ -91,6 +91,9 @@ const BSDF_TYPES: &[&str] = &[
     "bumpmap",
 ];
 
+/// The parameters [`Loader::microfacet`] reads.
+const MICROFACET_PARAMS: &[&str] = &["distribution", "alpha", "alpha_u", "alpha_v", "sample_visible"];
+
 /// A shape as declared: its mesh in object space, placed by `to_world` (then flipped if
 /// `flip`), with its surface.
 struct ShapeParts {
@@ -1061,9 +1064,11 @@ impl Loader {
         Ok(to_rgb(rgb))
     }
 
-    /// Mitsuba's microfacet parameters: `distribution` (beckmann | ggx, default beckmann) and
-    /// either `alpha` or both `alpha_u` and `alpha_v` (default 0.1), each a float or a texture
-    /// (looked up as a scalar).
+    /// Mitsuba's microfacet parameters ([`MICROFACET_PARAMS`]): `distribution` (beckmann |
+    /// ggx, default beckmann) and either `alpha` or both `alpha_u` and `alpha_v` (default
+    /// 0.1), each a float or a texture (looked up as a scalar). `sample_visible` is accepted
+    /// and changes nothing: it changes only Mitsuba's noise, and lightpath samples GGX's
+    /// visible normals and Beckmann's D(m)·cos θm (see lightpath's `bsdf::microfacet`).
     fn microfacet(&mut self, p: &Plugin) -> Result<(MicrofacetKind, Texture, Texture)> {
         let kind = match p.props.string("distribution")? {
             None => MicrofacetKind::Beckmann,
@@ -1078,6 +1083,7 @@ impl Loader {
                 }
             },
         };
+        p.props.bool_or("sample_visible", true)?;
         let given = |n: &str| p.props.has(n) || p.objects.iter().any(|o| o.attr_value("name") == Some(n));
         let (has_alpha, has_u, has_v) = (given("alpha"), given("alpha_u"), given("alpha_v"));
         if has_alpha && (has_u || has_v) {
@@ -1127,20 +1133,7 @@ impl Loader {
                 let specular_reflectance = self.color(&p, "specular_reflectance", false, 1.0)?;
                 if rough {
                     let (distribution, alpha_u, alpha_v) = self.microfacet(&p)?;
-                    // Accepted for compatibility: GGX always samples visible normals and
-                    // Beckmann D(m)·cos θm (see lightpath's rough_conductor module).
-                    p.props.bool_or("sample_visible", true)?;
-                    p.props.finish(&[
-                        "distribution",
-                        "alpha",
-                        "alpha_u",
-                        "alpha_v",
-                        "sample_visible",
-                        "material",
-                        "eta",
-                        "k",
-                        "specular_reflectance",
-                    ])?;
+                    p.props.finish(&[MICROFACET_PARAMS, &["material", "eta", "k", "specular_reflectance"]].concat())?;
                     Bsdf::One(BsdfDesc::RoughConductor(RoughConductorDesc {
                         distribution,
                         alpha_u,
@@ -1198,12 +1191,7 @@ impl Loader {
                     }
                     _ => {
                         let (distribution, alpha_u, alpha_v) = self.microfacet(&p)?;
-                        // Mitsuba's `sample_visible` changes only the noise; GGX always samples
-                        // visible normals here and Beckmann D(m)·cos θm (see bsdf::microfacet).
-                        p.props.bool_or("sample_visible", true)?;
-                        let mut accepted = common.to_vec();
-                        accepted.extend(["distribution", "alpha", "alpha_u", "alpha_v", "sample_visible"]);
-                        p.props.finish(&accepted)?;
+                        p.props.finish(&[&common[..], MICROFACET_PARAMS].concat())?;
                         Bsdf::One(BsdfDesc::RoughDielectric(RoughDielectricDesc {
                             distribution,
                             alpha_u,
@@ -1371,19 +1359,8 @@ impl Loader {
                 let specular_reflectance = self.color(&p, "specular_reflectance", false, 1.0)?;
                 let eta = ior_ratio(&p, true)?;
                 let (distribution, alpha_u, alpha_v) = self.microfacet(&p)?;
-                // Changes only which normals are sampled, not the image's expectation.
-                p.props.bool_or("sample_visible", true)?;
-                p.props.finish(&[
-                    "diffuse_reflectance",
-                    "specular_reflectance",
-                    "int_ior",
-                    "ext_ior",
-                    "distribution",
-                    "alpha",
-                    "alpha_u",
-                    "alpha_v",
-                    "sample_visible",
-                ])?;
+                let own = ["diffuse_reflectance", "specular_reflectance", "int_ior", "ext_ior"];
+                p.props.finish(&[&own, MICROFACET_PARAMS].concat())?;
                 Bsdf::One(BsdfDesc::PolarizedPlastic(PolarizedPlasticDesc {
                     diffuse_reflectance,
                     specular_reflectance,
