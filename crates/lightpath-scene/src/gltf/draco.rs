@@ -3,9 +3,10 @@
 //! decoder of Draco 1.5's bitstream).
 //!
 //! By the extension's specification, the primitive's `attributes` and `indices` still name
-//! accessors, which give each decoded attribute its type (and, for normalised integers, the
-//! rule that maps it to floats; the decoder returns float attributes dequantized), while the
-//! extension's own `attributes` maps each compressed semantic to its Draco attribute id.
+//! accessors, whose element type each decoded attribute must have (its component count is
+//! checked against it), while the extension's own `attributes` maps each compressed
+//! semantic to its Draco attribute id. The decoder returns quantized floats dequantized;
+//! integers are normalised where Draco or the accessor says they are.
 //! Attributes the extension does not list are read from their accessors as usual. Draco
 //! renumbers vertices and faces as it compresses; the decoded faces index the decoded points,
 //! which every attribute maps to its values.
@@ -36,9 +37,7 @@ impl DracoPrimitive {
             .views()
             .nth(view_index as usize)
             .ok_or_else(|| bad(&format!("bufferView {view_index} does not exist")))?;
-        let bytes = buffers
-            .get(view.buffer().index())
-            .and_then(|b| b.0.get(view.offset()..view.offset().checked_add(view.length())?))
+        let bytes = super::view_bytes(&view, buffers)
             .ok_or_else(|| bad(&format!("bufferView {view_index} lies beyond its buffer")))?;
         let attributes = ext
             .get("attributes")

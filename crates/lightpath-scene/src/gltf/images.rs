@@ -105,9 +105,7 @@ fn read(
     buffers: &[gltf::buffer::Data],
 ) -> std::result::Result<Vec<u8>, String> {
     match source {
-        gltf::image::Source::View { view, .. } => buffers
-            .get(view.buffer().index())
-            .and_then(|b| b.0.get(view.offset()..view.offset() + view.length()))
+        gltf::image::Source::View { view, .. } => super::view_bytes(&view, buffers)
             .map(<[u8]>::to_vec)
             .ok_or_else(|| format!("buffer view {} lies outside its buffer", view.index())),
         gltf::image::Source::Uri { uri, .. } => {

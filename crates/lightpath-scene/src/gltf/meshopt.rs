@@ -108,10 +108,11 @@ fn decode_khr(
     source: &[u8],
     ws: &mut Workspace,
 ) -> Result<Result<Vec<u8>, meshoptimizer_rs::Error>, String> {
-    let decoded = match mode {
-        "ATTRIBUTES" => decode_vertex_buffer(count, stride, source, ws),
-        "TRIANGLES" => decode_index_buffer(count, stride, source, ws),
-        "INDICES" => decode_index_sequence(count, stride, source, ws),
+    type Codec = fn(usize, usize, &[u8], &mut Workspace) -> Result<Vec<u8>, meshoptimizer_rs::Error>;
+    let decode: Codec = match mode {
+        "ATTRIBUTES" => decode_vertex_buffer,
+        "TRIANGLES" => decode_index_buffer,
+        "INDICES" => decode_index_sequence,
         _ => return Err(format!("mode \"{mode}\"")),
     };
     let apply: fn(&mut [u8], usize, usize, &mut Workspace) -> Result<(), meshoptimizer_rs::Error> = match filter {
@@ -122,5 +123,5 @@ fn decode_khr(
         "COLOR" => decode_filter_color,
         _ => return Err(format!("filter \"{filter}\"")),
     };
-    Ok(decoded.and_then(|mut bytes| apply(&mut bytes, count, stride, ws).map(|()| bytes)))
+    Ok(decode(count, stride, source, ws).and_then(|mut bytes| apply(&mut bytes, count, stride, ws).map(|()| bytes)))
 }

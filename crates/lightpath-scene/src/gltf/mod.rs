@@ -17,7 +17,8 @@
 //!   attributes may be stored as `KHR_mesh_quantization`'s 8- and 16-bit integers,
 //!   normalised or not (see `accessors`), or compressed by `KHR_draco_mesh_compression`
 //!   (see `draco`), or held in buffer views that `EXT_meshopt_compression` or
-//!   `KHR_meshopt_compression` compresses (see `meshopt`); an accessor without a buffer view holds zeros, as the spec defines it;
+//!   `KHR_meshopt_compression` compresses (see `meshopt`); an accessor without a buffer
+//!   view holds zeros, as the spec defines it;
 //! - metallic–roughness materials on the principled BSDF: base colour, metallic and
 //!   roughness factors and textures (glTF's roughness is perceptual, α = roughness², as in
 //!   the principled BSDF; metallic is the texture's blue channel, roughness its green),
@@ -215,6 +216,11 @@ fn validated(json: gltf::json::Root) -> std::result::Result<gltf::Document, gltf
         true => Ok(gltf::Document::from_json_without_validation(json)),
         false => Err(gltf::Error::Validation(errors)),
     }
+}
+
+/// The bytes of buffer view `view`, `None` where they lie beyond its buffer.
+fn view_bytes<'a>(view: &gltf::buffer::View, buffers: &'a [gltf::buffer::Data]) -> Option<&'a [u8]> {
+    buffers.get(view.buffer().index())?.0.get(view.offset()..view.offset().checked_add(view.length())?)
 }
 
 /// A required extension this loader does not handle is an error, as the glTF spec asks of a

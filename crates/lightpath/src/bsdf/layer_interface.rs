@@ -23,7 +23,7 @@
 //! as smooth (delta lobes, `f = pdf = 0`) when max(αx, αy) < 10⁻³, or when η = 1, where it only
 //! transmits (pbrt's `EffectivelySmooth` and its `eta == 1` case).
 
-use super::fresnel::fresnel_dielectric;
+use super::fresnel::{fresnel_dielectric, refract};
 use super::microfacet::Microfacet;
 use super::{BsdfFlags, BsdfSample, TransportMode};
 use crate::color::Rgb;
@@ -52,24 +52,6 @@ impl Lobes {
             Lobes::Transmission => (0.0, t),
         }
     }
-}
-
-/// `w` refracted through the plane of normal `n` (either side) from a medium of relative index
-/// `eta` = η(−n side)/η(n side): the refracted direction and the ratio η' across the interface in
-/// the direction of travel, `None` under total internal reflection (pbrt-v4's `Refract`).
-fn refract(w: Vec3, n: Vec3, eta: f32) -> Option<(Vec3, f32)> {
-    let (mut n, mut eta, mut cos_i) = (n, eta, n.dot(w));
-    if cos_i < 0.0 {
-        eta = 1.0 / eta;
-        cos_i = -cos_i;
-        n = -n;
-    }
-    let sin2_t = (1.0 - cos_i * cos_i).max(0.0) / (eta * eta);
-    if sin2_t >= 1.0 {
-        return None;
-    }
-    let cos_t = (1.0 - sin2_t).max(0.0).sqrt();
-    Some((-w / eta + (cos_i / eta - cos_t) * n, eta))
 }
 
 /// `w` if it is above the surface, else `−w`: microfacets are sampled from there.
@@ -262,22 +244,6 @@ mod tests {
 
     fn dir(x: f32, y: f32, z: f32) -> Vec3 {
         Vec3::new(x, y, z).normalize()
-    }
-
-    #[test]
-    fn refraction_obeys_snell_and_tir() {
-        let w = dir(0.6, 0.0, 0.8);
-        let (t, etap) = refract(w, Vec3::Z, 1.5).unwrap();
-        assert_eq!(etap, 1.5);
-        assert!((t.length() - 1.0).abs() < 1e-6 && t.z < 0.0);
-        // sin θt = sin θi / η.
-        assert!((t.x.hypot(t.y) - 0.6 / 1.5).abs() < 1e-6);
-        assert!((t.x + 0.4).abs() < 1e-6, "the tangential part reverses: {t}");
-        // From inside at a grazing angle: total internal reflection.
-        assert!(refract(dir(0.9, 0.0, -0.3), Vec3::Z, 1.5).is_none());
-        // Refraction is reversible: from the inside along t, the ray leaves along w.
-        let (back, etap) = refract(t, Vec3::Z, 1.5).unwrap();
-        assert!((back - w).length() < 1e-5 && (etap - 1.0 / 1.5).abs() < 1e-6);
     }
 
     /// The smooth interface's delta lobes carry F and 1 − F (over η² for radiance entering), and

@@ -15,6 +15,7 @@
 //! sampled with the same density, the expected weight does not depend on the box as long as
 //! it holds the whole pupil.
 
+use crate::bsdf::fresnel::refract;
 use crate::math::{Vec2, Vec3};
 
 /// One interface of a lens system, in metres.
@@ -151,7 +152,7 @@ impl LensSystem {
             if let Some(n) = n {
                 let eta_i = air_if_zero(e.eta);
                 let eta_t = if i > 0 { air_if_zero(self.elements[i - 1].eta) } else { 1.0 };
-                d = refract(-d.normalize(), n, eta_t / eta_i)?;
+                d = refract(-d.normalize(), n, eta_t / eta_i)?.0;
             }
         }
         Some((Vec3::new(o.x, o.y, -o.z), Vec3::new(d.x, d.y, -d.z)))
@@ -167,7 +168,7 @@ impl LensSystem {
             o = p;
             if let Some(n) = n {
                 let eta_i = if i > 0 { air_if_zero(self.elements[i - 1].eta) } else { 1.0 };
-                d = refract(-d.normalize(), n, air_if_zero(e.eta) / eta_i)?;
+                d = refract(-d.normalize(), n, air_if_zero(e.eta) / eta_i)?.0;
             }
             z += e.thickness;
         }
@@ -304,21 +305,6 @@ fn sphere_hit(radius: f32, z_center: f32, o: Vec3, d: Vec3) -> Option<(f32, Vec3
     Some((t as f32, if n.dot(d) > 0.0 { -n } else { n }))
 }
 
-/// The refraction of `wi` (pointing away from the interface, on the side `n` faces) into a
-/// medium of relative index `eta` = η_t/η_i; `None` on total internal reflection.
-fn refract(wi: Vec3, n: Vec3, eta: f32) -> Option<Vec3> {
-    let (mut n, mut eta, mut cos_i) = (n, eta, n.dot(wi));
-    if cos_i < 0.0 {
-        (eta, cos_i, n) = (1.0 / eta, -cos_i, -n);
-    }
-    let sin2_t = (1.0 - cos_i * cos_i).max(0.0) / (eta * eta);
-    if sin2_t >= 1.0 {
-        return None;
-    }
-    let cos_t = (1.0 - sin2_t).max(0.0).sqrt();
-    Some(-wi / eta + (cos_i / eta - cos_t) * n)
-}
-
 /// The radical inverse of `i` in `base` (van der Corput), the Halton points pbrt searches
 /// exit pupils with.
 fn radical_inverse(base: u64, mut i: u64) -> f32 {
@@ -371,21 +357,6 @@ mod tests {
         assert!(parse_lens_file("1 2 3\n").unwrap_err().contains("3 values"));
         assert!(parse_lens_file("1 2 x 4\n").unwrap_err().contains("line 1"));
         assert!(parse_lens_file("# nothing\n").is_err());
-    }
-
-    /// Refraction by Snell's law: sin θt = sin θi / η, on the plane of incidence, and total
-    /// internal reflection beyond the critical angle.
-    #[test]
-    fn refraction_obeys_snell() {
-        let n = Vec3::Z;
-        let wi = Vec3::new(0.6, 0.0, 0.8);
-        let wt = refract(wi, n, 1.5).unwrap();
-        assert!((wt.length() - 1.0).abs() < 1e-6 && wt.z < 0.0 && wt.y == 0.0);
-        assert!((-wt.x - 0.6 / 1.5).abs() < 1e-6, "{wt}");
-        // Into a medium 1.5 times less dense: sin θt = 1.5 sin θi, total reflection past 1/1.5.
-        let wt = refract(wi, n, 1.0 / 1.5).unwrap();
-        assert!((-wt.x - 0.9).abs() < 1e-6, "{wt}");
-        assert!(refract(Vec3::new(0.8, 0.0, 0.6), n, 1.0 / 1.5).is_none(), "1.5 · 0.8 > 1 reflects totally");
     }
 
     /// A paraxial ray from the film's centre, where the thick-lens model is exact, leaves the
