@@ -1178,6 +1178,7 @@ impl Loader {
                             ext_ior,
                             specular_reflectance,
                             specular_transmittance,
+                            dispersion: None,
                         }))
                     }
                     "thindielectric" => {
@@ -1187,6 +1188,7 @@ impl Loader {
                             ext_ior,
                             specular_reflectance,
                             specular_transmittance,
+                            dispersion: None,
                         }))
                     }
                     _ => {
@@ -1201,6 +1203,7 @@ impl Loader {
                             specular_reflectance,
                             specular_transmittance,
                             masking: Masking::Separable,
+                            dispersion: None,
                         }))
                     }
                 }

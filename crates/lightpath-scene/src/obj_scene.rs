@@ -163,6 +163,7 @@ fn map_material(m: &tobj::Material, dir: &Path, warnings: &mut Vec<String>) -> R
                 specular_reflectance: Texture::value(1.0),
                 specular_transmittance: Texture::value(1.0),
                 masking: Masking::Separable,
+                dispersion: None,
             })
         }
     } else if mirror {

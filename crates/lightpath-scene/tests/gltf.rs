@@ -243,8 +243,8 @@ fn without_camera_or_lights_the_bounds_are_framed_and_lit_by_a_white_sky() {
 fn extensions_warn_or_fail() {
     let base = r#""scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}]"#;
-    let (_, warnings) = load("ext-used", &format!(r#"{base}, "extensionsUsed": ["KHR_materials_dispersion"]"#));
-    assert_eq!(warnings.iter().filter(|w| w.contains("KHR_materials_dispersion")).count(), 1, "{warnings:?}");
+    let (_, warnings) = load("ext-used", &format!(r#"{base}, "extensionsUsed": ["KHR_materials_variants"]"#));
+    assert_eq!(warnings.iter().filter(|w| w.contains("KHR_materials_variants")).count(), 1, "{warnings:?}");
     let path = write(
         "ext-required",
         &format!(r#"{base}, "extensionsUsed": ["EXT_unknown"], "extensionsRequired": ["EXT_unknown"]"#),

@@ -710,6 +710,50 @@ fn transmission_is_thin_or_bounds_an_absorbing_volume() {
     assert!(matches!(shapes[3].material.front, BsdfDesc::Principled(_)));
 }
 
+/// `KHR_materials_dispersion` makes a volume boundary's index vary as the extension defines
+/// it: η_d = ior at the d line and Abbe number V_d = 20/dispersion, so that
+/// (η_F − η_C) = (η_d − 1)/V_d (the Abbe number's definition, from the F and C lines). A
+/// thin-walled material and dispersion 0 do not disperse; a negative value is an error.
+#[test]
+fn dispersion_varies_a_volume_boundarys_index() {
+    let mut b = Buffers::default();
+    let [p, _, _, idx] = square(&mut b, false);
+    let prims: Vec<String> = (0..3)
+        .map(|m| format!(r#"{{"attributes": {{"POSITION": {p}}}, "indices": {idx}, "material": {m}}}"#))
+        .collect();
+    let members = |dispersion: &str| {
+        format!(
+            r#""scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+            "extensionsUsed": ["KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_dispersion", "KHR_materials_ior"],
+            "materials": [
+                {{"extensions": {{"KHR_materials_transmission": {{"transmissionFactor": 1}}, "KHR_materials_volume": {{"thicknessFactor": 1}},
+                  "KHR_materials_ior": {{"ior": 1.7}}, "KHR_materials_dispersion": {{"dispersion": {dispersion}}}}}}},
+                {{"extensions": {{"KHR_materials_transmission": {{"transmissionFactor": 1}},
+                  "KHR_materials_dispersion": {{"dispersion": 1}}}}, "pbrMetallicRoughness": {{"metallicFactor": 0}}}},
+                {{"extensions": {{"KHR_materials_transmission": {{"transmissionFactor": 1}}, "KHR_materials_volume": {{"thicknessFactor": 1}},
+                  "KHR_materials_dispersion": {{}}}}}}
+            ],
+            "meshes": [{{"primitives": [{}]}}]"#,
+            prims.join(", ")
+        )
+    };
+    let loaded = load("dispersion", &members("0.5"), &b, &[]);
+    assert!(!loaded.warnings.iter().any(|w| w.contains("material")), "{:?}", loaded.warnings);
+    let shapes = &loaded.desc.shapes;
+    let BsdfDesc::Principled(glass) = &shapes[0].material.front else { panic!("{:?}", shapes[0].material) };
+    let d = glass.dispersion.as_ref().expect("disperses");
+    let v_d = 20.0 / 0.5;
+    assert!((d.eta(587.56) - 1.7).abs() < 1e-5, "{}", d.eta(587.56));
+    let spread = d.eta(486.13) - d.eta(656.27);
+    assert!((spread - 0.7 / v_d).abs() < 1e-3 * 0.7 / v_d, "{spread} against {}", 0.7 / v_d);
+    assert!(d.eta(400.0) > d.eta(700.0));
+    assert!(shapes[0].material.disperses());
+    assert!(!shapes[1].material.disperses(), "thin-walled");
+    assert!(!shapes[2].material.disperses(), "dispersion 0 by default");
+    let e = load_scene(&write("dispersion-bad", &members("-1"), &b, &[]), &[]).unwrap_err();
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("KHR_materials_dispersion"), "{e}");
+}
+
 /// Malformed extension data and texture references are errors naming the material.
 #[test]
 fn malformed_extension_data_is_an_error() {

@@ -163,16 +163,32 @@ fn reflectance_and_index_spectra() {
     let (b, _) = material("copper", r#"Material "conductor""#);
     let BsdfDesc::Conductor(c) = b else { panic!("{b:?}") };
     assert_eq!(c.eta, Texture::Constant(Rgb::from(conductor_preset("Cu").unwrap().0)));
-    // A named glass is its index at 550 nm (BK7: 1.51852 by the Sellmeier formula), with a
-    // warning that dispersion is ignored; a flat spectrum is simply its value.
+    // A named glass disperses: its nominal index is the one at 550 nm (BK7: 1.51852 by the
+    // Sellmeier formula), and by wavelength it follows the catalogue (BK7's n_F at 486.13 nm
+    // is 1.52238, n_C at 656.27 nm 1.51432). A flat spectrum is simply its value.
     let (b, w) = material("bk7", r#"Material "dielectric" "spectrum eta" "glass-BK7""#);
     let BsdfDesc::Dielectric(g) = b else { panic!("{b:?}") };
-    assert!((g.int_ior - 1.51852).abs() < 1e-4, "{}", g.int_ior);
-    assert!(w.iter().any(|w| w.contains("dispersion") && w.contains("scene.pbrt:2:")), "{w:?}");
+    assert!((g.int_ior - 1.51852).abs() < 1e-4 && w.is_empty(), "{} {w:?}", g.int_ior);
+    let d = g.dispersion.expect("BK7 disperses");
+    assert!((d.eta(486.13) - 1.52238).abs() < 1e-4 && (d.eta(656.27) - 1.51432).abs() < 1e-4);
+    let (b, w) = material("thin-bk7", r#"Material "thindielectric" "spectrum eta" "glass-BK7""#);
+    let BsdfDesc::ThinDielectric(g) = b else { panic!("{b:?}") };
+    assert!(g.dispersion.is_some() && w.is_empty(), "{w:?}");
+    // An inline spectrum is the index at its own wavelengths; on a rough dielectric too.
+    let (b, _) = material(
+        "inline-eta",
+        r#"Material "dielectric" "spectrum eta" [400 1.6 550 1.5 700 1.45] "float roughness" 0.01"#,
+    );
+    let BsdfDesc::RoughDielectric(g) = b else { panic!("{b:?}") };
+    let d = g.dispersion.expect("varies");
+    assert_eq!((g.int_ior, d.eta(400.0), d.eta(475.0), d.eta(800.0)), (1.5, 1.6, 1.55, 1.45));
+    // The coated materials' interfaces do not disperse: their index at 550 nm, with a warning.
+    let (_, w) = material("coated-bk7", r#"Material "coateddiffuse" "spectrum eta" "glass-BK7""#);
+    assert!(w.iter().any(|w| w.contains("dispersion is ignored") && w.contains("scene.pbrt:2:")), "{w:?}");
     let (b, w) =
         material("flat-eta", r#"Material "dielectric" "spectrum eta" [400 1.33 700 1.33] "float roughness" 0.01"#);
     let BsdfDesc::RoughDielectric(g) = b else { panic!("{b:?}") };
-    assert!((g.int_ior - 1.33).abs() < 1e-6 && w.is_empty(), "{w:?}");
+    assert!((g.int_ior - 1.33).abs() < 1e-6 && g.dispersion.is_none() && w.is_empty(), "{w:?}");
     assert_eq!(g.alpha_u, Texture::value(0.1), "remaproughness: α = √0.01");
     assert_eq!(g.masking, Masking::HeightCorrelated, "pbrt's masking");
 }

@@ -26,6 +26,7 @@ pub mod render;
 pub mod sampler;
 pub mod sampling;
 pub mod scene;
+pub mod spectrum;
 pub mod stats;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;

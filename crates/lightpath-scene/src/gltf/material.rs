@@ -10,6 +10,7 @@ use lightpath::bsdf::{GltfAnisotropy, PrincipledDesc, PrincipledThinDesc};
 use lightpath::color::Rgb;
 use lightpath::medium::Medium;
 use lightpath::scene::{BsdfDesc, MaterialDesc};
+use lightpath::spectrum::Dispersion;
 use lightpath::texture::{
     srgb_to_linear, BitmapTexture, FilterType, MeshAttribute, Procedural, Product, Texture, UvSet, UvTransform,
     WrapMode,
@@ -532,6 +533,23 @@ impl Loader<'_> {
         Ok(())
     }
 
+    /// `KHR_materials_dispersion` on a volume boundary of index `eta`: `dispersion` is 20/V_d,
+    /// V_d the Abbe number (default 0: none).
+    fn dispersion(&mut self, m: &gltf::Material, eta: f32, name: &str) -> Result<Option<Arc<Dispersion>>> {
+        let Some(ext) = m.extension_value("KHR_materials_dispersion") else { return Ok(None) };
+        let bad = |e: String| self.err(ErrorKind::Invalid, format!("{name}: KHR_materials_dispersion {e}"));
+        let dispersion = number(ext, "dispersion", 0.0).map_err(bad)?;
+        if !(dispersion.is_finite() && dispersion >= 0.0) {
+            return Err(bad(format!("dispersion {dispersion} must be a number ≥ 0")));
+        }
+        if dispersion == 0.0 || eta == 1.0 {
+            return Ok(None);
+        }
+        Dispersion::from_abbe(eta, 20.0 / dispersion)
+            .map(|d| Some(Arc::new(d)))
+            .ok_or_else(|| bad(format!("dispersion {dispersion} with ior {eta} makes the index non-positive")))
+    }
+
     /// `KHR_materials_transmission`, with `KHR_materials_volume`: the BSDF, the interior and
     /// whether the surface bounds a volume. A volume (thickness > 0) is the principled BSDF's
     /// refracting specular transmission around an absorbing interior; without one the
@@ -563,7 +581,8 @@ impl Loader<'_> {
                 principled.gltf_diffuse_transmission = Texture::value(0.0);
             }
             let interior = Medium::from_attenuation(Rgb::from(v.attenuation_color()), v.attenuation_distance());
-            let bsdf = BsdfDesc::Principled(PrincipledDesc { spec_trans: weight, ..principled });
+            let dispersion = self.dispersion(m, principled.eta, name)?;
+            let bsdf = BsdfDesc::Principled(PrincipledDesc { spec_trans: weight, dispersion, ..principled });
             return Ok((bsdf, (!interior.is_clear()).then_some(interior), true));
         }
         if principled.metallic != Texture::value(0.0) {

@@ -42,7 +42,9 @@
 //!   surface a volume boundary, the principled BSDF's refracting specular transmission
 //!   (weight = transmission factor × texture R) around an absorbing interior with
 //!   σ_a = −ln(attenuationColor)/attenuationDistance (Beer–Lambert; default distance ∞, no
-//!   absorption; the thickness texture is not needed, the geometry being traced). Without
+//!   absorption; the thickness texture is not needed, the geometry being traced), whose
+//!   index disperses light with `KHR_materials_dispersion` (Abbe number V_d = 20/dispersion,
+//!   the extension's η(λ); see `lightpath::spectrum`). Without
 //!   the extension or with thickness 0 the surface is thin-walled, as the spec defines it:
 //!   a blend, weighted by the transmission, of the opaque principled BSDF and a
 //!   `principledthin` sheet (spec_trans 1: reflection, and transmission tinted by the base
@@ -142,6 +144,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_anisotropy",
     "KHR_materials_clearcoat",
     "KHR_materials_diffuse_transmission",
+    "KHR_materials_dispersion",
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
     "KHR_materials_iridescence",

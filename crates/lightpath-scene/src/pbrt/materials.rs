@@ -8,8 +8,8 @@
 //!   instead `reflectance` (pbrt's artist-friendly form: η = 1 and k = 2√r / √(1 − r), r clamped to
 //!   [0, 0.9999], which makes the normal-incidence Fresnel reflectance r); roughness as below →
 //!   `conductor`, or `roughconductor` (GGX with pbrt's height-correlated masking).
-//! - `dielectric`: `eta` (a float, or a spectrum at 550 nm with a warning that dispersion is
-//!   ignored; 1.5), roughness as below → `dielectric` or `roughdielectric` (GGX); η = 1 is an
+//! - `dielectric`: `eta` (a float, or a spectrum, which disperses light where it varies; 1.5),
+//!   roughness as below → `dielectric` or `roughdielectric` (GGX); η = 1 is an
 //!   index-matched, smooth interface whatever the roughness, as in pbrt; the rough one has
 //!   pbrt's height-correlated masking.
 //! - `thindielectric`: `eta` as for `dielectric` → `thindielectric`.
@@ -77,6 +77,7 @@ use lightpath::bsdf::{
 use lightpath::color::Rgb;
 use lightpath::medium::{Medium, Phase};
 use lightpath::scene::{BsdfDesc, MaterialDesc};
+use lightpath::spectrum::Dispersion;
 use lightpath::texture::{BitmapTexture, FilterType, Scaled, Texture, UvTransform, WrapMode};
 use std::path::Path;
 use std::sync::Arc;
@@ -174,12 +175,17 @@ impl Loader {
             "diffuse" => BsdfDesc::Diffuse { reflectance: self.reflectance(params, "reflectance", 0.5, dir)? },
             "conductor" => self.conductor(ty, params, dir)?,
             "dielectric" => {
-                let eta = params.real_index("eta", dir, &mut self.warnings)?.unwrap_or(1.5);
-                self.dielectric(params, eta)?
+                let (eta, dispersion) = params.dispersive_index("eta", dir, &mut self.warnings)?.unwrap_or((1.5, None));
+                self.dielectric(params, eta, dispersion)?
             }
             "thindielectric" => {
-                let eta = params.real_index("eta", dir, &mut self.warnings)?.unwrap_or(1.5);
-                BsdfDesc::ThinDielectric(ThinDielectricDesc { int_ior: eta, ext_ior: 1.0, ..Default::default() })
+                let (eta, dispersion) = params.dispersive_index("eta", dir, &mut self.warnings)?.unwrap_or((1.5, None));
+                BsdfDesc::ThinDielectric(ThinDielectricDesc {
+                    int_ior: eta,
+                    ext_ior: 1.0,
+                    dispersion,
+                    ..Default::default()
+                })
             }
             "coateddiffuse" => {
                 let base = CoatedBase::Diffuse { reflectance: self.reflectance(params, "reflectance", 0.5, dir)? };
@@ -242,12 +248,13 @@ impl Loader {
         Ok(PbrtMaterial { bsdf, interior })
     }
 
-    /// A dielectric interface of index `eta` with the roughness parameters of `params`: smooth
-    /// where the roughness is below pbrt's threshold or `eta` is 1 (index-matched).
-    fn dielectric(&mut self, params: &Params, eta: f32) -> Result<BsdfDesc> {
+    /// A dielectric interface of index `eta` (by wavelength: `dispersion`) with the roughness
+    /// parameters of `params`: smooth where the roughness is below pbrt's threshold or the
+    /// index is 1 (index-matched) at every wavelength.
+    fn dielectric(&mut self, params: &Params, eta: f32, dispersion: Option<Arc<Dispersion>>) -> Result<BsdfDesc> {
         let (alpha_u, alpha_v) = self.alpha(params, "")?;
-        Ok(if eta == 1.0 || smooth(&alpha_u, &alpha_v) {
-            BsdfDesc::Dielectric(DielectricDesc { int_ior: eta, ext_ior: 1.0, ..Default::default() })
+        Ok(if (eta == 1.0 && dispersion.is_none()) || smooth(&alpha_u, &alpha_v) {
+            BsdfDesc::Dielectric(DielectricDesc { int_ior: eta, ext_ior: 1.0, dispersion, ..Default::default() })
         } else {
             BsdfDesc::RoughDielectric(RoughDielectricDesc {
                 distribution: MicrofacetKind::Ggx,
@@ -258,6 +265,7 @@ impl Loader {
                 specular_reflectance: Texture::value(1.0),
                 specular_transmittance: Texture::value(1.0),
                 masking: Masking::HeightCorrelated,
+                dispersion,
             })
         })
     }
@@ -323,7 +331,7 @@ impl Loader {
             ));
         }
         let medium = Medium::homogeneous(sigma_a, sigma_s, Phase::HenyeyGreenstein { g: g as f32 });
-        Ok((self.dielectric(params, eta as f32)?, medium))
+        Ok((self.dielectric(params, eta as f32, None)?, medium))
     }
 
     /// `hair`: see the module docs for which absorption parameter wins.

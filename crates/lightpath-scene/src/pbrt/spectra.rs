@@ -24,8 +24,11 @@
 //!   (`metal-{Ag,Al,Au,Cu,MgO,TiO2}-{eta,k}`) are Mitsuba's tabulated conductors of the same
 //!   names, as lightpath's Mitsuba loader reads them
 //!   ([`conductor_preset`]); pbrt's brass (`metal-CuZn-*`) has no table here and is refused.
-//! - **Real indices of refraction** (a dielectric's `eta`): lightpath does not disperse, so a
-//!   spectrum is used at 550 nm with a warning when it varies. The named glasses
+//! - **Real indices of refraction** (a dielectric's `eta`): a spectrum that varies makes
+//!   `dielectric` and `thindielectric` disperse light ([`lightpath::spectrum`], as pbrt's
+//!   spectral rendering does), with its value at 550 nm as the nominal index; the coated
+//!   materials' interfaces use that value, with a warning, and an `rgb` index is taken at
+//!   550 nm likewise. The named glasses
 //!   (`glass-BK7`, `glass-BAF10`, `glass-FK51A`, `glass-LASF9`, `glass-F5`, `glass-F10`,
 //!   `glass-F11`, which pbrt tabulates from refractiveindex.info) are evaluated from the
 //!   Sellmeier coefficients of the SCHOTT catalogue (N-BK7, N-BAF10, N-FK51A, N-LASF9, SF5,
@@ -38,10 +41,14 @@
 
 use super::{Loader, Param, Params, Values};
 use crate::error::{LoadError, Location, Result};
-use crate::spectrum::{blackbody, integrate_xyz, piecewise_linear, reflectance_to_srgb, xyz_to_srgb, Spectrum};
+use crate::spectrum::{
+    blackbody, integrate_xyz, piecewise_linear, reflectance_to_srgb, xyz_to_srgb, Spectrum, CIE_MAX, CIE_MIN,
+};
 use lightpath::bsdf::conductor_presets::conductor_preset;
 use lightpath::color::Rgb;
+use lightpath::spectrum::Dispersion;
 use std::path::Path;
+use std::sync::Arc;
 
 /// How a parameter's spectrum is used (pbrt-v4's `SpectrumType`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -360,24 +367,64 @@ impl Params {
         }
     }
 
-    /// A real index of refraction: a `float`, or a spectrum at 550 nm (with a warning that
-    /// dispersion is ignored when it varies).
-    pub(super) fn real_index(&self, name: &str, dir: &Path, warnings: &mut Vec<String>) -> Result<Option<f32>> {
+    /// A real index of refraction that may vary with wavelength: a `float`, or a spectrum
+    /// whose value at 550 nm is the nominal index and which, where it varies, disperses light
+    /// ([`lightpath::spectrum`]): tabulated at its own wavelengths, or every 5 nm for the
+    /// named glasses. An `rgb` index is used at 550 nm, with a warning.
+    pub(super) fn dispersive_index(
+        &self,
+        name: &str,
+        dir: &Path,
+        warnings: &mut Vec<String>,
+    ) -> Result<Option<(f32, Option<Arc<Dispersion>>)>> {
         let Some(p) = self.find(name) else { return Ok(None) };
         let Some(g) = given(p, dir)? else {
             return Err(LoadError::invalid(&p.loc, format!("\"{} {name}\" is not an index of refraction", p.ty)));
         };
         let (eta, varies) = g.at_550(p)?;
-        if varies {
-            warnings.push(format!(
-                "{}: \"{} {name}\": dispersion is ignored; the index at 550 nm ({eta:.5}) is used",
-                p.loc, p.ty
-            ));
-        }
         if !(eta.is_finite() && eta > 0.0) {
             return Err(LoadError::invalid(&p.loc, format!("\"{} {name}\": the index {eta} must be positive", p.ty)));
         }
-        Ok(Some(eta as f32))
+        let points: Option<Vec<(f32, f32)>> = match &g {
+            _ if !varies => None,
+            Given::Rgb(_) => {
+                warnings.push(format!(
+                    "{}: \"{} {name}\": an rgb index does not disperse; the index at 550 nm ({eta:.5}) is used",
+                    p.loc, p.ty
+                ));
+                None
+            }
+            Given::Sampled(wl, vals) => Some(wl.iter().zip(vals).map(|(&l, &v)| (l as f32, v as f32)).collect()),
+            _ => {
+                let f = g.as_function().expect("the varying kinds are functions of λ");
+                let steps = ((CIE_MAX - CIE_MIN) / 5.0) as usize;
+                Some((0..=steps).map(|i| CIE_MIN + 5.0 * i as f64).map(|l| (l as f32, f(l) as f32)).collect())
+            }
+        };
+        let dispersion = match points {
+            Some(points) => Some(Arc::new(Dispersion::from_points(&points).ok_or_else(|| {
+                LoadError::invalid(
+                    &p.loc,
+                    format!("\"{} {name}\": the index must be positive at every wavelength", p.ty),
+                )
+            })?)),
+            None => None,
+        };
+        Ok(Some((eta as f32, dispersion)))
+    }
+
+    /// A real index of refraction for a model that does not disperse light: a `float`, or a
+    /// spectrum at 550 nm (with a warning that dispersion is ignored when it varies).
+    pub(super) fn real_index(&self, name: &str, dir: &Path, warnings: &mut Vec<String>) -> Result<Option<f32>> {
+        let Some((eta, dispersion)) = self.dispersive_index(name, dir, warnings)? else { return Ok(None) };
+        if dispersion.is_some() {
+            let p = self.find(name).expect("found above");
+            warnings.push(format!(
+                "{}: \"{} {name}\": dispersion is ignored here; the index at 550 nm ({eta:.5}) is used",
+                p.loc, p.ty
+            ));
+        }
+        Ok(Some(eta))
     }
 }
 

@@ -8,7 +8,9 @@ use super::fresnel::fresnel_dielectric;
 use super::{BsdfFlags, BsdfSample, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
+use crate::spectrum::Dispersion;
 use crate::texture::{Texture, TextureContext};
+use std::sync::Arc;
 
 /// The named media Mitsuba 3 accepts in place of a number for an index of refraction, with its
 /// values (measured around 589 nm, after Hecht, *Optics*; Mitsuba's `ior.h`). Names are matched
@@ -61,6 +63,9 @@ pub struct DielectricDesc {
     pub specular_reflectance: Texture,
     /// Tint of the refracted light (physically 1).
     pub specular_transmittance: Texture,
+    /// The inside's index by wavelength, for glass that disperses light: used for paths that
+    /// have fixed a wavelength ([`crate::spectrum`]), `int_ior` for the others.
+    pub dispersion: Option<Arc<Dispersion>>,
 }
 
 impl Default for DielectricDesc {
@@ -71,7 +76,17 @@ impl Default for DielectricDesc {
             ext_ior: DEFAULT_EXT_IOR,
             specular_reflectance: Texture::value(1.0),
             specular_transmittance: Texture::value(1.0),
+            dispersion: None,
         }
+    }
+}
+
+/// The inside's index at `ctx`: by the path's wavelength where the glass disperses light and
+/// the path has one, else the nominal `int_ior`.
+pub(super) fn inside_index(int_ior: f32, dispersion: &Option<Arc<Dispersion>>, ctx: &TextureContext) -> f32 {
+    match (dispersion, ctx.wavelength) {
+        (Some(d), Some(lambda)) => d.eta(lambda),
+        _ => int_ior,
     }
 }
 
@@ -79,7 +94,7 @@ impl DielectricDesc {
     /// The BSDF with its textures evaluated at `ctx`.
     pub fn evaluate(&self, ctx: &TextureContext) -> Dielectric {
         Dielectric::new(
-            self.int_ior / self.ext_ior,
+            inside_index(self.int_ior, &self.dispersion, ctx) / self.ext_ior,
             self.specular_reflectance.eval(ctx),
             self.specular_transmittance.eval(ctx),
         )

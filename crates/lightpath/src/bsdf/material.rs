@@ -10,7 +10,9 @@ use super::{
 use crate::color::Rgb;
 use crate::math::{Frame, Vec2, Vec3};
 use crate::scene::{BsdfDesc, MaterialDesc};
+use crate::spectrum::Dispersion;
 use crate::texture::TextureContext;
+use std::sync::Arc;
 
 impl BsdfDesc {
     /// True for a mask, under normal or bump maps or not.
@@ -18,6 +20,22 @@ impl BsdfDesc {
         match self {
             BsdfDesc::Mask { .. } => true,
             BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => bsdf.is_mask(),
+            _ => false,
+        }
+    }
+
+    /// True when the index of refraction of some part varies with wavelength, so that a path
+    /// must fix its wavelength before evaluating it ([`crate::spectrum`]).
+    pub fn disperses(&self) -> bool {
+        let varies = |d: &Option<Arc<Dispersion>>| d.as_ref().is_some_and(|d| d.varies());
+        match self {
+            BsdfDesc::Dielectric(d) => varies(&d.dispersion),
+            BsdfDesc::RoughDielectric(d) => varies(&d.dispersion),
+            BsdfDesc::ThinDielectric(d) => varies(&d.dispersion),
+            BsdfDesc::Principled(d) => varies(&d.dispersion),
+            BsdfDesc::Blend { bsdfs, .. } => bsdfs.iter().any(MaterialDesc::disperses),
+            BsdfDesc::Mask { material, .. } => material.disperses(),
+            BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => bsdf.disperses(),
             _ => false,
         }
     }
@@ -87,6 +105,11 @@ impl Material {
     /// True when a side is a mask ([`Bsdf::null_transmission`] may be positive).
     pub fn has_mask(&self) -> bool {
         self.front.is_mask() || self.back.as_ref().is_some_and(BsdfDesc::is_mask)
+    }
+
+    /// True when a side disperses light ([`BsdfDesc::disperses`]).
+    pub fn disperses(&self) -> bool {
+        self.front.disperses() || self.back.as_ref().is_some_and(BsdfDesc::disperses)
     }
 
     /// The BSDF seen from direction `wo` (world space, pointing away from the surface) at a
@@ -200,6 +223,47 @@ mod tests {
     use crate::bsdf::microfacet::{Masking, MicrofacetKind};
     use crate::bsdf::{ConductorDesc, RoughConductorDesc};
     use crate::texture::{two_colours as checker, Texture};
+
+    /// A dispersive model, for a path with a wavelength, is the model of constant index η(λ);
+    /// for a path without one, the model of its nominal index; and it says that it disperses,
+    /// under a mask too.
+    #[test]
+    fn dispersive_models_take_the_index_at_the_paths_wavelength() {
+        use crate::bsdf::{DielectricDesc, PrincipledDesc, RoughDielectricDesc, ThinDielectricDesc};
+        let d = Some(Arc::new(Dispersion::from_points(&[(400.0, 1.7), (700.0, 1.4)]).unwrap()));
+        let with = |eta: f32, dispersion: Option<Arc<Dispersion>>| {
+            [
+                BsdfDesc::Dielectric(DielectricDesc {
+                    int_ior: eta,
+                    dispersion: dispersion.clone(),
+                    ..Default::default()
+                }),
+                BsdfDesc::RoughDielectric(RoughDielectricDesc {
+                    int_ior: eta,
+                    dispersion: dispersion.clone(),
+                    ..Default::default()
+                }),
+                BsdfDesc::ThinDielectric(ThinDielectricDesc {
+                    int_ior: eta,
+                    dispersion: dispersion.clone(),
+                    ..Default::default()
+                }),
+                BsdfDesc::Principled(PrincipledDesc { eta, dispersion, ..PrincipledDesc::mitsuba_default() }),
+            ]
+        };
+        let at = |wavelength| TextureContext { wavelength, ..TextureContext::default() };
+        for ((dispersive, at_500), nominal) in with(1.5, d.clone()).iter().zip(with(1.6, None)).zip(with(1.5, None)) {
+            let show = |b: &BsdfDesc, ctx: &TextureContext| format!("{:?}", b.evaluate(ctx));
+            assert_eq!(show(dispersive, &at(Some(500.0))), show(&at_500, &at(None)));
+            assert_eq!(show(dispersive, &at(None)), show(&nominal, &at(None)));
+            assert!(dispersive.disperses() && !nominal.disperses());
+            let masked = MaterialDesc::one_sided(BsdfDesc::Mask {
+                opacity: crate::texture::Texture::value(0.5),
+                material: Box::new(MaterialDesc::one_sided(dispersive.clone())),
+            });
+            assert!(masked.disperses());
+        }
+    }
 
     /// Textured η, k and roughness are looked up per hit: at each square the BSDF equals the
     /// one built from that square's constants.

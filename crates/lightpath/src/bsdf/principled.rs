@@ -62,6 +62,7 @@
 //! energy-bounded in general: the diffuse, retro-reflection and sheen terms are not coupled to
 //! the specular energy.
 
+use super::dielectric::inside_index;
 use super::fresnel::fresnel_dielectric;
 use super::gltf_layers::{Coat, GltfLayers, Sheen};
 use super::microfacet::{Microfacet, TurnedMicrofacet};
@@ -70,8 +71,10 @@ use super::{BsdfFlags, BsdfSample, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
 use crate::sampling::{cosine_hemisphere_pdf, sample_cosine_hemisphere};
+use crate::spectrum::Dispersion;
 use crate::texture::{Texture, TextureContext};
 use std::f32::consts::{FRAC_1_PI, PI};
+use std::sync::Arc;
 
 /// Parameters of a `principled` surface (Mitsuba names and defaults).
 #[derive(Clone, Debug, PartialEq)]
@@ -114,6 +117,9 @@ pub struct PrincipledDesc {
     /// Relative index of refraction of the dielectric specular lobe (default from
     /// specular = 0.5: η = 2/(1 − √(0.08·specular)) − 1 ≈ 1.5).
     pub eta: f32,
+    /// η by wavelength, for paths that have fixed one ([`crate::spectrum`]; not a Mitsuba
+    /// parameter: glTF's `KHR_materials_dispersion`); `eta` for the others.
+    pub dispersion: Option<Arc<Dispersion>>,
     /// Colour of glTF's Charlie sheen layer (default black: no layer; not a Mitsuba parameter:
     /// `KHR_materials_sheen`, see `gltf_layers`).
     pub gltf_sheen_color: Texture,
@@ -164,6 +170,7 @@ impl PrincipledDesc {
             iridescence_eta: 1.3,
             iridescence_thickness: Texture::value(400.0),
             eta: eta_from_specular(0.5),
+            dispersion: None,
             gltf_sheen_color: Texture::value(0.0),
             gltf_sheen_roughness: Texture::value(0.0),
             gltf_coat: Texture::value(0.0),
@@ -202,7 +209,7 @@ impl PrincipledDesc {
             clearcoat_alpha: lerp(0.1, 0.001, self.clearcoat_gloss.eval_f32(ctx)),
             iridescence: self.iridescence(ctx),
             layers: self.layers(ctx),
-            eta: self.eta,
+            eta: inside_index(self.eta, &self.dispersion, ctx),
             spec,
             rates: [
                 self.diffuse_reflectance_sampling_rate,

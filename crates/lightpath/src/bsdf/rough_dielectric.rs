@@ -24,13 +24,15 @@
 //! to `wi` with the Jacobians dωm/dωi = 1/(4 |wi·m|) (eq. 14) and
 //! η_i² |wi·m| / (η_o wo·m + η_i wi·m)² (eq. 17).
 
-use super::dielectric::{DEFAULT_EXT_IOR, DEFAULT_INT_IOR};
+use super::dielectric::{inside_index, DEFAULT_EXT_IOR, DEFAULT_INT_IOR};
 use super::fresnel::fresnel_dielectric;
 use super::microfacet::{Masking, Microfacet, MicrofacetKind};
 use super::{BsdfFlags, BsdfSample, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
+use crate::spectrum::Dispersion;
 use crate::texture::{Texture, TextureContext};
+use std::sync::Arc;
 
 /// Parameters of a rough dielectric (Mitsuba's `roughdielectric`), with Mitsuba's names.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,6 +54,9 @@ pub struct RoughDielectricDesc {
     /// The masking–shadowing term: Mitsuba's separable one, or pbrt-v4's height-correlated one
     /// for pbrt scenes.
     pub masking: Masking,
+    /// The inside's index by wavelength, for glass that disperses light: used for paths that
+    /// have fixed a wavelength ([`crate::spectrum`]), `int_ior` for the others.
+    pub dispersion: Option<Arc<Dispersion>>,
 }
 
 impl Default for RoughDielectricDesc {
@@ -66,6 +71,7 @@ impl Default for RoughDielectricDesc {
             specular_reflectance: Texture::value(1.0),
             specular_transmittance: Texture::value(1.0),
             masking: Masking::Separable,
+            dispersion: None,
         }
     }
 }
@@ -75,7 +81,7 @@ impl RoughDielectricDesc {
     pub fn evaluate(&self, ctx: &TextureContext) -> RoughDielectric {
         RoughDielectric::new(
             Microfacet::new(self.distribution, self.alpha_u.eval_f32(ctx), self.alpha_v.eval_f32(ctx)),
-            self.int_ior / self.ext_ior,
+            inside_index(self.int_ior, &self.dispersion, ctx) / self.ext_ior,
             self.specular_reflectance.eval(ctx),
             self.specular_transmittance.eval(ctx),
         )

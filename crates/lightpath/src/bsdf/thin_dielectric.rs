@@ -5,12 +5,14 @@
 //! side in the incident direction (the two refractions cancel), so the medium does not change
 //! and no η² factor applies.
 
-use super::dielectric::{reflect_z, DEFAULT_EXT_IOR, DEFAULT_INT_IOR};
+use super::dielectric::{inside_index, reflect_z, DEFAULT_EXT_IOR, DEFAULT_INT_IOR};
 use super::fresnel::fresnel_dielectric;
 use super::{BsdfFlags, BsdfSample, TransportMode};
 use crate::color::Rgb;
 use crate::math::{Vec2, Vec3};
+use crate::spectrum::Dispersion;
 use crate::texture::{Texture, TextureContext};
+use std::sync::Arc;
 
 /// Parameters of a thin dielectric slab (Mitsuba's `thindielectric`), with Mitsuba's names.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +25,9 @@ pub struct ThinDielectricDesc {
     pub specular_reflectance: Texture,
     /// Tint of the transmitted light (physically 1).
     pub specular_transmittance: Texture,
+    /// The slab's index by wavelength, for glass that disperses light: used for paths that
+    /// have fixed a wavelength ([`crate::spectrum`]), `int_ior` for the others.
+    pub dispersion: Option<Arc<Dispersion>>,
 }
 
 impl Default for ThinDielectricDesc {
@@ -33,6 +38,7 @@ impl Default for ThinDielectricDesc {
             ext_ior: DEFAULT_EXT_IOR,
             specular_reflectance: Texture::value(1.0),
             specular_transmittance: Texture::value(1.0),
+            dispersion: None,
         }
     }
 }
@@ -41,7 +47,7 @@ impl ThinDielectricDesc {
     /// The BSDF with its textures evaluated at `ctx`.
     pub fn evaluate(&self, ctx: &TextureContext) -> ThinDielectric {
         ThinDielectric::new(
-            self.int_ior / self.ext_ior,
+            inside_index(self.int_ior, &self.dispersion, ctx) / self.ext_ior,
             self.specular_reflectance.eval(ctx),
             self.specular_transmittance.eval(ctx),
         )

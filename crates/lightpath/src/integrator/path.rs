@@ -25,13 +25,15 @@ use crate::bsdf::{SurfaceBsdf, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::{SurfaceHit, SHADOW_EPSILON};
 use crate::light::{Coverage, LightQuery, ShadowTarget};
-use crate::math::{Ray, Vec3};
+use crate::math::{Ray, Vec2, Vec3};
 use crate::medium::grid::{Tracked, TrackedEvent};
 use crate::medium::{MediumStack, Phase, SpectralMis};
 use crate::sampler::SampleStream;
 use crate::sampler::TrackingRng;
 use crate::sampling::power_heuristic;
 use crate::scene::{Estimate, IntegratorDesc, SampleClamp, Scene, Strategy};
+use crate::spectrum::sample_wavelength;
+use crate::texture::TextureContext;
 
 /// Camera paths carry radiance.
 const MODE: TransportMode = TransportMode::Radiance;
@@ -269,6 +271,8 @@ impl PathIntegrator {
         let mut spectral_mis = SpectralMis::default();
         // The path's own numbers for tracking through heterogeneous media.
         let mut rng = sampler.tracking_rng();
+        // The path's wavelength, once a dispersive surface has fixed one (`crate::spectrum`).
+        let mut wavelength = None;
         // Index-matched boundaries passed since the last vertex.
         let mut passes = 0u32;
         // Whether the volumetric integrator must look at the BSDF of the last vertex allowed,
@@ -359,9 +363,21 @@ impl PathIntegrator {
                     break;
                 }
             }
+            // A surface whose index varies with wavelength fixes the path's, drawn in proportion
+            // to what each channel still carries, each channel weighted by its band's share.
+            if reached.is_some_and(|hit| wavelength.is_none() && scene.disperses(hit)) {
+                let u = Vec2::new(rng.get().next_f32(), rng.get().next_f32());
+                let Some(drawn) = sample_wavelength(throughput, u) else {
+                    break;
+                };
+                throughput *= drawn.weight;
+                wavelength = Some(drawn.lambda);
+            }
             // Borrowed, not moved out of the Option: the BSDF stays where `at` built it.
-            let surface =
-                reached.and_then(|hit| scene.material(hit).at(hit.n_shading, wo, &scene.texture_context(hit)));
+            let surface = reached.and_then(|hit| {
+                let ctx = TextureContext { wavelength, ..scene.texture_context(hit) };
+                scene.material(hit).at(hit.n_shading, wo, &ctx)
+            });
             let vertex = match (scattered_at, reached, &surface) {
                 (Some(p), ..) => {
                     counted = true; // Mitsuba's medium interactions make a path valid

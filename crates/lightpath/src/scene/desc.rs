@@ -565,6 +565,10 @@ impl MaterialDesc {
     pub fn one_sided(bsdf: BsdfDesc) -> MaterialDesc {
         MaterialDesc { front: bsdf, back: None }
     }
+    /// True when a side disperses light ([`BsdfDesc::disperses`]).
+    pub fn disperses(&self) -> bool {
+        self.front.disperses() || self.back.as_ref().is_some_and(BsdfDesc::disperses)
+    }
     /// The same BSDF on both sides (Mitsuba `twosided` with one nested BSDF).
     pub fn two_sided(bsdf: BsdfDesc) -> MaterialDesc {
         MaterialDesc { front: bsdf.clone(), back: Some(bsdf) }

@@ -114,6 +114,8 @@ pub struct Scene {
     /// Some shape is a mask (Mitsuba `mask`, `null`; pbrt and glTF alpha; pbrt `interface`),
     /// which the volumetric path tracer's shadow rays pass through.
     masks: bool,
+    /// Some shape's index of refraction varies with wavelength ([`crate::spectrum`]).
+    dispersion: bool,
 }
 
 /// Triangles under one BVH: the world-space shapes', or one group's in its object space.
@@ -970,6 +972,7 @@ impl Scene {
         }
         let camera_medium = desc.camera.medium.map(|m| medium_id(&mut media, m));
         let masks = shapes.iter().any(|s| s.material.has_mask());
+        let dispersion = shapes.iter().any(|s| s.material.disperses());
         let one_level = instances.is_empty() && curves.is_none();
         let moving = instances.iter().any(|i| i.motion.is_some()) || desc.camera.motion.is_some();
 
@@ -994,6 +997,7 @@ impl Scene {
             camera_medium,
             media,
             masks,
+            dispersion,
         })
     }
 
@@ -1047,6 +1051,12 @@ impl Scene {
     /// True when some shape is a mask, partly or wholly letting light through unchanged.
     pub fn has_masks(&self) -> bool {
         self.masks
+    }
+
+    /// True when the surface at `hit` has an index of refraction that varies with wavelength,
+    /// so that a path must fix its wavelength there ([`crate::spectrum`]).
+    pub fn disperses(&self, hit: &SurfaceHit) -> bool {
+        self.dispersion && self.material(hit).disperses()
     }
 
     /// All emitters.
@@ -1245,6 +1255,7 @@ impl Scene {
             vertex_color,
             vertex_alpha,
             face_color: mesh.face_colors.as_ref().map(|cs| cs[tri]),
+            wavelength: None,
         }
     }
 

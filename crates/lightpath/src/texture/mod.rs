@@ -65,6 +65,9 @@ pub struct TextureContext {
     pub vertex_alpha: Option<f32>,
     /// The colour of the mesh face containing the point, if it has face colours.
     pub face_color: Option<Rgb>,
+    /// The path's wavelength in nm, once a surface whose index varies with it has fixed one
+    /// ([`crate::spectrum`]); such surfaces read their index there.
+    pub wavelength: Option<f32>,
 }
 
 impl TextureContext {
