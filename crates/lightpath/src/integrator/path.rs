@@ -33,7 +33,6 @@ use crate::sampler::TrackingRng;
 use crate::sampling::power_heuristic;
 use crate::scene::{Estimate, IntegratorDesc, SampleClamp, Scene, Strategy};
 use crate::spectrum::sample_wavelength;
-use crate::texture::TextureContext;
 
 /// Camera paths carry radiance.
 const MODE: TransportMode = TransportMode::Radiance;
@@ -375,7 +374,8 @@ impl PathIntegrator {
             }
             // Borrowed, not moved out of the Option: the BSDF stays where `at` built it.
             let surface = reached.and_then(|hit| {
-                let ctx = TextureContext { wavelength, ..scene.texture_context(hit) };
+                let mut ctx = scene.texture_context(hit);
+                ctx.wavelength = wavelength;
                 scene.material(hit).at(hit.n_shading, wo, &ctx)
             });
             let vertex = match (scattered_at, reached, &surface) {
