@@ -158,6 +158,7 @@ fn pbrt_layered_and_diffuse_transmission_render_one_everywhere() {
             alpha_v: Texture::value(0.0),
             thickness: Texture::value(thickness),
             eta: 1.5,
+            dispersion: None,
             albedo: Texture::value(albedo),
             g: Texture::value(0.3),
             max_depth: 100,

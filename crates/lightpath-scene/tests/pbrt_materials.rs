@@ -182,9 +182,14 @@ fn reflectance_and_index_spectra() {
     let BsdfDesc::RoughDielectric(g) = b else { panic!("{b:?}") };
     let d = g.dispersion.expect("varies");
     assert_eq!((g.int_ior, d.eta(400.0), d.eta(475.0), d.eta(800.0)), (1.5, 1.6, 1.55, 1.45));
-    // The coated materials' interfaces do not disperse: their index at 550 nm, with a warning.
-    let (_, w) = material("coated-bk7", r#"Material "coateddiffuse" "spectrum eta" "glass-BK7""#);
-    assert!(w.iter().any(|w| w.contains("dispersion is ignored") && w.contains("scene.pbrt:2:")), "{w:?}");
+    // The coated materials' interfaces disperse too.
+    let (b, w) = material("coated-bk7", r#"Material "coateddiffuse" "spectrum eta" "glass-BK7""#);
+    let BsdfDesc::Coated(c) = b else { panic!("{b:?}") };
+    assert!((c.eta - 1.51852).abs() < 1e-4 && c.dispersion.is_some() && w.is_empty(), "{w:?}");
+    // An rgb index does not disperse: its luminance, with a warning.
+    let (b, w) = material("rgb-eta", r#"Material "dielectric" "rgb eta" [1.5 1.6 1.7]"#);
+    let BsdfDesc::Dielectric(g) = b else { panic!("{b:?}") };
+    assert!(g.dispersion.is_none() && w.iter().any(|w| w.contains("does not disperse")), "{w:?}");
     let (b, w) =
         material("flat-eta", r#"Material "dielectric" "spectrum eta" [400 1.33 700 1.33] "float roughness" 0.01"#);
     let BsdfDesc::RoughDielectric(g) = b else { panic!("{b:?}") };
@@ -241,6 +246,7 @@ fn coateddiffuse_and_diffusetransmission_parameters() {
             alpha_v: Texture::value(0.3),
             thickness: Texture::value(0.2),
             eta: 1.4,
+            dispersion: None,
             albedo: Texture::Constant(Rgb::new(0.5, 0.6, 0.7)),
             g: Texture::value(0.3),
             max_depth: 20,
@@ -257,6 +263,7 @@ fn coateddiffuse_and_diffusetransmission_parameters() {
             alpha_v: Texture::value(0.0),
             thickness: Texture::value(0.01),
             eta: 1.5,
+            dispersion: None,
             albedo: Texture::value(0.0),
             g: Texture::value(0.0),
             max_depth: 10,
@@ -303,6 +310,7 @@ fn coatedconductor_parameters() {
             alpha_v: Texture::value(0.3),
             thickness: Texture::value(0.2),
             eta: 1.4,
+            dispersion: None,
             albedo: Texture::Constant(Rgb::new(0.5, 0.6, 0.7)),
             g: Texture::value(0.3),
             max_depth: 20,
@@ -325,6 +333,7 @@ fn coatedconductor_parameters() {
             alpha_v: Texture::value(0.0),
             thickness: Texture::value(0.01),
             eta: 1.5,
+            dispersion: None,
             albedo: Texture::value(0.0),
             g: Texture::value(0.0),
             max_depth: 10,

@@ -396,12 +396,15 @@ impl Loader {
             Ok(v as u32)
         };
         let (alpha_u, alpha_v) = self.alpha(params, prefix)?;
+        let (eta, dispersion) =
+            params.dispersive_index(&format!("{prefix}eta"), dir, &mut self.warnings)?.unwrap_or((1.5, None));
         Ok(BsdfDesc::Coated(CoatedDesc {
             base,
             alpha_u,
             alpha_v,
             thickness: self.float_texture(params, "thickness", 0.01)?,
-            eta: params.real_index(&format!("{prefix}eta"), dir, &mut self.warnings)?.unwrap_or(1.5),
+            eta,
+            dispersion,
             albedo: self.reflectance(params, "albedo", 0.0, dir)?,
             g: self.float_texture(params, "g", 0.0)?,
             max_depth: count("maxdepth", 10.0)?,

@@ -25,10 +25,9 @@
 //!   names, as lightpath's Mitsuba loader reads them
 //!   ([`conductor_preset`]); pbrt's brass (`metal-CuZn-*`) has no table here and is refused.
 //! - **Real indices of refraction** (a dielectric's `eta`): a spectrum that varies makes
-//!   `dielectric` and `thindielectric` disperse light ([`lightpath::spectrum`], as pbrt's
-//!   spectral rendering does), with its value at 550 nm as the nominal index; the coated
-//!   materials' interfaces use that value, with a warning, and an `rgb` index is taken at
-//!   550 nm likewise. The named glasses
+//!   `dielectric`, `thindielectric` and the coated materials' interfaces disperse light
+//!   ([`lightpath::spectrum`], as pbrt's spectral rendering does), with its value at 550 nm as
+//!   the nominal index; an `rgb` index is taken at 550 nm, with a warning. The named glasses
 //!   (`glass-BK7`, `glass-BAF10`, `glass-FK51A`, `glass-LASF9`, `glass-F5`, `glass-F10`,
 //!   `glass-F11`, which pbrt tabulates from refractiveindex.info) are evaluated from the
 //!   Sellmeier coefficients of the SCHOTT catalogue (N-BK7, N-BAF10, N-FK51A, N-LASF9, SF5,
@@ -411,20 +410,6 @@ impl Params {
             None => None,
         };
         Ok(Some((eta as f32, dispersion)))
-    }
-
-    /// A real index of refraction for a model that does not disperse light: a `float`, or a
-    /// spectrum at 550 nm (with a warning that dispersion is ignored when it varies).
-    pub(super) fn real_index(&self, name: &str, dir: &Path, warnings: &mut Vec<String>) -> Result<Option<f32>> {
-        let Some((eta, dispersion)) = self.dispersive_index(name, dir, warnings)? else { return Ok(None) };
-        if dispersion.is_some() {
-            let p = self.find(name).expect("found above");
-            warnings.push(format!(
-                "{}: \"{} {name}\": dispersion is ignored here; the index at 550 nm ({eta:.5}) is used",
-                p.loc, p.ty
-            ));
-        }
-        Ok(Some(eta))
     }
 }
 

@@ -58,6 +58,7 @@
 //! `blendbsdf` not to assume it is. Delta samples (the smooth coat's mirror reflection) are
 //! returned as the coat produces them.
 
+use super::dielectric::inside_index;
 use super::layer_interface::{LayerInterface, Lobes};
 use super::microfacet::{Masking, Microfacet};
 use super::{BsdfFlags, BsdfSample, Conductor, ConductorFresnel, RoughConductor, TransportMode};
@@ -68,8 +69,10 @@ use crate::sampling::{
     cosine_hemisphere_pdf, henyey_greenstein, power_heuristic, sample_cosine_hemisphere, sample_exponential,
     sample_henyey_greenstein, uniform_sphere_pdf,
 };
+use crate::spectrum::Dispersion;
 use crate::texture::{Texture, TextureContext};
 use std::f32::consts::FRAC_1_PI;
+use std::sync::Arc;
 
 /// Roughness below which pbrt-v4 treats a microfacet interface as perfectly smooth.
 const SMOOTH_ALPHA: f32 = 1e-3;
@@ -112,6 +115,9 @@ pub struct CoatedDesc {
     pub thickness: Texture,
     /// Index of refraction of the coat (relative to the outside; 0 is read as 1, as pbrt does).
     pub eta: f32,
+    /// The coat's index by wavelength, for paths that have fixed one ([`crate::spectrum`]);
+    /// `eta` for the others.
+    pub dispersion: Option<Arc<Dispersion>>,
     /// Single-scattering albedo of the medium (clamped to [0, 1]; 0: absorbing only).
     pub albedo: Texture,
     /// Henyey–Greenstein asymmetry of the medium (scalar lookup, clamped to [−1, 1]).
@@ -126,7 +132,10 @@ impl CoatedDesc {
     /// The BSDF with its textures evaluated at `ctx`.
     pub fn evaluate(&self, ctx: &TextureContext) -> Coated {
         let clamp01 = |c: Rgb| c.map(|v| v.clamp(0.0, 1.0));
-        let eta = if self.eta == 0.0 { 1.0 } else { self.eta };
+        let eta = match inside_index(self.eta, &self.dispersion, ctx) {
+            0.0 => 1.0,
+            eta => eta,
+        };
         let base = match &self.base {
             CoatedBase::Diffuse { reflectance } => Base::Diffuse(clamp01(reflectance.eval(ctx))),
             CoatedBase::Conductor { eta: metal_eta, k, alpha_u, alpha_v } => {
@@ -630,6 +639,7 @@ mod tests {
             alpha_v: Texture::value(alpha),
             thickness: Texture::value(thickness),
             eta,
+            dispersion: None,
             albedo: Texture::Constant(albedo),
             g: Texture::value(g),
             max_depth,
@@ -956,6 +966,7 @@ mod tests {
             alpha_v: Texture::value(0.0),
             thickness: Texture::value(0.0),
             eta: 1.5,
+            dispersion: None,
             albedo: Texture::value(0.0),
             g: Texture::value(0.0),
             max_depth: 100,

@@ -33,6 +33,7 @@ impl BsdfDesc {
             BsdfDesc::RoughDielectric(d) => varies(&d.dispersion),
             BsdfDesc::ThinDielectric(d) => varies(&d.dispersion),
             BsdfDesc::Principled(d) => varies(&d.dispersion),
+            BsdfDesc::Coated(d) => varies(&d.dispersion),
             BsdfDesc::Blend { bsdfs, .. } => bsdfs.iter().any(MaterialDesc::disperses),
             BsdfDesc::Mask { material, .. } => material.disperses(),
             BsdfDesc::NormalMap { bsdf, .. } | BsdfDesc::BumpMap { bsdf, .. } => bsdf.disperses(),
@@ -229,7 +230,7 @@ mod tests {
     /// under a mask too.
     #[test]
     fn dispersive_models_take_the_index_at_the_paths_wavelength() {
-        use crate::bsdf::{DielectricDesc, PrincipledDesc, RoughDielectricDesc, ThinDielectricDesc};
+        use crate::bsdf::{CoatedDesc, DielectricDesc, PrincipledDesc, RoughDielectricDesc, ThinDielectricDesc};
         let d = Some(Arc::new(Dispersion::from_points(&[(400.0, 1.7), (700.0, 1.4)]).unwrap()));
         let with = |eta: f32, dispersion: Option<Arc<Dispersion>>| {
             [
@@ -248,7 +249,23 @@ mod tests {
                     dispersion: dispersion.clone(),
                     ..Default::default()
                 }),
-                BsdfDesc::Principled(PrincipledDesc { eta, dispersion, ..PrincipledDesc::mitsuba_default() }),
+                BsdfDesc::Principled(PrincipledDesc {
+                    eta,
+                    dispersion: dispersion.clone(),
+                    ..PrincipledDesc::mitsuba_default()
+                }),
+                BsdfDesc::Coated(CoatedDesc {
+                    base: crate::bsdf::CoatedBase::Diffuse { reflectance: Texture::value(0.5) },
+                    alpha_u: Texture::value(0.1),
+                    alpha_v: Texture::value(0.1),
+                    thickness: Texture::value(0.01),
+                    eta,
+                    dispersion,
+                    albedo: Texture::value(0.0),
+                    g: Texture::value(0.0),
+                    max_depth: 10,
+                    samples: 1,
+                }),
             ]
         };
         let at = |wavelength| TextureContext { wavelength, ..TextureContext::default() };
