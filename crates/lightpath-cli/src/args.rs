@@ -130,6 +130,11 @@ pub struct SceneArgs {
     #[arg(long, value_name = "N")]
     pub camera: Option<usize>,
 
+    /// Which of a glTF file's material variants (KHR_materials_variants) to render, by name
+    /// (default: each primitive's own material).
+    #[arg(long, value_name = "NAME")]
+    pub variant: Option<String>,
+
     /// Light the scene with this equirectangular environment map (.exr, .hdr, .png, .jpg),
     /// replacing any environment the scene has.
     #[arg(long, value_name = "FILE")]

@@ -62,7 +62,11 @@ fn load(source: &SceneArgs) -> Result<(SceneDesc, Vec<String>)> {
             (lightpath::scene::cornell_box(), Vec::new())
         }
         Some(path) => {
-            let options = lightpath_scene::LoadOptions { defines: &source.define, camera: source.camera };
+            let options = lightpath_scene::LoadOptions {
+                defines: &source.define,
+                camera: source.camera,
+                variant: source.variant.as_deref(),
+            };
             let loaded = lightpath_scene::load_scene_with(path, &options)
                 .with_context(|| format!("loading {}", path.display()))?;
             (loaded.desc, loaded.warnings)

@@ -48,7 +48,7 @@ pub struct LoadedScene {
 /// glTF 2.0; `.obj`: Wavefront OBJ with its MTL materials). `defines` override the scene's `<default>` parameters, like Mitsuba's
 /// `-D name=value`.
 pub fn load_scene(path: &Path, defines: &[(String, String)]) -> Result<LoadedScene> {
-    load_scene_with(path, &LoadOptions { defines, camera: None })
+    load_scene_with(path, &LoadOptions { defines, ..LoadOptions::default() })
 }
 
 /// What a scene file is loaded with besides its own contents.
@@ -58,6 +58,9 @@ pub struct LoadOptions<'a> {
     pub defines: &'a [(String, String)],
     /// The camera to render, by its index in the file (glTF); `None`: the first one.
     pub camera: Option<usize>,
+    /// The `KHR_materials_variants` variant to render, by name (glTF); `None`: each
+    /// primitive's own material.
+    pub variant: Option<&'a str>,
 }
 
 /// [`load_scene`] with all options.
@@ -66,6 +69,9 @@ pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let misplaced = |message: &str| Err(LoadError::new(ErrorKind::Invalid, Some(Location::file(path)), message));
     match ext.as_deref() {
+        Some("xml" | "obj" | "pbrt") if options.variant.is_some() => {
+            misplaced("--variant picks a glTF file's KHR_materials_variants variant")
+        }
         Some("xml") if options.camera.is_some() => {
             misplaced("--camera picks a glTF camera; a Mitsuba scene renders its own sensor")
         }
@@ -73,7 +79,7 @@ pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene
         Some("gltf" | "glb") if !options.defines.is_empty() => {
             misplaced("-D NAME=VALUE sets Mitsuba scene parameters; a glTF file has none")
         }
-        Some("gltf" | "glb") => gltf::load_gltf(path, options.camera),
+        Some("gltf" | "glb") => gltf::load_gltf(path, options.camera, options.variant),
         Some("obj") if !options.defines.is_empty() || options.camera.is_some() => {
             misplaced("-D and --camera do not apply to an OBJ file (it has no parameters and no camera)")
         }

@@ -219,10 +219,10 @@ fn cameras_look_along_their_nodes_minus_z() {
     assert!((c.to_world.transform_point3(Vec3::ZERO) - Vec3::new(0.0, 0.0, 5.0)).length() < 1e-6);
     assert_eq!((c.near_clip, c.far_clip), (0.01, 50.0));
 
-    let ortho = load_scene_with(&path, &LoadOptions { defines: &[], camera: Some(0) }).unwrap().desc;
+    let ortho = load_scene_with(&path, &LoadOptions { camera: Some(0), ..LoadOptions::default() }).unwrap().desc;
     assert_eq!(ortho.camera.projection, lightpath::scene::Projection::Orthographic);
     assert_eq!(ortho.film.width, 2 * ortho.film.height);
-    let e = load_scene_with(&path, &LoadOptions { defines: &[], camera: Some(7) }).unwrap_err();
+    let e = load_scene_with(&path, &LoadOptions { camera: Some(7), ..LoadOptions::default() }).unwrap_err();
     assert!(e.to_string().contains("--camera 7"), "{e}");
 }
 
@@ -243,8 +243,8 @@ fn without_camera_or_lights_the_bounds_are_framed_and_lit_by_a_white_sky() {
 fn extensions_warn_or_fail() {
     let base = r#""scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}]"#;
-    let (_, warnings) = load("ext-used", &format!(r#"{base}, "extensionsUsed": ["KHR_materials_variants"]"#));
-    assert_eq!(warnings.iter().filter(|w| w.contains("KHR_materials_variants")).count(), 1, "{warnings:?}");
+    let (_, warnings) = load("ext-used", &format!(r#"{base}, "extensionsUsed": ["EXT_example_unknown"]"#));
+    assert_eq!(warnings.iter().filter(|w| w.contains("EXT_example_unknown")).count(), 1, "{warnings:?}");
     let path = write(
         "ext-required",
         &format!(r#"{base}, "extensionsUsed": ["EXT_unknown"], "extensionsRequired": ["EXT_unknown"]"#),

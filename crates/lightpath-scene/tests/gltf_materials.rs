@@ -754,6 +754,61 @@ fn dispersion_varies_a_volume_boundarys_index() {
     assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("KHR_materials_dispersion"), "{e}");
 }
 
+/// `KHR_materials_variants`: by default each primitive keeps its own material; `--variant`
+/// (`LoadOptions::variant`) swaps in the material a primitive maps that variant to, and leaves
+/// primitives that do not map it alone. An unknown name is an error listing the file's
+/// variants, and the option is refused for formats without variants.
+#[test]
+fn material_variants_swap_mapped_materials() {
+    use lightpath_scene::{load_scene_with, LoadOptions};
+    let mut b = Buffers::default();
+    let [p, _, _, idx] = square(&mut b, false);
+    let prim = |mappings: &str| {
+        format!(
+            r#"{{"attributes": {{"POSITION": {p}}}, "indices": {idx}, "material": 0,
+                "extensions": {{"KHR_materials_variants": {{"mappings": [{mappings}]}}}}}}"#
+        )
+    };
+    let members = format!(
+        r#""scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+        "extensionsUsed": ["KHR_materials_variants"],
+        "extensions": {{"KHR_materials_variants": {{"variants": [{{"name": "red"}}, {{"name": "blue"}}]}}}},
+        "materials": [
+            {{"pbrMetallicRoughness": {{"baseColorFactor": [0.5, 0.5, 0.5, 1], "metallicFactor": 0}}}},
+            {{"pbrMetallicRoughness": {{"baseColorFactor": [0.8, 0.1, 0.1, 1], "metallicFactor": 0}}}},
+            {{"pbrMetallicRoughness": {{"baseColorFactor": [0.1, 0.1, 0.8, 1], "metallicFactor": 0}}}}
+        ],
+        "meshes": [{{"primitives": [{}, {}]}}]"#,
+        prim(r#"{"material": 1, "variants": [0]}, {"material": 2, "variants": [1]}"#),
+        prim(r#"{"material": 1, "variants": [0]}"#)
+    );
+    let path = write("variants", &members, &b, &[]);
+    let colours = |variant: Option<&str>| -> Vec<Rgb> {
+        let loaded = load_scene_with(&path, &LoadOptions { variant, ..LoadOptions::default() })
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(!loaded.warnings.iter().any(|w| w.contains("KHR_materials_variants")), "{:?}", loaded.warnings);
+        loaded
+            .desc
+            .shapes
+            .iter()
+            .map(|s| match &s.material.front {
+                BsdfDesc::Principled(d) => d.base_color.constant().unwrap(),
+                other => panic!("{other:?}"),
+            })
+            .collect()
+    };
+    let (grey, red, blue) = (Rgb::splat(0.5), Rgb::new(0.8, 0.1, 0.1), Rgb::new(0.1, 0.1, 0.8));
+    assert_eq!(colours(None), vec![grey, grey]);
+    assert_eq!(colours(Some("red")), vec![red, red]);
+    assert_eq!(colours(Some("blue")), vec![blue, grey], "the second primitive does not map blue");
+    let e = load_scene_with(&path, &LoadOptions { variant: Some("green"), ..LoadOptions::default() }).unwrap_err();
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("red, blue"), "{e}");
+    let pbrt = temp_dir("variants-pbrt").join("scene.pbrt");
+    std::fs::write(&pbrt, "WorldBegin\n").unwrap();
+    let e = load_scene_with(&pbrt, &LoadOptions { variant: Some("red"), ..LoadOptions::default() }).unwrap_err();
+    assert!(e.to_string().contains("--variant"), "{e}");
+}
+
 /// Malformed extension data and texture references are errors naming the material.
 #[test]
 fn malformed_extension_data_is_an_error() {

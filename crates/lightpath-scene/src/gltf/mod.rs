@@ -34,6 +34,8 @@
 //! - images in buffer views, data URIs and files, PNG (8- and 16-bit), JPEG,
 //!   `EXT_texture_webp`'s WebP and `KHR_texture_basisu`'s KTX2, each extension's image read
 //!   over the texture's fallback (see `images`);
+//! - `KHR_materials_variants`: with a variant chosen (`LoadOptions::variant`), a primitive
+//!   whose mappings name it gets that mapping's material;
 //! - `alphaMode` on the mask BSDF, alpha being `baseColorFactor`'s times the base colour
 //!   texture's: MASK is opacity 1 where alpha ≥ `alphaCutoff` (default 0.5, compared after
 //!   texture filtering) and 0 elsewhere, BLEND the stochastic opacity alpha, OPAQUE no mask;
@@ -120,6 +122,7 @@ mod tangents;
 use crate::error::{ErrorKind, LoadError, Location, Result};
 use draco::DracoPrimitive;
 use glam::{Mat4, Vec2, Vec3, Vec4};
+use gltf::json::Value;
 use lightpath::color::Rgb;
 use lightpath::geometry::{Placement, TriangleMesh};
 use lightpath::light::SpotFalloff;
@@ -153,6 +156,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_specular",
     "KHR_materials_transmission",
     "KHR_materials_unlit",
+    "KHR_materials_variants",
     "KHR_materials_volume",
     "KHR_mesh_quantization",
     "KHR_meshopt_compression",
@@ -164,7 +168,7 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
 const LUMENS_PER_WATT: f32 = 683.0;
 
 /// Loads a glTF 2.0 file. `camera` picks a camera by its index in the file's camera list.
-pub fn load_gltf(path: &Path, camera: Option<usize>) -> Result<crate::LoadedScene> {
+pub fn load_gltf(path: &Path, camera: Option<usize>, variant: Option<&str>) -> Result<crate::LoadedScene> {
     let file = Location::file(path);
     let gltf_err = |e: gltf::Error| {
         let kind = match e {
@@ -187,6 +191,7 @@ pub fn load_gltf(path: &Path, camera: Option<usize>) -> Result<crate::LoadedScen
     let mut buffers = meshopt::import_buffers(&doc, base, blob).map_err(gltf_err)?.map_err(invalid)?;
     meshopt::decode_views(&doc, &mut buffers).map_err(invalid)?;
     let images = images::decode_all(&doc, base, &buffers);
+    let variant = variant.map(|name| variant_index(&doc, name)).transpose().map_err(invalid)?;
     let mut loader = Loader {
         path,
         doc: &doc,
@@ -196,6 +201,7 @@ pub fn load_gltf(path: &Path, camera: Option<usize>) -> Result<crate::LoadedScen
         textures: HashMap::new(),
         materials: HashMap::new(),
         reads_second_uv_set: false,
+        variant,
     };
     loader.warn_unsupported_extensions();
     loader.load(camera)
@@ -253,6 +259,23 @@ struct Loader<'a> {
     materials: HashMap<(Option<usize>, (bool, bool)), MappedMaterial>,
     /// Whether a texture of the material being mapped reads `TEXCOORD_1`.
     reads_second_uv_set: bool,
+    /// The `KHR_materials_variants` variant chosen, by index (`None`: each primitive's own
+    /// material).
+    variant: Option<usize>,
+}
+
+/// The index of the `KHR_materials_variants` variant called `name`.
+fn variant_index(doc: &gltf::Document, name: &str) -> std::result::Result<usize, String> {
+    let names: Vec<&str> = doc
+        .extension_value("KHR_materials_variants")
+        .and_then(|v| v.get("variants"))
+        .and_then(Value::as_array)
+        .map(|a| a.iter().map(|v| v.get("name").and_then(Value::as_str).unwrap_or("")).collect())
+        .unwrap_or_default();
+    names.iter().position(|&n| n == name).ok_or_else(|| match names.is_empty() {
+        true => format!("--variant {name}: the file has no KHR_materials_variants variants"),
+        false => format!("--variant {name}: no such variant (the file's: {})", names.join(", ")),
+    })
 }
 
 /// What makes a decoded texture: texture index, uv set, uv transform bits, channels, factor bits.
@@ -302,7 +325,7 @@ struct FoundCamera {
     world: Mat4,
 }
 
-impl Loader<'_> {
+impl<'a> Loader<'a> {
     fn location(&self) -> Location {
         Location::file(self.path)
     }
@@ -490,6 +513,31 @@ impl Loader<'_> {
         Ok(())
     }
 
+    /// The material `KHR_materials_variants` gives `prim` in the chosen variant, if the
+    /// primitive maps that variant.
+    fn variant_material(&self, prim: &gltf::Primitive, name: &str) -> Result<Option<gltf::Material<'a>>> {
+        let Some(variant) = self.variant else { return Ok(None) };
+        let Some(mappings) = prim.extension_value("KHR_materials_variants").and_then(|v| v.get("mappings")) else {
+            return Ok(None);
+        };
+        let bad = |e: &str| self.err(ErrorKind::Invalid, format!("{name}: KHR_materials_variants {e}"));
+        for mapping in mappings.as_array().ok_or_else(|| bad("mappings is not an array"))? {
+            let variants =
+                mapping.get("variants").and_then(Value::as_array).ok_or_else(|| bad("a mapping lacks variants"))?;
+            if variants.iter().any(|v| v.as_u64() == Some(variant as u64)) {
+                let index = mapping
+                    .get("material")
+                    .and_then(Value::as_u64)
+                    .ok_or_else(|| bad("a mapping lacks its material"))?;
+                let doc: &'a gltf::Document = self.doc;
+                let material =
+                    doc.materials().nth(index as usize).ok_or_else(|| bad("names a material that does not exist"))?;
+                return Ok(Some(material));
+            }
+        }
+        Ok(None)
+    }
+
     /// The shapes of `mesh`'s primitives, in object space (`node` names them when the mesh
     /// has no name).
     fn object_shapes(&mut self, mesh: &gltf::Mesh, node: &gltf::Node) -> Result<Vec<ShapeDesc>> {
@@ -503,7 +551,8 @@ impl Loader<'_> {
             );
             let Some(mut primitive) = self.primitive(&prim, &name)? else { continue };
             let colors = (primitive.mesh.vertex_colors.is_some(), primitive.mesh.vertex_alphas.is_some());
-            let mapped = self.mapped_material(&prim.material(), colors)?;
+            let material = self.variant_material(&prim, &name)?.unwrap_or_else(|| prim.material());
+            let mapped = self.mapped_material(&material, colors)?;
             if let Some(set) = mapped.tangent_uv_set.filter(|_| primitive.mesh.tangents.is_none()) {
                 primitive.generate_tangents(set);
             }
