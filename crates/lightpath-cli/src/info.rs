@@ -47,8 +47,9 @@ fn light_name(l: &LightDesc) -> &'static str {
     }
 }
 
-/// Prints the description of `desc` (and of the scene built from it) to stdout.
-pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
+/// Prints the description of `desc` (and of the scene built from it), with a glTF file's
+/// material `variants`, to stdout.
+pub fn print(desc: &SceneDesc, variants: &[String], warnings: &[String]) -> anyhow::Result<()> {
     let mut materials: BTreeMap<String, usize> = BTreeMap::new();
     let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
     // The surfaces: world shapes, the members of groups that some instance places as they
@@ -119,6 +120,9 @@ pub fn print(desc: &SceneDesc, warnings: &[String]) -> anyhow::Result<()> {
         m.map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ")
     };
     println!("materials:  {}", list(&mut materials.into_iter()));
+    if !variants.is_empty() {
+        println!("variants:   {} (--variant NAME)", variants.join(", "));
+    }
     println!("lights:     {}", list(&mut lights.into_iter().map(|(k, n)| (k.to_string(), n))));
     if b.is_empty() {
         println!("bounds:     empty");

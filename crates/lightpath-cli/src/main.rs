@@ -99,7 +99,16 @@ fn load(source: &SceneArgs) -> Result<(SceneDesc, Vec<String>)> {
 
 fn info(args: InfoArgs) -> Result<()> {
     let (desc, warnings) = load(&args.source)?;
-    info::print(&desc, &warnings)
+    let gltf = args.source.scene.as_ref().filter(|p| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+    });
+    let variants = match gltf {
+        Some(path) => lightpath_scene::gltf::variant_names(path)?,
+        None => Vec::new(),
+    };
+    info::print(&desc, &variants, &warnings)
 }
 
 /// Command-line flags override what the scene file says.

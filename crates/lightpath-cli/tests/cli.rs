@@ -194,6 +194,33 @@ ObjectInstance "pair"
     assert!(text.contains(&triangles), "{text}");
 }
 
+/// `info` lists a glTF file's material variants, `render --variant` takes one of them, and an
+/// unknown one is an error that names the file's.
+#[test]
+fn gltf_material_variants_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let gltf = r#"{"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "extensionsUsed": ["KHR_materials_variants"],
+        "extensions": {"KHR_materials_variants": {"variants": [{"name": "red"}, {"name": "blue"}]}},
+        "materials": [{}, {"pbrMetallicRoughness": {"baseColorFactor": [1, 0, 0, 1]}}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0,
+            "extensions": {"KHR_materials_variants": {"mappings": [{"material": 1, "variants": [0]}]}}}]}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+            "min": [0, 0, 0], "max": [1, 1, 0]}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}],
+        "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]}"#;
+    std::fs::write(dir.path().join("v.gltf"), gltf).unwrap();
+    let out = lightpath(dir.path(), &["info", "v.gltf"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("variants:   red, blue (--variant NAME)"), "{text}");
+    let out = lightpath(dir.path(), &["info", "v.gltf", "--variant", "red"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = lightpath(dir.path(), &["info", "v.gltf", "--variant", "green"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("v.gltf") && err.contains("red, blue"), "{err}");
+}
+
 /// `info` counts a scene's distinct media, the shapes bounding them and the camera's, and
 /// names the grids of heterogeneous ones.
 #[test]

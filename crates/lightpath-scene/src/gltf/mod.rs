@@ -264,14 +264,26 @@ struct Loader<'a> {
     variant: Option<usize>,
 }
 
-/// The index of the `KHR_materials_variants` variant called `name`.
-fn variant_index(doc: &gltf::Document, name: &str) -> std::result::Result<usize, String> {
-    let names: Vec<&str> = doc
-        .extension_value("KHR_materials_variants")
+/// The names of the document's `KHR_materials_variants` variants, in order.
+fn variants(doc: &gltf::Document) -> Vec<&str> {
+    doc.extension_value("KHR_materials_variants")
         .and_then(|v| v.get("variants"))
         .and_then(Value::as_array)
         .map(|a| a.iter().map(|v| v.get("name").and_then(Value::as_str).unwrap_or("")).collect())
-        .unwrap_or_default();
+        .unwrap_or_default()
+}
+
+/// The names of the `KHR_materials_variants` variants of the glTF file at `path` (none for a
+/// file without the extension), for `lightpath info`.
+pub fn variant_names(path: &Path) -> Result<Vec<String>> {
+    let gltf = gltf::Gltf::open(path)
+        .map_err(|e| LoadError::new(ErrorKind::Parse, Some(Location::file(path)), format!("glTF: {e}")))?;
+    Ok(variants(&gltf.document).into_iter().map(str::to_string).collect())
+}
+
+/// The index of the `KHR_materials_variants` variant called `name`.
+fn variant_index(doc: &gltf::Document, name: &str) -> std::result::Result<usize, String> {
+    let names = variants(doc);
     names.iter().position(|&n| n == name).ok_or_else(|| match names.is_empty() {
         true => format!("--variant {name}: the file has no KHR_materials_variants variants"),
         false => format!("--variant {name}: no such variant (the file's: {})", names.join(", ")),
