@@ -245,6 +245,9 @@ fn extensions_warn_or_fail() {
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}]"#;
     let (_, warnings) = load("ext-used", &format!(r#"{base}, "extensionsUsed": ["EXT_example_unknown"]"#));
     assert_eq!(warnings.iter().filter(|w| w.contains("EXT_example_unknown")).count(), 1, "{warnings:?}");
+    // Metadata (licences, authors) changes nothing in an image: no warning.
+    let (_, warnings) = load("ext-metadata", &format!(r#"{base}, "extensionsUsed": ["KHR_xmp_json_ld", "KHR_xmp"]"#));
+    assert!(!warnings.iter().any(|w| w.contains("KHR_xmp")), "{warnings:?}");
     let path = write(
         "ext-required",
         &format!(r#"{base}, "extensionsUsed": ["EXT_unknown"], "extensionsRequired": ["EXT_unknown"]"#),

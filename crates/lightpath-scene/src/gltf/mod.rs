@@ -137,7 +137,8 @@ use material::{Channels, MappedMaterial};
 use std::collections::HashMap;
 use std::path::Path;
 
-/// Extensions this loader interprets.
+/// Extensions this loader interprets, and the metadata ones (`KHR_xmp`, `KHR_xmp_json_ld`:
+/// licences and authorship), which change nothing in an image and are accepted silently.
 const SUPPORTED_EXTENSIONS: &[&str] = &[
     "EXT_mesh_gpu_instancing",
     "EXT_meshopt_compression",
@@ -162,6 +163,8 @@ const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_meshopt_compression",
     "KHR_texture_basisu",
     "KHR_texture_transform",
+    "KHR_xmp",
+    "KHR_xmp_json_ld",
 ];
 
 /// Lumens per watt at 555 nm: glTF lights are photometric, lightpath's radiometric.
