@@ -9,7 +9,7 @@
 mod common;
 
 use common::*;
-use glam::Mat4;
+use glam::{Mat4, Vec3};
 use lightpath::film::Film;
 use lightpath::light::EnvImage;
 use lightpath::scene::{LightDesc, LightSampler, SceneDesc, Strategy};
@@ -130,6 +130,25 @@ fn strategies_agree_with_two_sided_lights_and_an_equal_area_sky() {
         image: Arc::new(EnvImage::new(8, 8, pixels).unwrap()),
         scale: 1.0,
         to_world: Mat4::from_rotation_x(-std::f32::consts::FRAC_PI_2),
+        portal: None,
+    });
+    assert_desc_strategies_agree(desc, LightSampler::Uniform);
+}
+
+/// The same sky behind a pbrt-v4 portal above the floor, facing up (+y): the floor sees the
+/// sky only through it, and light samples that miss it from the shading point carry nothing.
+/// Light-only, BSDF-only and MIS must agree, which they would not if the masked emission
+/// and the masked samples disagreed about which directions the portal lets through.
+#[test]
+fn strategies_agree_under_a_sky_behind_a_portal() {
+    let mut desc = load_str(SCENE);
+    let pixels = (0..64).map(|i| [0.05 + (i % 8) as f32 * 0.02, 0.1, if i / 8 < 4 { 0.3 } else { 0.02 }]).collect();
+    let (p0, x, y) = (Vec3::new(-1.0, 1.5, 1.0), Vec3::new(3.0, 0.0, 0.0), Vec3::new(0.0, 0.0, -3.0));
+    desc.lights.push(LightDesc::EqualAreaEnvmap {
+        image: Arc::new(EnvImage::new(8, 8, pixels).unwrap()),
+        scale: 4.0,
+        to_world: Mat4::from_rotation_x(-std::f32::consts::FRAC_PI_2),
+        portal: Some([p0, p0 + y, p0 + x + y, p0 + x]),
     });
     assert_desc_strategies_agree(desc, LightSampler::Uniform);
 }

@@ -193,7 +193,7 @@ fn equal_area_infinite_lights_look_up_the_octahedral_map() {
     let scene = environment(d);
     let (_, env) = scene.environment().unwrap();
     let pixel = |d: Vec3| {
-        let l = env.le(d.normalize()) * 0.5;
+        let l = env.le(Vec3::ZERO, d.normalize()) * 0.5;
         (l.r as usize, l.g as usize)
     };
     // The map's +z (image centre) is world +z; its +x (middle of the right side, the last
@@ -206,9 +206,85 @@ fn equal_area_infinite_lights_look_up_the_octahedral_map() {
     let (_, light) = scene.environment().unwrap();
     for coverage in [Coverage::Complete, Coverage::MisCompensated] {
         let s = light.sample_li(Vec3::ZERO, Vec2::new(0.3, 0.7), coverage).unwrap();
-        assert_eq!(s.radiance, light.le(s.wi));
+        assert_eq!(s.radiance, light.le(Vec3::ZERO, s.wi));
         assert!((s.pdf - light.pdf_le(s.wi, coverage)).abs() <= 1e-6 * s.pdf);
     }
+}
+
+/// pbrt-v4's portal: the map is seen only along rays that cross the rectangle toward its +z
+/// (`(p3 − p0) × (p1 − p0)`), from origins on its other side; the points are world space,
+/// whatever the CTM. Checked on lookups, on light samples, and on a render whose camera rays
+/// escape straight to the sky: black outside the portal, the map inside, where without the
+/// portal every pixel sees the map.
+#[test]
+fn portals_show_the_map_only_through_them() {
+    let dir = temp_dir("pbrt-portal");
+    write_exr(&dir, "sky.exr", 8, 8, |_, _| (1.0, 0.5, 0.25));
+    let corners = "[-1 -1 2  -1 1 2  1 1 2  1 -1 2]";
+    let scene = |portal: &str| {
+        format!(
+            "LookAt 0 0 0  0 0 1  0 1 0\nCamera \"perspective\" \"float fov\" 90\n\
+             Film \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 16\nPixelFilter \"box\"\n\
+             Sampler \"independent\" \"integer pixelsamples\" 16\nWorldBegin\nRotate 30 1 0 0\n\
+             LightSource \"infinite\" \"string filename\" \"sky.exr\" {portal}\n"
+        )
+    };
+    let (d, warnings) = load_in(&dir, &scene(&format!("\"point3 portal\" {corners}")));
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let LightDesc::EqualAreaEnvmap { portal: Some(p), .. } = &d.lights[0] else { panic!("{:?}", d.lights[0]) };
+    assert_eq!(p[0], Vec3::new(-1.0, -1.0, 2.0), "world space: the CTM's rotation does not move the portal");
+    let render = |d: SceneDesc| {
+        let scene = environment(d);
+        let (_, env) = scene.environment().unwrap();
+        let sky = env.le(Vec3::ZERO, Vec3::Z);
+        // Through the portal, beside it, away from it, from its far side, and the reverse.
+        assert!(sky.r > 0.0);
+        assert_eq!(env.le(Vec3::ZERO, Vec3::new(1.0, 0.0, 0.3).normalize()), Rgb::BLACK);
+        assert_eq!(env.le(Vec3::ZERO, -Vec3::Z), Rgb::BLACK);
+        assert_eq!(env.le(Vec3::new(0.0, 0.0, 3.0), Vec3::Z), Rgb::BLACK);
+        assert_eq!(env.le(Vec3::new(0.5, -0.5, 1.0), Vec3::new(0.1, 0.2, 1.0).normalize()), sky);
+        // Light samples: only directions through the portal, with their `le` and `pdf_le`.
+        let mut through = 0;
+        for i in 0..4096 {
+            let u = Vec2::new((i % 64) as f32 / 64.0 + 0.005, (i / 64) as f32 / 64.0 + 0.005);
+            if let Some(s) = env.sample_li(Vec3::ZERO, u, Coverage::Complete) {
+                through += 1;
+                assert!(s.wi.z > 0.0 && (s.wi.x / s.wi.z).abs() <= 0.5 && (s.wi.y / s.wi.z).abs() <= 0.5, "{:?}", s.wi);
+                assert_eq!((s.radiance, s.pdf), (env.le(Vec3::ZERO, s.wi), env.pdf_le(s.wi, Coverage::Complete)));
+            }
+        }
+        // The portal spans 4·atan(1/(2√(4 + 1 + 1)·...)): about a twelfth of the sphere here.
+        assert!((100..1000).contains(&through), "{through} of 4096 samples through the portal");
+        let (film, _) = lightpath::render::render(&scene, &|| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+        (sky, film)
+    };
+    let (sky, film) = render(d);
+    let at = |x: usize, y: usize| film.pixels[y * 16 + x].mean();
+    // A 90° view of a portal 2 away that spans ±1: the middle half of the image sees it.
+    for (x, y) in [(7, 7), (8, 8), (5, 10), (10, 5)] {
+        let m = at(x, y);
+        assert!((m[0] - sky.r as f64).abs() < 1e-6 && (m[2] - sky.b as f64).abs() < 1e-6, "({x}, {y}): {m:?}");
+    }
+    for (x, y) in [(0, 0), (15, 15), (0, 8), (8, 15), (2, 13)] {
+        assert_eq!(at(x, y), [0.0; 3], "({x}, {y})");
+    }
+    // The reverse order faces the other way: nothing through it from here.
+    let (d, _) = load_in(&dir, &scene("\"point3 portal\" [-1 -1 2  1 -1 2  1 1 2  -1 1 2]"));
+    let reversed = environment(d);
+    assert_eq!(reversed.environment().unwrap().1.le(Vec3::ZERO, Vec3::Z), Rgb::BLACK);
+    // Not a rectangle, the wrong count, or with a constant L: errors at the parameter.
+    for (portal, needle) in [
+        ("\"point3 portal\" [-1 -1 2  -1 1 2  2 1 2  1 -1 2]", "not a rectangle"),
+        ("\"point3 portal\" [-1 -1 2  -1 1 2  1 1 2]", "four points"),
+    ] {
+        let e = fail_in(&dir, &scene(portal));
+        assert!(e.to_string().contains("scene.pbrt:8:") && e.to_string().contains(needle), "{e}");
+    }
+    let e = fail_in(
+        &dir,
+        "WorldBegin\nLightSource \"infinite\" \"rgb L\" [1 1 1] \"point3 portal\" [-1 -1 2  -1 1 2  1 1 2  1 -1 2]\n",
+    );
+    assert!(e.to_string().contains("needs an image"), "{e}");
 }
 
 #[test]
@@ -247,13 +323,15 @@ fn equal_area_illuminance_and_errors() {
     assert!(e.to_string().contains("both") && e.to_string().contains("scene.pbrt:2:13"), "{e}");
     let e = fail_in(&dir, "WorldBegin\nScale 1 2 1\nLightSource \"infinite\" \"string filename\" \"white.exr\"\n");
     assert!(e.to_string().contains("rotation") && e.to_string().contains("scene.pbrt:3:13"), "{e}");
-    // A uniform scale is harmless (directions are normalised); a portal is ignored, with a warning.
-    let (d, warnings) = load_in(
-        &dir,
-        "WorldBegin\nScale 2 2 2\nLightSource \"infinite\" \"string filename\" \"white.exr\" \"point3 portal\" [0 0 0 1 0 0 1 1 0 0 1 0]\n",
-    );
-    assert!(warnings.iter().any(|w| w.contains("portal") && w.contains("scene.pbrt:3:")), "{warnings:?}");
+    // A uniform scale is harmless (directions are normalised); a portal on the default light
+    // is ignored, as pbrt ignores it, with a warning.
+    let (d, warnings) =
+        load_in(&dir, "WorldBegin\nScale 2 2 2\nLightSource \"infinite\" \"string filename\" \"white.exr\"\n");
+    assert!(warnings.is_empty(), "{warnings:?}");
     environment(d);
+    let (_, warnings) =
+        load_in(&dir, "WorldBegin\nLightSource \"infinite\" \"point3 portal\" [0 0 0 1 0 0 1 1 0 0 1 0]\n");
+    assert!(warnings.iter().any(|w| w.contains("portal") && w.contains("scene.pbrt:2:")), "{warnings:?}");
 }
 
 /// pbrt-v4 makes one light per triangle and normalises `power` by each triangle's own area, so

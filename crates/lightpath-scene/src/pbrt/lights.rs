@@ -11,9 +11,9 @@
 use super::{Loader, Params, Token};
 use crate::bitmap::RgbImage;
 use crate::error::{LoadError, Location, Result};
-use glam::{DMat3, DMat4, DVec3, Mat4, Vec2};
+use glam::{DMat3, DMat4, DVec3, Mat4, Vec2, Vec3};
 use lightpath::color::Rgb;
-use lightpath::light::{EnvImage, ProjectedImage, SpotFalloff};
+use lightpath::light::{EnvImage, Portal, ProjectedImage, SpotFalloff};
 use lightpath::sampling::equal_area_square_to_sphere;
 use lightpath::scene::LightDesc;
 use lightpath::texture::{BitmapTexture, FilterType, Texture, UvTransform, WrapMode};
@@ -359,18 +359,28 @@ impl Loader {
     /// over pbrt's measure of the map, `Σ_{z>0} Y(L) cos θ · 2π/N²` over the pixel centres.
     /// (Each pixel's solid angle is 4π/N², so an upward patch under such a map receives 2E,
     /// not the E that pbrt's documentation describes; the image follows pbrt's code.)
-    /// `portal` is ignored with a warning: the map then lights from every direction, as it does
-    /// in pbrt only through the portal.
+    /// An image's `portal` (four world-space points, whatever the CTM, as pbrt reads them) makes
+    /// the map seen only through that rectangle ([`lightpath::light::Portal`]); pbrt refuses
+    /// one with a constant `L` and ignores one on the default light.
     fn infinite(&mut self, ty: &Token, params: &Params, ctm: DMat4, scale: f64, dir: &Path) -> Result<LightDesc> {
-        if let Some(p) = params.find("portal") {
-            self.warnings.push(format!(
-                "{}: LightSource \"infinite\": \"portal\" is not supported and is ignored (the map lights the scene \
-                 from every direction)",
-                p.loc
-            ));
-        }
+        let portal = match params.numbers("portal")? {
+            None => None,
+            Some((v, loc)) if v.len() == 12 => {
+                let p = |i: usize| Vec3::new(v[3 * i] as f32, v[3 * i + 1] as f32, v[3 * i + 2] as f32);
+                let corners = [p(0), p(1), p(2), p(3)];
+                Portal::new(corners).map_err(|e| LoadError::invalid(loc, format!("\"portal\": {e}")))?;
+                Some((corners, loc.clone()))
+            }
+            Some((_, loc)) => return Err(LoadError::invalid(loc, "\"portal\" must be four points (12 numbers)")),
+        };
         let illuminance = params.positive_or_none("illuminance")?;
         let Some(name) = params.string("filename")? else {
+            if let Some((_, loc)) = &portal {
+                if params.has("L") {
+                    return Err(LoadError::invalid(loc, "a \"portal\" needs an image \"filename\", not \"L\""));
+                }
+                self.warnings.push(format!("{loc}: \"portal\" on the default infinite light is ignored, as in pbrt"));
+            }
             let k = illuminance.map_or(1.0, |e| e / PI);
             return Ok(LightDesc::Constant { radiance: self.emission(params, "L", dir)? * (scale * k) as f32 });
         };
@@ -416,6 +426,7 @@ impl Loader {
             image: Arc::new(image),
             scale: (scale * k) as f32,
             to_world: light_rotation(ctm, &ty.loc)?,
+            portal: portal.map(|(corners, _)| corners),
         })
     }
 }

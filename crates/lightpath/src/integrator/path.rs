@@ -329,7 +329,7 @@ impl PathIntegrator {
                 // ---- 3. Escaped: environment radiance, MIS-weighted ----
                 if let Some((id, env)) = scene.environment() {
                     if !(self.hide_emitters && depth == 0) {
-                        let (le, pdf) = env.le_and_pdf(ray.d, self.coverage());
+                        let (le, pdf) = env.le_and_pdf(ray.o, ray.d, self.coverage());
                         let w = self.emission_weight(&prev, || scene.light_pmf(&prev.at, id) * pdf);
                         radiance += self.clamp.apply(throughput * le * w, depth);
                     }

@@ -49,6 +49,52 @@ pub struct EqualAreaEnvmapLight {
     /// pixel covers the same solid angle.
     mean_radiance: f32,
     scene_radius: f32,
+    /// pbrt's portal, if any: the map is seen only through it.
+    portal: Option<Portal>,
+}
+
+/// pbrt-v4's light portal (its `PortalImageInfiniteLight`): a rectangle, given by four
+/// world-space corners, through which alone the environment is seen. Its frame is pbrt's,
+/// `x = p3 − p0`, `y = p1 − p0`, `z = x × y` (normalised): light arrives only along rays that
+/// travel toward +z and cross the rectangle, from origins on its −z side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Portal {
+    corners: [Vec3; 4],
+    x: Vec3,
+    y: Vec3,
+    z: Vec3,
+}
+
+impl Portal {
+    /// The portal of `corners`, in pbrt's order around the rectangle. Fails, as pbrt does
+    /// (to 10⁻³ in the cosines), unless opposite edges are parallel and adjacent ones
+    /// perpendicular.
+    pub fn new(corners: [Vec3; 4]) -> Result<Portal, String> {
+        let [p0, p1, p2, p3] = corners;
+        let edge = |a: Vec3, b: Vec3| (b - a).normalize_or_zero();
+        let (p01, p12, p32, p03) = (edge(p0, p1), edge(p1, p2), edge(p3, p2), edge(p0, p3));
+        let parallel = (p01.dot(p32) - 1.0).abs() <= 1e-3 && (p12.dot(p03) - 1.0).abs() <= 1e-3;
+        let square = [p01.dot(p12), p12.dot(p32), p32.dot(p03), p03.dot(p01)].iter().all(|c| c.abs() <= 1e-3);
+        if !(parallel && square) || corners.iter().any(|c| !c.is_finite()) {
+            return Err(
+                "the four corners are not a rectangle (opposite edges parallel, adjacent ones perpendicular)".into()
+            );
+        }
+        Ok(Portal { corners, x: p03, y: p01, z: p03.cross(p01) })
+    }
+
+    /// True when the ray from `o` along `dir` crosses the portal toward its +z side: pbrt's
+    /// test that the direction's (α, β) = (atan(x/z), atan(y/z)) in the portal's frame lies
+    /// in the box that corners 0 and 2 span as seen from `o`.
+    pub fn passes(&self, o: Vec3, dir: Vec3) -> bool {
+        let local = |v: Vec3| Vec3::new(v.dot(self.x), v.dot(self.y), v.dot(self.z));
+        let (d, a, b) = (local(dir), local(self.corners[0] - o), local(self.corners[2] - o));
+        if !(d.z > 0.0 && a.z > 0.0 && b.z > 0.0) {
+            return false;
+        }
+        let within = |v: f32, e0: f32, e1: f32| e0.min(e1) <= v && v <= e0.max(e1);
+        within(d.x / d.z, a.x / a.z, b.x / b.z) && within(d.y / d.z, a.y / a.z, b.y / b.z)
+    }
 }
 
 impl EqualAreaEnvmapLight {
@@ -86,7 +132,19 @@ impl EqualAreaEnvmapLight {
             to_local: linear.inverse(),
             mean_radiance,
             scene_radius: scene_radius.max(1e-3),
+            portal: None,
         })
+    }
+
+    /// The map seen only through `portal` (pbrt-v4's portal light). Its sampling stays the
+    /// map's own: directions that miss the portal from the shading point carry no light.
+    pub fn with_portal(self, portal: Portal) -> EqualAreaEnvmapLight {
+        EqualAreaEnvmapLight { portal: Some(portal), ..self }
+    }
+
+    /// False when a portal hides the map along the ray from `o` in direction `dir`.
+    fn seen(&self, o: Vec3, dir: Vec3) -> bool {
+        self.portal.is_none_or(|p| p.passes(o, dir))
     }
 
     /// The pixel holding `uv`: pbrt's nearest lookup, `(⌊u N⌋, ⌊v N⌋)`, with its
@@ -113,8 +171,11 @@ impl EqualAreaEnvmapLight {
         equal_area_sphere_to_square((self.to_local * dir).normalize_or_zero())
     }
 
-    /// Radiance arriving along an escaping ray of direction `dir`.
-    pub fn le(&self, dir: Vec3) -> Rgb {
+    /// Radiance arriving along an escaping ray from `o` in direction `dir`.
+    pub fn le(&self, o: Vec3, dir: Vec3) -> Rgb {
+        if !self.seen(o, dir) {
+            return Rgb::BLACK;
+        }
         self.pixel(self.uv(dir))
     }
 
@@ -131,23 +192,24 @@ impl EqualAreaEnvmapLight {
 
     /// [`le`](Self::le) and [`pdf_le`](Self::pdf_le) of one direction, mapped to the square
     /// once.
-    pub fn le_and_pdf(&self, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
+    pub fn le_and_pdf(&self, o: Vec3, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
         let uv = self.uv(dir);
-        (self.pixel(uv), self.pdf_uv(uv, coverage))
+        let le = if self.seen(o, dir) { self.pixel(uv) } else { Rgb::BLACK };
+        (le, self.pdf_uv(uv, coverage))
     }
 
     /// A direction chosen in proportion to the pixels' mean value, or to its excess over the
-    /// mean for [`Coverage::MisCompensated`].
-    pub fn sample_li(&self, u: Vec2, coverage: Coverage) -> Option<LightSample> {
+    /// mean for [`Coverage::MisCompensated`]; `None` for one that a portal hides from `p`.
+    pub fn sample_li(&self, p: Vec3, u: Vec2, coverage: Coverage) -> Option<LightSample> {
         let (uv, _) = self.distribution.get(coverage).sample_continuous(u);
         let wi = (self.to_world * equal_area_square_to_sphere(uv)).normalize_or_zero();
-        if wi == Vec3::ZERO {
+        if wi == Vec3::ZERO || !self.seen(p, wi) {
             return None;
         }
         // Radiance and pdf from the direction itself, as `le` and `pdf_le` see it, so the
         // light sample and a BSDF sample of the same direction agree (a sample on a pixel
         // boundary may round into the neighbour).
-        let (radiance, pdf) = self.le_and_pdf(wi, coverage);
+        let (radiance, pdf) = self.le_and_pdf(p, wi, coverage);
         if pdf <= 0.0 {
             return None;
         }
@@ -179,7 +241,7 @@ mod tests {
         for (coverage, suffix) in [(Coverage::Complete, ""), (Coverage::MisCompensated, "_compensated")] {
             Chi2Test::spherical(format!("{name}{suffix}"))
                 .test_count(FAMILY)
-                .run(|u| light.sample_li(u, coverage).map(|s| s.wi), |w: Vec3| light.pdf_le(w, coverage))
+                .run(|u| light.sample_li(Vec3::ZERO, u, coverage).map(|s| s.wi), |w: Vec3| light.pdf_le(w, coverage))
                 .assert_passed();
         }
     }
@@ -227,12 +289,12 @@ mod tests {
         for y in 0..n {
             for x in 0..n {
                 let uv = Vec2::new((x as f32 + 0.5) / n as f32, (y as f32 + 0.5) / n as f32);
-                let l = light.le(equal_area_square_to_sphere(uv));
+                let l = light.le(Vec3::ZERO, equal_area_square_to_sphere(uv));
                 assert_eq!((l.r, l.g), (x as f32, y as f32), "pixel ({x}, {y})");
             }
         }
         let at = |d: Vec3| {
-            let l = light.le(d.normalize());
+            let l = light.le(Vec3::ZERO, d.normalize());
             (l.r as usize, l.g as usize)
         };
         // +z: the centre (pixels 3–4); nudged toward +x and +y it is pixel (4, 4).
@@ -253,7 +315,7 @@ mod tests {
         assert_eq!(light.pixel(Vec2::new(0.3, 1.0)), light.pixel(Vec2::new(0.7, 0.999)));
         // A rotation of 90° about z turns world +y into the map's +x.
         let rot = EqualAreaEnvmapLight::new(&img, 3.0, Mat4::from_rotation_z(PI / 2.0), 1.0).unwrap();
-        let l = rot.le(Vec3::new(1e-3, 1.0, -1e-3).normalize());
+        let l = rot.le(Vec3::ZERO, Vec3::new(1e-3, 1.0, -1e-3).normalize());
         assert_eq!((l.r, l.g, l.b), (21.0, 9.0, 3.0), "pixel (7, 3) scaled by 3");
     }
 
@@ -270,9 +332,9 @@ mod tests {
         let n = 200_000;
         let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
         for _ in 0..n {
-            let s = light.sample_li(Vec2::new(rng.next_f32(), rng.next_f32()), Coverage::Complete).unwrap();
+            let s = light.sample_li(Vec3::ZERO, Vec2::new(rng.next_f32(), rng.next_f32()), Coverage::Complete).unwrap();
             assert_eq!(s.pdf, light.pdf_le(s.wi, Coverage::Complete));
-            assert_eq!(s.radiance, light.le(s.wi));
+            assert_eq!(s.radiance, light.le(Vec3::ZERO, s.wi));
             let weight = s.radiance.average() / mean_weight;
             assert!((s.pdf * 4.0 * PI - weight).abs() < 1e-4 * weight, "{} vs {weight}", s.pdf * 4.0 * PI);
             let g = (s.radiance.g / s.pdf) as f64;

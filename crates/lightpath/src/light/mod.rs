@@ -25,7 +25,7 @@ pub use bvh::{LightBounds, LightBvh, LightQuery, Unit};
 pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
 pub use envmap::{EnvImage, EnvmapLight};
-pub use equal_area_envmap::EqualAreaEnvmapLight;
+pub use equal_area_envmap::{EqualAreaEnvmapLight, Portal};
 pub use point::{Goniometric, PointLight};
 pub use projector::{ProjectedImage, ProjectorLight};
 pub use selection::{LightChoice, LightSelection};
@@ -110,7 +110,7 @@ impl Light {
             Light::Area(l) => l.sample_li(p, u),
             Light::Constant(l) => Some(l.sample_li(u)),
             Light::Envmap(l) => l.sample_li(u, coverage),
-            Light::EqualAreaEnvmap(l) => l.sample_li(u, coverage),
+            Light::EqualAreaEnvmap(l) => l.sample_li(p, u, coverage),
             Light::Point(l) => l.sample_li(p),
             Light::Spot(l) => l.sample_li(p),
             Light::Projector(l) => l.sample_li(p),
@@ -137,27 +137,28 @@ impl Light {
             Light::Constant(_) | Light::Envmap(_) | Light::EqualAreaEnvmap(_) => true,
         }
     }
-    /// Radiance an escaping ray of direction `dir` receives from an environment light.
-    pub fn le(&self, dir: Vec3) -> Rgb {
+    /// Radiance an escaping ray from `o` in direction `dir` receives from an environment
+    /// light (the origin matters only behind a portal).
+    pub fn le(&self, o: Vec3, dir: Vec3) -> Rgb {
         match self {
             Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => {
                 Rgb::BLACK
             }
             Light::Constant(l) => l.le(),
             Light::Envmap(l) => l.le(dir),
-            Light::EqualAreaEnvmap(l) => l.le(dir),
+            Light::EqualAreaEnvmap(l) => l.le(o, dir),
         }
     }
     /// [`le`](Self::le) and [`pdf_le`](Self::pdf_le) together, for an escaping ray: the image
     /// environments find the direction's texel once for both.
-    pub fn le_and_pdf(&self, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
+    pub fn le_and_pdf(&self, o: Vec3, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
         match self {
             Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => {
                 (Rgb::BLACK, 0.0)
             }
             Light::Constant(l) => (l.le(), l.pdf_li()),
             Light::Envmap(l) => l.le_and_pdf(dir, coverage),
-            Light::EqualAreaEnvmap(l) => l.le_and_pdf(dir, coverage),
+            Light::EqualAreaEnvmap(l) => l.le_and_pdf(o, dir, coverage),
         }
     }
     /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir` for an

@@ -75,6 +75,9 @@ pub enum LightDesc {
         scale: f32,
         /// Light-to-world transform (a rotation): the map's +z is its image centre.
         to_world: Mat4,
+        /// pbrt-v4's `portal`: four world-space corners of the rectangle through which alone
+        /// the map is seen ([`crate::light::Portal`]).
+        portal: Option<[Vec3; 4]>,
     },
     /// A point light whose intensity a goniometric diagram shapes (pbrt-v4 `goniometric`).
     Goniometric {

@@ -18,7 +18,7 @@ use crate::geometry::{sphere_uv, triangle_tangents};
 use crate::geometry::{Placement, SurfaceHit, TriangleMesh, NOT_INSTANCED};
 use crate::light::{
     AreaLight, ConstantLight, DirectionalLight, EnvImage, EnvmapLight, EqualAreaEnvmapLight, Light, LightChoice,
-    LightQuery, LightSelection, PointLight, ProjectorLight, SpotLight, SurfaceUv,
+    LightQuery, LightSelection, PointLight, Portal, ProjectorLight, SpotLight, SurfaceUv,
 };
 use crate::math::{Aabb, AnimatedTransform, Mat4, Ray, UVec2, Vec2, Vec3};
 use crate::medium::{Boundary, Medium, MediumBoundary, MediumId, MediumStack, Phase};
@@ -882,12 +882,14 @@ impl Scene {
                         l.map_err(|message| SceneError::InvalidParameter { what: "envmap emitter".into(), message })?,
                     )
                 }
-                LightDesc::EqualAreaEnvmap { image, scale, to_world } if !is_black_map(&image, scale) => {
-                    let l = EqualAreaEnvmapLight::new(&image, scale, to_world, scene_radius);
-                    Light::EqualAreaEnvmap(l.map_err(|message| SceneError::InvalidParameter {
-                        what: "equal-area environment map".into(),
-                        message,
-                    })?)
+                LightDesc::EqualAreaEnvmap { image, scale, to_world, portal } if !is_black_map(&image, scale) => {
+                    let invalid =
+                        |message| SceneError::InvalidParameter { what: "equal-area environment map".into(), message };
+                    let l = EqualAreaEnvmapLight::new(&image, scale, to_world, scene_radius).map_err(invalid)?;
+                    Light::EqualAreaEnvmap(match portal {
+                        Some(corners) => l.with_portal(Portal::new(corners).map_err(invalid)?),
+                        None => l,
+                    })
                 }
                 // A black map emits nothing and is not a light.
                 LightDesc::Envmap { .. } | LightDesc::EqualAreaEnvmap { .. } => continue,
