@@ -27,7 +27,7 @@ use super::env_distribution::EnvDistribution;
 use super::envmap::{check_scale_and_pixels, rotation_part};
 use super::{Coverage, EnvImage, LightSample, ShadowTarget};
 use crate::color::Rgb;
-use crate::math::{Vec2, Vec3};
+use crate::math::{Frame, Vec2, Vec3};
 use crate::sampling::{equal_area_sphere_to_square, equal_area_square_to_sphere};
 use glam::{Mat3, Mat4};
 use std::f32::consts::PI;
@@ -57,12 +57,10 @@ pub struct EqualAreaEnvmapLight {
 /// world-space corners, through which alone the environment is seen. Its frame is pbrt's,
 /// `x = p3 − p0`, `y = p1 − p0`, `z = x × y` (normalised): light arrives only along rays that
 /// travel toward +z and cross the rectangle, from origins on its −z side.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct Portal {
     corners: [Vec3; 4],
-    x: Vec3,
-    y: Vec3,
-    z: Vec3,
+    frame: Frame,
 }
 
 impl Portal {
@@ -80,15 +78,15 @@ impl Portal {
                 "the four corners are not a rectangle (opposite edges parallel, adjacent ones perpendicular)".into()
             );
         }
-        Ok(Portal { corners, x: p03, y: p01, z: p03.cross(p01) })
+        Ok(Portal { corners, frame: Frame { s: p03, t: p01, n: p03.cross(p01) } })
     }
 
     /// True when the ray from `o` along `dir` crosses the portal toward its +z side: pbrt's
     /// test that the direction's (α, β) = (atan(x/z), atan(y/z)) in the portal's frame lies
     /// in the box that corners 0 and 2 span as seen from `o`.
     pub fn passes(&self, o: Vec3, dir: Vec3) -> bool {
-        let local = |v: Vec3| Vec3::new(v.dot(self.x), v.dot(self.y), v.dot(self.z));
-        let (d, a, b) = (local(dir), local(self.corners[0] - o), local(self.corners[2] - o));
+        let f = &self.frame;
+        let (d, a, b) = (f.to_local(dir), f.to_local(self.corners[0] - o), f.to_local(self.corners[2] - o));
         if !(d.z > 0.0 && a.z > 0.0 && b.z > 0.0) {
             return false;
         }
@@ -208,8 +206,9 @@ impl EqualAreaEnvmapLight {
         }
         // Radiance and pdf from the direction itself, as `le` and `pdf_le` see it, so the
         // light sample and a BSDF sample of the same direction agree (a sample on a pixel
-        // boundary may round into the neighbour).
-        let (radiance, pdf) = self.le_and_pdf(p, wi, coverage);
+        // boundary may round into the neighbour); the portal was asked above.
+        let uv = self.uv(wi);
+        let (radiance, pdf) = (self.pixel(uv), self.pdf_uv(uv, coverage));
         if pdf <= 0.0 {
             return None;
         }
