@@ -4,7 +4,7 @@
 use super::microfacet::Microfacet;
 use super::normalmap::{shading_frame, side_at, Unperturbed};
 use super::{
-    Blend, Bsdf, BsdfFlags, BsdfSample, Conductor, ConductorFresnel, Diffuse, DiffuseTransmission, Mask,
+    Blend, Bsdf, BsdfFlags, BsdfSample, Conductor, ConductorFresnel, Diffuse, DiffuseTransmission, Mask, Measured,
     RoughConductor, Sided, TransportMode,
 };
 use crate::color::Rgb;
@@ -74,6 +74,7 @@ impl BsdfDesc {
                 ))
             }
             BsdfDesc::Hair(d) => Bsdf::Hair(d.evaluate(ctx)),
+            BsdfDesc::Measured(d) => Bsdf::Measured(Measured::new(d.clone())),
             BsdfDesc::Coated(d) => Bsdf::Coated(d.evaluate(ctx)),
             BsdfDesc::Blend { weight, bsdfs } => {
                 Bsdf::Blend(Blend::new(weight.eval_f32(ctx), [Sided::new(&bsdfs[0], ctx), Sided::new(&bsdfs[1], ctx)]))

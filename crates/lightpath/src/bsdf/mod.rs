@@ -21,6 +21,7 @@ mod gltf_layers;
 mod hair;
 mod layer_interface;
 mod material;
+mod measured;
 pub mod microfacet;
 mod mix;
 mod normalmap;
@@ -45,6 +46,7 @@ pub use diffuse_transmission::DiffuseTransmission;
 pub use gltf_layers::prepare_sheen_table;
 pub use hair::{Hair, HairAbsorption, HairDesc, HairFibre};
 pub use material::{Material, SurfaceBsdf};
+pub use measured::{Measured, MeasuredArray, MeasuredData, MeasuredTables};
 pub use mix::{Blend, Mask, Sided};
 pub use normalmap::{shading_frame, tangent_frame};
 pub use plastic::{Plastic, PlasticDesc};
@@ -173,6 +175,8 @@ pub enum Bsdf {
     DiffuseTransmission(DiffuseTransmission),
     /// A hair fibre (Chiang et al. 2016: pbrt-v4 `hair`, Mitsuba `hair`).
     Hair(Hair),
+    /// Measured reflectance (Dupuy & Jakob 2018: pbrt-v4 and Mitsuba `measured`).
+    Measured(Measured),
     /// A diffuse or metal base under a dielectric coat, evaluated by random walks (pbrt-v4
     /// `coateddiffuse`, `coatedconductor`).
     Coated(Coated),
@@ -211,6 +215,7 @@ impl Bsdf {
             Bsdf::ThinDielectric(b) => b.eval(wo, wi, mode),
             Bsdf::DiffuseTransmission(b) => b.eval(wo, wi, mode),
             Bsdf::Hair(b) => b.eval(wo, wi, mode),
+            Bsdf::Measured(b) => b.eval(wo, wi),
             Bsdf::Coated(b) => b.eval(wo, wi, mode),
             Bsdf::Blend(b) => b.eval(wo, wi, mode),
             Bsdf::Mask(b) => b.eval(wo, wi, mode),
@@ -232,6 +237,7 @@ impl Bsdf {
             Bsdf::ThinDielectric(b) => b.sample(wo, uc, u, mode),
             Bsdf::DiffuseTransmission(b) => b.sample(wo, uc, u, mode),
             Bsdf::Hair(b) => b.sample(wo, uc, u, mode),
+            Bsdf::Measured(b) => b.sample(wo, u),
             Bsdf::Coated(b) => b.sample(wo, uc, u, mode),
             Bsdf::Blend(b) => b.sample(wo, uc, u, mode),
             Bsdf::Mask(b) => b.sample(wo, uc, u, mode),
@@ -253,6 +259,7 @@ impl Bsdf {
             Bsdf::ThinDielectric(b) => b.pdf(wo, wi, mode),
             Bsdf::DiffuseTransmission(b) => b.pdf(wo, wi, mode),
             Bsdf::Hair(b) => b.pdf(wo, wi, mode),
+            Bsdf::Measured(b) => b.pdf(wo, wi),
             Bsdf::Coated(b) => b.pdf(wo, wi, mode),
             Bsdf::Blend(b) => b.pdf(wo, wi, mode),
             Bsdf::Mask(b) => b.pdf(wo, wi, mode),
@@ -275,6 +282,7 @@ impl Bsdf {
             Bsdf::RoughDielectric(_) => BsdfFlags::REFLECTION | BsdfFlags::TRANSMISSION | BsdfFlags::GLOSSY,
             Bsdf::DiffuseTransmission(b) => b.flags(),
             Bsdf::Hair(b) => b.flags(),
+            Bsdf::Measured(b) => b.flags(),
             Bsdf::Coated(b) => b.flags(),
             Bsdf::Blend(b) => b.flags(),
             Bsdf::Mask(b) => b.flags(),
@@ -292,7 +300,7 @@ impl Bsdf {
     /// False for the single-lobe models, whose `sample` ignores its lobe number `uc`, so that
     /// the path tracer need not draw it (a test holds them to it); true for the rest.
     pub fn uses_lobe_number(&self) -> bool {
-        !matches!(self, Bsdf::Diffuse(_) | Bsdf::Conductor(_) | Bsdf::RoughConductor(_))
+        !matches!(self, Bsdf::Diffuse(_) | Bsdf::Conductor(_) | Bsdf::RoughConductor(_) | Bsdf::Measured(_))
     }
     /// True for models that tell the two sides apart themselves (dielectrics: `wo.z < 0` is
     /// inside; blends and masks, whose nested materials keep their own sidedness), which the

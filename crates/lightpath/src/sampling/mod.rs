@@ -8,6 +8,7 @@
 //! that produces it (`invert_X(sample_X(u)) ≈ u`), which is what sample-space techniques such as
 //! path guiding or primary-sample-space mutations need.
 
+pub mod bilinear2d;
 pub mod distribution;
 pub mod distribution2d;
 pub mod equal_area;
@@ -15,6 +16,7 @@ pub mod medium;
 pub mod mis;
 pub mod warp;
 
+pub use bilinear2d::Bilinear2D;
 pub use distribution::{AliasTable, Distribution1D};
 pub use distribution2d::Distribution2D;
 pub use equal_area::{equal_area_sphere_to_square, equal_area_square_to_sphere};

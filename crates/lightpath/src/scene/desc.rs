@@ -515,6 +515,8 @@ pub enum BsdfDesc {
     },
     /// A hair fibre (pbrt-v4 `hair`, Mitsuba `hair`), for curves: the fibre runs along ∂p/∂u.
     Hair(crate::bsdf::HairDesc),
+    /// Measured reflectance from an RGL `.bsdf` file (pbrt-v4 and Mitsuba `measured`).
+    Measured(std::sync::Arc<crate::bsdf::MeasuredData>),
     /// pbrt-v4's `coateddiffuse` and `coatedconductor`: a Lambertian or metal base under a
     /// dielectric coat (stochastic).
     Coated(crate::bsdf::CoatedDesc),

@@ -344,6 +344,8 @@ fn validate_bsdf(name: &str, b: &BsdfDesc) -> Result<(), SceneError> {
             check_texture(&format!("{name}: reflectance"), reflectance, None)?;
             check_texture(&format!("{name}: transmittance"), transmittance, None)?;
         }
+        // Its tables were checked when they were built (`MeasuredData::new`).
+        BsdfDesc::Measured(_) => {}
         BsdfDesc::Hair(d) => {
             match &d.absorption {
                 HairAbsorption::Coefficient(t) => check_finite_texture(&format!("{name}: sigma_a"), t)?,
