@@ -19,6 +19,7 @@ mod bitmap;
 pub use bitmap::{load_environment, load_rgb};
 mod error;
 pub mod gltf;
+pub mod measured;
 pub mod mesh;
 mod mitsuba;
 pub mod nanovdb;

@@ -72,6 +72,7 @@ fn nested_textures_only(p: &Plugin, textured: &[&str]) -> Result<()> {
 /// The BSDF plugins the loader reads, for error messages.
 const BSDF_TYPES: &[&str] = &[
     "diffuse",
+    "measured",
     "twosided",
     "conductor",
     "roughconductor",
@@ -357,6 +358,7 @@ fn transmits(b: &BsdfDesc) -> bool {
         | BsdfDesc::Conductor(_)
         | BsdfDesc::RoughConductor(_)
         | BsdfDesc::Hair(_)
+        | BsdfDesc::Measured(_)
         | BsdfDesc::Coated(_) => false,
     }
 }
@@ -1209,6 +1211,20 @@ impl Loader {
                 }
             }
             "hair" => Bsdf::One(self.hair(&p)?),
+            // One-sided, as Mitsuba's: black from behind unless wrapped in `twosided`.
+            "measured" => {
+                if let Some(o) = p.objects.first() {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                let Some((name, prop)) = p.props.string("filename")? else {
+                    return Err(LoadError::invalid(&e.loc, format!("{} needs a \"filename\" parameter", p.owner())));
+                };
+                let path = resolve_path(name, &self.dirs(e), &self.paths)
+                    .ok_or_else(|| crate::measured::missing_file(&prop.value_loc, name))?;
+                let data = crate::measured::load_measured(&path, &prop.value_loc)?;
+                p.props.finish(&["filename"])?;
+                Bsdf::One(BsdfDesc::Measured(std::sync::Arc::new(data)))
+            }
             "blendbsdf" => {
                 let bsdfs = self.nested_materials(&p, "weight")?;
                 let Ok(bsdfs) = <[MaterialDesc; 2]>::try_from(bsdfs) else {

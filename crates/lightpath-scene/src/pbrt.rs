@@ -448,6 +448,8 @@ struct Loader {
     stack: Vec<(Block, Location, GraphicsState)>,
     state: Option<GraphicsState>,
     named_materials: HashMap<String, PbrtMaterial>,
+    /// Measured BSDF files read so far, each once however many materials name it.
+    measured: HashMap<std::path::PathBuf, Arc<lightpath::bsdf::MeasuredData>>,
     float_textures: HashMap<String, Texture>,
     spectrum_textures: HashMap<String, Texture>,
     /// `CoordinateSystem`s: the start and end transforms.

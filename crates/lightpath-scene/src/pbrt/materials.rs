@@ -87,7 +87,7 @@ const SMOOTH_ALPHA: f32 = 1e-3;
 
 /// The material types read here.
 const SUPPORTED: &str = "diffuse, conductor, dielectric, thindielectric, coateddiffuse, coatedconductor, \
-     diffusetransmission, subsurface, hair, mix, interface";
+     diffusetransmission, measured, subsurface, hair, mix, interface";
 
 /// A pbrt material: the BSDF of its surface and, for `subsurface`, the medium it encloses.
 #[derive(Clone, Debug)]
@@ -209,6 +209,22 @@ impl Loader {
             }
             "mix" => self.mix(ty, params)?,
             "hair" => self.hair(ty, params, dir)?,
+            "measured" => {
+                let Some(name) = params.string("filename")? else {
+                    return Err(LoadError::invalid(&ty.loc, "measured: needs \"string filename\""));
+                };
+                let path = dir.join(&name);
+                let data = match self.measured.get(&path) {
+                    Some(d) => d.clone(),
+                    None => {
+                        let loc = &params.find("filename").expect("read above").loc;
+                        let d = Arc::new(crate::measured::load_measured(&path, loc)?);
+                        self.measured.insert(path, d.clone());
+                        d
+                    }
+                };
+                BsdfDesc::Measured(data)
+            }
             "subsurface" => {
                 let (boundary, medium) = self.subsurface(ty, params, dir)?;
                 interior = Some(medium);
