@@ -25,6 +25,7 @@ fn bsdf_name(b: &BsdfDesc) -> String {
         BsdfDesc::ThinDielectric(_) => "thindielectric".into(),
         BsdfDesc::DiffuseTransmission { .. } => "diffusetransmission".into(),
         BsdfDesc::Hair(_) => "hair".into(),
+        BsdfDesc::Measured(d) => format!("measured \"{}\"", d.description()),
         BsdfDesc::Coated(d) => match d.base {
             CoatedBase::Diffuse { .. } => "coateddiffuse".into(),
             CoatedBase::Conductor { .. } => "coatedconductor".into(),
