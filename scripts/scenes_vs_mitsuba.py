@@ -19,8 +19,8 @@ cache holds kernels of an earlier crashed run: remove ~/.drjit and run again, or
 box-filtered scenes with `--variant scalar_rgb`. Set DRJIT_LIBLLVM_PATH if Dr.Jit cannot find libLLVM.
 
 The heterogeneous scenes' grids (`.vol` files) and the surfaces' images (`.png`), meshes
-(`.obj`, `.ply`), curves (`.txt`) and environment maps (`.exr`) are written by this script, next to copies of the scenes in a temporary
-directory (`write_grids`, `write_images`, `write_meshes`, `write_curves`, `write_skies`).
+(`.obj`, `.ply`), curves (`.txt`), environment maps (`.exr`) and measured BSDFs (`.bsdf`) are written by this script, next to copies of the scenes in a temporary
+directory (`write_grids`, `write_images`, `write_meshes`, `write_curves`, `write_skies`, `write_measured`).
 
 Needs the peers' venv (Mitsuba 3, numpy, OpenEXR; ../shared/tools/setup_peers.sh) and a
 release build of lightpath. A z above 4 in more than a few pixel-channels of the 3840 of each
@@ -258,6 +258,53 @@ def write_pbrt_curves(directory):
             f.writelines(f"{x} {y} {z} {w / 2}\n" for x, y, z in np.array(points.split(), float).reshape(-1, 3))
 
 
+def ggx_measured(path, ax, ay, phis, thetas, n=32):
+    """A measured-BSDF file (RGL's format, written by Mitsuba's own tensor_io) tabulating GGX
+    of roughness (ax, ay): D, σ and the visible normals exactly, for viewing directions at
+    `phis` × `thetas` (isotropic when one azimuth, whose half vectors are then relative to the
+    view's), and a smooth made-up RGB reflectance over sample space with its luminance."""
+    from mitsuba.python import tensor_io
+    u = np.linspace(0.0, 1.0, n)
+    ux, uy = np.meshgrid(u, u)
+    th, ph = ux ** 2 * np.pi / 2, (2 * uy - 1) * np.pi
+    iso = len(phis) == 1
+
+    def ndf(m):
+        return 1.0 / (np.pi * ax * ay * (m[0] ** 2 / ax ** 2 + m[1] ** 2 / ay ** 2 + m[2] ** 2) ** 2)
+
+    def sigma(w):
+        a2 = (w[0] ** 2 * ax ** 2 + w[1] ** 2 * ay ** 2) / np.maximum(w[2], 1e-9) ** 2
+        return np.where(w[2] > 0, w[2] * (1 + (np.sqrt(1 + a2) - 1) / 2), 0.0)
+
+    def direction(t, p):
+        return np.stack([np.cos(p) * np.sin(t), np.sin(p) * np.sin(t), np.cos(t)])
+
+    vndf, rgb = [], []
+    for po in phis:
+        for to in thetas:
+            wo = direction(to, po)
+            m = direction(th, ph + (po if iso else 0.0))
+            vndf.append(ndf(m) * np.maximum(0, np.tensordot(wo, m, 1)) / sigma(wo) * 2 * np.pi ** 2 * ux * np.sin(th))
+            rgb.append([0.7 * (1 - 0.4 * ux) * (0.8 + 0.2 * np.cos(to)), 0.4 + 0.3 * uy * ux + 0.1 * np.cos(po),
+                        0.2 + 0.15 * np.sin(3 * ux + to)])
+    shape = (len(phis), len(thetas), n, n)
+    rgb = np.array(rgb, dtype=np.float32).reshape(shape[:2] + (3, n, n))
+    luminance = 0.2126 * rgb[:, :, 0] + 0.7152 * rgb[:, :, 1] + 0.0722 * rgb[:, :, 2] + 0.01
+    f32 = lambda a: np.ascontiguousarray(a, dtype=np.float32)
+    tensor_io.write(path, description="synthetic GGX", jacobian=np.array([1], dtype=np.uint8),
+                    theta_i=f32(thetas), phi_i=f32(phis), ndf=f32(ndf(direction(th, ph))),
+                    sigma=f32(sigma(direction(th, ph))), vndf=f32(np.array(vndf).reshape(shape)),
+                    luminance=f32(luminance), rgb=f32(rgb))
+
+
+def write_measured(directory):
+    thetas = (np.linspace(0, 0.95, 8) ** 2 * np.pi / 2)
+    ggx_measured(os.path.join(directory, "measured_iso.bsdf"), 0.3, 0.3, [0.0], thetas)
+    ggx_measured(os.path.join(directory, "measured_aniso.bsdf"), 0.15, 0.5, np.linspace(-np.pi, np.pi, 9), thetas)
+    # Half the azimuths (Mitsuba's reduction 2): GGX is symmetric under a turn by π.
+    ggx_measured(os.path.join(directory, "measured_half.bsdf"), 0.5, 0.2, np.linspace(-np.pi, 0, 5), thetas)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--set", choices=["media", "surfaces", "plugins", "pbrt"], default="media")
@@ -277,6 +324,7 @@ def main():
     write_meshes(scenes)
     write_curves(scenes)
     write_skies(scenes)
+    write_measured(scenes)
     for source in sorted(glob.glob(os.path.join(ROOT, "scripts", args.set, "*.xml"))):
         if args.scenes and os.path.basename(source)[:-4] not in args.scenes:
             continue
