@@ -43,6 +43,31 @@ pub fn ply(data: &[u8]) {
     let _ = lightpath_scene::mesh::ply::parse_ply(data, Path::new("fuzz.ply"));
 }
 
+/// Measured BSDF files (RGL `.bsdf` tensor files): the reader, the tables' checks, and the
+/// model evaluated and sampled over a spread of directions.
+pub fn measured(data: &[u8]) {
+    let path = scratch_file("fuzz.bsdf", data);
+    let Ok(tables) = lightpath_scene::measured::load_measured(&path, &lightpath_scene::Location::file(&path)) else {
+        return;
+    };
+    let bsdf = lightpath::bsdf::Measured::new(std::sync::Arc::new(tables));
+    let dir = |i: usize| {
+        let (z, phi) = ((i % 7) as f32 / 6.0 * 1.2 - 0.1, i as f32 * 2.399);
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        lightpath::math::Vec3::new(s * phi.cos(), s * phi.sin(), z)
+    };
+    for i in 0..64 {
+        let (wo, wi) = (dir(i), dir(i * 5 + 3));
+        let f = bsdf.eval(wo, wi);
+        let p = bsdf.pdf(wo, wi);
+        assert!(f.is_finite() && p.is_finite() && p >= 0.0, "f {f:?} pdf {p}");
+        let u = lightpath::math::Vec2::new((i % 8) as f32 / 8.0, (i / 8) as f32 / 8.0);
+        if let Some(s) = bsdf.sample(wo, u) {
+            assert!(s.f.is_finite() && s.pdf > 0.0 && s.pdf.is_finite(), "{s:?}");
+        }
+    }
+}
+
 /// Builds `desc` and renders a 4×4 image at 1 spp.
 fn exercise(mut desc: SceneDesc) {
     let triangles: usize = desc.shapes.iter().map(|s| s.mesh.triangle_count()).sum();

@@ -137,10 +137,10 @@ pub fn load_measured(path: &Path, loc: &Location) -> Result<MeasuredData> {
 /// negative values count as 0, as in pbrt-v4.
 fn project_spectra(spectra: MeasuredArray, wavelengths: &[f32]) -> std::result::Result<MeasuredArray, String> {
     let n_lambda = wavelengths.len();
-    if spectra.shape.len() != 5
-        || spectra.shape[2] != n_lambda
-        || spectra.shape.iter().product::<usize>() != spectra.data.len()
-    {
+    // Every extent positive: a zero one would make the product, hence the data, empty
+    // whatever the others claim.
+    let count = spectra.shape.iter().try_fold(1usize, |n, &e| n.checked_mul(e).filter(|_| e > 0));
+    if spectra.shape.len() != 5 || spectra.shape[2] != n_lambda || count != Some(spectra.data.len()) {
         return Err(format!("\"spectra\" has shape {:?}; expected [φ, θ, {n_lambda}, n, n]", spectra.shape));
     }
     if n_lambda == 0 || wavelengths.iter().any(|w| !w.is_finite()) || wavelengths.windows(2).any(|w| w[0] >= w[1]) {
@@ -329,6 +329,15 @@ pub(crate) mod tests {
             let e = load_measured(&path, &Location::file(&path)).unwrap_err().to_string();
             assert!(e.contains(name) && e.contains(expect), "{e}");
         }
+        // Spectra with an empty axis beside a huge one: no data, and no 2⁴⁰-step loop.
+        let path = d.join("empty_axis.bsdf");
+        let mut f = small_rgb_fields([1.0; 3]);
+        f.retain(|f| f.0 != "rgb");
+        f.push(("wavelengths", 10, vec![2], f32_bytes(&[400.0, 700.0])));
+        f.push(("spectra", 10, vec![1 << 40, 1, 2, 0, 4], Vec::new()));
+        write_tensor_file(&path, &f);
+        let e = load_measured(&path, &Location::file(&path)).unwrap_err().to_string();
+        assert!(e.contains("\"spectra\" has shape"), "{e}");
         // A field whose extents claim more data than the file has.
         let path = d.join("huge.bsdf");
         let mut f = small_rgb_fields([1.0; 3]);

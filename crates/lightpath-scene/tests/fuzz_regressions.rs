@@ -2,8 +2,9 @@
 //! targets run, so malformed input keeps ending in an error, never a panic. Kept in
 //! tests/data/fuzz/TARGET/: a sample of each target's corpus (inputs, named by their SHA-1, that
 //! reached new code: broken tokens, truncated headers, bad indices, odd parameters), and any
-//! input that ever crashed a target, under `crash-*`, once fixed. No target has crashed yet
-//! (see the fuzz crate's README for the runs).
+//! input that ever crashed a target, under `crash-*`, once fixed: so far one, of `measured`
+//! (a BSDF sample whose reflectance, finite, overflowed when divided by cos θ). See the fuzz
+//! crate's README for the runs.
 
 #[path = "../../../fuzz/src/lib.rs"]
 mod fuzz_targets;
@@ -42,4 +43,9 @@ fn obj_inputs() {
 #[test]
 fn ply_inputs() {
     replay("ply", fuzz_targets::ply);
+}
+
+#[test]
+fn measured_inputs() {
+    replay("measured", fuzz_targets::measured);
 }

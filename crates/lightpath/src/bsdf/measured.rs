@@ -99,7 +99,7 @@ impl MeasuredData {
             if a.shape.len() != rank || a.shape[..lead.len()] != *lead || a.shape.iter().any(|&n| n == 0) {
                 return Err(format!("\"{name}\" has shape {:?}; expected {rank} axes starting {lead:?}", a.shape));
             }
-            if a.shape.iter().product::<usize>() != a.data.len() {
+            if a.shape.iter().try_fold(1usize, |n, &e| n.checked_mul(e)) != Some(a.data.len()) {
                 return Err(format!("\"{name}\": {} values for shape {:?}", a.data.len(), a.shape));
             }
             Ok(())
@@ -249,7 +249,14 @@ impl Measured {
         let v = self.view(wo);
         let (u_m, _) = self.half_vector(&v, wi);
         let (s, _) = self.data.vndf.invert(u_m, &[v.phi, v.theta]);
-        self.reflectance(&v, s, u_m) / wi.z
+        let f = self.reflectance(&v, s, u_m) / wi.z;
+        // A file whose σ or visible normals vanish where they should not (a zero row of the
+        // warp makes s 0/0) gives no light rather than a NaN.
+        if f.is_finite() {
+            f
+        } else {
+            Rgb::BLACK
+        }
     }
 
     /// The density with which `sample` draws `wi`.
@@ -262,7 +269,11 @@ impl Measured {
         let params = [v.phi, v.theta];
         let (s, vndf_pdf) = self.data.vndf.invert(u_m, &params);
         let pdf = vndf_pdf * self.data.luminance.eval(s, &params) / Self::jacobian(u_m, m, v.wo);
-        pdf.max(0.0)
+        if pdf.is_finite() {
+            pdf.max(0.0)
+        } else {
+            0.0
+        }
     }
 
     /// Draws s from the luminance, a half vector from it through the visible-normal warp, and
@@ -285,10 +296,11 @@ impl Measured {
         let wi = reflect(v.wo, m);
         let f = self.reflectance(&v, s, u_m);
         let wi = Vec3::new(mul_sign_neg(wi.x, v.sx), mul_sign_neg(wi.y, v.sy), wi.z).normalize();
-        if wi.z <= 0.0 || !(pdf > 0.0) {
+        let f = f / wi.z;
+        if wi.z <= 0.0 || !(pdf > 0.0 && pdf.is_finite() && f.is_finite()) {
             return None;
         }
-        Some(BsdfSample { wi, f: f / wi.z, pdf, flags: self.flags(), eta: 1.0 })
+        Some(BsdfSample { wi, f, pdf, flags: self.flags(), eta: 1.0 })
     }
 }
 

@@ -113,7 +113,7 @@ impl Bilinear2D {
             }
         }
         let slices: usize = params.iter().map(Vec::len).product();
-        if Some(data.len()) != slices.checked_mul(w * h) {
+        if Some(data.len()) != w.checked_mul(h).and_then(|n| n.checked_mul(slices)) {
             return Err(format!("{} values for {slices} slices of {w}×{h}", data.len()));
         }
         if let Some(v) = data.iter().find(|v| !v.is_finite() || (sampling && **v < 0.0)) {
