@@ -207,7 +207,7 @@ fn equal_area_infinite_lights_look_up_the_octahedral_map() {
     for coverage in [Coverage::Complete, Coverage::MisCompensated] {
         let s = light.sample_li(Vec3::ZERO, Vec2::new(0.3, 0.7), coverage).unwrap();
         assert_eq!(s.radiance, light.le(Vec3::ZERO, s.wi));
-        assert!((s.pdf - light.pdf_le(s.wi, coverage)).abs() <= 1e-6 * s.pdf);
+        assert!((s.pdf - light.pdf_le(Vec3::ZERO, s.wi, coverage)).abs() <= 1e-6 * s.pdf);
     }
 }
 
@@ -243,18 +243,21 @@ fn portals_show_the_map_only_through_them() {
         assert_eq!(env.le(Vec3::ZERO, -Vec3::Z), Rgb::BLACK);
         assert_eq!(env.le(Vec3::new(0.0, 0.0, 3.0), Vec3::Z), Rgb::BLACK);
         assert_eq!(env.le(Vec3::new(0.5, -0.5, 1.0), Vec3::new(0.1, 0.2, 1.0).normalize()), sky);
-        // Light samples: only directions through the portal, with their `le` and `pdf_le`.
+        // Light samples: directions through the portal, with their `le` and `pdf_le`.
         let mut through = 0;
         for i in 0..4096 {
             let u = Vec2::new((i % 64) as f32 / 64.0 + 0.005, (i / 64) as f32 / 64.0 + 0.005);
             if let Some(s) = env.sample_li(Vec3::ZERO, u, Coverage::Complete) {
                 through += 1;
                 assert!(s.wi.z > 0.0 && (s.wi.x / s.wi.z).abs() <= 0.5 && (s.wi.y / s.wi.z).abs() <= 0.5, "{:?}", s.wi);
-                assert_eq!((s.radiance, s.pdf), (env.le(Vec3::ZERO, s.wi), env.pdf_le(s.wi, Coverage::Complete)));
+                assert_eq!(
+                    (s.radiance, s.pdf),
+                    (env.le(Vec3::ZERO, s.wi), env.pdf_le(Vec3::ZERO, s.wi, Coverage::Complete))
+                );
             }
         }
-        // The portal spans 4·atan(1/(2√(4 + 1 + 1)·...)): about a twelfth of the sphere here.
-        assert!((100..1000).contains(&through), "{through} of 4096 samples through the portal");
+        // Sampled within the window the origin sees, every sample crosses the portal.
+        assert_eq!(through, 4096, "{through} of 4096 samples through the portal");
         let (film, _) = lightpath::render::render(&scene, &|| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
         (sky, film)
     };

@@ -28,7 +28,7 @@ use super::envmap::{check_scale_and_pixels, rotation_part};
 use super::{Coverage, EnvImage, LightSample, ShadowTarget};
 use crate::color::Rgb;
 use crate::math::{Frame, Vec2, Vec3};
-use crate::sampling::{equal_area_sphere_to_square, equal_area_square_to_sphere};
+use crate::sampling::{equal_area_sphere_to_square, equal_area_square_to_sphere, WindowedDistribution2D};
 use glam::{Mat3, Mat4};
 use std::f32::consts::PI;
 
@@ -49,8 +49,9 @@ pub struct EqualAreaEnvmapLight {
     /// pixel covers the same solid angle.
     mean_radiance: f32,
     scene_radius: f32,
-    /// pbrt's portal, if any: the map is seen only through it.
-    portal: Option<Portal>,
+    /// pbrt's portal, if any: the map is seen only through it, and sampled over the part of
+    /// it a shading point sees.
+    portal: Option<(Portal, WindowedDistribution2D)>,
 }
 
 /// pbrt-v4's light portal (its `PortalImageInfiniteLight`): a rectangle, given by four
@@ -93,6 +94,33 @@ impl Portal {
         let within = |v: f32, e0: f32, e1: f32| e0.min(e1) <= v && v <= e0.max(e1);
         within(d.x / d.z, a.x / a.z, b.x / b.z) && within(d.y / d.z, a.y / a.z, b.y / b.z)
     }
+
+    /// The world direction at rectified coordinates `uv` (pbrt's `ImageToRender`: angles
+    /// α, β = (uv − ½)·π about the portal's y and x axes, the direction ∝ (tan α, tan β, 1) in
+    /// its frame), and dω/duv = π²(1 − x²)(1 − y²)/z of the unit direction (x, y, z) there.
+    fn direction(&self, uv: Vec2) -> (Vec3, f32) {
+        let w = Vec3::new(((uv.x - 0.5) * PI).tan(), ((uv.y - 0.5) * PI).tan(), 1.0).normalize();
+        (self.frame.to_world(w), PI * PI * (1.0 - w.x * w.x) * (1.0 - w.y * w.y) / w.z)
+    }
+
+    /// The inverse of [`direction`](Self::direction): the rectified coordinates of a world
+    /// direction and dω/duv, for a direction toward the portal's +z side.
+    fn rectified(&self, dir: Vec3) -> Option<(Vec2, f32)> {
+        let w = self.frame.to_local(dir).normalize_or_zero();
+        if !(w.z > 0.0) {
+            return None;
+        }
+        let uv = Vec2::new(w.x.atan2(w.z) / PI + 0.5, w.y.atan2(w.z) / PI + 0.5).clamp(Vec2::ZERO, Vec2::ONE);
+        Some((uv, PI * PI * (1.0 - w.x * w.x) * (1.0 - w.y * w.y) / w.z))
+    }
+
+    /// The box of rectified coordinates through which `p` sees the portal (the directions to
+    /// corners 0 and 2 span it, the parameterization being separable in x/z and y/z); `None`
+    /// from the portal's +z side or its plane.
+    fn window(&self, p: Vec3) -> Option<(Vec2, Vec2)> {
+        let corner = |i: usize| self.rectified((self.corners[i] - p).normalize_or_zero()).map(|r| r.0);
+        Some((corner(0)?, corner(2)?))
+    }
 }
 
 impl EqualAreaEnvmapLight {
@@ -134,15 +162,49 @@ impl EqualAreaEnvmapLight {
         })
     }
 
-    /// The map seen only through `portal` (pbrt-v4's portal light). Its sampling stays the
-    /// map's own: directions that miss the portal from the shading point carry no light.
+    /// The map seen only through `portal` (pbrt-v4's portal light), sampled as pbrt samples
+    /// it: over the portal's rectified directions, in proportion to radiance × dω/duv, within
+    /// the window a shading point sees. The distribution has the map's resolution (at least
+    /// 64², at most 1024²); a cell's weight is the mean of 3×3 lookups, plus 1% of the mean
+    /// weight so that no direction the map lights has density 0 (a small bright pixel
+    /// between the lookups would otherwise go unsampled).
     pub fn with_portal(self, portal: Portal) -> EqualAreaEnvmapLight {
-        EqualAreaEnvmapLight { portal: Some(portal), ..self }
+        let n = self.size.clamp(64, 1024);
+        let mut weights: Vec<f32> = (0..n * n)
+            .map(|i| {
+                let (x, y) = (i % n, i / n);
+                let mut sum = 0.0;
+                for k in 0..9 {
+                    let uv = Vec2::new(
+                        (x as f32 + (k % 3) as f32 / 3.0 + 1.0 / 6.0) / n as f32,
+                        (y as f32 + (k / 3) as f32 / 3.0 + 1.0 / 6.0) / n as f32,
+                    );
+                    let (dir, jac) = portal.direction(uv);
+                    sum += self.pixel(self.uv(dir)).average() * jac;
+                }
+                sum / 9.0
+            })
+            .collect();
+        let floor = 0.01 * weights.iter().map(|&w| w as f64).sum::<f64>() as f32 / (n * n) as f32;
+        weights.iter_mut().for_each(|w| *w += floor);
+        let sampling = WindowedDistribution2D::new(weights, n, n);
+        EqualAreaEnvmapLight { portal: Some((portal, sampling)), ..self }
+    }
+
+    /// With a portal: the density with which a light sample from `o` has direction `dir`.
+    fn portal_pdf(&self, o: Vec3, dir: Vec3) -> Option<f32> {
+        let (portal, sampling) = self.portal.as_ref()?;
+        let pdf = (|| {
+            let (a, b) = portal.window(o)?;
+            let (uv, jac) = portal.rectified(dir)?;
+            Some(sampling.pdf(uv, a, b) / jac)
+        })();
+        Some(pdf.filter(|p| p.is_finite()).unwrap_or(0.0))
     }
 
     /// False when a portal hides the map along the ray from `o` in direction `dir`.
     fn seen(&self, o: Vec3, dir: Vec3) -> bool {
-        self.portal.is_none_or(|p| p.passes(o, dir))
+        self.portal.as_ref().is_none_or(|(p, _)| p.passes(o, dir))
     }
 
     /// The pixel holding `uv`: pbrt's nearest lookup, `(⌊u N⌋, ⌊v N⌋)`, with its
@@ -177,10 +239,10 @@ impl EqualAreaEnvmapLight {
         self.pixel(self.uv(dir))
     }
 
-    /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir`: the square's
-    /// density / 4π.
-    pub fn pdf_le(&self, dir: Vec3, coverage: Coverage) -> f32 {
-        self.pdf_uv(self.uv(dir), coverage)
+    /// Solid-angle pdf of `sample_li` from `o` with `coverage` returning direction `dir`: the
+    /// square's density / 4π, or through a portal the window's density / (dω/duv).
+    pub fn pdf_le(&self, o: Vec3, dir: Vec3, coverage: Coverage) -> f32 {
+        self.portal_pdf(o, dir).unwrap_or_else(|| self.pdf_uv(self.uv(dir), coverage))
     }
 
     /// [`pdf_le`](Self::pdf_le) of the direction at `uv` on the square.
@@ -193,12 +255,27 @@ impl EqualAreaEnvmapLight {
     pub fn le_and_pdf(&self, o: Vec3, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
         let uv = self.uv(dir);
         let le = if self.seen(o, dir) { self.pixel(uv) } else { Rgb::BLACK };
-        (le, self.pdf_uv(uv, coverage))
+        (le, self.portal_pdf(o, dir).unwrap_or_else(|| self.pdf_uv(uv, coverage)))
     }
 
     /// A direction chosen in proportion to the pixels' mean value, or to its excess over the
     /// mean for [`Coverage::MisCompensated`]; `None` for one that a portal hides from `p`.
     pub fn sample_li(&self, p: Vec3, u: Vec2, coverage: Coverage) -> Option<LightSample> {
+        if let Some((portal, sampling)) = &self.portal {
+            // Through a portal: a direction of the window `p` sees; radiance and pdf as `le`
+            // and `pdf_le` find them for it (one on the window's edge may round outside).
+            let (a, b) = portal.window(p)?;
+            let (uv, _) = sampling.sample(u, a, b)?;
+            let wi = portal.direction(uv).0;
+            let (radiance, pdf) = self.le_and_pdf(p, wi, coverage);
+            return (pdf > 0.0 && radiance != Rgb::BLACK).then_some(LightSample {
+                radiance,
+                wi,
+                pdf,
+                target: ShadowTarget::Infinity,
+                delta: false,
+            });
+        }
         let (uv, _) = self.distribution.get(coverage).sample_continuous(u);
         let wi = (self.to_world * equal_area_square_to_sphere(uv)).normalize_or_zero();
         if wi == Vec3::ZERO || !self.seen(p, wi) {
@@ -240,9 +317,53 @@ mod tests {
         for (coverage, suffix) in [(Coverage::Complete, ""), (Coverage::MisCompensated, "_compensated")] {
             Chi2Test::spherical(format!("{name}{suffix}"))
                 .test_count(FAMILY)
-                .run(|u| light.sample_li(Vec3::ZERO, u, coverage).map(|s| s.wi), |w: Vec3| light.pdf_le(w, coverage))
+                .run(
+                    |u| light.sample_li(Vec3::ZERO, u, coverage).map(|s| s.wi),
+                    |w: Vec3| light.pdf_le(Vec3::ZERO, w, coverage),
+                )
                 .assert_passed();
         }
+    }
+
+    /// Behind a portal the samples follow `pdf_le` from the shading point, for one that faces
+    /// the portal and one that sees it obliquely, over a map with a hot pixel and a gradient
+    /// (Šidák family of two); every sample crosses the portal, and from the far side there is
+    /// none.
+    #[test]
+    fn chi2_through_a_portal() {
+        let img =
+            image(
+                32,
+                |x, y| if (x, y) == (17, 12) { [40.0; 3] } else { [0.2 + x as f32 * 0.05, 0.3, 0.1 + y as f32 * 0.02] },
+            );
+        let portal = Portal::new([
+            Vec3::new(-1.0, 0.5, 3.0),
+            Vec3::new(-1.0, 1.5, 3.0),
+            Vec3::new(1.0, 1.5, 3.0),
+            Vec3::new(1.0, 0.5, 3.0),
+        ])
+        .unwrap();
+        let light = EqualAreaEnvmapLight::new(&img, 1.0, Mat4::from_rotation_x(0.4), 1.0).unwrap().with_portal(portal);
+        for (k, p) in [Vec3::new(0.0, 1.0, 2.0), Vec3::new(2.5, -1.0, 0.5)].into_iter().enumerate() {
+            // The pdf steps at the window's edges: integrate the expected counts finely. Four
+            // million samples: at one million the name's seed gave p = 0.0045 on the first
+            // point (six other seeds: p = 0.06 to 0.95, no cell pattern), so the test draws
+            // more samples for more power rather than picking a seed that passes.
+            Chi2Test::spherical(format!("equal_area_envmap_portal_{k}"))
+                .test_count(2)
+                .samples(4_000_000)
+                .integration_resolution(32)
+                .run(
+                    |u| {
+                        let s = light.sample_li(p, u, Coverage::Complete)?;
+                        assert!(portal.passes(p, s.wi), "{} misses the portal", s.wi);
+                        Some(s.wi)
+                    },
+                    |w: Vec3| light.pdf_le(p, w, Coverage::Complete),
+                )
+                .assert_passed();
+        }
+        assert!(light.sample_li(Vec3::new(0.0, 1.0, 4.0), Vec2::splat(0.5), Coverage::Complete).is_none());
     }
 
     /// One lit pixel of a 16² black map (≈ 0.05 sr), rotated off the grid's poles.
@@ -258,7 +379,7 @@ mod tests {
     fn chi2_constant() {
         let light = EqualAreaEnvmapLight::new(&image(8, |_, _| [2.0; 3]), 1.0, Mat4::IDENTITY, 1.0).unwrap();
         for d in [Vec3::Z, -Vec3::Z, Vec3::X, Vec3::new(0.3, -0.5, 0.2).normalize()] {
-            assert!((light.pdf_le(d, Coverage::Complete) - 1.0 / (4.0 * PI)).abs() < 1e-6);
+            assert!((light.pdf_le(Vec3::ZERO, d, Coverage::Complete) - 1.0 / (4.0 * PI)).abs() < 1e-6);
         }
         check("equal_area_envmap_constant", &light);
     }
@@ -332,7 +453,7 @@ mod tests {
         let (mut sum, mut sum_sq) = (0.0f64, 0.0f64);
         for _ in 0..n {
             let s = light.sample_li(Vec3::ZERO, Vec2::new(rng.next_f32(), rng.next_f32()), Coverage::Complete).unwrap();
-            assert_eq!(s.pdf, light.pdf_le(s.wi, Coverage::Complete));
+            assert_eq!(s.pdf, light.pdf_le(Vec3::ZERO, s.wi, Coverage::Complete));
             assert_eq!(s.radiance, light.le(Vec3::ZERO, s.wi));
             let weight = s.radiance.average() / mean_weight;
             assert!((s.pdf * 4.0 * PI - weight).abs() < 1e-4 * weight, "{} vs {weight}", s.pdf * 4.0 * PI);

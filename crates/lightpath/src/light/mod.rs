@@ -161,14 +161,14 @@ impl Light {
             Light::EqualAreaEnvmap(l) => l.le_and_pdf(o, dir, coverage),
         }
     }
-    /// Solid-angle pdf of `sample_li` with `coverage` returning direction `dir` for an
-    /// environment light.
-    pub fn pdf_le(&self, dir: Vec3, coverage: Coverage) -> f32 {
+    /// Solid-angle pdf of `sample_li` from `o` with `coverage` returning direction `dir` for
+    /// an environment light (`o` matters only behind a portal).
+    pub fn pdf_le(&self, o: Vec3, dir: Vec3, coverage: Coverage) -> f32 {
         match self {
             Light::Area(_) | Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => 0.0,
             Light::Constant(l) => l.pdf_li(),
             Light::Envmap(l) => l.pdf_le(dir, coverage),
-            Light::EqualAreaEnvmap(l) => l.pdf_le(dir, coverage),
+            Light::EqualAreaEnvmap(l) => l.pdf_le(o, dir, coverage),
         }
     }
 }

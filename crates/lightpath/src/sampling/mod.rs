@@ -15,6 +15,7 @@ pub mod equal_area;
 pub mod medium;
 pub mod mis;
 pub mod warp;
+pub mod windowed2d;
 
 pub use bilinear2d::Bilinear2D;
 pub use distribution::{AliasTable, Distribution1D};
@@ -26,6 +27,7 @@ pub use medium::{
 };
 pub use mis::{balance_heuristic, power_heuristic};
 pub use warp::*;
+pub use windowed2d::WindowedDistribution2D;
 
 /// The largest `f32` below 1 (`1 - 2^-24`): random numbers and remapped sample values are
 /// clamped to it so that they stay in the half-open interval `[0, 1)`.
