@@ -250,10 +250,10 @@ fn portals_show_the_map_only_through_them() {
             if let Some(s) = env.sample_li(Vec3::ZERO, u, Coverage::Complete) {
                 through += 1;
                 assert!(s.wi.z > 0.0 && (s.wi.x / s.wi.z).abs() <= 0.5 && (s.wi.y / s.wi.z).abs() <= 0.5, "{:?}", s.wi);
-                assert_eq!(
-                    (s.radiance, s.pdf),
-                    (env.le(Vec3::ZERO, s.wi), env.pdf_le(Vec3::ZERO, s.wi, Coverage::Complete))
-                );
+                assert_eq!(s.radiance, env.le(Vec3::ZERO, s.wi));
+                // The sample's own density, which `pdf_le` recomputes from the direction.
+                let pdf = env.pdf_le(Vec3::ZERO, s.wi, Coverage::Complete);
+                assert!((s.pdf - pdf).abs() <= 1e-3 * pdf, "{} vs {pdf}", s.pdf);
             }
         }
         // Sampled within the window the origin sees, every sample crosses the portal.

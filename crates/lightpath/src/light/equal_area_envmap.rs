@@ -262,13 +262,14 @@ impl EqualAreaEnvmapLight {
     /// mean for [`Coverage::MisCompensated`]; `None` for one that a portal hides from `p`.
     pub fn sample_li(&self, p: Vec3, u: Vec2, coverage: Coverage) -> Option<LightSample> {
         if let Some((portal, sampling)) = &self.portal {
-            // Through a portal: a direction of the window `p` sees; radiance and pdf as `le`
-            // and `pdf_le` find them for it (one on the window's edge may round outside).
+            // Through a portal: a direction of the window `p` sees, with the density `pdf_le`
+            // gives it (but for one on a cell's edge, which either cell may claim); one on the
+            // window's edge that rounds outside the portal has no light.
             let (a, b) = portal.window(p)?;
-            let (uv, _) = sampling.sample(u, a, b)?;
-            let wi = portal.direction(uv).0;
-            let (radiance, pdf) = self.le_and_pdf(p, wi, coverage);
-            return (pdf > 0.0 && radiance != Rgb::BLACK).then_some(LightSample {
+            let (uv, pdf_uv) = sampling.sample(u, a, b)?;
+            let (wi, jac) = portal.direction(uv);
+            let (radiance, pdf) = (self.le(p, wi), pdf_uv / jac);
+            return (pdf > 0.0 && pdf.is_finite() && radiance != Rgb::BLACK).then_some(LightSample {
                 radiance,
                 wi,
                 pdf,

@@ -107,8 +107,10 @@ impl WindowedDistribution2D {
         if !(total > 0.0) {
             return None;
         }
-        // x from the window's marginal, then y from the column it falls in.
-        let marginal = |x: f64| self.integral(Cells { x1: x, ..c });
+        // x from the window's marginal, then y from the column it falls in. The marginal's
+        // terms at x0 are the same for every x: two lookups per step of the bisection.
+        let at_x0 = self.cumulative(c.x0, c.y1) - self.cumulative(c.x0, c.y0);
+        let marginal = |x: f64| self.cumulative(x, c.y1) - self.cumulative(x, c.y0) - at_x0;
         let (x, col) = invert_piecewise_linear(c.x0, c.x1, u.x as f64 * total, marginal);
         let column = |y: f64| {
             let whole = |y: f64| {
