@@ -22,6 +22,10 @@
 //! over 4π: constant per pixel, and positive exactly where the radiance is. For light samples
 //! paired with BSDF samples by MIS ([`Coverage::MisCompensated`]) the weights are the pixel
 //! means less their mean, clamped at 0, as in pbrt.
+//!
+//! Behind a [`Portal`] the map is sampled instead over the portal's rectified directions
+//! within the window the shading point sees (pbrt's `PortalImageInfiniteLight`), for both
+//! coverages: see [`EqualAreaEnvmapLight::with_portal`].
 
 use super::env_distribution::EnvDistribution;
 use super::envmap::{check_scale_and_pixels, rotation_part};
