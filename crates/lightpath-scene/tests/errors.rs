@@ -24,11 +24,11 @@ fn malformed_xml() {
 
 #[test]
 fn unknown_plugin_type_lists_supported() {
-    let e = err(&scene("<shape type=\"rectangle\">\n    <bsdf type=\"measured\"/></shape>"));
+    let e = err(&scene("<shape type=\"rectangle\">\n    <bsdf type=\"polarizer\"/></shape>"));
     assert_eq!(e.kind, ErrorKind::Unsupported);
     assert_eq!(
         e.to_string(),
-        "<string>:4:11: unsupported bsdf type \"measured\" (supported: diffuse, twosided, conductor, roughconductor, dielectric, roughdielectric, thindielectric, plastic, roughplastic, pplastic, principled, principledthin, hair, blendbsdf, mask, null, normalmap, bumpmap)"
+        "<string>:4:11: unsupported bsdf type \"polarizer\" (supported: diffuse, measured, twosided, conductor, roughconductor, dielectric, roughdielectric, thindielectric, plastic, roughplastic, pplastic, principled, principledthin, hair, blendbsdf, mask, null, normalmap, bumpmap)"
     );
     let e = err(&scene("<shape type=\"hair\"/>"));
     assert!(

@@ -393,13 +393,16 @@ Material "mix" "string materials" ["red" "metal"] "float amount" 0.3"#,
     assert!(matches!(&b, BsdfDesc::Mask { opacity, .. } if *opacity == Texture::value(0.0)), "{b:?}");
     // A boundary between media, which lightpath renders: nothing to warn about.
     assert!(w.is_empty(), "{w:?}");
-    let e = fail("measured", r#"Material "measured""#);
+    // pbrt-v3's `fourier` is not a pbrt-v4 material.
+    let e = fail("fourier", r#"Material "fourier""#);
     assert!(
         e.kind == ErrorKind::Unsupported
             && e.to_string().contains("scene.pbrt:2:10")
             && e.to_string().contains("coateddiffuse"),
         "{e}"
     );
+    let e = fail("measured", r#"Material "measured""#);
+    assert!(e.kind == ErrorKind::Invalid && e.to_string().contains("needs \"string filename\""), "{e}");
 }
 
 #[test]
