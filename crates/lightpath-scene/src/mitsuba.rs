@@ -1213,9 +1213,7 @@ impl Loader {
             "hair" => Bsdf::One(self.hair(&p)?),
             // One-sided, as Mitsuba's: black from behind unless wrapped in `twosided`.
             "measured" => {
-                if let Some(o) = p.objects.first() {
-                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
-                }
+                nested_textures_only(&p, &[])?;
                 let Some((name, prop)) = p.props.string("filename")? else {
                     return Err(LoadError::invalid(&e.loc, format!("{} needs a \"filename\" parameter", p.owner())));
                 };

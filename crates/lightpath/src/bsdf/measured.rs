@@ -165,6 +165,13 @@ fn theta_to_u(theta: f32) -> f32 {
 fn phi_to_u(phi: f32) -> f32 {
     (phi + PI) * (0.5 / PI)
 }
+/// The inverses of the two maps above.
+fn u_to_theta(u: f32) -> f32 {
+    u * u * (PI / 2.0)
+}
+fn u_to_phi(u: f32) -> f32 {
+    (2.0 * u - 1.0) * PI
+}
 /// `a` with the sign opposite to that of `b` applied (`b` = ±0 counts by its sign bit).
 fn mul_sign_neg(a: f32, b: f32) -> f32 {
     if b.is_sign_negative() {
@@ -287,8 +294,8 @@ impl Measured {
         // The two renderers feed the square's coordinates in this order.
         let (s, lum_pdf) = self.data.luminance.sample(Vec2::new(u.y, u.x), &params);
         let (u_m, vndf_pdf) = self.data.vndf.sample(s, &params);
-        let theta_m = u_m.x * u_m.x * (PI / 2.0);
-        let phi_m = (2.0 * u_m.y - 1.0) * PI + if self.data.isotropic { v.phi } else { 0.0 };
+        let theta_m = u_to_theta(u_m.x);
+        let phi_m = u_to_phi(u_m.y) + if self.data.isotropic { v.phi } else { 0.0 };
         let (sin_t, cos_t) = theta_m.sin_cos();
         let (sin_p, cos_p) = phi_m.sin_cos();
         let m = Vec3::new(cos_p * sin_t, sin_p * sin_t, cos_t);
@@ -319,7 +326,7 @@ pub(crate) mod tests {
     pub(crate) fn ggx_tables(alpha: f32, fresnel: Rgb, n: usize, n_theta: usize) -> MeasuredTables {
         let mf = Microfacet::new(MicrofacetKind::Ggx, alpha, alpha);
         let u_to_dir = |u: Vec2| {
-            let (t, p) = (u.x * u.x * PI / 2.0, (2.0 * u.y - 1.0) * PI);
+            let (t, p) = (u_to_theta(u.x), u_to_phi(u.y));
             Vec3::new(p.cos() * t.sin(), p.sin() * t.sin(), t.cos())
         };
         let grid = |i: usize| i as f32 / (n - 1) as f32;
@@ -329,7 +336,7 @@ pub(crate) mod tests {
         // σ(ω) = cos θ / G1(ω) for Smith masking.
         let sigma_of = |w: Vec3| if w.z > 0.0 { w.z / mf.g1(w, w) } else { 0.0 };
         // Viewing elevations up to 81°, as measurements stop short of grazing.
-        let theta_i: Vec<f32> = (0..n_theta).map(|i| theta_from_u(0.95 * i as f32 / (n_theta - 1) as f32)).collect();
+        let theta_i: Vec<f32> = (0..n_theta).map(|i| u_to_theta(0.95 * i as f32 / (n_theta - 1) as f32)).collect();
         let ndf = cells(&|u| mf.d(u_to_dir(u)));
         let sigma = cells(&|u| sigma_of(u_to_dir(u)));
         let mut vndf = Vec::new();
@@ -372,10 +379,6 @@ pub(crate) mod tests {
             rgb: arr(vec![1, n_theta, 3, n, n], rgb),
             jacobian: true,
         }
-    }
-
-    fn theta_from_u(u: f32) -> f32 {
-        u * u * PI / 2.0
     }
 
     fn ggx_measured() -> Measured {

@@ -99,12 +99,17 @@ impl Portal {
         within(d.x / d.z, a.x / a.z, b.x / b.z) && within(d.y / d.z, a.y / a.z, b.y / b.z)
     }
 
+    /// dω/duv at the unit direction `w` of the portal's frame: π²(1 − x²)(1 − y²)/z.
+    fn jacobian(w: Vec3) -> f32 {
+        PI * PI * (1.0 - w.x * w.x) * (1.0 - w.y * w.y) / w.z
+    }
+
     /// The world direction at rectified coordinates `uv` (pbrt's `ImageToRender`: angles
     /// α, β = (uv − ½)·π about the portal's y and x axes, the direction ∝ (tan α, tan β, 1) in
-    /// its frame), and dω/duv = π²(1 − x²)(1 − y²)/z of the unit direction (x, y, z) there.
+    /// its frame), and dω/duv there.
     fn direction(&self, uv: Vec2) -> (Vec3, f32) {
         let w = Vec3::new(((uv.x - 0.5) * PI).tan(), ((uv.y - 0.5) * PI).tan(), 1.0).normalize();
-        (self.frame.to_world(w), PI * PI * (1.0 - w.x * w.x) * (1.0 - w.y * w.y) / w.z)
+        (self.frame.to_world(w), Portal::jacobian(w))
     }
 
     /// The inverse of [`direction`](Self::direction): the rectified coordinates of a world
@@ -115,7 +120,7 @@ impl Portal {
             return None;
         }
         let uv = Vec2::new(w.x.atan2(w.z) / PI + 0.5, w.y.atan2(w.z) / PI + 0.5).clamp(Vec2::ZERO, Vec2::ONE);
-        Some((uv, PI * PI * (1.0 - w.x * w.x) * (1.0 - w.y * w.y) / w.z))
+        Some((uv, Portal::jacobian(w)))
     }
 
     /// The box of rectified coordinates through which `p` sees the portal (the directions to
@@ -195,15 +200,18 @@ impl EqualAreaEnvmapLight {
         EqualAreaEnvmapLight { portal: Some((portal, sampling)), ..self }
     }
 
-    /// With a portal: the density with which a light sample from `o` has direction `dir`.
+    /// With a portal: the density with which a light sample from `o` has direction `dir`
+    /// (0 for one the portal hides from `o`, which lies outside the window).
     fn portal_pdf(&self, o: Vec3, dir: Vec3) -> Option<f32> {
         let (portal, sampling) = self.portal.as_ref()?;
-        let pdf = (|| {
-            let (a, b) = portal.window(o)?;
-            let (uv, jac) = portal.rectified(dir)?;
-            Some(sampling.pdf(uv, a, b) / jac)
-        })();
-        Some(pdf.filter(|p| p.is_finite()).unwrap_or(0.0))
+        if !portal.passes(o, dir) {
+            return Some(0.0);
+        }
+        let pdf = match (portal.window(o), portal.rectified(dir)) {
+            (Some((a, b)), Some((uv, jac))) => sampling.pdf(uv, a, b) / jac,
+            _ => 0.0,
+        };
+        Some(if pdf.is_finite() { pdf } else { 0.0 })
     }
 
     /// False when a portal hides the map along the ray from `o` in direction `dir`.
@@ -257,9 +265,12 @@ impl EqualAreaEnvmapLight {
     /// [`le`](Self::le) and [`pdf_le`](Self::pdf_le) of one direction, mapped to the square
     /// once.
     pub fn le_and_pdf(&self, o: Vec3, dir: Vec3, coverage: Coverage) -> (Rgb, f32) {
+        // A direction the portal hides has neither light nor light-sample density.
+        if !self.seen(o, dir) {
+            return (Rgb::BLACK, 0.0);
+        }
         let uv = self.uv(dir);
-        let le = if self.seen(o, dir) { self.pixel(uv) } else { Rgb::BLACK };
-        (le, self.portal_pdf(o, dir).unwrap_or_else(|| self.pdf_uv(uv, coverage)))
+        (self.pixel(uv), self.portal_pdf(o, dir).unwrap_or_else(|| self.pdf_uv(uv, coverage)))
     }
 
     /// A direction chosen in proportion to the pixels' mean value, or to its excess over the

@@ -112,15 +112,9 @@ impl WindowedDistribution2D {
         let at_x0 = self.cumulative(c.x0, c.y1) - self.cumulative(c.x0, c.y0);
         let marginal = |x: f64| self.cumulative(x, c.y1) - self.cumulative(x, c.y0) - at_x0;
         let (x, col) = invert_piecewise_linear(c.x0, c.x1, u.x as f64 * total, marginal);
-        let column = |y: f64| {
-            let whole = |y: f64| {
-                let yi = (y.floor() as usize).min(self.ny - 1);
-                let ty = y - yi as f64;
-                let at = |j: usize| self.sat[j * (self.nx + 1) + col + 1] - self.sat[j * (self.nx + 1) + col];
-                at(yi) * (1.0 - ty) + at(yi + 1) * ty
-            };
-            whole(y) - whole(c.y0)
-        };
+        let strip = |y: f64| self.cumulative((col + 1) as f64, y) - self.cumulative(col as f64, y);
+        let at_y0 = strip(c.y0);
+        let column = |y: f64| strip(y) - at_y0;
         let (y, row) = invert_piecewise_linear(c.y0, c.y1, u.y as f64 * column(c.y1), column);
         let value = self.f[row * self.nx + col] as f64;
         let pdf = (value * (self.nx * self.ny) as f64 / total) as f32;
