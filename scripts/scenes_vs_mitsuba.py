@@ -307,7 +307,7 @@ def write_measured(directory):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--set", choices=["media", "surfaces", "plugins", "pbrt"], default="media")
+    ap.add_argument("--set", choices=["media", "surfaces", "plugins", "pbrt", "sensors"], default="media")
     ap.add_argument("--passes", type=int, default=256)
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--lp-spp", type=int, default=8192)

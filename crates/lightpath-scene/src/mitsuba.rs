@@ -16,6 +16,7 @@ use lightpath::bsdf::{
 };
 use lightpath::bsdf::{ConductorDesc, HairAbsorption, HairDesc, HairFibre, RoughConductorDesc};
 use lightpath::bsdf::{PlasticDesc, PolarizedPlasticDesc, PrincipledDesc, PrincipledThinDesc, RoughPlasticDesc};
+use lightpath::camera::meter::{DistantTarget, MeterSurface};
 use lightpath::color::Rgb;
 use lightpath::geometry::curve::CurveSegment;
 use lightpath::geometry::TriangleMesh;
@@ -122,7 +123,36 @@ enum CurveBasis {
 
 /// A shape's parts made a world-space mesh.
 fn finish_mesh(parts: ShapeParts, e: &Elem) -> Result<ShapeDesc> {
-    let ShapeParts { mut mesh, to_world, flip, sphere, name, material, emission, media, .. } = parts;
+    let ShapeParts { mesh, to_world, flip, sphere, name, material, emission, media, .. } = parts;
+    let mesh = world_mesh(mesh, to_world, flip, sphere, &name, e)?;
+    // Spheres keep Mitsuba's analytic uv, tangents and normals (see `Parameterization`).
+    let parameterization =
+        if sphere { Parameterization::Sphere { to_world: to_world.as_mat4() } } else { Parameterization::Mesh };
+    Ok(ShapeDesc { parameterization, name, mesh, material, emission, two_sided_emission: false, media })
+}
+
+/// The sensor types Mitsuba's loader reads (`irradiancemeter` only nested in a shape).
+const SENSOR_TYPES: &[&str] =
+    &["perspective", "thinlens", "orthographic", "radiancemeter", "distant", "irradiancemeter"];
+
+/// What a `<sensor>` holds besides its parameters.
+struct SensorObjects<'a> {
+    film: FilmDesc,
+    sampler: SamplerDesc,
+    medium: Option<Medium>,
+    /// A `distant` sensor's `<shape name="target">`.
+    target: Option<&'a Elem>,
+}
+
+/// A shape's object-space mesh (the unit sphere's made here) placed in world space.
+fn world_mesh(
+    mut mesh: TriangleMesh,
+    to_world: DMat4,
+    flip: bool,
+    sphere: bool,
+    name: &str,
+    e: &Elem,
+) -> Result<TriangleMesh> {
     if sphere {
         mesh = primitives::sphere();
     }
@@ -135,10 +165,7 @@ fn finish_mesh(parts: ShapeParts, e: &Elem) -> Result<ShapeDesc> {
     if mesh.positions.iter().any(|v| !v.is_finite()) {
         return Err(LoadError::invalid(&e.loc, format!("{name}: transformed vertices are not finite")));
     }
-    // Spheres keep Mitsuba's analytic uv, tangents and normals (see `Parameterization`).
-    let parameterization =
-        if sphere { Parameterization::Sphere { to_world: to_world.as_mat4() } } else { Parameterization::Mesh };
-    Ok(ShapeDesc { parameterization, name, mesh, material, emission, two_sided_emission: false, media })
+    Ok(mesh)
 }
 
 /// A BSDF as declared: a plain one-sided model, or a `twosided` material.
@@ -209,6 +236,8 @@ pub struct Loader {
     spheres: Vec<spheres::Sphere>,
     /// Round curves, in world space.
     curves: Vec<CurvesDesc>,
+    /// The irradiance meters of the shapes read so far, in the order they came.
+    meters: Vec<(CameraDesc, FilmDesc, SamplerDesc)>,
 }
 
 fn unsupported_type(e: &Elem, ty: &str, supported: &[&str]) -> LoadError {
@@ -704,6 +733,7 @@ impl Loader {
             groups: Vec::new(),
             instances: Vec::new(),
             spheres: Vec::new(),
+            meters: Vec::new(),
             curves: Vec::new(),
         }
     }
@@ -2083,11 +2113,17 @@ impl Loader {
             Emitter,
             Medium,
         }
+        let mut meter = None;
         for o in &p.objects {
             let slot = match o.tag.as_str() {
                 "bsdf" => Slot::Bsdf,
                 "emitter" => Slot::Emitter,
                 "medium" => Slot::Medium,
+                "sensor" if meter.is_none() => {
+                    meter = Some(*o);
+                    continue;
+                }
+                "sensor" => return Err(LoadError::invalid(&o.loc, "a shape can hold only one sensor")),
                 "ref" => match self.resolve_ref(o)? {
                     Named::Bsdf(_) => Slot::Bsdf,
                     Named::Medium(_) => Slot::Medium,
@@ -2097,7 +2133,7 @@ impl Loader {
                 other => {
                     return Err(LoadError::unsupported(
                         &o.loc,
-                        format!("<{other}> inside a shape is not supported (only bsdf, area emitter and medium)"),
+                        format!("<{other}> inside a shape is not supported (only bsdf, area emitter, medium and irradiancemeter)"),
                     ))
                 }
             };
@@ -2160,6 +2196,19 @@ impl Loader {
         // Mitsuba's hair runs along its frame's second axis: along its B-splines, across ∂p/∂u
         // elsewhere.
         let material = if curves.is_none() { hair_across_u(material) } else { material };
+        if let Some(o) = meter {
+            let sensor = self.plugin(o)?;
+            if sensor.ty != "irradiancemeter" {
+                return Err(LoadError::invalid(
+                    &o.loc,
+                    format!("a shape can hold an \"irradiancemeter\" sensor only, not \"{}\"", sensor.ty),
+                ));
+            }
+            let surface = world_mesh(mesh.clone(), to_world, flip, p.ty == "sphere", &name, e)?;
+            let surface = MeterSurface::new(&surface).map_err(|m| LoadError::invalid(&o.loc, m))?;
+            let measured = self.meter(&sensor, Some(surface))?;
+            self.meters.push(measured);
+        }
         Ok(ShapeParts { mesh, to_world, flip, sphere: p.ty == "sphere", name, material, emission, media, curves })
     }
 
@@ -2909,32 +2958,16 @@ impl Loader {
             "perspective" => (false, false),
             "thinlens" => (true, false),
             "orthographic" => (false, true),
-            other => return Err(unsupported_type(e, other, &["perspective", "thinlens", "orthographic"])),
-        };
-        let (mut film, mut sampler, mut medium) = (None, None, None);
-        for o in &p.objects {
-            match o.tag.as_str() {
-                "film" if film.is_none() => film = Some(self.film(o)?),
-                "sampler" if sampler.is_none() => sampler = Some(self.sampler(o)?),
-                "film" | "sampler" => {
-                    return Err(LoadError::invalid(&o.loc, format!("a sensor can have only one <{}>", o.tag)))
-                }
-                "medium" | "ref" if medium.is_none() => medium = Some(self.medium(o)?),
-                "medium" | "ref" => return Err(LoadError::invalid(&o.loc, "a sensor can be in only one medium")),
-                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+            "radiancemeter" | "distant" => return self.meter(&p, None),
+            "irradiancemeter" => {
+                return Err(LoadError::invalid(
+                    &e.loc,
+                    "an irradiancemeter must be nested in a shape, whose surface it measures",
+                ))
             }
-        }
-        let film = match film {
-            Some(f) => f,
-            None => FilmDesc {
-                width: 768,
-                height: 576,
-                filter: FilterDesc::MITSUBA_DEFAULT,
-                imaging_ratio: 1.0,
-                crop: None,
-            },
+            other => return Err(unsupported_type(e, other, SENSOR_TYPES)),
         };
-        let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });
+        let SensorObjects { film, sampler, medium, .. } = self.sensor_objects(&p)?;
         let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
 
         if ortho && (p.props.has("fov") || p.props.has("focal_length") || p.props.has("fov_axis")) {
@@ -3033,6 +3066,163 @@ impl Loader {
         Ok((camera, film, sampler))
     }
 
+    /// A sensor's nested film and sampler (Mitsuba's defaults where it has none), the medium
+    /// it is in, and a `distant` sensor's target shape.
+    fn sensor_objects<'a>(&mut self, p: &Plugin<'a>) -> Result<SensorObjects<'a>> {
+        let (mut film, mut sampler, mut medium, mut target) = (None, None, None, None);
+        for &o in &p.objects {
+            match o.tag.as_str() {
+                "film" if film.is_none() => film = Some(self.film(o)?),
+                "sampler" if sampler.is_none() => sampler = Some(self.sampler(o)?),
+                "film" | "sampler" => {
+                    return Err(LoadError::invalid(&o.loc, format!("a sensor can have only one <{}>", o.tag)))
+                }
+                "medium" | "ref" if medium.is_none() => medium = Some(self.medium(o)?),
+                "medium" | "ref" => return Err(LoadError::invalid(&o.loc, "a sensor can be in only one medium")),
+                "shape" if p.ty == "distant" && o.attr_value("name") == Some("target") && target.is_none() => {
+                    target = Some(o)
+                }
+                _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
+            }
+        }
+        let film = film.unwrap_or(FilmDesc {
+            width: 768,
+            height: 576,
+            filter: FilterDesc::MITSUBA_DEFAULT,
+            imaging_ratio: 1.0,
+            crop: None,
+        });
+        let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });
+        Ok(SensorObjects { film, sampler, medium, target })
+    }
+
+    /// Mitsuba's measuring sensors: a `radiancemeter` or `distant` sensor, or (with the surface
+    /// of the shape it is nested in) an `irradiancemeter`. Each measures one value, on a film
+    /// of one pixel.
+    fn meter(&mut self, p: &Plugin, surface: Option<MeterSurface>) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {
+        let e = p.elem;
+        let SensorObjects { mut film, sampler, medium, target } = self.sensor_objects(p)?;
+        if (film.width, film.height) != (1, 1) || film.crop.is_some() {
+            return Err(LoadError::invalid(
+                &e.loc,
+                format!(
+                    "{} measures one value: its film must be 1×1 pixels, found {}×{}",
+                    p.owner(),
+                    film.width,
+                    film.height
+                ),
+            ));
+        }
+        let loc_of = |n: &str| p.props.get(n).map(|x| x.value_loc.clone()).unwrap_or_else(|| e.loc.clone());
+        let direction = |n: &str| -> Result<Option<DVec3>> {
+            match p.props.point(n)? {
+                Some(d) if d.length() > 0.0 && d.is_finite() => Ok(Some(d.normalize())),
+                Some(d) => {
+                    Err(LoadError::invalid(&loc_of(n), format!("{n} must be a finite non-zero vector, found {d}")))
+                }
+                None => Ok(None),
+            }
+        };
+        let to_world = p.props.transform("to_world")?;
+        // Mitsuba's `look_at(origin, origin + direction, up)`, `up` a tangent of `direction`.
+        let look_along = |o: DVec3, d: DVec3| {
+            let up = coordinate_system(d).0;
+            lightpath::math::look_at(o.as_vec3(), (o + d).as_vec3(), up.as_vec3())
+                .expect("a unit direction and a tangent of it make a frame")
+                .as_dmat4()
+        };
+        let (projection, to_world) = match p.ty.as_str() {
+            "radiancemeter" => {
+                // `to_world` wins over `origin` and `direction`, which must come together.
+                let (origin, dir) = (p.props.point("origin")?, direction("direction")?);
+                let placed = match (to_world, origin, dir) {
+                    (Some(m), ..) => m,
+                    (None, Some(o), Some(d)) => look_along(o, d),
+                    (None, None, None) => DMat4::IDENTITY,
+                    (None, ..) => {
+                        return Err(LoadError::invalid(
+                            &e.loc,
+                            "a radiancemeter needs both origin and direction, or to_world",
+                        ))
+                    }
+                };
+                (Projection::Radiancemeter, placed)
+            }
+            "distant" => {
+                let placed = match (to_world, direction("direction")?) {
+                    (Some(_), Some(_)) => {
+                        return Err(LoadError::invalid(
+                            &loc_of("direction"),
+                            "a distant sensor takes direction or to_world, not both",
+                        ))
+                    }
+                    (Some(m), None) => m,
+                    (None, Some(d)) => look_along(DVec3::ZERO, d),
+                    (None, None) => DMat4::IDENTITY,
+                };
+                let target = match (target, p.props.get("target")) {
+                    (Some(_), Some(prop)) => {
+                        return Err(LoadError::invalid(
+                            &prop.loc,
+                            "a distant sensor has one target: a point or a shape",
+                        ))
+                    }
+                    (Some(shape), None) => DistantTarget::Surface(Arc::new(self.meter_surface(shape)?)),
+                    (None, Some(_)) => DistantTarget::Point(p.props.point("target")?.expect("present").as_vec3()),
+                    (None, None) => DistantTarget::Scene,
+                };
+                (Projection::Distant(target), placed)
+            }
+            _ => {
+                if to_world.is_some() {
+                    return Err(LoadError::invalid(
+                        &loc_of("to_world"),
+                        "an irradiancemeter has no to_world: it measures over the shape it is nested in",
+                    ));
+                }
+                if film.filter != FilterDesc::Box {
+                    self.warnings.push(format!(
+                        "{}: the irradiancemeter averages over its surface with a box filter; Mitsuba weights its \
+                         samples by the film's filter (and warns about it), which weights parts of the surface",
+                        e.loc
+                    ));
+                }
+                // The film position picks the point on the surface, uniformly only under a box.
+                film.filter = FilterDesc::Box;
+                let surface = surface.expect("an irradiancemeter comes with its shape's surface");
+                (Projection::Irradiancemeter(Arc::new(surface)), DMat4::IDENTITY)
+            }
+        };
+        if !to_world.is_finite() || to_world.determinant().abs() < 1e-12 {
+            return Err(LoadError::invalid(&loc_of("to_world"), format!("{}: to_world is singular", p.owner())));
+        }
+        // Measurements are in world space and know no shutter, clip distances or fields of view.
+        p.props.float("shutter_open")?;
+        p.props.float("shutter_close")?;
+        p.props.finish(&["to_world", "origin", "direction", "target", "shutter_open", "shutter_close"])?;
+        let camera = CameraDesc {
+            projection,
+            to_world: to_world.as_mat4(),
+            fov_degrees: 90.0,
+            fov_axis: FovAxis::X,
+            near_clip: 1e-2,
+            far_clip: 1e4,
+            aperture_radius: 0.0,
+            focus_distance: 1.0,
+            principal_point_offset: glam::Vec2::ZERO,
+            medium,
+            shutter: [0.0, 0.0],
+            motion: None,
+        };
+        Ok((camera, film, sampler))
+    }
+
+    /// The world-space surface of a shape that a meter samples.
+    fn meter_surface(&mut self, shape: &Elem) -> Result<MeterSurface> {
+        let mesh = finish_mesh(self.shape(shape)?, shape)?.mesh;
+        MeterSurface::new(&mesh).map_err(|m| LoadError::invalid(&shape.loc, m))
+    }
+
     pub fn load(mut self, tree: &Tree) -> Result<(SceneDesc, Vec<String>)> {
         let mut integrator = None;
         let mut sensor = None;
@@ -3073,14 +3263,34 @@ impl Loader {
                         Emitter::Area(_) => {}
                     }
                 }
-                "shape" => match e.attr_value("type") {
-                    Some("shapegroup") => self.shapegroup(e)?,
-                    Some("instance") => self.instance(e)?,
-                    Some("sphere") => self.world_sphere(e, &mut shapes)?,
-                    Some("merge") => self.merge(e, &mut shapes)?,
-                    Some("bsplinecurve" | "linearcurve") => self.curve_shape(e)?,
-                    _ => shapes.push(self.mesh_shape(e)?),
-                },
+                "shape" => {
+                    match e.attr_value("type") {
+                        Some("shapegroup") => self.shapegroup(e)?,
+                        Some("instance") => self.instance(e)?,
+                        Some("sphere") => self.world_sphere(e, &mut shapes)?,
+                        Some("merge") => self.merge(e, &mut shapes)?,
+                        Some("bsplinecurve" | "linearcurve") => self.curve_shape(e)?,
+                        _ => shapes.push(self.mesh_shape(e)?),
+                    }
+                    // A shape's irradiance meter takes its place among the sensors, in the
+                    // order of the file, as Mitsuba lists them.
+                    if !self.meters.is_empty() && matches!(e.attr_value("type"), Some("shapegroup")) {
+                        return Err(LoadError::unsupported(
+                            &e.loc,
+                            "an irradiancemeter on a shape inside a shapegroup",
+                        ));
+                    }
+                    for m in std::mem::take(&mut self.meters) {
+                        if sensor.is_some() {
+                            self.warnings.push(format!(
+                                "{}: extra sensor ignored (the first one is used, as in Mitsuba)",
+                                e.loc
+                            ));
+                        } else {
+                            sensor = Some(m);
+                        }
+                    }
+                }
                 "texture" => {
                     if e.attr("id").is_none() {
                         self.warnings.push(format!("{}: a top-level <texture> without an id is unused", e.loc));

@@ -1,9 +1,10 @@
-//! Cameras: Mitsuba's `perspective` (pinhole), `thinlens` and `orthographic` sensors, and
-//! pbrt's `spherical` and `realistic` cameras.
+//! Cameras: Mitsuba's `perspective` (pinhole), `thinlens` and `orthographic` sensors, its
+//! measuring sensors ([`meter`]), and pbrt's `spherical` and `realistic` cameras.
 //!
 //! Camera space is Mitsuba's: +Z looks forward, +Y is up and +X points to the image's left, so
 //! film position (0, 0) (the top-left corner) looks along (+tan x, +tan y, 1).
 
+pub mod meter;
 pub mod realistic;
 
 use crate::math::{AnimatedTransform, Mat4, Ray, Vec2, Vec3};
@@ -58,6 +59,8 @@ pub struct Camera {
     film_extent: Vec2,
     /// A moving camera's motion and the camera-space change applied before it.
     motion: Option<Box<(AnimatedTransform, Mat4)>>,
+    /// The scene's bounding sphere (centre, radius), where a `distant` sensor's rays start.
+    scene_sphere: (Vec3, f32),
 }
 
 /// The tangents of the half fields of view along x and y of a `w × h` image whose full field
@@ -138,7 +141,15 @@ impl Camera {
             shutter: desc.shutter,
             film_extent: Vec2::ZERO,
             motion: desc.motion.as_ref().map(|m| Box::new((AnimatedTransform::new(m.start, m.end, m.times), m.local))),
+            scene_sphere: (Vec3::ZERO, 0.0),
         }
+    }
+
+    /// The camera for a scene within the sphere (`centre`, `radius`), which only a `distant`
+    /// sensor needs (its rays start outside it). The radius is widened a little, as Mitsuba
+    /// widens it, so that no surface lies on the sphere.
+    pub fn fit_to_scene(self, centre: Vec3, radius: f32) -> Camera {
+        Camera { scene_sphere: (centre, (radius * (1.0 + 1e-4)).max(1e-4)), ..self }
     }
 
     /// The camera for an image that starts at pixel `offset` of its film (a crop window):
@@ -152,8 +163,9 @@ impl Camera {
     pub fn has_lens(&self) -> bool {
         match self.projection {
             Projection::Perspective => self.aperture_radius > 0.0,
-            Projection::Realistic(_) => true,
-            Projection::Orthographic | Projection::Spherical(_) => false,
+            Projection::Realistic(_) | Projection::Irradiancemeter(_) => true,
+            Projection::Distant(ref target) => !matches!(target, meter::DistantTarget::Point(_)),
+            Projection::Orthographic | Projection::Spherical(_) | Projection::Radiancemeter => false,
         }
     }
 
@@ -174,6 +186,9 @@ impl Camera {
         };
         let (ray, t_max, weight) = match &self.projection {
             Projection::Realistic(lens) => self.lens_system_ray(lens, s, &to_world),
+            Projection::Radiancemeter | Projection::Distant(_) | Projection::Irradiancemeter(_) => {
+                self.meter_ray(s, &to_world)
+            }
             _ => {
                 let (ray, t_max) = self.generate_still_ray(s, &to_world);
                 (ray, t_max, 1.0)
@@ -234,6 +249,29 @@ impl Camera {
         let dir_world = to_world.transform_vector3(mirror(d));
         let scale = dir_world.length();
         (Ray::new(to_world.transform_point3(mirror(o)), dir_world / scale), self.far_clip * scale, weight)
+    }
+
+    /// A measuring sensor's ray ([`meter`]) and its weight; these rays are not clipped.
+    #[cold]
+    #[inline(never)]
+    fn meter_ray(&self, s: &CameraSample, to_world: &Mat4) -> (Ray, f32, f32) {
+        let d = to_world.transform_vector3(Vec3::Z).normalize();
+        let (o, d, weight) = match &self.projection {
+            Projection::Distant(target) => {
+                let (centre, radius) = self.scene_sphere;
+                (meter::distant_origin(target, &crate::math::Frame::from_z(d), d, centre, radius, s.p_lens), d, 1.0)
+            }
+            Projection::Irradiancemeter(surface) => {
+                // The film position picks the point (on a one-pixel film, uniformly over the
+                // surface), as Mitsuba passes it to the shape's `sample_position`.
+                let uv =
+                    ((s.p_film + self.offset) / self.resolution).clamp(Vec2::ZERO, Vec2::splat(1.0 - f32::EPSILON));
+                let (o, d) = meter::irradiance_ray(surface, uv, s.p_lens);
+                (o, d, std::f32::consts::PI)
+            }
+            _ => (to_world.transform_point3(Vec3::ZERO), d, 1.0),
+        };
+        (Ray::new(o, d), f32::INFINITY, weight)
     }
 
     /// A spherical camera's ray (kept out of line: the other projections' path is the hot one).

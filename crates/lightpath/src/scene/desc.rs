@@ -164,6 +164,14 @@ pub enum Projection {
     /// Rays from the film traced through a lens system (pbrt's `realistic` camera; see
     /// [`crate::camera::realistic`]), each weighted by the irradiance it carries to the film.
     Realistic(std::sync::Arc<crate::camera::realistic::LensSystem>),
+    /// Mitsuba's `radiancemeter`: the radiance arriving along one ray, from the camera's
+    /// origin along its +Z (see [`crate::camera::meter`]).
+    Radiancemeter,
+    /// Mitsuba's `distant`: the radiance leaving the scene against the camera's +Z, averaged
+    /// over the points the target gives, by rays along +Z from outside the scene.
+    Distant(crate::camera::meter::DistantTarget),
+    /// Mitsuba's `irradiancemeter`: the irradiance averaged over a surface, by rays leaving it.
+    Irradiancemeter(std::sync::Arc<crate::camera::meter::MeterSurface>),
 }
 
 /// How a spherical camera's film maps the sphere of directions.

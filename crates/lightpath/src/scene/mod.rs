@@ -868,7 +868,8 @@ impl Scene {
         let curves = add_curves(desc.curves, &mut shapes)?;
         let bounds = world.bvh.bounds().union(top.bounds()).union(curves.as_ref().map_or(Aabb::EMPTY, Curves::bounds));
 
-        let scene_radius = bounds.bounding_sphere().1;
+        let (scene_centre, scene_radius) = bounds.bounding_sphere();
+        let camera = camera.fit_to_scene(scene_centre, scene_radius);
         for l in desc.lights {
             let light = match l {
                 LightDesc::Constant { radiance } => {
