@@ -4,9 +4,10 @@ sampler, PASSES passes of SPP samples with different seeds, whose spread gives e
 per-sample variance) and by lightpath (independent sampler, --variance), and every
 pixel-channel is z-tested against both standard errors.
 
-    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|surfaces|plugins|pbrt] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...] [--variant V]
+    ../peers/venv/bin/python scripts/scenes_vs_mitsuba.py [--set media|surfaces|plugins|pbrt|sensors] [--passes 256] [--spp 64] [--lp-spp 8192] [--scenes NAME ...] [--variant V]
 
-Sets: `media` (scripts/media/, participating media against `volpath`, in `scalar_rgb`),
+Sets: `media` (scripts/media/, participating media against `volpath`, in `scalar_rgb`), `sensors`
+(scripts/sensors/, the measuring sensors, one pixel each),
 `surfaces` (scripts/surfaces/, BSDFs, emitters, shapes and textures that the shared
 references do not exercise, in `llvm_ad_rgb` like the references: Mitsuba's scalar variants
 splat through a 31-step staircase of the reconstruction filter, sampled at each step's inner
