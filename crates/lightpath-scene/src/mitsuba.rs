@@ -180,6 +180,9 @@ enum Emitter {
     /// The radiance of an `area` emitter, a colour or a texture.
     Area(Texture),
     Constant(Rgb),
+    /// A `directionalarea` emitter: a surface that emits along its normal alone, which no
+    /// ray from the camera or a surface meets (Mitsuba renders it only by light tracing).
+    DirectionalArea,
     /// Any other emitter not attached to a shape (envmap, point, spot, directional).
     Other(LightDesc),
 }
@@ -236,6 +239,10 @@ pub struct Loader {
     spheres: Vec<spheres::Sphere>,
     /// Round curves, in world space.
     curves: Vec<CurvesDesc>,
+    /// Where the first `directionalarea` emitter is, and where a `ptracer` integrator is: the
+    /// pair would need light tracing.
+    directional_area: Option<Location>,
+    ptracer: Option<Location>,
     /// The irradiance meters of the shapes read so far, in the order they came.
     meters: Vec<(CameraDesc, FilmDesc, SamplerDesc)>,
 }
@@ -734,6 +741,8 @@ impl Loader {
             instances: Vec::new(),
             spheres: Vec::new(),
             meters: Vec::new(),
+            directional_area: None,
+            ptracer: None,
             curves: Vec::new(),
         }
     }
@@ -1781,12 +1790,27 @@ impl Loader {
                 p.props.finish(&["radiance"])?;
                 x
             }
+            "directionalarea" => {
+                // Read as Mitsuba reads it, so that a bad value is still an error.
+                if let Some(o) = p.objects.iter().find(|o| o.attr_value("name") != Some("radiance")) {
+                    return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner())));
+                }
+                self.color(&p, "radiance", true, 1.0)?;
+                p.props.finish(&["radiance"])?;
+                self.warnings.push(format!(
+                    "{}: a directionalarea emitter sends light along its surface's normal only, which no ray from \
+                     the camera or a surface meets: it adds nothing to the image, as in Mitsuba's path tracers",
+                    e.loc
+                ));
+                self.directional_area.get_or_insert_with(|| e.loc.clone());
+                Emitter::DirectionalArea
+            }
             "envmap" | "point" | "spot" | "projector" | "directional" => Emitter::Other(self.light(&p)?),
             other => {
                 return Err(unsupported_type(
                     e,
                     other,
-                    &["area", "constant", "envmap", "point", "spot", "projector", "directional"],
+                    &["area", "constant", "envmap", "point", "spot", "projector", "directional", "directionalarea"],
                 ))
             }
         };
@@ -2114,6 +2138,7 @@ impl Loader {
             Medium,
         }
         let mut meter = None;
+        let mut dark_emitter = false;
         for o in &p.objects {
             let slot = match o.tag.as_str() {
                 "bsdf" => Slot::Bsdf,
@@ -2169,13 +2194,19 @@ impl Loader {
                 }
                 Slot::Emitter => {
                     let x = self.emitter(o)?;
-                    let Emitter::Area(r) = x else {
-                        return Err(LoadError::invalid(&o.loc, "only an \"area\" emitter can be attached to a shape"));
-                    };
-                    if emission.is_some() {
+                    if emission.is_some() || dark_emitter {
                         return Err(LoadError::invalid(&o.loc, "a shape can have only one emitter"));
                     }
-                    emission = Some(r);
+                    match x {
+                        Emitter::Area(r) => emission = Some(r),
+                        Emitter::DirectionalArea => dark_emitter = true,
+                        _ => {
+                            return Err(LoadError::invalid(
+                                &o.loc,
+                                "only an \"area\" or \"directionalarea\" emitter can be attached to a shape",
+                            ))
+                        }
+                    }
                 }
             }
         }
@@ -2183,7 +2214,7 @@ impl Loader {
         // Mitsuba's default BSDF: one-sided diffuse with reflectance 0.5, except on emitters,
         // which Mitsuba makes black (diffuse with reflectance 0) so that lights do not reflect.
         let material = material.unwrap_or_else(|| {
-            let reflectance = if emission.is_some() { 0.0 } else { 0.5 };
+            let reflectance = if emission.is_some() || dark_emitter { 0.0 } else { 0.5 };
             MaterialDesc::one_sided(BsdfDesc::Diffuse { reflectance: Texture::value(reflectance) })
         });
         let file = e.loc.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
@@ -2665,6 +2696,7 @@ impl Loader {
                     "{}: integrator \"ptracer\" is rendered with the path tracer (same expectation)",
                     e.loc
                 ));
+                self.ptracer = Some(e.loc.clone());
                 Ok(IntegratorDesc {
                     max_depth: u32::try_from(max_depth).ok(),
                     rr_depth: rr_depth.min(u32::MAX as i64) as u32,
@@ -3251,7 +3283,7 @@ impl Loader {
                 }
                 "emitter" => {
                     let ty = e.attr_value("type").unwrap_or("");
-                    if ty == "area" && e.attr("id").is_none() {
+                    if matches!(ty, "area" | "directionalarea") && e.attr("id").is_none() {
                         return Err(LoadError::invalid(
                             &e.loc,
                             "an area emitter must be nested in a <shape> (or given an id and referenced from one)",
@@ -3260,7 +3292,7 @@ impl Loader {
                     match self.emitter(e)? {
                         Emitter::Constant(radiance) => lights.push(LightDesc::Constant { radiance }),
                         Emitter::Other(light) => lights.push(light),
-                        Emitter::Area(_) => {}
+                        Emitter::Area(_) | Emitter::DirectionalArea => {}
                     }
                 }
                 "shape" => {
@@ -3317,6 +3349,15 @@ impl Loader {
                 }
                 other => return Err(LoadError::invalid(&e.loc, format!("unknown element <{other}>"))),
             }
+        }
+        if let (Some(light), Some(tracer)) = (&self.directional_area, &self.ptracer) {
+            return Err(LoadError::unsupported(
+                light,
+                format!(
+                    "a directionalarea emitter under the ptracer integrator ({tracer}): Mitsuba's light tracer \
+                     renders its light, and lightpath renders ptracer with a path tracer, which cannot"
+                ),
+            ));
         }
         let Some((camera, film, sampler)) = sensor else {
             return Err(LoadError::invalid(

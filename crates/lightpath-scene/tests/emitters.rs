@@ -354,3 +354,37 @@ fn spectrum_plugins() {
         assert!(e.contains(needle) && e.contains("<string>:3:"), "{spectrum}: {e}");
     }
 }
+
+/// Mitsuba's `directionalarea` emits along its surface's normal alone, which no camera or
+/// surface ray meets: its shape renders as a black surface (Mitsuba's default BSDF for an
+/// emitter) and lights nothing, with a warning saying why; a BSDF given to it still reflects.
+/// Under `ptracer`, which Mitsuba renders by light tracing, it would light the scene, so that
+/// pair is refused.
+#[test]
+fn directional_area_emits_nothing_that_camera_paths_meet() {
+    let dir = temp_dir("directionalarea");
+    let quad = |inner: &str| {
+        format!(
+            r#"<emitter type="constant"><rgb name="radiance" value="0.5"/></emitter>
+            <shape type="rectangle"><transform name="to_world"><translate z="5"/></transform>
+            <emitter type="directionalarea"><rgb name="radiance" value="10"/></emitter>{inner}</shape>"#
+        )
+    };
+    let loaded = load_mitsuba_str(&scene(&quad("")), &dir, &[]).unwrap();
+    assert!(loaded.warnings.iter().any(|w| w.contains("directionalarea") && w.contains("adds nothing")));
+    let shape = &loaded.desc.shapes[0];
+    assert!(shape.emission.is_none());
+    assert_eq!(
+        shape.material.front,
+        lightpath::scene::BsdfDesc::Diffuse { reflectance: Texture::value(0.0) },
+        "black, as Mitsuba makes an emitter's default BSDF"
+    );
+    assert_eq!(loaded.desc.lights.len(), 1, "only the sky is a light");
+    let d = load_in(&dir, &quad(r#"<bsdf type="diffuse"><rgb name="reflectance" value="0.3"/></bsdf>"#));
+    assert_eq!(d.shapes[0].material.front, lightpath::scene::BsdfDesc::Diffuse { reflectance: Texture::value(0.3) });
+
+    let e = err_in(&dir, &format!(r#"<integrator type="ptracer"/>{}"#, quad("")));
+    assert!(e.to_string().contains("ptracer") && e.to_string().contains(":5:13"), "{e}");
+    let e = err_in(&dir, r#"<emitter type="directionalarea"/>"#);
+    assert!(e.to_string().contains("nested in a <shape>"), "{e}");
+}
