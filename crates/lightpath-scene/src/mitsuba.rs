@@ -133,7 +133,26 @@ fn finish_mesh(parts: ShapeParts, e: &Elem) -> Result<ShapeDesc> {
 
 /// The sensor types Mitsuba's loader reads (`irradiancemeter` only nested in a shape).
 const SENSOR_TYPES: &[&str] =
-    &["perspective", "thinlens", "orthographic", "radiancemeter", "distant", "irradiancemeter"];
+    &["perspective", "thinlens", "orthographic", "radiancemeter", "distant", "irradiancemeter", "batch"];
+
+/// A camera of `projection` placed by `to_world` in `medium`, with no field of view, lens,
+/// clip distances or shutter of its own (the measuring and batch sensors).
+fn fixed_camera(projection: Projection, to_world: DMat4, medium: Option<Medium>) -> CameraDesc {
+    CameraDesc {
+        projection,
+        to_world: to_world.as_mat4(),
+        fov_degrees: 90.0,
+        fov_axis: FovAxis::X,
+        near_clip: 1e-2,
+        far_clip: 1e4,
+        aperture_radius: 0.0,
+        focus_distance: 1.0,
+        principal_point_offset: glam::Vec2::ZERO,
+        medium,
+        shutter: [0.0, 0.0],
+        motion: None,
+    }
+}
 
 /// What a `<sensor>` holds besides its parameters.
 struct SensorObjects<'a> {
@@ -142,6 +161,8 @@ struct SensorObjects<'a> {
     medium: Option<Medium>,
     /// A `distant` sensor's `<shape name="target">`.
     target: Option<&'a Elem>,
+    /// A `batch` sensor's sub-sensors.
+    sensors: Vec<&'a Elem>,
 }
 
 /// A shape's object-space mesh (the unit sphere's made here) placed in world space.
@@ -2991,6 +3012,7 @@ impl Loader {
             "thinlens" => (true, false),
             "orthographic" => (false, true),
             "radiancemeter" | "distant" => return self.meter(&p, None),
+            "batch" => return self.batch(&p),
             "irradiancemeter" => {
                 return Err(LoadError::invalid(
                     &e.loc,
@@ -3102,6 +3124,7 @@ impl Loader {
     /// it is in, and a `distant` sensor's target shape.
     fn sensor_objects<'a>(&mut self, p: &Plugin<'a>) -> Result<SensorObjects<'a>> {
         let (mut film, mut sampler, mut medium, mut target) = (None, None, None, None);
+        let mut sensors = Vec::new();
         for &o in &p.objects {
             match o.tag.as_str() {
                 "film" if film.is_none() => film = Some(self.film(o)?),
@@ -3114,6 +3137,10 @@ impl Loader {
                 "shape" if p.ty == "distant" && o.attr_value("name") == Some("target") && target.is_none() => {
                     target = Some(o)
                 }
+                "sensor" if p.ty == "batch" => sensors.push(o),
+                "shape" if p.ty == "batch" => {
+                    return Err(LoadError::unsupported(&o.loc, "a batch of a shape's sensor (an irradiancemeter)"))
+                }
                 _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
             }
         }
@@ -3125,7 +3152,7 @@ impl Loader {
             crop: None,
         });
         let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });
-        Ok(SensorObjects { film, sampler, medium, target })
+        Ok(SensorObjects { film, sampler, medium, target, sensors })
     }
 
     /// Mitsuba's measuring sensors: a `radiancemeter` or `distant` sensor, or (with the surface
@@ -3133,7 +3160,7 @@ impl Loader {
     /// of one pixel.
     fn meter(&mut self, p: &Plugin, surface: Option<MeterSurface>) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {
         let e = p.elem;
-        let SensorObjects { mut film, sampler, medium, target } = self.sensor_objects(p)?;
+        let SensorObjects { mut film, sampler, medium, target, .. } = self.sensor_objects(p)?;
         if (film.width, film.height) != (1, 1) || film.crop.is_some() {
             return Err(LoadError::invalid(
                 &e.loc,
@@ -3232,21 +3259,43 @@ impl Loader {
         p.props.float("shutter_open")?;
         p.props.float("shutter_close")?;
         p.props.finish(&["to_world", "origin", "direction", "target", "shutter_open", "shutter_close"])?;
-        let camera = CameraDesc {
-            projection,
-            to_world: to_world.as_mat4(),
-            fov_degrees: 90.0,
-            fov_axis: FovAxis::X,
-            near_clip: 1e-2,
-            far_clip: 1e4,
-            aperture_radius: 0.0,
-            focus_distance: 1.0,
-            principal_point_offset: glam::Vec2::ZERO,
-            medium,
-            shutter: [0.0, 0.0],
-            motion: None,
-        };
-        Ok((camera, film, sampler))
+        Ok((fixed_camera(projection, to_world, medium), film, sampler))
+    }
+
+    /// Mitsuba's `batch`: its sub-sensors side by side on its film, each on a slice of the
+    /// film's width, with the batch's film, sampler, shutter and medium (the sub-sensors' own
+    /// are ignored, as in Mitsuba).
+    fn batch(&mut self, p: &Plugin) -> Result<(CameraDesc, FilmDesc, SamplerDesc)> {
+        let e = p.elem;
+        let SensorObjects { film, sampler, medium, sensors, .. } = self.sensor_objects(p)?;
+        if sensors.is_empty() {
+            return Err(LoadError::invalid(&e.loc, "a batch sensor needs at least one nested <sensor>"));
+        }
+        if film.width % sensors.len() as u32 != 0 {
+            return Err(LoadError::invalid(
+                &e.loc,
+                format!(
+                    "a batch of {} sensors needs a film width they divide evenly, found {}",
+                    sensors.len(),
+                    film.width
+                ),
+            ));
+        }
+        let mut cameras = Vec::with_capacity(sensors.len());
+        for o in sensors {
+            let (camera, ..) = self.sensor(o)?;
+            if camera.medium.is_some() {
+                self.warnings.push(format!("{}: a batch's sub-sensor's medium is ignored (the batch's counts)", o.loc));
+            }
+            if matches!(camera.projection, Projection::Batch(_)) {
+                return Err(LoadError::invalid(&o.loc, "a batch cannot hold another batch"));
+            }
+            cameras.push(CameraDesc { medium: None, ..camera });
+        }
+        p.props.float("shutter_open")?;
+        p.props.float("shutter_close")?;
+        p.props.finish(&["shutter_open", "shutter_close"])?;
+        Ok((fixed_camera(Projection::Batch(cameras.into()), DMat4::IDENTITY, medium), film, sampler))
     }
 
     /// The world-space surface of a shape that a meter samples.

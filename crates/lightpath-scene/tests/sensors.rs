@@ -190,3 +190,35 @@ fn the_first_sensor_in_the_file_is_used() {
     let (p, _) = measure(&format!("{sky}{radiance}{meter_shape}"), 4);
     assert_mean(&p, [0.5; 3], "the radiancemeter first");
 }
+
+/// A `batch` renders its sensors side by side, each on its slice of the film, in order: two
+/// radiance meters on a 2×1 film give the emitter's radiance and the sky's. The film's width
+/// must split evenly, and the batch needs a sensor.
+#[test]
+fn batch_renders_its_sensors_side_by_side() {
+    let meter = |origin: &str, direction: &str| {
+        format!(
+            r#"<sensor type="radiancemeter"><point name="origin" value="{origin}"/><vector name="direction" value="{direction}"/>{FILM}</sensor>"#
+        )
+    };
+    let (onto, away) = (meter("0.3, 0.2, 2", "0, 0, -1"), meter("0, 0, 2", "0, 1, 0"));
+    let film = |w: u32| {
+        format!(
+            r#"<film type="hdrfilm"><integer name="width" value="{w}"/><integer name="height" value="1"/><rfilter type="box"/></film>"#
+        )
+    };
+    let xml = format!(
+        r#"<scene version="3.0.0"><sensor type="batch">{onto}{away}<sampler type="independent"><integer name="sample_count" value="8"/></sampler>{}</sensor>{WORLD}</scene>"#,
+        film(2)
+    );
+    let loaded = load_mitsuba_str(&xml, &temp_dir("sensors"), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let scene = lightpath::scene::Scene::new(loaded.desc).unwrap();
+    let (f, _) = lightpath::render::render(&scene, &|| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    assert_mean(&f.pixels[0], [1.0, 2.0, 3.0], "the first slice");
+    assert_mean(&f.pixels[1], [0.25; 3], "the second");
+
+    let e = refuse(&format!(r#"<sensor type="batch">{onto}{away}{}</sensor>"#, film(3)));
+    assert!(e.contains("divide evenly"), "{e}");
+    let e = refuse(&format!(r#"<sensor type="batch">{}</sensor>"#, film(2)));
+    assert!(e.contains("at least one nested <sensor>"), "{e}");
+}

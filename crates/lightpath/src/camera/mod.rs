@@ -61,6 +61,8 @@ pub struct Camera {
     motion: Option<Box<(AnimatedTransform, Mat4)>>,
     /// The scene's bounding sphere (centre, radius), where a `distant` sensor's rays start.
     scene_sphere: (Vec3, f32),
+    /// A batch's sub-cameras, each for its slice of the film (see [`Projection::Batch`]).
+    batch: std::sync::Arc<[Camera]>,
 }
 
 /// The tangents of the half fields of view along x and y of a `w × h` image whose full field
@@ -114,6 +116,14 @@ impl Camera {
         }
         let (w, h) = (width as f32, height as f32);
         let aspect = w / h;
+        if let Projection::Batch(cameras) = &desc.projection {
+            let n = cameras.len() as u32;
+            if n == 0 || width % n != 0 {
+                return Err(format!("a batch of {n} cameras needs a film width ({width}) that they divide evenly"));
+            }
+            let batch = cameras.iter().map(|c| Camera::new(c, width / n, height)).collect::<Result<_, _>>()?;
+            return Ok(Camera { batch, ..Camera::with_tan(desc, Vec2::ONE, w, h) });
+        }
         if desc.projection == Projection::Orthographic {
             return Ok(Camera::with_tan(desc, Vec2::new(1.0, 1.0 / aspect), w, h));
         }
@@ -142,6 +152,7 @@ impl Camera {
             film_extent: Vec2::ZERO,
             motion: desc.motion.as_ref().map(|m| Box::new((AnimatedTransform::new(m.start, m.end, m.times), m.local))),
             scene_sphere: (Vec3::ZERO, 0.0),
+            batch: std::sync::Arc::new([]),
         }
     }
 
@@ -149,7 +160,8 @@ impl Camera {
     /// sensor needs (its rays start outside it). The radius is widened a little, as Mitsuba
     /// widens it, so that no surface lies on the sphere.
     pub fn fit_to_scene(self, centre: Vec3, radius: f32) -> Camera {
-        Camera { scene_sphere: (centre, (radius * (1.0 + 1e-4)).max(1e-4)), ..self }
+        let batch = self.batch.iter().map(|c| c.clone().fit_to_scene(centre, radius)).collect();
+        Camera { scene_sphere: (centre, (radius * (1.0 + 1e-4)).max(1e-4)), batch, ..self }
     }
 
     /// The camera for an image that starts at pixel `offset` of its film (a crop window):
@@ -166,6 +178,7 @@ impl Camera {
             Projection::Realistic(_) | Projection::Irradiancemeter(_) => true,
             Projection::Distant(ref target) => !matches!(target, meter::DistantTarget::Point(_)),
             Projection::Orthographic | Projection::Spherical(_) | Projection::Radiancemeter => false,
+            Projection::Batch(_) => self.batch.iter().any(Camera::has_lens),
         }
     }
 
@@ -178,6 +191,9 @@ impl Camera {
     /// distance to the far plane and the ray's weight, at its time in the shutter interval,
     /// from where the camera is then.
     pub fn generate_ray(&self, s: &CameraSample) -> CameraRay {
+        if !self.batch.is_empty() {
+            return self.batch_ray(s);
+        }
         let [open, close] = self.shutter;
         let time = open + (close - open) * s.time;
         let to_world = match self.motion.as_deref() {
@@ -249,6 +265,22 @@ impl Camera {
         let dir_world = to_world.transform_vector3(mirror(d));
         let scale = dir_world.length();
         (Ray::new(to_world.transform_point3(mirror(o)), dir_world / scale), self.far_clip * scale, weight)
+    }
+
+    /// A batch's ray: from the sub-camera whose slice of the film the film position falls in,
+    /// at the position within that slice, at the batch's shutter time.
+    #[cold]
+    #[inline(never)]
+    fn batch_ray(&self, s: &CameraSample) -> CameraRay {
+        let x = s.p_film.x + self.offset.x;
+        let slice = self.resolution.x / self.batch.len() as f32;
+        let k = ((x / slice).max(0.0) as usize).min(self.batch.len() - 1);
+        let [open, close] = self.shutter;
+        let time = open + (close - open) * s.time;
+        let local =
+            CameraSample { p_film: Vec2::new(x - k as f32 * slice, s.p_film.y + self.offset.y), time: 0.0, ..*s };
+        let ray = self.batch[k].generate_ray(&local);
+        CameraRay { ray: ray.ray.at_time(time), ..ray }
     }
 
     /// A measuring sensor's ray ([`meter`]) and its weight; these rays are not clipped.

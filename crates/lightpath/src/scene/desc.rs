@@ -172,6 +172,10 @@ pub enum Projection {
     Distant(crate::camera::meter::DistantTarget),
     /// Mitsuba's `irradiancemeter`: the irradiance averaged over a surface, by rays leaving it.
     Irradiancemeter(std::sync::Arc<crate::camera::meter::MeterSurface>),
+    /// Mitsuba's `batch`: several cameras side by side, each rendering its slice of the film
+    /// (the film's width split evenly among them, in order). The sub-cameras' own media and
+    /// shutters play no part, as in Mitsuba.
+    Batch(std::sync::Arc<[CameraDesc]>),
 }
 
 /// How a spherical camera's film maps the sphere of directions.
@@ -185,7 +189,7 @@ pub enum SphereMapping {
 
 /// A camera: perspective (pinhole when `aperture_radius` is 0, thin lens otherwise) or
 /// orthographic.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct CameraDesc {
     /// Perspective or orthographic.
     pub projection: Projection,
