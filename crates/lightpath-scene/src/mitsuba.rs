@@ -3183,12 +3183,11 @@ impl Loader {
             }
         };
         let to_world = p.props.transform("to_world")?;
-        // Mitsuba's `look_at(origin, origin + direction, up)`, `up` a tangent of `direction`.
+        // Mitsuba's `look_at(origin, origin + direction, up)` with `up` a tangent of the unit
+        // `direction`: columns left = up × direction, up' = direction × left, direction, origin.
         let look_along = |o: DVec3, d: DVec3| {
-            let up = coordinate_system(d).0;
-            lightpath::math::look_at(o.as_vec3(), (o + d).as_vec3(), up.as_vec3())
-                .expect("a unit direction and a tangent of it make a frame")
-                .as_dmat4()
+            let left = coordinate_system(d).0.cross(d);
+            DMat4::from_cols(left.extend(0.0), d.cross(left).extend(0.0), d.extend(0.0), o.extend(1.0))
         };
         let (projection, to_world) = match p.ty.as_str() {
             "radiancemeter" => {
