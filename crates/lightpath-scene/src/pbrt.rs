@@ -18,8 +18,9 @@
 //! time), `"orthographic"` (its `screenwindow`, by default the shorter side 2 units; a
 //! window centred on the axis only, no lens), `"spherical"` (`mapping` `equalarea` or
 //! `equirectangular`) and `"realistic"` (`lensfile`, `aperturediameter`, `focusdistance`:
-//! the lens system traced as pbrt-v4 traces it, see lightpath's `camera::realistic`; an
-//! `aperture` shape draws a warning and the stop stays round); `Film` (`xresolution`,
+//! the lens system traced as pbrt-v4 traces it, see lightpath's `camera::realistic`, with
+//! `aperture` a built-in diaphragm, `gaussian`, `square`, `pentagon` or `star`, or an image
+//! file); `Film` (`xresolution`,
 //! `yresolution`, `diagonal` for a realistic camera, `iso`: the image is scaled by pbrt-v4's
 //! imaging ratio, exposure time × ISO / 100; another `sensor` than `cie1931` or a
 //! `whitebalance` is not modelled, with a warning; `cropwindow` or `pixelbounds`: the image is
@@ -86,7 +87,7 @@
 
 use crate::error::{ErrorKind, LoadError, Location, Result};
 use glam::{DMat4, DVec3, Mat4, Vec3};
-use lightpath::camera::realistic::{parse_lens_file, LensSystem};
+use lightpath::camera::realistic::{parse_lens_file, Aperture, LensSystem};
 use lightpath::geometry::Placement;
 use lightpath::medium::Medium;
 use lightpath::sampler::{strata_grid, MAX_SPP};
@@ -589,6 +590,8 @@ struct RealisticLens {
     rows: Vec<[f32; 4]>,
     aperture_diameter: f32,
     focus_distance: f32,
+    /// The stop's shape (`aperture`), where it is not round.
+    aperture: Option<Arc<Aperture>>,
     file: PathBuf,
     loc: Location,
 }
@@ -781,14 +784,29 @@ impl Loader {
         })?;
         let rows = parse_lens_file(&text)
             .map_err(|e| LoadError::invalid(&loc, format!("lens file {}: {e}", file.display())))?;
-        if let Some(shape) = params.string("aperture")? {
-            self.warnings.push(format!(
-                "{at}: realistic Camera \"aperture\" \"{shape}\" is not modelled; the stop is a circle of the same brightness"
-            ));
-        }
+        // A built-in diaphragm's name, or an image file (its R, G and B averaged, as pbrt does).
+        let aperture = match params.string("aperture")? {
+            None => None,
+            Some(name) if name.is_empty() => None,
+            Some(name) => {
+                let at_param = params.find("aperture").expect("read above").loc.clone();
+                let shape = match Aperture::builtin(&name) {
+                    Some(a) => a,
+                    None => {
+                        let path = dir.join(&name);
+                        let img = crate::bitmap::load_rgb(&path, &at_param)?;
+                        let mono: Vec<f32> = img.data.iter().map(|p| (p[0] + p[1] + p[2]) / 3.0).collect();
+                        Aperture::from_image(img.width as usize, img.height as usize, &mono).map_err(|e| {
+                            LoadError::invalid(&at_param, format!("aperture image {}: {e}", path.display()))
+                        })?
+                    }
+                };
+                Some(Arc::new(shape))
+            }
+        };
         let aperture_diameter = params.float("aperturediameter", 1.0)? as f32;
         let focus_distance = params.float("focusdistance", 10.0)? as f32;
-        Ok(RealisticLens { rows, aperture_diameter, focus_distance, file, loc })
+        Ok(RealisticLens { rows, aperture_diameter, focus_distance, aperture, file, loc })
     }
 
     fn st(&mut self) -> &mut GraphicsState {
@@ -1430,7 +1448,7 @@ impl Loader {
         if let Some(r) = realistic {
             let diagonal = self.film_diagonal.unwrap_or(35.0) / 1000.0;
             let (lens, warnings) =
-                LensSystem::new(&r.rows, r.aperture_diameter, r.focus_distance, diagonal).map_err(|e| {
+                LensSystem::new(&r.rows, r.aperture_diameter, r.focus_distance, diagonal, r.aperture).map_err(|e| {
                     LoadError::invalid(&r.loc, format!("realistic Camera, lens file {}: {e}", r.file.display()))
                 })?;
             self.warnings.extend(warnings.into_iter().map(|w| format!("{}: {w}", r.loc)));

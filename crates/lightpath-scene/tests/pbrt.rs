@@ -304,6 +304,91 @@ fn realistic_cameras() {
     assert!(e.to_string().contains("lensfile"), "{e}");
 }
 
+/// A shaped stop (`aperture`) passes as much light as the round one of its radius R: the film
+/// centre's irradiance under a sky of radiance 1 is ∫ A(p) cos⁴θ / z² dp over the stop's
+/// square, with A the diaphragm scaled to average π/4 there. The integral is taken here by a
+/// midpoint rule from the shapes' own definitions (the pentagon and star by half-planes and
+/// triangles, not the renderer's drawing), and each render's centre is held to 4 standard
+/// errors of it.
+#[test]
+fn realistic_aperture_shapes() {
+    use lightpath::scene::Projection;
+    let dir = temp_dir("pbrt-aperture");
+    std::fs::write(dir.join("singlet.dat"), "50 6 1.5 20\n-50 2 1 20\n0 40 0 16\n").unwrap();
+    let deg = |a: f64| a.to_radians();
+    let half_planes = |p: (f64, f64), first: f64, apothem: f64| {
+        (0..5).all(|k| {
+            let a = deg(first + 72.0 * k as f64);
+            p.0 * a.cos() + p.1 * a.sin() <= apothem
+        })
+    };
+    let in_triangle = |p: (f64, f64), a: (f64, f64), b: (f64, f64), c: (f64, f64)| {
+        let side = |u: (f64, f64), v: (f64, f64)| (v.0 - u.0) * (p.1 - u.1) - (v.1 - u.1) * (p.0 - u.0);
+        let (s0, s1, s2) = (side(a, b), side(b, c), side(c, a));
+        (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0)
+    };
+    let inner = deg(72.0).cos() / deg(36.0).cos();
+    let polar = |r: f64, a: f64| (r * deg(a).cos(), r * deg(a).sin());
+    let shapes: [(&str, Box<dyn Fn((f64, f64)) -> f64>); 4] = [
+        ("square", Box::new(|p: (f64, f64)| (p.0.abs() < 0.5 && p.1.abs() < 0.5) as u8 as f64)),
+        ("gaussian", Box::new(|p: (f64, f64)| ((-(p.0 * p.0 + p.1 * p.1)).exp() - (-1.0f64).exp()).max(0.0))),
+        // Corners at 0.8 from 90° on, every 72°: edge normals at 54° − 72°k, apothem 0.8 cos 36°.
+        ("pentagon", Box::new(move |p: (f64, f64)| half_planes(p, 54.0, 0.8 * deg(36.0).cos()) as u8 as f64)),
+        // Inner corners at 0°, 72°, …; points of radius 1 at 36°, 108°, ….
+        (
+            "star",
+            Box::new(move |p: (f64, f64)| {
+                let tip = (0..5).any(|k| {
+                    let a = 72.0 * k as f64;
+                    in_triangle(p, polar(inner, a), polar(1.0, a + 36.0), polar(inner, a + 72.0))
+                });
+                (tip || half_planes(p, 36.0, inner * deg(36.0).cos())) as u8 as f64
+            }),
+        ),
+    ];
+    for (name, shape) in shapes {
+        let text = format!(
+            "LookAt 0 0 0  0 0 1  0 1 0\nCamera \"realistic\" \"string lensfile\" \"singlet.dat\" \"float aperturediameter\" 16 \
+             \"float focusdistance\" 10 \"string aperture\" \"{name}\"\n\
+             Film \"rgb\" \"integer xresolution\" 9 \"integer yresolution\" 9 \"float diagonal\" 35\n\
+             PixelFilter \"box\"\nSampler \"independent\" \"integer pixelsamples\" 4096\nWorldBegin\n\
+             LightSource \"infinite\" \"rgb L\" [1 1 1]\n"
+        );
+        let path = dir.join("scene.pbrt");
+        std::fs::write(&path, text).unwrap();
+        let desc = load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}")).desc;
+        let Projection::Realistic(system) = &desc.camera.projection else { panic!() };
+        let (z, r) = (system.elements()[2].thickness as f64, 0.008f64);
+        let n = 600;
+        let (mut sum, mut mean) = (0.0, 0.0);
+        for i in 0..n {
+            for j in 0..n {
+                let (u, v) = (-1.0 + 2.0 * (i as f64 + 0.5) / n as f64, -1.0 + 2.0 * (j as f64 + 0.5) / n as f64);
+                let s = shape((u, v));
+                let rho2 = (u * u + v * v) * r * r;
+                mean += s;
+                sum += s * z * z / (z * z + rho2).powi(2);
+            }
+        }
+        mean /= (n * n) as f64;
+        let want = std::f64::consts::FRAC_PI_4 / mean * sum * (2.0 * r / n as f64).powi(2);
+        let scene = lightpath::scene::Scene::new(desc).unwrap();
+        let (film, _) = lightpath::render::render(&scene, &|| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+        let centre = &film.pixels[4 * 9 + 4];
+        let (got, se) = (centre.mean()[1], (centre.variance()[1] / 4096.0).sqrt());
+        assert!((got - want).abs() < 4.0 * se, "{name}: centre {got} ± {se}, want {want}");
+    }
+    // An aperture image that is not there is an error naming it.
+    let path = dir.join("scene.pbrt");
+    std::fs::write(
+        &path,
+        "Camera \"realistic\" \"string lensfile\" \"singlet.dat\" \"string aperture\" \"bokeh.png\"\nWorldBegin\n",
+    )
+    .unwrap();
+    let e = load_scene(&path, &[]).unwrap_err().to_string();
+    assert!(e.contains("bokeh.png"), "{e}");
+}
+
 #[test]
 fn orthographic_cameras() {
     use glam::Vec2;

@@ -14,6 +14,12 @@
 //! the pixel the irradiance on the film, as in pbrt; since every point of the box is
 //! sampled with the same density, the expected weight does not depend on the box as long as
 //! it holds the whole pupil.
+//!
+//! A shaped stop ([`Aperture`], pbrt's `aperture`: a built-in diaphragm or an image) weights
+//! each ray by the shape's value where the ray crosses the stop's square, the values scaled
+//! to average π/4 over the square so that the stop passes as much light as the round one.
+
+use std::sync::Arc;
 
 use crate::bsdf::fresnel::refract;
 use crate::math::{Vec2, Vec3};
@@ -31,11 +37,128 @@ pub struct LensElement {
     pub aperture_radius: f32,
 }
 
+/// The shape of an aperture stop over the square [−R, R]² of the stop's radius R (pbrt-v4's
+/// aperture image): a grid of weights, bilinearly interpolated between pixel centres, 0
+/// outside the square.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Aperture {
+    width: usize,
+    height: usize,
+    /// Row `j` covers lens-space y from −R (row 0) up to +R.
+    values: Vec<f32>,
+}
+
+/// The resolution of the built-in diaphragms (pbrt's).
+const BUILTIN_RESOLUTION: usize = 256;
+
+impl Aperture {
+    /// pbrt-v4's built-in diaphragms: `gaussian` (exp(−r²) − e⁻¹ over the unit disk),
+    /// `square` (the middle half of the square on each side), `pentagon` (regular, corners
+    /// at 0.8 of the radius) and `star` (five points, inner corners at cos 72°/cos 36°). Each
+    /// is drawn in coordinates whose y runs down the stop, as pbrt draws it before flipping
+    /// the image.
+    pub fn builtin(name: &str) -> Option<Aperture> {
+        let polygon = |corners: Vec<Vec2>| move |p: Vec2| inside_polygon(&corners, p) as u8 as f32;
+        let shape: Box<dyn Fn(Vec2) -> f32> = match name {
+            "gaussian" => Box::new(|p: Vec2| ((-p.length_squared()).exp() - (-1.0f32).exp()).max(0.0)),
+            "square" => Box::new(|p: Vec2| (p.x.abs() < 0.5 && p.y.abs() < 0.5) as u8 as f32),
+            "pentagon" => Box::new(polygon(
+                (0..5)
+                    .map(|k| {
+                        let a = (90.0 - 72.0 * k as f32).to_radians();
+                        0.8 * Vec2::new(a.cos(), a.sin())
+                    })
+                    .collect(),
+            )),
+            "star" => {
+                let inner = 72f32.to_radians().cos() / 36f32.to_radians().cos();
+                Box::new(polygon(
+                    (0..10)
+                        .map(|i| {
+                            let a = std::f32::consts::PI * i as f32 / 5.0;
+                            (if i % 2 == 1 { 1.0 } else { inner }) * Vec2::new(a.cos(), a.sin())
+                        })
+                        .collect(),
+                ))
+            }
+            _ => return None,
+        };
+        let n = BUILTIN_RESOLUTION;
+        let centre = |k: usize| -1.0 + 2.0 * (k as f32 + 0.5) / n as f32;
+        // Row j of the result is the drawing's row n − 1 − j (pbrt flips the image).
+        let values = (0..n)
+            .flat_map(|j| (0..n).map(move |i| (i, n - 1 - j)))
+            .map(|(i, j)| shape(Vec2::new(centre(i), centre(j))));
+        Aperture::scaled(n, n, values.collect())
+    }
+
+    /// An aperture from an image's values (`width × height`, rows from the top, one value per
+    /// pixel: pbrt averages R, G and B). Fails on an empty, negative or all-black image.
+    pub fn from_image(width: usize, height: usize, rows_from_top: &[f32]) -> Result<Aperture, String> {
+        if width == 0 || height == 0 || rows_from_top.len() != width * height {
+            return Err(format!("a {width}×{height} aperture image needs {} values", width * height));
+        }
+        if rows_from_top.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err("the aperture image has a negative or non-finite value".into());
+        }
+        let values = rows_from_top.chunks(width).rev().flatten().copied().collect();
+        Aperture::scaled(width, height, values).ok_or_else(|| "the aperture image is black".into())
+    }
+
+    /// The weights scaled to average π/4, the round stop's share of its square.
+    fn scaled(width: usize, height: usize, mut values: Vec<f32>) -> Option<Aperture> {
+        let mean = values.iter().map(|&v| v as f64).sum::<f64>() / values.len() as f64;
+        if !(mean > 0.0) {
+            return None;
+        }
+        let scale = (std::f64::consts::FRAC_PI_4 / mean) as f32;
+        values.iter_mut().for_each(|v| *v *= scale);
+        Some(Aperture { width, height, values })
+    }
+
+    /// The weight at `uv` ∈ [0, 1]² of the stop's square (pbrt's `BilerpChannel` with black
+    /// beyond the edges).
+    fn weight(&self, uv: Vec2) -> f32 {
+        let (x, y) = (uv.x * self.width as f32 - 0.5, uv.y * self.height as f32 - 0.5);
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let at = |i: f32, j: f32| {
+            let inside = i >= 0.0 && j >= 0.0 && (i as usize) < self.width && (j as usize) < self.height;
+            if inside {
+                self.values[j as usize * self.width + i as usize]
+            } else {
+                0.0
+            }
+        };
+        (1.0 - fy) * ((1.0 - fx) * at(x0, y0) + fx * at(x0 + 1.0, y0))
+            + fy * ((1.0 - fx) * at(x0, y0 + 1.0) + fx * at(x0 + 1.0, y0 + 1.0))
+    }
+}
+
+/// Whether `p` lies inside the polygon of `corners` (non-zero winding number).
+fn inside_polygon(corners: &[Vec2], p: Vec2) -> bool {
+    let mut winding = 0i32;
+    for (k, &a) in corners.iter().enumerate() {
+        let b = corners[(k + 1) % corners.len()];
+        let side = (p.x - a.x) * (b.y - a.y) - (p.y - a.y) * (b.x - a.x);
+        if a.y <= p.y {
+            if b.y > p.y && side > 0.0 {
+                winding += 1;
+            }
+        } else if b.y <= p.y && side < 0.0 {
+            winding -= 1;
+        }
+    }
+    winding != 0
+}
+
 /// A lens system focused for a film of a given diagonal.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LensSystem {
     elements: Vec<LensElement>,
     film_diagonal: f32,
+    /// The stop's shape, where it is not round.
+    aperture: Option<Arc<Aperture>>,
     /// Bounds of the exit pupil on the rear element's plane for film points at radii
     /// [i, i + 1) · diagonal / 128, as seen from a point on the +x axis: (min, max).
     exit_pupils: Vec<(Vec2, Vec2)>,
@@ -51,13 +174,15 @@ impl LensSystem {
     /// The system of `rows` (curvature radius, thickness, η, aperture diameter per interface,
     /// in mm, as pbrt's lens files give them) with the stop opened to `aperture_diameter` mm
     /// (at most the stop's own diameter: a larger one is clamped, with a warning), focused at
-    /// `focus_distance` metres for a film of diagonal `film_diagonal` metres. Fails on a
-    /// system that no ray crosses or that cannot focus that near.
+    /// `focus_distance` metres for a film of diagonal `film_diagonal` metres, its stop shaped
+    /// by `aperture` where one is given. Fails on a system that no ray crosses or that
+    /// cannot focus that near.
     pub fn new(
         rows: &[[f32; 4]],
         aperture_diameter: f32,
         focus_distance: f32,
         film_diagonal: f32,
+        aperture: Option<Arc<Aperture>>,
     ) -> Result<(LensSystem, Vec<String>), String> {
         if rows.is_empty() {
             return Err("the lens system has no elements".into());
@@ -99,7 +224,7 @@ impl LensSystem {
                 aperture_radius: diameter / 2.0,
             });
         }
-        let mut lens = LensSystem { elements, film_diagonal, exit_pupils: Vec::new() };
+        let mut lens = LensSystem { elements, film_diagonal, aperture, exit_pupils: Vec::new() };
         let film_distance = lens.focus_thick_lens(focus_distance)?;
         lens.elements.last_mut().expect("not empty").thickness = film_distance;
         use rayon::prelude::*;
@@ -139,15 +264,38 @@ impl LensSystem {
     }
 
     /// The ray leaving the front element (origin, unnormalised direction, in camera space)
-    /// of the ray from `o` along `d` on the film side, or `None` where an element's rim or
-    /// the stop blocks it or it reflects totally.
-    pub fn trace_from_film(&self, o: Vec3, d: Vec3) -> Option<(Vec3, Vec3)> {
+    /// of the ray from `o` along `d` on the film side, and the weight a shaped stop gives it
+    /// (1 for a round one); `None` where an element's rim or the stop blocks it or it
+    /// reflects totally.
+    pub fn trace_from_film(&self, o: Vec3, d: Vec3) -> Option<(Vec3, Vec3, f32)> {
+        self.trace_through(o, d, self.aperture.as_deref().map_or(Stop::Round, Stop::Shaped))
+    }
+
+    /// [`trace_from_film`](Self::trace_from_film) with the stop taken as `stop`.
+    fn trace_through(&self, o: Vec3, d: Vec3, stop: Stop) -> Option<(Vec3, Vec3, f32)> {
         // Lens space: camera space mirrored in z, the elements at negative z.
         let (mut o, mut d) = (Vec3::new(o.x, o.y, -o.z), Vec3::new(d.x, d.y, -d.z));
-        let mut z = 0.0;
+        let (mut z, mut weight) = (0.0, 1.0);
         for (i, e) in self.elements.iter().enumerate().rev() {
             z -= e.thickness;
-            let (p, n) = interface_hit(e, z, o, d)?;
+            let (p, n) = match (stop, e.curvature_radius == 0.0) {
+                (Stop::Shaped(shape), true) => {
+                    // The shaped stop: its square instead of its circle, weighted by the shape.
+                    let t = (z - o.z) / d.z;
+                    let p = o + d * t;
+                    let r = e.aperture_radius;
+                    weight = shape.weight(Vec2::new((p.x / r + 1.0) / 2.0, (p.y / r + 1.0) / 2.0));
+                    if !(t >= 0.0 && weight > 0.0) {
+                        return None;
+                    }
+                    (p, None)
+                }
+                (Stop::AroundSquare, true) => {
+                    let wide = LensElement { aperture_radius: e.aperture_radius * std::f32::consts::SQRT_2, ..*e };
+                    interface_hit(&wide, z, o, d)?
+                }
+                _ => interface_hit(e, z, o, d)?,
+            };
             o = p;
             if let Some(n) = n {
                 let eta_i = air_if_zero(e.eta);
@@ -155,7 +303,7 @@ impl LensSystem {
                 d = refract(-d.normalize(), n, eta_t / eta_i)?.0;
             }
         }
-        Some((Vec3::new(o.x, o.y, -o.z), Vec3::new(d.x, d.y, -d.z)))
+        Some((Vec3::new(o.x, o.y, -o.z), Vec3::new(d.x, d.y, -d.z), weight))
     }
 
     /// The ray reaching the film side of the rear element of the ray from `o` along `d` in
@@ -190,8 +338,8 @@ impl LensSystem {
         let film_side = self.trace_from_scene(from_scene, Vec3::new(0.0, 0.0, -1.0)).ok_or_else(blocked)?;
         let (p0, f0) = cardinal(from_scene, film_side);
         let from_film = Vec3::new(x, 0.0, self.rear_z() - 1.0);
-        let scene_side = self.trace_from_film(from_film, Vec3::Z).ok_or_else(blocked)?;
-        let (p1, f1) = cardinal(from_film, scene_side);
+        let (o, d, _) = self.trace_from_film(from_film, Vec3::Z).ok_or_else(blocked)?;
+        let (p1, f1) = cardinal(from_film, (o, d));
         Ok(([p0, p1], [f0, f1]))
     }
 
@@ -212,7 +360,12 @@ impl LensSystem {
 
     /// Bounds of the points of the rear element's plane through which rays from the film
     /// segment x ∈ [x0, x1] (y = 0) cross the whole system, grown by two sample spacings.
+    /// Turned to another film point's angle they bound its pupil only for a system symmetric
+    /// about the axis, so a shaped stop is replaced here by the circle around its square:
+    /// pbrt-v4 searches with the shape itself and so cuts off the parts of the stop that the
+    /// turned bounds miss (7% of the light of its `square` at the film's centre).
     fn bound_exit_pupil(&self, x0: f32, x1: f32) -> (Vec2, Vec2) {
+        let stop = if self.aperture.is_some() { Stop::AroundSquare } else { Stop::Round };
         let r = 1.5 * self.rear_radius();
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         let rear = self.rear_z();
@@ -220,7 +373,7 @@ impl LensSystem {
             let film = Vec3::new(x0 + (x1 - x0) * ((i as f32 + 0.5) / PUPIL_SAMPLES as f32), 0.0, 0.0);
             let p = Vec2::new(-r + 2.0 * r * radical_inverse(2, i), -r + 2.0 * r * radical_inverse(3, i));
             let inside = p.cmpge(lo).all() && p.cmple(hi).all();
-            if !inside && self.trace_from_film(film, p.extend(rear) - film).is_some() {
+            if !inside && self.trace_through(film, p.extend(rear) - film, stop).is_some() {
                 (lo, hi) = (lo.min(p), hi.max(p));
             }
         }
@@ -248,11 +401,22 @@ impl LensSystem {
         let pupil = Vec3::new(cos * p.x - sin * p.y, sin * p.x + cos * p.y, self.rear_z());
         let o = film.extend(0.0);
         let d = pupil - o;
-        let (o_out, d_out) = self.trace_from_film(o, d)?;
+        let (o_out, d_out, stop) = self.trace_from_film(o, d)?;
         let cos_theta = d.normalize().z;
-        let weight = cos_theta.powi(4) * area / (self.rear_z() * self.rear_z());
+        let weight = stop * cos_theta.powi(4) * area / (self.rear_z() * self.rear_z());
         Some((o_out, d_out.normalize(), weight))
     }
+}
+
+/// How [`LensSystem::trace_through`] treats the aperture stop.
+#[derive(Clone, Copy)]
+enum Stop<'a> {
+    /// Its circle.
+    Round,
+    /// Its square, weighted by the shape.
+    Shaped(&'a Aperture),
+    /// The circle around its square, which holds any shape.
+    AroundSquare,
 }
 
 fn air_if_zero(eta: f32) -> f32 {
@@ -347,7 +511,34 @@ mod tests {
     }
 
     fn lens(focus: f32) -> LensSystem {
-        LensSystem::new(&singlet(), 16.0, focus, 0.035).unwrap().0
+        LensSystem::new(&singlet(), 16.0, focus, 0.035, None).unwrap().0
+    }
+
+    /// The built-in diaphragms as pbrt draws them, y running down the stop: the pentagon's top
+    /// corner (drawing (0, 0.8)) lies toward lens-space −y, its flat bottom edge toward +y; the
+    /// star's point at drawing angle 180° toward −x, an inner corner toward +x. Each averages
+    /// π/4 over the square; an image's top row is the stop's +y edge.
+    #[test]
+    fn aperture_shapes_face_as_pbrt_draws_them() {
+        let at = |a: &Aperture, x: f32, y: f32| a.weight(Vec2::new((x + 1.0) / 2.0, (y + 1.0) / 2.0));
+        let pentagon = Aperture::builtin("pentagon").unwrap();
+        assert!(at(&pentagon, 0.0, -0.75) > 0.0 && at(&pentagon, 0.0, 0.7) == 0.0);
+        assert!(at(&pentagon, 0.0, 0.6) > 0.0 && at(&pentagon, 0.0, -0.82) == 0.0);
+        let star = Aperture::builtin("star").unwrap();
+        assert!(at(&star, -0.9, 0.0) > 0.0 && at(&star, 0.9, 0.0) == 0.0 && at(&star, 0.3, 0.0) > 0.0);
+        let square = Aperture::builtin("square").unwrap();
+        assert!(at(&square, 0.45, -0.45) > 0.0 && at(&square, 0.55, 0.0) == 0.0 && at(&square, 0.0, 0.6) == 0.0);
+        for name in ["gaussian", "square", "pentagon", "star"] {
+            let a = Aperture::builtin(name).unwrap();
+            let mean = a.values.iter().map(|&v| v as f64).sum::<f64>() / a.values.len() as f64;
+            assert!((mean - std::f64::consts::FRAC_PI_4).abs() < 1e-5, "{name}: {mean}");
+        }
+        assert!(Aperture::builtin("hexagon").is_none());
+        let mut image = vec![0.0; 4 * 4];
+        image[1] = 1.0; // top row
+        let top = Aperture::from_image(4, 4, &image).unwrap();
+        assert!(at(&top, -0.25, 0.75) > 0.0 && at(&top, -0.25, -0.75) == 0.0);
+        assert!(Aperture::from_image(4, 4, &[0.0; 16]).is_err() && Aperture::from_image(4, 3, &image).is_err());
     }
 
     #[test]
@@ -367,7 +558,7 @@ mod tests {
         for focus in [0.5, 2.0, 10.0] {
             let l = lens(focus);
             let rear = l.rear_z();
-            let (o, d) = l.trace_from_film(Vec3::ZERO, Vec3::new(1e-4, 0.0, rear)).unwrap();
+            let (o, d, _) = l.trace_from_film(Vec3::ZERO, Vec3::new(1e-4, 0.0, rear)).unwrap();
             let z = o.z - o.x * d.z / d.x;
             assert!((z - focus).abs() < 2e-3 * focus, "focus {focus}: the ray meets the axis at {z}");
         }
@@ -380,7 +571,7 @@ mod tests {
         let l = lens(3.0);
         let film = Vec3::new(0.004, -0.003, 0.0);
         let d_film = Vec3::new(0.001, 0.002, l.rear_z()) - film;
-        let (o, d) = l.trace_from_film(film, d_film).unwrap();
+        let (o, d, _) = l.trace_from_film(film, d_film).unwrap();
         let (o_back, d_back) = l.trace_from_scene(o + d * 0.1, -d).unwrap();
         let expect = film + d_film; // where the film-side ray meets the rear element's plane, near its vertex
         assert!((d_back.normalize() + d_film.normalize()).length() < 1e-4, "{d_back} {d_film}");
