@@ -309,7 +309,7 @@ fn realistic_cameras() {
 /// square, with A the diaphragm scaled to average π/4 there. The integral is taken here by a
 /// midpoint rule from the shapes' own definitions (the pentagon and star by half-planes and
 /// triangles, not the renderer's drawing), and each render's centre is held to 4 standard
-/// errors of it.
+/// errors of it; an image of a disk (an EXR file) passes the round stop's light.
 #[test]
 fn realistic_aperture_shapes() {
     use lightpath::scene::Projection;
@@ -378,8 +378,32 @@ fn realistic_aperture_shapes() {
         let (got, se) = (centre.mean()[1], (centre.variance()[1] / 4096.0).sqrt());
         assert!((got - want).abs() < 4.0 * se, "{name}: centre {got} ± {se}, want {want}");
     }
-    // An aperture image that is not there is an error naming it.
+    // An image of the round stop itself (a disk, from an EXR) passes the round stop's light,
+    // π R²/(z² + R²) at the centre.
+    exr::prelude::write_rgb_file(dir.join("disk.exr"), 64, 64, |x, y| {
+        let (u, v) = ((x as f32 + 0.5) / 32.0 - 1.0, (y as f32 + 0.5) / 32.0 - 1.0);
+        let inside = (u * u + v * v <= 1.0) as u8 as f32;
+        (inside, inside, inside)
+    })
+    .unwrap();
+    let text = "LookAt 0 0 0  0 0 1  0 1 0\nCamera \"realistic\" \"string lensfile\" \"singlet.dat\" \"float aperturediameter\" 16 \
+                \"float focusdistance\" 10 \"string aperture\" \"disk.exr\"\n\
+                Film \"rgb\" \"integer xresolution\" 9 \"integer yresolution\" 9 \"float diagonal\" 35\n\
+                PixelFilter \"box\"\nSampler \"independent\" \"integer pixelsamples\" 4096\nWorldBegin\n\
+                LightSource \"infinite\" \"rgb L\" [1 1 1]\n";
     let path = dir.join("scene.pbrt");
+    std::fs::write(&path, text).unwrap();
+    let desc = load_scene(&path, &[]).unwrap_or_else(|e| panic!("{e}")).desc;
+    let Projection::Realistic(system) = &desc.camera.projection else { panic!() };
+    let z = system.elements()[2].thickness as f64;
+    let want = std::f64::consts::PI * 0.008f64.powi(2) / (z * z + 0.008f64.powi(2));
+    let scene = lightpath::scene::Scene::new(desc).unwrap();
+    let (film, _) = lightpath::render::render(&scene, &|| {}, &std::sync::atomic::AtomicBool::new(false)).unwrap();
+    let centre = &film.pixels[4 * 9 + 4];
+    let (got, se) = (centre.mean()[1], (centre.variance()[1] / 4096.0).sqrt());
+    assert!((got - want).abs() < 4.0 * se, "disk image: centre {got} ± {se}, want {want}");
+
+    // An aperture image that is not there is an error naming it.
     std::fs::write(
         &path,
         "Camera \"realistic\" \"string lensfile\" \"singlet.dat\" \"string aperture\" \"bokeh.png\"\nWorldBegin\n",
