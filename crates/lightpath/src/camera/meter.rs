@@ -152,16 +152,20 @@ mod tests {
         }
     }
 
-    /// Vertex normals are interpolated, and an irradiance ray leaves on their side.
+    /// Vertex normals are interpolated, and an irradiance ray leaves on their side, from a
+    /// point moved off the surface to the side it goes.
     #[test]
     fn irradiance_rays_follow_the_vertex_normals() {
         let s = MeterSurface::new(&square(true)).unwrap();
         let q = s.sample(Vec2::new(0.2, 0.99));
         assert!(q.normal.y > 0.0 && (q.normal.length() - 1.0).abs() < 1e-6);
+        let u_position = Vec2::new(0.3, 0.4);
+        let n = s.sample(u_position).normal;
         for k in 0..64 {
             let u = Vec2::new((k % 8) as f32 / 8.0 + 0.01, (k / 8) as f32 / 8.0 + 0.01);
-            let (o, d) = irradiance_ray(&s, Vec2::new(0.3, 0.4), u);
-            assert!(o.z > 1.0 && d.z > 0.0 && (d.length() - 1.0).abs() < 1e-5);
+            let (o, d) = irradiance_ray(&s, u_position, u);
+            assert!(d.dot(n) > 0.0 && (d.length() - 1.0).abs() < 1e-5, "{d} about {n}");
+            assert!((o.z - 1.0) * d.z > 0.0, "{o} leaves the surface toward {d}");
         }
         assert!(MeterSurface::new(&TriangleMesh::default()).is_err());
     }
