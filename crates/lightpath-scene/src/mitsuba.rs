@@ -2928,7 +2928,7 @@ impl Loader {
             FilterDesc::Separable { x, y, .. } => FilterDesc::Separable { x, y, clip_to_image: !sample_border },
             FilterDesc::Box => FilterDesc::Box,
         };
-        Ok(FilmDesc { width: cw, height: ch, filter, imaging_ratio: 1.0, crop })
+        Ok(FilmDesc { width: cw, height: ch, filter, imaging_ratio: 1.0, white_balance: None, crop })
     }
 
     /// Mitsuba's samplers. `independent`; `stratified`, its sample count rounded up to a
@@ -3149,6 +3149,7 @@ impl Loader {
             height: 576,
             filter: FilterDesc::MITSUBA_DEFAULT,
             imaging_ratio: 1.0,
+            white_balance: None,
             crop: None,
         });
         let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });

@@ -22,8 +22,9 @@
 //! `aperture` a built-in diaphragm, `gaussian`, `square`, `pentagon` or `star`, or an image
 //! file); `Film` (`xresolution`,
 //! `yresolution`, `diagonal` for a realistic camera, `iso`: the image is scaled by pbrt-v4's
-//! imaging ratio, exposure time × ISO / 100; another `sensor` than `cie1931` or a
-//! `whitebalance` is not modelled, with a warning; `cropwindow` or `pixelbounds`: the image is
+//! imaging ratio, exposure time × ISO / 100; `whitebalance` adapts the CIE 1931 sensor's XYZ
+//! from the CIE daylight illuminant of that temperature to D65 by pbrt's Bradford von Kries
+//! scaling; another `sensor` than `cie1931` is not modelled, with a warning; `cropwindow` or `pixelbounds`: the image is
 //! that window of the film); `Sampler`
 //! (`independent`, `stratified`, `paddedsobol`, `zsobol` and their parameters; `sobol`,
 //! `halton`, `pmj02bn` by the nearest lightpath sampler with a warning; see `sampler` below;
@@ -476,6 +477,8 @@ struct Loader {
     film_diagonal: Option<f32>,
     /// The film's `iso` (pbrt's default 100).
     iso: Option<f32>,
+    /// The film's `whitebalance`, as a map on linear sRGB.
+    white_balance: Option<glam::Mat3>,
     /// The `PixelFilter`, pbrt-v4's Gaussian when none is given.
     filter: Option<FilterDesc>,
     sampler: Option<SamplerDesc>,
@@ -1116,12 +1119,21 @@ impl Loader {
                 // what an RGB renderer records; the others are camera responses.
                 let sensor = params.string("sensor")?.unwrap_or_else(|| "cie1931".into());
                 let white_balance = params.float("whitebalance", 0.0)?;
-                if sensor != "cie1931" || white_balance != 0.0 {
+                if sensor != "cie1931" {
                     self.warnings.push(format!(
-                        "{}: Film \"sensor\" \"{sensor}\" with \"whitebalance\" {white_balance}: lightpath records linear sRGB under the CIE 1931 observer, without a sensor response or white balance",
-                        t.loc
+                        "{}: Film \"sensor\" \"{sensor}\" is not modelled: lightpath records linear sRGB under the CIE 1931 observer{}",
+                        t.loc,
+                        if white_balance != 0.0 { ", white-balanced as that sensor would be" } else { "" }
                     ));
                 }
+                if !(white_balance >= 0.0 && white_balance.is_finite()) {
+                    return Err(LoadError::invalid(
+                        &t.loc,
+                        format!("Film \"whitebalance\" {white_balance} must be ≥ 0"),
+                    ));
+                }
+                // pbrt-v4 balances the CIE 1931 sensor only when asked (0: not at all).
+                self.white_balance = (white_balance != 0.0).then(|| crate::spectrum::white_balance_srgb(white_balance));
                 let diagonal = params.float("diagonal", 35.0)?;
                 if !(diagonal > 0.0 && diagonal.is_finite()) {
                     return Err(LoadError::invalid(
@@ -1494,6 +1506,7 @@ impl Loader {
                 filter: self.filter.unwrap_or(PBRT_DEFAULT_FILTER),
                 // pbrt-v4's imaging ratio (`PixelSensor::Create`).
                 imaging_ratio: self.exposure_time.unwrap_or(1.0) * self.iso.unwrap_or(100.0) / 100.0,
+                white_balance: self.white_balance,
                 crop: crop.map(|([x, y], _)| CropWindow { full_width, full_height, x, y }),
             },
             integrator,

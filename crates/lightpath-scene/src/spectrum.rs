@@ -208,3 +208,98 @@ pub fn parse_spd(text: &str, file: &std::path::Path) -> Result<(Vec<f64>, Vec<f6
     }
     Ok((wl, vals))
 }
+
+/// The Bradford cone response matrix (Lam 1985), LMS from XYZ: the space in which pbrt-v4's
+/// `WhiteBalance` scales each response (von Kries).
+const LMS_FROM_XYZ: glam::DMat3 = glam::DMat3::from_cols_array(&[
+    0.8951, -0.7502, 0.0389, // column 0
+    0.2664, 1.7135, -0.0685, // column 1
+    -0.1614, 0.0367, 1.0296, // column 2
+]);
+
+/// XYZ of chromaticity `xy` with luminance Y = 1.
+fn xyz_of(xy: [f64; 2]) -> glam::DVec3 {
+    glam::DVec3::new(xy[0] / xy[1], 1.0, (1.0 - xy[0] - xy[1]) / xy[1])
+}
+
+/// pbrt-v4's `WhiteBalance(src, dst)` on XYZ: each Bradford cone response scaled by the
+/// target white's over the source white's, so that the source white (Y = 1) maps onto the
+/// target white (Y = 1).
+pub fn white_balance_xyz(src: [f64; 2], dst: [f64; 2]) -> glam::DMat3 {
+    let (s, d) = (LMS_FROM_XYZ * xyz_of(src), LMS_FROM_XYZ * xyz_of(dst));
+    LMS_FROM_XYZ.inverse() * glam::DMat3::from_diagonal(d / s) * LMS_FROM_XYZ
+}
+
+/// The chromaticity of pbrt-v4's `Spectra::D(t)`, the illuminant its `whitebalance` names: the
+/// CIE daylight locus (CIE 15:2004, eq. 3.3–3.4) at the correlated colour temperature
+/// t·1.4388/1.4380 (pbrt's update of the radiation constant c₂), and below 4000 K, where
+/// the daylight series is not defined, the black body's (as pbrt falls back to it).
+pub fn daylight_xy(t: f64) -> [f64; 2] {
+    let cct = t * 1.4388 / 1.4380;
+    if cct < 4000.0 {
+        let [x, y, z] = integrate_xyz(|w| blackbody(w, cct), false);
+        return [x / (x + y + z), y / (x + y + z)];
+    }
+    let (a, b, c, d) = if cct <= 7000.0 {
+        (-4.6070e9, 2.9678e6, 0.09911e3, 0.244063)
+    } else {
+        (-2.0064e9, 1.9018e6, 0.24748e3, 0.237040)
+    };
+    let x = a / cct.powi(3) + b / (cct * cct) + c / cct + d;
+    [x, -3.0 * x * x + 2.870 * x - 0.275]
+}
+
+/// The chromaticity of D65, the white of sRGB.
+pub const D65_XY: [f64; 2] = [0.3127, 0.3290];
+
+/// pbrt-v4's CIE 1931 sensor white-balanced for an illuminant of temperature `t` kelvin, as
+/// a map on linear sRGB: XYZ adapted from the illuminant's white to D65, sRGB's.
+pub fn white_balance_srgb(t: f64) -> glam::Mat3 {
+    let column = |c: [f64; 3]| glam::DVec3::from(xyz_to_srgb(c));
+    let srgb_from_xyz =
+        glam::DMat3::from_cols(column([1.0, 0.0, 0.0]), column([0.0, 1.0, 0.0]), column([0.0, 0.0, 1.0]));
+    (srgb_from_xyz * white_balance_xyz(daylight_xy(t), D65_XY) * srgb_from_xyz.inverse()).as_mat3()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Bradford adaptation from D50 to D65 is Lindbloom's published matrix (computed from
+    /// the whites' XYZ (0.96422, 1, 0.82521) and (0.95047, 1, 1.08883)), and the source white
+    /// lands on the target white.
+    #[test]
+    fn white_balance_is_bradford() {
+        let xy = |x: f64, z: f64| [x / (x + 1.0 + z), 1.0 / (x + 1.0 + z)];
+        let (d50, d65) = (xy(0.96422, 0.82521), xy(0.95047, 1.08883));
+        let m = white_balance_xyz(d50, d65);
+        let lindbloom = [
+            [0.9555766, -0.0230393, 0.0631636],
+            [-0.0282895, 1.0099416, 0.0210077],
+            [0.0122982, -0.0204830, 1.3299098],
+        ];
+        for (r, row) in lindbloom.iter().enumerate() {
+            for (c, &v) in row.iter().enumerate() {
+                assert!((m.col(c)[r] - v).abs() < 2e-6, "({r}, {c}): {} against {v}", m.col(c)[r]);
+            }
+        }
+        assert!((m * xyz_of(d50) - xyz_of(d65)).length() < 1e-12);
+    }
+
+    /// The daylight locus passes through D65 at 6504 K and D50 at 5003 K (correlated colour
+    /// temperatures with c₂ = 1.4388, so pbrt's temperatures 6500 and 5000), and balancing
+    /// for 6500 K leaves sRGB nearly as it is.
+    #[test]
+    fn daylight_whites() {
+        let close = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 5e-4 && (a[1] - b[1]).abs() < 5e-4;
+        assert!(close(daylight_xy(6500.0), D65_XY), "{:?}", daylight_xy(6500.0));
+        assert!(close(daylight_xy(5000.0), [0.3457, 0.3585]), "{:?}", daylight_xy(5000.0));
+        // A 2856 K black body is CIE illuminant A.
+        assert!(close(daylight_xy(2856.0 * 1.4380 / 1.4388), [0.44757, 0.40745]), "{:?}", daylight_xy(2856.0));
+        let m = white_balance_srgb(6500.0);
+        assert!((m - glam::Mat3::IDENTITY).to_cols_array().iter().all(|v| v.abs() < 3e-3), "{m}");
+        // Balancing for a warm light makes its white neutral: blue gained, red lost.
+        let warm = white_balance_srgb(3000.0);
+        assert!(warm.col(2)[2] > 1.5 && warm.col(0)[0] < 0.8, "{warm}");
+    }
+}

@@ -39,7 +39,7 @@ WorldBegin
 }
 
 /// pbrt-v4's imaging ratio, exposure time × ISO / 100: 1 by default, 2 for half a second at
-/// ISO 400; a sensor or white balance lightpath does not model gets a warning; a shutter
+/// ISO 400; a sensor lightpath does not model gets a warning, a white balance a matrix; a shutter
 /// that never opens and a non-positive ISO are errors naming the line. A rendered image
 /// scales by the ratio exactly (same seed, a power-of-two ratio).
 #[test]
@@ -56,7 +56,7 @@ Translate 0 0 3
         )
     };
     let (plain, warnings) = load("imaging-plain", &scene("", ""));
-    assert_eq!(plain.film.imaging_ratio, 1.0);
+    assert_eq!((plain.film.imaging_ratio, plain.film.white_balance), (1.0, None));
     assert!(!warnings.iter().any(|w| w.contains("sensor")), "{warnings:?}");
     let (bright, warnings) =
         load("imaging-bright", &scene(r#""float shutteropen" 0.25 "float shutterclose" 0.75"#, r#""float iso" 400"#));
@@ -73,6 +73,20 @@ Translate 0 0 3
     let (_, warnings) =
         load("imaging-sensor", &scene("", r#""string sensor" "canon_eos_100d" "float whitebalance" 5000"#));
     assert!(warnings.iter().any(|w| w.contains("sensor") && w.contains("canon_eos_100d")), "{warnings:?}");
+    // The CIE 1931 sensor's white balance maps every sample through its matrix: the image is
+    // the plain one (same seed, same samples) through it, pixel by pixel.
+    let (balanced, warnings) = load("imaging-balanced", &scene("", r#""float whitebalance" 3000"#));
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let m = balanced.film.white_balance.expect("balanced");
+    for (p, q) in a.data.iter().zip(&render(balanced).data) {
+        let want = m * glam::Vec3::from(*p);
+        assert!(
+            (glam::Vec3::from(*q) - want).abs().max_element() < 1e-5 * want.max_element().max(1.0),
+            "{q:?} against {want}"
+        );
+    }
+    let sky = m * glam::Vec3::ONE;
+    assert!(sky.z > 1.4 && sky.x < 0.8, "a 3000 K white balance cools the image: {sky}");
     let e = fail("imaging-shut", &scene(r#""float shutteropen" 1"#, ""));
     assert!(e.to_string().contains("scene.pbrt:1:8") && e.to_string().contains("shutter"), "{e}");
     let e = fail("imaging-iso", &scene("", r#""float iso" 0"#));

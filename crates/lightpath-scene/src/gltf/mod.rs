@@ -794,7 +794,17 @@ impl<'a> Loader<'a> {
                     shutter: [0.0, 0.0],
                     motion: None,
                 };
-                (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
+                (
+                    camera,
+                    FilmDesc {
+                        width,
+                        height,
+                        filter: FilterDesc::Box,
+                        imaging_ratio: 1.0,
+                        white_balance: None,
+                        crop: None,
+                    },
+                )
             }
             gltf::camera::Projection::Orthographic(o) => {
                 let (xmag, ymag) = (o.xmag().abs(), o.ymag().abs());
@@ -814,7 +824,17 @@ impl<'a> Loader<'a> {
                     shutter: [0.0, 0.0],
                     motion: None,
                 };
-                (camera, FilmDesc { width, height, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
+                (
+                    camera,
+                    FilmDesc {
+                        width,
+                        height,
+                        filter: FilterDesc::Box,
+                        imaging_ratio: 1.0,
+                        white_balance: None,
+                        crop: None,
+                    },
+                )
             }
         })
     }
@@ -859,5 +879,15 @@ pub(crate) fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
         shutter: [0.0, 0.0],
         motion: None,
     };
-    (camera, FilmDesc { width: 768, height: 576, filter: FilterDesc::Box, imaging_ratio: 1.0, crop: None })
+    (
+        camera,
+        FilmDesc {
+            width: 768,
+            height: 576,
+            filter: FilterDesc::Box,
+            imaging_ratio: 1.0,
+            white_balance: None,
+            crop: None,
+        },
+    )
 }

@@ -141,8 +141,12 @@ fn render_pixel(
             Rgb::BLACK
         } else {
             let CameraRay { ray, t_max, weight: lens_weight } = camera_ray;
-            integrator.camera_sample(scene, ray, t_max, stream, &mut path_stats)
-                * (lens_weight * weight * scene.film.imaging_ratio)
+            let v = integrator.camera_sample(scene, ray, t_max, stream, &mut path_stats)
+                * (lens_weight * weight * scene.film.imaging_ratio);
+            match scene.film.white_balance {
+                Some(m) => Rgb::from((m * glam::Vec3::from(v.to_array())).to_array()),
+                None => v,
+            }
         };
         // A non-finite sample never reaches the film: it is dropped and counted.
         if value.is_finite() {

@@ -315,6 +315,9 @@ pub struct FilmDesc {
     /// The factor the sensor applies to the radiance it records: pbrt-v4's imaging ratio,
     /// exposure time × ISO / 100 (1 in pbrt's defaults and for every other format).
     pub imaging_ratio: f32,
+    /// A linear map on each sample's linear sRGB after the imaging ratio (pbrt-v4's white
+    /// balance of its CIE 1931 sensor); `None`: the samples as rendered.
+    pub white_balance: Option<glam::Mat3>,
     /// Where the image lies in a larger film (Mitsuba's crop window); `None`: the image is
     /// the whole film.
     pub crop: Option<CropWindow>,
