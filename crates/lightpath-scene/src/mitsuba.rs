@@ -3144,14 +3144,7 @@ impl Loader {
                 _ => return Err(LoadError::invalid(&o.loc, format!("unexpected <{}> inside {}", o.tag, p.owner()))),
             }
         }
-        let film = film.unwrap_or(FilmDesc {
-            width: 768,
-            height: 576,
-            filter: FilterDesc::MITSUBA_DEFAULT,
-            imaging_ratio: 1.0,
-            white_balance: None,
-            crop: None,
-        });
+        let film = film.unwrap_or(FilmDesc::new(768, 576, FilterDesc::MITSUBA_DEFAULT));
         let sampler = sampler.unwrap_or(SamplerDesc { kind: SamplerKind::Independent, spp: 4, seed: 0 });
         Ok(SensorObjects { film, sampler, medium, target, sensors })
     }

@@ -47,14 +47,7 @@ fn sliding(spp: u32) -> SceneDesc {
     desc.camera.to_world =
         look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap() * Mat4::from_scale(Vec3::new(1.2, 1.2, 1.0));
     desc.camera.shutter = [0.0, 1.0];
-    desc.film = FilmDesc {
-        width: 48,
-        height: 24,
-        filter: FilterDesc::Box,
-        imaging_ratio: 1.0,
-        white_balance: None,
-        crop: None,
-    };
+    desc.film = FilmDesc::new(48, 24, FilterDesc::Box);
     desc.sampler = SamplerDesc { kind: SamplerKind::Independent, spp, seed: 7 };
     desc.shapes = Vec::new();
     desc.lights = vec![LightDesc::Constant { radiance: Rgb::WHITE }];

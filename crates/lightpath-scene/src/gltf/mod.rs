@@ -794,17 +794,7 @@ impl<'a> Loader<'a> {
                     shutter: [0.0, 0.0],
                     motion: None,
                 };
-                (
-                    camera,
-                    FilmDesc {
-                        width,
-                        height,
-                        filter: FilterDesc::Box,
-                        imaging_ratio: 1.0,
-                        white_balance: None,
-                        crop: None,
-                    },
-                )
+                (camera, FilmDesc::new(width, height, FilterDesc::Box))
             }
             gltf::camera::Projection::Orthographic(o) => {
                 let (xmag, ymag) = (o.xmag().abs(), o.ymag().abs());
@@ -824,17 +814,7 @@ impl<'a> Loader<'a> {
                     shutter: [0.0, 0.0],
                     motion: None,
                 };
-                (
-                    camera,
-                    FilmDesc {
-                        width,
-                        height,
-                        filter: FilterDesc::Box,
-                        imaging_ratio: 1.0,
-                        white_balance: None,
-                        crop: None,
-                    },
-                )
+                (camera, FilmDesc::new(width, height, FilterDesc::Box))
             }
         })
     }
@@ -879,15 +859,5 @@ pub(crate) fn framing_camera(bounds: &Aabb) -> (CameraDesc, FilmDesc) {
         shutter: [0.0, 0.0],
         motion: None,
     };
-    (
-        camera,
-        FilmDesc {
-            width: 768,
-            height: 576,
-            filter: FilterDesc::Box,
-            imaging_ratio: 1.0,
-            white_balance: None,
-            crop: None,
-        },
-    )
+    (camera, FilmDesc::new(768, 576, FilterDesc::Box))
 }

@@ -84,14 +84,7 @@ pub fn cornell_box() -> SceneDesc {
             shutter: [0.0, 0.0],
             motion: None,
         },
-        film: FilmDesc {
-            width: 128,
-            height: 128,
-            filter: FilterDesc::Box,
-            imaging_ratio: 1.0,
-            white_balance: None,
-            crop: None,
-        },
+        film: FilmDesc::new(128, 128, FilterDesc::Box),
         integrator: IntegratorDesc { max_depth: Some(16), rr_depth: 5, ..Default::default() },
         sampler: SamplerDesc::default(),
         shapes: vec![

@@ -323,6 +323,14 @@ pub struct FilmDesc {
     pub crop: Option<CropWindow>,
 }
 
+impl FilmDesc {
+    /// A `width × height` film with `filter` that records samples as rendered: imaging
+    /// ratio 1, no white balance, no crop window.
+    pub fn new(width: u32, height: u32, filter: FilterDesc) -> FilmDesc {
+        FilmDesc { width, height, filter, imaging_ratio: 1.0, white_balance: None, crop: None }
+    }
+}
+
 /// A window of a larger film (Mitsuba's `crop_offset_x`/`_y`, `crop_width`/`_height`): the
 /// camera projects onto the whole film of `full_width × full_height` pixels, and the image is
 /// the film's `width × height` pixels from (`x`, `y`). Pixel filters are clipped at the
