@@ -189,6 +189,12 @@ fn world_mesh(
     Ok(mesh)
 }
 
+/// The world-space surface of shape `e`'s parts, for a meter to sample.
+fn meter_surface(parts: &ShapeParts, e: &Elem) -> Result<MeterSurface> {
+    let mesh = world_mesh(parts.mesh.clone(), parts.to_world, parts.flip, parts.sphere, &parts.name, e)?;
+    MeterSurface::new(&mesh).map_err(|m| LoadError::invalid(&e.loc, format!("{}: {m}", parts.name)))
+}
+
 /// A BSDF as declared: a plain one-sided model, or a `twosided` material.
 #[derive(Clone, Debug)]
 enum Bsdf {
@@ -2248,6 +2254,8 @@ impl Loader {
         // Mitsuba's hair runs along its frame's second axis: along its B-splines, across ∂p/∂u
         // elsewhere.
         let material = if curves.is_none() { hair_across_u(material) } else { material };
+        let parts =
+            ShapeParts { mesh, to_world, flip, sphere: p.ty == "sphere", name, material, emission, media, curves };
         if let Some(o) = meter {
             let sensor = self.plugin(o)?;
             if sensor.ty != "irradiancemeter" {
@@ -2256,12 +2264,10 @@ impl Loader {
                     format!("a shape can hold an \"irradiancemeter\" sensor only, not \"{}\"", sensor.ty),
                 ));
             }
-            let surface = world_mesh(mesh.clone(), to_world, flip, p.ty == "sphere", &name, e)?;
-            let surface = MeterSurface::new(&surface).map_err(|m| LoadError::invalid(&o.loc, m))?;
-            let measured = self.meter(&sensor, Some(surface))?;
+            let measured = self.meter(&sensor, Some(meter_surface(&parts, e)?))?;
             self.meters.push(measured);
         }
-        Ok(ShapeParts { mesh, to_world, flip, sphere: p.ty == "sphere", name, material, emission, media, curves })
+        Ok(parts)
     }
 
     /// A shape as a world-space mesh.
@@ -3219,7 +3225,7 @@ impl Loader {
                             "a distant sensor has one target: a point or a shape",
                         ))
                     }
-                    (Some(shape), None) => DistantTarget::Surface(Arc::new(self.meter_surface(shape)?)),
+                    (Some(shape), None) => DistantTarget::Surface(Arc::new(meter_surface(&self.shape(shape)?, shape)?)),
                     (None, Some(_)) => DistantTarget::Point(p.props.point("target")?.expect("present").as_vec3()),
                     (None, None) => DistantTarget::Scene,
                 };
@@ -3289,12 +3295,6 @@ impl Loader {
         p.props.float("shutter_close")?;
         p.props.finish(&["shutter_open", "shutter_close"])?;
         Ok((fixed_camera(Projection::Batch(cameras.into()), DMat4::IDENTITY, medium), film, sampler))
-    }
-
-    /// The world-space surface of a shape that a meter samples.
-    fn meter_surface(&mut self, shape: &Elem) -> Result<MeterSurface> {
-        let mesh = finish_mesh(self.shape(shape)?, shape)?.mesh;
-        MeterSurface::new(&mesh).map_err(|m| LoadError::invalid(&shape.loc, m))
     }
 
     pub fn load(mut self, tree: &Tree) -> Result<(SceneDesc, Vec<String>)> {

@@ -1123,7 +1123,7 @@ impl Loader {
                     self.warnings.push(format!(
                         "{}: Film \"sensor\" \"{sensor}\" is not modelled: lightpath records linear sRGB under the CIE 1931 observer{}",
                         t.loc,
-                        if white_balance != 0.0 { ", white-balanced as that sensor would be" } else { "" }
+                        if white_balance != 0.0 { ", and its white balance is that observer's" } else { "" }
                     ));
                 }
                 if !(white_balance >= 0.0 && white_balance.is_finite()) {

@@ -17,7 +17,6 @@ pub struct MeterSurface {
     triangles: Vec<[Vec3; 3]>,
     normals: Option<Vec<[Vec3; 3]>>,
     by_area: Distribution1D,
-    area: f32,
 }
 
 /// A point drawn on a [`MeterSurface`].
@@ -46,12 +45,7 @@ impl MeterSurface {
         let normals = mesh.normals.as_ref().map(|ns| mesh.indices.iter().map(|&t| corners(t).map(|i| ns[i])).collect());
         let areas: Vec<f32> = triangles.iter().map(|[a, b, c]| 0.5 * (*b - *a).cross(*c - *a).length()).collect();
         let by_area = Distribution1D::new(&areas).ok_or("the meter's surface has no area")?;
-        Ok(MeterSurface { triangles, normals, by_area, area: areas.iter().sum() })
-    }
-
-    /// The surface's area.
-    pub fn area(&self) -> f32 {
-        self.area
+        Ok(MeterSurface { triangles, normals, by_area })
     }
 
     /// A point drawn uniformly by area from `u` ∈ [0, 1)²: a triangle in proportion to its
@@ -132,24 +126,28 @@ mod tests {
         }
     }
 
-    /// Points fall uniformly over the surface: the fraction in each quarter of the 2×1
-    /// rectangle (split across both of its triangles) is within 4σ of 1/4 for 40 000 points.
+    /// Points fall uniformly over the surface: χ² of their (x, y) against the density 1/2 of
+    /// the 2×1 rectangle, cut into three triangles of areas 1, 0.75 and 0.25.
     #[test]
     fn points_are_uniform_by_area() {
-        let s = MeterSurface::new(&square(false)).unwrap();
-        assert!((s.area() - 2.0).abs() < 1e-6);
-        let n = 40_000;
-        let mut counts = [0u32; 4];
-        for k in 0..n {
-            let u = Vec2::new((k as f32 + 0.5) / n as f32, ((k as u64 * 2_654_435_761) % n as u64) as f32 / n as f32);
-            let q = s.sample(u);
-            assert!((q.p.z - 1.0).abs() < 1e-6 && q.geometric_normal == Vec3::Z && q.normal == Vec3::Z);
-            counts[(q.p.x.clamp(0.0, 1.999) as usize) * 2 + (q.p.y >= 0.5) as usize] += 1;
-        }
-        let sigma = (n as f32 * 0.25 * 0.75).sqrt();
-        for c in counts {
-            assert!((c as f32 - n as f32 / 4.0).abs() < 4.0 * sigma, "{counts:?}");
-        }
+        let at = |x: f32, y: f32| Vec3::new(x, y, 1.0);
+        let mesh = TriangleMesh {
+            positions: vec![at(0.0, 0.0), at(2.0, 0.0), at(2.0, 1.0), at(0.5, 1.0), at(0.0, 1.0)],
+            indices: vec![[0, 1, 3], [1, 2, 3], [0, 3, 4]],
+            ..Default::default()
+        };
+        let s = MeterSurface::new(&mesh).unwrap();
+        crate::testing::chi2::Chi2Test::planar("meter_surface_by_area", Vec2::ZERO, Vec2::new(2.0, 1.0))
+            .resolution(16, 8)
+            .run(
+                |u| {
+                    let q = s.sample(u);
+                    assert!((q.p.z - 1.0).abs() < 1e-6 && q.geometric_normal == Vec3::Z && q.normal == Vec3::Z);
+                    Some(q.p.truncate())
+                },
+                |_| 0.5,
+            )
+            .assert_passed();
     }
 
     /// Vertex normals are interpolated, and an irradiance ray leaves on their side, from a

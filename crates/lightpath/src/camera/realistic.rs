@@ -85,11 +85,12 @@ impl Aperture {
         };
         let n = BUILTIN_RESOLUTION;
         let centre = |k: usize| -1.0 + 2.0 * (k as f32 + 0.5) / n as f32;
-        // Row j of the result is the drawing's row n − 1 − j (pbrt flips the image).
-        let values = (0..n)
-            .flat_map(|j| (0..n).map(move |i| (i, n - 1 - j)))
-            .map(|(i, j)| shape(Vec2::new(centre(i), centre(j))));
-        Aperture::scaled(n, n, values.collect())
+        // The drawing's rows, from its top: an image, flipped as any aperture image is.
+        let drawing: Vec<f32> = (0..n)
+            .flat_map(|j| (0..n).map(move |i| (i, j)))
+            .map(|(i, j)| shape(Vec2::new(centre(i), centre(j))))
+            .collect();
+        Aperture::from_image(n, n, &drawing).ok()
     }
 
     /// An aperture from an image's values (`width × height`, rows from the top, one value per
@@ -278,21 +279,20 @@ impl LensSystem {
         let (mut z, mut weight) = (0.0, 1.0);
         for (i, e) in self.elements.iter().enumerate().rev() {
             z -= e.thickness;
-            let (p, n) = match (stop, e.curvature_radius == 0.0) {
-                (Stop::Shaped(shape), true) => {
-                    // The shaped stop: its square instead of its circle, weighted by the shape.
-                    let t = (z - o.z) / d.z;
-                    let p = o + d * t;
-                    let r = e.aperture_radius;
-                    weight = shape.weight(Vec2::new((p.x / r + 1.0) / 2.0, (p.y / r + 1.0) / 2.0));
-                    if !(t >= 0.0 && weight > 0.0) {
-                        return None;
+            let (p, n) = match stop {
+                // A shaped stop is its square, which the circle around it holds, weighted by
+                // the shape; `AroundSquare` passes the whole circle.
+                Stop::Shaped(_) | Stop::AroundSquare if e.curvature_radius == 0.0 => {
+                    let around = LensElement { aperture_radius: e.aperture_radius * std::f32::consts::SQRT_2, ..*e };
+                    let (p, n) = interface_hit(&around, z, o, d)?;
+                    if let Stop::Shaped(shape) = stop {
+                        let r = e.aperture_radius;
+                        weight = shape.weight(Vec2::new((p.x / r + 1.0) / 2.0, (p.y / r + 1.0) / 2.0));
+                        if !(weight > 0.0) {
+                            return None;
+                        }
                     }
-                    (p, None)
-                }
-                (Stop::AroundSquare, true) => {
-                    let wide = LensElement { aperture_radius: e.aperture_radius * std::f32::consts::SQRT_2, ..*e };
-                    interface_hit(&wide, z, o, d)?
+                    (p, n)
                 }
                 _ => interface_hit(e, z, o, d)?,
             };
